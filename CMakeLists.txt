@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.16)
+project(MSS VERSION 0.1.0 LANGUAGES CXX)
+
+# MSS: mass-spring-system physical modelling for SuperCollider.
+#   plugins/engine  portable physics core (no SuperCollider include)
+#   plugins/<UGen>  thin UGen wrappers, one folder per family
+#   classes/        sclang classes;  HelpSource/  help;  tests/  bench/  examples/
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MSS_SUPERNOVA "Also build the supernova variant of every plugin" ON)
+option(MSS_BUILD_TESTS "Build the tests and test tools" ON)
+set(MSS_INSTALL_DIR "$ENV{HOME}/.local/share/SuperCollider/Extensions/MSS"
+    CACHE PATH "Where `make install` puts the MSS package (plugins, classes, help)")
+set(MSS_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
+
+include(cmake/SuperColliderHeaders.cmake)
+include(cmake/MSSPlugin.cmake)
+
+# The engine: header-only. No FMA contraction, so float results round exactly as
+# pmpd's (pmpd-spec §4); no -ffast-math, so NaN checks keep working.
+add_library(mss_engine INTERFACE)
+target_include_directories(mss_engine INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/engine)
+target_compile_options(mss_engine INTERFACE -ffp-contract=off -Wall -Wextra)
+
+mss_add_plugin(MSS plugins/MSS/MSS.cpp)
+
+install(DIRECTORY classes/ DESTINATION ${MSS_INSTALL_DIR}/classes)
+install(DIRECTORY HelpSource/ DESTINATION ${MSS_INSTALL_DIR}/HelpSource)
+install(DIRECTORY examples/ DESTINATION ${MSS_INSTALL_DIR}/examples)
+
+if(MSS_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

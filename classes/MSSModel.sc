@@ -1,0 +1,344 @@
+// MSSModel: the description of a mass-spring network (masses, links, NLlinks, input and
+// output bindings, named parameters and groups), packed into a Buffer for the MSS1D,
+// MSS2D and MSS3D UGens. Buffer layout: plugins/engine/mss_model_format.hpp (version 1).
+
+MSSModel {
+	classvar <magic = 7335, <version = 1, <headerSize = 16;
+	// Element fields a named parameter can drive (mss::Field in the engine).
+	classvar <fieldCodes;
+
+	var <dim, <masses, <links, <nlLinks, <inBindings, <outBindings;
+	var <params, <paramBindings, <groups, <>minBounds, <>maxBounds;
+	var <>numInlets, <>numOutlets, <>currentGroup, <>buffer;
+
+	*initClass {
+		fieldCodes = (
+			mass: 0, dEnv: 1, dEnvOffset: 2,
+			k: 3, d: 4, l0: 5,
+			nlK: 6, nlD: 7, nlPow: 8, nlL0: 9, nlLMin: 10, nlLMax: 11
+		);
+	}
+
+	*new { |dim = 1|
+		if([1, 2, 3].includes(dim).not) {
+			Error("MSSModel: dim must be 1, 2 or 3, not %".format(dim)).throw
+		};
+		^super.new.init(dim)
+	}
+
+	// Builds a model from a pmpd~ / pmpd2d~ / pmpd3d~ message list, e.g.
+	// [[\mass, 0, 0], [\mass, 1, 1], [\link, 0, 1, 0.1, 0.001], [\outPos, 0, 1, 1]]
+	*fromPmpd { |dim = 1, messages|
+		var model = this.new(dim);
+		messages.do { |msg| model.pmpd(*msg) };
+		^model
+	}
+
+	init { |argDim|
+		dim = argDim;
+		this.clear;
+	}
+
+	// pmpd's `reset`: removes everything; bounds back to ±1e6.
+	clear {
+		masses = List.new; links = List.new; nlLinks = List.new;
+		inBindings = List.new; outBindings = List.new;
+		params = List.new; paramBindings = List.new;
+		groups = IdentityDictionary.new;
+		minBounds = -1e6 ! 3; maxBounds = 1e6 ! 3;
+	}
+
+	numMasses { ^masses.size }
+	numLinks { ^links.size }
+	numNLLinks { ^nlLinks.size }
+
+	// Inlets and outlets the UGen needs: declared ones, or enough for every binding.
+	inlets { ^max(numInlets ? 0, (inBindings.collect { |b| b[\inlet] }.maxItem ? -1) + 1) }
+	outlets { ^max(numOutlets ? 1, (outBindings.collect { |b| b[\outlet] }.maxItem ? -1) + 1) }
+
+	// ---- creation ----
+
+	// mass: M (<= 0: fixed), pos: a number (1D) or an array of dim coordinates.
+	addMass { |mass = 1, pos = 0, dEnv = 0, dEnvOffset = 0, group|
+		var index = masses.size;
+		var p = this.prVector(pos, "addMass: pos");
+		masses.add((m: 0, x: p, v: 0 ! dim, f: 0 ! dim, dEnv: 0, dEnvOffset: 0));
+		this.prSet(\mass, index, \m, mass);
+		this.prSet(\mass, index, \dEnv, dEnv);
+		this.prSet(\mass, index, \dEnvOffset, dEnvOffset);
+		this.prAddToGroup(group, \masses, index);
+		^index
+	}
+
+	// A linear spring and damper. l0: rest length (1D: signed x1 - x2); nil takes the
+	// current length, so the link starts at rest.
+	addLink { |m1, m2, k = 0, d = 0, l0, group|
+		var index = links.size, len;
+		this.prCheckMass(m1, "addLink"); this.prCheckMass(m2, "addLink");
+		len = this.currentLength(m1, m2);
+		links.add((m1: m1, m2: m2, k: 0, d: 0, l0: 0, lPrev: len));
+		this.prSet(\link, index, \k, k);
+		this.prSet(\link, index, \d, d);
+		this.prSet(\link, index, \l0, l0 ? len);
+		this.prAddToGroup(group, \links, index);
+		^index
+	}
+
+	// A nonlinear link: F = K*|e|^pow (signed) + damping, only while the deformation
+	// (1D) or the length (2D/3D) lies strictly between lMin and lMax.
+	addNLLink { |m1, m2, k = 0, d = 0, pow = 1, l0 = 0, lMin = -1e6, lMax = 1e6, group|
+		var index = nlLinks.size, len;
+		this.prCheckMass(m1, "addNLLink"); this.prCheckMass(m2, "addNLLink");
+		len = this.currentLength(m1, m2);
+		nlLinks.add((m1: m1, m2: m2, nlK: 0, nlD: 0, nlPow: 1, nlL0: 0, nlLMin: -1e6, nlLMax: 1e6, lStore: 0));
+		[\nlK, k, \nlD, d, \nlPow, pow, \nlL0, l0, \nlLMin, lMin, \nlLMax, lMax].pairsDo { |key, value|
+			this.prSet(\nl, index, key, value)
+		};
+		nlLinks[index][\lStore] = if(dim == 1) { len - nlLinks[index][\nlL0] } { len };
+		this.prAddToGroup(group, \nlLinks, index);
+		^index
+	}
+
+	// Input bindings: UGen input `inlet` sets the position of, or adds a force to, a mass.
+	inPos { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(0, inlet, mass, gain, axis) }
+	inForce { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(1, inlet, mass, gain, axis) }
+
+	// Output bindings: summed into UGen output `outlet`, times gain.
+	outPos { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(0, outlet, mass, gain, axis) }
+	outSpeed { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(1, outlet, mass, gain, axis) }
+	outSpeedNorm { |outlet, mass, gain = 1| ^this.prAddOut(2, outlet, mass, gain, 0) }
+
+	// A named parameter: elements reference it as \name or (\name -> factor); its value
+	// arrives as a UGen input, so any UGen can modulate it.
+	param { |name, value = 0|
+		var index = this.paramIndex(name);
+		if(index.notNil) { params[index][1] = value; ^index };
+		params.add([name.asSymbol, value]);
+		^params.size - 1
+	}
+	paramIndex { |name| ^params.detectIndex { |p| p[0] == name.asSymbol } }
+	paramNames { ^params.collect { |p| p[0] } }
+	paramDefaults { ^params.collect { |p| p[1] } }
+
+	// Runs `func` with every element created inside it added to group `name`.
+	inGroup { |name, func|
+		var previous = currentGroup;
+		currentGroup = name;
+		protect { func.value(this) } { currentGroup = previous };
+	}
+
+	// Indices of a group's elements; kind is \masses, \links or \nlLinks.
+	group { |name, kind = \masses|
+		var g = groups[name.asSymbol];
+		^if(g.isNil) { [] } { g[kind].asArray }
+	}
+
+	// ---- pmpd messages ----
+
+	// Interprets one pmpd~ / pmpd2d~ / pmpd3d~ message exactly as pmpd does: same
+	// argument order, missing arguments 0 (or pmpd's default).
+	pmpd { |selector ... args|
+		var a = { |i, default = 0| (args[i] ? default) };
+		var axisOf = { |sel| "XYZ".indexOf(sel.asString.last) ? 0 };
+		var sel = selector.asSymbol;
+		switch(sel,
+			\mass, {
+				switch(dim,
+					1, { this.addMass(a.(0), a.(1)) },
+					2, { this.addMass(a.(0), [a.(1), a.(2)], a.(3)) },
+					3, { this.addMass(a.(0), [a.(1), a.(2), a.(3)], a.(4)) })
+			},
+			\link, { this.addLink(a.(0), a.(1), a.(2), a.(3), a.(4)) },
+			\NLlink, {
+				if(args.size < 2) { Error("NLlink needs at least 2 arguments").throw };
+				this.addNLLink(a.(0), a.(1), a.(2), a.(3), a.(4, 1), a.(5), a.(6, -1e6), a.(7, 1e6))
+			},
+			\outSpeed, {
+				if(dim == 1) { this.outSpeed(a.(0), a.(1), a.(2)) } { this.outSpeedNorm(a.(0), a.(1), a.(2)) }
+			},
+			\float, { masses.do { |m| m[\f][0] = m[\f][0] + a.(0) } },
+			\setK, { this.prSet(\link, a.(0), \k, a.(1)) },
+			\setD, { this.prSet(\link, a.(0), \d, a.(1)) },
+			\setL, { this.prSet(\link, a.(0), \l0, a.(1)) },
+			\setLCurrent, {
+				var l = links[a.(0)];
+				l[\l0] = l[\l0] + (a.(1, 1) * (l[\lPrev] - l[\l0]))
+			},
+			\setM, { this.prSet(\mass, a.(0), \m, a.(1)) },
+			\setDEnv, { this.prSet(\mass, a.(0), \dEnv, a.(1)) },
+			\setDEnvOffset, { this.prSet(\mass, a.(0), \dEnvOffset, a.(1)) },
+			\setNLK, {
+				this.prSet(\nl, a.(0), \nlK, a.(1));
+				if(args.size > 2) { this.prSet(\nl, a.(0), \nlPow, a.(2)) }
+			},
+			\setNLKPow, { this.prSet(\nl, a.(0), \nlPow, a.(1)) },
+			\setNLD, { this.prSet(\nl, a.(0), \nlD, a.(1)) },
+			\setNLL, { this.prSet(\nl, a.(0), \nlL0, a.(1)) },
+			\setNLLMin, { this.prSet(\nl, a.(0), \nlLMin, a.(1)) },
+			\setNLLMax, { this.prSet(\nl, a.(0), \nlLMax, a.(1)) },
+			\setNLLCurrent, {
+				var l = nlLinks[a.(0)];
+				l[\nlL0] = l[\nlL0] + (a.(1, 1) * (l[\lStore] - l[\nlL0]))
+			},
+			\min, { dim.do { |k| minBounds[k] = a.(k) } },
+			\max, { dim.do { |k| maxBounds[k] = a.(k) } },
+			\reset, { this.clear },
+			{
+				case
+				{ [\inPos, \inPosX, \inPosY, \inPosZ].includes(sel) } { this.inPos(a.(0), a.(1), a.(2), axisOf.(sel)) }
+				{ [\inForce, \inForceX, \inForceY, \inForceZ].includes(sel) } { this.inForce(a.(0), a.(1), a.(2), axisOf.(sel)) }
+				{ [\outPos, \outPosX, \outPosY, \outPosZ].includes(sel) } { this.outPos(a.(0), a.(1), a.(2), axisOf.(sel)) }
+				{ [\outSpeedX, \outSpeedY, \outSpeedZ].includes(sel) } { this.outSpeed(a.(0), a.(1), a.(2), axisOf.(sel)) }
+				{ [\pos, \posX, \posY, \posZ].includes(sel) } { this.prMassVector(a.(0), \x, axisOf.(sel), a.(1), false) }
+				{ [\force, \forceX, \forceY, \forceZ].includes(sel) } { this.prMassVector(a.(0), \f, axisOf.(sel), a.(1), true) }
+				{ [\minX, \minY, \minZ].includes(sel) } { minBounds[this.prAxis(axisOf.(sel))] = a.(0) }
+				{ [\maxX, \maxY, \maxZ].includes(sel) } { maxBounds[this.prAxis(axisOf.(sel))] = a.(0) }
+				{ Error("MSSModel: unknown pmpd message '%'".format(sel)).throw }
+			}
+		);
+	}
+
+	// The length pmpd measures: 1D signed x1 - x2, 2D/3D Euclidean.
+	currentLength { |m1, m2|
+		var a = masses[m1][\x], b = masses[m2][\x];
+		^if(dim == 1) { a[0] - b[0] } { ((b - a).squared.sum).sqrt }
+	}
+
+	// ---- packing ----
+
+	// The model as the flat float array the UGens read (layout version 1).
+	asFloatArray {
+		var data = List.new;
+		var paramOf = { |v| if(v.isNumber) { nil } { v } };
+		data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
+			inBindings.size, outBindings.size, params.size, paramBindings.size,
+			this.inlets, this.outlets, 0, 0, 0, 0]);
+		data.addAll(minBounds.copy.extend(3, -1e6) ++ maxBounds.copy.extend(3, 1e6));
+		masses.do { |m| data.add(m[\m]).addAll(m[\x]).addAll(m[\v]).addAll(m[\f]).add(m[\dEnv]).add(m[\dEnvOffset]) };
+		links.do { |l| data.addAll([l[\m1], l[\m2], l[\k], l[\d], l[\l0], l[\lPrev]]) };
+		nlLinks.do { |l|
+			data.addAll([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax], l[\lStore]])
+		};
+		inBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\inlet], b[\mass], b[\gain]]) };
+		outBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\outlet], b[\mass], b[\gain]]) };
+		params.do { |p| data.add(p[1]) };
+		paramBindings.do { |b| data.addAll([b[\param], fieldCodes[b[\field]], b[\index], b[\factor]]) };
+		^FloatArray.newFrom(data)
+	}
+
+	// Messages that allocate and fill Buffer `bufnum` (for a Score, or to send live).
+	// Chunks keep every message under OSC's size limit.
+	bufferMessages { |bufnum, chunk = 1024|
+		var data = this.asFloatArray;
+		var msgs = [[\b_alloc, bufnum, data.size, 1]];
+		(0, chunk .. data.size - 1).do { |start|
+			var part = data.copyRange(start, min(start + chunk, data.size) - 1);
+			msgs = msgs.add([\b_setn, bufnum, start, part.size] ++ part.asArray);
+		};
+		^msgs
+	}
+
+	// Loads the model into a new Buffer on a live server (kept as this.buffer).
+	// action is called with the Buffer once the server has it.
+	load { |server, action|
+		var data = this.asFloatArray;
+		server = server ? Server.default;
+		buffer = Buffer.alloc(server, data.size, 1, { |buf|
+			var chunk = 1024;
+			(0, chunk .. data.size - 1).do { |start|
+				var part = data.copyRange(start, min(start + chunk, data.size) - 1);
+				buf.setnMsg(start, part.asArray);
+				server.sendMsg(\b_setn, buf.bufnum, start, part.size, *part.asArray);
+			};
+			server.sendMsg(\sync, 0);
+			action.value(buf);
+			nil
+		});
+		^buffer
+	}
+
+	// Sends the current description to this.buffer again (then send the UGen 'reload').
+	update {
+		if(buffer.isNil) { Error("MSSModel.update: load the model first").throw };
+		this.bufferMessages(buffer.bufnum).drop(1).do { |msg| buffer.server.sendMsg(*msg) };
+	}
+
+	printOn { |stream|
+		stream << "MSSModel(%D: % masses, % links, % NLlinks, % in, % out)".format(
+			dim, masses.size, links.size, nlLinks.size, inBindings.size, outBindings.size)
+	}
+
+	// ---- private ----
+
+	prAxis { |axis|
+		if(axis >= dim) { Error("MSSModel: a %D model has no % axis".format(dim, "XYZ"[axis])).throw };
+		^axis
+	}
+
+	prVector { |value, what|
+		var v = value.asArray;
+		if(v.size == 1 and: { dim > 1 }) { v = v ++ (0 ! (dim - 1)) };
+		if(v.size != dim) { Error("%: needs % coordinate(s), got %".format(what, dim, value)).throw };
+		^v.collect(_.asFloat)
+	}
+
+	prCheckMass { |index, what|
+		if(index.isInteger.not or: { index < 0 or: { index >= masses.size } }) {
+			Error("%: no mass at index % (the model has %)".format(what, index, masses.size)).throw
+		}
+	}
+
+	prMassVector { |index, key, axis, value, add|
+		var vec;
+		this.prCheckMass(index, "pos/force");
+		vec = masses[index][key];
+		this.prAxis(axis);
+		vec[axis] = if(add) { vec[axis] + value } { value };
+	}
+
+	// Sets a field of an element to a number, or binds it to a parameter:
+	// \name (factor 1) or (\name -> factor). kind: \mass, \link or \nl.
+	prSet { |kind, index, key, value|
+		var list = switch(kind, \mass, { masses }, \link, { links }, \nl, { nlLinks });
+		var field = if(key == \m) { \mass } { key };
+		var name, factor, p;
+		if(index.isInteger.not or: { index < 0 or: { index >= list.size } }) {
+			Error("MSSModel: no % at index %".format(kind, index)).throw
+		};
+		if(value.isNumber) { list[index][key] = value.asFloat; ^this };
+		case
+		{ value.isKindOf(Symbol) } { name = value; factor = 1 }
+		{ value.isKindOf(Association) } { name = value.key; factor = value.value }
+		{ Error("MSSModel: % must be a number, \\param or (\\param -> factor), not %".format(key, value)).throw };
+		p = this.paramIndex(name);
+		if(p.isNil) { Error("MSSModel: unknown parameter '%'; declare it with .param".format(name)).throw };
+		list[index][key] = factor * params[p][1];
+		paramBindings.add((param: p, field: field, index: index, factor: factor));
+	}
+
+	prAddToGroup { |group, kind, index|
+		group = group ? currentGroup;
+		if(group.notNil) {
+			group.asArray.do { |g|
+				var entry = groups[g.asSymbol];
+				if(entry.isNil) {
+					entry = (masses: List.new, links: List.new, nlLinks: List.new);
+					groups[g.asSymbol] = entry;
+				};
+				entry[kind].add(index)
+			}
+		}
+	}
+
+	prAddIn { |kind, inlet, mass, gain, axis|
+		this.prCheckMass(mass, "input binding"); this.prAxis(axis);
+		inBindings.add((kind: kind, axis: axis, inlet: inlet, mass: mass, gain: gain));
+		^inBindings.size - 1
+	}
+
+	prAddOut { |kind, outlet, mass, gain, axis|
+		this.prCheckMass(mass, "output binding"); this.prAxis(axis);
+		outBindings.add((kind: kind, axis: axis, outlet: outlet, mass: mass, gain: gain));
+		^outBindings.size - 1
+	}
+}

@@ -1,0 +1,112 @@
+// MSS1D, MSS2D, MSS3D: the generic mass-spring network UGens, equivalents of pmpd~,
+// pmpd2d~ and pmpd3d~. MSSNetwork holds what the three share; the server side is
+// plugins/MSS/MSS.cpp (input order mirrored there).
+
+MSSNetwork : MultiOutUGen {
+	// SynthDef name -> the network UGens built into it, so MSSController can find
+	// a UGen's index in a playing Synth.
+	classvar <instances;
+
+	*initClass { instances = IdentityDictionary.new }
+
+	*dim { ^this.subclassResponsibility(thisMethod) }
+
+	// model: an MSSModel (loaded: uses its Buffer, outlets and parameters), or a Buffer
+	//   or buffer number (then give numOutputs).
+	// inputs: signals for the model's inlets (any rate), in inlet order.
+	// params: values or signals for the model's named parameters: an Array in the
+	//   model's order, or an Event / Dictionary by name; missing ones take their defaults.
+	// loops: sub-steps per sample (pmpd~'s nLoop), init-time.
+	// capacity: room for elements created live: an Event (masses, links, nlLinks,
+	//   inBindings, outBindings) or a number added to every count of the model.
+	*ar { |model, inputs, params, loops = 1, numOutputs, capacity|
+		^this.prNew(\audio, model, inputs, params, loops, numOutputs, capacity)
+	}
+
+	*kr { |model, inputs, params, loops = 1, numOutputs, capacity|
+		^this.prNew(\control, model, inputs, params, loops, numOutputs, capacity)
+	}
+
+	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity|
+		var bufnum, outs, ins, paramValues, caps, counts;
+		ins = inputs.asArray.flat;
+		if(model.isKindOf(MSSModel)) {
+			if(model.dim != this.dim) {
+				Error("%: the model is %D; play it with MSS%D".format(this.name, model.dim, model.dim)).throw
+			};
+			bufnum = model.buffer ?? {
+				Error("%: the model has no Buffer: call model.load(server) first, or set model.buffer".format(this.name)).throw
+			};
+			outs = numOutputs ? model.outlets;
+			if(ins.size < model.inlets) {
+				Error("%: the model reads % input(s) but % given".format(this.name, model.inlets, ins.size)).throw
+			};
+			paramValues = this.prParams(model, params);
+			counts = [model.numMasses, model.numLinks, model.numNLLinks, model.inBindings.size, model.outBindings.size];
+		} {
+			bufnum = model;
+			outs = numOutputs ?? {
+				Error("%: give numOutputs when the model is a buffer number".format(this.name)).throw
+			};
+			paramValues = params.asArray.flat;
+			counts = 0 ! 5;
+		};
+		if(bufnum.isKindOf(Buffer)) { bufnum = bufnum.bufnum };
+		caps = case
+		{ capacity.isNil } { 0 ! 5 }
+		{ capacity.isNumber } { counts + capacity }
+		{ [\masses, \links, \nlLinks, \inBindings, \outBindings].collect { |k, i| capacity[k] ? counts[i] } };
+		if(outs.isInteger.not or: { outs < 1 }) {
+			Error("%: numOutputs must be an Integer >= 1, not %".format(this.name, outs)).throw
+		};
+		^this.multiNewList([rate, outs, bufnum, loops, ins.size, paramValues.size] ++ caps ++ ins ++ paramValues)
+	}
+
+	*prParams { |model, params|
+		var names = model.paramNames, defaults = model.paramDefaults;
+		if(params.isNil) { ^defaults };
+		if(params.isKindOf(Dictionary)) {
+			params.keysDo { |k|
+				if(names.includes(k.asSymbol).not) {
+					Error("%: the model has no parameter '%' (it has %)".format(this.name, k, names)).throw
+				}
+			};
+			^names.collect { |n, i| params[n] ? defaults[i] }
+		};
+		params = params.asArray;
+		if(params.size > names.size) {
+			Error("%: % parameter values for % parameters".format(this.name, params.size, names.size)).throw
+		};
+		^defaults.collect { |d, i| params[i] ? d }
+	}
+
+	init { |numOuts ... theInputs|
+		var def = UGen.buildSynthDef, list;
+		inputs = theInputs;
+		if(def.notNil) {
+			list = instances[def.name.asSymbol];
+			// a new build of the same SynthDef name replaces the old one's entries
+			if(list.isNil or: { list.first.synthDef !== def }) {
+				list = List.new;
+				instances[def.name.asSymbol] = list;
+			};
+			list.add(this)
+		};
+		^this.initOutputs(numOuts, rate)
+	}
+
+	checkInputs {
+		// inputs 0..8 are init-time settings: they must not be signals
+		inputs.keep(9).do { |in, i|
+			if(in.rate != \scalar) { ^"%: setting input % must be a number (init-time), not a signal".format(this.name, i) }
+		};
+		^this.checkValidInputs
+	}
+
+	// The network UGens built into the SynthDef named defName, in build order.
+	*instancesIn { |defName| ^(instances[defName.asSymbol] ? []).asArray }
+}
+
+MSS1D : MSSNetwork { *dim { ^1 } }
+MSS2D : MSSNetwork { *dim { ^2 } }
+MSS3D : MSSNetwork { *dim { ^3 } }

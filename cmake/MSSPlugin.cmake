@@ -1,0 +1,30 @@
+# mss_add_plugin(NAME source...): builds the scsynth plugin NAME.so and, with
+# MSS_SUPERNOVA, its twin NAME_supernova.so, both into ${MSS_PLUGIN_OUTPUT_DIR}.
+function(mss_add_plugin name)
+    set(variants scsynth)
+    if(MSS_SUPERNOVA)
+        list(APPEND variants supernova)
+    endif()
+    foreach(server IN LISTS variants)
+        if(server STREQUAL "supernova")
+            set(target ${name}_supernova)
+        else()
+            set(target ${name})
+        endif()
+        add_library(${target} MODULE ${ARGN})
+        target_link_libraries(${target} PRIVATE mss_engine)
+        target_include_directories(${target} SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
+        if(server STREQUAL "supernova")
+            target_compile_definitions(${target} PRIVATE SUPERNOVA)
+        endif()
+        set_target_properties(${target} PROPERTIES
+            PREFIX ""
+            CXX_VISIBILITY_PRESET hidden
+            VISIBILITY_INLINES_HIDDEN ON
+            LIBRARY_OUTPUT_DIRECTORY ${MSS_PLUGIN_OUTPUT_DIR})
+        if(APPLE OR WIN32)
+            set_target_properties(${target} PROPERTIES SUFFIX ".scx")
+        endif()
+        install(TARGETS ${target} LIBRARY DESTINATION ${MSS_INSTALL_DIR}/plugins)
+    endforeach()
+endfunction()

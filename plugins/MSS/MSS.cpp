@@ -1,0 +1,328 @@
+// MSS1D, MSS2D, MSS3D: the generic mass-spring network UGens (pmpd~, pmpd2d~, pmpd3d~).
+//
+// A thin wrapper over mss::Network: reads and validates the model Buffer at
+// construction, takes all memory from one RTAlloc block, steps the network every
+// sample (.ar) or every control block (.kr), and maps pmpd~'s messages to unit commands.
+//
+// Inputs (mirror MSSNetwork.sc):
+//   0 bufnum        ir  model Buffer (layout: plugins/engine/mss_model_format.hpp)
+//   1 loops         ir  sub-steps per sample (nLoop), >= 1
+//   2 numInlets     ir  how many signal inputs follow
+//   3 numParams     ir  how many parameter inputs follow them
+//   4..8 capacity   ir  masses, links, NLlinks, input and output bindings (0: the model's own)
+//   9..             signal inputs (any rate), then parameter inputs (any rate)
+// Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0.
+
+#include "SC_PlugIn.hpp"
+#include "mss_commands.hpp"
+
+#include <new>
+#include <utility>
+
+static InterfaceTable* ft;
+
+namespace mss {
+
+enum Input { BufNum = 0, Loops, NumInlets, NumParams, MaxMasses, MaxLinks, MaxNLLinks, MaxIn, MaxOut, FirstSignal };
+
+constexpr int kMaxCommandArgs = 16;
+constexpr int kMaxLoops = 1024;
+
+template <int Dim> struct UnitName;
+template <> struct UnitName<1> { static constexpr const char* value = "MSS1D"; };
+template <> struct UnitName<2> { static constexpr const char* value = "MSS2D"; };
+template <> struct UnitName<3> { static constexpr const char* value = "MSS3D"; };
+
+template <int Dim> class MSSUnit : public SCUnit {
+public:
+    MSSUnit() {
+        mNet = nullptr;
+        mMemory = nullptr;
+        mDiverged = false;
+        mNumInlets = 0;
+        mNumParams = 0;
+        if (!setUp()) {
+            mNet = nullptr; // a failed model plays silence; the destructor still frees memory
+            mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::silence>();
+            silence(1);
+            return;
+        }
+        if (mCalcRate == calc_FullRate)
+            mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::next_a>();
+        else
+            mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::next_k>();
+        // Init sample: the outputs of the initial state, without stepping it, so the first
+        // real sample is still the first step (as pmpd~'s first sample after DSP starts).
+        float* outs[kMaxOutputsOnStack];
+        int n = collectOutputs(outs);
+        mNet->writeOutputs(outs, n, 0);
+    }
+
+    ~MSSUnit() {
+        if (mMemory)
+            RTFree(mWorld, mMemory);
+    }
+
+    // One pmpd message, from /u_cmd nodeID ugenIndex "name" args...
+    void command(const CommandSpec& cmd, sc_msg_iter* args) {
+        if (!mNet) {
+            Print("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
+            return;
+        }
+        float argv[kMaxCommandArgs];
+        int argc = 0;
+        while (args->remain() > 0 && args->tags && args->tags[args->count]) {
+            char tag = args->nextTag();
+            if (tag != 'f' && tag != 'i' && tag != 'd') {
+                Print("%s: %s ignored: arguments must be numbers (group names are resolved by MSSController)\n",
+                      UnitName<Dim>::value, cmd.name);
+                return;
+            }
+            float v = args->getf();
+            if (argc < kMaxCommandArgs)
+                argv[argc++] = v;
+        }
+        Error err;
+        CommandContext ctx { mNumInlets, numOutputs() };
+        if (!runCommand(*mNet, cmd, argv, argc, ctx, err))
+            Print("%s: %s\n", UnitName<Dim>::value, err.text());
+        else if (cmd.op == Op::Reset)
+            mDiverged = false;
+    }
+
+    // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
+    void reload() {
+        if (!mNet) {
+            Print("%s: reload ignored: the UGen has no memory (see the error above)\n", UnitName<Dim>::value);
+            return;
+        }
+        Error err;
+        if (!loadFromBuffer(err))
+            Print("%s: reload failed: %s\n", UnitName<Dim>::value, err.text());
+        mDiverged = false;
+    }
+
+private:
+    static constexpr int kMaxOutputsOnStack = 256;
+
+    bool setUp() {
+        Error err;
+        const char* name = UnitName<Dim>::value;
+        mNumInlets = int(in0(NumInlets));
+        mNumParams = int(in0(NumParams));
+        if (mNumInlets < 0 || mNumParams < 0 || FirstSignal + mNumInlets + mNumParams != int(numInputs())) {
+            Print("%s: inconsistent inputs (%d inlets + %d parameters, %d inputs); rebuild the SynthDef\n", name,
+                  mNumInlets, mNumParams, int(numInputs()));
+            return false;
+        }
+        if (numOutputs() > kMaxOutputsOnStack) {
+            Print("%s: at most %d outputs\n", name, kMaxOutputsOnStack);
+            return false;
+        }
+        mLoops = int(in0(Loops));
+        if (!(in0(Loops) >= 1.f) || mLoops > kMaxLoops) {
+            Print("%s: loops must be between 1 and %d (got %g)\n", name, kMaxLoops, double(in0(Loops)));
+            return false;
+        }
+
+        SndBuf* buf = findBuffer();
+        if (!buf) {
+            Print("%s: model buffer %g does not exist\n", name, double(in0(BufNum)));
+            return false;
+        }
+        ModelHeader header;
+        {
+            LOCK_SNDBUF_SHARED(buf);
+            if (!buf->data || !readHeader(buf->data, long(buf->samples), header, err)) {
+                Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), buf->data ? err.text() : "not allocated");
+                return false;
+            }
+        }
+        if (header.dim != Dim) {
+            Print("%s: buffer %g holds a %dD model; play it with MSS%dD\n", name, double(in0(BufNum)), header.dim,
+                  header.dim);
+            return false;
+        }
+
+        // Capacity: the model's own counts, or more, for live creation messages.
+        Capacity cap = header.counts;
+        auto atLeast = [this](int& c, int input) {
+            float v = in0(input);
+            if (v > float(c) && v < float(format::kMaxCount))
+                c = int(v);
+        };
+        atLeast(cap.masses, MaxMasses);
+        atLeast(cap.links, MaxLinks);
+        atLeast(cap.nlLinks, MaxNLLinks);
+        atLeast(cap.inBindings, MaxIn);
+        atLeast(cap.outBindings, MaxOut);
+        if (mNumParams > cap.params)
+            cap.params = mNumParams;
+
+        // One block: the network object, its arrays, the input/parameter signal table,
+        // and room for control-rate parameters ramped across a block.
+        const std::size_t netBytes = Network<Dim>::bytesNeeded(cap);
+        const int nSignals = mNumInlets + mNumParams;
+        const std::size_t signalBytes = sizeof(Signal) * std::size_t(nSignals > 0 ? nSignals : 1);
+        const std::size_t rampBytes = sizeof(float) * std::size_t(mNumParams) * (bufferSize() + 1);
+        const std::size_t total = sizeof(Network<Dim>) + Arena::kAlign + signalBytes + Arena::kAlign + rampBytes
+            + Arena::kAlign + netBytes;
+        mMemory = RTAlloc(mWorld, total);
+        if (!mMemory) {
+            Print("%s: not enough real-time memory for the model (%.1f KB needed); raise "
+                  "ServerOptions.memSize\n",
+                  name, double(total) / 1024.0);
+            return false;
+        }
+        Arena arena = alignedArena(mMemory, total);
+        void* netSpace = arena.take<Network<Dim>>(1);
+        mSignals = arena.take<Signal>(std::size_t(nSignals > 0 ? nSignals : 1));
+        mRamp = arena.take<float>(std::size_t(mNumParams) * (bufferSize() + 1));
+        void* arrays = arena.take<char>(netBytes);
+        mNet = new (netSpace) Network<Dim>();
+        if (!arrays || !mNet->init(arrays, netBytes, cap)) {
+            Print("%s: internal error: memory layout\n", name);
+            return false;
+        }
+        if (!loadFromBuffer(err)) {
+            Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), err.text());
+            return false;
+        }
+        // Control-rate parameters start their first ramp from their current value.
+        for (int p = 0; p < mNumParams; ++p)
+            mRamp[std::size_t(mNumParams) * bufferSize() + p] = in0(FirstSignal + mNumInlets + p);
+        return true;
+    }
+
+    SndBuf* findBuffer() {
+        float f = in0(BufNum);
+        if (!(f >= 0.f) || f >= 16777216.f)
+            return nullptr;
+        uint32 bufnum = uint32(f);
+        if (bufnum < mWorld->mNumSndBufs)
+            return mWorld->mSndBufs + bufnum;
+        int local = int(bufnum - mWorld->mNumSndBufs);
+        if (local < mParent->localBufNum)
+            return mParent->mLocalSndBufs + local;
+        return nullptr;
+    }
+
+    bool loadFromBuffer(Error& err) {
+        SndBuf* buf = findBuffer();
+        if (!buf)
+            return err.fail("model buffer %g does not exist", double(in0(BufNum)));
+        LOCK_SNDBUF_SHARED(buf);
+        if (!buf->data)
+            return err.fail("model buffer %g is not allocated", double(in0(BufNum)));
+        return loadModel(buf->data, long(buf->samples), mNumInlets, int(numOutputs()), *mNet, err);
+    }
+
+    int collectOutputs(float** outs) {
+        int n = int(numOutputs());
+        for (int o = 0; o < n; ++o)
+            outs[o] = out(o);
+        return n;
+    }
+
+    // Builds the per-block signal table: audio-rate inputs advance per sample,
+    // control-rate parameters ramp linearly to their new value, the rest hold.
+    void prepareSignals(int nSamples) {
+        for (int k = 0; k < mNumInlets; ++k) {
+            int idx = FirstSignal + k;
+            mSignals[k] = { in(idx), isAudioRateIn(idx) && nSamples > 1 ? 1 : 0 };
+        }
+        float* last = mRamp + std::size_t(mNumParams) * bufferSize();
+        for (int p = 0; p < mNumParams; ++p) {
+            int idx = FirstSignal + mNumInlets + p;
+            Signal& sig = mSignals[mNumInlets + p];
+            if (isAudioRateIn(idx) && nSamples > 1) {
+                sig = { in(idx), 1 };
+            } else if (isControlRateIn(idx) && nSamples > 1) {
+                float* ramp = mRamp + std::size_t(p) * bufferSize();
+                float from = last[p], to = in0(idx);
+                float slope = (to - from) / float(nSamples);
+                for (int s = 0; s < nSamples; ++s)
+                    ramp[s] = from + slope * float(s + 1);
+                ramp[nSamples - 1] = to;
+                sig = { ramp, 1 };
+            } else {
+                sig = { in(idx), 0 };
+            }
+            last[p] = in0(idx);
+        }
+    }
+
+    void run(int nSamples) {
+        if (mDiverged) {
+            silence(nSamples);
+            return;
+        }
+        float* outs[kMaxOutputsOnStack];
+        int n = collectOutputs(outs);
+        prepareSignals(nSamples);
+        mNet->process(mSignals, mSignals + mNumInlets, mNumParams, outs, n, nSamples, mLoops);
+        if (!outputsFinite(outs, n, nSamples) || !mNet->isFinite()) {
+            // Never let NaN or Inf reach a bus: mute, tell the user once, wait for reset/reload.
+            mDiverged = true;
+            silence(nSamples);
+            Print("%s: the model diverged (non-finite state); output muted. Send 'reset' or 'reload', or lower "
+                  "stiffness / raise mass\n",
+                  UnitName<Dim>::value);
+            float flag = 1.f;
+            SendNodeReply(&mParent->mNode, mParentIndex, "/mss_diverged", 1, &flag);
+        }
+    }
+
+    static bool outputsFinite(float* const* outs, int n, int nSamples) {
+        float sum = 0.f;
+        for (int o = 0; o < n; ++o)
+            for (int s = 0; s < nSamples; ++s)
+                sum += outs[o][s] - outs[o][s];
+        return sum == 0.f;
+    }
+
+    void next_a(int nSamples) { run(nSamples); }
+    void next_k(int) { run(1); }
+
+    void silence(int nSamples) {
+        for (int o = 0; o < int(numOutputs()); ++o) {
+            float* p = out(o);
+            for (int s = 0; s < nSamples; ++s)
+                p[s] = 0.f;
+        }
+    }
+
+    Network<Dim>* mNet;
+    void* mMemory;
+    Signal* mSignals;
+    float* mRamp; // numParams ramps of bufferSize, then the last value of each parameter
+    int mNumInlets;
+    int mNumParams;
+    int mLoops;
+    bool mDiverged;
+};
+
+template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {
+    static_cast<MSSUnit<Dim>*>(unit)->command(kCommands[C], args);
+}
+
+template <int Dim> void reloadCommand(Unit* unit, sc_msg_iter*) { static_cast<MSSUnit<Dim>*>(unit)->reload(); }
+
+template <int Dim, std::size_t... C> void registerCommands(std::index_sequence<C...>) {
+    (DefineUnitCmd(UnitName<Dim>::value, kCommands[C].name, &unitCommand<Dim, int(C)>), ...);
+    DefineUnitCmd(UnitName<Dim>::value, "reload", &reloadCommand<Dim>);
+}
+
+template <int Dim> void registerNetwork() {
+    registerUnit<MSSUnit<Dim>>(ft, UnitName<Dim>::value, true);
+    registerCommands<Dim>(std::make_index_sequence<kNumCommands> {});
+}
+
+} // namespace mss
+
+PluginLoad(MSSUGens) {
+    ft = inTable;
+    mss::registerNetwork<1>();
+    mss::registerNetwork<2>();
+    mss::registerNetwork<3>();
+}

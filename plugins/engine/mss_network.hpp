@@ -1,0 +1,599 @@
+// MSS engine: the generic mass-spring network of pmpd~, pmpd2d~ and pmpd3d~.
+//
+// One Network<Dim> holds masses, links, nonlinear links (NLlinks), input and output
+// bindings and parameter bindings, as structure-of-arrays in memory handed in by the
+// host. `process` steps it exactly as pmpd~ does (pmpd-spec §1.4 and §4): float32
+// state, the same order of operations, the same rounding, so a scene built like a
+// pmpd~ patch gives the same samples.
+//
+// Plain C++17, no SuperCollider include: the UGens, the tests and the benchmarks
+// all drive this same code.
+#pragma once
+
+#include "mss_arena.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+namespace mss {
+
+constexpr float kDefaultMin = -1e6f; // pmpd's default position bounds
+constexpr float kDefaultMax = 1e6f;
+
+// How many elements of each kind a network can hold. Chosen when the UGen is made
+// (like pmpd~'s maxMass, maxLink, maxIn, maxOut): creation messages can grow the
+// network live up to these.
+struct Capacity {
+    int masses = 0;
+    int links = 0;
+    int nlLinks = 0;
+    int inBindings = 0;
+    int outBindings = 0;
+    int params = 0;
+    int paramBindings = 0;
+};
+
+enum class InKind : int { Pos = 0, Force = 1, Count };
+enum class OutKind : int { Pos = 0, Speed = 1, SpeedNorm = 2, Count };
+
+struct InBinding {
+    InKind kind;
+    int axis;
+    int inlet;
+    int mass;
+    float gain;
+};
+
+struct OutBinding {
+    OutKind kind;
+    int axis; // ignored for SpeedNorm
+    int outlet;
+    int mass;
+    float gain;
+};
+
+// Element fields a named parameter can drive: field := factor * parameter.
+enum class Field : int {
+    MassM = 0,
+    MassDEnv,
+    MassDEnvOffset,
+    LinkK,
+    LinkD,
+    LinkL,
+    NLK,
+    NLD,
+    NLPow,
+    NLL,
+    NLLMin,
+    NLLMax,
+    Count
+};
+
+struct ParamBinding {
+    int param;
+    Field field;
+    int index;
+    float factor;
+};
+
+// A signal the host hands in: sample s is data[s * stride] (stride 0 holds a value).
+struct Signal {
+    const float* data;
+    int stride;
+};
+
+inline bool isMassField(Field f) { return f <= Field::MassDEnvOffset; }
+inline bool isLinkField(Field f) { return f >= Field::LinkK && f <= Field::LinkL; }
+inline bool isNLField(Field f) { return f >= Field::NLK && f <= Field::NLLMax; }
+
+template <int Dim> class Network {
+    static_assert(Dim >= 1 && Dim <= 3, "1D, 2D or 3D");
+
+public:
+    static constexpr int kDim = Dim;
+
+    // Bytes of memory `init` needs for this capacity.
+    static std::size_t bytesNeeded(const Capacity& cap) {
+        Network probe;
+        Arena counter;
+        probe.carve(counter, cap);
+        return counter.used();
+    }
+
+    // Lays the network out in `memory`; false if it does not fit. Starts empty.
+    bool init(void* memory, std::size_t bytes, const Capacity& cap) {
+        Arena arena = alignedArena(memory, bytes);
+        carve(arena, cap);
+        if (arena.overflowed())
+            return false;
+        mCap = cap;
+        clear();
+        return true;
+    }
+
+    // pmpd's `reset`: removes every element and binding, bounds back to ±1e6.
+    void clear() {
+        mNumMasses = mNumLinks = mNumNL = mNumIn = mNumOut = mNumParamBindings = 0;
+        for (int a = 0; a < Dim; ++a) {
+            mMin[a] = kDefaultMin;
+            mMax[a] = kDefaultMax;
+        }
+        for (int p = 0; p < mCap.params; ++p)
+            mParam[p] = 0.f;
+    }
+
+    const Capacity& capacity() const { return mCap; }
+    int numMasses() const { return mNumMasses; }
+    int numLinks() const { return mNumLinks; }
+    int numNLLinks() const { return mNumNL; }
+    int numInBindings() const { return mNumIn; }
+    int numOutBindings() const { return mNumOut; }
+    int numParamBindings() const { return mNumParamBindings; }
+
+    // ---- creation (each returns the new index, or -1 when the capacity is full) ----
+
+    // M <= 0 makes the mass fixed (inverse mass 0), as in pmpd.
+    int addMass(float M, const float* x, float dEnv = 0.f, float dEnvOffset = 0.f) {
+        if (mNumMasses >= mCap.masses)
+            return -1;
+        int i = mNumMasses++;
+        mMassM[i] = M;
+        mInvM[i] = M > 0.f ? 1.f / M : 0.f;
+        for (int a = 0; a < Dim; ++a) {
+            mX[a][i] = x[a];
+            mV[a][i] = 0.f;
+            mF[a][i] = 0.f;
+        }
+        mDEnv[i] = dEnv;
+        mDOff[i] = dEnvOffset;
+        return i;
+    }
+
+    // lPrev: the length (1D: signed difference) the damper starts from; pmpd takes the
+    // current one, which `currentLength` gives.
+    int addLink(int a, int b, float K, float D, float L0, float lPrev) {
+        if (mNumLinks >= mCap.links || !validMass(a) || !validMass(b))
+            return -1;
+        int i = mNumLinks++;
+        mLA[i] = a;
+        mLB[i] = b;
+        mLK[i] = K;
+        mLD[i] = D;
+        mLL0[i] = L0;
+        mLPrev[i] = lPrev;
+        return i;
+    }
+
+    // lStore: 1D the last deformation (x1 - x2 - L0), 2D/3D the last length.
+    int addNLLink(int a, int b, float K, float D, float pow, float L0, float lMin, float lMax,
+                  float lStore) {
+        if (mNumNL >= mCap.nlLinks || !validMass(a) || !validMass(b))
+            return -1;
+        int i = mNumNL++;
+        mNA[i] = a;
+        mNB[i] = b;
+        mNK[i] = K;
+        mND[i] = D;
+        mNPow[i] = pow;
+        mNL0[i] = L0;
+        mNLMin[i] = lMin;
+        mNLMax[i] = lMax;
+        mNLStore[i] = lStore;
+        return i;
+    }
+
+    // Bindings are kept in pmpd's evaluation order (kind, then axis, then creation
+    // order), so summed inputs and outputs round exactly as in pmpd.
+    bool addInBinding(const InBinding& b) {
+        if (mNumIn >= mCap.inBindings || !validMass(b.mass) || b.axis < 0 || b.axis >= Dim)
+            return false;
+        insertSorted(mIn, mNumIn, b, [](const InBinding& e) { return int(e.kind) * 4 + e.axis; });
+        return true;
+    }
+
+    bool addOutBinding(const OutBinding& b) {
+        if (mNumOut >= mCap.outBindings || !validMass(b.mass) || b.outlet < 0)
+            return false;
+        OutBinding e = b;
+        if (e.kind == OutKind::SpeedNorm)
+            e.axis = 0;
+        else if (e.axis < 0 || e.axis >= Dim)
+            return false;
+        insertSorted(mOut, mNumOut, e, [](const OutBinding& o) { return int(o.kind) * 4 + o.axis; });
+        return true;
+    }
+
+    bool addParamBinding(const ParamBinding& b) {
+        if (mNumParamBindings >= mCap.paramBindings || b.param < 0 || b.param >= mCap.params)
+            return false;
+        bool ok = isMassField(b.field) ? validMass(b.index)
+            : isLinkField(b.field)     ? validLink(b.index)
+            : isNLField(b.field)       ? validNL(b.index)
+                                       : false;
+        if (!ok)
+            return false;
+        mParamBinding[mNumParamBindings++] = b;
+        return true;
+    }
+
+    // ---- queries ----
+
+    bool validMass(int i) const { return i >= 0 && i < mNumMasses; }
+    bool validLink(int i) const { return i >= 0 && i < mNumLinks; }
+    bool validNL(int i) const { return i >= 0 && i < mNumNL; }
+
+    // The length pmpd measures between two masses: 1D signed x_a - x_b, 2D/3D Euclidean,
+    // summed in pmpd's order (y, x, then z).
+    float currentLength(int a, int b) const {
+        if (Dim == 1)
+            return mX[0][a] - mX[0][b];
+        float d[3] = { 0.f, 0.f, 0.f };
+        for (int k = 0; k < Dim; ++k)
+            d[k] = mX[k][b] - mX[k][a];
+        return length(d);
+    }
+
+    float position(int axis, int mass) const { return mX[axis][mass]; }
+    float velocity(int axis, int mass) const { return mV[axis][mass]; }
+    float force(int axis, int mass) const { return mF[axis][mass]; }
+    float linkRest(int i) const { return mLL0[i]; }
+    float nlRest(int i) const { return mNL0[i]; }
+
+    // True if no position, velocity or force is NaN or infinite.
+    bool isFinite() const {
+        // q - q is 0 for a finite q and NaN otherwise; a sum keeps any NaN (and vectorises).
+        float sum = 0.f;
+        for (int a = 0; a < Dim; ++a)
+            for (int i = 0; i < mNumMasses; ++i)
+                sum += (mX[a][i] - mX[a][i]) + (mV[a][i] - mV[a][i]) + (mF[a][i] - mF[a][i]);
+        return sum == 0.f;
+    }
+
+    // ---- the pmpd message set ----
+
+    void setPosition(int axis, int mass, float value) { mX[axis][mass] = value; }
+    void setVelocity(int axis, int mass, float value) { mV[axis][mass] = value; }
+    void addForce(int axis, int mass, float value) { mF[axis][mass] += value; }
+    void addForceAll(float value) { // pmpd~'s float method
+        for (int i = 0; i < mNumMasses; ++i)
+            mF[0][i] += value;
+    }
+    void setMass(int i, float M) {
+        mMassM[i] = M;
+        mInvM[i] = M > 0.f ? 1.f / M : 0.f;
+    }
+    void setDEnv(int i, float d) { mDEnv[i] = d; }
+    void setDEnvOffset(int i, float d) { mDOff[i] = d; }
+    void setLinkK(int i, float v) { mLK[i] = v; }
+    void setLinkD(int i, float v) { mLD[i] = v; }
+    void setLinkL(int i, float v) { mLL0[i] = v; }
+    void setLinkLCurrent(int i, float p) { mLL0[i] += p * (mLPrev[i] - mLL0[i]); }
+    void setNLK(int i, float v) { mNK[i] = v; }
+    void setNLD(int i, float v) { mND[i] = v; }
+    void setNLPow(int i, float v) { mNPow[i] = v; }
+    void setNLL(int i, float v) { mNL0[i] = v; }
+    void setNLLMin(int i, float v) { mNLMin[i] = v; }
+    void setNLLMax(int i, float v) { mNLMax[i] = v; }
+    // 1D keeps pmpd~'s quirk Q-A3: Lstore holds the deformation, not the length.
+    void setNLLCurrent(int i, float p) { mNL0[i] += p * (mNLStore[i] - mNL0[i]); }
+    void setMin(int axis, float v) { mMin[axis] = v; }
+    void setMax(int axis, float v) { mMax[axis] = v; }
+
+    // Sets a parameter's value without applying it (see applyParams).
+    void setParamValue(int p, float value) { mParam[p] = value; }
+    float paramValue(int p) const { return mParam[p]; }
+
+    // field := factor * parameter, for every binding, in order (the last one wins).
+    void applyParams() {
+        for (int k = 0; k < mNumParamBindings; ++k) {
+            const ParamBinding& b = mParamBinding[k];
+            float v = b.factor * mParam[b.param];
+            int i = b.index;
+            switch (b.field) {
+            case Field::MassM: setMass(i, v); break;
+            case Field::MassDEnv: mDEnv[i] = v; break;
+            case Field::MassDEnvOffset: mDOff[i] = v; break;
+            case Field::LinkK: mLK[i] = v; break;
+            case Field::LinkD: mLD[i] = v; break;
+            case Field::LinkL: mLL0[i] = v; break;
+            case Field::NLK: mNK[i] = v; break;
+            case Field::NLD: mND[i] = v; break;
+            case Field::NLPow: mNPow[i] = v; break;
+            case Field::NLL: mNL0[i] = v; break;
+            case Field::NLLMin: mNLMin[i] = v; break;
+            case Field::NLLMax: mNLMax[i] = v; break;
+            default: break;
+            }
+        }
+    }
+
+    // ---- running ----
+
+    // Computes nSamples output samples. in[k]: signal of inlet k (numInlets of them);
+    // params[p]: signal of parameter p (numParams of them, may be null if none);
+    // out[o]: output buffers (numOutlets). Every output binding's outlet must be
+    // < numOutlets and every input binding's inlet < numInlets (the loader checks).
+    // Inputs are all read before outputs are written, so buffers may alias.
+    void process(const Signal* in, const Signal* params, int numParams, float* const* out,
+                 int numOutlets, int nSamples, int loops) {
+        for (int s = 0; s < nSamples; ++s) {
+            if (numParams > 0)
+                updateParams(params, numParams < mCap.params ? numParams : mCap.params, s);
+            for (int l = 0; l < loops; ++l)
+                step(in, s);
+            writeOutputs(out, numOutlets, s);
+        }
+    }
+
+    // One sub-step (pmpd-spec §1.4): inputs, links, NLlinks, then masses.
+    void step(const Signal* in, int s) {
+        applyInputs(in, s);
+        linkForces();
+        nlLinkForces();
+        updateMasses();
+    }
+
+    // The output bindings' sums for the current state, into out[o][s].
+    void writeOutputs(float* const* out, int numOutlets, int s) const {
+        for (int o = 0; o < numOutlets; ++o)
+            out[o][s] = 0.f;
+        for (int k = 0; k < mNumOut; ++k) {
+            const OutBinding& b = mOut[k];
+            float q;
+            switch (b.kind) {
+            case OutKind::Pos: q = mX[b.axis][b.mass]; break;
+            case OutKind::Speed: q = mV[b.axis][b.mass]; break;
+            default: q = speedNorm(b.mass); break;
+            }
+            out[b.outlet][s] += q * b.gain;
+        }
+    }
+
+private:
+    template <typename T, typename Key> static void insertSorted(T* list, int& count, const T& e, Key key) {
+        int pos = count;
+        while (pos > 0 && key(list[pos - 1]) > key(e)) {
+            list[pos] = list[pos - 1];
+            --pos;
+        }
+        list[pos] = e;
+        ++count;
+    }
+
+    // pmpd's length: 2D sqrt(dy*dy + dx*dx), 3D sqrt((dy*dy + dx*dx) + dz*dz), in float.
+    static float length(const float* d) {
+        float q = d[1] * d[1] + d[0] * d[0];
+        if (Dim == 3)
+            q = q + d[2] * d[2];
+        return std::sqrt(q);
+    }
+
+    float speedNorm(int i) const {
+        if (Dim == 1)
+            return std::fabs(mV[0][i]);
+        float q = mV[0][i] * mV[0][i] + mV[1][i] * mV[1][i];
+        if (Dim == 3)
+            q = q + mV[2][i] * mV[2][i];
+        return std::sqrt(q);
+    }
+
+    // s * K * |e|^pow, with the product K * pow() formed in double and rounded once,
+    // as C's promotion rules make pmpd compute it (pmpd-spec §4 item 1).
+    static float powerForce(float K, float e, float pw) {
+        float f = static_cast<float>(static_cast<double>(K) *
+                                     std::pow(static_cast<double>(std::fabs(e)), static_cast<double>(pw)));
+        return e < 0.f ? -f : f;
+    }
+
+    void updateParams(const Signal* params, int numParams, int s) {
+        bool changed = false;
+        for (int p = 0; p < numParams; ++p) {
+            float v = params[p].data[s * params[p].stride];
+            if (v != mParam[p]) {
+                mParam[p] = v;
+                changed = true;
+            }
+        }
+        if (changed)
+            applyParams();
+    }
+
+    void applyInputs(const Signal* in, int s) {
+        for (int k = 0; k < mNumIn; ++k) {
+            const InBinding& b = mIn[k];
+            float u = b.gain * in[b.inlet].data[s * in[b.inlet].stride];
+            if (b.kind == InKind::Pos)
+                mX[b.axis][b.mass] = u;
+            else
+                mF[b.axis][b.mass] += u;
+        }
+    }
+
+    void linkForces() {
+        if (Dim == 1) {
+            float* x = mX[0];
+            float* v = mV[0];
+            float* f = mF[0];
+            for (int i = 0; i < mNumLinks; ++i) {
+                int a = mLA[i], b = mLB[i];
+                float L = x[a] - x[b];
+                mLPrev[i] = L;
+                // pmpd~: F = K(x1 - x2) + D(v1 - v2); L0 (an MSS extension) subtracts exactly 0 by default
+                float F = mLK[i] * (L - mLL0[i]);
+                F = F + mLD[i] * (v[a] - v[b]);
+                f[a] -= F;
+                f[b] += F;
+            }
+            return;
+        }
+        for (int i = 0; i < mNumLinks; ++i) {
+            int a = mLA[i], b = mLB[i];
+            float d[3] = { 0.f, 0.f, 0.f };
+            for (int k = 0; k < Dim; ++k)
+                d[k] = mX[k][b] - mX[k][a];
+            float L = length(d);
+            float F = mLK[i] * (L - mLL0[i]);
+            F = F + mLD[i] * (L - mLPrev[i]);
+            mLPrev[i] = L;
+            float u = L != 0.f ? 1.f / L : 0.f;
+            for (int k = 0; k < Dim; ++k) {
+                float Fk = (F * d[k]) * u;
+                mF[k][a] += Fk;
+                mF[k][b] -= Fk;
+            }
+        }
+    }
+
+    void nlLinkForces() {
+        if (Dim == 1) {
+            float* x = mX[0];
+            float* v = mV[0];
+            float* f = mF[0];
+            for (int i = 0; i < mNumNL; ++i) {
+                int a = mNA[i], b = mNB[i];
+                float e = (x[a] - x[b]) - mNL0[i];
+                mNLStore[i] = e;
+                if (mNLMin[i] < e && e < mNLMax[i]) { // strict gate on the deformation
+                    float F = powerForce(mNK[i], e, mNPow[i]);
+                    F = F + mND[i] * (v[a] - v[b]);
+                    f[a] -= F;
+                    f[b] += F;
+                }
+            }
+            return;
+        }
+        for (int i = 0; i < mNumNL; ++i) {
+            int a = mNA[i], b = mNB[i];
+            float d[3] = { 0.f, 0.f, 0.f };
+            for (int k = 0; k < Dim; ++k)
+                d[k] = mX[k][b] - mX[k][a];
+            float L = length(d);
+            if (mNLMin[i] < L && L < mNLMax[i]) { // strict gate on the length
+                float F = powerForce(mNK[i], L - mNL0[i], mNPow[i]);
+                F = F + mND[i] * (L - mNLStore[i]);
+                mNLStore[i] = L;
+                float u = L != 0.f ? 1.f / L : 0.f;
+                for (int k = 0; k < Dim; ++k) {
+                    float Fk = (F * d[k]) * u;
+                    mF[k][a] += Fk;
+                    mF[k][b] -= Fk;
+                }
+            } else {
+                mNLStore[i] = L;
+            }
+        }
+    }
+
+    void updateMasses() {
+        if (Dim > 1)
+            velocityDamping();
+        const float* invM = mInvM;
+        for (int k = 0; k < Dim; ++k) {
+            float* x = mX[k];
+            float* v = mV[k];
+            float* f = mF[k];
+            const float lo = mMin[k], hi = mMax[k];
+            // Branch-free so it vectorises; inside the bounds the correction is exactly 0.
+            for (int i = 0; i < mNumMasses; ++i) {
+                float vi = v[i] + f[i] * invM[i];
+                f[i] = 0.f;
+                float xi = x[i] + vi;
+                float c = xi < lo ? lo : (xi > hi ? hi : xi);
+                v[i] = vi - (xi - c);
+                x[i] = c;
+            }
+        }
+    }
+
+    // pmpd2d~/3d~ DEnv: f += -(|v| - Doff) * Denv * v/|v|, from the pre-update velocity.
+    void velocityDamping() {
+        for (int i = 0; i < mNumMasses; ++i) {
+            float dEnv = mDEnv[i];
+            if (dEnv == 0.f)
+                continue;
+            float q = mV[0][i] * mV[0][i] + mV[1][i] * mV[1][i];
+            if (Dim == 3)
+                q = q + mV[2][i] * mV[2][i];
+            if (q == 0.f)
+                continue;
+            float sp = std::sqrt(q);
+            float Fd = -((sp - mDOff[i]) * dEnv);
+            float inv = 1.f / sp;
+            for (int k = 0; k < Dim; ++k)
+                mF[k][i] += (Fd * mV[k][i]) * inv;
+        }
+    }
+
+    template <typename A> void carve(A& arena, const Capacity& cap) {
+        const std::size_t nm = static_cast<std::size_t>(cap.masses);
+        for (int a = 0; a < Dim; ++a) {
+            mX[a] = arena.template take<float>(nm);
+            mV[a] = arena.template take<float>(nm);
+            mF[a] = arena.template take<float>(nm);
+        }
+        mInvM = arena.template take<float>(nm);
+        mMassM = arena.template take<float>(nm);
+        mDEnv = arena.template take<float>(nm);
+        mDOff = arena.template take<float>(nm);
+        const std::size_t nl = static_cast<std::size_t>(cap.links);
+        mLA = arena.template take<std::int32_t>(nl);
+        mLB = arena.template take<std::int32_t>(nl);
+        mLK = arena.template take<float>(nl);
+        mLD = arena.template take<float>(nl);
+        mLL0 = arena.template take<float>(nl);
+        mLPrev = arena.template take<float>(nl);
+        const std::size_t nn = static_cast<std::size_t>(cap.nlLinks);
+        mNA = arena.template take<std::int32_t>(nn);
+        mNB = arena.template take<std::int32_t>(nn);
+        mNK = arena.template take<float>(nn);
+        mND = arena.template take<float>(nn);
+        mNPow = arena.template take<float>(nn);
+        mNL0 = arena.template take<float>(nn);
+        mNLMin = arena.template take<float>(nn);
+        mNLMax = arena.template take<float>(nn);
+        mNLStore = arena.template take<float>(nn);
+        mIn = arena.template take<InBinding>(static_cast<std::size_t>(cap.inBindings));
+        mOut = arena.template take<OutBinding>(static_cast<std::size_t>(cap.outBindings));
+        mParam = arena.template take<float>(static_cast<std::size_t>(cap.params));
+        mParamBinding = arena.template take<ParamBinding>(static_cast<std::size_t>(cap.paramBindings));
+    }
+
+    Capacity mCap;
+    int mNumMasses = 0, mNumLinks = 0, mNumNL = 0, mNumIn = 0, mNumOut = 0, mNumParamBindings = 0;
+
+    float* mX[Dim] = {};
+    float* mV[Dim] = {};
+    float* mF[Dim] = {};
+    float* mInvM = nullptr;
+    float* mMassM = nullptr;
+    float* mDEnv = nullptr;
+    float* mDOff = nullptr;
+
+    std::int32_t* mLA = nullptr;
+    std::int32_t* mLB = nullptr;
+    float* mLK = nullptr;
+    float* mLD = nullptr;
+    float* mLL0 = nullptr;
+    float* mLPrev = nullptr;
+
+    std::int32_t* mNA = nullptr;
+    std::int32_t* mNB = nullptr;
+    float* mNK = nullptr;
+    float* mND = nullptr;
+    float* mNPow = nullptr;
+    float* mNL0 = nullptr;
+    float* mNLMin = nullptr;
+    float* mNLMax = nullptr;
+    float* mNLStore = nullptr;
+
+    InBinding* mIn = nullptr;
+    OutBinding* mOut = nullptr;
+    float* mParam = nullptr;
+    ParamBinding* mParamBinding = nullptr;
+
+    float mMin[Dim] = {};
+    float mMax[Dim] = {};
+};
+
+} // namespace mss

@@ -1,0 +1,40 @@
+# Three kinds of tests, all run by ctest:
+#   engine/       C++ unit tests of the physics core (GoogleTest), analytic references
+#   sclang/       class-library tests run by headless sclang
+#   conformance/  NRT renders of scenes compared with Pd's pmpd~ and analytic values
+find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+
+add_executable(mss_engine_tests
+    engine/test_spec_scenarios.cpp
+    engine/test_reference.cpp
+    engine/test_model_format.cpp
+    engine/test_commands.cpp)
+target_link_libraries(mss_engine_tests PRIVATE mss_engine GTest::gtest_main)
+target_include_directories(mss_engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+add_test(NAME engine COMMAND mss_engine_tests)
+
+# Tools for render tests: compare WAV files, generate test inputs.
+add_executable(mss_wavdiff tools/mss_wavdiff.cpp)
+target_link_libraries(mss_wavdiff PRIVATE PkgConfig::SNDFILE)
+add_executable(mss_wavgen tools/mss_wavgen.cpp)
+target_link_libraries(mss_wavgen PRIVATE PkgConfig::SNDFILE)
+
+set(MSS_TEST_ENV
+    "MSS_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    "MSS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+
+# sclang unit tests (classes, packing, controller, help files, examples).
+add_test(NAME sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
+set_tests_properties(sclang PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)
+
+# Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
+# against Pd's pmpd~ (1D) or against the expected values stored with the scene.
+file(GLOB scenes ${CMAKE_CURRENT_SOURCE_DIR}/conformance/scenes/*.json)
+foreach(scene IN LISTS scenes)
+    get_filename_component(name ${scene} NAME_WE)
+    add_test(NAME conformance.${name}
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/conformance/check_scene.sh ${scene})
+    set_tests_properties(conformance.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+endforeach()
