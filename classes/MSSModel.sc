@@ -247,7 +247,6 @@ MSSModel {
 			var chunk = 1024;
 			(0, chunk .. data.size - 1).do { |start|
 				var part = data.copyRange(start, min(start + chunk, data.size) - 1);
-				buf.setnMsg(start, part.asArray);
 				server.sendMsg(\b_setn, buf.bufnum, start, part.size, *part.asArray);
 			};
 			server.sendMsg(\sync, 0);

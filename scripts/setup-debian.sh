@@ -1,0 +1,19 @@
+#!/bin/bash
+# Installs the Debian packages MSS needs to build, test and render, if any is missing.
+set -eu
+packages=(
+    cmake g++ make pkg-config
+    supercollider-server supercollider-language supercollider-dev supercollider-supernova
+    libeigen3-dev libsndfile1-dev libgtest-dev
+    puredata-core pd-pmpd
+)
+missing=()
+for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2> /dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "Installing Debian packages: ${missing[*]}"
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo=sudo
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
