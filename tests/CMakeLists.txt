@@ -35,6 +35,6 @@ file(GLOB scenes ${CMAKE_CURRENT_SOURCE_DIR}/conformance/scenes/*.json)
 foreach(scene IN LISTS scenes)
     get_filename_component(name ${scene} NAME_WE)
     add_test(NAME conformance.${name}
-        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/conformance/check_scene.sh ${scene})
+        COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/check_scene.py ${scene})
     set_tests_properties(conformance.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 endforeach()

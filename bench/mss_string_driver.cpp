@@ -1,0 +1,201 @@
+// Start-up-free benchmark driver: the benchmark string built directly as an
+// mss::Network<1> (the same engine code the MSS1D UGen runs), stepped in blocks of 64
+// samples as scsynth does, timed with the process CPU clock.
+//
+//   mss_string_driver N SAMPLES REPS [IN.wav [OUT.wav]]
+//
+// The string: mass 0 fixed, masses 1..N mobile (M = 1), mass N+1 fixed, links between
+// neighbours (K = 0.1, D = 0.001), inForce on mass max(1, N/3) from inlet 0, outPos of
+// mass (N+1)/2 on outlet 0 -- the same scene bench/bench_network.py renders with
+// bin/mss-pmpd and with Pd's pmpd~. The input is the float32 mono IN.wav (else
+// seeded uniform noise in [-1, 1)); OUT.wav (optional) gets the output of the last
+// repetition, so it can be compared with the bin/mss-pmpd render (should be identical).
+//
+// Prints one line per repetition, "rep K cpu_s S ns_per_mass_sample X", then
+// "median cpu_s S ns_per_mass_sample X". Build (bench/run_bench.sh does this):
+//   g++ -O3 -DNDEBUG -std=c++17 -ffp-contract=off -I plugins/engine bench/mss_string_driver.cpp
+#include "mss_network.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <random>
+#include <vector>
+#include <xmmintrin.h>
+#include <pmmintrin.h>
+
+namespace {
+
+constexpr int kBlock = 64; // scsynth's block size in bin/mss-pmpd
+
+double cpuSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// Reads the first channel of a float32 WAV (format 3 or extensible); empty on failure.
+std::vector<float> readWav(const char* path) {
+    std::vector<float> out;
+    FILE* f = std::fopen(path, "rb");
+    if (!f)
+        return out;
+    std::vector<unsigned char> d;
+    unsigned char buf[65536];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0)
+        d.insert(d.end(), buf, buf + n);
+    std::fclose(f);
+    auto u16 = [&](size_t p) { return uint32_t(d[p]) | uint32_t(d[p + 1]) << 8; };
+    auto u32 = [&](size_t p) { return u16(p) | u16(p + 2) << 16; };
+    if (d.size() < 12 || std::memcmp(d.data(), "RIFF", 4) || std::memcmp(d.data() + 8, "WAVE", 4))
+        return out;
+    size_t pos = 12;
+    int channels = 0, bits = 0, tag = 0;
+    while (pos + 8 <= d.size()) {
+        uint32_t size = u32(pos + 4);
+        size_t body = pos + 8;
+        if (!std::memcmp(d.data() + pos, "fmt ", 4)) {
+            tag = int(u16(body));
+            channels = int(u16(body + 2));
+            bits = int(u16(body + 14));
+            if (tag == 0xFFFE && size >= 40)
+                tag = int(u16(body + 24));
+        } else if (!std::memcmp(d.data() + pos, "data", 4)) {
+            if (tag != 3 || bits != 32 || channels < 1)
+                return out;
+            size_t frames = std::min<size_t>(size, d.size() - body) / (4 * size_t(channels));
+            out.resize(frames);
+            for (size_t i = 0; i < frames; ++i)
+                std::memcpy(&out[i], d.data() + body + i * 4 * size_t(channels), 4);
+            return out;
+        }
+        pos = body + size + (size & 1);
+    }
+    return out;
+}
+
+bool writeWav(const char* path, const std::vector<float>& x, int rate) {
+    FILE* f = std::fopen(path, "wb");
+    if (!f)
+        return false;
+    auto w32 = [&](uint32_t v) { std::fwrite(&v, 4, 1, f); };
+    auto w16 = [&](uint16_t v) { std::fwrite(&v, 2, 1, f); };
+    uint32_t bytes = uint32_t(x.size() * 4);
+    std::fwrite("RIFF", 1, 4, f);
+    w32(4 + 8 + 16 + 8 + 4 + 8 + bytes);
+    std::fwrite("WAVEfmt ", 1, 8, f);
+    w32(16);
+    w16(3);
+    w16(1);
+    w32(uint32_t(rate));
+    w32(uint32_t(rate) * 4);
+    w16(4);
+    w16(32);
+    std::fwrite("fact", 1, 4, f);
+    w32(4);
+    w32(uint32_t(x.size()));
+    std::fwrite("data", 1, 4, f);
+    w32(bytes);
+    std::fwrite(x.data(), 4, x.size(), f);
+    return std::fclose(f) == 0;
+}
+
+struct String {
+    std::vector<unsigned char> memory;
+    mss::Network<1> net;
+
+    explicit String(int n) {
+        mss::Capacity cap;
+        cap.masses = n + 2;
+        cap.links = n + 1;
+        cap.inBindings = 1;
+        cap.outBindings = 1;
+        memory.resize(mss::Network<1>::bytesNeeded(cap));
+        if (!net.init(memory.data(), memory.size(), cap)) {
+            std::fprintf(stderr, "mss_string_driver: network init failed\n");
+            std::exit(1);
+        }
+        const float x0 = 0.f;
+        net.addMass(0.f, &x0);
+        for (int i = 1; i <= n; ++i)
+            net.addMass(1.f, &x0);
+        net.addMass(0.f, &x0);
+        for (int i = 0; i <= n; ++i)
+            net.addLink(i, i + 1, 0.1f, 0.001f, 0.f, net.currentLength(i, i + 1));
+        net.addInBinding({ mss::InKind::Force, 0, 0, std::max(1, n / 3), 1.f });
+        net.addOutBinding({ mss::OutKind::Pos, 0, 0, (n + 1) / 2, 1.f });
+    }
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 4) {
+        std::fprintf(stderr, "usage: mss_string_driver N SAMPLES REPS [IN.wav [OUT.wav]]\n");
+        return 2;
+    }
+    const int n = std::atoi(argv[1]);
+    const int samples = std::atoi(argv[2]);
+    const int reps = std::atoi(argv[3]);
+    if (n < 1 || samples < 1 || reps < 1) {
+        std::fprintf(stderr, "mss_string_driver: N, SAMPLES and REPS must be positive\n");
+        return 2;
+    }
+    if (std::getenv("MSS_DRIVER_FTZ")) { // scsynth's audio thread flushes denormals
+        _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+        _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+    }
+    std::vector<float> input;
+    if (argc > 4) {
+        input = readWav(argv[4]);
+        if (input.empty()) {
+            std::fprintf(stderr, "mss_string_driver: cannot read float32 WAV %s\n", argv[4]);
+            return 1;
+        }
+    }
+    input.resize(size_t(samples), 0.f); // a short file is padded with silence, as in NRT
+    if (argc <= 4) {
+        std::mt19937 rng(1);
+        std::uniform_real_distribution<float> u(-1.f, 1.f);
+        for (float& v : input)
+            v = u(rng);
+    }
+    std::vector<float> output(size_t(samples) + kBlock);
+    std::vector<double> times;
+    for (int r = 0; r < reps; ++r) {
+        String s(n); // fresh state every repetition, so each one does the same work
+        bool diverged = false;
+        double t0 = cpuSeconds();
+        for (int pos = 0; pos < samples; pos += kBlock) {
+            int len = std::min(kBlock, samples - pos);
+            mss::Signal in { input.data() + pos, 1 };
+            float* out = output.data() + pos;
+            s.net.process(&in, nullptr, 0, &out, 1, len, 1);
+            if (!s.net.isFinite()) // the UGen's per-block divergence check (MSS.cpp run())
+                diverged = true;
+        }
+        double t = cpuSeconds() - t0;
+        if (diverged)
+            std::fprintf(stderr, "mss_string_driver: warning: non-finite state\n");
+        times.push_back(t);
+        std::printf("rep %d cpu_s %.6f ns_per_mass_sample %.4f\n", r, t, t / (double(n) * samples) * 1e9);
+    }
+    std::vector<double> sorted = times;
+    std::sort(sorted.begin(), sorted.end());
+    double med = sorted[sorted.size() / 2];
+    if (sorted.size() % 2 == 0)
+        med = 0.5 * (sorted[sorted.size() / 2 - 1] + med);
+    std::printf("median cpu_s %.6f ns_per_mass_sample %.4f\n", med, med / (double(n) * samples) * 1e9);
+    if (argc > 5) {
+        output.resize(size_t(samples));
+        if (!writeWav(argv[5], output, 48000)) {
+            std::fprintf(stderr, "mss_string_driver: cannot write %s\n", argv[5]);
+            return 1;
+        }
+    }
+    return 0;
+}
