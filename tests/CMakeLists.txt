@@ -3,17 +3,15 @@
 #   sclang/       class-library tests run by headless sclang
 #   conformance/  NRT renders of scenes compared with Pd's pmpd~ and analytic values
 find_package(GTest REQUIRED)
+include(GoogleTest)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 
-add_executable(mss_engine_tests
-    engine/test_spec_scenarios.cpp
-    engine/test_reference.cpp
-    engine/test_model_format.cpp
-    engine/test_commands.cpp)
+file(GLOB engine_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_*.cpp)
+add_executable(mss_engine_tests ${engine_test_sources})
 target_link_libraries(mss_engine_tests PRIVATE mss_engine GTest::gtest_main)
 target_include_directories(mss_engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
-add_test(NAME engine COMMAND mss_engine_tests)
+gtest_discover_tests(mss_engine_tests TEST_PREFIX engine. DISCOVERY_TIMEOUT 30)
 
 # Tools for render tests: compare WAV files, generate test inputs.
 add_executable(mss_wavdiff tools/mss_wavdiff.cpp)

@@ -1,0 +1,28 @@
+// Runs every MSS UnitTest method, each guarded so one error cannot stop the run,
+// then prints "N passed, N failed" and exits with 0 only if nothing failed.
+(
+fork({
+	var classes = UnitTest.allSubclasses.select { |c| c.name.asString.beginsWith("TestMSS") };
+	var errors = 0;
+	UnitTest.reset;
+	UnitTest.reportPasses = false;
+	classes.sort { |a, b| a.name <= b.name }.do { |testClass|
+		"RUNNING %".format(testClass.name).postln;
+		testClass.findTestMethods.do { |method|
+			var test = testClass.new;
+			try {
+				test.setUp;
+				test.perform(method.name);
+				test.tearDown;
+			} { |e|
+				errors = errors + 1;
+				"ERROR in %:%: %".format(testClass.name, method.name, e.errorString).postln;
+				e.reportError;
+			};
+		};
+	};
+	
+	"% passed, % failed".format(UnitTest.passes.size, UnitTest.failures.size + errors).postln;
+	(if(UnitTest.failures.size + errors == 0) { 0 } { 1 }).exit;
+}, AppClock);
+)
