@@ -36,3 +36,12 @@ foreach(scene IN LISTS scenes)
         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/check_scene.py ${scene})
     set_tests_properties(conformance.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 endforeach()
+
+# Every example renders offline to a real sound.
+file(GLOB examples ${CMAKE_SOURCE_DIR}/examples/*.scd)
+foreach(example IN LISTS examples)
+    get_filename_component(name ${example} NAME_WE)
+    add_test(NAME example.${name}
+        COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.py ${example})
+    set_tests_properties(example.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+endforeach()

@@ -12,10 +12,12 @@ usage: check_scene.py SCENE.json   (MSS_BUILD_DIR: the CMake build folder)
 """
 import json
 import os
-import struct
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from wavio import read_wav  # noqa: E402
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BUILD = os.environ.get("MSS_BUILD_DIR", os.path.join(SOURCE, "build"))
@@ -28,24 +30,6 @@ def run(cmd):
         sys.stderr.write(result.stderr[-4000:])
         raise SystemExit("FAILED: %s (exit %d)" % (" ".join(cmd), result.returncode))
     return result.stdout
-
-
-def read_wav(path):
-    """Float32 WAV -> list of channels (stdlib only)."""
-    data = open(path, "rb").read()
-    pos, channels, frames = 12, None, None
-    while pos < len(data):
-        tag, size = data[pos:pos + 4], struct.unpack("<I", data[pos + 4:pos + 8])[0]
-        body = data[pos + 8:pos + 8 + size]
-        if tag == b"fmt ":
-            fmt, channels = struct.unpack("<HH", body[:4])
-            if struct.unpack("<H", body[14:16])[0] != 32:
-                raise SystemExit("%s is not a 32-bit float WAV" % path)
-        elif tag == b"data":
-            values = struct.unpack("<%df" % (size // 4), body)
-            return [values[c::channels] for c in range(channels)]
-        pos += 8 + size + (size & 1)
-    raise SystemExit("%s has no data chunk" % path)
 
 
 def main():
