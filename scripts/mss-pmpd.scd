@@ -60,6 +60,9 @@ options = ServerOptions.new
 	.verbosity_(-1)
 	.ugenPluginsPath_(["MSS_BUILD_DIR".getenv +/+ "plugins", "/usr/lib/SuperCollider/plugins"]);
 
+// MSS_SERVER=supernova renders with supernova (same NRT arguments as scsynth)
+if("MSS_SERVER".getenv == "supernova") { Score.program = "supernova" };
+
 fork {
 	var cond = Condition.new, file, data, out, frames;
 	score.recordNRT(oscPath, rawPath, inputPath, rate, "WAV", "float", options,

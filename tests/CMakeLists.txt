@@ -45,3 +45,12 @@ foreach(example IN LISTS examples)
         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.py ${example})
     set_tests_properties(example.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 endforeach()
+
+# The supernova variant renders the same scenes (against Pd's pmpd~ and analytic values).
+foreach(name string_pluck random_network s05_impulse_3d s12_2d_damper_coupling)
+    add_test(NAME supernova.${name}
+        COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/check_scene.py
+                ${CMAKE_CURRENT_SOURCE_DIR}/conformance/scenes/${name}.json)
+    set_tests_properties(supernova.${name} PROPERTIES
+        ENVIRONMENT "${MSS_TEST_ENV};MSS_SERVER=supernova" TIMEOUT 300)
+endforeach()
