@@ -238,21 +238,23 @@ MSSModel {
 		^msgs
 	}
 
-	// Loads the model into a new Buffer on a live server (kept as this.buffer).
-	// action is called with the Buffer once the server has it.
+	// Loads the model into a new Buffer on a live server (kept as this.buffer) and
+	// returns it. Inside a Routine it waits until the server has the data; otherwise it
+	// loads in the background. action is called with the Buffer once it is loaded.
 	load { |server, action|
-		var data = this.asFloatArray;
+		var work;
 		server = server ? Server.default;
-		buffer = Buffer.alloc(server, data.size, 1, { |buf|
-			var chunk = 1024;
-			(0, chunk .. data.size - 1).do { |start|
-				var part = data.copyRange(start, min(start + chunk, data.size) - 1);
-				server.sendMsg(\b_setn, buf.bufnum, start, part.size, *part.asArray);
-			};
-			server.sendMsg(\sync, 0);
-			action.value(buf);
-			nil
-		});
+		buffer = Buffer.new(server, 0, 1);
+		work = {
+			var msgs = this.bufferMessages(buffer.bufnum);
+			buffer.numFrames = msgs[0][2];
+			server.sendMsg(*msgs[0]);
+			server.sync; // b_alloc is asynchronous: fill the buffer only once it exists
+			msgs.drop(1).do { |msg| server.sendMsg(*msg) };
+			server.sync;
+			action.value(buffer);
+		};
+		if(thisThread.isKindOf(Routine)) { work.value } { fork(work) };
 		^buffer
 	}
 

@@ -49,9 +49,7 @@ MSSRender {
 		};
 		server.waitForBoot {
 			var synth, ctl;
-			models.asArray.do { |m| m.load(server) };
-			server.sync;
-			server.sync; // the second sync covers the b_setn sent when b_alloc completed
+			models.asArray.do { |m| m.load(server) }; // waits: we are in a Routine
 			synth = func.play(server, outbus: 0);
 			if(controls.notNil) {
 				server.sync;

@@ -5,7 +5,7 @@ packages=(
     cmake g++ make pkg-config
     supercollider-server supercollider-language supercollider-dev supercollider-supernova
     libeigen3-dev libsndfile1-dev libgtest-dev
-    puredata-core pd-pmpd
+    puredata-core pd-pmpd jackd2 python3
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -54,3 +54,7 @@ foreach(name string_pluck random_network s05_impulse_3d s12_2d_damper_coupling)
     set_tests_properties(supernova.${name} PROPERTIES
         ENVIRONMENT "${MSS_TEST_ENV};MSS_SERVER=supernova" TIMEOUT 300)
 endforeach()
+
+# A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.
+add_test(NAME live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh)
+set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
