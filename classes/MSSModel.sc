@@ -120,6 +120,16 @@ MSSModel {
 	paramNames { ^params.collect { |p| p[0] } }
 	paramDefaults { ^params.collect { |p| p[1] } }
 
+	// Sets one field of an element, to a number or to a parameter reference (\name or
+	// (\name -> factor)). kind: \mass (keys \m, \dEnv, \dEnvOffset), \link (\k, \d, \l0)
+	// or \nl (\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax).
+	set { |kind, index, key, value|
+		if(fieldCodes[if(key == \m) { \mass } { key }].isNil) {
+			Error("MSSModel.set: unknown field '%'".format(key)).throw
+		};
+		this.prSet(kind, index, key, value)
+	}
+
 	// Runs `func` with every element created inside it added to group `name`.
 	inGroup { |name, func|
 		var previous = currentGroup;
