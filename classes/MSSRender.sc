@@ -5,6 +5,8 @@
 MSSRender {
 	// When set, play renders offline into this path instead of playing live.
 	classvar <>outputPath, <>onDone, <>pluginPaths;
+	// Real-time memory of the NRT server, in KB (ServerOptions.memSize).
+	classvar <>memSize = 262144;
 
 	// The NRT score of a scene. models: the MSSModels the function plays; they get
 	// buffer numbers 0, 1, ... controls: [[time, selector, args...], ...] pmpd messages
@@ -32,7 +34,7 @@ MSSRender {
 		var osc = PathName.tmp +/+ "mss-render-%.osc".format(1000000.rand);
 		var options = ServerOptions.new
 			.numOutputBusChannels_(numChannels).numInputBusChannels_(0)
-			.sampleRate_(sampleRate).memSize_(2 ** 18).loadDefs_(false).verbosity_(-1);
+			.sampleRate_(sampleRate).memSize_(memSize).loadDefs_(false).verbosity_(-1);
 		options.ugenPluginsPath = pluginPaths ?? { this.defaultPluginPaths };
 		score.recordNRT(osc, path, nil, sampleRate, "WAV", "float", options,
 			duration: duration, action: { |code|

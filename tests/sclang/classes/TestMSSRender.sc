@@ -83,4 +83,17 @@ TestMSSRender : UnitTest {
 		this.assertEquals(y.keep(-100).abs.maxItem, 0.0, "the diverged model is muted");
 		this.assert(y.keep(50).abs.maxItem > 0, "it played before diverging");
 	}
+
+	test_model_too_big_for_rt_memory_is_silent {
+		var big = MSSModel(1), small = MSSTestUtil.oscillatorModel(0.1), y, previous = MSSRender.memSize;
+		20000.do { |i| big.addMass(1, 0) };
+		big.outPos(0, 0);
+		MSSRender.memSize = 512; // KB: far too little for 20000 masses
+		protect {
+			y = MSSTestUtil.render({ [MSS1D.ar(big), MSS1D.ar(small), SinOsc.ar(440)] }, [small, big], 0.05, numChannels: 3);
+		} { MSSRender.memSize = previous };
+		this.assertEquals(y[0].abs.maxItem, 0.0, "the model that does not fit is silent");
+		this.assert((y[1][10] - MSSTestUtil.oscillator(10)).abs < 1e-6, "a small model beside it plays");
+		this.assert(y[2].abs.maxItem > 0.99, "a sine beside it plays");
+	}
 }
