@@ -193,6 +193,8 @@ MSSModel {
 			\min, { dim.do { |k| minBounds[k] = a.(k) } },
 			\max, { dim.do { |k| maxBounds[k] = a.(k) } },
 			\reset, { this.clear },
+			\print, { this.dump },
+			\bang, { this.dump }, // HEAD pmpd~: bang = print (Debian 0.9 added force 1: use \float)
 			{
 				case
 				{ [\inPos, \inPosX, \inPosY, \inPosZ].includes(sel) } { this.inPos(a.(0), a.(1), a.(2), axisOf.(sel)) }
@@ -272,6 +274,20 @@ MSSModel {
 	update {
 		if(buffer.isNil) { Error("MSSModel.update: load the model first").throw };
 		this.bufferMessages(buffer.bufnum).drop(1).do { |msg| buffer.server.sendMsg(*msg) };
+	}
+
+	// Posts every element, like pmpd~'s print.
+	dump {
+		this.postln;
+		masses.do { |m, i| "mass % M % x % v % f % dEnv % off %".format(i, m[\m], m[\x], m[\v], m[\f], m[\dEnv], m[\dEnvOffset]).postln };
+		links.do { |l, i| "link % masses % % K % D % L0 %".format(i, l[\m1], l[\m2], l[\k], l[\d], l[\l0]).postln };
+		nlLinks.do { |l, i|
+			"NLlink % masses % % K % D % Pow % L0 % Lmin % Lmax %".format(i, l[\m1], l[\m2], l[\nlK], l[\nlD],
+				l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax]).postln
+		};
+		inBindings.do { |b, i| "in % % axis % inlet % mass % gain %".format(i, [\pos, \force][b[\kind]], b[\axis], b[\inlet], b[\mass], b[\gain]).postln };
+		outBindings.do { |b, i| "out % % axis % outlet % mass % gain %".format(i, [\pos, \speed, \speedNorm][b[\kind]], b[\axis], b[\outlet], b[\mass], b[\gain]).postln };
+		"bounds min % max %".format(minBounds.keep(dim), maxBounds.keep(dim)).postln;
 	}
 
 	printOn { |stream|
