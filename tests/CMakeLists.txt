@@ -47,7 +47,9 @@ foreach(example IN LISTS examples)
 endforeach()
 
 # The supernova variant renders the same scenes (against Pd's pmpd~ and analytic values).
-foreach(name string_pluck random_network s05_impulse_3d s12_2d_damper_coupling)
+# Only scenes without an input file: supernova 3.13 in NRT does not feed the input file
+# to the input buses (a plain In.ar pass-through renders silence there).
+foreach(name string_pluck pos_force_float s11_2d_oscillator s11_3d_rest_length s14_2d_denv_offset)
     add_test(NAME supernova.${name}
         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/check_scene.py
                 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/scenes/${name}.json)

@@ -103,6 +103,9 @@ public:
 
     // Lays the network out in `memory`; false if it does not fit. Starts empty.
     bool init(void* memory, std::size_t bytes, const Capacity& cap) {
+        if (cap.masses < 0 || cap.links < 0 || cap.nlLinks < 0 || cap.inBindings < 0 || cap.outBindings < 0
+            || cap.params < 0 || cap.paramBindings < 0)
+            return false;
         Arena arena = alignedArena(memory, bytes);
         carve(arena, cap);
         if (arena.overflowed())

@@ -66,13 +66,13 @@ template <int Dim> struct Model {
     // else at least n samples); params[p] likewise for parameter p. Returns one vector per outlet.
     Channels run(int n, const Channels& inputs = {}, const Channels& params = {}) {
         static const float kZero = 0.f;
-        std::vector<mss::Signal> in(std::size_t(numInlets), mss::Signal { &kZero, 0 });
+        std::vector<mss::Signal> in(static_cast<std::size_t>(numInlets), mss::Signal { &kZero, 0 });
         for (std::size_t k = 0; k < inputs.size() && k < in.size(); ++k)
             in[k] = signalOf(inputs[k], n, kZero);
         std::vector<mss::Signal> ps;
         for (const auto& p : params)
             ps.push_back(signalOf(p, n, kZero));
-        Channels out(std::size_t(numOutlets), std::vector<float>(std::size_t(n), 0.f));
+        Channels out(static_cast<std::size_t>(numOutlets), std::vector<float>(static_cast<std::size_t>(n), 0.f));
         std::vector<float*> outPtr;
         for (auto& o : out)
             outPtr.push_back(o.data());
@@ -145,9 +145,9 @@ inline double maxAbsDiff(const std::vector<float>& a, const std::vector<double>&
 // y[n] = cos(w(n+1) + w/2) / cos(w/2): a mass released from 1 at rest (spec S1).
 inline std::vector<double> releasedOscillator(double cosW, int n, int stepsPerSample = 1) {
     double w = std::acos(cosW);
-    std::vector<double> y(std::size_t(n));
+    std::vector<double> y(static_cast<std::size_t>(n));
     for (int k = 0; k < n; ++k)
-        y[std::size_t(k)] = std::cos(w * stepsPerSample * (k + 1) + w / 2) / std::cos(w / 2);
+        y[static_cast<std::size_t>(k)] = std::cos(w * stepsPerSample * (k + 1) + w / 2) / std::cos(w / 2);
     return y;
 }
 
