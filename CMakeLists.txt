@@ -24,10 +24,11 @@ include(cmake/SuperColliderHeaders.cmake)
 include(cmake/MSSPlugin.cmake)
 
 # The engine: header-only. No FMA contraction, so float results round exactly as
-# pmpd's (pmpd-spec §4); no -ffast-math, so NaN checks keep working.
+# pmpd's (pmpd-spec §4); no -ffast-math, so NaN checks keep working. -fno-math-errno
+# only lets sqrt vectorise (it changes no result).
 add_library(mss_engine INTERFACE)
 target_include_directories(mss_engine INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/engine)
-target_compile_options(mss_engine INTERFACE -ffp-contract=off -Wall -Wextra)
+target_compile_options(mss_engine INTERFACE -ffp-contract=off -fno-math-errno -Wall -Wextra)
 
 mss_add_plugin(MSS plugins/MSS/MSS.cpp)
 

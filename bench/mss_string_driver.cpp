@@ -12,7 +12,8 @@
 // repetition, so it can be compared with the bin/mss-pmpd render (should be identical).
 //
 // Prints one line per repetition, "rep K cpu_s S ns_per_mass_sample X", then
-// "median cpu_s S ns_per_mass_sample X". Build (bench/run_bench.sh does this):
+// "median cpu_s S ns_per_mass_sample X". Denormals are flushed as in scsynth
+// (set MSS_DRIVER_NO_FTZ=1 to keep them). Build (bench/run_bench.sh does this):
 //   g++ -O3 -DNDEBUG -std=c++17 -ffp-contract=off -I plugins/engine bench/mss_string_driver.cpp
 #include "mss_network.hpp"
 
@@ -131,6 +132,15 @@ struct String {
     }
 };
 
+// One control block, as MSSUnit<1>::run does it (process, then the divergence check).
+// Not inlined into main, so the engine loops are compiled in a context like the UGen's
+// (inlined into a big main, gcc spilled the array pointers and ran ~40% slower).
+__attribute__((noinline)) bool runBlock(mss::Network<1>& net, const float* input, float* output, int len) {
+    mss::Signal in { input, 1 };
+    net.process(&in, nullptr, 0, &output, 1, len, 1);
+    return net.isFinite();
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -145,7 +155,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "mss_string_driver: N, SAMPLES and REPS must be positive\n");
         return 2;
     }
-    if (std::getenv("MSS_DRIVER_FTZ")) { // scsynth's audio thread flushes denormals
+    // scsynth runs its UGens with denormals flushed (FTZ/DAZ); so does this driver,
+    // which makes its output bit-identical to the bin/mss-pmpd render.
+    if (!std::getenv("MSS_DRIVER_NO_FTZ")) {
         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
     }
@@ -172,10 +184,7 @@ int main(int argc, char** argv) {
         double t0 = cpuSeconds();
         for (int pos = 0; pos < samples; pos += kBlock) {
             int len = std::min(kBlock, samples - pos);
-            mss::Signal in { input.data() + pos, 1 };
-            float* out = output.data() + pos;
-            s.net.process(&in, nullptr, 0, &out, 1, len, 1);
-            if (!s.net.isFinite()) // the UGen's per-block divergence check (MSS.cpp run())
+            if (!runBlock(s.net, input.data() + pos, output.data() + pos, len))
                 diverged = true;
         }
         double t = cpuSeconds() - t0;

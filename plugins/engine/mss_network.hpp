@@ -118,6 +118,8 @@ public:
     // pmpd's `reset`: removes every element and binding, bounds back to ±1e6.
     void clear() {
         mNumMasses = mNumLinks = mNumNL = mNumIn = mNumOut = mNumParamBindings = 0;
+        mNumRuns = 0;
+        mRunsValid = true;
         for (int a = 0; a < Dim; ++a) {
             mMin[a] = kDefaultMin;
             mMax[a] = kDefaultMax;
@@ -159,6 +161,7 @@ public:
         if (mNumLinks >= mCap.links || !validMass(a) || !validMass(b))
             return -1;
         int i = mNumLinks++;
+        mRunsValid = false;
         mLA[i] = a;
         mLB[i] = b;
         mLK[i] = K;
@@ -413,12 +416,50 @@ private:
         }
     }
 
+    // Links in creation order. Runs of "chain" links (link k joins masses j and j+1,
+    // link k+1 joins j+1 and j+2, ...), the bulk of strings and meshes, take a
+    // vectorised two-pass kernel; it keeps each mass's accumulation order, so the
+    // result is bit-identical to the one-link-at-a-time loop.
     void linkForces() {
+        if (!mRunsValid)
+            findChainRuns();
+        int i = 0;
+        for (int r = 0; r < mNumRuns; ++r) {
+            linkRange(i, mRunStart[r]);
+            chainRun(mRunStart[r], mRunLen[r]);
+            i = mRunStart[r] + mRunLen[r];
+        }
+        linkRange(i, mNumLinks);
+    }
+
+    static constexpr int kMinChainRun = 4; // shorter runs are not worth a second pass
+
+    void findChainRuns() {
+        mNumRuns = 0;
+        int i = 0;
+        while (i < mNumLinks) {
+            int n = 0;
+            while (i + n < mNumLinks && mLB[i + n] == mLA[i + n] + 1 && (n == 0 || mLA[i + n] == mLB[i + n - 1]))
+                ++n;
+            if (n >= kMinChainRun) {
+                mRunStart[mNumRuns] = i;
+                mRunLen[mNumRuns] = n;
+                ++mNumRuns;
+                i += n;
+            } else {
+                i += n > 0 ? n : 1;
+            }
+        }
+        mRunsValid = true;
+    }
+
+    // Links [begin, end), one at a time (pmpd-spec §1.4).
+    void linkRange(int begin, int end) {
         if (Dim == 1) {
             float* x = mX[0];
             float* v = mV[0];
             float* f = mF[0];
-            for (int i = 0; i < mNumLinks; ++i) {
+            for (int i = begin; i < end; ++i) {
                 int a = mLA[i], b = mLB[i];
                 float L = x[a] - x[b];
                 mLPrev[i] = L;
@@ -430,7 +471,7 @@ private:
             }
             return;
         }
-        for (int i = 0; i < mNumLinks; ++i) {
+        for (int i = begin; i < end; ++i) {
             int a = mLA[i], b = mLB[i];
             float d[3] = { 0.f, 0.f, 0.f };
             for (int k = 0; k < Dim; ++k)
@@ -445,6 +486,77 @@ private:
                 mF[k][a] += Fk;
                 mF[k][b] -= Fk;
             }
+        }
+    }
+
+    static void chainForces1D(int n, const float* __restrict x, const float* __restrict v,
+                              const float* __restrict K, const float* __restrict D, const float* __restrict L0,
+                              float* __restrict Lprev, float* __restrict F) {
+        for (int k = 0; k < n; ++k) {
+            float L = x[k] - x[k + 1];
+            Lprev[k] = L;
+            float Fk = K[k] * (L - L0[k]);
+            F[k] = Fk + D[k] * (v[k] - v[k + 1]);
+        }
+    }
+
+    // 2D/3D: x2 and F2 are only used in 3D.
+    static void chainForces(int n, const float* __restrict x0, const float* __restrict x1, const float* __restrict x2,
+                            const float* __restrict K, const float* __restrict D, const float* __restrict L0,
+                            float* __restrict Lprev, float* __restrict F0, float* __restrict F1,
+                            float* __restrict F2) {
+        for (int k = 0; k < n; ++k) {
+            float d0 = x0[k + 1] - x0[k];
+            float d1 = x1[k + 1] - x1[k];
+            float q = d1 * d1 + d0 * d0; // pmpd's order: y, x, then z
+            float d2 = 0.f;
+            if (Dim == 3) {
+                d2 = x2[k + 1] - x2[k];
+                q = q + d2 * d2;
+            }
+            float L = std::sqrt(q);
+            float F = K[k] * (L - L0[k]);
+            F = F + D[k] * (L - Lprev[k]);
+            Lprev[k] = L;
+            // 1/L, or 0 at L = 0, without a conditional division (so it vectorises)
+            float safeL = L != 0.f ? L : 1.f;
+            float u = 1.f / safeL;
+            u = L != 0.f ? u : 0.f;
+            F0[k] = (F * d0) * u;
+            F1[k] = (F * d1) * u;
+            if (Dim == 3)
+                F2[k] = (F * d2) * u;
+        }
+    }
+
+    // A run of n chain links from link s, masses m0 .. m0 + n: pass 1 computes every
+    // link's force from contiguous arrays, pass 2 adds them to the masses in the order
+    // the one-at-a-time loop would (mass j: first link j-1's share, then link j's).
+    void chainRun(int s, int n) {
+        const int m0 = mLA[s];
+        const float* __restrict K = mLK + s;
+        const float* __restrict D = mLD + s;
+        const float* __restrict L0 = mLL0 + s;
+        float* __restrict Lprev = mLPrev + s;
+        if (Dim == 1) {
+            chainForces1D(n, mX[0] + m0, mV[0] + m0, K, D, L0, Lprev, mScratch[0]);
+            const float* __restrict F = mScratch[0];
+            float* __restrict f = mF[0] + m0;
+            f[0] -= F[0];
+            for (int k = 1; k < n; ++k)
+                f[k] = (f[k] + F[k - 1]) - F[k];
+            f[n] += F[n - 1];
+            return;
+        }
+        chainForces(n, mX[0] + m0, mX[1] + m0, Dim == 3 ? mX[Dim - 1] + m0 : nullptr, K, D, L0, Lprev, mScratch[0],
+                    mScratch[1], Dim == 3 ? mScratch[Dim - 1] : nullptr);
+        for (int c = 0; c < Dim; ++c) {
+            const float* __restrict F = mScratch[c];
+            float* __restrict f = mF[c] + m0;
+            f[0] += F[0];
+            for (int k = 1; k < n; ++k)
+                f[k] = (f[k] - F[k - 1]) + F[k];
+            f[n] -= F[n - 1];
         }
     }
 
@@ -546,6 +658,10 @@ private:
         mLD = arena.template take<float>(nl);
         mLL0 = arena.template take<float>(nl);
         mLPrev = arena.template take<float>(nl);
+        mRunStart = arena.template take<std::int32_t>(nl);
+        mRunLen = arena.template take<std::int32_t>(nl);
+        for (int a = 0; a < Dim; ++a)
+            mScratch[a] = arena.template take<float>(nl);
         const std::size_t nn = static_cast<std::size_t>(cap.nlLinks);
         mNA = arena.template take<std::int32_t>(nn);
         mNB = arena.template take<std::int32_t>(nn);
@@ -579,6 +695,11 @@ private:
     float* mLD = nullptr;
     float* mLL0 = nullptr;
     float* mLPrev = nullptr;
+    std::int32_t* mRunStart = nullptr; // chain runs: first link and length of each
+    std::int32_t* mRunLen = nullptr;
+    int mNumRuns = 0;
+    bool mRunsValid = true;
+    float* mScratch[Dim] = {}; // per-link forces of a chain run, per axis
 
     std::int32_t* mNA = nullptr;
     std::int32_t* mNB = nullptr;

@@ -144,14 +144,24 @@ RandomPatch makePatch(int dim, unsigned seed) {
     };
 
     const int nLinks = nMass + pick(nMass + 1);
-    for (int k = 0; k < nLinks; ++k) {
-        int i, j;
-        pair(i, j);
+    auto addLink = [&](int i, int j) {
         float K = uni(0.005f, 0.15f), D = chance(0.3) ? 0.f : uni(0.f, 0.05f);
         if (dim == 1) // pmpd~ links have no rest length
             b.push_back({ "link", { float(i), float(j), K, D } });
         else
             b.push_back({ "link", { float(i), float(j), K, D, chance(0.2) ? 0.f : distance(i, j) * uni(0.5f, 1.5f) } });
+    };
+    for (int k = 0; k < nLinks; ++k) {
+        // halfway, most patches get a chain (j, j+1), (j+1, j+2), ...: the engine's
+        // vectorised chain kernel must agree with one-link-at-a-time
+        if (k == nLinks / 2 && chance(0.8)) {
+            int first = pick(nMass / 2), len = 4 + pick(nMass - first - 4);
+            for (int c = 0; c < len; ++c)
+                addLink(first + c, first + c + 1);
+        }
+        int i, j;
+        pair(i, j);
+        addLink(i, j);
     }
 
     const int nNL = 2 + pick(nMass / 2);
