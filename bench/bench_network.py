@@ -155,8 +155,8 @@ def run_cpu(cmd, log_path):
 def build_driver(out_dir):
     exe = os.path.join(out_dir, "mss_string_driver")
     cxx = os.environ.get("CXX", "g++")
-    # The plugin's flags: CMake Release (-O3 -DNDEBUG) plus the engine's -ffp-contract=off.
-    cmd = [cxx, "-O3", "-DNDEBUG", "-std=c++17", "-ffp-contract=off", "-Wall", "-Wextra",
+    # The plugin's flags: CMake Release (-O3 -DNDEBUG) plus the engine's -ffp-contract=off -fno-math-errno.
+    cmd = [cxx, "-O3", "-DNDEBUG", "-std=c++17", "-ffp-contract=off", "-fno-math-errno", "-Wall", "-Wextra",
            "-I", os.path.join(REPO, "plugins", "engine"), DRIVER_SRC, "-o", exe]
     subprocess.run(cmd, check=True)
     return exe

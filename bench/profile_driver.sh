@@ -19,8 +19,8 @@ done
 dir="$here/out/profile"
 mkdir -p "$dir"
 exe="$dir/mss_string_driver_g"
-# Same flags as the plugin (Release -O3, -ffp-contract=off), plus symbols.
-"${CXX:-g++}" -O3 -g -DNDEBUG -std=c++17 -ffp-contract=off -I "$repo/plugins/engine" \
+# Same flags as the plugin (Release -O3, -ffp-contract=off -fno-math-errno), plus symbols.
+"${CXX:-g++}" -O3 -g -DNDEBUG -std=c++17 -ffp-contract=off -fno-math-errno -I "$repo/plugins/engine" \
     "$here/mss_string_driver.cpp" -o "$exe"
 "$exe" "$n" 480000 3 | tail -1
 perf record -q -o "$dir/perf.data" -F 4000 "$exe" "$n" 480000 3 > /dev/null 2>&1
