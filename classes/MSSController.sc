@@ -6,6 +6,9 @@ MSSController {
 	classvar <commandNames, <indexKinds;
 
 	var <node, <ugenIndex, <>model, <server;
+	// Seconds ahead that send time-stamps its bundles (nil: now). Server.latency keeps
+	// timing tight against Patterns and other timed messages.
+	var <>latency;
 
 	*initClass {
 		// the command's first argument: which kind of element it addresses
@@ -66,7 +69,7 @@ MSSController {
 		^[this.prMsg(sel, args)]
 	}
 
-	// Sends a pmpd message now (or at the bundle time given by latency).
+	// Sends a pmpd message, now (or latency seconds ahead, time-stamped).
 	send { |selector ... args|
 		var messages = this.msgs(selector, *args);
 		if(model.notNil and: { #[\mass, \link, \NLlink, \inPos, \inPosX, \inPosY, \inPosZ,
@@ -74,8 +77,11 @@ MSSController {
 			\outSpeed, \outSpeedX, \outSpeedY, \outSpeedZ, \reset].includes(selector.asSymbol) }) {
 			model.pmpd(selector, *args) // keep the language's mirror of the model in step
 		};
-		server.listSendBundle(nil, messages);
+		server.listSendBundle(latency, messages);
 	}
+
+	// Explicit, because Object's own reset would hide pmpd's.
+	reset { ^this.send(\reset) }
 
 	// A Score event: [time, msg, msg, ...].
 	scoreEvent { |time, selector ... args| ^[time] ++ this.msgs(selector, *args) }

@@ -62,6 +62,9 @@ MSSModel {
 	addMass { |mass = 1, pos = 0, dEnv = 0, dEnvOffset = 0, group|
 		var index = masses.size;
 		var p = this.prVector(pos, "addMass: pos");
+		if(dim == 1 and: { dEnv != 0 or: { dEnvOffset != 0 } }) {
+			Error("addMass: dEnv and dEnvOffset exist only in 2D and 3D models (as in pmpd2d~, pmpd3d~)").throw
+		};
 		masses.add((m: 0, x: p, v: 0 ! dim, f: 0 ! dim, dEnv: 0, dEnvOffset: 0));
 		this.prSet(\mass, index, \m, mass);
 		this.prSet(\mass, index, \dEnv, dEnv);
@@ -75,6 +78,7 @@ MSSModel {
 	addLink { |m1, m2, k = 0, d = 0, l0, group|
 		var index = links.size, len;
 		this.prCheckMass(m1, "addLink"); this.prCheckMass(m2, "addLink");
+		m1 = m1.asInteger; m2 = m2.asInteger;
 		len = this.currentLength(m1, m2);
 		links.add((m1: m1, m2: m2, k: 0, d: 0, l0: 0, lPrev: len));
 		this.prSet(\link, index, \k, k);
@@ -89,6 +93,7 @@ MSSModel {
 	addNLLink { |m1, m2, k = 0, d = 0, pow = 1, l0 = 0, lMin = -1e6, lMax = 1e6, group|
 		var index = nlLinks.size, len;
 		this.prCheckMass(m1, "addNLLink"); this.prCheckMass(m2, "addNLLink");
+		m1 = m1.asInteger; m2 = m2.asInteger;
 		len = this.currentLength(m1, m2);
 		nlLinks.add((m1: m1, m2: m2, nlK: 0, nlD: 0, nlPow: 1, nlL0: 0, nlLMin: -1e6, nlLMax: 1e6, lStore: 0));
 		[\nlK, k, \nlD, d, \nlPow, pow, \nlL0, l0, \nlLMin, lMin, \nlLMax, lMax].pairsDo { |key, value|
@@ -124,8 +129,11 @@ MSSModel {
 	// (\name -> factor)). kind: \mass (keys \m, \dEnv, \dEnvOffset), \link (\k, \d, \l0)
 	// or \nl (\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax).
 	set { |kind, index, key, value|
-		if(fieldCodes[if(key == \m) { \mass } { key }].isNil) {
-			Error("MSSModel.set: unknown field '%'".format(key)).throw
+		var keys = (mass: #[\m, \dEnv, \dEnvOffset], link: #[\k, \d, \l0],
+			nl: #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax])[kind];
+		if(keys.isNil) { Error("MSSModel.set: kind must be \\mass, \\link or \\nl, not %".format(kind)).throw };
+		if(keys.includes(key).not) {
+			Error("MSSModel.set: a % has no field '%' (it has %)".format(kind, key, keys)).throw
 		};
 		this.prSet(kind, index, key, value)
 	}
@@ -158,7 +166,8 @@ MSSModel {
 					2, { this.addMass(a.(0), [a.(1), a.(2)], a.(3)) },
 					3, { this.addMass(a.(0), [a.(1), a.(2), a.(3)], a.(4)) })
 			},
-			\link, { this.addLink(a.(0), a.(1), a.(2), a.(3), a.(4)) },
+			// pmpd~ (1D) ignores a 5th argument: its links have no rest length
+			\link, { this.addLink(a.(0), a.(1), a.(2), a.(3), if(dim == 1) { 0 } { a.(4) }) },
 			\NLlink, {
 				if(args.size < 2) { Error("NLlink needs at least 2 arguments").throw };
 				this.addNLLink(a.(0), a.(1), a.(2), a.(3), a.(4, 1), a.(5), a.(6, -1e6), a.(7, 1e6))
@@ -166,7 +175,10 @@ MSSModel {
 			\outSpeed, {
 				if(dim == 1) { this.outSpeed(a.(0), a.(1), a.(2)) } { this.outSpeedNorm(a.(0), a.(1), a.(2)) }
 			},
-			\float, { masses.do { |m| m[\f][0] = m[\f][0] + a.(0) } },
+			\float, {
+				if(dim > 1) { Error("MSSModel: float: only pmpd~ (1D) adds a float to every mass's force; use forceX").throw };
+				masses.do { |m| m[\f][0] = m[\f][0] + a.(0) }
+			},
 			\setK, { this.prSet(\link, a.(0), \k, a.(1)) },
 			\setD, { this.prSet(\link, a.(0), \d, a.(1)) },
 			\setL, { this.prSet(\link, a.(0), \l0, a.(1)) },
@@ -175,8 +187,8 @@ MSSModel {
 				l[\l0] = l[\l0] + (a.(1, 1) * (l[\lPrev] - l[\l0]))
 			},
 			\setM, { this.prSet(\mass, a.(0), \m, a.(1)) },
-			\setDEnv, { this.prSet(\mass, a.(0), \dEnv, a.(1)) },
-			\setDEnvOffset, { this.prSet(\mass, a.(0), \dEnvOffset, a.(1)) },
+			\setDEnv, { this.prNeedMultiD(sel); this.prSet(\mass, a.(0), \dEnv, a.(1)) },
+			\setDEnvOffset, { this.prNeedMultiD(sel); this.prSet(\mass, a.(0), \dEnvOffset, a.(1)) },
 			\setNLK, {
 				this.prSet(\nl, a.(0), \nlK, a.(1));
 				if(args.size > 2) { this.prSet(\nl, a.(0), \nlPow, a.(2)) }
@@ -190,8 +202,8 @@ MSSModel {
 				var l = nlLinks[a.(0)];
 				l[\nlL0] = l[\nlL0] + (a.(1, 1) * (l[\lStore] - l[\nlL0]))
 			},
-			\min, { dim.do { |k| minBounds[k] = a.(k) } },
-			\max, { dim.do { |k| maxBounds[k] = a.(k) } },
+			\min, { this.prNeedValues(sel, args); dim.do { |k| minBounds[k] = a.(k) } },
+			\max, { this.prNeedValues(sel, args); dim.do { |k| maxBounds[k] = a.(k) } },
 			\reset, { this.clear },
 			\print, { this.dump },
 			\bang, { this.dump }, // HEAD pmpd~: bang = print (Debian 0.9 added force 1: use \float)
@@ -273,6 +285,10 @@ MSSModel {
 	// Sends the current description to this.buffer again (then send the UGen 'reload').
 	update {
 		if(buffer.isNil) { Error("MSSModel.update: load the model first").throw };
+		if(this.asFloatArray.size > buffer.numFrames) {
+			Error("MSSModel.update: the model grew beyond its Buffer (% > % floats): load it again".format(
+				this.asFloatArray.size, buffer.numFrames)).throw
+		};
 		this.bufferMessages(buffer.bufnum).drop(1).do { |msg| buffer.server.sendMsg(*msg) };
 	}
 
@@ -297,9 +313,22 @@ MSSModel {
 
 	// ---- private ----
 
+	prNeedMultiD { |sel|
+		if(dim == 1) { Error("MSSModel: % is not available in 1D models (pmpd~ has none)".format(sel)).throw }
+	}
+
+	prNeedValues { |sel, args|
+		if(args.size < dim) { Error("MSSModel: % needs % value(s), one per axis".format(sel, dim)).throw }
+	}
+
 	prAxis { |axis|
 		if(axis >= dim) { Error("MSSModel: a %D model has no % axis".format(dim, "XYZ"[axis])).throw };
 		^axis
+	}
+
+	// A whole number (1 or 1.0) in [0, size).
+	prIsIndex { |index, size|
+		^index.isNumber and: { index.frac == 0 } and: { index >= 0 } and: { index < size }
 	}
 
 	prVector { |value, what|
@@ -310,7 +339,7 @@ MSSModel {
 	}
 
 	prCheckMass { |index, what|
-		if(index.isInteger.not or: { index < 0 or: { index >= masses.size } }) {
+		if(this.prIsIndex(index, masses.size).not) {
 			Error("%: no mass at index % (the model has %)".format(what, index, masses.size)).throw
 		}
 	}
@@ -318,7 +347,7 @@ MSSModel {
 	prMassVector { |index, key, axis, value, add|
 		var vec;
 		this.prCheckMass(index, "pos/force");
-		vec = masses[index][key];
+		vec = masses[index.asInteger][key];
 		this.prAxis(axis);
 		vec[axis] = if(add) { vec[axis] + value } { value };
 	}
@@ -329,9 +358,10 @@ MSSModel {
 		var list = switch(kind, \mass, { masses }, \link, { links }, \nl, { nlLinks });
 		var field = if(key == \m) { \mass } { key };
 		var name, factor, p;
-		if(index.isInteger.not or: { index < 0 or: { index >= list.size } }) {
+		if(this.prIsIndex(index, list.size).not) {
 			Error("MSSModel: no % at index %".format(kind, index)).throw
 		};
+		index = index.asInteger;
 		if(value.isNumber) { list[index][key] = value.asFloat; ^this };
 		case
 		{ value.isKindOf(Symbol) } { name = value; factor = 1 }
@@ -359,13 +389,15 @@ MSSModel {
 
 	prAddIn { |kind, inlet, mass, gain, axis|
 		this.prCheckMass(mass, "input binding"); this.prAxis(axis);
-		inBindings.add((kind: kind, axis: axis, inlet: inlet, mass: mass, gain: gain));
+		if(inlet.isNumber.not or: { inlet.frac != 0 } or: { inlet < 0 }) { Error("input binding: bad inlet %".format(inlet)).throw };
+		inBindings.add((kind: kind, axis: axis, inlet: inlet.asInteger, mass: mass.asInteger, gain: gain));
 		^inBindings.size - 1
 	}
 
 	prAddOut { |kind, outlet, mass, gain, axis|
 		this.prCheckMass(mass, "output binding"); this.prAxis(axis);
-		outBindings.add((kind: kind, axis: axis, outlet: outlet, mass: mass, gain: gain));
+		if(outlet.isNumber.not or: { outlet.frac != 0 } or: { outlet < 0 }) { Error("output binding: bad outlet %".format(outlet)).throw };
+		outBindings.add((kind: kind, axis: axis, outlet: outlet.asInteger, mass: mass.asInteger, gain: gain));
 		^outBindings.size - 1
 	}
 }

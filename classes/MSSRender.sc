@@ -12,8 +12,9 @@ MSSRender {
 	// buffer numbers 0, 1, ... controls: [[time, selector, args...], ...] pmpd messages
 	// sent to the (first) network UGen of the synth, group names allowed.
 	*score { |func, models, duration = 2, controls, numChannels = 2, defName = \mssScene|
-		var def, msgs, ctl, nodeID = 1000;
+		var def, msgs, ctl, nodeID = 1000, previous;
 		models = models.asArray;
+		previous = models.collect(_.buffer); // a live model keeps its Buffer afterwards
 		models.do { |m, i| m.buffer = i };
 		def = SynthDef(defName, { Out.ar(0, SynthDef.wrap(func)) });
 		msgs = List.new;
@@ -25,12 +26,13 @@ MSSRender {
 			controls.do { |c| msgs.add([c[0]] ++ ctl.msgs(*c.drop(1))) };
 		};
 		msgs.add([duration, [\n_free, nodeID]]);
+		models.do { |m, i| m.buffer = previous[i] };
 		^Score(msgs.sort { |a, b| a[0] <= b[0] })
 	}
 
 	// Renders the scene to a float WAV at path; action receives true on success.
-	*nrt { |path, func, models, duration = 2, controls, numChannels = 2, sampleRate = 48000, action|
-		var score = this.score(func, models, duration, controls, numChannels);
+	*nrt { |path, func, models, duration = 2, controls, numChannels = 2, sampleRate = 48000, action, defName = \mssScene|
+		var score = this.score(func, models, duration, controls, numChannels, defName);
 		var osc = PathName.tmp +/+ "mss-render-%.osc".format(1000000.rand);
 		var options = ServerOptions.new
 			.numOutputBusChannels_(numChannels).numInputBusChannels_(0)
@@ -43,7 +45,8 @@ MSSRender {
 			});
 	}
 
-	// Plays the scene on a server (booted if needed), or renders it when outputPath is set.
+	// Plays the scene on a server (booted if needed) for duration seconds (nil: until
+	// stopped), or renders it when outputPath is set.
 	*play { |func, models, duration = 2, controls, numChannels = 2, server|
 		server = server ? Server.default;
 		if(outputPath.notNil) {
@@ -53,6 +56,7 @@ MSSRender {
 			var synth, ctl;
 			models.asArray.do { |m| m.load(server) }; // waits: we are in a Routine
 			synth = func.play(server, outbus: 0);
+			if(duration.notNil) { SystemClock.sched(duration, { synth.free; nil }) };
 			if(controls.notNil) {
 				server.sync;
 				ctl = MSSController(synth, models.asArray.first);

@@ -175,13 +175,14 @@ bool runCommand(Network<Dim>& net, const CommandSpec& cmd, const float* argv, in
         return true;
     }
     case Op::Link: {
-        // m1 m2 K D [L0]: pmpd~ (1D) has no rest length; MSS takes an optional signed one.
+        // 1D: m1 m2 K D, as pmpd~ (a 5th argument is ignored; setL sets a signed rest length).
+        // 2D/3D: m1 m2 K D L0.
         if (!a.index(0, net.numMasses(), i) || !a.index(1, net.numMasses(), j))
             return err.fail("link: masses %g and %g must be < %d", double(a.get(0, -1.f)), double(a.get(1, -1.f)),
                             net.numMasses());
         if (net.numLinks() >= net.capacity().links)
             return err.fail("link: too many links (capacity %d)", net.capacity().links);
-        net.addLink(i, j, a.get(2), a.get(3), a.get(4), net.currentLength(i, j));
+        net.addLink(i, j, a.get(2), a.get(3), Dim == 1 ? 0.f : a.get(4), net.currentLength(i, j));
         return true;
     }
     case Op::NLLink: {
