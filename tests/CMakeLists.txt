@@ -13,6 +13,20 @@ target_link_libraries(mss_engine_tests PRIVATE mss_engine GTest::gtest_main)
 target_include_directories(mss_engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 gtest_discover_tests(mss_engine_tests TEST_PREFIX engine. DISCOVERY_TIMEOUT 30)
 
+# The same engine tests under AddressSanitizer and UndefinedBehaviorSanitizer.
+option(MSS_SANITIZERS "Also run the engine tests under ASan and UBSan" ON)
+if(MSS_SANITIZERS)
+    add_executable(mss_engine_tests_sanitized ${engine_test_sources})
+    target_link_libraries(mss_engine_tests_sanitized PRIVATE mss_engine GTest::gtest_main)
+    target_include_directories(mss_engine_tests_sanitized PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+    set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    target_compile_options(mss_engine_tests_sanitized PRIVATE ${sanitize} -O1 -g)
+    target_link_options(mss_engine_tests_sanitized PRIVATE ${sanitize})
+    add_test(NAME engine.sanitized COMMAND mss_engine_tests_sanitized)
+    set_tests_properties(engine.sanitized PROPERTIES
+        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
+endif()
+
 # Tools for render tests: compare WAV files, generate test inputs.
 add_executable(mss_wavdiff tools/mss_wavdiff.cpp)
 target_link_libraries(mss_wavdiff PRIVATE PkgConfig::SNDFILE)
