@@ -6,6 +6,8 @@ MSSNetwork : MultiOutUGen {
 	// SynthDef name -> the network UGens built into it, so MSSController can find
 	// a UGen's index in a playing Synth.
 	classvar <instances;
+	// The last stability warning posted at SynthDef build time (nil: none), for tests.
+	classvar <>lastWarning;
 
 	*initClass { instances = IdentityDictionary.new }
 
@@ -42,6 +44,7 @@ MSSNetwork : MultiOutUGen {
 				Error("%: the model reads % input(s) but % given".format(this.name, model.inlets, ins.size)).throw
 			};
 			paramValues = this.prParams(model, params);
+			this.prWarnIfUnstable(model);
 			counts = [model.numMasses, model.numLinks, model.numNLLinks, model.inBindings.size, model.outBindings.size];
 		} {
 			bufnum = model;
@@ -60,6 +63,15 @@ MSSNetwork : MultiOutUGen {
 			Error("%: numOutputs must be an Integer >= 1, not %".format(this.name, outs)).throw
 		};
 		^this.multiNewList([rate, outs, bufnum, loops, ins.size, paramValues.size] ++ caps ++ ins ++ paramValues)
+	}
+
+	// Posts a warning (not an error) when the model is known to be unstable (MSSModel.stability).
+	*prWarnIfUnstable { |model|
+		var st = try { model.stability } { nil };
+		if(st.notNil and: { st[\stable].not }) {
+			lastWarning = "%: the model is unstable: %".format(this.name, st[\message]);
+			lastWarning.warn;
+		}
 	}
 
 	*prParams { |model, params|

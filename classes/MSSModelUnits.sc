@@ -1,0 +1,360 @@
+// Physical units and stability for MSSModel: mode frequencies (Hz) and decay times
+// (T60, s) of the default (pmpd~) integrator, tuning a structure to a fundamental and a
+// T60, and a stability estimate. The maths (pmpd-spec §6 S1-S3), per mode of M⁻¹K with
+// eigenvalue mu (stiffness) and eta (damping, same mode) per step:
+//   x[n+1] = (2 - mu - eta) x[n] - (1 - eta) x[n-1]
+//   amplitude factor per step r = sqrt(1 - eta), cos w = (2 - mu - eta) / (2 r)
+//   inverse: mu = 1 - 2 r cos w + r^2, eta = 1 - r^2
+//   stable iff mu > 0, eta >= 0 and mu + 2 eta < 4 (Jury: |1 - eta| < 1, |2 - mu - eta| < 2 - eta)
+// A step is one sample times loops (.ar) or one control block (.kr).
+
++ MSSModel {
+
+	// Steps per second: sampleRate * loops (.ar) or sampleRate / blockSize (.kr).
+	*stepRate { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64|
+		^if(rate == \control) { sampleRate / blockSize } { sampleRate * loops }
+	}
+
+	// Frequency (Hz) and T60 (s) of one mode with per-step eigenvalues mu, eta.
+	*modeOf { |mu, eta = 0, stepRate = 48000|
+		var r2 = 1 - eta, r, c, w, t60;
+		if(r2 <= 0) { ^(mu: mu, eta: eta, freq: nil, t60: 0, stable: false) };
+		r = r2.sqrt;
+		c = (2 - mu - eta) / (2 * r);
+		t60 = if(eta <= 0) { inf } { 2 * log(1000) / (-1 * log(r2)) / stepRate };
+		if(c.abs > 1) {
+			// real roots: overdamped (c > 1) or unstable (c < -1)
+			^(mu: mu, eta: eta, freq: if(c > 1) { 0 } { nil }, t60: t60, stable: (mu + (2 * eta) < 4) and: { mu > 0 })
+		};
+		w = acos(c);
+		^(mu: mu, eta: eta, freq: w * stepRate / 2pi, t60: t60, stable: (mu + (2 * eta) < 4) and: { eta >= 0 })
+	}
+
+	// The per-step mu and eta that give a mode freq (Hz) and t60 (s; nil or inf: undamped).
+	*modeTarget { |freq, t60, stepRate = 48000|
+		var w = 2pi * freq / stepRate;
+		var r = if(t60.isNil or: { t60 == inf }) { 1 } { 10 ** (-3 / (t60 * stepRate)) };
+		if(freq <= 0 or: { w >= pi }) {
+			Error("MSSModel.tune: % Hz is not between 0 and the Nyquist frequency of the step rate (% Hz)".format(
+				freq, stepRate / 2)).throw
+		};
+		^[1 - (2 * r * cos(w)) + r.squared, 1 - r.squared]
+	}
+
+	// Mode frequencies (Hz), lowest first, of a structure (nil: the last of
+	// model.structures, else the whole model; a structure Event, its index, or a group name).
+	frequencies { |structure, sampleRate = 48000, loops = 1, rate = \audio, numModes|
+		^this.modes(structure, sampleRate, loops, rate, numModes).collect { |m| m[\freq] }
+	}
+
+	// The modes of a structure: Events (mu, eta, freq (Hz), t60 (s), stable), lowest first;
+	// zero modes (free motion) left out. Exact for proportional damping (link D / K the same
+	// for all links, or dEnv / M the same for all masses), otherwise an estimate.
+	modes { |structure, sampleRate = 48000, loops = 1, rate = \audio, numModes, blockSize = 64|
+		var s = this.prStructure(structure);
+		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
+		var mus = this.prEigenvalues(s), damp = this.prDampingOf(s), result;
+		mus = mus.select { |mu| mu > (1e-9 * (mus.maxItem ? 0).abs.max(1e-30)) };
+		if(numModes.notNil) { mus = mus.keep(numModes) };
+		result = mus.collect { |mu| MSSModel.modeOf(mu, (damp[0] * mu) + damp[1], stepRate) };
+		^result
+	}
+
+	// Sets the structure's link K (and link D in 1D, mass dEnv in 2D/3D) so that its lowest
+	// mode has frequency freq (Hz) and decay time t60 (s, nil: no damping) at the step rate
+	// (sampleRate * loops, or sampleRate / blockSize for rate \control). Inverts the
+	// integrator exactly. Link K ratios (e.g. flexural links) are kept; all K zero: K 1 and
+	// the structure's kFlex / k ratio. damping: \links (D = K * eta / mu, every mode
+	// decays in proportion to its mu; the only choice in 1D) or \masses (dEnv = M * eta,
+	// 2D/3D, every mode the same T60; default in 2D/3D, link D set to 0).
+	// Returns an Event: k, d, kFlex, dFlex, dEnv, scale, mu, eta, stepRate, freq, t60
+	// (freq and t60: what the model now has, computed back from the new values).
+	tune { |freq, t60, structure, sampleRate = 48000, loops = 1, rate = \audio, damping, blockSize = 64|
+		var s = this.prStructure(structure);
+		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
+		var target = MSSModel.modeTarget(freq, t60, stepRate), mu, eta, mu1, scale, ratio, c;
+		var near = s[\links].asArray, flex = s[\flexLinks].asArray, all = near ++ flex;
+		var mobile = this.prMobile(s), mode;
+		#mu, eta = target;
+		damping = damping ?? { if(dim == 1) { \links } { \masses } };
+		if(dim == 1 and: { damping != \links }) {
+			Error("MSSModel.tune: 1D models damp through links only (damping: \\links)").throw
+		};
+		if(all.isEmpty) { Error("MSSModel.tune: the structure has no links").throw };
+		if(all.every { |j| links[j][\k] == 0 }) {
+			near.do { |j| links[j][\k] = 1.0 };
+			ratio = if(s[\k].isNumber and: { s[\kFlex].isNumber } and: { s[\k] != 0 }) { s[\kFlex] / s[\k] } { 0 };
+			flex.do { |j| links[j][\k] = ratio.asFloat };
+		};
+		mu1 = this.prEigenvalues(s);
+		mu1 = mu1.select { |m| m > (1e-9 * mu1.maxItem.abs.max(1e-30)) }.minItem;
+		if(mu1.isNil) { Error("MSSModel.tune: the structure has no vibrating mode").throw };
+		scale = mu / mu1;
+		all.do { |j| this.prSet(\link, j, \k, links[j][\k] * scale) };
+		if(damping == \links) {
+			c = eta / mu;
+			all.do { |j| this.prSet(\link, j, \d, links[j][\k] * c) };
+		} {
+			all.do { |j| this.prSet(\link, j, \d, 0) };
+			mobile.do { |i| this.prSet(\mass, i, \dEnv, masses[i][\m] * eta) };
+		};
+		mode = this.modes(s, sampleRate, loops, rate, 1, blockSize).first;
+		^(k: near.first !? { |j| links[j][\k] }, d: near.first !? { |j| links[j][\d] },
+			kFlex: flex.first !? { |j| links[j][\k] }, dFlex: flex.first !? { |j| links[j][\d] },
+			dEnv: if(damping == \masses) { mobile.first !? { |i| masses[i][\dEnv] } },
+			scale: scale, mu: mu, eta: eta, stepRate: stepRate, freq: mode[\freq], t60: mode[\t60])
+	}
+
+	// Stability of the whole model under the default integrator. Per mode the step is
+	// stable iff mu + 2 eta < 4 (mu: stiffness eigenvalue of M⁻¹K, eta: damping eigenvalue
+	// of M⁻¹C; 2D/3D links linearised at the current positions). muEff, the highest
+	// eigenvalue of M⁻¹(K + 2C), must stay below 4: exact for proportional damping, close
+	// otherwise. bound: the Gershgorin bound on it (max over masses of the row sum of
+	// M⁻¹(K + 2C)); below 4 the model is surely stable, otherwise a Lanczos estimate decides.
+	// loops does not change stability (each sub-step runs the same per-step K and D; loops
+	// multiplies every frequency instead); loopsNeeded is how many sub-steps the same
+	// physical model needs, i.e. with K / loops² and D / loops (and dEnv / loops) per step.
+	// Returns an Event: stable, muMax, etaMax, muEff, bound, loopsNeeded, fMax (Hz of the
+	// highest mode at sampleRate * loops), message.
+	stability { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64|
+		var s = (kind: \model, masses: Array.series(masses.size), links: Array.series(links.size), flexLinks: [],
+			nlLinks: Array.series(nlLinks.size));
+		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
+		var eff = this.prOperator(s, 1, 2), stiff, damp, bound, muEff, muMax, etaMax, stable, needed, negative;
+		var notes = List.new, fMax, message, steps;
+		bound = eff[\gershgorin];
+		negative = links.any { |l| l[\d] < 0 } or: { masses.any { |m| m[\dEnv] < 0 } }
+			or: { nlLinks.any { |l| l[\nlD] < 0 } };
+		if(nlLinks.any { |l| l[\nlPow] != 1 }) { notes.add("NLlinks with pow != 1 are left out") };
+		if(eff[\n] == 0) {
+			^(stable: true, muMax: 0, etaMax: 0, muEff: 0, bound: 0, loopsNeeded: 1, fMax: 0,
+				message: "no mobile mass: nothing moves")
+		};
+		stiff = this.prOperator(s, 1, 0);
+		damp = this.prOperator(s, 0, 1);
+		// Lanczos: a few steps give the highest eigenvalue closely (from below); the
+		// bound decides when it is below 4, so big models take fewer steps then
+		steps = if(eff[\n] > 2000) { if(bound < 4) { 12 } { 30 } } { if(bound < 4) { 40 } { 120 } };
+		muEff = this.prLanczos(eff, steps).maxItem;
+		muMax = this.prLanczos(stiff, steps).maxItem;
+		etaMax = this.prLanczos(damp, steps).maxItem;
+		stable = (muEff < 4) and: { negative.not };
+		needed = (1 .. 4096).detect { |n| (muMax / n.squared) + (2 * etaMax / n) < 4 } ? inf;
+		if(negative) { needed = inf; notes.add("negative damping makes it grow") };
+		fMax = if(muMax < 4) { acos(1 - (muMax / 2)) * stepRate / 2pi } { nil };
+		message = if(stable) {
+			"stable: highest mode mu + 2 eta = % < 4 (Gershgorin bound %)".format(muEff.round(1e-4), bound.round(1e-4))
+		} {
+			"UNSTABLE: highest mode mu + 2 eta = % >= 4 (per step; loops does not help with the same K and D). "
+			"The same physical model needs loops: % with K / %, D and dEnv / %".format(
+				muEff.round(1e-4), needed, needed.squared, needed)
+		};
+		if(notes.notEmpty) { message = message ++ " (" ++ notes.join("; ") ++ ")" };
+		^(stable: stable, muMax: muMax, etaMax: etaMax, muEff: muEff, bound: bound, loopsNeeded: needed,
+			fMax: fMax, message: message)
+	}
+
+	// ---- private ----
+
+	// A structure Event from nil (last of structures, else whole model), an index into
+	// structures, a group name, or an Event.
+	prStructure { |structure|
+		var list = this.tryPerform(\structures), g;
+		if(structure.isNil) {
+			structure = if(list.notNil and: { list.size > 0 }) { list.last };
+			if(structure.isNil) {
+				^(kind: \model, masses: Array.series(masses.size), links: Array.series(links.size), flexLinks: [])
+			};
+		};
+		if(structure.isNumber) { ^list[structure] };
+		if(structure.isKindOf(Symbol) or: { structure.isString }) {
+			g = structure.asSymbol;
+			^(kind: \group, masses: this.group(g, \masses), links: this.group(g, \links), flexLinks: [])
+		};
+		^structure
+	}
+
+	// Mobile masses of a structure (M > 0), structure order.
+	prMobile { |s|
+		var list = s[\mobile] ?? { s[\masses] };
+		if(list.isNil or: { list.isEmpty }) {
+			list = ((s[\links].asArray ++ s[\flexLinks].asArray).collect { |j| [links[j][\m1], links[j][\m2]] }).flat.asSet.asArray.sort
+		};
+		^list.asArray.select { |i| masses[i][\m] > 0 }
+	}
+
+	// The symmetric operator M^-1/2 (wk K + wd C) M^-1/2 on the mobile masses of a
+	// structure (its links; 2D/3D linearised at the current positions: K (u u' + t (I - u u'))
+	// with t = 1 - L0/L, link damping D u u', mass dEnv on the diagonal), as sparse rows.
+	prOperator { |s, wk = 1, wd = 0|
+		var mobile = this.prMobile(s), map = IdentityDictionary.new, n, entries;
+		var add = { |r, c, v| var row; if(v != 0) { row = entries[r] ?? { var d = IdentityDictionary.new; entries[r] = d; d }; row[c] = (row[c] ? 0) + v } };
+		var rows, cols, vals, gersh, invSqrtM;
+		var linkList = (s[\links].asArray ++ s[\flexLinks].asArray).collect { |j|
+			var l = links[j]; [l[\m1], l[\m2], l[\k], l[\d], l[\l0]]
+		};
+		(s[\nlLinks] ? []).do { |j|
+			var l = nlLinks[j];
+			if(l[\nlPow] == 1) { linkList = linkList.add([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]]) }
+		};
+		mobile.do { |m, i| map[m] = i };
+		n = mobile.size * dim;
+		entries = Array.newClear(n);
+		invSqrtM = mobile.collect { |m| masses[m][\m].sqrt.reciprocal };
+		linkList.do { |l|
+			var a = map[l[0]], b = map[l[1]], blk, len, u, t, kk = l[2] * wk, dd = l[3] * wd;
+			if(a.notNil or: { b.notNil }) {
+				if(dim == 1) {
+					blk = [[kk + dd]]
+				} {
+					u = masses[l[1]][\x] - masses[l[0]][\x];
+					len = u.squared.sum.sqrt;
+					if(len > 0) {
+						u = u / len;
+						t = 1 - (l[4] / len);
+						blk = dim.collect { |p| dim.collect { |q|
+							((kk + dd) * u[p] * u[q]) + (kk * t * ((if(p == q) { 1 } { 0 }) - (u[p] * u[q])))
+						} };
+					};
+				};
+				if(blk.notNil) {
+					dim.do { |p| dim.do { |q|
+						var v = blk[p][q];
+						if(a.notNil) { add.(a * dim + p, a * dim + q, v * invSqrtM[a].squared) };
+						if(b.notNil) { add.(b * dim + p, b * dim + q, v * invSqrtM[b].squared) };
+						if(a.notNil and: { b.notNil }) {
+							add.(a * dim + p, b * dim + q, v.neg * invSqrtM[a] * invSqrtM[b]);
+							add.(b * dim + p, a * dim + q, v.neg * invSqrtM[a] * invSqrtM[b]);
+						}
+					} }
+				}
+			}
+		};
+		if(dim > 1 and: { wd != 0 }) {
+			mobile.do { |m, i| dim.do { |p| add.(i * dim + p, i * dim + p, masses[m][\dEnv] * wd / masses[m][\m]) } }
+		};
+		rows = Array.fill(n, { List.new }); vals = Array.fill(n, { List.new });
+		entries.do { |row, r| row !? { row.keysValuesDo { |c, v| rows[r].add(c); vals[r].add(v) } } };
+		cols = rows.collect(_.asArray); vals = vals.collect(_.asArray);
+		// Gershgorin on M^-1 W (same spectrum): row sums of |M^-1 W| = sqrt(M_i) |A_i.| / sqrt(M_j)
+		gersh = Array.series(n).collect { |r|
+			var sum = 0;
+			cols[r].do { |c, k| sum = sum + (vals[r][k].abs * invSqrtM[c div: dim] / invSqrtM[r div: dim]) };
+			sum
+		}.maxItem ? 0;
+		^(n: n, cols: cols, vals: vals, gershgorin: gersh, mobile: mobile)
+	}
+
+	prApply { |op, x|
+		var cols = op[\cols], vals = op[\vals];
+		^cols.collect { |c, r| var sum = 0; c.do { |col, k| sum = sum + (vals[r][k] * x[col]) }; sum }
+	}
+
+	// Ritz values (eigenvalue estimates, all of them when steps >= n) of a symmetric
+	// operator: Lanczos with full reorthogonalisation, restarted on breakdown (so multiple
+	// eigenvalues appear as often as they occur), then Sturm bisection on the tridiagonal.
+	prLanczos { |op, steps|
+		var n = op[\n], m, alphas = List.new, betas = List.new, basis = List.new, q, w, a, b, restart = 0;
+		var dot = { |x, y| var sum = 0; x.do { |v, i| sum = sum + (v * y[i]) }; sum };
+		var orth = { |v| 2.do { basis.do { |p| var c = dot.(v, p); v = v - (p * c) } }; v };
+		var fresh = { restart = restart + 1; n.collect { |i| ((sin((i + 1) * 12.9898 + (restart * 78.233)) * 43758.5453).frac) - 0.5 } };
+		var scale;
+		if(n == 0) { ^[] };
+		if(op[\cols].every(_.isEmpty)) { ^0 ! n };
+		m = min(n, steps ? n);
+		q = fresh.value; q = q / dot.(q, q).sqrt;
+		scale = op[\gershgorin].max(1e-300);
+		block {|break|
+			m.do { |k|
+				basis.add(q);
+				w = this.prApply(op, q);
+				a = dot.(w, q); alphas.add(a);
+				if(k + 1 == m) { break.value };
+				w = orth.(w);
+				b = dot.(w, w).sqrt;
+				if(b < (1e-9 * scale)) {
+					w = orth.(fresh.value);
+					b = dot.(w, w).sqrt;
+					if(b < 1e-12) { break.value };
+					q = w / b; betas.add(0);
+				} {
+					q = w / b; betas.add(b);
+				}
+			}
+		};
+		^MSSModel.tridiagonalEigenvalues(alphas.asArray, betas.asArray)
+	}
+
+	// All eigenvalues (ascending) of the symmetric tridiagonal matrix with diagonal
+	// alphas and off-diagonal betas, by Sturm-sequence bisection.
+	*tridiagonalEigenvalues { |alphas, betas|
+		var n = alphas.size, lo, hi, count;
+		if(n == 0) { ^[] };
+		lo = (0 .. n - 1).collect { |i| alphas[i] - ((betas[i - 1] ? 0).abs) - ((betas[i] ? 0).abs) }.minItem;
+		hi = (0 .. n - 1).collect { |i| alphas[i] + ((betas[i - 1] ? 0).abs) + ((betas[i] ? 0).abs) }.maxItem;
+		lo = lo - 1e-12; hi = hi + 1e-12;
+		// how many eigenvalues are below x
+		count = { |x|
+			var c = 0, d = 1;
+			n.do { |i|
+				d = alphas[i] - x - (if(i > 0) { betas[i - 1].squared / d } { 0 });
+				if(d == 0) { d = 1e-300 };
+				if(d < 0) { c = c + 1 };
+			};
+			c
+		};
+		^(0 .. n - 1).collect { |k|
+			var a = lo, b = hi, mid;
+			60.do { mid = (a + b) / 2; if(count.(mid) > k) { b = mid } { a = mid } };
+			(a + b) / 2
+		}
+	}
+
+	// Eigenvalues of M⁻¹K of a structure, ascending: analytic for uniform fixed-fixed
+	// strings, rings and fixed-edge membranes (1D), numerical otherwise.
+	prEigenvalues { |s|
+		var mobile = this.prMobile(s), near = s[\links].asArray, flex = s[\flexLinks].asArray;
+		var ks = near.collect { |j| links[j][\k] }, ms = mobile.collect { |i| masses[i][\m] };
+		var uniform, n = mobile.size, kind = s[\kind], borders = s[\borders].asArray, size = s[\size].asArray;
+		var w, h, k, m;
+		uniform = dim == 1 and: { ks.notEmpty } and: { ms.notEmpty }
+			and: { ks.every { |v| v == ks[0] } } and: { ms.every { |v| v == ms[0] } }
+			and: { flex.every { |j| links[j][\k] == 0 } };
+		if(uniform) {
+			k = ks[0]; m = ms[0];
+			if(kind == \string and: { borders.size == 0 or: { borders.every { |b| b == \fixed } } }
+				and: { near.size == (n + 1) }) {
+				^(1 .. n).collect { |i| 4 * k / m * sin(i * pi / (2 * (n + 1))).squared }
+			};
+			if((kind == \ring or: { borders.includes(\looped) }) and: { near.size == n } and: { n > 2 }) {
+				^(0 .. n - 1).collect { |i| 4 * k / m * sin(i * pi / n).squared }.sort
+			};
+			if(kind == \membrane and: { size.size == 2 } and: { borders.every { |b| b == \fixed } }) {
+				#w, h = case
+				{ size[0] * size[1] == n } { size }
+				{ (size[0] - 2) * (size[1] - 2) == n } { size - 2 }
+				{ [nil, nil] };
+				if(w.notNil and: { near.size == ((w * (h + 1)) + (h * (w + 1))) }) {
+					^(1 .. w).collect { |p| (1 .. h).collect { |q|
+						4 * k / m * (sin(p * pi / (2 * (w + 1))).squared + sin(q * pi / (2 * (h + 1))).squared)
+					} }.flat.sort
+				}
+			}
+		};
+		^this.prLanczos(this.prOperator(s, 1, 0), 400)
+	}
+
+	// [c, b]: the damping of a structure as eta = c * mu + b (exact when proportional).
+	prDampingOf { |s|
+		var all = s[\links].asArray ++ s[\flexLinks].asArray, mobile = this.prMobile(s);
+		var sk = 0, sd = 0, c, b = 0;
+		all.do { |j| sk = sk + links[j][\k].abs; sd = sd + (links[j][\d] * links[j][\k].abs) };
+		c = if(sk > 0) { sd / all.collect { |j| links[j][\k].squared }.sum.max(1e-300) } { 0 };
+		// 2D/3D link damping acts along links only: it damps no transverse mode
+		if(dim > 1) {
+			c = 0;
+			if(mobile.notEmpty) { b = mobile.collect { |i| masses[i][\dEnv] / masses[i][\m] }.mean };
+		};
+		^[c, b]
+	}
+}

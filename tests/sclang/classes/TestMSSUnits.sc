@@ -1,0 +1,167 @@
+// Physical units: tune a string to Hz and T60 and measure an NRT render; mode
+// frequencies (analytic = numerical); stability estimate and the build-time warning.
+TestMSSUnits : UnitTest {
+	// A 1D string of n mobile masses between fixed ends, its structure Event, excited in
+	// its fundamental's shape (so the fundamental dominates), heard at mass n div 3.
+	*string { |n = 24, kind = \string|
+		var m = MSSModel(1), s;
+		m.addMass(0, 0);
+		n.do { m.addMass(1, 0) };
+		m.addMass(0, 0);
+		(n + 1).do { |i| m.addLink(i, i + 1, 0, 0, 0) };
+		s = (kind: kind, dim: 1, masses: (0 .. n + 1), mobile: (1 .. n), links: (0 .. n), flexLinks: [],
+			size: n, borders: [\fixed, \fixed], mass: 1, k: 0, d: 0, kFlex: 0);
+		n.do { |i| m.pmpd(\pos, i + 1, sin((i + 1) * pi / (n + 1))) };
+		m.outPos(0, n div: 3);
+		^[m, s]
+	}
+
+	// Frequency (Hz) from rising zero crossings, linearly interpolated, over the signal.
+	*measureFreq { |y, sampleRate = 48000, from = 0|
+		var times = List.new;
+		(from + 1 .. y.size - 1).do { |i|
+			if(y[i - 1] < 0 and: { y[i] >= 0 }) { times.add(i - 1 + (y[i - 1] / (y[i - 1] - y[i]))) }
+		};
+		^(times.size - 1) / (times.last - times.first) * sampleRate
+	}
+
+	// T60 (s) from a least-squares line through the log of the (parabolically
+	// interpolated) positive peaks.
+	*measureT60 { |y, sampleRate = 48000, from = 0|
+		var ts = List.new, ls = List.new, n, mt, ml, slope;
+		(max(from, 1) .. y.size - 2).do { |i|
+			var a = y[i - 1], b = y[i], c = y[i + 1], p, peak;
+			if(b > 0 and: { b > a } and: { b >= c }) {
+				p = 0.5 * (a - c) / (a - (2 * b) + c);
+				peak = b - (0.25 * (a - c) * p);
+				ts.add((i + p) / sampleRate); ls.add(log(peak));
+			}
+		};
+		n = ts.size; mt = ts.sum / n; ml = ls.sum / n;
+		slope = (ts.collect { |t, i| (t - mt) * (ls[i] - ml) }.sum) / (ts.collect { |t| (t - mt).squared }.sum);
+		^log(1000) / slope.neg
+	}
+
+	test_tuned_string_renders_at_pitch_and_t60 {
+		[[110, 1.0, 1], [220, 0.8, 1], [440, 0.6, 1], [1760, 0.5, 2]].do { |spec|
+			var freq, t60, loops, m, s, result, y, f, cents, t, err;
+			#freq, t60, loops = spec;
+			#m, s = this.class.string(24);
+			result = m.tune(freq, t60, s, 48000, loops);
+			this.assertFloatEquals(result[\freq], freq, "% Hz: the model computes back its target".format(freq), 1e-6);
+			this.assert(m.stability(48000, loops)[\stable], "% Hz, loops %: stable".format(freq, loops));
+			y = MSSTestUtil.render({ MSS1D.ar(m, loops: loops) }, m, 1.0)[0];
+			f = this.class.measureFreq(y);
+			cents = 1200 * log2(f / freq);
+			t = this.class.measureT60(y, 48000, 480);
+			err = (t / t60) - 1;
+			"TestMSSUnits: % Hz (loops %): measured % Hz, % cents; T60 % s measured % s (% percent)".format(
+				freq, loops, f.round(1e-4), cents.round(1e-6), t60, t.round(1e-6), (err * 100).round(1e-4)).postln;
+			this.assert(cents.abs < 1, "% Hz within 1 cent (% cents)".format(freq, cents.round(1e-4)));
+			this.assert(err.abs < 0.05, "% Hz: T60 % s within 5 percent (measured %)".format(freq, t60, t.round(1e-4)));
+		}
+	}
+
+	test_loops_and_control_rate_step_rates {
+		var m, s, r;
+		#m, s = this.class.string(24);
+		r = m.tune(220, 1, s, 48000, 2);
+		this.assertFloatEquals(r[\stepRate], 96000, "loops 2: 96000 steps per second");
+		// the same K and D at loops 1 sound about an octave lower
+		this.assertFloatEquals(m.frequencies(s, 48000, 1).first / 220, 0.5, "loops 1: half the frequency", 1e-3);
+		r = m.tune(10, 1, s, 48000, rate: \control);
+		this.assertFloatEquals(r[\stepRate], 750, ".kr: sampleRate / 64 steps per second");
+		this.assertFloatEquals(r[\freq], 10, ".kr: tuned to 10 Hz", 1e-6);
+	}
+
+	test_analytic_and_numerical_modes_agree {
+		var m, s, a, b;
+		#m, s = this.class.string(20);
+		m.tune(300, 2, s);
+		a = m.frequencies(s);
+		s[\kind] = \collection; // no longer recognised: the numerical path
+		b = m.frequencies(s);
+		this.assertEquals(a.size, 20, "20 modes");
+		this.assert((a - b).abs.maxItem < 1e-6, "analytic and Lanczos mode frequencies agree (max % Hz)".format((a - b).abs.maxItem));
+		this.assertFloatEquals(m.modes(s).first[\t60], 2, "fundamental T60", 1e-6);
+		// S3: the fixed-fixed modes are (4K/M) sin^2(k pi / (2(N + 1)))
+		this.assertFloatEquals(m.modes(s)[3][\mu], 4 * m.links[0][\k] * sin(4 * pi / 42).squared, "mu_4 as S3", 1e-12);
+	}
+
+	test_ring_and_membrane {
+		var m = MSSModel(1), n = 16, s, f, w = 5, h = 4, mem, ms;
+		n.do { m.addMass(1, 0) };
+		n.do { |i| m.addLink(i, (i + 1) % n, 0.1, 0, 0) };
+		s = (kind: \ring, masses: (0 .. n - 1), mobile: (0 .. n - 1), links: (0 .. n - 1), flexLinks: [], borders: [\looped]);
+		m.tune(200, nil, s);
+		f = m.frequencies(s);
+		this.assertFloatEquals(f[0], 200, "ring tuned (the translation mode is left out)", 1e-6);
+		this.assertFloatEquals(f[1], 200, "ring modes come in pairs", 1e-6);
+		s[\kind] = \collection; s[\borders] = nil;
+		this.assertFloatEquals(m.frequencies(s)[0], 200, "ring: numerical agrees", 1e-6);
+		// a fixed-edge membrane of 5 x 4 mobile masses: mu = mu_x + mu_y
+		mem = MSSModel(1);
+		ms = Array.fill2D(h + 2, w + 2, { |y, x| mem.addMass(if(x == 0 or: { y == 0 } or: { x == (w + 1) } or: { y == (h + 1) }) { 0 } { 1 }, 0) });
+		(h + 2).do { |y| (w + 2).do { |x|
+			if(x <= w and: { y > 0 } and: { y <= h }) { mem.addLink(ms[y][x], ms[y][x + 1], 0.1, 0, 0) };
+			if(y <= h and: { x > 0 } and: { x <= w }) { mem.addLink(ms[y][x], ms[y + 1][x], 0.1, 0, 0) };
+		} };
+		s = (kind: \membrane, masses: ms.flat, mobile: ms.flat.select { |i| mem.masses[i][\m] > 0 },
+			links: (0 .. mem.links.size - 1), flexLinks: [], size: [w + 2, h + 2], borders: \fixed ! 4);
+		this.assertEquals(mem.links.size, (w * (h + 1)) + (h * (w + 1)), "membrane links");
+		mem.tune(150, 1, s);
+		f = mem.frequencies(s);
+		s[\kind] = \collection;
+		this.assert((mem.frequencies(s) - f).abs.maxItem < 1e-6, "membrane: analytic = numerical");
+		this.assertFloatEquals(f[0], 150, "membrane tuned", 1e-6);
+	}
+
+	test_2d_string_under_tension {
+		var m = MSSModel(2), s, f;
+		m.addMass(0, [0, 0]); 10.do { |i| m.addMass(1, [i + 1, 0]) }; m.addMass(0, [11, 0]);
+		11.do { |i| m.addLink(i, i + 1, 0.1, 0, 0.5) };
+		s = (kind: \string, masses: (0 .. 11), mobile: (1 .. 10), links: (0 .. 10), flexLinks: [], borders: [\fixed, \fixed]);
+		m.tune(220, 1, s);
+		f = m.modes(s);
+		this.assertFloatEquals(f[0][\freq], 220, "2D: the lowest (transverse) mode tuned", 1e-6);
+		this.assertFloatEquals(f[0][\t60], 1, "2D: mass dEnv gives the T60", 1e-6);
+		this.assert(m.masses[1][\dEnv] > 0, "2D damps through dEnv");
+	}
+
+	test_stability {
+		var m, s, st;
+		#m, s = this.class.string(24);
+		m.tune(1760, 0.5, s, 48000, 1);
+		st = m.stability;
+		this.assert(st[\stable].not, "1760 Hz with 24 masses at loops 1 is unstable (%)".format(st[\message]));
+		this.assert(st[\muEff] >= 4 and: { st[\bound] >= st[\muEff] }, "Gershgorin bound above the estimate");
+		this.assertEquals(st[\loopsNeeded], 2, "it needs 2 sub-steps");
+		this.assert(st[\message].contains("loops"), "the message says what to do");
+		// the same physical model with 2 sub-steps: K / 4, D / 2
+		m.links.do { |l| l[\k] = l[\k] / 4; l[\d] = l[\d] / 2 };
+		st = m.stability(48000, 2);
+		this.assert(st[\stable], "K / 4 and D / 2 are stable");
+		// (not exactly: the frequency warping differs, by about w^2 / 24)
+		this.assertFloatEquals(m.frequencies(s, 48000, 2).first / 1760, 1, "and play nearly the same pitch at loops 2", 0.01);
+		// exact bound of a single oscillator: K / M + 2 D / M < 4
+		m = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 1], [\link, 0, 1, 3.9, 0]]);
+		this.assert(m.stability[\stable], "K 3.9 D 0: stable");
+		m.links[0][\d] = 0.1;
+		this.assert(m.stability[\stable].not, "K 3.9 D 0.1: 3.9 + 0.2 >= 4, unstable");
+		m.links[0][\d] = 0.04;
+		this.assert(m.stability[\stable], "K 3.9 D 0.04: 3.98 < 4, stable");
+	}
+
+	test_unstable_model_warns_at_build {
+		var m = MSSTestUtil.oscillatorModel(5);
+		m.buffer = 0;
+		MSSNetwork.lastWarning = nil;
+		SynthDef(\mssUnitsWarn, { Out.ar(0, MSS1D.ar(m)) });
+		this.assert(MSSNetwork.lastWarning.notNil and: { MSSNetwork.lastWarning.contains("UNSTABLE") },
+			"building a SynthDef with an unstable model warns (%)".format(MSSNetwork.lastWarning));
+		m = MSSTestUtil.oscillatorModel(0.1); m.buffer = 0;
+		MSSNetwork.lastWarning = nil;
+		SynthDef(\mssUnitsWarn, { Out.ar(0, MSS1D.ar(m)) });
+		this.assert(MSSNetwork.lastWarning.isNil, "a stable model does not warn");
+	}
+}
