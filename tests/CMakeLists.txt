@@ -11,6 +11,9 @@ file(GLOB engine_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_*.cpp)
 add_executable(mss_engine_tests ${engine_test_sources})
 target_link_libraries(mss_engine_tests PRIVATE mss_engine GTest::gtest_main)
 target_include_directories(mss_engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+# Eigen: dense reference eigensolver for the string/membrane tuning tests (test_string*.cpp)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(mss_engine_tests PRIVATE Eigen3::Eigen)
 gtest_discover_tests(mss_engine_tests TEST_PREFIX engine. DISCOVERY_TIMEOUT 30)
 
 # The same engine tests under AddressSanitizer and UndefinedBehaviorSanitizer.
@@ -74,3 +77,13 @@ endforeach()
 # A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.
 add_test(NAME live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh)
 set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
+
+# RT safety: the plugin in a fake server counts heap use in UGen construction,
+# calculation, unit commands and destruction (must be zero), and RTAlloc balance.
+add_executable(mss_rt_allocations rtsafety/test_rt_allocations.cpp)
+target_link_libraries(mss_rt_allocations PRIVATE mss_engine GTest::gtest_main ${CMAKE_DL_LIBS})
+target_include_directories(mss_rt_allocations PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+target_include_directories(mss_rt_allocations SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
+target_compile_definitions(mss_rt_allocations PRIVATE MSS_PLUGIN_PATH="$<TARGET_FILE:MSS>")
+add_dependencies(mss_rt_allocations MSS)
+add_test(NAME rtsafety COMMAND mss_rt_allocations)

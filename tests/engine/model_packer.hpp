@@ -1,0 +1,79 @@
+// A model buffer written field by field following the layout in mss_model_format.hpp
+// (independently of MSSModel.sc), for the engine and plugin tests.
+#pragma once
+
+#include "mss_model_format.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace mss_test {
+
+// A model buffer written field by field following the layout in mss_model_format.hpp.
+struct Packer {
+    int dim = 1;
+    int inlets = 2, outlets = 2;
+    float bounds[6] = { -1e6f, -1e6f, -1e6f, 1e6f, 1e6f, 1e6f };
+    std::vector<std::vector<float>> masses, links, nlLinks, ins, outs, paramBindings;
+    std::vector<float> params;
+
+    void mass(float M, std::vector<float> x, std::vector<float> v, std::vector<float> f, float dEnv, float dOff) {
+        std::vector<float> r { M };
+        for (auto* part : { &x, &v, &f }) {
+            part->resize(static_cast<std::size_t>(dim), 0.f);
+            r.insert(r.end(), part->begin(), part->end());
+        }
+        r.push_back(dEnv);
+        r.push_back(dOff);
+        masses.push_back(r);
+    }
+
+    std::vector<float> pack() const {
+        std::vector<float> b = { mss::format::kMagic,
+                                 float(mss::format::kVersion),
+                                 float(dim),
+                                 float(masses.size()),
+                                 float(links.size()),
+                                 float(nlLinks.size()),
+                                 float(ins.size()),
+                                 float(outs.size()),
+                                 float(params.size()),
+                                 float(paramBindings.size()),
+                                 float(inlets),
+                                 float(outlets),
+                                 0,
+                                 0,
+                                 0,
+                                 0 };
+        b.insert(b.end(), bounds, bounds + 6);
+        auto add = [&](const std::vector<std::vector<float>>& records, std::size_t size) {
+            for (const auto& r : records) {
+                EXPECT_EQ(r.size(), size) << "test bug: record of the wrong size";
+                b.insert(b.end(), r.begin(), r.end());
+            }
+        };
+        add(masses, static_cast<std::size_t>(mss::format::massSize(dim)));
+        add(links, mss::format::kLinkSize);
+        add(nlLinks, mss::format::kNLSize);
+        add(ins, mss::format::kInSize);
+        add(outs, mss::format::kOutSize);
+        b.insert(b.end(), params.begin(), params.end());
+        add(paramBindings, mss::format::kParamBindingSize);
+        return b;
+    }
+
+    // Offsets of each section in the packed buffer (for targeted corruption).
+    int massOffset(int i) const { return mss::format::kHeaderSize + mss::format::kBoundsSize + i * mss::format::massSize(dim); }
+    int linkOffset(int i) const { return massOffset(int(masses.size())) + i * mss::format::kLinkSize; }
+    int nlOffset(int i) const { return linkOffset(int(links.size())) + i * mss::format::kNLSize; }
+    int inOffset(int i) const { return nlOffset(int(nlLinks.size())) + i * mss::format::kInSize; }
+    int outOffset(int i) const { return inOffset(int(ins.size())) + i * mss::format::kOutSize; }
+    int paramOffset(int i) const { return outOffset(int(outs.size())) + i; }
+    int paramBindingOffset(int i) const {
+        return paramOffset(int(params.size())) + i * mss::format::kParamBindingSize;
+    }
+};
+
+
+} // namespace mss_test
