@@ -1,0 +1,97 @@
+// Pictures of a model's topology: model.plot opens a Qt window, model.plotPNG (or
+// plot(path: ...)) writes the same drawing to a PNG (works headless, offscreen).
+// Layout: 2D models at their positions (y up); 3D models in an oblique projection
+// (x + z/2 cos 30°, y + z/2 sin 30°); 1D models with the masses along X in index order and
+// their displacement (position) on Y. Mobile masses: dark blue dots, area in proportion to
+// the mass; fixed masses (M <= 0): red squares; links: coloured by group (first group a
+// link belongs to; ungrouped links grey); NLlinks: orange.
+
++ MSSModel {
+	*plotColors {
+		^(background: Color.white, mass: Color(0.1, 0.2, 0.6), fixed: Color(0.85, 0.1, 0.1),
+			link: Color.grey(0.55), nlLink: Color(1, 0.55, 0),
+			groups: [Color(0.0, 0.6, 0.3), Color(0.6, 0.2, 0.7), Color(0.0, 0.55, 0.8), Color(0.7, 0.5, 0.0),
+				Color(0.9, 0.3, 0.5), Color(0.3, 0.3, 0.3)])
+	}
+
+	// Opens a window with the drawing (path: writes a PNG instead). Returns the Window
+	// (or the model when writing).
+	plot { |path, width = 480, height = 360, name|
+		var window, view;
+		if(path.notNil) { ^this.plotPNG(path, width, height) };
+		window = Window(name ? this.asString, Rect(100, 100, width, height));
+		view = UserView(window, window.view.bounds).resize_(5);
+		view.drawFunc = { |v| this.prPlotDraw(v.bounds.width, v.bounds.height) };
+		^window.front
+	}
+
+	// Writes the drawing as a PNG of width x height pixels. Returns the model.
+	plotPNG { |path, width = 480, height = 360|
+		var image = Image.new(width, height);
+		image.draw { this.prPlotDraw(width, height) };
+		image.write(path.standardizePath, "png");
+		image.free;
+	}
+
+	// Pixel positions ([x, y] from the top left) of every mass in a drawing of that size.
+	plotPoints { |width = 480, height = 360|
+		var margin = 16, pts, lo, hi, span, scale, offset;
+		pts = masses.collect { |m, i|
+			switch(dim,
+				1, { [i, m[\x][0]] },
+				2, { m[\x] },
+				3, { [m[\x][0] + (0.5 * cos(pi / 6) * m[\x][2]), m[\x][1] + (0.5 * sin(pi / 6) * m[\x][2])] })
+		};
+		if(pts.isEmpty) { ^[] };
+		lo = [pts.collect(_[0]).minItem, pts.collect(_[1]).minItem];
+		hi = [pts.collect(_[0]).maxItem, pts.collect(_[1]).maxItem];
+		if(dim == 1) {
+			// displacements: a range of at least ±1 around their middle
+			span = (hi[1] - lo[1]).max(2);
+			lo[1] = ((hi[1] + lo[1]) / 2) - (span / 2); hi[1] = lo[1] + span;
+		};
+		span = (hi - lo).max(1e-9);
+		scale = [(width - (2 * margin)) / span[0], (height - (2 * margin)) / span[1]];
+		if(dim > 1) { scale = scale.minItem ! 2 };
+		if(hi[0] == lo[0]) { scale[0] = 0 };
+		offset = [(width - (span[0] * scale[0])) / 2, (height - (span[1] * scale[1])) / 2];
+		^pts.collect { |p|
+			[offset[0] + ((p[0] - lo[0]) * scale[0]), height - (offset[1] + ((p[1] - lo[1]) * scale[1]))]
+		}
+	}
+
+	// ---- private ----
+
+	prPlotDraw { |width, height|
+		var colors = MSSModel.plotColors, pts = this.plotPoints(width, height), linkColor, maxM;
+		var groupNames = groups.keys.asArray.sort.select { |g| groups[g][\links].size > 0 };
+		var radius;
+		linkColor = Array.fill(links.size, colors[\link]);
+		groupNames.do { |g, i| groups[g][\links].do { |j|
+			if(linkColor[j] == colors[\link]) { linkColor[j] = colors[\groups].wrapAt(i) }
+		} };
+		maxM = masses.collect { |m| m[\m] }.maxItem ? 1;
+		radius = (min(width, height) / (4 * (masses.size.sqrt.max(1)))).clip(2, 8);
+		Pen.fillColor = colors[\background];
+		Pen.fillRect(Rect(0, 0, width, height));
+		Pen.width = 1.5;
+		links.do { |l, j|
+			Pen.strokeColor = linkColor[j];
+			Pen.line(pts[l[\m1]].asPoint, pts[l[\m2]].asPoint);
+			Pen.stroke;
+		};
+		Pen.strokeColor = colors[\nlLink];
+		nlLinks.do { |l| Pen.line(pts[l[\m1]].asPoint, pts[l[\m2]].asPoint); Pen.stroke };
+		masses.do { |m, i|
+			var p = pts[i], r;
+			if(m[\m] <= 0) {
+				Pen.fillColor = colors[\fixed];
+				Pen.fillRect(Rect.aboutPoint(p.asPoint, radius, radius));
+			} {
+				r = radius * (m[\m] / maxM.max(1e-30)).sqrt.max(0.35);
+				Pen.fillColor = colors[\mass];
+				Pen.fillOval(Rect.aboutPoint(p.asPoint, r, r));
+			}
+		};
+	}
+}
