@@ -6,10 +6,15 @@ MSSModel {
 	classvar <magic = 7335, <version = 1, <headerSize = 16;
 	// Element fields a named parameter can drive (mss::Field in the engine).
 	classvar <fieldCodes;
+	// asFloatArray validates the model first (see validate); false only to test how the
+	// server refuses a corrupt buffer.
+	classvar <>validateOnPack = true;
 
 	var <dim, <masses, <links, <nlLinks, <inBindings, <outBindings;
 	var <params, <paramBindings, <groups, <>minBounds, <>maxBounds;
 	var <>numInlets, <>numOutlets, <>currentGroup, <>buffer;
+	// What the builders made (classes/MSSModelBuilders.sc): one Event per structure.
+	var <structures;
 
 	*initClass {
 		fieldCodes = (
@@ -44,7 +49,7 @@ MSSModel {
 		masses = List.new; links = List.new; nlLinks = List.new;
 		inBindings = List.new; outBindings = List.new;
 		params = List.new; paramBindings = List.new;
-		groups = IdentityDictionary.new;
+		groups = IdentityDictionary.new; structures = List.new;
 		minBounds = -1e6 ! 3; maxBounds = 1e6 ! 3;
 	}
 
@@ -117,6 +122,7 @@ MSSModel {
 	// arrives as a UGen input, so any UGen can modulate it.
 	param { |name, value = 0|
 		var index = this.paramIndex(name);
+		this.prCheckFinite(value, "parameter '%'".format(name));
 		if(index.notNil) { params[index][1] = value; ^index };
 		params.add([name.asSymbol, value]);
 		^params.size - 1
@@ -234,6 +240,7 @@ MSSModel {
 	asFloatArray {
 		var data = List.new;
 		var paramOf = { |v| if(v.isNumber) { nil } { v } };
+		if(validateOnPack) { this.validate };
 		data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
 			inBindings.size, outBindings.size, params.size, paramBindings.size,
 			this.inlets, this.outlets, 0, 0, 0, 0]);
@@ -292,6 +299,44 @@ MSSModel {
 		this.bufferMessages(buffer.bufnum).drop(1).do { |msg| buffer.server.sendMsg(*msg) };
 	}
 
+	// Checks the whole model (asFloatArray calls it, so load and scores do): every link
+	// and binding names an existing mass, every number is finite, no group holds both
+	// links and NLlinks, and no input binding uses an inlet beyond a declared numInlets.
+	// Throws an Error naming the element.
+	validate {
+		masses.do { |m, i|
+			[\m, \dEnv, \dEnvOffset].do { |key| this.prCheckFinite(m[key], "mass %: %".format(i, key)) };
+			[\x, \v, \f].do { |key| m[key].do { |x| this.prCheckFinite(x, "mass %: %".format(i, key)) } };
+		};
+		[[links, "link", #[\k, \d, \l0, \lPrev]],
+			[nlLinks, "NLlink", #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax, \lStore]]].do { |spec|
+			spec[0].do { |l, i|
+				[\m1, \m2].do { |end|
+					if(this.prIsIndex(l[end], masses.size).not) {
+						Error("MSSModel: % % connects mass %, which does not exist (the model has % masses)".format(
+							spec[1], i, l[end], masses.size)).throw
+					}
+				};
+				spec[2].do { |key| this.prCheckFinite(l[key], "% %: %".format(spec[1], i, key)) }
+			}
+		};
+		[[inBindings, "input"], [outBindings, "output"]].do { |spec|
+			spec[0].do { |b, i|
+				if(this.prIsIndex(b[\mass], masses.size).not) {
+					Error("MSSModel: % binding % reads mass %, which does not exist".format(spec[1], i, b[\mass])).throw
+				};
+				this.prCheckFinite(b[\gain], "% binding %: gain".format(spec[1], i));
+			}
+		};
+		inBindings.do { |b, i| this.prCheckInlet(b[\inlet], i) };
+		params.do { |p| this.prCheckFinite(p[1], "parameter '%'".format(p[0])) };
+		groups.keysValuesDo { |name, g|
+			if(g[\links].size > 0 and: { g[\nlLinks].size > 0 }) {
+				Error("MSSModel: group '%' holds both links and NLlinks; a group name may hold one kind of connection (use two groups)".format(name)).throw
+			}
+		};
+	}
+
 	// Posts every element, like pmpd~'s print.
 	dump {
 		this.postln;
@@ -335,7 +380,21 @@ MSSModel {
 		var v = value.asArray;
 		if(v.size == 1 and: { dim > 1 }) { v = v ++ (0 ! (dim - 1)) };
 		if(v.size != dim) { Error("%: needs % coordinate(s), got %".format(what, dim, value)).throw };
+		v.do { |x| if(x.isNumber.not) { Error("%: coordinates must be numbers, got %".format(what, value)).throw }; this.prCheckFinite(x, what) };
 		^v.collect(_.asFloat)
+	}
+
+	prCheckFinite { |value, what|
+		if(value.isNumber and: { value.isNaN or: { value.abs == inf } }) {
+			Error("MSSModel: %: % is not a finite number".format(what, value)).throw
+		}
+	}
+
+	prCheckInlet { |inlet, binding|
+		if(numInlets.notNil and: { inlet >= numInlets }) {
+			Error("MSSModel: input binding % uses inlet %, but the model declares numInlets = % (inlets 0..%)".format(
+				binding, inlet, numInlets, numInlets - 1)).throw
+		}
 	}
 
 	prCheckMass { |index, what|
@@ -362,6 +421,7 @@ MSSModel {
 			Error("MSSModel: no % at index %".format(kind, index)).throw
 		};
 		index = index.asInteger;
+		this.prCheckFinite(value, "% %: %".format(kind, index, key));
 		if(value.isNumber) { list[index][key] = value.asFloat; ^this };
 		case
 		{ value.isKindOf(Symbol) } { name = value; factor = 1 }
@@ -390,6 +450,7 @@ MSSModel {
 	prAddIn { |kind, inlet, mass, gain, axis|
 		this.prCheckMass(mass, "input binding"); this.prAxis(axis);
 		if(inlet.isNumber.not or: { inlet.frac != 0 } or: { inlet < 0 }) { Error("input binding: bad inlet %".format(inlet)).throw };
+		this.prCheckFinite(gain, "input binding: gain"); this.prCheckInlet(inlet, inBindings.size);
 		inBindings.add((kind: kind, axis: axis, inlet: inlet.asInteger, mass: mass.asInteger, gain: gain));
 		^inBindings.size - 1
 	}
@@ -397,6 +458,7 @@ MSSModel {
 	prAddOut { |kind, outlet, mass, gain, axis|
 		this.prCheckMass(mass, "output binding"); this.prAxis(axis);
 		if(outlet.isNumber.not or: { outlet.frac != 0 } or: { outlet < 0 }) { Error("output binding: bad outlet %".format(outlet)).throw };
+		this.prCheckFinite(gain, "output binding: gain");
 		outBindings.add((kind: kind, axis: axis, outlet: outlet.asInteger, mass: mass.asInteger, gain: gain));
 		^outBindings.size - 1
 	}

@@ -69,7 +69,10 @@ TestMSSRender : UnitTest {
 		bad = MSSModel(1); bad.addMass(1, 0); bad.outPos(0, 0);
 		// a link to mass 9 can only come from a corrupt buffer: write one by hand
 		bad.links.add((m1: 0, m2: 9, k: 0.1, d: 0, l0: 0, lPrev: 0));
-		y = MSSTestUtil.render({ [MSS1D.ar(bad), MSS1D.ar(good)] }, [good, bad], 0.05, numChannels: 2);
+		// MSSModel validates what it packs: let this one through to test the server
+		MSSModel.validateOnPack = false;
+		y = protect { MSSTestUtil.render({ [MSS1D.ar(bad), MSS1D.ar(good)] }, [good, bad], 0.05, numChannels: 2) } {
+			MSSModel.validateOnPack = true };
 		this.assertEquals(y[0].abs.maxItem, 0.0, "the corrupt model is silent");
 		this.assert((y[1][10] - MSSTestUtil.oscillator(10)).abs < 1e-6, "the valid model next to it plays");
 	}
