@@ -34,7 +34,7 @@ TestMSSHelp : UnitTest {
 					case
 					{ line.beginsWith("classmethods::") } { section = \class }
 					{ line.beginsWith("instancemethods::") } { section = \instance }
-					{ line.beginsWith("private::") or: { line.beginsWith("examples::") } } { section = nil }
+					{ line.beginsWith("examples::") } { section = nil }
 					{ line.beginsWith("method::") and: { section.notNil } } {
 						line.drop(8).split($,).do { |name|
 							var selector = name.stripWhiteSpace.asSymbol;
