@@ -36,7 +36,7 @@
 	*seeded { |seed, func|
 		var saved = thisThread.randData;
 		if(seed.isNil) { ^func.value };
-		thisThread.randSeed = seed;
+		thisThread.randSeed = seed.asInteger.hash; // hashed: neighbouring seeds give unrelated streams
 		^protect(func, { thisThread.randData = saved })
 	}
 
