@@ -2,7 +2,7 @@
 // plot(path: ...)) writes the same drawing to a PNG (works headless, offscreen).
 // Layout: 2D models at their positions (y up); 3D models in an oblique projection
 // (x + z/2 cos 30°, y + z/2 sin 30°); 1D models with the masses along X in index order and
-// their displacement (position) on Y. Mobile masses: dark blue dots, area in proportion to
+// their displacement (position) on Y, except 1D membranes and lattices, drawn on their grid. Mobile masses: dark blue dots, area in proportion to
 // the mass; fixed masses (M <= 0): red squares; links: coloured by group (first group a
 // link belongs to; ungrouped links grey); NLlinks: orange.
 
@@ -35,7 +35,7 @@
 
 	// Pixel positions ([x, y] from the top left) of every mass in a drawing of that size.
 	plotPoints { |width = 480, height = 360|
-		var margin = 16, pts, lo, hi, span, scale, offset;
+		var margin = 16, pts, lo, hi, span, scale, offset, grid = false;
 		pts = masses.collect { |m, i|
 			switch(dim,
 				1, { [i, m[\x][0]] },
@@ -43,16 +43,17 @@
 				3, { [m[\x][0] + (0.5 * cos(pi / 6) * m[\x][2]), m[\x][1] + (0.5 * sin(pi / 6) * m[\x][2])] })
 		};
 		if(pts.isEmpty) { ^[] };
+		if(dim == 1 and: { this.prPlotGrid(pts) }) { grid = true };
 		lo = [pts.collect(_[0]).minItem, pts.collect(_[1]).minItem];
 		hi = [pts.collect(_[0]).maxItem, pts.collect(_[1]).maxItem];
-		if(dim == 1) {
+		if(dim == 1 and: { grid.not }) {
 			// displacements: a range of at least ±1 around their middle
 			span = (hi[1] - lo[1]).max(2);
 			lo[1] = ((hi[1] + lo[1]) / 2) - (span / 2); hi[1] = lo[1] + span;
 		};
 		span = (hi - lo).max(1e-9);
 		scale = [(width - (2 * margin)) / span[0], (height - (2 * margin)) / span[1]];
-		if(dim > 1) { scale = scale.minItem ! 2 };
+		if(dim > 1 or: grid) { scale = scale.minItem ! 2 };
 		if(hi[0] == lo[0]) { scale[0] = 0 };
 		offset = [(width - (span[0] * scale[0])) / 2, (height - (span[1] * scale[1])) / 2];
 		^pts.collect { |p|
@@ -61,6 +62,37 @@
 	}
 
 	// ---- private ----
+
+	// 1D membranes and lattices are graphs: draw their masses on the grid they were built
+	// on (raster order; a lattice's depth obliquely, as 3D), displaced by their position,
+	// and each border mass just outside the mass it holds. True if any grid was found.
+	prPlotGrid { |pts|
+		var found = false, placed = Set.new;
+		(this.tryPerform(\structures) ? []).do { |st|
+			var size = st[\size], centre, w, h;
+			if([\membrane, \lattice].includes(st[\kind]) and: { size.isArray } and: { size.size >= 2 }) {
+				found = true;
+				w = size[0]; h = size[1];
+				st[\mobile].do { |m, k|
+					var x = k % w, y = (k div: w) % h, z = k div: (w * h);
+					pts[m] = [x + (0.5 * cos(pi / 6) * z), y + (0.5 * sin(pi / 6) * z) + (0.3 * masses[m][\x][0])];
+					placed.add(m);
+				};
+				centre = [w - 1, h - 1] / 2;
+				st[\masses].do { |m|
+					var other;
+					if(placed.includes(m).not) {
+						links.do { |l| if(l[\m1] == m and: { placed.includes(l[\m2]) }) { other = l[\m2] } {
+							if(l[\m2] == m and: { placed.includes(l[\m1]) }) { other = l[\m1] } } };
+						if(other.notNil) {
+							pts[m] = pts[other] + ((pts[other] - centre) / ((pts[other] - centre).squared.sum.sqrt.max(1e-9)) * 0.7);
+						}
+					}
+				};
+			}
+		};
+		^found
+	}
 
 	prPlotDraw { |width, height|
 		var colors = MSSModel.plotColors, pts = this.plotPoints(width, height), linkColor, maxM;
