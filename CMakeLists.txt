@@ -31,6 +31,7 @@ target_include_directories(mss_engine INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/plug
 target_compile_options(mss_engine INTERFACE -ffp-contract=off -fno-math-errno -Wall -Wextra)
 
 mss_add_plugin(MSS plugins/MSS/MSS.cpp)
+mss_add_plugin(MSSString plugins/MSSString/MSSString.cpp)
 
 install(DIRECTORY classes/ DESTINATION ${MSS_INSTALL_DIR}/classes)
 install(DIRECTORY HelpSource/ DESTINATION ${MSS_INSTALL_DIR}/HelpSource)

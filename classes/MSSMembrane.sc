@@ -1,0 +1,72 @@
+// MSSMembrane: a fast membrane of width x height masses moving in one direction, tuned
+// in Hz and seconds (or driven by per-step link coefficients), excited and heard at
+// continuous (x, y) positions. The server side is plugins/MSSString/MSSString.cpp; the
+// physics, the equivalent MSS1D model and the meaning of positions are in
+// plugins/engine/mss_membrane.hpp. Argument handling is MSSString's (its pr* class methods).
+
+MSSMembrane : MultiOutUGen {
+	*ar { |width = 16, height = 16, freq, t60, excite = 0, excitePos = #[0.3, 0.4], pickupPos = #[0.7, 0.6],
+		inharm, hfLoss, border = \fixed, exciteType = \force, exciteGate = 1, pickupType = \pos, loops = 1,
+		k, d, k2, dg, stateBuf = -1|
+		var s = MSSString, mode, params, borders, ex, pk;
+		s.prCheckCount(width, "width");
+		s.prCheckCount(height, "height");
+		mode = s.prMode(freq, t60, inharm, hfLoss, k, d, k2, dg);
+		params = s.prParams(mode, freq, t60, inharm, hfLoss, k, d, k2, dg);
+		borders = s.prBorders(border, 2);
+		ex = s.prExciters(excite, excitePos, exciteType, exciteGate, 2);
+		pk = s.prPickups(pickupPos, pickupType, 2);
+		^this.multiNewList(['audio', pk.size, width, height, s.prLoops(loops), mode] ++ borders
+			++ [ex.size, pk.size, s.prStateBuf(stateBuf)] ++ params ++ ex.flat ++ pk.flat)
+	}
+
+	init { |numOuts ... theInputs|
+		inputs = theInputs;
+		^this.initOutputs(numOuts, rate)
+	}
+
+	*initTimeInputs { |inputs| ^MSSString.prInitTimeIndices(inputs, 11, 8, 9, 5, 3) }
+
+	checkInputs {
+		this.class.initTimeInputs(inputs).do { |i|
+			if(inputs[i].rate != \scalar) {
+				^"%: input % is init-time: it must be a number, not a signal".format(this.name, i)
+			}
+		};
+		^this.checkValidInputs
+	}
+
+	// Writes a picture of one value per mass (row by row, width * height values, e.g. the
+	// amplitude channel of a stateBuf) as a PNG: each mass a square of `scale` pixels,
+	// its colour from black through blue and orange to white with the value relative to
+	// the largest (to the power gamma). Works headless (offscreen Qt). Returns the path.
+	*writePNG { |values, width, height, path, scale = 8, gamma = 0.5|
+		var image, top, size;
+		values = values.asArray;
+		if(values.size < (width * height)) {
+			Error("MSSMembrane.writePNG: % values for % x % masses".format(values.size, width, height)).throw
+		};
+		top = values.keep(width * height).abs.maxItem.max(1e-30);
+		size = scale.asInteger.max(1);
+		image = Image.new(width * size, height * size);
+		image.draw {
+			height.do { |j|
+				width.do { |i|
+					Pen.fillColor = this.colorFor((values[(j * width) + i].abs / top) ** gamma);
+					Pen.fillRect(Rect(i * size, j * size, size, size));
+				}
+			}
+		};
+		image.write(path.standardizePath, "png");
+		image.free;
+		^path
+	}
+
+	// The colour of a level from 0 (black) to 1 (white), through blue and orange.
+	*colorFor { |level|
+		var stops = [[0, 0, 0], [0.05, 0.1, 0.6], [0.9, 0.45, 0.05], [1, 1, 1]];
+		var x = level.clip(0, 1) * (stops.size - 1), i = x.floor.asInteger.min(stops.size - 2), f = x - i;
+		var c = (stops[i] * (1 - f)) + (stops[i + 1] * f);
+		^Color(c[0], c[1], c[2])
+	}
+}

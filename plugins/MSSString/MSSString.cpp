@@ -1,0 +1,506 @@
+// MSSString, MSSMembrane: fast strings and membranes (plugins/engine/mss_string.hpp,
+// mss_membrane.hpp), tuned in Hz and seconds or driven by per-step link coefficients,
+// with any number of exciters and pickups at continuous positions.
+//
+// Inputs (mirror classes/MSSString.sc; the membrane's differ where marked):
+//   MSSString                        MSSMembrane
+//   0 numMasses        ir            0 width, 1 height          ir
+//   1 loops            ir            2 loops                    ir
+//   2 mode             ir            3 mode                     ir   0 physical (Hz, s), 1 per-step (K, D, K2, Dg)
+//   3, 4 borders       ir            4..7 borders               ir   0 fixed, 1 open, 2 looped
+//   5 numExciters      ir            8
+//   6 numPickups       ir            9                               = number of outputs
+//   7 stateBuf         ir            10                              -1: none
+//   8..11 parameters   any rate      11..14                          freq, t60, inharm, hfLoss | k, d, k2, dg
+//   then per exciter:  type (ir: 0 force, 1 position), signal, pos, gate       (membrane: signal, x, y, gate)
+//   then per pickup:   type (ir: 0 position, 1 velocity), pos                  (membrane: x, y)
+// Audio-rate inputs are read every sample; control-rate inputs are interpolated
+// linearly across the block from their previous value; scalars hold.
+//
+// Real-time safety: one RTAlloc block made in the constructor (null-checked, sized from
+// the init-time inputs), everything freed in the destructor, no allocation in the calc
+// function or the unit command. The constructor writes the init sample (the pickups of
+// the resting structure: 0). Nothing non-finite leaves the UGen: non-finite inputs are
+// ignored (the previous value holds), and a structure that diverges anyway (per-step
+// coefficients beyond stability) is muted and reported once with /mss_diverged; the
+// unit command `reset` puts it back at rest and unmutes it.
+
+#include "SC_PlugIn.hpp"
+#include "mss_membrane.hpp"
+#include "mss_string.hpp"
+
+#include <cmath>
+#include <new>
+
+static InterfaceTable* ft;
+
+namespace mss {
+namespace regular {
+
+constexpr int kMaxLoops = 1024;
+constexpr double kMaxMasses = 16777216.0; // far beyond any real-time memory pool
+constexpr float kStateTime = 0.1f;        // seconds: smoothing of the amplitude written to stateBuf
+
+template <int Dim> struct Layout;
+template <> struct Layout<1> {
+    static constexpr const char* name = "MSSString";
+    enum { Size0 = 0, Loops = 1, Mode = 2, Border0 = 3, NumEx = 5, NumPk = 6, StateBuf = 7, Param0 = 8, First = 12 };
+    static constexpr int kBorders = 2, kExInputs = 4, kPkInputs = 2;
+};
+template <> struct Layout<2> {
+    static constexpr const char* name = "MSSMembrane";
+    enum { Size0 = 0, Loops = 2, Mode = 3, Border0 = 4, NumEx = 8, NumPk = 9, StateBuf = 10, Param0 = 11, First = 15 };
+    static constexpr int kBorders = 4, kExInputs = 5, kPkInputs = 3;
+};
+
+template <int Dim> class RegularUnit : public SCUnit {
+    using L = Layout<Dim>;
+    using Model = typename std::conditional<Dim == 1, StringModel, MembraneModel>::type;
+
+public:
+    RegularUnit() {
+        mMemory = nullptr;
+        mModel = nullptr;
+        mTuner = nullptr;
+        mDiverged = false;
+        mWarnedClamp = false;
+        mNumEx = mNumPk = 0;
+        if (!setUp()) {
+            mModel = nullptr;
+            mCalcFunc = make_calc_function<RegularUnit, &RegularUnit::silence>();
+            silence(1);
+            return;
+        }
+        mCalcFunc = make_calc_function<RegularUnit, &RegularUnit::next>();
+        silence(1); // the init sample: the pickups of the structure at rest
+    }
+
+    ~RegularUnit() {
+        if (mMemory)
+            RTFree(mWorld, mMemory);
+    }
+
+    // /u_cmd nodeID ugenIndex "reset": every mass back at rest; ends a divergence mute.
+    void reset() {
+        if (!mModel)
+            return;
+        mModel->clear();
+        for (int i = 0; i < mNumMasses; ++i)
+            mAmp[i] = 0.f;
+        mDiverged = false;
+    }
+
+private:
+    // ---- construction ----
+
+    bool fail(const char* what) {
+        Print("%s: %s; the UGen plays silence\n", L::name, what);
+        return false;
+    }
+    // formatted by the server's Print (snprintf may allocate)
+    template <typename... A> bool failf(const char* fmt, A... args) {
+        Print(fmt, L::name, args...);
+        return false;
+    }
+
+    bool setUp() {
+        // sizes
+        int size[2] = { 1, 1 };
+        double total = 1.0;
+        for (int k = 0; k < Dim; ++k) {
+            float v = in0(L::Size0 + k);
+            if (!(v >= 2.f) || v != std::floor(v) || double(v) > kMaxMasses) {
+                return failf("%s: %s must be an integer of at least 2 (got %g); the UGen plays silence\n",
+                             Dim == 1 ? "numMasses" : (k == 0 ? "width" : "height"), double(v));
+            }
+            size[k] = int(v);
+            total *= double(v);
+        }
+        if (total > kMaxMasses) {
+            return failf("%s: %.0f masses is more than any real-time memory can hold; the UGen plays silence\n",
+                         total);
+        }
+        mNumMasses = int(total);
+        float loops = in0(L::Loops);
+        if (!(loops >= 1.f) || loops > float(kMaxLoops) || loops != std::floor(loops)) {
+            return failf("%s: loops must be an integer from 1 to %d (got %g); the UGen plays silence\n", kMaxLoops,
+                         double(loops));
+        }
+        mLoops = int(loops);
+        float mode = in0(L::Mode);
+        if (mode != 0.f && mode != 1.f)
+            return fail("mode must be 0 (physical units) or 1 (per-step coefficients)");
+        mPhysical = mode == 0.f;
+        Border borders[4];
+        for (int k = 0; k < L::kBorders; ++k)
+            if (!borderFromFloat(in0(L::Border0 + k), borders[k]))
+                return fail("a border must be 0 (fixed), 1 (open) or 2 (looped)");
+        Axis axes[2];
+        for (int k = 0; k < Dim; ++k) {
+            axes[k].n = size[k];
+            axes[k].lo = borders[2 * k];
+            axes[k].hi = borders[2 * k + 1];
+            if (!axes[k].valid())
+                return fail("a looped border must be looped at both ends of its axis");
+        }
+        float ne = in0(L::NumEx), np = in0(L::NumPk);
+        if (!(ne >= 0.f) || ne > float(kMaxExciters) || ne != std::floor(ne)) {
+            return failf("%s: at most %d exciters; the UGen plays silence\n", kMaxExciters);
+        }
+        if (!(np >= 1.f) || np > float(kMaxPickups) || np != std::floor(np)) {
+            return failf("%s: from 1 to %d pickups; the UGen plays silence\n", kMaxPickups);
+        }
+        mNumEx = int(ne);
+        mNumPk = int(np);
+        if (int(numInputs()) != L::First + mNumEx * L::kExInputs + mNumPk * L::kPkInputs
+            || int(numOutputs()) != mNumPk)
+            return fail("inconsistent inputs or outputs; rebuild the SynthDef");
+        for (int e = 0; e < mNumEx; ++e) {
+            float t = in0(exInput(e, 0));
+            if (t != 0.f && t != 1.f)
+                return fail("an exciter type must be 0 (force) or 1 (position)");
+        }
+        for (int p = 0; p < mNumPk; ++p) {
+            float t = in0(pkInput(p, 0));
+            if (t != 0.f && t != 1.f)
+                return fail("a pickup type must be 0 (position) or 1 (velocity)");
+        }
+
+        // memory: one block
+        const std::size_t modelBytes =
+            Dim == 1 ? StringModel::bytesNeeded(size[0]) : MembraneModel::bytesNeeded(size[0], size[1]);
+        const std::size_t tunerBytes = mPhysical ? Tuner::bytesNeeded(axes, Dim) : 0;
+        const std::size_t block = std::size_t(bufferSize());
+        const int nIn = int(numInputs());
+        mStateBuf = in0(L::StateBuf);
+        const bool state = mStateBuf >= 0.f;
+        const std::size_t bytes = sizeof(Model) + sizeof(Tuner) + 8 * Arena::kAlign + modelBytes + tunerBytes
+            + sizeof(StepCoeffs) * (block + 1) + sizeof(float) * std::size_t(nIn) * (block + 1)
+            + sizeof(Exciter) * std::size_t(mNumEx + 1) + sizeof(Pickup) * std::size_t(mNumPk)
+            + (state ? 2 * sizeof(float) * std::size_t(mNumMasses) : 0);
+        if (modelBytes == 0)
+            return fail("invalid size");
+        mMemory = RTAlloc(mWorld, bytes);
+        if (!mMemory) {
+            return failf("%s: not enough real-time memory for %d masses (%.1f KB needed); raise "
+                         "ServerOptions.memSize. The UGen plays silence\n",
+                         mNumMasses, double(bytes) / 1024.0);
+        }
+        Arena arena = alignedArena(mMemory, bytes);
+        void* modelSpace = arena.take<Model>(1);
+        void* tunerSpace = arena.take<Tuner>(1);
+        void* modelMem = arena.take<char>(modelBytes);
+        void* tunerMem = mPhysical ? arena.take<char>(tunerBytes) : nullptr;
+        mCoeffs = arena.take<StepCoeffs>(block + 1);
+        mRamp = arena.take<float>(std::size_t(nIn) * (block + 1));
+        mEx = arena.take<Exciter>(std::size_t(mNumEx + 1));
+        mPk = arena.take<Pickup>(std::size_t(mNumPk));
+        mAmp = state ? arena.take<float>(2 * std::size_t(mNumMasses)) : nullptr;
+        if (arena.overflowed() || !modelSpace || !tunerSpace || !modelMem || !mCoeffs || !mRamp || !mEx || !mPk)
+            return fail("internal error: memory layout");
+        mModel = new (modelSpace) Model();
+        bool ok;
+        if constexpr (Dim == 1)
+            ok = mModel->init(modelMem, modelBytes, size[0], borders[0], borders[1]);
+        else
+            ok = mModel->init(modelMem, modelBytes, size[0], size[1], borders);
+        if (!ok)
+            return fail("internal error: model layout");
+        if (mPhysical) {
+            mTuner = new (tunerSpace) Tuner();
+            if (!mTuner->init(tunerMem, tunerBytes, axes, Dim, double(sampleRate()) * double(mLoops)))
+                return fail("internal error: tuner layout");
+        }
+        for (int e = 0; e < mNumEx; ++e)
+            new (mEx + e) Exciter();
+        for (int p = 0; p < mNumPk; ++p)
+            new (mPk + p) Pickup();
+        if (mAmp)
+            for (int i = 0; i < 2 * mNumMasses; ++i)
+                mAmp[i] = 0.f;
+        // control-rate inputs start their first ramp from their current value
+        float* last = mRamp + std::size_t(nIn) * block;
+        for (int i = 0; i < nIn; ++i)
+            last[i] = finiteOr(in0(i), 0.f);
+        for (int k = 0; k < 4; ++k)
+            mParam[k] = last[L::Param0 + k];
+        mLast = coefficientsFor(mParam[0], mParam[1], mParam[2], mParam[3]);
+        return true;
+    }
+
+    int exInput(int e, int k) const { return L::First + e * L::kExInputs + k; }
+    int pkInput(int p, int k) const { return L::First + mNumEx * L::kExInputs + p * L::kPkInputs + k; }
+
+    // ---- running ----
+
+    // Input i as a signal for this block: audio rate as is, control rate ramped.
+    Signal signalOf(int i, int nSamples) {
+        const std::size_t block = std::size_t(bufferSize());
+        float* last = mRamp + std::size_t(numInputs()) * block;
+        if (isAudioRateIn(i))
+            return { in(i), 1 };
+        if (isControlRateIn(i) && nSamples > 1) {
+            float to = in0(i);
+            if (!finite(to))
+                to = last[i];
+            float from = last[i];
+            last[i] = to;
+            if (from == to)
+                return { last + i, 0 };
+            float* r = mRamp + std::size_t(i) * block;
+            float slope = (to - from) / float(nSamples);
+            for (int s = 0; s < nSamples; ++s)
+                r[s] = from + slope * float(s + 1);
+            r[nSamples - 1] = to;
+            return { r, 1 };
+        }
+        float v = in0(i);
+        if (finite(v))
+            last[i] = v;
+        return { last + i, 0 };
+    }
+
+    StepCoeffs coefficientsFor(float p0, float p1, float p2, float p3) {
+        if (!mPhysical) {
+            StepCoeffs c;
+            c.k = p0;
+            c.d = p1;
+            c.k2 = p2;
+            c.dg = p3;
+            return c;
+        }
+        return mTuner->coeffs(double(p0), double(p1), double(p3));
+    }
+
+    // The per-sample coefficients of this block.
+    CoeffSignal coefficients(int nSamples) {
+        Signal p[4];
+        bool audio = false;
+        for (int k = 0; k < 4; ++k) {
+            p[k] = signalOf(L::Param0 + k, nSamples);
+            audio = audio || isAudioRateIn(L::Param0 + k);
+        }
+        auto value = [&](int k, int s) {
+            float v = p[k].data[std::ptrdiff_t(s) * p[k].stride];
+            if (finite(v))
+                mParam[k] = v; // a non-finite value: the last finite one holds
+            return mParam[k];
+        };
+        if (mPhysical) {
+            // inharmonicity: once per block (its eigen data), from the block's last value
+            float b = value(2, nSamples - 1);
+            mTuner->setInharm(double(b));
+        }
+        if (audio) {
+            for (int s = 0; s < nSamples; ++s)
+                mCoeffs[s] = coefficientsFor(value(0, s), value(1, s), value(2, s), value(3, s));
+            mLast = mCoeffs[nSamples - 1];
+        } else {
+            // control rate and scalars: coefficients at the block's end, ramped from the last
+            StepCoeffs to = coefficientsFor(value(0, nSamples - 1), value(1, nSamples - 1), value(2, nSamples - 1),
+                                            value(3, nSamples - 1));
+            const StepCoeffs from = mLast;
+            mLast = to;
+            if (from.k == to.k && from.d == to.d && from.k2 == to.k2 && from.dg == to.dg) {
+                mCoeffs[0] = to;
+                warnIfClamped();
+                return { mCoeffs, 0 };
+            }
+            for (int s = 0; s < nSamples; ++s) {
+                float t = float(s + 1) / float(nSamples);
+                StepCoeffs& c = mCoeffs[s];
+                c.k = from.k + (to.k - from.k) * t;
+                c.d = from.d + (to.d - from.d) * t;
+                c.k2 = from.k2 + (to.k2 - from.k2) * t;
+                c.dg = from.dg + (to.dg - from.dg) * t;
+            }
+            mCoeffs[nSamples - 1] = to;
+        }
+        warnIfClamped();
+        return { mCoeffs, 1 };
+    }
+
+    void warnIfClamped() {
+        if (!mPhysical || !mTuner->clamped() || mWarnedClamp)
+            return;
+        mWarnedClamp = true;
+        Print("%s: freq %g Hz is above the highest stable fundamental of this structure (%g Hz at this "
+              "inharmonicity); it plays that instead. Raise loops, or use fewer masses\n",
+              L::name, double(mParam[0]), mTuner->maxFreq());
+    }
+
+    void next(int nSamples) {
+        if (mDiverged) {
+            silence(nSamples);
+            return;
+        }
+        CoeffSignal c = coefficients(nSamples);
+        for (int e = 0; e < mNumEx; ++e) {
+            Exciter& x = mEx[e];
+            x.position = in0(exInput(e, 0)) == 1.f;
+            x.signal = signalOf(exInput(e, 1), nSamples);
+            for (int k = 0; k < Dim; ++k)
+                x.pos[k] = signalOf(exInput(e, 2 + k), nSamples);
+            x.gate = signalOf(exInput(e, 2 + Dim), nSamples);
+        }
+        for (int p = 0; p < mNumPk; ++p) {
+            Pickup& q = mPk[p];
+            q.velocity = in0(pkInput(p, 0)) == 1.f;
+            for (int k = 0; k < Dim; ++k)
+                q.pos[k] = signalOf(pkInput(p, 1 + k), nSamples);
+            q.out = out(p);
+        }
+        const bool amplitude = mAmp && stateChannels() >= 2;
+        if (amplitude) {
+            // sample by sample, summing every mass's squared displacement
+            float* acc = mAmp + mNumMasses;
+            for (int i = 0; i < mNumMasses; ++i)
+                acc[i] = 0.f;
+            for (int s = 0; s < nSamples; ++s) {
+                CoeffSignal cs { c.data + std::ptrdiff_t(s) * c.stride, 0 };
+                mModel->process(1, mLoops, cs, mEx, mNumEx, mPk, mNumPk);
+                accumulateSquares(acc);
+                // the block's signals move on by one sample (they are set again next block)
+                for (int e = 0; e < mNumEx; ++e) {
+                    advance(mEx[e].signal);
+                    advance(mEx[e].gate);
+                    for (int k = 0; k < Dim; ++k)
+                        advance(mEx[e].pos[k]);
+                }
+                for (int p = 0; p < mNumPk; ++p) {
+                    ++mPk[p].out;
+                    for (int k = 0; k < Dim; ++k)
+                        advance(mPk[p].pos[k]);
+                }
+            }
+        } else {
+            mModel->process(nSamples, mLoops, c, mEx, mNumEx, mPk, mNumPk);
+        }
+        if (!outputsFinite(nSamples) || !mModel->isFinite()) {
+            mDiverged = true;
+            silence(nSamples);
+            Print("%s: the structure diverged (non-finite state); output muted. Lower k, d or k2 (per-step "
+                  "coefficients beyond stability), then send 'reset'\n",
+                  L::name);
+            float flag = 1.f;
+            SendNodeReply(&mParent->mNode, mParentIndex, "/mss_diverged", 1, &flag);
+            return;
+        }
+        if (mAmp)
+            writeState(nSamples, amplitude);
+    }
+
+    static void advance(Signal& s) { s.data += s.stride; }
+
+    void accumulateSquares(float* acc) {
+        if constexpr (Dim == 1) {
+            const float* x = mModel->positions();
+            for (int i = 0; i < mNumMasses; ++i)
+                acc[i] += x[i] * x[i];
+        } else {
+            const int w = mModel->width();
+            for (int j = 0; j < mModel->height(); ++j)
+                for (int i = 0; i < w; ++i) {
+                    float x = mModel->position(i, j);
+                    acc[j * w + i] += x * x;
+                }
+        }
+    }
+
+    SndBuf* stateBuffer() {
+        float f = mStateBuf;
+        if (!(f >= 0.f) || f >= 16777216.f)
+            return nullptr;
+        uint32 bufnum = uint32(f);
+        if (bufnum < mWorld->mNumSndBufs)
+            return mWorld->mSndBufs + bufnum;
+        int local = int(bufnum - mWorld->mNumSndBufs);
+        if (local < mParent->localBufNum)
+            return mParent->mLocalSndBufs + local;
+        return nullptr;
+    }
+
+    int stateChannels() {
+        SndBuf* b = stateBuffer();
+        return b && b->data && b->frames >= mNumMasses ? b->channels : 0;
+    }
+
+    // Channel 0: every mass's position at the block's end; channel 1 (if the buffer has
+    // it): its RMS displacement, smoothed over about kStateTime seconds.
+    void writeState(int nSamples, bool amplitude) {
+        SndBuf* b = stateBuffer();
+        if (!b)
+            return;
+        LOCK_SNDBUF(b);
+        if (!b->data || b->frames < mNumMasses || b->channels < 1)
+            return;
+        const int ch = b->channels;
+        float* data = b->data;
+        float a = 1.f - std::exp(-float(nSamples) / (kStateTime * float(sampleRate())));
+        for (int m = 0; m < mNumMasses; ++m) {
+            float x;
+            if constexpr (Dim == 1)
+                x = mModel->position(m);
+            else
+                x = mModel->position(m % mModel->width(), m / mModel->width());
+            data[std::size_t(m) * ch] = x;
+            if (amplitude) {
+                float ms = mAmp[mNumMasses + m] / float(nSamples);
+                mAmp[m] += (ms - mAmp[m]) * a;
+                data[std::size_t(m) * ch + 1] = std::sqrt(mAmp[m]);
+            }
+        }
+    }
+
+    bool outputsFinite(int nSamples) {
+        float sum = 0.f;
+        for (int p = 0; p < mNumPk; ++p) {
+            const float* o = out(p);
+            for (int s = 0; s < nSamples; ++s)
+                sum += o[s] - o[s];
+        }
+        return sum == 0.f;
+    }
+
+    void silence(int nSamples) {
+        for (int o = 0; o < int(numOutputs()); ++o) {
+            float* p = out(o);
+            for (int s = 0; s < nSamples; ++s)
+                p[s] = 0.f;
+        }
+    }
+
+    void* mMemory;
+    Model* mModel;
+    Tuner* mTuner;
+    StepCoeffs* mCoeffs;
+    StepCoeffs mLast;
+    float* mRamp; // numInputs ramps of bufferSize, then the last value of every input
+    Exciter* mEx;
+    Pickup* mPk;
+    float* mAmp; // smoothed mean squares, then this block's sums (stateBuf only)
+    float mParam[4];
+    float mStateBuf;
+    int mNumMasses;
+    int mNumEx, mNumPk;
+    int mLoops;
+    bool mPhysical;
+    bool mDiverged;
+    bool mWarnedClamp;
+};
+
+template <int Dim> void resetCommand(Unit* unit, sc_msg_iter*) { static_cast<RegularUnit<Dim>*>(unit)->reset(); }
+
+template <int Dim> void registerRegular() {
+    registerUnit<RegularUnit<Dim>>(ft, Layout<Dim>::name, true);
+    DefineUnitCmd(Layout<Dim>::name, "reset", &resetCommand<Dim>);
+}
+
+} // namespace regular
+} // namespace mss
+
+PluginLoad(MSSStringUGens) {
+    ft = inTable;
+    mss::regular::registerRegular<1>();
+    mss::regular::registerRegular<2>();
+}

@@ -1,0 +1,325 @@
+// MSS engine: the row kernel of the regular structures (strings, membranes).
+//
+// A string is one row of masses; a membrane is H rows, each also linked to the rows
+// above and below. One call of the row kernel computes one pmpd~ step of a whole row,
+// in place, float32, from contiguous arrays, and is bit-identical to the equivalent
+// MSS1D model (mss_string.hpp, mss_membrane.hpp define its link order): per mass i it
+// forms, in pmpd~'s order of accumulation,
+//   f  = F[i-1] - F[i]                       links along the row, F[j] = K(x[j]-x[j+1]) + D(v[j]-v[j+1])
+//   f  = (f + Fy_above) - Fy_below           membranes: links to the rows above and below
+//   f  = (f + G[i-2]) - G[i]                 second neighbours, G[j] = K2(x[j]-x[j+2])
+//   f  = (f + Gy_above2) - Gy_below2         membranes: second neighbours across rows
+//   f  = f - Dg v[i]                         ground damping (a link K = 0, D = Dg to a fixed mass)
+//   v += f;  x += v                          (M = 1)
+// Each link force is computed once: F[i-1] comes from the previous lane by a vector
+// shift (GCC vector extensions, no gather or scatter), the forces to the row below are
+// kept in a row buffer for the next row. A term whose coefficient is 0 is left out (a
+// template variant; it would add an exact 0).
+//
+// The kernel is compiled for SSE2 (4 lanes, the x86-64 floor), AVX2 (8) and AVX-512F
+// (16) and chosen at run time (regular::bestIsa). All variants do the same float
+// operations in the same order (no FMA: -ffp-contract=off), so they are bit-identical
+// to each other and to the MSS1D model; tests/engine/test_string.cpp checks both.
+#pragma once
+
+#include "mss_regular.hpp"
+
+#include <cstring>
+#include <utility>
+
+// The vector helpers pass GCC vector types by value; they are always inlined into the
+// target-specific kernels, so no call ever uses the ABI -Wpsabi warns about. GCC emits
+// that note at the end of the translation unit, so it is silenced for the rest of it.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace mss {
+namespace regular {
+namespace detail {
+
+// One row step. x, v: the row (in place); x[w], x[w+1], v[w] are ghost cells holding
+// the right border for the vector body (exact for fixed and looped ends, and for open
+// ends without K2; otherwise vecEnd stops the vector body early and the scalar tail
+// uses fr/gr2/gr1). Left border: the carries fl = F[-1], gl2 = G[-2], gl1 = G[-1].
+struct RowArgs {
+    int w = 0;
+    float* x = nullptr;
+    float* v = nullptr;
+    // membranes: the old state of the row below and of the row two below, the forces of
+    // the links to the row above (in; replaced by those to the row below) and the
+    // second-neighbour forces from two rows above (in; replaced by those to two below)
+    const float* xb1 = nullptr;
+    const float* vb1 = nullptr;
+    const float* xb2 = nullptr;
+    float* fy = nullptr;
+    float* gy = nullptr;
+    float fl = 0.f, gl2 = 0.f, gl1 = 0.f; // left border forces
+    float fr = 0.f, gr2 = 0.f, gr1 = 0.f; // right border forces (scalar tail)
+    int prologue = 0;  // masses done first in scalar code with the loop seam's order (0 or 2)
+    int vecEnd = 0;    // the vector body stops at or before this index
+    float k = 0.f, d = 0.f, k2 = 0.f, dg = 0.f;
+};
+
+template <int W> struct Vec;
+template <> struct Vec<4> {
+    typedef float f __attribute__((vector_size(16)));
+    typedef int i __attribute__((vector_size(16)));
+};
+template <> struct Vec<8> {
+    typedef float f __attribute__((vector_size(32)));
+    typedef int i __attribute__((vector_size(32)));
+};
+template <> struct Vec<16> {
+    typedef float f __attribute__((vector_size(64)));
+    typedef int i __attribute__((vector_size(64)));
+};
+
+template <int W> MSS_ALWAYS_INLINE typename Vec<W>::f vload(const float* p) {
+    typename Vec<W>::f r;
+    std::memcpy(&r, p, sizeof r);
+    return r;
+}
+template <int W> MSS_ALWAYS_INLINE void vstore(float* p, typename Vec<W>::f v) { std::memcpy(p, &v, sizeof v); }
+template <int W> MSS_ALWAYS_INLINE typename Vec<W>::f vsplat(float s) {
+    typename Vec<W>::f r = {};
+    return r + s;
+}
+
+// [prev[W-S], ..., prev[W-1], cur[0], ..., cur[W-S-1]]: the vector of lane i - S.
+template <int W, int S> MSS_ALWAYS_INLINE typename Vec<W>::f shiftIn(typename Vec<W>::f prev, typename Vec<W>::f cur) {
+    typedef typename Vec<W>::i I;
+    if constexpr (W == 4) {
+        if constexpr (S == 1)
+            return __builtin_shuffle(prev, cur, I { 3, 4, 5, 6 });
+        else
+            return __builtin_shuffle(prev, cur, I { 2, 3, 4, 5 });
+    } else if constexpr (W == 8) {
+        if constexpr (S == 1)
+            return __builtin_shuffle(prev, cur, I { 7, 8, 9, 10, 11, 12, 13, 14 });
+        else
+            return __builtin_shuffle(prev, cur, I { 6, 7, 8, 9, 10, 11, 12, 13 });
+    } else {
+        if constexpr (S == 1)
+            return __builtin_shuffle(prev, cur, I { 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30 });
+        else
+            return __builtin_shuffle(prev, cur, I { 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29 });
+    }
+}
+
+// Rev (membranes with looped columns): bit 0, the first row (its link to the row above
+// is the wrap link, created last in the model, so it is added last); bit 1, the first
+// two rows' second-neighbour links across rows (likewise).
+template <int W, bool HasY, bool HasD, bool HasDg, bool HasK2, int Rev>
+MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
+    typedef typename Vec<W>::f V;
+    float* __restrict x = a.x;
+    float* __restrict v = a.v;
+    const float* __restrict xb1 = a.xb1;
+    const float* __restrict vb1 = a.vb1;
+    const float* __restrict xb2 = a.xb2;
+    float* __restrict fy = a.fy;
+    float* __restrict gy = a.gy;
+    const int w = a.w;
+    const float k = a.k, d = a.d, k2 = a.k2, dg = a.dg;
+    float fp = a.fl, g2 = a.gl2, g1 = a.gl1; // F[i-1], G[i-2], G[i-1]
+
+    auto scalarMass = [&](int i, bool revGx) {
+        const float xc = x[i], vc = v[i];
+        float F;
+        if (i == w - 1) {
+            F = a.fr;
+        } else {
+            F = k * (xc - x[i + 1]);
+            if (HasD)
+                F = F + d * (vc - v[i + 1]);
+        }
+        float f = fp - F;
+        if constexpr (HasY) {
+            float fb = k * (xc - xb1[i]);
+            if (HasD)
+                fb = fb + d * (vc - vb1[i]);
+            if (Rev & 1)
+                f = (f - fb) + fy[i];
+            else
+                f = (f + fy[i]) - fb;
+            fy[i] = fb;
+        }
+        float G = 0.f;
+        if constexpr (HasK2) {
+            G = i == w - 2 ? a.gr2 : (i == w - 1 ? a.gr1 : k2 * (xc - x[i + 2]));
+            if (revGx)
+                f = (f - G) + g2;
+            else
+                f = (f + g2) - G;
+            if constexpr (HasY) {
+                float gb = k2 * (xc - xb2[i]);
+                if (Rev & 2)
+                    f = (f - gb) + gy[i];
+                else
+                    f = (f + gy[i]) - gb;
+                gy[i] = gb;
+            }
+        }
+        if (HasDg)
+            f = f - dg * vc;
+        const float vv = vc + f;
+        v[i] = vv;
+        x[i] = xc + vv;
+        fp = F;
+        g2 = g1;
+        g1 = G;
+    };
+
+    int i = 0;
+    for (; i < a.prologue && i < w; ++i)
+        scalarMass(i, true);
+
+    if (i + W <= a.vecEnd) {
+        const V K = vsplat<W>(k), D = vsplat<W>(d), K2 = vsplat<W>(k2), DG = vsplat<W>(dg);
+        V cf = {}, cg = {};
+        cf[W - 1] = fp;
+        cg[W - 2] = g2;
+        cg[W - 1] = g1;
+        for (; i + W <= a.vecEnd; i += W) {
+            const V xc = vload<W>(x + i);
+            const V vc = vload<W>(v + i);
+            V F = K * (xc - vload<W>(x + i + 1));
+            if (HasD)
+                F = F + D * (vc - vload<W>(v + i + 1));
+            V f = shiftIn<W, 1>(cf, F) - F;
+            cf = F;
+            if constexpr (HasY) {
+                V fb = K * (xc - vload<W>(xb1 + i));
+                if (HasD)
+                    fb = fb + D * (vc - vload<W>(vb1 + i));
+                if (Rev & 1)
+                    f = (f - fb) + vload<W>(fy + i);
+                else
+                    f = (f + vload<W>(fy + i)) - fb;
+                vstore<W>(fy + i, fb);
+            }
+            if constexpr (HasK2) {
+                V G = K2 * (xc - vload<W>(x + i + 2));
+                f = (f + shiftIn<W, 2>(cg, G)) - G;
+                cg = G;
+                if constexpr (HasY) {
+                    V gb = K2 * (xc - vload<W>(xb2 + i));
+                    if (Rev & 2)
+                        f = (f - gb) + vload<W>(gy + i);
+                    else
+                        f = (f + vload<W>(gy + i)) - gb;
+                    vstore<W>(gy + i, gb);
+                }
+            }
+            if (HasDg)
+                f = f - DG * vc;
+            const V vv = vc + f;
+            vstore<W>(v + i, vv);
+            vstore<W>(x + i, xc + vv);
+        }
+        fp = cf[W - 1];
+        g2 = cg[W - 2];
+        g1 = cg[W - 1];
+    }
+    for (; i < w; ++i)
+        scalarMass(i, false);
+}
+
+using RowFn = void (*)(const RowArgs&);
+
+constexpr int kStringVariants = 8;    // D, Dg, K2
+constexpr int kMembraneVariants = 32; // D, Dg, K2, Rev 0..3
+
+#define MSS_ROW_ISA(SUFFIX, ATTR, WIDTH)                                                                             \
+    template <bool HasY, bool HasD, bool HasDg, bool HasK2, int Rev> ATTR void rowStep_##SUFFIX(const RowArgs& a) { \
+        rowStep<WIDTH, HasY, HasD, HasDg, HasK2, Rev>(a);                                                          \
+    }                                                                                                              \
+    template <bool HasY, std::size_t... I> inline void rowTable_##SUFFIX(RowFn* t, std::index_sequence<I...>) {    \
+        ((t[I] = &rowStep_##SUFFIX<HasY, bool(I & 1), bool(I & 2), bool(I & 4), int(I >> 3)>), ...);             \
+    }
+
+MSS_ROW_ISA(sse2, inline, 4)
+#if MSS_X86_DISPATCH
+MSS_ROW_ISA(avx2, inline __attribute__((target("avx2"))), 8)
+MSS_ROW_ISA(avx512, inline __attribute__((target("avx512f"))), 16)
+#endif
+#undef MSS_ROW_ISA
+
+inline int variantIndex(const StepCoeffs& c, int rev = 0) {
+    return (c.d != 0.f ? 1 : 0) + (c.dg != 0.f ? 2 : 0) + (c.k2 != 0.f ? 4 : 0) + 8 * rev;
+}
+
+// A link force exactly as pmpd~ (and mss::Network<1>) computes it.
+MSS_ALWAYS_INLINE float linkForce(float k, float d, float xa, float xb, float va, float vb) {
+    float F = k * (xa - xb);
+    return F + d * (va - vb);
+}
+
+// The forces of the chain link (i, i+1) (i in [-1, n-1]) and of the second-neighbour
+// link (i, i+2) (i in [-2, n-1]) along an axis, with the border rules of
+// mss_regular.hpp; x(j), v(j) give the old state of mass j of the axis.
+template <typename X, typename Vf>
+float chainLink(const Axis& a, int i, X x, Vf v, float k, float d) {
+    const int n = a.n;
+    if (i < 0 || i >= n - 1) {
+        Border b = i < 0 ? a.lo : a.hi;
+        if (b == Border::Open)
+            return 0.f;
+        if (b == Border::Looped)
+            return linkForce(k, d, x(n - 1), x(0), v(n - 1), v(0));
+        return i < 0 ? linkForce(k, d, 0.f, x(0), 0.f, v(0)) : linkForce(k, d, x(n - 1), 0.f, v(n - 1), 0.f);
+    }
+    return linkForce(k, d, x(i), x(i + 1), v(i), v(i + 1));
+}
+
+template <typename X> float secondLink(const Axis& a, int i, X x, float k2) {
+    const int n = a.n;
+    if (i >= 0 && i + 2 < n)
+        return k2 * (x(i) - x(i + 2));
+    const bool left = i < 0;
+    const Border b = left ? a.lo : a.hi;
+    if (b == Border::Open)
+        return 0.f;
+    const bool outer = left ? i == -2 : i == n - 1; // the link from / to the mirror image
+    if (b == Border::Looped)
+        return outer ? k2 * (left ? x(n - 2) - x(0) : x(n - 1) - x(1))
+                     : k2 * (left ? x(n - 1) - x(1) : x(n - 2) - x(0));
+    if (outer)
+        return left ? (2.f * k2) * (0.f - x(0)) : (2.f * k2) * (x(n - 1) - 0.f);
+    return left ? k2 * (0.f - x(1)) : k2 * (x(n - 2) - 0.f);
+}
+
+} // namespace detail
+
+struct RowKernels {
+    detail::RowFn string[detail::kStringVariants];
+    detail::RowFn membrane[detail::kMembraneVariants];
+    Isa isa;
+};
+
+// The kernels for an instruction set (SSE2 where it is not supported).
+inline RowKernels rowKernels(Isa isa) {
+    RowKernels t;
+    if (!isaSupported(isa))
+        isa = Isa::Sse2;
+    t.isa = isa;
+    using std::make_index_sequence;
+#if MSS_X86_DISPATCH
+    if (isa == Isa::Avx512) {
+        detail::rowTable_avx512<false>(t.string, make_index_sequence<detail::kStringVariants> {});
+        detail::rowTable_avx512<true>(t.membrane, make_index_sequence<detail::kMembraneVariants> {});
+        return t;
+    }
+    if (isa == Isa::Avx2) {
+        detail::rowTable_avx2<false>(t.string, make_index_sequence<detail::kStringVariants> {});
+        detail::rowTable_avx2<true>(t.membrane, make_index_sequence<detail::kMembraneVariants> {});
+        return t;
+    }
+#endif
+    detail::rowTable_sse2<false>(t.string, make_index_sequence<detail::kStringVariants> {});
+    detail::rowTable_sse2<true>(t.membrane, make_index_sequence<detail::kMembraneVariants> {});
+    return t;
+}
+
+} // namespace regular
+} // namespace mss
+
