@@ -36,10 +36,45 @@ MSSMembrane : MultiOutUGen {
 		^this.checkValidInputs
 	}
 
+	// Renders offline (NRT) the synth func makes and returns the state it left in a
+	// stateBuf after `duration` seconds: func receives the buffer number (give it to
+	// MSSMembrane.ar's stateBuf) and returns the signal (ignored); action receives the
+	// positions and the smoothed RMS amplitudes of the width * height masses, row by row
+	// (nil, nil if the render failed), on the AppClock. Works without a booted server.
+	*renderState { |width, height, duration = 2, func, action, sampleRate = 48000|
+		var def, score, tmp = PathName.tmp +/+ "mss-state-%".format(1000000.rand), options;
+		var statePath = tmp ++ "-state.wav", osc = tmp ++ ".osc", out = tmp ++ "-out.wav";
+		def = SynthDef(\mssMembraneState, { Out.ar(0, func.value(0).asArray.sum) });
+		score = Score([
+			[0.0, [\b_alloc, 0, width * height, 2]],
+			[0.0, [\d_recv, def.asBytes]],
+			[0.0, [\s_new, \mssMembraneState, 1000, 0, 0]],
+			[duration, [\b_write, 0, statePath, "wav", "float"]],
+			[duration + 0.01, [\n_free, 1000]]
+		]);
+		options = ServerOptions.new.numOutputBusChannels_(1).numInputBusChannels_(0).sampleRate_(sampleRate)
+			.memSize_(MSSRender.memSize).loadDefs_(false).verbosity_(-1);
+		options.ugenPluginsPath = MSSRender.pluginPaths ?? { MSSRender.defaultPluginPaths };
+		score.recordNRT(osc, out, nil, sampleRate, "WAV", "float", options, duration: duration + 0.02,
+			action: {
+				var file = SoundFile.openRead(statePath), data;
+				if(file.isNil) { { action.value(nil, nil) }.defer } {
+					data = FloatArray.newClear(file.numFrames * file.numChannels);
+					file.readData(data);
+					file.close;
+					[statePath, osc, out].do { |p| if(File.exists(p)) { File.delete(p) } };
+					data = data.unlace(2);
+					// on the AppClock, where Qt (writePNG, views) may be used
+					{ action.value(data[0], data[1]) }.defer
+				}
+			});
+	}
+
 	// Writes a picture of one value per mass (row by row, width * height values, e.g. the
 	// amplitude channel of a stateBuf) as a PNG: each mass a square of `scale` pixels,
 	// its colour from black through blue and orange to white with the value relative to
-	// the largest (to the power gamma). Works headless (offscreen Qt). Returns the path.
+	// the largest (to the power gamma). Works headless (offscreen Qt); call it on the
+	// AppClock (Qt's thread: in a { }.defer, or a renderState action). Returns the path.
 	*writePNG { |values, width, height, path, scale = 8, gamma = 0.5|
 		var image, top, size;
 		values = values.asArray;

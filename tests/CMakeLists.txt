@@ -87,3 +87,11 @@ target_include_directories(mss_rt_allocations SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
 target_compile_definitions(mss_rt_allocations PRIVATE MSS_PLUGIN_PATH="$<TARGET_FILE:MSS>")
 add_dependencies(mss_rt_allocations MSS)
 add_test(NAME rtsafety COMMAND mss_rt_allocations)
+
+# RT safety of MSSString / MSSMembrane: the same kind of fake server (rtsafety/test_rt_string.cpp).
+add_executable(mss_rt_string rtsafety/test_rt_string.cpp)
+target_link_libraries(mss_rt_string PRIVATE GTest::gtest_main ${CMAKE_DL_LIBS})
+target_include_directories(mss_rt_string SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
+target_compile_definitions(mss_rt_string PRIVATE MSS_STRING_PLUGIN_PATH="$<TARGET_FILE:MSSString>")
+add_dependencies(mss_rt_string MSSString)
+add_test(NAME rtsafety.string COMMAND mss_rt_string)

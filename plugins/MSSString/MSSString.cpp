@@ -30,9 +30,16 @@
 #include "mss_string.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <new>
 
 static InterfaceTable* ft;
+
+// The kernels' instruction set, chosen once when the plugin loads: the widest of SSE2 and
+// AVX2 this CPU has, or MSS_ISA=sse2|avx2|avx512 from the server's environment (AVX-512
+// is faster here but can lower the clock of the whole core on some CPUs). Read-only after.
+static mss::regular::Isa gIsa = mss::regular::Isa::Sse2;
 
 namespace mss {
 namespace regular {
@@ -85,8 +92,9 @@ public:
         if (!mModel)
             return;
         mModel->clear();
-        for (int i = 0; i < mNumMasses; ++i)
-            mAmp[i] = 0.f;
+        if (mAmp)
+            for (int i = 0; i < mNumMasses; ++i)
+                mAmp[i] = 0.f;
         mDiverged = false;
     }
 
@@ -201,9 +209,9 @@ private:
         mModel = new (modelSpace) Model();
         bool ok;
         if constexpr (Dim == 1)
-            ok = mModel->init(modelMem, modelBytes, size[0], borders[0], borders[1]);
+            ok = mModel->init(modelMem, modelBytes, size[0], borders[0], borders[1], gIsa);
         else
-            ok = mModel->init(modelMem, modelBytes, size[0], size[1], borders);
+            ok = mModel->init(modelMem, modelBytes, size[0], size[1], borders, gIsa);
         if (!ok)
             return fail("internal error: model layout");
         if (mPhysical) {
@@ -224,6 +232,8 @@ private:
             last[i] = finiteOr(in0(i), 0.f);
         for (int k = 0; k < 4; ++k)
             mParam[k] = last[L::Param0 + k];
+        if (mPhysical)
+            mTuner->setInharm(double(mParam[2]));
         mLast = coefficientsFor(mParam[0], mParam[1], mParam[2], mParam[3]);
         return true;
     }
@@ -501,6 +511,19 @@ template <int Dim> void registerRegular() {
 
 PluginLoad(MSSStringUGens) {
     ft = inTable;
+    using mss::regular::Isa;
+    gIsa = mss::regular::bestIsa();
+    if (const char* want = getenv("MSS_ISA")) {
+        Isa isa = gIsa;
+        if (!strcmp(want, "sse2"))
+            isa = Isa::Sse2;
+        else if (!strcmp(want, "avx2"))
+            isa = Isa::Avx2;
+        else if (!strcmp(want, "avx512"))
+            isa = Isa::Avx512;
+        if (mss::regular::isaSupported(isa))
+            gIsa = isa;
+    }
     mss::regular::registerRegular<1>();
     mss::regular::registerRegular<2>();
 }

@@ -170,16 +170,19 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
     };
 
     int i = 0;
-    for (; i < a.prologue && i < w; ++i)
+    const int prologue = a.prologue;
+    const int vecEnd = a.vecEnd; // locals: the stores below could alias `a`
+    for (; i < prologue && i < w; ++i)
         scalarMass(i, true);
 
-    if (i + W <= a.vecEnd) {
+    if (i + W <= vecEnd) {
         const V K = vsplat<W>(k), D = vsplat<W>(d), K2 = vsplat<W>(k2), DG = vsplat<W>(dg);
         V cf = {}, cg = {};
         cf[W - 1] = fp;
         cg[W - 2] = g2;
         cg[W - 1] = g1;
-        for (; i + W <= a.vecEnd; i += W) {
+#pragma GCC unroll 2
+        for (; i + W <= vecEnd; i += W) {
             const V xc = vload<W>(x + i);
             const V vc = vload<W>(v + i);
             V F = K * (xc - vload<W>(x + i + 1));
@@ -258,7 +261,7 @@ MSS_ALWAYS_INLINE float linkForce(float k, float d, float xa, float xb, float va
 // link (i, i+2) (i in [-2, n-1]) along an axis, with the border rules of
 // mss_regular.hpp; x(j), v(j) give the old state of mass j of the axis.
 template <typename X, typename Vf>
-float chainLink(const Axis& a, int i, X x, Vf v, float k, float d) {
+MSS_ALWAYS_INLINE float chainLink(const Axis& a, int i, X x, Vf v, float k, float d) {
     const int n = a.n;
     if (i < 0 || i >= n - 1) {
         Border b = i < 0 ? a.lo : a.hi;
@@ -271,7 +274,7 @@ float chainLink(const Axis& a, int i, X x, Vf v, float k, float d) {
     return linkForce(k, d, x(i), x(i + 1), v(i), v(i + 1));
 }
 
-template <typename X> float secondLink(const Axis& a, int i, X x, float k2) {
+template <typename X> MSS_ALWAYS_INLINE float secondLink(const Axis& a, int i, X x, float k2) {
     const int n = a.n;
     if (i >= 0 && i + 2 < n)
         return k2 * (x(i) - x(i + 2));

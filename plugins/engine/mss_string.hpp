@@ -90,28 +90,41 @@ public:
                  int numPk) {
         if (numEx > kMaxExciters)
             numEx = kMaxExciters;
+        if (numPk > kMaxPickups)
+            numPk = kMaxPickups;
         ExciteNow now[kMaxExciters];
+        // points that do not move in this block are located once
+        Point exAt[kMaxExciters] = {}, pkAt[kMaxPickups] = {};
+        for (int e = 0; e < numEx; ++e)
+            if (ex[e].pos[0].stride == 0)
+                exAt[e] = mAxis.locate(ex[e].pos[0].data[0]);
+        for (int p = 0; p < numPk; ++p)
+            if (pk[p].pos[0].stride == 0)
+                pkAt[p] = mAxis.locate(pk[p].pos[0].data[0]);
         for (int s = 0; s < nSamples; ++s) {
             const StepCoeffs& c = coeffs.data[std::ptrdiff_t(s) * coeffs.stride];
             for (int e = 0; e < numEx; ++e)
-                now[e] = sample(ex[e], s);
+                now[e] = sample(ex[e], s, ex[e].pos[0].stride == 0 ? exAt[e] : mAxis.locate(ex[e].pos[0].data[std::ptrdiff_t(s) * ex[e].pos[0].stride]));
             for (int l = 0; l < loops; ++l)
                 subStep(c, now, numEx);
-            for (int p = 0; p < numPk; ++p)
-                pk[p].out[s] = readAt(pk[p].pos[0].data[std::ptrdiff_t(s) * pk[p].pos[0].stride], pk[p].velocity);
+            for (int p = 0; p < numPk; ++p) {
+                const Pickup& q = pk[p];
+                q.out[s] = readPoint(q.pos[0].stride == 0 ? pkAt[p] : mAxis.locate(q.pos[0].data[std::ptrdiff_t(s) * q.pos[0].stride]), q.velocity);
+            }
         }
     }
 
     // The interpolated position (or velocity) at p (0..1); fixed border masses read 0.
-    float readAt(float p, bool velocity) const {
-        Point pt = mAxis.locate(p);
+    float readAt(float p, bool velocity) const { return readPoint(mAxis.locate(p), velocity); }
+
+private:
+    float readPoint(const Point& pt, bool velocity) const {
         const float* q = velocity ? mV : mX;
         float a = inside(pt.i0) ? q[pt.i0] : 0.f;
         float b = inside(pt.i1) ? q[pt.i1] : 0.f;
         return a * (1.f - pt.w) + b * pt.w;
     }
 
-private:
     struct ExciteNow {
         bool position;
         float u;
@@ -121,14 +134,13 @@ private:
 
     bool inside(int i) const { return i >= 0 && i < mAxis.n; }
 
-    ExciteNow sample(const Exciter& e, int s) const {
+    ExciteNow sample(const Exciter& e, int s, const Point& pt) const {
         ExciteNow now;
         now.position = e.position;
         now.u = finiteOr(e.signal.data[std::ptrdiff_t(s) * e.signal.stride], 0.f);
         float g = finiteOr(e.gate.data[std::ptrdiff_t(s) * e.gate.stride], 0.f);
         if (e.position)
             g = g < 0.f ? 0.f : (g > 1.f ? 1.f : g);
-        Point pt = mAxis.locate(e.pos[0].data[std::ptrdiff_t(s) * e.pos[0].stride]);
         now.i[0] = inside(pt.i0) ? pt.i0 : 0;
         now.i[1] = inside(pt.i1) ? pt.i1 : 0;
         now.w[0] = inside(pt.i0) ? (1.f - pt.w) * g : 0.f;
@@ -161,6 +173,16 @@ private:
     float referenceForce(int i, float e, const StepCoeffs& c) const {
         const float* px = mX;
         const float* pv = mV;
+        const int n = mAxis.n;
+        if (i >= 2 && i + 2 < n) { // away from the borders and the loop's seam: the neighbours themselves
+            float f = (e + detail::linkForce(c.k, c.d, px[i - 1], px[i], pv[i - 1], pv[i]))
+                - detail::linkForce(c.k, c.d, px[i], px[i + 1], pv[i], pv[i + 1]);
+            if (c.k2 != 0.f)
+                f = (f + c.k2 * (px[i - 2] - px[i])) - c.k2 * (px[i] - px[i + 2]);
+            if (c.dg != 0.f)
+                f = f - c.dg * pv[i];
+            return f;
+        }
         auto X = [px](int j) { return px[j]; };
         auto Vv = [pv](int j) { return pv[j]; };
         const bool loop = mAxis.looped();
@@ -191,7 +213,8 @@ private:
             if (now[e].position)
                 continue;
             for (int j = 0; j < 2; ++j) {
-                if (now[e].w[j] == 0.f)
+                // a zero force changes nothing: the kernel's order is then the model's
+                if (now[e].w[j] == 0.f || now[e].u == 0.f)
                     continue;
                 int i = now[e].i[j];
                 int s = 0;

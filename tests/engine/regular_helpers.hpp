@@ -154,32 +154,35 @@ inline double maxDiff(const std::vector<float>& a, const std::vector<float>& b) 
     return m;
 }
 
-// |DFT| of a Hann-windowed span at frequency f (Hz).
+// |DFT| of a Hann-windowed span at frequency f (Hz). Two rotating phasors (the
+// frequency's and the window's), so no trigonometry per sample.
 inline double dftMag(const std::vector<float>& s, std::size_t from, std::size_t len, double rate, double f) {
     const double pi = 3.14159265358979323846;
-    double re = 0.0, im = 0.0;
-    double w = 2.0 * pi * f / rate;
-    // rotate a phasor (double precision is plenty for 1e6 steps)
-    double cr = std::cos(w), ci = std::sin(w), pr = 1.0, pim = 0.0;
+    const double w = 2.0 * pi * f / rate, ww = 2.0 * pi / double(len - 1);
+    const double cr = std::cos(w), ci = std::sin(w), wr = std::cos(ww), wi = std::sin(ww);
+    double re = 0.0, im = 0.0, pr = 1.0, pim = 0.0, qr = 1.0, qi = 0.0;
     for (std::size_t n = 0; n < len; ++n) {
-        double win = 0.5 - 0.5 * std::cos(2.0 * pi * double(n) / double(len - 1));
-        double x = double(s[from + n]) * win;
+        double x = double(s[from + n]) * (0.5 - 0.5 * qr);
         re += x * pr;
         im -= x * pim;
         double nr = pr * cr - pim * ci;
         pim = pr * ci + pim * cr;
         pr = nr;
+        double mr = qr * wr - qi * wi;
+        qi = qr * wi + qi * wr;
+        qr = mr;
     }
     return std::sqrt(re * re + im * im);
 }
 
 // The frequency of the strongest spectral peak within [lo, hi] Hz: a scan, then a
-// golden-section search of the windowed DFT magnitude (accurate to ~1e-4 Hz).
+// golden-section search of the windowed DFT magnitude, to 1e-3 Hz (a cent at 110 Hz is
+// 0.06 Hz).
 inline double peakFrequency(const std::vector<float>& s, double rate, double lo, double hi, std::size_t from = 0,
                             std::size_t len = 0) {
     if (len == 0)
         len = s.size() - from;
-    const int steps = 64;
+    const int steps = 24;
     double best = lo, bestMag = -1.0;
     for (int k = 0; k <= steps; ++k) {
         double f = lo + (hi - lo) * k / steps;
@@ -194,7 +197,7 @@ inline double peakFrequency(const std::vector<float>& s, double rate, double lo,
     const double g = 0.5 * (std::sqrt(5.0) - 1.0);
     double c = b - g * (b - a), d = a + g * (b - a);
     double mc = dftMag(s, from, len, rate, c), md = dftMag(s, from, len, rate, d);
-    while (b - a > 1e-5) {
+    while (b - a > 1e-3) {
         if (mc > md) {
             b = d;
             d = c;

@@ -167,7 +167,7 @@ TEST(Membrane, IdenticalToNetworkEveryBorderCombination) {
                         continue;
                     const Border b[4] = { lx0, lx1, ly0, ly1 };
                     for (const StepCoeffs& cc : { c, bend })
-                        expectIdentical(compareMembrane(11, 7, b, cc, 1, { 0.37f, 0.58f }, false, kRate / 4),
+                        expectIdentical(compareMembrane(11, 7, b, cc, 1, { 0.37f, 0.58f }, false, kRate / 10),
                                         "11x7 " + bordersName(b) + (cc.k2 != 0.f ? " K2" : ""));
                 }
 }

@@ -203,6 +203,32 @@ TestMSSString : UnitTest {
 		this.assert(y.every { |v| v.isNaN.not } and: { y.abs.maxItem < 100 }, "finite (peak %)".format(y.abs.maxItem));
 	}
 
+	// ---- state buffer, amplitude map, picture ----
+
+	test_amplitude_map_shows_the_driven_mode {
+		// 15 x 11, fixed edges, driven at the frequency of mode (2, 1): its shape
+		// |sin(2 pi (i+1)/16) sin(pi (j+1)/12)| with a nodal line through column 7
+		var w = 15, h = 11, k = 0.2, dg = 0.0004, cond = Condition.new, amp, pos, shape, corr, png;
+		var mu = k * ((4 * sin(2 * pi / 32).squared) + (4 * sin(pi / 24).squared));
+		var freq = acos(1 - (mu / 2)) * 48000 / 2pi;
+		MSSMembrane.renderState(w, h, 1.5, { |buf|
+			MSSMembrane.ar(w, h, excite: SinOsc.ar(freq) * 0.001, excitePos: [0.3, 0.4], k: k, dg: dg, stateBuf: buf)
+		}, { |p, a| pos = p; amp = a; cond.unhang });
+		cond.hang;
+		this.assert(amp.notNil, "the state was rendered");
+		shape = (0 .. (w * h) - 1).collect { |m| (sin(2pi * ((m % w) + 1) / 16) * sin(pi * ((m div: w) + 1) / 12)).abs };
+		corr = (amp.asArray * shape).sum / ((amp.asArray.squared.sum * shape.squared.sum).sqrt);
+		this.assert(corr > 0.99, "the amplitude map has the mode's shape (correlation %)".format(corr));
+		this.assert((h.collect { |j| amp[(j * w) + 7] }.maxItem / amp.maxItem) < 0.02,
+			"column 7 is a nodal line (% of the peak)".format(h.collect { |j| amp[(j * w) + 7] }.maxItem / amp.maxItem));
+		this.assert(pos.abs.maxItem > 0, "channel 0 holds the positions");
+		png = PathName.tmp +/+ "mss-test-chladni-%.png".format(1000000.rand);
+		MSSMembrane.writePNG(amp, w, h, png, 4);
+		this.assert(File.exists(png) and: { File.fileSize(png) > 100 }, "the picture was written");
+		this.assertEquals(File.readAllString(png).copyRange(1, 3), "PNG", "as a PNG");
+		File.delete(png);
+	}
+
 	// ---- bad input ----
 
 	test_bad_input_is_silent_and_spares_others {
