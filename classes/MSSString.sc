@@ -69,8 +69,9 @@ MSSString : MultiOutUGen {
 
 	*prStateBuf { |buf|
 		if(buf.isKindOf(Buffer)) { ^buf.bufnum };
-		if(buf.isNumber.not) {
-			Error("%: stateBuf must be a Buffer or a buffer number (init-time), not %".format(this.name, buf)).throw
+		// a number, or a scalar-rate UGen such as LocalBuf
+		if(buf.isNumber.not and: { buf.isKindOf(UGen).not or: { buf.rate != \scalar } }) {
+			Error("%: stateBuf must be a Buffer, a buffer number or a LocalBuf (init-time), not %".format(this.name, buf)).throw
 		};
 		^buf
 	}
