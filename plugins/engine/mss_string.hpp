@@ -94,13 +94,11 @@ public:
             numPk = kMaxPickups;
         ExciteNow now[kMaxExciters];
         // points that do not move in this block are located once
-        Point exAt[kMaxExciters] = {}, pkAt[kMaxPickups] = {};
+        Point exAt[kMaxExciters], pkAt[kMaxPickups];
         for (int e = 0; e < numEx; ++e)
-            if (ex[e].pos[0].stride == 0)
-                exAt[e] = mAxis.locate(ex[e].pos[0].data[0]);
+            exAt[e] = ex[e].pos[0].stride == 0 ? mAxis.locate(ex[e].pos[0].data[0]) : Point { 0, 0, 0.f };
         for (int p = 0; p < numPk; ++p)
-            if (pk[p].pos[0].stride == 0)
-                pkAt[p] = mAxis.locate(pk[p].pos[0].data[0]);
+            pkAt[p] = pk[p].pos[0].stride == 0 ? mAxis.locate(pk[p].pos[0].data[0]) : Point { 0, 0, 0.f };
         for (int s = 0; s < nSamples; ++s) {
             const StepCoeffs& c = coeffs.data[std::ptrdiff_t(s) * coeffs.stride];
             for (int e = 0; e < numEx; ++e)
