@@ -24,8 +24,13 @@ include(cmake/SuperColliderHeaders.cmake)
 include(cmake/MSSPlugin.cmake)
 
 # The engine: header-only. No FMA contraction, so float results round exactly as
-# pmpd's (pmpd-spec §4); no -ffast-math, so NaN checks keep working. -fno-math-errno
-# only lets sqrt vectorise (it changes no result).
+# pmpd's (pmpd-spec §4). No fast-math flags anywhere (refused below): the UGens rely
+# on NaN/Inf checks. -fno-math-errno only lets sqrt vectorise (it changes no result).
+foreach(flags IN ITEMS CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_RELWITHDEBINFO)
+    if("${${flags}}" MATCHES "fast-math|finite-math|Ofast")
+        message(FATAL_ERROR "${flags} asks for fast math; MSS needs IEEE NaN/Inf semantics")
+    endif()
+endforeach()
 add_library(mss_engine INTERFACE)
 target_include_directories(mss_engine INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/engine)
 target_compile_options(mss_engine INTERFACE -ffp-contract=off -fno-math-errno -Wall -Wextra)
