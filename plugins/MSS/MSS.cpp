@@ -21,6 +21,8 @@
 
 static InterfaceTable* ft;
 
+#include "mss_unit_support.hpp"
+
 namespace mss {
 
 enum Input { BufNum = 0, Loops, NumInlets, NumParams, MaxMasses, MaxLinks, MaxNLLinks, MaxIn, MaxOut, FirstSignal };
@@ -194,18 +196,7 @@ private:
         return true;
     }
 
-    SndBuf* findBuffer() {
-        float f = in0(BufNum);
-        if (!(f >= 0.f) || f >= 16777216.f)
-            return nullptr;
-        uint32 bufnum = uint32(f);
-        if (bufnum < mWorld->mNumSndBufs)
-            return mWorld->mSndBufs + bufnum;
-        int local = int(bufnum - mWorld->mNumSndBufs);
-        if (local < mParent->localBufNum)
-            return mParent->mLocalSndBufs + local;
-        return nullptr;
-    }
+    SndBuf* findBuffer() { return unit::findBuffer(this, in0(BufNum)); }
 
     bool loadFromBuffer(Error& err) {
         SndBuf* buf = findBuffer();
@@ -238,13 +229,8 @@ private:
             if (isAudioRateIn(idx) && nSamples > 1) {
                 sig = { in(idx), 1 };
             } else if (isControlRateIn(idx) && nSamples > 1) {
-                float* ramp = mRamp + std::size_t(p) * bufferSize();
-                float from = last[p], to = in0(idx);
-                float slope = (to - from) / float(nSamples);
-                for (int s = 0; s < nSamples; ++s)
-                    ramp[s] = from + slope * float(s + 1);
-                ramp[nSamples - 1] = to;
-                sig = { ramp, 1 };
+                sig = unit::rampedSignal(mRamp + std::size_t(p) * bufferSize(), last[p], in0(idx), nSamples);
+                continue;
             } else {
                 sig = { in(idx), 0 };
             }
@@ -261,36 +247,18 @@ private:
         int n = collectOutputs(outs);
         prepareSignals(nSamples);
         mNet->process(mSignals, mSignals + mNumInlets, mNumParams, outs, n, nSamples, mLoops);
-        if (!outputsFinite(outs, n, nSamples) || !mNet->isFinite()) {
+        if (!unit::outputsFinite(this, nSamples) || !mNet->isFinite()) {
             // Never let NaN or Inf reach a bus: mute, tell the user once, wait for reset/reload.
             mDiverged = true;
-            silence(nSamples);
-            Print("%s: the model diverged (non-finite state); output muted. Send 'reset' or 'reload', or lower "
-                  "stiffness / raise mass\n",
-                  UnitName<Dim>::value);
-            float flag = 1.f;
-            SendNodeReply(&mParent->mNode, mParentIndex, "/mss_diverged", 1, &flag);
+            unit::reportDivergence(this, UnitName<Dim>::value,
+                                   "Send 'reset' or 'reload', or lower stiffness / raise mass", nSamples);
         }
-    }
-
-    static bool outputsFinite(float* const* outs, int n, int nSamples) {
-        float sum = 0.f;
-        for (int o = 0; o < n; ++o)
-            for (int s = 0; s < nSamples; ++s)
-                sum += outs[o][s] - outs[o][s];
-        return sum == 0.f;
     }
 
     void next_a(int nSamples) { run(nSamples); }
     void next_k(int) { run(1); }
 
-    void silence(int nSamples) {
-        for (int o = 0; o < int(numOutputs()); ++o) {
-            float* p = out(o);
-            for (int s = 0; s < nSamples; ++s)
-                p[s] = 0.f;
-        }
-    }
+    void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
 
     Network<Dim>* mNet;
     void* mMemory;

@@ -36,6 +36,8 @@
 
 static InterfaceTable* ft;
 
+#include "mss_unit_support.hpp"
+
 // The kernels' instruction set, chosen once when the plugin loads: the widest of SSE2 and
 // AVX2 this CPU has, or MSS_ISA=sse2|avx2|avx512 from the server's environment (AVX-512
 // is faster here but can lower the clock of the whole core on some CPUs). Read-only after.
@@ -251,18 +253,7 @@ private:
             return { in(i), 1 };
         if (isControlRateIn(i) && nSamples > 1) {
             float to = in0(i);
-            if (!finite(to))
-                to = last[i];
-            float from = last[i];
-            last[i] = to;
-            if (from == to)
-                return { last + i, 0 };
-            float* r = mRamp + std::size_t(i) * block;
-            float slope = (to - from) / float(nSamples);
-            for (int s = 0; s < nSamples; ++s)
-                r[s] = from + slope * float(s + 1);
-            r[nSamples - 1] = to;
-            return { r, 1 };
+            return unit::rampedSignal(mRamp + std::size_t(i) * block, last[i], finite(to) ? to : last[i], nSamples);
         }
         float v = in0(i);
         if (finite(v))
@@ -386,14 +377,11 @@ private:
         } else {
             mModel->process(nSamples, mLoops, c, mEx, mNumEx, mPk, mNumPk);
         }
-        if (!outputsFinite(nSamples) || !mModel->isFinite()) {
+        if (!unit::outputsFinite(this, nSamples) || !mModel->isFinite()) {
             mDiverged = true;
-            silence(nSamples);
-            Print("%s: the structure diverged (non-finite state); output muted. Lower k, d or k2 (per-step "
-                  "coefficients beyond stability), then send 'reset'\n",
-                  L::name);
-            float flag = 1.f;
-            SendNodeReply(&mParent->mNode, mParentIndex, "/mss_diverged", 1, &flag);
+            unit::reportDivergence(this, L::name,
+                                   "Lower k, d or k2 (per-step coefficients beyond stability), then send 'reset'",
+                                   nSamples);
             return;
         }
         if (mAmp)
@@ -417,18 +405,7 @@ private:
         }
     }
 
-    SndBuf* stateBuffer() {
-        float f = mStateBuf;
-        if (!(f >= 0.f) || f >= 16777216.f)
-            return nullptr;
-        uint32 bufnum = uint32(f);
-        if (bufnum < mWorld->mNumSndBufs)
-            return mWorld->mSndBufs + bufnum;
-        int local = int(bufnum - mWorld->mNumSndBufs);
-        if (local < mParent->localBufNum)
-            return mParent->mLocalSndBufs + local;
-        return nullptr;
-    }
+    SndBuf* stateBuffer() { return unit::findBuffer(this, mStateBuf); }
 
     int stateChannels() {
         SndBuf* b = stateBuffer();
@@ -462,23 +439,7 @@ private:
         }
     }
 
-    bool outputsFinite(int nSamples) {
-        float sum = 0.f;
-        for (int p = 0; p < mNumPk; ++p) {
-            const float* o = out(p);
-            for (int s = 0; s < nSamples; ++s)
-                sum += o[s] - o[s];
-        }
-        return sum == 0.f;
-    }
-
-    void silence(int nSamples) {
-        for (int o = 0; o < int(numOutputs()); ++o) {
-            float* p = out(o);
-            for (int s = 0; s < nSamples; ++s)
-                p[s] = 0.f;
-        }
-    }
+    void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
 
     void* mMemory;
     Model* mModel;

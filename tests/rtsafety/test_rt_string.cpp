@@ -118,6 +118,10 @@ void fakeRTFree(World*, void* p) {
     }
 }
 void fakeSendNodeReply(Node*, int, const char*, int, const float*) { ++gReplies; }
+void fakeClearUnitOutputs(Unit* unit, int n) {
+    for (uint32 o = 0; o < unit->mNumOutputs; ++o)
+        std::memset(unit->mOutBuf[o], 0, sizeof(float) * size_t(n));
+}
 
 InterfaceTable gTable;
 
@@ -132,6 +136,7 @@ void loadPlugin() {
     gTable.fRTAlloc = fakeRTAlloc;
     gTable.fRTFree = fakeRTFree;
     gTable.fSendNodeReply = fakeSendNodeReply;
+    gTable.fClearUnitOutputs = fakeClearUnitOutputs;
     void* lib = dlopen(MSS_STRING_PLUGIN_PATH, RTLD_NOW | RTLD_LOCAL);
     ASSERT_NE(lib, nullptr) << dlerror();
     auto load = reinterpret_cast<void (*)(InterfaceTable*)>(dlsym(lib, "load"));

@@ -1,0 +1,63 @@
+// What every MSS UGen wrapper needs from the server side, in one place: finding a
+// Buffer (global or LocalBuf), ramping a control-rate input across a block, checking
+// the outputs for NaN/Inf, and muting and reporting a model that diverged.
+//
+// Include after SC_PlugIn.hpp and after the plugin's `static InterfaceTable* ft;`.
+#pragma once
+
+#include "mss_network.hpp" // mss::Signal
+
+#include <cmath>
+
+namespace mss::unit {
+
+// The SndBuf for a buffer number (global, then the synth's LocalBufs), or nullptr.
+// (World_GetBuf is off by one at the end of the table, so this checks by itself.)
+static inline SndBuf* findBuffer(Unit* unit, float bufnum) {
+    if (!(bufnum >= 0.f) || bufnum >= 16777216.f)
+        return nullptr;
+    uint32 index = uint32(bufnum);
+    World* world = unit->mWorld;
+    if (index < world->mNumSndBufs)
+        return world->mSndBufs + index;
+    int local = int(index - world->mNumSndBufs);
+    if (local < unit->mParent->localBufNum)
+        return unit->mParent->mLocalSndBufs + local;
+    return nullptr;
+}
+
+// A control-rate value as a per-sample signal for one block: a linear ramp from `last`
+// to `to` ending exactly on `to` (written into `storage`, nSamples floats), or a held
+// value when it does not change. `last` becomes `to`.
+static inline Signal rampedSignal(float* storage, float& last, float to, int nSamples) {
+    const float from = last;
+    last = to;
+    if (from == to || nSamples <= 1)
+        return { &last, 0 };
+    const float slope = (to - from) / float(nSamples);
+    for (int s = 0; s < nSamples; ++s)
+        storage[s] = from + slope * float(s + 1);
+    storage[nSamples - 1] = to;
+    return { storage, 1 };
+}
+
+// True if no output sample of this block is NaN or infinite (q - q is 0 only for finite q).
+static inline bool outputsFinite(Unit* unit, int nSamples) {
+    float sum = 0.f;
+    for (uint32 o = 0; o < unit->mNumOutputs; ++o) {
+        const float* p = unit->mOutBuf[o];
+        for (int s = 0; s < nSamples; ++s)
+            sum += p[s] - p[s];
+    }
+    return sum == 0.f;
+}
+
+// Mutes this block and tells the user once (a post and a /mss_diverged reply).
+static inline void reportDivergence(Unit* unit, const char* name, const char* advice, int nSamples) {
+    ClearUnitOutputs(unit, nSamples);
+    Print("%s: the model diverged (non-finite state); output muted. %s\n", name, advice);
+    float flag = 1.f;
+    SendNodeReply(&unit->mParent->mNode, unit->mParentIndex, "/mss_diverged", 1, &flag);
+}
+
+} // namespace mss::unit
