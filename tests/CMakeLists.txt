@@ -80,8 +80,11 @@ set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIM
 
 # RT safety: the plugin in a fake server counts heap use in UGen construction,
 # calculation, unit commands and destruction (must be zero), and RTAlloc balance.
+add_library(mss_fake_server STATIC rtsafety/fake_server.cpp)
+target_include_directories(mss_fake_server SYSTEM PUBLIC ${SC_INCLUDE_DIRS})
+target_link_libraries(mss_fake_server PUBLIC GTest::gtest ${CMAKE_DL_LIBS})
 add_executable(mss_rt_allocations rtsafety/test_rt_allocations.cpp)
-target_link_libraries(mss_rt_allocations PRIVATE mss_engine GTest::gtest_main ${CMAKE_DL_LIBS})
+target_link_libraries(mss_rt_allocations PRIVATE mss_engine mss_fake_server GTest::gtest_main)
 target_include_directories(mss_rt_allocations PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 target_include_directories(mss_rt_allocations SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
 target_compile_definitions(mss_rt_allocations PRIVATE MSS_PLUGIN_PATH="$<TARGET_FILE:MSS>")
@@ -90,7 +93,7 @@ add_test(NAME rtsafety COMMAND mss_rt_allocations)
 
 # RT safety of MSSString / MSSMembrane: the same kind of fake server (rtsafety/test_rt_string.cpp).
 add_executable(mss_rt_string rtsafety/test_rt_string.cpp)
-target_link_libraries(mss_rt_string PRIVATE GTest::gtest_main ${CMAKE_DL_LIBS})
+target_link_libraries(mss_rt_string PRIVATE mss_fake_server GTest::gtest_main)
 target_include_directories(mss_rt_string SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
 target_compile_definitions(mss_rt_string PRIVATE MSS_STRING_PLUGIN_PATH="$<TARGET_FILE:MSSString>")
 add_dependencies(mss_rt_string MSSString)
