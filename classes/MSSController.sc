@@ -3,7 +3,7 @@
 // of the model; a group name expands into one command per element, in one bundle.
 
 MSSController {
-	classvar <commandNames, <indexKinds;
+	classvar <commandNames, <indexKinds, <structureCommands;
 
 	var <node, <ugenIndex, <>model, <server;
 	// Seconds ahead that send time-stamps its bundles (nil: now). Server.latency keeps
@@ -20,12 +20,15 @@ MSSController {
 			setNLK: \nlLinks, setNLKPow: \nlLinks, setNLD: \nlLinks, setNLL: \nlLinks,
 			setNLLMin: \nlLinks, setNLLMax: \nlLinks, setNLLCurrent: \nlLinks
 		);
-		commandNames = indexKinds.keys.asArray ++ #[
+		// commands that change the structure: send applies them to the model as well
+		structureCommands = #[
 			\mass, \link, \NLlink,
 			\inPos, \inPosX, \inPosY, \inPosZ, \inForce, \inForceX, \inForceY, \inForceZ,
 			\outPos, \outPosX, \outPosY, \outPosZ, \outSpeed, \outSpeedX, \outSpeedY, \outSpeedZ,
-			\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reset, \reload
+			\reset
 		];
+		commandNames = indexKinds.keys.asArray ++ structureCommands
+			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload];
 	}
 
 	// node: a Synth or node ID. ugenIndex: the network UGen's index in the SynthDef;
@@ -72,9 +75,7 @@ MSSController {
 	// Sends a pmpd message, now (or latency seconds ahead, time-stamped).
 	send { |selector ... args|
 		var messages = this.msgs(selector, *args);
-		if(model.notNil and: { #[\mass, \link, \NLlink, \inPos, \inPosX, \inPosY, \inPosZ,
-			\inForce, \inForceX, \inForceY, \inForceZ, \outPos, \outPosX, \outPosY, \outPosZ,
-			\outSpeed, \outSpeedX, \outSpeedY, \outSpeedZ, \reset].includes(selector.asSymbol) }) {
+		if(model.notNil and: { structureCommands.includes(selector.asSymbol) }) {
 			model.pmpd(selector, *args) // keep the language's mirror of the model in step
 		};
 		server.listSendBundle(latency, messages);
