@@ -1,7 +1,7 @@
 // Live (realtime) server test: MSSModel.load, MSSController on a playing synth,
 // reset and live creation, reload, and the /mss_diverged reply. Needs jackd (dummy driver).
 (
-var s = Server(\mssLive, NetAddr("127.0.0.1", 57300));
+var s = Server(\mssLive, NetAddr("127.0.0.1", ("MSS_LIVE_PORT".getenv ? "57300").asInteger));
 var passed = 0, failed = 0;
 var check = { |ok, what| if(ok) { passed = passed + 1 } { failed = failed + 1; ("FAIL: " ++ what).postln } };
 s.options.ugenPluginsPath = ["MSS_BUILD_DIR".getenv +/+ "plugins", "/usr/lib/SuperCollider/plugins"];

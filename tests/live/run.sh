@@ -7,6 +7,8 @@ jackd --no-realtime -n mss-live-$$ -d dummy -r 48000 -p 256 > /dev/null 2>&1 &
 jack=$!
 trap 'kill $jack 2> /dev/null || true' EXIT
 export JACK_DEFAULT_SERVER=mss-live-$$
+# a port of its own, so that checkouts tested side by side do not collide
+export MSS_LIVE_PORT=${MSS_LIVE_PORT:-$((57300 + $$ % 2000))}
 sleep 1
 log=$(mktemp)
 "$here/../../scripts/sclang-run" "$here/live_server.scd" > "$log" 2>&1 || true
