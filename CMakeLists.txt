@@ -38,9 +38,12 @@ target_compile_options(mss_engine INTERFACE -ffp-contract=off -fno-math-errno -W
 mss_add_plugin(MSS plugins/MSS/MSS.cpp)
 mss_add_plugin(MSSString plugins/MSSString/MSSString.cpp)
 
-install(DIRECTORY classes/ DESTINATION ${MSS_INSTALL_DIR}/classes)
-install(DIRECTORY HelpSource/ DESTINATION ${MSS_INSTALL_DIR}/HelpSource)
-install(DIRECTORY examples/ DESTINATION ${MSS_INSTALL_DIR}/examples)
+# Components: `plugins` (the UGens, installed by mss_add_plugin) and `library` (classes,
+# help, examples). Using the folder as a Quark needs the plugins only (make install-plugins).
+install(DIRECTORY classes/ DESTINATION ${MSS_INSTALL_DIR}/classes COMPONENT library)
+install(DIRECTORY HelpSource/ DESTINATION ${MSS_INSTALL_DIR}/HelpSource COMPONENT library)
+install(DIRECTORY examples/ DESTINATION ${MSS_INSTALL_DIR}/examples COMPONENT library)
+install(FILES README.md CHANGELOG.md DESTINATION ${MSS_INSTALL_DIR} COMPONENT library)
 
 if(MSS_BUILD_TESTS)
     enable_testing()

@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= 2
 DEMO_OUT ?= $(BUILD)/demo.wav
 
-.PHONY: all setup build test demo install clean
+.PHONY: all setup build test demo install install-plugins clean
 
 all: build
 
@@ -24,6 +24,10 @@ demo: build
 
 install: build
 	cmake --install $(BUILD)
+
+# The plugins alone, for a Quark install of this folder (which brings classes and help).
+install-plugins: build
+	cmake --install $(BUILD) --component plugins
 
 clean:
 	rm -rf $(BUILD)

@@ -98,3 +98,8 @@ target_include_directories(mss_rt_string SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
 target_compile_definitions(mss_rt_string PRIVATE MSS_STRING_PLUGIN_PATH="$<TARGET_FILE:MSSString>")
 add_dependencies(mss_rt_string MSSString)
 add_test(NAME rtsafety.string COMMAND mss_rt_string)
+
+# Packaging: `make install`'s layout works alone, and the folder works as a Quark.
+add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
+    ${CMAKE_BINARY_DIR} ${MSS_INSTALL_DIR} ${PROJECT_VERSION})
+set_tests_properties(package PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)

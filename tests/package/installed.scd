@@ -1,0 +1,33 @@
+// A library compiled from an installed copy only (a Quark folder or `make install`'s
+// Extensions/MSS): its classes come from there, its help is found, and its plugins render
+// pmpd-spec S1 (the harmonic oscillator) exactly.
+// args: ROOT (the installed package folder) PLUGIN_DIR
+(
+var args = thisProcess.argv, root = args[0].withoutTrailingSlash, plugins = args[1];
+var failed = 0, check = { |ok, what| if(ok) { ("ok: " ++ what).postln } { failed = failed + 1; ("FAIL: " ++ what).postln } };
+var finish = { "% failed".format(failed).postln; (failed == 0).if { 0.exit } { 1.exit } };
+var k = 0.1, w = acos(1 - (k / 2)), m;
+check.(MSSModel.filenameSymbol.asString.beginsWith(root), "MSSModel is compiled from % (%)".format(root, MSSModel.filenameSymbol));
+SCDoc.indexAllDocuments;
+["Classes/MSSModel", "Classes/MSS1D", "Classes/MSSString", "Overviews/MSS"].do { |name|
+	var doc = SCDoc.documents[name];
+	check.(doc.notNil and: { doc.fullPath.asString.beginsWith(root) }, "help % is found in the package".format(name));
+};
+m = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 1], [\link, 0, 1, k, 0], [\outPos, 0, 1, 1]]);
+MSSRender.pluginPaths = [plugins, "/usr/lib/SuperCollider/plugins"]; // the core UGens too
+fork {
+	var path = PathName.tmp +/+ "mss-package-%.wav".format(1000000.rand), cond = Condition.new, ok = false;
+	MSSRender.nrt(path, { MSS1D.ar(m) }, [m], 0.02, numChannels: 1, action: { |success| ok = success; cond.unhang });
+	cond.hang;
+	check.(ok, "the installed plugins render");
+	if(ok) {
+		var file = SoundFile.openRead(path), data = FloatArray.newClear(file.numFrames);
+		var err;
+		file.readData(data); file.close; File.delete(path);
+		// the first 512 samples (the synth is freed at the end: the last block is silent)
+		err = data.keep(512).collect { |x, n| (x - (cos((w * (n + 1)) + (w / 2)) / cos(w / 2))).abs }.maxItem;
+		check.(data.size >= 512 and: { err < 2e-6 }, "the render is the analytic oscillator (max error %)".format(err));
+	};
+	finish.();
+};
+)
