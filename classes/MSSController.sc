@@ -5,7 +5,7 @@
 MSSController {
 	classvar <commandNames, <indexKinds, <structureCommands;
 
-	var <node, <ugenIndex, <>model, <server;
+	var <node, fixedIndex, defName, which, <>model, <server;
 	// Seconds ahead that send time-stamps its bundles (nil: now). Server.latency keeps
 	// timing tight against Patterns and other timed messages.
 	var <>latency;
@@ -31,29 +31,54 @@ MSSController {
 			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload];
 	}
 
-	// node: a Synth or node ID. ugenIndex: the network UGen's index in the SynthDef;
-	// nil finds it (give defName with a plain node ID; which: the n-th network in the def).
-	// model: the MSSModel it plays, for group names (and kept in step by creation messages).
+	// node: a Synth, a node ID, or a NodeProxy / Ndef (followed through re-definitions:
+	// every command goes to the synth of its current source). ugenIndex: the network
+	// UGen's index in the SynthDef; nil finds it (give defName with a plain node ID;
+	// which: the n-th network in the def). model: the MSSModel it plays, for group names
+	// (and kept in step by creation messages).
 	*new { |node, model, ugenIndex, defName, which = 0, server|
 		^super.new.init(node, model, ugenIndex, defName, which, server)
 	}
 
-	init { |argNode, argModel, argIndex, defName, which, argServer|
-		var ugens;
+	init { |argNode, argModel, argIndex, argDefName, argWhich, argServer|
 		node = argNode;
 		model = argModel;
-		server = argServer ?? { if(node.isKindOf(Node)) { node.server } { Server.default } };
-		ugenIndex = argIndex ?? {
-			defName = defName ?? { if(node.isKindOf(Synth)) { node.defName } };
-			ugens = if(defName.notNil) { MSSNetwork.instancesIn(defName) } { [] };
-			if(ugens.size <= which) {
-				Error("MSSController: no MSS network UGen found in SynthDef '%'; give ugenIndex".format(defName)).throw
-			};
-			ugens[which].synthIndex
-		};
+		which = argWhich;
+		server = argServer ?? { if(node.isKindOf(Node) or: { node.isKindOf(NodeProxy) }) { node.server } { Server.default } };
+		fixedIndex = argIndex;
+		defName = argDefName ?? { if(node.isKindOf(Synth)) { node.defName } };
+		// a Synth or node ID plays one SynthDef: find the UGen now, so a mistake shows at once
+		if(node.isKindOf(NodeProxy).not) { fixedIndex = this.ugenIndex };
 	}
 
-	nodeID { ^if(node.isNumber) { node } { node.nodeID } }
+	// The network UGen's index in the SynthDef now playing.
+	ugenIndex {
+		var name, ugens;
+		if(fixedIndex.notNil) { ^fixedIndex };
+		name = if(node.isKindOf(NodeProxy)) { this.prProxySource.synthDef.name } { defName };
+		ugens = if(name.notNil) { MSSNetwork.instancesIn(name) } { [] };
+		if(ugens.size <= which) {
+			Error("MSSController: no MSS network UGen found in SynthDef '%'; give ugenIndex".format(name)).throw
+		};
+		^ugens[which].synthIndex
+	}
+
+	nodeID {
+		^case
+		{ node.isNumber } { node }
+		{ node.isKindOf(NodeProxy) } { this.prProxySource.nodeID ?? {
+			Error("MSSController: the NodeProxy's source is not playing").throw } }
+		{ node.nodeID }
+	}
+
+	// The source (SynthDefControl) a NodeProxy plays now.
+	prProxySource {
+		var source = node.objects.first;
+		if(source.isNil or: { source.respondsTo(\synthDef).not }) {
+			Error("MSSController: the NodeProxy plays no SynthDef source (give it a function with a network UGen)").throw
+		};
+		^source
+	}
 
 	// The OSC messages for one pmpd message (a group name expands into several).
 	msgs { |selector ... args|
@@ -97,6 +122,6 @@ MSSController {
 		args.do { |a|
 			if(a.isNumber.not) { Error("MSSController: % arguments must be numbers, not %".format(sel, a)).throw }
 		};
-		^[\u_cmd, this.nodeID, ugenIndex, sel] ++ args
+		^[\u_cmd, this.nodeID, this.ugenIndex, sel] ++ args
 	}
 }

@@ -289,6 +289,9 @@ MSSModel {
 		^buffer
 	}
 
+	// In a Synth's arguments or an event (Pbind), a model stands for its buffer number.
+	asControlInput { ^buffer.asControlInput }
+
 	// Sends the current description to this.buffer again (then send the UGen 'reload').
 	update {
 		if(buffer.isNil) { Error("MSSModel.update: load the model first").throw };

@@ -21,23 +21,34 @@ MSSNetwork : MultiOutUGen {
 	// loops: sub-steps per sample (pmpd~'s nLoop), init-time.
 	// capacity: room for elements created live: an Event (masses, links, nlLinks,
 	//   inBindings, outBindings) or a number added to every count of the model.
-	*ar { |model, inputs, params, loops = 1, numOutputs, capacity|
-		^this.prNew(\audio, model, inputs, params, loops, numOutputs, capacity)
+	// buffer: plays this Buffer (number, or a scalar-rate control such as \buf.ir)
+	//   instead of the model's own, e.g. one of several models of the same shape chosen
+	//   per Synth (Pbind); the model then only gives outlets, inlets and parameters.
+	// An Array of models makes one network per model (multichannel expansion).
+	*ar { |model, inputs, params, loops = 1, numOutputs, capacity, buffer|
+		^this.prExpand(\audio, model, inputs, params, loops, numOutputs, capacity, buffer)
 	}
 
-	*kr { |model, inputs, params, loops = 1, numOutputs, capacity|
-		^this.prNew(\control, model, inputs, params, loops, numOutputs, capacity)
+	*kr { |model, inputs, params, loops = 1, numOutputs, capacity, buffer|
+		^this.prExpand(\control, model, inputs, params, loops, numOutputs, capacity, buffer)
 	}
 
-	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity|
+	*prExpand { |rate, model, inputs, params, loops, numOutputs, capacity, buffer|
+		if(model.isArray) {
+			^model.collect { |m| this.prNew(rate, m, inputs, params, loops, numOutputs, capacity, buffer) }
+		};
+		^this.prNew(rate, model, inputs, params, loops, numOutputs, capacity, buffer)
+	}
+
+	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer|
 		var bufnum, outs, ins, paramValues, caps, counts;
 		ins = inputs.asArray.flat;
 		if(model.isKindOf(MSSModel)) {
 			if(model.dim != this.dim) {
 				Error("%: the model is %D; play it with MSS%D".format(this.name, model.dim, model.dim)).throw
 			};
-			bufnum = model.buffer ?? {
-				Error("%: the model has no Buffer: call model.load(server) first, or set model.buffer".format(this.name)).throw
+			bufnum = buffer ?? { model.buffer } ?? {
+				Error("%: the model has no Buffer: call model.load(server) first, set model.buffer, or give buffer".format(this.name)).throw
 			};
 			outs = numOutputs ? model.outlets;
 			if(ins.size < model.inlets) {
@@ -47,7 +58,7 @@ MSSNetwork : MultiOutUGen {
 			this.prWarnIfUnstable(model);
 			counts = [model.numMasses, model.numLinks, model.numNLLinks, model.inBindings.size, model.outBindings.size];
 		} {
-			bufnum = model;
+			bufnum = buffer ? model;
 			outs = numOutputs ?? {
 				Error("%: give numOutputs when the model is a buffer number".format(this.name)).throw
 			};
@@ -108,9 +119,11 @@ MSSNetwork : MultiOutUGen {
 	}
 
 	checkInputs {
-		// inputs 0..8 are init-time settings: they must not be signals
-		inputs.keep(9).do { |in, i|
-			if(in.rate != \scalar) { ^"%: setting input % must be a number (init-time), not a signal".format(this.name, i) }
+		// inputs 0..8 are init-time settings: they must not be signals; the buffer (0)
+		// may be a control (a SynthDef argument): its value when the synth starts is read
+		if(inputs[0].rate == \audio) { ^"%: the buffer must be a number or a control (init-time), not an audio signal".format(this.name) };
+		inputs.keep(9).drop(1).do { |in, i|
+			if(in.rate != \scalar) { ^"%: setting input % must be a number (init-time), not a signal".format(this.name, i + 1) }
 		};
 		^this.checkValidInputs
 	}

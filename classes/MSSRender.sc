@@ -12,27 +12,60 @@ MSSRender {
 	// buffer numbers 0, 1, ... controls: [[time, selector, args...], ...] pmpd messages
 	// sent to the (first) network UGen of the synth, group names allowed.
 	*score { |func, models, duration = 2, controls, numChannels = 2, defName = \mssScene|
-		var def, msgs, ctl, nodeID = 1000, previous;
+		^this.prScore(models, { |msgs|
+			var def = SynthDef(defName, { Out.ar(0, SynthDef.wrap(func)) }), nodeID = 1000, ctl;
+			msgs.add([0.0, [\d_recv, def.asBytes]]);
+			msgs.add([0.0, [\s_new, defName, nodeID, 0, 0]]);
+			if(controls.notNil) {
+				ctl = MSSController(nodeID, models.asArray.first, defName: defName);
+				controls.do { |c| msgs.add([c[0]] ++ ctl.msgs(*c.drop(1))) };
+			};
+			msgs.add([duration, [\n_free, nodeID]]);
+		})
+	}
+
+	// The NRT score of a pattern (e.g. a Pbind) playing the SynthDefs defs, for duration
+	// seconds; models get buffer numbers 0, 1, ..., also while the pattern is read, so
+	// events can name them (\buf, Pseq([modelA, modelB]): a model is its buffer number).
+	*patternScore { |pattern, models, duration = 2, defs|
+		^this.prScore(models, { |msgs|
+			defs.asArray.do { |def|
+				def.asSynthDesc; // into SynthDescLib (not sent): events then send the def's own arguments
+				msgs.add([0.0, [\d_recv, def.asBytes]])
+			};
+			pattern.asScore(duration).score.do { |event| msgs.add(event) };
+		})
+	}
+
+	// models' buffer messages, then what addEvents adds, as a time-sorted Score
+	*prScore { |models, addEvents|
+		var msgs = List.new, previous;
 		models = models.asArray;
 		previous = models.collect(_.buffer); // a live model keeps its Buffer afterwards
-		models.do { |m, i| m.buffer = i };
-		def = SynthDef(defName, { Out.ar(0, SynthDef.wrap(func)) });
-		msgs = List.new;
-		models.do { |m, i| m.bufferMessages(i).do { |msg| msgs.add([0.0, msg]) } };
-		msgs.add([0.0, [\d_recv, def.asBytes]]);
-		msgs.add([0.0, [\s_new, defName, nodeID, 0, 0]]);
-		if(controls.notNil) {
-			ctl = MSSController(nodeID, models.first, defName: defName);
-			controls.do { |c| msgs.add([c[0]] ++ ctl.msgs(*c.drop(1))) };
+		protect {
+			models.do { |m, i| m.buffer = i };
+			models.do { |m, i| m.bufferMessages(i).do { |msg| msgs.add([0.0, msg]) } };
+			addEvents.(msgs);
+		} {
+			models.do { |m, i| m.buffer = previous[i] };
 		};
-		msgs.add([duration, [\n_free, nodeID]]);
-		models.do { |m, i| m.buffer = previous[i] };
 		^Score(msgs.sort { |a, b| a[0] <= b[0] })
 	}
 
 	// Renders the scene to a float WAV at path; action receives true on success.
 	*nrt { |path, func, models, duration = 2, controls, numChannels = 2, sampleRate = 48000, action, defName = \mssScene|
-		var score = this.score(func, models, duration, controls, numChannels, defName);
+		this.renderScore(this.score(func, models, duration, controls, numChannels, defName),
+			path, duration, numChannels, sampleRate, action)
+	}
+
+	// Renders a pattern (see patternScore) to a float WAV at path.
+	*nrtPattern { |path, pattern, models, duration = 2, defs, numChannels = 2, sampleRate = 48000, action|
+		this.renderScore(this.patternScore(pattern, models, duration, defs),
+			path, duration, numChannels, sampleRate, action)
+	}
+
+	// Renders any Score with MSS's plugins to a float WAV at path; action receives true on success.
+	*renderScore { |score, path, duration = 2, numChannels = 2, sampleRate = 48000, action|
 		var osc = PathName.tmp +/+ "mss-render-%.osc".format(1000000.rand);
 		var options = ServerOptions.new
 			.numOutputBusChannels_(numChannels).numInputBusChannels_(0)
@@ -65,6 +98,22 @@ MSSRender {
 					ctl.send(*c.drop(1));
 				};
 			};
+		};
+	}
+
+	// Plays a pattern with the SynthDefs defs on a server (booted if needed), after
+	// loading the models, for duration seconds (nil: until it ends), or renders it when
+	// outputPath is set.
+	*playPattern { |pattern, models, duration = 2, defs, numChannels = 2, server|
+		server = server ? Server.default;
+		if(outputPath.notNil) {
+			^this.nrtPattern(outputPath, pattern, models, duration, defs, numChannels, action: onDone)
+		};
+		server.waitForBoot {
+			models.asArray.do { |m| m.load(server) };
+			defs.asArray.do { |def| def.add };
+			server.sync;
+			(if(duration.notNil) { Pfindur(duration, pattern) } { pattern }).play;
 		};
 	}
 

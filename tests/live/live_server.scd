@@ -8,7 +8,7 @@ s.options.ugenPluginsPath = ["MSS_BUILD_DIR".getenv +/+ "plugins", "/usr/lib/Sup
 s.options.loadDefs = false;
 s.options.bindAddress = "127.0.0.1";
 fork {
-	var m, x, c, bus, value, diverged = false, osc;
+	var m, x, c, bus, value, diverged = false, osc, m2, proxyRead;
 	var read = { var v; bus.get { |x| v = x }; s.sync; 0.05.wait; v };
 	s.bootSync;
 	m = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 1], [\link, 0, 1, 0.1, 0], [\outPos, 0, 1, 1]]);
@@ -50,6 +50,27 @@ fork {
 	0.3.wait;
 	value = read.();
 	check.(value.abs <= 1.013 and: { value != 0 }, "reload restores the model (got %)".format(value));
+
+	// a NodeProxy (Ndef) plays a model; the controller follows its re-definitions
+	Server.default = s;
+	m2 = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 1], [\link, 0, 1, 0.1, 0], [\outPos, 0, 1, 1]]);
+	m2.load(s);
+	Ndef(\mssLive).fadeTime = 0;
+	Ndef(\mssLive, { A2K.kr(MSS1D.ar(m2, capacity: 2)) });
+	0.3.wait;
+	proxyRead = { var v; Ndef(\mssLive).bus.get { |x| v = x }; s.sync; 0.05.wait; v };
+	c = MSSController(Ndef(\mssLive), m2);
+	c.send(\reset); c.send(\mass, 0, 0.3); c.send(\outPos, 0, 0, 1);
+	0.2.wait;
+	value = proxyRead.();
+	check.((value - 0.3).abs < 1e-6, "a controller on an Ndef (got %)".format(value));
+	Ndef(\mssLive, { A2K.kr(MSS1D.ar(m2, capacity: 2)) * 2 });
+	0.3.wait;
+	c.send(\reset); c.send(\mass, 0, 0.25); c.send(\outPos, 0, 0, 1);
+	0.2.wait;
+	value = proxyRead.();
+	check.((value - 0.5).abs < 1e-6, "it follows the Ndef's re-definition (got %)".format(value));
+	Ndef(\mssLive).clear;
 
 	osc.free;
 	x.free;

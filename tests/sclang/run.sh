@@ -1,5 +1,6 @@
 #!/bin/bash
 # Runs the sclang UnitTests in tests/sclang/classes headlessly; prints "N passed, N failed".
+# MSS_TESTS=ClassA,ClassB runs only those test classes.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 export MSS_SCLANG_INCLUDE="$here/classes"

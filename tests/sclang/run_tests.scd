@@ -1,8 +1,11 @@
 // Runs every MSS UnitTest method, each guarded so one error cannot stop the run,
 // then prints "N passed, N failed" and exits with 0 only if nothing failed.
+// MSS_TESTS=TestMSSIdioms,TestMSSRender runs only those classes (while developing).
 (
 fork({
-	var classes = UnitTest.allSubclasses.select { |c| c.name.asString.beginsWith("TestMSS") };
+	var only = "MSS_TESTS".getenv !? { |names| names.split($,).collect(_.asSymbol) };
+	var classes = UnitTest.allSubclasses.select { |c|
+		c.name.asString.beginsWith("TestMSS") and: { only.isNil or: { only.includes(c.name) } } };
 	var errors = 0;
 	UnitTest.reset;
 	UnitTest.reportPasses = false;
