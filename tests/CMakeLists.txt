@@ -103,3 +103,7 @@ add_test(NAME rtsafety.string COMMAND mss_rt_string)
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
     ${CMAKE_BINARY_DIR} ${MSS_INSTALL_DIR} ${PROJECT_VERSION})
 set_tests_properties(package PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+
+# Every guide's code blocks that play with MSSRender render offline to a real sound.
+add_test(NAME guides COMMAND ${CMAKE_SOURCE_DIR}/scripts/sclang-run ${CMAKE_CURRENT_SOURCE_DIR}/guides/check_guides.scd)
+set_tests_properties(guides PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)
