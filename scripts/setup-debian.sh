@@ -2,7 +2,7 @@
 # Installs the Debian packages MSS needs to build, test and render, if any is missing.
 set -eu
 packages=(
-    cmake g++ make pkg-config
+    cmake g++ make pkg-config clang libclang-rt-14-dev valgrind
     supercollider-server supercollider-language supercollider-dev supercollider-supernova
     libeigen3-dev libsndfile1-dev libgtest-dev
     puredata-core pd-pmpd jackd2 python3

@@ -107,3 +107,21 @@ set_tests_properties(package PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 30
 # Every guide's code blocks that play with MSSRender render offline to a real sound.
 add_test(NAME guides COMMAND ${CMAKE_SOURCE_DIR}/scripts/sclang-run ${CMAKE_CURRENT_SOURCE_DIR}/guides/check_guides.scd)
 set_tests_properties(guides PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)
+
+# Fuzz harnesses (clang, libFuzzer, sanitizers; no SuperCollider): fuzz/CMakeLists.txt.
+add_subdirectory(fuzz)
+
+# Server-level faults in NRT (malformed, wrong-size, missing, freed and replaced Buffers,
+# models beyond the real-time pool, bad unit commands): the server survives, posts each
+# error once, and a sine beside the faulty synths renders sample-exact. On both servers,
+# and the same score under valgrind memcheck (every UGen family plays in it).
+foreach(server scsynth supernova)
+    set(name faults)
+    if(server STREQUAL "supernova")
+        set(name supernova.faults)
+    endif()
+    add_test(NAME ${name} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_faults.py --server ${server})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+endforeach()
+add_test(NAME valgrind COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_faults.py --valgrind)
+set_tests_properties(valgrind PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)

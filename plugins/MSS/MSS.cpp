@@ -110,22 +110,26 @@ private:
     bool setUp() {
         Error err;
         const char* name = UnitName<Dim>::value;
-        mNumInlets = int(in0(NumInlets));
-        mNumParams = int(in0(NumParams));
-        if (mNumInlets < 0 || mNumParams < 0 || FirstSignal + mNumInlets + mNumParams != int(numInputs())) {
-            Print("%s: inconsistent inputs (%d inlets + %d parameters, %d inputs); rebuild the SynthDef\n", name,
-                  mNumInlets, mNumParams, int(numInputs()));
+        // init-time numbers are checked as floats before becoming ints (a cast of NaN or of
+        // a float beyond int's range is undefined)
+        const float inlets = in0(NumInlets), params = in0(NumParams);
+        if (!(inlets >= 0.f && params >= 0.f) || float(FirstSignal) + inlets + params != float(numInputs())) {
+            Print("%s: inconsistent inputs (%g inlets + %g parameters, %d inputs); rebuild the SynthDef\n", name,
+                  double(inlets), double(params), int(numInputs()));
             return false;
         }
+        mNumInlets = int(inlets);
+        mNumParams = int(params);
         if (numOutputs() > kMaxOutputsOnStack) {
             Print("%s: at most %d outputs\n", name, kMaxOutputsOnStack);
             return false;
         }
-        mLoops = int(in0(Loops));
-        if (!(in0(Loops) >= 1.f) || mLoops > kMaxLoops) {
-            Print("%s: loops must be between 1 and %d (got %g)\n", name, kMaxLoops, double(in0(Loops)));
+        const float loops = in0(Loops);
+        if (!(loops >= 1.f && loops <= float(kMaxLoops))) {
+            Print("%s: loops must be between 1 and %d (got %g)\n", name, kMaxLoops, double(loops));
             return false;
         }
+        mLoops = int(loops);
 
         SndBuf* buf = findBuffer();
         if (!buf) {

@@ -422,6 +422,7 @@ private:
         if (!b->data || b->frames < mNumMasses || b->channels < 1)
             return;
         const int ch = b->channels;
+        amplitude = amplitude && ch >= 2; // the Buffer as it is now, under its lock
         float* data = b->data;
         float a = 1.f - std::exp(-float(nSamples) / (kStateTime * float(sampleRate())));
         for (int m = 0; m < mNumMasses; ++m) {

@@ -86,22 +86,22 @@ template <int W> MSS_ALWAYS_INLINE typename Vec<W>::f vsplat(float s) {
 
 // [prev[W-S], ..., prev[W-1], cur[0], ..., cur[W-S-1]]: the vector of lane i - S.
 template <int W, int S> MSS_ALWAYS_INLINE typename Vec<W>::f shiftIn(typename Vec<W>::f prev, typename Vec<W>::f cur) {
-    typedef typename Vec<W>::i I;
+    // __builtin_shufflevector: GCC >= 12 and clang (the fuzz harnesses build with clang)
     if constexpr (W == 4) {
         if constexpr (S == 1)
-            return __builtin_shuffle(prev, cur, I { 3, 4, 5, 6 });
+            return __builtin_shufflevector(prev, cur, 3, 4, 5, 6);
         else
-            return __builtin_shuffle(prev, cur, I { 2, 3, 4, 5 });
+            return __builtin_shufflevector(prev, cur, 2, 3, 4, 5);
     } else if constexpr (W == 8) {
         if constexpr (S == 1)
-            return __builtin_shuffle(prev, cur, I { 7, 8, 9, 10, 11, 12, 13, 14 });
+            return __builtin_shufflevector(prev, cur, 7, 8, 9, 10, 11, 12, 13, 14);
         else
-            return __builtin_shuffle(prev, cur, I { 6, 7, 8, 9, 10, 11, 12, 13 });
+            return __builtin_shufflevector(prev, cur, 6, 7, 8, 9, 10, 11, 12, 13);
     } else {
         if constexpr (S == 1)
-            return __builtin_shuffle(prev, cur, I { 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30 });
+            return __builtin_shufflevector(prev, cur, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30);
         else
-            return __builtin_shuffle(prev, cur, I { 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29 });
+            return __builtin_shufflevector(prev, cur, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29);
     }
 }
 

@@ -108,6 +108,8 @@ TEST_P(RTSafety, FailuresAreSilentAndRTSafe) {
         { "corrupt model", 0.f, 1.f, 1L << 40, corrupt },
         { "wrong dimension", 0.f, 1.f, 1L << 40, testModel(dim == 1 ? 2 : 1) },
         { "loops out of range", 0.f, 0.f, 1L << 40, testModel(dim) },
+        { "loops beyond the range of int (checked before the cast)", 0.f, 1e30f, 1L << 40, testModel(dim) },
+        { "loops NaN", 0.f, NAN, 1L << 40, testModel(dim) },
         { "real-time memory exhausted", 0.f, 1.f, 64, testModel(dim) },
     };
     for (Case& c : cases) {

@@ -1,0 +1,149 @@
+#!/usr/bin/env python3
+"""Server-level faults in NRT (tests/faults/faults_score.scd writes the two scores).
+The faulty score plays a sine and a valid MSS1D beside synths fed malformed, wrong-size,
+out-of-range, missing, freed and replaced Buffers, models too big for the real-time
+pool, an infinite input and bad unit commands. Checks:
+  - the server renders the whole score (it keeps running) and posts each clear error,
+    once per fault (no per-sample flood);
+  - channel 0 (the sine plus every muted faulty synth) is sample-exact the clean score's
+    channel 0, which is the sine (compared with sin() computed here);
+  - channel 1 (the valid MSS1D given bad unit commands, its model Buffer freed while it
+    plays) is sample-exact the clean score's channel 1, and sounds;
+  - channel 2 (synths whose Buffers are freed and replaced while they play, and a synth
+    made after every failure) is finite and sounds after the failures.
+usage: check_faults.py [--server scsynth|supernova] [--valgrind]
+  --valgrind runs the faulty score under valgrind memcheck; any error fails the test. No
+  suppression is needed (Debian's scsynth 3.13 and libc run clean). Memcheck sees the
+  plugins' heap use and every read of uninitialised or freed memory outside the server's
+  real-time pool; inside the pool (one block to valgrind) overruns are the fuzzers' and
+  ASan's job (tests/fuzz).
+"""
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from wavio import read_wav  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.dirname(os.path.dirname(HERE))
+BUILD = os.environ.get("MSS_BUILD_DIR", os.path.join(SOURCE, "build"))
+RATE = 48000
+
+# (what, substring of the server's post, how many times)
+EXPECTED = [
+    ("malformed Buffer", "buffer 1: buffer does not hold an MSS model (bad magic number 1234)", 1),
+    ("wrong-size Buffer", "buffer 2: model needs 105 floats but the buffer holds only 30", 1),
+    ("out-of-range index in a Buffer", "link 0 connects masses 99 and 1, but the model has 2 masses", 1),
+    ("model of another dimension", "MSS2D: buffer 0 holds a 1D model; play it with MSS1D", 1),
+    ("unallocated Buffer", "MSS3D: buffer 900: not allocated", 1),
+    ("no such Buffer", "MSS1D: model buffer 5000 does not exist", 1),
+    ("negative Buffer number", "MSS1D: model buffer -1 does not exist", 1),
+    ("infinite input", "MSS1D: the model diverged (non-finite state); output muted", 1),
+    ("command index out of range", "setK: no link at index 999 (the model has 6)", 1),
+    ("negative command index", "setK: no link at index -1", 1),
+    ("fractional command index", "setK: no link at index 0.5", 1),
+    ("non-finite command arguments", "arguments must be finite numbers", 3),
+    ("mass index out of range", "setM: no mass at index 1e+09", 1),
+    ("axis the model lacks", "posY: a 1D model has no Y axis", 1),
+    ("link to a missing mass", "link: masses 0 and 99 must be < 7", 1),
+    ("missing outlet", "outPos: no outlet 7", 1),
+    ("missing inlet", "inForce: no inlet 0", 1),
+    ("missing NLlink", "setNLK: no NLlink at index 0", 1),
+    ("too few arguments", "min: needs 1 value(s), one per axis", 1),
+    ("symbol argument", "setK ignored: arguments must be numbers", 1),
+    ("command to a synth without a model", "setK ignored: no model is loaded", 1),
+    ("reload without memory", "reload ignored: the UGen has no memory", 1),
+    ("reload of a freed Buffer", "MSS2D: reload failed: model buffer 4 is not allocated", 1),
+    ("reload of a replaced, too small Buffer", "MSS2D: reload failed: model buffer too small (4 floats)", 1),
+    ("reload of a replaced Buffer of another dimension", "MSS3D: reload failed: model is 1D but this UGen is 3D", 1),
+]
+# Not on supernova, which does not refuse an allocation beyond its -m pool (faults_score.scd).
+POOL = [
+    ("network beyond the real-time pool", "MSS1D: not enough real-time memory for the model", 2),
+    ("string beyond the real-time pool", "MSSString: not enough real-time memory for 3000000 masses", 1),
+    ("membrane beyond the real-time pool", "MSSMembrane: not enough real-time memory for 4000000 masses", 1),
+]
+
+
+def run(cmd, **kw):
+    return subprocess.run(cmd, capture_output=True, text=True, **kw)
+
+
+def render(server, score, out, wrapper=()):
+    plugins = os.path.join(BUILD, "plugins") + ":/usr/lib/SuperCollider/plugins"
+    cmd = list(wrapper) + [server, "-N", score, "_", out, str(RATE), "WAV", "float",
+                           "-o", "3", "-i", "0", "-m", "8192", "-D", "0", "-U", plugins]
+    result = run(cmd, timeout=900)
+    log = result.stdout + result.stderr
+    if result.returncode != 0 or not os.path.exists(out):
+        sys.stdout.write(log[-6000:])
+        raise SystemExit("FAILED: %s exited %d on %s" % (server, result.returncode, score))
+    return read_wav(out), log
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--server", default=os.environ.get("MSS_SERVER", "scsynth"))
+    parser.add_argument("--valgrind", action="store_true")
+    args = parser.parse_args()
+    tmp = tempfile.mkdtemp(prefix="mss-faults-")
+    supernova = os.path.basename(args.server) == "supernova"
+    made = run([os.path.join(SOURCE, "scripts", "sclang-run"), os.path.join(HERE, "faults_score.scd"), tmp]
+               + (["supernova"] if supernova else []))
+    expected = EXPECTED + ([] if supernova else POOL)
+    if "scores written" not in made.stdout:
+        sys.stdout.write(made.stdout[-4000:])
+        raise SystemExit("FAILED: faults_score.scd wrote no scores")
+
+    clean, _ = render(args.server, os.path.join(tmp, "clean.osc"), os.path.join(tmp, "clean.wav"))
+    wrapper = ()
+    if args.valgrind:
+        # no leak check: scsynth exits without freeing what lives until the end
+        wrapper = ("valgrind", "--tool=memcheck", "--error-exitcode=99", "--leak-check=no",
+                   "--track-origins=yes", "--gen-suppressions=all")
+    faults, log = render(args.server, os.path.join(tmp, "faults.osc"), os.path.join(tmp, "faults.wav"), wrapper)
+    if args.valgrind:
+        tail = [l for l in log.splitlines() if l.startswith("==")][-12:]
+        print("\n".join(tail))
+
+    failures = []
+    frames = int(0.24 * RATE)  # supernova stops at the last event, scsynth a block later
+    for channels, name in ((clean, "clean"), (faults, "faults")):
+        if len(channels) != 3 or len(channels[0]) < frames:
+            raise SystemExit("FAILED: the %s render is %d channels of %d frames, not 3 of >= %d"
+                             % (name, len(channels), len(channels[0]), frames))
+    sine_error = max(abs(clean[0][n] - 0.25 * math.sin(2 * math.pi * 440 * n / RATE)) for n in range(frames))
+    if sine_error > 1e-4:
+        failures.append("the clean channel 0 is not the sine (max error %g)" % sine_error)
+    for ch, what in ((0, "the sine beside the faulty synths"), (1, "the valid MSS1D given bad commands")):
+        diff = [n for n in range(frames) if faults[ch][n] != clean[ch][n]]
+        if diff:
+            n = diff[0]
+            failures.append("%s differs from the clean score in %d samples (first %d: %r vs %r)"
+                            % (what, len(diff), n, faults[ch][n], clean[ch][n]))
+    if max(abs(x) for x in clean[1][:frames]) < 0.01:
+        failures.append("the valid MSS1D is silent")
+    if any(x != x or abs(x) == float("inf") for x in faults[2]):
+        failures.append("channel 2 has non-finite samples")
+    late = faults[2][int(0.17 * RATE):frames]
+    if max(abs(x) for x in faults[2][:int(0.05 * RATE)]) < 1e-4 or max(abs(x) for x in late) < 1e-4:
+        failures.append("channel 2 is silent where synths sound (before the faults, or after them)")
+    for what, text, count in expected:
+        n = log.count(text)
+        if n != count:
+            failures.append("%s: expected %d post(s) of %r, got %d" % (what, count, text, n))
+    if failures:
+        sys.stdout.write(log[-6000:])
+        for f in failures:
+            print("FAILED:", f)
+        raise SystemExit(1)
+    print("%s%s: survived %d faults, sine and valid synth sample-exact (sine error %.2g), every error posted once"
+          % (args.server, " under valgrind" if args.valgrind else "", len(expected), sine_error))
+
+
+if __name__ == "__main__":
+    main()

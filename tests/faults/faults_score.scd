@@ -1,0 +1,138 @@
+// Writes the NRT scores of the server-level fault test (tests/faults/check_faults.py):
+//   faults.osc  a sine (channel 0) and a valid MSS1D (channel 1) play beside synths fed
+//               malformed, wrong-size, out-of-range and missing model Buffers, Buffers
+//               freed or replaced while they play, models too big for the real-time
+//               pool, an infinite input, bad unit commands, synths added and freed;
+//   clean.osc   the same sine and MSS1D without any of the faults.
+// Every UGen family appears (MSS1D/2D/3D, MSSString, MSSMembrane), so the valgrind test
+// plays this score too. Channels: 0 sine + every muted faulty synth (must stay silent),
+// 1 the valid MSS1D, 2 synths that sound while their Buffers are freed or replaced.
+// usage (through scripts/sclang-run): faults_score.scd OUTDIR [supernova]
+// With `supernova`, without the models beyond the real-time pool: supernova 3.13 does not
+// refuse them (an RTAlloc of 546 MB succeeded with -m 8192), it runs them.
+(
+var dir = thisProcess.argv[0];
+var pool = thisProcess.argv[1] != "supernova";
+var nrtServer = Server(\mssFaults);
+var write, model1, model2, model3, modelIn, bad, defs;
+var sine = SynthDef(\mssFaultSine, { Out.ar(0, SinOsc.ar(440, 0, 0.25)) });
+// a string of 6 masses between fixed ends, plucked, heard at mass 3
+model1 = MSSModel(1);
+model1.addMass(0, 0);
+5.do { |i| model1.addMass(1, if(i == 2) { 0.5 } { 0 }) };
+model1.addMass(0, 0);
+6.do { |i| model1.addLink(i, i + 1, 0.05, 0.0005) };
+model1.outPos(0, 3);
+model2 = MSSModel(2);
+model2.addMass(0, [0, 0]); model2.addMass(1, [1, 0.5]);
+model2.addLink(0, 1, 0.05, 0.001, 1);
+model2.outPos(0, 1);
+model3 = MSSModel(3);
+model3.addMass(0, [0, 0, 0]); model3.addMass(1, [1, 0.5, 0.25]);
+model3.addLink(0, 1, 0.05, 0.001, 1);
+model3.outPos(0, 1);
+modelIn = MSSModel(1);
+modelIn.addMass(0, 0); modelIn.addMass(1, 0);
+modelIn.addLink(0, 1, 0.1, 0.001);
+modelIn.inForce(0, 1); modelIn.outPos(0, 1);
+
+defs = [
+	sine,
+	SynthDef(\mssFaultNet1, { |out = 0| var buf = \buf.ir(0); Out.ar(out, MSS1D.ar(buf, numOutputs: 1)) }),
+	SynthDef(\mssFaultNet1Huge, { // init-time capacity far beyond the real-time pool
+		var buf = \buf.ir(0);
+		Out.ar(0, MSS1D.ar(buf, numOutputs: 1, capacity: 4000000)) }),
+	SynthDef(\mssFaultNet2, { |out = 0| var buf = \buf.ir(0); Out.ar(out, MSS2D.ar(buf, numOutputs: 1)) }),
+	SynthDef(\mssFaultNet3, { |out = 0| var buf = \buf.ir(0); Out.ar(out, MSS3D.ar(buf, numOutputs: 1)) }),
+	SynthDef(\mssFaultNetInf, { var buf = \buf.ir(0); Out.ar(0, MSS1D.ar(buf, [DC.ar(inf)], numOutputs: 1)) }),
+	SynthDef(\mssFaultString, { |out = 2| var stateBuf = \stateBuf.ir(-1);
+		Out.ar(out, MSSString.ar(24, 220, 1, Impulse.ar(50), stateBuf: stateBuf)) }),
+	SynthDef(\mssFaultStringHuge, { Out.ar(0, MSSString.ar(3000000, 220, 1, Impulse.ar(50))) }),
+	SynthDef(\mssFaultMembrane, { |out = 2| var stateBuf = \stateBuf.ir(-1);
+		Out.ar(out, MSSMembrane.ar(8, 6, 150, 1, Impulse.ar(40), stateBuf: stateBuf)) }),
+	SynthDef(\mssFaultMembraneHuge, { Out.ar(0, MSSMembrane.ar(2000, 2000, 150, 1, Impulse.ar(40))) })
+];
+
+write = { |name, faulty|
+	var msgs = List.new, at = { |t, msg| msgs.add([t, msg]) };
+	var node = 1000, synth = { |t, def, args| node = node + 1; at.(t, [\s_new, def, node, 1, 0] ++ args); node };
+	var v, first, last, sounding;
+	// the network UGen's index in mssFaultNet1/2/3 (after their Controls), for /u_cmd
+	var k = defs[1].children.detectIndex { |u| u.isKindOf(MSS1D) };
+	defs.do { |d| at.(0.0, [\d_recv, d.asBytes]) };
+	model1.bufferMessages(0).do { |m| at.(0.0, m) };
+	synth.(0.0, \mssFaultSine, []);
+	v = synth.(0.0, \mssFaultNet1, [\buf, 0, \out, 1]);
+	if(faulty) {
+		// malformed: a buffer that is no model (bad magic number)
+		at.(0.0, [\b_alloc, 1, 40, 1]);
+		at.(0.0, [\b_setn, 1, 0, 4, 1234, 1, 1, 3]);
+		// wrong size: a model whose buffer is shorter than its header declares
+		at.(0.0, [\b_alloc, 2, 30, 1]);
+		at.(0.0, [\b_setn, 2, 0, 30] ++ model1.asFloatArray.keep(30).asArray);
+		// out of range: a link to mass 99 of a 2-mass model
+		at.(0.0, [\b_alloc, 3, model2.asFloatArray.size, 1]);
+		at.(0.0, [\b_setn, 3, 0, model2.asFloatArray.size] ++ model2.asFloatArray.asArray);
+		at.(0.0, [\b_set, 3, 16 + 6 + (2 * 9), 99]); // first field of the first link record
+		modelIn.bufferMessages(7).do { |m| at.(0.0, m) };
+		first = synth.(0.0, \mssFaultNet1, [\buf, 1]);
+		synth.(0.0, \mssFaultNet1, [\buf, 2]);
+		synth.(0.0, \mssFaultNet2, [\buf, 3]);
+		synth.(0.0, \mssFaultNet2, [\buf, 0]);    // a 1D model on MSS2D
+		synth.(0.0, \mssFaultNet3, [\buf, 900]);  // a Buffer never allocated
+		synth.(0.0, \mssFaultNet1, [\buf, 5000]); // beyond the server's Buffers
+		synth.(0.0, \mssFaultNet1, [\buf, -1]);
+		if(pool) {
+			synth.(0.0, \mssFaultNet1Huge, [\buf, 0]);
+			synth.(0.0, \mssFaultStringHuge, []);
+			synth.(0.0, \mssFaultMembraneHuge, []);
+		};
+		synth.(0.0, \mssFaultNetInf, [\buf, 7]);  // an infinite input force: muted, reported once
+		last = node;
+		// sounding synths whose Buffers go away while they play
+		model2.bufferMessages(4).do { |m| at.(0.0, m) };
+		at.(0.0, [\b_alloc, 5, 24, 2]);
+		at.(0.0, [\b_alloc, 6, 48, 2]);
+		model3.bufferMessages(8).do { |m| at.(0.0, m) };
+		sounding = [
+			synth.(0.0, \mssFaultNet2, [\buf, 4, \out, 2]),
+			synth.(0.0, \mssFaultString, [\stateBuf, 5]),
+			synth.(0.0, \mssFaultMembrane, [\stateBuf, 6]),
+			synth.(0.0, \mssFaultNet3, [\buf, 8, \out, 2])
+		];
+		// bad unit commands to the valid MSS1D: they must change nothing
+		[
+			[\setK, 999, 0.3], [\setK, -1, 0.3], [\setK, 0.5, 0.3], [\setK, 0, inf], [\setD, 0, -inf],
+			[\setM, 1e9, 1], [\pos, 7, 0.5], [\posY, 1, 0.5], [\link, 0, 99, 0.1, 0], [\outPos, 7, 1, 1],
+			[\inForce, 0, 1, 1], [\setNLK, 0, 1], [\min], [\float, 0/0], [\setK, \string, 1]
+		].do { |c| at.(0.03, [\u_cmd, v, k] ++ c) };
+		at.(0.03, [\u_cmd, v, k, \noSuchCommand, 1]);
+		at.(0.03, [\u_cmd, v, 7, \setK, 0, 1]); // no UGen 7 in the synth
+		at.(0.03, [\u_cmd, first, k, \setK, 0, 1]); // a synth with no model
+		at.(0.03, [\u_cmd, first, k, \reload]);
+		at.(0.04, [\b_free, 0]); // the valid synth's own model Buffer: it keeps playing
+		// the sounding synths' Buffers freed, then replaced by wrong ones, while they play
+		at.(0.06, [\b_free, 4]);
+		at.(0.06, [\b_free, 5]);
+		at.(0.06, [\b_free, 6]);
+		at.(0.08, [\u_cmd, sounding[0], k, \reload]); // the model Buffer is gone
+		at.(0.10, [\b_alloc, 4, 4, 1]);
+		at.(0.10, [\b_alloc, 5, 3, 1]);                // too small for the string's state
+		at.(0.10, [\b_alloc, 6, 1, 1]);
+		model1.bufferMessages(8).do { |m| at.(0.10, m) }; // a 1D model where a 3D one was
+		at.(0.12, [\u_cmd, sounding[0], k, \reload]);
+		at.(0.12, [\u_cmd, sounding[3], k, \reload]);
+		// synths freed and added: after every failure above, memory is still there
+		(first .. last).do { |n| at.(0.15, [\n_free, n]) };
+		synth.(0.16, \mssFaultString, [\out, 2]);
+		if(pool) { synth.(0.16, \mssFaultNet1Huge, [\buf, 7]) };
+	};
+	at.(0.25, [\c_set, 0, 0]); // the score's end
+	Score(msgs.sort { |a, b| a[0] <= b[0] }).writeOSCFile(dir +/+ name);
+};
+write.("faults.osc", true);
+write.("clean.osc", false);
+nrtServer.remove;
+"scores written".postln;
+0.exit;
+)

@@ -1,0 +1,82 @@
+// Fuzz harness: the unit commands of MSS1D/2D/3D (mss_commands.hpp runCommand, pmpd's
+// message set), interleaved with blocks of processing, as /u_cmd messages arrive
+// between blocks. Input: dim, capacity, inlets, outlets, then a sequence of
+//   command byte (< kNumCommands: that command; else: one block), argument count,
+//   arguments (mss_fuzz::Input::value: mostly plausible numbers, sometimes any bits).
+// Promises checked: counts never exceed the capacity; a refused command changes no
+// count and says why; processing is memory-safe whatever the commands built.
+#include "fuzz_input.hpp"
+#include "mss_commands.hpp"
+
+namespace {
+
+constexpr int kMaxArgs = 16; // as MSS.cpp's kMaxCommandArgs
+constexpr int kBlock = 8;
+
+struct Counts {
+    int m, l, nl, in, out, pb;
+    bool operator==(const Counts& o) const {
+        return m == o.m && l == o.l && nl == o.nl && in == o.in && out == o.out && pb == o.pb;
+    }
+};
+
+template <int Dim> Counts countsOf(const mss::Network<Dim>& n) {
+    return { n.numMasses(), n.numLinks(), n.numNLLinks(), n.numInBindings(), n.numOutBindings(),
+             n.numParamBindings() };
+}
+
+template <int Dim> void fuzzCommands(mss_fuzz::Input& in) {
+    mss::Capacity cap;
+    cap.masses = in.below(33);
+    cap.links = in.below(33);
+    cap.nlLinks = in.below(9);
+    cap.inBindings = in.below(9);
+    cap.outBindings = in.below(9);
+    const mss::CommandContext ctx { in.below(4), in.below(4) };
+    const int loops = 1 + in.below(3);
+    mss_fuzz::Block memory(mss::Network<Dim>::bytesNeeded(cap));
+    mss::Network<Dim> net;
+    MSS_FUZZ_CHECK(net.init(memory.data(), memory.bytes.size(), cap));
+
+    float signal[kBlock];
+    std::vector<mss::Signal> inputs(std::size_t(ctx.numInlets) + 1, mss::Signal { signal, 1 });
+    float outBuf[4][kBlock];
+    float* outs[4] = { outBuf[0], outBuf[1], outBuf[2], outBuf[3] };
+
+    while (!in.empty()) {
+        int op = in.byte();
+        if (op >= mss::kNumCommands) {
+            for (float& v : signal)
+                v = in.value();
+            net.process(inputs.data(), nullptr, 0, outs, ctx.numOutlets, kBlock, loops);
+            continue;
+        }
+        float argv[kMaxArgs];
+        int argc = in.below(kMaxArgs + 1);
+        for (int k = 0; k < argc; ++k)
+            argv[k] = in.value();
+        const Counts before = countsOf(net);
+        mss::Error err;
+        const mss::CommandSpec& cmd = mss::kCommands[op];
+        bool ok = mss::runCommand(net, cmd, argv, argc, ctx, err);
+        const Counts after = countsOf(net);
+        if (!ok) {
+            MSS_FUZZ_CHECK(after == before);
+            MSS_FUZZ_CHECK(err.text()[0] != '\0');
+        }
+        MSS_FUZZ_CHECK(after.m <= cap.masses && after.l <= cap.links && after.nl <= cap.nlLinks
+                       && after.in <= cap.inBindings && after.out <= cap.outBindings);
+    }
+}
+
+} // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
+    mss_fuzz::Input in(data, size);
+    switch (in.below(3)) {
+    case 0: fuzzCommands<1>(in); break;
+    case 1: fuzzCommands<2>(in); break;
+    default: fuzzCommands<3>(in); break;
+    }
+    return 0;
+}

@@ -1,0 +1,74 @@
+// Fuzz harness: the model Buffer parser and validator (mss_model_format.hpp loadModel),
+// as MSS1D/2D/3D call it at construction and on `reload`, then a block of the loaded
+// model. Input: 4 bytes of host facts (dim, spare capacity, inlets, outlets), then the
+// buffer's floats as raw little-endian bit patterns (seeds: corpus/model/, valid models).
+// Promises checked: a refused buffer leaves the network empty; an accepted one holds
+// exactly the counts its header declares; stepping a loaded model is memory-safe.
+#include "fuzz_input.hpp"
+#include "mss_model_format.hpp"
+
+namespace {
+
+template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
+    const int spare = in.below(4);
+    const int numInlets = in.below(5);
+    const int numOutlets = in.below(5);
+    std::vector<float> buffer;
+    while (!in.empty())
+        buffer.push_back(in.raw());
+
+    // The UGen sizes its network from the header (plus spare capacity), as MSS.cpp does.
+    mss::ModelHeader header;
+    mss::Error err;
+    if (!mss::readHeader(buffer.data(), long(buffer.size()), header, err))
+        return;
+    mss::Capacity cap = header.counts;
+    // keep the fuzzer's memory bounded: real headers may ask for 2^24 of everything
+    long elements = long(cap.masses) + cap.links + cap.nlLinks + cap.inBindings + cap.outBindings + cap.params
+        + cap.paramBindings;
+    if (elements > 1 << 16)
+        return;
+    cap.masses += spare;
+    cap.links += spare;
+    cap.params += spare;
+    mss_fuzz::Block memory(mss::Network<Dim>::bytesNeeded(cap));
+    mss::Network<Dim> net;
+    MSS_FUZZ_CHECK(net.init(memory.data(), memory.bytes.size(), cap));
+    mss::Error loadErr;
+    bool ok = mss::loadModel(buffer.data(), long(buffer.size()), numInlets, numOutlets, net, loadErr);
+    if (!ok) {
+        MSS_FUZZ_CHECK(net.numMasses() == 0 && net.numLinks() == 0 && net.numNLLinks() == 0);
+        MSS_FUZZ_CHECK(loadErr.text()[0] != '\0');
+        return;
+    }
+    MSS_FUZZ_CHECK(header.dim == Dim);
+    MSS_FUZZ_CHECK(net.numMasses() == header.counts.masses && net.numLinks() == header.counts.links
+                   && net.numNLLinks() == header.counts.nlLinks && net.numInBindings() == header.counts.inBindings
+                   && net.numOutBindings() == header.counts.outBindings
+                   && net.numParamBindings() == header.counts.paramBindings);
+
+    // One block, with moving inputs and parameters (the UGen's signal table).
+    constexpr int kBlock = 16;
+    std::vector<float> signal(kBlock);
+    for (int s = 0; s < kBlock; ++s)
+        signal[s] = float(s % 5) * 0.25f - 0.5f;
+    std::vector<mss::Signal> inputs(std::size_t(numInlets) + header.counts.params + 1, mss::Signal { signal.data(), 1 });
+    std::vector<std::vector<float>> outs(std::size_t(numOutlets), std::vector<float>(kBlock, 0.f));
+    std::vector<float*> outPtrs;
+    for (auto& o : outs)
+        outPtrs.push_back(o.data());
+    net.process(inputs.data(), inputs.data() + numInlets, header.counts.params, outPtrs.data(), numOutlets, kBlock,
+                1 + spare);
+}
+
+} // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
+    mss_fuzz::Input in(data, size);
+    switch (in.below(3)) {
+    case 0: fuzzModel<1>(in); break;
+    case 1: fuzzModel<2>(in); break;
+    default: fuzzModel<3>(in); break;
+    }
+    return 0;
+}

@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""Writes the seed corpus of the fuzz harnesses (tests/fuzz/corpus/<harness>/seed-*):
+small valid inputs that reach deep into each harness, written field by field from the
+layouts in plugins/engine/mss_model_format.hpp and mss_commands.hpp (independently of
+MSSModel.sc). The fuzzer then mutates them. Run it again after a layout change.
+usage: make_corpus.py [CORPUS_DIR]
+"""
+import os
+import struct
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+COMMANDS = ["mass", "link", "NLlink", "inPos", "inPosX", "inPosY", "inPosZ", "inForce", "inForceX",
+            "inForceY", "inForceZ", "outPos", "outPosX", "outPosY", "outPosZ", "outSpeed", "outSpeedX",
+            "outSpeedY", "outSpeedZ", "pos", "posX", "posY", "posZ", "force", "forceX", "forceY", "forceZ",
+            "float", "setK", "setD", "setL", "setLCurrent", "setM", "setDEnv", "setDEnvOffset", "setNLK",
+            "setNLKPow", "setNLD", "setNLL", "setNLLMin", "setNLLMax", "setNLLCurrent", "min", "max", "minX",
+            "maxX", "minY", "maxY", "minZ", "maxZ", "reset"]  # mss::kCommands, in order
+BLOCK = 255  # any byte >= len(COMMANDS): one block of processing
+
+
+def floats(values):
+    return b"".join(struct.pack("<f", v) for v in values)
+
+
+def value(v):
+    """mss_fuzz::Input::value's encoding of v: a small integer or a 1/64 step."""
+    if float(v).is_integer() and -16 <= v <= 111:
+        return bytes([int(v) + 16])
+    return bytes([128, int(round(v * 64)) + 128])
+
+
+def model(dim, masses, links=(), nls=(), ins=(), outs=(), params=(), pbs=(), inlets=1, outlets=1):
+    header = [7335, 1, dim, len(masses), len(links), len(nls), len(ins), len(outs), len(params), len(pbs),
+              inlets, outlets, 0, 0, 0, 0]
+    body = [-1e6] * 3 + [1e6] * 3
+    for M, x in masses:  # M, x[dim], v[dim], f[dim], DEnv, DEnvOffset
+        body += [M] + list(x) + [0] * dim + [0] * dim + [0, 0]
+    for r in list(links) + list(nls) + list(ins) + list(outs):
+        body += list(r)
+    body += list(params)
+    for r in pbs:
+        body += list(r)
+    return floats(header + body)
+
+
+def model_seeds():
+    yield "string1d", bytes([0, 1, 1, 2]) + model(
+        1, [(0, [0]), (1, [0.1]), (1, [0]), (0, [0])],
+        links=[(0, 1, 0.1, 0.01, 0, 0), (1, 2, 0.1, 0.01, 0, 0), (2, 3, 0.1, 0.01, 0, 0)],
+        ins=[(1, 0, 0, 1, 1)], outs=[(0, 0, 0, 2, 1), (1, 0, 1, 1, 1)], inlets=1, outlets=2)
+    yield "nl2d_params", bytes([1, 2, 2, 2]) + model(
+        2, [(0, [0, 0]), (1, [1, 0.5]), (2, [0.5, 1])],
+        links=[(0, 1, 0.2, 0.01, 1, 1)],
+        nls=[(1, 2, 0.1, 0.01, 1.5, 0.5, 0, 10, 0.7)],
+        ins=[(0, 1, 1, 1, 0.5), (1, 0, 0, 2, 1)], outs=[(0, 0, 0, 1, 1), (2, 0, 1, 2, 1)],
+        params=[0.3, 2], pbs=[(0, 3, 0, 1), (1, 0, 1, 0.5), (0, 6, 0, 2)], inlets=2, outlets=2)
+    yield "mesh3d", bytes([2, 0, 1, 1]) + model(
+        3, [(0, [0, 0, 0]), (1, [1, 0, 0]), (1, [0, 1, 0]), (1, [0, 0, 1])],
+        links=[(0, 1, 0.1, 0.0, 1, 1), (1, 2, 0.1, 0.0, 1.4, 1.4), (2, 3, 0.1, 0, 1.4, 1.4),
+               (3, 0, 0.1, 0.01, 1, 1)],
+        nls=[(1, 3, 0.05, 0.001, 2, 1.4, 0.5, 3, 1.4)],
+        ins=[(1, 2, 0, 3, 1)], outs=[(2, 0, 0, 1, 1)], params=[1], pbs=[(0, 11, 0, 3)])
+
+
+def commands(dim, cap, ctx, ops):
+    out = bytes([dim - 1] + list(cap) + list(ctx) + [0])  # loops 1
+    for op in ops:
+        if op == "block":
+            out += bytes([BLOCK]) + b"".join(value(v) for v in [0.5, -0.25, 1, 0, 0.125, 0, -1, 0.5])
+            continue
+        name, *args = op
+        out += bytes([COMMANDS.index(name), len(args)]) + b"".join(value(a) for a in args)
+    return out
+
+
+def command_seeds():
+    axes = {1: ["X"], 2: ["X", "Y"], 3: ["X", "Y", "Z"]}
+    for dim in (1, 2, 3):
+        xs = [0.5] * dim
+        ops = [("mass", 0, *xs, 0), ("mass", 1, *[0] * dim, 0), ("mass", 1, *[1] * dim, 0.01),
+               ("link", 0, 1, 0.1, 0.01, 1), ("link", 1, 2, 0.2, 0, 0.5),
+               ("NLlink", 0, 2, 0.1, 0.01, 2, 1, 0, 5), ("inForce", 0, 1, 1), ("inPos", 1, 0, 1),
+               ("outPos", 0, 2, 1), ("outSpeed", 1, 1, 1), "block",
+               ("setK", 0, 0.3), ("setD", 1, 0.02), ("setL", 0, 1.5), ("setLCurrent", 1, 0.5),
+               ("setM", 2, 2), ("setNLK", 0, 0.2, 1.5), ("setNLKPow", 0, 3), ("setNLD", 0, 0.1),
+               ("setNLL", 0, 0.5), ("setNLLMin", 0, 0.1), ("setNLLMax", 0, 4), ("setNLLCurrent", 0, 1),
+               ("min", *[-2] * dim), ("max", *[2] * dim), "block"]
+        for a in axes[dim]:
+            ops += [("pos" + a, 1, 0.25), ("force" + a, 2, -0.5), ("min" + a, -1), ("max" + a, 1)]
+        if dim == 1:
+            ops += [("float", 0.125)]
+        else:
+            ops += [("setDEnv", 1, 0.01), ("setDEnvOffset", 1, 0.5)]
+        ops += ["block", ("reset",), ("mass", 1, *xs, 0), "block"]
+        yield "cmds%dd" % dim, commands(dim, [8, 8, 4, 4, 4], [2, 3], ops)
+
+
+def regular_seeds():
+    # membrane byte, sizes, borders, loops, physical, bounded, numEx, numPk, exciter and
+    # pickup types, then blocks: 16-reset byte, 4 params, exciters (signal, pos..., gate),
+    # pickups (pos...); each signal: moving flag, then 1 or 16 values
+    def sig(*vals):
+        return (bytes([1]) if len(vals) > 1 else bytes([0])) + b"".join(value(v) for v in vals)
+    for dim, physical, borders in ((1, 1, [0, 0]), (1, 0, [1, 2]), (1, 1, [2, 2]), (2, 1, [0, 0, 1, 1]),
+                                   (2, 0, [2, 2, 0, 1])):
+        head = bytes([dim - 1, 14, 6]) + bytes(borders) + bytes([1, physical, 1, 2, 2, 0, 1, 0, 1])
+        params = [1, 2, 0, 0.5] if physical else [0.25, 0.01, -0.01, 0.001]
+        blocks = b""
+        for b in range(4):
+            blocks += bytes([1]) + b"".join(value(p) for p in params)
+            for e in range(2):
+                blocks += sig(*([1, -1] * 8 if b == 0 else [0])) + b"".join(sig(0.25 + 0.5 * e) for _ in range(dim))
+                blocks += sig(1)
+            for p in range(2):
+                blocks += b"".join(sig(0.75 - 0.5 * p) for _ in range(dim))
+        yield "regular%dd_%s_%s" % (dim, "phys" if physical else "step", "".join(map(str, borders))), head + blocks
+
+
+def main():
+    root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "corpus")
+    for harness, seeds in (("model", model_seeds()), ("commands", command_seeds()), ("regular", regular_seeds())):
+        folder = os.path.join(root, harness)
+        os.makedirs(folder, exist_ok=True)
+        for name, data in seeds:
+            with open(os.path.join(folder, "seed-" + name), "wb") as f:
+                f.write(data)
+
+
+if __name__ == "__main__":
+    main()
