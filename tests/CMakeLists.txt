@@ -125,3 +125,9 @@ foreach(server scsynth supernova)
 endforeach()
 add_test(NAME valgrind COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_faults.py --valgrind)
 set_tests_properties(valgrind PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)
+
+# Realtime soak, 30 s (bench/soak.sh runs it for 10 minutes): jackd dummy + scsynth,
+# synths added and freed, unit-command bursts, modulation, reloads; the server keeps
+# answering, output stays finite, real-time memory returns to its baseline, CPU in budget.
+add_test(NAME soak.smoke COMMAND ${CMAKE_SOURCE_DIR}/bench/soak.sh 30)
+set_tests_properties(soak.smoke PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 240)
