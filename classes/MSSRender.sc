@@ -71,6 +71,7 @@ MSSRender {
 			.numOutputBusChannels_(numChannels).numInputBusChannels_(0)
 			.sampleRate_(sampleRate).memSize_(memSize).loadDefs_(false).verbosity_(-1);
 		options.ugenPluginsPath = pluginPaths ?? { this.defaultPluginPaths };
+		Score.program = this.serverProgram;
 		score.recordNRT(osc, path, nil, sampleRate, "WAV", "float", options,
 			duration: duration, action: { |code|
 				File.delete(osc);
@@ -116,6 +117,10 @@ MSSRender {
 			(if(duration.notNil) { Pfindur(duration, pattern) } { pattern }).play;
 		};
 	}
+
+	// The NRT server program: MSS_SERVER=supernova renders with supernova (the tests run
+	// the same renders on both servers), otherwise scsynth.
+	*serverProgram { ^if("MSS_SERVER".getenv == "supernova") { "supernova" } { "scsynth" } }
 
 	// Build folder plugins (MSS_BUILD_DIR) if set, plus the system's; nil: the server's default.
 	*defaultPluginPaths {

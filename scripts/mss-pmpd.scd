@@ -61,7 +61,7 @@ options = ServerOptions.new
 	.ugenPluginsPath_(["MSS_BUILD_DIR".getenv +/+ "plugins", "/usr/lib/SuperCollider/plugins"]);
 
 // MSS_SERVER=supernova renders with supernova (same NRT arguments as scsynth)
-if("MSS_SERVER".getenv == "supernova") { Score.program = "supernova" };
+Score.program = MSSRender.serverProgram;
 
 fork {
 	var cond = Condition.new, file, data, out, frames;

@@ -45,33 +45,40 @@ add_test(NAME sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
 set_tests_properties(sclang PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)
 
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
-# against Pd's pmpd~ (1D) or against the expected values stored with the scene.
+# against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
+# supernova for the scenes without an input file (supernova 3.13 in NRT does not feed the
+# input file to the input buses: a plain In.ar pass-through renders silence there).
 file(GLOB scenes ${CMAKE_CURRENT_SOURCE_DIR}/conformance/scenes/*.json)
 foreach(scene IN LISTS scenes)
     get_filename_component(name ${scene} NAME_WE)
-    add_test(NAME conformance.${name}
-        COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/check_scene.py ${scene})
-    set_tests_properties(conformance.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+    file(READ ${scene} scene_text)
+    set(servers scsynth)
+    if(NOT scene_text MATCHES "\"input")
+        list(APPEND servers supernova)
+    endif()
+    foreach(server IN LISTS servers)
+        set(test conformance.${name})
+        if(server STREQUAL "supernova")
+            set(test supernova.${name})
+        endif()
+        add_test(NAME ${test} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/check_scene.py ${scene})
+        set_tests_properties(${test} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SERVER=${server}" TIMEOUT 300)
+    endforeach()
 endforeach()
 
-# Every example renders offline to a real sound.
+# Every example renders offline to a real sound, on scsynth and on supernova.
 file(GLOB examples ${CMAKE_SOURCE_DIR}/examples/*.scd)
 foreach(example IN LISTS examples)
     get_filename_component(name ${example} NAME_WE)
-    add_test(NAME example.${name}
-        COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.py ${example})
-    set_tests_properties(example.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
-endforeach()
-
-# The supernova variant renders the same scenes (against Pd's pmpd~ and analytic values).
-# Only scenes without an input file: supernova 3.13 in NRT does not feed the input file
-# to the input buses (a plain In.ar pass-through renders silence there).
-foreach(name string_pluck pos_force_float s11_2d_oscillator s11_3d_rest_length s14_2d_denv_offset)
-    add_test(NAME supernova.${name}
-        COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/check_scene.py
-                ${CMAKE_CURRENT_SOURCE_DIR}/conformance/scenes/${name}.json)
-    set_tests_properties(supernova.${name} PROPERTIES
-        ENVIRONMENT "${MSS_TEST_ENV};MSS_SERVER=supernova" TIMEOUT 300)
+    foreach(server scsynth supernova)
+        set(test example.${name})
+        if(server STREQUAL "supernova")
+            set(test supernova.example.${name})
+        endif()
+        add_test(NAME ${test}
+            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.py ${example})
+        set_tests_properties(${test} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SERVER=${server}" TIMEOUT 300)
+    endforeach()
 endforeach()
 
 # A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.

@@ -21,6 +21,7 @@ usage: check_faults.py [--server scsynth|supernova] [--valgrind]
 import argparse
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -67,6 +68,12 @@ POOL = [
     ("string beyond the real-time pool", "MSSString: not enough real-time memory for 3000000 masses", 1),
     ("membrane beyond the real-time pool", "MSSMembrane: not enough real-time memory for 4000000 masses", 1),
 ]
+
+
+# The server's own posts. supernova prints them from another thread than the plugins'
+# posts, so they may land in the middle of one of ours: they are cut out before matching.
+SERVER_POSTS = re.compile(r"  Next OSC bundle: [0-9.]+\n|nextOSCPacket [0-9.]+\n|can't find unit command: \w+\n"
+                          r"|unit index \d+ out of range!\n|FAILURE IN SERVER /u_cmd [a-z ]+\n")
 
 
 def run(cmd, **kw):
@@ -132,8 +139,9 @@ def main():
     late = faults[2][int(0.17 * RATE):frames]
     if max(abs(x) for x in faults[2][:int(0.05 * RATE)]) < 1e-4 or max(abs(x) for x in late) < 1e-4:
         failures.append("channel 2 is silent where synths sound (before the faults, or after them)")
+    ours = SERVER_POSTS.sub("", log)
     for what, text, count in expected:
-        n = log.count(text)
+        n = ours.count(text)
         if n != count:
             failures.append("%s: expected %d post(s) of %r, got %d" % (what, count, text, n))
     if failures:
