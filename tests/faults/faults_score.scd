@@ -7,6 +7,8 @@
 // Every UGen family appears (MSS1D/2D/3D, MSSString, MSSMembrane), so the valgrind test
 // plays this score too. Channels: 0 sine + every muted faulty synth (must stay silent),
 // 1 the valid MSS1D, 2 synths that sound while their Buffers are freed or replaced.
+// A new UGen family joins by a SynthDef in `defs` and a synth in the faulty score (with
+// its own bad inputs, and its posts in check_faults.py's EXPECTED), so valgrind plays it too.
 // usage (through scripts/sclang-run): faults_score.scd OUTDIR [supernova]
 // With `supernova`, without the models beyond the real-time pool: supernova 3.13 does not
 // refuse them (an RTAlloc of 546 MB succeeded with -m 8192), it runs them.
