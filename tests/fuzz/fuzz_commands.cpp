@@ -71,12 +71,4 @@ template <int Dim> void fuzzCommands(mss_fuzz::Input& in) {
 
 } // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
-    mss_fuzz::Input in(data, size);
-    switch (in.below(3)) {
-    case 0: fuzzCommands<1>(in); break;
-    case 1: fuzzCommands<2>(in); break;
-    default: fuzzCommands<3>(in); break;
-    }
-    return 0;
-}
+MSS_FUZZ_BY_DIM(fuzzCommands)

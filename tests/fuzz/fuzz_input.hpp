@@ -65,3 +65,16 @@ struct Block {
     } while (0)
 
 } // namespace mss_fuzz
+
+// The fuzzer's entry for a harness templated on the dimension: the input's first byte
+// picks fn<1>, fn<2> or fn<3>, which reads the rest.
+#define MSS_FUZZ_BY_DIM(fn)                                                                                  \
+    extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {                           \
+        mss_fuzz::Input in(data, size);                                                                      \
+        switch (in.below(3)) {                                                                               \
+        case 0: fn<1>(in); break;                                                                            \
+        case 1: fn<2>(in); break;                                                                            \
+        default: fn<3>(in); break;                                                                           \
+        }                                                                                                    \
+        return 0;                                                                                            \
+    }

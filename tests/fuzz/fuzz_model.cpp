@@ -63,12 +63,4 @@ template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
 
 } // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
-    mss_fuzz::Input in(data, size);
-    switch (in.below(3)) {
-    case 0: fuzzModel<1>(in); break;
-    case 1: fuzzModel<2>(in); break;
-    default: fuzzModel<3>(in); break;
-    }
-    return 0;
-}
+MSS_FUZZ_BY_DIM(fuzzModel)
