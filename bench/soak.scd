@@ -26,7 +26,7 @@ s.options.maxNodes = 1024;
 fork {
 	var m1, m2, m3, probeModel, defs, index, families, live = List.new, monitor, monBus, probeBus;
 	var probe, baseline, after, cpu = List.new, peaks = List.new, stats, nextId = 5000;
-	var t0, budget, lastReload = 0, lastBurst = 0, lastStat = 0, counts = (added: 0, freed: 0, commands: 0, reloads: 0, nsets: 0);
+	var slack, t0, budget, lastReload = 0, lastBurst = 0, lastStat = 0, counts = (added: 0, freed: 0, commands: 0, reloads: 0, nsets: 0);
 	var median = { |xs| var a = xs.copy.sort; if(a.isEmpty) { 0 } { a[a.size div: 2] } };
 	var newSynth = { |fam|
 		var id = nextId = nextId + 1;
@@ -162,7 +162,10 @@ fork {
 	("after: the pool gives an MSS1D of capacity % at most (baseline %)".format(after, baseline)).postln;
 	check.(after == baseline, "real-time memory back to its baseline (largest block: capacity % vs %)".format(after, baseline));
 	check.(stats.notNil and: { stats[3] == 0 }, "no synth left (status %)".format(stats));
-	check.(median.(cpu) <= (budget * 1.5 + 2), "median CPU % within budget 1.5 x % + 2".format(median.(cpu), budget));
+	// the short (ctest) run measures its budget over 5 s only, on a shared machine: more slack
+	slack = if(duration < 60) { [2, 10] } { [1.5, 2] };
+	check.(median.(cpu) <= (budget * slack[0] + slack[1]),
+		"median CPU % within budget % x % + %".format(median.(cpu), slack[0], budget, slack[1]));
 	results = "duration_s % synths_added % synths_freed % unit_commands % reloads % n_sets % cpu_budget % cpu_median % cpu_p90 % peak_cpu_max % pool_baseline % pool_after % failures %".format(
 		duration, counts[\added], counts[\freed], counts[\commands], counts[\reloads], counts[\nsets],
 		budget.round(0.01), median.(cpu).round(0.01), (cpu.copy.sort[(cpu.size * 0.9).asInteger.min(cpu.size - 1)] ? 0).round(0.01),
