@@ -72,6 +72,9 @@ MSSRender {
 			.sampleRate_(sampleRate).memSize_(memSize).loadDefs_(false).verbosity_(-1);
 		options.ugenPluginsPath = pluginPaths ?? { this.defaultPluginPaths };
 		Score.program = this.serverProgram;
+		// supernova 3.13 stops at the last bundle, scsynth one block later: one block more
+		// for supernova gives the same length from both
+		if(this.serverProgram == "supernova") { duration = duration + (64 / sampleRate) };
 		score.recordNRT(osc, path, nil, sampleRate, "WAV", "float", options,
 			duration: duration, action: { |code|
 				File.delete(osc);

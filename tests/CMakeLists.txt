@@ -43,6 +43,11 @@ set(MSS_TEST_ENV
 # sclang unit tests (classes, packing, controller, help files, examples).
 add_test(NAME sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
 set_tests_properties(sclang PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)
+# The test classes that render (MSSRender, every UGen family, values checked) again on
+# supernova (MSSRender.serverProgram).
+add_test(NAME supernova.sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
+set_tests_properties(supernova.sclang PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "${MSS_TEST_ENV};MSS_SERVER=supernova;MSS_TESTS=TestMSSRender,TestMSSString,TestMSSIdioms")
 
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
 # against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
@@ -66,19 +71,13 @@ foreach(scene IN LISTS scenes)
     endforeach()
 endforeach()
 
-# Every example renders offline to a real sound, on scsynth and on supernova.
+# Every example renders offline to a real sound.
 file(GLOB examples ${CMAKE_SOURCE_DIR}/examples/*.scd)
 foreach(example IN LISTS examples)
     get_filename_component(name ${example} NAME_WE)
-    foreach(server scsynth supernova)
-        set(test example.${name})
-        if(server STREQUAL "supernova")
-            set(test supernova.example.${name})
-        endif()
-        add_test(NAME ${test}
-            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.py ${example})
-        set_tests_properties(${test} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SERVER=${server}" TIMEOUT 300)
-    endforeach()
+    add_test(NAME example.${name}
+        COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.py ${example})
+    set_tests_properties(example.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 endforeach()
 
 # A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.

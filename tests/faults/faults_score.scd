@@ -11,7 +11,9 @@
 // its own bad inputs, and its posts in check_faults.py's EXPECTED), so valgrind plays it too.
 // usage (through scripts/sclang-run): faults_score.scd OUTDIR [supernova]
 // With `supernova`, without the models beyond the real-time pool: supernova 3.13 does not
-// refuse them (an RTAlloc of 546 MB succeeded with -m 8192), it runs them.
+// refuse them (an RTAlloc of 546 MB succeeded with -m 8192), it runs them. (Nor does it
+// survive a pool too small for a score's own bundles: -m 512 with 120 b_setn of 1024
+// floats crashes it in its own memcpy, with no MSS plugin loaded.)
 (
 var dir = thisProcess.argv[0];
 var pool = thisProcess.argv[1] != "supernova";

@@ -5,5 +5,8 @@ set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 export MSS_SCLANG_INCLUDE="$here/classes"
 export MSS_SCLANG_TIMEOUT=${MSS_SCLANG_TIMEOUT:-500}
-"$here/../../scripts/sclang-run" "$here/run_tests.scd" 2>&1 | grep -v -E '^(	Compiling|	Found|compiling|Read |NumPrim|QStandardPaths|Sandboxing|WebEngine|localhost :|internal :|-> )' | tee "${TMPDIR:-/tmp}/mss-sclang-tests.log"
-grep -qE '^[0-9]+ passed, 0 failed$' "${TMPDIR:-/tmp}/mss-sclang-tests.log"
+# a log of its own: the scsynth and supernova runs may run side by side
+log=$(mktemp "${TMPDIR:-/tmp}/mss-sclang-tests.XXXXXX")
+trap 'rm -f "$log"' EXIT
+"$here/../../scripts/sclang-run" "$here/run_tests.scd" 2>&1 | grep -v -E '^(	Compiling|	Found|compiling|Read |NumPrim|QStandardPaths|Sandboxing|WebEngine|localhost :|internal :|-> )' | tee "$log"
+grep -qE '^[0-9]+ passed, 0 failed$' "$log"

@@ -89,6 +89,9 @@ TestMSSRender : UnitTest {
 
 	test_model_too_big_for_rt_memory_is_silent {
 		var big = MSSModel(1), small = MSSTestUtil.oscillatorModel(0.1), y, previous = MSSRender.memSize;
+		// not on supernova: 3.13 neither refuses an RTAlloc beyond its pool nor survives a
+		// pool too small for the score's own bundles (tests/faults/check_faults.py)
+		if(MSSRender.serverProgram == "supernova") { ^this };
 		20000.do { |i| big.addMass(1, 0) };
 		big.outPos(0, 0);
 		MSSRender.memSize = 512; // KB: far too little for 20000 masses

@@ -233,6 +233,9 @@ TestMSSString : UnitTest {
 
 	test_bad_input_is_silent_and_spares_others {
 		var y, pool = MSSRender.memSize;
+		// not on supernova: 3.13 neither refuses an RTAlloc beyond its pool nor survives a
+		// pool too small for the score's own bundles (tests/faults/check_faults.py)
+		if(MSSRender.serverProgram == "supernova") { ^this };
 		MSSRender.memSize = 8192; // the default pool of 8 MB: 2 million masses (16 MB) do not fit
 		protect {
 			y = MSSTestUtil.render({
