@@ -137,3 +137,23 @@ set_tests_properties(valgrind PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 6
 # answering, output stays finite, real-time memory returns to its baseline, CPU in budget.
 add_test(NAME soak.smoke COMMAND ${CMAKE_SOURCE_DIR}/bench/soak.sh 30)
 set_tests_properties(soak.smoke PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 240)
+
+# The same RT-safety tests against the supernova builds of the plugins (their SndBuf
+# carries a lock): a fake server compiled as supernova's.
+if(MSS_SUPERNOVA)
+    add_library(mss_fake_server_supernova STATIC rtsafety/fake_server.cpp)
+    target_include_directories(mss_fake_server_supernova SYSTEM PUBLIC ${SC_INCLUDE_DIRS})
+    target_compile_definitions(mss_fake_server_supernova PUBLIC SUPERNOVA)
+    target_link_libraries(mss_fake_server_supernova PUBLIC GTest::gtest ${CMAKE_DL_LIBS})
+    foreach(kind IN ITEMS allocations string)
+        set(target mss_rt_${kind}_supernova)
+        add_executable(${target} rtsafety/test_rt_${kind}.cpp)
+        target_link_libraries(${target} PRIVATE mss_engine mss_fake_server_supernova GTest::gtest_main)
+        target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+        target_include_directories(${target} SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
+        target_compile_definitions(${target} PRIVATE MSS_PLUGIN_PATH="$<TARGET_FILE:MSS_supernova>"
+                                   MSS_STRING_PLUGIN_PATH="$<TARGET_FILE:MSSString_supernova>")
+        add_dependencies(${target} MSS_supernova MSSString_supernova)
+        add_test(NAME supernova.rtsafety.${kind} COMMAND ${target})
+    endforeach()
+endif()

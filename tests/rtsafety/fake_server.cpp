@@ -186,13 +186,15 @@ FakeSynth::FakeSynth(const std::string& unitName, const std::vector<float>& valu
     world.mBufRate.mSampleDur = block / 48000.0;
     world.mBufRate.mBufLength = 1;
     world.mBufRate.mSlopeFactor = 1.0;
-    for (const BufferSpec& b : bufferSpecs) {
-        SndBuf buf {};
+    // made in place: under SUPERNOVA a SndBuf holds a lock and cannot be copied
+    buffers = std::vector<SndBuf>(bufferSpecs.size());
+    for (size_t i = 0; i < bufferSpecs.size(); ++i) {
+        const BufferSpec& b = bufferSpecs[i];
+        SndBuf& buf = buffers[i];
         buf.data = b.data;
         buf.channels = b.channels;
         buf.frames = b.frames;
         buf.samples = b.frames * b.channels;
-        buffers.push_back(buf);
     }
     world.mNumSndBufs = uint32(buffers.size());
     world.mSndBufs = buffers.data();

@@ -23,12 +23,12 @@ struct StateSynth : FakeSynth {
                int numOutputs, int stateFrames = 0, float audioValue = NAN)
         : FakeSynth(name, values, audio, numOutputs, true, {}, audioValue) {
         state.assign(size_t(stateFrames) * 2, 0.f);
-        SndBuf b {};
+        buffers = std::vector<SndBuf>(1); // in place: a supernova SndBuf cannot be copied
+        SndBuf& b = buffers[0];
         b.data = stateFrames ? state.data() : nullptr;
         b.channels = 2;
         b.frames = stateFrames;
         b.samples = stateFrames * 2;
-        buffers.assign(1, b);
         world.mNumSndBufs = 1;
         world.mSndBufs = buffers.data();
     }
