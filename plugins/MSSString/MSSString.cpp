@@ -38,9 +38,9 @@ static InterfaceTable* ft;
 
 #include "mss_unit_support.hpp"
 
-// The kernels' instruction set, chosen once when the plugin loads: the widest of SSE2 and
-// AVX2 this CPU has, or MSS_ISA=sse2|avx2|avx512 from the server's environment (AVX-512
-// is faster here but can lower the clock of the whole core on some CPUs). Read-only after.
+// The kernels' instruction set, chosen once when the plugin loads: regular::bestIsa (AVX-512
+// on cores where it costs no clock, else AVX2, else SSE2), or MSS_ISA=sse2|avx2|avx512 from
+// the server's environment. All give the same samples. Read-only after.
 static mss::regular::Isa gIsa = mss::regular::Isa::Sse2;
 
 namespace mss {

@@ -100,23 +100,43 @@ public:
                  int numPk) {
         if (numEx > kMaxExciters)
             numEx = kMaxExciters;
+        if (numPk > kMaxPickups)
+            numPk = kMaxPickups;
         ExciteNow now[kMaxExciters];
+        // points that do not move in this block are located once
+        PointXY exAt[kMaxExciters], pkAt[kMaxPickups];
+        for (int e = 0; e < numEx; ++e)
+            exAt[e] = locate(ex[e].pos, 0);
+        for (int p = 0; p < numPk; ++p)
+            pkAt[p] = locate(pk[p].pos, 0);
         for (int s = 0; s < nSamples; ++s) {
             const StepCoeffs& c = coeffs.data[std::ptrdiff_t(s) * coeffs.stride];
             for (int e = 0; e < numEx; ++e)
-                now[e] = sample(ex[e], s);
+                now[e] = sample(ex[e], s, steady(ex[e].pos) ? exAt[e] : locate(ex[e].pos, s));
             for (int l = 0; l < loops; ++l)
                 subStep(c, now, numEx);
             for (int p = 0; p < numPk; ++p) {
                 const Pickup& q = pk[p];
-                q.out[s] = readAt(q.pos[0].data[std::ptrdiff_t(s) * q.pos[0].stride],
-                                  q.pos[1].data[std::ptrdiff_t(s) * q.pos[1].stride], q.velocity);
+                q.out[s] = readPoint(steady(q.pos) ? pkAt[p] : locate(q.pos, s), q.velocity);
             }
         }
     }
 
-    float readAt(float px, float py, bool velocity) const {
-        Point a = mAx.locate(px), b = mAy.locate(py);
+    float readAt(float px, float py, bool velocity) const { return readPoint({ mAx.locate(px), mAy.locate(py) }, velocity); }
+
+private:
+    struct PointXY {
+        Point a, b;
+    };
+    static bool steady(const Signal* pos) { return pos[0].stride == 0 && pos[1].stride == 0; }
+    PointXY locate(const Signal* pos, int s) const {
+        return { mAx.locate(pos[0].data[std::ptrdiff_t(s) * pos[0].stride]),
+                 mAy.locate(pos[1].data[std::ptrdiff_t(s) * pos[1].stride]) };
+    }
+
+    float readPoint(const PointXY& pt, bool velocity) const {
+        const Point& a = pt.a;
+        const Point& b = pt.b;
         const float* q = velocity ? mV : mX;
         auto val = [&](int i, int j) { return inside(i, j) ? q[at(i, j)] : 0.f; };
         // summed as MSS1D sums four outPos bindings with these gains
@@ -127,7 +147,6 @@ public:
         return acc;
     }
 
-private:
     // fy, gy (2 rows), the substitute rows below the last rows (x, v of the first; x of
     // two more), a row of zeros
     static constexpr int kRowBuffers = 9;
@@ -145,15 +164,15 @@ private:
     bool inside(int i, int j) const { return i >= 0 && i < mAx.n && j >= 0 && j < mAy.n; }
     float* row(int k) { return mRows + std::ptrdiff_t(k) * mAx.n; }
 
-    ExciteNow sample(const Exciter& e, int s) const {
+    ExciteNow sample(const Exciter& e, int s, const PointXY& pt) const {
         ExciteNow now;
         now.position = e.position;
         now.u = finiteOr(e.signal.data[std::ptrdiff_t(s) * e.signal.stride], 0.f);
         float g = finiteOr(e.gate.data[std::ptrdiff_t(s) * e.gate.stride], 0.f);
         if (e.position)
             g = g < 0.f ? 0.f : (g > 1.f ? 1.f : g);
-        Point a = mAx.locate(e.pos[0].data[std::ptrdiff_t(s) * e.pos[0].stride]);
-        Point b = mAy.locate(e.pos[1].data[std::ptrdiff_t(s) * e.pos[1].stride]);
+        const Point& a = pt.a;
+        const Point& b = pt.b;
         const int is[4] = { a.i0, a.i1, a.i0, a.i1 };
         const int js[4] = { b.i0, b.i0, b.i1, b.i1 };
         const float ws[4] = { (1.f - a.w) * (1.f - b.w), a.w * (1.f - b.w), (1.f - a.w) * b.w, a.w * b.w };

@@ -13,9 +13,9 @@
 //   Looped the two ends of the axis are neighbours (a ring; both ends must be Looped).
 // One step is the pmpd~ step (pmpd-spec §1.4): forces from the positions and velocities
 // of the previous step, then v += f, x += v. The kernels compute it per mass as a
-// stencil over contiguous arrays (double-buffered state), so the sums are ordered
-// differently from pmpd~'s link loop: equal to the equivalent MSS1D model within float
-// rounding, not bit-identical (tests/engine/test_string.cpp measures it).
+// stencil over contiguous arrays, in place, adding each mass's forces in the order
+// pmpd~'s link loop adds them for the equivalent MSS1D model (mss_stencil.hpp), so they
+// are bit-identical to that model (tests/engine/test_string.cpp, test_membrane.cpp).
 //
 // Positions 0..1 along an axis (excitation and pickup points) are linear between masses:
 // 0 and 1 are the two ends; a fixed end is its fixed mass (one spacing beyond the last
@@ -42,6 +42,7 @@
 #endif
 
 #define MSS_ALWAYS_INLINE inline __attribute__((always_inline))
+#define MSS_ALWAYS_INLINE_LAMBDA __attribute__((always_inline))
 
 namespace mss {
 namespace regular {
@@ -180,9 +181,24 @@ inline bool isaSupported(Isa isa) {
 #endif
 }
 
-// AVX2 is preferred over AVX-512: on the machines measured (bench/REPORT_string.md) the
-// 512-bit variant was no faster, and it can lower the clock of the whole core.
-inline Isa bestIsa() { return isaSupported(Isa::Avx2) ? Isa::Avx2 : Isa::Sse2; }
+// AVX-512 is taken where its clock penalty is small: cores with AVX512-VBMI2 (Intel Ice
+// Lake and later, AMD Zen 4 and later), where it is 20-25 % faster than AVX2 (bench/
+// REPORT_string.md). On Skylake-SP and Cascade Lake (no VBMI2) 512-bit arithmetic can lower
+// the clock of the whole core, slowing every other UGen, so AVX2 is taken there.
+inline bool avx512Cheap() {
+#if MSS_X86_DISPATCH
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vbmi2");
+#else
+    return false;
+#endif
+}
+
+inline Isa bestIsa() {
+    if (avx512Cheap())
+        return Isa::Avx512;
+    return isaSupported(Isa::Avx2) ? Isa::Avx2 : Isa::Sse2;
+}
 
 // ---- banded symmetric eigen solver (tuning for open borders with bending stiffness) ----
 

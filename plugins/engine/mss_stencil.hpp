@@ -11,6 +11,7 @@
 //   f  = (f + Gy_above2) - Gy_below2         membranes: second neighbours across rows
 //   f  = f - Dg v[i]                         ground damping (a link K = 0, D = Dg to a fixed mass)
 //   v += f;  x += v                          (M = 1)
+// An exciter's force e on mass i comes first, f = (e + F[i-1]) - F[i] ... (its lanes only).
 // Each link force is computed once: F[i-1] comes from the previous lane by a vector
 // shift (GCC vector extensions, no gather or scatter), the forces to the row below are
 // kept in a row buffer for the next row. A term whose coefficient is 0 is left out (a
@@ -24,7 +25,9 @@
 
 #include "mss_regular.hpp"
 
+#include <algorithm>
 #include <cstring>
+#include <type_traits>
 #include <utility>
 
 // The vector helpers pass GCC vector types by value; they are always inlined into the
@@ -57,6 +60,11 @@ struct RowArgs {
     int prologue = 0;  // masses done first in scalar code with the loop seam's order (0 or 2)
     int vecEnd = 0;    // the vector body stops at or before this index
     float k = 0.f, d = 0.f, k2 = 0.f, dg = 0.f;
+    // external forces (exciters) on masses injIdx[0] < injIdx[1] < ...: added where the
+    // model adds them, first (e + F[i-1] = F[i-1] + e exactly), so the order stays the model's
+    const int* injIdx = nullptr;
+    const float* injVal = nullptr;
+    int numInj = 0;
 };
 
 template <int W> struct Vec;
@@ -121,6 +129,12 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
     const int w = a.w;
     const float k = a.k, d = a.d, k2 = a.k2, dg = a.dg;
     float fp = a.fl, g2 = a.gl2, g1 = a.gl1; // F[i-1], G[i-2], G[i-1]
+    const int* __restrict injIdx = a.injIdx;
+    const float* __restrict injVal = a.injVal;
+    const int numInj = a.numInj;
+    constexpr int kNone = 1 << 30;
+    int ki = 0;
+    int nextInj = numInj > 0 ? injIdx[0] : kNone;
 
     auto scalarMass = [&](int i, bool revGx) {
         const float xc = x[i], vc = v[i];
@@ -132,7 +146,12 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
             if (HasD)
                 F = F + d * (vc - v[i + 1]);
         }
-        float f = fp - F;
+        float f = fp;
+        if (i == nextInj) {
+            f = f + injVal[ki++];
+            nextInj = ki < numInj ? injIdx[ki] : kNone;
+        }
+        f = f - F;
         if constexpr (HasY) {
             float fb = k * (xc - xb1[i]);
             if (HasD)
@@ -176,19 +195,40 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
         scalarMass(i, true);
 
     if (i + W <= vecEnd) {
+        typedef typename Vec<W>::i I;
         const V K = vsplat<W>(k), D = vsplat<W>(d), K2 = vsplat<W>(k2), DG = vsplat<W>(dg);
+        I iota;
+        for (int l = 0; l < W; ++l)
+            iota[l] = l;
         V cf = {}, cg = {};
         cf[W - 1] = fp;
         cg[W - 2] = g2;
         cg[W - 1] = g1;
-#pragma GCC unroll 2
-        for (; i + W <= vecEnd; i += W) {
+        // Edge: a vector holding the right border's links, which take the carries, not
+        // the ghost cells (the caller then need not rewrite those every step: no
+        // store-forwarding stall on the next step's loads)
+        auto vector = [&](auto edgeTag) MSS_ALWAYS_INLINE_LAMBDA {
+            constexpr bool Edge = decltype(edgeTag)::value;
             const V xc = vload<W>(x + i);
             const V vc = vload<W>(v + i);
             V F = K * (xc - vload<W>(x + i + 1));
             if (HasD)
                 F = F + D * (vc - vload<W>(v + i + 1));
-            V f = shiftIn<W, 1>(cf, F) - F;
+            if constexpr (Edge)
+                F = iota + i == w - 1 ? vsplat<W>(a.fr) : F;
+            V f = shiftIn<W, 1>(cf, F);
+            if (__builtin_expect(i + W > nextInj, 0)) { // an exciter in this vector: its lanes only
+                V e = {};
+                I lanes = {};
+                for (; ki < numInj && injIdx[ki] < i + W; ++ki) {
+                    const I here = iota + i == injIdx[ki];
+                    e = here ? vsplat<W>(injVal[ki]) : e;
+                    lanes |= here;
+                }
+                nextInj = ki < numInj ? injIdx[ki] : kNone;
+                f = lanes ? f + e : f;
+            }
+            f = f - F;
             cf = F;
             if constexpr (HasY) {
                 V fb = K * (xc - vload<W>(xb1 + i));
@@ -202,6 +242,8 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
             }
             if constexpr (HasK2) {
                 V G = K2 * (xc - vload<W>(x + i + 2));
+                if constexpr (Edge)
+                    G = iota + i == w - 2 ? vsplat<W>(a.gr2) : (iota + i == w - 1 ? vsplat<W>(a.gr1) : G);
                 f = (f + shiftIn<W, 2>(cg, G)) - G;
                 cg = G;
                 if constexpr (HasY) {
@@ -218,7 +260,17 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
             const V vv = vc + f;
             vstore<W>(v + i, vv);
             vstore<W>(x + i, xc + vv);
+        };
+        const int plainEnd = std::min(vecEnd, w - 1 - (HasK2 ? 1 : 0));
+        for (; i + 2 * W <= plainEnd; i += W) { // unrolled by hand (the pragma does not reach the lambda)
+            vector(std::false_type {});
+            i += W;
+            vector(std::false_type {});
         }
+        for (; i + W <= plainEnd; i += W)
+            vector(std::false_type {});
+        for (; i + W <= vecEnd; i += W)
+            vector(std::true_type {});
         fp = cf[W - 1];
         g2 = cg[W - 2];
         g1 = cg[W - 1];
@@ -229,22 +281,28 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
 
 using RowFn = void (*)(const RowArgs&);
 
-constexpr int kStringVariants = 8;    // D, Dg, K2
+constexpr int kStringVariants = 8;    // D, Dg, K2 (mss_string.hpp)
 constexpr int kMembraneVariants = 32; // D, Dg, K2, Rev 0..3
+
+// M(SUFFIX, ATTR, WIDTH) for every instruction-set variant of the kernels: the
+// functions M defines are compiled for that instruction set, with WIDTH float lanes.
+#if MSS_X86_DISPATCH
+#define MSS_FOR_EACH_ISA(M)                                                                                            \
+    M(sse2, inline, 4)                                                                                                 \
+    M(avx2, inline __attribute__((target("avx2"))), 8)                                                                 \
+    M(avx512, inline __attribute__((target("avx512f"))), 16)
+#else
+#define MSS_FOR_EACH_ISA(M) M(sse2, inline, 4)
+#endif
 
 #define MSS_ROW_ISA(SUFFIX, ATTR, WIDTH)                                                                             \
     template <bool HasY, bool HasD, bool HasDg, bool HasK2, int Rev> ATTR void rowStep_##SUFFIX(const RowArgs& a) { \
         rowStep<WIDTH, HasY, HasD, HasDg, HasK2, Rev>(a);                                                          \
     }                                                                                                              \
-    template <bool HasY, std::size_t... I> inline void rowTable_##SUFFIX(RowFn* t, std::index_sequence<I...>) {    \
-        ((t[I] = &rowStep_##SUFFIX<HasY, bool(I & 1), bool(I & 2), bool(I & 4), int(I >> 3)>), ...);             \
+    template <std::size_t... I> inline void rowTable_##SUFFIX(RowFn* t, std::index_sequence<I...>) {                \
+        ((t[I] = &rowStep_##SUFFIX<true, bool(I & 1), bool(I & 2), bool(I & 4), int(I >> 3)>), ...);              \
     }
-
-MSS_ROW_ISA(sse2, inline, 4)
-#if MSS_X86_DISPATCH
-MSS_ROW_ISA(avx2, inline __attribute__((target("avx2"))), 8)
-MSS_ROW_ISA(avx512, inline __attribute__((target("avx512f"))), 16)
-#endif
+MSS_FOR_EACH_ISA(MSS_ROW_ISA)
 #undef MSS_ROW_ISA
 
 inline int variantIndex(const StepCoeffs& c, int rev = 0) {
@@ -293,33 +351,26 @@ template <typename X> MSS_ALWAYS_INLINE float secondLink(const Axis& a, int i, X
 
 } // namespace detail
 
+// The membrane's row kernels for an instruction set (SSE2 where it is not supported).
 struct RowKernels {
-    detail::RowFn string[detail::kStringVariants];
     detail::RowFn membrane[detail::kMembraneVariants];
     Isa isa;
 };
 
-// The kernels for an instruction set (SSE2 where it is not supported).
+// The instruction set asked for, or SSE2 if this CPU does not have it.
+inline Isa usableIsa(Isa isa) { return isaSupported(isa) ? isa : Isa::Sse2; }
+
 inline RowKernels rowKernels(Isa isa) {
     RowKernels t;
-    if (!isaSupported(isa))
-        isa = Isa::Sse2;
-    t.isa = isa;
-    using std::make_index_sequence;
+    t.isa = isa = usableIsa(isa);
+    auto seq = std::make_index_sequence<detail::kMembraneVariants> {};
 #if MSS_X86_DISPATCH
-    if (isa == Isa::Avx512) {
-        detail::rowTable_avx512<false>(t.string, make_index_sequence<detail::kStringVariants> {});
-        detail::rowTable_avx512<true>(t.membrane, make_index_sequence<detail::kMembraneVariants> {});
-        return t;
-    }
-    if (isa == Isa::Avx2) {
-        detail::rowTable_avx2<false>(t.string, make_index_sequence<detail::kStringVariants> {});
-        detail::rowTable_avx2<true>(t.membrane, make_index_sequence<detail::kMembraneVariants> {});
-        return t;
-    }
+    if (isa == Isa::Avx512)
+        return detail::rowTable_avx512(t.membrane, seq), t;
+    if (isa == Isa::Avx2)
+        return detail::rowTable_avx2(t.membrane, seq), t;
 #endif
-    detail::rowTable_sse2<false>(t.string, make_index_sequence<detail::kStringVariants> {});
-    detail::rowTable_sse2<true>(t.membrane, make_index_sequence<detail::kMembraneVariants> {});
+    detail::rowTable_sse2(t.membrane, seq);
     return t;
 }
 

@@ -24,6 +24,26 @@
 namespace mss {
 namespace regular {
 
+class StringModel;
+
+namespace detail {
+// One call of the string kernel: a block of samples (StringModel::process's arguments).
+struct StringBlock {
+    int nSamples, loops;
+    CoeffSignal coeffs;
+    const Exciter* ex;
+    int numEx;
+    const Pickup* pk;
+    int numPk;
+};
+using StringBlockFn = void (*)(StringModel&, const StringBlock&);
+struct StringKernels {
+    StringBlockFn block[kStringVariants]; // by variantIndex
+    Isa isa;
+};
+inline StringKernels stringKernels(Isa isa);
+} // namespace detail
+
 class StringModel {
 public:
     static std::size_t bytesNeeded(int n) {
@@ -47,7 +67,7 @@ public:
         if (arena.overflowed())
             return false;
         mAxis = a;
-        mKernels = rowKernels(isa);
+        mKernels = detail::stringKernels(isa);
         clear();
         return true;
     }
@@ -80,40 +100,78 @@ public:
     }
 
     // One step with no excitation.
-    void step(const StepCoeffs& c) { subStep(c, nullptr, 0); }
+    void step(const StepCoeffs& c) {
+        mKernels.block[detail::variantIndex(c)](*this, { 1, 1, { &c, 0 }, nullptr, 0, nullptr, 0 });
+    }
 
     // nSamples samples of `loops` steps each. Exciters act in every step of a sample
     // (the same input sample, as pmpd~'s inlets); pickups are read after the last step
     // of each sample. Inputs are all read before a sample's outputs are written, so
-    // pickup buffers may alias input buffers.
+    // pickup buffers may alias input buffers. The whole block runs in one call of the
+    // kernel compiled for the instruction set (no per-sample dispatch); its variant
+    // leaves out the terms whose coefficient is 0 in every sample of the block.
     void process(int nSamples, int loops, CoeffSignal coeffs, const Exciter* ex, int numEx, const Pickup* pk,
                  int numPk) {
-        if (numEx > kMaxExciters)
-            numEx = kMaxExciters;
-        if (numPk > kMaxPickups)
-            numPk = kMaxPickups;
-        ExciteNow now[kMaxExciters];
-        // points that do not move in this block are located once
-        Point exAt[kMaxExciters], pkAt[kMaxPickups];
-        for (int e = 0; e < numEx; ++e)
-            exAt[e] = ex[e].pos[0].stride == 0 ? mAxis.locate(ex[e].pos[0].data[0]) : Point { 0, 0, 0.f };
-        for (int p = 0; p < numPk; ++p)
-            pkAt[p] = pk[p].pos[0].stride == 0 ? mAxis.locate(pk[p].pos[0].data[0]) : Point { 0, 0, 0.f };
-        for (int s = 0; s < nSamples; ++s) {
+        if (nSamples <= 0)
+            return;
+        StepCoeffs any {};
+        const int count = coeffs.stride == 0 ? 1 : nSamples;
+        for (int s = 0; s < count; ++s) {
             const StepCoeffs& c = coeffs.data[std::ptrdiff_t(s) * coeffs.stride];
-            for (int e = 0; e < numEx; ++e)
-                now[e] = sample(ex[e], s, ex[e].pos[0].stride == 0 ? exAt[e] : mAxis.locate(ex[e].pos[0].data[std::ptrdiff_t(s) * ex[e].pos[0].stride]));
-            for (int l = 0; l < loops; ++l)
-                subStep(c, now, numEx);
-            for (int p = 0; p < numPk; ++p) {
-                const Pickup& q = pk[p];
-                q.out[s] = readPoint(q.pos[0].stride == 0 ? pkAt[p] : mAxis.locate(q.pos[0].data[std::ptrdiff_t(s) * q.pos[0].stride]), q.velocity);
-            }
+            any.d = c.d != 0.f ? 1.f : any.d;
+            any.dg = c.dg != 0.f ? 1.f : any.dg;
+            any.k2 = c.k2 != 0.f ? 1.f : any.k2;
         }
+        detail::StringBlock b { nSamples, loops, coeffs, ex, numEx < kMaxExciters ? numEx : kMaxExciters, pk,
+                                numPk < kMaxPickups ? numPk : kMaxPickups };
+        mKernels.block[detail::variantIndex(any)](*this, b);
     }
 
     // The interpolated position (or velocity) at p (0..1); fixed border masses read 0.
     float readAt(float p, bool velocity) const { return readPoint(mAxis.locate(p), velocity); }
+
+    // The kernel (instantiated per instruction set by stringKernels): W float lanes,
+    // the terms in use. Not for direct use.
+    template <int W, bool HasD, bool HasDg, bool HasK2> MSS_ALWAYS_INLINE void run(const detail::StringBlock& b) {
+        const int numEx = b.numEx, numPk = b.numPk;
+        const Exciter* ex = b.ex;
+        const Pickup* pk = b.pk;
+        // per block: the points that do not move, and the weights of exciters whose
+        // point and gate hold, so a sample only reads the exciters' signals
+        ExciteNow now[kMaxExciters];
+        bool steady[kMaxExciters];
+        bool anyPosition = false;
+        for (int e = 0; e < numEx; ++e) {
+            steady[e] = ex[e].pos[0].stride == 0 && ex[e].gate.stride == 0;
+            if (steady[e])
+                now[e] = sample(ex[e], 0, mAxis.locate(ex[e].pos[0].data[0]));
+            anyPosition = anyPosition || ex[e].position;
+        }
+        Point pkAt[kMaxPickups];
+        for (int p = 0; p < numPk; ++p)
+            if (pk[p].pos[0].stride == 0)
+                pkAt[p] = mAxis.locate(pk[p].pos[0].data[0]);
+        Injections inj;
+        for (int s = 0; s < b.nSamples; ++s) {
+            const StepCoeffs& c = b.coeffs.data[std::ptrdiff_t(s) * b.coeffs.stride];
+            for (int e = 0; e < numEx; ++e) {
+                const Exciter& x = ex[e];
+                if (steady[e])
+                    now[e].u = finiteOr(x.signal.data[std::ptrdiff_t(s) * x.signal.stride], 0.f);
+                else
+                    now[e] = sample(x, s, mAxis.locate(x.pos[0].data[std::ptrdiff_t(s) * x.pos[0].stride]));
+            }
+            gatherForces<HasK2>(now, numEx, inj);
+            for (int l = 0; l < b.loops; ++l)
+                stepOnce<W, HasD, HasDg, HasK2>(c, now, anyPosition ? numEx : 0, inj);
+            for (int p = 0; p < numPk; ++p) {
+                const Pickup& q = pk[p];
+                const Signal& at = q.pos[0];
+                q.out[s] = readPoint(at.stride == 0 ? pkAt[p] : mAxis.locate(at.data[std::ptrdiff_t(s) * at.stride]),
+                                     q.velocity);
+            }
+        }
+    }
 
 private:
     float readPoint(const Point& pt, bool velocity) const {
@@ -167,22 +225,62 @@ private:
         float e, x, v;
     };
 
+    // This sample's exciter forces per mass (summed in exciter order, as the model's
+    // inlets): for the kernel, in ascending mass order; a mass on a loop's seam, whose
+    // links the model adds in another order, is computed apart (special).
+    struct Injections {
+        int idx[2 * kMaxExciters];
+        float val[2 * kMaxExciters];
+        int count;
+        Special sp[2 * kMaxExciters];
+        int numSp;
+    };
+
+    template <bool HasK2> void gatherForces(const ExciteNow* now, int numEx, Injections& inj) const {
+        int count = 0;
+        for (int e = 0; e < numEx; ++e) {
+            if (now[e].position || now[e].u == 0.f) // a zero force changes nothing
+                continue;
+            for (int j = 0; j < 2; ++j) {
+                if (now[e].w[j] == 0.f)
+                    continue;
+                const int i = now[e].i[j];
+                int k = 0;
+                while (k < count && inj.idx[k] != i)
+                    ++k;
+                if (k == count) {
+                    inj.idx[count] = i;
+                    inj.val[count++] = 0.f;
+                }
+                inj.val[k] += now[e].u * now[e].w[j];
+            }
+        }
+        inj.numSp = 0;
+        const bool looped = mAxis.looped();
+        int kept = 0;
+        for (int k = 0; k < count; ++k) {
+            const int i = inj.idx[k];
+            const float val = inj.val[k];
+            if (looped && (i == 0 || (HasK2 && i == 1))) {
+                inj.sp[inj.numSp++] = { i, val, 0.f, 0.f };
+                continue;
+            }
+            int at = kept++; // insertion sort: a few entries
+            while (at > 0 && inj.idx[at - 1] > i) {
+                inj.idx[at] = inj.idx[at - 1];
+                inj.val[at] = inj.val[at - 1];
+                --at;
+            }
+            inj.idx[at] = i;
+            inj.val[at] = val;
+        }
+        inj.count = kept;
+    }
+
     // The force on mass i in the model's order of accumulation, from the old state.
     float referenceForce(int i, float e, const StepCoeffs& c) const {
-        const float* px = mX;
-        const float* pv = mV;
-        const int n = mAxis.n;
-        if (i >= 2 && i + 2 < n) { // away from the borders and the loop's seam: the neighbours themselves
-            float f = (e + detail::linkForce(c.k, c.d, px[i - 1], px[i], pv[i - 1], pv[i]))
-                - detail::linkForce(c.k, c.d, px[i], px[i + 1], pv[i], pv[i + 1]);
-            if (c.k2 != 0.f)
-                f = (f + c.k2 * (px[i - 2] - px[i])) - c.k2 * (px[i] - px[i + 2]);
-            if (c.dg != 0.f)
-                f = f - c.dg * pv[i];
-            return f;
-        }
-        auto X = [px](int j) { return px[j]; };
-        auto Vv = [pv](int j) { return pv[j]; };
+        auto X = [px = mX](int j) { return px[j]; };
+        auto Vv = [pv = mV](int j) { return pv[j]; };
         const bool loop = mAxis.looped();
         float f = e;
         float fl = detail::chainLink(mAxis, i - 1, X, Vv, c.k, c.d);
@@ -194,40 +292,21 @@ private:
             f = (loop && i <= 1) ? (f - gr) + gl : (f + gl) - gr;
         }
         if (c.dg != 0.f)
-            f = f - c.dg * pv[i];
+            f = f - c.dg * mV[i];
         return f;
     }
 
-    void subStep(const StepCoeffs& c, const ExciteNow* now, int numEx) {
+    template <int W, bool HasD, bool HasDg, bool HasK2>
+    MSS_ALWAYS_INLINE void stepOnce(const StepCoeffs& c, const ExciteNow* now, int numHeld, Injections& inj) {
         const int n = mAxis.n;
         float* x = mX;
         float* v = mV;
-        hold(now, numEx);
-        const bool k2 = c.k2 != 0.f;
-        // masses pushed by a force exciter: computed apart, in the model's order
-        Special sp[2 * kMaxExciters];
-        int numSp = 0;
-        for (int e = 0; e < numEx; ++e) {
-            if (now[e].position)
-                continue;
-            for (int j = 0; j < 2; ++j) {
-                // a zero force changes nothing: the kernel's order is then the model's
-                if (now[e].w[j] == 0.f || now[e].u == 0.f)
-                    continue;
-                int i = now[e].i[j];
-                int s = 0;
-                while (s < numSp && sp[s].i != i)
-                    ++s;
-                if (s == numSp)
-                    sp[numSp++] = { i, 0.f, 0.f, 0.f };
-                sp[s].e += now[e].u * now[e].w[j];
-            }
-        }
-        for (int s = 0; s < numSp; ++s) {
-            int i = sp[s].i;
-            float vv = v[i] + referenceForce(i, sp[s].e, c);
-            sp[s].v = vv;
-            sp[s].x = x[i] + vv;
+        hold(now, numHeld);
+        for (int s = 0; s < inj.numSp; ++s) {
+            Special& q = inj.sp[s];
+            float vv = v[q.i] + referenceForce(q.i, q.e, c);
+            q.v = vv;
+            q.x = x[q.i] + vv;
         }
         // border forces and ghost cells from the old state
         auto X = [x](int j) { return x[j]; };
@@ -242,37 +321,24 @@ private:
         a.dg = c.dg;
         a.fl = detail::chainLink(mAxis, -1, X, Vv, c.k, c.d);
         a.fr = detail::chainLink(mAxis, n - 1, X, Vv, c.k, c.d);
-        if (k2) {
+        if (HasK2) {
             a.gl2 = detail::secondLink(mAxis, -2, X, c.k2);
             a.gl1 = detail::secondLink(mAxis, -1, X, c.k2);
             a.gr2 = detail::secondLink(mAxis, n - 2, X, c.k2);
             a.gr1 = detail::secondLink(mAxis, n - 1, X, c.k2);
         }
-        switch (mAxis.hi) {
-        case Border::Fixed:
-            x[n] = 0.f;
-            v[n] = 0.f;
-            x[n + 1] = -x[n - 1]; // the hinge's mirror image
-            break;
-        case Border::Open:
-            x[n] = x[n - 1];
-            v[n] = v[n - 1];
-            x[n + 1] = x[n - 1];
-            break;
-        case Border::Looped:
-            x[n] = x[0];
-            v[n] = v[0];
-            x[n + 1] = x[1];
-            break;
+        // the ghost cells right of the string stay 0: the kernel takes the carries there
+        a.prologue = mAxis.looped() && HasK2 ? 2 : 0;
+        a.vecEnd = n;
+        a.injIdx = inj.idx;
+        a.injVal = inj.val;
+        a.numInj = inj.count;
+        detail::rowStep<W, false, HasD, HasDg, HasK2, 0>(a);
+        for (int s = 0; s < inj.numSp; ++s) {
+            x[inj.sp[s].i] = inj.sp[s].x;
+            v[inj.sp[s].i] = inj.sp[s].v;
         }
-        a.prologue = mAxis.looped() && k2 ? 2 : 0;
-        a.vecEnd = mAxis.hi == Border::Open && k2 ? n - 2 : n;
-        mKernels.string[detail::variantIndex(c)](a);
-        for (int s = 0; s < numSp; ++s) {
-            x[sp[s].i] = sp[s].x;
-            v[sp[s].i] = sp[s].v;
-        }
-        hold(now, numEx);
+        hold(now, numHeld);
     }
 
     template <typename A> void carve(A& arena, int n) {
@@ -286,12 +352,40 @@ private:
     }
 
     Axis mAxis;
-    RowKernels mKernels;
+    detail::StringKernels mKernels;
     float* mXBuf = nullptr;
     float* mVBuf = nullptr;
     float* mX = nullptr;
     float* mV = nullptr;
 };
+
+namespace detail {
+
+#define MSS_STRING_ISA(SUFFIX, ATTR, WIDTH)                                                                          \
+    template <bool HasD, bool HasDg, bool HasK2> ATTR void stringBlock_##SUFFIX(StringModel& m, const StringBlock& b) { \
+        m.run<WIDTH, HasD, HasDg, HasK2>(b);                                                                         \
+    }                                                                                                                \
+    template <std::size_t... I> inline void stringTable_##SUFFIX(StringBlockFn* t, std::index_sequence<I...>) {      \
+        ((t[I] = &stringBlock_##SUFFIX<bool(I & 1), bool(I & 2), bool(I & 4)>), ...);                              \
+    }
+MSS_FOR_EACH_ISA(MSS_STRING_ISA)
+#undef MSS_STRING_ISA
+
+inline StringKernels stringKernels(Isa isa) {
+    StringKernels t;
+    t.isa = isa = usableIsa(isa);
+    auto seq = std::make_index_sequence<kStringVariants> {};
+#if MSS_X86_DISPATCH
+    if (isa == Isa::Avx512)
+        return stringTable_avx512(t.block, seq), t;
+    if (isa == Isa::Avx2)
+        return stringTable_avx2(t.block, seq), t;
+#endif
+    stringTable_sse2(t.block, seq);
+    return t;
+}
+
+} // namespace detail
 
 } // namespace regular
 } // namespace mss

@@ -60,11 +60,21 @@ struct Comparison {
     double minPeak = 1e300;  // smallest pickup peak (a silent case would compare nothing)
 };
 
+// The instruction sets this CPU has (every kernel variant is compared with the network).
+std::vector<Isa> isas() {
+    std::vector<Isa> r;
+    for (Isa isa : { Isa::Sse2, Isa::Avx2, Isa::Avx512 })
+        if (mss::regular::isaSupported(isa))
+            r.push_back(isa);
+    return r;
+}
+
 Comparison compareString(int n, Border lo, Border hi, const StepCoeffs& c, int loops,
                          const std::vector<ExciteSpec>& ex, const std::vector<PickSpec>& pk, int samples = kRate) {
-    StringRig rig(n, lo, hi);
-    EXPECT_TRUE(rig.ok);
-    Axis axis = rig.model.axis();
+    Axis axis;
+    axis.n = n;
+    axis.lo = lo;
+    axis.hi = hi;
     const int loMass = n, hiMass = n + 1, ground = n + 2;
 
     std::vector<LinkSpec> links;
@@ -87,7 +97,11 @@ Comparison compareString(int n, Border lo, Border hi, const StepCoeffs& c, int l
         }()
                                          : burst(samples, 300, ex[e].gain, unsigned(e + 1)));
 
-    // fast model
+    // fast model, each instruction set
+    std::vector<std::vector<std::vector<float>>> fastOuts;
+    for (Isa isa : isas()) {
+    StringRig rig(n, lo, hi, isa);
+    EXPECT_TRUE(rig.ok);
     std::vector<Exciter> fx(ex.size());
     std::vector<float> posv(ex.size()), one(1, 1.f);
     for (std::size_t e = 0; e < ex.size(); ++e) {
@@ -117,6 +131,8 @@ Comparison compareString(int n, Border lo, Border hi, const StepCoeffs& c, int l
             bp[p].out = fastOut[p].data() + s;
         rig.model.process(len, loops, { &c, 0 }, bx.data(), int(bx.size()), bp.data(), int(bp.size()));
     }
+    fastOuts.push_back(fastOut);
+    }
 
     // network
     for (std::size_t e = 0; e < ex.size(); ++e) {
@@ -133,11 +149,12 @@ Comparison compareString(int n, Border lo, Border hi, const StepCoeffs& c, int l
     auto netOut = eq.run(signals, samples, loops);
 
     Comparison r;
-    for (std::size_t p = 0; p < pk.size(); ++p) {
-        double peak = peakOf(netOut[p]);
-        r.minPeak = std::min(r.minPeak, peak);
-        r.worst = std::max(r.worst, maxDiff(fastOut[p], netOut[p]) / (peak > 0 ? peak : 1.0));
-    }
+    for (const auto& fastOut : fastOuts)
+        for (std::size_t p = 0; p < pk.size(); ++p) {
+            double peak = peakOf(netOut[p]);
+            r.minPeak = std::min(r.minPeak, peak);
+            r.worst = std::max(r.worst, maxDiff(fastOut[p], netOut[p]) / (peak > 0 ? peak : 1.0));
+        }
     return r;
 }
 
@@ -248,6 +265,61 @@ TEST(String, InstructionSetVariantsAreBitIdentical) {
     }
     if (tested == 0)
         GTEST_SKIP() << "this CPU has only SSE2";
+}
+
+// Exciters and pickups moving at audio rate (across vector boundaries, onto the same
+// mass, over a loop's seam), coefficients ramped per sample, sub-steps: every
+// instruction set gives the same samples and state as SSE2.
+TEST(String, MovingPointsAndRampsAreBitIdenticalOnEveryInstructionSet) {
+    const int n = 37, samples = 3000;
+    std::vector<float> sig = burst(samples, 500, 0.05f, 7), sweep(samples), sweep2(samples), gate(samples);
+    std::vector<StepCoeffs> ramp(samples);
+    for (int s = 0; s < samples; ++s) {
+        sweep[std::size_t(s)] = float(s) / float(samples) * 1.2f - 0.1f; // beyond both ends too
+        sweep2[std::size_t(s)] = 0.5f + 0.45f * std::sin(0.003f * float(s));
+        gate[std::size_t(s)] = s % 700 < 350 ? 1.f : 0.5f;
+        float t = float(s % 64) / 64.f;
+        ramp[std::size_t(s)] = { 0.1f + 0.05f * t, 0.0005f * t, -0.004f * t, s % 128 < 64 ? 0.f : 1e-4f };
+    }
+    for (Border lo : { Border::Fixed, Border::Open, Border::Looped }) {
+        const Border hi = lo == Border::Looped ? Border::Looped : Border::Fixed;
+        std::vector<std::vector<float>> outs;
+        std::vector<float> state;
+        for (Isa isa : isas()) {
+            StringRig rig(n, lo, hi, isa);
+            ASSERT_TRUE(rig.ok);
+            std::vector<float> out(2 * std::size_t(samples));
+            float fixedPos = 0.3f, one = 1.f;
+            for (int s = 0; s < samples; s += 64) {
+                const int len = std::min(64, samples - s);
+                Exciter e[3];
+                e[0].signal = { sig.data() + s, 1 };
+                e[0].pos[0] = { sweep.data() + s, 1 };
+                e[0].gate = { gate.data() + s, 1 };
+                e[1].signal = { sig.data() + s, 1 };
+                e[1].pos[0] = { sweep2.data() + s, 1 };
+                e[1].gate = { &one, 0 };
+                e[2].signal = { sig.data() + s, 1 };
+                e[2].pos[0] = { &fixedPos, 0 };
+                e[2].gate = { &one, 0 };
+                Pickup p[2];
+                p[0].pos[0] = { sweep2.data() + s, 1 };
+                p[0].out = out.data() + s;
+                p[1].pos[0] = { sweep.data() + s, 1 };
+                p[1].velocity = true;
+                p[1].out = out.data() + samples + s;
+                rig.model.process(len, 2, { ramp.data() + s, 1 }, e, 3, p, 2);
+            }
+            outs.push_back(out);
+            std::vector<float> st(rig.model.positions(), rig.model.positions() + n);
+            st.insert(st.end(), rig.model.velocities(), rig.model.velocities() + n);
+            if (state.empty())
+                state = st;
+            ASSERT_EQ(st, state) << mss::regular::isaName(isa) << ": final state";
+            ASSERT_EQ(out, outs.front()) << mss::regular::isaName(isa) << " " << mss::regular::borderName(lo);
+        }
+        EXPECT_GT(peakOf(outs.front()), 1e-4) << "the exciters moved the string";
+    }
 }
 
 TEST(String, PositionMappingAndPickupInterpolation) {
