@@ -80,6 +80,13 @@ foreach(example IN LISTS examples)
     set_tests_properties(example.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 endforeach()
 
+# MSSString / MSSMembrane on supernova: the same samples as on scsynth and as the MSS1D model.
+add_test(NAME supernova.regular
+    COMMAND ${CMAKE_SOURCE_DIR}/scripts/sclang-run ${CMAKE_CURRENT_SOURCE_DIR}/supernova/regular_same.scd)
+set_tests_properties(supernova.regular PROPERTIES
+    ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_INCLUDE=${CMAKE_CURRENT_SOURCE_DIR}/sclang/classes;MSS_SCLANG_TIMEOUT=240"
+    TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAIL |ERROR:")
+
 # A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.
 add_test(NAME live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh)
 set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)

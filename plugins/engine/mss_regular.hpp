@@ -42,7 +42,6 @@
 #endif
 
 #define MSS_ALWAYS_INLINE inline __attribute__((always_inline))
-#define MSS_ALWAYS_INLINE_LAMBDA __attribute__((always_inline))
 
 namespace mss {
 namespace regular {

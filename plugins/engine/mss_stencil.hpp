@@ -88,8 +88,16 @@ template <int W> MSS_ALWAYS_INLINE typename Vec<W>::f vload(const float* p) {
 }
 template <int W> MSS_ALWAYS_INLINE void vstore(float* p, typename Vec<W>::f v) { std::memcpy(p, &v, sizeof v); }
 template <int W> MSS_ALWAYS_INLINE typename Vec<W>::f vsplat(float s) {
-    typename Vec<W>::f r = {};
-    return r + s;
+    typename Vec<W>::f r;
+    for (int l = 0; l < W; ++l) // a broadcast ({} + s would be an addition: -0 + 0 is not -0)
+        r[l] = s;
+    return r;
+}
+template <int W> MSS_ALWAYS_INLINE typename Vec<W>::i viota() {
+    typename Vec<W>::i r;
+    for (int l = 0; l < W; ++l)
+        r[l] = l;
+    return r;
 }
 
 // [prev[W-S], ..., prev[W-1], cur[0], ..., cur[W-S-1]]: the vector of lane i - S.
@@ -129,9 +137,10 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
     const int w = a.w;
     const float k = a.k, d = a.d, k2 = a.k2, dg = a.dg;
     float fp = a.fl, g2 = a.gl2, g1 = a.gl1; // F[i-1], G[i-2], G[i-1]
+    constexpr bool Str = !HasY; // strings: exciter lanes, right border from the carries
     const int* __restrict injIdx = a.injIdx;
     const float* __restrict injVal = a.injVal;
-    const int numInj = a.numInj;
+    const int numInj = Str ? a.numInj : 0;
     constexpr int kNone = 1 << 30;
     int ki = 0;
     int nextInj = numInj > 0 ? injIdx[0] : kNone;
@@ -197,27 +206,28 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
     if (i + W <= vecEnd) {
         typedef typename Vec<W>::i I;
         const V K = vsplat<W>(k), D = vsplat<W>(d), K2 = vsplat<W>(k2), DG = vsplat<W>(dg);
-        I iota;
-        for (int l = 0; l < W; ++l)
-            iota[l] = l;
+        const I iota = viota<W>();
         V cf = {}, cg = {};
         cf[W - 1] = fp;
         cg[W - 2] = g2;
         cg[W - 1] = g1;
-        // Edge: a vector holding the right border's links, which take the carries, not
-        // the ghost cells (the caller then need not rewrite those every step: no
-        // store-forwarding stall on the next step's loads)
-        auto vector = [&](auto edgeTag) MSS_ALWAYS_INLINE_LAMBDA {
-            constexpr bool Edge = decltype(edgeTag)::value;
+        // Strings (no HasY): from edgeFrom on a vector holds links of the right border,
+        // which take the carries, not the ghost cells (the caller then need not rewrite
+        // those every step: no store-forwarding stall on the next step's loads); and the
+        // exciters' lanes. Vectors with neither run without checks.
+        const int edgeFrom = Str ? w - (HasK2 ? 1 : 0) : kNone;
+        auto vector = [&](auto checkTag) __attribute__((always_inline)) {
+            constexpr bool Check = decltype(checkTag)::value;
             const V xc = vload<W>(x + i);
             const V vc = vload<W>(v + i);
+            const bool edge = Check && i + W >= edgeFrom;
             V F = K * (xc - vload<W>(x + i + 1));
             if (HasD)
                 F = F + D * (vc - vload<W>(v + i + 1));
-            if constexpr (Edge)
+            if (Check && edge)
                 F = iota + i == w - 1 ? vsplat<W>(a.fr) : F;
             V f = shiftIn<W, 1>(cf, F);
-            if (__builtin_expect(i + W > nextInj, 0)) { // an exciter in this vector: its lanes only
+            if (Check && i + W > nextInj) {
                 V e = {};
                 I lanes = {};
                 for (; ki < numInj && injIdx[ki] < i + W; ++ki) {
@@ -242,7 +252,7 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
             }
             if constexpr (HasK2) {
                 V G = K2 * (xc - vload<W>(x + i + 2));
-                if constexpr (Edge)
+                if (Check && edge)
                     G = iota + i == w - 2 ? vsplat<W>(a.gr2) : (iota + i == w - 1 ? vsplat<W>(a.gr1) : G);
                 f = (f + shiftIn<W, 2>(cg, G)) - G;
                 cg = G;
@@ -261,16 +271,16 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
             vstore<W>(v + i, vv);
             vstore<W>(x + i, xc + vv);
         };
-        const int plainEnd = std::min(vecEnd, w - 1 - (HasK2 ? 1 : 0));
-        for (; i + 2 * W <= plainEnd; i += W) { // unrolled by hand (the pragma does not reach the lambda)
-            vector(std::false_type {});
-            i += W;
-            vector(std::false_type {});
-        }
-        for (; i + W <= plainEnd; i += W)
-            vector(std::false_type {});
-        for (; i + W <= vecEnd; i += W)
+        for (;;) {
+            const int plainEnd = std::min(vecEnd, std::min(edgeFrom - 1, nextInj));
+#pragma GCC unroll 2
+            for (; i + W <= plainEnd; i += W)
+                vector(std::false_type {});
+            if (!Str || i + W > vecEnd)
+                break;
             vector(std::true_type {});
+            i += W;
+        }
         fp = cf[W - 1];
         g2 = cg[W - 2];
         g1 = cg[W - 1];
