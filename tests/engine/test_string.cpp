@@ -480,6 +480,45 @@ TEST(StringTuning, FreeBarWithBendingIsTunedNumerically) {
     }
 }
 
+// An open end with bending: the fundamental's shape is not a mode of the link dampers,
+// so the link damping (hfLoss > 0) couples it to other modes and the tuner's T60 (the
+// first-order, Rayleigh-quotient estimate) is approximate; ground damping (hfLoss 0)
+// is modal and exact. The help (MSSString.schelp, Tuning) quotes these bounds.
+TEST(StringTuning, OpenEndWithBendingT60) {
+    struct Case {
+        int n;
+        Border lo, hi;
+        double freq, t60, inharm, hfLoss, tolerance;
+    };
+    const Case cases[] = {
+        { 20, Border::Fixed, Border::Open, 330.0, 1.0, 0.01, 0.0, 0.005 },
+        { 16, Border::Open, Border::Open, 400.0, 1.0, 0.01, 0.0, 0.005 },
+        { 20, Border::Fixed, Border::Open, 330.0, 1.0, 0.01, 1.0, 0.005 },
+        { 16, Border::Open, Border::Open, 400.0, 1.0, 0.01, 1.0, 0.005 },
+        { 16, Border::Open, Border::Open, 400.0, 0.3, 0.1, 1.0, 0.005 },
+        { 8, Border::Open, Border::Open, 400.0, 0.3, 1.0, 1.0, 0.005 },
+        { 8, Border::Fixed, Border::Open, 200.0, 0.3, 1.0, 1.0, 0.005 },
+        // heavy loss: 60 dB in about 10 periods
+        { 32, Border::Fixed, Border::Open, 25.0, 0.4, 0.1, 1.0, 0.05 },
+        { 32, Border::Open, Border::Open, 25.0, 0.4, 0.3, 0.7, 0.05 },
+    };
+    for (const Case& k : cases) {
+        TunedString s(k.n, k.lo, k.hi, kRate);
+        s.tuner.setInharm(k.inharm);
+        StepCoeffs c = s.tuner.coeffs(k.freq, k.t60, k.hfLoss);
+        auto y = s.pluck(c, kRate * 2);
+        ASSERT_FALSE(s.tuner.clamped()) << k.n << " " << k.freq << " Hz, max " << s.tuner.maxFreq();
+        double f = peakFrequency(y, kRate, k.freq * 0.97, k.freq * 1.03, 0, kRate / 2);
+        // windows over the first 60 dB of the decay (the fundamental stays above the rest)
+        const int window = 2400, count = std::max(3, int(k.t60 * kRate) / window);
+        double t60 = measureT60(y, kRate, f, 1200, window, count);
+        std::printf("N=%d %s-%s B=%g hfLoss=%g t60 %g: measured %.4f s (%+.2f %%), %.3f cents\n", k.n,
+                    mss::regular::borderName(k.lo), mss::regular::borderName(k.hi), k.inharm, k.hfLoss, k.t60, t60,
+                    100.0 * (t60 / k.t60 - 1.0), cents(f, k.freq));
+        EXPECT_LT(std::fabs(t60 / k.t60 - 1.0), k.tolerance) << k.n << " " << k.inharm << " " << k.hfLoss;
+    }
+}
+
 TEST(StringTuning, TooHighAFundamentalIsClampedToStability) {
     TunedString s(32, Border::Fixed, Border::Fixed, kRate);
     EXPECT_NEAR(s.tuner.maxFreq(), 48000.0 / (2 * 33), 20.0) << "about SR / (2 (N + 1))";
