@@ -39,9 +39,11 @@ static InterfaceTable* ft;
 #include "mss_unit_support.hpp"
 
 // The kernels' instruction set, chosen once when the plugin loads: regular::bestIsa (AVX-512
-// on cores where it costs no clock, else AVX2, else SSE2), or MSS_ISA=sse2|avx2|avx512 from
-// the server's environment. All give the same samples. Read-only after.
+// on cores where it costs no clock, else AVX2, else SSE2; short strings keep AVX2,
+// regular::bestStringIsa), or MSS_ISA=sse2|avx2|avx512 from the server's environment for
+// every structure. All give the same samples. Read-only after.
 static mss::regular::Isa gIsa = mss::regular::Isa::Sse2;
+static bool gIsaForced = false; // MSS_ISA given: every structure uses it
 
 namespace mss {
 namespace regular {
@@ -211,7 +213,8 @@ private:
         mModel = new (modelSpace) Model();
         bool ok;
         if constexpr (Dim == 1)
-            ok = mModel->init(modelMem, modelBytes, size[0], borders[0], borders[1], gIsa);
+            ok = mModel->init(modelMem, modelBytes, size[0], borders[0], borders[1],
+                              gIsaForced ? gIsa : bestStringIsa(gIsa, size[0]));
         else
             ok = mModel->init(modelMem, modelBytes, size[0], size[1], borders, gIsa);
         if (!ok)
@@ -483,8 +486,10 @@ PluginLoad(MSSStringUGens) {
             isa = Isa::Avx2;
         else if (!strcmp(want, "avx512"))
             isa = Isa::Avx512;
-        if (mss::regular::isaSupported(isa))
+        if (mss::regular::isaSupported(isa)) {
             gIsa = isa;
+            gIsaForced = true;
+        }
     }
     mss::regular::registerRegular<1>();
     mss::regular::registerRegular<2>();

@@ -25,11 +25,11 @@ fork({
 	[\scsynth, \supernova].do { |server|
 		var cond = Condition.new, path = PathName.tmp +/+ "mss-regular-%-%.wav".format(server, 1000000.rand);
 		var ok = false;
-		Score.program = server.asString;
+		"MSS_SERVER".setenv(server.asString); // MSSRender.serverProgram
 		MSSRender.nrt(path, func, m, 1.0, nil, 5, action: { |success| ok = success; cond.unhang });
 		cond.hang;
 		if(ok) { renders[server] = MSSTestUtil.read(path); File.delete(path) };
-		Score.program = "scsynth";
+		"MSS_SERVER".unsetenv;
 	};
 	check = { |ok, what| "% %".format(if(ok) { "PASS" } { failures = failures + 1; "FAIL" }, what).postln };
 	check.(renders[\scsynth].notNil and: { renders[\supernova].notNil }, "both servers rendered");
@@ -38,7 +38,7 @@ fork({
 		var names = ["MSSString (per-step K, D, K2, Dg)", "MSS1D", "MSSString (Hz, looped, moving pickup)",
 			"MSSString (position exciter)", "MSSMembrane (Hz)"];
 		sn.do { |ch, i| check.(ch.abs.maxItem > 1e-4, "% sounds on supernova (peak %)".format(names[i], ch.abs.maxItem)) };
-		// scsynth renders one block more than supernova: compare the common length (1 s)
+		// both render the same length (MSSRender gives supernova the block it stops early)
 		sn.do { |ch, i|
 			var len = min(ch.size, sc[i].size), a = ch.keep(len), b = sc[i].keep(len);
 			check.(len >= 48000 and: { a == b },
