@@ -38,10 +38,10 @@ fork({
 		var names = ["MSSString (per-step K, D, K2, Dg)", "MSS1D", "MSSString (Hz, looped, moving pickup)",
 			"MSSString (position exciter)", "MSSMembrane (Hz)"];
 		sn.do { |ch, i| check.(ch.abs.maxItem > 1e-4, "% sounds on supernova (peak %)".format(names[i], ch.abs.maxItem)) };
-		// both render the same length (MSSRender gives supernova the block it stops early)
+		// the synth's 1 s (the servers differ in the block after it: freed on one, not yet on the other)
 		sn.do { |ch, i|
-			var len = min(ch.size, sc[i].size), a = ch.keep(len), b = sc[i].keep(len);
-			check.(len >= 48000 and: { a == b },
+			var len = 48000, a = ch.keep(len), b = sc[i].keep(len);
+			check.(ch.size >= len and: { sc[i].size >= len } and: { a == b },
 				"% renders the same samples on supernova as on scsynth (% samples, max difference %)"
 				.format(names[i], len, (a - b).abs.maxItem))
 		};
