@@ -140,8 +140,8 @@ private:
 
 } // namespace detail
 
-template <int Dim>
-bool runCommand(Network<Dim>& net, const CommandSpec& cmd, const float* argv, int argc, const CommandContext& ctx,
+template <int Dim, typename Real>
+bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* argv, int argc, const CommandContext& ctx,
                 Error& err) {
     detail::Args a(argv, argc);
     const char* name = cmd.name;

@@ -140,8 +140,8 @@ inline bool readHeader(const float* data, long size, ModelHeader& h, Error& err)
 // Checks every record of the model, then loads it into `net` (which must have room:
 // its capacity at least the model's counts). numInlets/numOutlets: what the UGen has.
 // On failure `net` is left empty and `err` says why.
-template <int Dim>
-bool loadModel(const float* data, long size, int numInlets, int numOutlets, Network<Dim>& net, Error& err) {
+template <int Dim, typename Real>
+bool loadModel(const float* data, long size, int numInlets, int numOutlets, Network<Dim, Real>& net, Error& err) {
     using namespace format;
     net.clear();
     ModelHeader h;

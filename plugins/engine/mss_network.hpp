@@ -6,6 +6,10 @@
 // state, the same order of operations, the same rounding, so a scene built like a
 // pmpd~ patch gives the same samples.
 //
+// Real is the type of the state (positions, velocities, forces, link memories):
+// float (pmpd's, the default) or double. Element parameters stay float. Every stepping
+// scheme computes forces through one function, accumulateForces().
+//
 // Plain C++17, no SuperCollider include: the UGens, the tests and the benchmarks
 // all drive this same code.
 #pragma once
@@ -77,6 +81,13 @@ struct ParamBinding {
     float factor;
 };
 
+// How a link's damper measures the rate of change of its length. 1D: both use the
+// velocity difference (as pmpd~). 2D/3D: pmpd2d~/3d~ take the length's change since
+// the last step (L - Lprev, exact pmpd semantics); Velocity takes the relative velocity
+// along the link (the continuous-time model's dL/dt), which schemes with several force
+// evaluations per step need.
+enum class Damping : int { Pmpd = 0, Velocity = 1 };
+
 // A signal the host hands in: sample s is data[s * stride] (stride 0 holds a value).
 struct Signal {
     const float* data;
@@ -87,11 +98,12 @@ inline bool isMassField(Field f) { return f <= Field::MassDEnvOffset; }
 inline bool isLinkField(Field f) { return f >= Field::LinkK && f <= Field::LinkL; }
 inline bool isNLField(Field f) { return f >= Field::NLK && f <= Field::NLLMax; }
 
-template <int Dim> class Network {
+template <int Dim, typename Real = float> class Network {
     static_assert(Dim >= 1 && Dim <= 3, "1D, 2D or 3D");
 
 public:
     static constexpr int kDim = Dim;
+    using RealType = Real;
 
     // Bytes of memory `init` needs for this capacity.
     static std::size_t bytesNeeded(const Capacity& cap) {
@@ -233,27 +245,27 @@ public:
     // summed in pmpd's order (y, x, then z).
     float currentLength(int a, int b) const {
         if (Dim == 1)
-            return mX[0][a] - mX[0][b];
-        float d[3] = { 0.f, 0.f, 0.f };
+            return float(mX[0][a] - mX[0][b]);
+        Real d[3] = { 0, 0, 0 };
         for (int k = 0; k < Dim; ++k)
             d[k] = mX[k][b] - mX[k][a];
-        return length(d);
+        return float(length(d));
     }
 
-    float position(int axis, int mass) const { return mX[axis][mass]; }
-    float velocity(int axis, int mass) const { return mV[axis][mass]; }
-    float force(int axis, int mass) const { return mF[axis][mass]; }
+    Real position(int axis, int mass) const { return mX[axis][mass]; }
+    Real velocity(int axis, int mass) const { return mV[axis][mass]; }
+    Real force(int axis, int mass) const { return mF[axis][mass]; }
     float linkRest(int i) const { return mLL0[i]; }
     float nlRest(int i) const { return mNL0[i]; }
 
     // True if no position, velocity or force is NaN or infinite.
     bool isFinite() const {
         // q - q is 0 for a finite q and NaN otherwise; a sum keeps any NaN (and vectorises).
-        float sum = 0.f;
+        Real sum = 0;
         for (int a = 0; a < Dim; ++a)
             for (int i = 0; i < mNumMasses; ++i)
                 sum += (mX[a][i] - mX[a][i]) + (mV[a][i] - mV[a][i]) + (mF[a][i] - mF[a][i]);
-        return sum == 0.f;
+        return sum == 0;
     }
 
     // ---- the pmpd message set ----
@@ -335,9 +347,18 @@ public:
     // One sub-step (pmpd-spec §1.4): inputs, links, NLlinks, then masses.
     void step(const Signal* in, int s) {
         applyInputs(in, s);
-        linkForces();
-        nlLinkForces();
+        accumulateForces<Damping::Pmpd>();
         updateMasses();
+    }
+
+    // Adds every state-dependent force to the force accumulators, in pmpd's order:
+    // links, NLlinks, then (2D/3D) the masses' DEnv velocity damping. The one force
+    // model every stepping scheme shares; Damping::Pmpd is pmpd~'s exact arithmetic.
+    template <Damping DM> void accumulateForces() {
+        linkForces<DM>();
+        nlLinkForces<DM>();
+        if (Dim > 1)
+            velocityDamping();
     }
 
     // The output bindings' sums for the current state, into out[o][s].
@@ -346,13 +367,13 @@ public:
             out[o][s] = 0.f;
         for (int k = 0; k < mNumOut; ++k) {
             const OutBinding& b = mOut[k];
-            float q;
+            Real q;
             switch (b.kind) {
             case OutKind::Pos: q = mX[b.axis][b.mass]; break;
             case OutKind::Speed: q = mV[b.axis][b.mass]; break;
             default: q = speedNorm(b.mass); break;
             }
-            out[b.outlet][s] += q * b.gain;
+            out[b.outlet][s] += float(q * b.gain);
         }
     }
 
@@ -368,17 +389,17 @@ private:
     }
 
     // pmpd's length: 2D sqrt(dy*dy + dx*dx), 3D sqrt((dy*dy + dx*dx) + dz*dz), in float.
-    static float length(const float* d) {
-        float q = d[1] * d[1] + d[0] * d[0];
+    static Real length(const Real* d) {
+        Real q = d[1] * d[1] + d[0] * d[0];
         if (Dim == 3)
             q = q + d[2] * d[2];
         return std::sqrt(q);
     }
 
-    float speedNorm(int i) const {
+    Real speedNorm(int i) const {
         if (Dim == 1)
             return std::fabs(mV[0][i]);
-        float q = mV[0][i] * mV[0][i] + mV[1][i] * mV[1][i];
+        Real q = mV[0][i] * mV[0][i] + mV[1][i] * mV[1][i];
         if (Dim == 3)
             q = q + mV[2][i] * mV[2][i];
         return std::sqrt(q);
@@ -386,10 +407,10 @@ private:
 
     // s * K * |e|^pow, with the product K * pow() formed in double and rounded once,
     // as C's promotion rules make pmpd compute it (pmpd-spec §4 item 1).
-    static float powerForce(float K, float e, float pw) {
-        float f = static_cast<float>(static_cast<double>(K) *
-                                     std::pow(static_cast<double>(std::fabs(e)), static_cast<double>(pw)));
-        return e < 0.f ? -f : f;
+    static Real powerForce(float K, Real e, float pw) {
+        Real f = static_cast<Real>(static_cast<double>(K) *
+                                   std::pow(static_cast<double>(std::fabs(e)), static_cast<double>(pw)));
+        return e < 0 ? -f : f;
     }
 
     void updateParams(const Signal* params, int numParams, int s) {
@@ -408,7 +429,7 @@ private:
     void applyInputs(const Signal* in, int s) {
         for (int k = 0; k < mNumIn; ++k) {
             const InBinding& b = mIn[k];
-            float u = b.gain * in[b.inlet].data[s * in[b.inlet].stride];
+            Real u = b.gain * in[b.inlet].data[s * in[b.inlet].stride];
             if (b.kind == InKind::Pos)
                 mX[b.axis][b.mass] = u;
             else
@@ -420,16 +441,27 @@ private:
     // link k+1 joins j+1 and j+2, ...), the bulk of strings and meshes, take a
     // vectorised two-pass kernel; it keeps each mass's accumulation order, so the
     // result is bit-identical to the one-link-at-a-time loop.
-    void linkForces() {
+    template <Damping DM> void linkForces() {
         if (!mRunsValid)
             findChainRuns();
         int i = 0;
         for (int r = 0; r < mNumRuns; ++r) {
-            linkRange(i, mRunStart[r]);
-            chainRun(mRunStart[r], mRunLen[r]);
+            linkRange<DM>(i, mRunStart[r]);
+            chainRun<DM>(mRunStart[r], mRunLen[r]);
             i = mRunStart[r] + mRunLen[r];
         }
-        linkRange(i, mNumLinks);
+        linkRange<DM>(i, mNumLinks);
+    }
+
+    // 2D/3D: the rate of change of a link's length, L = |d| with d = x_b - x_a.
+    // Pmpd: the change since the last step; Velocity: (d . (v_b - v_a)) / L.
+    template <Damping DM> Real lengthRate(int a, int b, const Real* d, Real L, Real uInv, Real Lprev) const {
+        if (DM == Damping::Pmpd)
+            return L - Lprev;
+        Real q = 0;
+        for (int k = 0; k < Dim; ++k)
+            q += d[k] * (mV[k][b] - mV[k][a]);
+        return q * uInv;
     }
 
     static constexpr int kMinChainRun = 4; // shorter runs are not worth a second pass
@@ -454,17 +486,17 @@ private:
     }
 
     // Links [begin, end), one at a time (pmpd-spec §1.4).
-    void linkRange(int begin, int end) {
+    template <Damping DM> void linkRange(int begin, int end) {
         if (Dim == 1) {
-            float* x = mX[0];
-            float* v = mV[0];
-            float* f = mF[0];
+            Real* x = mX[0];
+            Real* v = mV[0];
+            Real* f = mF[0];
             for (int i = begin; i < end; ++i) {
                 int a = mLA[i], b = mLB[i];
-                float L = x[a] - x[b];
+                Real L = x[a] - x[b];
                 mLPrev[i] = L;
                 // pmpd~: F = K(x1 - x2) + D(v1 - v2); L0 (an MSS extension) subtracts exactly 0 by default
-                float F = mLK[i] * (L - mLL0[i]);
+                Real F = mLK[i] * (L - mLL0[i]);
                 F = F + mLD[i] * (v[a] - v[b]);
                 f[a] -= F;
                 f[b] += F;
@@ -473,55 +505,66 @@ private:
         }
         for (int i = begin; i < end; ++i) {
             int a = mLA[i], b = mLB[i];
-            float d[3] = { 0.f, 0.f, 0.f };
+            Real d[3] = { 0, 0, 0 };
             for (int k = 0; k < Dim; ++k)
                 d[k] = mX[k][b] - mX[k][a];
-            float L = length(d);
-            float F = mLK[i] * (L - mLL0[i]);
-            F = F + mLD[i] * (L - mLPrev[i]);
+            Real L = length(d);
+            Real u = L != 0 ? 1 / L : 0;
+            Real F = mLK[i] * (L - mLL0[i]);
+            F = F + mLD[i] * lengthRate<DM>(a, b, d, L, u, mLPrev[i]);
             mLPrev[i] = L;
-            float u = L != 0.f ? 1.f / L : 0.f;
             for (int k = 0; k < Dim; ++k) {
-                float Fk = (F * d[k]) * u;
+                Real Fk = (F * d[k]) * u;
                 mF[k][a] += Fk;
                 mF[k][b] -= Fk;
             }
         }
     }
 
-    static void chainForces1D(int n, const float* __restrict x, const float* __restrict v,
+    static void chainForces1D(int n, const Real* __restrict x, const Real* __restrict v,
                               const float* __restrict K, const float* __restrict D, const float* __restrict L0,
-                              float* __restrict Lprev, float* __restrict F) {
+                              Real* __restrict Lprev, Real* __restrict F) {
         for (int k = 0; k < n; ++k) {
-            float L = x[k] - x[k + 1];
+            Real L = x[k] - x[k + 1];
             Lprev[k] = L;
-            float Fk = K[k] * (L - L0[k]);
+            Real Fk = K[k] * (L - L0[k]);
             F[k] = Fk + D[k] * (v[k] - v[k + 1]);
         }
     }
 
-    // 2D/3D: x2 and F2 are only used in 3D.
-    static void chainForces(int n, const float* __restrict x0, const float* __restrict x1, const float* __restrict x2,
+    // 2D/3D: x2, v2 and F2 are only used in 3D; v only with Damping::Velocity.
+    template <Damping DM>
+    static void chainForces(int n, const Real* __restrict x0, const Real* __restrict x1, const Real* __restrict x2,
+                            const Real* __restrict v0, const Real* __restrict v1, const Real* __restrict v2,
                             const float* __restrict K, const float* __restrict D, const float* __restrict L0,
-                            float* __restrict Lprev, float* __restrict F0, float* __restrict F1,
-                            float* __restrict F2) {
+                            Real* __restrict Lprev, Real* __restrict F0, Real* __restrict F1,
+                            Real* __restrict F2) {
         for (int k = 0; k < n; ++k) {
-            float d0 = x0[k + 1] - x0[k];
-            float d1 = x1[k + 1] - x1[k];
-            float q = d1 * d1 + d0 * d0; // pmpd's order: y, x, then z
-            float d2 = 0.f;
+            Real d0 = x0[k + 1] - x0[k];
+            Real d1 = x1[k + 1] - x1[k];
+            Real q = d1 * d1 + d0 * d0; // pmpd's order: y, x, then z
+            Real d2 = 0;
             if (Dim == 3) {
                 d2 = x2[k + 1] - x2[k];
                 q = q + d2 * d2;
             }
-            float L = std::sqrt(q);
-            float F = K[k] * (L - L0[k]);
-            F = F + D[k] * (L - Lprev[k]);
-            Lprev[k] = L;
+            Real L = std::sqrt(q);
             // 1/L, or 0 at L = 0, without a conditional division (so it vectorises)
-            float safeL = L != 0.f ? L : 1.f;
-            float u = 1.f / safeL;
-            u = L != 0.f ? u : 0.f;
+            Real safeL = L != 0 ? L : 1;
+            Real u = 1 / safeL;
+            u = L != 0 ? u : 0;
+            Real rate;
+            if (DM == Damping::Pmpd) {
+                rate = L - Lprev[k];
+            } else {
+                Real r = d1 * (v1[k + 1] - v1[k]) + d0 * (v0[k + 1] - v0[k]);
+                if (Dim == 3)
+                    r = r + d2 * (v2[k + 1] - v2[k]);
+                rate = r * u;
+            }
+            Real F = K[k] * (L - L0[k]);
+            F = F + D[k] * rate;
+            Lprev[k] = L;
             F0[k] = (F * d0) * u;
             F1[k] = (F * d1) * u;
             if (Dim == 3)
@@ -532,27 +575,28 @@ private:
     // A run of n chain links from link s, masses m0 .. m0 + n: pass 1 computes every
     // link's force from contiguous arrays, pass 2 adds them to the masses in the order
     // the one-at-a-time loop would (mass j: first link j-1's share, then link j's).
-    void chainRun(int s, int n) {
+    template <Damping DM> void chainRun(int s, int n) {
         const int m0 = mLA[s];
         const float* __restrict K = mLK + s;
         const float* __restrict D = mLD + s;
         const float* __restrict L0 = mLL0 + s;
-        float* __restrict Lprev = mLPrev + s;
+        Real* __restrict Lprev = mLPrev + s;
         if (Dim == 1) {
             chainForces1D(n, mX[0] + m0, mV[0] + m0, K, D, L0, Lprev, mScratch[0]);
-            const float* __restrict F = mScratch[0];
-            float* __restrict f = mF[0] + m0;
+            const Real* __restrict F = mScratch[0];
+            Real* __restrict f = mF[0] + m0;
             f[0] -= F[0];
             for (int k = 1; k < n; ++k)
                 f[k] = (f[k] + F[k - 1]) - F[k];
             f[n] += F[n - 1];
             return;
         }
-        chainForces(n, mX[0] + m0, mX[1] + m0, Dim == 3 ? mX[Dim - 1] + m0 : nullptr, K, D, L0, Lprev, mScratch[0],
-                    mScratch[1], Dim == 3 ? mScratch[Dim - 1] : nullptr);
+        chainForces<DM>(n, mX[0] + m0, mX[1] + m0, Dim == 3 ? mX[Dim - 1] + m0 : nullptr, mV[0] + m0, mV[1] + m0,
+                        Dim == 3 ? mV[Dim - 1] + m0 : nullptr, K, D, L0, Lprev, mScratch[0], mScratch[1],
+                        Dim == 3 ? mScratch[Dim - 1] : nullptr);
         for (int c = 0; c < Dim; ++c) {
-            const float* __restrict F = mScratch[c];
-            float* __restrict f = mF[c] + m0;
+            const Real* __restrict F = mScratch[c];
+            Real* __restrict f = mF[c] + m0;
             f[0] += F[0];
             for (int k = 1; k < n; ++k)
                 f[k] = (f[k] - F[k - 1]) + F[k];
@@ -560,17 +604,17 @@ private:
         }
     }
 
-    void nlLinkForces() {
+    template <Damping DM> void nlLinkForces() {
         if (Dim == 1) {
-            float* x = mX[0];
-            float* v = mV[0];
-            float* f = mF[0];
+            Real* x = mX[0];
+            Real* v = mV[0];
+            Real* f = mF[0];
             for (int i = 0; i < mNumNL; ++i) {
                 int a = mNA[i], b = mNB[i];
-                float e = (x[a] - x[b]) - mNL0[i];
+                Real e = (x[a] - x[b]) - mNL0[i];
                 mNLStore[i] = e;
                 if (mNLMin[i] < e && e < mNLMax[i]) { // strict gate on the deformation
-                    float F = powerForce(mNK[i], e, mNPow[i]);
+                    Real F = powerForce(mNK[i], e, mNPow[i]);
                     F = F + mND[i] * (v[a] - v[b]);
                     f[a] -= F;
                     f[b] += F;
@@ -580,17 +624,17 @@ private:
         }
         for (int i = 0; i < mNumNL; ++i) {
             int a = mNA[i], b = mNB[i];
-            float d[3] = { 0.f, 0.f, 0.f };
+            Real d[3] = { 0, 0, 0 };
             for (int k = 0; k < Dim; ++k)
                 d[k] = mX[k][b] - mX[k][a];
-            float L = length(d);
+            Real L = length(d);
             if (mNLMin[i] < L && L < mNLMax[i]) { // strict gate on the length
-                float F = powerForce(mNK[i], L - mNL0[i], mNPow[i]);
-                F = F + mND[i] * (L - mNLStore[i]);
+                Real u = L != 0 ? 1 / L : 0;
+                Real F = powerForce(mNK[i], L - mNL0[i], mNPow[i]);
+                F = F + mND[i] * lengthRate<DM>(a, b, d, L, u, mNLStore[i]);
                 mNLStore[i] = L;
-                float u = L != 0.f ? 1.f / L : 0.f;
                 for (int k = 0; k < Dim; ++k) {
-                    float Fk = (F * d[k]) * u;
+                    Real Fk = (F * d[k]) * u;
                     mF[k][a] += Fk;
                     mF[k][b] -= Fk;
                 }
@@ -600,21 +644,20 @@ private:
         }
     }
 
+    // pmpd's mass update (the forces, DEnv included, are already accumulated).
     void updateMasses() {
-        if (Dim > 1)
-            velocityDamping();
         const float* invM = mInvM;
         for (int k = 0; k < Dim; ++k) {
-            float* x = mX[k];
-            float* v = mV[k];
-            float* f = mF[k];
-            const float lo = mMin[k], hi = mMax[k];
+            Real* x = mX[k];
+            Real* v = mV[k];
+            Real* f = mF[k];
+            const Real lo = mMin[k], hi = mMax[k];
             // Branch-free so it vectorises; inside the bounds the correction is exactly 0.
             for (int i = 0; i < mNumMasses; ++i) {
-                float vi = v[i] + f[i] * invM[i];
-                f[i] = 0.f;
-                float xi = x[i] + vi;
-                float c = xi < lo ? lo : (xi > hi ? hi : xi);
+                Real vi = v[i] + f[i] * invM[i];
+                f[i] = 0;
+                Real xi = x[i] + vi;
+                Real c = xi < lo ? lo : (xi > hi ? hi : xi);
                 v[i] = vi - (xi - c);
                 x[i] = c;
             }
@@ -627,14 +670,14 @@ private:
             float dEnv = mDEnv[i];
             if (dEnv == 0.f)
                 continue;
-            float q = mV[0][i] * mV[0][i] + mV[1][i] * mV[1][i];
+            Real q = mV[0][i] * mV[0][i] + mV[1][i] * mV[1][i];
             if (Dim == 3)
                 q = q + mV[2][i] * mV[2][i];
-            if (q == 0.f)
+            if (q == 0)
                 continue;
-            float sp = std::sqrt(q);
-            float Fd = -((sp - mDOff[i]) * dEnv);
-            float inv = 1.f / sp;
+            Real sp = std::sqrt(q);
+            Real Fd = -((sp - mDOff[i]) * dEnv);
+            Real inv = 1 / sp;
             for (int k = 0; k < Dim; ++k)
                 mF[k][i] += (Fd * mV[k][i]) * inv;
         }
@@ -643,9 +686,9 @@ private:
     template <typename A> void carve(A& arena, const Capacity& cap) {
         const std::size_t nm = static_cast<std::size_t>(cap.masses);
         for (int a = 0; a < Dim; ++a) {
-            mX[a] = arena.template take<float>(nm);
-            mV[a] = arena.template take<float>(nm);
-            mF[a] = arena.template take<float>(nm);
+            mX[a] = arena.template take<Real>(nm);
+            mV[a] = arena.template take<Real>(nm);
+            mF[a] = arena.template take<Real>(nm);
         }
         mInvM = arena.template take<float>(nm);
         mMassM = arena.template take<float>(nm);
@@ -657,11 +700,11 @@ private:
         mLK = arena.template take<float>(nl);
         mLD = arena.template take<float>(nl);
         mLL0 = arena.template take<float>(nl);
-        mLPrev = arena.template take<float>(nl);
+        mLPrev = arena.template take<Real>(nl);
         mRunStart = arena.template take<std::int32_t>(nl);
         mRunLen = arena.template take<std::int32_t>(nl);
         for (int a = 0; a < Dim; ++a)
-            mScratch[a] = arena.template take<float>(nl);
+            mScratch[a] = arena.template take<Real>(nl);
         const std::size_t nn = static_cast<std::size_t>(cap.nlLinks);
         mNA = arena.template take<std::int32_t>(nn);
         mNB = arena.template take<std::int32_t>(nn);
@@ -671,7 +714,7 @@ private:
         mNL0 = arena.template take<float>(nn);
         mNLMin = arena.template take<float>(nn);
         mNLMax = arena.template take<float>(nn);
-        mNLStore = arena.template take<float>(nn);
+        mNLStore = arena.template take<Real>(nn);
         mIn = arena.template take<InBinding>(static_cast<std::size_t>(cap.inBindings));
         mOut = arena.template take<OutBinding>(static_cast<std::size_t>(cap.outBindings));
         mParam = arena.template take<float>(static_cast<std::size_t>(cap.params));
@@ -681,9 +724,9 @@ private:
     Capacity mCap;
     int mNumMasses = 0, mNumLinks = 0, mNumNL = 0, mNumIn = 0, mNumOut = 0, mNumParamBindings = 0;
 
-    float* mX[Dim] = {};
-    float* mV[Dim] = {};
-    float* mF[Dim] = {};
+    Real* mX[Dim] = {};
+    Real* mV[Dim] = {};
+    Real* mF[Dim] = {};
     float* mInvM = nullptr;
     float* mMassM = nullptr;
     float* mDEnv = nullptr;
@@ -694,12 +737,12 @@ private:
     float* mLK = nullptr;
     float* mLD = nullptr;
     float* mLL0 = nullptr;
-    float* mLPrev = nullptr;
+    Real* mLPrev = nullptr;
     std::int32_t* mRunStart = nullptr; // chain runs: first link and length of each
     std::int32_t* mRunLen = nullptr;
     int mNumRuns = 0;
     bool mRunsValid = true;
-    float* mScratch[Dim] = {}; // per-link forces of a chain run, per axis
+    Real* mScratch[Dim] = {}; // per-link forces of a chain run, per axis
 
     std::int32_t* mNA = nullptr;
     std::int32_t* mNB = nullptr;
@@ -709,7 +752,7 @@ private:
     float* mNL0 = nullptr;
     float* mNLMin = nullptr;
     float* mNLMax = nullptr;
-    float* mNLStore = nullptr;
+    Real* mNLStore = nullptr;
 
     InBinding* mIn = nullptr;
     OutBinding* mOut = nullptr;
