@@ -37,6 +37,13 @@ target_compile_options(mss_engine INTERFACE -ffp-contract=off -fno-math-errno -W
 
 mss_add_plugin(MSS plugins/MSS/MSS.cpp)
 mss_add_plugin(MSSString plugins/MSSString/MSSString.cpp)
+# MSSModal: the mssModes BufGen eigen-decomposes models with Eigen (header-only), off the RT thread.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+mss_add_plugin(MSSModal plugins/MSSModal/MSSModal.cpp)
+target_link_libraries(MSSModal PRIVATE Eigen3::Eigen)
+if(MSS_SUPERNOVA)
+    target_link_libraries(MSSModal_supernova PRIVATE Eigen3::Eigen)
+endif()
 
 # Components: `plugins` (the UGens, installed by mss_add_plugin) and `library` (classes,
 # help, examples). Using the folder as a Quark needs the plugins only (make install-plugins).

@@ -15,6 +15,11 @@ MSSModel {
 	var <>numInlets, <>numOutlets, <>currentGroup, <>buffer;
 	// What the builders made (classes/MSSModelBuilders.sc): one Event per structure.
 	var <structures;
+	// How the UGen steps it (guide: MSS Speed and Accuracy): integrator (\pmpd, \verlet,
+	// \forestRuth), sub-steps per step (1..64), precision of the state (32 or 64 bits),
+	// what a divergence does (\mute, \reset, \clamp), and whether the UGen gets one more
+	// output, last, reporting it (0 running, 1 muted, 2 reset, 3 clamped).
+	var <integrator = \pmpd, <substeps = 1, <precision = 32, <onDiverge = \mute, <>statusOutput = false;
 
 	*initClass {
 		fieldCodes = (
@@ -51,6 +56,32 @@ MSSModel {
 		params = List.new; paramBindings = List.new;
 		groups = IdentityDictionary.new; structures = List.new;
 		minBounds = -1e6 ! 3; maxBounds = 1e6 ! 3;
+	}
+
+	*integratorCodes { ^(pmpd: 0, verlet: 1, forestRuth: 2) }
+	*onDivergeCodes { ^(mute: 0, reset: 1, clamp: 2) }
+
+	integrator_ { |name|
+		if(this.class.integratorCodes[name].isNil) {
+			Error("MSSModel: integrator must be one of %, not %".format(this.class.integratorCodes.keys.asArray.sort, name)).throw
+		};
+		integrator = name
+	}
+	substeps_ { |n|
+		if(n.isInteger.not or: { n < 1 } or: { n > 64 }) {
+			Error("MSSModel: substeps must be an Integer from 1 to 64, not %".format(n)).throw
+		};
+		substeps = n
+	}
+	precision_ { |bits|
+		if([32, 64].includes(bits).not) { Error("MSSModel: precision must be 32 or 64 (bits), not %".format(bits)).throw };
+		precision = bits
+	}
+	onDiverge_ { |what|
+		if(this.class.onDivergeCodes[what].isNil) {
+			Error("MSSModel: onDiverge must be \\mute, \\reset or \\clamp, not %".format(what)).throw
+		};
+		onDiverge = what
 	}
 
 	numMasses { ^masses.size }
@@ -243,7 +274,9 @@ MSSModel {
 		if(validateOnPack) { this.validate };
 		data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
 			inBindings.size, outBindings.size, params.size, paramBindings.size,
-			this.inlets, this.outlets, 0, 0, 0, 0]);
+			this.inlets, this.outlets,
+			this.class.integratorCodes[integrator], substeps, precision,
+			this.class.onDivergeCodes[onDiverge] + (statusOutput.if(4, 0))]);
 		data.addAll(minBounds.copy.extend(3, -1e6) ++ maxBounds.copy.extend(3, 1e6));
 		masses.do { |m| data.add(m[\m]).addAll(m[\x]).addAll(m[\v]).addAll(m[\f]).add(m[\dEnv]).add(m[\dEnvOffset]) };
 		links.do { |l| data.addAll([l[\m1], l[\m2], l[\k], l[\d], l[\l0], l[\lPrev]]) };

@@ -116,11 +116,17 @@
 	// physical model needs, i.e. with K / loops² and D / loops (and dEnv / loops) per step.
 	// Returns an Event: stable, muMax, etaMax, muEff, bound, loopsNeeded, fMax (Hz of the
 	// highest mode at sampleRate * loops), message.
+	// Stability limits of mu h^2 (no damping) per sub-step of each integrator: where the
+	// one-step matrix's |trace| reaches 2 (tests/engine/test_integrators.cpp measures them).
+	*stabilityLimits { ^(pmpd: 4, verlet: 4, forestRuth: 2.4756) }
+
 	stability { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64|
 		var s = (kind: \model, masses: Array.series(masses.size), links: Array.series(links.size), flexLinks: [],
 			nlLinks: Array.series(nlLinks.size));
 		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
-		var eff = this.prOperator(s, 1, 2), stiff, damp, bound, muEff, muMax, etaMax, stable, needed, negative;
+		// per sub-step of h = 1 / substeps: mu h^2 + 2 eta h below the integrator's limit
+		var n = this.substeps, limit = this.class.stabilityLimits[this.integrator];
+		var eff = this.prOperator(s, 1 / n.squared, 2 / n), stiff, damp, bound, muEff, muMax, etaMax, stable, needed, negative;
 		var notes = List.new, fMax, message, steps;
 		bound = eff[\gershgorin];
 		negative = links.any { |l| l[\d] < 0 } or: { masses.any { |m| m[\dEnv] < 0 } }
@@ -134,20 +140,22 @@
 		damp = this.prOperator(s, 0, 1);
 		// Lanczos: a few steps give the highest eigenvalue closely (from below); the
 		// bound decides when it is below 4, so big models take fewer steps then
-		steps = if(eff[\n] > 2000) { if(bound < 4) { 12 } { 30 } } { if(bound < 4) { 40 } { 120 } };
+		steps = if(eff[\n] > 2000) { if(bound < limit) { 12 } { 30 } } { if(bound < limit) { 40 } { 120 } };
 		muEff = this.prLanczos(eff, steps).maxItem;
 		muMax = this.prLanczos(stiff, steps).maxItem;
 		etaMax = this.prLanczos(damp, steps).maxItem;
-		stable = (muEff < 4) and: { negative.not };
+		stable = (muEff < limit) and: { negative.not };
 		needed = (1 .. 4096).detect { |n| (muMax / n.squared) + (2 * etaMax / n) < 4 } ? inf;
 		if(negative) { needed = inf; notes.add("negative damping makes it grow") };
 		fMax = if(muMax < 4) { acos(1 - (muMax / 2)) * stepRate / 2pi } { nil };
 		message = if(stable) {
-			"stable: highest mode mu + 2 eta = % < 4 (Gershgorin bound %)".format(muEff.round(1e-4), bound.round(1e-4))
+			"stable: highest mode mu + 2 eta = % < % (Gershgorin bound %)".format(muEff.round(1e-4), limit, bound.round(1e-4))
 		} {
-			"UNSTABLE: highest mode mu + 2 eta = % >= 4 (per step; loops does not help with the same K and D). "
-			"The same physical model needs loops: % with K / %, D and dEnv / %".format(
-				muEff.round(1e-4), needed, needed.squared, needed)
+			"UNSTABLE: highest mode mu + 2 eta = % >= % (per sub-step; loops does not help with the same K and D). "
+			"More substeps (% needed with %), or the same physical model with loops: % with K / %, D and dEnv / %".format(
+				muEff.round(1e-4), limit,
+				(1 .. 64).detect { |k| (muMax / k.squared) + (2 * etaMax / k) < limit } ? ">64", this.integrator,
+				needed, needed.squared, needed)
 		};
 		if(notes.notEmpty) { message = message ++ " (" ++ notes.join("; ") ++ ")" };
 		^(stable: stable, muMax: muMax, etaMax: etaMax, muEff: muEff, bound: bound, loopsNeeded: needed,

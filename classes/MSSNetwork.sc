@@ -50,7 +50,7 @@ MSSNetwork : MultiOutUGen {
 			bufnum = buffer ?? { model.buffer } ?? {
 				Error("%: the model has no Buffer: call model.load(server) first, set model.buffer, or give buffer".format(this.name)).throw
 			};
-			outs = numOutputs ? model.outlets;
+			outs = numOutputs ?? { model.outlets + model.statusOutput.if(1, 0) };
 			if(ins.size < model.inlets) {
 				Error("%: the model reads % input(s) but % given".format(this.name, model.inlets, ins.size)).throw
 			};

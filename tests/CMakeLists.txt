@@ -104,6 +104,25 @@ target_compile_definitions(mss_rt_allocations PRIVATE MSS_PLUGIN_PATH="$<TARGET_
 add_dependencies(mss_rt_allocations MSS)
 add_test(NAME rtsafety COMMAND mss_rt_allocations)
 
+# Stability at the extremes through MSS1D/MSS2D (every scheme, both precisions), and
+# the divergence choices (rtsafety/test_rt_stability.cpp).
+add_executable(mss_rt_stability rtsafety/test_rt_stability.cpp)
+target_link_libraries(mss_rt_stability PRIVATE mss_engine mss_fake_server GTest::gtest_main)
+target_include_directories(mss_rt_stability PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+target_include_directories(mss_rt_stability SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
+target_compile_definitions(mss_rt_stability PRIVATE MSS_PLUGIN_PATH="$<TARGET_FILE:MSS>")
+add_dependencies(mss_rt_stability MSS)
+add_test(NAME rtsafety.stability COMMAND mss_rt_stability)
+
+# RT safety of MSSModal (modes made here with the engine's computeModes, as the BufGen does).
+add_executable(mss_rt_modal rtsafety/test_rt_modal.cpp)
+target_link_libraries(mss_rt_modal PRIVATE mss_engine mss_fake_server GTest::gtest_main Eigen3::Eigen)
+target_include_directories(mss_rt_modal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+target_include_directories(mss_rt_modal SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
+target_compile_definitions(mss_rt_modal PRIVATE MSS_MODAL_PLUGIN_PATH="$<TARGET_FILE:MSSModal>")
+add_dependencies(mss_rt_modal MSSModal)
+add_test(NAME rtsafety.modal COMMAND mss_rt_modal)
+
 # RT safety of MSSString / MSSMembrane: the same kind of fake server (rtsafety/test_rt_string.cpp).
 add_executable(mss_rt_string rtsafety/test_rt_string.cpp)
 target_link_libraries(mss_rt_string PRIVATE mss_fake_server GTest::gtest_main)

@@ -11,7 +11,12 @@
 //   3 numParams     ir  how many parameter inputs follow them
 //   4..8 capacity   ir  masses, links, NLlinks, input and output bindings (0: the model's own)
 //   9..             signal inputs (any rate), then parameter inputs (any rate)
-// Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0.
+// Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. With a
+// status output (model header, mss_model_format.hpp) the last one is the state:
+// 0 running, 1 muted after a divergence, 2 reset after one, 3 clamped after one.
+//
+// The model header also chooses the stepping scheme, sub-steps, float or double state
+// (an mss::Network<Dim, float> or <Dim, double>) and what a divergence does.
 
 #include "SC_PlugIn.hpp"
 #include "mss_commands.hpp"
@@ -39,12 +44,17 @@ template <int Dim> class MSSUnit : public SCUnit {
 public:
     MSSUnit() {
         mNet = nullptr;
+        mNet64 = nullptr;
         mMemory = nullptr;
         mDiverged = false;
+        mReported = false;
+        mStatus = 0.f;
+        mNumOutlets = int(numOutputs());
         mNumInlets = 0;
         mNumParams = 0;
         if (!setUp()) {
             mNet = nullptr; // a failed model plays silence; the destructor still frees memory
+            mNet64 = nullptr;
             mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::silence>();
             silence(1);
             return;
@@ -57,7 +67,8 @@ public:
         // real sample is still the first step (as pmpd~'s first sample after DSP starts).
         float* outs[kMaxOutputsOnStack];
         int n = collectOutputs(outs);
-        mNet->writeOutputs(outs, n, 0);
+        withNet([&](auto& net) { net.writeOutputs(outs, n, 0); });
+        writeStatus(1);
     }
 
     ~MSSUnit() {
@@ -67,7 +78,7 @@ public:
 
     // One pmpd message, from /u_cmd nodeID ugenIndex "name" args...
     void command(const CommandSpec& cmd, sc_msg_iter* args) {
-        if (!mNet) {
+        if (!mNet && !mNet64) {
             Print("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
             return;
         }
@@ -85,23 +96,25 @@ public:
                 argv[argc++] = v;
         }
         Error err;
-        CommandContext ctx { mNumInlets, numOutputs() };
-        if (!runCommand(*mNet, cmd, argv, argc, ctx, err))
+        CommandContext ctx { mNumInlets, mNumOutlets };
+        bool ok = false;
+        withNet([&](auto& net) { ok = runCommand(net, cmd, argv, argc, ctx, err); });
+        if (!ok)
             Print("%s: %s\n", UnitName<Dim>::value, err.text());
         else if (cmd.op == Op::Reset)
-            mDiverged = false;
+            recovered();
     }
 
     // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
     void reload() {
-        if (!mNet) {
+        if (!mNet && !mNet64) {
             Print("%s: reload ignored: the UGen has no memory (see the error above)\n", UnitName<Dim>::value);
             return;
         }
         Error err;
         if (!loadFromBuffer(err))
             Print("%s: reload failed: %s\n", UnitName<Dim>::value, err.text());
-        mDiverged = false;
+        recovered();
     }
 
 private:
@@ -120,7 +133,7 @@ private:
         }
         mNumInlets = int(inlets);
         mNumParams = int(params);
-        if (numOutputs() > kMaxOutputsOnStack) {
+        if (int(numOutputs()) > kMaxOutputsOnStack) {
             Print("%s: at most %d outputs\n", name, kMaxOutputsOnStack);
             return false;
         }
@@ -149,6 +162,14 @@ private:
                   header.dim);
             return false;
         }
+        mOnDiverge = header.onDiverge;
+        mHasStatus = header.statusOutput;
+        mDouble = header.doublePrecision;
+        mNumOutlets = int(numOutputs()) - (mHasStatus ? 1 : 0);
+        if (mNumOutlets < 0) {
+            Print("%s: the model asks for a status output but the UGen has no output\n", name);
+            return false;
+        }
 
         // Capacity: the model's own counts, or more, for live creation messages.
         Capacity cap = header.counts;
@@ -167,11 +188,12 @@ private:
 
         // One block: the network object, its arrays, the input/parameter signal table,
         // and room for control-rate parameters ramped across a block.
-        const std::size_t netBytes = Network<Dim>::bytesNeeded(cap);
+        const std::size_t netBytes
+            = mDouble ? Network<Dim, double>::bytesNeeded(cap) : Network<Dim>::bytesNeeded(cap);
         const int nSignals = mNumInlets + mNumParams;
         const std::size_t signalBytes = sizeof(Signal) * std::size_t(nSignals > 0 ? nSignals : 1);
         const std::size_t rampBytes = sizeof(float) * std::size_t(mNumParams) * (bufferSize() + 1);
-        const std::size_t total = sizeof(Network<Dim>) + Arena::kAlign + signalBytes + Arena::kAlign + rampBytes
+        const std::size_t total = sizeof(Network<Dim, double>) + Arena::kAlign + signalBytes + Arena::kAlign + rampBytes
             + Arena::kAlign + netBytes;
         mMemory = RTAlloc(mWorld, total);
         if (!mMemory) {
@@ -181,12 +203,17 @@ private:
             return false;
         }
         Arena arena = alignedArena(mMemory, total);
-        void* netSpace = arena.take<Network<Dim>>(1);
+        void* netSpace = arena.take<Network<Dim, double>>(1); // room for either
         mSignals = arena.take<Signal>(std::size_t(nSignals > 0 ? nSignals : 1));
         mRamp = arena.take<float>(std::size_t(mNumParams) * (bufferSize() + 1));
         void* arrays = arena.take<char>(netBytes);
-        mNet = new (netSpace) Network<Dim>();
-        if (!arrays || !mNet->init(arrays, netBytes, cap)) {
+        bool laidOut = false;
+        if (mDouble)
+            mNet64 = new (netSpace) Network<Dim, double>();
+        else
+            mNet = new (netSpace) Network<Dim>();
+        withNet([&](auto& net) { laidOut = arrays && net.init(arrays, netBytes, cap); });
+        if (!laidOut) {
             Print("%s: internal error: memory layout\n", name);
             return false;
         }
@@ -209,14 +236,38 @@ private:
         LOCK_SNDBUF_SHARED(buf);
         if (!buf->data)
             return err.fail("model buffer %g is not allocated", double(in0(BufNum)));
-        return loadModel(buf->data, long(buf->samples), mNumInlets, int(numOutputs()), *mNet, err);
+        bool ok = false;
+        withNet([&](auto& net) { ok = loadModel(buf->data, long(buf->samples), mNumInlets, mNumOutlets, net, err); });
+        return ok;
     }
 
+    // Calls f with the network, whichever its state type.
+    template <typename F> void withNet(F&& f) {
+        if (mNet64)
+            f(*mNet64);
+        else if (mNet)
+            f(*mNet);
+    }
+
+    // The model's outputs (the status output, if any, is not one of them).
     int collectOutputs(float** outs) {
-        int n = int(numOutputs());
-        for (int o = 0; o < n; ++o)
+        for (int o = 0; o < mNumOutlets; ++o)
             outs[o] = out(o);
-        return n;
+        return mNumOutlets;
+    }
+
+    void writeStatus(int nSamples) {
+        if (!mHasStatus)
+            return;
+        float* p = out(mNumOutlets);
+        for (int s = 0; s < nSamples; ++s)
+            p[s] = mStatus;
+    }
+
+    void recovered() {
+        mDiverged = false;
+        mReported = false;
+        mStatus = 0.f;
     }
 
     // Builds the per-block signal table: audio-rate inputs advance per sample,
@@ -245,18 +296,58 @@ private:
     void run(int nSamples) {
         if (mDiverged) {
             silence(nSamples);
+            writeStatus(nSamples);
             return;
         }
         float* outs[kMaxOutputsOnStack];
         int n = collectOutputs(outs);
         prepareSignals(nSamples);
-        mNet->process(mSignals, mSignals + mNumInlets, mNumParams, outs, n, nSamples, mLoops);
-        if (!unit::outputsFinite(this, nSamples) || !mNet->isFinite()) {
-            // Never let NaN or Inf reach a bus: mute, tell the user once, wait for reset/reload.
-            mDiverged = true;
-            unit::reportDivergence(this, UnitName<Dim>::value,
-                                   "Send 'reset' or 'reload', or lower stiffness / raise mass", nSamples);
+        bool finite = true;
+        withNet([&](auto& net) {
+            net.process(mSignals, mSignals + mNumInlets, mNumParams, outs, n, nSamples, mLoops);
+            finite = net.isFinite();
+        });
+        writeStatus(nSamples); // before the check: the check reads every output
+        if (!unit::outputsFinite(this, nSamples) || !finite) {
+            diverged(nSamples);
+        } else if (mStatus != 0.f) { // a reset or clamped model runs finite again
+            mStatus = 0.f;
+            mReported = false;
         }
+        writeStatus(nSamples);
+    }
+
+    // Never let NaN or Inf reach a bus: this block is silent, then what the user chose.
+    // Told once (a post and a /mss_diverged reply) until the model runs finite again.
+    void diverged(int nSamples) {
+        const char* name = UnitName<Dim>::value;
+        switch (mOnDiverge) {
+        case format::OnDiverge::Reset: {
+            Error err;
+            if (!loadFromBuffer(err))
+                mDiverged = true;
+            mStatus = 2.f;
+            break;
+        }
+        case format::OnDiverge::Clamp:
+            withNet([](auto& net) { net.sanitize(); });
+            mStatus = 3.f;
+            break;
+        default:
+            mDiverged = true;
+            mStatus = 1.f;
+            break;
+        }
+        if (mReported) {
+            ClearUnitOutputs(this, nSamples);
+            return;
+        }
+        mReported = true;
+        const char* advice = mOnDiverge == format::OnDiverge::Reset ? "The model was reloaded."
+            : mOnDiverge == format::OnDiverge::Clamp
+            ? "The state was clamped and runs on."
+            : "Send 'reset' or 'reload', or lower stiffness / raise mass";
+        unit::reportDivergence(this, name, advice, nSamples, mStatus);
     }
 
     void next_a(int nSamples) { run(nSamples); }
@@ -264,14 +355,21 @@ private:
 
     void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
 
-    Network<Dim>* mNet;
+    Network<Dim>* mNet;            // float state (pmpd's), or
+    Network<Dim, double>* mNet64;  // double state
     void* mMemory;
     Signal* mSignals;
     float* mRamp; // numParams ramps of bufferSize, then the last value of each parameter
     int mNumInlets;
     int mNumParams;
     int mLoops;
-    bool mDiverged;
+    int mNumOutlets; // the model's outputs (without the status output)
+    bool mDiverged;  // muted until reset or reload
+    bool mReported;  // the divergence was posted and replied
+    bool mDouble;
+    bool mHasStatus;
+    float mStatus;
+    format::OnDiverge mOnDiverge;
 };
 
 template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {

@@ -52,12 +52,13 @@ static inline bool outputsFinite(Unit* unit, int nSamples) {
     return sum == 0.f;
 }
 
-// Mutes this block and tells the user once (a post and a /mss_diverged reply).
-static inline void reportDivergence(Unit* unit, const char* name, const char* advice, int nSamples) {
+// Mutes this block and tells the user (a post and a /mss_diverged reply whose value
+// says what was done: 1 muted, 2 reset, 3 clamped).
+static inline void reportDivergence(Unit* unit, const char* name, const char* advice, int nSamples,
+                                    float action = 1.f) {
     ClearUnitOutputs(unit, nSamples);
     Print("%s: the model diverged (non-finite state); output muted. %s\n", name, advice);
-    float flag = 1.f;
-    SendNodeReply(&unit->mParent->mNode, unit->mParentIndex, "/mss_diverged", 1, &flag);
+    SendNodeReply(&unit->mParent->mNode, unit->mParentIndex, "/mss_diverged", 1, &action);
 }
 
 } // namespace mss::unit

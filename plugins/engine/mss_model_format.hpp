@@ -6,7 +6,11 @@
 //     3 masses                 4 links                5 NLlinks
 //     6 input bindings         7 output bindings      8 parameters
 //     9 parameter bindings    10 inlets used         11 outlets used
-//    12..15 reserved (0)
+//    12 stepping scheme (mss::Scheme: 0 pmpd, 1 Verlet, 2 Forest-Ruth)
+//    13 sub-steps per step (0 or 1: one)
+//    14 state precision (0 or 32: float, 64: double)
+//    15 on divergence: 0 mute, 1 reset (reload the model), 2 clamp; +4: the UGen's
+//       last output is a status signal (0 running, 1 muted, 2 reset, 3 clamped)
 //   bounds (6 floats)          min x y z, max x y z (unused axes ignored)
 //   masses      (3 + 3*dim)    M, x[dim], v[dim], f[dim], DEnv, DEnvOffset
 //   links       (6)            m1, m2, K, D, L0, Lprev
@@ -54,8 +58,16 @@ enum Header {
     HParams,
     HParamBindings,
     HInlets,
-    HOutlets
+    HOutlets,
+    HScheme,
+    HSubsteps,
+    HPrecision,
+    HOnDiverge
 };
+
+// What a UGen does when its model's state stops being finite.
+enum class OnDiverge : int { Mute = 0, Reset = 1, Clamp = 2, Count };
+constexpr int kStatusOutputFlag = 4;
 
 } // namespace format
 
@@ -66,6 +78,11 @@ struct ModelHeader {
     int inlets = 0;
     int outlets = 0;
     long totalSize = 0; // floats the whole model occupies
+    Scheme scheme = Scheme::Pmpd;
+    int substeps = 1;
+    bool doublePrecision = false;
+    format::OnDiverge onDiverge = format::OnDiverge::Mute;
+    bool statusOutput = false; // the UGen's last output reports the state
 };
 
 // Collects one error message in fixed storage (no allocation: usable on the RT thread).
@@ -127,6 +144,22 @@ inline bool readHeader(const float* data, long size, ModelHeader& h, Error& err)
     h.counts.paramBindings = int(data[HParamBindings]);
     h.inlets = int(data[HInlets]);
     h.outlets = int(data[HOutlets]);
+    int scheme = 0, div = 0;
+    if (!detail::asIndex(data[HScheme], int(Scheme::Count), scheme))
+        return err.fail("model stepping scheme %g is not 0 (pmpd), 1 (Verlet) or 2 (Forest-Ruth)",
+                        double(data[HScheme]));
+    if (!detail::isCount(data[HSubsteps]) || data[HSubsteps] > float(kMaxSubsteps))
+        return err.fail("model sub-steps %g are not between 1 and %d", double(data[HSubsteps]), kMaxSubsteps);
+    if (!(data[HPrecision] == 0.f || data[HPrecision] == 32.f || data[HPrecision] == 64.f))
+        return err.fail("model precision %g is not 32 or 64 (bits)", double(data[HPrecision]));
+    if (!detail::asIndex(data[HOnDiverge], 2 * kStatusOutputFlag, div) || (div & 3) >= int(OnDiverge::Count))
+        return err.fail("model divergence choice %g is not 0 (mute), 1 (reset) or 2 (clamp), +4 for a status output",
+                        double(data[HOnDiverge]));
+    h.scheme = Scheme(scheme);
+    h.substeps = data[HSubsteps] < 1.f ? 1 : int(data[HSubsteps]);
+    h.doublePrecision = data[HPrecision] == 64.f;
+    h.onDiverge = OnDiverge(div & 3);
+    h.statusOutput = (div & kStatusOutputFlag) != 0;
     h.totalSize = long(kHeaderSize) + kBoundsSize + long(h.counts.masses) * massSize(h.dim)
         + long(h.counts.links) * kLinkSize + long(h.counts.nlLinks) * kNLSize
         + long(h.counts.inBindings) * kInSize + long(h.counts.outBindings) * kOutSize
@@ -236,6 +269,7 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
     }
 
     // Pass 2: load. Nothing below can fail: indices and counts were checked above.
+    net.setScheme(h.scheme, h.substeps);
     for (int a = 0; a < Dim; ++a) {
         net.setMin(a, bounds[a]);
         net.setMax(a, bounds[3 + a]);

@@ -88,6 +88,16 @@ struct ParamBinding {
 // evaluations per step need.
 enum class Damping : int { Pmpd = 0, Velocity = 1 };
 
+// How the network is stepped (HelpSource/Guides/MSS_Speed_and_Accuracy.schelp).
+//   Pmpd        pmpd~'s step (symplectic Euler: v += F/M, x += v), exact as pmpd~ with one sub-step
+//   Verlet      velocity Verlet (kick-drift-kick), 2nd order, 2 force evaluations
+//   ForestRuth  Forest-Ruth's 4th-order symplectic composition, 3 force evaluations
+// Every scheme solves the same continuous-time model M x'' = F(x, x') + f_in, time in
+// steps (one step: one loop of one sample); sub-steps divide a step into n of h = 1/n.
+enum class Scheme : int { Pmpd = 0, Verlet = 1, ForestRuth = 2, Count };
+
+constexpr int kMaxSubsteps = 64;
+
 // A signal the host hands in: sample s is data[s * stride] (stride 0 holds a value).
 struct Signal {
     const float* data;
@@ -257,6 +267,19 @@ public:
     Real force(int axis, int mass) const { return mF[axis][mass]; }
     float linkRest(int i) const { return mLL0[i]; }
     float nlRest(int i) const { return mNL0[i]; }
+    int linkA(int i) const { return mLA[i]; }
+    int linkB(int i) const { return mLB[i]; }
+    float linkK(int i) const { return mLK[i]; }
+    float linkD(int i) const { return mLD[i]; }
+    int nlA(int i) const { return mNA[i]; }
+    int nlB(int i) const { return mNB[i]; }
+    float nlK(int i) const { return mNK[i]; }
+    float nlD(int i) const { return mND[i]; }
+    float nlPow(int i) const { return mNPow[i]; }
+    float invMass(int i) const { return mInvM[i]; }
+    float dEnv(int i) const { return mDEnv[i]; }
+    const InBinding& inBinding(int k) const { return mIn[k]; }
+    const OutBinding& outBinding(int k) const { return mOut[k]; }
 
     // True if no position, velocity or force is NaN or infinite.
     bool isFinite() const {
@@ -273,6 +296,11 @@ public:
     void setPosition(int axis, int mass, float value) { mX[axis][mass] = value; }
     void setVelocity(int axis, int mass, float value) { mV[axis][mass] = value; }
     void addForce(int axis, int mass, float value) { mF[axis][mass] += value; }
+    void clearForces() {
+        for (int a = 0; a < Dim; ++a)
+            for (int i = 0; i < mNumMasses; ++i)
+                mF[a][i] = 0;
+    }
     void addForceAll(float value) { // pmpd~'s float method
         for (int i = 0; i < mNumMasses; ++i)
             mF[0][i] += value;
@@ -326,6 +354,34 @@ public:
         }
     }
 
+    // ---- stepping scheme ----
+
+    void setScheme(Scheme scheme, int substeps) {
+        mScheme = scheme;
+        mSubsteps = substeps < 1 ? 1 : (substeps > kMaxSubsteps ? kMaxSubsteps : substeps);
+    }
+    Scheme scheme() const { return mScheme; }
+    int substeps() const { return mSubsteps; }
+
+    // After a divergence, with the `clamp` choice: non-finite numbers become 0, positions
+    // are brought inside the bounds (and |x| <= 1e6), velocities to |v| <= 1e6.
+    void sanitize() {
+        auto fix = [](Real q, Real lo, Real hi) { return q - q != 0 ? Real(0) : (q < lo ? lo : (q > hi ? hi : q)); };
+        for (int k = 0; k < Dim; ++k) {
+            Real lo = mMin[k] > kDefaultMin ? mMin[k] : kDefaultMin;
+            Real hi = mMax[k] < kDefaultMax ? mMax[k] : kDefaultMax;
+            for (int i = 0; i < mNumMasses; ++i) {
+                mX[k][i] = fix(mX[k][i], lo, hi);
+                mV[k][i] = fix(mV[k][i], kDefaultMin, kDefaultMax);
+                mF[k][i] = 0;
+            }
+        }
+        for (int i = 0; i < mNumLinks; ++i)
+            mLPrev[i] = Dim == 1 ? mX[0][mLA[i]] - mX[0][mLB[i]] : currentLength(mLA[i], mLB[i]);
+        for (int i = 0; i < mNumNL; ++i)
+            mNLStore[i] = Dim == 1 ? (mX[0][mNA[i]] - mX[0][mNB[i]]) - mNL0[i] : currentLength(mNA[i], mNB[i]);
+    }
+
     // ---- running ----
 
     // Computes nSamples output samples. in[k]: signal of inlet k (numInlets of them);
@@ -338,8 +394,12 @@ public:
         for (int s = 0; s < nSamples; ++s) {
             if (numParams > 0)
                 updateParams(params, numParams < mCap.params ? numParams : mCap.params, s);
-            for (int l = 0; l < loops; ++l)
-                step(in, s);
+            for (int l = 0; l < loops; ++l) {
+                if (mScheme == Scheme::Pmpd && mSubsteps == 1)
+                    step(in, s);
+                else
+                    schemeStep(in, s);
+            }
             writeOutputs(out, numOutlets, s);
         }
     }
@@ -349,6 +409,90 @@ public:
         applyInputs(in, s);
         accumulateForces<Damping::Pmpd>();
         updateMasses();
+    }
+
+    // One step of the chosen scheme in mSubsteps sub-steps. Forces from inputs and
+    // commands (what the accumulators hold after the inputs) are held over the step.
+    void schemeStep(const Signal* in, int s) {
+        applyInputs(in, s);
+        for (int k = 0; k < Dim; ++k)
+            for (int i = 0; i < mNumMasses; ++i)
+                mFExt[k][i] = mF[k][i];
+        const Real h = Real(1) / Real(mSubsteps);
+        // Forest-Ruth: theta = 1 / (2 - 2^(1/3))
+        const Real theta = Real(1.3512071919596576340476878089715);
+        for (int j = 0; j < mSubsteps; ++j) {
+            switch (mScheme) {
+            case Scheme::Verlet:
+                evalForces();
+                kick(h / 2);
+                drift(h);
+                evalForces();
+                kick(h / 2);
+                break;
+            case Scheme::ForestRuth:
+                drift(theta * h / 2);
+                evalForces();
+                kick(theta * h);
+                drift((1 - theta) * h / 2);
+                evalForces();
+                kick((1 - 2 * theta) * h);
+                drift((1 - theta) * h / 2);
+                evalForces();
+                kick(theta * h);
+                drift(theta * h / 2);
+                break;
+            default: // pmpd's symplectic Euler with step h
+                evalForces();
+                kick(h);
+                drift(h);
+                break;
+            }
+            clampToBounds(h);
+        }
+        for (int k = 0; k < Dim; ++k)
+            for (int i = 0; i < mNumMasses; ++i)
+                mF[k][i] = 0;
+    }
+
+    // mF := the held input forces + every state-dependent force at the current state.
+    void evalForces() {
+        for (int k = 0; k < Dim; ++k)
+            for (int i = 0; i < mNumMasses; ++i)
+                mF[k][i] = mFExt[k][i];
+        accumulateForces<Damping::Velocity>();
+    }
+
+    void kick(Real h) {
+        for (int k = 0; k < Dim; ++k) {
+            Real* __restrict v = mV[k];
+            const Real* __restrict f = mF[k];
+            for (int i = 0; i < mNumMasses; ++i)
+                v[i] += h * (f[i] * mInvM[i]);
+        }
+    }
+
+    void drift(Real h) {
+        for (int k = 0; k < Dim; ++k) {
+            Real* __restrict x = mX[k];
+            const Real* __restrict v = mV[k];
+            for (int i = 0; i < mNumMasses; ++i)
+                x[i] += h * v[i];
+        }
+    }
+
+    // pmpd's bounds: a mass past a bound stops on it, its velocity what it really moved.
+    void clampToBounds(Real h) {
+        for (int k = 0; k < Dim; ++k) {
+            Real* x = mX[k];
+            Real* v = mV[k];
+            const Real lo = mMin[k], hi = mMax[k];
+            for (int i = 0; i < mNumMasses; ++i) {
+                Real c = x[i] < lo ? lo : (x[i] > hi ? hi : x[i]);
+                v[i] -= (x[i] - c) / h;
+                x[i] = c;
+            }
+        }
     }
 
     // Adds every state-dependent force to the force accumulators, in pmpd's order:
@@ -689,6 +833,7 @@ private:
             mX[a] = arena.template take<Real>(nm);
             mV[a] = arena.template take<Real>(nm);
             mF[a] = arena.template take<Real>(nm);
+            mFExt[a] = arena.template take<Real>(nm);
         }
         mInvM = arena.template take<float>(nm);
         mMassM = arena.template take<float>(nm);
@@ -727,6 +872,9 @@ private:
     Real* mX[Dim] = {};
     Real* mV[Dim] = {};
     Real* mF[Dim] = {};
+    Real* mFExt[Dim] = {}; // input forces held over a step (schemes other than pmpd's exact step)
+    Scheme mScheme = Scheme::Pmpd;
+    int mSubsteps = 1;
     float* mInvM = nullptr;
     float* mMassM = nullptr;
     float* mDEnv = nullptr;

@@ -17,6 +17,8 @@ struct Packer {
     float bounds[6] = { -1e6f, -1e6f, -1e6f, 1e6f, 1e6f, 1e6f };
     std::vector<std::vector<float>> masses, links, nlLinks, ins, outs, paramBindings;
     std::vector<float> params;
+    // header 12..15: scheme, sub-steps, precision, divergence choice (0: the defaults)
+    float scheme = 0.f, substeps = 0.f, precision = 0.f, onDiverge = 0.f;
 
     void mass(float M, std::vector<float> x, std::vector<float> v, std::vector<float> f, float dEnv, float dOff) {
         std::vector<float> r { M };
@@ -42,10 +44,10 @@ struct Packer {
                                  float(paramBindings.size()),
                                  float(inlets),
                                  float(outlets),
-                                 0,
-                                 0,
-                                 0,
-                                 0 };
+                                 scheme,
+                                 substeps,
+                                 precision,
+                                 onDiverge };
         b.insert(b.end(), bounds, bounds + 6);
         auto add = [&](const std::vector<std::vector<float>>& records, std::size_t size) {
             for (const auto& r : records) {

@@ -1,0 +1,348 @@
+// Speed versus accuracy of the stepping schemes (bench/REPORT_accuracy.md): runs one
+// scene with one scheme, sub-step count and precision on mss::Network (the code the
+// MSS1D UGen runs) and prints one JSON line of measurements:
+//   cents      mode frequency errors against the continuous-time model's analytic
+//              eigenfrequencies (linear scenes): max and fundamental, in cents; each
+//              mode's frequency measured from the simulation, projected on its shape
+//   wave_db    waveform error at the pickup over the first second against the exact
+//              solution (linear scenes: the sum of the analytic modes) or a reference
+//              run (--reference: a file of samples), RMS difference / RMS, in dB
+//   drift      relative energy drift without damping over the run: mean energy of the
+//              last second against the first
+//   ns         CPU time per sample (the stepping only)
+//   ns_first, ns_last  the same over the first and the last second (a decayed model must
+//              cost no more than a moving one: scene decay32, a damped string, with and
+//              without --ftz, the flush-to-zero / denormals-are-zero flags)
+//   stable     false if the energy grew past 4 times its start (or stopped being finite)
+//
+// mss_accuracy_driver SCENE SCHEME SUBSTEPS BITS SECONDS [--write-wave FILE] [--reference FILE] [--ftz 1]
+//   SCENE: string32, string256, membrane, nonlinear, decay32;  SCHEME: pmpd, verlet, forestRuth
+#include "mss_network.hpp"
+
+#include <xmmintrin.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr int kRate = 48000;
+constexpr double kPi = 3.14159265358979323846;
+
+struct Mode {
+    std::vector<double> shape; // over the mobile masses, unit norm
+    double omega;              // analytic, rad/step
+};
+
+struct Scene {
+    int mobile = 0;               // masses 0..mobile-1 move; the rest are fixed
+    std::vector<float> x0;        // initial displacement of the mobile masses
+    std::vector<std::array<int, 2>> links;
+    std::vector<std::array<int, 2>> nlLinks;
+    float K = 0.f, D = 0.f, nlK = 0.f, nlPow = 1.f;
+    int pickup = 0;
+    std::vector<Mode> modes;      // linear scenes: every mode (for the exact solution)
+    std::vector<int> measured;    // which modes to measure
+};
+
+// A chain of n mobile masses between two fixed ones (mass n, n + 1): modes sin(j k pi / (n + 1)).
+Scene string(int n) {
+    Scene s;
+    s.mobile = n;
+    s.K = 0.25f; // the highest mode near 1 rad/step (7.6 kHz at 48 kHz)
+    s.links.push_back({ n, 0 });
+    for (int i = 0; i + 1 < n; ++i)
+        s.links.push_back({ i, i + 1 });
+    s.links.push_back({ n - 1, n + 1 });
+    s.pickup = n / 5;
+    for (int j = 1; j <= n; ++j) {
+        Mode m;
+        m.omega = 2.0 * std::sqrt(double(s.K)) * std::sin(j * kPi / (2.0 * (n + 1)));
+        double norm = std::sqrt(2.0 / (n + 1));
+        for (int k = 1; k <= n; ++k)
+            m.shape.push_back(norm * std::sin(j * k * kPi / (n + 1)));
+        s.modes.push_back(m);
+    }
+    for (int i = 0; i < n; ++i) // a pluck: a triangle peaking at 30 %
+        s.x0.push_back(float(i < 3 * n / 10 ? double(i + 1) / (3 * n / 10) : double(n - i) / (n - 3 * n / 10)) * 0.1f);
+    for (int j : { 1, 2, 3, 5, 8, n / 4, n / 2, 3 * n / 4, n })
+        if (j >= 1 && j <= n && (s.measured.empty() || s.measured.back() != j - 1))
+            s.measured.push_back(j - 1);
+    return s;
+}
+
+// A stiff square membrane (displacement model, 1D): w x w mobile masses, fixed border,
+// K near pmpd's stability limit (the highest mode's K/M-equivalent 3.8 of 4).
+Scene membrane(int w) {
+    Scene s;
+    s.mobile = w * w;
+    s.K = 0.475f;
+    const int fixed = s.mobile; // one fixed mass stands for the whole border
+    auto id = [&](int r, int c) { return (r < 0 || c < 0 || r >= w || c >= w) ? fixed : r * w + c; };
+    for (int r = 0; r < w; ++r)
+        for (int c = 0; c < w; ++c) {
+            s.links.push_back({ id(r, c), id(r, c + 1) });
+            s.links.push_back({ id(r, c), id(r + 1, c) });
+            if (r == 0)
+                s.links.push_back({ id(-1, c), id(r, c) });
+            if (c == 0)
+                s.links.push_back({ id(r, -1), id(r, c) });
+        }
+    s.pickup = id(w / 3, w / 4);
+    for (int p = 1; p <= w; ++p)
+        for (int q = 1; q <= w; ++q) {
+            Mode m;
+            double sp = std::sin(p * kPi / (2.0 * (w + 1))), sq = std::sin(q * kPi / (2.0 * (w + 1)));
+            m.omega = 2.0 * std::sqrt(double(s.K)) * std::sqrt(sp * sp + sq * sq);
+            for (int r = 0; r < w; ++r)
+                for (int c = 0; c < w; ++c)
+                    m.shape.push_back(2.0 / (w + 1) * std::sin(p * (r + 1) * kPi / (w + 1))
+                                      * std::sin(q * (c + 1) * kPi / (w + 1)));
+            s.modes.push_back(m);
+        }
+    for (int r = 0; r < w; ++r)
+        for (int c = 0; c < w; ++c) // a strike: a bump off-centre
+            s.x0.push_back(float(0.1 * std::exp(-((r - w / 3.0) * (r - w / 3.0) + (c - w / 4.0) * (c - w / 4.0)) / 4.0)));
+    for (int p : { 1, 2, w / 2, w })
+        s.measured.push_back((p - 1) * w + (p - 1));
+    s.measured.push_back(0 * w + 1); // (1, 2)
+    return s;
+}
+
+// A string of 32 with linear links and, between every other pair, a stiffening cubic
+// NLlink: no analytic modes; compared with a reference run.
+Scene nonlinear() {
+    Scene s = string(32);
+    s.modes.clear();
+    s.measured.clear();
+    for (int i = 0; i + 2 < 32; i += 2)
+        s.nlLinks.push_back({ i, i + 2 });
+    s.nlK = 2.f;
+    s.nlPow = 3.f;
+    for (float& x : s.x0)
+        x *= 3.f;
+    return s;
+}
+
+Scene makeScene(const std::string& name) {
+    if (name == "string32")
+        return string(32);
+    if (name == "string256")
+        return string(256);
+    if (name == "membrane")
+        return membrane(12);
+    if (name == "nonlinear")
+        return nonlinear();
+    if (name == "decay32") { // damped: silent (and subnormal, without FTZ) long before 60 s
+        Scene s = string(32);
+        s.D = 0.3f;
+        s.modes.clear();
+        s.measured.clear();
+        return s;
+    }
+    std::fprintf(stderr, "unknown scene %s\n", name.c_str());
+    std::exit(2);
+}
+
+template <typename Real> struct Run {
+    Scene sc;
+    std::vector<char> memory;
+    mss::Network<1, Real> net;
+
+    Run(const Scene& s, mss::Scheme scheme, int substeps) : sc(s) {
+        mss::Capacity cap;
+        cap.masses = s.mobile + 2;
+        cap.links = int(s.links.size());
+        cap.nlLinks = int(s.nlLinks.size());
+        cap.outBindings = 1;
+        memory.resize(mss::Network<1, Real>::bytesNeeded(cap));
+        net.init(memory.data(), memory.size(), cap);
+        for (int i = 0; i < s.mobile; ++i) {
+            float x = s.x0[std::size_t(i)];
+            net.addMass(1.f, &x);
+        }
+        float zero = 0.f;
+        net.addMass(0.f, &zero);
+        net.addMass(0.f, &zero);
+        for (auto& l : s.links)
+            net.addLink(l[0], l[1], s.K, s.D, 0.f, net.currentLength(l[0], l[1]));
+        for (auto& l : s.nlLinks)
+            net.addNLLink(l[0], l[1], s.nlK, 0.f, s.nlPow, 0.f, -1e6f, 1e6f, net.currentLength(l[0], l[1]));
+        net.addOutBinding({ mss::OutKind::Pos, 0, 0, s.pickup, 1.f });
+        net.setScheme(scheme, substeps);
+    }
+
+    double energy() const {
+        double e = 0;
+        for (int i = 0; i < sc.mobile; ++i) {
+            double v = double(net.velocity(0, i));
+            e += 0.5 * v * v;
+        }
+        for (auto& l : sc.links) {
+            double d = double(net.position(0, l[0])) - double(net.position(0, l[1]));
+            e += 0.5 * double(sc.K) * d * d;
+        }
+        for (auto& l : sc.nlLinks) {
+            double d = std::fabs(double(net.position(0, l[0])) - double(net.position(0, l[1])));
+            e += double(sc.nlK) * std::pow(d, double(sc.nlPow) + 1) / (double(sc.nlPow) + 1);
+        }
+        return e;
+    }
+
+    double project(const Mode& m) const {
+        double q = 0;
+        for (int i = 0; i < sc.mobile; ++i)
+            q += m.shape[std::size_t(i)] * double(net.position(0, i));
+        return q;
+    }
+};
+
+double zeroCrossingOmega(const std::vector<double>& x) {
+    double first = -1, last = -1;
+    int count = 0;
+    for (std::size_t s = 1; s < x.size(); ++s)
+        if (x[s - 1] < 0.0 && x[s] >= 0.0) {
+            double t = double(s - 1) + x[s - 1] / (x[s - 1] - x[s]);
+            if (first < 0)
+                first = t;
+            last = t;
+            ++count;
+        }
+    return count >= 2 ? 2.0 * kPi * (count - 1) / (last - first) : NAN;
+}
+
+template <typename Real> int runAll(const Scene& scene, mss::Scheme scheme, int substeps, double seconds,
+                                    const char* writeWave, const char* reference) {
+    Run<Real> r(scene, scheme, substeps);
+    const long total = long(seconds * kRate);
+    const int block = 64;
+    std::vector<float> out(block), wave;
+    float* outs[1] = { out.data() };
+    double eFirst = 0, eLast = 0, e0 = r.energy(), eMax = e0;
+    int nFirst = 0, nLast = 0;
+    double cpu = 0, cpuFirst = 0, cpuLast = 0;
+    for (long done = 0; done < total; done += block) {
+        auto t0 = std::chrono::steady_clock::now();
+        r.net.process(nullptr, nullptr, 0, outs, 1, block, 1);
+        double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        cpu += dt;
+        if (done < kRate)
+            cpuFirst += dt;
+        if (done >= total - kRate)
+            cpuLast += dt;
+        if (done % (block * 16) == 0) // unstable: the energy grows (or stops being finite)
+            eMax = std::max(eMax, std::isfinite(r.energy()) ? r.energy() : HUGE_VAL);
+        if (done < kRate) {
+            wave.insert(wave.end(), out.begin(), out.end());
+            eFirst += r.energy();
+            ++nFirst;
+        } else if (done >= total - kRate) {
+            eLast += r.energy();
+            ++nLast;
+        }
+    }
+    double drift = nLast > 0 ? std::fabs(eLast / nLast / (eFirst / nFirst) - 1.0) : NAN;
+
+    // Mode frequencies: a second run, projected every sample over 0.25 s.
+    double maxCents = 0, f1Cents = NAN;
+    if (!scene.modes.empty()) {
+        Run<Real> p(scene, scheme, substeps);
+        std::vector<std::vector<double>> series(scene.measured.size());
+        for (long s = 0; s < kRate / 4; ++s) {
+            p.net.process(nullptr, nullptr, 0, outs, 1, 1, 1);
+            for (std::size_t k = 0; k < scene.measured.size(); ++k)
+                series[k].push_back(p.project(scene.modes[std::size_t(scene.measured[k])]));
+        }
+        for (std::size_t k = 0; k < scene.measured.size(); ++k) {
+            double w = zeroCrossingOmega(series[k]);
+            double exact = scene.modes[std::size_t(scene.measured[k])].omega;
+            double cents = std::isfinite(w) ? 1200.0 * std::log2(w / exact) : NAN;
+            if (k == 0)
+                f1Cents = cents;
+            if (!std::isfinite(cents) || std::fabs(cents) > std::fabs(maxCents) || !std::isfinite(maxCents))
+                maxCents = cents;
+        }
+    }
+
+    // Waveform error over the first second: the exact modal sum, or a reference file.
+    std::vector<double> ref;
+    if (!scene.modes.empty()) {
+        std::vector<double> amp;
+        for (const Mode& m : scene.modes) {
+            double a = 0;
+            for (int i = 0; i < scene.mobile; ++i)
+                a += m.shape[std::size_t(i)] * double(scene.x0[std::size_t(i)]);
+            amp.push_back(a * m.shape[std::size_t(scene.pickup)]);
+        }
+        for (long s = 1; s <= long(wave.size()); ++s) {
+            double q = 0;
+            for (std::size_t k = 0; k < scene.modes.size(); ++k)
+                q += amp[k] * std::cos(scene.modes[k].omega * double(s));
+            ref.push_back(q);
+        }
+    } else if (reference) {
+        FILE* f = std::fopen(reference, "rb");
+        double v;
+        while (f && std::fread(&v, sizeof v, 1, f) == 1)
+            ref.push_back(v);
+        if (f)
+            std::fclose(f);
+    }
+    double waveDb = NAN;
+    if (ref.size() >= wave.size() && !wave.empty()) {
+        double num = 0, den = 0;
+        for (std::size_t s = 0; s < wave.size(); ++s) {
+            num += (wave[s] - ref[s]) * (wave[s] - ref[s]);
+            den += ref[s] * ref[s];
+        }
+        waveDb = 10.0 * std::log10(num / den + 1e-300);
+    }
+    if (writeWave) {
+        FILE* f = std::fopen(writeWave, "wb");
+        for (float q : wave) {
+            double v = q;
+            std::fwrite(&v, sizeof v, 1, f);
+        }
+        std::fclose(f);
+    }
+    std::printf("{\"cents_max\": %.6g, \"cents_f1\": %.6g, \"wave_db\": %.6g, \"drift\": %.6g, \"ns\": %.6g, "
+                "\"ns_first\": %.6g, \"ns_last\": %.6g, "
+                "\"stable\": %s}\n",
+                maxCents, f1Cents, waveDb, drift, cpu * 1e9 / double(total), cpuFirst * 1e9 / kRate,
+                cpuLast * 1e9 / kRate,
+                r.net.isFinite() && eMax < 4 * e0 ? "true" : "false");
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 6) {
+        std::fprintf(stderr, "usage: %s SCENE SCHEME SUBSTEPS BITS SECONDS [--write-wave F] [--reference F]\n", argv[0]);
+        return 2;
+    }
+    Scene scene = makeScene(argv[1]);
+    std::string sch = argv[2];
+    mss::Scheme scheme = sch == "verlet" ? mss::Scheme::Verlet : sch == "forestRuth" ? mss::Scheme::ForestRuth
+                                                                                       : mss::Scheme::Pmpd;
+    int substeps = std::atoi(argv[3]);
+    int bits = std::atoi(argv[4]);
+    double seconds = std::atof(argv[5]);
+    const char *writeWave = nullptr, *reference = nullptr;
+    for (int i = 6; i + 1 < argc; i += 2) {
+        if (!std::strcmp(argv[i], "--write-wave"))
+            writeWave = argv[i + 1];
+        else if (!std::strcmp(argv[i], "--reference"))
+            reference = argv[i + 1];
+        else if (!std::strcmp(argv[i], "--ftz") && std::atoi(argv[i + 1]))
+            _mm_setcsr(_mm_getcsr() | 0x8040); // FTZ | DAZ
+    }
+    return bits == 64 ? runAll<double>(scene, scheme, substeps, seconds, writeWave, reference)
+                      : runAll<float>(scene, scheme, substeps, seconds, writeWave, reference);
+}

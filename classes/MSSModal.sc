@@ -1,0 +1,76 @@
+// MSSModal: modal synthesis of a linear MSSModel (plugins/MSSModal/MSSModal.cpp), and
+// MSSModes: the modes of a model on the server, made off the real-time thread by the
+// mssModes BufGen (an Eigen eigen-decomposition, plugins/engine/mss_modal.hpp).
+
+MSSModal : MultiOutUGen {
+	// modes: an MSSModes (its Buffer and outlets), or a Buffer / buffer number (then
+	//   give numOutputs). inputs: signals for the model's force inlets, in inlet order.
+	*ar { |modes, inputs, numOutputs|
+		var bufnum, outs, ins = inputs.asArray.flat;
+		if(modes.isKindOf(MSSModes)) {
+			bufnum = modes.buffer.bufnum;
+			outs = numOutputs ? modes.outlets;
+			if(ins.size < modes.inlets) {
+				Error("MSSModal: the model reads % input(s) but % given".format(modes.inlets, ins.size)).throw
+			};
+		} {
+			bufnum = if(modes.isKindOf(Buffer)) { modes.bufnum } { modes };
+			outs = numOutputs ?? { Error("MSSModal: give numOutputs when modes is a buffer").throw };
+		};
+		if(outs.isInteger.not or: { outs < 1 }) {
+			Error("MSSModal: numOutputs must be an Integer >= 1, not %".format(outs)).throw
+		};
+		^this.multiNewList([\audio, outs, bufnum, ins.size] ++ ins)
+	}
+
+	init { |numOuts ... theInputs|
+		inputs = theInputs;
+		^this.initOutputs(numOuts, rate)
+	}
+
+	checkInputs {
+		inputs.keep(2).do { |in, i|
+			if(in.rate != \scalar) { ^"MSSModal: setting input % must be a number (init-time), not a signal".format(i) }
+		};
+		^this.checkValidInputs
+	}
+}
+
+MSSModes {
+	var <model, <buffer, <maxHz, <minDb, <loops, <numModes, <totalModes;
+
+	// Makes the modes of model (loaded: model.buffer) into a new Buffer on server: modes
+	// above maxHz (0: none) or coupled more than -minDb dB below the strongest mode (to the
+	// inputs, the initial state and the outputs) are dropped. loops: steps per sample (as
+	// MSS1D's loops: the model's time scale). Inside a Routine it waits for the server;
+	// action is called with this MSSModes once numModes is known.
+	*new { |model, server, maxHz = 0, minDb = -200, loops = 1, action|
+		^super.newCopyArgs(model).prMake(server ? Server.default, maxHz, minDb, loops, action)
+	}
+
+	// The OSC messages that make modes of the model in buffer modelBufnum into buffer
+	// modesBufnum (for a Score: after the model's bufferMessages).
+	*messages { |modelBufnum, modesBufnum, maxHz = 0, minDb = -200, loops = 1|
+		^[[\b_alloc, modesBufnum, 8, 1], [\b_gen, modesBufnum, "mssModes", modelBufnum, maxHz, minDb, loops]]
+	}
+
+	inlets { ^model.inlets }
+	outlets { ^model.outlets }
+
+	free { buffer !? { buffer.free }; buffer = nil }
+
+	prMake { |server, argMaxHz, argMinDb, argLoops, action|
+		var modelBuf = model.buffer ?? {
+			Error("MSSModes: the model has no Buffer: call model.load(server) first").throw
+		};
+		maxHz = argMaxHz; minDb = argMinDb; loops = argLoops;
+		buffer = Buffer(server, 8, 1);
+		this.class.messages(modelBuf.bufnum, buffer.bufnum, maxHz, minDb, loops).do { |m| server.listSendMsg(m) };
+		buffer.getn(0, 6, { |v|
+			numModes = v[2].asInteger;
+			totalModes = v[5].asInteger;
+			action.value(this)
+		});
+		if(thisThread.isKindOf(Routine) and: { thisThread !== thisProcess.mainThread }) { server.sync };
+	}
+}

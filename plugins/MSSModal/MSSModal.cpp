@@ -1,0 +1,177 @@
+// MSSModal: modal synthesis of a linear MSS model, and the `mssModes` BufGen that makes
+// its modes (plugins/engine/mss_modal.hpp).
+//
+// /b_gen modesBuf "mssModes" modelBuf maxHz minDb loops
+//   runs on the server's non-real-time thread (an asynchronous command, in order in an
+//   NRT score): eigen-decomposes the model in modelBuf and writes the modes kept into
+//   modesBuf (reallocated to fit). Posts how many modes were kept of how many.
+//
+// MSSModal inputs (mirror MSSModal.sc):
+//   0 bufnum     ir  modes Buffer
+//   1 numInlets  ir  how many signal inputs follow
+//   2..          signal inputs (any rate): the model's force inlets
+// Outputs: the model's outlets (more outputs stay at 0).
+// Unit command "reset": back to the model's initial state.
+
+#include "SC_PlugIn.hpp"
+#include "mss_modal.hpp"
+
+#include <cstring>
+#include <exception>
+#include <new>
+
+static InterfaceTable* ft;
+
+#include "mss_unit_support.hpp"
+
+namespace mss {
+
+void modesGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
+    int modelBuf = msg->geti(-1);
+    modal::Options opt;
+    opt.maxHz = msg->getf(0.f);
+    opt.minDb = msg->getf(-200.f);
+    opt.stepsPerSample = msg->getf(1.f);
+    opt.sampleRate = world->mSampleRate;
+    std::vector<float> out;
+    modal::Summary sum;
+    Error err;
+    bool ok = false;
+    try {
+        SndBuf* model
+            = modelBuf >= 0 && uint32(modelBuf) < world->mNumSndBufs ? World_GetNRTBuf(world, modelBuf) : nullptr;
+        if (!model || !model->data)
+            err.fail("model buffer %d does not exist or is not allocated", modelBuf);
+        else
+            ok = modal::computeModes(model->data, long(model->samples), opt, out, sum, err);
+    } catch (const std::exception& e) {
+        err.fail("%s", e.what());
+    }
+    if (ok) {
+        Print("mssModes: %d of %d modes kept\n", sum.kept, sum.total);
+    } else {
+        Print("mssModes: %s; no modes written\n", err.text());
+        out.assign({ modal::kMagic, float(modal::kVersion), 0.f, 0.f, 0.f, 0.f, float(opt.stepsPerSample), 0.f });
+    }
+    if (BufAlloc(buf, 1, int(out.size()), world->mSampleRate) != 0) {
+        Print("mssModes: cannot allocate %d floats\n", int(out.size()));
+        return;
+    }
+    std::memcpy(buf->data, out.data(), sizeof(float) * out.size());
+}
+
+class MSSModal : public SCUnit {
+public:
+    MSSModal() {
+        mMemory = nullptr;
+        mBank = nullptr;
+        mMuted = false;
+        if (!setUp()) {
+            mBank = nullptr;
+            mCalcFunc = make_calc_function<MSSModal, &MSSModal::silence>();
+            silence(1);
+            return;
+        }
+        mCalcFunc = make_calc_function<MSSModal, &MSSModal::next>();
+        ClearUnitOutputs(this, 1); // the init sample
+    }
+
+    ~MSSModal() {
+        if (mMemory)
+            RTFree(mWorld, mMemory);
+    }
+
+    void reset() {
+        if (mBank) {
+            mBank->reset();
+            mMuted = false;
+        }
+    }
+
+private:
+    static constexpr int kMaxOutputs = 256;
+
+    bool setUp() {
+        mInlets = int(in0(1));
+        if (mInlets < 0 || 2 + mInlets != int(numInputs()) || int(numOutputs()) > kMaxOutputs) {
+            Print("MSSModal: inconsistent inputs or too many outputs; rebuild the SynthDef\n");
+            return false;
+        }
+        SndBuf* buf = unit::findBuffer(this, in0(0));
+        if (!buf) {
+            Print("MSSModal: modes buffer %g does not exist\n", double(in0(0)));
+            return false;
+        }
+        LOCK_SNDBUF_SHARED(buf);
+        Error err;
+        modal::ModesHeader h;
+        if (!buf->data || !modal::readModesHeader(buf->data, long(buf->samples), h, err)) {
+            Print("MSSModal: buffer %g: %s\n", double(in0(0)), buf->data ? err.text() : "not allocated");
+            return false;
+        }
+        if (h.inlets > mInlets || h.outlets > int(numOutputs())) {
+            Print("MSSModal: the modes read %d input(s) and write %d output(s); the UGen has %d and %d\n", h.inlets,
+                  h.outlets, mInlets, int(numOutputs()));
+            return false;
+        }
+        const std::size_t bankBytes = modal::ModalBank::bytesNeeded(h);
+        const std::size_t total = sizeof(modal::ModalBank) + Arena::kAlign + sizeof(Signal) * (mInlets + 1)
+            + Arena::kAlign + bankBytes;
+        mMemory = RTAlloc(mWorld, total);
+        if (!mMemory) {
+            Print("MSSModal: not enough real-time memory (%.1f KB needed); raise ServerOptions.memSize\n",
+                  double(total) / 1024.0);
+            return false;
+        }
+        Arena arena = alignedArena(mMemory, total);
+        void* bankSpace = arena.take<modal::ModalBank>(1);
+        mSignals = arena.take<Signal>(std::size_t(mInlets + 1));
+        void* arrays = arena.take<char>(bankBytes);
+        mBank = new (bankSpace) modal::ModalBank();
+        if (!arrays || !mBank->init(arrays, bankBytes, buf->data, h)) {
+            Print("MSSModal: internal error: memory layout\n");
+            return false;
+        }
+        mOutlets = h.outlets;
+        return true;
+    }
+
+    void next(int nSamples) {
+        if (mMuted) {
+            silence(nSamples);
+            return;
+        }
+        for (int k = 0; k < mInlets; ++k)
+            mSignals[k] = { in(2 + k), isAudioRateIn(2 + k) && nSamples > 1 ? 1 : 0 };
+        float* outs[kMaxOutputs];
+        for (int o = 0; o < mOutlets; ++o)
+            outs[o] = out(o);
+        mBank->process(mSignals, outs, nSamples);
+        for (int o = mOutlets; o < int(numOutputs()); ++o)
+            std::memset(out(o), 0, sizeof(float) * std::size_t(nSamples));
+        if (!unit::outputsFinite(this, nSamples) || !mBank->isFinite()) {
+            mMuted = true;
+            unit::reportDivergence(this, "MSSModal", "A non-finite input reached it; send 'reset'", nSamples);
+        }
+    }
+
+    void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
+
+    void* mMemory;
+    modal::ModalBank* mBank;
+    Signal* mSignals;
+    int mInlets;
+    int mOutlets;
+    bool mMuted;
+};
+
+void resetCommand(Unit* unit, sc_msg_iter*) { static_cast<MSSModal*>(unit)->reset(); }
+
+} // namespace mss
+
+PluginLoad(MSSModalUGens) {
+    ft = inTable;
+    registerUnit<mss::MSSModal>(ft, "MSSModal", true);
+    DefineUnitCmd("MSSModal", "reset", &mss::resetCommand);
+    DefineBufGen("mssModes", &mss::modesGen);
+}

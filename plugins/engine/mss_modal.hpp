@@ -1,0 +1,409 @@
+// MSS engine: modal synthesis of a linear time-invariant model.
+//
+// computeModes (off the real-time thread: it allocates, and uses Eigen) linearises a
+// model buffer around its initial state, eigen-decomposes the state-space matrix
+//     z = (x - x_eq, v),  z' = A z + B u,  A = [0 I; -M^-1 K  -M^-1 C],  B = [0; M^-1 F]
+// (K, C: the links' tangent stiffness and damping, F: the force inputs) and writes the
+// damped modes, each advanced exactly over a sample (q <- e^(lambda T) q, inputs held
+// over the sample: + (e^(lambda T) - 1) / lambda b u). Truncation: modes above maxHz,
+// and modes whose coupling to the inputs, the initial state and the outputs is below
+// minDb of the strongest, are dropped. ModalBank synthesises them (RT-safe, memory
+// handed in). Time is in steps (one loop of one sample), as for Network.
+//
+// What is linear: links, NLlinks linearised at their initial deformation (Pow = 1:
+// exactly), force inputs, position and speed outputs. Not modelled: position inputs,
+// speed-norm outputs, DEnv, bounds (a model using them is refused, with the reason).
+//
+// Modes buffer (floats):
+//   header (8)  0 magic 7337  1 version 1  2 modes kept  3 inlets  4 outlets
+//               5 modes before truncation  6 steps per sample  7 0
+//   offsets     one per outlet: the outputs at equilibrium
+//   modes       per mode: p (re hi, re lo, im hi, im lo: e^(lambda T) in double as two
+//               floats each), g (re, im), weight (2: a conjugate pair, 1: real),
+//               q0 (re, im), b (re, im) per inlet, c (re, im) per outlet, frequency (Hz)
+#pragma once
+
+#include "mss_model_format.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+namespace mss {
+namespace modal {
+
+constexpr float kMagic = 7337.f;
+constexpr int kVersion = 1;
+constexpr int kHeaderSize = 8;
+
+inline int modeSize(int inlets, int outlets) { return 4 + 2 + 1 + 2 + 2 * inlets + 2 * outlets + 1; }
+
+struct Options {
+    double stepsPerSample = 1.0; // loops
+    double sampleRate = 48000.0;
+    double maxHz = 0.0;          // 0: no frequency limit
+    double minDb = -200.0;       // coupling threshold relative to the strongest mode
+};
+
+struct Summary {
+    int kept = 0;
+    int total = 0;
+};
+
+namespace detail {
+
+template <int Dim>
+bool compute(const float* data, long size, const ModelHeader& h, const Options& opt, std::vector<float>& out,
+             Summary& sum, Error& err) {
+    using Eigen::MatrixXcd;
+    using Eigen::MatrixXd;
+    using cd = std::complex<double>;
+    // Load through the engine's own loader (validation included), in double.
+    Capacity cap = h.counts;
+    std::vector<char> memory(Network<Dim, double>::bytesNeeded(cap));
+    Network<Dim, double> net;
+    if (!net.init(memory.data(), memory.size(), cap))
+        return err.fail("internal error: memory layout");
+    if (!loadModel(data, size, h.inlets, h.outlets, net, err))
+        return false;
+    for (int k = 0; k < net.numInBindings(); ++k)
+        if (net.inBinding(k).kind != InKind::Force)
+            return err.fail("modal synthesis takes force inputs only (input binding %d drives a position)", k);
+    for (int k = 0; k < net.numOutBindings(); ++k)
+        if (net.outBinding(k).kind == OutKind::SpeedNorm)
+            return err.fail("modal synthesis cannot output a speed norm (output binding %d)", k);
+    for (int i = 0; i < net.numMasses(); ++i)
+        if (Dim > 1 && net.dEnv(i) != 0.f)
+            return err.fail("modal synthesis has no DEnv (mass %d): use link dampers", i);
+
+    // Free masses' degrees of freedom.
+    std::vector<int> dof(std::size_t(net.numMasses()) * Dim, -1);
+    int n = 0;
+    for (int i = 0; i < net.numMasses(); ++i)
+        if (net.invMass(i) > 0.f)
+            for (int a = 0; a < Dim; ++a)
+                dof[std::size_t(i) * Dim + a] = n++;
+    if (n == 0)
+        return err.fail("the model has no moving mass");
+    MatrixXd K = MatrixXd::Zero(n, n), C = MatrixXd::Zero(n, n);
+    // One link's tangent stiffness k n n^T + (F/L)(I - n n^T) and damping d n n^T.
+    auto addLink = [&](int a, int b, double k, double tension, double d) {
+        double dv[3] = { 0, 0, 0 }, L = 0;
+        for (int c = 0; c < Dim; ++c) {
+            dv[c] = double(net.position(c, b)) - double(net.position(c, a));
+            L += dv[c] * dv[c];
+        }
+        L = std::sqrt(L);
+        double nv[3] = { 1, 0, 0 };
+        if (Dim > 1 && L > 0)
+            for (int c = 0; c < Dim; ++c)
+                nv[c] = dv[c] / L;
+        double geo = (Dim > 1 && L > 0) ? tension / L : 0.0;
+        for (int r = 0; r < Dim; ++r)
+            for (int c = 0; c < Dim; ++c) {
+                double kt = k * nv[r] * nv[c] + geo * ((r == c ? 1.0 : 0.0) - nv[r] * nv[c]);
+                double ct = d * nv[r] * nv[c];
+                int ar = dof[std::size_t(a) * Dim + r], ac = dof[std::size_t(a) * Dim + c];
+                int br = dof[std::size_t(b) * Dim + r], bc = dof[std::size_t(b) * Dim + c];
+                if (ar >= 0 && ac >= 0) { K(ar, ac) += kt; C(ar, ac) += ct; }
+                if (br >= 0 && bc >= 0) { K(br, bc) += kt; C(br, bc) += ct; }
+                if (ar >= 0 && bc >= 0) { K(ar, bc) -= kt; C(ar, bc) -= ct; }
+                if (br >= 0 && ac >= 0) { K(br, ac) -= kt; C(br, ac) -= ct; }
+            }
+    };
+    for (int i = 0; i < net.numLinks(); ++i) {
+        double L = net.currentLength(net.linkA(i), net.linkB(i));
+        addLink(net.linkA(i), net.linkB(i), net.linkK(i), double(net.linkK(i)) * (L - net.linkRest(i)), net.linkD(i));
+    }
+    for (int i = 0; i < net.numNLLinks(); ++i) {
+        double L = net.currentLength(net.nlA(i), net.nlB(i));
+        double e = L - double(net.nlRest(i)), p = net.nlPow(i);
+        double slope = p == 1.0 ? 1.0 : (e == 0.0 ? (p > 1.0 ? 0.0 : HUGE_VAL) : p * std::pow(std::fabs(e), p - 1));
+        if (!std::isfinite(slope))
+            return err.fail("NLlink %d (Pow %g) has no finite stiffness at its initial deformation", i, p);
+        double tension = double(net.nlK(i)) * (e < 0 ? -1.0 : 1.0) * std::pow(std::fabs(e), p);
+        addLink(net.nlA(i), net.nlB(i), double(net.nlK(i)) * slope, tension, net.nlD(i));
+    }
+
+    // The initial state and the forces there (the engine's own force model, v = 0).
+    Eigen::VectorXd x0(n), v0(n), f0(n);
+    std::vector<double> savedV(std::size_t(net.numMasses()) * Dim);
+    for (int i = 0; i < net.numMasses(); ++i)
+        for (int a = 0; a < Dim; ++a) {
+            savedV[std::size_t(i) * Dim + a] = net.velocity(a, i);
+            net.setVelocity(a, i, 0.f);
+        }
+    net.clearForces();
+    net.template accumulateForces<Damping::Velocity>();
+    for (int i = 0; i < net.numMasses(); ++i)
+        for (int a = 0; a < Dim; ++a) {
+            int d = dof[std::size_t(i) * Dim + a];
+            if (d >= 0) {
+                x0(d) = net.position(a, i);
+                v0(d) = savedV[std::size_t(i) * Dim + a];
+                f0(d) = net.force(a, i);
+            }
+        }
+    Eigen::VectorXd minv(n);
+    for (int i = 0; i < net.numMasses(); ++i)
+        for (int a = 0; a < Dim; ++a)
+            if (dof[std::size_t(i) * Dim + a] >= 0)
+                minv(dof[std::size_t(i) * Dim + a]) = net.invMass(i);
+    // Equilibrium of the linearised forces f0 - K (x - x0).
+    Eigen::FullPivLU<MatrixXd> klu(K);
+    if (klu.rank() < n)
+        return err.fail("the model moves freely (a rigid motion, no restoring force): fix a mass or add links");
+    Eigen::VectorXd xeq = x0 + klu.solve(f0);
+
+    MatrixXd A = MatrixXd::Zero(2 * n, 2 * n);
+    A.topRightCorner(n, n).setIdentity();
+    A.bottomLeftCorner(n, n) = -(minv.asDiagonal() * K);
+    A.bottomRightCorner(n, n) = -(minv.asDiagonal() * C);
+    MatrixXd B = MatrixXd::Zero(2 * n, std::max(h.inlets, 1));
+    for (int k = 0; k < net.numInBindings(); ++k) {
+        const InBinding& ib = net.inBinding(k);
+        int d = dof[std::size_t(ib.mass) * Dim + ib.axis];
+        if (d >= 0)
+            B(n + d, ib.inlet) += minv(d) * ib.gain;
+    }
+    MatrixXd Cz = MatrixXd::Zero(std::max(h.outlets, 1), 2 * n);
+    std::vector<double> offset(std::size_t(std::max(h.outlets, 1)), 0.0);
+    for (int k = 0; k < net.numOutBindings(); ++k) {
+        const OutBinding& ob = net.outBinding(k);
+        int d = dof[std::size_t(ob.mass) * Dim + ob.axis];
+        if (d < 0) { // a fixed mass: a constant position, no speed
+            if (ob.kind == OutKind::Pos)
+                offset[std::size_t(ob.outlet)] += double(ob.gain) * net.position(ob.axis, ob.mass);
+            continue;
+        }
+        if (ob.kind == OutKind::Pos) {
+            Cz(ob.outlet, d) += ob.gain;
+            offset[std::size_t(ob.outlet)] += double(ob.gain) * xeq(d);
+        } else {
+            Cz(ob.outlet, n + d) += ob.gain;
+        }
+    }
+
+    Eigen::EigenSolver<MatrixXd> es(A);
+    if (es.info() != Eigen::Success)
+        return err.fail("the eigen-decomposition did not converge");
+    MatrixXcd V = es.eigenvectors();
+    Eigen::PartialPivLU<MatrixXcd> vlu(V);
+    if (!(std::fabs(vlu.determinant()) > 0.0) || (vlu.inverse() * V - MatrixXcd::Identity(2 * n, 2 * n)).norm() > 1e-6)
+        return err.fail("the model's modes are degenerate (critically damped modes): change a damping slightly");
+    MatrixXcd Vinv = vlu.inverse();
+    Eigen::VectorXd z0(2 * n);
+    z0 << x0 - xeq, v0;
+    Eigen::VectorXcd q0 = Vinv * z0;
+    MatrixXcd Bq = Vinv * B;
+    MatrixXcd Cq = Cz * V;
+
+    const double T = opt.stepsPerSample, stepRate = opt.sampleRate * opt.stepsPerSample;
+    struct Kept {
+        int k;
+        double weight, hz, strength;
+    };
+    std::vector<Kept> modes;
+    double strongest = 0;
+    for (int k = 0; k < 2 * n; ++k) {
+        cd lam = es.eigenvalues()(k);
+        if (lam.imag() < 0)
+            continue; // the conjugate of a kept mode
+        Kept m { k, lam.imag() > 0 ? 2.0 : 1.0, lam.imag() / (2 * M_PI) * stepRate, 0.0 };
+        double in = 0, outC = 0;
+        for (int i = 0; i < h.inlets; ++i)
+            in += std::abs(Bq(k, i));
+        for (int o = 0; o < h.outlets; ++o)
+            outC = std::max(outC, std::abs(Cq(o, k)));
+        m.strength = m.weight * outC * (in / std::max(std::abs(lam), 1e-12) + std::abs(q0(k)));
+        strongest = std::max(strongest, m.strength);
+        modes.push_back(m);
+    }
+    sum.total = int(modes.size());
+    std::vector<Kept> kept;
+    for (const Kept& m : modes) {
+        if (opt.maxHz > 0 && m.hz > opt.maxHz)
+            continue;
+        if (!(m.strength > 0) || 20 * std::log10(m.strength / strongest) < opt.minDb)
+            continue;
+        kept.push_back(m);
+    }
+    std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) { return a.hz < b.hz; });
+    sum.kept = int(kept.size());
+
+    out.assign({ kMagic, float(kVersion), float(kept.size()), float(h.inlets), float(h.outlets), float(sum.total),
+                 float(opt.stepsPerSample), 0.f });
+    for (int o = 0; o < h.outlets; ++o)
+        out.push_back(float(offset[std::size_t(o)]));
+    auto split = [&](double v) {
+        float hi = float(v);
+        out.push_back(hi);
+        out.push_back(float(v - double(hi)));
+    };
+    for (const Kept& m : kept) {
+        cd lam = es.eigenvalues()(m.k);
+        cd p = std::exp(lam * T);
+        cd g = std::abs(lam) > 1e-300 ? (p - 1.0) / lam : cd(T, 0);
+        split(p.real());
+        split(p.imag());
+        out.push_back(float(g.real()));
+        out.push_back(float(g.imag()));
+        out.push_back(float(m.weight));
+        out.push_back(float(q0(m.k).real()));
+        out.push_back(float(q0(m.k).imag()));
+        for (int i = 0; i < h.inlets; ++i) {
+            out.push_back(float(Bq(m.k, i).real()));
+            out.push_back(float(Bq(m.k, i).imag()));
+        }
+        for (int o = 0; o < h.outlets; ++o) {
+            out.push_back(float(Cq(o, m.k).real()));
+            out.push_back(float(Cq(o, m.k).imag()));
+        }
+        out.push_back(float(m.hz));
+    }
+    return true;
+}
+
+} // namespace detail
+
+// The modes buffer of a model buffer (see the top of this file); false with a message.
+inline bool computeModes(const float* data, long size, const Options& opt, std::vector<float>& out, Summary& sum,
+                         Error& err) {
+    ModelHeader h;
+    if (!readHeader(data, size, h, err))
+        return false;
+    if (!(opt.stepsPerSample >= 1.0) || !(opt.sampleRate > 0.0))
+        return err.fail("steps per sample must be >= 1 and the sample rate > 0");
+    switch (h.dim) {
+    case 1: return detail::compute<1>(data, size, h, opt, out, sum, err);
+    case 2: return detail::compute<2>(data, size, h, opt, out, sum, err);
+    default: return detail::compute<3>(data, size, h, opt, out, sum, err);
+    }
+}
+
+// The header of a modes buffer, checked against its size.
+struct ModesHeader {
+    int modes = 0, inlets = 0, outlets = 0, total = 0;
+};
+
+inline bool readModesHeader(const float* data, long size, ModesHeader& h, Error& err) {
+    if (!data || size < kHeaderSize || data[0] != kMagic)
+        return err.fail("buffer does not hold MSS modes (make it with the mssModes BufGen)");
+    if (data[1] != float(kVersion))
+        return err.fail("modes layout version %g is not supported", double(data[1]));
+    for (int k = 2; k <= 5; ++k)
+        if (!mss::detail::isCount(data[k]))
+            return err.fail("modes header field %d (%g) is not a count", k, double(data[k]));
+    h.modes = int(data[2]);
+    h.inlets = int(data[3]);
+    h.outlets = int(data[4]);
+    h.total = int(data[5]);
+    long need = kHeaderSize + h.outlets + long(h.modes) * modeSize(h.inlets, h.outlets);
+    if (need > size)
+        return err.fail("modes buffer truncated (%ld floats needed, %ld held)", need, size);
+    if (!mss::detail::allFinite(data, int(need)))
+        return err.fail("modes buffer holds a non-finite number");
+    return true;
+}
+
+// The modes, synthesised: q <- p q + g (b . u), y = offset + sum weight Re(c q).
+// Double state; memory handed in (bytesNeeded).
+class ModalBank {
+public:
+    static std::size_t bytesNeeded(const ModesHeader& h) {
+        ModalBank probe;
+        Arena counter;
+        probe.carve(counter, h);
+        return counter.used();
+    }
+
+    bool init(void* memory, std::size_t bytes, const float* data, const ModesHeader& h) {
+        Arena arena = alignedArena(memory, bytes);
+        carve(arena, h);
+        if (arena.overflowed())
+            return false;
+        mH = h;
+        const float* p = data + kHeaderSize;
+        for (int o = 0; o < h.outlets; ++o)
+            mOffset[o] = p[o];
+        p += h.outlets;
+        const int ms = modeSize(h.inlets, h.outlets);
+        for (int k = 0; k < h.modes; ++k, p += ms) {
+            mP[k] = { double(p[0]) + double(p[1]), double(p[2]) + double(p[3]) };
+            mG[k] = { p[4], p[5] };
+            mW[k] = p[6];
+            mQ0[k] = { p[7], p[8] };
+            for (int i = 0; i < h.inlets; ++i)
+                mB[std::size_t(k) * h.inlets + i] = { p[9 + 2 * i], p[10 + 2 * i] };
+            for (int o = 0; o < h.outlets; ++o)
+                mC[std::size_t(k) * h.outlets + o] = { p[9 + 2 * h.inlets + 2 * o], p[10 + 2 * h.inlets + 2 * o] };
+        }
+        reset();
+        return true;
+    }
+
+    void reset() {
+        for (int k = 0; k < mH.modes; ++k)
+            mQ[k] = mQ0[k];
+    }
+
+    int numModes() const { return mH.modes; }
+
+    // in[i]: inlet signals (sample s at data[s * stride]); out[o]: numOutlets buffers.
+    void process(const Signal* in, float* const* out, int nSamples) {
+        using cd = std::complex<double>;
+        const int ni = mH.inlets, no = mH.outlets;
+        for (int s = 0; s < nSamples; ++s) {
+            for (int i = 0; i < ni; ++i)
+                mU[i] = in[i].data[s * in[i].stride];
+            for (int o = 0; o < no; ++o)
+                mY[o] = mOffset[o];
+            for (int k = 0; k < mH.modes; ++k) {
+                cd bu = 0;
+                for (int i = 0; i < ni; ++i)
+                    bu += mB[std::size_t(k) * ni + i] * mU[i];
+                cd q = mP[k] * mQ[k] + mG[k] * bu;
+                mQ[k] = q;
+                for (int o = 0; o < no; ++o) {
+                    const cd& c = mC[std::size_t(k) * no + o];
+                    mY[o] += mW[k] * (c.real() * q.real() - c.imag() * q.imag());
+                }
+            }
+            for (int o = 0; o < no; ++o)
+                out[o][s] = float(mY[o]);
+        }
+    }
+
+    bool isFinite() const {
+        double sum = 0;
+        for (int k = 0; k < mH.modes; ++k)
+            sum += (mQ[k].real() - mQ[k].real()) + (mQ[k].imag() - mQ[k].imag());
+        return sum == 0;
+    }
+
+private:
+    template <typename A> void carve(A& arena, const ModesHeader& h) {
+        using cd = std::complex<double>;
+        const std::size_t m = std::size_t(h.modes);
+        mP = arena.template take<cd>(m);
+        mG = arena.template take<cd>(m);
+        mQ = arena.template take<cd>(m);
+        mQ0 = arena.template take<cd>(m);
+        mW = arena.template take<double>(m);
+        mB = arena.template take<cd>(m * std::size_t(h.inlets));
+        mC = arena.template take<cd>(m * std::size_t(h.outlets));
+        mU = arena.template take<double>(std::size_t(h.inlets));
+        mY = arena.template take<double>(std::size_t(h.outlets));
+        mOffset = arena.template take<double>(std::size_t(h.outlets));
+    }
+
+    ModesHeader mH;
+    std::complex<double>*mP = nullptr, *mG = nullptr, *mQ = nullptr, *mQ0 = nullptr, *mB = nullptr, *mC = nullptr;
+    double *mW = nullptr, *mU = nullptr, *mY = nullptr, *mOffset = nullptr;
+};
+
+} // namespace modal
+} // namespace mss

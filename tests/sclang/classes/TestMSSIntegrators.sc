@@ -1,0 +1,60 @@
+// Integrators, precision, divergence choices (MSSModel's integrator, substeps, precision,
+// onDiverge, statusOutput): header packing, argument checks, MSSModes' messages, and the
+// agreement of MSSModel.stability with what MSS1D does (NRT renders on both sides of each
+// integrator's limit).
+TestMSSIntegrators : UnitTest {
+
+	test_header_fields {
+		var m = MSSTestUtil.oscillatorModel(0.1), a;
+		a = m.asFloatArray;
+		this.assertEquals(a.copyRange(12, 15).asArray, [0, 1, 32, 0], "defaults: pmpd, 1 sub-step, float, mute");
+		m.integrator = \forestRuth; m.substeps = 4; m.precision = 64; m.onDiverge = \clamp; m.statusOutput = true;
+		a = m.asFloatArray;
+		this.assertEquals(a.copyRange(12, 15).asArray, [2, 4, 64, 6], "Forest-Ruth, 4, double, clamp + status");
+		m.integrator = \verlet; m.onDiverge = \reset; m.statusOutput = false;
+		this.assertEquals(m.asFloatArray.copyRange(12, 15).asArray, [1, 4, 64, 1], "Verlet, reset");
+	}
+
+	test_bad_values {
+		var m = MSSModel(1);
+		[{ m.integrator = \rk4 }, { m.substeps = 0 }, { m.substeps = 65 }, { m.substeps = 1.5 },
+			{ m.precision = 16 }, { m.onDiverge = \explode }].do { |f, i|
+			var threw = false;
+			try { f.value } { threw = true };
+			this.assert(threw, "bad value % refused".format(i));
+		};
+		this.assertEquals(m.integrator, \pmpd, "unchanged");
+	}
+
+	test_status_output_adds_an_output {
+		var m = MSSTestUtil.oscillatorModel(0.1), n;
+		m.statusOutput = true;
+		m.buffer = 0;
+		SynthDef(\mssStatusOutTest, { n = MSS1D.ar(m).size; Out.ar(0, 0) });
+		this.assertEquals(n, 2, "one outlet + the status");
+	}
+
+	test_modes_messages {
+		var msgs = MSSModes.messages(3, 7, 5000, -60, 2);
+		this.assertEquals(msgs, [[\b_alloc, 7, 8, 1], [\b_gen, 7, "mssModes", 3, 5000, -60, 2]], "alloc, then the BufGen");
+	}
+
+	// MSSModel.stability (the theory) against MSS1D (measured): an oscillator K/M just
+	// below and above each integrator's limit (x substeps^2), rendered offline.
+	test_stability_estimate_agrees_with_renders {
+		[[\pmpd, 1], [\verlet, 1], [\forestRuth, 1], [\forestRuth, 2]].do { |c|
+			var limit = MSSModel.stabilityLimits[c[0]] * c[1].squared;
+			[0.97, 1.03].do { |f|
+				var m = MSSTestUtil.oscillatorModel(limit * f), x, early, late, grows;
+				m.integrator = c[0]; m.substeps = c[1];
+				x = MSSTestUtil.render({ MSS1D.ar(m) }, [m], 0.05).first;
+				early = x.copyRange(0, 23).abs.maxItem;
+				late = x.copyRange(x.size - 600, x.size - 1).abs.maxItem;
+				grows = late > (10 * early);
+				this.assert(grows == m.stability[\stable].not,
+					"% x%, K/M = % x limit: rendered %, estimate: %".format(c[0], c[1], f,
+						if(grows) { "growing" } { "bounded" }, m.stability[\message]));
+			}
+		};
+	}
+}
