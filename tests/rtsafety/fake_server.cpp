@@ -122,6 +122,9 @@ void fakeClearUnitOutputs(Unit* unit, int n) {
 
 void fakeSendNodeReply(Node*, int, const char*, int, const float*) { ++replies; }
 
+// BufGens run off the RT thread; the fake server only lets plugins register them.
+bool fakeDefineBufGen(const char*, BufGenFunc) { return true; }
+
 InterfaceTable gTable;
 
 } // namespace
@@ -134,6 +137,7 @@ void loadPlugin(const char* path) {
     gTable.fPrint = fakePrint;
     gTable.fDefineUnit = fakeDefineUnit;
     gTable.fDefineUnitCmd = fakeDefineUnitCmd;
+    gTable.fDefineBufGen = fakeDefineBufGen;
     gTable.fRTAlloc = fakeRTAlloc;
     gTable.fRTFree = fakeRTFree;
     gTable.fClearUnitOutputs = fakeClearUnitOutputs;

@@ -7,12 +7,12 @@ TestMSSIntegrators : UnitTest {
 	test_header_fields {
 		var m = MSSTestUtil.oscillatorModel(0.1), a;
 		a = m.asFloatArray;
-		this.assertEquals(a.copyRange(12, 15).asArray, [0, 1, 32, 0], "defaults: pmpd, 1 sub-step, float, mute");
+		this.assertEquals(a.copyRange(12, 15).as(Array), [0, 1, 32, 0], "defaults: pmpd, 1 sub-step, float, mute");
 		m.integrator = \forestRuth; m.substeps = 4; m.precision = 64; m.onDiverge = \clamp; m.statusOutput = true;
 		a = m.asFloatArray;
-		this.assertEquals(a.copyRange(12, 15).asArray, [2, 4, 64, 6], "Forest-Ruth, 4, double, clamp + status");
+		this.assertEquals(a.copyRange(12, 15).as(Array), [2, 4, 64, 6], "Forest-Ruth, 4, double, clamp + status");
 		m.integrator = \verlet; m.onDiverge = \reset; m.statusOutput = false;
-		this.assertEquals(m.asFloatArray.copyRange(12, 15).asArray, [1, 4, 64, 1], "Verlet, reset");
+		this.assertEquals(m.asFloatArray.copyRange(12, 15).as(Array), [1, 4, 64, 1], "Verlet, reset");
 	}
 
 	test_bad_values {
@@ -48,9 +48,12 @@ TestMSSIntegrators : UnitTest {
 				var m = MSSTestUtil.oscillatorModel(limit * f), x, early, late, grows;
 				m.integrator = c[0]; m.substeps = c[1];
 				x = MSSTestUtil.render({ MSS1D.ar(m) }, [m], 0.05).first;
-				early = x.copyRange(0, 23).abs.maxItem;
+				early = 1; // the start: x = 1, v = 0
 				late = x.copyRange(x.size - 600, x.size - 1).abs.maxItem;
-				grows = late > (10 * early);
+				// started at 1: bounded stays within a few units (the orbit of a stable step
+				// near its limit is elongated); growing reaches the 1e6 bounds, or is muted
+				// after it stopped being finite (zeros at the end)
+				grows = (late > (1000 * early)) or: { late == 0 };
 				this.assert(grows == m.stability[\stable].not,
 					"% x%, K/M = % x limit: rendered %, estimate: %".format(c[0], c[1], f,
 						if(grows) { "growing" } { "bounded" }, m.stability[\message]));
