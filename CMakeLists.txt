@@ -44,6 +44,7 @@ target_link_libraries(MSSModal PRIVATE Eigen3::Eigen)
 if(MSS_SUPERNOVA)
     target_link_libraries(MSSModal_supernova PRIVATE Eigen3::Eigen)
 endif()
+mss_add_plugin(MSSScan plugins/MSSScan/MSSScan.cpp)
 
 # Components: `plugins` (the UGens, installed by mss_add_plugin) and `library` (classes,
 # help, examples). Using the folder as a Quark needs the plugins only (make install-plugins).

@@ -280,6 +280,7 @@ public:
     float dEnv(int i) const { return mDEnv[i]; }
     const InBinding& inBinding(int k) const { return mIn[k]; }
     const OutBinding& outBinding(int k) const { return mOut[k]; }
+    float massM(int i) const { return mMassM[i]; } // <= 0: fixed
 
     // True if no position, velocity or force is NaN or infinite.
     bool isFinite() const {

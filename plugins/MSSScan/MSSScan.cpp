@@ -1,0 +1,365 @@
+// MSSScan, MSSShapeWriter: scanned synthesis (plugins/engine/mss_scan.hpp), a thin
+// wrapper: the model Buffer is read and validated at construction, all memory comes
+// from one RTAlloc block, and the engine runs the model at its update rate and its
+// scanners at audio rate. MSSShapeWriter is the same unit with no scanner: it runs the
+// model and writes its shape into a Buffer (its one output counts the updates).
+//
+// Inputs (mirror classes/MSSScan.sc):
+//   0 bufnum        ir  model Buffer (1D; layout: plugins/engine/mss_model_format.hpp)
+//   1 numScanners   ir  = outputs of MSSScan (0 for MSSShapeWriter)
+//   2 interp        ir  0 linear, 1 cubic
+//   3 trajectory    ir  Buffer of element indices (-1: every element in order); re-read every block
+//   4 exciteType    ir  0 hammer (velocity), 1 pluck (position)
+//   5 exciteBuf     ir  Buffer holding the excitation shape (-1: built in)
+//   6 shapeBuf      ir  Buffer the shape is written into after every update (-1: none)
+//   7 shapeFormat   ir  0 plain, 1 wavetable (Osc, VOsc), 2 shaper wavetable (Shaper)
+//   8 shapeQuantity ir  9 shapeTable ir   what the writer writes (see below)
+//   10 updateRate, 11 trig, 12 excitePos, 13 exciteWidth, 14 exciteAmp,
+//   15 force, 16 forcePos, 17 forceWidth, 18 stiff, 19 damp, 20 mass, 21 centre   any rate
+//   then per scanner: quantity (ir: 0 pos, 1 vel, 2 acc, 3 link length), table (ir: 0 shape,
+//   1 ordered, 2 spectrum), read (ir: 0 forward, 1 back and forth, 2 phase input), and its
+//   signal: frequency in Hz, or the phase (-1..1) for read 2 (any rate)
+//
+// Real-time safety: one RTAlloc block (null-checked), freed in the destructor; no
+// allocation in the calc function or the `reload` command. Nothing non-finite leaves the
+// unit: non-finite inputs are ignored by the engine, and a model that diverges is muted
+// and reported once (post and /mss_diverged); `reload` reads the model Buffer again.
+
+#include "SC_PlugIn.hpp"
+#include "mss_scan.hpp"
+
+#include <new>
+
+static InterfaceTable* ft;
+
+#include "mss_unit_support.hpp"
+
+namespace mss {
+namespace scan {
+
+enum Input {
+    BufNum = 0,
+    NumScanners,
+    InterpIn,
+    TrajBuf,
+    ExciteType,
+    ExciteBuf,
+    ShapeBuf,
+    ShapeFormat,
+    ShapeQuantity,
+    ShapeTable,
+    UpdateRate,
+    Trig,
+    ExcitePos,
+    ExciteWidth,
+    ExciteAmp,
+    Force,
+    ForcePos,
+    ForceWidth,
+    Stiff,
+    Damp,
+    Mass,
+    Centre,
+    FirstScanner
+};
+constexpr int kScannerInputs = 4;
+constexpr int kMaxScanners = 256;
+
+class ScanUnit : public SCUnit {
+public:
+    explicit ScanUnit(bool writer) {
+        mMemory = nullptr;
+        mScan = nullptr;
+        mDiverged = false;
+        mWarnedTrajectory = false;
+        mWarnedShapeBuf = false;
+        mUpdates = 0;
+        mName = writer ? "MSSShapeWriter" : "MSSScan";
+        if (!setUp()) {
+            mScan = nullptr;
+            mCalcFunc = make_calc_function<ScanUnit, &ScanUnit::silence>();
+            silence(1);
+            return;
+        }
+        mCalcFunc = make_calc_function<ScanUnit, &ScanUnit::next>();
+        writeShape();
+        silence(1); // the init sample; the first block reads the first state
+    }
+
+    ~ScanUnit() {
+        if (mMemory)
+            RTFree(mWorld, mMemory);
+    }
+
+    // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
+    void reload() {
+        if (!mScan) {
+            Print("%s: reload ignored: no model is loaded (see the error above)\n", mName);
+            return;
+        }
+        Error err;
+        if (!load(err))
+            Print("%s: reload failed: %s\n", mName, err.text());
+        mDiverged = false;
+    }
+
+private:
+// One message, formatted by the server's Print: "<name>: <what>; the UGen plays silence".
+#define MSS_SCAN_FAIL(fmt, ...) (Print("%s: " fmt "; the UGen plays silence\n", mName, ##__VA_ARGS__), false)
+
+    static bool code(float v, int count, int& out) {
+        if (!(v >= 0.f) || v >= float(count) || v != std::floor(v))
+            return false;
+        out = int(v);
+        return true;
+    }
+
+    bool setUp() {
+        const float ns = in0(NumScanners);
+        if (!(ns >= 0.f) || ns > float(kMaxScanners) || ns != std::floor(ns))
+            return MSS_SCAN_FAIL("from 0 to %d scanners, not %g", kMaxScanners, double(ns));
+        mNumScanners = int(ns);
+        if (int(numInputs()) != FirstScanner + kScannerInputs * mNumScanners)
+            return MSS_SCAN_FAIL("inconsistent inputs (%d scanners, %d inputs); rebuild the SynthDef", mNumScanners,
+                        int(numInputs()));
+        if (mNumScanners > 0 && int(numOutputs()) != mNumScanners)
+            return MSS_SCAN_FAIL("%d scanners but %d outputs; rebuild the SynthDef", mNumScanners, int(numOutputs()));
+        Config c;
+        ScannerSpec specs[kMaxScanners]; // copied by Scanner::init
+        int interp, excite, fmt = 0;
+        if (!code(in0(InterpIn), int(Interp::Count), interp))
+            return MSS_SCAN_FAIL("interp must be 0 (linear) or 1 (cubic)");
+        if (!code(in0(ExciteType), int(Excite::Count), excite))
+            return MSS_SCAN_FAIL("exciteType must be 0 (hammer) or 1 (pluck)");
+        c.interp = Interp(interp);
+        c.excite = Excite(excite);
+        mShapeBuf = in0(ShapeBuf);
+        if (mShapeBuf >= 0.f) {
+            int q, t;
+            if (!code(in0(ShapeFormat), int(Format::Count), fmt) || !code(in0(ShapeQuantity), int(Quantity::Count), q)
+                || !code(in0(ShapeTable), int(Table::Count), t))
+                return MSS_SCAN_FAIL("shapeFormat, shapeQuantity or shapeTable out of range");
+            c.writerKind = tableKind(Quantity(q), Table(t));
+            mShapeFormat = Format(fmt);
+        } else if (mNumScanners == 0) {
+            return MSS_SCAN_FAIL("MSSShapeWriter needs a Buffer to write into");
+        }
+        for (int s = 0; s < mNumScanners; ++s) {
+            int q, t, r;
+            const int first = FirstScanner + kScannerInputs * s;
+            if (!code(in0(first), int(Quantity::Count), q) || !code(in0(first + 1), int(Table::Count), t)
+                || !code(in0(first + 2), int(Read::Count), r))
+                return MSS_SCAN_FAIL("scanner %d: quantity, table or read out of range", s);
+            specs[s] = { Quantity(q), Table(t), Read(r) };
+        }
+        c.numScanners = mNumScanners;
+        c.scanners = specs;
+
+        // the model's counts, from its Buffer
+        SndBuf* buf = unit::findBuffer(this, in0(BufNum));
+        if (!buf)
+            return MSS_SCAN_FAIL("model buffer %g does not exist", double(in0(BufNum)));
+        ModelHeader header;
+        Error err;
+        {
+            LOCK_SNDBUF_SHARED(buf);
+            if (!buf->data)
+                return MSS_SCAN_FAIL("model buffer %g is not allocated", double(in0(BufNum)));
+            if (!readHeader(buf->data, long(buf->samples), header, err))
+                return MSS_SCAN_FAIL("buffer %g: %s", double(in0(BufNum)), err.text());
+        }
+        if (header.dim != 1)
+            return MSS_SCAN_FAIL("buffer %g holds a %dD model; scanning reads 1D models", double(in0(BufNum)), header.dim);
+        c.counts = header.counts;
+        if (in0(TrajBuf) >= 0.f) {
+            SndBuf* tb = unit::findBuffer(this, in0(TrajBuf));
+            if (!tb || !tb->data || tb->frames < 2)
+                return MSS_SCAN_FAIL("trajectory buffer %g does not exist or holds fewer than 2 frames", double(in0(TrajBuf)));
+            c.massPoints = c.linkPoints = int(tb->frames);
+        }
+        if (!Scanner::check(c, err))
+            return MSS_SCAN_FAIL("%s", err.text());
+
+        // one block: the engine object, its arrays, the scanner signal table and ramps
+        const std::size_t block = std::size_t(bufferSize());
+        const std::size_t scanBytes = Scanner::bytesNeeded(c);
+        const std::size_t total = sizeof(Scanner) + sizeof(Signal) * std::size_t(mNumScanners + 1)
+            + sizeof(float) * std::size_t(mNumScanners + 1) * (block + 1) + 4 * Arena::kAlign + scanBytes;
+        mMemory = RTAlloc(mWorld, total);
+        if (!mMemory)
+            return MSS_SCAN_FAIL("not enough real-time memory for the model (%.1f KB needed); raise ServerOptions.memSize",
+                        double(total) / 1024.0);
+        Arena arena = alignedArena(mMemory, total);
+        void* space = arena.take<Scanner>(1);
+        mSignals = arena.take<Signal>(std::size_t(mNumScanners + 1));
+        mRamp = arena.take<float>(std::size_t(mNumScanners + 1) * (block + 1));
+        void* arrays = arena.take<char>(scanBytes);
+        if (!space || !arrays)
+            return MSS_SCAN_FAIL("internal error: memory layout");
+        mScan = new (space) Scanner();
+        if (!mScan->init(arrays, scanBytes, c))
+            return MSS_SCAN_FAIL("internal error: memory layout");
+        if (!load(err))
+            return MSS_SCAN_FAIL("buffer %g: %s", double(in0(BufNum)), err.text());
+        float* last = mRamp + std::size_t(mNumScanners) * block;
+        for (int s = 0; s < mNumScanners; ++s)
+            last[s] = in0(FirstScanner + kScannerInputs * s + 3);
+        if (mShapeBuf >= 0.f)
+            checkShapeBuffer();
+        return true;
+    }
+
+    bool load(Error& err) {
+        SndBuf* buf = unit::findBuffer(this, in0(BufNum));
+        if (!buf)
+            return err.fail("model buffer %g does not exist", double(in0(BufNum)));
+        LOCK_SNDBUF_SHARED(buf);
+        if (!buf->data)
+            return err.fail("model buffer %g is not allocated", double(in0(BufNum)));
+        if (!mScan->load(buf->data, long(buf->samples), err))
+            return false;
+        return true;
+    }
+
+    void checkShapeBuffer() {
+        SndBuf* b = unit::findBuffer(this, mShapeBuf);
+        if (!b || !b->data) {
+            Print("%s: shape buffer %g does not exist or is not allocated; nothing is written\n", mName,
+                  double(mShapeBuf));
+            mWarnedShapeBuf = true;
+            return;
+        }
+        const int half = int(b->frames) / 2;
+        if (mShapeFormat != Format::Plain && (half < 1 || (half & (half - 1)) != 0))
+            Print("%s: shape buffer %g has %d frames; Osc and Shaper need twice a power of two\n", mName,
+                  double(mShapeBuf), int(b->frames));
+    }
+
+    void writeShape() {
+        if (mShapeBuf < 0.f)
+            return;
+        SndBuf* b = unit::findBuffer(this, mShapeBuf);
+        if (!b || !b->data) {
+            if (!mWarnedShapeBuf)
+                Print("%s: shape buffer %g does not exist or is not allocated; nothing is written\n", mName,
+                      double(mShapeBuf));
+            mWarnedShapeBuf = true;
+            return;
+        }
+        LOCK_SNDBUF(b);
+        mScan->writeShape(mShapeFormat, b->data, int(b->frames), int(b->channels));
+    }
+
+    void readTrajectory() {
+        SndBuf* b = unit::findBuffer(this, in0(TrajBuf));
+        bool ok = false;
+        if (b) {
+            LOCK_SNDBUF_SHARED(b);
+            ok = b->data && mScan->setTrajectory(b->data, int(b->frames), int(b->channels));
+        }
+        if (!ok && !mWarnedTrajectory) {
+            Print("%s: trajectory buffer %g holds an index that is not an element of the model (or is gone); "
+                  "those points keep their previous element\n",
+                  mName, double(in0(TrajBuf)));
+            mWarnedTrajectory = true;
+        }
+    }
+
+    Signal signal(int input, int nSamples) const { return { in(input), isAudioRateIn(input) && nSamples > 1 ? 1 : 0 }; }
+
+    void next(int nSamples) {
+        if (mDiverged) {
+            silence(nSamples);
+            return;
+        }
+        if (in0(TrajBuf) >= 0.f)
+            readTrajectory();
+        Inputs inputs;
+        inputs.updateRate = signal(UpdateRate, nSamples);
+        inputs.trig = signal(Trig, nSamples);
+        inputs.excitePos = signal(ExcitePos, nSamples);
+        inputs.exciteWidth = signal(ExciteWidth, nSamples);
+        inputs.exciteAmp = signal(ExciteAmp, nSamples);
+        inputs.force = signal(Force, nSamples);
+        inputs.forcePos = signal(ForcePos, nSamples);
+        inputs.forceWidth = signal(ForceWidth, nSamples);
+        inputs.stiff = signal(Stiff, nSamples);
+        inputs.damp = signal(Damp, nSamples);
+        inputs.mass = signal(Mass, nSamples);
+        inputs.centre = signal(Centre, nSamples);
+        // scanner frequencies and phases: control-rate values ramp across the block
+        const std::size_t block = std::size_t(bufferSize());
+        float* last = mRamp + std::size_t(mNumScanners) * block;
+        for (int s = 0; s < mNumScanners; ++s) {
+            const int idx = FirstScanner + kScannerInputs * s + 3;
+            if (isControlRateIn(idx) && nSamples > 1 && std::isfinite(in0(idx)))
+                mSignals[s] = unit::rampedSignal(mRamp + std::size_t(s) * block, last[s], in0(idx), nSamples);
+            else
+                mSignals[s] = signal(idx, nSamples);
+        }
+        inputs.scan = mSignals;
+        float* outs[kMaxScanners];
+        for (int s = 0; s < mNumScanners; ++s)
+            outs[s] = out(s);
+        int updates;
+        {
+            SndBuf* eb = in0(ExciteBuf) >= 0.f ? unit::findBuffer(this, in0(ExciteBuf)) : nullptr;
+            if (eb) {
+                LOCK_SNDBUF_SHARED(eb);
+                inputs.exciteShape = eb->data;
+                inputs.exciteFrames = eb->data ? int(eb->frames) : 0;
+                inputs.exciteChannels = int(eb->channels);
+                updates = mScan->process(inputs, outs, nSamples, sampleRate());
+            } else {
+                updates = mScan->process(inputs, outs, nSamples, sampleRate());
+            }
+        }
+        mUpdates += updates;
+        if (!mScan->isFinite() || !unit::outputsFinite(this, nSamples)) {
+            // never let NaN or Inf reach a bus (or the shape Buffer): mute, tell once, wait for reload
+            mDiverged = true;
+            unit::reportDivergence(this, mName, "Send 'reload', or lower stiffness / raise mass", nSamples);
+            return;
+        }
+        if (updates > 0)
+            writeShape();
+        if (mNumScanners == 0) {
+            float* o = out(0);
+            for (int i = 0; i < nSamples; ++i)
+                o[i] = float(mUpdates);
+        }
+    }
+
+    void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
+
+    const char* mName;
+    void* mMemory;
+    Scanner* mScan;
+    Signal* mSignals;
+    float* mRamp; // numScanners ramps of bufferSize, then the last value of each scanner's signal
+    int mNumScanners;
+    float mShapeBuf;
+    Format mShapeFormat;
+    double mUpdates;
+    bool mDiverged, mWarnedTrajectory, mWarnedShapeBuf;
+};
+
+struct ScanUGen : ScanUnit {
+    ScanUGen(): ScanUnit(false) {}
+};
+struct ShapeWriterUGen : ScanUnit {
+    ShapeWriterUGen(): ScanUnit(true) {}
+};
+
+template <typename U> void reloadCommand(Unit* unit, sc_msg_iter*) { static_cast<U*>(unit)->reload(); }
+
+} // namespace scan
+} // namespace mss
+
+PluginLoad(MSSScanUGens) {
+    ft = inTable;
+    registerUnit<mss::scan::ScanUGen>(ft, "MSSScan", true);
+    registerUnit<mss::scan::ShapeWriterUGen>(ft, "MSSShapeWriter", true);
+    DefineUnitCmd("MSSScan", "reload", &mss::scan::reloadCommand<mss::scan::ScanUGen>);
+    DefineUnitCmd("MSSShapeWriter", "reload", &mss::scan::reloadCommand<mss::scan::ShapeWriterUGen>);
+}
