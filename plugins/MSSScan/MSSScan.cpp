@@ -274,19 +274,15 @@ private:
         }
         if (in0(TrajBuf) >= 0.f)
             readTrajectory();
+        // inputs UpdateRate .. Centre, in the engine's order
+        static Signal Inputs::*const kSignals[] = { &Inputs::updateRate, &Inputs::trig,      &Inputs::excitePos,
+                                                    &Inputs::exciteWidth, &Inputs::exciteAmp, &Inputs::force,
+                                                    &Inputs::forcePos,   &Inputs::forceWidth, &Inputs::stiff,
+                                                    &Inputs::damp,       &Inputs::mass,       &Inputs::centre };
+        static_assert(sizeof(kSignals) / sizeof(kSignals[0]) == Centre - UpdateRate + 1, "one per input");
         Inputs inputs;
-        inputs.updateRate = signal(UpdateRate, nSamples);
-        inputs.trig = signal(Trig, nSamples);
-        inputs.excitePos = signal(ExcitePos, nSamples);
-        inputs.exciteWidth = signal(ExciteWidth, nSamples);
-        inputs.exciteAmp = signal(ExciteAmp, nSamples);
-        inputs.force = signal(Force, nSamples);
-        inputs.forcePos = signal(ForcePos, nSamples);
-        inputs.forceWidth = signal(ForceWidth, nSamples);
-        inputs.stiff = signal(Stiff, nSamples);
-        inputs.damp = signal(Damp, nSamples);
-        inputs.mass = signal(Mass, nSamples);
-        inputs.centre = signal(Centre, nSamples);
+        for (int k = UpdateRate; k <= Centre; ++k)
+            inputs.*kSignals[k - UpdateRate] = signal(k, nSamples);
         // scanner frequencies and phases: control-rate values ramp across the block
         const std::size_t block = std::size_t(bufferSize());
         float* last = mRamp + std::size_t(mNumScanners) * block;

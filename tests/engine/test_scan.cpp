@@ -5,6 +5,7 @@
 // analytic frequency of one mass between two springs (stiffness, mass and centring).
 #include "mss_scan.hpp"
 #include "model_packer.hpp"
+#include "regular_helpers.hpp" // dftMag, peakFrequency, cents
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,9 @@
 namespace {
 
 using namespace mss::scan;
+using mss_test::cents;
 using mss_test::Packer;
+using mss_test::peakFrequency;
 constexpr double kSR = 48000.0;
 
 // A ring of n masses (mass M) at rest at `rest` (links rest there), displaced to `start`.
@@ -120,52 +123,14 @@ struct Rig {
     }
 };
 
-// |DFT| of x[from .. from + len) at f Hz, Hann window, normalised so a sine of amplitude A gives A.
-double dftMag(const std::vector<float>& x, int from, int len, double f, bool hann = true) {
+// Amplitude of the partial at f Hz in x[from .. from + len), a rectangular window over
+// whole periods (a sine of amplitude A gives A).
+double amplitude(const std::vector<float>& x, int from, int len, double f) {
     std::complex<double> acc = 0;
-    double wsum = 0;
-    for (int n = 0; n < len; ++n) {
-        double w = hann ? 0.5 - 0.5 * std::cos(2 * M_PI * n / (len - 1)) : 1.0;
-        acc += w * double(x[from + n]) * std::polar(1.0, -2 * M_PI * f * n / kSR);
-        wsum += w;
-    }
-    return 2.0 * std::abs(acc) / wsum;
+    for (int n = 0; n < len; ++n)
+        acc += double(x[from + n]) * std::polar(1.0, -2 * M_PI * f * n / kSR);
+    return 2.0 * std::abs(acc) / len;
 }
-
-// The strongest peak in [lo, hi]: a scan, then a golden-section search.
-double peakFrequency(const std::vector<float>& x, int from, int len, double lo, double hi) {
-    const int steps = 40;
-    double best = lo, bestMag = -1;
-    for (int k = 0; k <= steps; ++k) {
-        double f = lo + (hi - lo) * k / steps, m = dftMag(x, from, len, f);
-        if (m > bestMag) {
-            bestMag = m;
-            best = f;
-        }
-    }
-    double a = std::max(lo, best - (hi - lo) / steps), b = std::min(hi, best + (hi - lo) / steps);
-    const double g = (std::sqrt(5.0) - 1) / 2;
-    double c = b - g * (b - a), d = a + g * (b - a);
-    double mc = dftMag(x, from, len, c), md = dftMag(x, from, len, d);
-    while (b - a > 1e-4) {
-        if (mc > md) {
-            b = d;
-            d = c;
-            md = mc;
-            c = b - g * (b - a);
-            mc = dftMag(x, from, len, c);
-        } else {
-            a = c;
-            c = d;
-            mc = md;
-            d = a + g * (b - a);
-            md = dftMag(x, from, len, d);
-        }
-    }
-    return (a + b) / 2;
-}
-
-double cents(double f, double ref) { return 1200.0 * std::log2(f / ref); }
 
 double restShape(double u) { return std::cos(2 * M_PI * u) + 0.3 * std::cos(4 * M_PI * u + 1.0); }
 
@@ -183,7 +148,7 @@ TEST(Scan, FundamentalIsTheScanFrequencyAtEveryUpdateRate) {
             rig.exAmp = 0.05f;
             rig.centre = 0.002f;
             auto out = rig.run(int(kSR / 2));
-            double peak = peakFrequency(out[0], 0, int(kSR / 2), f - 30, f + 30);
+            double peak = peakFrequency(out[0], kSR, f - 30, f + 30);
             EXPECT_LT(std::fabs(cents(peak, f)), 1.0) << "update rate " << rate << " Hz, scan " << f << " Hz: peak "
                                                      << peak;
         }
@@ -243,10 +208,10 @@ TEST(Scan, ChordHasAPeakAtEveryFrequency) {
         for (std::size_t i = 0; i < sum.size(); ++i)
             sum[i] += ch[i];
     for (std::size_t k = 0; k < chord.size(); ++k) {
-        double at = dftMag(sum, 0, int(sum.size()), chord[k]);
-        double between = dftMag(sum, 0, int(sum.size()), chord[k] + 20.0);
+        double at = mss_test::dftMag(sum, 0, sum.size(), kSR, chord[k]);
+        double between = mss_test::dftMag(sum, 0, sum.size(), kSR, chord[k] + 20.0);
         EXPECT_GT(at, 20 * between) << chord[k] << " Hz";
-        EXPECT_LT(std::fabs(cents(peakFrequency(out[k], 0, int(sum.size()), chord[k] - 15, chord[k] + 15), chord[k])),
+        EXPECT_LT(std::fabs(cents(peakFrequency(out[k], kSR, chord[k] - 15, chord[k] + 15), chord[k])),
                   1.0)
             << "channel " << k;
     }
@@ -299,7 +264,7 @@ TEST(Scan, BackAndForthOfASymmetricShapeHasEvenHarmonicsOnly) {
         rig.freqs = { float(f), float(f) };
         auto out = rig.run(19200);
         for (int h = 1; h <= 8; ++h) {
-            double back = dftMag(out[0], 0, 19200, h * f, false), fwd = dftMag(out[1], 0, 19200, h * f, false);
+            double back = amplitude(out[0], 0, 19200, h * f), fwd = amplitude(out[1], 0, 19200, h * f);
             if (h % 2)
                 EXPECT_LT(back, 1e-5) << "odd harmonic " << h << " of a back-and-forth reading";
             else if (h <= 4)
@@ -322,7 +287,7 @@ TEST(Scan, SpectrumModeGivesTheShapeAsHarmonicAmplitudes) {
     auto y = rig.run(M * 40)[0];
     for (int h = 1; h <= P + 3; ++h) {
         double expected = h <= P ? std::fabs(shape[h - 1]) : 0.0;
-        EXPECT_NEAR(dftMag(y, 0, M * 40, h * f, false), expected, 1e-5) << "harmonic " << h;
+        EXPECT_NEAR(amplitude(y, 0, M * 40, h * f), expected, 1e-5) << "harmonic " << h;
     }
     auto table = rig.written(Format::Plain, M);
     for (int j = 0; j < M; ++j) { // the table is the sum of cosines (Schroeder phases)
