@@ -537,26 +537,32 @@ private:
 
     // ---- reading ----
 
-    // Table T of K points at index position x: periodic (a closed loop) or open (clamped).
+    // Table T of K points (K >= 2) at index position x: periodic (a closed loop) or open (clamped).
     float sample(const float* T, int K, double x, bool periodic) const {
-        int i;
+        int i0, i1, i2, i3;
         float f;
         if (periodic) {
-            x -= std::floor(x / K) * K;
-            i = int(x);
-            if (i >= K)
-                i = 0;
-            f = float(x - i);
+            if (!(x >= 0.0 && x < double(K)))
+                x -= std::floor(x / K) * K;
+            i1 = int(x);
+            if (i1 >= K) // x rounded up to K
+                i1 = 0, x = 0.0;
+            f = float(x - i1);
+            i0 = i1 > 0 ? i1 - 1 : K - 1;
+            i2 = i1 + 1 < K ? i1 + 1 : 0;
+            i3 = i2 + 1 < K ? i2 + 1 : 0;
         } else {
             x = std::min(std::max(x, 0.0), double(K - 1));
-            i = std::min(int(x), K - 2);
-            f = float(x - i);
+            i1 = std::min(int(x), K - 2);
+            f = float(x - i1);
+            i0 = i1 > 0 ? i1 - 1 : 0;
+            i2 = i1 + 1;
+            i3 = std::min(i1 + 2, K - 1);
         }
-        auto idx = [&](int j) { return periodic ? (j % K + K) % K : std::min(std::max(j, 0), K - 1); };
-        const float y1 = T[i], y2 = T[idx(i + 1)];
+        const float y1 = T[i1], y2 = T[i2];
         if (mInterp == Interp::Linear)
             return y1 + f * (y2 - y1);
-        const float y0 = T[idx(i - 1)], y3 = T[idx(i + 2)];
+        const float y0 = T[i0], y3 = T[i3];
         // 4-point, 3rd-order Hermite (Catmull-Rom), as SuperCollider's cubicinterp
         const float c1 = 0.5f * (y2 - y0);
         const float c2 = y0 - 2.5f * y1 + 2.f * y2 - 0.5f * y3;
