@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """MSSScan vs Csound's scantable: the same scanned ring, side by side (CPU and artefacts).
 
-usage: bench_scan.py [--sizes 128,1024] [--rounds 5] [--seconds 10] [--out DIR] [--json FILE]
+usage: bench_scan.py [--sizes 128,1024] [--rounds 5] [--seconds 60] [--out DIR] [--json FILE]
 
 The scene, the same for both programs: a ring of N masses (M = 1), springs of rest length
 0 between neighbours, no damping, starting at rest from the shape sin(x) + 0.3 sin(3x),
@@ -19,7 +19,8 @@ length), measured in the same round; programs interleaved, their order rotating 
 round to round; medians over rounds (min..max shown). Artefacts: the share of the
 output's energy above 6 kHz (the scene's own partials are at 220 and 660 Hz and their
 slow sidebands; everything up there is interpolation images and update steps), with
-numpy when it is importable.
+numpy when it is importable. A start-up-free second measurement of MSSScan comes from
+bench/mss_scan_driver.cpp (the engine header, 64-sample blocks, the process CPU clock).
 """
 
 import argparse
@@ -42,6 +43,7 @@ KR = RATE // KSMPS
 K = 0.01
 SCLANG_RUN = os.path.join(REPO, "scripts", "sclang-run")
 RENDER = os.path.join(HERE, "mss_scan_render.scd")
+DRIVER_SRC = os.path.join(HERE, "mss_scan_driver.cpp")
 PROGS = ["csound", "mss-linear", "mss-cubic"]
 NAMES = {"csound": "Csound scantable", "mss-linear": "MSSScan linear", "mss-cubic": "MSSScan cubic"}
 BASE = 4
@@ -100,11 +102,27 @@ def hf_share(path):
     return float(10 * np.log10(spec[f > 6000].sum() / total)) if total > 0 else None
 
 
+def driver(out_dir, sizes, samples):
+    """ns per output sample of the engine alone, per size and interpolation (median of 5)."""
+    exe = os.path.join(out_dir, "mss_scan_driver")
+    # the plugin's flags: CMake Release (-O3 -DNDEBUG) plus the engine's -ffp-contract=off -fno-math-errno
+    subprocess.run([os.environ.get("CXX", "g++"), "-O3", "-DNDEBUG", "-std=c++17", "-ffp-contract=off",
+                    "-fno-math-errno", "-I", os.path.join(REPO, "plugins", "engine"), DRIVER_SRC, "-o", exe],
+                   check=True)
+    result = {}
+    for n in [BASE] + sizes:
+        for interp in ("linear", "cubic"):
+            out = subprocess.run([exe, str(n), str(samples), "5", interp], check=True, capture_output=True,
+                                 text=True).stdout
+            result[(interp, n)] = float(out.splitlines()[-1].split()[4])
+    return result
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", default="128,1024")
     ap.add_argument("--rounds", type=int, default=5)
-    ap.add_argument("--seconds", type=float, default=10)
+    ap.add_argument("--seconds", type=float, default=60)
     ap.add_argument("--out", default=os.path.join(HERE, "out", "scan"))
     ap.add_argument("--json")
     a = ap.parse_args()
@@ -135,6 +153,7 @@ def main():
             rows.append(dict(prog=p, n=n, net=m, lo=lo, hi=hi, ns_sample=m / samples * 1e9,
                              ns_mass_update=m / (n * a.seconds * KR) * 1e9,
                              hf=hf_share(command(p, n, samples, a.out)[1])))
+    drv = driver(a.out, sizes, samples)
     info = bn.machine_info()
     print(f"# MSSScan vs Csound scantable ({a.seconds:g} s at {RATE} Hz, update rate {KR} Hz, "
           f"{a.rounds} rounds)\n")
@@ -153,9 +172,15 @@ def main():
             mine = next(r for r in rows if r["n"] == n and r["prog"] == p)["net"]
             print(f"N {n}: {NAMES[p]} / Csound CPU ratio {mine / base:.2f}" if base > 0 else
                   f"N {n}: Csound's net cost is not above noise")
+    print("\nThe engine alone (bench/mss_scan_driver.cpp), ns per output sample, median of 5: "
+          + "; ".join(f"N {n} {i} {drv[(i, n)]:.1f}" for n in [BASE] + sizes for i in ("linear", "cubic")))
+    print("Per mass per update (N minus the 4-mass ring): "
+          + "; ".join(f"N {n} {i} {(drv[(i, n)] - drv[(i, BASE)]) * RATE / (KR * (n - BASE)):.2f} ns"
+                      for n in sizes for i in ("linear", "cubic")))
     if a.json:
         with open(a.json, "w") as f:
-            json.dump(dict(rows=rows, raw={f"{p}-{n}": v for (p, n), v in cost.items()}, machine=info), f,
+            json.dump(dict(rows=rows, raw={f"{p}-{n}": v for (p, n), v in cost.items()}, machine=info,
+                           driver={f"{i}-{n}": v for (i, n), v in drv.items()}), f,
                       indent=1)
 
 
