@@ -4,6 +4,8 @@
 
 MSSModel {
 	classvar <magic = 7335, <version = 1, <headerSize = 16;
+	// The readout section follows the model: this marker, its size, its records (mss_model_format.hpp).
+	classvar <readoutMarker = 7336;
 	// Element fields a named parameter can drive (mss::Field in the engine).
 	classvar <fieldCodes;
 	// asFloatArray validates the model first (see validate); false only to test how the
@@ -20,6 +22,9 @@ MSSModel {
 	// what a divergence does (\mute, \reset, \clamp), and whether the UGen gets one more
 	// output, last, reporting it (0 running, 1 muted, 2 reset, 3 clamped).
 	var <integrator = \pmpd, <substeps = 1, <precision = 32, <onDiverge = \mute, <>statusOutput = false;
+	// Readout declarations (classes/MSSModelReadout.sc), and the Buffer the UGen writes
+	// their slots into every block (nil: none), with its mode (MSSNetwork's stateEvery).
+	var <readouts, <>stateBuffer, <>stateEvery;
 
 	*initClass {
 		fieldCodes = (
@@ -54,7 +59,7 @@ MSSModel {
 		masses = List.new; links = List.new; nlLinks = List.new;
 		inBindings = List.new; outBindings = List.new;
 		params = List.new; paramBindings = List.new;
-		groups = IdentityDictionary.new; structures = List.new;
+		groups = IdentityDictionary.new; structures = List.new; readouts = List.new;
 		minBounds = -1e6 ! 3; maxBounds = 1e6 ! 3;
 	}
 
@@ -90,7 +95,10 @@ MSSModel {
 
 	// Inlets and outlets the UGen needs: declared ones, or enough for every binding.
 	inlets { ^max(numInlets ? 0, (inBindings.collect { |b| b[\inlet] }.maxItem ? -1) + 1) }
-	outlets { ^max(numOutlets ? 1, (outBindings.collect { |b| b[\outlet] }.maxItem ? -1) + 1) }
+	outlets { ^max(numOutlets ? 1, this.prNextOutlet) }
+	prNextOutlet {
+		^max((outBindings.collect { |b| b[\outlet] }.maxItem ? -1) + 1, this.prReadoutOutletEnd)
+	}
 
 	// ---- creation ----
 
@@ -269,9 +277,9 @@ MSSModel {
 
 	// The model as the flat float array the UGens read (layout version 1).
 	asFloatArray {
-		var data = List.new;
-		var paramOf = { |v| if(v.isNumber) { nil } { v } };
+		var data = List.new, readout;
 		if(validateOnPack) { this.validate };
+		readout = this.readoutSection;
 		data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
 			inBindings.size, outBindings.size, params.size, paramBindings.size,
 			this.inlets, this.outlets,
@@ -287,6 +295,7 @@ MSSModel {
 		outBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\outlet], b[\mass], b[\gain]]) };
 		params.do { |p| data.add(p[1]) };
 		paramBindings.do { |b| data.addAll([b[\param], fieldCodes[b[\field]], b[\index], b[\factor]]) };
+		if(readout.notEmpty) { data.add(readoutMarker).add(readout.size).addAll(readout) };
 		^FloatArray.newFrom(data)
 	}
 

@@ -25,22 +25,26 @@ MSSNetwork : MultiOutUGen {
 	//   instead of the model's own, e.g. one of several models of the same shape chosen
 	//   per Synth (Pbind); the model then only gives outlets, inlets and parameters.
 	// An Array of models makes one network per model (multichannel expansion).
-	*ar { |model, inputs, params, loops = 1, numOutputs, capacity, buffer|
-		^this.prExpand(\audio, model, inputs, params, loops, numOutputs, capacity, buffer)
+	// stateBuf: Buffer (or number, LocalBuf, or a control) the model's readout slots are
+	//   written into every block (default: model.stateBuffer; nil: none). stateEvery: 0
+	//   overwrites the Buffer's start each block (live state); n >= 1 records one frame
+	//   every n blocks (a Buffer of numSlots channels, frames in a ring). Both init-time.
+	*ar { |model, inputs, params, loops = 1, numOutputs, capacity, buffer, stateBuf, stateEvery|
+		^this.prExpand(\audio, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery)
 	}
 
-	*kr { |model, inputs, params, loops = 1, numOutputs, capacity, buffer|
-		^this.prExpand(\control, model, inputs, params, loops, numOutputs, capacity, buffer)
+	*kr { |model, inputs, params, loops = 1, numOutputs, capacity, buffer, stateBuf, stateEvery|
+		^this.prExpand(\control, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery)
 	}
 
-	*prExpand { |rate, model, inputs, params, loops, numOutputs, capacity, buffer|
+	*prExpand { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
 		if(model.isArray) {
-			^model.collect { |m| this.prNew(rate, m, inputs, params, loops, numOutputs, capacity, buffer) }
+			^model.collect { |m| this.prNew(rate, m, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery) }
 		};
-		^this.prNew(rate, model, inputs, params, loops, numOutputs, capacity, buffer)
+		^this.prNew(rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery)
 	}
 
-	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer|
+	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
 		var bufnum, outs, ins, paramValues, caps, counts;
 		ins = inputs.asArray.flat;
 		if(model.isKindOf(MSSModel)) {
@@ -57,6 +61,8 @@ MSSNetwork : MultiOutUGen {
 			paramValues = this.prParams(model, params);
 			this.prWarnIfUnstable(model);
 			counts = [model.numMasses, model.numLinks, model.numNLLinks, model.inBindings.size, model.outBindings.size];
+			stateBuf = stateBuf ? model.stateBuffer;
+			stateEvery = stateEvery ? model.stateEvery;
 		} {
 			bufnum = buffer ? model;
 			outs = numOutputs ?? {
@@ -66,6 +72,7 @@ MSSNetwork : MultiOutUGen {
 			counts = 0 ! 5;
 		};
 		if(bufnum.isKindOf(Buffer)) { bufnum = bufnum.bufnum };
+		if(stateBuf.isKindOf(Buffer)) { stateBuf = stateBuf.bufnum };
 		caps = case
 		{ capacity.isNil } { 0 ! 5 }
 		{ capacity.isNumber } { counts + capacity }
@@ -73,7 +80,8 @@ MSSNetwork : MultiOutUGen {
 		if(outs.isInteger.not or: { outs < 1 }) {
 			Error("%: numOutputs must be an Integer >= 1, not %".format(this.name, outs)).throw
 		};
-		^this.multiNewList([rate, outs, bufnum, loops, ins.size, paramValues.size] ++ caps ++ ins ++ paramValues)
+		^this.multiNewList([rate, outs, bufnum, loops, ins.size, paramValues.size] ++ caps
+			++ [stateBuf ? -1, stateEvery ? 0] ++ ins ++ paramValues)
 	}
 
 	// Posts a warning (not an error) when the model is known to be unstable (MSSModel.stability).
@@ -119,11 +127,14 @@ MSSNetwork : MultiOutUGen {
 	}
 
 	checkInputs {
-		// inputs 0..8 are init-time settings: they must not be signals; the buffer (0)
-		// may be a control (a SynthDef argument): its value when the synth starts is read
-		if(inputs[0].rate == \audio) { ^"%: the buffer must be a number or a control (init-time), not an audio signal".format(this.name) };
-		inputs.keep(9).drop(1).do { |in, i|
-			if(in.rate != \scalar) { ^"%: setting input % must be a number (init-time), not a signal".format(this.name, i + 1) }
+		// inputs 0..10 are init-time settings: they must not be signals; the buffer (0)
+		// and the state Buffer (9) may be controls (SynthDef arguments): their values when
+		// the synth starts are read
+		[0, 9].do { |k|
+			if(inputs[k].rate == \audio) { ^"%: a buffer input must be a number or a control (init-time), not an audio signal".format(this.name) }
+		};
+		inputs.keep(11).do { |in, i|
+			if(i != 0 and: { i != 9 } and: { in.rate != \scalar }) { ^"%: setting input % must be a number (init-time), not a signal".format(this.name, i) }
 		};
 		^this.checkValidInputs
 	}

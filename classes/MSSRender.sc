@@ -11,7 +11,10 @@ MSSRender {
 	// The NRT score of a scene. models: the MSSModels the function plays; they get
 	// buffer numbers 0, 1, ... controls: [[time, selector, args...], ...] pmpd messages
 	// sent to the (first) network UGen of the synth, group names allowed.
-	*score { |func, models, duration = 2, controls, numChannels = 2, defName = \mssScene|
+	// state: record the first model's readout slots during the render, an Event
+	// (path: a float WAV written at the end, one channel per slot, one frame per
+	// `every` blocks; every: default 1; sampleRate, blockSize: the render's, for sizing).
+	*score { |func, models, duration = 2, controls, numChannels = 2, defName = \mssScene, state|
 		^this.prScore(models, { |msgs|
 			var def = SynthDef(defName, { Out.ar(0, SynthDef.wrap(func)) }), nodeID = 1000, ctl;
 			msgs.add([0.0, [\d_recv, def.asBytes]]);
@@ -21,7 +24,7 @@ MSSRender {
 				controls.do { |c| msgs.add([c[0]] ++ ctl.msgs(*c.drop(1))) };
 			};
 			msgs.add([duration, [\n_free, nodeID]]);
-		})
+		}, state, duration)
 	}
 
 	// The NRT score of a pattern (e.g. a Pbind) playing the SynthDefs defs, for duration
@@ -37,24 +40,35 @@ MSSRender {
 		})
 	}
 
-	// models' buffer messages, then what addEvents adds, as a time-sorted Score
-	*prScore { |models, addEvents|
-		var msgs = List.new, previous;
+	// models' buffer messages (and the state recording Buffer, number models.size),
+	// then what addEvents adds, as a time-sorted Score
+	*prScore { |models, addEvents, state, duration = 2|
+		var msgs = List.new, previous, stateBuf, frames;
 		models = models.asArray;
-		previous = models.collect(_.buffer); // a live model keeps its Buffer afterwards
+		// a live model keeps its Buffers afterwards
+		previous = models.collect { |m| [m.buffer, m.stateBuffer, m.stateEvery] };
 		protect {
-			models.do { |m, i| m.buffer = i };
+			models.do { |m, i| m.buffer = i; m.stateBuffer = nil; m.stateEvery = nil };
+			if(state.notNil) {
+				stateBuf = models.size;
+				frames = ((duration * (state[\sampleRate] ? 48000) / (state[\blockSize] ? 64)) / (state[\every] ? 1)).ceil + 2;
+				models.first.stateBuffer = stateBuf;
+				models.first.stateEvery = state[\every] ? 1;
+				msgs.add([0.0, [\b_alloc, stateBuf, frames, models.first.numSlots.max(1)]]);
+				msgs.add([duration, [\b_write, stateBuf, state[\path].standardizePath, "wav", "float"]]);
+			};
 			models.do { |m, i| m.bufferMessages(i).do { |msg| msgs.add([0.0, msg]) } };
 			addEvents.(msgs);
 		} {
-			models.do { |m, i| m.buffer = previous[i] };
+			models.do { |m, i| m.buffer = previous[i][0]; m.stateBuffer = previous[i][1]; m.stateEvery = previous[i][2] };
 		};
 		^Score(msgs.sort { |a, b| a[0] <= b[0] })
 	}
 
 	// Renders the scene to a float WAV at path; action receives true on success.
-	*nrt { |path, func, models, duration = 2, controls, numChannels = 2, sampleRate = 48000, action, defName = \mssScene|
-		this.renderScore(this.score(func, models, duration, controls, numChannels, defName),
+	*nrt { |path, func, models, duration = 2, controls, numChannels = 2, sampleRate = 48000, action, defName = \mssScene, state|
+		if(state.notNil) { state = state.copy; state[\sampleRate] = sampleRate };
+		this.renderScore(this.score(func, models, duration, controls, numChannels, defName, state),
 			path, duration, numChannels, sampleRate, action)
 	}
 

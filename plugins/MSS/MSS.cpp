@@ -10,16 +10,22 @@
 //   2 numInlets     ir  how many signal inputs follow
 //   3 numParams     ir  how many parameter inputs follow them
 //   4..8 capacity   ir  masses, links, NLlinks, input and output bindings (0: the model's own)
-//   9..             signal inputs (any rate), then parameter inputs (any rate)
-// Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. With a
+//   9 stateBuf      ir  Buffer the readout slots go to every block (-1: none)
+//   10 stateEvery   ir  0: the slots overwrite the Buffer's start (live state); n >= 1: record
+//                       one frame (numChannels slots) every n blocks, frames in a ring
+//   11..            signal inputs (any rate), then parameter inputs (any rate)
+// Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. The model's
+// readout section (mss_readout.hpp) adds its probes and statistics to their outputs. With a
 // status output (model header, mss_model_format.hpp) the last one is the state:
 // 0 running, 1 muted after a divergence, 2 reset after one, 3 clamped after one.
 //
 // The model header also chooses the stepping scheme, sub-steps, float or double state
-// (an mss::Network<Dim, float> or <Dim, double>) and what a divergence does.
+// (an mss::Network<Dim, float> or <Dim, double>, with a Readout of the same type) and
+// what a divergence does.
 
 #include "SC_PlugIn.hpp"
 #include "mss_commands.hpp"
+#include "mss_readout.hpp"
 
 #include <new>
 #include <utility>
@@ -30,7 +36,20 @@ static InterfaceTable* ft;
 
 namespace mss {
 
-enum Input { BufNum = 0, Loops, NumInlets, NumParams, MaxMasses, MaxLinks, MaxNLLinks, MaxIn, MaxOut, FirstSignal };
+enum Input {
+    BufNum = 0,
+    Loops,
+    NumInlets,
+    NumParams,
+    MaxMasses,
+    MaxLinks,
+    MaxNLLinks,
+    MaxIn,
+    MaxOut,
+    StateBuf,
+    StateEvery,
+    FirstSignal
+};
 
 constexpr int kMaxCommandArgs = 16;
 constexpr int kMaxLoops = 1024;
@@ -45,11 +64,16 @@ public:
     MSSUnit() {
         mNet = nullptr;
         mNet64 = nullptr;
+        mReadout = nullptr;
+        mReadout64 = nullptr;
         mMemory = nullptr;
         mDiverged = false;
         mReported = false;
         mStatus = 0.f;
         mNumOutlets = int(numOutputs());
+        mStateWarned = false;
+        mStateBlock = 0;
+        mStateFrame = 0;
         mNumInlets = 0;
         mNumParams = 0;
         if (!setUp()) {
@@ -67,7 +91,11 @@ public:
         // real sample is still the first step (as pmpd~'s first sample after DSP starts).
         float* outs[kMaxOutputsOnStack];
         int n = collectOutputs(outs);
-        withNet([&](auto& net) { net.writeOutputs(outs, n, 0); });
+        withNetAndReadout([&](auto& net, auto& ro) {
+            net.writeOutputs(outs, n, 0);
+            if (ro.active())
+                ro.writeOutputs(net, outs, n, 0);
+        });
         writeStatus(1);
     }
 
@@ -150,13 +178,22 @@ private:
             return false;
         }
         ModelHeader header;
+        readout::Counts readoutCounts;
         {
             LOCK_SNDBUF_SHARED(buf);
             if (!buf->data || !readHeader(buf->data, long(buf->samples), header, err)) {
                 Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), buf->data ? err.text() : "not allocated");
                 return false;
             }
+            if (header.dim == Dim
+                && !Readout<Dim>::measure(buf->data + header.readoutOffset, header.readoutSize, header.counts,
+                                          int(numOutputs()) - (header.statusOutput ? 1 : 0), readoutCounts, err)) {
+                Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), err.text());
+                return false;
+            }
         }
+        mStateBufNum = in0(StateBuf);
+        mStateEvery = in0(StateEvery) >= 1.f && in0(StateEvery) < 1e6f ? int(in0(StateEvery)) : 0;
         if (header.dim != Dim) {
             Print("%s: buffer %g holds a %dD model; play it with MSS%dD\n", name, double(in0(BufNum)), header.dim,
                   header.dim);
@@ -186,15 +223,19 @@ private:
         if (mNumParams > cap.params)
             cap.params = mNumParams;
 
-        // One block: the network object, its arrays, the input/parameter signal table,
-        // and room for control-rate parameters ramped across a block.
+        // One block: the network object, its arrays, the input/parameter signal table
+        // (twice: the readout driver steps sample by sample), room for control-rate
+        // parameters ramped across a block, and the readout with its arrays.
         const std::size_t netBytes
             = mDouble ? Network<Dim, double>::bytesNeeded(cap) : Network<Dim>::bytesNeeded(cap);
+        const std::size_t readoutBytes = mDouble ? Readout<Dim, double>::bytesNeeded(readoutCounts, cap.masses)
+                                                 : Readout<Dim>::bytesNeeded(readoutCounts, cap.masses);
         const int nSignals = mNumInlets + mNumParams;
         const std::size_t signalBytes = sizeof(Signal) * std::size_t(nSignals > 0 ? nSignals : 1);
         const std::size_t rampBytes = sizeof(float) * std::size_t(mNumParams) * (bufferSize() + 1);
-        const std::size_t total = sizeof(Network<Dim, double>) + Arena::kAlign + signalBytes + Arena::kAlign + rampBytes
-            + Arena::kAlign + netBytes;
+        const std::size_t total = sizeof(Network<Dim, double>) + Arena::kAlign + 2 * (signalBytes + Arena::kAlign)
+            + rampBytes + Arena::kAlign + netBytes + sizeof(Readout<Dim, double>) + Arena::kAlign + readoutBytes
+            + Arena::kAlign;
         mMemory = RTAlloc(mWorld, total);
         if (!mMemory) {
             Print("%s: not enough real-time memory for the model (%.1f KB needed); raise "
@@ -205,14 +246,23 @@ private:
         Arena arena = alignedArena(mMemory, total);
         void* netSpace = arena.take<Network<Dim, double>>(1); // room for either
         mSignals = arena.take<Signal>(std::size_t(nSignals > 0 ? nSignals : 1));
+        mSampleSignals = arena.take<Signal>(std::size_t(nSignals > 0 ? nSignals : 1));
         mRamp = arena.take<float>(std::size_t(mNumParams) * (bufferSize() + 1));
         void* arrays = arena.take<char>(netBytes);
-        bool laidOut = false;
-        if (mDouble)
+        void* readoutSpace = arena.take<Readout<Dim, double>>(1); // room for either
+        void* readoutArrays = arena.take<char>(readoutBytes);
+        if (mDouble) {
             mNet64 = new (netSpace) Network<Dim, double>();
-        else
+            mReadout64 = readoutSpace ? new (readoutSpace) Readout<Dim, double>() : nullptr;
+        } else {
             mNet = new (netSpace) Network<Dim>();
-        withNet([&](auto& net) { laidOut = arrays && net.init(arrays, netBytes, cap); });
+            mReadout = readoutSpace ? new (readoutSpace) Readout<Dim>() : nullptr;
+        }
+        bool laidOut = false;
+        withNetAndReadout([&](auto& net, auto& ro) {
+            laidOut = arrays && net.init(arrays, netBytes, cap) && readoutArrays
+                && ro.init(readoutArrays, readoutBytes, readoutCounts, cap.masses);
+        });
         if (!laidOut) {
             Print("%s: internal error: memory layout\n", name);
             return false;
@@ -237,8 +287,49 @@ private:
         if (!buf->data)
             return err.fail("model buffer %g is not allocated", double(in0(BufNum)));
         bool ok = false;
-        withNet([&](auto& net) { ok = loadModel(buf->data, long(buf->samples), mNumInlets, mNumOutlets, net, err); });
+        withNetAndReadout([&](auto& net, auto& ro) {
+            ro.clear();
+            if (!loadModel(buf->data, long(buf->samples), mNumInlets, mNumOutlets, net, err))
+                return;
+            ModelHeader h;
+            readout::Counts counts;
+            readHeader(buf->data, long(buf->samples), h, err);
+            const float* section = buf->data + h.readoutOffset;
+            if (!Readout<Dim>::measure(section, h.readoutSize, h.counts, mNumOutlets, counts, err))
+                return;
+            if (!ro.load(section, h.readoutSize, counts, net)) {
+                err.fail("the model's readout grew beyond what the UGen was built with; rebuild the Synth");
+                return;
+            }
+            ok = true;
+        });
         return ok;
+    }
+
+    // The readout slots into the state Buffer: live (overwrite its start) or recording
+    // (one frame of numChannels slots every mStateEvery blocks, frames in a ring).
+    template <typename Net, typename R> void writeState(const Net& net, R& ro) {
+        if (mStateBufNum < 0.f || ro.numSlots() == 0)
+            return;
+        SndBuf* buf = unit::findBuffer(this, mStateBufNum);
+        if (!buf) {
+            if (!mStateWarned)
+                Print("%s: state buffer %g does not exist; readout slots not written\n", UnitName<Dim>::value,
+                      double(mStateBufNum));
+            mStateWarned = true;
+            return;
+        }
+        LOCK_SNDBUF(buf);
+        if (!buf->data || buf->samples <= 0)
+            return;
+        if (mStateEvery == 0) {
+            ro.writeSlots(net, buf->data, buf->samples);
+            return;
+        }
+        if (mStateBlock++ % mStateEvery != 0)
+            return;
+        const int frame = mStateFrame++ % (buf->frames > 0 ? buf->frames : 1);
+        ro.writeSlots(net, buf->data + std::size_t(frame) * std::size_t(buf->channels), buf->channels);
     }
 
     // Calls f with the network, whichever its state type.
@@ -247,6 +338,13 @@ private:
             f(*mNet64);
         else if (mNet)
             f(*mNet);
+    }
+    // The same with the network's readout (both laid out together in setUp).
+    template <typename F> void withNetAndReadout(F&& f) {
+        if (mNet64 && mReadout64)
+            f(*mNet64, *mReadout64);
+        else if (mNet && mReadout)
+            f(*mNet, *mReadout);
     }
 
     // The model's outputs (the status output, if any, is not one of them).
@@ -303,8 +401,15 @@ private:
         int n = collectOutputs(outs);
         prepareSignals(nSamples);
         bool finite = true;
-        withNet([&](auto& net) {
-            net.process(mSignals, mSignals + mNumInlets, mNumParams, outs, n, nSamples, mLoops);
+        withNetAndReadout([&](auto& net, auto& ro) {
+            if (ro.active()) {
+                float* sampleOuts[kMaxOutputsOnStack];
+                processWithReadout(net, ro, mSignals, mNumInlets, mSignals + mNumInlets, mNumParams, outs, n,
+                                   nSamples, mLoops, mSampleSignals, sampleOuts);
+                writeState(net, ro);
+            } else {
+                net.process(mSignals, mSignals + mNumInlets, mNumParams, outs, n, nSamples, mLoops);
+            }
             finite = net.isFinite();
         });
         writeStatus(nSamples); // before the check: the check reads every output
@@ -357,8 +462,16 @@ private:
 
     Network<Dim>* mNet;            // float state (pmpd's), or
     Network<Dim, double>* mNet64;  // double state
+    Readout<Dim>* mReadout;        // the readout of the same state type
+    Readout<Dim, double>* mReadout64;
     void* mMemory;
     Signal* mSignals;
+    Signal* mSampleSignals; // per-sample views of mSignals, for the readout driver
+    float mStateBufNum;
+    int mStateEvery;
+    int mStateBlock;
+    int mStateFrame;
+    bool mStateWarned;
     float* mRamp; // numParams ramps of bufferSize, then the last value of each parameter
     int mNumInlets;
     int mNumParams;

@@ -19,6 +19,8 @@
 //   output bindings (5)        kind (0 pos, 1 speed, 2 speed norm), axis, outlet, mass, gain
 //   parameters  (1)            initial value
 //   parameter bindings (4)     parameter, field (mss::Field), element index, factor
+//   readout section (optional) marker 7336, size n, then n floats of records
+//                              (mss_readout.hpp); buffers without one load as before
 //
 // Indices are 0-based floats holding integers. Every record is validated before
 // anything is loaded: a malformed buffer is refused whole, with a message.
@@ -43,6 +45,10 @@ constexpr int kOutSize = 5;
 constexpr int kParamSize = 1;
 constexpr int kParamBindingSize = 4;
 constexpr int kMaxCount = 1 << 24; // floats hold integers exactly up to 2^24
+// The readout section follows the model: marker, size, records. A marker rather than a
+// header field, so that older buffers (and the zeros of a larger Buffer) read as no section.
+constexpr float kReadoutMarker = 7336.f;
+constexpr int kReadoutPrefix = 2;
 
 inline int massSize(int dim) { return 3 + 3 * dim; }
 
@@ -83,6 +89,8 @@ struct ModelHeader {
     bool doublePrecision = false;
     format::OnDiverge onDiverge = format::OnDiverge::Mute;
     bool statusOutput = false; // the UGen's last output reports the state
+    long readoutOffset = 0; // where the readout section's records start, and their size in floats
+    int readoutSize = 0;
 };
 
 // Collects one error message in fixed storage (no allocation: usable on the RT thread).
@@ -167,6 +175,18 @@ inline bool readHeader(const float* data, long size, ModelHeader& h, Error& err)
     if (h.totalSize > size)
         return err.fail("model needs %ld floats but the buffer holds only %ld (truncated upload?)", h.totalSize,
                         size);
+    h.readoutOffset = h.totalSize;
+    h.readoutSize = 0;
+    if (h.totalSize < size && data[h.totalSize] == kReadoutMarker) {
+        if (h.totalSize + kReadoutPrefix > size || !detail::isCount(data[h.totalSize + 1]))
+            return err.fail("model's readout section has no valid size (truncated upload?)");
+        h.readoutSize = int(data[h.totalSize + 1]);
+        h.readoutOffset = h.totalSize + kReadoutPrefix;
+        h.totalSize = h.readoutOffset + h.readoutSize;
+        if (h.totalSize > size)
+            return err.fail("model with its readout section needs %ld floats but the buffer holds only %ld "
+                            "(truncated upload?)", h.totalSize, size);
+    }
     return true;
 }
 

@@ -282,6 +282,18 @@ public:
     const OutBinding& outBinding(int k) const { return mOut[k]; }
     float massM(int i) const { return mMassM[i]; } // <= 0: fixed
 
+    // More read-only views of the elements, for readout (mss_readout.hpp).
+    float massM(int i) const { return mMassM[i]; }
+    bool isMobile(int i) const { return mInvM[i] != 0.f; }
+    Real linkPrev(int i) const { return mLPrev[i]; }
+    float nlLMin(int i) const { return mNLMin[i]; }
+    float nlLMax(int i) const { return mNLMax[i]; }
+    Real nlStore(int i) const { return mNLStore[i]; }
+    // The link step's own arithmetic, so readout measures exactly what the step uses.
+    static Real lengthOf(const Real* d) { return length(d); }
+    static Real powerLaw(float K, Real e, float pw) { return powerForce(K, e, pw); }
+    Real speedOf(int i) const { return speedNorm(i); }
+
     // True if no position, velocity or force is NaN or infinite.
     bool isFinite() const {
         // q - q is 0 for a finite q and NaN otherwise; a sum keeps any NaN (and vectorises).

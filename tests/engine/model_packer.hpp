@@ -2,7 +2,7 @@
 // (independently of MSSModel.sc), for the engine and plugin tests.
 #pragma once
 
-#include "mss_model_format.hpp"
+#include "mss_readout.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,6 +19,7 @@ struct Packer {
     std::vector<float> params;
     // header 12..15: scheme, sub-steps, precision, divergence choice (0: the defaults)
     float scheme = 0.f, substeps = 0.f, precision = 0.f, onDiverge = 0.f;
+    std::vector<float> readout; // the readout section's records (mss_readout.hpp); empty: none
 
     void mass(float M, std::vector<float> x, std::vector<float> v, std::vector<float> f, float dEnv, float dOff) {
         std::vector<float> r { M };
@@ -62,6 +63,11 @@ struct Packer {
         add(outs, mss::format::kOutSize);
         b.insert(b.end(), params.begin(), params.end());
         add(paramBindings, mss::format::kParamBindingSize);
+        if (!readout.empty()) {
+            b.push_back(mss::format::kReadoutMarker);
+            b.push_back(float(readout.size()));
+            b.insert(b.end(), readout.begin(), readout.end());
+        }
         return b;
     }
 
@@ -75,7 +81,42 @@ struct Packer {
     int paramBindingOffset(int i) const {
         return paramOffset(int(params.size())) + i * mss::format::kParamBindingSize;
     }
+    // Where the readout section's marker is (its size follows, then its records).
+    int readoutMarkerOffset() const { return paramBindingOffset(int(paramBindings.size())); }
 };
 
+// Readout records, written field by field following the layout in mss_readout.hpp.
+struct ReadoutSection {
+    static constexpr float kNone = -1.f; // no outlet, no test
+    static constexpr float kNorm = 3.f;  // the norm axis
+    std::vector<float> d;
+    int slots = 0;
+    void record(int type, std::vector<float> payload) {
+        d.push_back(float(type));
+        d.push_back(float(payload.size() + 2));
+        d.insert(d.end(), payload.begin(), payload.end());
+    }
+    void selection(int kind, const std::vector<int>& idx) {
+        std::vector<float> p { float(kind), float(idx.size()) };
+        for (int i : idx)
+            p.push_back(float(i));
+        record(1, p);
+    }
+    void probe(int sel, mss::Quantity q, float axis, float outlet, bool slots = false, float gain = 1.f,
+               std::vector<float> pt = { 0, 0, 0 }) {
+        record(2, { float(sel), float(int(q)), axis, outlet, gain, pt[0], pt[1], pt[2], slots ? 1.f : 0.f });
+    }
+    void stat(int sel, mss::Quantity q, float axis, mss::StatKind st, float outlet, float test = kNone,
+              bool slots = false) {
+        record(3, { float(sel), float(int(q)), axis, outlet, 1.f, 0, 0, 0, float(int(st)), test, slots ? 1.f : 0.f });
+    }
+    // conds: quantity, axis, op, value, px, py, pz
+    void test(int sel, bool mask, const std::vector<std::vector<float>>& conds) {
+        std::vector<float> p { float(sel), mask ? 1.f : 0.f, float(conds.size()) };
+        for (const auto& c : conds)
+            p.insert(p.end(), c.begin(), c.end());
+        record(4, p);
+    }
+};
 
 } // namespace mss_test

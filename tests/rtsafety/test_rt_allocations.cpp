@@ -6,6 +6,7 @@
 #include "model_packer.hpp"
 #include "mss_commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -36,9 +37,11 @@ std::vector<float> testModel(int dim) {
 
 const char* unitName(int dim) { return dim == 1 ? "MSS1D" : dim == 2 ? "MSS2D" : "MSS3D"; }
 
-// UGen inputs: bufnum, loops, numInlets, numParams, 5 capacities, 1 signal, 1 parameter.
-std::vector<float> inputsFor(float bufnum, float loops = 1.f, float capacity = 16.f) {
-    return { bufnum, loops, 1.f, 1.f, capacity, capacity, capacity, capacity, capacity, 0.f, 0.1f };
+// UGen inputs: bufnum, loops, numInlets, numParams, 5 capacities, stateBuf, stateEvery,
+// 1 signal, 1 parameter.
+std::vector<float> inputsFor(float bufnum, float loops = 1.f, float capacity = 16.f, float stateBuf = -1.f,
+                             float stateEvery = 0.f) {
+    return { bufnum, loops, 1.f, 1.f, capacity, capacity, capacity, capacity, capacity, stateBuf, stateEvery, 0.f, 0.1f };
 }
 
 // A whole life cycle with every command; returns the allocations + frees seen.
@@ -82,7 +85,7 @@ TEST_P(RTSafety, NoHeapUseInConstructorCalcCommandsDestructor) {
     const int dim = GetParam();
     for (bool audio : { true, false }) {
         std::vector<float> model = testModel(dim);
-        FakeSynth synth(unitName(dim), inputsFor(0.f), audio ? std::vector<int> { 9, 10 } : std::vector<int> {}, 2,
+        FakeSynth synth(unitName(dim), inputsFor(0.f), audio ? std::vector<int> { 11, 12 } : std::vector<int> {}, 2,
                         audio, modelBuffers(model), NAN);
         EXPECT_EQ(countedLifeCycle(synth), 0) << (audio ? ".ar" : ".kr");
         EXPECT_TRUE(synth.outputsFinite());
@@ -115,7 +118,7 @@ TEST_P(RTSafety, FailuresAreSilentAndRTSafe) {
     for (Case& c : cases) {
         fake::rtBudget = c.budget;
         fake::printed.clear();
-        FakeSynth synth(unitName(dim), inputsFor(c.bufnum, c.loops), { 9 }, 2, true, modelBuffers(c.model));
+        FakeSynth synth(unitName(dim), inputsFor(c.bufnum, c.loops), { 11 }, 2, true, modelBuffers(c.model));
         EXPECT_EQ(countedLifeCycle(synth), 0) << c.what;
         EXPECT_TRUE(synth.outputsFinite()) << c.what;
         EXPECT_EQ(synth.peak(), 0.f) << c.what << ": silence";
@@ -139,7 +142,7 @@ TEST_P(RTSafety, DivergenceIsMutedRepliedAndRTSafe) {
     p.links.push_back({ 0.f, 1.f, 50.f, 0.f, 0.f, 1.f }); // K/M = 50: explodes
     p.outs.push_back({ 0.f, 0.f, 0.f, 1.f, 1.f });
     std::vector<float> model = p.pack();
-    FakeSynth synth(unitName(dim), { 0.f, 1.f, 1.f, 0.f, 0, 0, 0, 0, 0, 0.f }, { 9 }, 1, true, modelBuffers(model));
+    FakeSynth synth(unitName(dim), { 0.f, 1.f, 1.f, 0.f, 0, 0, 0, 0, 0, -1.f, 0.f, 0.f }, { 11 }, 1, true, modelBuffers(model));
     EXPECT_EQ(fake::counted([&] {
                   synth.construct();
                   synth.calc(40);
@@ -149,6 +152,58 @@ TEST_P(RTSafety, DivergenceIsMutedRepliedAndRTSafe) {
     EXPECT_EQ(synth.outBufs[0][63], 0.f) << "muted";
     EXPECT_EQ(fake::replies, 1) << "one /mss_diverged reply";
     synth.destroy();
+}
+
+// Readout: probes, statistics and a test with a mask, into outputs and a state Buffer
+// (live, then recording frames), with every command, reload and reset: no heap use,
+// finite outputs, and the state Buffer holds the engine's values.
+TEST_P(RTSafety, ReadoutAndStateBuffersAreRTSafe) {
+    const int dim = GetParam();
+    std::vector<float> plain = testModel(dim); // the same model, plus a readout section
+    mss_test::ReadoutSection r;
+    using mss::Quantity;
+    r.selection(0, { 0, 1, 2, 3, 4, 5, 6, 7 });
+    r.selection(1, { 0, 1, 2, 3, 4, 5, 6, 7 });
+    r.probe(0, Quantity::Pos, 0, 2, true);        // outlets 2..9, slots 0..7
+    r.probe(0, Quantity::Force, 3, -1, true);     // slots 8..15
+    r.probe(1, Quantity::LinkForce, 0, 10, true); // outlets 10..17, slots 16..23
+    r.test(0, true, { { float(int(Quantity::Vel)), 3, 0, 0.001f, 0, 0, 0 } }); // mask: slots 24..31
+    r.stat(0, Quantity::Kinetic, 0, mss::StatKind::Sum, 18, -1, true);   // slot 32
+    r.stat(0, Quantity::Pos, 0, mss::StatKind::Count, 19, 0, true);      // slot 33
+    std::vector<float> model = plain;
+    model.push_back(mss::format::kReadoutMarker); // the readout section follows the model
+    model.push_back(float(r.d.size()));
+    model.insert(model.end(), r.d.begin(), r.d.end());
+    const int numOut = 20, slots = 34;
+    for (float every : { 0.f, 2.f }) {
+        std::vector<float> live(slots + 4, 777.f), frames(std::size_t(slots) * 8, 777.f);
+        std::vector<fake::BufferSpec> bufs = { { model.data(), 1, int(model.size()) },
+                                               { nullptr, 1, 0 },
+                                               every == 0.f ? fake::BufferSpec { live.data(), 1, int(live.size()) }
+                                                            : fake::BufferSpec { frames.data(), slots, 8 } };
+        for (bool audio : { true, false }) {
+            FakeSynth synth(unitName(dim), inputsFor(0.f, 1.f, 16.f, 2.f, every),
+                            audio ? std::vector<int> { 11, 12 } : std::vector<int> {}, numOut, audio, bufs, NAN);
+            EXPECT_EQ(countedLifeCycle(synth), 0) << (audio ? ".ar" : ".kr") << " every " << every;
+            EXPECT_TRUE(synth.outputsFinite());
+            EXPECT_EQ(fake::rtLive, 0);
+        }
+        // a fresh synth, a few blocks: slot 0..7 hold the positions the outputs show
+        std::fill(live.begin(), live.end(), 777.f);
+        std::fill(frames.begin(), frames.end(), 777.f);
+        FakeSynth synth(unitName(dim), inputsFor(0.f, 1.f, 16.f, 2.f, every), {}, numOut, false, bufs, NAN);
+        synth.construct();
+        synth.calc(5);
+        const float* state = every == 0.f ? live.data() : frames.data() + 2 * slots; // blocks 0, 2, 4 -> frame 2
+        for (int i = 0; i < 8; ++i)
+            EXPECT_EQ(state[i], synth.outBufs[std::size_t(2 + i)][0]) << "slot " << i << " = output " << 2 + i;
+        EXPECT_EQ(state[33], synth.outBufs[19][0]) << "the count slot = its output";
+        if (every == 0.f)
+            EXPECT_EQ(live[std::size_t(slots)], 777.f) << "nothing written beyond the slots";
+        else
+            EXPECT_EQ(frames[std::size_t(3 * slots)], 777.f) << "frame 3 not written yet";
+        synth.destroy();
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, RTSafety, ::testing::Values(1, 2, 3));
