@@ -34,19 +34,19 @@
 	}
 
 	// Pixel positions ([x, y] from the top left) of every mass in a drawing of that size.
-	plotPoints { |width = 480, height = 360|
+	// positions: one coordinate Array per mass (default: the model's own, as built;
+	// MSSView passes the live state). range: nil (fit the drawing) or [lo, hi], each an
+	// [x, y] of the plane drawn (1D: index and position; 3D: the oblique projection).
+	plotPoints { |width = 480, height = 360, positions, range|
 		var margin = 16, pts, lo, hi, span, scale, offset, grid = false;
-		pts = masses.collect { |m, i|
-			switch(dim,
-				1, { [i, m[\x][0]] },
-				2, { m[\x] },
-				3, { [m[\x][0] + (0.5 * cos(pi / 6) * m[\x][2]), m[\x][1] + (0.5 * sin(pi / 6) * m[\x][2])] })
-		};
+		positions = positions ?? { masses.collect { |m| m[\x] } };
+		pts = this.prProject(positions);
 		if(pts.isEmpty) { ^[] };
-		if(dim == 1 and: { this.prPlotGrid(pts) }) { grid = true };
+		if(dim == 1 and: { this.prPlotGrid(pts, positions) }) { grid = true };
 		lo = [pts.collect(_[0]).minItem, pts.collect(_[1]).minItem];
 		hi = [pts.collect(_[0]).maxItem, pts.collect(_[1]).maxItem];
-		if(dim == 1 and: { grid.not }) {
+		if(range.notNil) { lo = range[0].copy; hi = range[1].copy };
+		if(dim == 1 and: { grid.not } and: { range.isNil }) {
 			// displacements: a range of at least ±1 around their middle
 			span = (hi[1] - lo[1]).max(2);
 			lo[1] = ((hi[1] + lo[1]) / 2) - (span / 2); hi[1] = lo[1] + span;
@@ -63,10 +63,20 @@
 
 	// ---- private ----
 
+	// The plane drawn: 1D [index, position], 2D [x, y], 3D the oblique projection.
+	prProject { |positions|
+		^positions.collect { |x, i|
+			switch(dim,
+				1, { [i, x[0]] },
+				2, { x.keep(2) },
+				3, { [x[0] + (0.5 * cos(pi / 6) * x[2]), x[1] + (0.5 * sin(pi / 6) * x[2])] })
+		}
+	}
+
 	// 1D membranes and lattices are graphs: draw their masses on the grid they were built
 	// on (raster order; a lattice's depth obliquely, as 3D), displaced by their position,
 	// and each border mass just outside the mass it holds. True if any grid was found.
-	prPlotGrid { |pts|
+	prPlotGrid { |pts, positions|
 		var found = false, placed = Set.new;
 		(this.tryPerform(\structures) ? []).do { |st|
 			var size = st[\size], centre, w, h;
@@ -75,7 +85,7 @@
 				w = size[0]; h = size[1];
 				st[\mobile].do { |m, k|
 					var x = k % w, y = (k div: w) % h, z = k div: (w * h);
-					pts[m] = [x + (0.5 * cos(pi / 6) * z), y + (0.5 * sin(pi / 6) * z) + (0.3 * masses[m][\x][0])];
+					pts[m] = [x + (0.5 * cos(pi / 6) * z), y + (0.5 * sin(pi / 6) * z) + (0.3 * positions[m][0])];
 					placed.add(m);
 				};
 				centre = [w - 1, h - 1] / 2;
@@ -94,8 +104,14 @@
 		^found
 	}
 
-	prPlotDraw { |width, height|
-		var colors = MSSModel.plotColors, pts = this.plotPoints(width, height), linkColor, maxM;
+	prPlotDraw { |width, height| this.prDrawNetwork(this.plotPoints(width, height), width, height) }
+
+	// The drawing for pixel points pts (one [x, y] per mass): links, then masses.
+	// massColors, massRadii: nil (by kind and mass, as plot draws them) or one per mass
+	// (MSSView colours and sizes masses by a readout). trails: nil or, per mass, earlier
+	// points to draw as a fading line.
+	prDrawNetwork { |pts, width, height, massColors, massRadii, trails, drawLinks = true|
+		var colors = MSSModel.plotColors, linkColor, maxM;
 		var groupNames = groups.keys.asArray.sort.select { |g| groups[g][\links].size > 0 };
 		var radius;
 		linkColor = Array.fill(links.size, colors[\link]);
@@ -106,22 +122,33 @@
 		radius = (min(width, height) / (4 * (masses.size.sqrt.max(1)))).clip(2, 8);
 		Pen.fillColor = colors[\background];
 		Pen.fillRect(Rect(0, 0, width, height));
-		Pen.width = 1.5;
-		links.do { |l, j|
-			Pen.strokeColor = linkColor[j];
-			Pen.line(pts[l[\m1]].asPoint, pts[l[\m2]].asPoint);
-			Pen.stroke;
+		trails.do { |trail, i|
+			Pen.width = 1;
+			(trail.size - 1).do { |k|
+				Pen.strokeColor = (massColors !? { |c| c[i] } ? colors[\mass]).copy.alpha_(0.15 + (0.5 * k / trail.size));
+				Pen.line(trail[k].asPoint, trail[k + 1].asPoint);
+				Pen.stroke;
+			}
 		};
-		Pen.strokeColor = colors[\nlLink];
-		nlLinks.do { |l| Pen.line(pts[l[\m1]].asPoint, pts[l[\m2]].asPoint); Pen.stroke };
+		Pen.width = 1.5;
+		if(drawLinks) {
+			links.do { |l, j|
+				Pen.strokeColor = linkColor[j];
+				Pen.line(pts[l[\m1]].asPoint, pts[l[\m2]].asPoint);
+				Pen.stroke;
+			};
+			Pen.strokeColor = colors[\nlLink];
+			nlLinks.do { |l| Pen.line(pts[l[\m1]].asPoint, pts[l[\m2]].asPoint); Pen.stroke };
+		};
 		masses.do { |m, i|
 			var p = pts[i], r;
 			if(m[\m] <= 0) {
-				Pen.fillColor = colors[\fixed];
-				Pen.fillRect(Rect.aboutPoint(p.asPoint, radius, radius));
+				Pen.fillColor = massColors !? { |c| c[i] } ? colors[\fixed];
+				r = massRadii !? { |rr| rr[i] } ? radius;
+				Pen.fillRect(Rect.aboutPoint(p.asPoint, r, r));
 			} {
-				r = radius * (m[\m] / maxM.max(1e-30)).sqrt.max(0.35);
-				Pen.fillColor = colors[\mass];
+				r = massRadii !? { |rr| rr[i] } ?? { radius * (m[\m] / maxM.max(1e-30)).sqrt.max(0.35) };
+				Pen.fillColor = massColors !? { |c| c[i] } ? colors[\mass];
 				Pen.fillOval(Rect.aboutPoint(p.asPoint, r, r));
 			}
 		};

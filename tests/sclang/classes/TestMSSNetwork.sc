@@ -11,7 +11,8 @@ TestMSSNetwork : UnitTest {
 		ugen = def.children.detect { |u| u.isKindOf(MSS1D) };
 		this.assertEquals(ugen.channels.size, 3, "as many outputs as the model's outlets");
 		this.assertEquals(ugen.inputs.keep(9), [3, 1, 2, 2, 6, 5, 4, 6, 5], "settings: buffer, loops, inlets, params, capacities");
-		this.assertEquals(ugen.inputs.drop(11), [0.1, 0.02], "parameters in model order, named ones replaced");
+		this.assertEquals(ugen.inputs.copyRange(9, 10), [-1, 0], "no state Buffer");
+		this.assertEquals(ugen.inputs.drop(13), [0.1, 0.02], "parameters in model order, named ones replaced");
 		this.assertEquals(MSSNetwork.instancesIn(\testMSSInputs), [ugen], "instances are registered per SynthDef");
 	}
 
