@@ -92,10 +92,10 @@ struct Test {
 
 // How much a readout section needs (measured while validating it).
 struct Counts {
-    int selections = 0, indices = 0, probes = 0, stats = 0, tests = 0, conds = 0, slots = 0;
+    int selections = 0, indices = 0, probes = 0, stats = 0, tests = 0, conds = 0, slots = 0, maxSelection = 0;
     bool fits(const Counts& c) const {
         return c.selections <= selections && c.indices <= indices && c.probes <= probes && c.stats <= stats
-            && c.tests <= tests && c.conds <= conds;
+            && c.tests <= tests && c.conds <= conds && c.maxSelection <= maxSelection;
     }
 };
 
@@ -140,6 +140,7 @@ public:
                 }
                 c.selections++;
                 c.indices += count;
+                c.maxSelection = count > c.maxSelection ? count : c.maxSelection;
             } else if (type == kProbe || type == kStat) {
                 bool probe = type == kProbe;
                 if (m != (probe ? kProbeSize : kStatSize) - 2)
@@ -219,7 +220,7 @@ public:
 
     void clear() {
         mNumSel = mNumIdx = mNumProbes = mNumStats = mNumTests = mNumConds = mNumSlots = 0;
-        mNeedVPrev = mNeedLinkCount = false;
+        mNeedVPrev = mNeedLinkCount = mPerSample = false;
         mCountedLinks = mCountedNL = -1;
     }
 
@@ -269,6 +270,11 @@ public:
             pos += len;
         }
         mNumSlots = slot;
+        mPerSample = mNeedVPrev;
+        for (int k = 0; k < mNumProbes; ++k)
+            mPerSample = mPerSample || mProbe[k].outlet >= 0;
+        for (int k = 0; k < mNumStats; ++k)
+            mPerSample = mPerSample || mStat[k].outlet >= 0;
         if (mNeedVPrev)
             rememberVelocities(net);
         return true;
@@ -276,7 +282,9 @@ public:
 
     bool active() const { return mNumProbes + mNumStats + mNumTests > 0; }
     int numSlots() const { return mNumSlots; }
-    bool needsSampleHook() const { return mNeedVPrev; }
+    // Whether anything is read every sample (outputs, or velocities for force and
+    // acceleration); if not, the network may run a whole block at once.
+    bool perSample() const { return mPerSample; }
 
     // Before the sub-steps of each sample: velocities, for acceleration and force.
     void beforeSample(const Net& net) {
@@ -502,9 +510,9 @@ private:
         return true;
     }
 
-    // Mean and std in double (two passes), so they do not depend on the element order
-    // beyond double rounding. An empty selection gives 0.
-    float statValue(const Net& net, const readout::Stat& st) const {
+    // Mean and std in double (two passes over the values, kept in mScratch), so they do
+    // not depend on the element order beyond double rounding. An empty selection gives 0.
+    float statValue(const Net& net, const readout::Stat& st) {
         const readout::Selection& sel = mSel[st.sel];
         const readout::Test* t = st.test >= 0 ? &mTest[st.test] : nullptr;
         double sum = 0.0, lo = 0.0, hi = 0.0;
@@ -513,7 +521,8 @@ private:
             int i = mIdx[sel.start + e];
             if (!exists(net, sel.kind, i) || (t && !passes(net, *t, i)))
                 continue;
-            double v = value(net, sel.kind, st.q, st.axis, st.p, i);
+            float v = value(net, sel.kind, st.q, st.axis, st.p, i);
+            mScratch[n] = v;
             lo = n == 0 || v < lo ? v : lo;
             hi = n == 0 || v > hi ? v : hi;
             sum += v;
@@ -531,11 +540,8 @@ private:
             return 0.f;
         const double mean = sum / n;
         double sq = 0.0;
-        for (int e = 0; e < sel.count; ++e) {
-            int i = mIdx[sel.start + e];
-            if (!exists(net, sel.kind, i) || (t && !passes(net, *t, i)))
-                continue;
-            double dv = double(value(net, sel.kind, st.q, st.axis, st.p, i)) - mean;
+        for (int k = 0; k < n; ++k) {
+            double dv = double(mScratch[k]) - mean;
             sq += dv * dv;
         }
         return float(std::sqrt(sq / n));
@@ -591,12 +597,13 @@ private:
         for (int k = 0; k < Dim; ++k)
             mVPrev[k] = arena.template take<Real>(std::size_t(massCapacity));
         mLinkCount = arena.template take<std::int32_t>(std::size_t(massCapacity));
+        mScratch = arena.template take<float>(std::size_t(c.maxSelection));
     }
 
     Counts mCap;
     int mMassCap = 0;
     int mNumSel = 0, mNumIdx = 0, mNumProbes = 0, mNumStats = 0, mNumTests = 0, mNumConds = 0, mNumSlots = 0;
-    bool mNeedVPrev = false, mNeedLinkCount = false;
+    bool mNeedVPrev = false, mNeedLinkCount = false, mPerSample = false;
     int mCountedLinks = -1, mCountedNL = -1;
     readout::Selection* mSel = nullptr;
     std::int32_t* mIdx = nullptr;
@@ -606,6 +613,7 @@ private:
     readout::Cond* mCond = nullptr;
     Real* mVPrev[Dim] = {};
     std::int32_t* mLinkCount = nullptr;
+    float* mScratch = nullptr; // a statistic's values (the largest selection)
 };
 
 // Network::process with readout: the same steps, sample by sample, with the readout's
@@ -615,6 +623,10 @@ template <int Dim, typename Real>
 void processWithReadout(Network<Dim, Real>& net, Readout<Dim, Real>& ro, const Signal* in, int numIn, const Signal* params,
                         int numParams, float* const* out, int numOutlets, int nSamples, int loops, Signal* scratch,
                         float** outScratch) {
+    if (!ro.perSample()) { // only slots: the block at once
+        net.process(in, params, numParams, out, numOutlets, nSamples, loops);
+        return;
+    }
     for (int s = 0; s < nSamples; ++s) {
         for (int k = 0; k < numIn; ++k)
             scratch[k] = { in[k].data + s * in[k].stride, in[k].stride };
