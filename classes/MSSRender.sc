@@ -7,6 +7,9 @@ MSSRender {
 	classvar <>outputPath, <>onDone, <>pluginPaths;
 	// Real-time memory of the NRT server, in KB (ServerOptions.memSize).
 	classvar <>memSize = 262144;
+	// Wire buffers of the NRT server (ServerOptions.numWireBufs): many-element synthesis
+	// (one voice per mass, MSSVoices) needs far more than the default 64.
+	classvar <>wireBufs = 4096;
 
 	// The NRT score of a scene. models: the MSSModels the function plays; they get
 	// buffer numbers 0, 1, ... controls: [[time, selector, args...], ...] pmpd messages
@@ -17,7 +20,7 @@ MSSRender {
 	*score { |func, models, duration = 2, controls, numChannels = 2, defName = \mssScene, state|
 		^this.prScore(models, { |msgs|
 			var def = SynthDef(defName, { Out.ar(0, SynthDef.wrap(func)) }), nodeID = 1000, ctl;
-			msgs.add([0.0, [\d_recv, def.asBytes]]);
+			msgs.add([0.0, this.defMessage(def)]);
 			msgs.add([0.0, [\s_new, defName, nodeID, 0, 0]]);
 			if(controls.notNil) {
 				ctl = MSSController(nodeID, models.asArray.first, defName: defName);
@@ -34,10 +37,21 @@ MSSRender {
 		^this.prScore(models, { |msgs|
 			defs.asArray.do { |def|
 				def.asSynthDesc; // into SynthDescLib (not sent): events then send the def's own arguments
-				msgs.add([0.0, [\d_recv, def.asBytes]])
+				msgs.add([0.0, this.defMessage(def)])
 			};
 			pattern.asScore(duration).score.do { |event| msgs.add(event) };
 		})
+	}
+
+	// The message that gives the server a SynthDef: d_recv, or for a def too big for one
+	// OSC message (hundreds of voices) d_load of a file written into the temp folder.
+	*defMessage { |def|
+		var bytes = def.asBytes, dir;
+		if(bytes.size < 60000) { ^[\d_recv, bytes] };
+		dir = PathName.tmp +/+ "mss-defs-%".format(1000000.rand);
+		File.mkdir(dir);
+		def.writeDefFile(dir);
+		^[\d_load, dir +/+ def.name ++ ".scsyndef"]
 	}
 
 	// models' buffer messages (and the state recording Buffer, number models.size),
@@ -82,7 +96,7 @@ MSSRender {
 	*renderScore { |score, path, duration = 2, numChannels = 2, sampleRate = 48000, action|
 		var osc = PathName.tmp +/+ "mss-render-%.osc".format(1000000.rand);
 		var options = ServerOptions.new
-			.numOutputBusChannels_(numChannels).numInputBusChannels_(0)
+			.numOutputBusChannels_(numChannels).numInputBusChannels_(0).numWireBufs_(wireBufs)
 			.sampleRate_(sampleRate).memSize_(memSize).loadDefs_(false).verbosity_(-1);
 		options.ugenPluginsPath = pluginPaths ?? { this.defaultPluginPaths };
 		Score.program = this.serverProgram;

@@ -72,6 +72,36 @@ fork {
 	check.((value - 0.5).abs < 1e-6, "it follows the Ndef's re-definition (got %)".format(value));
 	Ndef(\mssLive).clear;
 
+	// MSSView polls the state Buffer a playing network writes: its positions are the
+	// model's state, they move, and a PNG of the live state is drawn
+	{
+		var r = MSSModel(2), y, view, first, got, path = PathName.tmp +/+ "mss-live-view-%.png".format(1000000.rand);
+		6.do { |i| r.addMass(1, [cos(2pi * i / 6), sin(2pi * i / 6)]) };
+		6.do { |i| r.addLink(i, (i + 1) % 6, 0.01, 0) };
+		r.masses[0][\v] = [0.002, 0.001];
+		r.viewReadout;
+		r.load(s);
+		r.allocState(s);
+		s.sync;
+		y = { MSS2D.kr(r, numOutputs: 1); Silent.ar }.play(s);
+		view = MSSView(r);
+		view.poll(fps: 20);
+		0.5.wait;
+		first = view.positions.deepCopy;
+		r.stateBuffer.getn(0, r.numSlots, { |v| got = v });
+		0.5.wait;
+		check.(view.state.notNil and: { view.state.size == r.numSlots }, "MSSView polls the state Buffer");
+		check.(first != r.masses.collect { |mm| mm[\x] }, "the polled positions are the live state, not the model's");
+		check.(view.positions != first, "they move while it plays");
+		check.(got.notNil and: { r.readoutSlots(\viewX).every { |k, i| (got[k] - cos(2pi * i / 6)).abs < 0.3 } },
+			"the Buffer holds each mass's x near where it started (got %)".format(got));
+		view.stop;
+		view.writePNG(path, 120, 90);
+		check.(File.exists(path), "a PNG of the live state");
+		File.delete(path);
+		y.free;
+	}.value;
+
 	osc.free;
 	x.free;
 	s.quit;

@@ -71,6 +71,24 @@ TestMSSView : UnitTest {
 		File.delete(state); File.delete(dir ++ "-out.wav");
 	}
 
+	// 200 voices: a SynthDef too big for one OSC message goes to the NRT server as a file
+	test_two_hundred_voices_render {
+		var m = this.class.ring(200), out, def, func;
+		m.readout(\speed, \vel);
+		func = {
+			var sp = m.readoutChannels(MSS2D.kr(m), \speed).lag(0.01);
+			MSSVoices.splay(MSSVoices.filterBank(sp, { |i| Saw.ar(100 + i) }, { |x| 200 + (x * 1e5) },
+				{ |x| 0.3 + x }, { |x| (x * 10).clip(0, 0.05) }, RLPF))
+		};
+		m.buffer = 0;
+		def = SynthDef(\mssBigVoices, { Out.ar(0, func.value) });
+		m.buffer = nil;
+		this.assertEquals(MSSRender.defMessage(def)[0], \d_load, "a def of % bytes is loaded from a file".format(def.asBytes.size));
+		out = MSSTestUtil.render(func, m, 0.2, numChannels: 2);
+		this.assert(out[0].every { |x| x.isNaN.not and: { x.abs < inf } } and: { out[0].abs.maxItem > 1e-4 },
+			"200 voices render (peak %)".format(out[0].abs.maxItem));
+	}
+
 	test_voices_render {
 		var m = this.class.ring(8), out;
 		m.readout(\speed, \vel);
