@@ -3,9 +3,10 @@
 // model. Input: 4 bytes of host facts (dim, spare capacity, inlets, outlets), then the
 // buffer's floats as raw little-endian bit patterns (seeds: corpus/model/, valid models).
 // Promises checked: a refused buffer leaves the network empty; an accepted one holds
-// exactly the counts its header declares; stepping a loaded model is memory-safe.
+// exactly the counts its header declares; stepping a loaded model, with its readout
+// section (mss_readout.hpp) when that is accepted, is memory-safe.
 #include "fuzz_input.hpp"
-#include "mss_model_format.hpp"
+#include "mss_readout.hpp"
 
 namespace {
 
@@ -57,8 +58,23 @@ template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
     std::vector<float*> outPtrs;
     for (auto& o : outs)
         outPtrs.push_back(o.data());
-    net.process(inputs.data(), inputs.data() + numInlets, header.counts.params, outPtrs.data(), numOutlets, kBlock,
-                1 + spare);
+    // The readout as the UGen builds it: measured, given memory, loaded; then the block
+    // through the readout driver and the slots written.
+    mss::readout::Counts counts;
+    mss::Readout<Dim> ro;
+    mss_fuzz::Block roMemory(1);
+    const float* section = buffer.data() + header.readoutOffset;
+    if (mss::Readout<Dim>::measure(section, header.readoutSize, header.counts, numOutlets, counts, err)) {
+        roMemory = mss_fuzz::Block(mss::Readout<Dim>::bytesNeeded(counts, cap.masses));
+        MSS_FUZZ_CHECK(ro.init(roMemory.data(), roMemory.bytes.size(), counts, cap.masses));
+        MSS_FUZZ_CHECK(ro.load(section, header.readoutSize, counts, net));
+    }
+    std::vector<mss::Signal> scratch(inputs.size());
+    std::vector<float*> outScratch(outPtrs.size() + 1);
+    mss::processWithReadout(net, ro, inputs.data(), numInlets, inputs.data() + numInlets, header.counts.params,
+                            outPtrs.data(), numOutlets, kBlock, 1 + spare, scratch.data(), outScratch.data());
+    std::vector<float> slots(std::size_t(ro.numSlots()) + 1);
+    ro.writeSlots(net, slots.data(), ro.numSlots());
 }
 
 } // namespace
