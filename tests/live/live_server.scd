@@ -93,8 +93,11 @@ fork {
 		check.(view.state.notNil and: { view.state.size == r.numSlots }, "MSSView polls the state Buffer");
 		check.(first != r.masses.collect { |mm| mm[\x] }, "the polled positions are the live state, not the model's");
 		check.(view.positions != first, "they move while it plays");
-		check.(got.notNil and: { r.readoutSlots(\viewX).every { |k, i| (got[k] - cos(2pi * i / 6)).abs < 0.3 } },
-			"the Buffer holds each mass's x near where it started (got %)".format(got));
+		// the ring drifts as a whole, but its sides keep their length (1)
+		check.(got.notNil and: { 6.every { |i|
+			var a = [got[r.readoutSlots(\viewX)[i]], got[r.readoutSlots(\viewY)[i]]];
+			var b = [got[r.readoutSlots(\viewX)[(i + 1) % 6]], got[r.readoutSlots(\viewY)[(i + 1) % 6]]];
+			((a - b).squared.sum.sqrt - 1).abs < 0.3 } }, "the Buffer holds the ring's positions (got %)".format(got));
 		view.stop;
 		view.writePNG(path, 120, 90);
 		check.(File.exists(path), "a PNG of the live state");
