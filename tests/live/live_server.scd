@@ -73,9 +73,9 @@ fork {
 	Ndef(\mssLive).clear;
 
 	// MSSView polls the state Buffer a playing network writes: its positions are the
-	// model's state, they move, and a PNG of the live state is drawn
+	// model's state, and they move (its PNGs are tested offscreen, in TestMSSView)
 	{
-		var r = MSSModel(2), y, view, first, got, path = PathName.tmp +/+ "mss-live-view-%.png".format(1000000.rand);
+		var r = MSSModel(2), y, view, first, got;
 		6.do { |i| r.addMass(1, [cos(2pi * i / 6), sin(2pi * i / 6)]) };
 		6.do { |i| r.addLink(i, (i + 1) % 6, 0.01, 0) };
 		r.masses[0][\v] = [0.002, 0.001];
@@ -94,14 +94,11 @@ fork {
 		check.(first != r.masses.collect { |mm| mm[\x] }, "the polled positions are the live state, not the model's");
 		check.(view.positions != first, "they move while it plays");
 		// the ring drifts as a whole, but its sides keep their length (1)
-		check.(got.notNil and: { 6.every { |i|
+		check.(got.notNil and: { (0 .. 5).every { |i|
 			var a = [got[r.readoutSlots(\viewX)[i]], got[r.readoutSlots(\viewY)[i]]];
 			var b = [got[r.readoutSlots(\viewX)[(i + 1) % 6]], got[r.readoutSlots(\viewY)[(i + 1) % 6]]];
 			((a - b).squared.sum.sqrt - 1).abs < 0.3 } }, "the Buffer holds the ring's positions (got %)".format(got));
 		view.stop;
-		view.writePNG(path, 120, 90);
-		check.(File.exists(path), "a PNG of the live state");
-		File.delete(path);
 		y.free;
 	}.value;
 
