@@ -518,7 +518,8 @@ TEST(Readout, DoubleStateReadsItsOwnState) {
             EXPECT_EQ(out[std::size_t(i)][0], float(net.position(0, i))) << "pos x, mass " << i;
             const double vx = net.velocity(0, i), vy = net.velocity(1, i);
             const double Mf = i == 0 ? 0.0 : double(1.f + 0.2f * float(i));
-            EXPECT_NEAR(slots[std::size_t(i)], 0.5 * Mf * (vx * vx + vy * vy), 1e-9) << "kinetic " << i;
+            const double kinetic = 0.5 * Mf * (vx * vx + vy * vy); // a slot holds it as a float
+            EXPECT_NEAR(slots[std::size_t(i)], kinetic, 6e-8 * kinetic + 1e-30) << "kinetic " << i;
         }
         for (int l = 0; l < 8; ++l) {
             const int a = int(p.links[std::size_t(l)][0]), b = int(p.links[std::size_t(l)][1]);

@@ -175,7 +175,9 @@ TEST_P(RTSafety, ReadoutAndStateBuffersAreRTSafe) {
     model.push_back(float(r.d.size()));
     model.insert(model.end(), r.d.begin(), r.d.end());
     const int numOut = 20, slots = 34;
+    for (float precision : { 32.f, 64.f }) // float and double state: each with its own Readout
     for (float every : { 0.f, 2.f }) {
+        model[mss::format::HPrecision] = precision;
         std::vector<float> live(slots + 4, 777.f), frames(std::size_t(slots) * 8, 777.f);
         std::vector<fake::BufferSpec> bufs = { { model.data(), 1, int(model.size()) },
                                                { nullptr, 1, 0 },
@@ -184,7 +186,8 @@ TEST_P(RTSafety, ReadoutAndStateBuffersAreRTSafe) {
         for (bool audio : { true, false }) {
             FakeSynth synth(unitName(dim), inputsFor(0.f, 1.f, 16.f, 2.f, every),
                             audio ? std::vector<int> { 11, 12 } : std::vector<int> {}, numOut, audio, bufs, NAN);
-            EXPECT_EQ(countedLifeCycle(synth), 0) << (audio ? ".ar" : ".kr") << " every " << every;
+            EXPECT_EQ(countedLifeCycle(synth), 0)
+                << (audio ? ".ar" : ".kr") << " every " << every << " precision " << precision;
             EXPECT_TRUE(synth.outputsFinite());
             EXPECT_EQ(fake::rtLive, 0);
         }

@@ -38,8 +38,8 @@ std::vector<float> gridModel(int dim, float M, float K, float D, float pow, floa
     return p.pack();
 }
 
-// bufnum, loops, numInlets, numParams, 5 capacities (the model's), one audio input.
-const std::vector<float> kInputs = { 0.f, 1.f, 1.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f };
+// bufnum, loops, numInlets, numParams, 5 capacities (the model's), state Buffer and mode, one audio input.
+const std::vector<float> kInputs = { 0.f, 1.f, 1.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, -1.f, 0.f, 0.f }; // no state Buffer
 
 } // namespace
 
@@ -70,7 +70,7 @@ TEST_F(Stability, GridNeverOutputsNonFinite) {
                                         continue;
                                     float m = M == 0.f ? 1.f : M;
                                     std::vector<float> model = gridModel(dim, M, km * m, dm * m, pw, scheme, bits);
-                                    FakeSynth synth(dim == 1 ? "MSS1D" : "MSS2D", kInputs, { 9 }, 2, true,
+                                    FakeSynth synth(dim == 1 ? "MSS1D" : "MSS2D", kInputs, { 11 }, 2, true,
                                                     { { model.data(), 1, int(model.size()) } }, in, 64);
                                     fake::replies = 0;
                                     synth.construct();
@@ -104,7 +104,7 @@ TEST_F(Stability, DivergenceHandledAsChosen) {
                     model[std::size_t(mss::format::kHeaderSize + a)] = -1e38f;
                     model[std::size_t(mss::format::kHeaderSize + 3 + a)] = 1e38f;
                 }
-                FakeSynth synth("MSS1D", kInputs, { 9 }, 3, true, { { model.data(), 1, int(model.size()) } }, 0.f,
+                FakeSynth synth("MSS1D", kInputs, { 11 }, 3, true, { { model.data(), 1, int(model.size()) } }, 0.f,
                                 64);
                 fake::replies = 0;
                 synth.construct();
