@@ -283,7 +283,6 @@ public:
     float massM(int i) const { return mMassM[i]; } // <= 0: fixed
 
     // More read-only views of the elements, for readout (mss_readout.hpp).
-    float massM(int i) const { return mMassM[i]; }
     bool isMobile(int i) const { return mInvM[i] != 0.f; }
     Real linkPrev(int i) const { return mLPrev[i]; }
     float nlLMin(int i) const { return mNLMin[i]; }
