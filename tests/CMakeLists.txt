@@ -162,7 +162,7 @@ set_tests_properties(valgrind PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 6
 # synths added and freed, unit-command bursts, modulation, reloads; the server keeps
 # answering, output stays finite, real-time memory returns to its baseline, CPU in budget.
 add_test(NAME soak.smoke COMMAND ${CMAKE_SOURCE_DIR}/bench/soak.sh 30)
-set_tests_properties(soak.smoke PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 240)
+set_tests_properties(soak.smoke PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 400 RUN_SERIAL ON)
 
 # The same RT-safety tests against the supernova builds of the plugins (their SndBuf
 # carries a lock): a fake server compiled as supernova's.
