@@ -20,28 +20,20 @@
 // Prints "SCENE VARIANT median_cpu_s ns_per_sample extra_ns_per_element_sample ratio".
 // Build (bench/run_bench_readout.sh does this, with the plugin's flags):
 //   g++ -O3 -DNDEBUG -std=c++17 -ffp-contract=off -fno-math-errno -I plugins/engine bench/mss_readout_driver.cpp
+#include "bench_driver.hpp"
 #include "mss_readout.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
-#include <pmmintrin.h>
-#include <xmmintrin.h>
 
 namespace {
 
 constexpr int kBlock = 64;
 constexpr int kN = 200;
-
-double cpuSeconds() {
-    timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
 
 // Readout records (layout in mss_readout.hpp).
 struct Section {
@@ -153,7 +145,7 @@ double run(const Scene& sc, const std::string& variant, int samples, float& sink
     mss::Signal in { noise.data(), 1 }, scratch[1];
     const int perBlock = sc.lattice ? kBlock : 1; // .kr: one step per block
     const int blocks = samples / kBlock;
-    double t0 = cpuSeconds();
+    double t0 = bench::cpuSeconds();
     for (int b = 0; b < blocks; ++b) {
         for (int k = 0; k < kBlock; ++k)
             noise[std::size_t(k)] = u(rng);
@@ -170,7 +162,7 @@ double run(const Scene& sc, const std::string& variant, int samples, float& sink
             std::exit(1);
         }
     }
-    return cpuSeconds() - t0;
+    return bench::cpuSeconds() - t0;
 }
 
 } // namespace
@@ -180,8 +172,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "usage: mss_readout_driver SAMPLES REPS\n");
         return 2;
     }
-    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+    bench::flushDenormals();
     const int samples = std::atoi(argv[1]), reps = std::atoi(argv[2]);
     const std::vector<Scene> scenes = { { "lattice", true, 2 * kN }, { "alltoall", false, kN * (kN - 1) / 2 } };
     const std::vector<std::string> variants = { "model", "speeds", "slots", "forces", "stats", "everything" };
@@ -194,10 +185,8 @@ int main(int argc, char** argv) {
                 t[v].push_back(run(sc, variants[v], samples, sink));
             }
         std::vector<double> med;
-        for (auto& v : t) {
-            std::sort(v.begin(), v.end());
-            med.push_back(v[v.size() / 2]);
-        }
+        for (auto& v : t)
+            med.push_back(bench::median(v));
         for (std::size_t v = 0; v < variants.size(); ++v)
             std::printf("%s %s %.4f %.1f %.3f %.3f\n", sc.name.c_str(), variants[v].c_str(), med[v],
                         1e9 * med[v] / samples, 1e9 * (med[v] - med[0]) / (double(samples) * kN), med[v] / med[0]);

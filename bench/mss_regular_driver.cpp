@@ -17,99 +17,23 @@
 // OUT.wav (optional) gets the best instruction set's output, to compare with a render.
 // Build (bench/run_bench_string.sh does this, with the plugin's flags):
 //   g++ -O3 -DNDEBUG -std=c++17 -ffp-contract=off -fno-math-errno -I plugins/engine bench/mss_regular_driver.cpp
+#include "bench_driver.hpp"
 #include "mss_membrane.hpp"
 #include "mss_network.hpp"
 #include "mss_string.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
-#include <pmmintrin.h>
-#include <xmmintrin.h>
 
 namespace {
 
 using namespace mss::regular;
 constexpr int kBlock = 64;
 constexpr double kRate = 48000.0;
-
-double cpuSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-std::vector<float> readWav(const char* path) {
-    std::vector<float> out;
-    FILE* f = std::fopen(path, "rb");
-    if (!f)
-        return out;
-    std::vector<unsigned char> d;
-    unsigned char buf[65536];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0)
-        d.insert(d.end(), buf, buf + n);
-    std::fclose(f);
-    auto u16 = [&](size_t p) { return uint32_t(d[p]) | uint32_t(d[p + 1]) << 8; };
-    auto u32 = [&](size_t p) { return u16(p) | u16(p + 2) << 16; };
-    if (d.size() < 12 || std::memcmp(d.data(), "RIFF", 4) || std::memcmp(d.data() + 8, "WAVE", 4))
-        return out;
-    size_t pos = 12;
-    int channels = 0, bits = 0, tag = 0;
-    while (pos + 8 <= d.size()) {
-        uint32_t size = u32(pos + 4);
-        size_t body = pos + 8;
-        if (!std::memcmp(d.data() + pos, "fmt ", 4)) {
-            tag = int(u16(body));
-            channels = int(u16(body + 2));
-            bits = int(u16(body + 14));
-            if (tag == 0xFFFE && size >= 40)
-                tag = int(u16(body + 24));
-        } else if (!std::memcmp(d.data() + pos, "data", 4)) {
-            if (tag != 3 || bits != 32 || channels < 1)
-                return out;
-            size_t frames = std::min<size_t>(size, d.size() - body) / (4 * size_t(channels));
-            out.resize(frames);
-            for (size_t i = 0; i < frames; ++i)
-                std::memcpy(&out[i], d.data() + body + i * 4 * size_t(channels), 4);
-            return out;
-        }
-        pos = body + size + (size & 1);
-    }
-    return out;
-}
-
-bool writeWav(const char* path, const std::vector<float>& x) {
-    FILE* f = std::fopen(path, "wb");
-    if (!f)
-        return false;
-    auto w32 = [&](uint32_t v) { std::fwrite(&v, 4, 1, f); };
-    auto w16 = [&](uint16_t v) { std::fwrite(&v, 2, 1, f); };
-    uint32_t bytes = uint32_t(x.size() * 4);
-    std::fwrite("RIFF", 1, 4, f);
-    w32(4 + 8 + 16 + 8 + 4 + 8 + bytes);
-    std::fwrite("WAVEfmt ", 1, 8, f);
-    w32(16);
-    w16(3);
-    w16(1);
-    w32(uint32_t(kRate));
-    w32(uint32_t(kRate) * 4);
-    w16(4);
-    w16(32);
-    std::fwrite("fact", 1, 4, f);
-    w32(4);
-    w32(uint32_t(x.size()));
-    std::fwrite("data", 1, 4, f);
-    w32(bytes);
-    std::fwrite(x.data(), 4, x.size(), f);
-    return std::fclose(f) == 0;
-}
 
 struct Scene {
     bool membrane = false;
@@ -141,12 +65,6 @@ __attribute__((noinline)) bool networkBlock(mss::Network<1>& net, const float* i
     mss::Signal sig { in, 1 };
     net.process(&sig, nullptr, 0, &out, 1, len, 1);
     return net.isFinite();
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 struct Result {
@@ -183,17 +101,17 @@ Result runRegular(const Scene& sc, Isa isa, const StepCoeffs& c, const std::vect
         p.pos[0] = { &pk[0], 0 };
         p.pos[1] = { &pk[1], 0 };
         bool ok = true;
-        double t0 = cpuSeconds();
+        double t0 = bench::cpuSeconds();
         for (int pos = 0; pos < samples; pos += kBlock) {
             int len = std::min(kBlock, samples - pos);
             ok &= sc.membrane ? regularBlock(mm, c, e, p, input.data() + pos, r.out.data() + pos, len)
                               : regularBlock(sm, c, e, p, input.data() + pos, r.out.data() + pos, len);
         }
-        times.push_back(cpuSeconds() - t0);
+        times.push_back(bench::cpuSeconds() - t0);
         if (!ok)
             std::fprintf(stderr, "mss_regular_driver: warning: non-finite state\n");
     }
-    r.seconds = median(times);
+    r.seconds = bench::median(times);
     r.out.resize(size_t(samples));
     return r;
 }
@@ -232,16 +150,16 @@ Result runNetwork(const Scene& sc, const StepCoeffs& c, const std::vector<float>
         net.addInBinding({ mss::InKind::Force, 0, 0, sc.exJ() * w + sc.exI(), 1.f });
         net.addOutBinding({ mss::OutKind::Pos, 0, 0, sc.pkJ() * w + sc.pkI(), 1.f });
         bool ok = true;
-        double t0 = cpuSeconds();
+        double t0 = bench::cpuSeconds();
         for (int pos = 0; pos < samples; pos += kBlock) {
             int len = std::min(kBlock, samples - pos);
             ok &= networkBlock(net, input.data() + pos, r.out.data() + pos, len);
         }
-        times.push_back(cpuSeconds() - t0);
+        times.push_back(bench::cpuSeconds() - t0);
         if (!ok)
             std::fprintf(stderr, "mss_regular_driver: warning: non-finite network state\n");
     }
-    r.seconds = median(times);
+    r.seconds = bench::median(times);
     r.out.resize(size_t(samples));
     return r;
 }
@@ -278,11 +196,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "mss_regular_driver: sizes, SAMPLES and REPS must be positive (N >= 2)\n");
         return 2;
     }
-    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON); // as scsynth
-    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+    bench::flushDenormals(); // as scsynth
     std::vector<float> input;
     if (inPath) {
-        input = readWav(inPath);
+        input = bench::readWav(inPath);
         if (input.empty()) {
             std::fprintf(stderr, "mss_regular_driver: cannot read float32 WAV %s\n", inPath);
             return 1;
@@ -328,7 +245,7 @@ int main(int argc, char** argv) {
         peak = std::max(peak, double(std::fabs(net.out[size_t(s)])));
     }
     std::printf("agreement max_abs_diff %.9g peak %.9g\n", diff, peak);
-    if (outPath && !writeWav(outPath, best.out)) {
+    if (outPath && !bench::writeWav(outPath, best.out, int(kRate))) {
         std::fprintf(stderr, "mss_regular_driver: cannot write %s\n", outPath);
         return 1;
     }

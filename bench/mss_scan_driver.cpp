@@ -7,6 +7,7 @@
 //   mss_scan_driver N SAMPLES REPS linear|cubic
 //
 // Prints "rep K cpu_s S ns_per_sample X" per repetition, then the median line.
+#include "bench_driver.hpp"
 #include "mss_scan.hpp"
 
 #include <algorithm>
@@ -14,18 +15,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <vector>
-#include <pmmintrin.h>
-#include <xmmintrin.h>
 
 namespace {
-
-double cpuSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
 
 // The ring as a model Buffer (layout: plugins/engine/mss_model_format.hpp).
 std::vector<float> ring(int n) {
@@ -59,8 +51,7 @@ int main(int argc, char** argv) {
     }
     const int n = std::atoi(argv[1]), samples = std::atoi(argv[2]), reps = std::atoi(argv[3]);
     const bool cubic = std::strcmp(argv[4], "cubic") == 0;
-    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+    bench::flushDenormals();
     std::vector<float> model = ring(n);
     mss::scan::ScannerSpec spec;
     mss::scan::Config c;
@@ -92,17 +83,16 @@ int main(int argc, char** argv) {
         mss::Signal f { &freq, 0 };
         in.scan = &f;
         float* o = out.data();
-        double t0 = cpuSeconds();
+        double t0 = bench::cpuSeconds();
         for (int s = 0; s < samples; s += 64) {
             scan.process(in, &o, std::min(64, samples - s), 48000.0);
             sum += out[0];
         }
-        double t = cpuSeconds() - t0;
+        double t = bench::cpuSeconds() - t0;
         times.push_back(t);
         std::printf("rep %d cpu_s %.6f ns_per_sample %.3f\n", r, t, t / samples * 1e9);
     }
-    std::sort(times.begin(), times.end());
-    double m = times[times.size() / 2];
+    double m = bench::median(times);
     std::printf("median cpu_s %.6f ns_per_sample %.3f (checksum %g)\n", m, m / samples * 1e9, sum);
     return 0;
 }

@@ -15,95 +15,18 @@
 // "median cpu_s S ns_per_mass_sample X". Denormals are flushed as in scsynth
 // (set MSS_DRIVER_NO_FTZ=1 to keep them). Build (bench/run_bench.sh does this):
 //   g++ -O3 -DNDEBUG -std=c++17 -ffp-contract=off -I plugins/engine bench/mss_string_driver.cpp
+#include "bench_driver.hpp"
 #include "mss_network.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <ctime>
 #include <random>
 #include <vector>
-#include <xmmintrin.h>
-#include <pmmintrin.h>
 
 namespace {
 
 constexpr int kBlock = 64; // scsynth's block size in bin/mss-pmpd
-
-double cpuSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-// Reads the first channel of a float32 WAV (format 3 or extensible); empty on failure.
-std::vector<float> readWav(const char* path) {
-    std::vector<float> out;
-    FILE* f = std::fopen(path, "rb");
-    if (!f)
-        return out;
-    std::vector<unsigned char> d;
-    unsigned char buf[65536];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0)
-        d.insert(d.end(), buf, buf + n);
-    std::fclose(f);
-    auto u16 = [&](size_t p) { return uint32_t(d[p]) | uint32_t(d[p + 1]) << 8; };
-    auto u32 = [&](size_t p) { return u16(p) | u16(p + 2) << 16; };
-    if (d.size() < 12 || std::memcmp(d.data(), "RIFF", 4) || std::memcmp(d.data() + 8, "WAVE", 4))
-        return out;
-    size_t pos = 12;
-    int channels = 0, bits = 0, tag = 0;
-    while (pos + 8 <= d.size()) {
-        uint32_t size = u32(pos + 4);
-        size_t body = pos + 8;
-        if (!std::memcmp(d.data() + pos, "fmt ", 4)) {
-            tag = int(u16(body));
-            channels = int(u16(body + 2));
-            bits = int(u16(body + 14));
-            if (tag == 0xFFFE && size >= 40)
-                tag = int(u16(body + 24));
-        } else if (!std::memcmp(d.data() + pos, "data", 4)) {
-            if (tag != 3 || bits != 32 || channels < 1)
-                return out;
-            size_t frames = std::min<size_t>(size, d.size() - body) / (4 * size_t(channels));
-            out.resize(frames);
-            for (size_t i = 0; i < frames; ++i)
-                std::memcpy(&out[i], d.data() + body + i * 4 * size_t(channels), 4);
-            return out;
-        }
-        pos = body + size + (size & 1);
-    }
-    return out;
-}
-
-bool writeWav(const char* path, const std::vector<float>& x, int rate) {
-    FILE* f = std::fopen(path, "wb");
-    if (!f)
-        return false;
-    auto w32 = [&](uint32_t v) { std::fwrite(&v, 4, 1, f); };
-    auto w16 = [&](uint16_t v) { std::fwrite(&v, 2, 1, f); };
-    uint32_t bytes = uint32_t(x.size() * 4);
-    std::fwrite("RIFF", 1, 4, f);
-    w32(4 + 8 + 16 + 8 + 4 + 8 + bytes);
-    std::fwrite("WAVEfmt ", 1, 8, f);
-    w32(16);
-    w16(3);
-    w16(1);
-    w32(uint32_t(rate));
-    w32(uint32_t(rate) * 4);
-    w16(4);
-    w16(32);
-    std::fwrite("fact", 1, 4, f);
-    w32(4);
-    w32(uint32_t(x.size()));
-    std::fwrite("data", 1, 4, f);
-    w32(bytes);
-    std::fwrite(x.data(), 4, x.size(), f);
-    return std::fclose(f) == 0;
-}
 
 struct String {
     std::vector<unsigned char> memory;
@@ -157,13 +80,11 @@ int main(int argc, char** argv) {
     }
     // scsynth runs its UGens with denormals flushed (FTZ/DAZ); so does this driver,
     // which makes its output bit-identical to the bin/mss-pmpd render.
-    if (!std::getenv("MSS_DRIVER_NO_FTZ")) {
-        _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-        _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-    }
+    if (!std::getenv("MSS_DRIVER_NO_FTZ"))
+        bench::flushDenormals();
     std::vector<float> input;
     if (argc > 4) {
-        input = readWav(argv[4]);
+        input = bench::readWav(argv[4]);
         if (input.empty()) {
             std::fprintf(stderr, "mss_string_driver: cannot read float32 WAV %s\n", argv[4]);
             return 1;
@@ -181,27 +102,23 @@ int main(int argc, char** argv) {
     for (int r = 0; r < reps; ++r) {
         String s(n); // fresh state every repetition, so each one does the same work
         bool diverged = false;
-        double t0 = cpuSeconds();
+        double t0 = bench::cpuSeconds();
         for (int pos = 0; pos < samples; pos += kBlock) {
             int len = std::min(kBlock, samples - pos);
             if (!runBlock(s.net, input.data() + pos, output.data() + pos, len))
                 diverged = true;
         }
-        double t = cpuSeconds() - t0;
+        double t = bench::cpuSeconds() - t0;
         if (diverged)
             std::fprintf(stderr, "mss_string_driver: warning: non-finite state\n");
         times.push_back(t);
         std::printf("rep %d cpu_s %.6f ns_per_mass_sample %.4f\n", r, t, t / (double(n) * samples) * 1e9);
     }
-    std::vector<double> sorted = times;
-    std::sort(sorted.begin(), sorted.end());
-    double med = sorted[sorted.size() / 2];
-    if (sorted.size() % 2 == 0)
-        med = 0.5 * (sorted[sorted.size() / 2 - 1] + med);
+    double med = bench::median(times);
     std::printf("median cpu_s %.6f ns_per_mass_sample %.4f\n", med, med / (double(n) * samples) * 1e9);
     if (argc > 5) {
         output.resize(size_t(samples));
-        if (!writeWav(argv[5], output, 48000)) {
+        if (!bench::writeWav(argv[5], output, 48000)) {
             std::fprintf(stderr, "mss_string_driver: cannot write %s\n", argv[5]);
             return 1;
         }
