@@ -152,14 +152,32 @@ def run_cpu(cmd, log_path):
     return ru.ru_utime + ru.ru_stime, wall
 
 
-def build_driver(out_dir):
-    exe = os.path.join(out_dir, "mss_string_driver")
-    cxx = os.environ.get("CXX", "g++")
-    # The plugin's flags: CMake Release (-O3 -DNDEBUG) plus the engine's -ffp-contract=off -fno-math-errno.
-    cmd = [cxx, "-O3", "-DNDEBUG", "-std=c++17", "-ffp-contract=off", "-fno-math-errno", "-Wall", "-Wextra",
-           "-I", os.path.join(REPO, "plugins", "engine"), DRIVER_SRC, "-o", exe]
+def compile_driver(src, exe):
+    """Builds one of bench/'s engine drivers with the plugin's flags: CMake Release (-O3 -DNDEBUG)
+    plus the engine's -ffp-contract=off -fno-math-errno."""
+    cmd = [os.environ.get("CXX", "g++"), "-O3", "-DNDEBUG", "-std=c++17", "-ffp-contract=off", "-fno-math-errno",
+           "-Wall", "-Wextra", "-Wno-psabi", "-I", os.path.join(REPO, "plugins", "engine"), src, "-o", exe]
     subprocess.run(cmd, check=True)
     return exe
+
+
+def perf_period(cmd, data, dso):
+    """Runs cmd under `perf record` (cpu-clock, 2 kHz, into the file data); returns the sampled
+    period inside the shared object dso in ns, or None (and says why) when perf fails."""
+    try:
+        subprocess.run(["perf", "record", "-q", "-F", "2000", "-o", data, "--"] + cmd,
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        rep = subprocess.run(["perf", "report", "-i", data, "--stdio", "-g", "none", "--sort", "dso",
+                              "-F", "period,dso"], check=True, capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError) as e:
+        print(f"perf failed ({e}); skipping the perf measurement", file=sys.stderr)
+        return None
+    return sum(int(ln.split()[0]) for ln in rep.splitlines()
+               if ln.strip() and not ln.startswith("#") and ln.split()[-1] == dso)
+
+
+def build_driver(out_dir):
+    return compile_driver(DRIVER_SRC, os.path.join(out_dir, "mss_string_driver"))
 
 
 def run_driver(exe, n, samples, reps, in_wav, out_wav):
@@ -298,19 +316,11 @@ def main():
         order = ["mss", "pd"] if r % 2 == 0 else ["pd", "mss"]
         for n in sizes:
             for prog in order:
-                data = os.path.join(out, "perf.data")
-                try:
-                    subprocess.run(["perf", "record", "-q", "-F", "2000", "-o", data, "--", progs[prog],
-                                    scene_path[n], os.path.join(out, f"perf_{prog}{n}.wav")],
-                                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-                    rep = subprocess.run(["perf", "report", "-i", data, "--stdio", "-g", "none", "--sort", "dso",
-                                          "-F", "period,dso"], check=True, capture_output=True, text=True).stdout
-                except (OSError, subprocess.CalledProcessError) as e:
-                    print(f"perf failed ({e}); skipping the perf measurement", file=sys.stderr)
+                period = perf_period([progs[prog], scene_path[n], os.path.join(out, f"perf_{prog}{n}.wav")],
+                                     os.path.join(out, "perf.data"), dso[prog])
+                if period is None:
                     perf_ok = False
                     break
-                period = sum(int(ln.split()[0]) for ln in rep.splitlines()
-                             if ln.strip() and not ln.startswith("#") and ln.split()[-1] == dso[prog])
                 perf_ns[prog][n].append(period / (n * samples))  # cpu-clock period is in ns
                 print(f"perf round {r + 1}/{args.perf_rounds} N={n:<5} {prog:<3} {period / 1e9:.3f} s in {dso[prog]}",
                       file=sys.stderr)

@@ -104,11 +104,7 @@ def hf_share(path):
 
 def driver(out_dir, sizes, samples):
     """ns per output sample of the engine alone, per size and interpolation (median of 5)."""
-    exe = os.path.join(out_dir, "mss_scan_driver")
-    # the plugin's flags: CMake Release (-O3 -DNDEBUG) plus the engine's -ffp-contract=off -fno-math-errno
-    subprocess.run([os.environ.get("CXX", "g++"), "-O3", "-DNDEBUG", "-std=c++17", "-ffp-contract=off",
-                    "-fno-math-errno", "-I", os.path.join(REPO, "plugins", "engine"), DRIVER_SRC, "-o", exe],
-                   check=True)
+    exe = bn.compile_driver(DRIVER_SRC, os.path.join(out_dir, "mss_scan_driver"))
     result = {}
     for n in [BASE] + sizes:
         for interp in ("linear", "cubic"):

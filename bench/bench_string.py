@@ -74,11 +74,7 @@ def membrane_scene(w, samples):
 
 
 def build_driver(out_dir):
-    exe = os.path.join(out_dir, "mss_regular_driver")
-    cmd = [os.environ.get("CXX", "g++"), "-O3", "-DNDEBUG", "-std=c++17", "-ffp-contract=off", "-fno-math-errno",
-           "-Wall", "-Wextra", "-Wno-psabi", "-I", os.path.join(REPO, "plugins", "engine"), DRIVER_SRC, "-o", exe]
-    subprocess.run(cmd, check=True)
-    return exe
+    return bn.compile_driver(DRIVER_SRC, os.path.join(out_dir, "mss_regular_driver"))
 
 
 def run_driver(exe, args, samples, reps, in_wav):
@@ -202,20 +198,11 @@ def main():
         order = progs[r % len(progs):] + progs[:r % len(progs)]
         for sc in measured:
             for prog in order:
-                data = os.path.join(out, "perf.data")
                 wav = os.path.join(out, f"perf_{prog}_{sc[0]}{sc[1]}.wav")
-                try:
-                    subprocess.run(["perf", "record", "-q", "-F", "2000", "-o", data, "--"]
-                                   + command(prog, sc, wav, samples),
-                                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-                    rep = subprocess.run(["perf", "report", "-i", data, "--stdio", "-g", "none", "--sort", "dso",
-                                          "-F", "period,dso"], check=True, capture_output=True, text=True).stdout
-                except (OSError, subprocess.CalledProcessError) as e:
-                    print(f"perf failed ({e}); skipping the perf measurement", file=sys.stderr)
+                period = bn.perf_period(command(prog, sc, wav, samples), os.path.join(out, "perf.data"), dso[prog])
+                if period is None:
                     perf_ok = False
                     break
-                period = sum(int(ln.split()[0]) for ln in rep.splitlines()
-                             if ln.strip() and not ln.startswith("#") and ln.split()[-1] == dso[prog])
                 perf_ns[prog][sc].append(period / (masses[sc] * samples))
                 print(f"perf round {r + 1}/{args.perf_rounds} {sc[0]}{sc[1]:<5} {prog:<5} {period / 1e9:.3f} s "
                       f"in {dso[prog]}", file=sys.stderr)

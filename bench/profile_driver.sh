@@ -5,8 +5,7 @@
 #   bench/profile_driver.sh [N] [--callgrind]          (default N = 1024)
 # Output in bench/out/profile/.
 set -eu
-here=$(cd "$(dirname "$0")" && pwd)
-repo=$(dirname "$here")
+. "$(dirname "$0")/bench_common.sh"
 src="$repo/plugins/engine/mss_network.hpp"
 n=1024
 callgrind=0
@@ -19,9 +18,7 @@ done
 dir="$here/out/profile"
 mkdir -p "$dir"
 exe="$dir/mss_string_driver_g"
-# Same flags as the plugin (Release -O3, -ffp-contract=off -fno-math-errno), plus symbols.
-"${CXX:-g++}" -O3 -g -DNDEBUG -std=c++17 -ffp-contract=off -fno-math-errno -I "$repo/plugins/engine" \
-    "$here/mss_string_driver.cpp" -o "$exe"
+compile_driver "$here/mss_string_driver.cpp" "$exe" -g # the plugin's flags, plus symbols
 "$exe" "$n" 480000 3 | tail -1
 perf record -q -o "$dir/perf.data" -F 4000 "$exe" "$n" 480000 3 > /dev/null 2>&1
 sym='(anonymous namespace)::runBlock'

@@ -6,13 +6,6 @@
 # Needs: the plugin built in build/ (built here if missing), sclang/scsynth, pd + pd-pmpd,
 # python3, g++ (for the engine driver; --no-driver skips it).
 set -eu
-here=$(cd "$(dirname "$0")" && pwd)
-repo=$(dirname "$here")
-export MSS_BUILD_DIR="${MSS_BUILD_DIR:-$repo/build}"
-if [ ! -f "$MSS_BUILD_DIR/plugins/MSS.so" ]; then
-    echo "run_bench: building the plugin in $MSS_BUILD_DIR" >&2
-    cmake --build "$MSS_BUILD_DIR" -j2 >&2
-fi
-mkdir -p "$here/out"
-python3 "$here/bench_network.py" --out "$here/out" --json "$here/out/results.json" "$@" | tee "$here/out/results.md"
-exit "${PIPESTATUS[0]}"
+. "$(dirname "$0")/bench_common.sh"
+need_plugin MSS.so
+run_report bench_network.py "$here/out" "$@"

@@ -3,12 +3,10 @@
 # report in bench/REPORT_readout.md). bench/run_bench_readout.sh [SAMPLES [REPS]]
 # Writes bench/out/readout/results.txt (also on stdout).
 set -eu
-here=$(cd "$(dirname "$0")" && pwd)
-repo=$(dirname "$here")
+. "$(dirname "$0")/bench_common.sh"
 out="$here/out/readout"
 mkdir -p "$out"
-${CXX:-g++} -O3 -DNDEBUG -std=c++17 -ffp-contract=off -fno-math-errno -I "$repo/plugins/engine" \
-    "$here/mss_readout_driver.cpp" -o "$out/mss_readout_driver"
+compile_driver "$here/mss_readout_driver.cpp" "$out/mss_readout_driver"
 {
     echo "# $(date -u) nproc=$(nproc) load=$(cut -d' ' -f1-3 /proc/loadavg)"
     echo "# scene variant median_cpu_s ns_per_sample extra_ns_per_element_sample ratio_to_model"

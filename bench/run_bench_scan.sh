@@ -3,7 +3,8 @@
 # Markdown report to bench/out/REPORT_scan.md. Installs Debian's csound if missing;
 # uses the Debian python3 (numpy, for the artefact column) when there is one.
 set -eu
-here=$(cd "$(dirname "$0")" && pwd)
+. "$(dirname "$0")/bench_common.sh"
+need_plugin MSSScan.so
 if ! command -v csound > /dev/null; then
     sudo=""
     [ "$(id -u)" -ne 0 ] && sudo=sudo
@@ -12,6 +13,5 @@ if ! command -v csound > /dev/null; then
 fi
 py=python3
 [ -x /usr/bin/python3 ] && /usr/bin/python3 -c "import numpy" 2> /dev/null && py=/usr/bin/python3
-export MSS_BUILD_DIR="${MSS_BUILD_DIR:-$here/../build}"
 mkdir -p "$here/out"
 "$py" "$here/bench_scan.py" "$@" --json "$here/out/scan.json" | tee "$here/out/REPORT_scan.md"
