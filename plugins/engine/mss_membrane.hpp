@@ -166,11 +166,7 @@ private:
 
     ExciteNow sample(const Exciter& e, int s, const PointXY& pt) const {
         ExciteNow now;
-        now.position = e.position;
-        now.u = finiteOr(e.signal.data[std::ptrdiff_t(s) * e.signal.stride], 0.f);
-        float g = finiteOr(e.gate.data[std::ptrdiff_t(s) * e.gate.stride], 0.f);
-        if (e.position)
-            g = g < 0.f ? 0.f : (g > 1.f ? 1.f : g);
+        const float g = exciterGate(e, s, now);
         const Point& a = pt.a;
         const Point& b = pt.b;
         const int is[4] = { a.i0, a.i1, a.i0, a.i1 };
@@ -186,18 +182,7 @@ private:
     }
 
     void hold(const ExciteNow* now, int numEx) {
-        for (int e = 0; e < numEx; ++e) {
-            if (!now[e].position)
-                continue;
-            for (int k = 0; k < 4; ++k) {
-                float w = now[e].w[k];
-                if (w == 0.f)
-                    continue;
-                std::ptrdiff_t p = at(now[e].i[k], now[e].j[k]);
-                mX[p] = mX[p] * (1.f - w) + now[e].u * w;
-                mV[p] = mV[p] * (1.f - w);
-            }
-        }
+        holdPositions<4>(now, numEx, mX, mV, [this](const ExciteNow& n, int k) { return at(n.i[k], n.j[k]); });
     }
 
     // The force on mass (i, j) in the model's order of accumulation, from the old state.

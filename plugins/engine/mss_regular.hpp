@@ -140,6 +140,37 @@ struct Exciter {
     Signal gate { nullptr, 0 };
 };
 
+// The two steps of an exciter's sample that strings and membranes share (the struct
+// Now, one per kernel, has position, u and the weights w[] of the masses around the
+// point). exciterGate: the signal at sample s into now.u (0 where not finite); returns
+// the gate, which for a position exciter is the holding weight, in [0, 1].
+template <class Now> MSS_ALWAYS_INLINE float exciterGate(const Exciter& e, int s, Now& now) {
+    now.position = e.position;
+    now.u = finiteOr(e.signal.data[std::ptrdiff_t(s) * e.signal.stride], 0.f);
+    float g = finiteOr(e.gate.data[std::ptrdiff_t(s) * e.gate.stride], 0.f);
+    if (e.position)
+        g = g < 0.f ? 0.f : (g > 1.f ? 1.f : g);
+    return g;
+}
+
+// Imposed positions: a position exciter holds each of its K masses (index(now, k): its
+// offset in x and v) at its signal with its weight w; a weight of 0 is a fixed mass.
+template <int K, class Now, class Index>
+MSS_ALWAYS_INLINE void holdPositions(const Now* now, int numEx, float* x, float* v, Index index) {
+    for (int e = 0; e < numEx; ++e) {
+        if (!now[e].position)
+            continue;
+        for (int k = 0; k < K; ++k) {
+            float w = now[e].w[k];
+            if (w == 0.f)
+                continue;
+            std::ptrdiff_t p = index(now[e], k);
+            x[p] = x[p] * (1.f - w) + now[e].u * w;
+            v[p] = v[p] * (1.f - w);
+        }
+    }
+}
+
 // A pickup: the interpolated position or velocity around a continuous position.
 struct Pickup {
     bool velocity = false;

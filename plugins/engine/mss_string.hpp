@@ -192,11 +192,7 @@ private:
 
     ExciteNow sample(const Exciter& e, int s, const Point& pt) const {
         ExciteNow now;
-        now.position = e.position;
-        now.u = finiteOr(e.signal.data[std::ptrdiff_t(s) * e.signal.stride], 0.f);
-        float g = finiteOr(e.gate.data[std::ptrdiff_t(s) * e.gate.stride], 0.f);
-        if (e.position)
-            g = g < 0.f ? 0.f : (g > 1.f ? 1.f : g);
+        const float g = exciterGate(e, s, now);
         now.i[0] = inside(pt.i0) ? pt.i0 : 0;
         now.i[1] = inside(pt.i1) ? pt.i1 : 0;
         now.w[0] = inside(pt.i0) ? (1.f - pt.w) * g : 0.f;
@@ -206,18 +202,7 @@ private:
 
     // Imposed positions (a position exciter holds its masses with weight w).
     void hold(const ExciteNow* now, int numEx) {
-        for (int e = 0; e < numEx; ++e) {
-            if (!now[e].position)
-                continue;
-            for (int j = 0; j < 2; ++j) {
-                float w = now[e].w[j];
-                if (w == 0.f)
-                    continue;
-                int i = now[e].i[j];
-                mX[i] = mX[i] * (1.f - w) + now[e].u * w;
-                mV[i] = mV[i] * (1.f - w);
-            }
-        }
+        holdPositions<2>(now, numEx, mX, mV, [](const ExciteNow& n, int k) { return std::ptrdiff_t(n.i[k]); });
     }
 
     struct Special {
