@@ -18,6 +18,27 @@ namespace mss_test {
 using mss::regular::Border;
 using mss::regular::StepCoeffs;
 
+// A kernel in memory of its own (Model::bytesNeeded, then Model::init); ok: init's answer.
+template <class Model> struct KernelRig {
+    std::vector<char> memory;
+    Model model;
+    bool ok = false;
+
+    template <class... Init> explicit KernelRig(std::size_t bytes, Init... init) : memory(bytes) {
+        ok = model.init(memory.data(), memory.size(), init...);
+    }
+};
+
+struct StringRig : KernelRig<mss::regular::StringModel> {
+    StringRig(int n, Border lo, Border hi, mss::regular::Isa isa = mss::regular::bestIsa())
+        : KernelRig(mss::regular::StringModel::bytesNeeded(n), n, lo, hi, isa) {}
+};
+
+struct MembraneRig : KernelRig<mss::regular::MembraneModel> {
+    MembraneRig(int w, int h, const Border* b, mss::regular::Isa isa = mss::regular::bestIsa())
+        : KernelRig(mss::regular::MembraneModel::bytesNeeded(w, h), w, h, b, isa) {}
+};
+
 // One axis' links in network indices: mass(i) for i in [0, n) and the fixed masses.
 struct LinkSpec {
     int a, b;
@@ -153,6 +174,19 @@ inline double maxDiff(const std::vector<float>& a, const std::vector<float>& b) 
     }
     return m;
 }
+
+// A fast kernel's pickups against the network's: the worst max |fast - network| / peak
+// and the smallest peak (a silent pickup would compare nothing).
+struct Comparison {
+    double worst = 0.0;
+    double minPeak = 1e300;
+
+    void add(const std::vector<float>& fast, const std::vector<float>& net) {
+        double peak = peakOf(net);
+        minPeak = std::min(minPeak, peak);
+        worst = std::max(worst, maxDiff(fast, net) / (peak > 0 ? peak : 1.0));
+    }
+};
 
 // |DFT| of a Hann-windowed span at frequency f (Hz). Two rotating phasors (the
 // frequency's and the window's), so no trigonometry per sample.

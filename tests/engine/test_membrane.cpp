@@ -18,17 +18,6 @@ namespace {
 
 constexpr int kRate = 48000;
 
-struct MembraneRig {
-    std::vector<char> memory;
-    MembraneModel model;
-    bool ok = false;
-
-    MembraneRig(int w, int h, const Border* b, Isa isa = mss::regular::bestIsa()) {
-        memory.resize(MembraneModel::bytesNeeded(w, h));
-        ok = model.init(memory.data(), memory.size(), w, h, b, isa);
-    }
-};
-
 struct Point2 {
     float x, y;
 };
@@ -51,11 +40,7 @@ Tap tap2(const Axis& ax, const Axis& ay, Point2 p, float gain, int fixedMass) {
     return t;
 }
 
-struct Result {
-    double worst = 0.0, minPeak = 1e300;
-};
-
-Result compareMembrane(int w, int h, const Border* b, const StepCoeffs& c, int loops, Point2 excite,
+Comparison compareMembrane(int w, int h, const Border* b, const StepCoeffs& c, int loops, Point2 excite,
                        bool positionExcite, int samples = kRate) {
     MembraneRig rig(w, h, b);
     EXPECT_TRUE(rig.ok);
@@ -123,12 +108,9 @@ Result compareMembrane(int w, int h, const Border* b, const StepCoeffs& c, int l
     for (int p = 0; p < 3; ++p)
         eq.pickup(p, tap2(ax, ay, picks[p], 1.f, ground), p == 1);
     auto net = eq.run({ sig }, samples, loops);
-    Result r;
-    for (int p = 0; p < 3; ++p) {
-        double peak = peakOf(net[std::size_t(p)]);
-        r.minPeak = std::min(r.minPeak, peak);
-        r.worst = std::max(r.worst, maxDiff(fast[std::size_t(p)], net[std::size_t(p)]) / (peak > 0 ? peak : 1.0));
-    }
+    Comparison r;
+    for (int p = 0; p < 3; ++p)
+        r.add(fast[std::size_t(p)], net[std::size_t(p)]);
     return r;
 }
 
@@ -139,7 +121,7 @@ std::string bordersName(const Border* b) {
     return s;
 }
 
-void expectIdentical(const Result& r, const std::string& what) {
+void expectIdentical(const Comparison& r, const std::string& what) {
     EXPECT_GT(r.minPeak, 1e-7) << what << ": a pickup is silent, nothing was compared";
     EXPECT_EQ(r.worst, 0.0) << what << ": fast kernel vs MSS1D network, max difference / peak";
 }

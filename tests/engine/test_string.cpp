@@ -20,17 +20,6 @@ namespace {
 
 constexpr int kRate = 48000;
 
-struct StringRig {
-    std::vector<char> memory;
-    StringModel model;
-    bool ok = false;
-
-    StringRig(int n, Border lo, Border hi, Isa isa = mss::regular::bestIsa()) {
-        memory.resize(StringModel::bytesNeeded(n));
-        ok = model.init(memory.data(), memory.size(), n, lo, hi, isa);
-    }
-};
-
 // Network taps for a point of the axis: masses around p (fixed border masses are the
 // network's fixed masses loMass / hiMass, which sit at 0).
 Tap tapAt(const Axis& a, float p, float gain, int loMass, int hiMass) {
@@ -53,11 +42,6 @@ struct ExciteSpec {
 struct PickSpec {
     float pos;
     bool velocity;
-};
-
-struct Comparison {
-    double worst = 0.0;      // max over pickups of max |fast - network| / peak
-    double minPeak = 1e300;  // smallest pickup peak (a silent case would compare nothing)
 };
 
 // The instruction sets this CPU has (every kernel variant is compared with the network).
@@ -150,11 +134,8 @@ Comparison compareString(int n, Border lo, Border hi, const StepCoeffs& c, int l
 
     Comparison r;
     for (const auto& fastOut : fastOuts)
-        for (std::size_t p = 0; p < pk.size(); ++p) {
-            double peak = peakOf(netOut[p]);
-            r.minPeak = std::min(r.minPeak, peak);
-            r.worst = std::max(r.worst, maxDiff(fastOut[p], netOut[p]) / (peak > 0 ? peak : 1.0));
-        }
+        for (std::size_t p = 0; p < pk.size(); ++p)
+            r.add(fastOut[p], netOut[p]);
     return r;
 }
 
