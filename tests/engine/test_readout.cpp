@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <initializer_list>
 #include <random>
 #include <vector>
 
@@ -92,6 +94,19 @@ Packer randomNetwork2D(unsigned seed) {
 }
 
 double len2(double x, double y) { return std::sqrt(x * x + y * y); }
+
+// A 2D model of still masses {M, x, y}, without inlets.
+Packer stillMasses2D(std::initializer_list<std::array<float, 3>> masses) {
+    Packer p;
+    p.dim = 2;
+    p.inlets = 0;
+    for (const auto& m : masses)
+        p.mass(m[0], { m[1], m[2] }, {}, {}, 0, 0);
+    return p;
+}
+
+// The first n values of v.
+std::vector<float> head(const std::vector<float>& v, std::size_t n) { return std::vector<float>(v.begin(), v.begin() + long(n)); }
 
 } // namespace
 
@@ -279,12 +294,7 @@ TEST(Readout, StatisticsEqualTheirComputationOverTheProbedValues) {
 
 // pmpd-spec S18: masses (0,0) a mobile, (3,0) b mobile, (5,1) a fixed.
 TEST(Readout, PmpdTestsCountAndMask) {
-    Packer p;
-    p.dim = 2;
-    p.inlets = 0;
-    p.mass(1, { 0, 0 }, {}, {}, 0, 0);
-    p.mass(1, { 3, 0 }, {}, {}, 0, 0);
-    p.mass(0, { 5, 1 }, {}, {}, 0, 0);
+    Packer p = stillMasses2D({ { 1, 0, 0 }, { 1, 3, 0 }, { 0, 5, 1 } });
     p.links.push_back({ 0, 1, 0, 0, 3, 3 }); // probes: K = D = 0
     p.links.push_back({ 0, 2, 0, 0, 0, 0 });
     const float Ge = 0, Lt = 1, Eq = 2, Gt = 3;
@@ -308,7 +318,7 @@ TEST(Readout, PmpdTestsCountAndMask) {
     ASSERT_TRUE(rig.load(p.pack())) << rig.error;
     std::vector<float> slots = rig.slots();
     ASSERT_EQ(rig.ro.numSlots(), 5);
-    EXPECT_EQ(std::vector<float>(slots.begin(), slots.begin() + 5), (std::vector<float> { 0, 1, 1, 1, 0 }))
+    EXPECT_EQ(head(slots, 5), (std::vector<float> { 0, 1, 1, 1, 0 }))
         << "masks: posXSup 1 over all, mobile over group a";
     // the readout values before any step (the init sample's view)
     std::vector<float*> ptr;
@@ -325,11 +335,7 @@ TEST(Readout, PmpdTestsCountAndMask) {
 }
 
 TEST(Readout, S18MeanAndStd) {
-    Packer p;
-    p.dim = 2;
-    p.inlets = 0;
-    p.mass(1, { 0, 0 }, {}, {}, 0, 0);
-    p.mass(1, { 3, 4 }, {}, {}, 0, 0);
+    Packer p = stillMasses2D({ { 1, 0, 0 }, { 1, 3, 4 } });
     Section s;
     s.selection(0, { 0, 1 });
     for (float axis : { 0.f, 1.f, kNorm })
@@ -339,7 +345,7 @@ TEST(Readout, S18MeanAndStd) {
     Rig<2> rig(p, 1);
     ASSERT_TRUE(rig.load(p.pack())) << rig.error;
     std::vector<float> slots = rig.slots();
-    EXPECT_EQ(std::vector<float>(slots.begin(), slots.begin() + 6), (std::vector<float> { 1.5f, 1.5f, 2, 2, 2.5f, 2.5f }))
+    EXPECT_EQ(head(slots, 6), (std::vector<float> { 1.5f, 1.5f, 2, 2, 2.5f, 2.5f }))
         << "massPosMean 1.5 2 2.5, massPosStd 1.5 2 2.5";
 }
 
@@ -363,50 +369,97 @@ TEST(Readout, DriverKeepsTheNetworkBitIdentical) {
     EXPECT_TRUE(snapshot(plain.model.net) == snapshot(read.model.net));
 }
 
+namespace {
+
+// Each case: a section that must be refused, and why.
+struct MalformedCase {
+    const char* why;
+    Section (*make)();
+};
+
+Section okSection() {
+    Section s;
+    s.selection(0, { 0, 1 });
+    s.probe(0, Quantity::Pos, 0, 0);
+    return s;
+}
+
+const MalformedCase kMalformed[] = {
+    { "mass index out of range",
+      [] {
+          Section s;
+          s.selection(0, { 0, 99 });
+          return s;
+      } },
+    { "a link quantity on masses",
+      [] {
+          Section s;
+          s.selection(0, { 0 });
+          s.probe(0, Quantity::Length, 0, 0);
+          return s;
+      } },
+    { "outlets 2..4 of 4",
+      [] {
+          Section s;
+          s.selection(0, { 0, 1, 2 });
+          s.probe(0, Quantity::Pos, 0, 2);
+          return s;
+      } },
+    { "selection not declared",
+      [] {
+          Section s;
+          s.probe(0, Quantity::Pos, 0, 0);
+          return s;
+      } },
+    { "truncated",
+      [] {
+          Section s = okSection();
+          s.d.pop_back();
+          return s;
+      } },
+    { "axis z in 2D",
+      [] {
+          Section s;
+          s.selection(0, { 0 });
+          s.probe(0, Quantity::Pos, 2, 0);
+          return s;
+      } },
+    { "a stat with a test of another selection",
+      [] {
+          Section s;
+          s.selection(0, { 0, 1 });
+          s.selection(0, { 2 });
+          s.test(0, false, { { 0, 0, 0, 1, 0, 0, 0 } });
+          s.stat(1, Quantity::Pos, 0, mss::StatKind::Count, 0, 0);
+          return s;
+      } },
+    { "non-finite",
+      [] {
+          Section s = okSection();
+          s.d[4] = NAN;
+          return s;
+      } },
+    { "unknown record type",
+      [] {
+          Section s;
+          s.record(7, { 1, 2 });
+          return s;
+      } },
+};
+
+bool refused(const Section& s, int outlets = 4) {
+    Packer p = randomNetwork2D(1);
+    p.readout = s.d;
+    Rig<2> rig(p, outlets);
+    return !rig.load(p.pack());
+}
+
+} // namespace
+
 TEST(Readout, MalformedSectionsAreRefused) {
-    auto refused = [](const Section& s, int outlets = 4) {
-        Packer p = randomNetwork2D(1);
-        p.readout = s.d;
-        Rig<2> rig(p, outlets);
-        return !rig.load(p.pack());
-    };
-    Section ok;
-    ok.selection(0, { 0, 1 });
-    ok.probe(0, Quantity::Pos, 0, 0);
-    EXPECT_FALSE(refused(ok));
-    Section s1;
-    s1.selection(0, { 0, 99 });
-    EXPECT_TRUE(refused(s1)) << "mass index out of range";
-    Section s2;
-    s2.selection(0, { 0 });
-    s2.probe(0, Quantity::Length, 0, 0);
-    EXPECT_TRUE(refused(s2)) << "a link quantity on masses";
-    Section s3;
-    s3.selection(0, { 0, 1, 2 });
-    s3.probe(0, Quantity::Pos, 0, 2);
-    EXPECT_TRUE(refused(s3)) << "outlets 2..4 of 4";
-    Section s4;
-    s4.probe(0, Quantity::Pos, 0, 0);
-    EXPECT_TRUE(refused(s4)) << "selection not declared";
-    Section s5 = ok;
-    s5.d.pop_back();
-    EXPECT_TRUE(refused(s5)) << "truncated";
-    Section s6;
-    s6.selection(0, { 0 });
-    s6.probe(0, Quantity::Pos, 2, 0);
-    EXPECT_TRUE(refused(s6)) << "axis z in 2D";
-    Section s7;
-    s7.selection(0, { 0, 1 });
-    s7.selection(0, { 2 });
-    s7.test(0, false, { { 0, 0, 0, 1, 0, 0, 0 } });
-    s7.stat(1, Quantity::Pos, 0, mss::StatKind::Count, 0, 0);
-    EXPECT_TRUE(refused(s7)) << "a stat with a test of another selection";
-    Section s8 = ok;
-    s8.d[4] = NAN;
-    EXPECT_TRUE(refused(s8)) << "non-finite";
-    Section s9;
-    s9.record(7, { 1, 2 });
-    EXPECT_TRUE(refused(s9)) << "unknown record type";
+    EXPECT_FALSE(refused(okSection())) << "the well-formed section the cases break";
+    for (const MalformedCase& c : kMalformed)
+        EXPECT_TRUE(refused(c.make())) << c.why;
 }
 
 // Elements removed live (reset) read 0, never stale memory.
