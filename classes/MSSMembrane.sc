@@ -2,39 +2,18 @@
 // in Hz and seconds (or driven by per-step link coefficients), excited and heard at
 // continuous (x, y) positions. The server side is plugins/MSSString/MSSString.cpp; the
 // physics, the equivalent MSS1D model and the meaning of positions are in
-// plugins/engine/mss_membrane.hpp. Argument handling is MSSString's (its pr* class methods).
+// plugins/engine/mss_membrane.hpp. The argument handling and the input layout are MSSRegular's
+// (MSSRegular.sc), shared with MSSString.
 
-MSSMembrane : MultiOutUGen {
+MSSMembrane : MSSRegular {
 	*ar { |width = 16, height = 16, freq, t60, excite = 0, excitePos = #[0.3, 0.4], pickupPos = #[0.7, 0.6],
 		inharm, hfLoss, border = \fixed, exciteType = \force, exciteGate = 1, pickupType = \pos, loops = 1,
 		k, d, k2, dg, stateBuf = -1|
-		var s = MSSString, mode, params, borders, ex, pk;
-		s.prCheckCount(width, "width");
-		s.prCheckCount(height, "height");
-		mode = s.prMode(freq, t60, inharm, hfLoss, k, d, k2, dg);
-		params = s.prParams(mode, freq, t60, inharm, hfLoss, k, d, k2, dg);
-		borders = s.prBorders(border, 2);
-		ex = s.prExciters(excite, excitePos, exciteType, exciteGate, 2);
-		pk = s.prPickups(pickupPos, pickupType, 2);
-		^this.multiNewList(['audio', pk.size, width, height, s.prLoops(loops), mode] ++ borders
-			++ [ex.size, pk.size, s.prStateBuf(stateBuf)] ++ params ++ ex.flat ++ pk.flat)
+		^this.prNew([width, height], ["width", "height"], freq, t60, excite, excitePos, pickupPos, inharm, hfLoss,
+			border, exciteType, exciteGate, pickupType, loops, k, d, k2, dg, stateBuf)
 	}
 
-	init { |numOuts ... theInputs|
-		inputs = theInputs;
-		^this.initOutputs(numOuts, rate)
-	}
-
-	*initTimeInputs { |inputs| ^MSSString.prInitTimeIndices(inputs, 11, 8, 9, 5, 3) }
-
-	checkInputs {
-		this.class.initTimeInputs(inputs).do { |i|
-			if(inputs[i].rate != \scalar) {
-				^"%: input % is init-time: it must be a number, not a signal".format(this.name, i)
-			}
-		};
-		^this.checkValidInputs
-	}
+	*initTimeInputs { |inputs| ^this.prInitTimeIndices(inputs, 11, 8, 9, 5, 3) }
 
 	// Renders offline (NRT) the synth func makes and returns the state it left in a
 	// stateBuf after `duration` seconds: func receives the buffer number (give it to
