@@ -1,31 +1,15 @@
-// A struck membrane: the pmpd~-style 1D membrane (a 12 x 12 grid of masses, all at 0,
-// each linked to its 4 neighbours) with fixed edges, built in one line with
-// MSSModel:membrane. A felt mallet (a short force pulse) strikes it off-centre, harder
-// and softer; two listening points left and right. A second, smaller membrane with
-// damped (non-reflecting) edges answers it, merged into the same model.
-// Run it live (select all, evaluate) or offline: scripts/render-example.
+// MSSMembrane: a struck membrane (a drum). A 24 x 24 membrane with fixed edges, tuned to
+// 90 Hz, struck by short force bursts at points that change with each stroke, heard at
+// two points (left and right). Its partials are those of a square membrane (1, 1.58, 2,
+// 2.24, ... times the fundamental); the loss on the link dampers makes the strokes
+// darken as they ring. Every other stroke also slackens the tension (a pitch bend).
+// Run it live (select all, evaluate) or offline (the tests render it).
 (
-var model = MSSModel(1), drum, small;
-model.membrane(12, 12, mass: 1, k: 0.06, d: 0.0004, borders: \fixed, group: \drum);
-drum = model.structures.last;
-// a second membrane, damped on two edges, merged in: indices shift, groups stay
-model.merge(MSSModel(1).membrane(7, 5, k: 0.09, d: 0.0008, borders: [\fixed, \damped, \fixed, \damped], group: \small));
-small = model.structures.last;
-// the mallets: force on an off-centre mass of each membrane (mobile masses in raster order)
-model.inForce(0, drum[\mobile][3 + (12 * 4)], 1);
-model.inForce(1, small[\mobile][2 + (7 * 2)], 1);
-// listening points: left and right
-model.outPos(0, drum[\mobile][8 + (12 * 3)], 4);
-model.outPos(1, drum[\mobile][2 + (12 * 9)], 4);
-model.outPos(0, small[\mobile][5 + (7 * 3)], 3);
-model.outPos(1, small[\mobile][5 + (7 * 3)], 3);
-
 MSSRender.play({
-	var mallet = { |rate, phase, amp| Decay2.ar(Impulse.ar(rate, phase), 0.0003, 0.0015) * amp };
-	var sig = MSS1D.ar(model, [
-		mallet.(1.25, 0, 0.02) * LFNoise1.kr(2).range(0.4, 1),
-		mallet.(2.5, 0.3, 0.015)
-	]);
-	(LeakDC.ar(sig) * 5).tanh * 0.8
-}, model, duration: 4);
+	var trig = Impulse.ar(2.5);
+	var hit = Decay2.ar(trig, 0.0003, 0.0025) * 12;
+	var where = [TRand.ar(0.12, 0.45, trig), TRand.ar(0.12, 0.45, trig)];
+	var bend = EnvGen.kr(Env([1, 1.25, 1], [0.01, 0.3]), Impulse.kr(1.25));
+	MSSMembrane.ar(24, 24, 90 * bend, 1.6, hit, where, [[0.63, 0.71], [0.77, 0.52]], hfLoss: 0.8) * 0.004
+}, nil, duration: 4);
 )

@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """Renders one example offline (scripts/render-example) and checks the result is a real
-sound: finite everywhere, not silent, and not clipping far beyond full scale.
+sound: finite everywhere, not silent, and not clipping far beyond full scale. An example
+that draws (its code writes PNGs: writePNG, writeFrames, plotPNG) puts its pictures
+next to the rendered sound (MSSRender.outputPath's folder); there must be at least one,
+and none may be blank (luminance variance, as the MSSView tests measure it).
 usage: check_example.py EXAMPLE.scd"""
 import os
 import subprocess
@@ -8,6 +11,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from pngio import luminance_variance, read_png  # noqa: E402
 from wavio import read_wav  # noqa: E402
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -31,6 +35,24 @@ def main():
         if peak > 4:
             raise SystemExit("FAILED: channel %d peaks at %g: far too loud" % (c, peak))
         print("channel %d: %d frames, peak %.3f" % (c, len(samples), peak))
+    check_pictures(example, os.path.dirname(out))
+
+
+DRAWS = ("writePNG", "writeFrames", "plotPNG")
+
+
+def check_pictures(example, folder):
+    with open(example) as f:
+        draws = any(word in f.read() for word in DRAWS)
+    pngs = sorted(os.path.join(d, n) for d, _, names in os.walk(folder) for n in names if n.endswith(".png"))
+    if draws and not pngs:
+        raise SystemExit("FAILED: %s draws, but wrote no PNG next to the sound" % example)
+    for path in pngs:
+        width, height, rows = read_png(path)
+        var = luminance_variance(rows)
+        if var < 1e-4:
+            raise SystemExit("FAILED: %s is blank (luminance variance %g)" % (path, var))
+        print("%s: %d x %d, luminance variance %.4f" % (os.path.relpath(path, folder), width, height, var))
 
 
 if __name__ == "__main__":

@@ -12,7 +12,7 @@ var w = 32, h = 32, k = 0.2, dg = 0.0003;
 // mode (m, n) of a fixed membrane: mu = k (4 sin^2(m pi / 2(w + 1)) + 4 sin^2(n pi / 2(h + 1)))
 var mu = k * ((4 * sin(2 * pi / (2 * (w + 1))).squared) + (4 * sin(5 * pi / (2 * (h + 1))).squared));
 var freq = acos(1 - (mu / 2)) * 48000 / 2pi;
-var png = (MSSRender.outputPath !? { |p| p.splitext[0] ++ ".png" }) ?? { PathName.tmp +/+ "mss_membrane_chladni.png" };
+var png = (MSSRender.outputPath !? { |p| p.splitext[0] ++ ".png" }) ?? { PathName.tmp +/+ "membrane_chladni.png" };
 var drive = { |bufnum = -1|
 	MSSMembrane.ar(w, h, excite: SinOsc.ar(freq) * 0.002, excitePos: [0.37, 0.29], pickupPos: [0.5, 0.5],
 		k: k, dg: dg, stateBuf: bufnum)
