@@ -139,6 +139,9 @@ set_tests_properties(package PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 30
 # Every guide's code blocks that play with MSSRender render offline to a real sound.
 add_test(NAME guides COMMAND ${CMAKE_SOURCE_DIR}/scripts/sclang-run ${CMAKE_CURRENT_SOURCE_DIR}/guides/check_guides.scd)
 set_tests_properties(guides PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)
+# The guides' pictures are current: their scripts make them again, the same.
+add_test(NAME guides.pictures COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/guides/check_pictures.py)
+set_tests_properties(guides.pictures PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 
 # Fuzz harnesses (clang, libFuzzer, sanitizers; no SuperCollider): fuzz/CMakeLists.txt.
 add_subdirectory(fuzz)
