@@ -3,7 +3,7 @@
 // of the model; a group name expands into one command per element, in one bundle.
 
 MSSController {
-	classvar <commandNames, <indexKinds, <structureCommands;
+	classvar <commandNames, <indexKinds, <structureCommands, <queryNames, <massTestCodes, <linkTestCodes;
 
 	var <node, fixedIndex, defName, which, <>model, <server;
 	// Seconds ahead that send time-stamps its bundles (nil: now). Server.latency keeps
@@ -18,17 +18,37 @@ MSSController {
 			setM: \masses, setDEnv: \masses, setDEnvOffset: \masses,
 			setK: \links, setD: \links, setL: \links, setLCurrent: \links,
 			setNLK: \nlLinks, setNLKPow: \nlLinks, setNLD: \nlLinks, setNLL: \nlLinks,
-			setNLLMin: \nlLinks, setNLLMax: \nlLinks, setNLLCurrent: \nlLinks
+			setNLLMin: \nlLinks, setNLLMax: \nlLinks, setNLLCurrent: \nlLinks,
+			// xlinks and mass extras (MSSModelNonlinear.sc)
+			setXK: \xLinks, setXD: \xLinks, setXPow: \xLinks, setXL: \xLinks, setXLMin: \xLinks,
+			setXLMax: \xLinks, setMorph: \xLinks, setLKTab: \xLinks, setLDTab: \xLinks,
+			setDOffset: \xLinks, setFMax: \xLinks, setCreep: \xLinks, setPlastic: \xLinks,
+			setXLCurrent: \xLinks, setActive: \xLinks, setInactive: \xLinks, setEnd1: \xLinks,
+			setEnd2: \xLinks, setEnd: \xLinks, setBreak: \xLinks,
+			setSpeedLimit: \masses, setOverdamp: \masses,
+			// one-shot interactors: mass index, group name, or -1 (every mass)
+			iAmbient: \masses, iCircle: \masses, iLine: \masses, iSeg: \masses,
+			iSphere: \masses, iPlane: \masses, iCylinder: \masses, iMatrix: \masses
 		);
 		// commands that change the structure: send applies them to the model as well
 		structureCommands = #[
-			\mass, \link, \NLlink,
+			\mass, \link, \NLlink, \tabLink, \pmpdLink, \tLink, \hinge,
 			\inPos, \inPosX, \inPosY, \inPosZ, \inForce, \inForceX, \inForceY, \inForceZ,
 			\outPos, \outPosX, \outPosY, \outPosZ, \outSpeed, \outSpeedX, \outSpeedY, \outSpeedZ,
 			\reset
 		];
-		commandNames = indexKinds.keys.asArray ++ structureCommands
-			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload];
+		// queries: answered by the UGen with a node reply /mss_<name> (see query)
+		queryNames = #[\closestMass, \grabMass, \testMass, \testLink, \massPosMean, \massPosStd,
+			\massSpeedMean, \massSpeedStd, \massForceMean, \massForceStd, \linkLengthMean, \linkLengthStd];
+		// pmpd's test keywords as the engine's codes (mss::MassTest, mss::LinkTest)
+		massTestCodes = (mobile: 0, posXSup: 1, posXInf: 2, posYSup: 3, posYInf: 4, posZSup: 5, posZInf: 6,
+			speedXSup: 7, speedXInf: 8, speedYSup: 9, speedYInf: 10, speedZSup: 11, speedZInf: 12,
+			speedSup: 13, speedInf: 14, forceXSup: 15, forceXInf: 16, forceYSup: 17, forceYInf: 18,
+			forceZSup: 19, forceZInf: 20, forceSup: 21, forceInf: 22, massSup: 23, massInf: 24,
+			distanceSup: 25, distanceInf: 26, distanceCircleSup: 25, distanceCircleInf: 26);
+		linkTestCodes = (active: 0, lengthSup: 1, lengthInf: 2, forceSup: 3, forceInf: 4, connectedTo: 5);
+		commandNames = indexKinds.keys.asArray ++ structureCommands ++ queryNames
+			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload, \gravity, \setInter];
 	}
 
 	// node: a Synth, a node ID, or a NodeProxy / Ndef (followed through re-definitions:
@@ -88,6 +108,7 @@ MSSController {
 		if(commandNames.includes(sel).not) {
 			Error("MSSController: unknown command '%'".format(sel)).throw
 		};
+		if(sel == \testMass or: { sel == \testLink }) { args = this.prTestCodes(sel, args) };
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
 			if(model.isNil) { Error("MSSController: group names need the model").throw };
 			targets = model.group(args[0], kind);
@@ -95,6 +116,19 @@ MSSController {
 			^targets.collect { |i| this.prMsg(sel, [i] ++ args.drop(1)) }
 		};
 		^[this.prMsg(sel, args)]
+	}
+
+	// Asks a query (closestMass, grabMass, testMass, testLink, massPosMean ...) on a realtime
+	// server; action receives the reply's values (after nodeID and ugenIndex). testMass /
+	// testLink take pmpd's keywords: ctl.query(\testMass, [tag, \posXSup, 1, \mobile, 1], { |v| ... })
+	// answers [tag, count, index, ...].
+	query { |selector, args, action|
+		var path = ("/mss_" ++ selector).asSymbol;
+		if(queryNames.includes(selector.asSymbol).not) {
+			Error("MSSController: % is not a query (queries: %)".format(selector, queryNames)).throw
+		};
+		OSCFunc({ |msg| action.value(msg.drop(3)) }, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]).oneShot;
+		this.send(selector, *(args ? []));
 	}
 
 	// Sends a pmpd message, now (or latency seconds ahead, time-stamped).
@@ -116,6 +150,16 @@ MSSController {
 	doesNotUnderstand { |selector ... args|
 		if(commandNames.includes(selector)) { ^this.send(selector, *args) };
 		^super.doesNotUnderstand(selector, *args)
+	}
+
+	// pmpd's test keywords into the engine's codes.
+	prTestCodes { |sel, args|
+		var codes = if(sel == \testMass) { massTestCodes } { linkTestCodes };
+		^args.collect { |a|
+			if(a.isKindOf(Symbol)) {
+				codes[a] ?? { Error("MSSController: % has no condition '%' (it has %)".format(sel, a, codes.keys)).throw }
+			} { a }
+		}
 	}
 
 	prMsg { |sel, args|

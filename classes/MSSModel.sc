@@ -1,11 +1,13 @@
 // MSSModel: the description of a mass-spring network (masses, links, NLlinks, input and
 // output bindings, named parameters and groups), packed into a Buffer for the MSS1D,
-// MSS2D and MSS3D UGens. Buffer layout: plugins/engine/mss_model_format.hpp (version 1).
+// MSS2D and MSS3D UGens. Buffer layout: plugins/engine/mss_model_format.hpp (version 1,
+// with sections after the model for the readout and the nonlinear parts: MSSModelNonlinear.sc).
 
 MSSModel {
 	classvar <magic = 7335, <version = 1, <headerSize = 16;
-	// The readout section follows the model: this marker, its size, its records (mss_model_format.hpp).
-	classvar <readoutMarker = 7336;
+	// Sections follow the model, each [sectionMarker + kind, size, size floats]
+	// (mss_model_format.hpp): kind 0 the readout, 1 .. 6 the nonlinear parts (MSSModelNonlinear.sc).
+	classvar <sectionMarker = 7336;
 	// Element fields a named parameter can drive (mss::Field in the engine).
 	classvar <fieldCodes;
 	// asFloatArray validates the model first (see validate); false only to test how the
@@ -25,12 +27,15 @@ MSSModel {
 	// Readout declarations (classes/MSSModelReadout.sc), and the Buffer the UGen writes
 	// their slots into every block (nil: none), with its mode (MSSNetwork's stateEvery).
 	var <readouts, <>stateBuffer, <>stateEvery;
+	// Nonlinear-law links, force tables, gravity, step order (MSSModelNonlinear.sc).
+	var <xLinks, <tables, <>gravity, <>stepOrder, <interactors;
 
 	*initClass {
 		fieldCodes = (
 			mass: 0, dEnv: 1, dEnvOffset: 2,
 			k: 3, d: 4, l0: 5,
-			nlK: 6, nlD: 7, nlPow: 8, nlL0: 9, nlLMin: 10, nlLMax: 11
+			nlK: 6, nlD: 7, nlPow: 8, nlL0: 9, nlLMin: 10, nlLMax: 11,
+			xK: 12, xD: 13, xPow: 14, xL0: 15, xLMin: 16, xLMax: 17, morph: 18, xP0: 19, xP1: 20
 		);
 	}
 
@@ -61,6 +66,7 @@ MSSModel {
 		params = List.new; paramBindings = List.new;
 		groups = IdentityDictionary.new; structures = List.new; readouts = List.new;
 		minBounds = -1e6 ! 3; maxBounds = 1e6 ! 3;
+		xLinks = List.new; tables = List.new; gravity = 0 ! 3; stepOrder = \audio; interactors = List.new;
 	}
 
 	*integratorCodes { ^(pmpd: 0, verlet: 1, forestRuth: 2) }
@@ -106,10 +112,7 @@ MSSModel {
 	addMass { |mass = 1, pos = 0, dEnv = 0, dEnvOffset = 0, group|
 		var index = masses.size;
 		var p = this.prVector(pos, "addMass: pos");
-		if(dim == 1 and: { dEnv != 0 or: { dEnvOffset != 0 } }) {
-			Error("addMass: dEnv and dEnvOffset exist only in 2D and 3D models (as in pmpd2d~, pmpd3d~)").throw
-		};
-		masses.add((m: 0, x: p, v: 0 ! dim, f: 0 ! dim, dEnv: 0, dEnvOffset: 0));
+		masses.add((m: 0, x: p, v: 0 ! dim, f: 0 ! dim, dEnv: 0, dEnvOffset: 0, speedLimit: 0, overdamp: 0));
 		this.prSet(\mass, index, \m, mass);
 		this.prSet(\mass, index, \dEnv, dEnv);
 		this.prSet(\mass, index, \dEnvOffset, dEnvOffset);
@@ -174,9 +177,9 @@ MSSModel {
 	// (\name -> factor)). kind: \mass (keys \m, \dEnv, \dEnvOffset), \link (\k, \d, \l0)
 	// or \nl (\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax).
 	set { |kind, index, key, value|
-		var keys = (mass: #[\m, \dEnv, \dEnvOffset], link: #[\k, \d, \l0],
-			nl: #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax])[kind];
-		if(keys.isNil) { Error("MSSModel.set: kind must be \\mass, \\link or \\nl, not %".format(kind)).throw };
+		var keys = (mass: #[\m, \dEnv, \dEnvOffset, \speedLimit, \overdamp], link: #[\k, \d, \l0],
+			nl: #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax], x: this.class.xLinkKeys)[kind];
+		if(keys.isNil) { Error("MSSModel.set: kind must be \\mass, \\link, \\nl or \\x, not %".format(kind)).throw };
 		if(keys.includes(key).not) {
 			Error("MSSModel.set: a % has no field '%' (it has %)".format(kind, key, keys)).throw
 		};
@@ -232,8 +235,8 @@ MSSModel {
 				l[\l0] = l[\l0] + (a.(1, 1) * (l[\lPrev] - l[\l0]))
 			},
 			\setM, { this.prSet(\mass, a.(0), \m, a.(1)) },
-			\setDEnv, { this.prNeedMultiD(sel); this.prSet(\mass, a.(0), \dEnv, a.(1)) },
-			\setDEnvOffset, { this.prNeedMultiD(sel); this.prSet(\mass, a.(0), \dEnvOffset, a.(1)) },
+			\setDEnv, { this.prSet(\mass, a.(0), \dEnv, a.(1)) },
+			\setDEnvOffset, { this.prSet(\mass, a.(0), \dEnvOffset, a.(1)) },
 			\setNLK, {
 				this.prSet(\nl, a.(0), \nlK, a.(1));
 				if(args.size > 2) { this.prSet(\nl, a.(0), \nlPow, a.(2)) }
@@ -262,6 +265,7 @@ MSSModel {
 				{ [\force, \forceX, \forceY, \forceZ].includes(sel) } { this.prMassVector(a.(0), \f, axisOf.(sel), a.(1), true) }
 				{ [\minX, \minY, \minZ].includes(sel) } { minBounds[this.prAxis(axisOf.(sel))] = a.(0) }
 				{ [\maxX, \maxY, \maxZ].includes(sel) } { maxBounds[this.prAxis(axisOf.(sel))] = a.(0) }
+				{ this.prPmpdNonlinear(sel, args) } { }
 				{ Error("MSSModel: unknown pmpd message '%'".format(sel)).throw }
 			}
 		);
@@ -277,9 +281,10 @@ MSSModel {
 
 	// The model as the flat float array the UGens read (layout version 1).
 	asFloatArray {
-		var data = List.new, readout;
+		var data = List.new, readout, sections;
 		if(validateOnPack) { this.validate };
 		readout = this.readoutSection;
+		sections = this.prSections;
 		data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
 			inBindings.size, outBindings.size, params.size, paramBindings.size,
 			this.inlets, this.outlets,
@@ -295,7 +300,12 @@ MSSModel {
 		outBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\outlet], b[\mass], b[\gain]]) };
 		params.do { |p| data.add(p[1]) };
 		paramBindings.do { |b| data.addAll([b[\param], fieldCodes[b[\field]], b[\index], b[\factor]]) };
-		if(readout.notEmpty) { data.add(readoutMarker).add(readout.size).addAll(readout) };
+		// a record section's payload: its record size, then the records
+		sections.do { |sec|
+			data.addAll([sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
+			sec[1].do { |r| data.addAll(r) }
+		};
+		if(readout.notEmpty) { data.add(sectionMarker).add(readout.size).addAll(readout) };
 		^FloatArray.newFrom(data)
 	}
 
@@ -319,7 +329,9 @@ MSSModel {
 		server = server ? Server.default;
 		buffer = Buffer.new(server, 0, 1);
 		work = {
-			var msgs = this.bufferMessages(buffer.bufnum);
+			var msgs;
+			this.loadTables(server); // Array tables get their Buffers first: the model names them
+			msgs = this.bufferMessages(buffer.bufnum);
 			buffer.numFrames = msgs[0][2];
 			server.sendMsg(*msgs[0]);
 			server.sync; // b_alloc is asynchronous: fill the buffer only once it exists
@@ -336,12 +348,16 @@ MSSModel {
 
 	// Sends the current description to this.buffer again (then send the UGen 'reload').
 	update {
+		var size;
 		if(buffer.isNil) { Error("MSSModel.update: load the model first").throw };
-		if(this.asFloatArray.size > buffer.numFrames) {
+		size = this.asFloatArray.size;
+		if(size > buffer.numFrames) {
 			Error("MSSModel.update: the model grew beyond its Buffer (% > % floats): load it again".format(
-				this.asFloatArray.size, buffer.numFrames)).throw
+				size, buffer.numFrames)).throw
 		};
 		this.bufferMessages(buffer.bufnum).drop(1).do { |msg| buffer.server.sendMsg(*msg) };
+		// a smaller model: zeros after it, so that the old one's sections are not read
+		if(size < buffer.numFrames) { buffer.server.sendMsg(\b_fill, buffer.bufnum, size, buffer.numFrames - size, 0) };
 	}
 
 	// Checks the whole model (asFloatArray calls it, so load and scores do): every link
@@ -354,7 +370,8 @@ MSSModel {
 			[\x, \v, \f].do { |key| m[key].do { |x| this.prCheckFinite(x, "mass %: %".format(i, key)) } };
 		};
 		[[links, "link", #[\k, \d, \l0, \lPrev]],
-			[nlLinks, "NLlink", #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax, \lStore]]].do { |spec|
+			[nlLinks, "NLlink", #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax, \lStore]],
+			[xLinks, "xlink", this.class.xLinkKeys ++ #[\lPrev]]].do { |spec|
 			spec[0].do { |l, i|
 				[\m1, \m2].do { |end|
 					if(this.prIsIndex(l[end], masses.size).not) {
@@ -375,6 +392,7 @@ MSSModel {
 		};
 		inBindings.do { |b, i| this.prCheckInlet(b[\inlet], i) };
 		params.do { |p| this.prCheckFinite(p[1], "parameter '%'".format(p[0])) };
+		this.prValidateNonlinear;
 		groups.keysValuesDo { |name, g|
 			if(g[\links].size > 0 and: { g[\nlLinks].size > 0 }) {
 				Error("MSSModel: group '%' holds both links and NLlinks; a group name may hold one kind of connection (use two groups)".format(name)).throw
@@ -459,7 +477,7 @@ MSSModel {
 	// Sets a field of an element to a number, or binds it to a parameter:
 	// \name (factor 1) or (\name -> factor). kind: \mass, \link or \nl.
 	prSet { |kind, index, key, value|
-		var list = switch(kind, \mass, { masses }, \link, { links }, \nl, { nlLinks });
+		var list = switch(kind, \mass, { masses }, \link, { links }, \nl, { nlLinks }, \x, { xLinks });
 		var field = if(key == \m) { \mass } { key };
 		var name, factor, p;
 		if(this.prIsIndex(index, list.size).not) {
@@ -468,6 +486,7 @@ MSSModel {
 		index = index.asInteger;
 		this.prCheckFinite(value, "% %: %".format(kind, index, key));
 		if(value.isNumber) { list[index][key] = value.asFloat; ^this };
+		if(fieldCodes[field].isNil) { Error("MSSModel: % cannot follow a parameter; give a number".format(key)).throw };
 		case
 		{ value.isKindOf(Symbol) } { name = value; factor = 1 }
 		{ value.isKindOf(Association) } { name = value.key; factor = value.value }
@@ -484,9 +503,10 @@ MSSModel {
 			group.asArray.do { |g|
 				var entry = groups[g.asSymbol];
 				if(entry.isNil) {
-					entry = (masses: List.new, links: List.new, nlLinks: List.new);
+					entry = (masses: List.new, links: List.new, nlLinks: List.new, xLinks: List.new);
 					groups[g.asSymbol] = entry;
 				};
+				if(entry[kind].isNil) { entry[kind] = List.new };
 				entry[kind].add(index)
 			}
 		}

@@ -71,6 +71,12 @@ MSSRender {
 				msgs.add([0.0, [\b_alloc, stateBuf, frames, models.first.numSlots.max(1)]]);
 				msgs.add([duration, [\b_write, stateBuf, state[\path].standardizePath, "wav", "float"]]);
 			};
+			// Array force tables get buffers after the models' and the state's (their numbers go into the models)
+			models.inject(models.size + (if(state.notNil) { 1 } { 0 })) { |next, m|
+				var t = m.tableMessages(next);
+				t[0].do { |msg| msgs.add([0.0, msg]) };
+				t[1]
+			};
 			models.do { |m, i| m.bufferMessages(i).do { |msg| msgs.add([0.0, msg]) } };
 			addEvents.(msgs);
 		} {

@@ -9,7 +9,8 @@
 //   1 loops         ir  sub-steps per sample (nLoop), >= 1
 //   2 numInlets     ir  how many signal inputs follow
 //   3 numParams     ir  how many parameter inputs follow them
-//   4..8 capacity   ir  masses, links, NLlinks, input and output bindings (0: the model's own)
+//   4..8 capacity   ir  masses, links, NLlinks, input and output bindings (0: the model's own);
+//                       xlinks (nonlinear-law links) and force tables get 64 spare places for commands
 //   9 stateBuf      ir  Buffer the readout slots go to every block (-1: none)
 //   10 stateEvery   ir  0: the slots overwrite the Buffer's start (live state); n >= 1: record
 //                       one frame (numChannels slots) every n blocks, frames in a ring
@@ -21,7 +22,8 @@
 //
 // The model header also chooses the stepping scheme, sub-steps, float or double state
 // (an mss::Network<Dim, float> or <Dim, double>, with a Readout of the same type) and
-// what a divergence does.
+// what a divergence does. Force tables (table links, iMatrix) read Buffers, bound every
+// block; links that break are posted and replied (/mss_broken); queries reply /mss_<query>.
 
 #include "SC_PlugIn.hpp"
 #include "mss_commands.hpp"
@@ -51,7 +53,7 @@ enum Input {
     FirstSignal
 };
 
-constexpr int kMaxCommandArgs = 16;
+constexpr int kMaxCommandArgs = 32;
 constexpr int kMaxLoops = 1024;
 
 template <int Dim> struct UnitName;
@@ -76,6 +78,7 @@ public:
         mStateFrame = 0;
         mNumInlets = 0;
         mNumParams = 0;
+        mTableWarned = false;
         if (!setUp()) {
             mNet = nullptr; // a failed model plays silence; the destructor still frees memory
             mNet64 = nullptr;
@@ -124,13 +127,19 @@ public:
                 argv[argc++] = v;
         }
         Error err;
-        CommandContext ctx { mNumInlets, mNumOutlets };
+        mReply.start(nullptr);
+        CommandContext ctx { mNumInlets, mNumOutlets, &mReply };
         bool ok = false;
         withNet([&](auto& net) { ok = runCommand(net, cmd, argv, argc, ctx, err); });
         if (!ok)
             Print("%s: %s\n", UnitName<Dim>::value, err.text());
         else if (cmd.op == Op::Reset)
             recovered();
+        else if (mReply.name) // a query's answer: /mss_<query> nodeID ugenIndex values...
+            SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, mReply.count, mReply.values);
+        if (mReply.truncated)
+            Print("%s: %s: the reply was cut to %d values\n", UnitName<Dim>::value, cmd.name, Reply::kMaxReply);
+        bindTables(); // a command may have named new tables (tabLink, iMatrix)
     }
 
     // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
@@ -147,6 +156,8 @@ public:
 
 private:
     static constexpr int kMaxOutputsOnStack = 256;
+    static constexpr int kSpareTables = 64;
+    static constexpr int kSpareXLinks = 64;
 
     bool setUp() {
         Error err;
@@ -220,6 +231,10 @@ private:
         atLeast(cap.nlLinks, MaxNLLinks);
         atLeast(cap.inBindings, MaxIn);
         atLeast(cap.outBindings, MaxOut);
+        // room for xlinks and tables created by commands (tabLink, pmpdLink...): a fixed
+        // spare, so the links capacity does not multiply into xlink memory
+        cap.xLinks += kSpareXLinks;
+        cap.tables += kSpareTables;
         if (mNumParams > cap.params)
             cap.params = mNumParams;
 
@@ -332,6 +347,42 @@ private:
         ro.writeSlots(net, buf->data + std::size_t(frame) * std::size_t(buf->channels), buf->channels);
     }
 
+    // Points every force table at its Buffer (they may be reallocated between blocks);
+    // a missing one reads as the identity (pmpd's behaviour), reported once.
+    template <typename Net> void bindTables(Net& net) {
+        for (int t = 0; t < net.numTables(); ++t) {
+            const float source = net.table(t).source;
+            SndBuf* buf = unit::findBuffer(this, source);
+            if (buf && buf->data && buf->frames > 0 && buf->channels > 0) {
+                net.bindTable(t, buf->data, buf->frames, buf->channels);
+                continue;
+            }
+            net.bindTable(t, nullptr, 0, 1);
+            if (!mTableWarned) {
+                Print("%s: table buffer %g is missing or empty: its table link reads the identity\n",
+                      UnitName<Dim>::value, double(source));
+                mTableWarned = true;
+            }
+        }
+    }
+    void bindTables() {
+        withNet([&](auto& net) { bindTables(net); });
+    }
+
+    // Links that broke this block: a post and a /mss_broken reply (link index) each.
+    template <typename Net> void reportBroken(Net& net) {
+        int broken[8];
+        int n;
+        while ((n = net.takeBroken(broken, 8)) > 0)
+            for (int k = 0; k < n; ++k) {
+                float idx = float(broken[k]);
+                Print("%s: xlink %d broke\n", UnitName<Dim>::value, broken[k]);
+                SendNodeReply(&mParent->mNode, mParentIndex, "/mss_broken", 1, &idx);
+            }
+        if (int lost = net.takeBrokenLost())
+            Print("%s: %d more xlinks broke (not listed)\n", UnitName<Dim>::value, lost);
+    }
+
     // Calls f with the network, whichever its state type.
     template <typename F> void withNet(F&& f) {
         if (mNet64)
@@ -402,6 +453,7 @@ private:
         prepareSignals(nSamples);
         bool finite = true;
         withNetAndReadout([&](auto& net, auto& ro) {
+            bindTables(net);
             if (ro.active()) {
                 float* sampleOuts[kMaxOutputsOnStack];
                 processWithReadout(net, ro, mSignals, mNumInlets, mSignals + mNumInlets, mNumParams, outs, n,
@@ -410,6 +462,7 @@ private:
             } else {
                 net.process(mSignals, mSignals + mNumInlets, mNumParams, outs, n, nSamples, mLoops);
             }
+            reportBroken(net);
             finite = net.isFinite();
         });
         writeStatus(nSamples); // before the check: the check reads every output
@@ -483,6 +536,8 @@ private:
     bool mHasStatus;
     float mStatus;
     format::OnDiverge mOnDiverge;
+    bool mTableWarned;
+    Reply mReply; // a query's answer, sent as a node reply
 };
 
 template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {

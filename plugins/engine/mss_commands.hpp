@@ -7,7 +7,9 @@
 #pragma once
 
 #include "mss_model_format.hpp"
+#include "mss_queries.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace mss {
@@ -42,13 +44,42 @@ enum class Op {
     Max,
     MinAll, // `min` / `max` with one value per axis
     MaxAll,
-    Reset
+    Reset,
+    // MSS extensions: nonlinear-law links (xlinks, mss_laws.hpp), link life, mass level
+    TabLink,
+    PmpdLink,
+    TLink,
+    Hinge,
+    SetX, // one xlink field, chosen by the command's `field` (XField)
+    SetXLCurrent,
+    SetActive,
+    SetInactive,
+    SetEnd1,
+    SetEnd2,
+    SetEnd,
+    SetBreak,
+    SetSpeedLimit,
+    SetOverdamp,
+    Gravity,
+    Interact, // a one-shot interactor; axis: its mss::InterKind
+    SetInter,
+    // queries, answered with a Reply (pmpd's tests, closestMass, grabMass, statistics)
+    ClosestMass,
+    GrabMass,
+    TestMass,
+    TestLink,
+    Stat // axis: which statistic (QueryStat)
 };
+
+enum class QueryStat { PosMean, PosStd, SpeedMean, SpeedStd, ForceMean, ForceStd, LinkLengthMean, LinkLengthStd };
+
+// The xlink field a SetX command writes.
+enum class XField { K, D, Pow, L, LMin, LMax, Morph, KTab, DTab, DOffset, FMax, Creep, Plastic };
 
 struct CommandSpec {
     const char* name;
     Op op;
-    int axis; // -1: not axis-specific
+    int axis; // -1: not axis-specific; SetX: the XField
 };
 
 // Every command name the UGens answer to. `outSpeed` means the X speed in 1D and the
@@ -105,7 +136,107 @@ inline constexpr CommandSpec kCommands[] = {
     { "minZ", Op::Min, 2 },
     { "maxZ", Op::Max, 2 },
     { "reset", Op::Reset, -1 },
+    { "tabLink", Op::TabLink, -1 },
+    { "pmpdLink", Op::PmpdLink, -1 },
+    { "tLink", Op::TLink, -1 },
+    { "hinge", Op::Hinge, -1 },
+    { "setXK", Op::SetX, int(XField::K) },
+    { "setXD", Op::SetX, int(XField::D) },
+    { "setXPow", Op::SetX, int(XField::Pow) },
+    { "setXL", Op::SetX, int(XField::L) },
+    { "setXLMin", Op::SetX, int(XField::LMin) },
+    { "setXLMax", Op::SetX, int(XField::LMax) },
+    { "setMorph", Op::SetX, int(XField::Morph) },
+    { "setLKTab", Op::SetX, int(XField::KTab) },
+    { "setLDTab", Op::SetX, int(XField::DTab) },
+    { "setDOffset", Op::SetX, int(XField::DOffset) },
+    { "setFMax", Op::SetX, int(XField::FMax) },
+    { "setCreep", Op::SetX, int(XField::Creep) },
+    { "setPlastic", Op::SetX, int(XField::Plastic) },
+    { "setXLCurrent", Op::SetXLCurrent, -1 },
+    { "setActive", Op::SetActive, -1 },
+    { "setInactive", Op::SetInactive, -1 },
+    { "setEnd1", Op::SetEnd1, -1 },
+    { "setEnd2", Op::SetEnd2, -1 },
+    { "setEnd", Op::SetEnd, -1 },
+    { "setBreak", Op::SetBreak, -1 },
+    { "setSpeedLimit", Op::SetSpeedLimit, -1 },
+    { "setOverdamp", Op::SetOverdamp, -1 },
+    { "gravity", Op::Gravity, -1 },
+    { "iAmbient", Op::Interact, int(InterKind::Ambient) },
+    { "iCircle", Op::Interact, int(InterKind::Circle) },
+    { "iLine", Op::Interact, int(InterKind::Line) },
+    { "iSeg", Op::Interact, int(InterKind::Segment) },
+    { "iSphere", Op::Interact, int(InterKind::Sphere) },
+    { "iPlane", Op::Interact, int(InterKind::Plane) },
+    { "iCylinder", Op::Interact, int(InterKind::Cylinder) },
+    { "iMatrix", Op::Interact, int(InterKind::Matrix) },
+    { "setInter", Op::SetInter, -1 },
+    { "closestMass", Op::ClosestMass, -1 },
+    { "grabMass", Op::GrabMass, -1 },
+    { "testMass", Op::TestMass, -1 },
+    { "testLink", Op::TestLink, -1 },
+    { "massPosMean", Op::Stat, int(QueryStat::PosMean) },
+    { "massPosStd", Op::Stat, int(QueryStat::PosStd) },
+    { "massSpeedMean", Op::Stat, int(QueryStat::SpeedMean) },
+    { "massSpeedStd", Op::Stat, int(QueryStat::SpeedStd) },
+    { "massForceMean", Op::Stat, int(QueryStat::ForceMean) },
+    { "massForceStd", Op::Stat, int(QueryStat::ForceStd) },
+    { "linkLengthMean", Op::Stat, int(QueryStat::LinkLengthMean) },
+    { "linkLengthStd", Op::Stat, int(QueryStat::LinkLengthStd) },
 };
+
+// pmpd's defaults for the interactors' optional parameters (after the mass argument),
+// in each kind's argument order (mss_interactors.hpp). Ambient's are per axis (see
+// interactorFromArgs).
+inline const float* interactorDefaults(InterKind k) {
+    static const float circle[kInterParams] = { 0, 0, 0, 0, 0, 0, 0, 0, 1e6f };
+    static const float line[kInterParams] = { 0, 0, 0, 0, 0, 1, -1e6f, 1e6f };
+    static const float segment[kInterParams] = { 0, 0, 0, 0, 1 };
+    static const float sphere[kInterParams] = { 0, 0, 0, 0, 0, 1, 0, 1e6f };
+    static const float plane[kInterParams] = { 0, 0, 0, 0, 0, 0, 0, 1, -1e6f, 1e6f };
+    static const float cylinder[kInterParams] = { 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 1, -1, 1e6f };
+    static const float matrix[kInterParams] = { 0, 0, 1, 0, 1, 2, 2 };
+    static const float none[kInterParams] = {};
+    switch (k) {
+    case InterKind::Circle: return circle;
+    case InterKind::Line: return line;
+    case InterKind::Segment: return segment;
+    case InterKind::Sphere: return sphere;
+    case InterKind::Plane: return plane;
+    case InterKind::Cylinder: return cylinder;
+    case InterKind::Matrix: return matrix;
+    default: return none;
+    }
+}
+
+// An interactor's parameters from command arguments v[0 ..), pmpd's order and defaults.
+// Ambient takes F (dim values), Rnd (dim), D, box min (dim), box max (dim).
+template <int Dim> Interactor interactorFromArgs(InterKind kind, const float* v, int n) {
+    Interactor it {};
+    it.kind = int(kind);
+    it.tableX = it.tableY = -1;
+    it.count = -1;
+    auto get = [&](int i, float d) { return i < n ? v[i] : d; };
+    if (kind == InterKind::Ambient) {
+        for (int k = 0; k < Dim; ++k) {
+            it.p[k] = get(k, 0.f);
+            it.p[3 + k] = get(Dim + k, 0.f);
+            it.p[7 + k] = get(2 * Dim + 1 + k, -1e6f);
+            it.p[10 + k] = get(3 * Dim + 1 + k, 1e6f);
+        }
+        it.p[6] = get(2 * Dim, 0.f);
+        for (int k = Dim; k < 3; ++k) {
+            it.p[7 + k] = -1e6f;
+            it.p[10 + k] = 1e6f;
+        }
+        return it;
+    }
+    const float* d = interactorDefaults(kind);
+    for (int k = 0; k < kInterParams; ++k)
+        it.p[k] = get(k, d[k]);
+    return it;
+}
 
 inline constexpr int kNumCommands = int(sizeof(kCommands) / sizeof(kCommands[0]));
 
@@ -120,6 +251,7 @@ inline const CommandSpec* findCommand(const char* name) {
 struct CommandContext {
     int numInlets;
     int numOutlets;
+    Reply* reply = nullptr; // where queries answer (null: queries are refused)
 };
 
 namespace detail {
@@ -140,6 +272,104 @@ private:
 
 } // namespace detail
 
+// The queries: closestMass x.. -> [index, x..]; grabMass x.. grab -> [index] when it picks
+// one (pmpd: later calls with grab = 1 move it to x..; grab = 0 lets go); testMass tag
+// (code value)... -> [tag, count, indices...]; testLink likewise on xlinks; the
+// statistics -> means or standard deviations per axis, then of the norm (2D/3D).
+template <int Dim, typename Real>
+bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Args& a, const float* argv, int argc, Reply& r,
+              Error& err) {
+    const char* name = cmd.name;
+    float p[3] = { a.get(0), a.get(1), a.get(2) };
+    switch (cmd.op) {
+    case Op::ClosestMass: {
+        r.start("/mss_closestMass");
+        const int m = query::closestMass(net, p);
+        if (m < 0)
+            return err.fail("closestMass: the model has no masses");
+        r.add(float(m));
+        for (int k = 0; k < Dim; ++k)
+            r.add(net.position(k, m));
+        return true;
+    }
+    case Op::GrabMass: {
+        const bool grab = a.get(Dim) > 0.f;
+        r.start(nullptr);
+        if (!grab) {
+            net.setGrabbed(-1);
+            return true;
+        }
+        if (!net.validMass(net.grabbed())) {
+            const int m = query::closestMass(net, p);
+            if (m < 0)
+                return err.fail("grabMass: the model has no masses");
+            net.setGrabbed(m);
+            r.start("/mss_grabMass");
+            r.add(float(m));
+            if (Dim > 1)
+                return true; // 2D/3D: the picking call does not move it (pmpd)
+        }
+        for (int k = 0; k < Dim; ++k)
+            net.setPosition(k, net.grabbed(), p[k]);
+        return true;
+    }
+    case Op::TestMass:
+    case Op::TestLink: {
+        const bool masses = cmd.op == Op::TestMass;
+        const float* c = argv + 1;
+        const int n = argc > 0 ? argc - 1 : 0;
+        for (int k = 0; k < n;) {
+            const int code = int(c[k]);
+            const int size = masses ? query::massConditionSize<Dim>(code) : (code >= 0 && code < int(LinkTest::Count) ? 2 : 0);
+            if (size == 0 || c[k] != float(code) || (masses && !query::massConditionValid<Dim>(code)))
+                return err.fail("%s: unknown condition code %g", name, double(c[k]));
+            if (k + size > n)
+                return err.fail("%s: condition code %d lacks its value(s)", name, code);
+            k += size;
+        }
+        r.start(masses ? "/mss_testMass" : "/mss_testLink");
+        r.add(a.get(0));
+        r.add(0.f); // the count, filled below
+        int count = 0;
+        const int total = masses ? net.numMasses() : net.numXLinks();
+        for (int i = 0; i < total; ++i)
+            if (masses ? query::massPasses(net, i, c, n) : query::linkPasses(net, i, c, n)) {
+                ++count;
+                r.add(float(i));
+            }
+        r.values[1] = float(count);
+        return true;
+    }
+    case Op::Stat: {
+        const QueryStat s = QueryStat(cmd.axis);
+        static const char* const kNames[] = { "/mss_massPosMean",   "/mss_massPosStd",     "/mss_massSpeedMean",
+                                              "/mss_massSpeedStd",  "/mss_massForceMean",  "/mss_massForceStd",
+                                              "/mss_linkLengthMean", "/mss_linkLengthStd" };
+        r.start(kNames[int(s)]);
+        const bool sd = s == QueryStat::PosStd || s == QueryStat::SpeedStd || s == QueryStat::ForceStd
+            || s == QueryStat::LinkLengthStd;
+        if (s == QueryStat::LinkLengthMean || s == QueryStat::LinkLengthStd) {
+            double sum = 0, sq = 0;
+            const int n = net.numXLinks();
+            for (int i = 0; i < n; ++i) {
+                sum += net.xlink(i).lPrev;
+                sq += double(net.xlink(i).lPrev) * net.xlink(i).lPrev;
+            }
+            const double mean = n ? sum / n : 0, var = n ? sq / n - mean * mean : 0;
+            r.add(float(sd ? std::sqrt(var > 0 ? var : 0) : mean));
+            return true;
+        }
+        using Net = Network<Dim, Real>;
+        auto get = s <= QueryStat::PosStd ? &Net::position
+            : s <= QueryStat::SpeedStd    ? &Net::velocity
+                                         : &Net::force;
+        query::massStatistics(net, get, sd, r);
+        return true;
+    }
+    default: return err.fail("%s: not a query", name);
+    }
+}
+
 template <int Dim, typename Real>
 bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* argv, int argc, const CommandContext& ctx,
                 Error& err) {
@@ -147,7 +377,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
     const char* name = cmd.name;
     if (!a.allFinite())
         return err.fail("%s: arguments must be finite numbers", name);
-    if (cmd.axis >= Dim)
+    if (cmd.op != Op::SetX && cmd.op != Op::Interact && cmd.op != Op::Stat && cmd.axis >= Dim)
         return err.fail("%s: a %dD model has no %c axis", name, Dim, "XYZ"[cmd.axis]);
 
     int i = 0, j = 0;
@@ -163,7 +393,32 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         return a.index(0, net.numNLLinks(), i) ||
             err.fail("%s: no NLlink at index %g (the model has %d)", name, double(a.get(0, -1.f)), net.numNLLinks());
     };
-    auto needMultiD = [&]() { return Dim > 1 || err.fail("%s: not available in 1D models (pmpd~ has none)", name); };
+    auto needMultiD = [&]() { return Dim > 1 || err.fail("%s: not available in 1D models (pmpd has none)", name); };
+    auto needX = [&]() {
+        return a.index(0, net.numXLinks(), i) ||
+            err.fail("%s: no xlink at index %g (the model has %d)", name, double(a.get(0, -1.f)), net.numXLinks());
+    };
+    auto needTwoMasses = [&]() {
+        if (!a.index(0, net.numMasses(), i) || !a.index(1, net.numMasses(), j) || i == j)
+            return err.fail("%s: masses %g and %g must be distinct and < %d", name, double(a.get(0, -1.f)),
+                            double(a.get(1, -1.f)), net.numMasses());
+        if (net.numXLinks() >= net.capacity().xLinks)
+            return err.fail("%s: too many xlinks (capacity %d)", name, net.capacity().xLinks);
+        return true;
+    };
+    // pmpd's control link defaults; the damper starts from the current length.
+    auto newX = [&](LawKind kind) {
+        typename Network<Dim, Real>::XLinkType l {};
+        l.kind = int(kind);
+        l.a = i;
+        l.b = j;
+        l.c = -1;
+        l.pow = 1.f;
+        l.lMin = Dim == 1 ? kDefaultMin : 0.f;
+        l.lMax = kDefaultMax;
+        l.active = 1;
+        return l;
+    };
 
     switch (cmd.op) {
     case Op::Mass: {
@@ -268,13 +523,13 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             return false;
         net.setMass(i, a.get(1));
         return true;
-    case Op::SetDEnv:
-        if (!needMultiD() || !needMass(0))
+    case Op::SetDEnv: // 1D too: an MSS extension (pmpd~ has none; pmpd's setDEnv has)
+        if (!needMass(0))
             return false;
         net.setDEnv(i, a.get(1));
         return true;
     case Op::SetDEnvOffset:
-        if (!needMultiD() || !needMass(0))
+        if (!needMass(0))
             return false;
         net.setDEnvOffset(i, a.get(1));
         return true;
@@ -331,6 +586,212 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
     case Op::Reset:
         net.clear();
         return true;
+    case Op::TabLink: {
+        // pmpd: tabLink m1 m2 arrayK K_L arrayD D_L, arrays as buffer numbers (-1: none, the
+        // identity). K = D = 1; K_L, D_L <= 0 -> 1; the K table is indexed by the length.
+        if (!needTwoMasses())
+            return false;
+        auto l = newX(LawKind::Table);
+        l.K = l.D = 1.f;
+        l.p[0] = a.get(3) > 0.f ? a.get(3) : 1.f;
+        l.p[1] = a.get(5) > 0.f ? a.get(5) : 1.f;
+        // MSS extension: a 7th argument n morphs between the K tables in buffers
+        // arrayK .. arrayK + n - 1 (setMorph chooses the position).
+        const float nK = a.get(6, 1.f);
+        if (!(nK >= 1.f && nK <= 64.f && nK == std::floor(nK)))
+            return err.fail("tabLink: the number of K tables must be 1 to 64, not %g", double(nK));
+        for (int side = 0; side < 2; ++side) {
+            float buf = a.get(2 + 2 * side, -1.f);
+            if (buf < 0.f)
+                continue;
+            const int count = side == 0 ? int(nK) : 1;
+            if (!detail::isCount(buf + float(count - 1)))
+                return err.fail("tabLink: %g is not a buffer number", double(buf));
+            if (net.numTables() + count > net.capacity().tables)
+                return err.fail("tabLink: too many tables (capacity %d)", net.capacity().tables);
+            int first = count == 1 ? net.findOrAddTable(buf) : net.addTable(buf);
+            for (int k = 1; k < count; ++k)
+                net.addTable(buf + float(k));
+            (side == 0 ? l.kTable : l.dTable) = first;
+            (side == 0 ? l.kCount : l.dCount) = count;
+        }
+        l.lPrev = net.xLength(l);
+        net.addXLink(l);
+        return true;
+    }
+    case Op::PmpdLink: {
+        // pmpd/pmpd2d/pmpd3d `link`: m1 m2 [K D Pow Lmin Lmax]; L0 = the current length
+        if (!needTwoMasses())
+            return false;
+        auto l = newX(LawKind::Power);
+        l.K = a.get(2);
+        l.D = a.get(3);
+        l.pow = a.get(4, 1.f);
+        l.lMin = a.get(5, kDefaultMin);
+        l.lMax = a.get(6, kDefaultMax);
+        l.lPrev = l.L0 = net.xLength(l);
+        net.addXLink(l);
+        return true;
+    }
+    case Op::TLink: {
+        // tLink m1 m2 K D Vx Vy [Vz] [Pow Lmin=0 Lmax]; V normalised
+        if (!needMultiD() || !needTwoMasses())
+            return false;
+        auto l = newX(LawKind::TLink);
+        l.K = a.get(2);
+        l.D = a.get(3);
+        float q = 0.f;
+        for (int k = 0; k < Dim; ++k)
+            q += a.get(4 + k) * a.get(4 + k);
+        if (!(q > 0.f))
+            return err.fail("tLink: the direction vector must not be zero");
+        for (int k = 0; k < Dim; ++k)
+            l.p[k] = a.get(4 + k) / std::sqrt(q);
+        l.pow = a.get(4 + Dim, 1.f);
+        l.lMin = a.get(5 + Dim, 0.f);
+        l.lMax = a.get(6 + Dim, kDefaultMax);
+        l.lPrev = l.L0 = net.xLength(l);
+        net.addXLink(l);
+        return true;
+    }
+    case Op::Hinge: {
+        // pmpd2d: hinge m1 m2 m3 [K D]: angular spring at m2; rest angle = the current one
+        if (Dim != 2)
+            return err.fail("hinge: only 2D models have hinges (as pmpd2d)");
+        int c;
+        if (!needTwoMasses() || !a.index(2, net.numMasses(), c) || c == j)
+            return err.fail("hinge: masses %g %g %g must exist (m2 distinct from the others)", double(a.get(0, -1.f)),
+                            double(a.get(1, -1.f)), double(a.get(2, -1.f)));
+        auto l = newX(LawKind::Hinge);
+        l.c = c;
+        l.K = a.get(3);
+        l.D = a.get(4);
+        l.lMin = -4.f;
+        l.lMax = 4.f;
+        l.lPrev = l.L0 = net.xLength(l);
+        net.addXLink(l);
+        return true;
+    }
+    case Op::SetX: {
+        if (!needX())
+            return false;
+        auto& l = net.xlink(i);
+        const float v = a.get(1);
+        switch (XField(cmd.axis)) {
+        case XField::K: l.K = v; break;
+        case XField::D: l.D = v; break;
+        case XField::Pow: l.pow = v; break;
+        case XField::L: l.L0 = v; break;
+        case XField::LMin: l.lMin = v; break;
+        case XField::LMax: l.lMax = v; break;
+        case XField::Morph: l.morph = v; break;
+        case XField::KTab: l.p[0] = v > 0.f ? v : 1.f; break;
+        case XField::DTab: l.p[1] = v > 0.f ? v : 1.f; break;
+        case XField::DOffset: l.dOffset = v; break;
+        case XField::FMax: l.fMax = v; break;
+        case XField::Creep: l.creep = v; break;
+        case XField::Plastic: l.plastic = v; break;
+        }
+        return true;
+    }
+    case Op::SetXLCurrent:
+        if (!needX())
+            return false;
+        net.setXLCurrent(i, a.get(1, 1.f));
+        return true;
+    case Op::SetActive:
+    case Op::SetInactive:
+        if (!needX())
+            return false;
+        net.setXActive(i, cmd.op == Op::SetActive);
+        return true;
+    case Op::SetEnd1:
+    case Op::SetEnd2:
+    case Op::SetEnd: {
+        if (!needX())
+            return false;
+        const auto& l = net.xlink(i);
+        if (l.kind == int(LawKind::Hinge))
+            return err.fail("%s: hinges cannot be reconnected", name);
+        auto massArg = [&](int arg, int& m) {
+            if (!a.index(arg, net.numMasses(), m))
+                m = -1;
+        };
+        int m1 = l.a, m2 = l.b;
+        if (cmd.op == Op::SetEnd1 || cmd.op == Op::SetEnd)
+            massArg(1, m1);
+        if (cmd.op == Op::SetEnd2)
+            massArg(1, m2);
+        if (cmd.op == Op::SetEnd)
+            massArg(2, m2);
+        if (!net.setXEnds(i, m1, m2))
+            return err.fail("%s: masses must exist and differ", name);
+        return true;
+    }
+    case Op::SetBreak: {
+        // setBreak link length [force]: breaks beyond either (0: never)
+        if (!needX())
+            return false;
+        auto& l = net.xlink(i);
+        l.breakLength = a.get(1);
+        l.breakForce = a.get(2);
+        return true;
+    }
+    case Op::SetSpeedLimit:
+        if (!needMass(0))
+            return false;
+        net.setSpeedLimit(i, a.get(1));
+        return true;
+    case Op::SetOverdamp:
+        if (!needMass(0))
+            return false;
+        net.setOverdamp(i, a.get(1));
+        return true;
+    case Op::Gravity:
+        for (int k = 0; k < Dim; ++k)
+            net.setGravity(k, a.get(k));
+        return true;
+    case Op::Interact: {
+        // iXxx mass|-1 params...: once, on one mass or every mass (pmpd's first argument)
+        const InterKind kind = InterKind(cmd.axis);
+        if (!inter::existsIn(kind, Dim))
+            return err.fail("%s: not available in %dD models", name, Dim);
+        const float target = a.get(0, -2.f);
+        if (target != -1.f && !needMass(0))
+            return false;
+        Interactor it = interactorFromArgs<Dim>(kind, argc > 1 ? argv + 1 : argv, argc > 1 ? argc - 1 : 0);
+        if (kind == InterKind::Matrix) {
+            // K Xmin Xmax Ymin Ymax nx ny bufX [bufY]: tables by buffer number
+            const float bx = a.get(8, -1.f), by = a.get(9, -1.f);
+            if (!detail::isCount(bx) || !(by == -1.f || detail::isCount(by)))
+                return err.fail("iMatrix: table buffers %g, %g are not buffer numbers", double(bx), double(by));
+            if (net.numTables() + 2 > net.capacity().tables)
+                return err.fail("iMatrix: too many tables (capacity %d)", net.capacity().tables);
+            it.tableX = net.findOrAddTable(bx);
+            it.tableY = by >= 0.f ? net.findOrAddTable(by) : -1;
+            it.p[7] = it.p[8] = 0.f;
+        }
+        net.applyInteractorOnce(it, target == -1.f ? -1 : i);
+        return true;
+    }
+    case Op::ClosestMass:
+    case Op::GrabMass:
+    case Op::TestMass:
+    case Op::TestLink:
+    case Op::Stat:
+        if (!ctx.reply)
+            return err.fail("%s: a query needs a host that replies", name);
+        return runQuery(net, cmd, a, argv, argc, *ctx.reply, err);
+    case Op::SetInter: {
+        // setInter interactor param value: a persistent interactor's parameter, live
+        int p;
+        if (!a.index(0, net.numInteractors(), i))
+            return err.fail("setInter: no interactor %g (the model has %d)", double(a.get(0, -1.f)), net.numInteractors());
+        if (!a.index(1, kInterParams, p))
+            return err.fail("setInter: parameter %g out of range (0..%d)", double(a.get(1, -1.f)), kInterParams - 1);
+        net.interactor(i).p[p] = a.get(2);
+        return true;
+    }
     }
     return err.fail("%s: unknown command", name);
 }

@@ -19,8 +19,22 @@
 //   output bindings (5)        kind (0 pos, 1 speed, 2 speed norm), axis, outlet, mass, gain
 //   parameters  (1)            initial value
 //   parameter bindings (4)     parameter, field (mss::Field), element index, factor
-//   readout section (optional) marker 7336, size n, then n floats of records
-//                              (mss_readout.hpp); buffers without one load as before
+//   sections (optional), each: marker 7336 + kind, size n, then n floats of payload
+//     kind 0 readout           the readout's records (mss_readout.hpp)
+//     kinds 1..6: record sections, payload = record size r, then (n - 1) / r records
+//     1 tables  (1)            source: a buffer number the UGen reads (tabLink tables)
+//     2 xlinks  (27)           law (mss::LawKind), m1, m2, m3, K, D, Pow, L0, Lmin, Lmax, Lprev,
+//                              p0..p3, dOffset, fMax, creep, plastic, breakLength, breakForce,
+//                              morph, kTable, kCount, dTable, dCount, active  (mss_laws.hpp)
+//     3 mass extras (2)        speed limit, overdamp (one record per mass)
+//     4 options (4)            gravity x y z, step order (mss::StepOrder) (at most one record)
+//     5 interactors (21)       kind (mss::InterKind), first, count (-1: all masses), table X,
+//                              table Y (-1: none), p0..p15  (mss_interactors.hpp)
+//     6 interactor masses (1)  mass index (the lists interactors point into)
+//   Each kind at most once, in any order. A record may be longer than this plugin knows
+//   (later fields are skipped). The sections end at the buffer's end or at a 0 (the rest
+//   of a larger Buffer); any other number there is an error. Markers rather than a header
+//   field, so that buffers without sections (and the zeros of a larger Buffer) read as none.
 //
 // Indices are 0-based floats holding integers. Every record is validated before
 // anything is loaded: a malformed buffer is refused whole, with a message.
@@ -45,10 +59,35 @@ constexpr int kOutSize = 5;
 constexpr int kParamSize = 1;
 constexpr int kParamBindingSize = 4;
 constexpr int kMaxCount = 1 << 24; // floats hold integers exactly up to 2^24
-// The readout section follows the model: marker, size, records. A marker rather than a
-// header field, so that older buffers (and the zeros of a larger Buffer) read as no section.
-constexpr float kReadoutMarker = 7336.f;
-constexpr int kReadoutPrefix = 2;
+// Sections follow the model: marker + kind, size, payload (see above).
+constexpr float kSectionMarker = 7336.f;
+constexpr int kSectionPrefix = 2;
+enum Section { SReadout = 0, STables, SXLinks, SMassExtras, SOptions, SInteractors, SInterMasses, SCount };
+constexpr float kReadoutMarker = kSectionMarker + float(SReadout);
+constexpr int kInteractorSize = 5 + kInterParams;
+constexpr int kTableSize = 1;
+constexpr int kXLinkSize = 27;
+constexpr int kMassExtraSize = 2;
+constexpr int kOptionsSize = 4;
+
+inline const char* sectionName(int kind) {
+    static const char* const names[] = { "readout", "tables", "xlinks", "mass extras", "options", "interactors",
+                                         "interactor masses" };
+    return kind >= 0 && kind < SCount ? names[kind] : "unknown";
+}
+
+// The record size a record section's kind needs at least (0: the readout, not records).
+inline int sectionRecordSize(int kind) {
+    switch (kind) {
+    case STables: return kTableSize;
+    case SXLinks: return kXLinkSize;
+    case SMassExtras: return kMassExtraSize;
+    case SOptions: return kOptionsSize;
+    case SInteractors: return kInteractorSize;
+    case SInterMasses: return 1;
+    default: return 0;
+    }
+}
 
 inline int massSize(int dim) { return 3 + 3 * dim; }
 
@@ -91,6 +130,13 @@ struct ModelHeader {
     bool statusOutput = false; // the UGen's last output reports the state
     long readoutOffset = 0; // where the readout section's records start, and their size in floats
     int readoutSize = 0;
+    // The record sections: where their records start, how many, how long each (0: absent).
+    struct SectionRef {
+        int count = 0, recordSize = 0;
+        long offset = 0;
+        bool present = false;
+    };
+    SectionRef sections[format::SCount];
 };
 
 // Collects one error message in fixed storage (no allocation: usable on the RT thread).
@@ -125,6 +171,58 @@ inline bool allFinite(const float* p, int n) {
 }
 
 } // namespace detail
+
+// The sections after the model's records (from h.totalSize on): each checked for its
+// kind, size and record size, at most once; h.totalSize grows past them.
+inline bool readSections(const float* data, long size, ModelHeader& h, Error& err) {
+    using namespace format;
+    h.readoutOffset = h.totalSize;
+    h.readoutSize = 0;
+    for (auto& ref : h.sections)
+        ref = ModelHeader::SectionRef();
+    while (h.totalSize < size && data[h.totalSize] != 0.f) {
+        const float* sh = data + h.totalSize;
+        int kind;
+        if (!detail::asIndex(sh[0] - kSectionMarker, int(SCount), kind))
+            return err.fail("model buffer: %g at %ld is not a section marker (%g..%g; a newer model layout?)",
+                            double(sh[0]), h.totalSize, double(kSectionMarker), double(kSectionMarker + SCount - 1));
+        if (h.totalSize + kSectionPrefix > size || !detail::isCount(sh[1]))
+            return err.fail("model's %s section has no valid size (truncated upload?)", sectionName(kind));
+        const int n = int(sh[1]);
+        const long payload = h.totalSize + kSectionPrefix;
+        if (payload + n > size)
+            return err.fail("model with its %s section needs %ld floats but the buffer holds only %ld "
+                            "(truncated upload?)", sectionName(kind), payload + n, size);
+        ModelHeader::SectionRef& ref = h.sections[kind];
+        if (ref.present)
+            return err.fail("model's %s section appears twice", sectionName(kind));
+        ref.present = true;
+        if (kind == SReadout) {
+            h.readoutOffset = payload;
+            h.readoutSize = n;
+        } else {
+            if (n < 1 || !detail::isCount(data[payload]) || data[payload] < float(sectionRecordSize(kind))
+                || (n - 1) % int(data[payload]) != 0)
+                return err.fail("model's %s section: record size %g does not fit its %d floats (needs >= %d)",
+                                sectionName(kind),
+                                n < 1 ? 0.0 : double(data[payload]), n, sectionRecordSize(kind));
+            ref.recordSize = int(data[payload]);
+            ref.count = (n - 1) / ref.recordSize;
+            ref.offset = payload + 1;
+        }
+        h.totalSize = payload + n;
+    }
+    h.counts.tables = h.sections[STables].count;
+    h.counts.xLinks = h.sections[SXLinks].count;
+    h.counts.interactors = h.sections[SInteractors].count;
+    h.counts.interMasses = h.sections[SInterMasses].count;
+    if (h.sections[SMassExtras].present && h.sections[SMassExtras].count != h.counts.masses)
+        return err.fail("mass extras section has %d records for %d masses", h.sections[SMassExtras].count,
+                        h.counts.masses);
+    if (h.sections[SOptions].count > 1)
+        return err.fail("options section has %d records (at most 1)", h.sections[SOptions].count);
+    return true;
+}
 
 // Reads and checks the header of a model held in data[0 .. size).
 inline bool readHeader(const float* data, long size, ModelHeader& h, Error& err) {
@@ -175,20 +273,50 @@ inline bool readHeader(const float* data, long size, ModelHeader& h, Error& err)
     if (h.totalSize > size)
         return err.fail("model needs %ld floats but the buffer holds only %ld (truncated upload?)", h.totalSize,
                         size);
-    h.readoutOffset = h.totalSize;
-    h.readoutSize = 0;
-    if (h.totalSize < size && data[h.totalSize] == kReadoutMarker) {
-        if (h.totalSize + kReadoutPrefix > size || !detail::isCount(data[h.totalSize + 1]))
-            return err.fail("model's readout section has no valid size (truncated upload?)");
-        h.readoutSize = int(data[h.totalSize + 1]);
-        h.readoutOffset = h.totalSize + kReadoutPrefix;
-        h.totalSize = h.readoutOffset + h.readoutSize;
-        if (h.totalSize > size)
-            return err.fail("model with its readout section needs %ld floats but the buffer holds only %ld "
-                            "(truncated upload?)", h.totalSize, size);
-    }
-    return true;
+    return readSections(data, size, h, err);
 }
+
+// A record section of a read header, or nullptr when the model has none.
+inline const ModelHeader::SectionRef* findSection(const ModelHeader& h, int kind) {
+    return kind > 0 && kind < format::SCount && h.sections[kind].present ? &h.sections[kind] : nullptr;
+}
+
+namespace detail {
+
+// An xlink record (mss_laws.hpp field order) as an XLink, unchecked.
+template <typename Real> XLinkT<Real> xlinkFromRecord(const float* r) {
+    XLinkT<Real> l {};
+    l.kind = int(r[0]);
+    l.a = int(r[1]);
+    l.b = int(r[2]);
+    l.c = l.kind == int(LawKind::Hinge) ? int(r[3]) : -1; // checked for hinges only
+    l.K = r[4];
+    l.D = r[5];
+    l.pow = r[6];
+    l.L0 = r[7];
+    l.lMin = r[8];
+    l.lMax = r[9];
+    l.lPrev = r[10];
+    for (int k = 0; k < 4; ++k)
+        l.p[k] = r[11 + k];
+    l.dOffset = r[15];
+    l.fMax = r[16];
+    l.creep = r[17];
+    l.plastic = r[18];
+    l.breakLength = r[19];
+    l.breakForce = r[20];
+    l.morph = r[21];
+    l.kTable = int(r[22]);
+    l.kCount = int(r[23]);
+    l.dTable = int(r[24]);
+    l.dCount = int(r[25]);
+    l.active = int(r[26]);
+    l.broken = 0;
+    l.force = 0;
+    return l;
+}
+
+} // namespace detail
 
 // Checks every record of the model, then loads it into `net` (which must have room:
 // its capacity at least the model's counts). numInlets/numOutlets: what the UGen has.
@@ -205,7 +333,9 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
     const Capacity& cap = net.capacity();
     const Capacity& n = h.counts;
     if (n.masses > cap.masses || n.links > cap.links || n.nlLinks > cap.nlLinks || n.inBindings > cap.inBindings
-        || n.outBindings > cap.outBindings || n.params > cap.params || n.paramBindings > cap.paramBindings)
+        || n.outBindings > cap.outBindings || n.params > cap.params || n.paramBindings > cap.paramBindings
+        || n.xLinks > cap.xLinks || n.tables > cap.tables || n.interactors > cap.interactors
+        || n.interMasses > cap.interMasses)
         return err.fail("model (%d masses, %d links, %d NLlinks, %d/%d bindings) exceeds the UGen's capacity "
                         "(%d, %d, %d, %d/%d)",
                         n.masses, n.links, n.nlLinks, n.inBindings, n.outBindings, cap.masses, cap.links,
@@ -283,9 +413,81 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
             return err.fail("parameter binding %d: parameter %g or field %g out of range", i, double(r[0]),
                             double(r[1]));
         Field f = Field(field);
-        int limit = isMassField(f) ? n.masses : isLinkField(f) ? n.links : n.nlLinks;
+        int limit = isMassField(f) ? n.masses : isLinkField(f) ? n.links : isXField(f) ? n.xLinks : n.nlLinks;
         if (!detail::asIndex(r[2], limit, index) || !std::isfinite(r[3]))
             return err.fail("parameter binding %d: element %g out of range or factor not finite", i, double(r[2]));
+    }
+
+    const auto* tables = findSection(h, STables);
+    const auto* xls = findSection(h, SXLinks);
+    const auto* extras = findSection(h, SMassExtras);
+    const auto* options = findSection(h, SOptions);
+    if (tables)
+        for (int i = 0; i < tables->count; ++i) {
+            float src = data[tables->offset + long(i) * tables->recordSize];
+            if (!detail::isCount(src))
+                return err.fail("table %d: buffer number %g is not valid", i, double(src));
+        }
+    if (xls)
+        for (int i = 0; i < xls->count; ++i) {
+            const float* r = data + xls->offset + long(i) * xls->recordSize;
+            int kind, a, b, c = 0, kT, kC, dT, dC;
+            if (!detail::allFinite(r, kXLinkSize))
+                return err.fail("xlink %d holds a non-finite number", i);
+            if (!detail::asIndex(r[0], int(LawKind::Count), kind))
+                return err.fail("xlink %d has an unknown law %g", i, double(r[0]));
+            if (!detail::asIndex(r[1], n.masses, a) || !detail::asIndex(r[2], n.masses, b)
+                || (kind == int(LawKind::Hinge) && !detail::asIndex(r[3], n.masses, c)))
+                return err.fail("xlink %d connects masses %g, %g (%g), but the model has %d masses", i, double(r[1]),
+                                double(r[2]), double(r[3]), n.masses);
+            if (kind == int(LawKind::Hinge) && Dim != 2)
+                return err.fail("xlink %d is a hinge: hinges exist only in 2D models (as in pmpd2d)", i);
+            const int nt = n.tables;
+            if (!detail::asIndex(r[22], nt + 1, kT) || !detail::asIndex(r[23], nt + 1 - kT, kC)
+                || !detail::asIndex(r[24], nt + 1, dT) || !detail::asIndex(r[25], nt + 1 - dT, dC))
+                return err.fail("xlink %d reads tables %g (+%g) and %g (+%g), but the model has %d tables", i,
+                                double(r[22]), double(r[23]), double(r[24]), double(r[25]), nt);
+            if (!(r[26] == 0.f || r[26] == 1.f))
+                return err.fail("xlink %d: active must be 0 or 1, not %g", i, double(r[26]));
+        }
+    const auto* inters = findSection(h, SInteractors);
+    const auto* pool = findSection(h, SInterMasses);
+    const int poolSize = pool ? pool->count : 0;
+    if (pool)
+        for (int i = 0; i < pool->count; ++i) {
+            int m;
+            if (!detail::asIndex(data[pool->offset + long(i) * pool->recordSize], n.masses, m))
+                return err.fail("interactor mass list entry %d is not a mass of the model", i);
+        }
+    long listed = 0; // the interactors' lists, each its own part of the mass list
+    if (inters)
+        for (int i = 0; i < inters->count; ++i) {
+            const float* r = data + inters->offset + long(i) * inters->recordSize;
+            int kind, first, count, tx;
+            if (!detail::allFinite(r, kInteractorSize) || !detail::asIndex(r[0], int(InterKind::Count), kind))
+                return err.fail("interactor %d: unknown kind %g or a non-finite number", i, double(r[0]));
+            if (!inter::existsIn(InterKind(kind), Dim))
+                return err.fail("interactor %d: this kind does not exist in %dD models", i, Dim);
+            if (r[2] != -1.f
+                && (!detail::asIndex(r[1], poolSize + 1, first) || !detail::asIndex(r[2], poolSize + 1 - first, count)))
+                return err.fail("interactor %d: masses %g (+%g) beyond the %d listed", i, double(r[1]), double(r[2]),
+                                poolSize);
+            listed += r[2] > 0.f ? long(r[2]) : 0;
+            if (listed > poolSize)
+                return err.fail("interactor %d: the interactors' mass lists overlap (%ld masses, %d listed)", i, listed,
+                                poolSize);
+            if (kind == int(InterKind::Matrix)
+                && (!detail::asIndex(r[3], n.tables, tx) || !(r[4] == -1.f || detail::asIndex(r[4], n.tables, tx))))
+                return err.fail("interactor %d: the matrix reads tables %g, %g, but the model has %d", i, double(r[3]),
+                                double(r[4]), n.tables);
+        }
+    if (extras && !detail::allFinite(data + extras->offset, int(long(extras->count) * extras->recordSize)))
+        return err.fail("a mass extras record holds a non-finite number");
+    if (options) {
+        const float* r = data + options->offset;
+        int order;
+        if (options->count == 1 && (!detail::allFinite(r, 3) || !detail::asIndex(r[3], int(StepOrder::Count), order)))
+            return err.fail("options: gravity not finite or step order %g unknown", double(r[3]));
     }
 
     // Pass 2: load. Nothing below can fail: indices and counts were checked above.
@@ -318,6 +520,44 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
         const float* r = outs + i * kOutSize;
         net.addOutBinding({ OutKind(int(r[0])), int(r[1]), int(r[2]), int(r[3]), r[4] });
     }
+    if (tables)
+        for (int i = 0; i < tables->count; ++i)
+            net.addTable(data[tables->offset + long(i) * tables->recordSize]);
+    if (xls)
+        for (int i = 0; i < xls->count; ++i)
+            net.addXLink(detail::xlinkFromRecord<Real>(data + xls->offset + long(i) * xls->recordSize));
+    if (extras)
+        for (int i = 0; i < extras->count; ++i) {
+            const float* r = data + extras->offset + long(i) * extras->recordSize;
+            net.setSpeedLimit(i, r[0]);
+            net.setOverdamp(i, r[1]);
+        }
+    if (options && options->count == 1) {
+        const float* r = data + options->offset;
+        for (int a = 0; a < Dim; ++a)
+            net.setGravity(a, r[a]);
+        net.setStepOrder(StepOrder(int(r[3])));
+    }
+    if (inters)
+        for (int i = 0; i < inters->count; ++i) {
+            const float* r = data + inters->offset + long(i) * inters->recordSize;
+            Interactor it {};
+            it.kind = int(r[0]);
+            it.tableX = it.kind == int(InterKind::Matrix) ? int(r[3]) : -1;
+            it.tableY = it.kind == int(InterKind::Matrix) ? int(r[4]) : -1;
+            for (int k = 0; k < kInterParams; ++k)
+                it.p[k] = r[5 + k];
+            int masses[1];
+            if (r[2] == -1.f) {
+                net.addInteractor(it, masses, -1);
+                continue;
+            }
+            // the pool entries of this interactor, in order (checked above)
+            const int first = int(r[1]), count = int(r[2]);
+            const float* list = pool ? data + pool->offset : data; // count 0: no list to read
+            const int stride = pool ? pool->recordSize : 1;
+            net.addInteractorWith(it, count, [=](int k) { return int(list[long(first + k) * stride]); });
+        }
     for (int i = 0; i < n.params; ++i)
         net.setParamValue(i, params[i]);
     for (int i = 0; i < n.paramBindings; ++i) {

@@ -8,13 +8,18 @@
 //
 // Real is the type of the state (positions, velocities, forces, link memories):
 // float (pmpd's, the default) or double. Element parameters stay float. Every stepping
-// scheme computes forces through one function, accumulateForces().
+// scheme computes forces through one function, accumulateForces(): links, NLlinks,
+// xlinks (nonlinear laws, mss_laws.hpp), interactors (mss_interactors.hpp) and the
+// masses' velocity damping; the mass extras (gravity, overdamp, speed limit) are part of
+// every scheme's mass update.
 //
 // Plain C++17, no SuperCollider include: the UGens, the tests and the benchmarks
 // all drive this same code.
 #pragma once
 
 #include "mss_arena.hpp"
+#include "mss_interactors.hpp"
+#include "mss_laws.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -36,7 +41,15 @@ struct Capacity {
     int outBindings = 0;
     int params = 0;
     int paramBindings = 0;
+    int xLinks = 0; // nonlinear-law links (mss_laws.hpp)
+    int tables = 0; // force tables they read
+    int interactors = 0; // persistent interactors (mss_interactors.hpp)
+    int interMasses = 0; // the masses they act on, all lists together
 };
+
+// The order of one pmpd step. Audio: pmpd~/pmpd2d~/pmpd3d~ (inputs, links, masses: §1.4).
+// Control: pmpd/pmpd2d/pmpd3d's bang (inputs, masses, then links: pmpd-spec §2.3).
+enum class StepOrder : int { Audio = 0, Control = 1, Count };
 
 enum class InKind : int { Pos = 0, Force = 1, Count };
 enum class OutKind : int { Pos = 0, Speed = 1, SpeedNorm = 2, Count };
@@ -71,6 +84,15 @@ enum class Field : int {
     NLL,
     NLLMin,
     NLLMax,
+    XK, // xlinks
+    XD,
+    XPow,
+    XL,
+    XLMin,
+    XLMax,
+    XMorph,
+    XP0,
+    XP1,
     Count
 };
 
@@ -107,6 +129,7 @@ struct Signal {
 inline bool isMassField(Field f) { return f <= Field::MassDEnvOffset; }
 inline bool isLinkField(Field f) { return f >= Field::LinkK && f <= Field::LinkL; }
 inline bool isNLField(Field f) { return f >= Field::NLK && f <= Field::NLLMax; }
+inline bool isXField(Field f) { return f >= Field::XK && f <= Field::XP1; }
 
 template <int Dim, typename Real = float> class Network {
     static_assert(Dim >= 1 && Dim <= 3, "1D, 2D or 3D");
@@ -114,6 +137,7 @@ template <int Dim, typename Real = float> class Network {
 public:
     static constexpr int kDim = Dim;
     using RealType = Real;
+    using XLinkType = XLinkT<Real>;
 
     // Bytes of memory `init` needs for this capacity.
     static std::size_t bytesNeeded(const Capacity& cap) {
@@ -126,7 +150,8 @@ public:
     // Lays the network out in `memory`; false if it does not fit. Starts empty.
     bool init(void* memory, std::size_t bytes, const Capacity& cap) {
         if (cap.masses < 0 || cap.links < 0 || cap.nlLinks < 0 || cap.inBindings < 0 || cap.outBindings < 0
-            || cap.params < 0 || cap.paramBindings < 0)
+            || cap.params < 0 || cap.paramBindings < 0 || cap.xLinks < 0 || cap.tables < 0 || cap.interactors < 0
+            || cap.interMasses < 0)
             return false;
         Arena arena = alignedArena(memory, bytes);
         carve(arena, cap);
@@ -140,11 +165,18 @@ public:
     // pmpd's `reset`: removes every element and binding, bounds back to ±1e6.
     void clear() {
         mNumMasses = mNumLinks = mNumNL = mNumIn = mNumOut = mNumParamBindings = 0;
+        mNumX = mNumTables = mNumInter = mNumPool = 0;
+        mRng = 0x1234567u;
+        mNumBroken = mBrokenLost = 0;
+        mMassExtras = false;
+        mOrder = StepOrder::Audio;
+        mGrabbed = -1;
         mNumRuns = 0;
         mRunsValid = true;
         for (int a = 0; a < Dim; ++a) {
             mMin[a] = kDefaultMin;
             mMax[a] = kDefaultMax;
+            mGravity[a] = 0.f;
         }
         for (int p = 0; p < mCap.params; ++p)
             mParam[p] = 0.f;
@@ -157,6 +189,9 @@ public:
     int numInBindings() const { return mNumIn; }
     int numOutBindings() const { return mNumOut; }
     int numParamBindings() const { return mNumParamBindings; }
+    int numXLinks() const { return mNumX; }
+    int numTables() const { return mNumTables; }
+    int numInteractors() const { return mNumInter; }
 
     // ---- creation (each returns the new index, or -1 when the capacity is full) ----
 
@@ -174,6 +209,10 @@ public:
         }
         mDEnv[i] = dEnv;
         mDOff[i] = dEnvOffset;
+        mVMax[i] = 0.f;
+        mOverdamp[i] = 0.f;
+        if (Dim == 1 && dEnv != 0.f)
+            mMassExtras = true;
         return i;
     }
 
@@ -211,6 +250,93 @@ public:
         return i;
     }
 
+    // A link with a nonlinear law (mss_laws.hpp); masses and tables must exist (hinge:
+    // 2D only). lPrev, active, broken and force are taken as given.
+    int addXLink(const XLinkType& l) {
+        if (mNumX >= mCap.xLinks || !validXLinkShape(l))
+            return -1;
+        mXL[mNumX] = l;
+        if (l.kind != int(LawKind::Hinge))
+            mXL[mNumX].c = -1;
+        return mNumX++;
+    }
+
+    bool validXLinkShape(const XLinkType& l) const {
+        if (l.kind < 0 || l.kind >= int(LawKind::Count) || !validMass(l.a) || !validMass(l.b))
+            return false;
+        if (l.kind == int(LawKind::Hinge) && (Dim != 2 || !validMass(l.c)))
+            return false;
+        auto tablesOk = [this](int first, int count) {
+            return count == 0 || (first >= 0 && count > 0 && first + count <= mNumTables);
+        };
+        return tablesOk(l.kTable, l.kCount) && tablesOk(l.dTable, l.dCount);
+    }
+
+    // A persistent interactor acting on `count` masses (count < 0: all masses, present and
+    // future), every step. Returns its index, or -1 (full, or a mass or table missing).
+    int addInteractor(const Interactor& it, const int* masses, int count) {
+        return addInteractorWith(it, count, [masses](int k) { return masses[k]; });
+    }
+    // The same with the k-th mass given by massAt(k).
+    template <typename MassAt> int addInteractorWith(const Interactor& it, int count, MassAt massAt) {
+        if (mNumInter >= mCap.interactors || !validInteractor(it) || (count > 0 && mNumPool + count > mCap.interMasses))
+            return -1;
+        for (int k = 0; k < count; ++k)
+            if (!validMass(massAt(k)))
+                return -1;
+        Interactor& e = mInter[mNumInter];
+        e = it;
+        e.first = mNumPool;
+        e.count = count < 0 ? -1 : count;
+        for (int k = 0; k < count; ++k)
+            mPool[mNumPool++] = massAt(k);
+        return mNumInter++;
+    }
+    Interactor& interactor(int i) { return mInter[i]; }
+    const Interactor& interactor(int i) const { return mInter[i]; }
+    bool validInteractorIndex(int i) const { return i >= 0 && i < mNumInter; }
+    bool validInteractor(const Interactor& it) const {
+        if (it.kind < 0 || it.kind >= int(InterKind::Count) || !inter::existsIn(InterKind(it.kind), Dim))
+            return false;
+        if (it.kind == int(InterKind::Matrix))
+            return it.tableX >= 0 && it.tableX < mNumTables && it.tableY < mNumTables;
+        return true;
+    }
+
+    // A one-shot interactor (pmpd's iCircle ... messages): its force on mass `mass` (-1:
+    // every mass) goes into the force accumulator, consumed at the next step.
+    void applyInteractorOnce(const Interactor& it, int mass) {
+        if (mass >= 0)
+            interactOne(it, mass);
+        else
+            for (int i = 0; i < mNumMasses; ++i)
+                interactOne(it, i);
+    }
+
+    // A table named `source` (a buffer number for the UGen), unbound until bindTable;
+    // -1 if full.
+    int addTable(float source) {
+        if (mNumTables >= mCap.tables)
+            return -1;
+        mTables[mNumTables] = Table {};
+        mTables[mNumTables].source = source;
+        return mNumTables++;
+    }
+    // The first table named `source`, added if there is none; -1 if full.
+    int findOrAddTable(float source) {
+        for (int t = 0; t < mNumTables; ++t)
+            if (mTables[t].source == source)
+                return t;
+        return addTable(source);
+    }
+    const Table& table(int t) const { return mTables[t]; }
+    // The host points a table at its data (every block: Buffers can change); null: missing.
+    void bindTable(int t, const float* data, int size, int stride) {
+        mTables[t].data = data;
+        mTables[t].size = data ? size : 0;
+        mTables[t].stride = stride;
+    }
+
     // Bindings are kept in pmpd's evaluation order (kind, then axis, then creation
     // order), so summed inputs and outputs round exactly as in pmpd.
     bool addInBinding(const InBinding& b) {
@@ -238,6 +364,7 @@ public:
         bool ok = isMassField(b.field) ? validMass(b.index)
             : isLinkField(b.field)     ? validLink(b.index)
             : isNLField(b.field)       ? validNL(b.index)
+            : isXField(b.field)        ? validXLink(b.index)
                                        : false;
         if (!ok)
             return false;
@@ -250,6 +377,17 @@ public:
     bool validMass(int i) const { return i >= 0 && i < mNumMasses; }
     bool validLink(int i) const { return i >= 0 && i < mNumLinks; }
     bool validNL(int i) const { return i >= 0 && i < mNumNL; }
+    bool validXLink(int i) const { return i >= 0 && i < mNumX; }
+
+    XLinkType& xlink(int i) { return mXL[i]; }
+    const XLinkType& xlink(int i) const { return mXL[i]; }
+    float speedLimit(int i) const { return mVMax[i]; }
+    float overdamp(int i) const { return mOverdamp[i]; }
+    float gravity(int axis) const { return mGravity[axis]; }
+    StepOrder stepOrder() const { return mOrder; }
+    // grabMass: the mass being held (-1: none).
+    int grabbed() const { return mGrabbed; }
+    void setGrabbed(int m) { mGrabbed = m; }
 
     // The length pmpd measures between two masses: 1D signed x_a - x_b, 2D/3D Euclidean,
     // summed in pmpd's order (y, x, then z).
@@ -321,7 +459,80 @@ public:
         mMassM[i] = M;
         mInvM[i] = M > 0.f ? 1.f / M : 0.f;
     }
-    void setDEnv(int i, float d) { mDEnv[i] = d; }
+    void setDEnv(int i, float d) {
+        mDEnv[i] = d;
+        if (Dim == 1 && d != 0.f)
+            mMassExtras = true;
+    }
+    // |v| <= vMax after each update (0: no limit).
+    void setSpeedLimit(int i, float vMax) {
+        mVMax[i] = vMax;
+        if (vMax != 0.f)
+            mMassExtras = true;
+    }
+    // pmpd's overdamp: forces opposing the motion are amplified by 1 + od * max(0, -v.f).
+    void setOverdamp(int i, float od) {
+        mOverdamp[i] = od;
+        if (od != 0.f)
+            mMassExtras = true;
+    }
+    // A constant field of acceleration: every mass of M > 0 gets the force M g.
+    void setGravity(int axis, float g) {
+        mGravity[axis] = g;
+        if (g != 0.f)
+            mMassExtras = true;
+    }
+    void setStepOrder(StepOrder o) { mOrder = o; }
+
+    // Active/inactive (pmpd's setActive re-initialises the damper's length).
+    void setXActive(int i, bool on) {
+        XLinkType& l = mXL[i];
+        if (on && !l.active)
+            l.lPrev = xLength(l);
+        l.active = on ? 1 : 0;
+        if (on)
+            l.broken = 0;
+    }
+    // Reconnects an xlink's ends (pmpd's setEnd1/setEnd2/setEnd); the damper restarts
+    // from the new length. False if a mass does not exist or the ends coincide.
+    bool setXEnds(int i, int a, int b) {
+        if (!validMass(a) || !validMass(b) || a == b)
+            return false;
+        XLinkType& l = mXL[i];
+        l.a = a;
+        l.b = b;
+        l.lPrev = xLength(l);
+        return true;
+    }
+    // pmpd's setLCurrent: L0 += p (Lprev - L0).
+    void setXLCurrent(int i, float p) { mXL[i].L0 = float(mXL[i].L0 + p * (mXL[i].lPrev - mXL[i].L0)); }
+
+    // The length (hinge: the angle) an xlink measures now.
+    Real xLength(const XLinkType& l) const {
+        if (l.kind == int(LawKind::Hinge))
+            return Dim == 2 ? hingeAngle(l) : Real(0);
+        Real d[3] = { 0, 0, 0 };
+        for (int k = 0; k < Dim; ++k)
+            d[k] = mX[k][l.a] - mX[k][l.b];
+        return Dim == 1 ? d[0] : length(d);
+    }
+
+    // Links broken since the last call, oldest first, into out (at most max); returns
+    // how many. takeBrokenLost: how many did not fit the queue (reported as a count).
+    int takeBroken(int* out, int max) {
+        int n = mNumBroken < max ? mNumBroken : max;
+        for (int k = 0; k < n; ++k)
+            out[k] = mBroken[k];
+        for (int k = n; k < mNumBroken; ++k)
+            mBroken[k - n] = mBroken[k];
+        mNumBroken -= n;
+        return n;
+    }
+    int takeBrokenLost() {
+        int n = mBrokenLost;
+        mBrokenLost = 0;
+        return n;
+    }
     void setDEnvOffset(int i, float d) { mDOff[i] = d; }
     void setLinkK(int i, float v) { mLK[i] = v; }
     void setLinkD(int i, float v) { mLD[i] = v; }
@@ -350,7 +561,7 @@ public:
             int i = b.index;
             switch (b.field) {
             case Field::MassM: setMass(i, v); break;
-            case Field::MassDEnv: mDEnv[i] = v; break;
+            case Field::MassDEnv: setDEnv(i, v); break;
             case Field::MassDEnvOffset: mDOff[i] = v; break;
             case Field::LinkK: mLK[i] = v; break;
             case Field::LinkD: mLD[i] = v; break;
@@ -361,6 +572,15 @@ public:
             case Field::NLL: mNL0[i] = v; break;
             case Field::NLLMin: mNLMin[i] = v; break;
             case Field::NLLMax: mNLMax[i] = v; break;
+            case Field::XK: mXL[i].K = v; break;
+            case Field::XD: mXL[i].D = v; break;
+            case Field::XPow: mXL[i].pow = v; break;
+            case Field::XL: mXL[i].L0 = v; break;
+            case Field::XLMin: mXL[i].lMin = v; break;
+            case Field::XLMax: mXL[i].lMax = v; break;
+            case Field::XMorph: mXL[i].morph = v; break;
+            case Field::XP0: mXL[i].p[0] = v; break;
+            case Field::XP1: mXL[i].p[1] = v; break;
             default: break;
             }
         }
@@ -392,6 +612,8 @@ public:
             mLPrev[i] = Dim == 1 ? mX[0][mLA[i]] - mX[0][mLB[i]] : currentLength(mLA[i], mLB[i]);
         for (int i = 0; i < mNumNL; ++i)
             mNLStore[i] = Dim == 1 ? (mX[0][mNA[i]] - mX[0][mNB[i]]) - mNL0[i] : currentLength(mNA[i], mNB[i]);
+        for (int i = 0; i < mNumX; ++i)
+            mXL[i].lPrev = xLength(mXL[i]);
     }
 
     // ---- running ----
@@ -416,9 +638,16 @@ public:
         }
     }
 
-    // One sub-step (pmpd-spec §1.4): inputs, links, NLlinks, then masses.
+    // One pmpd step. Audio order (pmpd-spec §1.4): inputs, links, NLlinks, xlinks,
+    // interactors, then masses. Control order (§2.3): inputs, masses, then the links.
     void step(const Signal* in, int s) {
         applyInputs(in, s);
+        mLifeWeight = 1;
+        if (mOrder == StepOrder::Control) {
+            controlMasses();
+            elementForces<Damping::Pmpd>(); // the masses' damping is in controlMasses
+            return;
+        }
         accumulateForces<Damping::Pmpd>();
         updateMasses();
     }
@@ -433,6 +662,9 @@ public:
         const Real h = Real(1) / Real(mSubsteps);
         // Forest-Ruth: theta = 1 / (2 - 2^(1/3))
         const Real theta = Real(1.3512071919596576340476878089715);
+        // creep and plasticity act per step: each force evaluation takes its share
+        const int evaluations = mScheme == Scheme::Verlet ? 2 : mScheme == Scheme::ForestRuth ? 3 : 1;
+        mLifeWeight = h / Real(evaluations);
         for (int j = 0; j < mSubsteps; ++j) {
             switch (mScheme) {
             case Scheme::Verlet:
@@ -461,6 +693,8 @@ public:
                 break;
             }
             clampToBounds(h);
+            if (mMassExtras)
+                limitSpeeds(); // at the end of each sub-step (a kick may be negative: Forest-Ruth)
         }
         for (int k = 0; k < Dim; ++k)
             for (int i = 0; i < mNumMasses; ++i)
@@ -475,7 +709,19 @@ public:
         accumulateForces<Damping::Velocity>();
     }
 
+    // v += h F/M; with mass extras, F has gravity and overdamp, per mass.
     void kick(Real h) {
+        if (mMassExtras) {
+            for (int i = 0; i < mNumMasses; ++i) {
+                Real f[3] = { 0, 0, 0 };
+                for (int k = 0; k < Dim; ++k)
+                    f[k] = mF[k][i];
+                massExtrasForce(i, f);
+                for (int k = 0; k < Dim; ++k)
+                    mV[k][i] += h * (f[k] * mInvM[i]);
+            }
+            return;
+        }
         for (int k = 0; k < Dim; ++k) {
             Real* __restrict v = mV[k];
             const Real* __restrict f = mF[k];
@@ -490,6 +736,17 @@ public:
             const Real* __restrict v = mV[k];
             for (int i = 0; i < mNumMasses; ++i)
                 x[i] += h * v[i];
+        }
+    }
+
+    void limitSpeeds() {
+        for (int i = 0; i < mNumMasses; ++i) {
+            Real v[3] = { 0, 0, 0 };
+            for (int k = 0; k < Dim; ++k)
+                v[k] = mV[k][i];
+            limitSpeed(i, v);
+            for (int k = 0; k < Dim; ++k)
+                mV[k][i] = v[k];
         }
     }
 
@@ -508,13 +765,21 @@ public:
     }
 
     // Adds every state-dependent force to the force accumulators, in pmpd's order:
-    // links, NLlinks, then (2D/3D) the masses' DEnv velocity damping. The one force
-    // model every stepping scheme shares; Damping::Pmpd is pmpd~'s exact arithmetic.
+    // links, NLlinks, xlinks, interactors, then (2D/3D, or 1D with DEnv) the masses'
+    // DEnv velocity damping. The one force model every stepping scheme shares;
+    // Damping::Pmpd is pmpd~'s exact arithmetic.
     template <Damping DM> void accumulateForces() {
+        elementForces<DM>();
+        if (Dim > 1 || mMassExtras)
+            velocityDamping();
+    }
+
+    // The forces of the links of every kind and of the interactors.
+    template <Damping DM> void elementForces() {
         linkForces<DM>();
         nlLinkForces<DM>();
-        if (Dim > 1)
-            velocityDamping();
+        xLinkForces<DM>();
+        interactorForces();
     }
 
     // The output bindings' sums for the current state, into out[o][s].
@@ -802,6 +1067,10 @@ private:
 
     // pmpd's mass update (the forces, DEnv included, are already accumulated).
     void updateMasses() {
+        if (mMassExtras) {
+            updateMassesExtended();
+            return;
+        }
         const float* invM = mInvM;
         for (int k = 0; k < Dim; ++k) {
             Real* x = mX[k];
@@ -820,15 +1089,19 @@ private:
         }
     }
 
-    // pmpd2d~/3d~ DEnv: f += -(|v| - Doff) * Denv * v/|v|, from the pre-update velocity.
+    // pmpd2d~/3d~ DEnv: f += -(|v| - Doff) * Denv * v/|v|, from the pre-update velocity
+    // (1D too, an MSS extension: pmpd~ has no DEnv).
     void velocityDamping() {
         for (int i = 0; i < mNumMasses; ++i) {
             float dEnv = mDEnv[i];
             if (dEnv == 0.f)
                 continue;
-            Real q = mV[0][i] * mV[0][i] + mV[1][i] * mV[1][i];
+            constexpr int Y = Dim > 1 ? 1 : 0;
+            Real q = mV[0][i] * mV[0][i];
+            if (Dim > 1)
+                q = q + mV[Y][i] * mV[Y][i];
             if (Dim == 3)
-                q = q + mV[2][i] * mV[2][i];
+                q = q + mV[Dim - 1][i] * mV[Dim - 1][i];
             if (q == 0)
                 continue;
             Real sp = std::sqrt(q);
@@ -836,6 +1109,262 @@ private:
             Real inv = 1 / sp;
             for (int k = 0; k < Dim; ++k)
                 mF[k][i] += (Fd * mV[k][i]) * inv;
+        }
+    }
+
+    // The mass update with the MSS extensions (gravity, overdamp, speed limit): the same
+    // operations as updateMasses for a mass that uses none of them.
+    void updateMassesExtended() {
+        for (int i = 0; i < mNumMasses; ++i) {
+            Real v[3] = { 0, 0, 0 };
+            newVelocity(i, v);
+            for (int k = 0; k < Dim; ++k) {
+                mF[k][i] = 0;
+                Real xi = mX[k][i] + v[k];
+                Real c = xi < mMin[k] ? Real(mMin[k]) : (xi > mMax[k] ? Real(mMax[k]) : xi);
+                mV[k][i] = v[k] - (xi - c);
+                mX[k][i] = c;
+            }
+        }
+    }
+
+    // Mass i's velocity after this step's force, with gravity, overdamp and speed limit.
+    void newVelocity(int i, Real* v) const {
+        Real f[3] = { 0, 0, 0 };
+        for (int k = 0; k < Dim; ++k)
+            f[k] = mF[k][i];
+        massExtrasForce(i, f);
+        for (int k = 0; k < Dim; ++k)
+            v[k] = mV[k][i] + f[k] * mInvM[i];
+        limitSpeed(i, v);
+    }
+
+    // Gravity (M g for M > 0), then pmpd's overdamp, on the force about to move mass i.
+    void massExtrasForce(int i, Real* f) const {
+        if (mMassM[i] > 0.f)
+            for (int k = 0; k < Dim; ++k)
+                if (mGravity[k] != 0.f)
+                    f[k] += mMassM[i] * mGravity[k];
+        const float od = mOverdamp[i];
+        if (od != 0.f) {
+            Real vf = 0;
+            for (int k = 0; k < Dim; ++k)
+                vf += mV[k][i] * f[k];
+            Real g = 1 + od * (-vf > 0 ? -vf : Real(0));
+            for (int k = 0; k < Dim; ++k)
+                f[k] *= g;
+        }
+    }
+
+    void limitSpeed(int i, Real* v) const {
+        const float vMax = mVMax[i];
+        if (!(vMax > 0.f))
+            return;
+        Real q = 0;
+        for (int k = 0; k < Dim; ++k)
+            q += v[k] * v[k];
+        if (q > vMax * vMax) {
+            Real g = vMax / std::sqrt(q);
+            for (int k = 0; k < Dim; ++k)
+                v[k] *= g;
+        }
+    }
+
+    // pmpd/pmpd2d/pmpd3d bang, phase 1 (pmpd-spec §2.3): only mobile masses move; a fixed
+    // mass's force is never reset (it accumulates, as in pmpd). The new force starts with
+    // the damping -D2 v (+ D2offset v/|v| in 2D/3D).
+    void controlMasses() {
+        for (int i = 0; i < mNumMasses; ++i) {
+            if (mInvM[i] == 0.f)
+                continue;
+            Real v[3] = { 0, 0, 0 };
+            newVelocity(i, v);
+            Real q = 0;
+            for (int k = 0; k < Dim; ++k) {
+                Real xi = mX[k][i] + v[k];
+                Real c = xi < mMin[k] ? Real(mMin[k]) : (xi > mMax[k] ? Real(mMax[k]) : xi);
+                v[k] = v[k] - (xi - c);
+                mX[k][i] = c;
+                mV[k][i] = v[k];
+                mF[k][i] = -mDEnv[i] * v[k];
+                q += v[k] * v[k];
+            }
+            if (Dim > 1 && q != 0 && mDOff[i] != 0.f) {
+                Real inv = 1 / std::sqrt(q);
+                for (int k = 0; k < Dim; ++k)
+                    mF[k][i] += mDOff[i] * v[k] * inv;
+            }
+        }
+    }
+
+    // The xlinks in creation order: the law gives the scalar force, then the force bound,
+    // breaking, creep/plasticity, and the force goes to the two masses. The damper's rate:
+    // Pmpd L - Lprev (pmpd's control objects), Velocity dL/dt from the velocities.
+    template <Damping DM> void xLinkForces() {
+        for (int i = 0; i < mNumX; ++i) {
+            XLinkType& l = mXL[i];
+            if (!l.active)
+                continue;
+            if (l.kind == int(LawKind::Hinge)) {
+                if (Dim == 2)
+                    hingeForce<DM>(i);
+                continue;
+            }
+            Real d[3] = { 0, 0, 0 };
+            for (int k = 0; k < Dim; ++k)
+                d[k] = mX[k][l.a] - mX[k][l.b];
+            const Real L = Dim == 1 ? d[0] : length(d);
+            Real rate = L - l.lPrev;
+            l.lPrev = L;
+            l.force = 0;
+            if (!(L >= l.lMin && L < l.lMax && L != 0)) // pmpd's gate: no force at all outside
+                continue;
+            if (DM == Damping::Velocity) {
+                Real q = 0;
+                for (int k = 0; k < Dim; ++k)
+                    q += d[k] * (mV[k][l.a] - mV[k][l.b]);
+                rate = q / L; // 1D: d = L, so v_a - v_b
+            }
+            Real norm = L;
+            Real F = 0;
+            switch (LawKind(l.kind)) {
+            case LawKind::Table: F = law::tableLaw(l, mTables, L, rate); break;
+            case LawKind::Power:
+            case LawKind::TLink: F = law::powerLaw(l, L, rate); break;
+            case LawKind::Pluck: F = law::pluckLaw(l, L, rate); break;
+            case LawKind::Clipped: F = law::clippedLaw(l, L, rate); break;
+            case LawKind::Saturating: F = law::saturatingLaw(l, L, rate); break;
+            case LawKind::Bow: {
+                // friction along the relative velocity, not along the link
+                for (int k = 0; k < Dim; ++k)
+                    d[k] = mV[k][l.a] - mV[k][l.b];
+                norm = Dim == 1 ? d[0] : length(d);
+                F = law::bowLaw(l, norm);
+                break;
+            }
+            default: break;
+            }
+            if (l.fMax > 0.f && l.kind != int(LawKind::Saturating))
+                F = F > l.fMax ? Real(l.fMax) : (F < -l.fMax ? Real(-l.fMax) : F);
+            if (linkLife(i, L, F))
+                continue;
+            l.force = F;
+            if (Dim == 1) {
+                mF[0][l.a] -= F;
+                mF[0][l.b] += F;
+                continue;
+            }
+            if (norm == 0)
+                continue;
+            const Real u = 1 / norm;
+            for (int k = 0; k < Dim; ++k) {
+                Real Fk = (F * d[k]) * u;
+                if (l.kind == int(LawKind::TLink))
+                    Fk = Fk * l.p[k]; // component-wise, as pmpd (quirk Q-C6)
+                mF[k][l.a] -= Fk;
+                mF[k][l.b] += Fk;
+            }
+        }
+    }
+
+    void interactOne(const Interactor& it, int i) {
+        MassView<Real> v;
+        Real f[3] = { 0, 0, 0 };
+        for (int k = 0; k < 3; ++k) {
+            v.x[k] = k < Dim ? mX[k < Dim ? k : 0][i] : Real(0);
+            v.v[k] = k < Dim ? mV[k < Dim ? k : 0][i] : Real(0);
+        }
+        inter::force<Dim>(it, mTables, v, f, mRng);
+        for (int k = 0; k < Dim; ++k)
+            mF[k][i] += f[k];
+    }
+
+    // Persistent interactors, in creation order, on their masses.
+    void interactorForces() {
+        for (int n = 0; n < mNumInter; ++n) {
+            const Interactor& it = mInter[n];
+            if (it.count < 0)
+                applyInteractorOnce(it, -1);
+            else
+                for (int k = 0; k < it.count; ++k)
+                    interactOne(it, mPool[it.first + k]);
+        }
+    }
+
+    // Breaking (true: the link just broke and gives no force) and creep / plasticity
+    // (weighted by mLifeWeight: a step's share in schemes that evaluate forces more often).
+    bool linkLife(int i, Real L, Real F) {
+        XLinkType& l = mXL[i];
+        if ((l.breakLength > 0.f && std::fabs(L) > l.breakLength) || (l.breakForce > 0.f && std::fabs(F) > l.breakForce)) {
+            l.active = 0;
+            l.broken = 1;
+            l.force = 0;
+            if (mNumBroken < kBrokenQueue)
+                mBroken[mNumBroken++] = i;
+            else
+                ++mBrokenLost;
+            return true;
+        }
+        if (l.creep != 0.f && (!(l.plastic > 0.f) || std::fabs(F) > l.plastic)) {
+            const Real c = mLifeWeight == 1 ? Real(l.creep) : l.creep * mLifeWeight;
+            l.L0 = float(l.L0 + c * (L - l.L0));
+        }
+        return false;
+    }
+
+    // pmpd2d's angle at m2 from m1 to m3 (from +Y, clockwise positive), wrapped.
+    Real hingeAngle(const XLinkType& l) const {
+        constexpr int Y = Dim > 1 ? 1 : 0;
+        const Real x2 = mX[0][l.b], y2 = mX[Y][l.b];
+        Real t1 = std::atan2(mX[0][l.a] - x2, mX[Y][l.a] - y2);
+        Real t3 = std::atan2(mX[0][l.c] - x2, mX[Y][l.c] - y2);
+        return law::wrapAngle(t3 - t1);
+    }
+
+    // pmpd2d hinge (pmpd-spec §2.4): torque tau at m2, turned into forces on m1 and m3
+    // perpendicular to their arms; m2 takes the opposite of both. The angle's rate:
+    // Pmpd its change since the last step, Velocity d(theta)/dt from the velocities.
+    template <Damping DM> void hingeForce(int i) {
+        XLinkType& l = mXL[i];
+        constexpr int Y = Dim > 1 ? 1 : 0;
+        const Real th = hingeAngle(l);
+        const Real prev = l.lPrev;
+        l.lPrev = th;
+        l.force = 0;
+        if (!(th >= l.lMin && th < l.lMax && th != 0))
+            return;
+        const Real x1 = mX[0][l.a], y1 = mX[Y][l.a], x2 = mX[0][l.b], y2 = mX[Y][l.b];
+        const Real x3 = mX[0][l.c], y3 = mX[Y][l.c];
+        Real q1[3] = { x1 - x2, y1 - y2, 0 }, q3[3] = { x3 - x2, y3 - y2, 0 };
+        const Real r1 = length(q1), r3 = length(q3);
+        Real rate = law::wrapAngle(th - prev);
+        if (DM == Damping::Velocity) {
+            // d/dt atan2(dx, dy) = (dy dvx - dx dvy) / r^2, per arm
+            auto armRate = [&](int m, const Real* q, Real r) {
+                const Real dvx = mV[0][m] - mV[0][l.b], dvy = mV[Y][m] - mV[Y][l.b];
+                return r != 0 ? (q[1] * dvx - q[0] * dvy) / (r * r) : Real(0);
+            };
+            rate = armRate(l.c, q3, r3) - armRate(l.a, q1, r1);
+        }
+        Real tau = l.D * rate + law::power(l.K, law::wrapAngle(th - l.L0), l.pow);
+        if (l.fMax > 0.f)
+            tau = tau > l.fMax ? Real(l.fMax) : (tau < -l.fMax ? Real(-l.fMax) : tau);
+        if (linkLife(i, th, tau))
+            return;
+        l.force = tau;
+        if (r1 != 0) {
+            const Real g = (tau / r1) / r1;
+            mF[0][l.a] += g * (y1 - y2);
+            mF[Y][l.a] += g * (x2 - x1);
+            mF[0][l.b] -= g * (y1 - y2);
+            mF[Y][l.b] -= g * (x2 - x1);
+        }
+        if (r3 != 0) {
+            const Real g = (tau / r3) / r3;
+            mF[0][l.c] -= g * (y3 - y2);
+            mF[Y][l.c] -= g * (x2 - x3);
+            mF[0][l.b] += g * (y3 - y2);
+            mF[Y][l.b] += g * (x2 - x3);
         }
     }
 
@@ -851,6 +1380,8 @@ private:
         mMassM = arena.template take<float>(nm);
         mDEnv = arena.template take<float>(nm);
         mDOff = arena.template take<float>(nm);
+        mVMax = arena.template take<float>(nm);
+        mOverdamp = arena.template take<float>(nm);
         const std::size_t nl = static_cast<std::size_t>(cap.links);
         mLA = arena.template take<std::int32_t>(nl);
         mLB = arena.template take<std::int32_t>(nl);
@@ -876,6 +1407,10 @@ private:
         mOut = arena.template take<OutBinding>(static_cast<std::size_t>(cap.outBindings));
         mParam = arena.template take<float>(static_cast<std::size_t>(cap.params));
         mParamBinding = arena.template take<ParamBinding>(static_cast<std::size_t>(cap.paramBindings));
+        mXL = arena.template take<XLinkType>(static_cast<std::size_t>(cap.xLinks));
+        mTables = arena.template take<Table>(static_cast<std::size_t>(cap.tables));
+        mInter = arena.template take<Interactor>(static_cast<std::size_t>(cap.interactors));
+        mPool = arena.template take<std::int32_t>(static_cast<std::size_t>(cap.interMasses));
     }
 
     Capacity mCap;
@@ -891,6 +1426,13 @@ private:
     float* mMassM = nullptr;
     float* mDEnv = nullptr;
     float* mDOff = nullptr;
+    float* mVMax = nullptr;
+    float* mOverdamp = nullptr;
+    float mGravity[Dim] = {};
+    bool mMassExtras = false; // some mass uses gravity, overdamp, a speed limit or 1D DEnv
+    StepOrder mOrder = StepOrder::Audio;
+    int mGrabbed = -1;
+    Real mLifeWeight = 1; // creep's share per force evaluation (1: pmpd's step)
 
     std::int32_t* mLA = nullptr;
     std::int32_t* mLB = nullptr;
@@ -918,6 +1460,19 @@ private:
     OutBinding* mOut = nullptr;
     float* mParam = nullptr;
     ParamBinding* mParamBinding = nullptr;
+
+    XLinkType* mXL = nullptr;
+    int mNumX = 0;
+    Table* mTables = nullptr;
+    int mNumTables = 0;
+    Interactor* mInter = nullptr;
+    int mNumInter = 0;
+    std::int32_t* mPool = nullptr; // the interactors' mass lists
+    int mNumPool = 0;
+    std::uint32_t mRng = 0x1234567u; // ambient noise (deterministic)
+    static constexpr int kBrokenQueue = 64;
+    int mBroken[kBrokenQueue] = {};
+    int mNumBroken = 0, mBrokenLost = 0;
 
     float mMin[Dim] = {};
     float mMax[Dim] = {};

@@ -20,6 +20,8 @@ struct Packer {
     // header 12..15: scheme, sub-steps, precision, divergence choice (0: the defaults)
     float scheme = 0.f, substeps = 0.f, precision = 0.f, onDiverge = 0.f;
     std::vector<float> readout; // the readout section's records (mss_readout.hpp); empty: none
+    // record sections of the nonlinear parts (empty: none)
+    std::vector<std::vector<float>> tables, xlinks, massExtras, options, interactors, interMasses;
 
     void mass(float M, std::vector<float> x, std::vector<float> v, std::vector<float> f, float dEnv, float dOff) {
         std::vector<float> r { M };
@@ -34,7 +36,7 @@ struct Packer {
 
     std::vector<float> pack() const {
         std::vector<float> b = { mss::format::kMagic,
-                                 float(mss::format::kVersion),
+                                 1.f,
                                  float(dim),
                                  float(masses.size()),
                                  float(links.size()),
@@ -63,6 +65,21 @@ struct Packer {
         add(outs, mss::format::kOutSize);
         b.insert(b.end(), params.begin(), params.end());
         add(paramBindings, mss::format::kParamBindingSize);
+        // every section: marker + kind, size, payload (record sections: record size, records)
+        auto section = [&](int kind, const std::vector<std::vector<float>>& records, int size) {
+            if (records.empty())
+                return;
+            b.insert(b.end(), { mss::format::kSectionMarker + float(kind), float(1 + records.size() * std::size_t(size)),
+                                float(size) });
+            add(records, static_cast<std::size_t>(size));
+        };
+        using namespace mss::format;
+        section(STables, tables, kTableSize);
+        section(SXLinks, xlinks, kXLinkSize);
+        section(SMassExtras, massExtras, kMassExtraSize);
+        section(SOptions, options, kOptionsSize);
+        section(SInteractors, interactors, kInteractorSize);
+        section(SInterMasses, interMasses, 1);
         if (!readout.empty()) {
             b.push_back(mss::format::kReadoutMarker);
             b.push_back(float(readout.size()));
@@ -81,8 +98,30 @@ struct Packer {
     int paramBindingOffset(int i) const {
         return paramOffset(int(params.size())) + i * mss::format::kParamBindingSize;
     }
-    // Where the readout section's marker is (its size follows, then its records).
+    // Where the readout section's marker is (its size follows, then its records),
+    // when the model has no other section.
     int readoutMarkerOffset() const { return paramBindingOffset(int(paramBindings.size())); }
+    int sectionsOffset() const { return paramBindingOffset(int(paramBindings.size())); }
+
+    // An xlink record (mss_model_format.hpp field order) with pmpd's defaults.
+    static std::vector<float> xlink(mss::LawKind kind, float m1, float m2, float K, float D, float L0, float lPrev,
+                                    int dim) {
+        std::vector<float> r(static_cast<std::size_t>(mss::format::kXLinkSize), 0.f);
+        r[0] = float(int(kind));
+        r[1] = m1;
+        r[2] = m2;
+        r[3] = -1;
+        r[4] = K;
+        r[5] = D;
+        r[6] = 1;    // Pow
+        r[7] = L0;
+        r[8] = dim == 1 ? -1e6f : 0.f;
+        r[9] = 1e6f;
+        r[10] = lPrev;
+        r[11] = r[12] = 1; // table scales K_L, D_L
+        r[26] = 1;   // active
+        return r;
+    }
 };
 
 // Readout records, written field by field following the layout in mss_readout.hpp.

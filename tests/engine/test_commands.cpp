@@ -27,12 +27,34 @@ template <int Dim> void buildBase(Model<Dim>& m) {
         if (Dim > 1)
             args.push_back(0.01f); // DEnv
         m.msg("mass", args);
+        if (Dim == 1)
+            m.msg("setDEnv", { float(i), 0.01f }); // an MSS extension in 1D
     }
     m.msg("link", { 0, 1, 0.1f, 0.05f, Dim > 1 ? 0.4f : 0.f });
     m.msg("link", { 1, 2, 0.05f, 0.02f, Dim > 1 ? 0.9f : 0.f });
     m.msg("NLlink", { 0, 2, 0.08f, 0.01f, 1.5f, Dim > 1 ? 0.5f : -0.2f });
     m.msg("NLlink", { 1, 2, 0.1f, 0.02f, 1.5f, Dim > 1 ? 1.f : 0.3f, Dim > 1 ? 0.f : -3.f, 3 });
     m.msg(Dim == 1 ? "outPos" : "outPosX", { 0, 1, 1 });
+    // xlinks: 0 a tabLink morphing between two K tables (buffers 10, 11), 1 a creeping
+    // pmpd link, 2 an inactive one, then (2D/3D) a tLink and (2D) a hinge
+    m.msg("tabLink", { 0, 1, 10, 1, -1, 1, 2 });
+    static const std::vector<float> tableA { 0.f, 0.02f, 0.04f, 0.06f }, tableB { 0.f, 0.1f, 0.f, -0.1f };
+    m.net.bindTable(0, tableA.data(), int(tableA.size()), 1);
+    m.net.bindTable(1, tableB.data(), int(tableB.size()), 1);
+    m.msg("setXK", { 0, 0.5f });
+    m.msg("setXD", { 0, 0.01f });
+    m.msg("pmpdLink", { 1, 2, 0.05f, 0.01f });
+    m.msg("setCreep", { 1, 0.01f });
+    m.msg("pmpdLink", { 0, 2, 0.05f, 0.01f });
+    m.msg("setInactive", { 2 });
+    if (Dim > 1)
+        m.msg("tLink", { 0, 2, 0.05f, 0.01f, 1, 1, 1 });
+    if (Dim == 2)
+        m.msg("hinge", { 0, 1, 2, 0.01f, 0.001f });
+    // a persistent interactor for setInter: a gentle ambient viscosity on every mass
+    mss::Interactor amb = mss::interactorFromArgs<Dim>(mss::InterKind::Ambient, nullptr, 0);
+    amb.p[6] = 0.001f;
+    ASSERT_EQ(m.net.addInteractor(amb, nullptr, -1), 0);
 }
 
 // Runs the network a little and returns the state, so hidden changes (K, D, bounds...) show.
@@ -44,21 +66,57 @@ template <int Dim> Snapshot runAndSnapshot(Model<Dim>& m, Channels* out = nullpt
 }
 
 // Which commands a Dim-D model has: no axis beyond Dim, `float` only in 1D (pmpd~),
-// DEnv only in 2D/3D (pmpd2d~/3d~).
+// tLink in 2D/3D, hinges in 2D (pmpd2d).
 bool existsIn(const mss::CommandSpec& c, int dim) {
-    if (c.axis >= dim)
+    if (c.op == mss::Op::TLink)
+        return dim > 1;
+    if (c.op == mss::Op::Hinge)
+        return dim == 2;
+    if (c.op == mss::Op::Interact)
+        return mss::inter::existsIn(mss::InterKind(c.axis), dim);
+    if (c.op == mss::Op::Stat)
+        return true;
+    if (c.op != mss::Op::SetX && c.op != mss::Op::Interact && c.axis >= dim)
         return false;
     if (c.op == mss::Op::ForceAll)
         return dim == 1;
-    if (c.op == mss::Op::SetDEnv || c.op == mss::Op::SetDEnvOffset)
-        return dim > 1;
     return true;
 }
 
+bool isQuery(mss::Op op) {
+    return op == mss::Op::ClosestMass || op == mss::Op::GrabMass || op == mss::Op::TestMass || op == mss::Op::TestLink
+        || op == mss::Op::Stat;
+}
+
 // Good arguments for every operation, chosen so that the effect shows.
-std::vector<float> goodArgs(mss::Op op) {
+std::vector<float> goodArgs(const mss::CommandSpec& c) {
     using mss::Op;
-    switch (op) {
+    using mss::XField;
+    if (c.op == Op::Interact)
+        switch (mss::InterKind(c.axis)) {
+        case mss::InterKind::Ambient: return { -1, 0.01f, 0.01f, 0.01f };
+        case mss::InterKind::Circle: return { -1, 0, 0, 0.1f, 0.01f };
+        case mss::InterKind::Line: return { -1, 0, 0, 1, 0, 0.01f };
+        case mss::InterKind::Segment: return { -1, 10, 0, -10, 0, 100, 0.01f };
+        case mss::InterKind::Sphere: return { -1, 0, 0, 0, 0, 0.01f };
+        case mss::InterKind::Plane: return { -1, 0, 0, 1, 0, 0, 0, 0.01f };
+        case mss::InterKind::Cylinder: return { -1, 0, 0, 1, 0, 0, 0, 0, 0.01f };
+        case mss::InterKind::Matrix: return { -1, 0.1f, -1, 1, -1, 1, 2, 2, 10 };
+        default: return {};
+        }
+    if (c.op == Op::SetX)
+        switch (XField(c.axis)) {
+        case XField::Morph: return { 0, 0.5f };
+        case XField::KTab: return { 0, 3 };
+        case XField::DTab: return { 0, 0.5f };
+        case XField::LMin: return { 1, 10 };  // closes the gate
+        case XField::LMax: return { 1, -10 }; // closes the gate
+        case XField::FMax: return { 1, 1e-4f };
+        case XField::Plastic: return { 1, 1e6f }; // stops the creep
+        case XField::DOffset: return { 1, 0.01f };
+        default: return { 1, 0.3f };
+        }
+    switch (c.op) {
     case Op::Mass: return { 1, 0.5f, 0.5f, 0.5f, 0.1f };
     case Op::Link: return { 0, 2, 0.1f, 0.01f, 0.5f };
     case Op::NLLink: return { 0, 1, 0.1f, 0, 1.5f, 0, -1, 1 };
@@ -89,6 +147,28 @@ std::vector<float> goodArgs(mss::Op op) {
     case Op::MinAll: return { 0.1f, 0.1f, 0.1f };
     case Op::MaxAll: return { 0.1f, 0.1f, 0.1f };
     case Op::Reset: return {};
+    case Op::TabLink: return { 0, 2, 3, 2, -1, 1 };
+    case Op::PmpdLink: return { 0, 1, 0.1f, 0.01f, 1.5f };
+    case Op::TLink: return { 0, 1, 0.1f, 0.01f, 1, -1, 1 };
+    case Op::Hinge: return { 1, 2, 0, 0.1f, 0.01f };
+    case Op::SetX: return {};
+    case Op::SetXLCurrent: return { 1, 0.5f };
+    case Op::SetActive: return { 2 };
+    case Op::SetInactive: return { 1 };
+    case Op::SetEnd1: return { 1, 0 };
+    case Op::SetEnd2: return { 1, 0 };
+    case Op::SetEnd: return { 1, 0, 1 };
+    case Op::SetBreak: return { 1, 1e-3f };
+    case Op::SetSpeedLimit: return { 1, 1e-4f };
+    case Op::SetOverdamp: return { 1, 10 };
+    case Op::Gravity: return { 0.01f, -0.02f, 0.03f };
+    case Op::Interact: return {};
+    case Op::SetInter: return { 0, 0, 0.05f };
+    case Op::ClosestMass: return { 0.1f, 0.1f, 0.1f };
+    case Op::GrabMass: return { 0.5f, 1, 1, 1 }; // grab = the argument after dim coordinates
+    case Op::TestMass: return { 0, float(int(mss::MassTest::PosSup)), 0 };
+    case Op::TestLink: return { 0, float(int(mss::LinkTest::Active)), 1 };
+    case Op::Stat: return {};
     }
     return {};
 }
@@ -103,7 +183,7 @@ template <int Dim> void checkEveryCommand() {
         m.run(5, { { 0.3f }, { -0.2f } });
         twin.run(5, { { 0.3f }, { -0.2f } });
         const Snapshot before = snapshot(m.net);
-        bool ok = m.tryMsg(c.name, goodArgs(c.op));
+        bool ok = m.tryMsg(c.name, goodArgs(c));
         if (!existsIn(c, Dim)) {
             EXPECT_FALSE(ok) << c.name << " must not exist in " << Dim << "D";
             EXPECT_FALSE(m.lastError.empty()) << c.name;
@@ -112,6 +192,10 @@ template <int Dim> void checkEveryCommand() {
         }
         ++accepted;
         EXPECT_TRUE(ok) << c.name << " in " << Dim << "D: " << m.lastError;
+        if (isQuery(c.op)) { // answers rather than changes (grabMass also moves on later calls)
+            EXPECT_NE(m.reply.name, nullptr) << c.name << " gave no reply";
+            continue;
+        }
         // it has an effect: on the state right away, or on how the network runs
         Channels outM, outTwin;
         const bool changedNow = !(snapshot(m.net) == before);
@@ -243,10 +327,39 @@ const std::vector<BadCommand>& badCommands() {
         { 2, "minZ", { 0 } },
         { 2, "outPosZ", { 0, 0, 1 } },
         // messages the model kind does not have
-        { 1, "setDEnv", { 0, 1 } },
-        { 1, "setDEnvOffset", { 0, 1 } },
         { 2, "float", { 1 } },
         { 3, "float", { 1 } },
+        // xlinks: masses, indices, dimensions, directions
+        { 0, "tabLink", { 1, 1 } },
+        { 0, "tabLink", { 0, 9 } },
+        { 0, "tabLink", { 0, 1, 2.5f } },
+        { 0, "tabLink", { 0, 1, 3, 1, -1, 1, 0 } },
+        { 0, "pmpdLink", { 0, 3 } },
+        { 1, "tLink", { 0, 1, 1, 0, 1 } },
+        { 2, "tLink", { 0, 1, 1, 0, 0, 0 } },
+        { 1, "hinge", { 0, 1, 2 } },
+        { 3, "hinge", { 0, 1, 2 } },
+        { 2, "hinge", { 0, 1, 1 } },
+        { 0, "setXK", { 9, 1 } },
+        { 0, "setMorph", { -1, 1 } },
+        { 0, "setCreep", { 0, kNaN } },
+        { 0, "setActive", { 7 } },
+        { 0, "setEnd", { 0, 1, 1 } },
+        { 0, "setEnd1", { 0, 9 } },
+        { 0, "setBreak", { 9, 1 } },
+        { 0, "setSpeedLimit", { 5, 1 } },
+        { 0, "setOverdamp", { -1, 1 } },
+        { 0, "gravity", { kNaN } },
+        { 1, "iCircle", { -1, 0, 0, 1, 1 } },
+        { 3, "iCircle", { -1, 0, 0, 1, 1 } },
+        { 2, "iSphere", { -1, 0, 0, 0, 1, 1 } },
+        { 0, "iAmbient", { 7, 1 } },
+        { 0, "iAmbient", { -2, 1 } },
+        { 2, "iMatrix", { -1, 1, 0, 1, 0, 1, 2, 2, -1 } },
+        { 0, "setInter", { 5, 0, 1 } },
+        { 0, "setInter", { 0, 16, 1 } },
+        { 0, "testMass", { 0, 99, 1 } },
+        { 0, "testLink", { 0, -1, 1 } },
         // NLlink needs at least two arguments
         { 0, "NLlink", {} },
         { 0, "NLlink", { 0 } },

@@ -24,6 +24,10 @@ inline mss::Capacity makeCapacity(int masses = 64, int links = 64, int bindings 
     cap.outBindings = bindings;
     cap.params = params;
     cap.paramBindings = params * 4;
+    cap.xLinks = links;
+    cap.tables = 16;
+    cap.interactors = 8;
+    cap.interMasses = masses;
     return cap;
 }
 
@@ -35,6 +39,7 @@ template <int Dim> struct Model {
     int numOutlets;
     int loops;
     std::string lastError;
+    mss::Reply reply; // the last query's answer (name null: none)
 
     explicit Model(int inlets = 1, int outlets = 1, int nLoops = 1, const mss::Capacity& cap = makeCapacity())
         : numInlets(inlets), numOutlets(outlets), loops(nLoops) {
@@ -51,7 +56,8 @@ template <int Dim> struct Model {
             return false;
         }
         mss::Error err;
-        mss::CommandContext ctx { numInlets, numOutlets };
+        reply.start(nullptr);
+        mss::CommandContext ctx { numInlets, numOutlets, &reply };
         bool ok = mss::runCommand(net, *cmd, args.data(), int(args.size()), ctx, err);
         lastError = ok ? std::string() : std::string(err.text());
         return ok;
@@ -95,12 +101,13 @@ private:
 // Everything observable about a network's state, to check that a refused command or
 // a refused model changed nothing.
 struct Snapshot {
-    int masses = 0, links = 0, nlLinks = 0, ins = 0, outs = 0, paramBindings = 0;
+    int masses = 0, links = 0, nlLinks = 0, ins = 0, outs = 0, paramBindings = 0, xLinks = 0, tables = 0;
     std::vector<float> state; // x, v, f of every mass and axis; link and NLlink rest lengths
 
     bool operator==(const Snapshot& o) const {
         return masses == o.masses && links == o.links && nlLinks == o.nlLinks && ins == o.ins && outs == o.outs
-            && paramBindings == o.paramBindings && bitEqual(state, o.state);
+            && paramBindings == o.paramBindings && xLinks == o.xLinks && tables == o.tables
+            && bitEqual(state, o.state);
     }
 
     static bool bitEqual(const std::vector<float>& a, const std::vector<float>& b) {
@@ -131,6 +138,13 @@ template <int Dim> Snapshot snapshot(const mss::Network<Dim>& net) {
         s.state.push_back(net.linkRest(i));
     for (int i = 0; i < net.numNLLinks(); ++i)
         s.state.push_back(net.nlRest(i));
+    s.xLinks = net.numXLinks();
+    s.tables = net.numTables();
+    for (int i = 0; i < net.numXLinks(); ++i) {
+        const mss::XLink& l = net.xlink(i);
+        for (float v : { l.L0, l.lPrev, l.force, float(l.active), float(l.a), float(l.b) })
+            s.state.push_back(v);
+    }
     return s;
 }
 

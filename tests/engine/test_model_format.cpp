@@ -295,7 +295,7 @@ template <int Dim> void checkMalformedHeaders() {
     expectRejected<Dim>(with(HMagic, 7336), "bad magic");
     expectRejected<Dim>(with(HMagic, 0), "zero magic");
     expectRejected<Dim>(with(HMagic, kNaN), "NaN magic");
-    expectRejected<Dim>(with(HVersion, 2), "version 2");
+    expectRejected<Dim>(with(HVersion, 3), "version 3");
     expectRejected<Dim>(with(HVersion, 0), "version 0");
     expectRejected<Dim>(with(HVersion, 1.5f), "version 1.5");
     expectRejected<Dim>(with(HDim, float(Dim % 3 + 1)), "another dimension");

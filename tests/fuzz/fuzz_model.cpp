@@ -3,8 +3,9 @@
 // model. Input: 4 bytes of host facts (dim, spare capacity, inlets, outlets), then the
 // buffer's floats as raw little-endian bit patterns (seeds: corpus/model/, valid models).
 // Promises checked: a refused buffer leaves the network empty; an accepted one holds
-// exactly the counts its header declares; stepping a loaded model, with its readout
-// section (mss_readout.hpp) when that is accepted, is memory-safe.
+// exactly the counts its header declares (xlinks, tables, interactors too); stepping a
+// loaded model, its force tables bound to a small table, with its readout section
+// (mss_readout.hpp) when that is accepted, is memory-safe.
 #include "fuzz_input.hpp"
 #include "mss_readout.hpp"
 
@@ -26,12 +27,14 @@ template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
     mss::Capacity cap = header.counts;
     // keep the fuzzer's memory bounded: real headers may ask for 2^24 of everything
     long elements = long(cap.masses) + cap.links + cap.nlLinks + cap.inBindings + cap.outBindings + cap.params
-        + cap.paramBindings;
+        + cap.paramBindings + cap.xLinks + cap.tables + cap.interactors + cap.interMasses;
     if (elements > 1 << 16)
         return;
     cap.masses += spare;
     cap.links += spare;
     cap.params += spare;
+    cap.xLinks += spare;
+    cap.tables += spare;
     mss_fuzz::Block memory(mss::Network<Dim>::bytesNeeded(cap));
     mss::Network<Dim> net;
     MSS_FUZZ_CHECK(net.init(memory.data(), memory.bytes.size(), cap));
@@ -46,7 +49,14 @@ template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
     MSS_FUZZ_CHECK(net.numMasses() == header.counts.masses && net.numLinks() == header.counts.links
                    && net.numNLLinks() == header.counts.nlLinks && net.numInBindings() == header.counts.inBindings
                    && net.numOutBindings() == header.counts.outBindings
-                   && net.numParamBindings() == header.counts.paramBindings);
+                   && net.numParamBindings() == header.counts.paramBindings
+                   && net.numXLinks() == header.counts.xLinks && net.numTables() == header.counts.tables
+                   && net.numInteractors() == header.counts.interactors);
+    // the UGen binds every table to its Buffer (or to nothing: the identity)
+    static const float kTable[] = { 0.f, 0.25f, -0.5f, 1.f, 0.75f, 0.1f };
+    for (int t = 0; t < net.numTables(); ++t)
+        if (t % 2 == 0)
+            net.bindTable(t, kTable, 6 / (1 + t % 3), 1 + t % 3);
 
     // One block, with moving inputs and parameters (the UGen's signal table).
     constexpr int kBlock = 16;

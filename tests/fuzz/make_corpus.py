@@ -30,7 +30,7 @@ def value(v):
     return bytes([128, int(round(v * 64)) + 128])
 
 
-def model(dim, masses, links=(), nls=(), ins=(), outs=(), params=(), pbs=(), inlets=1, outlets=1):
+def model(dim, masses, links=(), nls=(), ins=(), outs=(), params=(), pbs=(), inlets=1, outlets=1, sections=()):
     header = [7335, 1, dim, len(masses), len(links), len(nls), len(ins), len(outs), len(params), len(pbs),
               inlets, outlets, 0, 0, 0, 0]
     body = [-1e6] * 3 + [1e6] * 3
@@ -41,7 +41,32 @@ def model(dim, masses, links=(), nls=(), ins=(), outs=(), params=(), pbs=(), inl
     body += list(params)
     for r in pbs:
         body += list(r)
+    for kind, payload in sections:  # marker 7336 + kind, size, payload
+        body += [7336 + kind, len(payload)] + list(payload)
     return floats(header + body)
+
+
+def records(size, recs):
+    """A record section's payload: the record size, then the records."""
+    out = [size]
+    for rec in recs:
+        assert len(rec) == size
+        out += list(rec)
+    return out
+
+
+def xlink(law, m1, m2, K, D, L0, lprev, dim, m3=-1, **kw):
+    """An xlink record (mss_model_format.hpp field order) with pmpd's defaults."""
+    r = [law, m1, m2, m3, K, D, 1, L0, -1e6 if dim == 1 else 0, 1e6, lprev, 1, 1, 0, 0] + [0] * 11 + [1]
+    names = {"pow": 6, "lmin": 8, "lmax": 9, "p0": 11, "p1": 12, "doff": 15, "fmax": 16, "creep": 17,
+             "plastic": 18, "blen": 19, "bforce": 20, "morph": 21, "kt": 22, "kc": 23, "dt": 24, "dc": 25}
+    for k, v in kw.items():
+        r[names[k]] = v
+    return r
+
+
+def interactor(kind, first, count, params, tx=-1, ty=-1):
+    return [kind, first, count, tx, ty] + list(params) + [0] * (16 - len(params))
 
 
 def model_seeds():
@@ -61,6 +86,37 @@ def model_seeds():
                (3, 0, 0.1, 0.01, 1, 1)],
         nls=[(1, 3, 0.05, 0.001, 2, 1.4, 0.5, 3, 1.4)],
         ins=[(1, 2, 0, 3, 1)], outs=[(2, 0, 0, 1, 1)], params=[1], pbs=[(0, 11, 0, 3)])
+    # sections: tables, xlinks (table with morph, power with a gate, hinge), mass extras,
+    # options, interactors with their mass list, a readout
+    yield "sections2d", bytes([1, 1, 1, 2]) + model(
+        2, [(0, [0, 0]), (1, [0.3, 0.4]), (1, [-0.5, 0.2])],
+        outs=[(0, 0, 0, 1, 1), (0, 1, 1, 2, 1)], params=[0.5], pbs=[(0, 18, 0, 1)], inlets=1, outlets=2,
+        sections=[(1, records(1, [[0], [1], [2]])),
+                  (2, records(27, [xlink(0, 0, 1, 0.7, 0.2, 0, 0.5, 2, morph=0.5, kt=0, kc=2, dt=2, dc=1),
+                                   xlink(1, 1, 2, 0.05, 0.01, 0.3, 0.8, 2, lmax=2, creep=0.01, blen=5),
+                                   xlink(3, 0, 1, 0.02, 0, 1, 1, 2, m3=2, lmin=-4, lmax=4)])),
+                  (3, records(2, [[0, 0], [0.5, 0.1], [0, 0]])),
+                  (4, records(4, [[0, -0.001, 0, 0]])),
+                  (5, records(21, [interactor(0, 0, -1, [0, 0, 0.001, 0.001, 0, 0, 0.01, -1e6, -1e6, 0, 1e6, 1e6]),
+                                   interactor(1, 0, 2, [0, 0, 1, 0.01, 1, 0, 0, 0, 1e6]),
+                                   interactor(7, 0, 1, [0.01, -1, 1, -1, 1, 2, 2], tx=0, ty=1)])),
+                  (6, records(1, [[1], [2]])),
+                  (0, [1, 6, 0, 2, 1, 2, 2, 11, 0, 0, 0, -1, 1, 0, 0, 0, 1])])
+    yield "contact1d_control", bytes([0, 2, 1, 1]) + model(
+        1, [(0, [0]), (1, [0.5]), (1, [1])],
+        links=[(0, 1, 0.01, 0, 0.5, 0.5)], outs=[(0, 0, 0, 2, 1)],
+        sections=[(2, records(27, [xlink(1, 2, 1, 0.1, 0.01, 0.2, 0.5, 1, lmax=0.2, pow=1.5),
+                                   xlink(4, 1, 2, 0.1, 0, 0, 0.5, 1, p0=0.2),
+                                   xlink(5, 1, 2, 0, 0.1, 0, 0.5, 1, p0=0.1)])),
+                  (4, records(4, [[-0.0001, 0, 0, 1]]))])
+    yield "fields3d", bytes([2, 1, 0, 1]) + model(
+        3, [(1, [0.1, 0, 0]), (1, [0, 0.2, 0]), (1, [0, 0, 0.3])], outs=[(2, 0, 0, 0, 1)],
+        sections=[(5, records(21, [interactor(4, 0, -1, [0, 0, 0, 1, 0.01, 1, 0, 1e6]),
+                                   interactor(5, 0, -1, [0, 0, 1, 0, 0, -0.5, 0.01, 1, -1e6, 1e6]),
+                                   interactor(6, 0, -1, [0, 0, 1, 0, 0, 0, 0.5, 0.01, 1, 0.001, 1, -1, 1e6])])),
+                  (2, records(27, [xlink(7, 0, 1, 0.1, 0.01, 0, 0.2, 3, fmax=0.01),
+                                   xlink(6, 1, 2, 0.1, 0, 0, 0.3, 3, p0=1, p1=0.5),
+                                   xlink(2, 0, 2, 0.1, 0, 0.2, 0.3, 3, p0=1, p1=0, bforce=0.5)]))])
 
 
 def commands(dim, cap, ctx, ops):

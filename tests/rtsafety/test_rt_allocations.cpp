@@ -209,4 +209,80 @@ TEST_P(RTSafety, ReadoutAndStateBuffersAreRTSafe) {
     }
 }
 
+// xlinks: a table link reading a Buffer (and one whose Buffer is missing), a link that
+// breaks (a post and a /mss_broken reply), a hinge in 2D; mass extras and gravity.
+TEST_P(RTSafety, XLinksTablesAndBreakingAreRTSafe) {
+    const int dim = GetParam();
+    mss_test::Packer p;
+    p.dim = dim;
+    p.inlets = 1;
+    p.outlets = 1;
+    p.mass(0.f, { 0.f, 0.f, 0.f }, {}, {}, 0.f, 0.f);
+    p.mass(1.f, { 1.f, 0.2f, 0.f }, {}, {}, 0.f, 0.f);
+    p.mass(1.f, { 2.f, -0.1f, 0.f }, {}, {}, 0.f, 0.f);
+    p.tables = { { 2 }, { 9 } }; // buffer 2 holds a table, buffer 9 does not exist
+    auto tab = mss_test::Packer::xlink(mss::LawKind::Table, 0, 1, 0.1f, 0.01f, 0.f, 1.f, dim);
+    tab[22] = 0;
+    tab[23] = 2; // morph between both tables
+    tab[21] = 0.5f;
+    p.xlinks.push_back(tab);
+    auto brk = mss_test::Packer::xlink(mss::LawKind::Power, 1, 2, 0.2f, 0.f, 0.5f, 1.f, dim);
+    brk[19] = 0.9f; // breaks at once: its length is about 1
+    p.xlinks.push_back(brk);
+    if (dim == 2) {
+        auto hinge = mss_test::Packer::xlink(mss::LawKind::Hinge, 0, 1, 0.01f, 0.f, 0.5f, 0.5f, dim);
+        hinge[3] = 2;
+        hinge[8] = -4;
+        hinge[9] = 4;
+        p.xlinks.push_back(hinge);
+    }
+    p.massExtras = { { 0, 0 }, { 0.5f, 0.1f }, { 0, 0 } };
+    // persistent interactors: ambient noise on every mass, and a circle (2D) / sphere (3D)
+    // on masses 1 and 2
+    std::vector<float> amb(std::size_t(mss::format::kInteractorSize), 0.f);
+    amb[0] = float(int(mss::InterKind::Ambient));
+    amb[2] = amb[3] = amb[4] = -1;
+    amb[5 + 3] = 0.001f; // noise
+    for (int k = 0; k < 3; ++k) {
+        amb[5 + 7 + k] = -1e6f;
+        amb[5 + 10 + k] = 1e6f;
+    }
+    p.interactors.push_back(amb);
+    if (dim > 1) {
+        std::vector<float> shape(std::size_t(mss::format::kInteractorSize), 0.f);
+        shape[0] = float(int(dim == 2 ? mss::InterKind::Circle : mss::InterKind::Sphere));
+        shape[1] = 0;
+        shape[2] = 2;
+        shape[3] = shape[4] = -1;
+        shape[5 + 2 + (dim == 3)] = 1.5f;          // R
+        shape[5 + 3 + (dim == 3)] = 0.01f;         // K
+        shape[5 + (dim == 2 ? 8 : 7)] = 1e6f;      // Rmax
+        p.interactors.push_back(shape);
+        p.interMasses = { { 1 }, { 2 } };
+    }
+    p.options = { { 0.f, -0.0001f, 0.f, 0.f } };
+    p.ins.push_back({ 1.f, 0.f, 0.f, 1.f, 0.1f });
+    p.outs.push_back({ 0.f, 0.f, 0.f, 1.f, 1.f });
+    std::vector<float> model = p.pack();
+    std::vector<float> table { 0.f, 0.1f, 0.3f, 0.2f };
+    std::vector<fake::BufferSpec> bufs = { { model.data(), 1, int(model.size()) }, { nullptr, 1, 0 }, { table.data(), 1, 4 } };
+    for (bool audio : { true, false }) {
+        fake::replies = 0;
+        fake::printed.clear();
+        FakeSynth synth(unitName(dim), inputsFor(0.f), audio ? std::vector<int> { 9, 10 } : std::vector<int> {}, 1,
+                        audio, bufs, NAN);
+        EXPECT_EQ(countedLifeCycle(synth), 0) << (audio ? ".ar" : ".kr");
+        EXPECT_TRUE(synth.outputsFinite());
+        EXPECT_EQ(fake::rtLive, 0);
+        EXPECT_GE(fake::replies, 1) << "the breaking link was replied";
+        bool toldBroken = false, toldMissing = false;
+        for (const std::string& line : fake::printed) {
+            toldBroken |= line.find("xlink 1 broke") != std::string::npos;
+            toldMissing |= line.find("table buffer 9") != std::string::npos;
+        }
+        EXPECT_TRUE(toldBroken);
+        EXPECT_TRUE(toldMissing);
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Dims, RTSafety, ::testing::Values(1, 2, 3));

@@ -28,7 +28,7 @@ TestMSSReadout : UnitTest {
 		this.assertEquals(m.readoutSlots(\fast), (7 .. 12), "the mask");
 		this.assertEquals(m.readoutSlots(\len), (14 .. 20));
 		this.assertEquals(m.numSlots, 21);
-		this.assertEquals(m.asFloatArray.keep(-2 - m.readoutSection.size).keep(2), FloatArray[MSSModel.readoutMarker, m.readoutSection.size],
+		this.assertEquals(m.asFloatArray.keep(-2 - m.readoutSection.size).keep(2), FloatArray[MSSModel.sectionMarker, m.readoutSection.size],
 			"the readout section follows the model: marker and size");
 		// pmpd keywords: posXSup 1 speedInf 3 -> two conditions
 		m.test(\pm, \string, [\posXSup, 1, \speedInf, 3]);

@@ -1,0 +1,178 @@
+// MSS engine: the nonlinear link laws ("xlinks") and force tables.
+//
+// An xlink joins two masses (three for a hinge) with one of several force laws,
+// chosen per link (LawKind). Each law is one small function computing the scalar force
+// along the link from its geometry; Network<Dim> dispatches on the kind, applies the
+// common post-processing (force bound, breaking, creep and plasticity) and spreads the
+// force to the masses. Semantics follow pmpd's control objects (pmpd-spec §2.3, §2.4):
+// Δ = x1 - x2, L = |Δ| (1D: the signed Δ), the gate Lmin <= L < Lmax and L != 0, the
+// force F pulls the masses together when positive (f1 -= F Δ/L, f2 += F Δ/L), and the
+// length rate L - Lprev is the damper's velocity (schemes with several force evaluations
+// per step take the velocity form dL/dt instead, as links do).
+//
+// Real is the type of the state (float, pmpd's, or double): the laws compute in it.
+// Parameters stay float.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace mss {
+
+enum class LawKind : int {
+    Table = 0,  // pmpd tabLink: F = D T_D(rate / D_L) + K T_K((L - L0) / K_L), tables morphable
+    Power,      // pmpd/pmpd2d/pmpd3d `link`: F = D rate + K P(L - L0, Pow), gated (space-limited links)
+    TLink,      // pmpd tLink: Power, force scaled component-wise by the unit vector V (p0..p2)
+    Hinge,      // pmpd2d hinge (2D): angular spring at m2 between m1 and m3
+    Pluck,      // mi.lib nlPluck: K e up to scale/2 (p0), falling back to 0 at scale
+    Bow,        // mi.lib nlBow: friction on the relative velocity, D the coefficient, p0 the scale
+    Clipped,    // mi.lib nlSpringDamperClipped: F = e min(K + Kc e^2, Kmax) + damping (Kc p0, Kmax p1)
+    Saturating, // bounded force and stiffness: F = Fmax tanh(K e / Fmax) + damping (Fmax = fMax)
+    Count
+};
+
+// One xlink. Plain data, so the model buffer and the commands fill it field by field.
+// Real: the state type (the last length and force), as the network's.
+template <typename Real> struct XLinkT {
+    std::int32_t kind;
+    std::int32_t a, b, c;   // masses (c: hinge only)
+    float K, D, pow, L0;    // stiffness, damping, exponent, rest length (hinge: rest angle)
+    float lMin, lMax;       // gate on the length (hinge: the angle)
+    Real lPrev;             // last length (hinge: angle), for the damper
+    float p[4];             // law-specific parameters (see LawKind)
+    float dOffset;          // nonlinear damping: D (|rate| - dOffset) sgn(rate); 0: linear D rate
+    float fMax;             // |F| <= fMax (0: unbounded); Saturating: the force bound
+    float creep;            // L0 += creep (L - L0) each step ...
+    float plastic;          // ... only while |F| > plastic (0: always): plastic deformation
+    float breakLength;      // the link breaks when |L| > breakLength (0: never) ...
+    float breakForce;       // ... or |F| > breakForce (0: never)
+    float morph;            // position in the K (and D) table list, 0 .. count - 1
+    std::int32_t kTable, kCount, dTable, dCount; // Table: first table index and count (0: identity)
+    std::int32_t active;    // 0: inactive (no force, lPrev frozen), 1: active
+    std::int32_t broken;    // set when it broke (it is then inactive)
+    Real force;             // the last scalar force (for queries, tests and plasticity)
+};
+using XLink = XLinkT<float>;
+
+// A table the host binds to a Buffer (or any memory): values data[k * stride], k < size.
+struct Table {
+    float source = -1.f; // the host's name for it (the UGen: a buffer number)
+    const float* data = nullptr;
+    int size = 0;
+    int stride = 1;
+};
+
+namespace law {
+
+template <typename R> R sgnPmpd(R z) { return z > 0 ? R(1) : R(-1); } // pmpd's sgn: sgn(0) = -1
+
+// pmpd's odd power P(z, p) = z^p for z > 0, -((-z)^p) otherwise, times K, formed in
+// double and rounded once (as C's promotion rules make pmpd compute K * pow()).
+template <typename R> R power(float K, R z, float p) {
+    double m = static_cast<double>(K) * std::pow(static_cast<double>(z > 0 ? z : -z), static_cast<double>(p));
+    return static_cast<R>(z > 0 ? m : -m);
+}
+
+// pmpd's table read T(a, p) (pmpd-spec §2.4): q = |p| n, linear between a[i] and a[i+1],
+// the last value beyond the end, made odd with sgn(0) = -1. A missing table is the identity.
+template <typename R> R readTable(const Table& t, R p) {
+    if (!t.data || t.size < 1)
+        return p;
+    const int n = t.size;
+    const R s = sgnPmpd(p);
+    const R q = std::fabs(p) * R(n);
+    if (!(q < R(n - 1))) // also NaN
+        return s * t.data[(n - 1) * t.stride];
+    const int i = int(q);
+    const R fr = q - R(i);
+    return s * (fr * t.data[(i + 1) * t.stride] + (1 - fr) * t.data[i * t.stride]);
+}
+
+// A list of `count` tables from `first`, morphed: m in [0, count - 1] interpolates
+// linearly between neighbours (the emergence instrument's curve interpolation).
+// count 0: the identity; count 1: the plain pmpd table read.
+template <typename R> R readMorph(const Table* tables, int first, int count, float m, R p) {
+    if (count <= 1)
+        return count == 1 ? readTable(tables[first], p) : p;
+    if (!(m > 0.f)) // also NaN
+        return readTable(tables[first], p);
+    if (m >= float(count - 1))
+        return readTable(tables[first + count - 1], p);
+    const int j = int(m);
+    const float fr = m - float(j);
+    const R lo = readTable(tables[first + j], p);
+    const R hi = readTable(tables[first + j + 1], p);
+    return lo + fr * (hi - lo);
+}
+
+// The damper: D rate, or with an offset v0, D (|rate| - v0) sgn(rate) (the paper's
+// D(v - v0) for v0 > 0, which drives the length rate towards v0, and D(v + v0) for
+// v0 < 0, which always opposes the motion). At rate 0 the offset form gives 0.
+template <typename R> R damping(float D, R rate, float v0) {
+    if (v0 == 0.f)
+        return D * rate;
+    if (rate == 0)
+        return 0;
+    R m = D * (std::fabs(rate) - v0);
+    return rate > 0 ? m : -m;
+}
+
+template <typename R> R tableLaw(const XLinkT<R>& l, const Table* tables, R L, R rate) {
+    const float kScale = l.p[0], dScale = l.p[1];
+    R F = l.D * readMorph(tables, l.dTable, l.dCount, l.morph, rate / dScale);
+    return F + l.K * readMorph(tables, l.kTable, l.kCount, l.morph, (L - l.L0) / kScale);
+}
+
+template <typename R> R powerLaw(const XLinkT<R>& l, R L, R rate) {
+    return damping(l.D, rate, l.dOffset) + power(l.K, L - l.L0, l.pow);
+}
+
+template <typename R> R pluckLaw(const XLinkT<R>& l, R L, R rate) {
+    const float scale = l.p[0];
+    const R e = L, ae = std::fabs(e);
+    R F = 0;
+    if (ae <= scale * 0.5f)
+        F = l.K * e;
+    else if (ae <= scale)
+        F = l.K * ((e > 0 ? 0.5f : -0.5f) * scale - e);
+    return F + damping(l.D, rate, l.dOffset);
+}
+
+// s: the relative speed (signed in 1D, its norm in 2D/3D).
+template <typename R> R bowLaw(const XLinkT<R>& l, R s) {
+    const float scale = l.p[0];
+    const R as = std::fabs(s);
+    if (as < scale / 3.f)
+        return l.D * s;
+    if (as < scale) {
+        R m = (scale / 3.f) * l.D - (l.D / 4.f) * as;
+        return s > 0 ? m : -m;
+    }
+    return 0;
+}
+
+template <typename R> R clippedLaw(const XLinkT<R>& l, R L, R rate) {
+    const R e = L - l.L0;
+    R k = l.K + l.p[0] * e * e;
+    if (l.p[1] > 0.f && k > l.p[1])
+        k = l.p[1];
+    return e * k + damping(l.D, rate, l.dOffset);
+}
+
+template <typename R> R saturatingLaw(const XLinkT<R>& l, R L, R rate) {
+    const R e = L - l.L0;
+    const R spring = l.fMax > 0.f ? l.fMax * std::tanh(l.K * e / l.fMax) : l.K * e;
+    return spring + damping(l.D, rate, l.dOffset);
+}
+
+// pmpd2d's angle wrap to (-pi, pi] with its pi (3.1415926) and fmodf.
+template <typename R> R wrapAngle(R a) {
+    const R pi = R(3.1415926f);
+    R w = std::fmod(a + pi, 2 * pi);
+    if (w <= 0)
+        w += 2 * pi;
+    return w - pi;
+}
+
+} // namespace law
+} // namespace mss

@@ -1,0 +1,197 @@
+// MSS engine: pmpd's queries on a Network (pmpd-spec §2.5 "Tests", "Statistics",
+// closestMass, grabMass): tests of masses and xlinks against conditions, the closest
+// mass to a point, and means and standard deviations. The results go into a Reply the
+// host sends to the language (the UGens: a node reply /mss_<query>).
+#pragma once
+
+#include "mss_network.hpp"
+
+#include <cmath>
+
+namespace mss {
+
+// A reply for the host to send: name and up to kMaxReply values. Fixed storage (RT-safe).
+struct Reply {
+    static constexpr int kMaxReply = 512;
+    const char* name = nullptr;
+    float values[kMaxReply];
+    int count = 0;
+    bool truncated = false;
+
+    void start(const char* n) {
+        name = n;
+        count = 0;
+        truncated = false;
+    }
+    void add(float v) {
+        if (count < kMaxReply)
+            values[count++] = v;
+        else
+            truncated = true;
+    }
+};
+
+// Condition codes of testMass (pairs code value, distance: code x.. r), as MSSController
+// encodes pmpd's keywords. "Sup" is >=, "Inf" is < (pmpd); norms compare squares.
+enum class MassTest : int {
+    Mobile = 0, // value 1: mobile, 0: fixed
+    PosSup,     // + axis: PosSup + 2 * axis, PosInf = PosSup + 1 + 2 * axis (X, Y, Z)
+    PosInf,
+    SpeedSup = 7,
+    SpeedInf,
+    SpeedNormSup = 13,
+    SpeedNormInf,
+    ForceSup = 15,
+    ForceInf,
+    ForceNormSup = 21,
+    ForceNormInf,
+    MassSup = 23,
+    MassInf,
+    DistanceSup = 25, // centre (dim values) then radius
+    DistanceInf,
+    Count
+};
+
+enum class LinkTest : int { Active = 0, LengthSup, LengthInf, ForceSup, ForceInf, ConnectedTo, Count };
+
+namespace query {
+
+template <int Dim, typename Real>
+Real norm2(const Network<Dim, Real>& net, int i, Real (Network<Dim, Real>::*get)(int, int) const) {
+    Real q = 0;
+    for (int k = 0; k < Dim; ++k) {
+        Real v = (net.*get)(k, i);
+        q += v * v;
+    }
+    return q;
+}
+
+// How many floats a mass condition takes (code included); 0: unknown code.
+template <int Dim> int massConditionSize(int code) {
+    if (code < 0 || code >= int(MassTest::Count))
+        return 0;
+    if (code == int(MassTest::DistanceSup) || code == int(MassTest::DistanceInf))
+        return 2 + Dim;
+    return 2;
+}
+
+// Per-axis conditions name an axis the model may lack (Y, Z in 1D): false then.
+template <int Dim> bool massConditionValid(int code) {
+    auto axisOf = [](int c, int base) { return (c - base) / 2; };
+    if (code >= int(MassTest::PosSup) && code < int(MassTest::SpeedSup))
+        return axisOf(code, int(MassTest::PosSup)) < Dim;
+    if (code >= int(MassTest::SpeedSup) && code < int(MassTest::SpeedNormSup))
+        return axisOf(code, int(MassTest::SpeedSup)) < Dim;
+    if (code >= int(MassTest::ForceSup) && code < int(MassTest::ForceNormSup))
+        return axisOf(code, int(MassTest::ForceSup)) < Dim;
+    return code >= 0 && code < int(MassTest::Count);
+}
+
+template <int Dim, typename Real> bool massPasses(const Network<Dim, Real>& net, int i, const float* c, int n) {
+    for (int k = 0; k < n;) {
+        const int code = int(c[k]);
+        const float v = c[k + 1];
+        bool ok = true;
+        if (code == int(MassTest::Mobile)) {
+            ok = (net.invMass(i) > 0.f) == (v > 0.f);
+        } else if (code < int(MassTest::SpeedSup)) {
+            const int a = (code - 1) / 2;
+            ok = ((code - 1) % 2 == 0) ? net.position(a, i) >= v : net.position(a, i) < v;
+        } else if (code < int(MassTest::SpeedNormSup)) {
+            const int a = (code - 7) / 2;
+            ok = ((code - 7) % 2 == 0) ? net.velocity(a, i) >= v : net.velocity(a, i) < v;
+        } else if (code <= int(MassTest::SpeedNormInf)) {
+            const Real q = norm2(net, i, &Network<Dim, Real>::velocity);
+            ok = code == int(MassTest::SpeedNormSup) ? q >= v * v : q < v * v;
+        } else if (code < int(MassTest::ForceNormSup)) {
+            const int a = (code - 15) / 2;
+            ok = ((code - 15) % 2 == 0) ? net.force(a, i) >= v : net.force(a, i) < v;
+        } else if (code <= int(MassTest::ForceNormInf)) {
+            const Real q = norm2(net, i, &Network<Dim, Real>::force);
+            ok = code == int(MassTest::ForceNormSup) ? q >= v * v : q < v * v;
+        } else if (code <= int(MassTest::MassInf)) {
+            ok = code == int(MassTest::MassSup) ? net.massM(i) >= v : net.massM(i) < v;
+        } else {
+            Real q = 0;
+            for (int a = 0; a < Dim; ++a) {
+                const Real d = net.position(a, i) - c[k + 1 + a];
+                q += d * d;
+            }
+            const float r = c[k + 1 + Dim];
+            ok = code == int(MassTest::DistanceSup) ? q >= r * r : q < r * r;
+        }
+        if (!ok)
+            return false;
+        k += massConditionSize<Dim>(code);
+    }
+    return true;
+}
+
+template <int Dim, typename Real> bool linkPasses(const Network<Dim, Real>& net, int i, const float* c, int n) {
+    const auto& l = net.xlink(i);
+    for (int k = 0; k + 1 < n; k += 2) {
+        const int code = int(c[k]);
+        const float v = c[k + 1];
+        bool ok = true;
+        switch (LinkTest(code)) {
+        case LinkTest::Active: ok = (l.active != 0) == (v > 0.f); break;
+        case LinkTest::LengthSup: ok = l.lPrev >= v; break;
+        case LinkTest::LengthInf: ok = l.lPrev < v; break;
+        case LinkTest::ForceSup: ok = std::fabs(l.force) >= v; break;
+        case LinkTest::ForceInf: ok = std::fabs(l.force) < v; break;
+        case LinkTest::ConnectedTo: ok = float(l.a) == v || float(l.b) == v || (l.c >= 0 && float(l.c) == v); break;
+        default: ok = false; break;
+        }
+        if (!ok)
+            return false;
+    }
+    return true;
+}
+
+// The mass closest to point p (Euclidean; 1D: |x - p|, not pmpd's signed quirk Q-C7), or -1.
+template <int Dim, typename Real> int closestMass(const Network<Dim, Real>& net, const float* p) {
+    int best = -1;
+    Real bestQ = 0;
+    for (int i = 0; i < net.numMasses(); ++i) {
+        Real q = 0;
+        for (int a = 0; a < Dim; ++a) {
+            const Real d = net.position(a, i) - p[a];
+            q += d * d;
+        }
+        if (best < 0 || q < bestQ) {
+            best = i;
+            bestQ = q;
+        }
+    }
+    return best;
+}
+
+// Mean and population standard deviation of a mass quantity per axis and of its norm.
+template <int Dim, typename Real>
+void massStatistics(const Network<Dim, Real>& net, Real (Network<Dim, Real>::*get)(int, int) const, bool stdDev, Reply& r) {
+    const int n = net.numMasses();
+    double sum[4] = { 0, 0, 0, 0 }, sq[4] = { 0, 0, 0, 0 };
+    for (int i = 0; i < n; ++i) {
+        double q = 0;
+        for (int a = 0; a < Dim; ++a) {
+            const double v = (net.*get)(a, i);
+            sum[a] += v;
+            sq[a] += v * v;
+            q += v * v;
+        }
+        sum[3] += std::sqrt(q);
+        sq[3] += q;
+    }
+    for (int a = 0; a < 4; ++a) {
+        if (a >= Dim && a < 3)
+            continue;
+        if (Dim == 1 && a == 3)
+            continue; // 1D: the signed value only
+        const double mean = n > 0 ? sum[a] / n : 0.0;
+        const double var = n > 0 ? sq[a] / n - mean * mean : 0.0;
+        r.add(float(stdDev ? std::sqrt(var > 0 ? var : 0) : mean));
+    }
+}
+
+} // namespace query
+} // namespace mss
