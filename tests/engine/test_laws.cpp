@@ -482,7 +482,7 @@ TEST(Scenes, BouncingBallKeepsItsHeight) {
     EXPECT_LT(peakAfterBounce(0.02f), 1.9);
 }
 
-// The breaking cube of examples/breaking_cube.scd: a growing pull distorts it until links
+// The breaking cube of examples/nonlinear_breaking_cube.scd: a growing pull distorts it until links
 // break, one after another, and the network stays finite.
 TEST(Scenes, CubeLinksBreakUnderAGrowingPull) {
     const int n = 3;
