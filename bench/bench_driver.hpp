@@ -20,6 +20,18 @@ inline double cpuSeconds() {
     return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
+constexpr int kBlock = 64; // scsynth's default block size, as bin/mss-pmpd and MSSRender run
+
+// Steps `samples` samples in blocks of kBlock: block(pos, len) runs one and returns false
+// where the state went non-finite (ok is then false). Returns the CPU seconds it took.
+template <class Block> double timeBlocks(int samples, Block block, bool& ok) {
+    ok = true;
+    double t0 = cpuSeconds();
+    for (int pos = 0; pos < samples; pos += kBlock)
+        ok &= block(pos, std::min(kBlock, samples - pos));
+    return cpuSeconds() - t0;
+}
+
 // scsynth runs its UGens with denormals flushed (FTZ/DAZ); a driver that does the same
 // gets the same samples as an NRT render.
 inline void flushDenormals() {

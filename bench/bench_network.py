@@ -367,15 +367,18 @@ def main():
     p("Baseline (2-mass model, whole program, median CPU s / wall s): "
       + ", ".join(f"{prog} {statistics.median(cost[prog][BASE]):.3f} / {statistics.median(wall[prog][BASE]):.2f}"
                   for prog in progs) + "\n")
+    def rows(r):  # one row per size: MSS1D and pmpd~ ns/mass/sample, their ratio, their shares
+        p("|---:|---:|---:|---:|---:|---:|")
+        for n in sizes:
+            m, q = r[n]["mss"], r[n]["pd"]
+            ratio = f"{q['ns'] / m['ns']:.2f}" if m["ns"] > 0 and q["ns"] > 0 else "n/a (noise)"
+            p(f"| {n} | {m['ns']:.2f} ({m['ns_min']:.2f}..{m['ns_max']:.2f}) | "
+              f"{q['ns']:.2f} ({q['ns_min']:.2f}..{q['ns_max']:.2f}) | {ratio} | "
+              f"{100 * m['net_s'] / seconds:.2f} % | {100 * q['net_s'] / seconds:.2f} % |")
+
     p("| N | MSS1D ns/mass/sample | pmpd~ ns/mass/sample | ratio pmpd~/MSS1D | MSS1D share of one core | "
       "pmpd~ share of one core |")
-    p("|---:|---:|---:|---:|---:|---:|")
-    for n in sizes:
-        m, q = res[n]["mss"], res[n]["pd"]
-        ratio = f"{q['ns'] / m['ns']:.2f}" if m["ns"] > 0 and q["ns"] > 0 else "n/a (noise)"
-        p(f"| {n} | {m['ns']:.2f} ({m['ns_min']:.2f}..{m['ns_max']:.2f}) | "
-          f"{q['ns']:.2f} ({q['ns_min']:.2f}..{q['ns_max']:.2f}) | {ratio} | "
-          f"{100 * m['net_s'] / seconds:.2f} % | {100 * q['net_s'] / seconds:.2f} % |")
+    rows(res)
     p("\nns/mass/sample: median over rounds of (CPU(N) - CPU(2 masses)) / (N x samples), "
       "in brackets min..max over rounds. Share of one core: median net CPU s / audio s.\n")
 
@@ -383,13 +386,7 @@ def main():
         p("Set-up-corrected (median over rounds of [CPU(N, 10 s) - CPU(N, 64 samples)] - "
           "[CPU(2, 10 s) - CPU(2, 64 samples)], / (N x (samples - 64))):\n")
         p("| N | MSS1D ns/mass/sample | pmpd~ ns/mass/sample | ratio | MSS1D share | pmpd~ share |")
-        p("|---:|---:|---:|---:|---:|---:|")
-        for n in sizes:
-            m, q = res_corr[n]["mss"], res_corr[n]["pd"]
-            ratio = f"{q['ns'] / m['ns']:.2f}" if m["ns"] > 0 and q["ns"] > 0 else "n/a (noise)"
-            p(f"| {n} | {m['ns']:.2f} ({m['ns_min']:.2f}..{m['ns_max']:.2f}) | "
-              f"{q['ns']:.2f} ({q['ns_min']:.2f}..{q['ns_max']:.2f}) | {ratio} | "
-              f"{100 * m['net_s'] / seconds:.2f} % | {100 * q['net_s'] / seconds:.2f} % |")
+        rows(res_corr)
         p("")
 
     if perf_ok:

@@ -32,7 +32,7 @@
 namespace {
 
 using namespace mss::regular;
-constexpr int kBlock = 64;
+using bench::kBlock;
 constexpr double kRate = 48000.0;
 
 struct Scene {
@@ -100,14 +100,11 @@ Result runRegular(const Scene& sc, Isa isa, const StepCoeffs& c, const std::vect
         Pickup p;
         p.pos[0] = { &pk[0], 0 };
         p.pos[1] = { &pk[1], 0 };
-        bool ok = true;
-        double t0 = bench::cpuSeconds();
-        for (int pos = 0; pos < samples; pos += kBlock) {
-            int len = std::min(kBlock, samples - pos);
-            ok &= sc.membrane ? regularBlock(mm, c, e, p, input.data() + pos, r.out.data() + pos, len)
-                              : regularBlock(sm, c, e, p, input.data() + pos, r.out.data() + pos, len);
-        }
-        times.push_back(bench::cpuSeconds() - t0);
+        bool ok;
+        times.push_back(bench::timeBlocks(samples, [&](int pos, int len) {
+            return sc.membrane ? regularBlock(mm, c, e, p, input.data() + pos, r.out.data() + pos, len)
+                               : regularBlock(sm, c, e, p, input.data() + pos, r.out.data() + pos, len);
+        }, ok));
         if (!ok)
             std::fprintf(stderr, "mss_regular_driver: warning: non-finite state\n");
     }
@@ -149,13 +146,10 @@ Result runNetwork(const Scene& sc, const StepCoeffs& c, const std::vector<float>
                 chain(h, [=](int j) { return j * w + i; });
         net.addInBinding({ mss::InKind::Force, 0, 0, sc.exJ() * w + sc.exI(), 1.f });
         net.addOutBinding({ mss::OutKind::Pos, 0, 0, sc.pkJ() * w + sc.pkI(), 1.f });
-        bool ok = true;
-        double t0 = bench::cpuSeconds();
-        for (int pos = 0; pos < samples; pos += kBlock) {
-            int len = std::min(kBlock, samples - pos);
-            ok &= networkBlock(net, input.data() + pos, r.out.data() + pos, len);
-        }
-        times.push_back(bench::cpuSeconds() - t0);
+        bool ok;
+        times.push_back(bench::timeBlocks(samples, [&](int pos, int len) {
+            return networkBlock(net, input.data() + pos, r.out.data() + pos, len);
+        }, ok));
         if (!ok)
             std::fprintf(stderr, "mss_regular_driver: warning: non-finite network state\n");
     }

@@ -26,7 +26,7 @@
 
 namespace {
 
-constexpr int kBlock = 64; // scsynth's block size in bin/mss-pmpd
+using bench::kBlock;
 
 struct String {
     std::vector<unsigned char> memory;
@@ -101,15 +101,11 @@ int main(int argc, char** argv) {
     std::vector<double> times;
     for (int r = 0; r < reps; ++r) {
         String s(n); // fresh state every repetition, so each one does the same work
-        bool diverged = false;
-        double t0 = bench::cpuSeconds();
-        for (int pos = 0; pos < samples; pos += kBlock) {
-            int len = std::min(kBlock, samples - pos);
-            if (!runBlock(s.net, input.data() + pos, output.data() + pos, len))
-                diverged = true;
-        }
-        double t = bench::cpuSeconds() - t0;
-        if (diverged)
+        bool ok;
+        double t = bench::timeBlocks(samples, [&](int pos, int len) {
+            return runBlock(s.net, input.data() + pos, output.data() + pos, len);
+        }, ok);
+        if (!ok)
             std::fprintf(stderr, "mss_string_driver: warning: non-finite state\n");
         times.push_back(t);
         std::printf("rep %d cpu_s %.6f ns_per_mass_sample %.4f\n", r, t, t / (double(n) * samples) * 1e9);
