@@ -15,8 +15,14 @@
 
 namespace mss_test {
 
+using mss::regular::Axis;
 using mss::regular::Border;
+using mss::regular::Exciter;
+using mss::regular::Isa;
+using mss::regular::Pickup;
 using mss::regular::StepCoeffs;
+
+constexpr int kRate = 48000; // the sample rate the kernels' tests run at
 
 // A kernel in memory of its own (Model::bytesNeeded, then Model::init); ok: init's answer.
 template <class Model> struct KernelRig {

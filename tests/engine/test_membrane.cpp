@@ -7,16 +7,10 @@
 #include <string>
 
 using namespace mss_test;
-using mss::regular::Axis;
-using mss::regular::Exciter;
-using mss::regular::Isa;
 using mss::regular::MembraneModel;
-using mss::regular::Pickup;
 using mss::regular::Tuner;
 
 namespace {
-
-constexpr int kRate = 48000;
 
 struct Point2 {
     float x, y;

@@ -385,47 +385,14 @@ Section okSection() {
 }
 
 const MalformedCase kMalformed[] = {
-    { "mass index out of range",
-      [] {
-          Section s;
-          s.selection(0, { 0, 99 });
-          return s;
-      } },
-    { "a link quantity on masses",
-      [] {
-          Section s;
-          s.selection(0, { 0 });
-          s.probe(0, Quantity::Length, 0, 0);
-          return s;
-      } },
-    { "outlets 2..4 of 4",
-      [] {
-          Section s;
-          s.selection(0, { 0, 1, 2 });
-          s.probe(0, Quantity::Pos, 0, 2);
-          return s;
-      } },
-    { "selection not declared",
-      [] {
-          Section s;
-          s.probe(0, Quantity::Pos, 0, 0);
-          return s;
-      } },
-    { "truncated",
-      [] {
-          Section s = okSection();
-          s.d.pop_back();
-          return s;
-      } },
-    { "axis z in 2D",
-      [] {
-          Section s;
-          s.selection(0, { 0 });
-          s.probe(0, Quantity::Pos, 2, 0);
-          return s;
-      } },
-    { "a stat with a test of another selection",
-      [] {
+    // clang-format off
+    { "mass index out of range", [] { Section s; s.selection(0, { 0, 99 }); return s; } },
+    { "a link quantity on masses", [] { Section s; s.selection(0, { 0 }); s.probe(0, Quantity::Length, 0, 0); return s; } },
+    { "outlets 2..4 of 4", [] { Section s; s.selection(0, { 0, 1, 2 }); s.probe(0, Quantity::Pos, 0, 2); return s; } },
+    { "selection not declared", [] { Section s; s.probe(0, Quantity::Pos, 0, 0); return s; } },
+    { "truncated", [] { Section s = okSection(); s.d.pop_back(); return s; } },
+    { "axis z in 2D", [] { Section s; s.selection(0, { 0 }); s.probe(0, Quantity::Pos, 2, 0); return s; } },
+    { "a stat with a test of another selection", [] {
           Section s;
           s.selection(0, { 0, 1 });
           s.selection(0, { 2 });
@@ -433,18 +400,9 @@ const MalformedCase kMalformed[] = {
           s.stat(1, Quantity::Pos, 0, mss::StatKind::Count, 0, 0);
           return s;
       } },
-    { "non-finite",
-      [] {
-          Section s = okSection();
-          s.d[4] = NAN;
-          return s;
-      } },
-    { "unknown record type",
-      [] {
-          Section s;
-          s.record(7, { 1, 2 });
-          return s;
-      } },
+    { "non-finite", [] { Section s = okSection(); s.d[4] = NAN; return s; } },
+    { "unknown record type", [] { Section s; s.record(7, { 1, 2 }); return s; } },
+    // clang-format on
 };
 
 bool refused(const Section& s, int outlets = 4) {

@@ -10,15 +10,9 @@
 #include <string>
 
 using namespace mss_test;
-using mss::regular::Axis;
-using mss::regular::Exciter;
-using mss::regular::Isa;
-using mss::regular::Pickup;
 using mss::regular::StringModel;
 
 namespace {
-
-constexpr int kRate = 48000;
 
 // Network taps for a point of the axis: masses around p (fixed border masses are the
 // network's fixed masses loMass / hiMass, which sit at 0).
