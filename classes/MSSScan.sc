@@ -107,20 +107,21 @@ MSSScan : MultiOutUGen {
 }
 
 // Runs a 1D model like MSSScan and writes its shape into a Buffer after every update;
-// its output counts the updates made.
+// its output counts the updates made. shapeBuf is the Buffer, as MSSScan's shapeBuf
+// (buf, last, is its former name, still accepted).
 MSSShapeWriter : UGen {
-	*kr { |model, buf, updateRate = 100, quantity = \pos, table = \shape, format = \plain, interp = \cubic,
+	*kr { |model, shapeBuf, updateRate = 100, quantity = \pos, table = \shape, format = \plain, interp = \cubic,
 		trajectory, trig = 0, exciteType = \hammer, excitePos = 0.5, exciteWidth = 0.2, exciteAmp = 0.1,
-		exciteBuf, force = 0, forcePos = 0.5, forceWidth = 0.2, stiff = 1, damp = 0, mass = 1, centre = 0|
-		^this.prNew('control', model, buf, updateRate, quantity, table, format, interp, trajectory, trig,
+		exciteBuf, force = 0, forcePos = 0.5, forceWidth = 0.2, stiff = 1, damp = 0, mass = 1, centre = 0, buf|
+		^this.prNew('control', model, shapeBuf ? buf, updateRate, quantity, table, format, interp, trajectory, trig,
 			exciteType, excitePos, exciteWidth, exciteAmp, exciteBuf, force, forcePos, forceWidth, stiff, damp,
 			mass, centre)
 	}
 
-	*ar { |model, buf, updateRate = 100, quantity = \pos, table = \shape, format = \plain, interp = \cubic,
+	*ar { |model, shapeBuf, updateRate = 100, quantity = \pos, table = \shape, format = \plain, interp = \cubic,
 		trajectory, trig = 0, exciteType = \hammer, excitePos = 0.5, exciteWidth = 0.2, exciteAmp = 0.1,
-		exciteBuf, force = 0, forcePos = 0.5, forceWidth = 0.2, stiff = 1, damp = 0, mass = 1, centre = 0|
-		^this.prNew('audio', model, buf, updateRate, quantity, table, format, interp, trajectory, trig,
+		exciteBuf, force = 0, forcePos = 0.5, forceWidth = 0.2, stiff = 1, damp = 0, mass = 1, centre = 0, buf|
+		^this.prNew('audio', model, shapeBuf ? buf, updateRate, quantity, table, format, interp, trajectory, trig,
 			exciteType, excitePos, exciteWidth, exciteAmp, exciteBuf, force, forcePos, forceWidth, stiff, damp,
 			mass, centre)
 	}

@@ -32,6 +32,12 @@ TestMSSScan : UnitTest {
 		def = SynthDef(\testMSSShapeWriterBuild, { MSSShapeWriter.kr(m, 3, 50, \acc, format: \shaper) });
 		u = def.children.detect { |x| x.isKindOf(MSSShapeWriter) };
 		this.assertEquals(u.inputs.keep(10), [0, 0, 1, -1, 0, -1, 3, 2, 2, 0], "the writer: no scanner");
+		[\shapeBuf, \buf].do { |key| // shapeBuf, as MSSScan's; buf, its former name
+			def = SynthDef(\testMSSShapeWriterKey, {
+				MSSShapeWriter.performKeyValuePairs(\kr, [\model, m, key, 3, \updateRate, 50, \quantity, \acc, \format, \shaper]) });
+			this.assertEquals(def.children.detect { |x| x.isKindOf(MSSShapeWriter) }.inputs.keep(10),
+				[0, 0, 1, -1, 0, -1, 3, 2, 2, 0], "the writer's Buffer given as %:".format(key));
+		};
 		this.assertException({ SynthDef(\x, { MSSScan.ar(MSSModel(2).ring(8).buffer_(0)) }) }, Error, "a 2D model");
 		this.assertException({ SynthDef(\x, { MSSScan.ar(m, read: \sideways) }) }, Error, "an unknown reading");
 		this.assertException({ SynthDef(\x, { MSSScan.ar(m, interp: LFNoise0.kr) }) }, Error, "init-time input");
