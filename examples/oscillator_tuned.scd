@@ -1,5 +1,6 @@
-// The physical model and its units (the MSS Guide's "The physical model"): one mass on one
-// spring to a fixed point, the simplest model, a damped sine. Its K and D are per step;
+// The physical model and its units (the MSS Guide's "The physical model"): one mass held
+// by springs to fixed points (a string of one mass), the simplest model, a damped sine.
+// Its K and D are per step;
 // MSSModel:tune sets them from a frequency in Hz and a decay time (T60) in seconds at the
 // step rate, inverting the discrete step exactly. Three such oscillators, a chord, each
 // struck in turn: left the tuned ones, again and again; right the same K with D = 0, struck
@@ -8,7 +9,7 @@
 (
 var notes = [220, 277.18, 329.63], t60s = [0.6, 1.2, 2.4];
 var tuned = notes.collect { |f, i|
-	var m = MSSModel(1).string(1);   // fixed, one mobile mass (M = 1), fixed
+	var m = MSSModel(1).string(1);   // a fixed mass, one mobile mass (M = 1, index 1), a fixed mass
 	m.tune(f, t60s[i]);
 	m.inForce(0, 1); m.outPos(0, 1, 1);
 	m
