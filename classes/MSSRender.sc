@@ -16,7 +16,7 @@ MSSRender {
 	// sent to the (first) network UGen of the synth, group names allowed.
 	// state: record the first model's readout slots during the render, an Event
 	// (path: a float WAV written at the end, one channel per slot, one frame per
-	// `every` blocks; every: default 1; sampleRate, blockSize: the render's, for sizing).
+	// `every` blocks, only frames the render filled; every: default 1; sampleRate, blockSize: the render's, for sizing).
 	*score { |func, models, duration = 2, controls, numChannels = 2, defName = \mssScene, state|
 		^this.prScore(models, { |msgs|
 			var def = SynthDef(defName, { Out.ar(0, SynthDef.wrap(func)) }), nodeID = 1000, ctl;
@@ -57,7 +57,7 @@ MSSRender {
 	// models' buffer messages (and the state recording Buffer, number models.size),
 	// then what addEvents adds, as a time-sorted Score
 	*prScore { |models, addEvents, state, duration = 2|
-		var msgs = List.new, previous, stateBuf, frames;
+		var msgs = List.new, previous, stateBuf, frames, written;
 		models = models.asArray;
 		// a live model keeps its Buffers afterwards
 		previous = models.collect { |m| [m.buffer, m.stateBuffer, m.stateEvery] };
@@ -65,11 +65,15 @@ MSSRender {
 			models.do { |m, i| m.buffer = i; m.stateBuffer = nil; m.stateEvery = nil };
 			if(state.notNil) {
 				stateBuf = models.size;
-				frames = ((duration * (state[\sampleRate] ? 48000) / (state[\blockSize] ? 64)) / (state[\every] ? 1)).ceil + 2;
+				// the render runs at least duration * sampleRate / blockSize blocks and the UGen
+				// writes a frame at blocks 0, every, 2 * every, ...: the first `written` frames
+				// are surely filled; the file holds only those (the Buffer has room for more)
+				frames = duration * (state[\sampleRate] ? 48000) / (state[\blockSize] ? 64) / (state[\every] ? 1);
+				written = frames.floor.max(1).asInteger;
 				models.first.stateBuffer = stateBuf;
 				models.first.stateEvery = state[\every] ? 1;
-				msgs.add([0.0, [\b_alloc, stateBuf, frames, models.first.numSlots.max(1)]]);
-				msgs.add([duration, [\b_write, stateBuf, state[\path].standardizePath, "wav", "float"]]);
+				msgs.add([0.0, [\b_alloc, stateBuf, frames.ceil.asInteger + 2, models.first.numSlots.max(1)]]);
+				msgs.add([duration, [\b_write, stateBuf, state[\path].standardizePath, "wav", "float", written, 0]]);
 			};
 			// Array force tables get buffers after the models' and the state's (their numbers go into the models)
 			models.inject(models.size + (if(state.notNil) { 1 } { 0 })) { |next, m|

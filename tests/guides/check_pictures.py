@@ -15,7 +15,10 @@ sys.path.insert(0, os.path.join(SOURCE, "tests", "tools"))
 from pngio import luminance_variance, read_png  # noqa: E402
 
 SCRIPTS = {"make-motion-pictures.scd": ["mss_guide-motion.png", "mss_guide-instability.png"],
-           "make-data-pictures.scd": ["mss_guide-voices.png", "mss_guide-view.png"]}
+           "make-data-pictures.scd": ["mss_guide-voices.png", "mss_guide-view.png"],
+           # the emergence instrument (examples/emergence.scd); the script also checks the
+           # three arrangements are drawn and differ
+           "make-emergence-pictures.scd": ["mss_emergence-%d.png" % k for k in (1, 2, 3)]}
 
 
 def main():
