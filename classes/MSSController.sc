@@ -25,7 +25,7 @@ MSSController {
 			setDOffset: \xLinks, setFMax: \xLinks, setCreep: \xLinks, setPlastic: \xLinks,
 			setXLCurrent: \xLinks, setActive: \xLinks, setInactive: \xLinks, setEnd1: \xLinks,
 			setEnd2: \xLinks, setEnd: \xLinks, setBreak: \xLinks,
-			setSpeedLimit: \masses, setOverdamp: \masses,
+			setSpeedLimit: \masses, setOverdamp: \masses, massMin: \masses, massMax: \masses,
 			// one-shot interactors: mass index, group name, or -1 (every mass)
 			iAmbient: \masses, iCircle: \masses, iLine: \masses, iSeg: \masses,
 			iSphere: \masses, iPlane: \masses, iCylinder: \masses, iMatrix: \masses
@@ -45,8 +45,10 @@ MSSController {
 			speedXSup: 7, speedXInf: 8, speedYSup: 9, speedYInf: 10, speedZSup: 11, speedZInf: 12,
 			speedSup: 13, speedInf: 14, forceXSup: 15, forceXInf: 16, forceYSup: 17, forceYInf: 18,
 			forceZSup: 19, forceZInf: 20, forceSup: 21, forceInf: 22, massSup: 23, massInf: 24,
-			distanceSup: 25, distanceInf: 26, distanceCircleSup: 25, distanceCircleInf: 26);
-		linkTestCodes = (active: 0, lengthSup: 1, lengthInf: 2, forceSup: 3, forceInf: 4, connectedTo: 5);
+			distanceSup: 25, distanceInf: 26, distanceCircleSup: 25, distanceCircleInf: 26,
+			nbLinkSup: 27, nbLinkInf: 28, nbLinkEqual: 29, numSup: 30, numInf: 31);
+		linkTestCodes = (active: 0, lengthSup: 1, lengthInf: 2, forceSup: 3, forceInf: 4, connectedTo: 5,
+			numSup: 6, numInf: 7);
 		commandNames = indexKinds.keys.asArray ++ structureCommands ++ queryNames
 			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload, \gravity, \setInter];
 	}
@@ -108,7 +110,10 @@ MSSController {
 		if(commandNames.includes(sel).not) {
 			Error("MSSController: unknown command '%'".format(sel)).throw
 		};
-		if(sel == \testMass or: { sel == \testLink }) { args = this.prTestCodes(sel, args) };
+		if(sel == \testMass or: { sel == \testLink }) {
+			if(args.includes(\Id)) { Error("MSSController: the Id condition works with query (it filters the reply)").throw };
+			args = this.prTestCodes(sel, args)
+		};
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
 			if(model.isNil) { Error("MSSController: group names need the model").throw };
 			targets = model.group(args[0], kind);
@@ -122,13 +127,45 @@ MSSController {
 	// server; action receives the reply's values (after nodeID and ugenIndex). testMass /
 	// testLink take pmpd's keywords: ctl.query(\testMass, [tag, \posXSup, 1, \mobile, 1], { |v| ... })
 	// answers [tag, count, index, ...].
+	// pmpd's Id condition (\Id, groupName) keeps the elements of a group of the model: the
+	// language filters the reply (indices and count).
 	query { |selector, args, action|
 		var path = ("/mss_" ++ selector).asSymbol;
+		var keep, split;
 		if(queryNames.includes(selector.asSymbol).not) {
 			Error("MSSController: % is not a query (queries: %)".format(selector, queryNames)).throw
 		};
-		OSCFunc({ |msg| action.value(msg.drop(3)) }, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]).oneShot;
-		this.send(selector, *(args ? []));
+		split = this.prSplitId(selector.asSymbol, args ? []);
+		args = split[0]; keep = split[1];
+		OSCFunc({ |msg|
+			var v = msg.drop(3);
+			if(keep.notNil) {
+				v = [v[0]] ++ v.drop(2).select { |i| keep.includes(i.asInteger) }.asArray;
+				v = v.insert(1, v.size - 1)
+			};
+			action.value(v)
+		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]).oneShot;
+		this.send(selector, *args);
+	}
+
+	// testMass / testLink args without their Id conditions, and the indices these allow
+	// (nil: every element).
+	prSplitId { |sel, args|
+		var rest = List.new, keep, k = 0;
+		if(sel != \testMass and: { sel != \testLink }) { ^[args, nil] };
+		while { k < args.size } {
+			if(args[k] == \Id) {
+				var ids;
+				if(model.isNil) { Error("MSSController: the Id condition needs the model (its groups)").throw };
+				ids = model.group(args[k + 1], if(sel == \testMass) { \masses } { \xLinks }).asSet;
+				keep = if(keep.isNil) { ids } { keep & ids };
+				k = k + 2;
+			} {
+				rest.add(args[k]);
+				k = k + 1;
+			}
+		};
+		^[rest.asArray, keep]
 	}
 
 	// Sends a pmpd message, now (or latency seconds ahead, time-stamped).

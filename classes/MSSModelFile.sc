@@ -61,7 +61,12 @@
 		str << "minBounds: " << lit.(minBounds) << ",\n";
 		str << "maxBounds: " << lit.(maxBounds) << ",\n";
 		list.("params", params, { |p| lit.(p) });
-		list.("masses", masses, { |m| fields.(m, #[\m, \x, \v, \f, \dEnv, \dEnvOffset]) });
+		list.("masses", masses, { |m|
+			// the mass extras only where set (MSSModelNonlinear.sc)
+			fields.(m, #[\m, \x, \v, \f, \dEnv, \dEnvOffset] ++ #[\speedLimit, \overdamp, \min, \max].select { |k|
+				m[k].notNil and: { m[k] != 0 }
+			})
+		});
 		list.("links", links, { |l| fields.(l, #[\m1, \m2, \k, \d, \l0, \lPrev]) });
 		list.("nlLinks", nlLinks, { |l| fields.(l, #[\m1, \m2, \nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax, \lStore]) });
 		list.("inBindings", inBindings, { |b|
@@ -71,8 +76,17 @@
 			fields.(b.copy.put(\kind, [\pos, \speed, \speedNorm][b[\kind]] ? b[\kind]), #[\kind, \outlet, \mass, \gain, \axis])
 		});
 		list.("paramBindings", paramBindings, { |b| fields.(b, #[\param, \field, \index, \factor]) });
+		// the nonlinear parts (MSSModelNonlinear.sc); a table's Buffer is saved as its number
+		list.("tables", tables, { |t| lit.(if(t[\data].notNil) { (data: t[\data]) } { (bufnum: this.tableBufnum(tables.indexOf(t))) }) });
+		list.("xLinks", xLinks, { |x| fields.(x, #[\law, \m1, \m2, \m3, \lPrev, \kTable, \kCount, \dTable, \dCount] ++ this.class.xLinkKeys) });
+		list.("interactors", interactors, { |it| fields.(it, #[\kind, \masses, \p, \tables]) });
+		str << "gravity: " << lit.(gravity) << ",\n";
+		str << "stepOrder: " << lit.(stepOrder) << ",\n";
+		// how the UGen steps it
+		str << "integrator: " << lit.(integrator) << ", substeps: " << lit.(substeps) << ", precision: " << lit.(precision)
+			<< ", onDiverge: " << lit.(onDiverge) << ", statusOutput: " << lit.(statusOutput) << ",\n";
 		list.("groups", groups.keys.asArray.sort, { |name|
-			"[" ++ lit.(name) ++ ", " ++ fields.(groups[name], #[\masses, \links, \nlLinks]) ++ "]"
+			"[" ++ lit.(name) ++ ", " ++ fields.(groups[name], #[\masses, \links, \nlLinks, \xLinks]) ++ "]"
 		});
 		list.("structures", structures, { |s| lit.(s) });
 		str << "currentGroup: " << lit.(currentGroup) << "\n)\n";
@@ -130,7 +144,10 @@
 		(data[\masses] ? []).do { |m|
 			if(m.isNumber) { m = (m: m) }; // a bare number: a mass of that M at 0
 			masses.add((m: num.(m[\m], 1), x: vec.(m[\x]), v: vec.(m[\v]), f: vec.(m[\f]),
-				dEnv: num.(m[\dEnv]), dEnvOffset: num.(m[\dEnvOffset])))
+				dEnv: num.(m[\dEnv]), dEnvOffset: num.(m[\dEnvOffset]),
+				speedLimit: num.(m[\speedLimit]), overdamp: num.(m[\overdamp])));
+			m[\min] !? { |b| masses.last[\min] = b.asArray };
+			m[\max] !? { |b| masses.last[\max] = b.asArray };
 		};
 		(data[\links] ? []).do { |l|
 			var len = this.prFileLength(l[\m1], l[\m2]);
@@ -157,9 +174,19 @@
 			if(p.isNil) { Error("MSSModel.read: a parameter binding names an unknown parameter '%'".format(b[\param])).throw };
 			paramBindings.add((param: p, field: b[\field].asSymbol, index: b[\index].asInteger, factor: b[\factor] ? 1))
 		};
+		(data[\tables] ? []).do { |t| tables.add(if(t[\data].notNil) { (data: t[\data].asArray) } { (bufnum: t[\bufnum].asInteger) }) };
+		(data[\xLinks] ? []).do { |x| xLinks.add(x.copy) };
+		(data[\interactors] ? []).do { |it| interactors.add(it.copy) };
+		data[\gravity] !? { |g| gravity = g.asArray };
+		data[\stepOrder] !? { |o| stepOrder = o.asSymbol };
+		data[\integrator] !? { |v| this.integrator = v };
+		data[\substeps] !? { |v| this.substeps = v };
+		data[\precision] !? { |v| this.precision = v };
+		data[\onDiverge] !? { |v| this.onDiverge = v };
+		data[\statusOutput] !? { |v| statusOutput = v };
 		(data[\groups] ? []).do { |g|
 			groups[g[0].asSymbol] = (masses: List.newFrom(g[1][\masses] ? []), links: List.newFrom(g[1][\links] ? []),
-				nlLinks: List.newFrom(g[1][\nlLinks] ? []))
+				nlLinks: List.newFrom(g[1][\nlLinks] ? []), xLinks: List.newFrom(g[1][\xLinks] ? []))
 		};
 		list = this.tryPerform(\structures);
 		if(list.notNil) { (data[\structures] ? []).do { |s| list.add(s) } };

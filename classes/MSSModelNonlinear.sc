@@ -157,6 +157,15 @@
 	// Mass extras: |v| <= speedLimit after each step (0: none); pmpd's overdamp.
 	speedLimit { |index, v| this.prSet(\mass, index, \speedLimit, v) }
 	overdamp { |index, v| this.prSet(\mass, index, \overdamp, v) }
+	// A mass's own bounds, per axis (Arrays of dim numbers; nil keeps them, -inf/inf: none):
+	// it moves inside them and inside the model's minBounds/maxBounds.
+	massBounds { |index, min, max|
+		var check = { |v| v.asArray.collect { |x| if(x.isNumber.not or: { x.isNaN }) { Error("MSSModel.massBounds: % is not a bound".format(x)).throw }; x.asFloat } };
+		if(this.prIsIndex(index, masses.size).not) { Error("MSSModel: no mass at index %".format(index)).throw };
+		index = index.asInteger;
+		if(min.notNil) { masses[index][\min] = check.(min).extend(dim, -inf) };
+		if(max.notNil) { masses[index][\max] = check.(max).extend(dim, inf) };
+	}
 
 	// The length (hinge: the angle) an xlink measures between its masses now.
 	xLength { |m1, m2, m3|
@@ -279,7 +288,8 @@
 	// The record sections ([kind, records, record size]); empty for a plain pmpd model.
 	prSections {
 		var secs = List.new;
-		var extras = masses.any { |m| (m[\speedLimit] ? 0) != 0 or: { (m[\overdamp] ? 0) != 0 } };
+		var bounded = masses.any { |m| m[\min].notNil or: { m[\max].notNil } };
+		var extras = bounded or: { masses.any { |m| (m[\speedLimit] ? 0) != 0 or: { (m[\overdamp] ? 0) != 0 } } };
 		if(tables.notEmpty) {
 			secs.add([1, tables.collect { |t, i|
 				[this.tableBufnum(i) ?? {
@@ -295,7 +305,13 @@
 					x[\kTable], x[\kCount], x[\dTable], x[\dCount], x[\active]]
 			}, 27])
 		};
-		if(extras) { secs.add([3, masses.collect { |m| [m[\speedLimit] ? 0, m[\overdamp] ? 0] }, 2]) };
+		if(extras) {
+			secs.add([3, masses.collect { |m|
+				var r = [m[\speedLimit] ? 0, m[\overdamp] ? 0];
+				// records of 8 carry the masses' own bounds
+				if(bounded) { r ++ (m[\min] ? []).copy.extend(3, -inf) ++ (m[\max] ? []).copy.extend(3, inf) } { r }
+			}, if(bounded) { 8 } { 2 }])
+		};
 		if(interactors.notEmpty) {
 			var pool = List.new;
 			secs.add([5, interactors.collect { |it|
@@ -354,6 +370,8 @@
 		{ sel == \setBreak } { this.linkLife(a.(0), breakLength: a.(1), breakForce: a.(2)) }
 		{ sel == \setSpeedLimit } { this.speedLimit(a.(0), a.(1)) }
 		{ sel == \setOverdamp } { this.overdamp(a.(0), a.(1)) }
+		{ sel == \massMin } { this.massBounds(a.(0), args.drop(1)) }
+		{ sel == \massMax } { this.massBounds(a.(0), nil, args.drop(1)) }
 		{ sel == \gravity } { gravity = dim.collect { |k| a.(k) } }
 		{ ^false };
 		^true

@@ -17,8 +17,8 @@
 	// name, an Array of indices, or \all), along axis (0, 1, 2 or \x, \y, \z; nil or \norm:
 	// the norm in 2D and 3D, the signed value in 1D). point: for \dist. out: give them
 	// UGen outputs (the next free outlets); slots: write them into the state Buffer.
-	// kind: \links or \nlLinks for link quantities (default: the group's links, else its
-	// NLlinks). Returns the outlets (an Array, empty when out is false).
+	// kind: \links, \nlLinks or \xLinks for link quantities (default: the first kind the
+	// group, or the model, has). Returns the outlets (an Array, empty when out is false).
 	readout { |name, quantity = \pos, elements = \all, axis, point, out = true, slots = true, gain = 1, kind|
 		var entry = this.prReadoutEntry(\probe, name, quantity, elements, axis, point, out, slots, gain, kind);
 		^this.readoutOutlets(entry[\name])
@@ -37,7 +37,7 @@
 			if(t[\type] != \test) { Error("MSSModel.stat: '%' is not a test".format(test)).throw };
 			elements = t[\indices]; kind = t[\kind];
 		};
-		if(quantity == \force and: { kind == \links or: { kind == \nlLinks } }) { quantity = \linkForce };
+		if(quantity == \force and: { [\links, \nlLinks, \xLinks].includes(kind) }) { quantity = \linkForce };
 		// a count needs no quantity: any of the elements' kind
 		quantity = quantity ?? { if(kind.isNil or: { kind == \masses }) { \pos } { \length } };
 		entry = this.prReadoutEntry(\stat, name, quantity, elements, axis, point, out, slots, gain, kind);
@@ -56,7 +56,7 @@
 		var parts, entry;
 		if(which == \kinetic) { ^this.stat(name, \sum, \kinetic, \all, out: out, slots: slots) };
 		if(which != \potential) { Error("MSSModel.energy: \\kinetic or \\potential, not %".format(which)).throw };
-		parts = [\links, \nlLinks].select { |k| this.perform(k).size > 0 };
+		parts = [\links, \nlLinks, \xLinks].select { |k| this.perform(k).size > 0 };
 		if(parts.isEmpty) { parts = [\links] };
 		// one stat per kind of link, all adding into one outlet
 		entry = this.prReadoutEntry(\stat, name, \potential, \all, nil, nil, out, slots, 1, parts[0]);
@@ -121,7 +121,7 @@
 		// selections first (deduplicated), then the records in declaration order
 		readouts.do { |r| selIndex.(r[\kind], r[\indices]); (r[\parts] ? []).do { |p| selIndex.(p[\kind], p[\indices]) } };
 		sels.do { |s|
-			var code = (masses: 0, links: 1, nlLinks: 2)[s[0]];
+			var code = (masses: 0, links: 1, nlLinks: 2, xLinks: 3)[s[0]];
 			data.addAll([1, 4 + s[1].size, code, s[1].size] ++ s[1]);
 		};
 		readouts.do { |r|
@@ -189,7 +189,7 @@
 			Error("MSSModel: unknown readout quantity '%' (one of %)".format(quantity, MSSModel.readoutQuantities.keys.asArray.sort)).throw
 		};
 		// \force on links means the link force
-		if(quantity == \force and: { kind == \links or: { kind == \nlLinks } }) { quantity = \linkForce };
+		if(quantity == \force and: { [\links, \nlLinks, \xLinks].includes(kind) }) { quantity = \linkForce };
 		kind = if(quantity.isNil) { kind } { this.prQuantityKind(quantity, kind, elements) };
 		indices = this.prElements(elements, kind);
 		if(indices.isEmpty) { Error("MSSModel: readout '%' selects no %".format(name, kind)).throw };
@@ -206,11 +206,11 @@
 		var q = MSSModel.readoutQuantities[quantity];
 		if(q.isNil) { Error("MSSModel: unknown readout quantity '%'".format(quantity)).throw };
 		if(q < 16) { ^\masses };
-		if(kind == \links or: { kind == \nlLinks }) { ^kind };
-		if(elements.isKindOf(Symbol) and: { elements != \all }) {
-			^if(this.group(elements, \links).isEmpty and: { this.group(elements, \nlLinks).notEmpty }) { \nlLinks } { \links }
-		};
-		^if(links.isEmpty and: { nlLinks.notEmpty }) { \nlLinks } { \links }
+		if([\links, \nlLinks, \xLinks].includes(kind)) { ^kind };
+		// else the first kind the group (or the model) has: links, NLlinks, xlinks
+		^[\links, \nlLinks, \xLinks].detect { |k|
+			if(elements.isKindOf(Symbol) and: { elements != \all }) { this.group(elements, k).notEmpty } { this.perform(k).notEmpty }
+		} ? \links
 	}
 
 	prElements { |elements, kind|

@@ -61,6 +61,8 @@ enum class Op {
     SetSpeedLimit,
     SetOverdamp,
     Gravity,
+    MassMin, // a mass's own bounds (one value per axis; missing axes keep theirs)
+    MassMax,
     Interact, // a one-shot interactor; axis: its mss::InterKind
     SetInter,
     // queries, answered with a Reply (pmpd's tests, closestMass, grabMass, statistics)
@@ -184,6 +186,8 @@ inline constexpr CommandSpec kCommands[] = {
     { "massForceStd", Op::Stat, int(QueryStat::ForceStd) },
     { "linkLengthMean", Op::Stat, int(QueryStat::LinkLengthMean) },
     { "linkLengthStd", Op::Stat, int(QueryStat::LinkLengthStd) },
+    { "massMin", Op::MassMin, -1 },
+    { "massMax", Op::MassMax, -1 },
 };
 
 // pmpd's defaults for the interactors' optional parameters (after the mass argument),
@@ -750,6 +754,19 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
     case Op::Gravity:
         for (int k = 0; k < Dim; ++k)
             net.setGravity(k, a.get(k));
+        return true;
+    case Op::MassMin:
+    case Op::MassMax:
+        if (!needMass(0))
+            return false;
+        if (a.count() < 2)
+            return err.fail("%s: give the mass and at least one bound", name);
+        for (int k = 0; k < Dim && k + 1 < a.count(); ++k) {
+            if (cmd.op == Op::MassMin)
+                net.setMassMin(k, i, a.get(k + 1));
+            else
+                net.setMassMax(k, i, a.get(k + 1));
+        }
         return true;
     case Op::Interact: {
         // iXxx mass|-1 params...: once, on one mass or every mass (pmpd's first argument)

@@ -26,7 +26,8 @@
 //     2 xlinks  (27)           law (mss::LawKind), m1, m2, m3, K, D, Pow, L0, Lmin, Lmax, Lprev,
 //                              p0..p3, dOffset, fMax, creep, plastic, breakLength, breakForce,
 //                              morph, kTable, kCount, dTable, dCount, active  (mss_laws.hpp)
-//     3 mass extras (2)        speed limit, overdamp (one record per mass)
+//     3 mass extras (8)        speed limit, overdamp, own bounds min x y z, max x y z
+//                              (+-inf: none; records of 2 have no bounds) (one record per mass)
 //     4 options (4)            gravity x y z, step order (mss::StepOrder) (at most one record)
 //     5 interactors (21)       kind (mss::InterKind), first, count (-1: all masses), table X,
 //                              table Y (-1: none), p0..p15  (mss_interactors.hpp)
@@ -67,7 +68,8 @@ constexpr float kReadoutMarker = kSectionMarker + float(SReadout);
 constexpr int kInteractorSize = 5 + kInterParams;
 constexpr int kTableSize = 1;
 constexpr int kXLinkSize = 27;
-constexpr int kMassExtraSize = 2;
+constexpr int kMassExtraSize = 8;
+constexpr int kMassExtraMinSize = 2; // speed limit and overdamp only
 constexpr int kOptionsSize = 4;
 
 inline const char* sectionName(int kind) {
@@ -81,7 +83,7 @@ inline int sectionRecordSize(int kind) {
     switch (kind) {
     case STables: return kTableSize;
     case SXLinks: return kXLinkSize;
-    case SMassExtras: return kMassExtraSize;
+    case SMassExtras: return kMassExtraMinSize;
     case SOptions: return kOptionsSize;
     case SInteractors: return kInteractorSize;
     case SInterMasses: return 1;
@@ -481,8 +483,16 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
                 return err.fail("interactor %d: the matrix reads tables %g, %g, but the model has %d", i, double(r[3]),
                                 double(r[4]), n.tables);
         }
-    if (extras && !detail::allFinite(data + extras->offset, int(long(extras->count) * extras->recordSize)))
-        return err.fail("a mass extras record holds a non-finite number");
+    if (extras)
+        for (int i = 0; i < extras->count; ++i) {
+            const float* r = data + extras->offset + long(i) * extras->recordSize;
+            const int nb = extras->recordSize >= kMassExtraSize ? kMassExtraSize : kMassExtraMinSize;
+            bool ok = detail::allFinite(r, kMassExtraMinSize);
+            for (int k = kMassExtraMinSize; k < nb; ++k)
+                ok = ok && !std::isnan(r[k]); // an infinite bound: none
+            if (!ok)
+                return err.fail("mass extras record %d: a speed limit or overdamp not finite, or a bound NaN", i);
+        }
     if (options) {
         const float* r = data + options->offset;
         int order;
@@ -531,6 +541,13 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
             const float* r = data + extras->offset + long(i) * extras->recordSize;
             net.setSpeedLimit(i, r[0]);
             net.setOverdamp(i, r[1]);
+            if (extras->recordSize >= kMassExtraSize)
+                for (int a = 0; a < Dim; ++a) {
+                    if (r[2 + a] != -kNoBound)
+                        net.setMassMin(a, i, r[2 + a]);
+                    if (r[5 + a] != kNoBound)
+                        net.setMassMax(a, i, r[5 + a]);
+                }
         }
     if (options && options->count == 1) {
         const float* r = data + options->offset;

@@ -24,11 +24,13 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 namespace mss {
 
 constexpr float kDefaultMin = -1e6f; // pmpd's default position bounds
 constexpr float kDefaultMax = 1e6f;
+constexpr float kNoBound = std::numeric_limits<float>::infinity(); // a mass's own bounds, unset
 
 // How many elements of each kind a network can hold. Chosen when the UGen is made
 // (like pmpd~'s maxMass, maxLink, maxIn, maxOut): creation messages can grow the
@@ -211,6 +213,11 @@ public:
         mDOff[i] = dEnvOffset;
         mVMax[i] = 0.f;
         mOverdamp[i] = 0.f;
+        mDegree[i] = 0;
+        for (int a = 0; a < Dim; ++a) {
+            mLo[a][i] = -kNoBound;
+            mHi[a][i] = kNoBound;
+        }
         if (Dim == 1 && dEnv != 0.f)
             mMassExtras = true;
         return i;
@@ -223,6 +230,8 @@ public:
             return -1;
         int i = mNumLinks++;
         mRunsValid = false;
+        ++mDegree[a];
+        ++mDegree[b];
         mLA[i] = a;
         mLB[i] = b;
         mLK[i] = K;
@@ -238,6 +247,8 @@ public:
         if (mNumNL >= mCap.nlLinks || !validMass(a) || !validMass(b))
             return -1;
         int i = mNumNL++;
+        ++mDegree[a];
+        ++mDegree[b];
         mNA[i] = a;
         mNB[i] = b;
         mNK[i] = K;
@@ -258,6 +269,10 @@ public:
         mXL[mNumX] = l;
         if (l.kind != int(LawKind::Hinge))
             mXL[mNumX].c = -1;
+        ++mDegree[l.a];
+        ++mDegree[l.b];
+        if (mXL[mNumX].c >= 0)
+            ++mDegree[l.c];
         return mNumX++;
     }
 
@@ -382,6 +397,19 @@ public:
     XLinkType& xlink(int i) { return mXL[i]; }
     const XLinkType& xlink(int i) const { return mXL[i]; }
     float speedLimit(int i) const { return mVMax[i]; }
+    // Links of every kind attached to mass i (pmpd's nbLink).
+    int numLinksAt(int i) const { return mDegree[i]; }
+    // A mass's own bounds (±infinity: none); it moves within these and the global ones.
+    float massMin(int axis, int i) const { return mLo[axis][i]; }
+    float massMax(int axis, int i) const { return mHi[axis][i]; }
+    void setMassMin(int axis, int i, float v) {
+        mLo[axis][i] = v;
+        mMassExtras = true;
+    }
+    void setMassMax(int axis, int i, float v) {
+        mHi[axis][i] = v;
+        mMassExtras = true;
+    }
     float overdamp(int i) const { return mOverdamp[i]; }
     float gravity(int axis) const { return mGravity[axis]; }
     StepOrder stepOrder() const { return mOrder; }
@@ -499,8 +527,12 @@ public:
         if (!validMass(a) || !validMass(b) || a == b)
             return false;
         XLinkType& l = mXL[i];
+        --mDegree[l.a];
+        --mDegree[l.b];
         l.a = a;
         l.b = b;
+        ++mDegree[a];
+        ++mDegree[b];
         l.lPrev = xLength(l);
         return true;
     }
@@ -603,7 +635,7 @@ public:
             Real lo = mMin[k] > kDefaultMin ? mMin[k] : kDefaultMin;
             Real hi = mMax[k] < kDefaultMax ? mMax[k] : kDefaultMax;
             for (int i = 0; i < mNumMasses; ++i) {
-                mX[k][i] = fix(mX[k][i], lo, hi);
+                mX[k][i] = fix(mX[k][i], lo > mLo[k][i] ? lo : mLo[k][i], hi < mHi[k][i] ? hi : mHi[k][i]);
                 mV[k][i] = fix(mV[k][i], kDefaultMin, kDefaultMax);
                 mF[k][i] = 0;
             }
@@ -752,6 +784,15 @@ public:
 
     // pmpd's bounds: a mass past a bound stops on it, its velocity what it really moved.
     void clampToBounds(Real h) {
+        if (mMassExtras) { // the masses' own bounds too
+            for (int k = 0; k < Dim; ++k)
+                for (int i = 0; i < mNumMasses; ++i) {
+                    Real c = clampTo(mX[k][i], k, i);
+                    mV[k][i] -= (mX[k][i] - c) / h;
+                    mX[k][i] = c;
+                }
+            return;
+        }
         for (int k = 0; k < Dim; ++k) {
             Real* x = mX[k];
             Real* v = mV[k];
@@ -1121,11 +1162,17 @@ private:
             for (int k = 0; k < Dim; ++k) {
                 mF[k][i] = 0;
                 Real xi = mX[k][i] + v[k];
-                Real c = xi < mMin[k] ? Real(mMin[k]) : (xi > mMax[k] ? Real(mMax[k]) : xi);
+                Real c = clampTo(xi, k, i);
                 mV[k][i] = v[k] - (xi - c);
                 mX[k][i] = c;
             }
         }
+    }
+
+    // q inside the global bounds of its axis and mass i's own: pmpd's clamp of each, in turn.
+    Real clampTo(Real q, int k, int i) const {
+        Real c = q < mMin[k] ? Real(mMin[k]) : (q > mMax[k] ? Real(mMax[k]) : q);
+        return c < mLo[k][i] ? Real(mLo[k][i]) : (c > mHi[k][i] ? Real(mHi[k][i]) : c);
     }
 
     // Mass i's velocity after this step's force, with gravity, overdamp and speed limit.
@@ -1182,7 +1229,7 @@ private:
             Real q = 0;
             for (int k = 0; k < Dim; ++k) {
                 Real xi = mX[k][i] + v[k];
-                Real c = xi < mMin[k] ? Real(mMin[k]) : (xi > mMax[k] ? Real(mMax[k]) : xi);
+                Real c = clampTo(xi, k, i);
                 v[k] = v[k] - (xi - c);
                 mX[k][i] = c;
                 mV[k][i] = v[k];
@@ -1382,6 +1429,11 @@ private:
         mDOff = arena.template take<float>(nm);
         mVMax = arena.template take<float>(nm);
         mOverdamp = arena.template take<float>(nm);
+        mDegree = arena.template take<std::int32_t>(nm);
+        for (int a = 0; a < Dim; ++a) {
+            mLo[a] = arena.template take<float>(nm);
+            mHi[a] = arena.template take<float>(nm);
+        }
         const std::size_t nl = static_cast<std::size_t>(cap.links);
         mLA = arena.template take<std::int32_t>(nl);
         mLB = arena.template take<std::int32_t>(nl);
@@ -1428,8 +1480,11 @@ private:
     float* mDOff = nullptr;
     float* mVMax = nullptr;
     float* mOverdamp = nullptr;
+    std::int32_t* mDegree = nullptr; // links of every kind per mass
+    float* mLo[Dim] = {}; // per-mass bounds (the global ones apply as well)
+    float* mHi[Dim] = {};
     float mGravity[Dim] = {};
-    bool mMassExtras = false; // some mass uses gravity, overdamp, a speed limit or 1D DEnv
+    bool mMassExtras = false; // some mass uses gravity, overdamp, a speed limit, own bounds or 1D DEnv
     StepOrder mOrder = StepOrder::Audio;
     int mGrabbed = -1;
     Real mLifeWeight = 1; // creep's share per force evaluation (1: pmpd's step)

@@ -49,10 +49,15 @@ enum class MassTest : int {
     MassInf,
     DistanceSup = 25, // centre (dim values) then radius
     DistanceInf,
+    NbLinkSup = 27, // links of every kind attached: > (pmpd's nbLinkSup is strict), <, ==
+    NbLinkInf,
+    NbLinkEqual,
+    NumSup = 30, // the mass's index: >=, < (pmpd2d's numSup/numInf)
+    NumInf,
     Count
 };
 
-enum class LinkTest : int { Active = 0, LengthSup, LengthInf, ForceSup, ForceInf, ConnectedTo, Count };
+enum class LinkTest : int { Active = 0, LengthSup, LengthInf, ForceSup, ForceInf, ConnectedTo, NumSup, NumInf, Count };
 
 namespace query {
 
@@ -111,6 +116,11 @@ template <int Dim, typename Real> bool massPasses(const Network<Dim, Real>& net,
             ok = code == int(MassTest::ForceNormSup) ? q >= v * v : q < v * v;
         } else if (code <= int(MassTest::MassInf)) {
             ok = code == int(MassTest::MassSup) ? net.massM(i) >= v : net.massM(i) < v;
+        } else if (code >= int(MassTest::NbLinkSup) && code <= int(MassTest::NbLinkEqual)) {
+            const float d = float(net.numLinksAt(i));
+            ok = code == int(MassTest::NbLinkSup) ? d > v : code == int(MassTest::NbLinkInf) ? d < v : d == v;
+        } else if (code >= int(MassTest::NumSup)) {
+            ok = code == int(MassTest::NumSup) ? float(i) >= v : float(i) < v;
         } else {
             Real q = 0;
             for (int a = 0; a < Dim; ++a) {
@@ -140,6 +150,8 @@ template <int Dim, typename Real> bool linkPasses(const Network<Dim, Real>& net,
         case LinkTest::ForceSup: ok = std::fabs(l.force) >= v; break;
         case LinkTest::ForceInf: ok = std::fabs(l.force) < v; break;
         case LinkTest::ConnectedTo: ok = float(l.a) == v || float(l.b) == v || (l.c >= 0 && float(l.c) == v); break;
+        case LinkTest::NumSup: ok = float(i) >= v; break;
+        case LinkTest::NumInf: ok = float(i) < v; break;
         default: ok = false; break;
         }
         if (!ok)

@@ -6,7 +6,7 @@
 // format::kReadoutMarker, size in floats, then the records; no marker: none). It is a
 // sequence of records
 // [type, size, payload...], size counting every float of the record:
-//   1 selection  kind (0 masses, 1 links, 2 NLlinks), n, index[n]
+//   1 selection  kind (0 masses, 1 links, 2 NLlinks, 3 xlinks), n, index[n]
 //   2 probe      selection, quantity, axis, outlet (-1: none), gain, px, py, pz, slots (0/1)
 //                one value per element of the selection: outlets outlet .. outlet+n-1
 //   3 stat       selection, quantity, axis, outlet (-1: none), gain, px, py, pz, stat, test (-1), slots
@@ -40,7 +40,7 @@ enum class Quantity : int {
     Dist = 4, // to the point (px, py, pz)
     Kinetic = 5, // M |v|^2 / 2 (0 for fixed masses)
     Mass = 6,
-    NumLinks = 7, // links and NLlinks attached
+    NumLinks = 7, // links of every kind attached (links, NLlinks, xlinks)
     Mobile = 8, // 1 mobile, 0 fixed
     // links and NLlinks
     Length = 16, // axis: x_a - x_b; norm: the length (1D: |x_a - x_b|)
@@ -59,7 +59,7 @@ namespace readout {
 constexpr int kSelection = 1, kProbe = 2, kStat = 3, kTest = 4;
 constexpr int kProbeSize = 2 + 9, kStatSize = 2 + 11, kCondSize = 7;
 constexpr int kNorm = 3;
-enum ElementKind { Masses = 0, Links = 1, NLLinks = 2 };
+enum ElementKind { Masses = 0, Links = 1, NLLinks = 2, XLinks = 3 };
 
 inline bool isMassQuantity(int q) { return q >= 0 && q <= int(Quantity::Mobile); }
 inline bool isLinkQuantity(int q) { return q >= int(Quantity::Length) && q <= int(Quantity::Centre); }
@@ -129,9 +129,9 @@ public:
                 return err.fail("readout record at %d holds a non-finite number", pos);
             if (type == kSelection) {
                 int kind, count;
-                if (m < 2 || !detail::asIndex(r[0], 3, kind) || !detail::asIndex(r[1], m - 1, count) || count != m - 2)
+                if (m < 2 || !detail::asIndex(r[0], 4, kind) || !detail::asIndex(r[1], m - 1, count) || count != m - 2)
                     return err.fail("readout selection %d: bad kind %g or count", c.selections, double(r[0]));
-                int limit = kind == Masses ? n.masses : kind == Links ? n.links : n.nlLinks;
+                int limit = kind == Masses ? n.masses : kind == Links ? n.links : kind == NLLinks ? n.nlLinks : n.xLinks;
                 for (int k = 0; k < count; ++k) {
                     int idx;
                     if (!detail::asIndex(r[2 + k], limit, idx))
@@ -220,8 +220,7 @@ public:
 
     void clear() {
         mNumSel = mNumIdx = mNumProbes = mNumStats = mNumTests = mNumConds = mNumSlots = 0;
-        mNeedVPrev = mNeedLinkCount = mPerSample = false;
-        mCountedLinks = mCountedNL = -1;
+        mNeedVPrev = mPerSample = false;
     }
 
     // Loads a section `measure` accepted, into memory sized for at least its counts.
@@ -294,7 +293,6 @@ public:
 
     // Adds every probe's and stat's value (times its gain) into its outlets at sample s.
     void writeOutputs(const Net& net, float* const* out, int numOutlets, int s) {
-        refreshLinkCounts(net);
         for (int k = 0; k < mNumProbes; ++k) {
             const readout::Probe& p = mProbe[k];
             if (p.outlet < 0)
@@ -312,7 +310,6 @@ public:
 
     // Writes slots 0 .. n-1 (values times gain; non-finite ones as 0) into dest.
     void writeSlots(const Net& net, float* dest, int n) {
-        refreshLinkCounts(net);
         if (n > mNumSlots)
             n = mNumSlots;
         auto put = [&](int slot, float v) {
@@ -346,6 +343,8 @@ public:
             return net.validMass(i) ? massValue(net, q, axis, pt, i) : 0.f;
         if (kind == readout::Links)
             return net.validLink(i) ? linkValue(net, false, q, axis, i) : 0.f;
+        if (kind == readout::XLinks)
+            return net.validXLink(i) ? xlinkValue(net, q, axis, i) : 0.f;
         return net.validNL(i) ? linkValue(net, true, q, axis, i) : 0.f;
     }
 
@@ -421,7 +420,7 @@ private:
             return float(Real(0.5f) * Real(net.massM(i)) * (v * v));
         }
         case Quantity::Mass: return net.massM(i);
-        case Quantity::NumLinks: return float(mLinkCount[i]);
+        case Quantity::NumLinks: return float(net.numLinksAt(i));
         case Quantity::Mobile: return net.isMobile(i) ? 1.f : 0.f;
         default: return 0.f;
         }
@@ -489,6 +488,43 @@ private:
         }
     }
 
+    // An xlink's quantities (hinge: the angle for the length): the length and its rate as
+    // its damper measures them (L - Lprev), the force the last step gave (0 outside the
+    // gate, inactive or broken); potential only for power laws.
+    float xlinkValue(const Net& net, int q, int axis, int i) const {
+        const auto& l = net.xlink(i);
+        Real d[3] = { 0, 0, 0 };
+        Real L = geometry(net, l.a, l.b, d);
+        if (l.kind == int(LawKind::Hinge)) {
+            L = net.xLength(l);
+            for (int k = 0; k < Dim; ++k)
+                d[k] = k == 0 ? L : 0;
+        }
+        const Real e = L - Real(l.L0);
+        switch (Quantity(q)) {
+        case Quantity::Length:
+            if (axis == readout::kNorm)
+                return float(std::fabs(L));
+            return float(d[axis]);
+        case Quantity::Elong: return float(e);
+        case Quantity::ElongSpeed: return float(L - l.lPrev);
+        case Quantity::LinkForce: return float(l.force);
+        case Quantity::Potential: {
+            const bool power = l.kind == int(LawKind::Power) || l.kind == int(LawKind::TLink);
+            if (!power || !l.active || !(L >= l.lMin && L < l.lMax) || !(l.pow > -1.f))
+                return 0.f;
+            return float(double(l.K) * std::pow(double(std::fabs(e)), double(l.pow) + 1.0) / (double(l.pow) + 1.0));
+        }
+        case Quantity::Centre: {
+            Real c[3] = { 0, 0, 0 };
+            for (int k = 0; k < Dim; ++k)
+                c[k] = Real(0.5f) * (net.position(k, l.a) + net.position(k, l.b));
+            return pick(c, axis);
+        }
+        default: return 0.f;
+        }
+    }
+
     static bool compare(float x, int op, float v) {
         switch (CmpOp(op)) {
         case CmpOp::Ge: return x >= v;
@@ -548,14 +584,15 @@ private:
     }
 
     static bool exists(const Net& net, int kind, int i) {
-        return kind == readout::Masses ? net.validMass(i) : kind == readout::Links ? net.validLink(i) : net.validNL(i);
+        return kind == readout::Masses ? net.validMass(i)
+            : kind == readout::Links   ? net.validLink(i)
+            : kind == readout::XLinks  ? net.validXLink(i)
+                                       : net.validNL(i);
     }
 
     void noteQuantity(int q) {
         if (q == int(Quantity::Force) || q == int(Quantity::Accel))
             mNeedVPrev = true;
-        if (q == int(Quantity::NumLinks))
-            mNeedLinkCount = true;
     }
 
     void rememberVelocities(const Net& net) {
@@ -563,28 +600,6 @@ private:
         for (int k = 0; k < Dim; ++k)
             for (int i = 0; i < n; ++i)
                 mVPrev[k][i] = net.velocity(k, i);
-    }
-
-    // Links per mass, counted again whenever the number of links changed.
-    void refreshLinkCounts(const Net& net) {
-        if (!mNeedLinkCount || (mCountedLinks == net.numLinks() && mCountedNL == net.numNLLinks()))
-            return;
-        for (int i = 0; i < mMassCap; ++i)
-            mLinkCount[i] = 0;
-        auto count = [&](int m) {
-            if (m >= 0 && m < mMassCap)
-                mLinkCount[m]++;
-        };
-        for (int i = 0; i < net.numLinks(); ++i) {
-            count(net.linkA(i));
-            count(net.linkB(i));
-        }
-        for (int i = 0; i < net.numNLLinks(); ++i) {
-            count(net.nlA(i));
-            count(net.nlB(i));
-        }
-        mCountedLinks = net.numLinks();
-        mCountedNL = net.numNLLinks();
     }
 
     template <typename A> void carve(A& arena, const Counts& c, int massCapacity) {
@@ -596,15 +611,13 @@ private:
         mCond = arena.template take<readout::Cond>(std::size_t(c.conds));
         for (int k = 0; k < Dim; ++k)
             mVPrev[k] = arena.template take<Real>(std::size_t(massCapacity));
-        mLinkCount = arena.template take<std::int32_t>(std::size_t(massCapacity));
         mScratch = arena.template take<float>(std::size_t(c.maxSelection));
     }
 
     Counts mCap;
     int mMassCap = 0;
     int mNumSel = 0, mNumIdx = 0, mNumProbes = 0, mNumStats = 0, mNumTests = 0, mNumConds = 0, mNumSlots = 0;
-    bool mNeedVPrev = false, mNeedLinkCount = false, mPerSample = false;
-    int mCountedLinks = -1, mCountedNL = -1;
+    bool mNeedVPrev = false, mPerSample = false;
     readout::Selection* mSel = nullptr;
     std::int32_t* mIdx = nullptr;
     readout::Probe* mProbe = nullptr;
@@ -612,7 +625,6 @@ private:
     readout::Test* mTest = nullptr;
     readout::Cond* mCond = nullptr;
     Real* mVPrev[Dim] = {};
-    std::int32_t* mLinkCount = nullptr;
     float* mScratch = nullptr; // a statistic's values (the largest selection)
 };
 

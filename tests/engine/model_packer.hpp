@@ -76,7 +76,7 @@ struct Packer {
         using namespace mss::format;
         section(STables, tables, kTableSize);
         section(SXLinks, xlinks, kXLinkSize);
-        section(SMassExtras, massExtras, kMassExtraSize);
+        section(SMassExtras, massExtras, massExtras.empty() ? 0 : int(massExtras[0].size())); // 2 or 8
         section(SOptions, options, kOptionsSize);
         section(SInteractors, interactors, kInteractorSize);
         section(SInterMasses, interMasses, 1);

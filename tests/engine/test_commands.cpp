@@ -162,6 +162,8 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
     case Op::SetSpeedLimit: return { 1, 1e-4f };
     case Op::SetOverdamp: return { 1, 10 };
     case Op::Gravity: return { 0.01f, -0.02f, 0.03f };
+    case Op::MassMin: return { 1, 5, 5, 5 };
+    case Op::MassMax: return { 1, -5, -5, -5 };
     case Op::Interact: return {};
     case Op::SetInter: return { 0, 0, 0.05f };
     case Op::ClosestMass: return { 0.1f, 0.1f, 0.1f };

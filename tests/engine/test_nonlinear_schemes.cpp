@@ -185,4 +185,27 @@ TEST(NonlinearSchemes, CreepIsPerStepInEveryScheme) {
     }
 }
 
+// A mass's own bounds: a falling mass stops on its own floor (y = -1), or on the global
+// one where that is higher; its neighbour, without bounds of its own, falls on.
+TEST(NonlinearSchemes, PerMassBoundsInEveryScheme) {
+    for (const SchemeCase& c : kCases)
+        for (float globalMin : { -1e6f, -0.5f }) {
+            Net<2, double> m(c.scheme, c.substeps);
+            const float x0[3] = { 0.f, 0.f, 0.f };
+            m.net.addMass(1.f, x0);
+            m.net.addMass(1.f, x0);
+            m.net.setMin(1, globalMin);
+            m.net.setGravity(1, -0.01f);
+            m.net.setMassMin(1, 0, -1.f);
+            m.net.setMassMax(0, 0, 0.25f); // another axis: no effect here
+            m.steps(60);
+            const double floor = globalMin > -1.f ? globalMin : -1.0;
+            EXPECT_EQ(m.net.position(1, 0), floor) << int(c.scheme) << " x" << c.substeps;
+            EXPECT_LE(std::fabs(m.net.velocity(1, 0)), 0.01 + 1e-12) << "resting on it (at most a step of gravity)";
+            EXPECT_EQ(m.net.position(1, 1), globalMin > -1.f ? double(globalMin) : m.net.position(1, 1));
+            if (globalMin < -1.f)
+                EXPECT_LT(m.net.position(1, 1), -5.0) << "the other mass falls on";
+        }
+}
+
 } // namespace

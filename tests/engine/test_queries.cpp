@@ -129,3 +129,41 @@ TEST(Queries, Refusals) {
     Model<2> empty;
     EXPECT_FALSE(mss::runCommand(empty.net, *mss::findCommand("closestMass"), nullptr, 0, ctx, err));
 }
+
+// pmpd's nbLinkSup (strict >), nbLinkInf, nbLinkEqual count links of every kind attached
+// (links, NLlinks, xlinks; a hinge touches three masses); numSup/numInf test the index.
+TEST(Queries, NbLinkAndNumConditions) {
+    Model<2> m;
+    for (int i = 0; i < 5; ++i)
+        m.msg("mass", { 1, float(i), 0 });
+    m.msg("link", { 0, 1 });
+    m.msg("link", { 1, 2 });
+    m.msg("NLlink", { 1, 3 });
+    m.msg("pmpdLink", { 3, 4 });
+    m.msg("hinge", { 2, 3, 4 });
+    // degrees counted here: 0:1, 1:3, 2:2, 3:3, 4:2
+    const int degree[5] = { 1, 3, 2, 3, 2 };
+    auto expected = [&](auto pass) {
+        std::vector<float> v { 9, 0 };
+        for (int i = 0; i < 5; ++i)
+            if (pass(i))
+                v.push_back(float(i));
+        v[1] = float(v.size() - 2);
+        return v;
+    };
+    const float Sup = float(int(mss::MassTest::NbLinkSup)), Inf = float(int(mss::MassTest::NbLinkInf)),
+                Eq = float(int(mss::MassTest::NbLinkEqual)), NumSup = float(int(mss::MassTest::NumSup)),
+                NumInf = float(int(mss::MassTest::NumInf));
+    EXPECT_EQ(ask(m, "testMass", { 9, Sup, 2 }), expected([&](int i) { return degree[i] > 2; }));
+    EXPECT_EQ(ask(m, "testMass", { 9, Inf, 3 }), expected([&](int i) { return degree[i] < 3; }));
+    EXPECT_EQ(ask(m, "testMass", { 9, Eq, 2 }), expected([&](int i) { return degree[i] == 2; }));
+    EXPECT_EQ(ask(m, "testMass", { 9, NumSup, 1, NumInf, 4, Eq, 3 }),
+              expected([&](int i) { return i >= 1 && i < 4 && degree[i] == 3; }));
+    // reconnecting an xlink moves its count
+    m.msg("setEnd", { 0, 0, 2 }); // pmpdLink 3-4 now joins 0 and 2
+    // degrees now 0: 2, 1: 3, 2: 3, 3: 2, 4: 1
+    EXPECT_EQ(ask(m, "testMass", { 9, Eq, 2 }), expected([&](int i) { return i == 0 || i == 3; }));
+    // link tests by index
+    const float LNumSup = float(int(mss::LinkTest::NumSup)), LNumInf = float(int(mss::LinkTest::NumInf));
+    EXPECT_EQ(ask(m, "testLink", { 4, LNumSup, 1, LNumInf, 2 }), (std::vector<float> { 4, 1, 1 }));
+}

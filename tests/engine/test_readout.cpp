@@ -539,3 +539,47 @@ TEST(Readout, DoubleStateReadsItsOwnState) {
         }
     }
 }
+
+// xlinks in the readout (selection kind 3): the length, its rate and the centre computed
+// here from the positions, the force the engine's last step gave, and numLinks counting
+// every kind of link.
+TEST(Readout, XLinkQuantities) {
+    Packer p;
+    p.dim = 2;
+    p.mass(0.f, { 0, 0 }, {}, {}, 0, 0);
+    p.mass(1.f, { 0.6f, 0.8f }, { 0.01f, -0.02f }, {}, 0, 0);
+    p.mass(1.f, { -0.5f, 0.3f }, {}, {}, 0, 0);
+    p.links.push_back({ 0, 2, 0.05f, 0, 0.4f, 0.6f });
+    p.xlinks.push_back(Packer::xlink(mss::LawKind::Power, 0, 1, 0.1f, 0.01f, 0.7f, 1.f, 2));
+    p.xlinks.push_back(Packer::xlink(mss::LawKind::Power, 1, 2, 0.2f, 0.f, 1.f, 1.f, 2));
+    Section s;
+    s.selection(3, { 0, 1 });
+    s.selection(0, { 0, 1, 2 });
+    s.probe(0, Quantity::Length, kNorm, 0);     // outlets 0, 1
+    s.probe(0, Quantity::LinkForce, 0, 2);      // 2, 3
+    s.probe(0, Quantity::ElongSpeed, 0, 4);     // 4, 5
+    s.probe(0, Quantity::Centre, 1, 6);         // 6, 7
+    s.probe(1, Quantity::NumLinks, 0, 8);       // 8, 9, 10
+    p.readout = s.d;
+    Rig<2> rig(p, 11);
+    ASSERT_TRUE(rig.load(p.pack())) << rig.error;
+    for (int step = 0; step < 20; ++step) {
+        Channels out = rig.run(1);
+        const auto& net = rig.model.net;
+        for (int x = 0; x < 2; ++x) {
+            const int a = x == 0 ? 0 : 1, b = x == 0 ? 1 : 2;
+            const double dx = double(net.position(0, a)) - net.position(0, b);
+            const double dy = double(net.position(1, a)) - net.position(1, b);
+            const double L = std::sqrt(dx * dx + dy * dy);
+            EXPECT_NEAR(out[std::size_t(x)][0], L, 1e-6) << "length " << x;
+            EXPECT_EQ(out[std::size_t(2 + x)][0], float(net.xlink(x).force)) << "force " << x;
+            EXPECT_NEAR(out[std::size_t(4 + x)][0], L - double(net.xlink(x).lPrev), 1e-6) << "rate " << x;
+            EXPECT_NEAR(out[std::size_t(6 + x)][0], 0.5 * (double(net.position(1, a)) + net.position(1, b)), 1e-6);
+        }
+        EXPECT_NE(out[2][0], 0.f) << "xlink 0 pulls";
+    }
+    Channels last = rig.run(1);
+    EXPECT_EQ(last[8][0], 2.f) << "mass 0: a link and an xlink";
+    EXPECT_EQ(last[9][0], 2.f) << "mass 1: two xlinks";
+    EXPECT_EQ(last[10][0], 2.f) << "mass 2: a link and an xlink";
+}

@@ -380,3 +380,41 @@ TEST(TableLinks, OverlappingInteractorListsAreRefused) {
     ASSERT_TRUE(mss::loadModel(b.data(), long(b.size()), 1, 1, m.net, err)) << err.text();
     EXPECT_EQ(m.net.numInteractors(), 2);
 }
+
+// Mass extras records of 8 carry a mass's own bounds (infinite: none); records of 2 none.
+TEST(TableLinks, MassExtrasWithOwnBounds) {
+    Packer p;
+    p.dim = 2;
+    p.mass(1.f, { 0, 0 }, {}, {}, 0, 0);
+    p.mass(1.f, { 0, 0 }, {}, {}, 0, 0);
+    const float inf = std::numeric_limits<float>::infinity();
+    p.massExtras = { { 0, 0, -inf, -0.3f, -inf, inf, inf, inf }, { 0.2f, 0, -inf, -inf, -inf, inf, inf, inf } };
+    p.options = { { 0, -0.01f, 0, 0 } };
+    p.outs.push_back({ 0, 1, 0, 0, 1 });
+    p.outs.push_back({ 0, 1, 1, 1, 1 });
+    std::vector<float> b = p.pack();
+    Model<2> m(1, 2);
+    mss::Error err;
+    ASSERT_TRUE(mss::loadModel(b.data(), long(b.size()), 1, 2, m.net, err)) << err.text();
+    EXPECT_EQ(m.net.massMin(1, 0), -0.3f);
+    EXPECT_EQ(m.net.massMin(0, 0), -inf);
+    EXPECT_EQ(m.net.massMax(1, 1), inf);
+    mss_test::Channels out = m.run(100);
+    EXPECT_EQ(out[0][99], -0.3f) << "on its own floor";
+    EXPECT_LT(out[1][99], -1.f) << "the other falls on";
+    // the same by commands
+    Model<2> c(1, 2);
+    c.msg("mass", { 1, 0, 0 });
+    c.msg("mass", { 1, 0, 0 });
+    c.msg("massMin", { 0, -1e30f, -0.3f }); // commands take finite numbers: a far bound is none
+    c.msg("setSpeedLimit", { 1, 0.2f });
+    c.msg("gravity", { 0, -0.01f });
+    c.msg("outPosY", { 0, 0, 1 });
+    c.msg("outPosY", { 1, 1, 1 });
+    mss_test::Channels outC = c.run(100);
+    EXPECT_TRUE(mss_test::Snapshot::bitEqual(out[0], outC[0]) && mss_test::Snapshot::bitEqual(out[1], outC[1]));
+    // a NaN bound is refused
+    std::vector<float> bad = b;
+    bad[std::size_t(p.sectionsOffset() + 3 + 3)] = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_FALSE(mss::loadModel(bad.data(), long(bad.size()), 1, 2, m.net, err));
+}

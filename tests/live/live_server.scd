@@ -1,5 +1,6 @@
 // Live (realtime) server test: MSSModel.load, MSSController on a playing synth,
-// reset and live creation, reload, and the /mss_diverged reply. Needs jackd (dummy driver).
+// reset and live creation, reload, the /mss_diverged reply, queries and their replies
+// (/mss_testMass, /mss_closestMass, /mss_broken). Needs jackd (dummy driver).
 (
 var s = Server(\mssLive, NetAddr("127.0.0.1", ("MSS_LIVE_PORT".getenv ? "57300").asInteger));
 var passed = 0, failed = 0;
@@ -99,6 +100,38 @@ fork {
 			var b = [got[r.readoutSlots(\viewX)[(i + 1) % 6]], got[r.readoutSlots(\viewY)[(i + 1) % 6]]];
 			((a - b).squared.sum.sqrt - 1).abs < 0.3 } }, "the Buffer holds the ring's positions (got %)".format(got));
 		view.stop;
+		y.free;
+	}.value;
+
+	// queries answered by node replies, the Id condition filtered in the language, a link
+	// that breaks (/mss_broken), and the same test counted on the server as an output
+	{
+		var q = MSSModel(1), y, qc, answers = (), broke = nil, brokenOsc, qbus = Bus.control(s, 1);
+		q.addMass(0, 0);
+		q.inGroup(\far) { q.addMass(1, 1); q.addMass(1, 2) };
+		q.addMass(1, 0.2);
+		q.addPowerLink(0, 3, 0.001, 0, l0: 0.2);
+		q.linkLife(0, breakLength: 0.1); // its length 0.2 breaks it at the first step
+		q.test(\right, \all, [[\pos, \ge, 0.5]]);
+		q.count(\nRight, \right);
+		q.load(s);
+		brokenOsc = OSCFunc({ |msg| broke = msg[3] }, '/mss_broken', s.addr);
+		y = { Out.kr(qbus, A2K.kr(q.readoutChannels(MSS1D.ar(q), \nRight))) }.play(s);
+		0.3.wait;
+		qc = MSSController(y, q);
+		qc.query(\testMass, [5, \posXSup, 0.5, \mobile, 1], { |v| answers[\test] = v });
+		qc.query(\testMass, [6, \Id, \far, \posXSup, 1.5], { |v| answers[\id] = v });
+		qc.query(\testMass, [7, \nbLinkEqual, 1], { |v| answers[\nb] = v });
+		qc.query(\closestMass, [1.9], { |v| answers[\closest] = v });
+		0.5.wait;
+		check.(answers[\test] == [5, 2, 1, 2], "testMass reply (got %)".format(answers[\test]));
+		check.(answers[\id] == [6, 1, 2], "the Id condition keeps the group's masses (got %)".format(answers[\id]));
+		check.(answers[\nb] == [7, 2, 0, 3], "nbLinkEqual counts the xlink (got %)".format(answers[\nb]));
+		check.(answers[\closest].notNil and: { answers[\closest][0] == 2 }, "closestMass reply (got %)".format(answers[\closest]));
+		check.(broke == 0, "/mss_broken reply for xlink 0 (got %)".format(broke));
+		qbus.get { |v| answers[\count] = v }; s.sync; 0.05.wait;
+		check.(answers[\count] == 2, "the test counted on the server, as an output (got %)".format(answers[\count]));
+		brokenOsc.free;
 		y.free;
 	}.value;
 

@@ -51,6 +51,34 @@ TestMSSModelFile : UnitTest {
 		File.delete(path);
 	}
 
+	// the nonlinear parts: tables (a number, an Array), xlinks, link life, interactors, mass
+	// extras and own bounds, gravity, step order, the stepping scheme
+	test_nonlinear_round_trip {
+		var m = MSSModel(2), path = this.path, r, t0, t1;
+		m.addMass(0, [0, 0]); m.addMass(1, [0.3, 0.4], group: \cloud); m.addMass(1, [-0.5, 0.2], group: \cloud);
+		t0 = m.addTable(7); t1 = m.addTable([0, 0.1, 0.3]);
+		m.addTabLink(0, 1, [t0, t1], 2, nil, 1, k: 0.5, morph: 0.25);
+		m.inGroup(\contacts) { m.addContact(1, 2, 0.2, 0.01, 0.1, 1.5) };
+		m.addHinge(0, 1, 2, 0.02, 0.001);
+		m.linkLife(1, creep: 0.01, plastic: 0.5, breakLength: 3);
+		m.xDamping(1, -0.01, 0.2);
+		m.addInteractor(\circle, \cloud, [0, 0, 1, 0.01]);
+		m.addInteractor(\ambient, nil, [0, 0.001, 0, 0, 0.01]);
+		m.speedLimit(1, 0.05); m.overdamp(2, 3);
+		m.massBounds(2, [-1, -inf], [1, 2]);
+		m.gravity = [0, -0.0001]; m.stepOrder = \control;
+		m.integrator = \verlet; m.substeps = 2; m.precision = 64;
+		m.write(path);
+		r = MSSModel.read(path);
+		this.assertEquals(r.asFileString, m.asFileString, "the file of the loaded model is the same file");
+		m.tableMessages(10); r.tableMessages(10); // the Array table gets a Buffer number in both
+		this.assertEquals(r.asFloatArray, m.asFloatArray, "asFloatArray identical after a round trip");
+		this.assertEquals(r.group(\contacts, \xLinks), [1], "xlink groups");
+		this.assertEquals(r.masses[2][\max], [1.0, 2.0], "own bounds");
+		this.assertEquals([r.stepOrder, r.integrator, r.substeps], [\control, \verlet, 2], "step order and scheme");
+		File.delete(path);
+	}
+
 	test_one_dimensional_round_trip {
 		var m = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 1], [\mass, 1, -0.5], [\link, 0, 1, 0.1, 0.001],
 			[\link, 1, 2, 0.2, 0], [\NLlink, 0, 2, 0.3, 0, 3, -1], [\inForce, 0, 1, 1], [\outPos, 0, 2, 1], [\max, 100]]);
