@@ -144,7 +144,8 @@ MSSController {
 				v = v.insert(1, v.size - 1)
 			};
 			action.value(v)
-		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]).oneShot;
+		// a test's answer starts with its tag: several tests may be asked at once
+		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(#[\testMass, \testLink].includes(selector.asSymbol) and: { args.notEmpty }) { [{ |tag| tag == args[0] }] } { [] })).oneShot;
 		this.send(selector, *args);
 	}
 
