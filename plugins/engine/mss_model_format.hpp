@@ -6,7 +6,7 @@
 //     3 masses                 4 links                5 NLlinks
 //     6 input bindings         7 output bindings      8 parameters
 //     9 parameter bindings    10 inlets used         11 outlets used
-//    12 stepping scheme (mss::Scheme: 0 pmpd, 1 Verlet, 2 Forest-Ruth)
+//    12 stepping scheme (mss::Scheme: 0 pmpd, 1 Verlet, 2 Forest-Ruth, 3 implicit)
 //    13 sub-steps per step (0 or 1: one)
 //    14 state precision (0 or 32: float, 64: double)
 //    15 on divergence: 0 mute, 1 reset (reload the model), 2 clamp; +4: the UGen's
@@ -252,7 +252,7 @@ inline bool readHeader(const float* data, long size, ModelHeader& h, Error& err)
     h.outlets = int(data[HOutlets]);
     int scheme = 0, div = 0;
     if (!detail::asIndex(data[HScheme], int(Scheme::Count), scheme))
-        return err.fail("model stepping scheme %g is not 0 (pmpd), 1 (Verlet) or 2 (Forest-Ruth)",
+        return err.fail("model stepping scheme %g is not 0 (pmpd), 1 (Verlet), 2 (Forest-Ruth) or 3 (implicit)",
                         double(data[HScheme]));
     if (!detail::isCount(data[HSubsteps]) || data[HSubsteps] > float(kMaxSubsteps))
         return err.fail("model sub-steps %g are not between 1 and %d", double(data[HSubsteps]), kMaxSubsteps);

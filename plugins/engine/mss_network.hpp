@@ -114,9 +114,11 @@ enum class Damping : int { Pmpd = 0, Velocity = 1 };
 //   Pmpd        pmpd~'s step (symplectic Euler: v += F/M, x += v), exact as pmpd~ with one sub-step
 //   Verlet      velocity Verlet (kick-drift-kick), 2nd order, 2 force evaluations
 //   ForestRuth  Forest-Ruth's 4th-order symplectic composition, 3 force evaluations
+//   Implicit    trapezoidal (Newmark average acceleration) for the linear part, the rest
+//               explicit (mss_implicit.hpp); needs a factor, else runs pmpd's step
 // Every scheme solves the same continuous-time model M x'' = F(x, x') + f_in, time in
 // steps (one step: one loop of one sample); sub-steps divide a step into n of h = 1/n.
-enum class Scheme : int { Pmpd = 0, Verlet = 1, ForestRuth = 2, Count };
+enum class Scheme : int { Pmpd = 0, Verlet = 1, ForestRuth = 2, Implicit = 3, Count };
 
 constexpr int kMaxSubsteps = 64;
 
@@ -125,6 +127,8 @@ struct Signal {
     const float* data;
     int stride;
 };
+
+template <int Dim, typename Real> class ImplicitSolver; // mss_implicit.hpp
 
 inline bool isMassField(Field f) { return f <= Field::MassDEnvOffset; }
 inline bool isLinkField(Field f) { return f >= Field::LinkK && f <= Field::LinkL; }
@@ -595,6 +599,15 @@ public:
     Scheme scheme() const { return mScheme; }
     int substeps() const { return mSubsteps; }
 
+    // The implicit scheme's sub-step, attached by an ImplicitSolver (mss_implicit.hpp):
+    // it returns false when it cannot step (no factor, or a stale one), and the sub-step
+    // falls back to pmpd's step.
+    using SubstepFn = bool (*)(void* solver, Real h);
+    void setImplicitStep(SubstepFn fn, void* solver) {
+        mImplicitStep = fn;
+        mImplicitSolver = solver;
+    }
+
     // After a divergence, with the `clamp` choice: non-finite numbers become 0, positions
     // are brought inside the bounds (and |x| <= 1e6), velocities to |v| <= 1e6.
     void sanitize() {
@@ -686,6 +699,10 @@ public:
                 kick(theta * h);
                 drift(theta * h / 2);
                 break;
+            case Scheme::Implicit:
+                if (mImplicitStep && mImplicitStep(mImplicitSolver, h))
+                    break;
+                [[fallthrough]];
             default: // pmpd's symplectic Euler with step h
                 evalForces();
                 kick(h);
@@ -799,6 +816,8 @@ public:
     }
 
 private:
+    template <int, typename> friend class ImplicitSolver; // steps the state arrays directly
+
     template <typename T, typename Key> static void insertSorted(T* list, int& count, const T& e, Key key) {
         int pos = count;
         while (pos > 0 && key(list[pos - 1]) > key(e)) {
@@ -1422,6 +1441,8 @@ private:
     Real* mFExt[Dim] = {}; // input forces held over a step (schemes other than pmpd's exact step)
     Scheme mScheme = Scheme::Pmpd;
     int mSubsteps = 1;
+    SubstepFn mImplicitStep = nullptr;
+    void* mImplicitSolver = nullptr;
     float* mInvM = nullptr;
     float* mMassM = nullptr;
     float* mDEnv = nullptr;
