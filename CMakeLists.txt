@@ -45,6 +45,12 @@ if(MSS_SUPERNOVA)
     target_link_libraries(MSSModal_supernova PRIVATE Eigen3::Eigen)
 endif()
 mss_add_plugin(MSSScan plugins/MSSScan/MSSScan.cpp)
+# MSSImplicit: the mssImplicit BufGen factors models for the implicit scheme with Eigen, off the RT thread.
+mss_add_plugin(MSSImplicit plugins/MSSImplicit/MSSImplicit.cpp)
+target_link_libraries(MSSImplicit PRIVATE Eigen3::Eigen)
+if(MSS_SUPERNOVA)
+    target_link_libraries(MSSImplicit_supernova PRIVATE Eigen3::Eigen)
+endif()
 
 # Components: `plugins` (the UGens, installed by mss_add_plugin) and `library` (classes,
 # help, examples). Using the folder as a Quark needs the plugins only (make install-plugins).

@@ -16,8 +16,8 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
-SCENES = ["string32", "string256", "membrane", "nonlinear"]
-SCHEMES = ["pmpd", "verlet", "forestRuth"]
+SCENES = ["string32", "string256", "membrane", "pinned32", "nonlinear"]
+SCHEMES = ["pmpd", "verlet", "forestRuth", "implicit"]
 SUBSTEPS = [1, 2, 4]
 BITS = [32, 64]
 
@@ -25,7 +25,7 @@ BITS = [32, 64]
 def build(out):
     exe = os.path.join(out, "mss_accuracy_driver")
     subprocess.run([os.environ.get("CXX", "g++"), "-O3", "-DNDEBUG", "-std=c++17", "-ffp-contract=off",
-                    "-fno-math-errno", "-Wall", "-Wextra", "-Wno-psabi", "-I", os.path.join(REPO, "plugins", "engine"),
+                    "-fno-math-errno", "-Wall", "-Wextra", "-Wno-psabi", "-I", os.path.join(REPO, "plugins", "engine"), "-isystem", "/usr/include/eigen3",
                     os.path.join(HERE, "mss_accuracy_driver.cpp"), "-o", exe], check=True)
     return exe
 
@@ -56,7 +56,7 @@ def plot(rows, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, len(SCENES), figsize=(4.2 * len(SCENES), 4.2))
-    marks = {"pmpd": "o", "verlet": "s", "forestRuth": "^"}
+    marks = {"pmpd": "o", "verlet": "s", "forestRuth": "^", "implicit": "D"}
     for ax, scene in zip(axes, SCENES):
         for scheme in SCHEMES:
             for bits, fill in ((32, "none"), (64, None)):
@@ -99,7 +99,8 @@ def main():
     rows = []
     for scene in SCENES:
         for scheme in SCHEMES:
-            for n in SUBSTEPS:
+            # pinned32's stiff pin needs 11 sub-steps or more with the explicit schemes
+            for n in ([1, 4, 16] if scene == "pinned32" else SUBSTEPS):
                 for bits in BITS:
                     extra = ("--reference", ref) if scene == "nonlinear" else ()
                     r = run(exe, scene, scheme, n, bits, args.seconds, extra)

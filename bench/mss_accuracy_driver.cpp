@@ -16,8 +16,11 @@
 //   stable     false if the energy grew past 4 times its start (or stopped being finite)
 //
 // mss_accuracy_driver SCENE SCHEME SUBSTEPS BITS SECONDS [--write-wave FILE] [--reference FILE] [--ftz 1]
-//   SCENE: string32, string256, membrane, nonlinear, decay32;  SCHEME: pmpd, verlet, forestRuth
-#include "mss_network.hpp"
+//   SCENE: string32, string256, membrane, pinned32, nonlinear, decay32
+//   SCHEME: pmpd, verlet, forestRuth, implicit (its factor made here, as the mssImplicit BufGen does)
+#include "mss_implicit_factor.hpp"
+
+#include <Eigen/Dense>
 
 #include <xmmintrin.h>
 
@@ -46,6 +49,7 @@ struct Scene {
     std::vector<std::array<int, 2>> links;
     std::vector<std::array<int, 2>> nlLinks;
     float K = 0.f, D = 0.f, nlK = 0.f, nlPow = 1.f;
+    std::vector<float> linkK;     // per link, if not all K
     int pickup = 0;
     std::vector<Mode> modes;      // linear scenes: every mode (for the exact solution)
     std::vector<int> measured;    // which modes to measure
@@ -115,6 +119,40 @@ Scene membrane(int w) {
     return s;
 }
 
+// The string of 32 with its mass 10 also tied to the ground by a stiff spring (K/M = 400:
+// 100 times pmpd's limit; a near-pin, as a bridge or a stopped fret): explicit schemes need
+// 11 sub-steps or more, the audible modes stay low. Modes from Eigen's dense eigensolver.
+Scene pinned(int n) {
+    Scene s = string(n);
+    s.linkK.assign(s.links.size(), s.K);
+    s.links.push_back({ 10, n });
+    s.linkK.push_back(400.f);
+    Eigen::MatrixXd Km = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t l = 0; l < s.links.size(); ++l) {
+        int a = s.links[l][0], b = s.links[l][1];
+        double k = s.linkK[l];
+        if (a < n)
+            Km(a, a) += k;
+        if (b < n)
+            Km(b, b) += k;
+        if (a < n && b < n) {
+            Km(a, b) -= k;
+            Km(b, a) -= k;
+        }
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Km);
+    s.modes.clear();
+    for (int j = 0; j < n; ++j) {
+        Mode m;
+        m.omega = std::sqrt(es.eigenvalues()(j));
+        for (int k = 0; k < n; ++k)
+            m.shape.push_back(es.eigenvectors()(k, j));
+        s.modes.push_back(m);
+    }
+    s.measured = { 0, 1, 2, 4, 8, n / 2, n - 2 }; // the top mode (the pin's, 20 rad/step) aliases: left out
+    return s;
+}
+
 // A string of 32 with linear links and, between every other pair, a stiffening cubic
 // NLlink: no analytic modes; compared with a reference run.
 Scene nonlinear() {
@@ -137,6 +175,8 @@ Scene makeScene(const std::string& name) {
         return string(256);
     if (name == "membrane")
         return membrane(12);
+    if (name == "pinned32")
+        return pinned(32);
     if (name == "nonlinear")
         return nonlinear();
     if (name == "decay32") { // damped: silent (and subnormal, without FTZ) long before 60 s
@@ -152,8 +192,9 @@ Scene makeScene(const std::string& name) {
 
 template <typename Real> struct Run {
     Scene sc;
-    std::vector<char> memory;
+    std::vector<char> memory, solverMemory;
     mss::Network<1, Real> net;
+    mss::ImplicitSolver<1, Real> solver;
 
     Run(const Scene& s, mss::Scheme scheme, int substeps) : sc(s) {
         mss::Capacity cap;
@@ -170,13 +211,33 @@ template <typename Real> struct Run {
         float zero = 0.f;
         net.addMass(0.f, &zero);
         net.addMass(0.f, &zero);
-        for (auto& l : s.links)
-            net.addLink(l[0], l[1], s.K, s.D, 0.f, net.currentLength(l[0], l[1]));
+        for (std::size_t l = 0; l < s.links.size(); ++l)
+            net.addLink(s.links[l][0], s.links[l][1], linkK(l), s.D, 0.f,
+                        net.currentLength(s.links[l][0], s.links[l][1]));
         for (auto& l : s.nlLinks)
             net.addNLLink(l[0], l[1], s.nlK, 0.f, s.nlPow, 0.f, -1e6f, 1e6f, net.currentLength(l[0], l[1]));
         net.addOutBinding({ mss::OutKind::Pos, 0, 0, s.pickup, 1.f });
         net.setScheme(scheme, substeps);
+        if (scheme == mss::Scheme::Implicit) {
+            std::vector<float> factor;
+            mss::implicit::FactorSummary sum;
+            mss::implicit::FactorHeader fh;
+            mss::Error err;
+            if (!mss::implicit::factorNetwork(net, factor, sum, err)
+                || !mss::implicit::readFactorHeader(factor.data(), long(factor.size()), fh, err)) {
+                std::fprintf(stderr, "factor: %s\n", err.text());
+                std::exit(1);
+            }
+            solverMemory.resize(mss::ImplicitSolver<1, Real>::bytesNeeded(fh));
+            if (!solver.init(solverMemory.data(), solverMemory.size(), factor.data(), fh, net, err)) {
+                std::fprintf(stderr, "solver: %s\n", err.text());
+                std::exit(1);
+            }
+            solver.attach(net);
+        }
     }
+
+    float linkK(std::size_t l) const { return sc.linkK.empty() ? sc.K : sc.linkK[l]; }
 
     double energy() const {
         double e = 0;
@@ -184,9 +245,9 @@ template <typename Real> struct Run {
             double v = double(net.velocity(0, i));
             e += 0.5 * v * v;
         }
-        for (auto& l : sc.links) {
-            double d = double(net.position(0, l[0])) - double(net.position(0, l[1]));
-            e += 0.5 * double(sc.K) * d * d;
+        for (std::size_t l = 0; l < sc.links.size(); ++l) {
+            double d = double(net.position(0, sc.links[l][0])) - double(net.position(0, sc.links[l][1]));
+            e += 0.5 * double(linkK(l)) * d * d;
         }
         for (auto& l : sc.nlLinks) {
             double d = std::fabs(double(net.position(0, l[0])) - double(net.position(0, l[1])));
@@ -329,8 +390,10 @@ int main(int argc, char** argv) {
     }
     Scene scene = makeScene(argv[1]);
     std::string sch = argv[2];
-    mss::Scheme scheme = sch == "verlet" ? mss::Scheme::Verlet : sch == "forestRuth" ? mss::Scheme::ForestRuth
-                                                                                       : mss::Scheme::Pmpd;
+    mss::Scheme scheme = sch == "verlet"   ? mss::Scheme::Verlet
+        : sch == "forestRuth"              ? mss::Scheme::ForestRuth
+        : sch == "implicit"                ? mss::Scheme::Implicit
+                                           : mss::Scheme::Pmpd;
     int substeps = std::atoi(argv[3]);
     int bits = std::atoi(argv[4]);
     double seconds = std::atof(argv[5]);

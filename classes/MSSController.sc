@@ -48,7 +48,7 @@ MSSController {
 			distanceSup: 25, distanceInf: 26, distanceCircleSup: 25, distanceCircleInf: 26);
 		linkTestCodes = (active: 0, lengthSup: 1, lengthInf: 2, forceSup: 3, forceInf: 4, connectedTo: 5);
 		commandNames = indexKinds.keys.asArray ++ structureCommands ++ queryNames
-			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload, \gravity, \setInter];
+			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload, \gravity, \setInter, \integrator];
 	}
 
 	// node: a Synth, a node ID, or a NodeProxy / Ndef (followed through re-definitions:
@@ -109,6 +109,13 @@ MSSController {
 			Error("MSSController: unknown command '%'".format(sel)).throw
 		};
 		if(sel == \testMass or: { sel == \testLink }) { args = this.prTestCodes(sel, args) };
+		// integrator: this UGen's own scheme (a name of MSSModel.integratorCodes) and sub-steps
+		if(sel == \integrator and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
+			args = [MSSModel.integratorCodes[args[0]] ?? {
+				Error("MSSController: integrator must be one of %, not %".format(
+					MSSModel.integratorCodes.keys.asArray.sort, args[0])).throw
+			}] ++ args.drop(1)
+		};
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
 			if(model.isNil) { Error("MSSController: group names need the model").throw };
 			targets = model.group(args[0], kind);

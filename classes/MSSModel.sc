@@ -20,7 +20,8 @@ MSSModel {
 	// What the builders made (classes/MSSModelBuilders.sc): one Event per structure.
 	var <structures;
 	// How the UGen steps it (guide: MSS Speed and Accuracy): integrator (\pmpd, \verlet,
-	// \forestRuth), sub-steps per step (1..64), precision of the state (32 or 64 bits),
+	// \forestRuth, \implicit: its factor is made on the server by the mssImplicit BufGen,
+	// which bufferMessages and load send), sub-steps per step (1..64), precision of the state (32 or 64 bits),
 	// what a divergence does (\mute, \reset, \clamp), and whether the UGen gets one more
 	// output, last, reporting it (0 running, 1 muted, 2 reset, 3 clamped).
 	var <integrator = \pmpd, <substeps = 1, <precision = 32, <onDiverge = \mute, <>statusOutput = false;
@@ -69,7 +70,7 @@ MSSModel {
 		xLinks = List.new; tables = List.new; gravity = 0 ! 3; stepOrder = \audio; interactors = List.new;
 	}
 
-	*integratorCodes { ^(pmpd: 0, verlet: 1, forestRuth: 2) }
+	*integratorCodes { ^(pmpd: 0, verlet: 1, forestRuth: 2, implicit: 3) }
 	*onDivergeCodes { ^(mute: 0, reset: 1, clamp: 2) }
 
 	integrator_ { |name|
@@ -310,7 +311,9 @@ MSSModel {
 	}
 
 	// Messages that allocate and fill Buffer `bufnum` (for a Score, or to send live).
-	// Chunks keep every message under OSC's size limit.
+	// Chunks keep every message under OSC's size limit. With the implicit integrator the
+	// last one makes its factor on the server (the mssImplicit BufGen, asynchronous and in
+	// order: it grows the Buffer by the factor).
 	bufferMessages { |bufnum, chunk = 1024|
 		var data = this.asFloatArray;
 		var msgs = [[\b_alloc, bufnum, data.size, 1]];
@@ -318,6 +321,7 @@ MSSModel {
 			var part = data.copyRange(start, min(start + chunk, data.size) - 1);
 			msgs = msgs.add([\b_setn, bufnum, start, part.size] ++ part.asArray);
 		};
+		if(integrator == \implicit) { msgs = msgs.add([\b_gen, bufnum, "mssImplicit"]) };
 		^msgs
 	}
 

@@ -118,11 +118,19 @@
 	// highest mode at sampleRate * loops), message.
 	// Stability limits of mu h^2 (no damping) per sub-step of each integrator: where the
 	// one-step matrix's |trace| reaches 2 (tests/engine/test_integrators.cpp measures them).
-	*stabilityLimits { ^(pmpd: 4, verlet: 4, forestRuth: 2.4756) }
+	// \implicit: its linear part (mss_implicit.hpp) is unconditionally stable; the limit is
+	// that of the explicit rest, kicked around it as by velocity Verlet.
+	*stabilityLimits { ^(pmpd: 4, verlet: 4, forestRuth: 2.4756, implicit: 4) }
 
 	stability { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64|
 		var s = (kind: \model, masses: Array.series(masses.size), links: Array.series(links.size), flexLinks: [],
 			nlLinks: Array.series(nlLinks.size));
+		// implicit: only what runs explicitly counts (1D links with K or D < 0; 2D/3D links with
+		// a rest length or K < 0; NLlinks); the linear part and DEnv are implicit
+		if(this.integrator == \implicit) {
+			s[\links] = s[\links].reject { |j| this.prIsImplicitLink(links[j]) };
+			s[\noDEnv] = true;
+		};
 		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
 		// per sub-step of h = 1 / substeps: mu h^2 + 2 eta h below the integrator's limit
 		var n = this.substeps, limit = this.class.stabilityLimits[this.integrator];
@@ -132,6 +140,12 @@
 		negative = links.any { |l| l[\d] < 0 } or: { masses.any { |m| m[\dEnv] < 0 } }
 			or: { nlLinks.any { |l| l[\nlD] < 0 } };
 		if(nlLinks.any { |l| l[\nlPow] != 1 }) { notes.add("NLlinks with pow != 1 are left out") };
+		if(this.integrator == \implicit) {
+			notes.add("implicit: the linear part is stable at any K/M, this is the explicit rest");
+			if(dim > 1 and: { links.any { |l| this.prIsImplicitLink(l) and: { l[\d] != 0 } } }) {
+				notes.add("the dampers of zero-length links run explicitly, left out")
+			}
+		};
 		if(eff[\n] == 0) {
 			^(stable: true, muMax: 0, etaMax: 0, muEff: 0, bound: 0, loopsNeeded: 1, fMax: 0,
 				message: "no mobile mass: nothing moves")
@@ -194,6 +208,11 @@
 	// The symmetric operator M^-1/2 (wk K + wd C) M^-1/2 on the mobile masses of a
 	// structure (its links; 2D/3D linearised at the current positions: K (u u' + t (I - u u'))
 	// with t = 1 - L0/L, link damping D u u', mass dEnv on the diagonal), as sparse rows.
+	// Is link l in the implicit scheme's linear part? (plugins/engine/mss_implicit.hpp)
+	prIsImplicitLink { |l|
+		^(l[\k] >= 0) and: { if(dim == 1) { l[\d] >= 0 } { l[\l0] == 0 } }
+	}
+
 	prOperator { |s, wk = 1, wd = 0|
 		var mobile = this.prMobile(s), map = IdentityDictionary.new, n, entries;
 		var add = { |r, c, v| var row; if(v != 0) { row = entries[r] ?? { var d = IdentityDictionary.new; entries[r] = d; d }; row[c] = (row[c] ? 0) + v } };
@@ -238,7 +257,7 @@
 				}
 			}
 		};
-		if(dim > 1 and: { wd != 0 }) {
+		if(dim > 1 and: { wd != 0 } and: { s[\noDEnv] != true }) {
 			mobile.do { |m, i| dim.do { |p| add.(i * dim + p, i * dim + p, masses[m][\dEnv] * wd / masses[m][\m]) } }
 		};
 		rows = Array.fill(n, { List.new }); vals = Array.fill(n, { List.new });

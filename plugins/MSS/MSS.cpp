@@ -15,6 +15,8 @@
 //   10 stateEvery   ir  0: the slots overwrite the Buffer's start (live state); n >= 1: record
 //                       one frame (numChannels slots) every n blocks, frames in a ring
 //   11..            signal inputs (any rate), then parameter inputs (any rate)
+// Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator scheme
+// [substeps]" (this UGen's own choice, overriding the model's until reload).
 // Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. The model's
 // readout section (mss_readout.hpp) adds its probes and statistics to their outputs. With a
 // status output (model header, mss_model_format.hpp) the last one is the state:
@@ -24,9 +26,12 @@
 // (an mss::Network<Dim, float> or <Dim, double>, with a Readout of the same type) and
 // what a divergence does. Force tables (table links, iMatrix) read Buffers, bound every
 // block; links that break are posted and replied (/mss_broken); queries reply /mss_<query>.
+// The implicit scheme reads its factor from the model Buffer (the mssImplicit BufGen puts
+// it there, plugins/MSSImplicit); without a valid one it says so once and runs pmpd's step.
 
 #include "SC_PlugIn.hpp"
 #include "mss_commands.hpp"
+#include "mss_implicit.hpp"
 #include "mss_readout.hpp"
 
 #include <new>
@@ -68,6 +73,12 @@ public:
         mNet64 = nullptr;
         mReadout = nullptr;
         mReadout64 = nullptr;
+        mSolver = nullptr;
+        mSolver64 = nullptr;
+        mSolverSpace = nullptr;
+        mSolverArrays = nullptr;
+        mSolverBytes = 0;
+        mStaleReported = false;
         mMemory = nullptr;
         mDiverged = false;
         mReported = false;
@@ -154,6 +165,41 @@ public:
         recovered();
     }
 
+    // /u_cmd ... "integrator" scheme [substeps]: this UGen steps its model with another
+    // scheme (mss::Scheme's codes) and sub-steps (default: as they are), until reload.
+    // The implicit scheme needs a factor for those sub-steps in the model Buffer.
+    void integrator(sc_msg_iter* args) {
+        const char* name = UnitName<Dim>::value;
+        if (!mNet && !mNet64) {
+            Print("%s: integrator ignored: no model is loaded (see the error above)\n", name);
+            return;
+        }
+        const float code = args->getf(-1.f);
+        float substeps = -1.f;
+        withNet([&](auto& net) { substeps = args->getf(float(net.substeps())); });
+        if (!(code >= 0.f && code < float(int(Scheme::Count)) && code == std::floor(code))
+            || !(substeps >= 1.f && substeps <= float(kMaxSubsteps) && substeps == std::floor(substeps))) {
+            Print("%s: integrator %g (sub-steps %g) ignored: 0 pmpd, 1 Verlet, 2 Forest-Ruth or 3 implicit, "
+                  "with 1 to %d sub-steps\n", name, double(code), double(substeps), kMaxSubsteps);
+            return;
+        }
+        SndBuf* buf = findBuffer();
+        withNet([&](auto& net) {
+            net.setScheme(Scheme(int(code)), int(substeps));
+            ModelHeader h;
+            Error err;
+            if (!buf || !buf->data) {
+                attachImplicit(net, nullptr, 0, h);
+                return;
+            }
+            LOCK_SNDBUF_SHARED(buf);
+            if (readHeader(buf->data, long(buf->samples), h, err))
+                attachImplicit(net, buf->data, long(buf->samples), h);
+            else
+                attachImplicit(net, nullptr, 0, h);
+        });
+    }
+
 private:
     static constexpr int kMaxOutputsOnStack = 256;
     static constexpr int kSpareTables = 64;
@@ -238,6 +284,12 @@ private:
         if (mNumParams > cap.params)
             cap.params = mNumParams;
 
+        // The implicit scheme's factor, if the model has one (its solver's arrays go in the block).
+        {
+            LOCK_SNDBUF_SHARED(buf);
+            mSolverBytes = solverBytes(buf->data, long(buf->samples), header); // (also for the integrator command)
+        }
+
         // One block: the network object, its arrays, the input/parameter signal table
         // (twice: the readout driver steps sample by sample), room for control-rate
         // parameters ramped across a block, and the readout with its arrays.
@@ -250,7 +302,7 @@ private:
         const std::size_t rampBytes = sizeof(float) * std::size_t(mNumParams) * (bufferSize() + 1);
         const std::size_t total = sizeof(Network<Dim, double>) + Arena::kAlign + 2 * (signalBytes + Arena::kAlign)
             + rampBytes + Arena::kAlign + netBytes + sizeof(Readout<Dim, double>) + Arena::kAlign + readoutBytes
-            + Arena::kAlign;
+            + Arena::kAlign + sizeof(ImplicitSolver<Dim, double>) + Arena::kAlign + mSolverBytes + Arena::kAlign;
         mMemory = RTAlloc(mWorld, total);
         if (!mMemory) {
             Print("%s: not enough real-time memory for the model (%.1f KB needed); raise "
@@ -266,6 +318,8 @@ private:
         void* arrays = arena.take<char>(netBytes);
         void* readoutSpace = arena.take<Readout<Dim, double>>(1); // room for either
         void* readoutArrays = arena.take<char>(readoutBytes);
+        mSolverSpace = arena.take<ImplicitSolver<Dim, double>>(1); // room for either
+        mSolverArrays = mSolverBytes > 0 ? arena.take<char>(mSolverBytes) : nullptr;
         if (mDouble) {
             mNet64 = new (netSpace) Network<Dim, double>();
             mReadout64 = readoutSpace ? new (readoutSpace) Readout<Dim, double>() : nullptr;
@@ -316,9 +370,75 @@ private:
                 err.fail("the model's readout grew beyond what the UGen was built with; rebuild the Synth");
                 return;
             }
+            attachImplicit(net, buf->data, long(buf->samples), h);
             ok = true;
         });
         return ok;
+    }
+
+    // Bytes the solver of the factor in a model buffer needs (0: no valid factor header).
+    static std::size_t solverBytes(const float* data, long size, const ModelHeader& h) {
+        Error err;
+        implicit::FactorHeader fh;
+        long at = data ? implicit::findFactor(data, size, h) : -1;
+        if (at < 0 || !implicit::readFactorHeader(data + at, size - at, fh, err))
+            return 0;
+        return ImplicitSolver<Dim, double>::bytesNeeded(fh); // enough for either state type
+    }
+
+    ImplicitSolver<Dim, float>*& solverOf(Network<Dim, float>&) { return mSolver; }
+    ImplicitSolver<Dim, double>*& solverOf(Network<Dim, double>&) { return mSolver64; }
+
+    // With the implicit scheme: checks the factor after the model against the network just
+    // loaded and hooks its solver in; otherwise (told once per load) pmpd's step runs.
+    template <typename Net> void attachImplicit(Net& net, const float* data, long size, const ModelHeader& h) {
+        using Solver = ImplicitSolver<Dim, typename Net::RealType>;
+        Solver::detach(net);
+        auto& solver = solverOf(net);
+        solver = nullptr;
+        mStaleReported = false;
+        if (net.scheme() != Scheme::Implicit)
+            return;
+        Error err;
+        implicit::FactorHeader fh;
+        const long at = data ? implicit::findFactor(data, size, h) : -1;
+        if (at < 0) {
+            err.fail("the model has no implicit factor (run the mssImplicit BufGen on it before the Synth starts: "
+                     "MSSModel's load and bufferMessages do)");
+        } else if (implicit::readFactorHeader(data + at, size - at, fh, err)) {
+            if (Solver::bytesNeeded(fh) > mSolverBytes || !mSolverSpace) {
+                err.fail("the implicit factor grew beyond what the UGen was built with; rebuild the Synth");
+            } else {
+                Solver* s = new (mSolverSpace) Solver();
+                if (s->init(mSolverArrays, mSolverBytes, data + at, fh, net, err)) {
+                    s->attach(net);
+                    solver = s;
+                    if (!s->valuesCurrent())
+                        Print("%s: the implicit factor was made for other K, D or M values; their differences run "
+                              "explicitly (run mssImplicit again)\n", UnitName<Dim>::value);
+                    return;
+                }
+            }
+        }
+        Print("%s: buffer %g: %s; running pmpd's step instead\n", UnitName<Dim>::value, double(in0(BufNum)),
+              err.text());
+    }
+
+    // A factor gone stale while playing (masses made fixed or mobile, created or removed):
+    // told once; pmpd's step runs until the masses match it again.
+    template <typename Net> void checkStale(Net& net) {
+        auto* solver = solverOf(net);
+        if (!solver)
+            return;
+        if (!solver->stale()) {
+            mStaleReported = false;
+            return;
+        }
+        solver->clearStale();
+        if (!mStaleReported)
+            Print("%s: the implicit factor no longer fits the model (masses made fixed or mobile, created or "
+                  "removed): running pmpd's step; run mssImplicit on the model and reload\n", UnitName<Dim>::value);
+        mStaleReported = true;
     }
 
     // The readout slots into the state Buffer: live (overwrite its start) or recording
@@ -463,6 +583,7 @@ private:
                 net.process(mSignals, mSignals + mNumInlets, mNumParams, outs, n, nSamples, mLoops);
             }
             reportBroken(net);
+            checkStale(net);
             finite = net.isFinite();
         });
         writeStatus(nSamples); // before the check: the check reads every output
@@ -517,6 +638,12 @@ private:
     Network<Dim, double>* mNet64;  // double state
     Readout<Dim>* mReadout;        // the readout of the same state type
     Readout<Dim, double>* mReadout64;
+    ImplicitSolver<Dim, float>* mSolver; // the implicit scheme's, when attached
+    ImplicitSolver<Dim, double>* mSolver64;
+    void* mSolverSpace;  // room for either solver object
+    void* mSolverArrays; // and its arrays (mSolverBytes)
+    std::size_t mSolverBytes;
+    bool mStaleReported;
     void* mMemory;
     Signal* mSignals;
     Signal* mSampleSignals; // per-sample views of mSignals, for the readout driver
@@ -546,9 +673,14 @@ template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {
 
 template <int Dim> void reloadCommand(Unit* unit, sc_msg_iter*) { static_cast<MSSUnit<Dim>*>(unit)->reload(); }
 
+template <int Dim> void integratorCommand(Unit* unit, sc_msg_iter* args) {
+    static_cast<MSSUnit<Dim>*>(unit)->integrator(args);
+}
+
 template <int Dim, std::size_t... C> void registerCommands(std::index_sequence<C...>) {
     (DefineUnitCmd(UnitName<Dim>::value, kCommands[C].name, &unitCommand<Dim, int(C)>), ...);
     DefineUnitCmd(UnitName<Dim>::value, "reload", &reloadCommand<Dim>);
+    DefineUnitCmd(UnitName<Dim>::value, "integrator", &integratorCommand<Dim>);
 }
 
 template <int Dim> void registerNetwork() {

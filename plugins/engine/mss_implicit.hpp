@@ -135,6 +135,12 @@ inline bool readFactorHeader(const float* data, long size, FactorHeader& h, Erro
     return true;
 }
 
+// Where a model buffer's factor starts (it follows the model: its magic number marks
+// it), or -1 if it has none.
+inline long findFactor(const float* data, long size, const ModelHeader& h) {
+    return h.totalSize < size && data[h.totalSize] == kMagic ? h.totalSize : -1;
+}
+
 } // namespace implicit
 
 // Steps a Network<Dim, Real> with Scheme::Implicit, from a factor. Memory handed in
@@ -226,7 +232,6 @@ public:
             mD[k] = Dim == 1 ? data[o.linkD + k] : 0.f;
         }
         for (int i = 0; i < h.masses; ++i) {
-            mZero[i] = 0.0;
             mMInv[i] = 0.0;
             mMassF[i] = 0.f;
             mDEnv[i] = 0.f;
@@ -314,17 +319,17 @@ private:
     }
 
     // out := the factored linear force at positions p and velocities q, one axis:
-    // link k: -(K_f (p_a - p_b - rest) + D_f (q_a - q_b)) on a, the opposite on b;
-    // DEnv: -DEnv_f q. withRest: 1D links' rest length (2D/3D ones were factored at 0).
-    template <typename P, typename Q> void linearForce(const P* p, const Q* q, bool withRest, double* out) const {
+    // link k: -(K_f (p_a - p_b - rest L0) + D_f (q_a - q_b)) on a, the opposite on b;
+    // DEnv: -DEnv_f q. 2D/3D links were factored with L0 = 0 (rest is ignored there).
+    template <typename P, typename Q> void linearForce(const P* p, const Q* q, double rest, double* out) const {
         const Net& net = *mNet;
         for (int i = 0; i < mH.masses; ++i)
             out[i] = Dim > 1 ? -double(mDEnv[i]) * double(q[i]) : 0.0;
         for (int k = 0; k < mH.links; ++k) {
             const int l = mLink[k], a = net.mLA[l], b = net.mLB[l];
             double e = double(p[a]) - double(p[b]);
-            if (withRest && Dim == 1)
-                e -= double(net.mLL0[l]);
+            if (Dim == 1)
+                e -= rest * double(net.mLL0[l]);
             double F = double(mK[k]) * e;
             if (Dim == 1)
                 F += double(mD[k]) * (double(q[a]) - double(q[b]));
@@ -333,12 +338,40 @@ private:
         }
     }
 
-    // The explicit half kick: v += h/2 (F/M - F_lin,f/M_f), F the whole force at the state.
-    void explicitKick(double h2) {
+    // True if the whole force is the factored linear one plus the held input forces:
+    // nothing explicit (every link factored, with the values it was made for; 2D/3D
+    // without dampers on links or DEnv offsets), so the kicks need no force evaluation.
+    bool onlyLinear() const {
+        const Net& net = *mNet;
+        if (!net.linksOnly() || net.mNumLinks != mH.links || !valuesCurrent())
+            return false;
+        if (Dim > 1) {
+            for (int k = 0; k < mH.links; ++k)
+                if (net.mLD[mLink[k]] != 0.f || net.mLL0[mLink[k]] != 0.f)
+                    return false;
+            for (int i = 0; i < mH.masses; ++i)
+                if (net.mDOff[i] != 0.f && net.mDEnv[i] != 0.f)
+                    return false;
+        }
+        return true;
+    }
+
+    // The explicit half kick: v += h/2 (F/M - F_lin,f/M_f), F the whole force at the state
+    // (with nothing explicit: the held input forces alone).
+    void explicitKick(double h2, bool linear) {
         Net& net = *mNet;
+        if (linear) {
+            for (int k = 0; k < Dim; ++k) {
+                Real* v = net.mV[k];
+                const Real* f = net.mFExt[k];
+                for (int i = 0; i < mH.masses; ++i)
+                    v[i] = Real(double(v[i]) + h2 * (double(f[i]) * double(net.mInvM[i])));
+            }
+            return;
+        }
         net.evalForces();
         for (int k = 0; k < Dim; ++k) {
-            linearForce(net.mX[k], net.mV[k], true, mWork);
+            linearForce(net.mX[k], net.mV[k], 1.0, mWork);
             Real* v = net.mV[k];
             const Real* f = net.mF[k];
             for (int i = 0; i < mH.masses; ++i)
@@ -354,16 +387,19 @@ private:
         }
         Net& net = *mNet;
         const double h = double(hReal);
-        explicitKick(h / 2);
+        const bool linear = onlyLinear();
+        explicitKick(h / 2, linear);
         for (int k = 0; k < Dim; ++k) {
             Real* x = net.mX[k];
             Real* v = net.mV[k];
             // The trapezoidal rule for M_f v' = F_lin: with F_lin(t + h) = F_lin - K dx - D dv
-            // and dx = h (v + dv / 2), A dv = h F_lin - (h^2 / 2) K v (fixed masses: dx = h v).
-            linearForce(x, v, true, mWork);
-            linearForce(v, mZero, false, mY); // -K v
-            for (int i = 0; i < mH.masses; ++i)
-                mWork[i] = h * mWork[i] + 0.5 * h * h * mY[i];
+            // and dx = h (v + dv / 2), A dv = h F_lin - (h^2 / 2) K v (fixed masses: dx = h v),
+            // which is F_lin's formula at positions h x + (h^2 / 2) v, velocities h v, rest h L0.
+            for (int i = 0; i < mH.masses; ++i) {
+                mY[i] = h * double(x[i]) + 0.5 * h * h * double(v[i]);
+                mZ[i] = h * double(v[i]);
+            }
+            linearForce(mY, mZ, h, mWork);
             solve(mWork);
             for (int i = 0; i < mH.masses; ++i) {
                 double dv = mDofOf[i] >= 0 ? mWork[i] : 0.0;
@@ -371,7 +407,7 @@ private:
                 v[i] = Real(double(v[i]) + dv);
             }
         }
-        explicitKick(h / 2);
+        explicitKick(h / 2, linear);
         return true;
     }
 
@@ -394,7 +430,7 @@ private:
         mDEnv = arena.template take<float>(m);
         mWork = arena.template take<double>(m);
         mY = arena.template take<double>(m);
-        mZero = arena.template take<double>(m);
+        mZ = arena.template take<double>(m);
         mW = arena.template take<double>(n);
     }
 
@@ -418,7 +454,7 @@ private:
     float* mDEnv = nullptr;
     double* mWork = nullptr; // per mass
     double* mY = nullptr;
-    double* mZero = nullptr; // zeros
+    double* mZ = nullptr;
     double* mW = nullptr; // per DOF
 };
 

@@ -28,15 +28,12 @@ template <int Dim, typename Real> bool isLinear(const Network<Dim, Real>& net, i
     return Dim == 1 ? net.linkD(i) >= 0.f : net.linkRest(i) == 0.f;
 }
 
-template <int Dim>
-bool factor(const float* data, long size, const ModelHeader& h, std::vector<float>& out, FactorSummary& sum,
-            Error& err) {
-    std::vector<char> memory(Network<Dim, double>::bytesNeeded(h.counts));
-    Network<Dim, double> net;
-    if (!net.init(memory.data(), memory.size(), h.counts))
-        return err.fail("internal error: memory layout");
-    if (!loadModel(data, size, h.inlets, h.outlets, net, err))
-        return false;
+} // namespace detail
+
+// The factor of a network as it is now (the layout in mss_implicit.hpp); false with a message.
+template <int Dim, typename Real>
+bool factorNetwork(const Network<Dim, Real>& net, std::vector<float>& out, FactorSummary& sum, Error& err) {
+    using detail::isLinear;
     const int masses = net.numMasses();
     const double step = 1.0 / double(net.substeps());
     std::vector<int> dofOf(std::size_t(masses), -1), dofMass;
@@ -142,8 +139,8 @@ bool factor(const float* data, long size, const ModelHeader& h, std::vector<floa
     FactorHeader fh;
     if (!readFactorHeader(out.data(), long(out.size()), fh, err))
         return false;
-    std::vector<char> solverMemory(ImplicitSolver<Dim, double>::bytesNeeded(fh));
-    ImplicitSolver<Dim, double> solver;
+    std::vector<char> solverMemory(ImplicitSolver<Dim, Real>::bytesNeeded(fh));
+    ImplicitSolver<Dim, Real> solver;
     if (!solver.init(solverMemory.data(), solverMemory.size(), out.data(), fh, net, err))
         return false;
     std::vector<double> b(std::size_t(masses), 0.0);
@@ -163,6 +160,20 @@ bool factor(const float* data, long size, const ModelHeader& h, std::vector<floa
     return true;
 }
 
+namespace detail {
+
+template <int Dim>
+bool factor(const float* data, long size, const ModelHeader& h, std::vector<float>& out, FactorSummary& sum,
+            Error& err) {
+    std::vector<char> memory(Network<Dim, double>::bytesNeeded(h.counts));
+    Network<Dim, double> net;
+    if (!net.init(memory.data(), memory.size(), h.counts))
+        return err.fail("internal error: memory layout");
+    if (!loadModel(data, size, h.inlets, h.outlets, net, err))
+        return false;
+    return factorNetwork(net, out, sum, err);
+}
+
 } // namespace detail
 
 // The implicit factor of a model buffer (the layout in mss_implicit.hpp); false with a message.
@@ -175,6 +186,21 @@ inline bool makeFactor(const float* data, long size, std::vector<float>& out, Fa
     case 2: return detail::factor<2>(data, size, h, out, sum, err);
     default: return detail::factor<3>(data, size, h, out, sum, err);
     }
+}
+
+// The model buffer with its factor after it (replacing any it had): what the mssImplicit
+// BufGen writes. False with a message (out then holds the model alone).
+inline bool modelWithFactor(const float* data, long size, std::vector<float>& out, FactorSummary& sum, Error& err) {
+    out.clear();
+    ModelHeader h;
+    if (!readHeader(data, size, h, err))
+        return false;
+    out.assign(data, data + h.totalSize);
+    std::vector<float> factor;
+    if (!makeFactor(data, h.totalSize, factor, sum, err))
+        return false;
+    out.insert(out.end(), factor.begin(), factor.end());
+    return true;
 }
 
 } // namespace implicit

@@ -786,6 +786,7 @@ public:
     // DEnv velocity damping. The one force model every stepping scheme shares;
     // Damping::Pmpd is pmpd~'s exact arithmetic.
     template <Damping DM> void accumulateForces() {
+        // (linksOnly below must say whether anything but links and DEnv is added here)
         elementForces<DM>();
         if (Dim > 1 || mMassExtras)
             velocityDamping();
@@ -798,6 +799,10 @@ public:
         xLinkForces<DM>();
         interactorForces();
     }
+
+    // True if accumulateForces adds only the links' forces and DEnv: the implicit scheme
+    // then skips its explicit force evaluations when every link is in its factor.
+    bool linksOnly() const { return mNumNL == 0; }
 
     // The output bindings' sums for the current state, into out[o][s].
     void writeOutputs(float* const* out, int numOutlets, int s) const {

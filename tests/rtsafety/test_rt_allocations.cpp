@@ -5,6 +5,7 @@
 #include "fake_server.hpp"
 #include "model_packer.hpp"
 #include "mss_commands.hpp"
+#include "mss_implicit_factor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,6 +34,29 @@ std::vector<float> testModel(int dim) {
     p.params.push_back(0.1f);
     p.paramBindings.push_back({ 0.f, float(mss::Field::LinkK), 0.f, 1.f });
     return p.pack();
+}
+
+// testModel with the implicit scheme (2 sub-steps; in 2D/3D the lone link has rest length 0,
+// so it is implicit there too) and its factor after it, as the mssImplicit BufGen writes it.
+std::vector<float> implicitModel(int dim, float precision = 32.f, float substeps = 2.f) {
+    std::vector<float> model = testModel(dim);
+    model[mss::format::HScheme] = float(int(mss::Scheme::Implicit));
+    model[mss::format::HSubsteps] = substeps;
+    model[mss::format::HPrecision] = precision;
+    const int lone = mss::format::kHeaderSize + mss::format::kBoundsSize + 8 * mss::format::massSize(dim)
+        + 7 * mss::format::kLinkSize;
+    model[std::size_t(lone + 4)] = 0.f;
+    std::vector<float> out;
+    mss::implicit::FactorSummary sum;
+    mss::Error err;
+    EXPECT_TRUE(mss::implicit::modelWithFactor(model.data(), long(model.size()), out, sum, err)) << err.text();
+    EXPECT_GT(sum.links, 0);
+    return out;
+}
+
+int timesPrinted(const char* text) {
+    return int(std::count_if(fake::printed.begin(), fake::printed.end(),
+                             [&](const std::string& s) { return s.find(text) != std::string::npos; }));
 }
 
 const char* unitName(int dim) { return dim == 1 ? "MSS1D" : dim == 2 ? "MSS2D" : "MSS3D"; }
@@ -283,6 +307,108 @@ TEST_P(RTSafety, XLinksTablesAndBreakingAreRTSafe) {
         EXPECT_TRUE(toldBroken);
         EXPECT_TRUE(toldMissing);
     }
+}
+
+// The implicit scheme, float and double state, .ar and .kr, every command, reload and
+// reset: no heap use, every block freed.
+TEST_P(RTSafety, ImplicitSchemeIsRTSafe) {
+    const int dim = GetParam();
+    for (float precision : { 32.f, 64.f })
+        for (bool audio : { true, false }) {
+            std::vector<float> model = implicitModel(dim, precision);
+            fake::printed.clear();
+            FakeSynth synth(unitName(dim), inputsFor(0.f), audio ? std::vector<int> { 11, 12 } : std::vector<int> {},
+                            2, audio, modelBuffers(model), NAN);
+            EXPECT_EQ(countedLifeCycle(synth), 0) << precision << (audio ? " .ar" : " .kr");
+            EXPECT_TRUE(synth.outputsFinite());
+            EXPECT_EQ(fake::rtLive, 0);
+            EXPECT_EQ(timesPrinted("instead"), 0) << "the factor was accepted";
+        }
+}
+
+// A missing, corrupted or stale factor is told once and the model runs pmpd's step: the
+// same samples as the model set to pmpd's step with the same sub-steps. With its factor
+// it runs the implicit scheme (other samples). A mass made fixed while playing makes the
+// factor stale: told once, pmpd's step again.
+TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
+    const int dim = GetParam();
+    const std::vector<float> good = implicitModel(dim);
+    mss::ModelHeader h;
+    mss::Error err;
+    ASSERT_TRUE(mss::readHeader(good.data(), long(good.size()), h, err));
+    std::vector<float> pmpd(good.begin(), good.begin() + h.totalSize);
+    pmpd[mss::format::HScheme] = 0.f;
+    std::vector<float> missing(good.begin(), good.begin() + h.totalSize), corrupt = good, stale = good;
+    mss::implicit::FactorHeader fh;
+    ASSERT_TRUE(mss::implicit::readFactorHeader(good.data() + h.totalSize, long(good.size()) - h.totalSize, fh, err));
+    const mss::implicit::FactorOffsets o(fh);
+    mss::implicit::encodeDouble(-2.0, &corrupt[std::size_t(h.totalSize + o.dValue)]); // a negative pivot
+    stale[std::size_t(h.totalSize + mss::implicit::HSubsteps)] = 1.f;                   // made for 1 sub-step
+    auto run = [&](std::vector<float>& model, std::vector<std::vector<float>>& blocks,
+                   std::initializer_list<float> integrator = {}) {
+        FakeSynth synth(unitName(dim), inputsFor(0.f), { 11 }, 2, true, modelBuffers(model), 0.01f);
+        synth.construct();
+        if (integrator.size() > 0)
+            synth.command("integrator", integrator);
+        for (int b = 0; b < 12; ++b) {
+            synth.calc(1);
+            blocks.push_back(synth.outBufs[0]);
+        }
+        synth.destroy();
+    };
+    std::vector<std::vector<float>> reference;
+    run(pmpd, reference);
+    struct Case {
+        const char* what;
+        std::vector<float>* model;
+        const char* says;
+    };
+    for (Case c : { Case { "missing", &missing, "no implicit factor" }, Case { "corrupt", &corrupt, "pivot" },
+                    Case { "stale", &stale, "sub-steps" } }) {
+        fake::printed.clear();
+        std::vector<std::vector<float>> blocks;
+        run(*c.model, blocks);
+        EXPECT_EQ(blocks, reference) << c.what;
+        EXPECT_EQ(timesPrinted("running pmpd's step instead"), 1) << c.what;
+        EXPECT_EQ(timesPrinted(c.says), 1) << c.what;
+    }
+    fake::printed.clear();
+    std::vector<float> model = good;
+    std::vector<std::vector<float>> blocks;
+    run(model, blocks);
+    EXPECT_NE(blocks, reference) << "the implicit scheme is not pmpd's step";
+    EXPECT_TRUE(fake::printed.empty());
+
+    // The integrator command: the model set to pmpd's step (its factor in the Buffer),
+    // switched to the implicit scheme by this UGen, plays the implicit model's samples;
+    // and the implicit model switched to pmpd's step plays pmpd's. No heap use.
+    std::vector<float> switched = good;
+    switched[mss::format::HScheme] = 0.f;
+    std::vector<std::vector<float>> viaCommand, back;
+    EXPECT_EQ(fake::counted([&] { run(switched, viaCommand, { 3.f, 2.f }); }).total(), 0);
+    EXPECT_EQ(viaCommand, blocks);
+    run(model, back, { 0.f });
+    EXPECT_EQ(back, reference);
+    fake::printed.clear();
+    std::vector<std::vector<float>> ignored;
+    run(model, ignored, { 7.f });
+    run(model, ignored, { 3.f, 1.f }); // the factor is for 2 sub-steps
+    EXPECT_EQ(timesPrinted("ignored"), 1);
+    EXPECT_EQ(timesPrinted("running pmpd's step instead"), 1);
+
+    FakeSynth synth(unitName(dim), inputsFor(0.f), { 11 }, 2, true, modelBuffers(model), 0.01f);
+    synth.construct();
+    synth.calc(2);
+    synth.command("setM", { 3.f, 0.f });
+    synth.calc(5);
+    EXPECT_EQ(timesPrinted("no longer fits"), 1);
+    EXPECT_TRUE(synth.outputsFinite());
+    synth.command("setM", { 3.f, 1.f }); // the factor fits again
+    synth.calc(2);
+    synth.command("setM", { 3.f, 0.f });
+    synth.calc(2);
+    EXPECT_EQ(timesPrinted("no longer fits"), 2) << "told again after it fitted";
+    synth.destroy();
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, RTSafety, ::testing::Values(1, 2, 3));

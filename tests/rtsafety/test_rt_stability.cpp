@@ -1,5 +1,5 @@
 // Stability at the extremes, through the real MSS1D/MSS2D UGens in the fake server
-// (fake_server.hpp): for every stepping scheme and both precisions, a grid of masses
+// (fake_server.hpp): for every stepping scheme (the implicit one with its factor) and both precisions, a grid of masses
 // (0, 1e-6 .. 1e6), stiffness and damping ratios (K/M 1e-6 .. 1e3, D/M -0.1 .. 10),
 // NLlink powers (-2 .. 5) and input signals (0, NaN, Inf, 1e30) never puts a non-finite
 // sample on an output; and a divergence is handled as the model chose (mute, reset,
@@ -7,6 +7,7 @@
 #include "fake_server.hpp"
 #include "model_packer.hpp"
 #include "mss_commands.hpp"
+#include "mss_implicit_factor.hpp"
 
 #include <cmath>
 #include <vector>
@@ -35,7 +36,13 @@ std::vector<float> gridModel(int dim, float M, float K, float D, float pow, floa
     p.ins.push_back({ 1.f, 0.f, 0.f, 1.f, 1.f });
     p.outs.push_back({ 0.f, 0.f, 0.f, 1.f, 1.f });
     p.outs.push_back({ 1.f, 0.f, 1.f, 2.f, 1.f });
-    return p.pack();
+    if (scheme != float(int(mss::Scheme::Implicit)))
+        return p.pack();
+    std::vector<float> model = p.pack(), withFactor; // the implicit scheme: its factor after the model
+    mss::implicit::FactorSummary sum;
+    mss::Error err;
+    EXPECT_TRUE(mss::implicit::modelWithFactor(model.data(), long(model.size()), withFactor, sum, err)) << err.text();
+    return withFactor;
 }
 
 // bufnum, loops, numInlets, numParams, 5 capacities (the model's), state Buffer and mode, one audio input.
@@ -59,7 +66,7 @@ TEST_F(Stability, GridNeverOutputsNonFinite) {
     const float inputs[] = { 0.f, NAN, INFINITY, 1e30f };
     int cases = 0, diverged = 0;
     for (int dim : { 1, 2 })
-        for (float scheme : { 0.f, 1.f, 2.f })
+        for (float scheme : { 0.f, 1.f, 2.f, 3.f })
             for (float bits : { 32.f, 64.f })
                 for (float M : masses)
                     for (float km : kOverM)
@@ -96,7 +103,7 @@ TEST_F(Stability, GridNeverOutputsNonFinite) {
 // float state can be driven to Inf here; the grid above covers double.)
 TEST_F(Stability, DivergenceHandledAsChosen) {
     for (float bits : { 32.f })
-        for (float scheme : { 0.f, 1.f, 2.f })
+        for (float scheme : { 0.f, 1.f, 2.f, 3.f })
             for (int choice : { 0, 1, 2 }) {
                 std::vector<float> model
                     = gridModel(1, 1.f, 0.1f, 0.f, 1.f, scheme, bits, float(choice + mss::format::kStatusOutputFlag));

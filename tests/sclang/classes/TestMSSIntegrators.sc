@@ -60,4 +60,52 @@ TestMSSIntegrators : UnitTest {
 			}
 		};
 	}
+
+	// \implicit: header code 3, and the model's messages end with the BufGen that makes
+	// its factor on the server (load and every Score send them).
+	test_implicit_messages {
+		var m = MSSTestUtil.oscillatorModel(0.1), msgs;
+		m.integrator = \implicit;
+		this.assertEquals(m.asFloatArray[12], 3.0, "header: implicit");
+		msgs = m.bufferMessages(5);
+		this.assertEquals(msgs.last, [\b_gen, 5, "mssImplicit"], "the factor is made after the model is filled");
+		this.assertEquals(msgs.first[0], \b_alloc, "allocated first");
+		m.integrator = \pmpd;
+		this.assert(m.bufferMessages(5).every { |msg| msg[0] != \b_gen }, "no BufGen for the other integrators");
+	}
+
+	// An oscillator rendered offline with the implicit scheme (the BufGen runs in the NRT
+	// score): at K/M = 1000, 250 times pmpd's limit, it stays bounded and rings at the
+	// trapezoidal rule's 2 atan(sqrt(K/M) / 2) per sample; at K/M = 0.01 too (both from a
+	// least-squares fit of x[n+1] + x[n-1] = 2 cos(w) x[n]); the estimate calls both stable.
+	test_implicit_renders_past_the_explicit_limit {
+		[1000, 0.01].do { |k|
+			var m = MSSTestUtil.oscillatorModel(k), x, num = 0, den = 0, w;
+			m.integrator = \implicit;
+			x = MSSTestUtil.render({ MSS1D.ar(m) }, [m], 0.05).first;
+			(1 .. x.size - 2).do { |n| num = num + (x[n] * (x[n + 1] + x[n - 1])); den = den + (2 * x[n] * x[n]) };
+			w = acos(num / den);
+			this.assert(x.abs.maxItem <= 1.0001, "K/M %: bounded by its start (max %)".format(k, x.abs.maxItem));
+			this.assert(x.abs.maxItem > 0.5, "K/M %: it rings".format(k));
+			this.assertFloatEquals(w, 2 * atan(k.sqrt / 2), "K/M %: the trapezoidal frequency".format(k), 1e-4);
+			this.assert(m.stability[\stable], "K/M %: the estimate agrees: %".format(k, m.stability[\message]));
+		};
+	}
+
+	// The integrator unit command: one UGen's own scheme. The implicit model, switched to the
+	// pmpd step by MSSController in the Score, rings at the pmpd step's 2 asin(sqrt(K) / 2)
+	// instead of the trapezoidal 2 atan(sqrt(K) / 2) (they differ by 1.9e-4 here).
+	test_integrator_command_per_ugen {
+		var m = MSSTestUtil.oscillatorModel(0.01), fit, a, b;
+		fit = { |x| var num = 0, den = 0;
+			(1 .. x.size - 2).do { |n| num = num + (x[n] * (x[n + 1] + x[n - 1])); den = den + (2 * x[n] * x[n]) };
+			acos(num / den) };
+		m.integrator = \implicit;
+		a = MSSTestUtil.render({ MSS1D.ar(m) }, m, 0.1)[0];
+		b = MSSTestUtil.render({ MSS1D.ar(m) }, m, 0.1, [[0.0, \integrator, \pmpd]])[0];
+		this.assertFloatEquals(fit.(a), 2 * atan(0.05), "implicit", 1e-6);
+		this.assertFloatEquals(fit.(b), 2 * asin(0.05), "switched to pmpd's step", 1e-6);
+		this.assertEquals(MSSController(1000, m, 0).msgs(\integrator, \forestRuth, 2),
+			[[\u_cmd, 1000, 0, \integrator, 2, 2]], "names become codes");
+	}
 }
