@@ -75,7 +75,7 @@ def plot(rows, path):
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("waveform error (RMS ratio, first second)")
     axes[0].legend(fontsize=7)
-    fig.suptitle("MSS stepping schemes: error versus cost (points: 1, 2, 4 sub-steps)")
+    fig.suptitle("MSS stepping schemes: error versus cost (points: 1, 2, 4 sub-steps; pinned32: 1, 4, 16)")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     return True

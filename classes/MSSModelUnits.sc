@@ -123,14 +123,12 @@
 	*stabilityLimits { ^(pmpd: 4, verlet: 4, forestRuth: 2.4756, implicit: 4) }
 
 	stability { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64|
-		var s = (kind: \model, masses: Array.series(masses.size), links: Array.series(links.size), flexLinks: [],
-			nlLinks: Array.series(nlLinks.size));
 		// implicit: only what runs explicitly counts (1D links with K or D < 0; 2D/3D links with
 		// a rest length or K < 0; NLlinks); the linear part and DEnv are implicit
-		if(this.integrator == \implicit) {
-			s[\links] = s[\links].reject { |j| this.prIsImplicitLink(links[j]) };
-			s[\noDEnv] = true;
-		};
+		var implicit = this.integrator == \implicit;
+		var s = (kind: \model, masses: Array.series(masses.size),
+			links: Array.series(links.size).reject { |j| implicit and: { this.prIsImplicitLink(links[j]) } },
+			flexLinks: [], nlLinks: Array.series(nlLinks.size), noDEnv: implicit);
 		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
 		// per sub-step of h = 1 / substeps: mu h^2 + 2 eta h below the integrator's limit
 		var n = this.substeps, limit = this.class.stabilityLimits[this.integrator];
@@ -140,7 +138,7 @@
 		negative = links.any { |l| l[\d] < 0 } or: { masses.any { |m| m[\dEnv] < 0 } }
 			or: { nlLinks.any { |l| l[\nlD] < 0 } };
 		if(nlLinks.any { |l| l[\nlPow] != 1 }) { notes.add("NLlinks with pow != 1 are left out") };
-		if(this.integrator == \implicit) {
+		if(implicit) {
 			notes.add("implicit: the linear part is stable at any K/M, this is the explicit rest");
 			if(dim > 1 and: { links.any { |l| this.prIsImplicitLink(l) and: { l[\d] != 0 } } }) {
 				notes.add("the dampers of zero-length links run explicitly, left out")

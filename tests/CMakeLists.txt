@@ -177,7 +177,7 @@ if(MSS_SUPERNOVA)
     foreach(kind IN ITEMS allocations string scan)
         set(target mss_rt_${kind}_supernova)
         add_executable(${target} rtsafety/test_rt_${kind}.cpp)
-        target_link_libraries(${target} PRIVATE mss_engine mss_fake_server_supernova GTest::gtest_main)
+        target_link_libraries(${target} PRIVATE mss_engine mss_fake_server_supernova GTest::gtest_main Eigen3::Eigen)
         target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
         target_include_directories(${target} SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
         target_compile_definitions(${target} PRIVATE MSS_PLUGIN_PATH="$<TARGET_FILE:MSS_supernova>"

@@ -344,19 +344,23 @@ TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
     const mss::implicit::FactorOffsets o(fh);
     mss::implicit::encodeDouble(-2.0, &corrupt[std::size_t(h.totalSize + o.dValue)]); // a negative pivot
     stale[std::size_t(h.totalSize + mss::implicit::HSubsteps)] = 1.f;                   // made for 1 sub-step
-    auto run = [&](std::vector<float>& model, std::vector<std::vector<float>>& blocks,
-                   std::initializer_list<float> integrator = {}) {
+    // 12 blocks of output 0 into `blocks`; returns the heap use of construction, command and calculation.
+    auto run = [&](std::vector<float>& model, std::vector<float>& blocks, std::initializer_list<float> integrator = {}) {
         FakeSynth synth(unitName(dim), inputsFor(0.f), { 11 }, 2, true, modelBuffers(model), 0.01f);
-        synth.construct();
-        if (integrator.size() > 0)
-            synth.command("integrator", integrator);
-        for (int b = 0; b < 12; ++b) {
-            synth.calc(1);
-            blocks.push_back(synth.outBufs[0]);
-        }
+        blocks.assign(12 * 64, 0.f);
+        long heap = fake::counted([&] {
+                        synth.construct();
+                        if (integrator.size() > 0)
+                            synth.command("integrator", integrator);
+                        for (int b = 0; b < 12; ++b) {
+                            synth.calc(1);
+                            std::copy(synth.outBufs[0], synth.outBufs[0] + 64, blocks.begin() + b * 64);
+                        }
+                    }).total();
         synth.destroy();
+        return heap;
     };
-    std::vector<std::vector<float>> reference;
+    std::vector<float> reference;
     run(pmpd, reference);
     struct Case {
         const char* what;
@@ -366,16 +370,16 @@ TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
     for (Case c : { Case { "missing", &missing, "no implicit factor" }, Case { "corrupt", &corrupt, "pivot" },
                     Case { "stale", &stale, "sub-steps" } }) {
         fake::printed.clear();
-        std::vector<std::vector<float>> blocks;
-        run(*c.model, blocks);
+        std::vector<float> blocks;
+        EXPECT_EQ(run(*c.model, blocks), 0) << c.what;
         EXPECT_EQ(blocks, reference) << c.what;
         EXPECT_EQ(timesPrinted("running pmpd's step instead"), 1) << c.what;
         EXPECT_EQ(timesPrinted(c.says), 1) << c.what;
     }
     fake::printed.clear();
     std::vector<float> model = good;
-    std::vector<std::vector<float>> blocks;
-    run(model, blocks);
+    std::vector<float> blocks;
+    EXPECT_EQ(run(model, blocks), 0);
     EXPECT_NE(blocks, reference) << "the implicit scheme is not pmpd's step";
     EXPECT_TRUE(fake::printed.empty());
 
@@ -384,13 +388,13 @@ TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
     // and the implicit model switched to pmpd's step plays pmpd's. No heap use.
     std::vector<float> switched = good;
     switched[mss::format::HScheme] = 0.f;
-    std::vector<std::vector<float>> viaCommand, back;
-    EXPECT_EQ(fake::counted([&] { run(switched, viaCommand, { 3.f, 2.f }); }).total(), 0);
+    std::vector<float> viaCommand, back;
+    EXPECT_EQ(run(switched, viaCommand, { 3.f, 2.f }), 0);
     EXPECT_EQ(viaCommand, blocks);
     run(model, back, { 0.f });
     EXPECT_EQ(back, reference);
     fake::printed.clear();
-    std::vector<std::vector<float>> ignored;
+    std::vector<float> ignored;
     run(model, ignored, { 7.f });
     run(model, ignored, { 3.f, 1.f }); // the factor is for 2 sub-steps
     EXPECT_EQ(timesPrinted("ignored"), 1);

@@ -82,7 +82,8 @@ TestMSSIntegrators : UnitTest {
 		[1000, 0.01].do { |k|
 			var m = MSSTestUtil.oscillatorModel(k), x, num = 0, den = 0, w;
 			m.integrator = \implicit;
-			x = MSSTestUtil.render({ MSS1D.ar(m) }, [m], 0.05).first;
+			// (the file ends with a block of zeros after the synth: not part of the fit)
+			x = MSSTestUtil.render({ MSS1D.ar(m) }, [m], 0.05).first.copyRange(0, 2299);
 			(1 .. x.size - 2).do { |n| num = num + (x[n] * (x[n + 1] + x[n - 1])); den = den + (2 * x[n] * x[n]) };
 			w = acos(num / den);
 			this.assert(x.abs.maxItem <= 1.0001, "K/M %: bounded by its start (max %)".format(k, x.abs.maxItem));
@@ -101,8 +102,8 @@ TestMSSIntegrators : UnitTest {
 			(1 .. x.size - 2).do { |n| num = num + (x[n] * (x[n + 1] + x[n - 1])); den = den + (2 * x[n] * x[n]) };
 			acos(num / den) };
 		m.integrator = \implicit;
-		a = MSSTestUtil.render({ MSS1D.ar(m) }, m, 0.1)[0];
-		b = MSSTestUtil.render({ MSS1D.ar(m) }, m, 0.1, [[0.0, \integrator, \pmpd]])[0];
+		a = MSSTestUtil.render({ MSS1D.ar(m) }, m, 0.1)[0].copyRange(0, 4699);
+		b = MSSTestUtil.render({ MSS1D.ar(m) }, m, 0.1, [[0.0, \integrator, \pmpd]])[0].copyRange(0, 4699);
 		this.assertFloatEquals(fit.(a), 2 * atan(0.05), "implicit", 1e-6);
 		this.assertFloatEquals(fit.(b), 2 * asin(0.05), "switched to pmpd's step", 1e-6);
 		this.assertEquals(MSSController(1000, m, 0).msgs(\integrator, \forestRuth, 2),
