@@ -189,14 +189,14 @@ public:
             ModelHeader h;
             Error err;
             if (!buf || !buf->data) {
-                attachImplicit(net, nullptr, 0, h);
+                attachImplicit(net, nullptr, h);
                 return;
             }
             LOCK_SNDBUF_SHARED(buf);
             if (readHeader(buf->data, long(buf->samples), h, err))
-                attachImplicit(net, buf->data, long(buf->samples), h);
+                attachImplicit(net, buf->data, h);
             else
-                attachImplicit(net, nullptr, 0, h);
+                attachImplicit(net, nullptr, h);
         });
     }
 
@@ -287,7 +287,7 @@ private:
         // The implicit scheme's factor, if the model has one (its solver's arrays go in the block).
         {
             LOCK_SNDBUF_SHARED(buf);
-            mSolverBytes = solverBytes(buf->data, long(buf->samples), header); // (also for the integrator command)
+            mSolverBytes = solverBytes(buf->data, header); // (also for the integrator command)
         }
 
         // One block: the network object, its arrays, the input/parameter signal table
@@ -370,18 +370,18 @@ private:
                 err.fail("the model's readout grew beyond what the UGen was built with; rebuild the Synth");
                 return;
             }
-            attachImplicit(net, buf->data, long(buf->samples), h);
+            attachImplicit(net, buf->data, h);
             ok = true;
         });
         return ok;
     }
 
     // Bytes the solver of the factor in a model buffer needs (0: no valid factor header).
-    static std::size_t solverBytes(const float* data, long size, const ModelHeader& h) {
+    static std::size_t solverBytes(const float* data, const ModelHeader& h) {
         Error err;
         implicit::FactorHeader fh;
-        long at = data ? implicit::findFactor(data, size, h) : -1;
-        if (at < 0 || !implicit::readFactorHeader(data + at, size - at, fh, err))
+        long at = 0, n = 0;
+        if (!data || !implicit::findFactor(h, at, n) || !implicit::readFactorHeader(data + at, n, fh, err))
             return 0;
         return ImplicitSolver<Dim, double>::bytesNeeded(fh); // enough for either state type
     }
@@ -389,9 +389,9 @@ private:
     ImplicitSolver<Dim, float>*& solverOf(Network<Dim, float>&) { return mSolver; }
     ImplicitSolver<Dim, double>*& solverOf(Network<Dim, double>&) { return mSolver64; }
 
-    // With the implicit scheme: checks the factor after the model against the network just
+    // With the implicit scheme: checks the model's factor section against the network just
     // loaded and hooks its solver in; otherwise (told once per load) pmpd's step runs.
-    template <typename Net> void attachImplicit(Net& net, const float* data, long size, const ModelHeader& h) {
+    template <typename Net> void attachImplicit(Net& net, const float* data, const ModelHeader& h) {
         using Solver = ImplicitSolver<Dim, typename Net::RealType>;
         Solver::detach(net);
         auto& solver = solverOf(net);
@@ -401,11 +401,11 @@ private:
             return;
         Error err;
         implicit::FactorHeader fh;
-        const long at = data ? implicit::findFactor(data, size, h) : -1;
-        if (at < 0) {
+        long at = 0, n = 0;
+        if (!data || !implicit::findFactor(h, at, n)) {
             err.fail("the model has no implicit factor (run the mssImplicit BufGen on it before the Synth starts: "
                      "MSSModel's load and bufferMessages do)");
-        } else if (implicit::readFactorHeader(data + at, size - at, fh, err)) {
+        } else if (implicit::readFactorHeader(data + at, n, fh, err)) {
             if (Solver::bytesNeeded(fh) > mSolverBytes || !mSolverSpace) {
                 err.fail("the implicit factor grew beyond what the UGen was built with; rebuild the Synth");
             } else {

@@ -9,10 +9,12 @@
 // What is linear (implicit), in each dimension:
 //   1D     every link with K >= 0 and D >= 0: K (x_a - x_b - L0) + D (v_a - v_b)
 //   2D/3D  links with rest length 0 and K >= 0: K (x_b - x_a), per axis (their damper
-//          acts along the link, which is not linear: explicit); the masses' DEnv
-//          (-DEnv v per axis; its DEnvOffset part is explicit)
-// Everything else is explicit: NLlinks, links with a rest length (2D/3D), negative
-// stiffness or damping, input and command forces, bounds (applied after each sub-step).
+//          acts along the link, which is not linear: explicit)
+//   all    the masses' DEnv where it acts (2D/3D; 1D with mass extras): -DEnv v per
+//          axis (its DEnvOffset part is explicit)
+// Everything else is explicit: NLlinks, xlinks, interactors, links with a rest length
+// (2D/3D), negative stiffness or damping, input and command forces, mass extras (gravity,
+// overdamp on the whole force; speed limits and bounds after each sub-step).
 // The linear part forms A = M + (h/2) D + (h^2/4) K over the mobile masses (fixed masses
 // are boundary values); because it is isotropic, one scalar matrix serves every axis.
 //
@@ -41,7 +43,7 @@
 //                       64 bits in pieces of 22, 21 and 21 bits (highest first)
 //   D values     3 n    the pivots of L D L^T, the same way
 //   links        l     the implicit links
-//   factored     n M, n DEnv (2D/3D, else 0), l K, l D: the values the factor was made for
+//   factored     n M, n DEnv (0 where it does not act), l K, l D: the values the factor was made for
 #pragma once
 
 #include "mss_model_format.hpp"
@@ -135,10 +137,15 @@ inline bool readFactorHeader(const float* data, long size, FactorHeader& h, Erro
     return true;
 }
 
-// Where a model buffer's factor starts (it follows the model: its magic number marks
-// it), or -1 if it has none.
-inline long findFactor(const float* data, long size, const ModelHeader& h) {
-    return h.totalSize < size && data[h.totalSize] == kMagic ? h.totalSize : -1;
+// Where a model buffer's factor starts (its section, format::SImplicit) and how many
+// floats it has; false if the model has none.
+inline bool findFactor(const ModelHeader& h, long& offset, long& size) {
+    const ModelHeader::SectionRef* s = findSection(h, format::SImplicit);
+    if (!s)
+        return false;
+    offset = s->offset;
+    size = long(s->count) * s->recordSize;
+    return true;
 }
 
 } // namespace implicit
@@ -242,7 +249,10 @@ public:
                 return err.fail("implicit factor: mass %d (%g) is not positive", mDofMass[j], double(M));
             mMInv[mDofMass[j]] = 1.0 / double(M);
             mMassF[mDofMass[j]] = M;
-            mDEnv[mDofMass[j]] = Dim > 1 ? data[o.dEnv + j] : 0.f;
+            mDEnv[mDofMass[j]] = data[o.dEnv + j];
+            if (!(mDEnv[mDofMass[j]] >= 0.f))
+                return err.fail("implicit factor: DEnv of mass %d (%g) is negative", mDofMass[j],
+                                double(mDEnv[mDofMass[j]]));
         }
         mReady = true;
         mStale = false;
@@ -271,7 +281,7 @@ public:
             int m = mDofMass[j];
             if (net.mMassM[m] != mMassF[m])
                 return false;
-            if (Dim > 1 && net.mDEnv[m] != mDEnv[m])
+            if ((net.dEnvActs() && net.mDEnv[m] > 0.f ? net.mDEnv[m] : 0.f) != mDEnv[m])
                 return false;
         }
         for (int k = 0; k < mH.links; ++k)
@@ -324,7 +334,7 @@ private:
     template <typename P, typename Q> void linearForce(const P* p, const Q* q, double rest, double* out) const {
         const Net& net = *mNet;
         for (int i = 0; i < mH.masses; ++i)
-            out[i] = Dim > 1 ? -double(mDEnv[i]) * double(q[i]) : 0.0;
+            out[i] = -double(mDEnv[i]) * double(q[i]);
         for (int k = 0; k < mH.links; ++k) {
             const int l = mLink[k], a = net.mLA[l], b = net.mLB[l];
             double e = double(p[a]) - double(p[b]);
@@ -345,14 +355,14 @@ private:
         const Net& net = *mNet;
         if (!net.linksOnly() || net.mNumLinks != mH.links || !valuesCurrent())
             return false;
-        if (Dim > 1) {
+        if (Dim > 1)
             for (int k = 0; k < mH.links; ++k)
                 if (net.mLD[mLink[k]] != 0.f || net.mLL0[mLink[k]] != 0.f)
                     return false;
+        if (net.dEnvActs())
             for (int i = 0; i < mH.masses; ++i)
                 if (net.mDOff[i] != 0.f && net.mDEnv[i] != 0.f)
                     return false;
-        }
         return true;
     }
 
@@ -360,22 +370,29 @@ private:
     // (with nothing explicit: the held input forces alone).
     void explicitKick(double h2, bool linear) {
         Net& net = *mNet;
+        const int m = mH.masses;
         if (linear) {
             for (int k = 0; k < Dim; ++k) {
                 Real* v = net.mV[k];
                 const Real* f = net.mFExt[k];
-                for (int i = 0; i < mH.masses; ++i)
+                for (int i = 0; i < m; ++i)
                     v[i] = Real(double(v[i]) + h2 * (double(f[i]) * double(net.mInvM[i])));
             }
             return;
         }
         net.evalForces();
-        for (int k = 0; k < Dim; ++k) {
-            linearForce(net.mX[k], net.mV[k], 1.0, mWork);
-            Real* v = net.mV[k];
-            const Real* f = net.mF[k];
-            for (int i = 0; i < mH.masses; ++i)
-                v[i] = Real(double(v[i]) + h2 * (double(f[i]) * double(net.mInvM[i]) - mWork[i] * mMInv[i]));
+        for (int k = 0; k < Dim; ++k)
+            linearForce(net.mX[k], net.mV[k], 1.0, mWork + std::size_t(k) * std::size_t(m));
+        for (int i = 0; i < m; ++i) {
+            Real f[3] = { 0, 0, 0 };
+            for (int k = 0; k < Dim; ++k)
+                f[k] = net.mF[k][i];
+            if (net.mMassExtras) // gravity, overdamp (on the whole force, explicitly)
+                net.massExtrasForce(i, f);
+            for (int k = 0; k < Dim; ++k) {
+                const double lin = mWork[std::size_t(k) * std::size_t(m) + std::size_t(i)];
+                net.mV[k][i] = Real(double(net.mV[k][i]) + h2 * (double(f[k]) * double(net.mInvM[i]) - lin * mMInv[i]));
+            }
         }
     }
 
@@ -428,7 +445,7 @@ private:
         mMInv = arena.template take<double>(m);
         mMassF = arena.template take<float>(m);
         mDEnv = arena.template take<float>(m);
-        mWork = arena.template take<double>(m);
+        mWork = arena.template take<double>(m * std::size_t(Dim));
         mY = arena.template take<double>(m);
         mZ = arena.template take<double>(m);
         mW = arena.template take<double>(n);
@@ -452,7 +469,7 @@ private:
     double* mMInv = nullptr; // per mass: 1 / M_f, 0 for fixed ones
     float* mMassF = nullptr;
     float* mDEnv = nullptr;
-    double* mWork = nullptr; // per mass
+    double* mWork = nullptr; // per mass (Dim of them in the kicks)
     double* mY = nullptr;
     double* mZ = nullptr;
     double* mW = nullptr; // per DOF

@@ -52,7 +52,7 @@ bool factorNetwork(const Network<Dim, Real>& net, std::vector<float>& out, Facto
     std::vector<Eigen::Triplet<double>> entries;
     for (int j = 0; j < n; ++j) {
         int m = dofMass[std::size_t(j)];
-        double denv = Dim > 1 && net.dEnv(m) > 0.f ? double(net.dEnv(m)) : 0.0;
+        double denv = net.dEnvActs() && net.dEnv(m) > 0.f ? double(net.dEnv(m)) : 0.0;
         entries.emplace_back(j, j, double(net.massM(m)) + 0.5 * step * denv);
     }
     for (int l : links) {
@@ -129,7 +129,7 @@ bool factorNetwork(const Network<Dim, Real>& net, std::vector<float>& out, Facto
     for (int m : dofMass)
         out.push_back(net.massM(m));
     for (int m : dofMass)
-        out.push_back(Dim > 1 ? net.dEnv(m) : 0.f);
+        out.push_back(net.dEnvActs() && net.dEnv(m) > 0.f ? net.dEnv(m) : 0.f);
     for (int l : links)
         out.push_back(net.linkK(l));
     for (int l : links)
@@ -188,17 +188,28 @@ inline bool makeFactor(const float* data, long size, std::vector<float>& out, Fa
     }
 }
 
-// The model buffer with its factor after it (replacing any it had): what the mssImplicit
-// BufGen writes. False with a message (out then holds the model alone).
+// The model buffer with its factor in an implicit factor section (replacing any it had):
+// what the mssImplicit BufGen writes. False with a message (out then holds the model alone
+// with its other sections, or nothing if it is not a model).
 inline bool modelWithFactor(const float* data, long size, std::vector<float>& out, FactorSummary& sum, Error& err) {
+    using namespace format;
     out.clear();
     ModelHeader h;
     if (!readHeader(data, size, h, err))
         return false;
-    out.assign(data, data + h.totalSize);
+    out.assign(data, data + h.modelSize);
+    for (long at = h.modelSize; at < h.totalSize;) { // the sections (readHeader checked them)
+        const long n = long(data[at + 1]);
+        if (data[at] != kSectionMarker + float(SImplicit))
+            out.insert(out.end(), data + at, data + at + kSectionPrefix + n);
+        at += kSectionPrefix + n;
+    }
     std::vector<float> factor;
-    if (!makeFactor(data, h.totalSize, factor, sum, err))
+    if (!makeFactor(out.data(), long(out.size()), factor, sum, err))
         return false;
+    out.push_back(kSectionMarker + float(SImplicit));
+    out.push_back(float(factor.size() + 1));
+    out.push_back(1.f); // record size
     out.insert(out.end(), factor.begin(), factor.end());
     return true;
 }

@@ -31,6 +31,8 @@
 //     5 interactors (21)       kind (mss::InterKind), first, count (-1: all masses), table X,
 //                              table Y (-1: none), p0..p15  (mss_interactors.hpp)
 //     6 interactor masses (1)  mass index (the lists interactors point into)
+//     7 implicit factor (1)    the implicit scheme's factor, one float a record (its own
+//                              layout: mss_implicit.hpp; the mssImplicit BufGen writes it)
 //   Each kind at most once, in any order. A record may be longer than this plugin knows
 //   (later fields are skipped). The sections end at the buffer's end or at a 0 (the rest
 //   of a larger Buffer); any other number there is an error. Markers rather than a header
@@ -62,7 +64,7 @@ constexpr int kMaxCount = 1 << 24; // floats hold integers exactly up to 2^24
 // Sections follow the model: marker + kind, size, payload (see above).
 constexpr float kSectionMarker = 7336.f;
 constexpr int kSectionPrefix = 2;
-enum Section { SReadout = 0, STables, SXLinks, SMassExtras, SOptions, SInteractors, SInterMasses, SCount };
+enum Section { SReadout = 0, STables, SXLinks, SMassExtras, SOptions, SInteractors, SInterMasses, SImplicit, SCount };
 constexpr float kReadoutMarker = kSectionMarker + float(SReadout);
 constexpr int kInteractorSize = 5 + kInterParams;
 constexpr int kTableSize = 1;
@@ -72,7 +74,7 @@ constexpr int kOptionsSize = 4;
 
 inline const char* sectionName(int kind) {
     static const char* const names[] = { "readout", "tables", "xlinks", "mass extras", "options", "interactors",
-                                         "interactor masses" };
+                                         "interactor masses", "implicit factor" };
     return kind >= 0 && kind < SCount ? names[kind] : "unknown";
 }
 
@@ -85,6 +87,7 @@ inline int sectionRecordSize(int kind) {
     case SOptions: return kOptionsSize;
     case SInteractors: return kInteractorSize;
     case SInterMasses: return 1;
+    case SImplicit: return 1;
     default: return 0;
     }
 }
@@ -130,6 +133,7 @@ struct ModelHeader {
     bool statusOutput = false; // the UGen's last output reports the state
     long readoutOffset = 0; // where the readout section's records start, and their size in floats
     int readoutSize = 0;
+    long modelSize = 0; // floats of the model's records, before its sections
     // The record sections: where their records start, how many, how long each (0: absent).
     struct SectionRef {
         int count = 0, recordSize = 0;
@@ -273,6 +277,7 @@ inline bool readHeader(const float* data, long size, ModelHeader& h, Error& err)
     if (h.totalSize > size)
         return err.fail("model needs %ld floats but the buffer holds only %ld (truncated upload?)", h.totalSize,
                         size);
+    h.modelSize = h.totalSize;
     return readSections(data, size, h, err);
 }
 

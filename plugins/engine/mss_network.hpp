@@ -676,7 +676,9 @@ public:
         // Forest-Ruth: theta = 1 / (2 - 2^(1/3))
         const Real theta = Real(1.3512071919596576340476878089715);
         // creep and plasticity act per step: each force evaluation takes its share
-        const int evaluations = mScheme == Scheme::Verlet ? 2 : mScheme == Scheme::ForestRuth ? 3 : 1;
+        const int evaluations = mScheme == Scheme::Verlet || (mScheme == Scheme::Implicit && mImplicitStep) ? 2
+            : mScheme == Scheme::ForestRuth                                                     ? 3
+                                                                                                : 1;
         mLifeWeight = h / Real(evaluations);
         for (int j = 0; j < mSubsteps; ++j) {
             switch (mScheme) {
@@ -800,9 +802,12 @@ public:
         interactorForces();
     }
 
-    // True if accumulateForces adds only the links' forces and DEnv: the implicit scheme
-    // then skips its explicit force evaluations when every link is in its factor.
-    bool linksOnly() const { return mNumNL == 0; }
+    // True if accumulateForces adds only the links' forces and DEnv, and kicks add nothing
+    // (no mass extras): the implicit scheme then skips its explicit force evaluations when
+    // every link is in its factor.
+    bool linksOnly() const { return mNumNL == 0 && mNumX == 0 && mNumInter == 0 && !mMassExtras; }
+    // True if the masses' DEnv acts (always in 2D/3D; in 1D, an MSS extension, with mass extras).
+    bool dEnvActs() const { return Dim > 1 || mMassExtras; }
 
     // The output bindings' sums for the current state, into out[o][s].
     void writeOutputs(float* const* out, int numOutlets, int s) const {

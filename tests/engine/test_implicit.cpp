@@ -524,3 +524,30 @@ TEST(Implicit, FactorIsDeterministicAndSelectsTheLinearLinks) {
     EXPECT_EQ(d.summary.links, 1);
     EXPECT_EQ(d.summary.dofs, 2);
 }
+
+// The factor travels in the model's implicit factor section (what the mssImplicit BufGen
+// writes): other sections are kept, a second run replaces the section instead of adding
+// one, and the section holds exactly the factor of the model.
+TEST(Implicit, FactorSectionReplacesItselfAndKeepsTheOthers) {
+    Packer p = chain(1, std::vector<double>(5, 1.0), std::vector<double>(6, 2.0), { 0.1, 0.2, 0.3, 0.2, 0.1 });
+    mss_test::ReadoutSection r;
+    r.selection(0, { 1, 2, 3 });
+    p.readout = r.d;
+    const std::vector<float> model = p.pack();
+    std::vector<float> once, twice, factor;
+    mss::implicit::FactorSummary sum;
+    mss::Error err;
+    ASSERT_TRUE(mss::implicit::modelWithFactor(model.data(), long(model.size()), once, sum, err)) << err.text();
+    ASSERT_TRUE(mss::implicit::modelWithFactor(once.data(), long(once.size()), twice, sum, err)) << err.text();
+    EXPECT_EQ(once, twice);
+    ASSERT_TRUE(mss::implicit::makeFactor(model.data(), long(model.size()), factor, sum, err));
+    mss::ModelHeader h;
+    ASSERT_TRUE(mss::readHeader(once.data(), long(once.size()), h, err)) << err.text();
+    long at = 0, n = 0;
+    ASSERT_TRUE(mss::implicit::findFactor(h, at, n));
+    EXPECT_EQ(std::vector<float>(once.begin() + at, once.begin() + at + n), factor);
+    ASSERT_EQ(h.readoutSize, int(r.d.size()));
+    EXPECT_EQ(std::vector<float>(once.begin() + h.readoutOffset, once.begin() + h.readoutOffset + h.readoutSize), r.d);
+    EXPECT_EQ(std::vector<float>(once.begin(), once.begin() + h.modelSize),
+              std::vector<float>(model.begin(), model.begin() + h.modelSize));
+}

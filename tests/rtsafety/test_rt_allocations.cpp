@@ -336,14 +336,17 @@ TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
     mss::ModelHeader h;
     mss::Error err;
     ASSERT_TRUE(mss::readHeader(good.data(), long(good.size()), h, err));
-    std::vector<float> pmpd(good.begin(), good.begin() + h.totalSize);
+    long at = 0, n = 0; // the factor's section is the last: marker, size, record size, factor
+    ASSERT_TRUE(mss::implicit::findFactor(h, at, n));
+    ASSERT_EQ(at + n, long(good.size()));
+    std::vector<float> missing(good.begin(), good.begin() + at - 3), corrupt = good, stale = good;
+    std::vector<float> pmpd = missing;
     pmpd[mss::format::HScheme] = 0.f;
-    std::vector<float> missing(good.begin(), good.begin() + h.totalSize), corrupt = good, stale = good;
     mss::implicit::FactorHeader fh;
-    ASSERT_TRUE(mss::implicit::readFactorHeader(good.data() + h.totalSize, long(good.size()) - h.totalSize, fh, err));
+    ASSERT_TRUE(mss::implicit::readFactorHeader(good.data() + at, n, fh, err));
     const mss::implicit::FactorOffsets o(fh);
-    mss::implicit::encodeDouble(-2.0, &corrupt[std::size_t(h.totalSize + o.dValue)]); // a negative pivot
-    stale[std::size_t(h.totalSize + mss::implicit::HSubsteps)] = 1.f;                   // made for 1 sub-step
+    mss::implicit::encodeDouble(-2.0, &corrupt[std::size_t(at + o.dValue)]); // a negative pivot
+    stale[std::size_t(at + mss::implicit::HSubsteps)] = 1.f;                   // made for 1 sub-step
     // 12 blocks of output 0 into `blocks`; returns the heap use of construction, command and calculation.
     auto run = [&](std::vector<float>& model, std::vector<float>& blocks, std::initializer_list<float> integrator = {}) {
         FakeSynth synth(unitName(dim), inputsFor(0.f), { 11 }, 2, true, modelBuffers(model), 0.01f);
