@@ -50,7 +50,7 @@ MSSController {
 		linkTestCodes = (active: 0, lengthSup: 1, lengthInf: 2, forceSup: 3, forceInf: 4, connectedTo: 5,
 			numSup: 6, numInf: 7);
 		commandNames = indexKinds.keys.asArray ++ structureCommands ++ queryNames
-			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload, \gravity, \setInter];
+			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload, \gravity, \setInter, \integrator];
 	}
 
 	// node: a Synth, a node ID, or a NodeProxy / Ndef (followed through re-definitions:
@@ -113,6 +113,13 @@ MSSController {
 		if(sel == \testMass or: { sel == \testLink }) {
 			if(args.includes(\Id)) { Error("MSSController: the Id condition works with query (it filters the reply)").throw };
 			args = this.prTestCodes(sel, args)
+		};
+		// integrator: this UGen's own scheme (a name of MSSModel.integratorCodes) and sub-steps
+		if(sel == \integrator and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
+			args = [MSSModel.integratorCodes[args[0]] ?? {
+				Error("MSSController: integrator must be one of %, not %".format(
+					MSSModel.integratorCodes.keys.asArray.sort, args[0])).throw
+			}] ++ args.drop(1)
 		};
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
 			if(model.isNil) { Error("MSSController: group names need the model").throw };

@@ -6,7 +6,7 @@
 //     3 masses                 4 links                5 NLlinks
 //     6 input bindings         7 output bindings      8 parameters
 //     9 parameter bindings    10 inlets used         11 outlets used
-//    12 stepping scheme (mss::Scheme: 0 pmpd, 1 Verlet, 2 Forest-Ruth)
+//    12 stepping scheme (mss::Scheme: 0 pmpd, 1 Verlet, 2 Forest-Ruth, 3 implicit)
 //    13 sub-steps per step (0 or 1: one)
 //    14 state precision (0 or 32: float, 64: double)
 //    15 on divergence: 0 mute, 1 reset (reload the model), 2 clamp; +4: the UGen's
@@ -32,6 +32,8 @@
 //     5 interactors (21)       kind (mss::InterKind), first, count (-1: all masses), table X,
 //                              table Y (-1: none), p0..p15  (mss_interactors.hpp)
 //     6 interactor masses (1)  mass index (the lists interactors point into)
+//     7 implicit factor (1)    the implicit scheme's factor, one float a record (its own
+//                              layout: mss_implicit.hpp; the mssImplicit BufGen writes it)
 //   Each kind at most once, in any order. A record may be longer than this plugin knows
 //   (later fields are skipped). The sections end at the buffer's end or at a 0 (the rest
 //   of a larger Buffer); any other number there is an error. Markers rather than a header
@@ -63,7 +65,7 @@ constexpr int kMaxCount = 1 << 24; // floats hold integers exactly up to 2^24
 // Sections follow the model: marker + kind, size, payload (see above).
 constexpr float kSectionMarker = 7336.f;
 constexpr int kSectionPrefix = 2;
-enum Section { SReadout = 0, STables, SXLinks, SMassExtras, SOptions, SInteractors, SInterMasses, SCount };
+enum Section { SReadout = 0, STables, SXLinks, SMassExtras, SOptions, SInteractors, SInterMasses, SImplicit, SCount };
 constexpr float kReadoutMarker = kSectionMarker + float(SReadout);
 constexpr int kInteractorSize = 5 + kInterParams;
 constexpr int kTableSize = 1;
@@ -74,7 +76,7 @@ constexpr int kOptionsSize = 4;
 
 inline const char* sectionName(int kind) {
     static const char* const names[] = { "readout", "tables", "xlinks", "mass extras", "options", "interactors",
-                                         "interactor masses" };
+                                         "interactor masses", "implicit factor" };
     return kind >= 0 && kind < SCount ? names[kind] : "unknown";
 }
 
@@ -87,6 +89,7 @@ inline int sectionRecordSize(int kind) {
     case SOptions: return kOptionsSize;
     case SInteractors: return kInteractorSize;
     case SInterMasses: return 1;
+    case SImplicit: return 1;
     default: return 0;
     }
 }
@@ -132,6 +135,7 @@ struct ModelHeader {
     bool statusOutput = false; // the UGen's last output reports the state
     long readoutOffset = 0; // where the readout section's records start, and their size in floats
     int readoutSize = 0;
+    long modelSize = 0; // floats of the model's records, before its sections
     // The record sections: where their records start, how many, how long each (0: absent).
     struct SectionRef {
         int count = 0, recordSize = 0;
@@ -254,7 +258,7 @@ inline bool readHeader(const float* data, long size, ModelHeader& h, Error& err)
     h.outlets = int(data[HOutlets]);
     int scheme = 0, div = 0;
     if (!detail::asIndex(data[HScheme], int(Scheme::Count), scheme))
-        return err.fail("model stepping scheme %g is not 0 (pmpd), 1 (Verlet) or 2 (Forest-Ruth)",
+        return err.fail("model stepping scheme %g is not 0 (pmpd), 1 (Verlet), 2 (Forest-Ruth) or 3 (implicit)",
                         double(data[HScheme]));
     if (!detail::isCount(data[HSubsteps]) || data[HSubsteps] > float(kMaxSubsteps))
         return err.fail("model sub-steps %g are not between 1 and %d", double(data[HSubsteps]), kMaxSubsteps);
@@ -275,6 +279,7 @@ inline bool readHeader(const float* data, long size, ModelHeader& h, Error& err)
     if (h.totalSize > size)
         return err.fail("model needs %ld floats but the buffer holds only %ld (truncated upload?)", h.totalSize,
                         size);
+    h.modelSize = h.totalSize;
     return readSections(data, size, h, err);
 }
 

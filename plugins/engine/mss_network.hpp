@@ -116,9 +116,11 @@ enum class Damping : int { Pmpd = 0, Velocity = 1 };
 //   Pmpd        pmpd~'s step (symplectic Euler: v += F/M, x += v), exact as pmpd~ with one sub-step
 //   Verlet      velocity Verlet (kick-drift-kick), 2nd order, 2 force evaluations
 //   ForestRuth  Forest-Ruth's 4th-order symplectic composition, 3 force evaluations
+//   Implicit    trapezoidal (Newmark average acceleration) for the linear part, the rest
+//               explicit (mss_implicit.hpp); needs a factor, else runs pmpd's step
 // Every scheme solves the same continuous-time model M x'' = F(x, x') + f_in, time in
 // steps (one step: one loop of one sample); sub-steps divide a step into n of h = 1/n.
-enum class Scheme : int { Pmpd = 0, Verlet = 1, ForestRuth = 2, Count };
+enum class Scheme : int { Pmpd = 0, Verlet = 1, ForestRuth = 2, Implicit = 3, Count };
 
 constexpr int kMaxSubsteps = 64;
 
@@ -127,6 +129,8 @@ struct Signal {
     const float* data;
     int stride;
 };
+
+template <int Dim, typename Real> class ImplicitSolver; // mss_implicit.hpp
 
 inline bool isMassField(Field f) { return f <= Field::MassDEnvOffset; }
 inline bool isLinkField(Field f) { return f >= Field::LinkK && f <= Field::LinkL; }
@@ -627,6 +631,15 @@ public:
     Scheme scheme() const { return mScheme; }
     int substeps() const { return mSubsteps; }
 
+    // The implicit scheme's sub-step, attached by an ImplicitSolver (mss_implicit.hpp):
+    // it returns false when it cannot step (no factor, or a stale one), and the sub-step
+    // falls back to pmpd's step.
+    using SubstepFn = bool (*)(void* solver, Real h);
+    void setImplicitStep(SubstepFn fn, void* solver) {
+        mImplicitStep = fn;
+        mImplicitSolver = solver;
+    }
+
     // After a divergence, with the `clamp` choice: non-finite numbers become 0, positions
     // are brought inside the bounds (and |x| <= 1e6), velocities to |v| <= 1e6.
     void sanitize() {
@@ -695,7 +708,9 @@ public:
         // Forest-Ruth: theta = 1 / (2 - 2^(1/3))
         const Real theta = Real(1.3512071919596576340476878089715);
         // creep and plasticity act per step: each force evaluation takes its share
-        const int evaluations = mScheme == Scheme::Verlet ? 2 : mScheme == Scheme::ForestRuth ? 3 : 1;
+        const int evaluations = mScheme == Scheme::Verlet || (mScheme == Scheme::Implicit && mImplicitStep) ? 2
+            : mScheme == Scheme::ForestRuth                                                     ? 3
+                                                                                                : 1;
         mLifeWeight = h / Real(evaluations);
         for (int j = 0; j < mSubsteps; ++j) {
             switch (mScheme) {
@@ -718,6 +733,10 @@ public:
                 kick(theta * h);
                 drift(theta * h / 2);
                 break;
+            case Scheme::Implicit:
+                if (mImplicitStep && mImplicitStep(mImplicitSolver, h))
+                    break;
+                [[fallthrough]];
             default: // pmpd's symplectic Euler with step h
                 evalForces();
                 kick(h);
@@ -810,6 +829,7 @@ public:
     // DEnv velocity damping. The one force model every stepping scheme shares;
     // Damping::Pmpd is pmpd~'s exact arithmetic.
     template <Damping DM> void accumulateForces() {
+        // (linksOnly below must say whether anything but links and DEnv is added here)
         elementForces<DM>();
         if (Dim > 1 || mMassExtras)
             velocityDamping();
@@ -822,6 +842,13 @@ public:
         xLinkForces<DM>();
         interactorForces();
     }
+
+    // True if accumulateForces adds only the links' forces and DEnv, and kicks add nothing
+    // (no mass extras): the implicit scheme then skips its explicit force evaluations when
+    // every link is in its factor.
+    bool linksOnly() const { return mNumNL == 0 && mNumX == 0 && mNumInter == 0 && !mMassExtras; }
+    // True if the masses' DEnv acts (always in 2D/3D; in 1D, an MSS extension, with mass extras).
+    bool dEnvActs() const { return Dim > 1 || mMassExtras; }
 
     // The output bindings' sums for the current state, into out[o][s].
     void writeOutputs(float* const* out, int numOutlets, int s) const {
@@ -840,6 +867,8 @@ public:
     }
 
 private:
+    template <int, typename> friend class ImplicitSolver; // steps the state arrays directly
+
     template <typename T, typename Key> static void insertSorted(T* list, int& count, const T& e, Key key) {
         int pos = count;
         while (pos > 0 && key(list[pos - 1]) > key(e)) {
@@ -1474,6 +1503,8 @@ private:
     Real* mFExt[Dim] = {}; // input forces held over a step (schemes other than pmpd's exact step)
     Scheme mScheme = Scheme::Pmpd;
     int mSubsteps = 1;
+    SubstepFn mImplicitStep = nullptr;
+    void* mImplicitSolver = nullptr;
     float* mInvM = nullptr;
     float* mMassM = nullptr;
     float* mDEnv = nullptr;
