@@ -51,7 +51,7 @@ void modesGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
         Print("mssModes: %d of %d modes kept\n", sum.kept, sum.total);
     } else {
         Print("mssModes: %s; no modes written\n", err.text());
-        out.assign({ modal::kMagic, float(modal::kVersion), 0.f, 0.f, 0.f, 0.f, float(opt.stepsPerSample), 0.f });
+        modal::noModes(opt, out);
     }
     if (BufAlloc(buf, 1, int(out.size()), world->mSampleRate) != 0) {
         Print("mssModes: cannot allocate %d floats\n", int(out.size()));
@@ -137,6 +137,7 @@ private:
     }
 
     void next(int nSamples) {
+        unit::DenormalGuard flushDenormals;
         if (mMuted) {
             silence(nSamples);
             return;

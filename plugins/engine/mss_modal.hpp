@@ -264,6 +264,10 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
         }
         out.push_back(float(m.hz));
     }
+    // MSSModal refuses a modes Buffer with a non-finite number: say so here, where the cause is known
+    if (!mss::detail::allFinite(out.data(), int(out.size())))
+        return err.fail("the modes do not fit in floats (masses, stiffnesses or steps per sample too extreme for "
+                        "modal synthesis)");
     return true;
 }
 
@@ -275,13 +279,20 @@ inline bool computeModes(const float* data, long size, const Options& opt, std::
     ModelHeader h;
     if (!readHeader(data, size, h, err))
         return false;
-    if (!(opt.stepsPerSample >= 1.0) || !(opt.sampleRate > 0.0))
-        return err.fail("steps per sample must be >= 1 and the sample rate > 0");
+    if (!(opt.stepsPerSample >= 1.0) || !std::isfinite(opt.stepsPerSample) || !(opt.sampleRate > 0.0)
+        || !std::isfinite(opt.sampleRate))
+        return err.fail("steps per sample must be a finite number >= 1 and the sample rate > 0");
     switch (h.dim) {
     case 1: return detail::compute<1>(data, size, h, opt, out, sum, err);
     case 2: return detail::compute<2>(data, size, h, opt, out, sum, err);
     default: return detail::compute<3>(data, size, h, opt, out, sum, err);
     }
+}
+
+// What the BufGen writes when it cannot make modes: a valid modes Buffer with none (MSSModal plays silence).
+inline void noModes(const Options& opt, std::vector<float>& out) {
+    const float steps = std::isfinite(opt.stepsPerSample) ? float(opt.stepsPerSample) : 1.f;
+    out.assign({ kMagic, float(kVersion), 0.f, 0.f, 0.f, 0.f, steps, 0.f });
 }
 
 // The header of a modes buffer, checked against its size.

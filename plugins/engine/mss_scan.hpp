@@ -199,6 +199,16 @@ public:
         mLoaded = false;
         if (!loadModel(data, size, 0, 1 << 30, mNet, err))
             return false;
+        // the trajectory and the tables were sized for the counts given to init: a model
+        // of another size (a reload) would leave them pointing at elements it lacks
+        const Capacity& cap = mNet.capacity();
+        if (mNet.numMasses() != cap.masses || mNet.numLinks() != cap.links) {
+            const int m = mNet.numMasses(), l = mNet.numLinks();
+            mNet.clear();
+            return err.fail("the model has %d masses and %d links, the UGen was built for %d and %d; rebuild the "
+                            "Synth",
+                            m, l, cap.masses, cap.links);
+        }
         if (mNet.numMasses() < 2)
             return err.fail("the model has %d masses; scanning needs at least 2", mNet.numMasses());
         const int n = mNet.numMasses();
@@ -246,7 +256,14 @@ public:
 
     // Computes nSamples samples of every scanner (out[s]). sampleRate: of this unit.
     // Returns the number of model updates made (the shape writer writes after any).
+    // Silence while no model is loaded (a reload failed).
     int process(const Inputs& in, float* const* out, int nSamples, double sampleRate) {
+        if (!mLoaded) {
+            for (int s = 0; s < mNumScanners; ++s)
+                for (int i = 0; i < nSamples; ++i)
+                    out[s][i] = 0.f;
+            return 0;
+        }
         int updates = 0;
         const double dt = 1.0 / sampleRate;
         for (int i = 0; i < nSamples; ++i) {

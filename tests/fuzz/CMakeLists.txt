@@ -19,12 +19,15 @@ if(NOT MSS_CLANGXX OR NOT probe_rc EQUAL 0)
     return()
 endif()
 
+# Eigen's headers, for the modal harness (mss_modal.hpp decomposes with Eigen)
+get_target_property(MSS_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+
 function(mss_add_fuzzer name)
     set(src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp)
     set(bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name})
     add_custom_command(OUTPUT ${bin}
-        COMMAND ${MSS_CLANGXX} ${MSS_FUZZ_FLAGS} -I${CMAKE_SOURCE_DIR}/plugins/engine -MD -MF ${bin}.d
-                ${src} -o ${bin}
+        COMMAND ${MSS_CLANGXX} ${MSS_FUZZ_FLAGS} -I${CMAKE_SOURCE_DIR}/plugins/engine -isystem ${MSS_EIGEN_INCLUDE}
+                -MD -MF ${bin}.d ${src} -o ${bin}
         DEPFILE ${bin}.d
         DEPENDS ${src}
         COMMENT "Building fuzz harness fuzz_${name} (clang, libFuzzer, ASan+UBSan)"
@@ -39,3 +42,5 @@ endfunction()
 mss_add_fuzzer(model)     # model Buffer parser and validator (MSS1D/2D/3D)
 mss_add_fuzzer(commands)  # unit commands of MSS1D/2D/3D
 mss_add_fuzzer(regular)   # MSSString, MSSMembrane: parameters, exciters, pickups, reset
+mss_add_fuzzer(scan)      # MSSScan, MSSShapeWriter: trajectory, excitation and shape Buffers, signals, reload
+mss_add_fuzzer(modal)     # the mssModes BufGen (any model, any arguments) and MSSModal's modes Buffer

@@ -5,11 +5,16 @@
 // Promises checked: a refused buffer leaves the network empty; an accepted one holds
 // exactly the counts its header declares (xlinks, tables, interactors too); stepping a
 // loaded model, its force tables bound to a small table, with its readout section
-// (mss_readout.hpp) when that is accepted, is memory-safe.
+// (mss_readout.hpp) when that is accepted, is memory-safe, in the state type the header
+// chooses (float, or double: Network<Dim, double> and Readout<Dim, double>); the state
+// Buffer's slots are finite; a diverged model clamped ("clamp") is finite again.
 #include "fuzz_input.hpp"
 #include "mss_readout.hpp"
 
 namespace {
+
+template <int Dim, typename Real>
+void run(const std::vector<float>& buffer, const mss::ModelHeader& header, int spare, int numInlets, int numOutlets);
 
 template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
     const int spare = in.below(4);
@@ -19,11 +24,21 @@ template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
     while (!in.empty())
         buffer.push_back(in.raw());
 
-    // The UGen sizes its network from the header (plus spare capacity), as MSS.cpp does.
+    // The UGen sizes its network from the header (plus spare capacity), as MSS.cpp does,
+    // with the state type the header asks for (header field 14: 64 is double).
     mss::ModelHeader header;
     mss::Error err;
     if (!mss::readHeader(buffer.data(), long(buffer.size()), header, err))
         return;
+    if (header.doublePrecision)
+        run<Dim, double>(buffer, header, spare, numInlets, numOutlets);
+    else
+        run<Dim, float>(buffer, header, spare, numInlets, numOutlets);
+}
+
+template <int Dim, typename Real>
+void run(const std::vector<float>& buffer, const mss::ModelHeader& header, int spare, int numInlets, int numOutlets) {
+    mss::Error err;
     mss::Capacity cap = header.counts;
     // keep the fuzzer's memory bounded: real headers may ask for 2^24 of everything
     long elements = long(cap.masses) + cap.links + cap.nlLinks + cap.inBindings + cap.outBindings + cap.params
@@ -35,8 +50,8 @@ template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
     cap.params += spare;
     cap.xLinks += spare;
     cap.tables += spare;
-    mss_fuzz::Block memory(mss::Network<Dim>::bytesNeeded(cap));
-    mss::Network<Dim> net;
+    mss_fuzz::Block memory(mss::Network<Dim, Real>::bytesNeeded(cap));
+    mss::Network<Dim, Real> net;
     MSS_FUZZ_CHECK(net.init(memory.data(), memory.bytes.size(), cap));
     mss::Error loadErr;
     bool ok = mss::loadModel(buffer.data(), long(buffer.size()), numInlets, numOutlets, net, loadErr);
@@ -71,11 +86,11 @@ template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
     // The readout as the UGen builds it: measured, given memory, loaded; then the block
     // through the readout driver and the slots written.
     mss::readout::Counts counts;
-    mss::Readout<Dim> ro;
+    mss::Readout<Dim, Real> ro;
     mss_fuzz::Block roMemory(1);
     const float* section = buffer.data() + header.readoutOffset;
-    if (mss::Readout<Dim>::measure(section, header.readoutSize, header.counts, numOutlets, counts, err)) {
-        roMemory = mss_fuzz::Block(mss::Readout<Dim>::bytesNeeded(counts, cap.masses));
+    if (mss::Readout<Dim, Real>::measure(section, header.readoutSize, header.counts, numOutlets, counts, err)) {
+        roMemory = mss_fuzz::Block(mss::Readout<Dim, Real>::bytesNeeded(counts, cap.masses));
         MSS_FUZZ_CHECK(ro.init(roMemory.data(), roMemory.bytes.size(), counts, cap.masses));
         MSS_FUZZ_CHECK(ro.load(section, header.readoutSize, counts, net));
     }
@@ -85,6 +100,15 @@ template <int Dim> void fuzzModel(mss_fuzz::Input& in) {
                             outPtrs.data(), numOutlets, kBlock, 1 + spare, scratch.data(), outScratch.data());
     std::vector<float> slots(std::size_t(ro.numSlots()) + 1);
     ro.writeSlots(net, slots.data(), ro.numSlots());
+    for (int k = 0; k < ro.numSlots(); ++k)
+        MSS_FUZZ_CHECK(std::isfinite(slots[std::size_t(k)])); // a state Buffer never holds NaN or Inf
+    // A divergence handled as the UGen's "clamp" does: the state is finite again, and runs on.
+    if (!net.isFinite() && header.onDiverge == mss::format::OnDiverge::Clamp) {
+        net.sanitize();
+        MSS_FUZZ_CHECK(net.isFinite());
+        mss::processWithReadout(net, ro, inputs.data(), numInlets, inputs.data() + numInlets, header.counts.params,
+                                outPtrs.data(), numOutlets, kBlock, 1 + spare, scratch.data(), outScratch.data());
+    }
 }
 
 } // namespace

@@ -30,9 +30,10 @@ def value(v):
     return bytes([128, int(round(v * 64)) + 128])
 
 
-def model(dim, masses, links=(), nls=(), ins=(), outs=(), params=(), pbs=(), inlets=1, outlets=1, sections=()):
+def model(dim, masses, links=(), nls=(), ins=(), outs=(), params=(), pbs=(), inlets=1, outlets=1, sections=(),
+          scheme=0, substeps=0, precision=0, diverge=0):
     header = [7335, 1, dim, len(masses), len(links), len(nls), len(ins), len(outs), len(params), len(pbs),
-              inlets, outlets, 0, 0, 0, 0]
+              inlets, outlets, scheme, substeps, precision, diverge]
     body = [-1e6] * 3 + [1e6] * 3
     for M, x in masses:  # M, x[dim], v[dim], f[dim], DEnv, DEnvOffset
         body += [M] + list(x) + [0] * dim + [0] * dim + [0, 0]
@@ -67,6 +68,19 @@ def xlink(law, m1, m2, K, D, L0, lprev, dim, m3=-1, **kw):
 
 def interactor(kind, first, count, params, tx=-1, ty=-1):
     return [kind, first, count, tx, ty] + list(params) + [0] * (16 - len(params))
+
+
+def readout_records(n_masses, n_links):
+    """Readout records (mss_readout.hpp): a selection of every mass and one of every link,
+    probes into outlets and slots, statistics (one over a test) and a test with a mask."""
+    sel_m = [1, 4 + n_masses, 0, n_masses] + list(range(n_masses))
+    sel_l = [1, 4 + n_links, 1, n_links] + list(range(n_links))
+    probe = lambda sel, q, axis, outlet, slots: [2, 11, sel, q, axis, outlet, 1, 0, 0, 0, slots]
+    stat = lambda sel, q, axis, outlet, kind, test, slots: [3, 13, sel, q, axis, outlet, 1, 0.5, 0, 0, kind, test,
+                                                            slots]
+    test = [4, 5 + 7, 0, 1, 1, 1, 3, 0, 0.001, 0, 0, 0]  # speed norm >= 0.001, as a mask
+    return (sel_m + sel_l + probe(0, 0, 0, -1, 1) + probe(0, 3, 3, -1, 1) + probe(1, 19, 0, -1, 1) + test
+            + stat(0, 5, 0, -1, 2, -1, 1) + stat(0, 4, 3, -1, 1, 0, 1) + stat(1, 20, 0, -1, 4, -1, 1))
 
 
 def model_seeds():
@@ -117,6 +131,22 @@ def model_seeds():
                   (2, records(27, [xlink(7, 0, 1, 0.1, 0.01, 0, 0.2, 3, fmax=0.01),
                                    xlink(6, 1, 2, 0.1, 0, 0, 0.3, 3, p0=1, p1=0.5),
                                    xlink(2, 0, 2, 0.1, 0, 0.2, 0.3, 3, p0=1, p1=0, bforce=0.5)]))])
+
+    # double state (header field 14: 64), every scheme and divergence choice, with readout
+    string = [(0, [0]), (1, [0.1]), (1, [0]), (1, [-0.05]), (0, [0])]
+    string_links = [(i, i + 1, 0.1, 0.01, 0, 0) for i in range(4)]
+    for scheme, diverge in ((0, 0), (1, 2), (2, 5)):
+        yield "double1d_scheme%d_readout" % scheme, bytes([0, 1, 1, 2]) + model(
+            1, string, links=string_links, nls=[(1, 3, 0.05, 0.001, 1.5, 0.1, -1, 1, 0)],
+            ins=[(1, 0, 0, 1, 1)], outs=[(0, 0, 0, 2, 1)], inlets=1, outlets=2, scheme=scheme, substeps=2,
+            precision=64, diverge=diverge, sections=[(0, readout_records(5, 4))])
+    yield "double2d_readout", bytes([1, 0, 1, 1]) + model(
+        2, [(0, [0, 0]), (1, [1, 0.5]), (1, [2, 0])], links=[(0, 1, 0.2, 0.01, 1, 1), (1, 2, 0.2, 0.01, 1, 1)],
+        ins=[(1, 1, 0, 1, 1)], outs=[(0, 1, 0, 1, 1)], precision=64, sections=[(0, readout_records(3, 2))])
+    yield "float3d_readout", bytes([2, 0, 1, 1]) + model(
+        3, [(0, [0, 0, 0]), (1, [1, 0.5, 0.25]), (1, [0, 1, 0])],
+        links=[(0, 1, 0.1, 0.01, 1, 1), (1, 2, 0.1, 0.01, 1, 1)],
+        outs=[(0, 2, 0, 1, 1)], precision=32, sections=[(0, readout_records(3, 2))])
 
 
 def commands(dim, cap, ctx, ops):
@@ -173,9 +203,91 @@ def regular_seeds():
         yield "regular%dd_%s_%s" % (dim, "phys" if physical else "step", "".join(map(str, borders))), head + blocks
 
 
+def ring_model(n=16, links=True):
+    """A 1D ring of n masses (rest positions a cosine), or a string between fixed ends."""
+    import math
+    masses = [(1, [0.1 * math.cos(2 * math.pi * i / n)]) for i in range(n)]
+    ring = [(i, (i + 1) % n, 0.05, 0.001, 0, 0) for i in range(n)] if links else []
+    return model(1, masses, links=ring, outlets=0, inlets=0)
+
+
+def scan_seeds():
+    # init bytes: scanners, interp, excite, writer kind + 1, shape format, trajectory
+    # frames, per scanner (quantity, table, read); the model (2 bytes: floats); ops
+    def block(n, vals):
+        return bytes([0, n - 1]) + b"".join(value(v) for v in vals)
+
+    def buffer(op, frames, channels, vals, extra=b""):
+        return bytes([op, frames, channels - 1]) + b"".join(value(v) for v in vals) + extra
+
+    def with_len(m):
+        n = len(m) // 4
+        return bytes([n & 255, n >> 8]) + m
+
+    ring = ring_model()
+    # signals: rate, trig, excite pos, width, amp, force, force pos, width, stiff, damp, mass, centre, scanners
+    sig = lambda trig: [111, trig, 0.5, 0.25, 0.5, 0.125, 0.5, 0.25, 1, 0.015625, 1, 0.015625, 55, 110, -0.5, 0.5]
+    ops = block(64, sig(1)) + block(64, sig(0)) + block(17, sig(1))
+    ops += buffer(1, 16, 1, [15 - i for i in range(16)]) + block(64, sig(0))
+    ops += buffer(2, 8, 1, [0, 0.25, 0.5, 1, 1, 0.5, 0.25, 0], bytes([1])) + block(64, sig(1))
+    ops += buffer(3, 32, 1, [0] * 32) + block(64, sig(0)) + block(64, sig(1))
+    ops += bytes([4]) + with_len(ring) + block(64, sig(0))
+    specs = {
+        "shape_fwd": (2, [(0, 0, 0), (1, 0, 1)]),
+        "ordered_backforth": (2, [(0, 1, 1), (2, 1, 2)]),
+        "spectrum_links": (3, [(0, 2, 0), (3, 0, 0), (3, 2, 2)]),
+        "all_quantities": (4, [(0, 0, 2), (1, 1, 0), (2, 2, 1), (3, 1, 0)]),
+    }
+    for name, (n, sc) in specs.items():
+        for writer, fmt in ((0, 0), (3, 1), (12, 2)):  # writer kind + 1 (0: none)
+            head = bytes([n, 1, writer % 2, writer, fmt, 16]) + b"".join(bytes(s) for s in sc)
+            yield "scan_%s_w%d" % (name, writer), head + with_len(ring) + ops
+    # MSSShapeWriter (no scanner), every table it can write; a reload of another size (refused)
+    for writer in (1, 2, 3, 10, 11, 12):
+        head = bytes([0, writer % 2, 1, writer, writer % 3, 0])
+        yield "writer_%d" % writer, head + with_len(ring) + ops + bytes([4]) + with_len(ring_model(12)) + block(
+            64, sig(1))
+
+
+def modal_seeds():
+    # mode 0 (the BufGen): mode, inlets, outputs, maxHz, minDb, steps per sample, the model
+    string = [(0, [0])] + [(1, [0.01 * i]) for i in range(1, 7)] + [(0, [0])]
+    links = [(i, i + 1, 0.2, 0.001, 0, 0) for i in range(7)]
+    yield "bufgen_string1d", bytes([0, 1, 2]) + floats([0, -200, 1]) + model(
+        1, string, links=links, ins=[(1, 0, 0, 2, 1)], outs=[(0, 0, 0, 3, 1), (1, 0, 1, 5, 1)], inlets=1,
+        outlets=2)
+    yield "bufgen_truncated2d", bytes([0, 2, 1]) + floats([5000, -60, 2]) + model(
+        2, [(0, [0, 0]), (1, [1, 0.1]), (1, [2, 0]), (0, [3, 0])],
+        links=[(0, 1, 0.1, 0.01, 1, 1), (1, 2, 0.1, 0.01, 1, 1), (2, 3, 0.1, 0.01, 1, 1)],
+        nls=[(0, 2, 0.05, 0.001, 1, 2, -10, 10, 0)],
+        ins=[(1, 0, 0, 1, 1), (1, 1, 1, 2, 0.5)], outs=[(0, 1, 0, 1, 1)], inlets=2, outlets=1)
+    yield "bufgen_3d", bytes([0, 1, 1]) + floats([0, -120, 1]) + model(
+        3, [(0, [0, 0, 0]), (1, [1, 0, 0]), (1, [1, 1, 0]), (0, [0, 1, 0])],
+        links=[(0, 1, 0.1, 0.01, 1, 1), (1, 2, 0.1, 0.01, 1, 1), (2, 3, 0.1, 0.01, 1, 1)],
+        ins=[(1, 2, 0, 1, 1)], outs=[(1, 0, 0, 2, 1)], inlets=1, outlets=1)
+    # mode 1 (MSSModal): a modes Buffer (mss_modal.hpp layout) of two modes, 1 inlet, 2 outlets
+    import math
+    modes = [7337, 1, 2, 1, 2, 4, 1, 0, 0.0, 0.1]  # header, offsets
+    for hz, r in ((440.0, 0.9999), (1200.0, 0.999)):
+        w = 2 * math.pi * hz / 48000
+        modes += [r * math.cos(w), 0, r * math.sin(w), 0, 1, 0, 2, 0.01, 0, 0.001, 0.002, 1, 0, 0.5, -0.5, hz]
+    values = b"".join(value(v) for v in [1, 0, 0.5, -1] * 40)
+    yield "modes_two", bytes([1, 1, 2]) + floats(modes) + values
+
+
+def with_double_state(seeds, names=("sections2d", "contact1d_control", "fields3d")):
+    """The seeds, and the ones named again on a double state (header field 14 set to 64)."""
+    for name, data in seeds:
+        yield name, data
+        if name in names:
+            at = 4 + 4 * 14  # 4 bytes of host facts, then the header's floats
+            yield name + "_double", data[:at] + floats([64]) + data[at + 4:]
+
+
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "corpus")
-    for harness, seeds in (("model", model_seeds()), ("commands", command_seeds()), ("regular", regular_seeds())):
+    for harness, seeds in (("model", with_double_state(model_seeds())), ("commands", command_seeds()),
+                           ("regular", regular_seeds()), ("scan", scan_seeds()), ("modal", modal_seeds())):
         folder = os.path.join(root, harness)
         os.makedirs(folder, exist_ok=True)
         for name, data in seeds:
