@@ -91,45 +91,59 @@ set_tests_properties(supernova.regular PROPERTIES
 add_test(NAME live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh)
 set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
 
-# RT safety: the plugin in a fake server counts heap use in UGen construction,
-# calculation, unit commands and destruction (must be zero), and RTAlloc balance.
-add_library(mss_fake_server STATIC rtsafety/fake_server.cpp)
-target_include_directories(mss_fake_server SYSTEM PUBLIC ${SC_INCLUDE_DIRS})
-target_link_libraries(mss_fake_server PUBLIC GTest::gtest ${CMAKE_DL_LIBS})
-add_executable(mss_rt_allocations rtsafety/test_rt_allocations.cpp)
-target_link_libraries(mss_rt_allocations PRIVATE mss_engine mss_fake_server GTest::gtest_main)
-target_include_directories(mss_rt_allocations PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
-target_include_directories(mss_rt_allocations SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
-target_compile_definitions(mss_rt_allocations PRIVATE MSS_PLUGIN_PATH="$<TARGET_FILE:MSS>")
-add_dependencies(mss_rt_allocations MSS)
-add_test(NAME rtsafety COMMAND mss_rt_allocations)
-
-# Stability at the extremes through MSS1D/MSS2D (every scheme, both precisions), and
-# the divergence choices (rtsafety/test_rt_stability.cpp).
-add_executable(mss_rt_stability rtsafety/test_rt_stability.cpp)
-target_link_libraries(mss_rt_stability PRIVATE mss_engine mss_fake_server GTest::gtest_main)
-target_include_directories(mss_rt_stability PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
-target_include_directories(mss_rt_stability SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
-target_compile_definitions(mss_rt_stability PRIVATE MSS_PLUGIN_PATH="$<TARGET_FILE:MSS>")
-add_dependencies(mss_rt_stability MSS)
-add_test(NAME rtsafety.stability COMMAND mss_rt_stability)
-
-# RT safety of MSSModal (modes made here with the engine's computeModes, as the BufGen does).
-add_executable(mss_rt_modal rtsafety/test_rt_modal.cpp)
-target_link_libraries(mss_rt_modal PRIVATE mss_engine mss_fake_server GTest::gtest_main Eigen3::Eigen)
-target_include_directories(mss_rt_modal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
-target_include_directories(mss_rt_modal SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
-target_compile_definitions(mss_rt_modal PRIVATE MSS_MODAL_PLUGIN_PATH="$<TARGET_FILE:MSSModal>")
-add_dependencies(mss_rt_modal MSSModal)
-add_test(NAME rtsafety.modal COMMAND mss_rt_modal)
-
-# RT safety of MSSString / MSSMembrane: the same kind of fake server (rtsafety/test_rt_string.cpp).
-add_executable(mss_rt_string rtsafety/test_rt_string.cpp)
-target_link_libraries(mss_rt_string PRIVATE mss_fake_server GTest::gtest_main)
-target_include_directories(mss_rt_string SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
-target_compile_definitions(mss_rt_string PRIVATE MSS_STRING_PLUGIN_PATH="$<TARGET_FILE:MSSString>")
-add_dependencies(mss_rt_string MSSString)
-add_test(NAME rtsafety.string COMMAND mss_rt_string)
+# RT safety: each plugin in a fake server (rtsafety/fake_server.cpp) counts heap use in
+# UGen construction, calculation, unit commands and destruction (must be zero), and
+# RTAlloc balance; again against the supernova builds (their SndBuf carries a lock), with
+# a fake server compiled as supernova's. One test per source rtsafety/test_rt_KIND.cpp:
+#   allocations  MSS1D/2D/3D (test `rtsafety`), readout and state Buffers included
+#   stability    MSS1D/MSS2D at the extremes (every scheme, both precisions), divergence choices
+#   string       MSSString, MSSMembrane
+#   scan         MSSScan, MSSShapeWriter
+#   modal        MSSModal, and the mssModes BufGen (which runs off the RT thread)
+set(mss_rt_plugins MSS MSSString MSSScan MSSModal)
+function(mss_add_rt_test kind server)
+    set(target mss_rt_${kind})
+    set(lib mss_fake_server)
+    set(suffix "")
+    set(test rtsafety.${kind})
+    if(kind STREQUAL "allocations")
+        set(test rtsafety)
+    endif()
+    if(server STREQUAL "supernova")
+        set(suffix _supernova)
+        set(test supernova.rtsafety.${kind})
+    endif()
+    if(NOT TARGET ${lib}${suffix})
+        add_library(${lib}${suffix} STATIC rtsafety/fake_server.cpp)
+        target_include_directories(${lib}${suffix} SYSTEM PUBLIC ${SC_INCLUDE_DIRS})
+        target_link_libraries(${lib}${suffix} PUBLIC GTest::gtest ${CMAKE_DL_LIBS})
+        if(suffix)
+            target_compile_definitions(${lib}${suffix} PUBLIC SUPERNOVA)
+        endif()
+    endif()
+    add_executable(${target}${suffix} rtsafety/test_rt_${kind}.cpp)
+    target_link_libraries(${target}${suffix} PRIVATE mss_engine ${lib}${suffix} GTest::gtest_main Eigen3::Eigen)
+    target_include_directories(${target}${suffix} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+    target_include_directories(${target}${suffix} SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
+    target_compile_definitions(${target}${suffix} PRIVATE
+        MSS_PLUGIN_PATH="$<TARGET_FILE:MSS${suffix}>"
+        MSS_STRING_PLUGIN_PATH="$<TARGET_FILE:MSSString${suffix}>"
+        MSS_SCAN_PLUGIN_PATH="$<TARGET_FILE:MSSScan${suffix}>"
+        MSS_MODAL_PLUGIN_PATH="$<TARGET_FILE:MSSModal${suffix}>")
+    foreach(plugin IN LISTS mss_rt_plugins)
+        add_dependencies(${target}${suffix} ${plugin}${suffix})
+    endforeach()
+    add_test(NAME ${test} COMMAND ${target}${suffix})
+endfunction()
+set(mss_rt_servers scsynth)
+if(MSS_SUPERNOVA)
+    list(APPEND mss_rt_servers supernova)
+endif()
+foreach(server IN LISTS mss_rt_servers)
+    foreach(kind IN ITEMS allocations stability string scan modal)
+        mss_add_rt_test(${kind} ${server})
+    endforeach()
+endforeach()
 
 # Packaging: `make install`'s layout works alone, and the folder works as a Quark.
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
@@ -158,6 +172,16 @@ foreach(server scsynth supernova)
     add_test(NAME ${name} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_faults.py --server ${server})
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 endforeach()
+# Long near-silent decays in NRT (60 s: every integrator in float and double state,
+# MSSString, MSSModal): every sample finite, none subnormal, each decayed to near silence.
+foreach(server scsynth supernova)
+    set(name decay)
+    if(server STREQUAL "supernova")
+        set(name supernova.decay)
+    endif()
+    add_test(NAME ${name} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_decay.py --server ${server})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+endforeach()
 add_test(NAME valgrind COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_faults.py --valgrind)
 set_tests_properties(valgrind PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)
 
@@ -167,32 +191,3 @@ set_tests_properties(valgrind PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 6
 add_test(NAME soak.smoke COMMAND ${CMAKE_SOURCE_DIR}/bench/soak.sh 30)
 set_tests_properties(soak.smoke PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 400 RUN_SERIAL ON)
 
-# The same RT-safety tests against the supernova builds of the plugins (their SndBuf
-# carries a lock): a fake server compiled as supernova's.
-if(MSS_SUPERNOVA)
-    add_library(mss_fake_server_supernova STATIC rtsafety/fake_server.cpp)
-    target_include_directories(mss_fake_server_supernova SYSTEM PUBLIC ${SC_INCLUDE_DIRS})
-    target_compile_definitions(mss_fake_server_supernova PUBLIC SUPERNOVA)
-    target_link_libraries(mss_fake_server_supernova PUBLIC GTest::gtest ${CMAKE_DL_LIBS})
-    foreach(kind IN ITEMS allocations string scan)
-        set(target mss_rt_${kind}_supernova)
-        add_executable(${target} rtsafety/test_rt_${kind}.cpp)
-        target_link_libraries(${target} PRIVATE mss_engine mss_fake_server_supernova GTest::gtest_main)
-        target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
-        target_include_directories(${target} SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
-        target_compile_definitions(${target} PRIVATE MSS_PLUGIN_PATH="$<TARGET_FILE:MSS_supernova>"
-                                   MSS_STRING_PLUGIN_PATH="$<TARGET_FILE:MSSString_supernova>"
-                                   MSS_SCAN_PLUGIN_PATH="$<TARGET_FILE:MSSScan_supernova>")
-        add_dependencies(${target} MSS_supernova MSSString_supernova MSSScan_supernova)
-        add_test(NAME supernova.rtsafety.${kind} COMMAND ${target})
-    endforeach()
-endif()
-
-# RT safety of MSSScan / MSSShapeWriter (rtsafety/test_rt_scan.cpp).
-add_executable(mss_rt_scan rtsafety/test_rt_scan.cpp)
-target_link_libraries(mss_rt_scan PRIVATE mss_engine mss_fake_server GTest::gtest_main)
-target_include_directories(mss_rt_scan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
-target_include_directories(mss_rt_scan SYSTEM PRIVATE ${SC_INCLUDE_DIRS})
-target_compile_definitions(mss_rt_scan PRIVATE MSS_SCAN_PLUGIN_PATH="$<TARGET_FILE:MSSScan>")
-add_dependencies(mss_rt_scan MSSScan)
-add_test(NAME rtsafety.scan COMMAND mss_rt_scan)

@@ -443,6 +443,7 @@ private:
     }
 
     void run(int nSamples) {
+        unit::DenormalGuard flushDenormals;
         if (mDiverged) {
             silence(nSamples);
             writeStatus(nSamples);

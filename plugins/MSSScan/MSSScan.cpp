@@ -268,6 +268,7 @@ private:
     Signal signal(int input, int nSamples) const { return { in(input), isAudioRateIn(input) && nSamples > 1 ? 1 : 0 }; }
 
     void next(int nSamples) {
+        unit::DenormalGuard flushDenormals;
         if (mDiverged) {
             silence(nSamples);
             return;

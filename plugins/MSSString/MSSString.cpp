@@ -334,6 +334,7 @@ private:
     }
 
     void next(int nSamples) {
+        unit::DenormalGuard flushDenormals;
         if (mDiverged) {
             silence(nSamples);
             return;

@@ -8,8 +8,40 @@
 #include "mss_network.hpp" // mss::Signal
 
 #include <cmath>
+#if defined(__SSE__) || defined(__x86_64__)
+#include <xmmintrin.h>
+#endif
 
 namespace mss::unit {
+
+// Flush-to-zero and denormals-are-zero while a UGen calculates (one at the top of every
+// calc function). scsynth sets both on its audio thread and in NRT (sc_SetDenormalFlags);
+// supernova 3.13 does not in NRT (measured: tests/faults/check_decay.py), where a decaying
+// model's state would pass through the subnormal range, many times slower, and reach the
+// outputs. The thread's own flags come back afterwards; where they are set already, this
+// only reads them.
+class DenormalGuard {
+public:
+    DenormalGuard() {
+#if defined(__SSE__) || defined(__x86_64__)
+        mSaved = _mm_getcsr();
+        if ((mSaved & kFlags) != kFlags)
+            _mm_setcsr(mSaved | kFlags);
+#endif
+    }
+    ~DenormalGuard() {
+#if defined(__SSE__) || defined(__x86_64__)
+        if ((mSaved & kFlags) != kFlags)
+            _mm_setcsr(mSaved);
+#endif
+    }
+    DenormalGuard(const DenormalGuard&) = delete;
+    DenormalGuard& operator=(const DenormalGuard&) = delete;
+
+private:
+    static constexpr unsigned kFlags = 0x8040; // MXCSR: FTZ (bit 15), DAZ (bit 6)
+    unsigned mSaved = 0;
+};
 
 // The SndBuf for a buffer number (global, then the synth's LocalBufs), or nullptr.
 // (World_GetBuf is off by one at the end of the table, so this checks by itself.)

@@ -2,7 +2,10 @@
 """Server-level faults in NRT (tests/faults/faults_score.scd writes the two scores).
 The faulty score plays a sine and a valid MSS1D beside synths fed malformed, wrong-size,
 out-of-range, missing, freed and replaced Buffers, models too big for the real-time
-pool, an infinite input and bad unit commands. Checks:
+pool, infinite and NaN inputs (a NaN made at run time on a bus, controls set to NaN or
+1e30), bad unit commands, for every UGen family (MSSScan, MSSShapeWriter and MSSModal with
+their trajectory, excitation, shape and modes Buffers, and the mssModes BufGen given bad
+models and absurd arguments, included). Checks:
   - the server renders the whole score (it keeps running) and posts each clear error,
     once per fault (no per-sample flood);
   - channel 0 (the sine plus every muted faulty synth) is sample-exact the clean score's
@@ -36,14 +39,14 @@ RATE = 48000
 
 # (what, substring of the server's post, how many times)
 EXPECTED = [
-    ("malformed Buffer", "buffer 1: buffer does not hold an MSS model (bad magic number 1234)", 1),
+    ("malformed Buffer", "MSS1D: buffer 1: buffer does not hold an MSS model (bad magic number 1234)", 1),
     ("wrong-size Buffer", "buffer 2: model needs 105 floats but the buffer holds only 30", 1),
     ("out-of-range index in a Buffer", "link 0 connects masses 99 and 1, but the model has 2 masses", 1),
     ("model of another dimension", "MSS2D: buffer 0 holds a 1D model; play it with MSS1D", 1),
     ("unallocated Buffer", "MSS3D: buffer 900: not allocated", 1),
     ("no such Buffer", "MSS1D: model buffer 5000 does not exist", 1),
     ("negative Buffer number", "MSS1D: model buffer -1 does not exist", 1),
-    ("infinite input", "MSS1D: the model diverged (non-finite state); output muted", 1),
+    ("infinite input, NaN on a bus, NaN control", "MSS1D: the model diverged (non-finite state); output muted", 3),
     ("command index out of range", "setK: no link at index 999 (the model has 6)", 1),
     ("negative command index", "setK: no link at index -1", 1),
     ("fractional command index", "setK: no link at index 0.5", 1),
@@ -61,6 +64,30 @@ EXPECTED = [
     ("reload of a freed Buffer", "MSS2D: reload failed: model buffer 4 is not allocated", 1),
     ("reload of a replaced, too small Buffer", "MSS2D: reload failed: model buffer too small (4 floats)", 1),
     ("reload of a replaced Buffer of another dimension", "MSS3D: reload failed: model is 1D but this UGen is 3D", 1),
+    # MSSScan, MSSShapeWriter
+    ("scan: malformed Buffer", "MSSScan: buffer 1: buffer does not hold an MSS model (bad magic number 1234); "
+     "the UGen plays silence", 1),
+    ("scan: a 2D model", "MSSScan: buffer 4 holds a 2D model; scanning reads 1D models", 1),
+    ("scan: unallocated Buffer", "MSSScan: model buffer 900 is not allocated; the UGen plays silence", 1),
+    ("scan: no such Buffer", "MSSScan: model buffer 5000 does not exist; the UGen plays silence", 1),
+    ("scan: no trajectory Buffer", "MSSScan: trajectory buffer 901 does not exist or holds fewer than 2 frames", 1),
+    ("scan: trajectory indices out of range", "MSSScan: trajectory buffer 22 holds an index that is not an element", 1),
+    ("scan: trajectory Buffer freed while playing", "MSSScan: trajectory buffer 17 holds an index that is not an "
+     "element of the model (or is gone)", 1),
+    ("scan: reload of a freed Buffer", "MSSScan: reload failed: model buffer 10 is not allocated", 1),
+    ("scan: reload of a model of another size", "MSSScan: reload failed: the model has 8 masses and 8 links, the "
+     "UGen was built for 16 and 16; rebuild the Synth", 1),
+    ("shape writer without its Buffer", "MSSShapeWriter: shape buffer 902 does not exist or is not allocated", 1),
+    ("shape Buffer freed while writing", "MSSShapeWriter: shape buffer 19 does not exist or is not allocated", 1),
+    # MSSModal, mssModes
+    ("modal: a Buffer without modes", "MSSModal: buffer 1: buffer does not hold MSS modes", 1),
+    ("modal: no such Buffer", "MSSModal: modes buffer 5000 does not exist", 1),
+    ("modal: NaN input", "MSSModal: the model diverged (non-finite state); output muted", 1),
+    ("mssModes: malformed model", "mssModes: buffer does not hold an MSS model (bad magic number 1234); "
+     "no modes written", 1),
+    ("mssModes: no model Buffer", "mssModes: model buffer 5000 does not exist or is not allocated; no modes written", 1),
+    ("mssModes: steps per sample Inf, NaN", "mssModes: steps per sample must be a finite number >= 1", 2),
+    ("mssModes: the good ones", "modes kept", 2),
 ]
 # Not on supernova, which does not refuse an allocation beyond its -m pool (faults_score.scd).
 POOL = [
@@ -80,10 +107,10 @@ def run(cmd, **kw):
     return subprocess.run(cmd, capture_output=True, text=True, **kw)
 
 
-def render(server, score, out, wrapper=()):
+def render(server, score, out, wrapper=(), channels=3):
     plugins = os.path.join(BUILD, "plugins") + ":/usr/lib/SuperCollider/plugins"
     cmd = list(wrapper) + [server, "-N", score, "_", out, str(RATE), "WAV", "float",
-                           "-o", "3", "-i", "0", "-m", "8192", "-D", "0", "-U", plugins]
+                           "-o", str(channels), "-i", "0", "-m", "8192", "-D", "0", "-U", plugins]
     result = run(cmd, timeout=900)
     log = result.stdout + result.stderr
     if result.returncode != 0 or not os.path.exists(out):

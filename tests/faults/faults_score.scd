@@ -4,8 +4,12 @@
 //               freed or replaced while they play, models too big for the real-time
 //               pool, an infinite input, bad unit commands, synths added and freed;
 //   clean.osc   the same sine and MSS1D without any of the faults.
-// Every UGen family appears (MSS1D/2D/3D, MSSString, MSSMembrane), so the valgrind test
-// plays this score too. Channels: 0 sine + every muted faulty synth (must stay silent),
+// Every UGen family appears (MSS1D/2D/3D, MSSString, MSSMembrane, MSSScan, MSSShapeWriter,
+// MSSModal and the mssModes BufGen), so the valgrind test plays this score too. Non-finite
+// inputs arrive as they can on a server: sclang refuses a NaN constant in a SynthDef
+// ("bad input"), but a NaN made at run time (0/0 of two signals) travels on a bus, and a
+// control set to NaN or 1e30 by /s_new or /n_set reaches the UGen (scsynth and supernova
+// pass both unchanged). Channels: 0 sine + every muted faulty synth (must stay silent),
 // 1 the valid MSS1D, 2 synths that sound while their Buffers are freed or replaced.
 // A new UGen family joins by a SynthDef in `defs` and a synth in the faulty score (with
 // its own bad inputs, and its posts in check_faults.py's EXPECTED), so valgrind plays it too.
@@ -18,7 +22,7 @@
 var dir = thisProcess.argv[0];
 var pool = thisProcess.argv[1] != "supernova";
 var nrtServer = Server(\mssFaults);
-var write, model1, model2, model3, modelIn, bad, defs;
+var write, model1, model2, model3, modelIn, ring, ring8, bad, defs, scanDef, scanBufs;
 var sine = SynthDef(\mssFaultSine, { Out.ar(0, SinOsc.ar(440, 0, 0.25)) });
 // a string of 6 masses between fixed ends, plucked, heard at mass 3
 model1 = MSSModel(1);
@@ -39,6 +43,19 @@ modelIn = MSSModel(1);
 modelIn.addMass(0, 0); modelIn.addMass(1, 0);
 modelIn.addLink(0, 1, 0.1, 0.001);
 modelIn.inForce(0, 1); modelIn.outPos(0, 1);
+// rings for MSSScan (16 masses), and one of another size for a reload
+ring = { |n| var m = MSSModel(1);
+	n.do { |i| m.addMass(1, 0.1 * cos(2pi * i / n)) };
+	n.do { |i| m.addLink(i, (i + 1) % n, 0.05, 0.001) };
+	m };
+ring8 = ring.(8);
+ring = ring.(16);
+// MSSScan on model Buffer `model` (a number: fixed in the SynthDef), trajectory and excitation
+// Buffers from controls; NaN or 1e30 can come in through freq and trig
+scanDef = { |name, model|
+	SynthDef(name, { |out = 0, freq = 220, trig = 0|
+		Out.ar(out, MSSScan.ar(model, freq, 200, trig: Impulse.kr(30) + trig, exciteAmp: 0.2,
+			trajectory: \traj.ir(-1), exciteBuf: \exciteBuf.ir(-1))) }) };
 
 defs = [
 	sine,
@@ -54,7 +71,19 @@ defs = [
 	SynthDef(\mssFaultStringHuge, { Out.ar(0, MSSString.ar(3000000, 220, 1, Impulse.ar(50))) }),
 	SynthDef(\mssFaultMembrane, { |out = 2| var stateBuf = \stateBuf.ir(-1);
 		Out.ar(out, MSSMembrane.ar(8, 6, 150, 1, Impulse.ar(40), stateBuf: stateBuf)) }),
-	SynthDef(\mssFaultMembraneHuge, { Out.ar(0, MSSMembrane.ar(2000, 2000, 150, 1, Impulse.ar(40))) })
+	SynthDef(\mssFaultMembraneHuge, { Out.ar(0, MSSMembrane.ar(2000, 2000, 150, 1, Impulse.ar(40))) }),
+	// non-finite inputs: a NaN made at run time on a private bus, and a control (NaN or 1e30)
+	SynthDef(\mssFaultNaNBus, { Out.ar(20, DC.ar(0) / DC.ar(0)) }),
+	SynthDef(\mssFaultNetBus, { Out.ar(0, MSS1D.ar(\buf.ir(0), [In.ar(20)], numOutputs: 1)) }),
+	SynthDef(\mssFaultNetCtl, { |out = 0| Out.ar(out, MSS1D.ar(\buf.ir(0), [K2A.ar(\x.kr(0))], numOutputs: 1)) }),
+	scanDef.(\mssFaultScan1, 1),     // bad magic number
+	scanDef.(\mssFaultScan4, 4),     // a 2D model
+	scanDef.(\mssFaultScan900, 900), // not allocated
+	scanDef.(\mssFaultScan5000, 5000), // no such Buffer
+	scanDef.(\mssFaultScan10, 10),   // the ring
+	SynthDef(\mssFaultWriter, { // the update counter goes to a private bus
+		Out.kr(100, MSSShapeWriter.kr(10, \shapeBuf.ir(-1), 300, trig: Impulse.kr(20))) }),
+	SynthDef(\mssFaultModal, { |out = 0| Out.ar(out, MSSModal.ar(\buf.ir(0), [In.ar(\in.ir(21))], 1)) })
 ];
 
 write = { |name, faulty|
@@ -63,6 +92,8 @@ write = { |name, faulty|
 	var v, first, last, sounding;
 	// the network UGen's index in mssFaultNet1/2/3 (after their Controls), for /u_cmd
 	var k = defs[1].children.detectIndex { |u| u.isKindOf(MSS1D) };
+	var ks = defs.detect { |d| d.name.asSymbol == \mssFaultScan10 }.children.detectIndex { |u| u.isKindOf(MSSScan) };
+	var km = defs.detect { |d| d.name.asSymbol == \mssFaultModal }.children.detectIndex { |u| u.isKindOf(MSSModal) };
 	defs.do { |d| at.(0.0, [\d_recv, d.asBytes]) };
 	model1.bufferMessages(0).do { |m| at.(0.0, m) };
 	synth.(0.0, \mssFaultSine, []);
@@ -92,17 +123,53 @@ write = { |name, faulty|
 			synth.(0.0, \mssFaultMembraneHuge, []);
 		};
 		synth.(0.0, \mssFaultNetInf, [\buf, 7]);  // an infinite input force: muted, reported once
+		synth.(0.0, \mssFaultNaNBus, []);
+		synth.(0.0, \mssFaultNetBus, [\buf, 7]); // after the NaN maker (tail order): a NaN input force
+		synth.(0.0, \mssFaultNetCtl, [\buf, 7, \x, 0/0]);
+		// MSSScan on bad model Buffers, a missing trajectory Buffer; MSSShapeWriter without its Buffer
+		ring.bufferMessages(10).do { |m| at.(0.0, m) };
+		synth.(0.0, \mssFaultScan1, []);
+		synth.(0.0, \mssFaultScan4, []);
+		synth.(0.0, \mssFaultScan900, []);
+		synth.(0.0, \mssFaultScan5000, []);
+		synth.(0.0, \mssFaultScan10, [\traj, 901]);
+		synth.(0.0, \mssFaultWriter, [\shapeBuf, 902]);
+		// MSSModal on a Buffer that holds no modes, on none; modes the mssModes BufGen could not
+		// make (a malformed model, no model, absurd steps per sample): a Buffer without modes, silence
+		synth.(0.0, \mssFaultModal, [\buf, 1]);
+		synth.(0.0, \mssFaultModal, [\buf, 5000]);
+		[[12, 1, 1], [13, 5000, 1], [14, 10, inf], [15, 10, 0/0]].do { |a|
+			MSSModes.messages(a[1], a[0], 0, -200, a[2]).do { |m| at.(0.0, m) };
+			synth.(0.0, \mssFaultModal, [\buf, a[0]]) };
+		// MSSModal given a NaN input (the bus of the NaN maker): muted, reported once
+		MSSModes.messages(7, 16).do { |m| at.(0.0, m) };
+		synth.(0.0, \mssFaultModal, [\buf, 16, \in, 20]);
 		last = node;
 		// sounding synths whose Buffers go away while they play
 		model2.bufferMessages(4).do { |m| at.(0.0, m) };
 		at.(0.0, [\b_alloc, 5, 24, 2]);
 		at.(0.0, [\b_alloc, 6, 48, 2]);
 		model3.bufferMessages(8).do { |m| at.(0.0, m) };
+		// a trajectory (the ring backwards), an excitation shape, a shape Buffer, modes of the ring
+		at.(0.0, [\b_alloc, 17, 16, 1]);
+		at.(0.0, [\b_setn, 17, 0, 16] ++ (15 .. 0));
+		at.(0.0, [\b_alloc, 18, 8, 1]);
+		at.(0.0, [\b_setn, 18, 0, 8, 0, 0.5, 1, 1, 1, 1, 0.5, 0]);
+		at.(0.0, [\b_alloc, 19, 16, 1]);
+		at.(0.0, [\b_alloc, 22, 16, 1]);
+		at.(0.0, [\b_setn, 22, 0, 16, 0, 1, 99, 3, 4, 5, -1, 0.5] ++ (8 .. 15)); // indices out of range
+		MSSModes.messages(0, 23).do { |m| at.(0.0, m) }; // the plucked string's modes
 		sounding = [
 			synth.(0.0, \mssFaultNet2, [\buf, 4, \out, 2]),
 			synth.(0.0, \mssFaultString, [\stateBuf, 5]),
 			synth.(0.0, \mssFaultMembrane, [\stateBuf, 6]),
-			synth.(0.0, \mssFaultNet3, [\buf, 8, \out, 2])
+			synth.(0.0, \mssFaultNet3, [\buf, 8, \out, 2]),
+			synth.(0.0, \mssFaultScan10, [\out, 2, \traj, 17, \exciteBuf, 18]),
+			synth.(0.0, \mssFaultWriter, [\shapeBuf, 19]),
+			synth.(0.0, \mssFaultScan10, [\out, 2, \traj, 22, \freq, 0/0, \trig, 0/0]), // NaN: ignored
+			synth.(0.0, \mssFaultScan10, [\out, 2, \freq, 1e30, \trig, 1e30]),
+			synth.(0.0, \mssFaultModal, [\buf, 23, \out, 2]),
+			synth.(0.0, \mssFaultNetCtl, [\buf, 7, \x, 1e30, \out, 2]) // held at the bounds: finite
 		];
 		// bad unit commands to the valid MSS1D: they must change nothing
 		[
@@ -119,6 +186,8 @@ write = { |name, faulty|
 		at.(0.06, [\b_free, 4]);
 		at.(0.06, [\b_free, 5]);
 		at.(0.06, [\b_free, 6]);
+		[17, 18, 19, 23].do { |b| at.(0.06, [\b_free, b]) }; // trajectory, excitation, shape, modes
+		at.(0.07, [\u_cmd, sounding[8], km, \reset]);
 		at.(0.08, [\u_cmd, sounding[0], k, \reload]); // the model Buffer is gone
 		at.(0.10, [\b_alloc, 4, 4, 1]);
 		at.(0.10, [\b_alloc, 5, 3, 1]);                // too small for the string's state
@@ -126,6 +195,12 @@ write = { |name, faulty|
 		model1.bufferMessages(8).do { |m| at.(0.10, m) }; // a 1D model where a 3D one was
 		at.(0.12, [\u_cmd, sounding[0], k, \reload]);
 		at.(0.12, [\u_cmd, sounding[3], k, \reload]);
+		// the scans' model Buffer freed, then replaced by a ring of another size: reloads refused
+		at.(0.08, [\b_free, 10]);
+		at.(0.09, [\u_cmd, sounding[4], ks, \reload]);
+		ring8.bufferMessages(10).do { |m| at.(0.10, m) };
+		at.(0.10, [\b_alloc, 19, 3, 1]); // a shape Buffer of 3 frames
+		at.(0.12, [\u_cmd, sounding[6], ks, \reload]);
 		// synths freed and added: after every failure above, memory is still there
 		(first .. last).do { |n| at.(0.15, [\n_free, n]) };
 		synth.(0.16, \mssFaultString, [\out, 2]);

@@ -1,6 +1,7 @@
 // Fuzz harness: the unit commands of MSS1D/2D/3D (mss_commands.hpp runCommand, pmpd's
 // message set), interleaved with blocks of processing, as /u_cmd messages arrive
-// between blocks. Input: dim, capacity, inlets, outlets, then a sequence of
+// between blocks, on a float or double state. Input: dim, capacity, inlets, outlets,
+// loops (high bit: double state), then a sequence of
 //   command byte (< kNumCommands: that command; else: one block), argument count,
 //   arguments (mss_fuzz::Input::value: mostly plausible numbers, sometimes any bits).
 // Promises checked: counts never exceed the capacity; a refused command changes no
@@ -20,10 +21,13 @@ struct Counts {
     }
 };
 
-template <int Dim> Counts countsOf(const mss::Network<Dim>& n) {
+template <int Dim, typename Real> Counts countsOf(const mss::Network<Dim, Real>& n) {
     return { n.numMasses(), n.numLinks(), n.numNLLinks(), n.numInBindings(), n.numOutBindings(),
              n.numParamBindings() };
 }
+
+template <int Dim, typename Real> void run(mss_fuzz::Input& in, const mss::Capacity& cap,
+                                           const mss::CommandContext& ctx, int loops);
 
 template <int Dim> void fuzzCommands(mss_fuzz::Input& in) {
     mss::Capacity cap;
@@ -33,9 +37,19 @@ template <int Dim> void fuzzCommands(mss_fuzz::Input& in) {
     cap.inBindings = in.below(9);
     cap.outBindings = in.below(9);
     const mss::CommandContext ctx { in.below(4), in.below(4) };
-    const int loops = 1 + in.below(3);
-    mss_fuzz::Block memory(mss::Network<Dim>::bytesNeeded(cap));
-    mss::Network<Dim> net;
+    // loops 1..3; the byte's high bit: double state (the model header's precision 64)
+    const uint8_t b = in.byte();
+    const int loops = 1 + (b & 0x7f) % 3;
+    if (b & 0x80)
+        run<Dim, double>(in, cap, ctx, loops);
+    else
+        run<Dim, float>(in, cap, ctx, loops);
+}
+
+template <int Dim, typename Real>
+void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContext& ctx, int loops) {
+    mss_fuzz::Block memory(mss::Network<Dim, Real>::bytesNeeded(cap));
+    mss::Network<Dim, Real> net;
     MSS_FUZZ_CHECK(net.init(memory.data(), memory.bytes.size(), cap));
 
     float signal[kBlock];

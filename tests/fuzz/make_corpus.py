@@ -149,8 +149,8 @@ def model_seeds():
         outs=[(0, 2, 0, 1, 1)], precision=32, sections=[(0, readout_records(3, 2))])
 
 
-def commands(dim, cap, ctx, ops):
-    out = bytes([dim - 1] + list(cap) + list(ctx) + [0])  # loops 1
+def commands(dim, cap, ctx, ops, double=False):
+    out = bytes([dim - 1] + list(cap) + list(ctx) + [0x80 if double else 0])  # loops 1 (high bit: double)
     for op in ops:
         if op == "block":
             out += bytes([BLOCK]) + b"".join(value(v) for v in [0.5, -0.25, 1, 0, 0.125, 0, -1, 0.5])
@@ -180,6 +180,7 @@ def command_seeds():
             ops += [("setDEnv", 1, 0.01), ("setDEnvOffset", 1, 0.5)]
         ops += ["block", ("reset",), ("mass", 1, *xs, 0), "block"]
         yield "cmds%dd" % dim, commands(dim, [8, 8, 4, 4, 4], [2, 3], ops)
+        yield "cmds%dd_double" % dim, commands(dim, [8, 8, 4, 4, 4], [2, 3], ops, double=True)
 
 
 def regular_seeds():

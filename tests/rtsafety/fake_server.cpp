@@ -57,6 +57,7 @@ namespace fake {
 
 std::map<std::string, UnitEntry> units;
 std::map<std::string, std::map<std::string, UnitCmdFunc>> unitCommands;
+std::map<std::string, BufGenFunc> bufGens;
 std::vector<std::string> printed;
 int replies = 0;
 long rtLive = 0;
@@ -122,8 +123,24 @@ void fakeClearUnitOutputs(Unit* unit, int n) {
 
 void fakeSendNodeReply(Node*, int, const char*, int, const float*) { ++replies; }
 
-// BufGens run off the RT thread; the fake server only lets plugins register them.
-bool fakeDefineBufGen(const char*, BufGenFunc) { return true; }
+bool fakeDefineBufGen(const char* name, BufGenFunc func) {
+    HostCall host;
+    bufGens[name] = func;
+    return true;
+}
+
+// As the server's BufAlloc (called by BufGens only): fresh zeroed storage for the Buffer.
+int fakeBufAlloc(SndBuf* buf, int channels, int frames, double sampleRate) {
+    HostCall host;
+    static std::vector<std::vector<float>> storage; // until the program ends, as Buffers live
+    storage.emplace_back(std::size_t(channels) * std::size_t(frames), 0.f);
+    buf->data = storage.back().data();
+    buf->channels = channels;
+    buf->frames = frames;
+    buf->samples = channels * frames;
+    buf->samplerate = sampleRate;
+    return 0;
+}
 
 InterfaceTable gTable;
 
@@ -138,6 +155,7 @@ void loadPlugin(const char* path) {
     gTable.fDefineUnit = fakeDefineUnit;
     gTable.fDefineUnitCmd = fakeDefineUnitCmd;
     gTable.fDefineBufGen = fakeDefineBufGen;
+    gTable.fBufAlloc = fakeBufAlloc;
     gTable.fRTAlloc = fakeRTAlloc;
     gTable.fRTFree = fakeRTFree;
     gTable.fClearUnitOutputs = fakeClearUnitOutputs;
@@ -177,7 +195,7 @@ OscArgs::OscArgs(std::initializer_list<float> values, const char* symbol) {
 
 FakeSynth::FakeSynth(const std::string& unitName, const std::vector<float>& values,
                      const std::vector<int>& audioInputs, int numOutputs, bool audioRate,
-                     std::vector<BufferSpec> bufferSpecs, float audioValue, int block)
+                     std::vector<BufferSpec> bufferSpecs, AudioIn audioIn, int block)
     : name(unitName) {
     world.ft = &gTable;
     world.mSampleRate = 48000;
@@ -202,6 +220,7 @@ FakeSynth::FakeSynth(const std::string& unitName, const std::vector<float>& valu
     }
     world.mNumSndBufs = uint32(buffers.size());
     world.mSndBufs = buffers.data();
+    world.mSndBufsNonRealTimeMirror = buffers.data(); // one set of Buffers: BufGens see the same
     graph.mLocalSndBufs = nullptr;
     graph.localBufNum = 0;
 
@@ -215,7 +234,7 @@ FakeSynth::FakeSynth(const std::string& unitName, const std::vector<float>& valu
         w.mBuffer = storage[size_t(i)].data();
         for (int s = 0; s < block; ++s)
             w.mBuffer[s] = !audio ? values[size_t(i)]
-                                  : std::isnan(audioValue) ? 0.3f * std::sin(0.7f * float(s)) : audioValue;
+                                  : audioIn.isTone ? 0.3f * std::sin(0.7f * float(s)) : audioIn.value;
         w.mScalarValue = values[size_t(i)];
         inputs.push_back(&w);
         inBufs.push_back(w.mBuffer);
@@ -263,6 +282,17 @@ void FakeSynth::command(const char* cmd, std::initializer_list<float> args, cons
     }
     sc_msg_iter iter(osc.size, osc.data);
     func(unit, &iter);
+}
+
+void FakeSynth::bufGen(const char* gen, int buffer, std::initializer_list<float> args) {
+    OscArgs osc(args);
+    BufGenFunc func;
+    {
+        HostCall host;
+        func = bufGens.at(gen);
+    }
+    sc_msg_iter iter(osc.size, osc.data);
+    func(&world, &buffers.at(size_t(buffer)), &iter);
 }
 
 void FakeSynth::destroy() {

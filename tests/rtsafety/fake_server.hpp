@@ -44,6 +44,7 @@ struct UnitEntry {
 // What the plugin registered and did.
 extern std::map<std::string, UnitEntry> units;
 extern std::map<std::string, std::map<std::string, UnitCmdFunc>> unitCommands;
+extern std::map<std::string, BufGenFunc> bufGens;
 extern std::vector<std::string> printed;
 extern int replies;    // SendNodeReply calls
 extern long rtLive;    // RTAlloc blocks not yet freed
@@ -62,6 +63,21 @@ struct OscArgs {
 private:
     void put(char c) { data[size++] = c; }
     void pad();
+};
+
+// What the audio-rate inputs carry: a test tone, or one value in every sample (any value:
+// NaN, Inf and 1e30 are what a bus can carry too). A type of its own, so that a plain float
+// (NAN once meant "the tone") no longer compiles as this argument.
+struct AudioIn {
+    static AudioIn tone() { return AudioIn(); }
+    static AudioIn constant(float v) {
+        AudioIn a;
+        a.isTone = false;
+        a.value = v;
+        return a;
+    }
+    bool isTone = true;
+    float value = 0.f;
 };
 
 // A Buffer the synth can see: data (nullptr: not allocated), channels, frames.
@@ -86,14 +102,18 @@ struct FakeSynth {
     std::string name;
 
     // values: every input's value (scalar rate); audioInputs: which inputs are audio-rate
-    // signals instead (a test tone, or audioValue in every sample if it is not NaN).
+    // signals instead, carrying audioIn (a test tone, or a constant).
     FakeSynth(const std::string& unitName, const std::vector<float>& values, const std::vector<int>& audioInputs,
               int numOutputs, bool audioRate = true, std::vector<BufferSpec> bufferSpecs = {},
-              float audioValue = NAN, int block = 64);
+              AudioIn audioIn = AudioIn::tone(), int block = 64);
 
     void construct() { entry->ctor(unit); }
     void calc(int blocks);
     void command(const char* cmd, std::initializer_list<float> args = {}, const char* symbol = nullptr);
+    // A BufGen (/b_gen buffer "name" args...) on this synth's Buffers, run in place. The
+    // real server runs it on its non-real-time thread, where it may allocate (what
+    // `counted` sees of it is allowed). BufAlloc's memory lives until the program ends.
+    void bufGen(const char* name, int buffer, std::initializer_list<float> args);
     void destroy();
     bool outputsFinite() const;
     float peak() const;

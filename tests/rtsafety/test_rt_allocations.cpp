@@ -86,7 +86,7 @@ TEST_P(RTSafety, NoHeapUseInConstructorCalcCommandsDestructor) {
     for (bool audio : { true, false }) {
         std::vector<float> model = testModel(dim);
         FakeSynth synth(unitName(dim), inputsFor(0.f), audio ? std::vector<int> { 11, 12 } : std::vector<int> {}, 2,
-                        audio, modelBuffers(model), NAN);
+                        audio, modelBuffers(model), fake::AudioIn::tone());
         EXPECT_EQ(countedLifeCycle(synth), 0) << (audio ? ".ar" : ".kr");
         EXPECT_TRUE(synth.outputsFinite());
         EXPECT_EQ(fake::rtLive, 0) << "every RTAlloc block is freed in the destructor";
@@ -185,7 +185,7 @@ TEST_P(RTSafety, ReadoutAndStateBuffersAreRTSafe) {
                                                             : fake::BufferSpec { frames.data(), slots, 8 } };
         for (bool audio : { true, false }) {
             FakeSynth synth(unitName(dim), inputsFor(0.f, 1.f, 16.f, 2.f, every),
-                            audio ? std::vector<int> { 11, 12 } : std::vector<int> {}, numOut, audio, bufs, NAN);
+                            audio ? std::vector<int> { 11, 12 } : std::vector<int> {}, numOut, audio, bufs, fake::AudioIn::tone());
             EXPECT_EQ(countedLifeCycle(synth), 0)
                 << (audio ? ".ar" : ".kr") << " every " << every << " precision " << precision;
             EXPECT_TRUE(synth.outputsFinite());
@@ -194,7 +194,7 @@ TEST_P(RTSafety, ReadoutAndStateBuffersAreRTSafe) {
         // a fresh synth, a few blocks: slot 0..7 hold the positions the outputs show
         std::fill(live.begin(), live.end(), 777.f);
         std::fill(frames.begin(), frames.end(), 777.f);
-        FakeSynth synth(unitName(dim), inputsFor(0.f, 1.f, 16.f, 2.f, every), {}, numOut, false, bufs, NAN);
+        FakeSynth synth(unitName(dim), inputsFor(0.f, 1.f, 16.f, 2.f, every), {}, numOut, false, bufs, fake::AudioIn::tone());
         synth.construct();
         synth.calc(5);
         const float* state = every == 0.f ? live.data() : frames.data() + 2 * slots; // blocks 0, 2, 4 -> frame 2

@@ -48,8 +48,8 @@ std::vector<float> inputs(const std::vector<std::vector<float>>& scanners, float
 
 struct ScanSynth : FakeSynth {
     ScanSynth(const char* name, const std::vector<float>& in, int outputs, std::vector<fake::BufferSpec> bufs,
-              float audioValue = NAN)
-        : FakeSynth(name, in, { 11 }, outputs, true, std::move(bufs), audioValue) {}
+              fake::AudioIn audioIn = fake::AudioIn::tone())
+        : FakeSynth(name, in, { 11 }, outputs, true, std::move(bufs), audioIn) {}
 };
 
 class RTSafetyScan : public ::testing::Test {
@@ -179,14 +179,14 @@ TEST_F(RTSafetyScan, FailuresGiveSilenceAndAMessage) {
 
 TEST_F(RTSafetyScan, NonFiniteInputsAndDivergenceNeverReachTheOutputs) {
     const std::vector<std::vector<float>> one = { { 0, 0, 0, NAN }, { 0, 2, 2, 0 } };
-    ScanSynth a("MSSScan", inputs(one, -1, -1, -1, NAN, INFINITY), 2, buffers(), NAN);
+    ScanSynth a("MSSScan", inputs(one, -1, -1, -1, NAN, INFINITY), 2, buffers(), fake::AudioIn::constant(NAN));
     a.construct();
     for (int b = 0; b < 20; ++b) {
         a.calc(1);
         ASSERT_TRUE(a.outputsFinite());
     }
     a.destroy();
-    ScanSynth inf("MSSScan", inputs({ { 0, 0, 2, 0 } }, -1, -1, -1), 1, buffers(), INFINITY);
+    ScanSynth inf("MSSScan", inputs({ { 0, 0, 2, 0 } }, -1, -1, -1), 1, buffers(), fake::AudioIn::constant(INFINITY));
     inf.construct();
     inf.calc(20);
     EXPECT_TRUE(inf.outputsFinite());
@@ -208,4 +208,77 @@ TEST_F(RTSafetyScan, NonFiniteInputsAndDivergenceNeverReachTheOutputs) {
     d.calc(1);
     EXPECT_TRUE(d.outputsFinite());
     d.destroy();
+}
+
+// Buffers replaced while a scan plays (the unit re-reads them every block): a trajectory
+// of NaN, negative, fractional and huge indices, then fewer frames, two channels, none
+// (freed); the excitation and shape Buffers freed and resized; a reload of a model of
+// another size (refused: the trajectory and tables were sized for the first one), which
+// leaves the scanners silent until a reload of the right size. No heap use, every output
+// finite, each problem posted once.
+TEST_F(RTSafetyScan, BuffersReplacedWhilePlayingAndReloadOfAnotherSize) {
+    std::vector<std::vector<float>> scanners = { { 0, 0, 0, 220 }, { 3, 2, 1, 110 }, { 1, 1, 2, 0 } };
+    ScanSynth synth("MSSScan", inputs(scanners), 3, buffers());
+    std::vector<float> junk = { NAN, -1, 0.5f, 1e30f, INFINITY, -INFINITY, 23, 24 };
+    std::vector<float> wide(48, 3.f), smaller;
+    {
+        mss_test::Packer p; // a ring of 12: another size
+        p.inlets = 0;
+        p.outlets = 1;
+        for (int i = 0; i < 12; ++i)
+            p.mass(1.f, { std::cos(6.2832f * i / 12) }, {}, {}, 0.f, 0.f);
+        for (int i = 0; i < 12; ++i)
+            p.links.push_back({ float(i), float((i + 1) % 12), 0.05f, 0.001f, 0.f, 0.f });
+        smaller = p.pack();
+    }
+    auto setBuf = [&](int i, float* data, int channels, int frames) {
+        SndBuf& b = synth.buffers[std::size_t(i)];
+        b.data = data;
+        b.channels = channels;
+        b.frames = frames;
+        b.samples = channels * frames;
+    };
+    long heap = counted([&] {
+        synth.construct();
+        synth.calc(10);
+        setBuf(1, junk.data(), 1, int(junk.size()));
+        synth.calc(10);
+        setBuf(1, trajectory.data(), 1, 3);
+        synth.calc(5);
+        setBuf(1, wide.data(), 2, 24);
+        synth.calc(5);
+        setBuf(1, nullptr, 1, 0);
+        synth.calc(5);
+        setBuf(2, nullptr, 1, 0);
+        setBuf(3, shape.data(), 1, 7);
+        synth.calc(5);
+        setBuf(3, nullptr, 1, 0);
+        synth.calc(5);
+        setBuf(0, smaller.data(), 1, int(smaller.size()));
+        synth.command("reload");
+    }).total();
+    EXPECT_EQ(heap, 0);
+    EXPECT_TRUE(synth.outputsFinite());
+    std::string all;
+    for (const auto& p : fake::printed)
+        all += p;
+    auto count = [&](const char* what) {
+        int n = 0;
+        for (std::size_t at = all.find(what); at != std::string::npos; at = all.find(what, at + 1))
+            ++n;
+        return n;
+    };
+    EXPECT_EQ(count("not an element of the model"), 1) << all;
+    EXPECT_EQ(count("shape buffer 3 does not exist or is not allocated"), 1) << all;
+    EXPECT_EQ(count("the model has 12 masses and 12 links, the UGen was built for 24 and 24"), 1) << all;
+    counted([&] { synth.calc(3); });
+    EXPECT_EQ(synth.peak(), 0.f) << "a failed reload: silence";
+    setBuf(0, model.data(), 1, int(model.size()));
+    setBuf(1, trajectory.data(), 1, 24);
+    synth.command("reload");
+    synth.calc(20);
+    EXPECT_TRUE(synth.outputsFinite());
+    EXPECT_GT(synth.peak(), 0.f) << "a reload of the right size plays again";
+    synth.destroy();
+    EXPECT_EQ(fake::rtLive, 0);
 }

@@ -71,7 +71,8 @@ TEST_F(Stability, GridNeverOutputsNonFinite) {
                                     float m = M == 0.f ? 1.f : M;
                                     std::vector<float> model = gridModel(dim, M, km * m, dm * m, pw, scheme, bits);
                                     FakeSynth synth(dim == 1 ? "MSS1D" : "MSS2D", kInputs, { 11 }, 2, true,
-                                                    { { model.data(), 1, int(model.size()) } }, in, 64);
+                                                    { { model.data(), 1, int(model.size()) } },
+                                                    fake::AudioIn::constant(in), 64);
                                     fake::replies = 0;
                                     synth.construct();
                                     bool finite = synth.outputsFinite();
@@ -104,8 +105,8 @@ TEST_F(Stability, DivergenceHandledAsChosen) {
                     model[std::size_t(mss::format::kHeaderSize + a)] = -1e38f;
                     model[std::size_t(mss::format::kHeaderSize + 3 + a)] = 1e38f;
                 }
-                FakeSynth synth("MSS1D", kInputs, { 11 }, 3, true, { { model.data(), 1, int(model.size()) } }, 0.f,
-                                64);
+                FakeSynth synth("MSS1D", kInputs, { 11 }, 3, true, { { model.data(), 1, int(model.size()) } },
+                                fake::AudioIn::constant(0.f), 64);
                 fake::replies = 0;
                 synth.construct();
                 synth.calc(4);

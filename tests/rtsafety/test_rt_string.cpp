@@ -20,8 +20,8 @@ namespace {
 struct StateSynth : FakeSynth {
     std::vector<float> state;
     StateSynth(const std::string& name, const std::vector<float>& values, const std::vector<int>& audio,
-               int numOutputs, int stateFrames = 0, float audioValue = NAN)
-        : FakeSynth(name, values, audio, numOutputs, true, {}, audioValue) {
+               int numOutputs, int stateFrames = 0, fake::AudioIn audioIn = fake::AudioIn::tone())
+        : FakeSynth(name, values, audio, numOutputs, true, {}, audioIn) {
         state.assign(size_t(stateFrames) * 2, 0.f);
         buffers = std::vector<SndBuf>(1); // in place: a supernova SndBuf cannot be copied
         SndBuf& b = buffers[0];
@@ -107,14 +107,16 @@ TEST(RTSafetyString, FailedRTAllocGivesSilence) {
 TEST(RTSafetyString, NonFiniteInputsAndDivergenceNeverReachTheOutputs) {
     fake::loadPlugin(MSS_STRING_PLUGIN_PATH);
     const float nan = NAN, inf = INFINITY;
-    // NaN parameters and an infinite excitation signal: ignored
-    StateSynth a("MSSString", stringInputs(32, 0, nan, nan, nan, nan), { 13 }, 2, 0, inf);
-    a.construct();
-    for (int b = 0; b < 20; ++b) {
-        a.calc(1);
-        ASSERT_TRUE(a.outputsFinite());
+    // NaN parameters and an excitation signal of NaN, Inf or 1e30: ignored or muted
+    for (float bad : { nan, inf, 1e30f }) {
+        StateSynth a("MSSString", stringInputs(32, 0, nan, nan, nan, nan), { 13 }, 2, 0, fake::AudioIn::constant(bad));
+        a.construct();
+        for (int b = 0; b < 20; ++b) {
+            a.calc(1);
+            ASSERT_TRUE(a.outputsFinite()) << bad;
+        }
+        a.destroy();
     }
-    a.destroy();
     // per-step k beyond stability: muted, one reply
     int replies = fake::replies;
     StateSynth d("MSSString", stringInputs(32, 1, 1.5f, 0, 0, 0), { 13 }, 2);
