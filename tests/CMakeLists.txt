@@ -161,26 +161,22 @@ set_tests_properties(guides.pictures PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TI
 add_subdirectory(fuzz)
 
 # Server-level faults in NRT (malformed, wrong-size, missing, freed and replaced Buffers,
-# models beyond the real-time pool, bad unit commands): the server survives, posts each
-# error once, and a sine beside the faulty synths renders sample-exact. On both servers,
-# and the same score under valgrind memcheck (every UGen family plays in it).
+# models beyond the real-time pool, bad unit commands, NaN and Inf inputs): the server
+# survives, posts each error once, and a sine beside the faulty synths renders
+# sample-exact (faults/check_faults.py). Long near-silent decays in NRT (60 s: every
+# integrator in float and double state, MSSString, MSSModal): every sample finite, none
+# subnormal, each decayed to near silence (faults/check_decay.py). On both servers, and
+# the fault score under valgrind memcheck (every UGen family plays in it).
 foreach(server scsynth supernova)
-    set(name faults)
+    set(prefix "")
     if(server STREQUAL "supernova")
-        set(name supernova.faults)
+        set(prefix supernova.)
     endif()
-    add_test(NAME ${name} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_faults.py --server ${server})
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
-endforeach()
-# Long near-silent decays in NRT (60 s: every integrator in float and double state,
-# MSSString, MSSModal): every sample finite, none subnormal, each decayed to near silence.
-foreach(server scsynth supernova)
-    set(name decay)
-    if(server STREQUAL "supernova")
-        set(name supernova.decay)
-    endif()
-    add_test(NAME ${name} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_decay.py --server ${server})
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+    foreach(check faults decay)
+        add_test(NAME ${prefix}${check}
+            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_${check}.py --server ${server})
+        set_tests_properties(${prefix}${check} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+    endforeach()
 endforeach()
 add_test(NAME valgrind COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_faults.py --valgrind)
 set_tests_properties(valgrind PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)

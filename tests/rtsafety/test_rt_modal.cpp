@@ -41,6 +41,17 @@ std::vector<float> modes() {
     return out;
 }
 
+// Construction, 10 blocks, reset, 10 blocks, destruction: the heap use seen.
+long lifeCycle(FakeSynth& synth) {
+    return fake::counted([&] {
+        synth.construct();
+        synth.calc(10);
+        synth.command("reset");
+        synth.calc(10);
+        synth.destroy();
+    }).total();
+}
+
 } // namespace
 
 class RTModal : public ::testing::Test {
@@ -58,14 +69,7 @@ TEST_F(RTModal, NoHeapUseAndSound) {
     std::vector<float> m = modes();
     FakeSynth synth("MSSModal", { 0.f, 1.f, 0.f }, { 2 }, 2, true, { { m.data(), 1, int(m.size()) } },
                     fake::AudioIn::constant(0.f));
-    EXPECT_EQ(fake::counted([&] {
-                  synth.construct();
-                  synth.calc(10);
-                  synth.command("reset");
-                  synth.calc(10);
-                  synth.destroy();
-              }).total(),
-              0);
+    EXPECT_EQ(lifeCycle(synth), 0);
     EXPECT_TRUE(synth.outputsFinite());
     EXPECT_GT(synth.peak(), 0.f) << "the initial state rings";
     EXPECT_EQ(fake::rtLive, 0);
@@ -120,14 +124,7 @@ TEST_F(RTModal, BufGenArgumentsAndFailures) {
     ASSERT_EQ(written.samples, int(expect.size()));
     for (std::size_t k = 0; k < expect.size(); ++k)
         ASSERT_EQ(written.data[k], expect[k]) << "float " << k;
-    EXPECT_EQ(fake::counted([&] {
-                  synth.construct();
-                  synth.calc(10);
-                  synth.command("reset");
-                  synth.calc(10);
-                  synth.destroy();
-              }).total(),
-              0);
+    EXPECT_EQ(lifeCycle(synth), 0);
     EXPECT_GT(synth.peak(), 0.f);
     const int allModes = int(written.data[2]);
     synth.bufGen("mssModes", 1, { 0.f, 3000.f, -200.f, 1.f }); // modes above 3 kHz dropped
