@@ -89,7 +89,7 @@ public:
     }
 
 private:
-    static constexpr int kMaxOutputs = 256;
+    static constexpr int kMaxOutputs = modal::kMaxPorts;
 
     bool setUp() {
         mInlets = int(in0(1));

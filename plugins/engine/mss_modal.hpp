@@ -38,6 +38,9 @@ namespace modal {
 constexpr float kMagic = 7337.f;
 constexpr int kVersion = 1;
 constexpr int kHeaderSize = 8;
+// At most this many inlets and outlets (MSSModal's outputs): a model header may declare
+// up to 2^24, which would only make the decomposition's matrices huge.
+constexpr int kMaxPorts = 256;
 
 inline int modeSize(int inlets, int outlets) { return 4 + 2 + 1 + 2 + 2 * inlets + 2 * outlets + 1; }
 
@@ -282,6 +285,9 @@ inline bool computeModes(const float* data, long size, const Options& opt, std::
     if (!(opt.stepsPerSample >= 1.0) || !std::isfinite(opt.stepsPerSample) || !(opt.sampleRate > 0.0)
         || !std::isfinite(opt.sampleRate))
         return err.fail("steps per sample must be a finite number >= 1 and the sample rate > 0");
+    if (h.inlets > kMaxPorts || h.outlets > kMaxPorts)
+        return err.fail("the model declares %d inlets and %d outlets; modal synthesis takes at most %d of each",
+                        h.inlets, h.outlets, kMaxPorts);
     switch (h.dim) {
     case 1: return detail::compute<1>(data, size, h, opt, out, sum, err);
     case 2: return detail::compute<2>(data, size, h, opt, out, sum, err);

@@ -112,9 +112,12 @@ TEST_F(RTModal, BadBuffersAndNonFiniteInputs) {
 // Buffers and absurd arguments write a modes Buffer without modes (said once), which
 // MSSModal plays as silence.
 TEST_F(RTModal, BufGenArgumentsAndFailures) {
-    std::vector<float> model = stringModel(), junk(40, 3.f);
-    std::vector<fake::BufferSpec> bufs
-        = { { model.data(), 1, int(model.size()) }, { nullptr, 1, 0 }, { junk.data(), 1, int(junk.size()) } };
+    std::vector<float> model = stringModel(), junk(40, 3.f), ports = model;
+    ports[mss::format::HInlets] = 1048576.f; // a valid count, absurd for a decomposition (fuzz_modal found it slow)
+    std::vector<fake::BufferSpec> bufs = { { model.data(), 1, int(model.size()) },
+                                           { nullptr, 1, 0 },
+                                           { junk.data(), 1, int(junk.size()) },
+                                           { ports.data(), 1, int(ports.size()) } };
     FakeSynth synth("MSSModal", { 1.f, 1.f, 0.f }, { 2 }, 2, true, bufs, fake::AudioIn::constant(0.f));
     // /b_gen 1 mssModes 0 maxHz minDb loops: off the RT thread, allocating is allowed there
     long heap = fake::counted([&] { synth.bufGen("mssModes", 1, { 0.f, 0.f, -200.f, 1.f }); }).total();
@@ -141,6 +144,7 @@ TEST_F(RTModal, BufGenArgumentsAndFailures) {
         { { 99.f, 0.f, -200.f, 1.f }, "model buffer 99 does not exist" },
         { { -1.f, 0.f, -200.f, 1.f }, "model buffer -1 does not exist" },
         { { 2.f, 0.f, -200.f, 1.f }, "bad magic number" },
+        { { 3.f, 0.f, -200.f, 1.f }, "modal synthesis takes at most 256 of each" },
         { { 0.f, 0.f, -200.f, NAN }, "steps per sample" },
         { { 0.f, 0.f, -200.f, INFINITY }, "steps per sample" },
         { { 0.f, 0.f, -200.f, 0.f }, "steps per sample" },
