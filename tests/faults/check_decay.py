@@ -8,8 +8,9 @@ no sample is subnormal (0 < |x| < 2^-126: the float states pass through that ran
 after about 30 s, where a CPU without flush-to-zero slows down many times; the server
 sets FTZ/DAZ, and what leaves the UGens must not be subnormal either).
 That a decayed model then costs no more CPU than a moving one is measured by
-bench/bench_accuracy.py (bench/REPORT_accuracy.md, "decayed vs moving", with and
-without FTZ/DAZ).
+bench/bench_decay.py in both servers (bench/REPORT_decay.md) and by
+bench/bench_accuracy.py for the engine alone, with and without FTZ/DAZ
+(bench/REPORT_accuracy.md, "decayed vs moving").
 usage: check_decay.py [--server scsynth|supernova] [--seconds S]
 """
 import argparse
