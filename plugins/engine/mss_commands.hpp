@@ -319,9 +319,11 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         const float* c = argv + 1;
         const int n = argc > 0 ? argc - 1 : 0;
         for (int k = 0; k < n;) {
-            const int code = int(c[k]);
+            int code = -1; // checked as a float first: casting 1e30 to int is undefined (fuzz_commands)
+            if (!mss::detail::asIndex(c[k], 1 << 16, code))
+                return err.fail("%s: unknown condition code %g", name, double(c[k]));
             const int size = masses ? query::massConditionSize<Dim>(code) : (code >= 0 && code < int(LinkTest::Count) ? 2 : 0);
-            if (size == 0 || c[k] != float(code) || (masses && !query::massConditionValid<Dim>(code)))
+            if (size == 0 || (masses && !query::massConditionValid<Dim>(code)))
                 return err.fail("%s: unknown condition code %g", name, double(c[k]));
             if (k + size > n)
                 return err.fail("%s: condition code %d lacks its value(s)", name, code);
@@ -600,15 +602,24 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         const float nK = a.get(6, 1.f);
         if (!(nK >= 1.f && nK <= 64.f && nK == std::floor(nK)))
             return err.fail("tabLink: the number of K tables must be 1 to 64, not %g", double(nK));
+        // both sides checked before either adds a table: a refused command changes nothing
+        int needed = 0;
+        for (int side = 0; side < 2; ++side) {
+            const float buf = a.get(2 + 2 * side, -1.f);
+            const int count = side == 0 ? int(nK) : 1;
+            if (buf < 0.f)
+                continue;
+            if (!detail::isCount(buf) || !detail::isCount(buf + float(count - 1)))
+                return err.fail("tabLink: %g is not a buffer number", double(buf));
+            needed += count;
+        }
+        if (net.numTables() + needed > net.capacity().tables)
+            return err.fail("tabLink: too many tables (capacity %d)", net.capacity().tables);
         for (int side = 0; side < 2; ++side) {
             float buf = a.get(2 + 2 * side, -1.f);
             if (buf < 0.f)
                 continue;
             const int count = side == 0 ? int(nK) : 1;
-            if (!detail::isCount(buf + float(count - 1)))
-                return err.fail("tabLink: %g is not a buffer number", double(buf));
-            if (net.numTables() + count > net.capacity().tables)
-                return err.fail("tabLink: too many tables (capacity %d)", net.capacity().tables);
             int first = count == 1 ? net.findOrAddTable(buf) : net.addTable(buf);
             for (int k = 1; k < count; ++k)
                 net.addTable(buf + float(k));

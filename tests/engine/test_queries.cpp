@@ -126,6 +126,8 @@ TEST(Queries, Refusals) {
     EXPECT_TRUE(refused("testMass", { 0, PosXSup })) << "missing value";
     EXPECT_TRUE(refused("testMass", { 0, float(int(mss::MassTest::PosSup)) + 4, 1 })) << "Z in 2D";
     EXPECT_TRUE(refused("testMass", { 0, 1.5f, 1 })) << "fractional code";
+    EXPECT_TRUE(refused("testMass", { 0, -5.7e26f, 1 })) << "beyond int (UBSan: engine.sanitized; fuzz_commands)";
+    EXPECT_TRUE(refused("testLink", { 0, 1e30f, 1 })) << "beyond int";
     Model<2> empty;
     EXPECT_FALSE(mss::runCommand(empty.net, *mss::findCommand("closestMass"), nullptr, 0, ctx, err));
 }

@@ -354,6 +354,24 @@ TEST(TableLinks, CapacityOfTablesAndXLinks) {
     EXPECT_NE(m.lastError.find("capacity"), std::string::npos);
 }
 
+// A tabLink refused for its D table adds no K table either (fuzz_commands found the K
+// tables added before the D side was checked).
+TEST(TableLinks, RefusedTabLinkAddsNoTable) {
+    mss::Capacity cap = mss_test::makeCapacity();
+    cap.xLinks = 2;
+    cap.tables = 4;
+    Model<1> m(1, 1, 1, cap);
+    m.msg("mass", { 0, 0 });
+    m.msg("mass", { 1, 1 });
+    EXPECT_FALSE(m.tryMsg("tabLink", { 0, 1, 5, 1, 0.5f, 1 })); // D "buffer" 0.5
+    EXPECT_EQ(m.net.numTables(), 0);
+    EXPECT_FALSE(m.tryMsg("tabLink", { 0, 1, 5, 1, 7, 1, 4 })); // 4 K tables + 1 D table > 4
+    EXPECT_EQ(m.net.numTables(), 0);
+    EXPECT_EQ(m.net.numXLinks(), 0);
+    m.msg("tabLink", { 0, 1, 5, 1, 7, 1, 3 }); // 3 + 1: fits
+    EXPECT_EQ(m.net.numTables(), 4);
+}
+
 // Each persistent interactor owns its part of the mass list: lists that overlap (two
 // interactors on the same entries) would need more room than the model declares.
 TEST(TableLinks, OverlappingInteractorListsAreRefused) {

@@ -4,8 +4,11 @@
 // loops (high bit: double state), then a sequence of
 //   command byte (< kNumCommands: that command; else: one block), argument count,
 //   arguments (mss_fuzz::Input::value: mostly plausible numbers, sometimes any bits).
+// Every command of kCommands: pmpd's set, xlinks and link life, interactors, and the
+// queries (answering into a Reply, as the UGen's node reply).
 // Promises checked: counts never exceed the capacity; a refused command changes no
-// count and says why; processing is memory-safe whatever the commands built.
+// count and says why; a query's answer fits its Reply; processing is memory-safe
+// whatever the commands built.
 #include "fuzz_input.hpp"
 #include "mss_commands.hpp"
 
@@ -15,15 +18,16 @@ constexpr int kMaxArgs = 16; // as MSS.cpp's kMaxCommandArgs
 constexpr int kBlock = 8;
 
 struct Counts {
-    int m, l, nl, in, out, pb;
+    int m, l, nl, in, out, pb, x, tables, inter;
     bool operator==(const Counts& o) const {
-        return m == o.m && l == o.l && nl == o.nl && in == o.in && out == o.out && pb == o.pb;
+        return m == o.m && l == o.l && nl == o.nl && in == o.in && out == o.out && pb == o.pb && x == o.x
+            && tables == o.tables && inter == o.inter;
     }
 };
 
 template <int Dim, typename Real> Counts countsOf(const mss::Network<Dim, Real>& n) {
     return { n.numMasses(), n.numLinks(), n.numNLLinks(), n.numInBindings(), n.numOutBindings(),
-             n.numParamBindings() };
+             n.numParamBindings(), n.numXLinks(), n.numTables(), n.numInteractors() };
 }
 
 template <int Dim, typename Real> void run(mss_fuzz::Input& in, const mss::Capacity& cap,
@@ -36,6 +40,12 @@ template <int Dim> void fuzzCommands(mss_fuzz::Input& in) {
     cap.nlLinks = in.below(9);
     cap.inBindings = in.below(9);
     cap.outBindings = in.below(9);
+    // the element kinds added later take the capacities of their older relatives (so the
+    // corpus keeps its meaning): xlinks as links, tables and interactors as NLlinks
+    cap.xLinks = cap.links;
+    cap.tables = cap.nlLinks;
+    cap.interactors = cap.nlLinks;
+    cap.interMasses = cap.masses;
     const mss::CommandContext ctx { in.below(4), in.below(4) };
     // loops 1..3; the byte's high bit: double state (the model header's precision 64)
     const uint8_t b = in.byte();
@@ -56,6 +66,11 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
     std::vector<mss::Signal> inputs(std::size_t(ctx.numInlets) + 1, mss::Signal { signal, 1 });
     float outBuf[4][kBlock];
     float* outs[4] = { outBuf[0], outBuf[1], outBuf[2], outBuf[3] };
+    // queries answer here, as the UGen's node reply (mss_queries.hpp)
+    mss::Reply reply;
+    mss::CommandContext withReply = ctx;
+    withReply.reply = &reply;
+    static const float kTable[] = { 0.f, 0.25f, -0.5f, 1.f, 0.75f, 0.1f };
 
     while (!in.empty()) {
         int op = in.byte();
@@ -72,14 +87,23 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
         const Counts before = countsOf(net);
         mss::Error err;
         const mss::CommandSpec& cmd = mss::kCommands[op];
-        bool ok = mss::runCommand(net, cmd, argv, argc, ctx, err);
+        reply.start(nullptr);
+        bool ok = mss::runCommand(net, cmd, argv, argc, withReply, err);
         const Counts after = countsOf(net);
         if (!ok) {
+            if (!(after == before))
+                std::fprintf(stderr, "%s refused (%s), yet counts changed\n", cmd.name, err.text());
             MSS_FUZZ_CHECK(after == before);
             MSS_FUZZ_CHECK(err.text()[0] != '\0');
         }
         MSS_FUZZ_CHECK(after.m <= cap.masses && after.l <= cap.links && after.nl <= cap.nlLinks
-                       && after.in <= cap.inBindings && after.out <= cap.outBindings);
+                       && after.in <= cap.inBindings && after.out <= cap.outBindings && after.x <= cap.xLinks
+                       && after.tables <= cap.tables && after.inter <= cap.interactors);
+        MSS_FUZZ_CHECK(reply.count >= 0 && reply.count <= mss::Reply::kMaxReply);
+        // the UGen binds the tables commands named to their Buffers (or to none: the identity)
+        for (int t = 0; t < net.numTables(); ++t)
+            if (t % 2 == 0)
+                net.bindTable(t, kTable, 6 / (1 + t % 3), 1 + t % 3);
     }
 }
 

@@ -15,7 +15,14 @@ COMMANDS = ["mass", "link", "NLlink", "inPos", "inPosX", "inPosY", "inPosZ", "in
             "outSpeedY", "outSpeedZ", "pos", "posX", "posY", "posZ", "force", "forceX", "forceY", "forceZ",
             "float", "setK", "setD", "setL", "setLCurrent", "setM", "setDEnv", "setDEnvOffset", "setNLK",
             "setNLKPow", "setNLD", "setNLL", "setNLLMin", "setNLLMax", "setNLLCurrent", "min", "max", "minX",
-            "maxX", "minY", "maxY", "minZ", "maxZ", "reset"]  # mss::kCommands, in order
+            "maxX", "minY", "maxY", "minZ", "maxZ", "reset",
+            "tabLink", "pmpdLink", "tLink", "hinge", "setXK", "setXD", "setXPow", "setXL", "setXLMin", "setXLMax",
+            "setMorph", "setLKTab", "setLDTab", "setDOffset", "setFMax", "setCreep", "setPlastic", "setXLCurrent",
+            "setActive", "setInactive", "setEnd1", "setEnd2", "setEnd", "setBreak", "setSpeedLimit", "setOverdamp",
+            "gravity", "iAmbient", "iCircle", "iLine", "iSeg", "iSphere", "iPlane", "iCylinder", "iMatrix",
+            "setInter", "closestMass", "grabMass", "testMass", "testLink", "massPosMean", "massPosStd",
+            "massSpeedMean", "massSpeedStd", "massForceMean", "massForceStd", "linkLengthMean",
+            "linkLengthStd"]  # mss::kCommands, in order
 BLOCK = 255  # any byte >= len(COMMANDS): one block of processing
 
 
@@ -181,6 +188,27 @@ def command_seeds():
         ops += ["block", ("reset",), ("mass", 1, *xs, 0), "block"]
         yield "cmds%dd" % dim, commands(dim, [8, 8, 4, 4, 4], [2, 3], ops)
         yield "cmds%dd_double" % dim, commands(dim, [8, 8, 4, 4, 4], [2, 3], ops, double=True)
+        # xlinks and their life, interactors, queries (capacities: xlinks as links, tables
+        # and interactors as NLlinks)
+        nl = [("mass", 0, *xs, 0), ("mass", 1, *[0] * dim, 0), ("mass", 1, *[1] * dim, 0.01),
+              ("mass", 1, *[0.5] * dim, 0), ("link", 0, 1, 0.1, 0.01, 1),
+              ("pmpdLink", 1, 2, 0.1, 0.01, 1.5, 0, 4), ("tabLink", 2, 3, 5, 1, -1, 1),
+              ("tLink", 0, 3, 0.1, 0.01, 1), "block",
+              ("setXK", 0, 0.2), ("setXD", 0, 0.02), ("setXPow", 0, 2), ("setXL", 0, 0.5), ("setXLMin", 0, -2),
+              ("setXLMax", 0, 2), ("setMorph", 1, 0.5), ("setDOffset", 0, 0.1), ("setFMax", 0, 1),
+              ("setCreep", 0, 0.01), ("setPlastic", 0, 0.5), ("setXLCurrent", 0), ("setBreak", 0, 3),
+              ("setInactive", 2), ("setActive", 2), ("setEnd", 0, 1, 3), "block",
+              ("setSpeedLimit", 1, 2), ("setOverdamp", 2, 0.1), ("gravity", *[-0.001] * dim),
+              ("iAmbient", *[0.001] * dim), ("iCircle", 1, 0, 0, 1, 0.1), ("iLine", 2, 0, 0, 1, 0, 0.1),
+              ("iSeg", 3, 0, 0, 1, 1, 0.1), ("iSphere", 1, 0, 0, 0, 1, 0.1), ("iPlane", 2, 0, 0, 0, 0, 1, 0, 0.1),
+              ("iCylinder", 3, 0, 0, 1, 0, 0, 0, 0.5, 0.1), ("iMatrix", 1, 5, 1, 0, 1, 2, 2),
+              ("setInter", 0, 2, 0.5), "block",
+              ("closestMass", *[0.25] * dim), ("grabMass", *[0.5] * dim, 1), ("testMass", 0, 0, 0.1),
+              ("testLink", 0, 0, 0.5), ("massPosMean",), ("massPosStd",), ("massSpeedMean",), ("massSpeedStd",),
+              ("massForceMean",), ("massForceStd",), ("linkLengthMean",), ("linkLengthStd",), "block", "block"]
+        for double in (False, True):
+            yield "nonlinear%dd%s" % (dim, "_double" if double else ""), commands(
+                dim, [8, 8, 4, 4, 4], [2, 3], nl, double=double)
 
 
 def regular_seeds():
