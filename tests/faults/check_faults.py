@@ -50,7 +50,7 @@ EXPECTED = [
     ("command index out of range", "setK: no link at index 999 (the model has 6)", 1),
     ("negative command index", "setK: no link at index -1", 1),
     ("fractional command index", "setK: no link at index 0.5", 1),
-    ("non-finite command arguments", "arguments must be finite numbers", 3),
+    ("non-finite command arguments", "arguments must be finite numbers", 4),
     ("mass index out of range", "setM: no mass at index 1e+09", 1),
     ("axis the model lacks", "posY: a 1D model has no Y axis", 1),
     ("link to a missing mass", "link: masses 0 and 99 must be < 7", 1),
@@ -64,6 +64,17 @@ EXPECTED = [
     ("reload of a freed Buffer", "MSS2D: reload failed: model buffer 4 is not allocated", 1),
     ("reload of a replaced, too small Buffer", "MSS2D: reload failed: model buffer too small (4 floats)", 1),
     ("reload of a replaced Buffer of another dimension", "MSS3D: reload failed: model is 1D but this UGen is 3D", 1),
+    # xlinks, interactors, queries (bad unit commands to the valid MSS1D; a table freed while playing)
+    ("xlink: a table that is no buffer number", "MSS1D: tabLink: 0.5 is not a buffer number", 1),
+    ("a refused tabLink adds no table", "table buffer 5 ", 0),
+    ("xlink: a missing mass", "MSS1D: pmpdLink: masses 0 and 99 must be distinct", 1),
+    ("xlink: no such xlink", "MSS1D: setXK: no xlink at index 9", 1),
+    ("interactor: no such interactor", "MSS1D: setInter: no interactor 5", 1),
+    ("interactor: a missing mass", "MSS1D: iAmbient: no mass at index 7", 1),
+    ("query: a condition code beyond int", "MSS1D: testMass: unknown condition code 1e+30", 1),
+    ("query: an unknown condition", "MSS1D: testLink: unknown condition code 99", 1),
+    ("table Buffer freed while playing", "MSS1D: table buffer 24 is missing or empty: its table link reads the "
+     "identity", 1),
     # MSSScan, MSSShapeWriter
     ("scan: malformed Buffer", "MSSScan: buffer 1: buffer does not hold an MSS model (bad magic number 1234); "
      "the UGen plays silence", 1),

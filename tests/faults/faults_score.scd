@@ -22,7 +22,7 @@
 var dir = thisProcess.argv[0];
 var pool = thisProcess.argv[1] != "supernova";
 var nrtServer = Server(\mssFaults);
-var write, model1, model2, model3, modelIn, ring, ring8, bad, defs, scanDef, scanBufs;
+var write, model1, model2, model3, modelIn, modelX, ring, ring8, bad, defs, scanDef, scanBufs;
 var sine = SynthDef(\mssFaultSine, { Out.ar(0, SinOsc.ar(440, 0, 0.25)) });
 // a string of 6 masses between fixed ends, plucked, heard at mass 3
 model1 = MSSModel(1);
@@ -43,6 +43,14 @@ modelIn = MSSModel(1);
 modelIn.addMass(0, 0); modelIn.addMass(1, 0);
 modelIn.addLink(0, 1, 0.1, 0.001);
 modelIn.inForce(0, 1); modelIn.outPos(0, 1);
+// xlinks and interactors: a plucked mass on a table link (its table in Buffer 24) and a
+// power link, noise from an ambient interactor
+modelX = MSSModel(1);
+modelX.addMass(0, 0); modelX.addMass(1, 0.4); modelX.addMass(1, 0.8);
+modelX.addTabLink(0, 1, modelX.addTable(24), 1, nil, 1, 0.05, 0.001, 0);
+modelX.addPowerLink(1, 2, 0.05, 0.001, 1.5, 0.3);
+modelX.addInteractor(\ambient, nil, [0, 0.0001, 0.0005]);
+modelX.outPos(0, 1);
 // rings for MSSScan (16 masses), and one of another size for a reload
 ring = { |n| var m = MSSModel(1);
 	n.do { |i| m.addMass(1, 0.1 * cos(2pi * i / n)) };
@@ -159,6 +167,9 @@ write = { |name, faulty|
 		at.(0.0, [\b_alloc, 22, 16, 1]);
 		at.(0.0, [\b_setn, 22, 0, 16, 0, 1, 99, 3, 4, 5, -1, 0.5] ++ (8 .. 15)); // indices out of range
 		MSSModes.messages(0, 23).do { |m| at.(0.0, m) }; // the plucked string's modes
+		at.(0.0, [\b_alloc, 24, 4, 1]);
+		at.(0.0, [\b_setn, 24, 0, 4, 0, 0.1, 0.3, 0.2]);
+		modelX.bufferMessages(25).do { |m| at.(0.0, m) };
 		sounding = [
 			synth.(0.0, \mssFaultNet2, [\buf, 4, \out, 2]),
 			synth.(0.0, \mssFaultString, [\stateBuf, 5]),
@@ -169,13 +180,17 @@ write = { |name, faulty|
 			synth.(0.0, \mssFaultScan10, [\out, 2, \traj, 22, \freq, 0/0, \trig, 0/0]), // NaN: ignored
 			synth.(0.0, \mssFaultScan10, [\out, 2, \freq, 1e30, \trig, 1e30]),
 			synth.(0.0, \mssFaultModal, [\buf, 23, \out, 2]),
-			synth.(0.0, \mssFaultNetCtl, [\buf, 7, \x, 1e30, \out, 2]) // held at the bounds: finite
+			synth.(0.0, \mssFaultNetCtl, [\buf, 7, \x, 1e30, \out, 2]), // held at the bounds: finite
+			synth.(0.0, \mssFaultNet1, [\buf, 25, \out, 2]) // xlinks, an interactor: its table freed below
 		];
 		// bad unit commands to the valid MSS1D: they must change nothing
 		[
 			[\setK, 999, 0.3], [\setK, -1, 0.3], [\setK, 0.5, 0.3], [\setK, 0, inf], [\setD, 0, -inf],
 			[\setM, 1e9, 1], [\pos, 7, 0.5], [\posY, 1, 0.5], [\link, 0, 99, 0.1, 0], [\outPos, 7, 1, 1],
-			[\inForce, 0, 1, 1], [\setNLK, 0, 1], [\min], [\float, 0/0], [\setK, \string, 1]
+			[\inForce, 0, 1, 1], [\setNLK, 0, 1], [\min], [\float, 0/0], [\setK, \string, 1],
+			// xlinks, interactors, queries
+			[\tabLink, 0, 1, 5, 1, 0.5, 1], [\pmpdLink, 0, 99], [\setXK, 9, 1], [\setInter, 5, 0, 1],
+			[\iAmbient, 7, 1], [\testMass, 0, 1e30, 1], [\testLink, 0, 99, 1], [\gravity, 0/0]
 		].do { |c| at.(0.03, [\u_cmd, v, k] ++ c) };
 		at.(0.03, [\u_cmd, v, k, \noSuchCommand, 1]);
 		at.(0.03, [\u_cmd, v, 7, \setK, 0, 1]); // no UGen 7 in the synth
@@ -186,7 +201,7 @@ write = { |name, faulty|
 		at.(0.06, [\b_free, 4]);
 		at.(0.06, [\b_free, 5]);
 		at.(0.06, [\b_free, 6]);
-		[17, 18, 19, 23].do { |b| at.(0.06, [\b_free, b]) }; // trajectory, excitation, shape, modes
+		[17, 18, 19, 23, 24].do { |b| at.(0.06, [\b_free, b]) }; // trajectory, excitation, shape, modes, table
 		at.(0.07, [\u_cmd, sounding[8], km, \reset]);
 		at.(0.08, [\u_cmd, sounding[0], k, \reload]); // the model Buffer is gone
 		at.(0.10, [\b_alloc, 4, 4, 1]);
