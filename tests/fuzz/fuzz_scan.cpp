@@ -54,7 +54,7 @@ void fuzzScan(mss_fuzz::Input& in) {
     const int trajFrames = in.below(40); // < 2: no trajectory Buffer
     ScannerSpec specs[4];
     for (int s = 0; s < numScanners; ++s)
-        specs[s] = { Quantity(in.below(int(Quantity::Count))), Table(in.below(int(Table::Count))),
+        specs[s] = { Quantity(in.below(int(Quantity::Count))), scan::Table(in.below(int(scan::Table::Count))),
                      Read(in.below(int(Read::Count))) };
     if (numScanners == 0 && writer < 0)
         return; // MSSShapeWriter refuses to run without a Buffer to write into
