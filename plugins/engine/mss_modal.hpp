@@ -38,6 +38,9 @@ namespace modal {
 constexpr float kMagic = 7337.f;
 constexpr int kVersion = 1;
 constexpr int kHeaderSize = 8;
+// At most this many inlets and outlets (MSSModal's outputs): a model header may declare
+// up to 2^24, which would only make the decomposition's matrices huge.
+constexpr int kMaxPorts = 256;
 
 inline int modeSize(int inlets, int outlets) { return 4 + 2 + 1 + 2 + 2 * inlets + 2 * outlets + 1; }
 
@@ -264,6 +267,10 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
         }
         out.push_back(float(m.hz));
     }
+    // MSSModal refuses a modes Buffer with a non-finite number: say so here, where the cause is known
+    if (!mss::detail::allFinite(out.data(), int(out.size())))
+        return err.fail("the modes do not fit in floats (masses, stiffnesses or steps per sample too extreme for "
+                        "modal synthesis)");
     return true;
 }
 
@@ -275,13 +282,23 @@ inline bool computeModes(const float* data, long size, const Options& opt, std::
     ModelHeader h;
     if (!readHeader(data, size, h, err))
         return false;
-    if (!(opt.stepsPerSample >= 1.0) || !(opt.sampleRate > 0.0))
-        return err.fail("steps per sample must be >= 1 and the sample rate > 0");
+    if (!(opt.stepsPerSample >= 1.0) || !std::isfinite(opt.stepsPerSample) || !(opt.sampleRate > 0.0)
+        || !std::isfinite(opt.sampleRate))
+        return err.fail("steps per sample must be a finite number >= 1 and the sample rate > 0");
+    if (h.inlets > kMaxPorts || h.outlets > kMaxPorts)
+        return err.fail("the model declares %d inlets and %d outlets; modal synthesis takes at most %d of each",
+                        h.inlets, h.outlets, kMaxPorts);
     switch (h.dim) {
     case 1: return detail::compute<1>(data, size, h, opt, out, sum, err);
     case 2: return detail::compute<2>(data, size, h, opt, out, sum, err);
     default: return detail::compute<3>(data, size, h, opt, out, sum, err);
     }
+}
+
+// What the BufGen writes when it cannot make modes: a valid modes Buffer with none (MSSModal plays silence).
+inline void noModes(const Options& opt, std::vector<float>& out) {
+    const float steps = std::isfinite(opt.stepsPerSample) ? float(opt.stepsPerSample) : 1.f;
+    out.assign({ kMagic, float(kVersion), 0.f, 0.f, 0.f, 0.f, steps, 0.f });
 }
 
 // The header of a modes buffer, checked against its size.
