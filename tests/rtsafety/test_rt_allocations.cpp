@@ -318,7 +318,7 @@ TEST_P(RTSafety, ImplicitSchemeIsRTSafe) {
             std::vector<float> model = implicitModel(dim, precision);
             fake::printed.clear();
             FakeSynth synth(unitName(dim), inputsFor(0.f), audio ? std::vector<int> { 11, 12 } : std::vector<int> {},
-                            2, audio, modelBuffers(model), NAN);
+                            2, audio, modelBuffers(model), fake::AudioIn::tone());
             EXPECT_EQ(countedLifeCycle(synth), 0) << precision << (audio ? " .ar" : " .kr");
             EXPECT_TRUE(synth.outputsFinite());
             EXPECT_EQ(fake::rtLive, 0);
@@ -349,7 +349,7 @@ TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
     stale[std::size_t(at + mss::implicit::HSubsteps)] = 1.f;                   // made for 1 sub-step
     // 12 blocks of output 0 into `blocks`; returns the heap use of construction, command and calculation.
     auto run = [&](std::vector<float>& model, std::vector<float>& blocks, std::initializer_list<float> integrator = {}) {
-        FakeSynth synth(unitName(dim), inputsFor(0.f), { 11 }, 2, true, modelBuffers(model), 0.01f);
+        FakeSynth synth(unitName(dim), inputsFor(0.f), { 11 }, 2, true, modelBuffers(model), fake::AudioIn::constant(0.01f));
         blocks.assign(12 * 64, 0.f);
         long heap = fake::counted([&] {
                         synth.construct();
@@ -403,7 +403,7 @@ TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
     EXPECT_EQ(timesPrinted("ignored"), 1);
     EXPECT_EQ(timesPrinted("running pmpd's step instead"), 1);
 
-    FakeSynth synth(unitName(dim), inputsFor(0.f), { 11 }, 2, true, modelBuffers(model), 0.01f);
+    FakeSynth synth(unitName(dim), inputsFor(0.f), { 11 }, 2, true, modelBuffers(model), fake::AudioIn::constant(0.01f));
     synth.construct();
     synth.calc(2);
     synth.command("setM", { 3.f, 0.f });
