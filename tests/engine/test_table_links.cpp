@@ -365,10 +365,11 @@ TEST(TableLinks, RefusedTabLinkAddsNoTable) {
     m.msg("mass", { 1, 1 });
     EXPECT_FALSE(m.tryMsg("tabLink", { 0, 1, 5, 1, 0.5f, 1 })); // D "buffer" 0.5
     EXPECT_EQ(m.net.numTables(), 0);
-    EXPECT_FALSE(m.tryMsg("tabLink", { 0, 1, 5, 1, 7, 1, 4 })); // 4 K tables + 1 D table > 4
+    // K tables from buffers 5.., D table buffer 9 (another buffer: tables of one buffer are shared)
+    EXPECT_FALSE(m.tryMsg("tabLink", { 0, 1, 5, 1, 9, 1, 4 })); // 4 K tables + 1 D table > 4
     EXPECT_EQ(m.net.numTables(), 0);
     EXPECT_EQ(m.net.numXLinks(), 0);
-    m.msg("tabLink", { 0, 1, 5, 1, 7, 1, 3 }); // 3 + 1: fits
+    m.msg("tabLink", { 0, 1, 5, 1, 9, 1, 3 }); // 3 + 1: fits
     EXPECT_EQ(m.net.numTables(), 4);
 }
 
