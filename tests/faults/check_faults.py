@@ -70,8 +70,9 @@ POOL = [
 ]
 
 
-# The server's own posts. supernova prints them from another thread than the plugins'
-# posts, so they may land in the middle of one of ours: they are cut out before matching.
+# The server's own posts, cut out before matching. (supernova prints its own errors from
+# another thread than the plugins' posts, into the middle of ours: its score leaves out the
+# two commands it refuses itself, faults_score.scd.)
 SERVER_POSTS = re.compile(r"  Next OSC bundle: [0-9.]+\n|nextOSCPacket [0-9.]+\n|can't find unit command: \w+\n"
                           r"|unit index \d+ out of range!\n|FAILURE IN SERVER /u_cmd [a-z ]+\n")
 

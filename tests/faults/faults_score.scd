@@ -13,10 +13,13 @@
 // With `supernova`, without the models beyond the real-time pool: supernova 3.13 does not
 // refuse them (an RTAlloc of 546 MB succeeded with -m 8192), it runs them. (Nor does it
 // survive a pool too small for a score's own bundles: -m 512 with 120 b_setn of 1024
-// floats crashes it in its own memcpy, with no MSS plugin loaded.)
+// floats crashes it in its own memcpy, with no MSS plugin loaded.) Nor the two bad commands
+// that supernova refuses itself (no such unit command, no such UGen): it prints those errors
+// from another thread than the plugins' posts, character by character into the middle of
+// them, so the posts could not be matched (the commands test the server, not MSS).
 (
 var dir = thisProcess.argv[0];
-var pool = thisProcess.argv[1] != "supernova";
+var scsynth = thisProcess.argv[1] != "supernova";
 var nrtServer = Server(\mssFaults);
 var write, model1, model2, model3, modelIn, bad, defs;
 var sine = SynthDef(\mssFaultSine, { Out.ar(0, SinOsc.ar(440, 0, 0.25)) });
@@ -86,7 +89,7 @@ write = { |name, faulty|
 		synth.(0.0, \mssFaultNet3, [\buf, 900]);  // a Buffer never allocated
 		synth.(0.0, \mssFaultNet1, [\buf, 5000]); // beyond the server's Buffers
 		synth.(0.0, \mssFaultNet1, [\buf, -1]);
-		if(pool) {
+		if(scsynth) {
 			synth.(0.0, \mssFaultNet1Huge, [\buf, 0]);
 			synth.(0.0, \mssFaultStringHuge, []);
 			synth.(0.0, \mssFaultMembraneHuge, []);
@@ -110,8 +113,10 @@ write = { |name, faulty|
 			[\setM, 1e9, 1], [\pos, 7, 0.5], [\posY, 1, 0.5], [\link, 0, 99, 0.1, 0], [\outPos, 7, 1, 1],
 			[\inForce, 0, 1, 1], [\setNLK, 0, 1], [\min], [\float, 0/0], [\setK, \string, 1]
 		].do { |c| at.(0.03, [\u_cmd, v, k] ++ c) };
-		at.(0.03, [\u_cmd, v, k, \noSuchCommand, 1]);
-		at.(0.03, [\u_cmd, v, 7, \setK, 0, 1]); // no UGen 7 in the synth
+		if(scsynth) {
+			at.(0.03, [\u_cmd, v, k, \noSuchCommand, 1]);
+			at.(0.03, [\u_cmd, v, 7, \setK, 0, 1]); // no UGen 7 in the synth
+		};
 		at.(0.03, [\u_cmd, first, k, \setK, 0, 1]); // a synth with no model
 		at.(0.03, [\u_cmd, first, k, \reload]);
 		at.(0.04, [\b_free, 0]); // the valid synth's own model Buffer: it keeps playing
@@ -129,7 +134,7 @@ write = { |name, faulty|
 		// synths freed and added: after every failure above, memory is still there
 		(first .. last).do { |n| at.(0.15, [\n_free, n]) };
 		synth.(0.16, \mssFaultString, [\out, 2]);
-		if(pool) { synth.(0.16, \mssFaultNet1Huge, [\buf, 7]) };
+		if(scsynth) { synth.(0.16, \mssFaultNet1Huge, [\buf, 7]) };
 	};
 	at.(0.25, [\c_set, 0, 0]); // the score's end
 	Score(msgs.sort { |a, b| a[0] <= b[0] }).writeOSCFile(dir +/+ name);
