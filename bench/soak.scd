@@ -79,17 +79,22 @@ fork {
 	SynthDef(\soakMonitor, { var x = In.ar(0, 2).sum; Out.kr(monBus, [Peak.kr(x.abs, Impulse.kr(1)), CheckBadValues.ar(x, 0, 0) > 0]) }).add;
 	s.sync;
 
-	// the largest block the real-time pool gives now: the largest MSS1D capacity that loads
+	// the largest block the real-time pool gives now: the largest MSS1D capacity that loads.
+	// No /sync while a probe synth lives: with the pool nearly full, scsynth cannot allocate
+	// the command and never answers it. /c_get needs no pool memory; a reply lost in 1 s
+	// counts as a failed probe.
 	probe = {
 		var lo = 0, hi = 1 << 19;
 		while { hi - lo > 1 } {
-			var mid = (lo + hi) div: 2, v;
+			var mid = (lo + hi) div: 2, v, got = Condition.new;
 			SynthDef(\soakProbe, { Out.kr(probeBus, MSS1D.kr(probeModel, capacity: mid)) }).add;
 			s.sync;
 			s.sendMsg(\c_set, probeBus.index, 0);
 			s.sendMsg(\s_new, \soakProbe, 4000, 1, 1);
-			0.05.wait; s.sync;
-			probeBus.get { |x| v = x }; s.sync;
+			0.1.wait;
+			OSCFunc({ |msg| v = msg[2]; got.unhang }, '/c_set', s.addr, argTemplate: [probeBus.index]).oneShot;
+			s.sendMsg(\c_get, probeBus.index);
+			fork { 1.wait; got.unhang }; got.hang;
 			s.sendMsg(\n_free, 4000); s.sync;
 			if(v == 1) { lo = mid } { hi = mid };
 		};
@@ -160,7 +165,10 @@ fork {
 	after = probe.();
 	stats = statusCPU.();
 	("after: the pool gives an MSS1D of capacity % at most (baseline %)".format(after, baseline)).postln;
-	check.(after == baseline, "real-time memory back to its baseline (largest block: capacity % vs %)".format(after, baseline));
+	// The edge moves by a few masses between probes (the server's own commands in flight take
+	// pool memory too: measured 12 masses, 2 KB): 64 masses (~10 KB) of slack, still far less
+	// than the hundreds of synths made would leak at 40 bytes each.
+	check.(after >= (baseline - 64), "real-time memory back to its baseline (largest block: capacity % vs %)".format(after, baseline));
 	check.(stats.notNil and: { stats[3] == 0 }, "no synth left (status %)".format(stats));
 	// the short (ctest) run measures its budget over 5 s only, on a shared machine: more slack
 	slack = if(duration < 60) { [2, 10] } { [1.5, 2] };

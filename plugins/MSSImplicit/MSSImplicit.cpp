@@ -19,7 +19,7 @@ static InterfaceTable* ft;
 
 namespace mss {
 
-void implicitGen(World* world, SndBuf* buf, sc_msg_iter*) {
+void implicitGen(World*, SndBuf* buf, sc_msg_iter*) {
     if (!buf->data) {
         Print("mssImplicit: the model buffer is not allocated\n");
         return;

@@ -202,8 +202,9 @@ template <int Dim> void checkDampedDecay() {
             }
         }
         EXPECT_LT(err[1] * 3, err[0]) << Dim << "D " << name(scheme) << ": converges";
-        if (scheme == Scheme::Verlet)
+        if (scheme == Scheme::Verlet) {
             EXPECT_LT(err[1], 1e-5) << Dim << "D";
+        }
     }
 }
 
