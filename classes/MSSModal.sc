@@ -43,15 +43,17 @@ MSSModes {
 	// above maxHz (0: none) or coupled more than -minDb dB below the strongest mode (to the
 	// inputs, the initial state and the outputs) are dropped. loops: steps per sample (as
 	// MSS1D's loops: the model's time scale). Inside a Routine it waits for the server;
-	// action is called with this MSSModes once numModes is known.
-	*new { |model, server, maxHz = 0, minDb = -200, loops = 1, action|
-		^super.newCopyArgs(model).prMake(server ? Server.default, maxHz, minDb, loops, action)
+	// action is called with this MSSModes once numModes is known. maxDofs: the size cap
+	// (mobile masses x axes; 0: the server's default, 300), as the decomposition's time
+	// grows as its cube and holds up the server's non-real-time thread.
+	*new { |model, server, maxHz = 0, minDb = -200, loops = 1, action, maxDofs = 0|
+		^super.newCopyArgs(model).prMake(server ? Server.default, maxHz, minDb, loops, action, maxDofs)
 	}
 
 	// The OSC messages that make modes of the model in buffer modelBufnum into buffer
 	// modesBufnum (for a Score: after the model's bufferMessages).
-	*messages { |modelBufnum, modesBufnum, maxHz = 0, minDb = -200, loops = 1|
-		^[[\b_alloc, modesBufnum, 8, 1], [\b_gen, modesBufnum, "mssModes", modelBufnum, maxHz, minDb, loops]]
+	*messages { |modelBufnum, modesBufnum, maxHz = 0, minDb = -200, loops = 1, maxDofs = 0|
+		^[[\b_alloc, modesBufnum, 8, 1], [\b_gen, modesBufnum, "mssModes", modelBufnum, maxHz, minDb, loops, maxDofs]]
 	}
 
 	inlets { ^model.inlets }
@@ -59,13 +61,13 @@ MSSModes {
 
 	free { buffer !? { buffer.free }; buffer = nil }
 
-	prMake { |server, argMaxHz, argMinDb, argLoops, action|
+	prMake { |server, argMaxHz, argMinDb, argLoops, action, maxDofs|
 		var modelBuf = model.buffer ?? {
 			Error("MSSModes: the model has no Buffer: call model.load(server) first").throw
 		};
 		maxHz = argMaxHz; minDb = argMinDb; loops = argLoops;
 		buffer = Buffer(server, 8, 1);
-		this.class.messages(modelBuf.bufnum, buffer.bufnum, maxHz, minDb, loops).do { |m| server.listSendMsg(m) };
+		this.class.messages(modelBuf.bufnum, buffer.bufnum, maxHz, minDb, loops, maxDofs).do { |m| server.listSendMsg(m) };
 		buffer.getn(0, 6, { |v|
 			numModes = v[2].asInteger;
 			totalModes = v[5].asInteger;

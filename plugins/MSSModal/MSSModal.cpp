@@ -1,10 +1,12 @@
 // MSSModal: modal synthesis of a linear MSS model, and the `mssModes` BufGen that makes
 // its modes (plugins/engine/mss_modal.hpp).
 //
-// /b_gen modesBuf "mssModes" modelBuf maxHz minDb loops
+// /b_gen modesBuf "mssModes" modelBuf maxHz minDb loops [maxDofs]
 //   runs on the server's non-real-time thread (an asynchronous command, in order in an
 //   NRT score): eigen-decomposes the model in modelBuf and writes the modes kept into
-//   modesBuf (reallocated to fit). Posts how many modes were kept of how many.
+//   modesBuf (reallocated to fit). Posts how many modes were kept of how many. A model
+//   with more mobile degrees of freedom than maxDofs (0 or absent: modal::kDefaultMaxDofs)
+//   is refused: the decomposition's time grows as their cube and holds up the NRT thread.
 //
 // MSSModal inputs (mirror MSSModal.sc):
 //   0 bufnum     ir  modes Buffer
@@ -32,6 +34,8 @@ void modesGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
     opt.maxHz = msg->getf(0.f);
     opt.minDb = msg->getf(-200.f);
     opt.stepsPerSample = msg->getf(1.f);
+    const int maxDofs = msg->geti(0);
+    opt.maxDofs = maxDofs > 0 ? maxDofs : modal::kDefaultMaxDofs;
     opt.sampleRate = world->mSampleRate;
     std::vector<float> out;
     modal::Summary sum;

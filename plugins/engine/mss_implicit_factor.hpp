@@ -18,7 +18,19 @@ struct FactorSummary {
     int dofs = 0, links = 0, modelLinks = 0, nnz = 0;
 };
 
+// At most this many entries in the factor L (the mssImplicit BufGen's default cap; its
+// argument raises it; 0 here: no cap). The factorisation costs about the sum of its columns'
+// squared counts, the solve 2 entries' work a sub-step: chains, membranes and plates stay far
+// below (a 100 x 100 membrane: about 10^5 entries); a densely linked model of n masses has
+// n^2/2 (bench/mss_limits_driver.cpp and MSSModel's help give the times measured).
+constexpr long kDefaultMaxEntries = 500000;
+
 namespace detail {
+
+// Eigen's LDLT, with the count of its factor's entries after the symbolic analysis.
+struct CountedLDLT : Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> {
+    long entries() const { return long(m_nonZerosPerCol.cast<long>().sum()); }
+};
 
 // Is link i part of the linear (implicit) set? (mss_implicit.hpp's table)
 template <int Dim, typename Real> bool isLinear(const Network<Dim, Real>& net, int i) {
@@ -32,7 +44,8 @@ template <int Dim, typename Real> bool isLinear(const Network<Dim, Real>& net, i
 
 // The factor of a network as it is now (the layout in mss_implicit.hpp); false with a message.
 template <int Dim, typename Real>
-bool factorNetwork(const Network<Dim, Real>& net, std::vector<float>& out, FactorSummary& sum, Error& err) {
+bool factorNetwork(const Network<Dim, Real>& net, std::vector<float>& out, FactorSummary& sum, Error& err,
+                   long maxEntries = kDefaultMaxEntries) {
     using detail::isLinear;
     const int masses = net.numMasses();
     const double step = 1.0 / double(net.substeps());
@@ -69,9 +82,18 @@ bool factorNetwork(const Network<Dim, Real>& net, std::vector<float>& out, Facto
     }
     Eigen::SparseMatrix<double> A(n, n);
     A.setFromTriplets(entries.begin(), entries.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+    detail::CountedLDLT ldlt;
     if (n > 0) {
-        ldlt.compute(A);
+        ldlt.analyzePattern(A); // the factor's size, known before its (costly) values
+        if (ldlt.info() != Eigen::Success)
+            return err.fail("the implicit matrix could not be factored");
+        const long entries = ldlt.entries();
+        if (maxEntries > 0 && entries > maxEntries)
+            return err.fail("the implicit factor would have %ld entries (%d mobile masses, %d linear links); the cap "
+                            "is %ld (a model this densely linked: use pmpd's step, or raise the cap with the "
+                            "BufGen's argument)",
+                            entries, n, int(links.size()), maxEntries);
+        ldlt.factorize(A);
         if (ldlt.info() != Eigen::Success)
             return err.fail("the implicit matrix could not be factored");
     }
@@ -118,8 +140,9 @@ bool factorNetwork(const Network<Dim, Real>& net, std::vector<float>& out, Facto
         out.push_back(float(r));
     for (double v : lValue)
         encode(v);
+    const Eigen::VectorXd diag = n > 0 ? ldlt.vectorD() : Eigen::VectorXd(); // a copy: once, not per j
     for (int j = 0; j < n; ++j) {
-        double d = ldlt.vectorD()(j);
+        double d = diag(j);
         if (!(d > 0.0) || !std::isfinite(d))
             return err.fail("the implicit matrix is not positive definite (pivot %g)", d);
         encode(d);
@@ -164,34 +187,36 @@ namespace detail {
 
 template <int Dim>
 bool factor(const float* data, long size, const ModelHeader& h, std::vector<float>& out, FactorSummary& sum,
-            Error& err) {
+            Error& err, long maxEntries) {
     std::vector<char> memory(Network<Dim, double>::bytesNeeded(h.counts));
     Network<Dim, double> net;
     if (!net.init(memory.data(), memory.size(), h.counts))
         return err.fail("internal error: memory layout");
     if (!loadModel(data, size, h.inlets, h.outlets, net, err))
         return false;
-    return factorNetwork(net, out, sum, err);
+    return factorNetwork(net, out, sum, err, maxEntries);
 }
 
 } // namespace detail
 
 // The implicit factor of a model buffer (the layout in mss_implicit.hpp); false with a message.
-inline bool makeFactor(const float* data, long size, std::vector<float>& out, FactorSummary& sum, Error& err) {
+inline bool makeFactor(const float* data, long size, std::vector<float>& out, FactorSummary& sum, Error& err,
+                       long maxEntries = kDefaultMaxEntries) {
     ModelHeader h;
     if (!readHeader(data, size, h, err))
         return false;
     switch (h.dim) {
-    case 1: return detail::factor<1>(data, size, h, out, sum, err);
-    case 2: return detail::factor<2>(data, size, h, out, sum, err);
-    default: return detail::factor<3>(data, size, h, out, sum, err);
+    case 1: return detail::factor<1>(data, size, h, out, sum, err, maxEntries);
+    case 2: return detail::factor<2>(data, size, h, out, sum, err, maxEntries);
+    default: return detail::factor<3>(data, size, h, out, sum, err, maxEntries);
     }
 }
 
 // The model buffer with its factor in an implicit factor section (replacing any it had):
 // what the mssImplicit BufGen writes. False with a message (out then holds the model alone
 // with its other sections, or nothing if it is not a model).
-inline bool modelWithFactor(const float* data, long size, std::vector<float>& out, FactorSummary& sum, Error& err) {
+inline bool modelWithFactor(const float* data, long size, std::vector<float>& out, FactorSummary& sum, Error& err,
+                            long maxEntries = kDefaultMaxEntries) {
     using namespace format;
     out.clear();
     ModelHeader h;
@@ -205,7 +230,7 @@ inline bool modelWithFactor(const float* data, long size, std::vector<float>& ou
         at += kSectionPrefix + n;
     }
     std::vector<float> factor;
-    if (!makeFactor(out.data(), long(out.size()), factor, sum, err))
+    if (!makeFactor(out.data(), long(out.size()), factor, sum, err, maxEntries))
         return false;
     out.push_back(kSectionMarker + float(SImplicit));
     out.push_back(float(factor.size() + 1));

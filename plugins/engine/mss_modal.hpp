@@ -44,8 +44,14 @@ constexpr int kMaxPorts = 256;
 
 inline int modeSize(int inlets, int outlets) { return 4 + 2 + 1 + 2 + 2 * inlets + 2 * outlets + 1; }
 
+// At most this many mobile degrees of freedom (masses x axes) by default: the dense
+// eigen-decomposition costs about n^3 (measured: MSSModes's help), and it runs on the
+// server's one non-real-time thread, which every asynchronous command waits for.
+constexpr int kDefaultMaxDofs = 300;
+
 struct Options {
     double stepsPerSample = 1.0; // loops
+    int maxDofs = kDefaultMaxDofs; // 0: no cap
     double sampleRate = 48000.0;
     double maxHz = 0.0;          // 0: no frequency limit
     double minDb = -200.0;       // coupling threshold relative to the strongest mode
@@ -91,6 +97,10 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
                 dof[std::size_t(i) * Dim + a] = n++;
     if (n == 0)
         return err.fail("the model has no moving mass");
+    if (opt.maxDofs > 0 && n > opt.maxDofs)
+        return err.fail("the model has %d mobile degrees of freedom; the cap is %d (the decomposition's time grows as "
+                        "their cube: raise the cap with the maxDofs argument, or use MSS1D/2D/3D)",
+                        n, opt.maxDofs);
     MatrixXd K = MatrixXd::Zero(n, n), C = MatrixXd::Zero(n, n);
     // One link's tangent stiffness k n n^T + (F/L)(I - n n^T) and damping d n n^T.
     auto addLink = [&](int a, int b, double k, double tension, double d) {

@@ -551,3 +551,39 @@ TEST(Implicit, FactorSectionReplacesItselfAndKeepsTheOthers) {
     EXPECT_EQ(std::vector<float>(once.begin(), once.begin() + h.modelSize),
               std::vector<float>(model.begin(), model.begin() + h.modelSize));
 }
+
+// The factor's size cap, checked after the symbolic analysis and before the values are
+// computed: a densely linked model (every pair of n mobile masses linked) has a full factor,
+// n (n - 1) / 2 entries below the diagonal, whatever the ordering; a chain's has n - 1.
+// Refused beyond the cap with the count in the message; the model then keeps no factor.
+TEST(Implicit, RefusesFactorsBeyondTheSizeCap) {
+    auto dense = [](int n) {
+        Packer p = chain(1, std::vector<double>(std::size_t(n), 1.0), std::vector<double>(std::size_t(n) + 1, 0.1),
+                         std::vector<double>(std::size_t(n), 0.01));
+        for (int a = 1; a <= n; ++a)
+            for (int b = a + 2; b <= n; ++b)
+                p.links.push_back({ float(a), float(b), 0.01f, 0.f, 0.f, 0.f });
+        return p;
+    };
+    std::vector<float> out;
+    mss::implicit::FactorSummary sum;
+    mss::Error err;
+    Packer p40 = dense(40);
+    std::vector<float> model = p40.pack();
+    ASSERT_TRUE(mss::implicit::makeFactor(model.data(), long(model.size()), out, sum, err, 0)) << err.text();
+    EXPECT_EQ(sum.nnz, 40 * 39 / 2);
+    EXPECT_FALSE(mss::implicit::makeFactor(model.data(), long(model.size()), out, sum, err, 40 * 39 / 2 - 1));
+    const std::string expected = "would have 780 entries (40 mobile masses, " + std::to_string(p40.links.size())
+        + " linear links); the cap is 779";
+    EXPECT_NE(std::string(err.text()).find(expected), std::string::npos) << err.text();
+    // the default cap: a dense model of 1001 masses (500500 entries) is refused
+    model = dense(1001).pack();
+    EXPECT_FALSE(mss::implicit::modelWithFactor(model.data(), long(model.size()), out, sum, err)) << "factored";
+    EXPECT_NE(std::string(err.text()).find("would have 500500 entries"), std::string::npos) << err.text();
+    EXPECT_EQ(out.size(), model.size()); // the model alone, without a factor section
+    // while a long chain is far below it
+    model = chain(1, std::vector<double>(5000, 1.0), std::vector<double>(5001, 0.1), std::vector<double>(5000, 0.0))
+                .pack();
+    ASSERT_TRUE(mss::implicit::modelWithFactor(model.data(), long(model.size()), out, sum, err)) << err.text();
+    EXPECT_EQ(sum.nnz, 4999);
+}

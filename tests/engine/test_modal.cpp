@@ -215,3 +215,28 @@ TEST(Modal, RefusesWhatIsNotLinear) {
     mss::modal::ModesHeader h;
     EXPECT_FALSE(mss::modal::readModesHeader(junk.data(), long(junk.size()), h, err));
 }
+
+// The size cap (the decomposition's time grows as the cube of the mobile degrees of
+// freedom): refused before any matrix is made, with the count and the cap in the message;
+// a raised cap (or none) decomposes the same model, and a 2D model counts two per mass.
+TEST(Modal, RefusesModelsBeyondTheSizeCap) {
+    mss::modal::Options opt;
+    mss::modal::Summary sum;
+    std::vector<float> out;
+    mss::Error err;
+    std::vector<float> model = chain(1, mss::modal::kDefaultMaxDofs + 1, 0.1f, 0.f, 0.f, 2, 0).pack();
+    EXPECT_FALSE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err));
+    const std::string expected = "the model has " + std::to_string(mss::modal::kDefaultMaxDofs + 1)
+        + " mobile degrees of freedom; the cap is " + std::to_string(mss::modal::kDefaultMaxDofs);
+    EXPECT_NE(std::string(err.text()).find(expected), std::string::npos) << err.text();
+    model = chain(2, 6, 0.1f, 0.f, 0.5f, 2, 1).pack(); // 6 masses x 2 axes
+    opt.maxDofs = 11;
+    EXPECT_FALSE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err));
+    EXPECT_NE(std::string(err.text()).find("has 12 mobile degrees of freedom; the cap is 11"), std::string::npos)
+        << err.text();
+    opt.maxDofs = 12;
+    EXPECT_TRUE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err)) << err.text();
+    EXPECT_EQ(sum.total, 12); // 12 oscillating modes of 12 degrees of freedom
+    opt.maxDofs = 0; // no cap
+    EXPECT_TRUE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err)) << err.text();
+}

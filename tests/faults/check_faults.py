@@ -99,6 +99,11 @@ EXPECTED = [
     ("mssModes: no model Buffer", "mssModes: model buffer 5000 does not exist or is not allocated; no modes written", 1),
     ("mssModes: steps per sample Inf, NaN", "mssModes: steps per sample must be a finite number >= 1", 2),
     ("mssModes: the good ones", "modes kept", 2),
+    ("mssModes: beyond the size cap", "mssModes: the model has 301 mobile degrees of freedom; the cap is 300 ", 1),
+    ("mssModes: a cap lowered by its argument", "mssModes: the model has 5 mobile degrees of freedom; the cap is 2 ", 1),
+    ("mssImplicit: a factor beyond its cap", "mssImplicit: the implicit factor would have 4 entries (5 mobile masses, 6 "
+     "linear links); the cap is 1 ", 1),
+    ("implicit model without its refused factor", "MSS1D: buffer 29: the model has no implicit factor", 1),
 ]
 # Not on supernova, which does not refuse an allocation beyond its -m pool (faults_score.scd).
 POOL = [

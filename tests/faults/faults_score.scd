@@ -25,7 +25,7 @@
 var dir = thisProcess.argv[0];
 var scsynth = thisProcess.argv[1] != "supernova";
 var nrtServer = Server(\mssFaults);
-var write, model1, model2, model3, modelIn, modelX, ring, ring8, bad, defs, scanDef, scanBufs;
+var write, model1, model2, model3, modelIn, modelX, modelBig, modelImp, ring, ring8, bad, defs, scanDef, scanBufs;
 var sine = SynthDef(\mssFaultSine, { Out.ar(0, SinOsc.ar(440, 0, 0.25)) });
 // a string of 6 masses between fixed ends, plucked, heard at mass 3
 model1 = MSSModel(1);
@@ -34,6 +34,19 @@ model1.addMass(0, 0);
 model1.addMass(0, 0);
 6.do { |i| model1.addLink(i, i + 1, 0.05, 0.0005) };
 model1.outPos(0, 3);
+// beyond mssModes's size cap (300 mobile degrees of freedom): a chain of 301; the
+// plucked string again on the implicit scheme, its factor refused by a cap of 1 entry
+modelBig = MSSModel(1);
+modelBig.addMass(0, 0); 301.do { modelBig.addMass(1, 0) }; modelBig.addMass(0, 0);
+302.do { |i| modelBig.addLink(i, i + 1, 0.05, 0.0005) };
+modelBig.inForce(0, 1); modelBig.outPos(0, 150);
+modelImp = MSSModel(1);
+modelImp.integrator = \implicit;
+modelImp.addMass(0, 0);
+5.do { |i| modelImp.addMass(1, if(i == 2) { 0.5 } { 0 }) };
+modelImp.addMass(0, 0);
+6.do { |i| modelImp.addLink(i, i + 1, 0.05, 0.0005) };
+modelImp.outPos(0, 3);
 model2 = MSSModel(2);
 model2.addMass(0, [0, 0]); model2.addMass(1, [1, 0.5]);
 model2.addLink(0, 1, 0.05, 0.001, 1);
@@ -152,6 +165,17 @@ write = { |name, faulty|
 		[[12, 1, 1], [13, 5000, 1], [14, 10, inf], [15, 10, 0/0]].do { |a|
 			MSSModes.messages(a[1], a[0], 0, -200, a[2]).do { |m| at.(0.0, m) };
 			synth.(0.0, \mssFaultModal, [\buf, a[0]]) };
+		// models beyond mssModes's size cap: refused before any work, a Buffer without modes,
+		// silence; the default cap (301 of 300), and one lowered by the argument (the string's 5, cap 2)
+		modelBig.bufferMessages(26).do { |m| at.(0.0, m) };
+		MSSModes.messages(26, 27).do { |m| at.(0.0, m) };
+		synth.(0.0, \mssFaultModal, [\buf, 27]);
+		MSSModes.messages(0, 28, 0, -200, 1, 2).do { |m| at.(0.0, m) };
+		synth.(0.0, \mssFaultModal, [\buf, 28]);
+		// an implicit factor beyond its cap (1 entry): the model stays without one and
+		// plays pmpd's step (channel 2), said so
+		modelImp.bufferMessages(29, 1024, 1).do { |m| at.(0.0, m) };
+		synth.(0.0, \mssFaultNet1, [\buf, 29, \out, 2]);
 		// MSSModal given a NaN input (the bus of the NaN maker): muted, reported once
 		MSSModes.messages(7, 16).do { |m| at.(0.0, m) };
 		synth.(0.0, \mssFaultModal, [\buf, 16, \in, 20]);

@@ -36,7 +36,8 @@ TestMSSIntegrators : UnitTest {
 
 	test_modes_messages {
 		var msgs = MSSModes.messages(3, 7, 5000, -60, 2);
-		this.assertEquals(msgs, [[\b_alloc, 7, 8, 1], [\b_gen, 7, "mssModes", 3, 5000, -60, 2]], "alloc, then the BufGen");
+		this.assertEquals(msgs, [[\b_alloc, 7, 8, 1], [\b_gen, 7, "mssModes", 3, 5000, -60, 2, 0]], "alloc, then the BufGen");
+		this.assertEquals(MSSModes.messages(3, 7, 0, -200, 1, 1000).last.last, 1000, "the size cap raised");
 	}
 
 	// MSSModel.stability (the theory) against MSS1D (measured): an oscillator K/M just
@@ -68,7 +69,8 @@ TestMSSIntegrators : UnitTest {
 		m.integrator = \implicit;
 		this.assertEquals(m.asFloatArray[12], 3.0, "header: implicit");
 		msgs = m.bufferMessages(5);
-		this.assertEquals(msgs.last, [\b_gen, 5, "mssImplicit"], "the factor is made after the model is filled");
+		this.assertEquals(msgs.last, [\b_gen, 5, "mssImplicit", 0], "the factor is made after the model is filled");
+		this.assertEquals(m.bufferMessages(5, 1024, 9).last, [\b_gen, 5, "mssImplicit", 9], "the factor's size cap");
 		this.assertEquals(msgs.first[0], \b_alloc, "allocated first");
 		m.integrator = \pmpd;
 		this.assert(m.bufferMessages(5).every { |msg| msg[0] != \b_gen }, "no BufGen for the other integrators");
@@ -90,6 +92,33 @@ TestMSSIntegrators : UnitTest {
 			this.assert(x.abs.maxItem > 0.5, "K/M %: it rings".format(k));
 			this.assertFloatEquals(w, 2 * atan(k.sqrt / 2), "K/M %: the trapezoidal frequency".format(k), 1e-4);
 			this.assert(m.stability[\stable], "K/M %: the estimate agrees: %".format(k, m.stability[\message]));
+		};
+	}
+
+	// MSSModel.stability for the implicit scheme against renders, where the stiff linear part
+	// is beyond the explicit limit (a link K = 10: 2.5 times pmpd's 4) and an NLlink of pow 1
+	// runs explicitly around it. The split step (half kick, trapezoid, half kick) of one mass
+	// has the trace 2a - b kE (a = (1 - kI/4) / (1 + kI/4), b = 1 / (1 + kI/4)): stable iff
+	// kE < 4 whatever kI, the explicit rest's own limit. At 0.97 x 4 the estimate says stable
+	// and the render stays within its start, no divergence reported (status output 0); at
+	// 1.03 x 4 both say it diverges: the render grows by 1.2 a step to the model's bounds
+	// (1e6, where it stays finite: muted, status 1, only once it is not). pmpd's step is
+	// unstable at K = 10 in both cases.
+	test_implicit_stability_with_an_explicit_rest {
+		[0.97, 1.03].do { |f|
+			var m = MSSTestUtil.oscillatorModel(10), x, diverged;
+			m.addNLLink(0, 1, 4 * f, 0, 1);
+			m.integrator = \implicit; m.statusOutput = true;
+			x = MSSTestUtil.render({ MSS1D.ar(m) }, [m], 0.05, nil, 2);
+			diverged = (x[1].maxItem > 0) or: { x[0].abs.maxItem > 1000 };
+			if(diverged.not) { this.assert(x[0].abs.maxItem <= 1.0001, "kE = % x 4: bounded by its start".format(f)) };
+			this.assert(diverged == (f > 1), "kE = % x 4: the render %".format(f,
+				if(diverged) { "reported a divergence" } { "ran without one" }));
+			this.assert(m.stability[\stable] == diverged.not, "kE = % x 4: the estimate agrees: %".format(f,
+				m.stability[\message]));
+			if(diverged.not) { this.assert(x[0].abs.maxItem > 0.5, "kE = % x 4: it rings".format(f)) };
+			m.integrator = \pmpd;
+			this.assert(m.stability[\stable].not, "kE = % x 4: pmpd's step alone would not be stable".format(f));
 		};
 	}
 

@@ -1,0 +1,64 @@
+// How long the two Eigen BufGens take on models of growing size (off the real-time thread,
+// but on the server's single NRT thread: a long one holds up every asynchronous command):
+//   mss_limits_driver modes    chain|full N   the mssModes eigen-decomposition (N mobile DOF)
+//   mss_limits_driver implicit chain|full N   the mssImplicit sparse LDLT factor (N mobile masses)
+// chain: N mobile masses in a 1D chain between two fixed ones; full: every pair linked
+// (a dense model, the worst case of the sparse factor). The caps are off here (what they
+// guard against is measured); prints "seconds <wall> cpu <process CPU> <outcome>".
+#include "model_packer.hpp"
+#include "mss_implicit_factor.hpp"
+#include "mss_modal.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+int main(int argc, char** argv) {
+    if (argc != 4) {
+        std::fprintf(stderr, "usage: %s modes|implicit chain|full N\n", argv[0]);
+        return 2;
+    }
+    const std::string kind = argv[1], topo = argv[2];
+    const int n = std::atoi(argv[3]);
+    mss_test::Packer p;
+    p.dim = 1;
+    p.inlets = 1;
+    p.outlets = 1;
+    p.mass(0.f, { 0.f }, {}, {}, 0.f, 0.f);
+    for (int i = 1; i <= n; ++i)
+        p.mass(1.f, { 0.001f * float(i % 7) }, {}, {}, 0.f, 0.f);
+    p.mass(0.f, { 0.f }, {}, {}, 0.f, 0.f);
+    if (topo == "full") {
+        for (int a = 0; a < n + 2; ++a)
+            for (int b = a + 1; b < n + 2; ++b)
+                p.links.push_back({ float(a), float(b), 0.01f, 0.001f, 0.f, 0.f });
+    } else {
+        for (int i = 0; i <= n; ++i)
+            p.links.push_back({ float(i), float(i + 1), 0.1f, 0.001f, 0.f, 0.f });
+    }
+    p.ins.push_back({ 1.f, 0.f, 0.f, 1.f, 1.f });
+    p.outs.push_back({ 0.f, 0.f, 0.f, float(n / 2 + 1), 1.f });
+    if (kind == "implicit")
+        p.scheme = 3.f; // the implicit scheme (mss_model_format.hpp)
+    const std::vector<float> model = p.pack();
+    std::vector<float> out;
+    mss::Error err;
+    bool ok;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    if (kind == "modes") {
+        mss::modal::Options opt;
+        opt.maxDofs = 0; // no cap
+        mss::modal::Summary sum;
+        ok = mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err);
+    } else {
+        mss::implicit::FactorSummary sum;
+        ok = mss::implicit::modelWithFactor(model.data(), long(model.size()), out, sum, err, 0);
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+    std::printf("seconds %.3f cpu %.3f %s\n", s, cpu, ok ? "ok" : err.text());
+    return 0;
+}
