@@ -1,8 +1,12 @@
 // Realtime soak (bench/soak.sh starts jackd with the dummy driver and this script):
-// a realtime scsynth plays MSS1D/2D/3D, MSSString and MSSMembrane synths for DURATION
-// seconds while synths are added and freed, bursts of unit commands (valid and invalid)
-// arrive, parameters are modulated (n_set and signals), and models are reloaded (b_setn
-// then `reload`). Checks: the server never stops answering, nothing non-finite reaches
+// a realtime scsynth plays MSS1D/2D/3D, MSSString, MSSMembrane, MSSScan with
+// MSSShapeWriter, MSSModal (modes from the mssModes BufGen), an MSS1D model with xlinks (a
+// table link reading a Buffer table, a link that breaks) and a readout into a state Buffer,
+// and an MSS1D model on the implicit scheme (factor from the mssImplicit BufGen) for
+// DURATION seconds while synths are added and freed, bursts of unit commands (valid and
+// invalid, `integrator` switches included) arrive, parameters are modulated (n_set and
+// signals), and models are reloaded (b_setn then `reload`; the implicit factor, the modes
+// and the force table remade or rewritten while they play). Checks: the server never stops answering, nothing non-finite reaches
 // the output, real-time memory is back to its baseline once every synth is freed (the
 // largest block the pool can give, probed with MSS1D capacities), and the CPU load stays
 // within the budget measured first with the maximum set of synths playing still.
@@ -24,7 +28,7 @@ s.options.numInputBusChannels = 0;
 s.options.maxNodes = 1024;
 
 fork {
-	var m1, m2, m3, probeModel, defs, index, families, live = List.new, monitor, monBus, probeBus;
+	var m1, m2, m3, mX, mModal, mImp, ring, modes, table, shapeBuf, probeModel, defs, index, families, live = List.new, monitor, monBus, probeBus;
 	var probe, baseline, after, cpu = List.new, peaks = List.new, stats, nextId = 5000;
 	var slack, t0, budget, lastReload = 0, lastBurst = 0, lastStat = 0, counts = (added: 0, freed: 0, commands: 0, reloads: 0, nsets: 0);
 	var median = { |xs| var a = xs.copy.sort; if(a.isEmpty) { 0 } { a[a.size div: 2] } };
@@ -57,8 +61,39 @@ fork {
 	m3.addMass(0, [0, 0, 0]); 4.do { |i| m3.addMass(1, [i + 1, 0, 0.1]) };
 	4.do { |i| m3.addLink(i, i + 1, 0.05, 0.002, 1) };
 	m3.inForce(0, 2, 1, 2); m3.outPos(0, 4, 1, 2);
+	// xlinks: a table link reading a Buffer table (rewritten while it plays), a power link
+	// that breaks when stretched beyond 0.6; a readout of every speed into a state Buffer
+	table = Buffer.loadCollection(s, [0, 0.1, 0.3, 0.6, 1.0]);
+	mX = MSSModel(1);
+	mX.addMass(0, 0); 6.do { |i| mX.addMass(1, 0.05 * i) }; mX.addMass(0, 0.3);
+	mX.addTabLink(0, 1, mX.addTable(table), 1, nil, 1, 0.05, 0.001, 0);
+	5.do { |i| mX.addLink(i + 1, i + 2, 0.05, 0.001) };
+	mX.linkLife(mX.addPowerLink(6, 7, 0.05, 0.001, 1.5, 0.3), breakLength: 0.6);
+	mX.inForce(0, 3); mX.outPos(0, 4);
+	mX.readout(\speed, \vel, \all, out: false);
+	// modal synthesis of a damped linear chain; the implicit scheme on a chain 2.5 times
+	// stiffer than pmpd's step allows (K = 2.5 > 1: explicit steps diverge, muted)
+	mModal = MSSModel(1);
+	mModal.addMass(0, 0); 8.do { mModal.addMass(1, 0) }; mModal.addMass(0, 0);
+	9.do { |i| mModal.addLink(i, i + 1, 0.08, 0.0005) };
+	mModal.inForce(0, 2); mModal.outPos(0, 5);
+	mImp = MSSModel(1);
+	mImp.integrator = \implicit;
+	mImp.addMass(0, 0); 10.do { mImp.addMass(1, 0) }; mImp.addMass(0, 0);
+	11.do { |i| mImp.addLink(i, i + 1, 2.5, 0.01) };
+	mImp.inForce(0, 3); mImp.outPos(0, 6);
+	// a ring for MSSScan and MSSShapeWriter
+	ring = MSSModel(1);
+	16.do { |i| ring.addMass(1, 0.1 * cos(2pi * i / 16)) };
+	16.do { |i| ring.addLink(i, (i + 1) % 16, 0.05, 0.001) };
 	probeModel = MSSModel(1); probeModel.addMass(1, 1); probeModel.outPos(0, 0);
-	[m1, m2, m3, probeModel].do { |m| m.load(s) };
+	[m1, m2, m3, mX, mModal, mImp, ring, probeModel].do { |m| m.load(s) };
+	mX.allocState(s);
+	modes = MSSModes(mModal, s);
+	// 8 mobile masses, 8 modes; neither the input (mass 2) nor the pickup (mass 5) is on a node
+	check.(modes.numModes == 8, "MSSModes made % modes of the chain's 8".format(modes.numModes));
+	shapeBuf = Buffer.alloc(s, 16, 1);
+	s.sync;
 	monBus = Bus.control(s, 2); probeBus = Bus.control(s, 1);
 
 	defs = [
@@ -69,13 +104,20 @@ fork {
 		SynthDef(\soakString, { |freq = 220| Out.ar(0, 0.05 * MSSString.ar(48, freq * LFNoise1.kr(1).exprange(0.9, 1.1), 1.5,
 			Impulse.ar(3) * 0.3, LFNoise1.kr(0.5).range(0.1, 0.9), [0.3, 0.7], inharm: LFNoise1.kr(0.3).range(0, 0.001)) ) }),
 		SynthDef(\soakMembrane, { |freq = 120| Out.ar(0, 0.05 * MSSMembrane.ar(10, 8, freq, 1, Impulse.ar(2) * 0.3,
-			[LFNoise1.kr(0.4).range(0.2, 0.8), 0.4], [[0.7, 0.6], [0.3, 0.2]], stateBuf: LocalBuf(80, 2))) })
+			[LFNoise1.kr(0.4).range(0.2, 0.8), 0.4], [[0.7, 0.6], [0.3, 0.2]], stateBuf: LocalBuf(80, 2))) }),
+		SynthDef(\soakX, { Out.ar(0, 0.1 * MSS1D.ar(mX, [Dust.ar(10) * 0.2], capacity: 4) ! 2) }),
+		SynthDef(\soakImplicit, { Out.ar(0, 0.1 * MSS1D.ar(mImp, [PinkNoise.ar(0.01)]) ! 2) }),
+		SynthDef(\soakModal, { Out.ar(0, 0.1 * MSSModal.ar(modes, [Dust.ar(10) * 0.05]) ! 2) }),
+		SynthDef(\soakScan, { |freq = 220| var trig = Impulse.kr(LFNoise1.kr(0.5).range(1, 4));
+			MSSShapeWriter.kr(ring, shapeBuf, 50, trig: trig);
+			Out.ar(0, 0.05 * (MSSScan.ar(ring, freq, 100, trig: trig, exciteAmp: 0.2)
+				+ BufRd.ar(1, shapeBuf, Phasor.ar(0, 16 * freq / SampleRate.ir, 0, 16))) ! 2) })
 	];
 	defs.do(_.add);
 	families = defs.collect(_.name);
 	// the network UGen's index in each network def, for /u_cmd
 	index = IdentityDictionary.new;
-	defs.keep(3).do { |d| index[d.name.asSymbol] = d.children.detectIndex { |u| u.isKindOf(MSSNetwork) } };
+	defs.do { |d| d.children.detectIndex { |u| u.isKindOf(MSSNetwork) } !? { |k| index[d.name.asSymbol] = k } };
 	SynthDef(\soakMonitor, { var x = In.ar(0, 2).sum; Out.kr(monBus, [Peak.kr(x.abs, Impulse.kr(1)), CheckBadValues.ar(x, 0, 0) > 0]) }).add;
 	s.sync;
 
@@ -131,7 +173,8 @@ fork {
 					var cmd = [
 						[\setK, 6.rand, rrand(0.01, 0.2)], [\setD, 6.rand, rrand(0, 0.01)], [\setM, 7.rand, rrand(0.5, 2)],
 						[\force, 1 + 5.rand, rrand(-0.1, 0.1)], [\setK, 999, 0.1], [\pos, -1, 0], [\setL, 0, inf],
-						[\reset], [\mass, 1, 0], [\link, 0, 1, 0.1, 0.001], [\outPos, 0, 1, 1]
+						[\reset], [\mass, 1, 0], [\link, 0, 1, 0.1, 0.001], [\outPos, 0, 1, 1],
+						[\integrator, 4.rand, 1 + 2.rand], [\integrator, 7, 1] // 3: implicit (refused without a factor)
 					].choose;
 					s.sendMsg(\u_cmd, e[0], k, *cmd);
 					counts[\commands] = counts[\commands] + 1;
@@ -145,6 +188,11 @@ fork {
 			13.do { |i| m1.set(\link, i, \d, rrand(0.0001, 0.003)) };
 			s.sendMsg(\b_setn, m1.buffer.bufnum, 0, m1.asFloatArray.size, *m1.asFloatArray.asArray);
 			live.select { |e| e[1] == \soak1 }.do { |e| s.sendMsg(\u_cmd, e[0], index[\soak1], \reload) };
+			// the implicit factor and the modes remade, the force table rewritten, all while they play
+			s.sendMsg(\b_gen, mImp.buffer.bufnum, "mssImplicit");
+			live.select { |e| e[1] == \soakImplicit }.do { |e| s.sendMsg(\u_cmd, e[0], index[\soakImplicit], \reload) };
+			s.listSendMsg(MSSModes.messages(mModal.buffer.bufnum, modes.buffer.bufnum).last);
+			s.sendMsg(\b_setn, table.bufnum, 1, 4, *[0.1, 0.3, 0.6, 1.0] * rrand(0.5, 2));
 			counts[\reloads] = counts[\reloads] + 1;
 		};
 		// once a second: the server answers, CPU, finite output

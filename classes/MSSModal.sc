@@ -62,17 +62,23 @@ MSSModes {
 	free { buffer !? { buffer.free }; buffer = nil }
 
 	prMake { |server, argMaxHz, argMinDb, argLoops, action, maxDofs|
-		var modelBuf = model.buffer ?? {
+		var read, modelBuf = model.buffer ?? {
 			Error("MSSModes: the model has no Buffer: call model.load(server) first").throw
 		};
 		maxHz = argMaxHz; minDb = argMinDb; loops = argLoops;
 		buffer = Buffer(server, 8, 1);
 		this.class.messages(modelBuf.bufnum, buffer.bufnum, maxHz, minDb, loops, maxDofs).do { |m| server.listSendMsg(m) };
-		buffer.getn(0, 6, { |v|
-			numModes = v[2].asInteger;
-			totalModes = v[5].asInteger;
-			action.value(this)
-		});
-		if(thisThread.isKindOf(Routine) and: { thisThread !== thisProcess.mainThread }) { server.sync };
+		// b_getn runs at once, the BufGen later on the non-real-time thread: read the header
+		// after a sync (a getn sent with the BufGen found the Buffer still empty)
+		read = {
+			server.sync;
+			buffer.getn(0, 6, { |v|
+				numModes = v[2].asInteger;
+				totalModes = v[5].asInteger;
+				action.value(this)
+			});
+			server.sync;
+		};
+		if(thisThread.isKindOf(Routine) and: { thisThread !== thisProcess.mainThread }) { read.value } { fork(read) };
 	}
 }
