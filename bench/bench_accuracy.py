@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Speed versus accuracy of MSS's stepping schemes: see bench/REPORT_accuracy.md.
 
-bench/bench_accuracy.py [--seconds 60] [--out bench/out/accuracy] [--quick]
+bench/bench_accuracy.py [--seconds 60] [--out bench/out/accuracy] [--quick] [--drift]
 
 Builds bench/mss_accuracy_driver.cpp (the engine headers, as the UGens compile them),
 runs every scene x scheme x sub-steps x precision, and writes results.json, a markdown
 table (results.md, also printed) and front.png: the error-versus-cost front. The plot
 needs python3-matplotlib (installed with apt-get when missing and run as root).
+--drift: only the energy drift without damping, for a subset (DRIFT_ROWS: the linear
+strings, every scheme x precision at 1 and 4 sub-steps), into drift.json and drift.md.
 """
 import argparse
 import json
@@ -20,6 +22,8 @@ SCENES = ["string32", "string256", "membrane", "pinned32", "nonlinear"]
 SCHEMES = ["pmpd", "verlet", "forestRuth", "implicit"]
 SUBSTEPS = [1, 2, 4]
 BITS = [32, 64]
+DRIFT_ROWS = [(scene, scheme, n, bits) for scene in ("string32", "string256") for scheme in SCHEMES
+              for n in (1, 4) for bits in BITS]
 
 
 def build(out):
@@ -81,6 +85,27 @@ def plot(rows, path):
     return True
 
 
+def drift_only(exe, args):
+    rows = []
+    for scene, scheme, n, bits in DRIFT_ROWS:
+        r = run(exe, scene, scheme, n, bits, args.seconds)
+        r.update(scene=scene, scheme=scheme, substeps=n, bits=bits)
+        rows.append(r)
+        print("%s %s x%d %d-bit: drift %g" % (scene, scheme, n, bits, r["drift"]), file=sys.stderr)
+    with open(os.path.join(args.out, "drift.json"), "w") as f:
+        json.dump({"seconds": args.seconds, "rows": rows}, f, indent=1)
+    lines = ["| scene | scheme | sub-steps | bits | energy drift over %g s | CPU ns/sample |" % args.seconds,
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append("| %s | %s | %d | %d | %s | %.0f |" % (r["scene"], r["scheme"], r["substeps"], r["bits"],
+                                                         fmt(r["drift"] if r["stable"] else None, ".1e"), r["ns"]))
+    table = "\n".join(lines) + "\n"
+    with open(os.path.join(args.out, "drift.md"), "w") as f:
+        f.write(table)
+    print(table)
+    return 0
+
+
 def main():
     if len(sys.argv) == 4 and sys.argv[1] == "--plot":
         with open(sys.argv[2]) as f:
@@ -89,11 +114,14 @@ def main():
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--out", default=os.path.join(HERE, "out", "accuracy"))
     ap.add_argument("--quick", action="store_true", help="1 s runs, for a smoke test")
+    ap.add_argument("--drift", action="store_true", help="only the energy drift of DRIFT_ROWS")
     args = ap.parse_args()
     if args.quick:
         args.seconds = 1.0
     os.makedirs(args.out, exist_ok=True)
     exe = build(args.out)
+    if args.drift:
+        return drift_only(exe, args)
     ref = os.path.join(args.out, "nonlinear_reference.f64")
     run(exe, "nonlinear", "forestRuth", 32, 64, 1.0, ("--write-wave", ref))
     rows = []
