@@ -313,16 +313,16 @@ MSSModel {
 	// Messages that allocate and fill Buffer `bufnum` (for a Score, or to send live).
 	// Chunks keep every message under OSC's size limit. With the implicit integrator the
 	// last one makes its factor on the server (the mssImplicit BufGen, asynchronous and in
-	// order: it grows the Buffer by the factor). maxFactorEntries: the factor's size cap
-	// (0: the server's default, 500000).
-	bufferMessages { |bufnum, chunk = 1024, maxFactorEntries = 0|
+	// order: it grows the Buffer by the factor). maxFactorWork: the factorisation's cap in
+	// multiply-adds (0: the server's default, 1e9).
+	bufferMessages { |bufnum, chunk = 1024, maxFactorWork = 0|
 		var data = this.asFloatArray;
 		var msgs = [[\b_alloc, bufnum, data.size, 1]];
 		(0, chunk .. data.size - 1).do { |start|
 			var part = data.copyRange(start, min(start + chunk, data.size) - 1);
 			msgs = msgs.add([\b_setn, bufnum, start, part.size] ++ part.asArray);
 		};
-		if(integrator == \implicit) { msgs = msgs.add([\b_gen, bufnum, "mssImplicit", maxFactorEntries]) };
+		if(integrator == \implicit) { msgs = msgs.add([\b_gen, bufnum, "mssImplicit", maxFactorWork]) };
 		^msgs
 	}
 

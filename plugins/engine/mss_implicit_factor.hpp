@@ -18,18 +18,19 @@ struct FactorSummary {
     int dofs = 0, links = 0, modelLinks = 0, nnz = 0;
 };
 
-// At most this many entries in the factor L (the mssImplicit BufGen's default cap; its
-// argument raises it; 0 here: no cap). The factorisation costs about the sum of its columns'
-// squared counts, the solve 2 entries' work a sub-step: chains, membranes and plates stay far
-// below (a 100 x 100 membrane: about 10^5 entries); a densely linked model of n masses has
-// n^2/2 (bench/mss_limits_driver.cpp and MSSModel's help give the times measured).
-constexpr long kDefaultMaxEntries = 500000;
+// At most this much work (multiply-adds, about the sum over the factor's columns of their
+// squared entry counts, known from the symbolic analysis before any value is computed) by
+// default: the mssImplicit BufGen's cap, raised by its argument (0 here: no cap). A chain's
+// work is its length, a 200 x 200 membrane's about 1e8; a densely linked model of n masses
+// has n^3 / 3, 1e9 at 1443 masses (about 0.7 s: bench/mss_limits_driver.cpp, MSSModel's help).
+constexpr double kDefaultMaxWork = 1e9;
 
 namespace detail {
 
 // Eigen's LDLT, with the count of its factor's entries after the symbolic analysis.
 struct CountedLDLT : Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> {
     long entries() const { return long(m_nonZerosPerCol.cast<long>().sum()); }
+    double work() const { return m_nonZerosPerCol.cast<double>().squaredNorm(); }
 };
 
 // Is link i part of the linear (implicit) set? (mss_implicit.hpp's table)
@@ -45,7 +46,7 @@ template <int Dim, typename Real> bool isLinear(const Network<Dim, Real>& net, i
 // The factor of a network as it is now (the layout in mss_implicit.hpp); false with a message.
 template <int Dim, typename Real>
 bool factorNetwork(const Network<Dim, Real>& net, std::vector<float>& out, FactorSummary& sum, Error& err,
-                   long maxEntries = kDefaultMaxEntries) {
+                   double maxWork = kDefaultMaxWork) {
     using detail::isLinear;
     const int masses = net.numMasses();
     const double step = 1.0 / double(net.substeps());
@@ -87,12 +88,11 @@ bool factorNetwork(const Network<Dim, Real>& net, std::vector<float>& out, Facto
         ldlt.analyzePattern(A); // the factor's size, known before its (costly) values
         if (ldlt.info() != Eigen::Success)
             return err.fail("the implicit matrix could not be factored");
-        const long entries = ldlt.entries();
-        if (maxEntries > 0 && entries > maxEntries)
-            return err.fail("the implicit factor would have %ld entries (%d mobile masses, %d linear links); the cap "
-                            "is %ld (a model this densely linked: use pmpd's step, or raise the cap with the "
-                            "BufGen's argument)",
-                            entries, n, int(links.size()), maxEntries);
+        if (maxWork > 0 && ldlt.work() > maxWork)
+            return err.fail("the implicit factorisation would take %.4g multiply-adds (%ld factor entries, %d mobile "
+                            "masses, %d linear links); the cap is %.4g (a model this densely linked: use pmpd's "
+                            "step, or raise the cap with the BufGen's argument)",
+                            ldlt.work(), ldlt.entries(), n, int(links.size()), maxWork);
         ldlt.factorize(A);
         if (ldlt.info() != Eigen::Success)
             return err.fail("the implicit matrix could not be factored");
@@ -187,28 +187,28 @@ namespace detail {
 
 template <int Dim>
 bool factor(const float* data, long size, const ModelHeader& h, std::vector<float>& out, FactorSummary& sum,
-            Error& err, long maxEntries) {
+            Error& err, double maxWork) {
     std::vector<char> memory(Network<Dim, double>::bytesNeeded(h.counts));
     Network<Dim, double> net;
     if (!net.init(memory.data(), memory.size(), h.counts))
         return err.fail("internal error: memory layout");
     if (!loadModel(data, size, h.inlets, h.outlets, net, err))
         return false;
-    return factorNetwork(net, out, sum, err, maxEntries);
+    return factorNetwork(net, out, sum, err, maxWork);
 }
 
 } // namespace detail
 
 // The implicit factor of a model buffer (the layout in mss_implicit.hpp); false with a message.
 inline bool makeFactor(const float* data, long size, std::vector<float>& out, FactorSummary& sum, Error& err,
-                       long maxEntries = kDefaultMaxEntries) {
+                       double maxWork = kDefaultMaxWork) {
     ModelHeader h;
     if (!readHeader(data, size, h, err))
         return false;
     switch (h.dim) {
-    case 1: return detail::factor<1>(data, size, h, out, sum, err, maxEntries);
-    case 2: return detail::factor<2>(data, size, h, out, sum, err, maxEntries);
-    default: return detail::factor<3>(data, size, h, out, sum, err, maxEntries);
+    case 1: return detail::factor<1>(data, size, h, out, sum, err, maxWork);
+    case 2: return detail::factor<2>(data, size, h, out, sum, err, maxWork);
+    default: return detail::factor<3>(data, size, h, out, sum, err, maxWork);
     }
 }
 
@@ -216,7 +216,7 @@ inline bool makeFactor(const float* data, long size, std::vector<float>& out, Fa
 // what the mssImplicit BufGen writes. False with a message (out then holds the model alone
 // with its other sections, or nothing if it is not a model).
 inline bool modelWithFactor(const float* data, long size, std::vector<float>& out, FactorSummary& sum, Error& err,
-                            long maxEntries = kDefaultMaxEntries) {
+                            double maxWork = kDefaultMaxWork) {
     using namespace format;
     out.clear();
     ModelHeader h;
@@ -230,7 +230,7 @@ inline bool modelWithFactor(const float* data, long size, std::vector<float>& ou
         at += kSectionPrefix + n;
     }
     std::vector<float> factor;
-    if (!makeFactor(out.data(), long(out.size()), factor, sum, err, maxEntries))
+    if (!makeFactor(out.data(), long(out.size()), factor, sum, err, maxWork))
         return false;
     out.push_back(kSectionMarker + float(SImplicit));
     out.push_back(float(factor.size() + 1));

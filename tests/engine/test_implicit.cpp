@@ -552,11 +552,13 @@ TEST(Implicit, FactorSectionReplacesItselfAndKeepsTheOthers) {
               std::vector<float>(model.begin(), model.begin() + h.modelSize));
 }
 
-// The factor's size cap, checked after the symbolic analysis and before the values are
-// computed: a densely linked model (every pair of n mobile masses linked) has a full factor,
-// n (n - 1) / 2 entries below the diagonal, whatever the ordering; a chain's has n - 1.
-// Refused beyond the cap with the count in the message; the model then keeps no factor.
-TEST(Implicit, RefusesFactorsBeyondTheSizeCap) {
+// The factorisation's work cap, checked after the symbolic analysis and before any value
+// is computed. A densely linked model (every pair of n mobile masses linked) has a full
+// factor whatever the ordering: its columns hold n - 1, n - 2, ..., 0 entries below the
+// diagonal, n (n - 1) / 2 in all, and the work (their squares' sum) is (n - 1) n (2n - 1) / 6;
+// a chain's columns hold one entry each. Refused beyond the cap with the work in the
+// message; the model then keeps no factor.
+TEST(Implicit, RefusesFactorisationsBeyondTheWorkCap) {
     auto dense = [](int n) {
         Packer p = chain(1, std::vector<double>(std::size_t(n), 1.0), std::vector<double>(std::size_t(n) + 1, 0.1),
                          std::vector<double>(std::size_t(n), 0.01));
@@ -565,6 +567,7 @@ TEST(Implicit, RefusesFactorsBeyondTheSizeCap) {
                 p.links.push_back({ float(a), float(b), 0.01f, 0.f, 0.f, 0.f });
         return p;
     };
+    auto work = [](double n) { return (n - 1) * n * (2 * n - 1) / 6; };
     std::vector<float> out;
     mss::implicit::FactorSummary sum;
     mss::Error err;
@@ -572,14 +575,19 @@ TEST(Implicit, RefusesFactorsBeyondTheSizeCap) {
     std::vector<float> model = p40.pack();
     ASSERT_TRUE(mss::implicit::makeFactor(model.data(), long(model.size()), out, sum, err, 0)) << err.text();
     EXPECT_EQ(sum.nnz, 40 * 39 / 2);
-    EXPECT_FALSE(mss::implicit::makeFactor(model.data(), long(model.size()), out, sum, err, 40 * 39 / 2 - 1));
-    const std::string expected = "would have 780 entries (40 mobile masses, " + std::to_string(p40.links.size())
-        + " linear links); the cap is 779";
+    ASSERT_TRUE(mss::implicit::makeFactor(model.data(), long(model.size()), out, sum, err, work(40)))
+        << err.text(); // the cap itself is allowed
+    EXPECT_FALSE(mss::implicit::makeFactor(model.data(), long(model.size()), out, sum, err, work(40) - 1));
+    const std::string expected = "would take 2.054e+04 multiply-adds (780 factor entries, 40 mobile masses, "
+        + std::to_string(p40.links.size()) + " linear links); the cap is 2.054e+04";
     EXPECT_NE(std::string(err.text()).find(expected), std::string::npos) << err.text();
-    // the default cap: a dense model of 1001 masses (500500 entries) is refused
-    model = dense(1001).pack();
+    // the default cap, 1e9: a dense model of 1450 masses (1.01e9) is refused
+    ASSERT_GT(work(1450), mss::implicit::kDefaultMaxWork);
+    model = dense(1450).pack();
     EXPECT_FALSE(mss::implicit::modelWithFactor(model.data(), long(model.size()), out, sum, err)) << "factored";
-    EXPECT_NE(std::string(err.text()).find("would have 500500 entries"), std::string::npos) << err.text();
+    EXPECT_NE(std::string(err.text()).find("would take 1.015e+09 multiply-adds (1050525 factor entries"),
+              std::string::npos)
+        << err.text();
     EXPECT_EQ(out.size(), model.size()); // the model alone, without a factor section
     // while a long chain is far below it
     model = chain(1, std::vector<double>(5000, 1.0), std::vector<double>(5001, 0.1), std::vector<double>(5000, 0.0))

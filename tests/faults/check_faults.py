@@ -101,8 +101,8 @@ EXPECTED = [
     ("mssModes: the good ones", "modes kept", 2),
     ("mssModes: beyond the size cap", "mssModes: the model has 301 mobile degrees of freedom; the cap is 300 ", 1),
     ("mssModes: a cap lowered by its argument", "mssModes: the model has 5 mobile degrees of freedom; the cap is 2 ", 1),
-    ("mssImplicit: a factor beyond its cap", "mssImplicit: the implicit factor would have 4 entries (5 mobile masses, 6 "
-     "linear links); the cap is 1 ", 1),
+    ("mssImplicit: a factorisation beyond its cap", "mssImplicit: the implicit factorisation would take 4 "
+     "multiply-adds (4 factor entries, 5 mobile masses, 6 linear links); the cap is 1 ", 1),
     ("implicit model without its refused factor", "MSS1D: buffer 29: the model has no implicit factor", 1),
 ]
 # Not on supernova, which does not refuse an allocation beyond its -m pool (faults_score.scd).

@@ -35,7 +35,7 @@ model1.addMass(0, 0);
 6.do { |i| model1.addLink(i, i + 1, 0.05, 0.0005) };
 model1.outPos(0, 3);
 // beyond mssModes's size cap (300 mobile degrees of freedom): a chain of 301; the
-// plucked string again on the implicit scheme, its factor refused by a cap of 1 entry
+// plucked string again on the implicit scheme, its factor refused by a cap of 1 multiply-add
 modelBig = MSSModel(1);
 modelBig.addMass(0, 0); 301.do { modelBig.addMass(1, 0) }; modelBig.addMass(0, 0);
 302.do { |i| modelBig.addLink(i, i + 1, 0.05, 0.0005) };
@@ -172,7 +172,7 @@ write = { |name, faulty|
 		synth.(0.0, \mssFaultModal, [\buf, 27]);
 		MSSModes.messages(0, 28, 0, -200, 1, 2).do { |m| at.(0.0, m) };
 		synth.(0.0, \mssFaultModal, [\buf, 28]);
-		// an implicit factor beyond its cap (1 entry): the model stays without one and
+		// an implicit factorisation beyond its cap (1 multiply-add): the model stays without a factor and
 		// plays pmpd's step (channel 2), said so
 		modelImp.bufferMessages(29, 1024, 1).do { |m| at.(0.0, m) };
 		synth.(0.0, \mssFaultNet1, [\buf, 29, \out, 2]);

@@ -135,6 +135,23 @@ fork {
 		y.free;
 	}.value;
 
+	// MSSModes on a live server: the header is read once the BufGen ran (inside a Routine
+	// the call waits for it; the action is called too). A chain of 3 mobile masses, driven
+	// and heard at the first: none on a node, 3 modes; refused by a cap of 2: none.
+	{
+		var c = MSSModel(1), md, small, acted;
+		c.addMass(0, 0); 3.do { c.addMass(1, 0) }; c.addMass(0, 0);
+		4.do { |i| c.addLink(i, i + 1, 0.1, 0.001) };
+		c.inForce(0, 1); c.outPos(0, 1);
+		c.load(s);
+		md = MSSModes(c, s, action: { |m| acted = m.numModes });
+		check.(md.numModes == 3 and: { md.totalModes == 3 }, "MSSModes live: 3 of 3 modes (got % of %)".format(md.numModes, md.totalModes));
+		check.(acted == 3, "MSSModes live: its action saw the modes (got %)".format(acted));
+		small = MSSModes(c, s, maxDofs: 2);
+		check.(small.numModes == 0, "MSSModes live: refused beyond maxDofs, no modes (got %)".format(small.numModes));
+		[md, small].do(_.free);
+	}.value;
+
 	osc.free;
 	x.free;
 	s.quit;
