@@ -22,7 +22,7 @@ struct FactorSummary {
 // squared entry counts, known from the symbolic analysis before any value is computed) by
 // default: the mssImplicit BufGen's cap, raised by its argument (0 here: no cap). A chain's
 // work is its length, a 200 x 200 membrane's about 1e8; a densely linked model of n masses
-// has n^3 / 3, 1e9 at 1443 masses (about 0.7 s: bench/mss_limits_driver.cpp, MSSModel's help).
+// has n^3 / 3, 1e9 at 1443 masses (about 1 s: bench/mss_limits_driver.cpp, MSSModel's help).
 constexpr double kDefaultMaxWork = 1e9;
 
 namespace detail {
