@@ -3,7 +3,7 @@
 // of the model; a group name expands into one command per element, in one bundle.
 
 MSSController {
-	classvar <commandNames, <indexKinds, <structureCommands, <queryNames, <massTestCodes, <linkTestCodes;
+	classvar <commandNames, <indexKinds, <structureCommands, <queryNames, <massTestCodes, <linkTestCodes, <testKinds;
 
 	var <node, fixedIndex, defName, which, <>model, <server;
 	// Seconds ahead that send time-stamps its bundles (nil: now). Server.latency keeps
@@ -39,7 +39,12 @@ MSSController {
 		];
 		// queries: answered by the UGen with a node reply /mss_<name> (see query)
 		queryNames = #[\closestMass, \grabMass, \testMass, \testLink, \massPosMean, \massPosStd,
-			\massSpeedMean, \massSpeedStd, \massForceMean, \massForceStd, \linkLengthMean, \linkLengthStd];
+			\massSpeedMean, \massSpeedStd, \massForceMean, \massForceStd, \linkLengthMean, \linkLengthStd,
+			\testMassL, \testMassN, \testMassNumber, \testLinkL, \testLinkN, \testLinkNumber,
+			\closestMassN, \massInfo];
+		// pmpd's tests (their forms: indices, L flags, N one element, Number) and what they test
+		testKinds = (testMass: \masses, testMassL: \masses, testMassN: \masses, testMassNumber: \masses,
+			testLink: \xLinks, testLinkL: \xLinks, testLinkN: \xLinks, testLinkNumber: \xLinks);
 		// pmpd's test keywords as the engine's codes (mss::MassTest, mss::LinkTest)
 		massTestCodes = (mobile: 0, posXSup: 1, posXInf: 2, posYSup: 3, posYInf: 4, posZSup: 5, posZInf: 6,
 			speedXSup: 7, speedXInf: 8, speedYSup: 9, speedYInf: 10, speedZSup: 11, speedZInf: 12,
@@ -110,7 +115,7 @@ MSSController {
 		if(commandNames.includes(sel).not) {
 			Error("MSSController: unknown command '%'".format(sel)).throw
 		};
-		if(sel == \testMass or: { sel == \testLink }) {
+		if(testKinds[sel].notNil) {
 			if(args.includes(\Id)) { Error("MSSController: the Id condition works with query (it filters the reply)").throw };
 			args = this.prTestCodes(sel, args)
 		};
@@ -130,42 +135,81 @@ MSSController {
 		^[this.prMsg(sel, args)]
 	}
 
-	// Asks a query (closestMass, grabMass, testMass, testLink, massPosMean ...) on a realtime
-	// server; action receives the reply's values (after nodeID and ugenIndex). testMass /
-	// testLink take pmpd's keywords: ctl.query(\testMass, [tag, \posXSup, 1, \mobile, 1], { |v| ... })
-	// answers [tag, count, index, ...].
+	// Asks a query (closestMass, grabMass, testMass and its forms, testLink..., closestMassN,
+	// massInfo, massPosMean ...) on a realtime server; action receives the reply's values
+	// (after nodeID and ugenIndex). The tests take pmpd's keywords:
+	// ctl.query(\testMass, [tag, \posXSup, 1, \mobile, 1], { |v| ... }) answers [tag, count, index, ...].
 	// pmpd's Id condition (\Id, groupName) keeps the elements of a group of the model: the
-	// language filters the reply (indices and count).
+	// language filters the reply (indices and count, flags). massInfo answers one reply per
+	// mass, pmpd's [idx, Id, mobile, M, D2, x.., v.., f..]: Id is the mass's group names.
 	query { |selector, args, action|
-		var path = ("/mss_" ++ selector).asSymbol;
-		var keep, split;
-		if(queryNames.includes(selector.asSymbol).not) {
+		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder;
+		if(queryNames.includes(sel).not) {
 			Error("MSSController: % is not a query (queries: %)".format(selector, queryNames)).throw
 		};
-		split = this.prSplitId(selector.asSymbol, args ? []);
+		args = args ? [];
+		split = this.prSplitId(sel, args);
 		args = split[0]; keep = split[1];
-		OSCFunc({ |msg|
-			var v = msg.drop(3);
-			if(keep.notNil) {
-				v = [v[0]] ++ v.drop(2).select { |i| keep.includes(i.asInteger) }.asArray;
-				v = v.insert(1, v.size - 1)
-			};
-			action.value(v)
-		// a test's answer starts with its tag: several tests may be asked at once
-		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(#[\testMass, \testLink].includes(selector.asSymbol) and: { args.notEmpty }) { [{ |tag| tag == args[0] }] } { [] })).oneShot;
-		this.send(selector, *args);
+		ask = sel;
+		// the count of a group's passing elements: the language counts the flags of the L form
+		if(keep.notNil and: { #[\testMassNumber, \testLinkNumber].includes(sel) }) {
+			ask = (sel.asString.drop(-6) ++ "L").asSymbol
+		};
+		path = ("/mss_" ++ ask).asSymbol;
+		filter = if(keep.isNil) { { |v| v } } { this.prIdFilter(sel, keep) };
+		// a test's answer starts with its tag, massInfo idx's with idx: several may be asked at once
+		tagged = (testKinds[sel].notNil or: { sel == \massInfo }) and: { args.notEmpty };
+		responder = OSCFunc({ |msg|
+			var v = filter.value(msg.drop(3));
+			case
+			{ sel != \massInfo } { responder.free; action.value(v) }
+			{ args.notEmpty } { responder.free; action.value(this.prMassInfo(v)) }
+			// every mass: the replies come in index order (others, e.g. a massInfo idx asked
+			// meanwhile, are not ours); the Id slot holds the number of masses
+			{ v[0] == replies } {
+				replies = replies + 1;
+				if(replies >= v[1]) { responder.free };
+				action.value(this.prMassInfo(v))
+			}
+		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) { [{ |t| t == args[0] }] } { [] }));
+		this.send(ask, *args);
 	}
 
-	// testMass / testLink args without their Id conditions, and the indices these allow
-	// (nil: every element).
+	// The function that keeps, in a test's answer, only the elements of the Id group(s).
+	prIdFilter { |sel, keep|
+		var member = { |i| keep.includes(i.asInteger) };
+		^switch(sel,
+			\testMass, { { |v| var ids = v.drop(2).select(member); [v[0], ids.size] ++ ids } },
+			\testLink, { { |v| var ids = v.drop(2).select(member); [v[0], ids.size] ++ ids } },
+			\testMassL, { { |v| [v[0]] ++ v.drop(1).collect { |f, i| if(member.(i)) { f } { 0 } } } },
+			\testLinkL, { { |v| [v[0]] ++ v.drop(1).collect { |f, i| if(member.(i)) { f } { 0 } } } },
+			\testMassN, { { |v| [v[0], v[1], if(member.(v[1])) { v[2] } { 0 }] } },
+			\testLinkN, { { |v| [v[0], v[1], if(member.(v[1])) { v[2] } { 0 }] } },
+			// asked as the L form (see query)
+			{ { |v| [v[0], v.drop(1).select { |f, i| f > 0 and: { member.(i) } }.size] } }
+		)
+	}
+
+	// A massInfo reply with pmpd's Id: the mass's group names in the slot the engine fills
+	// with the number of masses (it knows no groups).
+	prMassInfo { |v| ^v.copy.put(1, this.prGroupsOf(v[0].asInteger)) }
+
+	// The names of the model's groups that hold mass i (massInfo's Id); [] without a model.
+	prGroupsOf { |i|
+		if(model.isNil) { ^[] };
+		^model.groups.keys.asArray.sort.select { |g| model.group(g, \masses).includes(i) }
+	}
+
+	// testMass / testLink (and their forms) args without their Id conditions, and the
+	// indices these allow (nil: every element).
 	prSplitId { |sel, args|
 		var rest = List.new, keep, k = 0;
-		if(sel != \testMass and: { sel != \testLink }) { ^[args, nil] };
+		if(testKinds[sel].isNil) { ^[args, nil] };
 		while { k < args.size } {
 			if(args[k] == \Id) {
 				var ids;
 				if(model.isNil) { Error("MSSController: the Id condition needs the model (its groups)").throw };
-				ids = model.group(args[k + 1], if(sel == \testMass) { \masses } { \xLinks }).asSet;
+				ids = model.group(args[k + 1], testKinds[sel]).asSet;
 				keep = if(keep.isNil) { ids } { keep & ids };
 				k = k + 2;
 			} {
@@ -199,7 +243,7 @@ MSSController {
 
 	// pmpd's test keywords into the engine's codes.
 	prTestCodes { |sel, args|
-		var codes = if(sel == \testMass) { massTestCodes } { linkTestCodes };
+		var codes = if(testKinds[sel] == \masses) { massTestCodes } { linkTestCodes };
 		^args.collect { |a|
 			if(a.isKindOf(Symbol)) {
 				codes[a] ?? { Error("MSSController: % has no condition '%' (it has %)".format(sel, a, codes.keys)).throw }

@@ -146,8 +146,14 @@ public:
             Print("%s: %s\n", UnitName<Dim>::value, err.text());
         else if (cmd.op == Op::Reset)
             recovered();
-        else if (mReply.name) // a query's answer: /mss_<query> nodeID ugenIndex values...
-            SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, mReply.count, mReply.values);
+        else if (mReply.name) { // a query's answer: /mss_<query> nodeID ugenIndex values...
+            const int size = mReply.record; // records (massInfo): one reply each
+            if (size > 0)
+                for (int k = 0; k + size <= mReply.count; k += size)
+                    SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, size, mReply.values + k);
+            else
+                SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, mReply.count, mReply.values);
+        }
         if (mReply.truncated)
             Print("%s: %s: the reply was cut to %d values\n", UnitName<Dim>::value, cmd.name, Reply::kMaxReply);
         bindTables(); // a command may have named new tables (tabLink, iMatrix)

@@ -69,9 +69,16 @@ enum class Op {
     ClosestMass,
     GrabMass,
     TestMass,
-    TestLink,
-    Stat // axis: which statistic (QueryStat)
+    TestLink, // TestMass, TestLink: axis = how the passing set is reported (TestReport)
+    Stat, // axis: which statistic (QueryStat)
+    ClosestMassN,
+    MassInfo
 };
+
+// pmpd's test variants: the same conditions, the passing set reported as the indices
+// (testMass: tag count idx...), one flag per element (testMassL: tag 0/1...), one
+// element's flag (testMassN tag idx cond...: tag idx 0/1), or the count (testMassNumber).
+enum class TestReport { Indices, Flags, One, Number };
 
 enum class QueryStat { PosMean, PosStd, SpeedMean, SpeedStd, ForceMean, ForceStd, LinkLengthMean, LinkLengthStd };
 
@@ -176,8 +183,8 @@ inline constexpr CommandSpec kCommands[] = {
     { "setInter", Op::SetInter, -1 },
     { "closestMass", Op::ClosestMass, -1 },
     { "grabMass", Op::GrabMass, -1 },
-    { "testMass", Op::TestMass, -1 },
-    { "testLink", Op::TestLink, -1 },
+    { "testMass", Op::TestMass, int(TestReport::Indices) },
+    { "testLink", Op::TestLink, int(TestReport::Indices) },
     { "massPosMean", Op::Stat, int(QueryStat::PosMean) },
     { "massPosStd", Op::Stat, int(QueryStat::PosStd) },
     { "massSpeedMean", Op::Stat, int(QueryStat::SpeedMean) },
@@ -188,6 +195,15 @@ inline constexpr CommandSpec kCommands[] = {
     { "linkLengthStd", Op::Stat, int(QueryStat::LinkLengthStd) },
     { "massMin", Op::MassMin, -1 },
     { "massMax", Op::MassMax, -1 },
+    // appended (the fuzz corpus names commands by their index here)
+    { "testMassL", Op::TestMass, int(TestReport::Flags) },
+    { "testMassN", Op::TestMass, int(TestReport::One) },
+    { "testMassNumber", Op::TestMass, int(TestReport::Number) },
+    { "testLinkL", Op::TestLink, int(TestReport::Flags) },
+    { "testLinkN", Op::TestLink, int(TestReport::One) },
+    { "testLinkNumber", Op::TestLink, int(TestReport::Number) },
+    { "closestMassN", Op::ClosestMassN, -1 },
+    { "massInfo", Op::MassInfo, -1 },
 };
 
 // pmpd's defaults for the interactors' optional parameters (after the mass argument),
@@ -278,8 +294,11 @@ private:
 
 // The queries: closestMass x.. -> [index, x..]; grabMass x.. grab -> [index] when it picks
 // one (pmpd: later calls with grab = 1 move it to x..; grab = 0 lets go); testMass tag
-// (code value)... -> [tag, count, indices...]; testLink likewise on xlinks; the
-// statistics -> means or standard deviations per axis, then of the norm (2D/3D).
+// (code value)... -> [tag, count, indices...], its L, N and Number forms (TestReport);
+// testLink likewise on xlinks; the statistics -> means or standard deviations per axis,
+// then of the norm (2D/3D); closestMassN n x.. -> [index, d]... nearest first; massInfo
+// [idx] -> one record per mass (query::massInfo). Answers that do not fit the Reply are
+// refused (an error, no reply), except testMass's indices (cut, and the host says so).
 template <int Dim, typename Real>
 bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Args& a, const float* argv, int argc, Reply& r,
               Error& err) {
@@ -320,8 +339,10 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
     case Op::TestMass:
     case Op::TestLink: {
         const bool masses = cmd.op == Op::TestMass;
-        const float* c = argv + 1;
-        const int n = argc > 0 ? argc - 1 : 0;
+        const TestReport form = TestReport(cmd.axis);
+        const int first = form == TestReport::One ? 2 : 1; // tag [idx] conditions...
+        const float* c = argv + first;
+        const int n = argc > first ? argc - first : 0;
         for (int k = 0; k < n;) {
             int code = -1; // checked as a float first: casting 1e30 to int is undefined (fuzz_commands)
             if (!mss::detail::asIndex(c[k], 1 << 16, code))
@@ -333,17 +354,74 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
                 return err.fail("%s: condition code %d lacks its value(s)", name, code);
             k += size;
         }
-        r.start(masses ? "/mss_testMass" : "/mss_testLink");
-        r.add(a.get(0));
-        r.add(0.f); // the count, filled below
-        int count = 0;
         const int total = masses ? net.numMasses() : net.numXLinks();
-        for (int i = 0; i < total; ++i)
-            if (masses ? query::massPasses(net, i, c, n) : query::linkPasses(net, i, c, n)) {
-                ++count;
-                r.add(float(i));
-            }
-        r.values[1] = float(count);
+        const char* kind = masses ? "mass" : "xlink";
+        const char* kinds = masses ? "masses" : "xlinks";
+        auto passes = [&](int i) { return masses ? query::massPasses(net, i, c, n) : query::linkPasses(net, i, c, n); };
+        int only = -1;
+        if (form == TestReport::One && !a.index(1, total, only))
+            return err.fail("%s: no %s at index %g (the model has %d)", name, kind, double(a.get(1, -1.f)), total);
+        if (form == TestReport::Flags && 1 + total > Reply::kMaxReply)
+            return err.fail("%s: %d %s do not fit one reply (at most %d); ask %s or the N form", name, total, kinds,
+                            Reply::kMaxReply - 1, masses ? "testMass, testMassNumber" : "testLink, testLinkNumber");
+        static const char* const kNames[2][4] = {
+            { "/mss_testMass", "/mss_testMassL", "/mss_testMassN", "/mss_testMassNumber" },
+            { "/mss_testLink", "/mss_testLinkL", "/mss_testLinkN", "/mss_testLinkNumber" },
+        };
+        r.start(kNames[masses ? 0 : 1][int(form)]);
+        r.add(a.get(0));
+        int count = 0;
+        switch (form) {
+        case TestReport::Indices:
+            r.add(0.f); // the count, filled below
+            for (int i = 0; i < total; ++i)
+                if (passes(i)) {
+                    ++count;
+                    r.add(float(i));
+                }
+            r.values[1] = float(count);
+            break;
+        case TestReport::Flags:
+            for (int i = 0; i < total; ++i)
+                r.add(passes(i) ? 1.f : 0.f);
+            break;
+        case TestReport::One:
+            r.add(float(only));
+            r.add(passes(only) ? 1.f : 0.f);
+            break;
+        case TestReport::Number:
+            for (int i = 0; i < total; ++i)
+                count += passes(i) ? 1 : 0;
+            r.add(float(count));
+            break;
+        }
+        return true;
+    }
+    case Op::ClosestMassN: {
+        // closestMassN n x..: the n nearest (fewer if the model has fewer), nearest first
+        int count = 0;
+        if (!a.index(0, query::kMaxClosest + 1, count) || count < 1)
+            return err.fail("%s: n must be 1 to %d, not %g", name, query::kMaxClosest, double(a.get(0)));
+        if (net.numMasses() == 0)
+            return err.fail("%s: the model has no masses", name);
+        const float q[3] = { a.get(1), a.get(2), a.get(3) };
+        r.start("/mss_closestMassN");
+        query::closestMasses(net, q, count, r);
+        return true;
+    }
+    case Op::MassInfo: {
+        // massInfo [idx]: one record per mass (every mass without an index)
+        constexpr int size = query::massInfoSize<Dim>();
+        int i = 0;
+        if (a.count() > 0 && !a.index(0, net.numMasses(), i))
+            return err.fail("%s: no mass at index %g (the model has %d)", name, double(a.get(0)), net.numMasses());
+        const int last = a.count() > 0 ? i : net.numMasses() - 1;
+        if ((last - i + 1) * size > Reply::kMaxReply)
+            return err.fail("%s: %d masses do not fit one command's replies (at most %d); ask massInfo idx", name,
+                            last - i + 1, Reply::kMaxReply / size);
+        r.start("/mss_massInfo", size);
+        for (; i <= last; ++i)
+            query::massInfo(net, i, r);
         return true;
     }
     case Op::Stat: {
@@ -383,7 +461,8 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
     const char* name = cmd.name;
     if (!a.allFinite())
         return err.fail("%s: arguments must be finite numbers", name);
-    if (cmd.op != Op::SetX && cmd.op != Op::Interact && cmd.op != Op::Stat && cmd.axis >= Dim)
+    if (cmd.op != Op::SetX && cmd.op != Op::Interact && cmd.op != Op::Stat && cmd.op != Op::TestMass
+        && cmd.op != Op::TestLink && cmd.axis >= Dim)
         return err.fail("%s: a %dD model has no %c axis", name, Dim, "XYZ"[cmd.axis]);
 
     int i = 0, j = 0;
@@ -807,6 +886,8 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
     case Op::TestMass:
     case Op::TestLink:
     case Op::Stat:
+    case Op::ClosestMassN:
+    case Op::MassInfo:
         if (!ctx.reply)
             return err.fail("%s: a query needs a host that replies", name);
         return runQuery(net, cmd, a, argv, argc, *ctx.reply, err);

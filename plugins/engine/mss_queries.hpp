@@ -7,20 +7,25 @@
 #include "mss_network.hpp"
 
 #include <cmath>
+#include <initializer_list>
 
 namespace mss {
 
 // A reply for the host to send: name and up to kMaxReply values. Fixed storage (RT-safe).
+// record > 0: the values are count / record replies of record values each, sent one by
+// one (massInfo without an index: pmpd's one message per mass).
 struct Reply {
     static constexpr int kMaxReply = 512;
     const char* name = nullptr;
     float values[kMaxReply];
     int count = 0;
+    int record = 0;
     bool truncated = false;
 
-    void start(const char* n) {
+    void start(const char* n, int recordSize = 0) {
         name = n;
         count = 0;
+        record = recordSize;
         truncated = false;
     }
     void add(float v) {
@@ -176,6 +181,52 @@ template <int Dim, typename Real> int closestMass(const Network<Dim, Real>& net,
         }
     }
     return best;
+}
+
+// The n masses closest to p, nearest first (ties: lower index first), as pmpd's
+// closestMassN pairs: index, then d = p - x in 1D (the point minus the mass's position,
+// signed, pmpd), the squared distance in
+// 2D/3D. Ranked by distance (1D: |p - x|, as closestMass above). n <= kMaxClosest.
+constexpr int kMaxClosest = Reply::kMaxReply / 2;
+template <int Dim, typename Real> void closestMasses(const Network<Dim, Real>& net, const float* p, int n, Reply& r) {
+    int best[kMaxClosest];
+    Real bestQ[kMaxClosest];
+    int found = 0;
+    for (int i = 0; i < net.numMasses(); ++i) {
+        Real q = 0;
+        for (int a = 0; a < Dim; ++a) {
+            const Real d = net.position(a, i) - p[a];
+            q += d * d;
+        }
+        if (found == n && !(q < bestQ[n - 1]))
+            continue;
+        int k = found < n ? found++ : n - 1; // insert after every entry not farther (stable)
+        for (; k > 0 && q < bestQ[k - 1]; --k) {
+            best[k] = best[k - 1];
+            bestQ[k] = bestQ[k - 1];
+        }
+        best[k] = i;
+        bestQ[k] = q;
+    }
+    for (int k = 0; k < found; ++k) {
+        r.add(float(best[k]));
+        r.add(Dim == 1 ? float(p[0] - net.position(0, best[k])) : float(bestQ[k]));
+    }
+}
+
+// pmpd's massInfo record: idx Id mobile M D2 x.. v.. f... The engine knows no group Id:
+// its slot carries the number of masses (how many records a full answer has);
+// MSSController puts the mass's group names there.
+template <int Dim> constexpr int massInfoSize() { return 5 + 3 * Dim; }
+template <int Dim, typename Real> void massInfo(const Network<Dim, Real>& net, int i, Reply& r) {
+    r.add(float(i));
+    r.add(float(net.numMasses()));
+    r.add(net.invMass(i) > 0.f ? 1.f : 0.f);
+    r.add(net.massM(i));
+    r.add(net.dEnv(i));
+    for (auto get : { &Network<Dim, Real>::position, &Network<Dim, Real>::velocity, &Network<Dim, Real>::force })
+        for (int a = 0; a < Dim; ++a)
+            r.add(float((net.*get)(a, i)));
 }
 
 // Mean and population standard deviation of a mass quantity per axis and of its norm.

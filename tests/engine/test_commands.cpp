@@ -74,8 +74,8 @@ bool existsIn(const mss::CommandSpec& c, int dim) {
         return dim == 2;
     if (c.op == mss::Op::Interact)
         return mss::inter::existsIn(mss::InterKind(c.axis), dim);
-    if (c.op == mss::Op::Stat)
-        return true;
+    if (c.op == mss::Op::Stat || c.op == mss::Op::TestMass || c.op == mss::Op::TestLink)
+        return true; // axis: not an axis (the statistic, the test's form)
     if (c.op != mss::Op::SetX && c.op != mss::Op::Interact && c.axis >= dim)
         return false;
     if (c.op == mss::Op::ForceAll)
@@ -85,7 +85,7 @@ bool existsIn(const mss::CommandSpec& c, int dim) {
 
 bool isQuery(mss::Op op) {
     return op == mss::Op::ClosestMass || op == mss::Op::GrabMass || op == mss::Op::TestMass || op == mss::Op::TestLink
-        || op == mss::Op::Stat;
+        || op == mss::Op::Stat || op == mss::Op::ClosestMassN || op == mss::Op::MassInfo;
 }
 
 // Good arguments for every operation, chosen so that the effect shows.
@@ -104,6 +104,8 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
         case mss::InterKind::Matrix: return { -1, 0.1f, -1, 1, -1, 1, 2, 2, 10 };
         default: return {};
         }
+    if ((c.op == Op::TestMass || c.op == Op::TestLink) && mss::TestReport(c.axis) == mss::TestReport::One)
+        return { 0, 1, 0, 1 }; // tag, element 1, mobile / active 1
     if (c.op == Op::SetX)
         switch (XField(c.axis)) {
         case XField::Morph: return { 0, 0.5f };
@@ -171,6 +173,8 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
     case Op::TestMass: return { 0, float(int(mss::MassTest::PosSup)), 0 };
     case Op::TestLink: return { 0, float(int(mss::LinkTest::Active)), 1 };
     case Op::Stat: return {};
+    case Op::ClosestMassN: return { 2, 0.1f, 0.1f, 0.1f };
+    case Op::MassInfo: return { 1 };
     }
     return {};
 }
@@ -362,6 +366,11 @@ const std::vector<BadCommand>& badCommands() {
         { 0, "setInter", { 0, 16, 1 } },
         { 0, "testMass", { 0, 99, 1 } },
         { 0, "testLink", { 0, -1, 1 } },
+        { 0, "testMassL", { 0, 99, 1 } },
+        { 0, "testMassN", { 0, 99, 1, 1 } },
+        { 0, "testLinkNumber", { 0, 1 } },
+        { 0, "closestMassN", { 0, 0 } },
+        { 0, "massInfo", { 99 } },
         // NLlink needs at least two arguments
         { 0, "NLlink", {} },
         { 0, "NLlink", { 0 } },

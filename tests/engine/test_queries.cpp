@@ -2,6 +2,10 @@
 // statistics, closestMass, grabMass, link tests, and refusals (no reply host, bad codes).
 #include "test_helpers.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <utility>
+
 using mss_test::Model;
 
 namespace {
@@ -168,4 +172,236 @@ TEST(Queries, NbLinkAndNumConditions) {
     // link tests by index
     const float LNumSup = float(int(mss::LinkTest::NumSup)), LNumInf = float(int(mss::LinkTest::NumInf));
     EXPECT_EQ(ask(m, "testLink", { 4, LNumSup, 1, LNumInf, 2 }), (std::vector<float> { 4, 1, 1 }));
+}
+
+// pmpd's other test forms (pmpd-spec §2.5 "Tests", S18): the same conditions, the passing
+// set as one flag per element (L), one element's flag (N), or the count (Number).
+TEST(Queries, S18_TestMassForms) {
+    Model<2> m = s18();
+    const char* name = nullptr;
+    EXPECT_EQ(ask(m, "testMassL", { 7, PosXSup, 1 }, &name), (std::vector<float> { 7, 0, 1, 1 }));
+    EXPECT_STREQ(name, "/mss_testMassL");
+    EXPECT_EQ(ask(m, "testMassNumber", { 7, PosXSup, 1 }, &name), (std::vector<float> { 7, 2 }));
+    EXPECT_STREQ(name, "/mss_testMassNumber");
+    EXPECT_EQ(ask(m, "testMassN", { 7, 1, PosXInf, 4 }, &name), (std::vector<float> { 7, 1, 1 }));
+    EXPECT_STREQ(name, "/mss_testMassN");
+    EXPECT_EQ(ask(m, "testMassN", { 7, 2, PosXInf, 4 }), (std::vector<float> { 7, 2, 0 }));
+    EXPECT_EQ(ask(m, "testMassN", { 7, 2 }), (std::vector<float> { 7, 2, 1 })) << "no condition: every mass passes";
+    // the forms agree with testMass's indices, condition by condition
+    const std::vector<std::vector<float>> conditions = {
+        { PosXInf, 4, Mobile, 1 }, { Mobile, 0 }, { float(int(mss::MassTest::DistanceInf)), 0, 0, 3.5f }, {}
+    };
+    for (const auto& c : conditions) {
+        std::vector<float> args { 5 };
+        args.insert(args.end(), c.begin(), c.end());
+        const std::vector<float> indices = ask(m, "testMass", args);
+        const std::vector<float> flags = ask(m, "testMassL", args);
+        ASSERT_EQ(flags.size(), 4u);
+        std::vector<float> fromFlags { 5, 0 };
+        for (int i = 0; i < 3; ++i)
+            if (flags[std::size_t(1 + i)] == 1.f)
+                fromFlags.push_back(float(i));
+        fromFlags[1] = float(fromFlags.size() - 2);
+        EXPECT_EQ(fromFlags, indices);
+        EXPECT_EQ(ask(m, "testMassNumber", args), (std::vector<float> { 5, indices[1] }));
+        for (int i = 0; i < 3; ++i) {
+            std::vector<float> one { 5, float(i) };
+            one.insert(one.end(), c.begin(), c.end());
+            EXPECT_EQ(ask(m, "testMassN", one), (std::vector<float> { 5, float(i), flags[std::size_t(1 + i)] }));
+        }
+    }
+}
+
+TEST(Queries, TestLinkForms) {
+    Model<1> m;
+    m.msg("mass", { 0, 0 });
+    m.msg("mass", { 1, -1 });
+    m.msg("mass", { 1, -3 });
+    m.msg("pmpdLink", { 0, 1, 0.1f, 0 }); // L = 1
+    m.msg("pmpdLink", { 0, 2, 0.1f, 0 }); // L = 3
+    m.msg("setInactive", { 1 });
+    const float LenSup = float(int(mss::LinkTest::LengthSup)), Active = float(int(mss::LinkTest::Active));
+    const float Conn = float(int(mss::LinkTest::ConnectedTo));
+    const char* name = nullptr;
+    EXPECT_EQ(ask(m, "testLinkL", { 3, LenSup, 2 }, &name), (std::vector<float> { 3, 0, 1 }));
+    EXPECT_STREQ(name, "/mss_testLinkL");
+    EXPECT_EQ(ask(m, "testLinkNumber", { 3, Conn, 0 }, &name), (std::vector<float> { 3, 2 }));
+    EXPECT_STREQ(name, "/mss_testLinkNumber");
+    EXPECT_EQ(ask(m, "testLinkNumber", { 3, Conn, 2 }), (std::vector<float> { 3, 1 }));
+    EXPECT_EQ(ask(m, "testLinkN", { 3, 1, Active, 1 }, &name), (std::vector<float> { 3, 1, 0 }));
+    EXPECT_STREQ(name, "/mss_testLinkN");
+    EXPECT_EQ(ask(m, "testLinkN", { 3, 0, Active, 1 }), (std::vector<float> { 3, 0, 1 }));
+}
+
+// Each form refuses what testMass refuses (unknown keyword, missing value), plus a bad
+// index for the N forms; a refused query leaves no reply.
+TEST(Queries, TestFormsRefusals) {
+    Model<2> m = s18();
+    m.msg("pmpdLink", { 0, 1 });
+    auto refused = [&](const char* name, std::vector<float> args) {
+        const bool no = !m.tryMsg(name, args);
+        EXPECT_EQ(m.reply.name, nullptr) << name << ": no reply when refused";
+        return no;
+    };
+    for (const char* name : { "testMassL", "testMassNumber", "testLinkL", "testLinkNumber" }) {
+        EXPECT_TRUE(refused(name, { 0, 99, 1 })) << name << ": unknown keyword";
+        EXPECT_TRUE(refused(name, { 0, 1 })) << name << ": keyword without its value";
+    }
+    for (const char* name : { "testMassN", "testLinkN" }) {
+        EXPECT_TRUE(refused(name, { 0, 0, 99, 1 })) << name << ": unknown keyword";
+        EXPECT_TRUE(refused(name, { 0, 0, 1 })) << name << ": keyword without its value";
+        EXPECT_TRUE(refused(name, { 0, -1, 1, 0 })) << name << ": negative index";
+        EXPECT_TRUE(refused(name, { 0, 0.5f, 1, 0 })) << name << ": fractional index";
+        EXPECT_TRUE(refused(name, { 0 })) << name << ": no index";
+    }
+    EXPECT_TRUE(refused("testMassN", { 0, 3, PosXSup, 0 })) << "3 masses";
+    EXPECT_NE(m.lastError.find("no mass at index 3"), std::string::npos) << m.lastError;
+    EXPECT_TRUE(refused("testLinkN", { 0, 1, 1, 0 })) << "1 xlink";
+}
+
+// A model larger than one reply: testMassL / testLinkL and massInfo without an index are
+// refused (a clear error, no reply, never a cut list that looks whole); the other forms
+// still answer; testMass's indices are cut (flagged, the UGen posts it).
+TEST(Queries, AnswersLargerThanAReply) {
+    const int n = mss::Reply::kMaxReply + 40;
+    Model<1> m(1, 1, 1, mss_test::makeCapacity(n, n));
+    for (int i = 0; i < n; ++i)
+        m.msg("mass", { 1, float(i) });
+    for (int i = 0; i + 1 < n; ++i)
+        m.msg("pmpdLink", { float(i), float(i + 1) });
+    EXPECT_FALSE(m.tryMsg("testMassL", { 1, PosXSup, 0 }));
+    EXPECT_NE(m.lastError.find("do not fit one reply"), std::string::npos) << m.lastError;
+    EXPECT_EQ(m.reply.name, nullptr);
+    EXPECT_FALSE(m.tryMsg("testLinkL", { 1 }));
+    EXPECT_EQ(m.reply.name, nullptr);
+    EXPECT_FALSE(m.tryMsg("massInfo"));
+    EXPECT_NE(m.lastError.find("ask massInfo idx"), std::string::npos) << m.lastError;
+    EXPECT_EQ(ask(m, "testMassNumber", { 1, PosXSup, 10 }), (std::vector<float> { 1, float(n - 10) }));
+    EXPECT_EQ(ask(m, "testLinkNumber", { 1 }), (std::vector<float> { 1, float(n - 1) }));
+    EXPECT_EQ(ask(m, "testMassN", { 1, float(n - 1), PosXSup, 10 }), (std::vector<float> { 1, float(n - 1), 1 }));
+    EXPECT_EQ(ask(m, "massInfo", { float(n - 1) })[0], float(n - 1));
+    ASSERT_TRUE(m.tryMsg("testMass", { 1 }));
+    EXPECT_TRUE(m.reply.truncated);
+    EXPECT_EQ(m.reply.count, mss::Reply::kMaxReply);
+    EXPECT_EQ(m.reply.values[1], float(n)) << "the count stays whole";
+    // the largest model testMassL answers: kMaxReply - 1 masses
+    Model<1> fits(1, 1, 1, mss_test::makeCapacity(mss::Reply::kMaxReply));
+    for (int i = 0; i < mss::Reply::kMaxReply - 1; ++i)
+        fits.msg("mass", { 1, float(i) });
+    ASSERT_TRUE(fits.tryMsg("testMassL", { 1, PosXSup, 1 }));
+    EXPECT_EQ(fits.reply.count, mss::Reply::kMaxReply);
+    EXPECT_FALSE(fits.reply.truncated);
+    EXPECT_EQ(fits.reply.values[1], 0.f);
+    EXPECT_EQ(fits.reply.values[mss::Reply::kMaxReply - 1], 1.f);
+}
+
+namespace {
+
+// closestMassN's answer computed here independently: every mass's squared distance,
+// sorted (ties by index), the first n; d = p - x in 1D, the squared distance in 2D/3D.
+template <int Dim> std::vector<float> nearest(const Model<Dim>& m, const std::vector<float>& p, int n) {
+    std::vector<std::pair<double, int>> all;
+    for (int i = 0; i < m.net.numMasses(); ++i) {
+        double q = 0;
+        for (int a = 0; a < Dim; ++a)
+            q += (double(m.net.position(a, i)) - p[std::size_t(a)]) * (double(m.net.position(a, i)) - p[std::size_t(a)]);
+        all.push_back({ q, i });
+    }
+    std::sort(all.begin(), all.end());
+    std::vector<float> v;
+    for (int k = 0; k < n && k < int(all.size()); ++k) {
+        const int i = all[std::size_t(k)].second;
+        v.push_back(float(i));
+        v.push_back(Dim == 1 ? float(p[0] - m.net.position(0, i)) : float(all[std::size_t(k)].first));
+    }
+    return v;
+}
+
+template <int Dim> void checkClosestMassN() {
+    Model<Dim> m;
+    std::uint32_t seed = 12345u;
+    auto rnd = [&] { // a small LCG: the same masses every run
+        seed = seed * 1664525u + 1013904223u;
+        return float(seed >> 8) / float(1 << 24) * 8.f - 4.f;
+    };
+    for (int i = 0; i < 40; ++i) {
+        std::vector<float> args { 1 };
+        for (int a = 0; a < Dim; ++a)
+            args.push_back(std::round(rnd() * 4.f) / 4.f); // a coarse grid: ties happen
+        m.msg("mass", args);
+    }
+    // dyadic point and grid: every distance is exact, so ties are exact too (broken by index)
+    const std::vector<float> p = { 0.375f, -0.625f, 1.125f };
+    for (int n : { 1, 2, 7, 40, 100 }) {
+        std::vector<float> args { float(n) };
+        args.insert(args.end(), p.begin(), p.begin() + Dim);
+        const char* name = nullptr;
+        const std::vector<float> got = ask(m, "closestMassN", args, &name);
+        EXPECT_STREQ(name, "/mss_closestMassN");
+        const std::vector<float> want = nearest(m, std::vector<float>(p.begin(), p.begin() + Dim), n);
+        ASSERT_EQ(got.size(), want.size()) << Dim << "D n " << n;
+        for (std::size_t k = 0; k < got.size(); ++k)
+            EXPECT_NEAR(got[k], want[k], 1e-5) << Dim << "D n " << n << " at " << k;
+    }
+    // the first of closestMassN is closestMass
+    std::vector<float> args { 1 };
+    args.insert(args.end(), p.begin(), p.begin() + Dim);
+    EXPECT_EQ(ask(m, "closestMassN", args)[0], ask(m, "closestMass", std::vector<float>(p.begin(), p.begin() + Dim))[0]);
+}
+
+} // namespace
+
+TEST(Queries, ClosestMassN) {
+    checkClosestMassN<1>();
+    checkClosestMassN<2>();
+    checkClosestMassN<3>();
+    // 1D by hand: masses at 0, 3, -1; the point 2.9: mass 1 (d = -0.1), mass 0 (2.9), mass 2 (3.9)
+    Model<1> one;
+    one.msg("mass", { 1, 0 });
+    one.msg("mass", { 1, 3 });
+    one.msg("mass", { 1, -1 });
+    const std::vector<float> v = ask(one, "closestMassN", { 3, 2.9f });
+    ASSERT_EQ(v.size(), 6u);
+    EXPECT_EQ(v[0], 1.f);
+    EXPECT_NEAR(v[1], -0.1, 1e-6);
+    EXPECT_EQ(v[2], 0.f);
+    EXPECT_NEAR(v[3], 2.9, 1e-6);
+    EXPECT_EQ(v[4], 2.f);
+    EXPECT_NEAR(v[5], 3.9, 1e-6);
+    // refusals: n not a count in 1..kMaxClosest, an empty model
+    for (float n : { 0.f, -1.f, 1.5f, float(mss::query::kMaxClosest + 1) }) {
+        EXPECT_FALSE(one.tryMsg("closestMassN", { n, 0 })) << n;
+        EXPECT_EQ(one.reply.name, nullptr);
+    }
+    EXPECT_TRUE(one.tryMsg("closestMassN", { float(mss::query::kMaxClosest), 0 }));
+    EXPECT_EQ(one.reply.count, 6);
+    Model<2> empty;
+    EXPECT_FALSE(empty.tryMsg("closestMassN", { 1, 0, 0 }));
+}
+
+// massInfo [idx]: pmpd's idx Id mobile M D2 x.. v.. f.., one record per mass (the Id slot
+// holds the number of masses: the engine knows no groups).
+TEST(Queries, MassInfo) {
+    Model<2> m;
+    m.msg("mass", { 2, 1, 2, 0.3f });   // M 2 at (1, 2), DEnv 0.3
+    m.msg("mass", { 0, 5, -1 });        // fixed
+    m.net.setVelocity(0, 0, 0.25f);
+    m.net.setVelocity(1, 0, -0.5f);
+    m.msg("forceY", { 0, 0.125f });
+    const char* name = nullptr;
+    EXPECT_EQ(ask(m, "massInfo", { 0 }, &name), (std::vector<float> { 0, 2, 1, 2, 0.3f, 1, 2, 0.25f, -0.5f, 0, 0.125f }));
+    EXPECT_STREQ(name, "/mss_massInfo");
+    ASSERT_TRUE(m.tryMsg("massInfo", {}));
+    EXPECT_EQ(m.reply.record, 11) << "one reply per mass";
+    const std::vector<float> all(m.reply.values, m.reply.values + m.reply.count);
+    EXPECT_EQ(all, (std::vector<float> { 0, 2, 1, 2, 0.3f, 1, 2, 0.25f, -0.5f, 0, 0.125f, //
+                                         1, 2, 0, 0, 0, 5, -1, 0, 0, 0, 0 }));
+    // 3D: 5 + 9 values
+    Model<3> three;
+    three.msg("mass", { 1, 1, 2, 3 });
+    EXPECT_EQ(ask(three, "massInfo", { 0 }).size(), 14u);
+    for (float bad : { 2.f, -1.f, 0.5f }) {
+        EXPECT_FALSE(m.tryMsg("massInfo", { bad })) << bad;
+        EXPECT_EQ(m.reply.name, nullptr);
+    }
 }

@@ -100,6 +100,10 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
                        && after.in <= cap.inBindings && after.out <= cap.outBindings && after.x <= cap.xLinks
                        && after.tables <= cap.tables && after.inter <= cap.interactors);
         MSS_FUZZ_CHECK(reply.count >= 0 && reply.count <= mss::Reply::kMaxReply);
+        // records (massInfo: one reply per mass) are whole: never cut, never partial
+        MSS_FUZZ_CHECK(reply.record == 0 || (!reply.truncated && reply.count % reply.record == 0));
+        // the other forms than testMass's indices refuse rather than cut
+        MSS_FUZZ_CHECK(!reply.truncated || (cmd.op == mss::Op::TestMass || cmd.op == mss::Op::TestLink));
         // the UGen binds the tables commands named to their Buffers (or to none: the identity)
         for (int t = 0; t < net.numTables(); ++t)
             if (t % 2 == 0)

@@ -22,7 +22,8 @@ COMMANDS = ["mass", "link", "NLlink", "inPos", "inPosX", "inPosY", "inPosZ", "in
             "gravity", "iAmbient", "iCircle", "iLine", "iSeg", "iSphere", "iPlane", "iCylinder", "iMatrix",
             "setInter", "closestMass", "grabMass", "testMass", "testLink", "massPosMean", "massPosStd",
             "massSpeedMean", "massSpeedStd", "massForceMean", "massForceStd", "linkLengthMean",
-            "linkLengthStd"]  # mss::kCommands, in order
+            "linkLengthStd", "massMin", "massMax", "testMassL", "testMassN", "testMassNumber", "testLinkL",
+            "testLinkN", "testLinkNumber", "closestMassN", "massInfo"]  # mss::kCommands, in order
 BLOCK = 255  # any byte >= len(COMMANDS): one block of processing
 
 
@@ -205,7 +206,10 @@ def command_seeds():
               ("setInter", 0, 2, 0.5), "block",
               ("closestMass", *[0.25] * dim), ("grabMass", *[0.5] * dim, 1), ("testMass", 0, 0, 0.1),
               ("testLink", 0, 0, 0.5), ("massPosMean",), ("massPosStd",), ("massSpeedMean",), ("massSpeedStd",),
-              ("massForceMean",), ("massForceStd",), ("linkLengthMean",), ("linkLengthStd",), "block", "block"]
+              ("massForceMean",), ("massForceStd",), ("linkLengthMean",), ("linkLengthStd",), "block",
+              ("testMassL", 1, 0, 1), ("testMassN", 2, 3, 1, 0), ("testMassNumber", 3, 0, 0),
+              ("testLinkL", 4, 0, 1), ("testLinkN", 5, 1, 0, 1), ("testLinkNumber", 6, 5, 0),
+              ("closestMassN", 3, *[0.25] * dim), ("massInfo", 2), ("massInfo",), "block", "block"]
         for double in (False, True):
             yield "nonlinear%dd%s" % (dim, "_double" if double else ""), commands(
                 dim, [8, 8, 4, 4, 4], [2, 3], nl, double=double)

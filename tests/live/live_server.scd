@@ -1,6 +1,7 @@
 // Live (realtime) server test: MSSModel.load, MSSController on a playing synth,
 // reset and live creation, reload, the /mss_diverged reply, queries and their replies
-// (/mss_testMass, /mss_closestMass, /mss_broken). Needs jackd (dummy driver).
+// (/mss_testMass and its L, N, Number forms, /mss_closestMass, /mss_closestMassN,
+// /mss_massInfo, /mss_broken). Needs jackd (dummy driver).
 (
 var s = Server(\mssLive, NetAddr("127.0.0.1", ("MSS_LIVE_PORT".getenv ? "57300").asInteger));
 var passed = 0, failed = 0;
@@ -123,7 +124,27 @@ fork {
 		qc.query(\testMass, [6, \Id, \far, \posXSup, 1.5], { |v| answers[\id] = v });
 		qc.query(\testMass, [7, \nbLinkEqual, 1], { |v| answers[\nb] = v });
 		qc.query(\closestMass, [1.9], { |v| answers[\closest] = v });
+		// pmpd's other forms: flags, one element, the count (the Id ones filtered here)
+		qc.query(\testMassL, [8, \posXSup, 0.5], { |v| answers[\flags] = v });
+		qc.query(\testMassL, [9, \Id, \far, \posXSup, 1.5], { |v| answers[\idFlags] = v });
+		qc.query(\testMassNumber, [10, \Id, \far, \mobile, 1], { |v| answers[\idNumber] = v });
+		qc.query(\testMassNumber, [11, \posXSup, 0.5], { |v| answers[\number] = v });
+		qc.query(\testMassN, [12, 3, \posXInf, 0.5], { |v| answers[\one] = v });
+		qc.query(\closestMassN, [2, 1.875], { |v| answers[\closestN] = v });
+		qc.query(\massInfo, [1], { |v| answers[\info] = v });
+		answers[\infos] = List.new;
+		qc.query(\massInfo, nil, { |v| answers[\infos].add(v) });
 		0.5.wait;
+		check.(answers[\flags] == [8, 0, 1, 1, 0], "testMassL reply (got %)".format(answers[\flags]));
+		check.(answers[\idFlags] == [9, 0, 0, 1, 0], "testMassL with Id (got %)".format(answers[\idFlags]));
+		check.(answers[\idNumber] == [10, 2], "testMassNumber with Id (got %)".format(answers[\idNumber]));
+		check.(answers[\number] == [11, 2], "testMassNumber reply (got %)".format(answers[\number]));
+		check.(answers[\one] == [12, 3, 1], "testMassN reply (got %)".format(answers[\one]));
+		// nearest first; 1D d = x - pos, signed: 1.875 - 2, 1.875 - 1
+		check.(answers[\closestN] == [2, -0.125, 1, 0.875], "closestMassN reply (got %)".format(answers[\closestN]));
+		check.(answers[\info] == [1, [\far], 1, 1, 0, 1, 0, 0], "massInfo 1 reply (got %)".format(answers[\info]));
+		check.(answers[\infos].asArray.collect { |v| [v[0], v[1]] } == [[0, []], [1, [\far]], [2, [\far]], [3, []]],
+			"massInfo: one reply per mass, in order, with its groups (got %)".format(answers[\infos]));
 		check.(answers[\test] == [5, 2, 1, 2], "testMass reply (got %)".format(answers[\test]));
 		check.(answers[\id] == [6, 1, 2], "the Id condition keeps the group's masses (got %)".format(answers[\id]));
 		check.(answers[\nb] == [7, 2, 0, 3], "nbLinkEqual counts the xlink (got %)".format(answers[\nb]));

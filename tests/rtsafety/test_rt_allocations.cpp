@@ -418,4 +418,37 @@ TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
     synth.destroy();
 }
 
+// Queries answer with node replies and no heap use: massInfo without an index one reply
+// per mass (8), with one one; the test forms and closestMassN one each; a refused one none.
+TEST_P(RTSafety, QueriesReplyWithoutHeapUse) {
+    const int dim = GetParam();
+    std::vector<float> model = testModel(dim);
+    FakeSynth synth(unitName(dim), inputsFor(0.f), { 11, 12 }, 2, true, modelBuffers(model));
+    int afterAll = 0, afterOne = 0, afterForms = 0, afterRefused = 0;
+    EXPECT_EQ(fake::counted([&] {
+                  synth.construct();
+                  synth.calc(2);
+                  fake::replies = 0;
+                  synth.command("massInfo", {});
+                  afterAll = fake::replies;
+                  synth.command("massInfo", { 3.f });
+                  afterOne = fake::replies;
+                  synth.command("testMassL", { 1.f, 1.f, 2.f });
+                  synth.command("testMassN", { 2.f, 7.f, 0.f, 1.f });
+                  synth.command("testMassNumber", { 3.f, 0.f, 1.f });
+                  synth.command("closestMassN", { 3.f, 1.f, 0.f, 0.f });
+                  afterForms = fake::replies;
+                  synth.command("testMassN", { 2.f, 8.f }); // no mass 8
+                  afterRefused = fake::replies;
+                  synth.calc(2);
+                  synth.destroy();
+              }).total(),
+              0);
+    EXPECT_EQ(afterAll, 8) << "one reply per mass";
+    EXPECT_EQ(afterOne, 9);
+    EXPECT_EQ(afterForms, 13);
+    EXPECT_EQ(afterRefused, 13) << "a refused query sends nothing";
+    EXPECT_EQ(timesPrinted("no mass at index 8"), 1);
+}
+
 INSTANTIATE_TEST_SUITE_P(Dims, RTSafety, ::testing::Values(1, 2, 3));

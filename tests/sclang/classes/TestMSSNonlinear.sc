@@ -141,5 +141,32 @@ TestMSSNonlinear : UnitTest {
 		this.assertException({ c.msgs(\testMass, 1, \noSuchTest, 1) }, Error, "unknown keyword");
 		this.assertEquals(c.msgs(\massPosMean)[0], [\u_cmd, 1000, 0, \massPosMean], "statistics");
 		this.assertException({ c.query(\setK, [0, 1], {}) }, Error, "only queries");
+		// pmpd's other test forms take the same keywords (testMassN: tag, index, conditions)
+		this.assertEquals(c.msgs(\testMassL, 7, \posXSup, 1)[0], [\u_cmd, 1000, 0, \testMassL, 7, 1, 1], "testMassL");
+		this.assertEquals(c.msgs(\testMassN, 7, 2, \mobile, 1)[0].drop(4), [7, 2, 0, 1], "testMassN");
+		this.assertEquals(c.msgs(\testLinkNumber, 3, \connectedTo, 0)[0].drop(3), [\testLinkNumber, 3, 5, 0], "link keywords");
+		this.assertException({ c.msgs(\testLinkL, 1, \posXSup, 1) }, Error, "a mass keyword in a link test");
+		this.assertEquals(c.msgs(\closestMassN, 3, 0.5)[0].drop(3), [\closestMassN, 3, 0.5], "closestMassN");
+		this.assertEquals(c.msgs(\massInfo)[0].drop(3), [\massInfo], "massInfo");
+	}
+
+	// The Id condition on the other test forms: the language keeps the group's elements
+	// in the reply (flags outside the group become 0; Number counts the L form's flags).
+	test_query_id_filters {
+		var m = MSSModel(1), c, split;
+		m.addMass(1, 0);
+		m.inGroup(\far) { m.addMass(1, 1); m.addMass(1, 2) };
+		m.addMass(1, 3, group: [\far, \last]);
+		c = MSSController(1000, m, 0);
+		split = c.prSplitId(\testMassL, [4, \Id, \far, \posXSup, 1]);
+		this.assertEquals(split[0], [4, \posXSup, 1], "Id split off");
+		this.assertEquals(split[1].asArray.sort, [1, 2, 3], "the group's masses");
+		this.assertEquals(c.prIdFilter(\testMassL, Set[1, 2, 3]).value([4, 1, 1, 0, 1]), [4, 0, 1, 0, 1], "L flags");
+		this.assertEquals(c.prIdFilter(\testMassN, Set[1, 2, 3]).value([4, 0, 1]), [4, 0, 0], "N outside the group");
+		this.assertEquals(c.prIdFilter(\testMassN, Set[1, 2, 3]).value([4, 2, 1]), [4, 2, 1], "N inside the group");
+		this.assertEquals(c.prIdFilter(\testMassNumber, Set[1, 2, 3]).value([4, 1, 1, 0, 1]), [4, 2], "Number from the L flags");
+		this.assertEquals(c.prIdFilter(\testMass, Set[1, 2, 3]).value([4, 3, 0, 1, 3]), [4, 2, 1, 3], "indices");
+		this.assertEquals(c.prGroupsOf(3), [\far, \last], "massInfo's Id: the mass's group names");
+		this.assertEquals(c.prGroupsOf(0), [], "a mass in no group");
 	}
 }
