@@ -178,15 +178,13 @@ MSSController {
 	// The function that keeps, in a test's answer, only the elements of the Id group(s).
 	prIdFilter { |sel, keep|
 		var member = { |i| keep.includes(i.asInteger) };
-		^switch(sel,
-			\testMass, { { |v| var ids = v.drop(2).select(member); [v[0], ids.size] ++ ids } },
-			\testLink, { { |v| var ids = v.drop(2).select(member); [v[0], ids.size] ++ ids } },
-			\testMassL, { { |v| [v[0]] ++ v.drop(1).collect { |f, i| if(member.(i)) { f } { 0 } } } },
-			\testLinkL, { { |v| [v[0]] ++ v.drop(1).collect { |f, i| if(member.(i)) { f } { 0 } } } },
-			\testMassN, { { |v| [v[0], v[1], if(member.(v[1])) { v[2] } { 0 }] } },
-			\testLinkN, { { |v| [v[0], v[1], if(member.(v[1])) { v[2] } { 0 }] } },
+		// the form: what follows "testMass" / "testLink"
+		^switch(sel.asString.drop(8).asSymbol,
+			\L, { { |v| [v[0]] ++ v.drop(1).collect { |f, i| if(member.(i)) { f } { 0 } } } },
+			\N, { { |v| [v[0], v[1], if(member.(v[1])) { v[2] } { 0 }] } },
 			// asked as the L form (see query)
-			{ { |v| [v[0], v.drop(1).select { |f, i| f > 0 and: { member.(i) } }.size] } }
+			\Number, { { |v| [v[0], v.drop(1).select { |f, i| f > 0 and: { member.(i) } }.size] } },
+			{ { |v| var ids = v.drop(2).select(member); [v[0], ids.size] ++ ids } }
 		)
 	}
 

@@ -76,6 +76,16 @@ Real norm2(const Network<Dim, Real>& net, int i, Real (Network<Dim, Real>::*get)
     return q;
 }
 
+// Mass i's squared distance to point p (Dim values).
+template <int Dim, typename Real> Real distance2(const Network<Dim, Real>& net, int i, const float* p) {
+    Real q = 0;
+    for (int a = 0; a < Dim; ++a) {
+        const Real d = net.position(a, i) - p[a];
+        q += d * d;
+    }
+    return q;
+}
+
 // How many floats a mass condition takes (code included); 0: unknown code.
 template <int Dim> int massConditionSize(int code) {
     if (code < 0 || code >= int(MassTest::Count))
@@ -127,11 +137,7 @@ template <int Dim, typename Real> bool massPasses(const Network<Dim, Real>& net,
         } else if (code >= int(MassTest::NumSup)) {
             ok = code == int(MassTest::NumSup) ? float(i) >= v : float(i) < v;
         } else {
-            Real q = 0;
-            for (int a = 0; a < Dim; ++a) {
-                const Real d = net.position(a, i) - c[k + 1 + a];
-                q += d * d;
-            }
+            const Real q = distance2(net, i, c + k + 1);
             const float r = c[k + 1 + Dim];
             ok = code == int(MassTest::DistanceSup) ? q >= r * r : q < r * r;
         }
@@ -170,11 +176,7 @@ template <int Dim, typename Real> int closestMass(const Network<Dim, Real>& net,
     int best = -1;
     Real bestQ = 0;
     for (int i = 0; i < net.numMasses(); ++i) {
-        Real q = 0;
-        for (int a = 0; a < Dim; ++a) {
-            const Real d = net.position(a, i) - p[a];
-            q += d * d;
-        }
+        const Real q = distance2(net, i, p);
         if (best < 0 || q < bestQ) {
             best = i;
             bestQ = q;
@@ -185,19 +187,15 @@ template <int Dim, typename Real> int closestMass(const Network<Dim, Real>& net,
 
 // The n masses closest to p, nearest first (ties: lower index first), as pmpd's
 // closestMassN pairs: index, then d = p - x in 1D (the point minus the mass's position,
-// signed, pmpd), the squared distance in
-// 2D/3D. Ranked by distance (1D: |p - x|, as closestMass above). n <= kMaxClosest.
+// signed, pmpd), the squared distance in 2D/3D. Ranked by distance (1D: |p - x|, as
+// closestMass above). n <= kMaxClosest.
 constexpr int kMaxClosest = Reply::kMaxReply / 2;
 template <int Dim, typename Real> void closestMasses(const Network<Dim, Real>& net, const float* p, int n, Reply& r) {
     int best[kMaxClosest];
     Real bestQ[kMaxClosest];
     int found = 0;
     for (int i = 0; i < net.numMasses(); ++i) {
-        Real q = 0;
-        for (int a = 0; a < Dim; ++a) {
-            const Real d = net.position(a, i) - p[a];
-            q += d * d;
-        }
+        const Real q = distance2(net, i, p);
         if (found == n && !(q < bestQ[n - 1]))
             continue;
         int k = found < n ? found++ : n - 1; // insert after every entry not farther (stable)

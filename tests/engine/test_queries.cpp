@@ -36,6 +36,18 @@ Model<2> s18() {
     return m;
 }
 
+// Two xlinks from a fixed mass at 0: to -1 (L = 1, active) and to -3 (L = 3, inactive).
+Model<1> twoLinks() {
+    Model<1> m;
+    m.msg("mass", { 0, 0 });
+    m.msg("mass", { 1, -1 });
+    m.msg("mass", { 1, -3 });
+    m.msg("pmpdLink", { 0, 1, 0.1f, 0 });
+    m.msg("pmpdLink", { 0, 2, 0.1f, 0 });
+    m.msg("setInactive", { 1 });
+    return m;
+}
+
 } // namespace
 
 TEST(Queries, S18_TestMass) {
@@ -99,13 +111,7 @@ TEST(Queries, ClosestAndGrab) {
 }
 
 TEST(Queries, TestLink) {
-    Model<1> m;
-    m.msg("mass", { 0, 0 });
-    m.msg("mass", { 1, -1 });
-    m.msg("mass", { 1, -3 });
-    m.msg("pmpdLink", { 0, 1, 0.1f, 0 }); // L = 1
-    m.msg("pmpdLink", { 0, 2, 0.1f, 0 }); // L = 3
-    m.msg("setInactive", { 1 });
+    Model<1> m = twoLinks();
     const float LenSup = float(int(mss::LinkTest::LengthSup)), Active = float(int(mss::LinkTest::Active));
     const float Conn = float(int(mss::LinkTest::ConnectedTo));
     EXPECT_EQ(ask(m, "testLink", { 3, LenSup, 2 }), (std::vector<float> { 3, 1, 1 }));
@@ -213,13 +219,7 @@ TEST(Queries, S18_TestMassForms) {
 }
 
 TEST(Queries, TestLinkForms) {
-    Model<1> m;
-    m.msg("mass", { 0, 0 });
-    m.msg("mass", { 1, -1 });
-    m.msg("mass", { 1, -3 });
-    m.msg("pmpdLink", { 0, 1, 0.1f, 0 }); // L = 1
-    m.msg("pmpdLink", { 0, 2, 0.1f, 0 }); // L = 3
-    m.msg("setInactive", { 1 });
+    Model<1> m = twoLinks();
     const float LenSup = float(int(mss::LinkTest::LengthSup)), Active = float(int(mss::LinkTest::Active));
     const float Conn = float(int(mss::LinkTest::ConnectedTo));
     const char* name = nullptr;
