@@ -41,7 +41,7 @@ MSSController {
 		queryNames = #[\closestMass, \grabMass, \testMass, \testLink, \massPosMean, \massPosStd,
 			\massSpeedMean, \massSpeedStd, \massForceMean, \massForceStd, \linkLengthMean, \linkLengthStd,
 			\testMassL, \testMassN, \testMassNumber, \testLinkL, \testLinkN, \testLinkNumber,
-			\closestMassN, \massInfo];
+			\closestMassN, \massInfo, \linkInfo];
 		// pmpd's tests (their forms: indices, L flags, N one element, Number) and what they test
 		testKinds = (testMass: \masses, testMassL: \masses, testMassN: \masses, testMassNumber: \masses,
 			testLink: \xLinks, testLinkL: \xLinks, testLinkN: \xLinks, testLinkNumber: \xLinks);
@@ -141,9 +141,10 @@ MSSController {
 	// ctl.query(\testMass, [tag, \posXSup, 1, \mobile, 1], { |v| ... }) answers [tag, count, index, ...].
 	// pmpd's Id condition (\Id, groupName) keeps the elements of a group of the model: the
 	// language filters the reply (indices and count, flags). massInfo answers one reply per
-	// mass, pmpd's [idx, Id, mobile, M, D2, x.., v.., f..]: Id is the mass's group names.
+	// mass, pmpd's [idx, Id, mobile, M, D2, x.., v.., f..]: Id is the mass's group names;
+	// linkInfo one per xlink, [type, idx, Id, active, m1, m2, K, D, Pow, L0, Lmin, Lmax, V..].
 	query { |selector, args, action|
-		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder;
+		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder, at;
 		if(queryNames.includes(sel).not) {
 			Error("MSSController: % is not a query (queries: %)".format(selector, queryNames)).throw
 		};
@@ -157,21 +158,23 @@ MSSController {
 		};
 		path = ("/mss_" ++ ask).asSymbol;
 		filter = if(keep.isNil) { { |v| v } } { this.prIdFilter(sel, keep) };
-		// a test's answer starts with its tag, massInfo idx's with idx: several may be asked at once
-		tagged = (testKinds[sel].notNil or: { sel == \massInfo }) and: { args.notEmpty };
+		// where an answer holds the element's index (massInfo, linkInfo: then the number of
+		// elements), or the test's tag: several queries may be asked at once
+		at = if(sel == \linkInfo) { 1 } { 0 };
+		tagged = (testKinds[sel].notNil or: { #[\massInfo, \linkInfo].includes(sel) }) and: { args.notEmpty };
 		responder = OSCFunc({ |msg|
 			var v = filter.value(msg.drop(3));
 			case
-			{ sel != \massInfo } { responder.free; action.value(v) }
-			{ args.notEmpty } { responder.free; action.value(this.prMassInfo(v)) }
-			// every mass: the replies come in index order (others, e.g. a massInfo idx asked
-			// meanwhile, are not ours); the Id slot holds the number of masses
-			{ v[0] == replies } {
+			{ #[\massInfo, \linkInfo].includes(sel).not } { responder.free; action.value(v) }
+			{ args.notEmpty } { responder.free; action.value(this.prInfo(sel, v)) }
+			// every element: the replies come in index order (others, e.g. a massInfo idx
+			// asked meanwhile, are not ours); the Id slot holds the number of elements
+			{ v[at] == replies } {
 				replies = replies + 1;
-				if(replies >= v[1]) { responder.free };
-				action.value(this.prMassInfo(v))
+				if(replies >= v[at + 1]) { responder.free };
+				action.value(this.prInfo(sel, v))
 			}
-		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) { [{ |t| t == args[0] }] } { [] }));
+		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) { (nil ! at) ++ [{ |t| t == args[0] }] } { [] }));
 		this.send(ask, *args);
 	}
 
@@ -188,14 +191,20 @@ MSSController {
 		)
 	}
 
-	// A massInfo reply with pmpd's Id: the mass's group names in the slot the engine fills
-	// with the number of masses (it knows no groups).
-	prMassInfo { |v| ^v.copy.put(1, this.prGroupsOf(v[0].asInteger)) }
+	// A massInfo / linkInfo reply with pmpd's Id: the element's group names in the slot the
+	// engine fills with the number of elements (it knows no groups); linkInfo's type as the
+	// law's name (MSSModel.lawCodes).
+	prInfo { |sel, v|
+		if(sel == \massInfo) { ^v.copy.put(1, this.prGroupsOf(v[0].asInteger)) };
+		^v.copy.put(0, MSSModel.lawCodes.findKeyForValue(v[0].asInteger) ? v[0])
+			.put(2, this.prGroupsOf(v[1].asInteger, \xLinks))
+	}
 
-	// The names of the model's groups that hold mass i (massInfo's Id); [] without a model.
-	prGroupsOf { |i|
+	// The names of the model's groups that hold element i of a kind (the Id of massInfo,
+	// linkInfo); [] without a model.
+	prGroupsOf { |i, kind = \masses|
 		if(model.isNil) { ^[] };
-		^model.groups.keys.asArray.sort.select { |g| model.group(g, \masses).includes(i) }
+		^model.groups.keys.asArray.sort.select { |g| model.group(g, kind).includes(i) }
 	}
 
 	// testMass / testLink (and their forms) args without their Id conditions, and the

@@ -72,7 +72,8 @@ enum class Op {
     TestLink, // TestMass, TestLink: axis = how the passing set is reported (TestReport)
     Stat, // axis: which statistic (QueryStat)
     ClosestMassN,
-    MassInfo
+    MassInfo,
+    LinkInfo
 };
 
 // pmpd's test variants: the same conditions, the passing set reported as the indices
@@ -204,6 +205,7 @@ inline constexpr CommandSpec kCommands[] = {
     { "testLinkNumber", Op::TestLink, int(TestReport::Number) },
     { "closestMassN", Op::ClosestMassN, -1 },
     { "massInfo", Op::MassInfo, -1 },
+    { "linkInfo", Op::LinkInfo, -1 },
 };
 
 // pmpd's defaults for the interactors' optional parameters (after the mass argument),
@@ -297,7 +299,7 @@ private:
 // (code value)... -> [tag, count, indices...], its L, N and Number forms (TestReport);
 // testLink likewise on xlinks; the statistics -> means or standard deviations per axis,
 // then of the norm (2D/3D); closestMassN n x.. -> [index, d]... nearest first; massInfo
-// [idx] -> one record per mass (query::massInfo). Answers that do not fit the Reply are
+// [idx] -> one record per mass (query::massInfo), linkInfo likewise per xlink. Answers that do not fit the Reply are
 // refused (an error, no reply), except testMass's indices (cut, and the host says so).
 template <int Dim, typename Real>
 bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Args& a, const float* argv, int argc, Reply& r,
@@ -409,19 +411,23 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         query::closestMasses(net, q, count, r);
         return true;
     }
-    case Op::MassInfo: {
-        // massInfo [idx]: one record per mass (every mass without an index)
-        constexpr int size = query::massInfoSize<Dim>();
+    case Op::MassInfo:
+    case Op::LinkInfo: {
+        // massInfo / linkInfo [idx]: one record per element (every one without an index)
+        const bool masses = cmd.op == Op::MassInfo;
+        const int total = masses ? net.numMasses() : net.numXLinks();
+        const int size = masses ? query::massInfoSize<Dim>() : query::linkInfoSize<Dim>();
         int i = 0;
-        if (a.count() > 0 && !a.index(0, net.numMasses(), i))
-            return err.fail("%s: no mass at index %g (the model has %d)", name, double(a.get(0)), net.numMasses());
-        const int last = a.count() > 0 ? i : net.numMasses() - 1;
+        if (a.count() > 0 && !a.index(0, total, i))
+            return err.fail("%s: no %s at index %g (the model has %d)", name, masses ? "mass" : "xlink",
+                            double(a.get(0)), total);
+        const int last = a.count() > 0 ? i : total - 1;
         if ((last - i + 1) * size > Reply::kMaxReply)
-            return err.fail("%s: %d masses do not fit one command's replies (at most %d); ask massInfo idx", name,
-                            last - i + 1, Reply::kMaxReply / size);
-        r.start("/mss_massInfo", size);
+            return err.fail("%s: %d %s do not fit one command's replies (at most %d); ask %s idx", name, last - i + 1,
+                            masses ? "masses" : "xlinks", Reply::kMaxReply / size, name);
+        r.start(masses ? "/mss_massInfo" : "/mss_linkInfo", size);
         for (; i <= last; ++i)
-            query::massInfo(net, i, r);
+            masses ? query::massInfo(net, i, r) : query::linkInfo(net, i, r);
         return true;
     }
     case Op::Stat: {
@@ -888,6 +894,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
     case Op::Stat:
     case Op::ClosestMassN:
     case Op::MassInfo:
+    case Op::LinkInfo:
         if (!ctx.reply)
             return err.fail("%s: a query needs a host that replies", name);
         return runQuery(net, cmd, a, argv, argc, *ctx.reply, err);

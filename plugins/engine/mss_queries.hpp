@@ -227,6 +227,19 @@ template <int Dim, typename Real> void massInfo(const Network<Dim, Real>& net, i
             r.add(float((net.*get)(a, i)));
 }
 
+// pmpd's linkInfo record for xlink i: type idx Id active m1 m2 K D Pow L0 Lmin Lmax V..
+// (type: the mss::LawKind code; Id: the number of xlinks, as massInfo; V: a tLink's unit
+// direction, 0 for the other kinds, so every record has the same size).
+template <int Dim> constexpr int linkInfoSize() { return 12 + Dim; }
+template <int Dim, typename Real> void linkInfo(const Network<Dim, Real>& net, int i, Reply& r) {
+    const auto& l = net.xlink(i);
+    for (float v : { float(l.kind), float(i), float(net.numXLinks()), float(l.active), float(l.a), float(l.b), l.K, l.D,
+                     l.pow, l.L0, l.lMin, l.lMax })
+        r.add(v);
+    for (int a = 0; a < Dim; ++a)
+        r.add(l.kind == int(LawKind::TLink) ? l.p[a] : 0.f);
+}
+
 // Mean and population standard deviation of a mass quantity per axis and of its norm.
 template <int Dim, typename Real>
 void massStatistics(const Network<Dim, Real>& net, Real (Network<Dim, Real>::*get)(int, int) const, bool stdDev, Reply& r) {

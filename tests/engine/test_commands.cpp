@@ -85,7 +85,8 @@ bool existsIn(const mss::CommandSpec& c, int dim) {
 
 bool isQuery(mss::Op op) {
     return op == mss::Op::ClosestMass || op == mss::Op::GrabMass || op == mss::Op::TestMass || op == mss::Op::TestLink
-        || op == mss::Op::Stat || op == mss::Op::ClosestMassN || op == mss::Op::MassInfo;
+        || op == mss::Op::Stat || op == mss::Op::ClosestMassN || op == mss::Op::MassInfo
+        || op == mss::Op::LinkInfo;
 }
 
 // Good arguments for every operation, chosen so that the effect shows.
@@ -175,6 +176,7 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
     case Op::Stat: return {};
     case Op::ClosestMassN: return { 2, 0.1f, 0.1f, 0.1f };
     case Op::MassInfo: return { 1 };
+    case Op::LinkInfo: return { 1 };
     }
     return {};
 }
@@ -371,6 +373,7 @@ const std::vector<BadCommand>& badCommands() {
         { 0, "testLinkNumber", { 0, 1 } },
         { 0, "closestMassN", { 0, 0 } },
         { 0, "massInfo", { 99 } },
+        { 0, "linkInfo", { 99 } },
         // NLlink needs at least two arguments
         { 0, "NLlink", {} },
         { 0, "NLlink", { 0 } },

@@ -405,3 +405,44 @@ TEST(Queries, MassInfo) {
         EXPECT_EQ(m.reply.name, nullptr);
     }
 }
+
+// linkInfo [idx]: pmpd's type idx Id active m1 m2 K D Pow L0 Lmin Lmax, then a tLink's
+// direction (0 for the other kinds), one record per xlink.
+TEST(Queries, LinkInfo) {
+    Model<2> m;
+    m.msg("mass", { 0, 0, 0 });
+    m.msg("mass", { 1, 1, 0 });
+    m.msg("mass", { 1, 0, 2 });
+    m.msg("pmpdLink", { 0, 1, 0.5f, 0.1f, 1.5f, 0.2f, 3 }); // L0 = the current length, 1
+    m.msg("tLink", { 0, 2, 0.3f, 0.05f, 3, 4 });            // V = (3, 4) / 5
+    m.msg("setInactive", { 1 });
+    const char* name = nullptr;
+    const float power = float(int(mss::LawKind::Power)), tlink = float(int(mss::LawKind::TLink));
+    EXPECT_EQ(ask(m, "linkInfo", { 0 }, &name), (std::vector<float> { power, 0, 2, 1, 0, 1, 0.5f, 0.1f, 1.5f, 1, 0.2f, 3, 0, 0 }));
+    EXPECT_STREQ(name, "/mss_linkInfo");
+    const std::vector<float> t = ask(m, "linkInfo", { 1 });
+    ASSERT_EQ(t.size(), 14u);
+    EXPECT_EQ(std::vector<float>(t.begin(), t.begin() + 9), (std::vector<float> { tlink, 1, 2, 0, 0, 2, 0.3f, 0.05f, 1 }));
+    EXPECT_EQ(t[9], m.net.xlink(1).L0);
+    EXPECT_EQ(t[10], 0.f) << "tLink's Lmin default";
+    EXPECT_NEAR(t[12], 0.6, 1e-6);
+    EXPECT_NEAR(t[13], 0.8, 1e-6);
+    ASSERT_TRUE(m.tryMsg("linkInfo", {}));
+    EXPECT_EQ(m.reply.record, 14);
+    EXPECT_EQ(m.reply.count, 28);
+    EXPECT_EQ(m.reply.values[14 + 1], 1.f) << "the second record is xlink 1";
+    for (float bad : { 2.f, -1.f, 0.5f }) {
+        EXPECT_FALSE(m.tryMsg("linkInfo", { bad })) << bad;
+        EXPECT_EQ(m.reply.name, nullptr);
+    }
+    // more xlinks than one command's replies hold: refused
+    const int n = mss::Reply::kMaxReply / mss::query::linkInfoSize<1>() + 1;
+    Model<1> big(1, 1, 1, mss_test::makeCapacity(n + 1, n));
+    for (int i = 0; i <= n; ++i)
+        big.msg("mass", { 1, float(i) });
+    for (int i = 0; i < n; ++i)
+        big.msg("pmpdLink", { float(i), float(i + 1) });
+    EXPECT_FALSE(big.tryMsg("linkInfo", {}));
+    EXPECT_NE(big.lastError.find("ask linkInfo idx"), std::string::npos) << big.lastError;
+    EXPECT_TRUE(big.tryMsg("linkInfo", { float(n - 1) }));
+}

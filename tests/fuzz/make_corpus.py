@@ -23,7 +23,7 @@ COMMANDS = ["mass", "link", "NLlink", "inPos", "inPosX", "inPosY", "inPosZ", "in
             "setInter", "closestMass", "grabMass", "testMass", "testLink", "massPosMean", "massPosStd",
             "massSpeedMean", "massSpeedStd", "massForceMean", "massForceStd", "linkLengthMean",
             "linkLengthStd", "massMin", "massMax", "testMassL", "testMassN", "testMassNumber", "testLinkL",
-            "testLinkN", "testLinkNumber", "closestMassN", "massInfo"]  # mss::kCommands, in order
+            "testLinkN", "testLinkNumber", "closestMassN", "massInfo", "linkInfo"]  # mss::kCommands, in order
 BLOCK = 255  # any byte >= len(COMMANDS): one block of processing
 
 
@@ -209,7 +209,7 @@ def command_seeds():
               ("massForceMean",), ("massForceStd",), ("linkLengthMean",), ("linkLengthStd",), "block",
               ("testMassL", 1, 0, 1), ("testMassN", 2, 3, 1, 0), ("testMassNumber", 3, 0, 0),
               ("testLinkL", 4, 0, 1), ("testLinkN", 5, 1, 0, 1), ("testLinkNumber", 6, 5, 0),
-              ("closestMassN", 3, *[0.25] * dim), ("massInfo", 2), ("massInfo",), "block", "block"]
+              ("closestMassN", 3, *[0.25] * dim), ("massInfo", 2), ("massInfo",), ("linkInfo", 1), ("linkInfo",), "block", "block"]
         for double in (False, True):
             yield "nonlinear%dd%s" % (dim, "_double" if double else ""), commands(
                 dim, [8, 8, 4, 4, 4], [2, 3], nl, double=double)

@@ -132,6 +132,7 @@ fork {
 		qc.query(\testMassN, [12, 3, \posXInf, 0.5], { |v| answers[\one] = v });
 		qc.query(\closestMassN, [2, 1.875], { |v| answers[\closestN] = v });
 		qc.query(\massInfo, [1], { |v| answers[\info] = v });
+		qc.query(\linkInfo, [0], { |v| answers[\link] = v });
 		answers[\infos] = List.new;
 		qc.query(\massInfo, nil, { |v| answers[\infos].add(v) });
 		0.5.wait;
@@ -145,6 +146,9 @@ fork {
 		check.(answers[\info] == [1, [\far], 1, 1, 0, 1, 0, 0], "massInfo 1 reply (got %)".format(answers[\info]));
 		check.(answers[\infos].asArray.collect { |v| [v[0], v[1]] } == [[0, []], [1, [\far]], [2, [\far]], [3, []]],
 			"massInfo: one reply per mass, in order, with its groups (got %)".format(answers[\infos]));
+		// the broken link: inactive, between masses 0 and 3, K 0.001, L0 0.2
+		check.(answers[\link].notNil and: { answers[\link].keep(6) == [\power, 0, [], 0, 0, 3] }
+			and: { (answers[\link][6] - 0.001).abs < 1e-9 } and: { (answers[\link][9] - 0.2).abs < 1e-6 }, "linkInfo 0 reply (got %)".format(answers[\link]));
 		check.(answers[\test] == [5, 2, 1, 2], "testMass reply (got %)".format(answers[\test]));
 		check.(answers[\id] == [6, 1, 2], "the Id condition keeps the group's masses (got %)".format(answers[\id]));
 		check.(answers[\nb] == [7, 2, 0, 3], "nbLinkEqual counts the xlink (got %)".format(answers[\nb]));

@@ -168,5 +168,7 @@ TestMSSNonlinear : UnitTest {
 		this.assertEquals(c.prIdFilter(\testMass, Set[1, 2, 3]).value([4, 3, 0, 1, 3]), [4, 2, 1, 3], "indices");
 		this.assertEquals(c.prGroupsOf(3), [\far, \last], "massInfo's Id: the mass's group names");
 		this.assertEquals(c.prGroupsOf(0), [], "a mass in no group");
+		this.assertEquals(c.prInfo(\massInfo, [3, 4, 1, 1, 0, 3, 0, 0]), [3, [\far, \last], 1, 1, 0, 3, 0, 0], "massInfo's Id slot");
+		this.assertEquals(c.prInfo(\linkInfo, [2, 0, 1, 1, 0, 3]), [\tLink, 0, [], 1, 0, 3], "linkInfo's type and Id");
 	}
 }
