@@ -147,7 +147,7 @@ public:
         else if (cmd.op == Op::Reset)
             recovered();
         else if (mReply.name) { // a query's answer: /mss_<query> nodeID ugenIndex values...
-            const int size = mReply.record; // records (massInfo): one reply each
+            const int size = mReply.record; // records (massInfo, linkInfo): one reply each
             if (size > 0)
                 for (int k = 0; k + size <= mReply.count; k += size)
                     SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, size, mReply.values + k);

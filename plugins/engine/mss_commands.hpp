@@ -299,8 +299,9 @@ private:
 // (code value)... -> [tag, count, indices...], its L, N and Number forms (TestReport);
 // testLink likewise on xlinks; the statistics -> means or standard deviations per axis,
 // then of the norm (2D/3D); closestMassN n x.. -> [index, d]... nearest first; massInfo
-// [idx] -> one record per mass (query::massInfo), linkInfo likewise per xlink. Answers that do not fit the Reply are
-// refused (an error, no reply), except testMass's indices (cut, and the host says so).
+// [idx] -> one record per mass (query::massInfo), linkInfo likewise per xlink. Answers
+// that do not fit the Reply are refused (an error, no reply), except testMass's and
+// testLink's indices (cut, and the host says so).
 template <int Dim, typename Real>
 bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Args& a, const float* argv, int argc, Reply& r,
               Error& err) {

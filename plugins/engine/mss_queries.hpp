@@ -13,7 +13,7 @@ namespace mss {
 
 // A reply for the host to send: name and up to kMaxReply values. Fixed storage (RT-safe).
 // record > 0: the values are count / record replies of record values each, sent one by
-// one (massInfo without an index: pmpd's one message per mass).
+// one (massInfo, linkInfo without an index: pmpd's one message per element).
 struct Reply {
     static constexpr int kMaxReply = 512;
     const char* name = nullptr;
