@@ -1,6 +1,11 @@
 // How long the two Eigen BufGens take on models of growing size (off the real-time thread,
 // but on the server's single NRT thread: a long one holds up every asynchronous command):
-//   mss_limits_driver modes    chain|full|grid N   the mssModes eigen-decomposition (N mobile DOF)
+//   mss_limits_driver modes    chain|full|grid N   the mssModes eigen-decomposition (N mobile DOF);
+//                                                   these models' damping is classical (D/K the same
+//                                                   for every link): the symmetric path
+//   mss_limits_driver modes-general chain|full|grid N   the same models forced through the general path
+//   mss_limits_driver modes chain-nc N   a chain whose links alternate two D/K: non-classical, so
+//                                        the symmetric solve, its test, then the general path
 //   mss_limits_driver implicit chain|full|grid N   the mssImplicit sparse LDLT factor (N mobile masses)
 // chain: N mobile masses in a 1D chain between two fixed ones; full: every pair linked
 // (a dense model, the worst case of the sparse factor); grid: a square membrane of N
@@ -19,7 +24,7 @@
 
 int main(int argc, char** argv) {
     if (argc != 4) {
-        std::fprintf(stderr, "usage: %s modes|implicit chain|full N\n", argv[0]);
+        std::fprintf(stderr, "usage: %s modes|modes-general|implicit chain|full|grid N\n", argv[0]);
         return 2;
     }
     const std::string kind = argv[1], topo = argv[2];
@@ -50,7 +55,7 @@ int main(int argc, char** argv) {
                 p.links.push_back({ float(a), float(b), 0.01f, 0.001f, 0.f, 0.f });
     } else {
         for (int i = 0; i <= n; ++i)
-            p.links.push_back({ float(i), float(i + 1), 0.1f, 0.001f, 0.f, 0.f });
+            p.links.push_back({ float(i), float(i + 1), 0.1f, topo == "chain-nc" && i % 2 ? 0.002f : 0.001f, 0.f, 0.f });
     }
     p.ins.push_back({ 1.f, 0.f, 0.f, 1.f, 1.f });
     p.outs.push_back({ 0.f, 0.f, 0.f, float(n / 2 + 1), 1.f });
@@ -61,14 +66,17 @@ int main(int argc, char** argv) {
     mss::Error err;
     bool ok;
     long size = 0; // modes kept, or the factor's entries
+    const char* path = "";
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
-    if (kind == "modes") {
+    if (kind == "modes" || kind == "modes-general") {
         mss::modal::Options opt;
-        opt.maxDofs = 0; // no cap
+        opt.setCap(0); // no cap
+        opt.classicalPath = kind == "modes";
         mss::modal::Summary sum;
         ok = mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err);
         size = sum.kept;
+        path = sum.classical ? " (classical path)" : " (general path)";
     } else {
         mss::implicit::FactorSummary sum;
         ok = mss::implicit::modelWithFactor(model.data(), long(model.size()), out, sum, err, 0);
@@ -76,8 +84,8 @@ int main(int argc, char** argv) {
     }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-    std::printf("seconds %.3f cpu %.3f %s %ld %s\n", s, cpu, kind == "modes" ? "modes" : "entries", size,
-                ok ? "ok" : err.text());
+    std::printf("seconds %.3f cpu %.3f %s %ld %s%s\n", s, cpu, kind == "implicit" ? "entries" : "modes", size,
+                ok ? "ok" : err.text(), ok ? path : "");
     if (kind == "implicit") { // its work, from the refusal message of a cap of 1 (not timed)
         mss::implicit::FactorSummary none;
         if (!mss::implicit::modelWithFactor(model.data(), long(model.size()), out, none, err, 1.0))

@@ -5,8 +5,10 @@
 //   runs on the server's non-real-time thread (an asynchronous command, in order in an
 //   NRT score): eigen-decomposes the model in modelBuf and writes the modes kept into
 //   modesBuf (reallocated to fit). Posts how many modes were kept of how many. A model
-//   with more mobile degrees of freedom than maxDofs (0 or absent: modal::kDefaultMaxDofs)
-//   is refused: the decomposition's time grows as their cube and holds up the NRT thread.
+//   with more mobile degrees of freedom than maxDofs is refused: the decomposition's time
+//   grows as their cube and holds up the NRT thread. maxDofs 0 or absent: the defaults,
+//   modal::kDefaultMaxDofs for classical damping (the symmetric decomposition), and
+//   modal::kDefaultMaxDofsGeneral for any other; a maxDofs given is the cap for both.
 //
 // MSSModal inputs (mirror MSSModal.sc):
 //   0 bufnum     ir  modes Buffer
@@ -35,7 +37,8 @@ void modesGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
     opt.minDb = msg->getf(-200.f);
     opt.stepsPerSample = msg->getf(1.f);
     const int maxDofs = msg->geti(0);
-    opt.maxDofs = maxDofs > 0 ? maxDofs : modal::kDefaultMaxDofs;
+    if (maxDofs > 0)
+        opt.setCap(maxDofs);
     opt.sampleRate = world->mSampleRate;
     std::vector<float> out;
     modal::Summary sum;
@@ -52,7 +55,8 @@ void modesGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
         err.fail("%s", e.what());
     }
     if (ok) {
-        Print("mssModes: %d of %d modes kept\n", sum.kept, sum.total);
+        Print("mssModes: %d of %d modes kept (%s)\n", sum.kept, sum.total,
+              sum.classical ? "classical damping: symmetric decomposition" : "general decomposition");
     } else {
         Print("mssModes: %s; no modes written\n", err.text());
         modal::noModes(opt, out);

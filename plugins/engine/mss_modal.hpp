@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <vector>
 
 namespace mss {
@@ -44,30 +45,194 @@ constexpr int kMaxPorts = 256;
 
 inline int modeSize(int inlets, int outlets) { return 4 + 2 + 1 + 2 + 2 * inlets + 2 * outlets + 1; }
 
-// At most this many mobile degrees of freedom (masses x axes) by default: the dense
-// eigen-decomposition costs about n^3 (measured: MSSModes's help), and it runs on the
-// server's one non-real-time thread, which every asynchronous command waits for.
-constexpr int kDefaultMaxDofs = 300;
+// Size caps, in mobile degrees of freedom (masses x axes): both decompositions are dense
+// and cost about n^3 (measured: MSSModes's help), and they run on the server's one
+// non-real-time thread, which every asynchronous command waits for. A model whose damping
+// is classical (the undamped modes diagonalise it: no damping, or damping proportional to
+// the stiffness, as when every link has the same D/K) takes the symmetric n x n
+// decomposition, far cheaper than the general 2n x 2n one the others need.
+constexpr int kDefaultMaxDofs = 1000;       // classical damping
+constexpr int kDefaultMaxDofsGeneral = 300; // any other damping
+// The classical test: the modal damping matrix Phi^T C Phi is diagonal to this, relative to
+// its largest diagonal entry. Floats' resolution (1e-7) lets through only damping that is
+// classical up to rounding (measured 1e-14 there at 2000 DOF).
+constexpr double kClassicalTolerance = 1e-9;
 
 struct Options {
     double stepsPerSample = 1.0; // loops
-    int maxDofs = kDefaultMaxDofs; // 0: no cap
+    int maxDofs = kDefaultMaxDofs;               // cap with classical damping; 0: no cap
+    int maxDofsGeneral = kDefaultMaxDofsGeneral; // cap otherwise; 0: no cap
+    bool classicalPath = true; // false: always the general decomposition (tests, bench)
     double sampleRate = 48000.0;
     double maxHz = 0.0;          // 0: no frequency limit
     double minDb = -200.0;       // coupling threshold relative to the strongest mode
+    void setCap(int dofs) { maxDofs = maxDofsGeneral = dofs; } // one cap for both (MSSModes's maxDofs)
 };
 
 struct Summary {
     int kept = 0;
     int total = 0;
+    bool classical = false; // decomposed by the symmetric (classical damping) path
 };
 
 namespace detail {
 
+// The linearised model: M x'' + C x' + K (x - x0) = f0 + F u, outputs Cpos x + Cvel v.
+struct Linear {
+    int n = 0;
+    Eigen::MatrixXd K, C, F, Cpos, Cvel;
+    Eigen::VectorXd x0, v0, f0, minv;
+};
+
+// A decomposition: the eigenvalues with Im >= 0 (a conjugate pair is its Im > 0 member),
+// and per eigenvalue the initial modal state, the input gains and the output gains. Each
+// mode's scale is the decomposition's own: products c b and c q0 are what is defined.
+struct Modes {
+    std::vector<std::complex<double>> lam;
+    Eigen::VectorXcd q0;
+    Eigen::MatrixXcd b; // eigenvalues x inlets
+    Eigen::MatrixXcd c; // outlets x eigenvalues
+    Eigen::VectorXd xeq;
+};
+
+inline bool movesFreely(Error& err) {
+    return err.fail("the model moves freely (a rigid motion, no restoring force): fix a mass or add links");
+}
+inline bool degenerate(Error& err) {
+    return err.fail("the model's modes are degenerate (critically damped modes): change a damping slightly");
+}
+
+// The general path: the non-symmetric 2n x 2n state-space matrix
+// A = [0 I; -M^-1 K  -M^-1 C], its eigenvectors V and their inverse.
+inline bool generalModes(const Linear& L, Modes& m, Error& err) {
+    using Eigen::MatrixXcd;
+    using Eigen::MatrixXd;
+    const int n = L.n;
+    // Equilibrium of the linearised forces f0 - K (x - x0).
+    Eigen::FullPivLU<MatrixXd> klu(L.K);
+    if (klu.rank() < n)
+        return movesFreely(err);
+    m.xeq = L.x0 + klu.solve(L.f0);
+    MatrixXd A = MatrixXd::Zero(2 * n, 2 * n);
+    A.topRightCorner(n, n).setIdentity();
+    A.bottomLeftCorner(n, n) = -(L.minv.asDiagonal() * L.K);
+    A.bottomRightCorner(n, n) = -(L.minv.asDiagonal() * L.C);
+    MatrixXd B = MatrixXd::Zero(2 * n, L.F.cols());
+    B.bottomRows(n) = L.minv.asDiagonal() * L.F;
+    MatrixXd Cz(L.Cpos.rows(), 2 * n);
+    Cz << L.Cpos, L.Cvel;
+    Eigen::EigenSolver<MatrixXd> es(A);
+    if (es.info() != Eigen::Success)
+        return err.fail("the eigen-decomposition did not converge");
+    MatrixXcd V = es.eigenvectors();
+    Eigen::PartialPivLU<MatrixXcd> vlu(V);
+    if (!(std::fabs(vlu.determinant()) > 0.0) || (vlu.inverse() * V - MatrixXcd::Identity(2 * n, 2 * n)).norm() > 1e-6)
+        return degenerate(err);
+    MatrixXcd Vinv = vlu.inverse();
+    Eigen::VectorXd z0(2 * n);
+    z0 << L.x0 - m.xeq, L.v0;
+    Eigen::VectorXcd q0 = Vinv * z0;
+    MatrixXcd Bq = Vinv * B;
+    MatrixXcd Cq = Cz * V;
+    std::vector<int> keep;
+    for (int k = 0; k < 2 * n; ++k)
+        if (es.eigenvalues()(k).imag() >= 0)
+            keep.push_back(k);
+    const int nk = int(keep.size());
+    m.lam.resize(std::size_t(nk));
+    m.q0.resize(nk);
+    m.b.resize(nk, B.cols());
+    m.c.resize(Cz.rows(), nk);
+    for (int j = 0; j < nk; ++j) {
+        m.lam[std::size_t(j)] = es.eigenvalues()(keep[std::size_t(j)]);
+        m.q0(j) = q0(keep[std::size_t(j)]);
+        m.b.row(j) = Bq.row(keep[std::size_t(j)]);
+        m.c.col(j) = Cq.col(keep[std::size_t(j)]);
+    }
+    return true;
+}
+
+enum class Path { Done, NotClassical, NearCritical, Failed };
+// A mode this close (relative) to critical damping goes to the general path.
+constexpr double kNearCritical = 1e-6;
+
+// The classical path: with S = M^-1/2 K M^-1/2 = U W U^T (symmetric), the mass-normalised
+// modes Phi = M^-1/2 U. If Phi^T C Phi = U^T (M^-1/2 C M^-1/2) U is diagonal (d_k), each
+// mode is the oscillator eta'' + d eta' + w^2 eta = Phi^T F u, whose state-space
+// eigenvalues are l+- = (-d +- sqrt(d^2 - 4 w^2)) / 2 with eigenvectors (phi, l phi): the
+// general path's answer, computed exactly from the symmetric problem.
+inline Path classicalModes(const Linear& L, Modes& m, Error& err) {
+    using Eigen::MatrixXd;
+    using Eigen::VectorXd;
+    using cd = std::complex<double>;
+    const int n = L.n;
+    const VectorXd s = L.minv.cwiseSqrt(); // M^-1/2
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(s.asDiagonal() * L.K * s.asDiagonal());
+    if (es.info() != Eigen::Success)
+        return Path::NotClassical; // let the general path try
+    const VectorXd& w2 = es.eigenvalues();
+    const MatrixXd& U = es.eigenvectors();
+    const double w2max = w2.cwiseAbs().maxCoeff();
+    // K singular (to the same relative threshold as the general path's rank test)
+    if (!(w2.cwiseAbs().minCoeff() > n * std::numeric_limits<double>::epsilon() * w2max)) {
+        movesFreely(err);
+        return Path::Failed;
+    }
+    // Damping in modal coordinates: R = (M^-1/2 C M^-1/2) U from C's nonzero entries (a
+    // few per degree of freedom), d_k = u_k . R_k; diagonal iff R_k = d_k u_k.
+    MatrixXd R = MatrixXd::Zero(n, n);
+    for (int c = 0; c < n; ++c)
+        for (int r = 0; r < n; ++r)
+            if (L.C(r, c) != 0.0)
+                R.row(r) += (s(r) * L.C(r, c) * s(c)) * U.row(c);
+    VectorXd d(n), off(n);
+    for (int k = 0; k < n; ++k) {
+        d(k) = U.col(k).dot(R.col(k));
+        off(k) = (R.col(k) - d(k) * U.col(k)).norm();
+    }
+    if (off.maxCoeff() > kClassicalTolerance * d.cwiseAbs().maxCoeff())
+        return Path::NotClassical;
+    // x_eq = x0 + K^-1 f0, K^-1 = M^-1/2 U W^-1 U^T M^-1/2
+    m.xeq = L.x0 + s.asDiagonal() * (U * (U.transpose() * s.asDiagonal() * L.f0).cwiseQuotient(w2));
+    // modal initial state (eta = Phi^T M (x - x_eq) = U^T M^1/2 (x - x_eq)), input and output gains
+    const VectorXd eta0 = U.transpose() * (L.x0 - m.xeq).cwiseQuotient(s);
+    const VectorXd etav = U.transpose() * L.v0.cwiseQuotient(s);
+    const MatrixXd phiF = U.transpose() * (s.asDiagonal() * L.F); // n x inlets
+    const MatrixXd posPhi = L.Cpos * s.asDiagonal() * U, velPhi = L.Cvel * s.asDiagonal() * U; // outlets x n
+    m.lam.clear();
+    std::vector<int> of;  // the oscillator of each eigenvalue
+    std::vector<cd> other, delta; // its other eigenvalue, and lam - other
+    for (int k = 0; k < n; ++k) {
+        const double disc = d(k) * d(k) - 4 * w2(k);
+        const cd root = disc < 0 ? cd(0, std::sqrt(-disc)) : cd(std::sqrt(disc), 0);
+        const cd lp = (-d(k) + root) / 2.0, lm = (-d(k) - root) / 2.0;
+        // (nearly) critically damped: a double eigenvalue with one eigenvector, or a pair
+        // whose coefficients cancel each other; left to the general path, whose
+        // eigenvector test decides as it always did (refused when it can)
+        if (!(std::abs(root) > kNearCritical * std::max(std::abs(lp), std::abs(lm))))
+            return Path::NearCritical;
+        m.lam.push_back(lp), of.push_back(k), other.push_back(lm), delta.push_back(root);
+        if (disc >= 0) // overdamped: two real eigenvalues, both kept
+            m.lam.push_back(lm), of.push_back(k), other.push_back(lp), delta.push_back(-root);
+    }
+    // (eta, eta') = q+ (1, l+) + q- (1, l-): q = (eta' - l_other eta) / (l - l_other)
+    const int nk = int(m.lam.size());
+    m.q0.resize(nk);
+    m.b.resize(nk, L.F.cols());
+    m.c.resize(L.Cpos.rows(), nk);
+    for (int j = 0; j < nk; ++j) {
+        const int k = of[std::size_t(j)];
+        const cd lam = m.lam[std::size_t(j)], inv = 1.0 / delta[std::size_t(j)];
+        m.q0(j) = (etav(k) - other[std::size_t(j)] * eta0(k)) * inv;
+        m.b.row(j) = phiF.row(k).cast<cd>() * inv;
+        m.c.col(j) = posPhi.col(k).cast<cd>() + lam * velPhi.col(k).cast<cd>();
+    }
+    return Path::Done;
+}
+
 template <int Dim>
 bool compute(const float* data, long size, const ModelHeader& h, const Options& opt, std::vector<float>& out,
-             Summary& sum, Error& err) {
-    using Eigen::MatrixXcd;
+             Summary& sum, Error& err, Modes* decomposition) {
     using Eigen::MatrixXd;
     using cd = std::complex<double>;
     // Load through the engine's own loader (validation included), in double.
@@ -97,11 +262,20 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
                 dof[std::size_t(i) * Dim + a] = n++;
     if (n == 0)
         return err.fail("the model has no moving mass");
-    if (opt.maxDofs > 0 && n > opt.maxDofs)
+    // Which path a size allows: the classical one is tried first (its symmetric solve also
+    // tells whether the damping is classical), the general one after it, or alone.
+    auto within = [n](int c) { return c <= 0 || n <= c; };
+    const bool tryClassical = opt.classicalPath && within(opt.maxDofs);
+    if (!tryClassical && !within(opt.maxDofsGeneral))
         return err.fail("the model has %d mobile degrees of freedom; the cap is %d (the decomposition's time grows as "
                         "their cube: raise the cap with the maxDofs argument, or use MSS1D/2D/3D)",
-                        n, opt.maxDofs);
-    MatrixXd K = MatrixXd::Zero(n, n), C = MatrixXd::Zero(n, n);
+                        n, opt.classicalPath ? std::max(opt.maxDofs, opt.maxDofsGeneral) : opt.maxDofsGeneral);
+    Linear L;
+    L.n = n;
+    MatrixXd& K = L.K;
+    MatrixXd& C = L.C;
+    K = MatrixXd::Zero(n, n);
+    C = MatrixXd::Zero(n, n);
     // One link's tangent stiffness k n n^T + (F/L)(I - n n^T) and damping d n n^T.
     auto addLink = [&](int a, int b, double k, double tension, double d) {
         double dv[3] = { 0, 0, 0 }, L = 0;
@@ -142,7 +316,7 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
     }
 
     // The initial state and the forces there (the engine's own force model, v = 0).
-    Eigen::VectorXd x0(n), v0(n), f0(n);
+    L.x0.resize(n), L.v0.resize(n), L.f0.resize(n), L.minv.resize(n);
     std::vector<double> savedV(std::size_t(net.numMasses()) * Dim);
     for (int i = 0; i < net.numMasses(); ++i)
         for (int a = 0; a < Dim; ++a) {
@@ -155,64 +329,54 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
         for (int a = 0; a < Dim; ++a) {
             int d = dof[std::size_t(i) * Dim + a];
             if (d >= 0) {
-                x0(d) = net.position(a, i);
-                v0(d) = savedV[std::size_t(i) * Dim + a];
-                f0(d) = net.force(a, i);
+                L.x0(d) = net.position(a, i);
+                L.v0(d) = savedV[std::size_t(i) * Dim + a];
+                L.f0(d) = net.force(a, i);
+                L.minv(d) = net.invMass(i);
             }
         }
-    Eigen::VectorXd minv(n);
-    for (int i = 0; i < net.numMasses(); ++i)
-        for (int a = 0; a < Dim; ++a)
-            if (dof[std::size_t(i) * Dim + a] >= 0)
-                minv(dof[std::size_t(i) * Dim + a]) = net.invMass(i);
-    // Equilibrium of the linearised forces f0 - K (x - x0).
-    Eigen::FullPivLU<MatrixXd> klu(K);
-    if (klu.rank() < n)
-        return err.fail("the model moves freely (a rigid motion, no restoring force): fix a mass or add links");
-    Eigen::VectorXd xeq = x0 + klu.solve(f0);
-
-    MatrixXd A = MatrixXd::Zero(2 * n, 2 * n);
-    A.topRightCorner(n, n).setIdentity();
-    A.bottomLeftCorner(n, n) = -(minv.asDiagonal() * K);
-    A.bottomRightCorner(n, n) = -(minv.asDiagonal() * C);
-    MatrixXd B = MatrixXd::Zero(2 * n, std::max(h.inlets, 1));
+    L.F = MatrixXd::Zero(n, std::max(h.inlets, 1));
     for (int k = 0; k < net.numInBindings(); ++k) {
         const InBinding& ib = net.inBinding(k);
         int d = dof[std::size_t(ib.mass) * Dim + ib.axis];
         if (d >= 0)
-            B(n + d, ib.inlet) += minv(d) * ib.gain;
+            L.F(d, ib.inlet) += ib.gain;
     }
-    MatrixXd Cz = MatrixXd::Zero(std::max(h.outlets, 1), 2 * n);
+    L.Cpos = MatrixXd::Zero(std::max(h.outlets, 1), n);
+    L.Cvel = MatrixXd::Zero(std::max(h.outlets, 1), n);
+    for (int k = 0; k < net.numOutBindings(); ++k) {
+        const OutBinding& ob = net.outBinding(k);
+        int d = dof[std::size_t(ob.mass) * Dim + ob.axis];
+        if (d >= 0)
+            (ob.kind == OutKind::Pos ? L.Cpos : L.Cvel)(ob.outlet, d) += ob.gain;
+    }
+
+    Modes M;
+    const Path path = tryClassical ? classicalModes(L, M, err) : Path::NotClassical;
+    if (path == Path::Failed)
+        return false;
+    sum.classical = path == Path::Done;
+    if (!sum.classical) {
+        if (path == Path::NearCritical && !within(opt.maxDofsGeneral))
+            return degenerate(err);
+        if (!within(opt.maxDofsGeneral))
+            return err.fail("the model has %d mobile degrees of freedom; the cap is %d for non-classical damping (not "
+                            "proportional to the stiffness: the general decomposition, its time growing as their cube; "
+                            "raise the cap with maxDofs, or use MSS1D/2D/3D)",
+                            n, opt.maxDofsGeneral);
+        if (!generalModes(L, M, err))
+            return false;
+    }
+    if (decomposition)
+        *decomposition = M;
+    // The outputs at equilibrium (a fixed mass: a constant position, no speed).
     std::vector<double> offset(std::size_t(std::max(h.outlets, 1)), 0.0);
     for (int k = 0; k < net.numOutBindings(); ++k) {
         const OutBinding& ob = net.outBinding(k);
         int d = dof[std::size_t(ob.mass) * Dim + ob.axis];
-        if (d < 0) { // a fixed mass: a constant position, no speed
-            if (ob.kind == OutKind::Pos)
-                offset[std::size_t(ob.outlet)] += double(ob.gain) * net.position(ob.axis, ob.mass);
-            continue;
-        }
-        if (ob.kind == OutKind::Pos) {
-            Cz(ob.outlet, d) += ob.gain;
-            offset[std::size_t(ob.outlet)] += double(ob.gain) * xeq(d);
-        } else {
-            Cz(ob.outlet, n + d) += ob.gain;
-        }
+        if (ob.kind == OutKind::Pos)
+            offset[std::size_t(ob.outlet)] += double(ob.gain) * (d < 0 ? double(net.position(ob.axis, ob.mass)) : M.xeq(d));
     }
-
-    Eigen::EigenSolver<MatrixXd> es(A);
-    if (es.info() != Eigen::Success)
-        return err.fail("the eigen-decomposition did not converge");
-    MatrixXcd V = es.eigenvectors();
-    Eigen::PartialPivLU<MatrixXcd> vlu(V);
-    if (!(std::fabs(vlu.determinant()) > 0.0) || (vlu.inverse() * V - MatrixXcd::Identity(2 * n, 2 * n)).norm() > 1e-6)
-        return err.fail("the model's modes are degenerate (critically damped modes): change a damping slightly");
-    MatrixXcd Vinv = vlu.inverse();
-    Eigen::VectorXd z0(2 * n);
-    z0 << x0 - xeq, v0;
-    Eigen::VectorXcd q0 = Vinv * z0;
-    MatrixXcd Bq = Vinv * B;
-    MatrixXcd Cq = Cz * V;
 
     const double T = opt.stepsPerSample, stepRate = opt.sampleRate * opt.stepsPerSample;
     struct Kept {
@@ -221,17 +385,15 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
     };
     std::vector<Kept> modes;
     double strongest = 0;
-    for (int k = 0; k < 2 * n; ++k) {
-        cd lam = es.eigenvalues()(k);
-        if (lam.imag() < 0)
-            continue; // the conjugate of a kept mode
+    for (int k = 0; k < int(M.lam.size()); ++k) {
+        const cd lam = M.lam[std::size_t(k)];
         Kept m { k, lam.imag() > 0 ? 2.0 : 1.0, lam.imag() / (2 * M_PI) * stepRate, 0.0 };
         double in = 0, outC = 0;
         for (int i = 0; i < h.inlets; ++i)
-            in += std::abs(Bq(k, i));
+            in += std::abs(M.b(k, i));
         for (int o = 0; o < h.outlets; ++o)
-            outC = std::max(outC, std::abs(Cq(o, k)));
-        m.strength = m.weight * outC * (in / std::max(std::abs(lam), 1e-12) + std::abs(q0(k)));
+            outC = std::max(outC, std::abs(M.c(o, k)));
+        m.strength = m.weight * outC * (in / std::max(std::abs(lam), 1e-12) + std::abs(M.q0(k)));
         strongest = std::max(strongest, m.strength);
         modes.push_back(m);
     }
@@ -257,7 +419,7 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
         out.push_back(float(v - double(hi)));
     };
     for (const Kept& m : kept) {
-        cd lam = es.eigenvalues()(m.k);
+        const cd lam = M.lam[std::size_t(m.k)];
         cd p = std::exp(lam * T);
         cd g = std::abs(lam) > 1e-300 ? (p - 1.0) / lam : cd(T, 0);
         split(p.real());
@@ -265,15 +427,15 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
         out.push_back(float(g.real()));
         out.push_back(float(g.imag()));
         out.push_back(float(m.weight));
-        out.push_back(float(q0(m.k).real()));
-        out.push_back(float(q0(m.k).imag()));
+        out.push_back(float(M.q0(m.k).real()));
+        out.push_back(float(M.q0(m.k).imag()));
         for (int i = 0; i < h.inlets; ++i) {
-            out.push_back(float(Bq(m.k, i).real()));
-            out.push_back(float(Bq(m.k, i).imag()));
+            out.push_back(float(M.b(m.k, i).real()));
+            out.push_back(float(M.b(m.k, i).imag()));
         }
         for (int o = 0; o < h.outlets; ++o) {
-            out.push_back(float(Cq(o, m.k).real()));
-            out.push_back(float(Cq(o, m.k).imag()));
+            out.push_back(float(M.c(o, m.k).real()));
+            out.push_back(float(M.c(o, m.k).imag()));
         }
         out.push_back(float(m.hz));
     }
@@ -287,8 +449,9 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
 } // namespace detail
 
 // The modes buffer of a model buffer (see the top of this file); false with a message.
+// decomposition (tests): receives every mode, before truncation, in double.
 inline bool computeModes(const float* data, long size, const Options& opt, std::vector<float>& out, Summary& sum,
-                         Error& err) {
+                         Error& err, detail::Modes* decomposition = nullptr) {
     ModelHeader h;
     if (!readHeader(data, size, h, err))
         return false;
@@ -299,9 +462,9 @@ inline bool computeModes(const float* data, long size, const Options& opt, std::
         return err.fail("the model declares %d inlets and %d outlets; modal synthesis takes at most %d of each",
                         h.inlets, h.outlets, kMaxPorts);
     switch (h.dim) {
-    case 1: return detail::compute<1>(data, size, h, opt, out, sum, err);
-    case 2: return detail::compute<2>(data, size, h, opt, out, sum, err);
-    default: return detail::compute<3>(data, size, h, opt, out, sum, err);
+    case 1: return detail::compute<1>(data, size, h, opt, out, sum, err, decomposition);
+    case 2: return detail::compute<2>(data, size, h, opt, out, sum, err, decomposition);
+    default: return detail::compute<3>(data, size, h, opt, out, sum, err, decomposition);
     }
 }
 

@@ -10,6 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -58,7 +61,7 @@ std::vector<double> hzOf(const std::vector<float>& modes) {
     return hz;
 }
 
-// Runs the bank; inputs: one inlet holding `force` every sample.
+// Runs the bank; inputs: every inlet holding `force` every sample; the outlets' samples, interleaved.
 std::vector<double> synth(const std::vector<float>& modes, int nSamples, float force = 0.f) {
     mss::modal::ModesHeader h;
     mss::Error err;
@@ -66,13 +69,16 @@ std::vector<double> synth(const std::vector<float>& modes, int nSamples, float f
     std::vector<char> mem(mss::modal::ModalBank::bytesNeeded(h));
     mss::modal::ModalBank bank;
     EXPECT_TRUE(bank.init(mem.data(), mem.size(), modes.data(), h));
-    std::vector<float> out(1);
-    float* outs[1] = { out.data() };
-    mss::Signal in[1] = { { &force, 0 } };
+    std::vector<float> out(std::size_t(std::max(h.outlets, 1)));
+    std::vector<float*> outs;
+    for (float& o : out)
+        outs.push_back(&o);
+    std::vector<mss::Signal> in(std::size_t(std::max(h.inlets, 1)), mss::Signal { &force, 0 });
     std::vector<double> y;
     for (int s = 0; s < nSamples; ++s) {
-        bank.process(in, outs, 1);
-        y.push_back(out[0]);
+        bank.process(in.data(), outs.data(), 1);
+        for (int o = 0; o < h.outlets; ++o)
+            y.push_back(out[std::size_t(o)]);
     }
     return y;
 }
@@ -216,27 +222,225 @@ TEST(Modal, RefusesWhatIsNotLinear) {
     EXPECT_FALSE(mss::modal::readModesHeader(junk.data(), long(junk.size()), h, err));
 }
 
-// The size cap (the decomposition's time grows as the cube of the mobile degrees of
-// freedom): refused before any matrix is made, with the count and the cap in the message;
-// a raised cap (or none) decomposes the same model, and a 2D model counts two per mass.
+// The size caps (the decompositions' time grows as the cube of the mobile degrees of
+// freedom): beyond the classical cap, refused before any matrix is made, with the count
+// and the cap in the message; between the two caps, a model is decomposed if its damping
+// is classical, refused with the general cap otherwise; one cap set (MSSModes's maxDofs)
+// is the cap for both, a 2D model counts two per mass, and 0 is no cap.
 TEST(Modal, RefusesModelsBeyondTheSizeCap) {
+    using mss::modal::kDefaultMaxDofs;
+    using mss::modal::kDefaultMaxDofsGeneral;
+    static_assert(kDefaultMaxDofsGeneral < kDefaultMaxDofs, "the classical path's cap is the larger");
     mss::modal::Options opt;
     mss::modal::Summary sum;
     std::vector<float> out;
     mss::Error err;
-    std::vector<float> model = chain(1, mss::modal::kDefaultMaxDofs + 1, 0.1f, 0.f, 0.f, 2, 0).pack();
+    std::vector<float> model = chain(1, kDefaultMaxDofs + 1, 0.1f, 0.001f, 0.f, 2, 0).pack();
     EXPECT_FALSE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err));
-    const std::string expected = "the model has " + std::to_string(mss::modal::kDefaultMaxDofs + 1)
-        + " mobile degrees of freedom; the cap is " + std::to_string(mss::modal::kDefaultMaxDofs);
+    std::string expected = "the model has " + std::to_string(kDefaultMaxDofs + 1)
+        + " mobile degrees of freedom; the cap is " + std::to_string(kDefaultMaxDofs) + " (";
+    EXPECT_NE(std::string(err.text()).find(expected), std::string::npos) << err.text();
+    const int between = kDefaultMaxDofsGeneral + 1;
+    model = chain(1, between, 0.1f, 0.001f, 0.f, 2, 0).pack(); // the same D/K everywhere: classical
+    EXPECT_TRUE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err)) << err.text();
+    EXPECT_TRUE(sum.classical);
+    EXPECT_EQ(sum.total, between);
+    mss_test::Packer mixed = chain(1, between, 0.1f, 0.001f, 0.f, 2, 0);
+    mixed.links[7][3] = 0.01f; // one damper ten times the others: not classical
+    model = mixed.pack();
+    EXPECT_FALSE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err));
+    expected = "the model has " + std::to_string(between) + " mobile degrees of freedom; the cap is "
+        + std::to_string(kDefaultMaxDofsGeneral) + " for non-classical damping";
     EXPECT_NE(std::string(err.text()).find(expected), std::string::npos) << err.text();
     model = chain(2, 6, 0.1f, 0.f, 0.5f, 2, 1).pack(); // 6 masses x 2 axes
-    opt.maxDofs = 11;
+    opt.setCap(11);
     EXPECT_FALSE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err));
-    EXPECT_NE(std::string(err.text()).find("has 12 mobile degrees of freedom; the cap is 11"), std::string::npos)
+    EXPECT_NE(std::string(err.text()).find("has 12 mobile degrees of freedom; the cap is 11 ("), std::string::npos)
         << err.text();
-    opt.maxDofs = 12;
+    opt.setCap(12);
     EXPECT_TRUE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err)) << err.text();
     EXPECT_EQ(sum.total, 12); // 12 oscillating modes of 12 degrees of freedom
-    opt.maxDofs = 0; // no cap
+    opt.setCap(0); // no cap
     EXPECT_TRUE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err)) << err.text();
+}
+
+namespace {
+
+using Decomposition = mss::modal::detail::Modes;
+
+Decomposition decompose(const std::vector<float>& model, bool classical, mss::modal::Summary& sum,
+                        std::vector<float>* modes = nullptr) {
+    mss::modal::Options opt;
+    opt.classicalPath = classical;
+    std::vector<float> out;
+    mss::Error err;
+    Decomposition d;
+    EXPECT_TRUE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, sum, err, &d)) << err.text();
+    if (modes)
+        *modes = out;
+    return d;
+}
+
+// The two decompositions agree: the same eigenvalues, and per eigenvalue the same
+// residues c_o b_i (input to output) and c_o q0 (initial state to output), which do not
+// depend on how each path scales its modes. Eigenvalues closer than `cluster` (relative:
+// degenerate modes, whose individual modes either path may mix) are compared as a group
+// (the residues summed, the eigenvalues each against its sorted counterpart).
+void expectSameModes(const Decomposition& a, const Decomposition& b, double cluster, double tol) {
+    using cd = std::complex<double>;
+    ASSERT_EQ(a.lam.size(), b.lam.size());
+    const int no = int(a.c.rows()), ni = int(a.b.cols());
+    struct Mode {
+        cd lam;
+        std::vector<cd> res; // c_o b_i, then c_o q0
+        int from;
+    };
+    std::vector<Mode> all;
+    double lamMax = 0, resMax = 0;
+    for (const Decomposition* d : { &a, &b })
+        for (std::size_t k = 0; k < d->lam.size(); ++k) {
+            Mode m { d->lam[k], {}, d == &a ? 0 : 1 };
+            for (int o = 0; o < no; ++o) {
+                for (int i = 0; i < ni; ++i)
+                    m.res.push_back(d->c(o, int(k)) * d->b(int(k), i));
+                m.res.push_back(d->c(o, int(k)) * d->q0(int(k)));
+            }
+            lamMax = std::max(lamMax, std::abs(m.lam));
+            for (const cd& r : m.res)
+                resMax = std::max(resMax, std::abs(r));
+            all.push_back(m);
+        }
+    ASSERT_GT(resMax, 0.0);
+    std::sort(all.begin(), all.end(), [](const Mode& x, const Mode& y) {
+        return x.lam.imag() != y.lam.imag() ? x.lam.imag() < y.lam.imag() : x.lam.real() < y.lam.real();
+    });
+    for (std::size_t s = 0; s < all.size();) {
+        std::size_t e = s + 1;
+        while (e < all.size() && std::abs(all[e].lam - all[e - 1].lam) <= cluster * lamMax)
+            ++e;
+        std::vector<cd> lamA, lamB, sum(all[s].res.size(), cd(0));
+        for (std::size_t k = s; k < e; ++k) {
+            (all[k].from == 0 ? lamA : lamB).push_back(all[k].lam);
+            for (std::size_t r = 0; r < sum.size(); ++r)
+                sum[r] += (all[k].from == 0 ? 1.0 : -1.0) * all[k].res[r];
+        }
+        ASSERT_EQ(lamA.size(), lamB.size()) << "eigenvalue " << all[s].lam;
+        for (std::size_t k = 0; k < lamA.size(); ++k)
+            EXPECT_LE(std::abs(lamA[k] - lamB[k]), tol * std::abs(lamA[k])) << lamA[k] << " vs " << lamB[k];
+        for (const cd& r : sum)
+            EXPECT_LE(std::abs(r), tol * resMax) << "residues at eigenvalue " << all[s].lam;
+        s = e;
+    }
+}
+
+// Two inlets (forces on masses 2 and n - 1) and two outlets (a position, a speed).
+mss_test::Packer twoPorts(mss_test::Packer p, int n) {
+    p.inlets = 2;
+    p.outlets = 2;
+    p.ins.push_back({ 1.f, 0.f, 1.f, float(n - 1), -0.5f });
+    p.outs.push_back({ 1.f, 0.f, 1.f, float(n - 2), 2.f });
+    return p;
+}
+
+} // namespace
+
+// Classical damping (none; the same D/K on every link, with unequal masses; so strong that
+// the upper modes are overdamped; a 2D chain under tension, undamped; a membrane, whose
+// square shape repeats frequencies): the symmetric path gives what the general path does,
+// and the MSSModal output of the two modes buffers is the same to float rounding.
+TEST(Modal, ClassicalPathEqualsGeneral) {
+    const int n = 24;
+    std::vector<float> x0;
+    for (int i = 1; i <= n; ++i)
+        x0.push_back(0.01f * float((i * 7) % 5) - 0.02f);
+    std::vector<std::pair<const char*, mss_test::Packer>> models;
+    models.push_back({ "undamped", chain(1, n, 0.2f, 0.f, 0.f, 5, 0, x0) });
+    mss_test::Packer prop = twoPorts(chain(1, n, 0.25f, 0.01f, 0.f, 5, 0, x0), n);
+    for (int i = 1; i <= n; ++i)
+        prop.masses[std::size_t(i)][0] = 1.f + 0.25f * float(i % 4); // M (unequal masses keep C = (D/K) K)
+    models.push_back({ "proportional, unequal masses", prop });
+    models.push_back({ "partly overdamped", twoPorts(chain(1, n, 0.1f, 0.4f, 0.f, 5, 0, x0), n) });
+    models.push_back({ "2D under tension", chain(2, 10, 0.1f, 0.f, 0.5f, 3, 1) });
+    const int side = 5; // a 5 x 5 membrane between fixed masses 0 and 26
+    mss_test::Packer grid = chain(1, side * side, 0.1f, 0.002f, 0.f, 7, 0, x0);
+    grid.links.clear();
+    for (int r = 0; r < side; ++r)
+        for (int c = 0; c < side; ++c) {
+            const int i = 1 + r * side + c;
+            grid.links.push_back({ float(i), float(c + 1 < side ? i + 1 : 0), 0.1f, 0.002f, 0.f, 0.f });
+            grid.links.push_back({ float(i), float(r + 1 < side ? i + side : side * side + 1), 0.1f, 0.002f, 0.f, 0.f });
+        }
+    models.push_back({ "membrane", grid });
+    for (const auto& [name, p] : models) {
+        SCOPED_TRACE(name);
+        const std::vector<float> model = p.pack();
+        mss::modal::Summary fast, general;
+        std::vector<float> fastModes, generalModes;
+        const Decomposition a = decompose(model, true, fast, &fastModes);
+        const Decomposition b = decompose(model, false, general, &generalModes);
+        EXPECT_TRUE(fast.classical);
+        EXPECT_FALSE(general.classical);
+        EXPECT_EQ(fast.total, general.total);
+        EXPECT_EQ(fast.kept, general.kept);
+        expectSameModes(a, b, 1e-7, 1e-9);
+        const std::vector<double> ya = synth(fastModes, 4000, 0.01f), yb = synth(generalModes, 4000, 0.01f);
+        double peak = 0, diff = 0;
+        for (std::size_t s = 0; s < ya.size(); ++s) {
+            peak = std::max(peak, std::fabs(yb[s]));
+            diff = std::max(diff, std::fabs(ya[s] - yb[s]));
+        }
+        EXPECT_GT(peak, 0.0);
+        EXPECT_LE(diff, 1e-5 * peak) << "rendered output";
+    }
+}
+
+// Non-classical damping takes the general path: links with two D/K ratios, in 1D and in a
+// 2D chain under tension. (A straight 2D chain whose dampers all have one D/K is
+// classical: its longitudinal motion is damped as its stiffness, its transverse not at all.)
+TEST(Modal, NonClassicalDampingTakesTheGeneralPath) {
+    mss_test::Packer mixed = chain(1, 12, 0.2f, 0.004f, 0.f, 3, 0);
+    mixed.links[4][3] = 0.02f;
+    mss_test::Packer mixed2 = chain(2, 8, 0.1f, 0.003f, 0.5f, 2, 0);
+    mixed2.links[3][3] = 0.001f;
+    mss::modal::Summary sum;
+    decompose(chain(2, 8, 0.1f, 0.003f, 0.5f, 2, 0).pack(), true, sum);
+    EXPECT_TRUE(sum.classical) << "a straight 2D chain, one D/K";
+    for (const mss_test::Packer& p : { mixed, mixed2 }) {
+        const std::vector<float> model = p.pack();
+        mss::modal::Summary general;
+        const Decomposition a = decompose(model, true, sum);
+        const Decomposition b = decompose(model, false, general);
+        EXPECT_FALSE(sum.classical);
+        expectSameModes(a, b, 0.0, 0.0); // the same computation
+    }
+}
+
+// Two critically damped oscillators (D^2 = 4 K M exactly in floats: each a double
+// eigenvalue with one eigenvector). The classical path leaves a mode within 1e-6 of
+// critical to the general path, whose eigenvector test refuses this model as it always
+// did; beyond the general cap the classical path refuses it itself. Just underdamped,
+// both paths decompose it alike.
+TEST(Modal, CriticalDampingGoesToTheGeneralPath) {
+    mss_test::Packer p = chain(1, 2, 0.0625f, 0.f, 0.f, 1, 0);
+    p.links = { { 1.f, 0.f, 0.0625f, 0.5f, 0.f, 0.f }, { 2.f, 3.f, 0.0625f, 0.5f, 0.f, 0.f } }; // K 1/16, D 1/2, M 1
+    std::vector<float> model = p.pack();
+    mss::modal::Summary a, b;
+    std::vector<float> out;
+    mss::Error err;
+    for (int caps : { 0, 1, 2 }) {
+        mss::modal::Options opt;
+        opt.classicalPath = caps != 0; // 0: the general path alone
+        if (caps == 2) {
+            opt.maxDofs = 2;
+            opt.maxDofsGeneral = 1;
+        }
+        err.fail("");
+        EXPECT_FALSE(mss::modal::computeModes(model.data(), long(model.size()), opt, out, a, err)) << caps;
+        EXPECT_NE(std::string(err.text()).find("degenerate"), std::string::npos) << caps << ": " << err.text();
+    }
+    for (auto& l : p.links)
+        l[3] = 0.49f; // just underdamped
+    model = p.pack();
+    expectSameModes(decompose(model, true, a), decompose(model, false, b), 1e-7, 1e-9);
+    EXPECT_TRUE(a.classical);
 }

@@ -99,7 +99,8 @@ EXPECTED = [
     ("mssModes: no model Buffer", "mssModes: model buffer 5000 does not exist or is not allocated; no modes written", 1),
     ("mssModes: steps per sample Inf, NaN", "mssModes: steps per sample must be a finite number >= 1", 2),
     ("mssModes: the good ones", "modes kept", 2),
-    ("mssModes: beyond the size cap", "mssModes: the model has 301 mobile degrees of freedom; the cap is 300 ", 1),
+    ("mssModes: beyond the size cap for non-classical damping",
+     "mssModes: the model has 301 mobile degrees of freedom; the cap is 300 for non-classical damping ", 1),
     ("mssModes: a cap lowered by its argument", "mssModes: the model has 5 mobile degrees of freedom; the cap is 2 ", 1),
     ("mssImplicit: a factorisation beyond its cap", "mssImplicit: the implicit factorisation would take 4 "
      "multiply-adds (4 factor entries, 5 mobile masses, 6 linear links); the cap is 1 ", 1),

@@ -34,11 +34,13 @@ model1.addMass(0, 0);
 model1.addMass(0, 0);
 6.do { |i| model1.addLink(i, i + 1, 0.05, 0.0005) };
 model1.outPos(0, 3);
-// beyond mssModes's size cap (300 mobile degrees of freedom): a chain of 301; the
+// beyond mssModes's size cap for non-classical damping (300 mobile degrees of freedom): a
+// chain of 301 with one damper ten times the others (decomposed, with its damping all alike,
+// by the symmetric path, whose cap is larger); the
 // plucked string again on the implicit scheme, its factor refused by a cap of 1 multiply-add
 modelBig = MSSModel(1);
 modelBig.addMass(0, 0); 301.do { modelBig.addMass(1, 0) }; modelBig.addMass(0, 0);
-302.do { |i| modelBig.addLink(i, i + 1, 0.05, 0.0005) };
+302.do { |i| modelBig.addLink(i, i + 1, 0.05, if(i == 7) { 0.005 } { 0.0005 }) };
 modelBig.inForce(0, 1); modelBig.outPos(0, 150);
 modelImp = MSSModel(1);
 modelImp.integrator = \implicit;
