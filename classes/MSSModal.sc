@@ -44,8 +44,9 @@ MSSModes {
 	// inputs, the initial state and the outputs) are dropped. loops: steps per sample (as
 	// MSS1D's loops: the model's time scale). Inside a Routine it waits for the server;
 	// action is called with this MSSModes once numModes is known. maxDofs: the size cap
-	// (mobile masses x axes; 0: the server's default, 300), as the decomposition's time
-	// grows as its cube and holds up the server's non-real-time thread.
+	// (mobile masses x axes; 0: the server's defaults, 1200 with classical damping, 300
+	// otherwise; a number: the cap for both), as the decomposition's time grows as its
+	// cube and holds up the server's non-real-time thread.
 	*new { |model, server, maxHz = 0, minDb = -200, loops = 1, action, maxDofs = 0|
 		^super.newCopyArgs(model).prMake(server ? Server.default, maxHz, minDb, loops, action, maxDofs)
 	}

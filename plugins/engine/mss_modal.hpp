@@ -26,6 +26,7 @@
 #include "mss_model_format.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 
 #include <algorithm>
 #include <cmath>
@@ -51,7 +52,7 @@ inline int modeSize(int inlets, int outlets) { return 4 + 2 + 1 + 2 + 2 * inlets
 // is classical (the undamped modes diagonalise it: no damping, or damping proportional to
 // the stiffness, as when every link has the same D/K) takes the symmetric n x n
 // decomposition, far cheaper than the general 2n x 2n one the others need.
-constexpr int kDefaultMaxDofs = 1000;       // classical damping
+constexpr int kDefaultMaxDofs = 1200;       // classical damping
 constexpr int kDefaultMaxDofsGeneral = 300; // any other damping
 // The classical test: the modal damping matrix Phi^T C Phi is diagonal to this, relative to
 // its largest diagonal entry. Floats' resolution (1e-7) lets through only damping that is
@@ -178,13 +179,12 @@ inline Path classicalModes(const Linear& L, Modes& m, Error& err) {
         movesFreely(err);
         return Path::Failed;
     }
-    // Damping in modal coordinates: R = (M^-1/2 C M^-1/2) U from C's nonzero entries (a
-    // few per degree of freedom), d_k = u_k . R_k; diagonal iff R_k = d_k u_k.
-    MatrixXd R = MatrixXd::Zero(n, n);
-    for (int c = 0; c < n; ++c)
-        for (int r = 0; r < n; ++r)
-            if (L.C(r, c) != 0.0)
-                R.row(r) += (s(r) * L.C(r, c) * s(c)) * U.row(c);
+    // Damping in modal coordinates: R = (M^-1/2 C M^-1/2) U, d_k = u_k . R_k; diagonal iff
+    // R_k = d_k u_k. C has a few entries per degree of freedom unless the model is densely
+    // linked: a sparse product then, a dense one otherwise (n^3, as fast as the solve).
+    const MatrixXd Cs = s.asDiagonal() * L.C * s.asDiagonal();
+    const Eigen::SparseMatrix<double> sparseC = Cs.sparseView();
+    const MatrixXd R = sparseC.nonZeros() * 8 > Eigen::Index(n) * n ? MatrixXd(Cs * U) : MatrixXd(sparseC * U);
     VectorXd d(n), off(n);
     for (int k = 0; k < n; ++k) {
         d(k) = U.col(k).dot(R.col(k));
