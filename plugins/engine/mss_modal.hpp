@@ -5,8 +5,9 @@
 //     z = (x - x_eq, v),  z' = A z + B u,  A = [0 I; -M^-1 K  -M^-1 C],  B = [0; M^-1 F]
 // (K, C: the links' tangent stiffness and damping, F: the force inputs) and writes the
 // damped modes (with classical damping the same modes come from the symmetric problem
-// M^-1/2 K M^-1/2: classicalModes; otherwise from A itself: generalModes), each advanced exactly over a sample (q <- e^(lambda T) q, inputs held
-// over the sample: + (e^(lambda T) - 1) / lambda b u). Truncation: modes above maxHz,
+// M^-1/2 K M^-1/2: classicalModes; otherwise from A itself: generalModes), each advanced
+// exactly over a sample (q <- e^(lambda T) q, inputs held over the sample:
+// + (e^(lambda T) - 1) / lambda b u). Truncation: modes above maxHz,
 // and modes whose coupling to the inputs, the initial state and the outputs is below
 // minDb of the strongest, are dropped. ModalBank synthesises them (RT-safe, memory
 // handed in). Time is in steps (one loop of one sample), as for Network.
