@@ -350,8 +350,8 @@ mss_test::Packer twoPorts(mss_test::Packer p, int n) {
 // and the MSSModal output of the two modes buffers is the same to float rounding.
 TEST(Modal, ClassicalPathEqualsGeneral) {
     const int n = 24;
-    std::vector<float> x0;
-    for (int i = 1; i <= n; ++i)
+    std::vector<float> x0; // initial displacements, for up to 25 masses (the membrane below)
+    for (int i = 1; i <= 25; ++i)
         x0.push_back(0.01f * float((i * 7) % 5) - 0.02f);
     std::vector<std::pair<const char*, mss_test::Packer>> models;
     models.push_back({ "undamped", chain(1, n, 0.2f, 0.f, 0.f, 5, 0, x0) });
