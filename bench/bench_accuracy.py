@@ -8,7 +8,8 @@ runs every scene x scheme x sub-steps x precision, and writes results.json, a ma
 table (results.md, also printed) and front.png: the error-versus-cost front. The plot
 needs python3-matplotlib (installed with apt-get when missing and run as root).
 --drift: only the energy drift without damping, for a subset (DRIFT_ROWS: the linear
-strings, every scheme x precision at 1 and 4 sub-steps), into drift.json and drift.md.
+strings, the membrane and the nonlinear network, every scheme x precision at 1 and 4
+sub-steps), into drift.json and drift.md.
 """
 import argparse
 import json
@@ -22,8 +23,8 @@ SCENES = ["string32", "string256", "membrane", "pinned32", "nonlinear"]
 SCHEMES = ["pmpd", "verlet", "forestRuth", "implicit"]
 SUBSTEPS = [1, 2, 4]
 BITS = [32, 64]
-DRIFT_ROWS = [(scene, scheme, n, bits) for scene in ("string32", "string256") for scheme in SCHEMES
-              for n in (1, 4) for bits in BITS]
+DRIFT_ROWS = [(scene, scheme, n, bits) for scene in ("string32", "string256", "membrane", "nonlinear")
+              for scheme in SCHEMES for n in (1, 4) for bits in BITS]
 
 
 def build(out):
