@@ -24,8 +24,9 @@ include(cmake/SuperColliderHeaders.cmake)
 include(cmake/MSSPlugin.cmake)
 
 # The engine: header-only. No FMA contraction, so float results round exactly as
-# pmpd's (pmpd-spec §4). No fast-math flags anywhere (refused below): the UGens rely
-# on NaN/Inf checks. -fno-math-errno only lets sqrt vectorise (it changes no result).
+# pmpd's (docs/pmpd-behaviour.md §float32). No fast-math flags anywhere (refused
+# below): the UGens rely on NaN/Inf checks. -fno-math-errno only lets sqrt vectorise
+# (it changes no result).
 foreach(flags IN ITEMS CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_RELWITHDEBINFO)
     if("${${flags}}" MATCHES "fast-math|finite-math|Ofast")
         message(FATAL_ERROR "${flags} asks for fast math; MSS needs IEEE NaN/Inf semantics")
@@ -53,10 +54,11 @@ if(MSS_SUPERNOVA)
 endif()
 
 # Components: `plugins` (the UGens, installed by mss_add_plugin) and `library` (classes,
-# help, examples). Using the folder as a Quark needs the plugins only (make install-plugins).
+# help, examples, the behaviour reference in docs/). Using the folder as a Quark needs the plugins only (make install-plugins).
 install(DIRECTORY classes/ DESTINATION ${MSS_INSTALL_DIR}/classes COMPONENT library)
 install(DIRECTORY HelpSource/ DESTINATION ${MSS_INSTALL_DIR}/HelpSource COMPONENT library)
 install(DIRECTORY examples/ DESTINATION ${MSS_INSTALL_DIR}/examples COMPONENT library)
+install(DIRECTORY docs/ DESTINATION ${MSS_INSTALL_DIR}/docs COMPONENT library)
 install(FILES README.md CHANGELOG.md DESTINATION ${MSS_INSTALL_DIR} COMPONENT library)
 
 if(MSS_BUILD_TESTS)

@@ -260,7 +260,8 @@
 		^out.asArray
 	}
 
-	// pmpd's testMass / testLink keywords (pmpd-spec §2): Sup is >=, Inf is <; nbLinkSup is >.
+	// pmpd's testMass / testLink keywords (docs/pmpd-behaviour.md §queries): Sup is >=,
+	// Inf is <; nbLinkSup is >.
 	prPmpdConditions { |list|
 		var out = List.new, i = 0;
 		while { i < list.size } {

@@ -1,7 +1,7 @@
 // Physical units and stability for MSSModel: mode frequencies (Hz) and decay times
 // (T60, s) of the default (pmpd~) integrator, tuning a structure to a fundamental and a
-// T60, and a stability estimate. The maths (pmpd-spec §6 S1-S3), per mode of M⁻¹K with
-// eigenvalue mu (stiffness) and eta (damping, same mode) per step:
+// T60, and a stability estimate. The maths (docs/pmpd-scenarios.md §S1, §S2, §S3), per
+// mode of M⁻¹K with eigenvalue mu (stiffness) and eta (damping, same mode) per step:
 //   x[n+1] = (2 - mu - eta) x[n] - (1 - eta) x[n-1]
 //   amplitude factor per step r = sqrt(1 - eta), cos w = (2 - mu - eta) / (2 r)
 //   inverse: mu = 1 - 2 r cos w + r^2, eta = 1 - r^2

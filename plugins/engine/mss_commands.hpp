@@ -1,9 +1,9 @@
 // MSS engine: pmpd~'s message set as commands on a Network (the UGens' unit commands).
 //
-// Arguments arrive as floats, exactly as pmpd~ takes them (pmpd-spec §1.3): missing
-// arguments are 0 (or the documented default), extra ones are ignored. A command with a
-// bad argument (index out of range, non-finite value, axis the model lacks, full
-// capacity) changes nothing and returns false with a message.
+// Arguments arrive as floats, exactly as pmpd~ takes them (docs/pmpd-behaviour.md
+// §arguments): missing arguments are 0 (or the documented default), extra ones are
+// ignored. A command with a bad argument (index out of range, non-finite value, axis the
+// model lacks, full capacity) changes nothing and returns false with a message.
 #pragma once
 
 #include "mss_model_format.hpp"

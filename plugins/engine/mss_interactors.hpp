@@ -1,5 +1,5 @@
-// MSS engine: interactors, pmpd's force fields acting on a set of masses (pmpd-spec
-// §2.5 "Forces and interactors" and §3.5): ambient force, noise and viscosity; circle,
+// MSS engine: interactors, pmpd's force fields acting on a set of masses
+// (docs/pmpd-behaviour.md §interactors): ambient force, noise and viscosity; circle,
 // line and segment (2D); sphere, plane and cylinder (3D); a force field read from tables
 // (iMatrix). One function per kind computes the force on one mass from its position and
 // velocity; Network<Dim, Real> applies it to every mass of the interactor, every step

@@ -4,11 +4,11 @@
 // chosen per link (LawKind). Each law is one small function computing the scalar force
 // along the link from its geometry; Network<Dim> dispatches on the kind, applies the
 // common post-processing (force bound, breaking, creep and plasticity) and spreads the
-// force to the masses. Semantics follow pmpd's control objects (pmpd-spec §2.3, §2.4):
-// Δ = x1 - x2, L = |Δ| (1D: the signed Δ), the gate Lmin <= L < Lmax and L != 0, the
-// force F pulls the masses together when positive (f1 -= F Δ/L, f2 += F Δ/L), and the
-// length rate L - Lprev is the damper's velocity (schemes with several force evaluations
-// per step take the velocity form dL/dt instead, as links do).
+// force to the masses. Semantics follow pmpd's control objects (docs/pmpd-behaviour.md
+// §xlinks): Δ = x1 - x2, L = |Δ| (1D: the signed Δ), the gate Lmin <= L < Lmax and
+// L != 0, the force F pulls the masses together when positive (f1 -= F Δ/L,
+// f2 += F Δ/L), and the length rate L - Lprev is the damper's velocity (schemes with
+// several force evaluations per step take the velocity form dL/dt instead, as links do).
 //
 // Real is the type of the state (float, pmpd's, or double): the laws compute in it.
 // Parameters stay float.
@@ -73,7 +73,7 @@ template <typename R> R power(float K, R z, float p) {
     return static_cast<R>(z > 0 ? m : -m);
 }
 
-// pmpd's table read T(a, p) (pmpd-spec §2.4): q = |p| n, linear between a[i] and a[i+1],
+// pmpd's table read T(a, p) (§tables): q = |p| n, linear between a[i] and a[i+1],
 // the last value beyond the end, made odd with sgn(0) = -1. A missing table is the identity.
 template <typename R> R readTable(const Table& t, R p) {
     if (!t.data || t.size < 1)

@@ -2,9 +2,9 @@
 //
 // One Network<Dim> holds masses, links, nonlinear links (NLlinks), input and output
 // bindings and parameter bindings, as structure-of-arrays in memory handed in by the
-// host. `process` steps it exactly as pmpd~ does (pmpd-spec §1.4 and §4): float32
-// state, the same order of operations, the same rounding, so a scene built like a
-// pmpd~ patch gives the same samples.
+// host. `process` steps it exactly as pmpd~ does (docs/pmpd-behaviour.md §step and
+// §float32): float32 state, the same order of operations, the same rounding, so a scene
+// built like a pmpd~ patch gives the same samples.
 //
 // Real is the type of the state (positions, velocities, forces, link memories):
 // float (pmpd's, the default) or double. Element parameters stay float. Every stepping
@@ -49,8 +49,8 @@ struct Capacity {
     int interMasses = 0; // the masses they act on, all lists together
 };
 
-// The order of one pmpd step. Audio: pmpd~/pmpd2d~/pmpd3d~ (inputs, links, masses: §1.4).
-// Control: pmpd/pmpd2d/pmpd3d's bang (inputs, masses, then links: pmpd-spec §2.3).
+// The order of one pmpd step. Audio: pmpd~/pmpd2d~/pmpd3d~ (inputs, links, masses: §step).
+// Control: pmpd/pmpd2d/pmpd3d's bang (inputs, masses, then links: §control-step).
 enum class StepOrder : int { Audio = 0, Control = 1, Count };
 
 enum class InKind : int { Pos = 0, Force = 1, Count };
@@ -683,8 +683,9 @@ public:
         }
     }
 
-    // One pmpd step. Audio order (pmpd-spec §1.4): inputs, links, NLlinks, xlinks,
-    // interactors, then masses. Control order (§2.3): inputs, masses, then the links.
+    // One pmpd step. Audio order (§step): inputs, links, NLlinks, xlinks,
+    // interactors, then masses. Control order (§control-step): inputs, masses, then the
+    // links.
     void step(const Signal* in, int s) {
         applyInputs(in, s);
         mLifeWeight = 1;
@@ -897,7 +898,7 @@ private:
     }
 
     // s * K * |e|^pow, with the product K * pow() formed in double and rounded once,
-    // as C's promotion rules make pmpd compute it (pmpd-spec §4 item 1).
+    // as C's promotion rules make pmpd compute it (§float32).
     static Real powerForce(float K, Real e, float pw) {
         Real f = static_cast<Real>(static_cast<double>(K) *
                                    std::pow(static_cast<double>(std::fabs(e)), static_cast<double>(pw)));
@@ -976,7 +977,7 @@ private:
         mRunsValid = true;
     }
 
-    // Links [begin, end), one at a time (pmpd-spec §1.4).
+    // Links [begin, end), one at a time (§links).
     template <Damping DM> void linkRange(int begin, int end) {
         if (Dim == 1) {
             Real* x = mX[0];
@@ -1246,7 +1247,7 @@ private:
         }
     }
 
-    // pmpd/pmpd2d/pmpd3d bang, phase 1 (pmpd-spec §2.3): only mobile masses move; a fixed
+    // pmpd/pmpd2d/pmpd3d bang, phase 1 (§control-step): only mobile masses move; a fixed
     // mass's force is never reset (it accumulates, as in pmpd). The new force starts with
     // the damping -D2 v (+ D2offset v/|v| in 2D/3D).
     void controlMasses() {
@@ -1397,7 +1398,7 @@ private:
         return law::wrapAngle(t3 - t1);
     }
 
-    // pmpd2d hinge (pmpd-spec §2.4): torque tau at m2, turned into forces on m1 and m3
+    // pmpd2d hinge (§xlinks): torque tau at m2, turned into forces on m1 and m3
     // perpendicular to their arms; m2 takes the opposite of both. The angle's rate:
     // Pmpd its change since the last step, Velocity d(theta)/dt from the velocities.
     template <Damping DM> void hingeForce(int i) {

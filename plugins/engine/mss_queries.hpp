@@ -1,7 +1,7 @@
-// MSS engine: pmpd's queries on a Network (pmpd-spec §2.5 "Tests", "Statistics",
-// closestMass, grabMass): tests of masses and xlinks against conditions, the closest
-// mass to a point, and means and standard deviations. The results go into a Reply the
-// host sends to the language (the UGens: a node reply /mss_<query>).
+// MSS engine: pmpd's queries on a Network (docs/pmpd-behaviour.md §queries: tests,
+// statistics, closestMass, grabMass): tests of masses and xlinks against conditions, the
+// closest mass to a point, and means and standard deviations. The results go into a
+// Reply the host sends to the language (the UGens: a node reply /mss_<query>).
 #pragma once
 
 #include "mss_network.hpp"

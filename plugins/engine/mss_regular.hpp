@@ -11,11 +11,11 @@
 //          the end mass to the fixed mass.
 //   Open   no link beyond the end.
 //   Looped the two ends of the axis are neighbours (a ring; both ends must be Looped).
-// One step is the pmpd~ step (pmpd-spec §1.4): forces from the positions and velocities
-// of the previous step, then v += f, x += v. The kernels compute it per mass as a
-// stencil over contiguous arrays, in place, adding each mass's forces in the order
-// pmpd~'s link loop adds them for the equivalent MSS1D model (mss_stencil.hpp), so they
-// are bit-identical to that model (tests/engine/test_string.cpp, test_membrane.cpp).
+// One step is the pmpd~ step (docs/pmpd-behaviour.md §step): forces from the positions
+// and velocities of the previous step, then v += f, x += v. The kernels compute it per
+// mass as a stencil over contiguous arrays, in place, adding each mass's forces in the
+// order pmpd~'s link loop adds them for the equivalent MSS1D model (mss_stencil.hpp), so
+// they are bit-identical to that model (tests/engine/test_string.cpp, test_membrane.cpp).
 //
 // Positions 0..1 along an axis (excitation and pickup points) are linear between masses:
 // 0 and 1 are the two ends; a fixed end is its fixed mass (one spacing beyond the last
@@ -553,7 +553,8 @@ public:
         double h = hfLoss > 0.0 ? (hfLoss < 1.0 ? hfLoss : 1.0) : 0.0;
         double r = std::sqrt(1.0 - delta);
         double sw = std::sin(w / 2.0);
-        // pmpd-spec S2: cos w = (2 - mu - delta) / (2 sqrt(1 - delta)), without cancellation
+        // docs/pmpd-scenarios.md §S2: cos w = (2 - mu - delta) / (2 sqrt(1 - delta)),
+        // without cancellation
         double mu = (1.0 - r) * (1.0 - r) + 4.0 * r * sw * sw;
         double ks = mLambda > 0.0 ? mu / mLambda : 0.0;
         double dl = mQuadA > 0.0 ? h * delta / mQuadA : 0.0;

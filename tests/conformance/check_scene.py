@@ -4,7 +4,7 @@ compares it with a reference we did not write:
 
   "reference": "pd"      the same scene rendered by Pd's pmpd~ (tests/pd/pmpd_render.py),
                          max abs difference <= 1e-5 of the reference's peak
-  "reference": "expect"  the first samples listed in the scene (pmpd-spec §6 numbers)
+  "reference": "expect"  the first samples listed in the scene (docs/pmpd-scenarios.md)
 
 A scene may ask for a generated input: "input_gen": [kind, seed] (see tests/tools/mss_wavgen).
 Both renders must also be free of NaN/Inf (mss_wavdiff checks).

@@ -1,8 +1,9 @@
 // An independent, deliberately plain reference of the pmpd~ / pmpd2d~ / pmpd3d~ per-sample
-// algorithm, written from pmpd-spec §1.4 and §4 only (no code shared with plugins/engine):
+// algorithm, written from docs/pmpd-behaviour.md §step and §float32 only (no code shared
+// with plugins/engine):
 // array-of-structs, one loop per phase, pmpd's own list layout (one list per binding kind
-// and axis), float32 state, every operation rounded to float in the spec's order, except
-// K * pow(|e|, Pow) which C forms in double and rounds once (§4 item 1).
+// and axis), float32 state, every operation rounded to float in pmpd's order, except
+// K * pow(|e|, Pow) which C forms in double and rounds once (§float32).
 #pragma once
 
 #include <cmath>
@@ -136,7 +137,7 @@ public:
     void setMin(int axis, float v) { mMin[axis] = v; }
     void setMax(int axis, float v) { mMax[axis] = v; }
 
-    // ---- the per-sample algorithm, pmpd-spec §1.4 ----
+    // ---- the per-sample algorithm, docs/pmpd-behaviour.md §step ----
 
     // in[k][s]: inlet k's sample s. Returns out[o][s].
     std::vector<std::vector<float>> run(const std::vector<std::vector<float>>& in, int nSamples) {

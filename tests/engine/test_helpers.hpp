@@ -156,7 +156,8 @@ inline double maxAbsDiff(const std::vector<float>& a, const std::vector<double>&
     return m;
 }
 
-// y[n] = cos(w(n+1) + w/2) / cos(w/2): a mass released from 1 at rest (spec S1).
+// y[n] = cos(w(n+1) + w/2) / cos(w/2): a mass released from 1 at rest
+// (docs/pmpd-scenarios.md §S1).
 inline std::vector<double> releasedOscillator(double cosW, int n, int stepsPerSample = 1) {
     double w = std::acos(cosW);
     std::vector<double> y(static_cast<std::size_t>(n));

@@ -1,6 +1,7 @@
-// Interactors (mss_interactors.hpp): pmpd's equations against scenario S17's numbers and
-// forces computed here (cylinder, segment, matrix, ambient), one-shot commands on one
-// mass or every mass, persistent interactors on a mass list, and their model sections.
+// Interactors (mss_interactors.hpp): pmpd's equations against the numbers of scenario
+// §S17 (docs/pmpd-scenarios.md) and forces computed here (cylinder, segment, matrix,
+// ambient), one-shot commands on one mass or every mass, persistent interactors on a
+// mass list, and their model sections.
 #include "model_packer.hpp"
 #include "test_helpers.hpp"
 

@@ -1,5 +1,6 @@
 // Nonlinear laws, link life, mass extras and pmpd's control step order, against the
-// spec's scenarios S13, S14, S15, S17 (tLink) and analytic values computed here: power
+// scenarios docs/pmpd-scenarios.md §S13, §S14, §S15, §S17 (tLink) and analytic values
+// computed here: power
 // links and their gates, nonlinear damping D(v - v0), force bounds, mi.lib's pluck, bow
 // and clipped spring, saturating springs, hinges, creep and plasticity, breaking,
 // active/inactive, reconnecting, speed limits, overdamp, gravity and a bouncing contact.
@@ -297,7 +298,8 @@ TEST(Laws, ClippedAndSaturatingSprings) {
 
 TEST(Laws, HingeTorqueAndSign) {
     // m1 at (0,1), m2 at the origin, m3 at (1,0): rest angle pi/2; setXL pi/4 turns m3
-    // towards m1 (spec §2.4's sign check), and the forces sum to zero
+    // towards m1 (pmpd2d's sign check, docs/pmpd-behaviour.md §xlinks), and the forces
+    // sum to zero
     Model<2> m;
     controlOrder(m);
     m.msg("mass", { 0, 0, 1 });

@@ -1,4 +1,4 @@
-// pmpd's queries (mss_queries.hpp through the commands): scenario S18's tests and
+// pmpd's queries (mss_queries.hpp through the commands): scenario §S18's tests and
 // statistics, closestMass, grabMass, link tests, and refusals (no reply host, bad codes).
 #include "test_helpers.hpp"
 
@@ -180,7 +180,8 @@ TEST(Queries, NbLinkAndNumConditions) {
     EXPECT_EQ(ask(m, "testLink", { 4, LNumSup, 1, LNumInf, 2 }), (std::vector<float> { 4, 1, 1 }));
 }
 
-// pmpd's other test forms (pmpd-spec §2.5 "Tests", S18): the same conditions, the passing
+// pmpd's other test forms (docs/pmpd-behaviour.md §queries, docs/pmpd-scenarios.md
+// §S18): the same conditions, the passing
 // set as one flag per element (L), one element's flag (N), or the count (Number).
 TEST(Queries, S18_TestMassForms) {
     Model<2> m = s18();

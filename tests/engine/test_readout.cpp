@@ -1,6 +1,7 @@
 // Readout (mss_readout.hpp): probes equal the engine's state and quantities computed here
 // from it independently (in double), statistics equal those computed here over the same
-// probed values, pmpd's tests (spec S18) count and mask what they should, the driver
+// probed values, pmpd's tests (docs/pmpd-scenarios.md §S18) count and mask what they
+// should, the driver
 // leaves the network bit-identical, and malformed readout sections are refused.
 #include "mss_readout.hpp"
 #include "model_packer.hpp"
@@ -292,7 +293,7 @@ TEST(Readout, StatisticsEqualTheirComputationOverTheProbedValues) {
     EXPECT_EQ(rig.slots()[0], last[std::size_t(outlet - 1)][0]) << "the slot holds the same statistic";
 }
 
-// pmpd-spec S18: masses (0,0) a mobile, (3,0) b mobile, (5,1) a fixed.
+// docs/pmpd-scenarios.md §S18: masses (0,0) a mobile, (3,0) b mobile, (5,1) a fixed.
 TEST(Readout, PmpdTestsCountAndMask) {
     Packer p = stillMasses2D({ { 1, 0, 0 }, { 1, 3, 0 }, { 0, 5, 1 } });
     p.links.push_back({ 0, 1, 0, 0, 3, 3 }); // probes: K = D = 0

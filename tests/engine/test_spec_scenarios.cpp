@@ -1,6 +1,7 @@
-// The conformance scenarios of pmpd-spec §6 (S1-S12, the pmpd2d~ part of S14), driven
+// The conformance scenarios of docs/pmpd-scenarios.md (§S1 to §S12, the pmpd2d~ part of
+// §S14), driven
 // through the command layer with pmpd~ message names, against the analytic values and
-// numbers the spec gives; plus analytic checks of damping (S2, T60), of the normal
+// numbers given there; plus analytic checks of damping (S2, T60), of the normal
 // modes of a longer string (S3 general formula) and of energy conservation with D = 0.
 #include "test_helpers.hpp"
 
@@ -30,7 +31,7 @@ std::vector<double> offsetShape(double rest, double amp, double cosW, int n) {
     return y;
 }
 
-// x_{n+1} = (2 - (K+D)/M) x_n - (1 - D/M) x_{n-1}, released at rest from x0 (spec S2);
+// x_{n+1} = (2 - (K+D)/M) x_n - (1 - D/M) x_{n-1}, released at rest from x0 (§S2);
 // y[n] = x_{n+1} (outlet sample n is after one update).
 std::vector<double> dampedRecurrence(double K, double D, double M, double x0, int n) {
     std::vector<double> y(static_cast<std::size_t>(n));

@@ -1,4 +1,5 @@
-// Table links (pmpd's tabLink, pmpd-spec §2.4 and scenario S16): the force read from
+// Table links (pmpd's tabLink, docs/pmpd-behaviour.md §tables and docs/pmpd-scenarios.md
+// §S16): the force read from
 // tables by length and length speed, pmpd's table interpolation (odd, sgn(0) = -1, last
 // value beyond the end, identity when missing), morphing between several K tables, the
 // model buffer's version-2 sections that carry them, and version-1 buffers still loading.
@@ -13,7 +14,7 @@ using mss_test::Packer;
 
 namespace {
 
-// pmpd's T(a, p), written out again from the spec's formula for the test.
+// pmpd's T(a, p), written out again from the formula (docs/pmpd-behaviour.md §tables).
 double specTable(const std::vector<float>& a, double p) {
     const int n = int(a.size());
     const double s = p > 0 ? 1 : -1;

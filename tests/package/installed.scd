@@ -1,6 +1,6 @@
 // A library compiled from an installed copy only (a Quark folder or `make install`'s
 // Extensions/MSS): its classes come from there, its help is found, and its plugins render
-// pmpd-spec S1 (the harmonic oscillator) exactly.
+// docs/pmpd-scenarios.md §S1 (the harmonic oscillator) exactly.
 // args: ROOT (the installed package folder) PLUGIN_DIR
 (
 var args = thisProcess.argv, root = args[0].withoutTrailingSlash, plugins = args[1];
@@ -12,6 +12,10 @@ SCDoc.indexAllDocuments;
 ["Classes/MSSModel", "Classes/MSS1D", "Classes/MSSString", "Overviews/MSS"].do { |name|
 	var doc = SCDoc.documents[name];
 	check.(doc.notNil and: { doc.fullPath.asString.beginsWith(root) }, "help % is found in the package".format(name));
+};
+// the pages the help cites, where the guide "MSS for pmpd users" says they are
+["docs/pmpd-behaviour.md", "docs/pmpd-scenarios.md"].do { |page|
+	check.(File.exists(MSSModel.filenameSymbol.asString.dirname.dirname +/+ page), "% is in the package".format(page));
 };
 m = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 1], [\link, 0, 1, k, 0], [\outPos, 0, 1, 1]]);
 MSSRender.pluginPaths = [plugins, "/usr/lib/SuperCollider/plugins"]; // the core UGens too

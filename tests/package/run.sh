@@ -19,10 +19,10 @@ pkg=$tmp/stage$install_dir
 for so in "$build"/plugins/*.so; do
     [ -f "$pkg/plugins/$(basename "$so")" ] || { echo "FAIL: $(basename "$so") is not installed"; exit 1; }
 done
-for f in $(cd "$repo" && git ls-files --cached --others --exclude-standard classes HelpSource examples); do
+for f in $(cd "$repo" && git ls-files --cached --others --exclude-standard classes HelpSource examples docs); do
     [ -f "$pkg/$f" ] || { echo "FAIL: $f is not installed"; exit 1; }
 done
-echo "ok: the install has every plugin, class, help file and example"
+echo "ok: the install has every plugin, class, help file, example and docs page"
 MSS_SCLANG_REPO_CLASSES=0 MSS_SCLANG_INCLUDE=$pkg "$run" "$here/installed.scd" "$pkg" "$pkg/plugins" | grep -E "^(ok|FAIL|[0-9]+ failed)"
 
 # the source folder as a Quark (a copy named MSS, as a clone is)

@@ -36,8 +36,8 @@ PMPD_PATH = os.environ.get("PMPD_PATH", "/usr/lib/pd/extra/pmpd")
 # Limits of Debian's pmpd~ 0.9 (hard-coded arrays there).
 MAX_IO = 20
 
-# Messages Debian's 0.9 pmpd~ understands (spec §1.8). Anything else would
-# only print "no method" in Pd and silently render a different scene.
+# Messages Debian's 0.9 pmpd~ understands (docs/pmpd-behaviour.md §differences).
+# Anything else would only print "no method" in Pd and silently render a different scene.
 KNOWN_MESSAGES = {
     "mass", "link", "NLlink", "inPos", "inForce", "outPos", "outSpeed",
     "posX", "forceX", "reset", "float", "bang",
@@ -296,7 +296,8 @@ def check_input(s):
 
 
 def warn_quirks(s):
-    """Warn about scenes that hit known pmpd~ 0.9 bugs (spec §1.8)."""
+    """Warn about scenes that hit known pmpd~ 0.9 bugs (docs/pmpd-behaviour.md
+    §differences)."""
     count = 0
     for m in s["messages"]:
         if m[0] == "reset":

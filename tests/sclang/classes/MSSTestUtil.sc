@@ -21,7 +21,8 @@ MSSTestUtil {
 		^data.unlace(file.numChannels)
 	}
 
-	// pmpd-spec S1: the harmonic oscillator's n-th output sample for cos w = 1 - K/(2M).
+	// The harmonic oscillator's n-th output sample for cos w = 1 - K/(2M)
+	// (docs/pmpd-scenarios.md §S1).
 	*oscillator { |n, k = 0.1, m = 1|
 		var w = acos(1 - (k / (2 * m)));
 		^cos((w * (n + 1)) + (w / 2)) / cos(w / 2)

@@ -1,6 +1,6 @@
 // SuperCollider idioms: a model per event (Pbind), multichannel expansion, buses.
 TestMSSIdioms : UnitTest {
-	// the oscillator's period in samples (pmpd-spec S1: cos w = 1 - K/2M)
+	// the oscillator's period in samples (docs/pmpd-scenarios.md §S1: cos w = 1 - K/2M)
 	period { |k| ^2pi / acos(1 - (k / 2)) }
 
 	measuredPeriod { |signal, from, to|
