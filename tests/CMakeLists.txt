@@ -157,9 +157,10 @@ set_tests_properties(guides PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600
 add_test(NAME guides.pictures COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/guides/check_pictures.py)
 set_tests_properties(guides.pictures PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 
-# The behaviour reference is what the repository cites: every `docs/page.md §section` and
-# quirk code (Q-A3) in any file is defined in docs/, and nothing cites the internal notes
-# docs/ replaces; the self-test plants each kind of fault and checks it is found.
+# The behaviour reference is what the repository cites: every citation of a docs/ page's
+# section (`docs/pmpd-behaviour.md §step`) and every quirk code (Q-A3) in any file is
+# defined in docs/, and nothing cites the internal notes docs/ replaces; the self-test
+# plants each kind of fault and checks it is found.
 add_test(NAME docs.citations COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_citations.py ${CMAKE_SOURCE_DIR})
 add_test(NAME docs.citations.selftest COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_citations.py --self-test)
 
