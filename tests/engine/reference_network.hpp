@@ -1,9 +1,9 @@
-// An independent, deliberately plain reference of the pmpd~ / pmpd2d~ / pmpd3d~ per-sample
-// algorithm, written from docs/pmpd-behaviour.md §step and §float32 only (no code shared
-// with plugins/engine):
-// array-of-structs, one loop per phase, pmpd's own list layout (one list per binding kind
-// and axis), float32 state, every operation rounded to float in pmpd's order, except
-// K * pow(|e|, Pow) which C forms in double and rounds once (§float32).
+// An independent, deliberately plain reference of the pmpd~ / pmpd2d~ / pmpd3d~
+// per-sample algorithm, written from docs/pmpd-behaviour.md §step and §float32 only (no
+// code shared with plugins/engine): array-of-structs, one loop per phase, pmpd's own list
+// layout (one list per binding kind and axis), float32 state, every operation rounded to
+// float in pmpd's order, except K * pow(|e|, Pow) which C forms in double and rounds once
+// (§float32).
 #pragma once
 
 #include <cmath>

@@ -1,9 +1,9 @@
 // Nonlinear laws, link life, mass extras and pmpd's control step order, against the
 // scenarios docs/pmpd-scenarios.md §S13, §S14, §S15, §S17 (tLink) and analytic values
-// computed here: power
-// links and their gates, nonlinear damping D(v - v0), force bounds, mi.lib's pluck, bow
-// and clipped spring, saturating springs, hinges, creep and plasticity, breaking,
-// active/inactive, reconnecting, speed limits, overdamp, gravity and a bouncing contact.
+// computed here: power links and their gates, nonlinear damping D(v - v0), force bounds,
+// mi.lib's pluck, bow and clipped spring, saturating springs, hinges, creep and
+// plasticity, breaking, active/inactive, reconnecting, speed limits, overdamp, gravity
+// and a bouncing contact.
 #include "test_helpers.hpp"
 
 #include <algorithm>

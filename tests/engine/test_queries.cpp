@@ -180,9 +180,9 @@ TEST(Queries, NbLinkAndNumConditions) {
     EXPECT_EQ(ask(m, "testLink", { 4, LNumSup, 1, LNumInf, 2 }), (std::vector<float> { 4, 1, 1 }));
 }
 
-// pmpd's other test forms (docs/pmpd-behaviour.md §queries, docs/pmpd-scenarios.md
-// §S18): the same conditions, the passing
-// set as one flag per element (L), one element's flag (N), or the count (Number).
+// pmpd's other test forms (docs/pmpd-behaviour.md §queries, docs/pmpd-scenarios.md §S18):
+// the same conditions, the passing set as one flag per element (L), one element's flag
+// (N), or the count (Number).
 TEST(Queries, S18_TestMassForms) {
     Model<2> m = s18();
     const char* name = nullptr;

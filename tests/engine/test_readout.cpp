@@ -1,8 +1,8 @@
 // Readout (mss_readout.hpp): probes equal the engine's state and quantities computed here
 // from it independently (in double), statistics equal those computed here over the same
 // probed values, pmpd's tests (docs/pmpd-scenarios.md §S18) count and mask what they
-// should, the driver
-// leaves the network bit-identical, and malformed readout sections are refused.
+// should, the driver leaves the network bit-identical, and malformed readout sections are
+// refused.
 #include "mss_readout.hpp"
 #include "model_packer.hpp"
 #include "test_helpers.hpp"

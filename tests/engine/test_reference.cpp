@@ -1,10 +1,9 @@
 // Bit-exactness against an independent reference model (reference_network.hpp, written
 // from docs/pmpd-behaviour.md §step and §float32): random 1D, 2D and 3D networks with
-// everything pmpd~ has
-// (fixed and inPos-driven masses, links, NLlinks with gates, DEnv with offsets, bounds,
-// noise forces, all output kinds, nLoop 1 and 3, parameter changes mid-run). A float32
-// model with pmpd's rounding is bit-identical to pmpd (docs/pmpd-scenarios.md §S20), so any
-// difference, even one ULP, is a failure.
+// everything pmpd~ has (fixed and inPos-driven masses, links, NLlinks with gates, DEnv
+// with offsets, bounds, noise forces, all output kinds, nLoop 1 and 3, parameter changes
+// mid-run). A float32 model with pmpd's rounding is bit-identical to pmpd
+// (docs/pmpd-scenarios.md §S20), so any difference, even one ULP, is a failure.
 #include "reference_network.hpp"
 #include "test_helpers.hpp"
 
@@ -364,8 +363,7 @@ TEST(ReferenceModel, Random2DNetworksBitIdentical) { runRandomNetworks<2>(); }
 TEST(ReferenceModel, Random3DNetworksBitIdentical) { runRandomNetworks<3>(); }
 
 // docs/pmpd-scenarios.md §S20: 6 masses (one fixed), links with L0, 2 NLlinks Pow 1.5
-// with Lmin/Lmax, DEnv
-// with offset, driven for 2000 samples: zero difference.
+// with Lmin/Lmax, DEnv with offset, driven for 2000 samples: zero difference.
 TEST(ReferenceModel, S20_BitExactRegression2D) {
     const std::vector<Message> patch = {
         { "mass", { 0, 0, 0 } },

@@ -1,8 +1,8 @@
 // The conformance scenarios of docs/pmpd-scenarios.md (§S1 to §S12, the pmpd2d~ part of
-// §S14), driven
-// through the command layer with pmpd~ message names, against the analytic values and
-// numbers given there; plus analytic checks of damping (S2, T60), of the normal
-// modes of a longer string (S3 general formula) and of energy conservation with D = 0.
+// §S14), driven through the command layer with pmpd~ message names, against the analytic
+// values and numbers given there; plus analytic checks of damping (S2, T60), of the
+// normal modes of a longer string (S3 general formula) and of energy conservation with
+// D = 0.
 #include "test_helpers.hpp"
 
 #include <algorithm>

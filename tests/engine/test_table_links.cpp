@@ -1,8 +1,8 @@
 // Table links (pmpd's tabLink, docs/pmpd-behaviour.md §tables and docs/pmpd-scenarios.md
-// §S16): the force read from
-// tables by length and length speed, pmpd's table interpolation (odd, sgn(0) = -1, last
-// value beyond the end, identity when missing), morphing between several K tables, the
-// model buffer's version-2 sections that carry them, and version-1 buffers still loading.
+// §S16): the force read from tables by length and length speed, pmpd's table
+// interpolation (odd, sgn(0) = -1, last value beyond the end, identity when missing),
+// morphing between several K tables, the model buffer's version-2 sections that carry
+// them, and version-1 buffers still loading.
 #include "model_packer.hpp"
 #include "test_helpers.hpp"
 
