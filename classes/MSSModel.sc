@@ -165,7 +165,7 @@ MSSModel {
 	// arrives as a UGen input, so any UGen can modulate it.
 	param { |name, value = 0|
 		var index = this.paramIndex(name);
-		this.prCheckFinite(value, "parameter '%'".format(name));
+		this.prCheckFinite(value, { "parameter '%'".format(name) });
 		if(index.notNil) { params[index][1] = value; ^index };
 		params.add([name.asSymbol, value]);
 		^params.size - 1
@@ -370,21 +370,27 @@ MSSModel {
 	// links and NLlinks, and no input binding uses an inlet beyond a declared numInlets.
 	// Throws an Error naming the element.
 	validate {
+		// one sum per element: its values are all finite iff the sum is (x - x == 0); the
+		// element-by-element checks, which name the culprit, run only when it is not
 		masses.do { |m, i|
-			[\m, \dEnv, \dEnvOffset].do { |key| this.prCheckFinite(m[key], "mass %: %".format(i, key)) };
-			[\x, \v, \f].do { |key| m[key].do { |x| this.prCheckFinite(x, "mass %: %".format(i, key)) } };
+			var sum = m[\m] + m[\dEnv] + m[\dEnvOffset] + m[\x].sum + m[\v].sum + m[\f].sum;
+			if((sum - sum) != 0) {
+				[\m, \dEnv, \dEnvOffset].do { |key| this.prCheckFinite(m[key], { "mass %: %".format(i, key) }) };
+				[\x, \v, \f].do { |key| m[key].do { |x| this.prCheckFinite(x, { "mass %: %".format(i, key) }) } };
+			}
 		};
 		[[links, "link", #[\k, \d, \l0, \lPrev]],
 			[nlLinks, "NLlink", #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax, \lStore]],
 			[xLinks, "xlink", this.class.xLinkKeys ++ #[\lPrev]]].do { |spec|
+			var numMasses = masses.size, keys = spec[2];
 			spec[0].do { |l, i|
-				[\m1, \m2].do { |end|
-					if(this.prIsIndex(l[end], masses.size).not) {
-						Error("MSSModel: % % connects mass %, which does not exist (the model has % masses)".format(
-							spec[1], i, l[end], masses.size)).throw
-					}
+				var sum = 0;
+				if(this.prIsIndex(l[\m1], numMasses).not or: { this.prIsIndex(l[\m2], numMasses).not }) {
+					Error("MSSModel: % % connects mass %, which does not exist (the model has % masses)".format(
+						spec[1], i, if(this.prIsIndex(l[\m1], numMasses)) { l[\m2] } { l[\m1] }, numMasses)).throw
 				};
-				spec[2].do { |key| this.prCheckFinite(l[key], "% %: %".format(spec[1], i, key)) }
+				keys.do { |key| var v = l[key]; if(v.isNumber) { sum = sum + v } };
+				if((sum - sum) != 0) { keys.do { |key| this.prCheckFinite(l[key], { "% %: %".format(spec[1], i, key) }) } }
 			}
 		};
 		[[inBindings, "input"], [outBindings, "output"]].do { |spec|
@@ -392,11 +398,11 @@ MSSModel {
 				if(this.prIsIndex(b[\mass], masses.size).not) {
 					Error("MSSModel: % binding % reads mass %, which does not exist".format(spec[1], i, b[\mass])).throw
 				};
-				this.prCheckFinite(b[\gain], "% binding %: gain".format(spec[1], i));
+				this.prCheckFinite(b[\gain], { "% binding %: gain".format(spec[1], i) });
 			}
 		};
 		inBindings.do { |b, i| this.prCheckInlet(b[\inlet], i) };
-		params.do { |p| this.prCheckFinite(p[1], "parameter '%'".format(p[0])) };
+		params.do { |p| this.prCheckFinite(p[1], { "parameter '%'".format(p[0]) }) };
 		this.prValidateNonlinear;
 		groups.keysValuesDo { |name, g|
 			if(g[\links].size > 0 and: { g[\nlLinks].size > 0 }) {
@@ -452,9 +458,10 @@ MSSModel {
 		^v.collect(_.asFloat)
 	}
 
+	// what: a String, or a Function making it (only when the value is not finite)
 	prCheckFinite { |value, what|
 		if(value.isNumber and: { value.isNaN or: { value.abs == inf } }) {
-			Error("MSSModel: %: % is not a finite number".format(what, value)).throw
+			Error("MSSModel: %: % is not a finite number".format(what.value, value)).throw
 		}
 	}
 
@@ -489,8 +496,10 @@ MSSModel {
 			Error("MSSModel: no % at index %".format(kind, index)).throw
 		};
 		index = index.asInteger;
-		this.prCheckFinite(value, "% %: %".format(kind, index, key));
-		if(value.isNumber) { list[index][key] = value.asFloat; ^this };
+		if(value.isNumber) {
+			this.prCheckFinite(value, { "% %: %".format(kind, index, key) });
+			list[index][key] = value.asFloat; ^this
+		};
 		if(fieldCodes[field].isNil) { Error("MSSModel: % cannot follow a parameter; give a number".format(key)).throw };
 		case
 		{ value.isKindOf(Symbol) } { name = value; factor = 1 }

@@ -334,7 +334,10 @@
 	}
 
 	prValidateNonlinear {
-		masses.do { |m, i| [\speedLimit, \overdamp].do { |k| this.prCheckFinite(m[k] ? 0, "mass %: %".format(i, k)) } };
+		masses.do { |m, i|
+			var sum = (m[\speedLimit] ? 0) + (m[\overdamp] ? 0);
+			if((sum - sum) != 0) { [\speedLimit, \overdamp].do { |k| this.prCheckFinite(m[k] ? 0, { "mass %: %".format(i, k) }) } }
+		};
 		xLinks.do { |x, i|
 			if(x[\law] == \hinge and: { this.prIsIndex(x[\m3], masses.size).not }) {
 				Error("MSSModel: hinge % has no third mass %".format(i, x[\m3])).throw

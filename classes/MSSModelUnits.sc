@@ -122,6 +122,124 @@
 	// that of the explicit rest, kicked around it as by velocity Verlet.
 	*stabilityLimits { ^(pmpd: 4, verlet: 4, forestRuth: 2.4756, implicit: 4) }
 
+	// The build-time check (MSS1D, MSS2D, MSS3D call it when a SynthDef is built): one
+	// pass over the masses and links, no eigenvalue estimate. Gershgorin's circles bound
+	// every eigenvalue of the per-sub-step operator M⁻¹(K h² + 2 C h) (h = 1 / substeps;
+	// the same operator and links as stability), with each mass's own block summed over its
+	// links first, so that uniform strings and membranes get the exact maximum (4 K / M):
+	// below the integrator's limit, with no negative damping, the model is surely stable;
+	// otherwise it may not be, and stability decides. Returns an Event: stable (proven),
+	// bound, limit, message.
+	stabilityBound {
+		var implicit = this.integrator == \implicit, n = this.substeps;
+		var wk = 1 / n.squared, wd = 2 / n, limit = this.class.stabilityLimits[this.integrator];
+		var nm = masses.size, invM = Array.newClear(nm), negative = false, bound = 0, message;
+		// per mass, stride values: the diagonal block, c1 I + (sum of c2 u u') (c1 first,
+		// then the upper triangle), then the off-diagonal row sums, one per axis
+		var stride = [2, 6, 10][dim - 1], acc = Array.fill(nm * stride, 0);
+		var addLink = { |a, b, k, d, l0|
+			var kk = k * wk, dd = d * wd, ia = invM[a], ib = invM[b], both, len, c1, c2, ux, uy, uz, ax, ay, az;
+			var xx, xy, xz, yy, yz, zz, r0, r1, r2, o, x1, x2;
+			if(a != b and: { ia.notNil or: { ib.notNil } }) {
+				both = ia.notNil and: { ib.notNil };
+				if(dim == 1) {
+					// the 1D block is K + D (times wk, wd), off the diagonal -(K + D)
+					c1 = kk + dd; r0 = c1.abs;
+					if(ia.notNil) { o = a * 2; acc[o] = acc[o] + (c1 * ia); if(both) { acc[o + 1] = acc[o + 1] + (r0 * ia) } };
+					if(ib.notNil) { o = b * 2; acc[o] = acc[o] + (c1 * ib); if(both) { acc[o + 1] = acc[o + 1] + (r0 * ib) } };
+				} {
+					// 2D/3D, linearised at the current positions: K t I + (K + D - K t) u u',
+					// u the unit vector along the link, t = 1 - L0 / L
+					x1 = masses[a][\x]; x2 = masses[b][\x];
+					ux = x2[0] - x1[0]; uy = x2[1] - x1[1]; uz = if(dim == 3) { x2[2] - x1[2] } { 0 };
+					len = ((ux * ux) + (uy * uy) + (uz * uz)).sqrt;
+					if(len > 0) {
+						ux = ux / len; uy = uy / len; uz = uz / len;
+						c1 = kk * (1 - (l0 / len)); c2 = kk + dd - c1;
+					} {
+						// a zero-length spring at rest pulls alike in every direction; with a rest
+						// length its direction is undefined (left out, as in stability)
+						if(l0 == 0) { c1 = kk.abs + dd.abs; c2 = 0 }
+					};
+					if(c1.notNil) {
+						xx = c2 * ux * ux; xy = c2 * ux * uy; yy = c2 * uy * uy;
+						ax = ux.abs; ay = uy.abs; az = uz.abs;
+						// |row p of the block|: |c1 + c2 u_p²| + |c2 u_p| (sum of |u_q|, q != p)
+						r0 = (c1 + xx).abs + (c2 * ax * (ay + az)).abs;
+						r1 = (c1 + yy).abs + (c2 * ay * (ax + az)).abs;
+						if(dim == 2) {
+							if(ia.notNil) {
+								o = a * 6; acc[o] = acc[o] + (c1 * ia); acc[o + 1] = acc[o + 1] + (xx * ia);
+								acc[o + 2] = acc[o + 2] + (xy * ia); acc[o + 3] = acc[o + 3] + (yy * ia);
+								if(both) { acc[o + 4] = acc[o + 4] + (r0 * ia); acc[o + 5] = acc[o + 5] + (r1 * ia) }
+							};
+							if(ib.notNil) {
+								o = b * 6; acc[o] = acc[o] + (c1 * ib); acc[o + 1] = acc[o + 1] + (xx * ib);
+								acc[o + 2] = acc[o + 2] + (xy * ib); acc[o + 3] = acc[o + 3] + (yy * ib);
+								if(both) { acc[o + 4] = acc[o + 4] + (r0 * ib); acc[o + 5] = acc[o + 5] + (r1 * ib) }
+							}
+						} {
+							xz = c2 * ux * uz; yz = c2 * uy * uz; zz = c2 * uz * uz;
+							r2 = (c1 + zz).abs + (c2 * az * (ax + ay)).abs;
+							[[a, ia], [b, ib]].do { |end|
+								var w = end[1];
+								if(w.notNil) {
+									o = end[0] * 10;
+									acc[o] = acc[o] + (c1 * w); acc[o + 1] = acc[o + 1] + (xx * w);
+									acc[o + 2] = acc[o + 2] + (xy * w); acc[o + 3] = acc[o + 3] + (xz * w);
+									acc[o + 4] = acc[o + 4] + (yy * w); acc[o + 5] = acc[o + 5] + (yz * w);
+									acc[o + 6] = acc[o + 6] + (zz * w);
+									if(both) {
+										acc[o + 7] = acc[o + 7] + (r0 * w); acc[o + 8] = acc[o + 8] + (r1 * w);
+										acc[o + 9] = acc[o + 9] + (r2 * w)
+									}
+								}
+							}
+						}
+					}
+				}
+			}
+		};
+		masses.do { |m, i|
+			var o, w;
+			if(m[\m] > 0) {
+				invM[i] = w = 1 / m[\m];
+				// 2D/3D: the mass's damping to the environment (implicit: in the implicit step)
+				if(dim > 1 and: { implicit.not }) { o = i * stride; acc[o] = acc[o] + (m[\dEnv] * wd * w) }
+			};
+			if(m[\dEnv] < 0) { negative = true };
+		};
+		links.do { |l|
+			if(l[\d] < 0) { negative = true };
+			if(implicit.not or: { this.prIsImplicitLink(l).not }) { addLink.(l[\m1], l[\m2], l[\k], l[\d], l[\l0]) }
+		};
+		nlLinks.do { |l|
+			if(l[\nlD] < 0) { negative = true };
+			if(l[\nlPow] == 1) { addLink.(l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]) }
+		};
+		// the highest row sum of |M⁻¹ W|: the row of the mass's block plus its off-diagonal sum
+		nm.do { |i|
+			var o = i * stride, c, rows;
+			if(invM[i].notNil) {
+				c = acc[o];
+				rows = switch(dim,
+					1, { [c.abs + acc[o + 1]] },
+					2, { [(c + acc[o + 1]).abs + acc[o + 2].abs + acc[o + 4],
+						acc[o + 2].abs + (c + acc[o + 3]).abs + acc[o + 5]] },
+					3, { [(c + acc[o + 1]).abs + acc[o + 2].abs + acc[o + 3].abs + acc[o + 7],
+						acc[o + 2].abs + (c + acc[o + 4]).abs + acc[o + 5].abs + acc[o + 8],
+						acc[o + 3].abs + acc[o + 5].abs + (c + acc[o + 6]).abs + acc[o + 9]] });
+				bound = max(bound, rows.maxItem)
+			}
+		};
+		message = case
+		{ negative } { "negative damping makes it grow" }
+		{ bound < limit } { "stable: Gershgorin's bound on mu + 2 eta per sub-step is % < %".format(bound.round(1e-4), limit) }
+		{ "Gershgorin's bound on mu + 2 eta per sub-step is % >= % (%, % substeps): model.stability gives the precise estimate and what to change".format(
+			bound.round(1e-4), limit, this.integrator, n) };
+		^(stable: negative.not and: { bound < limit }, bound: bound, limit: limit, message: message)
+	}
+
 	stability { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64|
 		// implicit: only what runs explicitly counts (1D links with K or D < 0; 2D/3D links with
 		// a rest length or K < 0; NLlinks); the linear part and DEnv are implicit
@@ -134,7 +252,7 @@
 		var n = this.substeps, limit = this.class.stabilityLimits[this.integrator];
 		var eff = this.prOperator(s, 1 / n.squared, 2 / n), stiff, damp, bound, muEff, muMax, etaMax, stable, needed, negative;
 		var notes = List.new, fMax, message, steps;
-		bound = eff[\gershgorin];
+		bound = this.stabilityBound[\bound];
 		negative = links.any { |l| l[\d] < 0 } or: { masses.any { |m| m[\dEnv] < 0 } }
 			or: { nlLinks.any { |l| l[\nlD] < 0 } };
 		if(nlLinks.any { |l| l[\nlPow] != 1 }) { notes.add("NLlinks with pow != 1 are left out") };

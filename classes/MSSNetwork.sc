@@ -84,11 +84,13 @@ MSSNetwork : MultiOutUGen {
 			++ [stateBuf ? -1, stateEvery ? 0] ++ ins ++ paramValues)
 	}
 
-	// Posts a warning (not an error) when the model is known to be unstable (MSSModel.stability).
+	// Posts a warning (not an error) unless the one-pass bound proves the model stable
+	// (MSSModel.stabilityBound: linear in the model's size; the precise estimate,
+	// MSSModel.stability, runs only on request).
 	*prWarnIfUnstable { |model|
-		var st = try { model.stability } { nil };
+		var st = try { model.stabilityBound } { nil };
 		if(st.notNil and: { st[\stable].not }) {
-			lastWarning = "%: the model is unstable: %".format(this.name, st[\message]);
+			lastWarning = "%: the model may be UNSTABLE: %".format(this.name, st[\message]);
 			lastWarning.warn;
 		}
 	}
