@@ -113,10 +113,13 @@ MSSModel {
 	addMass { |mass = 1, pos = 0, dEnv = 0, dEnvOffset = 0, group|
 		var index = masses.size;
 		var p = this.prVector(pos, "addMass: pos");
-		masses.add((m: 0, x: p, v: 0 ! dim, f: 0 ! dim, dEnv: 0, dEnvOffset: 0, speedLimit: 0, overdamp: 0));
-		this.prSet(\mass, index, \m, mass);
-		this.prSet(\mass, index, \dEnv, dEnv);
-		this.prSet(\mass, index, \dEnvOffset, dEnvOffset);
+		// Array.newClear(n).fill(0): ten times faster than 0 ! n (builders add thousands)
+		var e = (m: 0, x: p, v: Array.newClear(dim).fill(0), f: Array.newClear(dim).fill(0), dEnv: 0,
+			dEnvOffset: 0, speedLimit: 0, overdamp: 0);
+		masses.add(e);
+		this.prSetField(e, \mass, index, \m, mass);
+		this.prSetField(e, \mass, index, \dEnv, dEnv);
+		this.prSetField(e, \mass, index, \dEnvOffset, dEnvOffset);
 		this.prAddToGroup(group, \masses, index);
 		^index
 	}
@@ -124,14 +127,15 @@ MSSModel {
 	// A linear spring and damper. l0: rest length (1D: signed x1 - x2); nil takes the
 	// current length, so the link starts at rest.
 	addLink { |m1, m2, k = 0, d = 0, l0, group|
-		var index = links.size, len;
+		var index = links.size, len, e;
 		this.prCheckMass(m1, "addLink"); this.prCheckMass(m2, "addLink");
 		m1 = m1.asInteger; m2 = m2.asInteger;
 		len = this.currentLength(m1, m2);
-		links.add((m1: m1, m2: m2, k: 0, d: 0, l0: 0, lPrev: len));
-		this.prSet(\link, index, \k, k);
-		this.prSet(\link, index, \d, d);
-		this.prSet(\link, index, \l0, l0 ? len);
+		e = (m1: m1, m2: m2, k: 0, d: 0, l0: 0, lPrev: len);
+		links.add(e);
+		this.prSetField(e, \link, index, \k, k);
+		this.prSetField(e, \link, index, \d, d);
+		this.prSetField(e, \link, index, \l0, l0 ? len);
 		this.prAddToGroup(group, \links, index);
 		^index
 	}
@@ -274,40 +278,46 @@ MSSModel {
 
 	// The length pmpd measures: 1D signed x1 - x2, 2D/3D Euclidean.
 	currentLength { |m1, m2|
-		var a = masses[m1][\x], b = masses[m2][\x];
-		^if(dim == 1) { a[0] - b[0] } { ((b - a).squared.sum).sqrt }
+		var a = masses[m1][\x], b = masses[m2][\x], sum = 0, i = 0;
+		if(dim == 1) { ^a[0] - b[0] };
+		while { i < dim } { sum = sum + (b[i] - a[i]).squared; i = i + 1 };
+		^sum.sqrt
 	}
 
 	// ---- packing ----
 
 	// The model as the flat float array the UGens read (layout version 1).
 	asFloatArray {
-		var data = List.new, readout, sections;
+		// a FloatArray grown in place (add and addAll are primitives; a List is four
+		// times slower), with room for the model's records reserved at once
+		var data, readout, sections;
 		if(validateOnPack) { this.validate };
 		readout = this.readoutSection;
 		sections = this.prSections;
-		data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
+		data = FloatArray.new(headerSize + 6 + (masses.size * (3 + (3 * dim))) + (links.size * 6) + (nlLinks.size * 9)
+			+ ((inBindings.size + outBindings.size) * 5) + params.size + (paramBindings.size * 4) + readout.size + 2);
+		data = data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
 			inBindings.size, outBindings.size, params.size, paramBindings.size,
 			this.inlets, this.outlets,
 			this.class.integratorCodes[integrator], substeps, precision,
 			this.class.onDivergeCodes[onDiverge] + (statusOutput.if(4, 0))]);
-		data.addAll(minBounds.copy.extend(3, -1e6) ++ maxBounds.copy.extend(3, 1e6));
-		masses.do { |m| data.add(m[\m]).addAll(m[\x]).addAll(m[\v]).addAll(m[\f]).add(m[\dEnv]).add(m[\dEnvOffset]) };
-		links.do { |l| data.addAll([l[\m1], l[\m2], l[\k], l[\d], l[\l0], l[\lPrev]]) };
+		data = data.addAll(minBounds.copy.extend(3, -1e6) ++ maxBounds.copy.extend(3, 1e6));
+		masses.do { |m| data = data.add(m[\m]).addAll(m[\x]).addAll(m[\v]).addAll(m[\f]).add(m[\dEnv]).add(m[\dEnvOffset]) };
+		links.do { |l| data = data.add(l[\m1]).add(l[\m2]).add(l[\k]).add(l[\d]).add(l[\l0]).add(l[\lPrev]) };
 		nlLinks.do { |l|
-			data.addAll([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax], l[\lStore]])
+			data = data.addAll([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax], l[\lStore]])
 		};
-		inBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\inlet], b[\mass], b[\gain]]) };
-		outBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\outlet], b[\mass], b[\gain]]) };
-		params.do { |p| data.add(p[1]) };
-		paramBindings.do { |b| data.addAll([b[\param], fieldCodes[b[\field]], b[\index], b[\factor]]) };
+		inBindings.do { |b| data = data.addAll([b[\kind], b[\axis], b[\inlet], b[\mass], b[\gain]]) };
+		outBindings.do { |b| data = data.addAll([b[\kind], b[\axis], b[\outlet], b[\mass], b[\gain]]) };
+		params.do { |p| data = data.add(p[1]) };
+		paramBindings.do { |b| data = data.addAll([b[\param], fieldCodes[b[\field]], b[\index], b[\factor]]) };
 		// a record section's payload: its record size, then the records
 		sections.do { |sec|
-			data.addAll([sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
-			sec[1].do { |r| data.addAll(r) }
+			data = data.addAll([sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
+			sec[1].do { |r| data = data.addAll(r) }
 		};
-		if(readout.notEmpty) { data.add(sectionMarker).add(readout.size).addAll(readout) };
-		^FloatArray.newFrom(data)
+		if(readout.notEmpty) { data = data.add(sectionMarker).add(readout.size).addAll(readout) };
+		^data
 	}
 
 	// Messages that allocate and fill Buffer `bufnum` (for a Score, or to send live).
@@ -373,7 +383,8 @@ MSSModel {
 		// one sum per element: its values are all finite iff the sum is (x - x == 0); the
 		// element-by-element checks, which name the culprit, run only when it is not
 		masses.do { |m, i|
-			var sum = m[\m] + m[\dEnv] + m[\dEnvOffset] + m[\x].sum + m[\v].sum + m[\f].sum;
+			var sum = m[\m] + m[\dEnv] + m[\dEnvOffset], x = m[\x], v = m[\v], f = m[\f], k = 0;
+			while { k < dim } { sum = sum + x[k] + v[k] + f[k]; k = k + 1 };
 			if((sum - sum) != 0) {
 				[\m, \dEnv, \dEnvOffset].do { |key| this.prCheckFinite(m[key], { "mass %: %".format(i, key) }) };
 				[\x, \v, \f].do { |key| m[key].do { |x| this.prCheckFinite(x, { "mass %: %".format(i, key) }) } };
@@ -389,7 +400,11 @@ MSSModel {
 					Error("MSSModel: % % connects mass %, which does not exist (the model has % masses)".format(
 						spec[1], i, if(this.prIsIndex(l[\m1], numMasses)) { l[\m2] } { l[\m1] }, numMasses)).throw
 				};
-				keys.do { |key| var v = l[key]; if(v.isNumber) { sum = sum + v } };
+				// links and NLlinks hold numbers only: summed without a loop over their keys
+				sum = case
+				{ spec[0] === links } { l[\k] + l[\d] + l[\l0] + l[\lPrev] }
+				{ spec[0] === nlLinks } { l[\nlK] + l[\nlD] + l[\nlPow] + l[\nlL0] + l[\nlLMin] + l[\nlLMax] + l[\lStore] }
+				{ keys.do { |key| var v = l[key]; if(v.isNumber) { sum = sum + v } }; sum };
 				if((sum - sum) != 0) { keys.do { |key| this.prCheckFinite(l[key], { "% %: %".format(spec[1], i, key) }) } }
 			}
 		};
@@ -451,11 +466,17 @@ MSSModel {
 	}
 
 	prVector { |value, what|
-		var v = value.asArray;
+		var v = value.asArray, out, i = 0, x;
 		if(v.size == 1 and: { dim > 1 }) { v = v ++ (0 ! (dim - 1)) };
 		if(v.size != dim) { Error("%: needs % coordinate(s), got %".format(what, dim, value)).throw };
-		v.do { |x| if(x.isNumber.not) { Error("%: coordinates must be numbers, got %".format(what, value)).throw }; this.prCheckFinite(x, what) };
-		^v.collect(_.asFloat)
+		out = Array.newClear(dim);
+		while { i < dim } {
+			x = v[i];
+			if(x.isNumber.not) { Error("%: coordinates must be numbers, got %".format(what, value)).throw };
+			this.prCheckFinite(x, what);
+			out[i] = x.asFloat; i = i + 1
+		};
+		^out
 	}
 
 	// what: a String, or a Function making it (only when the value is not finite)
@@ -490,16 +511,22 @@ MSSModel {
 	// \name (factor 1) or (\name -> factor). kind: \mass, \link or \nl.
 	prSet { |kind, index, key, value|
 		var list = switch(kind, \mass, { masses }, \link, { links }, \nl, { nlLinks }, \x, { xLinks });
-		var field = if(key == \m) { \mass } { key };
-		var name, factor, p;
 		if(this.prIsIndex(index, list.size).not) {
 			Error("MSSModel: no % at index %".format(kind, index)).throw
 		};
 		index = index.asInteger;
+		this.prSetField(list[index], kind, index, key, value)
+	}
+
+	// prSet on the element itself (the builders' path: no list lookup).
+	prSetField { |element, kind, index, key, value|
+		var field, name, factor, p;
 		if(value.isNumber) {
-			this.prCheckFinite(value, { "% %: %".format(kind, index, key) });
-			list[index][key] = value.asFloat; ^this
+			// (the check inline: a closure for the message would cost more than the rest)
+			if(value.isNaN or: { value.abs == inf }) { this.prCheckFinite(value, "% %: %".format(kind, index, key)) };
+			element[key] = value.asFloat; ^this
 		};
+		field = if(key == \m) { \mass } { key };
 		if(fieldCodes[field].isNil) { Error("MSSModel: % cannot follow a parameter; give a number".format(key)).throw };
 		case
 		{ value.isKindOf(Symbol) } { name = value; factor = 1 }
@@ -507,23 +534,27 @@ MSSModel {
 		{ Error("MSSModel: % must be a number, \\param or (\\param -> factor), not %".format(key, value)).throw };
 		p = this.paramIndex(name);
 		if(p.isNil) { Error("MSSModel: unknown parameter '%'; declare it with .param".format(name)).throw };
-		list[index][key] = factor * params[p][1];
+		element[key] = factor * params[p][1];
 		paramBindings.add((param: p, field: field, index: index, factor: factor));
 	}
 
 	prAddToGroup { |group, kind, index|
 		group = group ? currentGroup;
 		if(group.notNil) {
-			group.asArray.do { |g|
-				var entry = groups[g.asSymbol];
-				if(entry.isNil) {
-					entry = (masses: List.new, links: List.new, nlLinks: List.new, xLinks: List.new);
-					groups[g.asSymbol] = entry;
-				};
-				if(entry[kind].isNil) { entry[kind] = List.new };
-				entry[kind].add(index)
+			if(group.isKindOf(Symbol)) { this.prGroupList(group, kind).add(index) } {
+				group.asArray.do { |g| this.prGroupList(g.asSymbol, kind).add(index) }
 			}
 		}
+	}
+
+	// The List of group name's elements of kind (made if need be).
+	prGroupList { |name, kind|
+		var entry = groups[name];
+		if(entry.isNil) {
+			entry = (masses: List.new, links: List.new, nlLinks: List.new, xLinks: List.new);
+			groups[name] = entry;
+		};
+		^entry[kind] ?? { entry[kind] = List.new }
 	}
 
 	prAddIn { |kind, inlet, mass, gain, axis|

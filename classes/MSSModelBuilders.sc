@@ -44,6 +44,7 @@
 	// with (i, pos, n, coords), an Array gives its i-th item (wrapping), anything else
 	// (a number, \param, (\param -> factor)) is the value itself.
 	*valueAt { |value, i = 0, pos = 0, n = 1, coords|
+		if(value.isNumber) { ^value }; // the common case first
 		^case
 		{ value.isKindOf(Function) } { value.value(i, pos, n, coords) }
 		{ value.isKindOf(SequenceableCollection) and: { value.isString.not } } { value.wrapAt(i) }
@@ -392,12 +393,22 @@
 
 	// A grid coordinate list (any length) placed in this model's space: 1D: 0 (graphs).
 	prPlace { |origin, coords|
-		^if(dim == 1) { 0 } { (coords.asArray ++ (0 ! dim)).keep(dim) + origin }
+		var out, i = 0;
+		if(dim == 1) { ^0 };
+		coords = coords.asArray; out = Array.newClear(dim);
+		while { i < dim } { out[i] = (coords[i] ? 0) + origin[i]; i = i + 1 };
+		^out
 	}
 
 	prPosArg { |x| ^if(dim == 1) { x[0] } { x } }
 
-	prMid { |a, b| ^this.prPosArg((masses[a][\x] + masses[b][\x]) / 2) }
+	prMid { |a, b|
+		var x = masses[a][\x], y = masses[b][\x], mid, i = 0;
+		if(dim == 1) { ^(x[0] + y[0]) / 2 };
+		mid = Array.newClear(dim);
+		while { i < dim } { mid[i] = (x[i] + y[i]) / 2; i = i + 1 };
+		^mid
+	}
 
 	prIndices { |what, kind| ^this.select(what, kind) }
 
@@ -451,62 +462,82 @@
 		^faces
 	}
 
-	// The regular-grid builder behind string, ring, membrane and lattice.
+	// The regular-grid builder behind string, ring, membrane and lattice. The grid (plus a
+	// layer of fixed border masses on each fixed face) is held in flat Arrays indexed in
+	// raster order (x fastest), so that every lookup is an index (linear in the size).
 	prGrid { |kind, size, mass, k, d, borders, kFlex, dFlex, kCentre, dCentre, l0, dBorder, dEnv,
 		group, layout, positionOf|
-		var axes = size.size, faces, looped, lookup = Dictionary.new, all = List.new, mobile = List.new;
+		var axes = size.size, faces, looped, all = List.new, mobile = List.new;
 		var fixed = List.new, ls = List.new, flex = List.new, borderLinks = List.new, centreLinks = List.new;
 		var g = group.asSymbol, gFlex = (group ++ "Flex").asSymbol, gBorder = (group ++ "Border").asSymbol;
-		var count = size.product, inRange, hasLink, ranges, tuples, link, dirs, first, centres;
+		var count = size.product, hasLink, link, dirs, first, centres;
+		var lo, ext, strides, total, lookup, coordsOf, inside, c, c2 = Array.newClear(axes);
 		var what = "MSSModel.%".format(kind);
 		size.do { |s| if(s.isInteger.not or: { s < 1 }) { Error("%: sizes must be Integers >= 1, not %".format(what, size)).throw } };
 		faces = this.prBorders(borders, axes, what);
 		looped = axes.collect { |a| faces[2 * a] == \looped };
 		axes.do { |a| if(looped[a] and: { size[a] < 3 }) { Error("%: a looped axis needs at least 3 masses".format(what)).throw } };
-		inRange = { |c| c.every { |x, a| x >= 0 and: { x < size[a] } } };
 		// hex layout: along y, only where x + y (of the lower end) is even
 		hasLink = { |c, dir| (layout != \hex) or: { dir[1] == 0 } or: { (c[0] + c[1]).even } };
-		// masses: the grid plus fixed border masses, raster order (x fastest)
-		ranges = size.collect { |s, a|
-			((if(faces[2 * a] == \fixed) { -1 } { 0 }) .. (s - 1 + (if(faces[(2 * a) + 1] == \fixed) { 1 } { 0 })))
-		};
-		tuples = if(axes == 1) { ranges[0].collect { |x| [x] } } { ranges.reverse.allTuples.collect(_.reverse) };
-		tuples.do { |c|
-			var out = c.count { |x, a| x < 0 or: { x >= size[a] } }, m, i, pos, inward;
+		// the grid's extent per axis: from lo (-1 on a fixed first face) over ext points
+		lo = axes.collect { |a| if(faces[2 * a] == \fixed) { -1 } { 0 } };
+		ext = axes.collect { |a| size[a] - lo[a] + (if(faces[(2 * a) + 1] == \fixed) { 1 } { 0 }) };
+		strides = axes.collect { |a| ext.keep(a).product };
+		total = ext.product;
+		lookup = Array.newClear(total); coordsOf = Array.newClear(total); inside = Array.newClear(total);
+		// masses: the grid plus fixed border masses, raster order
+		c = lo.copy;
+		total.do { |idx|
+			var out = 0, m, i, pos, inward, a = 0;
+			while { a < axes } { if(c[a] < 0 or: { c[a] >= size[a] }) { out = out + 1 }; a = a + 1 };
+			coordsOf[idx] = c.copy; inside[idx] = out == 0;
 			case
 			{ out == 0 } {
-				i = mobile.size; pos = positionOf.(c);
-				m = this.addMass(MSSModel.valueAt(mass, i, pos, count, c), pos,
-					if(dim == 1) { 0 } { MSSModel.valueAt(dEnv, i, pos, count, c) }, group: g);
-				mobile.add(m); lookup[c] = m; all.add(m);
+				i = mobile.size; pos = positionOf.(coordsOf[idx]);
+				m = this.addMass(MSSModel.valueAt(mass, i, pos, count, coordsOf[idx]), pos,
+					if(dim == 1) { 0 } { MSSModel.valueAt(dEnv, i, pos, count, coordsOf[idx]) }, group: g);
+				mobile.add(m); lookup[idx] = m; all.add(m);
 			}
 			{ out == 1 } {
 				// a fixed border mass: only where it gets a link
 				inward = c.collect { |x, a| x.clip(0, size[a] - 1) };
 				if(hasLink.(c.collect { |x, a| min(x, inward[a]) }, (c - inward).abs)) {
-					m = this.addMass(0, positionOf.(c), group: gBorder);
-					fixed.add(m); lookup[c] = m; all.add(m);
+					m = this.addMass(0, positionOf.(coordsOf[idx]), group: gBorder);
+					fixed.add(m); lookup[idx] = m; all.add(m);
 				}
-			}
+			};
+			// next point: x fastest
+			a = 0;
+			while { a < axes and: { c[a] = c[a] + 1; c[a] >= (lo[a] + ext[a]) } } { c[a] = lo[a]; a = a + 1 };
 		};
-		link = { |c, dir, list, kv, dv, lv, grp|
-			var c2 = c + dir, other;
-			axes.do { |a| if(looped[a] and: { dir[a] != 0 } and: { c2[a] >= size[a] } and: { c[a] < size[a] }) { c2[a] = c2[a] - size[a] } };
-			other = lookup[c2];
-			if(other.notNil and: { inRange.(c) or: { inRange.(c2) } } and: { hasLink.(c, dir) }
-				and: { (c2 - c).abs.sum > 0 }) {
-				list.add([lookup[c], other, c])
+		// the link from the point at idx along dir, if both ends have masses (looped axes wrap)
+		link = { |idx, dir, list|
+			var cc = coordsOf[idx], idx2 = 0, a = 0, valid = true, same = true, other;
+			while { valid and: { a < axes } } {
+				c2[a] = cc[a] + dir[a];
+				if(looped[a] and: { dir[a] != 0 } and: { c2[a] >= size[a] } and: { cc[a] < size[a] }) { c2[a] = c2[a] - size[a] };
+				if(c2[a] < lo[a] or: { c2[a] >= (lo[a] + ext[a]) }) { valid = false } {
+					if(c2[a] != cc[a]) { same = false };
+					idx2 = idx2 + ((c2[a] - lo[a]) * strides[a])
+				};
+				a = a + 1
+			};
+			if(valid and: { same.not }) {
+				other = lookup[idx2];
+				if(other.notNil and: { inside[idx] or: { inside[idx2] } } and: { hasLink.(cc, dir) }) {
+					list.add([lookup[idx], other, cc])
+				}
 			}
 		};
 		dirs = axes.collect { |a| Array.fill(axes, { |b| if(a == b) { 1 } { 0 } }) };
 		if(layout == \triangle) { dirs = dirs.add([1, 1]) };
-		tuples.do { |c| if(lookup[c].notNil) { dirs.do { |dir| link.(c, dir, ls) } } };
+		total.do { |idx| if(lookup[idx].notNil) { dirs.do { |dir| link.(idx, dir, ls) } } };
 		ls = this.prMakeLinks(ls, k, d, l0, g);
 		if(kFlex != 0 or: { dFlex != 0 }) {
-			tuples.do { |c|
-				if(lookup[c].notNil) {
+			total.do { |idx|
+				if(lookup[idx].notNil) {
 					axes.do { |a|
-						if(looped[a].not or: { size[a] >= 5 }) { link.(c, dirs[a] * 2, flex) }
+						if(looped[a].not or: { size[a] >= 5 }) { link.(idx, dirs[a] * 2, flex) }
 					}
 				}
 			};
@@ -517,13 +548,13 @@
 			[0, 1].do { |side|
 				if(faces[(2 * a) + side] == \damped) {
 					first = borderLinks.size;
-					tuples.do { |c|
-						var p, beyond;
-						if(inRange.(c) and: { c[a] == (if(side == 0) { 0 } { size[a] - 1 }) }) {
-							beyond = c.copy; beyond[a] = if(side == 0) { -1 } { size[a] };
+					total.do { |idx|
+						var p, beyond, cc = coordsOf[idx];
+						if(inside[idx] and: { cc[a] == (if(side == 0) { 0 } { size[a] - 1 }) }) {
+							beyond = cc.copy; beyond[a] = if(side == 0) { -1 } { size[a] };
 							p = this.addMass(0, positionOf.(beyond), group: gBorder);
 							fixed.add(p); all.add(p);
-							borderLinks.add([lookup[c], p, c]);
+							borderLinks.add([lookup[idx], p, cc]);
 						}
 					}
 				}
