@@ -14,6 +14,8 @@ MSSMembrane : MSSRegular {
 	}
 
 	*initTimeInputs { |inputs| ^this.prInitTimeIndices(inputs, 11, 8, 9, 5, 3) }
+	*prSizeNames { ^["width", "height"] }
+	*prCountsIndex { ^8 } // the input holding the number of exciters (then of pickups)
 
 	// Renders offline (NRT) the synth func makes and returns the state it left in a
 	// stateBuf after `duration` seconds: func receives the buffer number (give it to

@@ -30,7 +30,7 @@ MSSModal : MultiOutUGen {
 
 	checkInputs {
 		inputs.keep(2).do { |in, i|
-			if(in.rate != \scalar) { ^"MSSModal: setting input % must be a number (init-time), not a signal".format(i) }
+			if(in.rate != \scalar) { ^"MSSModal: % must be a number (init-time), not a signal".format(["modes (its buffer)", "the number of inputs"][i]) }
 		};
 		^this.checkValidInputs
 	}
@@ -63,12 +63,10 @@ MSSModes {
 	free { buffer !? { buffer.free }; buffer = nil }
 
 	prMake { |server, argMaxHz, argMinDb, argLoops, action, maxDofs|
-		var read, modelBuf = model.buffer ?? {
-			Error("MSSModes: the model has no Buffer: call model.load(server) first").throw
-		};
+		var read, modelBufnum = model.loadedBufnum("MSSModes");
 		maxHz = argMaxHz; minDb = argMinDb; loops = argLoops;
 		buffer = Buffer(server, 8, 1);
-		this.class.messages(modelBuf.bufnum, buffer.bufnum, maxHz, minDb, loops, maxDofs).do { |m| server.listSendMsg(m) };
+		this.class.messages(modelBufnum, buffer.bufnum, maxHz, minDb, loops, maxDofs).do { |m| server.listSendMsg(m) };
 		// b_getn runs at once, the BufGen later on the non-real-time thread: read the header
 		// after a sync (a getn sent with the BufGen found the Buffer still empty)
 		read = {

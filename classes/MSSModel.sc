@@ -13,6 +13,9 @@ MSSModel {
 	// asFloatArray validates the model first (see validate); false only to test how the
 	// server refuses a corrupt buffer.
 	classvar <>validateOnPack = true;
+	// load: models larger than this (floats) go to a local server as a temporary float
+	// sound file read with b_allocRead (one message, whatever the size).
+	classvar <>fileLoadFloats = 400000;
 
 	var <dim, <masses, <links, <nlLinks, <inBindings, <outBindings;
 	var <params, <paramBindings, <groups, <>minBounds, <>maxBounds;
@@ -326,8 +329,11 @@ MSSModel {
 	// order: it grows the Buffer by the factor). maxFactorWork: the factorisation's cap in
 	// multiply-adds (0: the server's default, 1e9).
 	bufferMessages { |bufnum, chunk = 1024, maxFactorWork = 0|
-		var data = this.asFloatArray;
-		var msgs = [[\b_alloc, bufnum, data.size, 1]];
+		^this.prBufferMessages(this.asFloatArray, bufnum, chunk, maxFactorWork)
+	}
+
+	prBufferMessages { |data, bufnum, chunk, maxFactorWork = 0|
+		var msgs = Array(2 + (data.size div: chunk)).add([\b_alloc, bufnum, data.size, 1]);
 		(0, chunk .. data.size - 1).do { |start|
 			var part = data.copyRange(start, min(start + chunk, data.size) - 1);
 			msgs = msgs.add([\b_setn, bufnum, start, part.size] ++ part.asArray);
@@ -335,6 +341,10 @@ MSSModel {
 		if(integrator == \implicit) { msgs = msgs.add([\b_gen, bufnum, "mssImplicit", maxFactorWork]) };
 		^msgs
 	}
+
+	// Floats per b_setn when loading on a live server: few messages (a 64 x 64 membrane
+	// takes 11), each well under the 65 kB of a UDP datagram and sclang's message buffer.
+	*liveChunk { ^8000 }
 
 	// Loads the model into a new Buffer on a live server (kept as this.buffer) and
 	// returns it. Inside a Routine it waits until the server has the data; otherwise it
@@ -344,35 +354,67 @@ MSSModel {
 		server = server ? Server.default;
 		buffer = Buffer.new(server, 0, 1);
 		work = {
-			var msgs;
+			var data, path, msgs;
 			this.loadTables(server); // Array tables get their Buffers first: the model names them
-			msgs = this.bufferMessages(buffer.bufnum);
-			buffer.numFrames = msgs[0][2];
+			data = this.asFloatArray;
+			buffer.numFrames = data.size;
+			if(data.size > fileLoadFloats and: { server.isLocal }) {
+				path = this.prWriteTemporary(data);
+				msgs = [[\b_allocRead, buffer.bufnum, path]] ++ this.prBufferMessages([], buffer.bufnum, 1).drop(1);
+			} {
+				msgs = this.prBufferMessages(data, buffer.bufnum, this.class.liveChunk);
+			};
 			server.sendMsg(*msgs[0]);
 			server.sync; // b_alloc is asynchronous: fill the buffer only once it exists
 			msgs.drop(1).do { |msg| server.sendMsg(*msg) };
 			server.sync;
+			path !? { File.delete(path) };
 			action.value(buffer);
 		};
 		if(thisThread.isKindOf(Routine)) { work.value } { fork(work) };
 		^buffer
 	}
 
+	// The model as a one-channel float WAV file in the temporary folder; returns its path.
+	prWriteTemporary { |data|
+		var path = PathName.tmp +/+ "mss-model-%-%.wav".format(this.identityHash.abs, 1000000.rand);
+		var file = SoundFile.new.headerFormat_("WAV").sampleFormat_("float").numChannels_(1);
+		if(file.openWrite(path).not) { Error("MSSModel.load: cannot write %".format(path)).throw };
+		file.writeData(data);
+		file.close;
+		^path
+	}
+
 	// In a Synth's arguments or an event (Pbind), a model stands for its buffer number.
 	asControlInput { ^buffer.asControlInput }
 
+	// The number of the Buffer the model was loaded into (or the number it was given), for
+	// what (a UGen or a method name); an Error that says what to do when it was never
+	// loaded or its Buffer was freed.
+	loadedBufnum { |what = "MSSModel"|
+		if(buffer.isNil) {
+			Error("%: the model has no Buffer: load it with m.load(s) (or set m.buffer), or use MSSDef".format(what)).throw
+		};
+		if(buffer.isNumber) { ^buffer };
+		if(buffer.bufnum.isNil) {
+			Error("%: the model's Buffer was freed: load it again with m.load(s), or use MSSDef".format(what)).throw
+		};
+		^buffer.bufnum
+	}
+
 	// Sends the current description to this.buffer again (then send the UGen 'reload').
 	update {
-		var size;
-		if(buffer.isNil) { Error("MSSModel.update: load the model first").throw };
-		size = this.asFloatArray.size;
-		if(size > buffer.numFrames) {
+		var data, bufnum = this.loadedBufnum("MSSModel.update"), server;
+		if(buffer.isKindOf(Buffer).not) { Error("MSSModel.update: m.buffer is %, not a Buffer: load the model with m.load(s)".format(buffer)).throw };
+		server = buffer.server;
+		data = this.asFloatArray;
+		if(data.size > buffer.numFrames) {
 			Error("MSSModel.update: the model grew beyond its Buffer (% > % floats): load it again".format(
-				size, buffer.numFrames)).throw
+				data.size, buffer.numFrames)).throw
 		};
-		this.bufferMessages(buffer.bufnum).drop(1).do { |msg| buffer.server.sendMsg(*msg) };
+		this.prBufferMessages(data, bufnum, this.class.liveChunk).drop(1).do { |msg| server.sendMsg(*msg) };
 		// a smaller model: zeros after it, so that the old one's sections are not read
-		if(size < buffer.numFrames) { buffer.server.sendMsg(\b_fill, buffer.bufnum, size, buffer.numFrames - size, 0) };
+		if(data.size < buffer.numFrames) { server.sendMsg(\b_fill, bufnum, data.size, buffer.numFrames - data.size, 0) };
 	}
 
 	// Checks the whole model (asFloatArray calls it, so load and scores do): every link

@@ -6,7 +6,8 @@ MSSNetwork : MultiOutUGen {
 	// SynthDef name -> the network UGens built into it, so MSSController can find
 	// a UGen's index in a playing Synth.
 	classvar <instances;
-	// The last stability warning posted at SynthDef build time (nil: none), for tests.
+	// The last warning posted at SynthDef build time (nil: none: a stable model with
+	// outputs), for tests.
 	classvar <>lastWarning;
 
 	*initClass { instances = IdentityDictionary.new }
@@ -51,15 +52,14 @@ MSSNetwork : MultiOutUGen {
 			if(model.dim != this.dim) {
 				Error("%: the model is %D; play it with MSS%D".format(this.name, model.dim, model.dim)).throw
 			};
-			bufnum = buffer ?? { model.buffer } ?? {
-				Error("%: the model has no Buffer: call model.load(server) first, set model.buffer, or give buffer".format(this.name)).throw
-			};
+			bufnum = buffer ?? { model.loadedBufnum(this.name) };
 			outs = numOutputs ?? { model.outlets + model.statusOutput.if(1, 0) };
 			if(ins.size < model.inlets) {
 				Error("%: the model reads % input(s) but % given".format(this.name, model.inlets, ins.size)).throw
 			};
 			paramValues = this.prParams(model, params);
 			this.prWarnIfUnstable(model);
+			this.prWarnIfSilent(model);
 			counts = [model.numMasses, model.numLinks, model.numNLLinks, model.inBindings.size, model.outBindings.size];
 			stateBuf = stateBuf ? model.stateBuffer;
 			stateEvery = stateEvery ? model.stateEvery;
@@ -71,7 +71,9 @@ MSSNetwork : MultiOutUGen {
 			paramValues = params.asArray.flat;
 			counts = 0 ! 5;
 		};
-		if(bufnum.isKindOf(Buffer)) { bufnum = bufnum.bufnum };
+		if(bufnum.isKindOf(Buffer)) {
+			bufnum = bufnum.bufnum ?? { Error("%: the Buffer given was freed: load the model again with m.load(s), or use MSSDef".format(this.name)).throw }
+		};
 		if(stateBuf.isKindOf(Buffer)) { stateBuf = stateBuf.bufnum };
 		caps = case
 		{ capacity.isNil } { 0 ! 5 }
@@ -91,6 +93,14 @@ MSSNetwork : MultiOutUGen {
 		var st = try { model.stabilityBound } { nil };
 		if(st.notNil and: { st[\stable].not }) {
 			lastWarning = "%: the model may be UNSTABLE: %".format(this.name, st[\message]);
+			lastWarning.warn;
+		}
+	}
+
+	// A model with no output binding (and no readout on an outlet) plays silence: say so.
+	*prWarnIfSilent { |model|
+		if(model.outBindings.isEmpty and: { model.prReadoutOutletEnd == 0 }) {
+			lastWarning = "%: the model has no output binding: it plays silence until one is added (outPos, outSpeed, outSpeedNorm, a readout with an outlet, or live with MSSController and a capacity)".format(this.name);
 			lastWarning.warn;
 		}
 	}
@@ -128,15 +138,26 @@ MSSNetwork : MultiOutUGen {
 		^this.initOutputs(numOuts, rate)
 	}
 
+	// The argument each of inputs 0..10 comes from (all init-time).
+	*initTimeNames {
+		^#["model (its buffer)", "loops", "the number of inputs", "the number of parameters",
+			"capacity (masses)", "capacity (links)", "capacity (nlLinks)", "capacity (inBindings)",
+			"capacity (outBindings)", "stateBuf", "stateEvery"]
+	}
+
 	checkInputs {
 		// inputs 0..10 are init-time settings: they must not be signals; the buffer (0)
 		// and the state Buffer (9) may be controls (SynthDef arguments): their values when
 		// the synth starts are read
 		[0, 9].do { |k|
-			if(inputs[k].rate == \audio) { ^"%: a buffer input must be a number or a control (init-time), not an audio signal".format(this.name) }
+			if(inputs[k].rate == \audio) {
+				^"%: % must be a number or a control (init-time), not an audio signal".format(this.name, this.class.initTimeNames[k])
+			}
 		};
 		inputs.keep(11).do { |in, i|
-			if(i != 0 and: { i != 9 } and: { in.rate != \scalar }) { ^"%: setting input % must be a number (init-time), not a signal".format(this.name, i) }
+			if(i != 0 and: { i != 9 } and: { in.rate != \scalar }) {
+				^"%: % must be a number (init-time), not a signal".format(this.name, this.class.initTimeNames[i])
+			}
 		};
 		^this.checkValidInputs
 	}

@@ -34,12 +34,21 @@ MSSRegular : MultiOutUGen {
 	}
 
 	checkInputs {
-		this.class.initTimeInputs(inputs).do { |i|
+		var names = this.class.initTimeNames(inputs);
+		this.class.initTimeInputs(inputs).do { |i, j|
 			if(inputs[i].rate != \scalar) {
-				^"%: input % is init-time: it must be a number, not a signal".format(this.name, i)
+				^"%: % must be a number (init-time), not a signal".format(this.name, names[j])
 			}
 		};
 		^this.checkValidInputs
+	}
+
+	// The argument each init-time input (initTimeInputs, same order) comes from.
+	*initTimeNames { |inputs|
+		var numFixed = this.initTimeInputs(inputs).size - inputs[this.prCountsIndex] - inputs[this.prCountsIndex + 1];
+		var fixed = this.prSizeNames ++ ["loops", "the mode (freq/t60 or k/d)"]
+			++ (this.prSizeNames.size * 2).collect { |i| "border" } ++ ["the number of exciters", "the number of pickups", "stateBuf"];
+		^fixed.keep(numFixed) ++ (inputs[this.prCountsIndex].collect { "exciteType" }) ++ (inputs[this.prCountsIndex + 1].collect { "pickupType" })
 	}
 
 	// params: index of the first of the 4 parameters; every input before it is init-time,

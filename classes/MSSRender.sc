@@ -166,6 +166,6 @@ MSSRender {
 	// Build folder plugins (MSS_BUILD_DIR) if set, plus the system's; nil: the server's default.
 	*defaultPluginPaths {
 		var build = "MSS_BUILD_DIR".getenv;
-		^if(build.notNil) { [build +/+ "plugins", "/usr/lib/SuperCollider/plugins"] } { nil }
+		^if(build.notNil) { MSS.pluginPaths(build +/+ "plugins") } { nil }
 	}
 }

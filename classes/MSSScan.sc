@@ -52,10 +52,20 @@ MSSScan : MultiOutUGen {
 	checkInputs {
 		this.class.initTimeInputs(inputs).do { |i|
 			if(inputs[i].rate != \scalar) {
-				^"%: input % is init-time: it must be a number, not a signal".format(this.name, i)
+				^"%: % must be a number (init-time), not a signal".format(this.name, this.class.initTimeName(i))
 			}
 		};
 		^this.checkValidInputs
+	}
+
+	// The argument init-time input i comes from (inputs 0..9, then 3 per scanner).
+	*initTimeName { |i|
+		^if(i < 10) { this.commonInitTimeNames[i] } { #["quantity", "table", "read"][(i - 22) % 4] }
+	}
+
+	*commonInitTimeNames {
+		^#["model (its buffer)", "the number of scanners", "interp", "trajectory", "exciteType", "exciteBuf",
+			"shapeBuf", "shapeFormat", "shapeQuantity", "shapeTable"]
 	}
 
 	// ---- shared with MSSShapeWriter ----
@@ -83,9 +93,7 @@ MSSScan : MultiOutUGen {
 		var bufnum = model;
 		if(model.isKindOf(MSSModel)) {
 			if(model.dim != 1) { Error("%: the model is %D; scanning reads 1D models".format(this.name, model.dim)).throw };
-			bufnum = model.buffer ?? {
-				Error("%: the model has no Buffer: call model.load(server) first, or set model.buffer".format(this.name)).throw
-			};
+			bufnum = model.loadedBufnum(this.name);
 		};
 		if(bufnum.isKindOf(Buffer)) { bufnum = bufnum.bufnum };
 		if(bufnum.isNumber.not) { Error("%: model must be an MSSModel, a Buffer or a buffer number, not %".format(this.name, model)).throw };
@@ -139,7 +147,8 @@ MSSShapeWriter : UGen {
 	checkInputs {
 		(0 .. 9).do { |i|
 			if(inputs[i].rate != \scalar) {
-				^"%: input % is init-time: it must be a number, not a signal".format(this.name, i)
+				^"%: % must be a number (init-time), not a signal".format(this.name,
+					MSSScan.commonInitTimeNames[i].replace("shapeFormat", "format").replace("shapeQuantity", "quantity").replace("shapeTable", "table"))
 			}
 		};
 		^this.checkValidInputs

@@ -15,4 +15,6 @@ MSSString : MSSRegular {
 
 	// indices of the inputs that are read once, when the synth starts
 	*initTimeInputs { |inputs| ^this.prInitTimeIndices(inputs, 8, 5, 6, 4, 2) }
+	*prSizeNames { ^["numMasses"] }
+	*prCountsIndex { ^5 } // the input holding the number of exciters (then of pickups)
 }

@@ -16,6 +16,8 @@ MSSView {
 	// trail: how many earlier positions to draw behind each mass (0: none).
 	var <>range, <>trail = 0, <>drawLinks = true;
 	var history, poller;
+	// why polling stopped by itself (nil: it did not)
+	var <stopMessage;
 
 	*new { |model, parent, bounds|
 		^super.new.init(model, parent, bounds)
@@ -56,15 +58,22 @@ MSSView {
 		buffer = buffer ? model.stateBuffer;
 		if(buffer.isNil) { Error("MSSView.poll: no state Buffer (model.allocState(server) makes one)").throw };
 		this.stop;
+		stopMessage = nil;
 		poller = Routine {
-			loop {
+			// a freed Buffer (its bufnum nil) ends the polling, with one message
+			while { buffer.bufnum.notNil } {
 				buffer.getn(0, n, { |values| this.state = values });
 				fps.reciprocal.wait;
-			}
+			};
+			stopMessage = "MSSView: the state Buffer was freed: polling stopped (poll again with a new one, e.g. from model.allocState(server))";
+			stopMessage.postln;
+			poller = nil;
 		}.play(AppClock);
 	}
 
 	stop { poller !? { |p| p.stop }; poller = nil }
+
+	isPolling { ^poller.notNil }
 
 	// Draws the current state into a PNG file. Returns the path.
 	writePNG { |path, width = 480, height = 360|
