@@ -136,7 +136,7 @@
 		var nm = masses.size, invM = Array.newClear(nm), negative = false, bound = 0, message;
 		// per mass, stride values: the diagonal block, c1 I + (sum of c2 u u') (c1 first,
 		// then the upper triangle), then the off-diagonal row sums, one per axis
-		var stride = [2, 6, 10][dim - 1], acc = Array.fill(nm * stride, 0);
+		var stride = [2, 6, 10][dim - 1], acc = Array.newClear(nm * stride).fill(0);
 		var addLink = { |a, b, k, d, l0|
 			var kk = k * wk, dd = d * wd, ia = invM[a], ib = invM[b], both, len, c1, c2, ux, uy, uz, ax, ay, az;
 			var xx, xy, xz, yy, yz, zz, r0, r1, r2, o, x1, x2;
@@ -218,18 +218,22 @@
 			if(l[\nlPow] == 1) { addLink.(l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]) }
 		};
 		// the highest row sum of |M⁻¹ W|: the row of the mass's block plus its off-diagonal sum
+		// (no Array made per mass: this runs at every SynthDef build)
 		nm.do { |i|
-			var o = i * stride, c, rows;
+			var o = i * stride, c;
 			if(invM[i].notNil) {
 				c = acc[o];
-				rows = switch(dim,
-					1, { [c.abs + acc[o + 1]] },
-					2, { [(c + acc[o + 1]).abs + acc[o + 2].abs + acc[o + 4],
-						acc[o + 2].abs + (c + acc[o + 3]).abs + acc[o + 5]] },
-					3, { [(c + acc[o + 1]).abs + acc[o + 2].abs + acc[o + 3].abs + acc[o + 7],
-						acc[o + 2].abs + (c + acc[o + 4]).abs + acc[o + 5].abs + acc[o + 8],
-						acc[o + 3].abs + acc[o + 5].abs + (c + acc[o + 6]).abs + acc[o + 9]] });
-				bound = max(bound, rows.maxItem)
+				switch(dim,
+					1, { bound = max(bound, c.abs + acc[o + 1]) },
+					2, {
+						bound = max(bound, (c + acc[o + 1]).abs + acc[o + 2].abs + acc[o + 4]);
+						bound = max(bound, acc[o + 2].abs + (c + acc[o + 3]).abs + acc[o + 5])
+					},
+					3, {
+						bound = max(bound, (c + acc[o + 1]).abs + acc[o + 2].abs + acc[o + 3].abs + acc[o + 7]);
+						bound = max(bound, acc[o + 2].abs + (c + acc[o + 4]).abs + acc[o + 5].abs + acc[o + 8]);
+						bound = max(bound, acc[o + 3].abs + acc[o + 5].abs + (c + acc[o + 6]).abs + acc[o + 9])
+					})
 			}
 		};
 		message = case
