@@ -10,6 +10,8 @@ MSSModel {
 	classvar <sectionMarker = 7336;
 	// Element fields a named parameter can drive (mss::Field in the engine).
 	classvar <fieldCodes;
+	// the fields of a new mass and link, copied for each (faster than an Event literal)
+	classvar massProto, linkProto;
 	// asFloatArray validates the model first (see validate); false only to test how the
 	// server refuses a corrupt buffer.
 	classvar <>validateOnPack = true;
@@ -41,6 +43,8 @@ MSSModel {
 			nlK: 6, nlD: 7, nlPow: 8, nlL0: 9, nlLMin: 10, nlLMax: 11,
 			xK: 12, xD: 13, xPow: 14, xL0: 15, xLMin: 16, xLMax: 17, morph: 18, xP0: 19, xP1: 20
 		);
+		massProto = (m: 0, x: nil, v: nil, f: nil, dEnv: 0, dEnvOffset: 0, speedLimit: 0, overdamp: 0);
+		linkProto = (m1: 0, m2: 0, k: 0, d: 0, l0: 0, lPrev: 0);
 	}
 
 	*new { |dim = 1|
@@ -117,8 +121,7 @@ MSSModel {
 		var index = masses.size;
 		var p = this.prVector(pos, "addMass: pos");
 		// Array.newClear(n).fill(0): ten times faster than 0 ! n (builders add thousands)
-		var e = (m: 0, x: p, v: Array.newClear(dim).fill(0), f: Array.newClear(dim).fill(0), dEnv: 0,
-			dEnvOffset: 0, speedLimit: 0, overdamp: 0);
+		var e = massProto.copy.put(\x, p).put(\v, Array.newClear(dim).fill(0)).put(\f, Array.newClear(dim).fill(0));
 		masses.add(e);
 		this.prSetField(e, \mass, index, \m, mass);
 		this.prSetField(e, \mass, index, \dEnv, dEnv);
@@ -130,11 +133,12 @@ MSSModel {
 	// A linear spring and damper. l0: rest length (1D: signed x1 - x2); nil takes the
 	// current length, so the link starts at rest.
 	addLink { |m1, m2, k = 0, d = 0, l0, group|
-		var index = links.size, len, e;
-		this.prCheckMass(m1, "addLink"); this.prCheckMass(m2, "addLink");
-		m1 = m1.asInteger; m2 = m2.asInteger;
+		var index = links.size, n = masses.size, len, e;
+		// builders give Integers in range: checked inline; anything else by prCheckMass
+		if(m1.isInteger.not or: { m1 < 0 } or: { m1 >= n }) { this.prCheckMass(m1, "addLink"); m1 = m1.asInteger };
+		if(m2.isInteger.not or: { m2 < 0 } or: { m2 >= n }) { this.prCheckMass(m2, "addLink"); m2 = m2.asInteger };
 		len = this.currentLength(m1, m2);
-		e = (m1: m1, m2: m2, k: 0, d: 0, l0: 0, lPrev: len);
+		e = linkProto.copy.put(\m1, m1).put(\m2, m2).put(\lPrev, len);
 		links.add(e);
 		this.prSetField(e, \link, index, \k, k);
 		this.prSetField(e, \link, index, \d, d);
@@ -515,7 +519,7 @@ MSSModel {
 		while { i < dim } {
 			x = v[i];
 			if(x.isNumber.not) { Error("%: coordinates must be numbers, got %".format(what, value)).throw };
-			this.prCheckFinite(x, what);
+			if((x - x) != 0) { this.prCheckFinite(x, what) };
 			out[i] = x.asFloat; i = i + 1
 		};
 		^out
@@ -564,8 +568,8 @@ MSSModel {
 	prSetField { |element, kind, index, key, value|
 		var field, name, factor, p;
 		if(value.isNumber) {
-			// (the check inline: a closure for the message would cost more than the rest)
-			if(value.isNaN or: { value.abs == inf }) { this.prCheckFinite(value, "% %: %".format(kind, index, key)) };
+			// finite iff value - value is 0 (inline: a closure for the message would cost more)
+			if((value - value) != 0) { this.prCheckFinite(value, "% %: %".format(kind, index, key)) };
 			element[key] = value.asFloat; ^this
 		};
 		field = if(key == \m) { \mass } { key };

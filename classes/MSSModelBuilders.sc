@@ -582,9 +582,10 @@
 
 	// Creates links from [m1, m2, coords] entries with values or distributions.
 	prMakeLinks { |entries, k, d, l0, group|
-		var n = entries.size;
+		var n = entries.size, constant = k.isFunction.not and: { d.isFunction.not } and: { l0.isFunction.not };
 		^entries.collect { |e, i|
-			var mid = this.prMid(e[0], e[1]);
+			// the midpoint only for a distribution (Functions take it)
+			var mid = if(constant) { 0 } { this.prMid(e[0], e[1]) };
 			this.addLink(e[0], e[1], MSSModel.valueAt(k, i, mid, n, e[2]), MSSModel.valueAt(d, i, mid, n, e[2]),
 				MSSModel.valueAt(l0, i, mid, n, e[2]), group: group)
 		}.asArray
