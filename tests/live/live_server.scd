@@ -177,6 +177,24 @@ fork {
 		[md, small].do(_.free);
 	}.value;
 
+	// load in few messages: a model beyond one b_setn (8000 floats) arrives whole, and
+	// one beyond MSSModel.fileLoadFloats as a temporary file (b_allocRead), deleted after
+	{
+		var big = MSSModel(1).string(2000), saved = MSSModel.fileLoadFloats, data = big.asFloatArray, read;
+		var readBack = { |b| var v, c = Condition.new; b.loadToFloatArray(action: { |a| v = a; c.unhang }); c.hang; v };
+		big.outPos(0, 1); data = big.asFloatArray;
+		big.load(s);
+		read = readBack.(big.buffer);
+		check.(data.size > 8000 and: { read == data }, "a model of % floats loads in % messages, whole".format(data.size, (data.size / 8000).roundUp + 1));
+		big.buffer.free;
+		MSSModel.fileLoadFloats = 1000;
+		protect { big.load(s) } { MSSModel.fileLoadFloats = saved };
+		read = readBack.(big.buffer);
+		check.(read == data, "and through a temporary file (b_allocRead)");
+		check.((PathName.tmp +/+ "mss-model-*").pathMatch.isEmpty, "the temporary file is deleted");
+		big.buffer.free;
+	}.value;
+
 	osc.free;
 	x.free;
 	s.quit;
