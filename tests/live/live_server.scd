@@ -181,7 +181,8 @@ fork {
 	// one beyond MSSModel.fileLoadFloats as a temporary file (b_allocRead), deleted after
 	{
 		var big = MSSModel(1).string(2000), saved = MSSModel.fileLoadFloats, data = big.asFloatArray, read;
-		var readBack = { |b| var v, c = Condition.new; b.loadToFloatArray(action: { |a| v = a; c.unhang }); c.hang; v };
+		// (inside a Routine loadToFloatArray may call its action before returning: a Condition's test, not hang)
+		var readBack = { |b| var v, c = Condition(false); b.loadToFloatArray(action: { |a| v = a; c.test = true; c.signal }); c.wait; v };
 		big.outPos(0, 1); data = big.asFloatArray;
 		big.load(s);
 		read = readBack.(big.buffer);
