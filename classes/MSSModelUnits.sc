@@ -204,8 +204,9 @@
 			var o, w;
 			if(m[\m] > 0) {
 				invM[i] = w = 1 / m[\m];
-				// 2D/3D: the mass's damping to the environment (implicit: in the implicit step)
-				if(dim > 1 and: { implicit.not }) { o = i * stride; acc[o] = acc[o] + (m[\dEnv] * wd * w) }
+				// the mass's damping to the environment (1D too, an MSS extension; implicit: in
+				// the implicit step)
+				if(implicit.not) { o = i * stride; acc[o] = acc[o] + (m[\dEnv] * wd * w) }
 			};
 			if(m[\dEnv] < 0) { negative = true };
 		};
@@ -377,7 +378,8 @@
 				}
 			}
 		};
-		if(dim > 1 and: { wd != 0 } and: { s[\noDEnv] != true }) {
+		// mass dEnv damps in 1D too (an MSS extension of pmpd~, mss_network.hpp)
+		if(wd != 0 and: { s[\noDEnv] != true }) {
 			mobile.do { |m, i| dim.do { |p| add.(i * dim + p, i * dim + p, masses[m][\dEnv] * wd / masses[m][\m]) } }
 		};
 		rows = Array.fill(n, { List.new }); vals = Array.fill(n, { List.new });

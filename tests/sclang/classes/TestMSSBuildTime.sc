@@ -14,7 +14,9 @@ TestMSSBuildTime : UnitTest {
 			{ MSSModel(2).random(16, k: 0.1, seed: 6, numFixed: 3, extent: 3) },
 			{ MSSModel(3).lattice(3, 3, 2, k: MSSModel.random(0.05, 0.2, 7), d: 0.01) },
 			{ MSSModel(2).morph(6, [\circle, \line]) },
-			{ var m = MSSModel(1).string(6); m.addNLLink(2, 5, 0.3, 0.01, 1); m }
+			{ var m = MSSModel(1).string(6); m.addNLLink(2, 5, 0.3, 0.01, 1); m },
+			// 1D masses damped to the environment (dEnv, an MSS extension of pmpd~)
+			{ var m = MSSModel(1).string(6, k: 0.05); m.setAll(\mass, m.structures.last, \dEnv, 0.3); m }
 		].collect(_.value)
 	}
 
