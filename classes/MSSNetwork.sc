@@ -97,9 +97,11 @@ MSSNetwork : MultiOutUGen {
 		}
 	}
 
-	// A model with no output binding (and no readout on an outlet) plays silence: say so.
+	// A model with no output binding, no readout on an outlet and none in the state
+	// Buffer (MSSView) gives nothing to hear or see: say so.
 	*prWarnIfSilent { |model|
-		if(model.outBindings.isEmpty and: { model.prReadoutOutletEnd == 0 }) {
+		if(model.outBindings.isEmpty and: { model.prReadoutOutletEnd == 0 }
+			and: { model.readouts.every { |r| r[\slots] != true } }) {
 			lastWarning = "%: the model has no output binding: it plays silence until one is added (outPos, outSpeed, outSpeedNorm, a readout with an outlet, or live with MSSController and a capacity)".format(this.name);
 			lastWarning.warn;
 		}

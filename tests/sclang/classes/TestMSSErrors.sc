@@ -62,6 +62,11 @@ TestMSSErrors : UnitTest {
 		SynthDef(\mssErrors, { Out.ar(0, MSS1D.ar(m)) });
 		this.assert(MSSNetwork.lastWarning.notNil and: { MSSNetwork.lastWarning.contains("no output binding") },
 			"no outPos: a warning (%)".format(MSSNetwork.lastWarning));
+		m.readout(\x, \pos, \all, out: false, slots: true);
+		MSSNetwork.lastWarning = nil;
+		SynthDef(\mssErrors, { Out.ar(0, MSS1D.ar(m, numOutputs: 1)) });
+		this.assert(MSSNetwork.lastWarning.isNil, "with a readout in the state Buffer (a view): none (%)".format(MSSNetwork.lastWarning));
+		m.removeReadout(\x);
 		m.outPos(0, 1);
 		MSSNetwork.lastWarning = nil;
 		SynthDef(\mssErrors, { Out.ar(0, MSS1D.ar(m)) });
