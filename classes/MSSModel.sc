@@ -389,8 +389,9 @@ MSSModel {
 		^path
 	}
 
-	// In a Synth's arguments or an event (Pbind), a model stands for its buffer number.
-	asControlInput { ^buffer.asControlInput }
+	// In a Synth's arguments or an event (Pbind), a model stands for its buffer number
+	// (an Error that says what to do when it has none).
+	asControlInput { ^this.loadedBufnum("MSSModel (as a Synth argument)") }
 
 	// The number of the Buffer the model was loaded into (or the number it was given), for
 	// what (a UGen or a method name); an Error that says what to do when it was never

@@ -27,7 +27,10 @@ TestMSSErrors : UnitTest {
 		this.assert(e.notNil and: { e.contains("MSSScan: the model's Buffer was freed") }, "MSSScan (%)".format(e));
 		e = this.class.errorOf({ SynthDef(\mssErrors, { Out.ar(0, MSS1D.ar(m, buffer: this.class.freedBuffer)) }) });
 		this.assert(e.notNil and: { e.contains("was freed") }, "a freed Buffer given as buffer (%)".format(e));
+		e = this.class.errorOf({ [\buf, m].asControlInput });
+		this.assert(e.notNil and: { e.contains("was freed") }, "as a Synth argument (%)".format(e));
 		m.buffer = 3;
+		this.assertEquals(m.asControlInput, 3, "a Synth argument: the buffer number");
 		this.assert(this.class.errorOf({ SynthDef(\mssErrors, { Out.ar(0, MSS1D.ar(m)) }) }).isNil,
 			"a buffer number still plays");
 	}
