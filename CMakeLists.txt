@@ -52,6 +52,19 @@ if(MSS_SUPERNOVA)
     target_link_libraries(MSSImplicit_supernova PRIVATE Eigen3::Eigen)
 endif()
 
+# The sclang side of the protocol (classes/generated/MSSProtocol.sc) is printed from the C++
+# tables by this tool. The file is committed (the folder works as a Quark without a build);
+# every build checks it (a warning when stale), mss_protocol_update rewrites it, and the
+# test protocol.generated fails while it differs.
+add_executable(mss_protocol_sclang plugins/engine/mss_protocol_sclang.cpp)
+target_link_libraries(mss_protocol_sclang PRIVATE mss_engine)
+set(MSS_PROTOCOL_SC ${CMAKE_CURRENT_SOURCE_DIR}/classes/generated/MSSProtocol.sc)
+add_custom_target(mss_protocol ALL
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:mss_protocol_sclang> -DCOMMITTED=${MSS_PROTOCOL_SC} -DWARN_ONLY=ON
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/MSSProtocolCheck.cmake
+    DEPENDS mss_protocol_sclang VERBATIM)
+add_custom_target(mss_protocol_update COMMAND mss_protocol_sclang ${MSS_PROTOCOL_SC} VERBATIM)
+
 # Components: `plugins` (the UGens, installed by mss_add_plugin) and `library` (classes,
 # help, examples). Using the folder as a Quark needs the plugins only (make install-plugins).
 install(DIRECTORY classes/ DESTINATION ${MSS_INSTALL_DIR}/classes COMPONENT library)

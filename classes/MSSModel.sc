@@ -4,12 +4,6 @@
 // with sections after the model for the readout and the nonlinear parts: MSSModelNonlinear.sc).
 
 MSSModel {
-	classvar <magic = 7335, <version = 1, <headerSize = 16;
-	// Sections follow the model, each [sectionMarker + kind, size, size floats]
-	// (mss_model_format.hpp): kind 0 the readout, 1 .. 6 the nonlinear parts (MSSModelNonlinear.sc).
-	classvar <sectionMarker = 7336;
-	// Element fields a named parameter can drive (mss::Field in the engine).
-	classvar <fieldCodes;
 	// asFloatArray validates the model first (see validate); false only to test how the
 	// server refuses a corrupt buffer.
 	classvar <>validateOnPack = true;
@@ -31,14 +25,15 @@ MSSModel {
 	// Nonlinear-law links, force tables, gravity, step order (MSSModelNonlinear.sc).
 	var <xLinks, <tables, <>gravity, <>stepOrder, <interactors;
 
-	*initClass {
-		fieldCodes = (
-			mass: 0, dEnv: 1, dEnvOffset: 2,
-			k: 3, d: 4, l0: 5,
-			nlK: 6, nlD: 7, nlPow: 8, nlL0: 9, nlLMin: 10, nlLMax: 11,
-			xK: 12, xD: 13, xPow: 14, xL0: 15, xLMin: 16, xLMax: 17, morph: 18, xP0: 19, xP1: 20
-		);
-	}
+	// The Buffer layout's facts (the engine's tables, classes/generated/MSSProtocol.sc).
+	// Sections follow the model, each [sectionMarker + kind, size, size floats]: kind 0 the
+	// readout, the others the nonlinear parts (MSSModelNonlinear.sc).
+	*magic { ^MSSProtocol.magic }
+	*version { ^MSSProtocol.version }
+	*headerSize { ^MSSProtocol.headerSize }
+	*sectionMarker { ^MSSProtocol.sectionMarker }
+	// Element fields a named parameter can drive (mss::Field in the engine).
+	*fieldCodes { ^MSSProtocol.fieldCodes }
 
 	*new { |dim = 1|
 		if([1, 2, 3].includes(dim).not) {
@@ -70,8 +65,8 @@ MSSModel {
 		xLinks = List.new; tables = List.new; gravity = 0 ! 3; stepOrder = \audio; interactors = List.new;
 	}
 
-	*integratorCodes { ^(pmpd: 0, verlet: 1, forestRuth: 2, implicit: 3) }
-	*onDivergeCodes { ^(mute: 0, reset: 1, clamp: 2) }
+	*integratorCodes { ^MSSProtocol.integratorCodes }
+	*onDivergeCodes { ^MSSProtocol.onDivergeCodes }
 
 	integrator_ { |name|
 		if(this.class.integratorCodes[name].isNil) {
@@ -286,27 +281,26 @@ MSSModel {
 		if(validateOnPack) { this.validate };
 		readout = this.readoutSection;
 		sections = this.prSections;
-		data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
-			inBindings.size, outBindings.size, params.size, paramBindings.size,
-			this.inlets, this.outlets,
-			this.class.integratorCodes[integrator], substeps, precision,
-			this.class.onDivergeCodes[onDiverge] + (statusOutput.if(4, 0))]);
-		data.addAll(minBounds.copy.extend(3, -1e6) ++ maxBounds.copy.extend(3, 1e6));
-		masses.do { |m| data.add(m[\m]).addAll(m[\x]).addAll(m[\v]).addAll(m[\f]).add(m[\dEnv]).add(m[\dEnvOffset]) };
-		links.do { |l| data.addAll([l[\m1], l[\m2], l[\k], l[\d], l[\l0], l[\lPrev]]) };
-		nlLinks.do { |l|
-			data.addAll([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax], l[\lStore]])
+		this.prAddRecord(data, \header, (magic: MSSProtocol.magic, version: MSSProtocol.version, dim: dim,
+			masses: masses.size, links: links.size, nlLinks: nlLinks.size,
+			inBindings: inBindings.size, outBindings: outBindings.size, params: params.size,
+			paramBindings: paramBindings.size, inlets: this.inlets, outlets: this.outlets,
+			scheme: this.class.integratorCodes[integrator], substeps: substeps, precision: precision,
+			onDiverge: this.class.onDivergeCodes[onDiverge] + (statusOutput.if(MSSProtocol.statusOutputFlag, 0))));
+		this.prAddRecord(data, \bounds, (min: minBounds.copy.extend(3, -1e6), max: maxBounds.copy.extend(3, 1e6)));
+		#[\masses, \links, \nlLinks, \inBindings, \outBindings].do { |name|
+			this.perform(name).do { |e| this.prAddRecord(data, name, e) }
 		};
-		inBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\inlet], b[\mass], b[\gain]]) };
-		outBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\outlet], b[\mass], b[\gain]]) };
 		params.do { |p| data.add(p[1]) };
-		paramBindings.do { |b| data.addAll([b[\param], fieldCodes[b[\field]], b[\index], b[\factor]]) };
+		paramBindings.do { |b| this.prAddRecord(data, \paramBindings, b, (field: MSSProtocol.fieldCodes)) };
 		// a record section's payload: its record size, then the records
 		sections.do { |sec|
-			data.addAll([sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
+			data.addAll([MSSProtocol.sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
 			sec[1].do { |r| data.addAll(r) }
 		};
-		if(readout.notEmpty) { data.add(sectionMarker).add(readout.size).addAll(readout) };
+		if(readout.notEmpty) {
+			data.add(MSSProtocol.sectionMarker + MSSProtocol.sections[\readout]).add(readout.size).addAll(readout)
+		};
 		^FloatArray.newFrom(data)
 	}
 
@@ -424,6 +418,35 @@ MSSModel {
 			dim, masses.size, links.size, nlLinks.size, inBindings.size, outBindings.size)
 	}
 
+	// ---- records: the Buffer's layout, by MSSProtocol's field lists ----
+
+	// Appends element e's record `name` to data, field by field in the layout's order;
+	// codes: field -> the Dictionary giving the code of the symbol e holds there.
+	prAddRecord { |data, name, e, codes|
+		var fields = switch(name, \header, { MSSProtocol.headerFields }, \bounds, { MSSProtocol.boundsFields },
+			{ MSSProtocol.records[name][\fields] });
+		fields.do { |f|
+			var v = e[f[0]];
+			if(codes.notNil and: { codes[f[0]].notNil }) { v = codes[f[0]][v] };
+			if(f[1] == 1) { data.add(v) } { data.addAll(v) }
+		};
+		^data
+	}
+
+	// An element as an Event from its record (a done reply's values): the inverse of
+	// prAddRecord. codes: field -> the Dictionary whose key for the code is the symbol.
+	prFromRecord { |name, values, codes|
+		var e = (), k = 0;
+		MSSProtocol.records[name][\fields].do { |f|
+			var n = if(f[1] == \dim) { dim } { f[1] };
+			var v = if(n == 1 and: { f[1] != \dim }) { values[k] } { values.copyRange(k, k + n - 1) };
+			if(codes.notNil and: { codes[f[0]].notNil }) { v = codes[f[0]].findKeyForValue(v.asInteger) ? v };
+			e[f[0]] = v;
+			k = k + n;
+		};
+		^e
+	}
+
 	// ---- private ----
 
 	prNeedMultiD { |sel|
@@ -491,7 +514,7 @@ MSSModel {
 		index = index.asInteger;
 		this.prCheckFinite(value, "% %: %".format(kind, index, key));
 		if(value.isNumber) { list[index][key] = value.asFloat; ^this };
-		if(fieldCodes[field].isNil) { Error("MSSModel: % cannot follow a parameter; give a number".format(key)).throw };
+		if(MSSProtocol.fieldCodes[field].isNil) { Error("MSSModel: % cannot follow a parameter; give a number".format(key)).throw };
 		case
 		{ value.isKindOf(Symbol) } { name = value; factor = 1 }
 		{ value.isKindOf(Association) } { name = value.key; factor = value.value }

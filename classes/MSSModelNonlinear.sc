@@ -8,7 +8,7 @@
 + MSSModel {
 
 	// The engine's law codes (mss::LawKind).
-	*lawCodes { ^(table: 0, power: 1, tLink: 2, hinge: 3, pluck: 4, bow: 5, clipped: 6, saturating: 7) }
+	*lawCodes { ^MSSProtocol.lawCodes }
 
 	// The xlink fields MSSModel.set(\x, ...) may change (xK .. xLMax, morph, xP0, xP1 can
 	// follow a named parameter).
@@ -185,20 +185,11 @@
 	// ---- interactors ----
 
 	// The engine's interactor codes (mss::InterKind) and the dimensions they exist in.
-	*interactorCodes {
-		^(ambient: 0, circle: 1, line: 2, segment: 3, sphere: 4, plane: 5, cylinder: 6, matrix: 7)
-	}
-	*interactorDims {
-		^(ambient: [1, 2, 3], circle: [2], line: [2], segment: [2], sphere: [3], plane: [3], cylinder: [3], matrix: [2])
-	}
+	*interactorCodes { ^MSSProtocol.interactorCodes }
+	*interactorDims { ^MSSProtocol.interactorDims }
 
-	// pmpd's defaults of the optional parameters, in each kind's order (as mss_commands.hpp).
-	*interactorDefaults { |kind|
-		^(circle: [0, 0, 0, 0, 0, 0, 0, 0, 1e6], line: [0, 0, 0, 0, 0, 1, -1e6, 1e6],
-			segment: [0, 0, 0, 0, 1], sphere: [0, 0, 0, 0, 0, 1, 0, 1e6],
-			plane: [0, 0, 0, 0, 0, 0, 0, 1, -1e6, 1e6], cylinder: [0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 1, -1, 1e6],
-			matrix: [0, 0, 1, 0, 1, 2, 2])[kind]
-	}
+	// pmpd's defaults of the optional parameters, in each kind's order (mss_commands.hpp).
+	*interactorDefaults { |kind| ^MSSProtocol.interactorDefaults[kind] }
 
 	// A persistent interactor: acts on its masses every step, with pmpd's equations; its
 	// parameters can change live (MSSController: setInter index param value).
@@ -221,7 +212,7 @@
 		params = (params ? []).asArray;
 		p = if(kind == \ambient) {
 			var get = { |i, d| params[i] ? d };
-			var q = 0 ! 16;
+			var q = 0 ! MSSProtocol.interactorParams;
 			dim.do { |k|
 				q[k] = get.(k, 0); q[3 + k] = get.(dim + k, 0);
 				q[7 + k] = get.((2 * dim) + 1 + k, -1e6); q[10 + k] = get.((3 * dim) + 1 + k, 1e6)
@@ -231,7 +222,7 @@
 			q
 		} {
 			var d = this.class.interactorDefaults(kind);
-			16.collect { |i| params[i] ? d[i] ? 0 }
+			MSSProtocol.interactorParams.collect { |i| params[i] ? d[i] ? 0 }
 		};
 		p.do { |v| this.prCheckFinite(v, "addInteractor %".format(kind)) };
 		if(kind == \matrix) {
@@ -290,45 +281,50 @@
 		var secs = List.new;
 		var bounded = masses.any { |m| m[\min].notNil or: { m[\max].notNil } };
 		var extras = bounded or: { masses.any { |m| (m[\speedLimit] ? 0) != 0 or: { (m[\overdamp] ? 0) != 0 } } };
+		var kind = MSSProtocol.sections, size = { |name| MSSProtocol.recordSize(name, dim) };
 		if(tables.notEmpty) {
-			secs.add([1, tables.collect { |t, i|
-				[this.tableBufnum(i) ?? {
+			secs.add([kind[\tables], tables.collect { |t, i|
+				this.prAddRecord(List.new, \tables, (bufnum: this.tableBufnum(i) ?? {
 					Error("MSSModel: table % is an Array without a Buffer yet: load the model (or render it with MSSRender) first".format(i)).throw
-				}]
-			}, 1])
+				}))
+			}, size.(\tables)])
 		};
 		if(xLinks.notEmpty) {
-			secs.add([2, xLinks.collect { |x|
-				[this.class.lawCodes[x[\law]], x[\m1], x[\m2], x[\m3], x[\xK], x[\xD], x[\xPow], x[\xL0],
-					x[\xLMin], x[\xLMax], x[\lPrev], x[\xP0], x[\xP1], x[\xP2], x[\xP3], x[\dOffset], x[\fMax],
-					x[\creep], x[\plastic], x[\breakLength], x[\breakForce], x[\morph],
-					x[\kTable], x[\kCount], x[\dTable], x[\dCount], x[\active]]
-			}, 27])
+			secs.add([kind[\xLinks], xLinks.collect { |x| this.prAddRecord(List.new, \xLinks, x, (law: MSSProtocol.lawCodes)) },
+				size.(\xLinks)])
 		};
 		if(extras) {
-			secs.add([3, masses.collect { |m|
-				var r = [m[\speedLimit] ? 0, m[\overdamp] ? 0];
-				// records of 8 carry the masses' own bounds
-				if(bounded) { r ++ (m[\min] ? []).copy.extend(3, -inf) ++ (m[\max] ? []).copy.extend(3, inf) } { r }
-			}, if(bounded) { 8 } { 2 }])
+			// records of speed limit and overdamp only (2 floats) when no mass has bounds of its own
+			var short = MSSProtocol.fieldNames(\massExtras, dim).indexOf(\min);
+			secs.add([kind[\massExtras], masses.collect { |m|
+				var r = this.prAddRecord(List.new, \massExtras, (speedLimit: m[\speedLimit] ? 0, overdamp: m[\overdamp] ? 0,
+					min: (m[\min] ? []).copy.extend(3, -inf), max: (m[\max] ? []).copy.extend(3, inf)));
+				if(bounded) { r } { r.keep(short) }
+			}, if(bounded) { size.(\massExtras) } { short }])
 		};
 		if(interactors.notEmpty) {
 			var pool = List.new;
-			secs.add([5, interactors.collect { |it|
+			secs.add([kind[\interactors], interactors.collect { |it|
 				var first = if(it[\masses].isNil) { 0 } { pool.size }, count = if(it[\masses].isNil) { -1 } { pool.addAll(it[\masses]); it[\masses].size };
 				var t = it[\tables] ? [-1, -1];
-				[this.class.interactorCodes[it[\kind]], first, count, t[0] ? -1, t[1] ? -1] ++ it[\p]
-			}, 21]);
-			if(pool.notEmpty) { secs.add([6, pool.collect { |m| [m] }, 1]) };
+				this.prAddRecord(List.new, \interactors, (kind: MSSProtocol.interactorCodes[it[\kind]], first: first,
+					count: count, tableX: t[0] ? -1, tableY: t[1] ? -1, p: it[\p]))
+			}, size.(\interactors)]);
+			if(pool.notEmpty) {
+				secs.add([kind[\interMasses], pool.collect { |m| this.prAddRecord(List.new, \interMasses, (mass: m)) },
+					size.(\interMasses)])
+			};
 		};
 		if(gravity.asArray.any(_ != 0) or: { stepOrder != \audio }) {
-			secs.add([4, [gravity.asArray.extend(3, 0).keep(3) ++ [this.prStepOrderCode]], 4])
+			secs.add([kind[\options], [this.prAddRecord(List.new, \options,
+				(gravity: gravity.asArray.extend(3, 0).keep(3), stepOrder: this.prStepOrderCode))], size.(\options)])
 		};
 		^secs
 	}
 
 	prStepOrderCode {
-		^switch(stepOrder, \audio, 0, \control, 1, \pmpd, 1, {
+		^switch(stepOrder, \audio, MSSProtocol.stepOrderCodes[\audio], \control, MSSProtocol.stepOrderCodes[\control],
+			\pmpd, MSSProtocol.stepOrderCodes[\control], {
 			Error("MSSModel: stepOrder must be \\audio (pmpd~) or \\control (pmpd's bang), not %".format(stepOrder)).throw
 		})
 	}

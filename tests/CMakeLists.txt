@@ -40,6 +40,10 @@ set(MSS_TEST_ENV
     "MSS_BUILD_DIR=${CMAKE_BINARY_DIR}"
     "MSS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
+# The committed sclang protocol (classes/generated/MSSProtocol.sc) is what the C++ tables print.
+add_test(NAME protocol.generated COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:mss_protocol_sclang>
+    -DCOMMITTED=${MSS_PROTOCOL_SC} -P ${CMAKE_SOURCE_DIR}/cmake/MSSProtocolCheck.cmake)
+
 # sclang unit tests (classes, packing, controller, help files, examples).
 add_test(NAME sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
 set_tests_properties(sclang PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)

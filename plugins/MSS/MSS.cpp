@@ -34,6 +34,7 @@
 #include "mss_implicit.hpp"
 #include "mss_readout.hpp"
 
+#include <algorithm>
 #include <new>
 #include <utility>
 
@@ -118,10 +119,14 @@ public:
             RTFree(mWorld, mMemory);
     }
 
-    // One pmpd message, from /u_cmd nodeID ugenIndex "name" args...
+    // One pmpd message, from /u_cmd nodeID ugenIndex "name" args... Structure commands
+    // answer done per element they made or changed, refused commands refused (the
+    // protocol: mss_commands.hpp's kDoneReply, kRefusedReply).
     void command(const CommandSpec& cmd, sc_msg_iter* args) {
+        const float row = float(&cmd - kCommands);
         if (!mNet && !mNet64) {
             Print("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
+            refused(row, Refusal::NoModel);
             return;
         }
         float argv[kMaxCommandArgs];
@@ -131,6 +136,7 @@ public:
             if (tag != 'f' && tag != 'i' && tag != 'd') {
                 Print("%s: %s ignored: arguments must be numbers (group names are resolved by MSSController)\n",
                       UnitName<Dim>::value, cmd.name);
+                refused(row, Refusal::BadArgument);
                 return;
             }
             float v = args->getf();
@@ -139,24 +145,57 @@ public:
         }
         Error err;
         mReply.start(nullptr);
-        CommandContext ctx { mNumInlets, mNumOutlets, &mReply };
+        mChanges.count = 0;
+        CommandContext ctx { mNumInlets, mNumOutlets, &mReply, &mChanges };
         bool ok = false;
         withNet([&](auto& net) { ok = runCommand(net, cmd, argv, argc, ctx, err); });
-        if (!ok)
+        if (!ok) {
             Print("%s: %s\n", UnitName<Dim>::value, err.text());
-        else if (cmd.op == Op::Reset)
-            recovered();
-        else if (mReply.name) { // a query's answer: /mss_<query> nodeID ugenIndex values...
-            const int size = mReply.record; // records (massInfo, linkInfo): one reply each
-            if (size > 0)
-                for (int k = 0; k + size <= mReply.count; k += size)
-                    SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, size, mReply.values + k);
-            else
-                SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, mReply.count, mReply.values);
+            refused(row, Refusal(err.reason()));
+        } else {
+            if (cmd.op == Op::Reset)
+                recovered();
+            replyChanges(row);
+            if (mReply.name) { // a query's answer: /mss_<query> nodeID ugenIndex values...
+                const int size = mReply.record; // records (massInfo, linkInfo): one reply each
+                if (size > 0)
+                    for (int k = 0; k + size <= mReply.count; k += size)
+                        sendNodeReply(mReply.name, size, mReply.values + k);
+                else
+                    sendNodeReply(mReply.name, mReply.count, mReply.values);
+            }
         }
         if (mReply.truncated)
             Print("%s: %s: the reply was cut to %d values\n", UnitName<Dim>::value, cmd.name, Reply::kMaxReply);
         bindTables(); // a command may have named new tables (tabLink, iMatrix)
+    }
+
+    // Every node reply this UGen sends goes through here.
+    void sendNodeReply(const char* path, int n, const float* values) {
+        SendNodeReply(&mParent->mNode, mParentIndex, path, n, values);
+    }
+
+    void refused(float row, Refusal why) {
+        const float v[2] = { row, float(int(why)) };
+        sendNodeReply(kRefusedReply, 2, v);
+    }
+
+    // One done reply per element the command made or changed: command, record, index, the record.
+    void replyChanges(float row) {
+        for (int k = 0; k < mChanges.count; ++k) {
+            const Changes::Item& c = mChanges.items[k];
+            float v[3 + format::kXLinkSize];
+            v[0] = row;
+            v[1] = float(c.record);
+            v[2] = float(c.index);
+            int n = 0;
+            if (c.record == format::RInBinding || c.record == format::ROutBinding) {
+                n = c.record == format::RInBinding ? format::kInSize : format::kOutSize;
+                std::copy(mChanges.binding, mChanges.binding + n, v + 3);
+            } else if (c.record != kRecordAll)
+                withNet([&](auto& net) { n = recordOf(net, c.record, c.index, v + 3); });
+            sendNodeReply(kDoneReply, 3 + n, v);
+        }
     }
 
     // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
@@ -208,8 +247,6 @@ public:
 
 private:
     static constexpr int kMaxOutputsOnStack = 256;
-    static constexpr int kSpareTables = 64;
-    static constexpr int kSpareXLinks = 64;
 
     bool setUp() {
         Error err;
@@ -503,7 +540,7 @@ private:
             for (int k = 0; k < n; ++k) {
                 float idx = float(broken[k]);
                 Print("%s: xlink %d broke\n", UnitName<Dim>::value, broken[k]);
-                SendNodeReply(&mParent->mNode, mParentIndex, "/mss_broken", 1, &idx);
+                sendNodeReply("/mss_broken", 1, &idx);
             }
         if (int lost = net.takeBrokenLost())
             Print("%s: %d more xlinks broke (not listed)\n", UnitName<Dim>::value, lost);
@@ -672,6 +709,7 @@ private:
     format::OnDiverge mOnDiverge;
     bool mTableWarned;
     Reply mReply; // a query's answer, sent as a node reply
+    Changes mChanges; // what a structure command made or changed, replied done
 };
 
 template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {

@@ -92,6 +92,146 @@ struct CommandSpec {
     int axis; // -1: not axis-specific; SetX: the XField
 };
 
+// What a command's first argument addresses (MSSController expands a group name of that
+// kind into one command per element; the names are MSSModel's group kinds).
+enum class Target : int { None = 0, Masses, Links, NLLinks, XLinks, Interactors, Count };
+inline constexpr const char* kTargetNames[] = { "none", "masses", "links", "nlLinks", "xLinks", "interactors" };
+
+// What a command does. Create and Restructure commands answer with a done reply per
+// element they made or changed (the server's record of it: MSSController keeps its model
+// from these); every refused command answers with a refused reply (its Refusal); queries
+// answer /mss_<name>.
+enum class Role : int { Set = 0, Create, Restructure, Query, Count };
+inline constexpr const char* kRoleNames[] = { "set", "create", "restructure", "query" };
+
+// Why a command was refused (the refused reply's code).
+enum class Refusal : int { BadArgument = 0, NoElement, Capacity, NotInDimension, NoModel, TooLarge, Count };
+inline constexpr const char* kRefusalNames[] = { "badArgument", "noElement", "capacity", "notInDimension", "noModel",
+                                                 "tooLarge" };
+// The node replies of the structure protocol:
+//   /mss_done nodeID ugenIndex command record index values...  (command: its row in kCommands;
+//     record: mss::format::Record, values: that record as the Buffer holds it; record -1,
+//     index -1: the model was emptied (reset))
+//   /mss_refused nodeID ugenIndex command reason
+inline constexpr const char* kDoneReply = "/mss_done";
+inline constexpr const char* kRefusedReply = "/mss_refused";
+constexpr int kRecordAll = -1;
+
+constexpr Target targetOf(Op op) {
+    switch (op) {
+    case Op::Pos:
+    case Op::Force:
+    case Op::SetM:
+    case Op::SetDEnv:
+    case Op::SetDEnvOffset:
+    case Op::SetSpeedLimit:
+    case Op::SetOverdamp:
+    case Op::MassMin:
+    case Op::MassMax:
+    case Op::Interact: return Target::Masses;
+    case Op::SetK:
+    case Op::SetD:
+    case Op::SetL:
+    case Op::SetLCurrent: return Target::Links;
+    case Op::SetNLK:
+    case Op::SetNLKPow:
+    case Op::SetNLD:
+    case Op::SetNLL:
+    case Op::SetNLLMin:
+    case Op::SetNLLMax:
+    case Op::SetNLLCurrent: return Target::NLLinks;
+    case Op::SetX:
+    case Op::SetXLCurrent:
+    case Op::SetActive:
+    case Op::SetInactive:
+    case Op::SetEnd1:
+    case Op::SetEnd2:
+    case Op::SetEnd:
+    case Op::SetBreak: return Target::XLinks;
+    case Op::SetInter: return Target::Interactors;
+    default: return Target::None;
+    }
+}
+
+constexpr Role roleOf(Op op) {
+    switch (op) {
+    case Op::Mass:
+    case Op::Link:
+    case Op::NLLink:
+    case Op::InPos:
+    case Op::InForce:
+    case Op::OutPos:
+    case Op::OutSpeed:
+    case Op::OutSpeedNorm:
+    case Op::TabLink:
+    case Op::PmpdLink:
+    case Op::TLink:
+    case Op::Hinge: return Role::Create;
+    // these compute from the server's state (rest lengths from the current ones) or rewire
+    case Op::Reset:
+    case Op::SetLCurrent:
+    case Op::SetNLLCurrent:
+    case Op::SetXLCurrent:
+    case Op::SetEnd1:
+    case Op::SetEnd2:
+    case Op::SetEnd: return Role::Restructure;
+    case Op::ClosestMass:
+    case Op::GrabMass:
+    case Op::TestMass:
+    case Op::TestLink:
+    case Op::Stat:
+    case Op::ClosestMassN:
+    case Op::MassInfo:
+    case Op::LinkInfo: return Role::Query;
+    default: return Role::Set;
+    }
+}
+
+// What a test query tests (its conditions' codes: kMassTestNames or kLinkTestNames).
+constexpr Target testsOf(Op op) {
+    return op == Op::TestMass ? Target::Masses : op == Op::TestLink ? Target::XLinks : Target::None;
+}
+
+// pmpd's test keywords, by code (mss::MassTest, mss::LinkTest; the axis forms in X, Y, Z
+// order), and the other spellings pmpd accepts.
+inline constexpr const char* kMassTestNames[] = {
+    "mobile",     "posXSup",    "posXInf",    "posYSup",   "posYInf",   "posZSup",     "posZInf",     "speedXSup",
+    "speedXInf",  "speedYSup",  "speedYInf",  "speedZSup", "speedZInf", "speedSup",    "speedInf",    "forceXSup",
+    "forceXInf",  "forceYSup",  "forceYInf",  "forceZSup", "forceZInf", "forceSup",    "forceInf",    "massSup",
+    "massInf",    "distanceSup", "distanceInf", "nbLinkSup", "nbLinkInf", "nbLinkEqual", "numSup", "numInf"
+};
+struct TestAlias {
+    const char* name;
+    MassTest code;
+};
+inline constexpr TestAlias kMassTestAliases[] = { { "distanceCircleSup", MassTest::DistanceSup },
+                                                  { "distanceCircleInf", MassTest::DistanceInf } };
+inline constexpr const char* kLinkTestNames[] = { "active",      "lengthSup", "lengthInf", "forceSup",
+                                                  "forceInf",    "connectedTo", "numSup",  "numInf" };
+static_assert(sizeof(kMassTestNames) / sizeof(kMassTestNames[0]) == std::size_t(MassTest::Count)
+                  && sizeof(kLinkTestNames) / sizeof(kLinkTestNames[0]) == std::size_t(LinkTest::Count)
+                  && sizeof(kTargetNames) / sizeof(kTargetNames[0]) == std::size_t(Target::Count)
+                  && sizeof(kRoleNames) / sizeof(kRoleNames[0]) == std::size_t(Role::Count)
+                  && sizeof(kRefusalNames) / sizeof(kRefusalNames[0]) == std::size_t(Refusal::Count),
+              "one name per code");
+
+// The elements a command made or changed, for its done replies (in order).
+struct Changes {
+    static constexpr int kMax = 72; // tabLink: up to 64 K tables, a D table, its xlink
+    struct Item {
+        int record; // mss::format::Record, or kRecordAll
+        int index;
+    };
+    Item items[kMax];
+    int count = 0;
+    // A binding's record as given (the network keeps bindings sorted, not by index).
+    float binding[format::kInSize > format::kOutSize ? format::kInSize : format::kOutSize];
+    void add(int record, int index) {
+        if (count < kMax)
+            items[count++] = { record, index };
+    }
+};
+
 // Every command name the UGens answer to. `outSpeed` means the X speed in 1D and the
 // speed norm in 2D/3D, as in pmpd~ and pmpd2d~/pmpd3d~.
 inline constexpr CommandSpec kCommands[] = {
@@ -269,11 +409,17 @@ inline const CommandSpec* findCommand(const char* name) {
     return nullptr;
 }
 
+// Room a network UGen keeps for xlinks and tables that commands create, beyond the
+// model's own (MSSController applies the same capacities in a Score).
+constexpr int kSpareXLinks = 64;
+constexpr int kSpareTables = 64;
+
 // What the host knows that the network does not: its signal inputs and outputs.
 struct CommandContext {
     int numInlets;
     int numOutlets;
     Reply* reply = nullptr; // where queries answer (null: queries are refused)
+    Changes* changes = nullptr; // where structure commands list what they did (null: nowhere)
 };
 
 namespace detail {
@@ -363,9 +509,10 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         auto passes = [&](int i) { return masses ? query::massPasses(net, i, c, n) : query::linkPasses(net, i, c, n); };
         int only = -1;
         if (form == TestReport::One && !a.index(1, total, only))
-            return err.fail("%s: no %s at index %g (the model has %d)", name, kind, double(a.get(1, -1.f)), total);
+            return err.refuse(int(Refusal::NoElement), "%s: no %s at index %g (the model has %d)", name, kind,
+                              double(a.get(1, -1.f)), total);
         if (form == TestReport::Flags && 1 + total > Reply::kMaxReply)
-            return err.fail("%s: %d %s do not fit one reply (at most %d); ask %s or the N form", name, total, kinds,
+            return err.refuse(int(Refusal::TooLarge), "%s: %d %s do not fit one reply (at most %d); ask %s or the N form", name, total, kinds,
                             Reply::kMaxReply - 1, masses ? "testMass, testMassNumber" : "testLink, testLinkNumber");
         static const char* const kNames[2][4] = {
             { "/mss_testMass", "/mss_testMassL", "/mss_testMassN", "/mss_testMassNumber" },
@@ -424,7 +571,7 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
                             double(a.get(0)), total);
         const int last = a.count() > 0 ? i : total - 1;
         if ((last - i + 1) * size > Reply::kMaxReply)
-            return err.fail("%s: %d %s do not fit one command's replies (at most %d); ask %s idx", name, last - i + 1,
+            return err.refuse(int(Refusal::TooLarge), "%s: %d %s do not fit one command's replies (at most %d); ask %s idx", name, last - i + 1,
                             masses ? "masses" : "xlinks", Reply::kMaxReply / size, name);
         r.start(masses ? "/mss_massInfo" : "/mss_linkInfo", size);
         for (; i <= last; ++i)
@@ -470,32 +617,36 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         return err.fail("%s: arguments must be finite numbers", name);
     if (cmd.op != Op::SetX && cmd.op != Op::Interact && cmd.op != Op::Stat && cmd.op != Op::TestMass
         && cmd.op != Op::TestLink && cmd.axis >= Dim)
-        return err.fail("%s: a %dD model has no %c axis", name, Dim, "XYZ"[cmd.axis]);
+        return err.refuse(int(Refusal::NotInDimension), "%s: a %dD model has no %c axis", name, Dim, "XYZ"[cmd.axis]);
 
     int i = 0, j = 0;
     auto needMass = [&](int arg) {
         return a.index(arg, net.numMasses(), i) ||
-            err.fail("%s: no mass at index %g (the model has %d)", name, double(a.get(arg, -1.f)), net.numMasses());
+            err.refuse(int(Refusal::NoElement), "%s: no mass at index %g (the model has %d)", name, double(a.get(arg, -1.f)),
+                       net.numMasses());
     };
     auto needLink = [&]() {
         return a.index(0, net.numLinks(), i) ||
-            err.fail("%s: no link at index %g (the model has %d)", name, double(a.get(0, -1.f)), net.numLinks());
+            err.refuse(int(Refusal::NoElement), "%s: no link at index %g (the model has %d)", name, double(a.get(0, -1.f)),
+                       net.numLinks());
     };
     auto needNL = [&]() {
         return a.index(0, net.numNLLinks(), i) ||
-            err.fail("%s: no NLlink at index %g (the model has %d)", name, double(a.get(0, -1.f)), net.numNLLinks());
+            err.refuse(int(Refusal::NoElement), "%s: no NLlink at index %g (the model has %d)", name, double(a.get(0, -1.f)),
+                       net.numNLLinks());
     };
-    auto needMultiD = [&]() { return Dim > 1 || err.fail("%s: not available in 1D models (pmpd has none)", name); };
+    auto needMultiD = [&]() { return Dim > 1 || err.refuse(int(Refusal::NotInDimension), "%s: not available in 1D models (pmpd has none)", name); };
     auto needX = [&]() {
         return a.index(0, net.numXLinks(), i) ||
-            err.fail("%s: no xlink at index %g (the model has %d)", name, double(a.get(0, -1.f)), net.numXLinks());
+            err.refuse(int(Refusal::NoElement), "%s: no xlink at index %g (the model has %d)", name, double(a.get(0, -1.f)),
+                       net.numXLinks());
     };
     auto needTwoMasses = [&]() {
         if (!a.index(0, net.numMasses(), i) || !a.index(1, net.numMasses(), j) || i == j)
             return err.fail("%s: masses %g and %g must be distinct and < %d", name, double(a.get(0, -1.f)),
                             double(a.get(1, -1.f)), net.numMasses());
         if (net.numXLinks() >= net.capacity().xLinks)
-            return err.fail("%s: too many xlinks (capacity %d)", name, net.capacity().xLinks);
+            return err.refuse(int(Refusal::Capacity), "%s: too many xlinks (capacity %d)", name, net.capacity().xLinks);
         return true;
     };
     // pmpd's control link defaults; the damper starts from the current length.
@@ -512,13 +663,20 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         return l;
     };
 
+    auto changed = [&](int record, int index) {
+        if (ctx.changes)
+            ctx.changes->add(record, index);
+    };
+
     switch (cmd.op) {
     case Op::Mass: {
         // 1D: M X;  2D: M X Y DEnv;  3D: M X Y Z DEnv
         float x[3] = { a.get(0 + 1), a.get(2), a.get(3) };
         float dEnv = Dim > 1 ? a.get(1 + Dim) : 0.f;
-        if (net.addMass(a.get(0), x, dEnv, 0.f) < 0)
-            return err.fail("mass: too many masses (capacity %d)", net.capacity().masses);
+        const int m = net.addMass(a.get(0), x, dEnv, 0.f);
+        if (m < 0)
+            return err.refuse(int(Refusal::Capacity), "mass: too many masses (capacity %d)", net.capacity().masses);
+        changed(format::RMass, m);
         return true;
     }
     case Op::Link: {
@@ -528,8 +686,9 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             return err.fail("link: masses %g and %g must be < %d", double(a.get(0, -1.f)), double(a.get(1, -1.f)),
                             net.numMasses());
         if (net.numLinks() >= net.capacity().links)
-            return err.fail("link: too many links (capacity %d)", net.capacity().links);
+            return err.refuse(int(Refusal::Capacity), "link: too many links (capacity %d)", net.capacity().links);
         net.addLink(i, j, a.get(2), a.get(3), Dim == 1 ? 0.f : a.get(4), net.currentLength(i, j));
+        changed(format::RLink, net.numLinks() - 1);
         return true;
     }
     case Op::NLLink: {
@@ -539,11 +698,12 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             return err.fail("NLlink: masses %g and %g must be < %d", double(a.get(0, -1.f)),
                             double(a.get(1, -1.f)), net.numMasses());
         if (net.numNLLinks() >= net.capacity().nlLinks)
-            return err.fail("NLlink: too many NLlinks (capacity %d)", net.capacity().nlLinks);
+            return err.refuse(int(Refusal::Capacity), "NLlink: too many NLlinks (capacity %d)", net.capacity().nlLinks);
         float L0 = a.get(5);
         float L = net.currentLength(i, j);
         net.addNLLink(i, j, a.get(2), a.get(3), a.get(4, 1.f), L0, a.get(6, kDefaultMin), a.get(7, kDefaultMax),
                       Dim == 1 ? L - L0 : L);
+        changed(format::RNLLink, net.numNLLinks() - 1);
         return true;
     }
     case Op::InPos:
@@ -555,7 +715,18 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             return false;
         InKind kind = cmd.op == Op::InPos ? InKind::Pos : InKind::Force;
         if (!net.addInBinding({ kind, cmd.axis, inlet, i, a.get(2) }))
-            return err.fail("%s: too many input bindings (capacity %d)", name, net.capacity().inBindings);
+            return err.refuse(int(Refusal::Capacity), "%s: too many input bindings (capacity %d)", name,
+                              net.capacity().inBindings);
+        if (ctx.changes) {
+            namespace f = format::rec::inBinding;
+            float* r = ctx.changes->binding;
+            r[f::kind] = float(int(kind));
+            r[f::axis] = float(cmd.axis);
+            r[f::inlet] = float(inlet);
+            r[f::mass] = float(i);
+            r[f::gain] = a.get(2);
+        }
+        changed(format::RInBinding, net.numInBindings() - 1);
         return true;
     }
     case Op::OutPos:
@@ -572,7 +743,18 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         if (cmd.op == Op::OutSpeedNorm && Dim > 1)
             kind = OutKind::SpeedNorm;
         if (!net.addOutBinding({ kind, axis, outlet, i, a.get(2) }))
-            return err.fail("%s: too many output bindings (capacity %d)", name, net.capacity().outBindings);
+            return err.refuse(int(Refusal::Capacity), "%s: too many output bindings (capacity %d)", name,
+                              net.capacity().outBindings);
+        if (ctx.changes) {
+            namespace f = format::rec::outBinding;
+            float* r = ctx.changes->binding;
+            r[f::kind] = float(int(kind));
+            r[f::axis] = float(kind == OutKind::SpeedNorm ? 0 : axis);
+            r[f::outlet] = float(outlet);
+            r[f::mass] = float(i);
+            r[f::gain] = a.get(2);
+        }
+        changed(format::ROutBinding, net.numOutBindings() - 1);
         return true;
     }
     case Op::Pos:
@@ -587,7 +769,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         return true;
     case Op::ForceAll:
         if (Dim > 1)
-            return err.fail("float: only pmpd~ (1D) adds a float to every mass's force; use forceX in %dD", Dim);
+            return err.refuse(int(Refusal::NotInDimension), "float: only pmpd~ (1D) adds a float to every mass's force; use forceX in %dD", Dim);
         net.addForceAll(a.get(0));
         return true;
     case Op::SetK:
@@ -609,6 +791,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         if (!needLink())
             return false;
         net.setLinkLCurrent(i, a.get(1, 1.f));
+        changed(format::RLink, i);
         return true;
     case Op::SetM:
         if (!needMass(0))
@@ -661,6 +844,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         if (!needNL())
             return false;
         net.setNLLCurrent(i, a.get(1, 1.f));
+        changed(format::RNLLink, i);
         return true;
     case Op::Min:
         net.setMin(cmd.axis, a.get(0));
@@ -677,6 +861,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         return true;
     case Op::Reset:
         net.clear();
+        changed(kRecordAll, -1);
         return true;
     case Op::TabLink: {
         // pmpd: tabLink m1 m2 arrayK K_L arrayD D_L, arrays as buffer numbers (-1: none, the
@@ -704,20 +889,23 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             needed += count;
         }
         if (net.numTables() + needed > net.capacity().tables)
-            return err.fail("tabLink: too many tables (capacity %d)", net.capacity().tables);
+            return err.refuse(int(Refusal::Capacity), "tabLink: too many tables (capacity %d)", net.capacity().tables);
         for (int side = 0; side < 2; ++side) {
             float buf = a.get(2 + 2 * side, -1.f);
             if (buf < 0.f)
                 continue;
             const int count = side == 0 ? int(nK) : 1;
+            const int before = net.numTables();
             int first = count == 1 ? net.findOrAddTable(buf) : net.addTable(buf);
             for (int k = 1; k < count; ++k)
                 net.addTable(buf + float(k));
+            for (int t = before; t < net.numTables(); ++t)
+                changed(format::RTable, t);
             (side == 0 ? l.kTable : l.dTable) = first;
             (side == 0 ? l.kCount : l.dCount) = count;
         }
         l.lPrev = net.xLength(l);
-        net.addXLink(l);
+        changed(format::RXLink, net.addXLink(l));
         return true;
     }
     case Op::PmpdLink: {
@@ -731,7 +919,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         l.lMin = a.get(5, kDefaultMin);
         l.lMax = a.get(6, kDefaultMax);
         l.lPrev = l.L0 = net.xLength(l);
-        net.addXLink(l);
+        changed(format::RXLink, net.addXLink(l));
         return true;
     }
     case Op::TLink: {
@@ -752,13 +940,13 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         l.lMin = a.get(5 + Dim, 0.f);
         l.lMax = a.get(6 + Dim, kDefaultMax);
         l.lPrev = l.L0 = net.xLength(l);
-        net.addXLink(l);
+        changed(format::RXLink, net.addXLink(l));
         return true;
     }
     case Op::Hinge: {
         // pmpd2d: hinge m1 m2 m3 [K D]: angular spring at m2; rest angle = the current one
         if (Dim != 2)
-            return err.fail("hinge: only 2D models have hinges (as pmpd2d)");
+            return err.refuse(int(Refusal::NotInDimension), "hinge: only 2D models have hinges (as pmpd2d)");
         int c;
         if (!needTwoMasses() || !a.index(2, net.numMasses(), c) || c == j)
             return err.fail("hinge: masses %g %g %g must exist (m2 distinct from the others)", double(a.get(0, -1.f)),
@@ -770,7 +958,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         l.lMin = -4.f;
         l.lMax = 4.f;
         l.lPrev = l.L0 = net.xLength(l);
-        net.addXLink(l);
+        changed(format::RXLink, net.addXLink(l));
         return true;
     }
     case Op::SetX: {
@@ -799,6 +987,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         if (!needX())
             return false;
         net.setXLCurrent(i, a.get(1, 1.f));
+        changed(format::RXLink, i);
         return true;
     case Op::SetActive:
     case Op::SetInactive:
@@ -826,7 +1015,8 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         if (cmd.op == Op::SetEnd)
             massArg(2, m2);
         if (!net.setXEnds(i, m1, m2))
-            return err.fail("%s: masses must exist and differ", name);
+            return err.refuse(int(Refusal::NoElement), "%s: masses must exist and differ", name);
+        changed(format::RXLink, i);
         return true;
     }
     case Op::SetBreak: {
@@ -869,7 +1059,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         // iXxx mass|-1 params...: once, on one mass or every mass (pmpd's first argument)
         const InterKind kind = InterKind(cmd.axis);
         if (!inter::existsIn(kind, Dim))
-            return err.fail("%s: not available in %dD models", name, Dim);
+            return err.refuse(int(Refusal::NotInDimension), "%s: not available in %dD models", name, Dim);
         const float target = a.get(0, -2.f);
         if (target != -1.f && !needMass(0))
             return false;
@@ -880,9 +1070,12 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             if (!detail::isCount(bx) || !(by == -1.f || detail::isCount(by)))
                 return err.fail("iMatrix: table buffers %g, %g are not buffer numbers", double(bx), double(by));
             if (net.numTables() + 2 > net.capacity().tables)
-                return err.fail("iMatrix: too many tables (capacity %d)", net.capacity().tables);
+                return err.refuse(int(Refusal::Capacity), "iMatrix: too many tables (capacity %d)", net.capacity().tables);
+            const int before = net.numTables();
             it.tableX = net.findOrAddTable(bx);
             it.tableY = by >= 0.f ? net.findOrAddTable(by) : -1;
+            for (int t = before; t < net.numTables(); ++t)
+                changed(format::RTable, t);
             it.p[7] = it.p[8] = 0.f;
         }
         net.applyInteractorOnce(it, target == -1.f ? -1 : i);
@@ -903,7 +1096,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         // setInter interactor param value: a persistent interactor's parameter, live
         int p;
         if (!a.index(0, net.numInteractors(), i))
-            return err.fail("setInter: no interactor %g (the model has %d)", double(a.get(0, -1.f)), net.numInteractors());
+            return err.refuse(int(Refusal::NoElement), "setInter: no interactor %g (the model has %d)", double(a.get(0, -1.f)), net.numInteractors());
         if (!a.index(1, kInterParams, p))
             return err.fail("setInter: parameter %g out of range (0..%d)", double(a.get(1, -1.f)), kInterParams - 1);
         net.interactor(i).p[p] = a.get(2);

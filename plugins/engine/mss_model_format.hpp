@@ -53,26 +53,141 @@ namespace format {
 
 constexpr float kMagic = 7335.f;
 constexpr int kVersion = 1;
-constexpr int kHeaderSize = 16;
-constexpr int kBoundsSize = 6;
-constexpr int kLinkSize = 6;
-constexpr int kNLSize = 9;
-constexpr int kInSize = 5;
-constexpr int kOutSize = 5;
-constexpr int kParamSize = 1;
-constexpr int kParamBindingSize = 4;
 constexpr int kMaxCount = 1 << 24; // floats hold integers exactly up to 2^24
 // Sections follow the model: marker + kind, size, payload (see above).
 constexpr float kSectionMarker = 7336.f;
 constexpr int kSectionPrefix = 2;
 enum Section { SReadout = 0, STables, SXLinks, SMassExtras, SOptions, SInteractors, SInterMasses, SImplicit, SCount };
 constexpr float kReadoutMarker = kSectionMarker + float(SReadout);
-constexpr int kInteractorSize = 5 + kInterParams;
-constexpr int kTableSize = 1;
-constexpr int kXLinkSize = 27;
-constexpr int kMassExtraSize = 8;
-constexpr int kMassExtraMinSize = 2; // speed limit and overdamp only
-constexpr int kOptionsSize = 4;
+
+// The record layouts: each record's fields, in Buffer order, as (name, width); width -1
+// is the model's dimension (a mass's x, v, f). These lists are the one description of the
+// layout: the parser below reads records by these indices, MSSModel.sc packs them by these
+// names (classes/generated/MSSProtocol.sc, printed from here by mss_protocol_sclang.cpp),
+// and so does the tests' packer. The names are MSSModel's keys of the element Events.
+#define MSS_HEADER_FIELDS(F)                                                                                           \
+    F(magic, 1) F(version, 1) F(dim, 1) F(masses, 1) F(links, 1) F(nlLinks, 1) F(inBindings, 1) F(outBindings, 1)    \
+    F(params, 1) F(paramBindings, 1) F(inlets, 1) F(outlets, 1) F(scheme, 1) F(substeps, 1) F(precision, 1)        \
+    F(onDiverge, 1)
+#define MSS_BOUNDS_FIELDS(F) F(min, 3) F(max, 3)
+#define MSS_MASS_FIELDS(F) F(m, 1) F(x, -1) F(v, -1) F(f, -1) F(dEnv, 1) F(dEnvOffset, 1)
+#define MSS_LINK_FIELDS(F) F(m1, 1) F(m2, 1) F(k, 1) F(d, 1) F(l0, 1) F(lPrev, 1)
+#define MSS_NLLINK_FIELDS(F)                                                                                           \
+    F(m1, 1) F(m2, 1) F(nlK, 1) F(nlD, 1) F(nlPow, 1) F(nlL0, 1) F(nlLMin, 1) F(nlLMax, 1) F(lStore, 1)
+#define MSS_INBINDING_FIELDS(F) F(kind, 1) F(axis, 1) F(inlet, 1) F(mass, 1) F(gain, 1)
+#define MSS_OUTBINDING_FIELDS(F) F(kind, 1) F(axis, 1) F(outlet, 1) F(mass, 1) F(gain, 1)
+#define MSS_PARAM_FIELDS(F) F(value, 1)
+#define MSS_PARAMBINDING_FIELDS(F) F(param, 1) F(field, 1) F(index, 1) F(factor, 1)
+#define MSS_TABLE_FIELDS(F) F(bufnum, 1)
+#define MSS_XLINK_FIELDS(F)                                                                                            \
+    F(law, 1) F(m1, 1) F(m2, 1) F(m3, 1) F(xK, 1) F(xD, 1) F(xPow, 1) F(xL0, 1) F(xLMin, 1) F(xLMax, 1) F(lPrev, 1)   \
+    F(xP0, 1) F(xP1, 1) F(xP2, 1) F(xP3, 1) F(dOffset, 1) F(fMax, 1) F(creep, 1) F(plastic, 1) F(breakLength, 1)     \
+    F(breakForce, 1) F(morph, 1) F(kTable, 1) F(kCount, 1) F(dTable, 1) F(dCount, 1) F(active, 1)
+#define MSS_MASSEXTRA_FIELDS(F) F(speedLimit, 1) F(overdamp, 1) F(min, 3) F(max, 3)
+#define MSS_OPTIONS_FIELDS(F) F(gravity, 3) F(stepOrder, 1)
+#define MSS_INTERACTOR_FIELDS(F) F(kind, 1) F(first, 1) F(count, 1) F(tableX, 1) F(tableY, 1) F(p, 16)
+#define MSS_INTERMASS_FIELDS(F) F(mass, 1)
+#define MSS_IMPLICIT_FIELDS(F) F(value, 1)
+
+struct FieldSpec {
+    const char* name;
+    int width; // floats; -1: the model's dimension
+};
+// A field's first float (fixed-width records), and the record size as `size`.
+#define MSS_FIELD_INDEX(name, width) name, name##Last_ = name + ((width) > 0 ? (width) : 1) - 1,
+#define MSS_FIELD_SPEC(name, width) { #name, width },
+#define MSS_RECORD(ns, LIST)                                                                                           \
+    namespace ns {                                                                                                     \
+    enum : int { LIST(MSS_FIELD_INDEX) size };                                                                         \
+    inline constexpr FieldSpec fields[] = { LIST(MSS_FIELD_SPEC) };                                                    \
+    }
+namespace rec {
+MSS_RECORD(header, MSS_HEADER_FIELDS)
+MSS_RECORD(bounds, MSS_BOUNDS_FIELDS)
+MSS_RECORD(link, MSS_LINK_FIELDS)
+MSS_RECORD(nlLink, MSS_NLLINK_FIELDS)
+MSS_RECORD(inBinding, MSS_INBINDING_FIELDS)
+MSS_RECORD(outBinding, MSS_OUTBINDING_FIELDS)
+MSS_RECORD(param, MSS_PARAM_FIELDS)
+MSS_RECORD(paramBinding, MSS_PARAMBINDING_FIELDS)
+MSS_RECORD(table, MSS_TABLE_FIELDS)
+MSS_RECORD(xLink, MSS_XLINK_FIELDS)
+MSS_RECORD(massExtra, MSS_MASSEXTRA_FIELDS)
+MSS_RECORD(options, MSS_OPTIONS_FIELDS)
+MSS_RECORD(interactor, MSS_INTERACTOR_FIELDS)
+MSS_RECORD(interMass, MSS_INTERMASS_FIELDS)
+MSS_RECORD(implicitFactor, MSS_IMPLICIT_FIELDS)
+namespace mass { // its vectors have the model's dimension: fields by ordinal, at(field, dim)
+#define MSS_FIELD_ORDINAL(name, width) name,
+enum Ordinal : int { MSS_MASS_FIELDS(MSS_FIELD_ORDINAL) count };
+#undef MSS_FIELD_ORDINAL
+inline constexpr FieldSpec fields[] = { MSS_MASS_FIELDS(MSS_FIELD_SPEC) };
+// Where field `k` starts in a mass record of a dim-dimensional model.
+constexpr int at(int k, int dim) {
+    int n = 0;
+    for (int i = 0; i < k; ++i)
+        n += fields[i].width < 0 ? dim : fields[i].width;
+    return n;
+}
+} // namespace mass
+} // namespace rec
+
+// Every record kind, in Buffer order: its name (MSSModel's list of such elements), the
+// section that holds it (-1: the model's part, counted in the header), its fields.
+struct RecordSpec {
+    const char* name;
+    int section;
+    const FieldSpec* fields;
+    int numFields;
+};
+enum Record { RMass = 0, RLink, RNLLink, RInBinding, ROutBinding, RParam, RParamBinding, RTable, RXLink, RMassExtra,
+              ROptions, RInteractor, RInterMass, RImplicitFactor, RCount };
+template <std::size_t N> constexpr int countOf(const FieldSpec (&)[N]) { return int(N); }
+#define MSS_RECORD_SPEC(name, section, ns) { name, section, rec::ns::fields, countOf(rec::ns::fields) }
+inline constexpr RecordSpec kRecords[] = {
+    MSS_RECORD_SPEC("masses", -1, mass),
+    MSS_RECORD_SPEC("links", -1, link),
+    MSS_RECORD_SPEC("nlLinks", -1, nlLink),
+    MSS_RECORD_SPEC("inBindings", -1, inBinding),
+    MSS_RECORD_SPEC("outBindings", -1, outBinding),
+    MSS_RECORD_SPEC("params", -1, param),
+    MSS_RECORD_SPEC("paramBindings", -1, paramBinding),
+    MSS_RECORD_SPEC("tables", STables, table),
+    MSS_RECORD_SPEC("xLinks", SXLinks, xLink),
+    MSS_RECORD_SPEC("massExtras", SMassExtras, massExtra),
+    MSS_RECORD_SPEC("options", SOptions, options),
+    MSS_RECORD_SPEC("interactors", SInteractors, interactor),
+    MSS_RECORD_SPEC("interMasses", SInterMasses, interMass),
+    MSS_RECORD_SPEC("implicitFactor", SImplicit, implicitFactor),
+};
+static_assert(sizeof(kRecords) / sizeof(kRecords[0]) == RCount, "one RecordSpec per Record");
+#undef MSS_RECORD_SPEC
+#undef MSS_RECORD
+
+// A record's size in floats for a model of dimension dim.
+constexpr int recordSize(const RecordSpec& r, int dim) {
+    int n = 0;
+    for (int k = 0; k < r.numFields; ++k)
+        n += r.fields[k].width < 0 ? dim : r.fields[k].width;
+    return n;
+}
+
+constexpr int kHeaderSize = rec::header::size;
+constexpr int kBoundsSize = rec::bounds::size;
+constexpr int kLinkSize = rec::link::size;
+constexpr int kNLSize = rec::nlLink::size;
+constexpr int kInSize = rec::inBinding::size;
+constexpr int kOutSize = rec::outBinding::size;
+constexpr int kParamSize = rec::param::size;
+constexpr int kParamBindingSize = rec::paramBinding::size;
+constexpr int kInteractorSize = rec::interactor::size;
+constexpr int kTableSize = rec::table::size;
+constexpr int kXLinkSize = rec::xLink::size;
+constexpr int kMassExtraSize = rec::massExtra::size;
+constexpr int kMassExtraMinSize = rec::massExtra::min; // speed limit and overdamp only
+constexpr int kOptionsSize = rec::options::size;
+static_assert(kHeaderSize == 16 && kXLinkSize == 27 && kInteractorSize == 5 + kInterParams && kMassExtraSize == 8,
+              "layout version 1");
 
 inline const char* sectionName(int kind) {
     static const char* const names[] = { "readout", "tables", "xlinks", "mass extras", "options", "interactors",
@@ -94,30 +209,51 @@ inline int sectionRecordSize(int kind) {
     }
 }
 
-inline int massSize(int dim) { return 3 + 3 * dim; }
+inline int massSize(int dim) { return recordSize(kRecords[RMass], dim); }
 
+// The header's fields by index (rec::header's names).
 enum Header {
-    HMagic = 0,
-    HVersion,
-    HDim,
-    HMasses,
-    HLinks,
-    HNLLinks,
-    HInBindings,
-    HOutBindings,
-    HParams,
-    HParamBindings,
-    HInlets,
-    HOutlets,
-    HScheme,
-    HSubsteps,
-    HPrecision,
-    HOnDiverge
+    HMagic = rec::header::magic,
+    HVersion = rec::header::version,
+    HDim = rec::header::dim,
+    HMasses = rec::header::masses,
+    HLinks = rec::header::links,
+    HNLLinks = rec::header::nlLinks,
+    HInBindings = rec::header::inBindings,
+    HOutBindings = rec::header::outBindings,
+    HParams = rec::header::params,
+    HParamBindings = rec::header::paramBindings,
+    HInlets = rec::header::inlets,
+    HOutlets = rec::header::outlets,
+    HScheme = rec::header::scheme,
+    HSubsteps = rec::header::substeps,
+    HPrecision = rec::header::precision,
+    HOnDiverge = rec::header::onDiverge
 };
 
 // What a UGen does when its model's state stops being finite.
 enum class OnDiverge : int { Mute = 0, Reset = 1, Clamp = 2, Count };
 constexpr int kStatusOutputFlag = 4;
+
+// The names of the codes records hold, in code order (MSSModel's symbols for them).
+inline constexpr const char* kSchemeNames[] = { "pmpd", "verlet", "forestRuth", "implicit" };
+inline constexpr const char* kOnDivergeNames[] = { "mute", "reset", "clamp" };
+inline constexpr const char* kStepOrderNames[] = { "audio", "control" };
+inline constexpr const char* kLawNames[] = { "table", "power", "tLink", "hinge", "pluck", "bow", "clipped", "saturating" };
+inline constexpr const char* kInterNames[] = { "ambient", "circle", "line", "segment", "sphere", "plane", "cylinder",
+                                               "matrix" };
+// mss::Field: what a parameter binding drives (MSSModel's keys of those fields; m: \mass)
+inline constexpr const char* kFieldNames[] = { "mass", "dEnv", "dEnvOffset", "k", "d", "l0", "nlK", "nlD", "nlPow", "nlL0",
+                                               "nlLMin", "nlLMax", "xK", "xD", "xPow", "xL0", "xLMin", "xLMax", "morph",
+                                               "xP0", "xP1" };
+inline constexpr const char* kInKindNames[] = { "pos", "force" };
+inline constexpr const char* kOutKindNames[] = { "pos", "speed", "speedNorm" };
+template <typename E, std::size_t N> constexpr bool namesAll(const char* const (&)[N]) { return N == std::size_t(E::Count); }
+static_assert(namesAll<Scheme>(kSchemeNames) && namesAll<OnDiverge>(kOnDivergeNames)
+                  && namesAll<StepOrder>(kStepOrderNames) && namesAll<LawKind>(kLawNames)
+                  && namesAll<InterKind>(kInterNames) && namesAll<Field>(kFieldNames)
+                  && namesAll<InKind>(kInKindNames) && namesAll<OutKind>(kOutKindNames),
+              "one name per code");
 
 } // namespace format
 
@@ -146,16 +282,23 @@ struct ModelHeader {
 };
 
 // Collects one error message in fixed storage (no allocation: usable on the RT thread).
+// A refusal also carries a reason code (mss::Refusal in mss_commands.hpp; 0: a bad argument).
 class Error {
 public:
     template <typename... Args> bool fail(const char* fmt, Args... args) {
         std::snprintf(mText, sizeof(mText), fmt, args...);
         return false;
     }
+    template <typename... Args> bool refuse(int reason, const char* fmt, Args... args) {
+        mReason = reason;
+        return fail(fmt, args...);
+    }
     const char* text() const { return mText; }
+    int reason() const { return mReason; }
 
 private:
     char mText[256] = "";
+    int mReason = 0;
 };
 
 namespace detail {
@@ -292,38 +435,117 @@ namespace detail {
 
 // An xlink record (mss_laws.hpp field order) as an XLink, unchecked.
 template <typename Real> XLinkT<Real> xlinkFromRecord(const float* r) {
+    namespace x = format::rec::xLink;
     XLinkT<Real> l {};
-    l.kind = int(r[0]);
-    l.a = int(r[1]);
-    l.b = int(r[2]);
-    l.c = l.kind == int(LawKind::Hinge) ? int(r[3]) : -1; // checked for hinges only
-    l.K = r[4];
-    l.D = r[5];
-    l.pow = r[6];
-    l.L0 = r[7];
-    l.lMin = r[8];
-    l.lMax = r[9];
-    l.lPrev = r[10];
+    l.kind = int(r[x::law]);
+    l.a = int(r[x::m1]);
+    l.b = int(r[x::m2]);
+    l.c = l.kind == int(LawKind::Hinge) ? int(r[x::m3]) : -1; // checked for hinges only
+    l.K = r[x::xK];
+    l.D = r[x::xD];
+    l.pow = r[x::xPow];
+    l.L0 = r[x::xL0];
+    l.lMin = r[x::xLMin];
+    l.lMax = r[x::xLMax];
+    l.lPrev = r[x::lPrev];
     for (int k = 0; k < 4; ++k)
-        l.p[k] = r[11 + k];
-    l.dOffset = r[15];
-    l.fMax = r[16];
-    l.creep = r[17];
-    l.plastic = r[18];
-    l.breakLength = r[19];
-    l.breakForce = r[20];
-    l.morph = r[21];
-    l.kTable = int(r[22]);
-    l.kCount = int(r[23]);
-    l.dTable = int(r[24]);
-    l.dCount = int(r[25]);
-    l.active = int(r[26]);
+        l.p[k] = r[x::xP0 + k];
+    l.dOffset = r[x::dOffset];
+    l.fMax = r[x::fMax];
+    l.creep = r[x::creep];
+    l.plastic = r[x::plastic];
+    l.breakLength = r[x::breakLength];
+    l.breakForce = r[x::breakForce];
+    l.morph = r[x::morph];
+    l.kTable = int(r[x::kTable]);
+    l.kCount = int(r[x::kCount]);
+    l.dTable = int(r[x::dTable]);
+    l.dCount = int(r[x::dCount]);
+    l.active = int(r[x::active]);
     l.broken = 0;
     l.force = 0;
     return l;
 }
 
 } // namespace detail
+
+// Element `index`'s record of kind `record` (mss::format::Record) as the network holds it
+// now, in the Buffer's layout (what loadModel reads): the server's word on an element a
+// command made or changed (MSS.cpp replies it). Returns the floats written (0: a kind
+// without elements here). out: room for kXLinkSize floats.
+template <int Dim, typename Real> int recordOf(const Network<Dim, Real>& net, int record, int index, float* out) {
+    using namespace format;
+    const int i = index;
+    switch (record) {
+    case RMass: {
+        using namespace rec::mass;
+        out[at(m, Dim)] = net.massM(i);
+        for (int a = 0; a < Dim; ++a) {
+            out[at(x, Dim) + a] = float(net.position(a, i));
+            out[at(v, Dim) + a] = float(net.velocity(a, i));
+            out[at(f, Dim) + a] = float(net.force(a, i));
+        }
+        out[at(dEnv, Dim)] = net.dEnv(i);
+        out[at(dEnvOffset, Dim)] = net.dEnvOffset(i);
+        return massSize(Dim);
+    }
+    case RLink: {
+        namespace f = rec::link;
+        out[f::m1] = float(net.linkA(i));
+        out[f::m2] = float(net.linkB(i));
+        out[f::k] = net.linkK(i);
+        out[f::d] = net.linkD(i);
+        out[f::l0] = net.linkRest(i);
+        out[f::lPrev] = float(net.linkPrev(i));
+        return f::size;
+    }
+    case RNLLink: {
+        namespace f = rec::nlLink;
+        out[f::m1] = float(net.nlA(i));
+        out[f::m2] = float(net.nlB(i));
+        out[f::nlK] = net.nlK(i);
+        out[f::nlD] = net.nlD(i);
+        out[f::nlPow] = net.nlPow(i);
+        out[f::nlL0] = net.nlRest(i);
+        out[f::nlLMin] = net.nlLMin(i);
+        out[f::nlLMax] = net.nlLMax(i);
+        out[f::lStore] = float(net.nlStore(i));
+        return f::size;
+    }
+    case RTable: out[rec::table::bufnum] = net.table(i).source; return rec::table::size;
+    case RXLink: {
+        namespace x = rec::xLink;
+        const auto& l = net.xlink(i);
+        out[x::law] = float(l.kind);
+        out[x::m1] = float(l.a);
+        out[x::m2] = float(l.b);
+        out[x::m3] = float(l.c);
+        out[x::xK] = l.K;
+        out[x::xD] = l.D;
+        out[x::xPow] = l.pow;
+        out[x::xL0] = l.L0;
+        out[x::xLMin] = l.lMin;
+        out[x::xLMax] = l.lMax;
+        out[x::lPrev] = float(l.lPrev);
+        for (int k = 0; k < 4; ++k)
+            out[x::xP0 + k] = l.p[k];
+        out[x::dOffset] = l.dOffset;
+        out[x::fMax] = l.fMax;
+        out[x::creep] = l.creep;
+        out[x::plastic] = l.plastic;
+        out[x::breakLength] = l.breakLength;
+        out[x::breakForce] = l.breakForce;
+        out[x::morph] = l.morph;
+        out[x::kTable] = float(l.kTable);
+        out[x::kCount] = float(l.kCount);
+        out[x::dTable] = float(l.dTable);
+        out[x::dCount] = float(l.dCount);
+        out[x::active] = float(l.active);
+        return x::size;
+    }
+    default: return 0;
+    }
+}
 
 // Checks every record of the model, then loads it into `net` (which must have room:
 // its capacity at least the model's counts). numInlets/numOutlets: what the UGen has.
@@ -441,21 +663,23 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
             int kind, a, b, c = 0, kT, kC, dT, dC;
             if (!detail::allFinite(r, kXLinkSize))
                 return err.fail("xlink %d holds a non-finite number", i);
-            if (!detail::asIndex(r[0], int(LawKind::Count), kind))
-                return err.fail("xlink %d has an unknown law %g", i, double(r[0]));
-            if (!detail::asIndex(r[1], n.masses, a) || !detail::asIndex(r[2], n.masses, b)
-                || (kind == int(LawKind::Hinge) && !detail::asIndex(r[3], n.masses, c)))
-                return err.fail("xlink %d connects masses %g, %g (%g), but the model has %d masses", i, double(r[1]),
-                                double(r[2]), double(r[3]), n.masses);
+            namespace x = rec::xLink;
+            if (!detail::asIndex(r[x::law], int(LawKind::Count), kind))
+                return err.fail("xlink %d has an unknown law %g", i, double(r[x::law]));
+            if (!detail::asIndex(r[x::m1], n.masses, a) || !detail::asIndex(r[x::m2], n.masses, b)
+                || (kind == int(LawKind::Hinge) && !detail::asIndex(r[x::m3], n.masses, c)))
+                return err.fail("xlink %d connects masses %g, %g (%g), but the model has %d masses", i,
+                                double(r[x::m1]), double(r[x::m2]), double(r[x::m3]), n.masses);
             if (kind == int(LawKind::Hinge) && Dim != 2)
                 return err.fail("xlink %d is a hinge: hinges exist only in 2D models (as in pmpd2d)", i);
             const int nt = n.tables;
-            if (!detail::asIndex(r[22], nt + 1, kT) || !detail::asIndex(r[23], nt + 1 - kT, kC)
-                || !detail::asIndex(r[24], nt + 1, dT) || !detail::asIndex(r[25], nt + 1 - dT, dC))
+            if (!detail::asIndex(r[x::kTable], nt + 1, kT) || !detail::asIndex(r[x::kCount], nt + 1 - kT, kC)
+                || !detail::asIndex(r[x::dTable], nt + 1, dT) || !detail::asIndex(r[x::dCount], nt + 1 - dT, dC))
                 return err.fail("xlink %d reads tables %g (+%g) and %g (+%g), but the model has %d tables", i,
-                                double(r[22]), double(r[23]), double(r[24]), double(r[25]), nt);
-            if (!(r[26] == 0.f || r[26] == 1.f))
-                return err.fail("xlink %d: active must be 0 or 1, not %g", i, double(r[26]));
+                                double(r[x::kTable]), double(r[x::kCount]), double(r[x::dTable]),
+                                double(r[x::dCount]), nt);
+            if (!(r[x::active] == 0.f || r[x::active] == 1.f))
+                return err.fail("xlink %d: active must be 0 or 1, not %g", i, double(r[x::active]));
         }
     const auto* inters = findSection(h, SInteractors);
     const auto* pool = findSection(h, SInterMasses);
@@ -513,27 +737,34 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
     }
     for (int i = 0; i < n.masses; ++i) {
         const float* r = masses + i * ms;
-        int m = net.addMass(r[0], r + 1, r[1 + 3 * Dim], r[2 + 3 * Dim]);
+        using namespace rec::mass;
+        const int idx = net.addMass(r[at(m, Dim)], r + at(x, Dim), r[at(dEnv, Dim)], r[at(dEnvOffset, Dim)]);
         for (int a = 0; a < Dim; ++a) {
-            net.setVelocity(a, m, r[1 + Dim + a]);
-            net.addForce(a, m, r[1 + 2 * Dim + a]);
+            net.setVelocity(a, idx, r[at(v, Dim) + a]);
+            net.addForce(a, idx, r[at(f, Dim) + a]);
         }
     }
     for (int i = 0; i < n.links; ++i) {
         const float* r = links + i * kLinkSize;
-        net.addLink(int(r[0]), int(r[1]), r[2], r[3], r[4], r[5]);
+        namespace f = rec::link;
+        net.addLink(int(r[f::m1]), int(r[f::m2]), r[f::k], r[f::d], r[f::l0], r[f::lPrev]);
     }
     for (int i = 0; i < n.nlLinks; ++i) {
         const float* r = nls + i * kNLSize;
-        net.addNLLink(int(r[0]), int(r[1]), r[2], r[3], r[4], r[5], r[6], r[7], r[8]);
+        namespace f = rec::nlLink;
+        net.addNLLink(int(r[f::m1]), int(r[f::m2]), r[f::nlK], r[f::nlD], r[f::nlPow], r[f::nlL0], r[f::nlLMin],
+                      r[f::nlLMax], r[f::lStore]);
     }
     for (int i = 0; i < n.inBindings; ++i) {
         const float* r = ins + i * kInSize;
-        net.addInBinding({ InKind(int(r[0])), int(r[1]), int(r[2]), int(r[3]), r[4] });
+        namespace f = rec::inBinding;
+        net.addInBinding({ InKind(int(r[f::kind])), int(r[f::axis]), int(r[f::inlet]), int(r[f::mass]), r[f::gain] });
     }
     for (int i = 0; i < n.outBindings; ++i) {
         const float* r = outs + i * kOutSize;
-        net.addOutBinding({ OutKind(int(r[0])), int(r[1]), int(r[2]), int(r[3]), r[4] });
+        namespace f = rec::outBinding;
+        net.addOutBinding(
+            { OutKind(int(r[f::kind])), int(r[f::axis]), int(r[f::outlet]), int(r[f::mass]), r[f::gain] });
     }
     if (tables)
         for (int i = 0; i < tables->count; ++i)
@@ -544,38 +775,40 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
     if (extras)
         for (int i = 0; i < extras->count; ++i) {
             const float* r = data + extras->offset + long(i) * extras->recordSize;
-            net.setSpeedLimit(i, r[0]);
-            net.setOverdamp(i, r[1]);
+            namespace f = rec::massExtra;
+            net.setSpeedLimit(i, r[f::speedLimit]);
+            net.setOverdamp(i, r[f::overdamp]);
             if (extras->recordSize >= kMassExtraSize)
                 for (int a = 0; a < Dim; ++a) {
-                    if (r[2 + a] != -kNoBound)
-                        net.setMassMin(a, i, r[2 + a]);
-                    if (r[5 + a] != kNoBound)
-                        net.setMassMax(a, i, r[5 + a]);
+                    if (r[f::min + a] != -kNoBound)
+                        net.setMassMin(a, i, r[f::min + a]);
+                    if (r[f::max + a] != kNoBound)
+                        net.setMassMax(a, i, r[f::max + a]);
                 }
         }
     if (options && options->count == 1) {
         const float* r = data + options->offset;
         for (int a = 0; a < Dim; ++a)
-            net.setGravity(a, r[a]);
-        net.setStepOrder(StepOrder(int(r[3])));
+            net.setGravity(a, r[rec::options::gravity + a]);
+        net.setStepOrder(StepOrder(int(r[rec::options::stepOrder])));
     }
     if (inters)
         for (int i = 0; i < inters->count; ++i) {
             const float* r = data + inters->offset + long(i) * inters->recordSize;
+            namespace f = rec::interactor;
             Interactor it {};
-            it.kind = int(r[0]);
-            it.tableX = it.kind == int(InterKind::Matrix) ? int(r[3]) : -1;
-            it.tableY = it.kind == int(InterKind::Matrix) ? int(r[4]) : -1;
+            it.kind = int(r[f::kind]);
+            it.tableX = it.kind == int(InterKind::Matrix) ? int(r[f::tableX]) : -1;
+            it.tableY = it.kind == int(InterKind::Matrix) ? int(r[f::tableY]) : -1;
             for (int k = 0; k < kInterParams; ++k)
-                it.p[k] = r[5 + k];
+                it.p[k] = r[f::p + k];
             int masses[1];
-            if (r[2] == -1.f) {
+            if (r[f::count] == -1.f) {
                 net.addInteractor(it, masses, -1);
                 continue;
             }
             // the pool entries of this interactor, in order (checked above)
-            const int first = int(r[1]), count = int(r[2]);
+            const int first = int(r[f::first]), count = int(r[f::count]);
             const float* list = pool ? data + pool->offset : data; // count 0: no list to read
             const int stride = pool ? pool->recordSize : 1;
             net.addInteractorWith(it, count, [=](int k) { return int(list[long(first + k) * stride]); });
@@ -584,7 +817,8 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
         net.setParamValue(i, params[i]);
     for (int i = 0; i < n.paramBindings; ++i) {
         const float* r = pbs + i * kParamBindingSize;
-        net.addParamBinding({ int(r[0]), Field(int(r[1])), int(r[2]), r[3] });
+        namespace f = rec::paramBinding;
+        net.addParamBinding({ int(r[f::param]), Field(int(r[f::field])), int(r[f::index]), r[f::factor] });
     }
     net.applyParams();
     return true;

@@ -448,6 +448,7 @@ public:
     float nlPow(int i) const { return mNPow[i]; }
     float invMass(int i) const { return mInvM[i]; }
     float dEnv(int i) const { return mDEnv[i]; }
+    float dEnvOffset(int i) const { return mDOff[i]; }
     const InBinding& inBinding(int k) const { return mIn[k]; }
     const OutBinding& outBinding(int k) const { return mOut[k]; }
     float massM(int i) const { return mMassM[i]; } // <= 0: fixed
