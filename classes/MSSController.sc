@@ -3,60 +3,37 @@
 // of the model; a group name expands into one command per element, in one bundle.
 
 MSSController {
+	// From the engine's command table (MSSProtocol): what each command's first argument
+	// addresses (group names expand), the commands that create or restructure (the UGen
+	// answers them with done replies, which the model follows), the queries, the tests.
 	classvar <commandNames, <indexKinds, <structureCommands, <queryNames, <massTestCodes, <linkTestCodes, <testKinds;
+	// The largest bundle send makes, in bytes (beyond its 16-byte head): a group command of
+	// any size goes out in as many bundles as it needs (sclang's OSC buffer holds 8192).
+	classvar <>maxBundleBytes = 8000;
 
 	var <node, fixedIndex, defName, which, <>model, <server;
 	// Seconds ahead that send time-stamps its bundles (nil: now). Server.latency keeps
 	// timing tight against Patterns and other timed messages.
 	var <>latency;
+	var responders; // the done and refused replies of a live server
 
 	*initClass {
-		// the command's first argument: which kind of element it addresses
-		indexKinds = (
-			posX: \masses, posY: \masses, posZ: \masses, pos: \masses,
-			forceX: \masses, forceY: \masses, forceZ: \masses, force: \masses,
-			setM: \masses, setDEnv: \masses, setDEnvOffset: \masses,
-			setK: \links, setD: \links, setL: \links, setLCurrent: \links,
-			setNLK: \nlLinks, setNLKPow: \nlLinks, setNLD: \nlLinks, setNLL: \nlLinks,
-			setNLLMin: \nlLinks, setNLLMax: \nlLinks, setNLLCurrent: \nlLinks,
-			// xlinks and mass extras (MSSModelNonlinear.sc)
-			setXK: \xLinks, setXD: \xLinks, setXPow: \xLinks, setXL: \xLinks, setXLMin: \xLinks,
-			setXLMax: \xLinks, setMorph: \xLinks, setLKTab: \xLinks, setLDTab: \xLinks,
-			setDOffset: \xLinks, setFMax: \xLinks, setCreep: \xLinks, setPlastic: \xLinks,
-			setXLCurrent: \xLinks, setActive: \xLinks, setInactive: \xLinks, setEnd1: \xLinks,
-			setEnd2: \xLinks, setEnd: \xLinks, setBreak: \xLinks,
-			setSpeedLimit: \masses, setOverdamp: \masses, massMin: \masses, massMax: \masses,
-			// one-shot interactors: mass index, group name, or -1 (every mass)
-			iAmbient: \masses, iCircle: \masses, iLine: \masses, iSeg: \masses,
-			iSphere: \masses, iPlane: \masses, iCylinder: \masses, iMatrix: \masses
-		);
-		// commands that change the structure: send applies them to the model as well
-		structureCommands = #[
-			\mass, \link, \NLlink, \tabLink, \pmpdLink, \tLink, \hinge,
-			\inPos, \inPosX, \inPosY, \inPosZ, \inForce, \inForceX, \inForceY, \inForceZ,
-			\outPos, \outPosX, \outPosY, \outPosZ, \outSpeed, \outSpeedX, \outSpeedY, \outSpeedZ,
-			\reset
-		];
-		// queries: answered by the UGen with a node reply /mss_<name> (see query)
-		queryNames = #[\closestMass, \grabMass, \testMass, \testLink, \massPosMean, \massPosStd,
-			\massSpeedMean, \massSpeedStd, \massForceMean, \massForceStd, \linkLengthMean, \linkLengthStd,
-			\testMassL, \testMassN, \testMassNumber, \testLinkL, \testLinkN, \testLinkNumber,
-			\closestMassN, \massInfo, \linkInfo];
-		// pmpd's tests (their forms: indices, L flags, N one element, Number) and what they test
-		testKinds = (testMass: \masses, testMassL: \masses, testMassN: \masses, testMassNumber: \masses,
-			testLink: \xLinks, testLinkL: \xLinks, testLinkN: \xLinks, testLinkNumber: \xLinks);
-		// pmpd's test keywords as the engine's codes (mss::MassTest, mss::LinkTest)
-		massTestCodes = (mobile: 0, posXSup: 1, posXInf: 2, posYSup: 3, posYInf: 4, posZSup: 5, posZInf: 6,
-			speedXSup: 7, speedXInf: 8, speedYSup: 9, speedYInf: 10, speedZSup: 11, speedZInf: 12,
-			speedSup: 13, speedInf: 14, forceXSup: 15, forceXInf: 16, forceYSup: 17, forceYInf: 18,
-			forceZSup: 19, forceZInf: 20, forceSup: 21, forceInf: 22, massSup: 23, massInf: 24,
-			distanceSup: 25, distanceInf: 26, distanceCircleSup: 25, distanceCircleInf: 26,
-			nbLinkSup: 27, nbLinkInf: 28, nbLinkEqual: 29, numSup: 30, numInf: 31);
-		linkTestCodes = (active: 0, lengthSup: 1, lengthInf: 2, forceSup: 3, forceInf: 4, connectedTo: 5,
-			numSup: 6, numInf: 7);
-		commandNames = indexKinds.keys.asArray ++ structureCommands ++ queryNames
-			++ #[\float, \min, \max, \minX, \maxX, \minY, \maxY, \minZ, \maxZ, \reload, \gravity, \setInter, \integrator];
+		Class.initClassTree(MSSProtocol);
+		indexKinds = IdentityDictionary.new;
+		testKinds = IdentityDictionary.new;
+		MSSProtocol.commands.keysValuesDo { |name, c|
+			c[\target] !? { |kind| indexKinds[name] = kind };
+			c[\tests] !? { |kind| testKinds[name] = kind };
+		};
+		structureCommands = this.prCommandsWhere { |c| #[\create, \restructure].includes(c[\role]) };
+		queryNames = this.prCommandsWhere { |c| c[\role] == \query };
+		massTestCodes = MSSProtocol.massTestCodes;
+		linkTestCodes = MSSProtocol.linkTestCodes;
+		commandNames = MSSProtocol.commandNames ++ #[\reload, \integrator];
 	}
+
+	// The command names whose table entry passes, in table order.
+	*prCommandsWhere { |test| ^MSSProtocol.commandNames.select { |n| test.(MSSProtocol.commands[n]) } }
 
 	// node: a Synth, a node ID, or a NodeProxy / Ndef (followed through re-definitions:
 	// every command goes to the synth of its current source). ugenIndex: the network
@@ -127,8 +104,7 @@ MSSController {
 			}] ++ args.drop(1)
 		};
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
-			if(model.isNil) { Error("MSSController: group names need the model").throw };
-			targets = model.group(args[0], kind);
+			targets = this.prGroup(args[0], kind);
 			if(targets.isEmpty) { "MSSController: group '%' has no %".format(args[0], kind).warn };
 			^targets.collect { |i| this.prMsg(sel, [i] ++ args.drop(1)) }
 		};
@@ -144,7 +120,7 @@ MSSController {
 	// mass, pmpd's [idx, Id, mobile, M, D2, x.., v.., f..]: Id is the mass's group names;
 	// linkInfo one per xlink, [type, idx, Id, active, m1, m2, K, D, Pow, L0, Lmin, Lmax, V..].
 	query { |selector, args, action|
-		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder, at;
+		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder, refusal, finish, at;
 		if(queryNames.includes(sel).not) {
 			Error("MSSController: % is not a query (queries: %)".format(selector, queryNames)).throw
 		};
@@ -162,19 +138,23 @@ MSSController {
 		// elements), or the test's tag: several queries may be asked at once
 		at = if(sel == \linkInfo) { 1 } { 0 };
 		tagged = (testKinds[sel].notNil or: { #[\massInfo, \linkInfo].includes(sel) }) and: { args.notEmpty };
+		finish = { responder.free; refusal.free };
 		responder = OSCFunc({ |msg|
 			var v = filter.value(msg.drop(3));
 			case
-			{ #[\massInfo, \linkInfo].includes(sel).not } { responder.free; action.value(v) }
-			{ args.notEmpty } { responder.free; action.value(this.prInfo(sel, v)) }
+			{ #[\massInfo, \linkInfo].includes(sel).not } { finish.value; action.value(v) }
+			{ args.notEmpty } { finish.value; action.value(this.prInfo(sel, v)) }
 			// every element: the replies come in index order (others, e.g. a massInfo idx
 			// asked meanwhile, are not ours); the Id slot holds the number of elements
 			{ v[at] == replies } {
 				replies = replies + 1;
-				if(replies >= v[at + 1]) { responder.free };
+				if(replies >= v[at + 1]) { finish.value };
 				action.value(this.prInfo(sel, v))
 			}
 		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) { (nil ! at) ++ [{ |t| t == args[0] }] } { [] }));
+		// a refused query answers refused instead (and the post says why): no responder stays
+		refusal = OSCFunc(finish, MSSProtocol.refusedReply.asSymbol, server.addr,
+			argTemplate: [this.nodeID, this.ugenIndex, MSSProtocol.commands[ask][\row]]).oneShot;
 		this.send(ask, *args);
 	}
 
@@ -215,8 +195,10 @@ MSSController {
 		while { k < args.size } {
 			if(args[k] == \Id) {
 				var ids;
-				if(model.isNil) { Error("MSSController: the Id condition needs the model (its groups)").throw };
-				ids = model.group(args[k + 1], testKinds[sel]).asSet;
+				if(args[k + 1].isKindOf(Symbol).not) {
+					Error("MSSController: the Id condition needs a group name after \\Id, not %".format(args[k + 1])).throw
+				};
+				ids = this.prGroup(args[k + 1], testKinds[sel]).asSet;
 				keep = if(keep.isNil) { ids } { keep & ids };
 				k = k + 2;
 			} {
@@ -227,25 +209,115 @@ MSSController {
 		^[rest.asArray, keep]
 	}
 
-	// Sends a pmpd message, now (or latency seconds ahead, time-stamped).
+	// Sends a pmpd message, now (or latency seconds ahead, time-stamped), in as many
+	// bundles as it needs. The model changes only when the UGen replies (prDone): what it
+	// made, with the values it computed; a refused command changes nothing (prRefused).
 	send { |selector ... args|
-		var messages = this.msgs(selector, *args);
-		if(model.notNil and: { structureCommands.includes(selector.asSymbol) }) {
-			model.pmpd(selector, *args) // keep the language's mirror of the model in step
+		var bundles = this.bundles(selector, *args);
+		if(server.serverRunning) { this.prListen };
+		bundles.do { |b| server.listSendBundle(latency, b) };
+	}
+
+	// The messages of one pmpd message (msgs) in bundles of at most maxBundleBytes each.
+	bundles { |selector ... args|
+		var all = List.new, bundle = List.new, bytes = 0;
+		this.msgs(selector, *args).do { |msg|
+			var size = this.class.prMsgBytes(msg);
+			if(bytes + size > maxBundleBytes and: { bundle.notEmpty }) {
+				all.add(bundle.asArray);
+				bundle = List.new; bytes = 0;
+			};
+			bundle.add(msg); bytes = bytes + size;
 		};
-		server.listSendBundle(latency, messages);
+		if(bundle.notEmpty) { all.add(bundle.asArray) };
+		^all.asArray
+	}
+
+	// An OSC message's size in a bundle, in bytes (with its size prefix).
+	*prMsgBytes { |msg| ^msg.asRawOSC.size + 4 }
+
+	// Stops following the UGen's replies (the model no longer changes with them).
+	free { responders.do(_.free); responders = nil }
+
+	// The done and refused replies of this controller's UGen (made on the first send to a
+	// running server, again after Cmd-period).
+	prListen {
+		if(responders.notNil and: { responders.every(_.enabled) }) { ^this };
+		responders.do(_.free);
+		responders = [
+			OSCFunc({ |msg| if(this.prIsOurs(msg)) { this.prDone(msg.drop(3)) } }, MSSProtocol.doneReply.asSymbol, server.addr),
+			OSCFunc({ |msg| if(this.prIsOurs(msg)) { this.prRefused(msg.drop(3)) } }, MSSProtocol.refusedReply.asSymbol, server.addr)
+		];
+	}
+
+	prIsOurs { |msg| ^msg[2] == this.ugenIndex and: { msg[1] == (try { this.nodeID }) } }
+
+	// /mss_done: command, record kind, index, the record: the model takes the server's word.
+	prDone { |v|
+		var kind = v[1].asInteger;
+		if(model.isNil) { ^this };
+		if(kind == MSSProtocol.recordAll) { ^model.clear };
+		model.applyRecord(MSSProtocol.recordName(kind), v[2].asInteger, v.drop(3));
+	}
+
+	// /mss_refused: command, reason. Posted once; the model is unchanged.
+	prRefused { |v|
+		"MSSController: the UGen refused % (%; the server's post says more): the model is unchanged".format(
+			MSSProtocol.commandAt(v[0].asInteger), MSSProtocol.refusalNames[v[1].asInteger]).warn
+	}
+
+	// The room the UGen has for elements made by commands (its capacity inputs, the
+	// model's counts when the SynthDef was built, and the spare xlinks and tables).
+	capacity {
+		var name = if(node.isKindOf(NodeProxy)) { this.prProxySource.synthDef.name } { defName };
+		var ugens = if(name.notNil) { MSSNetwork.instancesIn(name) } { [] };
+		^ugens[which] !? { |u| u.capacity }
+	}
+
+	// A Score has no replies: the controller applies the server's rule itself (the
+	// capacities it knows from the SynthDef, the model's indices), so the model comes out
+	// as a live server would make it. Returns false (and posts) when the server would refuse.
+	prApplyAsServer { |sel, args|
+		var cap = this.capacity, role = MSSProtocol.commands[sel] !? { |c| c[\role] };
+		var full = { |list, key| cap.notNil and: { list.size >= cap[key] } };
+		var refuse = { |why| "MSSController: % would be refused (%): the model is unchanged".format(sel, why).warn; ^false };
+		if(model.isNil or: { role != \create and: { role != \restructure } }) { ^true };
+		case
+		{ sel == \mass } { if(full.(model.masses, \masses)) { refuse.("capacity") } }
+		{ sel == \link } { if(full.(model.links, \links)) { refuse.("capacity") } }
+		{ sel == \NLlink } { if(full.(model.nlLinks, \nlLinks)) { refuse.("capacity") } }
+		{ sel.asString.beginsWith("in") } { if(full.(model.inBindings, \inBindings)) { refuse.("capacity") } }
+		{ sel.asString.beginsWith("out") } { if(full.(model.outBindings, \outBindings)) { refuse.("capacity") } }
+		{ #[\tabLink, \pmpdLink, \tLink, \hinge].includes(sel) } { if(full.(model.xLinks, \xLinks)) { refuse.("capacity") } };
+		try { model.pmpd(sel, *args) } { |err| refuse.(err.errorString) };
+		^true
 	}
 
 	// Explicit, because Object's own reset would hide pmpd's.
 	reset { ^this.send(\reset) }
 
-	// A Score event: [time, msg, msg, ...].
-	scoreEvent { |time, selector ... args| ^[time] ++ this.msgs(selector, *args) }
+	// A Score event: [time, msg, msg, ...]. Structure commands change the model as the
+	// server would (prApplyAsServer).
+	scoreEvent { |time, selector ... args|
+		var event = [time] ++ this.msgs(selector, *args);
+		this.prApplyAsServer(selector.asSymbol, args);
+		^event
+	}
 
 	// pmpd message names as methods: ctl.setK(0, 0.2), ctl.posX(\hammer, 1).
 	doesNotUnderstand { |selector ... args|
 		if(commandNames.includes(selector)) { ^this.send(selector, *args) };
 		^super.doesNotUnderstand(selector, *args)
+	}
+
+	// A group's indices of a kind; an unknown group is an error that lists the model's
+	// groups of that kind.
+	prGroup { |name, kind|
+		var known;
+		if(model.isNil) { Error("MSSController: group names need the model").throw };
+		if(model.groups[name.asSymbol].notNil) { ^model.group(name, kind) };
+		known = model.groups.keys.asArray.sort.select { |g| model.group(g, kind).notEmpty };
+		Error("MSSController: no group '%' in the model (its groups of %: %)".format(name, kind, known)).throw
 	}
 
 	// pmpd's test keywords into the engine's codes.

@@ -420,6 +420,21 @@ MSSModel {
 
 	// ---- records: the Buffer's layout, by MSSProtocol's field lists ----
 
+	// The server's word on one element (a done reply of MSSController): element `index` of
+	// the list `name` (\masses, \links, \nlLinks, \inBindings, \outBindings, \tables,
+	// \xLinks) is the record `values`, in the Buffer's layout. The next index adds it.
+	applyRecord { |name, index, values|
+		var list = this.perform(name), e = this.prFromRecord(name, values, (law: MSSProtocol.lawCodes));
+		case
+		{ index == list.size } {
+			if(name == \masses) { e[\speedLimit] = 0; e[\overdamp] = 0 };
+			list.add(e)
+		}
+		{ index < list.size } { list[index].putAll(e) }
+		{ "MSSModel: the server made % % but the model has % (out of step): load the model again".format(
+			name, index, list.size).warn };
+	}
+
 	// Appends element e's record `name` to data, field by field in the layout's order;
 	// codes: field -> the Dictionary giving the code of the symbol e holds there.
 	prAddRecord { |data, name, e, codes|

@@ -8,6 +8,9 @@ MSSNetwork : MultiOutUGen {
 	classvar <instances;
 	// The last stability warning posted at SynthDef build time (nil: none), for tests.
 	classvar <>lastWarning;
+	// The model's counts when the SynthDef was built (masses, links, NLlinks, input and
+	// output bindings, xlinks, tables): the UGen's capacity starts from them.
+	var <>modelCounts;
 
 	*initClass { instances = IdentityDictionary.new }
 
@@ -45,7 +48,7 @@ MSSNetwork : MultiOutUGen {
 	}
 
 	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
-		var bufnum, outs, ins, paramValues, caps, counts;
+		var bufnum, outs, ins, paramValues, caps, counts, ugen;
 		ins = inputs.asArray.flat;
 		if(model.isKindOf(MSSModel)) {
 			if(model.dim != this.dim) {
@@ -80,8 +83,23 @@ MSSNetwork : MultiOutUGen {
 		if(outs.isInteger.not or: { outs < 1 }) {
 			Error("%: numOutputs must be an Integer >= 1, not %".format(this.name, outs)).throw
 		};
-		^this.multiNewList([rate, outs, bufnum, loops, ins.size, paramValues.size] ++ caps
-			++ [stateBuf ? -1, stateEvery ? 0] ++ ins ++ paramValues)
+		ugen = this.multiNewList([rate, outs, bufnum, loops, ins.size, paramValues.size] ++ caps
+			++ [stateBuf ? -1, stateEvery ? 0] ++ ins ++ paramValues);
+		UGen.buildSynthDef !? { |def|
+			instances[def.name.asSymbol] !? { |list|
+				list.last.modelCounts = counts ++ if(model.isKindOf(MSSModel)) { [model.numXLinks, model.tables.size] } { [0, 0] }
+			}
+		};
+		^ugen
+	}
+
+	// The room the server gives the elements commands make (MSS.cpp's rule): each count
+	// the larger of the capacity input and the model's own; xlinks and tables get spares.
+	capacity {
+		var c = modelCounts ? (0 ! 7);
+		var caps = [\masses, \links, \nlLinks, \inBindings, \outBindings].collect { |k, i| k -> max(inputs[4 + i], c[i]) };
+		^Event.newFrom(caps.collect { |a| [a.key, a.value] }.flat)
+			.put(\xLinks, c[5] + MSSProtocol.spareXLinks).put(\tables, c[6] + MSSProtocol.spareTables)
 	}
 
 	// Posts a warning (not an error) when the model is known to be unstable (MSSModel.stability).

@@ -1,5 +1,5 @@
-// A model buffer written field by field following the layout in mss_model_format.hpp
-// (independently of MSSModel.sc), for the engine and plugin tests.
+// A model buffer written field by field following the layout in mss_model_format.hpp (its
+// record field lists, which MSSModel.sc packs by too), for the engine and plugin tests.
 #pragma once
 
 #include "mss_readout.hpp"
@@ -35,23 +35,25 @@ struct Packer {
     }
 
     std::vector<float> pack() const {
-        std::vector<float> b = { mss::format::kMagic,
-                                 1.f,
-                                 float(dim),
-                                 float(masses.size()),
-                                 float(links.size()),
-                                 float(nlLinks.size()),
-                                 float(ins.size()),
-                                 float(outs.size()),
-                                 float(params.size()),
-                                 float(paramBindings.size()),
-                                 float(inlets),
-                                 float(outlets),
-                                 scheme,
-                                 substeps,
-                                 precision,
-                                 onDiverge };
-        b.insert(b.end(), bounds, bounds + 6);
+        namespace h = mss::format::rec::header;
+        std::vector<float> b(h::size, 0.f);
+        b[h::magic] = mss::format::kMagic;
+        b[h::version] = float(mss::format::kVersion);
+        b[h::dim] = float(dim);
+        b[h::masses] = float(masses.size());
+        b[h::links] = float(links.size());
+        b[h::nlLinks] = float(nlLinks.size());
+        b[h::inBindings] = float(ins.size());
+        b[h::outBindings] = float(outs.size());
+        b[h::params] = float(params.size());
+        b[h::paramBindings] = float(paramBindings.size());
+        b[h::inlets] = float(inlets);
+        b[h::outlets] = float(outlets);
+        b[h::scheme] = scheme;
+        b[h::substeps] = substeps;
+        b[h::precision] = precision;
+        b[h::onDiverge] = onDiverge;
+        b.insert(b.end(), bounds, bounds + mss::format::kBoundsSize);
         auto add = [&](const std::vector<std::vector<float>>& records, std::size_t size) {
             for (const auto& r : records) {
                 EXPECT_EQ(r.size(), size) << "test bug: record of the wrong size";
@@ -103,23 +105,24 @@ struct Packer {
     int readoutMarkerOffset() const { return paramBindingOffset(int(paramBindings.size())); }
     int sectionsOffset() const { return paramBindingOffset(int(paramBindings.size())); }
 
-    // An xlink record (mss_model_format.hpp field order) with pmpd's defaults.
+    // An xlink record (mss_model_format.hpp's field list) with pmpd's defaults.
     static std::vector<float> xlink(mss::LawKind kind, float m1, float m2, float K, float D, float L0, float lPrev,
                                     int dim) {
-        std::vector<float> r(static_cast<std::size_t>(mss::format::kXLinkSize), 0.f);
-        r[0] = float(int(kind));
-        r[1] = m1;
-        r[2] = m2;
-        r[3] = -1;
-        r[4] = K;
-        r[5] = D;
-        r[6] = 1;    // Pow
-        r[7] = L0;
-        r[8] = dim == 1 ? -1e6f : 0.f;
-        r[9] = 1e6f;
-        r[10] = lPrev;
-        r[11] = r[12] = 1; // table scales K_L, D_L
-        r[26] = 1;   // active
+        namespace x = mss::format::rec::xLink;
+        std::vector<float> r(static_cast<std::size_t>(x::size), 0.f);
+        r[x::law] = float(int(kind));
+        r[x::m1] = m1;
+        r[x::m2] = m2;
+        r[x::m3] = -1;
+        r[x::xK] = K;
+        r[x::xD] = D;
+        r[x::xPow] = 1;
+        r[x::xL0] = L0;
+        r[x::xLMin] = dim == 1 ? -1e6f : 0.f;
+        r[x::xLMax] = 1e6f;
+        r[x::lPrev] = lPrev;
+        r[x::xP0] = r[x::xP1] = 1; // table scales K_L, D_L
+        r[x::active] = 1;
         return r;
     }
 };

@@ -40,6 +40,8 @@ template <int Dim> struct Model {
     int loops;
     std::string lastError;
     mss::Reply reply; // the last query's answer (name null: none)
+    mss::Changes changes; // what the last command made or changed (its done replies)
+    int lastReason = 0; // the last refusal's mss::Refusal
 
     explicit Model(int inlets = 1, int outlets = 1, int nLoops = 1, const mss::Capacity& cap = makeCapacity())
         : numInlets(inlets), numOutlets(outlets), loops(nLoops) {
@@ -57,9 +59,11 @@ template <int Dim> struct Model {
         }
         mss::Error err;
         reply.start(nullptr);
-        mss::CommandContext ctx { numInlets, numOutlets, &reply };
+        changes.count = 0;
+        mss::CommandContext ctx { numInlets, numOutlets, &reply, &changes };
         bool ok = mss::runCommand(net, *cmd, args.data(), int(args.size()), ctx, err);
         lastError = ok ? std::string() : std::string(err.text());
+        lastReason = ok ? 0 : err.reason();
         return ok;
     }
 
