@@ -304,6 +304,13 @@ MSSController {
 		^event
 	}
 
+	// Score events at one time, as many as a group command of any size needs (see bundles).
+	scoreEvents { |time, selector ... args|
+		var events = this.bundles(selector, *args).collect { |b| [time] ++ b };
+		this.prApplyAsServer(selector.asSymbol, args);
+		^events
+	}
+
 	// pmpd message names as methods: ctl.setK(0, 0.2), ctl.posX(\hammer, 1).
 	doesNotUnderstand { |selector ... args|
 		if(commandNames.includes(selector)) { ^this.send(selector, *args) };

@@ -659,7 +659,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         l.pow = 1.f;
         l.lMin = Dim == 1 ? kDefaultMin : 0.f;
         l.lMax = kDefaultMax;
-        l.p[0] = l.p[1] = 1.f; // the table scales' default, as in a model's xlink (no other law made here reads them)
+        l.p[0] = l.p[1] = 1.f; // the table scales as in a model's xlink (tLink overwrites them with its direction)
         l.active = 1;
         return l;
     };

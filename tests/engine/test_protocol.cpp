@@ -44,9 +44,11 @@ TEST(Protocol, RecordSizesAreLayoutVersion1) {
     EXPECT_EQ(kInteractorSize, 21);
     EXPECT_EQ(kOptionsSize, 4);
     EXPECT_EQ(kHeaderSize + kBoundsSize, 22);
-    for (int r = 0; r < RCount; ++r)
-        if (kRecords[r].section >= 0) // a record section needs at least its record size
+    for (int r = 0; r < RCount; ++r) {
+        if (kRecords[r].section >= 0) { // a record section needs at least its record size
             EXPECT_LE(sectionRecordSize(kRecords[r].section), recordSize(kRecords[r], 3)) << kRecords[r].name;
+        }
+    }
 }
 
 // What the server replies for an element is what the Buffer held for it: loadModel and
@@ -128,13 +130,15 @@ TEST(Protocol, EveryStructureCommandSaysWhatItDid) {
     std::set<int> ops;
     for (const mss::CommandSpec& cmd : mss::kCommands) {
         const mss::Role role = mss::roleOf(cmd.op);
-        if ((role == mss::Role::Create || role == mss::Role::Restructure) && covered.count(cmd.name))
+        if ((role == mss::Role::Create || role == mss::Role::Restructure) && covered.count(cmd.name)) {
             ops.insert(int(cmd.op));
+        }
     }
     for (const mss::CommandSpec& cmd : mss::kCommands) {
         const mss::Role role = mss::roleOf(cmd.op);
-        if (role == mss::Role::Create || role == mss::Role::Restructure)
+        if (role == mss::Role::Create || role == mss::Role::Restructure) {
             EXPECT_TRUE(ops.count(int(cmd.op))) << cmd.name << ": no case of its op";
+        }
     }
 }
 

@@ -160,6 +160,78 @@ fork {
 		y.free;
 	}.value;
 
+	// The server's word (issue 15): the model changes only from the UGen's done replies; a
+	// refused command changes nothing, is posted, and leaves the language's counts equal to
+	// the UGen's; a Score controller applying the server's rule makes the same model.
+	{
+		var d = MSSModel(1).string(8), y, dc, refused = List.new, rosc, info, ugenMasses, funcs;
+		var countFuncs = { AbstractResponderFunc.allFuncProxies.values.sum(_.size) };
+		var commands, live, scored, sc, z, makeModel;
+		d.load(s); s.sync;
+		y = { MSS1D.ar(d, [DC.ar(0)]); Silent.ar }.play(s);
+		0.3.wait;
+		dc = MSSController(y, d);
+		rosc = OSCFunc({ |msg| refused.add(MSSProtocol.commandAt(msg[3].asInteger)) }, '/mss_refused', s.addr);
+		dc.send(\mass, 1, 0);
+		dc.send(\link, 0, 1, 0.1, 0);
+		dc.send(\setK, 8, 0.1); // link 8 exists
+		dc.send(\setK, 9, 0.1); // link 9 does not: the UGen has as many links as the model
+		0.3.wait;
+		check.([d.numMasses, d.numLinks] == [10, 9], "refused mass and link leave the model unchanged (got % masses, % links)".format(d.numMasses, d.numLinks));
+		check.(refused.asArray == [\mass, \link, \setK], "the UGen refused mass, link and setK 9 (got %)".format(refused));
+		OSCFunc({ |msg| ugenMasses = msg[4] }, '/mss_massInfo', s.addr).oneShot;
+		s.sendMsg(\u_cmd, y.nodeID, dc.ugenIndex, \massInfo, 0);
+		0.2.wait;
+		check.(ugenMasses == d.numMasses, "the language's masses are the UGen's (% and %)".format(d.numMasses, ugenMasses));
+		// a refused query frees its responders
+		funcs = countFuncs.();
+		dc.query(\massInfo, [99], { info = \answered });
+		0.3.wait;
+		check.(countFuncs.() == funcs and: { info.isNil }, "a refused query leaves no responder (% before, % after)".format(funcs, countFuncs.()));
+		y.free;
+		// a group command of any size: 2000 masses, in as many bundles as it needs
+		{
+			var big = MSSModel(1), yb, bc, x1999;
+			big.inGroup(\row) { 2000.do { |i| big.addMass(1, 0) } };
+			big.load(s); s.sync;
+			yb = { MSS1D.ar(big.buffer.bufnum, numOutputs: 1); Silent.ar }.play(s);
+			0.3.wait;
+			bc = MSSController(yb, big);
+			bc.send(\posX, \row, 0.25);
+			0.3.wait;
+			OSCFunc({ |msg| x1999 = msg[8] }, '/mss_massInfo', s.addr).oneShot;
+			s.sendMsg(\u_cmd, yb.nodeID, bc.ugenIndex, \massInfo, 1999);
+			0.2.wait;
+			check.(x1999 == 0.25 and: { refused.size == 3 }, "posX on a group of 2000 masses reaches the last (got %)".format(x1999));
+			yb.free; bc.free; big.buffer.free;
+		}.value;
+
+		// live and Score give the same model: creation with the server's values (a pmpd
+		// link's rest length), refusals by capacity and index
+		makeModel = { MSSModel.fromPmpd(2, [[\mass, 0, 0, 0], [\mass, 1, 1, 0], [\mass, 1, 0.3, 0.4], [\link, 0, 1, 0.1, 0.01, 1]]) };
+		commands = [[\mass, 1, 0.6, 0.1, 0.01], [\mass, 1, -0.5, 0.5], [\mass, 1, 2, 2], [\link, 1, 3, 0.05, 0.001, 0.2],
+			[\link, 2, 4, 0.05, 0.001], [\link, 0, 4, 0.1, 0], [\link, 0, 9, 0.1, 0], [\NLlink, 0, 1],
+			[\pmpdLink, 2, 3, 0.02, 0.001], [\hinge, 0, 2, 3, 0.01], [\outPosY, 0, 4, 1], [\setLCurrent, 0, 0.5]];
+		live = makeModel.(); live.load(s); s.sync;
+		z = { MSS2D.ar(live, capacity: (masses: 5, links: 3, outBindings: 1)); Silent.ar }.play(s);
+		0.3.wait;
+		sc = MSSController(z, live);
+		commands.do { |c| sc.send(*c) };
+		0.4.wait;
+		scored = makeModel.();
+		scored.buffer = 0;
+		SynthDef(\mssLiveRule, { MSS2D.ar(scored, capacity: (masses: 5, links: 3, outBindings: 1)); Out.ar(0, Silent.ar) });
+		sc = MSSController(1000, scored, defName: \mssLiveRule);
+		commands.do { |c| sc.scoreEvent(0, *c) };
+		check.([live.numMasses, live.numLinks, live.numNLLinks, live.numXLinks, live.outBindings.size] == [5, 3, 0, 2, 1],
+			"live: what the UGen had room for (got %)".format([live.numMasses, live.numLinks, live.numNLLinks, live.numXLinks, live.outBindings.size]));
+		check.(live.asFloatArray.size == scored.asFloatArray.size
+			and: { (live.asFloatArray - scored.asFloatArray).abs.maxItem < 1e-6 },
+			"the Score's rule makes the live model (%\n%)".format(live.asFloatArray, scored.asFloatArray));
+		check.((live.xLinks[0][\xL0] - (0.3 - 0.6).hypot(0.4 - 0.1)).abs < 1e-6, "the pmpd link's rest length, measured by the server (got %)".format(live.xLinks[0][\xL0]));
+		z.free; rosc.free; sc.free;
+	}.value;
+
 	// MSSModes on a live server: the header is read once the BufGen ran (inside a Routine
 	// the call waits for it; the action is called too). A chain of 3 mobile masses, driven
 	// and heard at the first: none on a node, 3 modes; refused by a cap of 2: none.

@@ -419,7 +419,8 @@ TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
 }
 
 // Queries answer with node replies and no heap use: massInfo without an index one reply
-// per mass (8), with one one; the test forms and closestMassN one each; a refused one none.
+// per mass (8), with one one; the test forms and closestMassN one each; a refused one its
+// /mss_refused.
 TEST_P(RTSafety, QueriesReplyWithoutHeapUse) {
     const int dim = GetParam();
     std::vector<float> model = testModel(dim);
@@ -447,8 +448,37 @@ TEST_P(RTSafety, QueriesReplyWithoutHeapUse) {
     EXPECT_EQ(afterAll, 8) << "one reply per mass";
     EXPECT_EQ(afterOne, 9);
     EXPECT_EQ(afterForms, 13);
-    EXPECT_EQ(afterRefused, 13) << "a refused query sends nothing";
+    EXPECT_EQ(afterRefused, 14) << "a refused query answers /mss_refused only";
     EXPECT_EQ(timesPrinted("no mass at index 8"), 1);
+}
+
+// Structure commands answer /mss_done per element they made, refused commands
+// /mss_refused, without heap use (testModel: 8 masses, capacities 16).
+TEST_P(RTSafety, StructureCommandsReplyWithoutHeapUse) {
+    const int dim = GetParam();
+    std::vector<float> model = testModel(dim);
+    FakeSynth synth(unitName(dim), inputsFor(0.f), { 11, 12 }, 2, true, modelBuffers(model));
+    int afterMass = 0, afterFull = 0, afterLink = 0, afterReset = 0;
+    EXPECT_EQ(fake::counted([&] {
+                  synth.construct();
+                  synth.calc(2);
+                  fake::replies = 0;
+                  synth.command("mass", { 1.f, 0.5f, 0.5f, 0.5f });
+                  afterMass = fake::replies;
+                  for (int k = 0; k < 8; ++k)
+                      synth.command("mass", { 1.f, 0.f, 0.f, 0.f }); // the 17th does not fit
+                  afterFull = fake::replies;
+                  synth.command("link", { 0.f, 8.f, 0.1f, 0.f });
+                  afterLink = fake::replies;
+                  synth.command("reset");
+                  afterReset = fake::replies;
+                  synth.destroy();
+              }).total(),
+              0);
+    EXPECT_EQ(afterMass, 1) << "one /mss_done";
+    EXPECT_EQ(afterFull, 9) << "seven more done, one refused";
+    EXPECT_EQ(afterLink, 10);
+    EXPECT_EQ(afterReset, 11);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, RTSafety, ::testing::Values(1, 2, 3));

@@ -103,5 +103,6 @@ TestMSSProtocol : UnitTest {
 		this.assert(bundles.every { |b| b.sum { |msg| msg.asRawOSC.size + 4 } + 16 <= 8192 },
 			"each bundle fits sclang's OSC buffer");
 		this.assertEquals(bundles.last.last, [\u_cmd, 1000, 0, \posX, 1999, 0.25], "in order");
+		this.assertEquals(c.scoreEvents(0.5, \posX, \row, 0.25).collect(_.drop(1)), bundles, "Score events likewise");
 	}
 }
