@@ -154,7 +154,7 @@ MSSController {
 		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) { (nil ! at) ++ [{ |t| t == args[0] }] } { [] }));
 		// a refused query answers refused instead (and the post says why): no responder stays
 		refusal = OSCFunc(finish, MSSProtocol.refusedReply.asSymbol, server.addr,
-			argTemplate: [this.nodeID, this.ugenIndex, MSSProtocol.commands[ask][\row]]).oneShot;
+			argTemplate: [this.nodeID, this.ugenIndex, { |row| row == MSSProtocol.commands[ask][\row] }]).oneShot;
 		this.send(ask, *args);
 	}
 
@@ -250,7 +250,15 @@ MSSController {
 		];
 	}
 
-	prIsOurs { |msg| ^msg[2] == this.ugenIndex and: { msg[1] == (try { this.nodeID }) } }
+	// A reply from this controller's UGen? (A NodeProxy that plays nothing now has none.)
+	// (No try here: an error caught inside an OSC responder upsets sclang's dispatch.)
+	prIsOurs { |msg|
+		var id = case
+		{ node.isNumber } { node }
+		{ node.isKindOf(NodeProxy) } { node.objects.first !? { |o| if(o.respondsTo(\synthDef)) { o.nodeID } } }
+		{ node.nodeID };
+		^id.notNil and: { msg[1] == id } and: { msg[2] == this.ugenIndex }
+	}
 
 	// /mss_done: command, record kind, index, the record: the model takes the server's word.
 	prDone { |v|
@@ -281,14 +289,19 @@ MSSController {
 		var cap = this.capacity, role = MSSProtocol.commands[sel] !? { |c| c[\role] };
 		var full = { |list, key| cap.notNil and: { list.size >= cap[key] } };
 		var refuse = { |why| "MSSController: % would be refused (%): the model is unchanged".format(sel, why).warn; ^false };
+		var masses = { |...at| at.every { |k| model.prIsIndex(args[k], model.numMasses) } };
+		var links = #[\link, \NLlink, \tabLink, \pmpdLink, \tLink, \hinge];
 		if(model.isNil or: { role != \create and: { role != \restructure } }) { ^true };
+		// in the server's order: the elements named, then the room
+		if(links.includes(sel) and: { masses.(*if(sel == \hinge) { [0, 1, 2] } { [0, 1] }).not }) { refuse.("noElement") };
+		if((sel.asString.beginsWith("in") or: { sel.asString.beginsWith("out") }) and: { masses.(1).not }) { refuse.("noElement") };
 		case
 		{ sel == \mass } { if(full.(model.masses, \masses)) { refuse.("capacity") } }
 		{ sel == \link } { if(full.(model.links, \links)) { refuse.("capacity") } }
 		{ sel == \NLlink } { if(full.(model.nlLinks, \nlLinks)) { refuse.("capacity") } }
 		{ sel.asString.beginsWith("in") } { if(full.(model.inBindings, \inBindings)) { refuse.("capacity") } }
 		{ sel.asString.beginsWith("out") } { if(full.(model.outBindings, \outBindings)) { refuse.("capacity") } }
-		{ #[\tabLink, \pmpdLink, \tLink, \hinge].includes(sel) } { if(full.(model.xLinks, \xLinks)) { refuse.("capacity") } };
+		{ links.includes(sel) } { if(full.(model.xLinks, \xLinks)) { refuse.("capacity") } };
 		try { model.pmpd(sel, *args) } { |err| refuse.(err.errorString) };
 		^true
 	}

@@ -455,7 +455,8 @@ MSSModel {
 		MSSProtocol.records[name][\fields].do { |f|
 			var n = if(f[1] == \dim) { dim } { f[1] };
 			var v = if(n == 1 and: { f[1] != \dim }) { values[k] } { values.copyRange(k, k + n - 1) };
-			if(codes.notNil and: { codes[f[0]].notNil }) { v = codes[f[0]].findKeyForValue(v.asInteger) ? v };
+			if(f[2] == \int) { v = v.asInteger }; // indices, counts, codes arrive as floats
+			if(codes.notNil and: { codes[f[0]].notNil }) { v = codes[f[0]].findKeyForValue(v) ? v };
 			e[f[0]] = v;
 			k = k + n;
 		};

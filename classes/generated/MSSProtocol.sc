@@ -18,26 +18,26 @@ MSSProtocol {
 		statusOutputFlag = 4; maxCount = 16777216; interactorParams = 16;
 		// room the network UGens keep for xlinks and tables made by commands, beyond the model's own
 		spareXLinks = 64; spareTables = 64;
-		// [name, width] in Buffer order; width \dim: the model's dimension
-		headerFields = [['magic', 1], ['version', 1], ['dim', 1], ['masses', 1], ['links', 1], ['nlLinks', 1], ['inBindings', 1], ['outBindings', 1], ['params', 1], ['paramBindings', 1], ['inlets', 1], ['outlets', 1], ['scheme', 1], ['substeps', 1], ['precision', 1], ['onDiverge', 1]];
-		boundsFields = [['min', 3], ['max', 3]];
+		// [name, width, type] in Buffer order; width \dim: the model's dimension; type \int: a whole number
+		headerFields = [['magic', 1, \int], ['version', 1, \int], ['dim', 1, \int], ['masses', 1, \int], ['links', 1, \int], ['nlLinks', 1, \int], ['inBindings', 1, \int], ['outBindings', 1, \int], ['params', 1, \int], ['paramBindings', 1, \int], ['inlets', 1, \int], ['outlets', 1, \int], ['scheme', 1, \int], ['substeps', 1, \int], ['precision', 1, \int], ['onDiverge', 1, \int]];
+		boundsFields = [['min', 3, \real], ['max', 3, \real]];
 		// the element records in Buffer order: name -> (kind: its code in done replies,
 		// section: the section kind holding it (nil: the model's part), fields)
 		records = IdentityDictionary.new;
-		records['masses'] = (kind: 0, section: nil, fields: [['m', 1], ['x', \dim], ['v', \dim], ['f', \dim], ['dEnv', 1], ['dEnvOffset', 1]]);
-		records['links'] = (kind: 1, section: nil, fields: [['m1', 1], ['m2', 1], ['k', 1], ['d', 1], ['l0', 1], ['lPrev', 1]]);
-		records['nlLinks'] = (kind: 2, section: nil, fields: [['m1', 1], ['m2', 1], ['nlK', 1], ['nlD', 1], ['nlPow', 1], ['nlL0', 1], ['nlLMin', 1], ['nlLMax', 1], ['lStore', 1]]);
-		records['inBindings'] = (kind: 3, section: nil, fields: [['kind', 1], ['axis', 1], ['inlet', 1], ['mass', 1], ['gain', 1]]);
-		records['outBindings'] = (kind: 4, section: nil, fields: [['kind', 1], ['axis', 1], ['outlet', 1], ['mass', 1], ['gain', 1]]);
-		records['params'] = (kind: 5, section: nil, fields: [['value', 1]]);
-		records['paramBindings'] = (kind: 6, section: nil, fields: [['param', 1], ['field', 1], ['index', 1], ['factor', 1]]);
-		records['tables'] = (kind: 7, section: 1, fields: [['bufnum', 1]]);
-		records['xLinks'] = (kind: 8, section: 2, fields: [['law', 1], ['m1', 1], ['m2', 1], ['m3', 1], ['xK', 1], ['xD', 1], ['xPow', 1], ['xL0', 1], ['xLMin', 1], ['xLMax', 1], ['lPrev', 1], ['xP0', 1], ['xP1', 1], ['xP2', 1], ['xP3', 1], ['dOffset', 1], ['fMax', 1], ['creep', 1], ['plastic', 1], ['breakLength', 1], ['breakForce', 1], ['morph', 1], ['kTable', 1], ['kCount', 1], ['dTable', 1], ['dCount', 1], ['active', 1]]);
-		records['massExtras'] = (kind: 9, section: 3, fields: [['speedLimit', 1], ['overdamp', 1], ['min', 3], ['max', 3]]);
-		records['options'] = (kind: 10, section: 4, fields: [['gravity', 3], ['stepOrder', 1]]);
-		records['interactors'] = (kind: 11, section: 5, fields: [['kind', 1], ['first', 1], ['count', 1], ['tableX', 1], ['tableY', 1], ['p', 16]]);
-		records['interMasses'] = (kind: 12, section: 6, fields: [['mass', 1]]);
-		records['implicitFactor'] = (kind: 13, section: 7, fields: [['value', 1]]);
+		records['masses'] = (kind: 0, section: nil, fields: [['m', 1, \real], ['x', \dim, \real], ['v', \dim, \real], ['f', \dim, \real], ['dEnv', 1, \real], ['dEnvOffset', 1, \real]]);
+		records['links'] = (kind: 1, section: nil, fields: [['m1', 1, \int], ['m2', 1, \int], ['k', 1, \real], ['d', 1, \real], ['l0', 1, \real], ['lPrev', 1, \real]]);
+		records['nlLinks'] = (kind: 2, section: nil, fields: [['m1', 1, \int], ['m2', 1, \int], ['nlK', 1, \real], ['nlD', 1, \real], ['nlPow', 1, \real], ['nlL0', 1, \real], ['nlLMin', 1, \real], ['nlLMax', 1, \real], ['lStore', 1, \real]]);
+		records['inBindings'] = (kind: 3, section: nil, fields: [['kind', 1, \int], ['axis', 1, \int], ['inlet', 1, \int], ['mass', 1, \int], ['gain', 1, \real]]);
+		records['outBindings'] = (kind: 4, section: nil, fields: [['kind', 1, \int], ['axis', 1, \int], ['outlet', 1, \int], ['mass', 1, \int], ['gain', 1, \real]]);
+		records['params'] = (kind: 5, section: nil, fields: [['value', 1, \real]]);
+		records['paramBindings'] = (kind: 6, section: nil, fields: [['param', 1, \int], ['field', 1, \int], ['index', 1, \int], ['factor', 1, \real]]);
+		records['tables'] = (kind: 7, section: 1, fields: [['bufnum', 1, \int]]);
+		records['xLinks'] = (kind: 8, section: 2, fields: [['law', 1, \int], ['m1', 1, \int], ['m2', 1, \int], ['m3', 1, \int], ['xK', 1, \real], ['xD', 1, \real], ['xPow', 1, \real], ['xL0', 1, \real], ['xLMin', 1, \real], ['xLMax', 1, \real], ['lPrev', 1, \real], ['xP0', 1, \real], ['xP1', 1, \real], ['xP2', 1, \real], ['xP3', 1, \real], ['dOffset', 1, \real], ['fMax', 1, \real], ['creep', 1, \real], ['plastic', 1, \real], ['breakLength', 1, \real], ['breakForce', 1, \real], ['morph', 1, \real], ['kTable', 1, \int], ['kCount', 1, \int], ['dTable', 1, \int], ['dCount', 1, \int], ['active', 1, \int]]);
+		records['massExtras'] = (kind: 9, section: 3, fields: [['speedLimit', 1, \real], ['overdamp', 1, \real], ['min', 3, \real], ['max', 3, \real]]);
+		records['options'] = (kind: 10, section: 4, fields: [['gravity', 3, \real], ['stepOrder', 1, \int]]);
+		records['interactors'] = (kind: 11, section: 5, fields: [['kind', 1, \int], ['first', 1, \int], ['count', 1, \int], ['tableX', 1, \int], ['tableY', 1, \int], ['p', 16, \real]]);
+		records['interMasses'] = (kind: 12, section: 6, fields: [['mass', 1, \int]]);
+		records['implicitFactor'] = (kind: 13, section: 7, fields: [['value', 1, \real]]);
 		recordNames = ['masses', 'links', 'nlLinks', 'inBindings', 'outBindings', 'params', 'paramBindings', 'tables', 'xLinks', 'massExtras', 'options', 'interactors', 'interMasses', 'implicitFactor'];
 		sections = IdentityDictionary['readout' -> 0, 'tables' -> 1, 'xLinks' -> 2, 'massExtras' -> 3, 'options' -> 4, 'interactors' -> 5, 'interMasses' -> 6, 'implicitFactor' -> 7];
 		// every command: name -> (row: its index in kCommands, target: what its first argument

@@ -567,7 +567,8 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         const int size = masses ? query::massInfoSize<Dim>() : query::linkInfoSize<Dim>();
         int i = 0;
         if (a.count() > 0 && !a.index(0, total, i))
-            return err.fail("%s: no %s at index %g (the model has %d)", name, masses ? "mass" : "xlink",
+            return err.refuse(int(Refusal::NoElement), "%s: no %s at index %g (the model has %d)", name,
+                              masses ? "mass" : "xlink",
                             double(a.get(0)), total);
         const int last = a.count() > 0 ? i : total - 1;
         if ((last - i + 1) * size > Reply::kMaxReply)
@@ -643,7 +644,8 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
     };
     auto needTwoMasses = [&]() {
         if (!a.index(0, net.numMasses(), i) || !a.index(1, net.numMasses(), j) || i == j)
-            return err.fail("%s: masses %g and %g must be distinct and < %d", name, double(a.get(0, -1.f)),
+            return err.refuse(int(Refusal::NoElement), "%s: masses %g and %g must be distinct and < %d", name,
+                              double(a.get(0, -1.f)),
                             double(a.get(1, -1.f)), net.numMasses());
         if (net.numXLinks() >= net.capacity().xLinks)
             return err.refuse(int(Refusal::Capacity), "%s: too many xlinks (capacity %d)", name, net.capacity().xLinks);
@@ -684,7 +686,8 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         // 1D: m1 m2 K D, as pmpd~ (a 5th argument is ignored; setL sets a signed rest length).
         // 2D/3D: m1 m2 K D L0.
         if (!a.index(0, net.numMasses(), i) || !a.index(1, net.numMasses(), j))
-            return err.fail("link: masses %g and %g must be < %d", double(a.get(0, -1.f)), double(a.get(1, -1.f)),
+            return err.refuse(int(Refusal::NoElement), "link: masses %g and %g must be < %d", double(a.get(0, -1.f)),
+                              double(a.get(1, -1.f)),
                             net.numMasses());
         if (net.numLinks() >= net.capacity().links)
             return err.refuse(int(Refusal::Capacity), "link: too many links (capacity %d)", net.capacity().links);
@@ -696,7 +699,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         if (a.count() < 2)
             return err.fail("NLlink: needs at least 2 arguments (m1 m2 [K D Pow L0 Lmin Lmax])");
         if (!a.index(0, net.numMasses(), i) || !a.index(1, net.numMasses(), j))
-            return err.fail("NLlink: masses %g and %g must be < %d", double(a.get(0, -1.f)),
+            return err.refuse(int(Refusal::NoElement), "NLlink: masses %g and %g must be < %d", double(a.get(0, -1.f)),
                             double(a.get(1, -1.f)), net.numMasses());
         if (net.numNLLinks() >= net.capacity().nlLinks)
             return err.refuse(int(Refusal::Capacity), "NLlink: too many NLlinks (capacity %d)", net.capacity().nlLinks);
@@ -949,9 +952,11 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         if (Dim != 2)
             return err.refuse(int(Refusal::NotInDimension), "hinge: only 2D models have hinges (as pmpd2d)");
         int c;
-        if (!needTwoMasses() || !a.index(2, net.numMasses(), c) || c == j)
-            return err.fail("hinge: masses %g %g %g must exist (m2 distinct from the others)", double(a.get(0, -1.f)),
-                            double(a.get(1, -1.f)), double(a.get(2, -1.f)));
+        if (!needTwoMasses())
+            return false;
+        if (!a.index(2, net.numMasses(), c) || c == j)
+            return err.refuse(int(Refusal::NoElement), "hinge: masses %g %g %g must exist (m2 distinct from the others)",
+                              double(a.get(0, -1.f)), double(a.get(1, -1.f)), double(a.get(2, -1.f)));
         auto l = newX(LawKind::Hinge);
         l.c = c;
         l.K = a.get(3);

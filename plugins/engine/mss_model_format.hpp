@@ -60,42 +60,49 @@ constexpr int kSectionPrefix = 2;
 enum Section { SReadout = 0, STables, SXLinks, SMassExtras, SOptions, SInteractors, SInterMasses, SImplicit, SCount };
 constexpr float kReadoutMarker = kSectionMarker + float(SReadout);
 
-// The record layouts: each record's fields, in Buffer order, as (name, width); width -1
-// is the model's dimension (a mass's x, v, f). These lists are the one description of the
+// The record layouts: each record's fields, in Buffer order, as (name, width, type); width
+// -1 is the model's dimension (a mass's x, v, f); type Int: a whole number (index, code). These lists are the one description of the
 // layout: the parser below reads records by these indices, MSSModel.sc packs them by these
 // names (classes/generated/MSSProtocol.sc, printed from here by mss_protocol_sclang.cpp),
 // and so does the tests' packer. The names are MSSModel's keys of the element Events.
-#define MSS_HEADER_FIELDS(F)                                                                                           \
-    F(magic, 1) F(version, 1) F(dim, 1) F(masses, 1) F(links, 1) F(nlLinks, 1) F(inBindings, 1) F(outBindings, 1)    \
-    F(params, 1) F(paramBindings, 1) F(inlets, 1) F(outlets, 1) F(scheme, 1) F(substeps, 1) F(precision, 1)        \
-    F(onDiverge, 1)
-#define MSS_BOUNDS_FIELDS(F) F(min, 3) F(max, 3)
-#define MSS_MASS_FIELDS(F) F(m, 1) F(x, -1) F(v, -1) F(f, -1) F(dEnv, 1) F(dEnvOffset, 1)
-#define MSS_LINK_FIELDS(F) F(m1, 1) F(m2, 1) F(k, 1) F(d, 1) F(l0, 1) F(lPrev, 1)
-#define MSS_NLLINK_FIELDS(F)                                                                                           \
-    F(m1, 1) F(m2, 1) F(nlK, 1) F(nlD, 1) F(nlPow, 1) F(nlL0, 1) F(nlLMin, 1) F(nlLMax, 1) F(lStore, 1)
-#define MSS_INBINDING_FIELDS(F) F(kind, 1) F(axis, 1) F(inlet, 1) F(mass, 1) F(gain, 1)
-#define MSS_OUTBINDING_FIELDS(F) F(kind, 1) F(axis, 1) F(outlet, 1) F(mass, 1) F(gain, 1)
-#define MSS_PARAM_FIELDS(F) F(value, 1)
-#define MSS_PARAMBINDING_FIELDS(F) F(param, 1) F(field, 1) F(index, 1) F(factor, 1)
-#define MSS_TABLE_FIELDS(F) F(bufnum, 1)
-#define MSS_XLINK_FIELDS(F)                                                                                            \
-    F(law, 1) F(m1, 1) F(m2, 1) F(m3, 1) F(xK, 1) F(xD, 1) F(xPow, 1) F(xL0, 1) F(xLMin, 1) F(xLMax, 1) F(lPrev, 1)   \
-    F(xP0, 1) F(xP1, 1) F(xP2, 1) F(xP3, 1) F(dOffset, 1) F(fMax, 1) F(creep, 1) F(plastic, 1) F(breakLength, 1)     \
-    F(breakForce, 1) F(morph, 1) F(kTable, 1) F(kCount, 1) F(dTable, 1) F(dCount, 1) F(active, 1)
-#define MSS_MASSEXTRA_FIELDS(F) F(speedLimit, 1) F(overdamp, 1) F(min, 3) F(max, 3)
-#define MSS_OPTIONS_FIELDS(F) F(gravity, 3) F(stepOrder, 1)
-#define MSS_INTERACTOR_FIELDS(F) F(kind, 1) F(first, 1) F(count, 1) F(tableX, 1) F(tableY, 1) F(p, 16)
-#define MSS_INTERMASS_FIELDS(F) F(mass, 1)
-#define MSS_IMPLICIT_FIELDS(F) F(value, 1)
+#define MSS_HEADER_FIELDS(F) \
+    F(magic, 1, Int) F(version, 1, Int) F(dim, 1, Int) F(masses, 1, Int) F(links, 1, Int) F(nlLinks, 1, Int) \
+    F(inBindings, 1, Int) F(outBindings, 1, Int) F(params, 1, Int) F(paramBindings, 1, Int) F(inlets, 1, Int) \
+    F(outlets, 1, Int) F(scheme, 1, Int) F(substeps, 1, Int) F(precision, 1, Int) F(onDiverge, 1, Int)
+#define MSS_BOUNDS_FIELDS(F) F(min, 3, Real) F(max, 3, Real)
+#define MSS_MASS_FIELDS(F) \
+    F(m, 1, Real) F(x, -1, Real) F(v, -1, Real) F(f, -1, Real) F(dEnv, 1, Real) F(dEnvOffset, 1, Real)
+#define MSS_LINK_FIELDS(F) F(m1, 1, Int) F(m2, 1, Int) F(k, 1, Real) F(d, 1, Real) F(l0, 1, Real) F(lPrev, 1, Real)
+#define MSS_NLLINK_FIELDS(F) \
+    F(m1, 1, Int) F(m2, 1, Int) F(nlK, 1, Real) F(nlD, 1, Real) F(nlPow, 1, Real) F(nlL0, 1, Real) \
+    F(nlLMin, 1, Real) F(nlLMax, 1, Real) F(lStore, 1, Real)
+#define MSS_INBINDING_FIELDS(F) F(kind, 1, Int) F(axis, 1, Int) F(inlet, 1, Int) F(mass, 1, Int) F(gain, 1, Real)
+#define MSS_OUTBINDING_FIELDS(F) F(kind, 1, Int) F(axis, 1, Int) F(outlet, 1, Int) F(mass, 1, Int) F(gain, 1, Real)
+#define MSS_PARAM_FIELDS(F) F(value, 1, Real)
+#define MSS_PARAMBINDING_FIELDS(F) F(param, 1, Int) F(field, 1, Int) F(index, 1, Int) F(factor, 1, Real)
+#define MSS_TABLE_FIELDS(F) F(bufnum, 1, Int)
+#define MSS_XLINK_FIELDS(F) \
+    F(law, 1, Int) F(m1, 1, Int) F(m2, 1, Int) F(m3, 1, Int) F(xK, 1, Real) F(xD, 1, Real) F(xPow, 1, Real) \
+    F(xL0, 1, Real) F(xLMin, 1, Real) F(xLMax, 1, Real) F(lPrev, 1, Real) F(xP0, 1, Real) F(xP1, 1, Real) \
+    F(xP2, 1, Real) F(xP3, 1, Real) F(dOffset, 1, Real) F(fMax, 1, Real) F(creep, 1, Real) F(plastic, 1, Real) \
+    F(breakLength, 1, Real) F(breakForce, 1, Real) F(morph, 1, Real) F(kTable, 1, Int) F(kCount, 1, Int) \
+    F(dTable, 1, Int) F(dCount, 1, Int) F(active, 1, Int)
+#define MSS_MASSEXTRA_FIELDS(F) F(speedLimit, 1, Real) F(overdamp, 1, Real) F(min, 3, Real) F(max, 3, Real)
+#define MSS_OPTIONS_FIELDS(F) F(gravity, 3, Real) F(stepOrder, 1, Int)
+#define MSS_INTERACTOR_FIELDS(F) \
+    F(kind, 1, Int) F(first, 1, Int) F(count, 1, Int) F(tableX, 1, Int) F(tableY, 1, Int) F(p, 16, Real)
+#define MSS_INTERMASS_FIELDS(F) F(mass, 1, Int)
+#define MSS_IMPLICIT_FIELDS(F) F(value, 1, Real)
 
+enum class FieldType { Real, Int }; // Int: an index, count or code (a whole number)
 struct FieldSpec {
     const char* name;
     int width; // floats; -1: the model's dimension
+    FieldType type;
 };
 // A field's first float (fixed-width records), and the record size as `size`.
-#define MSS_FIELD_INDEX(name, width) name, name##Last_ = name + ((width) > 0 ? (width) : 1) - 1,
-#define MSS_FIELD_SPEC(name, width) { #name, width },
+#define MSS_FIELD_INDEX(name, width, type) name, name##Last_ = name + ((width) > 0 ? (width) : 1) - 1,
+#define MSS_FIELD_SPEC(name, width, type) { #name, width, FieldType::type },
 #define MSS_RECORD(ns, LIST)                                                                                           \
     namespace ns {                                                                                                     \
     enum : int { LIST(MSS_FIELD_INDEX) size };                                                                         \
@@ -118,7 +125,7 @@ MSS_RECORD(interactor, MSS_INTERACTOR_FIELDS)
 MSS_RECORD(interMass, MSS_INTERMASS_FIELDS)
 MSS_RECORD(implicitFactor, MSS_IMPLICIT_FIELDS)
 namespace mass { // its vectors have the model's dimension: fields by ordinal, at(field, dim)
-#define MSS_FIELD_ORDINAL(name, width) name,
+#define MSS_FIELD_ORDINAL(name, width, type) name,
 enum Ordinal : int { MSS_MASS_FIELDS(MSS_FIELD_ORDINAL) count };
 #undef MSS_FIELD_ORDINAL
 inline constexpr FieldSpec fields[] = { MSS_MASS_FIELDS(MSS_FIELD_SPEC) };

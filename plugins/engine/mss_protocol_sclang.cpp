@@ -46,7 +46,8 @@ template <std::size_t N> std::string symbols(const char* const (&names)[N]) {
 std::string fields(const format::FieldSpec* f, int n) {
     std::string s = "[";
     for (int k = 0; k < n; ++k)
-        s += std::string(k ? ", " : "") + "[" + sym(f[k].name) + ", " + (f[k].width < 0 ? "\\dim" : num(f[k].width)) + "]";
+        s += std::string(k ? ", " : "") + "[" + sym(f[k].name) + ", " + (f[k].width < 0 ? "\\dim" : num(f[k].width))
+            + (f[k].type == format::FieldType::Int ? ", \\int]" : ", \\real]");
     return s + "]";
 }
 
@@ -75,7 +76,7 @@ std::string sclang() {
          + "; interactorParams = " + num(kInterParams) + ";");
     line("\t\t// room the network UGens keep for xlinks and tables made by commands, beyond the model's own");
     line("\t\tspareXLinks = " + num(kSpareXLinks) + "; spareTables = " + num(kSpareTables) + ";");
-    line("\t\t// [name, width] in Buffer order; width \\dim: the model's dimension");
+    line("\t\t// [name, width, type] in Buffer order; width \\dim: the model's dimension; type \\int: a whole number");
     line("\t\theaderFields = " + fields(rec::header::fields, countOf(rec::header::fields)) + ";");
     line("\t\tboundsFields = " + fields(rec::bounds::fields, countOf(rec::bounds::fields)) + ";");
     line("\t\t// the element records in Buffer order: name -> (kind: its code in done replies,");

@@ -202,7 +202,7 @@ fork {
 			OSCFunc({ |msg| x1999 = msg[8] }, '/mss_massInfo', s.addr).oneShot;
 			s.sendMsg(\u_cmd, yb.nodeID, bc.ugenIndex, \massInfo, 1999);
 			0.2.wait;
-			check.(x1999 == 0.25 and: { refused.size == 3 }, "posX on a group of 2000 masses reaches the last (got %)".format(x1999));
+			check.(x1999 == 0.25 and: { refused.includes(\posX).not }, "posX on a group of 2000 masses reaches the last (got %)".format(x1999));
 			yb.free; bc.free; big.buffer.free;
 		}.value;
 

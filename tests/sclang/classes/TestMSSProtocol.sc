@@ -66,6 +66,10 @@ TestMSSProtocol : UnitTest {
 		this.assertEquals(r.asFloatArray, a, "the same Buffer");
 		r.applyRecord(\links, 0, m.prAddRecord(List.new, \links, (m1: 0, m2: 1, k: 0.3, d: 0, l0: 0.7, lPrev: 0.5)).asArray);
 		this.assertEquals([r.numLinks, r.links[0][\k], r.links[0][\l0]], [2, 0.3, 0.7], "a changed link is updated in place");
+		// a reply's numbers are floats: indices and codes become Integers again
+		r.applyRecord(\outBindings, 2, [0.0, 0.0, 3.0, 1.0, 0.5]);
+		this.assert(r.outBindings[2][\outlet].isInteger and: { r.outlets == 4 } and: { r.outlets.isInteger },
+			"an outlet from a reply is an Integer (got %)".format(r.outlets));
 	}
 
 	// In a Score no reply comes: the controller applies the server's rule (the capacity the
