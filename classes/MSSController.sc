@@ -1,6 +1,8 @@
 // MSSController: sends pmpd~'s messages to a playing MSS1D / MSS2D / MSS3D as unit
 // commands, live or into a Score. Element arguments may be indices or group names
-// of the model; a group name expands into one command per element, in one bundle.
+// of the model; a group name expands into one command per element, in as few bundles as
+// hold them. The model follows the UGen's word: its /mss_done replies (live), or the
+// server's rule applied here (in a Score). The protocol's facts come from MSSProtocol.
 
 MSSController {
 	// From the engine's command table (MSSProtocol): what each command's first argument

@@ -3,7 +3,11 @@
 // Arguments arrive as floats, exactly as pmpd~ takes them (pmpd-spec §1.3): missing
 // arguments are 0 (or the documented default), extra ones are ignored. A command with a
 // bad argument (index out of range, non-finite value, axis the model lacks, full
-// capacity) changes nothing and returns false with a message.
+// capacity) changes nothing and returns false with a message and its Refusal. Commands that
+// create or restructure list what they made or changed (Changes), which the host replies
+// (/mss_done, /mss_refused: see kDoneReply). These tables, with mss_model_format.hpp's, are
+// the one description of the protocol: mss_protocol_sclang.cpp prints sclang's MSSProtocol
+// from them (tests: engine test_protocol.cpp, ctest protocol.generated).
 #pragma once
 
 #include "mss_model_format.hpp"
