@@ -101,6 +101,7 @@ TEST(Protocol, EveryStructureCommandSaysWhatItDid) {
         { "inForce", { 0, 1, 1 } },
         { "outPosY", { 0, 1, 1 } },
         { "outSpeed", { 0, 2, 1 } },
+        { "outSpeedX", { 0, 2, 1 } },
         { "tabLink", { 0, 1, 10, 1, 11, 1 } },
         { "pmpdLink", { 1, 2, 0.1f, 0.01f } },
         { "tLink", { 0, 2, 0.1f, 0.01f, 0, 1 } },
@@ -109,7 +110,7 @@ TEST(Protocol, EveryStructureCommandSaysWhatItDid) {
         { "setNLLCurrent", { 0, 0.5f } },
         { "setXLCurrent", { 1, 1 } },
         { "setEnd1", { 1, 0 } },
-        { "setEnd2", { 1, 0 } },
+        { "setEnd2", { 1, 1 } },
         { "setEnd", { 1, 2, 0 } },
         { "setK", { 0, 0.2f } },
         { "posX", { 1, 0.3f } },
@@ -161,13 +162,14 @@ TEST(Protocol, CreationRepliesTheServersValues) {
     const std::vector<float> x = recordOf(m.net, RXLink, m.changes.items[0].index);
     EXPECT_NEAR(x[rec::xLink::xL0], 0.5f, 1e-6f); // |(0.3, 0.4)|: the server measured it
     EXPECT_EQ(x[rec::xLink::law], float(int(mss::LawKind::Power)));
-    m.msg("tabLink", { 0, 1, 20, 1, 21, 1, 2 }); // K tables in buffers 20, 21; D table 21 (shared)
-    ASSERT_EQ(m.changes.count, 4);
+    m.msg("tabLink", { 0, 1, 20, 1, 21, 1, 2 }); // K tables in buffers 20, 21; D table 21: that one again
+    ASSERT_EQ(m.changes.count, 3);
     EXPECT_EQ(m.changes.items[0].record, RTable);
     EXPECT_EQ(recordOf(m.net, RTable, m.changes.items[0].index), std::vector<float> { 20.f });
+    EXPECT_EQ(m.changes.items[1].record, RTable);
     EXPECT_EQ(recordOf(m.net, RTable, m.changes.items[1].index), std::vector<float> { 21.f });
-    EXPECT_EQ(m.changes.items[2].record, RTable);
-    EXPECT_EQ(m.changes.items[3].record, RXLink);
+    EXPECT_EQ(m.changes.items[2].record, RXLink);
+    EXPECT_EQ(m.net.xlink(m.changes.items[2].index).dTable, m.changes.items[1].index) << "the D table is the shared one";
     m.msg("outPosY", { 0, 1, 0.5f });
     ASSERT_EQ(m.changes.count, 1);
     EXPECT_EQ(m.changes.items[0].record, ROutBinding);
