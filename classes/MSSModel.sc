@@ -148,13 +148,13 @@ MSSModel {
 	}
 
 	// Input bindings: UGen input `inlet` sets the position of, or adds a force to, a mass.
-	inPos { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(0, inlet, mass, gain, axis) }
-	inForce { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(1, inlet, mass, gain, axis) }
+	inPos { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(MSSProtocol.inKindCodes[\pos], inlet, mass, gain, axis) }
+	inForce { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(MSSProtocol.inKindCodes[\force], inlet, mass, gain, axis) }
 
 	// Output bindings: summed into UGen output `outlet`, times gain.
-	outPos { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(0, outlet, mass, gain, axis) }
-	outSpeed { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(1, outlet, mass, gain, axis) }
-	outSpeedNorm { |outlet, mass, gain = 1| ^this.prAddOut(2, outlet, mass, gain, 0) }
+	outPos { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(MSSProtocol.outKindCodes[\pos], outlet, mass, gain, axis) }
+	outSpeed { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(MSSProtocol.outKindCodes[\speed], outlet, mass, gain, axis) }
+	outSpeedNorm { |outlet, mass, gain = 1| ^this.prAddOut(MSSProtocol.outKindCodes[\speedNorm], outlet, mass, gain, 0) }
 
 	// A named parameter: elements reference it as \name or (\name -> factor); its value
 	// arrives as a UGen input, so any UGen can modulate it.
@@ -408,8 +408,8 @@ MSSModel {
 			"NLlink % masses % % K % D % Pow % L0 % Lmin % Lmax %".format(i, l[\m1], l[\m2], l[\nlK], l[\nlD],
 				l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax]).postln
 		};
-		inBindings.do { |b, i| "in % % axis % inlet % mass % gain %".format(i, [\pos, \force][b[\kind]], b[\axis], b[\inlet], b[\mass], b[\gain]).postln };
-		outBindings.do { |b, i| "out % % axis % outlet % mass % gain %".format(i, [\pos, \speed, \speedNorm][b[\kind]], b[\axis], b[\outlet], b[\mass], b[\gain]).postln };
+		inBindings.do { |b, i| "in % % axis % inlet % mass % gain %".format(i, MSSProtocol.inKindCodes.findKeyForValue(b[\kind]), b[\axis], b[\inlet], b[\mass], b[\gain]).postln };
+		outBindings.do { |b, i| "out % % axis % outlet % mass % gain %".format(i, MSSProtocol.outKindCodes.findKeyForValue(b[\kind]), b[\axis], b[\outlet], b[\mass], b[\gain]).postln };
 		"bounds min % max %".format(minBounds.keep(dim), maxBounds.keep(dim)).postln;
 	}
 
