@@ -4,12 +4,6 @@
 // with sections after the model for the readout and the nonlinear parts: MSSModelNonlinear.sc).
 
 MSSModel {
-	classvar <magic = 7335, <version = 1, <headerSize = 16;
-	// Sections follow the model, each [sectionMarker + kind, size, size floats]
-	// (mss_model_format.hpp): kind 0 the readout, 1 .. 6 the nonlinear parts (MSSModelNonlinear.sc).
-	classvar <sectionMarker = 7336;
-	// Element fields a named parameter can drive (mss::Field in the engine).
-	classvar <fieldCodes;
 	// the fields of a new mass and link, copied for each (faster than an Event literal)
 	classvar massProto, linkProto;
 	// asFloatArray validates the model first (see validate); false only to test how the
@@ -37,15 +31,19 @@ MSSModel {
 	var <xLinks, <tables, <>gravity, <>stepOrder, <interactors;
 
 	*initClass {
-		fieldCodes = (
-			mass: 0, dEnv: 1, dEnvOffset: 2,
-			k: 3, d: 4, l0: 5,
-			nlK: 6, nlD: 7, nlPow: 8, nlL0: 9, nlLMin: 10, nlLMax: 11,
-			xK: 12, xD: 13, xPow: 14, xL0: 15, xLMin: 16, xLMax: 17, morph: 18, xP0: 19, xP1: 20
-		);
 		massProto = (m: 0, x: nil, v: nil, f: nil, dEnv: 0, dEnvOffset: 0, speedLimit: 0, overdamp: 0);
 		linkProto = (m1: 0, m2: 0, k: 0, d: 0, l0: 0, lPrev: 0);
 	}
+
+	// The Buffer layout's facts (the engine's tables, classes/generated/MSSProtocol.sc).
+	// Sections follow the model, each [sectionMarker + kind, size, size floats]: kind 0 the
+	// readout, the others the nonlinear parts (MSSModelNonlinear.sc).
+	*magic { ^MSSProtocol.magic }
+	*version { ^MSSProtocol.version }
+	*headerSize { ^MSSProtocol.headerSize }
+	*sectionMarker { ^MSSProtocol.sectionMarker }
+	// Element fields a named parameter can drive (mss::Field in the engine).
+	*fieldCodes { ^MSSProtocol.fieldCodes }
 
 	*new { |dim = 1|
 		if([1, 2, 3].includes(dim).not) {
@@ -77,8 +75,8 @@ MSSModel {
 		xLinks = List.new; tables = List.new; gravity = 0 ! 3; stepOrder = \audio; interactors = List.new;
 	}
 
-	*integratorCodes { ^(pmpd: 0, verlet: 1, forestRuth: 2, implicit: 3) }
-	*onDivergeCodes { ^(mute: 0, reset: 1, clamp: 2) }
+	*integratorCodes { ^MSSProtocol.integratorCodes }
+	*onDivergeCodes { ^MSSProtocol.onDivergeCodes }
 
 	integrator_ { |name|
 		if(this.class.integratorCodes[name].isNil) {
@@ -164,13 +162,13 @@ MSSModel {
 	}
 
 	// Input bindings: UGen input `inlet` sets the position of, or adds a force to, a mass.
-	inPos { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(0, inlet, mass, gain, axis) }
-	inForce { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(1, inlet, mass, gain, axis) }
+	inPos { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(MSSProtocol.inKindCodes[\pos], inlet, mass, gain, axis) }
+	inForce { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(MSSProtocol.inKindCodes[\force], inlet, mass, gain, axis) }
 
 	// Output bindings: summed into UGen output `outlet`, times gain.
-	outPos { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(0, outlet, mass, gain, axis) }
-	outSpeed { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(1, outlet, mass, gain, axis) }
-	outSpeedNorm { |outlet, mass, gain = 1| ^this.prAddOut(2, outlet, mass, gain, 0) }
+	outPos { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(MSSProtocol.outKindCodes[\pos], outlet, mass, gain, axis) }
+	outSpeed { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(MSSProtocol.outKindCodes[\speed], outlet, mass, gain, axis) }
+	outSpeedNorm { |outlet, mass, gain = 1| ^this.prAddOut(MSSProtocol.outKindCodes[\speedNorm], outlet, mass, gain, 0) }
 
 	// A named parameter: elements reference it as \name or (\name -> factor); its value
 	// arrives as a UGen input, so any UGen can modulate it.
@@ -297,34 +295,33 @@ MSSModel {
 	asFloatArray {
 		// a FloatArray grown in place (add and addAll are primitives; a List is four
 		// times slower), with room for the model's records reserved at once
-		var data, readout, sections;
+		var data = FloatArray.new(MSSProtocol.headerSize + 6 + (masses.size * (3 + (3 * dim)))
+			+ (links.size * 6) + (nlLinks.size * 9) + ((inBindings.size + outBindings.size) * 5)
+			+ params.size + (paramBindings.size * 4) + 2), readout, sections;
 		if(validateOnPack) { this.validate };
 		readout = this.readoutSection;
 		sections = this.prSections;
-		data = FloatArray.new(headerSize + 6 + (masses.size * (3 + (3 * dim))) + (links.size * 6) + (nlLinks.size * 9)
-			+ ((inBindings.size + outBindings.size) * 5) + params.size + (paramBindings.size * 4) + readout.size + 2);
-		data = data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
-			inBindings.size, outBindings.size, params.size, paramBindings.size,
-			this.inlets, this.outlets,
-			this.class.integratorCodes[integrator], substeps, precision,
-			this.class.onDivergeCodes[onDiverge] + (statusOutput.if(4, 0))]);
-		data = data.addAll(minBounds.copy.extend(3, -1e6) ++ maxBounds.copy.extend(3, 1e6));
-		masses.do { |m| data = data.add(m[\m]).addAll(m[\x]).addAll(m[\v]).addAll(m[\f]).add(m[\dEnv]).add(m[\dEnvOffset]) };
-		links.do { |l| data = data.add(l[\m1]).add(l[\m2]).add(l[\k]).add(l[\d]).add(l[\l0]).add(l[\lPrev]) };
-		nlLinks.do { |l|
-			data = data.addAll([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax], l[\lStore]])
+		this.prAddRecord(data, \header, (magic: MSSProtocol.magic, version: MSSProtocol.version, dim: dim,
+			masses: masses.size, links: links.size, nlLinks: nlLinks.size,
+			inBindings: inBindings.size, outBindings: outBindings.size, params: params.size,
+			paramBindings: paramBindings.size, inlets: this.inlets, outlets: this.outlets,
+			scheme: this.class.integratorCodes[integrator], substeps: substeps, precision: precision,
+			onDiverge: this.class.onDivergeCodes[onDiverge] + (statusOutput.if(MSSProtocol.statusOutputFlag, 0))));
+		this.prAddRecord(data, \bounds, (min: minBounds.copy.extend(3, -1e6), max: maxBounds.copy.extend(3, 1e6)));
+		#[\masses, \links, \nlLinks, \inBindings, \outBindings].do { |name|
+			this.perform(name).do { |e| this.prAddRecord(data, name, e) }
 		};
-		inBindings.do { |b| data = data.addAll([b[\kind], b[\axis], b[\inlet], b[\mass], b[\gain]]) };
-		outBindings.do { |b| data = data.addAll([b[\kind], b[\axis], b[\outlet], b[\mass], b[\gain]]) };
-		params.do { |p| data = data.add(p[1]) };
-		paramBindings.do { |b| data = data.addAll([b[\param], fieldCodes[b[\field]], b[\index], b[\factor]]) };
+		params.do { |p| data.add(p[1]) };
+		paramBindings.do { |b| this.prAddRecord(data, \paramBindings, b, (field: MSSProtocol.fieldCodes)) };
 		// a record section's payload: its record size, then the records
 		sections.do { |sec|
-			data = data.addAll([sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
-			sec[1].do { |r| data = data.addAll(r) }
+			data.addAll([MSSProtocol.sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
+			sec[1].do { |r| data.addAll(r) }
 		};
-		if(readout.notEmpty) { data = data.add(sectionMarker).add(readout.size).addAll(readout) };
-		^data
+		if(readout.notEmpty) {
+			data.add(MSSProtocol.sectionMarker + MSSProtocol.sections[\readout]).add(readout.size).addAll(readout)
+		};
+		^FloatArray.newFrom(data)
 	}
 
 	// Messages that allocate and fill Buffer `bufnum` (for a Score, or to send live).
@@ -482,14 +479,59 @@ MSSModel {
 			"NLlink % masses % % K % D % Pow % L0 % Lmin % Lmax %".format(i, l[\m1], l[\m2], l[\nlK], l[\nlD],
 				l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax]).postln
 		};
-		inBindings.do { |b, i| "in % % axis % inlet % mass % gain %".format(i, [\pos, \force][b[\kind]], b[\axis], b[\inlet], b[\mass], b[\gain]).postln };
-		outBindings.do { |b, i| "out % % axis % outlet % mass % gain %".format(i, [\pos, \speed, \speedNorm][b[\kind]], b[\axis], b[\outlet], b[\mass], b[\gain]).postln };
+		inBindings.do { |b, i| "in % % axis % inlet % mass % gain %".format(i, MSSProtocol.inKindCodes.findKeyForValue(b[\kind]), b[\axis], b[\inlet], b[\mass], b[\gain]).postln };
+		outBindings.do { |b, i| "out % % axis % outlet % mass % gain %".format(i, MSSProtocol.outKindCodes.findKeyForValue(b[\kind]), b[\axis], b[\outlet], b[\mass], b[\gain]).postln };
 		"bounds min % max %".format(minBounds.keep(dim), maxBounds.keep(dim)).postln;
 	}
 
 	printOn { |stream|
 		stream << "MSSModel(%D: % masses, % links, % NLlinks, % in, % out)".format(
 			dim, masses.size, links.size, nlLinks.size, inBindings.size, outBindings.size)
+	}
+
+	// ---- records: the Buffer's layout, by MSSProtocol's field lists ----
+
+	// The server's word on one element (a done reply of MSSController): element `index` of
+	// the list `name` (\masses, \links, \nlLinks, \inBindings, \outBindings, \tables,
+	// \xLinks) is the record `values`, in the Buffer's layout. The next index adds it.
+	applyRecord { |name, index, values|
+		var list = this.perform(name), e = this.prFromRecord(name, values, (law: MSSProtocol.lawCodes));
+		case
+		{ index == list.size } {
+			if(name == \masses) { e[\speedLimit] = 0; e[\overdamp] = 0 };
+			list.add(e)
+		}
+		{ index < list.size } { list[index].putAll(e) }
+		{ "MSSModel: the server made % % but the model has % (out of step): load the model again".format(
+			name, index, list.size).warn };
+	}
+
+	// Appends element e's record `name` to data, field by field in the layout's order;
+	// codes: field -> the Dictionary giving the code of the symbol e holds there.
+	prAddRecord { |data, name, e, codes|
+		var fields = switch(name, \header, { MSSProtocol.headerFields }, \bounds, { MSSProtocol.boundsFields },
+			{ MSSProtocol.records[name][\fields] });
+		fields.do { |f|
+			var v = e[f[0]];
+			if(codes.notNil and: { codes[f[0]].notNil }) { v = codes[f[0]][v] };
+			if(f[1] == 1) { data.add(v) } { data.addAll(v) }
+		};
+		^data
+	}
+
+	// An element as an Event from its record (a done reply's values): the inverse of
+	// prAddRecord. codes: field -> the Dictionary whose key for the code is the symbol.
+	prFromRecord { |name, values, codes|
+		var e = (), k = 0;
+		MSSProtocol.records[name][\fields].do { |f|
+			var n = if(f[1] == \dim) { dim } { f[1] };
+			var v = if(n == 1 and: { f[1] != \dim }) { values[k] } { values.copyRange(k, k + n - 1) };
+			if(f[2] == \int) { v = v.asInteger }; // indices, counts, codes arrive as floats
+			if(codes.notNil and: { codes[f[0]].notNil }) { v = codes[f[0]].findKeyForValue(v) ? v };
+			e[f[0]] = v;
+			k = k + n;
+		};
+		^e
 	}
 
 	// ---- private ----
@@ -574,7 +616,7 @@ MSSModel {
 			element[key] = value.asFloat; ^this
 		};
 		field = if(key == \m) { \mass } { key };
-		if(fieldCodes[field].isNil) { Error("MSSModel: % cannot follow a parameter; give a number".format(key)).throw };
+		if(MSSProtocol.fieldCodes[field].isNil) { Error("MSSModel: % cannot follow a parameter; give a number".format(key)).throw };
 		case
 		{ value.isKindOf(Symbol) } { name = value; factor = 1 }
 		{ value.isKindOf(Association) } { name = value.key; factor = value.value }
