@@ -28,12 +28,26 @@
 // block; links that break are posted and replied (/mss_broken); queries reply /mss_<query>.
 // The implicit scheme reads its factor from the model Buffer (the mssImplicit BufGen puts
 // it there, plugins/MSSImplicit); without a valid one it says so once and runs pmpd's step.
+//
+// Following a redefinition (MSSDef): every block the UGen compares the server's count of
+// whole writes to its model Buffer (b_alloc, b_gen, not b_setn). When it changed and the
+// Buffer holds a model, the UGen reloads it in place if it fits the memory it holds (same
+// dimension, precision and status output; counts within its capacity, readout and implicit
+// factor within their room); otherwise it keeps playing the old model, says why, and
+// replies /mss_outgrown nodeID ugenIndex bufnum, so that the language can make the synth
+// again. A UGen that could not start (e.g. its Buffer held no model yet) replies the same
+// when a model arrives. The mssDefine BufGen makes such a write:
+//   /b_gen modelBuf "mssDefine" sourceBuf
+//   copies the model in sourceBuf into modelBuf, in new memory of the larger of the two
+//   sizes (zeros after the model), swapped in between two blocks: a playing UGen never
+//   reads a half-written model.
 
 #include "SC_PlugIn.hpp"
 #include "mss_commands.hpp"
 #include "mss_implicit.hpp"
 #include "mss_readout.hpp"
 
+#include <cstring>
 #include <new>
 #include <utility>
 
@@ -90,10 +104,12 @@ public:
         mNumInlets = 0;
         mNumParams = 0;
         mTableWarned = false;
+        mReadoutBytes = 0;
+        mBufWrites = unit::bufferWrites(this, in0(BufNum));
         if (!setUp()) {
             mNet = nullptr; // a failed model plays silence; the destructor still frees memory
             mNet64 = nullptr;
-            mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::silence>();
+            mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::waitForModel>();
             silence(1);
             return;
         }
@@ -166,6 +182,10 @@ public:
             return;
         }
         Error err;
+        if (!fitsBuffer(err)) {
+            Print("%s: reload refused, the old model plays on: %s\n", UnitName<Dim>::value, err.text());
+            return;
+        }
         if (!loadFromBuffer(err))
             Print("%s: reload failed: %s\n", UnitName<Dim>::value, err.text());
         recovered();
@@ -301,8 +321,8 @@ private:
         // parameters ramped across a block, and the readout with its arrays.
         const std::size_t netBytes
             = mDouble ? Network<Dim, double>::bytesNeeded(cap) : Network<Dim>::bytesNeeded(cap);
-        const std::size_t readoutBytes = mDouble ? Readout<Dim, double>::bytesNeeded(readoutCounts, cap.masses)
-                                                 : Readout<Dim>::bytesNeeded(readoutCounts, cap.masses);
+        const std::size_t readoutBytes = readoutBytesFor(readoutCounts, cap.masses);
+        mReadoutBytes = readoutBytes;
         const int nSignals = mNumInlets + mNumParams;
         const std::size_t signalBytes = sizeof(Signal) * std::size_t(nSignals > 0 ? nSignals : 1);
         const std::size_t rampBytes = sizeof(float) * std::size_t(mNumParams) * (bufferSize() + 1);
@@ -354,6 +374,93 @@ private:
 
     SndBuf* findBuffer() { return unit::findBuffer(this, in0(BufNum)); }
 
+    std::size_t readoutBytesFor(const readout::Counts& counts, int masses) const {
+        return mDouble ? Readout<Dim, double>::bytesNeeded(counts, masses) : Readout<Dim>::bytesNeeded(counts, masses);
+    }
+
+    // Whether the model now in the Buffer can be loaded into the memory this UGen holds
+    // (loadModel clears the network before it checks the counts: this is asked first).
+    bool fitsBuffer(Error& err) {
+        SndBuf* buf = findBuffer();
+        if (!buf)
+            return err.fail("model buffer %g does not exist", double(in0(BufNum)));
+        LOCK_SNDBUF_SHARED(buf);
+        ModelHeader h;
+        if (!buf->data || !readHeader(buf->data, long(buf->samples), h, err))
+            return buf->data ? false : err.fail("model buffer %g is not allocated", double(in0(BufNum)));
+        if (h.dim != Dim)
+            return err.fail("the Buffer now holds a %dD model", h.dim);
+        if (h.doublePrecision != mDouble || h.statusOutput != mHasStatus)
+            return err.fail("its precision or status output changed");
+        bool roomy = false;
+        withNet([&](auto& net) {
+            const Capacity& cap = net.capacity();
+            const Capacity& n = h.counts;
+            roomy = n.masses <= cap.masses && n.links <= cap.links && n.nlLinks <= cap.nlLinks
+                && n.inBindings <= cap.inBindings && n.outBindings <= cap.outBindings && n.params <= cap.params
+                && n.paramBindings <= cap.paramBindings && n.xLinks <= cap.xLinks && n.tables <= cap.tables
+                && n.interactors <= cap.interactors && n.interMasses <= cap.interMasses;
+            if (!roomy)
+                err.fail("%d masses, %d links, %d NLlinks, %d/%d bindings exceed its capacity (%d, %d, %d, %d/%d)",
+                         n.masses, n.links, n.nlLinks, n.inBindings, n.outBindings, cap.masses, cap.links,
+                         cap.nlLinks, cap.inBindings, cap.outBindings);
+            readout::Counts rc;
+            if (roomy
+                && (!Readout<Dim>::measure(buf->data + h.readoutOffset, h.readoutSize, h.counts, mNumOutlets, rc, err)
+                    || readoutBytesFor(rc, cap.masses) > mReadoutBytes))
+                roomy = err.fail("its readout needs more room than the UGen holds");
+        });
+        if (roomy && solverBytes(buf->data, h) > mSolverBytes)
+            return err.fail("its implicit factor needs more room than the UGen holds");
+        return roomy;
+    }
+
+    // Whether the model Buffer was written whole since the last look (see the top).
+    bool bufferRewritten() {
+        const int writes = unit::bufferWrites(this, in0(BufNum));
+        if (writes == mBufWrites)
+            return false;
+        mBufWrites = writes;
+        return true;
+    }
+
+    // Whether the Buffer holds a model of this dimension (not zeros of a b_alloc).
+    bool bufferHoldsModel() {
+        SndBuf* buf = findBuffer();
+        if (!buf)
+            return false;
+        LOCK_SNDBUF_SHARED(buf);
+        ModelHeader h;
+        Error err;
+        return buf->data && readHeader(buf->data, long(buf->samples), h, err) && h.dim == Dim;
+    }
+
+    void replyOutgrown() {
+        float bufnum = in0(BufNum);
+        SendNodeReply(&mParent->mNode, mParentIndex, "/mss_outgrown", 1, &bufnum);
+    }
+
+    // A new model in the Buffer (MSSDef): reloaded in place when it fits, otherwise the
+    // old one plays on and the language is told (/mss_outgrown) to make the synth again.
+    void followBuffer() {
+        if (!bufferRewritten() || !bufferHoldsModel())
+            return;
+        Error err;
+        if (!fitsBuffer(err)) {
+            Print("%s: buffer %g: the new model does not fit this synth (%s); the old one plays until the "
+                  "synth is made again (MSSDef does that)\n", UnitName<Dim>::value, double(in0(BufNum)), err.text());
+            replyOutgrown();
+            return;
+        }
+        if (!loadFromBuffer(err)) {
+            Print("%s: buffer %g: the new model failed to load: %s\n", UnitName<Dim>::value, double(in0(BufNum)),
+                  err.text());
+            mDiverged = true; // the network was cleared: silence, as after a divergence
+            return;
+        }
+        recovered();
+    }
+
     bool loadFromBuffer(Error& err) {
         SndBuf* buf = findBuffer();
         if (!buf)
@@ -377,6 +484,7 @@ private:
                 return;
             }
             attachImplicit(net, buf->data, h);
+            mOnDiverge = h.onDiverge;
             ok = true;
         });
         return ok;
@@ -570,6 +678,7 @@ private:
 
     void run(int nSamples) {
         unit::DenormalGuard flushDenormals;
+        followBuffer();
         if (mDiverged) {
             silence(nSamples);
             writeStatus(nSamples);
@@ -641,6 +750,14 @@ private:
 
     void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
 
+    // A UGen that could not start: silence, and a /mss_outgrown reply when a model arrives
+    // in its Buffer (so that MSSDef makes the synth again, now that it can start).
+    void waitForModel(int nSamples) {
+        silence(nSamples);
+        if (bufferRewritten() && bufferHoldsModel())
+            replyOutgrown();
+    }
+
     Network<Dim>* mNet;            // float state (pmpd's), or
     Network<Dim, double>* mNet64;  // double state
     Readout<Dim>* mReadout;        // the readout of the same state type
@@ -651,6 +768,8 @@ private:
     void* mSolverArrays; // and its arrays (mSolverBytes)
     std::size_t mSolverBytes;
     bool mStaleReported;
+    std::size_t mReadoutBytes; // room of the readout's arrays
+    int mBufWrites;            // the model Buffer's whole-write count last seen
     void* mMemory;
     Signal* mSignals;
     Signal* mSampleSignals; // per-sample views of mSignals, for the readout driver
@@ -690,6 +809,31 @@ template <int Dim, std::size_t... C> void registerCommands(std::index_sequence<C
     DefineUnitCmd(UnitName<Dim>::value, "integrator", &integratorCommand<Dim>);
 }
 
+// /b_gen modelBuf "mssDefine" sourceBuf (non-real-time thread; see the top).
+void defineGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
+    const float source = msg->getf(-1.f);
+    if (!(source >= 0.f) || source >= float(world->mNumSndBufs)) {
+        Print("mssDefine: source buffer %g does not exist\n", double(source));
+        return;
+    }
+    const SndBuf* from = world->mSndBufsNonRealTimeMirror + uint32(source);
+    ModelHeader h;
+    Error err;
+    if (!from->data || !readHeader(from->data, long(from->samples), h, err)) {
+        Print("mssDefine: buffer %g: %s\n", double(source), from->data ? err.text() : "not allocated");
+        return;
+    }
+    const long size = h.totalSize;
+    const long frames = buf->data && buf->samples > size ? long(buf->samples) : size;
+    const float* data = from->data; // BufAlloc below replaces buf's data, never from's
+    if (BufAlloc(buf, 1, int(frames), world->mSampleRate) != 0) {
+        Print("mssDefine: cannot allocate %ld floats\n", frames);
+        return;
+    }
+    std::memcpy(buf->data, data, sizeof(float) * std::size_t(size));
+    std::memset(buf->data + size, 0, sizeof(float) * std::size_t(frames - size));
+}
+
 template <int Dim> void registerNetwork() {
     registerUnit<MSSUnit<Dim>>(ft, UnitName<Dim>::value, true);
     registerCommands<Dim>(std::make_index_sequence<kNumCommands> {});
@@ -702,4 +846,5 @@ PluginLoad(MSSUGens) {
     mss::registerNetwork<1>();
     mss::registerNetwork<2>();
     mss::registerNetwork<3>();
+    DefineBufGen("mssDefine", &mss::defineGen);
 }

@@ -58,6 +58,16 @@ static inline SndBuf* findBuffer(Unit* unit, float bufnum) {
     return nullptr;
 }
 
+// The server's count of whole-Buffer writes (b_alloc, b_gen, b_read... and the mssDefine
+// BufGen: not b_set/b_setn) of a global Buffer, or 0 for a LocalBuf or a bad number. A
+// UGen that compares it every block follows a Buffer replaced under it (MSSDef).
+static inline int bufferWrites(Unit* unit, float bufnum) {
+    World* world = unit->mWorld;
+    if (!(bufnum >= 0.f) || bufnum >= float(world->mNumSndBufs) || !world->mSndBufUpdates)
+        return 0;
+    return world->mSndBufUpdates[uint32(bufnum)].writes;
+}
+
 // A control-rate value as a per-sample signal for one block: a linear ramp from `last`
 // to `to` ending exactly on `to` (written into `storage`, nSamples floats), or a held
 // value when it does not change. `last` becomes `to`.
