@@ -48,7 +48,7 @@ MSSModes {
 	// otherwise; a number: the cap for both), as the decomposition's time grows as its
 	// cube and holds up the server's non-real-time thread.
 	*new { |model, server, maxHz = 0, minDb = -200, loops = 1, action, maxDofs = 0|
-		^super.newCopyArgs(model).prMake(server ? Server.default, maxHz, minDb, loops, action, maxDofs)
+		^super.newCopyArgs(model.asMSSModel).prMake(server ? Server.default, maxHz, minDb, loops, action, maxDofs)
 	}
 
 	// The OSC messages that make modes of the model in buffer modelBufnum into buffer

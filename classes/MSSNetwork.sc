@@ -13,7 +13,8 @@ MSSNetwork : MultiOutUGen {
 
 	*dim { ^this.subclassResponsibility(thisMethod) }
 
-	// model: an MSSModel (loaded: uses its Buffer, outlets and parameters), or a Buffer
+	// model: an MSSModel (loaded: uses its Buffer, outlets and parameters), an MSSDef (its
+	//   model, followed through redefinitions), or a Buffer
 	//   or buffer number (then give numOutputs).
 	// inputs: signals for the model's inlets (any rate), in inlet order.
 	// params: values or signals for the model's named parameters: an Array in the
@@ -46,6 +47,7 @@ MSSNetwork : MultiOutUGen {
 
 	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
 		var bufnum, outs, ins, paramValues, caps, counts;
+		model = model.asMSSModel; // an MSSDef plays its current model, from the name's Buffer
 		ins = inputs.asArray.flat;
 		if(model.isKindOf(MSSModel)) {
 			if(model.dim != this.dim) {

@@ -80,7 +80,9 @@ MSSScan : MultiOutUGen {
 	}
 
 	*prModel { |model|
-		var bufnum = model;
+		var bufnum;
+		model = model.asMSSModel; // an MSSDef: its current model, in the name's Buffer
+		bufnum = model;
 		if(model.isKindOf(MSSModel)) {
 			if(model.dim != 1) { Error("%: the model is %D; scanning reads 1D models".format(this.name, model.dim)).throw };
 			bufnum = model.buffer ?? {

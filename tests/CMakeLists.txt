@@ -90,6 +90,9 @@ set_tests_properties(supernova.regular PROPERTIES
 # A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.
 add_test(NAME live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh)
 set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
+# MSSDef on a realtime server: synths follow redefinitions, at most 2 Buffers per name.
+add_test(NAME live.mssdef COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh mssdef.scd)
+set_tests_properties(live.mssdef PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
 
 # RT safety: each plugin in a fake server (rtsafety/fake_server.cpp) counts heap use in
 # UGen construction, calculation, unit commands and destruction (must be zero), and
