@@ -80,6 +80,12 @@ MSSDef {
 		};
 		model = newModel;
 		model.buffer = buffer;
+		// without a server the definition stays in the language (e.g. for MSSRender's Scores)
+		if(server.serverRunning.not) {
+			"MSSDef(%): server '%' is not running: the model is not sent (evaluate the definition again once it runs)".format(
+				key.asCompileString, server.name).postln;
+			^this
+		};
 		queue.add([newModel, done]);
 		if(busy.not) {
 			busy = true;
