@@ -123,6 +123,17 @@ MSSDef {
 		all.removeAt(key);
 	}
 
+	// Sends the current model again (after changing it in place, e.g. through the name);
+	// what MSSRender.play calls for its models. server: the name's (another is an error).
+	load { |argServer, action|
+		if(argServer.notNil and: { argServer !== server }) {
+			Error("MSSDef(%) lives on server '%', not '%'".format(key.asCompileString, server.name, argServer.name)).throw
+		};
+		this.define(model);
+		action.value(buffer);
+		^buffer
+	}
+
 	isFreed { ^buffer.isNil }
 
 	asMSSModel { ^model }
