@@ -105,6 +105,8 @@ public:
         mNumParams = 0;
         mTableWarned = false;
         mReadoutBytes = 0;
+        mDouble = false;
+        mHasStatus = false;
         mBufWrites = unit::bufferWrites(this, in0(BufNum));
         if (!setUp()) {
             mNet = nullptr; // a failed model plays silence; the destructor still frees memory
@@ -182,8 +184,8 @@ public:
             return;
         }
         Error err;
-        if (!fitsBuffer(err)) {
-            Print("%s: reload refused, the old model plays on: %s\n", UnitName<Dim>::value, err.text());
+        if (inspectBuffer(err) != BufferModel::Fits) {
+            Print("%s: reload failed: %s; the old model plays on\n", UnitName<Dim>::value, err.text());
             return;
         }
         if (!loadFromBuffer(err))
@@ -378,20 +380,32 @@ private:
         return mDouble ? Readout<Dim, double>::bytesNeeded(counts, masses) : Readout<Dim>::bytesNeeded(counts, masses);
     }
 
-    // Whether the model now in the Buffer can be loaded into the memory this UGen holds
-    // (loadModel clears the network before it checks the counts: this is asked first).
-    bool fitsBuffer(Error& err) {
+    enum class BufferModel { None, Fits, Outgrown };
+
+    // What the model Buffer holds now: no model (missing, zeros of a b_alloc, malformed),
+    // a model this UGen's memory holds, or one it does not (loadModel clears the network
+    // before it checks the counts: this is asked first). err says why it is not Fits.
+    BufferModel inspectBuffer(Error& err) {
         SndBuf* buf = findBuffer();
-        if (!buf)
-            return err.fail("model buffer %g does not exist", double(in0(BufNum)));
+        if (!buf) {
+            err.fail("model buffer %g does not exist", double(in0(BufNum)));
+            return BufferModel::None;
+        }
         LOCK_SNDBUF_SHARED(buf);
         ModelHeader h;
-        if (!buf->data || !readHeader(buf->data, long(buf->samples), h, err))
-            return buf->data ? false : err.fail("model buffer %g is not allocated", double(in0(BufNum)));
-        if (h.dim != Dim)
-            return err.fail("the Buffer now holds a %dD model", h.dim);
-        if (h.doublePrecision != mDouble || h.statusOutput != mHasStatus)
-            return err.fail("its precision or status output changed");
+        if (!buf->data || !readHeader(buf->data, long(buf->samples), h, err)) {
+            if (!buf->data)
+                err.fail("model buffer %g is not allocated", double(in0(BufNum)));
+            return BufferModel::None;
+        }
+        if (h.dim != Dim) {
+            err.fail("model is %dD but this UGen is %dD", h.dim, Dim);
+            return BufferModel::Outgrown;
+        }
+        if (h.doublePrecision != mDouble || h.statusOutput != mHasStatus) {
+            err.fail("its precision or status output changed");
+            return BufferModel::Outgrown;
+        }
         bool roomy = false;
         withNet([&](auto& net) {
             const Capacity& cap = net.capacity();
@@ -411,8 +425,8 @@ private:
                 roomy = err.fail("its readout needs more room than the UGen holds");
         });
         if (roomy && solverBytes(buf->data, h) > mSolverBytes)
-            return err.fail("its implicit factor needs more room than the UGen holds");
-        return roomy;
+            roomy = err.fail("its implicit factor needs more room than the UGen holds");
+        return roomy ? BufferModel::Fits : BufferModel::Outgrown;
     }
 
     // Whether the model Buffer was written whole since the last look (see the top).
@@ -424,17 +438,6 @@ private:
         return true;
     }
 
-    // Whether the Buffer holds a model of this dimension (not zeros of a b_alloc).
-    bool bufferHoldsModel() {
-        SndBuf* buf = findBuffer();
-        if (!buf)
-            return false;
-        LOCK_SNDBUF_SHARED(buf);
-        ModelHeader h;
-        Error err;
-        return buf->data && readHeader(buf->data, long(buf->samples), h, err) && h.dim == Dim;
-    }
-
     void replyOutgrown() {
         float bufnum = in0(BufNum);
         SendNodeReply(&mParent->mNode, mParentIndex, "/mss_outgrown", 1, &bufnum);
@@ -443,10 +446,13 @@ private:
     // A new model in the Buffer (MSSDef): reloaded in place when it fits, otherwise the
     // old one plays on and the language is told (/mss_outgrown) to make the synth again.
     void followBuffer() {
-        if (!bufferRewritten() || !bufferHoldsModel())
+        if (!bufferRewritten())
             return;
         Error err;
-        if (!fitsBuffer(err)) {
+        const BufferModel held = inspectBuffer(err);
+        if (held == BufferModel::None)
+            return; // not (yet) a model: the old one plays on
+        if (held == BufferModel::Outgrown) {
             Print("%s: buffer %g: the new model does not fit this synth (%s); the old one plays until the "
                   "synth is made again (MSSDef does that)\n", UnitName<Dim>::value, double(in0(BufNum)), err.text());
             replyOutgrown();
@@ -754,7 +760,8 @@ private:
     // in its Buffer (so that MSSDef makes the synth again, now that it can start).
     void waitForModel(int nSamples) {
         silence(nSamples);
-        if (bufferRewritten() && bufferHoldsModel())
+        Error err;
+        if (bufferRewritten() && inspectBuffer(err) != BufferModel::None)
             replyOutgrown();
     }
 
