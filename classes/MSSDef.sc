@@ -103,7 +103,9 @@ MSSDef {
 	}
 
 	prSend { |newModel|
-		var scratch = Buffer(server, 0, 1), msgs;
+		var scratch, msgs;
+		if(buffer.isNil) { ^this }; // freed meanwhile
+		scratch = Buffer(server, 0, 1);
 		newModel.loadTables(server); // Array tables get their Buffers first: the model names them
 		msgs = this.class.messages(newModel, buffer.bufnum, scratch.bufnum);
 		server.listSendMsg(msgs[0]); // b_alloc is asynchronous: fill the scratch Buffer once it exists
