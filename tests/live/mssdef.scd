@@ -1,7 +1,7 @@
 // Live (realtime) server test of MSSDef: a synth playing a name follows 20 redefinitions,
 // in place when the new model fits its memory and made again (same node ID, position and
-// controls) when it does not; the name never holds more than 2 Buffers on the server
-// (counted with /b_query while the definitions load); a synth started before the first
+// controls) when it does not, also when they come in a burst; the name never holds more
+// than 2 Buffers on the server (counted with /b_query while the definitions load); a synth started before the first
 // definition reached the server starts once it arrives; MSSDef.free, .all, .clear and
 // MSSModel.free free their Buffers. Needs jackd (dummy driver).
 (
@@ -62,6 +62,15 @@ fork {
 		check.((read.(1) - (2 * pos + 1)).abs < 1e-6, "definition %: still before the synth that reads it".format(i));
 		check.(MSSDef(\live).buffer.bufnum == was, "definition %: the same Buffer".format(i));
 	};
+	// the same 20 as fast as code can evaluate them (no Routine: nothing waits): sent one
+	// after the other, and the synth ends on the last
+	SystemClock.sched(0, {
+		20.do { |i| MSSDef(\live, model.(0.3 + (i / 100), 6 + i.div(4))) };
+		nil
+	});
+	// (on a loaded machine the burst takes a while: wait for its end, up to 10 s)
+	block { |break| 100.do { if((read.() - (2 * 0.49)).abs < 1e-6) { break.value }; 0.1.wait } };
+	check.((read.() - (2 * 0.49)).abs < 1e-6, "a burst of 20 definitions: the synth plays the last (got %)".format(read.()));
 	counting = false;
 	0.1.wait;
 	"most Buffers seen while redefining: %".format(most).postln;
