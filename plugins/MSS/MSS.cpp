@@ -419,10 +419,10 @@ private:
                          n.masses, n.links, n.nlLinks, n.inBindings, n.outBindings, cap.masses, cap.links,
                          cap.nlLinks, cap.inBindings, cap.outBindings);
             readout::Counts rc;
-            if (roomy
-                && (!Readout<Dim>::measure(buf->data + h.readoutOffset, h.readoutSize, h.counts, mNumOutlets, rc, err)
-                    || readoutBytesFor(rc, cap.masses) > mReadoutBytes))
-                roomy = err.fail("its readout needs more room than the UGen holds");
+            if (roomy)
+                roomy = Readout<Dim>::measure(buf->data + h.readoutOffset, h.readoutSize, h.counts, mNumOutlets, rc, err)
+                    && (readoutBytesFor(rc, cap.masses) <= mReadoutBytes
+                        || err.fail("its readout needs more room than the UGen holds"));
         });
         if (roomy && solverBytes(buf->data, h) > mSolverBytes)
             roomy = err.fail("its implicit factor needs more room than the UGen holds");
