@@ -1,7 +1,8 @@
 // Real-time safety of MSS1D/2D/3D, proven: in the fake server of fake_server.hpp, no
 // heap allocation or free while a UGen is constructed, calculates, handles every unit
 // command (good and bad arguments) and is destroyed, at audio and control rate, on the
-// failure paths and when the model diverges; every RTAlloc block is given back.
+// failure paths, when the model diverges and when its Buffer is redefined (MSSDef); every
+// RTAlloc block is given back.
 #include "fake_server.hpp"
 #include "model_packer.hpp"
 #include "mss_commands.hpp"
@@ -449,6 +450,65 @@ TEST_P(RTSafety, QueriesReplyWithoutHeapUse) {
     EXPECT_EQ(afterForms, 13);
     EXPECT_EQ(afterRefused, 13) << "a refused query sends nothing";
     EXPECT_EQ(timesPrinted("no mass at index 8"), 1);
+}
+
+// MSSDef's redefinitions: the mssDefine BufGen copies a model into the playing Buffer
+// (the server then counts a whole write), and the UGen looks at that count every block. A
+// model that fits is reloaded in place: from then on the synth plays exactly what a synth
+// started on it plays. One that does not fit (more masses than the capacity) is refused
+// with one /mss_outgrown reply and one post, and the old model plays on. No heap use.
+TEST_P(RTSafety, RedefinitionIsFollowedWithoutHeapUse) {
+    const int dim = GetParam();
+    std::vector<float> model = testModel(dim), moved = testModel(dim);
+    moved[std::size_t(mss::format::kHeaderSize + mss::format::kBoundsSize + 2 * mss::format::massSize(dim) + 1)] = 2.5f;
+    mss_test::Packer big;
+    big.dim = dim;
+    big.inlets = 1;
+    big.outlets = 2;
+    for (int i = 0; i < 20; ++i) // beyond the capacity of 16
+        big.mass(0.f, { float(i), 0.f, 0.f }, {}, {}, 0.f, 0.f);
+    big.outs.push_back({ 0.f, 0.f, 0.f, 3.f, 1.f });
+    std::vector<float> bigModel = big.pack();
+    const std::vector<fake::BufferSpec> specs = { { model.data(), 1, int(model.size()) },
+                                                  { moved.data(), 1, int(moved.size()) },
+                                                  { bigModel.data(), 1, int(bigModel.size()) } };
+    const auto input = fake::AudioIn::constant(0.01f); // the same in both synths, block after block
+    FakeSynth synth(unitName(dim), inputsFor(0.f), { 11, 12 }, 2, true, specs, input);
+    FakeSynth fresh(unitName(dim), inputsFor(1.f), { 11, 12 }, 2, true, specs, input);
+    std::vector<SndBufUpdates> updates(synth.buffers.size());
+    synth.world.mSndBufUpdates = updates.data();
+    synth.world.mSndBufsNonRealTimeMirror = synth.buffers.data(); // mssDefine reads the source there
+    auto redefine = [&](float source) {
+        synth.bufGen("mssDefine", 0, { source }); // the server's non-real-time thread
+        ++updates[0].writes;                       // and its swap, between two blocks
+    };
+    auto same = [&] {
+        for (int o = 0; o < 2; ++o)
+            for (int k = 0; k < 64; ++k)
+                if (synth.outBufs[o][k] != fresh.outBufs[o][k])
+                    return false;
+        return true;
+    };
+    long heap = fake::counted([&] {
+                    synth.construct();
+                    synth.calc(5);
+                }).total();
+    redefine(1.f);
+    heap += fake::counted([&] { synth.calc(10); }).total();
+    fresh.construct();
+    fresh.calc(10);
+    EXPECT_TRUE(same()) << "reloaded in place: the new model, from its initial state";
+    EXPECT_EQ(fake::replies, 0);
+    redefine(2.f);
+    heap += fake::counted([&] { synth.calc(4); }).total();
+    fresh.calc(4);
+    EXPECT_TRUE(same()) << "a model that does not fit: the old one plays on";
+    EXPECT_EQ(fake::replies, 1) << "one /mss_outgrown reply";
+    EXPECT_EQ(timesPrinted("does not fit this synth"), 1);
+    heap += fake::counted([&] { synth.destroy(); }).total();
+    fresh.destroy();
+    EXPECT_EQ(heap, 0);
+    EXPECT_EQ(fake::rtLive, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, RTSafety, ::testing::Values(1, 2, 3));
