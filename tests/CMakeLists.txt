@@ -51,7 +51,7 @@ set_tests_properties(sclang PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600
 # supernova (MSSRender.serverProgram).
 add_test(NAME supernova.sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
 set_tests_properties(supernova.sclang PROPERTIES TIMEOUT 600 ENVIRONMENT
-    "${MSS_TEST_ENV};MSS_SERVER=supernova;MSS_TESTS=TestMSSRender,TestMSSString,TestMSSIdioms")
+    "${MSS_TEST_ENV};MSS_SERVER=supernova;MSS_TESTS=TestMSSRender,TestMSSString,TestMSSIdioms,TestMSSDef")
 
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
 # against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
@@ -94,6 +94,9 @@ set_tests_properties(supernova.regular PROPERTIES
 # A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.
 add_test(NAME live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh)
 set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
+# MSSDef on a realtime server: synths follow redefinitions, at most 2 Buffers per name.
+add_test(NAME live.mssdef COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh mssdef.scd)
+set_tests_properties(live.mssdef PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
 
 # RT safety: each plugin in a fake server (rtsafety/fake_server.cpp) counts heap use in
 # UGen construction, calculation, unit commands and destruction (must be zero), and
