@@ -100,6 +100,8 @@ set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIM
 #   string       MSSString, MSSMembrane
 #   scan         MSSScan, MSSShapeWriter
 #   modal        MSSModal, and the mssModes BufGen (which runs off the RT thread)
+#   limits       every UGen misdeclared (input and output counts), counters started near
+#                INT32_MAX, Buffers written finite at extreme values, a model Buffer as state Buffer
 set(mss_rt_plugins MSS MSSString MSSScan MSSModal)
 function(mss_add_rt_test kind server)
     set(target mss_rt_${kind})
@@ -140,7 +142,7 @@ if(MSS_SUPERNOVA)
     list(APPEND mss_rt_servers supernova)
 endif()
 foreach(server IN LISTS mss_rt_servers)
-    foreach(kind IN ITEMS allocations stability string scan modal)
+    foreach(kind IN ITEMS allocations stability string scan modal limits)
         mss_add_rt_test(${kind} ${server})
     endforeach()
 endforeach()
@@ -167,12 +169,16 @@ add_subdirectory(fuzz)
 # integrator in float and double state, MSSString, MSSModal): every sample finite, none
 # subnormal, each decayed to near silence (faults/check_decay.py). On both servers, and
 # the fault score under valgrind memcheck (every UGen family plays in it).
+# SynthDefs written byte by byte (tests/tools/scnrt.py) declaring wrong input and output
+# counts for every UGen: refused with a message, a sine beside each sample-exact
+# (faults/check_declarations.py). Buffers written at extreme finite inputs (state Buffers at
+# 1e20, shape Buffers of rings at 3e38 or diverging), read back: all finite (faults/check_buffers.py).
 foreach(server scsynth supernova)
     set(prefix "")
     if(server STREQUAL "supernova")
         set(prefix supernova.)
     endif()
-    foreach(check faults decay)
+    foreach(check faults decay declarations buffers)
         add_test(NAME ${prefix}${check}
             COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/check_${check}.py --server ${server})
         set_tests_properties(${prefix}${check} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)

@@ -31,6 +31,7 @@
 
 #include "SC_PlugIn.hpp"
 #include "mss_commands.hpp"
+#include "mss_counters.hpp"
 #include "mss_implicit.hpp"
 #include "mss_readout.hpp"
 
@@ -57,6 +58,8 @@ enum Input {
     StateEvery,
     FirstSignal
 };
+
+static_assert(FirstSignal == ports::kNetworkFixed, "mss_ports.hpp reads the same layout");
 
 constexpr int kMaxCommandArgs = 32;
 constexpr int kMaxLoops = 1024;
@@ -85,8 +88,8 @@ public:
         mStatus = 0.f;
         mNumOutlets = int(numOutputs());
         mStateWarned = false;
-        mStateBlock = 0;
-        mStateFrame = 0;
+        mStateBlock = counterStart(); // 0 (tests: near a 32-bit limit)
+        mStateFrame = counterStart();
         mNumInlets = 0;
         mNumParams = 0;
         mTableWarned = false;
@@ -207,27 +210,26 @@ public:
     }
 
 private:
-    static constexpr int kMaxOutputsOnStack = 256;
+    static constexpr int kMaxOutputsOnStack = ports::kMaxNetworkOutputs;
     static constexpr int kSpareTables = 64;
     static constexpr int kSpareXLinks = 64;
 
     bool setUp() {
         Error err;
         const char* name = UnitName<Dim>::value;
+        if (!unit::checkDeclaration<FirstSignal>(this, name, ports::network))
+            return false;
         // init-time numbers are checked as floats before becoming ints (a cast of NaN or of
         // a float beyond int's range is undefined)
-        const float inlets = in0(NumInlets), params = in0(NumParams);
-        if (!(inlets >= 0.f && params >= 0.f) || float(FirstSignal) + inlets + params != float(numInputs())) {
-            Print("%s: inconsistent inputs (%g inlets + %g parameters, %d inputs); rebuild the SynthDef\n", name,
-                  double(inlets), double(params), int(numInputs()));
+        const int inlets = ports::countOf(in0(NumInlets), ports::kMaxNetworkSignals);
+        const int params = ports::countOf(in0(NumParams), ports::kMaxNetworkSignals);
+        if (inlets < 0 || params < 0) {
+            Print("%s: numInlets and numParams must be whole numbers from 0 to %d (got %g, %g); rebuild the "
+                  "SynthDef\n", name, ports::kMaxNetworkSignals, double(in0(NumInlets)), double(in0(NumParams)));
             return false;
         }
-        mNumInlets = int(inlets);
-        mNumParams = int(params);
-        if (int(numOutputs()) > kMaxOutputsOnStack) {
-            Print("%s: at most %d outputs\n", name, kMaxOutputsOnStack);
-            return false;
-        }
+        mNumInlets = inlets;
+        mNumParams = params;
         const float loops = in0(Loops);
         if (!(loops >= 1.f && loops <= float(kMaxLoops))) {
             Print("%s: loops must be between 1 and %d (got %g)\n", name, kMaxLoops, double(loops));
@@ -256,6 +258,11 @@ private:
             }
         }
         mStateBufNum = in0(StateBuf);
+        if (mStateBufNum >= 0.f && unit::findBuffer(this, mStateBufNum) == buf) {
+            Print("%s: stateBuf %g is the model Buffer itself (the state would overwrite the model); give it a "
+                  "Buffer of its own\n", name, double(mStateBufNum));
+            return false;
+        }
         mStateEvery = in0(StateEvery) >= 1.f && in0(StateEvery) < 1e6f ? int(in0(StateEvery)) : 0;
         if (header.dim != Dim) {
             Print("%s: buffer %g holds a %dD model; play it with MSS%dD\n", name, double(in0(BufNum)), header.dim,
@@ -469,7 +476,7 @@ private:
         }
         if (mStateBlock++ % mStateEvery != 0)
             return;
-        const int frame = mStateFrame++ % (buf->frames > 0 ? buf->frames : 1);
+        const std::int64_t frame = mStateFrame++ % (buf->frames > 0 ? buf->frames : 1);
         ro.writeSlots(net, buf->data + std::size_t(frame) * std::size_t(buf->channels), buf->channels);
     }
 
@@ -656,8 +663,8 @@ private:
     Signal* mSampleSignals; // per-sample views of mSignals, for the readout driver
     float mStateBufNum;
     int mStateEvery;
-    int mStateBlock;
-    int mStateFrame;
+    std::int64_t mStateBlock; // blocks and frames since the start: 64-bit, for any running time
+    std::int64_t mStateFrame;
     bool mStateWarned;
     float* mRamp; // numParams ramps of bufferSize, then the last value of each parameter
     int mNumInlets;
@@ -699,6 +706,7 @@ template <int Dim> void registerNetwork() {
 
 PluginLoad(MSSUGens) {
     ft = inTable;
+    mss::readCounterStart();
     mss::registerNetwork<1>();
     mss::registerNetwork<2>();
     mss::registerNetwork<3>();

@@ -98,11 +98,15 @@ public:
 
 private:
     static constexpr int kMaxOutputs = modal::kMaxPorts;
+    static_assert(kMaxOutputs == ports::kMaxModalPorts, "mss_ports.hpp allows as many");
 
     bool setUp() {
-        mInlets = int(in0(1));
-        if (mInlets < 0 || 2 + mInlets != int(numInputs()) || int(numOutputs()) > kMaxOutputs) {
-            Print("MSSModal: inconsistent inputs or too many outputs; rebuild the SynthDef\n");
+        if (!unit::checkDeclaration<ports::kModalFixed>(this, "MSSModal", ports::modal))
+            return false;
+        mInlets = ports::countOf(in0(1), ports::kMaxNetworkSignals);
+        if (mInlets < 0) {
+            Print("MSSModal: numInlets must be a whole number from 0 to %d (got %g); rebuild the SynthDef\n",
+                  ports::kMaxNetworkSignals, double(in0(1)));
             return false;
         }
         SndBuf* buf = unit::findBuffer(this, in0(0));

@@ -62,8 +62,9 @@ enum Input {
     Centre,
     FirstScanner
 };
-constexpr int kScannerInputs = 4;
-constexpr int kMaxScanners = 256;
+constexpr int kScannerInputs = ports::kScannerInputs;
+constexpr int kMaxScanners = ports::kMaxScanners;
+static_assert(FirstScanner == ports::kScanFixed, "mss_ports.hpp reads the same layout");
 
 class ScanUnit : public SCUnit {
 public:
@@ -82,8 +83,9 @@ public:
             return;
         }
         mCalcFunc = make_calc_function<ScanUnit, &ScanUnit::next>();
-        writeShape();
         silence(1); // the init sample; the first block reads the first state
+        if (!writeShape())
+            diverged(1);
     }
 
     ~ScanUnit() {
@@ -115,15 +117,12 @@ private:
     }
 
     bool setUp() {
+        if (!unit::checkDeclaration<FirstScanner>(this, mName, ports::scan))
+            return false;
         const float ns = in0(NumScanners);
         if (!(ns >= 0.f) || ns > float(kMaxScanners) || ns != std::floor(ns))
             return MSS_SCAN_FAIL("from 0 to %d scanners, not %g", kMaxScanners, double(ns));
         mNumScanners = int(ns);
-        if (int(numInputs()) != FirstScanner + kScannerInputs * mNumScanners)
-            return MSS_SCAN_FAIL("inconsistent inputs (%d scanners, %d inputs); rebuild the SynthDef", mNumScanners,
-                        int(numInputs()));
-        if (mNumScanners > 0 && int(numOutputs()) != mNumScanners)
-            return MSS_SCAN_FAIL("%d scanners but %d outputs; rebuild the SynthDef", mNumScanners, int(numOutputs()));
         Config c;
         ScannerSpec specs[kMaxScanners]; // copied by Scanner::init
         int interp, excite, fmt = 0;
@@ -168,6 +167,9 @@ private:
             if (!readHeader(buf->data, long(buf->samples), header, err))
                 return MSS_SCAN_FAIL("buffer %g: %s", double(in0(BufNum)), err.text());
         }
+        if (mShapeBuf >= 0.f && unit::findBuffer(this, mShapeBuf) == buf)
+            return MSS_SCAN_FAIL("shapeBuf %g is the model Buffer itself (the shape would overwrite the model); give "
+                                 "it a Buffer of its own", double(mShapeBuf));
         if (header.dim != 1)
             return MSS_SCAN_FAIL("buffer %g holds a %dD model; scanning reads 1D models", double(in0(BufNum)), header.dim);
         c.counts = header.counts;
@@ -235,19 +237,26 @@ private:
                   double(mShapeBuf), int(b->frames));
     }
 
-    void writeShape() {
+    // The shape into its Buffer; false (zeros written) if the table held NaN.
+    bool writeShape() {
         if (mShapeBuf < 0.f)
-            return;
+            return true;
         SndBuf* b = unit::findBuffer(this, mShapeBuf);
         if (!b || !b->data) {
             if (!mWarnedShapeBuf)
                 Print("%s: shape buffer %g does not exist or is not allocated; nothing is written\n", mName,
                       double(mShapeBuf));
             mWarnedShapeBuf = true;
-            return;
+            return true;
         }
         LOCK_SNDBUF(b);
-        mScan->writeShape(mShapeFormat, b->data, int(b->frames), int(b->channels));
+        return mScan->writeShape(mShapeFormat, b->data, int(b->frames), int(b->channels));
+    }
+
+    // A model that left the finite range: muted, told once, until reload.
+    void diverged(int nSamples) {
+        mDiverged = true;
+        unit::reportDivergence(this, mName, "Send 'reload', or lower stiffness / raise mass", nSamples);
     }
 
     void readTrajectory() {
@@ -312,14 +321,12 @@ private:
             }
         }
         mUpdates += updates;
-        if (!mScan->isFinite() || !unit::outputsFinite(this, nSamples)) {
-            // never let NaN or Inf reach a bus (or the shape Buffer): mute, tell once, wait for reload
-            mDiverged = true;
-            unit::reportDivergence(this, mName, "Send 'reload', or lower stiffness / raise mass", nSamples);
+        // never let NaN or Inf reach a bus or the shape Buffer (which keeps its last finite
+        // shape, or zeros): mute, tell once, wait for reload
+        if (!mScan->isFinite() || !unit::outputsFinite(this, nSamples) || (updates > 0 && !writeShape())) {
+            diverged(nSamples);
             return;
         }
-        if (updates > 0)
-            writeShape();
         if (mNumScanners == 0) {
             float* o = out(0);
             for (int i = 0; i < nSamples; ++i)
@@ -355,6 +362,7 @@ template <typename U> void reloadCommand(Unit* unit, sc_msg_iter*) { static_cast
 
 PluginLoad(MSSScanUGens) {
     ft = inTable;
+    mss::readCounterStart();
     registerUnit<mss::scan::ScanUGen>(ft, "MSSScan", true);
     registerUnit<mss::scan::ShapeWriterUGen>(ft, "MSSShapeWriter", true);
     DefineUnitCmd("MSSScan", "reload", &mss::scan::reloadCommand<mss::scan::ScanUGen>);

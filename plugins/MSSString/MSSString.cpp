@@ -29,9 +29,11 @@
 #include "mss_membrane.hpp"
 #include "mss_string.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <new>
 
 static InterfaceTable* ft;
@@ -51,6 +53,7 @@ namespace regular {
 constexpr int kMaxLoops = 1024;
 constexpr double kMaxMasses = 16777216.0; // far beyond any real-time memory pool
 constexpr float kStateTime = 0.1f;        // seconds: smoothing of the amplitude written to stateBuf
+constexpr double kFloatMax = double(std::numeric_limits<float>::max());
 
 template <int Dim> struct Layout;
 template <> struct Layout<1> {
@@ -98,7 +101,7 @@ public:
         mModel->clear();
         if (mAmp)
             for (int i = 0; i < mNumMasses; ++i)
-                mAmp[i] = 0.f;
+                mAmp[i] = 0.0;
         mDiverged = false;
     }
 
@@ -116,6 +119,11 @@ private:
     }
 
     bool setUp() {
+        if (!unit::checkDeclaration<L::First>(this, L::name, [](const float* in) {
+                return ports::regular({ L::First, L::NumEx, L::NumPk, L::kExInputs, L::kPkInputs, kMaxExciters,
+                                        kMaxPickups }, in);
+            }))
+            return false;
         // sizes
         int size[2] = { 1, 1 };
         double total = 1.0;
@@ -164,9 +172,6 @@ private:
         }
         mNumEx = int(ne);
         mNumPk = int(np);
-        if (int(numInputs()) != L::First + mNumEx * L::kExInputs + mNumPk * L::kPkInputs
-            || int(numOutputs()) != mNumPk)
-            return fail("inconsistent inputs or outputs; rebuild the SynthDef");
         for (int e = 0; e < mNumEx; ++e) {
             float t = in0(exInput(e, 0));
             if (t != 0.f && t != 1.f)
@@ -189,7 +194,7 @@ private:
         const std::size_t bytes = sizeof(Model) + sizeof(Tuner) + 8 * Arena::kAlign + modelBytes + tunerBytes
             + sizeof(StepCoeffs) * (block + 1) + sizeof(float) * std::size_t(nIn) * (block + 1)
             + sizeof(Exciter) * std::size_t(mNumEx + 1) + sizeof(Pickup) * std::size_t(mNumPk)
-            + (state ? 2 * sizeof(float) * std::size_t(mNumMasses) : 0);
+            + (state ? 2 * sizeof(double) * std::size_t(mNumMasses) : 0);
         if (modelBytes == 0)
             return fail("invalid size");
         mMemory = RTAlloc(mWorld, bytes);
@@ -207,7 +212,7 @@ private:
         mRamp = arena.take<float>(std::size_t(nIn) * (block + 1));
         mEx = arena.take<Exciter>(std::size_t(mNumEx + 1));
         mPk = arena.take<Pickup>(std::size_t(mNumPk));
-        mAmp = state ? arena.take<float>(2 * std::size_t(mNumMasses)) : nullptr;
+        mAmp = state ? arena.take<double>(2 * std::size_t(mNumMasses)) : nullptr;
         if (arena.overflowed() || !modelSpace || !tunerSpace || !modelMem || !mCoeffs || !mRamp || !mEx || !mPk)
             return fail("internal error: memory layout");
         mModel = new (modelSpace) Model();
@@ -230,7 +235,7 @@ private:
             new (mPk + p) Pickup();
         if (mAmp)
             for (int i = 0; i < 2 * mNumMasses; ++i)
-                mAmp[i] = 0.f;
+                mAmp[i] = 0.0;
         // control-rate inputs start their first ramp from their current value
         float* last = mRamp + std::size_t(nIn) * block;
         for (int i = 0; i < nIn; ++i)
@@ -357,10 +362,11 @@ private:
         }
         const bool amplitude = mAmp && stateChannels() >= 2;
         if (amplitude) {
-            // sample by sample, summing every mass's squared displacement
-            float* acc = mAmp + mNumMasses;
+            // sample by sample, summing every mass's squared displacement (in double: the
+            // square of a float beyond 1.8e19 overflows float)
+            double* acc = mAmp + mNumMasses;
             for (int i = 0; i < mNumMasses; ++i)
-                acc[i] = 0.f;
+                acc[i] = 0.0;
             for (int s = 0; s < nSamples; ++s) {
                 CoeffSignal cs { c.data + std::ptrdiff_t(s) * c.stride, 0 };
                 mModel->process(1, mLoops, cs, mEx, mNumEx, mPk, mNumPk);
@@ -394,16 +400,16 @@ private:
 
     static void advance(Signal& s) { s.data += s.stride; }
 
-    void accumulateSquares(float* acc) {
+    void accumulateSquares(double* acc) {
         if constexpr (Dim == 1) {
             const float* x = mModel->positions();
             for (int i = 0; i < mNumMasses; ++i)
-                acc[i] += x[i] * x[i];
+                acc[i] += double(x[i]) * double(x[i]);
         } else {
             const int w = mModel->width();
             for (int j = 0; j < mModel->height(); ++j)
                 for (int i = 0; i < w; ++i) {
-                    float x = mModel->position(i, j);
+                    const double x = mModel->position(i, j);
                     acc[j * w + i] += x * x;
                 }
         }
@@ -417,7 +423,9 @@ private:
     }
 
     // Channel 0: every mass's position at the block's end; channel 1 (if the buffer has
-    // it): its RMS displacement, smoothed over about kStateTime seconds.
+    // it): its RMS displacement, smoothed over about kStateTime seconds. Both finite, as
+    // the outputs (the state is, the RMS is at most the largest position: in double, a
+    // mean of squares up to 1.2e77).
     void writeState(int nSamples, bool amplitude) {
         SndBuf* b = stateBuffer();
         if (!b)
@@ -428,7 +436,7 @@ private:
         const int ch = b->channels;
         amplitude = amplitude && ch >= 2; // the Buffer as it is now, under its lock
         float* data = b->data;
-        float a = 1.f - std::exp(-float(nSamples) / (kStateTime * float(sampleRate())));
+        const double a = 1.0 - std::exp(-double(nSamples) / (double(kStateTime) * sampleRate()));
         for (int m = 0; m < mNumMasses; ++m) {
             float x;
             if constexpr (Dim == 1)
@@ -437,9 +445,9 @@ private:
                 x = mModel->position(m % mModel->width(), m / mModel->width());
             data[std::size_t(m) * ch] = x;
             if (amplitude) {
-                float ms = mAmp[mNumMasses + m] / float(nSamples);
+                const double ms = mAmp[mNumMasses + m] / double(nSamples);
                 mAmp[m] += (ms - mAmp[m]) * a;
-                data[std::size_t(m) * ch + 1] = std::sqrt(mAmp[m]);
+                data[std::size_t(m) * ch + 1] = float(std::min(std::sqrt(mAmp[m]), kFloatMax));
             }
         }
     }
@@ -454,7 +462,7 @@ private:
     float* mRamp; // numInputs ramps of bufferSize, then the last value of every input
     Exciter* mEx;
     Pickup* mPk;
-    float* mAmp; // smoothed mean squares, then this block's sums (stateBuf only)
+    double* mAmp; // smoothed mean squares, then this block's sums (stateBuf only)
     float mParam[4];
     float mStateBuf;
     int mNumMasses;

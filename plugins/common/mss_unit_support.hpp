@@ -6,6 +6,7 @@
 #pragma once
 
 #include "mss_network.hpp" // mss::Signal
+#include "mss_ports.hpp"
 
 #include <cmath>
 #if defined(__SSE__) || defined(__x86_64__)
@@ -42,6 +43,35 @@ private:
     static constexpr unsigned kFlags = 0x8040; // MXCSR: FTZ (bit 15), DAZ (bit 6)
     unsigned mSaved = 0;
 };
+
+// The SynthDef's declared input and output counts against what the unit touches
+// (mss_ports.hpp): first its `Fixed` inputs (its counts among them), then, from those,
+// every input and output. A misfit is posted, and the caller plays silence
+// (ClearUnitOutputs touches only the outputs that exist). Counts that are not counts pass
+// here: the wrapper refuses them with its own message. Call it before reading any input.
+template <int Fixed, typename Need> bool checkDeclaration(Unit* unit, const char* name, Need need) {
+    const int inputs = int(unit->mNumInputs), outputs = int(unit->mNumOutputs);
+    if (inputs < Fixed) {
+        Print("%s: the SynthDef declares %d input(s) and %d output(s); this UGen reads at least %d input(s). Write it "
+              "with the class's own constructor; the UGen plays silence\n", name, inputs, outputs, Fixed);
+        return false;
+    }
+    float fixed[Fixed];
+    for (int k = 0; k < Fixed; ++k)
+        fixed[k] = IN0(k);
+    const ports::Ports p = need(fixed);
+    if (ports::fits(p, inputs, outputs))
+        return true;
+    if (p.minOutputs == p.maxOutputs)
+        Print("%s: the SynthDef declares %d input(s) and %d output(s); with its counts this UGen reads %d input(s) and "
+              "writes %d output(s). Write it with the class's own constructor; the UGen plays silence\n", name, inputs,
+              outputs, p.inputs, p.minOutputs);
+    else
+        Print("%s: the SynthDef declares %d input(s) and %d output(s); with its counts this UGen reads %d input(s) and "
+              "writes from %d to %d outputs. Write it with the class's own constructor; the UGen plays silence\n",
+              name, inputs, outputs, p.inputs, p.minOutputs, p.maxOutputs);
+    return false;
+}
 
 // The SndBuf for a buffer number (global, then the synth's LocalBufs), or nullptr.
 // (World_GetBuf is off by one at the end of the table, so this checks by itself.)

@@ -21,11 +21,14 @@
 // Plain C++17, no SuperCollider include, memory handed in (mss_arena.hpp).
 #pragma once
 
+#include "mss_counters.hpp"
 #include "mss_model_format.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 
 namespace mss {
 namespace scan {
@@ -224,7 +227,7 @@ public:
         mLastTrig = 0.f;
         mPending = false;
         mForceSum = 0.0;
-        mForceCount = 0;
+        mForceCount = counterStart(); // 0 (tests: near a 32-bit limit)
         for (int k = 0; k < kNumTableKinds; ++k)
             if (mTables[k].size > 0) {
                 fill(k, mTables[k].cur);
@@ -305,31 +308,46 @@ public:
     // frames equals the table size); Wavetable: SuperCollider's wavetable format for
     // Osc/VOsc/COsc (frames/2 points around the loop); Shaper: the same format without
     // wrap, for Shaper (frames/2 + 1 points from the first to the last).
-    void writeShape(Format fmt, float* data, int frames, int channels) const {
+    //
+    // Every value written is finite: the interpolation and the wavetable format's 2a - b
+    // run in double (float overflows past about 1.4e38) and saturate at float's largest,
+    // as does a table value that overflowed to Inf. A table holding NaN (a diverging
+    // model's last update) writes zeros instead and returns false: the host mutes and says so.
+    bool writeShape(Format fmt, float* data, int frames, int channels) const {
         if (mWriterKind < 0 || !data || frames < 1 || channels < 1)
-            return;
+            return true;
         const TableState& t = mTables[mWriterKind];
         const int K = t.size;
         const bool spectrum = Table(mWriterKind % int(Table::Count)) == Table::Spectrum;
+        bool hasNaN = false;
+        for (int k = 0; k < K; ++k)
+            hasNaN |= std::isnan(t.cur[k]);
+        if (hasNaN) {
+            for (int j = 0; j < frames; ++j)
+                data[std::size_t(j) * channels] = 0.f;
+            return false;
+        }
         if (fmt == Format::Plain) {
             for (int j = 0; j < frames; ++j)
-                data[std::size_t(j) * channels] = sample(t.cur, K, double(j) * K / frames, true);
-            return;
+                data[std::size_t(j) * channels] = saturated(sample<double>(t.cur, K, double(j) * K / frames, true));
+            return true;
         }
         const int L = frames / 2;
         if (L < 1)
-            return;
+            return true;
         const bool wrap = fmt == Format::Wavetable || spectrum;
         auto point = [&](int j) {
-            return wrap ? sample(t.cur, K, double(j % L) * K / L, true) : sample(t.cur, K, double(j) * (K - 1) / L, false);
+            return wrap ? sample<double>(t.cur, K, double(j % L) * K / L, true)
+                        : sample<double>(t.cur, K, double(j) * (K - 1) / L, false);
         };
-        float a = point(0);
+        double a = point(0);
         for (int j = 0; j < L; ++j) {
-            float b = point(j + 1);
-            data[std::size_t(2 * j) * channels] = 2.f * a - b;
-            data[std::size_t(2 * j + 1) * channels] = b - a;
+            double b = point(j + 1);
+            data[std::size_t(2 * j) * channels] = saturated(2.0 * a - b);
+            data[std::size_t(2 * j + 1) * channels] = saturated(b - a);
             a = b;
         }
+        return true;
     }
 
 private:
@@ -480,7 +498,7 @@ private:
             }
         }
         float damp = finiteOr(at(in.damp, s), 0.f), centre = finiteOr(at(in.centre, s), 0.f);
-        float force = mForceCount > 0 ? float(mForceSum / mForceCount) : 0.f;
+        float force = mForceCount > 0 ? float(mForceSum / double(mForceCount)) : 0.f;
         mForceSum = 0.0;
         mForceCount = 0;
         float fPos = finiteOr(at(in.forcePos, s), 0.5f), fWidth = finiteOr(at(in.forceWidth, s), 0.f);
@@ -554,8 +572,16 @@ private:
 
     // ---- reading ----
 
-    // Table T of K points (K >= 2) at index position x: periodic (a closed loop) or open (clamped).
-    float sample(const float* T, int K, double x, bool periodic) const {
+    // v within float's finite range (NaN stays NaN: writeShape keeps it out).
+    static float saturated(double v) {
+        constexpr double kMax = double(std::numeric_limits<float>::max());
+        return float(v > kMax ? kMax : v < -kMax ? -kMax : v);
+    }
+
+    // Table T of K points (K >= 2) at index position x: periodic (a closed loop) or open
+    // (clamped). In R: float for the scanners, double (table values saturated to float's
+    // range first) for the shape writer.
+    template <typename R = float> R sample(const float* T, int K, double x, bool periodic) const {
         int i0, i1, i2, i3;
         float f;
         if (periodic) {
@@ -576,15 +602,16 @@ private:
             i2 = i1 + 1;
             i3 = std::min(i1 + 2, K - 1);
         }
-        const float y1 = T[i1], y2 = T[i2];
+        auto y = [&](int i) { return std::is_same<R, float>::value ? R(T[i]) : R(saturated(T[i])); };
+        const R y1 = y(i1), y2 = y(i2), fr = R(f);
         if (mInterp == Interp::Linear)
-            return y1 + f * (y2 - y1);
-        const float y0 = T[i0], y3 = T[i3];
+            return y1 + fr * (y2 - y1);
+        const R y0 = y(i0), y3 = y(i3);
         // 4-point, 3rd-order Hermite (Catmull-Rom), as SuperCollider's cubicinterp
-        const float c1 = 0.5f * (y2 - y0);
-        const float c2 = y0 - 2.5f * y1 + 2.f * y2 - 0.5f * y3;
-        const float c3 = 0.5f * (y3 - y0) + 1.5f * (y1 - y2);
-        return ((c3 * f + c2) * f + c1) * f + y1;
+        const R c1 = R(0.5) * (y2 - y0);
+        const R c2 = y0 - R(2.5) * y1 + R(2) * y2 - R(0.5) * y3;
+        const R c3 = R(0.5) * (y3 - y0) + R(1.5) * (y1 - y2);
+        return ((c3 * fr + c2) * fr + c1) * fr + y1;
     }
 
     float readScanner(int s, float in, double dt, float frac) {
@@ -652,7 +679,7 @@ private:
     bool mPending = false;
     float mExPos = 0.5f, mExWidth = 0.f, mExAmp = 0.f;
     double mForceSum = 0.0;
-    int mForceCount = 0;
+    std::int64_t mForceCount = 0; // samples since the last update: with updateRate 0, without end
 };
 
 } // namespace scan

@@ -501,3 +501,26 @@ TEST(Scan, FftInverseMatchesADirectSum) {
         }
     }
 }
+
+// The samples of force input between two updates are counted in 64 bits: with updateRate 0
+// for 12 hours at 48 kHz (here: the count started near INT32_MAX, mss_counters.hpp) the
+// average still pushes the way the force does.
+TEST(Scan, ForceAveragePastInt32Samples) {
+    const int n = 21;
+    std::vector<float> flat(n, 0.f);
+    mss::counterStart() = std::int64_t(INT32_MAX) - 100; // what load() starts the count at
+    Rig push(ringModel(flat, flat, 0.f), { { Quantity::Vel, Table::Shape, Read::Forward } }, Interp::Cubic,
+             tableKind(Quantity::Vel, Table::Shape));
+    mss::counterStart() = 0;
+    push.rate = 0.f; // the model holds still while the force is summed
+    push.force = 1.f;
+    push.forcePos = 0.7f;
+    push.forceWidth = 0.2f;
+    push.run(200); // the count passes INT32_MAX
+    push.rate = float(kSR);
+    push.run(1); // one update: the average force, 200 / (INT32_MAX + 100), acts
+    auto v = push.written(Format::Plain, n);
+    const double average = 200.0 / (double(INT32_MAX) + 100.0);
+    EXPECT_GT(v[14], 0.f) << "pushed the way the force points";
+    EXPECT_NEAR(v[14], average, average * 1e-3) << "v = F / M after one step, at the force's centre";
+}

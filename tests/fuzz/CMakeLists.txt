@@ -26,7 +26,7 @@ function(mss_add_fuzzer name)
     set(src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp)
     set(bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name})
     add_custom_command(OUTPUT ${bin}
-        COMMAND ${MSS_CLANGXX} ${MSS_FUZZ_FLAGS} -I${CMAKE_SOURCE_DIR}/plugins/engine -isystem ${MSS_EIGEN_INCLUDE}
+        COMMAND ${MSS_CLANGXX} ${MSS_FUZZ_FLAGS} -I${CMAKE_SOURCE_DIR}/plugins/engine -I${CMAKE_SOURCE_DIR}/plugins/common -isystem ${MSS_EIGEN_INCLUDE}
                 -MD -MF ${bin}.d ${src} -o ${bin}
         DEPFILE ${bin}.d
         DEPENDS ${src}
@@ -44,3 +44,4 @@ mss_add_fuzzer(commands)  # unit commands of MSS1D/2D/3D
 mss_add_fuzzer(regular)   # MSSString, MSSMembrane: parameters, exciters, pickups, reset
 mss_add_fuzzer(scan)      # MSSScan, MSSShapeWriter: trajectory, excitation and shape Buffers, signals, reload
 mss_add_fuzzer(modal)     # the mssModes BufGen (any model, any arguments) and MSSModal's modes Buffer
+mss_add_fuzzer(ports)     # every UGen's SynthDef declaration (input and output counts, rates, count values)

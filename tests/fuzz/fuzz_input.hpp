@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -32,15 +34,25 @@ public:
         std::memcpy(&f, &bits, sizeof f);
         return f;
     }
-    // A float that is usually a plausible value (small integers, unit fractions) and
-    // sometimes any bit pattern: indices and counts are found far faster this way.
+    // A float that is usually a plausible value (small integers, unit fractions), sometimes
+    // an extreme finite one, sometimes any bit pattern: indices and counts are found far
+    // faster this way.
     float value() {
         uint8_t kind = byte();
         if (kind < 128)
             return float(int(kind) - 16);        // -16 .. 111: indices, counts, flags
         if (kind < 224)
             return float(int(byte()) - 128) / 64.f; // about -2 .. 2
+        if (kind < 240)
+            return extreme();
         return raw();
+    }
+    // A finite float from 1e19 to 3e38, either sign: squares, sums and differences of these
+    // overflow float.
+    float extreme() {
+        const uint8_t b = byte();
+        const double magnitude = std::min(std::pow(10.0, 19.0 + double(b & 0x7f) * (19.5 / 127.0)), 3.0e38);
+        return float(b & 0x80 ? -magnitude : magnitude);
     }
 
 private:

@@ -14,7 +14,10 @@
 // loaded model has at least 2 masses and exactly the counts the UGen was built for (a
 // reload of another size is refused: the trajectory and tables were sized for it); while
 // no model is loaded (a reload failed) the scanners are silent and the model holds still;
-// after a divergence the host mutes (no more blocks until a reload), as the unit does.
+// after a divergence the host mutes (no more blocks until a reload), as the unit does;
+// every value written into the shape Buffer is finite (zeros, and the unit mutes, when
+// the table held NaN), with extreme finite inputs (1e19 to 3e38: fuzz_input.hpp's value)
+// and with the update's sample counter started near INT32_MAX (first byte's high bit).
 #include "fuzz_input.hpp"
 #include "mss_scan.hpp"
 
@@ -94,6 +97,17 @@ void fuzzScan(mss_fuzz::Input& in) {
     std::vector<float> traj, excite, shape;
     int trajF = 0, trajC = 1, exF = 0, exC = 1, shapeF = 0, shapeC = 1;
     bool haveExcite = false, haveShape = false, muted = false;
+    // The shape into its Buffer, as the unit writes it: every value finite; a table that
+    // held NaN writes zeros and the unit mutes.
+    auto writeShape = [&] {
+        const bool ok = scan.writeShape(format, shapeF > 0 ? shape.data() : nullptr, shapeF, shapeC);
+        for (int j = 0; j < shapeF; ++j) {
+            const float v = shape[std::size_t(j) * shapeC];
+            MSS_FUZZ_CHECK(std::isfinite(v));
+            MSS_FUZZ_CHECK(ok || v == 0.f);
+        }
+        return ok;
+    };
     float values[kNumSignals + 4];
     float outBuf[4][kMaxBlock];
     float* outs[4] = { outBuf[0], outBuf[1], outBuf[2], outBuf[3] };
@@ -134,7 +148,7 @@ void fuzzScan(mss_fuzz::Input& in) {
                 break;
             }
             if (updates > 0 && haveShape)
-                scan.writeShape(format, shapeF > 0 ? shape.data() : nullptr, shapeF, shapeC);
+                muted = !writeShape();
             break;
         }
         case 1: traj = bufferOf(in, trajF, trajC); break;
@@ -145,8 +159,8 @@ void fuzzScan(mss_fuzz::Input& in) {
         case 3:
             shape = bufferOf(in, shapeF, shapeC);
             haveShape = writer >= 0;
-            if (haveShape)
-                scan.writeShape(format, shapeF > 0 ? shape.data() : nullptr, shapeF, shapeC);
+            if (haveShape && !muted)
+                muted = !writeShape();
             break;
         default: {
             model = floatsOf(in);
@@ -167,6 +181,9 @@ void fuzzScan(mss_fuzz::Input& in) {
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
+    // long-running counters: the first byte's high bit starts them near INT32_MAX
+    // (mss_counters.hpp), as after 12 hours of force input with updateRate 0
+    mss::counterStart() = size > 0 && (data[0] & 0x80) ? std::int64_t(INT32_MAX) - 1000 : 0;
     mss_fuzz::Input in(data, size);
     fuzzScan(in);
     return 0;

@@ -317,10 +317,26 @@ def with_double_state(seeds, names=("sections2d", "contact1d_control", "fields3d
             yield name + "_double", data[:at] + floats([64]) + data[at + 4:]
 
 
+def ports_seeds():
+    """fuzz_ports: each UGen's correct declaration (classes/*.sc), at audio rate: ugen, rate,
+    input and output counts (2 bytes each), then the input values."""
+    net = [0, 1, 2, 1, 0, 0, 0, 0, 0, -1, 0, 0.5, 0.25, 0.5]  # 2 inlets, 1 parameter
+    string = [16, 1, 0, 0, 0, 1, 2, -1, 100, 1, 0, 0, 0, 0.25, 0.5, 1, 0, 0.75, 1, 0.25]
+    membrane = [6, 5, 1, 0, 0, 0, 0, 0, 1, 1, -1, 100, 1, 0, 0, 0, 0.25, 0.5, 0.5, 1, 0, 0.75, 0.5]
+    signals = [100, 0, 0.5, 0.25, 0.125, 0, 0.5, 0.25, 1, 0, 1, 0]
+    scan = [0, 2, 1, -1, 0, -1, -1, 0, 0, 0] + signals + [0, 0, 0, 100, 1, 2, 1, 50]
+    writer = [0, 0, 1, -1, 0, -1, 4, 1, 0, 0] + signals
+    modal = [0, 3, 0.5, 0.5, 0.5]
+    for name, ugen, inputs, outputs in (("network", 0, net, 3), ("string", 1, string, 2), ("membrane", 2, membrane, 1),
+                                        ("scan", 3, scan, 2), ("writer", 3, writer, 1), ("modal", 4, modal, 2)):
+        yield name, bytes([ugen, 2]) + struct.pack("<HH", len(inputs), outputs) + b"".join(value(v) for v in inputs)
+
+
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "corpus")
     for harness, seeds in (("model", with_double_state(model_seeds())), ("commands", command_seeds()),
-                           ("regular", regular_seeds()), ("scan", scan_seeds()), ("modal", modal_seeds())):
+                           ("regular", regular_seeds()), ("scan", scan_seeds()), ("modal", modal_seeds()),
+                           ("ports", ports_seeds())):
         folder = os.path.join(root, harness)
         os.makedirs(folder, exist_ok=True)
         for name, data in seeds:

@@ -1,0 +1,81 @@
+// What each MSS UGen reads and writes of its SynthDef's declaration: how many inputs and
+// outputs it touches, from the counts among its first inputs. A SynthDef written by any
+// client (not only sclang's classes) may declare other counts; the wrappers check the
+// declaration against these before they read an input or write an output, and refuse it
+// (mss_unit_support.hpp: unit::checkDeclaration). Free of SuperCollider, for the fuzz
+// harnesses (tests/fuzz/fuzz_ports.cpp).
+#pragma once
+
+#include <cmath>
+
+namespace mss::ports {
+
+// What a UGen touches: exactly `inputs` inputs and from minOutputs to maxOutputs outputs.
+// valid false: its count inputs are not counts (the wrapper says which, itself).
+struct Ports {
+    bool valid = false;
+    int inputs = 0;
+    int minOutputs = 0;
+    int maxOutputs = 0;
+};
+
+// A count input: a whole number from 0 to max, or -1.
+inline int countOf(float v, int max) { return v >= 0.f && v <= float(max) && v == std::floor(v) ? int(v) : -1; }
+
+inline Ports need(int inputs, int minOutputs, int maxOutputs) { return { true, inputs, minOutputs, maxOutputs }; }
+
+// The limits the wrappers hold to (their own messages name them).
+constexpr int kMaxNetworkOutputs = 256; // MSS1D/2D/3D: output pointers on the stack
+constexpr int kMaxNetworkSignals = 1 << 20;
+constexpr int kMaxScanners = 256;
+constexpr int kMaxModalPorts = 256; // modal::kMaxPorts
+
+// MSS1D/2D/3D: bufnum ... stateEvery (11), then numInlets signals and numParams parameters
+// (inputs 2 and 3). Any number of outputs (none: a model read only through its state Buffer).
+constexpr int kNetworkFixed = 11;
+inline Ports network(const float* in) {
+    const int inlets = countOf(in[2], kMaxNetworkSignals), params = countOf(in[3], kMaxNetworkSignals);
+    if (inlets < 0 || params < 0)
+        return {};
+    return need(kNetworkFixed + inlets + params, 0, kMaxNetworkOutputs);
+}
+
+// MSSString (Dim 1) and MSSMembrane (Dim 2): the fixed inputs, then per exciter and per
+// pickup a group; one output per pickup. Counts at `numEx`, `numPk`.
+struct RegularLayout {
+    int fixed, numEx, numPk, exInputs, pkInputs, maxExciters, maxPickups;
+};
+inline Ports regular(const RegularLayout& l, const float* in) {
+    const int ne = countOf(in[l.numEx], l.maxExciters), np = countOf(in[l.numPk], l.maxPickups);
+    if (ne < 0 || np < 1)
+        return {};
+    return need(l.fixed + ne * l.exInputs + np * l.pkInputs, np, np);
+}
+
+// MSSScan, MSSShapeWriter: 22 fixed inputs, 4 per scanner (input 1); one output per
+// scanner, or with none (the shape writer) the one that counts the updates.
+constexpr int kScanFixed = 22;
+constexpr int kScannerInputs = 4;
+inline Ports scan(const float* in) {
+    const int ns = countOf(in[1], kMaxScanners);
+    if (ns < 0)
+        return {};
+    const int outs = ns > 0 ? ns : 1;
+    return need(kScanFixed + kScannerInputs * ns, outs, outs);
+}
+
+// MSSModal: bufnum, numInlets, then the inlets; up to kMaxModalPorts outputs.
+constexpr int kModalFixed = 2;
+inline Ports modal(const float* in) {
+    const int inlets = countOf(in[1], kMaxNetworkSignals); // more than the modes read stay unread
+    if (inlets < 0)
+        return {};
+    return need(kModalFixed + inlets, 0, kMaxModalPorts);
+}
+
+// Whether a declaration of `inputs` and `outputs` fits what the UGen touches.
+inline bool fits(const Ports& p, int inputs, int outputs) {
+    return !p.valid || (inputs == p.inputs && outputs >= p.minOutputs && outputs <= p.maxOutputs);
+}
+
+} // namespace mss::ports
