@@ -62,6 +62,7 @@ enum Input {
     Centre,
     FirstScanner
 };
+constexpr std::int64_t kUpdateWrap = 1 << 24; // the shape writer's update count wraps here
 constexpr int kScannerInputs = ports::kScannerInputs;
 constexpr int kMaxScanners = ports::kMaxScanners;
 static_assert(FirstScanner == ports::kScanFixed, "mss_ports.hpp reads the same layout");
@@ -74,7 +75,7 @@ public:
         mDiverged = false;
         mWarnedTrajectory = false;
         mWarnedShapeBuf = false;
-        mUpdates = 0;
+        mUpdates = counterStart() % kUpdateWrap; // 0 (tests: near a limit)
         mName = writer ? "MSSShapeWriter" : "MSSScan";
         if (!setUp()) {
             mScan = nullptr;
@@ -320,7 +321,9 @@ private:
                 updates = mScan->process(inputs, outs, nSamples, sampleRate());
             }
         }
-        mUpdates += updates;
+        // counted modulo 2^24, where every count is exact in the float output: past that a
+        // float would stop showing single updates (after 4.7 hours at 1 kHz)
+        mUpdates = (mUpdates + std::int64_t(updates)) % kUpdateWrap;
         // never let NaN or Inf reach a bus or the shape Buffer (which keeps its last finite
         // shape, or zeros): mute, tell once, wait for reload
         if (!mScan->isFinite() || !unit::outputsFinite(this, nSamples) || (updates > 0 && !writeShape())) {
@@ -344,7 +347,7 @@ private:
     int mNumScanners;
     float mShapeBuf;
     Format mShapeFormat;
-    double mUpdates;
+    std::int64_t mUpdates; // updates made, modulo kUpdateWrap
     bool mDiverged, mWarnedTrajectory, mWarnedShapeBuf;
 };
 

@@ -101,7 +101,8 @@ void fuzzScan(mss_fuzz::Input& in) {
     // held NaN writes zeros and the unit mutes.
     auto writeShape = [&] {
         const bool ok = scan.writeShape(format, shapeF > 0 ? shape.data() : nullptr, shapeF, shapeC);
-        for (int j = 0; j < shapeF; ++j) {
+        const int written = format == Format::Plain ? shapeF : 2 * (shapeF / 2); // the rest keeps what it held
+        for (int j = 0; j < written; ++j) {
             const float v = shape[std::size_t(j) * shapeC];
             MSS_FUZZ_CHECK(std::isfinite(v));
             MSS_FUZZ_CHECK(ok || v == 0.f);

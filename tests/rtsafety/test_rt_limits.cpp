@@ -288,3 +288,23 @@ TEST(RTLimits, StringAndMembraneStateBuffersAreFiniteAtHugePositions) {
     }
     EXPECT_EQ(fake::rtLive, 0);
 }
+
+TEST(RTLimits, ShapeWriterUpdateCountShowsEveryUpdate) {
+    loadAll();
+    // the count starts near a multiple of 2^24 (the counter start modulo 2^24 = 2^24 - 21),
+    // where a float holds only even numbers: every update must still show
+    std::vector<float> model = ring(0.05f, 0.1f, 1e6f), shape(64, 0.f);
+    std::vector<fake::BufferSpec> bufs = { { model.data(), 1, int(model.size()) }, { shape.data(), 1, 64 } };
+    FakeSynth synth("MSSShapeWriter", writerInputs(1, 0, 0, 0, 1, 24000), {}, 1, true, bufs); // an update every 2 samples
+    synth.construct();
+    synth.calc(1);
+    double last = synth.outBufs[0][63];
+    for (int b = 0; b < 40; ++b) {
+        synth.calc(1);
+        const double now = synth.outBufs[0][63];
+        EXPECT_EQ(std::fmod(now - last + 16777216.0, 16777216.0), 32.0) << "block " << b << ": " << last << " -> " << now;
+        EXPECT_LT(now, 16777216.0);
+        last = now;
+    }
+    synth.destroy();
+}
