@@ -518,9 +518,9 @@ TEST(Scan, ForceAveragePastInt32Samples) {
     push.forceWidth = 0.2f;
     push.run(200); // the count passes INT32_MAX
     push.rate = float(kSR);
-    push.run(1); // one update: the average force, 200 / (INT32_MAX + 100), acts
+    push.run(1); // its sample is summed too, then one update: the average force acts
     auto v = push.written(Format::Plain, n);
-    const double average = 200.0 / (double(INT32_MAX) + 100.0);
+    const double average = 201.0 / (double(INT32_MAX) - 100.0 + 201.0);
     EXPECT_GT(v[14], 0.f) << "pushed the way the force points";
     EXPECT_NEAR(v[14], average, average * 1e-3) << "v = F / M after one step, at the force's centre";
 }
