@@ -249,8 +249,9 @@ TEST(RTLimits, ShapeBufferIsAlwaysFinite) {
                         EXPECT_TRUE(finite) << "K " << k << " at " << scale << ": format " << format << " quantity "
                                             << quantity << " table " << table << " interp " << interp;
                         EXPECT_LE(timesPrinted("diverged"), 1);
-                        if (k > 4.f)
+                        if (k > 4.f) {
                             EXPECT_EQ(timesPrinted("diverged"), 1) << "K " << k << " diverges, told once";
+                        }
                         synth.destroy();
                     }
     EXPECT_EQ(fake::rtLive, 0);
