@@ -293,7 +293,7 @@ TEST_P(RTSafety, XLinksTablesAndBreakingAreRTSafe) {
     for (bool audio : { true, false }) {
         fake::replies = 0;
         fake::printed.clear();
-        FakeSynth synth(unitName(dim), inputsFor(0.f), audio ? std::vector<int> { 9, 10 } : std::vector<int> {}, 1,
+        FakeSynth synth(unitName(dim), inputsFor(0.f), audio ? std::vector<int> { 11, 12 } : std::vector<int> {}, 1,
                         audio, bufs, fake::AudioIn::tone());
         EXPECT_EQ(countedLifeCycle(synth), 0) << (audio ? ".ar" : ".kr");
         EXPECT_TRUE(synth.outputsFinite());
