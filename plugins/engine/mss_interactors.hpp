@@ -179,12 +179,15 @@ template <typename R> void cylinder(const Interactor& it, const MassView<R>& m, 
 // gradient-like force K (t[i] - t[i+1], t[i] - t[i+nx]) of the cell's corner values.
 template <typename R> void matrix(const Interactor& it, const Table* tables, const MassView<R>& m, R* f) {
     const float* q = it.p;
-    const int nx = q[5] >= 2.f ? int(q[5]) : 2, ny = q[6] >= 2.f ? int(q[6]) : 2;
+    // the grid's size checked against the table in double before it becomes int: a count
+    // past int's range (1e30: any float an iMatrix command gives) is no grid of any table
+    const double gridX = q[5] >= 2.f ? std::floor(double(q[5])) : 2.0, gridY = q[6] >= 2.f ? std::floor(double(q[6])) : 2.0;
     if (it.tableX < 0)
         return;
     const Table& tx = tables[it.tableX];
-    if (!tx.data || tx.size < nx * ny)
+    if (!tx.data || !(gridX * gridY <= double(tx.size)))
         return;
+    const int nx = int(gridX), ny = int(gridY);
     if (!(m.x[0] >= q[1] && m.x[0] < q[2] && m.x[1] >= q[3] && m.x[1] < q[4]))
         return;
     R gx = (m.x[0] - q[1]) / (q[2] - q[1]) * R(nx - 1);

@@ -100,6 +100,21 @@ TEST(Interactors, MatrixFieldAndGradient) {
     EXPECT_NEAR(g.net.force(1, 0), 10 - 10, 1e-6);
 }
 
+// A grid size far beyond int (found by fuzz_commands with extreme values): no grid of the
+// table, no force (and no float-to-int overflow: engine.sanitized).
+TEST(Interactors, MatrixOfAHugeGridReadsNothing) {
+    const std::vector<float> tx { 0, 10, 20, 0, 10, 20 };
+    for (const std::vector<float>& size : { std::vector<float> { 3.2e29f, 2 }, { 3, 1e30f }, { 3e38f, 3e38f } }) {
+        Model<2> g;
+        g.msg("mass", { 1, 1.5f, 0.5f });
+        g.msg("iMatrix", { 0, 1, 0, 2, 0, 1, size[0], size[1], 4 });
+        g.net.bindTable(0, tx.data(), 6, 1);
+        g.msg("iMatrix", { 0, 1, 0, 2, 0, 1, size[0], size[1], 4 });
+        EXPECT_EQ(g.net.force(0, 0), 0.f) << size[0] << " x " << size[1];
+        EXPECT_EQ(g.net.force(1, 0), 0.f);
+    }
+}
+
 TEST(Interactors, AmbientForceViscosityNoiseAndBox) {
     Model<2> m;
     m.msg("mass", { 1, 0, 0 });
