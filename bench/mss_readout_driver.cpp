@@ -128,13 +128,17 @@ double run(const Scene& sc, const std::string& variant, int samples, float& sink
     mss::Capacity model = cap;
     model.masses = net.numMasses();
     model.links = net.numLinks();
-    if (!mss::Readout<2>::measure(s.d.data(), int(s.d.size()), model, outlets, counts, err)) {
+    if (!mss::Readout<2>::measure(s.d.data(), int(s.d.size()), model, outlets, counts, err, {})) {
         std::fprintf(stderr, "%s %s: %s\n", sc.name.c_str(), variant.c_str(), err.text());
         std::exit(1);
     }
     std::vector<char> rmem(mss::Readout<2>::bytesNeeded(counts, kN));
     mss::Readout<2> ro;
     ro.init(rmem.data(), rmem.size(), counts, kN);
+    if (!ro.check(s.d.data(), int(s.d.size()), model, outlets, counts, err)) {
+        std::fprintf(stderr, "%s %s: %s\n", sc.name.c_str(), variant.c_str(), err.text());
+        std::exit(1);
+    }
     ro.load(s.d.data(), int(s.d.size()), counts, net);
     std::vector<float> slots(std::size_t(ro.numSlots()) + 1);
 

@@ -90,6 +90,16 @@ set_tests_properties(supernova.regular PROPERTIES
 # A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.
 add_test(NAME live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh)
 set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
+# A query flood (40 packets of 100 massInfo to a 64-mass model) on a realtime scsynth and
+# supernova: both keep answering, replies stay within the budget, the pool is back to its start.
+foreach(server scsynth supernova)
+    set(test live.flood)
+    if(server STREQUAL "supernova")
+        set(test supernova.live.flood)
+    endif()
+    add_test(NAME ${test} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/flood.sh ${server})
+    set_tests_properties(${test} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=90" TIMEOUT 120 RUN_SERIAL ON)
+endforeach()
 
 # RT safety: each plugin in a fake server (rtsafety/fake_server.cpp) counts heap use in
 # UGen construction, calculation, unit commands and destruction (must be zero), and
@@ -100,6 +110,8 @@ set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIM
 #   string       MSSString, MSSMembrane
 #   scan         MSSScan, MSSShapeWriter
 #   modal        MSSModal, and the mssModes BufGen (which runs off the RT thread)
+#   reload       MSS1D/2D/3D: reload after NaN parameters, failed reloads keep the model,
+#                reply and post budget under command floods
 set(mss_rt_plugins MSS MSSString MSSScan MSSModal)
 function(mss_add_rt_test kind server)
     set(target mss_rt_${kind})
@@ -140,7 +152,7 @@ if(MSS_SUPERNOVA)
     list(APPEND mss_rt_servers supernova)
 endif()
 foreach(server IN LISTS mss_rt_servers)
-    foreach(kind IN ITEMS allocations stability string scan modal)
+    foreach(kind IN ITEMS allocations stability string scan modal reload)
         mss_add_rt_test(${kind} ${server})
     endforeach()
 endforeach()

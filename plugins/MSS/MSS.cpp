@@ -16,7 +16,9 @@
 //                       one frame (numChannels slots) every n blocks, frames in a ring
 //   11..            signal inputs (any rate), then parameter inputs (any rate)
 // Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator scheme
-// [substeps]" (this UGen's own choice, overriding the model's until reload).
+// [substeps]" (this UGen's own choice, overriding the model's until reload). A reload
+// checks the whole Buffer before it replaces anything: one that fails keeps the playing
+// model. Node replies and posts are budgeted per control period (mss_message_budget.hpp).
 // Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. The model's
 // readout section (mss_readout.hpp) adds its probes and statistics to their outputs. With a
 // status output (model header, mss_model_format.hpp) the last one is the state:
@@ -32,6 +34,7 @@
 #include "SC_PlugIn.hpp"
 #include "mss_commands.hpp"
 #include "mss_implicit.hpp"
+#include "mss_message_budget.hpp"
 #include "mss_readout.hpp"
 
 #include <new>
@@ -93,7 +96,7 @@ public:
         if (!setUp()) {
             mNet = nullptr; // a failed model plays silence; the destructor still frees memory
             mNet64 = nullptr;
-            mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::silence>();
+            mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::next_failed>();
             silence(1);
             return;
         }
@@ -121,7 +124,7 @@ public:
     // One pmpd message, from /u_cmd nodeID ugenIndex "name" args...
     void command(const CommandSpec& cmd, sc_msg_iter* args) {
         if (!mNet && !mNet64) {
-            Print("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
+            post("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
             return;
         }
         float argv[kMaxCommandArgs];
@@ -129,8 +132,8 @@ public:
         while (args->remain() > 0 && args->tags && args->tags[args->count]) {
             char tag = args->nextTag();
             if (tag != 'f' && tag != 'i' && tag != 'd') {
-                Print("%s: %s ignored: arguments must be numbers (group names are resolved by MSSController)\n",
-                      UnitName<Dim>::value, cmd.name);
+                post("%s: %s ignored: arguments must be numbers (group names are resolved by MSSController)\n",
+                     UnitName<Dim>::value, cmd.name);
                 return;
             }
             float v = args->getf();
@@ -143,31 +146,28 @@ public:
         bool ok = false;
         withNet([&](auto& net) { ok = runCommand(net, cmd, argv, argc, ctx, err); });
         if (!ok)
-            Print("%s: %s\n", UnitName<Dim>::value, err.text());
+            post("%s: %s\n", UnitName<Dim>::value, err.text());
         else if (cmd.op == Op::Reset)
             recovered();
-        else if (mReply.name) { // a query's answer: /mss_<query> nodeID ugenIndex values...
-            const int size = mReply.record; // records (massInfo, linkInfo): one reply each
-            if (size > 0)
-                for (int k = 0; k + size <= mReply.count; k += size)
-                    SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, size, mReply.values + k);
-            else
-                SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, mReply.count, mReply.values);
-        }
+        else // a query's answer: /mss_<query> nodeID ugenIndex values... (records: one reply each)
+            mBudget.answer(mReply, sender());
         if (mReply.truncated)
-            Print("%s: %s: the reply was cut to %d values\n", UnitName<Dim>::value, cmd.name, Reply::kMaxReply);
+            post("%s: %s: the reply was cut to %d values\n", UnitName<Dim>::value, cmd.name, Reply::kMaxReply);
         bindTables(); // a command may have named new tables (tabLink, iMatrix)
     }
 
     // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
+    // One that fails changes nothing: the model plays on (or stays muted) as it was.
     void reload() {
         if (!mNet && !mNet64) {
-            Print("%s: reload ignored: the UGen has no memory (see the error above)\n", UnitName<Dim>::value);
+            post("%s: reload ignored: the UGen has no memory (see the error above)\n", UnitName<Dim>::value);
             return;
         }
         Error err;
-        if (!loadFromBuffer(err))
-            Print("%s: reload failed: %s\n", UnitName<Dim>::value, err.text());
+        if (!loadFromBuffer(err)) {
+            post("%s: reload failed: %s; the previous model plays on\n", UnitName<Dim>::value, err.text());
+            return;
+        }
         recovered();
     }
 
@@ -177,7 +177,7 @@ public:
     void integrator(sc_msg_iter* args) {
         const char* name = UnitName<Dim>::value;
         if (!mNet && !mNet64) {
-            Print("%s: integrator ignored: no model is loaded (see the error above)\n", name);
+            post("%s: integrator ignored: no model is loaded (see the error above)\n", name);
             return;
         }
         const float code = args->getf(-1.f);
@@ -185,8 +185,8 @@ public:
         withNet([&](auto& net) { substeps = args->getf(float(net.substeps())); });
         if (!(code >= 0.f && code < float(int(Scheme::Count)) && code == std::floor(code))
             || !(substeps >= 1.f && substeps <= float(kMaxSubsteps) && substeps == std::floor(substeps))) {
-            Print("%s: integrator %g (sub-steps %g) ignored: 0 pmpd, 1 Verlet, 2 Forest-Ruth or 3 implicit, "
-                  "with 1 to %d sub-steps\n", name, double(code), double(substeps), kMaxSubsteps);
+            post("%s: integrator %g (sub-steps %g) ignored: 0 pmpd, 1 Verlet, 2 Forest-Ruth or 3 implicit, "
+                 "with 1 to %d sub-steps\n", name, double(code), double(substeps), kMaxSubsteps);
             return;
         }
         SndBuf* buf = findBuffer();
@@ -248,9 +248,11 @@ private:
                 Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), buf->data ? err.text() : "not allocated");
                 return false;
             }
+            // the readout's counts, for its memory (loadFromBuffer checks the rest)
             if (header.dim == Dim
                 && !Readout<Dim>::measure(buf->data + header.readoutOffset, header.readoutSize, header.counts,
-                                          int(numOutputs()) - (header.statusOutput ? 1 : 0), readoutCounts, err)) {
+                                          int(numOutputs()) - (header.statusOutput ? 1 : 0), readoutCounts, err,
+                                          {})) {
                 Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), err.text());
                 return false;
             }
@@ -346,14 +348,16 @@ private:
             Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), err.text());
             return false;
         }
-        // Control-rate parameters start their first ramp from their current value.
-        for (int p = 0; p < mNumParams; ++p)
-            mRamp[std::size_t(mNumParams) * bufferSize() + p] = in0(FirstSignal + mNumInlets + p);
+        restartRamps(); // the first ramp starts from the current value
         return true;
     }
 
     SndBuf* findBuffer() { return unit::findBuffer(this, in0(BufNum)); }
 
+    // The model Buffer into the network, its readout and the implicit solver: all of it
+    // checked (the readout against the outputs and the memory the UGen has, the model by
+    // loadModel's first pass) before anything is replaced, so that a Buffer that fails
+    // leaves the playing model whole; once loaded, the model's own factor is attached.
     bool loadFromBuffer(Error& err) {
         SndBuf* buf = findBuffer();
         if (!buf)
@@ -363,19 +367,16 @@ private:
             return err.fail("model buffer %g is not allocated", double(in0(BufNum)));
         bool ok = false;
         withNetAndReadout([&](auto& net, auto& ro) {
-            ro.clear();
-            if (!loadModel(buf->data, long(buf->samples), mNumInlets, mNumOutlets, net, err))
-                return;
             ModelHeader h;
             readout::Counts counts;
-            readHeader(buf->data, long(buf->samples), h, err);
+            if (!readHeader(buf->data, long(buf->samples), h, err))
+                return;
             const float* section = buf->data + h.readoutOffset;
-            if (!Readout<Dim>::measure(section, h.readoutSize, h.counts, mNumOutlets, counts, err))
+            if (!ro.check(section, h.readoutSize, h.counts, mNumOutlets, counts, err))
                 return;
-            if (!ro.load(section, h.readoutSize, counts, net)) {
-                err.fail("the model's readout grew beyond what the UGen was built with; rebuild the Synth");
+            if (!loadModel(buf->data, long(buf->samples), mNumInlets, mNumOutlets, net, err))
                 return;
-            }
+            ro.load(section, h.readoutSize, counts, net); // checked above: it fits
             attachImplicit(net, buf->data, h);
             ok = true;
         });
@@ -420,14 +421,14 @@ private:
                     s->attach(net);
                     solver = s;
                     if (!s->valuesCurrent())
-                        Print("%s: the implicit factor was made for other K, D or M values; their differences run "
+                        post("%s: the implicit factor was made for other K, D or M values; their differences run "
                               "explicitly (run mssImplicit again)\n", UnitName<Dim>::value);
                     return;
                 }
             }
         }
-        Print("%s: buffer %g: %s; running pmpd's step instead\n", UnitName<Dim>::value, double(in0(BufNum)),
-              err.text());
+        post("%s: buffer %g: %s; running pmpd's step instead\n", UnitName<Dim>::value, double(in0(BufNum)),
+             err.text());
     }
 
     // A factor gone stale while playing (masses made fixed or mobile, created or removed):
@@ -495,18 +496,45 @@ private:
         withNet([&](auto& net) { bindTables(net); });
     }
 
-    // Links that broke this block: a post and a /mss_broken reply (link index) each.
+    // Links that broke this block: a post and a /mss_broken reply (link index) each, as
+    // far as the period's budget goes (the rest counted as dropped).
     template <typename Net> void reportBroken(Net& net) {
         int broken[8];
         int n;
         while ((n = net.takeBroken(broken, 8)) > 0)
             for (int k = 0; k < n; ++k) {
                 float idx = float(broken[k]);
-                Print("%s: xlink %d broke\n", UnitName<Dim>::value, broken[k]);
-                SendNodeReply(&mParent->mNode, mParentIndex, "/mss_broken", 1, &idx);
+                post("%s: xlink %d broke\n", UnitName<Dim>::value, broken[k]);
+                mBudget.reply("/mss_broken", 1, &idx, sender());
             }
         if (int lost = net.takeBrokenLost())
-            Print("%s: %d more xlinks broke (not listed)\n", UnitName<Dim>::value, lost);
+            post("%s: %d more xlinks broke (not listed)\n", UnitName<Dim>::value, lost);
+    }
+
+    // What sends this unit's node replies (for mBudget).
+    auto sender() {
+        return [this](const char* name, int n, const float* values) {
+            SendNodeReply(&mParent->mNode, mParentIndex, name, n, values);
+        };
+    }
+    // A post within the period's budget.
+    template <typename... Args> void post(const char* format, Args... args) {
+        if (mBudget.allowPost())
+            Print(format, args...);
+    }
+    // Each control period: the budget again, a deferred answer's rest, and (at most once a
+    // second) how much was dropped: a post and /mss_dropped replies posts.
+    void beginPeriod() {
+        mBudget.beginPeriod(sender());
+        int replies = 0, posts = 0;
+        const int interval = mWorld->mBufRate.mSampleRate >= 1.0 ? int(mWorld->mBufRate.mSampleRate) : 1;
+        if (!mBudget.reportDue(interval, replies, posts))
+            return;
+        Print("%s: %d node replies and %d posts dropped (at most %d replies and %d posts per control period and "
+              "unit; one query answer at a time spreads over several): send fewer queries at once\n",
+              UnitName<Dim>::value, replies, posts, MessageBudget::kRepliesPerPeriod, MessageBudget::kPostsPerPeriod);
+        const float dropped[2] = { float(replies), float(posts) };
+        mBudget.reply("/mss_dropped", 2, dropped, sender());
     }
 
     // Calls f with the network, whichever its state type.
@@ -543,6 +571,15 @@ private:
         mDiverged = false;
         mReported = false;
         mStatus = 0.f;
+        restartRamps();
+    }
+
+    // Control-rate parameters ramp from their current value (not from what they were
+    // before a mute: a NaN then would diverge the reloaded model again).
+    void restartRamps() {
+        float* last = mRamp + std::size_t(mNumParams) * bufferSize();
+        for (int p = 0; p < mNumParams; ++p)
+            last[p] = in0(FirstSignal + mNumInlets + p);
     }
 
     // Builds the per-block signal table: audio-rate inputs advance per sample,
@@ -559,6 +596,8 @@ private:
             if (isAudioRateIn(idx) && nSamples > 1) {
                 sig = { in(idx), 1 };
             } else if (isControlRateIn(idx) && nSamples > 1) {
+                if (!std::isfinite(last[p])) // never ramp from NaN or Inf: start at the new value
+                    last[p] = in0(idx);
                 sig = unit::rampedSignal(mRamp + std::size_t(p) * bufferSize(), last[p], in0(idx), nSamples);
                 continue;
             } else {
@@ -570,7 +609,9 @@ private:
 
     void run(int nSamples) {
         unit::DenormalGuard flushDenormals;
+        beginPeriod();
         if (mDiverged) {
+            restartRamps(); // muted: the ramps follow the parameters, keeping no NaN
             silence(nSamples);
             writeStatus(nSamples);
             return;
@@ -640,6 +681,11 @@ private:
     void next_k(int) { run(1); }
 
     void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
+    // A unit without a model: silence, and the budget its commands' posts take.
+    void next_failed(int nSamples) {
+        beginPeriod();
+        silence(nSamples);
+    }
 
     Network<Dim>* mNet;            // float state (pmpd's), or
     Network<Dim, double>* mNet64;  // double state
@@ -672,6 +718,7 @@ private:
     format::OnDiverge mOnDiverge;
     bool mTableWarned;
     Reply mReply; // a query's answer, sent as a node reply
+    MessageBudget mBudget; // node replies and posts per control period
 };
 
 template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {

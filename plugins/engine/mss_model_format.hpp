@@ -327,11 +327,11 @@ template <typename Real> XLinkT<Real> xlinkFromRecord(const float* r) {
 
 // Checks every record of the model, then loads it into `net` (which must have room:
 // its capacity at least the model's counts). numInlets/numOutlets: what the UGen has.
-// On failure `net` is left empty and `err` says why.
+// On failure `net` is left as it was (a reload that fails keeps the model playing
+// whole) and `err` says why.
 template <int Dim, typename Real>
 bool loadModel(const float* data, long size, int numInlets, int numOutlets, Network<Dim, Real>& net, Error& err) {
     using namespace format;
-    net.clear();
     ModelHeader h;
     if (!readHeader(data, size, h, err))
         return false;
@@ -506,6 +506,7 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
     }
 
     // Pass 2: load. Nothing below can fail: indices and counts were checked above.
+    net.clear();
     net.setScheme(h.scheme, h.substeps);
     for (int a = 0; a < Dim; ++a) {
         net.setMin(a, bounds[a]);
@@ -527,13 +528,22 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
         const float* r = nls + i * kNLSize;
         net.addNLLink(int(r[0]), int(r[1]), r[2], r[3], r[4], r[5], r[6], r[7], r[8]);
     }
-    for (int i = 0; i < n.inBindings; ++i) {
-        const float* r = ins + i * kInSize;
-        net.addInBinding({ InKind(int(r[0])), int(r[1]), int(r[2]), int(r[3]), r[4] });
-    }
-    for (int i = 0; i < n.outBindings; ++i) {
-        const float* r = outs + i * kOutSize;
-        net.addOutBinding({ OutKind(int(r[0])), int(r[1]), int(r[2]), int(r[3]), r[4] });
+    // bindings key by key (a pass per key: linear in their number, no memory), so that
+    // each is appended in pmpd's order rather than inserted
+    using Net = Network<Dim, Real>;
+    for (int key = 0; key < Net::kBindingKeys; ++key) {
+        for (int i = 0; i < n.inBindings; ++i) {
+            const float* r = ins + i * kInSize;
+            const InBinding b { InKind(int(r[0])), int(r[1]), int(r[2]), int(r[3]), r[4] };
+            if (Net::bindingKey(b) == key)
+                net.addInBinding(b);
+        }
+        for (int i = 0; i < n.outBindings; ++i) {
+            const float* r = outs + i * kOutSize;
+            const OutBinding b { OutKind(int(r[0])), int(r[1]), int(r[2]), int(r[3]), r[4] };
+            if (Net::bindingKey(b) == key)
+                net.addOutBinding(b);
+        }
     }
     if (tables)
         for (int i = 0; i < tables->count; ++i)

@@ -357,11 +357,16 @@ public:
     }
 
     // Bindings are kept in pmpd's evaluation order (kind, then axis, then creation
-    // order), so summed inputs and outputs round exactly as in pmpd.
+    // order), so summed inputs and outputs round exactly as in pmpd. A binding goes after
+    // every binding of its key or lower: added in key order (loadModel), each is appended.
+    static constexpr int kBindingKeys = 4 * (int(OutKind::Count) > int(InKind::Count) ? int(OutKind::Count)
+                                                                                        : int(InKind::Count));
+    static int bindingKey(const InBinding& b) { return int(b.kind) * 4 + b.axis; }
+    static int bindingKey(const OutBinding& b) { return int(b.kind) * 4 + (b.kind == OutKind::SpeedNorm ? 0 : b.axis); }
     bool addInBinding(const InBinding& b) {
         if (mNumIn >= mCap.inBindings || !validMass(b.mass) || b.axis < 0 || b.axis >= Dim)
             return false;
-        insertSorted(mIn, mNumIn, b, [](const InBinding& e) { return int(e.kind) * 4 + e.axis; });
+        insertSorted(mIn, mNumIn, b, [](const InBinding& e) { return bindingKey(e); });
         return true;
     }
 
@@ -373,7 +378,7 @@ public:
             e.axis = 0;
         else if (e.axis < 0 || e.axis >= Dim)
             return false;
-        insertSorted(mOut, mNumOut, e, [](const OutBinding& o) { return int(o.kind) * 4 + o.axis; });
+        insertSorted(mOut, mNumOut, e, [](const OutBinding& o) { return bindingKey(o); });
         return true;
     }
 

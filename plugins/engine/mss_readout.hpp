@@ -105,17 +105,38 @@ template <int Dim, typename Real = float> class Readout {
 public:
     using Counts = readout::Counts;
     using Net = Network<Dim, Real>; // float (pmpd's) or double state
+    static constexpr const char* kGrew = "the model's readout grew beyond what the UGen was built with; rebuild the Synth";
+
+    // What measure remembers of the records it has checked, for the later records that
+    // name them: each selection's kind and size (2 ints), each test's selection, in ints
+    // handed in (Readout::check hands in its own), so that checking stays linear in the
+    // section's size without memory of its own. Empty (the default): measure only counts
+    // what the memory must hold, and leaves the checks that name earlier records (and the
+    // slot count) to a second call with notes.
+    struct Notes {
+        int* selections = nullptr; // [kind, count] per selection
+        int* tests = nullptr;      // selection per test
+        int maxSelections = 0, maxTests = 0;
+        bool given = false;
+    };
+    // Notes in `ints` (noteInts(c) of them) for sections of at most c's selections and tests.
+    static Notes notesFor(int* ints, const Counts& c) {
+        return { ints, ints + 2 * c.selections, c.selections, c.tests, true };
+    }
+    static std::size_t noteInts(const Counts& c) { return std::size_t(2 * c.selections + c.tests); }
 
     // Validates a readout section against the model's element counts and the UGen's
-    // outputs; fills `c` with what it needs. An empty section (size 0) is valid.
-    static bool measure(const float* d, int size, const Capacity& n, int numOutlets, Counts& c, Error& err) {
+    // outputs; fills `c` with what it needs. An empty section (size 0) is valid. With
+    // notes too small for the section's selections or tests, it fails (the readout grew).
+    static bool measure(const float* d, int size, const Capacity& n, int numOutlets, Counts& c, Error& err,
+                        const Notes& notes) {
         using namespace readout;
         c = Counts();
         int pos = 0;
-        // earlier records (already checked) are looked up by walking [0, pos) again
-        auto selKind = [&](int sel) { return walk(d, pos, kSelection, sel, 0); };
-        auto selCount = [&](int sel) { return walk(d, pos, kSelection, sel, 1); };
-        auto testSel = [&](int test) { return walk(d, pos, kTest, test, 0); };
+        const bool counting = !notes.given;
+        auto selKind = [&](int sel) { return notes.selections[2 * sel]; };
+        auto selCount = [&](int sel) { return notes.selections[2 * sel + 1]; };
+        auto testSel = [&](int test) { return notes.tests[test]; };
         while (pos < size) {
             if (size - pos < 2)
                 return err.fail("readout record %d is truncated", pos);
@@ -138,6 +159,12 @@ public:
                         return err.fail("readout selection %d: element %g out of range (the model has %d)",
                                         c.selections, double(r[2 + k]), limit);
                 }
+                if (!counting) {
+                    if (c.selections >= notes.maxSelections)
+                        return err.fail("%s", kGrew);
+                    notes.selections[2 * c.selections] = kind;
+                    notes.selections[2 * c.selections + 1] = count;
+                }
                 c.selections++;
                 c.indices += count;
                 c.maxSelection = count > c.maxSelection ? count : c.maxSelection;
@@ -148,6 +175,11 @@ public:
                 int sel, q, axis;
                 if (!detail::asIndex(r[0], c.selections, sel))
                     return err.fail("readout at %d uses selection %g, not declared before it", pos, double(r[0]));
+                if (counting) { // the checks that name the selection come with notes
+                    ++(probe ? c.probes : c.stats);
+                    pos += len;
+                    continue;
+                }
                 if (!validQuantity(r[1], selKind(sel), q) || !validAxis(r[2], axis))
                     return err.fail("readout at %d: quantity %g or axis %g invalid for its elements", pos, double(r[1]),
                                     double(r[2]));
@@ -179,7 +211,9 @@ public:
                 if (m < 3 || !detail::asIndex(r[0], c.selections, sel) || !detail::asIndex(r[2], 1 << 16, nc)
                     || m != 3 + nc * kCondSize)
                     return err.fail("readout test %d: bad selection %g or condition count", c.tests, double(r[0]));
-                for (int k = 0; k < nc; ++k) {
+                if (!counting && c.tests >= notes.maxTests)
+                    return err.fail("%s", kGrew);
+                for (int k = 0; !counting && k < nc; ++k) {
                     const float* cr = r + 3 + k * kCondSize;
                     int q, axis, op;
                     if (!validQuantity(cr[0], selKind(sel), q) || !validAxis(cr[1], axis)
@@ -187,10 +221,13 @@ public:
                         return err.fail("readout test %d, condition %d: bad quantity %g, axis %g or comparison %g",
                                         c.tests, k, double(cr[0]), double(cr[1]), double(cr[2]));
                 }
+                if (!counting) {
+                    notes.tests[c.tests] = sel;
+                    if (r[1] != 0.f)
+                        c.slots += selCount(sel);
+                }
                 c.tests++;
                 c.conds += nc;
-                if (r[1] != 0.f)
-                    c.slots += selCount(sel);
             } else {
                 return err.fail("readout record at %d: unknown type %d", pos, type);
             }
@@ -221,6 +258,15 @@ public:
     void clear() {
         mNumSel = mNumIdx = mNumProbes = mNumStats = mNumTests = mNumConds = mNumSlots = 0;
         mNeedVPrev = mPerSample = false;
+    }
+
+    // measure with this readout's own notes (sized for its capacity), touching nothing
+    // the readout plays: a section that fails leaves the loaded one as it was. Also fails
+    // when the section does not fit the capacity.
+    bool check(const float* d, int size, const Capacity& n, int numOutlets, Counts& c, Error& err) const {
+        if (!measure(d, size, n, numOutlets, c, err, notesFor(mNotes, mCap)))
+            return false;
+        return mCap.fits(c) || err.fail("%s", kGrew);
     }
 
     // Loads a section `measure` accepted, into memory sized for at least its counts.
@@ -349,24 +395,6 @@ public:
     }
 
 private:
-    // Field `field` of the which-th record of type wantType in d[0 .. end), records
-    // already validated by measure (which has no memory of its own to keep them in).
-    static int walk(const float* d, int end, int wantType, int which, int field) {
-        int pos = 0, n = 0;
-        while (pos + 1 < end) {
-            int type = int(d[pos]), len = int(d[pos + 1]);
-            if (len < 2)
-                return -1;
-            if (type == wantType) {
-                if (n == which)
-                    return int(d[pos + 2 + field]);
-                ++n;
-            }
-            pos += len;
-        }
-        return -1;
-    }
-
     static bool validQuantity(float v, int kind, int& q) {
         if (!detail::asIndex(v, 32, q))
             return false;
@@ -612,6 +640,7 @@ private:
         for (int k = 0; k < Dim; ++k)
             mVPrev[k] = arena.template take<Real>(std::size_t(massCapacity));
         mScratch = arena.template take<float>(std::size_t(c.maxSelection));
+        mNotes = arena.template take<int>(noteInts(c));
     }
 
     Counts mCap;
@@ -626,6 +655,7 @@ private:
     readout::Cond* mCond = nullptr;
     Real* mVPrev[Dim] = {};
     float* mScratch = nullptr; // a statistic's values (the largest selection)
+    int* mNotes = nullptr;     // check's notes (noteInts of the capacity)
 };
 
 // Network::process with readout: the same steps, sample by sample, with the readout's

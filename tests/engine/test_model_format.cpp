@@ -261,7 +261,7 @@ TEST(ModelFormat, EveryParamFieldMatchesItsSetter) {
 
 // ---- malformed buffers ----
 
-// Loads a valid model first (so "left empty" is observable), then the bad buffer.
+// Loads a valid model first (so "left as it was" is observable), then the bad buffer.
 template <int Dim>
 void expectRejected(const std::vector<float>& bad, const char* what, long size = -1, int inlets = 2, int outlets = 2,
                     const mss::Capacity& cap = mss_test::makeCapacity()) {
@@ -272,12 +272,13 @@ void expectRejected(const std::vector<float>& bad, const char* what, long size =
         ASSERT_TRUE(load(m, ex.packer.pack(), err)) << err.text();
         ASSERT_FALSE(isEmpty(snapshot(m.net)));
     }
+    const Snapshot before = snapshot(m.net);
     mss::Error badErr;
     EXPECT_FALSE(mss::loadModel(bad.empty() ? nullptr : bad.data(), size < 0 ? long(bad.size()) : size, inlets,
                                 outlets, m.net, badErr))
         << what;
     EXPECT_STRNE(badErr.text(), "") << what << ": refused without a message";
-    EXPECT_TRUE(isEmpty(snapshot(m.net))) << what << ": a refused model left elements behind";
+    EXPECT_TRUE(snapshot(m.net) == before) << what << ": a refused model changed the loaded one";
 }
 
 template <int Dim> void checkMalformedHeaders() {

@@ -43,12 +43,17 @@ template <int Dim> struct Rig {
         mss::ModelHeader h;
         mss::readHeader(buf.data(), long(buf.size()), h, err);
         const float* sec = buf.data() + h.readoutOffset;
-        if (!mss::Readout<Dim>::measure(sec, h.readoutSize, h.counts, outlets, counts, err)) {
+        // as the UGen does: counted, given memory, checked, loaded
+        if (!mss::Readout<Dim>::measure(sec, h.readoutSize, h.counts, outlets, counts, err, {})) {
             error = err.text();
             return false;
         }
         memory.assign(mss::Readout<Dim>::bytesNeeded(counts, model.net.capacity().masses), 0);
         EXPECT_TRUE(ro.init(memory.data(), memory.size(), counts, model.net.capacity().masses));
+        if (!ro.check(sec, h.readoutSize, h.counts, outlets, counts, err)) {
+            error = err.text();
+            return false;
+        }
         EXPECT_TRUE(ro.load(sec, h.readoutSize, counts, model.net));
         return true;
     }
@@ -507,10 +512,11 @@ TEST(Readout, DoubleStateReadsItsOwnState) {
     ASSERT_TRUE(mss::loadModel(buf.data(), long(buf.size()), 0, outlets, net, err)) << err.text();
     mss::readout::Counts counts;
     const float* sec = buf.data() + h.readoutOffset;
-    ASSERT_TRUE((mss::Readout<2, double>::measure(sec, h.readoutSize, h.counts, outlets, counts, err)));
+    ASSERT_TRUE((mss::Readout<2, double>::measure(sec, h.readoutSize, h.counts, outlets, counts, err, {})));
     std::vector<char> roMemory(mss::Readout<2, double>::bytesNeeded(counts, cap.masses));
     mss::Readout<2, double> ro;
     ASSERT_TRUE(ro.init(roMemory.data(), roMemory.size(), counts, cap.masses));
+    ASSERT_TRUE(ro.check(sec, h.readoutSize, h.counts, outlets, counts, err)) << err.text();
     ASSERT_TRUE(ro.load(sec, h.readoutSize, counts, net));
     std::vector<mss::Signal> scratch(1);
     Channels out(std::size_t(outlets), std::vector<float>(1, 0.f));

@@ -5,17 +5,24 @@
 //   command byte (< kNumCommands: that command; else: one block), argument count,
 //   arguments (mss_fuzz::Input::value: mostly plausible numbers, sometimes any bits).
 // Every command of kCommands: pmpd's set, xlinks and link life, interactors, and the
-// queries (answering into a Reply, as the UGen's node reply).
+// queries (answering into a Reply, as the UGen's node reply). Command byte 255: a flood,
+// one command (byte: which, then its arguments) repeated 1 to 1,024 times (byte x 4)
+// before the next block, as one packet of many /u_cmd brings them. Answers and posts go
+// through the UGen's per-period MessageBudget (mss_message_budget.hpp).
 // Promises checked: counts never exceed the capacity; a refused command changes no
 // count and says why; a query's answer fits its Reply; processing is memory-safe
-// whatever the commands built.
+// whatever the commands built; however many commands come between two blocks, at most
+// the budget of replies and posts goes out per control period, and every reply of an
+// answer is sent or counted as dropped (none lost silently).
 #include "fuzz_input.hpp"
 #include "mss_commands.hpp"
+#include "mss_message_budget.hpp"
 
 namespace {
 
 constexpr int kMaxArgs = 16; // as MSS.cpp's kMaxCommandArgs
 constexpr int kBlock = 8;
+constexpr int kFlood = 255;
 
 struct Counts {
     int m, l, nl, in, out, pb, x, tables, inter;
@@ -72,18 +79,26 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
     withReply.reply = &reply;
     static const float kTable[] = { 0.f, 0.25f, -0.5f, 1.f, 0.75f, 0.1f };
 
-    while (!in.empty()) {
-        int op = in.byte();
-        if (op >= mss::kNumCommands) {
-            for (float& v : signal)
-                v = in.value();
-            net.process(inputs.data(), nullptr, 0, outs, ctx.numOutlets, kBlock, loops);
-            continue;
-        }
-        float argv[kMaxArgs];
-        int argc = in.below(kMaxArgs + 1);
-        for (int k = 0; k < argc; ++k)
-            argv[k] = in.value();
+    // the UGen's budget, its sends counted: per period, and in all (with what was dropped)
+    mss::MessageBudget budget;
+    long produced = 0, sent = 0, dropped = 0;
+    int sentThisPeriod = 0, postsThisPeriod = 0;
+    auto send = [&](const char*, int n, const float*) {
+        MSS_FUZZ_CHECK(n >= 0 && n <= mss::Reply::kMaxReply);
+        ++sent;
+        ++sentThisPeriod;
+    };
+    auto settle = [&] { // what the budget reports dropped, and the accounting
+        int replies = 0, posts = 0;
+        if (budget.reportDue(0, replies, posts))
+            dropped += replies;
+        MSS_FUZZ_CHECK(sentThisPeriod <= mss::MessageBudget::kRepliesPerPeriod);
+        MSS_FUZZ_CHECK(postsThisPeriod <= mss::MessageBudget::kPostsPerPeriod);
+        MSS_FUZZ_CHECK(produced == sent + dropped + budget.deferred());
+    };
+
+    // One command, as MSS.cpp's command() runs it.
+    auto runOne = [&](int op, const float* argv, int argc) {
         const Counts before = countsOf(net);
         mss::Error err;
         const mss::CommandSpec& cmd = mss::kCommands[op];
@@ -91,6 +106,7 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
         bool ok = mss::runCommand(net, cmd, argv, argc, withReply, err);
         const Counts after = countsOf(net);
         if (!ok) {
+            postsThisPeriod += budget.allowPost() ? 1 : 0; // the UGen posts why
             if (!(after == before))
                 std::fprintf(stderr, "%s refused (%s), yet counts changed\n", cmd.name, err.text());
             MSS_FUZZ_CHECK(after == before);
@@ -104,10 +120,40 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
         MSS_FUZZ_CHECK(reply.record == 0 || (!reply.truncated && reply.count % reply.record == 0));
         // the other forms than testMass's indices refuse rather than cut
         MSS_FUZZ_CHECK(!reply.truncated || (cmd.op == mss::Op::TestMass || cmd.op == mss::Op::TestLink));
+        if (reply.truncated)
+            postsThisPeriod += budget.allowPost() ? 1 : 0;
+        if (ok && cmd.op != mss::Op::Reset && reply.name) { // the answer, as the UGen sends it
+            produced += reply.record > 0 ? reply.count / reply.record : 1;
+            budget.answer(reply, send);
+        }
         // the UGen binds the tables commands named to their Buffers (or to none: the identity)
         for (int t = 0; t < net.numTables(); ++t)
             if (t % 2 == 0)
                 net.bindTable(t, kTable, 6 / (1 + t % 3), 1 + t % 3);
+    };
+
+    while (!in.empty()) {
+        int op = in.byte();
+        int repeats = 1;
+        if (op == kFlood) { // one command, many times before the next block
+            repeats = 1 + 4 * in.byte();
+            op = in.below(mss::kNumCommands);
+        }
+        if (op >= mss::kNumCommands) {
+            for (float& v : signal)
+                v = in.value();
+            net.process(inputs.data(), nullptr, 0, outs, ctx.numOutlets, kBlock, loops);
+            settle();
+            sentThisPeriod = postsThisPeriod = 0;
+            budget.beginPeriod(send);
+            continue;
+        }
+        float argv[kMaxArgs];
+        int argc = in.below(kMaxArgs + 1);
+        for (int k = 0; k < argc; ++k)
+            argv[k] = in.value();
+        for (int r = 0; r < repeats; ++r)
+            runOne(op, argv, argc);
     }
 }
 

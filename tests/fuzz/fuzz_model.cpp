@@ -89,10 +89,17 @@ void run(const std::vector<float>& buffer, const mss::ModelHeader& header, int s
     mss::Readout<Dim, Real> ro;
     mss_fuzz::Block roMemory(1);
     const float* section = buffer.data() + header.readoutOffset;
-    if (mss::Readout<Dim, Real>::measure(section, header.readoutSize, header.counts, numOutlets, counts, err)) {
+    if (mss::Readout<Dim, Real>::measure(section, header.readoutSize, header.counts, numOutlets, counts, err, {})) {
         roMemory = mss_fuzz::Block(mss::Readout<Dim, Real>::bytesNeeded(counts, cap.masses));
         MSS_FUZZ_CHECK(ro.init(roMemory.data(), roMemory.bytes.size(), counts, cap.masses));
-        MSS_FUZZ_CHECK(ro.load(section, header.readoutSize, counts, net));
+        mss::readout::Counts checked;
+        if (ro.check(section, header.readoutSize, header.counts, numOutlets, checked, err)) {
+            // the count alone (no notes) and the check agree on what the memory holds
+            MSS_FUZZ_CHECK(checked.selections == counts.selections && checked.indices == counts.indices
+                           && checked.probes == counts.probes && checked.stats == counts.stats
+                           && checked.tests == counts.tests && checked.conds == counts.conds);
+            MSS_FUZZ_CHECK(ro.load(section, header.readoutSize, checked, net));
+        }
     }
     std::vector<mss::Signal> scratch(inputs.size());
     std::vector<float*> outScratch(outPtrs.size() + 1);

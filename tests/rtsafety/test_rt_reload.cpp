@@ -1,0 +1,265 @@
+// MSS1D/2D/3D in the fake server (fake_server.hpp): what a reload promises, and what a
+// flood of commands may cost (issue 19, items 5, 7 and 8).
+//   - A reload recovers from a NaN control-rate parameter whatever the order of events:
+//     after it the unit plays exactly what a new synth of the model plays.
+//   - A reload that fails (a readout out of range or larger than the synth was built
+//     for, a malformed network section, a new model beside a stale implicit factor)
+//     changes nothing: the previous model plays on, sample for sample as without the
+//     reload; one that succeeds plays as a new synth of the new model.
+//   - However many commands arrive between two blocks, a unit sends at most
+//     MessageBudget::kRepliesPerPeriod node replies and kPostsPerPeriod posts per control
+//     period, spreads one query's answer over the next periods, and says what it dropped.
+#include "fake_server.hpp"
+#include "model_packer.hpp"
+#include "mss_implicit_factor.hpp"
+#include "mss_message_budget.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+using fake::FakeSynth;
+
+namespace {
+
+const char* unitName(int dim) { return dim == 1 ? "MSS1D" : dim == 2 ? "MSS2D" : "MSS3D"; }
+
+// A chain of 6 mobile masses between two fixed ones, driven at mass 3 by the signal
+// input; a parameter scales link 0's K; two outputs (mass 2's and mass 4's position).
+// stiffness: the links' K (another value: another model of the same size).
+mss_test::Packer chainModel(int dim, float stiffness = 0.1f) {
+    mss_test::Packer p;
+    p.dim = dim;
+    p.inlets = 1;
+    p.outlets = 2;
+    p.mass(0.f, { 0.f, 0.f, 0.f }, {}, {}, 0.f, 0.f);
+    for (int i = 1; i <= 6; ++i)
+        p.mass(1.f, { float(i), 0.1f * float(i % 2), 0.f }, {}, {}, 0.001f, 0.f);
+    p.mass(0.f, { 7.f, 0.f, 0.f }, {}, {}, 0.f, 0.f);
+    for (int i = 0; i < 7; ++i)
+        p.links.push_back({ float(i), float(i + 1), stiffness, 0.001f, dim > 1 ? 0.8f : 0.f, 1.f });
+    p.ins.push_back({ 1.f, 0.f, 0.f, 3.f, 0.1f });
+    p.outs.push_back({ 0.f, 0.f, 0.f, 2.f, 1.f });
+    p.outs.push_back({ 0.f, 0.f, 1.f, 4.f, 1.f });
+    p.params.push_back(1.f);
+    p.paramBindings.push_back({ 0.f, float(mss::Field::LinkK), 0.f, 0.1f });
+    return p;
+}
+
+// A readout section (masses 1..n, their positions into slots), appended to a model.
+std::vector<float> withReadout(std::vector<float> model, std::vector<int> masses) {
+    mss_test::ReadoutSection r;
+    r.selection(0, masses);
+    r.probe(0, mss::Quantity::Pos, 0, -1, true);
+    model.push_back(mss::format::kReadoutMarker);
+    model.push_back(float(r.d.size()));
+    model.insert(model.end(), r.d.begin(), r.d.end());
+    return model;
+}
+
+// The implicit scheme (2 sub-steps) and its factor, as the mssImplicit BufGen writes it.
+std::vector<float> withFactor(std::vector<float> model) {
+    model[mss::format::HScheme] = float(int(mss::Scheme::Implicit));
+    model[mss::format::HSubsteps] = 2.f;
+    std::vector<float> out;
+    mss::implicit::FactorSummary sum;
+    mss::Error err;
+    EXPECT_TRUE(mss::implicit::modelWithFactor(model.data(), long(model.size()), out, sum, err)) << err.text();
+    return out;
+}
+
+// UGen inputs: bufnum, loops, 1 inlet, 1 parameter, capacity 16 each, state Buffer 1
+// (recording nothing unless the model has slots), the signal, the parameter.
+std::vector<float> inputs(float param = 1.f) {
+    return { 0.f, 1.f, 1.f, 1.f, 16, 16, 16, 16, 16, 1.f, 0.f, 0.f, param };
+}
+constexpr int kParamInput = 12;
+
+// A synth of `model` (Buffer 0; Buffer 1: 64 floats of state) at audio rate, its
+// parameter at control rate.
+struct Synth {
+    std::vector<float> model;
+    std::vector<float> state = std::vector<float>(64, 0.f);
+    FakeSynth s;
+    Synth(int dim, std::vector<float> m, float param = 1.f)
+        : model(std::move(m)),
+          s(unitName(dim), inputs(param), { 11 }, 2, true,
+            { { model.data(), 1, int(model.size()) }, { state.data(), 1, int(state.size()) } }) {
+        s.wires[kParamInput].mCalcRate = calc_BufRate; // a control-rate parameter (ramped)
+        s.construct();
+    }
+    ~Synth() { s.destroy(); }
+    void setParam(float v) {
+        s.inBufs[kParamInput][0] = v;
+        s.wires[kParamInput].mScalarValue = v;
+    }
+    // The model Buffer holds another model now (as after b_alloc and b_setn).
+    void replaceModel(std::vector<float> m) {
+        model = std::move(m);
+        SndBuf& b = s.buffers[0];
+        b.data = model.data();
+        b.frames = int(model.size());
+        b.samples = b.frames;
+    }
+    // n blocks; every output sample of them, in order.
+    std::vector<float> render(int blocks) {
+        std::vector<float> got;
+        for (int b = 0; b < blocks; ++b) {
+            s.calc(1);
+            for (const float* out : s.outBufs)
+                got.insert(got.end(), out, out + s.unit->mBufLength);
+        }
+        return got;
+    }
+};
+
+bool bitEqual(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](float x, float y) {
+               return std::memcmp(&x, &y, sizeof(float)) == 0;
+           });
+}
+
+float peakOf(const std::vector<float>& v) {
+    float p = 0.f;
+    for (float x : v)
+        p = std::isfinite(x) ? std::max(p, std::fabs(x)) : INFINITY;
+    return p;
+}
+
+int timesPrinted(const char* text) {
+    return int(std::count_if(fake::printed.begin(), fake::printed.end(),
+                             [&](const std::string& s) { return s.find(text) != std::string::npos; }));
+}
+
+} // namespace
+
+class Reload : public ::testing::TestWithParam<int> {
+protected:
+    void SetUp() override {
+        fake::loadPlugin(MSS_PLUGIN_PATH);
+        fake::printed.clear();
+        fake::replies = 0;
+        fake::rtLive = 0;
+        fake::rtBudget = 1L << 40;
+    }
+};
+
+// /n_set k NaN, k 0.05, then reload (and: NaN, reload while still NaN, 0.05, reload):
+// after the last reload the unit plays what a new synth with k 0.05 plays, from its
+// first block (before the fix the first block ramped from the NaN and diverged again).
+TEST_P(Reload, RecoversFromNaNParameterWhateverTheOrder) {
+    const int dim = GetParam();
+    const std::vector<float> model = chainModel(dim).pack();
+    Synth fresh(dim, model, 0.05f);
+    const std::vector<float> expected = fresh.render(8);
+    ASSERT_GT(peakOf(expected), 0.f);
+    ASSERT_TRUE(std::isfinite(peakOf(expected)));
+    for (bool reloadWhileNaN : { false, true }) {
+        Synth synth(dim, model);
+        synth.render(4);
+        synth.setParam(NAN);
+        EXPECT_EQ(peakOf(synth.render(3)), 0.f) << "a NaN parameter mutes";
+        if (reloadWhileNaN) {
+            synth.s.command("reload");
+            EXPECT_EQ(peakOf(synth.render(3)), 0.f) << "still NaN: muted again";
+        }
+        synth.setParam(0.05f);
+        EXPECT_EQ(peakOf(synth.render(3)), 0.f) << "muted until reload";
+        synth.s.command("reload");
+        const std::vector<float> got = synth.render(8);
+        EXPECT_TRUE(bitEqual(got, expected))
+            << (reloadWhileNaN ? "NaN, reload, 0.05, reload" : "NaN, 0.05, reload")
+            << ": after the reload the unit plays as a new synth (peak " << peakOf(got) << ")";
+    }
+}
+
+// Each kind of failed reload: the previous model plays on, sample for sample as a synth
+// that got no reload; the state Buffer's slots as well.
+TEST_P(Reload, FailedReloadKeepsThePreviousModelWhole) {
+    const int dim = GetParam();
+    struct Case {
+        const char* what;
+        std::vector<float> playing, replacement;
+    };
+    const std::vector<float> plain = chainModel(dim).pack(), other = chainModel(dim, 0.3f).pack();
+    std::vector<float> badLink = other;
+    badLink[std::size_t(mss::format::kHeaderSize + mss::format::kBoundsSize + 8 * mss::format::massSize(dim))] = 99.f;
+    const std::vector<Case> cases = {
+        { "readout element 99 out of range", withReadout(plain, { 1, 2 }), withReadout(other, { 1, 99 }) },
+        { "readout larger than the synth was built for", withReadout(plain, { 1, 2 }),
+          withReadout(other, { 1, 2, 3, 4, 5, 6 }) },
+        { "a link to mass 99 (a bad network section)", plain, badLink },
+        { "a new model with a malformed readout beside the playing model's implicit factor",
+          withFactor(withReadout(plain, { 1, 2 })), withFactor(withReadout(other, { 1, 99 })) },
+    };
+    for (const Case& c : cases) {
+        Synth reference(dim, c.playing), synth(dim, c.playing);
+        reference.render(5);
+        synth.render(5);
+        fake::printed.clear();
+        synth.replaceModel(c.replacement);
+        synth.s.command("reload");
+        EXPECT_EQ(timesPrinted("reload failed"), 1) << c.what << ": says so";
+        const std::vector<float> expected = reference.render(20), got = synth.render(20);
+        EXPECT_GT(peakOf(expected), 0.f) << c.what;
+        EXPECT_TRUE(bitEqual(got, expected)) << c.what << ": the previous model must play on unchanged";
+        EXPECT_TRUE(bitEqual(synth.state, reference.state)) << c.what << ": and write the same slots";
+    }
+}
+
+// A reload that succeeds plays the new model as a new synth of it would, its implicit
+// factor attached (the new model's, not the one it replaces).
+TEST_P(Reload, SuccessfulReloadPlaysTheNewModelWithItsFactor) {
+    const int dim = GetParam();
+    const std::vector<float> first = withFactor(withReadout(chainModel(dim).pack(), { 1, 2 }));
+    const std::vector<float> second = withFactor(withReadout(chainModel(dim, 0.3f).pack(), { 3, 4 }));
+    Synth fresh(dim, second);
+    const std::vector<float> expected = fresh.render(10);
+    Synth synth(dim, first);
+    synth.render(5);
+    synth.replaceModel(second);
+    fake::printed.clear();
+    synth.s.command("reload");
+    EXPECT_EQ(timesPrinted("reload failed"), 0);
+    EXPECT_EQ(timesPrinted("pmpd's step instead"), 0) << "the new factor fits the new model";
+    EXPECT_TRUE(bitEqual(synth.render(10), expected)) << "a reload plays as a new synth of the new model";
+}
+
+// 100 massInfo in one packet (8 masses: 800 replies), then 1,000 bad commands: at most the
+// budget per control period, the first answers whole, one spread over the next period,
+// the rest dropped and said so (a post and /mss_dropped); afterwards queries answer again.
+TEST_P(Reload, CommandFloodsStayWithinTheReplyAndPostBudget) {
+    const int dim = GetParam();
+    Synth synth(dim, chainModel(dim).pack());
+    synth.render(2);
+    const int perPeriod = mss::MessageBudget::kRepliesPerPeriod;
+    fake::replies = 0;
+    for (int k = 0; k < 100; ++k)
+        synth.s.command("massInfo");
+    EXPECT_LE(fake::replies, perPeriod) << "replies in the control period of the flood";
+    EXPECT_EQ(fake::replies % 8, 0) << "whole answers first";
+    int total = fake::replies;
+    for (int b = 0; b < 5; ++b) {
+        fake::replies = 0;
+        synth.render(1);
+        EXPECT_LE(fake::replies, perPeriod) << "block " << b;
+        total += fake::replies;
+    }
+    EXPECT_GE(total, perPeriod + 8 + 1) << "the answer that did not fit went in the next period, and /mss_dropped";
+    EXPECT_EQ(timesPrinted("dropped"), 1) << "the drop is told once";
+
+    fake::printed.clear();
+    for (int k = 0; k < 1000; ++k)
+        synth.s.command("mass", { NAN });
+    EXPECT_LE(int(fake::printed.size()), mss::MessageBudget::kPostsPerPeriod) << "posts in the flood's period";
+
+    // a second later (drops are told at most once a second): the unit answers whole again
+    synth.render(48000 / 64 + 2);
+    fake::replies = 0;
+    fake::printed.clear();
+    synth.s.command("massInfo");
+    synth.render(1);
+    EXPECT_EQ(fake::replies, 8) << "one answer, whole, once the flood is over";
+}
+
+INSTANTIATE_TEST_SUITE_P(Dims, Reload, ::testing::Values(1, 2, 3));
