@@ -5,7 +5,7 @@
 //   command byte (< kNumCommands: that command; else: one block), argument count,
 //   arguments (mss_fuzz::Input::value: mostly plausible numbers, sometimes any bits).
 // Every command of kCommands: pmpd's set, xlinks and link life, interactors, and the
-// queries (answering into a Reply, as the UGen's node reply). Command byte 255: a flood,
+// queries (answering into a Reply, as the UGen's node reply). Command byte 254: a flood,
 // one command (byte: which, then its arguments) repeated 1 to 1,024 times (byte x 4)
 // before the next block, as one packet of many /u_cmd brings them. Answers and posts go
 // through the UGen's per-period MessageBudget (mss_message_budget.hpp).
@@ -22,7 +22,7 @@ namespace {
 
 constexpr int kMaxArgs = 16; // as MSS.cpp's kMaxCommandArgs
 constexpr int kBlock = 8;
-constexpr int kFlood = 255;
+constexpr int kFlood = 254; // (255 is the seeds' block byte: make_corpus.py)
 
 struct Counts {
     int m, l, nl, in, out, pb, x, tables, inter;

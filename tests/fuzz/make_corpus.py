@@ -25,6 +25,7 @@ COMMANDS = ["mass", "link", "NLlink", "inPos", "inPosX", "inPosY", "inPosZ", "in
             "linkLengthStd", "massMin", "massMax", "testMassL", "testMassN", "testMassNumber", "testLinkL",
             "testLinkN", "testLinkNumber", "closestMassN", "massInfo", "linkInfo"]  # mss::kCommands, in order
 BLOCK = 255  # any byte >= len(COMMANDS): one block of processing
+FLOOD = 254  # then repeats / 4, a command and its arguments: that command 1 + 4 x byte times
 
 
 def floats(values):
@@ -164,6 +165,9 @@ def commands(dim, cap, ctx, ops, double=False):
             out += bytes([BLOCK]) + b"".join(value(v) for v in [0.5, -0.25, 1, 0, 0.125, 0, -1, 0.5])
             continue
         name, *args = op
+        if name == "flood":
+            quarter, name, *args = args
+            out += bytes([FLOOD, quarter])
         out += bytes([COMMANDS.index(name), len(args)]) + b"".join(value(a) for a in args)
     return out
 
@@ -213,6 +217,12 @@ def command_seeds():
         for double in (False, True):
             yield "nonlinear%dd%s" % (dim, "_double" if double else ""), commands(
                 dim, [8, 8, 4, 4, 4], [2, 3], nl, double=double)
+        # command floods: queries (101 massInfo, 1,021 testMass), refused commands, a reload-sized
+        # burst of creation, between blocks (the UGen's reply and post budget)
+        flood = nl[:9] + [("flood", 25, "massInfo"), "block", ("flood", 255, "testMass", 0, 0, 0.1), "block",
+                          ("flood", 50, "mass", 99, 99), ("flood", 10, "closestMassN", 3, *[0.25] * dim), "block",
+                          ("massInfo",), "block", "block"]
+        yield "flood%dd" % dim, commands(dim, [8, 8, 4, 4, 4], [2, 3], flood)
 
 
 def regular_seeds():

@@ -47,10 +47,12 @@ TestMSSReload : UnitTest {
 	}
 
 	test_failed_reload_keeps_the_previous_model {
-		var good = this.class.chain.readout(\x, \pos, [1, 2], out: false), other = this.class.chain(3);
+		var good = this.class.chain, other = this.class.chain(3), larger = this.class.chain(3);
 		var func = { |k = 0.1| MSS1D.ar(good, params: [k]) }, reference, cases;
-		var badReadout, badLink, larger, data;
+		var badReadout, badLink, data;
+		good.readout(\x, \pos, [1, 2], out: false);
 		other.readout(\x, \pos, [1, 2], out: false);
+		larger.readout(\x, \pos, (1 .. 6), out: false);
 		// the replacement Buffer's contents: another model with its readout's mass 2 made 99
 		data = other.asFloatArray;
 		data[data.size - other.readoutSection.size + 5] = 99;
@@ -60,7 +62,7 @@ TestMSSReload : UnitTest {
 		data[MSSModel.headerSize + 6 + (8 * 6)] = 99; // header, bounds, 8 masses of 6 floats
 		badLink = data;
 		// another model with a larger readout than the synth was built with
-		larger = this.class.chain(3).readout(\x, \pos, (1 .. 6), out: false).asFloatArray;
+		larger = larger.asFloatArray;
 		reference = this.class.render(func, good, []);
 		this.assert(reference.drop(4800).maxItem > 0.01, "the reference sounds");
 		cases = [["a readout naming mass 99", badReadout], ["a link to mass 99", badLink],
