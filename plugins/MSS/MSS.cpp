@@ -517,9 +517,10 @@ private:
             SendNodeReply(&mParent->mNode, mParentIndex, name, n, values);
         };
     }
-    // A post within the period's budget.
+    // A post, within the period's budget on a realtime server (in NRT, posts are written
+    // as they come, through no queue: every one is kept).
     template <typename... Args> void post(const char* format, Args... args) {
-        if (mBudget.allowPost())
+        if (!mWorld->mRealTime || mBudget.allowPost())
             Print(format, args...);
     }
     // Each control period: the budget again, a deferred answer's rest, and (at most once a

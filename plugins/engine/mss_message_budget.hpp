@@ -2,8 +2,9 @@
 // post from the audio thread takes a slot in one of the server's fixed queues (scsynth
 // drops what does not fit and loses its real-time memory; supernova crashes), and one
 // packet can hold any number of commands: 100 massInfo to a 64-mass model would be 6,400
-// replies at once. So a unit sends at most kRepliesPerPeriod node replies and
-// kPostsPerPeriod posts per control period, whatever the commands:
+// replies at once. So a unit sends at most kRepliesPerPeriod node replies and (on a
+// realtime server; the host decides) kPostsPerPeriod posts per control period, whatever
+// the commands:
 //   - a query's answer goes at once as far as the budget goes; the rest of it (one answer
 //     at a time) goes first in the next periods, in order;
 //   - an answer that comes while another one is still going out is dropped, and so are

@@ -37,14 +37,14 @@ double medianSeconds(const std::function<void()>& load, int repeats) {
 }
 
 // The time of makeLoad(4 n) over the time of makeLoad(n), each repeated as often as the
-// small one needs to take 30 ms (once, if it takes longer), so that both are far above
+// small one needs to take 50 ms (once, if it takes longer), so that both are far above
 // the clock's and the machine's noise.
 double growthFor4x(const std::function<std::function<void()>(int)>& makeLoad, int n) {
     const std::function<void()> small = makeLoad(n), large = makeLoad(4 * n);
     const double t0 = threadCpuSeconds();
     small();
     const double once = threadCpuSeconds() - t0;
-    const int repeats = once >= 0.03 ? 1 : int(0.03 / std::max(once, 1e-6)) + 1;
+    const int repeats = once >= 0.05 ? 1 : int(0.05 / std::max(once, 1e-6)) + 1;
     const double ts = medianSeconds(small, repeats), tl = medianSeconds(large, repeats);
     std::printf("n %d: %.3g s, 4n: %.3g s (%d repeats each): x%.2f\n", n, ts, tl, repeats, tl / ts);
     return tl / ts;
@@ -102,7 +102,7 @@ TEST(LoadScaling, ReadoutChecksAndLoadsInLinearTime) {
             EXPECT_EQ(ro->numSlots(), n);
         };
     };
-    EXPECT_LE(growthFor4x(makeLoad, 12000), 5.0) << "4 times the readout costs more than 5 times the time";
+    EXPECT_LE(growthFor4x(makeLoad, 20000), 5.0) << "4 times the readout costs more than 5 times the time";
 }
 
 TEST(LoadScaling, BindingsLoadInLinearTimeInPmpdsOrder) {
@@ -114,7 +114,7 @@ TEST(LoadScaling, BindingsLoadInLinearTimeInPmpdsOrder) {
             EXPECT_TRUE(mss::loadModel(buffer->data(), long(buffer->size()), 2, 2, model->net, err)) << err.text();
         };
     };
-    EXPECT_LE(growthFor4x(makeLoad, 16000), 5.0) << "4 times the bindings cost more than 5 times the time";
+    EXPECT_LE(growthFor4x(makeLoad, 32000), 5.0) << "4 times the bindings cost more than 5 times the time";
 
     // the order is pmpd's: kind, then axis, then creation order (a stable sort of the records)
     const int n = 100;

@@ -451,6 +451,7 @@ TEST(ModelFormat, RandomMutationsNeverCrash) {
         for (int k = howMany(rng); k > 0; --k)
             b[static_cast<std::size_t>(where(rng))] = useSpecial(rng) ? special[whichSpecial(rng)] : anyValue(rng);
         mss::Error err;
+        const Snapshot before = snapshot(m.net);
         if (load(m, b, err)) {
             ++accepted;
             ASSERT_LE(m.net.numMasses(), m.net.capacity().masses);
@@ -458,7 +459,7 @@ TEST(ModelFormat, RandomMutationsNeverCrash) {
         } else {
             ++refused;
             ASSERT_STRNE(err.text(), "") << "iteration " << iter;
-            ASSERT_TRUE(isEmpty(snapshot(m.net))) << "iteration " << iter;
+            ASSERT_TRUE(snapshot(m.net) == before) << "iteration " << iter << ": a refused model changed the loaded one";
         }
     }
     // both paths were exercised

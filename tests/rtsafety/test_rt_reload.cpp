@@ -231,6 +231,7 @@ TEST_P(Reload, SuccessfulReloadPlaysTheNewModelWithItsFactor) {
 TEST_P(Reload, CommandFloodsStayWithinTheReplyAndPostBudget) {
     const int dim = GetParam();
     Synth synth(dim, chainModel(dim).pack());
+    synth.s.world.mRealTime = true; // posts are budgeted on realtime servers (NRT keeps them all)
     synth.render(2);
     const int perPeriod = mss::MessageBudget::kRepliesPerPeriod;
     fake::replies = 0;
