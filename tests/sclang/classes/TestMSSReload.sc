@@ -36,7 +36,8 @@ TestMSSReload : UnitTest {
 	}
 
 	test_reload_recovers_after_a_NaN_parameter {
-		var m = this.class.chain, func = { |k = 0.1| MSS1D.ar(m, params: [k]) }, from = (0.15 * 48000).asInteger;
+		// from a block after the reload's time (supernova acts on it one block later than scsynth)
+		var m = this.class.chain, func = { |k = 0.1| MSS1D.ar(m, params: [k]) }, from = (0.15 * 48000).asInteger + 64;
 		var cured, clean;
 		cured = this.class.render(func, m, [[0.05, [\n_set, 1000, \k, 0.0 / 0.0]], [0.1, [\n_set, 1000, \k, 0.05]]], [[0.15, \reload]]);
 		clean = this.class.render(func, m, [[0.1, [\n_set, 1000, \k, 0.05]]], [[0.15, \reload]]);
