@@ -179,11 +179,14 @@ template <typename R> void cylinder(const Interactor& it, const MassView<R>& m, 
 // gradient-like force K (t[i] - t[i+1], t[i] - t[i+nx]) of the cell's corner values.
 template <typename R> void matrix(const Interactor& it, const Table* tables, const MassView<R>& m, R* f) {
     const float* q = it.p;
-    const int nx = q[5] >= 2.f ? int(q[5]) : 2, ny = q[6] >= 2.f ? int(q[6]) : 2;
+    // grid sizes checked as floats before the cast (one beyond int's range is undefined);
+    // a grid larger than any table acts on nothing
+    auto gridSize = [](float v) { return v >= 2.f ? (v < 1e6f ? int(v) : 1000000) : 2; };
+    const int nx = gridSize(q[5]), ny = gridSize(q[6]);
     if (it.tableX < 0)
         return;
     const Table& tx = tables[it.tableX];
-    if (!tx.data || tx.size < nx * ny)
+    if (!tx.data || long(tx.size) < long(nx) * long(ny))
         return;
     if (!(m.x[0] >= q[1] && m.x[0] < q[2] && m.x[1] >= q[3] && m.x[1] < q[4]))
         return;
@@ -199,7 +202,7 @@ template <typename R> void matrix(const Interactor& it, const Table* tables, con
     const int c = j * nx + i;
     if (it.tableY >= 0) {
         const Table& ty = tables[it.tableY];
-        if (!ty.data || ty.size < nx * ny)
+        if (!ty.data || long(ty.size) < long(nx) * long(ny))
             return;
         auto bilinear = [&](const Table& t) {
             R a = at(t, c) + fx * (at(t, c + 1) - at(t, c));
