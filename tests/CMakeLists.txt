@@ -51,7 +51,7 @@ set_tests_properties(sclang PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600
 # supernova (MSSRender.serverProgram).
 add_test(NAME supernova.sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
 set_tests_properties(supernova.sclang PROPERTIES TIMEOUT 600 ENVIRONMENT
-    "${MSS_TEST_ENV};MSS_SERVER=supernova;MSS_TESTS=TestMSSRender,TestMSSString,TestMSSIdioms,TestMSSDef")
+    "${MSS_TEST_ENV};MSS_SERVER=supernova;MSS_TESTS=TestMSSRender,TestMSSString,TestMSSIdioms,TestMSSDef,TestMSSReload")
 
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
 # against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
@@ -97,6 +97,16 @@ set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIM
 # MSSDef on a realtime server: synths follow redefinitions, at most 2 Buffers per name.
 add_test(NAME live.mssdef COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh mssdef.scd)
 set_tests_properties(live.mssdef PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
+# A query flood (40 packets of 100 massInfo to a 64-mass model) on a realtime scsynth and
+# supernova: both keep answering, replies stay within the budget, the pool is back to its start.
+foreach(server scsynth supernova)
+    set(test live.flood)
+    if(server STREQUAL "supernova")
+        set(test supernova.live.flood)
+    endif()
+    add_test(NAME ${test} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/flood.sh ${server})
+    set_tests_properties(${test} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=90" TIMEOUT 120 RUN_SERIAL ON)
+endforeach()
 
 # RT safety: each plugin in a fake server (rtsafety/fake_server.cpp) counts heap use in
 # UGen construction, calculation, unit commands and destruction (must be zero), and
@@ -109,6 +119,8 @@ set_tests_properties(live.mssdef PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCL
 #   modal        MSSModal, and the mssModes BufGen (which runs off the RT thread)
 #   limits       every UGen misdeclared (input and output counts), counters started near
 #                INT32_MAX, Buffers written finite at extreme values, a model Buffer as state Buffer
+#   reload       MSS1D/2D/3D: reload after NaN parameters, failed reloads keep the model,
+#                reply and post budget under command floods
 set(mss_rt_plugins MSS MSSString MSSScan MSSModal)
 function(mss_add_rt_test kind server)
     set(target mss_rt_${kind})
@@ -149,7 +161,7 @@ if(MSS_SUPERNOVA)
     list(APPEND mss_rt_servers supernova)
 endif()
 foreach(server IN LISTS mss_rt_servers)
-    foreach(kind IN ITEMS allocations stability string scan modal limits)
+    foreach(kind IN ITEMS allocations stability string scan modal limits reload)
         mss_add_rt_test(${kind} ${server})
     endforeach()
 endforeach()

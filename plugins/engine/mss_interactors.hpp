@@ -202,7 +202,7 @@ template <typename R> void matrix(const Interactor& it, const Table* tables, con
     const int c = j * nx + i;
     if (it.tableY >= 0) {
         const Table& ty = tables[it.tableY];
-        if (!ty.data || ty.size < nx * ny)
+        if (!ty.data || long(ty.size) < long(nx) * long(ny))
             return;
         auto bilinear = [&](const Table& t) {
             R a = at(t, c) + fx * (at(t, c + 1) - at(t, c));

@@ -556,11 +556,11 @@ template <int Dim, typename Real> int recordOf(const Network<Dim, Real>& net, in
 
 // Checks every record of the model, then loads it into `net` (which must have room:
 // its capacity at least the model's counts). numInlets/numOutlets: what the UGen has.
-// On failure `net` is left empty and `err` says why.
+// On failure `net` is left as it was (a reload that fails keeps the model playing
+// whole) and `err` says why.
 template <int Dim, typename Real>
 bool loadModel(const float* data, long size, int numInlets, int numOutlets, Network<Dim, Real>& net, Error& err) {
     using namespace format;
-    net.clear();
     ModelHeader h;
     if (!readHeader(data, size, h, err))
         return false;
@@ -737,6 +737,7 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
     }
 
     // Pass 2: load. Nothing below can fail: indices and counts were checked above.
+    net.clear();
     net.setScheme(h.scheme, h.substeps);
     for (int a = 0; a < Dim; ++a) {
         net.setMin(a, bounds[a]);
@@ -762,16 +763,25 @@ bool loadModel(const float* data, long size, int numInlets, int numOutlets, Netw
         net.addNLLink(int(r[f::m1]), int(r[f::m2]), r[f::nlK], r[f::nlD], r[f::nlPow], r[f::nlL0], r[f::nlLMin],
                       r[f::nlLMax], r[f::lStore]);
     }
-    for (int i = 0; i < n.inBindings; ++i) {
-        const float* r = ins + i * kInSize;
-        namespace f = rec::inBinding;
-        net.addInBinding({ InKind(int(r[f::kind])), int(r[f::axis]), int(r[f::inlet]), int(r[f::mass]), r[f::gain] });
-    }
-    for (int i = 0; i < n.outBindings; ++i) {
-        const float* r = outs + i * kOutSize;
-        namespace f = rec::outBinding;
-        net.addOutBinding(
-            { OutKind(int(r[f::kind])), int(r[f::axis]), int(r[f::outlet]), int(r[f::mass]), r[f::gain] });
+    // bindings key by key (a pass per key: linear in their number, no memory), so that
+    // each is appended in pmpd's order rather than inserted
+    using Net = Network<Dim, Real>;
+    for (int key = 0; key < Net::kBindingKeys; ++key) {
+        for (int i = 0; i < n.inBindings; ++i) {
+            const float* r = ins + i * kInSize;
+            namespace f = rec::inBinding;
+            const InBinding b { InKind(int(r[f::kind])), int(r[f::axis]), int(r[f::inlet]), int(r[f::mass]), r[f::gain] };
+            if (Net::bindingKey(b) == key)
+                net.addInBinding(b);
+        }
+        for (int i = 0; i < n.outBindings; ++i) {
+            const float* r = outs + i * kOutSize;
+            namespace f = rec::outBinding;
+            const OutBinding b { OutKind(int(r[f::kind])), int(r[f::axis]), int(r[f::outlet]), int(r[f::mass]),
+                                 r[f::gain] };
+            if (Net::bindingKey(b) == key)
+                net.addOutBinding(b);
+        }
     }
     if (tables)
         for (int i = 0; i < tables->count; ++i)
