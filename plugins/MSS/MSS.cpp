@@ -18,7 +18,11 @@
 // Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator scheme
 // [substeps]" (this UGen's own choice, overriding the model's until reload). A reload
 // checks the whole Buffer before it replaces anything: one that fails keeps the playing
-// model. Node replies and posts are budgeted per control period (mss_message_budget.hpp).
+// model. Node replies and posts are budgeted per control period (mss_message_budget.hpp):
+// the done/refused replies of the structure protocol are never dropped: they queue in a
+// FIFO (its RT memory taken at construction), and a command runs only if the FIFO has room
+// for all the replies it can send; one that has not is not run, and /mss_dropped nodeID
+// ugenIndex replies posts notApplied (at most once a second) says how many were not.
 // Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. The model's
 // readout section (mss_readout.hpp) adds its probes and statistics to their outputs. With a
 // status output (model header, mss_model_format.hpp) the last one is the state:
@@ -115,7 +119,13 @@ public:
         mDouble = false;
         mHasStatus = false;
         mBufWrites = unit::bufferWrites(this, in0(BufNum));
-        if (!setUp()) {
+        // the state-reply queue: here, once, even for a UGen that fails (its refusals)
+        mStateReplies = RTAlloc(mWorld, MessageBudget::stateBytes());
+        mBudget.attach(mStateReplies);
+        if (!mStateReplies)
+            Print("%s: not enough real-time memory for the reply queue (%.1f KB); raise ServerOptions.memSize\n",
+                  UnitName<Dim>::value, double(MessageBudget::stateBytes()) / 1024.0);
+        if (!mStateReplies || !setUp()) {
             mNet = nullptr; // a failed model plays silence; the destructor still frees memory
             mNet64 = nullptr;
             mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::waitForModel>();
@@ -141,13 +151,21 @@ public:
     ~MSSUnit() {
         if (mMemory)
             RTFree(mWorld, mMemory);
+        if (mStateReplies)
+            RTFree(mWorld, mStateReplies);
     }
 
     // One pmpd message, from /u_cmd nodeID ugenIndex "name" args... Structure commands
     // answer done per element they made or changed, refused commands refused (the
     // protocol: mss_commands.hpp's kDoneReply, kRefusedReply).
+    // A command is run only when the reply queue has room for all the state replies it can
+    // send (mss_message_budget.hpp): otherwise it is not run at all, and counted (the
+    // /mss_dropped report says how many), so that the language, which changes its model
+    // only from those replies, agrees with the server either way.
     void command(const CommandSpec& cmd, sc_msg_iter* args) {
         const float row = float(&cmd - kCommands);
+        if (!mBudget.admit(maxStateReplies(cmd.op)))
+            return;
         if (!mNet && !mNet64) {
             post("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
             refused(row, Refusal::NoModel);
@@ -187,14 +205,15 @@ public:
         bindTables(); // a command may have named new tables (tabLink, iMatrix)
     }
 
-    // Every node reply this UGen sends goes through here.
+    // Every node reply this UGen sends goes through here (the state replies and the
+    // queries' answers through mBudget first).
     void sendNodeReply(const char* path, int n, const float* values) {
         SendNodeReply(&mParent->mNode, mParentIndex, path, n, values);
     }
 
     void refused(float row, Refusal why) {
         const float v[2] = { row, float(int(why)) };
-        sendNodeReply(kRefusedReply, 2, v);
+        mBudget.state(kRefusedReply, 2, v, sender());
     }
 
     // One done reply per element the command made or changed: command, record, index, the record.
@@ -211,7 +230,7 @@ public:
                 std::copy(mChanges.binding, mChanges.binding + n, v + 3);
             } else if (c.record != kRecordAll)
                 withNet([&](auto& net) { n = recordOf(net, c.record, c.index, v + 3); });
-            sendNodeReply(kDoneReply, 3 + n, v);
+            mBudget.state(kDoneReply, 3 + n, v, sender());
         }
     }
 
@@ -676,17 +695,27 @@ private:
     }
     // Each control period: the budget again, a deferred answer's rest, and (at most once a
     // second) how much was dropped: a post and /mss_dropped replies posts.
+    // The report goes before the queued replies, so that the budget always has room for it.
     void beginPeriod() {
-        mBudget.beginPeriod(sender());
-        int replies = 0, posts = 0;
+        mBudget.startPeriod();
+        report();
+        mBudget.flush(sender());
+    }
+    void report() {
+        int replies = 0, posts = 0, notApplied = 0;
         const int interval = mWorld->mBufRate.mSampleRate >= 1.0 ? int(mWorld->mBufRate.mSampleRate) : 1;
-        if (!mBudget.reportDue(interval, replies, posts))
+        if (!mBudget.reportDue(interval, replies, posts, notApplied))
             return;
-        Print("%s: %d node replies and %d posts dropped (at most %d replies and %d posts per control period and "
-              "unit; one query answer at a time spreads over several): send fewer queries at once\n",
-              UnitName<Dim>::value, replies, posts, MessageBudget::kRepliesPerPeriod, MessageBudget::kPostsPerPeriod);
-        const float dropped[2] = { float(replies), float(posts) };
-        mBudget.reply("/mss_dropped", 2, dropped, sender());
+        if (replies > 0 || posts > 0)
+            Print("%s: %d node replies and %d posts dropped (at most %d replies and %d posts per control period "
+                  "and unit; one query answer at a time spreads over several): send fewer queries at once\n",
+                  UnitName<Dim>::value, replies, posts, MessageBudget::kRepliesPerPeriod,
+                  MessageBudget::kPostsPerPeriod);
+        if (notApplied > 0)
+            post("%s: %d commands not applied: the server's reply queue was full; send fewer at once\n",
+                 UnitName<Dim>::value, notApplied);
+        const float dropped[3] = { float(replies), float(posts), float(notApplied) };
+        mBudget.reply("/mss_dropped", 3, dropped, sender());
     }
 
     // Calls f with the network, whichever its state type.
@@ -880,6 +909,7 @@ private:
     Reply mReply; // a query's answer, sent as a node reply
     Changes mChanges; // what a structure command made or changed, replied done
     MessageBudget mBudget; // node replies and posts per control period
+    void* mStateReplies;   // mBudget's queue of state replies (RT memory, from construction)
 };
 
 template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {

@@ -236,6 +236,12 @@ struct Changes {
     }
 };
 
+// The most structure-protocol replies one command can send: its done replies (at most
+// Changes::kMax: tabLink's and iMatrix's tables, then its xlink), or one refused reply.
+// The unit runs a command only when its reply queue has room for this many
+// (MessageBudget::admit); engine test Protocol.* checks every command against it.
+constexpr int maxStateReplies(Op op) { return op == Op::TabLink || op == Op::Interact ? Changes::kMax : 1; }
+
 // Every command name the UGens answer to. `outSpeed` means the X speed in 1D and the
 // speed norm in 2D/3D, as in pmpd~ and pmpd2d~/pmpd3d~.
 inline constexpr CommandSpec kCommands[] = {

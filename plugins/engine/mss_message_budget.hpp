@@ -5,14 +5,28 @@
 // replies at once. So a unit sends at most kRepliesPerPeriod node replies and (on a
 // realtime server; the host decides) kPostsPerPeriod posts per control period, whatever
 // the commands:
-//   - a query's answer goes at once as far as the budget goes; the rest of it (one answer
-//     at a time) goes first in the next periods, in order;
+//   - state replies (the structure protocol's /mss_done and /mss_refused, mss_commands.hpp)
+//     go first, in order, through a FIFO of kStateEntries replies that the host allocates
+//     once, at construction (attach). MSSController changes the language's model only from
+//     them, so none is ever dropped: a command is run only if the FIFO has room for every
+//     reply it can send (admit, with mss::maxStateReplies); one that does not fit is not
+//     run at all, changes nothing on either side, and is counted (notApplied). Done
+//     replies carry the element's index and record, and the controller applies them by
+//     index, not by their order among the commands: an unapplied command needs no reply
+//     of its own for the controller to stay truthful (it is told how many, see below, and
+//     warns), so no FIFO slots are kept back for refusals of unapplied commands;
+//   - a query's answer goes at once as far as the budget goes after the state replies; the
+//     rest of it (one answer at a time) goes in the next periods, after the state replies;
 //   - an answer that comes while another one is still going out is dropped, and so are
 //     posts beyond the budget: both are counted, and the host says how many were dropped
-//     (a post and a /mss_dropped reply), at most once per report interval.
+//     and how many commands were not applied (a post and a /mss_dropped reply), at most
+//     once per report interval.
 #pragma once
 
+#include "mss_model_format.hpp"
 #include "mss_queries.hpp"
+
+#include <cstddef>
 
 #include <cstring>
 
@@ -22,19 +36,70 @@ class MessageBudget {
 public:
     static constexpr int kRepliesPerPeriod = 32;
     static constexpr int kPostsPerPeriod = 8;
+    // The state-reply FIFO: entries, and the floats of the largest state reply (a done
+    // reply's command, record, index and an xlink's record).
+    static constexpr int kStateEntries = 256;
+    static constexpr int kStateFloats = 3 + format::kXLinkSize;
+    struct StateReply {
+        const char* name;
+        int count;
+        float values[kStateFloats];
+    };
+    // The memory attach wants (the host allocates it once, at construction).
+    static constexpr std::size_t stateBytes() { return sizeof(StateReply) * std::size_t(kStateEntries); }
 
-    // A new control period: the budget is full again, and the rest of a deferred answer
-    // goes first. send(name, count, values) sends one node reply.
+    // The FIFO's memory: stateBytes() of it, or null (no FIFO: no command is admitted).
+    void attach(void* memory) {
+        mState = static_cast<StateReply*>(memory);
+        mStateCapacity = memory ? kStateEntries : 0;
+        mStateHead = mStateCount = 0;
+    }
+
+    // Whether a command that can send up to `replies` state replies may run: the FIFO has
+    // room for all of them. If not, it must not run; it is counted as not applied.
+    bool admit(int replies) {
+        if (mStateCapacity - mStateCount >= replies)
+            return true;
+        ++mNotApplied;
+        return false;
+    }
+
+    // One state reply (of an admitted command): queued, and the FIFO sent as far as the
+    // budget goes. (Beyond an admitted command's room it would be a bug: counted dropped.)
+    template <typename Send> void state(const char* name, int n, const float* values, Send&& send) {
+        if (mStateCount >= mStateCapacity || n > kStateFloats || n < 0) {
+            ++mDroppedReplies;
+            return;
+        }
+        StateReply& e = mState[(mStateHead + mStateCount) % mStateCapacity];
+        e.name = name;
+        e.count = n;
+        std::memcpy(e.values, values, sizeof(float) * std::size_t(n));
+        ++mStateCount;
+        sendState(send);
+    }
+
+    // A new control period: the budget is full again (startPeriod), then the state replies
+    // still queued and the rest of a deferred answer go, in that order (flush).
+    // send(name, count, values) sends one node reply.
     template <typename Send> void beginPeriod(Send&& send) {
+        startPeriod();
+        flush(send);
+    }
+    void startPeriod() {
         mRepliesLeft = kRepliesPerPeriod;
         mPostsLeft = kPostsPerPeriod;
         if (mPeriodsSinceReport < kLongAgo) // saturates: safe for years of running
             ++mPeriodsSinceReport;
+    }
+    template <typename Send> void flush(Send&& send) {
+        sendState(send);
         if (mPending.name)
             sendFrom(mPending, mPendingNext, send);
     }
 
-    // A query's answer: records (record > 0) one reply each, else one reply.
+    // A query's answer: records (record > 0) one reply each, else one reply. It goes after
+    // the state replies queued before it.
     template <typename Send> void answer(const Reply& r, Send&& send) {
         if (!r.name)
             return;
@@ -43,6 +108,7 @@ public:
             mDroppedReplies += replies;
             return;
         }
+        sendState(send); // (empty, or the budget is spent)
         int next = 0;
         sendFrom(r, next, send);
         if (next < replies) {
@@ -73,17 +139,23 @@ public:
         return true;
     }
 
-    // What was dropped since the last report, if any and if at least `interval` periods
-    // have passed since it (then counted again from 0); false otherwise.
-    bool reportDue(int interval, int& replies, int& posts) {
-        if ((mDroppedReplies == 0 && mDroppedPosts == 0) || mPeriodsSinceReport < interval)
+    // What was dropped (replies, posts) and the commands not applied since the last report,
+    // if any and if at least `interval` periods have passed since it (then counted again
+    // from 0); false otherwise.
+    bool reportDue(int interval, int& replies, int& posts, int& notApplied) {
+        if ((mDroppedReplies == 0 && mDroppedPosts == 0 && mNotApplied == 0) || mPeriodsSinceReport < interval)
             return false;
         replies = mDroppedReplies;
         posts = mDroppedPosts;
-        mDroppedReplies = mDroppedPosts = 0;
+        notApplied = mNotApplied;
+        mDroppedReplies = mDroppedPosts = mNotApplied = 0;
         mPeriodsSinceReport = 0;
         return true;
     }
+
+    // State replies queued, not yet sent; the FIFO's free entries.
+    int queued() const { return mStateCount; }
+    int room() const { return mStateCapacity - mStateCount; }
 
     // Replies of the deferred answer still to go.
     int deferred() const {
@@ -93,6 +165,17 @@ public:
     }
 
 private:
+    // The FIFO from its head, as far as the budget goes.
+    template <typename Send> void sendState(Send&& send) {
+        while (mStateCount > 0 && mRepliesLeft > 0) {
+            const StateReply& e = mState[mStateHead];
+            send(e.name, e.count, e.values);
+            mStateHead = (mStateHead + 1) % mStateCapacity;
+            --mStateCount;
+            --mRepliesLeft;
+        }
+    }
+
     // Replies of r from reply `next` on, as many as the budget allows; the answer is done
     // (and a deferred one forgotten) when all went.
     template <typename Send> void sendFrom(const Reply& r, int& next, Send&& send) {
@@ -121,7 +204,9 @@ private:
     int mPendingNext = 0;
     int mRepliesLeft = kRepliesPerPeriod;
     int mPostsLeft = kPostsPerPeriod;
-    int mDroppedReplies = 0, mDroppedPosts = 0;
+    int mDroppedReplies = 0, mDroppedPosts = 0, mNotApplied = 0;
+    StateReply* mState = nullptr; // the FIFO (the host's memory), mStateCount from mStateHead
+    int mStateCapacity = 0, mStateHead = 0, mStateCount = 0;
     static constexpr int kLongAgo = 1 << 30;
     int mPeriodsSinceReport = kLongAgo; // the first drop is told at once
 };

@@ -13,7 +13,11 @@
 // count and says why; a query's answer fits its Reply; processing is memory-safe
 // whatever the commands built; however many commands come between two blocks, at most
 // the budget of replies and posts goes out per control period, and every reply of an
-// answer is sent or counted as dropped (none lost silently).
+// answer is sent or counted as dropped (none lost silently); the structure protocol's
+// done and refused replies (state replies) are never dropped: a command runs only when the
+// budget's FIFO has room for mss::maxStateReplies of its op (no command sends more), and
+// every state reply of a command that ran is sent, in order, or still queued; a command
+// that did not run changes nothing and is counted as not applied.
 #include "fuzz_input.hpp"
 #include "mss_commands.hpp"
 #include "mss_message_budget.hpp"
@@ -81,30 +85,64 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
 
     // the UGen's budget, its sends counted: per period, and in all (with what was dropped)
     mss::MessageBudget budget;
+    static mss::MessageBudget::StateReply fifo[mss::MessageBudget::kStateEntries];
+    budget.attach(fifo);
     long produced = 0, sent = 0, dropped = 0;
+    long stateProduced = 0, stateSent = 0, notApplied = 0, notAppliedReported = 0;
+    float lastStateSerial = -1.f; // state replies carry their serial in this harness: in order
     int sentThisPeriod = 0, postsThisPeriod = 0;
-    auto send = [&](const char*, int n, const float*) {
+    auto send = [&](const char* name, int n, const float* v) {
         MSS_FUZZ_CHECK(n >= 0 && n <= mss::Reply::kMaxReply);
-        ++sent;
         ++sentThisPeriod;
+        if (name == mss::kDoneReply || name == mss::kRefusedReply) {
+            MSS_FUZZ_CHECK(n >= 1 && v[0] == lastStateSerial + 1.f);
+            lastStateSerial = v[0];
+            ++stateSent;
+        } else
+            ++sent;
     };
     auto settle = [&] { // what the budget reports dropped, and the accounting
-        int replies = 0, posts = 0;
-        if (budget.reportDue(0, replies, posts))
+        int replies = 0, posts = 0, unapplied = 0;
+        if (budget.reportDue(0, replies, posts, unapplied)) {
             dropped += replies;
+            notAppliedReported += unapplied;
+        }
         MSS_FUZZ_CHECK(sentThisPeriod <= mss::MessageBudget::kRepliesPerPeriod);
         MSS_FUZZ_CHECK(postsThisPeriod <= mss::MessageBudget::kPostsPerPeriod);
         MSS_FUZZ_CHECK(produced == sent + dropped + budget.deferred());
+        MSS_FUZZ_CHECK(stateProduced == stateSent + budget.queued()); // none dropped
+        MSS_FUZZ_CHECK(notApplied == notAppliedReported);
     };
+    // a state reply as MSS.cpp queues it (its first float: a serial here, for the order)
+    auto stateReply = [&](const char* name) {
+        float v[mss::MessageBudget::kStateFloats] = {};
+        v[0] = float(stateProduced++);
+        budget.state(name, name == mss::kDoneReply ? mss::MessageBudget::kStateFloats : 2, v, send);
+    };
+    mss::Changes changes;
+    withReply.changes = &changes;
 
     // One command, as MSS.cpp's command() runs it.
     auto runOne = [&](int op, const float* argv, int argc) {
         const Counts before = countsOf(net);
         mss::Error err;
         const mss::CommandSpec& cmd = mss::kCommands[op];
+        if (!budget.admit(mss::maxStateReplies(cmd.op))) { // not run: the reply queue is full
+            ++notApplied;
+            MSS_FUZZ_CHECK(budget.room() < mss::maxStateReplies(cmd.op));
+            return;
+        }
         reply.start(nullptr);
+        changes.count = 0;
         bool ok = mss::runCommand(net, cmd, argv, argc, withReply, err);
         const Counts after = countsOf(net);
+        // no command sends more state replies than the unit made room for
+        MSS_FUZZ_CHECK(changes.count <= mss::maxStateReplies(cmd.op));
+        if (!ok)
+            stateReply(mss::kRefusedReply);
+        else
+            for (int k = 0; k < changes.count; ++k)
+                stateReply(mss::kDoneReply);
         if (!ok) {
             postsThisPeriod += budget.allowPost() ? 1 : 0; // the UGen posts why
             if (!(after == before))
