@@ -3,6 +3,13 @@
 // of the model; a group name expands into one command per element, in as few bundles as
 // hold them. The model follows the UGen's word: its /mss_done replies (live), or the
 // server's rule applied here (in a Score). The protocol's facts come from MSSProtocol.
+// Done replies carry the element's index and record, and the model applies them by that
+// index, not by matching them to the commands in order; so a command the server did not
+// run (its reply queue had no room for the replies: a flood of thousands at once) needs no
+// reply of its own: it changed nothing there and changes nothing here. The UGen counts
+// such commands in its /mss_dropped report (at most once a second), and the controller
+// warns once per report (prDropped). A query the server did not run never answers: its
+// action is not called.
 
 MSSController {
 	// From the engine's command table (MSSProtocol): what each command's first argument
@@ -248,7 +255,8 @@ MSSController {
 		responders.do(_.free);
 		responders = [
 			OSCFunc({ |msg| if(this.prIsOurs(msg)) { this.prDone(msg.drop(3)) } }, MSSProtocol.doneReply.asSymbol, server.addr),
-			OSCFunc({ |msg| if(this.prIsOurs(msg)) { this.prRefused(msg.drop(3)) } }, MSSProtocol.refusedReply.asSymbol, server.addr)
+			OSCFunc({ |msg| if(this.prIsOurs(msg)) { this.prRefused(msg.drop(3)) } }, MSSProtocol.refusedReply.asSymbol, server.addr),
+			OSCFunc({ |msg| if(this.prIsOurs(msg)) { this.prDropped(msg.drop(3)) } }, MSSProtocol.droppedReply.asSymbol, server.addr)
 		];
 	}
 
@@ -274,6 +282,16 @@ MSSController {
 	prRefused { |v|
 		"MSSController: the UGen refused % (%; the server's post says more): the model is unchanged".format(
 			MSSProtocol.commandAt(v[0].asInteger), MSSProtocol.refusalNames[v[1].asInteger]).warn
+	}
+
+	// /mss_dropped: replies, posts dropped and commands not applied since the UGen's last
+	// report. Commands not applied changed nothing on the server, so the model is right as
+	// it is; said once per report.
+	prDropped { |v|
+		var notApplied = (v[2] ? 0).asInteger;
+		if(notApplied > 0) {
+			"MSSController: the UGen did not apply % commands (its reply queue was full): they changed nothing, on the server or in the model; send fewer at once".format(notApplied).warn
+		}
 	}
 
 	// The room the UGen has for elements made by commands (its capacity inputs, the

@@ -8,7 +8,7 @@ MSSProtocol {
 	classvar <magic, <version, <sectionMarker, <statusOutputFlag, <maxCount, <interactorParams;
 	classvar <spareXLinks, <spareTables;
 	classvar <headerFields, <boundsFields, <records, <recordNames, <sections;
-	classvar <commands, <commandNames, <doneReply, <refusedReply, <recordAll, <refusalNames;
+	classvar <commands, <commandNames, <doneReply, <refusedReply, <droppedReply, <recordAll, <refusalNames;
 	classvar <fieldCodes, <lawCodes, <interactorCodes, <interactorDims, <interactorDefaults;
 	classvar <integratorCodes, <onDivergeCodes, <stepOrderCodes, <inKindCodes, <outKindCodes;
 	classvar <massTestCodes, <linkTestCodes;
@@ -154,7 +154,7 @@ MSSProtocol {
 		commands['massInfo'] = (row: 108, target: nil, role: 'query', tests: nil, axis: -1);
 		commands['linkInfo'] = (row: 109, target: nil, role: 'query', tests: nil, axis: -1);
 		commandNames = ['mass', 'link', 'NLlink', 'inPos', 'inPosX', 'inPosY', 'inPosZ', 'inForce', 'inForceX', 'inForceY', 'inForceZ', 'outPos', 'outPosX', 'outPosY', 'outPosZ', 'outSpeed', 'outSpeedX', 'outSpeedY', 'outSpeedZ', 'pos', 'posX', 'posY', 'posZ', 'force', 'forceX', 'forceY', 'forceZ', 'float', 'setK', 'setD', 'setL', 'setLCurrent', 'setM', 'setDEnv', 'setDEnvOffset', 'setNLK', 'setNLKPow', 'setNLD', 'setNLL', 'setNLLMin', 'setNLLMax', 'setNLLCurrent', 'min', 'max', 'minX', 'maxX', 'minY', 'maxY', 'minZ', 'maxZ', 'reset', 'tabLink', 'pmpdLink', 'tLink', 'hinge', 'setXK', 'setXD', 'setXPow', 'setXL', 'setXLMin', 'setXLMax', 'setMorph', 'setLKTab', 'setLDTab', 'setDOffset', 'setFMax', 'setCreep', 'setPlastic', 'setXLCurrent', 'setActive', 'setInactive', 'setEnd1', 'setEnd2', 'setEnd', 'setBreak', 'setSpeedLimit', 'setOverdamp', 'gravity', 'iAmbient', 'iCircle', 'iLine', 'iSeg', 'iSphere', 'iPlane', 'iCylinder', 'iMatrix', 'setInter', 'closestMass', 'grabMass', 'testMass', 'testLink', 'massPosMean', 'massPosStd', 'massSpeedMean', 'massSpeedStd', 'massForceMean', 'massForceStd', 'linkLengthMean', 'linkLengthStd', 'massMin', 'massMax', 'testMassL', 'testMassN', 'testMassNumber', 'testLinkL', 'testLinkN', 'testLinkNumber', 'closestMassN', 'massInfo', 'linkInfo'];
-		doneReply = '/mss_done'; refusedReply = '/mss_refused'; recordAll = -1;
+		doneReply = '/mss_done'; refusedReply = '/mss_refused'; droppedReply = '/mss_dropped'; recordAll = -1;
 		refusalNames = ['badArgument', 'noElement', 'capacity', 'notInDimension', 'noModel', 'tooLarge'];
 		fieldCodes = IdentityDictionary['mass' -> 0, 'dEnv' -> 1, 'dEnvOffset' -> 2, 'k' -> 3, 'd' -> 4, 'l0' -> 5, 'nlK' -> 6, 'nlD' -> 7, 'nlPow' -> 8, 'nlL0' -> 9, 'nlLMin' -> 10, 'nlLMax' -> 11, 'xK' -> 12, 'xD' -> 13, 'xPow' -> 14, 'xL0' -> 15, 'xLMin' -> 16, 'xLMax' -> 17, 'morph' -> 18, 'xP0' -> 19, 'xP1' -> 20];
 		lawCodes = IdentityDictionary['table' -> 0, 'power' -> 1, 'tLink' -> 2, 'hinge' -> 3, 'pluck' -> 4, 'bow' -> 5, 'clipped' -> 6, 'saturating' -> 7];

@@ -465,7 +465,7 @@ private:
             return BufferModel::Outgrown;
         }
         bool roomy = false;
-        withNet([&](auto& net) {
+        withNetAndReadout([&](auto& net, auto& ro) {
             const Capacity& cap = net.capacity();
             const Capacity& n = h.counts;
             roomy = n.masses <= cap.masses && n.links <= cap.links && n.nlLinks <= cap.nlLinks
@@ -478,9 +478,7 @@ private:
                          cap.nlLinks, cap.inBindings, cap.outBindings);
             readout::Counts rc;
             if (roomy)
-                roomy = Readout<Dim>::measure(buf->data + h.readoutOffset, h.readoutSize, h.counts, mNumOutlets, rc, err)
-                    && (readoutBytesFor(rc, cap.masses) <= mReadoutBytes
-                        || err.fail("its readout needs more room than the UGen holds"));
+                roomy = ro.check(buf->data + h.readoutOffset, h.readoutSize, h.counts, mNumOutlets, rc, err);
         });
         if (roomy && solverBytes(buf->data, h) > mSolverBytes)
             roomy = err.fail("its implicit factor needs more room than the UGen holds");
@@ -715,7 +713,7 @@ private:
             post("%s: %d commands not applied: the server's reply queue was full; send fewer at once\n",
                  UnitName<Dim>::value, notApplied);
         const float dropped[3] = { float(replies), float(posts), float(notApplied) };
-        mBudget.reply("/mss_dropped", 3, dropped, sender());
+        mBudget.reply(kDroppedReply, 3, dropped, sender());
     }
 
     // Calls f with the network, whichever its state type.

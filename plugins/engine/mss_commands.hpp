@@ -117,8 +117,13 @@ inline constexpr const char* kRefusalNames[] = { "badArgument", "noElement", "ca
 //     record: mss::format::Record, values: that record as the Buffer holds it; record -1,
 //     index -1: the model was emptied (reset))
 //   /mss_refused nodeID ugenIndex command reason
+//   /mss_dropped nodeID ugenIndex replies posts notApplied  (what the per-period budget
+//     dropped since its last report, at most once a second: query answers and posts, and
+//     the commands not run because the reply queue had no room for their replies:
+//     mss_message_budget.hpp. Done and refused replies are never dropped.)
 inline constexpr const char* kDoneReply = "/mss_done";
 inline constexpr const char* kRefusedReply = "/mss_refused";
+inline constexpr const char* kDroppedReply = "/mss_dropped";
 constexpr int kRecordAll = -1;
 
 constexpr Target targetOf(Op op) {

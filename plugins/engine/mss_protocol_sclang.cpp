@@ -65,7 +65,7 @@ std::string sclang() {
     line("\tclassvar <magic, <version, <sectionMarker, <statusOutputFlag, <maxCount, <interactorParams;");
     line("\tclassvar <spareXLinks, <spareTables;");
     line("\tclassvar <headerFields, <boundsFields, <records, <recordNames, <sections;");
-    line("\tclassvar <commands, <commandNames, <doneReply, <refusedReply, <recordAll, <refusalNames;");
+    line("\tclassvar <commands, <commandNames, <doneReply, <refusedReply, <droppedReply, <recordAll, <refusalNames;");
     line("\tclassvar <fieldCodes, <lawCodes, <interactorCodes, <interactorDims, <interactorDefaults;");
     line("\tclassvar <integratorCodes, <onDivergeCodes, <stepOrderCodes, <inKindCodes, <outKindCodes;");
     line("\tclassvar <massTestCodes, <linkTestCodes;");
@@ -111,7 +111,8 @@ std::string sclang() {
         cmdNames += std::string(c ? ", " : "") + sym(cmd.name);
     }
     line("\t\tcommandNames = [" + cmdNames + "];");
-    line("\t\tdoneReply = " + sym(kDoneReply) + "; refusedReply = " + sym(kRefusedReply) + "; recordAll = "
+    line("\t\tdoneReply = " + sym(kDoneReply) + "; refusedReply = " + sym(kRefusedReply)
+         + "; droppedReply = " + sym(kDroppedReply) + "; recordAll = "
          + num(kRecordAll) + ";");
     line("\t\trefusalNames = " + symbols(kRefusalNames) + ";");
     line("\t\tfieldCodes = " + codes(kFieldNames) + ";");

@@ -6,6 +6,12 @@
 // per control period; the UGen says it dropped some (/mss_dropped); a single massInfo
 // after the flood is answered whole; real-time memory is back to its start (the largest
 // MSS1D the pool gives, probed as bench/soak.scd does).
+// Then a creation flood through MSSController: 600 "mass" commands timed for one control
+// period, to a synth with room for 1,000 masses. The UGen runs only the commands whose
+// done replies fit its reply queue; the rest it does not run, and says how many
+// (/mss_dropped). Checks: done replies + commands not applied = 600, the controller's model
+// has exactly the masses the done replies made, and a mass made afterwards gets the index
+// the model expects (language and server agree).
 // usage (tests/live/flood.sh, beside jackd's dummy driver): query_flood.scd scsynth|supernova
 (
 var program = (thisProcess.argv[0] ? "scsynth").asSymbol;
@@ -90,6 +96,37 @@ fork {
 	infoOsc.free; dropOsc.free;
 	x.free;
 	s.sync;
+
+	{ var m2 = MSSModel(1), y, ctl, done = 0, notApplied = 0, lastIndex, doneOsc, notOsc, before, msgs;
+		m2.addMass(0, 0); m2.addMass(1, 0.5); m2.addLink(0, 1, 0.1, 0.001); m2.outPos(0, 1);
+		m2.load(s);
+		SynthDef(\floodMake, { Out.ar(0, MSS1D.ar(m2, capacity: 1000) * 0.1) }).add;
+		s.sync;
+		y = Synth(\floodMake, [], s);
+		s.sync;
+		ctl = MSSController(y, m2);
+		doneOsc = OSCFunc({ |msg| if(msg[1] == y.nodeID) { done = done + 1; lastIndex = msg[5] } }, '/mss_done', s.addr);
+		notOsc = OSCFunc({ |msg| if(msg[1] == y.nodeID) { notApplied = notApplied + msg[5] } }, '/mss_dropped', s.addr);
+		ctl.send(\mass, 1, 0.25); // (the controller listens from its first send)
+		0.5.wait;
+		check.(done == 1 and: { m2.numMasses == 3 }, "one mass made and followed (done %, masses %)".format(done, m2.numMasses));
+		done = 0;
+		msgs = ctl.msgs(\mass, 1, 0.5);
+		4.do { s.listSendBundle(0.2, msgs[0] ! 150) }; // the same control period
+		2.5.wait;
+		("creation flood: % done replies, % commands not applied".format(done, notApplied)).postln;
+		check.(notApplied > 0, "the UGen said it did not apply some commands (%)".format(notApplied));
+		check.(done + notApplied == 600, "every command answered or counted (% + %)".format(done, notApplied));
+		check.(m2.numMasses == (3 + done), "the model has the masses the server made (% vs %)".format(m2.numMasses, 3 + done));
+		before = m2.numMasses;
+		ctl.send(\mass, 1, 0.75);
+		0.5.wait;
+		check.(lastIndex == before and: { m2.numMasses == (before + 1) },
+			"a mass made after the flood has the index the model expects (% vs %)".format(lastIndex, before));
+		doneOsc.free; notOsc.free; ctl.free;
+		y.free;
+		s.sync;
+	}.value;
 	after = probe.();
 	("after: the pool gives an MSS1D of capacity % at most (baseline %)".format(after, baseline)).postln;
 	check.(after >= (baseline - 64), "real-time memory back to its start (capacity % vs %)".format(after, baseline));

@@ -60,6 +60,7 @@ std::map<std::string, std::map<std::string, UnitCmdFunc>> unitCommands;
 std::map<std::string, BufGenFunc> bufGens;
 std::vector<std::string> printed;
 int replies = 0;
+std::vector<SentReply> sent;
 long rtLive = 0;
 long rtBudget = 1L << 40;
 
@@ -121,7 +122,11 @@ void fakeClearUnitOutputs(Unit* unit, int n) {
         std::memset(unit->mOutBuf[o], 0, sizeof(float) * size_t(n));
 }
 
-void fakeSendNodeReply(Node*, int, const char*, int, const float*) { ++replies; }
+void fakeSendNodeReply(Node*, int, const char* path, int n, const float* values) {
+    HostCall host;
+    ++replies;
+    sent.push_back({ path, std::vector<float>(values, values + n) });
+}
 
 bool fakeDefineBufGen(const char* name, BufGenFunc func) {
     HostCall host;

@@ -47,6 +47,12 @@ extern std::map<std::string, std::map<std::string, UnitCmdFunc>> unitCommands;
 extern std::map<std::string, BufGenFunc> bufGens;
 extern std::vector<std::string> printed;
 extern int replies;    // SendNodeReply calls
+// Every node reply sent, in order (path and values); clear it as `replies` is reset.
+struct SentReply {
+    std::string path;
+    std::vector<float> values;
+};
+extern std::vector<SentReply> sent;
 extern long rtLive;    // RTAlloc blocks not yet freed
 extern long rtBudget;  // bytes RTAlloc may still hand out (lower it to test failure)
 

@@ -9,6 +9,11 @@
 //   - However many commands arrive between two blocks, a unit sends at most
 //     MessageBudget::kRepliesPerPeriod node replies and kPostsPerPeriod posts per control
 //     period, spreads one query's answer over the next periods, and says what it dropped.
+//   - The structure protocol's done and refused replies are never dropped: a flood of
+//     creation commands larger than the unit's reply queue (MessageBudget::kStateEntries)
+//     in one period is applied as far as the queue has room for the replies, without heap
+//     use; every applied command's done reply comes, in order, over the next periods; the
+//     others change nothing and are counted in /mss_dropped (and posted).
 #include "fake_server.hpp"
 #include "model_packer.hpp"
 #include "mss_implicit_factor.hpp"
@@ -81,9 +86,9 @@ struct Synth {
     std::vector<float> model;
     std::vector<float> state = std::vector<float>(64, 0.f);
     FakeSynth s;
-    Synth(int dim, std::vector<float> m, float param = 1.f)
+    Synth(int dim, std::vector<float> m, float param = 1.f, std::vector<float> in = {})
         : model(std::move(m)),
-          s(unitName(dim), inputs(param), { 11 }, 2, true,
+          s(unitName(dim), in.empty() ? inputs(param) : in, { 11 }, 2, true,
             { { model.data(), 1, int(model.size()) }, { state.data(), 1, int(state.size()) } }) {
         s.wires[kParamInput].mCalcRate = calc_BufRate; // a control-rate parameter (ramped)
         s.construct();
@@ -261,6 +266,62 @@ TEST_P(Reload, CommandFloodsStayWithinTheReplyAndPostBudget) {
     synth.s.command("massInfo");
     synth.render(1);
     EXPECT_EQ(fake::replies, 8) << "one answer, whole, once the flood is over";
+}
+
+// 400 "mass" commands in one period to a unit with room for 1,000 masses: the first 32
+// done replies go at once (the period's budget), the queue holds kStateEntries more, so
+// 32 + 256 commands are applied and 112 are not. Over the next periods every applied
+// command's done reply arrives, in order (masses 8, 9, ...), at most the budget per
+// period; /mss_dropped says 112 were not applied, and a post says so; a mass made later
+// gets the next index (the unapplied ones made nothing). No heap use throughout.
+TEST_P(Reload, CreationFloodBeyondTheReplyQueueIsAppliedOnlyAsFarAsItsRepliesFit) {
+    const int dim = GetParam();
+    std::vector<float> in = inputs();
+    in[4] = 1000.f; // the masses' capacity (input 4)
+    Synth synth(dim, chainModel(dim).pack(), 1.f, in);
+    synth.s.world.mRealTime = true;
+    synth.render(2);
+    const int perPeriod = mss::MessageBudget::kRepliesPerPeriod, queue = mss::MessageBudget::kStateEntries;
+    const int flood = 400, applied = perPeriod + queue, first = 8; // the model has 8 masses
+    fake::replies = 0;
+    fake::sent.clear();
+    fake::printed.clear();
+    const fake::Count heap = fake::counted([&] {
+        for (int k = 0; k < flood; ++k)
+            synth.s.command("mass", { 1.f, float(k % 7), 0.5f, 0.f, 0.f });
+        EXPECT_EQ(fake::replies, perPeriod) << "the flood's period: its budget";
+        for (int b = 0; b < 2 * queue / perPeriod; ++b) {
+            const int before = fake::replies;
+            synth.render(1);
+            EXPECT_LE(fake::replies - before, perPeriod) << "block " << b;
+        }
+    });
+    EXPECT_EQ(heap.total(), 0) << "no heap use for the flood and its replies";
+    int done = 0, dropped = 0;
+    for (const fake::SentReply& r : fake::sent) {
+        if (r.path == "/mss_done") {
+            ASSERT_GE(r.values.size(), 3u);
+            EXPECT_EQ(r.values[0], 0.f) << "the mass command's row";
+            EXPECT_EQ(int(r.values[1]), int(mss::format::RMass));
+            EXPECT_EQ(int(r.values[2]), first + done) << "done replies in order";
+            ++done;
+        } else if (r.path == "/mss_dropped") {
+            ASSERT_EQ(r.values.size(), 3u);
+            EXPECT_EQ(r.values[0], 0.f);
+            EXPECT_EQ(r.values[2], float(flood - applied)) << "commands not applied";
+            ++dropped;
+        } else
+            ADD_FAILURE() << "unexpected reply " << r.path;
+    }
+    EXPECT_EQ(done, applied) << "every applied command answered";
+    EXPECT_EQ(dropped, 1) << "the report, once";
+    EXPECT_EQ(timesPrinted("112 commands not applied"), 1);
+    // the unapplied commands made nothing: the next mass is the next index
+    fake::sent.clear();
+    synth.s.command("mass", { 1.f, 3.f, 0.5f, 0.f, 0.f });
+    ASSERT_EQ(fake::sent.size(), 1u);
+    EXPECT_EQ(fake::sent[0].path, "/mss_done");
+    EXPECT_EQ(int(fake::sent[0].values[2]), first + applied);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, Reload, ::testing::Values(1, 2, 3));
