@@ -84,7 +84,8 @@ TEST(Protocol, RecordsRoundTrip1D) { checkRecordsRoundTrip<1>(); }
 TEST(Protocol, RecordsRoundTrip2D) { checkRecordsRoundTrip<2>(); }
 TEST(Protocol, RecordsRoundTrip3D) { checkRecordsRoundTrip<3>(); }
 
-// Every create and restructure command, accepted, lists at least one element; set commands none.
+// Every create and restructure command, accepted, lists at least one element (and at most
+// maxStateReplies of its op); set commands none.
 TEST(Protocol, EveryStructureCommandSaysWhatItDid) {
     Model<2> m(1, 1);
     struct Case {
@@ -119,6 +120,8 @@ TEST(Protocol, EveryStructureCommandSaysWhatItDid) {
     std::set<std::string> covered;
     for (const Case& c : cases) {
         m.msg(c.name, c.args);
+        // no more replies than the unit keeps room for in its reply queue before it runs one
+        EXPECT_LE(m.changes.count, mss::maxStateReplies(mss::findCommand(c.name)->op)) << c.name;
         const mss::Role role = mss::roleOf(mss::findCommand(c.name)->op);
         const bool structure = role == mss::Role::Create || role == mss::Role::Restructure;
         if (structure) {
