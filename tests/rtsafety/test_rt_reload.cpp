@@ -292,7 +292,7 @@ TEST_P(Reload, CreationFloodBeyondTheReplyQueueIsAppliedOnlyAsFarAsItsRepliesFit
         EXPECT_EQ(fake::replies, perPeriod) << "the flood's period: its budget";
         for (int b = 0; b < 2 * queue / perPeriod; ++b) {
             const int before = fake::replies;
-            synth.render(1);
+            synth.s.calc(1); // (render collects the outputs in a vector: the test's heap use)
             EXPECT_LE(fake::replies - before, perPeriod) << "block " << b;
         }
     });
