@@ -293,33 +293,34 @@ MSSModel {
 
 	// The model as the flat float array the UGens read (layout version 1).
 	asFloatArray {
-		// a FloatArray grown in place (add and addAll are primitives; a List is four
-		// times slower), with room for the model's records reserved at once
+		// a FloatArray with room for the model's records reserved at once (add and addAll
+		// are primitives; a List is four times slower). add returns a new array when the
+		// room runs out (sections, readout), so every add is assigned back.
 		var data = FloatArray.new(MSSProtocol.headerSize + 6 + (masses.size * (3 + (3 * dim)))
 			+ (links.size * 6) + (nlLinks.size * 9) + ((inBindings.size + outBindings.size) * 5)
 			+ params.size + (paramBindings.size * 4) + 2), readout, sections;
 		if(validateOnPack) { this.validate };
 		readout = this.readoutSection;
 		sections = this.prSections;
-		this.prAddRecord(data, \header, (magic: MSSProtocol.magic, version: MSSProtocol.version, dim: dim,
+		data = this.prAddRecord(data, \header, (magic: MSSProtocol.magic, version: MSSProtocol.version, dim: dim,
 			masses: masses.size, links: links.size, nlLinks: nlLinks.size,
 			inBindings: inBindings.size, outBindings: outBindings.size, params: params.size,
 			paramBindings: paramBindings.size, inlets: this.inlets, outlets: this.outlets,
 			scheme: this.class.integratorCodes[integrator], substeps: substeps, precision: precision,
 			onDiverge: this.class.onDivergeCodes[onDiverge] + (statusOutput.if(MSSProtocol.statusOutputFlag, 0))));
-		this.prAddRecord(data, \bounds, (min: minBounds.copy.extend(3, -1e6), max: maxBounds.copy.extend(3, 1e6)));
+		data = this.prAddRecord(data, \bounds, (min: minBounds.copy.extend(3, -1e6), max: maxBounds.copy.extend(3, 1e6)));
 		#[\masses, \links, \nlLinks, \inBindings, \outBindings].do { |name|
-			this.perform(name).do { |e| this.prAddRecord(data, name, e) }
+			this.perform(name).do { |e| data = this.prAddRecord(data, name, e) }
 		};
-		params.do { |p| data.add(p[1]) };
-		paramBindings.do { |b| this.prAddRecord(data, \paramBindings, b, (field: MSSProtocol.fieldCodes)) };
+		params.do { |p| data = data.add(p[1]) };
+		paramBindings.do { |b| data = this.prAddRecord(data, \paramBindings, b, (field: MSSProtocol.fieldCodes)) };
 		// a record section's payload: its record size, then the records
 		sections.do { |sec|
-			data.addAll([MSSProtocol.sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
-			sec[1].do { |r| data.addAll(r) }
+			data = data.addAll([MSSProtocol.sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
+			sec[1].do { |r| data = data.addAll(r) }
 		};
 		if(readout.notEmpty) {
-			data.add(MSSProtocol.sectionMarker + MSSProtocol.sections[\readout]).add(readout.size).addAll(readout)
+			data = data.add(MSSProtocol.sectionMarker + MSSProtocol.sections[\readout]).add(readout.size).addAll(readout)
 		};
 		^FloatArray.newFrom(data)
 	}
@@ -506,7 +507,8 @@ MSSModel {
 			name, index, list.size).warn };
 	}
 
-	// Appends element e's record `name` to data, field by field in the layout's order;
+	// Appends element e's record `name` to data, field by field in the layout's order, and
+	// returns data (a new array when data had no room left: assign the result back);
 	// codes: field -> the Dictionary giving the code of the symbol e holds there.
 	prAddRecord { |data, name, e, codes|
 		var fields = switch(name, \header, { MSSProtocol.headerFields }, \bounds, { MSSProtocol.boundsFields },
@@ -514,7 +516,7 @@ MSSModel {
 		fields.do { |f|
 			var v = e[f[0]];
 			if(codes.notNil and: { codes[f[0]].notNil }) { v = codes[f[0]][v] };
-			if(f[1] == 1) { data.add(v) } { data.addAll(v) }
+			data = if(f[1] == 1) { data.add(v) } { data.addAll(v) }
 		};
 		^data
 	}
