@@ -7,5 +7,5 @@ here=$(cd "$(dirname "$0")" && pwd)
 export MSS_LIVE_PORT=${MSS_LIVE_PORT:-$((55300 + $$ % 2000))}
 log=$(mktemp)
 "$here/../../scripts/with-jackd" "$here/../../scripts/sclang-run" "$here/query_flood.scd" "${1:-scsynth}" > "$log" 2>&1 || true
-grep -E "FAIL|passed|ERROR|baseline|after:|replies received" "$log" || tail -20 "$log"
+grep -E "FAIL|passed|ERROR|baseline|after:|replies received|creation flood|did not apply" "$log" || tail -20 "$log"
 grep -qE "^[0-9]+ passed, 0 failed$" "$log"
