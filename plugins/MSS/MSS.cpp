@@ -478,7 +478,11 @@ private:
                          cap.nlLinks, cap.inBindings, cap.outBindings);
             readout::Counts rc;
             if (roomy)
-                roomy = ro.check(buf->data + h.readoutOffset, h.readoutSize, h.counts, mNumOutlets, rc, err);
+                // counted (the checks that name earlier records are loadFromBuffer's: a
+                // malformed readout is a failed load, not a larger model)
+                roomy = Readout<Dim>::measure(buf->data + h.readoutOffset, h.readoutSize, h.counts, mNumOutlets,
+                                              rc, err, {})
+                    && (ro.holds(rc) || err.fail("the model's readout grew beyond what the UGen was built with"));
         });
         if (roomy && solverBytes(buf->data, h) > mSolverBytes)
             roomy = err.fail("its implicit factor needs more room than the UGen holds");

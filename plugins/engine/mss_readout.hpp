@@ -268,6 +268,8 @@ public:
             return false;
         return mCap.fits(c) || err.fail("%s", kGrew);
     }
+    // Whether a section of these counts (measure's, without notes) fits this readout's memory.
+    bool holds(const Counts& c) const { return mCap.fits(c); }
 
     // Loads a section `measure` accepted, into memory sized for at least its counts.
     // False (and empty) if it does not fit.
