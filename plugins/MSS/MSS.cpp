@@ -118,7 +118,8 @@ public:
         mReadoutBytes = 0;
         mDouble = false;
         mHasStatus = false;
-        mBufWrites = unit::bufferWrites(this, in0(BufNum));
+        mBufWrites = 0;
+        mDeclared = false; // (setUp checks the declaration before any input is read)
         // the state-reply queue: here, once, even for a UGen that fails (its refusals)
         mStateReplies = RTAlloc(mWorld, MessageBudget::stateBytes());
         mBudget.attach(mStateReplies);
@@ -292,6 +293,8 @@ private:
         const char* name = UnitName<Dim>::value;
         if (!unit::checkDeclaration<FirstSignal>(this, name, ports::network))
             return false;
+        mDeclared = true;
+        mBufWrites = unit::bufferWrites(this, in0(BufNum));
         // init-time numbers are checked as floats before becoming ints (a cast of NaN or of
         // a float beyond int's range is undefined)
         const int inlets = ports::countOf(in0(NumInlets), ports::kMaxNetworkSignals);
@@ -872,7 +875,7 @@ private:
         beginPeriod();
         silence(nSamples);
         Error err;
-        if (bufferRewritten() && inspectBuffer(err) != BufferModel::None)
+        if (mDeclared && bufferRewritten() && inspectBuffer(err) != BufferModel::None)
             replyOutgrown();
     }
 
@@ -888,6 +891,7 @@ private:
     bool mStaleReported;
     std::size_t mReadoutBytes; // room of the readout's arrays
     int mBufWrites;            // the model Buffer's whole-write count last seen
+    bool mDeclared;            // the SynthDef declares the inputs and outputs this UGen uses
     void* mMemory;
     Signal* mSignals;
     Signal* mSampleSignals; // per-sample views of mSignals, for the readout driver
