@@ -75,6 +75,7 @@ public:
         mTuner = nullptr;
         mDiverged = false;
         mWarnedClamp = false;
+        mWarnedShare = false;
         mNumEx = mNumPk = 0;
         if (!setUp()) {
             mModel = nullptr;
@@ -324,13 +325,30 @@ private:
         return { mCoeffs, 1 };
     }
 
+    // Once per synth each: a freq above the limit (it plays the limit, which includes the
+    // damping: the number MSSString.maxFreq / MSSMembrane.maxFreq give), and an hfLoss
+    // the link dampers cannot carry (the rest goes to ground damping; freq and T60 exact).
     void warnIfClamped() {
-        if (!mPhysical || !mTuner->clamped() || mWarnedClamp)
+        if (!mPhysical)
             return;
-        mWarnedClamp = true;
-        Print("%s: freq %g Hz is above the highest stable fundamental of this structure (%g Hz at this "
-              "inharmonicity); it plays that instead. Raise loops, or use fewer masses\n",
-              L::name, double(mParam[0]), mTuner->maxFreq());
+        const double t60 = double(mParam[1]);
+        if (mTuner->clamped()) {
+            if (mWarnedClamp)
+                return;
+            mWarnedClamp = true;
+            Print("%s: freq %g Hz is above the highest stable fundamental of this structure with T60 %g s at "
+                  "this inharmonicity and loops; it plays that, %g Hz, with that T60 and all of its loss as ground "
+                  "damping. Raise loops, or use fewer masses\n",
+                  L::name, double(mParam[0]), t60, mTuner->maxFreq(t60));
+            return;
+        }
+        const double asked = double(mParam[3]) < 1.0 ? double(mParam[3]) : 1.0;
+        if (!mWarnedShare && mTuner->linkShare() < asked - 1e-3) {
+            mWarnedShare = true;
+            Print("%s: hfLoss %g is more link damping than this structure can carry stably at %g Hz with T60 %g s; "
+                  "it plays hfLoss %g, the rest as ground damping (freq and T60 stay exact)\n",
+                  L::name, double(mParam[3]), double(mParam[0]), t60, mTuner->linkShare());
+        }
     }
 
     void next(int nSamples) {
@@ -463,6 +481,7 @@ private:
     bool mPhysical;
     bool mDiverged;
     bool mWarnedClamp;
+    bool mWarnedShare;
 };
 
 template <int Dim> void resetCommand(Unit* unit, sc_msg_iter*) { static_cast<RegularUnit<Dim>*>(unit)->reset(); }

@@ -536,63 +536,73 @@ public:
     // Per-step coefficients for a fundamental freq (Hz), decay t60 (s), loss share
     // hfLoss, at the inharmonicity of the last setInharm. With modal damping (every
     // border combination without an open end and bending) the fundamental of the
-    // discrete structure is exactly freq and decays exactly in t60. Clamped to the
-    // stability limit of the explicit step (a too-high freq gives the highest stable one).
+    // discrete structure is exactly freq and decays exactly in t60.
+    //
+    // Per mode of the step (pmpd-spec S2), with mu its stiffness and eta its damping
+    // eigenvalue per step, x[n+1] = (2 - mu - eta) x[n] - (1 - eta) x[n-1]: stable iff
+    // mu + 2 eta < 4. The fundamental needs eta = delta (from t60) whatever the split;
+    // the link dampers' share h gives the top mode eta_top = delta (1 - h + h aMax / quadA),
+    // which grows with (N + 1)^2, while ground damping gives every mode the same delta.
+    // So the split keeps the largest link share up to hfLoss that leaves the top mode
+    // stable, and moves the rest to ground damping: freq and t60 stay exact. Only if even
+    // ground damping alone leaves no room (freq above maxFreq(t60)) is the stiffness
+    // lowered: the structure then plays maxFreq(t60), still with the exact t60.
     StepCoeffs coeffs(double freq, double t60, double hfLoss) const {
         const double pi = 3.14159265358979323846;
         double w = freq > 0.0 ? 2.0 * pi * freq / mRate : 0.0;
         if (!(w < pi))
             w = pi;
-        double delta = 0.0;
-        if (t60 < 1e-3)
-            t60 = 1e-3;
-        if (t60 < 1e30) {
-            double steps = t60 * mRate;
-            delta = -std::expm1(-6.0 * std::log(10.0) / steps); // amplitude factor sqrt(1 - delta) per step
-        }
-        double h = hfLoss > 0.0 ? (hfLoss < 1.0 ? hfLoss : 1.0) : 0.0;
-        double r = std::sqrt(1.0 - delta);
-        double sw = std::sin(w / 2.0);
+        const double delta = deltaFor(t60);
+        const double h = hfLoss > 0.0 ? (hfLoss < 1.0 ? hfLoss : 1.0) : 0.0;
+        const double r = std::sqrt(1.0 - delta);
+        const double sw = std::sin(w / 2.0);
         // pmpd-spec S2: cos w = (2 - mu - delta) / (2 sqrt(1 - delta)), without cancellation
-        double mu = (1.0 - r) * (1.0 - r) + 4.0 * r * sw * sw;
+        const double mu = (1.0 - r) * (1.0 - r) + 4.0 * r * sw * sw;
         double ks = mLambda > 0.0 ? mu / mLambda : 0.0;
-        double dl = mQuadA > 0.0 ? h * delta / mQuadA : 0.0;
-        double dg = (1.0 - h) * delta;
-        // Stability (Gershgorin bounds): mu_max + 2 delta_max < 4 for every mode.
-        const double dims = double(mDims);
-        double deltaMax = 4.0 * dims * dl + dg;
-        double room = 3.99 - 2.0 * deltaMax;
-        if (room < 0.5) { // absurdly short decay: scale the damping down first
-            double scale = (3.99 - 0.5) / (2.0 * deltaMax);
-            dl *= scale;
-            dg *= scale;
-            room = 0.5;
-        }
-        double muMax = ks * dims * (4.0 + 16.0 * mBeta);
-        mClamped = muMax > room;
+        // Gershgorin bounds of the top mode, per unit K_s and per unit link D
+        const double muTopPerKs = stiffnessBound(), etaTopPerD = 4.0 * double(mDims);
+        const double muTopMax = kStabilityLimit - 2.0 * delta; // with all the loss on the ground
+        mClamped = ks * muTopPerKs > muTopMax;
         if (mClamped)
-            ks *= room / muMax;
-        double kb = mBeta * ks;
+            ks = muTopMax / muTopPerKs;
+        // the link share the top mode can take: mu_top + 2 delta (1 + h (aMax / quadA - 1)) <= limit
+        double share = h;
+        const double excess = mQuadA > 0.0 ? etaTopPerD / mQuadA - 1.0 : 0.0;
+        if (h > 0.0 && delta > 0.0 && excess > 0.0) {
+            double most = (muTopMax - ks * muTopPerKs) / (2.0 * delta * excess);
+            share = most < h ? (most > 0.0 ? most : 0.0) : h;
+        }
+        mLinkShare = share;
+        const double kb = mBeta * ks;
         StepCoeffs c;
         c.k = float(ks + 4.0 * kb);
         c.k2 = float(-kb);
-        c.d = float(dl);
-        c.dg = float(dg);
+        c.d = float(mQuadA > 0.0 ? share * delta / mQuadA : 0.0);
+        c.dg = float((1.0 - share) * delta);
         return c;
     }
 
     // True if the last coeffs call had to lower the stiffness to stay stable: the
-    // fundamental asked for is above the highest this structure can play (more loops,
-    // fewer masses or less inharmonicity raise it). See maxFreq.
+    // fundamental asked for is above maxFreq(t60), the highest this structure can play
+    // with that decay (more loops, fewer masses or less inharmonicity raise it).
     bool clamped() const { return mClamped; }
 
-    // The highest stable fundamental (Hz) without damping, at the current inharmonicity.
-    double maxFreq() const {
+    // The share of the fundamental's loss the last coeffs call gave the link dampers:
+    // hfLoss, or less where the top mode could not take more (the rest is ground damping).
+    double linkShare() const { return mLinkShare; }
+
+    // The highest stable fundamental (Hz) with decay t60 (s; inf: undamped) at the current
+    // inharmonicity, whatever hfLoss (the loss the link dampers cannot carry goes to the
+    // ground): what coeffs plays for any freq above it. MSSRegular.sc (*maxFreq) mirrors it.
+    double maxFreq(double t60) const {
         const double pi = 3.14159265358979323846;
-        double ks = 3.99 / (double(mDims) * (4.0 + 16.0 * mBeta));
-        double mu = ks * mLambda;
-        double c = 1.0 - mu / 2.0;
-        return c > -1.0 ? std::acos(c) * mRate / (2.0 * pi) : mRate / 2.0;
+        const double delta = deltaFor(t60);
+        const double r = std::sqrt(1.0 - delta);
+        const double mu = (kStabilityLimit - 2.0 * delta) / stiffnessBound() * mLambda;
+        const double s2 = (mu - (1.0 - r) * (1.0 - r)) / (4.0 * r); // sin^2(w / 2), inverting coeffs
+        if (!(s2 > 0.0))
+            return 0.0;
+        return s2 < 1.0 ? 2.0 * std::asin(std::sqrt(s2)) * mRate / (2.0 * pi) : mRate / 2.0;
     }
 
     StepCoeffs coeffs(const Physical& p) {
@@ -601,6 +611,24 @@ public:
     }
 
 private:
+    // mu + 2 eta of the top mode stays below this (4 is the edge; 0.25 % margin)
+    static constexpr double kStabilityLimit = 3.99;
+
+    // The per-step damping eigenvalue that decays in t60 s: amplitude sqrt(1 - delta) per
+    // step. t60 is at least 1 ms, and delta at most what leaves the top mode some stiffness.
+    double deltaFor(double t60) const {
+        if (!(t60 < 1e30))
+            return 0.0;
+        if (!(t60 >= 1e-3))
+            t60 = 1e-3;
+        double delta = -std::expm1(-6.0 * std::log(10.0) / (t60 * mRate));
+        const double most = (kStabilityLimit - 0.5) / 2.0; // absurdly short decays at low step rates
+        return delta < most ? delta : most;
+    }
+
+    // Gershgorin bound of the stiffness operator's top eigenvalue per unit K_s.
+    double stiffnessBound() const { return double(mDims) * (4.0 + 16.0 * mBeta); }
+
     struct AxisModes {
         bool rigid;
         double lambda0, quad0; // lowest mode (0, 0 for a rigid axis)
@@ -684,6 +712,7 @@ private:
     double mBeta = 0.0;
     double mLambda = 0.0, mQuadA = 0.0;
     mutable bool mClamped = false;
+    mutable double mLinkShare = 0.0;
     bool mWarm[kMaxDims] = { false, false };
     double* mVec[kMaxDims] = {};
     double* mD[kMaxDims] = {};

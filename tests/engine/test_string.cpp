@@ -447,7 +447,7 @@ TEST(StringTuning, FreeBarWithBendingIsTunedNumerically) {
         TunedString s(16, Border::Open, Border::Open, kRate);
         s.tuner.setInharm(B);
         StepCoeffs c = s.tuner.coeffs(400.0, 2.0, 0.0);
-        ASSERT_FALSE(s.tuner.clamped()) << "B = " << B << ": 400 Hz should be playable (max " << s.tuner.maxFreq()
+        ASSERT_FALSE(s.tuner.clamped()) << "B = " << B << ": 400 Hz should be playable (max " << s.tuner.maxFreq(HUGE_VAL)
                                         << " Hz)";
         auto y = s.pluck(c, kRate);
         double f = peakFrequency(y, kRate, 388, 412);
@@ -482,7 +482,7 @@ TEST(StringTuning, OpenEndWithBendingT60) {
         s.tuner.setInharm(k.inharm);
         StepCoeffs c = s.tuner.coeffs(k.freq, k.t60, k.hfLoss);
         auto y = s.pluck(c, kRate * 2);
-        ASSERT_FALSE(s.tuner.clamped()) << k.n << " " << k.freq << " Hz, max " << s.tuner.maxFreq();
+        ASSERT_FALSE(s.tuner.clamped()) << k.n << " " << k.freq << " Hz, max " << s.tuner.maxFreq(HUGE_VAL);
         double f = peakFrequency(y, kRate, k.freq * 0.97, k.freq * 1.03, 0, kRate / 2);
         // windows over the first 60 dB of the decay (the fundamental stays above the rest)
         const int window = 2400, count = std::max(3, int(k.t60 * kRate) / window);
@@ -496,7 +496,7 @@ TEST(StringTuning, OpenEndWithBendingT60) {
 
 TEST(StringTuning, TooHighAFundamentalIsClampedToStability) {
     TunedString s(32, Border::Fixed, Border::Fixed, kRate);
-    EXPECT_NEAR(s.tuner.maxFreq(), 48000.0 / (2 * 33), 20.0) << "about SR / (2 (N + 1))";
+    EXPECT_NEAR(s.tuner.maxFreq(HUGE_VAL), 48000.0 / (2 * 33), 20.0) << "about SR / (2 (N + 1))";
     StepCoeffs c = s.tuner.coeffs(5000.0, 1.0, 0.5);
     EXPECT_TRUE(s.tuner.clamped());
     EXPECT_LT(4.f * c.k + 2.f * (4.f * c.d + c.dg), 4.f);
