@@ -13,6 +13,13 @@ MSSMembrane : MSSRegular {
 			border, exciteType, exciteGate, pickupType, loops, k, d, k2, dg, stateBuf)
 	}
 
+	// The highest fundamental (Hz) this membrane plays with decay t60 (s): any freq above it
+	// plays this (and the server posts it). hfLoss does not lower it (the loss the link
+	// dampers cannot carry moves to ground damping). Arguments as in *ar; sampleRate in Hz.
+	*maxFreq { |width = 16, height = 16, t60 = 2, hfLoss = 0.5, inharm = 0, border = \fixed, loops = 1, sampleRate = 48000|
+		^this.prMaxFreq([width, height], ["width", "height"], t60, hfLoss, inharm, border, loops, sampleRate)
+	}
+
 	*initTimeInputs { |inputs| ^this.prInitTimeIndices(inputs, 11, 8, 9, 5, 3) }
 
 	// Renders offline (NRT) the synth func makes and returns the state it left in a

@@ -28,6 +28,106 @@ MSSRegular : MultiOutUGen {
 			++ [ex.size, pk.size, this.prStateBuf(stateBuf)] ++ params ++ ex.flat ++ pk.flat)
 	}
 
+	// The highest stable fundamental (Hz) of a structure of sizes (as *prNew) with decay t60 (s;
+	// inf: undamped), at inharm, borders, loops and sampleRate: what the server plays for any
+	// freq above it (and posts). Mirrors Tuner::maxFreq (plugins/engine/mss_regular.hpp): the
+	// fundamental's eigenvalue lambda of the stiffness operator per unit K_s (closed forms, or
+	// Sturm bisection on the banded stiffness matrix for an open end with bending), the
+	// Gershgorin bound dims (4 + 16 beta) of the top mode, and the stability condition
+	// mu_top + 2 delta <= 3.99 of pmpd's step with all of the loss on the ground (the link
+	// dampers' share can only lower it: so hfLoss does not change the limit). 0: with this
+	// T60 the fundamental cannot oscillate at all (it is overdamped).
+	*prMaxFreq { |sizes, sizeNames, t60, hfLoss, inharm, border, loops, sampleRate|
+		var dims = sizes.size, codes, axes, len, beta, modes, lambda, rate, delta, r, mu, s2, most, limit = 3.99;
+		sizes.do { |n, i| this.prCheckCount(n, sizeNames[i]) };
+		rate = sampleRate * this.prLoops(loops);
+		codes = this.prBorders(border, dims);
+		axes = dims.collect { |k| (n: sizes[k], lo: codes[2 * k], hi: codes[2 * k + 1]) };
+		len = axes.collect { |a| if(a[\lo] == 2) { a[\n] / 2 } { this.prSpan(a) } }.maxItem;
+		beta = if(inharm.notNil and: { inharm > 0 }) { min(inharm * (len / pi).squared, 1e6) } { 0 };
+		modes = axes.collect { |a| this.prAxisModes(a, beta) };
+		lambda = if(dims == 1) {
+			if(modes[0][\rigid]) { modes[0][\lambda1] } { modes[0][\lambda0] }
+		} {
+			if((modes[0][\rigid] and: { modes[1][\rigid] }).not) {
+				modes[0][\lambda0] + modes[1][\lambda0]
+			} { min(modes[0][\lambda1], modes[1][\lambda1]) }
+		};
+		// delta: the damping per step of t60 (Tuner::deltaFor)
+		delta = if(t60.isNil or: { t60 >= 1e30 }) { 0 } {
+			most = (limit - 0.5) / 2;
+			min(1 - exp(-6 * log(10) / (max(t60, 1e-3) * rate)), most)
+		};
+		r = (1 - delta).sqrt;
+		mu = (limit - (2 * delta)) / (dims * (4 + (16 * beta))) * lambda;
+		s2 = (mu - (1 - r).squared) / (4 * r);
+		if(s2 <= 0) { ^0 };
+		^if(s2 < 1) { 2 * asin(s2.sqrt) * rate / 2pi } { rate / 2 }
+	}
+
+	// Spacings from position 0 to position 1 of an axis (border codes: 0 fixed, 1 open, 2 looped).
+	*prSpan { |a|
+		if(a[\lo] == 2) { ^a[\n] };
+		^(if(a[\hi] == 0) { a[\n] } { a[\n] - 1 }) - (if(a[\lo] == 0) { -1 } { 0 })
+	}
+
+	// Eigenvalue m (ascending) of an axis' nearest-neighbour operator A (axisEigenA).
+	*prEigenA { |a, m|
+		var n = a[\n], s2 = { |t| 4 * sin(t).squared };
+		if(a[\lo] == 2) { ^s2.((m + 1).div(2) * pi / n) };
+		if(a[\lo] == 0 and: { a[\hi] == 0 }) { ^s2.((m + 1) * pi / (2 * (n + 1))) };
+		if(a[\lo] == 1 and: { a[\hi] == 1 }) { ^s2.(m * pi / (2 * n)) };
+		^s2.((2 * m + 1) * pi / (2 * (2 * n + 1)))
+	}
+
+	// The lowest modes of an axis' stiffness operator with bending beta (Tuner::axisModes):
+	// rigid, lambda0 (0 on a rigid axis), lambda1 (its lowest non-zero one).
+	*prAxisModes { |a, beta|
+		var rigid = a[\lo] == 2 or: { a[\lo] == 1 and: { a[\hi] == 1 } };
+		var closed = { |la| la + (beta * la.squared) };
+		var m = (rigid: rigid, lambda0: closed.(this.prEigenA(a, 0)), lambda1: closed.(this.prEigenA(a, 1)));
+		var lam;
+		if(beta > 0 and: { a[\lo] == 1 or: { a[\hi] == 1 } }) {
+			lam = this.prLowestStiffness(a, beta, if(rigid) { 1 } { 0 });
+			if(rigid) { m[\lambda1] = lam } { m[\lambda0] = lam };
+		};
+		^m
+	}
+
+	// Eigenvalue number k (0-based, ascending) of an axis' pentadiagonal stiffness matrix
+	// (axisStiffness: neighbour links 1 + 4 beta, second-neighbour links -beta, hinged
+	// fixed ends), by bisection on Sylvester's inertia (the negative pivots of LDL^T).
+	*prLowestStiffness { |a, beta, k|
+		var n = a[\n], d = 0 ! n, e = 0 ! n, g = 0 ! n, s1 = 1 + (4 * beta), s2 = beta.neg, lo = 0, hi, mid;
+		var link = { |i, j, s| d[i] = d[i] + s; d[j] = d[j] + s; if(j == (i + 1)) { e[i] = e[i] - s } { g[i] = g[i] - s } };
+		var below = { |sigma|
+			var count = 0, piv = 0 ! n, l1 = 0 ! n, l2 = 0 ! n, dj, v;
+			n.do { |j|
+				dj = d[j] - sigma;
+				if(j >= 1) { dj = dj - (l1[j - 1].squared * piv[j - 1]) };
+				if(j >= 2) { dj = dj - (l2[j - 2].squared * piv[j - 2]) };
+				if(dj == 0) { dj = -1e-300 };
+				if(dj < 0) { count = count + 1 };
+				piv[j] = dj;
+				if(j + 1 < n) {
+					v = e[j];
+					if(j >= 1) { v = v - (l2[j - 1] * l1[j - 1] * piv[j - 1]) };
+					l1[j] = v / dj;
+				};
+				l2[j] = if(j + 2 < n) { g[j] / dj } { 0 };
+			};
+			count
+		};
+		(n - 1).do { |i| link.(i, i + 1, s1) };
+		(n - 2).do { |i| link.(i, i + 2, s2) };
+		if(a[\lo] == 0) { d[0] = d[0] + s1 + (2 * s2); d[1] = d[1] + s2 };
+		if(a[\hi] == 0) { d[n - 1] = d[n - 1] + s1 + (2 * s2); d[n - 2] = d[n - 2] + s2 };
+		hi = 4 + (16 * beta);
+		// the k-th eigenvalue: the smallest sigma with more than k eigenvalues below it
+		64.do { mid = (lo + hi) / 2; if(below.(mid) > k) { hi = mid } { lo = mid } };
+		^(lo + hi) / 2
+	}
+
 	init { |numOuts ... theInputs|
 		inputs = theInputs;
 		^this.initOutputs(numOuts, rate)

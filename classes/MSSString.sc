@@ -13,6 +13,13 @@ MSSString : MSSRegular {
 			exciteType, exciteGate, pickupType, loops, k, d, k2, dg, stateBuf)
 	}
 
+	// The highest fundamental (Hz) this string plays with decay t60 (s): any freq above it
+	// plays this (and the server posts it). hfLoss does not lower it (the loss the link
+	// dampers cannot carry moves to ground damping). Arguments as in *ar; sampleRate in Hz.
+	*maxFreq { |numMasses = 32, t60 = 2, hfLoss = 0.5, inharm = 0, border = \fixed, loops = 1, sampleRate = 48000|
+		^this.prMaxFreq([numMasses], ["numMasses"], t60, hfLoss, inharm, border, loops, sampleRate)
+	}
+
 	// indices of the inputs that are read once, when the synth starts
 	*initTimeInputs { |inputs| ^this.prInitTimeIndices(inputs, 8, 5, 6, 4, 2) }
 }

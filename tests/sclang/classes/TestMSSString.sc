@@ -185,6 +185,53 @@ TestMSSString : UnitTest {
 		};
 	}
 
+	// issue 18: long strings whose loss sat in the link dampers played flat (41.2 Hz: 33 Hz)
+	// and decayed slowly (1 s: 2.2 s); the link share they cannot carry now goes to the
+	// ground. As the issue heard them: an impulse doublet at 0.13, heard at 0.71, 2.6 s.
+	test_issue_18_long_strings_play_their_freq_and_t60 {
+		var cases = [[256, 41.2, 1.0, 0.5], [128, 55, 1.0, 1], [512, 30, 2.5, 0.5]], y;
+		y = MSSTestUtil.render({
+			var imp = Impulse.ar(0) - Delay1.ar(Impulse.ar(0));
+			cases.collect { |c| MSSString.ar(c[0], c[1], c[2], imp, 0.13, 0.71, hfLoss: c[3]) }
+		}, [], 2.6, numChannels: cases.size);
+		cases.do { |c, i|
+			var f = c[1], est = this.class.peakFrequency(y[i], 48000, f * 0.97, f * 1.03, 0, 96000);
+			var cents = 1200 * log2(est / f);
+			// the level of the fundamental over 0.2 s windows, from 0.1 s to 60 dB down (or 2.5 s)
+			var count = ((c[2].min(2.4) - 0.1) / 0.2).floor.asInteger;
+			var t60 = this.class.t60(y[i], 48000, est, 4800, 9600, count);
+			this.assert(MSSString.maxFreq(c[0], c[2], c[3]) > f, "% masses: % Hz is below the limit % Hz".format(
+				c[0], f, MSSString.maxFreq(c[0], c[2], c[3]).round(0.001)));
+			this.assert(cents.abs < 1, "% masses, % Hz, hfLoss %: plays % Hz (% cents)".format(
+				c[0], f, c[3], est.round(0.001), cents.round(0.001)));
+			this.assert((t60 / c[2] - 1).abs < 0.01, "% masses, % Hz, hfLoss %: T60 % s for % s".format(
+				c[0], f, c[3], t60.round(0.0001), c[2]));
+		};
+	}
+
+	// above the limit a string or membrane plays MSSString.maxFreq / MSSMembrane.maxFreq
+	// (the limit with damping, the number the server posts), with its T60
+	test_above_the_limit_it_plays_maxFreq {
+		var strings = [[64, 0.3, 0, \fixed, 1], [32, 0.5, 0.01, [\fixed, \open], 2], [24, 1.0, 0.01, \open, 1],
+			[40, 0.2, 0, \looped, 1]];
+		var limits = strings.collect { |c| MSSString.maxFreq(c[0], c[1], 0.5, c[2], c[3], c[4]) };
+		var mem = MSSMembrane.maxFreq(12, 10, 0.5, 1, 0, [\fixed, \open], 1), y;
+		y = MSSTestUtil.render({
+			var imp = Impulse.ar(0) - Delay1.ar(Impulse.ar(0));
+			strings.collect { |c| MSSString.ar(c[0], 20000, c[1], imp, 0.13, 0.71, inharm: c[2], border: c[3], loops: c[4]) }
+			++ [MSSMembrane.ar(12, 10, 20000, 0.5, imp, [0.137, 0.291], [0.861, 0.733], hfLoss: 1, border: [\fixed, \open])]
+		}, [], 1.0, numChannels: strings.size + 1);
+		(limits ++ [mem]).do { |f, i|
+			var est = this.class.peakFrequency(y[i], 48000, f * 0.97, f * 1.03, 0, 24000);
+			this.assert((1200 * log2(est / f)).abs < 1, "case %: plays % Hz, maxFreq says % Hz".format(
+				i, est.round(0.001), f.round(0.001)));
+		};
+		this.assert(MSSString.maxFreq(256, 0.05, 0.5, 0.01) == 0, "with that T60 nothing oscillates: 0 Hz");
+		this.assert(MSSString.maxFreq(32, inf) > MSSString.maxFreq(32, 0.01), "damping lowers the limit");
+		this.assertEquals(MSSString.maxFreq(32, 1, 0), MSSString.maxFreq(32, 1, 1), "hfLoss does not change it");
+		this.assertException({ MSSString.maxFreq(1) }, Error, "one mass");
+	}
+
 	test_membrane_tuned_in_hz {
 		var y = MSSTestUtil.render({
 			MSSMembrane.ar(9, 7, 300, 1.0, Impulse.ar(0) - Delay1.ar(Impulse.ar(0)), [0.137, 0.291], [0.861, 0.733])
