@@ -358,7 +358,15 @@ void runCase(const Case& k) {
     }
     Fit f = fitDampedSine(y, stepRate / double(every));
     const double err = cents(f.freq, expected), t60err = f.t60 / k.t60 - 1.0;
-    EXPECT_LT(std::fabs(err), 1.0) << what << (above ? " (above the limit)" : "") << ": plays " << f.freq
+    // The one exception (MSSString.schelp, Tuning): an open end with bending and link
+    // damping is not modal (the dampers couple the fundamental to the other modes, the
+    // tuner uses the first-order estimate); where the fundamental dies within two periods
+    // its frequency is within 3 cents.
+    bool openBending = false;
+    for (int d = 0; d < k.dims; ++d)
+        openBending = openBending || ((axes[d].lo == Border::Open || axes[d].hi == Border::Open) && k.inharm > 0.0);
+    const double centsTolerance = openBending && tuner.linkShare() > 0.0 && k.t60 * expected < 2.0 ? 3.0 : 1.0;
+    EXPECT_LT(std::fabs(err), centsTolerance) << what << (above ? " (above the limit)" : "") << ": plays " << f.freq
                                    << " Hz, expected " << expected << " (limit " << limit << "), fit residual "
                                    << f.residual;
     if (k.t60 < 1e30) {
@@ -441,4 +449,16 @@ TEST(TuningGrid, TheIssuesStrings) {
     runCase({ { 256, 1 }, 1, { F, F }, 41.2, 1.0, 0.5, 0.0, 1 });
     runCase({ { 128, 1 }, 1, { F, F }, 55.0, 1.0, 1.0, 0.0, 1 });
     runCase({ { 512, 1 }, 1, { F, F }, 30.0, 2.5, 0.5, 0.0, 1 });
+}
+// The corner where the link dampers are not modal: an open end with bending (inharm
+// 0.01), all of the loss in the links, heavy loss (the fundamental dies within a few
+// periods).
+TEST(TuningGrid, OpenEndsWithBendingAndHeavyLinkLoss) {
+    const Border O = Border::Open, F = Border::Fixed;
+    for (int n : { 16, 64 })
+        for (double t60 : { 0.05, 0.2 })
+            for (double freq : { 20.0, 100.0 }) {
+                runCase({ { n, 1 }, 1, { O, O }, freq, t60, 1.0, 0.01, 1 });
+                runCase({ { n, 1 }, 1, { F, O }, freq, t60, 1.0, 0.01, 1 });
+            }
 }
