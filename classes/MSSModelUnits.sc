@@ -67,14 +67,17 @@
 	// the structure's kFlex / k ratio. damping: \links (D = K * eta / mu, every mode
 	// decays in proportion to its mu; the only choice in 1D) or \masses (dEnv = M * eta,
 	// 2D/3D, every mode the same T60; default in 2D/3D, link D set to 0).
+	// Where that is not stable (the top mode's mu + 2 eta reaches 4: too high a freq, or in
+	// 1D link damping that grows with the structure's size), it tunes to the nearest stable
+	// setting instead and posts it (prStableTarget): limited is then true.
 	// Returns an Event: k, d, kFlex, dFlex, dEnv, scale, mu, eta, stepRate, freq, t60
-	// (freq and t60: what the model now has, computed back from the new values).
+	// (freq and t60: what the model now has, computed back from the new values), limited.
 	tune { |freq, t60, structure, sampleRate = 48000, loops = 1, rate = \audio, damping, blockSize = 64|
 		var s = this.prStructure(structure);
 		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
 		var target = MSSModel.modeTarget(freq, t60, stepRate), mu, eta, mu1, scale, ratio, c;
 		var near = s[\links].asArray, flex = s[\flexLinks].asArray, all = near ++ flex;
-		var mobile = this.prMobile(s), mode;
+		var mobile = this.prMobile(s), mode, muTop, limited;
 		#mu, eta = target;
 		damping = damping ?? { if(dim == 1) { \links } { \masses } };
 		if(dim == 1 and: { damping != \links }) {
@@ -87,8 +90,10 @@
 			flex.do { |j| links[j][\k] = ratio.asFloat };
 		};
 		mu1 = this.prEigenvalues(s);
+		muTop = mu1.maxItem;
 		mu1 = mu1.select { |m| m > (1e-9 * mu1.maxItem.abs.max(1e-30)) }.minItem;
 		if(mu1.isNil) { Error("MSSModel.tune: the structure has no vibrating mode").throw };
+		#mu, eta, limited = this.prStableTarget(freq, t60, mu, eta, muTop / mu1, damping, stepRate);
 		scale = mu / mu1;
 		all.do { |j| this.prSet(\link, j, \k, links[j][\k] * scale) };
 		if(damping == \links) {
@@ -102,7 +107,44 @@
 		^(k: near.first !? { |j| links[j][\k] }, d: near.first !? { |j| links[j][\d] },
 			kFlex: flex.first !? { |j| links[j][\k] }, dFlex: flex.first !? { |j| links[j][\d] },
 			dEnv: if(damping == \masses) { mobile.first !? { |i| masses[i][\dEnv] } },
-			scale: scale, mu: mu, eta: eta, stepRate: stepRate, freq: mode[\freq], t60: mode[\t60])
+			scale: scale, mu: mu, eta: eta, stepRate: stepRate, freq: mode[\freq], t60: mode[\t60], limited: limited)
+	}
+
+	// The nearest stable target to (mu, eta) for the fundamental, as MSSString's tuner does
+	// (plugins/engine/mss_regular.hpp): the top mode must keep mu_top + 2 eta_top <= 3.99,
+	// with mu_top = mu * ratio (ratio: the top mode's stiffness eigenvalue over the
+	// fundamental's) and eta_top = eta * ratio for link damping (1D: D = K eta / mu, every
+	// mode in proportion to its mu) or eta for mass damping (dEnv: every mode alike). Too
+	// high a freq: the highest stable one with this T60; if none oscillates with this T60
+	// (link damping on a long chain), the shortest T60 the links carry at this freq.
+	// Returns [mu, eta, limited] and posts what it changed.
+	prStableTarget { |freq, t60, mu, eta, ratio, damping, stepRate|
+		var limit = 3.99, perEta, muMax, r, etaMax, played, muAt, lo, hi;
+		// \links in 2D/3D damps along the links only, not the transverse modes: no bound from it
+		if(dim > 1 and: { damping == \links }) { perEta = 1 } {
+			perEta = if(damping == \links) { ratio } { 1 }
+		};
+		if((mu * ratio) + (2 * eta * perEta) <= limit) { ^[mu, eta, false] };
+		muMax = (limit - (2 * eta * perEta)) / ratio;
+		r = (1 - eta).sqrt;
+		if(muMax > (1 - r).squared) {
+			played = MSSModel.modeOf(muMax, eta, stepRate)[\freq];
+			"MSSModel.tune: % Hz is above the highest stable fundamental of this structure with T60 % s (% Hz at % steps per second); it is tuned to that, with that T60. Raise loops, or use fewer masses".format(
+				freq, t60, played, stepRate).warn;
+			^[muMax, eta, true]
+		};
+		// the largest eta whose mu (at this freq) leaves the top mode stable, by bisection
+		// (mu + 2 eta of the top mode grows with eta); 0 if even no damping does not
+		muAt = { |e| MSSModel.modeTarget(freq, MSSModel.modeOf(0, e, stepRate)[\t60], stepRate)[0] };
+		lo = 0; hi = eta;
+		if((muAt.(0) * ratio) > limit) { ^[limit * 0.999 / ratio, 0, true] };
+		60.do { var mid = (lo + hi) / 2; if((muAt.(mid) * ratio) + (2 * mid * perEta) <= limit) { lo = mid } { hi = mid } };
+		etaMax = lo;
+		mu = muAt.(etaMax);
+		played = MSSModel.modeOf(mu, etaMax, stepRate);
+		"MSSModel.tune: the link dampers of this structure cannot carry T60 % s at % Hz (its top mode would be unstable, and no frequency oscillates with that T60); it is tuned to % Hz with T60 % s, the shortest they carry. For shorter decays add ground dampers (in 1D, links to a fixed mass with K 0 and D = M * eta)".format(
+			t60, freq, played[\freq], played[\t60]).warn;
+		^[mu, etaMax, true]
 	}
 
 	// Stability of the whole model under the default integrator. Per mode the step is

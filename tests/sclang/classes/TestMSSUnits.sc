@@ -131,7 +131,9 @@ TestMSSUnits : UnitTest {
 	test_stability {
 		var m, s, st;
 		#m, s = this.class.string(24);
-		m.tune(1760, 0.5, s, 48000, 1);
+		// 1760 Hz at loops 2 (stable), then the same K and D run one step per sample: unstable
+		m.tune(1760, 0.5, s, 48000, 2);
+		m.links.do { |l| l[\k] = l[\k] * 4; l[\d] = l[\d] * 2 };
 		st = m.stability;
 		this.assert(st[\stable].not, "1760 Hz with 24 masses at loops 1 is unstable (%)".format(st[\message]));
 		this.assert(st[\muEff] >= 4 and: { st[\bound] >= st[\muEff] }, "Gershgorin bound above the estimate");
@@ -150,6 +152,32 @@ TestMSSUnits : UnitTest {
 		this.assert(m.stability[\stable].not, "K 3.9 D 0.1: 3.9 + 0.2 >= 4, unstable");
 		m.links[0][\d] = 0.04;
 		this.assert(m.stability[\stable], "K 3.9 D 0.04: 3.98 < 4, stable");
+	}
+
+	// issue 18: tune gives the nearest stable setting where the asked one is not, and says so
+	test_tune_is_exact_or_honestly_limited {
+		var m, s, r, st;
+		// 24 masses at 1760 Hz and loops 1: above the limit; it plays the highest stable freq
+		#m, s = this.class.string(24);
+		r = m.tune(1760, 0.5, s, 48000, 1);
+		st = m.stability;
+		this.assert(r[\limited] and: { st[\stable] }, "1760 Hz on 24 masses: limited and stable (%)".format(st[\message]));
+		this.assert(r[\freq] < 1760 and: { r[\freq] > 800 }, "it plays the highest stable freq (% Hz)".format(r[\freq]));
+		this.assertFloatEquals(r[\t60], 0.5, "with the T60 asked", 1e-6);
+		this.assert(st[\muEff] > 3.9, "at the edge of stability (mu + 2 eta = %)".format(st[\muEff]));
+		// 256 masses at 41.2 Hz, T60 1 s, links only (1D): no freq oscillates with that T60,
+		// the links carry a longer one; the result is stable and says so
+		#m, s = this.class.string(256);
+		r = m.tune(41.2, 1, s);
+		st = m.stability;
+		this.assert(r[\limited] and: { st[\stable] }, "256 masses, 1 s through the links: limited and stable (%)".format(st[\message]));
+		this.assertFloatEquals(r[\freq], 41.2, "the freq is kept", 1e-6);
+		this.assert(r[\t60] > 1, "the shortest T60 the links carry (% s)".format(r[\t60]));
+		// a playable request is exact and not limited
+		#m, s = this.class.string(24);
+		r = m.tune(220, 1, s);
+		this.assert(r[\limited].not, "220 Hz on 24 masses is not limited");
+		this.assertFloatEquals(r[\freq], 220, "and exact", 1e-6);
 	}
 
 	test_unstable_model_warns_at_build {
