@@ -15,6 +15,7 @@
 
 #include <Eigen/Dense>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -223,6 +224,7 @@ std::string describe(const Case& k, double freq) {
 
 // Renders a case and checks it.
 void runCase(const Case& k) {
+    const auto started = std::chrono::steady_clock::now();
     Axis axes[2];
     for (int d = 0; d < k.dims; ++d) {
         axes[d].n = k.size[d];
@@ -256,10 +258,11 @@ void runCase(const Case& k) {
     // Rendered one step per output sample (loops 1 at the step rate: the same steps as
     // `loops` per sample, heard at every step, so a fundamental above the output's
     // Nyquist frequency is measured too), kept every `every` steps (some 40 per period).
-    // Long enough for the fit: 1.5 periods and min(T60, 0.5 s), at most 120 dB of decay.
+    // Long enough for the fit: a period and min(T60, 0.5 s); at most 120 dB of decay and
+    // 4000 periods.
     const double period = expected > 0.0 ? stepRate / expected : stepRate;
-    double steps = std::max(1.5 * period, std::min(k.t60, 0.5) * stepRate);
-    steps = std::min(steps, 2.0 * k.t60 * stepRate);
+    double steps = std::max(period, std::min(k.t60, 0.5) * stepRate);
+    steps = std::min(steps, std::min(2.0 * k.t60 * stepRate, 4000.0 * period));
     steps = std::max(steps, 256.0);
     const std::size_t every = std::size_t(std::max(1.0, std::floor(period / 40.0)));
     const std::size_t total = std::size_t(steps / double(every)) * every;
@@ -374,8 +377,10 @@ void runCase(const Case& k) {
                                            << ", fit residual " << f.residual;
     }
     if (std::getenv("MSS_TUNING_VERBOSE"))
-        std::printf("%s: limit %.4f Hz, plays %.4f Hz (%+.4f cents), T60 %+.4f %%, link share %.3f, residual %.1e\n",
-                    what.c_str(), limit, f.freq, err, 100.0 * t60err, tuner.linkShare(), f.residual);
+        std::printf("%s: limit %.4f Hz, plays %.4f Hz (%+.4f cents), T60 %+.4f %%, link share %.3f, residual %.1e, "
+                    "%.0f ms\n",
+                    what.c_str(), limit, f.freq, err, 100.0 * t60err, tuner.linkShare(), f.residual,
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
 }
 
 // The grid: for every size and border, cases that rotate through the other axes' values
