@@ -30,7 +30,7 @@ MSSModal : MultiOutUGen {
 
 	checkInputs {
 		inputs.keep(2).do { |in, i|
-			if(in.rate != \scalar) { ^"MSSModal: setting input % must be a number (init-time), not a signal".format(i) }
+			if(in.rate != \scalar) { ^"MSSModal: % must be a number (init-time), not a signal".format(["modes (its buffer)", "the number of inputs"][i]) }
 		};
 		^this.checkValidInputs
 	}
@@ -48,7 +48,7 @@ MSSModes {
 	// otherwise; a number: the cap for both), as the decomposition's time grows as its
 	// cube and holds up the server's non-real-time thread.
 	*new { |model, server, maxHz = 0, minDb = -200, loops = 1, action, maxDofs = 0|
-		^super.newCopyArgs(model).prMake(server ? Server.default, maxHz, minDb, loops, action, maxDofs)
+		^super.newCopyArgs(model.asMSSModel).prMake(server ? Server.default, maxHz, minDb, loops, action, maxDofs)
 	}
 
 	// The OSC messages that make modes of the model in buffer modelBufnum into buffer
@@ -63,12 +63,10 @@ MSSModes {
 	free { buffer !? { buffer.free }; buffer = nil }
 
 	prMake { |server, argMaxHz, argMinDb, argLoops, action, maxDofs|
-		var read, modelBuf = model.buffer ?? {
-			Error("MSSModes: the model has no Buffer: call model.load(server) first").throw
-		};
+		var read, modelBufnum = model.loadedBufnum("MSSModes");
 		maxHz = argMaxHz; minDb = argMinDb; loops = argLoops;
 		buffer = Buffer(server, 8, 1);
-		this.class.messages(modelBuf.bufnum, buffer.bufnum, maxHz, minDb, loops, maxDofs).do { |m| server.listSendMsg(m) };
+		this.class.messages(modelBufnum, buffer.bufnum, maxHz, minDb, loops, maxDofs).do { |m| server.listSendMsg(m) };
 		// b_getn runs at once, the BufGen later on the non-real-time thread: read the header
 		// after a sync (a getn sent with the BufGen found the Buffer still empty)
 		read = {

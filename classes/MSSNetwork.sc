@@ -6,14 +6,19 @@ MSSNetwork : MultiOutUGen {
 	// SynthDef name -> the network UGens built into it, so MSSController can find
 	// a UGen's index in a playing Synth.
 	classvar <instances;
-	// The last stability warning posted at SynthDef build time (nil: none), for tests.
+	// The last warning posted at SynthDef build time (nil: none: a stable model with
+	// outputs), for tests.
 	classvar <>lastWarning;
+	// The model's counts when the SynthDef was built (masses, links, NLlinks, input and
+	// output bindings, xlinks, tables): the UGen's capacity starts from them.
+	var <>modelCounts;
 
 	*initClass { instances = IdentityDictionary.new }
 
 	*dim { ^this.subclassResponsibility(thisMethod) }
 
-	// model: an MSSModel (loaded: uses its Buffer, outlets and parameters), or a Buffer
+	// model: an MSSModel (loaded: uses its Buffer, outlets and parameters), an MSSDef (its
+	//   model, followed through redefinitions), or a Buffer
 	//   or buffer number (then give numOutputs).
 	// inputs: signals for the model's inlets (any rate), in inlet order.
 	// params: values or signals for the model's named parameters: an Array in the
@@ -45,21 +50,21 @@ MSSNetwork : MultiOutUGen {
 	}
 
 	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
-		var bufnum, outs, ins, paramValues, caps, counts;
+		var bufnum, outs, ins, paramValues, caps, counts, ugen;
+		model = model.asMSSModel; // an MSSDef plays its current model, from the name's Buffer
 		ins = inputs.asArray.flat;
 		if(model.isKindOf(MSSModel)) {
 			if(model.dim != this.dim) {
 				Error("%: the model is %D; play it with MSS%D".format(this.name, model.dim, model.dim)).throw
 			};
-			bufnum = buffer ?? { model.buffer } ?? {
-				Error("%: the model has no Buffer: call model.load(server) first, set model.buffer, or give buffer".format(this.name)).throw
-			};
+			bufnum = buffer ?? { model.loadedBufnum(this.name) };
 			outs = numOutputs ?? { model.outlets + model.statusOutput.if(1, 0) };
 			if(ins.size < model.inlets) {
 				Error("%: the model reads % input(s) but % given".format(this.name, model.inlets, ins.size)).throw
 			};
 			paramValues = this.prParams(model, params);
 			this.prWarnIfUnstable(model);
+			this.prWarnIfSilent(model);
 			counts = [model.numMasses, model.numLinks, model.numNLLinks, model.inBindings.size, model.outBindings.size];
 			stateBuf = stateBuf ? model.stateBuffer;
 			stateEvery = stateEvery ? model.stateEvery;
@@ -71,7 +76,9 @@ MSSNetwork : MultiOutUGen {
 			paramValues = params.asArray.flat;
 			counts = 0 ! 5;
 		};
-		if(bufnum.isKindOf(Buffer)) { bufnum = bufnum.bufnum };
+		if(bufnum.isKindOf(Buffer)) {
+			bufnum = bufnum.bufnum ?? { Error("%: the Buffer given was freed: load the model again with m.load(s), or use MSSDef".format(this.name)).throw }
+		};
 		if(stateBuf.isKindOf(Buffer)) { stateBuf = stateBuf.bufnum };
 		caps = case
 		{ capacity.isNil } { 0 ! 5 }
@@ -80,15 +87,42 @@ MSSNetwork : MultiOutUGen {
 		if(outs.isInteger.not or: { outs < 1 }) {
 			Error("%: numOutputs must be an Integer >= 1, not %".format(this.name, outs)).throw
 		};
-		^this.multiNewList([rate, outs, bufnum, loops, ins.size, paramValues.size] ++ caps
-			++ [stateBuf ? -1, stateEvery ? 0] ++ ins ++ paramValues)
+		ugen = this.multiNewList([rate, outs, bufnum, loops, ins.size, paramValues.size] ++ caps
+			++ [stateBuf ? -1, stateEvery ? 0] ++ ins ++ paramValues);
+		UGen.buildSynthDef !? { |def|
+			instances[def.name.asSymbol] !? { |list|
+				list.last.modelCounts = counts ++ if(model.isKindOf(MSSModel)) { [model.numXLinks, model.tables.size] } { [0, 0] }
+			}
+		};
+		^ugen
 	}
 
-	// Posts a warning (not an error) when the model is known to be unstable (MSSModel.stability).
+	// The room the server gives the elements commands make (MSS.cpp's rule): each count
+	// the larger of the capacity input and the model's own; xlinks and tables get spares.
+	capacity {
+		var c = modelCounts ? (0 ! 7);
+		var caps = [\masses, \links, \nlLinks, \inBindings, \outBindings].collect { |k, i| k -> max(inputs[4 + i], c[i]) };
+		^Event.newFrom(caps.collect { |a| [a.key, a.value] }.flat)
+			.put(\xLinks, c[5] + MSSProtocol.spareXLinks).put(\tables, c[6] + MSSProtocol.spareTables)
+	}
+
+	// Posts a warning (not an error) unless the one-pass bound proves the model stable
+	// (MSSModel.stabilityBound: linear in the model's size; the precise estimate,
+	// MSSModel.stability, runs only on request).
 	*prWarnIfUnstable { |model|
-		var st = try { model.stability } { nil };
+		var st = try { model.stabilityBound } { nil };
 		if(st.notNil and: { st[\stable].not }) {
-			lastWarning = "%: the model is unstable: %".format(this.name, st[\message]);
+			lastWarning = "%: the model may be UNSTABLE: %".format(this.name, st[\message]);
+			lastWarning.warn;
+		}
+	}
+
+	// A model with no output binding, no readout on an outlet and none in the state
+	// Buffer (MSSView) gives nothing to hear or see: say so.
+	*prWarnIfSilent { |model|
+		if(model.outBindings.isEmpty and: { model.prReadoutOutletEnd == 0 }
+			and: { model.readouts.every { |r| r[\slots] != true } }) {
+			lastWarning = "%: the model has no output binding: it plays silence until one is added (outPos, outSpeed, outSpeedNorm, a readout with an outlet, or live with MSSController and a capacity)".format(this.name);
 			lastWarning.warn;
 		}
 	}
@@ -126,15 +160,26 @@ MSSNetwork : MultiOutUGen {
 		^this.initOutputs(numOuts, rate)
 	}
 
+	// The argument each of inputs 0..10 comes from (all init-time).
+	*initTimeNames {
+		^#["model (its buffer)", "loops", "the number of inputs", "the number of parameters",
+			"capacity (masses)", "capacity (links)", "capacity (nlLinks)", "capacity (inBindings)",
+			"capacity (outBindings)", "stateBuf", "stateEvery"]
+	}
+
 	checkInputs {
 		// inputs 0..10 are init-time settings: they must not be signals; the buffer (0)
 		// and the state Buffer (9) may be controls (SynthDef arguments): their values when
 		// the synth starts are read
 		[0, 9].do { |k|
-			if(inputs[k].rate == \audio) { ^"%: a buffer input must be a number or a control (init-time), not an audio signal".format(this.name) }
+			if(inputs[k].rate == \audio) {
+				^"%: % must be a number or a control (init-time), not an audio signal".format(this.name, this.class.initTimeNames[k])
+			}
 		};
 		inputs.keep(11).do { |in, i|
-			if(i != 0 and: { i != 9 } and: { in.rate != \scalar }) { ^"%: setting input % must be a number (init-time), not a signal".format(this.name, i) }
+			if(i != 0 and: { i != 9 } and: { in.rate != \scalar }) {
+				^"%: % must be a number (init-time), not a signal".format(this.name, this.class.initTimeNames[i])
+			}
 		};
 		^this.checkValidInputs
 	}

@@ -11,11 +11,11 @@
 //          the end mass to the fixed mass.
 //   Open   no link beyond the end.
 //   Looped the two ends of the axis are neighbours (a ring; both ends must be Looped).
-// One step is the pmpd~ step (pmpd-spec §1.4): forces from the positions and velocities
-// of the previous step, then v += f, x += v. The kernels compute it per mass as a
-// stencil over contiguous arrays, in place, adding each mass's forces in the order
-// pmpd~'s link loop adds them for the equivalent MSS1D model (mss_stencil.hpp), so they
-// are bit-identical to that model (tests/engine/test_string.cpp, test_membrane.cpp).
+// One step is the pmpd~ step (docs/pmpd-behaviour.md §step): forces from the positions
+// and velocities of the previous step, then v += f, x += v. The kernels compute it per
+// mass as a stencil over contiguous arrays, in place, adding each mass's forces in the
+// order pmpd~'s link loop adds them for the equivalent MSS1D model (mss_stencil.hpp), so
+// they are bit-identical to that model (tests/engine/test_string.cpp, test_membrane.cpp).
 //
 // Positions 0..1 along an axis (excitation and pickup points) are linear between masses:
 // 0 and 1 are the two ends; a fixed end is its fixed mass (one spacing beyond the last
@@ -538,7 +538,7 @@ public:
     // border combination without an open end and bending) the fundamental of the
     // discrete structure is exactly freq and decays exactly in t60.
     //
-    // Per mode of the step (pmpd-spec S2), with mu its stiffness and eta its damping
+    // Per mode of the step (docs/pmpd-scenarios.md §S2), with mu its stiffness and eta its damping
     // eigenvalue per step, x[n+1] = (2 - mu - eta) x[n] - (1 - eta) x[n-1]: stable iff
     // mu + 2 eta < 4. The fundamental needs eta = delta (from t60) whatever the split;
     // the link dampers' share h gives the top mode eta_top = delta (1 - h + h aMax / quadA),
@@ -552,12 +552,19 @@ public:
         double w = freq > 0.0 ? 2.0 * pi * freq / mRate : 0.0;
         if (!(w < pi))
             w = pi;
-        const double delta = deltaFor(t60);
-        const double h = hfLoss > 0.0 ? (hfLoss < 1.0 ? hfLoss : 1.0) : 0.0;
-        const double r = std::sqrt(1.0 - delta);
-        const double sw = std::sin(w / 2.0);
-        // pmpd-spec S2: cos w = (2 - mu - delta) / (2 sqrt(1 - delta)), without cancellation
-        const double mu = (1.0 - r) * (1.0 - r) + 4.0 * r * sw * sw;
+        double delta = 0.0;
+        if (t60 < 1e-3)
+            t60 = 1e-3;
+        if (t60 < 1e30) {
+            double steps = t60 * mRate;
+            delta = -std::expm1(-6.0 * std::log(10.0) / steps); // amplitude factor sqrt(1 - delta) per step
+        }
+        double h = hfLoss > 0.0 ? (hfLoss < 1.0 ? hfLoss : 1.0) : 0.0;
+        double r = std::sqrt(1.0 - delta);
+        double sw = std::sin(w / 2.0);
+        // docs/pmpd-scenarios.md §S2: cos w = (2 - mu - delta) / (2 sqrt(1 - delta)),
+        // without cancellation
+        double mu = (1.0 - r) * (1.0 - r) + 4.0 * r * sw * sw;
         double ks = mLambda > 0.0 ? mu / mLambda : 0.0;
         // Gershgorin bounds of the top mode, per unit K_s and per unit link D
         const double muTopPerKs = stiffnessBound(), etaTopPerD = 4.0 * double(mDims);
