@@ -65,23 +65,26 @@
 	// (sampleRate * loops, or sampleRate / blockSize for rate \control). Inverts the
 	// integrator exactly. Link K ratios (e.g. flexural links) are kept; all K zero: K 1 and
 	// the structure's kFlex / k ratio. damping: \links (D = K * eta / mu, every mode
-	// decays in proportion to its mu; the only choice in 1D) or \masses (dEnv = M * eta,
-	// 2D/3D, every mode the same T60; default in 2D/3D, link D set to 0).
-	// Where that is not stable (the top mode's mu + 2 eta reaches 4: too high a freq, or in
-	// 1D link damping that grows with the structure's size), it tunes to the nearest stable
-	// setting instead and posts it (prStableTarget): limited is then true.
+	// decays in proportion to its mu; the default in 1D) or \masses (dEnv = M * eta,
+	// every mode the same T60; the default in 2D/3D, link D set to 0).
+	// In 1D, where the link dampers cannot carry eta stably (their damping of the top mode
+	// grows with the structure's size), the part they cannot carry goes to the masses' dEnv
+	// (ground damping, which MSS's 1D step has): freq and t60 stay exact, linkShare says how
+	// much the links carry. Where no split is stable (too high a freq), it tunes to the
+	// nearest stable setting and posts it (prStableTarget): limited is then true.
 	// Returns an Event: k, d, kFlex, dFlex, dEnv, scale, mu, eta, stepRate, freq, t60
-	// (freq and t60: what the model now has, computed back from the new values), limited.
+	// (freq and t60: what the model now has, computed back from the new values), limited,
+	// linkShare (the share of eta in the link dampers).
 	tune { |freq, t60, structure, sampleRate = 48000, loops = 1, rate = \audio, damping, blockSize = 64|
 		var s = this.prStructure(structure);
 		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
 		var target = MSSModel.modeTarget(freq, t60, stepRate), mu, eta, mu1, scale, ratio, c;
 		var near = s[\links].asArray, flex = s[\flexLinks].asArray, all = near ++ flex;
-		var mobile = this.prMobile(s), mode, muTop, limited;
+		var mobile = this.prMobile(s), mode, muTop, limited, share, ground;
 		#mu, eta = target;
 		damping = damping ?? { if(dim == 1) { \links } { \masses } };
-		if(dim == 1 and: { damping != \links }) {
-			Error("MSSModel.tune: 1D models damp through links only (damping: \\links)").throw
+		if([\links, \masses].includes(damping).not) {
+			Error("MSSModel.tune: damping is \\links or \\masses, not %".format(damping)).throw
 		};
 		if(all.isEmpty) { Error("MSSModel.tune: the structure has no links").throw };
 		if(all.every { |j| links[j][\k] == 0 }) {
@@ -93,58 +96,69 @@
 		muTop = mu1.maxItem;
 		mu1 = mu1.select { |m| m > (1e-9 * mu1.maxItem.abs.max(1e-30)) }.minItem;
 		if(mu1.isNil) { Error("MSSModel.tune: the structure has no vibrating mode").throw };
-		#mu, eta, limited = this.prStableTarget(freq, t60, mu, eta, muTop / mu1, damping, stepRate);
+		#mu, eta, limited, share = this.prStableTarget(freq, t60, mu, eta, muTop / mu1, damping, stepRate);
 		scale = mu / mu1;
 		all.do { |j| this.prSet(\link, j, \k, links[j][\k] * scale) };
-		if(damping == \links) {
-			c = eta / mu;
-			all.do { |j| this.prSet(\link, j, \d, links[j][\k] * c) };
-		} {
-			all.do { |j| this.prSet(\link, j, \d, 0) };
-			mobile.do { |i| this.prSet(\mass, i, \dEnv, masses[i][\m] * eta) };
+		c = eta * share / mu;
+		all.do { |j| this.prSet(\link, j, \d, links[j][\k] * c) };
+		// the rest of eta on the masses (with \links in 1D: where the links cannot carry it
+		// all; a dEnv an earlier split left is cleared)
+		ground = eta * (1 - share);
+		if(damping == \masses or: { ground > 0 } or: { dim == 1 and: { mobile.any { |i| masses[i][\dEnv] != 0 } } }) {
+			mobile.do { |i| this.prSet(\mass, i, \dEnv, masses[i][\m] * ground) };
 		};
 		mode = this.modes(s, sampleRate, loops, rate, 1, blockSize).first;
 		^(k: near.first !? { |j| links[j][\k] }, d: near.first !? { |j| links[j][\d] },
 			kFlex: flex.first !? { |j| links[j][\k] }, dFlex: flex.first !? { |j| links[j][\d] },
-			dEnv: if(damping == \masses) { mobile.first !? { |i| masses[i][\dEnv] } },
-			scale: scale, mu: mu, eta: eta, stepRate: stepRate, freq: mode[\freq], t60: mode[\t60], limited: limited)
+			dEnv: if(damping == \masses or: { ground > 0 }) { mobile.first !? { |i| masses[i][\dEnv] } },
+			scale: scale, mu: mu, eta: eta, stepRate: stepRate, freq: mode[\freq], t60: mode[\t60], limited: limited,
+			linkShare: share)
 	}
 
 	// The nearest stable target to (mu, eta) for the fundamental, as MSSString's tuner does
 	// (plugins/engine/mss_regular.hpp): the top mode must keep mu_top + 2 eta_top <= 3.99,
 	// with mu_top = mu * ratio (ratio: the top mode's stiffness eigenvalue over the
-	// fundamental's) and eta_top = eta * ratio for link damping (1D: D = K eta / mu, every
-	// mode in proportion to its mu) or eta for mass damping (dEnv: every mode alike). Too
-	// high a freq: the highest stable one with this T60; if none oscillates with this T60
-	// (link damping on a long chain), the shortest T60 the links carry at this freq.
-	// Returns [mu, eta, limited] and posts what it changed.
+	// fundamental's) and eta_top = eta (h ratio + 1 - h) in 1D with a share h of eta in the
+	// link dampers (D = K h eta / mu: every mode in proportion to its mu) and the rest on
+	// the masses (dEnv: every mode alike); 2D/3D link damping does not damp the transverse
+	// modes, so it adds no bound. 1D with \links: the largest h up to 1 that is stable
+	// (freq and T60 exact, posted when below 1). Too high a freq even then: the highest
+	// stable one with this T60; if none oscillates with this T60, the shortest T60 the
+	// structure carries at this freq. Returns [mu, eta, limited, h] and posts what it changed.
 	prStableTarget { |freq, t60, mu, eta, ratio, damping, stepRate|
-		var limit = 3.99, perEta, muMax, r, etaMax, played, muAt, lo, hi;
-		// \links in 2D/3D damps along the links only, not the transverse modes: no bound from it
-		if(dim > 1 and: { damping == \links }) { perEta = 1 } {
-			perEta = if(damping == \links) { ratio } { 1 }
+		var limit = 3.99, share = if(damping == \links) { 1 } { 0 }, perEta, muMax, r, etaMax, played, muAt, lo, hi;
+		var linkTop = if(dim == 1) { ratio } { 1 };
+		perEta = { |h| (h * linkTop) + (1 - h) };
+		if((mu * ratio) + (2 * eta * perEta.(share)) <= limit) { ^[mu, eta, false, share] };
+		if(share > 0 and: { dim == 1 }) {
+			// the link share the top mode can take; the rest on the masses' dEnv
+			share = ((limit - (mu * ratio) - (2 * eta)) / (2 * eta * (ratio - 1))).clip(0, 1);
+			if((mu * ratio) + (2 * eta) <= limit) {
+				"MSSModel.tune: the link dampers of this structure can carry only % of the loss for T60 % s at % Hz (its top mode would be unstable); the rest is on the masses' dEnv, so freq and T60 stay exact".format(
+					share.round(0.001), t60, freq).warn;
+				^[mu, eta, false, share]
+			};
 		};
-		if((mu * ratio) + (2 * eta * perEta) <= limit) { ^[mu, eta, false] };
-		muMax = (limit - (2 * eta * perEta)) / ratio;
+		muMax = (limit - (2 * eta * perEta.(share))) / ratio;
 		r = (1 - eta).sqrt;
 		if(muMax > (1 - r).squared) {
 			played = MSSModel.modeOf(muMax, eta, stepRate)[\freq];
 			"MSSModel.tune: % Hz is above the highest stable fundamental of this structure with T60 % s (% Hz at % steps per second); it is tuned to that, with that T60. Raise loops, or use fewer masses".format(
 				freq, t60, played, stepRate).warn;
-			^[muMax, eta, true]
+			^[muMax, eta, true, share]
 		};
 		// the largest eta whose mu (at this freq) leaves the top mode stable, by bisection
 		// (mu + 2 eta of the top mode grows with eta); 0 if even no damping does not
 		muAt = { |e| MSSModel.modeTarget(freq, MSSModel.modeOf(0, e, stepRate)[\t60], stepRate)[0] };
 		lo = 0; hi = eta;
-		if((muAt.(0) * ratio) > limit) { ^[limit * 0.999 / ratio, 0, true] };
-		60.do { var mid = (lo + hi) / 2; if((muAt.(mid) * ratio) + (2 * mid * perEta) <= limit) { lo = mid } { hi = mid } };
+		if((muAt.(0) * ratio) > limit) { ^[limit * 0.999 / ratio, 0, true, share] };
+		60.do { var mid = (lo + hi) / 2; if((muAt.(mid) * ratio) + (2 * mid * perEta.(share)) <= limit) { lo = mid } { hi = mid } };
 		etaMax = lo;
 		mu = muAt.(etaMax);
 		played = MSSModel.modeOf(mu, etaMax, stepRate);
-		"MSSModel.tune: the link dampers of this structure cannot carry T60 % s at % Hz (its top mode would be unstable, and no frequency oscillates with that T60); it is tuned to % Hz with T60 % s, the shortest they carry. For shorter decays add ground dampers (in 1D, links to a fixed mass with K 0 and D = M * eta)".format(
+		"MSSModel.tune: this structure cannot carry T60 % s at % Hz stably (its top mode would be unstable, and no frequency oscillates with that T60); it is tuned to % Hz with T60 % s, the shortest it carries".format(
 			t60, freq, played[\freq], played[\t60]).warn;
-		^[mu, etaMax, true]
+		^[mu, etaMax, true, share]
 	}
 
 	// Stability of the whole model under the default integrator. Per mode the step is
@@ -542,10 +556,9 @@
 		all.do { |j| sk = sk + links[j][\k].abs; sd = sd + (links[j][\d] * links[j][\k].abs) };
 		c = if(sk > 0) { sd / all.collect { |j| links[j][\k].squared }.sum.max(1e-300) } { 0 };
 		// 2D/3D link damping acts along links only: it damps no transverse mode
-		if(dim > 1) {
-			c = 0;
-			if(mobile.notEmpty) { b = mobile.collect { |i| masses[i][\dEnv] / masses[i][\m] }.mean };
-		};
+		if(dim > 1) { c = 0 };
+		// mass dEnv damps every mode alike (in 1D too: an MSS extension of pmpd~)
+		if(mobile.notEmpty) { b = mobile.collect { |i| masses[i][\dEnv] / masses[i][\m] }.mean };
 		^[c, b]
 	}
 }

@@ -154,9 +154,20 @@ TestMSSUnits : UnitTest {
 		this.assert(m.stability[\stable], "K 3.9 D 0.04: 3.98 < 4, stable");
 	}
 
-	// issue 18: tune gives the nearest stable setting where the asked one is not, and says so
+	// issue 18: tune is exact where a stable split of the loss exists (in 1D the part the link
+	// dampers cannot carry goes to the masses' dEnv), else gives the nearest stable setting
+	// and says so; measured from NRT renders, not only from the coefficients
 	test_tune_is_exact_or_honestly_limited {
-		var m, s, r, st;
+		var m, s, r, st, y, f, t, check;
+		check = { |what, freq, t60, loops = 1, seconds = 1.0, from = 480|
+			y = MSSTestUtil.render({ MSS1D.ar(m, loops: loops) }, m, seconds)[0];
+			f = this.class.measureFreq(y, 48000, from);
+			t = this.class.measureT60(y, 48000, from);
+			"TestMSSUnits: %: measured % Hz (% cents), T60 % s (% percent)".format(what, f.round(1e-4),
+				(1200 * log2(f / freq)).round(1e-4), t.round(1e-5), ((t / t60 - 1) * 100).round(1e-4)).postln;
+			this.assert((1200 * log2(f / freq)).abs < 1, "%: plays % Hz for % Hz".format(what, f, freq));
+			this.assert((t / t60 - 1).abs < 0.01, "%: T60 % s for % s".format(what, t, t60));
+		};
 		// 24 masses at 1760 Hz and loops 1: above the limit; it plays the highest stable freq
 		#m, s = this.class.string(24);
 		r = m.tune(1760, 0.5, s, 48000, 1);
@@ -165,18 +176,32 @@ TestMSSUnits : UnitTest {
 		this.assert(r[\freq] < 1760 and: { r[\freq] > 800 }, "it plays the highest stable freq (% Hz)".format(r[\freq]));
 		this.assertFloatEquals(r[\t60], 0.5, "with the T60 asked", 1e-6);
 		this.assert(st[\muEff] > 3.9, "at the edge of stability (mu + 2 eta = %)".format(st[\muEff]));
-		// 256 masses at 41.2 Hz, T60 1 s, links only (1D): no freq oscillates with that T60,
-		// the links carry a longer one; the result is stable and says so
+		check.("24 masses, 1760 Hz (limited)", r[\freq], 0.5);
+		// 256 masses at 41.2 Hz, T60 1 s (the issue's first string): the links carry part of
+		// the loss, dEnv the rest; exact, stable, not limited
 		#m, s = this.class.string(256);
+		m.outPos(0, 37); // near where the issue heard it (0.13), the fundamental well above the rest
 		r = m.tune(41.2, 1, s);
 		st = m.stability;
-		this.assert(r[\limited] and: { st[\stable] }, "256 masses, 1 s through the links: limited and stable (%)".format(st[\message]));
+		this.assert(r[\limited].not and: { st[\stable] }, "256 masses, 41.2 Hz, 1 s: exact and stable (%)".format(st[\message]));
+		this.assert(r[\linkShare] > 0 and: { r[\linkShare] < 1 } and: { r[\dEnv] > 0 },
+			"the links carry part of the loss (%), dEnv the rest (%)".format(r[\linkShare], r[\dEnv]));
 		this.assertFloatEquals(r[\freq], 41.2, "the freq is kept", 1e-6);
-		this.assert(r[\t60] > 1, "the shortest T60 the links carry (% s)".format(r[\t60]));
+		this.assertFloatEquals(r[\t60], 1, "and the T60", 1e-6);
+		check.("256 masses, 41.2 Hz, T60 1 s", 41.2, 1, 1, 1.0, 2400);
+		// the same structure retuned where the links carry it all: dEnv back to 0
+		r = m.tune(41.2, 10, s);
+		this.assert(r[\linkShare] == 1 and: { m.masses[s[\mobile][0]][\dEnv] == 0 }, "T60 10 s: all in the links, dEnv 0");
+		// T60 so short no freq oscillates stably at 4000 Hz on 24 masses (even on the ground):
+		// the shortest T60 it carries at that freq
+		#m, s = this.class.string(24);
+		r = m.tune(400, 0.0005, s);
+		this.assert(r[\limited] and: { m.stability[\stable] } and: { r[\t60] > 0.0005 },
+			"T60 0.5 ms at 400 Hz: limited to % s, stable".format(r[\t60]));
 		// a playable request is exact and not limited
 		#m, s = this.class.string(24);
 		r = m.tune(220, 1, s);
-		this.assert(r[\limited].not, "220 Hz on 24 masses is not limited");
+		this.assert(r[\limited].not and: { r[\linkShare] == 1 }, "220 Hz on 24 masses is not limited, all in the links");
 		this.assertFloatEquals(r[\freq], 220, "and exact", 1e-6);
 	}
 
