@@ -24,6 +24,8 @@ if(MSS_SANITIZERS)
     target_include_directories(mss_engine_tests_sanitized PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
     set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_compile_options(mss_engine_tests_sanitized PRIVATE ${sanitize} -O1 -g)
+    # a sample of the slow accuracy grids (test_tuning_grid.cpp): this run is for memory errors
+    target_compile_definitions(mss_engine_tests_sanitized PRIVATE MSS_SANITIZED=1)
     target_link_options(mss_engine_tests_sanitized PRIVATE ${sanitize})
     add_test(NAME engine.sanitized COMMAND mss_engine_tests_sanitized)
     set_tests_properties(engine.sanitized PROPERTIES

@@ -357,6 +357,8 @@ void runCase(const Case& k) {
         for (std::size_t i = 1; i < y.size(); ++i)
             crossings += (y[i - 1] < 0.0) != (y[i] < 0.0);
         EXPECT_LE(crossings, 1) << what << ": the limit is 0 Hz (overdamped), yet it oscillates";
+        if (std::getenv("MSS_TUNING_VERBOSE"))
+            std::printf("%s: limit 0 Hz (overdamped), %d zero crossings\n", what.c_str(), crossings);
         return;
     }
     Fit f = fitDampedSine(y, stepRate / double(every));
@@ -377,9 +379,10 @@ void runCase(const Case& k) {
                                            << ", fit residual " << f.residual;
     }
     if (std::getenv("MSS_TUNING_VERBOSE"))
-        std::printf("%s: limit %.4f Hz, plays %.4f Hz (%+.4f cents), T60 %+.4f %%, link share %.3f, residual %.1e, "
-                    "%.0f ms\n",
-                    what.c_str(), limit, f.freq, err, 100.0 * t60err, tuner.linkShare(), f.residual,
+        std::printf("%s: limit %.4f Hz%s, plays %.4f Hz (%+.4f cents, tolerance %g), T60 %+.4f %%, link share %.3f, "
+                    "residual %.1e, %.0f ms\n",
+                    what.c_str(), limit, above ? " (asked above it)" : "", f.freq, err, centsTolerance, 100.0 * t60err,
+                    tuner.linkShare(), f.residual,
                     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
 }
 
@@ -435,15 +438,65 @@ std::vector<Case> gridCases(int dims) {
     return cases;
 }
 
+// The full grid: every combination of the axes' values above (bench/run_bench_tuning.sh
+// runs it; its result is in bench/REPORT_tuning.md).
+std::vector<Case> fullGridCases(int dims) {
+    const double freqs[] = { 20.0, -0.35, -0.999, -1.5 };
+    const double t60s[] = { 0.05, 1.0, 30.0 };
+    const double hfLosses[] = { 0.0, 0.5, 1.0 };
+    const double inharms[] = { 0.0, 0.01 };
+    const int loopsList[] = { 1, 2, 3, 4 };
+    std::vector<Case> cases;
+    for (const Case& base : gridCases(dims)) {
+        // one base case per size and border combination (the first of each)
+        if (!cases.empty()) {
+            const Case& last = cases.back();
+            bool same = last.size[0] == base.size[0] && last.size[1] == base.size[1];
+            for (int d = 0; d < 2 * dims; ++d)
+                same = same && last.b[d] == base.b[d];
+            if (same)
+                continue;
+        }
+        for (double f : freqs)
+            for (double t : t60s)
+                for (double h : hfLosses)
+                    for (double b : inharms)
+                        for (int l : loopsList) {
+                            Case k = base;
+                            k.freq = f, k.t60 = t, k.hfLoss = h, k.inharm = b, k.loops = l;
+                            cases.push_back(k);
+                        }
+    }
+    return cases;
+}
+
+// Under the sanitizers (engine.sanitized: memory errors, not accuracy) a sample of the
+// grid keeps the run short.
+#ifdef MSS_SANITIZED
+const std::size_t kGridStride = 7;
+#else
+const std::size_t kGridStride = 1;
+#endif
+
+void runGrid(const std::vector<Case>& cases) {
+    for (std::size_t i = 0; i < cases.size(); i += kGridStride)
+        runCase(cases[i]);
+}
+
 } // namespace
 
-TEST(TuningGrid, StringExactOrHonestlyLimited) {
-    for (const Case& k : gridCases(1))
+TEST(TuningGrid, StringExactOrHonestlyLimited) { runGrid(gridCases(1)); }
+
+TEST(TuningGrid, MembraneExactOrHonestlyLimited) { runGrid(gridCases(2)); }
+
+// bench only (--gtest_also_run_disabled_tests): 5760 strings and 6912 membranes
+TEST(TuningGrid, DISABLED_FullString) {
+    for (const Case& k : fullGridCases(1))
         runCase(k);
 }
 
-TEST(TuningGrid, MembraneExactOrHonestlyLimited) {
-    for (const Case& k : gridCases(2))
+TEST(TuningGrid, DISABLED_FullMembrane) {
+    for (const Case& k : fullGridCases(2))
         runCase(k);
 }
 
