@@ -54,7 +54,9 @@ std::vector<double> closedShape(const Axis& a, int m) {
 // bending beta: A's own modes where they are the stiffness matrix's, else dense inverse
 // iteration (Eigen's LDLT; the rigid motion projected out).
 std::vector<double> axisShape(const Axis& a, double beta, int m) {
-    if (beta == 0.0 || (a.lo != Border::Open && a.hi != Border::Open))
+    // a rigid axis' mode 0 is its rigid motion, whatever the bending (the inverse iteration
+    // below would factor a singular matrix)
+    if (beta == 0.0 || (a.lo != Border::Open && a.hi != Border::Open) || (m == 0 && mss::regular::axisRigid(a)))
         return closedShape(a, m);
     const int n = a.n;
     const std::size_t count = std::size_t(n);
@@ -237,7 +239,11 @@ void runCase(const Case& k) {
     ASSERT_TRUE(tuner.init(tm.data(), tm.size(), axes, k.dims, stepRate));
     tuner.setInharm(k.inharm);
     const double limit = tuner.maxFreq(k.t60);
-    const double asked = k.freq > 0.0 ? k.freq : -k.freq * limit;
+    // k.freq -f: f times the limit; inside the range (f 0.35) not below 20 Hz: issue 18's grid
+    // runs from 20 Hz to the limit (below 20 Hz see bench/REPORT_tuning.md)
+    double asked = k.freq > 0.0 ? k.freq : -k.freq * limit;
+    if (k.freq < 0.0 && -k.freq < 0.9)
+        asked = std::max(asked, 20.0);
     StepCoeffs c = tuner.coeffs(asked, k.t60, k.hfLoss);
     const bool above = asked > limit || limit == 0.0; // 0: no oscillation with this T60 at all
     const double expected = above ? limit : asked;
@@ -389,7 +395,7 @@ void runCase(const Case& k) {
 // The grid: for every size and border, cases that rotate through the other axes' values
 // (so each value of each axis meets many of the others), plus the corners.
 std::vector<Case> gridCases(int dims) {
-    const double freqs[] = { 20.0, -0.35, -0.999, -1.5 }; // Hz, or times the limit
+    const double freqs[] = { 20.0, -0.35, -0.999, -1.5 }; // Hz, or times the limit (runCase)
     const double t60s[] = { 0.05, 1.0, 30.0 };
     const double hfLosses[] = { 0.0, 0.5, 1.0 };
     const double inharms[] = { 0.0, 0.01 };
