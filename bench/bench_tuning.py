@@ -53,7 +53,7 @@ def main(path):
         loose = [c for c in cases if c["tol"] != 1.0]
         if loose:
             wl = max(loose, key=lambda c: abs(c["cents"]))
-            print(f"* the non-modal corner (open end, bending, link loss, dying within two periods; 3-cent "
+            print(f"* the non-modal corner (open end, bending, link loss, dying within two periods; 7-cent "
                   f"bound), {len(loose)} cases: worst {wl['cents']:+.4f} cents ({describe(wl)})")
         print(f"* worst T60 error: {wt['t60err']:+.4f} % ({describe(wt)})")
         print(f"* render and fit time: {sum(c['ms'] for c in cases) / 1000:.0f} s in all\n")
