@@ -1,5 +1,11 @@
 # mss_add_plugin(NAME source...): builds the scsynth plugin NAME.so and, with
-# MSS_SUPERNOVA, its twin NAME_supernova.so, both into ${MSS_PLUGIN_OUTPUT_DIR}.
+# MSS_SUPERNOVA, its twin NAME_supernova.so, both into ${MSS_PLUGIN_OUTPUT_DIR} (.scx on
+# macOS and Windows). The targets mss_plugins (every plugin) and mss_scsynth_plugins (the
+# scsynth ones: what `make demo` needs) build them without the tests.
+if(NOT TARGET mss_plugins)
+    add_custom_target(mss_plugins)
+    add_custom_target(mss_scsynth_plugins)
+endif()
 function(mss_add_plugin name)
     set(variants scsynth)
     if(MSS_SUPERNOVA)
@@ -25,6 +31,10 @@ function(mss_add_plugin name)
             LIBRARY_OUTPUT_DIRECTORY ${MSS_PLUGIN_OUTPUT_DIR})
         if(APPLE OR WIN32)
             set_target_properties(${target} PROPERTIES SUFFIX ".scx")
+        endif()
+        add_dependencies(mss_plugins ${target})
+        if(server STREQUAL "scsynth")
+            add_dependencies(mss_scsynth_plugins ${target})
         endif()
         install(TARGETS ${target} LIBRARY DESTINATION ${MSS_INSTALL_DIR}/plugins COMPONENT plugins)
     endforeach()

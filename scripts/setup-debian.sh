@@ -5,7 +5,9 @@ packages=(
     cmake g++ make pkg-config clang libclang-rt-14-dev valgrind
     supercollider-server supercollider-language supercollider-dev supercollider-supernova
     libeigen3-dev libsndfile1-dev libgtest-dev
-    puredata-core pd-pmpd jackd2 python3
+    puredata-core pd-pmpd jackd2 python3 zip
+    # cross-builds (cmake/toolchains/) and their tests: GoogleTest's source for the targets
+    g++-aarch64-linux-gnu qemu-user-static g++-mingw-w64-x86-64 wine wine64 googletest
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,37 @@
+#!/bin/bash
+# Every engine header, in one translation unit, compiles as strict ISO C++17
+# (-pedantic-errors: no GNU extension the standard diagnoses; no variable-length array,
+# which MSVC lacks) with GCC and clang, and with the cross compilers of cmake/toolchains/
+# where installed (MinGW-w64: a strict-ANSI C library, no M_PI; aarch64: no x86 intrinsics).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+engine=$(cd "$here/../../plugins/engine" && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+# The headers that include Eigen (mss_modal, mss_implicit_factor) take ~20 s of CPU per
+# compiler: GCC checks them; the others check the rest.
+eigen=$(grep -l "include <Eigen/" "$engine"/*.hpp)
+for h in "$engine"/*.hpp; do
+    echo "#include \"$(basename "$h")\"" >> "$tmp/all_headers.cpp"
+    grep -qxF "$h" <<< "$eigen" || echo "#include \"$(basename "$h")\"" >> "$tmp/plain_headers.cpp"
+done
+flags=(-std=c++17 -pedantic-errors -Werror=vla -Wall -Wextra -fsyntax-only -I"$engine" -I/usr/include/eigen3)
+failed=0 checked=0
+for cxx in g++ clang++ aarch64-linux-gnu-g++ x86_64-w64-mingw32-g++-posix; do
+    if ! command -v "$cxx" > /dev/null; then
+        echo "skip: $cxx is not installed"
+        continue
+    fi
+    checked=$((checked + 1))
+    tu=$tmp/plain_headers.cpp
+    [ "$cxx" = g++ ] && tu=$tmp/all_headers.cpp
+    if "$cxx" "${flags[@]}" "$tu" 2> "$tmp/err"; then
+        echo "ok: $cxx ($(grep -c include "$tu") headers)"
+    else
+        echo "FAIL: $cxx"
+        head -40 "$tmp/err"
+        failed=$((failed + 1))
+    fi
+done
+[ "$checked" -ge 2 ] || { echo "FAIL: neither g++ nor clang++ found"; exit 1; }
+exit $failed
