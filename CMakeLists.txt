@@ -16,7 +16,16 @@ endif()
 
 option(MSS_SUPERNOVA "Also build the supernova variant of every plugin" ON)
 option(MSS_BUILD_TESTS "Build the tests and test tools" ON)
-set(MSS_INSTALL_DIR "$ENV{HOME}/.local/share/SuperCollider/Extensions/MSS"
+# SuperCollider's user Extensions folder (Platform.userExtensionDir) of each platform
+if(WIN32)
+    file(TO_CMAKE_PATH "$ENV{LOCALAPPDATA}" mss_user_data)
+    set(mss_extensions "${mss_user_data}/SuperCollider/Extensions")
+elseif(APPLE)
+    set(mss_extensions "$ENV{HOME}/Library/Application Support/SuperCollider/Extensions")
+else()
+    set(mss_extensions "$ENV{HOME}/.local/share/SuperCollider/Extensions")
+endif()
+set(MSS_INSTALL_DIR "${mss_extensions}/MSS"
     CACHE PATH "Where `make install` puts the MSS package (plugins, classes, help)")
 set(MSS_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
 
@@ -33,7 +42,11 @@ foreach(flags IN ITEMS CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_R
 endforeach()
 add_library(mss_engine INTERFACE)
 target_include_directories(mss_engine INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/engine)
-target_compile_options(mss_engine INTERFACE -ffp-contract=off -fno-math-errno -Wall -Wextra)
+if(MSVC) # Visual Studio 2022: /fp:precise contracts nothing into FMA (no /fp:contract)
+    target_compile_options(mss_engine INTERFACE /fp:precise /W4)
+else()
+    target_compile_options(mss_engine INTERFACE -ffp-contract=off -fno-math-errno -Wall -Wextra)
+endif()
 
 mss_add_plugin(MSS plugins/MSS/MSS.cpp)
 mss_add_plugin(MSSString plugins/MSSString/MSSString.cpp)
@@ -58,6 +71,20 @@ install(DIRECTORY classes/ DESTINATION ${MSS_INSTALL_DIR}/classes COMPONENT libr
 install(DIRECTORY HelpSource/ DESTINATION ${MSS_INSTALL_DIR}/HelpSource COMPONENT library)
 install(DIRECTORY examples/ DESTINATION ${MSS_INSTALL_DIR}/examples COMPONENT library)
 install(FILES README.md CHANGELOG.md DESTINATION ${MSS_INSTALL_DIR} COMPONENT library)
+
+# `make package`: MSS-<version>-<platform>.zip of this build (scripts/make-package), the
+# platform named as SuperCollider users know it (linux-x86_64, linux-aarch64, windows-x86_64).
+string(TOLOWER "${CMAKE_SYSTEM_NAME}" mss_os)
+string(REPLACE "darwin" "macos" mss_os "${mss_os}")
+string(TOLOWER "${CMAKE_SYSTEM_PROCESSOR}" mss_cpu)
+string(REGEX REPLACE "^(amd64|x64)$" "x86_64" mss_cpu "${mss_cpu}")
+string(REGEX REPLACE "^arm64$" "aarch64" mss_cpu "${mss_cpu}")
+set(MSS_PLATFORM "${mss_os}-${mss_cpu}" CACHE STRING "Platform part of the release package's name")
+set(MSS_PACKAGE_DIR ${CMAKE_SOURCE_DIR}/dist CACHE PATH "Where the release packages go")
+add_custom_target(mss_package
+    COMMAND ${CMAKE_SOURCE_DIR}/scripts/make-package ${CMAKE_BINARY_DIR}
+            MSS-${PROJECT_VERSION}-${MSS_PLATFORM} ${MSS_PACKAGE_DIR}
+    DEPENDS mss_plugins VERBATIM)
 
 if(MSS_BUILD_TESTS)
     enable_testing()

@@ -46,8 +46,8 @@ cross-build: setup
 	cmake --build $(WIN_BUILD) -j$(JOBS)
 
 cross-test: cross-build
-	cd $(ARM_BUILD) && ctest -L engine --output-on-failure -j$(JOBS)
-	cd $(WIN_BUILD) && ctest -L engine --output-on-failure -j$(JOBS)
+	cd $(ARM_BUILD) && ctest -L 'engine|plugins' --output-on-failure -j$(JOBS)
+	cd $(WIN_BUILD) && ctest -L 'engine|plugins' --output-on-failure -j$(JOBS)
 
 # dist/MSS-<version>-<platform>.zip for linux-x86_64, linux-aarch64, windows-x86_64
 # (the plugins only are built: no test).
