@@ -2,10 +2,19 @@
 #   engine/       C++ unit tests of the physics core (GoogleTest), analytic references
 #   sclang/       class-library tests run by headless sclang
 #   conformance/  NRT renders of scenes compared with Pd's pmpd~ and analytic values
-find_package(GTest REQUIRED)
+# GoogleTest: the system's (libgtest-dev), or for a cross-build (no target library)
+# built from Debian's source package googletest.
+find_package(GTest QUIET)
+if(NOT GTest_FOUND AND EXISTS /usr/src/googletest/CMakeLists.txt)
+    set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+    set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+    add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+    add_library(GTest::gtest ALIAS gtest)
+    add_library(GTest::gtest_main ALIAS gtest_main)
+elseif(NOT GTest_FOUND)
+    message(FATAL_ERROR "GoogleTest not found: install libgtest-dev (or googletest for cross-builds)")
+endif()
 include(GoogleTest)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 
 file(GLOB engine_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_*.cpp)
 add_executable(mss_engine_tests ${engine_test_sources})
@@ -14,7 +23,48 @@ target_include_directories(mss_engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
 # Eigen: dense reference eigensolver for the string/membrane tuning tests (test_string*.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(mss_engine_tests PRIVATE Eigen3::Eigen)
-gtest_discover_tests(mss_engine_tests TEST_PREFIX engine. DISCOVERY_TIMEOUT 30)
+# Cross-builds run them through CMAKE_CROSSCOMPILING_EMULATOR (qemu, wine), listing too.
+gtest_discover_tests(mss_engine_tests TEST_PREFIX engine. DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS engine)
+
+# A cross-build (cmake/toolchains/) has the engine tests only: the rest needs the target's
+# SuperCollider, Pd and libsndfile. engine.regular: the regular kernels' tests alone, what
+# `make test` cross-builds and runs (cross.aarch64 below).
+if(CMAKE_CROSSCOMPILING)
+    add_executable(mss_engine_tests_regular engine/test_string.cpp engine/test_membrane.cpp)
+    target_link_libraries(mss_engine_tests_regular PRIVATE mss_engine GTest::gtest_main Eigen3::Eigen)
+    target_include_directories(mss_engine_tests_regular PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+    set_target_properties(mss_engine_tests_regular PROPERTIES EXCLUDE_FROM_ALL ON)
+    add_test(NAME engine.regular COMMAND mss_engine_tests_regular)
+    # every plugin built exports the server's entry points (and on Windows needs no MinGW DLL)
+    add_test(NAME cross.plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cross/check_plugins.sh ${MSS_PLUGIN_OUTPUT_DIR})
+    set_tests_properties(cross.plugins PROPERTIES LABELS plugins)
+    return()
+endif()
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+
+# The regular kernels' portable lanes (what compilers without GNU vectors, e.g. MSVC,
+# build: mss_regular.hpp) give the same samples as the MSS1D model and every variant.
+add_executable(mss_engine_tests_portable engine/test_string.cpp engine/test_membrane.cpp)
+target_link_libraries(mss_engine_tests_portable PRIVATE mss_engine GTest::gtest_main Eigen3::Eigen)
+target_include_directories(mss_engine_tests_portable PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+target_compile_definitions(mss_engine_tests_portable PRIVATE MSS_PORTABLE_VECTORS)
+add_test(NAME engine.portable COMMAND mss_engine_tests_portable)
+
+# aarch64 (when scripts/setup-debian.sh installed the cross compiler and qemu): the regular
+# kernels' tests, cross-built and run under qemu (cross/run.sh); make cross-test runs all.
+find_program(MSS_AARCH64_CXX aarch64-linux-gnu-g++)
+find_program(MSS_QEMU_AARCH64 qemu-aarch64-static)
+if(MSS_AARCH64_CXX AND MSS_QEMU_AARCH64)
+    add_test(NAME cross.aarch64 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cross/run.sh ${CMAKE_BINARY_DIR})
+    set_tests_properties(cross.aarch64 PROPERTIES TIMEOUT 900 PROCESSORS 2)
+endif()
+
+# The engine headers compile as strict C++17 (-pedantic-errors, no VLA) with GCC, clang
+# and the cross compilers where installed (portability/check_headers.sh).
+add_test(NAME portability.headers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/portability/check_headers.sh)
+set_tests_properties(portability.headers PROPERTIES TIMEOUT 300)
 
 # The same engine tests under AddressSanitizer and UndefinedBehaviorSanitizer.
 option(MSS_SANITIZERS "Also run the engine tests under ASan and UBSan" ON)
@@ -79,6 +129,10 @@ foreach(example IN LISTS examples)
         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.py ${example})
     set_tests_properties(example.${name} PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 endforeach()
+
+# The README's quick start renders at a safe level (peak below 0.5).
+add_test(NAME readme.quickstart COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_readme.py)
+set_tests_properties(readme.quickstart PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 
 # MSSString / MSSMembrane on supernova: the same samples as on scsynth and as the MSS1D model.
 add_test(NAME supernova.regular
@@ -147,7 +201,7 @@ endforeach()
 
 # Packaging: `make install`'s layout works alone, and the folder works as a Quark.
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
-    ${CMAKE_BINARY_DIR} ${MSS_INSTALL_DIR} ${PROJECT_VERSION})
+    ${CMAKE_BINARY_DIR} ${MSS_INSTALL_DIR} ${PROJECT_VERSION} ${MSS_PLATFORM})
 set_tests_properties(package PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 
 # Every guide's code blocks that play with MSSRender render offline to a real sound.

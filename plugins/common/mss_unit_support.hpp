@@ -8,8 +8,12 @@
 #include "mss_network.hpp" // mss::Signal
 
 #include <cmath>
-#if defined(__SSE__) || defined(__x86_64__)
+#include <cstdint>
+#if defined(__SSE__) || defined(__x86_64__) || defined(_M_X64)
+#define MSS_DENORMALS_MXCSR 1
 #include <xmmintrin.h>
+#elif defined(__aarch64__) && defined(__GNUC__)
+#define MSS_DENORMALS_FPCR 1
 #endif
 
 namespace mss::unit {
@@ -19,28 +23,41 @@ namespace mss::unit {
 // supernova 3.13 does not in NRT (measured: tests/faults/check_decay.py), where a decaying
 // model's state would pass through the subnormal range, many times slower, and reach the
 // outputs. The thread's own flags come back afterwards; where they are set already, this
-// only reads them.
+// only reads them. x86: MXCSR's FTZ and DAZ; aarch64: FPCR.FZ (flushes both inputs and
+// results, as the two x86 flags do).
 class DenormalGuard {
 public:
     DenormalGuard() {
-#if defined(__SSE__) || defined(__x86_64__)
+#if MSS_DENORMALS_MXCSR
         mSaved = _mm_getcsr();
         if ((mSaved & kFlags) != kFlags)
             _mm_setcsr(mSaved | kFlags);
+#elif MSS_DENORMALS_FPCR
+        __asm__ __volatile__("mrs %0, fpcr" : "=r"(mSaved));
+        if ((mSaved & kFlags) != kFlags)
+            __asm__ __volatile__("msr fpcr, %0" : : "r"(mSaved | kFlags));
 #endif
     }
     ~DenormalGuard() {
-#if defined(__SSE__) || defined(__x86_64__)
+#if MSS_DENORMALS_MXCSR
         if ((mSaved & kFlags) != kFlags)
-            _mm_setcsr(mSaved);
+            _mm_setcsr(unsigned(mSaved));
+#elif MSS_DENORMALS_FPCR
+        if ((mSaved & kFlags) != kFlags)
+            __asm__ __volatile__("msr fpcr, %0" : : "r"(mSaved));
 #endif
     }
     DenormalGuard(const DenormalGuard&) = delete;
     DenormalGuard& operator=(const DenormalGuard&) = delete;
 
 private:
+#if MSS_DENORMALS_FPCR
+    static constexpr std::uint64_t kFlags = std::uint64_t(1) << 24; // FPCR.FZ: inputs and results
+    std::uint64_t mSaved = 0;
+#else
     static constexpr unsigned kFlags = 0x8040; // MXCSR: FTZ (bit 15), DAZ (bit 6)
     unsigned mSaved = 0;
+#endif
 };
 
 // The SndBuf for a buffer number (global, then the synth's LocalBufs), or nullptr.

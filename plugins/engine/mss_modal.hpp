@@ -389,7 +389,7 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
     double strongest = 0;
     for (int k = 0; k < int(M.lam.size()); ++k) {
         const cd lam = M.lam[std::size_t(k)];
-        Kept m { k, lam.imag() > 0 ? 2.0 : 1.0, lam.imag() / (2 * M_PI) * stepRate, 0.0 };
+        Kept m { k, lam.imag() > 0 ? 2.0 : 1.0, lam.imag() / (2 * kPi) * stepRate, 0.0 };
         double in = 0, outC = 0;
         for (int i = 0; i < h.inlets; ++i)
             in += std::abs(M.b(k, i));

@@ -28,6 +28,8 @@
 
 namespace mss {
 
+// pi (M_PI is not standard C++: strict-ANSI builds such as MinGW's -std=c++17 lack it)
+constexpr double kPi = 3.14159265358979323846;
 constexpr float kDefaultMin = -1e6f; // pmpd's default position bounds
 constexpr float kDefaultMax = 1e6f;
 constexpr float kNoBound = std::numeric_limits<float>::infinity(); // a mass's own bounds, unset

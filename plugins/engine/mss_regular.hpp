@@ -35,13 +35,32 @@
 #include <cstddef>
 #include <cstdint>
 
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+// The kernels' vectors: GCC/clang vector extensions (SSE/AVX on x86, NEON on aarch64),
+// or, for other compilers (MSVC) or with MSS_PORTABLE_VECTORS defined, plain arrays of
+// lanes in loops the compiler may vectorise itself (mss_stencil.hpp). Same samples.
+#if defined(__GNUC__) && !defined(MSS_PORTABLE_VECTORS)
+#define MSS_GNU_VECTORS 1
+#else
+#define MSS_GNU_VECTORS 0
+#endif
+
+// Run-time choice among SSE2, AVX2 and AVX-512 variants: x86 with GNU vectors only.
+#if MSS_GNU_VECTORS && (defined(__x86_64__) || defined(__i386__))
 #define MSS_X86_DISPATCH 1
 #else
 #define MSS_X86_DISPATCH 0
 #endif
 
+#if defined(__GNUC__)
 #define MSS_ALWAYS_INLINE inline __attribute__((always_inline))
+#define MSS_LAMBDA_INLINE __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define MSS_ALWAYS_INLINE __forceinline
+#define MSS_LAMBDA_INLINE
+#else
+#define MSS_ALWAYS_INLINE inline
+#define MSS_LAMBDA_INLINE
+#endif
 
 namespace mss {
 namespace regular {
@@ -190,9 +209,21 @@ constexpr int kGhost = 16; // floats of padding on each side of a string array (
 
 // ---- instruction-set dispatch ----
 
+// Sse2 is the 4-lane variant every CPU runs: SSE2 on x86-64, NEON on aarch64 (the same
+// GNU vector code, compiled for it), or the portable lanes.
 enum class Isa : int { Sse2 = 0, Avx2 = 1, Avx512 = 2 };
 
-inline const char* isaName(Isa isa) { return isa == Isa::Avx512 ? "avx512f" : isa == Isa::Avx2 ? "avx2" : "sse2"; }
+#if !MSS_GNU_VECTORS
+constexpr const char* kBaseIsaName = "portable";
+#elif defined(__aarch64__) || defined(__ARM_NEON)
+constexpr const char* kBaseIsaName = "neon";
+#else
+constexpr const char* kBaseIsaName = "sse2";
+#endif
+
+inline const char* isaName(Isa isa) {
+    return isa == Isa::Avx512 ? "avx512f" : isa == Isa::Avx2 ? "avx2" : kBaseIsaName;
+}
 
 // The widest instruction set this CPU (and OS) supports among the kernels' variants.
 // All variants compute the same operations in the same order (no FMA: the engine builds

@@ -61,7 +61,7 @@ public:
     }
     void init() {
         for (int k = 0; k < mN / 2; ++k) {
-            double w = 2.0 * M_PI * k / mN;
+            double w = 2.0 * kPi * k / mN;
             mCos[k] = float(std::cos(w));
             mSin[k] = float(std::sin(w));
         }
@@ -182,7 +182,7 @@ public:
         if (mFft.size() > 0)
             mFft.init();
         for (int k = 0; k < mSpecPoints; ++k) { // Schroeder phases: a low crest factor for any magnitudes
-            double ph = M_PI * double(k + 1) * double(k + 1) / double(mSpecPoints);
+            double ph = kPi * double(k + 1) * double(k + 1) / double(mSpecPoints);
             mSpecCos[k] = float(std::cos(ph));
             mSpecSin[k] = float(std::sin(ph));
         }
@@ -425,7 +425,7 @@ private:
     float regionWeight(int i, float p, float width) const {
         const float half = std::max(0.5f * width, 1.f / float(mNet.numMasses() - 1));
         const float d = std::fabs(place(i) - p);
-        return d < half ? 0.5f * (1.f + std::cos(float(M_PI) * d / half)) : 0.f;
+        return d < half ? 0.5f * (1.f + std::cos(float(kPi) * d / half)) : 0.f;
     }
 
     // The excitation shape at mass i: from the Buffer (resampled), or built in: a raised

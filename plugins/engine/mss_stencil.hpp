@@ -18,9 +18,11 @@
 // template variant; it would add an exact 0).
 //
 // The kernel is compiled for SSE2 (4 lanes, the x86-64 floor), AVX2 (8) and AVX-512F
-// (16) and chosen at run time (regular::bestIsa). All variants do the same float
-// operations in the same order (no FMA: -ffp-contract=off), so they are bit-identical
-// to each other and to the MSS1D model; tests/engine/test_string.cpp checks both.
+// (16) and chosen at run time (regular::bestIsa); elsewhere for 4 lanes (NEON on
+// aarch64; plain arrays with compilers without GNU vectors, mss_regular.hpp). All
+// variants do the same float operations in the same order (no FMA: -ffp-contract=off),
+// so they are bit-identical to each other and to the MSS1D model; tests/engine/
+// test_string.cpp checks both.
 #pragma once
 
 #include "mss_regular.hpp"
@@ -33,7 +35,9 @@
 // The vector helpers pass GCC vector types by value; they are always inlined into the
 // target-specific kernels, so no call ever uses the ABI -Wpsabi warns about. GCC emits
 // that note at the end of the translation unit, so it is silenced for the rest of it.
+#if MSS_GNU_VECTORS
 #pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 
 namespace mss {
 namespace regular {
@@ -68,6 +72,7 @@ struct RowArgs {
 };
 
 template <int W> struct Vec;
+#if MSS_GNU_VECTORS
 template <> struct Vec<4> {
     typedef float f __attribute__((vector_size(16)));
     typedef int i __attribute__((vector_size(16)));
@@ -80,6 +85,49 @@ template <> struct Vec<16> {
     typedef float f __attribute__((vector_size(64)));
     typedef int i __attribute__((vector_size(64)));
 };
+
+// Lane-wise m ? a : b (m: lanes of -1 or 0, as vector comparisons give).
+template <class M, class V> MSS_ALWAYS_INLINE V vselect(M m, V a, V b) { return m ? a : b; }
+#else
+// Portable lanes: what the GNU vector types do, lane by lane, in ISO C++.
+template <class T, int W> struct Lanes {
+    T l[W];
+    T& operator[](int k) { return l[k]; }
+    T operator[](int k) const { return l[k]; }
+#define MSS_LANES_OP(OP)                                                                                            \
+    friend Lanes operator OP(Lanes a, Lanes b) {                                                                   \
+        for (int k = 0; k < W; ++k)                                                                                \
+            a.l[k] = a.l[k] OP b.l[k];                                                                             \
+        return a;                                                                                                  \
+    }
+    MSS_LANES_OP(+)
+    MSS_LANES_OP(-)
+    MSS_LANES_OP(*)
+    MSS_LANES_OP(|)
+#undef MSS_LANES_OP
+    Lanes& operator|=(Lanes b) { return *this = *this | b; }
+    friend Lanes operator+(Lanes a, T s) {
+        for (int k = 0; k < W; ++k)
+            a.l[k] = a.l[k] + s;
+        return a;
+    }
+    friend Lanes<int, W> operator==(Lanes a, T s) {
+        Lanes<int, W> m;
+        for (int k = 0; k < W; ++k)
+            m.l[k] = a.l[k] == s ? -1 : 0;
+        return m;
+    }
+};
+template <int W> struct Vec {
+    typedef Lanes<float, W> f;
+    typedef Lanes<int, W> i;
+};
+template <int W> MSS_ALWAYS_INLINE Lanes<float, W> vselect(Lanes<int, W> m, Lanes<float, W> a, Lanes<float, W> b) {
+    for (int k = 0; k < W; ++k)
+        a.l[k] = m.l[k] ? a.l[k] : b.l[k];
+    return a;
+}
+#endif
 
 template <int W> MSS_ALWAYS_INLINE typename Vec<W>::f vload(const float* p) {
     typename Vec<W>::f r;
@@ -102,6 +150,12 @@ template <int W> MSS_ALWAYS_INLINE typename Vec<W>::i viota() {
 
 // [prev[W-S], ..., prev[W-1], cur[0], ..., cur[W-S-1]]: the vector of lane i - S.
 template <int W, int S> MSS_ALWAYS_INLINE typename Vec<W>::f shiftIn(typename Vec<W>::f prev, typename Vec<W>::f cur) {
+#if !MSS_GNU_VECTORS || (!defined(__clang__) && __GNUC__ < 12) // no __builtin_shufflevector
+    typename Vec<W>::f r;
+    for (int l = 0; l < W; ++l)
+        r[l] = l < S ? prev[W - S + l] : cur[l - S];
+    return r;
+#else
     // __builtin_shufflevector: GCC >= 12 and clang (the fuzz harnesses build with clang)
     if constexpr (W == 4) {
         if constexpr (S == 1)
@@ -119,6 +173,7 @@ template <int W, int S> MSS_ALWAYS_INLINE typename Vec<W>::f shiftIn(typename Ve
         else
             return __builtin_shufflevector(prev, cur, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29);
     }
+#endif
 }
 
 // Rev (membranes with looped columns): bit 0, the first row (its link to the row above
@@ -216,7 +271,7 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
         // those every step: no store-forwarding stall on the next step's loads); and the
         // exciters' lanes. Vectors with neither run without checks.
         const int edgeFrom = Str ? w - (HasK2 ? 1 : 0) : kNone;
-        auto vector = [&](auto checkTag) __attribute__((always_inline)) {
+        auto vector = [&](auto checkTag) MSS_LAMBDA_INLINE {
             constexpr bool Check = decltype(checkTag)::value;
             const V xc = vload<W>(x + i);
             const V vc = vload<W>(v + i);
@@ -225,18 +280,18 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
             if (HasD)
                 F = F + D * (vc - vload<W>(v + i + 1));
             if (Check && edge)
-                F = iota + i == w - 1 ? vsplat<W>(a.fr) : F;
+                F = vselect(iota + i == w - 1, vsplat<W>(a.fr), F);
             V f = shiftIn<W, 1>(cf, F);
             if (Check && i + W > nextInj) {
                 V e = {};
                 I lanes = {};
                 for (; ki < numInj && injIdx[ki] < i + W; ++ki) {
                     const I here = iota + i == injIdx[ki];
-                    e = here ? vsplat<W>(injVal[ki]) : e;
+                    e = vselect(here, vsplat<W>(injVal[ki]), e);
                     lanes |= here;
                 }
                 nextInj = ki < numInj ? injIdx[ki] : kNone;
-                f = lanes ? f + e : f;
+                f = vselect(lanes, f + e, f);
             }
             f = f - F;
             cf = F;
@@ -253,7 +308,7 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
             if constexpr (HasK2) {
                 V G = K2 * (xc - vload<W>(x + i + 2));
                 if (Check && edge)
-                    G = iota + i == w - 2 ? vsplat<W>(a.gr2) : (iota + i == w - 1 ? vsplat<W>(a.gr1) : G);
+                    G = vselect(iota + i == w - 2, vsplat<W>(a.gr2), vselect(iota + i == w - 1, vsplat<W>(a.gr1), G));
                 f = (f + shiftIn<W, 2>(cg, G)) - G;
                 cg = G;
                 if constexpr (HasY) {
@@ -273,7 +328,9 @@ MSS_ALWAYS_INLINE void rowStep(const RowArgs& a) {
         };
         for (;;) {
             const int plainEnd = std::min(vecEnd, std::min(edgeFrom - 1, nextInj));
+#if MSS_GNU_VECTORS
 #pragma GCC unroll 2
+#endif
             for (; i + W <= plainEnd; i += W)
                 vector(std::false_type {});
             if (!Str || i + W > vecEnd)

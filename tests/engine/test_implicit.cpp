@@ -127,15 +127,15 @@ TEST(Implicit, ChainModesAreTheWarpedAnalyticOnes) {
                 const double KM = double(float(KMd)); // the link holds a float
                 std::vector<double> shape;
                 for (int i = 1; i <= N; ++i)
-                    shape.push_back(std::sin(j * M_PI * i / (N + 1)));
+                    shape.push_back(std::sin(j * mss::kPi * i / (N + 1)));
                 Implicit<1, double> m(chain(1, std::vector<double>(N, 1.0), std::vector<double>(N + 1, KM), shape,
                                             Scheme::Implicit, sub));
-                double w = 2 * std::sqrt(KM) * std::sin(j * M_PI / (2.0 * (N + 1)));
+                double w = 2 * std::sqrt(KM) * std::sin(j * mss::kPi / (2.0 * (N + 1)));
                 double measured = std::acos(cosOmega(m.trace(4000, 3)));
                 double expected = warped(w, sub); // per sample (sub sub-steps), seen folded into [0, pi]
                 EXPECT_NEAR(measured, std::acos(std::cos(expected)), 1e-7)
                     << "K/M " << KM << " sub " << sub << " mode " << j;
-                if (expected < M_PI) { // against the continuous-time chain: flat by the warp, in cents
+                if (expected < mss::kPi) { // against the continuous-time chain: flat by the warp, in cents
                     double cents = 1200 * std::log2(measured / w);
                     EXPECT_NEAR(cents, 1200 * std::log2(expected / w), 1e-3);
                     EXPECT_LT(cents, 0.0);

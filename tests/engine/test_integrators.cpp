@@ -62,7 +62,7 @@ double measuredOmega(const std::vector<double>& x) {
     if (crossings.size() < 2)
         return 0.0;
     double period = (crossings.back() - crossings.front()) / double(crossings.size() - 1);
-    return 2.0 * M_PI / period;
+    return 2.0 * mss::kPi / period;
 }
 
 // The one-step amplification matrix of a scheme for x'' = -w2 x (state (x, v)), from

@@ -194,7 +194,7 @@ TEST(Membrane, InstructionSetVariantsAreBitIdentical) {
                 ASSERT_EQ(a.model.position(i, j), z.model.position(i, j)) << mss::regular::isaName(isa);
     }
     if (tested == 0)
-        GTEST_SKIP() << "this CPU has only SSE2";
+        GTEST_SKIP() << "only the 4-lane variant runs here";
 }
 
 TEST(Membrane, InitRefusesBadSizesAndBorders) {

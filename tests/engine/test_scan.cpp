@@ -128,11 +128,11 @@ struct Rig {
 double amplitude(const std::vector<float>& x, int from, int len, double f) {
     std::complex<double> acc = 0;
     for (int n = 0; n < len; ++n)
-        acc += double(x[from + n]) * std::polar(1.0, -2 * M_PI * f * n / kSR);
+        acc += double(x[from + n]) * std::polar(1.0, -2 * mss::kPi * f * n / kSR);
     return 2.0 * std::abs(acc) / len;
 }
 
-double restShape(double u) { return std::cos(2 * M_PI * u) + 0.3 * std::cos(4 * M_PI * u + 1.0); }
+double restShape(double u) { return std::cos(2 * mss::kPi * u) + 0.3 * std::cos(4 * mss::kPi * u + 1.0); }
 
 } // namespace
 
@@ -254,7 +254,7 @@ TEST(Scan, BackAndForthOfASymmetricShapeHasEvenHarmonicsOnly) {
     const int n = 33;
     std::vector<float> sym(n); // exactly symmetric: s[i] = s[n - 1 - i]
     for (int i = 0; i < n; ++i)
-        sym[std::size_t(i)] = float(std::exp(-std::pow((i - 16.0) / 5.0, 2.0)) + 0.3 * std::cos(2 * M_PI * (i - 16) / 32.0));
+        sym[std::size_t(i)] = float(std::exp(-std::pow((i - 16.0) / 5.0, 2.0)) + 0.3 * std::cos(2 * mss::kPi * (i - 16) / 32.0));
     auto model = ringModel(sym, sym, 0.f); // K = 0: the shape stays
     const double f = 250.0;                 // 192 samples a period
     for (Interp interp : { Interp::Linear, Interp::Cubic }) {
@@ -293,7 +293,7 @@ TEST(Scan, SpectrumModeGivesTheShapeAsHarmonicAmplitudes) {
     for (int j = 0; j < M; ++j) { // the table is the sum of cosines (Schroeder phases)
         double v = 0;
         for (int k = 0; k < P; ++k)
-            v += std::fabs(shape[k]) * std::cos(2 * M_PI * (k + 1) * j / M + M_PI * (k + 1) * (k + 1) / P);
+            v += std::fabs(shape[k]) * std::cos(2 * mss::kPi * (k + 1) * j / M + mss::kPi * (k + 1) * (k + 1) / P);
         EXPECT_NEAR(table[j], v, 1e-5);
     }
 }
@@ -323,14 +323,14 @@ TEST(Scan, ShapeWriterWritesTheModelState) {
     const double A = 0.5, K = 0.05;
     std::vector<float> flat(n, 0.f), start(n);
     for (int i = 0; i < n; ++i)
-        start[i] = float(A * std::sin(2 * M_PI * k * i / n));
+        start[i] = float(A * std::sin(2 * mss::kPi * k * i / n));
     Rig rig(ringModel(flat, start, float(K)), { { Quantity::Pos, Table::Shape, Read::Forward } }, Interp::Cubic,
             tableKind(Quantity::Pos, Table::Shape));
     rig.rate = 3000.f; // an update every 16 samples
     int updates = 0;
     rig.run(1600, [&](int) { ++updates; });
     ASSERT_EQ(updates, 100);
-    const double lambda = 4 * K * std::pow(std::sin(M_PI * k / n), 2);
+    const double lambda = 4 * K * std::pow(std::sin(mss::kPi * k / n), 2);
     const double theta = std::acos(1 - lambda / 2), c = -lambda / (2 * std::sin(theta));
     const double amp = A * (std::cos(theta * updates) + c * std::sin(theta * updates));
     auto plain = rig.written(Format::Plain, n);
@@ -493,7 +493,7 @@ TEST(Scan, FftInverseMatchesADirectSum) {
         std::vector<std::complex<double>> direct(n);
         for (int j = 0; j < n; ++j)
             for (int k = 0; k < n; ++k)
-                direct[j] += std::complex<double>(re[k], im[k]) * std::polar(1.0, 2 * M_PI * k * j / n);
+                direct[j] += std::complex<double>(re[k], im[k]) * std::polar(1.0, 2 * mss::kPi * k * j / n);
         fft.inverse(re.data(), im.data());
         for (int j = 0; j < n; ++j) {
             EXPECT_NEAR(re[j], direct[j].real(), 1e-4 * n);

@@ -239,7 +239,7 @@ TEST(String, InstructionSetVariantsAreBitIdentical) {
         }
     }
     if (tested == 0)
-        GTEST_SKIP() << "this CPU has only SSE2";
+        GTEST_SKIP() << "only the 4-lane variant runs here";
 }
 
 // Exciters and pickups moving at audio rate (across vector boundaries, onto the same
