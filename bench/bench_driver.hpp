@@ -9,8 +9,10 @@
 #include <cstring>
 #include <ctime>
 #include <vector>
+#if defined(__x86_64__) || defined(__i386__)
 #include <pmmintrin.h>
 #include <xmmintrin.h>
+#endif
 
 namespace bench {
 
@@ -34,9 +36,16 @@ template <class Block> double timeBlocks(int samples, Block block, bool& ok) {
 
 // scsynth runs its UGens with denormals flushed (FTZ/DAZ); a driver that does the same
 // gets the same samples as an NRT render.
+// (aarch64: FPCR.FZ, as mss::unit::DenormalGuard sets it.)
 inline void flushDenormals() {
+#if defined(__x86_64__) || defined(__i386__)
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+#elif defined(__aarch64__)
+    std::uint64_t fpcr;
+    __asm__ __volatile__("mrs %0, fpcr" : "=r"(fpcr));
+    __asm__ __volatile__("msr fpcr, %0" : : "r"(fpcr | (std::uint64_t(1) << 24)));
+#endif
 }
 
 // The median (the mean of the middle two for an even count); v must not be empty.

@@ -52,13 +52,20 @@ target_include_directories(mss_engine_tests_portable PRIVATE ${CMAKE_CURRENT_SOU
 target_compile_definitions(mss_engine_tests_portable PRIVATE MSS_PORTABLE_VECTORS)
 add_test(NAME engine.portable COMMAND mss_engine_tests_portable)
 
-# aarch64 (when scripts/setup-debian.sh installed the cross compiler and qemu): the regular
-# kernels' tests, cross-built and run under qemu (cross/run.sh); make cross-test runs all.
+# The cross targets (when scripts/setup-debian.sh installed the cross compilers, qemu and
+# wine): the regular kernels' tests, cross-built and run on the target (cross/run.sh);
+# make cross-test runs every engine test there.
 find_program(MSS_AARCH64_CXX aarch64-linux-gnu-g++)
 find_program(MSS_QEMU_AARCH64 qemu-aarch64-static)
 if(MSS_AARCH64_CXX AND MSS_QEMU_AARCH64)
-    add_test(NAME cross.aarch64 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cross/run.sh ${CMAKE_BINARY_DIR})
+    add_test(NAME cross.aarch64 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cross/run.sh ${CMAKE_BINARY_DIR} aarch64)
     set_tests_properties(cross.aarch64 PROPERTIES TIMEOUT 900 PROCESSORS 2)
+endif()
+find_program(MSS_MINGW_CXX x86_64-w64-mingw32-g++-posix)
+find_program(MSS_WINE wine)
+if(MSS_MINGW_CXX AND MSS_WINE)
+    add_test(NAME cross.windows COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cross/run.sh ${CMAKE_BINARY_DIR} windows)
+    set_tests_properties(cross.windows PROPERTIES TIMEOUT 900 PROCESSORS 2)
 endif()
 
 # The engine headers compile as strict C++17 (-pedantic-errors, no VLA) with GCC, clang
