@@ -33,8 +33,9 @@ include(cmake/SuperColliderHeaders.cmake)
 include(cmake/MSSPlugin.cmake)
 
 # The engine: header-only. No FMA contraction, so float results round exactly as
-# pmpd's (pmpd-spec §4). No fast-math flags anywhere (refused below): the UGens rely
-# on NaN/Inf checks. -fno-math-errno only lets sqrt vectorise (it changes no result).
+# pmpd's (docs/pmpd-behaviour.md §float32). No fast-math flags anywhere (refused
+# below): the UGens rely on NaN/Inf checks. -fno-math-errno only lets sqrt vectorise
+# (it changes no result).
 foreach(flags IN ITEMS CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_RELWITHDEBINFO)
     if("${${flags}}" MATCHES "fast-math|finite-math|Ofast")
         message(FATAL_ERROR "${flags} asks for fast math; MSS needs IEEE NaN/Inf semantics")
@@ -65,11 +66,29 @@ if(MSS_SUPERNOVA)
     target_link_libraries(MSSImplicit_supernova PRIVATE Eigen3::Eigen)
 endif()
 
+# The sclang side of the protocol (classes/generated/MSSProtocol.sc) is printed from the C++
+# tables by this tool. The file is committed (the folder works as a Quark without a build);
+# every build checks it (a warning when stale), mss_protocol_update rewrites it, and the
+# test protocol.generated fails while it differs. A host tool: a cross-build (cmake/
+# toolchains/) does not build it (its program would not run here; the file is the same for
+# every target, the host build checks it).
+if(NOT CMAKE_CROSSCOMPILING)
+    add_executable(mss_protocol_sclang plugins/engine/mss_protocol_sclang.cpp)
+    target_link_libraries(mss_protocol_sclang PRIVATE mss_engine)
+    set(MSS_PROTOCOL_SC ${CMAKE_CURRENT_SOURCE_DIR}/classes/generated/MSSProtocol.sc)
+    add_custom_target(mss_protocol ALL
+        COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:mss_protocol_sclang> -DCOMMITTED=${MSS_PROTOCOL_SC} -DWARN_ONLY=ON
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/MSSProtocolCheck.cmake
+        DEPENDS mss_protocol_sclang VERBATIM)
+    add_custom_target(mss_protocol_update COMMAND mss_protocol_sclang ${MSS_PROTOCOL_SC} VERBATIM)
+endif()
+
 # Components: `plugins` (the UGens, installed by mss_add_plugin) and `library` (classes,
-# help, examples). Using the folder as a Quark needs the plugins only (make install-plugins).
+# help, examples, the behaviour reference in docs/). Using the folder as a Quark needs the plugins only (make install-plugins).
 install(DIRECTORY classes/ DESTINATION ${MSS_INSTALL_DIR}/classes COMPONENT library)
 install(DIRECTORY HelpSource/ DESTINATION ${MSS_INSTALL_DIR}/HelpSource COMPONENT library)
 install(DIRECTORY examples/ DESTINATION ${MSS_INSTALL_DIR}/examples COMPONENT library)
+install(DIRECTORY docs/ DESTINATION ${MSS_INSTALL_DIR}/docs COMPONENT library)
 install(FILES README.md CHANGELOG.md DESTINATION ${MSS_INSTALL_DIR} COMPONENT library)
 
 # `make package`: MSS-<version>-<platform>.zip of this build (scripts/make-package), the

@@ -4,15 +4,14 @@
 // with sections after the model for the readout and the nonlinear parts: MSSModelNonlinear.sc).
 
 MSSModel {
-	classvar <magic = 7335, <version = 1, <headerSize = 16;
-	// Sections follow the model, each [sectionMarker + kind, size, size floats]
-	// (mss_model_format.hpp): kind 0 the readout, 1 .. 6 the nonlinear parts (MSSModelNonlinear.sc).
-	classvar <sectionMarker = 7336;
-	// Element fields a named parameter can drive (mss::Field in the engine).
-	classvar <fieldCodes;
+	// the fields of a new mass and link, copied for each (faster than an Event literal)
+	classvar massProto, linkProto;
 	// asFloatArray validates the model first (see validate); false only to test how the
 	// server refuses a corrupt buffer.
 	classvar <>validateOnPack = true;
+	// load: models larger than this (floats) go to a local server as a temporary float
+	// sound file read with b_allocRead (one message, whatever the size).
+	classvar <>fileLoadFloats = 400000;
 
 	var <dim, <masses, <links, <nlLinks, <inBindings, <outBindings;
 	var <params, <paramBindings, <groups, <>minBounds, <>maxBounds;
@@ -32,13 +31,19 @@ MSSModel {
 	var <xLinks, <tables, <>gravity, <>stepOrder, <interactors;
 
 	*initClass {
-		fieldCodes = (
-			mass: 0, dEnv: 1, dEnvOffset: 2,
-			k: 3, d: 4, l0: 5,
-			nlK: 6, nlD: 7, nlPow: 8, nlL0: 9, nlLMin: 10, nlLMax: 11,
-			xK: 12, xD: 13, xPow: 14, xL0: 15, xLMin: 16, xLMax: 17, morph: 18, xP0: 19, xP1: 20
-		);
+		massProto = (m: 0, x: nil, v: nil, f: nil, dEnv: 0, dEnvOffset: 0, speedLimit: 0, overdamp: 0);
+		linkProto = (m1: 0, m2: 0, k: 0, d: 0, l0: 0, lPrev: 0);
 	}
+
+	// The Buffer layout's facts (the engine's tables, classes/generated/MSSProtocol.sc).
+	// Sections follow the model, each [sectionMarker + kind, size, size floats]: kind 0 the
+	// readout, the others the nonlinear parts (MSSModelNonlinear.sc).
+	*magic { ^MSSProtocol.magic }
+	*version { ^MSSProtocol.version }
+	*headerSize { ^MSSProtocol.headerSize }
+	*sectionMarker { ^MSSProtocol.sectionMarker }
+	// Element fields a named parameter can drive (mss::Field in the engine).
+	*fieldCodes { ^MSSProtocol.fieldCodes }
 
 	*new { |dim = 1|
 		if([1, 2, 3].includes(dim).not) {
@@ -70,8 +75,8 @@ MSSModel {
 		xLinks = List.new; tables = List.new; gravity = 0 ! 3; stepOrder = \audio; interactors = List.new;
 	}
 
-	*integratorCodes { ^(pmpd: 0, verlet: 1, forestRuth: 2, implicit: 3) }
-	*onDivergeCodes { ^(mute: 0, reset: 1, clamp: 2) }
+	*integratorCodes { ^MSSProtocol.integratorCodes }
+	*onDivergeCodes { ^MSSProtocol.onDivergeCodes }
 
 	integrator_ { |name|
 		if(this.class.integratorCodes[name].isNil) {
@@ -113,10 +118,12 @@ MSSModel {
 	addMass { |mass = 1, pos = 0, dEnv = 0, dEnvOffset = 0, group|
 		var index = masses.size;
 		var p = this.prVector(pos, "addMass: pos");
-		masses.add((m: 0, x: p, v: 0 ! dim, f: 0 ! dim, dEnv: 0, dEnvOffset: 0, speedLimit: 0, overdamp: 0));
-		this.prSet(\mass, index, \m, mass);
-		this.prSet(\mass, index, \dEnv, dEnv);
-		this.prSet(\mass, index, \dEnvOffset, dEnvOffset);
+		// Array.newClear(n).fill(0): ten times faster than 0 ! n (builders add thousands)
+		var e = massProto.copy.put(\x, p).put(\v, Array.newClear(dim).fill(0)).put(\f, Array.newClear(dim).fill(0));
+		masses.add(e);
+		this.prSetField(e, \mass, index, \m, mass);
+		this.prSetField(e, \mass, index, \dEnv, dEnv);
+		this.prSetField(e, \mass, index, \dEnvOffset, dEnvOffset);
 		this.prAddToGroup(group, \masses, index);
 		^index
 	}
@@ -124,14 +131,16 @@ MSSModel {
 	// A linear spring and damper. l0: rest length (1D: signed x1 - x2); nil takes the
 	// current length, so the link starts at rest.
 	addLink { |m1, m2, k = 0, d = 0, l0, group|
-		var index = links.size, len;
-		this.prCheckMass(m1, "addLink"); this.prCheckMass(m2, "addLink");
-		m1 = m1.asInteger; m2 = m2.asInteger;
+		var index = links.size, n = masses.size, len, e;
+		// builders give Integers in range: checked inline; anything else by prCheckMass
+		if(m1.isInteger.not or: { m1 < 0 } or: { m1 >= n }) { this.prCheckMass(m1, "addLink"); m1 = m1.asInteger };
+		if(m2.isInteger.not or: { m2 < 0 } or: { m2 >= n }) { this.prCheckMass(m2, "addLink"); m2 = m2.asInteger };
 		len = this.currentLength(m1, m2);
-		links.add((m1: m1, m2: m2, k: 0, d: 0, l0: 0, lPrev: len));
-		this.prSet(\link, index, \k, k);
-		this.prSet(\link, index, \d, d);
-		this.prSet(\link, index, \l0, l0 ? len);
+		e = linkProto.copy.put(\m1, m1).put(\m2, m2).put(\lPrev, len);
+		links.add(e);
+		this.prSetField(e, \link, index, \k, k);
+		this.prSetField(e, \link, index, \d, d);
+		this.prSetField(e, \link, index, \l0, l0 ? len);
 		this.prAddToGroup(group, \links, index);
 		^index
 	}
@@ -153,19 +162,19 @@ MSSModel {
 	}
 
 	// Input bindings: UGen input `inlet` sets the position of, or adds a force to, a mass.
-	inPos { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(0, inlet, mass, gain, axis) }
-	inForce { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(1, inlet, mass, gain, axis) }
+	inPos { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(MSSProtocol.inKindCodes[\pos], inlet, mass, gain, axis) }
+	inForce { |inlet, mass, gain = 1, axis = 0| ^this.prAddIn(MSSProtocol.inKindCodes[\force], inlet, mass, gain, axis) }
 
 	// Output bindings: summed into UGen output `outlet`, times gain.
-	outPos { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(0, outlet, mass, gain, axis) }
-	outSpeed { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(1, outlet, mass, gain, axis) }
-	outSpeedNorm { |outlet, mass, gain = 1| ^this.prAddOut(2, outlet, mass, gain, 0) }
+	outPos { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(MSSProtocol.outKindCodes[\pos], outlet, mass, gain, axis) }
+	outSpeed { |outlet, mass, gain = 1, axis = 0| ^this.prAddOut(MSSProtocol.outKindCodes[\speed], outlet, mass, gain, axis) }
+	outSpeedNorm { |outlet, mass, gain = 1| ^this.prAddOut(MSSProtocol.outKindCodes[\speedNorm], outlet, mass, gain, 0) }
 
 	// A named parameter: elements reference it as \name or (\name -> factor); its value
 	// arrives as a UGen input, so any UGen can modulate it.
 	param { |name, value = 0|
 		var index = this.paramIndex(name);
-		this.prCheckFinite(value, "parameter '%'".format(name));
+		this.prCheckFinite(value, { "parameter '%'".format(name) });
 		if(index.notNil) { params[index][1] = value; ^index };
 		params.add([name.asSymbol, value]);
 		^params.size - 1
@@ -274,39 +283,45 @@ MSSModel {
 
 	// The length pmpd measures: 1D signed x1 - x2, 2D/3D Euclidean.
 	currentLength { |m1, m2|
-		var a = masses[m1][\x], b = masses[m2][\x];
-		^if(dim == 1) { a[0] - b[0] } { ((b - a).squared.sum).sqrt }
+		var a = masses[m1][\x], b = masses[m2][\x], sum = 0, i = 0;
+		if(dim == 1) { ^a[0] - b[0] };
+		while { i < dim } { sum = sum + (b[i] - a[i]).squared; i = i + 1 };
+		^sum.sqrt
 	}
 
 	// ---- packing ----
 
 	// The model as the flat float array the UGens read (layout version 1).
 	asFloatArray {
-		var data = List.new, readout, sections;
+		// a FloatArray with room for the model's records reserved at once (add and addAll
+		// are primitives; a List is four times slower). add returns a new array when the
+		// room runs out (sections, readout), so every add is assigned back.
+		var data = FloatArray.new(MSSProtocol.headerSize + 6 + (masses.size * (3 + (3 * dim)))
+			+ (links.size * 6) + (nlLinks.size * 9) + ((inBindings.size + outBindings.size) * 5)
+			+ params.size + (paramBindings.size * 4) + 2), readout, sections;
 		if(validateOnPack) { this.validate };
 		readout = this.readoutSection;
 		sections = this.prSections;
-		data.addAll([magic, version, dim, masses.size, links.size, nlLinks.size,
-			inBindings.size, outBindings.size, params.size, paramBindings.size,
-			this.inlets, this.outlets,
-			this.class.integratorCodes[integrator], substeps, precision,
-			this.class.onDivergeCodes[onDiverge] + (statusOutput.if(4, 0))]);
-		data.addAll(minBounds.copy.extend(3, -1e6) ++ maxBounds.copy.extend(3, 1e6));
-		masses.do { |m| data.add(m[\m]).addAll(m[\x]).addAll(m[\v]).addAll(m[\f]).add(m[\dEnv]).add(m[\dEnvOffset]) };
-		links.do { |l| data.addAll([l[\m1], l[\m2], l[\k], l[\d], l[\l0], l[\lPrev]]) };
-		nlLinks.do { |l|
-			data.addAll([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax], l[\lStore]])
+		data = this.prAddRecord(data, \header, (magic: MSSProtocol.magic, version: MSSProtocol.version, dim: dim,
+			masses: masses.size, links: links.size, nlLinks: nlLinks.size,
+			inBindings: inBindings.size, outBindings: outBindings.size, params: params.size,
+			paramBindings: paramBindings.size, inlets: this.inlets, outlets: this.outlets,
+			scheme: this.class.integratorCodes[integrator], substeps: substeps, precision: precision,
+			onDiverge: this.class.onDivergeCodes[onDiverge] + (statusOutput.if(MSSProtocol.statusOutputFlag, 0))));
+		data = this.prAddRecord(data, \bounds, (min: minBounds.copy.extend(3, -1e6), max: maxBounds.copy.extend(3, 1e6)));
+		#[\masses, \links, \nlLinks, \inBindings, \outBindings].do { |name|
+			this.perform(name).do { |e| data = this.prAddRecord(data, name, e) }
 		};
-		inBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\inlet], b[\mass], b[\gain]]) };
-		outBindings.do { |b| data.addAll([b[\kind], b[\axis], b[\outlet], b[\mass], b[\gain]]) };
-		params.do { |p| data.add(p[1]) };
-		paramBindings.do { |b| data.addAll([b[\param], fieldCodes[b[\field]], b[\index], b[\factor]]) };
+		params.do { |p| data = data.add(p[1]) };
+		paramBindings.do { |b| data = this.prAddRecord(data, \paramBindings, b, (field: MSSProtocol.fieldCodes)) };
 		// a record section's payload: its record size, then the records
 		sections.do { |sec|
-			data.addAll([sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
-			sec[1].do { |r| data.addAll(r) }
+			data = data.addAll([MSSProtocol.sectionMarker + sec[0], 1 + (sec[1].size * sec[2]), sec[2]]);
+			sec[1].do { |r| data = data.addAll(r) }
 		};
-		if(readout.notEmpty) { data.add(sectionMarker).add(readout.size).addAll(readout) };
+		if(readout.notEmpty) {
+			data = data.add(MSSProtocol.sectionMarker + MSSProtocol.sections[\readout]).add(readout.size).addAll(readout)
+		};
 		^FloatArray.newFrom(data)
 	}
 
@@ -316,8 +331,11 @@ MSSModel {
 	// order: it grows the Buffer by the factor). maxFactorWork: the factorisation's cap in
 	// multiply-adds (0: the server's default, 1e9).
 	bufferMessages { |bufnum, chunk = 1024, maxFactorWork = 0|
-		var data = this.asFloatArray;
-		var msgs = [[\b_alloc, bufnum, data.size, 1]];
+		^this.prBufferMessages(this.asFloatArray, bufnum, chunk, maxFactorWork)
+	}
+
+	prBufferMessages { |data, bufnum, chunk, maxFactorWork = 0|
+		var msgs = Array(2 + (data.size div: chunk)).add([\b_alloc, bufnum, data.size, 1]);
 		(0, chunk .. data.size - 1).do { |start|
 			var part = data.copyRange(start, min(start + chunk, data.size) - 1);
 			msgs = msgs.add([\b_setn, bufnum, start, part.size] ++ part.asArray);
@@ -325,6 +343,10 @@ MSSModel {
 		if(integrator == \implicit) { msgs = msgs.add([\b_gen, bufnum, "mssImplicit", maxFactorWork]) };
 		^msgs
 	}
+
+	// Floats per b_setn when loading on a live server: few messages (a 64 x 64 membrane
+	// takes 11), each well under the 65 kB of a UDP datagram and sclang's message buffer.
+	*liveChunk { ^8000 }
 
 	// Loads the model into a new Buffer on a live server (kept as this.buffer) and
 	// returns it. Inside a Routine it waits until the server has the data; otherwise it
@@ -334,35 +356,68 @@ MSSModel {
 		server = server ? Server.default;
 		buffer = Buffer.new(server, 0, 1);
 		work = {
-			var msgs;
+			var data, path, msgs;
 			this.loadTables(server); // Array tables get their Buffers first: the model names them
-			msgs = this.bufferMessages(buffer.bufnum);
-			buffer.numFrames = msgs[0][2];
+			data = this.asFloatArray;
+			buffer.numFrames = data.size;
+			if(data.size > fileLoadFloats and: { server.isLocal }) {
+				path = this.prWriteTemporary(data);
+				msgs = [[\b_allocRead, buffer.bufnum, path]] ++ this.prBufferMessages([], buffer.bufnum, 1).drop(1);
+			} {
+				msgs = this.prBufferMessages(data, buffer.bufnum, this.class.liveChunk);
+			};
 			server.sendMsg(*msgs[0]);
 			server.sync; // b_alloc is asynchronous: fill the buffer only once it exists
 			msgs.drop(1).do { |msg| server.sendMsg(*msg) };
 			server.sync;
+			path !? { File.delete(path) };
 			action.value(buffer);
 		};
 		if(thisThread.isKindOf(Routine)) { work.value } { fork(work) };
 		^buffer
 	}
 
-	// In a Synth's arguments or an event (Pbind), a model stands for its buffer number.
-	asControlInput { ^buffer.asControlInput }
+	// The model as a one-channel float WAV file in the temporary folder; returns its path.
+	prWriteTemporary { |data|
+		var path = PathName.tmp +/+ "mss-model-%-%.wav".format(this.identityHash.abs, 1000000.rand);
+		var file = SoundFile.new.headerFormat_("WAV").sampleFormat_("float").numChannels_(1);
+		if(file.openWrite(path).not) { Error("MSSModel.load: cannot write %".format(path)).throw };
+		file.writeData(data);
+		file.close;
+		^path
+	}
+
+	// In a Synth's arguments or an event (Pbind), a model stands for its buffer number
+	// (an Error that says what to do when it has none).
+	asControlInput { ^this.loadedBufnum("MSSModel (as a Synth argument)") }
+
+	// The number of the Buffer the model was loaded into (or the number it was given), for
+	// what (a UGen or a method name); an Error that says what to do when it was never
+	// loaded or its Buffer was freed.
+	loadedBufnum { |what = "MSSModel"|
+		if(buffer.isNil) {
+			Error("%: the model has no Buffer: load it with m.load(s) (or set m.buffer), or use MSSDef".format(what)).throw
+		};
+		if(buffer.isNumber) { ^buffer };
+		if(buffer.bufnum.isNil) {
+			Error("%: the model's Buffer was freed: load it again with m.load(s), or use MSSDef".format(what)).throw
+		};
+		^buffer.bufnum
+	}
 
 	// Sends the current description to this.buffer again (then send the UGen 'reload').
 	update {
-		var size;
-		if(buffer.isNil) { Error("MSSModel.update: load the model first").throw };
-		size = this.asFloatArray.size;
-		if(size > buffer.numFrames) {
+		var data, bufnum = this.loadedBufnum("MSSModel.update"), server;
+		if(buffer.isKindOf(Buffer).not) { Error("MSSModel.update: m.buffer is %, not a Buffer: load the model with m.load(s)".format(buffer)).throw };
+		server = buffer.server;
+		data = this.asFloatArray;
+		if(data.size > buffer.numFrames) {
 			Error("MSSModel.update: the model grew beyond its Buffer (% > % floats): load it again".format(
-				size, buffer.numFrames)).throw
+				data.size, buffer.numFrames)).throw
 		};
-		this.bufferMessages(buffer.bufnum).drop(1).do { |msg| buffer.server.sendMsg(*msg) };
+		this.prBufferMessages(data, bufnum, this.class.liveChunk).drop(1).do { |msg| server.sendMsg(*msg) };
 		// a smaller model: zeros after it, so that the old one's sections are not read
-		if(size < buffer.numFrames) { buffer.server.sendMsg(\b_fill, buffer.bufnum, size, buffer.numFrames - size, 0) };
+		if(data.size < buffer.numFrames) { server.sendMsg(\b_fill, bufnum, data.size, buffer.numFrames - data.size, 0) };
 	}
 
 	// Checks the whole model (asFloatArray calls it, so load and scores do): every link
@@ -370,21 +425,32 @@ MSSModel {
 	// links and NLlinks, and no input binding uses an inlet beyond a declared numInlets.
 	// Throws an Error naming the element.
 	validate {
+		// one sum per element: its values are all finite iff the sum is (x - x == 0); the
+		// element-by-element checks, which name the culprit, run only when it is not
 		masses.do { |m, i|
-			[\m, \dEnv, \dEnvOffset].do { |key| this.prCheckFinite(m[key], "mass %: %".format(i, key)) };
-			[\x, \v, \f].do { |key| m[key].do { |x| this.prCheckFinite(x, "mass %: %".format(i, key)) } };
+			var sum = m[\m] + m[\dEnv] + m[\dEnvOffset], x = m[\x], v = m[\v], f = m[\f], k = 0;
+			while { k < dim } { sum = sum + x[k] + v[k] + f[k]; k = k + 1 };
+			if((sum - sum) != 0) {
+				[\m, \dEnv, \dEnvOffset].do { |key| this.prCheckFinite(m[key], { "mass %: %".format(i, key) }) };
+				[\x, \v, \f].do { |key| m[key].do { |x| this.prCheckFinite(x, { "mass %: %".format(i, key) }) } };
+			}
 		};
 		[[links, "link", #[\k, \d, \l0, \lPrev]],
 			[nlLinks, "NLlink", #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax, \lStore]],
 			[xLinks, "xlink", this.class.xLinkKeys ++ #[\lPrev]]].do { |spec|
+			var numMasses = masses.size, keys = spec[2];
 			spec[0].do { |l, i|
-				[\m1, \m2].do { |end|
-					if(this.prIsIndex(l[end], masses.size).not) {
-						Error("MSSModel: % % connects mass %, which does not exist (the model has % masses)".format(
-							spec[1], i, l[end], masses.size)).throw
-					}
+				var sum = 0;
+				if(this.prIsIndex(l[\m1], numMasses).not or: { this.prIsIndex(l[\m2], numMasses).not }) {
+					Error("MSSModel: % % connects mass %, which does not exist (the model has % masses)".format(
+						spec[1], i, if(this.prIsIndex(l[\m1], numMasses)) { l[\m2] } { l[\m1] }, numMasses)).throw
 				};
-				spec[2].do { |key| this.prCheckFinite(l[key], "% %: %".format(spec[1], i, key)) }
+				// links and NLlinks hold numbers only: summed without a loop over their keys
+				sum = case
+				{ spec[0] === links } { l[\k] + l[\d] + l[\l0] + l[\lPrev] }
+				{ spec[0] === nlLinks } { l[\nlK] + l[\nlD] + l[\nlPow] + l[\nlL0] + l[\nlLMin] + l[\nlLMax] + l[\lStore] }
+				{ keys.do { |key| var v = l[key]; if(v.isNumber) { sum = sum + v } }; sum };
+				if((sum - sum) != 0) { keys.do { |key| this.prCheckFinite(l[key], { "% %: %".format(spec[1], i, key) }) } }
 			}
 		};
 		[[inBindings, "input"], [outBindings, "output"]].do { |spec|
@@ -392,11 +458,11 @@ MSSModel {
 				if(this.prIsIndex(b[\mass], masses.size).not) {
 					Error("MSSModel: % binding % reads mass %, which does not exist".format(spec[1], i, b[\mass])).throw
 				};
-				this.prCheckFinite(b[\gain], "% binding %: gain".format(spec[1], i));
+				this.prCheckFinite(b[\gain], { "% binding %: gain".format(spec[1], i) });
 			}
 		};
 		inBindings.do { |b, i| this.prCheckInlet(b[\inlet], i) };
-		params.do { |p| this.prCheckFinite(p[1], "parameter '%'".format(p[0])) };
+		params.do { |p| this.prCheckFinite(p[1], { "parameter '%'".format(p[0]) }) };
 		this.prValidateNonlinear;
 		groups.keysValuesDo { |name, g|
 			if(g[\links].size > 0 and: { g[\nlLinks].size > 0 }) {
@@ -414,14 +480,60 @@ MSSModel {
 			"NLlink % masses % % K % D % Pow % L0 % Lmin % Lmax %".format(i, l[\m1], l[\m2], l[\nlK], l[\nlD],
 				l[\nlPow], l[\nlL0], l[\nlLMin], l[\nlLMax]).postln
 		};
-		inBindings.do { |b, i| "in % % axis % inlet % mass % gain %".format(i, [\pos, \force][b[\kind]], b[\axis], b[\inlet], b[\mass], b[\gain]).postln };
-		outBindings.do { |b, i| "out % % axis % outlet % mass % gain %".format(i, [\pos, \speed, \speedNorm][b[\kind]], b[\axis], b[\outlet], b[\mass], b[\gain]).postln };
+		inBindings.do { |b, i| "in % % axis % inlet % mass % gain %".format(i, MSSProtocol.inKindCodes.findKeyForValue(b[\kind]), b[\axis], b[\inlet], b[\mass], b[\gain]).postln };
+		outBindings.do { |b, i| "out % % axis % outlet % mass % gain %".format(i, MSSProtocol.outKindCodes.findKeyForValue(b[\kind]), b[\axis], b[\outlet], b[\mass], b[\gain]).postln };
 		"bounds min % max %".format(minBounds.keep(dim), maxBounds.keep(dim)).postln;
 	}
 
 	printOn { |stream|
 		stream << "MSSModel(%D: % masses, % links, % NLlinks, % in, % out)".format(
 			dim, masses.size, links.size, nlLinks.size, inBindings.size, outBindings.size)
+	}
+
+	// ---- records: the Buffer's layout, by MSSProtocol's field lists ----
+
+	// The server's word on one element (a done reply of MSSController): element `index` of
+	// the list `name` (\masses, \links, \nlLinks, \inBindings, \outBindings, \tables,
+	// \xLinks) is the record `values`, in the Buffer's layout. The next index adds it.
+	applyRecord { |name, index, values|
+		var list = this.perform(name), e = this.prFromRecord(name, values, (law: MSSProtocol.lawCodes));
+		case
+		{ index == list.size } {
+			if(name == \masses) { e[\speedLimit] = 0; e[\overdamp] = 0 };
+			list.add(e)
+		}
+		{ index < list.size } { list[index].putAll(e) }
+		{ "MSSModel: the server made % % but the model has % (out of step): load the model again".format(
+			name, index, list.size).warn };
+	}
+
+	// Appends element e's record `name` to data, field by field in the layout's order, and
+	// returns data (a new array when data had no room left: assign the result back);
+	// codes: field -> the Dictionary giving the code of the symbol e holds there.
+	prAddRecord { |data, name, e, codes|
+		var fields = switch(name, \header, { MSSProtocol.headerFields }, \bounds, { MSSProtocol.boundsFields },
+			{ MSSProtocol.records[name][\fields] });
+		fields.do { |f|
+			var v = e[f[0]];
+			if(codes.notNil and: { codes[f[0]].notNil }) { v = codes[f[0]][v] };
+			data = if(f[1] == 1) { data.add(v) } { data.addAll(v) }
+		};
+		^data
+	}
+
+	// An element as an Event from its record (a done reply's values): the inverse of
+	// prAddRecord. codes: field -> the Dictionary whose key for the code is the symbol.
+	prFromRecord { |name, values, codes|
+		var e = (), k = 0;
+		MSSProtocol.records[name][\fields].do { |f|
+			var n = if(f[1] == \dim) { dim } { f[1] };
+			var v = if(n == 1 and: { f[1] != \dim }) { values[k] } { values.copyRange(k, k + n - 1) };
+			if(f[2] == \int) { v = v.asInteger }; // indices, counts, codes arrive as floats
+			if(codes.notNil and: { codes[f[0]].notNil }) { v = codes[f[0]].findKeyForValue(v) ? v };
+			e[f[0]] = v;
+			k = k + n;
+		};
+		^e
 	}
 
 	// ---- private ----
@@ -445,16 +557,23 @@ MSSModel {
 	}
 
 	prVector { |value, what|
-		var v = value.asArray;
+		var v = value.asArray, out, i = 0, x;
 		if(v.size == 1 and: { dim > 1 }) { v = v ++ (0 ! (dim - 1)) };
 		if(v.size != dim) { Error("%: needs % coordinate(s), got %".format(what, dim, value)).throw };
-		v.do { |x| if(x.isNumber.not) { Error("%: coordinates must be numbers, got %".format(what, value)).throw }; this.prCheckFinite(x, what) };
-		^v.collect(_.asFloat)
+		out = Array.newClear(dim);
+		while { i < dim } {
+			x = v[i];
+			if(x.isNumber.not) { Error("%: coordinates must be numbers, got %".format(what, value)).throw };
+			if((x - x) != 0) { this.prCheckFinite(x, what) };
+			out[i] = x.asFloat; i = i + 1
+		};
+		^out
 	}
 
+	// what: a String, or a Function making it (only when the value is not finite)
 	prCheckFinite { |value, what|
 		if(value.isNumber and: { value.isNaN or: { value.abs == inf } }) {
-			Error("MSSModel: %: % is not a finite number".format(what, value)).throw
+			Error("MSSModel: %: % is not a finite number".format(what.value, value)).throw
 		}
 	}
 
@@ -483,38 +602,50 @@ MSSModel {
 	// \name (factor 1) or (\name -> factor). kind: \mass, \link or \nl.
 	prSet { |kind, index, key, value|
 		var list = switch(kind, \mass, { masses }, \link, { links }, \nl, { nlLinks }, \x, { xLinks });
-		var field = if(key == \m) { \mass } { key };
-		var name, factor, p;
 		if(this.prIsIndex(index, list.size).not) {
 			Error("MSSModel: no % at index %".format(kind, index)).throw
 		};
 		index = index.asInteger;
-		this.prCheckFinite(value, "% %: %".format(kind, index, key));
-		if(value.isNumber) { list[index][key] = value.asFloat; ^this };
-		if(fieldCodes[field].isNil) { Error("MSSModel: % cannot follow a parameter; give a number".format(key)).throw };
+		this.prSetField(list[index], kind, index, key, value)
+	}
+
+	// prSet on the element itself (the builders' path: no list lookup).
+	prSetField { |element, kind, index, key, value|
+		var field, name, factor, p;
+		if(value.isNumber) {
+			// finite iff value - value is 0 (inline: a closure for the message would cost more)
+			if((value - value) != 0) { this.prCheckFinite(value, "% %: %".format(kind, index, key)) };
+			element[key] = value.asFloat; ^this
+		};
+		field = if(key == \m) { \mass } { key };
+		if(MSSProtocol.fieldCodes[field].isNil) { Error("MSSModel: % cannot follow a parameter; give a number".format(key)).throw };
 		case
 		{ value.isKindOf(Symbol) } { name = value; factor = 1 }
 		{ value.isKindOf(Association) } { name = value.key; factor = value.value }
 		{ Error("MSSModel: % must be a number, \\param or (\\param -> factor), not %".format(key, value)).throw };
 		p = this.paramIndex(name);
 		if(p.isNil) { Error("MSSModel: unknown parameter '%'; declare it with .param".format(name)).throw };
-		list[index][key] = factor * params[p][1];
+		element[key] = factor * params[p][1];
 		paramBindings.add((param: p, field: field, index: index, factor: factor));
 	}
 
 	prAddToGroup { |group, kind, index|
 		group = group ? currentGroup;
 		if(group.notNil) {
-			group.asArray.do { |g|
-				var entry = groups[g.asSymbol];
-				if(entry.isNil) {
-					entry = (masses: List.new, links: List.new, nlLinks: List.new, xLinks: List.new);
-					groups[g.asSymbol] = entry;
-				};
-				if(entry[kind].isNil) { entry[kind] = List.new };
-				entry[kind].add(index)
+			if(group.isKindOf(Symbol)) { this.prGroupList(group, kind).add(index) } {
+				group.asArray.do { |g| this.prGroupList(g.asSymbol, kind).add(index) }
 			}
 		}
+	}
+
+	// The List of group name's elements of kind (made if need be).
+	prGroupList { |name, kind|
+		var entry = groups[name];
+		if(entry.isNil) {
+			entry = (masses: List.new, links: List.new, nlLinks: List.new, xLinks: List.new);
+			groups[name] = entry;
+		};
+		^entry[kind] ?? { entry[kind] = List.new }
 	}
 
 	prAddIn { |kind, inlet, mass, gain, axis|

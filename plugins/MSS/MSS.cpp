@@ -28,12 +28,27 @@
 // block; links that break are posted and replied (/mss_broken); queries reply /mss_<query>.
 // The implicit scheme reads its factor from the model Buffer (the mssImplicit BufGen puts
 // it there, plugins/MSSImplicit); without a valid one it says so once and runs pmpd's step.
+//
+// Following a redefinition (MSSDef): every block the UGen compares the server's count of
+// whole writes to its model Buffer (b_alloc, b_gen, not b_setn). When it changed and the
+// Buffer holds a model, the UGen reloads it in place if it fits the memory it holds (same
+// dimension, precision and status output; counts within its capacity, readout and implicit
+// factor within their room); otherwise it keeps playing the old model, says why, and
+// replies /mss_outgrown nodeID ugenIndex bufnum, so that the language can make the synth
+// again. A UGen that could not start (e.g. its Buffer held no model yet) replies the same
+// when a model arrives. The mssDefine BufGen makes such a write:
+//   /b_gen modelBuf "mssDefine" sourceBuf
+//   copies the model in sourceBuf into modelBuf, in new memory of the larger of the two
+//   sizes (zeros after the model), swapped in between two blocks: a playing UGen never
+//   reads a half-written model.
 
 #include "SC_PlugIn.hpp"
 #include "mss_commands.hpp"
 #include "mss_implicit.hpp"
 #include "mss_readout.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <new>
 #include <utility>
 
@@ -90,10 +105,14 @@ public:
         mNumInlets = 0;
         mNumParams = 0;
         mTableWarned = false;
+        mReadoutBytes = 0;
+        mDouble = false;
+        mHasStatus = false;
+        mBufWrites = unit::bufferWrites(this, in0(BufNum));
         if (!setUp()) {
             mNet = nullptr; // a failed model plays silence; the destructor still frees memory
             mNet64 = nullptr;
-            mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::silence>();
+            mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::waitForModel>();
             silence(1);
             return;
         }
@@ -118,10 +137,14 @@ public:
             RTFree(mWorld, mMemory);
     }
 
-    // One pmpd message, from /u_cmd nodeID ugenIndex "name" args...
+    // One pmpd message, from /u_cmd nodeID ugenIndex "name" args... Structure commands
+    // answer done per element they made or changed, refused commands refused (the
+    // protocol: mss_commands.hpp's kDoneReply, kRefusedReply).
     void command(const CommandSpec& cmd, sc_msg_iter* args) {
+        const float row = float(&cmd - kCommands);
         if (!mNet && !mNet64) {
             Print("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
+            refused(row, Refusal::NoModel);
             return;
         }
         float argv[kMaxCommandArgs];
@@ -131,6 +154,7 @@ public:
             if (tag != 'f' && tag != 'i' && tag != 'd') {
                 Print("%s: %s ignored: arguments must be numbers (group names are resolved by MSSController)\n",
                       UnitName<Dim>::value, cmd.name);
+                refused(row, Refusal::BadArgument);
                 return;
             }
             float v = args->getf();
@@ -139,24 +163,57 @@ public:
         }
         Error err;
         mReply.start(nullptr);
-        CommandContext ctx { mNumInlets, mNumOutlets, &mReply };
+        mChanges.count = 0;
+        CommandContext ctx { mNumInlets, mNumOutlets, &mReply, &mChanges };
         bool ok = false;
         withNet([&](auto& net) { ok = runCommand(net, cmd, argv, argc, ctx, err); });
-        if (!ok)
+        if (!ok) {
             Print("%s: %s\n", UnitName<Dim>::value, err.text());
-        else if (cmd.op == Op::Reset)
-            recovered();
-        else if (mReply.name) { // a query's answer: /mss_<query> nodeID ugenIndex values...
-            const int size = mReply.record; // records (massInfo, linkInfo): one reply each
-            if (size > 0)
-                for (int k = 0; k + size <= mReply.count; k += size)
-                    SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, size, mReply.values + k);
-            else
-                SendNodeReply(&mParent->mNode, mParentIndex, mReply.name, mReply.count, mReply.values);
+            refused(row, Refusal(err.reason()));
+        } else {
+            if (cmd.op == Op::Reset)
+                recovered();
+            replyChanges(row);
+            if (mReply.name) { // a query's answer: /mss_<query> nodeID ugenIndex values...
+                const int size = mReply.record; // records (massInfo, linkInfo): one reply each
+                if (size > 0)
+                    for (int k = 0; k + size <= mReply.count; k += size)
+                        sendNodeReply(mReply.name, size, mReply.values + k);
+                else
+                    sendNodeReply(mReply.name, mReply.count, mReply.values);
+            }
         }
         if (mReply.truncated)
             Print("%s: %s: the reply was cut to %d values\n", UnitName<Dim>::value, cmd.name, Reply::kMaxReply);
         bindTables(); // a command may have named new tables (tabLink, iMatrix)
+    }
+
+    // Every node reply this UGen sends goes through here.
+    void sendNodeReply(const char* path, int n, const float* values) {
+        SendNodeReply(&mParent->mNode, mParentIndex, path, n, values);
+    }
+
+    void refused(float row, Refusal why) {
+        const float v[2] = { row, float(int(why)) };
+        sendNodeReply(kRefusedReply, 2, v);
+    }
+
+    // One done reply per element the command made or changed: command, record, index, the record.
+    void replyChanges(float row) {
+        for (int k = 0; k < mChanges.count; ++k) {
+            const Changes::Item& c = mChanges.items[k];
+            float v[3 + format::kXLinkSize];
+            v[0] = row;
+            v[1] = float(c.record);
+            v[2] = float(c.index);
+            int n = 0;
+            if (c.record == format::RInBinding || c.record == format::ROutBinding) {
+                n = c.record == format::RInBinding ? format::kInSize : format::kOutSize;
+                std::copy(mChanges.binding, mChanges.binding + n, v + 3);
+            } else if (c.record != kRecordAll)
+                withNet([&](auto& net) { n = recordOf(net, c.record, c.index, v + 3); });
+            sendNodeReply(kDoneReply, 3 + n, v);
+        }
     }
 
     // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
@@ -166,6 +223,10 @@ public:
             return;
         }
         Error err;
+        if (inspectBuffer(err) != BufferModel::Fits) {
+            Print("%s: reload failed: %s; the old model plays on\n", UnitName<Dim>::value, err.text());
+            return;
+        }
         if (!loadFromBuffer(err))
             Print("%s: reload failed: %s\n", UnitName<Dim>::value, err.text());
         recovered();
@@ -208,8 +269,6 @@ public:
 
 private:
     static constexpr int kMaxOutputsOnStack = 256;
-    static constexpr int kSpareTables = 64;
-    static constexpr int kSpareXLinks = 64;
 
     bool setUp() {
         Error err;
@@ -301,8 +360,8 @@ private:
         // parameters ramped across a block, and the readout with its arrays.
         const std::size_t netBytes
             = mDouble ? Network<Dim, double>::bytesNeeded(cap) : Network<Dim>::bytesNeeded(cap);
-        const std::size_t readoutBytes = mDouble ? Readout<Dim, double>::bytesNeeded(readoutCounts, cap.masses)
-                                                 : Readout<Dim>::bytesNeeded(readoutCounts, cap.masses);
+        const std::size_t readoutBytes = readoutBytesFor(readoutCounts, cap.masses);
+        mReadoutBytes = readoutBytes;
         const int nSignals = mNumInlets + mNumParams;
         const std::size_t signalBytes = sizeof(Signal) * std::size_t(nSignals > 0 ? nSignals : 1);
         const std::size_t rampBytes = sizeof(float) * std::size_t(mNumParams) * (bufferSize() + 1);
@@ -354,6 +413,97 @@ private:
 
     SndBuf* findBuffer() { return unit::findBuffer(this, in0(BufNum)); }
 
+    std::size_t readoutBytesFor(const readout::Counts& counts, int masses) const {
+        return mDouble ? Readout<Dim, double>::bytesNeeded(counts, masses) : Readout<Dim>::bytesNeeded(counts, masses);
+    }
+
+    enum class BufferModel { None, Fits, Outgrown };
+
+    // What the model Buffer holds now: no model (missing, zeros of a b_alloc, malformed),
+    // a model this UGen's memory holds, or one it does not (loadModel clears the network
+    // before it checks the counts: this is asked first). err says why it is not Fits.
+    BufferModel inspectBuffer(Error& err) {
+        SndBuf* buf = findBuffer();
+        if (!buf) {
+            err.fail("model buffer %g does not exist", double(in0(BufNum)));
+            return BufferModel::None;
+        }
+        LOCK_SNDBUF_SHARED(buf);
+        ModelHeader h;
+        if (!buf->data || !readHeader(buf->data, long(buf->samples), h, err)) {
+            if (!buf->data)
+                err.fail("model buffer %g is not allocated", double(in0(BufNum)));
+            return BufferModel::None;
+        }
+        if (h.dim != Dim) {
+            err.fail("model is %dD but this UGen is %dD", h.dim, Dim);
+            return BufferModel::Outgrown;
+        }
+        if (h.doublePrecision != mDouble || h.statusOutput != mHasStatus) {
+            err.fail("its precision or status output changed");
+            return BufferModel::Outgrown;
+        }
+        bool roomy = false;
+        withNet([&](auto& net) {
+            const Capacity& cap = net.capacity();
+            const Capacity& n = h.counts;
+            roomy = n.masses <= cap.masses && n.links <= cap.links && n.nlLinks <= cap.nlLinks
+                && n.inBindings <= cap.inBindings && n.outBindings <= cap.outBindings && n.params <= cap.params
+                && n.paramBindings <= cap.paramBindings && n.xLinks <= cap.xLinks && n.tables <= cap.tables
+                && n.interactors <= cap.interactors && n.interMasses <= cap.interMasses;
+            if (!roomy)
+                err.fail("%d masses, %d links, %d NLlinks, %d/%d bindings exceed its capacity (%d, %d, %d, %d/%d)",
+                         n.masses, n.links, n.nlLinks, n.inBindings, n.outBindings, cap.masses, cap.links,
+                         cap.nlLinks, cap.inBindings, cap.outBindings);
+            readout::Counts rc;
+            if (roomy)
+                roomy = Readout<Dim>::measure(buf->data + h.readoutOffset, h.readoutSize, h.counts, mNumOutlets, rc, err)
+                    && (readoutBytesFor(rc, cap.masses) <= mReadoutBytes
+                        || err.fail("its readout needs more room than the UGen holds"));
+        });
+        if (roomy && solverBytes(buf->data, h) > mSolverBytes)
+            roomy = err.fail("its implicit factor needs more room than the UGen holds");
+        return roomy ? BufferModel::Fits : BufferModel::Outgrown;
+    }
+
+    // Whether the model Buffer was written whole since the last look (see the top).
+    bool bufferRewritten() {
+        const int writes = unit::bufferWrites(this, in0(BufNum));
+        if (writes == mBufWrites)
+            return false;
+        mBufWrites = writes;
+        return true;
+    }
+
+    void replyOutgrown() {
+        float bufnum = in0(BufNum);
+        SendNodeReply(&mParent->mNode, mParentIndex, "/mss_outgrown", 1, &bufnum);
+    }
+
+    // A new model in the Buffer (MSSDef): reloaded in place when it fits, otherwise the
+    // old one plays on and the language is told (/mss_outgrown) to make the synth again.
+    void followBuffer() {
+        if (!bufferRewritten())
+            return;
+        Error err;
+        const BufferModel held = inspectBuffer(err);
+        if (held == BufferModel::None)
+            return; // not (yet) a model: the old one plays on
+        if (held == BufferModel::Outgrown) {
+            Print("%s: buffer %g: the new model does not fit this synth (%s); the old one plays until the "
+                  "synth is made again (MSSDef does that)\n", UnitName<Dim>::value, double(in0(BufNum)), err.text());
+            replyOutgrown();
+            return;
+        }
+        if (!loadFromBuffer(err)) {
+            Print("%s: buffer %g: the new model failed to load: %s\n", UnitName<Dim>::value, double(in0(BufNum)),
+                  err.text());
+            mDiverged = true; // the network was cleared: silence, as after a divergence
+            return;
+        }
+        recovered();
+    }
+
     bool loadFromBuffer(Error& err) {
         SndBuf* buf = findBuffer();
         if (!buf)
@@ -377,6 +527,7 @@ private:
                 return;
             }
             attachImplicit(net, buf->data, h);
+            mOnDiverge = h.onDiverge;
             ok = true;
         });
         return ok;
@@ -503,7 +654,7 @@ private:
             for (int k = 0; k < n; ++k) {
                 float idx = float(broken[k]);
                 Print("%s: xlink %d broke\n", UnitName<Dim>::value, broken[k]);
-                SendNodeReply(&mParent->mNode, mParentIndex, "/mss_broken", 1, &idx);
+                sendNodeReply("/mss_broken", 1, &idx);
             }
         if (int lost = net.takeBrokenLost())
             Print("%s: %d more xlinks broke (not listed)\n", UnitName<Dim>::value, lost);
@@ -570,6 +721,7 @@ private:
 
     void run(int nSamples) {
         unit::DenormalGuard flushDenormals;
+        followBuffer();
         if (mDiverged) {
             silence(nSamples);
             writeStatus(nSamples);
@@ -641,6 +793,15 @@ private:
 
     void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
 
+    // A UGen that could not start: silence, and a /mss_outgrown reply when a model arrives
+    // in its Buffer (so that MSSDef makes the synth again, now that it can start).
+    void waitForModel(int nSamples) {
+        silence(nSamples);
+        Error err;
+        if (bufferRewritten() && inspectBuffer(err) != BufferModel::None)
+            replyOutgrown();
+    }
+
     Network<Dim>* mNet;            // float state (pmpd's), or
     Network<Dim, double>* mNet64;  // double state
     Readout<Dim>* mReadout;        // the readout of the same state type
@@ -651,6 +812,8 @@ private:
     void* mSolverArrays; // and its arrays (mSolverBytes)
     std::size_t mSolverBytes;
     bool mStaleReported;
+    std::size_t mReadoutBytes; // room of the readout's arrays
+    int mBufWrites;            // the model Buffer's whole-write count last seen
     void* mMemory;
     Signal* mSignals;
     Signal* mSampleSignals; // per-sample views of mSignals, for the readout driver
@@ -672,6 +835,7 @@ private:
     format::OnDiverge mOnDiverge;
     bool mTableWarned;
     Reply mReply; // a query's answer, sent as a node reply
+    Changes mChanges; // what a structure command made or changed, replied done
 };
 
 template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {
@@ -690,6 +854,31 @@ template <int Dim, std::size_t... C> void registerCommands(std::index_sequence<C
     DefineUnitCmd(UnitName<Dim>::value, "integrator", &integratorCommand<Dim>);
 }
 
+// /b_gen modelBuf "mssDefine" sourceBuf (non-real-time thread; see the top).
+void defineGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
+    const float source = msg->getf(-1.f);
+    if (!(source >= 0.f) || source >= float(world->mNumSndBufs)) {
+        Print("mssDefine: source buffer %g does not exist\n", double(source));
+        return;
+    }
+    const SndBuf* from = world->mSndBufsNonRealTimeMirror + uint32(source);
+    ModelHeader h;
+    Error err;
+    if (!from->data || !readHeader(from->data, long(from->samples), h, err)) {
+        Print("mssDefine: buffer %g: %s\n", double(source), from->data ? err.text() : "not allocated");
+        return;
+    }
+    const long size = h.totalSize;
+    const long frames = buf->data && buf->samples > size ? long(buf->samples) : size;
+    const float* data = from->data; // BufAlloc below replaces buf's data, never from's
+    if (BufAlloc(buf, 1, int(frames), world->mSampleRate) != 0) {
+        Print("mssDefine: cannot allocate %ld floats\n", frames);
+        return;
+    }
+    std::memcpy(buf->data, data, sizeof(float) * std::size_t(size));
+    std::memset(buf->data + size, 0, sizeof(float) * std::size_t(frames - size));
+}
+
 template <int Dim> void registerNetwork() {
     registerUnit<MSSUnit<Dim>>(ft, UnitName<Dim>::value, true);
     registerCommands<Dim>(std::make_index_sequence<kNumCommands> {});
@@ -702,4 +891,5 @@ PluginLoad(MSSUGens) {
     mss::registerNetwork<1>();
     mss::registerNetwork<2>();
     mss::registerNetwork<3>();
+    DefineBufGen("mssDefine", &mss::defineGen);
 }

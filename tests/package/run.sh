@@ -20,10 +20,10 @@ pkg=$tmp/stage$install_dir
 for so in "$build"/plugins/*.so; do
     [ -f "$pkg/plugins/$(basename "$so")" ] || { echo "FAIL: $(basename "$so") is not installed"; exit 1; }
 done
-for f in $(cd "$repo" && git ls-files --cached --others --exclude-standard classes HelpSource examples); do
+for f in $(cd "$repo" && git ls-files --cached --others --exclude-standard classes HelpSource examples docs); do
     [ -f "$pkg/$f" ] || { echo "FAIL: $f is not installed"; exit 1; }
 done
-echo "ok: the install has every plugin, class, help file and example"
+echo "ok: the install has every plugin, class, help file, example and docs page"
 MSS_SCLANG_REPO_CLASSES=0 MSS_SCLANG_INCLUDE=$pkg "$run" "$here/installed.scd" "$pkg" "$pkg/plugins" | grep -E "^(ok|FAIL|[0-9]+ failed)"
 
 # the release zip, unpacked into an Extensions folder as a user would: the folder MSS with
@@ -37,10 +37,10 @@ mkdir -p "$ext"
 for so in "$build"/plugins/*.so; do
     [ -f "$ext/MSS/plugins/$(basename "$so")" ] || { echo "FAIL: $(basename "$so") is not in $name.zip"; exit 1; }
 done
-for f in $(cd "$repo" && git ls-files --cached --others --exclude-standard classes HelpSource examples); do
+for f in $(cd "$repo" && git ls-files --cached --others --exclude-standard classes HelpSource examples docs); do
     [ -f "$ext/MSS/$f" ] || { echo "FAIL: $f is not in $name.zip"; exit 1; }
 done
-echo "ok: $name.zip holds MSS/ with every plugin, class, help file and example"
+echo "ok: $name.zip holds MSS/ with every plugin, class, help file, example and docs page"
 # MSSRender takes the plugins of MSS_BUILD_DIR/plugins: the unpacked package's
 MSS_SCLANG_REPO_CLASSES=0 MSS_SCLANG_INCLUDE=$ext/MSS MSS_BUILD_DIR=$ext/MSS \
     python3 "$repo/tests/examples/check_example.py" "$ext/MSS/examples/demo.scd" | sed 's/^/ok: the zip plays demo.scd: /'
