@@ -6,11 +6,11 @@
 # flags). Under emulation absolute times mean nothing about a real board, so only ratios
 # are printed: each kernel's CPU time over the portable loop's (below 1: faster), and the
 # largest difference of the NEON output from the network's (0: the same samples).
-#   bench/run_bench_aarch64.sh [SAMPLES [REPS]]
+#   bench/run_bench_aarch64.sh [SAMPLES [REPS]]     (default 9600 samples, median of 3)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/.." && pwd)
-samples=${1:-48000} reps=${2:-3}
+samples=${1:-9600} reps=${2:-3}
 cxx=aarch64-linux-gnu-g++ qemu=qemu-aarch64-static
 for tool in "$cxx" "$qemu"; do
     command -v "$tool" > /dev/null || { echo "needs $tool (scripts/setup-debian.sh installs it)" >&2; exit 1; }
@@ -23,7 +23,7 @@ flags=(-O3 -DNDEBUG -std=c++17 -ffp-contract=off -fno-math-errno -Wno-psabi -I "
 run() { "$qemu" -L /usr/aarch64-linux-gnu "$@"; }
 echo "# aarch64 under qemu: CPU time / the portable loop's (same scene), samples $samples, median of $reps"
 echo "# scene kernel ratio_to_portable"
-for scene in "string 64" "string 1024" "membrane 16 16" "membrane 64 64"; do
+for scene in "string 64" "string 512" "membrane 16 16" "membrane 32 32"; do
     # shellcheck disable=SC2086
     run "$tmp/neon" $scene "$samples" "$reps" > "$tmp/neon.txt"
     # shellcheck disable=SC2086
