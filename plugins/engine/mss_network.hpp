@@ -20,6 +20,7 @@
 #include "mss_arena.hpp"
 #include "mss_interactors.hpp"
 #include "mss_laws.hpp"
+#include "mss_linkkernel.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -164,6 +165,7 @@ public:
         if (arena.overflowed())
             return false;
         mCap = cap;
+        mLinkKernel = linkkernel::best();
         clear();
         return true;
     }
@@ -179,6 +181,7 @@ public:
         mGrabbed = -1;
         mNumRuns = 0;
         mRunsValid = true;
+        mIncidenceValid = false;
         for (int a = 0; a < Dim; ++a) {
             mMin[a] = kDefaultMin;
             mMax[a] = kDefaultMax;
@@ -234,6 +237,7 @@ public:
             return -1;
         int i = mNumLinks++;
         mRunsValid = false;
+        mIncidenceValid = false;
         ++mDegree[a];
         ++mDegree[b];
         mLA[i] = a;
@@ -624,6 +628,11 @@ public:
 
     // ---- stepping scheme ----
 
+    // How the linear links' forces are computed: the two-pass kernel (the best
+    // instruction set by default) or Scalar, the one-link-at-a-time loop. Same samples.
+    void setLinkKernel(linkkernel::Kernel k) { mLinkKernel = linkkernel::supported(k) ? k : linkkernel::Kernel::Sse2; }
+    linkkernel::Kernel linkKernel() const { return mLinkKernel; }
+
     void setScheme(Scheme scheme, int substeps) {
         mScheme = scheme;
         mSubsteps = substeps < 1 ? 1 : (substeps > kMaxSubsteps ? kMaxSubsteps : substeps);
@@ -934,6 +943,8 @@ private:
     // vectorised two-pass kernel; it keeps each mass's accumulation order, so the
     // result is bit-identical to the one-link-at-a-time loop.
     template <Damping DM> void linkForces() {
+        if (mLinkKernel != linkkernel::Kernel::Scalar)
+            return twoPassLinkForces<DM>();
         if (!mRunsValid)
             findChainRuns();
         int i = 0;
@@ -943,6 +954,80 @@ private:
             i = mRunStart[r] + mRunLen[r];
         }
         linkRange<DM>(i, mNumLinks);
+    }
+
+    // The two-pass kernel (mss_linkkernel.hpp): pass 1 puts each link's share for its
+    // masses a and b in mScratch[k][i] and mScratch[k][cap + i]; pass 2 adds them.
+    template <Damping DM> void twoPassLinkForces() {
+        if (mNumLinks == 0)
+            return;
+        if (!mIncidenceValid)
+            buildIncidence();
+        linkkernel::PassArgs<Dim, Real> p;
+        p.n = mNumLinks;
+        p.a = mLA;
+        p.b = mLB;
+        for (int k = 0; k < Dim; ++k) {
+            p.x[k] = mX[k];
+            p.v[k] = mV[k];
+            p.shareA[k] = mScratch[k];
+            p.shareB[k] = mScratch[k] + mCap.links;
+        }
+        p.K = mLK;
+        p.D = mLD;
+        p.L0 = mLL0;
+        p.lPrev = mLPrev;
+        linkkernel::linkPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
+        accumulateLinkShares();
+    }
+
+    // Pass 2: each mass's shares in link order (a link's a share before its b share),
+    // the order in which linkRange adds them, so each sum rounds the same way.
+    void accumulateLinkShares() {
+        const std::int32_t* __restrict start = mIncStart;
+        const std::int32_t* __restrict inc = mInc;
+        for (int m = 0; m < mIncMasses; ++m) {
+            const int s = start[m], e = start[m + 1];
+            if (s == e)
+                continue;
+            for (int k = 0; k < Dim; ++k) {
+                const Real* __restrict share = mScratch[k];
+                Real f = mF[k][m];
+                for (int j = s; j < e; ++j)
+                    f += share[inc[j]];
+                mF[k][m] = f;
+            }
+        }
+    }
+
+    // The incidence list: for mass m, entries mInc[mIncStart[m] .. mIncStart[m + 1]),
+    // the slots of its shares in link order. A counting sort over the links, in place in
+    // the arena, O(masses + links): built at the first step after links were added (or
+    // the network cleared), on whichever thread steps, without allocating.
+    void buildIncidence() {
+        const int nm = mNumMasses, off = mCap.links;
+        std::int32_t* start = mIncStart;
+        for (int m = 0; m <= nm; ++m)
+            start[m] = 0;
+        for (int i = 0; i < mNumLinks; ++i) {
+            ++start[mLA[i]];
+            ++start[mLB[i]];
+        }
+        int sum = 0;
+        for (int m = 0; m <= nm; ++m) {
+            const int c = start[m];
+            start[m] = sum;
+            sum += c;
+        }
+        for (int i = 0; i < mNumLinks; ++i) {
+            mInc[start[mLA[i]]++] = i;
+            mInc[start[mLB[i]]++] = off + i;
+        }
+        for (int m = nm; m > 0; --m) // start[m] now holds mass m's end: shift back
+            start[m] = start[m - 1];
+        start[0] = 0;
+        mIncMasses = nm;
+        mIncidenceValid = true;
     }
 
     // 2D/3D: the rate of change of a link's length, L = |d| with d = x_b - x_a.
@@ -1474,7 +1559,9 @@ private:
         mRunStart = arena.template take<std::int32_t>(nl);
         mRunLen = arena.template take<std::int32_t>(nl);
         for (int a = 0; a < Dim; ++a)
-            mScratch[a] = arena.template take<Real>(nl);
+            mScratch[a] = arena.template take<Real>(2 * nl);
+        mIncStart = arena.template take<std::int32_t>(nm + 1);
+        mInc = arena.template take<std::int32_t>(2 * nl);
         const std::size_t nn = static_cast<std::size_t>(cap.nlLinks);
         mNA = arena.template take<std::int32_t>(nn);
         mNB = arena.template take<std::int32_t>(nn);
@@ -1531,7 +1618,12 @@ private:
     std::int32_t* mRunLen = nullptr;
     int mNumRuns = 0;
     bool mRunsValid = true;
-    Real* mScratch[Dim] = {}; // per-link forces of a chain run, per axis
+    Real* mScratch[Dim] = {}; // per-link forces of a chain run, per axis; the two-pass kernel's shares (2 per link)
+    std::int32_t* mIncStart = nullptr; // the two-pass kernel's incidence list (buildIncidence)
+    std::int32_t* mInc = nullptr;
+    int mIncMasses = 0; // the masses it covers (those that existed when it was built)
+    bool mIncidenceValid = false;
+    linkkernel::Kernel mLinkKernel = linkkernel::Kernel::Sse2;
 
     std::int32_t* mNA = nullptr;
     std::int32_t* mNB = nullptr;

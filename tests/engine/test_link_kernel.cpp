@@ -1,0 +1,183 @@
+// The linear links' two-pass kernel (mss_linkkernel.hpp, issue 16) against the
+// one-link-at-a-time loop (Network::linkRange and its chain runs, linkkernel::Kernel::
+// Scalar): random networks in 1D, 2D and 3D, float and double, every scheme's damping
+// and both step orders, with links added while running; every variant of the kernel
+// must give the scalar loop's state bit for bit, step after step.
+#include "mss_network.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
+
+namespace {
+
+using mss::linkkernel::Kernel;
+
+template <int Dim, typename Real> struct Net {
+    std::vector<char> memory;
+    mss::Network<Dim, Real> net;
+    explicit Net(const mss::Capacity& cap, Kernel k) {
+        memory.resize(mss::Network<Dim, Real>::bytesNeeded(cap));
+        EXPECT_TRUE(net.init(memory.data(), memory.size(), cap));
+        net.setLinkKernel(k);
+    }
+};
+
+mss::Capacity capacityFor(int masses, int links) {
+    mss::Capacity cap;
+    cap.masses = masses;
+    cap.links = links;
+    return cap;
+}
+
+// Random masses (a few fixed), then random links: a chain run (so the scalar loop takes
+// its chain kernel too), repeated pairs, links to fixed masses and a link from a mass to
+// itself. The same random stream builds every copy.
+template <int Dim, typename Real> void buildRandom(mss::Network<Dim, Real>& net, std::uint32_t seed, int masses,
+                                                   int links) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> pos(-3.f, 3.f), mass(0.5f, 4.f), k(0.f, 0.08f), d(0.f, 0.03f),
+        l0(0.f, 1.5f), denv(0.f, 0.01f);
+    for (int m = 0; m < masses; ++m) {
+        float x[3] = { pos(rng), pos(rng), pos(rng) };
+        float M = m % 9 == 4 ? 0.f : mass(rng); // fixed
+        net.addMass(M, x, Dim > 1 ? denv(rng) : 0.f);
+    }
+    std::uniform_int_distribution<int> any(0, masses - 1);
+    auto link = [&](int a, int b) {
+        net.addLink(a, b, k(rng), d(rng), l0(rng), net.currentLength(a, b));
+    };
+    for (int j = 0; j + 1 < masses && j < 8; ++j)
+        link(j, j + 1);
+    link(3, 3);
+    while (net.numLinks() < links) {
+        int a = any(rng), b = any(rng);
+        link(a, b);
+        if (rng() % 5 == 0)
+            link(a, b); // repeated pair
+        if (rng() % 7 == 0)
+            link(b, a);
+    }
+}
+
+template <int Dim, typename Real> bool sameState(const mss::Network<Dim, Real>& p, const mss::Network<Dim, Real>& q) {
+    if (p.numMasses() != q.numMasses())
+        return false;
+    for (int k = 0; k < Dim; ++k)
+        for (int m = 0; m < p.numMasses(); ++m) {
+            Real a[2] = { p.position(k, m), p.velocity(k, m) };
+            Real b[2] = { q.position(k, m), q.velocity(k, m) };
+            if (std::memcmp(a, b, sizeof a) != 0)
+                return false;
+        }
+    return true;
+}
+
+// A state that moves: the random start is far from rest, and nothing diverged.
+template <int Dim, typename Real> bool movingAndFinite(const mss::Network<Dim, Real>& n) {
+    bool moving = false;
+    for (int k = 0; k < Dim; ++k)
+        for (int m = 0; m < n.numMasses(); ++m) {
+            if (!std::isfinite(double(n.position(k, m))) || std::fabs(double(n.position(k, m))) > 1e3)
+                return false;
+            moving = moving || n.velocity(k, m) != 0;
+        }
+    return moving;
+}
+
+struct Setup {
+    mss::StepOrder order;
+    mss::Scheme scheme;
+    int substeps;
+};
+
+template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const Setup& setup) {
+    const int masses = 48, startLinks = 110, cap = 200;
+    std::vector<Kernel> kernels = { Kernel::Sse2 };
+    if (mss::linkkernel::supported(Kernel::Avx2))
+        kernels.push_back(Kernel::Avx2);
+    Net<Dim, Real> ref(capacityFor(masses + 8, cap), Kernel::Scalar);
+    std::vector<Net<Dim, Real>*> nets;
+    for (Kernel k : kernels)
+        nets.push_back(new Net<Dim, Real>(capacityFor(masses + 8, cap), k));
+    auto all = [&](auto fn) {
+        fn(ref.net);
+        for (auto* n : nets)
+            fn(n->net);
+    };
+    all([&](mss::Network<Dim, Real>& n) {
+        buildRandom(n, seed, masses, startLinks);
+        n.setStepOrder(setup.order);
+        n.setScheme(setup.scheme, setup.substeps);
+    });
+    ASSERT_EQ(ref.net.linkKernel(), Kernel::Scalar);
+    static const float kZero = 0.f;
+    mss::Signal silence { &kZero, 0 };
+    std::mt19937 rng(seed ^ 0x9e3779b9u);
+    for (int step = 0; step < 3000; ++step) {
+        if (step % 250 == 125 && ref.net.numLinks() + 6 <= cap) { // live edits: links added between steps
+            int a = int(rng() % masses), b = int(rng() % masses);
+            float K = float(rng() % 100) * 1e-3f, L0 = float(rng() % 10) * 0.1f;
+            all([&](mss::Network<Dim, Real>& n) {
+                n.addLink(a, b, K, 0.01f, L0, n.currentLength(a, b));
+                n.addLink(b, a, K, 0.f, L0, n.currentLength(b, a));
+                n.addLink(a, a, K, 0.f, L0, n.currentLength(a, a));
+            });
+        }
+        if (step == 1700) // rebuilt from nothing, as after pmpd's reset
+            all([&](mss::Network<Dim, Real>& n) {
+                n.clear();
+                buildRandom(n, seed + 1, masses, startLinks / 2);
+                n.setStepOrder(setup.order);
+            });
+        all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
+        for (std::size_t v = 0; v < nets.size(); ++v)
+            ASSERT_TRUE(sameState(ref.net, nets[v]->net))
+                << "kernel " << int(kernels[v]) << " differs from the scalar loop at step " << step;
+    }
+    EXPECT_TRUE(movingAndFinite(ref.net));
+    EXPECT_GT(ref.net.numLinks(), startLinks / 2);
+    for (auto* n : nets)
+        delete n;
+}
+
+const Setup kPmpd { mss::StepOrder::Audio, mss::Scheme::Pmpd, 1 };
+const Setup kControl { mss::StepOrder::Control, mss::Scheme::Pmpd, 1 };
+const Setup kVerlet { mss::StepOrder::Audio, mss::Scheme::Verlet, 2 }; // Damping::Velocity
+
+template <typename T> class LinkKernel : public ::testing::Test {};
+template <int D, typename R> struct Case {
+    static constexpr int kDim = D;
+    using Real = R;
+};
+using Cases = ::testing::Types<Case<1, float>, Case<2, float>, Case<3, float>, Case<1, double>, Case<2, double>,
+                               Case<3, double>>;
+TYPED_TEST_SUITE(LinkKernel, Cases);
+
+TYPED_TEST(LinkKernel, PmpdStepMatchesScalarLoop) {
+    for (std::uint32_t seed : { 1u, 2u, 3u })
+        compareKernels<TypeParam::kDim, typename TypeParam::Real>(seed, kPmpd);
+}
+
+TYPED_TEST(LinkKernel, ControlOrderMatchesScalarLoop) {
+    compareKernels<TypeParam::kDim, typename TypeParam::Real>(7u, kControl);
+}
+
+TYPED_TEST(LinkKernel, VelocityDampingMatchesScalarLoop) {
+    compareKernels<TypeParam::kDim, typename TypeParam::Real>(11u, kVerlet);
+}
+
+// The default is the two-pass kernel, and asking for a variant the CPU lacks falls back.
+TEST(LinkKernel, DefaultIsTwoPass) {
+    mss::Network<2, float> fresh;
+    std::vector<char> mem(mss::Network<2, float>::bytesNeeded(capacityFor(4, 4)));
+    ASSERT_TRUE(fresh.init(mem.data(), mem.size(), capacityFor(4, 4)));
+    EXPECT_NE(fresh.linkKernel(), Kernel::Scalar);
+    fresh.setLinkKernel(Kernel::Avx2);
+    EXPECT_EQ(fresh.linkKernel(), mss::linkkernel::supported(Kernel::Avx2) ? Kernel::Avx2 : Kernel::Sse2);
+}
+
+} // namespace
