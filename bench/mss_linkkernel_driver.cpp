@@ -3,22 +3,29 @@
 // generic mss::Network<Dim, float> scenes, side by side in one run, stepped in 64-sample
 // blocks as scsynth does (pmpd's step, audio order), CPU clock, denormals flushed.
 //
-//   mss_linkkernel_driver [SECONDS_OF_WORK_PER_CASE] [REPS]     (defaults 0.3, 5)
+//   mss_linkkernel_driver [SECONDS_OF_WORK_PER_TIMING [REPS [SCENE_NAME_PART]]]   (0.3, 5, all)
 //
 // Scenes: 2D meshes W x W (links to the right and lower neighbours, rest length 1, the
 // four corners fixed), 3D lattices N^3 (links along +x, +y, +z, the 8 corners fixed), a
-// random 2D network of 1000 masses with 3000 links between random pairs. K = 0.1,
+// random 2D network of 1000 masses with 3000 links between random pairs (3 per mass, 6
+// link ends per mass on average), 200 masses in 2D linked all to all (19,900 links, the
+// size of examples/emergence.scd, with linear links). K = 0.1,
 // D = 0.001, masses 1, a random start of +-0.1 around the grid. Each kernel steps the
 // same scene; the driver checks their final states are bit-identical.
-// For each scene and kernel it prints ns per mass per sample and per link per sample,
-// and the split of the two-pass kernel's time: pass 1 (link forces, timed alone on the
-// same arrays), pass 2 (accumulation: the rest of the link time) and the masses'
-// update (a network with the same masses and no links).
+// For each scene and kernel it prints ns per mass per sample and per link per sample
+// (CPU time; the kernels and a network of the same masses without links are timed
+// interleaved, rep after rep, and the least time of each is kept, the one least disturbed
+// by other processes on a shared machine), and where the time goes: for the scalar loop
+// the links' time per link (total minus the masses alone) and the masses' update per
+// mass; for the two-pass kernel pass 1 (link forces) and pass 2 (accumulation) per link,
+// each timed alone on copies of the network's arrays, the masses' update per mass and the
+// rest per mass (total minus the three: clearing forces, the step's own overhead).
 // Build (with the plugin's flags, as bench/bench_common.sh compile_driver does):
 //   g++ -O3 -DNDEBUG -std=c++17 -ffp-contract=off -fno-math-errno -I plugins/engine bench/mss_linkkernel_driver.cpp
 #include "bench_driver.hpp"
 #include "mss_network.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -36,6 +43,8 @@ struct SceneSpec {
     int dim;
     int n; // grid side, or masses of the random network
     bool random;
+    bool allToAll = false; // with random: every pair linked once
+    float k = 0.1f;        // the links' K (199 links per mass need a small one to stay stable)
 };
 
 struct Link {
@@ -47,10 +56,12 @@ struct Geometry {
     std::vector<bool> fixed;
     std::vector<Link> links;
     int masses = 0;
+    float k = 0.1f;
 };
 
 Geometry makeGeometry(const SceneSpec& s) {
     Geometry g;
+    g.k = s.k;
     std::mt19937 rng(12345);
     std::uniform_real_distribution<float> jitter(-0.1f, 0.1f);
     if (s.random) {
@@ -61,11 +72,27 @@ Geometry makeGeometry(const SceneSpec& s) {
             g.x.push_back(pos(rng));
             g.fixed.push_back(m % 50 == 0);
         }
+        if (s.allToAll) {
+            for (int a = 0; a < s.n; ++a)
+                for (int b = a + 1; b < s.n; ++b)
+                    g.links.push_back({ a, b });
+            return g;
+        }
         std::uniform_int_distribution<int> any(0, s.n - 1);
         while (int(g.links.size()) < 3 * s.n) {
             int a = any(rng), b = any(rng);
             if (a != b)
                 g.links.push_back({ a, b });
+        }
+        return g;
+    }
+    if (s.dim == 1) { // a string, the ends fixed
+        g.masses = s.n;
+        for (int i = 0; i < s.n; ++i) {
+            g.x.push_back(float(i) + jitter(rng));
+            g.fixed.push_back(i == 0 || i == s.n - 1);
+            if (i + 1 < s.n)
+                g.links.push_back({ i, i + 1 });
         }
         return g;
     }
@@ -110,7 +137,7 @@ template <int Dim> struct Net {
             net.addMass(g.fixed[m] ? 0.f : 1.f, &g.x[std::size_t(m) * Dim]);
         if (withLinks)
             for (const Link& l : g.links)
-                net.addLink(l.a, l.b, 0.1f, 0.001f, 1.f, net.currentLength(l.a, l.b));
+                net.addLink(l.a, l.b, g.k, 0.001f, 1.f, net.currentLength(l.a, l.b));
     }
 };
 
@@ -131,11 +158,16 @@ template <int Dim> double timeSteps(mss::Network<Dim, float>& net, int samples, 
     return bench::median(t);
 }
 
-// Pass 1 alone, on a copy of the network's arrays, `samples` times.
-template <int Dim> double timePass1(const mss::Network<Dim, float>& net, Kernel k, int samples, int reps) {
+// Pass 1 and pass 2 alone, on a copy of the network's arrays, `samples` times each,
+// interleaved over reps; the least time of each (the least disturbed by other processes).
+struct PassTimes {
+    double pass1 = 1e30, pass2 = 1e30;
+};
+
+template <int Dim> PassTimes timePasses(const mss::Network<Dim, float>& net, Kernel k, int samples, int reps) {
     const int nl = net.numLinks(), nm = net.numMasses();
     std::vector<std::int32_t> a(nl), b(nl);
-    std::vector<float> K(nl), D(nl), L0(nl), lPrev(nl), x[Dim], v[Dim], sa[Dim], sb[Dim];
+    std::vector<float> K(nl), D(nl), L0(nl), lPrev(nl), x[Dim], v[Dim], share[Dim], f[Dim];
     for (int i = 0; i < nl; ++i) {
         a[i] = net.linkA(i);
         b[i] = net.linkB(i);
@@ -148,32 +180,63 @@ template <int Dim> double timePass1(const mss::Network<Dim, float>& net, Kernel 
     p.n = nl;
     p.a = a.data();
     p.b = b.data();
+    mss::linkkernel::AccumArgs<Dim, float> q;
     for (int c = 0; c < Dim; ++c) {
         x[c].resize(nm);
         v[c].resize(nm);
+        f[c].assign(nm, 0.f);
         for (int m = 0; m < nm; ++m) {
             x[c][m] = net.position(c, m);
             v[c][m] = net.velocity(c, m);
         }
-        sa[c].resize(nl);
-        sb[c].resize(nl);
+        share[c].assign(2 * nl + 1, -0.f);
         p.x[c] = x[c].data();
         p.v[c] = v[c].data();
-        p.shareA[c] = sa[c].data();
-        p.shareB[c] = sb[c].data();
+        p.shareA[c] = share[c].data();
+        p.shareB[c] = share[c].data() + nl;
+        q.share[c] = share[c].data();
+        q.f[c] = f[c].data();
     }
     p.K = K.data();
     p.D = D.data();
     p.L0 = L0.data();
     p.lPrev = lPrev.data();
-    std::vector<double> t;
+    // the incidence lists and slices, as Network::buildIncidence makes them
+    std::vector<std::int32_t> start(nm + 1, 0), inc(2 * nl), cursor;
+    for (int i = 0; i < nl; ++i) {
+        ++start[a[i] + 1];
+        ++start[b[i] + 1];
+    }
+    for (int m = 0; m < nm; ++m)
+        start[m + 1] += start[m];
+    cursor.assign(start.begin(), start.end());
+    for (int i = 0; i < nl; ++i) {
+        inc[cursor[a[i]]++] = i;
+        inc[cursor[b[i]]++] = nl + i;
+    }
+    const int slices = nm / mss::linkkernel::kLanes + 1;
+    std::vector<std::int32_t> sliceStart(slices), width(slices),
+        rows(4 * nl + 2 * mss::linkkernel::kLanes * slices);
+    mss::linkkernel::buildSlices(nm, start.data(), inc.data(), 2 * nl, sliceStart.data(), width.data(), rows.data());
+    q.masses = nm;
+    q.start = start.data();
+    q.inc = inc.data();
+    q.sliceStart = sliceStart.data();
+    q.width = width.data();
+    q.rows = rows.data();
+    PassTimes t;
     for (int r = 0; r < reps; ++r) {
         double t0 = bench::cpuSeconds();
         for (int s = 0; s < samples; ++s)
             mss::linkkernel::linkPass<Dim, float, false>(k, p);
-        t.push_back(bench::cpuSeconds() - t0);
+        double t1 = bench::cpuSeconds();
+        for (int s = 0; s < samples; ++s)
+            mss::linkkernel::accumulate<Dim, float>(k, q);
+        double t2 = bench::cpuSeconds();
+        t.pass1 = std::min(t.pass1, t1 - t0);
+        t.pass2 = std::min(t.pass2, t2 - t1);
     }
-    return bench::median(t);
+    return t;
 }
 
 template <int Dim> bool sameState(const mss::Network<Dim, float>& p, const mss::Network<Dim, float>& q) {
@@ -183,6 +246,14 @@ template <int Dim> bool sameState(const mss::Network<Dim, float>& p, const mss::
             if (std::memcmp(u, w, sizeof u))
                 return false;
         }
+    return true;
+}
+
+template <int Dim> bool finite(const mss::Network<Dim, float>& p) {
+    for (int c = 0; c < Dim; ++c)
+        for (int m = 0; m < p.numMasses(); ++m)
+            if (!std::isfinite(p.position(c, m)))
+                return false;
     return true;
 }
 
@@ -199,29 +270,38 @@ template <int Dim> void runScene(const SceneSpec& s, double work, int reps) {
         kernels.push_back(Kernel::Avx2);
     auto perSample = [&](double t) { return 1e9 * t / double(samples); };
 
+    // the masses alone, then every kernel, interleaved rep after rep, the least time of each
     Net<Dim> bare(g, Kernel::Sse2, false);
-    timeSteps(bare.net, samples / 4, 1); // warm-up
-    const double tMasses = perSample(timeSteps(bare.net, samples, reps));
-
     std::vector<std::unique_ptr<Net<Dim>>> nets;
-    double tScalar = 0;
-    for (Kernel k : kernels) {
+    for (Kernel k : kernels)
         nets.emplace_back(new Net<Dim>(g, k, true));
-        Net<Dim>& n = *nets.back();
-        timeSteps(n.net, samples / 4, 1); // warm-up, and builds the incidence list
-        const double t = perSample(timeSteps(n.net, samples, reps));
-        if (k == Kernel::Scalar)
-            tScalar = t;
-        const bool same = sameState(nets.front()->net, n.net);
-        std::printf("| %s | %d | %d | %s | %.2f | %.2f | %.2fx | %s |", s.name.c_str(), nm, nl, kernelName(k), t / nm,
-                    t / nl, tScalar / t, same ? "yes" : "NO");
+    timeSteps(bare.net, samples / 4, 1); // warm-up, and builds the incidence lists
+    for (auto& n : nets)
+        timeSteps(n->net, samples / 4, 1);
+    double tMasses = 1e30;
+    std::vector<double> t(kernels.size(), 1e30);
+    for (int r = 0; r < reps; ++r) {
+        tMasses = std::min(tMasses, timeSteps(bare.net, samples, 1));
+        for (std::size_t v = 0; v < kernels.size(); ++v)
+            t[v] = std::min(t[v], timeSteps(nets[v]->net, samples, 1));
+    }
+    tMasses = perSample(tMasses);
+    const double tScalar = perSample(t[0]);
+    for (std::size_t v = 0; v < kernels.size(); ++v) {
+        const Kernel k = kernels[v];
+        const double tk = perSample(t[v]);
+        const char* same = !sameState(nets.front()->net, nets[v]->net) ? "NO"
+                           : finite(nets[v]->net)                       ? "yes"
+                                                                        : "yes (diverged)";
+        std::printf("| %s | %d | %d | %s | %.2f | %.2f | %.2fx | %s |", s.name.c_str(), nm, nl, kernelName(k), tk / nm,
+                    tk / nl, tScalar / tk, same);
         if (k == Kernel::Scalar) {
-            std::printf(" links %.0f%%, masses %.0f%% |\n", 100 * (t - tMasses) / t, 100 * tMasses / t);
+            std::printf(" links %.2f, masses %.2f |\n", (tk - tMasses) / nl, tMasses / nm);
         } else {
-            const double tPass1 = perSample(timePass1(n.net, k, samples, reps));
-            const double tPass2 = t - tMasses - tPass1;
-            std::printf(" pass 1 %.0f%%, pass 2 %.0f%%, masses %.0f%% |\n", 100 * tPass1 / t, 100 * tPass2 / t,
-                        100 * tMasses / t);
+            const PassTimes p = timePasses(nets[v]->net, k, samples, reps);
+            std::printf(" pass 1 %.2f, pass 2 %.2f, masses %.2f, rest %.2f |\n", perSample(p.pass1) / nl,
+                        perSample(p.pass2) / nl, tMasses / nm,
+                        (tk - tMasses - perSample(p.pass1) - perSample(p.pass2)) / nm);
         }
         std::fflush(stdout);
     }
@@ -234,14 +314,19 @@ int main(int argc, char** argv) {
     const int reps = argc > 2 ? std::atoi(argv[2]) : 5;
     bench::flushDenormals();
     std::printf("| scene | masses | links | kernel | ns/mass/sample | ns/link/sample | vs scalar | same state | "
-                "time split |\n|---|---|---|---|---|---|---|---|---|\n");
+                "time split (ns: links and passes per link, masses and rest per mass, per sample) |\n"
+                "|---|---|---|---|---|---|---|---|---|\n");
     const SceneSpec scenes[] = {
-        { "2D mesh 16x16", 2, 16, false }, { "2D mesh 32x32", 2, 32, false }, { "2D mesh 64x64", 2, 64, false },
-        { "3D lattice 8^3", 3, 8, false }, { "3D lattice 16^3", 3, 16, false },
-        { "2D random 1000x3", 2, 1000, true },
+        { "1D string 1024", 1, 1024, false }, { "2D mesh 16x16", 2, 16, false }, { "2D mesh 32x32", 2, 32, false }, { "2D mesh 64x64", 2, 64, false },
+        { "3D lattice 8^3", 3, 8, false }, { "3D lattice 16^3", 3, 16, false }, { "3D lattice 32^3", 3, 32, false },
+        { "2D random 1000x3", 2, 1000, true }, { "2D all-to-all 200", 2, 200, true, true, 0.002f },
     };
     for (const SceneSpec& s : scenes) {
-        if (s.dim == 2)
+        if (argc > 3 && s.name.find(argv[3]) == std::string::npos)
+            continue;
+        if (s.dim == 1)
+            runScene<1>(s, work, reps);
+        else if (s.dim == 2)
             runScene<2>(s, work, reps);
         else
             runScene<3>(s, work, reps);

@@ -163,5 +163,117 @@ template <int Dim, typename Real, bool VelocityDamping> void linkPass(Kernel k, 
     linkPassSse2<Dim, Real, VelocityDamping>(p);
 }
 
+// ---- pass 2: each mass's shares, in link order ----
+//
+// The incidence list is held twice. As lists per mass (CSR: start[m] .. start[m + 1] in
+// inc), and as slices of kLanes consecutive masses (sliced ELLPACK): slice c holds
+// width[c] rows of kLanes slots, row j the j-th share of each of its masses, a mass with
+// fewer shares padded with the slot of a -0 (x + -0 is x for every x, -0 and NaN
+// included, so padding changes no sum). A slice's masses are added side by side, with no
+// branch on their degrees and, with AVX2, gathered in SIMD; each mass's own sum is still
+// f + s1 + s2 + ... in link order. Slices whose padding would more than double them, and
+// the last partial slice, use the lists (width -1).
+constexpr int kLanes = 8;
+
+template <int Dim, typename Real> struct AccumArgs {
+    int masses;
+    const std::int32_t* start; // CSR
+    const std::int32_t* inc;
+    const std::int32_t* sliceStart; // offset of slice c's rows in rows
+    const std::int32_t* width;      // rows of slice c, or -1
+    const std::int32_t* rows;
+    const Real* share[Dim];
+    Real* f[Dim];
+};
+
+template <int Dim, typename Real>
+inline __attribute__((always_inline)) void accumulateLists(int m0, int m1, const std::int32_t* __restrict start,
+                                                           const std::int32_t* __restrict inc,
+                                                           const Real* const* share, Real* const* force) {
+    for (int m = m0; m < m1; ++m) {
+        const int s = start[m], e = start[m + 1];
+        for (int k = 0; k < Dim; ++k) {
+            const Real* __restrict sh = share[k];
+            Real f = force[k][m];
+            for (int j = s; j < e; ++j)
+                f += sh[inc[j]];
+            force[k][m] = f;
+        }
+    }
+}
+
+template <typename Real>
+inline __attribute__((always_inline)) void accumulateSlice(const int w, const std::int32_t* __restrict idx,
+                                                           const Real* __restrict share, Real* __restrict f) {
+    Real acc[kLanes];
+    for (int l = 0; l < kLanes; ++l)
+        acc[l] = f[l];
+    for (int j = 0; j < w; ++j)
+        for (int l = 0; l < kLanes; ++l)
+            acc[l] += share[idx[j * kLanes + l]];
+    for (int l = 0; l < kLanes; ++l)
+        f[l] = acc[l];
+}
+
+template <int Dim, typename Real> inline __attribute__((always_inline)) void accumulate(const AccumArgs<Dim, Real>& p) {
+    const int slices = p.masses / kLanes;
+    for (int c = 0; c < slices; ++c) {
+        const int w = p.width[c], m0 = c * kLanes;
+        if (w < 0) {
+            accumulateLists<Dim, Real>(m0, m0 + kLanes, p.start, p.inc, p.share, p.f);
+            continue;
+        }
+        const std::int32_t* idx = p.rows + p.sliceStart[c];
+        for (int k = 0; k < Dim; ++k)
+            accumulateSlice<Real>(w, idx, p.share[k], p.f[k] + m0);
+    }
+    accumulateLists<Dim, Real>(slices * kLanes, p.masses, p.start, p.inc, p.share, p.f);
+}
+
+template <int Dim, typename Real> void accumulateSse2(const AccumArgs<Dim, Real>& p) { accumulate<Dim, Real>(p); }
+
+#if MSS_LINK_X86_DISPATCH
+template <int Dim, typename Real> __attribute__((target("avx2"))) void accumulateAvx2(const AccumArgs<Dim, Real>& p) {
+    accumulate<Dim, Real>(p);
+}
+#endif
+
+template <int Dim, typename Real> void accumulate(Kernel k, const AccumArgs<Dim, Real>& p) {
+#if MSS_LINK_X86_DISPATCH
+    if (k == Kernel::Avx2)
+        return accumulateAvx2<Dim, Real>(p);
+#endif
+    (void)k;
+    accumulateSse2<Dim, Real>(p);
+}
+
+// Builds the slices from the lists of masses [0, masses): rows has room for
+// 2 * ends + 2 * kLanes * (masses / kLanes + 1) entries (ends = 2 * links), the bound of
+// slices padded at most to twice their shares plus 2 rows; pad is the -0 slot.
+inline void buildSlices(int masses, const std::int32_t* start, const std::int32_t* inc, std::int32_t pad,
+                        std::int32_t* sliceStart, std::int32_t* width, std::int32_t* rows) {
+    int pos = 0;
+    for (int c = 0; c < masses / kLanes; ++c) {
+        const int m0 = c * kLanes;
+        int maxDeg = 0;
+        for (int l = 0; l < kLanes; ++l) {
+            const int d = start[m0 + l + 1] - start[m0 + l];
+            maxDeg = d > maxDeg ? d : maxDeg;
+        }
+        const int ends = start[m0 + kLanes] - start[m0];
+        sliceStart[c] = pos;
+        if (kLanes * maxDeg > 2 * ends + 2 * kLanes) {
+            width[c] = -1;
+            continue;
+        }
+        width[c] = maxDeg;
+        for (int j = 0; j < maxDeg; ++j)
+            for (int l = 0; l < kLanes; ++l) {
+                const int s = start[m0 + l], d = start[m0 + l + 1] - s;
+                rows[pos++] = j < d ? inc[s + j] : pad;
+            }
+    }
+}
+
 } // namespace linkkernel
 } // namespace mss

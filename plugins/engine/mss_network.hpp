@@ -180,6 +180,7 @@ public:
         mOrder = StepOrder::Audio;
         mGrabbed = -1;
         mNumRuns = 0;
+        mChainLinks = 0;
         mRunsValid = true;
         mIncidenceValid = false;
         for (int a = 0; a < Dim; ++a) {
@@ -939,14 +940,17 @@ private:
     }
 
     // Links in creation order. Runs of "chain" links (link k joins masses j and j+1,
-    // link k+1 joins j+1 and j+2, ...), the bulk of strings and meshes, take a
-    // vectorised two-pass kernel; it keeps each mass's accumulation order, so the
-    // result is bit-identical to the one-link-at-a-time loop.
+    // link k+1 joins j+1 and j+2, ...), the bulk of strings, take a two-pass kernel on
+    // contiguous arrays (chainRun); any other link list takes the gathered two-pass kernel
+    // (twoPassLinkForces). Both keep each mass's accumulation order, so the result is
+    // bit-identical to the one-link-at-a-time loop. The chain case is chosen when chain
+    // runs hold at least 90 % of the links (a string: 2.6x faster than the gathered
+    // kernel, bench/REPORT.md), the rest then one at a time; Kernel::Scalar takes it always.
     template <Damping DM> void linkForces() {
-        if (mLinkKernel != linkkernel::Kernel::Scalar)
-            return twoPassLinkForces<DM>();
         if (!mRunsValid)
             findChainRuns();
+        if (mLinkKernel != linkkernel::Kernel::Scalar && 10 * mChainLinks < 9 * mNumLinks)
+            return twoPassLinkForces<DM>();
         int i = 0;
         for (int r = 0; r < mNumRuns; ++r) {
             linkRange<DM>(i, mRunStart[r]);
@@ -981,23 +985,22 @@ private:
         accumulateLinkShares();
     }
 
-    // Pass 2: each mass's shares in link order (a link's a share before its b share),
-    // the order in which linkRange adds them, so each sum rounds the same way.
+    // Pass 2 (linkkernel::accumulate): each mass's shares in link order (a link's a share
+    // before its b share), the order in which linkRange adds them, so each sum rounds the
+    // same way.
     void accumulateLinkShares() {
-        const std::int32_t* __restrict start = mIncStart;
-        const std::int32_t* __restrict inc = mInc;
-        for (int m = 0; m < mIncMasses; ++m) {
-            const int s = start[m], e = start[m + 1];
-            if (s == e)
-                continue;
-            for (int k = 0; k < Dim; ++k) {
-                const Real* __restrict share = mScratch[k];
-                Real f = mF[k][m];
-                for (int j = s; j < e; ++j)
-                    f += share[inc[j]];
-                mF[k][m] = f;
-            }
+        linkkernel::AccumArgs<Dim, Real> p;
+        p.masses = mIncMasses;
+        p.start = mIncStart;
+        p.inc = mInc;
+        p.sliceStart = mSliceStart;
+        p.width = mSliceWidth;
+        p.rows = mSliceRows;
+        for (int k = 0; k < Dim; ++k) {
+            p.share[k] = mScratch[k];
+            p.f[k] = mF[k];
         }
+        linkkernel::accumulate<Dim, Real>(mLinkKernel, p);
     }
 
     // The incidence list: for mass m, entries mInc[mIncStart[m] .. mIncStart[m + 1]),
@@ -1026,6 +1029,10 @@ private:
         for (int m = nm; m > 0; --m) // start[m] now holds mass m's end: shift back
             start[m] = start[m - 1];
         start[0] = 0;
+        const int pad = 2 * mCap.links; // the -0 slot after both shares' ranges
+        for (int k = 0; k < Dim; ++k)
+            mScratch[k][pad] = -Real(0);
+        linkkernel::buildSlices(nm, start, mInc, pad, mSliceStart, mSliceWidth, mSliceRows);
         mIncMasses = nm;
         mIncidenceValid = true;
     }
@@ -1045,6 +1052,7 @@ private:
 
     void findChainRuns() {
         mNumRuns = 0;
+        mChainLinks = 0;
         int i = 0;
         while (i < mNumLinks) {
             int n = 0;
@@ -1054,6 +1062,7 @@ private:
                 mRunStart[mNumRuns] = i;
                 mRunLen[mNumRuns] = n;
                 ++mNumRuns;
+                mChainLinks += n;
                 i += n;
             } else {
                 i += n > 0 ? n : 1;
@@ -1559,9 +1568,13 @@ private:
         mRunStart = arena.template take<std::int32_t>(nl);
         mRunLen = arena.template take<std::int32_t>(nl);
         for (int a = 0; a < Dim; ++a)
-            mScratch[a] = arena.template take<Real>(2 * nl);
+            mScratch[a] = arena.template take<Real>(2 * nl + 1);
         mIncStart = arena.template take<std::int32_t>(nm + 1);
         mInc = arena.template take<std::int32_t>(2 * nl);
+        const std::size_t slices = nm / linkkernel::kLanes + 1;
+        mSliceStart = arena.template take<std::int32_t>(slices);
+        mSliceWidth = arena.template take<std::int32_t>(slices);
+        mSliceRows = arena.template take<std::int32_t>(4 * nl + 2 * linkkernel::kLanes * slices);
         const std::size_t nn = static_cast<std::size_t>(cap.nlLinks);
         mNA = arena.template take<std::int32_t>(nn);
         mNB = arena.template take<std::int32_t>(nn);
@@ -1617,10 +1630,14 @@ private:
     std::int32_t* mRunStart = nullptr; // chain runs: first link and length of each
     std::int32_t* mRunLen = nullptr;
     int mNumRuns = 0;
+    int mChainLinks = 0; // links in chain runs
     bool mRunsValid = true;
     Real* mScratch[Dim] = {}; // per-link forces of a chain run, per axis; the two-pass kernel's shares (2 per link)
     std::int32_t* mIncStart = nullptr; // the two-pass kernel's incidence list (buildIncidence)
     std::int32_t* mInc = nullptr;
+    std::int32_t* mSliceStart = nullptr; // ... and as slices of masses (linkkernel::buildSlices)
+    std::int32_t* mSliceWidth = nullptr;
+    std::int32_t* mSliceRows = nullptr;
     int mIncMasses = 0; // the masses it covers (those that existed when it was built)
     bool mIncidenceValid = false;
     linkkernel::Kernel mLinkKernel = linkkernel::Kernel::Sse2;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -37,7 +38,7 @@ mss::Capacity capacityFor(int masses, int links) {
 // its chain kernel too), repeated pairs, links to fixed masses and a link from a mass to
 // itself. The same random stream builds every copy.
 template <int Dim, typename Real> void buildRandom(mss::Network<Dim, Real>& net, std::uint32_t seed, int masses,
-                                                   int links) {
+                                                   int links, bool string = false) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> pos(-3.f, 3.f), mass(0.5f, 4.f), k(0.f, 0.08f), d(0.f, 0.03f),
         l0(0.f, 1.5f), denv(0.f, 0.01f);
@@ -50,6 +51,11 @@ template <int Dim, typename Real> void buildRandom(mss::Network<Dim, Real>& net,
     auto link = [&](int a, int b) {
         net.addLink(a, b, k(rng), d(rng), l0(rng), net.currentLength(a, b));
     };
+    if (string) { // all chain links: the chain case, until live edits add others
+        for (int j = 0; j + 1 < masses; ++j)
+            link(j, j + 1);
+        return;
+    }
     for (int j = 0; j + 1 < masses && j < 8; ++j)
         link(j, j + 1);
     link(3, 3);
@@ -92,6 +98,7 @@ struct Setup {
     mss::StepOrder order;
     mss::Scheme scheme;
     int substeps;
+    bool string = false;
 };
 
 template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const Setup& setup) {
@@ -109,7 +116,7 @@ template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const 
             fn(n->net);
     };
     all([&](mss::Network<Dim, Real>& n) {
-        buildRandom(n, seed, masses, startLinks);
+        buildRandom(n, seed, masses, startLinks, setup.string);
         n.setStepOrder(setup.order);
         n.setScheme(setup.scheme, setup.substeps);
     });
@@ -130,7 +137,7 @@ template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const 
         if (step == 1700) // rebuilt from nothing, as after pmpd's reset
             all([&](mss::Network<Dim, Real>& n) {
                 n.clear();
-                buildRandom(n, seed + 1, masses, startLinks / 2);
+                buildRandom(n, seed + 1, masses, startLinks / 2, setup.string);
                 n.setStepOrder(setup.order);
             });
         all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
@@ -139,7 +146,7 @@ template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const 
                 << "kernel " << int(kernels[v]) << " differs from the scalar loop at step " << step;
     }
     EXPECT_TRUE(movingAndFinite(ref.net));
-    EXPECT_GT(ref.net.numLinks(), startLinks / 2);
+    EXPECT_GT(ref.net.numLinks(), setup.string ? masses : startLinks / 2);
     for (auto* n : nets)
         delete n;
 }
@@ -147,6 +154,8 @@ template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const 
 const Setup kPmpd { mss::StepOrder::Audio, mss::Scheme::Pmpd, 1 };
 const Setup kControl { mss::StepOrder::Control, mss::Scheme::Pmpd, 1 };
 const Setup kVerlet { mss::StepOrder::Audio, mss::Scheme::Verlet, 2 }; // Damping::Velocity
+// a string (chain runs: the chain case) that live edits turn into a network (the gathered case)
+const Setup kString { mss::StepOrder::Audio, mss::Scheme::Pmpd, 1, true };
 
 template <typename T> class LinkKernel : public ::testing::Test {};
 template <int D, typename R> struct Case {
@@ -168,6 +177,70 @@ TYPED_TEST(LinkKernel, ControlOrderMatchesScalarLoop) {
 
 TYPED_TEST(LinkKernel, VelocityDampingMatchesScalarLoop) {
     compareKernels<TypeParam::kDim, typename TypeParam::Real>(11u, kVerlet);
+}
+
+TYPED_TEST(LinkKernel, StringTurnedNetworkMatchesScalarLoop) {
+    compareKernels<TypeParam::kDim, typename TypeParam::Real>(5u, kString);
+}
+
+// Pass 2 alone: slices (padded with the -0 slot) and lists give the lists' sums bit for
+// bit, a force of -0 stays -0, a slice with one hub mass falls back to the lists, and
+// the last partial slice is summed too.
+TEST(LinkKernel, SlicesAddInListOrder) {
+    const int masses = 8 * 3 + 5, slots = 400;
+    std::mt19937 rng(3);
+    std::vector<std::vector<std::int32_t>> lists(masses);
+    for (int j = 0; j < slots; ++j) {
+        int m = j < 120 ? 9 : int(rng() % masses); // mass 9: a hub in slice 1
+        if (m == 20 || m == 23)
+            continue; // masses without shares in slice 2: padding only
+        lists[m].push_back(j);
+    }
+    std::vector<std::int32_t> start(masses + 1, 0), inc;
+    for (int m = 0; m < masses; ++m) {
+        inc.insert(inc.end(), lists[m].begin(), lists[m].end());
+        start[m + 1] = std::int32_t(inc.size());
+    }
+    std::vector<float> share(slots + 1);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    for (float& x : share)
+        x = u(rng) * std::pow(10.f, float(int(rng() % 9)) - 4.f);
+    share[slots] = -0.f;
+    const int slices = masses / 8 + 1;
+    std::vector<std::int32_t> sliceStart(slices), width(slices), rows(2 * slots + 2 * 8 * slices);
+    mss::linkkernel::buildSlices(masses, start.data(), inc.data(), slots, sliceStart.data(), width.data(),
+                                 rows.data());
+    EXPECT_EQ(width[1], -1); // the hub's slice
+    EXPECT_GE(width[0], 0);
+    EXPECT_GE(width[2], 0);
+    ASSERT_TRUE(lists[20].empty() && lists[23].empty());
+    std::vector<float> f(masses), want(masses);
+    for (int m = 0; m < masses; ++m) {
+        f[m] = m % 4 == 0 ? -0.f : u(rng);
+        float w = f[m];
+        for (std::int32_t j : lists[m])
+            w += share[j];
+        want[m] = w;
+    }
+    for (Kernel k : { Kernel::Sse2, Kernel::Avx2 }) {
+        if (!mss::linkkernel::supported(k))
+            continue;
+        std::vector<float> g = f;
+        mss::linkkernel::AccumArgs<1, float> p;
+        p.masses = masses;
+        p.start = start.data();
+        p.inc = inc.data();
+        p.sliceStart = sliceStart.data();
+        p.width = width.data();
+        p.rows = rows.data();
+        p.share[0] = share.data();
+        p.f[0] = g.data();
+        mss::linkkernel::accumulate<1, float>(k, p);
+        EXPECT_EQ(0, std::memcmp(g.data(), want.data(), sizeof(float) * masses)) << "kernel " << int(k);
+        for (int m = 0; m < masses; ++m)
+            if (lists[m].empty())
+                EXPECT_TRUE(std::signbit(g[m]) == std::signbit(f[m])) << "mass " << m;
+    }
 }
 
 // The default is the two-pass kernel, and asking for a variant the CPU lacks falls back.
