@@ -40,6 +40,10 @@ set(MSS_TEST_ENV
     "MSS_BUILD_DIR=${CMAKE_BINARY_DIR}"
     "MSS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
+# The committed sclang protocol (classes/generated/MSSProtocol.sc) is what the C++ tables print.
+add_test(NAME protocol.generated COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:mss_protocol_sclang>
+    -DCOMMITTED=${MSS_PROTOCOL_SC} -P ${CMAKE_SOURCE_DIR}/cmake/MSSProtocolCheck.cmake)
+
 # sclang unit tests (classes, packing, controller, help files, examples).
 add_test(NAME sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
 set_tests_properties(sclang PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600)
@@ -47,7 +51,7 @@ set_tests_properties(sclang PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600
 # supernova (MSSRender.serverProgram).
 add_test(NAME supernova.sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
 set_tests_properties(supernova.sclang PROPERTIES TIMEOUT 600 ENVIRONMENT
-    "${MSS_TEST_ENV};MSS_SERVER=supernova;MSS_TESTS=TestMSSRender,TestMSSString,TestMSSIdioms")
+    "${MSS_TEST_ENV};MSS_SERVER=supernova;MSS_TESTS=TestMSSRender,TestMSSString,TestMSSIdioms,TestMSSDef")
 
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
 # against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
@@ -90,6 +94,9 @@ set_tests_properties(supernova.regular PROPERTIES
 # A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.
 add_test(NAME live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh)
 set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
+# MSSDef on a realtime server: synths follow redefinitions, at most 2 Buffers per name.
+add_test(NAME live.mssdef COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh mssdef.scd)
+set_tests_properties(live.mssdef PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
 
 # RT safety: each plugin in a fake server (rtsafety/fake_server.cpp) counts heap use in
 # UGen construction, calculation, unit commands and destruction (must be zero), and
