@@ -20,6 +20,7 @@
 #include "mss_arena.hpp"
 #include "mss_interactors.hpp"
 #include "mss_laws.hpp"
+#include "mss_linkkernel.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -166,6 +167,7 @@ public:
         if (arena.overflowed())
             return false;
         mCap = cap;
+        mLinkKernel = linkkernel::best();
         clear();
         return true;
     }
@@ -180,7 +182,9 @@ public:
         mOrder = StepOrder::Audio;
         mGrabbed = -1;
         mNumRuns = 0;
+        mChainLinks = 0;
         mRunsValid = true;
+        mIncidenceValid = false;
         for (int a = 0; a < Dim; ++a) {
             mMin[a] = kDefaultMin;
             mMax[a] = kDefaultMax;
@@ -236,6 +240,7 @@ public:
             return -1;
         int i = mNumLinks++;
         mRunsValid = false;
+        mIncidenceValid = false;
         ++mDegree[a];
         ++mDegree[b];
         mLA[i] = a;
@@ -632,6 +637,11 @@ public:
 
     // ---- stepping scheme ----
 
+    // How the linear links' forces are computed: the two-pass kernel (the best
+    // instruction set by default) or Scalar, the one-link-at-a-time loop. Same samples.
+    void setLinkKernel(linkkernel::Kernel k) { mLinkKernel = linkkernel::supported(k) ? k : linkkernel::Kernel::Sse2; }
+    linkkernel::Kernel linkKernel() const { return mLinkKernel; }
+
     void setScheme(Scheme scheme, int substeps) {
         mScheme = scheme;
         mSubsteps = substeps < 1 ? 1 : (substeps > kMaxSubsteps ? kMaxSubsteps : substeps);
@@ -938,12 +948,17 @@ private:
     }
 
     // Links in creation order. Runs of "chain" links (link k joins masses j and j+1,
-    // link k+1 joins j+1 and j+2, ...), the bulk of strings and meshes, take a
-    // vectorised two-pass kernel; it keeps each mass's accumulation order, so the
-    // result is bit-identical to the one-link-at-a-time loop.
+    // link k+1 joins j+1 and j+2, ...), the bulk of strings, take a two-pass kernel on
+    // contiguous arrays (chainRun); any other link list takes the gathered two-pass kernel
+    // (twoPassLinkForces). Both keep each mass's accumulation order, so the result is
+    // bit-identical to the one-link-at-a-time loop. The chain case is chosen when chain
+    // runs hold at least 90 % of the links (a string: 2.6x faster than the gathered
+    // kernel, bench/REPORT.md), the rest then one at a time; Kernel::Scalar takes it always.
     template <Damping DM> void linkForces() {
         if (!mRunsValid)
             findChainRuns();
+        if (mLinkKernel != linkkernel::Kernel::Scalar && 10 * mChainLinks < 9 * mNumLinks)
+            return twoPassLinkForces<DM>();
         int i = 0;
         for (int r = 0; r < mNumRuns; ++r) {
             linkRange<DM>(i, mRunStart[r]);
@@ -951,6 +966,83 @@ private:
             i = mRunStart[r] + mRunLen[r];
         }
         linkRange<DM>(i, mNumLinks);
+    }
+
+    // The two-pass kernel (mss_linkkernel.hpp): pass 1 puts each link's share for its
+    // masses a and b in mScratch[k][i] and mScratch[k][cap + i]; pass 2 adds them.
+    template <Damping DM> void twoPassLinkForces() {
+        if (mNumLinks == 0)
+            return;
+        if (!mIncidenceValid)
+            buildIncidence();
+        linkkernel::PassArgs<Dim, Real> p;
+        p.n = mNumLinks;
+        p.a = mLA;
+        p.b = mLB;
+        for (int k = 0; k < Dim; ++k) {
+            p.x[k] = mX[k];
+            p.v[k] = mV[k];
+            p.shareA[k] = mScratch[k];
+            p.shareB[k] = mScratch[k] + mCap.links;
+        }
+        p.K = mLK;
+        p.D = mLD;
+        p.L0 = mLL0;
+        p.lPrev = mLPrev;
+        linkkernel::linkPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
+        accumulateLinkShares();
+    }
+
+    // Pass 2 (linkkernel::accumulate): each mass's shares in link order (a link's a share
+    // before its b share), the order in which linkRange adds them, so each sum rounds the
+    // same way.
+    void accumulateLinkShares() {
+        linkkernel::AccumArgs<Dim, Real> p;
+        p.masses = mIncMasses;
+        p.start = mIncStart;
+        p.inc = mInc;
+        p.sliceStart = mSliceStart;
+        p.width = mSliceWidth;
+        p.rows = mSliceRows;
+        for (int k = 0; k < Dim; ++k) {
+            p.share[k] = mScratch[k];
+            p.f[k] = mF[k];
+        }
+        linkkernel::accumulate<Dim, Real>(mLinkKernel, p);
+    }
+
+    // The incidence list: for mass m, entries mInc[mIncStart[m] .. mIncStart[m + 1]),
+    // the slots of its shares in link order. A counting sort over the links, in place in
+    // the arena, O(masses + links): built at the first step after links were added (or
+    // the network cleared), on whichever thread steps, without allocating.
+    void buildIncidence() {
+        const int nm = mNumMasses, off = mCap.links;
+        std::int32_t* start = mIncStart;
+        for (int m = 0; m <= nm; ++m)
+            start[m] = 0;
+        for (int i = 0; i < mNumLinks; ++i) {
+            ++start[mLA[i]];
+            ++start[mLB[i]];
+        }
+        int sum = 0;
+        for (int m = 0; m <= nm; ++m) {
+            const int c = start[m];
+            start[m] = sum;
+            sum += c;
+        }
+        for (int i = 0; i < mNumLinks; ++i) {
+            mInc[start[mLA[i]]++] = i;
+            mInc[start[mLB[i]]++] = off + i;
+        }
+        for (int m = nm; m > 0; --m) // start[m] now holds mass m's end: shift back
+            start[m] = start[m - 1];
+        start[0] = 0;
+        const int pad = 2 * mCap.links; // the -0 slot after both shares' ranges
+        for (int k = 0; k < Dim; ++k)
+            mScratch[k][pad] = -Real(0);
+        linkkernel::buildSlices(nm, start, mInc, pad, mSliceStart, mSliceWidth, mSliceRows);
+        mIncMasses = nm;
+        mIncidenceValid = true;
     }
 
     // 2D/3D: the rate of change of a link's length, L = |d| with d = x_b - x_a.
@@ -968,6 +1060,7 @@ private:
 
     void findChainRuns() {
         mNumRuns = 0;
+        mChainLinks = 0;
         int i = 0;
         while (i < mNumLinks) {
             int n = 0;
@@ -977,6 +1070,7 @@ private:
                 mRunStart[mNumRuns] = i;
                 mRunLen[mNumRuns] = n;
                 ++mNumRuns;
+                mChainLinks += n;
                 i += n;
             } else {
                 i += n > 0 ? n : 1;
@@ -1482,7 +1576,13 @@ private:
         mRunStart = arena.template take<std::int32_t>(nl);
         mRunLen = arena.template take<std::int32_t>(nl);
         for (int a = 0; a < Dim; ++a)
-            mScratch[a] = arena.template take<Real>(nl);
+            mScratch[a] = arena.template take<Real>(2 * nl + 1);
+        mIncStart = arena.template take<std::int32_t>(nm + 1);
+        mInc = arena.template take<std::int32_t>(2 * nl);
+        const std::size_t slices = nm / linkkernel::kLanes + 1;
+        mSliceStart = arena.template take<std::int32_t>(slices);
+        mSliceWidth = arena.template take<std::int32_t>(slices);
+        mSliceRows = arena.template take<std::int32_t>(4 * nl + 2 * linkkernel::kLanes * slices);
         const std::size_t nn = static_cast<std::size_t>(cap.nlLinks);
         mNA = arena.template take<std::int32_t>(nn);
         mNB = arena.template take<std::int32_t>(nn);
@@ -1538,8 +1638,17 @@ private:
     std::int32_t* mRunStart = nullptr; // chain runs: first link and length of each
     std::int32_t* mRunLen = nullptr;
     int mNumRuns = 0;
+    int mChainLinks = 0; // links in chain runs
     bool mRunsValid = true;
-    Real* mScratch[Dim] = {}; // per-link forces of a chain run, per axis
+    Real* mScratch[Dim] = {}; // per-link forces of a chain run, per axis; the two-pass kernel's shares (2 per link)
+    std::int32_t* mIncStart = nullptr; // the two-pass kernel's incidence list (buildIncidence)
+    std::int32_t* mInc = nullptr;
+    std::int32_t* mSliceStart = nullptr; // ... and as slices of masses (linkkernel::buildSlices)
+    std::int32_t* mSliceWidth = nullptr;
+    std::int32_t* mSliceRows = nullptr;
+    int mIncMasses = 0; // the masses it covers (those that existed when it was built)
+    bool mIncidenceValid = false;
+    linkkernel::Kernel mLinkKernel = linkkernel::Kernel::Sse2;
 
     std::int32_t* mNA = nullptr;
     std::int32_t* mNB = nullptr;

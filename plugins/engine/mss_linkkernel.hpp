@@ -1,0 +1,279 @@
+// MSS engine: pass 1 of the linear links' two-pass kernel (issue 16), for any link list.
+//
+// Pass 1 computes every link's force from positions and velocities gathered by the
+// link's mass indices, into two per-axis arrays: the share for mass a and the share for
+// mass b. Pass 2 (Network::accumulateLinkShares) adds each mass's shares in link order,
+// from an incidence list, so every mass's sum is done in the order of the one-link-at-
+// a-time loop (Network::linkRange) and the samples are bit-identical to it.
+//
+// The operations are linkRange's, in its order: pmpd's length sqrt((dy*dy + dx*dx) +
+// dz*dz) with an exactly rounded square root, 1/L (0 at L = 0), K (L - L0) + D rate,
+// (F d_k) / L per axis (§step, §float32). The engine builds with -ffp-contract=off and
+// without -ffast-math, so GCC vectorises these loops without contracting or reordering
+// anything; the SSE2 and AVX2 variants therefore give the same samples.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define MSS_LINK_X86_DISPATCH 1
+#else
+#define MSS_LINK_X86_DISPATCH 0
+#endif
+
+namespace mss {
+namespace linkkernel {
+
+// Which path computes the linear links' forces. Scalar is the one-link-at-a-time loop
+// (with its chain runs), kept for the tests and the benchmark; the others are the
+// two-pass kernel compiled for an instruction set.
+enum class Kernel : int { Scalar = 0, Sse2 = 1, Avx2 = 2 };
+
+inline bool supported(Kernel k) {
+#if MSS_LINK_X86_DISPATCH
+    if (k == Kernel::Avx2) {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2");
+    }
+    return true;
+#else
+    return k != Kernel::Avx2;
+#endif
+}
+
+inline Kernel best() { return supported(Kernel::Avx2) ? Kernel::Avx2 : Kernel::Sse2; }
+
+// One pass over links [0, n): a[i], b[i] their masses; shareA[k][i], shareB[k][i] what
+// link i adds to mass a's and mass b's force along axis k. v is read only with
+// velocity damping (Damping::Velocity) in 2D/3D, or for D in 1D.
+template <int Dim, typename Real> struct PassArgs {
+    int n;
+    const std::int32_t* a;
+    const std::int32_t* b;
+    const Real* x[Dim];
+    const Real* v[Dim];
+    const float* K;
+    const float* D;
+    const float* L0;
+    Real* lPrev;
+    Real* shareA[Dim];
+    Real* shareB[Dim];
+};
+
+// The kernels take their arrays as __restrict parameters: GCC 12 vectorises the gathers
+// then, not through __restrict locals copied from a struct.
+template <typename Real>
+inline __attribute__((always_inline)) void linkPass1D(const int n, const std::int32_t* __restrict A,
+                                                      const std::int32_t* __restrict B, const Real* __restrict x,
+                                                      const Real* __restrict v, const float* __restrict K,
+                                                      const float* __restrict D, const float* __restrict L0,
+                                                      Real* __restrict lPrev, Real* __restrict sa,
+                                                      Real* __restrict sb) {
+    for (int i = 0; i < n; ++i) {
+        const int a = A[i], b = B[i];
+        Real L = x[a] - x[b];
+        lPrev[i] = L;
+        Real F = K[i] * (L - L0[i]);
+        F = F + D[i] * (v[a] - v[b]);
+        sa[i] = -F; // f[a] -= F is f[a] + (-F), exactly
+        sb[i] = F;
+    }
+}
+
+template <int Dim, typename Real, bool VelocityDamping>
+inline __attribute__((always_inline)) void
+linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x0,
+           const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0, const Real* __restrict v1,
+           const Real* __restrict v2, const float* __restrict K, const float* __restrict D,
+           const float* __restrict L0, Real* __restrict lPrev, Real* __restrict sa0, Real* __restrict sa1,
+           Real* __restrict sa2, Real* __restrict sb0, Real* __restrict sb1, Real* __restrict sb2) {
+    for (int i = 0; i < n; ++i) {
+        const int a = A[i], b = B[i];
+        Real d0 = x0[b] - x0[a];
+        Real d1 = x1[b] - x1[a];
+        Real q = d1 * d1 + d0 * d0; // pmpd's order: y, x, then z
+        Real d2 = 0;
+        if (Dim == 3) {
+            d2 = x2[b] - x2[a];
+            q = q + d2 * d2;
+        }
+        Real L = std::sqrt(q);
+        // 1/L, or 0 at L = 0, exactly, without a select on the quotient: GCC does not
+        // if-convert that next to gathers (L + 0 is L and u * 1 is u, NaN and inf included)
+        Real nonzero = L != 0 ? Real(1) : Real(0);
+        Real safeL = L + (Real(1) - nonzero);
+        Real u = (1 / safeL) * nonzero;
+        Real rate;
+        if (!VelocityDamping) {
+            rate = L - lPrev[i];
+        } else { // Network::lengthRate's sum, from 0, in axis order
+            Real r = 0;
+            r += d0 * (v0[b] - v0[a]);
+            r += d1 * (v1[b] - v1[a]);
+            if (Dim == 3)
+                r += d2 * (v2[b] - v2[a]);
+            rate = r * u;
+        }
+        Real F = K[i] * (L - L0[i]);
+        F = F + D[i] * rate;
+        lPrev[i] = L;
+        Real F0 = (F * d0) * u;
+        Real F1 = (F * d1) * u;
+        sa0[i] = F0;
+        sb0[i] = -F0; // f[b] -= Fk is f[b] + (-Fk), exactly
+        sa1[i] = F1;
+        sb1[i] = -F1;
+        if (Dim == 3) {
+            Real F2 = (F * d2) * u;
+            sa2[i] = F2;
+            sb2[i] = -F2;
+        }
+    }
+}
+
+template <int Dim, typename Real, bool VelocityDamping>
+inline __attribute__((always_inline)) void linkPass(const PassArgs<Dim, Real>& p) {
+    if constexpr (Dim == 1)
+        linkPass1D<Real>(p.n, p.a, p.b, p.x[0], p.v[0], p.K, p.D, p.L0, p.lPrev, p.shareA[0], p.shareB[0]);
+    else // in 2D the third axis's arrays are never touched
+        linkPassND<Dim, Real, VelocityDamping>(p.n, p.a, p.b, p.x[0], p.x[1], p.x[Dim - 1], p.v[0], p.v[1],
+                                               p.v[Dim - 1], p.K, p.D, p.L0, p.lPrev, p.shareA[0], p.shareA[1],
+                                               Dim == 3 ? p.shareA[Dim - 1] : nullptr, p.shareB[0], p.shareB[1],
+                                               Dim == 3 ? p.shareB[Dim - 1] : nullptr);
+}
+
+template <int Dim, typename Real, bool VelocityDamping> void linkPassSse2(const PassArgs<Dim, Real>& p) {
+    linkPass<Dim, Real, VelocityDamping>(p);
+}
+
+#if MSS_LINK_X86_DISPATCH
+template <int Dim, typename Real, bool VelocityDamping>
+__attribute__((target("avx2"))) void linkPassAvx2(const PassArgs<Dim, Real>& p) {
+    linkPass<Dim, Real, VelocityDamping>(p);
+}
+#endif
+
+template <int Dim, typename Real, bool VelocityDamping> void linkPass(Kernel k, const PassArgs<Dim, Real>& p) {
+#if MSS_LINK_X86_DISPATCH
+    if (k == Kernel::Avx2)
+        return linkPassAvx2<Dim, Real, VelocityDamping>(p);
+#endif
+    (void)k;
+    linkPassSse2<Dim, Real, VelocityDamping>(p);
+}
+
+// ---- pass 2: each mass's shares, in link order ----
+//
+// The incidence list is held twice. As lists per mass (CSR: start[m] .. start[m + 1] in
+// inc), and as slices of kLanes consecutive masses (sliced ELLPACK): slice c holds
+// width[c] rows of kLanes slots, row j the j-th share of each of its masses, a mass with
+// fewer shares padded with the slot of a -0 (x + -0 is x for every x, -0 and NaN
+// included, so padding changes no sum). A slice's masses are added side by side, with no
+// branch on their degrees and, with AVX2, gathered in SIMD; each mass's own sum is still
+// f + s1 + s2 + ... in link order. Slices whose padding would more than double them, and
+// the last partial slice, use the lists (width -1).
+constexpr int kLanes = 8;
+
+template <int Dim, typename Real> struct AccumArgs {
+    int masses;
+    const std::int32_t* start; // CSR
+    const std::int32_t* inc;
+    const std::int32_t* sliceStart; // offset of slice c's rows in rows
+    const std::int32_t* width;      // rows of slice c, or -1
+    const std::int32_t* rows;
+    const Real* share[Dim];
+    Real* f[Dim];
+};
+
+template <int Dim, typename Real>
+inline __attribute__((always_inline)) void accumulateLists(int m0, int m1, const std::int32_t* __restrict start,
+                                                           const std::int32_t* __restrict inc,
+                                                           const Real* const* share, Real* const* force) {
+    for (int m = m0; m < m1; ++m) {
+        const int s = start[m], e = start[m + 1];
+        for (int k = 0; k < Dim; ++k) {
+            const Real* __restrict sh = share[k];
+            Real f = force[k][m];
+            for (int j = s; j < e; ++j)
+                f += sh[inc[j]];
+            force[k][m] = f;
+        }
+    }
+}
+
+template <typename Real>
+inline __attribute__((always_inline)) void accumulateSlice(const int w, const std::int32_t* __restrict idx,
+                                                           const Real* __restrict share, Real* __restrict f) {
+    Real acc[kLanes];
+    for (int l = 0; l < kLanes; ++l)
+        acc[l] = f[l];
+    for (int j = 0; j < w; ++j)
+        for (int l = 0; l < kLanes; ++l)
+            acc[l] += share[idx[j * kLanes + l]];
+    for (int l = 0; l < kLanes; ++l)
+        f[l] = acc[l];
+}
+
+template <int Dim, typename Real> inline __attribute__((always_inline)) void accumulate(const AccumArgs<Dim, Real>& p) {
+    const int slices = p.masses / kLanes;
+    for (int c = 0; c < slices; ++c) {
+        const int w = p.width[c], m0 = c * kLanes;
+        if (w < 0) {
+            accumulateLists<Dim, Real>(m0, m0 + kLanes, p.start, p.inc, p.share, p.f);
+            continue;
+        }
+        const std::int32_t* idx = p.rows + p.sliceStart[c];
+        for (int k = 0; k < Dim; ++k)
+            accumulateSlice<Real>(w, idx, p.share[k], p.f[k] + m0);
+    }
+    accumulateLists<Dim, Real>(slices * kLanes, p.masses, p.start, p.inc, p.share, p.f);
+}
+
+template <int Dim, typename Real> void accumulateSse2(const AccumArgs<Dim, Real>& p) { accumulate<Dim, Real>(p); }
+
+#if MSS_LINK_X86_DISPATCH
+template <int Dim, typename Real> __attribute__((target("avx2"))) void accumulateAvx2(const AccumArgs<Dim, Real>& p) {
+    accumulate<Dim, Real>(p);
+}
+#endif
+
+template <int Dim, typename Real> void accumulate(Kernel k, const AccumArgs<Dim, Real>& p) {
+#if MSS_LINK_X86_DISPATCH
+    if (k == Kernel::Avx2)
+        return accumulateAvx2<Dim, Real>(p);
+#endif
+    (void)k;
+    accumulateSse2<Dim, Real>(p);
+}
+
+// Builds the slices from the lists of masses [0, masses): rows has room for
+// 2 * ends + 2 * kLanes * (masses / kLanes + 1) entries (ends = 2 * links), the bound of
+// slices padded at most to twice their shares plus 2 rows; pad is the -0 slot.
+inline void buildSlices(int masses, const std::int32_t* start, const std::int32_t* inc, std::int32_t pad,
+                        std::int32_t* sliceStart, std::int32_t* width, std::int32_t* rows) {
+    int pos = 0;
+    for (int c = 0; c < masses / kLanes; ++c) {
+        const int m0 = c * kLanes;
+        int maxDeg = 0;
+        for (int l = 0; l < kLanes; ++l) {
+            const int d = start[m0 + l + 1] - start[m0 + l];
+            maxDeg = d > maxDeg ? d : maxDeg;
+        }
+        const int ends = start[m0 + kLanes] - start[m0];
+        sliceStart[c] = pos;
+        if (kLanes * maxDeg > 2 * ends + 2 * kLanes) {
+            width[c] = -1;
+            continue;
+        }
+        width[c] = maxDeg;
+        for (int j = 0; j < maxDeg; ++j)
+            for (int l = 0; l < kLanes; ++l) {
+                const int s = start[m0 + l], d = start[m0 + l + 1] - s;
+                rows[pos++] = j < d ? inc[s + j] : pad;
+            }
+    }
+}
+
+} // namespace linkkernel
+} // namespace mss
