@@ -5,7 +5,7 @@
 // Include after SC_PlugIn.hpp and after the plugin's `static InterfaceTable* ft;`.
 #pragma once
 
-#include "mss_network.hpp" // mss::Signal
+#include "mss_base.hpp" // mss::Signal
 #include "mss_ports.hpp"
 
 #include <cmath>

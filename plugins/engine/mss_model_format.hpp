@@ -53,7 +53,6 @@ namespace format {
 
 constexpr float kMagic = 7335.f;
 constexpr int kVersion = 1;
-constexpr int kMaxCount = 1 << 24; // floats hold integers exactly up to 2^24
 // Sections follow the model: marker + kind, size, payload (see above).
 constexpr float kSectionMarker = 7336.f;
 constexpr int kSectionPrefix = 2;
@@ -288,45 +287,6 @@ struct ModelHeader {
     SectionRef sections[format::SCount];
 };
 
-// Collects one error message in fixed storage (no allocation: usable on the RT thread).
-// A refusal also carries a reason code (mss::Refusal in mss_commands.hpp; 0: a bad argument).
-class Error {
-public:
-    template <typename... Args> bool fail(const char* fmt, Args... args) {
-        std::snprintf(mText, sizeof(mText), fmt, args...);
-        return false;
-    }
-    template <typename... Args> bool refuse(int reason, const char* fmt, Args... args) {
-        mReason = reason;
-        return fail(fmt, args...);
-    }
-    const char* text() const { return mText; }
-    int reason() const { return mReason; }
-
-private:
-    char mText[256] = "";
-    int mReason = 0;
-};
-
-namespace detail {
-
-inline bool isCount(float v) { return std::isfinite(v) && v >= 0.f && v < float(format::kMaxCount) && v == std::floor(v); }
-
-inline bool asIndex(float v, int limit, int& out) {
-    if (!std::isfinite(v) || v != std::floor(v) || v < 0.f || v >= float(limit))
-        return false;
-    out = static_cast<int>(v);
-    return true;
-}
-
-inline bool allFinite(const float* p, int n) {
-    for (int i = 0; i < n; ++i)
-        if (!std::isfinite(p[i]))
-            return false;
-    return true;
-}
-
-} // namespace detail
 
 // The sections after the model's records (from h.totalSize on): each checked for its
 // kind, size and record size, at most once; h.totalSize grows past them.

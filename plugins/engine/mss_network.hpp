@@ -18,6 +18,7 @@
 #pragma once
 
 #include "mss_arena.hpp"
+#include "mss_base.hpp"
 #include "mss_interactors.hpp"
 #include "mss_laws.hpp"
 #include "mss_linkkernel.hpp"
@@ -29,8 +30,6 @@
 
 namespace mss {
 
-// pi (M_PI is not standard C++: strict-ANSI builds such as MinGW's -std=c++17 lack it)
-constexpr double kPi = 3.14159265358979323846;
 constexpr float kDefaultMin = -1e6f; // pmpd's default position bounds
 constexpr float kDefaultMax = 1e6f;
 constexpr float kNoBound = std::numeric_limits<float>::infinity(); // a mass's own bounds, unset
@@ -126,12 +125,6 @@ enum class Damping : int { Pmpd = 0, Velocity = 1 };
 enum class Scheme : int { Pmpd = 0, Verlet = 1, ForestRuth = 2, Implicit = 3, Count };
 
 constexpr int kMaxSubsteps = 64;
-
-// A signal the host hands in: sample s is data[s * stride] (stride 0 holds a value).
-struct Signal {
-    const float* data;
-    int stride;
-};
 
 template <int Dim, typename Real> class ImplicitSolver; // mss_implicit.hpp
 

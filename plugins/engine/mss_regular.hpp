@@ -29,7 +29,7 @@
 #pragma once
 
 #include "mss_arena.hpp"
-#include "mss_network.hpp" // mss::Signal
+#include "mss_base.hpp" // mss::Signal
 
 #include <cmath>
 #include <cstddef>

@@ -33,5 +33,16 @@ for cxx in g++ clang++ aarch64-linux-gnu-g++ x86_64-w64-mingw32-g++-posix; do
         failed=$((failed + 1))
     fi
 done
+# The regular kernels and the wrappers' shared support stay off the generic network: they
+# include mss_base.hpp (Error, Signal, index checks), not the network header.
+common=$(cd "$here/../../plugins/common" && pwd)
+for h in "$engine/mss_string.hpp" "$engine/mss_membrane.hpp" "$common"/*.hpp; do
+    if g++ -std=c++17 -M -I"$engine" -I"$common" "$h" | grep -q "mss_network.hpp"; then
+        echo "FAIL: $(basename "$h") includes mss_network.hpp (use mss_base.hpp)"
+        failed=$((failed + 1))
+    else
+        echo "ok: $(basename "$h") does not include mss_network.hpp"
+    fi
+done
 [ "$checked" -ge 2 ] || { echo "FAIL: neither g++ nor clang++ found"; exit 1; }
 exit $failed

@@ -1,0 +1,79 @@
+// MSS engine: the small types every part shares, in one short header: the error type
+// (a message in fixed storage), the signal a host hands in, and the checks that turn a
+// float of a Buffer or an input into a count or an index. The regular kernels
+// (mss_regular.hpp) and the unit support of the wrappers (plugins/common) need no more
+// than this; the generic network (mss_network.hpp) and the model format build on it.
+//
+// Plain C++17, no SuperCollider include, no allocation.
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+
+namespace mss {
+
+// pi (M_PI is not standard C++: strict-ANSI builds such as MinGW's -std=c++17 lack it)
+constexpr double kPi = 3.14159265358979323846;
+
+// A signal the host hands in: sample s is data[s * stride] (stride 0 holds a value).
+struct Signal {
+    const float* data;
+    int stride;
+};
+
+// Collects one error message in fixed storage (no allocation: usable on the RT thread).
+// A refusal also carries a reason code (mss::Refusal in mss_commands.hpp; 0: a bad argument).
+class Error {
+public:
+    template <typename... Args> bool fail(const char* fmt, Args... args) {
+        std::snprintf(mText, sizeof(mText), fmt, args...);
+        return false;
+    }
+    template <typename... Args> bool refuse(int reason, const char* fmt, Args... args) {
+        mReason = reason;
+        return fail(fmt, args...);
+    }
+    const char* text() const { return mText; }
+    int reason() const { return mReason; }
+
+private:
+    char mText[256] = "";
+    int mReason = 0;
+};
+
+namespace format {
+constexpr int kMaxCount = 1 << 24; // floats hold integers exactly up to 2^24
+} // namespace format
+
+namespace detail {
+
+// A count of a Buffer's records: a whole number from 0 below kMaxCount.
+inline bool isCount(float v) { return std::isfinite(v) && v >= 0.f && v < float(format::kMaxCount) && v == std::floor(v); }
+
+// An index below limit: a whole number from 0 (NaN, Inf and fractions are not).
+inline bool asIndex(float v, int limit, int& out) {
+    if (!std::isfinite(v) || v != std::floor(v) || v < 0.f || v >= float(limit))
+        return false;
+    out = static_cast<int>(v);
+    return true;
+}
+
+inline bool allFinite(const float* p, int n) {
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(p[i]))
+            return false;
+    return true;
+}
+
+} // namespace detail
+
+// A whole number from lo to hi (an init-time input of a UGen: sub-steps, counts, codes),
+// or false (NaN, Inf and fractions are refused, never cast).
+inline bool asWhole(float v, int lo, int hi, int& out) {
+    if (!(v >= float(lo) && v <= float(hi)) || v != std::floor(v))
+        return false;
+    out = static_cast<int>(v);
+    return true;
+}
+
+} // namespace mss
