@@ -49,11 +49,9 @@
 //   reads a half-written model.
 
 #include "SC_PlugIn.hpp"
-#include "mss_commands.hpp"
 #include "mss_counters.hpp"
-#include "mss_implicit.hpp"
+#include "mss_instance.hpp"
 #include "mss_message_budget.hpp"
-#include "mss_readout.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -93,17 +91,10 @@ template <> struct UnitName<3> { static constexpr const char* value = "MSS3D"; }
 
 template <int Dim> class MSSUnit : public SCUnit {
 public:
+    using Instance = ModelInstance<Dim>;
+
     MSSUnit() {
-        mNet = nullptr;
-        mNet64 = nullptr;
-        mReadout = nullptr;
-        mReadout64 = nullptr;
-        mSolver = nullptr;
-        mSolver64 = nullptr;
-        mSolverSpace = nullptr;
-        mSolverArrays = nullptr;
-        mSolverBytes = 0;
-        mStaleReported = false;
+        mInst = nullptr;
         mMemory = nullptr;
         mDiverged = false;
         mReported = false;
@@ -115,7 +106,6 @@ public:
         mNumInlets = 0;
         mNumParams = 0;
         mTableWarned = false;
-        mReadoutBytes = 0;
         mDouble = false;
         mHasStatus = false;
         mBufWrites = 0;
@@ -127,8 +117,7 @@ public:
             Print("%s: not enough real-time memory for the reply queue (%.1f KB); raise ServerOptions.memSize\n",
                   UnitName<Dim>::value, double(MessageBudget::stateBytes()) / 1024.0);
         if (!mStateReplies || !setUp()) {
-            mNet = nullptr; // a failed model plays silence; the destructor still frees memory
-            mNet64 = nullptr;
+            mInst = nullptr; // a failed model plays silence; the destructor still frees memory
             mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::waitForModel>();
             silence(1);
             return;
@@ -141,11 +130,7 @@ public:
         // real sample is still the first step (as pmpd~'s first sample after DSP starts).
         float* outs[kMaxOutputsOnStack];
         int n = collectOutputs(outs);
-        withNetAndReadout([&](auto& net, auto& ro) {
-            net.writeOutputs(outs, n, 0);
-            if (ro.active())
-                ro.writeOutputs(net, outs, n, 0);
-        });
+        mInst->writeOutputs(outs, n);
         writeStatus(1);
     }
 
@@ -167,7 +152,7 @@ public:
         const float row = float(&cmd - kCommands);
         if (!mBudget.admit(maxStateReplies(cmd.op)))
             return;
-        if (!mNet && !mNet64) {
+        if (!mInst) {
             post("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
             refused(row, Refusal::NoModel);
             return;
@@ -190,9 +175,7 @@ public:
         mReply.start(nullptr);
         mChanges.count = 0;
         CommandContext ctx { mNumInlets, mNumOutlets, &mReply, &mChanges };
-        bool ok = false;
-        withNet([&](auto& net) { ok = runCommand(net, cmd, argv, argc, ctx, err); });
-        if (!ok) {
+        if (!mInst->runCommand(cmd, argv, argc, ctx, err)) {
             post("%s: %s\n", UnitName<Dim>::value, err.text());
             refused(row, Refusal(err.reason()));
         } else {
@@ -230,7 +213,7 @@ public:
                 n = c.record == format::RInBinding ? format::kInSize : format::kOutSize;
                 std::copy(mChanges.binding, mChanges.binding + n, v + 3);
             } else if (c.record != kRecordAll)
-                withNet([&](auto& net) { n = recordOf(net, c.record, c.index, v + 3); });
+                n = mInst->recordOf(c.record, c.index, v + 3);
             mBudget.state(kDoneReply, 3 + n, v, sender());
         }
     }
@@ -238,16 +221,18 @@ public:
     // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
     // One that fails changes nothing: the model plays on (or stays muted) as it was.
     void reload() {
-        if (!mNet && !mNet64) {
+        if (!mInst) {
             post("%s: reload ignored: the UGen has no memory (see the error above)\n", UnitName<Dim>::value);
             return;
         }
-        Error err;
-        if (inspectBuffer(err) != BufferModel::Fits || !loadFromBuffer(err)) {
-            post("%s: reload failed: %s; the previous model plays on\n", UnitName<Dim>::value, err.text());
-            return;
-        }
-        recovered();
+        withModel([&](Parsed p, const ParsedModel& m, Error& err) {
+            if (classify(p, m, err) != BufferModel::Fits || !load(m, err)) {
+                post("%s: reload failed: %s; the previous model plays on\n", UnitName<Dim>::value, err.text());
+                return false;
+            }
+            recovered();
+            return true;
+        });
     }
 
     // /u_cmd ... "integrator" scheme [substeps]: this UGen steps its model with another
@@ -255,33 +240,23 @@ public:
     // The implicit scheme needs a factor for those sub-steps in the model Buffer.
     void integrator(sc_msg_iter* args) {
         const char* name = UnitName<Dim>::value;
-        if (!mNet && !mNet64) {
+        if (!mInst) {
             post("%s: integrator ignored: no model is loaded (see the error above)\n", name);
             return;
         }
         const float code = args->getf(-1.f);
-        float substeps = -1.f;
-        withNet([&](auto& net) { substeps = args->getf(float(net.substeps())); });
+        const float substeps = args->getf(float(mInst->substeps()));
         if (!(code >= 0.f && code < float(int(Scheme::Count)) && code == std::floor(code))
             || !(substeps >= 1.f && substeps <= float(kMaxSubsteps) && substeps == std::floor(substeps))) {
             post("%s: integrator %g (sub-steps %g) ignored: 0 pmpd, 1 Verlet, 2 Forest-Ruth or 3 implicit, "
                  "with 1 to %d sub-steps\n", name, double(code), double(substeps), kMaxSubsteps);
             return;
         }
-        SndBuf* buf = findBuffer();
-        withNet([&](auto& net) {
-            net.setScheme(Scheme(int(code)), int(substeps));
-            ModelHeader h;
+        mInst->setScheme(Scheme(int(code)), int(substeps));
+        withModel([&](Parsed p, const ParsedModel& m, Error&) {
             Error err;
-            if (!buf || !buf->data) {
-                attachImplicit(net, nullptr, h);
-                return;
-            }
-            LOCK_SNDBUF_SHARED(buf);
-            if (readHeader(buf->data, long(buf->samples), h, err))
-                attachImplicit(net, buf->data, h);
-            else
-                attachImplicit(net, nullptr, h);
+            reportAttach(mInst->attachImplicit(p != Parsed::NoModel ? &m : nullptr, err), err);
+            return true;
         });
     }
 
@@ -318,23 +293,15 @@ private:
             Print("%s: model buffer %g does not exist\n", name, double(in0(BufNum)));
             return false;
         }
-        ModelHeader header;
-        readout::Counts readoutCounts;
-        {
-            LOCK_SNDBUF_SHARED(buf);
-            if (!buf->data || !readHeader(buf->data, long(buf->samples), header, err)) {
-                Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), buf->data ? err.text() : "not allocated");
-                return false;
-            }
-            // the readout's counts, for its memory (loadFromBuffer checks the rest)
-            if (header.dim == Dim
-                && !Readout<Dim>::measure(buf->data + header.readoutOffset, header.readoutSize, header.counts,
-                                          int(numOutputs()) - (header.statusOutput ? 1 : 0), readoutCounts, err,
-                                          {})) {
-                Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), err.text());
-                return false;
-            }
+        // The Buffer is parsed once, here, for the memory and for the load (under its lock).
+        LOCK_SNDBUF_SHARED(buf);
+        ParsedModel m;
+        const Parsed parsed = parseModel(buf->data, long(buf->samples), Dim, int(numOutputs()), m, err);
+        if (parsed != Parsed::Ok) {
+            Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), buf->data ? err.text() : "not allocated");
+            return false;
         }
+        const ModelHeader& header = m.header;
         mStateBufNum = in0(StateBuf);
         if (mStateBufNum >= 0.f && unit::findBuffer(this, mStateBufNum) == buf) {
             Print("%s: stateBuf %g is the model Buffer itself (the state would overwrite the model); give it a "
@@ -375,25 +342,17 @@ private:
         if (mNumParams > cap.params)
             cap.params = mNumParams;
 
-        // The implicit scheme's factor, if the model has one (its solver's arrays go in the block).
-        {
-            LOCK_SNDBUF_SHARED(buf);
-            mSolverBytes = solverBytes(buf->data, header); // (also for the integrator command)
-        }
-
-        // One block: the network object, its arrays, the input/parameter signal table
-        // (twice: the readout driver steps sample by sample), room for control-rate
-        // parameters ramped across a block, and the readout with its arrays.
-        const std::size_t netBytes
-            = mDouble ? Network<Dim, double>::bytesNeeded(cap) : Network<Dim>::bytesNeeded(cap);
-        const std::size_t readoutBytes = readoutBytesFor(readoutCounts, cap.masses);
-        mReadoutBytes = readoutBytes;
-        const int nSignals = mNumInlets + mNumParams;
-        const std::size_t signalBytes = sizeof(Signal) * std::size_t(nSignals > 0 ? nSignals : 1);
-        const std::size_t rampBytes = sizeof(float) * std::size_t(mNumParams) * (bufferSize() + 1);
-        const std::size_t total = sizeof(Network<Dim, double>) + Arena::kAlign + 2 * (signalBytes + Arena::kAlign)
-            + rampBytes + Arena::kAlign + netBytes + sizeof(Readout<Dim, double>) + Arena::kAlign + readoutBytes
-            + Arena::kAlign + sizeof(ImplicitSolver<Dim, double>) + Arena::kAlign + mSolverBytes + Arena::kAlign;
+        // One block, sized by one counting pass (mss_instance.hpp): the network, its
+        // readout, the implicit solver of the model's factor (if any), the input/parameter
+        // signal table (twice: the readout driver steps sample by sample) and room for
+        // control-rate parameters ramped across a block.
+        typename Instance::Layout layout;
+        layout.cap = cap;
+        layout.readout = m.readout;
+        layout.factor = m.factorValid ? &m.factor : nullptr;
+        layout.signals = mNumInlets + mNumParams;
+        layout.scratchFloats = std::size_t(mNumParams) * (bufferSize() + 1);
+        const std::size_t total = instanceBytes<Dim>(mDouble, layout);
         mMemory = RTAlloc(mWorld, total);
         if (!mMemory) {
             Print("%s: not enough real-time memory for the model (%.1f KB needed); raise "
@@ -401,33 +360,14 @@ private:
                   name, double(total) / 1024.0);
             return false;
         }
-        Arena arena = alignedArena(mMemory, total);
-        void* netSpace = arena.take<Network<Dim, double>>(1); // room for either
-        mSignals = arena.take<Signal>(std::size_t(nSignals > 0 ? nSignals : 1));
-        mSampleSignals = arena.take<Signal>(std::size_t(nSignals > 0 ? nSignals : 1));
-        mRamp = arena.take<float>(std::size_t(mNumParams) * (bufferSize() + 1));
-        void* arrays = arena.take<char>(netBytes);
-        void* readoutSpace = arena.take<Readout<Dim, double>>(1); // room for either
-        void* readoutArrays = arena.take<char>(readoutBytes);
-        mSolverSpace = arena.take<ImplicitSolver<Dim, double>>(1); // room for either
-        mSolverArrays = mSolverBytes > 0 ? arena.take<char>(mSolverBytes) : nullptr;
-        if (mDouble) {
-            mNet64 = new (netSpace) Network<Dim, double>();
-            mReadout64 = readoutSpace ? new (readoutSpace) Readout<Dim, double>() : nullptr;
-        } else {
-            mNet = new (netSpace) Network<Dim>();
-            mReadout = readoutSpace ? new (readoutSpace) Readout<Dim>() : nullptr;
-        }
-        bool laidOut = false;
-        withNetAndReadout([&](auto& net, auto& ro) {
-            laidOut = arrays && net.init(arrays, netBytes, cap) && readoutArrays
-                && ro.init(readoutArrays, readoutBytes, readoutCounts, cap.masses);
-        });
-        if (!laidOut) {
+        mInst = createInstance<Dim>(mDouble, mMemory, total, layout);
+        if (!mInst) {
             Print("%s: internal error: memory layout\n", name);
             return false;
         }
-        if (!loadFromBuffer(err)) {
+        mSignals = mInst->signals;
+        mRamp = mInst->scratch;
+        if (!load(m, err)) {
             Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), err.text());
             return false;
         }
@@ -437,28 +377,33 @@ private:
 
     SndBuf* findBuffer() { return unit::findBuffer(this, in0(BufNum)); }
 
-    std::size_t readoutBytesFor(const readout::Counts& counts, int masses) const {
-        return mDouble ? Readout<Dim, double>::bytesNeeded(counts, masses) : Readout<Dim>::bytesNeeded(counts, masses);
-    }
-
     enum class BufferModel { None, Fits, Outgrown };
 
-    // What the model Buffer holds now: no model (missing, zeros of a b_alloc, malformed),
-    // a model this UGen's memory holds, or one it does not (loadModel clears the network
-    // before it checks the counts: this is asked first). err says why it is not Fits.
-    BufferModel inspectBuffer(Error& err) {
+    // Parses the model Buffer once, under its lock, and hands f what it holds (f returns
+    // a bool, returned here; m.data is valid only inside f).
+    template <typename F> bool withModel(F&& f) {
+        Error err;
+        ParsedModel m;
         SndBuf* buf = findBuffer();
         if (!buf) {
             err.fail("model buffer %g does not exist", double(in0(BufNum)));
-            return BufferModel::None;
+            return f(Parsed::NoModel, m, err);
         }
         LOCK_SNDBUF_SHARED(buf);
-        ModelHeader h;
-        if (!buf->data || !readHeader(buf->data, long(buf->samples), h, err)) {
-            if (!buf->data)
-                err.fail("model buffer %g is not allocated", double(in0(BufNum)));
-            return BufferModel::None;
+        if (!buf->data) {
+            err.fail("model buffer %g is not allocated", double(in0(BufNum)));
+            return f(Parsed::NoModel, m, err);
         }
+        const Parsed p = parseModel(buf->data, long(buf->samples), Dim, int(numOutputs()), m, err);
+        return f(p, m, err);
+    }
+
+    // What a parsed Buffer holds for this UGen: no model (missing, zeros of a b_alloc,
+    // malformed), a model its memory holds, or one it does not. err says why it is not Fits.
+    BufferModel classify(Parsed p, const ParsedModel& m, Error& err) {
+        if (p == Parsed::NoModel)
+            return BufferModel::None;
+        const ModelHeader& h = m.header;
         if (h.dim != Dim) {
             err.fail("model is %dD but this UGen is %dD", h.dim, Dim);
             return BufferModel::Outgrown;
@@ -467,29 +412,10 @@ private:
             err.fail("its precision or status output changed");
             return BufferModel::Outgrown;
         }
-        bool roomy = false;
-        withNetAndReadout([&](auto& net, auto& ro) {
-            const Capacity& cap = net.capacity();
-            const Capacity& n = h.counts;
-            roomy = n.masses <= cap.masses && n.links <= cap.links && n.nlLinks <= cap.nlLinks
-                && n.inBindings <= cap.inBindings && n.outBindings <= cap.outBindings && n.params <= cap.params
-                && n.paramBindings <= cap.paramBindings && n.xLinks <= cap.xLinks && n.tables <= cap.tables
-                && n.interactors <= cap.interactors && n.interMasses <= cap.interMasses;
-            if (!roomy)
-                err.fail("%d masses, %d links, %d NLlinks, %d/%d bindings exceed its capacity (%d, %d, %d, %d/%d)",
-                         n.masses, n.links, n.nlLinks, n.inBindings, n.outBindings, cap.masses, cap.links,
-                         cap.nlLinks, cap.inBindings, cap.outBindings);
-            readout::Counts rc;
-            if (roomy)
-                // counted (the checks that name earlier records are loadFromBuffer's: a
-                // malformed readout is a failed load, not a larger model)
-                roomy = Readout<Dim>::measure(buf->data + h.readoutOffset, h.readoutSize, h.counts, mNumOutlets,
-                                              rc, err, {})
-                    && (ro.holds(rc) || err.fail("the model's readout grew beyond what the UGen was built with"));
-        });
-        if (roomy && solverBytes(buf->data, h) > mSolverBytes)
-            roomy = err.fail("its implicit factor needs more room than the UGen holds");
-        return roomy ? BufferModel::Fits : BufferModel::Outgrown;
+        // a malformed readout (its counting pass failed) is a model, not one that fits
+        if (p == Parsed::BadReadout || !mInst)
+            return BufferModel::Outgrown;
+        return mInst->fits(m, mNumOutlets, err) ? BufferModel::Fits : BufferModel::Outgrown;
     }
 
     // Whether the model Buffer was written whole since the last look (see the top).
@@ -511,124 +437,68 @@ private:
     void followBuffer() {
         if (!bufferRewritten())
             return;
-        Error err;
-        const BufferModel held = inspectBuffer(err);
-        if (held == BufferModel::None)
-            return; // not (yet) a model: the old one plays on
-        if (held == BufferModel::Outgrown) {
-            Print("%s: buffer %g: the new model does not fit this synth (%s); the old one plays until the "
-                  "synth is made again (MSSDef does that)\n", UnitName<Dim>::value, double(in0(BufNum)), err.text());
-            replyOutgrown();
-            return;
-        }
-        if (!loadFromBuffer(err)) {
-            Print("%s: buffer %g: the new model failed to load: %s; the old one plays on\n", UnitName<Dim>::value, double(in0(BufNum)),
-                  err.text());
-            return; // checked before anything was replaced: the old model plays on
-        }
-        recovered();
-    }
-
-
-    // The model Buffer into the network, its readout and the implicit solver: all of it
-    // checked (the readout against the outputs and the memory the UGen has, the model by
-    // loadModel's first pass) before anything is replaced, so that a Buffer that fails
-    // leaves the playing model whole; once loaded, the model's own factor is attached.
-    bool loadFromBuffer(Error& err) {
-        SndBuf* buf = findBuffer();
-        if (!buf)
-            return err.fail("model buffer %g does not exist", double(in0(BufNum)));
-        LOCK_SNDBUF_SHARED(buf);
-        if (!buf->data)
-            return err.fail("model buffer %g is not allocated", double(in0(BufNum)));
-        bool ok = false;
-        withNetAndReadout([&](auto& net, auto& ro) {
-            ModelHeader h;
-            readout::Counts counts;
-            if (!readHeader(buf->data, long(buf->samples), h, err))
-                return;
-            const float* section = buf->data + h.readoutOffset;
-            if (!ro.check(section, h.readoutSize, h.counts, mNumOutlets, counts, err))
-                return;
-            if (!loadModel(buf->data, long(buf->samples), mNumInlets, mNumOutlets, net, err))
-                return;
-            ro.load(section, h.readoutSize, counts, net); // checked above: it fits
-            attachImplicit(net, buf->data, h);
-            mOnDiverge = h.onDiverge;
-            ok = true;
-        });
-        return ok;
-    }
-
-    // Bytes the solver of the factor in a model buffer needs (0: no valid factor header).
-    static std::size_t solverBytes(const float* data, const ModelHeader& h) {
-        Error err;
-        implicit::FactorHeader fh;
-        long at = 0, n = 0;
-        if (!data || !implicit::findFactor(h, at, n) || !implicit::readFactorHeader(data + at, n, fh, err))
-            return 0;
-        return ImplicitSolver<Dim, double>::bytesNeeded(fh); // enough for either state type
-    }
-
-    ImplicitSolver<Dim, float>*& solverOf(Network<Dim, float>&) { return mSolver; }
-    ImplicitSolver<Dim, double>*& solverOf(Network<Dim, double>&) { return mSolver64; }
-
-    // With the implicit scheme: checks the model's factor section against the network just
-    // loaded and hooks its solver in; otherwise (told once per load) pmpd's step runs.
-    template <typename Net> void attachImplicit(Net& net, const float* data, const ModelHeader& h) {
-        using Solver = ImplicitSolver<Dim, typename Net::RealType>;
-        Solver::detach(net);
-        auto& solver = solverOf(net);
-        solver = nullptr;
-        mStaleReported = false;
-        if (net.scheme() != Scheme::Implicit)
-            return;
-        Error err;
-        implicit::FactorHeader fh;
-        long at = 0, n = 0;
-        if (!data || !implicit::findFactor(h, at, n)) {
-            err.fail("the model has no implicit factor (run the mssImplicit BufGen on it before the Synth starts: "
-                     "MSSModel's load and bufferMessages do)");
-        } else if (implicit::readFactorHeader(data + at, n, fh, err)) {
-            if (Solver::bytesNeeded(fh) > mSolverBytes || !mSolverSpace) {
-                err.fail("the implicit factor grew beyond what the UGen was built with; rebuild the Synth");
-            } else {
-                Solver* s = new (mSolverSpace) Solver();
-                if (s->init(mSolverArrays, mSolverBytes, data + at, fh, net, err)) {
-                    s->attach(net);
-                    solver = s;
-                    if (!s->valuesCurrent())
-                        post("%s: the implicit factor was made for other K, D or M values; their differences run "
-                              "explicitly (run mssImplicit again)\n", UnitName<Dim>::value);
-                    return;
-                }
+        withModel([&](Parsed p, const ParsedModel& m, Error& err) {
+            const BufferModel held = classify(p, m, err);
+            if (held == BufferModel::None)
+                return false; // not (yet) a model: the old one plays on
+            if (held == BufferModel::Outgrown) {
+                Print("%s: buffer %g: the new model does not fit this synth (%s); the old one plays until the "
+                      "synth is made again (MSSDef does that)\n", UnitName<Dim>::value, double(in0(BufNum)),
+                      err.text());
+                replyOutgrown();
+                return false;
             }
-        }
-        post("%s: buffer %g: %s; running pmpd's step instead\n", UnitName<Dim>::value, double(in0(BufNum)),
-             err.text());
+            if (!load(m, err)) {
+                Print("%s: buffer %g: the new model failed to load: %s; the old one plays on\n",
+                      UnitName<Dim>::value, double(in0(BufNum)), err.text());
+                return false; // checked before anything was replaced: the old model plays on
+            }
+            recovered();
+            return true;
+        });
+    }
+
+    // A parsed model into the instance (checked whole before anything is replaced: one
+    // that fails leaves the playing model as it was); its own factor attached.
+    bool load(const ParsedModel& m, Error& err) {
+        Attach implicit;
+        Error implicitErr;
+        if (!mInst->load(m, mNumInlets, mNumOutlets, err, implicit, implicitErr))
+            return false;
+        reportAttach(implicit, implicitErr);
+        mOnDiverge = m.header.onDiverge;
+        return true;
+    }
+
+    // The model Buffer again, when it fits (the reset after a divergence).
+    bool loadFromBuffer() {
+        return withModel([&](Parsed p, const ParsedModel& m, Error& err) {
+            return classify(p, m, err) == BufferModel::Fits && load(m, err);
+        });
+    }
+
+    // What attaching the implicit solver did, told: pmpd's step runs without a valid factor.
+    void reportAttach(Attach a, const Error& err) {
+        if (a == Attach::AttachedOld)
+            post("%s: the implicit factor was made for other K, D or M values; their differences run "
+                 "explicitly (run mssImplicit again)\n", UnitName<Dim>::value);
+        else if (a == Attach::Failed)
+            post("%s: buffer %g: %s; running pmpd's step instead\n", UnitName<Dim>::value, double(in0(BufNum)),
+                 err.text());
     }
 
     // A factor gone stale while playing (masses made fixed or mobile, created or removed):
     // told once; pmpd's step runs until the masses match it again.
-    template <typename Net> void checkStale(Net& net) {
-        auto* solver = solverOf(net);
-        if (!solver)
-            return;
-        if (!solver->stale()) {
-            mStaleReported = false;
-            return;
-        }
-        solver->clearStale();
-        if (!mStaleReported)
+    void checkStale() {
+        if (mInst->staleNews())
             Print("%s: the implicit factor no longer fits the model (masses made fixed or mobile, created or "
                   "removed): running pmpd's step; run mssImplicit on the model and reload\n", UnitName<Dim>::value);
-        mStaleReported = true;
     }
 
     // The readout slots into the state Buffer: live (overwrite its start) or recording
     // (one frame of numChannels slots every mStateEvery blocks, frames in a ring).
-    template <typename Net, typename R> void writeState(const Net& net, R& ro) {
-        if (mStateBufNum < 0.f || ro.numSlots() == 0)
+    void writeState() {
+        if (mStateBufNum < 0.f || mInst->numSlots() == 0)
             return;
         SndBuf* buf = unit::findBuffer(this, mStateBufNum);
         if (!buf) {
@@ -642,26 +512,26 @@ private:
         if (!buf->data || buf->samples <= 0)
             return;
         if (mStateEvery == 0) {
-            ro.writeSlots(net, buf->data, buf->samples);
+            mInst->writeSlots(buf->data, buf->samples);
             return;
         }
         if (mStateBlock++ % mStateEvery != 0)
             return;
         const std::int64_t frame = mStateFrame++ % (buf->frames > 0 ? buf->frames : 1);
-        ro.writeSlots(net, buf->data + std::size_t(frame) * std::size_t(buf->channels), buf->channels);
+        mInst->writeSlots(buf->data + std::size_t(frame) * std::size_t(buf->channels), buf->channels);
     }
 
     // Points every force table at its Buffer (they may be reallocated between blocks);
     // a missing one reads as the identity (pmpd's behaviour), reported once.
-    template <typename Net> void bindTables(Net& net) {
-        for (int t = 0; t < net.numTables(); ++t) {
-            const float source = net.table(t).source;
+    void bindTables() {
+        for (int t = 0; t < mInst->numTables(); ++t) {
+            const float source = mInst->tableSource(t);
             SndBuf* buf = unit::findBuffer(this, source);
             if (buf && buf->data && buf->frames > 0 && buf->channels > 0) {
-                net.bindTable(t, buf->data, buf->frames, buf->channels);
+                mInst->bindTable(t, buf->data, buf->frames, buf->channels);
                 continue;
             }
-            net.bindTable(t, nullptr, 0, 1);
+            mInst->bindTable(t, nullptr, 0, 1);
             if (!mTableWarned) {
                 Print("%s: table buffer %g is missing or empty: its table link reads the identity\n",
                       UnitName<Dim>::value, double(source));
@@ -669,22 +539,19 @@ private:
             }
         }
     }
-    void bindTables() {
-        withNet([&](auto& net) { bindTables(net); });
-    }
 
     // Links that broke this block: a post and a /mss_broken reply (link index) each, as
     // far as the period's budget goes (the rest counted as dropped).
-    template <typename Net> void reportBroken(Net& net) {
+    void reportBroken() {
         int broken[8];
         int n;
-        while ((n = net.takeBroken(broken, 8)) > 0)
+        while ((n = mInst->takeBroken(broken, 8)) > 0)
             for (int k = 0; k < n; ++k) {
                 float idx = float(broken[k]);
                 post("%s: xlink %d broke\n", UnitName<Dim>::value, broken[k]);
                 mBudget.reply("/mss_broken", 1, &idx, sender());
             }
-        if (int lost = net.takeBrokenLost())
+        if (int lost = mInst->takeBrokenLost())
             post("%s: %d more xlinks broke (not listed)\n", UnitName<Dim>::value, lost);
     }
 
@@ -721,21 +588,6 @@ private:
                  UnitName<Dim>::value, notApplied);
         const float dropped[3] = { float(replies), float(posts), float(notApplied) };
         mBudget.reply(kDroppedReply, 3, dropped, sender());
-    }
-
-    // Calls f with the network, whichever its state type.
-    template <typename F> void withNet(F&& f) {
-        if (mNet64)
-            f(*mNet64);
-        else if (mNet)
-            f(*mNet);
-    }
-    // The same with the network's readout (both laid out together in setUp).
-    template <typename F> void withNetAndReadout(F&& f) {
-        if (mNet64 && mReadout64)
-            f(*mNet64, *mReadout64);
-        else if (mNet && mReadout)
-            f(*mNet, *mReadout);
     }
 
     // The model's outputs (the status output, if any, is not one of them).
@@ -806,21 +658,13 @@ private:
         float* outs[kMaxOutputsOnStack];
         int n = collectOutputs(outs);
         prepareSignals(nSamples);
-        bool finite = true;
-        withNetAndReadout([&](auto& net, auto& ro) {
-            bindTables(net);
-            if (ro.active()) {
-                float* sampleOuts[kMaxOutputsOnStack];
-                processWithReadout(net, ro, mSignals, mNumInlets, mSignals + mNumInlets, mNumParams, outs, n,
-                                   nSamples, mLoops, mSampleSignals, sampleOuts);
-                writeState(net, ro);
-            } else {
-                net.process(mSignals, mSignals + mNumInlets, mNumParams, outs, n, nSamples, mLoops);
-            }
-            reportBroken(net);
-            checkStale(net);
-            finite = net.isFinite();
-        });
+        bindTables();
+        float* sampleOuts[kMaxOutputsOnStack];
+        const bool finite = mInst->process(mNumInlets, mNumParams, outs, n, nSamples, mLoops, sampleOuts);
+        if (mInst->readoutActive())
+            writeState();
+        reportBroken();
+        checkStale();
         writeStatus(nSamples); // before the check: the check reads every output
         if (!unit::outputsFinite(this, nSamples) || !finite) {
             diverged(nSamples);
@@ -837,14 +681,13 @@ private:
         const char* name = UnitName<Dim>::value;
         switch (mOnDiverge) {
         case format::OnDiverge::Reset: {
-            Error err;
-            if (!loadFromBuffer(err))
+            if (!loadFromBuffer())
                 mDiverged = true;
             mStatus = 2.f;
             break;
         }
         case format::OnDiverge::Clamp:
-            withNet([](auto& net) { net.sanitize(); });
+            mInst->sanitize();
             mStatus = 3.f;
             break;
         default:
@@ -874,27 +717,16 @@ private:
     void waitForModel(int nSamples) {
         beginPeriod();
         silence(nSamples);
-        Error err;
-        if (mDeclared && bufferRewritten() && inspectBuffer(err) != BufferModel::None)
+        if (mDeclared && bufferRewritten()
+            && withModel([](Parsed p, const ParsedModel&, Error&) { return p != Parsed::NoModel; }))
             replyOutgrown();
     }
 
-    Network<Dim>* mNet;            // float state (pmpd's), or
-    Network<Dim, double>* mNet64;  // double state
-    Readout<Dim>* mReadout;        // the readout of the same state type
-    Readout<Dim, double>* mReadout64;
-    ImplicitSolver<Dim, float>* mSolver; // the implicit scheme's, when attached
-    ImplicitSolver<Dim, double>* mSolver64;
-    void* mSolverSpace;  // room for either solver object
-    void* mSolverArrays; // and its arrays (mSolverBytes)
-    std::size_t mSolverBytes;
-    bool mStaleReported;
-    std::size_t mReadoutBytes; // room of the readout's arrays
+    Instance* mInst; // the model: network, readout, solver and scratch (in mMemory)
     int mBufWrites;            // the model Buffer's whole-write count last seen
     bool mDeclared;            // the SynthDef declares the inputs and outputs this UGen uses
     void* mMemory;
-    Signal* mSignals;
-    Signal* mSampleSignals; // per-sample views of mSignals, for the readout driver
+    Signal* mSignals; // the instance's signal table
     float mStateBufNum;
     int mStateEvery;
     std::int64_t mStateBlock; // blocks and frames since the start: 64-bit, for any running time
