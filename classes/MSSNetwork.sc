@@ -51,6 +51,11 @@ MSSNetwork : MultiOutUGen {
 
 	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
 		var bufnum, outs, ins, paramValues, caps, counts, ugen;
+		// loops: the rule of every UGen with sub-steps (MSSRegular's too, and the server's):
+		// an Integer from 1 to 1024; 2.5 is refused, not truncated (a signal: checkInputs says so)
+		if(loops.isNumber and: { loops.isInteger.not or: { loops < 1 } or: { loops > 1024 } }) {
+			Error("%: loops must be an Integer from 1 to 1024 (init-time), not %".format(this.name, loops)).throw
+		};
 		model = model.asMSSModel; // an MSSDef plays its current model, from the name's Buffer
 		ins = inputs.asArray.flat;
 		if(model.isKindOf(MSSModel)) {

@@ -60,7 +60,7 @@
 
 static InterfaceTable* ft;
 
-#include "mss_unit_support.hpp"
+#include "mss_unit_base.hpp"
 
 namespace mss {
 
@@ -82,23 +82,19 @@ enum Input {
 static_assert(FirstSignal == ports::kNetworkFixed, "mss_ports.hpp reads the same layout");
 
 constexpr int kMaxCommandArgs = 32;
-constexpr int kMaxLoops = 1024;
 
 template <int Dim> struct UnitName;
 template <> struct UnitName<1> { static constexpr const char* value = "MSS1D"; };
 template <> struct UnitName<2> { static constexpr const char* value = "MSS2D"; };
 template <> struct UnitName<3> { static constexpr const char* value = "MSS3D"; };
 
-template <int Dim> class MSSUnit : public SCUnit {
+template <int Dim> class MSSUnit : public unit::UnitBase {
 public:
     using Instance = ModelInstance<Dim>;
 
-    MSSUnit() {
+    MSSUnit(): UnitBase(UnitName<Dim>::value) {
         mInst = nullptr;
         mMemory = nullptr;
-        mDiverged = false;
-        mReported = false;
-        mStatus = 0.f;
         mNumOutlets = int(numOutputs());
         mStateWarned = false;
         mStateBlock = counterStart(); // 0 (tests: near a 32-bit limit)
@@ -108,7 +104,6 @@ public:
         mTableWarned = false;
         mDouble = false;
         mHasStatus = false;
-        mBufWrites = 0;
         mDeclared = false; // (setUp checks the declaration before any input is read)
         // the state-reply queue: here, once, even for a UGen that fails (its refusals)
         mStateReplies = RTAlloc(mWorld, MessageBudget::stateBytes());
@@ -118,8 +113,8 @@ public:
                   UnitName<Dim>::value, double(MessageBudget::stateBytes()) / 1024.0);
         if (!mStateReplies || !setUp()) {
             mInst = nullptr; // a failed model plays silence; the destructor still frees memory
+            failed();        // and waits for a model it can start with
             mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::waitForModel>();
-            silence(1);
             return;
         }
         if (mCalcRate == calc_FullRate)
@@ -269,59 +264,44 @@ private:
         if (!unit::checkDeclaration<FirstSignal>(this, name, ports::network))
             return false;
         mDeclared = true;
-        mBufWrites = unit::bufferWrites(this, in0(BufNum));
+        mModelBuf.bind(this, in0(BufNum));
         // init-time numbers are checked as floats before becoming ints (a cast of NaN or of
         // a float beyond int's range is undefined)
         const int inlets = ports::countOf(in0(NumInlets), ports::kMaxNetworkSignals);
         const int params = ports::countOf(in0(NumParams), ports::kMaxNetworkSignals);
-        if (inlets < 0 || params < 0) {
-            Print("%s: numInlets and numParams must be whole numbers from 0 to %d (got %g, %g); rebuild the "
-                  "SynthDef\n", name, ports::kMaxNetworkSignals, double(in0(NumInlets)), double(in0(NumParams)));
-            return false;
-        }
+        if (inlets < 0 || params < 0)
+            return MSS_UNIT_FAIL(name, "numInlets and numParams must be whole numbers from 0 to %d (got %g, %g); "
+                                 "rebuild the SynthDef", ports::kMaxNetworkSignals, double(in0(NumInlets)),
+                                 double(in0(NumParams)));
         mNumInlets = inlets;
         mNumParams = params;
-        const float loops = in0(Loops);
-        if (!(loops >= 1.f && loops <= float(kMaxLoops))) {
-            Print("%s: loops must be between 1 and %d (got %g)\n", name, kMaxLoops, double(loops));
+        if (!unit::loopsInput(name, in0(Loops), mLoops))
             return false;
-        }
-        mLoops = int(loops);
 
         SndBuf* buf = findBuffer();
-        if (!buf) {
-            Print("%s: model buffer %g does not exist\n", name, double(in0(BufNum)));
-            return false;
-        }
+        if (!buf)
+            return MSS_UNIT_FAIL(name, "model buffer %g does not exist", double(in0(BufNum)));
         // The Buffer is parsed once, here, for the memory and for the load (under its lock).
         LOCK_SNDBUF_SHARED(buf);
         ParsedModel m;
         const Parsed parsed = parseModel(buf->data, long(buf->samples), Dim, int(numOutputs()), m, err);
-        if (parsed != Parsed::Ok) {
-            Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), buf->data ? err.text() : "not allocated");
-            return false;
-        }
+        if (parsed != Parsed::Ok)
+            return MSS_UNIT_FAIL(name, "buffer %g: %s", double(in0(BufNum)), buf->data ? err.text() : "not allocated");
         const ModelHeader& header = m.header;
         mStateBufNum = in0(StateBuf);
-        if (mStateBufNum >= 0.f && unit::findBuffer(this, mStateBufNum) == buf) {
-            Print("%s: stateBuf %g is the model Buffer itself (the state would overwrite the model); give it a "
-                  "Buffer of its own\n", name, double(mStateBufNum));
-            return false;
-        }
+        if (mStateBufNum >= 0.f && unit::findBuffer(this, mStateBufNum) == buf)
+            return MSS_UNIT_FAIL(name, "stateBuf %g is the model Buffer itself (the state would overwrite the "
+                                 "model); give it a Buffer of its own", double(mStateBufNum));
         mStateEvery = in0(StateEvery) >= 1.f && in0(StateEvery) < 1e6f ? int(in0(StateEvery)) : 0;
-        if (header.dim != Dim) {
-            Print("%s: buffer %g holds a %dD model; play it with MSS%dD\n", name, double(in0(BufNum)), header.dim,
-                  header.dim);
-            return false;
-        }
+        if (header.dim != Dim)
+            return MSS_UNIT_FAIL(name, "buffer %g holds a %dD model; play it with MSS%dD", double(in0(BufNum)),
+                                 header.dim, header.dim);
         mOnDiverge = header.onDiverge;
         mHasStatus = header.statusOutput;
         mDouble = header.doublePrecision;
         mNumOutlets = int(numOutputs()) - (mHasStatus ? 1 : 0);
-        if (mNumOutlets < 0) {
-            Print("%s: the model asks for a status output but the UGen has no output\n", name);
-            return false;
-        }
+        if (mNumOutlets < 0)
+            return MSS_UNIT_FAIL(name, "the model asks for a status output but the UGen has no output");
 
         // Capacity: the model's own counts, or more, for live creation messages.
         Capacity cap = header.counts;
@@ -354,28 +334,21 @@ private:
         layout.scratchFloats = std::size_t(mNumParams) * (bufferSize() + 1);
         const std::size_t total = instanceBytes<Dim>(mDouble, layout);
         mMemory = RTAlloc(mWorld, total);
-        if (!mMemory) {
-            Print("%s: not enough real-time memory for the model (%.1f KB needed); raise "
-                  "ServerOptions.memSize\n",
-                  name, double(total) / 1024.0);
-            return false;
-        }
+        if (!mMemory)
+            return MSS_UNIT_FAIL(name, "not enough real-time memory for the model (%.1f KB needed); raise "
+                                 "ServerOptions.memSize", double(total) / 1024.0);
         mInst = createInstance<Dim>(mDouble, mMemory, total, layout);
-        if (!mInst) {
-            Print("%s: internal error: memory layout\n", name);
-            return false;
-        }
+        if (!mInst)
+            return MSS_UNIT_FAIL(name, "internal error: memory layout");
         mSignals = mInst->signals;
         mRamp = mInst->scratch;
-        if (!load(m, err)) {
-            Print("%s: buffer %g: %s\n", name, double(in0(BufNum)), err.text());
-            return false;
-        }
+        if (!load(m, err))
+            return MSS_UNIT_FAIL(name, "buffer %g: %s", double(in0(BufNum)), err.text());
         restartRamps(); // the first ramp starts from the current value
         return true;
     }
 
-    SndBuf* findBuffer() { return unit::findBuffer(this, in0(BufNum)); }
+    SndBuf* findBuffer() { return mModelBuf.find(this); }
 
     enum class BufferModel { None, Fits, Outgrown };
 
@@ -384,18 +357,12 @@ private:
     template <typename F> bool withModel(F&& f) {
         Error err;
         ParsedModel m;
-        SndBuf* buf = findBuffer();
-        if (!buf) {
-            err.fail("model buffer %g does not exist", double(in0(BufNum)));
-            return f(Parsed::NoModel, m, err);
-        }
-        LOCK_SNDBUF_SHARED(buf);
-        if (!buf->data) {
-            err.fail("model buffer %g is not allocated", double(in0(BufNum)));
-            return f(Parsed::NoModel, m, err);
-        }
-        const Parsed p = parseModel(buf->data, long(buf->samples), Dim, int(numOutputs()), m, err);
-        return f(p, m, err);
+        bool result = false;
+        const bool read = mModelBuf.read(this, err, [&](const float* data, long samples) {
+            result = f(parseModel(data, samples, Dim, int(numOutputs()), m, err), m, err);
+            return true;
+        });
+        return read ? result : f(Parsed::NoModel, m, err);
     }
 
     // What a parsed Buffer holds for this UGen: no model (missing, zeros of a b_alloc,
@@ -419,13 +386,7 @@ private:
     }
 
     // Whether the model Buffer was written whole since the last look (see the top).
-    bool bufferRewritten() {
-        const int writes = unit::bufferWrites(this, in0(BufNum));
-        if (writes == mBufWrites)
-            return false;
-        mBufWrites = writes;
-        return true;
-    }
+    bool bufferRewritten() { return mModelBuf.rewritten(this); }
 
     void replyOutgrown() {
         float bufnum = in0(BufNum);
@@ -602,13 +563,11 @@ private:
             return;
         float* p = out(mNumOutlets);
         for (int s = 0; s < nSamples; ++s)
-            p[s] = mStatus;
+            p[s] = mDivergence.status();
     }
 
     void recovered() {
-        mDiverged = false;
-        mReported = false;
-        mStatus = 0.f;
+        mDivergence.recovered();
         restartRamps();
     }
 
@@ -649,7 +608,7 @@ private:
         unit::DenormalGuard flushDenormals;
         beginPeriod();
         followBuffer();
-        if (mDiverged) {
+        if (mDivergence.muted()) {
             restartRamps(); // muted: the ramps follow the parameters, keeping no NaN
             silence(nSamples);
             writeStatus(nSamples);
@@ -666,51 +625,34 @@ private:
         reportBroken();
         checkStale();
         writeStatus(nSamples); // before the check: the check reads every output
-        if (!unit::outputsFinite(this, nSamples) || !finite) {
+        if (!unit::outputsFinite(this, nSamples) || !finite)
             diverged(nSamples);
-        } else if (mStatus != 0.f) { // a reset or clamped model runs finite again
-            mStatus = 0.f;
-            mReported = false;
-        }
+        else
+            mDivergence.finite(); // a reset or clamped model runs finite again
         writeStatus(nSamples);
     }
 
     // Never let NaN or Inf reach a bus: this block is silent, then what the user chose.
     // Told once (a post and a /mss_diverged reply) until the model runs finite again.
     void diverged(int nSamples) {
-        const char* name = UnitName<Dim>::value;
         switch (mOnDiverge) {
-        case format::OnDiverge::Reset: {
-            if (!loadFromBuffer())
-                mDiverged = true;
-            mStatus = 2.f;
+        case format::OnDiverge::Reset:
+            mDivergence.diverged(this, mName, 2.f, !loadFromBuffer(), "The model was reloaded.", nSamples);
             break;
-        }
         case format::OnDiverge::Clamp:
             mInst->sanitize();
-            mStatus = 3.f;
+            mDivergence.diverged(this, mName, 3.f, false, "The state was clamped and runs on.", nSamples);
             break;
         default:
-            mDiverged = true;
-            mStatus = 1.f;
+            mDivergence.diverged(this, mName, 1.f, true, "Send 'reset' or 'reload', or lower stiffness / raise mass",
+                                 nSamples);
             break;
         }
-        if (mReported) {
-            ClearUnitOutputs(this, nSamples);
-            return;
-        }
-        mReported = true;
-        const char* advice = mOnDiverge == format::OnDiverge::Reset ? "The model was reloaded."
-            : mOnDiverge == format::OnDiverge::Clamp
-            ? "The state was clamped and runs on."
-            : "Send 'reset' or 'reload', or lower stiffness / raise mass";
-        unit::reportDivergence(this, name, advice, nSamples, mStatus);
     }
 
     void next_a(int nSamples) { run(nSamples); }
     void next_k(int) { run(1); }
 
-    void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
     // A UGen that could not start: silence, and a /mss_outgrown reply when a model arrives
     // in its Buffer (so that MSSDef makes the synth again, now that it can start).
     // (The budget its commands' posts and refusals take goes on.)
@@ -723,7 +665,7 @@ private:
     }
 
     Instance* mInst; // the model: network, readout, solver and scratch (in mMemory)
-    int mBufWrites;            // the model Buffer's whole-write count last seen
+    unit::BoundBuffer mModelBuf; // the model Buffer, followed (its whole writes)
     bool mDeclared;            // the SynthDef declares the inputs and outputs this UGen uses
     void* mMemory;
     Signal* mSignals; // the instance's signal table
@@ -737,11 +679,8 @@ private:
     int mNumParams;
     int mLoops;
     int mNumOutlets; // the model's outputs (without the status output)
-    bool mDiverged;  // muted until reset or reload
-    bool mReported;  // the divergence was posted and replied
     bool mDouble;
     bool mHasStatus;
-    float mStatus;
     format::OnDiverge mOnDiverge;
     bool mTableWarned;
     Reply mReply; // a query's answer, sent as a node reply

@@ -38,7 +38,7 @@
 
 static InterfaceTable* ft;
 
-#include "mss_unit_support.hpp"
+#include "mss_unit_base.hpp"
 
 // The kernels' instruction set, chosen once when the plugin loads: regular::bestIsa (AVX-512
 // on cores where it costs no clock, else AVX2, else SSE2; short strings keep AVX2,
@@ -50,7 +50,6 @@ static bool gIsaForced = false; // MSS_ISA given: every structure uses it
 namespace mss {
 namespace regular {
 
-constexpr int kMaxLoops = 1024;
 constexpr double kMaxMasses = 16777216.0; // far beyond any real-time memory pool
 constexpr float kStateTime = 0.1f;        // seconds: smoothing of the amplitude written to stateBuf
 constexpr double kFloatMax = double(std::numeric_limits<float>::max());
@@ -67,23 +66,21 @@ template <> struct Layout<2> {
     static constexpr int kBorders = 4, kExInputs = 5, kPkInputs = 3;
 };
 
-template <int Dim> class RegularUnit : public SCUnit {
+template <int Dim> class RegularUnit : public unit::UnitBase {
     using L = Layout<Dim>;
     using Model = typename std::conditional<Dim == 1, StringModel, MembraneModel>::type;
 
 public:
-    RegularUnit() {
+    RegularUnit(): UnitBase(Layout<Dim>::name) {
         mMemory = nullptr;
         mModel = nullptr;
         mTuner = nullptr;
-        mDiverged = false;
         mWarnedClamp = false;
         mWarnedShare = false;
         mNumEx = mNumPk = 0;
         if (!setUp()) {
             mModel = nullptr;
-            mCalcFunc = make_calc_function<RegularUnit, &RegularUnit::silence>();
-            silence(1);
+            failed();
             return;
         }
         mCalcFunc = make_calc_function<RegularUnit, &RegularUnit::next>();
@@ -103,21 +100,13 @@ public:
         if (mAmp)
             for (int i = 0; i < mNumMasses; ++i)
                 mAmp[i] = 0.0;
-        mDiverged = false;
+        mDivergence.recovered();
     }
 
 private:
     // ---- construction ----
 
-    bool fail(const char* what) {
-        Print("%s: %s; the UGen plays silence\n", L::name, what);
-        return false;
-    }
-    // formatted by the server's Print (snprintf may allocate)
-    template <typename... A> bool failf(const char* fmt, A... args) {
-        Print(fmt, L::name, args...);
-        return false;
-    }
+    bool fail(const char* what) { return MSS_UNIT_FAIL(L::name, "%s", what); }
 
     bool setUp() {
         if (!unit::checkDeclaration<L::First>(this, L::name, [](const float* in) {
@@ -130,24 +119,16 @@ private:
         double total = 1.0;
         for (int k = 0; k < Dim; ++k) {
             float v = in0(L::Size0 + k);
-            if (!(v >= 2.f) || v != std::floor(v) || double(v) > kMaxMasses) {
-                return failf("%s: %s must be an integer of at least 2 (got %g); the UGen plays silence\n",
-                             Dim == 1 ? "numMasses" : (k == 0 ? "width" : "height"), double(v));
-            }
-            size[k] = int(v);
+            if (!unit::integerInput(L::name, Dim == 1 ? "numMasses" : (k == 0 ? "width" : "height"), v, 2,
+                                    int(kMaxMasses), size[k]))
+                return false;
             total *= double(v);
         }
-        if (total > kMaxMasses) {
-            return failf("%s: %.0f masses is more than any real-time memory can hold; the UGen plays silence\n",
-                         total);
-        }
+        if (total > kMaxMasses)
+            return MSS_UNIT_FAIL(L::name, "%.0f masses is more than any real-time memory can hold", total);
         mNumMasses = int(total);
-        float loops = in0(L::Loops);
-        if (!(loops >= 1.f) || loops > float(kMaxLoops) || loops != std::floor(loops)) {
-            return failf("%s: loops must be an integer from 1 to %d (got %g); the UGen plays silence\n", kMaxLoops,
-                         double(loops));
-        }
-        mLoops = int(loops);
+        if (!unit::loopsInput(L::name, in0(L::Loops), mLoops))
+            return false;
         float mode = in0(L::Mode);
         if (mode != 0.f && mode != 1.f)
             return fail("mode must be 0 (physical units) or 1 (per-step coefficients)");
@@ -164,15 +145,9 @@ private:
             if (!axes[k].valid())
                 return fail("a looped border must be looped at both ends of its axis");
         }
-        float ne = in0(L::NumEx), np = in0(L::NumPk);
-        if (!(ne >= 0.f) || ne > float(kMaxExciters) || ne != std::floor(ne)) {
-            return failf("%s: at most %d exciters; the UGen plays silence\n", kMaxExciters);
-        }
-        if (!(np >= 1.f) || np > float(kMaxPickups) || np != std::floor(np)) {
-            return failf("%s: from 1 to %d pickups; the UGen plays silence\n", kMaxPickups);
-        }
-        mNumEx = int(ne);
-        mNumPk = int(np);
+        if (!unit::integerInput(L::name, "numExciters", in0(L::NumEx), 0, kMaxExciters, mNumEx)
+            || !unit::integerInput(L::name, "numPickups", in0(L::NumPk), 1, kMaxPickups, mNumPk))
+            return false;
         for (int e = 0; e < mNumEx; ++e) {
             float t = in0(exInput(e, 0));
             if (t != 0.f && t != 1.f)
@@ -199,11 +174,9 @@ private:
         if (modelBytes == 0)
             return fail("invalid size");
         mMemory = RTAlloc(mWorld, bytes);
-        if (!mMemory) {
-            return failf("%s: not enough real-time memory for %d masses (%.1f KB needed); raise "
-                         "ServerOptions.memSize. The UGen plays silence\n",
-                         mNumMasses, double(bytes) / 1024.0);
-        }
+        if (!mMemory)
+            return MSS_UNIT_FAIL(L::name, "not enough real-time memory for %d masses (%.1f KB needed); raise "
+                                 "ServerOptions.memSize", mNumMasses, double(bytes) / 1024.0);
         Arena arena = alignedArena(mMemory, bytes);
         void* modelSpace = arena.take<Model>(1);
         void* tunerSpace = arena.take<Tuner>(1);
@@ -358,7 +331,7 @@ private:
 
     void next(int nSamples) {
         unit::DenormalGuard flushDenormals;
-        if (mDiverged) {
+        if (mDivergence.muted()) {
             silence(nSamples);
             return;
         }
@@ -406,10 +379,9 @@ private:
             mModel->process(nSamples, mLoops, c, mEx, mNumEx, mPk, mNumPk);
         }
         if (!unit::outputsFinite(this, nSamples) || !mModel->isFinite()) {
-            mDiverged = true;
-            unit::reportDivergence(this, L::name,
-                                   "Lower k, d or k2 (per-step coefficients beyond stability), then send 'reset'",
-                                   nSamples);
+            mDivergence.diverged(this, L::name, 1.f, true,
+                                 "Lower k, d or k2 (per-step coefficients beyond stability), then send 'reset'",
+                                 nSamples);
             return;
         }
         if (mAmp)
@@ -470,8 +442,6 @@ private:
         }
     }
 
-    void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
-
     void* mMemory;
     Model* mModel;
     Tuner* mTuner;
@@ -487,7 +457,6 @@ private:
     int mNumEx, mNumPk;
     int mLoops;
     bool mPhysical;
-    bool mDiverged;
     bool mWarnedClamp;
     bool mWarnedShare;
 };

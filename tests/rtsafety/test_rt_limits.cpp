@@ -14,6 +14,8 @@
 #include "model_packer.hpp"
 
 #include <climits>
+#include <cstdio>
+#include <limits>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -308,4 +310,55 @@ TEST(RTLimits, ShapeWriterUpdateCountShowsEveryUpdate) {
         last = now;
     }
     synth.destroy();
+}
+
+// One rule for `loops` in every wrapper that has it (plugins/common/mss_unit_base.hpp): an
+// integer from 1 to 1024, anything else refused with the same message and silence (MSS1D
+// once truncated 2.5 to 2; MSSString refused it).
+TEST(RTLimits, LoopsOfEveryWrapperFollowOneRule) {
+    loadAll();
+    std::vector<float> net = chain(1, false);
+    struct Unit {
+        const char* name;
+        std::vector<float> inputs;
+        int loops; // which input
+    };
+    const std::vector<Unit> units = {
+        { "MSS1D", { 0, 1, 0, 0, 0, 0, 0, 0, 0, -1, 0 }, 1 },
+        { "MSSString", { 16, 1, 0, 0, 0, 1, 1, -1, 220, 1, 0, 0, 0, 0.1f, 0.3f, 1, 0, 0.7f }, 1 },
+        { "MSSMembrane", { 6, 5, 1, 0, 0, 0, 0, 0, 1, 1, -1, 220, 1, 0, 0, 0, 0.1f, 0.3f, 0.4f, 1, 0, 0.7f, 0.6f }, 2 },
+    };
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (const Unit& u : units) {
+        for (float loops : { 2.5f, 0.f, -1.f, 1025.f, nan, 1e30f }) {
+            std::vector<float> in = u.inputs;
+            in[std::size_t(u.loops)] = loops;
+            std::vector<fake::BufferSpec> bufs = { { net.data(), 1, int(net.size()) } };
+            FakeSynth synth(u.name, in, {}, 1, true, bufs);
+            for (float* o : synth.outBufs)
+                std::fill(o, o + 64, 9.f);
+            fake::printed.clear();
+            synth.construct();
+            synth.calc(3);
+            char want[160];
+            std::snprintf(want, sizeof(want), "%s: loops must be an integer from 1 to 1024 (got %g); the UGen plays "
+                          "silence", u.name, double(loops));
+            EXPECT_EQ(timesPrinted(want), 1) << u.name << " loops " << loops << ": "
+                                              << (fake::printed.empty() ? "" : fake::printed.back());
+            EXPECT_EQ(fake::printed.size(), 1u) << u.name << ": one message";
+            EXPECT_EQ(synth.peak(), 0.f) << u.name << " loops " << loops << ": silence";
+            synth.destroy();
+        }
+        // and a whole number plays
+        std::vector<float> in = u.inputs;
+        in[std::size_t(u.loops)] = 3.f;
+        std::vector<fake::BufferSpec> bufs = { { net.data(), 1, int(net.size()) } };
+        FakeSynth synth(u.name, in, {}, 1, true, bufs);
+        fake::printed.clear();
+        synth.construct();
+        synth.calc(3);
+        EXPECT_EQ(timesPrinted("loops must be"), 0) << u.name;
+        synth.destroy();
+    }
+    EXPECT_EQ(fake::rtLive, 0);
 }

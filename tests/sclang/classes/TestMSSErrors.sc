@@ -35,6 +35,26 @@ TestMSSErrors : UnitTest {
 			"a buffer number still plays");
 	}
 
+	// One rule for loops in every UGen that has it: an Integer from 1 to 1024, refused the
+	// same way (the server refuses it the same way too: tests/rtsafety/test_rt_limits.cpp)
+	test_loops_refused_the_same_way {
+		var m = MSSTestUtil.oscillatorModel, e1, e2, e3;
+		m.buffer = 0;
+		[2.5, 0, 1025, 2.0].do { |loops|
+			e1 = this.class.errorOf({ SynthDef(\mssErrors, { Out.ar(0, MSS1D.ar(m, loops: loops)) }) });
+			e2 = this.class.errorOf({ SynthDef(\mssErrors, { Out.ar(0, MSSString.ar(16, 220, loops: loops)) }) });
+			e3 = this.class.errorOf({ SynthDef(\mssErrors, { Out.ar(0, MSSMembrane.ar(8, 8, 220, loops: loops)) }) });
+			this.assert(e1.notNil and: { e1.contains("MSS1D: loops must be an Integer from 1 to 1024 (init-time), not %".format(loops)) },
+				"MSS1D refuses loops % (%)".format(loops, e1));
+			this.assert(e2.notNil and: { e2.contains("MSSString: loops must be an Integer from 1 to 1024 (init-time), not %".format(loops)) },
+				"MSSString refuses loops % (%)".format(loops, e2));
+			this.assert(e3.notNil and: { e3.contains("MSSMembrane: loops must be an Integer from 1 to 1024 (init-time), not %".format(loops)) },
+				"MSSMembrane refuses loops % (%)".format(loops, e3));
+		};
+		e1 = this.class.errorOf({ SynthDef(\mssErrors, { Out.ar(0, MSS1D.ar(m, loops: 3)) }) });
+		this.assert(e1.isNil, "MSS1D takes loops 3 (%)".format(e1));
+	}
+
 	// (MSSScan, MSSShapeWriter, MSSString and MSSMembrane check most of theirs before the
 	// UGen is made; their checkInputs names the argument too)
 	test_init_time_arguments_by_name {

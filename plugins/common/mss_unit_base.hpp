@@ -1,0 +1,133 @@
+// The unit base every MSS UGen wrapper shares: one failure path (a message, then
+// silence), one rule for integer init-time inputs (loops among them), one divergence
+// policy (mute, reset or clamp; told once until the model runs finite again) and one way
+// to bind a Buffer input (found, locked, followed when it is written whole).
+//
+// Include after SC_PlugIn.hpp and after the plugin's `static InterfaceTable* ft;`.
+#pragma once
+
+#include "mss_unit_support.hpp"
+
+// The failure of a constructor (or a reload that replaces nothing): one post,
+// "<name>: <what>; the UGen plays silence", and false. A macro, so that the format is one
+// literal the server's Print formats (no snprintf of ours on the RT thread) and the post
+// is one line, never interleaved.
+#define MSS_UNIT_FAIL(name, fmt, ...) (Print("%s: " fmt "; the UGen plays silence\n", (name), ##__VA_ARGS__), false)
+
+namespace mss::unit {
+
+// Sub-steps per sample of every UGen that has a `loops` input (pmpd~'s nLoop).
+constexpr int kMaxLoops = 1024;
+
+// An integer init-time input: a whole number from lo to hi, or refused (MSS_UNIT_FAIL,
+// naming it and the value). NaN, Inf and fractions are refused, never cast.
+inline bool integerInput(const char* name, const char* what, float v, int lo, int hi, int& out) {
+    if (asWhole(v, lo, hi, out))
+        return true;
+    return MSS_UNIT_FAIL(name, "%s must be an integer from %d to %d (got %g)", what, lo, hi, double(v));
+}
+
+// `loops`: the same rule for every wrapper (MSS1D/2D/3D, MSSString, MSSMembrane): an
+// integer from 1 to kMaxLoops (2.5 is refused, not truncated).
+inline bool loopsInput(const char* name, float v, int& out) { return integerInput(name, "loops", v, 1, kMaxLoops, out); }
+
+// What a UGen does when its model diverges (nothing non-finite leaves it): the block is
+// silent, the action taken is its status (1 muted, 2 reset, 3 clamped), and the user is
+// told once (a post and /mss_diverged action) until the model runs finite again or is
+// reset or reloaded.
+class Divergence {
+public:
+    bool muted() const { return mMuted; }
+    float status() const { return mStatus; }
+
+    // This block was not finite: `action` was taken (mute: the UGen stays silent until
+    // recovered()). The block's outputs are cleared.
+    void diverged(Unit* unit, const char* name, float action, bool mute, const char* advice, int nSamples) {
+        mMuted = mMuted || mute;
+        mStatus = action;
+        if (mReported) {
+            ClearUnitOutputs(unit, nSamples);
+            return;
+        }
+        mReported = true;
+        reportDivergence(unit, name, advice, nSamples, action);
+    }
+    // A block that ran finite: a reset or clamped model is running again.
+    void finite() {
+        if (mStatus != 0.f) {
+            mStatus = 0.f;
+            mReported = false;
+        }
+    }
+    // reset, reload: running, nothing reported.
+    void recovered() {
+        mMuted = false;
+        mReported = false;
+        mStatus = 0.f;
+    }
+
+private:
+    bool mMuted = false;
+    bool mReported = false;
+    float mStatus = 0.f;
+};
+
+// A Buffer input the UGen reads: found by number (global or LocalBuf), read under its
+// shared lock, and followed: the server's count of whole writes (b_alloc, b_gen, ...)
+// tells when it was replaced.
+class BoundBuffer {
+public:
+    void bind(Unit* unit, float bufnum) {
+        mNumber = bufnum;
+        mWrites = bufferWrites(unit, bufnum);
+    }
+    float number() const { return mNumber; }
+    SndBuf* find(Unit* unit) const { return findBuffer(unit, mNumber); }
+    // Whether it was written whole since the last look.
+    bool rewritten(Unit* unit) {
+        const int writes = bufferWrites(unit, mNumber);
+        if (writes == mWrites)
+            return false;
+        mWrites = writes;
+        return true;
+    }
+    // f(data, samples) under the Buffer's shared lock; err (and f not called) when it does
+    // not exist or is not allocated. Returns what f returns, or false.
+    template <typename F> bool read(Unit* unit, Error& err, F&& f) const {
+        SndBuf* buf = find(unit);
+        if (!buf)
+            return err.fail("model buffer %g does not exist", double(mNumber));
+        LOCK_SNDBUF_SHARED(buf);
+        if (!buf->data)
+            return err.fail("model buffer %g is not allocated", double(mNumber));
+        return f(static_cast<const float*>(buf->data), long(buf->samples));
+    }
+
+private:
+    float mNumber = -1.f;
+    int mWrites = 0;
+};
+
+// The base of every wrapper: its name, its divergence policy, and the failed
+// constructor's calc function (silence from then on). Not a template, so that the
+// wrappers (templates on their dimension) name SCUnit's members without this->.
+class UnitBase : public SCUnit {
+public:
+    const char* unitName() const { return mName; }
+
+protected:
+    explicit UnitBase(const char* name): mName(name) {}
+
+    // The constructor failed (the message is posted): silence from now on, the init
+    // sample included. The destructor still frees what was taken.
+    void failed() {
+        mCalcFunc = make_calc_function<UnitBase, &UnitBase::silence>();
+        silence(1);
+    }
+    void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
+
+    const char* mName;
+    Divergence mDivergence;
+};
+
+} // namespace mss::unit
