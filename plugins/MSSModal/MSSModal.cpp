@@ -26,7 +26,7 @@
 
 static InterfaceTable* ft;
 
-#include "mss_unit_support.hpp"
+#include "mss_unit_base.hpp"
 
 namespace mss {
 
@@ -68,16 +68,14 @@ void modesGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
     std::memcpy(buf->data, out.data(), sizeof(float) * out.size());
 }
 
-class MSSModal : public SCUnit {
+class MSSModal : public unit::UnitBase {
 public:
-    MSSModal() {
+    MSSModal(): UnitBase("MSSModal") {
         mMemory = nullptr;
         mBank = nullptr;
-        mMuted = false;
         if (!setUp()) {
             mBank = nullptr;
-            mCalcFunc = make_calc_function<MSSModal, &MSSModal::silence>();
-            silence(1);
+            failed();
             return;
         }
         mCalcFunc = make_calc_function<MSSModal, &MSSModal::next>();
@@ -92,7 +90,7 @@ public:
     void reset() {
         if (mBank) {
             mBank->reset();
-            mMuted = false;
+            mDivergence.recovered();
         }
     }
 
@@ -101,56 +99,42 @@ private:
     static_assert(kMaxOutputs == ports::kMaxModalPorts, "mss_ports.hpp allows as many");
 
     bool setUp() {
-        if (!unit::checkDeclaration<ports::kModalFixed>(this, "MSSModal", ports::modal))
+        if (!unit::checkDeclaration<ports::kModalFixed>(this, mName, ports::modal))
             return false;
-        mInlets = ports::countOf(in0(1), ports::kMaxNetworkSignals);
-        if (mInlets < 0) {
-            Print("MSSModal: numInlets must be a whole number from 0 to %d (got %g); rebuild the SynthDef\n",
-                  ports::kMaxNetworkSignals, double(in0(1)));
+        if (!unit::integerInput(mName, "numInlets", in0(1), 0, ports::kMaxNetworkSignals, mInlets))
             return false;
-        }
         SndBuf* buf = unit::findBuffer(this, in0(0));
-        if (!buf) {
-            Print("MSSModal: modes buffer %g does not exist\n", double(in0(0)));
-            return false;
-        }
+        if (!buf)
+            return MSS_UNIT_FAIL(mName, "modes buffer %g does not exist", double(in0(0)));
         LOCK_SNDBUF_SHARED(buf);
         Error err;
         modal::ModesHeader h;
-        if (!buf->data || !modal::readModesHeader(buf->data, long(buf->samples), h, err)) {
-            Print("MSSModal: buffer %g: %s\n", double(in0(0)), buf->data ? err.text() : "not allocated");
-            return false;
-        }
-        if (h.inlets > mInlets || h.outlets > int(numOutputs())) {
-            Print("MSSModal: the modes read %d input(s) and write %d output(s); the UGen has %d and %d\n", h.inlets,
-                  h.outlets, mInlets, int(numOutputs()));
-            return false;
-        }
+        if (!buf->data || !modal::readModesHeader(buf->data, long(buf->samples), h, err))
+            return MSS_UNIT_FAIL(mName, "buffer %g: %s", double(in0(0)), buf->data ? err.text() : "not allocated");
+        if (h.inlets > mInlets || h.outlets > int(numOutputs()))
+            return MSS_UNIT_FAIL(mName, "the modes read %d input(s) and write %d output(s); the UGen has %d and %d",
+                                 h.inlets, h.outlets, mInlets, int(numOutputs()));
         const std::size_t bankBytes = modal::ModalBank::bytesNeeded(h);
         const std::size_t total = sizeof(modal::ModalBank) + Arena::kAlign + sizeof(Signal) * (mInlets + 1)
             + Arena::kAlign + bankBytes;
         mMemory = RTAlloc(mWorld, total);
-        if (!mMemory) {
-            Print("MSSModal: not enough real-time memory (%.1f KB needed); raise ServerOptions.memSize\n",
-                  double(total) / 1024.0);
-            return false;
-        }
+        if (!mMemory)
+            return MSS_UNIT_FAIL(mName, "not enough real-time memory (%.1f KB needed); raise ServerOptions.memSize",
+                                 double(total) / 1024.0);
         Arena arena = alignedArena(mMemory, total);
         void* bankSpace = arena.take<modal::ModalBank>(1);
         mSignals = arena.take<Signal>(std::size_t(mInlets + 1));
         void* arrays = arena.take<char>(bankBytes);
         mBank = new (bankSpace) modal::ModalBank();
-        if (!arrays || !mBank->init(arrays, bankBytes, buf->data, h)) {
-            Print("MSSModal: internal error: memory layout\n");
-            return false;
-        }
+        if (!arrays || !mBank->init(arrays, bankBytes, buf->data, h))
+            return MSS_UNIT_FAIL(mName, "internal error: memory layout");
         mOutlets = h.outlets;
         return true;
     }
 
     void next(int nSamples) {
         unit::DenormalGuard flushDenormals;
-        if (mMuted) {
+        if (mDivergence.muted()) {
             silence(nSamples);
             return;
         }
@@ -163,19 +147,15 @@ private:
         for (int o = mOutlets; o < int(numOutputs()); ++o)
             std::memset(out(o), 0, sizeof(float) * std::size_t(nSamples));
         if (!unit::outputsFinite(this, nSamples) || !mBank->isFinite()) {
-            mMuted = true;
-            unit::reportDivergence(this, "MSSModal", "A non-finite input reached it; send 'reset'", nSamples);
+            mDivergence.diverged(this, mName, 1.f, true, "A non-finite input reached it; send 'reset'", nSamples);
         }
     }
-
-    void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
 
     void* mMemory;
     modal::ModalBank* mBank;
     Signal* mSignals;
     int mInlets;
     int mOutlets;
-    bool mMuted;
 };
 
 void resetCommand(Unit* unit, sc_msg_iter*) { static_cast<MSSModal*>(unit)->reset(); }

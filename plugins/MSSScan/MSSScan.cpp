@@ -32,7 +32,7 @@
 
 static InterfaceTable* ft;
 
-#include "mss_unit_support.hpp"
+#include "mss_unit_base.hpp"
 
 namespace mss {
 namespace scan {
@@ -67,20 +67,17 @@ constexpr int kScannerInputs = ports::kScannerInputs;
 constexpr int kMaxScanners = ports::kMaxScanners;
 static_assert(FirstScanner == ports::kScanFixed, "mss_ports.hpp reads the same layout");
 
-class ScanUnit : public SCUnit {
+class ScanUnit : public unit::UnitBase {
 public:
-    explicit ScanUnit(bool writer) {
+    explicit ScanUnit(bool writer): UnitBase(writer ? "MSSShapeWriter" : "MSSScan") {
         mMemory = nullptr;
         mScan = nullptr;
-        mDiverged = false;
         mWarnedTrajectory = false;
         mWarnedShapeBuf = false;
         mUpdates = counterStart() % kUpdateWrap; // 0 (tests: near a limit)
-        mName = writer ? "MSSShapeWriter" : "MSSScan";
         if (!setUp()) {
             mScan = nullptr;
-            mCalcFunc = make_calc_function<ScanUnit, &ScanUnit::silence>();
-            silence(1);
+            failed();
             return;
         }
         mCalcFunc = make_calc_function<ScanUnit, &ScanUnit::next>();
@@ -103,12 +100,12 @@ public:
         Error err;
         if (!load(err))
             Print("%s: reload failed: %s\n", mName, err.text());
-        mDiverged = false;
+        mDivergence.recovered();
     }
 
 private:
-// One message, formatted by the server's Print: "<name>: <what>; the UGen plays silence".
-#define MSS_SCAN_FAIL(fmt, ...) (Print("%s: " fmt "; the UGen plays silence\n", mName, ##__VA_ARGS__), false)
+// The shared failure path (mss_unit_base.hpp): "<name>: <what>; the UGen plays silence".
+#define MSS_SCAN_FAIL(fmt, ...) MSS_UNIT_FAIL(mName, fmt, ##__VA_ARGS__)
 
     static bool code(float v, int count, int& out) {
         if (!(v >= 0.f) || v >= float(count) || v != std::floor(v))
@@ -120,10 +117,8 @@ private:
     bool setUp() {
         if (!unit::checkDeclaration<FirstScanner>(this, mName, ports::scan))
             return false;
-        const float ns = in0(NumScanners);
-        if (!(ns >= 0.f) || ns > float(kMaxScanners) || ns != std::floor(ns))
-            return MSS_SCAN_FAIL("from 0 to %d scanners, not %g", kMaxScanners, double(ns));
-        mNumScanners = int(ns);
+        if (!unit::integerInput(mName, "numScanners", in0(NumScanners), 0, kMaxScanners, mNumScanners))
+            return false;
         Config c;
         ScannerSpec specs[kMaxScanners]; // copied by Scanner::init
         int interp, excite, fmt = 0;
@@ -256,8 +251,7 @@ private:
 
     // A model that left the finite range: muted, told once, until reload.
     void diverged(int nSamples) {
-        mDiverged = true;
-        unit::reportDivergence(this, mName, "Send 'reload', or lower stiffness / raise mass", nSamples);
+        mDivergence.diverged(this, mName, 1.f, true, "Send 'reload', or lower stiffness / raise mass", nSamples);
     }
 
     void readTrajectory() {
@@ -279,7 +273,7 @@ private:
 
     void next(int nSamples) {
         unit::DenormalGuard flushDenormals;
-        if (mDiverged) {
+        if (mDivergence.muted()) {
             silence(nSamples);
             return;
         }
@@ -337,9 +331,6 @@ private:
         }
     }
 
-    void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
-
-    const char* mName;
     void* mMemory;
     Scanner* mScan;
     Signal* mSignals;
@@ -348,7 +339,7 @@ private:
     float mShapeBuf;
     Format mShapeFormat;
     std::int64_t mUpdates; // updates made, modulo kUpdateWrap
-    bool mDiverged, mWarnedTrajectory, mWarnedShapeBuf;
+    bool mWarnedTrajectory, mWarnedShapeBuf;
 };
 
 struct ScanUGen : ScanUnit {
