@@ -96,9 +96,8 @@ public:
         mInst = nullptr;
         mMemory = nullptr;
         mNumOutlets = int(numOutputs());
-        mStateWarned = false;
-        mStateBlock = counterStart(); // 0 (tests: near a 32-bit limit)
-        mStateFrame = counterStart();
+        mState.block = counterStart(); // 0 (tests: near a 32-bit limit)
+        mState.frame = counterStart();
         mNumInlets = 0;
         mNumParams = 0;
         mTableWarned = false;
@@ -221,7 +220,7 @@ public:
             return;
         }
         withModel([&](Parsed p, const ParsedModel& m, Error& err) {
-            if (classify(p, m, err) != BufferModel::Fits || !load(m, err)) {
+            if (classify(p, m, err) != Held::Fits || !load(m, err)) {
                 post("%s: reload failed: %s; the previous model plays on\n", UnitName<Dim>::value, err.text());
                 return false;
             }
@@ -288,11 +287,11 @@ private:
         if (parsed != Parsed::Ok)
             return MSS_UNIT_FAIL(name, "buffer %g: %s", double(in0(BufNum)), buf->data ? err.text() : "not allocated");
         const ModelHeader& header = m.header;
-        mStateBufNum = in0(StateBuf);
-        if (mStateBufNum >= 0.f && unit::findBuffer(this, mStateBufNum) == buf)
+        mState.bufnum = in0(StateBuf);
+        if (mState.bufnum >= 0.f && unit::findBuffer(this, mState.bufnum) == buf)
             return MSS_UNIT_FAIL(name, "stateBuf %g is the model Buffer itself (the state would overwrite the "
-                                 "model); give it a Buffer of its own", double(mStateBufNum));
-        mStateEvery = in0(StateEvery) >= 1.f && in0(StateEvery) < 1e6f ? int(in0(StateEvery)) : 0;
+                                 "model); give it a Buffer of its own", double(mState.bufnum));
+        mState.every = in0(StateEvery) >= 1.f && in0(StateEvery) < 1e6f ? int(in0(StateEvery)) : 0;
         if (header.dim != Dim)
             return MSS_UNIT_FAIL(name, "buffer %g holds a %dD model; play it with MSS%dD", double(in0(BufNum)),
                                  header.dim, header.dim);
@@ -304,23 +303,8 @@ private:
             return MSS_UNIT_FAIL(name, "the model asks for a status output but the UGen has no output");
 
         // Capacity: the model's own counts, or more, for live creation messages.
-        Capacity cap = header.counts;
-        auto atLeast = [this](int& c, int input) {
-            float v = in0(input);
-            if (v > float(c) && v < float(format::kMaxCount))
-                c = int(v);
-        };
-        atLeast(cap.masses, MaxMasses);
-        atLeast(cap.links, MaxLinks);
-        atLeast(cap.nlLinks, MaxNLLinks);
-        atLeast(cap.inBindings, MaxIn);
-        atLeast(cap.outBindings, MaxOut);
-        // room for xlinks and tables created by commands (tabLink, pmpdLink...): a fixed
-        // spare, so the links capacity does not multiply into xlink memory
-        cap.xLinks += kSpareXLinks;
-        cap.tables += kSpareTables;
-        if (mNumParams > cap.params)
-            cap.params = mNumParams;
+        const float asked[5] = { in0(MaxMasses), in0(MaxLinks), in0(MaxNLLinks), in0(MaxIn), in0(MaxOut) };
+        const Capacity cap = capacityFor(header, asked, mNumParams);
 
         // One block, sized by one counting pass (mss_instance.hpp): the network, its
         // readout, the implicit solver of the model's factor (if any), the input/parameter
@@ -340,17 +324,14 @@ private:
         mInst = createInstance<Dim>(mDouble, mMemory, total, layout);
         if (!mInst)
             return MSS_UNIT_FAIL(name, "internal error: memory layout");
-        mSignals = mInst->signals;
-        mRamp = mInst->scratch;
+        mInputs = { mInst->signals, mInst->scratch, FirstSignal, mNumInlets, mNumParams };
         if (!load(m, err))
             return MSS_UNIT_FAIL(name, "buffer %g: %s", double(in0(BufNum)), err.text());
-        restartRamps(); // the first ramp starts from the current value
+        mInputs.restart(this); // the first ramp starts from the current value
         return true;
     }
 
     SndBuf* findBuffer() { return mModelBuf.find(this); }
-
-    enum class BufferModel { None, Fits, Outgrown };
 
     // Parses the model Buffer once, under its lock, and hands f what it holds (f returns
     // a bool, returned here; m.data is valid only inside f).
@@ -365,24 +346,9 @@ private:
         return read ? result : f(Parsed::NoModel, m, err);
     }
 
-    // What a parsed Buffer holds for this UGen: no model (missing, zeros of a b_alloc,
-    // malformed), a model its memory holds, or one it does not. err says why it is not Fits.
-    BufferModel classify(Parsed p, const ParsedModel& m, Error& err) {
-        if (p == Parsed::NoModel)
-            return BufferModel::None;
-        const ModelHeader& h = m.header;
-        if (h.dim != Dim) {
-            err.fail("model is %dD but this UGen is %dD", h.dim, Dim);
-            return BufferModel::Outgrown;
-        }
-        if (h.doublePrecision != mDouble || h.statusOutput != mHasStatus) {
-            err.fail("its precision or status output changed");
-            return BufferModel::Outgrown;
-        }
-        // a malformed readout (its counting pass failed) is a model, not one that fits
-        if (p == Parsed::BadReadout || !mInst)
-            return BufferModel::Outgrown;
-        return mInst->fits(m, mNumOutlets, err) ? BufferModel::Fits : BufferModel::Outgrown;
+    // What a parsed Buffer holds for this UGen (mss_instance.hpp).
+    Held classify(Parsed p, const ParsedModel& m, Error& err) {
+        return mss::classify<Dim>(mInst, p, m, mDouble, mHasStatus, mNumOutlets, err);
     }
 
     // Whether the model Buffer was written whole since the last look (see the top).
@@ -399,10 +365,10 @@ private:
         if (!bufferRewritten())
             return;
         withModel([&](Parsed p, const ParsedModel& m, Error& err) {
-            const BufferModel held = classify(p, m, err);
-            if (held == BufferModel::None)
+            const Held held = classify(p, m, err);
+            if (held == Held::None)
                 return false; // not (yet) a model: the old one plays on
-            if (held == BufferModel::Outgrown) {
+            if (held == Held::Outgrown) {
                 Print("%s: buffer %g: the new model does not fit this synth (%s); the old one plays until the "
                       "synth is made again (MSSDef does that)\n", UnitName<Dim>::value, double(in0(BufNum)),
                       err.text());
@@ -434,7 +400,7 @@ private:
     // The model Buffer again, when it fits (the reset after a divergence).
     bool loadFromBuffer() {
         return withModel([&](Parsed p, const ParsedModel& m, Error& err) {
-            return classify(p, m, err) == BufferModel::Fits && load(m, err);
+            return classify(p, m, err) == Held::Fits && load(m, err);
         });
     }
 
@@ -457,29 +423,10 @@ private:
     }
 
     // The readout slots into the state Buffer: live (overwrite its start) or recording
-    // (one frame of numChannels slots every mStateEvery blocks, frames in a ring).
+    // (one frame of numChannels slots every stateEvery blocks, frames in a ring).
     void writeState() {
-        if (mStateBufNum < 0.f || mInst->numSlots() == 0)
-            return;
-        SndBuf* buf = unit::findBuffer(this, mStateBufNum);
-        if (!buf) {
-            if (!mStateWarned)
-                Print("%s: state buffer %g does not exist; readout slots not written\n", UnitName<Dim>::value,
-                      double(mStateBufNum));
-            mStateWarned = true;
-            return;
-        }
-        LOCK_SNDBUF(buf);
-        if (!buf->data || buf->samples <= 0)
-            return;
-        if (mStateEvery == 0) {
-            mInst->writeSlots(buf->data, buf->samples);
-            return;
-        }
-        if (mStateBlock++ % mStateEvery != 0)
-            return;
-        const std::int64_t frame = mStateFrame++ % (buf->frames > 0 ? buf->frames : 1);
-        mInst->writeSlots(buf->data + std::size_t(frame) * std::size_t(buf->channels), buf->channels);
+        if (mInst->numSlots() > 0)
+            mState.write(this, mName, [this](float* dest, int n) { mInst->writeSlots(dest, n); });
     }
 
     // Points every force table at its Buffer (they may be reallocated between blocks);
@@ -568,40 +515,9 @@ private:
 
     void recovered() {
         mDivergence.recovered();
-        restartRamps();
-    }
-
-    // Control-rate parameters ramp from their current value (not from what they were
-    // before a mute: a NaN then would diverge the reloaded model again).
-    void restartRamps() {
-        float* last = mRamp + std::size_t(mNumParams) * bufferSize();
-        for (int p = 0; p < mNumParams; ++p)
-            last[p] = in0(FirstSignal + mNumInlets + p);
-    }
-
-    // Builds the per-block signal table: audio-rate inputs advance per sample,
-    // control-rate parameters ramp linearly to their new value, the rest hold.
-    void prepareSignals(int nSamples) {
-        for (int k = 0; k < mNumInlets; ++k) {
-            int idx = FirstSignal + k;
-            mSignals[k] = { in(idx), isAudioRateIn(idx) && nSamples > 1 ? 1 : 0 };
-        }
-        float* last = mRamp + std::size_t(mNumParams) * bufferSize();
-        for (int p = 0; p < mNumParams; ++p) {
-            int idx = FirstSignal + mNumInlets + p;
-            Signal& sig = mSignals[mNumInlets + p];
-            if (isAudioRateIn(idx) && nSamples > 1) {
-                sig = { in(idx), 1 };
-            } else if (isControlRateIn(idx) && nSamples > 1) {
-                if (!std::isfinite(last[p])) // never ramp from NaN or Inf: start at the new value
-                    last[p] = in0(idx);
-                sig = unit::rampedSignal(mRamp + std::size_t(p) * bufferSize(), last[p], in0(idx), nSamples);
-                continue;
-            } else {
-                sig = { in(idx), 0 };
-            }
-            last[p] = in0(idx);
-        }
+        // control-rate parameters ramp from their current value (not from what they were
+        // before a mute: a NaN then would diverge the reloaded model again)
+        mInputs.restart(this);
     }
 
     void run(int nSamples) {
@@ -609,14 +525,14 @@ private:
         beginPeriod();
         followBuffer();
         if (mDivergence.muted()) {
-            restartRamps(); // muted: the ramps follow the parameters, keeping no NaN
+            mInputs.restart(this); // muted: the ramps follow the parameters, keeping no NaN
             silence(nSamples);
             writeStatus(nSamples);
             return;
         }
         float* outs[kMaxOutputsOnStack];
         int n = collectOutputs(outs);
-        prepareSignals(nSamples);
+        mInputs.prepare(this, nSamples);
         bindTables();
         float* sampleOuts[kMaxOutputsOnStack];
         const bool finite = mInst->process(mNumInlets, mNumParams, outs, n, nSamples, mLoops, sampleOuts);
@@ -668,13 +584,8 @@ private:
     unit::BoundBuffer mModelBuf; // the model Buffer, followed (its whole writes)
     bool mDeclared;            // the SynthDef declares the inputs and outputs this UGen uses
     void* mMemory;
-    Signal* mSignals; // the instance's signal table
-    float mStateBufNum;
-    int mStateEvery;
-    std::int64_t mStateBlock; // blocks and frames since the start: 64-bit, for any running time
-    std::int64_t mStateFrame;
-    bool mStateWarned;
-    float* mRamp; // numParams ramps of bufferSize, then the last value of each parameter
+    unit::SignalTable mInputs; // the signal inputs, then the parameters (ramped), in the instance's scratch
+    unit::StateWriter mState; // the readout slots into stateBuf
     int mNumInlets;
     int mNumParams;
     int mLoops;

@@ -108,6 +108,81 @@ private:
     int mWrites = 0;
 };
 
+// A block's signal inputs as a table of Signals: `plain` inputs from `first` as they are
+// (audio rate advancing per sample, others held), then `ramped` inputs whose control-rate
+// values ramp linearly across the block to their new value (never from NaN or Inf).
+// `ramps` holds ramped * (bufferSize + 1) floats: a ramp per input, then their last values.
+struct SignalTable {
+    Signal* table = nullptr;
+    float* ramps = nullptr;
+    int first = 0, plain = 0, ramped = 0;
+
+    // The ramps start again from the inputs' current values (after a mute: never from a NaN).
+    void restart(Unit* unit) {
+        float* last = ramps + std::size_t(ramped) * unit->mBufLength;
+        for (int p = 0; p < ramped; ++p)
+            last[p] = IN0(first + plain + p);
+    }
+    void prepare(Unit* unit, int nSamples) {
+        auto audio = [unit](int i) { return unit->mInput[i]->mCalcRate == calc_FullRate; };
+        auto control = [unit](int i) { return unit->mInput[i]->mCalcRate == calc_BufRate; };
+        for (int k = 0; k < plain; ++k) {
+            const int idx = first + k;
+            table[k] = { IN(idx), audio(idx) && nSamples > 1 ? 1 : 0 };
+        }
+        const std::size_t block = unit->mBufLength;
+        float* last = ramps + std::size_t(ramped) * block;
+        for (int p = 0; p < ramped; ++p) {
+            const int idx = first + plain + p;
+            Signal& sig = table[plain + p];
+            if (audio(idx) && nSamples > 1) {
+                sig = { IN(idx), 1 };
+            } else if (control(idx) && nSamples > 1) {
+                if (!std::isfinite(last[p])) // never ramp from NaN or Inf: start at the new value
+                    last[p] = IN0(idx);
+                sig = rampedSignal(ramps + std::size_t(p) * block, last[p], IN0(idx), nSamples);
+                continue;
+            } else {
+                sig = { IN(idx), 0 };
+            }
+            last[p] = IN0(idx);
+        }
+    }
+};
+
+// State written into a Buffer every block: live (write(dest, n) overwrites its start) or,
+// with every >= 1, recorded (one frame of numChannels values every `every` blocks, frames
+// in a ring). Warned once when the Buffer does not exist.
+struct StateWriter {
+    float bufnum = -1.f;
+    int every = 0;
+    std::int64_t block = 0, frame = 0; // since the start: 64-bit, for any running time
+    bool warned = false;
+
+    template <typename Write> void write(Unit* unit, const char* name, Write&& f) {
+        if (bufnum < 0.f)
+            return;
+        SndBuf* buf = findBuffer(unit, bufnum);
+        if (!buf) {
+            if (!warned)
+                Print("%s: state buffer %g does not exist; readout slots not written\n", name, double(bufnum));
+            warned = true;
+            return;
+        }
+        LOCK_SNDBUF(buf);
+        if (!buf->data || buf->samples <= 0)
+            return;
+        if (every == 0) {
+            f(buf->data, int(buf->samples));
+            return;
+        }
+        if (block++ % every != 0)
+            return;
+        const std::int64_t at = frame++ % (buf->frames > 0 ? buf->frames : 1);
+        f(buf->data + std::size_t(at) * std::size_t(buf->channels), int(buf->channels));
+    }
+};
+
 // The base of every wrapper: its name, its divergence policy, and the failed
 // constructor's calc function (silence from then on). Not a template, so that the
 // wrappers (templates on their dimension) name SCUnit's members without this->.

@@ -69,6 +69,23 @@ inline Parsed parseModel(const float* data, long size, int dim, int numOutputs, 
     return Parsed::Ok;
 }
 
+// The capacity of a network UGen for a model: its own counts, or the larger ones asked
+// for (masses, links, NLlinks, input and output bindings: 0 or less asks nothing), a fixed
+// spare of xlinks and tables for the commands that create them (so that the links'
+// capacity does not multiply into xlink memory), and at least numParams parameters.
+inline Capacity capacityFor(const ModelHeader& h, const float (&asked)[5], int numParams) {
+    Capacity cap = h.counts;
+    int* counts[5] = { &cap.masses, &cap.links, &cap.nlLinks, &cap.inBindings, &cap.outBindings };
+    for (int k = 0; k < 5; ++k)
+        if (asked[k] > float(*counts[k]) && asked[k] < float(format::kMaxCount))
+            *counts[k] = int(asked[k]);
+    cap.xLinks += kSpareXLinks;
+    cap.tables += kSpareTables;
+    if (numParams > cap.params)
+        cap.params = numParams;
+    return cap;
+}
+
 // What attaching the implicit scheme's solver did.
 enum class Attach {
     NotImplicit, // another scheme runs: nothing to attach
@@ -341,6 +358,30 @@ ModelInstance<Dim>* createInstance(bool isDouble, void* memory, std::size_t byte
     if (isDouble)
         return Instance<Dim, double>::create(memory, bytes, l);
     return Instance<Dim, float>::create(memory, bytes, l);
+}
+
+// What a model Buffer holds for a playing instance (null: none could start yet): no model
+// (missing, zeros of a b_alloc, malformed), one its memory holds, or one it does not
+// (another dimension, precision or status output, larger). err says why it is not Fits.
+enum class Held { None, Fits, Outgrown };
+template <int Dim>
+Held classify(const ModelInstance<Dim>* inst, Parsed p, const ParsedModel& m, bool isDouble, bool hasStatus,
+              int numOutlets, Error& err) {
+    if (p == Parsed::NoModel)
+        return Held::None;
+    const ModelHeader& h = m.header;
+    if (h.dim != Dim) {
+        err.fail("model is %dD but this UGen is %dD", h.dim, Dim);
+        return Held::Outgrown;
+    }
+    if (h.doublePrecision != isDouble || h.statusOutput != hasStatus) {
+        err.fail("its precision or status output changed");
+        return Held::Outgrown;
+    }
+    // a malformed readout (its counting pass failed) is a model, not one that fits
+    if (p == Parsed::BadReadout || !inst)
+        return Held::Outgrown;
+    return inst->fits(m, numOutlets, err) ? Held::Fits : Held::Outgrown;
 }
 
 } // namespace mss
