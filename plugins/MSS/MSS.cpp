@@ -1,12 +1,13 @@
 // MSS1D, MSS2D, MSS3D: the generic mass-spring network UGens (pmpd~, pmpd2d~, pmpd3d~).
 //
-// A thin wrapper over mss::Network: reads and validates the model Buffer at
+// A thin wrapper over mss::ModelInstance (mss_instance.hpp) on the shared unit base
+// (plugins/common/mss_unit_base.hpp): reads and validates the model Buffer at
 // construction, takes all memory from one RTAlloc block, steps the network every
 // sample (.ar) or every control block (.kr), and maps pmpd~'s messages to unit commands.
 //
 // Inputs (mirror MSSNetwork.sc):
 //   0 bufnum        ir  model Buffer (layout: plugins/engine/mss_model_format.hpp)
-//   1 loops         ir  sub-steps per sample (nLoop), >= 1
+//   1 loops         ir  sub-steps per sample (nLoop), an integer from 1 to 1024
 //   2 numInlets     ir  how many signal inputs follow
 //   3 numParams     ir  how many parameter inputs follow them
 //   4..8 capacity   ir  masses, links, NLlinks, input and output bindings (0: the model's own);
@@ -29,8 +30,9 @@
 // 0 running, 1 muted after a divergence, 2 reset after one, 3 clamped after one.
 //
 // The model header also chooses the stepping scheme, sub-steps, float or double state
-// (an mss::Network<Dim, float> or <Dim, double>, with a Readout of the same type) and
-// what a divergence does. Force tables (table links, iMatrix) read Buffers, bound every
+// (one mss::ModelInstance<Dim>: a Network, Readout and ImplicitSolver of that state type,
+// mss_instance.hpp) and what a divergence does. Each Buffer the UGen looks at is parsed
+// once (mss::ParsedModel), for its memory and its load. Force tables (table links, iMatrix) read Buffers, bound every
 // block; links that break are posted and replied (/mss_broken); queries reply /mss_<query>.
 // The implicit scheme reads its factor from the model Buffer (the mssImplicit BufGen puts
 // it there, plugins/MSSImplicit); without a valid one it says so once and runs pmpd's step.
