@@ -38,13 +38,19 @@ double medianSeconds(const std::function<void()>& load, int repeats) {
 
 // The time of makeLoad(4 n) over the time of makeLoad(n), each repeated as often as the
 // small one needs to take 50 ms (once, if it takes longer), so that both are far above
-// the clock's and the machine's noise.
+// the clock's and the machine's noise. The count is found by doubling: a coarse clock
+// (Windows' thread clock ticks every 15.6 ms) reads 0 for one short load.
 double growthFor4x(const std::function<std::function<void()>(int)>& makeLoad, int n) {
     const std::function<void()> small = makeLoad(n), large = makeLoad(4 * n);
-    const double t0 = threadCpuSeconds();
-    small();
-    const double once = threadCpuSeconds() - t0;
-    const int repeats = once >= 0.05 ? 1 : int(0.05 / std::max(once, 1e-6)) + 1;
+    int repeats = 1;
+    for (;;) {
+        const double t0 = threadCpuSeconds();
+        for (int k = 0; k < repeats; ++k)
+            small();
+        if (threadCpuSeconds() - t0 >= 0.05 || repeats >= (1 << 20))
+            break;
+        repeats *= 2;
+    }
     const double ts = medianSeconds(small, repeats), tl = medianSeconds(large, repeats);
     std::printf("n %d: %.3g s, 4n: %.3g s (%d repeats each): x%.2f\n", n, ts, tl, repeats, tl / ts);
     return tl / ts;
