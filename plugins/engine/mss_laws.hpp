@@ -66,11 +66,14 @@ namespace law {
 
 template <typename R> R sgnPmpd(R z) { return z > 0 ? R(1) : R(-1); } // pmpd's sgn: sgn(0) = -1
 
-// pmpd's odd power P(z, p) = z^p for z > 0, -((-z)^p) otherwise, times K, formed in
-// double and rounded once (as C's promotion rules make pmpd compute K * pow()).
+// pmpd's odd power P(z, p) = z^p for z > 0, -((-z)^p) otherwise, times K, rounded as
+// pmpd's control objects round it: their pow_ch() computes pow() in double and returns a
+// t_float, so P is rounded to the state type first and the product with K is a product in
+// it (docs/pmpd-behaviour.md §float32). (pmpd~'s NLlinks, which form K * pow() in double,
+// use Network::powerForce instead.) -(K * m) is K * (-m) bit for bit.
 template <typename R> R power(float K, R z, float p) {
-    double m = static_cast<double>(K) * std::pow(static_cast<double>(z > 0 ? z : -z), static_cast<double>(p));
-    return static_cast<R>(z > 0 ? m : -m);
+    const R m = static_cast<R>(std::pow(static_cast<double>(z > 0 ? z : -z), static_cast<double>(p)));
+    return z > 0 ? R(K) * m : -(R(K) * m);
 }
 
 // pmpd's table read T(a, p) (§tables): q = |p| n, linear between a[i] and a[i+1],

@@ -142,6 +142,44 @@ TEST(ControlOrder, S15_PowerLinkAndGates) {
     EXPECT_EQ(same.net.force(0, 1), 0.f);
 }
 
+// pmpd's control link rounds P(L - L0, Pow) to float before the product with K
+// (pmpd_core.c: pow_ch returns a t_float; F = D (L - distance); F += K sgn(L) P). A
+// float32 loop of pmpd's 1D bang, written from that source, against the engine bit for
+// bit over 400 bangs with Pow != 1 (L > 0 throughout, where sgn(L) P(|L| - L0) is
+// P(L - L0)). Forming K P in double and rounding once drifts by about 1e-6 relative.
+TEST(ControlOrder, PowerLinkRoundsPowToFloatFirst) {
+    const float K = 0.0123f, D = 0.0041f, Pow = 1.37f, L0 = 1.f, x0 = 1.5f;
+    Model<1> m;
+    controlOrder(m);
+    m.msg("mass", { 1.3f, x0 });
+    m.msg("mass", { 0, 0 });
+    m.msg("pmpdLink", { 0, 1, K, D, Pow });
+    m.msg("setXL", { 0, L0 });
+    // pmpd: mass 0 mobile (invM = 1/M), mass 1 fixed; the link's L0 set to 1
+    float x = x0, v = 0, f = 0, fFixed = 0, distance = x0;
+    const float invM = 1.f / 1.3f;
+    for (int k = 0; k < 400; ++k) {
+        v += f * invM;
+        x += v;
+        f = -0.f * v;
+        const float L = x - 0.f;
+        const float absL = std::fabs(L);
+        ASSERT_GT(L, 0.f);
+        float F = D * (L - distance);
+        const float P = float(absL - L0 > 0 ? std::pow(double(absL - L0), double(Pow))
+                                            : -std::pow(double(-(absL - L0)), double(Pow)));
+        F += K * (L > 0 ? 1.f : -1.f) * P;
+        f -= F;
+        fFixed += F;
+        distance = L;
+        step(m);
+        ASSERT_EQ(m.net.position(0, 0), x) << k;
+        ASSERT_EQ(m.net.velocity(0, 0), v) << k;
+        ASSERT_EQ(m.net.force(0, 0), f) << k;
+        ASSERT_EQ(m.net.force(0, 1), fFixed) << k; // Q-C5: the fixed mass accumulates
+    }
+}
+
 TEST(ControlOrder, S17_TLinkScalesComponentwise) {
     Model<2> m;
     controlOrder(m);
