@@ -112,6 +112,12 @@ MSSController {
 					MSSModel.integratorCodes.keys.asArray.sort, args[0])).throw
 			}] ++ args.drop(1)
 		};
+		// pmpd's control forms with a symbol Id first (mass Id mobile M X.., link Id m1 m2 ...):
+		// the model translates them into unit commands (MSSModel.pmpdServerMessages)
+		if(args.size > 0 and: { args[0].isKindOf(Symbol) } and: { MSSModel.prPmpdControlForms.includes(sel) }) {
+			if(model.isNil) { Error("MSSController: % with an Id needs the model".format(sel)).throw };
+			^model.pmpdServerMessages(sel, *args).collect { |m| this.prMsg(m[0], m.drop(1)) }
+		};
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
 			targets = this.prGroup(args[0], kind);
 			if(targets.isEmpty) { "MSSController: group '%' has no %".format(args[0], kind).warn };
@@ -306,12 +312,33 @@ MSSController {
 	// capacities it knows from the SynthDef, the model's indices), so the model comes out
 	// as a live server would make it. Returns false (and posts) when the server would refuse.
 	prApplyAsServer { |sel, args|
+		var msgs;
+		// a control form (symbol Id first): the server refuses it if it refuses any of its
+		// commands; the model applies the message itself (with its Id as a group)
+		if(model.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) } and: { MSSModel.prPmpdControlForms.includes(sel) }) {
+			msgs = model.pmpdServerMessages(sel, *args);
+			msgs.do { |m, k| if(this.prServerRefuses(m[0], m.drop(1), k).notNil) { ^false } };
+			try { model.pmpd(sel, *args) } { |err|
+				"MSSController: % would be refused (%): the model is unchanged".format(sel, err.errorString).warn; ^false };
+			^true
+		};
+		if(this.prServerRefuses(sel, args).notNil) { ^false };
+		if(model.isNil or: { (MSSProtocol.commands[sel] !? { |c| c[\role] }) != \create and: {
+			(MSSProtocol.commands[sel] !? { |c| c[\role] }) != \restructure } }) { ^true };
+		try { model.pmpd(sel, *args) } { |err|
+			"MSSController: % would be refused (%): the model is unchanged".format(sel, err.errorString).warn; ^false };
+		^true
+	}
+
+	// Why the server would refuse a create or restructure command (posted), or nil; ahead:
+	// elements of the same message made before this one (a control form's commands).
+	prServerRefuses { |sel, args, ahead = 0|
 		var cap = this.capacity, role = MSSProtocol.commands[sel] !? { |c| c[\role] };
-		var full = { |list, key| cap.notNil and: { list.size >= cap[key] } };
-		var refuse = { |why| "MSSController: % would be refused (%): the model is unchanged".format(sel, why).warn; ^false };
+		var full = { |list, key| cap.notNil and: { list.size + ahead >= cap[key] } };
+		var refuse = { |why| "MSSController: % would be refused (%): the model is unchanged".format(sel, why).warn; ^why };
 		var masses = { |...at| at.every { |k| model.prIsIndex(args[k], model.numMasses) } };
 		var links = #[\link, \NLlink, \tabLink, \pmpdLink, \tLink, \hinge];
-		if(model.isNil or: { role != \create and: { role != \restructure } }) { ^true };
+		if(model.isNil or: { role != \create and: { role != \restructure } }) { ^nil };
 		// in the server's order: the elements named, then the room
 		if(links.includes(sel) and: { masses.(*if(sel == \hinge) { [0, 1, 2] } { [0, 1] }).not }) { refuse.("noElement") };
 		if((sel.asString.beginsWith("in") or: { sel.asString.beginsWith("out") }) and: { masses.(1).not }) { refuse.("noElement") };
@@ -322,8 +349,7 @@ MSSController {
 		{ sel.asString.beginsWith("in") } { if(full.(model.inBindings, \inBindings)) { refuse.("capacity") } }
 		{ sel.asString.beginsWith("out") } { if(full.(model.outBindings, \outBindings)) { refuse.("capacity") } }
 		{ links.includes(sel) } { if(full.(model.xLinks, \xLinks)) { refuse.("capacity") } };
-		try { model.pmpd(sel, *args) } { |err| refuse.(err.errorString) };
-		^true
+		^nil
 	}
 
 	// Explicit, because Object's own reset would hide pmpd's.

@@ -212,8 +212,9 @@ MSSModel {
 	// ---- pmpd messages ----
 
 	// Interprets one pmpd~ / pmpd2d~ / pmpd3d~ message exactly as pmpd does: same
-	// argument order, missing arguments 0 (or pmpd's default).
-	pmpd { |selector ... args|
+	// argument order, missing arguments 0 (or pmpd's default). `pmpd` (MSSModelPmpd.sc)
+	// checks the arguments, resolves symbol Ids and group names, then calls this.
+	prPmpd { |selector ... args|
 		var a = { |i, default = 0| (args[i] ? default) };
 		var axisOf = { |sel| "XYZ".indexOf(sel.asString.last) ? 0 };
 		var sel = selector.asSymbol;
@@ -263,6 +264,12 @@ MSSModel {
 			\min, { this.prNeedValues(sel, args); dim.do { |k| minBounds[k] = a.(k) } },
 			\max, { this.prNeedValues(sel, args); dim.do { |k| maxBounds[k] = a.(k) } },
 			\reset, { this.clear },
+			// what MSSController sends to a playing model, here before it plays (MSSModelPmpd.sc)
+			\setXLCurrent, { this.prPmpdXLCurrent(a.(0), a.(1, 1)) },
+			\setEnd1, { this.prPmpdSetEnds(sel, a.(0), a.(1, -1)) },
+			\setEnd2, { this.prPmpdSetEnds(sel, a.(0), a.(1, -1)) },
+			\setEnd, { this.prPmpdSetEnds(sel, a.(0), a.(1, -1), a.(2, -1)) },
+			\setInter, { this.prPmpdSetInter(a.(0), a.(1), a.(2)) },
 			\print, { this.dump },
 			\bang, { this.dump }, // HEAD pmpd~: bang = print (Debian 0.9 added force 1: use \float)
 			{
@@ -275,6 +282,9 @@ MSSModel {
 				{ [\force, \forceX, \forceY, \forceZ].includes(sel) } { this.prMassVector(a.(0), \f, axisOf.(sel), a.(1), true) }
 				{ [\minX, \minY, \minZ].includes(sel) } { minBounds[this.prAxis(axisOf.(sel))] = a.(0) }
 				{ [\maxX, \maxY, \maxZ].includes(sel) } { maxBounds[this.prAxis(axisOf.(sel))] = a.(0) }
+				{ #[\iAmbient, \iCircle, \iLine, \iSeg, \iSphere, \iPlane, \iCylinder, \iMatrix].includes(sel) } {
+					this.prPmpdInteract(sel, a.(0, -2), args.drop(1))
+				}
 				{ this.prPmpdNonlinear(sel, args) } { }
 				{ Error("MSSModel: unknown pmpd message '%'".format(sel)).throw }
 			}

@@ -1,6 +1,6 @@
 // Renders a pmpd~ scene file with MSS in NRT (see bin/mss-pmpd). Exits 0 on success.
 (
-var fail = { |text| ("mss-pmpd: " ++ text).postln; 1.exit };
+var fail = { |text| ("mss-pmpd: " ++ text).postln; 1.exit; this.halt }; // halt: nothing after it runs
 var args = thisProcess.argv;
 var scenePath, outPath, scene, num, dim, loops, samples, rate, inlets, outlets, messages, inputPath;
 var model, ugenClass, def, score, options, tmpDir, oscPath, rawPath;
@@ -11,12 +11,17 @@ outPath = args[1];
 scene = try { File.readAllString(scenePath).parseJSON } { nil };
 if(scene.isKindOf(Dictionary).not) { fail.("cannot read scene file %".format(scenePath)) };
 
-// JSON numbers arrive as strings; integers stay integers (they may be indices).
+// JSON numbers arrive as strings; integers stay integers (they may be indices). A string
+// that is not a number stays a symbol (pmpd's Ids; anywhere else MSSModel.pmpd refuses it,
+// naming the message, the argument and the value).
 num = { |s, default|
-	var f;
+	var str;
 	if(s.isNil) { default } {
-		f = s.asString.asFloat;
-		if(s.asString.every { |c| c.isDecDigit or: { c == $- } }) { f.asInteger } { f }
+		str = s.asString;
+		case
+		{ "^-?[0-9]+$".matchRegexp(str) } { str.asInteger }
+		{ "^-?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?$".matchRegexp(str) } { str.asFloat }
+		{ str.asSymbol }
 	}
 };
 dim = num.(scene["dim"], 1);

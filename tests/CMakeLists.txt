@@ -112,6 +112,11 @@ add_test(NAME supernova.sclang COMMAND ${CMAKE_SOURCE_DIR}/tests/sclang/run.sh)
 set_tests_properties(supernova.sclang PROPERTIES TIMEOUT 600 ENVIRONMENT
     "${MSS_TEST_ENV};MSS_SERVER=supernova;MSS_TESTS=TestMSSRender,TestMSSString,TestMSSIdioms,TestMSSDef,TestMSSReload")
 
+# bin/mss-pmpd takes messages as pmpd users write them: symbol Ids, group names, strict
+# numbers (issue 17 item 4).
+add_test(NAME mss-pmpd.strict COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_strict.py)
+set_tests_properties(mss-pmpd.strict PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
 # against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
 # supernova for the scenes without an input file (supernova 3.13 in NRT does not feed the
