@@ -117,6 +117,10 @@ set_tests_properties(supernova.sclang PROPERTIES TIMEOUT 600 ENVIRONMENT
 add_test(NAME mss-pmpd.strict COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_strict.py)
 set_tests_properties(mss-pmpd.strict PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 
+# bin/mss-pmpd --control: control-rate scenes step by step, against closed forms (issue 17 item 5).
+add_test(NAME mss-pmpd.control COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_control.py)
+set_tests_properties(mss-pmpd.control PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
 # against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
 # supernova for the scenes without an input file (supernova 3.13 in NRT does not feed the

@@ -199,11 +199,34 @@ public:
             if (cmd.op == Op::Reset)
                 recovered();
             replyChanges(row);
+            if (!mWorld->mRealTime)
+                printAnswer(mReply); // NRT: nobody hears the node replies (scsynth drops them)
             mBudget.answer(mReply, sender()); // a query's answer: /mss_<query> nodeID ugenIndex values...
         }
         if (mReply.truncated)
             post("%s: %s: the reply was cut to %d values\n", UnitName<Dim>::value, cmd.name, Reply::kMaxReply);
         bindTables(); // a command may have named new tables (tabLink, iMatrix)
+    }
+
+    // In NRT no node reply reaches anyone: a query's answer is also posted, whole and at
+    // once (NRT posts go straight to the output, through no queue), one line per reply:
+    //   mss_answer <block> <nodeID> <ugenIndex> /mss_<query> <n> v1 ... vn
+    // block: the control block the command ran before (a Score event's block); values with
+    // 9 significant digits (a float's exact value). bin/mss-pmpd --control reads these.
+    void printAnswer(const Reply& r) {
+        if (!r.name)
+            return;
+        const int size = r.record > 0 ? r.record : r.count;
+        for (int first = 0; first < r.count || (first == 0 && r.count == 0); first += size > 0 ? size : 1) {
+            const int n = size < r.count - first ? size : r.count - first;
+            Print("mss_answer %d %d %d %s %d", int(mWorld->mBufCounter), int(mParent->mNode.mID), int(mParentIndex),
+                  r.name, n);
+            for (int k = 0; k < n; ++k)
+                Print(" %.9g", double(r.values[first + k]));
+            Print("\n");
+            if (size <= 0)
+                break;
+        }
     }
 
     // Every node reply this UGen sends goes through here (the state replies and the
