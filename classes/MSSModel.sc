@@ -270,6 +270,10 @@ MSSModel {
 			\setEnd2, { this.prPmpdSetEnds(sel, a.(0), a.(1, -1)) },
 			\setEnd, { this.prPmpdSetEnds(sel, a.(0), a.(1, -1), a.(2, -1)) },
 			\setInter, { this.prPmpdSetInter(a.(0), a.(1), a.(2)) },
+			// pmpd's control objects' state setters (MSSModelPmpd.sc)
+			\setFixed, { this.prPmpdMobile(a.(0, -1), false) },
+			\setMobile, { this.prPmpdMobile(a.(0, -1), true) },
+			\setPow, { this.prSet(\x, a.(0), \xPow, a.(1)) },
 			\print, { this.dump },
 			\bang, { this.dump }, // HEAD pmpd~: bang = print (Debian 0.9 added force 1: use \float)
 			{
@@ -282,6 +286,13 @@ MSSModel {
 				{ [\force, \forceX, \forceY, \forceZ].includes(sel) } { this.prMassVector(a.(0), \f, axisOf.(sel), a.(1), true) }
 				{ [\minX, \minY, \minZ].includes(sel) } { minBounds[this.prAxis(axisOf.(sel))] = a.(0) }
 				{ [\maxX, \maxY, \maxZ].includes(sel) } { maxBounds[this.prAxis(axisOf.(sel))] = a.(0) }
+				// pmpd's old spellings Xmin .. Zmax
+				{ [\Xmin, \Ymin, \Zmin].includes(sel) } { minBounds[this.prAxis("XYZ".indexOf(sel.asString[0]))] = a.(0) }
+				{ [\Xmax, \Ymax, \Zmax].includes(sel) } { maxBounds[this.prAxis("XYZ".indexOf(sel.asString[0]))] = a.(0) }
+				{ #[\setPos, \setPosX, \setPosY, \setPosZ, \addPos, \addPosX, \addPosY, \addPosZ, \setSpeed, \setSpeedX,
+					\setSpeedY, \setSpeedZ, \setForce, \setForceX, \setForceY, \setForceZ].includes(sel) } {
+					this.prPmpdState(sel, a.(0, -1), args.drop(1))
+				}
 				{ #[\iAmbient, \iCircle, \iLine, \iSeg, \iSphere, \iPlane, \iCylinder, \iMatrix].includes(sel) } {
 					this.prPmpdInteract(sel, a.(0, -2), args.drop(1))
 				}

@@ -29,6 +29,9 @@
 			\setEnd, { ["xlink", "mass1", "mass2"] },
 			\setInter, { ["interactor", "param", "value"] },
 			\setLCurrent, { ["link", "p"] }, \setNLLCurrent, { ["NLlink", "p"] }, \setXLCurrent, { ["xlink", "p"] },
+			\setPos, { ["mass"] ++ axes }, \addPos, { ["mass"] ++ axes }, \setSpeed, { ["mass"] ++ axes },
+			\setForce, { ["mass"] ++ axes }, \setFixed, { ["mass"] }, \setMobile, { ["mass"] },
+			\setPow, { ["xlink", "Pow"] },
 			{
 				case
 				{ s.beginsWith("inPos") or: { s.beginsWith("inForce") } } { ["inlet", "mass", "gain"] }
@@ -85,11 +88,11 @@
 		^switch(sel,
 			\mass, {
 				// Id mobile M X [Y [Z]]: pmpd's M <= 0 is 1; mobile truncated to an integer,
-				// > 0 mobile; MSS's fixed mass is M = 0 (the M is kept for setMobile)
+				// > 0 mobile; a fixed mass is MSS's M <= 0: -M (setMobile gives M back)
 				var mobile = num.(0, 1).asFloat.trunc > 0, m = num.(1, 1);
 				var pos = dim.collect { |k| num.(2 + k, 0) };
 				if(m <= 0) { m = 1 };
-				[[\mass, if(mobile) { m } { 0 }] ++ pos ++ (if(dim > 1) { [0] } { [] })]
+				[[\mass, if(mobile) { m } { m.neg }] ++ pos ++ (if(dim > 1) { [0] } { [] })]
 			},
 			\link, {
 				// Id m1 m2 [K=0 D=0 Pow=1 Lmin=-1e6 Lmax=1e6]
@@ -124,9 +127,8 @@
 
 	// A control form: the elements it makes join the group Id.
 	prPmpdControl { |sel, args|
-		var msgs = this.pmpdServerMessages(sel, *args), before = masses.size;
+		var msgs = this.pmpdServerMessages(sel, *args);
 		this.inGroup(args[0], { msgs.do { |m| this.prPmpd(*m) } });
-		if(sel == \mass) { masses[before][\pmpdM] = if(args[2].isNil or: { args[2] <= 0 }) { 1 } { args[2] } };
 	}
 
 	// pmpd's link ends: indices, or Ids (every mass of the group, in index order). Two Ids:
@@ -168,6 +170,41 @@
 	prPmpdNotNumber { |sel, position, name, value|
 		Error("MSSModel: %: argument % (%) must be a number, not %".format(sel, position,
 			name ? "extra", value.asCompileString)).throw
+	}
+
+	// ---- pmpd's control objects' state setters ----
+
+	// setPos / setPosX.. (the position; the velocity and force of those axes become 0),
+	// addPos.. (adds to the position), setSpeed.., setForce.. (replace): one axis, or one
+	// value per axis for the forms without one (pmpd_set.c, pmpd_various.c).
+	prPmpdState { |sel, index, values|
+		var s = sel.asString, axis = "XYZ".indexOf(s.last), kind, axes, e;
+		kind = case { s.beginsWith("setPos") } { \setPos } { s.beginsWith("addPos") } { \addPos }
+			{ s.beginsWith("setSpeed") } { \setSpeed } { \setForce };
+		axes = if(axis.isNil) { (0 .. dim - 1) } { [this.prAxis(axis)] };
+		this.prCheckMass(index, sel);
+		if(values.size < axes.size) { Error("MSSModel: %: needs the mass and % value(s)".format(sel, axes.size)).throw };
+		values.keep(axes.size).do { |v| this.prCheckFinite(v, sel) };
+		e = masses[index.asInteger];
+		axes.do { |k, j|
+			var v = values[j].asFloat;
+			switch(kind,
+				\setPos, { e[\x][k] = v; e[\v][k] = 0.0; e[\f][k] = 0.0 },
+				\addPos, { e[\x][k] = e[\x][k] + v },
+				\setSpeed, { e[\v][k] = v },
+				\setForce, { e[\f][k] = v })
+		}
+	}
+
+	// setFixed: the mass stops and keeps its M, as -M (MSS's fixed masses have M <= 0);
+	// setMobile: it moves again with that M (M 0: 1, as pmpd's control masses).
+	prPmpdMobile { |index, mobile|
+		var e, m;
+		this.prCheckMass(index, if(mobile) { \setMobile } { \setFixed });
+		e = masses[index.asInteger];
+		m = e[\m];
+		if(m.isNumber.not) { Error("MSSModel: setFixed / setMobile: mass % follows a parameter".format(index)).throw };
+		e[\m] = if(mobile) { if(m < 0) { m.neg } { if(m > 0) { m } { 1.0 } } } { if(m > 0) { m.neg } { m } };
 	}
 
 	// ---- the messages of a playing model, before it plays ----

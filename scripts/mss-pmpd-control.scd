@@ -137,10 +137,11 @@ asPmpd = { |m, k, v|
 	var groupsOf = { |i| model.groups.keys.asArray.sort.select { |g| model.group(g).includes(i) } };
 	case
 	{ sel == \massInfo } {
-		// pmpd: massInfo i Id mobile M D2 x.. v.. f.. (a mass without Id: pmpd's "mass")
+		// pmpd: massInfo i Id mobile M D2 x.. v.. f.. (a mass without Id: pmpd's "mass"; a
+		// fixed mass's M is -M in MSS)
 		var i = v[0].asInteger, e = model.masses[i], mobile = v[2] > 0;
 		[[0, \massInfo, i, groupsOf.(i).first ? \mass, if(mobile) { 1 } { 0 },
-			if(mobile) { v[3] } { (e !? { e[\pmpdM] }) ? v[3] }, v[4]] ++ v.drop(5)]
+			v[3].abs, v[4]] ++ v.drop(5)]
 	}
 	{ sel == \testMass or: { sel == \testLink } } {
 		// pmpd: one message per passing element, testMass tag index (pmpd2d: from the last down)

@@ -77,7 +77,14 @@ enum class Op {
     Stat, // axis: which statistic (QueryStat)
     ClosestMassN,
     MassInfo,
-    LinkInfo
+    LinkInfo,
+    // pmpd's control objects' state setters (axis: the axis, -1: one value per axis)
+    SetPosState, // position := v, velocity and force on that axis := 0 (pmpd's setPos)
+    AddPos,      // position += v
+    SetSpeed,    // velocity := v
+    SetForce,    // force accumulator := v
+    SetFixed,    // the mass stops (it keeps its M, as -M), its velocity and force are kept
+    SetMobile    // a fixed mass moves again with its M (M 0: 1, as pmpd's control masses)
 };
 
 // pmpd's test variants: the same conditions, the passing set reported as the indices
@@ -137,6 +144,12 @@ constexpr Target targetOf(Op op) {
     case Op::SetOverdamp:
     case Op::MassMin:
     case Op::MassMax:
+    case Op::SetPosState:
+    case Op::AddPos:
+    case Op::SetSpeed:
+    case Op::SetForce:
+    case Op::SetFixed:
+    case Op::SetMobile:
     case Op::Interact: return Target::Masses;
     case Op::SetK:
     case Op::SetD:
@@ -361,6 +374,35 @@ inline constexpr CommandSpec kCommands[] = {
     { "closestMassN", Op::ClosestMassN, -1 },
     { "massInfo", Op::MassInfo, -1 },
     { "linkInfo", Op::LinkInfo, -1 },
+    // pmpd's control objects' state setters (pmpd_set.c, pmpd_various.c and the 2D/3D
+    // files): setPos and setPosX.. zero the velocity and force they set the position of;
+    // the forms without an axis take one value per axis. setPow is setXPow; Xmin .. Zmax
+    // are pmpd's old spellings of minX .. maxZ.
+    { "setPos", Op::SetPosState, -1 },
+    { "setPosX", Op::SetPosState, 0 },
+    { "setPosY", Op::SetPosState, 1 },
+    { "setPosZ", Op::SetPosState, 2 },
+    { "addPos", Op::AddPos, -1 },
+    { "addPosX", Op::AddPos, 0 },
+    { "addPosY", Op::AddPos, 1 },
+    { "addPosZ", Op::AddPos, 2 },
+    { "setSpeed", Op::SetSpeed, -1 },
+    { "setSpeedX", Op::SetSpeed, 0 },
+    { "setSpeedY", Op::SetSpeed, 1 },
+    { "setSpeedZ", Op::SetSpeed, 2 },
+    { "setForce", Op::SetForce, -1 },
+    { "setForceX", Op::SetForce, 0 },
+    { "setForceY", Op::SetForce, 1 },
+    { "setForceZ", Op::SetForce, 2 },
+    { "setFixed", Op::SetFixed, -1 },
+    { "setMobile", Op::SetMobile, -1 },
+    { "setPow", Op::SetX, int(XField::Pow) },
+    { "Xmin", Op::Min, 0 },
+    { "Xmax", Op::Max, 0 },
+    { "Ymin", Op::Min, 1 },
+    { "Ymax", Op::Max, 1 },
+    { "Zmin", Op::Min, 2 },
+    { "Zmax", Op::Max, 2 },
 };
 
 // pmpd's defaults for the interactors' optional parameters (after the mass argument),
@@ -1100,6 +1142,42 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             it.p[7] = it.p[8] = 0.f;
         }
         net.applyInteractorOnce(it, target == -1.f ? -1 : i);
+        return true;
+    }
+    case Op::SetPosState:
+    case Op::AddPos:
+    case Op::SetSpeed:
+    case Op::SetForce: {
+        // mass v (one axis) or mass v.. (one per axis)
+        if (!needMass(0))
+            return false;
+        const int first = cmd.axis < 0 ? 0 : cmd.axis, last = cmd.axis < 0 ? Dim - 1 : cmd.axis;
+        if (a.count() < 2 + last - first)
+            return err.fail("%s: needs the mass and %d value(s)", name, last - first + 1);
+        for (int k = first; k <= last; ++k) {
+            const float v = a.get(1 + k - first);
+            switch (cmd.op) {
+            case Op::SetPosState:
+                net.setPosition(k, i, v);
+                net.setVelocity(k, i, 0.f);
+                net.setForce(k, i, 0.f);
+                break;
+            case Op::AddPos: net.addPosition(k, i, v); break;
+            case Op::SetSpeed: net.setVelocity(k, i, v); break;
+            default: net.setForce(k, i, v); break;
+            }
+        }
+        return true;
+    }
+    case Op::SetFixed:
+    case Op::SetMobile: {
+        if (!needMass(0))
+            return false;
+        const float M = net.massM(i);
+        if (cmd.op == Op::SetFixed)
+            net.setMass(i, M > 0.f ? -M : M);
+        else
+            net.setMass(i, M < 0.f ? -M : (M > 0.f ? M : 1.f));
         return true;
     }
     case Op::ClosestMass:

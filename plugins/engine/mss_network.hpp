@@ -491,6 +491,8 @@ public:
     void setPosition(int axis, int mass, float value) { mX[axis][mass] = value; }
     void setVelocity(int axis, int mass, float value) { mV[axis][mass] = value; }
     void addForce(int axis, int mass, float value) { mF[axis][mass] += value; }
+    void setForce(int axis, int mass, float value) { mF[axis][mass] = value; }
+    void addPosition(int axis, int mass, float value) { mX[axis][mass] += value; }
     void clearForces() {
         for (int a = 0; a < Dim; ++a)
             for (int i = 0; i < mNumMasses; ++i)

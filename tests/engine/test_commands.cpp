@@ -177,6 +177,12 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
     case Op::ClosestMassN: return { 2, 0.1f, 0.1f, 0.1f };
     case Op::MassInfo: return { 1 };
     case Op::LinkInfo: return { 1 };
+    case Op::SetPosState:
+    case Op::AddPos:
+    case Op::SetSpeed:
+    case Op::SetForce: return { 1, 0.25f, -0.125f, 0.0625f };
+    case Op::SetFixed: return { 1 };
+    case Op::SetMobile: return { 0 }; // mass 0 is fixed (M = 0): mobile with M = 1
     }
     return {};
 }
@@ -386,6 +392,25 @@ const std::vector<BadCommand>& badCommands() {
         // one value per axis
         { 2, "min", { 1 } },
         { 3, "max", { 1, 2 } },
+        // pmpd's state setters: masses, values, axes
+        { 0, "setPosX", { 3, 1 } },
+        { 0, "setPosX", { 0, kNaN } },
+        { 0, "setSpeedX", { kNaN, 1 } },
+        { 0, "setForce", { -1, 1, 1, 1 } },
+        { 0, "addPosX", { 0, kInf } },
+        { 0, "setFixed", { 3 } },
+        { 0, "setMobile", { kNaN } },
+        { 0, "setMobile", {} },
+        { 0, "setPow", { 9, 1 } },
+        { 1, "setPosY", { 0, 1 } },
+        { 1, "addPosY", { 0, 1 } },
+        { 2, "setSpeedZ", { 0, 1 } },
+        { 2, "setForceZ", { 0, 1 } },
+        { 1, "Ymin", { 0 } },
+        { 2, "Zmax", { 0 } },
+        { 2, "setPos", { 0, 1 } },
+        { 3, "addPos", { 0, 1, 2 } },
+        { 2, "setSpeed", { 0 } },
     };
     return list;
 }
@@ -628,3 +653,93 @@ TEST(Commands, QuirkQA2InfiniteForceMakesFixedMassNaN) {
 }
 
 } // namespace
+
+// pmpd's control objects' state setters (pmpd_set.c, pmpd_various.c and the 2D/3D files):
+// setPos / setPosX.. set the position and zero the velocity and force of that axis; addPos
+// adds to the position only; setSpeed and setForce replace; setFixed stops a mass keeping
+// its velocity and M (stored as -M), setMobile frees it with that M (M 0: 1); setPow is an
+// xlink's Pow; Xmin .. Zmax are minX .. maxZ. Expected values from those sources.
+template <int Dim> void checkStateSetters() {
+    Model<Dim> m;
+    std::vector<float> at { 2 };
+    for (int a = 0; a < Dim; ++a)
+        at.push_back(0.5f * float(a + 1));
+    if (Dim > 1)
+        at.push_back(0);
+    m.msg("mass", at);
+    m.msg("mass", at);
+    for (int a = 0; a < Dim; ++a) {
+        m.net.setVelocity(a, 0, 0.25f);
+        m.net.addForce(a, 0, 0.125f);
+    }
+    const char* const X[3] = { "X", "Y", "Z" };
+    const int last = Dim - 1;
+    // setPosX.. on the last axis: that axis only, velocity and force 0 there
+    m.msg((std::string("setPos") + X[last]).c_str(), { 0, 3 });
+    EXPECT_EQ(m.net.position(last, 0), 3.f);
+    EXPECT_EQ(m.net.velocity(last, 0), 0.f);
+    EXPECT_EQ(m.net.force(last, 0), 0.f);
+    if (Dim > 1) {
+        EXPECT_EQ(m.net.position(0, 0), 0.5f) << "the other axes keep theirs";
+        EXPECT_EQ(m.net.velocity(0, 0), 0.25f);
+        EXPECT_EQ(m.net.force(0, 0), 0.125f);
+    }
+    // setPos: every axis
+    std::vector<float> v { 0 };
+    for (int a = 0; a < Dim; ++a)
+        v.push_back(-1.f - float(a));
+    m.msg("setPos", v);
+    for (int a = 0; a < Dim; ++a) {
+        EXPECT_EQ(m.net.position(a, 0), -1.f - float(a));
+        EXPECT_EQ(m.net.velocity(a, 0), 0.f);
+        EXPECT_EQ(m.net.force(a, 0), 0.f);
+    }
+    // addPos: the position only
+    m.net.setVelocity(0, 0, 0.5f);
+    m.msg("addPosX", { 0, 0.25f });
+    EXPECT_EQ(m.net.position(0, 0), -0.75f);
+    EXPECT_EQ(m.net.velocity(0, 0), 0.5f);
+    m.msg("addPos", v);
+    EXPECT_EQ(m.net.position(0, 0), -1.75f);
+    // setSpeed, setForce: replace
+    m.msg((std::string("setSpeed") + X[last]).c_str(), { 1, -0.5f });
+    EXPECT_EQ(m.net.velocity(last, 1), -0.5f);
+    m.net.addForce(0, 1, 1.f);
+    m.msg("setForceX", { 1, 0.375f });
+    EXPECT_EQ(m.net.force(0, 1), 0.375f);
+    m.msg("setSpeed", v);
+    EXPECT_EQ(m.net.velocity(0, 0), -1.f);
+    m.msg("setForce", v);
+    EXPECT_EQ(m.net.force(last, 0), -1.f - float(last));
+    // setFixed keeps M (as -M) and the velocity; setMobile restores M
+    m.msg("setFixed", { 1 });
+    EXPECT_EQ(m.net.invMass(1), 0.f);
+    EXPECT_EQ(m.net.massM(1), -2.f);
+    EXPECT_EQ(m.net.velocity(last, 1), -0.5f);
+    m.msg("setFixed", { 1 });
+    EXPECT_EQ(m.net.massM(1), -2.f) << "fixed twice: still -M";
+    m.msg("setMobile", { 1 });
+    EXPECT_EQ(m.net.massM(1), 2.f);
+    EXPECT_EQ(m.net.invMass(1), 0.5f);
+    m.msg("setM", { 1, 0 });
+    m.msg("setMobile", { 1 });
+    EXPECT_EQ(m.net.massM(1), 1.f) << "M 0: pmpd's control masses have M 1";
+    m.msg("setMobile", { 1 });
+    EXPECT_EQ(m.net.massM(1), 1.f) << "mobile already: unchanged";
+    // setPow, the old bound spellings
+    m.msg("pmpdLink", { 0, 1, 0.1f, 0 });
+    m.msg("setPow", { 0, 1.5f });
+    EXPECT_EQ(m.net.xlink(0).pow, 1.5f);
+    m.msg("setXK", { 0, 0 }); // no force: the bounds alone below
+    m.msg("Xmin", { -3 });
+    m.msg((std::string(X[last]) + "max").c_str(), { 4 });
+    m.msg("setPosX", { 0, -10 });
+    m.msg((std::string("setPos") + X[last]).c_str(), { 1, 10 });
+    m.run(1);
+    EXPECT_EQ(m.net.position(0, 0), -3.f) << "Xmin bounds X";
+    EXPECT_EQ(m.net.position(last, 1), 4.f) << "the last axis' max";
+}
+
+TEST(Commands, PmpdStateSetters1D) { checkStateSetters<1>(); }
+TEST(Commands, PmpdStateSetters2D) { checkStateSetters<2>(); }
+TEST(Commands, PmpdStateSetters3D) { checkStateSetters<3>(); }

@@ -23,7 +23,10 @@ COMMANDS = ["mass", "link", "NLlink", "inPos", "inPosX", "inPosY", "inPosZ", "in
             "setInter", "closestMass", "grabMass", "testMass", "testLink", "massPosMean", "massPosStd",
             "massSpeedMean", "massSpeedStd", "massForceMean", "massForceStd", "linkLengthMean",
             "linkLengthStd", "massMin", "massMax", "testMassL", "testMassN", "testMassNumber", "testLinkL",
-            "testLinkN", "testLinkNumber", "closestMassN", "massInfo", "linkInfo"]  # mss::kCommands, in order
+            "testLinkN", "testLinkNumber", "closestMassN", "massInfo", "linkInfo",
+            "setPos", "setPosX", "setPosY", "setPosZ", "addPos", "addPosX", "addPosY", "addPosZ", "setSpeed",
+            "setSpeedX", "setSpeedY", "setSpeedZ", "setForce", "setForceX", "setForceY", "setForceZ", "setFixed",
+            "setMobile", "setPow", "Xmin", "Xmax", "Ymin", "Ymax", "Zmin", "Zmax"]  # mss::kCommands, in order
 BLOCK = 255  # any byte >= len(COMMANDS): one block of processing
 FLOOD = 254  # then repeats / 4, a command and its arguments: that command 1 + 4 x byte times
 
@@ -213,7 +216,11 @@ def command_seeds():
               ("massForceMean",), ("massForceStd",), ("linkLengthMean",), ("linkLengthStd",), "block",
               ("testMassL", 1, 0, 1), ("testMassN", 2, 3, 1, 0), ("testMassNumber", 3, 0, 0),
               ("testLinkL", 4, 0, 1), ("testLinkN", 5, 1, 0, 1), ("testLinkNumber", 6, 5, 0),
-              ("closestMassN", 3, *[0.25] * dim), ("massInfo", 2), ("massInfo",), ("linkInfo", 1), ("linkInfo",), "block", "block"]
+              ("closestMassN", 3, *[0.25] * dim), ("massInfo", 2), ("massInfo",), ("linkInfo", 1), ("linkInfo",), "block",
+              ("setPos", 1, *[0.25] * dim), ("setPosX", 2, 0.5), ("addPos", 3, *[0.125] * dim), ("addPosX", 1, -0.25),
+              ("setSpeed", 2, *[0.01] * dim), ("setSpeedX", 3, -0.01), ("setForce", 1, *[0.01] * dim),
+              ("setForceX", 2, 0.02), ("setFixed", 1), ("setMobile", 0), ("setMobile", 1), ("setPow", 0, 1.5),
+              ("Xmin", -4), ("Xmax", 4), "block", "block"]
         for double in (False, True):
             yield "nonlinear%dd%s" % (dim, "_double" if double else ""), commands(
                 dim, [8, 8, 4, 4, 4], [2, 3], nl, double=double)

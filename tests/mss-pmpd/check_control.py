@@ -106,6 +106,29 @@ def spring_pair(dim):
     print("%s: %d steps, max error %.3g" % (name, n, worst))
 
 
+def state_setters(dim):
+    # pmpd's state setters through the server, step by step (pmpd_set.c, pmpd_various.c):
+    # setSpeed sets v; setFixed stops the mass keeping v and M; setMobile frees it; setPos
+    # sets x and zeroes v and f; addPos adds to x; setForce replaces the force
+    name = "state_setters_%dd" % dim
+    A = AXES[dim - 1]
+    script = [[0, ["mass", "m", 1, 2] + [0.0] * dim], [0, ["setSpeed" + A, 0, 1]],
+              [2, ["setFixed", "m"]], [3, ["setMobile", 0]], [4, ["setPos" + A, "m", 10]],
+              [5, ["addPos" + A, 0, -1]], [5, ["setForce" + A, 0, 4]]]
+    rc, log, steps = render(name, {"object": OBJECTS[dim], "steps": 6, "script": script,
+                                   "record": [["massInfo", 0]]})
+    if rc:
+        failures.append("%s: exit %d\n%s" % (name, rc, log[-1500:]))
+        return
+    # (mobile, x, v, f) on the last axis after each step's bang and script
+    want = [(1, 1, 1, 0), (0, 2, 1, 0), (1, 2, 1, 0), (1, 10, 0, 0), (1, 9, 0, 4), (1, 11, 2, 0)]
+    for k, (lines, w) in enumerate(zip(steps, want), start=1):
+        out = lines[0]
+        got = (out[4], out[7 + dim - 1], out[7 + 2 * dim - 1], out[7 + 3 * dim - 1])
+        check(name, got == w and out[5] == 2, "step %d: (mobile, x, v, f) %r, M %r, expected %r" % (k, got, out[5], w))
+    print("%s: checked" % name)
+
+
 def outputs_form():
     name = "outputs_form"
     for dim in (1, 2, 3):
@@ -150,6 +173,7 @@ def main():
     for dim in (1, 2, 3):
         free_mass(dim)
         spring_pair(dim)
+        state_setters(dim)
     outputs_form()
     refusals()
     if failures:

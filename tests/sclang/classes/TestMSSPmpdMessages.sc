@@ -38,9 +38,8 @@ TestMSSPmpdMessages : UnitTest {
 		var m = MSSModel.fromPmpd(1, [[\mass, \corde, 1, 50, 0], [\mass, \corde, 0, 2, 1],
 			[\mass, \corde, 1, -3, 2], [\mass, \bout, 0.7, 4, 3], [\mass, \bout]]);
 		// pmpd_mass: Id mobile M X; M <= 0 -> 1; (int) mobile, > 0 mobile; defaults 1 1 0
-		this.assertEquals(m.masses.collect(_[\m]), [50, 0, 1, 0, 1].collect(_.asFloat), "M, 0 when fixed");
+		this.assertEquals(m.masses.collect(_[\m]), [50, -2, 1, -4, 1].collect(_.asFloat), "M, -M when fixed");
 		this.assertEquals(m.masses.collect { |e| e[\x][0] }, [0, 1, 2, 3, 0].collect(_.asFloat), "positions");
-		this.assertEquals(m.masses.collect(_[\pmpdM]), [50, 2, 1, 4, 1], "the M a fixed mass keeps");
 		this.assertEquals(m.group(\corde), [0, 1, 2], "the Id is a group");
 		this.assertEquals(m.group(\bout), [3, 4], "another Id");
 		m = MSSModel.fromPmpd(3, [[\mass, \p, 1, 2, 1, 2, 3]]);
@@ -78,7 +77,7 @@ TestMSSPmpdMessages : UnitTest {
 		this.assertEquals(m.pmpdServerMessages(\link, \inner, \c, 0, 0.1),
 			[[\pmpdLink, 1, 0, 0.1, 0, 1, -1e6, 1e6], [\pmpdLink, 2, 0, 0.1, 0, 1, -1e6, 1e6],
 				[\pmpdLink, 3, 0, 0.1, 0, 1, -1e6, 1e6]], "pmpdServerMessages expands the Id");
-		this.assertEquals(m.pmpdServerMessages(\mass, \c, 0, 3, 7), [[\mass, 0, 7]], "a fixed control mass");
+		this.assertEquals(m.pmpdServerMessages(\mass, \c, 0, 3, 7), [[\mass, -3, 7]], "a fixed control mass: -M");
 	}
 
 	test_control_tlink_tablink_hinge_with_ids {
@@ -190,5 +189,34 @@ TestMSSPmpdMessages : UnitTest {
 		c.scoreEvent(0, \mass, \c, 1, 1, 10);
 		this.assertEquals(m.numMasses, 4, "beyond capacity: refused, the model unchanged");
 		this.assertException({ c.msgs(\mass, 1, \x) }, Error, "a symbol value is refused");
+	}
+
+	// pmpd's state setters before playing (pmpd_set.c, pmpd_various.c): setPos sets the
+	// position and zeroes the velocity and force of its axes, addPos adds, setSpeed and
+	// setForce replace, setFixed keeps M as -M, setMobile gives it back (M 0: 1); setPow is
+	// an xlink's Pow; Xmin .. Zmax the bounds.
+	test_state_setters_before_playing {
+		var m = MSSModel.fromPmpd(2, [[\mass, \a, 1, 2, 1, 1], [\mass, \a, 0, 3, 0, 0], [\link, \l, 0, 1, 0.1]]), e = m.masses[0];
+		e[\v] = [0.5, 0.5]; e[\f] = [0.25, 0.25];
+		m.pmpd(\setPosY, 0, 4);
+		this.assertEquals([e[\x], e[\v], e[\f]], [[1.0, 4.0], [0.5, 0.0], [0.25, 0.0]], "setPosY: Y only, v and f 0 there");
+		m.pmpd(\setPos, \a, 2, 3);
+		this.assertEquals([m.masses[1][\x], e[\v]], [[2.0, 3.0], [0.0, 0.0]], "setPos Id x y");
+		m.pmpd(\addPosX, 0, 0.5);
+		m.pmpd(\setSpeed, 0, 1, -1);
+		m.pmpd(\setForceY, 0, 0.125);
+		this.assertEquals([e[\x], e[\v], e[\f]], [[2.5, 3.0], [1.0, -1.0], [0.0, 0.125]], "addPosX, setSpeed, setForceY");
+		this.assertEquals(m.masses[1][\m], -3.0, "a fixed control mass is -M");
+		m.pmpd(\setMobile, 1);
+		m.pmpd(\setFixed, 0);
+		this.assertEquals([m.masses[1][\m], e[\m]], [3.0, -2.0], "setMobile, setFixed");
+		m.pmpd(\setPow, \l, 2);
+		this.assertEquals(m.xLinks[0][\xPow], 2.0, "setPow Id");
+		m.pmpd(\Ymax, 7); m.pmpd(\Xmin, -7);
+		this.assertEquals([m.maxBounds[1], m.minBounds[0]], [7, -7], "Ymax, Xmin");
+		this.assertErrorMentions({ m.pmpd(\setPos, 0, 1) }, ["setPos", "2 value"], "setPos needs a value per axis");
+		this.assertErrorMentions({ m.pmpd(\setPosZ, 0, 1) }, ["Z axis"], "no Z in 2D");
+		this.assertErrorMentions({ m.pmpd(\setSpeedX, 0, \fast) }, ["setSpeedX", "argument 2", "fast"], "a symbol speed");
+		this.assertErrorMentions({ m.pmpd(\setFixed, 5) }, ["setFixed", "no mass"], "a missing mass");
 	}
 }
