@@ -50,7 +50,7 @@ EXPECTED = [
     ("command index out of range", "setK: no link at index 999 (the model has 6)", 1),
     ("negative command index", "setK: no link at index -1", 1),
     ("fractional command index", "setK: no link at index 0.5", 1),
-    ("non-finite command arguments", "arguments must be finite numbers", 4),
+    ("non-finite command arguments", "arguments must be finite numbers", 5),  # 4 + setFixed below
     ("mass index out of range", "setM: no mass at index 1e+09", 1),
     ("axis the model lacks", "posY: a 1D model has no Y axis", 1),
     ("link to a missing mass", "link: masses 0 and 99 must be < 7", 1),
@@ -73,6 +73,11 @@ EXPECTED = [
     ("interactor: a missing mass", "MSS1D: iAmbient: no mass at index 7", 1),
     ("query: a condition code beyond int", "MSS1D: testMass: unknown condition code 1e+30", 1),
     ("query: an unknown condition", "MSS1D: testLink: unknown condition code 99", 1),
+    ("state setter: a missing mass", "MSS1D: setPosX: no mass at index 7", 1),
+    ("state setter: NaN (one of the 5 above)", "MSS1D: setFixed: arguments must be finite numbers", 1),
+    ("state setter: too few values", "MSS1D: setSpeed: needs the mass and 1 value(s)", 1),
+    ("setPow: no such xlink", "MSS1D: setPow: no xlink at index 9", 1),
+    ("old bound spelling: an axis the model lacks", "MSS1D: Ymin: a 1D model has no Y axis", 1),
     ("table Buffer freed while playing", "MSS1D: table buffer 24 is missing or empty: its table link reads the "
      "identity", 1),
     # MSSScan, MSSShapeWriter

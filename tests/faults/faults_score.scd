@@ -219,7 +219,9 @@ write = { |name, faulty|
 			[\inForce, 0, 1, 1], [\setNLK, 0, 1], [\min], [\float, 0/0], [\setK, \string, 1],
 			// xlinks, interactors, queries
 			[\tabLink, 0, 1, 5, 1, 0.5, 1], [\pmpdLink, 0, 99], [\setXK, 9, 1], [\setInter, 5, 0, 1],
-			[\iAmbient, 7, 1], [\testMass, 0, 1e30, 1], [\testLink, 0, 99, 1], [\gravity, 0/0]
+			[\iAmbient, 7, 1], [\testMass, 0, 1e30, 1], [\testLink, 0, 99, 1], [\gravity, 0/0],
+			// pmpd's state setters
+			[\setPosX, 7, 1], [\setFixed, 0/0], [\setSpeed, 0], [\setPow, 9, 2], [\Ymin, 1]
 		].do { |c| at.(0.03, [\u_cmd, v, k] ++ c) };
 		if(scsynth) {
 			at.(0.03, [\u_cmd, v, k, \noSuchCommand, 1]);
