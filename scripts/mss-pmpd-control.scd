@@ -63,6 +63,15 @@ script.do { |e, i|
 		try { model.pmpd(*e[1]) } { |err| fail.("script entry % (%): %".format(i, e[1][0], err.errorString)) }
 	}
 };
+// massInfo Id / linkInfo Id (pmpd: every element of the Id): one record message per element
+// of the group as the STEP 0 messages made it
+record = record.collect { |m|
+	if(#[\massInfo, \linkInfo].includes(m[0]) and: { m[1].isKindOf(Symbol) }) {
+		var kind = if(m[0] == \massInfo) { \masses } { \xLinks };
+		if(model.groups[m[1]].isNil) { fail.("record: % %: no such Id (group) in the model".format(m[0], m[1])) };
+		model.group(m[1], kind).asArray.sort.collect { |i| [m[0], i] }
+	} { [m] }
+}.flatten(1);
 model.buffer = 0;
 // a silent output binding (gain 0: it changes nothing), so that the model is not reported silent
 if(model.outBindings.isEmpty and: { model.numMasses > 0 }) { model.outPos(0, 0, 0) };

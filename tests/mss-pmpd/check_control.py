@@ -154,6 +154,19 @@ def outputs_form():
     print("%s: checked" % name)
 
 
+def id_records():
+    # massInfo Id: one output per mass of the Id, in index order (pmpd_massInfo's Id form)
+    name = "massinfo_id"
+    script = [[0, ["mass", "a", 1, 1, 0]], [0, ["mass", "b", 1, 1, 5]], [0, ["mass", "a", 0, 3, 2]]]
+    rc, log, steps = render(name, {"object": "pmpd", "steps": 1, "script": script, "record": [["massInfo", "a"]]})
+    if rc:
+        failures.append("%s: exit %d\n%s" % (name, rc, log[-1500:]))
+        return
+    want = [[0, "massInfo", 0, "a", 1, 1, 0, 0, 0, 0], [0, "massInfo", 2, "a", 0, 3, 0, 2, 0, 0]]
+    check(name, steps == [want], "got %r" % steps)
+    print("%s: checked" % name)
+
+
 def refusals():
     cases = [("bad_object", {"object": "pmpd4d", "steps": 1}, "object"),
              ("bad_number", {"object": "pmpd", "steps": 1, "script": [[0, ["mass", "a", 1, "lourd", 0]]]},
@@ -175,6 +188,7 @@ def main():
         spring_pair(dim)
         state_setters(dim)
     outputs_form()
+    id_records()
     refusals()
     if failures:
         raise SystemExit("FAILED:\n" + "\n".join(failures))
