@@ -54,6 +54,10 @@
 	pmpd { |selector ... args|
 		var sel = selector.asSymbol, target;
 		args = args.asArray;
+		// what MSSController takes that has no effect on a model before it plays: the queries
+		// (nobody to answer yet; their tags and keywords may be symbols) and reload
+		if((MSSProtocol.commands[sel] !? { |c| c[\role] }) == \query or: { sel == \reload }) { ^this };
+		if(sel == \integrator) { ^this.prPmpdIntegrator(args) };
 		if(args.notEmpty and: { args[0].isKindOf(Symbol) } and: { this.paramIndex(args[0]).isNil }) {
 			if(this.class.prPmpdControlForms.includes(sel)) { ^this.prPmpdControl(sel, args) };
 			target = MSSProtocol.commands[sel] !? { |c| c[\target] };
@@ -170,6 +174,17 @@
 	prPmpdNotNumber { |sel, position, name, value|
 		Error("MSSModel: %: argument % (%) must be a number, not %".format(sel, position,
 			name ? "extra", value.asCompileString)).throw
+	}
+
+	// MSSController's integrator name-or-code [substeps], on the model.
+	prPmpdIntegrator { |args|
+		var name = args[0];
+		if(name.isNumber) {
+			name = this.class.integratorCodes.findKeyForValue(name) ?? {
+				Error("MSSModel: integrator: no integrator code % (codes: %)".format(name, this.class.integratorCodes)).throw }
+		};
+		this.integrator_(name);
+		if(args.size > 1) { this.substeps_(args[1]) };
 	}
 
 	// ---- pmpd's control objects' state setters ----

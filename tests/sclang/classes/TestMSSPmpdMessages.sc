@@ -219,4 +219,22 @@ TestMSSPmpdMessages : UnitTest {
 		this.assertErrorMentions({ m.pmpd(\setSpeedX, 0, \fast) }, ["setSpeedX", "argument 2", "fast"], "a symbol speed");
 		this.assertErrorMentions({ m.pmpd(\setFixed, 5) }, ["setFixed", "no mass"], "a missing mass");
 	}
+
+	// everything MSSController takes is taken before playing: queries and reload do nothing
+	// there (nobody to answer), integrator sets the model's
+	test_every_controller_command_is_taken {
+		var m = MSSModel.fromPmpd(1, [[\mass, 1, 0], [\testMass, \t, \posXSup, 1], [\massInfo], [\closestMass, 0.5],
+			[\reload], [\integrator, \verlet, 2]]), refused;
+		this.assertEquals([m.numMasses, m.integrator, m.substeps], [1, \verlet, 2], "queries ignored, integrator set");
+		refused = MSSController.commandNames.reject { |name|
+			var model = MSSModel(2), ok = true;
+			model.addMass(1, [0, 0]); model.addMass(1, [1, 0]); model.addMass(0, [0, 1]);
+			model.addPowerLink(0, 1); model.addInteractor(\circle, nil, [0, 0, 1, 0.1]);
+			// the error says the message is unknown only if it is not taken at all
+			try { model.pmpd(name, *MSSProtocol.commands[name] !? { [0, 1, 2, 0.5] } ?? { [\verlet] }) } { |e|
+				ok = e.errorString.contains("unknown pmpd message").not };
+			ok
+		};
+		this.assertEquals(refused, [], "no MSSController command is unknown to MSSModel.pmpd");
+	}
 }
