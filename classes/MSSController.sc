@@ -25,6 +25,10 @@ MSSController {
 	// timing tight against Patterns and other timed messages.
 	var <>latency;
 	var responders; // the done and refused replies of a live server
+	// Live: the creation commands sent and not yet answered, in order, each with the Id
+	// (group) a control form gave it (nil: none), so that the element the done reply
+	// reports joins that group (see send).
+	var pendingCreations;
 
 	*initClass {
 		Class.initClassTree(MSSProtocol);
@@ -228,9 +232,30 @@ MSSController {
 	// bundles as it needs. The model changes only when the UGen replies (prDone): what it
 	// made, with the values it computed; a refused command changes nothing (prRefused).
 	send { |selector ... args|
-		var bundles = this.bundles(selector, *args);
-		if(server.serverRunning) { this.prListen };
+		var bundles = this.bundles(selector, *args), sel = selector.asSymbol, id;
+		if(server.serverRunning) {
+			this.prListen;
+			// creations: their done replies say which elements were made, in order; a control
+			// form's Id makes those elements a group of the model
+			if(args.size > 0 and: { args[0].isKindOf(Symbol) } and: { MSSModel.prPmpdControlForms.includes(sel) }) { id = args[0] };
+			bundles.do { |b| b.do { |msg|
+				var row = MSSProtocol.commands[msg[3]] !? { |c| if(c[\role] == \create) { c[\row] } };
+				if(row.notNil) {
+					pendingCreations = (pendingCreations ?? { List.new }).add((row: row, id: id, time: Main.elapsedTime))
+				}
+			} };
+		};
 		bundles.do { |b| server.listSendBundle(latency, b) };
+	}
+
+	// The pending creation a done or refused reply of command row answers (removed), or
+	// nil. Entries older than 5 seconds never got a reply (not applied in a flood): dropped.
+	prTakePending { |row|
+		var now = Main.elapsedTime, at;
+		if(pendingCreations.isNil) { ^nil };
+		pendingCreations = pendingCreations.reject { |p| now - p[\time] > 5 };
+		at = pendingCreations.detectIndex { |p| p[\row] == row };
+		^at !? { pendingCreations.removeAt(at) }
 	}
 
 	// The messages of one pmpd message (msgs) in bundles of at most maxBundleBytes each.
@@ -278,14 +303,21 @@ MSSController {
 
 	// /mss_done: command, record kind, index, the record: the model takes the server's word.
 	prDone { |v|
-		var kind = v[1].asInteger;
+		var kind = v[1].asInteger, name, pending;
 		if(model.isNil) { ^this };
 		if(kind == MSSProtocol.recordAll) { ^model.clear };
-		model.applyRecord(MSSProtocol.recordName(kind), v[2].asInteger, v.drop(3));
+		name = MSSProtocol.recordName(kind);
+		model.applyRecord(name, v[2].asInteger, v.drop(3));
+		// the element a creation made (not the tables a tabLink adds first)
+		if(name != \tables) {
+			pending = this.prTakePending(v[0].asInteger);
+			pending !? { |p| p[\id] !? { |id| model.prAddToGroup(id, name, v[2].asInteger) } };
+		}
 	}
 
 	// /mss_refused: command, reason. Posted once; the model is unchanged.
 	prRefused { |v|
+		this.prTakePending(v[0].asInteger);
 		"MSSController: the UGen refused % (%; the server's post says more): the model is unchanged".format(
 			MSSProtocol.commandAt(v[0].asInteger), MSSProtocol.refusalNames[v[1].asInteger]).warn
 	}

@@ -74,6 +74,24 @@ fork {
 	check.((value - 0.5).abs < 1e-6, "it follows the Ndef's re-definition (got %)".format(value));
 	Ndef(\mssLive).clear;
 
+	// pmpd's control forms live: the server makes the elements, the model takes the Id as a group
+	c = MSSController(x, m);
+	c.send(\reset);
+	c.send(\mass, \fix, 0, 1, 0);
+	c.send(\mass, 1, 0.5); // no Id
+	c.send(\mass, \corde, 1, 2, 1); c.send(\mass, \corde, 1, 2, 2);
+	0.2.wait; // the Ids are groups once the server has answered
+	c.send(\link, \ressort, \corde, \fix, 0.1);
+	c.send(\outPos, 0, 3, 1);
+	0.3.wait;
+	check.([m.numMasses, m.group(\fix), m.group(\corde), m.group(\ressort, \xLinks)] == [4, [0], [2, 3], [0, 1]],
+		"live control forms: Ids as groups (got % % % %)".format(m.numMasses, m.group(\fix), m.group(\corde), m.group(\ressort, \xLinks)));
+	c.send(\setXK, \ressort, 0); // the link Id: no force
+	c.send(\setPos, \corde, 3); // the mass Id: at 3, at rest
+	0.2.wait;
+	value = read.();
+	check.((value - 3).abs < 1e-6, "setXK and setPos on the live Ids: mass 3 rests at 3 (got %)".format(value));
+
 	// MSSView polls the state Buffer a playing network writes: its positions are the
 	// model's state, and they move (its PNGs are tested offscreen, in TestMSSView)
 	{
