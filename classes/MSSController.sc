@@ -25,6 +25,10 @@ MSSController {
 	// timing tight against Patterns and other timed messages.
 	var <>latency;
 	var responders; // the done and refused replies of a live server
+	// Live: the creation commands sent and not yet answered, in order, each with the Id
+	// (group) a control form gave it (nil: none), so that the element the done reply
+	// reports joins that group (see send).
+	var pendingCreations;
 
 	*initClass {
 		Class.initClassTree(MSSProtocol);
@@ -111,6 +115,12 @@ MSSController {
 				Error("MSSController: integrator must be one of %, not %".format(
 					MSSModel.integratorCodes.keys.asArray.sort, args[0])).throw
 			}] ++ args.drop(1)
+		};
+		// pmpd's control forms with a symbol Id first (mass Id mobile M X.., link Id m1 m2 ...):
+		// the model translates them into unit commands (MSSModel.pmpdServerMessages)
+		if(args.size > 0 and: { args[0].isKindOf(Symbol) } and: { MSSModel.prPmpdControlForms.includes(sel) }) {
+			if(model.isNil) { Error("MSSController: % with an Id needs the model".format(sel)).throw };
+			^model.pmpdServerMessages(sel, *args).collect { |m| this.prMsg(m[0], m.drop(1)) }
 		};
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
 			targets = this.prGroup(args[0], kind);
@@ -222,9 +232,30 @@ MSSController {
 	// bundles as it needs. The model changes only when the UGen replies (prDone): what it
 	// made, with the values it computed; a refused command changes nothing (prRefused).
 	send { |selector ... args|
-		var bundles = this.bundles(selector, *args);
-		if(server.serverRunning) { this.prListen };
+		var bundles = this.bundles(selector, *args), sel = selector.asSymbol, id;
+		if(server.serverRunning) {
+			this.prListen;
+			// creations: their done replies say which elements were made, in order; a control
+			// form's Id makes those elements a group of the model
+			if(args.size > 0 and: { args[0].isKindOf(Symbol) } and: { MSSModel.prPmpdControlForms.includes(sel) }) { id = args[0] };
+			bundles.do { |b| b.do { |msg|
+				var row = MSSProtocol.commands[msg[3]] !? { |c| if(c[\role] == \create) { c[\row] } };
+				if(row.notNil) {
+					pendingCreations = (pendingCreations ?? { List.new }).add((row: row, id: id, time: Main.elapsedTime))
+				}
+			} };
+		};
 		bundles.do { |b| server.listSendBundle(latency, b) };
+	}
+
+	// The pending creation a done or refused reply of command row answers (removed), or
+	// nil. Entries older than 5 seconds never got a reply (not applied in a flood): dropped.
+	prTakePending { |row|
+		var now = Main.elapsedTime, at;
+		if(pendingCreations.isNil) { ^nil };
+		pendingCreations = pendingCreations.reject { |p| now - p[\time] > 5 };
+		at = pendingCreations.detectIndex { |p| p[\row] == row };
+		^at !? { pendingCreations.removeAt(at) }
 	}
 
 	// The messages of one pmpd message (msgs) in bundles of at most maxBundleBytes each.
@@ -272,14 +303,21 @@ MSSController {
 
 	// /mss_done: command, record kind, index, the record: the model takes the server's word.
 	prDone { |v|
-		var kind = v[1].asInteger;
+		var kind = v[1].asInteger, name, pending;
 		if(model.isNil) { ^this };
 		if(kind == MSSProtocol.recordAll) { ^model.clear };
-		model.applyRecord(MSSProtocol.recordName(kind), v[2].asInteger, v.drop(3));
+		name = MSSProtocol.recordName(kind);
+		model.applyRecord(name, v[2].asInteger, v.drop(3));
+		// the element a creation made (not the tables a tabLink adds first)
+		if(name != \tables) {
+			pending = this.prTakePending(v[0].asInteger);
+			pending !? { |p| p[\id] !? { |id| model.prAddToGroup(id, name, v[2].asInteger) } };
+		}
 	}
 
 	// /mss_refused: command, reason. Posted once; the model is unchanged.
 	prRefused { |v|
+		this.prTakePending(v[0].asInteger);
 		"MSSController: the UGen refused % (%; the server's post says more): the model is unchanged".format(
 			MSSProtocol.commandAt(v[0].asInteger), MSSProtocol.refusalNames[v[1].asInteger]).warn
 	}
@@ -306,12 +344,33 @@ MSSController {
 	// capacities it knows from the SynthDef, the model's indices), so the model comes out
 	// as a live server would make it. Returns false (and posts) when the server would refuse.
 	prApplyAsServer { |sel, args|
+		var msgs;
+		// a control form (symbol Id first): the server refuses it if it refuses any of its
+		// commands; the model applies the message itself (with its Id as a group)
+		if(model.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) } and: { MSSModel.prPmpdControlForms.includes(sel) }) {
+			msgs = model.pmpdServerMessages(sel, *args);
+			msgs.do { |m, k| if(this.prServerRefuses(m[0], m.drop(1), k).notNil) { ^false } };
+			try { model.pmpd(sel, *args) } { |err|
+				"MSSController: % would be refused (%): the model is unchanged".format(sel, err.errorString).warn; ^false };
+			^true
+		};
+		if(this.prServerRefuses(sel, args).notNil) { ^false };
+		if(model.isNil or: { (MSSProtocol.commands[sel] !? { |c| c[\role] }) != \create and: {
+			(MSSProtocol.commands[sel] !? { |c| c[\role] }) != \restructure } }) { ^true };
+		try { model.pmpd(sel, *args) } { |err|
+			"MSSController: % would be refused (%): the model is unchanged".format(sel, err.errorString).warn; ^false };
+		^true
+	}
+
+	// Why the server would refuse a create or restructure command (posted), or nil; ahead:
+	// elements of the same message made before this one (a control form's commands).
+	prServerRefuses { |sel, args, ahead = 0|
 		var cap = this.capacity, role = MSSProtocol.commands[sel] !? { |c| c[\role] };
-		var full = { |list, key| cap.notNil and: { list.size >= cap[key] } };
-		var refuse = { |why| "MSSController: % would be refused (%): the model is unchanged".format(sel, why).warn; ^false };
+		var full = { |list, key| cap.notNil and: { list.size + ahead >= cap[key] } };
+		var refuse = { |why| "MSSController: % would be refused (%): the model is unchanged".format(sel, why).warn; ^why };
 		var masses = { |...at| at.every { |k| model.prIsIndex(args[k], model.numMasses) } };
 		var links = #[\link, \NLlink, \tabLink, \pmpdLink, \tLink, \hinge];
-		if(model.isNil or: { role != \create and: { role != \restructure } }) { ^true };
+		if(model.isNil or: { role != \create and: { role != \restructure } }) { ^nil };
 		// in the server's order: the elements named, then the room
 		if(links.includes(sel) and: { masses.(*if(sel == \hinge) { [0, 1, 2] } { [0, 1] }).not }) { refuse.("noElement") };
 		if((sel.asString.beginsWith("in") or: { sel.asString.beginsWith("out") }) and: { masses.(1).not }) { refuse.("noElement") };
@@ -322,8 +381,7 @@ MSSController {
 		{ sel.asString.beginsWith("in") } { if(full.(model.inBindings, \inBindings)) { refuse.("capacity") } }
 		{ sel.asString.beginsWith("out") } { if(full.(model.outBindings, \outBindings)) { refuse.("capacity") } }
 		{ links.includes(sel) } { if(full.(model.xLinks, \xLinks)) { refuse.("capacity") } };
-		try { model.pmpd(sel, *args) } { |err| refuse.(err.errorString) };
-		^true
+		^nil
 	}
 
 	// Explicit, because Object's own reset would hide pmpd's.
