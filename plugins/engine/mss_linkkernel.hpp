@@ -163,6 +163,210 @@ template <int Dim, typename Real, bool VelocityDamping> void linkPass(Kernel k, 
     linkPassSse2<Dim, Real, VelocityDamping>(p);
 }
 
+// ---- pass 1 of the NLlinks (pmpd's nonlinear links: K, D, Pow, L0, Lmin, Lmax) ----
+//
+// The operations of Network::nlLinkForces, in its order, link by link: 1D e = (x_a -
+// x_b) - L0 (the stored value), gated Lmin < e < Lmax, F = P(e) + D (v_a - v_b);
+// 2D/3D d = x_b - x_a, L = |d| (stored), gated Lmin < L < Lmax, u = 1/L or 0,
+// F = P(L - L0) + D rate, (F d_k) u per axis. P is pmpd's power, K |e|^Pow formed in
+// double and rounded once, signed like e (Network::powerForce). A link outside its gate
+// adds nothing: its shares are -0, which leaves every sum as it is.
+//
+// Links are taken in chunks of kNLChunk, each in three loops: the geometry (gathers,
+// length, rate; vectorised), the power where Pow != 1 (std::pow, one link at a time: no
+// SIMD pow gives glibc's results bit for bit), the forces and shares (vectorised). With
+// Pow == 1 the power is K |e| in double, rounded once: pow(y, 1) is y for every double
+// y glibc was given in the tests (every float, 1e9 random doubles, every binade's edges),
+// so this is the same number without the call.
+template <int Dim, typename Real> struct NLPassArgs {
+    int n;
+    const std::int32_t* a;
+    const std::int32_t* b;
+    const Real* x[Dim];
+    const Real* v[Dim];
+    const float* K;
+    const float* D;
+    const float* pow;
+    const float* L0;
+    const float* lMin;
+    const float* lMax;
+    Real* store; // 1D the last deformation, 2D/3D the last length
+    Real* shareA[Dim];
+    Real* shareB[Dim];
+};
+
+constexpr int kNLChunk = 128;
+
+// K |e|^p in double, rounded once, signed like e (e < 0: negative), as Network::powerForce.
+template <typename Real> inline Real nlPower(float K, Real e, float p) {
+    Real f = static_cast<Real>(static_cast<double>(K) * std::pow(static_cast<double>(std::fabs(e)), static_cast<double>(p)));
+    return e < 0 ? -f : f;
+}
+
+// The power for the chunk's links inside their gate with Pow != 1; 0 for the others.
+template <typename Real>
+inline __attribute__((always_inline)) void nlPowers(const int n, const Real* __restrict g, const Real* __restrict e,
+                                                    const float* __restrict K, const float* __restrict pw,
+                                                    const float* __restrict lMin, const float* __restrict lMax,
+                                                    Real* __restrict P) {
+    for (int i = 0; i < n; ++i)
+        P[i] = (lMin[i] < g[i] && g[i] < lMax[i] && pw[i] != 1.f) ? nlPower<Real>(K[i], e[i], pw[i]) : Real(0);
+}
+
+template <typename Real>
+inline __attribute__((always_inline)) void
+nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x,
+         const Real* __restrict v, const float* __restrict K, const float* __restrict D, const float* __restrict pw,
+         const float* __restrict L0, const float* __restrict lMin, const float* __restrict lMax,
+         Real* __restrict store, Real* __restrict sa, Real* __restrict sb) {
+    alignas(64) Real e[kNLChunk], dv[kNLChunk], P[kNLChunk];
+    for (int c0 = 0; c0 < n; c0 += kNLChunk) {
+        const int m = n - c0 < kNLChunk ? n - c0 : kNLChunk;
+        const std::int32_t* __restrict a = A + c0;
+        const std::int32_t* __restrict b = B + c0;
+        for (int i = 0; i < m; ++i) {
+            const Real ei = (x[a[i]] - x[b[i]]) - L0[c0 + i];
+            store[c0 + i] = ei;
+            e[i] = ei;
+            dv[i] = v[a[i]] - v[b[i]];
+        }
+        nlPowers<Real>(m, e, e, K + c0, pw + c0, lMin + c0, lMax + c0, P);
+        const float* __restrict k = K + c0;
+        const float* __restrict d = D + c0;
+        const float* __restrict p = pw + c0;
+        const float* __restrict lo = lMin + c0;
+        const float* __restrict hi = lMax + c0;
+        Real* __restrict oa = sa + c0;
+        Real* __restrict ob = sb + c0;
+        for (int i = 0; i < m; ++i) {
+            const Real ei = e[i];
+            const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
+            const Real p1 = ei < 0 ? -f1 : f1;
+            Real F = p[i] == 1.f ? p1 : P[i];
+            F = F + d[i] * dv[i];
+            const bool in = lo[i] < ei && ei < hi[i];
+            oa[i] = in ? -F : -Real(0); // f[a] -= F is f[a] + (-F), exactly
+            ob[i] = in ? F : -Real(0);
+        }
+    }
+}
+
+template <int Dim, typename Real, bool VelocityDamping>
+inline __attribute__((always_inline)) void
+nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x0,
+         const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0, const Real* __restrict v1,
+         const Real* __restrict v2, const float* __restrict K, const float* __restrict D,
+         const float* __restrict pw, const float* __restrict L0, const float* __restrict lMin,
+         const float* __restrict lMax, Real* __restrict store, Real* __restrict sa0, Real* __restrict sa1,
+         Real* __restrict sa2, Real* __restrict sb0, Real* __restrict sb1, Real* __restrict sb2) {
+    alignas(64) Real d0[kNLChunk], d1[kNLChunk], d2[kNLChunk], len[kNLChunk], e[kNLChunk], r[kNLChunk],
+        P[kNLChunk];
+    for (int c0 = 0; c0 < n; c0 += kNLChunk) {
+        const int m = n - c0 < kNLChunk ? n - c0 : kNLChunk;
+        const std::int32_t* __restrict a = A + c0;
+        const std::int32_t* __restrict b = B + c0;
+        const float* __restrict l0 = L0 + c0;
+        Real* __restrict st = store + c0;
+        for (int i = 0; i < m; ++i) {
+            const int ai = a[i], bi = b[i];
+            const Real q0 = x0[bi] - x0[ai];
+            const Real q1 = x1[bi] - x1[ai];
+            Real q = q1 * q1 + q0 * q0; // pmpd's order: y, x, then z
+            Real q2 = 0;
+            if (Dim == 3) {
+                q2 = x2[bi] - x2[ai];
+                q = q + q2 * q2;
+            }
+            const Real L = std::sqrt(q);
+            d0[i] = q0;
+            d1[i] = q1;
+            if (Dim == 3)
+                d2[i] = q2;
+            len[i] = L;
+            e[i] = L - l0[i];
+            if (!VelocityDamping) {
+                r[i] = L - st[i];
+            } else { // Network::lengthRate's sum, from 0, in axis order (times u below)
+                Real s = 0;
+                s += q0 * (v0[bi] - v0[ai]);
+                s += q1 * (v1[bi] - v1[ai]);
+                if (Dim == 3)
+                    s += q2 * (v2[bi] - v2[ai]);
+                r[i] = s;
+            }
+            st[i] = L;
+        }
+        nlPowers<Real>(m, len, e, K + c0, pw + c0, lMin + c0, lMax + c0, P);
+        const float* __restrict k = K + c0;
+        const float* __restrict d = D + c0;
+        const float* __restrict p = pw + c0;
+        const float* __restrict lo = lMin + c0;
+        const float* __restrict hi = lMax + c0;
+        Real* __restrict oa0 = sa0 + c0;
+        Real* __restrict oa1 = sa1 + c0;
+        Real* __restrict ob0 = sb0 + c0;
+        Real* __restrict ob1 = sb1 + c0;
+        Real* __restrict oa2 = Dim == 3 ? sa2 + c0 : nullptr;
+        Real* __restrict ob2 = Dim == 3 ? sb2 + c0 : nullptr;
+        for (int i = 0; i < m; ++i) {
+            const Real L = len[i], ei = e[i];
+            // 1/L, or 0 at L = 0, exactly (as the linear kernel)
+            const Real nonzero = L != 0 ? Real(1) : Real(0);
+            const Real safeL = L + (Real(1) - nonzero);
+            const Real u = (1 / safeL) * nonzero;
+            const Real rate = VelocityDamping ? r[i] * u : r[i];
+            const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
+            const Real p1 = ei < 0 ? -f1 : f1;
+            Real F = p[i] == 1.f ? p1 : P[i];
+            F = F + d[i] * rate;
+            const bool in = lo[i] < L && L < hi[i];
+            const Real F0 = (F * d0[i]) * u;
+            const Real F1 = (F * d1[i]) * u;
+            oa0[i] = in ? F0 : -Real(0);
+            ob0[i] = in ? -F0 : -Real(0); // f[b] -= Fk is f[b] + (-Fk), exactly
+            oa1[i] = in ? F1 : -Real(0);
+            ob1[i] = in ? -F1 : -Real(0);
+            if (Dim == 3) {
+                const Real F2 = (F * d2[i]) * u;
+                oa2[i] = in ? F2 : -Real(0);
+                ob2[i] = in ? -F2 : -Real(0);
+            }
+        }
+    }
+}
+
+template <int Dim, typename Real, bool VelocityDamping>
+inline __attribute__((always_inline)) void nlPass(const NLPassArgs<Dim, Real>& p) {
+    if constexpr (Dim == 1)
+        nlPass1D<Real>(p.n, p.a, p.b, p.x[0], p.v[0], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax, p.store, p.shareA[0],
+                       p.shareB[0]);
+    else
+        nlPassND<Dim, Real, VelocityDamping>(p.n, p.a, p.b, p.x[0], p.x[1], p.x[Dim - 1], p.v[0], p.v[1],
+                                             p.v[Dim - 1], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax, p.store,
+                                             p.shareA[0], p.shareA[1], Dim == 3 ? p.shareA[Dim - 1] : nullptr,
+                                             p.shareB[0], p.shareB[1], Dim == 3 ? p.shareB[Dim - 1] : nullptr);
+}
+
+template <int Dim, typename Real, bool VelocityDamping> void nlPassSse2(const NLPassArgs<Dim, Real>& p) {
+    nlPass<Dim, Real, VelocityDamping>(p);
+}
+
+#if MSS_LINK_X86_DISPATCH
+template <int Dim, typename Real, bool VelocityDamping>
+__attribute__((target("avx2"))) void nlPassAvx2(const NLPassArgs<Dim, Real>& p) {
+    nlPass<Dim, Real, VelocityDamping>(p);
+}
+#endif
+
+template <int Dim, typename Real, bool VelocityDamping> void nlPass(Kernel k, const NLPassArgs<Dim, Real>& p) {
+#if MSS_LINK_X86_DISPATCH
+    if (k == Kernel::Avx2)
+        return nlPassAvx2<Dim, Real, VelocityDamping>(p);
+#endif
+    (void)k;
+    nlPassSse2<Dim, Real, VelocityDamping>(p);
+}
+
 // ---- pass 2: each mass's shares, in link order ----
 //
 // The incidence list is held twice. As lists per mass (CSR: start[m] .. start[m + 1] in

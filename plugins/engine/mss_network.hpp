@@ -185,6 +185,7 @@ public:
         mChainLinks = 0;
         mRunsValid = true;
         mIncidenceValid = false;
+        mNIncidenceValid = false;
         for (int a = 0; a < Dim; ++a) {
             mMin[a] = kDefaultMin;
             mMax[a] = kDefaultMax;
@@ -258,6 +259,7 @@ public:
         if (mNumNL >= mCap.nlLinks || !validMass(a) || !validMass(b))
             return -1;
         int i = mNumNL++;
+        mNIncidenceValid = false;
         ++mDegree[a];
         ++mDegree[b];
         mNA[i] = a;
@@ -997,15 +999,21 @@ private:
     // before its b share), the order in which linkRange adds them, so each sum rounds the
     // same way.
     void accumulateLinkShares() {
+        accumulateShares(mIncMasses, mIncStart, mInc, mSliceStart, mSliceWidth, mSliceRows, mScratch);
+    }
+
+    void accumulateShares(int masses, const std::int32_t* start, const std::int32_t* inc,
+                          const std::int32_t* sliceStart, const std::int32_t* width, const std::int32_t* rows,
+                          Real* const* share) {
         linkkernel::AccumArgs<Dim, Real> p;
-        p.masses = mIncMasses;
-        p.start = mIncStart;
-        p.inc = mInc;
-        p.sliceStart = mSliceStart;
-        p.width = mSliceWidth;
-        p.rows = mSliceRows;
+        p.masses = masses;
+        p.start = start;
+        p.inc = inc;
+        p.sliceStart = sliceStart;
+        p.width = width;
+        p.rows = rows;
         for (int k = 0; k < Dim; ++k) {
-            p.share[k] = mScratch[k];
+            p.share[k] = share[k];
             p.f[k] = mF[k];
         }
         linkkernel::accumulate<Dim, Real>(mLinkKernel, p);
@@ -1016,13 +1024,25 @@ private:
     // the arena, O(masses + links): built at the first step after links were added (or
     // the network cleared), on whichever thread steps, without allocating.
     void buildIncidence() {
-        const int nm = mNumMasses, off = mCap.links;
-        std::int32_t* start = mIncStart;
+        const int pad = 2 * mCap.links; // the -0 slot after both shares' ranges
+        buildIncidenceOf(mNumMasses, mNumLinks, mLA, mLB, mCap.links, pad, mIncStart, mInc, mSliceStart,
+                         mSliceWidth, mSliceRows);
+        for (int k = 0; k < Dim; ++k)
+            mScratch[k][pad] = -Real(0);
+        mIncMasses = mNumMasses;
+        mIncidenceValid = true;
+    }
+
+    // One tier's incidence (n links with ends A[i], B[i]; share slots i and off + i; pad
+    // the -0 slot) as lists and slices.
+    static void buildIncidenceOf(int nm, int n, const std::int32_t* A, const std::int32_t* B, int off, int pad,
+                                 std::int32_t* start, std::int32_t* inc, std::int32_t* sliceStart,
+                                 std::int32_t* width, std::int32_t* rows) {
         for (int m = 0; m <= nm; ++m)
             start[m] = 0;
-        for (int i = 0; i < mNumLinks; ++i) {
-            ++start[mLA[i]];
-            ++start[mLB[i]];
+        for (int i = 0; i < n; ++i) {
+            ++start[A[i]];
+            ++start[B[i]];
         }
         int sum = 0;
         for (int m = 0; m <= nm; ++m) {
@@ -1030,19 +1050,26 @@ private:
             start[m] = sum;
             sum += c;
         }
-        for (int i = 0; i < mNumLinks; ++i) {
-            mInc[start[mLA[i]]++] = i;
-            mInc[start[mLB[i]]++] = off + i;
+        for (int i = 0; i < n; ++i) {
+            inc[start[A[i]]++] = i;
+            inc[start[B[i]]++] = off + i;
         }
         for (int m = nm; m > 0; --m) // start[m] now holds mass m's end: shift back
             start[m] = start[m - 1];
         start[0] = 0;
-        const int pad = 2 * mCap.links; // the -0 slot after both shares' ranges
+        linkkernel::buildSlices(nm, start, inc, pad, sliceStart, width, rows);
+    }
+
+    // The NLlinks' incidence: shares in mNScratch[k][i] (mass a) and [cap + i] (mass b),
+    // the -0 slot at 2 cap.
+    void buildNLIncidence() {
+        const int pad = 2 * mCap.nlLinks;
+        buildIncidenceOf(mNumMasses, mNumNL, mNA, mNB, mCap.nlLinks, pad, mNIncStart, mNInc, mNSliceStart,
+                         mNSliceWidth, mNSliceRows);
         for (int k = 0; k < Dim; ++k)
-            mScratch[k][pad] = -Real(0);
-        linkkernel::buildSlices(nm, start, mInc, pad, mSliceStart, mSliceWidth, mSliceRows);
-        mIncMasses = nm;
-        mIncidenceValid = true;
+            mNScratch[k][pad] = -Real(0);
+        mNIncMasses = mNumMasses;
+        mNIncidenceValid = true;
     }
 
     // 2D/3D: the rate of change of a link's length, L = |d| with d = x_b - x_a.
@@ -1198,7 +1225,13 @@ private:
         }
     }
 
+    // NLlinks in creation order, after the linear links (each mass's sum: its linear
+    // links' shares in link order, then its NLlinks' in NLlink order, as pmpd's objects
+    // add them). The two-pass kernel (linkkernel::nlPass, then pass 2 on the NLlinks' own
+    // incidence) gives the one-at-a-time loop's samples; Kernel::Scalar takes the loop.
     template <Damping DM> void nlLinkForces() {
+        if (mLinkKernel != linkkernel::Kernel::Scalar && mNumNL > 0)
+            return twoPassNLForces<DM>();
         if (Dim == 1) {
             Real* x = mX[0];
             Real* v = mV[0];
@@ -1236,6 +1269,30 @@ private:
                 mNLStore[i] = L;
             }
         }
+    }
+
+    template <Damping DM> void twoPassNLForces() {
+        if (!mNIncidenceValid)
+            buildNLIncidence();
+        linkkernel::NLPassArgs<Dim, Real> p;
+        p.n = mNumNL;
+        p.a = mNA;
+        p.b = mNB;
+        for (int k = 0; k < Dim; ++k) {
+            p.x[k] = mX[k];
+            p.v[k] = mV[k];
+            p.shareA[k] = mNScratch[k];
+            p.shareB[k] = mNScratch[k] + mCap.nlLinks;
+        }
+        p.K = mNK;
+        p.D = mND;
+        p.pow = mNPow;
+        p.L0 = mNL0;
+        p.lMin = mNLMin;
+        p.lMax = mNLMax;
+        p.store = mNLStore;
+        linkkernel::nlPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
+        accumulateShares(mNIncMasses, mNIncStart, mNInc, mNSliceStart, mNSliceWidth, mNSliceRows, mNScratch);
     }
 
     // pmpd's mass update (the forces, DEnv included, are already accumulated).
@@ -1593,6 +1650,13 @@ private:
         mNLMin = arena.template take<float>(nn);
         mNLMax = arena.template take<float>(nn);
         mNLStore = arena.template take<Real>(nn);
+        for (int a = 0; a < Dim; ++a)
+            mNScratch[a] = arena.template take<Real>(2 * nn + 1);
+        mNIncStart = arena.template take<std::int32_t>(nm + 1);
+        mNInc = arena.template take<std::int32_t>(2 * nn);
+        mNSliceStart = arena.template take<std::int32_t>(slices);
+        mNSliceWidth = arena.template take<std::int32_t>(slices);
+        mNSliceRows = arena.template take<std::int32_t>(4 * nn + 2 * linkkernel::kLanes * slices);
         mIn = arena.template take<InBinding>(static_cast<std::size_t>(cap.inBindings));
         mOut = arena.template take<OutBinding>(static_cast<std::size_t>(cap.outBindings));
         mParam = arena.template take<float>(static_cast<std::size_t>(cap.params));
@@ -1659,6 +1723,14 @@ private:
     float* mNLMin = nullptr;
     float* mNLMax = nullptr;
     Real* mNLStore = nullptr;
+    Real* mNScratch[Dim] = {}; // the NLlinks' two-pass kernel: shares, incidence lists and slices
+    std::int32_t* mNIncStart = nullptr;
+    std::int32_t* mNInc = nullptr;
+    std::int32_t* mNSliceStart = nullptr;
+    std::int32_t* mNSliceWidth = nullptr;
+    std::int32_t* mNSliceRows = nullptr;
+    int mNIncMasses = 0;
+    bool mNIncidenceValid = false;
 
     InBinding* mIn = nullptr;
     OutBinding* mOut = nullptr;

@@ -243,6 +243,159 @@ TEST(LinkKernel, SlicesAddInListOrder) {
     }
 }
 
+// ---- NLlinks (pmpd's nonlinear links: Pow, L0, Lmin, Lmax) through the two-pass kernel ----
+
+// Random NLlinks with Pow 1, 1.5 and 3 (and a few others), gates that cut some of them
+// off part of the time (1D: on the deformation, 2D/3D: on the length), next to linear
+// links, so each mass's sum crosses the two tiers.
+template <int Dim, typename Real> void addRandomNL(mss::Network<Dim, Real>& net, std::mt19937& rng, int masses,
+                                                   int count) {
+    static const float kPows[] = { 1.f, 1.5f, 3.f, 1.f, 1.5f, 3.f, 2.f, 0.5f };
+    std::uniform_real_distribution<float> k(0.f, 0.02f), d(0.f, 0.02f), l0(0.f, 1.5f), lo(0.f, 1.f),
+        hi(1.f, 6.f);
+    std::uniform_int_distribution<int> any(0, masses - 1);
+    for (int j = 0; j < count; ++j) {
+        int a = any(rng), b = any(rng);
+        if (j % 11 == 3)
+            b = a; // a mass to itself: L = 0
+        const float pw = kPows[rng() % 8];
+        const float K = pw == 3.f ? k(rng) * 0.1f : k(rng), L0 = l0(rng);
+        float lMin = mss::kDefaultMin, lMax = mss::kDefaultMax;
+        if (rng() % 3 != 0) { // an active gate
+            lMin = Dim == 1 ? -lo(rng) - 0.5f : lo(rng);
+            lMax = Dim == 1 ? lo(rng) + 0.5f : hi(rng);
+        }
+        const float store = Dim == 1 ? (net.position(0, a) - net.position(0, b)) - L0 : net.currentLength(a, b);
+        net.addNLLink(a, b, K, d(rng), pw, L0, lMin, lMax, store);
+    }
+}
+
+mss::Capacity capacityFor(int masses, int links, int nlLinks) {
+    mss::Capacity cap = capacityFor(masses, links);
+    cap.nlLinks = nlLinks;
+    return cap;
+}
+
+template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, const Setup& setup, int linkCount) {
+    const int masses = 48, startNL = 120, cap = 260;
+    std::vector<Kernel> kernels = { Kernel::Sse2 };
+    if (mss::linkkernel::supported(Kernel::Avx2))
+        kernels.push_back(Kernel::Avx2);
+    const mss::Capacity capacity = capacityFor(masses + 8, cap, cap);
+    Net<Dim, Real> ref(capacity, Kernel::Scalar);
+    std::vector<Net<Dim, Real>*> nets;
+    for (Kernel k : kernels)
+        nets.push_back(new Net<Dim, Real>(capacity, k));
+    auto all = [&](auto fn) {
+        fn(ref.net);
+        for (auto* n : nets)
+            fn(n->net);
+    };
+    auto build = [&](mss::Network<Dim, Real>& n, std::uint32_t s, int links, int nl) {
+        buildRandom(n, s, masses, links, setup.string);
+        std::mt19937 rng(s * 7919u);
+        addRandomNL(n, rng, masses, nl);
+        n.setStepOrder(setup.order);
+        n.setScheme(setup.scheme, setup.substeps);
+    };
+    all([&](mss::Network<Dim, Real>& n) { build(n, seed, linkCount, startNL); });
+    static const float kZero = 0.f;
+    mss::Signal silence { &kZero, 0 };
+    std::uint32_t editSeed = seed ^ 0x85ebca6bu;
+    int gatedOut = 0, gatedIn = 0;
+    for (int step = 0; step < 3000; ++step) {
+        if (step % 250 == 125 && ref.net.numNLLinks() + 8 <= cap) { // live edits: NLlinks and links added
+            ++editSeed;
+            all([&](mss::Network<Dim, Real>& n) {
+                std::mt19937 rng(editSeed);
+                addRandomNL(n, rng, masses, 6);
+                if (n.numLinks() + 1 <= cap) {
+                    const int a = int(rng() % masses), b = int(rng() % masses);
+                    n.addLink(a, b, 0.01f, 0.001f, 0.5f, n.currentLength(a, b));
+                }
+            });
+        }
+        if (step == 1700) // rebuilt from nothing, as after pmpd's reset
+            all([&](mss::Network<Dim, Real>& n) {
+                n.clear();
+                build(n, seed + 1, linkCount / 2, startNL / 2);
+            });
+        all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
+        for (std::size_t v = 0; v < nets.size(); ++v)
+            ASSERT_TRUE(sameState(ref.net, nets[v]->net))
+                << "kernel " << int(kernels[v]) << " differs from the scalar loop at step " << step;
+        if (step % 100 == 0) // the gates really cut links off and let others act
+            for (int i = 0; i < ref.net.numNLLinks(); ++i) {
+                const Real g = ref.net.nlStore(i);
+                const bool in = ref.net.nlLMin(i) < g && g < ref.net.nlLMax(i);
+                (in ? gatedIn : gatedOut) += 1;
+            }
+    }
+    EXPECT_TRUE(movingAndFinite(ref.net));
+    EXPECT_GT(gatedOut, 100);
+    EXPECT_GT(gatedIn, 100);
+    for (auto* n : nets)
+        delete n;
+}
+
+template <typename T> class NLLinkKernel : public ::testing::Test {};
+TYPED_TEST_SUITE(NLLinkKernel, Cases);
+
+TYPED_TEST(NLLinkKernel, PmpdStepMatchesScalarLoop) {
+    for (std::uint32_t seed : { 1u, 2u })
+        compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(seed, kPmpd, 110);
+}
+
+TYPED_TEST(NLLinkKernel, NLLinksAloneMatchScalarLoop) {
+    compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(4u, kPmpd, 0);
+}
+
+TYPED_TEST(NLLinkKernel, ControlOrderMatchesScalarLoop) {
+    compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(7u, kControl, 110);
+}
+
+TYPED_TEST(NLLinkKernel, VelocityDampingMatchesScalarLoop) {
+    compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(11u, kVerlet, 110);
+}
+
+// linear links in the chain case (a string) with NLlinks in the two-pass kernel
+TYPED_TEST(NLLinkKernel, StringWithNLLinksMatchesScalarLoop) {
+    compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(5u, kString, 0);
+}
+
+// The power's Pow == 1 shortcut (K |e| in double, rounded once) is pow(|e|, 1) bit for
+// bit: ~9e6 floats |e| spread over every binade (every float was checked once, outside
+// the suite: none differs), and doubles around every binade's edges.
+TEST(NLLinkKernel, PowerOfOneIsExact) {
+    std::uint64_t differ = 0;
+    for (std::uint64_t u = 0; u <= 0x7f800000u; u += 1 + (u >> 20)) { // every float below 2^-126, then sparser
+        const std::uint32_t w = std::uint32_t(u);
+        float f;
+        std::memcpy(&f, &w, sizeof f);
+        const double y = double(f), p = std::pow(y, 1.0);
+        differ += std::memcmp(&y, &p, sizeof y) != 0;
+    }
+    for (int e = -1074; e <= 1023; ++e) {
+        double y = std::ldexp(1.0, e);
+        for (int j = 0; j < 4; ++j) {
+            const double lo = std::nextafter(y, 0.0);
+            const double q = std::pow(y, 1.0), r = std::pow(lo, 1.0);
+            differ += std::memcmp(&y, &q, sizeof y) != 0;
+            differ += std::memcmp(&lo, &r, sizeof y) != 0;
+            y = std::nextafter(y, HUGE_VAL);
+        }
+    }
+    EXPECT_EQ(differ, 0u);
+    // and the kernel's shortcut against the scalar power, on both signs and both precisions
+    for (float e : { 0.f, -0.f, 1e-30f, -2.5f, 3.f, 1e30f, -7.25e-3f })
+        for (float K : { 0.1f, -0.3f, 0.f, 1e20f }) {
+            const float want = mss::linkkernel::nlPower<float>(K, e, 1.f);
+            const float f1 = float(double(K) * double(std::fabs(e)));
+            const float got = e < 0 ? -f1 : f1;
+            EXPECT_EQ(0, std::memcmp(&want, &got, sizeof want)) << K << " " << e;
+        }
+}
+
 // The default is the two-pass kernel, and asking for a variant the CPU lacks falls back.
 TEST(LinkKernel, DefaultIsTwoPass) {
     mss::Network<2, float> fresh;
