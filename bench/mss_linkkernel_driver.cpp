@@ -45,6 +45,7 @@ struct SceneSpec {
     bool random;
     bool allToAll = false; // with random: every pair linked once
     float k = 0.1f;        // the links' K (199 links per mass need a small one to stay stable)
+    float nlPow = 0.f;     // > 0: the links are NLlinks with this Pow (gates open), not linear links
 };
 
 struct Link {
@@ -57,11 +58,13 @@ struct Geometry {
     std::vector<Link> links;
     int masses = 0;
     float k = 0.1f;
+    float nlPow = 0.f;
 };
 
 Geometry makeGeometry(const SceneSpec& s) {
     Geometry g;
     g.k = s.k;
+    g.nlPow = s.nlPow;
     std::mt19937 rng(12345);
     std::uniform_real_distribution<float> jitter(-0.1f, 0.1f);
     if (s.random) {
@@ -128,7 +131,7 @@ template <int Dim> struct Net {
     Net(const Geometry& g, Kernel kernel, bool withLinks) {
         mss::Capacity cap;
         cap.masses = g.masses;
-        cap.links = int(g.links.size());
+        (g.nlPow > 0.f ? cap.nlLinks : cap.links) = int(g.links.size());
         memory.resize(mss::Network<Dim, float>::bytesNeeded(cap));
         if (!net.init(memory.data(), memory.size(), cap))
             std::abort();
@@ -137,7 +140,11 @@ template <int Dim> struct Net {
             net.addMass(g.fixed[m] ? 0.f : 1.f, &g.x[std::size_t(m) * Dim]);
         if (withLinks)
             for (const Link& l : g.links)
-                net.addLink(l.a, l.b, g.k, 0.001f, 1.f, net.currentLength(l.a, l.b));
+                if (g.nlPow > 0.f)
+                    net.addNLLink(l.a, l.b, g.k, 0.001f, g.nlPow, 1.f, mss::kDefaultMin, mss::kDefaultMax,
+                                  net.currentLength(l.a, l.b));
+                else
+                    net.addLink(l.a, l.b, g.k, 0.001f, 1.f, net.currentLength(l.a, l.b));
     }
 };
 
@@ -295,7 +302,7 @@ template <int Dim> void runScene(const SceneSpec& s, double work, int reps) {
                                                                         : "yes (diverged)";
         std::printf("| %s | %d | %d | %s | %.2f | %.2f | %.2fx | %s |", s.name.c_str(), nm, nl, kernelName(k), tk / nm,
                     tk / nl, tScalar / tk, same);
-        if (k == Kernel::Scalar) {
+        if (k == Kernel::Scalar || g.nlPow > 0.f) { // (pass times: the linear links' kernel only)
             std::printf(" links %.2f, masses %.2f |\n", (tk - tMasses) / nl, tMasses / nm);
         } else {
             const PassTimes p = timePasses(nets[v]->net, k, samples, reps);
@@ -320,6 +327,8 @@ int main(int argc, char** argv) {
         { "1D string 1024", 1, 1024, false }, { "2D mesh 16x16", 2, 16, false }, { "2D mesh 32x32", 2, 32, false }, { "2D mesh 64x64", 2, 64, false },
         { "3D lattice 8^3", 3, 8, false }, { "3D lattice 16^3", 3, 16, false }, { "3D lattice 32^3", 3, 32, false },
         { "2D random 1000x3", 2, 1000, true }, { "2D all-to-all 200", 2, 200, true, true, 0.002f },
+        { "2D NLlink mesh 32x32 Pow 1.5", 2, 32, false, false, 0.1f, 1.5f },
+        { "2D NLlink mesh 32x32 Pow 1", 2, 32, false, false, 0.1f, 1.f },
     };
     for (const SceneSpec& s : scenes) {
         if (argc > 3 && s.name.find(argv[3]) == std::string::npos)

@@ -172,9 +172,10 @@ template <int Dim, typename Real, bool VelocityDamping> void linkPass(Kernel k, 
 // double and rounded once, signed like e (Network::powerForce). A link outside its gate
 // adds nothing: its shares are -0, which leaves every sum as it is.
 //
-// Links are taken in chunks of kNLChunk, each in three loops: the geometry (gathers,
-// length, rate; vectorised), the power where Pow != 1 (std::pow, one link at a time: no
-// SIMD pow gives glibc's results bit for bit), the forces and shares (vectorised). With
+// Links are taken in chunks of kNLChunk, each in four loops: the geometry (gathers,
+// length, rate; vectorised), the powers that need no std::pow (float state, Pow 0.5,
+// 1.5, 2, 3: nlFastPowers, vectorised), the other powers (std::pow, one link at a time:
+// no SIMD pow gives glibc's results bit for bit), the forces and shares (vectorised). With
 // Pow == 1 the power is K |e| in double, rounded once: pow(y, 1) is y for every double
 // y glibc was given in the tests (every float, 1e9 random doubles, every binade's edges),
 // so this is the same number without the call.
@@ -203,14 +204,65 @@ template <typename Real> inline Real nlPower(float K, Real e, float p) {
     return e < 0 ? -f : f;
 }
 
-// The power for the chunk's links inside their gate with Pow != 1; 0 for the others.
+// float state, Pow 0.5, 1.5, 2 or 3: the power without std::pow, where that gives the
+// same float. y = |e| (a float, so y^2 is exact in double and nothing under- or
+// overflows); P' = sqrt(y), y sqrt(y), y^2 or y^2 y in double is within 2^-51 of y^Pow,
+// and glibc's pow within 0.52-0.54 ulp (2^-52), so t' = K P' rounded is within about
+// 2^-49 |t| of pmpd's t = K pow(y, Pow) rounded. Where t' - 2^-44 |t'| and t' + 2^-44 |t'|
+// round to the same float, every number between them, t included, rounds to it too
+// (rounding is monotone, FTZ included): that float is pmpd's. Elsewhere (about 2^-19 of
+// the links, and NaN and inf arguments) ok is 0 and std::pow gives the power. The margin
+// leaves room for a pow 30 times less accurate than glibc's.
+template <typename Real>
+inline __attribute__((always_inline)) void nlFastPowers(const int n, const Real* __restrict e,
+                                                        const float* __restrict K, const float* __restrict pw,
+                                                        Real* __restrict Pf, std::int32_t* __restrict ok) {
+    if constexpr (sizeof(Real) != sizeof(float)) { // double state: pmpd's t is a double, no margin to round into
+        for (int i = 0; i < n; ++i)
+            ok[i] = 0;
+    } else {
+        for (int i = 0; i < n; ++i) {
+            const float p = pw[i];
+            const double y = static_cast<double>(std::fabs(e[i]));
+            const double s = std::sqrt(y), y2 = y * y;
+            const double P = p == 1.5f ? y * s : p == 2.f ? y2 : p == 3.f ? y2 * y : s;
+            const bool known = p == 1.5f || p == 2.f || p == 3.f || p == 0.5f;
+            const double t = static_cast<double>(K[i]) * P;
+            const double m = std::fabs(t) * 0x1p-44;
+            const float lo = static_cast<float>(t - m), hi = static_cast<float>(t + m), f = static_cast<float>(t);
+            ok[i] = known && lo == hi ? 1 : 0;
+            Pf[i] = e[i] < 0 ? -f : f;
+        }
+    }
+}
+
+// The power for the chunk's links inside their gate with Pow != 1 that nlFastPowers did
+// not give; 0 for the others.
 template <typename Real>
 inline __attribute__((always_inline)) void nlPowers(const int n, const Real* __restrict g, const Real* __restrict e,
                                                     const float* __restrict K, const float* __restrict pw,
                                                     const float* __restrict lMin, const float* __restrict lMax,
-                                                    Real* __restrict P) {
+                                                    const std::int32_t* __restrict ok, Real* __restrict P) {
     for (int i = 0; i < n; ++i)
-        P[i] = (lMin[i] < g[i] && g[i] < lMax[i] && pw[i] != 1.f) ? nlPower<Real>(K[i], e[i], pw[i]) : Real(0);
+        P[i] = (lMin[i] < g[i] && g[i] < lMax[i] && pw[i] != 1.f && !ok[i]) ? nlPower<Real>(K[i], e[i], pw[i])
+                                                                           : Real(0);
+}
+
+// Both power loops for a chunk, skipped when every Pow in it is 1 (then ok, Pf and P are
+// not read: the forces take K |e|).
+template <typename Real>
+inline __attribute__((always_inline)) void nlAllPowers(const int n, const Real* __restrict g, const Real* __restrict e,
+                                                       const float* __restrict K, const float* __restrict pw,
+                                                       const float* __restrict lMin, const float* __restrict lMax,
+                                                       Real* __restrict Pf, std::int32_t* __restrict ok,
+                                                       Real* __restrict P) {
+    int other = 0;
+    for (int i = 0; i < n; ++i)
+        other |= pw[i] != 1.f;
+    if (!other)
+        return;
+    nlFastPowers<Real>(n, e, K, pw, Pf, ok);
+    nlPowers<Real>(n, g, e, K, pw, lMin, lMax, ok, P);
 }
 
 template <typename Real>
@@ -219,7 +271,8 @@ nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
          const Real* __restrict v, const float* __restrict K, const float* __restrict D, const float* __restrict pw,
          const float* __restrict L0, const float* __restrict lMin, const float* __restrict lMax,
          Real* __restrict store, Real* __restrict sa, Real* __restrict sb) {
-    alignas(64) Real e[kNLChunk], dv[kNLChunk], P[kNLChunk];
+    alignas(64) Real e[kNLChunk], dv[kNLChunk], P[kNLChunk], Pf[kNLChunk];
+    alignas(64) std::int32_t ok[kNLChunk];
     for (int c0 = 0; c0 < n; c0 += kNLChunk) {
         const int m = n - c0 < kNLChunk ? n - c0 : kNLChunk;
         const std::int32_t* __restrict a = A + c0;
@@ -230,7 +283,7 @@ nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
             e[i] = ei;
             dv[i] = v[a[i]] - v[b[i]];
         }
-        nlPowers<Real>(m, e, e, K + c0, pw + c0, lMin + c0, lMax + c0, P);
+        nlAllPowers<Real>(m, e, e, K + c0, pw + c0, lMin + c0, lMax + c0, Pf, ok, P);
         const float* __restrict k = K + c0;
         const float* __restrict d = D + c0;
         const float* __restrict p = pw + c0;
@@ -242,7 +295,7 @@ nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
             const Real ei = e[i];
             const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
             const Real p1 = ei < 0 ? -f1 : f1;
-            Real F = p[i] == 1.f ? p1 : P[i];
+            Real F = p[i] == 1.f ? p1 : ok[i] ? Pf[i] : P[i];
             F = F + d[i] * dv[i];
             const bool in = lo[i] < ei && ei < hi[i];
             oa[i] = in ? -F : -Real(0); // f[a] -= F is f[a] + (-F), exactly
@@ -260,7 +313,8 @@ nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
          const float* __restrict lMax, Real* __restrict store, Real* __restrict sa0, Real* __restrict sa1,
          Real* __restrict sa2, Real* __restrict sb0, Real* __restrict sb1, Real* __restrict sb2) {
     alignas(64) Real d0[kNLChunk], d1[kNLChunk], d2[kNLChunk], len[kNLChunk], e[kNLChunk], r[kNLChunk],
-        P[kNLChunk];
+        P[kNLChunk], Pf[kNLChunk];
+    alignas(64) std::int32_t ok[kNLChunk];
     for (int c0 = 0; c0 < n; c0 += kNLChunk) {
         const int m = n - c0 < kNLChunk ? n - c0 : kNLChunk;
         const std::int32_t* __restrict a = A + c0;
@@ -296,7 +350,7 @@ nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
             }
             st[i] = L;
         }
-        nlPowers<Real>(m, len, e, K + c0, pw + c0, lMin + c0, lMax + c0, P);
+        nlAllPowers<Real>(m, len, e, K + c0, pw + c0, lMin + c0, lMax + c0, Pf, ok, P);
         const float* __restrict k = K + c0;
         const float* __restrict d = D + c0;
         const float* __restrict p = pw + c0;
@@ -317,7 +371,7 @@ nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
             const Real rate = VelocityDamping ? r[i] * u : r[i];
             const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
             const Real p1 = ei < 0 ? -f1 : f1;
-            Real F = p[i] == 1.f ? p1 : P[i];
+            Real F = p[i] == 1.f ? p1 : ok[i] ? Pf[i] : P[i];
             F = F + d[i] * rate;
             const bool in = lo[i] < L && L < hi[i];
             const Real F0 = (F * d0[i]) * u;

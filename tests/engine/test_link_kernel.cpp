@@ -396,6 +396,55 @@ TEST(NLLinkKernel, PowerOfOneIsExact) {
         }
 }
 
+// The float state's powers without std::pow (Pow 0.5, 1.5, 2, 3; linkkernel::
+// nlFastPowers) are std::pow's wherever they are taken, and they are taken almost
+// everywhere: random arguments over 60 binades, both signs of e and K, and the edges
+// (0, -0, subnormal, huge, inf, NaN: std::pow for the non-finite ones).
+TEST(NLLinkKernel, FastPowersAreStdPow) {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> mant(1.f, 2.f), kk(-2.f, 2.f);
+    const int n = mss::linkkernel::kNLChunk;
+    std::vector<float> e(n), K(n), pw(n), Pf(n);
+    std::vector<std::int32_t> ok(n);
+    long wrong = 0;
+    const float edges[] = { 0.f, -0.f, 1e-45f, -1e-40f, 3e38f, -1e30f, HUGE_VALF, -HUGE_VALF, NAN };
+    for (float p : { 1.5f, 3.f, 2.f, 0.5f, 1.25f }) {
+        long taken = 0, total = 0;
+        for (int rep = 0; rep < 4000; ++rep) {
+            for (int i = 0; i < n; ++i) {
+                e[i] = std::ldexp(mant(rng), int(rng() % 60) - 30) * (rng() % 2 ? 1.f : -1.f);
+                K[i] = i % 17 == 0 ? 0.f : kk(rng) * std::pow(10.f, float(int(rng() % 7)) - 3.f);
+                pw[i] = p;
+            }
+            if (rep == 0)
+                for (int i = 0; i < 9; ++i)
+                    e[i] = edges[i];
+            mss::linkkernel::nlFastPowers<float>(n, e.data(), K.data(), pw.data(), Pf.data(), ok.data());
+            for (int i = 0; i < n; ++i) {
+                ++total;
+                if (!ok[i])
+                    continue;
+                ++taken;
+                const float want = mss::linkkernel::nlPower<float>(K[i], e[i], p);
+                wrong += std::memcmp(&want, &Pf[i], sizeof want) != 0;
+            }
+            if (rep == 0)
+                for (int i = 6; i < 9; ++i) // inf and NaN arguments: std::pow
+                    EXPECT_EQ(ok[i], 0) << e[i];
+        }
+        if (p == 1.25f)
+            EXPECT_EQ(taken, 0) << "Pow 1.25 has no shortcut";
+        else
+            EXPECT_GT(taken, total - total / 10000 - 3) << p; // all but a few (inf, NaN: 3)
+    }
+    EXPECT_EQ(wrong, 0);
+    // double state: always std::pow
+    std::vector<double> ed(n, 1.5), Pd(n);
+    mss::linkkernel::nlFastPowers<double>(n, ed.data(), K.data(), pw.data(), Pd.data(), ok.data());
+    for (int i = 0; i < n; ++i)
+        EXPECT_EQ(ok[i], 0);
+}
+
 // The default is the two-pass kernel, and asking for a variant the CPU lacks falls back.
 TEST(LinkKernel, DefaultIsTwoPass) {
     mss::Network<2, float> fresh;
