@@ -9,7 +9,9 @@
 // four corners fixed), 3D lattices N^3 (links along +x, +y, +z, the 8 corners fixed), a
 // random 2D network of 1000 masses with 3000 links between random pairs (3 per mass, 6
 // link ends per mass on average), 200 masses in 2D linked all to all (19,900 links, the
-// size of examples/emergence.scd, with linear links). K = 0.1,
+// size of examples/emergence.scd, with linear links), and the 2D 32 x 32 mesh with NLlinks
+// instead of links (Pow 1.5, the scene, and Pow 1; gates open; the time split
+// then gives links and masses for every kernel). K = 0.1,
 // D = 0.001, masses 1, a random start of +-0.1 around the grid. Each kernel steps the
 // same scene; the driver checks their final states are bit-identical.
 // For each scene and kernel it prints ns per mass per sample and per link per sample

@@ -248,8 +248,8 @@ inline __attribute__((always_inline)) void nlPowers(const int n, const Real* __r
                                                                            : Real(0);
 }
 
-// Both power loops for a chunk, skipped when every Pow in it is 1 (then ok, Pf and P are
-// not read: the forces take K |e|).
+// Both power loops for a chunk, skipped when every Pow in it is 1 (the forces then take
+// K |e|; ok, Pf and P are zeroed, so no lane reads an unset value).
 template <typename Real>
 inline __attribute__((always_inline)) void nlAllPowers(const int n, const Real* __restrict g, const Real* __restrict e,
                                                        const float* __restrict K, const float* __restrict pw,
@@ -259,8 +259,14 @@ inline __attribute__((always_inline)) void nlAllPowers(const int n, const Real* 
     int other = 0;
     for (int i = 0; i < n; ++i)
         other |= pw[i] != 1.f;
-    if (!other)
+    if (!other) {
+        for (int i = 0; i < n; ++i) {
+            ok[i] = 0;
+            Pf[i] = 0;
+            P[i] = 0;
+        }
         return;
+    }
     nlFastPowers<Real>(n, e, K, pw, Pf, ok);
     nlPowers<Real>(n, g, e, K, pw, lMin, lMax, ok, P);
 }
