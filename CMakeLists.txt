@@ -49,7 +49,7 @@ else()
     target_compile_options(mss_engine INTERFACE -ffp-contract=off -fno-math-errno -Wall -Wextra)
 endif()
 
-mss_add_plugin(MSS plugins/MSS/MSS.cpp)
+mss_add_plugin(MSS plugins/MSS/MSS.cpp plugins/MSS/MSSDefine.cpp)
 mss_add_plugin(MSSString plugins/MSSString/MSSString.cpp)
 # MSSModal: the mssModes BufGen eigen-decomposes models with Eigen (header-only), off the RT thread.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -44,24 +44,19 @@
 // factor within their room); otherwise it keeps playing the old model, says why, and
 // replies /mss_outgrown nodeID ugenIndex bufnum, so that the language can make the synth
 // again. A UGen that could not start (e.g. its Buffer held no model yet) replies the same
-// when a model arrives. The mssDefine BufGen makes such a write:
-//   /b_gen modelBuf "mssDefine" sourceBuf
-//   copies the model in sourceBuf into modelBuf, in new memory of the larger of the two
-//   sizes (zeros after the model), swapped in between two blocks: a playing UGen never
-//   reads a half-written model.
+// when a model arrives. The mssDefine BufGen (MSSDefine.cpp) makes such a write.
 
 #include "SC_PlugIn.hpp"
 #include "mss_counters.hpp"
 #include "mss_instance.hpp"
-#include "mss_message_budget.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <new>
 #include <utility>
 
 static InterfaceTable* ft;
 
+#include "mss_node_replies.hpp"
 #include "mss_unit_base.hpp"
 
 namespace mss {
@@ -107,12 +102,7 @@ public:
         mHasStatus = false;
         mDeclared = false; // (setUp checks the declaration before any input is read)
         // the state-reply queue: here, once, even for a UGen that fails (its refusals)
-        mStateReplies = RTAlloc(mWorld, MessageBudget::stateBytes());
-        mBudget.attach(mStateReplies);
-        if (!mStateReplies)
-            Print("%s: not enough real-time memory for the reply queue (%.1f KB); raise ServerOptions.memSize\n",
-                  UnitName<Dim>::value, double(MessageBudget::stateBytes()) / 1024.0);
-        if (!mStateReplies || !setUp()) {
+        if (!mReplies.attach(this, mName) || !setUp()) {
             mInst = nullptr; // a failed model plays silence; the destructor still frees memory
             failed();        // and waits for a model it can start with
             mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::waitForModel>();
@@ -133,8 +123,7 @@ public:
     ~MSSUnit() {
         if (mMemory)
             RTFree(mWorld, mMemory);
-        if (mStateReplies)
-            RTFree(mWorld, mStateReplies);
+        mReplies.release();
     }
 
     // One pmpd message, from /u_cmd nodeID ugenIndex "name" args... Structure commands
@@ -146,7 +135,7 @@ public:
     // only from those replies, agrees with the server either way.
     void command(const CommandSpec& cmd, sc_msg_iter* args) {
         const float row = float(&cmd - kCommands);
-        if (!mBudget.admit(maxStateReplies(cmd.op)))
+        if (!mReplies.admit(maxStateReplies(cmd.op)))
             return;
         if (!mInst) {
             post("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
@@ -154,18 +143,12 @@ public:
             return;
         }
         float argv[kMaxCommandArgs];
-        int argc = 0;
-        while (args->remain() > 0 && args->tags && args->tags[args->count]) {
-            char tag = args->nextTag();
-            if (tag != 'f' && tag != 'i' && tag != 'd') {
-                post("%s: %s ignored: arguments must be numbers (group names are resolved by MSSController)\n",
-                     UnitName<Dim>::value, cmd.name);
-                refused(row, Refusal::BadArgument);
-                return;
-            }
-            float v = args->getf();
-            if (argc < kMaxCommandArgs)
-                argv[argc++] = v;
+        int argc;
+        if (!unit::numberArgs(args, argv, kMaxCommandArgs, argc)) {
+            post("%s: %s ignored: arguments must be numbers (group names are resolved by MSSController)\n",
+                 UnitName<Dim>::value, cmd.name);
+            refused(row, Refusal::BadArgument);
+            return;
         }
         Error err;
         mReply.start(nullptr);
@@ -178,22 +161,16 @@ public:
             if (cmd.op == Op::Reset)
                 recovered();
             replyChanges(row);
-            mBudget.answer(mReply, sender()); // a query's answer: /mss_<query> nodeID ugenIndex values...
+            mReplies.answer(mReply); // a query's answer: /mss_<query> nodeID ugenIndex values...
         }
         if (mReply.truncated)
             post("%s: %s: the reply was cut to %d values\n", UnitName<Dim>::value, cmd.name, Reply::kMaxReply);
         bindTables(); // a command may have named new tables (tabLink, iMatrix)
     }
 
-    // Every node reply this UGen sends goes through here (the state replies and the
-    // queries' answers through mBudget first).
-    void sendNodeReply(const char* path, int n, const float* values) {
-        SendNodeReply(&mParent->mNode, mParentIndex, path, n, values);
-    }
-
     void refused(float row, Refusal why) {
         const float v[2] = { row, float(int(why)) };
-        mBudget.state(kRefusedReply, 2, v, sender());
+        mReplies.state(kRefusedReply, 2, v);
     }
 
     // One done reply per element the command made or changed: command, record, index, the record.
@@ -210,7 +187,7 @@ public:
                 std::copy(mChanges.binding, mChanges.binding + n, v + 3);
             } else if (c.record != kRecordAll)
                 n = mInst->recordOf(c.record, c.index, v + 3);
-            mBudget.state(kDoneReply, 3 + n, v, sender());
+            mReplies.state(kDoneReply, 3 + n, v);
         }
     }
 
@@ -279,7 +256,7 @@ private:
         if (!unit::loopsInput(name, in0(Loops), mLoops))
             return false;
 
-        SndBuf* buf = findBuffer();
+        SndBuf* buf = mModelBuf.find(this);
         if (!buf)
             return MSS_UNIT_FAIL(name, "model buffer %g does not exist", double(in0(BufNum)));
         // The Buffer is parsed once, here, for the memory and for the load (under its lock).
@@ -289,10 +266,10 @@ private:
         if (parsed != Parsed::Ok)
             return MSS_UNIT_FAIL(name, "buffer %g: %s", double(in0(BufNum)), buf->data ? err.text() : "not allocated");
         const ModelHeader& header = m.header;
-        mState.bufnum = in0(StateBuf);
-        if (mState.bufnum >= 0.f && unit::findBuffer(this, mState.bufnum) == buf)
+        mState.buffer.bind(this, in0(StateBuf));
+        if (mState.buffer.given() && mState.buffer.find(this) == buf)
             return MSS_UNIT_FAIL(name, "stateBuf %g is the model Buffer itself (the state would overwrite the "
-                                 "model); give it a Buffer of its own", double(mState.bufnum));
+                                 "model); give it a Buffer of its own", double(mState.buffer.number()));
         mState.every = in0(StateEvery) >= 1.f && in0(StateEvery) < 1e6f ? int(in0(StateEvery)) : 0;
         if (header.dim != Dim)
             return MSS_UNIT_FAIL(name, "buffer %g holds a %dD model; play it with MSS%dD", double(in0(BufNum)),
@@ -333,8 +310,6 @@ private:
         return true;
     }
 
-    SndBuf* findBuffer() { return mModelBuf.find(this); }
-
     // Parses the model Buffer once, under its lock, and hands f what it holds (f returns
     // a bool, returned here; m.data is valid only inside f).
     template <typename F> bool withModel(F&& f) {
@@ -358,7 +333,7 @@ private:
 
     void replyOutgrown() {
         float bufnum = in0(BufNum);
-        SendNodeReply(&mParent->mNode, mParentIndex, "/mss_outgrown", 1, &bufnum);
+        mReplies.send("/mss_outgrown", 1, &bufnum);
     }
 
     // A new model in the Buffer (MSSDef): reloaded in place when it fits, otherwise the
@@ -459,46 +434,14 @@ private:
             for (int k = 0; k < n; ++k) {
                 float idx = float(broken[k]);
                 post("%s: xlink %d broke\n", UnitName<Dim>::value, broken[k]);
-                mBudget.reply("/mss_broken", 1, &idx, sender());
+                mReplies.reply("/mss_broken", 1, &idx);
             }
         if (int lost = mInst->takeBrokenLost())
             post("%s: %d more xlinks broke (not listed)\n", UnitName<Dim>::value, lost);
     }
 
-    // What sends this unit's node replies (for mBudget).
-    auto sender() {
-        return [this](const char* name, int n, const float* values) { sendNodeReply(name, n, values); };
-    }
-    // A post, within the period's budget on a realtime server (in NRT, posts are written
-    // as they come, through no queue: every one is kept).
-    template <typename... Args> void post(const char* format, Args... args) {
-        if (!mWorld->mRealTime || mBudget.allowPost())
-            Print(format, args...);
-    }
-    // Each control period: the budget again, a deferred answer's rest, and (at most once a
-    // second) how much was dropped: a post and /mss_dropped replies posts.
-    // The report goes before the queued replies, so that the budget always has room for it.
-    void beginPeriod() {
-        mBudget.startPeriod();
-        report();
-        mBudget.flush(sender());
-    }
-    void report() {
-        int replies = 0, posts = 0, notApplied = 0;
-        const int interval = mWorld->mBufRate.mSampleRate >= 1.0 ? int(mWorld->mBufRate.mSampleRate) : 1;
-        if (!mBudget.reportDue(interval, replies, posts, notApplied))
-            return;
-        if (replies > 0 || posts > 0)
-            Print("%s: %d node replies and %d posts dropped (at most %d replies and %d posts per control period "
-                  "and unit; one query answer at a time spreads over several): send fewer queries at once\n",
-                  UnitName<Dim>::value, replies, posts, MessageBudget::kRepliesPerPeriod,
-                  MessageBudget::kPostsPerPeriod);
-        if (notApplied > 0)
-            post("%s: %d commands not applied: the server's reply queue was full; send fewer at once\n",
-                 UnitName<Dim>::value, notApplied);
-        const float dropped[3] = { float(replies), float(posts), float(notApplied) };
-        mBudget.reply(kDroppedReply, 3, dropped, sender());
-    }
+    template <typename... Args> void post(const char* format, Args... args) { mReplies.post(format, args...); }
+    void beginPeriod() { mReplies.beginPeriod(); }
 
     // The model's outputs (the status output, if any, is not one of them).
     int collectOutputs(float** outs) {
@@ -598,8 +541,7 @@ private:
     bool mTableWarned;
     Reply mReply; // a query's answer, sent as a node reply
     Changes mChanges; // what a structure command made or changed, replied done
-    MessageBudget mBudget; // node replies and posts per control period
-    void* mStateReplies;   // mBudget's queue of state replies (RT memory, from construction)
+    unit::NodeReplies mReplies; // node replies and posts per control period (the budget)
 };
 
 template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {
@@ -618,30 +560,7 @@ template <int Dim, std::size_t... C> void registerCommands(std::index_sequence<C
     DefineUnitCmd(UnitName<Dim>::value, "integrator", &integratorCommand<Dim>);
 }
 
-// /b_gen modelBuf "mssDefine" sourceBuf (non-real-time thread; see the top).
-void defineGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
-    const float source = msg->getf(-1.f);
-    if (!(source >= 0.f) || source >= float(world->mNumSndBufs)) {
-        Print("mssDefine: source buffer %g does not exist\n", double(source));
-        return;
-    }
-    const SndBuf* from = world->mSndBufsNonRealTimeMirror + uint32(source);
-    ModelHeader h;
-    Error err;
-    if (!from->data || !readHeader(from->data, long(from->samples), h, err)) {
-        Print("mssDefine: buffer %g: %s\n", double(source), from->data ? err.text() : "not allocated");
-        return;
-    }
-    const long size = h.totalSize;
-    const long frames = buf->data && buf->samples > size ? long(buf->samples) : size;
-    const float* data = from->data; // BufAlloc below replaces buf's data, never from's
-    if (BufAlloc(buf, 1, int(frames), world->mSampleRate) != 0) {
-        Print("mssDefine: cannot allocate %ld floats\n", frames);
-        return;
-    }
-    std::memcpy(buf->data, data, sizeof(float) * std::size_t(size));
-    std::memset(buf->data + size, 0, sizeof(float) * std::size_t(frames - size));
-}
+void registerDefine(InterfaceTable* table); // MSSDefine.cpp
 
 template <int Dim> void registerNetwork() {
     registerUnit<MSSUnit<Dim>>(ft, UnitName<Dim>::value, true);
@@ -656,5 +575,5 @@ PluginLoad(MSSUGens) {
     mss::registerNetwork<1>();
     mss::registerNetwork<2>();
     mss::registerNetwork<3>();
-    DefineBufGen("mssDefine", &mss::defineGen);
+    mss::registerDefine(inTable);
 }

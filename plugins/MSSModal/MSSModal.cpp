@@ -103,7 +103,8 @@ private:
             return false;
         if (!unit::integerInput(mName, "numInlets", in0(1), 0, ports::kMaxNetworkSignals, mInlets))
             return false;
-        SndBuf* buf = unit::findBuffer(this, in0(0));
+        mModes.bind(this, in0(0));
+        SndBuf* buf = mModes.find(this);
         if (!buf)
             return MSS_UNIT_FAIL(mName, "modes buffer %g does not exist", double(in0(0)));
         LOCK_SNDBUF_SHARED(buf);
@@ -151,6 +152,7 @@ private:
         }
     }
 
+    unit::BoundBuffer mModes; // the modes Buffer
     void* mMemory;
     modal::ModalBank* mBank;
     Signal* mSignals;

@@ -119,6 +119,10 @@ private:
             return false;
         if (!unit::integerInput(mName, "numScanners", in0(NumScanners), 0, kMaxScanners, mNumScanners))
             return false;
+        mModelBuf.bind(this, in0(BufNum));
+        mTrajBuf.bind(this, in0(TrajBuf));
+        mExciteBuf.bind(this, in0(ExciteBuf));
+        mShapeBuf.bind(this, in0(ShapeBuf));
         Config c;
         ScannerSpec specs[kMaxScanners]; // copied by Scanner::init
         int interp, excite, fmt = 0;
@@ -128,8 +132,7 @@ private:
             return MSS_SCAN_FAIL("exciteType must be 0 (hammer) or 1 (pluck)");
         c.interp = Interp(interp);
         c.excite = Excite(excite);
-        mShapeBuf = in0(ShapeBuf);
-        if (mShapeBuf >= 0.f) {
+        if (mShapeBuf.given()) {
             int q, t;
             if (!code(in0(ShapeFormat), int(Format::Count), fmt) || !code(in0(ShapeQuantity), int(Quantity::Count), q)
                 || !code(in0(ShapeTable), int(Table::Count), t))
@@ -151,7 +154,7 @@ private:
         c.scanners = specs;
 
         // the model's counts, from its Buffer
-        SndBuf* buf = unit::findBuffer(this, in0(BufNum));
+        SndBuf* buf = mModelBuf.find(this);
         if (!buf)
             return MSS_SCAN_FAIL("model buffer %g does not exist", double(in0(BufNum)));
         ModelHeader header;
@@ -163,16 +166,16 @@ private:
             if (!readHeader(buf->data, long(buf->samples), header, err))
                 return MSS_SCAN_FAIL("buffer %g: %s", double(in0(BufNum)), err.text());
         }
-        if (mShapeBuf >= 0.f && unit::findBuffer(this, mShapeBuf) == buf)
+        if (mShapeBuf.given() && mShapeBuf.find(this) == buf)
             return MSS_SCAN_FAIL("shapeBuf %g is the model Buffer itself (the shape would overwrite the model); give "
-                                 "it a Buffer of its own", double(mShapeBuf));
+                                 "it a Buffer of its own", double(mShapeBuf.number()));
         if (header.dim != 1)
             return MSS_SCAN_FAIL("buffer %g holds a %dD model; scanning reads 1D models", double(in0(BufNum)), header.dim);
         c.counts = header.counts;
-        if (in0(TrajBuf) >= 0.f) {
-            SndBuf* tb = unit::findBuffer(this, in0(TrajBuf));
+        if (mTrajBuf.given()) {
+            SndBuf* tb = mTrajBuf.find(this);
             if (!tb || !tb->data || tb->frames < 2)
-                return MSS_SCAN_FAIL("trajectory buffer %g does not exist or holds fewer than 2 frames", double(in0(TrajBuf)));
+                return MSS_SCAN_FAIL("trajectory buffer %g does not exist or holds fewer than 2 frames", double(mTrajBuf.number()));
             c.massPoints = c.linkPoints = int(tb->frames);
         }
         if (!Scanner::check(c, err))
@@ -202,46 +205,38 @@ private:
         float* last = mRamp + std::size_t(mNumScanners) * block;
         for (int s = 0; s < mNumScanners; ++s)
             last[s] = in0(FirstScanner + kScannerInputs * s + 3);
-        if (mShapeBuf >= 0.f)
+        if (mShapeBuf.given())
             checkShapeBuffer();
         return true;
     }
 
     bool load(Error& err) {
-        SndBuf* buf = unit::findBuffer(this, in0(BufNum));
-        if (!buf)
-            return err.fail("model buffer %g does not exist", double(in0(BufNum)));
-        LOCK_SNDBUF_SHARED(buf);
-        if (!buf->data)
-            return err.fail("model buffer %g is not allocated", double(in0(BufNum)));
-        if (!mScan->load(buf->data, long(buf->samples), err))
-            return false;
-        return true;
+        return mModelBuf.read(this, err, [&](const float* data, long samples) { return mScan->load(data, samples, err); });
     }
 
     void checkShapeBuffer() {
-        SndBuf* b = unit::findBuffer(this, mShapeBuf);
+        SndBuf* b = mShapeBuf.find(this);
         if (!b || !b->data) {
             Print("%s: shape buffer %g does not exist or is not allocated; nothing is written\n", mName,
-                  double(mShapeBuf));
+                  double(mShapeBuf.number()));
             mWarnedShapeBuf = true;
             return;
         }
         const int half = int(b->frames) / 2;
         if (mShapeFormat != Format::Plain && (half < 1 || (half & (half - 1)) != 0))
             Print("%s: shape buffer %g has %d frames; Osc and Shaper need twice a power of two\n", mName,
-                  double(mShapeBuf), int(b->frames));
+                  double(mShapeBuf.number()), int(b->frames));
     }
 
     // The shape into its Buffer; false (zeros written) if the table held NaN.
     bool writeShape() {
-        if (mShapeBuf < 0.f)
+        if (!mShapeBuf.given())
             return true;
-        SndBuf* b = unit::findBuffer(this, mShapeBuf);
+        SndBuf* b = mShapeBuf.find(this);
         if (!b || !b->data) {
             if (!mWarnedShapeBuf)
                 Print("%s: shape buffer %g does not exist or is not allocated; nothing is written\n", mName,
-                      double(mShapeBuf));
+                      double(mShapeBuf.number()));
             mWarnedShapeBuf = true;
             return true;
         }
@@ -255,7 +250,7 @@ private:
     }
 
     void readTrajectory() {
-        SndBuf* b = unit::findBuffer(this, in0(TrajBuf));
+        SndBuf* b = mTrajBuf.find(this);
         bool ok = false;
         if (b) {
             LOCK_SNDBUF_SHARED(b);
@@ -264,7 +259,7 @@ private:
         if (!ok && !mWarnedTrajectory) {
             Print("%s: trajectory buffer %g holds an index that is not an element of the model (or is gone); "
                   "those points keep their previous element\n",
-                  mName, double(in0(TrajBuf)));
+                  mName, double(mTrajBuf.number()));
             mWarnedTrajectory = true;
         }
     }
@@ -277,7 +272,7 @@ private:
             silence(nSamples);
             return;
         }
-        if (in0(TrajBuf) >= 0.f)
+        if (mTrajBuf.given())
             readTrajectory();
         // inputs UpdateRate .. Centre, in the engine's order
         static Signal Inputs::*const kSignals[] = { &Inputs::updateRate, &Inputs::trig,      &Inputs::excitePos,
@@ -304,7 +299,7 @@ private:
             outs[s] = out(s);
         int updates;
         {
-            SndBuf* eb = in0(ExciteBuf) >= 0.f ? unit::findBuffer(this, in0(ExciteBuf)) : nullptr;
+            SndBuf* eb = mExciteBuf.given() ? mExciteBuf.find(this) : nullptr;
             if (eb) {
                 LOCK_SNDBUF_SHARED(eb);
                 inputs.exciteShape = eb->data;
@@ -336,7 +331,7 @@ private:
     Signal* mSignals;
     float* mRamp; // numScanners ramps of bufferSize, then the last value of each scanner's signal
     int mNumScanners;
-    float mShapeBuf;
+    unit::BoundBuffer mModelBuf, mTrajBuf, mExciteBuf, mShapeBuf; // the Buffer inputs (mss_unit_base.hpp)
     Format mShapeFormat;
     std::int64_t mUpdates; // updates made, modulo kUpdateWrap
     bool mWarnedTrajectory, mWarnedShapeBuf;

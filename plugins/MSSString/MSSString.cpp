@@ -165,8 +165,8 @@ private:
         const std::size_t tunerBytes = mPhysical ? Tuner::bytesNeeded(axes, Dim) : 0;
         const std::size_t block = std::size_t(bufferSize());
         const int nIn = int(numInputs());
-        mStateBuf = in0(L::StateBuf);
-        const bool state = mStateBuf >= 0.f;
+        mStateBuf.bind(this, in0(L::StateBuf));
+        const bool state = mStateBuf.given();
         const std::size_t bytes = sizeof(Model) + sizeof(Tuner) + 8 * Arena::kAlign + modelBytes + tunerBytes
             + sizeof(StepCoeffs) * (block + 1) + sizeof(float) * std::size_t(nIn) * (block + 1)
             + sizeof(Exciter) * std::size_t(mNumEx + 1) + sizeof(Pickup) * std::size_t(mNumPk)
@@ -405,7 +405,7 @@ private:
         }
     }
 
-    SndBuf* stateBuffer() { return unit::findBuffer(this, mStateBuf); }
+    SndBuf* stateBuffer() { return mStateBuf.find(this); }
 
     int stateChannels() {
         SndBuf* b = stateBuffer();
@@ -452,7 +452,7 @@ private:
     Pickup* mPk;
     double* mAmp; // smoothed mean squares, then this block's sums (stateBuf only)
     float mParam[4];
-    float mStateBuf;
+    unit::BoundBuffer mStateBuf;
     int mNumMasses;
     int mNumEx, mNumPk;
     int mLoops;

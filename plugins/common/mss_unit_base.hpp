@@ -72,9 +72,10 @@ private:
     float mStatus = 0.f;
 };
 
-// A Buffer input the UGen reads: found by number (global or LocalBuf), read under its
-// shared lock, and followed: the server's count of whole writes (b_alloc, b_gen, ...)
-// tells when it was replaced.
+// A Buffer input the UGen reads or writes (every wrapper's Buffer inputs are bound so,
+// at construction: they are init-time inputs): found by number (global or LocalBuf; -1
+// or any negative number: none), read under its shared lock, and followed: the server's
+// count of whole writes (b_alloc, b_gen, ...) tells when it was replaced.
 class BoundBuffer {
 public:
     void bind(Unit* unit, float bufnum) {
@@ -82,6 +83,8 @@ public:
         mWrites = bufferWrites(unit, bufnum);
     }
     float number() const { return mNumber; }
+    // Whether the input names a Buffer at all (not -1: none).
+    bool given() const { return mNumber >= 0.f; }
     SndBuf* find(Unit* unit) const { return findBuffer(unit, mNumber); }
     // Whether it was written whole since the last look.
     bool rewritten(Unit* unit) {
@@ -154,18 +157,18 @@ struct SignalTable {
 // with every >= 1, recorded (one frame of numChannels values every `every` blocks, frames
 // in a ring). Warned once when the Buffer does not exist.
 struct StateWriter {
-    float bufnum = -1.f;
+    BoundBuffer buffer; // none (-1) until bound
     int every = 0;
     std::int64_t block = 0, frame = 0; // since the start: 64-bit, for any running time
     bool warned = false;
 
     template <typename Write> void write(Unit* unit, const char* name, Write&& f) {
-        if (bufnum < 0.f)
+        if (!buffer.given())
             return;
-        SndBuf* buf = findBuffer(unit, bufnum);
+        SndBuf* buf = buffer.find(unit);
         if (!buf) {
             if (!warned)
-                Print("%s: state buffer %g does not exist; readout slots not written\n", name, double(bufnum));
+                Print("%s: state buffer %g does not exist; readout slots not written\n", name, double(buffer.number()));
             warned = true;
             return;
         }

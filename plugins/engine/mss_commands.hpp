@@ -112,19 +112,10 @@ inline constexpr const char* kRoleNames[] = { "set", "create", "restructure", "q
 enum class Refusal : int { BadArgument = 0, NoElement, Capacity, NotInDimension, NoModel, TooLarge, Count };
 inline constexpr const char* kRefusalNames[] = { "badArgument", "noElement", "capacity", "notInDimension", "noModel",
                                                  "tooLarge" };
-// The node replies of the structure protocol:
-//   /mss_done nodeID ugenIndex command record index values...  (command: its row in kCommands;
-//     record: mss::format::Record, values: that record as the Buffer holds it; record -1,
-//     index -1: the model was emptied (reset))
-//   /mss_refused nodeID ugenIndex command reason
-//   /mss_dropped nodeID ugenIndex replies posts notApplied  (what the per-period budget
-//     dropped since its last report, at most once a second: query answers and posts, and
-//     the commands not run because the reply queue had no room for their replies:
-//     mss_message_budget.hpp. Done and refused replies are never dropped.)
-inline constexpr const char* kDoneReply = "/mss_done";
-inline constexpr const char* kRefusedReply = "/mss_refused";
-inline constexpr const char* kDroppedReply = "/mss_dropped";
+// The node replies of the structure protocol (kDoneReply, kRefusedReply, kDroppedReply):
+// mss_reply.hpp.
 constexpr int kRecordAll = -1;
+static_assert(kMaxStateReplyFloats == 3 + format::kXLinkSize, "a done reply: command, record, index, an xlink's record");
 
 constexpr Target targetOf(Op op) {
     switch (op) {

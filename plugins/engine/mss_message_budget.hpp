@@ -23,11 +23,9 @@
 //     once per report interval.
 #pragma once
 
-#include "mss_model_format.hpp"
-#include "mss_queries.hpp"
+#include "mss_reply.hpp" // Reply, kMaxStateReplyFloats (not the network)
 
 #include <cstddef>
-
 #include <cstring>
 
 namespace mss {
@@ -39,7 +37,7 @@ public:
     // The state-reply FIFO: entries, and the floats of the largest state reply (a done
     // reply's command, record, index and an xlink's record).
     static constexpr int kStateEntries = 256;
-    static constexpr int kStateFloats = 3 + format::kXLinkSize;
+    static constexpr int kStateFloats = kMaxStateReplyFloats;
     struct StateReply {
         const char* name;
         int count;

@@ -5,36 +5,12 @@
 #pragma once
 
 #include "mss_network.hpp"
+#include "mss_reply.hpp"
 
 #include <cmath>
 #include <initializer_list>
 
 namespace mss {
-
-// A reply for the host to send: name and up to kMaxReply values. Fixed storage (RT-safe).
-// record > 0: the values are count / record replies of record values each, sent one by
-// one (massInfo, linkInfo without an index: pmpd's one message per element).
-struct Reply {
-    static constexpr int kMaxReply = 512;
-    const char* name = nullptr;
-    float values[kMaxReply];
-    int count = 0;
-    int record = 0;
-    bool truncated = false;
-
-    void start(const char* n, int recordSize = 0) {
-        name = n;
-        count = 0;
-        record = recordSize;
-        truncated = false;
-    }
-    void add(float v) {
-        if (count < kMaxReply)
-            values[count++] = v;
-        else
-            truncated = true;
-    }
-};
 
 // Condition codes of testMass (pairs code value, distance: code x.. r), as MSSController
 // encodes pmpd's keywords. "Sup" is >=, "Inf" is < (pmpd); norms compare squares.

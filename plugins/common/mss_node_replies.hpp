@@ -1,0 +1,108 @@
+// What a unit says, within its per-period budget (mss_message_budget.hpp): node replies
+// (the structure protocol's state replies, never dropped; query answers; others such as
+// /mss_broken) and posts, the report of what was dropped (at most once a second), and a
+// command's numeric arguments. Independent of the network (portability.headers checks it).
+//
+// Include after SC_PlugIn.hpp and after the plugin's `static InterfaceTable* ft;`.
+#pragma once
+
+#include "mss_message_budget.hpp"
+
+namespace mss::unit {
+
+class NodeReplies {
+public:
+    // At construction: the state-reply FIFO's RT memory, taken once (even by a UGen that
+    // fails, for its refusals). False (posted) when there is none: then no command runs.
+    bool attach(Unit* unit, const char* name) {
+        mUnit = unit;
+        mName = name;
+        mMemory = RTAlloc(unit->mWorld, MessageBudget::stateBytes());
+        mBudget.attach(mMemory);
+        if (!mMemory)
+            Print("%s: not enough real-time memory for the reply queue (%.1f KB); raise ServerOptions.memSize\n",
+                  name, double(MessageBudget::stateBytes()) / 1024.0);
+        return mMemory != nullptr;
+    }
+    // In the destructor.
+    void release() {
+        if (mMemory)
+            RTFree(mUnit->mWorld, mMemory);
+        mMemory = nullptr;
+    }
+
+    // Whether a command that can send up to `replies` state replies may run (if not, it
+    // is counted as not applied and must not run).
+    bool admit(int replies) { return mBudget.admit(replies); }
+    // A state reply (done, refused): queued, never dropped.
+    void state(const char* path, int n, const float* values) { mBudget.state(path, n, values, sender()); }
+    // A query's answer (/mss_<query>): as far as the budget goes, the rest in the next periods.
+    void answer(const Reply& r) { mBudget.answer(r, sender()); }
+    // Any other reply: false (and counted) when the period's budget is spent.
+    bool reply(const char* path, int n, const float* values) { return mBudget.reply(path, n, values, sender()); }
+    // A reply outside the budget (the rare /mss_outgrown).
+    void send(const char* path, int n, const float* values) {
+        SendNodeReply(&mUnit->mParent->mNode, mUnit->mParentIndex, path, n, values);
+    }
+
+    // A post, within the period's budget on a realtime server (in NRT, posts are written
+    // as they come, through no queue: every one is kept).
+    template <typename... Args> void post(const char* format, Args... args) {
+        if (!mUnit->mWorld->mRealTime || mBudget.allowPost())
+            Print(format, args...);
+    }
+
+    // Each control period: the budget again, (at most once a second) how much was
+    // dropped: a post and /mss_dropped replies posts notApplied, then the queued state
+    // replies and a deferred answer's rest. The report goes before the queued replies, so
+    // that the budget always has room for it.
+    void beginPeriod() {
+        mBudget.startPeriod();
+        report();
+        mBudget.flush(sender());
+    }
+
+private:
+    struct Sender {
+        NodeReplies* self;
+        void operator()(const char* path, int n, const float* values) const { self->send(path, n, values); }
+    };
+    Sender sender() { return { this }; }
+    void report() {
+        int replies = 0, posts = 0, notApplied = 0;
+        const double rate = mUnit->mWorld->mBufRate.mSampleRate;
+        if (!mBudget.reportDue(rate >= 1.0 ? int(rate) : 1, replies, posts, notApplied))
+            return;
+        if (replies > 0 || posts > 0)
+            Print("%s: %d node replies and %d posts dropped (at most %d replies and %d posts per control period "
+                  "and unit; one query answer at a time spreads over several): send fewer queries at once\n",
+                  mName, replies, posts, MessageBudget::kRepliesPerPeriod, MessageBudget::kPostsPerPeriod);
+        if (notApplied > 0)
+            post("%s: %d commands not applied: the server's reply queue was full; send fewer at once\n", mName,
+                 notApplied);
+        const float dropped[3] = { float(replies), float(posts), float(notApplied) };
+        mBudget.reply(kDroppedReply, 3, dropped, sender());
+    }
+
+    Unit* mUnit = nullptr;
+    const char* mName = "";
+    void* mMemory = nullptr; // the FIFO (RT memory, from construction)
+    MessageBudget mBudget;
+};
+
+// A unit command's arguments, all numbers (up to `max` kept; the rest read and ignored).
+// False at the first one that is not a number (a symbol, a string, a blob).
+inline bool numberArgs(sc_msg_iter* args, float* argv, int max, int& argc) {
+    argc = 0;
+    while (args->remain() > 0 && args->tags && args->tags[args->count]) {
+        const char tag = args->nextTag();
+        if (tag != 'f' && tag != 'i' && tag != 'd')
+            return false;
+        const float v = args->getf();
+        if (argc < max)
+            argv[argc++] = v;
+    }
+    return true;
+}
+
+} // namespace mss::unit

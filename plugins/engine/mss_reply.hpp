@@ -1,0 +1,51 @@
+// MSS engine: what a host sends back to the language: a Reply (a query's answer), the
+// node reply paths of the structure protocol, and the size of its largest state reply.
+// Independent of the network, so that the hosts' reply machinery (mss_message_budget.hpp,
+// plugins/common) does not include it.
+#pragma once
+
+namespace mss {
+
+// A reply for the host to send: name and up to kMaxReply values. Fixed storage (RT-safe).
+// record > 0: the values are count / record replies of record values each, sent one by
+// one (massInfo, linkInfo without an index: pmpd's one message per element).
+struct Reply {
+    static constexpr int kMaxReply = 512;
+    const char* name = nullptr;
+    float values[kMaxReply];
+    int count = 0;
+    int record = 0;
+    bool truncated = false;
+
+    void start(const char* n, int recordSize = 0) {
+        name = n;
+        count = 0;
+        record = recordSize;
+        truncated = false;
+    }
+    void add(float v) {
+        if (count < kMaxReply)
+            values[count++] = v;
+        else
+            truncated = true;
+    }
+};
+
+// The node replies of the structure protocol:
+//   /mss_done nodeID ugenIndex command record index values...  (command: its row in kCommands;
+//     record: mss::format::Record, values: that record as the Buffer holds it; record -1,
+//     index -1: the model was emptied (reset))
+//   /mss_refused nodeID ugenIndex command reason
+//   /mss_dropped nodeID ugenIndex replies posts notApplied  (what the per-period budget
+//     dropped since its last report, at most once a second: query answers and posts, and
+//     the commands not run because the reply queue had no room for their replies:
+//     mss_message_budget.hpp. Done and refused replies are never dropped.)
+inline constexpr const char* kDoneReply = "/mss_done";
+inline constexpr const char* kRefusedReply = "/mss_refused";
+inline constexpr const char* kDroppedReply = "/mss_dropped";
+
+// The floats of the largest state reply: a done reply's command, record, index and an
+// xlink's record (3 + format::kXLinkSize; mss_commands.hpp checks it).
+constexpr int kMaxStateReplyFloats = 30;
+
+} // namespace mss
