@@ -19,11 +19,9 @@
 // Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator scheme
 // [substeps]" (this UGen's own choice, overriding the model's until reload). A reload
 // checks the whole Buffer before it replaces anything: one that fails keeps the playing
-// model. Node replies and posts are budgeted per control period (mss_message_budget.hpp):
-// the done/refused replies of the structure protocol are never dropped: they queue in a
-// FIFO (its RT memory taken at construction), and a command runs only if the FIFO has room
-// for all the replies it can send; one that has not is not run, and /mss_dropped nodeID
-// ugenIndex replies posts notApplied (at most once a second) says how many were not.
+// model. Node replies and posts are budgeted per control period (mss_node_replies.hpp,
+// mss_message_budget.hpp): done/refused replies are never dropped (a command runs only if
+// the reply queue has room for all of them; /mss_dropped says how many did not).
 // Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. The model's
 // readout section (mss_readout.hpp) adds its probes and statistics to their outputs. With a
 // status output (model header, mss_model_format.hpp) the last one is the state:
@@ -406,24 +404,7 @@ private:
             mState.write(this, mName, [this](float* dest, int n) { mInst->writeSlots(dest, n); });
     }
 
-    // Points every force table at its Buffer (they may be reallocated between blocks);
-    // a missing one reads as the identity (pmpd's behaviour), reported once.
-    void bindTables() {
-        for (int t = 0; t < mInst->numTables(); ++t) {
-            const float source = mInst->tableSource(t);
-            SndBuf* buf = unit::findBuffer(this, source);
-            if (buf && buf->data && buf->frames > 0 && buf->channels > 0) {
-                mInst->bindTable(t, buf->data, buf->frames, buf->channels);
-                continue;
-            }
-            mInst->bindTable(t, nullptr, 0, 1);
-            if (!mTableWarned) {
-                Print("%s: table buffer %g is missing or empty: its table link reads the identity\n",
-                      UnitName<Dim>::value, double(source));
-                mTableWarned = true;
-            }
-        }
-    }
+    void bindTables() { unit::bindTables(this, mName, *mInst, mTableWarned); }
 
     // Links that broke this block: a post and a /mss_broken reply (link index) each, as
     // far as the period's budget goes (the rest counted as dropped).

@@ -111,6 +111,27 @@ private:
     int mWrites = 0;
 };
 
+// Points every force table of a model instance (numTables, tableSource, bindTable) at
+// its Buffer every block (tables name their Buffers by command, and Buffers may be
+// reallocated between blocks); a missing or empty one reads as the identity (pmpd's
+// behaviour), told once (`warned`).
+template <typename Instance> void bindTables(Unit* unit, const char* name, Instance& inst, bool& warned) {
+    for (int t = 0; t < inst.numTables(); ++t) {
+        const float source = inst.tableSource(t);
+        SndBuf* buf = findBuffer(unit, source);
+        if (buf && buf->data && buf->frames > 0 && buf->channels > 0) {
+            inst.bindTable(t, buf->data, buf->frames, buf->channels);
+            continue;
+        }
+        inst.bindTable(t, nullptr, 0, 1);
+        if (!warned) {
+            Print("%s: table buffer %g is missing or empty: its table link reads the identity\n", name,
+                  double(source));
+            warned = true;
+        }
+    }
+}
+
 // A block's signal inputs as a table of Signals: `plain` inputs from `first` as they are
 // (audio rate advancing per sample, others held), then `ramped` inputs whose control-rate
 // values ramp linearly across the block to their new value (never from NaN or Inf).
