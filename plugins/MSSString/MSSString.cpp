@@ -27,6 +27,7 @@
 
 #include "SC_PlugIn.hpp"
 #include "mss_membrane.hpp"
+#include "mss_regular_coeffs.hpp"
 #include "mss_string.hpp"
 
 #include <algorithm>
@@ -182,12 +183,12 @@ private:
         void* tunerSpace = arena.take<Tuner>(1);
         void* modelMem = arena.take<char>(modelBytes);
         void* tunerMem = mPhysical ? arena.take<char>(tunerBytes) : nullptr;
-        mCoeffs = arena.take<StepCoeffs>(block + 1);
+        StepCoeffs* coeffs = arena.take<StepCoeffs>(block + 1);
         mRamp = arena.take<float>(std::size_t(nIn) * (block + 1));
         mEx = arena.take<Exciter>(std::size_t(mNumEx + 1));
         mPk = arena.take<Pickup>(std::size_t(mNumPk));
         mAmp = state ? arena.take<double>(2 * std::size_t(mNumMasses)) : nullptr;
-        if (arena.overflowed() || !modelSpace || !tunerSpace || !modelMem || !mCoeffs || !mRamp || !mEx || !mPk)
+        if (arena.overflowed() || !modelSpace || !tunerSpace || !modelMem || !coeffs || !mRamp || !mEx || !mPk)
             return fail("internal error: memory layout");
         mModel = new (modelSpace) Model();
         bool ok;
@@ -214,11 +215,8 @@ private:
         float* last = mRamp + std::size_t(nIn) * block;
         for (int i = 0; i < nIn; ++i)
             last[i] = finiteOr(in0(i), 0.f);
-        for (int k = 0; k < 4; ++k)
-            mParam[k] = last[L::Param0 + k];
-        if (mPhysical)
-            mTuner->setInharm(double(mParam[2]));
-        mLast = coefficientsFor(mParam[0], mParam[1], mParam[2], mParam[3]);
+        const float initial[4] = { last[L::Param0], last[L::Param0 + 1], last[L::Param0 + 2], last[L::Param0 + 3] };
+        mCoeffs.init(coeffs, mTuner, initial); // (mTuner: null in the per-step mode)
         return true;
     }
 
@@ -243,19 +241,7 @@ private:
         return { last + i, 0 };
     }
 
-    StepCoeffs coefficientsFor(float p0, float p1, float p2, float p3) {
-        if (!mPhysical) {
-            StepCoeffs c;
-            c.k = p0;
-            c.d = p1;
-            c.k2 = p2;
-            c.dg = p3;
-            return c;
-        }
-        return mTuner->coeffs(double(p0), double(p1), double(p3));
-    }
-
-    // The per-sample coefficients of this block.
+    // The per-sample coefficients of this block (mss_regular_coeffs.hpp).
     CoeffSignal coefficients(int nSamples) {
         Signal p[4];
         bool audio = false;
@@ -263,44 +249,9 @@ private:
             p[k] = signalOf(L::Param0 + k, nSamples);
             audio = audio || isAudioRateIn(L::Param0 + k);
         }
-        auto value = [&](int k, int s) {
-            float v = p[k].data[std::ptrdiff_t(s) * p[k].stride];
-            if (finite(v))
-                mParam[k] = v; // a non-finite value: the last finite one holds
-            return mParam[k];
-        };
-        if (mPhysical) {
-            // inharmonicity: once per block (its eigen data), from the block's last value
-            float b = value(2, nSamples - 1);
-            mTuner->setInharm(double(b));
-        }
-        if (audio) {
-            for (int s = 0; s < nSamples; ++s)
-                mCoeffs[s] = coefficientsFor(value(0, s), value(1, s), value(2, s), value(3, s));
-            mLast = mCoeffs[nSamples - 1];
-        } else {
-            // control rate and scalars: coefficients at the block's end, ramped from the last
-            StepCoeffs to = coefficientsFor(value(0, nSamples - 1), value(1, nSamples - 1), value(2, nSamples - 1),
-                                            value(3, nSamples - 1));
-            const StepCoeffs from = mLast;
-            mLast = to;
-            if (from.k == to.k && from.d == to.d && from.k2 == to.k2 && from.dg == to.dg) {
-                mCoeffs[0] = to;
-                warnIfClamped();
-                return { mCoeffs, 0 };
-            }
-            for (int s = 0; s < nSamples; ++s) {
-                float t = float(s + 1) / float(nSamples);
-                StepCoeffs& c = mCoeffs[s];
-                c.k = from.k + (to.k - from.k) * t;
-                c.d = from.d + (to.d - from.d) * t;
-                c.k2 = from.k2 + (to.k2 - from.k2) * t;
-                c.dg = from.dg + (to.dg - from.dg) * t;
-            }
-            mCoeffs[nSamples - 1] = to;
-        }
+        const CoeffSignal c = mCoeffs.block(p, audio, nSamples);
         warnIfClamped();
-        return { mCoeffs, 1 };
+        return c;
     }
 
     // Once per synth each: a freq above the limit (it plays the limit, which includes the
@@ -309,7 +260,8 @@ private:
     void warnIfClamped() {
         if (!mPhysical)
             return;
-        const double t60 = double(mParam[1]);
+        const float freq = mCoeffs.param(0), hfLoss = mCoeffs.param(3);
+        const double t60 = double(mCoeffs.param(1));
         if (mTuner->clamped()) {
             if (mWarnedClamp)
                 return;
@@ -317,15 +269,15 @@ private:
             Print("%s: freq %g Hz is above the highest stable fundamental of this structure with T60 %g s at "
                   "this inharmonicity and loops; it plays that, %g Hz, with that T60 and all of its loss as ground "
                   "damping. Raise loops, or use fewer masses\n",
-                  L::name, double(mParam[0]), t60, mTuner->maxFreq(t60));
+                  L::name, double(freq), t60, mTuner->maxFreq(t60));
             return;
         }
-        const double asked = double(mParam[3]) < 1.0 ? double(mParam[3]) : 1.0;
+        const double asked = double(hfLoss) < 1.0 ? double(hfLoss) : 1.0;
         if (!mWarnedShare && mTuner->linkShare() < asked - 1e-3) {
             mWarnedShare = true;
             Print("%s: hfLoss %g is more link damping than this structure can carry stably at %g Hz with T60 %g s; "
                   "it plays hfLoss %g, the rest as ground damping (freq and T60 stay exact)\n",
-                  L::name, double(mParam[3]), double(mParam[0]), t60, mTuner->linkShare());
+                  L::name, double(hfLoss), double(freq), t60, mTuner->linkShare());
         }
     }
 
@@ -445,13 +397,11 @@ private:
     void* mMemory;
     Model* mModel;
     Tuner* mTuner;
-    StepCoeffs* mCoeffs;
-    StepCoeffs mLast;
+    CoeffBlock mCoeffs; // the link coefficients, block by block
     float* mRamp; // numInputs ramps of bufferSize, then the last value of every input
     Exciter* mEx;
     Pickup* mPk;
     double* mAmp; // smoothed mean squares, then this block's sums (stateBuf only)
-    float mParam[4];
     unit::BoundBuffer mStateBuf;
     int mNumMasses;
     int mNumEx, mNumPk;
