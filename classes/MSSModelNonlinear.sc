@@ -209,8 +209,22 @@
 		{ masses.isKindOf(Symbol) } { this.group(masses) }
 		{ masses.asArray };
 		list.do { |m| this.prCheckMass(m, "addInteractor") };
+		p = this.prInteractorParams(kind, params);
+		p.do { |v| this.prCheckFinite(v, "addInteractor %".format(kind)) };
+		if(kind == \matrix) {
+			if(tables.isNil or: { this.prIsIndex(tables[0], this.tables.size).not }) {
+				Error("addInteractor: a matrix needs [tableX, tableY] (table indices)").throw
+			};
+			p[7] = 0; p[8] = 0;
+		};
+		interactors.add((kind: kind, masses: list, p: p, tables: tables));
+		^interactors.size - 1
+	}
+
+	// An interactor's parameters from pmpd's arguments (after the mass), with its defaults.
+	prInteractorParams { |kind, params|
 		params = (params ? []).asArray;
-		p = if(kind == \ambient) {
+		^if(kind == \ambient) {
 			var get = { |i, d| params[i] ? d };
 			var q = 0 ! MSSProtocol.interactorParams;
 			dim.do { |k|
@@ -223,16 +237,7 @@
 		} {
 			var d = this.class.interactorDefaults(kind);
 			MSSProtocol.interactorParams.collect { |i| params[i] ? d[i] ? 0 }
-		};
-		p.do { |v| this.prCheckFinite(v, "addInteractor %".format(kind)) };
-		if(kind == \matrix) {
-			if(tables.isNil or: { this.prIsIndex(tables[0], this.tables.size).not }) {
-				Error("addInteractor: a matrix needs [tableX, tableY] (table indices)").throw
-			};
-			p[7] = 0; p[8] = 0;
-		};
-		interactors.add((kind: kind, masses: list, p: p, tables: tables));
-		^interactors.size - 1
+		}
 	}
 
 	numInteractors { ^interactors.size }

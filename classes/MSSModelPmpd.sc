@@ -287,25 +287,6 @@
 		}
 	}
 
-	// An interactor's parameters from pmpd's arguments (after the mass), with its defaults.
-	prInteractorParams { |kind, params|
-		params = (params ? []).asArray;
-		^if(kind == \ambient) {
-			var get = { |i, d| params[i] ? d };
-			var q = 0 ! MSSProtocol.interactorParams;
-			dim.do { |k|
-				q[k] = get.(k, 0); q[3 + k] = get.(dim + k, 0);
-				q[7 + k] = get.((2 * dim) + 1 + k, -1e6); q[10 + k] = get.((3 * dim) + 1 + k, 1e6)
-			};
-			(dim .. 2).do { |k| q[7 + k] = -1e6; q[10 + k] = 1e6 };
-			q[6] = get.(2 * dim, 0);
-			q
-		} {
-			var d = this.class.interactorDefaults(kind);
-			MSSProtocol.interactorParams.collect { |i| params[i] ? d[i] ? 0 }
-		}
-	}
-
 	// The force (3 components) of an interactor of kind with parameters q on a mass at x
 	// with velocity v (3 components each), as mss_interactors.hpp computes it.
 	*prInteractorForce { |kind, q, x, v, dim|
