@@ -36,8 +36,10 @@ include(cmake/MSSPlugin.cmake)
 # pmpd's (docs/pmpd-behaviour.md §float32). No fast-math flags anywhere (refused
 # below): the UGens rely on NaN/Inf checks. -fno-math-errno only lets sqrt vectorise
 # (it changes no result).
-foreach(flags IN ITEMS CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_RELWITHDEBINFO)
-    if("${${flags}}" MATCHES "fast-math|finite-math|Ofast")
+# (mss_base.hpp, which every plugin includes, stops such a compile whatever the build.)
+foreach(flags IN ITEMS CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_RELWITHDEBINFO
+        CMAKE_CXX_FLAGS_DEBUG CMAKE_CXX_FLAGS_MINSIZEREL)
+    if("${${flags}}" MATCHES "fast-math|finite-math|unsafe-math|Ofast|fp:fast")
         message(FATAL_ERROR "${flags} asks for fast math; MSS needs IEEE NaN/Inf semantics")
     endif()
 endforeach()

@@ -7,6 +7,15 @@
 // Plain C++17, no SuperCollider include, no allocation.
 #pragma once
 
+// Every UGen's promise that nothing non-finite leaves it rests on std::isfinite and NaN
+// comparisons, and its samples on pmpd's order of operations: fast math (-ffast-math,
+// -ffinite-math-only, -Ofast; clang's and GCC's __FAST_MATH__ / __FINITE_MATH_ONLY__)
+// would drop the one and reorder the other. Every plugin includes this header, so no
+// build of MSS, whatever its flags, can have them (CMakeLists.txt refuses them too).
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "MSS must not be compiled with fast math (-ffast-math, -ffinite-math-only, -Ofast): its NaN/Inf checks and pmpd's rounding depend on IEEE semantics"
+#endif
+
 #include <cmath>
 #include <cstdio>
 

@@ -44,5 +44,25 @@ for h in "$engine/mss_string.hpp" "$engine/mss_membrane.hpp" "$common"/*.hpp; do
         echo "ok: $(basename "$h") does not include mss_network.hpp"
     fi
 done
+# Fast math is refused by the code itself (mss_base.hpp), not only by CMakeLists.txt: every
+# plugin source includes mss_base.hpp, and a compile with -ffast-math or -Ofast fails.
+for flag in -ffast-math -ffinite-math-only -Ofast; do
+    out=$(echo '#include "mss_base.hpp"' | g++ -std=c++17 -fsyntax-only $flag -I"$engine" -x c++ - 2>&1 || true)
+    if grep -q "error: .*must not be compiled with fast math" <<< "$out"; then
+        echo "ok: $flag refused"
+    else
+        echo "FAIL: mss_base.hpp compiles with $flag (or fails for another reason)"
+        failed=$((failed + 1))
+    fi
+done
+for src in "$here"/../../plugins/*/*.cpp; do
+    if g++ -std=c++17 -M -I"$engine" -I"$common" -I/usr/include/SuperCollider/plugin_interface \
+        -I/usr/include/SuperCollider/common -I/usr/include/eigen3 "$src" | grep -q "mss_base.hpp"; then
+        echo "ok: $(basename "$src") includes mss_base.hpp"
+    else
+        echo "FAIL: $(basename "$src") does not include mss_base.hpp (the fast-math guard)"
+        failed=$((failed + 1))
+    fi
+done
 [ "$checked" -ge 2 ] || { echo "FAIL: neither g++ nor clang++ found"; exit 1; }
 exit $failed
