@@ -19,6 +19,18 @@
 #include <cmath>
 #include <cstdio>
 
+// Forced inlining, portably (the kernels rely on it to vectorise across their helpers).
+#if defined(__GNUC__)
+#define MSS_ALWAYS_INLINE inline __attribute__((always_inline))
+#define MSS_LAMBDA_INLINE __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define MSS_ALWAYS_INLINE __forceinline
+#define MSS_LAMBDA_INLINE
+#else
+#define MSS_ALWAYS_INLINE inline
+#define MSS_LAMBDA_INLINE
+#endif
+
 namespace mss {
 
 // pi (M_PI is not standard C++: strict-ANSI builds such as MinGW's -std=c++17 lack it)

@@ -13,6 +13,8 @@
 // anything; the SSE2 and AVX2 variants therefore give the same samples.
 #pragma once
 
+#include "mss_base.hpp"
+
 #include <cmath>
 #include <cstdint>
 
@@ -64,7 +66,7 @@ template <int Dim, typename Real> struct PassArgs {
 // The kernels take their arrays as __restrict parameters: GCC 12 vectorises the gathers
 // then, not through __restrict locals copied from a struct.
 template <typename Real>
-inline __attribute__((always_inline)) void linkPass1D(const int n, const std::int32_t* __restrict A,
+MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
                                                       const std::int32_t* __restrict B, const Real* __restrict x,
                                                       const Real* __restrict v, const float* __restrict K,
                                                       const float* __restrict D, const float* __restrict L0,
@@ -82,7 +84,7 @@ inline __attribute__((always_inline)) void linkPass1D(const int n, const std::in
 }
 
 template <int Dim, typename Real, bool VelocityDamping>
-inline __attribute__((always_inline)) void
+MSS_ALWAYS_INLINE void
 linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x0,
            const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0, const Real* __restrict v1,
            const Real* __restrict v2, const float* __restrict K, const float* __restrict D,
@@ -133,7 +135,7 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
 }
 
 template <int Dim, typename Real, bool VelocityDamping>
-inline __attribute__((always_inline)) void linkPass(const PassArgs<Dim, Real>& p) {
+MSS_ALWAYS_INLINE void linkPass(const PassArgs<Dim, Real>& p) {
     if constexpr (Dim == 1)
         linkPass1D<Real>(p.n, p.a, p.b, p.x[0], p.v[0], p.K, p.D, p.L0, p.lPrev, p.shareA[0], p.shareB[0]);
     else // in 2D the third axis's arrays are never touched
@@ -214,7 +216,7 @@ template <typename Real> inline Real nlPower(float K, Real e, float p) {
 // the links, and NaN and inf arguments) ok is 0 and std::pow gives the power. The margin
 // leaves room for a pow 30 times less accurate than glibc's.
 template <typename Real>
-inline __attribute__((always_inline)) void nlFastPowers(const int n, const Real* __restrict e,
+MSS_ALWAYS_INLINE void nlFastPowers(const int n, const Real* __restrict e,
                                                         const float* __restrict K, const float* __restrict pw,
                                                         Real* __restrict Pf, std::int32_t* __restrict ok) {
     if constexpr (sizeof(Real) != sizeof(float)) { // double state: pmpd's t is a double, no margin to round into
@@ -239,7 +241,7 @@ inline __attribute__((always_inline)) void nlFastPowers(const int n, const Real*
 // The power for the chunk's links inside their gate with Pow != 1 that nlFastPowers did
 // not give; 0 for the others.
 template <typename Real>
-inline __attribute__((always_inline)) void nlPowers(const int n, const Real* __restrict g, const Real* __restrict e,
+MSS_ALWAYS_INLINE void nlPowers(const int n, const Real* __restrict g, const Real* __restrict e,
                                                     const float* __restrict K, const float* __restrict pw,
                                                     const float* __restrict lMin, const float* __restrict lMax,
                                                     const std::int32_t* __restrict ok, Real* __restrict P) {
@@ -251,7 +253,7 @@ inline __attribute__((always_inline)) void nlPowers(const int n, const Real* __r
 // Both power loops for a chunk, skipped when every Pow in it is 1 (the forces then take
 // K |e|; ok, Pf and P are zeroed, so no lane reads an unset value).
 template <typename Real>
-inline __attribute__((always_inline)) void nlAllPowers(const int n, const Real* __restrict g, const Real* __restrict e,
+MSS_ALWAYS_INLINE void nlAllPowers(const int n, const Real* __restrict g, const Real* __restrict e,
                                                        const float* __restrict K, const float* __restrict pw,
                                                        const float* __restrict lMin, const float* __restrict lMax,
                                                        Real* __restrict Pf, std::int32_t* __restrict ok,
@@ -272,7 +274,7 @@ inline __attribute__((always_inline)) void nlAllPowers(const int n, const Real* 
 }
 
 template <typename Real>
-inline __attribute__((always_inline)) void
+MSS_ALWAYS_INLINE void
 nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x,
          const Real* __restrict v, const float* __restrict K, const float* __restrict D, const float* __restrict pw,
          const float* __restrict L0, const float* __restrict lMin, const float* __restrict lMax,
@@ -311,7 +313,7 @@ nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
 }
 
 template <int Dim, typename Real, bool VelocityDamping>
-inline __attribute__((always_inline)) void
+MSS_ALWAYS_INLINE void
 nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x0,
          const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0, const Real* __restrict v1,
          const Real* __restrict v2, const float* __restrict K, const float* __restrict D,
@@ -396,7 +398,7 @@ nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
 }
 
 template <int Dim, typename Real, bool VelocityDamping>
-inline __attribute__((always_inline)) void nlPass(const NLPassArgs<Dim, Real>& p) {
+MSS_ALWAYS_INLINE void nlPass(const NLPassArgs<Dim, Real>& p) {
     if constexpr (Dim == 1)
         nlPass1D<Real>(p.n, p.a, p.b, p.x[0], p.v[0], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax, p.store, p.shareA[0],
                        p.shareB[0]);
@@ -451,7 +453,7 @@ template <int Dim, typename Real> struct AccumArgs {
 };
 
 template <int Dim, typename Real>
-inline __attribute__((always_inline)) void accumulateLists(int m0, int m1, const std::int32_t* __restrict start,
+MSS_ALWAYS_INLINE void accumulateLists(int m0, int m1, const std::int32_t* __restrict start,
                                                            const std::int32_t* __restrict inc,
                                                            const Real* const* share, Real* const* force) {
     for (int m = m0; m < m1; ++m) {
@@ -467,7 +469,7 @@ inline __attribute__((always_inline)) void accumulateLists(int m0, int m1, const
 }
 
 template <typename Real>
-inline __attribute__((always_inline)) void accumulateSlice(const int w, const std::int32_t* __restrict idx,
+MSS_ALWAYS_INLINE void accumulateSlice(const int w, const std::int32_t* __restrict idx,
                                                            const Real* __restrict share, Real* __restrict f) {
     Real acc[kLanes];
     for (int l = 0; l < kLanes; ++l)
@@ -479,7 +481,7 @@ inline __attribute__((always_inline)) void accumulateSlice(const int w, const st
         f[l] = acc[l];
 }
 
-template <int Dim, typename Real> inline __attribute__((always_inline)) void accumulate(const AccumArgs<Dim, Real>& p) {
+template <int Dim, typename Real> MSS_ALWAYS_INLINE void accumulate(const AccumArgs<Dim, Real>& p) {
     const int slices = p.masses / kLanes;
     for (int c = 0; c < slices; ++c) {
         const int w = p.width[c], m0 = c * kLanes;

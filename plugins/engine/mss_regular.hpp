@@ -51,17 +51,6 @@
 #define MSS_X86_DISPATCH 0
 #endif
 
-#if defined(__GNUC__)
-#define MSS_ALWAYS_INLINE inline __attribute__((always_inline))
-#define MSS_LAMBDA_INLINE __attribute__((always_inline))
-#elif defined(_MSC_VER)
-#define MSS_ALWAYS_INLINE __forceinline
-#define MSS_LAMBDA_INLINE
-#else
-#define MSS_ALWAYS_INLINE inline
-#define MSS_LAMBDA_INLINE
-#endif
-
 namespace mss {
 namespace regular {
 
