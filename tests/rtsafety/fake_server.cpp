@@ -172,6 +172,14 @@ void loadPlugin(const char* path) {
     load(&gTable);
 }
 
+void resetState() {
+    printed.clear();
+    replies = 0;
+    sent.clear();
+    rtLive = 0;
+    rtBudget = 1L << 40;
+}
+
 void OscArgs::pad() {
     do
         put(0);

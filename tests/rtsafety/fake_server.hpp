@@ -59,6 +59,9 @@ extern long rtBudget;  // bytes RTAlloc may still hand out (lower it to test fai
 // Loads the plugin (once per path) and lets it register its units.
 void loadPlugin(const char* path);
 
+// A test's fresh start: nothing printed, replied or allocated, an unlimited RT budget.
+void resetState();
+
 // An OSC argument block for sc_msg_iter (",sff..."), in fixed storage: building it
 // allocates nothing.
 struct OscArgs {

@@ -48,9 +48,7 @@ void loadAll() {
     fake::loadPlugin(MSS_STRING_PLUGIN_PATH);
     fake::loadPlugin(MSS_SCAN_PLUGIN_PATH);
     fake::loadPlugin(MSS_MODAL_PLUGIN_PATH);
-    fake::printed.clear();
-    fake::rtLive = 0;
-    fake::rtBudget = 1L << 40;
+    fake::resetState();
 }
 
 // A chain of 5 masses between fixed ends (dim 1..3), one outlet; with a readout of every

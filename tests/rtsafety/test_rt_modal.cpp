@@ -58,10 +58,7 @@ class RTModal : public ::testing::Test {
 protected:
     void SetUp() override {
         fake::loadPlugin(MSS_MODAL_PLUGIN_PATH);
-        fake::printed.clear();
-        fake::replies = 0;
-        fake::rtLive = 0;
-        fake::rtBudget = 1L << 40;
+        fake::resetState();
     }
 };
 

@@ -142,10 +142,7 @@ class Reload : public ::testing::TestWithParam<int> {
 protected:
     void SetUp() override {
         fake::loadPlugin(MSS_PLUGIN_PATH);
-        fake::printed.clear();
-        fake::replies = 0;
-        fake::rtLive = 0;
-        fake::rtBudget = 1L << 40;
+        fake::resetState();
     }
 };
 

@@ -56,10 +56,7 @@ class RTSafetyScan : public ::testing::Test {
 protected:
     void SetUp() override {
         fake::loadPlugin(MSS_SCAN_PLUGIN_PATH);
-        fake::printed.clear();
-        fake::replies = 0;
-        fake::rtLive = 0;
-        fake::rtBudget = 1L << 40;
+        fake::resetState();
         model = ring();
         for (int i = 0; i < 24; ++i)
             trajectory.push_back(float(23 - i));

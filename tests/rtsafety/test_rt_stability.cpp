@@ -54,7 +54,7 @@ class Stability : public ::testing::Test {
 protected:
     void SetUp() override {
         fake::loadPlugin(MSS_PLUGIN_PATH);
-        fake::rtBudget = 1L << 40;
+        fake::resetState();
     }
 };
 
