@@ -37,13 +37,16 @@ done
 # include mss_base.hpp (Error, Signal, index checks), not the network header.
 common=$(cd "$here/../../plugins/common" && pwd)
 for h in "$engine/mss_string.hpp" "$engine/mss_membrane.hpp" "$common"/*.hpp; do
-    if g++ -std=c++17 -M -I"$engine" -I"$common" "$h" | grep -q "mss_network.hpp"; then
+    deps=$(g++ -std=c++17 -M -I"$engine" -I"$common" "$h")
+    if grep -q "mss_network.hpp" <<< "$deps"; then
         echo "FAIL: $(basename "$h") includes mss_network.hpp (use mss_base.hpp)"
         failed=$((failed + 1))
     else
         echo "ok: $(basename "$h") does not include mss_network.hpp"
     fi
 done
+# (Dependencies go to a variable first: with pipefail, `g++ -M | grep -q` fails whenever grep
+# exits at its first match before g++ has written everything and g++ dies of SIGPIPE.)
 # Fast math is refused by the code itself (mss_base.hpp), not only by CMakeLists.txt: every
 # plugin source includes mss_base.hpp, and a compile with -ffast-math or -Ofast fails.
 for flag in -ffast-math -ffinite-math-only -Ofast; do
@@ -56,8 +59,9 @@ for flag in -ffast-math -ffinite-math-only -Ofast; do
     fi
 done
 for src in "$here"/../../plugins/*/*.cpp; do
-    if g++ -std=c++17 -M -I"$engine" -I"$common" -I/usr/include/SuperCollider/plugin_interface \
-        -I/usr/include/SuperCollider/common -I/usr/include/eigen3 "$src" | grep -q "mss_base.hpp"; then
+    deps=$(g++ -std=c++17 -M -I"$engine" -I"$common" -I/usr/include/SuperCollider/plugin_interface \
+        -I/usr/include/SuperCollider/common -I/usr/include/eigen3 "$src")
+    if grep -q "mss_base.hpp" <<< "$deps"; then
         echo "ok: $(basename "$src") includes mss_base.hpp"
     else
         echo "FAIL: $(basename "$src") does not include mss_base.hpp (the fast-math guard)"
