@@ -206,7 +206,7 @@ public:
             if (c.record == format::RInBinding || c.record == format::ROutBinding) {
                 n = c.record == format::RInBinding ? format::kInSize : format::kOutSize;
                 std::copy(mChanges.binding, mChanges.binding + n, v + 3);
-            } else if (c.record != kRecordAll)
+            } else if (c.record >= 0) // not kRecordAll, kRecordRemoved: no values
                 n = mInst->recordOf(c.record, c.index, v + 3);
             mReplies.state(kDoneReply, 3 + n, v);
         }

@@ -84,7 +84,12 @@ enum class Op {
     SetSpeed,    // velocity := v
     SetForce,    // force accumulator := v
     SetFixed,    // the mass stops (it keeps its M, as -M), its velocity and force are kept
-    SetMobile    // a fixed mass moves again with its M (M 0: 1, as pmpd's control masses)
+    SetMobile,   // a fixed mass moves again with its M (M 0: 1, as pmpd's control masses)
+    // pmpd's control objects' structure (pmpd*_core.c, pmpd*_set.c)
+    DelMass,         // removes a mass and its links; later indices move down (kRecordRemoved)
+    DelLink,         // removes an xlink; later indices move down (kRecordRemoved)
+    AddL,            // an xlink's L0 += v, or += its current length (pmpd's addL)
+    SetPosSpherical  // 3D: setPos from r, theta, phi (pmpd3d's polar axis is X)
 };
 
 // pmpd's test variants: the same conditions, the passing set reported as the indices
@@ -122,6 +127,10 @@ inline constexpr const char* kRefusalNames[] = { "badArgument", "noElement", "ca
 // The node replies of the structure protocol (kDoneReply, kRefusedReply, kDroppedReply):
 // mss_reply.hpp.
 constexpr int kRecordAll = -1;
+// A done reply's record for a deletion (delMass, delLink): the element of the command's
+// kind at index was removed by the server's rule (its links with it; the later ones moved
+// down); the reply carries no values. MSSController's model applies the same rule.
+constexpr int kRecordRemoved = -2;
 static_assert(kMaxStateReplyFloats == 3 + format::kXLinkSize, "a done reply: command, record, index, an xlink's record");
 
 constexpr Target targetOf(Op op) {
@@ -141,6 +150,8 @@ constexpr Target targetOf(Op op) {
     case Op::SetForce:
     case Op::SetFixed:
     case Op::SetMobile:
+    case Op::DelMass:
+    case Op::SetPosSpherical:
     case Op::Interact: return Target::Masses;
     case Op::SetK:
     case Op::SetD:
@@ -160,6 +171,8 @@ constexpr Target targetOf(Op op) {
     case Op::SetEnd1:
     case Op::SetEnd2:
     case Op::SetEnd:
+    case Op::DelLink:
+    case Op::AddL:
     case Op::SetBreak: return Target::XLinks;
     case Op::SetInter: return Target::Interactors;
     default: return Target::None;
@@ -187,7 +200,10 @@ constexpr Role roleOf(Op op) {
     case Op::SetXLCurrent:
     case Op::SetEnd1:
     case Op::SetEnd2:
-    case Op::SetEnd: return Role::Restructure;
+    case Op::SetEnd:
+    case Op::DelMass:
+    case Op::DelLink:
+    case Op::AddL: return Role::Restructure;
     case Op::ClosestMass:
     case Op::GrabMass:
     case Op::TestMass:
@@ -394,6 +410,14 @@ inline constexpr CommandSpec kCommands[] = {
     { "Ymax", Op::Max, 1 },
     { "Zmin", Op::Min, 2 },
     { "Zmax", Op::Max, 2 },
+    // pmpd's control objects' structure (ctl-struct): delMass mass, delLink xlink (the
+    // language expands an Id into one command per element, last first), addL xlink [v],
+    // setPosSpherical mass r theta phi (3D). setMassId and setLinkId are the language's
+    // (the server knows no Ids).
+    { "delMass", Op::DelMass, -1 },
+    { "delLink", Op::DelLink, -1 },
+    { "addL", Op::AddL, -1 },
+    { "setPosSpherical", Op::SetPosSpherical, -1 },
 };
 
 // pmpd's defaults for the interactors' optional parameters (after the mass argument),
@@ -1169,6 +1193,57 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             net.setMass(i, M > 0.f ? -M : M);
         else
             net.setMass(i, M < 0.f ? -M : (M > 0.f ? M : 1.f));
+        return true;
+    }
+    case Op::DelMass:
+    case Op::DelLink: {
+        // pmpd's delMass / delLink: the elements after it move down, nothing is re-sorted
+        const bool mass = cmd.op == Op::DelMass;
+        if (mass ? !needMass(0) : !needX())
+            return false;
+        if (const char* why = net.deletionBlocker(mass ? 0 : 1, i))
+            return err.refuse(int(Refusal::BadArgument), "%s: %s %d is in use: %s (nothing deleted)", name,
+                              mass ? "mass" : "xlink", i, why);
+        if (mass)
+            net.removeMass(i);
+        else
+            net.removeXLink(i);
+        changed(kRecordRemoved, i);
+        return true;
+    }
+    case Op::AddL: {
+        // addL xlink v: L0 += v; addL xlink: L0 += the current length (2D/3D: the length the
+        // last step measured, pmpd's `distance`; 1D: x2 - x1 now, pmpd's sign, quirk Q-C2)
+        if (!needX())
+            return false;
+        auto& l = net.xlink(i);
+        if (l.kind == int(LawKind::Hinge))
+            return err.fail("addL: hinges have a rest angle, not a length");
+        float add = a.get(1);
+        if (a.count() < 2)
+            add = Dim == 1 ? float(net.position(0, l.b) - net.position(0, l.a)) : float(l.lPrev);
+        l.L0 = l.L0 + add;
+        changed(format::RXLink, i);
+        return true;
+    }
+    case Op::SetPosSpherical: {
+        // setPosSpherical mass r theta phi: x = r cos(theta), y = r sin(theta) cos(phi),
+        // z = r sin(theta) sin(phi), computed in double and rounded (pmpd3d_set.c); velocity
+        // and force become 0, as setPos
+        if (Dim != 3)
+            return err.refuse(int(Refusal::NotInDimension), "setPosSpherical: only 3D models (pmpd3d) have it");
+        if (!needMass(0))
+            return false;
+        if (a.count() < 4)
+            return err.fail("setPosSpherical: needs the mass, r, theta and phi");
+        const double r = a.get(1), th = a.get(2), ph = a.get(3);
+        const float x[3] = { float(r * std::cos(th)), float(r * std::sin(th) * std::cos(ph)),
+                             float(r * std::sin(th) * std::sin(ph)) };
+        for (int k = 0; k < Dim; ++k) {
+            net.setPosition(k, i, x[k]);
+            net.setVelocity(k, i, 0.f);
+            net.setForce(k, i, 0.f);
+        }
         return true;
     }
     case Op::ClosestMass:

@@ -553,6 +553,167 @@ public:
     // pmpd's setLCurrent: L0 += p (Lprev - L0).
     void setXLCurrent(int i, float p) { mXL[i].L0 = float(mXL[i].L0 + p * (mXL[i].lPrev - mXL[i].L0)); }
 
+    // ---- structure: pmpd's delLink and delMass (pmpd*_core.c) ----
+    // Both keep the order of what remains: the elements after the deleted one move down by
+    // one (pmpd shifts its arrays), and every index that pointed past it is lowered. Time
+    // linear in the network's size; no allocation.
+
+    // Why element `i` cannot be deleted (a binding, parameter or interactor names it: MSS
+    // refuses rather than re-point or drop them), or null. Kind: 0 a mass, 1 an xlink.
+    const char* deletionBlocker(int kind, int i) const {
+        for (int k = 0; k < mNumParamBindings; ++k) {
+            const ParamBinding& b = mParamBinding[k];
+            if (kind == 0 && ((isMassField(b.field) && b.index == i)
+                              || (isLinkField(b.field) && (mLA[b.index] == i || mLB[b.index] == i))
+                              || (isNLField(b.field) && (mNA[b.index] == i || mNB[b.index] == i))
+                              || (isXField(b.field) && xlinkTouches(mXL[b.index], i))))
+                return "a parameter binding drives it or one of its links";
+            if (kind == 1 && isXField(b.field) && b.index == i)
+                return "a parameter binding drives it";
+        }
+        if (kind != 0)
+            return nullptr;
+        for (int k = 0; k < mNumIn; ++k)
+            if (mIn[k].mass == i)
+                return "an input binding (inPos/inForce) reads it";
+        for (int k = 0; k < mNumOut; ++k)
+            if (mOut[k].mass == i)
+                return "an output binding (outPos/outSpeed) reads it";
+        for (int k = 0; k < mNumPool; ++k)
+            if (mPool[k] == i)
+                return "a persistent interactor acts on it";
+        return nullptr;
+    }
+
+    static bool xlinkTouches(const XLinkType& l, int m) { return l.a == m || l.b == m || (l.c >= 0 && l.c == m); }
+    // Parameter bindings of fields first..last on element `from` now drive element `to`.
+    void remapParams(Field first, Field last, int from, int to) {
+        if (from == to)
+            return;
+        for (int k = 0; k < mNumParamBindings; ++k)
+            if (mParamBinding[k].field >= first && mParamBinding[k].field <= last && mParamBinding[k].index == from)
+                mParamBinding[k].index = to;
+    }
+
+    // pmpd's delLink: removes xlink i (false if there is none).
+    bool removeXLink(int i) {
+        if (!validXLink(i))
+            return false;
+        const XLinkType& l = mXL[i];
+        --mDegree[l.a];
+        --mDegree[l.b];
+        if (l.c >= 0)
+            --mDegree[l.c];
+        for (int k = i + 1; k < mNumX; ++k)
+            mXL[k - 1] = mXL[k];
+        --mNumX;
+        int kept = 0; // links broken and not yet reported: the deleted one goes, the others follow
+        for (int k = 0; k < mNumBroken; ++k)
+            if (mBroken[k] != i)
+                mBroken[kept++] = mBroken[k] > i ? mBroken[k] - 1 : mBroken[k];
+        mNumBroken = kept;
+        kept = 0;
+        for (int k = 0; k < mNumParamBindings; ++k) {
+            ParamBinding b = mParamBinding[k];
+            if (isXField(b.field) && b.index == i)
+                continue;
+            if (isXField(b.field) && b.index > i)
+                --b.index;
+            mParamBinding[kept++] = b;
+        }
+        mNumParamBindings = kept;
+        return true;
+    }
+
+    // pmpd's delMass: removes mass m and every link, NLlink and xlink (hinges too: m1, m2
+    // or m3) attached to it; the masses after it move down. Bindings, interactors and the
+    // grabbed mass that name a later mass follow it (the caller refuses the deletion of a
+    // mass deletionBlocker names). False if there is no mass m.
+    bool removeMass(int m) {
+        if (!validMass(m))
+            return false;
+        auto shifted = [m](int q) { return q > m ? q - 1 : q; };
+        int kept = 0;
+        for (int k = 0; k < mNumLinks; ++k) {
+            if (mLA[k] == m || mLB[k] == m) {
+                --mDegree[mLA[k]];
+                --mDegree[mLB[k]];
+                continue;
+            }
+            mLA[kept] = shifted(mLA[k]);
+            mLB[kept] = shifted(mLB[k]);
+            mLK[kept] = mLK[k];
+            mLD[kept] = mLD[k];
+            mLL0[kept] = mLL0[k];
+            mLPrev[kept] = mLPrev[k];
+            remapParams(Field::LinkK, Field::LinkL, k, kept);
+            ++kept;
+        }
+        mNumLinks = kept;
+        kept = 0;
+        for (int k = 0; k < mNumNL; ++k) {
+            if (mNA[k] == m || mNB[k] == m) {
+                --mDegree[mNA[k]];
+                --mDegree[mNB[k]];
+                continue;
+            }
+            mNA[kept] = shifted(mNA[k]);
+            mNB[kept] = shifted(mNB[k]);
+            mNK[kept] = mNK[k];
+            mND[kept] = mND[k];
+            mNPow[kept] = mNPow[k];
+            mNL0[kept] = mNL0[k];
+            mNLMin[kept] = mNLMin[k];
+            mNLMax[kept] = mNLMax[k];
+            mNLStore[kept] = mNLStore[k];
+            remapParams(Field::NLK, Field::NLLMax, k, kept);
+            ++kept;
+        }
+        mNumNL = kept;
+        // xlinks: from the last, so that each removal shifts only what follows it
+        for (int k = mNumX - 1; k >= 0; --k)
+            if (xlinkTouches(mXL[k], m))
+                removeXLink(k);
+        for (int k = 0; k < mNumX; ++k) {
+            mXL[k].a = shifted(mXL[k].a);
+            mXL[k].b = shifted(mXL[k].b);
+            if (mXL[k].c >= 0)
+                mXL[k].c = shifted(mXL[k].c);
+        }
+        for (int k = 0; k < mNumIn; ++k)
+            mIn[k].mass = shifted(mIn[k].mass);
+        for (int k = 0; k < mNumOut; ++k)
+            mOut[k].mass = shifted(mOut[k].mass);
+        for (int k = 0; k < mNumPool; ++k)
+            mPool[k] = shifted(mPool[k]);
+        for (int k = 0; k < mNumParamBindings; ++k)
+            if (isMassField(mParamBinding[k].field))
+                mParamBinding[k].index = shifted(mParamBinding[k].index);
+        mGrabbed = mGrabbed == m ? -1 : shifted(mGrabbed);
+        for (int i = m + 1; i < mNumMasses; ++i) {
+            for (int a = 0; a < Dim; ++a) {
+                mX[a][i - 1] = mX[a][i];
+                mV[a][i - 1] = mV[a][i];
+                mF[a][i - 1] = mF[a][i];
+                mFExt[a][i - 1] = mFExt[a][i];
+                mLo[a][i - 1] = mLo[a][i];
+                mHi[a][i - 1] = mHi[a][i];
+            }
+            mInvM[i - 1] = mInvM[i];
+            mMassM[i - 1] = mMassM[i];
+            mDEnv[i - 1] = mDEnv[i];
+            mDOff[i - 1] = mDOff[i];
+            mVMax[i - 1] = mVMax[i];
+            mOverdamp[i - 1] = mOverdamp[i];
+            mDegree[i - 1] = mDegree[i];
+        }
+        --mNumMasses;
+        mRunsValid = false;
+        mIncidenceValid = false;
+        mNIncidenceValid = false;
+        return true;
+    }
+
     // The length (hinge: the angle) an xlink measures now.
     Real xLength(const XLinkType& l) const {
         if (l.kind == int(LawKind::Hinge))

@@ -80,6 +80,8 @@ bool existsIn(const mss::CommandSpec& c, int dim) {
         return false;
     if (c.op == mss::Op::ForceAll)
         return dim == 1;
+    if (c.op == mss::Op::SetPosSpherical)
+        return dim == 3;
     return true;
 }
 
@@ -183,6 +185,10 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
     case Op::SetForce: return { 1, 0.25f, -0.125f, 0.0625f };
     case Op::SetFixed: return { 1 };
     case Op::SetMobile: return { 0 }; // mass 0 is fixed (M = 0): mobile with M = 1
+    case Op::DelMass: return { 2 };   // mass 1 has an output binding: 2 is free to go
+    case Op::DelLink: return { 1 };
+    case Op::AddL: return { 1, 0.3f };
+    case Op::SetPosSpherical: return { 1, 0.5f, 0.3f, 0.2f };
     }
     return {};
 }

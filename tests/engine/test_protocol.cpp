@@ -115,6 +115,10 @@ TEST(Protocol, EveryStructureCommandSaysWhatItDid) {
         { "setEnd", { 1, 2, 0 } },
         { "setK", { 0, 0.2f } },
         { "posX", { 1, 0.3f } },
+        { "addL", { 1, 0.1f } },
+        { "delLink", { 0 } },
+        { "mass", { 1, 2, 2 } }, // mass 3: no binding reads it
+        { "delMass", { 3 } },
         { "reset", {} },
     };
     std::set<std::string> covered;
