@@ -42,7 +42,8 @@ MSSController {
 		queryNames = this.prCommandsWhere { |c| c[\role] == \query };
 		massTestCodes = MSSProtocol.massTestCodes;
 		linkTestCodes = MSSProtocol.linkTestCodes;
-		commandNames = MSSProtocol.commandNames ++ #[\reload, \integrator];
+		// setMassId, setLinkId: the language's own (the server knows no Ids): they change the model
+		commandNames = MSSProtocol.commandNames ++ #[\reload, \integrator, \setMassId, \setLinkId];
 	}
 
 	// The command names whose table entry passes, in table order.
@@ -122,9 +123,12 @@ MSSController {
 			if(model.isNil) { Error("MSSController: % with an Id needs the model".format(sel)).throw };
 			^model.pmpdServerMessages(sel, *args).collect { |m| this.prMsg(m[0], m.drop(1)) }
 		};
+		if(#[\setMassId, \setLinkId].includes(sel)) { ^[] }; // no server message: see send
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
 			targets = this.prGroup(args[0], kind);
 			if(targets.isEmpty) { "MSSController: group '%' has no %".format(args[0], kind).warn };
+			// a deletion per element, the last first: each moves only the elements after it
+			if(#[\delMass, \delLink].includes(sel)) { targets = targets.asSet.asArray.sort.reverse };
 			^targets.collect { |i| this.prMsg(sel, [i] ++ args.drop(1)) }
 		};
 		^[this.prMsg(sel, args)]
@@ -233,6 +237,11 @@ MSSController {
 	// made, with the values it computed; a refused command changes nothing (prRefused).
 	send { |selector ... args|
 		var bundles = this.bundles(selector, *args), sel = selector.asSymbol, id;
+		// pmpd's Ids are the model's groups: the language's alone
+		if(#[\setMassId, \setLinkId].includes(sel)) {
+			if(model.isNil) { Error("MSSController: % needs the model".format(sel)).throw };
+			^model.pmpd(sel, *args)
+		};
 		if(server.serverRunning) {
 			this.prListen;
 			// creations: their done replies say which elements were made, in order; a control
@@ -306,6 +315,8 @@ MSSController {
 		var kind = v[1].asInteger, name, pending;
 		if(model.isNil) { ^this };
 		if(kind == MSSProtocol.recordAll) { ^model.clear };
+		// delMass / delLink: the server deleted element index; the model applies the same rule
+		if(kind == MSSProtocol.recordRemoved) { ^model.pmpd(MSSProtocol.commandAt(v[0].asInteger), v[2].asInteger) };
 		name = MSSProtocol.recordName(kind);
 		model.applyRecord(name, v[2].asInteger, v.drop(3));
 		// the element a creation made (not the tables a tabLink adds first)
@@ -345,6 +356,10 @@ MSSController {
 	// as a live server would make it. Returns false (and posts) when the server would refuse.
 	prApplyAsServer { |sel, args|
 		var msgs;
+		if(#[\setMassId, \setLinkId].includes(sel)) {
+			try { model.pmpd(sel, *args) } { |err| err.errorString.warn; ^false };
+			^true
+		};
 		// a control form (symbol Id first): the server refuses it if it refuses any of its
 		// commands; the model applies the message itself (with its Id as a group)
 		if(model.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) } and: { MSSModel.prPmpdControlForms.includes(sel) }) {

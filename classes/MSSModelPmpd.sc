@@ -58,6 +58,8 @@
 		// (nobody to answer yet; their tags and keywords may be symbols) and reload
 		if((MSSProtocol.commands[sel] !? { |c| c[\role] }) == \query or: { sel == \reload }) { ^this };
 		if(sel == \integrator) { ^this.prPmpdIntegrator(args) };
+		// pmpd's structure messages (delMass, delLink by index or Id; setMassId, setLinkId)
+		if(this.class.prPmpdStructureForms.includes(sel)) { ^this.prPmpdStructure(sel, args) };
 		if(args.notEmpty and: { args[0].isKindOf(Symbol) } and: { this.paramIndex(args[0]).isNil }) {
 			if(this.class.prPmpdControlForms.includes(sel)) { ^this.prPmpdControl(sel, args) };
 			target = MSSProtocol.commands[sel] !? { |c| c[\target] };
@@ -67,6 +69,8 @@
 			}
 		};
 		this.prPmpdNumbers(sel, args);
+		if(sel == \addL) { ^this.prPmpdAddL(*args) };
+		if(sel == \setPosSpherical) { ^this.prPmpdSpherical(*args) };
 		^this.prPmpd(sel, *args)
 	}
 
@@ -115,6 +119,131 @@
 			},
 			\hinge, { [[\hinge] ++ rest] }
 		)
+	}
+
+	// ---- pmpd's structure: delMass, delLink, setMassId, setLinkId, addL, setPosSpherical ----
+	// (pmpd*_core.c, pmpd*_set.c; the engine's rule, mss_network.hpp removeMass/removeXLink.)
+
+	// The messages MSSModel takes itself, with an index or an Id first.
+	*prPmpdStructureForms { ^#[\delMass, \delLink, \setMassId, \setLinkId] }
+
+	// delMass mass|Id, delLink xlink|Id: an Id deletes every element of that group, the last
+	// first (what pmpd's one pass leaves). setMassId / setLinkId index|Id newId: the elements
+	// leave every group of their kind and join newId (pmpd's Id is one name per element).
+	prPmpdStructure { |sel, args|
+		var kind = if(#[\delMass, \setMassId].includes(sel)) { \masses } { \xLinks };
+		var size = if(kind == \masses) { masses.size } { xLinks.size };
+		var which = args[0], list;
+		list = case
+		{ which.isKindOf(Symbol) } { this.prPmpdGroupOf(sel, which, kind).asArray.asSet.asArray.sort }
+		{ this.prIsIndex(which, size) } { [which.asInteger] }
+		{ Error("MSSModel: %: no % at index % (the model has %)".format(sel, if(kind == \masses) { "mass" } { "xlink" },
+			which, size)).throw };
+		if(#[\setMassId, \setLinkId].includes(sel)) {
+			if(args[1].isKindOf(Symbol).not) {
+				Error("MSSModel: %: argument 2 (newId) must be a symbol, not %".format(sel, args[1].asCompileString)).throw
+			};
+			list.do { |i| this.prPmpdSetId(kind, i, args[1]) };
+			^this
+		};
+		// every element checked before any goes: a refused message changes nothing
+		list.do { |i| this.prPmpdDeletable(sel, kind, i) };
+		list.reverseDo { |i| if(kind == \masses) { this.prDeleteMass(i) } { this.prDeleteXLink(i) } };
+	}
+
+	prPmpdSetId { |kind, i, id|
+		groups.do { |g| g[kind] !? { |l| l.remove(i) } };
+		this.prGroupList(id, kind).add(i);
+	}
+
+	// Refuses (an error) the deletion of an element a binding, a parameter or an interactor
+	// names, as the server does.
+	prPmpdDeletable { |sel, kind, i|
+		var touches = { |e| e[\m1] == i or: { e[\m2] == i } or: { (e[\m3] ? -1) == i } };
+		var why;
+		paramBindings.do { |b|
+			var f = b[\field];
+			if(kind == \masses) {
+				case
+				{ #[\mass, \dEnv, \dEnvOffset].includes(f) } { if(b[\index] == i) { why = "a parameter binding drives it" } }
+				{ #[\k, \d, \l0].includes(f) } { if(touches.(links[b[\index]])) { why = "a parameter binding drives one of its links" } }
+				{ f.asString.beginsWith("nl") } { if(touches.(nlLinks[b[\index]])) { why = "a parameter binding drives one of its links" } }
+				{ if(touches.(xLinks[b[\index]])) { why = "a parameter binding drives one of its links" } }
+			} {
+				if(this.class.prIsXField(f) and: { b[\index] == i }) { why = "a parameter binding drives it" }
+			}
+		};
+		if(kind == \masses) {
+			if(inBindings.any { |b| b[\mass] == i }) { why = "an input binding (inPos/inForce) reads it" };
+			if(outBindings.any { |b| b[\mass] == i }) { why = "an output binding (outPos/outSpeed) reads it" };
+			if(interactors.any { |it| it[\masses].notNil and: { it[\masses].includes(i) } }) { why = "a persistent interactor acts on it" };
+		};
+		why !? { Error("MSSModel: %: % % is in use: % (nothing deleted)".format(sel, if(kind == \masses) { "mass" } { "xlink" }, i, why)).throw }
+	}
+
+	*prIsXField { |f| ^#[\xK, \xD, \xPow, \xL0, \xLMin, \xLMax, \morph, \xP0, \xP1].includes(f) }
+
+	// pmpd's delLink (the server's removeXLink): the later xlinks move down one place.
+	prDeleteXLink { |i|
+		xLinks.removeAt(i);
+		paramBindings = paramBindings.reject { |b| this.class.prIsXField(b[\field]) and: { b[\index] == i } };
+		paramBindings.do { |b| if(this.class.prIsXField(b[\field]) and: { b[\index] > i }) { b[\index] = b[\index] - 1 } };
+		this.prRenumberGroups(\xLinks, [i]);
+	}
+
+	// pmpd's delMass (the server's removeMass): the mass and every link, NLlink and xlink
+	// with an end at it go; the later masses move down, and everything naming them follows.
+	prDeleteMass { |i|
+		var down = { |q| if(q > i) { q - 1 } { q } };
+		var touches = { |e| e[\m1] == i or: { e[\m2] == i } or: { (e[\m3] ? -1) == i } };
+		[[\links, #[\k, \d, \l0]], [\nlLinks, #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax]]].do { |pair|
+			var list = this.perform(pair[0]), gone = list.selectIndices(touches), map = Array.newClear(list.size), n = 0;
+			list.size.do { |k| if(gone.includes(k).not) { map[k] = n; n = n + 1 } };
+			paramBindings.do { |b| if(pair[1].includes(b[\field])) { b[\index] = map[b[\index]] } };
+			gone.reverseDo { |k| list.removeAt(k) };
+			this.prRenumberGroups(pair[0], gone);
+		};
+		xLinks.selectIndices(touches).reverseDo { |k| this.prDeleteXLink(k) };
+		(links ++ nlLinks).do { |e| e[\m1] = down.(e[\m1]); e[\m2] = down.(e[\m2]) };
+		xLinks.do { |e| e[\m1] = down.(e[\m1]); e[\m2] = down.(e[\m2]); if(e[\m3] >= 0) { e[\m3] = down.(e[\m3]) } };
+		(inBindings ++ outBindings).do { |b| b[\mass] = down.(b[\mass]) };
+		interactors.do { |it| it[\masses] !? { |l| it[\masses] = l.collect(down) } };
+		paramBindings.do { |b| if(#[\mass, \dEnv, \dEnvOffset].includes(b[\field])) { b[\index] = down.(b[\index]) } };
+		masses.removeAt(i);
+		this.prRenumberGroups(\masses, [i]);
+	}
+
+	// Groups of kind lose the elements gone (indices before the deletion) and follow the rest.
+	prRenumberGroups { |kind, gone|
+		groups.do { |g|
+			g[kind] !? { |l|
+				var kept = l.reject { |k| gone.includes(k) }.collect { |k| k - gone.count { |q| q < k } };
+				g[kind] = List.newFrom(kept)
+			}
+		}
+	}
+
+	// addL xlink [v]: L0 += v, or (no v) the length: 2D/3D the one the last step measured
+	// (lPrev), 1D x2 - x1 now (pmpd_addL's sign, the opposite of the link's own: Q-C2).
+	prPmpdAddL { |index, v|
+		var x = this.prXLinkAt(index, \addL);
+		if(x[\law] == \hinge) { Error("MSSModel: addL: hinges have a rest angle, not a length").throw };
+		v = v ?? { if(dim == 1) { masses[x[\m2]][\x][0] - masses[x[\m1]][\x][0] } { x[\lPrev] } };
+		this.prCheckFinite(v, "addL");
+		x[\xL0] = x[\xL0] + v;
+	}
+
+	// setPosSpherical mass r theta phi (3D): x = r cos(theta), y = r sin(theta) cos(phi),
+	// z = r sin(theta) sin(phi); velocity and force 0.
+	prPmpdSpherical { |index, r, theta, phi|
+		var e;
+		if(dim != 3) { Error("MSSModel: setPosSpherical: only 3D models (pmpd3d) have it").throw };
+		this.prCheckMass(index, \setPosSpherical);
+		if(phi.isNil) { Error("MSSModel: setPosSpherical: needs the mass, r, theta and phi").throw };
+		[r, theta, phi].do { |v| this.prCheckFinite(v, "setPosSpherical") };
+		e = masses[index.asInteger];
+		e[\x] = [r * cos(theta), r * sin(theta) * cos(phi), r * sin(theta) * sin(phi)].collect(_.asFloat);
+		e[\v] = [0.0, 0.0, 0.0]; e[\f] = [0.0, 0.0, 0.0];
 	}
 
 	// ---- private ----

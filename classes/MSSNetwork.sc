@@ -38,18 +38,21 @@ MSSNetwork : MultiOutUGen {
 		^this.prExpand(\audio, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery)
 	}
 
-	*kr { |model, inputs, params, loops = 1, numOutputs, capacity, buffer, stateBuf, stateEvery|
-		^this.prExpand(\control, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery)
+	// trig (.kr only): pmpd's clock. Given, the model steps once per trigger (a rise from
+	// <= 0 to > 0, control or audio rate) instead of once per control block, as a pmpd object
+	// steps once per bang; at most once per block (faster triggers make one step per block).
+	*kr { |model, inputs, params, loops = 1, numOutputs, capacity, buffer, stateBuf, stateEvery, trig|
+		^this.prExpand(\control, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, trig)
 	}
 
-	*prExpand { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
+	*prExpand { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, trig|
 		if(model.isArray) {
-			^model.collect { |m| this.prNew(rate, m, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery) }
+			^model.collect { |m| this.prNew(rate, m, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, trig) }
 		};
-		^this.prNew(rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery)
+		^this.prNew(rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, trig)
 	}
 
-	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
+	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, trig|
 		var bufnum, outs, ins, paramValues, caps, counts, ugen;
 		// loops: the rule of every UGen with sub-steps (MSSRegular's too, and the server's):
 		// an Integer from 1 to 1024; 2.5 is refused, not truncated (a signal: checkInputs says so)
@@ -93,7 +96,7 @@ MSSNetwork : MultiOutUGen {
 			Error("%: numOutputs must be an Integer >= 1, not %".format(this.name, outs)).throw
 		};
 		ugen = this.multiNewList([rate, outs, bufnum, loops, ins.size, paramValues.size] ++ caps
-			++ [stateBuf ? -1, stateEvery ? 0] ++ ins ++ paramValues);
+			++ [stateBuf ? -1, stateEvery ? 0] ++ ins ++ paramValues ++ (trig !? { [trig] } ? []));
 		UGen.buildSynthDef !? { |def|
 			instances[def.name.asSymbol] !? { |list|
 				list.last.modelCounts = counts ++ if(model.isKindOf(MSSModel)) { [model.numXLinks, model.tables.size] } { [0, 0] }

@@ -55,6 +55,7 @@
 static InterfaceTable* ft;
 
 #include "mss_node_replies.hpp"
+#include "mss_step_clock.hpp"
 #include "mss_unit_base.hpp"
 
 namespace mss {
@@ -274,6 +275,8 @@ private:
                                  double(in0(NumParams)));
         mNumInlets = inlets;
         mNumParams = params;
+        // pmpd's clock: an input after the parameters is the .kr step trigger (mss_step_clock.hpp)
+        mTrigger = int(numInputs()) > FirstSignal + inlets + params && mCalcRate != calc_FullRate ? FirstSignal + inlets + params : -1;
         if (!unit::loopsInput(name, in0(Loops), mLoops))
             return false;
 
@@ -484,7 +487,8 @@ private:
         mInputs.prepare(this, nSamples);
         bindTables();
         float* sampleOuts[kMaxOutputsOnStack];
-        const bool finite = mInst->process(mNumInlets, mNumParams, outs, n, nSamples, mLoops, sampleOuts);
+        const int loops = mClock.loops(mTrigger < 0 ? nullptr : in(mTrigger), mTrigger >= 0 && inRate(mTrigger) == calc_FullRate ? fullBufferSize() : 1, mLoops);
+        const bool finite = mInst->process(mNumInlets, mNumParams, outs, n, nSamples, loops, sampleOuts);
         if (mInst->readoutActive())
             writeState();
         reportBroken();
@@ -538,6 +542,8 @@ private:
     int mNumInlets;
     int mNumParams;
     int mLoops;
+    int mTrigger = -1; // the step trigger's input (-1: none, every block steps)
+    unit::StepClock mClock;
     int mNumOutlets; // the model's outputs (without the status output)
     bool mDouble;
     bool mHasStatus;

@@ -17,6 +17,7 @@ struct Ports {
     int inputs = 0;
     int minOutputs = 0;
     int maxOutputs = 0;
+    int optionalInputs = 0; // as many more inputs it may be given (MSS1D/2D/3D: the clock's trigger)
 };
 
 // A count input: a whole number from 0 to max, or -1.
@@ -31,13 +32,16 @@ constexpr int kMaxScanners = 256;
 constexpr int kMaxModalPorts = 256; // modal::kMaxPorts
 
 // MSS1D/2D/3D: bufnum ... stateEvery (11), then numInlets signals and numParams parameters
-// (inputs 2 and 3). Any number of outputs (none: a model read only through its state Buffer).
+// (inputs 2 and 3), then optionally the trigger of pmpd's clock (mss_step_clock.hpp). Any
+// number of outputs (none: a model read only through its state Buffer).
 constexpr int kNetworkFixed = 11;
 inline Ports network(const float* in) {
     const int inlets = countOf(in[2], kMaxNetworkSignals), params = countOf(in[3], kMaxNetworkSignals);
     if (inlets < 0 || params < 0)
         return {};
-    return need(kNetworkFixed + inlets + params, 0, kMaxNetworkOutputs);
+    Ports p = need(kNetworkFixed + inlets + params, 0, kMaxNetworkOutputs);
+    p.optionalInputs = 1;
+    return p;
 }
 
 // MSSString (Dim 1) and MSSMembrane (Dim 2): the fixed inputs, then per exciter and per
@@ -75,7 +79,9 @@ inline Ports modal(const float* in) {
 
 // Whether a declaration of `inputs` and `outputs` fits what the UGen touches.
 inline bool fits(const Ports& p, int inputs, int outputs) {
-    return !p.valid || (inputs == p.inputs && outputs >= p.minOutputs && outputs <= p.maxOutputs);
+    return !p.valid
+        || (inputs >= p.inputs && inputs <= p.inputs + p.optionalInputs && outputs >= p.minOutputs
+            && outputs <= p.maxOutputs);
 }
 
 } // namespace mss::ports

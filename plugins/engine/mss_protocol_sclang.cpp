@@ -63,7 +63,7 @@ std::string sclang() {
     line("");
     line("MSSProtocol {");
     line("\tclassvar <magic, <version, <sectionMarker, <statusOutputFlag, <maxCount, <interactorParams;");
-    line("\tclassvar <spareXLinks, <spareTables;");
+    line("\tclassvar <spareXLinks, <spareTables, <recordRemoved;");
     line("\tclassvar <headerFields, <boundsFields, <records, <recordNames, <sections;");
     line("\tclassvar <commands, <commandNames, <doneReply, <refusedReply, <droppedReply, <recordAll, <refusalNames;");
     line("\tclassvar <fieldCodes, <lawCodes, <interactorCodes, <interactorDims, <interactorDefaults;");
@@ -113,7 +113,7 @@ std::string sclang() {
     line("\t\tcommandNames = [" + cmdNames + "];");
     line("\t\tdoneReply = " + sym(kDoneReply) + "; refusedReply = " + sym(kRefusedReply)
          + "; droppedReply = " + sym(kDroppedReply) + "; recordAll = "
-         + num(kRecordAll) + ";");
+         + num(kRecordAll) + "; recordRemoved = " + num(kRecordRemoved) + ";");
     line("\t\trefusalNames = " + symbols(kRefusalNames) + ";");
     line("\t\tfieldCodes = " + codes(kFieldNames) + ";");
     line("\t\tlawCodes = " + codes(kLawNames) + ";");
