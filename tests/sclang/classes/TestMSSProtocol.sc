@@ -35,8 +35,10 @@ TestMSSProtocol : UnitTest {
 		this.assertEquals(MSSController.massTestCodes[\distanceCircleSup], MSSController.massTestCodes[\distanceSup],
 			"pmpd's other spelling");
 		this.assertEquals(MSSModel.lawCodes[\hinge], 3, "law codes");
-		// every command the controller knows is a unit command of the table (or one of the UGen's own two)
-		this.assert(MSSController.commandNames.every { |n| MSSProtocol.commands[n].notNil or: { #[\reload, \integrator].includes(n) } },
+		// every command the controller knows is a unit command of the table (or one of the UGen's
+		// own two, or one of the language's own: pmpd's Ids are the model's groups)
+		this.assert(MSSController.commandNames.every { |n| MSSProtocol.commands[n].notNil
+			or: { #[\reload, \integrator, \setMassId, \setLinkId].includes(n) } },
 			"no command typed by hand");
 	}
 
