@@ -539,3 +539,37 @@ TEST_P(RTSafety, RedefinitionIsFollowedWithoutHeapUse) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, RTSafety, ::testing::Values(1, 2, 3));
+
+// pmpd's structure commands (delMass, delLink, addL) and the step trigger of pmpd's clock
+// (.kr, an audio-rate trigger: input 13), without heap use; each command answers once (done
+// or refused). testModel: masses 0 .. 4 are named by bindings or by the parameter's link.
+TEST_P(RTSafety, DeletionsAndTheStepClockWithoutHeapUse) {
+    const int dim = GetParam();
+    std::vector<float> model = testModel(dim);
+    std::vector<float> in = inputsFor(0.f);
+    in.push_back(0.f); // the trigger
+    FakeSynth synth(unitName(dim), in, { 11, 12, 13 }, 2, false, modelBuffers(model));
+    int replies = 0;
+    EXPECT_EQ(fake::counted([&] {
+                  synth.construct();
+                  synth.calc(4);
+                  fake::replies = 0;
+                  synth.command("pmpdLink", { 5.f, 6.f, 0.1f, 0.f });
+                  synth.command("pmpdLink", { 6.f, 7.f, 0.1f, 0.f });
+                  synth.command("addL", { 0.f, 0.1f });
+                  synth.command("addL", { 1.f });
+                  synth.command("delLink", { 0.f });
+                  synth.calc(2);
+                  for (float m : { 7.f, 6.f, 5.f, 0.f, 99.f, -1.f }) {
+                      synth.command("delMass", { m });
+                      synth.calc(1);
+                  }
+                  synth.command("delLink", { 5.f });
+                  replies = fake::replies;
+                  synth.calc(4);
+                  synth.destroy();
+              }).total(),
+              0);
+    EXPECT_EQ(replies, 12) << "one done or refused reply per command";
+    EXPECT_EQ(timesPrinted("is in use"), 1) << "mass 0: its link's parameter binding";
+}
