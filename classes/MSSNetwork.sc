@@ -72,7 +72,9 @@ MSSNetwork : MultiOutUGen {
 			};
 			paramValues = this.prParams(model, params);
 			this.prWarnIfUnstable(model);
-			this.prWarnIfSilent(model);
+			// a pmpd control object (.kr, stepOrder \control) has no signal outlets: such a model
+			// is often read through queries only, so no warning for it
+			if(rate != \control or: { model.stepOrder != \control }) { this.prWarnIfSilent(model) };
 			counts = [model.numMasses, model.numLinks, model.numNLLinks, model.inBindings.size, model.outBindings.size];
 			stateBuf = stateBuf ? model.stateBuffer;
 			stateEvery = stateEvery ? model.stateEvery;

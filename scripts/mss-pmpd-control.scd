@@ -12,7 +12,7 @@ var fail = { |text| ("mss-pmpd: " ++ text).postln; 1.exit; this.halt };
 var args = thisProcess.argv;
 var scenePath, outPath, scene, num, atoms, object, dim, steps, script, record, model, ugenClass;
 var capacity, def, defName = \mssPmpdControl, ctl, score, block, rate = 48000, tmpDir, oscPath, wavPath;
-var options, cmd, output, answers, out, tags, asPmpd, json, names, later, marker = -8388607;
+var options, cmd, output, answers, out, tags, asPmpd, json, names, later, marker = -8388607, groupsAt;
 
 if(args.size != 2) { fail.("usage: mss-pmpd --control SCENE.json OUT.json") };
 scenePath = args[0];
@@ -73,8 +73,7 @@ record = record.collect { |m|
 	} { [m] }
 }.flatten(1);
 model.buffer = 0;
-// a silent output binding (gain 0: it changes nothing), so that the model is not reported silent
-if(model.outBindings.isEmpty and: { model.numMasses > 0 }) { model.outPos(0, 0, 0) };
+// no output binding: the answers are the outputs (a binding would keep its mass from delMass)
 model.numOutlets = max(1, model.outlets);
 ugenClass = [MSS1D, MSS2D, MSS3D][dim - 1];
 // room for what later script messages create (control links: the UGen's spare xlinks)
@@ -92,6 +91,9 @@ score.add([0.0, [\d_recv, def.asBytes]]);
 score.add([0.0, [\s_new, defName, 1000, 0, 0]]);
 // a record message's tag, for the server a number (its place in the record list)
 tags = record.collect { |m| if(ctl.class.testKinds[m[0]].notNil) { m[1] } };
+// the model's groups (pmpd's Ids) after each step's script, for the answers of that step
+// (delMass, setMassId ... change them as the steps go)
+groupsAt = Array.newClear(steps + 1);
 (1 .. steps).do { |s|
 	var mine = script.select { |e| e[0] == s };
 	mine.do { |e, j|
@@ -100,6 +102,7 @@ tags = record.collect { |m| if(ctl.class.testKinds[m[0]].notNil) { m[1] } };
 			fail.("script entry at step % (%): %".format(s, e[1][0], err.errorString))
 		}
 	};
+	groupsAt[s] = model.groups.deepCopy;
 	// a marker before the record messages: answers before it are the script's own (not recorded)
 	score.add([(s + 0.45) * block] ++ ctl.msgs(\testMassNumber, marker));
 	record.do { |m, k|
@@ -141,14 +144,14 @@ output.split($\n).do { |line|
 
 // an answer in pmpd's form: [outlet, selector, atoms...] lines (pmpd's objects have one
 // outlet, 0); the tag of a test back as the scene gave it
-asPmpd = { |m, k, v|
-	var sel = m[0], tag = { m[1] };
-	var groupsOf = { |i| model.groups.keys.asArray.sort.select { |g| model.group(g).includes(i) } };
+asPmpd = { |m, k, v, s|
+	var sel = m[0], tag = { m[1] }, groups = groupsAt[s] ? model.groups;
+	var groupsOf = { |i| groups.keys.asArray.sort.select { |g| (groups[g][\masses] ? []).includes(i) } };
 	case
 	{ sel == \massInfo } {
 		// pmpd: massInfo i Id mobile M D2 x.. v.. f.. (a mass without Id: pmpd's "mass"; a
 		// fixed mass's M is -M in MSS)
-		var i = v[0].asInteger, e = model.masses[i], mobile = v[2] > 0;
+		var i = v[0].asInteger, mobile = v[2] > 0;
 		[[0, \massInfo, i, groupsOf.(i).first ? \mass, if(mobile) { 1 } { 0 },
 			v[3].abs, v[4]] ++ v.drop(5)]
 	}
@@ -173,7 +176,7 @@ out = (1 .. steps).collect { |s|
 		// massInfo / linkInfo without an index: one answer per element
 		var many = #[\massInfo, \linkInfo].includes(m[0]) and: { m.size == 1 };
 		while { got.notEmpty and: { got.first[0] == path } and: { many or: { taken == 0 } } } {
-			lines.addAll(asPmpd.(m, k, got.removeAt(0)[1]));
+			lines.addAll(asPmpd.(m, k, got.removeAt(0)[1], s));
 			taken = taken + 1
 		}
 	};

@@ -167,6 +167,36 @@ def id_records():
     print("%s: checked" % name)
 
 
+def structure(dim):
+    # pmpd's delMass / delLink through the server, step by step (pmpd2d_core.c,
+    # pmpd3d_core.c: the links with an end at the mass go, the later masses and links move
+    # down one place, in order). Fixed masses, so nothing moves; expected (x, Id) per mass
+    # and (m1, m2, K) per link after each step, worked out by hand from pmpd's code.
+    name = "structure_%dd" % dim
+    ids = ["a", "a", "b", "b", "c"]
+    script = [[0, ["mass", ids[i], 0, 1, float(i)] + [0.0] * (dim - 1)] for i in range(5)]
+    script += [[0, ["link", "l", i, i + 1, 0.125 * (i + 1)]] for i in range(4)]
+    script += [[0, ["link", "l2", 0, 4, 0.75]], [2, ["delMass", 2]], [3, ["delLink", 0]], [4, ["delMass", "b"]]]
+    rc, log, steps = render(name, {"object": OBJECTS[dim], "steps": 4, "script": script,
+                                   "record": [["massInfo"], ["linkInfo"]]})
+    if rc:
+        failures.append("%s: exit %d\n%s" % (name, rc, log[-1500:]))
+        return
+    want = [([(0, "a"), (1, "a"), (2, "b"), (3, "b"), (4, "c")],
+             [(0, 1, 0.125), (1, 2, 0.25), (2, 3, 0.375), (3, 4, 0.5), (0, 4, 0.75)]),
+            ([(0, "a"), (1, "a"), (3, "b"), (4, "c")], [(0, 1, 0.125), (2, 3, 0.5), (0, 3, 0.75)]),
+            ([(0, "a"), (1, "a"), (3, "b"), (4, "c")], [(2, 3, 0.5), (0, 3, 0.75)]),
+            ([(0, "a"), (1, "a"), (4, "c")], [(0, 2, 0.75)])]
+    for k, (lines, (masses, links)) in enumerate(zip(steps, want), start=1):
+        got_m = [(l[7], l[3]) for l in lines if l[1] == "massInfo"]
+        got_l = [(l[6], l[7], l[8]) for l in lines if l[1] == "linkInfo"]
+        check(name, [l[2] for l in lines if l[1] == "massInfo"] == list(range(len(masses))),
+              "step %d: mass indices %r" % (k, [l[2] for l in lines if l[1] == "massInfo"]))
+        check(name, got_m == masses, "step %d: masses (x, Id) %r, expected %r" % (k, got_m, masses))
+        check(name, got_l == links, "step %d: links (m1, m2, K) %r, expected %r" % (k, got_l, links))
+    print("%s: checked" % name)
+
+
 def refusals():
     cases = [("bad_object", {"object": "pmpd4d", "steps": 1}, "object"),
              ("bad_number", {"object": "pmpd", "steps": 1, "script": [[0, ["mass", "a", 1, "lourd", 0]]]},
@@ -187,6 +217,7 @@ def main():
         free_mass(dim)
         spring_pair(dim)
         state_setters(dim)
+        structure(dim)
     outputs_form()
     id_records()
     refusals()
