@@ -286,6 +286,36 @@ fork {
 		big.buffer.free;
 	}.value;
 
+	// pmpd's delMass / delLink live (issue 17): the server deletes; its done replies (record
+	// recordRemoved) make the model apply the same rule; a bound mass is refused. The model
+	// steps on a trigger (pmpd's clock).
+	{
+		var ids = [\a, \a, \b, \b, \c], y, pc, pbus = Bus.control(s, 1), got, count;
+		var p = MSSModel.fromPmpd(1, (0 .. 4).collect { |i| [\mass, ids[i], 0, 1, i] }
+			++ (0 .. 3).collect { |i| [\link, \l, i, i + 1, 0.1] });
+		p.stepOrder = \control;
+		p.outPos(0, 4);
+		p.load(s); s.sync;
+		y = { Out.kr(pbus, MSS1D.kr(p, trig: Impulse.kr(20))) }.play(s);
+		0.3.wait;
+		pc = MSSController(y, p);
+		pc.send(\delMass, \b); // delMass 3, then delMass 2
+		pc.send(\delLink, 0);
+		0.3.wait;
+		got = [p.numMasses, p.outBindings[0][\mass], p.xLinks.size, p.group(\c), p.masses.collect { |e| e[\x][0] }];
+		check.(got == [3, 2, 0, [2], [0.0, 1.0, 4.0]], "live delMass Id and delLink: the model follows the server (got %)".format(got));
+		OSCFunc({ |msg| count = msg[4] }, '/mss_massInfo', s.addr).oneShot;
+		s.sendMsg(\u_cmd, y.nodeID, pc.ugenIndex, \massInfo, 0);
+		0.2.wait;
+		check.(count == 3, "the UGen has 3 masses too (got %)".format(count));
+		pc.send(\delMass, 2); // bound to the output: refused
+		pc.send(\setPosX, 2, 5);
+		0.3.wait;
+		pbus.get { |v| got = v }; s.sync; 0.05.wait;
+		check.(p.numMasses == 3 and: { got == 5 }, "a bound mass stays; the output follows its mass down (got %)".format(got));
+		y.free; pc.free; pbus.free; p.buffer.free;
+	}.value;
+
 	osc.free;
 	x.free;
 	s.quit;
