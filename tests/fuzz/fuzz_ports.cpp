@@ -98,8 +98,10 @@ void fuzzPorts(mss_fuzz::Input& in) {
         break;
     }
     if (ok) {
-        MSS_FUZZ_CHECK(p.inputs == numInputs && numOutputs >= p.minOutputs && numOutputs <= p.maxOutputs);
-        readAll(inputs, p.inputs);
+        // the optional inputs (MSS1D/2D/3D: the step trigger) are read when declared
+        MSS_FUZZ_CHECK(numInputs >= p.inputs && numInputs <= p.inputs + p.optionalInputs && numOutputs >= p.minOutputs
+                       && numOutputs <= p.maxOutputs);
+        readAll(inputs, numInputs);
         for (int o = 0; o < written; ++o)
             write(o);
     } else {

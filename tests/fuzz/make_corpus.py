@@ -26,7 +26,8 @@ COMMANDS = ["mass", "link", "NLlink", "inPos", "inPosX", "inPosY", "inPosZ", "in
             "testLinkN", "testLinkNumber", "closestMassN", "massInfo", "linkInfo",
             "setPos", "setPosX", "setPosY", "setPosZ", "addPos", "addPosX", "addPosY", "addPosZ", "setSpeed",
             "setSpeedX", "setSpeedY", "setSpeedZ", "setForce", "setForceX", "setForceY", "setForceZ", "setFixed",
-            "setMobile", "setPow", "Xmin", "Xmax", "Ymin", "Ymax", "Zmin", "Zmax"]  # mss::kCommands, in order
+            "setMobile", "setPow", "Xmin", "Xmax", "Ymin", "Ymax", "Zmin", "Zmax",
+            "delMass", "delLink", "addL", "setPosSpherical"]  # mss::kCommands, in order
 BLOCK = 255  # any byte >= len(COMMANDS): one block of processing
 FLOOD = 254  # then repeats / 4, a command and its arguments: that command 1 + 4 x byte times
 
@@ -220,7 +221,10 @@ def command_seeds():
               ("setPos", 1, *[0.25] * dim), ("setPosX", 2, 0.5), ("addPos", 3, *[0.125] * dim), ("addPosX", 1, -0.25),
               ("setSpeed", 2, *[0.01] * dim), ("setSpeedX", 3, -0.01), ("setForce", 1, *[0.01] * dim),
               ("setForceX", 2, 0.02), ("setFixed", 1), ("setMobile", 0), ("setMobile", 1), ("setPow", 0, 1.5),
-              ("Xmin", -4), ("Xmax", 4), "block", "block"]
+              ("Xmin", -4), ("Xmax", 4), "block",
+              # pmpd's structure: addL, then deletions (the later indices move down)
+              ("addL", 0, 0.1), ("addL", 1), ("setPosSpherical", 1, 0.5, 0.25, 1), ("delLink", 3), ("delMass", 3),
+              "block", ("delMass", 0), ("delLink", 0), "block", "block"]
         for double in (False, True):
             yield "nonlinear%dd%s" % (dim, "_double" if double else ""), commands(
                 dim, [8, 8, 4, 4, 4], [2, 3], nl, double=double)
