@@ -273,3 +273,37 @@ TEST(Structure, SetPosSpherical) {
 }
 
 } // namespace
+
+// pmpd's clock (plugins/common/mss_step_clock.hpp): a step per rise from <= 0 to > 0, at
+// most one per block; no trigger: every block.
+#include "../../plugins/common/mss_step_clock.hpp"
+
+namespace {
+
+TEST(StepClock, OneStepPerRiseAtMostOnePerBlock) {
+    mss::unit::StepClock c;
+    EXPECT_EQ(c.loops(nullptr, 1, 3), 3) << "no trigger: every block, all its loops";
+    const float low = 0.f, high = 1.f, nan = std::numeric_limits<float>::quiet_NaN(), neg = -1.f;
+    EXPECT_EQ(c.loops(&high, 1, 2), 2) << "high from the start: the first block steps";
+    EXPECT_EQ(c.loops(&high, 1, 2), 0) << "still high: no rise";
+    EXPECT_EQ(c.loops(&low, 1, 2), 0);
+    EXPECT_EQ(c.loops(&high, 1, 2), 2) << "a rise";
+    EXPECT_EQ(c.loops(&nan, 1, 1), 0) << "NaN is low";
+    EXPECT_EQ(c.loops(&high, 1, 1), 1) << "from NaN to high: a rise";
+    EXPECT_EQ(c.loops(&neg, 1, 1), 0);
+    // an audio-rate trigger: four rises in a block make one step; a rise at the block's
+    // last sample counts; high across the boundary does not rise again
+    std::vector<float> block(64, 0.f);
+    for (int s : { 0, 16, 32, 48 })
+        block[std::size_t(s)] = 1.f;
+    EXPECT_EQ(c.loops(block.data(), 64, 1), 1);
+    std::vector<float> last(64, 0.f);
+    last[63] = 1.f;
+    EXPECT_EQ(c.loops(last.data(), 64, 1), 1);
+    std::vector<float> stay(64, 1.f);
+    EXPECT_EQ(c.loops(stay.data(), 64, 1), 0);
+    std::vector<float> none(64, 0.f);
+    EXPECT_EQ(c.loops(none.data(), 64, 1), 0);
+}
+
+} // namespace
