@@ -104,6 +104,7 @@ struct Declaration {
     int outputs;
     int fixed; // inputs read before the counts are known
     bool anyOutputs; // from 0 to 256 outputs
+    int optional = 0; // inputs it may be given beyond (MSS1D/2D/3D: the step trigger)
 };
 
 } // namespace
@@ -114,9 +115,9 @@ TEST(RTLimits, EveryMisdeclarationIsRefusedWithSilence) {
                        ringModel = ring(0.05f, 0.1f, 1e6f), shape(64, 0.f);
     const std::vector<float> netIn = { 0, 1, 0, 0, 0, 0, 0, 0, 0, -1, 0 };
     const std::vector<Declaration> good = {
-        { "MSS1D", netIn, 1, 11, true },
-        { "MSS2D", { 1, 1, 0, 0, 0, 0, 0, 0, 0, -1, 0 }, 1, 11, true },
-        { "MSS3D", { 2, 1, 0, 0, 0, 0, 0, 0, 0, -1, 0 }, 1, 11, true },
+        { "MSS1D", netIn, 1, 11, true, 1 },
+        { "MSS2D", { 1, 1, 0, 0, 0, 0, 0, 0, 0, -1, 0 }, 1, 11, true, 1 },
+        { "MSS3D", { 2, 1, 0, 0, 0, 0, 0, 0, 0, -1, 0 }, 1, 11, true, 1 },
         { "MSSString", { 16, 1, 0, 0, 0, 1, 1, -1, 220, 1, 0, 0, 0, 0.1f, 0.3f, 1, 0, 0.7f }, 1, 12, false },
         { "MSSMembrane", { 6, 5, 1, 0, 0, 0, 0, 0, 1, 1, -1, 220, 1, 0, 0, 0, 0.1f, 0.3f, 0.4f, 1, 0, 0.7f, 0.6f }, 1,
           15, false },
@@ -137,7 +138,8 @@ TEST(RTLimits, EveryMisdeclarationIsRefusedWithSilence) {
         };
         std::vector<Try> tries = { { 0, d.outputs, true },          { 1, d.outputs, true },
                                    { d.fixed - 1, d.outputs, true }, { n - 1, d.outputs, true },
-                                   { n + 1, d.outputs, true },       { n + 7, d.outputs, true },
+                                   { n + 1, d.outputs, d.optional < 1 }, { n + 1 + d.optional, d.outputs, true },
+                                   { n + 7, d.outputs, true },
                                    { n, d.outputs + 1, !d.anyOutputs }, { n, 0, !d.anyOutputs },
                                    { n, 300, true } };
         for (const Try& t : tries) {
