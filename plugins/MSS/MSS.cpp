@@ -15,7 +15,8 @@
 //   9 stateBuf      ir  Buffer the readout slots go to every block (-1: none)
 //   10 stateEvery   ir  0: the slots overwrite the Buffer's start (live state); n >= 1: record
 //                       one frame (numChannels slots) every n blocks, frames in a ring
-//   11..            signal inputs (any rate), then parameter inputs (any rate)
+//   11..            signal inputs (any rate), then parameter inputs (any rate), then (.kr,
+//                   optional) the step trigger of pmpd's clock (mss_step_clock.hpp)
 // Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator scheme
 // [substeps]" (this UGen's own choice, overriding the model's until reload). A reload
 // checks the whole Buffer before it replaces anything: one that fails keeps the playing
@@ -275,8 +276,8 @@ private:
                                  double(in0(NumParams)));
         mNumInlets = inlets;
         mNumParams = params;
-        // pmpd's clock: an input after the parameters is the .kr step trigger (mss_step_clock.hpp)
-        mTrigger = int(numInputs()) > FirstSignal + inlets + params && mCalcRate != calc_FullRate ? FirstSignal + inlets + params : -1;
+        const int trigger = FirstSignal + inlets + params; // pmpd's clock: the .kr step trigger, if given
+        mTrigger = int(numInputs()) > trigger && mCalcRate != calc_FullRate ? trigger : -1;
         if (!unit::loopsInput(name, in0(Loops), mLoops))
             return false;
 
@@ -487,7 +488,8 @@ private:
         mInputs.prepare(this, nSamples);
         bindTables();
         float* sampleOuts[kMaxOutputsOnStack];
-        const int loops = mClock.loops(mTrigger < 0 ? nullptr : in(mTrigger), mTrigger >= 0 && inRate(mTrigger) == calc_FullRate ? fullBufferSize() : 1, mLoops);
+        const int loops = mClock.loops(mTrigger < 0 ? nullptr : in(mTrigger),
+                                       mTrigger >= 0 && inRate(mTrigger) == calc_FullRate ? fullBufferSize() : 1, mLoops);
         const bool finite = mInst->process(mNumInlets, mNumParams, outs, n, nSamples, loops, sampleOuts);
         if (mInst->readoutActive())
             writeState();
