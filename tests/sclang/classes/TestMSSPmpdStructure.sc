@@ -75,6 +75,25 @@ TestMSSPmpdStructure : UnitTest {
 		this.assertEquals(m.outBindings[0][\mass], 3, "the binding follows");
 	}
 
+	// pmpd~'s links and NLlinks go with their mass too; parameter bindings follow their link
+	// down, and one on a link that would go keeps the mass
+	test_delMass_with_links_nllinks_and_parameters {
+		var m = MSSModel(1);
+		m.param(\stiff, 0.5);
+		4.do { |i| m.addMass(1, i) };
+		m.addLink(0, 1, 0.1);
+		m.addLink(2, 3, \stiff);
+		m.addNLLink(1, 2, 0.2);
+		m.addPowerLink(0, 3, 0.3);
+		this.assert(this.prError({ m.pmpd(\delMass, 3) }).contains("parameter"), "its link follows a parameter: refused");
+		m.pmpd(\delMass, 0);
+		this.assertEquals([m.numMasses, m.links.collect { |l| [l[\m1], l[\m2]] }, m.nlLinks.collect { |l| [l[\m1], l[\m2]] },
+			m.numXLinks], [3, [[1, 2]], [[0, 1]], 0], "links 0-1 and the xlink 0-3 go; the rest moves down");
+		this.assertEquals(m.paramBindings.collect { |b| [b[\field], b[\index]] }, [[\k, 0]], "the binding follows its link");
+		m.pmpd(\delMass, 0);
+		this.assertEquals([m.numMasses, m.links.size, m.nlLinks.size], [2, 1, 0], "the NLlink goes with mass 0 (was 1)");
+	}
+
 	test_addL_setPosSpherical {
 		var m = this.prFive(2), x;
 		x = m.xLinks[3];
