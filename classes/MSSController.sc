@@ -316,7 +316,7 @@ MSSController {
 		if(model.isNil) { ^this };
 		if(kind == MSSProtocol.recordAll) { ^model.clear };
 		// delMass / delLink: the server deleted element index; the model applies the same rule
-		if(kind == MSSProtocol.recordRemoved) { ^model.pmpd(MSSProtocol.commandAt(v[0].asInteger), v[2].asInteger) };
+		if(kind == MSSProtocol.recordRemoved) { ^model.prApplyRemoved(MSSProtocol.commandAt(v[0].asInteger), v[2].asInteger) };
 		name = MSSProtocol.recordName(kind);
 		model.applyRecord(name, v[2].asInteger, v.drop(3));
 		// the element a creation made (not the tables a tabLink adds first)

@@ -151,6 +151,17 @@
 		list.reverseDo { |i| if(kind == \masses) { this.prDeleteMass(i) } { this.prDeleteXLink(i) } };
 	}
 
+	// The server deleted element i (a done reply of delMass or delLink, MSSController): the
+	// same rule, without the checks the server made.
+	prApplyRemoved { |sel, i|
+		var mass = sel == \delMass, size = if(mass) { masses.size } { xLinks.size };
+		if(this.prIsIndex(i, size).not) {
+			^"MSSModel: the server deleted % % but the model has % (out of step): load the model again".format(
+				if(mass) { "mass" } { "xlink" }, i, size).warn
+		};
+		if(mass) { this.prDeleteMass(i) } { this.prDeleteXLink(i) }
+	}
+
 	prPmpdSetId { |kind, i, id|
 		groups.do { |g| g[kind] !? { |l| l.remove(i) } };
 		this.prGroupList(id, kind).add(i);
