@@ -15,7 +15,8 @@
 //   9 stateBuf      ir  Buffer the readout slots go to every block (-1: none)
 //   10 stateEvery   ir  0: the slots overwrite the Buffer's start (live state); n >= 1: record
 //                       one frame (numChannels slots) every n blocks, frames in a ring
-//   11..            signal inputs (any rate), then parameter inputs (any rate)
+//   11..            signal inputs (any rate), then parameter inputs (any rate), then (.kr,
+//                   optional) the step trigger of pmpd's clock (mss_step_clock.hpp)
 // Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator scheme
 // [substeps]" (this UGen's own choice, overriding the model's until reload). A reload
 // checks the whole Buffer before it replaces anything: one that fails keeps the playing
@@ -55,6 +56,7 @@
 static InterfaceTable* ft;
 
 #include "mss_node_replies.hpp"
+#include "mss_step_clock.hpp"
 #include "mss_unit_base.hpp"
 
 namespace mss {
@@ -206,7 +208,7 @@ public:
             if (c.record == format::RInBinding || c.record == format::ROutBinding) {
                 n = c.record == format::RInBinding ? format::kInSize : format::kOutSize;
                 std::copy(mChanges.binding, mChanges.binding + n, v + 3);
-            } else if (c.record != kRecordAll)
+            } else if (c.record >= 0) // not kRecordAll, kRecordRemoved: no values
                 n = mInst->recordOf(c.record, c.index, v + 3);
             mReplies.state(kDoneReply, 3 + n, v);
         }
@@ -274,6 +276,8 @@ private:
                                  double(in0(NumParams)));
         mNumInlets = inlets;
         mNumParams = params;
+        const int trigger = FirstSignal + inlets + params; // pmpd's clock: the .kr step trigger, if given
+        mTrigger = int(numInputs()) > trigger && mCalcRate != calc_FullRate ? trigger : -1;
         if (!unit::loopsInput(name, in0(Loops), mLoops))
             return false;
 
@@ -484,7 +488,9 @@ private:
         mInputs.prepare(this, nSamples);
         bindTables();
         float* sampleOuts[kMaxOutputsOnStack];
-        const bool finite = mInst->process(mNumInlets, mNumParams, outs, n, nSamples, mLoops, sampleOuts);
+        const int loops = mClock.loops(mTrigger < 0 ? nullptr : in(mTrigger),
+                                       mTrigger >= 0 && inRate(mTrigger) == calc_FullRate ? fullBufferSize() : 1, mLoops);
+        const bool finite = mInst->process(mNumInlets, mNumParams, outs, n, nSamples, loops, sampleOuts);
         if (mInst->readoutActive())
             writeState();
         reportBroken();
@@ -538,6 +544,8 @@ private:
     int mNumInlets;
     int mNumParams;
     int mLoops;
+    int mTrigger = -1; // the step trigger's input (-1: none, every block steps)
+    unit::StepClock mClock;
     int mNumOutlets; // the model's outputs (without the status output)
     bool mDouble;
     bool mHasStatus;
