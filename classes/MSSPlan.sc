@@ -1,0 +1,309 @@
+// MSSPlan: say the accuracy, get the cheapest configuration (issue 18, item 2; guide: MSS
+// Speed and Accuracy, "The planner"). For each candidate (integrator x sub-steps x
+// precision, or modal synthesis) it predicts, per mode of the model, the error the
+// scheme makes, from the scheme's exact one-step 2x2 matrix for that mode (no
+// simulation), and the cost from a cost model calibrated on this machine
+// (bench/bench_plan_cost.py writes classes/generated/MSSCostModel.sc); the cheapest
+// candidate that meets every requested bound is the plan.
+//
+// One mode of a linear model, time in steps (one step: one sample of MSS1D's loops, the
+// model's time unit): x'' = -mu x - eta x' (mu, eta: the mode's stiffness and damping
+// eigenvalues per step, MSSModel.modes). The schemes as plugins/engine/mss_network.hpp
+// and mss_implicit.hpp run them, n sub-steps of h = 1 / n per step, on the state (x, v):
+//   kick(a)   v += a (-mu x - eta v)    (forces at the current x and v: Damping::Velocity)
+//   drift(b)  x += b v
+//   pmpd        kick(h) then drift(h)   (symplectic Euler; at n = 1 pmpd~'s step exactly)
+//   verlet      kick(h/2) drift(h) kick(h/2)
+//   forestRuth  drift(th h/2) kick(th h) drift((1-th) h/2) kick((1-2th) h) drift((1-th) h/2)
+//               kick(th h) drift(th h/2), th = 1 / (2 - 2^(1/3))
+//   implicit    the trapezoidal rule: (1 + h eta/2 + h^2 mu/4) dv = h (-mu x - eta v) - (h^2/2) mu v,
+//               x += h (v + dv/2), v += dv
+// The step matrix's eigenvalues r e^(+-i w) give the discrete mode: w rad per step, decay
+// -ln r per step; the continuous mode is s = -eta/2 +- i sqrt(mu - eta^2/4). cents =
+// 1200 log2(w / wc); t60 error = T60 / T60c - 1; stable iff the spectral radius is <= 1.
+
+MSSPlan {
+	classvar <theta = 1.3512071919596576340476878089715;
+
+	*schemes { ^#[\pmpd, \verlet, \forestRuth, \implicit] }
+	*substepGrid { ^#[1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64] }
+	// the unit roundoff of each precision
+	*epsilon { |bits| ^if(bits == 64) { 2 ** -53 } { 2 ** -24 } }
+	// Force evaluations per sub-step (mss_network.hpp's schemeStep).
+	*evaluations { |scheme| ^(pmpd: 1, verlet: 2, forestRuth: 3, implicit: 2)[scheme] }
+
+	// ---- one mode, one step ----
+
+	// 2x2 matrices as [a, b, c, d]: x' = a x + b v, v' = c x + d v
+	*prMul { |p, q|
+		^[(p[0] * q[0]) + (p[1] * q[2]), (p[0] * q[1]) + (p[1] * q[3]),
+			(p[2] * q[0]) + (p[3] * q[2]), (p[2] * q[1]) + (p[3] * q[3])]
+	}
+	*prKick { |a, mu, eta| ^[1, 0, a.neg * mu, 1 - (a * eta)] }
+	*prDrift { |b| ^[1, b, 0, 1] }
+	*prPow { |m, n|
+		var result = [1, 0, 0, 1], base = m;
+		while { n > 0 } {
+			if(n.odd) { result = this.prMul(base, result) };
+			base = this.prMul(base, base);
+			n = n div: 2;
+		};
+		^result
+	}
+
+	// The matrix of one step (n sub-steps) of scheme for the mode (mu, eta per step).
+	*stepMatrix { |scheme, mu, eta = 0, substeps = 1|
+		var h = 1 / substeps, s, th = theta, a, dv;
+		s = switch(scheme,
+			\pmpd, { this.prMul(this.prDrift(h), this.prKick(h, mu, eta)) },
+			\verlet, {
+				this.prMul(this.prKick(h / 2, mu, eta), this.prMul(this.prDrift(h), this.prKick(h / 2, mu, eta)))
+			},
+			\forestRuth, {
+				[this.prDrift(th * h / 2), this.prKick(th * h, mu, eta), this.prDrift((1 - th) * h / 2),
+					this.prKick((1 - (2 * th)) * h, mu, eta), this.prDrift((1 - th) * h / 2),
+					this.prKick(th * h, mu, eta), this.prDrift(th * h / 2)]
+				.inject([1, 0, 0, 1]) { |acc, m| this.prMul(m, acc) }
+			},
+			\implicit, {
+				a = 1 + (h * eta / 2) + (h * h * mu / 4);
+				// dv = dx x + dvv v
+				dv = [(h * mu).neg / a, ((h * eta).neg - (h * h * mu / 2)) / a];
+				[1 + (h * dv[0] / 2), h + (h * dv[1] / 2), dv[0], 1 + dv[1]]
+			},
+			{ Error("MSSPlan: integrator must be one of %, not %".format(this.schemes, scheme)).throw });
+		^this.prPow(s, substeps)
+	}
+
+	// The discrete mode of a step matrix: (omega: rad per step, sigma: amplitude decay rate
+	// per step, radius: spectral radius, oscillates: complex eigenvalues).
+	*discreteMode { |m|
+		var tr = m[0] + m[3], det = (m[0] * m[3]) - (m[1] * m[2]), disc = (tr * tr) - (4 * det), r, l1, l2;
+		if(disc < 0) {
+			r = det.max(0).sqrt;
+			^(omega: acos((tr / (2 * r)).clip(-1, 1)), sigma: log(r).neg, radius: r, oscillates: true)
+		};
+		l1 = (tr + disc.sqrt) / 2; l2 = (tr - disc.sqrt) / 2;
+		r = max(l1.abs, l2.abs);
+		^(omega: if(min(l1, l2) < 0) { pi } { 0 }, sigma: log(r.max(1e-300)).neg, radius: r, oscillates: false)
+	}
+
+	// The continuous mode (omega rad per step, sigma per step) of mu, eta.
+	*continuousMode { |mu, eta = 0|
+		var q = mu - (eta * eta / 4);
+		if(q > 0) { ^(omega: q.sqrt, sigma: eta / 2) };
+		^(omega: 0, sigma: (eta / 2) - (q.neg.sqrt))
+	}
+
+	// One mode under one scheme: its discrete mode, and its errors against ref (a
+	// continuous mode: omega, sigma; default the continuous mode of mu, eta): cents (nil
+	// when either does not oscillate), t60 (relative error of the T60), stable.
+	*modeError { |scheme, mu, eta = 0, substeps = 1, ref|
+		var d = this.discreteMode(this.stepMatrix(scheme, mu, eta, substeps)), cents, t60;
+		ref = ref ?? { this.continuousMode(mu, eta) };
+		cents = if(d[\oscillates] and: { ref[\omega] > 0 }) { 1200 * log2(d[\omega] / ref[\omega]) };
+		t60 = case
+		{ ref[\sigma] > 0 and: { d[\sigma] > 0 } } { (ref[\sigma] / d[\sigma]) - 1 }
+		{ ref[\sigma] == 0 and: { d[\sigma].abs < 1e-12 } } { 0 }
+		{ ref[\sigma] == 0 } { if(d[\sigma] > 0) { -1 } { inf } } // should ring: decays, or grows
+		{ inf }; // should decay: does not
+		^d.put(\cents, cents).put(\t60, t60).put(\stable, d[\radius] <= (1 + 1e-12))
+	}
+
+	// ---- costs and rounding ----
+
+	// ns per sample of a network of masses (mobile), links and nlLinks with scheme,
+	// precision bits, substeps, at loops steps per sample: loops (a + n (b masses + c links
+	// + e nlLinks)), the coefficients of MSSCostModel (bench/bench_plan_cost.py).
+	*networkCost { |scheme, bits, substeps, masses, links, nlLinks = 0, loops = 1|
+		var c = MSSCostModel.network[(scheme ++ bits).asSymbol];
+		^loops * (c[0] + (substeps * ((c[1] * masses) + (c[2] * links) + (c[3] * nlLinks))))
+	}
+
+	// ns per sample of MSSModal with modes modes, inlets inputs and outlets outputs.
+	*modalCost { |modes, inlets = 1, outlets = 1|
+		var c = MSSCostModel.modal;
+		^c[0] + (modes * (c[1] + (c[2] * inlets) + (c[3] * outlets)))
+	}
+
+	// Predicted relative energy drift by rounding over `steps` sub-steps: a random walk of
+	// one rounding per sub-step, C eps sqrt(steps); C from the measured 60 s float drifts
+	// (bench/REPORT_accuracy.md, MSSCostModel.driftScale). Not included: the energy's
+	// bounded oscillation around each explicit scheme's own conserved energy (step error,
+	// no growth: it is part of the frequency error).
+	*roundingDrift { |bits, steps|
+		^MSSCostModel.driftScale * this.epsilon(bits) * steps.max(1).sqrt
+	}
+
+	// ---- the search ----
+
+	// The plan for a list of modes. modes: Events (mu, eta per step; ref: the continuous
+	// mode to compare with, default that of mu, eta; hz: its frequency in Hz, for upTo),
+	// all modes of the model (the top one decides stability). request: Event (cents,
+	// t60, drift, seconds, upTo), info: Event (stepRate, loops, masses, links, nlLinks,
+	// inlets, outlets, linear, modalOk, modalModes, schemes, substeps, bits, modal,
+	// cost: a Function (scheme, bits, n) -> ns, replacing networkCost).
+	// Returns an Event: met, integrator, substeps, precision, modal, numModes, predicted
+	// (cents, t60, drift, stable: the worst over the modes up to upTo; stable over all),
+	// cost (ns per sample), message, best (when not met: what each quantity can reach),
+	// candidates (every candidate evaluated, cheapest first, with its figures).
+	*search { |modes, request, info|
+		var upTo = request[\upTo] ?? { info[\stepRate] / 2 }, seconds = request[\seconds] ? 60;
+		var schemes = info[\schemes] ? this.schemes, grid = info[\substeps] ? this.substepGrid;
+		var bitsList = info[\bits] ? #[32, 64], cands = List.new, cache = IdentityDictionary.new;
+		var heard = modes.select { |m| (m[\hz] ? 0) <= upTo }, evaluate, chosen, best, limit, result, keyOf;
+		var stepsPerSecond = info[\stepRate];
+		schemes.do { |s| grid.do { |n| bitsList.do { |b|
+			cands.add((integrator: s, substeps: n, precision: b, modal: false,
+				cost: if(info[\cost].notNil) { info[\cost].(s, b, n) } {
+					this.networkCost(s, b, n, info[\masses], info[\links], info[\nlLinks] ? 0, info[\loops] ? 1) }))
+		} } };
+		if(info[\modal] != false and: { info[\modalOk] == true }) {
+			cands.add((integrator: \modal, substeps: 1, precision: 64, modal: true, numModes: info[\modalModes] ? heard.size,
+				cost: this.modalCost(info[\modalModes] ? heard.size, info[\inlets] ? 1, info[\outlets] ? 1)))
+		};
+		cands = cands.sort { |a, b| a[\cost] <= b[\cost] };
+		// the errors of a scheme and sub-steps do not depend on the precision: computed once
+		evaluate = { |c|
+			var key = (c[\integrator] ++ "_" ++ c[\substeps]).asSymbol, e = cache[key];
+			if(e.isNil) {
+				e = (cents: 0, t60: 0, stable: true, centsMode: nil);
+				if(c[\modal].not) {
+					modes.do { |m|
+						var r = this.modeError(c[\integrator], m[\mu], m[\eta] ? 0, c[\substeps], m[\ref]);
+						if(r[\stable].not) { e[\stable] = false };
+						if((m[\hz] ? 0) <= upTo) {
+							if(r[\cents].isNil and: { m[\ref].notNil and: { m[\ref][\omega] > 0 } }) { r[\cents] = inf };
+							r[\cents] !? { |x| if(x.abs > e[\cents].abs) { e[\cents] = x; e[\centsMode] = m } };
+							if(r[\t60].abs > e[\t60].abs) { e[\t60] = r[\t60] };
+						}
+					}
+				};
+				cache[key] = e;
+			};
+			c[\predicted] = (cents: e[\cents], t60: e[\t60], stable: e[\stable],
+				drift: if(c[\modal]) { this.roundingDrift(64, seconds * stepsPerSecond) } {
+					this.roundingDrift(c[\precision], seconds * stepsPerSecond * c[\substeps]) });
+			c[\meets] = this.prMeets(c[\predicted], request);
+			c[\shortfall] = this.prShortfall(c[\predicted], request);
+			c
+		};
+		block { |break|
+			cands.do { |c| evaluate.(c); if(c[\meets]) { chosen = c; break.value } };
+		};
+		result = (request: request, stepRate: info[\stepRate], upTo: upTo, numHeard: heard.size,
+			linear: info[\linear] ? true, candidates: cands.select { |c| c[\predicted].notNil });
+		if(chosen.notNil) {
+			^result.putAll(chosen).put(\met, true).put(\message, this.prDescribe(chosen, result))
+		};
+		// nothing meets: the candidate closest to the request (smallest worst ratio), and
+		// the best each quantity reaches on its own (over the stable candidates)
+		best = cands.select { |c| c[\predicted][\stable] }.sort { |a, b|
+			(a[\shortfall] < b[\shortfall]) or: { a[\shortfall] == b[\shortfall] and: { a[\cost] <= b[\cost] } } }.first
+			?? { cands.first };
+		limit = (cents: cands.select { |c| c[\predicted][\stable] }.collect { |c| c[\predicted][\cents].abs }.minItem,
+			t60: cands.select { |c| c[\predicted][\stable] }.collect { |c| c[\predicted][\t60].abs }.minItem,
+			drift: cands.collect { |c| c[\predicted][\drift] }.minItem);
+		^result.putAll(best).put(\met, false).put(\reach, limit)
+			.put(\message, "no configuration meets %: the closest is %; the best reachable: % cents, T60 within %, drift %".format(
+				this.prRequestString(request), this.prDescribe(best, result), limit[\cents] !? { |x| x.asStringPrec(3) },
+				limit[\t60] !? { |x| x.asStringPrec(3) }, limit[\drift]))
+	}
+
+	*prMeets { |p, req|
+		^p[\stable] and: { this.prShortfall(p, req) <= 1 }
+	}
+
+	// The worst ratio of predicted to requested over the quantities requested (<= 1: met).
+	*prShortfall { |p, req|
+		var worst = 0;
+		if(p[\stable].not) { ^inf };
+		req[\cents] !? { |x| worst = max(worst, p[\cents].abs / x.max(1e-300)) };
+		req[\t60] !? { |x| worst = max(worst, p[\t60].abs / x.max(1e-300)) };
+		req[\drift] !? { |x| worst = max(worst, p[\drift] / x.max(1e-300)) };
+		^worst
+	}
+
+	*prRequestString { |req|
+		^[\cents, \upTo, \t60, \drift, \seconds].select { |k| req[k].notNil }.collect { |k| "%: %".format(k, req[k]) }.join(", ")
+	}
+
+	*prDescribe { |c, result|
+		var p = c[\predicted];
+		^"% % (% ns per sample): max % cents and T60 within % up to % Hz (% modes), drift % over % s%".format(
+			if(c[\modal]) { "MSSModal with % modes".format(c[\numModes]) } {
+				"% x%, %-bit".format(c[\integrator], c[\substeps], c[\precision]) },
+			if(p[\stable]) { "stable" } { "UNSTABLE" }, c[\cost].round(0.1),
+			p[\cents].asStringPrec(3), p[\t60].asStringPrec(3), result[\upTo].round(0.1), result[\numHeard],
+			p[\drift].asStringPrec(3), result[\request][\seconds] ? 60,
+			if(result[\linear] == false) { " (for the linearisation: NLlinks with pow != 1 left out)" } { "" })
+	}
+
+	// A request, checked: an Event with any of cents, upTo, t60, drift, seconds.
+	*prRequest { |accuracy|
+		var known = #[\cents, \upTo, \t60, \drift, \seconds, \sampleRate, \modal, \integrators, \maxSubsteps, \precision];
+		if(accuracy.isKindOf(Dictionary).not) {
+			Error("plan: accuracy is an Event such as (cents: 1, upTo: 5000, t60: 0.02, drift: 1e-3, seconds: 60), not %".format(accuracy)).throw
+		};
+		accuracy.keysDo { |k|
+			if(known.includes(k).not) { Error("plan: unknown accuracy key % (known: %)".format(k, known)).throw }
+		};
+		[\cents, \t60, \drift].do { |k| accuracy[k] !? { |x|
+			if(x.isNumber.not or: { x <= 0 }) { Error("plan: % must be a positive number, not %".format(k, x)).throw } } };
+		^accuracy
+	}
+
+	// info's candidate restrictions from the request (integrators, maxSubsteps, precision, modal)
+	*prRestrict { |info, req|
+		req[\integrators] !? { |list| info[\schemes] = list.asArray };
+		req[\maxSubsteps] !? { |n| info[\substeps] = this.substepGrid.select { |k| k <= n } };
+		req[\precision] !? { |b| info[\bits] = [b] };
+		req[\modal] !? { |m| if(m == false) { info[\modal] = false } };
+		^info
+	}
+}
+
++ MSSModel {
+	// The cheapest configuration that meets accuracy (an Event: cents: the largest mode
+	// frequency error, in cents, of the modes up to upTo Hz; t60: the largest relative
+	// error of their T60; drift: the relative energy drift by rounding over seconds; any of
+	// them may be left out; sampleRate, and optionally integrators, maxSubsteps, precision,
+	// modal: false to restrict the candidates). loops: MSS1D's loops (the step rate is
+	// sampleRate * loops). structure: as modes (nil: the last structure, else the whole model).
+	// Returns an Event (MSSPlan.search): met, integrator, substeps, precision, modal,
+	// numModes, predicted, cost, message, reach (when not met), candidates.
+	plan { |accuracy, structure, loops = 1|
+		var req = MSSPlan.prRequest(accuracy), sr = accuracy[\sampleRate] ? 48000, stepRate = sr * loops;
+		var s = this.prStructure(structure), mus, damp, modes, mobile, linear, classical, info, nonlinear;
+		mus = this.prEigenvalues(s);
+		mus = mus.select { |mu| mu > (1e-9 * (mus.maxItem ? 0).abs.max(1e-30)) };
+		damp = this.prDampingOf(s);
+		modes = mus.collect { |mu|
+			var eta = (damp[0] * mu) + damp[1], c = MSSPlan.continuousMode(mu, eta);
+			(mu: mu, eta: eta, hz: c[\omega] * stepRate / 2pi)
+		};
+		mobile = masses.count { |m| m[\m] > 0 };
+		nonlinear = nlLinks.any { |l| l[\nlPow] != 1 } or: { this.tryPerform(\xLinks).size > 0 }
+			or: { this.tryPerform(\interactors).size > 0 };
+		// classical damping (proportional): the modal decomposition's larger size cap
+		classical = links.collect { |l| if(l[\k] != 0) { l[\d] / l[\k] } { if(l[\d] == 0) { nil } { inf } } }
+			.reject(_.isNil).asSet.size <= 1 and: {
+				masses.select { |m| m[\m] > 0 }.collect { |m| m[\dEnv] / m[\m] }.asSet.size <= 1 };
+		info = (stepRate: stepRate, loops: loops, masses: mobile, links: links.size, nlLinks: nlLinks.size,
+			inlets: this.inlets.max(1), outlets: this.outlets, linear: nonlinear.not,
+			modalOk: nonlinear.not and: { (mobile * dim) <= if(classical) { 1200 } { 300 } },
+			modalModes: modes.count { |m| m[\hz] <= (req[\upTo] ?? { sr / 2 }) });
+		MSSPlan.prRestrict(info, req);
+		^MSSPlan.search(modes, req, info)
+	}
+
+	// Sets integrator, substeps and precision from a plan (modal plans: play the model
+	// with MSSModal instead; an Error). Returns the model. The settings are in the model's
+	// Buffer: load it (or update it) after.
+	applyPlan { |plan|
+		if(plan[\modal] == true) {
+			Error("MSSModel.applyPlan: the plan is modal synthesis: play the model with MSSModes / MSSModal (or plan with modal: false)").throw
+		};
+		this.integrator = plan[\integrator]; this.substeps = plan[\substeps]; this.precision = plan[\precision];
+	}
+}
