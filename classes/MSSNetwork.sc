@@ -9,6 +9,8 @@ MSSNetwork : MultiOutUGen {
 	// The last warning posted at SynthDef build time (nil: none: a stable model with
 	// outputs), for tests.
 	classvar <>lastWarning;
+	// The plan the last accuracy: argument made (MSSModel's plan), for tests and inspection.
+	classvar <>lastPlan;
 	// The model's counts when the SynthDef was built (masses, links, NLlinks, input and
 	// output bindings, xlinks, tables): the UGen's capacity starts from them.
 	var <>modelCounts;
@@ -34,22 +36,44 @@ MSSNetwork : MultiOutUGen {
 	//   written into every block (default: model.stateBuffer; nil: none). stateEvery: 0
 	//   overwrites the Buffer's start each block (live state); n >= 1 records one frame
 	//   every n blocks (a Buffer of numSlots channels, frames in a ring). Both init-time.
-	*ar { |model, inputs, params, loops = 1, numOutputs, capacity, buffer, stateBuf, stateEvery|
-		^this.prExpand(\audio, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery)
+	// accuracy: an Event as MSSModel's plan takes (e.g. (cents: 1, upTo: 5000)): the model
+	//   gets the integrator, sub-steps and precision of the cheapest plan that meets it
+	//   (modal synthesis left out: that is MSSModal), posted when none does. The settings
+	//   are in the model's Buffer: a live Buffer is updated, MSSRender writes the Score's
+	//   after the synth function; otherwise load the model after building the SynthDef.
+	*ar { |model, inputs, params, loops = 1, numOutputs, capacity, buffer, stateBuf, stateEvery, accuracy|
+		^this.prExpand(\audio, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, accuracy)
 	}
 
-	*kr { |model, inputs, params, loops = 1, numOutputs, capacity, buffer, stateBuf, stateEvery|
-		^this.prExpand(\control, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery)
+	*kr { |model, inputs, params, loops = 1, numOutputs, capacity, buffer, stateBuf, stateEvery, accuracy|
+		^this.prExpand(\control, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, accuracy)
 	}
 
-	*prExpand { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
+	*prExpand { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, accuracy|
 		if(model.isArray) {
-			^model.collect { |m| this.prNew(rate, m, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery) }
+			^model.collect { |m| this.prNew(rate, m, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, accuracy) }
 		};
-		^this.prNew(rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery)
+		^this.prNew(rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, accuracy)
 	}
 
-	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery|
+	// Applies the plan for accuracy to model (MSS1D's accuracy:); the plan is lastPlan.
+	*prApplyAccuracy { |model, accuracy, rate, loops|
+		var plan, before, sr;
+		if(loops.isNumber.not) { Error("%: accuracy: needs a number for loops".format(this.name)).throw };
+		sr = accuracy[\sampleRate] ?? { Server.default.sampleRate ? 48000 };
+		plan = model.plan(accuracy.copy.put(\modal, false).put(\sampleRate, sr), nil,
+			if(rate == \control) { 1 / 64 } { loops });
+		lastPlan = plan;
+		if(plan[\met].not) { "%: accuracy: %; it plays the closest".format(this.name, plan[\message]).warn };
+		before = [model.integrator, model.substeps, model.precision];
+		model.applyPlan(plan);
+		if(before != [model.integrator, model.substeps, model.precision] and: { model.buffer.isKindOf(Buffer) }
+			and: { model.buffer.server.serverRunning }) {
+			model.update
+		};
+	}
+
+	*prNew { |rate, model, inputs, params, loops, numOutputs, capacity, buffer, stateBuf, stateEvery, accuracy|
 		var bufnum, outs, ins, paramValues, caps, counts, ugen;
 		// loops: the rule of every UGen with sub-steps (MSSRegular's too, and the server's):
 		// an Integer from 1 to 1024; 2.5 is refused, not truncated (a signal: checkInputs says so)
@@ -57,6 +81,10 @@ MSSNetwork : MultiOutUGen {
 			Error("%: loops must be an Integer from 1 to 1024 (init-time), not %".format(this.name, loops)).throw
 		};
 		model = model.asMSSModel; // an MSSDef plays its current model, from the name's Buffer
+		if(accuracy.notNil) {
+			if(model.isKindOf(MSSModel).not) { Error("%: accuracy: needs an MSSModel, not %".format(this.name, model)).throw };
+			this.prApplyAccuracy(model, accuracy, rate, loops)
+		};
 		ins = inputs.asArray.flat;
 		if(model.isKindOf(MSSModel)) {
 			if(model.dim != this.dim) {

@@ -116,7 +116,9 @@ MSSPlan {
 	// precision bits, substeps, at loops steps per sample: loops (a + n (b masses + c links
 	// + e nlLinks)), the coefficients of MSSCostModel (bench/bench_plan_cost.py).
 	*networkCost { |scheme, bits, substeps, masses, links, nlLinks = 0, loops = 1|
-		var c = MSSCostModel.network[(scheme ++ bits).asSymbol];
+		// pmpd at one sub-step runs its own path (mss_network.hpp's step)
+		var c = if(scheme == \pmpd and: { substeps == 1 }) { MSSCostModel.network[("pmpd" ++ bits ++ "_1").asSymbol] };
+		c = c ?? { MSSCostModel.network[(scheme ++ bits).asSymbol] };
 		^loops * (c[0] + (substeps * ((c[1] * masses) + (c[2] * links) + (c[3] * nlLinks))))
 	}
 
@@ -206,8 +208,8 @@ MSSPlan {
 			drift: cands.collect { |c| c[\predicted][\drift] }.minItem);
 		^result.putAll(best).put(\met, false).put(\reach, limit)
 			.put(\message, "no configuration meets %: the closest is %; the best reachable: % cents, T60 within %, drift %".format(
-				this.prRequestString(request), this.prDescribe(best, result), limit[\cents] !? { |x| x.asStringPrec(3) },
-				limit[\t60] !? { |x| x.asStringPrec(3) }, limit[\drift]))
+				this.prRequestString(request), this.prDescribe(best, result), limit[\cents] !? { |x| x.asFloat.asStringPrec(3) },
+				limit[\t60] !? { |x| x.asFloat.asStringPrec(3) }, limit[\drift]))
 	}
 
 	*prMeets { |p, req|
@@ -234,8 +236,8 @@ MSSPlan {
 			if(c[\modal]) { "MSSModal with % modes".format(c[\numModes]) } {
 				"% x%, %-bit".format(c[\integrator], c[\substeps], c[\precision]) },
 			if(p[\stable]) { "stable" } { "UNSTABLE" }, c[\cost].round(0.1),
-			p[\cents].asStringPrec(3), p[\t60].asStringPrec(3), result[\upTo].round(0.1), result[\numHeard],
-			p[\drift].asStringPrec(3), result[\request][\seconds] ? 60,
+			p[\cents].asFloat.asStringPrec(3), p[\t60].asFloat.asStringPrec(3), result[\upTo].round(0.1), result[\numHeard],
+			p[\drift].asFloat.asStringPrec(3), result[\request][\seconds] ? 60,
 			if(result[\linear] == false) { " (for the linearisation: NLlinks with pow != 1 left out)" } { "" })
 	}
 
@@ -269,12 +271,18 @@ MSSPlan {
 	// error of their T60; drift: the relative energy drift by rounding over seconds; any of
 	// them may be left out; sampleRate, and optionally integrators, maxSubsteps, precision,
 	// modal: false to restrict the candidates). loops: MSS1D's loops (the step rate is
-	// sampleRate * loops). structure: as modes (nil: the last structure, else the whole model).
+	// sampleRate * loops; 1/64 for .kr). structure: as modes (nil: the whole model).
 	// Returns an Event (MSSPlan.search): met, integrator, substeps, precision, modal,
 	// numModes, predicted, cost, message, reach (when not met), candidates.
 	plan { |accuracy, structure, loops = 1|
 		var req = MSSPlan.prRequest(accuracy), sr = accuracy[\sampleRate] ? 48000, stepRate = sr * loops;
-		var s = this.prStructure(structure), mus, damp, modes, mobile, linear, classical, info, nonlinear;
+		var s, mus, damp, modes, mobile, linear, classical, info, nonlinear, all = Array.series(masses.size);
+		// nil: the whole model (its one structure when that spans every mass: closed forms)
+		s = if(structure.isNil) {
+			if(structures.size == 1 and: { structures[0][\masses].asArray.size == masses.size }) { structures[0] } {
+				(kind: \model, masses: all, links: Array.series(links.size), flexLinks: [],
+					nlLinks: Array.series(nlLinks.size)) }
+		} { this.prStructure(structure) };
 		mus = this.prEigenvalues(s);
 		mus = mus.select { |mu| mu > (1e-9 * (mus.maxItem ? 0).abs.max(1e-30)) };
 		damp = this.prDampingOf(s);
@@ -305,5 +313,91 @@ MSSPlan {
 			Error("MSSModel.applyPlan: the plan is modal synthesis: play the model with MSSModes / MSSModal (or plan with modal: false)").throw
 		};
 		this.integrator = plan[\integrator]; this.substeps = plan[\substeps]; this.precision = plan[\precision];
+	}
+}
+
++ MSSRegular {
+	// The plan for a regular structure (MSSString, MSSMembrane): its UGen runs pmpd's step
+	// in float, so the choice is loops (the tuner retunes for the step rate: the fundamental
+	// stays exact, the overtones and the stability change). Its modes from the closed forms
+	// of the axes' operators (mss_regular.hpp; bending as lambda + beta lambda^2, exact for
+	// hinged ends), mu and eta per mode as the Tuner sets them (Tuner::coeffs: the link
+	// share of the loss, the stiffness clamp); the reference per mode is the continuous-time
+	// structure whose fundamental has exactly freq and t60, with hfLoss's split of the loss.
+	*prPlan { |sizes, sizeNames, freq, t60, accuracy, hfLoss, inharm, border|
+		var req = MSSPlan.prRequest(accuracy), sr = accuracy[\sampleRate] ? 48000, dims = sizes.size;
+		var codes, axes, len, beta, lists, lams, lam1, quad1, h, grid, info, modesAt, plan;
+		sizes.do { |n, i| this.prCheckCount(n, sizeNames[i]) };
+		if(freq.isNumber.not or: { t60.notNil and: { t60.isNumber.not } }) {
+			Error("%.plan: freq and t60 must be numbers".format(this.name)).throw
+		};
+		codes = this.prBorders(border, dims);
+		axes = dims.collect { |k| (n: sizes[k], lo: codes[2 * k], hi: codes[2 * k + 1]) };
+		len = axes.collect { |a| if(a[\lo] == 2) { a[\n] / 2 } { this.prSpan(a) } }.maxItem;
+		beta = if(inharm.notNil and: { inharm > 0 }) { min(inharm * (len / pi).squared, 1e6) } { 0 };
+		// per mode: [lambda (stiffness per unit K_s), lambdaA (nearest-neighbour operator)]
+		lists = axes.collect { |a| a[\n].collect { |m| this.prEigenA(a, m) } };
+		lams = if(dims == 1) { lists[0].collect { |la| [la + (beta * la.squared), la] } } {
+			lists[0].collect { |lx| lists[1].collect { |ly|
+				[lx + (beta * lx.squared) + ly + (beta * ly.squared), lx + ly] } }.flatten(1)
+		};
+		lams = lams.select { |l| l[0] > 1e-12 }.sort { |a, b| a[0] <= b[0] };
+		lam1 = lams[0][0]; quad1 = lams[0][1];
+		h = (hfLoss ? 0.5).clip(0, 1);
+		// the modes at loops: mu, eta as the Tuner sets them, ref the continuous ideal
+		modesAt = { |loops|
+			var rate = sr * loops, w = (2pi * freq / rate).min(pi), delta = 0, r, mu1, ks, muTopPerKs, muTopMax;
+			var share = h, excess, most, sigma = 0, muC, etaC;
+			if(t60.notNil and: { t60 < 1e30 }) {
+				delta = (-6 * log(10) / (max(t60, 1e-3) * rate)).exp.neg + 1;
+				sigma = log(1000) / (max(t60, 1e-3) * rate);
+			};
+			r = (1 - delta).sqrt;
+			mu1 = (1 - r).squared + (4 * r * sin(w / 2).squared);
+			ks = mu1 / lam1;
+			muTopPerKs = dims * (4 + (16 * beta)); muTopMax = 3.99 - (2 * delta);
+			if(ks * muTopPerKs > muTopMax) { ks = muTopMax / muTopPerKs };
+			excess = (4 * dims / quad1) - 1;
+			if(h > 0 and: { delta > 0 } and: { excess > 0 }) {
+				most = (muTopMax - (ks * muTopPerKs)) / (2 * delta * excess);
+				share = min(h, most.max(0));
+			};
+			muC = w.squared + sigma.squared; etaC = 2 * sigma;
+			lams.collect { |l|
+				var ref = MSSPlan.continuousMode(muC * l[0] / lam1, etaC * ((h * l[1] / quad1) + 1 - h));
+				(mu: ks * l[0], eta: delta * ((share * l[1] / quad1) + 1 - share), ref: ref, hz: ref[\omega] * rate / 2pi)
+			}
+		};
+		grid = MSSPlan.substepGrid.select { |n| n <= (req[\maxSubsteps] ? 64) };
+		// loops are candidates of their own (the modes change with them): cheapest first
+		plan = nil;
+		block { |break|
+			grid.do { |loops|
+				var p = MSSPlan.search(modesAt.(loops), req, (stepRate: sr * loops, loops: loops, schemes: [\pmpd],
+					substeps: [1], bits: [32], modal: false,
+					cost: { MSSCostModel.regular[0] + (loops * MSSCostModel.regular[1] * sizes.product) }));
+				p[\loops] = loops; p[\substeps] = loops;
+				if(plan.isNil or: { p[\met] }) { plan = p };
+				if(p[\met]) { break.value };
+				// keep the closest so far when nothing meets
+				if(p[\shortfall] < plan[\shortfall]) { plan = p };
+			}
+		};
+		plan[\message] = plan[\message].replace("pmpd x1, 32-bit", "loops %".format(plan[\loops]));
+		^plan
+	}
+}
+
++ MSSString {
+	// The cheapest loops for this string to meet accuracy (see MSSModel:plan; Events as
+	// there); the other arguments as in *ar. Returns the plan (loops: the choice).
+	*plan { |numMasses = 32, freq = 220, t60 = 2, accuracy, hfLoss = 0.5, inharm = 0, border = \fixed|
+		^this.prPlan([numMasses], ["numMasses"], freq, t60, accuracy, hfLoss, inharm, border)
+	}
+}
+
++ MSSMembrane {
+	*plan { |width = 16, height = 16, freq = 220, t60 = 2, accuracy, hfLoss = 0.5, inharm = 0, border = \fixed|
+		^this.prPlan([width, height], ["width", "height"], freq, t60, accuracy, hfLoss, inharm, border)
 	}
 }

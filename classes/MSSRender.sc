@@ -57,7 +57,7 @@ MSSRender {
 	// models' buffer messages (and the state recording Buffer, number models.size),
 	// then what addEvents adds, as a time-sorted Score
 	*prScore { |models, addEvents, state, duration = 2|
-		var msgs = List.new, previous, stateBuf, frames, written;
+		var msgs = List.new, previous, stateBuf, frames, written, events;
 		models = models.asArray;
 		// a live model keeps its Buffers afterwards
 		previous = models.collect { |m| [m.buffer, m.stateBuffer, m.stateEvery] };
@@ -81,8 +81,13 @@ MSSRender {
 				t[0].do { |msg| msgs.add([0.0, msg]) };
 				t[1]
 			};
+			// the synth function first (an accuracy: plan sets the models' integrator, sub-steps
+			// and precision when its SynthDef is built), the models' buffer messages before its
+			// messages in the Score
+			events = List.new;
+			addEvents.(events);
 			models.do { |m, i| m.bufferMessages(i).do { |msg| msgs.add([0.0, msg]) } };
-			addEvents.(msgs);
+			msgs.addAll(events);
 		} {
 			models.do { |m, i| m.buffer = previous[i][0]; m.stateBuffer = previous[i][1]; m.stateEvery = previous[i][2] };
 		};
