@@ -8,7 +8,9 @@
 MSSMembrane : MSSRegular {
 	*ar { |width = 16, height = 16, freq, t60, excite = 0, excitePos = #[0.3, 0.4], pickupPos = #[0.7, 0.6],
 		inharm, hfLoss, border = \fixed, exciteType = \force, exciteGate = 1, pickupType = \pos, loops = 1,
-		k, d, k2, dg, stateBuf = -1|
+		k, d, k2, dg, stateBuf = -1, accuracy|
+		// accuracy: an Event as *plan takes: loops from the cheapest plan that meets it
+		accuracy !? { loops = this.prPlanLoops([width, height], ["width", "height"], freq, t60, accuracy, hfLoss, inharm, border) };
 		^this.prNew([width, height], ["width", "height"], freq, t60, excite, excitePos, pickupPos, inharm, hfLoss,
 			border, exciteType, exciteGate, pickupType, loops, k, d, k2, dg, stateBuf)
 	}

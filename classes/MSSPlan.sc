@@ -388,6 +388,23 @@ MSSPlan {
 	}
 }
 
++ MSSRegular {
+	// *ar's accuracy: the plan's loops (posted when nothing meets accuracy); the plan is lastPlan.
+	*prPlanLoops { |sizes, sizeNames, freq, t60, accuracy, hfLoss, inharm, border|
+		var plan;
+		freq = freq ? 220;
+		if(freq.isNumber.not or: { t60.notNil and: { t60.isNumber.not } }) {
+			Error("%: accuracy: needs freq and t60 as numbers (the plan is made when the SynthDef is built)".format(this.name)).throw
+		};
+		accuracy = accuracy.copy;
+		accuracy[\sampleRate] = accuracy[\sampleRate] ?? { Server.default.sampleRate ? 48000 };
+		plan = this.prPlan(sizes, sizeNames, freq, t60 ? 2, accuracy, hfLoss ? 0.5, inharm ? 0, border);
+		MSSNetwork.lastPlan = plan;
+		if(plan[\met].not) { "%: accuracy: %; it plays the closest".format(this.name, plan[\message]).warn };
+		^plan[\loops]
+	}
+}
+
 + MSSString {
 	// The cheapest loops for this string to meet accuracy (see MSSModel:plan; Events as
 	// there); the other arguments as in *ar. Returns the plan (loops: the choice).

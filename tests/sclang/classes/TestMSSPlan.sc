@@ -1,0 +1,166 @@
+// The planner (MSSPlan, MSSModel.plan, MSSString.plan, accuracy:): its predicted errors
+// against independent references (the analytic eigenfrequencies of a fixed-end string,
+// 2 sqrt(K/M) sin(j pi / (2 (N + 1))), and the closed forms of the pmpd step and of the
+// trapezoidal rule for them; bench/REPORT_accuracy.md's measured Forest-Ruth error; NRT
+// renders measured from the audio), that the plan meets the request, that the cheaper
+// grid point does not, and that an impossible request says so.
+TestMSSPlan : UnitTest {
+
+	*stringModel { |n = 32, k = 0.25, d = 0|
+		var m = MSSModel(1);
+		m.string(n, 1, k, d);
+		^m
+	}
+
+	// continuous-time omega (rad per step) of mode j of the fixed-end string
+	*omega { |j, n, k = 0.25, mass = 1| ^2 * (k / mass).sqrt * sin(j * pi / (2 * (n + 1))) }
+
+	// the undamped single-mode error of the pmpd step (2 n asin(w / 2n)) and of the
+	// trapezoidal rule (2 n atan(w / 2n)) at n sub-steps, in cents (docs/pmpd-scenarios.md §S1)
+	*analyticCents { |scheme, w, n|
+		var wd = if(scheme == \implicit) { 2 * n * atan(w / (2 * n)) } { 2 * n * asin(w / (2 * n)) };
+		^1200 * log2(wd / w)
+	}
+
+	test_mode_errors_match_closed_forms {
+		var n = 32;
+		[\pmpd, \verlet, \implicit].do { |scheme|
+			[1, 2, 3, 4, 8].do { |sub|
+				[1, 5, 16, 32].do { |j|
+					var w = this.class.omega(j, n), e = MSSPlan.modeError(scheme, w.squared, 0, sub);
+					this.assertFloatEquals(e[\cents], this.class.analyticCents(scheme, w, sub), 1e-6,
+						"% x%, mode %: cents as the closed form".format(scheme, sub, j), report: false);
+				}
+			}
+		};
+		// the damped pmpd step: x[n+1] = (2 - mu - eta) x[n] - (1 - eta) x[n-1] (MSSModelUnits.sc's
+		// header): decay -ln(1 - eta) / 2 per step against eta / 2
+		[0.001, 0.01, 0.1].do { |eta|
+			var e = MSSPlan.modeError(\pmpd, 0.3, eta, 1);
+			this.assertFloatEquals(e[\t60], (eta / 2) / (log(1 - eta).neg / 2) - 1, 1e-9, "pmpd T60 error, eta %".format(eta));
+			this.assertFloatEquals(e[\omega], acos((2 - 0.3 - eta) / (2 * (1 - eta).sqrt)), 1e-12, "pmpd damped frequency");
+		};
+		// Forest-Ruth: the top mode of string32 at 2 sub-steps, measured in bench/REPORT_accuracy.md: -7.46 cents
+		this.assertFloatEquals(MSSPlan.modeError(\forestRuth, this.class.omega(32, 32).squared, 0, 2)[\cents], -7.46, 0.01,
+			"Forest-Ruth x2 as measured");
+		// stability limits (tests/engine/test_integrators.cpp measures them): 4, 4, 2.4756, none
+		[[\pmpd, 4], [\verlet, 4], [\forestRuth, 2.4756]].do { |c|
+			this.assert(MSSPlan.modeError(c[0], c[1] * 0.999)[\stable] and: { MSSPlan.modeError(c[0], c[1] * 1.001)[\stable].not },
+				"% stable below mu = %, not above".format(c[0], c[1]));
+			this.assert(MSSPlan.modeError(c[0], c[1] * 4 * 0.999, 0, 2)[\stable], "% x2: the limit x4".format(c[0]));
+		};
+		this.assert(MSSPlan.modeError(\implicit, 1e6, 0.1)[\stable], "implicit: stable at mu 1e6");
+	}
+
+	// The plan for a string: cheapest first, its predicted worst error equals the closed
+	// form's over the modes up to upTo, and the cheaper grid point of the same scheme misses.
+	test_string_plan_meets_and_cheaper_misses {
+		var n = 32, m = this.class.stringModel(n), req = (cents: 5, upTo: 5000, modal: false), p, heard, worst, prev;
+		p = m.plan(req);
+		this.assert(p[\met], "met: %".format(p[\message]));
+		this.assertEquals(p[\candidates].last[\integrator], p[\integrator], "the last candidate evaluated is the plan");
+		heard = (1 .. n).select { |j| this.class.omega(j, n) * 48000 / 2pi <= 5000 };
+		this.assertEquals(p[\numHeard], heard.size, "modes up to upTo");
+		if([\pmpd, \verlet, \implicit].includes(p[\integrator])) {
+			worst = heard.collect { |j| this.class.analyticCents(p[\integrator], this.class.omega(j, n), p[\substeps]) }
+				.maxItem { |x| x.abs };
+			this.assertFloatEquals(p[\predicted][\cents], worst, 1e-6, "predicted = closed form");
+			this.assert(worst.abs <= 5, "closed form meets the request");
+			prev = MSSPlan.substepGrid.select { |s| s < p[\substeps] }.last;
+			prev !? {
+				this.assert(heard.collect { |j| this.class.analyticCents(p[\integrator], this.class.omega(j, n), prev).abs }.maxItem > 5,
+					"% x% (cheaper) would not meet it (closed form)".format(p[\integrator], prev))
+			};
+		};
+		// every candidate cheaper than the plan misses the request (by the prediction)
+		p[\candidates].drop(-1).do { |c|
+			this.assert(c[\meets].not and: { c[\cost] <= p[\cost] }, "cheaper % x% %-bit misses".format(c[\integrator], c[\substeps], c[\precision]), report: false)
+		};
+		// the drift bound decides the precision: a minute of float rounding is about 1e-4
+		p = m.plan((cents: 5, upTo: 5000, drift: 1e-8, modal: false));
+		this.assert(p[\met] and: { p[\precision] == 64 }, "drift 1e-8: double (%)".format(p[\message]));
+		p = m.plan((cents: 5, upTo: 5000));
+		this.assert(p[\met] and: { p[\modal] }, "modal synthesis is a candidate for a linear model (%)".format(p[\message]));
+	}
+
+	test_impossible_request_says_so {
+		var m = this.class.stringModel(32), p;
+		p = m.plan((cents: 1e-9, modal: false));
+		this.assert(p[\met].not, "1e-9 cents everywhere: not met");
+		this.assert(p[\message].contains("no configuration meets"), "says so: %".format(p[\message]));
+		this.assert(p[\reach][\cents] > 1e-9 and: { p[\reach][\cents] < 1e-3 }, "what the best reaches: %".format(p[\reach][\cents]));
+		this.assert(p[\predicted][\stable], "the closest is stable");
+		// a stiff link (K/M 400 between two masses: mu 800) with pmpd only, at most 4 sub-steps: nothing is stable
+		m.links[5][\k] = 400;
+		p = m.plan((cents: 100, integrators: [\pmpd], maxSubsteps: 4, modal: false));
+		this.assert(p[\met].not and: { p[\predicted][\stable].not }, "unstable everywhere: %".format(p[\message]));
+		this.assert(m.plan((cents: 1000, integrators: [\pmpd], modal: false))[\substeps] >= 15,
+			"the stiff link needs 15 sub-steps or more with pmpd (sqrt(800) / 2 < n)");
+		this.assertEquals(m.plan((cents: 1000, integrators: [\implicit], maxSubsteps: 1, modal: false))[\met], true,
+			"the implicit scheme runs it at one sub-step");
+	}
+
+	// An NRT render of the top mode of a 16-mass string with the plan that accuracy:
+	// chose, its frequency measured from the audio, against the analytic eigenfrequency:
+	// within the request and as predicted; the cheaper grid point, rendered, misses it.
+	test_render_meets_prediction {
+		var n = 16, req = (cents: 5, upTo: 8000, modal: false, integrators: [\pmpd, \verlet, \forestRuth]), p, cheaper;
+		var render = { |integrator, substeps, accuracy|
+			var m = this.class.stringModel(n), x, wd;
+			// the top mode's shape: a pure partial at its discrete frequency
+			(1 .. n).do { |i| m.masses[i][\x] = [0.01 * sin(n * pi * i / (n + 1))] };
+			m.outSpeed(0, 4, 1);
+			if(accuracy.isNil) { m.integrator = integrator; m.substeps = substeps };
+			x = MSSTestUtil.render({ MSS1D.ar(m, accuracy: accuracy) }, [m], 0.25).first;
+			wd = this.class.crossingOmega(x.copyRange(64, x.size - 1));
+			[1200 * log2(wd / this.class.omega(n, n)), m]
+		};
+		var measured = render.(nil, nil, req);
+		p = MSSNetwork.lastPlan;
+		this.assert(p[\met], "a plan: %".format(p[\message]));
+		this.assertEquals([measured[1].integrator, measured[1].substeps], [p[\integrator], p[\substeps]], "MSS1D took the plan");
+		this.assert(measured[0].abs <= 5, "rendered: % cents (<= 5)".format(measured[0]));
+		this.assertFloatEquals(measured[0], p[\predicted][\cents], 0.05, "rendered as predicted (% against %)".format(measured[0], p[\predicted][\cents]));
+		cheaper = MSSPlan.substepGrid.select { |s| s < p[\substeps] }.last;
+		cheaper !? {
+			var c = render.(p[\integrator], cheaper, nil)[0];
+			this.assert(c.abs > 5, "% x% rendered misses it: % cents".format(p[\integrator], cheaper, c));
+		};
+	}
+
+	*crossingOmega { |x|
+		var first, last, count = 0;
+		(1 .. x.size - 1).do { |s|
+			if(x[s - 1] < 0 and: { x[s] >= 0 }) {
+				var t = (s - 1) + (x[s - 1] / (x[s - 1] - x[s]));
+				first = first ? t; last = t; count = count + 1;
+			}
+		};
+		^2pi * (count - 1) / (last - first)
+	}
+
+	// MSSString.plan: the fundamental exact (the tuner), the overtones against the
+	// continuous string of the same fundamental, f1 sqrt(lambda_j / lambda_1); the chosen
+	// loops meet the request and the grid point below does not; the UGen takes the loops.
+	test_regular_string_plan {
+		var n = 64, f1 = 200, req = (cents: 1, upTo: 3000), p, loops, check, ugen;
+		p = MSSString.plan(n, f1, inf, req, 0);
+		this.assert(p[\met], p[\message]);
+		loops = p[\loops];
+		// undamped, closed forms: mu_j = mu_1 lambda_j / lambda_1, mu_1 = 4 sin^2(w / 2)
+		check = { |l|
+			var w = 2pi * f1 / (48000 * l), mu1 = 4 * sin(w / 2).squared, lam = { |j| sin(j * pi / (2 * (n + 1))).squared };
+			(1 .. n).select { |j| f1 * (lam.(j) / lam.(1)).sqrt <= 3000 }.collect { |j|
+				1200 * log2(2 * asin((mu1 * lam.(j) / lam.(1)).sqrt / 2) / (w * (lam.(j) / lam.(1)).sqrt))
+			}
+		};
+		this.assertFloatEquals(check.(loops)[0], 0, 1e-9, "the fundamental is exact");
+		this.assertFloatEquals(p[\predicted][\cents], check.(loops).maxItem { |x| x.abs }, 1e-6, "predicted = closed form");
+		MSSPlan.substepGrid.select { |s| s < loops }.last !? { |below|
+			this.assert(check.(below).abs.maxItem > 1, "loops % would not meet it".format(below))
+		};
+		SynthDef(\mssPlanString, { ugen = MSSString.ar(n, f1, inf, Impulse.ar(1), hfLoss: 0, accuracy: req); Out.ar(0, ugen) });
+		this.assertEquals(ugen.asArray.first.source.inputs[1], loops, "MSSString.ar(accuracy:) builds with the plan's loops");
+		this.assert(MSSString.plan(n, f1, 2, (cents: 1e-6, upTo: 20000))[\met].not, "impossible for the regular kernel: said");
+	}
+}
