@@ -28,8 +28,8 @@ TestMSSPlan : UnitTest {
 			[1, 2, 3, 4, 8].do { |sub|
 				[1, 5, 16, 32].do { |j|
 					var w = this.class.omega(j, n), e = MSSPlan.modeError(scheme, w.squared, 0, sub);
-					this.assertFloatEquals(e[\cents], this.class.analyticCents(scheme, w, sub), 1e-6,
-						"% x%, mode %: cents as the closed form".format(scheme, sub, j), report: false);
+					this.assertFloatEquals(e[\cents], this.class.analyticCents(scheme, w, sub),
+						"% x%, mode %: cents as the closed form".format(scheme, sub, j), within: 1e-6, report: false);
 				}
 			}
 		};
@@ -37,12 +37,12 @@ TestMSSPlan : UnitTest {
 		// header): decay -ln(1 - eta) / 2 per step against eta / 2
 		[0.001, 0.01, 0.1].do { |eta|
 			var e = MSSPlan.modeError(\pmpd, 0.3, eta, 1);
-			this.assertFloatEquals(e[\t60], (eta / 2) / (log(1 - eta).neg / 2) - 1, 1e-9, "pmpd T60 error, eta %".format(eta));
-			this.assertFloatEquals(e[\omega], acos((2 - 0.3 - eta) / (2 * (1 - eta).sqrt)), 1e-12, "pmpd damped frequency");
+			this.assertFloatEquals(e[\t60], (eta / 2) / (log(1 - eta).neg / 2) - 1, "pmpd T60 error, eta %".format(eta), within: 1e-9);
+			this.assertFloatEquals(e[\omega], acos((2 - 0.3 - eta) / (2 * (1 - eta).sqrt)), "pmpd damped frequency", within: 1e-12);
 		};
 		// Forest-Ruth: the top mode of string32 at 2 sub-steps, measured in bench/REPORT_accuracy.md: -7.46 cents
-		this.assertFloatEquals(MSSPlan.modeError(\forestRuth, this.class.omega(32, 32).squared, 0, 2)[\cents], -7.46, 0.01,
-			"Forest-Ruth x2 as measured");
+		this.assertFloatEquals(MSSPlan.modeError(\forestRuth, this.class.omega(32, 32).squared, 0, 2)[\cents], -7.46,
+			"Forest-Ruth x2 as measured", within: 0.01);
 		// stability limits (tests/engine/test_integrators.cpp measures them): 4, 4, 2.4756, none
 		[[\pmpd, 4], [\verlet, 4], [\forestRuth, 2.4756]].do { |c|
 			this.assert(MSSPlan.modeError(c[0], c[1] * 0.999)[\stable] and: { MSSPlan.modeError(c[0], c[1] * 1.001)[\stable].not },
@@ -64,7 +64,7 @@ TestMSSPlan : UnitTest {
 		if([\pmpd, \verlet, \implicit].includes(p[\integrator])) {
 			worst = heard.collect { |j| this.class.analyticCents(p[\integrator], this.class.omega(j, n), p[\substeps]) }
 				.maxItem { |x| x.abs };
-			this.assertFloatEquals(p[\predicted][\cents], worst, 1e-6, "predicted = closed form");
+			this.assertFloatEquals(p[\predicted][\cents], worst, "predicted = closed form", within: 1e-6);
 			this.assert(worst.abs <= 5, "closed form meets the request");
 			prev = MSSPlan.substepGrid.select { |s| s < p[\substeps] }.last;
 			prev !? {
@@ -112,7 +112,8 @@ TestMSSPlan : UnitTest {
 			m.outSpeed(0, 4, 1);
 			if(accuracy.isNil) { m.integrator = integrator; m.substeps = substeps };
 			x = MSSTestUtil.render({ MSS1D.ar(m, accuracy: accuracy) }, [m], 0.25).first;
-			wd = this.class.crossingOmega(x.copyRange(64, x.size - 1));
+			// the last block or two are silent (the synth freed): left out
+			wd = this.class.crossingOmega(x.copyRange(64, x.size - 257));
 			[1200 * log2(wd / this.class.omega(n, n)), m]
 		};
 		var measured = render.(nil, nil, req);
@@ -120,7 +121,7 @@ TestMSSPlan : UnitTest {
 		this.assert(p[\met], "a plan: %".format(p[\message]));
 		this.assertEquals([measured[1].integrator, measured[1].substeps], [p[\integrator], p[\substeps]], "MSS1D took the plan");
 		this.assert(measured[0].abs <= 5, "rendered: % cents (<= 5)".format(measured[0]));
-		this.assertFloatEquals(measured[0], p[\predicted][\cents], 0.05, "rendered as predicted (% against %)".format(measured[0], p[\predicted][\cents]));
+		this.assertFloatEquals(measured[0], p[\predicted][\cents], "rendered as predicted (% against %)".format(measured[0], p[\predicted][\cents]), within: 0.05);
 		cheaper = MSSPlan.substepGrid.select { |s| s < p[\substeps] }.last;
 		cheaper !? {
 			var c = render.(p[\integrator], cheaper, nil)[0];
@@ -154,8 +155,8 @@ TestMSSPlan : UnitTest {
 				1200 * log2(2 * asin((mu1 * lam.(j) / lam.(1)).sqrt / 2) / (w * (lam.(j) / lam.(1)).sqrt))
 			}
 		};
-		this.assertFloatEquals(check.(loops)[0], 0, 1e-9, "the fundamental is exact");
-		this.assertFloatEquals(p[\predicted][\cents], check.(loops).maxItem { |x| x.abs }, 1e-6, "predicted = closed form");
+		this.assertFloatEquals(check.(loops)[0], 0, "the fundamental is exact", within: 1e-9);
+		this.assertFloatEquals(p[\predicted][\cents], check.(loops).maxItem { |x| x.abs }, "predicted = closed form", within: 1e-6);
 		MSSPlan.substepGrid.select { |s| s < loops }.last !? { |below|
 			this.assert(check.(below).abs.maxItem > 1, "loops % would not meet it".format(below))
 		};
