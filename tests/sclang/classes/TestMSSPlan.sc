@@ -164,4 +164,40 @@ TestMSSPlan : UnitTest {
 		this.assertEquals(ugen.asArray.first.source.inputs[1], loops, "MSSString.ar(accuracy:) builds with the plan's loops");
 		this.assert(MSSString.plan(n, f1, 2, (cents: 1e-6, upTo: 20000))[\met].not, "impossible for the regular kernel: said");
 	}
+
+	// A T60 request: a damped oscillator (K 0.2, D 0.05 per unit mass: eta 0.05 per step).
+	// pmpd's step at n sub-steps decays by -n ln(1 - eta/n) / 2 per step (its matrix's
+	// determinant, (1 - eta/n)^n) against eta / 2: the closed form of the T60 error. The
+	// rendered decay, measured from the audio (x[n+1] = a x[n] + b x[n-1] fitted by least
+	// squares: r^2 = -b), is what was predicted, within the request; one sub-step fewer misses.
+	test_t60_request_rendered {
+		var k = 0.2, d = 0.05, req = (t60: 0.01, integrators: [\pmpd], modal: false), p, closed, measure;
+		var model = { MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 1], [\link, 0, 1, k, d], [\outPos, 0, 1, 1]]) };
+		closed = { |n| (d / 2) / (n.neg * log(1 - (d / n)) / 2) - 1 };
+		measure = { |m, accuracy|
+			var x = MSSTestUtil.render({ MSS1D.ar(m, accuracy: accuracy) }, [m], 0.02).first.as(Array).keep(300);
+			var s11 = 0, s12 = 0, s22 = 0, r1 = 0, r2 = 0, det, b;
+			(2 .. x.size - 1).do { |i|
+				var u = x[i - 1], w = x[i - 2];
+				s11 = s11 + (u * u); s12 = s12 + (u * w); s22 = s22 + (w * w);
+				r1 = r1 + (x[i] * u); r2 = r2 + (x[i] * w);
+			};
+			det = (s11 * s22) - (s12 * s12);
+			b = ((s11 * r2) - (s12 * r1)) / det;
+			// the measured decay per step against the continuous eta / 2
+			(d / 2) / (log(b.neg).neg / 2) - 1
+		};
+		p = model.value.plan(req);
+		this.assert(p[\met] and: { p[\substeps] == 3 }, "pmpd x3 is the first to meet 1 %: %".format(p[\message]));
+		this.assertFloatEquals(p[\predicted][\t60], closed.(p[\substeps]), "predicted = closed form", within: 1e-9);
+		this.assert(closed.(2).abs > 0.01, "x2 misses it (closed form %)".format(closed.(2)));
+		[[p[\substeps], req], [2, nil]].do { |c|
+			var m = model.value, e;
+			if(c[1].isNil) { m.substeps = c[0] };
+			e = measure.(m, c[1]);
+			this.assertEquals(m.substeps, c[0], "rendered at % sub-steps".format(c[0]));
+			this.assertFloatEquals(e, closed.(c[0]), "x%: rendered T60 error % as predicted %".format(c[0], e, closed.(c[0])), within: 2e-4);
+			this.assert((e.abs <= 0.01) == (c[0] == p[\substeps]), "x%: rendered within 1 % only for the plan".format(c[0]));
+		}
+	}
 }
