@@ -238,7 +238,7 @@ MSSPlan {
 			if(p[\stable]) { "stable" } { "UNSTABLE" }, c[\cost].round(0.1),
 			p[\cents].asFloat.asStringPrec(3), p[\t60].asFloat.asStringPrec(3), result[\upTo].round(0.1), result[\numHeard],
 			p[\drift].asFloat.asStringPrec(3), result[\request][\seconds] ? 60,
-			if(result[\linear] == false) { " (for the linearisation: NLlinks with pow != 1 left out)" } { "" })
+			if(result[\linear] == false) { " (for the linearisation at the current state: NLlinks of pow != 1 as links of their slope there; xlinks and interactors left out)" } { "" })
 	}
 
 	// A request, checked: an Event with any of cents, upTo, t60, drift, seconds.
@@ -271,15 +271,28 @@ MSSPlan {
 	// error of their T60; drift: the relative energy drift by rounding over seconds; any of
 	// them may be left out; sampleRate, and optionally integrators, maxSubsteps, precision,
 	// modal: false to restrict the candidates). loops: MSS1D's loops (the step rate is
-	// sampleRate * loops; 1/64 for .kr). structure: as modes (nil: the whole model).
+	// sampleRate * loops; 1/64 for .kr). structure: as modes (nil: the whole model; its one
+	// structure, for the closed forms, when that holds every mass and link).
 	// Returns an Event (MSSPlan.search): met, integrator, substeps, precision, modal,
 	// numModes, predicted, cost, message, reach (when not met), candidates.
 	plan { |accuracy, structure, loops = 1|
+		// NLlinks of another power than 1: planned for the linearisation at the current
+		// state (prLinearised), costed with the NLlinks
+		if(nlLinks.any { |l| l[\nlPow] != 1 }) {
+			^this.prLinearised.prPlan(accuracy, structure, loops, (links: links.size, nlLinks: nlLinks.size))
+		};
+		^this.prPlan(accuracy, structure, loops)
+	}
+
+	prPlan { |accuracy, structure, loops = 1, counts|
 		var req = MSSPlan.prRequest(accuracy), sr = accuracy[\sampleRate] ? 48000, stepRate = sr * loops;
 		var s, mus, damp, modes, mobile, linear, classical, info, nonlinear, all = Array.series(masses.size);
 		// nil: the whole model (its one structure when that spans every mass: closed forms)
 		s = if(structure.isNil) {
-			if(structures.size == 1 and: { structures[0][\masses].asArray.size == masses.size }) { structures[0] } {
+			if(structures.size == 1 and: { structures[0][\masses].asArray.size == masses.size }
+				and: { (structures[0][\links].asArray.size + structures[0][\flexLinks].asArray.size) == links.size }) {
+				structures[0]
+			} {
 				(kind: \model, masses: all, links: Array.series(links.size), flexLinks: [],
 					nlLinks: Array.series(nlLinks.size)) }
 		} { this.prStructure(structure) };
@@ -291,18 +304,50 @@ MSSPlan {
 			(mu: mu, eta: eta, hz: c[\omega] * stepRate / 2pi)
 		};
 		mobile = masses.count { |m| m[\m] > 0 };
-		nonlinear = nlLinks.any { |l| l[\nlPow] != 1 } or: { this.tryPerform(\xLinks).size > 0 }
+		nonlinear = counts.notNil or: { nlLinks.any { |l| l[\nlPow] != 1 } } or: { this.tryPerform(\xLinks).size > 0 }
 			or: { this.tryPerform(\interactors).size > 0 };
 		// classical damping (proportional): the modal decomposition's larger size cap
 		classical = links.collect { |l| if(l[\k] != 0) { l[\d] / l[\k] } { if(l[\d] == 0) { nil } { inf } } }
 			.reject(_.isNil).asSet.size <= 1 and: {
 				masses.select { |m| m[\m] > 0 }.collect { |m| m[\dEnv] / m[\m] }.asSet.size <= 1 };
-		info = (stepRate: stepRate, loops: loops, masses: mobile, links: links.size, nlLinks: nlLinks.size,
+		info = (stepRate: stepRate, loops: loops, masses: mobile, links: counts !? { counts[\links] } ?? { links.size },
+			nlLinks: counts !? { counts[\nlLinks] } ?? { nlLinks.size },
 			inlets: this.inlets.max(1), outlets: this.outlets, linear: nonlinear.not,
 			modalOk: nonlinear.not and: { (mobile * dim) <= if(classical) { 1200 } { 300 } },
 			modalModes: modes.count { |m| m[\hz] <= (req[\upTo] ?? { sr / 2 }) });
 		MSSPlan.prRestrict(info, req);
-		^MSSPlan.search(modes, req, info)
+		^MSSPlan.search(modes, req, info).put(\linearisedAt, if(counts.notNil) { \currentState })
+	}
+
+	// A copy of the model with each NLlink of pow != 1 replaced by a link of its stiffness
+	// at the current state, K pow |e|^(pow - 1) (e: the deformation, 1D x1 - x2 - L0;
+	// 2D/3D the length minus L0, the link along the current direction: the tension's
+	// transverse stiffness is left out), and its damper; outside its gate (lMin, lMax) or
+	// with an infinite slope (pow < 1 at rest) it adds nothing. NLlinks of pow 1 stay.
+	prLinearised {
+		// a new model with copies of the elements the planner reads (no Buffers copied)
+		var m = MSSModel(dim), keep = List.new;
+		masses.do { |e| m.masses.add(e.copy.put(\x, e[\x].copy).put(\v, e[\v].copy).put(\f, e[\f].copy)) };
+		links.do { |e| m.links.add(e.copy) };
+		inBindings.do { |e| m.inBindings.add(e.copy) };
+		outBindings.do { |e| m.outBindings.add(e.copy) };
+		m.numInlets = numInlets; m.numOutlets = numOutlets;
+		nlLinks.do { |l|
+			var len, e, slope;
+			if(l[\nlPow] == 1) { keep.add(l) } {
+				len = m.currentLength(l[\m1], l[\m2]);
+				e = len - l[\nlL0];
+				slope = if(l[\nlLMin] < e and: { e < l[\nlLMax] }) {
+					if(e == 0) { if(l[\nlPow] > 1) { 0 } { nil } } { l[\nlK] * l[\nlPow] * (e.abs ** (l[\nlPow] - 1)) }
+				} { 0 };
+				if(slope.notNil and: { slope.isNaN.not } and: { slope != inf }) {
+					// rest length the current length: the force's slope about the current state
+					m.addLink(l[\m1], l[\m2], slope, l[\nlD], len)
+				}
+			}
+		};
+		m.nlLinks.addAll(keep.collect(_.copy));
+		^m
 	}
 
 	// Sets integrator, substeps and precision from a plan (modal plans: play the model

@@ -200,4 +200,22 @@ TestMSSPlan : UnitTest {
 			this.assert((e.abs <= 0.01) == (c[0] == p[\substeps]), "x%: rendered within 1 % only for the plan".format(c[0]));
 		}
 	}
+
+	// NLlinks of pow != 1: the plan is for the linearisation at the current state. One mass
+	// held by a cubic NLlink (K 0.1) displaced by e: its slope there is 3 K e^2, so the
+	// predicted error is pmpd's closed form for mu = 3 K e^2; at rest (e = 0) the cubic
+	// law has no slope, nothing vibrates, and the cheapest configuration is the plan.
+	test_nonlinear_plan_is_the_linearisation {
+		var e = 2, k = 0.1, m, p, mu = 3 * k * e.squared;
+		m = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, e], [\outPos, 0, 1, 1]]);
+		m.addNLLink(0, 1, k, 0, 3);
+		p = m.plan((cents: 1000, integrators: [\pmpd], maxSubsteps: 1, modal: false));
+		this.assert(p[\linear].not and: { p[\linearisedAt] == \currentState }, "says it is the linearisation");
+		this.assert(p[\message].contains("linearisation"), "and says so in the message");
+		this.assertFloatEquals(p[\predicted][\cents], this.class.analyticCents(\pmpd, mu.sqrt, 1), "pmpd at mu = 3 K e^2", within: 1e-9);
+		this.assertEquals(m.nlLinks.size, 1, "the model keeps its NLlink");
+		this.assertEquals(m.links.size, 0, "and gets no link");
+		m.masses[1][\x] = [0];
+		this.assertEquals(m.plan((cents: 1, modal: false))[\numHeard], 0, "at rest: no mode");
+	}
 }
