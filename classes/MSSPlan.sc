@@ -147,13 +147,13 @@ MSSPlan {
 	// cost: a Function (scheme, bits, n) -> ns, replacing networkCost).
 	// Returns an Event: met, integrator, substeps, precision, modal, numModes, predicted
 	// (cents, t60, drift, stable: the worst over the modes up to upTo; stable over all),
-	// cost (ns per sample), message, best (when not met: what each quantity can reach),
+	// cost (ns per sample), message, reach (when not met: the best each quantity reaches),
 	// candidates (every candidate evaluated, cheapest first, with its figures).
 	*search { |modes, request, info|
 		var upTo = request[\upTo] ?? { info[\stepRate] / 2 }, seconds = request[\seconds] ? 60;
 		var schemes = info[\schemes] ? this.schemes, grid = info[\substeps] ? this.substepGrid;
 		var bitsList = info[\bits] ? #[32, 64], cands = List.new, cache = IdentityDictionary.new;
-		var heard = modes.select { |m| (m[\hz] ? 0) <= upTo }, evaluate, chosen, best, limit, result, keyOf;
+		var heard = modes.select { |m| (m[\hz] ? 0) <= upTo }, evaluate, chosen, best, limit, result;
 		var stepsPerSecond = info[\stepRate];
 		schemes.do { |s| grid.do { |n| bitsList.do { |b|
 			cands.add((integrator: s, substeps: n, precision: b, modal: false,
@@ -286,7 +286,7 @@ MSSPlan {
 
 	prPlan { |accuracy, structure, loops = 1, counts|
 		var req = MSSPlan.prRequest(accuracy), sr = accuracy[\sampleRate] ? 48000, stepRate = sr * loops;
-		var s, mus, damp, modes, mobile, linear, classical, info, nonlinear, all = Array.series(masses.size);
+		var s, mus, damp, modes, mobile, classical, info, nonlinear, all = Array.series(masses.size);
 		// nil: the whole model (its one structure when that spans every mass: closed forms)
 		s = if(structure.isNil) {
 			if(structures.size == 1 and: { structures[0][\masses].asArray.size == masses.size }
