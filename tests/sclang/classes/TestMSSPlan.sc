@@ -218,4 +218,33 @@ TestMSSPlan : UnitTest {
 		m.masses[1][\x] = [0];
 		this.assertEquals(m.plan((cents: 1, modal: false))[\numHeard], 0, "at rest: no mode");
 	}
+
+	// MSSString.ar(accuracy:) rendered: an (almost) undamped string of 64 at 200 Hz struck once, its
+	// highest partial up to 3 kHz isolated by a narrow band-pass at the continuous string's
+	// frequency for it (f1 sqrt(lambda_j / lambda_1)), its frequency measured from the audio
+	// after the filter's own ringing has died: the error the plan predicted for it, within
+	// the request; at the loops below the plan's, rendered, the error misses the request.
+	test_regular_string_rendered {
+		var n = 64, f1 = 200, req = (cents: 1, upTo: 3000), lam = { |j| sin(j * pi / (2 * (n + 1))).squared };
+		var j = (1 .. n).select { |i| f1 * (lam.(i) / lam.(1)).sqrt <= 3000 }.last, fRef = f1 * (lam.(j) / lam.(1)).sqrt;
+		// t60 1e6 s: undamped to the plan's and the render's resolution (the UGen ignores a
+		// non-finite t60, inf, keeping its last finite value)
+		var p = MSSString.plan(n, f1, 1e6, req, 0), predicted, render;
+		predicted = { |l| var w = 2pi * f1 / (48000 * l), mu = 4 * sin(w / 2).squared * lam.(j) / lam.(1);
+			1200 * log2(2 * asin(mu.sqrt / 2) / (w * (lam.(j) / lam.(1)).sqrt)) };
+		render = { |loops, accuracy|
+			var x = MSSTestUtil.render({
+				BPF.ar(MSSString.ar(n, f1, 1e6, Impulse.ar(0) * 0.5, 0.13, 0.71, hfLoss: 0, loops: loops, accuracy: accuracy), fRef, 0.002)
+			}, [], 1.5).first;
+			// 48000 / 2pi * omega per sample
+			1200 * log2(this.class.crossingOmega(x.copyRange(48000, x.size - 257)) * 48000 / 2pi / fRef)
+		};
+		this.assert(p[\met], p[\message]);
+		this.assertFloatEquals(render.(1, req), predicted.(p[\loops]), "loops %: the partial at % Hz rendered as predicted".format(p[\loops], fRef.round(0.1)), within: 0.05);
+		this.assert(predicted.(p[\loops]).abs <= 1, "within the request");
+		MSSPlan.substepGrid.select { |s| s < p[\loops] }.last !? { |below|
+			var c = render.(below, nil);
+			this.assert(c.abs > 1, "loops % rendered misses it: % cents (predicted %)".format(below, c, predicted.(below)));
+		};
+	}
 }
