@@ -130,6 +130,25 @@ template <typename Instance> void bindTables(Unit* unit, const char* name, Insta
             warned = true;
         }
     }
+    // table outputs (massPosXT buffer ...): a Buffer missing or too small is said once and
+    // the write dropped (the Buffer is left as it was)
+    for (int t = 0; t < inst.numTableWrites(); ++t) {
+        if (!inst.tableWriteLive(t))
+            continue;
+        const float source = inst.tableWriteSource(t);
+        const int needs = inst.tableWriteNeeds(t);
+        SndBuf* buf = findBuffer(unit, source);
+        if (buf && buf->data && buf->channels > 0 && buf->frames >= needs) {
+            inst.bindTableWrite(t, buf->data, buf->frames, buf->channels);
+            continue;
+        }
+        inst.bindTableWrite(t, nullptr, 0, 1);
+        if (!buf || !buf->data || buf->channels <= 0)
+            Print("%s: %s: buffer %g is missing or freed: nothing written\n", name, inst.tableWriteName(t), double(source));
+        else
+            Print("%s: %s: buffer %g has %d frames, the output needs %d: nothing written\n", name,
+                  inst.tableWriteName(t), double(source), int(buf->frames), needs);
+    }
 }
 
 // A block's signal inputs as a table of Signals: `plain` inputs from `first` as they are

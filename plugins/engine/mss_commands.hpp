@@ -11,6 +11,7 @@
 #pragma once
 
 #include "mss_model_format.hpp"
+#include "mss_outputs.hpp"
 #include "mss_queries.hpp"
 
 #include <cmath>
@@ -84,7 +85,14 @@ enum class Op {
     SetSpeed,    // velocity := v
     SetForce,    // force accumulator := v
     SetFixed,    // the mass stops (it keeps its M, as -M), its velocity and force are kept
-    SetMobile    // a fixed mass moves again with its M (M 0: 1, as pmpd's control masses)
+    SetMobile,   // a fixed mass moves again with its M (M 0: 1, as pmpd's control masses)
+    // pmpd's control objects' outputs (mss_outputs.hpp; axis: out::code of quantity,
+    // component and form): Output answers (lists, records, statistics, counts, massDistance),
+    // OutputTable writes a Buffer at the end of the step, Test*Table a test's flags
+    Output,
+    OutputTable,
+    TestMassTable,
+    TestLinkTable
 };
 
 // pmpd's test variants: the same conditions, the passing set reported as the indices
@@ -100,7 +108,8 @@ enum class XField { K, D, Pow, L, LMin, LMax, Morph, KTab, DTab, DOffset, FMax, 
 struct CommandSpec {
     const char* name;
     Op op;
-    int axis; // -1: not axis-specific; SetX: the XField
+    int axis; // -1: not axis-specific; SetX: the XField; Output*: the out::code
+    const char* reply = nullptr; // Output: its node reply's path
 };
 
 // What a command's first argument addresses (MSSController expands a group name of that
@@ -195,14 +204,17 @@ constexpr Role roleOf(Op op) {
     case Op::Stat:
     case Op::ClosestMassN:
     case Op::MassInfo:
-    case Op::LinkInfo: return Role::Query;
+    case Op::LinkInfo:
+    case Op::Output: return Role::Query;
     default: return Role::Set;
     }
 }
 
 // What a test query tests (its conditions' codes: kMassTestNames or kLinkTestNames).
 constexpr Target testsOf(Op op) {
-    return op == Op::TestMass ? Target::Masses : op == Op::TestLink ? Target::XLinks : Target::None;
+    return op == Op::TestMass || op == Op::TestMassTable ? Target::Masses
+        : op == Op::TestLink || op == Op::TestLinkTable  ? Target::XLinks
+                                                         : Target::None;
 }
 
 // pmpd's test keywords, by code (mss::MassTest, mss::LinkTest; the axis forms in X, Y, Z
@@ -250,6 +262,11 @@ struct Changes {
 // The unit runs a command only when its reply queue has room for this many
 // (MessageBudget::admit); engine test Protocol.* checks every command against it.
 constexpr int maxStateReplies(Op op) { return op == Op::TabLink || op == Op::Interact ? Changes::kMax : 1; }
+
+// A row of pmpd's control outputs (mss_outputs.hpp): answered under /mss_<name>, or
+// written into a table.
+#define MSS_OUTPUT(name, q, c, f) { name, Op::Output, out::code(out::Qty::q, out::Comp::c, out::Form::f), "/mss_" name }
+#define MSS_TABLE_OUTPUT(name, q, c) { name, Op::OutputTable, out::code(out::Qty::q, out::Comp::c, out::Form::Table) }
 
 // Every command name the UGens answer to. `outSpeed` means the X speed in 1D and the
 // speed norm in 2D/3D, as in pmpd~ and pmpd2d~/pmpd3d~.
@@ -394,6 +411,191 @@ inline constexpr CommandSpec kCommands[] = {
     { "Ymax", Op::Max, 1 },
     { "Zmin", Op::Min, 2 },
     { "Zmax", Op::Max, 2 },
+    // pmpd's control objects' outputs (pmpd_get.c, pmpd_list.c, pmpd_tab.c, pmpd_stat.c,
+    // pmpd_test.c, pmpd_various.c and the 2D/3D files), one row each: quantity, component,
+    // form (mss_outputs.hpp). The L forms answer lists, the T forms write a Buffer at the
+    // end of the step (buffer [selection]); the plural spellings are pmpd's older names,
+    // answered under their own selector as pmpd does. get and infosL are MSSController's
+    // (they read these replies).
+    MSS_OUTPUT("linkEnd", LinkEnd, Vec, Record),
+    MSS_TABLE_OUTPUT("linkEnd1T", LinkEnd1, Vec),
+    MSS_TABLE_OUTPUT("linkEnd1XT", LinkEnd1, X),
+    MSS_TABLE_OUTPUT("linkEnd1YT", LinkEnd1, Y),
+    MSS_TABLE_OUTPUT("linkEnd1ZT", LinkEnd1, Z),
+    MSS_TABLE_OUTPUT("linkEnd2T", LinkEnd2, Vec),
+    MSS_TABLE_OUTPUT("linkEnd2XT", LinkEnd2, X),
+    MSS_TABLE_OUTPUT("linkEnd2YT", LinkEnd2, Y),
+    MSS_TABLE_OUTPUT("linkEnd2ZT", LinkEnd2, Z),
+    MSS_TABLE_OUTPUT("linkEndForceNorm", LinkForceNorm, Vec),
+    MSS_TABLE_OUTPUT("linkEndT", LinkEnd, Vec),
+    MSS_TABLE_OUTPUT("linkEndXT", LinkEnd, X),
+    MSS_TABLE_OUTPUT("linkEndYT", LinkEnd, Y),
+    MSS_TABLE_OUTPUT("linkEndZT", LinkEnd, Z),
+    MSS_OUTPUT("linkLength", LinkDeltaRev, VecNorm, Record),
+    MSS_OUTPUT("linkLengthL", LinkDelta, Vec, List),
+    MSS_OUTPUT("linkLengthNormL", LinkDelta, Norm, List),
+    MSS_TABLE_OUTPUT("linkLengthNormT", LinkDelta, Norm),
+    MSS_OUTPUT("linkLengthSpeedL", LinkDeltaSpeed, Vec, List),
+    MSS_OUTPUT("linkLengthSpeedMean", LinkDeltaSpeed, VecNorm, Mean),
+    MSS_OUTPUT("linkLengthSpeedNormL", LinkDeltaSpeed, Norm, List),
+    MSS_TABLE_OUTPUT("linkLengthSpeedNormT", LinkDeltaSpeed, Norm),
+    MSS_OUTPUT("linkLengthSpeedStd", LinkDeltaSpeed, VecNorm, Std),
+    MSS_TABLE_OUTPUT("linkLengthSpeedT", LinkDeltaSpeed, Vec),
+    MSS_OUTPUT("linkLengthSpeedXL", LinkDeltaSpeed, X, List),
+    MSS_TABLE_OUTPUT("linkLengthSpeedXT", LinkDeltaSpeed, X),
+    MSS_OUTPUT("linkLengthSpeedYL", LinkDeltaSpeed, Y, List),
+    MSS_TABLE_OUTPUT("linkLengthSpeedYT", LinkDeltaSpeed, Y),
+    MSS_OUTPUT("linkLengthSpeedZL", LinkDeltaSpeed, Z, List),
+    MSS_TABLE_OUTPUT("linkLengthSpeedZT", LinkDeltaSpeed, Z),
+    MSS_TABLE_OUTPUT("linkLengthT", LinkDelta, Vec),
+    MSS_OUTPUT("linkLengthXL", LinkDelta, X, List),
+    MSS_TABLE_OUTPUT("linkLengthXT", LinkDelta, X),
+    MSS_OUTPUT("linkLengthYL", LinkDelta, Y, List),
+    MSS_TABLE_OUTPUT("linkLengthYT", LinkDelta, Y),
+    MSS_OUTPUT("linkLengthZL", LinkDelta, Z, List),
+    MSS_TABLE_OUTPUT("linkLengthZT", LinkDelta, Z),
+    MSS_OUTPUT("linkNumber", LinkMid, Vec, Number),
+    MSS_OUTPUT("linkPos", LinkMid, Vec, Record),
+    MSS_OUTPUT("linkPosL", LinkMid, Vec, List),
+    MSS_OUTPUT("linkPosMean", LinkMid, VecNorm, Mean),
+    MSS_OUTPUT("linkPosNormL", LinkMid, Norm, List),
+    MSS_TABLE_OUTPUT("linkPosNormT", LinkMid, Norm),
+    MSS_OUTPUT("linkPosSpeedL", LinkMidSpeed, Vec, List),
+    MSS_OUTPUT("linkPosSpeedMean", LinkMidSpeed, VecNorm, Mean),
+    MSS_OUTPUT("linkPosSpeedNormL", LinkMidSpeed, Norm, List),
+    MSS_TABLE_OUTPUT("linkPosSpeedNormT", LinkMidSpeed, Norm),
+    MSS_OUTPUT("linkPosSpeedStd", LinkMidSpeed, VecNorm, Std),
+    MSS_TABLE_OUTPUT("linkPosSpeedT", LinkMidSpeed, Vec),
+    MSS_OUTPUT("linkPosSpeedXL", LinkMidSpeed, X, List),
+    MSS_TABLE_OUTPUT("linkPosSpeedXT", LinkMidSpeed, X),
+    MSS_OUTPUT("linkPosSpeedYL", LinkMidSpeed, Y, List),
+    MSS_TABLE_OUTPUT("linkPosSpeedYT", LinkMidSpeed, Y),
+    MSS_OUTPUT("linkPosSpeedZL", LinkMidSpeed, Z, List),
+    MSS_TABLE_OUTPUT("linkPosSpeedZT", LinkMidSpeed, Z),
+    MSS_OUTPUT("linkPosStd", LinkMid, VecNorm, Std),
+    MSS_TABLE_OUTPUT("linkPosT", LinkMid, Vec),
+    MSS_OUTPUT("linkPosXL", LinkMid, X, List),
+    MSS_TABLE_OUTPUT("linkPosXT", LinkMid, X),
+    MSS_OUTPUT("linkPosYL", LinkMid, Y, List),
+    MSS_TABLE_OUTPUT("linkPosYT", LinkMid, Y),
+    MSS_OUTPUT("linkPosZL", LinkMid, Z, List),
+    MSS_TABLE_OUTPUT("linkPosZT", LinkMid, Z),
+    MSS_TABLE_OUTPUT("linksEndT", LinkEnd, Vec),
+    MSS_OUTPUT("linksLengthL", LinkDelta, Vec, List),
+    MSS_OUTPUT("linksLengthNormL", LinkDelta, Norm, List),
+    MSS_TABLE_OUTPUT("linksLengthNormT", LinkDelta, Norm),
+    MSS_OUTPUT("linksLengthSpeedL", LinkDeltaSpeed, Vec, List),
+    MSS_OUTPUT("linksLengthSpeedNormL", LinkDeltaSpeed, Norm, List),
+    MSS_TABLE_OUTPUT("linksLengthSpeedNormT", LinkDeltaSpeed, Norm),
+    MSS_TABLE_OUTPUT("linksLengthSpeedT", LinkDeltaSpeed, Vec),
+    MSS_OUTPUT("linksLengthSpeedXL", LinkDeltaSpeed, X, List),
+    MSS_TABLE_OUTPUT("linksLengthSpeedXT", LinkDeltaSpeed, X),
+    MSS_OUTPUT("linksLengthSpeedYL", LinkDeltaSpeed, Y, List),
+    MSS_TABLE_OUTPUT("linksLengthSpeedYT", LinkDeltaSpeed, Y),
+    MSS_OUTPUT("linksLengthSpeedZL", LinkDeltaSpeed, Z, List),
+    MSS_TABLE_OUTPUT("linksLengthSpeedZT", LinkDeltaSpeed, Z),
+    MSS_TABLE_OUTPUT("linksLengthT", LinkDelta, Vec),
+    MSS_OUTPUT("linksLengthXL", LinkDelta, X, List),
+    MSS_TABLE_OUTPUT("linksLengthXT", LinkDelta, X),
+    MSS_OUTPUT("linksLengthYL", LinkDelta, Y, List),
+    MSS_TABLE_OUTPUT("linksLengthYT", LinkDelta, Y),
+    MSS_OUTPUT("linksLengthZL", LinkDelta, Z, List),
+    MSS_TABLE_OUTPUT("linksLengthZT", LinkDelta, Z),
+    MSS_OUTPUT("linksPosL", LinkMid, Vec, List),
+    MSS_OUTPUT("linksPosNormL", LinkMid, Norm, List),
+    MSS_TABLE_OUTPUT("linksPosNormT", LinkMid, Norm),
+    MSS_OUTPUT("linksPosSpeedL", LinkMidSpeed, Vec, List),
+    MSS_OUTPUT("linksPosSpeedNormL", LinkMidSpeed, Norm, List),
+    MSS_TABLE_OUTPUT("linksPosSpeedNormT", LinkMidSpeed, Norm),
+    MSS_TABLE_OUTPUT("linksPosSpeedT", LinkMidSpeed, Vec),
+    MSS_OUTPUT("linksPosSpeedXL", LinkMidSpeed, X, List),
+    MSS_TABLE_OUTPUT("linksPosSpeedXT", LinkMidSpeed, X),
+    MSS_OUTPUT("linksPosSpeedYL", LinkMidSpeed, Y, List),
+    MSS_TABLE_OUTPUT("linksPosSpeedYT", LinkMidSpeed, Y),
+    MSS_OUTPUT("linksPosSpeedZL", LinkMidSpeed, Z, List),
+    MSS_TABLE_OUTPUT("linksPosSpeedZT", LinkMidSpeed, Z),
+    MSS_TABLE_OUTPUT("linksPosT", LinkMid, Vec),
+    MSS_OUTPUT("linksPosXL", LinkMid, X, List),
+    MSS_TABLE_OUTPUT("linksPosXT", LinkMid, X),
+    MSS_OUTPUT("linksPosYL", LinkMid, Y, List),
+    MSS_TABLE_OUTPUT("linksPosYT", LinkMid, Y),
+    MSS_OUTPUT("linksPosZL", LinkMid, Z, List),
+    MSS_TABLE_OUTPUT("linksPosZT", LinkMid, Z),
+    MSS_OUTPUT("massDistance", MassPos, Vec, Distance),
+    MSS_OUTPUT("massesForcesL", MassForce, Vec, List),
+    MSS_OUTPUT("massesForcesMean", MassForce, VecNorm, Mean),
+    MSS_OUTPUT("massesForcesNormL", MassForce, Norm, List),
+    MSS_TABLE_OUTPUT("massesForcesNormT", MassForce, Norm),
+    MSS_OUTPUT("massesForcesStd", MassForce, VecNorm, Std),
+    MSS_TABLE_OUTPUT("massesForcesT", MassForce, Vec),
+    MSS_OUTPUT("massesForcesXL", MassForce, X, List),
+    MSS_TABLE_OUTPUT("massesForcesXT", MassForce, X),
+    MSS_OUTPUT("massesForcesYL", MassForce, Y, List),
+    MSS_TABLE_OUTPUT("massesForcesYT", MassForce, Y),
+    MSS_OUTPUT("massesForcesZL", MassForce, Z, List),
+    MSS_TABLE_OUTPUT("massesForcesZT", MassForce, Z),
+    MSS_OUTPUT("massesForecesMean", MassForce, VecNorm, Mean),
+    MSS_OUTPUT("massesPosL", MassPos, Vec, List),
+    MSS_OUTPUT("massesPosMean", MassPos, VecNorm, Mean),
+    MSS_OUTPUT("massesPosNormL", MassPos, Norm, List),
+    MSS_TABLE_OUTPUT("massesPosNormT", MassPos, Norm),
+    MSS_OUTPUT("massesPosStd", MassPos, VecNorm, Std),
+    MSS_TABLE_OUTPUT("massesPosT", MassPos, Vec),
+    MSS_OUTPUT("massesPosXL", MassPos, X, List),
+    MSS_TABLE_OUTPUT("massesPosXT", MassPos, X),
+    MSS_OUTPUT("massesPosYL", MassPos, Y, List),
+    MSS_TABLE_OUTPUT("massesPosYT", MassPos, Y),
+    MSS_OUTPUT("massesPosZL", MassPos, Z, List),
+    MSS_TABLE_OUTPUT("massesPosZT", MassPos, Z),
+    MSS_OUTPUT("massesSpeedsL", MassSpeed, Vec, List),
+    MSS_OUTPUT("massesSpeedsMean", MassSpeed, VecNorm, Mean),
+    MSS_OUTPUT("massesSpeedsNormL", MassSpeed, Norm, List),
+    MSS_TABLE_OUTPUT("massesSpeedsNormT", MassSpeed, Norm),
+    MSS_OUTPUT("massesSpeedsStd", MassSpeed, VecNorm, Std),
+    MSS_TABLE_OUTPUT("massesSpeedsT", MassSpeed, Vec),
+    MSS_OUTPUT("massesSpeedsXL", MassSpeed, X, List),
+    MSS_TABLE_OUTPUT("massesSpeedsXT", MassSpeed, X),
+    MSS_OUTPUT("massesSpeedsYL", MassSpeed, Y, List),
+    MSS_TABLE_OUTPUT("massesSpeedsYT", MassSpeed, Y),
+    MSS_OUTPUT("massesSpeedsZL", MassSpeed, Z, List),
+    MSS_TABLE_OUTPUT("massesSpeedsZT", MassSpeed, Z),
+    MSS_OUTPUT("massForce", MassForce, Vec, Record),
+    MSS_OUTPUT("massForceL", MassForce, Vec, List),
+    MSS_OUTPUT("massForceNormL", MassForce, Norm, List),
+    MSS_TABLE_OUTPUT("massForceNormT", MassForce, Norm),
+    MSS_TABLE_OUTPUT("massForceT", MassForce, Vec),
+    MSS_OUTPUT("massForceXL", MassForce, X, List),
+    MSS_TABLE_OUTPUT("massForceXT", MassForce, X),
+    MSS_OUTPUT("massForceYL", MassForce, Y, List),
+    MSS_TABLE_OUTPUT("massForceYT", MassForce, Y),
+    MSS_OUTPUT("massForceZL", MassForce, Z, List),
+    MSS_TABLE_OUTPUT("massForceZT", MassForce, Z),
+    MSS_OUTPUT("massNumber", MassPos, Vec, Number),
+    MSS_OUTPUT("massPos", MassPos, Vec, Record),
+    MSS_OUTPUT("massPosL", MassPos, Vec, List),
+    MSS_OUTPUT("massPosNormL", MassPos, Norm, List),
+    MSS_TABLE_OUTPUT("massPosNormT", MassPos, Norm),
+    MSS_TABLE_OUTPUT("massPosSphericalT", MassPos, Spherical),
+    MSS_TABLE_OUTPUT("massPosT", MassPos, Vec),
+    MSS_OUTPUT("massPosXL", MassPos, X, List),
+    MSS_TABLE_OUTPUT("massPosXT", MassPos, X),
+    MSS_OUTPUT("massPosYL", MassPos, Y, List),
+    MSS_TABLE_OUTPUT("massPosYT", MassPos, Y),
+    MSS_OUTPUT("massPosZL", MassPos, Z, List),
+    MSS_TABLE_OUTPUT("massPosZT", MassPos, Z),
+    MSS_OUTPUT("massSpeed", MassSpeed, Vec, Record),
+    MSS_OUTPUT("massSpeedL", MassSpeed, Vec, List),
+    MSS_OUTPUT("massSpeedNormL", MassSpeed, Norm, List),
+    MSS_TABLE_OUTPUT("massSpeedNormT", MassSpeed, Norm),
+    MSS_TABLE_OUTPUT("massSpeedT", MassSpeed, Vec),
+    MSS_OUTPUT("massSpeedXL", MassSpeed, X, List),
+    MSS_TABLE_OUTPUT("massSpeedXT", MassSpeed, X),
+    MSS_OUTPUT("massSpeedYL", MassSpeed, Y, List),
+    MSS_TABLE_OUTPUT("massSpeedYT", MassSpeed, Y),
+    MSS_OUTPUT("massSpeedZL", MassSpeed, Z, List),
+    MSS_TABLE_OUTPUT("massSpeedZT", MassSpeed, Z),
+    { "testLinkT", Op::TestLinkTable, -1 },
+    { "testMassT", Op::TestMassTable, -1 },
 };
 
 // pmpd's defaults for the interactors' optional parameters (after the mass argument),
@@ -448,6 +650,9 @@ template <int Dim> Interactor interactorFromArgs(InterKind kind, const float* v,
     return it;
 }
 
+#undef MSS_OUTPUT
+#undef MSS_TABLE_OUTPUT
+
 inline constexpr int kNumCommands = int(sizeof(kCommands) / sizeof(kCommands[0]));
 
 inline const CommandSpec* findCommand(const char* name) {
@@ -468,6 +673,7 @@ struct CommandContext {
     int numOutlets;
     Reply* reply = nullptr; // where queries answer (null: queries are refused)
     Changes* changes = nullptr; // where structure commands list what they did (null: nowhere)
+    out::TableWrites* tables = nullptr; // where table outputs wait for the step's end (the instance's)
 };
 
 namespace detail {
@@ -487,6 +693,129 @@ private:
 };
 
 } // namespace detail
+
+constexpr bool isOutput(Op op) {
+    return op == Op::Output || op == Op::OutputTable || op == Op::TestMassTable || op == Op::TestLinkTable;
+}
+
+// A test's conditions (code value... , mss::MassTest or LinkTest codes): false, with the
+// message, if a code is unknown, names an axis the model lacks or lacks its value(s).
+template <int Dim> bool testConditionsValid(bool masses, const float* c, int n, const char* name, Error& err) {
+    for (int k = 0; k < n;) {
+        int code = -1; // checked as a float first: casting 1e30 to int is undefined (fuzz_commands)
+        if (!mss::detail::asIndex(c[k], 1 << 16, code))
+            return err.fail("%s: unknown condition code %g", name, double(c[k]));
+        const int size = masses ? query::massConditionSize<Dim>(code) : (code >= 0 && code < int(LinkTest::Count) ? 2 : 0);
+        if (size == 0 || (masses && !query::massConditionValid<Dim>(code)))
+            return err.fail("%s: unknown condition code %g", name, double(c[k]));
+        if (k + size > n)
+            return err.fail("%s: condition code %d lacks its value(s)", name, code);
+        k += size;
+    }
+    return true;
+}
+
+// pmpd's control outputs (mss_outputs.hpp), answered: the lists (chunked replies: first,
+// total, values...), the one-element records (index, values...), statistics, counts, and
+// massDistance i j -> [i, j, xi - xj.., |xi - xj|] (1D: the difference only). The
+// arguments are a selection (out::Selection; massDistance: the two masses).
+template <int Dim, typename Real>
+bool runOutput(const Network<Dim, Real>& net, const CommandSpec& cmd, const float* argv, int argc, Reply& r, Error& err) {
+    using namespace out;
+    const char* name = cmd.name;
+    const Qty q = qtyOf(cmd.axis);
+    const Comp c = compOf(cmd.axis);
+    const Form f = formOf(cmd.axis);
+    if (!exists<Dim>(q, c))
+        return err.refuse(int(Refusal::NotInDimension), "%s: not in a %dD model (pmpd%s has none)", name, Dim,
+                          Dim == 1 ? "" : Dim == 2 ? "2d" : "3d");
+    const int n = total(net, q);
+    const char* kinds = onLinks(q) ? "xlinks" : "masses";
+    if (f == Form::Distance) {
+        int i = 0, j = 0;
+        if (!detail::asIndex(argc > 0 ? argv[0] : -1.f, n, i) || !detail::asIndex(argc > 1 ? argv[1] : -1.f, n, j))
+            return err.refuse(int(Refusal::NoElement), "%s: masses %g and %g must be < %d", name,
+                              double(argc > 0 ? argv[0] : -1.f), double(argc > 1 ? argv[1] : -1.f), n);
+        double d[3];
+        r.start(cmd.reply);
+        r.add(float(i));
+        r.add(float(j));
+        for (int k = 0; k < Dim; ++k) {
+            d[k] = double(net.position(k, i)) - double(net.position(k, j));
+            r.add(float(d[k]));
+        }
+        if (Dim > 1)
+            r.add(float(norm(d, Dim)));
+        return true;
+    }
+    const Selection s { argv, argc };
+    float bad = 0.f;
+    if (!valid(s, n, bad))
+        return err.refuse(int(Refusal::NoElement), "%s: %g is not one of the %d %s (or a range descends)", name,
+                          double(bad), n, kinds);
+    Status st = Status::Ok;
+    switch (f) {
+    case Form::List: st = list(net, q, c, s, cmd.reply, r); break;
+    case Form::Record: st = records(net, q, c, s, cmd.reply, r); break;
+    case Form::Mean:
+    case Form::Std: st = statistics(net, q, f == Form::Std, s, cmd.reply, r); break;
+    case Form::Number:
+        r.start(cmd.reply);
+        r.add(float(count(s, n)));
+        break;
+    default: return err.fail("%s: not an answered output", name);
+    }
+    if (st == Status::TooLarge)
+        return err.refuse(int(Refusal::TooLarge), "%s: %d %s give more than one answer holds (%d values); ask for a range",
+                          name, count(s, n), kinds, f == Form::List ? kMaxListValues : Reply::kMaxReply);
+    return true;
+}
+
+// A table output (xxxT buffer [selection]; testMassT / testLinkT buffer conditions...):
+// checked now, queued for the end of the step (CommandContext::tables).
+template <int Dim, typename Real>
+bool queueTableOutput(const Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Args& a, const float* argv,
+                      int argc, const CommandContext& ctx, Error& err) {
+    using namespace out;
+    const char* name = cmd.name;
+    const bool test = cmd.op != Op::OutputTable;
+    const int code = test ? out::code(cmd.op == Op::TestMassTable ? Qty::MassPos : Qty::LinkMid, Comp::Vec, Form::TestTable)
+                          : cmd.axis;
+    if (!test && !exists<Dim>(qtyOf(code), compOf(code)))
+        return err.refuse(int(Refusal::NotInDimension), "%s: not in a %dD model", name, Dim);
+    if (!detail::isCount(a.get(0, -1.f)))
+        return err.fail("%s: the first argument is the table's buffer number, not %g", name, double(a.get(0, -1.f)));
+    const float* rest = argv + 1;
+    const int nRest = argc > 1 ? argc - 1 : 0;
+    if (nRest > TableWrite::kArgs)
+        return err.fail("%s: at most %d arguments after the buffer", name, TableWrite::kArgs);
+    if (test) {
+        if (!testConditionsValid<Dim>(cmd.op == Op::TestMassTable, rest, nRest, name, err))
+            return false;
+    } else {
+        float bad = 0.f;
+        const int n = total(net, qtyOf(code));
+        if (!valid(Selection { rest, nRest }, n, bad))
+            return err.refuse(int(Refusal::NoElement), "%s: %g is not one of the %d %s (or a range descends)", name,
+                              double(bad), n, onLinks(qtyOf(code)) ? "xlinks" : "masses");
+    }
+    if (!ctx.tables)
+        return err.fail("%s: a table output needs a host that writes Buffers", name);
+    if (ctx.tables->count >= TableWrites::kMax)
+        return err.refuse(int(Refusal::Capacity), "%s: more than %d table outputs in one step", name, TableWrites::kMax);
+    TableWrite& w = ctx.tables->w[ctx.tables->count++];
+    w.name = name;
+    w.code = code;
+    w.buffer = a.get(0);
+    w.argc = nRest;
+    for (int k = 0; k < nRest; ++k)
+        w.args[k] = rest[k];
+    w.data = nullptr;
+    w.size = 0;
+    w.stride = 1;
+    w.live = true;
+    return true;
+}
 
 // The queries: closestMass x.. -> [index, x..]; grabMass x.. grab -> [index] when it picks
 // one (pmpd: later calls with grab = 1 move it to x..; grab = 0 lets go); testMass tag
@@ -540,17 +869,8 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         const int first = form == TestReport::One ? 2 : 1; // tag [idx] conditions...
         const float* c = argv + first;
         const int n = argc > first ? argc - first : 0;
-        for (int k = 0; k < n;) {
-            int code = -1; // checked as a float first: casting 1e30 to int is undefined (fuzz_commands)
-            if (!mss::detail::asIndex(c[k], 1 << 16, code))
-                return err.fail("%s: unknown condition code %g", name, double(c[k]));
-            const int size = masses ? query::massConditionSize<Dim>(code) : (code >= 0 && code < int(LinkTest::Count) ? 2 : 0);
-            if (size == 0 || (masses && !query::massConditionValid<Dim>(code)))
-                return err.fail("%s: unknown condition code %g", name, double(c[k]));
-            if (k + size > n)
-                return err.fail("%s: condition code %d lacks its value(s)", name, code);
-            k += size;
-        }
+        if (!testConditionsValid<Dim>(masses, c, n, name, err))
+            return false;
         const int total = masses ? net.numMasses() : net.numXLinks();
         const char* kind = masses ? "mass" : "xlink";
         const char* kinds = masses ? "masses" : "xlinks";
@@ -653,6 +973,7 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         query::massStatistics(net, get, sd, r);
         return true;
     }
+    case Op::Output: return runOutput(net, cmd, argv, argc, r, err);
     default: return err.fail("%s: not a query", name);
     }
 }
@@ -665,7 +986,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
     if (!a.allFinite())
         return err.fail("%s: arguments must be finite numbers", name);
     if (cmd.op != Op::SetX && cmd.op != Op::Interact && cmd.op != Op::Stat && cmd.op != Op::TestMass
-        && cmd.op != Op::TestLink && cmd.axis >= Dim)
+        && cmd.op != Op::TestLink && !isOutput(cmd.op) && cmd.axis >= Dim)
         return err.refuse(int(Refusal::NotInDimension), "%s: a %dD model has no %c axis", name, Dim, "XYZ"[cmd.axis]);
 
     int i = 0, j = 0;
@@ -1179,9 +1500,14 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
     case Op::ClosestMassN:
     case Op::MassInfo:
     case Op::LinkInfo:
+    case Op::Output:
         if (!ctx.reply)
             return err.fail("%s: a query needs a host that replies", name);
         return runQuery(net, cmd, a, argv, argc, *ctx.reply, err);
+    case Op::OutputTable:
+    case Op::TestMassTable:
+    case Op::TestLinkTable:
+        return queueTableOutput(net, cmd, a, argv, argc, ctx, err);
     case Op::SetInter: {
         // setInter interactor param value: a persistent interactor's parameter, live
         int p;

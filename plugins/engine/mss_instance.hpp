@@ -140,6 +140,14 @@ public:
     virtual int numTables() const = 0;
     virtual float tableSource(int t) const = 0;
     virtual void bindTable(int t, const float* data, int size, int stride) = 0;
+    // Table outputs queued for the end of this step (out::TableWrites): their Buffers, the
+    // floats each needs now, their command; the host binds each (null: dropped, unwritten).
+    virtual int numTableWrites() const { return 0; }
+    virtual float tableWriteSource(int) const { return -1.f; }
+    virtual int tableWriteNeeds(int) const { return 0; }
+    virtual const char* tableWriteName(int) const { return ""; }
+    virtual bool tableWriteLive(int) const { return false; }
+    virtual void bindTableWrite(int, float*, int, int) {}
     virtual int takeBroken(int* out, int max) = 0;
     virtual int takeBrokenLost() = 0;
     // True once when the attached factor went stale (masses made fixed or mobile,
@@ -273,12 +281,28 @@ public:
                                loops, this->sampleSignals, sampleOuts);
         else
             mNet.process(in, in + numInlets, numParams, outs, numOutlets, nSamples, loops);
+        out::performWrites(mNet, mWrites); // the table outputs, at the end of the step
         return mNet.isFinite();
     }
 
     bool runCommand(const CommandSpec& cmd, const float* argv, int argc, const CommandContext& ctx,
                     Error& err) override {
-        return mss::runCommand(mNet, cmd, argv, argc, ctx, err);
+        CommandContext mine = ctx;
+        mine.tables = &mWrites;
+        return mss::runCommand(mNet, cmd, argv, argc, mine, err);
+    }
+    int numTableWrites() const override { return mWrites.count; }
+    float tableWriteSource(int t) const override { return mWrites.w[t].buffer; }
+    int tableWriteNeeds(int t) const override { return out::needs(mNet, mWrites.w[t]); }
+    const char* tableWriteName(int t) const override { return mWrites.w[t].name; }
+    bool tableWriteLive(int t) const override { return mWrites.w[t].live; }
+    void bindTableWrite(int t, float* data, int size, int stride) override {
+        out::TableWrite& w = mWrites.w[t];
+        w.data = data;
+        w.size = data ? size : 0;
+        w.stride = stride;
+        if (!data)
+            w.live = false;
     }
     int recordOf(int record, int index, float* out) const override { return mss::recordOf(mNet, record, index, out); }
     void sanitize() override { mNet.sanitize(); }
@@ -340,6 +364,7 @@ private:
     }
 
     Net mNet;
+    out::TableWrites mWrites; // table outputs waiting for the end of the step
     Readout<Dim, Real> mReadout;
     Solver* mSolver = nullptr; // when attached
     void* mSolverSpace = nullptr;

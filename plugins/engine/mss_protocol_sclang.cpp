@@ -51,6 +51,27 @@ std::string fields(const format::FieldSpec* f, int n) {
     return s + "]";
 }
 
+// pmpd's control outputs (mss_outputs.hpp): output: the form, of: the elements, width:
+// values per element in 1D, 2D, 3D.
+std::string outputFields(const CommandSpec& cmd) {
+    if (!isOutput(cmd.op))
+        return "";
+    static const char* const kForms[] = { "list", "table", "record", "mean", "std", "number", "distance", "testTable" };
+    static_assert(sizeof(kForms) / sizeof(kForms[0]) == std::size_t(out::Form::Count), "one name per form");
+    const bool test = cmd.op == Op::TestMassTable || cmd.op == Op::TestLinkTable;
+    const out::Form f = test ? out::Form::TestTable : out::formOf(cmd.axis);
+    const bool links = test ? cmd.op == Op::TestLinkTable : out::onLinks(out::qtyOf(cmd.axis));
+    std::string w;
+    if (!test) {
+        const out::Qty q = out::qtyOf(cmd.axis);
+        const out::Comp c = out::compOf(cmd.axis);
+        w = ", width: [" + num(out::exists<1>(q, c) ? out::width<1>(q, c) : 0) + ", "
+            + num(out::exists<2>(q, c) ? out::width<2>(q, c) : 0) + ", " + num(out::exists<3>(q, c) ? out::width<3>(q, c) : 0)
+            + "]";
+    }
+    return ", output: " + sym(kForms[int(f)]) + ", of: " + sym(links ? "xLinks" : "masses") + w;
+}
+
 std::string sclang() {
     using namespace format;
     std::string o;
@@ -107,7 +128,7 @@ std::string sclang() {
              + (t == Target::None ? std::string("nil") : sym(kTargetNames[int(t)])) + ", role: "
              + sym(kRoleNames[int(roleOf(cmd.op))]) + ", tests: "
              + (tests == Target::None ? std::string("nil") : sym(kTargetNames[int(tests)])) + ", axis: " + num(cmd.axis)
-             + ");");
+             + outputFields(cmd) + ");");
         cmdNames += std::string(c ? ", " : "") + sym(cmd.name);
     }
     line("\t\tcommandNames = [" + cmdNames + "];");

@@ -165,7 +165,8 @@ template <int Dim, typename Real> int closestMass(const Network<Dim, Real>& net,
 // closestMassN pairs: index, then d = p - x in 1D (the point minus the mass's position,
 // signed, pmpd), the squared distance in 2D/3D. Ranked by distance (1D: |p - x|, as
 // closestMass above). n <= kMaxClosest.
-constexpr int kMaxClosest = Reply::kMaxReply / 2;
+constexpr int kMaxClosest = 256; // (its ranking arrays live on the RT thread's stack)
+static_assert(2 * kMaxClosest <= Reply::kMaxReply, "closestMassN's pairs fit a reply");
 template <int Dim, typename Real> void closestMasses(const Network<Dim, Real>& net, const float* p, int n, Reply& r) {
     int best[kMaxClosest];
     Real bestQ[kMaxClosest];

@@ -6,11 +6,12 @@
 
 namespace mss {
 
-// A reply for the host to send: name and up to kMaxReply values. Fixed storage (RT-safe).
+// A reply for the host to send: name and up to kMaxReply values. Fixed storage (RT-safe;
+// 16 KB: a list output of 4064 values, split into replies of 256 floats, mss_outputs.hpp).
 // record > 0: the values are count / record replies of record values each, sent one by
 // one (massInfo, linkInfo without an index: pmpd's one message per element).
 struct Reply {
-    static constexpr int kMaxReply = 512;
+    static constexpr int kMaxReply = 4096;
     const char* name = nullptr;
     float values[kMaxReply];
     int count = 0;
