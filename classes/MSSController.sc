@@ -122,6 +122,8 @@ MSSController {
 			if(model.isNil) { Error("MSSController: % with an Id needs the model".format(sel)).throw };
 			^model.pmpdServerMessages(sel, *args).collect { |m| this.prMsg(m[0], m.drop(1)) }
 		};
+		// pmpd's control outputs: a Buffer, an Id as ranges (MSSControllerOutputs.sc)
+		if(this.class.outputSpec(sel).notNil) { ^[this.prMsg(sel, this.prOutputArgs(sel, args))] };
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
 			targets = this.prGroup(args[0], kind);
 			if(targets.isEmpty) { "MSSController: group '%' has no %".format(args[0], kind).warn };
@@ -144,6 +146,7 @@ MSSController {
 			Error("MSSController: % is not a query (queries: %)".format(selector, queryNames)).throw
 		};
 		args = args ? [];
+		if(this.class.outputSpec(sel).notNil) { ^this.prOutputQuery(sel, args.asArray, action) };
 		split = this.prSplitId(sel, args);
 		args = split[0]; keep = split[1];
 		ask = sel;

@@ -13,6 +13,7 @@ var args = thisProcess.argv;
 var scenePath, outPath, scene, num, atoms, object, dim, steps, script, record, model, ugenClass;
 var capacity, def, defName = \mssPmpdControl, ctl, score, block, rate = 48000, tmpDir, oscPath, wavPath;
 var options, cmd, output, answers, out, tags, asPmpd, json, names, later, marker = -8388607;
+var getOf, isOutput = { |sel| MSSController.outputSpec(sel).notNil };
 
 if(args.size != 2) { fail.("usage: mss-pmpd --control SCENE.json OUT.json") };
 scenePath = args[0];
@@ -49,6 +50,22 @@ script = (scene["script"] ? []).collect { |e, i|
 	[step, atoms.(e[1], "script entry %".format(i))]
 };
 record = (scene["record"] ? []).collect { |m, i| atoms.(m, "record entry %".format(i)) };
+// pmpd's get attribute [index | Id]: asked as the record query it reads (MSSController.get)
+getOf = { |m|
+	var attr = m[1], named = attr.asString.endsWith("Name");
+	var base = if(named) { attr.asString.drop(-4).asSymbol } { attr };
+	(massesPos: \massPos, massesSpeeds: \massSpeed, massesForces: \massForce, linksPos: \linkEnd)[base] !? { |ask|
+		(ask: ask, named: named, selector: if(base == \linksPos) { \linksPosNo } {
+			(attr ++ case { m.size < 3 } { "" } { m[2].isKindOf(Symbol) } { "Id" } { "No" }).asSymbol })
+	}
+};
+record = record.collect { |m, i|
+	if(m[0] == \get) {
+		var g = getOf.(m);
+		if(g.isNil) { fail.("record entry %: get has no attribute % (massesPos, massesSpeeds, massesForces, linksPos and their Name forms)".format(i, m[1])) };
+		[g[\ask]] ++ m.drop(2) ++ [g]
+	} { m }
+};
 record.do { |m, i|
 	if(MSSController.queryNames.includes(m[0]).not) {
 		fail.("record entry %: % is not a message whose output MSS can record (it records %)".format(i, m[0], MSSController.queryNames))
@@ -59,7 +76,8 @@ record.do { |m, i|
 model = MSSModel(dim);
 model.stepOrder = \control;
 script.do { |e, i|
-	if(e[0] == 0) {
+	// outputs (lists, tables, get, infosL) change no model: at STEP 0 there is no server yet
+	if(e[0] == 0 and: { isOutput.(e[1][0]).not } and: { #[\get, \infosL].includes(e[1][0]).not }) {
 		try { model.pmpd(*e[1]) } { |err| fail.("script entry % (%): %".format(i, e[1][0], err.errorString)) }
 	}
 };
@@ -96,6 +114,8 @@ tags = record.collect { |m| if(ctl.class.testKinds[m[0]].notNil) { m[1] } };
 	var mine = script.select { |e| e[0] == s };
 	mine.do { |e, j|
 		var t = (s + (0.1 + (0.3 * j / (mine.size + 1)))) * block;
+		// get and infosL: answers only (the script's own are not recorded)
+		if(#[\get, \infosL].includes(e[1][0])) { e = [e[0], [\massNumber]] };
 		try { ctl.scoreEvents(t, *e[1]).do { |ev| score.add(ev) } } { |err|
 			fail.("script entry at step % (%): %".format(s, e[1][0], err.errorString))
 		}
@@ -105,6 +125,7 @@ tags = record.collect { |m| if(ctl.class.testKinds[m[0]].notNil) { m[1] } };
 	record.do { |m, k|
 		var t = (s + (0.5 + (0.3 * k / (record.size + 1)))) * block, a = m.drop(1);
 		if(tags[k].notNil) { a = [k] ++ a.drop(1) };
+		if(a.notEmpty and: { a.last.isKindOf(Event) }) { a = a.drop(-1) }; // a get's form
 		try { score.add([t] ++ ctl.msgs(m[0], *a)) } { |err|
 			fail.("record entry % (%): %".format(k, m[0], err.errorString))
 		}
@@ -143,7 +164,7 @@ output.split($\n).do { |line|
 // outlet, 0); the tag of a test back as the scene gave it
 asPmpd = { |m, k, v|
 	var sel = m[0], tag = { m[1] };
-	var groupsOf = { |i| model.groups.keys.asArray.sort.select { |g| model.group(g).includes(i) } };
+	var groupsOf = { |i, kind = \masses| model.groups.keys.asArray.sort.select { |g| model.group(g, kind).includes(i) } };
 	case
 	{ sel == \massInfo } {
 		// pmpd: massInfo i Id mobile M D2 x.. v.. f.. (a mass without Id: pmpd's "mass"; a
@@ -162,6 +183,21 @@ asPmpd = { |m, k, v|
 	{ sel == \linkInfo } {
 		[[0, sel, MSSModel.lawCodes.findKeyForValue(v[0].asInteger) ? v[0]] ++ v.drop(1)]
 	}
+	{ isOutput.(sel) } {
+		var spec = MSSController.outputSpec(sel), get = m.last, id = m[1];
+		switch(spec[\output],
+			// a record [count, index, values...]: pmpd's [Id, index, values...]
+			\record, {
+				var i = v[1].asInteger, idOf = if(id.isKindOf(Symbol)) { id } {
+					groupsOf.(i, spec[\of]).first ?? { if(spec[\of] == \masses) { \mass } { \link } } };
+				if(get.isKindOf(Event)) {
+					[[0, get[\selector]] ++ (if(get[\named]) { [idOf] } { [i] }) ++ v.drop(2)]
+				} { [[0, sel, idOf, i] ++ v.drop(2)] }
+			},
+			\distance, { [[0, if(dim == 2) { \pmpd2d_distance } { \distance }] ++ v] },
+			{ [[0, sel] ++ v] }
+		)
+	}
 	{ [[0, sel] ++ v] }
 };
 out = (1 .. steps).collect { |s|
@@ -169,12 +205,35 @@ out = (1 .. steps).collect { |s|
 	at = got.detectIndex { |a| a[0] == '/mss_testMassNumber' and: { a[1][0] == marker } };
 	got = if(at.isNil) { [] } { got.drop(at + 1) };
 	record.do { |m, k|
-		var path = ("/mss_" ++ m[0]).asSymbol, taken = 0;
+		var path = ("/mss_" ++ m[0]).asSymbol, taken = 0, form = MSSController.outputSpec(m[0]) !? { |c| c[\output] };
 		// massInfo / linkInfo without an index: one answer per element
 		var many = #[\massInfo, \linkInfo].includes(m[0]) and: { m.size == 1 };
-		while { got.notEmpty and: { got.first[0] == path } and: { many or: { taken == 0 } } } {
-			lines.addAll(asPmpd.(m, k, got.removeAt(0)[1]));
-			taken = taken + 1
+		case
+		{ form == \list } {
+			// the replies of one list: first, total, values... (put together)
+			var values = List.new, total = 1;
+			while { got.notEmpty and: { got.first[0] == path } and: { values.size < total } } {
+				var v = got.removeAt(0)[1];
+				total = v[1].asInteger;
+				values.addAll(v.drop(2).keep(total - v[0].asInteger));
+			};
+			lines.add([0, m[0]] ++ values.asArray)
+		}
+		{ form == \record } {
+			// one reply per element, the first value says how many
+			var n = 1;
+			while { got.notEmpty and: { got.first[0] == path } and: { taken < n } } {
+				var v = got.removeAt(0)[1];
+				n = v[0].asInteger;
+				lines.addAll(asPmpd.(m, k, v));
+				taken = taken + 1
+			}
+		}
+		{
+			while { got.notEmpty and: { got.first[0] == path } and: { many or: { taken == 0 } } } {
+				lines.addAll(asPmpd.(m, k, got.removeAt(0)[1]));
+				taken = taken + 1
+			}
 		}
 	};
 	lines

@@ -123,7 +123,7 @@ inline double norm(const double* v, int n) {
 
 // The component: element i's values (width<Dim>(q, c) of them) into out.
 template <int Dim, typename Real> int values(const Network<Dim, Real>& net, Qty q, Comp c, int i, float* out) {
-    double v[2 * 3];
+    double v[2 * 3] = {};
     vectorOf(net, q, i, v);
     if (q == Qty::LinkForceNorm) {
         out[0] = float(-v[0]);
@@ -166,11 +166,13 @@ struct Selection {
 };
 
 // Whether every index of s is an element (< total) and every range ascends; bad: the
-// first value that is not.
+// first value that is not. The pair `0 -1` selects nothing (an Id no element has).
 inline bool valid(const Selection& s, int total, float& bad) {
     for (int k = 0; k < s.n; k += 2) {
         int a = 0, b = 0;
         const bool pair = k + 1 < s.n;
+        if (pair && s.v[k] == 0.f && s.v[k + 1] == -1.f)
+            continue;
         if (!detail::asIndex(s.v[k], total, a)) {
             bad = s.v[k];
             return false;
@@ -242,15 +244,19 @@ Status list(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s, co
     return Status::Ok;
 }
 
-// One record per element: its index, then its values.
+// One record per element: how many records the answer has (the slot where pmpd has the
+// element's Id, which the engine does not know: MSSController puts it there), the
+// element's index, then its values.
 template <int Dim, typename Real>
 Status records(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s, const char* name, Reply& r) {
-    const int size = 1 + width<Dim>(q, c);
-    if (count(s, total(net, q)) * size > Reply::kMaxReply)
+    const int size = 2 + width<Dim>(q, c);
+    const int n = count(s, total(net, q));
+    if (n * size > Reply::kMaxReply)
         return Status::TooLarge;
     r.start(name, size);
     float buf[8];
     forEach(s, total(net, q), [&](int i) {
+        r.add(float(n));
         r.add(float(i));
         const int w = values(net, q, c, i, buf);
         for (int k = 0; k < w; ++k)
@@ -269,7 +275,7 @@ Status statistics(const Network<Dim, Real>& net, Qty q, bool stdDev, const Selec
     double sum[4] = {}, sq[4] = {};
     int n = 0;
     auto sample = [&](int i, double* e) {
-        double v[6];
+        double v[6] = {};
         vectorOf(net, q, i, v);
         for (int a = 0; a < Dim; ++a)
             e[a] = absolute ? std::fabs(v[a]) : v[a];

@@ -450,6 +450,53 @@ TEST_P(RTSafety, QueriesReplyWithoutHeapUse) {
     EXPECT_EQ(timesPrinted("no mass at index 8"), 1);
 }
 
+// pmpd's control outputs: a list (massPosXL: one reply, first total values...) and a
+// table (massPosXT into Buffer 2, written at the end of the block's step), without heap
+// use; a table Buffer too small (3) or not allocated (1) is said and left as it was.
+TEST_P(RTSafety, OutputListsAndTablesWithoutHeapUse) {
+    const int dim = GetParam();
+    std::vector<float> model = testModel(dim);
+    std::vector<float> table(16, -7.f), small(2, -7.f);
+    std::vector<fake::BufferSpec> buffers = modelBuffers(model);
+    buffers.push_back({ table.data(), 1, int(table.size()) });
+    buffers.push_back({ small.data(), 1, int(small.size()) });
+    FakeSynth synth(unitName(dim), inputsFor(0.f), { 11, 12 }, 2, true, buffers);
+    std::vector<float> list;
+    std::vector<float> afterCommand;
+    EXPECT_EQ(fake::counted([&] {
+                  synth.construct();
+                  synth.calc(2);
+                  fake::replies = 0;
+                  fake::sent.clear();
+                  synth.command("massPosXL", {});
+                  if (!fake::sent.empty())
+                      list = fake::sent.back().values;
+                  synth.command("massPosXT", { 2.f });
+                  synth.command("massPosXT", { 3.f }); // 2 frames: 8 masses do not fit
+                  synth.command("massPosXT", { 1.f }); // not allocated
+                  afterCommand = table;
+                  synth.calc(1);
+                  synth.destroy();
+              }).total(),
+              0);
+    EXPECT_EQ(fake::replies, 1) << "8 values: one reply";
+    ASSERT_EQ(int(list.size()), mss::out::kChunkRecord); // first, total, the values, padding
+    EXPECT_EQ(list[0], 0.f);
+    EXPECT_EQ(list[1], 8.f);
+    EXPECT_EQ(list[2], 0.f); // mass 0 at x 0, mass 7 at 7
+    EXPECT_EQ(list[9], 7.f);
+    EXPECT_EQ(afterCommand, std::vector<float>(16, -7.f)) << "written at the end of the step, not at once";
+    // the masses stayed where the model put them on X (mass 0 and 7 fixed; the rest moved a little)
+    EXPECT_EQ(table[0], 0.f);
+    EXPECT_EQ(table[7], 7.f);
+    for (int i = 1; i < 7; ++i)
+        EXPECT_NEAR(table[std::size_t(i)], float(i), 0.5f);
+    EXPECT_EQ(table[8], -7.f);
+    EXPECT_EQ(small, std::vector<float>(2, -7.f));
+    EXPECT_EQ(timesPrinted("the output needs 8: nothing written"), 1);
+    EXPECT_EQ(timesPrinted("missing or freed: nothing written"), 1);
+}
+
 // Structure commands answer /mss_done per element they made, refused commands
 // /mss_refused, without heap use (testModel: 8 masses, capacities 16).
 TEST_P(RTSafety, StructureCommandsReplyWithoutHeapUse) {

@@ -1,0 +1,123 @@
+// pmpd's control-rate outputs through MSSController (the engine's side: mss_outputs.hpp;
+// MSSProtocol.commands[sel] says each one's form (\output), elements (\of) and values per
+// element (\width, in 1D, 2D, 3D)). The answers come back as Arrays and numbers:
+//   list (massPosXL, linksLengthL ...): one Array, whatever its size (the UGen splits it
+//     into replies of 254 values; they are put together here);
+//   record (massPos, massSpeed, massForce, linkPos, linkEnd, linkLength): one answer per
+//     element, pmpd's [Id, index, values...];
+//   mean / std: an Array (per axis, then the norm; 1D: a number); number: a number;
+//   distance (massDistance i j): [i, j, xi - xj.., |xi - xj|].
+// The table forms (massPosXT ...) are sent, not asked: c.send(\massPosXT, buffer [, Id]).
+// pmpd's Id (a group name of the model) goes to the server as index ranges.
+
++ MSSController {
+
+	// The protocol entry of an output command, or nil.
+	*outputSpec { |selector| ^MSSProtocol.commands[selector.asSymbol] !? { |c| if(c[\output].notNil) { c } } }
+
+	// An output command's arguments for the server: the Buffer of a table form as its
+	// number, an Id as index ranges (first last ...), a test's keywords as codes.
+	prOutputArgs { |sel, args|
+		var c = MSSProtocol.commands[sel], form = c[\output], head = [], rest = args;
+		if(#[\table, \testTable].includes(form)) {
+			if(args.isEmpty) { Error("MSSController: % needs the Buffer to write (pmpd's array)".format(sel)).throw };
+			head = [if(args[0].isKindOf(Buffer)) { args[0].bufnum } { args[0] }];
+			rest = args.drop(1);
+		};
+		if(form == \testTable) { ^head ++ this.prTestCodes(sel, rest) };
+		if(rest.notEmpty and: { rest[0].isKindOf(Symbol) }) {
+			rest = this.prRanges(sel, this.prGroup(rest[0], c[\of]), 32 - head.size) ++ rest.drop(1)
+		};
+		^head ++ rest
+	}
+
+	// Sorted indices as ranges: first last, first last ... (the empty group: 0 -1).
+	prRanges { |sel, indices, room|
+		var runs = List.new, sorted = indices.asArray.sort;
+		if(sorted.isEmpty) { ^[0, -1] };
+		sorted.do { |i|
+			if(runs.notEmpty and: { runs.last[1] + 1 == i }) { runs.last[1] = i } { runs.add([i, i]) }
+		};
+		if(runs.size * 2 > room) {
+			Error("MSSController: %: the Id's elements lie in % separate runs of indices; one command holds % (make the group's elements contiguous, or ask by index)".format(sel, runs.size, room div: 2)).throw
+		};
+		^runs.asArray.flatten
+	}
+
+	// pmpd's Id of element i (its first group), or pmpd's default Id.
+	prIdOf { |i, kind|
+		^this.prGroupsOf(i, kind).first ?? { if(kind == \masses) { \mass } { \link } }
+	}
+
+	// Asks an output (query calls this for them); action as the module comment says.
+	prOutputQuery { |sel, args, action|
+		var c = MSSProtocol.commands[sel], form = c[\output], path = ("/mss_" ++ sel).asSymbol;
+		var id = if(args.notEmpty and: { args[0].isKindOf(Symbol) }) { args[0] };
+		var values = List.new, replies = 0, responder, refusal, finish;
+		if(#[\table, \testTable].includes(form)) {
+			Error("MSSController: % writes a Buffer: send it (c.send(\\%, buffer))".format(sel, sel)).throw
+		};
+		// an Id no element has: pmpd answers an empty list (records: nothing)
+		if(id.notNil and: { this.prGroup(id, c[\of]).isEmpty }) {
+			case
+			{ form == \list } { action.value([]) }
+			{ form == \number } { action.value(0) };
+			if(#[\list, \number, \record].includes(form)) { ^this }
+		};
+		finish = { responder.free; refusal.free };
+		responder = OSCFunc({ |msg|
+			var v = msg.drop(3);
+			switch(form,
+				\list, {
+					// [first, total, values...]: the answer's replies, in order
+					var first = v[0].asInteger, total = v[1].asInteger;
+					if(first == values.size) { values.addAll(v.drop(2).keep(min(v.size - 2, total - first))) };
+					if(values.size >= total) { finish.value; action.value(values.asArray) }
+				},
+				\record, {
+					// [count, index, values...], one per element: pmpd's [Id, index, values...]
+					replies = replies + 1;
+					if(replies >= v[0]) { finish.value };
+					action.value([id ?? { this.prIdOf(v[1].asInteger, c[\of]) }] ++ v.drop(1))
+				},
+				\number, { finish.value; action.value(v[0]) },
+				{ finish.value; action.value(if(v.size == 1) { v[0] } { v }) }
+			)
+		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]);
+		refusal = OSCFunc(finish, MSSProtocol.refusedReply.asSymbol, server.addr,
+			argTemplate: [this.nodeID, this.ugenIndex, { |row| row == c[\row] }]).oneShot;
+		this.send(sel, *args);
+	}
+
+	// pmpd's get: get attribute [index | Id], attribute massesPos, massesSpeeds,
+	// massesForces (action: [index, values...] and pmpd's selector: massesPos, massesPosNo
+	// with an index, massesPosId with an Id), their Name forms ([Id, values...]; selectors
+	// ...Name, ...NameNo, ...NameId), linksPos / linksPosName ([index, x1.., x2..], selector
+	// linksPosNo). Any other query: as query (c.get(\massPosXL, nil, { |a| ... })).
+	get { |attribute, args, action|
+		var attr = attribute.asSymbol, named = attr.asString.endsWith("Name");
+		var base = if(named) { attr.asString.drop(-4).asSymbol } { attr };
+		var ask = (massesPos: \massPos, massesSpeeds: \massSpeed, massesForces: \massForce, linksPos: \linkEnd)[base];
+		var suffix;
+		args = args.asArray;
+		if(ask.isNil) {
+			if(queryNames.includes(attr)) { ^this.query(attr, args, action) };
+			Error("MSSController: get: no attribute % (pmpd's: massesPos, massesSpeeds, massesForces, linksPos and their Name forms; or a query)".format(attr)).throw
+		};
+		suffix = case { args.isEmpty } { "" } { args[0].isKindOf(Symbol) } { "Id" } { "No" };
+		^this.query(ask, args, { |r|
+			var sel = if(base == \linksPos) { \linksPosNo } { (attr ++ suffix).asSymbol };
+			action.value(if(named) { [r[0]] ++ r.drop(2) } { r.drop(1) }, sel)
+		})
+	}
+
+	// pmpd's infosL (and print): every mass and xlink posted, as pmpd's console lines.
+	infosL {
+		this.query(\massInfo, nil, { |v|
+			"masse %: %, %, %, %, %".format(v[0], v[1].first ? \mass, v[2], v[3], v[4], v.drop(5).join(", ")).postln
+		});
+		this.query(\linkInfo, nil, { |v|
+			"% %: %, %, %, %, %".format(v[0], v[1], v[2].first ? \link, v[3], v[4], v[5], v.drop(6).join(", ")).postln
+		});
+	}
+}
