@@ -169,6 +169,9 @@ set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIM
 # MSSDef on a realtime server: synths follow redefinitions, at most 2 Buffers per name.
 add_test(NAME live.mssdef COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh mssdef.scd)
 set_tests_properties(live.mssdef PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
+# pmpd's control outputs through MSSController on a realtime server (lists, records, tables)
+add_test(NAME live.outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh outputs.scd)
+set_tests_properties(live.outputs PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
 # A query flood (40 packets of 100 massInfo to a 64-mass model) on a realtime scsynth and
 # supernova: both keep answering, replies stay within the budget, the pool is back to its start.
 foreach(server scsynth supernova)

@@ -76,6 +76,11 @@ bool existsIn(const mss::CommandSpec& c, int dim) {
         return mss::inter::existsIn(mss::InterKind(c.axis), dim);
     if (c.op == mss::Op::Stat || c.op == mss::Op::TestMass || c.op == mss::Op::TestLink)
         return true; // axis: not an axis (the statistic, the test's form)
+    if (c.op == mss::Op::Output) { // axis: the out::code (test_outputs.cpp checks each form)
+        const auto q = mss::out::qtyOf(c.axis);
+        const auto k = mss::out::compOf(c.axis);
+        return dim == 1 ? mss::out::exists<1>(q, k) : dim == 2 ? mss::out::exists<2>(q, k) : mss::out::exists<3>(q, k);
+    }
     if (c.op != mss::Op::SetX && c.op != mss::Op::Interact && c.axis >= dim)
         return false;
     if (c.op == mss::Op::ForceAll)
@@ -86,7 +91,7 @@ bool existsIn(const mss::CommandSpec& c, int dim) {
 bool isQuery(mss::Op op) {
     return op == mss::Op::ClosestMass || op == mss::Op::GrabMass || op == mss::Op::TestMass || op == mss::Op::TestLink
         || op == mss::Op::Stat || op == mss::Op::ClosestMassN || op == mss::Op::MassInfo
-        || op == mss::Op::LinkInfo;
+        || op == mss::Op::LinkInfo || op == mss::Op::Output;
 }
 
 // Good arguments for every operation, chosen so that the effect shows.
@@ -107,6 +112,8 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
         }
     if ((c.op == Op::TestMass || c.op == Op::TestLink) && mss::TestReport(c.axis) == mss::TestReport::One)
         return { 0, 1, 0, 1 }; // tag, element 1, mobile / active 1
+    if (c.op == Op::Output && mss::out::formOf(c.axis) == mss::out::Form::Distance)
+        return { 0, 1 };
     if (c.op == Op::SetX)
         switch (XField(c.axis)) {
         case XField::Morph: return { 0, 0.5f };
@@ -183,6 +190,10 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
     case Op::SetForce: return { 1, 0.25f, -0.125f, 0.0625f };
     case Op::SetFixed: return { 1 };
     case Op::SetMobile: return { 0 }; // mass 0 is fixed (M = 0): mobile with M = 1
+    case Op::Output: // every element (massDistance: above)
+    case Op::OutputTable:
+    case Op::TestMassTable:
+    case Op::TestLinkTable: return {};
     }
     return {};
 }
@@ -190,6 +201,8 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
 template <int Dim> void checkEveryCommand() {
     int accepted = 0;
     for (const mss::CommandSpec& c : mss::kCommands) {
+        if (mss::isOutput(c.op) && c.op != mss::Op::Output)
+            continue; // the table outputs wait for an instance's step: test_outputs.cpp
         Model<Dim> m(2, 2), twin(2, 2);
         buildBase(m);
         buildBase(twin);

@@ -1,0 +1,87 @@
+// Live (realtime) server test of pmpd's control outputs through MSSController (issue 17):
+// a list (massPosXL), with an Id, a vector list, a list larger than one reply (put back
+// together), one-element records with pmpd's Id, statistics, counts, get, and the table
+// outputs written into a Buffer (with an Id; a Buffer too small: unchanged). Expected
+// values from the positions set here. Needs jackd (dummy driver).
+(
+var s = Server(\mssLiveOutputs, NetAddr("127.0.0.1", ("MSS_LIVE_PORT".getenv ? "57300").asInteger));
+var passed = 0, failed = 0;
+var check = { |ok, what| if(ok) { passed = passed + 1 } { failed = failed + 1; ("FAIL: " ++ what).postln } };
+var near = { |a, b| a.notNil and: { b.notNil } and: { a.size == b.size } and: { (a - b).abs.every(_ < 1e-5) } };
+s.options.ugenPluginsPath = ["MSS_BUILD_DIR".getenv +/+ "plugins", "/usr/lib/SuperCollider/plugins"];
+s.options.loadDefs = false;
+s.options.bindAddress = "127.0.0.1";
+fork {
+	var m, x, c, got = (), buf, small, big, bx, bc, n = 600;
+	s.bootSync;
+	// 2D, fixed masses (they stay where they are): a at (1, 2), a at (3, -1), b at (5, 5)
+	m = MSSModel(2);
+	m.stepOrder = \control;
+	m.pmpd(\mass, \a, 0, 1, 1, 2);
+	m.pmpd(\mass, \a, 0, 1, 3, -1);
+	m.pmpd(\mass, \b, 0, 1, 5, 5);
+	m.pmpd(\link, \l, 0, 1, 0, 0);
+	m.pmpd(\link, \r, 2, 0, 0, 0);
+	m.load(s);
+	s.sync;
+	x = { MSS2D.kr(m); Silent.ar }.play(s);
+	0.3.wait;
+	c = MSSController(x, m);
+	c.query(\massPosXL, nil, { |v| got[\xl] = v });
+	c.query(\massPosYL, [\a], { |v| got[\yl] = v });
+	c.query(\massPosL, [2], { |v| got[\one] = v });
+	c.query(\linkLengthL, nil, { |v| got[\len] = v });
+	got[\rec] = List.new;
+	c.query(\massPos, [\a], { |v| got[\rec].add(v) });
+	c.query(\linkLength, [1], { |v| got[\ll] = v });
+	c.query(\massesPosMean, nil, { |v| got[\mean] = v });
+	c.query(\massNumber, [\a], { |v| got[\num] = v });
+	c.query(\massDistance, [0, 2], { |v| got[\dist] = v });
+	c.get(\massesPosName, [1], { |v, sel| got[\get] = [sel] ++ v });
+	c.query(\massPosNormL, [\l], { |v| got[\empty] = v });
+	0.5.wait;
+	check.(got[\xl] == [1, 3, 5], "massPosXL (got %)".format(got[\xl]));
+	check.(got[\yl] == [2, -1], "massPosYL with an Id (got %)".format(got[\yl]));
+	check.(got[\one] == [5, 5], "massPosL of one mass (got %)".format(got[\one]));
+	// x2 - x1 per link: (3 - 1, -1 - 2), (1 - 5, 2 - 5)
+	check.(got[\len] == [2, -3, -4, -3], "linkLengthL (got %)".format(got[\len]));
+	check.(got[\rec].asArray == [[\a, 0, 1, 2], [\a, 1, 3, -1]], "massPos with an Id: one answer per mass (got %)".format(got[\rec]));
+	check.(got[\ll].notNil and: { got[\ll][0] == \r } and: { near.(got[\ll].drop(1), [1, 4, 3, 5]) }, "linkLength 1: pmpd's x1 - x2 and norm (got %)".format(got[\ll]));
+	check.(near.(got[\mean], [3, 2, (5.sqrt + 10.sqrt + 50.sqrt) / 3]), "massesPosMean (got %)".format(got[\mean]));
+	check.(got[\num] == 2, "massNumber with an Id (got %)".format(got[\num]));
+	check.(got[\dist] == [0, 2, -4, -3, 5], "massDistance (got %)".format(got[\dist]));
+	check.(got[\get] == [\massesPosNameNo, \a, 3, -1], "get massesPosName 1 (got %)".format(got[\get]));
+	check.(got[\empty].isNil or: { got[\empty] == [] }, "an Id without masses (got %)".format(got[\empty]));
+
+	// tables: written at the end of the step
+	buf = Buffer.alloc(s, 8); small = Buffer.alloc(s, 2);
+	s.sync;
+	buf.setn(0, -7 ! 8); small.setn(0, [-7, -7]);
+	s.sync;
+	c.send(\massesPosT, buf, \a);
+	c.send(\linkEndXT, small); // 2 links, 4 values: too small
+	0.2.wait;
+	buf.getn(0, 8, { |v| got[\table] = v }); small.getn(0, 2, { |v| got[\small] = v });
+	s.sync; 0.1.wait;
+	check.(got[\table] == [1, 2, 3, -1, -7, -7, -7, -7], "massesPosT with an Id (got %)".format(got[\table]));
+	check.(got[\small] == [-7, -7], "a Buffer too small is left as it was (got %)".format(got[\small]));
+	x.free;
+
+	// a list larger than one reply: 600 masses' positions (1200 values, 5 replies)
+	big = MSSModel(2);
+	big.stepOrder = \control;
+	n.do { |i| big.pmpd(\mass, \g, 0, 1, i, i.neg / 2) };
+	big.load(s);
+	s.sync;
+	bx = { MSS2D.kr(big); Silent.ar }.play(s);
+	0.3.wait;
+	bc = MSSController(bx, big);
+	bc.query(\massPosL, nil, { |v| got[\big] = v });
+	0.5.wait;
+	check.(got[\big] == (0 .. n - 1).collect { |i| [i, i.neg / 2] }.flatten, "a list of % values put together (got % values)".format(2 * n, got[\big] !? (_.size)));
+	bx.free;
+	("% passed, % failed".format(passed, failed)).postln;
+	s.quit;
+	0.exit;
+};
+)
