@@ -13,7 +13,7 @@ var args = thisProcess.argv;
 var scenePath, outPath, scene, num, atoms, object, dim, steps, script, record, model, ugenClass;
 var capacity, def, defName = \mssPmpdControl, ctl, score, block, rate = 48000, tmpDir, oscPath, wavPath;
 var options, cmd, output, answers, out, tags, asPmpd, json, names, later, marker = -8388607;
-var getOf, isOutput = { |sel| MSSController.outputSpec(sel).notNil };
+var getOf, isOutput = { |sel| MSSController.outputSpec(sel).notNil }, logPath;
 
 if(args.size != 2) { fail.("usage: mss-pmpd --control SCENE.json OUT.json") };
 scenePath = args[0];
@@ -145,8 +145,12 @@ options = ServerOptions.new
 // scsynth only: supernova 3.13 runs a Score's bundles in other blocks in NRT (measured: the
 // steps come out shifted), so the step a message lands in would not be pmpd's
 cmd = "scsynth -N" + oscPath.quote + "_" + wavPath.quote + rate + "WAV float" + options.asOptionsString;
-output = cmd.unixCmdGetStdOut;
-File.delete(oscPath); File.delete(wavPath); File.delete(tmpDir);
+// the server's output through a file: unixCmdGetStdOut loses parts of long lines (a list
+// answer's replies are lines of 254 values)
+logPath = tmpDir +/+ "server.log";
+(cmd + ">" + logPath.quote + "2>&1").systemCmd;
+output = File.readAllString(logPath);
+File.delete(oscPath); File.delete(wavPath); File.delete(logPath); File.delete(tmpDir);
 
 // the answers, by block: [path, values]; other lines (the server's refusals) are passed on
 answers = Array.fill(steps + 2, { List.new });

@@ -120,6 +120,9 @@ set_tests_properties(mss-pmpd.strict PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TI
 # bin/mss-pmpd --control: control-rate scenes step by step, against closed forms (issue 17 item 5).
 add_test(NAME mss-pmpd.control COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_control.py)
 set_tests_properties(mss-pmpd.control PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+# pmpd's output families recorded by mss-pmpd --control (lists, records, statistics, get, a split list)
+add_test(NAME mss-pmpd.control.outputs COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_control_outputs.py)
+set_tests_properties(mss-pmpd.control.outputs PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
 # against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
