@@ -123,6 +123,9 @@ set_tests_properties(mss-pmpd.control PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" T
 # pmpd's output families recorded by mss-pmpd --control (lists, records, statistics, get, a split list)
 add_test(NAME mss-pmpd.control.outputs COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_control_outputs.py)
 set_tests_properties(mss-pmpd.control.outputs PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+# pmpd's table outputs written into Buffers in an NRT Score (MSSController.scoreEvent)
+add_test(NAME mss-pmpd.control.tables COMMAND ${CMAKE_SOURCE_DIR}/scripts/sclang-run ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_table_nrt.scd)
+set_tests_properties(mss-pmpd.control.tables PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 120)
 
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
 # against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
