@@ -461,36 +461,44 @@ TEST_P(RTSafety, OutputListsAndTablesWithoutHeapUse) {
     buffers.push_back({ table.data(), 1, int(table.size()) });
     buffers.push_back({ small.data(), 1, int(small.size()) });
     FakeSynth synth(unitName(dim), inputsFor(0.f), { 11, 12 }, 2, true, buffers);
-    std::vector<float> list;
-    std::vector<float> afterCommand;
+    // room reserved: copying into them inside the counted block allocates nothing
+    std::vector<float> list, after, afterCommand;
+    list.reserve(2 * mss::out::kChunkRecord);
+    after.reserve(2 * mss::out::kChunkRecord);
+    afterCommand.reserve(table.size());
+    int replies = 0;
     EXPECT_EQ(fake::counted([&] {
                   synth.construct();
                   synth.calc(2);
                   fake::replies = 0;
                   fake::sent.clear();
                   synth.command("massPosXL", {});
+                  replies = fake::replies;
                   if (!fake::sent.empty())
-                      list = fake::sent.back().values;
+                      list.assign(fake::sent.back().values.begin(), fake::sent.back().values.end());
                   synth.command("massPosXT", { 2.f });
                   synth.command("massPosXT", { 3.f }); // 2 frames: 8 masses do not fit
                   synth.command("massPosXT", { 1.f }); // not allocated
-                  afterCommand = table;
+                  afterCommand.assign(table.begin(), table.end());
                   synth.calc(1);
+                  synth.command("massPosXL", {}); // the state the table was written from
+                  if (!fake::sent.empty())
+                      after.assign(fake::sent.back().values.begin(), fake::sent.back().values.end());
                   synth.destroy();
               }).total(),
               0);
-    EXPECT_EQ(fake::replies, 1) << "8 values: one reply";
+    EXPECT_EQ(replies, 1) << "8 values: one reply";
     ASSERT_EQ(int(list.size()), mss::out::kChunkRecord); // first, total, the values, padding
     EXPECT_EQ(list[0], 0.f);
     EXPECT_EQ(list[1], 8.f);
-    EXPECT_EQ(list[2], 0.f); // mass 0 at x 0, mass 7 at 7
+    EXPECT_EQ(list[2], 0.f); // mass 0 at x 0, mass 7 at 7 (both fixed)
     EXPECT_EQ(list[9], 7.f);
     EXPECT_EQ(afterCommand, std::vector<float>(16, -7.f)) << "written at the end of the step, not at once";
-    // the masses stayed where the model put them on X (mass 0 and 7 fixed; the rest moved a little)
+    ASSERT_EQ(int(after.size()), mss::out::kChunkRecord);
+    for (int i = 0; i < 8; ++i)
+        EXPECT_EQ(table[std::size_t(i)], after[std::size_t(2 + i)]) << "mass " << i;
     EXPECT_EQ(table[0], 0.f);
     EXPECT_EQ(table[7], 7.f);
-    for (int i = 1; i < 7; ++i)
-        EXPECT_NEAR(table[std::size_t(i)], float(i), 0.5f);
     EXPECT_EQ(table[8], -7.f);
     EXPECT_EQ(small, std::vector<float>(2, -7.f));
     EXPECT_EQ(timesPrinted("the output needs 8: nothing written"), 1);
