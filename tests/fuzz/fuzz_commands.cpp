@@ -2,7 +2,7 @@
 // message set), interleaved with blocks of processing, as /u_cmd messages arrive
 // between blocks, on a float or double state. Input: dim, capacity, inlets, outlets,
 // loops (high bit: double state), then a sequence of
-//   command byte (< kNumCommands: that command; else: one block), argument count,
+//   command byte (< kNumCommands and not 255: that command; else: one block), argument count,
 //   arguments (mss_fuzz::Input::value: mostly plausible numbers, sometimes any bits).
 // Every command of kCommands: pmpd's set, xlinks and link life, interactors, and the
 // queries (answering into a Reply, as the UGen's node reply). Command byte 254: a flood,
@@ -27,6 +27,7 @@ namespace {
 constexpr int kMaxArgs = 16; // as MSS.cpp's kMaxCommandArgs
 constexpr int kBlock = 8;
 constexpr int kFlood = 254; // (255 is the seeds' block byte: make_corpus.py)
+constexpr int kBlockByte = 255; // (the table has more than 255 rows: 255 is a block, not a row)
 
 struct Counts {
     int m, l, nl, in, out, pb, x, tables, inter;
@@ -121,6 +122,11 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
     };
     mss::Changes changes;
     withReply.changes = &changes;
+    // table outputs wait for the block's end, written into memory the "host" binds: room
+    // for 64 floats, or too little (3), as a Buffer too small (mss_outputs.hpp)
+    mss::out::TableWrites writes;
+    withReply.tables = &writes;
+    static float tableMemory[mss::out::TableWrites::kMax][64];
 
     // One command, as MSS.cpp's command() runs it.
     auto runOne = [&](int op, const float* argv, int argc) {
@@ -177,10 +183,19 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
             repeats = 1 + 4 * in.byte();
             op = in.below(mss::kNumCommands);
         }
-        if (op >= mss::kNumCommands) {
+        if (op == kBlockByte || op >= mss::kNumCommands) {
             for (float& v : signal)
                 v = in.value();
             net.process(inputs.data(), nullptr, 0, outs, ctx.numOutlets, kBlock, loops);
+            for (int t = 0; t < writes.count; ++t) {
+                const int size = t % 2 ? 3 : 64;
+                writes.w[t].data = tableMemory[t];
+                writes.w[t].size = size;
+                writes.w[t].stride = 1;
+                MSS_FUZZ_CHECK(mss::out::needs(net, writes.w[t]) >= 0);
+            }
+            mss::out::performWrites(net, writes);
+            MSS_FUZZ_CHECK(writes.count == 0);
             settle();
             sentThisPeriod = postsThisPeriod = 0;
             budget.beginPeriod(send);
