@@ -44,6 +44,19 @@
 		^runs.asArray.flatten
 	}
 
+	// massDistance's pairs for pmpd's forms: i j; i Id and Id i (i with every mass of the
+	// Id); Id1 Id2 (every mass i of Id1 with every mass j > i of Id2).
+	prDistancePairs { |args|
+		var a = args[0] ? 0, b = args[1] ? 0, group = { |g| this.prGroup(g, \masses).asArray.sort };
+		^case
+		{ a.isKindOf(Symbol) and: { b.isKindOf(Symbol) } } {
+			group.(a).collect { |i| group.(b).select { |j| j > i }.collect { |j| [i, j] } }.flatten(1)
+		}
+		{ b.isKindOf(Symbol) } { group.(b).collect { |j| [a, j] } }
+		{ a.isKindOf(Symbol) } { group.(a).collect { |i| [b, i] } }
+		{ [[a, b]] }
+	}
+
 	// pmpd's Id of element i (its first group), or pmpd's default Id.
 	prIdOf { |i, kind|
 		^this.prGroupsOf(i, kind).first ?? { if(kind == \masses) { \mass } { \link } }
@@ -56,6 +69,21 @@
 		var values = List.new, replies = 0, responder, refusal, finish;
 		if(#[\table, \testTable].includes(form)) {
 			Error("MSSController: % writes a Buffer: send it (c.send(\\%, buffer))".format(sel, sel)).throw
+		};
+		// massDistance with Ids: one command (and answer) per pair
+		if(form == \distance and: { args.any(_.isKindOf(Symbol)) }) {
+			var pairs = this.prDistancePairs(args);
+			if(pairs.isEmpty) { ^this };
+			finish = { responder.free; refusal.free };
+			responder = OSCFunc({ |msg|
+				replies = replies + 1;
+				if(replies >= pairs.size) { finish.value };
+				action.value(msg.drop(3))
+			}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]);
+			refusal = OSCFunc(finish, MSSProtocol.refusedReply.asSymbol, server.addr,
+				argTemplate: [this.nodeID, this.ugenIndex, { |row| row == c[\row] }]).oneShot;
+			pairs.do { |p| this.send(sel, *p) };
+			^this
 		};
 		// an Id no element has: pmpd answers an empty list (records: nothing)
 		if(id.notNil and: { this.prGroup(id, c[\of]).isEmpty }) {

@@ -84,7 +84,14 @@ script.do { |e, i|
 // massInfo Id / linkInfo Id (pmpd: every element of the Id): one record message per element
 // of the group as the STEP 0 messages made it
 record = record.collect { |m|
-	if(#[\massInfo, \linkInfo].includes(m[0]) and: { m[1].isKindOf(Symbol) }) {
+	case
+	// massDistance with Ids: one record message per pair (MSSController.prDistancePairs)
+	{ m[0] == \massDistance and: { m.drop(1).any(_.isKindOf(Symbol)) } } {
+		var pairs = try { MSSController(1000, model, 0).prDistancePairs(m.drop(1)) } { |err|
+			fail.("record: %: %".format(m, err.errorString)) };
+		pairs.collect { |p| [\massDistance] ++ p }
+	}
+	{ #[\massInfo, \linkInfo].includes(m[0]) and: { m[1].isKindOf(Symbol) } } {
 		var kind = if(m[0] == \massInfo) { \masses } { \xLinks };
 		if(model.groups[m[1]].isNil) { fail.("record: % %: no such Id (group) in the model".format(m[0], m[1])) };
 		model.group(m[1], kind).asArray.sort.collect { |i| [m[0], i] }

@@ -39,6 +39,8 @@ fork {
 	c.query(\massDistance, [0, 2], { |v| got[\dist] = v });
 	c.get(\massesPosName, [1], { |v, sel| got[\get] = [sel] ++ v });
 	c.query(\massPosNormL, [\l], { |v| got[\empty] = v });
+	got[\pairs] = List.new;
+	c.query(\massDistance, [\a, \a], { |v| got[\pairs].add(v) });
 	0.5.wait;
 	check.(got[\xl] == [1, 3, 5], "massPosXL (got %)".format(got[\xl]));
 	check.(got[\yl] == [2, -1], "massPosYL with an Id (got %)".format(got[\yl]));
@@ -52,6 +54,7 @@ fork {
 	check.(got[\dist] == [0, 2, -4, -3, 5], "massDistance (got %)".format(got[\dist]));
 	check.(got[\get] == [\massesPosNameNo, \a, 3, -1], "get massesPosName 1 (got %)".format(got[\get]));
 	check.(got[\empty].isNil or: { got[\empty] == [] }, "an Id without masses (got %)".format(got[\empty]));
+	check.(got[\pairs].size == 1 and: { near.(got[\pairs][0], [0, 1, -2, 3, 13.sqrt]) }, "massDistance a a: each pair once (got %)".format(got[\pairs]));
 
 	// tables: written at the end of the step
 	buf = Buffer.alloc(s, 8); small = Buffer.alloc(s, 2);

@@ -64,7 +64,7 @@ def outputs(dim):
     script += [[s, ["force" + A, 2, force]] for s in range(1, n)]
     record = [["massPosXL"], ["massPos%sL" % A, "b"], ["massSpeedL"], ["linkLengthL"], ["massesPosMean"],
               ["massNumber", "a"], ["massForce", 2], ["get", "massesSpeeds", 2], ["massDistance", 2, 0],
-              ["linkPos", "r"]]
+              ["linkPos", "r"], ["massDistance", 2, "a"]]
     if dim > 1:
         record.append(["linkPosSpeedNormL"])
     rc, log, steps = render(name, {"object": OBJECTS[dim], "steps": n, "script": script, "record": record})
@@ -99,6 +99,11 @@ def outputs(dim):
             [0, "pmpd2d_distance" if dim == 2 else "distance", 2, 0] + d + ([norm(d)] if dim > 1 else []),
             [0, "linkPos", "r", 1] + [(pos[2][i] + pos[0][i]) / 2 for i in range(dim)],
         ]
+        # massDistance 2 a: mass 2 with every mass of a (pmpd2d_various.c's float-Id form)
+        sel = "pmpd2d_distance" if dim == 2 else "distance"
+        for j in (0, 1):
+            dj = [pos[2][i] - pos[j][i] for i in range(dim)]
+            want.append([0, sel, 2, j] + dj + ([norm(dj)] if dim > 1 else []))
         if dim > 1:
             mids = [[(vel[0][i] + vel[1][i]) / 2 for i in range(dim)], [(vel[2][i] + vel[0][i]) / 2 for i in range(dim)]]
             want.append([0, "linkPosSpeedNormL"] + [norm(m) for m in mids])
