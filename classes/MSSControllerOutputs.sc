@@ -76,9 +76,13 @@
 			if(pairs.isEmpty) { ^this };
 			finish = { responder.free; refusal.free };
 			responder = OSCFunc({ |msg|
-				replies = replies + 1;
-				if(replies >= pairs.size) { finish.value };
-				action.value(msg.drop(3))
+				var v = msg.drop(3);
+				// the answers to these pairs (another massDistance asked meanwhile is not ours)
+				if(pairs.any { |p| p == [v[0].asInteger, v[1].asInteger] }) {
+					replies = replies + 1;
+					if(replies >= pairs.size) { finish.value };
+					action.value(v)
+				}
 			}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]);
 			refusal = OSCFunc(finish, MSSProtocol.refusedReply.asSymbol, server.addr,
 				argTemplate: [this.nodeID, this.ugenIndex, { |row| row == c[\row] }]).oneShot;
@@ -111,7 +115,9 @@
 				\number, { finish.value; action.value(v[0]) },
 				{ finish.value; action.value(if(v.size == 1) { v[0] } { v }) }
 			)
-		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]);
+		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]
+			// massDistance i j: the answer for that pair
+			++ (if(form == \distance) { [{ |i| i == (args[0] ? 0) }, { |j| j == (args[1] ? 0) }] } { [] }));
 		refusal = OSCFunc(finish, MSSProtocol.refusedReply.asSymbol, server.addr,
 			argTemplate: [this.nodeID, this.ugenIndex, { |row| row == c[\row] }]).oneShot;
 		this.send(sel, *args);
