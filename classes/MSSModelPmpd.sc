@@ -55,8 +55,10 @@
 		var sel = selector.asSymbol, target;
 		args = args.asArray;
 		// what MSSController takes that has no effect on a model before it plays: the queries
-		// (nobody to answer yet; their tags and keywords may be symbols) and reload
-		if((MSSProtocol.commands[sel] !? { |c| c[\role] }) == \query or: { sel == \reload }) { ^this };
+		// (nobody to answer yet; their tags and keywords may be symbols), the table outputs
+		// (no step has run to write), pmpd's get and infosL, and reload
+		if((MSSProtocol.commands[sel] !? { |c| c[\role] }) == \query or: { sel == \reload }
+			or: { (MSSProtocol.commands[sel] !? { |c| c[\output] }).notNil } or: { #[\get, \infosL].includes(sel) }) { ^this };
 		if(sel == \integrator) { ^this.prPmpdIntegrator(args) };
 		if(args.notEmpty and: { args[0].isKindOf(Symbol) } and: { this.paramIndex(args[0]).isNil }) {
 			if(this.class.prPmpdControlForms.includes(sel)) { ^this.prPmpdControl(sel, args) };
