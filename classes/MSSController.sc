@@ -142,11 +142,12 @@ MSSController {
 	// linkInfo one per xlink, [type, idx, Id, active, m1, m2, K, D, Pow, L0, Lmin, Lmax, V..].
 	query { |selector, args, action|
 		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder, refusal, finish, at;
+		// pmpd's control outputs (MSSControllerOutputs.sc)
+		if(this.class.outputSpec(sel).notNil) { ^this.prOutputQuery(sel, (args ? []).asArray, action) };
 		if(queryNames.includes(sel).not) {
 			Error("MSSController: % is not a query (queries: %)".format(selector, queryNames)).throw
 		};
 		args = args ? [];
-		if(this.class.outputSpec(sel).notNil) { ^this.prOutputQuery(sel, args.asArray, action) };
 		split = this.prSplitId(sel, args);
 		args = split[0]; keep = split[1];
 		ask = sel;

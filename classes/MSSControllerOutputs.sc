@@ -68,7 +68,7 @@
 		var id = if(args.notEmpty and: { args[0].isKindOf(Symbol) }) { args[0] };
 		var values = List.new, replies = 0, responder, refusal, finish;
 		if(#[\table, \testTable].includes(form)) {
-			Error("MSSController: % writes a Buffer: send it (c.send(\\%, buffer))".format(sel, sel)).throw
+			Error("MSSController: % writes a Buffer: send it, with the Buffer first (c.send('%', buffer))".format(sel, sel)).throw
 		};
 		// massDistance with Ids: one command (and answer) per pair
 		if(form == \distance and: { args.any(_.isKindOf(Symbol)) }) {
