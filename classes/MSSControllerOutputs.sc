@@ -96,7 +96,33 @@
 			{ form == \number } { action.value(0) };
 			if(#[\list, \number, \record].includes(form)) { ^this }
 		};
-		finish = { responder.free; refusal.free };
+		// one answer of a selector at a time: the answers carry no tag, so a second one asked
+		// before the first came would take the first's; it waits (Library: per controller and path)
+		if(Library.at(\mssOutputQueues, this, path).notNil) {
+			Library.at(\mssOutputQueues, this, path).add([sel, args, action]);
+			^this
+		};
+		Library.put(\mssOutputQueues, this, path, List.new);
+		this.prOutputAsk(sel, args, action, id, path, c)
+	}
+
+	// Asks one output; when its answer is whole (or refused, or lost: 3 seconds), the next
+	// one of the same selector waiting goes.
+	prOutputAsk { |sel, args, action, id, path, c|
+		var form = c[\output], values = List.new, replies = 0, responder, refusal, finish, done = false;
+		finish = {
+			if(done.not) {
+				var queue = Library.at(\mssOutputQueues, this, path), next;
+				done = true;
+				responder.free; refusal.free;
+				if(queue.isNil or: { queue.isEmpty }) { Library.put(\mssOutputQueues, this, path, nil) } {
+					next = queue.removeAt(0);
+					this.prOutputAsk(next[0], next[1], next[2],
+						if(next[1].notEmpty and: { next[1][0].isKindOf(Symbol) }) { next[1][0] }, path, c)
+				}
+			}
+		};
+		SystemClock.sched(3, { finish.value; nil });
 		responder = OSCFunc({ |msg|
 			var v = msg.drop(3);
 			switch(form,

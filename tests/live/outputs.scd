@@ -28,6 +28,8 @@ fork {
 	0.3.wait;
 	c = MSSController(x, m);
 	c.query(\massPosXL, nil, { |v| got[\xl] = v });
+	c.query(\massPosXL, [\b], { |v| got[\xlb] = v }); // the same selector at once: it waits its turn
+	c.query(\massesPosMean, [\b], { |v| got[\meanb] = v });
 	c.query(\massPosYL, [\a], { |v| got[\yl] = v });
 	c.query(\massPosL, [2], { |v| got[\one] = v });
 	c.query(\linkLengthL, nil, { |v| got[\len] = v });
@@ -44,6 +46,8 @@ fork {
 	0.5.wait;
 	check.(got[\xl] == [1, 3, 5], "massPosXL (got %)".format(got[\xl]));
 	check.(got[\yl] == [2, -1], "massPosYL with an Id (got %)".format(got[\yl]));
+	check.(got[\xlb] == [5], "a second massPosXL asked at once gets its own answer (got %)".format(got[\xlb]));
+	check.(near.(got[\meanb], [5, 5, 50.sqrt]), "massesPosMean b asked beside massesPosMean (got %)".format(got[\meanb]));
 	check.(got[\one] == [5, 5], "massPosL of one mass (got %)".format(got[\one]));
 	// x2 - x1 per link: (3 - 1, -1 - 2), (1 - 5, 2 - 5)
 	check.(got[\len] == [2, -3, -4, -3], "linkLengthL (got %)".format(got[\len]));
