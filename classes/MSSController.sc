@@ -124,6 +124,8 @@ MSSController {
 			^model.pmpdServerMessages(sel, *args).collect { |m| this.prMsg(m[0], m.drop(1)) }
 		};
 		if(#[\setMassId, \setLinkId].includes(sel)) { ^[] }; // no server message: see send
+		// pmpd's control outputs: a Buffer, an Id as ranges (MSSControllerOutputs.sc)
+		if(this.class.outputSpec(sel).notNil) { ^[this.prMsg(sel, this.prOutputArgs(sel, args))] };
 		if(kind.notNil and: { args.size > 0 } and: { args[0].isKindOf(Symbol) }) {
 			targets = this.prGroup(args[0], kind);
 			if(targets.isEmpty) { "MSSController: group '%' has no %".format(args[0], kind).warn };
@@ -144,6 +146,8 @@ MSSController {
 	// linkInfo one per xlink, [type, idx, Id, active, m1, m2, K, D, Pow, L0, Lmin, Lmax, V..].
 	query { |selector, args, action|
 		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder, refusal, finish, at;
+		// pmpd's control outputs (MSSControllerOutputs.sc)
+		if(this.class.outputSpec(sel).notNil) { ^this.prOutputQuery(sel, (args ? []).asArray, action) };
 		if(queryNames.includes(sel).not) {
 			Error("MSSController: % is not a query (queries: %)".format(selector, queryNames)).throw
 		};

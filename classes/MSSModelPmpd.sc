@@ -55,8 +55,10 @@
 		var sel = selector.asSymbol, target;
 		args = args.asArray;
 		// what MSSController takes that has no effect on a model before it plays: the queries
-		// (nobody to answer yet; their tags and keywords may be symbols) and reload
-		if((MSSProtocol.commands[sel] !? { |c| c[\role] }) == \query or: { sel == \reload }) { ^this };
+		// (nobody to answer yet; their tags and keywords may be symbols), the table outputs
+		// (no step has run to write), pmpd's get and infosL, and reload
+		if((MSSProtocol.commands[sel] !? { |c| c[\role] }) == \query or: { sel == \reload }
+			or: { (MSSProtocol.commands[sel] !? { |c| c[\output] }).notNil } or: { #[\get, \infosL].includes(sel) }) { ^this };
 		if(sel == \integrator) { ^this.prPmpdIntegrator(args) };
 		// pmpd's structure messages (delMass, delLink by index or Id; setMassId, setLinkId)
 		if(this.class.prPmpdStructureForms.includes(sel)) { ^this.prPmpdStructure(sel, args) };

@@ -13,6 +13,7 @@ var args = thisProcess.argv;
 var scenePath, outPath, scene, num, atoms, object, dim, steps, script, record, model, ugenClass;
 var capacity, def, defName = \mssPmpdControl, ctl, score, block, rate = 48000, tmpDir, oscPath, wavPath;
 var options, cmd, output, answers, out, tags, asPmpd, json, names, later, marker = -8388607, groupsAt;
+var getOf, isOutput = { |sel| MSSController.outputSpec(sel).notNil }, logPath;
 
 if(args.size != 2) { fail.("usage: mss-pmpd --control SCENE.json OUT.json") };
 scenePath = args[0];
@@ -49,6 +50,22 @@ script = (scene["script"] ? []).collect { |e, i|
 	[step, atoms.(e[1], "script entry %".format(i))]
 };
 record = (scene["record"] ? []).collect { |m, i| atoms.(m, "record entry %".format(i)) };
+// pmpd's get attribute [index | Id]: asked as the record query it reads (MSSController.get)
+getOf = { |m|
+	var attr = m[1], named = attr.asString.endsWith("Name");
+	var base = if(named) { attr.asString.drop(-4).asSymbol } { attr };
+	(massesPos: \massPos, massesSpeeds: \massSpeed, massesForces: \massForce, linksPos: \linkEnd)[base] !? { |ask|
+		(ask: ask, named: named, selector: if(base == \linksPos) { \linksPosNo } {
+			(attr ++ case { m.size < 3 } { "" } { m[2].isKindOf(Symbol) } { "Id" } { "No" }).asSymbol })
+	}
+};
+record = record.collect { |m, i|
+	if(m[0] == \get) {
+		var g = getOf.(m);
+		if(g.isNil) { fail.("record entry %: get has no attribute % (massesPos, massesSpeeds, massesForces, linksPos and their Name forms)".format(i, m[1])) };
+		[g[\ask]] ++ m.drop(2) ++ [g]
+	} { m }
+};
 record.do { |m, i|
 	if(MSSController.queryNames.includes(m[0]).not) {
 		fail.("record entry %: % is not a message whose output MSS can record (it records %)".format(i, m[0], MSSController.queryNames))
@@ -59,14 +76,22 @@ record.do { |m, i|
 model = MSSModel(dim);
 model.stepOrder = \control;
 script.do { |e, i|
-	if(e[0] == 0) {
+	// outputs (lists, tables, get, infosL) change no model: at STEP 0 there is no server yet
+	if(e[0] == 0 and: { isOutput.(e[1][0]).not } and: { #[\get, \infosL].includes(e[1][0]).not }) {
 		try { model.pmpd(*e[1]) } { |err| fail.("script entry % (%): %".format(i, e[1][0], err.errorString)) }
 	}
 };
 // massInfo Id / linkInfo Id (pmpd: every element of the Id): one record message per element
 // of the group as the STEP 0 messages made it
 record = record.collect { |m|
-	if(#[\massInfo, \linkInfo].includes(m[0]) and: { m[1].isKindOf(Symbol) }) {
+	case
+	// massDistance with Ids: one record message per pair (MSSController.prDistancePairs)
+	{ m[0] == \massDistance and: { m.drop(1).any(_.isKindOf(Symbol)) } } {
+		var pairs = try { MSSController(1000, model, 0).prDistancePairs(m.drop(1)) } { |err|
+			fail.("record: %: %".format(m, err.errorString)) };
+		pairs.collect { |p| [\massDistance] ++ p }
+	}
+	{ #[\massInfo, \linkInfo].includes(m[0]) and: { m[1].isKindOf(Symbol) } } {
 		var kind = if(m[0] == \massInfo) { \masses } { \xLinks };
 		if(model.groups[m[1]].isNil) { fail.("record: % %: no such Id (group) in the model".format(m[0], m[1])) };
 		model.group(m[1], kind).asArray.sort.collect { |i| [m[0], i] }
@@ -98,6 +123,8 @@ groupsAt = Array.newClear(steps + 1);
 	var mine = script.select { |e| e[0] == s };
 	mine.do { |e, j|
 		var t = (s + (0.1 + (0.3 * j / (mine.size + 1)))) * block;
+		// get and infosL: answers only (the script's own are not recorded)
+		if(#[\get, \infosL].includes(e[1][0])) { e = [e[0], [\massNumber]] };
 		try { ctl.scoreEvents(t, *e[1]).do { |ev| score.add(ev) } } { |err|
 			fail.("script entry at step % (%): %".format(s, e[1][0], err.errorString))
 		}
@@ -108,6 +135,7 @@ groupsAt = Array.newClear(steps + 1);
 	record.do { |m, k|
 		var t = (s + (0.5 + (0.3 * k / (record.size + 1)))) * block, a = m.drop(1);
 		if(tags[k].notNil) { a = [k] ++ a.drop(1) };
+		if(a.notEmpty and: { a.last.isKindOf(Event) }) { a = a.drop(-1) }; // a get's form
 		try { score.add([t] ++ ctl.msgs(m[0], *a)) } { |err|
 			fail.("record entry % (%): %".format(k, m[0], err.errorString))
 		}
@@ -127,8 +155,12 @@ options = ServerOptions.new
 // scsynth only: supernova 3.13 runs a Score's bundles in other blocks in NRT (measured: the
 // steps come out shifted), so the step a message lands in would not be pmpd's
 cmd = "scsynth -N" + oscPath.quote + "_" + wavPath.quote + rate + "WAV float" + options.asOptionsString;
-output = cmd.unixCmdGetStdOut;
-File.delete(oscPath); File.delete(wavPath); File.delete(tmpDir);
+// the server's output through a file: unixCmdGetStdOut loses parts of long lines (a list
+// answer's replies are lines of 254 values)
+logPath = tmpDir +/+ "server.log";
+(cmd + ">" + logPath.quote + "2>&1").systemCmd;
+output = File.readAllString(logPath);
+File.delete(oscPath); File.delete(wavPath); File.delete(logPath); File.delete(tmpDir);
 
 // the answers, by block: [path, values]; other lines (the server's refusals) are passed on
 answers = Array.fill(steps + 2, { List.new });
@@ -146,7 +178,7 @@ output.split($\n).do { |line|
 // outlet, 0); the tag of a test back as the scene gave it
 asPmpd = { |m, k, v, s|
 	var sel = m[0], tag = { m[1] }, groups = groupsAt[s] ? model.groups;
-	var groupsOf = { |i| groups.keys.asArray.sort.select { |g| (groups[g][\masses] ? []).includes(i) } };
+	var groupsOf = { |i, kind = \masses| groups.keys.asArray.sort.select { |g| (groups[g][kind] ? []).includes(i) } };
 	case
 	{ sel == \massInfo } {
 		// pmpd: massInfo i Id mobile M D2 x.. v.. f.. (a mass without Id: pmpd's "mass"; a
@@ -165,6 +197,21 @@ asPmpd = { |m, k, v, s|
 	{ sel == \linkInfo } {
 		[[0, sel, MSSModel.lawCodes.findKeyForValue(v[0].asInteger) ? v[0]] ++ v.drop(1)]
 	}
+	{ isOutput.(sel) } {
+		var spec = MSSController.outputSpec(sel), get = m.last, id = m[1];
+		switch(spec[\output],
+			// a record [count, index, values...]: pmpd's [Id, index, values...]
+			\record, {
+				var i = v[1].asInteger, idOf = if(id.isKindOf(Symbol)) { id } {
+					groupsOf.(i, spec[\of]).first ?? { if(spec[\of] == \masses) { \mass } { \link } } };
+				if(get.isKindOf(Event)) {
+					[[0, get[\selector]] ++ (if(get[\named]) { [idOf] } { [i] }) ++ v.drop(2)]
+				} { [[0, sel, idOf, i] ++ v.drop(2)] }
+			},
+			\distance, { [[0, if(dim == 2) { \pmpd2d_distance } { \distance }] ++ v] },
+			{ [[0, sel] ++ v] }
+		)
+	}
 	{ [[0, sel] ++ v] }
 };
 out = (1 .. steps).collect { |s|
@@ -172,12 +219,35 @@ out = (1 .. steps).collect { |s|
 	at = got.detectIndex { |a| a[0] == '/mss_testMassNumber' and: { a[1][0] == marker } };
 	got = if(at.isNil) { [] } { got.drop(at + 1) };
 	record.do { |m, k|
-		var path = ("/mss_" ++ m[0]).asSymbol, taken = 0;
+		var path = ("/mss_" ++ m[0]).asSymbol, taken = 0, form = MSSController.outputSpec(m[0]) !? { |c| c[\output] };
 		// massInfo / linkInfo without an index: one answer per element
 		var many = #[\massInfo, \linkInfo].includes(m[0]) and: { m.size == 1 };
-		while { got.notEmpty and: { got.first[0] == path } and: { many or: { taken == 0 } } } {
-			lines.addAll(asPmpd.(m, k, got.removeAt(0)[1], s));
-			taken = taken + 1
+		case
+		{ form == \list } {
+			// the replies of one list: first, total, values... (put together)
+			var values = List.new, total = 1;
+			while { got.notEmpty and: { got.first[0] == path } and: { values.size < total } } {
+				var v = got.removeAt(0)[1];
+				total = v[1].asInteger;
+				values.addAll(v.drop(2).keep(total - v[0].asInteger));
+			};
+			lines.add([0, m[0]] ++ values.asArray)
+		}
+		{ form == \record } {
+			// one reply per element, the first value says how many
+			var n = 1;
+			while { got.notEmpty and: { got.first[0] == path } and: { taken < n } } {
+				var v = got.removeAt(0)[1];
+				n = v[0].asInteger;
+				lines.addAll(asPmpd.(m, k, v, s));
+				taken = taken + 1
+			}
+		}
+		{
+			while { got.notEmpty and: { got.first[0] == path } and: { many or: { taken == 0 } } } {
+				lines.addAll(asPmpd.(m, k, got.removeAt(0)[1], s));
+				taken = taken + 1
+			}
 		}
 	};
 	lines

@@ -120,6 +120,12 @@ set_tests_properties(mss-pmpd.strict PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TI
 # bin/mss-pmpd --control: control-rate scenes step by step, against closed forms (issue 17 item 5).
 add_test(NAME mss-pmpd.control COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_control.py)
 set_tests_properties(mss-pmpd.control PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+# pmpd's output families recorded by mss-pmpd --control (lists, records, statistics, get, a split list)
+add_test(NAME mss-pmpd.control.outputs COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_control_outputs.py)
+set_tests_properties(mss-pmpd.control.outputs PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+# pmpd's table outputs written into Buffers in an NRT Score (MSSController.scoreEvent)
+add_test(NAME mss-pmpd.control.tables COMMAND ${CMAKE_SOURCE_DIR}/scripts/sclang-run ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_table_nrt.scd)
+set_tests_properties(mss-pmpd.control.tables PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 120)
 
 # Conformance: every scene in conformance/scenes, rendered by bin/mss-pmpd and checked
 # against Pd's pmpd~ (1D) or against the expected values stored with the scene; again on
@@ -169,6 +175,9 @@ set_tests_properties(live PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIM
 # MSSDef on a realtime server: synths follow redefinitions, at most 2 Buffers per name.
 add_test(NAME live.mssdef COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh mssdef.scd)
 set_tests_properties(live.mssdef PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
+# pmpd's control outputs through MSSController on a realtime server (lists, records, tables)
+add_test(NAME live.outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh outputs.scd)
+set_tests_properties(live.outputs PROPERTIES ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_TIMEOUT=120" TIMEOUT 200 RUN_SERIAL ON)
 # A query flood (40 packets of 100 massInfo to a 64-mass model) on a realtime scsynth and
 # supernova: both keep answering, replies stay within the budget, the pool is back to its start.
 foreach(server scsynth supernova)

@@ -76,6 +76,11 @@ bool existsIn(const mss::CommandSpec& c, int dim) {
         return mss::inter::existsIn(mss::InterKind(c.axis), dim);
     if (c.op == mss::Op::Stat || c.op == mss::Op::TestMass || c.op == mss::Op::TestLink)
         return true; // axis: not an axis (the statistic, the test's form)
+    if (c.op == mss::Op::Output) { // axis: the out::code (test_outputs.cpp checks each form)
+        const auto q = mss::out::qtyOf(c.axis);
+        const auto k = mss::out::compOf(c.axis);
+        return dim == 1 ? mss::out::exists<1>(q, k) : dim == 2 ? mss::out::exists<2>(q, k) : mss::out::exists<3>(q, k);
+    }
     if (c.op != mss::Op::SetX && c.op != mss::Op::Interact && c.axis >= dim)
         return false;
     if (c.op == mss::Op::ForceAll)
@@ -88,7 +93,7 @@ bool existsIn(const mss::CommandSpec& c, int dim) {
 bool isQuery(mss::Op op) {
     return op == mss::Op::ClosestMass || op == mss::Op::GrabMass || op == mss::Op::TestMass || op == mss::Op::TestLink
         || op == mss::Op::Stat || op == mss::Op::ClosestMassN || op == mss::Op::MassInfo
-        || op == mss::Op::LinkInfo;
+        || op == mss::Op::LinkInfo || op == mss::Op::Output;
 }
 
 // Good arguments for every operation, chosen so that the effect shows.
@@ -109,6 +114,8 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
         }
     if ((c.op == Op::TestMass || c.op == Op::TestLink) && mss::TestReport(c.axis) == mss::TestReport::One)
         return { 0, 1, 0, 1 }; // tag, element 1, mobile / active 1
+    if (c.op == Op::Output && mss::out::formOf(c.axis) == mss::out::Form::Distance)
+        return { 0, 1 };
     if (c.op == Op::SetX)
         switch (XField(c.axis)) {
         case XField::Morph: return { 0, 0.5f };
@@ -189,6 +196,10 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
     case Op::DelLink: return { 1 };
     case Op::AddL: return { 1, 0.3f };
     case Op::SetPosSpherical: return { 1, 0.5f, 0.3f, 0.2f };
+    case Op::Output: // every element (massDistance: above)
+    case Op::OutputTable:
+    case Op::TestMassTable:
+    case Op::TestLinkTable: return {};
     }
     return {};
 }
@@ -196,6 +207,8 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
 template <int Dim> void checkEveryCommand() {
     int accepted = 0;
     for (const mss::CommandSpec& c : mss::kCommands) {
+        if (mss::isOutput(c.op) && c.op != mss::Op::Output)
+            continue; // the table outputs wait for an instance's step: test_outputs.cpp
         Model<Dim> m(2, 2), twin(2, 2);
         buildBase(m);
         buildBase(twin);

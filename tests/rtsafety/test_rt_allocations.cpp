@@ -450,6 +450,61 @@ TEST_P(RTSafety, QueriesReplyWithoutHeapUse) {
     EXPECT_EQ(timesPrinted("no mass at index 8"), 1);
 }
 
+// pmpd's control outputs: a list (massPosXL: one reply, first total values...) and a
+// table (massPosXT into Buffer 2, written at the end of the block's step), without heap
+// use; a table Buffer too small (3) or not allocated (1) is said and left as it was.
+TEST_P(RTSafety, OutputListsAndTablesWithoutHeapUse) {
+    const int dim = GetParam();
+    std::vector<float> model = testModel(dim);
+    std::vector<float> table(16, -7.f), small(2, -7.f);
+    std::vector<fake::BufferSpec> buffers = modelBuffers(model);
+    buffers.push_back({ table.data(), 1, int(table.size()) });
+    buffers.push_back({ small.data(), 1, int(small.size()) });
+    FakeSynth synth(unitName(dim), inputsFor(0.f), { 11, 12 }, 2, true, buffers);
+    // room reserved: copying into them inside the counted block allocates nothing
+    std::vector<float> list, after, afterCommand;
+    list.reserve(2 * mss::out::kChunkRecord);
+    after.reserve(2 * mss::out::kChunkRecord);
+    afterCommand.reserve(table.size());
+    int replies = 0;
+    EXPECT_EQ(fake::counted([&] {
+                  synth.construct();
+                  synth.calc(2);
+                  fake::replies = 0;
+                  fake::sent.clear();
+                  synth.command("massPosXL", {});
+                  replies = fake::replies;
+                  if (!fake::sent.empty())
+                      list.assign(fake::sent.back().values.begin(), fake::sent.back().values.end());
+                  synth.command("massPosXT", { 2.f });
+                  synth.command("massPosXT", { 3.f }); // 2 frames: 8 masses do not fit
+                  synth.command("massPosXT", { 1.f }); // not allocated
+                  afterCommand.assign(table.begin(), table.end());
+                  synth.calc(1);
+                  synth.command("massPosXL", {}); // the state the table was written from
+                  if (!fake::sent.empty())
+                      after.assign(fake::sent.back().values.begin(), fake::sent.back().values.end());
+                  synth.destroy();
+              }).total(),
+              0);
+    EXPECT_EQ(replies, 1) << "8 values: one reply";
+    ASSERT_EQ(int(list.size()), mss::out::kChunkRecord); // first, total, the values, padding
+    EXPECT_EQ(list[0], 0.f);
+    EXPECT_EQ(list[1], 8.f);
+    EXPECT_EQ(list[2], 0.f); // mass 0 at x 0, mass 7 at 7 (both fixed)
+    EXPECT_EQ(list[9], 7.f);
+    EXPECT_EQ(afterCommand, std::vector<float>(16, -7.f)) << "written at the end of the step, not at once";
+    ASSERT_EQ(int(after.size()), mss::out::kChunkRecord);
+    for (int i = 0; i < 8; ++i)
+        EXPECT_EQ(table[std::size_t(i)], after[std::size_t(2 + i)]) << "mass " << i;
+    EXPECT_EQ(table[0], 0.f);
+    EXPECT_EQ(table[7], 7.f);
+    EXPECT_EQ(table[8], -7.f);
+    EXPECT_EQ(small, std::vector<float>(2, -7.f));
+    EXPECT_EQ(timesPrinted("the output needs 8: nothing written"), 1);
+    EXPECT_EQ(timesPrinted("missing or freed: nothing written"), 1);
+}
+
 // Structure commands answer /mss_done per element they made, refused commands
 // /mss_refused, without heap use (testModel: 8 masses, capacities 16).
 TEST_P(RTSafety, StructureCommandsReplyWithoutHeapUse) {
