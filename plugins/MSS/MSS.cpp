@@ -46,7 +46,7 @@
 
 #include "SC_PlugIn.hpp"
 #include "mss_counters.hpp"
-#include "mss_instance.hpp"
+#include "mss_host.hpp"
 
 #include <algorithm>
 #include <new>
@@ -76,8 +76,6 @@ enum Input {
 
 static_assert(FirstSignal == ports::kNetworkFixed, "mss_ports.hpp reads the same layout");
 
-constexpr int kMaxCommandArgs = 32;
-
 template <int Dim> struct UnitName;
 template <> struct UnitName<1> { static constexpr const char* value = "MSS1D"; };
 template <> struct UnitName<2> { static constexpr const char* value = "MSS2D"; };
@@ -85,24 +83,19 @@ template <> struct UnitName<3> { static constexpr const char* value = "MSS3D"; }
 
 template <int Dim> class MSSUnit : public unit::UnitBase {
 public:
-    using Instance = ModelInstance<Dim>;
+    using Host = host::NetworkHost<Dim>;
 
     MSSUnit(): UnitBase(UnitName<Dim>::value) {
-        mInst = nullptr;
         mMemory = nullptr;
-        mNumOutlets = int(numOutputs());
         mState.block = counterStart(); // 0 (tests: near a 32-bit limit)
         mState.frame = counterStart();
-        mNumInlets = 0;
-        mNumParams = 0;
         mTableWarned = false;
-        mDouble = false;
-        mHasStatus = false;
         mDeclared = false; // (setUp checks the declaration before any input is read)
+        mHost.configure(int(numOutputs()), 0, 0, bufferSize());
         // the state-reply queue: here, once, even for a UGen that fails (its refusals)
         if (!mReplies.attach(this, mName) || !setUp()) {
-            mInst = nullptr; // a failed model plays silence; the destructor still frees memory
-            failed();        // and waits for a model it can start with
+            mHost.clear(); // a failed model plays silence; the destructor still frees memory
+            failed();      // and waits for a model it can start with
             mCalcFunc = make_calc_function<MSSUnit, &MSSUnit::waitForModel>();
             return;
         }
@@ -113,8 +106,7 @@ public:
         // Init sample: the outputs of the initial state, without stepping it, so the first
         // real sample is still the first step (as pmpd~'s first sample after DSP starts).
         float* outs[kMaxOutputsOnStack];
-        int n = collectOutputs(outs);
-        mInst->writeOutputs(outs, n);
+        mHost.instance()->writeOutputs(outs, collectOutputs(outs));
         writeStatus(1);
     }
 
@@ -124,47 +116,39 @@ public:
         mReplies.release();
     }
 
-    // One pmpd message, from /u_cmd nodeID ugenIndex "name" args... Structure commands
-    // answer done per element they made or changed, refused commands refused (the
-    // protocol: mss_commands.hpp's kDoneReply, kRefusedReply).
-    // A command is run only when the reply queue has room for all the state replies it can
-    // send (mss_message_budget.hpp): otherwise it is not run at all, and counted (the
-    // /mss_dropped report says how many), so that the language, which changes its model
-    // only from those replies, agrees with the server either way.
+    // One pmpd message, from /u_cmd nodeID ugenIndex "name" args..., run by the host
+    // (mss_host.hpp), its done or refused replies sent. It runs only when the reply queue
+    // has room for all the state replies it can send (mss_message_budget.hpp): otherwise
+    // not at all, and counted (/mss_dropped), so that the language, which changes its
+    // model only from those replies, agrees with the server either way.
     void command(const CommandSpec& cmd, sc_msg_iter* args) {
-        const float row = float(&cmd - kCommands);
         if (!mReplies.admit(maxStateReplies(cmd.op)))
             return;
-        if (!mInst) {
-            post("%s: %s ignored: no model is loaded (see the error above)\n", UnitName<Dim>::value, cmd.name);
-            refused(row, Refusal::NoModel);
-            return;
-        }
-        float argv[kMaxCommandArgs];
+        float argv[host::kMaxCommandArgs];
         int argc;
-        if (!unit::numberArgs(args, argv, kMaxCommandArgs, argc)) {
-            post("%s: %s ignored: arguments must be numbers (group names are resolved by MSSController)\n",
-                 UnitName<Dim>::value, cmd.name);
-            refused(row, Refusal::BadArgument);
-            return;
-        }
+        const bool numeric = unit::numberArgs(args, argv, host::kMaxCommandArgs, argc);
         Error err;
-        mReply.start(nullptr);
-        mChanges.count = 0;
-        CommandContext ctx { mNumInlets, mNumOutlets, &mReply, &mChanges };
-        if (!mInst->runCommand(cmd, argv, argc, ctx, err)) {
-            post("%s: %s\n", UnitName<Dim>::value, err.text());
-            refused(row, Refusal(err.reason()));
+        const host::CommandOutcome r = mHost.command(cmd, argv, argc, numeric, err);
+        if (r.ignored)
+            post("%s: %s ignored: %s\n", mName, cmd.name, r.ignored);
+        else if (r.refused)
+            post("%s: %s\n", mName, err.text());
+        if (r.refused) {
+            float v[2];
+            Host::refusedReply(cmd, r.refusal, v);
+            mReplies.state(kRefusedReply, 2, v);
         } else {
-            if (cmd.op == Op::Reset)
+            if (r.recovered)
                 recovered();
-            replyChanges(row);
+            mHost.doneReplies(cmd, [this](int n, const float* v) { mReplies.state(kDoneReply, n, v); });
             if (!mWorld->mRealTime)
-                printAnswer(mReply); // NRT: nobody hears the node replies (scsynth drops them)
-            mReplies.answer(mReply); // a query's answer: /mss_<query> nodeID ugenIndex values...
+                printAnswer(mHost.answer()); // NRT: nobody hears the node replies (scsynth drops them)
+            mReplies.answer(mHost.answer()); // a query's answer: /mss_<query> nodeID ugenIndex values...
         }
-        if (mReply.truncated)
-            post("%s: %s: the reply was cut to %d values\n", UnitName<Dim>::value, cmd.name, Reply::kMaxReply);
+        if (!r.ran)
+            return;
+        if (r.truncated)
+            post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, Reply::kMaxReply);
         bindTables(); // a command may have named new tables (tabLink, iMatrix)
     }
 
@@ -174,82 +158,49 @@ public:
     // block: the control block the command ran before (a Score event's block); values with
     // 9 significant digits (a float's exact value). bin/mss-pmpd --control reads these.
     void printAnswer(const Reply& r) {
-        if (!r.name)
-            return;
-        const int size = r.record > 0 ? r.record : r.count;
-        for (int first = 0; first < r.count || (first == 0 && r.count == 0); first += size > 0 ? size : 1) {
-            const int n = size < r.count - first ? size : r.count - first;
+        host::forEachAnswerLine(r, [&](int first, int n) {
             Print("mss_answer %d %d %d %s %d", int(mWorld->mBufCounter), int(mParent->mNode.mID), int(mParentIndex),
                   r.name, n);
             for (int k = 0; k < n; ++k)
                 Print(" %.9g", double(r.values[first + k]));
             Print("\n");
-            if (size <= 0)
-                break;
-        }
-    }
-
-    void refused(float row, Refusal why) {
-        const float v[2] = { row, float(int(why)) };
-        mReplies.state(kRefusedReply, 2, v);
-    }
-
-    // One done reply per element the command made or changed: command, record, index, the record.
-    void replyChanges(float row) {
-        for (int k = 0; k < mChanges.count; ++k) {
-            const Changes::Item& c = mChanges.items[k];
-            float v[3 + format::kXLinkSize];
-            v[0] = row;
-            v[1] = float(c.record);
-            v[2] = float(c.index);
-            int n = 0;
-            if (c.record == format::RInBinding || c.record == format::ROutBinding) {
-                n = c.record == format::RInBinding ? format::kInSize : format::kOutSize;
-                std::copy(mChanges.binding, mChanges.binding + n, v + 3);
-            } else if (c.record != kRecordAll)
-                n = mInst->recordOf(c.record, c.index, v + 3);
-            mReplies.state(kDoneReply, 3 + n, v);
-        }
+        });
     }
 
     // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
     // One that fails changes nothing: the model plays on (or stays muted) as it was.
     void reload() {
-        if (!mInst) {
-            post("%s: reload ignored: the UGen has no memory (see the error above)\n", UnitName<Dim>::value);
+        if (!mHost.instance()) {
+            post("%s: reload ignored: the UGen has no memory (see the error above)\n", mName);
             return;
         }
-        withModel([&](Parsed p, const ParsedModel& m, Error& err) {
-            if (classify(p, m, err) != Held::Fits || !load(m, err)) {
-                post("%s: reload failed: %s; the previous model plays on\n", UnitName<Dim>::value, err.text());
-                return false;
-            }
-            recovered();
-            return true;
-        });
+        Error err;
+        if (takeBuffer(err) != host::Take::Loaded)
+            post("%s: reload failed: %s; the previous model plays on\n", mName, err.text());
     }
 
     // /u_cmd ... "integrator" scheme [substeps]: this UGen steps its model with another
     // scheme (mss::Scheme's codes) and sub-steps (default: as they are), until reload.
     // The implicit scheme needs a factor for those sub-steps in the model Buffer.
     void integrator(sc_msg_iter* args) {
-        const char* name = UnitName<Dim>::value;
-        if (!mInst) {
-            post("%s: integrator ignored: no model is loaded (see the error above)\n", name);
+        ModelInstance<Dim>* inst = mHost.instance();
+        if (!inst) {
+            post("%s: integrator ignored: no model is loaded (see the error above)\n", mName);
             return;
         }
         const float code = args->getf(-1.f);
-        const float substeps = args->getf(float(mInst->substeps()));
-        if (!(code >= 0.f && code < float(int(Scheme::Count)) && code == std::floor(code))
-            || !(substeps >= 1.f && substeps <= float(kMaxSubsteps) && substeps == std::floor(substeps))) {
+        const float substeps = args->getf(float(inst->substeps()));
+        Scheme scheme;
+        int n;
+        if (!host::integratorArgs(code, substeps, scheme, n)) {
             post("%s: integrator %g (sub-steps %g) ignored: 0 pmpd, 1 Verlet, 2 Forest-Ruth or 3 implicit, "
-                 "with 1 to %d sub-steps\n", name, double(code), double(substeps), kMaxSubsteps);
+                 "with 1 to %d sub-steps\n", mName, double(code), double(substeps), kMaxSubsteps);
             return;
         }
-        mInst->setScheme(Scheme(int(code)), int(substeps));
+        inst->setScheme(scheme, n);
         withModel([&](Parsed p, const ParsedModel& m, Error&) {
             Error err;
-            reportAttach(mInst->attachImplicit(p != Parsed::NoModel ? &m : nullptr, err), err);
+            reportAttach(inst->attachImplicit(p != Parsed::NoModel ? &m : nullptr, err), err);
             return true;
         });
     }
@@ -259,8 +210,7 @@ private:
 
     bool setUp() {
         Error err;
-        const char* name = UnitName<Dim>::value;
-        if (!unit::checkDeclaration<FirstSignal>(this, name, ports::network))
+        if (!unit::checkDeclaration<FirstSignal>(this, mName, ports::network))
             return false;
         mDeclared = true;
         mModelBuf.bind(this, in0(BufNum));
@@ -269,64 +219,42 @@ private:
         const int inlets = ports::countOf(in0(NumInlets), ports::kMaxNetworkSignals);
         const int params = ports::countOf(in0(NumParams), ports::kMaxNetworkSignals);
         if (inlets < 0 || params < 0)
-            return MSS_UNIT_FAIL(name, "numInlets and numParams must be whole numbers from 0 to %d (got %g, %g); "
+            return MSS_UNIT_FAIL(mName, "numInlets and numParams must be whole numbers from 0 to %d (got %g, %g); "
                                  "rebuild the SynthDef", ports::kMaxNetworkSignals, double(in0(NumInlets)),
                                  double(in0(NumParams)));
-        mNumInlets = inlets;
-        mNumParams = params;
-        if (!unit::loopsInput(name, in0(Loops), mLoops))
+        mHost.configure(int(numOutputs()), inlets, params, bufferSize());
+        if (!unit::loopsInput(mName, in0(Loops), mLoops))
             return false;
-
         SndBuf* buf = mModelBuf.find(this);
         if (!buf)
-            return MSS_UNIT_FAIL(name, "model buffer %g does not exist", double(in0(BufNum)));
+            return MSS_UNIT_FAIL(mName, "model buffer %g does not exist", double(in0(BufNum)));
         // The Buffer is parsed once, here, for the memory and for the load (under its lock).
         LOCK_SNDBUF_SHARED(buf);
         ParsedModel m;
-        const Parsed parsed = parseModel(buf->data, long(buf->samples), Dim, int(numOutputs()), m, err);
-        if (parsed != Parsed::Ok)
-            return MSS_UNIT_FAIL(name, "buffer %g: %s", double(in0(BufNum)), buf->data ? err.text() : "not allocated");
-        const ModelHeader& header = m.header;
+        if (mHost.parse(buf->data, long(buf->samples), m, err) != Parsed::Ok)
+            return MSS_UNIT_FAIL(mName, "buffer %g: %s", double(in0(BufNum)), buf->data ? err.text() : "not allocated");
         mState.buffer.bind(this, in0(StateBuf));
         if (mState.buffer.given() && mState.buffer.find(this) == buf)
-            return MSS_UNIT_FAIL(name, "stateBuf %g is the model Buffer itself (the state would overwrite the "
+            return MSS_UNIT_FAIL(mName, "stateBuf %g is the model Buffer itself (the state would overwrite the "
                                  "model); give it a Buffer of its own", double(mState.buffer.number()));
         mState.every = in0(StateEvery) >= 1.f && in0(StateEvery) < 1e6f ? int(in0(StateEvery)) : 0;
-        if (header.dim != Dim)
-            return MSS_UNIT_FAIL(name, "buffer %g holds a %dD model; play it with MSS%dD", double(in0(BufNum)),
-                                 header.dim, header.dim);
-        mOnDiverge = header.onDiverge;
-        mHasStatus = header.statusOutput;
-        mDouble = header.doublePrecision;
-        mNumOutlets = int(numOutputs()) - (mHasStatus ? 1 : 0);
-        if (mNumOutlets < 0)
-            return MSS_UNIT_FAIL(name, "the model asks for a status output but the UGen has no output");
-
-        // Capacity: the model's own counts, or more, for live creation messages.
+        // capacity: the model's own counts, or more, for live creation messages
         const float asked[5] = { in0(MaxMasses), in0(MaxLinks), in0(MaxNLLinks), in0(MaxIn), in0(MaxOut) };
-        const Capacity cap = capacityFor(header, asked, mNumParams);
-
-        // One block, sized by one counting pass (mss_instance.hpp): the network, its
-        // readout, the implicit solver of the model's factor (if any), the input/parameter
-        // signal table (twice: the readout driver steps sample by sample) and room for
-        // control-rate parameters ramped across a block.
-        typename Instance::Layout layout;
-        layout.cap = cap;
-        layout.readout = m.readout;
-        layout.factor = m.factorValid ? &m.factor : nullptr;
-        layout.signals = mNumInlets + mNumParams;
-        layout.scratchFloats = std::size_t(mNumParams) * (bufferSize() + 1);
-        const std::size_t total = instanceBytes<Dim>(mDouble, layout);
-        mMemory = RTAlloc(mWorld, total);
+        if (!mHost.plan(m, in0(BufNum), asked, err))
+            return MSS_UNIT_FAIL(mName, "%s", err.text());
+        mMemory = RTAlloc(mWorld, mHost.bytes());
         if (!mMemory)
-            return MSS_UNIT_FAIL(name, "not enough real-time memory for the model (%.1f KB needed); raise "
-                                 "ServerOptions.memSize", double(total) / 1024.0);
-        mInst = createInstance<Dim>(mDouble, mMemory, total, layout);
-        if (!mInst)
-            return MSS_UNIT_FAIL(name, "internal error: memory layout");
-        mInputs = { mInst->signals, mInst->scratch, FirstSignal, mNumInlets, mNumParams };
-        if (!load(m, err))
-            return MSS_UNIT_FAIL(name, "buffer %g: %s", double(in0(BufNum)), err.text());
+            return MSS_UNIT_FAIL(mName, "not enough real-time memory for the model (%.1f KB needed); raise "
+                                 "ServerOptions.memSize", double(mHost.bytes()) / 1024.0);
+        if (!mHost.create(mMemory, mHost.bytes()))
+            return MSS_UNIT_FAIL(mName, "internal error: memory layout");
+        ModelInstance<Dim>& inst = *mHost.instance();
+        mInputs = { inst.signals, inst.scratch, FirstSignal, mHost.numInlets(), mHost.numParams() };
+        Attach implicit;
+        Error implicitErr;
+        if (!mHost.load(m, err, implicit, implicitErr))
+            return MSS_UNIT_FAIL(mName, "buffer %g: %s", double(in0(BufNum)), err.text());
+        reportAttach(implicit, implicitErr);
         mInputs.restart(this); // the first ramp starts from the current value
         return true;
     }
@@ -338,126 +266,90 @@ private:
         ParsedModel m;
         bool result = false;
         const bool read = mModelBuf.read(this, err, [&](const float* data, long samples) {
-            result = f(parseModel(data, samples, Dim, int(numOutputs()), m, err), m, err);
+            result = f(mHost.parse(data, samples, m, err), m, err);
             return true;
         });
         return read ? result : f(Parsed::NoModel, m, err);
     }
 
-    // What a parsed Buffer holds for this UGen (mss_instance.hpp).
-    Held classify(Parsed p, const ParsedModel& m, Error& err) {
-        return mss::classify<Dim>(mInst, p, m, mDouble, mHasStatus, mNumOutlets, err);
+    // The model Buffer, taken by the host (mss_host.hpp): loaded in place when it fits.
+    host::Take takeBuffer(Error& why) {
+        host::Take take = host::Take::NotAModel;
+        withModel([&](Parsed p, const ParsedModel& m, Error& err) {
+            Attach implicit;
+            Error implicitErr;
+            take = mHost.take(p, m, err, implicit, implicitErr);
+            why = err;
+            if (take == host::Take::Loaded) {
+                reportAttach(implicit, implicitErr);
+                recovered();
+            }
+            return true;
+        });
+        return take;
     }
 
-    // Whether the model Buffer was written whole since the last look (see the top).
-    bool bufferRewritten() { return mModelBuf.rewritten(this); }
+    // A new model in the Buffer (MSSDef): reloaded in place when it fits, otherwise the
+    // old one plays on and the language is told (/mss_outgrown) to make the synth again.
+    void followBuffer() {
+        if (!mModelBuf.rewritten(this))
+            return;
+        Error err;
+        const host::Take take = takeBuffer(err);
+        if (take == host::Take::Outgrown) {
+            Print("%s: buffer %g: the new model does not fit this synth (%s); the old one plays until the synth is "
+                  "made again (MSSDef does that)\n", mName, double(in0(BufNum)), err.text());
+            replyOutgrown();
+        } else if (take == host::Take::LoadFailed) {
+            Print("%s: buffer %g: the new model failed to load: %s; the old one plays on\n", mName,
+                  double(in0(BufNum)), err.text());
+        }
+    }
 
     void replyOutgrown() {
         float bufnum = in0(BufNum);
         mReplies.send("/mss_outgrown", 1, &bufnum);
     }
 
-    // A new model in the Buffer (MSSDef): reloaded in place when it fits, otherwise the
-    // old one plays on and the language is told (/mss_outgrown) to make the synth again.
-    void followBuffer() {
-        if (!bufferRewritten())
-            return;
-        withModel([&](Parsed p, const ParsedModel& m, Error& err) {
-            const Held held = classify(p, m, err);
-            if (held == Held::None)
-                return false; // not (yet) a model: the old one plays on
-            if (held == Held::Outgrown) {
-                Print("%s: buffer %g: the new model does not fit this synth (%s); the old one plays until the "
-                      "synth is made again (MSSDef does that)\n", UnitName<Dim>::value, double(in0(BufNum)),
-                      err.text());
-                replyOutgrown();
-                return false;
-            }
-            if (!load(m, err)) {
-                Print("%s: buffer %g: the new model failed to load: %s; the old one plays on\n",
-                      UnitName<Dim>::value, double(in0(BufNum)), err.text());
-                return false; // checked before anything was replaced: the old model plays on
-            }
-            recovered();
-            return true;
-        });
-    }
-
-    // A parsed model into the instance (checked whole before anything is replaced: one
-    // that fails leaves the playing model as it was); its own factor attached.
-    bool load(const ParsedModel& m, Error& err) {
-        Attach implicit;
-        Error implicitErr;
-        if (!mInst->load(m, mNumInlets, mNumOutlets, err, implicit, implicitErr))
-            return false;
-        reportAttach(implicit, implicitErr);
-        mOnDiverge = m.header.onDiverge;
-        return true;
-    }
-
-    // The model Buffer again, when it fits (the reset after a divergence).
-    bool loadFromBuffer() {
-        return withModel([&](Parsed p, const ParsedModel& m, Error& err) {
-            return classify(p, m, err) == Held::Fits && load(m, err);
-        });
-    }
-
     // What attaching the implicit solver did, told: pmpd's step runs without a valid factor.
     void reportAttach(Attach a, const Error& err) {
         if (a == Attach::AttachedOld)
             post("%s: the implicit factor was made for other K, D or M values; their differences run "
-                 "explicitly (run mssImplicit again)\n", UnitName<Dim>::value);
+                 "explicitly (run mssImplicit again)\n", mName);
         else if (a == Attach::Failed)
-            post("%s: buffer %g: %s; running pmpd's step instead\n", UnitName<Dim>::value, double(in0(BufNum)),
-                 err.text());
+            post("%s: buffer %g: %s; running pmpd's step instead\n", mName, double(in0(BufNum)), err.text());
     }
 
-    // A factor gone stale while playing (masses made fixed or mobile, created or removed):
-    // told once; pmpd's step runs until the masses match it again.
-    void checkStale() {
-        if (mInst->staleNews())
-            Print("%s: the implicit factor no longer fits the model (masses made fixed or mobile, created or "
-                  "removed): running pmpd's step; run mssImplicit on the model and reload\n", UnitName<Dim>::value);
-    }
-
-    // The readout slots into the state Buffer: live (overwrite its start) or recording
-    // (one frame of numChannels slots every stateEvery blocks, frames in a ring).
-    void writeState() {
-        if (mInst->numSlots() > 0)
-            mState.write(this, mName, [this](float* dest, int n) { mInst->writeSlots(dest, n); });
-    }
-
-    void bindTables() { unit::bindTables(this, mName, *mInst, mTableWarned); }
+    void bindTables() { unit::bindTables(this, mName, *mHost.instance(), mTableWarned); }
 
     // Links that broke this block: a post and a /mss_broken reply (link index) each, as
     // far as the period's budget goes (the rest counted as dropped).
-    void reportBroken() {
+    void reportBroken(ModelInstance<Dim>& inst) {
         int broken[8];
         int n;
-        while ((n = mInst->takeBroken(broken, 8)) > 0)
+        while ((n = inst.takeBroken(broken, 8)) > 0)
             for (int k = 0; k < n; ++k) {
                 float idx = float(broken[k]);
-                post("%s: xlink %d broke\n", UnitName<Dim>::value, broken[k]);
+                post("%s: xlink %d broke\n", mName, broken[k]);
                 mReplies.reply("/mss_broken", 1, &idx);
             }
-        if (int lost = mInst->takeBrokenLost())
-            post("%s: %d more xlinks broke (not listed)\n", UnitName<Dim>::value, lost);
+        if (int lost = inst.takeBrokenLost())
+            post("%s: %d more xlinks broke (not listed)\n", mName, lost);
     }
 
     template <typename... Args> void post(const char* format, Args... args) { mReplies.post(format, args...); }
-    void beginPeriod() { mReplies.beginPeriod(); }
 
     // The model's outputs (the status output, if any, is not one of them).
     int collectOutputs(float** outs) {
-        for (int o = 0; o < mNumOutlets; ++o)
+        for (int o = 0; o < mHost.numOutlets(); ++o)
             outs[o] = out(o);
-        return mNumOutlets;
+        return mHost.numOutlets();
     }
 
     void writeStatus(int nSamples) {
-        if (!mHasStatus)
+        if (!mHost.hasStatus())
             return;
-        float* p = out(mNumOutlets);
+        float* p = out(mHost.numOutlets());
         for (int s = 0; s < nSamples; ++s)
             p[s] = mDivergence.status();
     }
@@ -471,7 +363,7 @@ private:
 
     void run(int nSamples) {
         unit::DenormalGuard flushDenormals;
-        beginPeriod();
+        mReplies.beginPeriod();
         followBuffer();
         if (mDivergence.muted()) {
             mInputs.restart(this); // muted: the ramps follow the parameters, keeping no NaN
@@ -479,40 +371,47 @@ private:
             writeStatus(nSamples);
             return;
         }
+        ModelInstance<Dim>& inst = *mHost.instance();
         float* outs[kMaxOutputsOnStack];
-        int n = collectOutputs(outs);
+        const int n = collectOutputs(outs);
         mInputs.prepare(this, nSamples);
         bindTables();
         float* sampleOuts[kMaxOutputsOnStack];
-        const bool finite = mInst->process(mNumInlets, mNumParams, outs, n, nSamples, mLoops, sampleOuts);
-        if (mInst->readoutActive())
-            writeState();
-        reportBroken();
-        checkStale();
+        const bool finite =
+            inst.process(mHost.numInlets(), mHost.numParams(), outs, n, nSamples, mLoops, sampleOuts);
+        if (inst.readoutActive() && inst.numSlots() > 0) // the readout slots into stateBuf
+            mState.write(this, mName, [&inst](float* dest, int k) { inst.writeSlots(dest, k); });
+        reportBroken(inst);
+        if (inst.staleNews()) // told once; pmpd's step runs until the masses match the factor again
+            Print("%s: the implicit factor no longer fits the model (masses made fixed or mobile, created or "
+                  "removed): running pmpd's step; run mssImplicit on the model and reload\n", mName);
         writeStatus(nSamples); // before the check: the check reads every output
         if (!unit::outputsFinite(this, nSamples) || !finite)
-            diverged(nSamples);
+            diverged(inst, nSamples);
         else
             mDivergence.finite(); // a reset or clamped model runs finite again
         writeStatus(nSamples);
     }
 
-    // Never let NaN or Inf reach a bus: this block is silent, then what the user chose.
-    // Told once (a post and a /mss_diverged reply) until the model runs finite again.
-    void diverged(int nSamples) {
-        switch (mOnDiverge) {
-        case format::OnDiverge::Reset:
-            mDivergence.diverged(this, mName, 2.f, !loadFromBuffer(), "The model was reloaded.", nSamples);
-            break;
-        case format::OnDiverge::Clamp:
-            mInst->sanitize();
-            mDivergence.diverged(this, mName, 3.f, false, "The state was clamped and runs on.", nSamples);
-            break;
-        default:
-            mDivergence.diverged(this, mName, 1.f, true, "Send 'reset' or 'reload', or lower stiffness / raise mass",
-                                 nSamples);
-            break;
+    // Never let NaN or Inf reach a bus: this block is silent, then what the user chose
+    // (mss_host.hpp's divergeAction). Told once (a post and a /mss_diverged reply) until
+    // the model runs finite again.
+    void diverged(ModelInstance<Dim>& inst, int nSamples) {
+        const host::DivergeAction a = host::divergeAction(mHost.onDiverge());
+        bool mute = a.mute;
+        if (a.reload) { // the model Buffer again, when it fits
+            mute = !withModel([&](Parsed p, const ParsedModel& m, Error& err) {
+                Attach implicit;
+                Error implicitErr;
+                if (mHost.take(p, m, err, implicit, implicitErr) != host::Take::Loaded)
+                    return false;
+                reportAttach(implicit, implicitErr);
+                return true;
+            });
         }
+        if (a.clamp)
+            inst.sanitize();
+        mDivergence.diverged(this, mName, a.status, mute, a.advice, nSamples);
     }
 
     void next_a(int nSamples) { run(nSamples); }
@@ -522,29 +421,21 @@ private:
     // in its Buffer (so that MSSDef makes the synth again, now that it can start).
     // (The budget its commands' posts and refusals take goes on.)
     void waitForModel(int nSamples) {
-        beginPeriod();
+        mReplies.beginPeriod();
         silence(nSamples);
-        if (mDeclared && bufferRewritten()
+        if (mDeclared && mModelBuf.rewritten(this)
             && withModel([](Parsed p, const ParsedModel&, Error&) { return p != Parsed::NoModel; }))
             replyOutgrown();
     }
 
-    Instance* mInst; // the model: network, readout, solver and scratch (in mMemory)
+    Host mHost; // the model (an instance in mMemory) and what the UGen decides
     unit::BoundBuffer mModelBuf; // the model Buffer, followed (its whole writes)
     bool mDeclared;            // the SynthDef declares the inputs and outputs this UGen uses
     void* mMemory;
     unit::SignalTable mInputs; // the signal inputs, then the parameters (ramped), in the instance's scratch
     unit::StateWriter mState; // the readout slots into stateBuf
-    int mNumInlets;
-    int mNumParams;
     int mLoops;
-    int mNumOutlets; // the model's outputs (without the status output)
-    bool mDouble;
-    bool mHasStatus;
-    format::OnDiverge mOnDiverge;
     bool mTableWarned;
-    Reply mReply; // a query's answer, sent as a node reply
-    Changes mChanges; // what a structure command made or changed, replied done
     unit::NodeReplies mReplies; // node replies and posts per control period (the budget)
 };
 

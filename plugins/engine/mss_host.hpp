@@ -1,0 +1,253 @@
+// MSS engine: the network host, what a generic network UGen (MSS1D, MSS2D, MSS3D)
+// decides without the server: the UGen reads its inputs, takes the memory, sends and
+// posts; NetworkHost<Dim> says what to take, what a command did and what to reply, and
+// what a new model in the Buffer means.
+//
+//   Setup. plan() checks a parsed model against the UGen (its dimension, its status
+//   output) and lays out one block of memory (the instance's counting pass,
+//   mss_instance.hpp) for the model's counts or the larger capacity asked for; create()
+//   builds the instance in the block the UGen took; load() loads a parsed model.
+//
+//   Commands. command() runs one of pmpd's messages (the table of mss_commands.hpp) on
+//   the instance and says what happened: not run (no model, an argument that is not a
+//   number: `ignored` says which), refused (err says why, `refusal` is the refused
+//   reply's code), or done; doneReplies() then builds the done replies (one per element
+//   the command made or changed: command row, record, index, the record as the Buffer
+//   holds it) and refusedReply() the refused one (row, reason), for the UGen to send as
+//   they are (mss_reply.hpp's /mss_done and /mss_refused). A query's answer is answer().
+//
+//   Redefinition (MSSDef). When the server's count of whole writes to the model Buffer
+//   changed, the UGen parses it and take() says: not a model (zeros of a b_alloc, a
+//   malformed one: the old model plays on), outgrown (another dimension, precision or
+//   status output, or counts, readout or implicit factor beyond the memory held: the old
+//   one plays on, the UGen says why and replies /mss_outgrown so that the language makes
+//   the synth again), a load that failed (checked whole first: the old one plays on), or
+//   loaded in place. `reload` and the reset after a divergence take the Buffer so too.
+//
+// Plain C++17, no SuperCollider include, no allocation: the UGens and the tests drive it.
+#pragma once
+
+#include "mss_instance.hpp"
+
+#include <cmath>
+#include <cstddef>
+
+namespace mss::host {
+
+// The most numeric arguments a unit command carries (the rest are read and ignored).
+constexpr int kMaxCommandArgs = 32;
+
+// What command() did.
+struct CommandOutcome {
+    bool ran = false;               // it reached the model (refused or done)
+    bool refused = false;           // a refused reply is due (refusal: its code)
+    Refusal refusal = Refusal::BadArgument;
+    const char* ignored = nullptr;  // not run: why, to post as "<unit>: <command> ignored: <why>"
+    bool recovered = false;         // a reset ran: the UGen is running again (divergence cleared)
+    bool truncated = false;         // the query's answer was cut to Reply::kMaxReply values
+};
+
+// What a model Buffer, taken, did to the playing model.
+enum class Take { NotAModel, Outgrown, LoadFailed, Loaded };
+
+// What a divergence does (the model header's onDiverge): the status output's value, and
+// whether the UGen mutes, reloads its Buffer or clamps the state; advice, the post's end.
+struct DivergeAction {
+    float status;
+    bool mute, reload, clamp;
+    const char* advice;
+};
+inline DivergeAction divergeAction(format::OnDiverge d) {
+    switch (d) {
+    case format::OnDiverge::Reset: return { 2.f, false, true, false, "The model was reloaded." };
+    case format::OnDiverge::Clamp: return { 3.f, false, false, true, "The state was clamped and runs on." };
+    default: return { 1.f, true, false, false, "Send 'reset' or 'reload', or lower stiffness / raise mass" };
+    }
+}
+
+// "integrator scheme [substeps]": a scheme code (mss::Scheme) and 1 to kMaxSubsteps
+// sub-steps, both whole numbers; false otherwise.
+inline bool integratorArgs(float code, float substeps, Scheme& scheme, int& n) {
+    if (!(code >= 0.f && code < float(int(Scheme::Count)) && code == std::floor(code))
+        || !(substeps >= 1.f && substeps <= float(kMaxSubsteps) && substeps == std::floor(substeps)))
+        return false;
+    scheme = Scheme(int(code));
+    n = int(substeps);
+    return true;
+}
+
+// A query's answer as the lines of a record each (record > 0) or one line: f(first, n)
+// for values [first, first + n) (the NRT printout of bin/mss-pmpd --control).
+template <typename F> void forEachAnswerLine(const Reply& r, F&& f) {
+    if (!r.name)
+        return;
+    const int size = r.record > 0 ? r.record : r.count;
+    for (int first = 0; first < r.count || (first == 0 && r.count == 0); first += size > 0 ? size : 1) {
+        f(first, size < r.count - first ? size : r.count - first);
+        if (size <= 0)
+            break;
+    }
+}
+
+template <int Dim> class NetworkHost {
+public:
+    using Instance = ModelInstance<Dim>;
+
+    // The UGen's declared shape: its outputs (a status output among them if the model has
+    // one), signal inputs, parameters, and its block size (the parameter ramps' scratch).
+    void configure(int numOutputs, int numInlets, int numParams, int bufferSize) {
+        mNumOutputs = numOutputs;
+        mNumOutlets = numOutputs;
+        mNumInlets = numInlets;
+        mNumParams = numParams;
+        mBufferSize = bufferSize;
+    }
+
+    // The Buffer's model as this UGen reads it (mss_instance.hpp's parseModel).
+    Parsed parse(const float* data, long samples, ParsedModel& m, Error& err) const {
+        return parseModel(data, samples, Dim, mNumOutputs, m, err);
+    }
+
+    // The first model (parsed Ok): checked against the UGen (bufnum names the Buffer in
+    // err) and the memory laid out for it, with the capacity asked for (masses, links,
+    // NLlinks, input and output bindings: capacityFor). bytes(): what to take.
+    bool plan(const ParsedModel& m, float bufnum, const float (&asked)[5], Error& err) {
+        const ModelHeader& h = m.header;
+        if (h.dim != Dim)
+            return err.fail("buffer %g holds a %dD model; play it with MSS%dD", double(bufnum), h.dim, h.dim);
+        mOnDiverge = h.onDiverge;
+        mHasStatus = h.statusOutput;
+        mDouble = h.doublePrecision;
+        mNumOutlets = mNumOutputs - (mHasStatus ? 1 : 0);
+        if (mNumOutlets < 0)
+            return err.fail("the model asks for a status output but the UGen has no output");
+        // one block: the network, its readout, the implicit solver of the model's factor
+        // (if any), the input/parameter signal table (twice: the readout driver steps
+        // sample by sample) and room for control-rate parameters ramped across a block
+        mLayout = typename Instance::Layout();
+        mLayout.cap = capacityFor(h, asked, mNumParams);
+        mLayout.readout = m.readout;
+        mLayout.factor = m.factorValid ? &m.factor : nullptr;
+        mLayout.signals = mNumInlets + mNumParams;
+        mLayout.scratchFloats = std::size_t(mNumParams) * std::size_t(mBufferSize + 1);
+        mBytes = instanceBytes<Dim>(mDouble, mLayout);
+        return true;
+    }
+    std::size_t bytes() const { return mBytes; }
+
+    // The instance in the memory taken (bytes() of it); false if the layout does not fit.
+    bool create(void* memory, std::size_t bytes) {
+        mInst = memory ? createInstance<Dim>(mDouble, memory, bytes, mLayout) : nullptr;
+        mLayout.factor = nullptr; // (it pointed into the parsed model)
+        return mInst != nullptr;
+    }
+    // A UGen that could not start: no instance (commands are ignored, nothing runs).
+    void clear() { mInst = nullptr; }
+
+    Instance* instance() const { return mInst; }
+    int numInlets() const { return mNumInlets; }
+    int numParams() const { return mNumParams; }
+    int numOutlets() const { return mNumOutlets; } // the model's outputs (no status output)
+    bool hasStatus() const { return mHasStatus; }
+    format::OnDiverge onDiverge() const { return mOnDiverge; }
+
+    // A parsed model into the instance, checked whole before anything is replaced (one
+    // that fails leaves the playing model as it was); implicit, implicitErr: what
+    // attaching its own factor did.
+    bool load(const ParsedModel& m, Error& err, Attach& implicit, Error& implicitErr) {
+        implicit = Attach::NotImplicit;
+        if (!mInst->load(m, mNumInlets, mNumOutlets, err, implicit, implicitErr))
+            return false;
+        mOnDiverge = m.header.onDiverge;
+        return true;
+    }
+
+    // What a parsed Buffer holds for this UGen (mss_instance.hpp's classify).
+    Held classify(Parsed p, const ParsedModel& m, Error& err) const {
+        return mss::classify<Dim>(mInst, p, m, mDouble, mHasStatus, mNumOutlets, err);
+    }
+
+    // A model Buffer taken (see the top): loaded in place only when it fits. err says why
+    // not; implicit, implicitErr what attaching the factor did, when loaded.
+    Take take(Parsed p, const ParsedModel& m, Error& err, Attach& implicit, Error& implicitErr) {
+        implicit = Attach::NotImplicit;
+        const Held held = classify(p, m, err);
+        if (held == Held::None)
+            return Take::NotAModel;
+        if (held == Held::Outgrown)
+            return Take::Outgrown;
+        return load(m, err, implicit, implicitErr) ? Take::Loaded : Take::LoadFailed;
+    }
+
+    // One command (its row in kCommands) with its arguments (numeric: all of them were
+    // numbers). A query's answer goes to answer(), the elements a structure command made
+    // or changed to doneReplies().
+    CommandOutcome command(const CommandSpec& cmd, const float* argv, int argc, bool numeric, Error& err) {
+        CommandOutcome r;
+        mChanges.count = 0;
+        mReply.start(nullptr);
+        if (!mInst || !numeric) {
+            r.refused = true;
+            r.refusal = !mInst ? Refusal::NoModel : Refusal::BadArgument;
+            r.ignored = !mInst ? "no model is loaded (see the error above)"
+                               : "arguments must be numbers (group names are resolved by MSSController)";
+            return r;
+        }
+        r.ran = true;
+        CommandContext ctx { mNumInlets, mNumOutlets, &mReply, &mChanges };
+        if (!mInst->runCommand(cmd, argv, argc, ctx, err)) {
+            r.refused = true;
+            r.refusal = Refusal(err.reason());
+            mChanges.count = 0;
+        } else {
+            r.recovered = cmd.op == Op::Reset;
+        }
+        r.truncated = mReply.truncated;
+        return r;
+    }
+
+    const Reply& answer() const { return mReply; }
+
+    // The refused reply: command row, reason.
+    static void refusedReply(const CommandSpec& cmd, Refusal why, float (&v)[2]) {
+        v[0] = rowOf(cmd);
+        v[1] = float(int(why));
+    }
+
+    // The done replies of the last command that ran: send(n, values) per element it made
+    // or changed, in order: command row, record, index, the record (a binding's as given;
+    // none for the reset's record -1, index -1).
+    template <typename Send> void doneReplies(const CommandSpec& cmd, Send&& send) const {
+        for (int k = 0; k < mChanges.count; ++k) {
+            const Changes::Item& c = mChanges.items[k];
+            float v[kMaxStateReplyFloats];
+            v[0] = rowOf(cmd);
+            v[1] = float(c.record);
+            v[2] = float(c.index);
+            int n = 0;
+            if (c.record == format::RInBinding || c.record == format::ROutBinding) {
+                n = c.record == format::RInBinding ? format::kInSize : format::kOutSize;
+                for (int i = 0; i < n; ++i)
+                    v[3 + i] = mChanges.binding[i];
+            } else if (c.record != kRecordAll) {
+                n = mInst->recordOf(c.record, c.index, v + 3);
+            }
+            send(3 + n, static_cast<const float*>(v));
+        }
+    }
+    int numDoneReplies() const { return mChanges.count; }
+
+    static float rowOf(const CommandSpec& cmd) { return float(&cmd - kCommands); }
+
+private:
+    Instance* mInst = nullptr; // in the UGen's memory
+    typename Instance::Layout mLayout;
+    std::size_t mBytes = 0;
+    int mNumOutputs = 0, mNumOutlets = 0, mNumInlets = 0, mNumParams = 0, mBufferSize = 1;
+    bool mDouble = false, mHasStatus = false;
+    format::OnDiverge mOnDiverge = format::OnDiverge::Mute;
+    Reply mReply;     // a query's answer
+    Changes mChanges; // what the last command made or changed
+};
+
+} // namespace mss::host
