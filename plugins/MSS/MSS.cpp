@@ -17,32 +17,22 @@
 //                       one frame (numChannels slots) every n blocks, frames in a ring
 //   11..            signal inputs (any rate), then parameter inputs (any rate)
 // Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator scheme
-// [substeps]" (this UGen's own choice, overriding the model's until reload). A reload
-// checks the whole Buffer before it replaces anything: one that fails keeps the playing
-// model. Node replies and posts are budgeted per control period (mss_node_replies.hpp,
-// mss_message_budget.hpp): done/refused replies are never dropped (a command runs only if
-// the reply queue has room for all of them; /mss_dropped says how many did not).
+// [substeps]" (this UGen's own choice, overriding the model's until reload). What they do,
+// what they reply (/mss_done, /mss_refused, /mss_<query>) and what a new model in the
+// Buffer does (MSSDef: reloaded in place when it fits, else /mss_outgrown) is decided by
+// the engine's network host (mss_host.hpp); this file reads the inputs, takes the memory,
+// runs the calc function, posts and sends. Node replies and posts are budgeted per control
+// period (mss_node_replies.hpp, mss_message_budget.hpp): a command runs only if the reply
+// queue has room for all its done/refused replies; /mss_dropped says how many did not.
 // Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. The model's
 // readout section (mss_readout.hpp) adds its probes and statistics to their outputs. With a
 // status output (model header, mss_model_format.hpp) the last one is the state:
 // 0 running, 1 muted after a divergence, 2 reset after one, 3 clamped after one.
-//
-// The model header also chooses the stepping scheme, sub-steps, float or double state
-// (one mss::ModelInstance<Dim>: a Network, Readout and ImplicitSolver of that state type,
-// mss_instance.hpp) and what a divergence does. Each Buffer the UGen looks at is parsed
-// once (mss::ParsedModel), for its memory and its load. Force tables (table links, iMatrix) read Buffers, bound every
-// block; links that break are posted and replied (/mss_broken); queries reply /mss_<query>.
-// The implicit scheme reads its factor from the model Buffer (the mssImplicit BufGen puts
-// it there, plugins/MSSImplicit); without a valid one it says so once and runs pmpd's step.
-//
-// Following a redefinition (MSSDef): every block the UGen compares the server's count of
-// whole writes to its model Buffer (b_alloc, b_gen, not b_setn). When it changed and the
-// Buffer holds a model, the UGen reloads it in place if it fits the memory it holds (same
-// dimension, precision and status output; counts within its capacity, readout and implicit
-// factor within their room); otherwise it keeps playing the old model, says why, and
-// replies /mss_outgrown nodeID ugenIndex bufnum, so that the language can make the synth
-// again. A UGen that could not start (e.g. its Buffer held no model yet) replies the same
-// when a model arrives. The mssDefine BufGen (MSSDefine.cpp) makes such a write.
+// The model header also chooses the stepping scheme, sub-steps, float or double state (one
+// mss::ModelInstance<Dim>, mss_instance.hpp) and what a divergence does. Force tables read
+// Buffers, bound every block; links that break are posted and replied (/mss_broken). The
+// implicit scheme reads its factor from the model Buffer (the mssImplicit BufGen puts it
+// there, plugins/MSSImplicit); without a valid one it says so once and runs pmpd's step.
 
 #include "SC_PlugIn.hpp"
 #include "mss_counters.hpp"
@@ -59,20 +49,8 @@ static InterfaceTable* ft;
 
 namespace mss {
 
-enum Input {
-    BufNum = 0,
-    Loops,
-    NumInlets,
-    NumParams,
-    MaxMasses,
-    MaxLinks,
-    MaxNLLinks,
-    MaxIn,
-    MaxOut,
-    StateBuf,
-    StateEvery,
-    FirstSignal
-};
+enum Input { BufNum = 0, Loops, NumInlets, NumParams, MaxMasses, MaxLinks, MaxNLLinks, MaxIn, MaxOut, StateBuf,
+             StateEvery, FirstSignal };
 
 static_assert(FirstSignal == ports::kNetworkFixed, "mss_ports.hpp reads the same layout");
 
@@ -121,7 +99,8 @@ public:
     // has room for all the state replies it can send (mss_message_budget.hpp): otherwise
     // not at all, and counted (/mss_dropped), so that the language, which changes its
     // model only from those replies, agrees with the server either way.
-    void command(const CommandSpec& cmd, sc_msg_iter* args) {
+    void tableCommand(int row, sc_msg_iter* args) {
+        const CommandSpec& cmd = kCommands[row];
         if (!mReplies.admit(maxStateReplies(cmd.op)))
             return;
         float argv[host::kMaxCommandArgs];
@@ -142,7 +121,7 @@ public:
                 recovered();
             mHost.doneReplies(cmd, [this](int n, const float* v) { mReplies.state(kDoneReply, n, v); });
             if (!mWorld->mRealTime)
-                printAnswer(mHost.answer()); // NRT: nobody hears the node replies (scsynth drops them)
+                mReplies.printAnswer(mHost.answer()); // NRT: nobody hears the node replies (scsynth drops them)
             mReplies.answer(mHost.answer()); // a query's answer: /mss_<query> nodeID ugenIndex values...
         }
         if (!r.ran)
@@ -150,21 +129,6 @@ public:
         if (r.truncated)
             post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, Reply::kMaxReply);
         bindTables(); // a command may have named new tables (tabLink, iMatrix)
-    }
-
-    // In NRT no node reply reaches anyone: a query's answer is also posted, whole and at
-    // once (NRT posts go straight to the output, through no queue), one line per reply:
-    //   mss_answer <block> <nodeID> <ugenIndex> /mss_<query> <n> v1 ... vn
-    // block: the control block the command ran before (a Score event's block); values with
-    // 9 significant digits (a float's exact value). bin/mss-pmpd --control reads these.
-    void printAnswer(const Reply& r) {
-        host::forEachAnswerLine(r, [&](int first, int n) {
-            Print("mss_answer %d %d %d %s %d", int(mWorld->mBufCounter), int(mParent->mNode.mID), int(mParentIndex),
-                  r.name, n);
-            for (int k = 0; k < n; ++k)
-                Print(" %.9g", double(r.values[first + k]));
-            Print("\n");
-        });
     }
 
     // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
@@ -273,17 +237,18 @@ private:
     }
 
     // The model Buffer, taken by the host (mss_host.hpp): loaded in place when it fits.
-    host::Take takeBuffer(Error& why) {
+    // recover: the UGen runs again (not in the reset after a divergence, which still reports it).
+    host::Take takeBuffer(Error& why, bool recover = true) {
         host::Take take = host::Take::NotAModel;
         withModel([&](Parsed p, const ParsedModel& m, Error& err) {
             Attach implicit;
             Error implicitErr;
             take = mHost.take(p, m, err, implicit, implicitErr);
             why = err;
-            if (take == host::Take::Loaded) {
+            if (take == host::Take::Loaded)
                 reportAttach(implicit, implicitErr);
+            if (take == host::Take::Loaded && recover)
                 recovered();
-            }
             return true;
         });
         return take;
@@ -321,21 +286,6 @@ private:
     }
 
     void bindTables() { unit::bindTables(this, mName, *mHost.instance(), mTableWarned); }
-
-    // Links that broke this block: a post and a /mss_broken reply (link index) each, as
-    // far as the period's budget goes (the rest counted as dropped).
-    void reportBroken(ModelInstance<Dim>& inst) {
-        int broken[8];
-        int n;
-        while ((n = inst.takeBroken(broken, 8)) > 0)
-            for (int k = 0; k < n; ++k) {
-                float idx = float(broken[k]);
-                post("%s: xlink %d broke\n", mName, broken[k]);
-                mReplies.reply("/mss_broken", 1, &idx);
-            }
-        if (int lost = inst.takeBrokenLost())
-            post("%s: %d more xlinks broke (not listed)\n", mName, lost);
-    }
 
     template <typename... Args> void post(const char* format, Args... args) { mReplies.post(format, args...); }
 
@@ -381,7 +331,7 @@ private:
             inst.process(mHost.numInlets(), mHost.numParams(), outs, n, nSamples, mLoops, sampleOuts);
         if (inst.readoutActive() && inst.numSlots() > 0) // the readout slots into stateBuf
             mState.write(this, mName, [&inst](float* dest, int k) { inst.writeSlots(dest, k); });
-        reportBroken(inst);
+        unit::reportBroken(mReplies, mName, inst); // a post and a /mss_broken reply each
         if (inst.staleNews()) // told once; pmpd's step runs until the masses match the factor again
             Print("%s: the implicit factor no longer fits the model (masses made fixed or mobile, created or "
                   "removed): running pmpd's step; run mssImplicit on the model and reload\n", mName);
@@ -398,17 +348,8 @@ private:
     // the model runs finite again.
     void diverged(ModelInstance<Dim>& inst, int nSamples) {
         const host::DivergeAction a = host::divergeAction(mHost.onDiverge());
-        bool mute = a.mute;
-        if (a.reload) { // the model Buffer again, when it fits
-            mute = !withModel([&](Parsed p, const ParsedModel& m, Error& err) {
-                Attach implicit;
-                Error implicitErr;
-                if (mHost.take(p, m, err, implicit, implicitErr) != host::Take::Loaded)
-                    return false;
-                reportAttach(implicit, implicitErr);
-                return true;
-            });
-        }
+        Error err;
+        const bool mute = a.mute || (a.reload && takeBuffer(err, false) != host::Take::Loaded);
         if (a.clamp)
             inst.sanitize();
         mDivergence.diverged(this, mName, a.status, mute, a.advice, nSamples);
@@ -439,27 +380,16 @@ private:
     unit::NodeReplies mReplies; // node replies and posts per control period (the budget)
 };
 
-template <int Dim, int C> void unitCommand(Unit* unit, sc_msg_iter* args) {
-    static_cast<MSSUnit<Dim>*>(unit)->command(kCommands[C], args);
-}
-
-template <int Dim> void reloadCommand(Unit* unit, sc_msg_iter*) { static_cast<MSSUnit<Dim>*>(unit)->reload(); }
-
-template <int Dim> void integratorCommand(Unit* unit, sc_msg_iter* args) {
-    static_cast<MSSUnit<Dim>*>(unit)->integrator(args);
-}
-
-template <int Dim, std::size_t... C> void registerCommands(std::index_sequence<C...>) {
-    (DefineUnitCmd(UnitName<Dim>::value, kCommands[C].name, &unitCommand<Dim, int(C)>), ...);
-    DefineUnitCmd(UnitName<Dim>::value, "reload", &reloadCommand<Dim>);
-    DefineUnitCmd(UnitName<Dim>::value, "integrator", &integratorCommand<Dim>);
-}
-
 void registerDefine(InterfaceTable* table); // MSSDefine.cpp
 
 template <int Dim> void registerNetwork() {
     registerUnit<MSSUnit<Dim>>(ft, UnitName<Dim>::value, true);
-    registerCommands<Dim>(std::make_index_sequence<kNumCommands> {});
+    using U = MSSUnit<Dim>;
+    const char* name = UnitName<Dim>::value;
+    unit::defineTableCommands<U>(name, [](int c) { return kCommands[c].name; },
+                                 std::make_index_sequence<kNumCommands> {});
+    DefineUnitCmd(name, "reload", &unit::plainCommand<U, &U::reload>);
+    DefineUnitCmd(name, "integrator", &unit::memberCommand<U, &U::integrator>);
 }
 
 } // namespace mss

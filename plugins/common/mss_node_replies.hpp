@@ -1,7 +1,7 @@
 // What a unit says, within its per-period budget (mss_message_budget.hpp): node replies
 // (the structure protocol's state replies, never dropped; query answers; others such as
-// /mss_broken) and posts, the report of what was dropped (at most once a second), and a
-// command's numeric arguments. Independent of the network (portability.headers checks it).
+// /mss_broken, reportBroken) and posts, the report of what was dropped (at most once a
+// second), a query's answer printed in NRT, and a command's numeric arguments. Independent of the network (portability.headers checks it).
 //
 // Include after SC_PlugIn.hpp and after the plugin's `static InterfaceTable* ft;`.
 #pragma once
@@ -52,6 +52,21 @@ public:
             Print(format, args...);
     }
 
+    // In NRT no node reply reaches anyone: a query's answer is also posted, whole and at
+    // once (NRT posts go straight to the output, through no queue), one line per reply:
+    //   mss_answer <block> <nodeID> <ugenIndex> /mss_<query> <n> v1 ... vn
+    // block: the control block the command ran before (a Score event's block); values with
+    // 9 significant digits (a float's exact value). bin/mss-pmpd --control reads these.
+    void printAnswer(const Reply& r) {
+        forEachAnswerLine(r, [&](int first, int n) {
+            Print("mss_answer %d %d %d %s %d", int(mUnit->mWorld->mBufCounter), int(mUnit->mParent->mNode.mID),
+                  int(mUnit->mParentIndex), r.name, n);
+            for (int k = 0; k < n; ++k)
+                Print(" %.9g", double(r.values[first + k]));
+            Print("\n");
+        });
+    }
+
     // Each control period: the budget again, (at most once a second) how much was
     // dropped: a post and /mss_dropped replies posts notApplied, then the queued state
     // replies and a deferred answer's rest. The report goes before the queued replies, so
@@ -89,6 +104,22 @@ private:
     void* mMemory = nullptr; // the FIFO (RT memory, from construction)
     MessageBudget mBudget;
 };
+
+// Links of a model instance (takeBroken, takeBrokenLost) that broke this block: a post
+// and a /mss_broken reply (link index) each, as far as the period's budget goes (the rest
+// counted as dropped), and a post of how many more broke than were listed.
+template <typename Instance> void reportBroken(NodeReplies& replies, const char* name, Instance& inst) {
+    int broken[8];
+    int n;
+    while ((n = inst.takeBroken(broken, 8)) > 0)
+        for (int k = 0; k < n; ++k) {
+            float idx = float(broken[k]);
+            replies.post("%s: xlink %d broke\n", name, broken[k]);
+            replies.reply("/mss_broken", 1, &idx);
+        }
+    if (int lost = inst.takeBrokenLost())
+        replies.post("%s: %d more xlinks broke (not listed)\n", name, lost);
+}
 
 // A unit command's arguments, all numbers (up to `max` kept; the rest read and ignored).
 // False at the first one that is not a number (a symbol, a string, a blob).

@@ -1,12 +1,16 @@
 // The unit base every MSS UGen wrapper shares: one failure path (a message, then
 // silence), one rule for integer init-time inputs (loops among them), one divergence
 // policy (mute, reset or clamp; told once until the model runs finite again) and one way
-// to bind a Buffer input (found, locked, followed when it is written whole).
+// to bind a Buffer input (found, locked, followed when it is written whole); and the
+// unit commands' registration (members, rows of a command table).
 //
 // Include after SC_PlugIn.hpp and after the plugin's `static InterfaceTable* ft;`.
 #pragma once
 
 #include "mss_unit_support.hpp"
+
+#include <cstddef>
+#include <utility>
 
 // The failure of a constructor (or a reload that replaces nothing): one post,
 // "<name>: <what>; the UGen plays silence", and false. A macro, so that the format is one
@@ -228,5 +232,20 @@ protected:
     const char* mName;
     Divergence mDivergence;
 };
+
+// Unit commands as members: /u_cmd ... "<name>" args calls (U's F)(args), or F() for a
+// command without arguments (reload, reset).
+template <typename U, void (U::*F)(sc_msg_iter*)> void memberCommand(Unit* unit, sc_msg_iter* args) {
+    (static_cast<U*>(unit)->*F)(args);
+}
+template <typename U, void (U::*F)()> void plainCommand(Unit* unit, sc_msg_iter*) { (static_cast<U*>(unit)->*F)(); }
+
+// The rows of a command table, each a unit command of `unitName`: /u_cmd ... "<name of
+// row C>" args calls U::tableCommand(C, args); names(C) gives row C's name.
+template <typename U, int C> void tableRow(Unit* unit, sc_msg_iter* args) { static_cast<U*>(unit)->tableCommand(C, args); }
+template <typename U, typename Names, std::size_t... C>
+void defineTableCommands(const char* unitName, Names names, std::index_sequence<C...>) {
+    (DefineUnitCmd(unitName, names(int(C)), &tableRow<U, int(C)>), ...);
+}
 
 } // namespace mss::unit

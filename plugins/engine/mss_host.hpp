@@ -76,19 +76,6 @@ inline bool integratorArgs(float code, float substeps, Scheme& scheme, int& n) {
     return true;
 }
 
-// A query's answer as the lines of a record each (record > 0) or one line: f(first, n)
-// for values [first, first + n) (the NRT printout of bin/mss-pmpd --control).
-template <typename F> void forEachAnswerLine(const Reply& r, F&& f) {
-    if (!r.name)
-        return;
-    const int size = r.record > 0 ? r.record : r.count;
-    for (int first = 0; first < r.count || (first == 0 && r.count == 0); first += size > 0 ? size : 1) {
-        f(first, size < r.count - first ? size : r.count - first);
-        if (size <= 0)
-            break;
-    }
-}
-
 template <int Dim> class NetworkHost {
 public:
     using Instance = ModelInstance<Dim>;

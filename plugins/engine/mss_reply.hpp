@@ -1,5 +1,6 @@
-// MSS engine: what a host sends back to the language: a Reply (a query's answer), the
-// node reply paths of the structure protocol, and the size of its largest state reply.
+// MSS engine: what a host sends back to the language: a Reply (a query's answer, and its
+// lines: forEachAnswerLine), the node reply paths of the structure protocol, and the size
+// of its largest state reply.
 // Independent of the network, so that the hosts' reply machinery (mss_message_budget.hpp,
 // plugins/common) does not include it.
 #pragma once
@@ -30,6 +31,19 @@ struct Reply {
             truncated = true;
     }
 };
+
+// A query's answer as the lines of a record each (record > 0) or one line: f(first, n)
+// for values [first, first + n) (the NRT printout of bin/mss-pmpd --control).
+template <typename F> void forEachAnswerLine(const Reply& r, F&& f) {
+    if (!r.name)
+        return;
+    const int size = r.record > 0 ? r.record : r.count;
+    for (int first = 0; first < r.count || (first == 0 && r.count == 0); first += size > 0 ? size : 1) {
+        f(first, size < r.count - first ? size : r.count - first);
+        if (size <= 0)
+            break;
+    }
+}
 
 // The node replies of the structure protocol:
 //   /mss_done nodeID ugenIndex command record index values...  (command: its row in kCommands;

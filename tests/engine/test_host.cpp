@@ -259,7 +259,7 @@ TEST(Host, QueryAnswersAndSplitsIntoLines) {
     EXPECT_GT(r.record, 0);
     EXPECT_EQ(r.count, 5 * r.record);
     int lines = 0, values = 0;
-    mss::host::forEachAnswerLine(r, [&](int first, int n) {
+    mss::forEachAnswerLine(r, [&](int first, int n) {
         EXPECT_EQ(first, values);
         values += n;
         ++lines;
@@ -272,17 +272,17 @@ TEST(Host, QueryAnswersAndSplitsIntoLines) {
     for (int k = 0; k < 7; ++k)
         rec.add(float(k));
     std::vector<int> sizes;
-    mss::host::forEachAnswerLine(rec, [&](int, int n) { sizes.push_back(n); });
+    mss::forEachAnswerLine(rec, [&](int, int n) { sizes.push_back(n); });
     EXPECT_EQ(sizes, (std::vector<int> { 3, 3, 1 }));
     // an empty answer is one empty line; no answer, none
     mss::Reply empty;
     empty.start("/mss_y");
     sizes.clear();
-    mss::host::forEachAnswerLine(empty, [&](int, int n) { sizes.push_back(n); });
+    mss::forEachAnswerLine(empty, [&](int, int n) { sizes.push_back(n); });
     EXPECT_EQ(sizes, (std::vector<int> { 0 }));
     mss::Reply none;
     sizes.clear();
-    mss::host::forEachAnswerLine(none, [&](int, int n) { sizes.push_back(n); });
+    mss::forEachAnswerLine(none, [&](int, int n) { sizes.push_back(n); });
     EXPECT_TRUE(sizes.empty());
 }
 
