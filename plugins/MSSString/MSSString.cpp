@@ -26,16 +26,10 @@
 // unit command `reset` puts it back at rest and unmutes it.
 
 #include "SC_PlugIn.hpp"
-#include "mss_membrane.hpp"
-#include "mss_regular_coeffs.hpp"
-#include "mss_string.hpp"
+#include "mss_regular_host.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <limits>
-#include <new>
 
 static InterfaceTable* ft;
 
@@ -51,10 +45,6 @@ static bool gIsaForced = false; // MSS_ISA given: every structure uses it
 namespace mss {
 namespace regular {
 
-constexpr double kMaxMasses = 16777216.0; // far beyond any real-time memory pool
-constexpr float kStateTime = 0.1f;        // seconds: smoothing of the amplitude written to stateBuf
-constexpr double kFloatMax = double(std::numeric_limits<float>::max());
-
 template <int Dim> struct Layout;
 template <> struct Layout<1> {
     static constexpr const char* name = "MSSString";
@@ -69,21 +59,20 @@ template <> struct Layout<2> {
 
 template <int Dim> class RegularUnit : public unit::UnitBase {
     using L = Layout<Dim>;
-    using Model = typename std::conditional<Dim == 1, StringModel, MembraneModel>::type;
 
 public:
     RegularUnit(): UnitBase(Layout<Dim>::name) {
         mMemory = nullptr;
-        mModel = nullptr;
-        mTuner = nullptr;
+        mReady = false;
+        mNumEx = 0;
         mWarnedClamp = false;
         mWarnedShare = false;
-        mNumEx = mNumPk = 0;
         if (!setUp()) {
-            mModel = nullptr;
+            mReady = false;
             failed();
             return;
         }
+        mReady = true;
         mCalcFunc = make_calc_function<RegularUnit, &RegularUnit::next>();
         silence(1); // the init sample: the pickups of the structure at rest
     }
@@ -95,17 +84,14 @@ public:
 
     // /u_cmd nodeID ugenIndex "reset": every mass back at rest; ends a divergence mute.
     void reset() {
-        if (!mModel)
+        if (!mReady)
             return;
-        mModel->clear();
-        if (mAmp)
-            for (int i = 0; i < mNumMasses; ++i)
-                mAmp[i] = 0.0;
+        mHost.reset();
         mDivergence.recovered();
     }
 
 private:
-    // ---- construction ----
+    // ---- construction: the inputs read and checked, the parts laid out by the host ----
 
     bool fail(const char* what) { return MSS_UNIT_FAIL(L::name, "%s", what); }
 
@@ -115,109 +101,55 @@ private:
                                         kMaxPickups }, in);
             }))
             return false;
-        // sizes
-        int size[2] = { 1, 1 };
+        RegularShape s;
         double total = 1.0;
         for (int k = 0; k < Dim; ++k) {
             float v = in0(L::Size0 + k);
             if (!unit::integerInput(L::name, Dim == 1 ? "numMasses" : (k == 0 ? "width" : "height"), v, 2,
-                                    int(kMaxMasses), size[k]))
+                                    int(kMaxMasses), s.size[k]))
                 return false;
             total *= double(v);
         }
         if (total > kMaxMasses)
             return MSS_UNIT_FAIL(L::name, "%.0f masses is more than any real-time memory can hold", total);
-        mNumMasses = int(total);
-        if (!unit::loopsInput(L::name, in0(L::Loops), mLoops))
+        if (!unit::loopsInput(L::name, in0(L::Loops), s.loops))
             return false;
         float mode = in0(L::Mode);
         if (mode != 0.f && mode != 1.f)
             return fail("mode must be 0 (physical units) or 1 (per-step coefficients)");
-        mPhysical = mode == 0.f;
-        Border borders[4];
+        s.physical = mode == 0.f;
         for (int k = 0; k < L::kBorders; ++k)
-            if (!borderFromFloat(in0(L::Border0 + k), borders[k]))
+            if (!borderFromFloat(in0(L::Border0 + k), s.borders[k]))
                 return fail("a border must be 0 (fixed), 1 (open) or 2 (looped)");
+        Error err;
         Axis axes[2];
-        for (int k = 0; k < Dim; ++k) {
-            axes[k].n = size[k];
-            axes[k].lo = borders[2 * k];
-            axes[k].hi = borders[2 * k + 1];
-            if (!axes[k].valid())
-                return fail("a looped border must be looped at both ends of its axis");
-        }
-        if (!unit::integerInput(L::name, "numExciters", in0(L::NumEx), 0, kMaxExciters, mNumEx)
-            || !unit::integerInput(L::name, "numPickups", in0(L::NumPk), 1, kMaxPickups, mNumPk))
+        if (!axesOf(s, Dim, axes, err))
+            return fail(err.text());
+        if (!unit::integerInput(L::name, "numExciters", in0(L::NumEx), 0, kMaxExciters, s.numEx)
+            || !unit::integerInput(L::name, "numPickups", in0(L::NumPk), 1, kMaxPickups, s.numPk))
             return false;
-        for (int e = 0; e < mNumEx; ++e) {
-            float t = in0(exInput(e, 0));
-            if (t != 0.f && t != 1.f)
+        mNumEx = s.numEx;
+        for (int e = 0; e < s.numEx; ++e)
+            if (in0(exInput(e, 0)) != 0.f && in0(exInput(e, 0)) != 1.f)
                 return fail("an exciter type must be 0 (force) or 1 (position)");
-        }
-        for (int p = 0; p < mNumPk; ++p) {
-            float t = in0(pkInput(p, 0));
-            if (t != 0.f && t != 1.f)
+        for (int p = 0; p < s.numPk; ++p)
+            if (in0(pkInput(p, 0)) != 0.f && in0(pkInput(p, 0)) != 1.f)
                 return fail("a pickup type must be 0 (position) or 1 (velocity)");
-        }
-
-        // memory: one block
-        const std::size_t modelBytes =
-            Dim == 1 ? StringModel::bytesNeeded(size[0]) : MembraneModel::bytesNeeded(size[0], size[1]);
-        const std::size_t tunerBytes = mPhysical ? Tuner::bytesNeeded(axes, Dim) : 0;
-        const std::size_t block = std::size_t(bufferSize());
-        const int nIn = int(numInputs());
         mStateBuf.bind(this, in0(L::StateBuf));
-        const bool state = mStateBuf.given();
-        const std::size_t bytes = sizeof(Model) + sizeof(Tuner) + 8 * Arena::kAlign + modelBytes + tunerBytes
-            + sizeof(StepCoeffs) * (block + 1) + sizeof(float) * std::size_t(nIn) * (block + 1)
-            + sizeof(Exciter) * std::size_t(mNumEx + 1) + sizeof(Pickup) * std::size_t(mNumPk)
-            + (state ? 2 * sizeof(double) * std::size_t(mNumMasses) : 0);
-        if (modelBytes == 0)
-            return fail("invalid size");
+        s.state = mStateBuf.given();
+        s.numInputs = int(numInputs());
+        s.bufferSize = bufferSize();
+        const std::size_t bytes = mHost.plan(s, err);
+        if (bytes == 0)
+            return fail(err.text());
         mMemory = RTAlloc(mWorld, bytes);
         if (!mMemory)
             return MSS_UNIT_FAIL(L::name, "not enough real-time memory for %d masses (%.1f KB needed); raise "
-                                 "ServerOptions.memSize", mNumMasses, double(bytes) / 1024.0);
-        Arena arena = alignedArena(mMemory, bytes);
-        void* modelSpace = arena.take<Model>(1);
-        void* tunerSpace = arena.take<Tuner>(1);
-        void* modelMem = arena.take<char>(modelBytes);
-        void* tunerMem = mPhysical ? arena.take<char>(tunerBytes) : nullptr;
-        StepCoeffs* coeffs = arena.take<StepCoeffs>(block + 1);
-        mRamp = arena.take<float>(std::size_t(nIn) * (block + 1));
-        mEx = arena.take<Exciter>(std::size_t(mNumEx + 1));
-        mPk = arena.take<Pickup>(std::size_t(mNumPk));
-        mAmp = state ? arena.take<double>(2 * std::size_t(mNumMasses)) : nullptr;
-        if (arena.overflowed() || !modelSpace || !tunerSpace || !modelMem || !coeffs || !mRamp || !mEx || !mPk)
-            return fail("internal error: memory layout");
-        mModel = new (modelSpace) Model();
-        bool ok;
-        if constexpr (Dim == 1)
-            ok = mModel->init(modelMem, modelBytes, size[0], borders[0], borders[1],
-                              gIsaForced ? gIsa : bestStringIsa(gIsa, size[0]));
-        else
-            ok = mModel->init(modelMem, modelBytes, size[0], size[1], borders, gIsa);
-        if (!ok)
-            return fail("internal error: model layout");
-        if (mPhysical) {
-            mTuner = new (tunerSpace) Tuner();
-            if (!mTuner->init(tunerMem, tunerBytes, axes, Dim, double(sampleRate()) * double(mLoops)))
-                return fail("internal error: tuner layout");
-        }
-        for (int e = 0; e < mNumEx; ++e)
-            new (mEx + e) Exciter();
-        for (int p = 0; p < mNumPk; ++p)
-            new (mPk + p) Pickup();
-        if (mAmp)
-            for (int i = 0; i < 2 * mNumMasses; ++i)
-                mAmp[i] = 0.0;
-        // control-rate inputs start their first ramp from their current value
-        float* last = mRamp + std::size_t(nIn) * block;
-        for (int i = 0; i < nIn; ++i)
-            last[i] = finiteOr(in0(i), 0.f);
-        const float initial[4] = { last[L::Param0], last[L::Param0 + 1], last[L::Param0 + 2], last[L::Param0 + 3] };
-        mCoeffs.init(coeffs, mTuner, initial); // (mTuner: null in the per-step mode)
-        return true;
+                                 "ServerOptions.memSize", s.numMasses(), double(bytes) / 1024.0);
+        const Isa isa = Dim == 1 && !gIsaForced ? bestStringIsa(gIsa, s.size[0]) : gIsa;
+        auto input = [this](int i) { return in0(i); };
+        return mHost.create(mMemory, bytes, isa, double(sampleRate()) * double(s.loops), input, L::Param0, err)
+            || fail(err.text());
     }
 
     int exInput(int e, int k) const { return L::First + e * L::kExInputs + k; }
@@ -227,13 +159,12 @@ private:
 
     // Input i as a signal for this block: audio rate as is, control rate ramped.
     Signal signalOf(int i, int nSamples) {
-        const std::size_t block = std::size_t(bufferSize());
-        float* last = mRamp + std::size_t(numInputs()) * block;
+        float* last = mHost.lastValues();
         if (isAudioRateIn(i))
             return { in(i), 1 };
         if (isControlRateIn(i) && nSamples > 1) {
             float to = in0(i);
-            return unit::rampedSignal(mRamp + std::size_t(i) * block, last[i], finite(to) ? to : last[i], nSamples);
+            return unit::rampedSignal(mHost.rampOf(i), last[i], finite(to) ? to : last[i], nSamples);
         }
         float v = in0(i);
         if (finite(v))
@@ -249,7 +180,7 @@ private:
             p[k] = signalOf(L::Param0 + k, nSamples);
             audio = audio || isAudioRateIn(L::Param0 + k);
         }
-        const CoeffSignal c = mCoeffs.block(p, audio, nSamples);
+        const CoeffSignal c = mHost.coefficients.block(p, audio, nSamples);
         warnIfClamped();
         return c;
     }
@@ -258,26 +189,28 @@ private:
     // damping: the number MSSString.maxFreq / MSSMembrane.maxFreq give), and an hfLoss
     // the link dampers cannot carry (the rest goes to ground damping; freq and T60 exact).
     void warnIfClamped() {
-        if (!mPhysical)
+        Tuner* tuner = mHost.tuner;
+        if (!mHost.shape().physical)
             return;
-        const float freq = mCoeffs.param(0), hfLoss = mCoeffs.param(3);
-        const double t60 = double(mCoeffs.param(1));
-        if (mTuner->clamped()) {
+        const CoeffBlock& c = mHost.coefficients;
+        const float freq = c.param(0), hfLoss = c.param(3);
+        const double t60 = double(c.param(1));
+        if (tuner->clamped()) {
             if (mWarnedClamp)
                 return;
             mWarnedClamp = true;
             Print("%s: freq %g Hz is above the highest stable fundamental of this structure with T60 %g s at "
                   "this inharmonicity and loops; it plays that, %g Hz, with that T60 and all of its loss as ground "
                   "damping. Raise loops, or use fewer masses\n",
-                  L::name, double(freq), t60, mTuner->maxFreq(t60));
+                  L::name, double(freq), t60, tuner->maxFreq(t60));
             return;
         }
         const double asked = double(hfLoss) < 1.0 ? double(hfLoss) : 1.0;
-        if (!mWarnedShare && mTuner->linkShare() < asked - 1e-3) {
+        if (!mWarnedShare && tuner->linkShare() < asked - 1e-3) {
             mWarnedShare = true;
             Print("%s: hfLoss %g is more link damping than this structure can carry stably at %g Hz with T60 %g s; "
                   "it plays hfLoss %g, the rest as ground damping (freq and T60 stay exact)\n",
-                  L::name, double(hfLoss), double(freq), t60, mTuner->linkShare());
+                  L::name, double(hfLoss), double(freq), t60, tuner->linkShare());
         }
     }
 
@@ -288,134 +221,62 @@ private:
             return;
         }
         CoeffSignal c = coefficients(nSamples);
-        for (int e = 0; e < mNumEx; ++e) {
-            Exciter& x = mEx[e];
+        const RegularShape& s = mHost.shape();
+        for (int e = 0; e < s.numEx; ++e) {
+            Exciter& x = mHost.ex[e];
             x.position = in0(exInput(e, 0)) == 1.f;
             x.signal = signalOf(exInput(e, 1), nSamples);
             for (int k = 0; k < Dim; ++k)
                 x.pos[k] = signalOf(exInput(e, 2 + k), nSamples);
             x.gate = signalOf(exInput(e, 2 + Dim), nSamples);
         }
-        for (int p = 0; p < mNumPk; ++p) {
-            Pickup& q = mPk[p];
+        for (int p = 0; p < s.numPk; ++p) {
+            Pickup& q = mHost.pk[p];
             q.velocity = in0(pkInput(p, 0)) == 1.f;
             for (int k = 0; k < Dim; ++k)
                 q.pos[k] = signalOf(pkInput(p, 1 + k), nSamples);
             q.out = out(p);
         }
-        const bool amplitude = mAmp && stateChannels() >= 2;
-        if (amplitude) {
-            // sample by sample, summing every mass's squared displacement (in double: the
-            // square of a float beyond 1.8e19 overflows float)
-            double* acc = mAmp + mNumMasses;
-            for (int i = 0; i < mNumMasses; ++i)
-                acc[i] = 0.0;
-            for (int s = 0; s < nSamples; ++s) {
-                CoeffSignal cs { c.data + std::ptrdiff_t(s) * c.stride, 0 };
-                mModel->process(1, mLoops, cs, mEx, mNumEx, mPk, mNumPk);
-                accumulateSquares(acc);
-                // the block's signals move on by one sample (they are set again next block)
-                for (int e = 0; e < mNumEx; ++e) {
-                    advance(mEx[e].signal);
-                    advance(mEx[e].gate);
-                    for (int k = 0; k < Dim; ++k)
-                        advance(mEx[e].pos[k]);
-                }
-                for (int p = 0; p < mNumPk; ++p) {
-                    ++mPk[p].out;
-                    for (int k = 0; k < Dim; ++k)
-                        advance(mPk[p].pos[k]);
-                }
-            }
-        } else {
-            mModel->process(nSamples, mLoops, c, mEx, mNumEx, mPk, mNumPk);
-        }
-        if (!unit::outputsFinite(this, nSamples) || !mModel->isFinite()) {
+        const bool amplitude = mHost.hasState() && stateChannels() >= 2;
+        mHost.process(nSamples, c, amplitude);
+        if (!unit::outputsFinite(this, nSamples) || !mHost.model->isFinite()) {
             mDivergence.diverged(this, L::name, 1.f, true,
                                  "Lower k, d or k2 (per-step coefficients beyond stability), then send 'reset'",
                                  nSamples);
             return;
         }
-        if (mAmp)
+        if (mHost.hasState())
             writeState(nSamples, amplitude);
     }
 
-    static void advance(Signal& s) { s.data += s.stride; }
-
-    void accumulateSquares(double* acc) {
-        if constexpr (Dim == 1) {
-            const float* x = mModel->positions();
-            for (int i = 0; i < mNumMasses; ++i)
-                acc[i] += double(x[i]) * double(x[i]);
-        } else {
-            const int w = mModel->width();
-            for (int j = 0; j < mModel->height(); ++j)
-                for (int i = 0; i < w; ++i) {
-                    const double x = mModel->position(i, j);
-                    acc[j * w + i] += x * x;
-                }
-        }
-    }
-
-    SndBuf* stateBuffer() { return mStateBuf.find(this); }
-
     int stateChannels() {
-        SndBuf* b = stateBuffer();
-        return b && b->data && b->frames >= mNumMasses ? b->channels : 0;
+        SndBuf* b = mStateBuf.find(this);
+        return b && b->data && b->frames >= mHost.numMasses() ? b->channels : 0;
     }
 
-    // Channel 0: every mass's position at the block's end; channel 1 (if the buffer has
-    // it): its RMS displacement, smoothed over about kStateTime seconds. Both finite, as
-    // the outputs (the state is, the RMS is at most the largest position: in double, a
-    // mean of squares up to 1.2e77).
+    // The state into stateBuf (mss_regular_host.hpp), under its lock, as it is now.
     void writeState(int nSamples, bool amplitude) {
-        SndBuf* b = stateBuffer();
+        SndBuf* b = mStateBuf.find(this);
         if (!b)
             return;
         LOCK_SNDBUF(b);
-        if (!b->data || b->frames < mNumMasses || b->channels < 1)
+        if (!b->data || b->frames < mHost.numMasses() || b->channels < 1)
             return;
-        const int ch = b->channels;
-        amplitude = amplitude && ch >= 2; // the Buffer as it is now, under its lock
-        float* data = b->data;
-        const double a = 1.0 - std::exp(-double(nSamples) / (double(kStateTime) * sampleRate()));
-        for (int m = 0; m < mNumMasses; ++m) {
-            float x;
-            if constexpr (Dim == 1)
-                x = mModel->position(m);
-            else
-                x = mModel->position(m % mModel->width(), m / mModel->width());
-            data[std::size_t(m) * ch] = x;
-            if (amplitude) {
-                const double ms = mAmp[mNumMasses + m] / double(nSamples);
-                mAmp[m] += (ms - mAmp[m]) * a;
-                data[std::size_t(m) * ch + 1] = float(std::min(std::sqrt(mAmp[m]), kFloatMax));
-            }
-        }
+        mHost.writeState(b->data, b->channels, amplitude, nSamples, sampleRate());
     }
 
+    RegularHost<Dim> mHost; // the structure and its parts (in mMemory)
     void* mMemory;
-    Model* mModel;
-    Tuner* mTuner;
-    CoeffBlock mCoeffs; // the link coefficients, block by block
-    float* mRamp; // numInputs ramps of bufferSize, then the last value of every input
-    Exciter* mEx;
-    Pickup* mPk;
-    double* mAmp; // smoothed mean squares, then this block's sums (stateBuf only)
     unit::BoundBuffer mStateBuf;
-    int mNumMasses;
-    int mNumEx, mNumPk;
-    int mLoops;
-    bool mPhysical;
+    int mNumEx;
+    bool mReady; // the structure was made
     bool mWarnedClamp;
     bool mWarnedShare;
 };
 
-template <int Dim> void resetCommand(Unit* unit, sc_msg_iter*) { static_cast<RegularUnit<Dim>*>(unit)->reset(); }
-
 template <int Dim> void registerRegular() {
     registerUnit<RegularUnit<Dim>>(ft, Layout<Dim>::name, true);
-    DefineUnitCmd(Layout<Dim>::name, "reset", &resetCommand<Dim>);
+    DefineUnitCmd(Layout<Dim>::name, "reset", &unit::plainCommand<RegularUnit<Dim>, &RegularUnit<Dim>::reset>);
 }
 
 } // namespace regular

@@ -1,0 +1,233 @@
+// MSS engine: the host side of the regular UGens (MSSString, MSSMembrane), what their
+// wrapper decides without the server: RegularHost<Dim> lays out one block of memory for a
+// structure of the given shape (the model, its tuner in the physical mode, the link
+// coefficients of a block, the inputs' ramps, the exciters and pickups, and the state
+// writer's sums), builds the parts in the block the UGen took, runs a block sample by
+// sample when the state Buffer wants the amplitude, and writes the state (every mass's
+// position, and its RMS displacement smoothed over about kStateTime seconds).
+//
+// Plain C++17, no SuperCollider include, no allocation: the UGens and the tests drive it.
+#pragma once
+
+#include "mss_arena.hpp"
+#include "mss_membrane.hpp"
+#include "mss_regular_coeffs.hpp"
+#include "mss_string.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <new>
+#include <type_traits>
+
+namespace mss {
+namespace regular {
+
+constexpr double kMaxMasses = 16777216.0; // far beyond any real-time memory pool
+constexpr float kStateTime = 0.1f;        // seconds: smoothing of the amplitude written to stateBuf
+
+// What the UGen read from its init-time inputs.
+struct RegularShape {
+    int size[2] = { 1, 1 };   // masses along each axis (the string's: size[0])
+    Border borders[4] = {};   // lo, hi of each axis
+    bool physical = true;     // physical units (a Tuner) or per-step coefficients
+    int loops = 1;
+    int numEx = 0, numPk = 0;
+    int numInputs = 0;        // every input of the UGen (each has a ramp)
+    int bufferSize = 1;
+    bool state = false;       // a state Buffer: room for the amplitude's sums
+
+    int numMasses() const { return size[0] * size[1]; }
+};
+
+// The axes of a shape of `dim` axes; false (err) when a looped border is not looped at
+// both ends of its axis.
+inline bool axesOf(const RegularShape& s, int dim, Axis* axes, Error& err) {
+    for (int k = 0; k < dim; ++k) {
+        axes[k].n = s.size[k];
+        axes[k].lo = s.borders[2 * k];
+        axes[k].hi = s.borders[2 * k + 1];
+        if (!axes[k].valid())
+            return err.fail("a looped border must be looped at both ends of its axis");
+    }
+    return true;
+}
+
+template <int Dim> class RegularHost {
+public:
+    using Model = typename std::conditional<Dim == 1, StringModel, MembraneModel>::type;
+
+    // The memory a structure of this shape needs (0 with err: an invalid size).
+    std::size_t plan(const RegularShape& s, Error& err) {
+        mShape = s;
+        if (!axesOf(s, Dim, mAxes, err))
+            return 0;
+        mModelBytes = Dim == 1 ? StringModel::bytesNeeded(s.size[0]) : MembraneModel::bytesNeeded(s.size[0], s.size[1]);
+        mTunerBytes = s.physical ? Tuner::bytesNeeded(mAxes, Dim) : 0;
+        if (mModelBytes == 0) {
+            err.fail("invalid size");
+            return 0;
+        }
+        const std::size_t block = std::size_t(s.bufferSize);
+        return sizeof(Model) + sizeof(Tuner) + 8 * Arena::kAlign + mModelBytes + mTunerBytes
+            + sizeof(StepCoeffs) * (block + 1) + sizeof(float) * std::size_t(s.numInputs) * (block + 1)
+            + sizeof(Exciter) * std::size_t(s.numEx + 1) + sizeof(Pickup) * std::size_t(s.numPk)
+            + (s.state ? 2 * sizeof(double) * std::size_t(s.numMasses()) : 0);
+    }
+
+    // The parts in `memory` (what plan() said), the model at rest, its kernels' `isa`, the
+    // tuner for `stepRate` steps a second (the sample rate times loops). input(i): every
+    // input's current value (the ramps start there; param0: the first of the four
+    // parameters). False (err) if the layout fails.
+    template <typename Input>
+    bool create(void* memory, std::size_t bytes, Isa isa, double stepRate, Input&& input, int param0, Error& err) {
+        const RegularShape& s = mShape;
+        const std::size_t block = std::size_t(s.bufferSize);
+        Arena arena = alignedArena(memory, bytes);
+        void* modelSpace = arena.take<Model>(1);
+        void* tunerSpace = arena.take<Tuner>(1);
+        void* modelMem = arena.take<char>(mModelBytes);
+        void* tunerMem = s.physical ? arena.take<char>(mTunerBytes) : nullptr;
+        StepCoeffs* coeffs = arena.take<StepCoeffs>(block + 1);
+        ramp = arena.take<float>(std::size_t(s.numInputs) * (block + 1));
+        ex = arena.take<Exciter>(std::size_t(s.numEx + 1));
+        pk = arena.take<Pickup>(std::size_t(s.numPk));
+        mAmp = s.state ? arena.take<double>(2 * std::size_t(s.numMasses())) : nullptr;
+        if (!memory || arena.overflowed() || !modelSpace || !tunerSpace || !modelMem || !coeffs || !ramp || !ex || !pk)
+            return err.fail("internal error: memory layout");
+        model = new (modelSpace) Model();
+        bool ok;
+        if constexpr (Dim == 1)
+            ok = model->init(modelMem, mModelBytes, s.size[0], s.borders[0], s.borders[1], isa);
+        else
+            ok = model->init(modelMem, mModelBytes, s.size[0], s.size[1], s.borders, isa);
+        if (!ok)
+            return err.fail("internal error: model layout");
+        if (s.physical) {
+            tuner = new (tunerSpace) Tuner();
+            if (!tuner->init(tunerMem, mTunerBytes, mAxes, Dim, stepRate))
+                return err.fail("internal error: tuner layout");
+        }
+        for (int e = 0; e < s.numEx; ++e)
+            new (ex + e) Exciter();
+        for (int p = 0; p < s.numPk; ++p)
+            new (pk + p) Pickup();
+        clearAmplitude();
+        // control-rate inputs start their first ramp from their current value
+        float* last = lastValues();
+        for (int i = 0; i < s.numInputs; ++i)
+            last[i] = finiteOr(input(i), 0.f);
+        const float initial[4] = { last[param0], last[param0 + 1], last[param0 + 2], last[param0 + 3] };
+        coefficients.init(coeffs, tuner, initial); // (tuner: null in the per-step mode)
+        return true;
+    }
+
+    const RegularShape& shape() const { return mShape; }
+    int numMasses() const { return mShape.numMasses(); }
+    // The last value of every input (after their ramps).
+    float* lastValues() const { return ramp + std::size_t(mShape.numInputs) * std::size_t(mShape.bufferSize); }
+    float* rampOf(int input) const { return ramp + std::size_t(input) * std::size_t(mShape.bufferSize); }
+    bool hasState() const { return mAmp != nullptr; }
+
+    // Every mass at rest, the amplitude forgotten (the reset command).
+    void reset() {
+        model->clear();
+        clearAmplitude();
+    }
+
+    // One block; with `amplitude`, sample by sample, summing every mass's squared
+    // displacement (in double: the square of a float beyond 1.8e19 overflows float).
+    // The exciters' and pickups' signals are set for this block.
+    void process(int nSamples, const CoeffSignal& c, bool amplitude) {
+        const int numEx = mShape.numEx, numPk = mShape.numPk, loops = mShape.loops;
+        if (!amplitude || !mAmp) {
+            model->process(nSamples, loops, c, ex, numEx, pk, numPk);
+            return;
+        }
+        double* acc = mAmp + numMasses();
+        for (int i = 0; i < numMasses(); ++i)
+            acc[i] = 0.0;
+        for (int s = 0; s < nSamples; ++s) {
+            CoeffSignal cs { c.data + std::ptrdiff_t(s) * c.stride, 0 };
+            model->process(1, loops, cs, ex, numEx, pk, numPk);
+            accumulateSquares(acc);
+            // the block's signals move on by one sample (they are set again next block)
+            for (int e = 0; e < numEx; ++e) {
+                advance(ex[e].signal);
+                advance(ex[e].gate);
+                for (int k = 0; k < Dim; ++k)
+                    advance(ex[e].pos[k]);
+            }
+            for (int p = 0; p < numPk; ++p) {
+                ++pk[p].out;
+                for (int k = 0; k < Dim; ++k)
+                    advance(pk[p].pos[k]);
+            }
+        }
+    }
+
+    // The state into a Buffer of `channels` interleaved channels (at least numMasses()
+    // frames): channel 0 every mass's position at the block's end; channel 1 (amplitude,
+    // with a second channel) its RMS displacement, smoothed over about kStateTime seconds.
+    // Both finite, as the outputs (the state is, the RMS is at most the largest position:
+    // in double, a mean of squares up to 1.2e77).
+    void writeState(float* data, int channels, bool amplitude, int nSamples, double sampleRate) {
+        constexpr double kFloatMax = double(std::numeric_limits<float>::max());
+        amplitude = amplitude && channels >= 2 && mAmp;
+        const int n = numMasses();
+        const double a = 1.0 - std::exp(-double(nSamples) / (double(kStateTime) * sampleRate));
+        for (int m = 0; m < n; ++m) {
+            float x;
+            if constexpr (Dim == 1)
+                x = model->position(m);
+            else
+                x = model->position(m % model->width(), m / model->width());
+            data[std::size_t(m) * channels] = x;
+            if (amplitude) {
+                const double ms = mAmp[n + m] / double(nSamples);
+                mAmp[m] += (ms - mAmp[m]) * a;
+                data[std::size_t(m) * channels + 1] = float(std::min(std::sqrt(mAmp[m]), kFloatMax));
+            }
+        }
+    }
+
+    Model* model = nullptr;
+    Tuner* tuner = nullptr; // the physical mode's
+    CoeffBlock coefficients;     // the link coefficients, block by block
+    float* ramp = nullptr;  // numInputs ramps of bufferSize, then the last value of every input
+    Exciter* ex = nullptr;
+    Pickup* pk = nullptr;
+
+private:
+    static void advance(Signal& s) { s.data += s.stride; }
+
+    void clearAmplitude() {
+        if (mAmp)
+            for (int i = 0; i < 2 * numMasses(); ++i)
+                mAmp[i] = 0.0;
+    }
+
+    void accumulateSquares(double* acc) {
+        if constexpr (Dim == 1) {
+            const float* x = model->positions();
+            for (int i = 0; i < numMasses(); ++i)
+                acc[i] += double(x[i]) * double(x[i]);
+        } else {
+            const int w = model->width();
+            for (int j = 0; j < model->height(); ++j)
+                for (int i = 0; i < w; ++i) {
+                    const double x = model->position(i, j);
+                    acc[j * w + i] += x * x;
+                }
+        }
+    }
+
+    RegularShape mShape;
+    Axis mAxes[2];
+    std::size_t mModelBytes = 0, mTunerBytes = 0;
+    double* mAmp = nullptr; // smoothed mean squares, then this block's sums (state only)
+};
+
+} // namespace regular
+} // namespace mss
