@@ -26,7 +26,7 @@
 // and reported once (post and /mss_diverged); `reload` reads the model Buffer again.
 
 #include "SC_PlugIn.hpp"
-#include "mss_scan.hpp"
+#include "mss_scan_host.hpp"
 
 #include <new>
 
@@ -37,35 +37,10 @@ static InterfaceTable* ft;
 namespace mss {
 namespace scan {
 
-enum Input {
-    BufNum = 0,
-    NumScanners,
-    InterpIn,
-    TrajBuf,
-    ExciteType,
-    ExciteBuf,
-    ShapeBuf,
-    ShapeFormat,
-    ShapeQuantity,
-    ShapeTable,
-    UpdateRate,
-    Trig,
-    ExcitePos,
-    ExciteWidth,
-    ExciteAmp,
-    Force,
-    ForcePos,
-    ForceWidth,
-    Stiff,
-    Damp,
-    Mass,
-    Centre,
-    FirstScanner
-};
 constexpr std::int64_t kUpdateWrap = 1 << 24; // the shape writer's update count wraps here
-constexpr int kScannerInputs = ports::kScannerInputs;
 constexpr int kMaxScanners = ports::kMaxScanners;
-static_assert(FirstScanner == ports::kScanFixed, "mss_ports.hpp reads the same layout");
+static_assert(FirstScanner == ports::kScanFixed && kScannerInputs == ports::kScannerInputs,
+              "mss_ports.hpp reads the same layout");
 
 class ScanUnit : public unit::UnitBase {
 public:
@@ -107,17 +82,11 @@ private:
 // The shared failure path (mss_unit_base.hpp): "<name>: <what>; the UGen plays silence".
 #define MSS_SCAN_FAIL(fmt, ...) MSS_UNIT_FAIL(mName, fmt, ##__VA_ARGS__)
 
-    static bool code(float v, int count, int& out) {
-        if (!(v >= 0.f) || v >= float(count) || v != std::floor(v))
-            return false;
-        out = int(v);
-        return true;
-    }
-
     bool setUp() {
         if (!unit::checkDeclaration<FirstScanner>(this, mName, ports::scan))
             return false;
-        if (!unit::integerInput(mName, "numScanners", in0(NumScanners), 0, kMaxScanners, mNumScanners))
+        int numScanners;
+        if (!unit::integerInput(mName, "numScanners", in0(NumScanners), 0, kMaxScanners, numScanners))
             return false;
         mModelBuf.bind(this, in0(BufNum));
         mTrajBuf.bind(this, in0(TrajBuf));
@@ -125,40 +94,15 @@ private:
         mShapeBuf.bind(this, in0(ShapeBuf));
         Config c;
         ScannerSpec specs[kMaxScanners]; // copied by Scanner::init
-        int interp, excite, fmt = 0;
-        if (!code(in0(InterpIn), int(Interp::Count), interp))
-            return MSS_SCAN_FAIL("interp must be 0 (linear) or 1 (cubic)");
-        if (!code(in0(ExciteType), int(Excite::Count), excite))
-            return MSS_SCAN_FAIL("exciteType must be 0 (hammer) or 1 (pluck)");
-        c.interp = Interp(interp);
-        c.excite = Excite(excite);
-        if (mShapeBuf.given()) {
-            int q, t;
-            if (!code(in0(ShapeFormat), int(Format::Count), fmt) || !code(in0(ShapeQuantity), int(Quantity::Count), q)
-                || !code(in0(ShapeTable), int(Table::Count), t))
-                return MSS_SCAN_FAIL("shapeFormat, shapeQuantity or shapeTable out of range");
-            c.writerKind = tableKind(Quantity(q), Table(t));
-            mShapeFormat = Format(fmt);
-        } else if (mNumScanners == 0) {
-            return MSS_SCAN_FAIL("MSSShapeWriter needs a Buffer to write into");
-        }
-        for (int s = 0; s < mNumScanners; ++s) {
-            int q, t, r;
-            const int first = FirstScanner + kScannerInputs * s;
-            if (!code(in0(first), int(Quantity::Count), q) || !code(in0(first + 1), int(Table::Count), t)
-                || !code(in0(first + 2), int(Read::Count), r))
-                return MSS_SCAN_FAIL("scanner %d: quantity, table or read out of range", s);
-            specs[s] = { Quantity(q), Table(t), Read(r) };
-        }
-        c.numScanners = mNumScanners;
-        c.scanners = specs;
+        Error err;
+        if (!readCodes([this](int i) { return in0(i); }, numScanners, mShapeBuf.given(), c, specs, mShapeFormat, err))
+            return MSS_SCAN_FAIL("%s", err.text());
 
         // the model's counts, from its Buffer
         SndBuf* buf = mModelBuf.find(this);
         if (!buf)
             return MSS_SCAN_FAIL("model buffer %g does not exist", double(in0(BufNum)));
         ModelHeader header;
-        Error err;
         {
             LOCK_SNDBUF_SHARED(buf);
             if (!buf->data)
@@ -178,33 +122,20 @@ private:
                 return MSS_SCAN_FAIL("trajectory buffer %g does not exist or holds fewer than 2 frames", double(mTrajBuf.number()));
             c.massPoints = c.linkPoints = int(tb->frames);
         }
-        if (!Scanner::check(c, err))
-            return MSS_SCAN_FAIL("%s", err.text());
-
         // one block: the engine object, its arrays, the scanner signal table and ramps
-        const std::size_t block = std::size_t(bufferSize());
-        const std::size_t scanBytes = Scanner::bytesNeeded(c);
-        const std::size_t total = sizeof(Scanner) + sizeof(Signal) * std::size_t(mNumScanners + 1)
-            + sizeof(float) * std::size_t(mNumScanners + 1) * (block + 1) + 4 * Arena::kAlign + scanBytes;
-        mMemory = RTAlloc(mWorld, total);
+        if (!mHost.plan(c, bufferSize(), err))
+            return MSS_SCAN_FAIL("%s", err.text());
+        mMemory = RTAlloc(mWorld, mHost.bytes());
         if (!mMemory)
             return MSS_SCAN_FAIL("not enough real-time memory for the model (%.1f KB needed); raise ServerOptions.memSize",
-                        double(total) / 1024.0);
-        Arena arena = alignedArena(mMemory, total);
-        void* space = arena.take<Scanner>(1);
-        mSignals = arena.take<Signal>(std::size_t(mNumScanners + 1));
-        mRamp = arena.take<float>(std::size_t(mNumScanners + 1) * (block + 1));
-        void* arrays = arena.take<char>(scanBytes);
-        if (!space || !arrays)
+                        double(mHost.bytes()) / 1024.0);
+        if (!mHost.create(mMemory, mHost.bytes(), c))
             return MSS_SCAN_FAIL("internal error: memory layout");
-        mScan = new (space) Scanner();
-        if (!mScan->init(arrays, scanBytes, c))
-            return MSS_SCAN_FAIL("internal error: memory layout");
+        mScan = mHost.scan;
         if (!load(err))
             return MSS_SCAN_FAIL("buffer %g: %s", double(in0(BufNum)), err.text());
-        float* last = mRamp + std::size_t(mNumScanners) * block;
-        for (int s = 0; s < mNumScanners; ++s)
-            last[s] = in0(FirstScanner + kScannerInputs * s + 3);
+        for (int s = 0; s < numScanners; ++s)
+            mHost.lastValues()[s] = in0(FirstScanner + kScannerInputs * s + kScannerSignal);
         if (mShapeBuf.given())
             checkShapeBuffer();
         return true;
@@ -274,29 +205,20 @@ private:
         }
         if (mTrajBuf.given())
             readTrajectory();
-        // inputs UpdateRate .. Centre, in the engine's order
-        static Signal Inputs::*const kSignals[] = { &Inputs::updateRate, &Inputs::trig,      &Inputs::excitePos,
-                                                    &Inputs::exciteWidth, &Inputs::exciteAmp, &Inputs::force,
-                                                    &Inputs::forcePos,   &Inputs::forceWidth, &Inputs::stiff,
-                                                    &Inputs::damp,       &Inputs::mass,       &Inputs::centre };
-        static_assert(sizeof(kSignals) / sizeof(kSignals[0]) == Centre - UpdateRate + 1, "one per input");
-        Inputs inputs;
-        for (int k = UpdateRate; k <= Centre; ++k)
-            inputs.*kSignals[k - UpdateRate] = signal(k, nSamples);
         // scanner frequencies and phases: control-rate values ramp across the block
-        const std::size_t block = std::size_t(bufferSize());
-        float* last = mRamp + std::size_t(mNumScanners) * block;
-        for (int s = 0; s < mNumScanners; ++s) {
-            const int idx = FirstScanner + kScannerInputs * s + 3;
+        const int numScanners = mHost.numScanners();
+        for (int sc = 0; sc < numScanners; ++sc) {
+            const int idx = FirstScanner + kScannerInputs * sc + kScannerSignal;
             if (isControlRateIn(idx) && nSamples > 1 && std::isfinite(in0(idx)))
-                mSignals[s] = unit::rampedSignal(mRamp + std::size_t(s) * block, last[s], in0(idx), nSamples);
+                mHost.signals()[sc] = unit::rampedSignal(mHost.rampOf(sc), mHost.lastValues()[sc], in0(idx), nSamples);
             else
-                mSignals[s] = signal(idx, nSamples);
+                mHost.signals()[sc] = signal(idx, nSamples);
         }
-        inputs.scan = mSignals;
+        // inputs UpdateRate .. Centre, in the engine's order
+        Inputs inputs = mHost.inputs([&](int k) { return signal(k, nSamples); });
         float* outs[kMaxScanners];
-        for (int s = 0; s < mNumScanners; ++s)
-            outs[s] = out(s);
+        for (int sc = 0; sc < numScanners; ++sc)
+            outs[sc] = out(sc);
         int updates;
         {
             SndBuf* eb = mExciteBuf.given() ? mExciteBuf.find(this) : nullptr;
@@ -319,18 +241,16 @@ private:
             diverged(nSamples);
             return;
         }
-        if (mNumScanners == 0) {
+        if (numScanners == 0) {
             float* o = out(0);
             for (int i = 0; i < nSamples; ++i)
                 o[i] = float(mUpdates);
         }
     }
 
+    ScanHost mHost; // the scanner and its signals (in mMemory)
     void* mMemory;
-    Scanner* mScan;
-    Signal* mSignals;
-    float* mRamp; // numScanners ramps of bufferSize, then the last value of each scanner's signal
-    int mNumScanners;
+    Scanner* mScan; // mHost's, once made (null: the UGen could not start)
     unit::BoundBuffer mModelBuf, mTrajBuf, mExciteBuf, mShapeBuf; // the Buffer inputs (mss_unit_base.hpp)
     Format mShapeFormat;
     std::int64_t mUpdates; // updates made, modulo kUpdateWrap
