@@ -1,5 +1,6 @@
 // MSSScan, MSSShapeWriter: scanned synthesis (plugins/engine/mss_scan.hpp), a thin
-// wrapper: the model Buffer is read and validated at construction, all memory comes
+// wrapper: the model Buffer is read and validated at construction (the input layout, the
+// codes and the memory from the engine's scan host, mss_scan_host.hpp), all memory comes
 // from one RTAlloc block, and the engine runs the model at its update rate and its
 // scanners at audio rate. MSSShapeWriter is the same unit with no scanner: it runs the
 // model and writes its shape into a Buffer (its one output counts the updates).

@@ -17,6 +17,9 @@
 // Audio-rate inputs are read every sample; control-rate inputs are interpolated
 // linearly across the block from their previous value; scalars hold.
 //
+// The wrapper reads and checks the inputs, takes the memory and posts; the engine's
+// regular host (mss_regular_host.hpp) sizes and builds the structure's parts, runs the
+// amplitude block and writes the state.
 // Real-time safety: one RTAlloc block made in the constructor (null-checked, sized from
 // the init-time inputs), everything freed in the destructor, no allocation in the calc
 // function or the unit command. The constructor writes the init sample (the pickups of

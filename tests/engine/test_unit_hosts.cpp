@@ -1,0 +1,256 @@
+// mss_regular_host.hpp and mss_scan_host.hpp: the setup MSSString/MSSMembrane and
+// MSSScan/MSSShapeWriter take from the engine. The regular host: the plan's checks and
+// memory, the sample-by-sample (amplitude) block equal to the plain block, the state it
+// writes against its definition (positions; RMS smoothed by 1 - exp(-n / (kStateTime *
+// rate))), reset. The scan host: the init-time codes, the plan's check, the Inputs'
+// mapping.
+#include "mss_regular_host.hpp"
+#include "mss_scan_host.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace mss;
+using namespace mss::regular;
+
+RegularShape stringShape(int n, bool state) {
+    RegularShape s;
+    s.size[0] = n;
+    s.borders[0] = s.borders[1] = Border::Fixed;
+    s.physical = false; // per-step coefficients
+    s.loops = 1;
+    s.numEx = 1;
+    s.numPk = 1;
+    s.numInputs = 4;
+    s.bufferSize = 64;
+    s.state = state;
+    return s;
+}
+
+// A string host made in memory of its own, parameters k, d, k2, dg as inputs 0..3.
+struct StringRig {
+    RegularHost<1> host;
+    std::vector<char> memory;
+    float params[4] = { 0.2f, 0.001f, 0.f, 0.0001f };
+    float strike[64] = {};
+    float exPos = 0.3f, gate = 1.f, pkPos = 0.55f;
+
+    bool make(int n, bool state) {
+        Error err;
+        const std::size_t bytes = host.plan(stringShape(n, state), err);
+        if (bytes == 0)
+            return false;
+        memory.assign(bytes, 0);
+        strike[0] = 1.f;
+        return host.create(memory.data(), bytes, Isa::Sse2, 48000.0, [this](int i) { return params[i]; }, 0, err);
+    }
+
+    // nSamples of output (at most 64), the first block struck.
+    void block(float* out, int nSamples, bool amplitude) {
+        Signal p[4];
+        for (int k = 0; k < 4; ++k)
+            p[k] = { &params[k], 0 };
+        const CoeffSignal c = host.coefficients.block(p, false, nSamples);
+        Exciter& e = host.ex[0];
+        e.signal = { strike, 1 };
+        e.pos[0] = { &exPos, 0 };
+        e.gate = { &gate, 0 };
+        Pickup& q = host.pk[0];
+        q.pos[0] = { &pkPos, 0 };
+        q.out = out;
+        host.process(nSamples, c, amplitude);
+        for (float& v : strike)
+            v = 0.f;
+    }
+};
+
+TEST(RegularHost, PlanRefusesAHalfLoopedAxisAndCountsTheStateSums) {
+    RegularHost<1> host;
+    Error err;
+    RegularShape s = stringShape(16, false);
+    s.borders[0] = Border::Looped;
+    EXPECT_EQ(host.plan(s, err), 0u);
+    EXPECT_STREQ(err.text(), "a looped border must be looped at both ends of its axis");
+    const std::size_t plain = host.plan(stringShape(16, false), err);
+    const std::size_t state = host.plan(stringShape(16, true), err);
+    ASSERT_GT(plain, 0u);
+    EXPECT_EQ(state - plain, 2 * sizeof(double) * 16); // smoothed means, block sums
+
+    RegularHost<2> membrane;
+    RegularShape m = stringShape(4, false);
+    m.size[1] = 5;
+    m.borders[2] = Border::Open;
+    m.borders[3] = Border::Looped;
+    EXPECT_EQ(membrane.plan(m, err), 0u);
+    m.borders[2] = Border::Looped;
+    EXPECT_GT(membrane.plan(m, err), 0u);
+    EXPECT_EQ(membrane.numMasses(), 20);
+}
+
+TEST(RegularHost, TooLittleMemoryIsRefused) {
+    RegularHost<1> host;
+    Error err;
+    const std::size_t bytes = host.plan(stringShape(16, true), err);
+    std::vector<char> small(bytes / 2);
+    EXPECT_FALSE(host.create(small.data(), small.size(), Isa::Sse2, 48000.0, [](int) { return 0.f; }, 0, err));
+    EXPECT_STREQ(err.text(), "internal error: memory layout");
+}
+
+TEST(RegularHost, AmplitudeBlockPlaysAsThePlainBlockAndWritesItsDefinition) {
+    StringRig a, b;
+    ASSERT_TRUE(a.make(16, true));
+    ASSERT_TRUE(b.make(16, true));
+    constexpr int n = 32;
+    constexpr double rate = 48000.0;
+    float outA[n], outB[1];
+    a.block(outA, n, true);
+    // b: one sample at a time, its squared positions summed from the definition
+    std::vector<double> sums(16, 0.0);
+    bool moved = false;
+    for (int s = 0; s < n; ++s) {
+        b.block(outB, 1, false);
+        if (s == 0)
+            for (float& v : b.strike)
+                v = 0.f;
+        EXPECT_EQ(outA[s], outB[0]) << "sample " << s;
+        moved = moved || outB[0] != 0.f;
+        for (int m = 0; m < 16; ++m)
+            sums[m] += double(b.host.model->position(m)) * double(b.host.model->position(m));
+    }
+    EXPECT_TRUE(moved);
+    std::vector<float> state(16 * 2, -1.f);
+    a.host.writeState(state.data(), 2, true, n, rate);
+    const double smooth = 1.0 - std::exp(-double(n) / (double(kStateTime) * rate));
+    for (int m = 0; m < 16; ++m) {
+        EXPECT_EQ(state[2 * m], b.host.model->position(m)) << m;
+        EXPECT_NEAR(state[2 * m + 1], std::sqrt(sums[m] / n * smooth), 1e-6 * (1.0 + std::sqrt(sums[m] / n)))
+            << m;
+    }
+    // one channel: positions only; reset: at rest, the amplitude forgotten
+    a.host.reset();
+    std::vector<float> one(16, -1.f);
+    a.host.writeState(one.data(), 1, true, n, rate);
+    for (float v : one)
+        EXPECT_EQ(v, 0.f);
+    a.host.writeState(state.data(), 2, true, n, rate);
+    for (int m = 0; m < 16; ++m)
+        EXPECT_EQ(state[2 * m + 1], 0.f) << "smoothed amplitude after reset, mass " << m;
+}
+
+TEST(RegularHost, RampsStartAtTheInputsFiniteValues) {
+    RegularHost<1> host;
+    Error err;
+    RegularShape s = stringShape(8, false);
+    s.numInputs = 6;
+    const std::size_t bytes = host.plan(s, err);
+    std::vector<char> memory(bytes);
+    const float values[6] = { 0.1f, 0.f, 0.f, 0.f, std::nanf(""), 7.f };
+    ASSERT_TRUE(host.create(memory.data(), bytes, Isa::Sse2, 48000.0, [&](int i) { return values[i]; }, 0, err));
+    EXPECT_EQ(host.lastValues()[0], 0.1f);
+    EXPECT_EQ(host.lastValues()[4], 0.f); // NaN: 0
+    EXPECT_EQ(host.lastValues()[5], 7.f);
+    EXPECT_EQ(host.coefficients.param(0), 0.1f);
+}
+
+// ---- scan ----
+
+using namespace mss::scan;
+
+struct Codes {
+    float in[FirstScanner + 2 * kScannerInputs] = {};
+    float operator()(int i) const { return in[i]; }
+};
+
+TEST(ScanHost, CodesAreReadOrRefusedWithTheirName) {
+    Codes v;
+    Config c;
+    ScannerSpec specs[2];
+    Format fmt = Format::Plain;
+    Error err;
+    v.in[InterpIn] = 2.f;
+    EXPECT_FALSE(readCodes(v, 0, true, c, specs, fmt, err));
+    EXPECT_STREQ(err.text(), "interp must be 0 (linear) or 1 (cubic)");
+    v.in[InterpIn] = 0.f;
+    v.in[ExciteType] = 0.5f;
+    EXPECT_FALSE(readCodes(v, 0, true, c, specs, fmt, err));
+    EXPECT_STREQ(err.text(), "exciteType must be 0 (hammer) or 1 (pluck)");
+    v.in[ExciteType] = 1.f;
+    EXPECT_FALSE(readCodes(v, 0, false, c, specs, fmt, err));
+    EXPECT_STREQ(err.text(), "MSSShapeWriter needs a Buffer to write into");
+    v.in[ShapeFormat] = 3.f;
+    EXPECT_FALSE(readCodes(v, 0, true, c, specs, fmt, err));
+    v.in[ShapeFormat] = 1.f;
+    v.in[ShapeQuantity] = 2.f;
+    v.in[ShapeTable] = 1.f;
+    const int second = FirstScanner + kScannerInputs;
+    v.in[second] = 4.f; // no fifth quantity
+    EXPECT_FALSE(readCodes(v, 2, true, c, specs, fmt, err));
+    EXPECT_STREQ(err.text(), "scanner 1: quantity, table or read out of range");
+    v.in[second] = 3.f;
+    v.in[second + 1] = 2.f;
+    v.in[second + 2] = 1.f;
+    ASSERT_TRUE(readCodes(v, 2, true, c, specs, fmt, err)) << err.text();
+    EXPECT_EQ(c.interp, Interp::Linear);
+    EXPECT_EQ(c.excite, Excite::Pluck);
+    EXPECT_EQ(fmt, Format::Wavetable);
+    EXPECT_EQ(c.writerKind, tableKind(Quantity::Acc, scan::Table::Ordered));
+    EXPECT_EQ(c.numScanners, 2);
+    EXPECT_EQ(c.scanners, specs);
+    EXPECT_EQ(specs[0].quantity, Quantity::Pos);
+    EXPECT_EQ(specs[1].quantity, Quantity::Length);
+    EXPECT_EQ(specs[1].table, scan::Table::Spectrum);
+    EXPECT_EQ(specs[1].read, Read::BackForth);
+}
+
+TEST(ScanHost, PlanChecksTheConfigAndLaysOutTheScanner) {
+    ScanHost host;
+    Config c;
+    ScannerSpec spec[1];
+    c.numScanners = 1;
+    c.scanners = spec;
+    c.counts.masses = 1;
+    Error err;
+    EXPECT_FALSE(host.plan(c, 64, err));
+    EXPECT_STREQ(err.text(), "the model has 1 masses; scanning needs at least 2");
+    c.counts.masses = 8;
+    c.counts.links = 7;
+    ASSERT_TRUE(host.plan(c, 64, err)) << err.text();
+    EXPECT_GE(host.bytes(), Scanner::bytesNeeded(c));
+    std::vector<char> memory(host.bytes());
+    ASSERT_TRUE(host.create(memory.data(), memory.size(), c));
+    ASSERT_NE(host.scan, nullptr);
+    EXPECT_EQ(host.rampOf(0) + 64, host.lastValues());
+    ScanHost small;
+    ASSERT_TRUE(small.plan(c, 64, err));
+    std::vector<char> half(small.bytes() / 2);
+    EXPECT_FALSE(small.create(half.data(), half.size(), c));
+}
+
+TEST(ScanHost, InputsMapTheUGensSignalsInOrder) {
+    ScanHost host;
+    float values[FirstScanner];
+    for (int k = 0; k < FirstScanner; ++k)
+        values[k] = float(k);
+    const Inputs in = host.inputs([&](int k) { return Signal { &values[k], 0 }; });
+    EXPECT_EQ(*in.updateRate.data, float(UpdateRate));
+    EXPECT_EQ(*in.trig.data, float(Trig));
+    EXPECT_EQ(*in.excitePos.data, float(ExcitePos));
+    EXPECT_EQ(*in.exciteWidth.data, float(ExciteWidth));
+    EXPECT_EQ(*in.exciteAmp.data, float(ExciteAmp));
+    EXPECT_EQ(*in.force.data, float(Force));
+    EXPECT_EQ(*in.forcePos.data, float(ForcePos));
+    EXPECT_EQ(*in.forceWidth.data, float(ForceWidth));
+    EXPECT_EQ(*in.stiff.data, float(Stiff));
+    EXPECT_EQ(*in.damp.data, float(Damp));
+    EXPECT_EQ(*in.mass.data, float(Mass));
+    EXPECT_EQ(*in.centre.data, float(Centre));
+    EXPECT_EQ(UpdateRate, 10);
+    EXPECT_EQ(FirstScanner, 22);
+}
+
+} // namespace
