@@ -113,9 +113,7 @@ public:
         else if (r.refused)
             post("%s: %s\n", mName, err.text());
         if (r.refused) {
-            float v[2];
-            Host::refusedReply(cmd, r.refusal, v);
-            mReplies.state(kRefusedReply, 2, v);
+            mReplies.state(kRefusedReply, 2, r.refusedReply);
         } else {
             if (r.recovered)
                 recovered();
@@ -227,13 +225,8 @@ private:
     // a bool, returned here; m.data is valid only inside f).
     template <typename F> bool withModel(F&& f) {
         Error err;
-        ParsedModel m;
-        bool result = false;
-        const bool read = mModelBuf.read(this, err, [&](const float* data, long samples) {
-            result = f(mHost.parse(data, samples, m, err), m, err);
-            return true;
-        });
-        return read ? result : f(Parsed::NoModel, m, err);
+        ParsedModel m; // (no data: NoModel, err says why)
+        return mModelBuf.withData(this, err, [&](const float* d, long n) { return f(mHost.parse(d, n, m, err), m, err); });
     }
 
     // The model Buffer, taken by the host (mss_host.hpp): loaded in place when it fits.

@@ -1,4 +1,4 @@
-// The mssDefine BufGen (MSSDef's whole write of a model Buffer; see MSS.cpp's top):
+// The mssDefine BufGen (MSSDef's whole write of a model Buffer; what UGens do: mss_host.hpp):
 //   /b_gen modelBuf "mssDefine" sourceBuf
 // copies the model in sourceBuf into modelBuf, in new memory of the larger of the two
 // sizes (zeros after the model), swapped in between two blocks: a playing UGen never

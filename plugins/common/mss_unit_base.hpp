@@ -109,6 +109,14 @@ public:
             return err.fail("model buffer %g is not allocated", double(mNumber));
         return f(static_cast<const float*>(buf->data), long(buf->samples));
     }
+    // f(data, samples) as read() calls it, or f(nullptr, 0) (err says why) when the Buffer
+    // does not exist or is not allocated. Returns what f returns.
+    template <typename F> bool withData(Unit* unit, Error& err, F&& f) const {
+        bool result = false;
+        if (read(unit, err, [&](const float* data, long samples) { return (result = f(data, samples)), true; }))
+            return result;
+        return f(nullptr, 0);
+    }
 
 private:
     float mNumber = -1.f;

@@ -13,7 +13,7 @@
 //   number: `ignored` says which), refused (err says why, `refusal` is the refused
 //   reply's code), or done; doneReplies() then builds the done replies (one per element
 //   the command made or changed: command row, record, index, the record as the Buffer
-//   holds it) and refusedReply() the refused one (row, reason), for the UGen to send as
+//   holds it) and the outcome the refused one (row, reason), for the UGen to send as
 //   they are (mss_reply.hpp's /mss_done and /mss_refused). A query's answer is answer().
 //
 //   Redefinition (MSSDef). When the server's count of whole writes to the model Buffer
@@ -42,6 +42,7 @@ struct CommandOutcome {
     bool ran = false;               // it reached the model (refused or done)
     bool refused = false;           // a refused reply is due (refusal: its code)
     Refusal refusal = Refusal::BadArgument;
+    float refusedReply[2] = {}; // the refused reply's values: command row, reason
     const char* ignored = nullptr;  // not run: why, to post as "<unit>: <command> ignored: <why>"
     bool recovered = false;         // a reset ran: the UGen is running again (divergence cleared)
     bool truncated = false;         // the query's answer was cut to Reply::kMaxReply values
@@ -178,7 +179,7 @@ public:
             r.refusal = !mInst ? Refusal::NoModel : Refusal::BadArgument;
             r.ignored = !mInst ? "no model is loaded (see the error above)"
                                : "arguments must be numbers (group names are resolved by MSSController)";
-            return r;
+            return refuse(cmd, r);
         }
         r.ran = true;
         CommandContext ctx { mNumInlets, mNumOutlets, &mReply, &mChanges };
@@ -186,6 +187,7 @@ public:
             r.refused = true;
             r.refusal = Refusal(err.reason());
             mChanges.count = 0;
+            refuse(cmd, r);
         } else {
             r.recovered = cmd.op == Op::Reset;
         }
@@ -195,11 +197,6 @@ public:
 
     const Reply& answer() const { return mReply; }
 
-    // The refused reply: command row, reason.
-    static void refusedReply(const CommandSpec& cmd, Refusal why, float (&v)[2]) {
-        v[0] = rowOf(cmd);
-        v[1] = float(int(why));
-    }
 
     // The done replies of the last command that ran: send(n, values) per element it made
     // or changed, in order: command row, record, index, the record (a binding's as given;
@@ -227,6 +224,12 @@ public:
     static float rowOf(const CommandSpec& cmd) { return float(&cmd - kCommands); }
 
 private:
+    static CommandOutcome& refuse(const CommandSpec& cmd, CommandOutcome& r) {
+        r.refusedReply[0] = rowOf(cmd);
+        r.refusedReply[1] = float(int(r.refusal));
+        return r;
+    }
+
     Instance* mInst = nullptr; // in the UGen's memory
     typename Instance::Layout mLayout;
     std::size_t mBytes = 0;

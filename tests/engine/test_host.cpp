@@ -159,6 +159,8 @@ TEST(Host, CommandWithoutModelOrWithSymbolsIsIgnoredAndRefused) {
     EXPECT_FALSE(r.ran);
     EXPECT_TRUE(r.refused);
     EXPECT_EQ(r.refusal, mss::Refusal::NoModel);
+    EXPECT_EQ(r.refusedReply[0], rowOf("mass"));
+    EXPECT_EQ(r.refusedReply[1], float(int(mss::Refusal::NoModel)));
     ASSERT_NE(r.ignored, nullptr);
     EXPECT_NE(std::string(r.ignored).find("no model"), std::string::npos);
 
@@ -224,14 +226,14 @@ TEST(Host, RefusedReplyCarriesRowAndReason) {
     EXPECT_NE(why.find("too many masses (capacity 5)"), std::string::npos) << why;
     EXPECT_TRUE(done.empty());
     EXPECT_EQ(s.host.numDoneReplies(), 0);
-    float v[2];
-    NetworkHost<1>::refusedReply(spec("mass"), r.refusal, v);
-    EXPECT_EQ(v[0], rowOf("mass"));
-    EXPECT_EQ(v[1], float(int(mss::Refusal::Capacity)));
+    EXPECT_EQ(r.refusedReply[0], rowOf("mass"));
+    EXPECT_EQ(r.refusedReply[1], float(int(mss::Refusal::Capacity)));
 
     r = s.run("link", { 0.f, 9.f, 1.f, 0.f }, &done, true, &why); // no mass 9
     EXPECT_TRUE(r.refused);
     EXPECT_EQ(r.refusal, mss::Refusal::NoElement);
+    EXPECT_EQ(r.refusedReply[0], rowOf("link"));
+    EXPECT_EQ(r.refusedReply[1], float(int(mss::Refusal::NoElement)));
 }
 
 TEST(Host, ResetRecoversAndRepliesTheWholeModel) {
