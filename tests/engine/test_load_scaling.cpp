@@ -36,6 +36,11 @@ double medianSeconds(const std::function<void()>& load, int repeats) {
     return runs[runs.size() / 2];
 }
 
+// The limit on that ratio: linear work gives 4 (n log n about 4.5), quadratic 16; 8 lies
+// between them, so that a loaded machine (caches shared with other jobs: x5.3 seen under
+// the sanitizers at load 6.5) does not fail a linear load and a quadratic one still fails.
+constexpr double kLinear = 8.0;
+
 // The time of makeLoad(4 n) over the time of makeLoad(n), each repeated as often as the
 // small one needs to take 50 ms (once, if it takes longer), so that both are far above
 // the clock's and the machine's noise. The count is found by doubling: a coarse clock
@@ -108,7 +113,7 @@ TEST(LoadScaling, ReadoutChecksAndLoadsInLinearTime) {
             EXPECT_EQ(ro->numSlots(), n);
         };
     };
-    EXPECT_LE(growthFor4x(makeLoad, 20000), 5.0) << "4 times the readout costs more than 5 times the time";
+    EXPECT_LE(growthFor4x(makeLoad, 20000), kLinear) << "4 times the readout costs more than 8 times the time";
 }
 
 TEST(LoadScaling, BindingsLoadInLinearTimeInPmpdsOrder) {
@@ -120,7 +125,7 @@ TEST(LoadScaling, BindingsLoadInLinearTimeInPmpdsOrder) {
             EXPECT_TRUE(mss::loadModel(buffer->data(), long(buffer->size()), 2, 2, model->net, err)) << err.text();
         };
     };
-    EXPECT_LE(growthFor4x(makeLoad, 32000), 5.0) << "4 times the bindings cost more than 5 times the time";
+    EXPECT_LE(growthFor4x(makeLoad, 32000), kLinear) << "4 times the bindings cost more than 8 times the time";
 
     // the order is pmpd's: kind, then axis, then creation order (a stable sort of the records)
     const int n = 100;
