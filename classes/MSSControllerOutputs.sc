@@ -180,4 +180,7 @@
 			"% %: %, %, %, %, %".format(v[0], v[1], v[2].first ? \link, v[3], v[4], v[5], v.drop(6).join(", ")).postln
 		});
 	}
+
+	// pmpd's print: what infosL posts (the masses and xlinks as the server holds them now).
+	print { ^this.infosL }
 }

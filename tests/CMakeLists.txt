@@ -258,6 +258,9 @@ set_tests_properties(guides PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 600
 # The guides' pictures are current: their scripts make them again, the same.
 add_test(NAME guides.pictures COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/guides/check_pictures.py)
 set_tests_properties(guides.pictures PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+# The guide of all 303 pmpd messages is what its generator writes from the list and the classes.
+add_test(NAME guides.pmpd_messages COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/guides/check_pmpd_messages.sh)
+set_tests_properties(guides.pmpd_messages PROPERTIES TIMEOUT 300)
 
 # The behaviour reference is what the repository cites: every citation of a docs/ page's
 # section (`docs/pmpd-behaviour.md §step`) and every quirk code (Q-A3) in any file is
