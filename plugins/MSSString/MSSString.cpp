@@ -214,7 +214,7 @@ private:
         // control-rate inputs start their first ramp from their current value
         float* last = mRamp + std::size_t(nIn) * block;
         for (int i = 0; i < nIn; ++i)
-            last[i] = finiteOr(in0(i), 0.f);
+            last[i] = finiteOr(inputValue(i), 0.f);
         const float initial[4] = { last[L::Param0], last[L::Param0 + 1], last[L::Param0 + 2], last[L::Param0 + 3] };
         mCoeffs.init(coeffs, mTuner, initial); // (mTuner: null in the per-step mode)
         return true;
@@ -225,6 +225,11 @@ private:
 
     // ---- running ----
 
+    // Input i's current scalar value (a T60 of +inf: undamped, CoeffBlock::input).
+    float inputValue(int i) const {
+        return i >= L::Param0 && i < L::Param0 + 4 ? CoeffBlock::input(mPhysical, i - L::Param0, in0(i)) : in0(i);
+    }
+
     // Input i as a signal for this block: audio rate as is, control rate ramped.
     Signal signalOf(int i, int nSamples) {
         const std::size_t block = std::size_t(bufferSize());
@@ -232,10 +237,10 @@ private:
         if (isAudioRateIn(i))
             return { in(i), 1 };
         if (isControlRateIn(i) && nSamples > 1) {
-            float to = in0(i);
+            float to = inputValue(i);
             return unit::rampedSignal(mRamp + std::size_t(i) * block, last[i], finite(to) ? to : last[i], nSamples);
         }
-        float v = in0(i);
+        float v = inputValue(i);
         if (finite(v))
             last[i] = v;
         return { last + i, 0 };

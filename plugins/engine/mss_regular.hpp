@@ -32,6 +32,7 @@
 #include "mss_base.hpp" // mss::Signal
 
 #include <cmath>
+#include <limits>
 #include <cstddef>
 #include <cstdint>
 
@@ -80,6 +81,13 @@ struct StepCoeffs {
 
 inline bool finite(float v) { return v - v == 0.f; }
 inline float finiteOr(float v, float fallback) { return finite(v) ? v : fallback; }
+
+// A T60 input (seconds) as the physical mode reads it: +inf means undamped (the help's
+// word), so it becomes the largest float, which the Tuner takes as undamped (t60 >= 1e30)
+// and which, unlike inf, passes the rule "a non-finite value is ignored, the last finite
+// one holds" and ramps without NaN. NaN and -inf stay non-finite: ignored.
+constexpr float kUndampedT60 = std::numeric_limits<float>::max();
+inline float t60Input(float v) { return v == std::numeric_limits<float>::infinity() ? kUndampedT60 : v; }
 
 // A point on an axis: up to two masses (i0, i1) with weights (1 - w, w). An index
 // outside [0, n) is a fixed border mass: it takes no excitation and reads 0.

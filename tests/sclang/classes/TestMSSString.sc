@@ -209,6 +209,35 @@ TestMSSString : UnitTest {
 		};
 	}
 
+	// issue 18: t60 inf is undamped (the help's word). The UGen ignored it as non-finite and
+	// kept the "last finite" value, 0 at the start: a T60 of 1 ms. Scalar and control-rate
+	// inf, a string and a membrane: the fundamental's level is the same (0.1 dB) at 0.9 s as
+	// at 0.1 s, and a damped reference (t60 1) falls by about 48 dB over that time.
+	test_issue_18_t60_inf_is_undamped {
+		var y = MSSTestUtil.render({
+			var imp = Impulse.ar(0) - Delay1.ar(Impulse.ar(0));
+			[
+				MSSString.ar(16, 220, inf, imp, 0.13, 0.71),
+				MSSString.ar(16, 220, DC.kr(inf), imp, 0.13, 0.71),
+				MSSMembrane.ar(6, 5, 300, inf, imp, [0.137, 0.291], [0.861, 0.733]),
+				MSSString.ar(16, 220, 1, imp, 0.13, 0.71)
+			]
+		}, [], 1.0, numChannels: 4);
+		var freqs = [220, 220, 300, 220];
+		var level = { |x, f, from| 20 * log10(this.class.dftMag(x, from, 4800, 48000, f) + 1e-300) };
+		4.do { |i|
+			var f = this.class.peakFrequency(y[i], 48000, freqs[i] * 0.98, freqs[i] * 1.02, 0, 48000);
+			var drop = level.(y[i], f, 2400) - level.(y[i], f, 40800);
+			if(i < 3) {
+				this.assert(level.(y[i], f, 40800) > -80, "output % still sounds at 0.9 s".format(i));
+				this.assert(drop.abs < 0.1, "output %: t60 inf, the fundamental falls % dB from 0.1 to 0.9 s".format(
+					i, drop.round(0.001)));
+			} {
+				this.assert((drop - 48).abs < 2, "the damped reference falls % dB (48 for t60 1 s)".format(drop.round(0.01)));
+			};
+		};
+	}
+
 	// above the limit a string or membrane plays MSSString.maxFreq / MSSMembrane.maxFreq
 	// (the limit with damping, the number the server posts), with its T60
 	test_above_the_limit_it_plays_maxFreq {
