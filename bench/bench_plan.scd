@@ -20,14 +20,21 @@ var json = { |e|
 			{ v.isNil } { "null" } { v == inf } { "1e300" } { v.isKindOf(Boolean) } { v.asString } { v.asFloat.asStringPrec(8) })
 	}.join(", ") ++ "}"
 };
+// the library's plot of each scene's predicted front with its three plans (MSSPlan.plotFront):
+// bench/out/plan/front_library_<scene>.png (argv[0]: another folder)
+var dir = thisProcess.argv[0] ?? { "MSS_SOURCE_DIR".getenv +/+ "bench/out/plan" };
+File.mkdir(dir);
 [\string32, \membrane, \nonlinear].do { |name|
-	var m = scenes[name].value;
+	var m = scenes[name].value, plans = List.new;
 	requests.do { |r|
-		var req = r[1].copy.put(\modal, false).put(\maxSubsteps, 16), p = m.plan(req);
+		var req = r[1].copy.put(\modal, false).put(\maxSubsteps, 16).put(\front, true), p = m.plan(req);
+		plans.add(p);
 		("PLAN " ++ json.((scene: name, request: r[0], cents: r[1][\cents], met: p[\met], integrator: p[\integrator],
 			substeps: p[\substeps], precision: p[\precision], predictedCents: p[\predicted][\cents],
 			predictedNs: p[\cost], linear: p[\linear]))).postln;
 	};
+	MSSPlan.plotFront(plans.asArray, dir +/+ "front_library_%.png".format(name), 640, 420,
+		requests.collect { |r| "% (% cents)".format(r[0], r[1][\cents]) }, "%: predicted front, 1..16 sub-steps".format(name));
 	// every grid point's prediction (for the plot and the table)
 	MSSPlan.schemes.do { |s| grid.do { |n| [32, 64].do { |b|
 		var p = m.plan((cents: 1e-30, modal: false, integrators: [s], maxSubsteps: n, precision: b));

@@ -193,6 +193,8 @@ MSSPlan {
 		block { |break|
 			cands.do { |c| evaluate.(c); if(c[\meets]) { chosen = c; break.value } };
 		};
+		// front: true: every candidate evaluated (for MSSPlan.plotFront), the choice the same
+		if(request[\front] == true) { cands.do { |c| if(c[\predicted].isNil) { evaluate.(c) } } };
 		result = (request: request, stepRate: info[\stepRate], upTo: upTo, numHeard: heard.size,
 			linear: info[\linear] ? true, candidates: cands.select { |c| c[\predicted].notNil });
 		if(chosen.notNil) {
@@ -243,7 +245,7 @@ MSSPlan {
 
 	// A request, checked: an Event with any of cents, upTo, t60, drift, seconds.
 	*prRequest { |accuracy|
-		var known = #[\cents, \upTo, \t60, \drift, \seconds, \sampleRate, \modal, \integrators, \maxSubsteps, \precision];
+		var known = #[\cents, \upTo, \t60, \drift, \seconds, \sampleRate, \modal, \integrators, \maxSubsteps, \precision, \front];
 		if(accuracy.isKindOf(Dictionary).not) {
 			Error("plan: accuracy is an Event such as (cents: 1, upTo: 5000, t60: 0.02, drift: 1e-3, seconds: 60), not %".format(accuracy)).throw
 		};

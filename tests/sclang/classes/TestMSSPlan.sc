@@ -247,4 +247,60 @@ TestMSSPlan : UnitTest {
 			this.assert(c.abs > 1, "loops % rendered misses it: % cents (predicted %)".format(below, c, predicted.(below)));
 		};
 	}
+
+	// MSSPlan.plotFront (issue 18: the front drawn by the library). The data: with front:
+	// true every candidate is evaluated (4 integrators x 8 sub-steps x 2 precisions) and the
+	// choice is the one of the lazy search; the points are the plan's stable candidates, with
+	// their predicted cost and |cents|; the chosen one is the cheapest that meets. The
+	// picture: its size, not blank, the chosen point ringed in the chosen colour, a double
+	// point filled with its integrator's colour.
+	test_plot_front_draws_the_candidates_and_marks_the_plan {
+		var m = MSSModel(1), req = (cents: 5, modal: false, maxSubsteps: 16), lazy, plan, pts, k, ok, path, image, lay;
+		var colors = MSSPlan.frontColors, ink = 0, p, near, dbl;
+		m.string(32, 1, 0.25, 0);
+		lazy = m.plan(req.copy);
+		plan = m.plan(req.copy.put(\front, true));
+		this.assertEquals([plan[\integrator], plan[\substeps], plan[\precision]], [lazy[\integrator], lazy[\substeps], lazy[\precision]],
+			"front: true leaves the choice as it is");
+		this.assert(lazy[\candidates].size < plan[\candidates].size, "the lazy plan evaluates fewer candidates (% of %)".format(
+			lazy[\candidates].size, plan[\candidates].size));
+		this.assertEquals(plan[\candidates].size, 4 * 8 * 2, "every candidate evaluated");
+		pts = MSSPlan.frontPoints(plan);
+		this.assertEquals(pts.size, plan[\candidates].count { |c| c[\predicted][\stable] and: { c[\predicted][\cents].notNil } },
+			"one point per stable candidate");
+		pts.do { |q| var c = plan[\candidates].detect { |c| c[\integrator] == q[\integrator] and: { c[\substeps] == q[\substeps] }
+				and: { c[\precision] == q[\precision] } };
+			this.assert(c.notNil and: { c[\cost] == q[\cost] } and: { c[\predicted][\cents].abs == q[\error] },
+				"point % x% %-bit is its candidate's cost and |cents|".format(q[\integrator], q[\substeps], q[\precision])) };
+		// pmpd at n sub-steps: the error of a mode of mu falls as 1/n^2 (the analytic step) -> monotone
+		k = MSSPlan.frontChosen(plan, pts);
+		this.assert(k.notNil, "the plan is on the front");
+		ok = pts.select { |q| q[\error] <= 5 };
+		this.assertEquals(pts[k][\cost], ok.collect(_[\cost]).minItem, "the plan is the cheapest point within 5 cents");
+		this.assert(pts[k][\error] <= 5, "the plan's point is within the request");
+		path = PathName.tmp +/+ "mss-front-%.png".format(1000000.rand);
+		MSSPlan.plotFront(plan, path, 400, 300);
+		this.assert(File.exists(path), "the PNG is written");
+		image = Image.open(path);
+		this.assertEquals([image.width, image.height], [400, 300], "its size");
+		(0, 2 .. 399).do { |x| (0, 2 .. 299).do { |y| var c = image.getColor(x, y);
+			if(c.red + c.green + c.blue < 2.7) { ink = ink + 1 } } };
+		this.assert(ink > 300, "it is not blank (% inked pixels of a quarter sample)".format(ink));
+		lay = MSSPlan.frontLayout(plan, 400, 300);
+		near = { |c, d| ((c.red - d.red).abs + (c.green - d.green).abs + (c.blue - d.blue).abs) < 0.2 };
+		p = lay[\toPixel].(pts[k][\cost], pts[k][\error]);
+		this.assert(near.(image.getColor(p.x.round.asInteger, p.y.round.asInteger), colors[\chosen]),
+			"the plan's point is marked in the chosen colour");
+		this.assert([0, 0.7854, 1.5708, 2.3562, 3.1416, 3.927, 4.7124, 5.4978].any { |a|
+			near.(image.getColor((p.x + (8 * cos(a))).round.asInteger, (p.y + (8 * sin(a))).round.asInteger), colors[\chosen]) },
+			"and ringed");
+		dbl = pts.detect { |q| q[\precision] == 64 and: { q[\integrator] == \verlet } and: {
+			lay[\toPixel].(q[\cost], q[\error]).dist(p) > 20 } };
+		p = lay[\toPixel].(dbl[\cost], dbl[\error]);
+		this.assert(near.(image.getColor(p.x.round.asInteger, p.y.round.asInteger), colors[\verlet]),
+			"a double verlet point is filled with verlet's colour");
+		image.free;
+		File.delete(path);
+		this.assert({ MSSPlan.plotFront(nil, path) }.try { |e| e.isKindOf(Error) } == true, "no plan: an error");
+	}
 }
