@@ -69,12 +69,21 @@ struct Options {
     double sampleRate = 48000.0;
     double maxHz = 0.0;          // 0: no frequency limit
     double minDb = -200.0;       // coupling threshold relative to the strongest mode
+    // Reduction by the scene (issue 18): drop the modes whose share of the outputs' energy
+    // (sceneEnergy: an impulse on every inlet and the initial state, heard at every outlet,
+    // over `seconds`) is smallest, as long as the relative RMS error of the outputs they
+    // leave out (the square root of their summed energy over the total) stays <= maxError.
+    // 0: off. After maxHz and minDb.
+    double maxError = 0.0;
+    double seconds = 10.0; // the horizon of the energies (undamped modes: their energy up to it)
     void setCap(int dofs) { maxDofs = maxDofsGeneral = dofs; } // one cap for both (MSSModes's maxDofs)
 };
 
 struct Summary {
     int kept = 0;
     int total = 0;
+    int sceneDropped = 0;        // modes dropped by maxError (after maxHz and minDb)
+    double predictedError = 0.0; // the reduction's predicted relative RMS error of the outputs
     bool classical = false; // decomposed by the symmetric (classical damping) path
 };
 
@@ -230,6 +239,25 @@ inline Path classicalModes(const Linear& L, Modes& m, Error& err) {
         m.c.col(j) = posPhi.col(k).cast<cd>() + lam * velPhi.col(k).cast<cd>();
     }
     return Path::Done;
+}
+
+// Mode k's energy in the outputs (issue 18, the reduction by the scene): the sum over
+// outlets of its output's squares over N samples, for a unit impulse of force on every
+// inlet (one sample: b T per inlet) plus the initial state (q0). A pair's output is
+// 2 Re(c q): mean square 2 |c q|^2; a real mode's (c q)^2. Decay weights it: the geometric
+// sum (1 - |p|^2N) / (1 - |p|^2), p = e^(lambda T) per sample (N for an undamped mode).
+// Modes at different frequencies are treated as orthogonal (no cross terms).
+inline double sceneEnergy(const Modes& M, int k, double weight, int inlets, int outlets, double T, double N) {
+    const std::complex<double> lam = M.lam[std::size_t(k)];
+    double amp = std::abs(M.q0(k));
+    for (int i = 0; i < inlets; ++i)
+        amp += std::abs(M.b(k, i)) * T;
+    double c2 = 0;
+    for (int o = 0; o < outlets; ++o)
+        c2 += std::norm(M.c(o, k));
+    const double r2 = std::exp(2 * lam.real() * T);
+    const double life = r2 < 1 - 1e-12 ? -std::expm1(N * std::log(r2)) / (1 - r2) : N;
+    return (weight > 1 ? 2.0 : 1.0) * c2 * amp * amp * life;
 }
 
 template <int Dim>
@@ -407,6 +435,40 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
         if (!(m.strength > 0) || 20 * std::log10(m.strength / strongest) < opt.minDb)
             continue;
         kept.push_back(m);
+    }
+    if (opt.maxError > 0 && !kept.empty()) {
+        // each mode's energy in the outputs (sceneEnergy); the total over every mode
+        const double N = std::max(1.0, opt.seconds * opt.sampleRate);
+        std::vector<double> e(kept.size());
+        double total = 0;
+        for (const Kept& m : modes)
+            total += sceneEnergy(M, m.k, m.weight, h.inlets, h.outlets, T, N);
+        for (std::size_t j = 0; j < kept.size(); ++j)
+            e[j] = sceneEnergy(M, kept[j].k, kept[j].weight, h.inlets, h.outlets, T, N);
+        // what maxHz and minDb already left out counts against the budget
+        double dropped = total;
+        for (double v : e)
+            dropped -= v;
+        dropped = std::max(0.0, dropped);
+        std::vector<std::size_t> order(kept.size());
+        for (std::size_t j = 0; j < order.size(); ++j)
+            order[j] = j;
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return e[a] < e[b]; });
+        std::vector<bool> drop(kept.size(), false);
+        const double budget = opt.maxError * opt.maxError * total;
+        for (std::size_t j = 0; j + 1 < order.size(); ++j) { // the strongest mode stays
+            if (dropped + e[order[j]] > budget)
+                break;
+            dropped += e[order[j]];
+            drop[order[j]] = true;
+            ++sum.sceneDropped;
+        }
+        std::vector<Kept> reduced;
+        for (std::size_t j = 0; j < kept.size(); ++j)
+            if (!drop[j])
+                reduced.push_back(kept[j]);
+        kept.swap(reduced);
+        sum.predictedError = total > 0 ? std::sqrt(dropped / total) : 0.0;
     }
     std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) { return a.hz < b.hz; });
     sum.kept = int(kept.size());

@@ -444,3 +444,139 @@ TEST(Modal, CriticalDampingGoesToTheGeneralPath) {
     expectSameModes(decompose(model, true, a), decompose(model, false, b), 1e-7, 1e-9);
     EXPECT_TRUE(a.classical);
 }
+
+namespace {
+
+// The impulse response (a unit force on every inlet for the first sample, then 0) of a
+// modes buffer: the first outlet's samples.
+std::vector<double> impulseResponse(const std::vector<float>& modes, int nSamples) {
+    mss::modal::ModesHeader h;
+    mss::Error err;
+    EXPECT_TRUE(mss::modal::readModesHeader(modes.data(), long(modes.size()), h, err));
+    std::vector<char> mem(mss::modal::ModalBank::bytesNeeded(h));
+    mss::modal::ModalBank bank;
+    EXPECT_TRUE(bank.init(mem.data(), mem.size(), modes.data(), h));
+    std::vector<float> out(std::size_t(std::max(h.outlets, 1)));
+    std::vector<float*> outs;
+    for (float& o : out)
+        outs.push_back(&o);
+    float force = 1.f;
+    std::vector<mss::Signal> in(std::size_t(std::max(h.inlets, 1)), mss::Signal { &force, 0 });
+    std::vector<double> y;
+    for (int s = 0; s < nSamples; ++s) {
+        bank.process(in.data(), outs.data(), 1);
+        y.push_back(out[0]);
+        force = 0.f;
+    }
+    return y;
+}
+
+double relativeRms(const std::vector<double>& a, const std::vector<double>& ref) {
+    double e = 0, r = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+        e += (a[i] - ref[i]) * (a[i] - ref[i]);
+        r += ref[i] * ref[i];
+    }
+    return std::sqrt(e / r);
+}
+
+} // namespace
+
+// Reduction by the scene (issue 18, maxError): a fixed string of 15 masses (K 0.25, no
+// loss) struck and heard at mass 4. Analytic: mode j's shape there is sin(4 j pi / 16), its
+// frequency w_j = 2 sqrt(K) sin(j pi / 32) per step, and its energy in the output over a
+// horizon (undamped: the same for every mode) sin^4(4 j pi / 16) / w_j^2. Dropping the
+// weakest while the dropped share stays <= maxError^2 gives the kept set and the predicted
+// error sqrt(dropped / total); the modes at the nodes (j = 4, 8, 12) carry nothing.
+TEST(Modal, SceneReductionKeepsWhatTheSceneHearsAnalytic) {
+    const int n = 15, pick = 4;
+    const double K = 0.25;
+    std::vector<double> e;
+    double total = 0;
+    for (int j = 1; j <= n; ++j) {
+        const double phi = std::sin(pick * j * kPi / (n + 1)), w = 2 * std::sqrt(K) * std::sin(j * kPi / (2.0 * (n + 1)));
+        e.push_back(std::pow(phi, 4) / (w * w));
+        total += e.back();
+    }
+    for (double maxError : { 0.01, 0.05, 0.2 }) {
+        std::vector<double> sorted = e;
+        std::sort(sorted.begin(), sorted.end());
+        double dropped = 0;
+        int kept = n;
+        for (int j = 0; j + 1 < n; ++j) {
+            if (dropped + sorted[std::size_t(j)] > maxError * maxError * total)
+                break;
+            dropped += sorted[std::size_t(j)];
+            --kept;
+        }
+        mss::modal::Options opt;
+        opt.maxError = maxError;
+        opt.seconds = 1.0;
+        mss::modal::Summary sum;
+        std::vector<double> hz = hzOf(modesOf(chain(1, n, float(K), 0.f, 0.f, pick, 0).pack(), opt, sum));
+        EXPECT_EQ(sum.kept, kept) << maxError;
+        EXPECT_NEAR(sum.predictedError, std::sqrt(dropped / total), 1e-6 * maxError) << maxError;
+        EXPECT_LE(sum.predictedError, maxError);
+        if (maxError >= 0.2)
+            EXPECT_LT(kept, 12) << "the reduction drops modes beyond the 3 at the nodes";
+        for (double f : hz) // never a mode at a node
+            for (int j : { 4, 8, 12 })
+                EXPECT_GT(std::abs(f - 2 * std::sqrt(K) * std::sin(j * kPi / 32.0) * kRate / (2 * kPi)), 1.0) << j;
+    }
+}
+
+// A string plucked at its middle (a symmetric triangle) and heard there: the even modes
+// have a node at the middle, so with the coupling threshold off (minDb -1000) the scene
+// reduction alone, at any maxError > 0, keeps only odd modes; all 8 of them at 1e-9.
+TEST(Modal, PluckedAndHeardAtTheMiddleKeepsNoEvenModes) {
+    const int n = 15, mid = 8;
+    std::vector<float> x0;
+    for (int i = 1; i <= n; ++i)
+        x0.push_back(0.01f * float(i <= mid ? i : n + 1 - i) / float(mid));
+    mss::modal::Options opt;
+    opt.minDb = -1000;
+    mss::modal::Summary sum;
+    modesOf(chain(1, n, 0.25f, 0.f, 0.f, mid, 0, x0).pack(), opt, sum);
+    EXPECT_GT(sum.kept, 8) << "without the reduction, the even modes' rounding-level couplings pass minDb -1000";
+    opt.maxError = 1e-9;
+    std::vector<double> hz = hzOf(modesOf(chain(1, n, 0.25f, 0.f, 0.f, mid, 0, x0).pack(), opt, sum));
+    EXPECT_EQ(sum.kept, 8);
+    for (double f : hz) {
+        int best = 0;
+        double gap = 1e300;
+        for (int j = 1; j <= n; ++j) {
+            const double fj = 2 * 0.5 * std::sin(j * kPi / 32.0) * kRate / (2 * kPi);
+            if (std::abs(f - fj) < gap) {
+                gap = std::abs(f - fj);
+                best = j;
+            }
+        }
+        EXPECT_LT(gap, 0.01) << f;
+        EXPECT_EQ(best % 2, 1) << "mode " << best << " (" << f << " Hz) is even";
+    }
+}
+
+// The predicted error against the measured one: the impulse response of the reduced modes
+// against the full set's, over the horizon, for a lossless and a lossy string (the decay
+// weights the energies), struck and heard off-centre. Within 15 % of the prediction (the
+// prediction leaves out the modes' cross terms) and within maxError.
+TEST(Modal, SceneReductionErrorAsPredictedMeasured) {
+    for (float D : { 0.f, 0.002f }) {
+        for (double maxError : { 0.03, 0.1, 0.3 }) {
+            mss::modal::Options full, opt;
+            full.seconds = opt.seconds = 1.0;
+            opt.maxError = maxError;
+            mss::modal::Summary sf, sr;
+            const auto model = chain(1, 24, 0.2f, D, 0.f, 5, 0).pack();
+            const std::vector<double> yf = impulseResponse(modesOf(model, full, sf), 48000);
+            const std::vector<double> yr = impulseResponse(modesOf(model, opt, sr), 48000);
+            const double measured = relativeRms(yr, yf);
+            if (maxError >= 0.1)
+                EXPECT_LT(sr.kept, sf.kept) << D << " " << maxError;
+            if (sr.predictedError > 1e-3)
+                EXPECT_NEAR(measured, sr.predictedError, 0.15 * sr.predictedError) << "D " << D << ", maxError " << maxError
+                                                                               << ": kept " << sr.kept << " of " << sf.kept;
+            EXPECT_LE(measured, 1.05 * maxError);
+        }
+    }
+}
