@@ -37,7 +37,7 @@ MSSModal : MultiOutUGen {
 }
 
 MSSModes {
-	var <model, <buffer, <maxHz, <minDb, <loops, <numModes, <totalModes;
+	var <model, <buffer, <maxHz, <minDb, <loops, <numModes, <totalModes, <maxError, <predictedError;
 
 	// Makes the modes of model (loaded: model.buffer) into a new Buffer on server: modes
 	// above maxHz (0: none) or coupled more than -minDb dB below the strongest mode (to the
@@ -47,14 +47,29 @@ MSSModes {
 	// (mobile masses x axes; 0: the server's defaults, 1200 with classical damping, 300
 	// otherwise; a number: the cap for both), as the decomposition's time grows as its
 	// cube and holds up the server's non-real-time thread.
-	*new { |model, server, maxHz = 0, minDb = -200, loops = 1, action, maxDofs = 0|
-		^super.newCopyArgs(model.asMSSModel).prMake(server ? Server.default, maxHz, minDb, loops, action, maxDofs)
+	// maxError (> 0): the reduction by the scene (issue 18): the modes that the model's
+	// inlets excite and its outlets hear least (their energy in the outputs for an impulse
+	// on every inlet and the initial state, weighted by their decay over `seconds`) are
+	// dropped while the outputs' relative RMS error they leave out stays <= maxError;
+	// predictedError is that error (read back with numModes). MSSModes.maxErrorFor gives
+	// maxError from an accuracy Event.
+	*new { |model, server, maxHz = 0, minDb = -200, loops = 1, action, maxDofs = 0, maxError = 0, seconds = 10|
+		^super.newCopyArgs(model.asMSSModel).prMake(server ? Server.default, maxHz, minDb, loops, action, maxDofs,
+			maxError, seconds)
 	}
 
 	// The OSC messages that make modes of the model in buffer modelBufnum into buffer
 	// modesBufnum (for a Score: after the model's bufferMessages).
-	*messages { |modelBufnum, modesBufnum, maxHz = 0, minDb = -200, loops = 1, maxDofs = 0|
-		^[[\b_alloc, modesBufnum, 8, 1], [\b_gen, modesBufnum, "mssModes", modelBufnum, maxHz, minDb, loops, maxDofs]]
+	*messages { |modelBufnum, modesBufnum, maxHz = 0, minDb = -200, loops = 1, maxDofs = 0, maxError = 0, seconds = 10|
+		var gen = [\b_gen, modesBufnum, "mssModes", modelBufnum, maxHz, minDb, loops, maxDofs];
+		if(maxError > 0) { gen = gen ++ [maxError, seconds] };
+		^[[\b_alloc, modesBufnum, 8, 1], gen]
+	}
+
+	// The scene reduction's maxError for an accuracy Event (MSSModel.plan's): its
+	// sceneError (the outputs' relative RMS error allowed), else 1e-3 (-60 dB).
+	*maxErrorFor { |accuracy|
+		^(accuracy !? { accuracy[\sceneError] }) ? 1e-3
 	}
 
 	inlets { ^model.inlets }
@@ -62,18 +77,19 @@ MSSModes {
 
 	free { buffer !? { buffer.free }; buffer = nil }
 
-	prMake { |server, argMaxHz, argMinDb, argLoops, action, maxDofs|
+	prMake { |server, argMaxHz, argMinDb, argLoops, action, maxDofs, argMaxError = 0, seconds = 10|
 		var read, modelBufnum = model.loadedBufnum("MSSModes");
-		maxHz = argMaxHz; minDb = argMinDb; loops = argLoops;
+		maxHz = argMaxHz; minDb = argMinDb; loops = argLoops; maxError = argMaxError;
 		buffer = Buffer(server, 8, 1);
-		this.class.messages(modelBufnum, buffer.bufnum, maxHz, minDb, loops, maxDofs).do { |m| server.listSendMsg(m) };
+		this.class.messages(modelBufnum, buffer.bufnum, maxHz, minDb, loops, maxDofs, maxError, seconds).do { |m| server.listSendMsg(m) };
 		// b_getn runs at once, the BufGen later on the non-real-time thread: read the header
 		// after a sync (a getn sent with the BufGen found the Buffer still empty)
 		read = {
 			server.sync;
-			buffer.getn(0, 6, { |v|
+			buffer.getn(0, 8, { |v|
 				numModes = v[2].asInteger;
 				totalModes = v[5].asInteger;
+				predictedError = v[7];
 				action.value(this)
 			});
 			server.sync;

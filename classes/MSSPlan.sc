@@ -245,7 +245,7 @@ MSSPlan {
 
 	// A request, checked: an Event with any of cents, upTo, t60, drift, seconds.
 	*prRequest { |accuracy|
-		var known = #[\cents, \upTo, \t60, \drift, \seconds, \sampleRate, \modal, \integrators, \maxSubsteps, \precision, \front];
+		var known = #[\cents, \upTo, \t60, \drift, \seconds, \sampleRate, \modal, \integrators, \maxSubsteps, \precision, \front, \sceneError];
 		if(accuracy.isKindOf(Dictionary).not) {
 			Error("plan: accuracy is an Event such as (cents: 1, upTo: 5000, t60: 0.02, drift: 1e-3, seconds: 60), not %".format(accuracy)).throw
 		};

@@ -1,7 +1,7 @@
 // MSSModal: modal synthesis of a linear MSS model, and the `mssModes` BufGen that makes
 // its modes (plugins/engine/mss_modal.hpp).
 //
-// /b_gen modesBuf "mssModes" modelBuf maxHz minDb loops [maxDofs]
+// /b_gen modesBuf "mssModes" modelBuf maxHz minDb loops [maxDofs [maxError [seconds]]]
 //   runs on the server's non-real-time thread (an asynchronous command, in order in an
 //   NRT score): eigen-decomposes the model in modelBuf and writes the modes kept into
 //   modesBuf (reallocated to fit). Posts how many modes were kept of how many. A model
@@ -9,6 +9,8 @@
 //   grows as their cube and holds up the NRT thread. maxDofs 0 or absent: the defaults,
 //   modal::kDefaultMaxDofs for classical damping (the symmetric decomposition), and
 //   modal::kDefaultMaxDofsGeneral for any other; a maxDofs given is the cap for both.
+//   maxError > 0: the reduction by the scene (modal::Options::maxError; seconds its
+//   horizon, default 10); header field 7 holds its predicted error.
 //
 // MSSModal inputs (mirror MSSModal.sc):
 //   0 bufnum     ir  modes Buffer
@@ -20,6 +22,7 @@
 #include "SC_PlugIn.hpp"
 #include "mss_modal.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <new>
@@ -39,6 +42,11 @@ void modesGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
     const int maxDofs = msg->geti(0);
     if (maxDofs > 0)
         opt.setCap(maxDofs);
+    const float maxError = msg->getf(0.f), seconds = msg->getf(10.f);
+    if (std::isfinite(maxError) && maxError > 0.f)
+        opt.maxError = double(maxError);
+    if (std::isfinite(seconds) && seconds > 0.f)
+        opt.seconds = double(seconds);
     opt.sampleRate = world->mSampleRate;
     std::vector<float> out;
     modal::Summary sum;
@@ -57,6 +65,9 @@ void modesGen(World* world, SndBuf* buf, sc_msg_iter* msg) {
     if (ok) {
         Print("mssModes: %d of %d modes kept (%s)\n", sum.kept, sum.total,
               sum.classical ? "classical damping: symmetric decomposition" : "general decomposition");
+        if (opt.maxError > 0)
+            Print("mssModes: the scene's reduction dropped %d modes; predicted error %g (relative RMS of the outputs)\n",
+                  sum.sceneDropped, sum.predictedError);
     } else {
         Print("mssModes: %s; no modes written\n", err.text());
         modal::noModes(opt, out);

@@ -18,7 +18,8 @@
 //
 // Modes buffer (floats):
 //   header (8)  0 magic 7337  1 version 1  2 modes kept  3 inlets  4 outlets
-//               5 modes before truncation  6 steps per sample  7 0
+//               5 modes before truncation  6 steps per sample  7 the scene reduction's
+//               predicted error (Options::maxError; 0: none)
 //   offsets     one per outlet: the outputs at equilibrium
 //   modes       per mode: p (re hi, re lo, im hi, im lo: e^(lambda T) in double as two
 //               floats each), g (re, im), weight (2: a conjugate pair, 1: real),
@@ -474,7 +475,7 @@ bool compute(const float* data, long size, const ModelHeader& h, const Options& 
     sum.kept = int(kept.size());
 
     out.assign({ kMagic, float(kVersion), float(kept.size()), float(h.inlets), float(h.outlets), float(sum.total),
-                 float(opt.stepsPerSample), 0.f });
+                 float(opt.stepsPerSample), float(sum.predictedError) });
     for (int o = 0; o < h.outlets; ++o)
         out.push_back(float(offset[std::size_t(o)]));
     auto split = [&](double v) {

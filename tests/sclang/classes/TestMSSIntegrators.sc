@@ -38,6 +38,10 @@ TestMSSIntegrators : UnitTest {
 		var msgs = MSSModes.messages(3, 7, 5000, -60, 2);
 		this.assertEquals(msgs, [[\b_alloc, 7, 8, 1], [\b_gen, 7, "mssModes", 3, 5000, -60, 2, 0]], "alloc, then the BufGen");
 		this.assertEquals(MSSModes.messages(3, 7, 0, -200, 1, 1000).last.last, 1000, "the size cap raised");
+		this.assertEquals(MSSModes.messages(3, 7, 0, -200, 1, 0, 0.01, 2).last, [\b_gen, 7, "mssModes", 3, 0, -200, 1, 0, 0.01, 2],
+			"the scene's reduction: maxError and seconds appended");
+		this.assertEquals(MSSModes.maxErrorFor((sceneError: 0.02)), 0.02, "maxError from the accuracy");
+		this.assertEquals(MSSModes.maxErrorFor(nil), 1e-3, "by default -60 dB");
 	}
 
 	// MSSModel.stability (the theory) against MSS1D (measured): an oscillator K/M just
