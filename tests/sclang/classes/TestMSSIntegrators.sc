@@ -66,6 +66,27 @@ TestMSSIntegrators : UnitTest {
 		};
 	}
 
+	// Stability at the extremes (issue 18, item 4; the full grid: bench/stability_grid.scd,
+	// bench/REPORT_stability.md), the smoke version: masses 1e-9, 1, 1e9, K 1 and 1e6, every
+	// integrator in float and double. Nothing non-finite reaches the bus; for links (pow 1)
+	// the estimate's verdict is what the render does (stable: bounded; unstable: muted or
+	// held at the bounds), and the implicit scheme is stable and bounded in every cell. An
+	// NLlink of pow 5: finite on the bus (the estimate's verdict is not checked: it leaves
+	// NLlinks out, see the report).
+	test_stability_grid_smoke {
+		var rows = MSSTestUtil.stabilityGrid([1e-9, 1, 1e9], [1, 1e6], [1, 5], nil, nil);
+		this.assertEquals(rows.size, 3 * 2 * 2 * 8, "every cell rendered");
+		rows.do { |r|
+			var what = "M %, K %, pow %, % %-bit".format(r[\mass], r[\k], r[\pow], r[\integrator], r[\precision]);
+			this.assert(r[\finite], what ++ ": every sample on the bus finite");
+			if(r[\pow] == 1) {
+				this.assert(r[\stable] == (r[\outcome] == \bounded), what ++ ": estimate % and render %".format(
+					if(r[\stable]) { "stable" } { "unstable" }, r[\outcome]));
+				if(r[\integrator] == \implicit) { this.assert(r[\stable] and: { r[\outcome] == \bounded }, what ++ ": implicit stable") };
+			};
+		};
+	}
+
 	// \implicit: header code 3, and the model's messages end with the BufGen that makes
 	// its factor on the server (load and every Score send them).
 	test_implicit_messages {
