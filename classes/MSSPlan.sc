@@ -24,6 +24,32 @@
 
 MSSPlan {
 	classvar <theta = 1.3512071919596576340476878089715;
+	// the stiffness eigenvalues of the models planned lately, by content (prEigenvalues:
+	// seconds for a few hundred masses of no closed form; a second plan of the same model,
+	// e.g. MSS1D.ar(accuracy:) after model.plan, or several requests, reuses them)
+	classvar eigenCache, eigenOrder;
+	*clearCache { eigenCache = nil; eigenOrder = nil }
+
+	// The model's stiffness eigenvalues for structure s (MSSModel.prEigenvalues), cached by
+	// the content they depend on (dimension, structure, masses, links, NLlinks): an edit to
+	// the model makes a new key. The last 8 are kept.
+	*prEigenvalues { |model, s|
+		var key = [model.dim, s[\kind], s[\masses].copy, s[\links].copy, s[\flexLinks].copy, s[\nlLinks].copy,
+			s[\borders].copy, s[\size].copy,
+			model.masses.collect { |e| [e[\m], e[\x].copy] },
+			model.links.collect { |l| [l[\m1], l[\m2], l[\k], l[\d], l[\l0]] },
+			model.nlLinks.collect { |l| [l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlPow], l[\nlL0]] }];
+		var mus;
+		eigenCache = eigenCache ?? { Dictionary.new };
+		eigenOrder = eigenOrder ?? { List.new };
+		mus = eigenCache[key];
+		if(mus.notNil) { ^mus.copy };
+		mus = model.prEigenvalues(s);
+		eigenCache[key] = mus.copy;
+		eigenOrder.add(key);
+		if(eigenOrder.size > 8) { eigenCache.removeAt(eigenOrder.removeAt(0)) };
+		^mus
+	}
 
 	*schemes { ^#[\pmpd, \verlet, \forestRuth, \implicit] }
 	*substepGrid { ^#[1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64] }
@@ -298,7 +324,7 @@ MSSPlan {
 				(kind: \model, masses: all, links: Array.series(links.size), flexLinks: [],
 					nlLinks: Array.series(nlLinks.size)) }
 		} { this.prStructure(structure) };
-		mus = this.prEigenvalues(s);
+		mus = MSSPlan.prEigenvalues(this, s);
 		mus = mus.select { |mu| mu > (1e-9 * (mus.maxItem ? 0).abs.max(1e-30)) };
 		damp = this.prDampingOf(s);
 		modes = mus.collect { |mu|

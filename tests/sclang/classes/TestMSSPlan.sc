@@ -303,4 +303,32 @@ TestMSSPlan : UnitTest {
 		File.delete(path);
 		this.assert({ MSSPlan.plotFront(nil, path) }.try { |e| e.isKindOf(Error) } == true, "no plan: an error");
 	}
+
+	// The eigenvalue cache (MSSPlan.prEigenvalues): a second plan of the same model gives the
+	// same plan; an edit to a link is a new key (the plan follows it: as a fresh model built
+	// with the edit plans it).
+	test_plan_cache_follows_edits {
+		var make = { |k3|
+			var m = MSSModel(1), r = 0.37;
+			40.do { |i| r = (r * 3.7 * (1 - r)); m.addMass(1 + r, [0]) };
+			m.addMass(0, [0]);
+			40.do { |i| m.addLink(i, if(i == 39) { 40 } { i + 1 }, 0.05 + (0.01 * (i % 3)), 0) };
+			(0, 4 .. 36).do { |i| m.addLink(i, 40, 0.02, 0) };
+			m.links[3][\k] = k3;
+			m
+		};
+		var m = make.(0.05), p1, p2, p3, fresh;
+		MSSPlan.clearCache;
+		p1 = m.plan((cents: 5, modal: false));
+		p2 = m.plan((cents: 5, modal: false));
+		this.assertEquals(p2[\message], p1[\message], "the same plan from the cache");
+		this.assertEquals(p2[\candidates].collect { |c| c[\predicted][\cents] }, p1[\candidates].collect { |c| c[\predicted][\cents] },
+			"the same predictions");
+		m.links[3][\k] = 0.9;
+		p3 = m.plan((cents: 5, modal: false));
+		MSSPlan.clearCache;
+		fresh = make.(0.9).plan((cents: 5, modal: false));
+		this.assertEquals(p3[\message], fresh[\message], "after an edit: the plan of the edited model");
+		this.assert(p3[\message] != p1[\message], "which differs from the first");
+	}
 }
