@@ -150,7 +150,7 @@ private:
             return MSS_UNIT_FAIL(L::name, "not enough real-time memory for %d masses (%.1f KB needed); raise "
                                  "ServerOptions.memSize", s.numMasses(), double(bytes) / 1024.0);
         const Isa isa = Dim == 1 && !gIsaForced ? bestStringIsa(gIsa, s.size[0]) : gIsa;
-        auto input = [this](int i) { return in0(i); };
+        auto input = [this](int i) { return inputValue(i); };
         return mHost.create(mMemory, bytes, isa, double(sampleRate()) * double(s.loops), input, L::Param0, err)
             || fail(err.text());
     }
@@ -160,16 +160,22 @@ private:
 
     // ---- running ----
 
+    // Input i's current scalar value (a T60 of +inf: undamped, CoeffBlock::input).
+    float inputValue(int i) const {
+        const bool coefficient = i >= L::Param0 && i < L::Param0 + 4;
+        return coefficient ? CoeffBlock::input(mHost.shape().physical, i - L::Param0, in0(i)) : in0(i);
+    }
+
     // Input i as a signal for this block: audio rate as is, control rate ramped.
     Signal signalOf(int i, int nSamples) {
         float* last = mHost.lastValues();
         if (isAudioRateIn(i))
             return { in(i), 1 };
         if (isControlRateIn(i) && nSamples > 1) {
-            float to = in0(i);
+            float to = inputValue(i);
             return unit::rampedSignal(mHost.rampOf(i), last[i], finite(to) ? to : last[i], nSamples);
         }
-        float v = in0(i);
+        float v = inputValue(i);
         if (finite(v))
             last[i] = v;
         return { last + i, 0 };

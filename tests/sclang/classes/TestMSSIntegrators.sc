@@ -38,6 +38,10 @@ TestMSSIntegrators : UnitTest {
 		var msgs = MSSModes.messages(3, 7, 5000, -60, 2);
 		this.assertEquals(msgs, [[\b_alloc, 7, 8, 1], [\b_gen, 7, "mssModes", 3, 5000, -60, 2, 0]], "alloc, then the BufGen");
 		this.assertEquals(MSSModes.messages(3, 7, 0, -200, 1, 1000).last.last, 1000, "the size cap raised");
+		this.assertEquals(MSSModes.messages(3, 7, 0, -200, 1, 0, 0.01, 2).last, [\b_gen, 7, "mssModes", 3, 0, -200, 1, 0, 0.01, 2],
+			"the scene's reduction: maxError and seconds appended");
+		this.assertEquals(MSSModes.maxErrorFor((sceneError: 0.02)), 0.02, "maxError from the accuracy");
+		this.assertEquals(MSSModes.maxErrorFor(nil), 1e-3, "by default -60 dB");
 	}
 
 	// MSSModel.stability (the theory) against MSS1D (measured): an oscillator K/M just
@@ -59,6 +63,27 @@ TestMSSIntegrators : UnitTest {
 					"% x%, K/M = % x limit: rendered %, estimate: %".format(c[0], c[1], f,
 						if(grows) { "growing" } { "bounded" }, m.stability[\message]));
 			}
+		};
+	}
+
+	// Stability at the extremes (issue 18, item 4; the full grid: bench/stability_grid.scd,
+	// bench/REPORT_stability.md), the smoke version: masses 1e-9, 1, 1e9, K 1 and 1e6, every
+	// integrator in float and double. Nothing non-finite reaches the bus; for links (pow 1)
+	// the estimate's verdict is what the render does (stable: bounded; unstable: muted or
+	// held at the bounds), and the implicit scheme is stable and bounded in every cell. An
+	// NLlink of pow 5: finite on the bus (the estimate's verdict is not checked: it leaves
+	// NLlinks out, see the report).
+	test_stability_grid_smoke {
+		var rows = MSSTestUtil.stabilityGrid([1e-9, 1, 1e9], [1, 1e6], [1, 5], nil, nil);
+		this.assertEquals(rows.size, 3 * 2 * 2 * 8, "every cell rendered");
+		rows.do { |r|
+			var what = "M %, K %, pow %, % %-bit".format(r[\mass], r[\k], r[\pow], r[\integrator], r[\precision]);
+			this.assert(r[\finite], what ++ ": every sample on the bus finite");
+			if(r[\pow] == 1) {
+				this.assert(r[\stable] == (r[\outcome] == \bounded), what ++ ": estimate % and render %".format(
+					if(r[\stable]) { "stable" } { "unstable" }, r[\outcome]));
+				if(r[\integrator] == \implicit) { this.assert(r[\stable] and: { r[\outcome] == \bounded }, what ++ ": implicit stable") };
+			};
 		};
 	}
 
