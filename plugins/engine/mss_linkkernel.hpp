@@ -513,33 +513,166 @@ template <int Dim, typename Real> void accumulate(Kernel k, const AccumArgs<Dim,
     accumulateSse2<Dim, Real>(p);
 }
 
+// Slice c of the lists of masses (its 8 masses m0 = 8c ..), its rows from rows[pos];
+// returns the position after them. A slice whose padding would more than double it gets
+// width -1 (the lists) and no rows.
+inline int buildSlice(int c, const std::int32_t* start, const std::int32_t* inc, std::int32_t pad, int pos,
+                      std::int32_t* sliceStart, std::int32_t* width, std::int32_t* rows) {
+    const int m0 = c * kLanes;
+    int maxDeg = 0;
+    for (int l = 0; l < kLanes; ++l) {
+        const int d = start[m0 + l + 1] - start[m0 + l];
+        maxDeg = d > maxDeg ? d : maxDeg;
+    }
+    const int ends = start[m0 + kLanes] - start[m0];
+    sliceStart[c] = pos;
+    if (kLanes * maxDeg > 2 * ends + 2 * kLanes) {
+        width[c] = -1;
+        return pos;
+    }
+    width[c] = maxDeg;
+    for (int j = 0; j < maxDeg; ++j)
+        for (int l = 0; l < kLanes; ++l) {
+            const int s = start[m0 + l], d = start[m0 + l + 1] - s;
+            rows[pos++] = j < d ? inc[s + j] : pad;
+        }
+    return pos;
+}
+
 // Builds the slices from the lists of masses [0, masses): rows has room for
 // 2 * ends + 2 * kLanes * (masses / kLanes + 1) entries (ends = 2 * links), the bound of
 // slices padded at most to twice their shares plus 2 rows; pad is the -0 slot.
 inline void buildSlices(int masses, const std::int32_t* start, const std::int32_t* inc, std::int32_t pad,
                         std::int32_t* sliceStart, std::int32_t* width, std::int32_t* rows) {
     int pos = 0;
-    for (int c = 0; c < masses / kLanes; ++c) {
-        const int m0 = c * kLanes;
-        int maxDeg = 0;
-        for (int l = 0; l < kLanes; ++l) {
-            const int d = start[m0 + l + 1] - start[m0 + l];
-            maxDeg = d > maxDeg ? d : maxDeg;
-        }
-        const int ends = start[m0 + kLanes] - start[m0];
-        sliceStart[c] = pos;
-        if (kLanes * maxDeg > 2 * ends + 2 * kLanes) {
-            width[c] = -1;
-            continue;
-        }
-        width[c] = maxDeg;
-        for (int j = 0; j < maxDeg; ++j)
-            for (int l = 0; l < kLanes; ++l) {
-                const int s = start[m0 + l], d = start[m0 + l + 1] - s;
-                rows[pos++] = j < d ? inc[s + j] : pad;
-            }
-    }
+    for (int c = 0; c < masses / kLanes; ++c)
+        pos = buildSlice(c, start, inc, pad, pos, sliceStart, width, rows);
 }
+
+// ---- one tier's incidence, kept valid under live edits (issue 16 item 2) ----
+//
+// The lists cover the links [0, links) and the masses [0, masses); links added after
+// them (the tail, [links, n)) are added after pass 2 one at a time in link order
+// (addTail), which is where their shares come in each mass's sum, so the samples stay
+// those of the one-link-at-a-time loop. Edits never rebuild everything on the real-time
+// thread in one go:
+//  - an added link joins the tail, O(1); when the tail passes 256 + links / 8 links it
+//    is merged into the lists (merge: a sequential move of the lists plus a counting
+//    sort of the tail alone, O(masses + ends) with no scattered pass over every link);
+//  - a deleted mass (pmpd's delMass, with the links it takes along) renumbers the lists
+//    in one sequential pass (removeMass, with the old-to-new link index map);
+//  - the slices from the first one an edit touches are marked -1 (the lists) and rebuilt
+//    kSliceBudget slices per step (buildSlicesStep): every slice is always either exact
+//    or the lists, so pass 2 is exact at every step.
+// The first build after a clear is a merge of every link as a tail.
+constexpr int kSliceBudget = 128; // slices (of kLanes masses) rebuilt per step
+
+struct Incidence {
+    std::int32_t* start = nullptr; // masses + 1
+    std::int32_t* inc = nullptr;
+    std::int32_t* sliceStart = nullptr;
+    std::int32_t* width = nullptr;
+    std::int32_t* rows = nullptr;
+    int masses = 0;    // masses the lists cover
+    int links = 0;     // links the lists cover; the others are the tail
+    int sliceFrom = 0; // slices [sliceFrom, masses / kLanes) are -1 and being rebuilt
+    bool valid = false;
+
+    void reset() {
+        masses = links = sliceFrom = 0;
+        start[0] = 0;
+        valid = true;
+    }
+
+    int slices() const { return masses / kLanes; }
+
+    void resetSlicesFrom(int c0) {
+        if (c0 < sliceFrom)
+            sliceFrom = c0;
+        for (int c = sliceFrom; c < slices(); ++c)
+            width[c] = -1;
+    }
+
+    bool tailDue(int n) const { return n - links > 256 + links / 8; }
+
+    // The tail [links, n) into the lists, which then cover nm masses. tmp: nm + 1 ints.
+    // off: the b shares' slot offset.
+    void merge(int nm, int n, const std::int32_t* A, const std::int32_t* B, int off, std::int32_t* tmp) {
+        const int nmOld = masses, l0 = links;
+        const int oldEnd = start[nmOld];
+        for (int m = 0; m < nm; ++m)
+            tmp[m] = 0;
+        int lowest = nmOld;
+        for (int i = l0; i < n; ++i) {
+            ++tmp[A[i]];
+            ++tmp[B[i]];
+            lowest = A[i] < lowest ? A[i] : lowest;
+            lowest = B[i] < lowest ? B[i] : lowest;
+        }
+        const int tail = 2 * (n - l0);
+        // from the last mass down: each list moves up by the tail ends of the masses before it
+        int suffix = 0, oldNext = oldEnd;
+        for (int m = nm - 1; m >= 0; --m) {
+            const int oldS = m < nmOld ? start[m] : oldEnd;
+            const int len = oldNext - oldS;
+            suffix += tmp[m];
+            const int newS = oldS + (tail - suffix);
+            for (int j = len - 1; j >= 0; --j) // dest >= source: backwards
+                inc[newS + j] = inc[oldS + j];
+            tmp[m] = newS + len; // where mass m's tail entries go
+            start[m] = newS;
+            oldNext = oldS;
+        }
+        start[nm] = oldEnd + tail;
+        for (int i = l0; i < n; ++i) {
+            inc[tmp[A[i]]++] = i;
+            inc[tmp[B[i]]++] = off + i;
+        }
+        masses = nm;
+        links = n;
+        const int c0 = (lowest < nmOld ? lowest : nmOld) / kLanes;
+        resetSlicesFrom(c0);
+    }
+
+    // Mass m deleted with the links it took along: remap[i] is link i's new index, or -1
+    // (removed), for every link i < links; covered: the links left of those.
+    void removeMass(int m, const std::int32_t* remap, int off, int covered) {
+        int w = 0, oldNext = start[0];
+        int out = 0;
+        for (int q = 0; q < masses; ++q) {
+            const int s = oldNext, e = start[q + 1];
+            oldNext = e;
+            if (q == m)
+                continue;
+            start[out++] = w;
+            for (int j = s; j < e; ++j) {
+                const int slot = inc[j];
+                const bool isB = slot >= off;
+                const int ni = remap[isB ? slot - off : slot];
+                if (ni >= 0)
+                    inc[w++] = isB ? off + ni : ni;
+            }
+        }
+        masses = out;
+        start[masses] = w;
+        links = covered;
+        sliceFrom = 0;
+        resetSlicesFrom(0);
+    }
+
+    // Rebuilds up to budget slices of those marked for it; pad: the -0 slot.
+    void buildSlicesStep(int budget, std::int32_t pad) {
+        const int end = slices();
+        if (sliceFrom >= end)
+            return;
+        int c = sliceFrom;
+        int pos = c == 0 ? 0 : sliceStart[c - 1] + (width[c - 1] > 0 ? width[c - 1] * kLanes : 0);
+        const int stop = end - c > budget ? c + budget : end;
+        for (; c < stop; ++c)
+            pos = buildSlice(c, start, inc, pad, pos, sliceStart, width, rows);
+        sliceFrom = c;
+    }
+};
 
 } // namespace linkkernel
 } // namespace mss

@@ -177,8 +177,8 @@ public:
         mNumRuns = 0;
         mChainLinks = 0;
         mRunsValid = true;
-        mIncidenceValid = false;
-        mNIncidenceValid = false;
+        mLInc.valid = false;
+        mNInc.valid = false;
         for (int a = 0; a < Dim; ++a) {
             mMin[a] = kDefaultMin;
             mMax[a] = kDefaultMax;
@@ -233,8 +233,7 @@ public:
         if (mNumLinks >= mCap.links || !validMass(a) || !validMass(b))
             return -1;
         int i = mNumLinks++;
-        mRunsValid = false;
-        mIncidenceValid = false;
+        mRunsValid = false; // the incidence lists take the new link as their tail
         ++mDegree[a];
         ++mDegree[b];
         mLA[i] = a;
@@ -252,7 +251,6 @@ public:
         if (mNumNL >= mCap.nlLinks || !validMass(a) || !validMass(b))
             return -1;
         int i = mNumNL++;
-        mNIncidenceValid = false;
         ++mDegree[a];
         ++mDegree[b];
         mNA[i] = a;
@@ -633,13 +631,16 @@ public:
         if (!validMass(m))
             return false;
         auto shifted = [m](int q) { return q > m ? q - 1 : q; };
-        int kept = 0;
+        int kept = 0, covered = 0;
         for (int k = 0; k < mNumLinks; ++k) {
             if (mLA[k] == m || mLB[k] == m) {
                 --mDegree[mLA[k]];
                 --mDegree[mLB[k]];
+                mRemap[k] = -1;
                 continue;
             }
+            mRemap[k] = kept;
+            covered += k < mLInc.links;
             mLA[kept] = shifted(mLA[k]);
             mLB[kept] = shifted(mLB[k]);
             mLK[kept] = mLK[k];
@@ -650,13 +651,18 @@ public:
             ++kept;
         }
         mNumLinks = kept;
-        kept = 0;
+        if (mLInc.valid) // the lists renumbered in one pass, not rebuilt
+            mLInc.removeMass(m, mRemap, mCap.links, covered);
+        kept = covered = 0;
         for (int k = 0; k < mNumNL; ++k) {
             if (mNA[k] == m || mNB[k] == m) {
                 --mDegree[mNA[k]];
                 --mDegree[mNB[k]];
+                mRemap[k] = -1;
                 continue;
             }
+            mRemap[k] = kept;
+            covered += k < mNInc.links;
             mNA[kept] = shifted(mNA[k]);
             mNB[kept] = shifted(mNB[k]);
             mNK[kept] = mNK[k];
@@ -670,6 +676,8 @@ public:
             ++kept;
         }
         mNumNL = kept;
+        if (mNInc.valid)
+            mNInc.removeMass(m, mRemap, mCap.nlLinks, covered);
         // xlinks: from the last, so that each removal shifts only what follows it
         for (int k = mNumX - 1; k >= 0; --k)
             if (xlinkTouches(mXL[k], m))
@@ -709,8 +717,6 @@ public:
         }
         --mNumMasses;
         mRunsValid = false;
-        mIncidenceValid = false;
-        mNIncidenceValid = false;
         return true;
     }
 
@@ -799,6 +805,12 @@ public:
     // instruction set by default) or Scalar, the one-link-at-a-time loop. Same samples.
     void setLinkKernel(linkkernel::Kernel k) { mLinkKernel = linkkernel::supported(k) ? k : linkkernel::Kernel::Sse2; }
     linkkernel::Kernel linkKernel() const { return mLinkKernel; }
+    // Rebuilds the two-pass kernels' incidence lists now (the step does it by itself after
+    // a structure change; the benchmark times it alone).
+    void rebuildIncidence() {
+        buildIncidence();
+        buildNLIncidence();
+    }
 
     void setScheme(Scheme scheme, int substeps) {
         mScheme = scheme;
@@ -1131,8 +1143,7 @@ private:
     template <Damping DM> void twoPassLinkForces() {
         if (mNumLinks == 0)
             return;
-        if (!mIncidenceValid)
-            buildIncidence();
+        updateIncidence();
         linkkernel::PassArgs<Dim, Real> p;
         p.n = mNumLinks;
         p.a = mLA;
@@ -1154,78 +1165,63 @@ private:
     // Pass 2 (linkkernel::accumulate): each mass's shares in link order (a link's a share
     // before its b share), the order in which linkRange adds them, so each sum rounds the
     // same way.
-    void accumulateLinkShares() {
-        accumulateShares(mIncMasses, mIncStart, mInc, mSliceStart, mSliceWidth, mSliceRows, mScratch);
-    }
+    void accumulateLinkShares() { accumulateShares(mLInc, mNumLinks, mLA, mLB, mCap.links, mScratch); }
 
-    void accumulateShares(int masses, const std::int32_t* start, const std::int32_t* inc,
-                          const std::int32_t* sliceStart, const std::int32_t* width, const std::int32_t* rows,
-                          Real* const* share) {
+    // The lists' sums, then the tail's links (those added since the lists were last
+    // merged) one at a time in link order: each mass's shares in link order.
+    void accumulateShares(const linkkernel::Incidence& t, int n, const std::int32_t* A, const std::int32_t* B,
+                          int off, Real* const* share) {
         linkkernel::AccumArgs<Dim, Real> p;
-        p.masses = masses;
-        p.start = start;
-        p.inc = inc;
-        p.sliceStart = sliceStart;
-        p.width = width;
-        p.rows = rows;
+        p.masses = t.masses;
+        p.start = t.start;
+        p.inc = t.inc;
+        p.sliceStart = t.sliceStart;
+        p.width = t.width;
+        p.rows = t.rows;
         for (int k = 0; k < Dim; ++k) {
             p.share[k] = share[k];
             p.f[k] = mF[k];
         }
         linkkernel::accumulate<Dim, Real>(mLinkKernel, p);
+        for (int i = t.links; i < n; ++i)
+            for (int k = 0; k < Dim; ++k) {
+                mF[k][A[i]] += share[k][i];
+                mF[k][B[i]] += share[k][off + i];
+            }
     }
 
-    // The incidence list: for mass m, entries mInc[mIncStart[m] .. mIncStart[m + 1]),
-    // the slots of its shares in link order. A counting sort over the links, in place in
-    // the arena, O(masses + links): built at the first step after links were added (or
-    // the network cleared), on whichever thread steps, without allocating.
+    // The incidence lists: for mass m, entries inc[start[m] .. start[m + 1]), the slots
+    // of its shares in link order (linkkernel::Incidence). Kept valid under live edits in
+    // bounded work per step, without allocating (docs/guarantees.md): the first step after
+    // a clear merges every link (a counting sort, O(masses + links)), later additions
+    // wait in the tail until it is long, delMass renumbers the lists in place, and the
+    // slices are rebuilt kSliceBudget per step.
+    void updateIncidence() { updateTier(mLInc, mNumLinks, mLA, mLB, mCap.links, mScratch); }
+    void updateNLIncidence() { updateTier(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch); }
+
+    void updateTier(linkkernel::Incidence& t, int n, const std::int32_t* A, const std::int32_t* B, int off,
+                    Real* const* share) {
+        const int pad = 2 * off; // the -0 slot after both shares' ranges
+        if (!t.valid) {
+            t.reset();
+            for (int k = 0; k < Dim; ++k)
+                share[k][pad] = -Real(0);
+        }
+        if (t.links == 0 ? n > 0 : t.tailDue(n))
+            t.merge(mNumMasses, n, A, B, off, mIncTmp);
+        t.buildSlicesStep(linkkernel::kSliceBudget, pad);
+    }
+
+    // Everything at once (the benchmark: what one full build costs).
     void buildIncidence() {
-        const int pad = 2 * mCap.links; // the -0 slot after both shares' ranges
-        buildIncidenceOf(mNumMasses, mNumLinks, mLA, mLB, mCap.links, pad, mIncStart, mInc, mSliceStart,
-                         mSliceWidth, mSliceRows);
-        for (int k = 0; k < Dim; ++k)
-            mScratch[k][pad] = -Real(0);
-        mIncMasses = mNumMasses;
-        mIncidenceValid = true;
+        mLInc.valid = false;
+        updateIncidence();
+        mLInc.buildSlicesStep(1 << 30, 2 * mCap.links);
     }
-
-    // One tier's incidence (n links with ends A[i], B[i]; share slots i and off + i; pad
-    // the -0 slot) as lists and slices.
-    static void buildIncidenceOf(int nm, int n, const std::int32_t* A, const std::int32_t* B, int off, int pad,
-                                 std::int32_t* start, std::int32_t* inc, std::int32_t* sliceStart,
-                                 std::int32_t* width, std::int32_t* rows) {
-        for (int m = 0; m <= nm; ++m)
-            start[m] = 0;
-        for (int i = 0; i < n; ++i) {
-            ++start[A[i]];
-            ++start[B[i]];
-        }
-        int sum = 0;
-        for (int m = 0; m <= nm; ++m) {
-            const int c = start[m];
-            start[m] = sum;
-            sum += c;
-        }
-        for (int i = 0; i < n; ++i) {
-            inc[start[A[i]]++] = i;
-            inc[start[B[i]]++] = off + i;
-        }
-        for (int m = nm; m > 0; --m) // start[m] now holds mass m's end: shift back
-            start[m] = start[m - 1];
-        start[0] = 0;
-        linkkernel::buildSlices(nm, start, inc, pad, sliceStart, width, rows);
-    }
-
-    // The NLlinks' incidence: shares in mNScratch[k][i] (mass a) and [cap + i] (mass b),
-    // the -0 slot at 2 cap.
     void buildNLIncidence() {
-        const int pad = 2 * mCap.nlLinks;
-        buildIncidenceOf(mNumMasses, mNumNL, mNA, mNB, mCap.nlLinks, pad, mNIncStart, mNInc, mNSliceStart,
-                         mNSliceWidth, mNSliceRows);
-        for (int k = 0; k < Dim; ++k)
-            mNScratch[k][pad] = -Real(0);
-        mNIncMasses = mNumMasses;
-        mNIncidenceValid = true;
+        mNInc.valid = false;
+        updateNLIncidence();
+        mNInc.buildSlicesStep(1 << 30, 2 * mCap.nlLinks);
     }
 
     // 2D/3D: the rate of change of a link's length, L = |d| with d = x_b - x_a.
@@ -1428,8 +1424,7 @@ private:
     }
 
     template <Damping DM> void twoPassNLForces() {
-        if (!mNIncidenceValid)
-            buildNLIncidence();
+        updateNLIncidence();
         linkkernel::NLPassArgs<Dim, Real> p;
         p.n = mNumNL;
         p.a = mNA;
@@ -1448,7 +1443,7 @@ private:
         p.lMax = mNLMax;
         p.store = mNLStore;
         linkkernel::nlPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
-        accumulateShares(mNIncMasses, mNIncStart, mNInc, mNSliceStart, mNSliceWidth, mNSliceRows, mNScratch);
+        accumulateShares(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch);
     }
 
     // pmpd's mass update (the forces, DEnv included, are already accumulated).
@@ -1790,12 +1785,13 @@ private:
         mRunLen = arena.template take<std::int32_t>(nl);
         for (int a = 0; a < Dim; ++a)
             mScratch[a] = arena.template take<Real>(2 * nl + 1);
-        mIncStart = arena.template take<std::int32_t>(nm + 1);
-        mInc = arena.template take<std::int32_t>(2 * nl);
+        mLInc.start = arena.template take<std::int32_t>(nm + 1);
+        mLInc.inc = arena.template take<std::int32_t>(2 * nl);
         const std::size_t slices = nm / linkkernel::kLanes + 1;
-        mSliceStart = arena.template take<std::int32_t>(slices);
-        mSliceWidth = arena.template take<std::int32_t>(slices);
-        mSliceRows = arena.template take<std::int32_t>(4 * nl + 2 * linkkernel::kLanes * slices);
+        mLInc.sliceStart = arena.template take<std::int32_t>(slices);
+        mLInc.width = arena.template take<std::int32_t>(slices);
+        mLInc.rows = arena.template take<std::int32_t>(4 * nl + 2 * linkkernel::kLanes * slices);
+        mIncTmp = arena.template take<std::int32_t>(nm + 1);
         const std::size_t nn = static_cast<std::size_t>(cap.nlLinks);
         mNA = arena.template take<std::int32_t>(nn);
         mNB = arena.template take<std::int32_t>(nn);
@@ -1808,11 +1804,12 @@ private:
         mNLStore = arena.template take<Real>(nn);
         for (int a = 0; a < Dim; ++a)
             mNScratch[a] = arena.template take<Real>(2 * nn + 1);
-        mNIncStart = arena.template take<std::int32_t>(nm + 1);
-        mNInc = arena.template take<std::int32_t>(2 * nn);
-        mNSliceStart = arena.template take<std::int32_t>(slices);
-        mNSliceWidth = arena.template take<std::int32_t>(slices);
-        mNSliceRows = arena.template take<std::int32_t>(4 * nn + 2 * linkkernel::kLanes * slices);
+        mNInc.start = arena.template take<std::int32_t>(nm + 1);
+        mNInc.inc = arena.template take<std::int32_t>(2 * nn);
+        mNInc.sliceStart = arena.template take<std::int32_t>(slices);
+        mNInc.width = arena.template take<std::int32_t>(slices);
+        mNInc.rows = arena.template take<std::int32_t>(4 * nn + 2 * linkkernel::kLanes * slices);
+        mRemap = arena.template take<std::int32_t>(nl > nn ? nl : nn);
         mIn = arena.template take<InBinding>(static_cast<std::size_t>(cap.inBindings));
         mOut = arena.template take<OutBinding>(static_cast<std::size_t>(cap.outBindings));
         mParam = arena.template take<float>(static_cast<std::size_t>(cap.params));
@@ -1861,13 +1858,9 @@ private:
     int mChainLinks = 0; // links in chain runs
     bool mRunsValid = true;
     Real* mScratch[Dim] = {}; // per-link forces of a chain run, per axis; the two-pass kernel's shares (2 per link)
-    std::int32_t* mIncStart = nullptr; // the two-pass kernel's incidence list (buildIncidence)
-    std::int32_t* mInc = nullptr;
-    std::int32_t* mSliceStart = nullptr; // ... and as slices of masses (linkkernel::buildSlices)
-    std::int32_t* mSliceWidth = nullptr;
-    std::int32_t* mSliceRows = nullptr;
-    int mIncMasses = 0; // the masses it covers (those that existed when it was built)
-    bool mIncidenceValid = false;
+    linkkernel::Incidence mLInc; // the two-pass kernel's incidence lists and slices (buildIncidence)
+    std::int32_t* mIncTmp = nullptr; // masses + 1: a merge's cursors
+    std::int32_t* mRemap = nullptr; // links: delMass's old-to-new link indices
     linkkernel::Kernel mLinkKernel = linkkernel::Kernel::Sse2;
 
     std::int32_t* mNA = nullptr;
@@ -1880,13 +1873,7 @@ private:
     float* mNLMax = nullptr;
     Real* mNLStore = nullptr;
     Real* mNScratch[Dim] = {}; // the NLlinks' two-pass kernel: shares, incidence lists and slices
-    std::int32_t* mNIncStart = nullptr;
-    std::int32_t* mNInc = nullptr;
-    std::int32_t* mNSliceStart = nullptr;
-    std::int32_t* mNSliceWidth = nullptr;
-    std::int32_t* mNSliceRows = nullptr;
-    int mNIncMasses = 0;
-    bool mNIncidenceValid = false;
+    linkkernel::Incidence mNInc;
 
     InBinding* mIn = nullptr;
     OutBinding* mOut = nullptr;
