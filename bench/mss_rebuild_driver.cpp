@@ -2,7 +2,9 @@
 // (issue 16 item 2): the incidence rebuild (Network::buildIncidence / buildNLIncidence,
 // a counting sort over the links plus the slices, done at the first step after a change)
 // against one step of the same network and against a 64-sample block's real-time budget
-// at 48 kHz (1333 us); and the edits themselves (addLink, removeMass).
+// at 48 kHz (1333 us); and what the edits cost: addLink (joins the lists' tail), delMass
+// (the command, the step after it, which rebuilds the lists, and the steps after that,
+// while the slices are rebuilt a budget per step).
 //
 //   mss_rebuild_driver [REPS]   (default 15; the least time of REPS is kept)
 //
@@ -128,7 +130,8 @@ template <int Dim> void scene(const char* name, const Links& l, bool nl, int rep
         net.rebuildIncidence(); // both tiers: the empty one costs its masses' pass
     });
     const double step = least(reps, [&] { net.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
-    // an edit between two blocks and the block after it: addLink (or addNLLink) then a step
+    // an edit between two blocks and the block after it: addLink (or addNLLink), then a
+    // step (the link joins the incidence's tail: no rebuild)
     const double addStep = least(reps, [&] {
         const int a = 1, b = 2;
         if (nl) {
@@ -139,12 +142,26 @@ template <int Dim> void scene(const char* name, const Links& l, bool nl, int rep
         }
         net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
     });
-    // pmpd's delMass of a mass in the middle (the command alone: it moves the arrays down)
-    const double del = least(reps, [&] { net.removeMass(net.numMasses() / 2); });
-    const int links = nl ? net.numNLLinks() : net.numLinks(); // (after the deletions: a few less)
-    std::printf("| %s | %d | %d | %.1f | %.1f | %.2f | %.1f %% | %.1f | %.1f |\n", name, net.numMasses(), links,
+    // pmpd's delMass of a mass in the middle: the command alone (it moves the arrays down),
+    // the step after it (the lists rebuilt), and the mean of the 63 steps after that (the
+    // slices rebuilt 128 per step, pass 2 on the lists meanwhile)
+    double del = 1e30, after = 1e30, rest = 1e30;
+    const int masses0 = net.numMasses(), links0 = nl ? net.numNLLinks() : net.numLinks();
+    for (int r = 0; r < reps; ++r) {
+        double t0 = bench::cpuSeconds();
+        net.removeMass(net.numMasses() / 2);
+        double t1 = bench::cpuSeconds();
+        net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        double t2 = bench::cpuSeconds();
+        net.process(&silence, nullptr, 0, nullptr, 0, 63, 1);
+        double t3 = bench::cpuSeconds();
+        del = std::min(del, t1 - t0);
+        after = std::min(after, t2 - t1);
+        rest = std::min(rest, (t3 - t2) / 63);
+    }
+    std::printf("| %s | %d | %d | %.1f | %.1f | %.2f | %.1f %% | %.1f | %.1f | %.1f | %.1f |\n", name, masses0, links0,
                 rebuild * 1e6, step * 1e6, rebuild / step, 100.0 * rebuild * 1e6 / kBlockBudgetUs,
-                (addStep - step) * 1e6, del * 1e6);
+                (addStep - step) * 1e6, del * 1e6, (after - step) * 1e6, (rest - step) * 1e6);
 }
 
 } // namespace
@@ -152,9 +169,10 @@ template <int Dim> void scene(const char* name, const Links& l, bool nl, int rep
 int main(int argc, char** argv) {
     bench::flushDenormals();
     const int reps = argc > 1 ? std::atoi(argv[1]) : 15;
-    std::printf("| scene | masses | links | rebuild (us) | one step (us) | rebuild / step | rebuild / 64-sample "
-                "block at 48 kHz | addLink + step - step (us) | delMass (us) |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| scene | masses | links | full rebuild (us) | one step (us) | rebuild / step | rebuild / 64-sample "
+                "block at 48 kHz | addLink: its step's extra (us) | delMass command (us) | delMass: next step's extra "
+                "(us) | the 63 steps after: extra per step (us) |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     scene<2>("2D mesh 64 x 64", mesh2(64), false, reps);
     scene<3>("3D lattice 32^3", lattice3(32), false, reps);
     scene<2>("random 2D 32k masses, 100k links", random2(32768, 100000), false, reps);

@@ -559,8 +559,10 @@ inline void buildSlices(int masses, const std::int32_t* start, const std::int32_
 //  - an added link joins the tail, O(1); when the tail passes 256 + links / 8 links it
 //    is merged into the lists (merge: a sequential move of the lists plus a counting
 //    sort of the tail alone, O(masses + ends) with no scattered pass over every link);
-//  - a deleted mass (pmpd's delMass, with the links it takes along) renumbers the lists
-//    in one sequential pass (removeMass, with the old-to-new link index map);
+//  - a deleted mass (pmpd's delMass, with the links it takes along; it already moves
+//    every later element down) has the lists rebuilt at the next step, a merge of every
+//    link (about one step's work of the same network, bench/REPORT.md); renumbering the
+//    lists in place was measured slower than that;
 //  - the slices from the first one an edit touches are marked -1 (the lists) and rebuilt
 //    kSliceBudget slices per step (buildSlicesStep): every slice is always either exact
 //    or the lists, so pass 2 is exact at every step.
@@ -632,32 +634,6 @@ struct Incidence {
         links = n;
         const int c0 = (lowest < nmOld ? lowest : nmOld) / kLanes;
         resetSlicesFrom(c0);
-    }
-
-    // Mass m deleted with the links it took along: remap[i] is link i's new index, or -1
-    // (removed), for every link i < links; covered: the links left of those.
-    void removeMass(int m, const std::int32_t* remap, int off, int covered) {
-        int w = 0, oldNext = start[0];
-        int out = 0;
-        for (int q = 0; q < masses; ++q) {
-            const int s = oldNext, e = start[q + 1];
-            oldNext = e;
-            if (q == m)
-                continue;
-            start[out++] = w;
-            for (int j = s; j < e; ++j) {
-                const int slot = inc[j];
-                const bool isB = slot >= off;
-                const int ni = remap[isB ? slot - off : slot];
-                if (ni >= 0)
-                    inc[w++] = isB ? off + ni : ni;
-            }
-        }
-        masses = out;
-        start[masses] = w;
-        links = covered;
-        sliceFrom = 0;
-        resetSlicesFrom(0);
     }
 
     // Rebuilds up to budget slices of those marked for it; pad: the -0 slot.

@@ -482,6 +482,15 @@ public:
     // ---- the pmpd message set ----
 
     void setPosition(int axis, int mass, float value) { mX[axis][mass] = value; }
+    // The state in the network's own precision (a copy of another network's state; f:
+    // the force accumulator, which holds the links' forces between steps in control order).
+    void setStateExact(int axis, int mass, Real x, Real v, Real f) {
+        mX[axis][mass] = x;
+        mV[axis][mass] = v;
+        mF[axis][mass] = f;
+    }
+    void setLinkPrev(int i, Real lPrev) { mLPrev[i] = lPrev; }
+    void setNLStore(int i, Real store) { mNLStore[i] = store; }
     void setVelocity(int axis, int mass, float value) { mV[axis][mass] = value; }
     void addForce(int axis, int mass, float value) { mF[axis][mass] += value; }
     void setForce(int axis, int mass, float value) { mF[axis][mass] = value; }
@@ -631,16 +640,13 @@ public:
         if (!validMass(m))
             return false;
         auto shifted = [m](int q) { return q > m ? q - 1 : q; };
-        int kept = 0, covered = 0;
+        int kept = 0;
         for (int k = 0; k < mNumLinks; ++k) {
             if (mLA[k] == m || mLB[k] == m) {
                 --mDegree[mLA[k]];
                 --mDegree[mLB[k]];
-                mRemap[k] = -1;
                 continue;
             }
-            mRemap[k] = kept;
-            covered += k < mLInc.links;
             mLA[kept] = shifted(mLA[k]);
             mLB[kept] = shifted(mLB[k]);
             mLK[kept] = mLK[k];
@@ -651,18 +657,13 @@ public:
             ++kept;
         }
         mNumLinks = kept;
-        if (mLInc.valid) // the lists renumbered in one pass, not rebuilt
-            mLInc.removeMass(m, mRemap, mCap.links, covered);
-        kept = covered = 0;
+        kept = 0;
         for (int k = 0; k < mNumNL; ++k) {
             if (mNA[k] == m || mNB[k] == m) {
                 --mDegree[mNA[k]];
                 --mDegree[mNB[k]];
-                mRemap[k] = -1;
                 continue;
             }
-            mRemap[k] = kept;
-            covered += k < mNInc.links;
             mNA[kept] = shifted(mNA[k]);
             mNB[kept] = shifted(mNB[k]);
             mNK[kept] = mNK[k];
@@ -676,8 +677,6 @@ public:
             ++kept;
         }
         mNumNL = kept;
-        if (mNInc.valid)
-            mNInc.removeMass(m, mRemap, mCap.nlLinks, covered);
         // xlinks: from the last, so that each removal shifts only what follows it
         for (int k = mNumX - 1; k >= 0; --k)
             if (xlinkTouches(mXL[k], m))
@@ -717,6 +716,8 @@ public:
         }
         --mNumMasses;
         mRunsValid = false;
+        mLInc.valid = false; // rebuilt at the next step (linkkernel::Incidence)
+        mNInc.valid = false;
         return true;
     }
 
@@ -1193,9 +1194,9 @@ private:
     // The incidence lists: for mass m, entries inc[start[m] .. start[m + 1]), the slots
     // of its shares in link order (linkkernel::Incidence). Kept valid under live edits in
     // bounded work per step, without allocating (docs/guarantees.md): the first step after
-    // a clear merges every link (a counting sort, O(masses + links)), later additions
-    // wait in the tail until it is long, delMass renumbers the lists in place, and the
-    // slices are rebuilt kSliceBudget per step.
+    // a clear or a delMass merges every link (a counting sort, O(masses + links)), later
+    // additions wait in the tail until it is long, and the slices are rebuilt
+    // kSliceBudget per step.
     void updateIncidence() { updateTier(mLInc, mNumLinks, mLA, mLB, mCap.links, mScratch); }
     void updateNLIncidence() { updateTier(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch); }
 
@@ -1809,7 +1810,6 @@ private:
         mNInc.sliceStart = arena.template take<std::int32_t>(slices);
         mNInc.width = arena.template take<std::int32_t>(slices);
         mNInc.rows = arena.template take<std::int32_t>(4 * nn + 2 * linkkernel::kLanes * slices);
-        mRemap = arena.template take<std::int32_t>(nl > nn ? nl : nn);
         mIn = arena.template take<InBinding>(static_cast<std::size_t>(cap.inBindings));
         mOut = arena.template take<OutBinding>(static_cast<std::size_t>(cap.outBindings));
         mParam = arena.template take<float>(static_cast<std::size_t>(cap.params));
@@ -1860,7 +1860,6 @@ private:
     Real* mScratch[Dim] = {}; // per-link forces of a chain run, per axis; the two-pass kernel's shares (2 per link)
     linkkernel::Incidence mLInc; // the two-pass kernel's incidence lists and slices (buildIncidence)
     std::int32_t* mIncTmp = nullptr; // masses + 1: a merge's cursors
-    std::int32_t* mRemap = nullptr; // links: delMass's old-to-new link indices
     linkkernel::Kernel mLinkKernel = linkkernel::Kernel::Sse2;
 
     std::int32_t* mNA = nullptr;

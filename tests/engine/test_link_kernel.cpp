@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -443,6 +444,204 @@ TEST(NLLinkKernel, FastPowersAreStdPow) {
     mss::linkkernel::nlFastPowers<double>(n, ed.data(), K.data(), pw.data(), Pd.data(), ok.data());
     for (int i = 0; i < n; ++i)
         EXPECT_EQ(ok[i], 0);
+}
+
+// ---- live structure (issue 16 item 2): edits while playing ----
+//
+// A model played while masses, links, NLlinks and xlinks are added and masses (with the
+// links they take along) and xlinks deleted between steps, with the two-pass kernels
+// on: it must give, step for step and bit for bit, (1) the same model and edits on the
+// one-link-at-a-time loop (Kernel::Scalar), and (2) after each edit, the model built at
+// once in its edited form (a fresh network: every element created in the live one's
+// order, its state copied), whose incidence lists are built from nothing, where the
+// live one's were kept up by the edits (tail, merge, rebuild after delMass, slices
+// rebuilt a budget per step).
+
+template <int Dim, typename Real> void copyBuiltAtOnce(const mss::Network<Dim, Real>& from,
+                                                       mss::Network<Dim, Real>& to) {
+    to.clear();
+    to.setStepOrder(from.stepOrder());
+    to.setScheme(from.scheme(), from.substeps());
+    for (int m = 0; m < from.numMasses(); ++m) {
+        float x[3] = { 0, 0, 0 };
+        to.addMass(from.massM(m), x, from.dEnv(m), from.dEnvOffset(m));
+        for (int k = 0; k < Dim; ++k)
+            to.setStateExact(k, m, from.position(k, m), from.velocity(k, m), from.force(k, m));
+    }
+    for (int i = 0; i < from.numLinks(); ++i) {
+        to.addLink(from.linkA(i), from.linkB(i), from.linkK(i), from.linkD(i), from.linkRest(i), 0.f);
+        to.setLinkPrev(i, from.linkPrev(i));
+    }
+    for (int i = 0; i < from.numNLLinks(); ++i) {
+        to.addNLLink(from.nlA(i), from.nlB(i), from.nlK(i), from.nlD(i), from.nlPow(i), from.nlRest(i),
+                     from.nlLMin(i), from.nlLMax(i), 0.f);
+        to.setNLStore(i, from.nlStore(i));
+    }
+    for (int i = 0; i < from.numXLinks(); ++i)
+        to.addXLink(from.xlink(i));
+}
+
+template <int Dim, typename Real> typename mss::Network<Dim, Real>::XLinkType powerXLink(
+    const mss::Network<Dim, Real>& net, int a, int b, float K, float D, float L0) {
+    typename mss::Network<Dim, Real>::XLinkType l {};
+    l.kind = int(mss::LawKind::Power);
+    l.a = a;
+    l.b = b;
+    l.c = -1;
+    l.K = K;
+    l.D = D;
+    l.pow = 1.f;
+    l.L0 = L0;
+    l.lMin = mss::kDefaultMin;
+    l.lMax = mss::kDefaultMax;
+    l.active = 1;
+    l.lPrev = net.xLength(l);
+    return l;
+}
+
+template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, const Setup& setup, int bigMasses = 0) {
+    const int masses = bigMasses ? bigMasses : 40;
+    const int links = bigMasses ? 3 * bigMasses : 100, nl = bigMasses ? bigMasses : 60;
+    mss::Capacity cap = capacityFor(masses + 40, links + 600, nl + 400);
+    cap.xLinks = 64;
+    std::vector<Kernel> kernels = { Kernel::Sse2 };
+    if (mss::linkkernel::supported(Kernel::Avx2))
+        kernels.push_back(Kernel::Avx2);
+    Net<Dim, Real> ref(cap, Kernel::Scalar);
+    std::vector<std::unique_ptr<Net<Dim, Real>>> live, fresh;
+    for (Kernel k : kernels) {
+        live.emplace_back(new Net<Dim, Real>(cap, k));
+        fresh.emplace_back(new Net<Dim, Real>(cap, k));
+    }
+    auto all = [&](auto fn) {
+        fn(ref.net);
+        for (auto& n : live)
+            fn(n->net);
+    };
+    all([&](mss::Network<Dim, Real>& n) {
+        buildRandom(n, seed, masses, links, setup.string);
+        std::mt19937 rng(seed * 7919u);
+        addRandomNL(n, rng, masses, nl);
+        for (int j = 0; j < 6; ++j)
+            n.addXLink(powerXLink(n, j, j + 7, 0.02f, 0.001f, 0.5f));
+        n.setStepOrder(setup.order);
+        n.setScheme(setup.scheme, setup.substeps);
+    });
+    auto rebuildFresh = [&] {
+        for (std::size_t v = 0; v < live.size(); ++v)
+            copyBuiltAtOnce(live[v]->net, fresh[v]->net);
+    };
+    rebuildFresh();
+    static const float kZero = 0.f;
+    mss::Signal silence { &kZero, 0 };
+    std::uint32_t editSeed = seed ^ 0xc2b2ae35u;
+    int removedMasses = 0, removedX = 0, addedLinks = 0;
+    const int steps = bigMasses ? 400 : 2400;
+    for (int step = 0; step < steps; ++step) {
+        const int phase = step % 60;
+        if (phase == 17 || phase == 18 || phase == 43) { // edits between steps, on two steps running
+            ++editSeed;
+            all([&](mss::Network<Dim, Real>& n) {
+                std::mt19937 rng(editSeed);
+                const int kind = int(editSeed % 5);
+                const int nm = n.numMasses();
+                if (kind == 0 && nm > 12) { // delMass: a mass and every link to it
+                    int m = int(rng() % nm);
+                    for (int tries = 0; tries < 8 && n.deletionBlocker(0, m); ++tries)
+                        m = int(rng() % nm);
+                    if (!n.deletionBlocker(0, m) && n.removeMass(m) && &n == &ref.net)
+                        ++removedMasses;
+                } else if (kind == 1) { // a mass and links to it
+                    float x[3] = { float(rng() % 7) - 3.f, float(rng() % 5) - 2.f, 0.5f };
+                    const int m = n.addMass(1.5f, x);
+                    if (m >= 0)
+                        for (int j = 0; j < 3; ++j) {
+                            const int b = int(rng() % nm);
+                            n.addLink(m, b, 0.01f, 0.002f, 0.8f, n.currentLength(m, b));
+                        }
+                } else if (kind == 2) { // links, repeated pairs and a self-link among them
+                    for (int j = 0; j < 5; ++j) {
+                        const int a = int(rng() % nm), b = j == 3 ? a : int(rng() % nm);
+                        if (n.addLink(a, b, float(rng() % 60) * 1e-3f, 0.001f, 0.6f, n.currentLength(a, b)) >= 0
+                            && &n == &ref.net)
+                            ++addedLinks;
+                    }
+                } else if (kind == 3) { // NLlinks
+                    addRandomNL(n, rng, nm, 4);
+                } else { // xlinks: one added, one deleted (pmpd's delLink)
+                    const int a = int(rng() % nm), b = int(rng() % nm);
+                    n.addXLink(powerXLink(n, a, b, 0.01f, 0.f, 0.3f));
+                    if (n.numXLinks() > 3) {
+                        const int x = int(rng() % n.numXLinks());
+                        if (!n.deletionBlocker(1, x) && n.removeXLink(x) && &n == &ref.net)
+                            ++removedX;
+                    }
+                }
+            });
+            rebuildFresh();
+        }
+        if (bigMasses && step == 100) { // a burst past the tail's bound: merged into the lists
+            all([&](mss::Network<Dim, Real>& n) {
+                std::mt19937 rng(seed * 131u);
+                for (int j = 0; j < 1600; ++j) {
+                    const int a = int(rng() % n.numMasses()), b = int(rng() % n.numMasses());
+                    n.addLink(a, b, 0.005f, 0.001f, 0.6f, n.currentLength(a, b));
+                }
+            });
+            rebuildFresh();
+        }
+        if (step == steps / 2) // rebuilt from nothing, as after pmpd's reset
+            all([&](mss::Network<Dim, Real>& n) {
+                n.clear();
+                buildRandom(n, seed + 1, masses, links / 2, setup.string);
+                std::mt19937 rng(seed * 31u);
+                addRandomNL(n, rng, masses, nl / 2);
+                n.setStepOrder(setup.order);
+                n.setScheme(setup.scheme, setup.substeps);
+            });
+        if (step == steps / 2)
+            rebuildFresh();
+        all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
+        for (auto& n : fresh)
+            n->net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        for (std::size_t v = 0; v < live.size(); ++v) {
+            ASSERT_TRUE(sameState(ref.net, live[v]->net))
+                << "kernel " << int(kernels[v]) << ", edited live, differs from the scalar loop at step " << step;
+            ASSERT_TRUE(sameState(fresh[v]->net, live[v]->net))
+                << "kernel " << int(kernels[v]) << ", edited live, differs from the model built at once at step "
+                << step;
+        }
+    }
+    EXPECT_TRUE(movingAndFinite(ref.net));
+    EXPECT_GT(removedMasses, 0);
+    EXPECT_GT(removedX, 0);
+    EXPECT_GT(addedLinks, 0);
+}
+
+template <typename T> class LiveEdits : public ::testing::Test {};
+TYPED_TEST_SUITE(LiveEdits, Cases);
+
+TYPED_TEST(LiveEdits, PmpdStepMatchesScalarAndBuiltAtOnce) {
+    for (std::uint32_t seed : { 1u, 2u, 3u })
+        compareLiveEdits<TypeParam::kDim, typename TypeParam::Real>(seed, kPmpd);
+}
+
+TYPED_TEST(LiveEdits, ControlOrderMatchesScalarAndBuiltAtOnce) {
+    compareLiveEdits<TypeParam::kDim, typename TypeParam::Real>(7u, kControl);
+}
+
+TYPED_TEST(LiveEdits, VelocityDampingMatchesScalarAndBuiltAtOnce) {
+    compareLiveEdits<TypeParam::kDim, typename TypeParam::Real>(11u, kVerlet);
+}
+
+TYPED_TEST(LiveEdits, StringEditedLiveMatchesScalarAndBuiltAtOnce) {
+    compareLiveEdits<TypeParam::kDim, typename TypeParam::Real>(5u, kString);
+}
+
+// Enough masses for many slices (rebuilt a budget per step over several steps, the
+// lists meanwhile) and links for a tail merge: 3,000 masses, 9,000 links.
+TYPED_TEST(LiveEdits, LargeModelSlicesRebuiltOverSteps) {
+    compareLiveEdits<TypeParam::kDim, typename TypeParam::Real>(13u, kPmpd, 3000);
 }
 
 // The default is the two-pass kernel, and asking for a variant the CPU lacks falls back.

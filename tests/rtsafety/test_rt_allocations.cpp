@@ -573,3 +573,49 @@ TEST_P(RTSafety, DeletionsAndTheStepClockWithoutHeapUse) {
     EXPECT_EQ(replies, 12) << "one done or refused reply per command";
     EXPECT_EQ(timesPrinted("is in use"), 1) << "mass 0: its link's parameter binding";
 }
+
+// Live structure with the two-pass link kernels on (issue 16 item 2): a network of links
+// between scattered masses (no chain: the gathered kernel, not the chain runs) edited
+// while it plays, mass, link, NLlink and xlink creation, a burst of links past the
+// incidence tail's bound (merged into the lists), delMass and delLink, each between two
+// blocks: no heap use, and the state stays finite.
+TEST_P(RTSafety, LiveEditsWithTheLinkKernelsWithoutHeapUse) {
+    const int dim = GetParam();
+    mss_test::Packer p;
+    p.dim = dim;
+    p.inlets = 1;
+    p.outlets = 1;
+    const int masses = 40;
+    for (int i = 0; i < masses; ++i)
+        p.mass(i % 9 == 0 ? 0.f : 1.f, { float(i % 7), float(i % 5) * 0.5f, float(i % 3) * 0.25f }, {}, {}, 0.f,
+               0.f);
+    for (int i = 0; i < masses; ++i) // every mass to two others, 7 and 13 along: no chain runs
+        for (int step : { 7, 13 })
+            p.links.push_back({ float(i), float((i + step) % masses), 0.05f, 0.001f, dim > 1 ? 1.f : 0.f, 1.f });
+    p.nlLinks.push_back({ 2.f, 30.f, 0.01f, 0.001f, 1.5f, dim > 1 ? 2.f : 0.5f, -10.f, 10.f, 0.f });
+    p.outs.push_back({ 0.f, 0.f, 0.f, 3.f, 1.f });
+    std::vector<float> model = p.pack();
+    std::vector<float> in = inputsFor(0.f, 1.f, 400.f);
+    FakeSynth synth(unitName(dim), in, { 11, 12 }, 1, false, modelBuffers(model));
+    EXPECT_EQ(fake::counted([&] {
+                  synth.construct();
+                  synth.calc(4);
+                  for (int round = 0; round < 6; ++round) {
+                      synth.command("mass", { 1.f, 0.5f, 0.5f, 0.5f });
+                      synth.calc(1);
+                      synth.command("link", { float(round), float(20 + round), 0.02f, 0.001f, 1.f });
+                      synth.command("NLlink", { float(round + 3), float(25 + round), 0.01f, 0.f, 1.5f, 1.f });
+                      synth.command("pmpdLink", { float(round + 5), float(round + 11), 0.02f, 0.f });
+                      synth.calc(1);
+                      synth.command("delMass", { float(10 + round) });
+                      synth.calc(1);
+                      synth.command("delLink", { 0.f });
+                      synth.calc(2);
+                  }
+                  for (int j = 0; j < 300; ++j) // past the tail's bound (256 + links / 8)
+                      synth.command("link", { float(j % 30), float((j * 7 + 3) % 30), 0.001f, 0.f, 1.f });
+                  synth.calc(4);
+                  synth.destroy();
+              }).total(),
+              0);
+}
