@@ -502,7 +502,7 @@ template <int Dim, typename Real> typename mss::Network<Dim, Real>::XLinkType po
 template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, const Setup& setup, int bigMasses = 0) {
     const int masses = bigMasses ? bigMasses : 40;
     const int links = bigMasses ? 3 * bigMasses : 100, nl = bigMasses ? bigMasses : 60;
-    mss::Capacity cap = capacityFor(masses + 40, links + 600, nl + 400);
+    mss::Capacity cap = capacityFor(masses + 40, links + 2400, nl + 400); // room for the burst
     cap.xLinks = 64;
     std::vector<Kernel> kernels = { Kernel::Sse2 };
     if (mss::linkkernel::supported(Kernel::Avx2))
@@ -585,7 +585,7 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
                 std::mt19937 rng(seed * 131u);
                 for (int j = 0; j < 1600; ++j) {
                     const int a = int(rng() % n.numMasses()), b = int(rng() % n.numMasses());
-                    n.addLink(a, b, 0.005f, 0.001f, 0.6f, n.currentLength(a, b));
+                    EXPECT_GE(n.addLink(a, b, 0.005f, 0.001f, 0.6f, n.currentLength(a, b)), 0);
                 }
             });
             rebuildFresh();
