@@ -597,6 +597,8 @@ TEST_P(RTSafety, LiveEditsWithTheLinkKernelsWithoutHeapUse) {
     std::vector<float> model = p.pack();
     std::vector<float> in = inputsFor(0.f, 1.f, 400.f);
     FakeSynth synth(unitName(dim), in, { 11, 12 }, 1, false, modelBuffers(model));
+    fake::printed.clear();
+    bool playing = false;
     EXPECT_EQ(fake::counted([&] {
                   synth.construct();
                   synth.calc(4);
@@ -615,7 +617,11 @@ TEST_P(RTSafety, LiveEditsWithTheLinkKernelsWithoutHeapUse) {
                   for (int j = 0; j < 300; ++j) // past the tail's bound (256 + links / 8)
                       synth.command("link", { float(j % 30), float((j * 7 + 3) % 30), 0.001f, 0.f, 1.f });
                   synth.calc(4);
+                  playing = synth.peak() > 0.f && synth.outputsFinite();
                   synth.destroy();
               }).total(),
               0);
+    EXPECT_TRUE(playing) << "the model plays through the edits";
+    for (const std::string& s : fake::printed)
+        EXPECT_EQ(s.find("link"), std::string::npos) << "a link command refused: " << s;
 }
