@@ -5,24 +5,13 @@
 // construction, takes all memory from one RTAlloc block, steps the network every
 // sample (.ar) or every control block (.kr), and maps pmpd~'s messages to unit commands.
 //
-// Inputs (mirror MSSNetwork.sc):
-//   0 bufnum        ir  model Buffer (layout: plugins/engine/mss_model_format.hpp)
-//   1 loops         ir  sub-steps per sample (nLoop), an integer from 1 to 1024
-//   2 numInlets     ir  how many signal inputs follow
-//   3 numParams     ir  how many parameter inputs follow them
-//   4..8 capacity   ir  masses, links, NLlinks, input and output bindings (0: the model's own);
-//                       xlinks (nonlinear-law links) and force tables get 64 spare places for commands
-//   9 stateBuf      ir  Buffer the readout slots go to every block (-1: none)
-//   10 stateEvery   ir  0: the slots overwrite the Buffer's start (live state); n >= 1: record
-//                       one frame (numChannels slots) every n blocks, frames in a ring
-//   11..            signal inputs (any rate), then parameter inputs (any rate), then (.kr,
-//                   optional) the step trigger of pmpd's clock (mss_step_clock.hpp)
+// Inputs: plugins/common/mss_ports.hpp (network(); mirrored in classes/MSSNetwork.sc).
 // Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator scheme
 // [substeps]" (this UGen's own choice, overriding the model's until reload). What they do,
 // what they reply (/mss_done, /mss_refused, /mss_<query>) and what a new model in the
-// Buffer does (MSSDef: reloaded in place when it fits, else /mss_outgrown) is decided by
-// the engine's network host (mss_host.hpp); this file reads the inputs, takes the memory,
-// runs the calc function, posts and sends. Node replies and posts are budgeted per control
+// Buffer does (MSSDef: reloaded in place when it fits, else /mss_outgrown), the checks at
+// construction and the texts posted are the engine's network host's (mss_host.hpp); this
+// file reads the inputs, takes the memory, runs the calc function, posts and sends. Node replies and posts are budgeted per control
 // period (mss_node_replies.hpp, mss_message_budget.hpp): a command runs only if the reply
 // queue has room for all its done/refused replies; /mss_dropped says how many did not.
 // Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. The model's
@@ -51,8 +40,7 @@ static InterfaceTable* ft;
 
 namespace mss {
 
-enum Input { BufNum = 0, Loops, NumInlets, NumParams, MaxMasses, MaxLinks, MaxNLLinks, MaxIn, MaxOut, StateBuf,
-             StateEvery, FirstSignal };
+using namespace host; // the inputs' names (Input)
 
 static_assert(FirstSignal == ports::kNetworkFixed, "mss_ports.hpp reads the same layout");
 
@@ -134,37 +122,25 @@ public:
     // /u_cmd ... "reload": read the model Buffer again (after b_setn, or to recover).
     // One that fails changes nothing: the model plays on (or stays muted) as it was.
     void reload() {
-        if (!mHost.instance()) {
-            post("%s: reload ignored: the UGen has no memory (see the error above)\n", mName);
-            return;
-        }
         Error err;
-        if (takeBuffer(err) != host::Take::Loaded)
-            post("%s: reload failed: %s; the previous model plays on\n", mName, err.text());
+        const bool tried = mHost.instance() != nullptr;
+        host::Note n;
+        if (mHost.reloadNote(tried, tried ? takeBuffer(err) : host::Take::NotAModel, err, n))
+            post("%s: %s\n", mName, n.text());
     }
 
-    // /u_cmd ... "integrator" scheme [substeps]: this UGen steps its model with another
-    // scheme (mss::Scheme's codes) and sub-steps (default: as they are), until reload.
-    // The implicit scheme needs a factor for those sub-steps in the model Buffer.
+    // /u_cmd ... "integrator" scheme [substeps] (mss_host.hpp): this UGen steps its model
+    // with another scheme and sub-steps until reload; the implicit one needs its factor.
     void integrator(sc_msg_iter* args) {
-        ModelInstance<Dim>* inst = mHost.instance();
-        if (!inst) {
-            post("%s: integrator ignored: no model is loaded (see the error above)\n", mName);
-            return;
-        }
+        host::Note n;
         const float code = args->getf(-1.f);
-        const float substeps = args->getf(float(inst->substeps()));
-        Scheme scheme;
-        int n;
-        if (!host::integratorArgs(code, substeps, scheme, n)) {
-            post("%s: integrator %g (sub-steps %g) ignored: 0 pmpd, 1 Verlet, 2 Forest-Ruth or 3 implicit, "
-                 "with 1 to %d sub-steps\n", mName, double(code), double(substeps), kMaxSubsteps);
+        if (!mHost.integrator(code, args->getf(float(mHost.substeps())), n)) {
+            post("%s: %s\n", mName, n.text());
             return;
         }
-        inst->setScheme(scheme, n);
         withModel([&](Parsed p, const ParsedModel& m, Error&) {
             Error err;
-            reportAttach(inst->attachImplicit(p != Parsed::NoModel ? &m : nullptr, err), err);
+            reportAttach(mHost.instance()->attachImplicit(p != Parsed::NoModel ? &m : nullptr, err), err);
             return true;
         });
     }
@@ -172,54 +148,39 @@ public:
 private:
     static constexpr int kMaxOutputsOnStack = ports::kMaxNetworkOutputs;
 
+    // The first model, checked, parsed, planned, made and loaded by the host (its order).
     bool setUp() {
-        Error err;
         if (!unit::checkDeclaration<FirstSignal>(this, mName, ports::network))
             return false;
         mDeclared = true;
         mModelBuf.bind(this, in0(BufNum));
-        // init-time numbers are checked as floats before becoming ints (a cast of NaN or of
-        // a float beyond int's range is undefined)
-        const int inlets = ports::countOf(in0(NumInlets), ports::kMaxNetworkSignals);
-        const int params = ports::countOf(in0(NumParams), ports::kMaxNetworkSignals);
-        if (inlets < 0 || params < 0)
-            return MSS_UNIT_FAIL(mName, "numInlets and numParams must be whole numbers from 0 to %d (got %g, %g); "
-                                 "rebuild the SynthDef", ports::kMaxNetworkSignals, double(in0(NumInlets)),
-                                 double(in0(NumParams)));
-        mHost.configure(int(numOutputs()), inlets, params, bufferSize());
-        const int trigger = FirstSignal + inlets + params; // pmpd's clock: the .kr step trigger, if given
-        mTrigger = int(numInputs()) > trigger && mCalcRate != calc_FullRate ? trigger : -1;
-        if (!unit::loopsInput(mName, in0(Loops), mLoops))
-            return false;
-        SndBuf* buf = mModelBuf.find(this);
-        if (!buf)
-            return MSS_UNIT_FAIL(mName, "model buffer %g does not exist", double(in0(BufNum)));
-        // The Buffer is parsed once, here, for the memory and for the load (under its lock).
-        LOCK_SNDBUF_SHARED(buf);
-        ParsedModel m;
-        if (mHost.parse(buf->data, long(buf->samples), m, err) != Parsed::Ok)
-            return MSS_UNIT_FAIL(mName, "buffer %g: %s", double(in0(BufNum)), buf->data ? err.text() : "not allocated");
         mState.buffer.bind(this, in0(StateBuf));
-        if (mState.buffer.given() && mState.buffer.find(this) == buf)
-            return MSS_UNIT_FAIL(mName, "stateBuf %g is the model Buffer itself (the state would overwrite the "
-                                 "model); give it a Buffer of its own", double(mState.buffer.number()));
-        mState.every = in0(StateEvery) >= 1.f && in0(StateEvery) < 1e6f ? int(in0(StateEvery)) : 0;
-        // capacity: the model's own counts, or more, for live creation messages
-        const float asked[5] = { in0(MaxMasses), in0(MaxLinks), in0(MaxNLLinks), in0(MaxIn), in0(MaxOut) };
-        if (!mHost.plan(m, in0(BufNum), asked, err))
-            return MSS_UNIT_FAIL(mName, "%s", err.text());
-        mMemory = RTAlloc(mWorld, mHost.bytes());
-        if (!mMemory)
-            return MSS_UNIT_FAIL(mName, "not enough real-time memory for the model (%.1f KB needed); raise "
-                                 "ServerOptions.memSize", double(mHost.bytes()) / 1024.0);
-        if (!mHost.create(mMemory, mHost.bytes()))
-            return MSS_UNIT_FAIL(mName, "internal error: memory layout");
-        ModelInstance<Dim>& inst = *mHost.instance();
-        mInputs = { inst.signals, inst.scratch, FirstSignal, mHost.numInlets(), mHost.numParams() };
+        float in[StateEvery + 1]; // the init-time inputs the host reads
+        for (int i = 0; i <= StateEvery; ++i)
+            in[i] = in0(i);
+        SndBuf* buf = mModelBuf.find(this);
+        host::Note why;
         Attach implicit;
         Error implicitErr;
-        if (!mHost.load(m, err, implicit, implicitErr))
-            return MSS_UNIT_FAIL(mName, "buffer %g: %s", double(in0(BufNum)), err.text());
+        auto setUp = [&] {
+            const bool stateIsModel = buf && mState.buffer.given() && mState.buffer.find(this) == buf;
+            const host::SetupInputs s { in, buf != nullptr, buf ? buf->data : nullptr, buf ? long(buf->samples) : 0,
+                                        stateIsModel };
+            return mHost.setUp(s, [this](std::size_t bytes) { return mMemory = RTAlloc(mWorld, bytes); }, why,
+                               implicit, implicitErr);
+        };
+        bool ok = !buf && setUp(); // (no Buffer: refused, nothing to lock)
+        if (buf) {
+            LOCK_SNDBUF_SHARED(buf); // the model is parsed once, under its lock, for the memory and the load
+            ok = setUp();
+        }
+        if (!ok)
+            return MSS_UNIT_FAIL(mName, "%s", why.text());
+        const int trigger = FirstSignal + mHost.numInlets() + mHost.numParams(); // pmpd's clock: the .kr step trigger
+        mTrigger = int(numInputs()) > trigger && mCalcRate != calc_FullRate ? trigger : -1;
+        mState.every = in0(StateEvery) >= 1.f && in0(StateEvery) < 1e6f ? int(in0(StateEvery)) : 0;
+        ModelInstance<Dim>& inst = *mHost.instance();
+        mInputs = { inst.signals, inst.scratch, FirstSignal, mHost.numInlets(), mHost.numParams() };
         reportAttach(implicit, implicitErr);
         mInputs.restart(this); // the first ramp starts from the current value
         return true;
@@ -258,14 +219,11 @@ private:
             return;
         Error err;
         const host::Take take = takeBuffer(err);
-        if (take == host::Take::Outgrown) {
-            Print("%s: buffer %g: the new model does not fit this synth (%s); the old one plays until the synth is "
-                  "made again (MSSDef does that)\n", mName, double(in0(BufNum)), err.text());
+        host::Note n;
+        if (Host::followNote(take, err, in0(BufNum), n))
+            Print("%s: %s\n", mName, n.text());
+        if (take == host::Take::Outgrown)
             replyOutgrown();
-        } else if (take == host::Take::LoadFailed) {
-            Print("%s: buffer %g: the new model failed to load: %s; the old one plays on\n", mName,
-                  double(in0(BufNum)), err.text());
-        }
     }
 
     void replyOutgrown() {
@@ -275,11 +233,9 @@ private:
 
     // What attaching the implicit solver did, told: pmpd's step runs without a valid factor.
     void reportAttach(Attach a, const Error& err) {
-        if (a == Attach::AttachedOld)
-            post("%s: the implicit factor was made for other K, D or M values; their differences run "
-                 "explicitly (run mssImplicit again)\n", mName);
-        else if (a == Attach::Failed)
-            post("%s: buffer %g: %s; running pmpd's step instead\n", mName, double(in0(BufNum)), err.text());
+        host::Note n;
+        if (Host::attachNote(a, err, in0(BufNum), n))
+            post("%s: %s\n", mName, n.text());
     }
 
     void bindTables() { unit::bindTables(this, mName, *mHost.instance(), mTableWarned); }
@@ -325,7 +281,8 @@ private:
         bindTables();
         float* sampleOuts[kMaxOutputsOnStack];
         const int loops = mClock.loops(mTrigger < 0 ? nullptr : in(mTrigger),
-                                       mTrigger >= 0 && inRate(mTrigger) == calc_FullRate ? fullBufferSize() : 1, mLoops);
+                                       mTrigger >= 0 && inRate(mTrigger) == calc_FullRate ? fullBufferSize() : 1,
+                                       mHost.loops());
         const bool finite =
             inst.process(mHost.numInlets(), mHost.numParams(), outs, n, nSamples, loops, sampleOuts);
         if (inst.readoutActive() && inst.numSlots() > 0) // the readout slots into stateBuf
@@ -374,7 +331,6 @@ private:
     void* mMemory;
     unit::SignalTable mInputs; // the signal inputs, then the parameters (ramped), in the instance's scratch
     unit::StateWriter mState; // the readout slots into stateBuf
-    int mLoops;
     int mTrigger = -1; // the step trigger's input (-1: none, every block steps)
     unit::StepClock mClock;
     bool mTableWarned;

@@ -31,9 +31,19 @@ constexpr int kMaxNetworkSignals = 1 << 20;
 constexpr int kMaxScanners = 256;
 constexpr int kMaxModalPorts = 256; // modal::kMaxPorts
 
-// MSS1D/2D/3D: bufnum ... stateEvery (11), then numInlets signals and numParams parameters
-// (inputs 2 and 3), then optionally the trigger of pmpd's clock (mss_step_clock.hpp). Any
-// number of outputs (none: a model read only through its state Buffer).
+// MSS1D/2D/3D (mirrored in classes/MSSNetwork.sc; the names: mss_host.hpp's Input):
+//   0 bufnum        ir  model Buffer (layout: plugins/engine/mss_model_format.hpp)
+//   1 loops         ir  sub-steps per sample (nLoop), an integer from 1 to 1024
+//   2 numInlets     ir  how many signal inputs follow
+//   3 numParams     ir  how many parameter inputs follow them
+//   4..8 capacity   ir  masses, links, NLlinks, input and output bindings (0: the model's own);
+//                       xlinks (nonlinear-law links) and force tables get 64 spare places for commands
+//   9 stateBuf      ir  Buffer the readout slots go to every block (-1: none)
+//   10 stateEvery   ir  0: the slots overwrite the Buffer's start (live state); n >= 1: record
+//                       one frame (numChannels slots) every n blocks, frames in a ring
+//   11..            signal inputs (any rate), then parameter inputs (any rate), then (.kr,
+//                   optional) the step trigger of pmpd's clock (mss_step_clock.hpp)
+// Any number of outputs (none: a model read only through its state Buffer).
 constexpr int kNetworkFixed = 11;
 inline Ports network(const float* in) {
     const int inlets = countOf(in[2], kMaxNetworkSignals), params = countOf(in[3], kMaxNetworkSignals);

@@ -20,9 +20,6 @@
 
 namespace mss::unit {
 
-// Sub-steps per sample of every UGen that has a `loops` input (pmpd~'s nLoop).
-constexpr int kMaxLoops = 1024;
-
 // An integer init-time input: a whole number from lo to hi, or refused (MSS_UNIT_FAIL,
 // naming it and the value). NaN, Inf and fractions are refused, never cast.
 inline bool integerInput(const char* name, const char* what, float v, int lo, int hi, int& out) {

@@ -88,6 +88,9 @@ inline bool allFinite(const float* p, int n) {
 
 } // namespace detail
 
+// Sub-steps per sample of every UGen that has a `loops` input (pmpd~'s nLoop).
+constexpr int kMaxLoops = 1024;
+
 // A whole number from lo to hi (an init-time input of a UGen: sub-steps, counts, codes),
 // or false (NaN, Inf and fractions are refused, never cast).
 inline bool asWhole(float v, int lo, int hi, int& out) {

@@ -28,9 +28,11 @@
 #pragma once
 
 #include "mss_instance.hpp"
+#include "../common/mss_ports.hpp"
 
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 
 namespace mss::host {
 
@@ -77,9 +79,123 @@ inline bool integratorArgs(float code, float substeps, Scheme& scheme, int& n) {
     return true;
 }
 
+// The inputs of MSS1D/2D/3D (their layout: plugins/common/mss_ports.hpp, network()).
+enum Input { BufNum = 0, Loops, NumInlets, NumParams, MaxMasses, MaxLinks, MaxNLLinks, MaxIn, MaxOut, StateBuf,
+             StateEvery, FirstSignal };
+
+// A message for the UGen to post as "<unit>: <text>" (room for an Error's text quoted in it).
+class Note {
+public:
+    template <typename... Args> bool set(const char* fmt, Args... args) {
+        std::snprintf(mText, sizeof(mText), fmt, args...);
+        return true;
+    }
+    const char* text() const { return mText; }
+
+private:
+    char mText[512] = "";
+};
+
+// What setUp() reads of the server: the UGen's init-time inputs (0 .. StateEvery), its
+// model Buffer (found or not; data null when it is not allocated), held under its lock
+// during setUp(), and whether stateBuf names that same Buffer.
+struct SetupInputs {
+    const float* in;
+    bool found;
+    const float* data;
+    long samples;
+    bool stateIsModel;
+};
+
 template <int Dim> class NetworkHost {
 public:
     using Instance = ModelInstance<Dim>;
+
+    // The first model, in the order the UGen checks it: the counts of signal inputs and
+    // parameters, loops, the model Buffer (parsed once, for the memory and for the load),
+    // stateBuf, the plan; then alloc(bytes) takes the memory (null: none), the instance is
+    // made in it and the model loaded. False: why says what failed (nothing runs).
+    template <typename Alloc>
+    bool setUp(const SetupInputs& s, Alloc&& alloc, Note& why, Attach& implicit, Error& implicitErr) {
+        const float* in = s.in;
+        const double bufnum = double(in[BufNum]);
+        const int inlets = ports::countOf(in[NumInlets], ports::kMaxNetworkSignals);
+        const int params = ports::countOf(in[NumParams], ports::kMaxNetworkSignals);
+        if (inlets < 0 || params < 0)
+            return !why.set("numInlets and numParams must be whole numbers from 0 to %d (got %g, %g); rebuild the "
+                            "SynthDef", ports::kMaxNetworkSignals, double(in[NumInlets]), double(in[NumParams]));
+        configure(mNumOutputs, inlets, params, mBufferSize);
+        if (!asWhole(in[Loops], 1, kMaxLoops, mLoops))
+            return !why.set("loops must be an integer from %d to %d (got %g)", 1, kMaxLoops, double(in[Loops]));
+        if (!s.found)
+            return !why.set("model buffer %g does not exist", bufnum);
+        Error err;
+        ParsedModel m;
+        if (parse(s.data, s.samples, m, err) != Parsed::Ok)
+            return !why.set("buffer %g: %s", bufnum, s.data ? err.text() : "not allocated");
+        if (s.stateIsModel)
+            return !why.set("stateBuf %g is the model Buffer itself (the state would overwrite the model); give it "
+                            "a Buffer of its own", double(in[StateBuf]));
+        const float asked[5] = { in[MaxMasses], in[MaxLinks], in[MaxNLLinks], in[MaxIn], in[MaxOut] };
+        if (!plan(m, in[BufNum], asked, err))
+            return !why.set("%s", err.text());
+        void* memory = alloc(mBytes);
+        if (!memory)
+            return !why.set("not enough real-time memory for the model (%.1f KB needed); raise "
+                            "ServerOptions.memSize", double(mBytes) / 1024.0);
+        if (!create(memory, mBytes))
+            return !why.set("internal error: memory layout");
+        if (!load(m, err, implicit, implicitErr))
+            return !why.set("buffer %g: %s", bufnum, err.text());
+        return true;
+    }
+    int loops() const { return mLoops; }
+
+    // What attaching the implicit solver did, to post (true): pmpd's step runs without a
+    // valid factor.
+    static bool attachNote(Attach a, const Error& err, float bufnum, Note& n) {
+        if (a == Attach::AttachedOld)
+            return n.set("the implicit factor was made for other K, D or M values; their differences run "
+                         "explicitly (run mssImplicit again)");
+        if (a == Attach::Failed)
+            return n.set("buffer %g: %s; running pmpd's step instead", double(bufnum), err.text());
+        return false;
+    }
+
+    // A new model in the Buffer (MSSDef) that did not load, to post (true): the old one
+    // plays on (outgrown: until the synth is made again).
+    static bool followNote(Take take, const Error& err, float bufnum, Note& n) {
+        if (take == Take::Outgrown)
+            return n.set("buffer %g: the new model does not fit this synth (%s); the old one plays until the synth "
+                         "is made again (MSSDef does that)", double(bufnum), err.text());
+        if (take == Take::LoadFailed)
+            return n.set("buffer %g: the new model failed to load: %s; the old one plays on", double(bufnum),
+                         err.text());
+        return false;
+    }
+
+    // "reload" that did not load, to post (true): with no memory it is not tried (tried:
+    // false), else the previous model plays on.
+    bool reloadNote(bool tried, Take take, const Error& err, Note& n) const {
+        if (!tried)
+            return n.set("reload ignored: the UGen has no memory (see the error above)");
+        return take != Take::Loaded && n.set("reload failed: %s; the previous model plays on", err.text());
+    }
+
+    // "integrator scheme [substeps]" (integratorArgs): the instance steps with them, until
+    // reload; false: not set (n says why). The default sub-steps: substeps().
+    bool integrator(float code, float substeps, Note& n) {
+        if (!mInst)
+            return !n.set("integrator ignored: no model is loaded (see the error above)");
+        Scheme scheme;
+        int k;
+        if (!integratorArgs(code, substeps, scheme, k))
+            return !n.set("integrator %g (sub-steps %g) ignored: 0 pmpd, 1 Verlet, 2 Forest-Ruth or 3 implicit, "
+                          "with 1 to %d sub-steps", double(code), double(substeps), kMaxSubsteps);
+        mInst->setScheme(scheme, k);
+        return true;
+    }
+    int substeps() const { return mInst ? mInst->substeps() : 1; }
 
     // The UGen's declared shape: its outputs (a status output among them if the model has
     // one), signal inputs, parameters, and its block size (the parameter ramps' scratch).
@@ -233,7 +349,7 @@ private:
     Instance* mInst = nullptr; // in the UGen's memory
     typename Instance::Layout mLayout;
     std::size_t mBytes = 0;
-    int mNumOutputs = 0, mNumOutlets = 0, mNumInlets = 0, mNumParams = 0, mBufferSize = 1;
+    int mNumOutputs = 0, mNumOutlets = 0, mNumInlets = 0, mNumParams = 0, mBufferSize = 1, mLoops = 1;
     bool mDouble = false, mHasStatus = false;
     format::OnDiverge mOnDiverge = format::OnDiverge::Mute;
     Reply mReply;     // a query's answer
