@@ -6,23 +6,12 @@
 // sample (.ar) or every control block (.kr), and maps pmpd~'s messages to unit commands.
 //
 // Inputs: plugins/common/mss_ports.hpp (network(); mirrored in classes/MSSNetwork.sc).
-// Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator scheme
-// [substeps]" (this UGen's own choice, overriding the model's until reload). What they do,
-// what they reply (/mss_done, /mss_refused, /mss_<query>) and what a new model in the
-// Buffer does (MSSDef: reloaded in place when it fits, else /mss_outgrown), the checks at
-// construction and the texts posted are the engine's network host's (mss_host.hpp); this
-// file reads the inputs, takes the memory, runs the calc function, posts and sends. Node replies and posts are budgeted per control
-// period (mss_node_replies.hpp, mss_message_budget.hpp): a command runs only if the reply
-// queue has room for all its done/refused replies; /mss_dropped says how many did not.
-// Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. The model's
-// readout section (mss_readout.hpp) adds its probes and statistics to their outputs. With a
-// status output (model header, mss_model_format.hpp) the last one is the state:
-// 0 running, 1 muted after a divergence, 2 reset after one, 3 clamped after one.
-// The model header also chooses the stepping scheme, sub-steps, float or double state (one
-// mss::ModelInstance<Dim>, mss_instance.hpp) and what a divergence does. Force tables read
-// Buffers, bound every block; links that break are posted and replied (/mss_broken). The
-// implicit scheme reads its factor from the model Buffer (the mssImplicit BufGen puts it
-// there, plugins/MSSImplicit); without a valid one it says so once and runs pmpd's step.
+// Unit commands (pmpd~'s messages, "reload", "integrator"), their replies and posts, what
+// a new model in the Buffer does (MSSDef), the checks at construction, the outputs (the
+// readout's, the status output) and what a divergence does: the engine's network host
+// (mss_host.hpp, its header); this file reads the inputs, takes the memory, runs the calc
+// function, posts and sends. Node replies and posts are budgeted per control period
+// (mss_node_replies.hpp, mss_message_budget.hpp).
 
 #include "SC_PlugIn.hpp"
 #include "mss_counters.hpp"
@@ -124,7 +113,7 @@ public:
     void reload() {
         Error err;
         const bool tried = mHost.instance() != nullptr;
-        host::Note n;
+        Note n;
         if (mHost.reloadNote(tried, tried ? takeBuffer(err) : host::Take::NotAModel, err, n))
             post("%s: %s\n", mName, n.text());
     }
@@ -132,7 +121,7 @@ public:
     // /u_cmd ... "integrator" scheme [substeps] (mss_host.hpp): this UGen steps its model
     // with another scheme and sub-steps until reload; the implicit one needs its factor.
     void integrator(sc_msg_iter* args) {
-        host::Note n;
+        Note n;
         const float code = args->getf(-1.f);
         if (!mHost.integrator(code, args->getf(float(mHost.substeps())), n)) {
             post("%s: %s\n", mName, n.text());
@@ -159,7 +148,7 @@ private:
         for (int i = 0; i <= StateEvery; ++i)
             in[i] = in0(i);
         SndBuf* buf = mModelBuf.find(this);
-        host::Note why;
+        Note why;
         Attach implicit;
         Error implicitErr;
         auto setUp = [&] {
@@ -219,7 +208,7 @@ private:
             return;
         Error err;
         const host::Take take = takeBuffer(err);
-        host::Note n;
+        Note n;
         if (Host::followNote(take, err, in0(BufNum), n))
             Print("%s: %s\n", mName, n.text());
         if (take == host::Take::Outgrown)
@@ -233,7 +222,7 @@ private:
 
     // What attaching the implicit solver did, told: pmpd's step runs without a valid factor.
     void reportAttach(Attach a, const Error& err) {
-        host::Note n;
+        Note n;
         if (Host::attachNote(a, err, in0(BufNum), n))
             post("%s: %s\n", mName, n.text());
     }

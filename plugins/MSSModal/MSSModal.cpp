@@ -135,10 +135,8 @@ private:
 
     void next(int nSamples) {
         unit::DenormalGuard flushDenormals;
-        if (mDivergence.muted()) {
-            silence(nSamples);
+        if (mutedBlock(nSamples))
             return;
-        }
         for (int k = 0; k < mInlets; ++k)
             mSignals[k] = { in(2 + k), isAudioRateIn(2 + k) && nSamples > 1 ? 1 : 0 };
         float* outs[kMaxOutputs];
@@ -147,9 +145,7 @@ private:
         mBank->process(mSignals, outs, nSamples);
         for (int o = mOutlets; o < int(numOutputs()); ++o)
             std::memset(out(o), 0, sizeof(float) * std::size_t(nSamples));
-        if (!unit::outputsFinite(this, nSamples) || !mBank->isFinite()) {
-            mDivergence.diverged(this, mName, 1.f, true, "A non-finite input reached it; send 'reset'", nSamples);
-        }
+        finiteOrMuted(mBank->isFinite(), nSamples, "A non-finite input reached it; send 'reset'");
     }
 
     unit::BoundBuffer mModes; // the modes Buffer

@@ -5,21 +5,7 @@
 // scanners at audio rate. MSSShapeWriter is the same unit with no scanner: it runs the
 // model and writes its shape into a Buffer (its one output counts the updates).
 //
-// Inputs (mirror classes/MSSScan.sc):
-//   0 bufnum        ir  model Buffer (1D; layout: plugins/engine/mss_model_format.hpp)
-//   1 numScanners   ir  = outputs of MSSScan (0 for MSSShapeWriter)
-//   2 interp        ir  0 linear, 1 cubic
-//   3 trajectory    ir  Buffer of element indices (-1: every element in order); re-read every block
-//   4 exciteType    ir  0 hammer (velocity), 1 pluck (position)
-//   5 exciteBuf     ir  Buffer holding the excitation shape (-1: built in)
-//   6 shapeBuf      ir  Buffer the shape is written into after every update (-1: none)
-//   7 shapeFormat   ir  0 plain, 1 wavetable (Osc, VOsc), 2 shaper wavetable (Shaper)
-//   8 shapeQuantity ir  9 shapeTable ir   what the writer writes (see below)
-//   10 updateRate, 11 trig, 12 excitePos, 13 exciteWidth, 14 exciteAmp,
-//   15 force, 16 forcePos, 17 forceWidth, 18 stiff, 19 damp, 20 mass, 21 centre   any rate
-//   then per scanner: quantity (ir: 0 pos, 1 vel, 2 acc, 3 link length), table (ir: 0 shape,
-//   1 ordered, 2 spectrum), read (ir: 0 forward, 1 back and forth, 2 phase input), and its
-//   signal: frequency in Hz, or the phase (-1..1) for read 2 (any rate)
+// Inputs: plugins/common/mss_ports.hpp (scan(); mirrored in classes/MSSScan.sc).
 //
 // Real-time safety: one RTAlloc block (null-checked), freed in the destructor; no
 // allocation in the calc function or the `reload` command. Nothing non-finite leaves the
@@ -80,9 +66,6 @@ public:
     }
 
 private:
-// The shared failure path (mss_unit_base.hpp): "<name>: <what>; the UGen plays silence".
-#define MSS_SCAN_FAIL(fmt, ...) MSS_UNIT_FAIL(mName, fmt, ##__VA_ARGS__)
-
     bool setUp() {
         if (!unit::checkDeclaration<FirstScanner>(this, mName, ports::scan))
             return false;
@@ -97,44 +80,44 @@ private:
         ScannerSpec specs[kMaxScanners]; // copied by Scanner::init
         Error err;
         if (!readCodes([this](int i) { return in0(i); }, numScanners, mShapeBuf.given(), c, specs, mShapeFormat, err))
-            return MSS_SCAN_FAIL("%s", err.text());
+            return MSS_UNIT_FAIL(mName, "%s", err.text());
 
         // the model's counts, from its Buffer
         SndBuf* buf = mModelBuf.find(this);
         if (!buf)
-            return MSS_SCAN_FAIL("model buffer %g does not exist", double(in0(BufNum)));
+            return MSS_UNIT_FAIL(mName, "model buffer %g does not exist", double(in0(BufNum)));
         ModelHeader header;
         {
             LOCK_SNDBUF_SHARED(buf);
             if (!buf->data)
-                return MSS_SCAN_FAIL("model buffer %g is not allocated", double(in0(BufNum)));
+                return MSS_UNIT_FAIL(mName, "model buffer %g is not allocated", double(in0(BufNum)));
             if (!readHeader(buf->data, long(buf->samples), header, err))
-                return MSS_SCAN_FAIL("buffer %g: %s", double(in0(BufNum)), err.text());
+                return MSS_UNIT_FAIL(mName, "buffer %g: %s", double(in0(BufNum)), err.text());
         }
         if (mShapeBuf.given() && mShapeBuf.find(this) == buf)
-            return MSS_SCAN_FAIL("shapeBuf %g is the model Buffer itself (the shape would overwrite the model); give "
+            return MSS_UNIT_FAIL(mName, "shapeBuf %g is the model Buffer itself (the shape would overwrite the model); give "
                                  "it a Buffer of its own", double(mShapeBuf.number()));
         if (header.dim != 1)
-            return MSS_SCAN_FAIL("buffer %g holds a %dD model; scanning reads 1D models", double(in0(BufNum)), header.dim);
+            return MSS_UNIT_FAIL(mName, "buffer %g holds a %dD model; scanning reads 1D models", double(in0(BufNum)), header.dim);
         c.counts = header.counts;
         if (mTrajBuf.given()) {
             SndBuf* tb = mTrajBuf.find(this);
             if (!tb || !tb->data || tb->frames < 2)
-                return MSS_SCAN_FAIL("trajectory buffer %g does not exist or holds fewer than 2 frames", double(mTrajBuf.number()));
+                return MSS_UNIT_FAIL(mName, "trajectory buffer %g does not exist or holds fewer than 2 frames", double(mTrajBuf.number()));
             c.massPoints = c.linkPoints = int(tb->frames);
         }
         // one block: the engine object, its arrays, the scanner signal table and ramps
         if (!mHost.plan(c, bufferSize(), err))
-            return MSS_SCAN_FAIL("%s", err.text());
+            return MSS_UNIT_FAIL(mName, "%s", err.text());
         mMemory = RTAlloc(mWorld, mHost.bytes());
         if (!mMemory)
-            return MSS_SCAN_FAIL("not enough real-time memory for the model (%.1f KB needed); raise ServerOptions.memSize",
+            return MSS_UNIT_FAIL(mName, "not enough real-time memory for the model (%.1f KB needed); raise ServerOptions.memSize",
                         double(mHost.bytes()) / 1024.0);
         if (!mHost.create(mMemory, mHost.bytes(), c))
-            return MSS_SCAN_FAIL("internal error: memory layout");
+            return MSS_UNIT_FAIL(mName, "internal error: memory layout");
         mScan = mHost.scan;
         if (!load(err))
-            return MSS_SCAN_FAIL("buffer %g: %s", double(in0(BufNum)), err.text());
+            return MSS_UNIT_FAIL(mName, "buffer %g: %s", double(in0(BufNum)), err.text());
         for (int s = 0; s < numScanners; ++s)
             mHost.lastValues()[s] = in0(FirstScanner + kScannerInputs * s + kScannerSignal);
         if (mShapeBuf.given())
@@ -147,31 +130,34 @@ private:
     }
 
     void checkShapeBuffer() {
-        SndBuf* b = mShapeBuf.find(this);
-        if (!b || !b->data) {
-            Print("%s: shape buffer %g does not exist or is not allocated; nothing is written\n", mName,
-                  double(mShapeBuf.number()));
-            mWarnedShapeBuf = true;
+        SndBuf* b = shapeBuffer();
+        if (!b)
             return;
-        }
         const int half = int(b->frames) / 2;
         if (mShapeFormat != Format::Plain && (half < 1 || (half & (half - 1)) != 0))
             Print("%s: shape buffer %g has %d frames; Osc and Shaper need twice a power of two\n", mName,
                   double(mShapeBuf.number()), int(b->frames));
     }
 
+    // The shape Buffer, or null: said once that it does not exist or is not allocated.
+    SndBuf* shapeBuffer() {
+        SndBuf* b = mShapeBuf.find(this);
+        if (b && b->data)
+            return b;
+        if (!mWarnedShapeBuf)
+            Print("%s: shape buffer %g does not exist or is not allocated; nothing is written\n", mName,
+                  double(mShapeBuf.number()));
+        mWarnedShapeBuf = true;
+        return nullptr;
+    }
+
     // The shape into its Buffer; false (zeros written) if the table held NaN.
     bool writeShape() {
         if (!mShapeBuf.given())
             return true;
-        SndBuf* b = mShapeBuf.find(this);
-        if (!b || !b->data) {
-            if (!mWarnedShapeBuf)
-                Print("%s: shape buffer %g does not exist or is not allocated; nothing is written\n", mName,
-                      double(mShapeBuf.number()));
-            mWarnedShapeBuf = true;
+        SndBuf* b = shapeBuffer();
+        if (!b)
             return true;
-        }
         LOCK_SNDBUF(b);
         return mScan->writeShape(mShapeFormat, b->data, int(b->frames), int(b->channels));
     }
@@ -200,10 +186,8 @@ private:
 
     void next(int nSamples) {
         unit::DenormalGuard flushDenormals;
-        if (mDivergence.muted()) {
-            silence(nSamples);
+        if (mutedBlock(nSamples))
             return;
-        }
         if (mTrajBuf.given())
             readTrajectory();
         // scanner frequencies and phases: control-rate values ramp across the block

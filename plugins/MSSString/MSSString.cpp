@@ -2,18 +2,7 @@
 // mss_membrane.hpp), tuned in Hz and seconds or driven by per-step link coefficients,
 // with any number of exciters and pickups at continuous positions.
 //
-// Inputs (mirror classes/MSSString.sc; the membrane's differ where marked):
-//   MSSString                        MSSMembrane
-//   0 numMasses        ir            0 width, 1 height          ir
-//   1 loops            ir            2 loops                    ir
-//   2 mode             ir            3 mode                     ir   0 physical (Hz, s), 1 per-step (K, D, K2, Dg)
-//   3, 4 borders       ir            4..7 borders               ir   0 fixed, 1 open, 2 looped
-//   5 numExciters      ir            8
-//   6 numPickups       ir            9                               = number of outputs
-//   7 stateBuf         ir            10                              -1: none
-//   8..11 parameters   any rate      11..14                          freq, t60, inharm, hfLoss | k, d, k2, dg
-//   then per exciter:  type (ir: 0 force, 1 position), signal, pos, gate       (membrane: signal, x, y, gate)
-//   then per pickup:   type (ir: 0 position, 1 velocity), pos                  (membrane: x, y)
+// Inputs: plugins/common/mss_ports.hpp (regular(); mirrored in classes/MSSString.sc).
 // Audio-rate inputs are read every sample; control-rate inputs are interpolated
 // linearly across the block from their previous value; scalars hold.
 //
@@ -188,41 +177,16 @@ private:
         return c;
     }
 
-    // Once per synth each: a freq above the limit (it plays the limit, which includes the
-    // damping: the number MSSString.maxFreq / MSSMembrane.maxFreq give), and an hfLoss
-    // the link dampers cannot carry (the rest goes to ground damping; freq and T60 exact).
     void warnIfClamped() {
-        Tuner* tuner = mHost.tuner;
-        if (!mHost.shape().physical)
-            return;
-        const CoeffBlock& c = mHost.coefficients;
-        const float freq = c.param(0), hfLoss = c.param(3);
-        const double t60 = double(c.param(1));
-        if (tuner->clamped()) {
-            if (mWarnedClamp)
-                return;
-            mWarnedClamp = true;
-            Print("%s: freq %g Hz is above the highest stable fundamental of this structure with T60 %g s at "
-                  "this inharmonicity and loops; it plays that, %g Hz, with that T60 and all of its loss as ground "
-                  "damping. Raise loops, or use fewer masses\n",
-                  L::name, double(freq), t60, tuner->maxFreq(t60));
-            return;
-        }
-        const double asked = double(hfLoss) < 1.0 ? double(hfLoss) : 1.0;
-        if (!mWarnedShare && tuner->linkShare() < asked - 1e-3) {
-            mWarnedShare = true;
-            Print("%s: hfLoss %g is more link damping than this structure can carry stably at %g Hz with T60 %g s; "
-                  "it plays hfLoss %g, the rest as ground damping (freq and T60 stay exact)\n",
-                  L::name, double(hfLoss), double(freq), t60, tuner->linkShare());
-        }
+        Note n;
+        if (mHost.clampNote(mWarnedClamp, mWarnedShare, n))
+            Print("%s: %s\n", L::name, n.text());
     }
 
     void next(int nSamples) {
         unit::DenormalGuard flushDenormals;
-        if (mDivergence.muted()) {
-            silence(nSamples);
+        if (mutedBlock(nSamples))
             return;
-        }
         CoeffSignal c = coefficients(nSamples);
         const RegularShape& s = mHost.shape();
         for (int e = 0; e < s.numEx; ++e) {
@@ -242,12 +206,9 @@ private:
         }
         const bool amplitude = mHost.hasState() && stateChannels() >= 2;
         mHost.process(nSamples, c, amplitude);
-        if (!unit::outputsFinite(this, nSamples) || !mHost.model->isFinite()) {
-            mDivergence.diverged(this, L::name, 1.f, true,
-                                 "Lower k, d or k2 (per-step coefficients beyond stability), then send 'reset'",
-                                 nSamples);
+        if (!finiteOrMuted(mHost.model->isFinite(), nSamples,
+                           "Lower k, d or k2 (per-step coefficients beyond stability), then send 'reset'"))
             return;
-        }
         if (mHost.hasState())
             writeState(nSamples, amplitude);
     }

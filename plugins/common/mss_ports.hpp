@@ -56,6 +56,18 @@ inline Ports network(const float* in) {
 
 // MSSString (Dim 1) and MSSMembrane (Dim 2): the fixed inputs, then per exciter and per
 // pickup a group; one output per pickup. Counts at `numEx`, `numPk`.
+// Their inputs (mirrored in classes/MSSString.sc; the membrane's differ where marked):
+//   MSSString                        MSSMembrane
+//   0 numMasses        ir            0 width, 1 height          ir
+//   1 loops            ir            2 loops                    ir
+//   2 mode             ir            3 mode                     ir   0 physical (Hz, s), 1 per-step (K, D, K2, Dg)
+//   3, 4 borders       ir            4..7 borders               ir   0 fixed, 1 open, 2 looped
+//   5 numExciters      ir            8
+//   6 numPickups       ir            9                               = number of outputs
+//   7 stateBuf         ir            10                              -1: none
+//   8..11 parameters   any rate      11..14                          freq, t60, inharm, hfLoss | k, d, k2, dg
+//   then per exciter:  type (ir: 0 force, 1 position), signal, pos, gate       (membrane: signal, x, y, gate)
+//   then per pickup:   type (ir: 0 position, 1 velocity), pos                  (membrane: x, y)
 struct RegularLayout {
     int fixed, numEx, numPk, exInputs, pkInputs, maxExciters, maxPickups;
 };
@@ -68,6 +80,21 @@ inline Ports regular(const RegularLayout& l, const float* in) {
 
 // MSSScan, MSSShapeWriter: 22 fixed inputs, 4 per scanner (input 1); one output per
 // scanner, or with none (the shape writer) the one that counts the updates.
+// Their inputs (mirrored in classes/MSSScan.sc):
+//   0 bufnum        ir  model Buffer (1D; layout: plugins/engine/mss_model_format.hpp)
+//   1 numScanners   ir  = outputs of MSSScan (0 for MSSShapeWriter)
+//   2 interp        ir  0 linear, 1 cubic
+//   3 trajectory    ir  Buffer of element indices (-1: every element in order); re-read every block
+//   4 exciteType    ir  0 hammer (velocity), 1 pluck (position)
+//   5 exciteBuf     ir  Buffer holding the excitation shape (-1: built in)
+//   6 shapeBuf      ir  Buffer the shape is written into after every update (-1: none)
+//   7 shapeFormat   ir  0 plain, 1 wavetable (Osc, VOsc), 2 shaper wavetable (Shaper)
+//   8 shapeQuantity ir  9 shapeTable ir   what the writer writes (mss_scan_host.hpp)
+//   10 updateRate, 11 trig, 12 excitePos, 13 exciteWidth, 14 exciteAmp,
+//   15 force, 16 forcePos, 17 forceWidth, 18 stiff, 19 damp, 20 mass, 21 centre   any rate
+//   then per scanner: quantity (ir: 0 pos, 1 vel, 2 acc, 3 link length), table (ir: 0 shape,
+//   1 ordered, 2 spectrum), read (ir: 0 forward, 1 back and forth, 2 phase input), and its
+//   signal: frequency in Hz, or the phase (-1..1) for read 2 (any rate)
 constexpr int kScanFixed = 22;
 constexpr int kScannerInputs = 4;
 inline Ports scan(const float* in) {

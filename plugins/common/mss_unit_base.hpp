@@ -253,6 +253,24 @@ protected:
     }
     void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
 
+    // The divergence policy of the wrappers that mute (MSSString, MSSMembrane, MSSScan,
+    // MSSShapeWriter, MSSModal; MSS1D/2D/3D choose theirs, mss_host.hpp's divergeAction).
+    // Muted: this block is silent (true), until reset or reload.
+    bool mutedBlock(int nSamples) {
+        if (!mDivergence.muted())
+            return false;
+        silence(nSamples);
+        return true;
+    }
+    // The block's outputs and the engine's state (engineFinite) finite: true. Else muted,
+    // the block silent, told once (a post ending with advice, /mss_diverged 1): false.
+    bool finiteOrMuted(bool engineFinite, int nSamples, const char* advice) {
+        if (unit::outputsFinite(this, nSamples) && engineFinite)
+            return true;
+        mDivergence.diverged(this, mName, 1.f, true, advice, nSamples);
+        return false;
+    }
+
     const char* mName;
     Divergence mDivergence;
 };

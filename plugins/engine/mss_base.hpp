@@ -62,6 +62,20 @@ private:
     int mReason = 0;
 };
 
+// A message a host hands its UGen to post as "<unit>: <text>", in fixed storage (room for
+// an Error's text quoted in it).
+class Note {
+public:
+    template <typename... Args> bool set(const char* fmt, Args... args) {
+        std::snprintf(mText, sizeof(mText), fmt, args...);
+        return true;
+    }
+    const char* text() const { return mText; }
+
+private:
+    char mText[512] = "";
+};
+
 namespace format {
 constexpr int kMaxCount = 1 << 24; // floats hold integers exactly up to 2^24
 } // namespace format

@@ -24,6 +24,22 @@
 //   the synth again), a load that failed (checked whole first: the old one plays on), or
 //   loaded in place. `reload` and the reset after a divergence take the Buffer so too.
 //
+//   Unit commands: pmpd~'s message set (mss_commands.hpp), "reload", and "integrator
+//   scheme [substeps]" (the UGen's own choice, overriding the model's until reload); the
+//   texts the UGen posts of them (mss_base.hpp's Note). A command runs only if the reply queue has room
+//   for all its done/refused replies; /mss_dropped says how many did not.
+//
+//   Outputs: as many as the SynthDef declares; outputs nobody binds stay at 0. The model's
+//   readout section (mss_readout.hpp) adds its probes and statistics to their outputs.
+//   With a status output (model header, mss_model_format.hpp) the last one is the state:
+//   0 running, 1 muted after a divergence, 2 reset after one, 3 clamped after one
+//   (divergeAction). The model header also chooses the stepping scheme, sub-steps, float
+//   or double state (one mss::ModelInstance<Dim>, mss_instance.hpp). Force tables read
+//   Buffers, bound every block; links that break are posted and replied (/mss_broken).
+//   The implicit scheme reads its factor from the model Buffer (the mssImplicit BufGen
+//   puts it there, plugins/MSSImplicit); without a valid one it says so once and runs
+//   pmpd's step.
+//
 // Plain C++17, no SuperCollider include, no allocation: the UGens and the tests drive it.
 #pragma once
 
@@ -32,7 +48,6 @@
 
 #include <cmath>
 #include <cstddef>
-#include <cstdio>
 
 namespace mss::host {
 
@@ -82,19 +97,6 @@ inline bool integratorArgs(float code, float substeps, Scheme& scheme, int& n) {
 // The inputs of MSS1D/2D/3D (their layout: plugins/common/mss_ports.hpp, network()).
 enum Input { BufNum = 0, Loops, NumInlets, NumParams, MaxMasses, MaxLinks, MaxNLLinks, MaxIn, MaxOut, StateBuf,
              StateEvery, FirstSignal };
-
-// A message for the UGen to post as "<unit>: <text>" (room for an Error's text quoted in it).
-class Note {
-public:
-    template <typename... Args> bool set(const char* fmt, Args... args) {
-        std::snprintf(mText, sizeof(mText), fmt, args...);
-        return true;
-    }
-    const char* text() const { return mText; }
-
-private:
-    char mText[512] = "";
-};
 
 // What setUp() reads of the server: the UGen's init-time inputs (0 .. StateEvery), its
 // model Buffer (found or not; data null when it is not allocated), held under its lock

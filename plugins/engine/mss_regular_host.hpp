@@ -124,6 +124,33 @@ public:
     }
 
     const RegularShape& shape() const { return mShape; }
+
+    // What the physical mode's tuner made of the last block's parameters, to post (true),
+    // once per synth each (warnedClamp, warnedShare): a freq above the limit (it plays the
+    // limit, which includes the damping: the number MSSString.maxFreq / MSSMembrane.maxFreq
+    // give), and an hfLoss the link dampers cannot carry (the rest goes to ground damping;
+    // freq and T60 exact).
+    bool clampNote(bool& warnedClamp, bool& warnedShare, Note& n) const {
+        if (!mShape.physical)
+            return false;
+        const float freq = coefficients.param(0), hfLoss = coefficients.param(3);
+        const double t60 = double(coefficients.param(1));
+        if (tuner->clamped()) {
+            if (warnedClamp)
+                return false;
+            warnedClamp = true;
+            return n.set("freq %g Hz is above the highest stable fundamental of this structure with T60 %g s at this "
+                         "inharmonicity and loops; it plays that, %g Hz, with that T60 and all of its loss as ground "
+                         "damping. Raise loops, or use fewer masses", double(freq), t60, tuner->maxFreq(t60));
+        }
+        const double asked = double(hfLoss) < 1.0 ? double(hfLoss) : 1.0;
+        if (warnedShare || tuner->linkShare() >= asked - 1e-3)
+            return false;
+        warnedShare = true;
+        return n.set("hfLoss %g is more link damping than this structure can carry stably at %g Hz with T60 %g s; it "
+                     "plays hfLoss %g, the rest as ground damping (freq and T60 stay exact)", double(hfLoss),
+                     double(freq), t60, tuner->linkShare());
+    }
     int numMasses() const { return mShape.numMasses(); }
     // The last value of every input (after their ramps).
     float* lastValues() const { return ramp + std::size_t(mShape.numInputs) * std::size_t(mShape.bufferSize); }
