@@ -60,15 +60,20 @@ def good_inputs():
 
 def cases():
     """(ugen, rate, inputs, outputs, refused) for every UGen: its good declaration, then
-    no inputs, too few, too many, no outputs, too many outputs."""
+    no inputs, too few, too many (a network: its trigger, then too many), no outputs, too many outputs."""
     for name, (inputs, outputs) in good_inputs().items():
         for rate in (AR, KR):
             yield name, rate, inputs, outputs, False
             yield name, rate, [], outputs, True
             yield name, rate, inputs[:len(inputs) // 2], outputs, True
             yield name, rate, inputs[:-1], outputs, True
-            yield name, rate, inputs + [0.5], outputs, True
-            network_or_modal = name.startswith("MSS") and name[3:4].isdigit() or name == "MSSModal"
+            network = name.startswith("MSS") and name[3:4].isdigit()
+            # one more input on a network is its optional step trigger (pmpd's clock, .kr; read
+            # only at control rate); two more are too many
+            yield name, rate, inputs + [0.5], outputs, not network
+            if network:
+                yield name, rate, inputs + [0.5, 0.5], outputs, True
+            network_or_modal = network or name == "MSSModal"
             yield name, rate, inputs, 0, not network_or_modal  # a network or modal bank may have none
             yield name, rate, inputs, 257 if network_or_modal else outputs + 1, True
 
