@@ -178,6 +178,71 @@
 	// that of the explicit rest, kicked around it as by velocity Verlet.
 	*stabilityLimits { ^(pmpd: 4, verlet: 4, forestRuth: 2.4756, implicit: 4) }
 
+	// The safety factor on an NLlink's tangent slope (issue 18): a single mass on an NLlink
+	// of power pow, started at rest at deformation A, leaves every bound once the tangent
+	// slope at A, pow K A^(pow - 1) / M, passes 0.43 to 0.8 of the scheme's linear limit
+	// (measured with pmpd's step, velocity Verlet and Forest-Ruth for pow 1.25 .. 7: the
+	// discrete orbit overshoots A, where the slope is higher). Counting the slope times
+	// min(2.5, 2 pow - 1) covers every one of them, and is 1 (exact) for pow 1.
+	*nlSafety { |pow| ^min(2.5, (2 * pow) - 1).max(1) }
+
+	// The stiffness the stability estimates count for each NLlink (issue 18), an Array with
+	// one entry per NLlink: nil (pow 1: counted as a link; pow < 1: its force grows slower
+	// than its deformation, it cannot diverge, left out; no force in its range) or
+	// (k: the stiffness counted, amplitude: A, slope: the tangent slope at A).
+	// A is the largest deformation the NLlink can reach from the model's state: with no
+	// inputs the mechanical energy E (kinetic M v^2 / 2, links K e^2 / 2, NLlinks
+	// K |e|^(pow + 1) / (pow + 1), at the current positions and velocities) bounds it,
+	// K A^(pow + 1) / (pow + 1) <= E; it is at least the current deformation, and at most
+	// the edge of the NLlink's gate (lMin, lMax: the force is 0 outside). nlRange (a number,
+	// or an Array with one per NLlink) replaces the energy bound: the deformation the
+	// inputs are expected to reach (the gate still bounds it). The stiffness counted is the
+	// tangent slope at A, pow K A^(pow - 1), times nlSafety(pow). 2D/3D: along the link
+	// (its tension's transverse stiffness, F / L, is left out).
+	nlStiffness { |nlRange|
+		var energy = 0, valid = true;
+		if(nlLinks.isEmpty) { ^[] };
+		if(nlRange.isNil) {
+			masses.do { |m| if(m[\m] > 0) { energy = energy + (0.5 * m[\m] * m[\v].asArray.squared.sum) } };
+			links.do { |l|
+				if(l[\k] < 0) { valid = false };
+				energy = energy + (0.5 * l[\k] * (this.currentLength(l[\m1], l[\m2]) - l[\l0]).squared)
+			};
+			nlLinks.do { |l|
+				var e = this.prNLDeformation(l);
+				if(l[\nlK] < 0) { valid = false };
+				if(this.prNLInGate(l, e)) { energy = energy + (l[\nlK] * (e.abs ** (l[\nlPow] + 1)) / (l[\nlPow] + 1)) }
+			};
+		};
+		^nlLinks.collect { |l, j|
+			var pow = l[\nlPow], k = l[\nlK], e = this.prNLDeformation(l), amp, edge, slope;
+			if(pow <= 1 or: { k == 0 }) { nil } {
+				amp = case
+				{ nlRange.isNumber } { nlRange.abs }
+				{ nlRange.notNil } { nlRange.asArray.wrapAt(j).abs }
+				{ valid and: { k > 0 } } { max(e.abs, ((pow + 1) * energy / k) ** (1 / (pow + 1))) }
+				{ e.abs };
+				// the gate: 1D on the deformation, 2D/3D on the length (>= 0)
+				edge = if(dim == 1) { max(l[\nlLMin].abs, l[\nlLMax].abs) } {
+					max((l[\nlLMin].max(0) - l[\nlL0]).abs, (l[\nlLMax] - l[\nlL0]).abs) };
+				amp = min(amp, edge);
+				slope = k * pow * (amp ** (pow - 1));
+				if(slope == 0 or: { slope.isNaN }) { nil } {
+					(k: slope * this.class.nlSafety(pow), amplitude: amp, slope: slope) }
+			}
+		}
+	}
+
+	// An NLlink's deformation: 1D x1 - x2 - L0 (signed), 2D/3D its length minus L0.
+	prNLDeformation { |l| ^this.currentLength(l[\m1], l[\m2]) - l[\nlL0] }
+
+	// Is an NLlink's force on at deformation e (pmpd: 1D the deformation, 2D/3D the length
+	// strictly inside lMin .. lMax)?
+	prNLInGate { |l, e|
+		var q = if(dim == 1) { e } { e + l[\nlL0] };
+		^(l[\nlLMin] < q) and: { q < l[\nlLMax] }
+	}
+
 	// The build-time check (MSS1D, MSS2D, MSS3D call it when a SynthDef is built): one
 	// pass over the masses and links, no eigenvalue estimate. Gershgorin's circles bound
 	// every eigenvalue of the per-sub-step operator M⁻¹(K h² + 2 C h) (h = 1 / substeps;
@@ -186,8 +251,8 @@
 	// below the integrator's limit, with no negative damping, the model is surely stable;
 	// otherwise it may not be, and stability decides. Returns an Event: stable (proven),
 	// bound, limit, message.
-	stabilityBound {
-		var implicit = this.integrator == \implicit, n = this.substeps;
+	stabilityBound { |nlRange|
+		var implicit = this.integrator == \implicit, n = this.substeps, nlk = this.nlStiffness(nlRange);
 		var wk = 1 / n.squared, wd = 2 / n, limit = this.class.stabilityLimits[this.integrator];
 		var nm = masses.size, invM = Array.newClear(nm), negative = false, bound = 0, message;
 		// per mass, stride values: the diagonal block, c1 I + (sum of c2 u u') (c1 first,
@@ -270,9 +335,13 @@
 			if(l[\d] < 0) { negative = true };
 			if(implicit.not or: { this.prIsImplicitLink(l).not }) { addLink.(l[\m1], l[\m2], l[\k], l[\d], l[\l0]) }
 		};
-		nlLinks.do { |l|
+		nlLinks.do { |l, j|
 			if(l[\nlD] < 0) { negative = true };
-			if(l[\nlPow] == 1) { addLink.(l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]) }
+			if(l[\nlPow] == 1) { addLink.(l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]) } {
+				// pow != 1: its counted slope (nlStiffness), along the link (rest length: the
+				// current length)
+				nlk[j] !? { |c| addLink.(l[\m1], l[\m2], c[\k], l[\nlD], this.currentLength(l[\m1], l[\m2])) }
+			}
 		};
 		// the highest row sum of |M⁻¹ W|: the row of the mass's block plus its off-diagonal sum
 		// (no Array made per mass: this runs at every SynthDef build)
@@ -301,22 +370,29 @@
 		^(stable: negative.not and: { bound < limit }, bound: bound, limit: limit, message: message)
 	}
 
-	stability { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64|
+	stability { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64, nlRange|
 		// implicit: only what runs explicitly counts (1D links with K or D < 0; 2D/3D links with
 		// a rest length or K < 0; NLlinks); the linear part and DEnv are implicit
 		var implicit = this.integrator == \implicit;
 		var s = (kind: \model, masses: Array.series(masses.size),
 			links: Array.series(links.size).reject { |j| implicit and: { this.prIsImplicitLink(links[j]) } },
-			flexLinks: [], nlLinks: Array.series(nlLinks.size), noDEnv: implicit);
+			flexLinks: [], nlLinks: Array.series(nlLinks.size), noDEnv: implicit,
+			nlStiffness: this.nlStiffness(nlRange));
 		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
 		// per sub-step of h = 1 / substeps: mu h^2 + 2 eta h below the integrator's limit
 		var n = this.substeps, limit = this.class.stabilityLimits[this.integrator];
 		var eff = this.prOperator(s, 1 / n.squared, 2 / n), stiff, damp, bound, muEff, muMax, etaMax, stable, needed, negative;
 		var notes = List.new, fMax, message, steps;
-		bound = this.stabilityBound[\bound];
+		bound = this.stabilityBound(nlRange)[\bound];
 		negative = links.any { |l| l[\d] < 0 } or: { masses.any { |m| m[\dEnv] < 0 } }
 			or: { nlLinks.any { |l| l[\nlD] < 0 } };
-		if(nlLinks.any { |l| l[\nlPow] != 1 }) { notes.add("NLlinks with pow != 1 are left out") };
+		if(nlLinks.any { |l| l[\nlPow] > 1 }) {
+			notes.add("NLlinks of pow > 1 counted at %x their slope at the deformation %".format(
+				nlLinks.select { |l| l[\nlPow] > 1 }.collect { |l| this.class.nlSafety(l[\nlPow]).round(0.01) }.asSet.asArray.sort.join("/"),
+				if(nlRange.notNil) { "nlRange (%)".format(nlRange) } {
+					"the state's energy can reach" ++ if(inBindings.notEmpty) { "; inputs can drive them further: pass nlRange" } { "" } }))
+		};
+		if(nlLinks.any { |l| l[\nlPow] < 1 }) { notes.add("NLlinks of pow < 1 are left out (their force grows slower than linearly)") };
 		if(implicit) {
 			notes.add("implicit: the linear part is stable at any K/M, this is the explicit rest");
 			if(dim > 1 and: { links.any { |l| this.prIsImplicitLink(l) and: { l[\d] != 0 } } }) {
@@ -398,8 +474,12 @@
 			var l = links[j]; [l[\m1], l[\m2], l[\k], l[\d], l[\l0]]
 		};
 		(s[\nlLinks] ? []).do { |j|
-			var l = nlLinks[j];
-			if(l[\nlPow] == 1) { linkList = linkList.add([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]]) }
+			var l = nlLinks[j], c;
+			if(l[\nlPow] == 1) { linkList = linkList.add([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]]) } {
+				// the stability estimate's counted slope (nlStiffness), along the link
+				c = s[\nlStiffness] !? { |a| a[j] };
+				c !? { linkList = linkList.add([l[\m1], l[\m2], c[\k], l[\nlD], this.currentLength(l[\m1], l[\m2])]) }
+			}
 		};
 		mobile.do { |m, i| map[m] = i };
 		n = mobile.size * dim;
