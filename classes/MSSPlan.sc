@@ -186,7 +186,8 @@ MSSPlan {
 				cost: if(info[\cost].notNil) { info[\cost].(s, b, n) } {
 					this.networkCost(s, b, n, info[\masses], info[\links], info[\nlLinks] ? 0, info[\loops] ? 1) }))
 		} } };
-		if(info[\modal] != false and: { info[\modalOk] == true }) {
+		// modal synthesis with no mode to play is no candidate: it would be silent
+		if(info[\modal] != false and: { info[\modalOk] == true } and: { (info[\modalModes] ? heard.size) > 0 }) {
 			cands.add((integrator: \modal, substeps: 1, precision: 64, modal: true, numModes: info[\modalModes] ? heard.size,
 				cost: this.modalCost(info[\modalModes] ? heard.size, info[\inlets] ? 1, info[\outlets] ? 1)))
 		};
@@ -197,6 +198,10 @@ MSSPlan {
 			if(e.isNil) {
 				e = (cents: 0, t60: 0, stable: true, centsMode: nil);
 				if(c[\modal].not) {
+					// NLlinks of pow != 1: the stability estimate's counted slopes decide too
+					// (MSSModel.nlStiffness; the linearised modes below give the accuracy)
+					if(info[\stabilityCheck].notNil and: { info[\stabilityCheck].(c[\integrator], c[\substeps]).not }) {
+						e[\stable] = false };
 					modes.do { |m|
 						var r = this.modeError(c[\integrator], m[\mu], m[\eta] ? 0, c[\substeps], m[\ref]);
 						if(r[\stable].not) { e[\stable] = false };
@@ -224,7 +229,8 @@ MSSPlan {
 		result = (request: request, stepRate: info[\stepRate], upTo: upTo, numHeard: heard.size,
 			linear: info[\linear] ? true, candidates: cands.select { |c| c[\predicted].notNil });
 		if(chosen.notNil) {
-			^result.putAll(chosen).put(\met, true).put(\message, this.prDescribe(chosen, result))
+			result.putAll(chosen).put(\met, true).put(\message, this.prDescribe(chosen, result));
+			^this.prNoneHeard(result, modes)
 		};
 		// nothing meets: the candidate closest to the request (smallest worst ratio), and
 		// the best each quantity reaches on its own (over the stable candidates)
@@ -234,10 +240,25 @@ MSSPlan {
 		limit = (cents: cands.select { |c| c[\predicted][\stable] }.collect { |c| c[\predicted][\cents].abs }.minItem,
 			t60: cands.select { |c| c[\predicted][\stable] }.collect { |c| c[\predicted][\t60].abs }.minItem,
 			drift: cands.collect { |c| c[\predicted][\drift] }.minItem);
-		^result.putAll(best).put(\met, false).put(\reach, limit)
+		result.putAll(best).put(\met, false).put(\reach, limit)
 			.put(\message, "no configuration meets %: the closest is %; the best reachable: % cents, T60 within %, drift %".format(
 				this.prRequestString(request), this.prDescribe(best, result), limit[\cents] !? { |x| x.asFloat.asStringPrec(3) },
-				limit[\t60] !? { |x| x.asFloat.asStringPrec(3) }, limit[\drift]))
+				limit[\t60] !? { |x| x.asFloat.asStringPrec(3) }, limit[\drift]));
+		^this.prNoneHeard(result, modes)
+	}
+
+	// No mode at or below upTo (e.g. every mode above the Nyquist frequency of the step
+	// rate): the request measures nothing, modal synthesis is no candidate (it would play
+	// silence), and the plan says so (silent: true; the network plays its modes folded
+	// below the Nyquist frequency by the scheme, or not at all when unstable).
+	*prNoneHeard { |result, modes|
+		var lowest;
+		if(result[\numHeard] > 0) { ^result.put(\silent, false) };
+		lowest = modes.collect { |m| m[\hz] ? inf }.minItem;
+		^result.put(\silent, true).put(\message, "no mode of the model is at or below % Hz (%): the request measures nothing audible at this rate, and modal synthesis would be silent; %".format(
+			result[\upTo].round(0.1),
+			if(lowest.notNil and: { lowest < inf }) { "the lowest is % Hz at a step rate of % Hz".format(lowest.round(0.1), result[\stepRate]) } { "no oscillating mode" },
+			result[\message]))
 	}
 
 	*prMeets { |p, req|
@@ -271,7 +292,7 @@ MSSPlan {
 
 	// A request, checked: an Event with any of cents, upTo, t60, drift, seconds.
 	*prRequest { |accuracy|
-		var known = #[\cents, \upTo, \t60, \drift, \seconds, \sampleRate, \modal, \integrators, \maxSubsteps, \precision, \front, \sceneError];
+		var known = #[\cents, \upTo, \t60, \drift, \seconds, \sampleRate, \modal, \integrators, \maxSubsteps, \precision, \front, \sceneError, \nlRange];
 		if(accuracy.isKindOf(Dictionary).not) {
 			Error("plan: accuracy is an Event such as (cents: 1, upTo: 5000, t60: 0.02, drift: 1e-3, seconds: 60), not %".format(accuracy)).throw
 		};
@@ -307,7 +328,8 @@ MSSPlan {
 		// NLlinks of another power than 1: planned for the linearisation at the current
 		// state (prLinearised), costed with the NLlinks
 		if(nlLinks.any { |l| l[\nlPow] != 1 }) {
-			^this.prLinearised.prPlan(accuracy, structure, loops, (links: links.size, nlLinks: nlLinks.size))
+			^this.prLinearised.prPlan(accuracy, structure, loops, (links: links.size, nlLinks: nlLinks.size,
+				stabilityCheck: this.prNLStabilityCheck(accuracy[\nlRange])))
 		};
 		^this.prPlan(accuracy, structure, loops)
 	}
@@ -343,8 +365,29 @@ MSSPlan {
 			inlets: this.inlets.max(1), outlets: this.outlets, linear: nonlinear.not,
 			modalOk: nonlinear.not and: { (mobile * dim) <= if(classical) { 1200 } { 300 } },
 			modalModes: modes.count { |m| m[\hz] <= (req[\upTo] ?? { sr / 2 }) });
+		counts !? { info[\stabilityCheck] = counts[\stabilityCheck] };
 		MSSPlan.prRestrict(info, req);
 		^MSSPlan.search(modes, req, info).put(\linearisedAt, if(counts.notNil) { \currentState })
+	}
+
+	// For the planner, a Function (integrator, substeps) -> stable: the stability estimate's
+	// test (stability: mu / n^2 + 2 eta / n below the integrator's limit per sub-step) with
+	// the NLlinks of pow > 1 counted as nlStiffness(nlRange) counts them; the implicit
+	// scheme: its explicit rest only (the NLlinks, and the links outside its linear part).
+	prNLStabilityCheck { |nlRange|
+		var nlk = this.nlStiffness(nlRange), tops = IdentityDictionary.new, limits = this.class.stabilityLimits;
+		var top = { |implicit|
+			var s = (kind: \model, masses: Array.series(masses.size),
+				links: Array.series(links.size).reject { |j| implicit and: { this.prIsImplicitLink(links[j]) } },
+				flexLinks: [], nlLinks: Array.series(nlLinks.size), noDEnv: implicit, nlStiffness: nlk);
+			var stiff = this.prOperator(s, 1, 0), damp = this.prOperator(s, 0, 1);
+			if(stiff[\n] == 0) { [0, 0] } {
+				[this.prLanczos(stiff, 30).maxItem ? 0, this.prLanczos(damp, 30).maxItem ? 0] }
+		};
+		^{ |scheme, n|
+			var t = tops[scheme == \implicit] ?? { var r = top.(scheme == \implicit); tops[scheme == \implicit] = r; r };
+			((t[0] / n.squared) + (2 * t[1] / n)) < limits[scheme]
+		}
 	}
 
 	// A copy of the model with each NLlink of pow != 1 replaced by a link of its stiffness
@@ -365,7 +408,7 @@ MSSPlan {
 			if(l[\nlPow] == 1) { keep.add(l) } {
 				len = m.currentLength(l[\m1], l[\m2]);
 				e = len - l[\nlL0];
-				slope = if(l[\nlLMin] < e and: { e < l[\nlLMax] }) {
+				slope = if(this.prNLInGate(l, e)) {
 					if(e == 0) { if(l[\nlPow] > 1) { 0 } { nil } } { l[\nlK] * l[\nlPow] * (e.abs ** (l[\nlPow] - 1)) }
 				} { 0 };
 				if(slope.notNil and: { slope.isNaN.not } and: { slope != inf }) {

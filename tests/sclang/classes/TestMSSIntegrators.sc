@@ -71,8 +71,8 @@ TestMSSIntegrators : UnitTest {
 	// integrator in float and double. Nothing non-finite reaches the bus; for links (pow 1)
 	// the estimate's verdict is what the render does (stable: bounded; unstable: muted or
 	// held at the bounds), and the implicit scheme is stable and bounded in every cell. An
-	// NLlink of pow 5: finite on the bus (the estimate's verdict is not checked: it leaves
-	// NLlinks out, see the report).
+	// NLlink of pow 5: finite on the bus, and estimated stable only where it renders
+	// bounded (the estimate counts NLlinks by their slope, MSSModel.nlStiffness).
 	test_stability_grid_smoke {
 		var rows = MSSTestUtil.stabilityGrid([1e-9, 1, 1e9], [1, 1e6], [1, 5], nil, nil);
 		this.assertEquals(rows.size, 3 * 2 * 2 * 8, "every cell rendered");
@@ -83,7 +83,79 @@ TestMSSIntegrators : UnitTest {
 				this.assert(r[\stable] == (r[\outcome] == \bounded), what ++ ": estimate % and render %".format(
 					if(r[\stable]) { "stable" } { "unstable" }, r[\outcome]));
 				if(r[\integrator] == \implicit) { this.assert(r[\stable] and: { r[\outcome] == \bounded }, what ++ ": implicit stable") };
+			} {
+				if(r[\stable]) { this.assert(r[\outcome] == \bounded, what ++ ": estimated stable, rendered %".format(r[\outcome])) };
 			};
+		};
+	}
+
+	// NLlinks in the stability estimate (issue 18): one mass M = 1 at x = 1 on an NLlink of
+	// pow 3 to a fixed mass at 0 (rest length 0), no inputs. Its energy K / 4 bounds the
+	// deformation by A = 1 (K A^4 / 4 <= K / 4), where the tangent slope is 3 K A^2 / M;
+	// the estimate counts it times nlSafety(3) = 2.5 against each scheme's linear limit
+	// (pmpd's step: 4, the Jury bound of x[n+1] = (2 - k) x[n] - x[n-1]), so pmpd is called
+	// stable for K < 4 / 7.5 = 0.5333 and unstable above. At K = 1000 (slope 3000 per step)
+	// every explicit render leaves the bounds, and the estimate must say unstable for every
+	// integrator (the implicit scheme runs NLlinks explicitly), in stabilityBound too; at
+	// K = 0.5 every scheme's limit but Forest-Ruth's (2.4756 / 7.5 = 0.33) holds and pmpd
+	// renders bounded. Before, NLlinks of pow != 1 were left out: stable at any K.
+	test_stability_counts_nllinks {
+		var make = { |k, pow = 3|
+			var m = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 1], [\outPos, 0, 1, 1]]);
+			m.addNLLink(0, 1, k, 0, pow); m
+		};
+		var m, x, late, nl;
+		nl = make.(1).nlStiffness.first;
+		this.assertFloatEquals(nl[\amplitude], 1.0, "the deformation bound from the energy: 1");
+		this.assertFloatEquals(nl[\slope], 3.0, "the tangent slope at it: 3 K");
+		this.assertFloatEquals(nl[\k], 7.5, "counted at 2.5 times the slope");
+		[\pmpd, \verlet, \forestRuth, \implicit].do { |s|
+			m = make.(1000); m.integrator = s;
+			this.assert(m.stability[\stable].not, "K 1000, pow 3, %: unstable (%)".format(s, m.stability[\message]));
+			this.assert(m.stabilityBound[\stable].not, "K 1000, pow 3, %: not proven stable at build time".format(s));
+		};
+		m = make.(1000);
+		x = MSSTestUtil.render({ MSS1D.ar(m) }, [m], 0.05).first;
+		late = x.copyRange(x.size - 600, x.size - 1).abs.maxItem;
+		this.assert((late == 0) or: { late >= 1e5 }, "K 1000, pow 3, pmpd: the render diverges (muted or at the bounds), late max %".format(late));
+		// pmpd's threshold, K = 4 / (3 * 2.5)
+		m = make.(0.5);
+		this.assert(m.stability[\stable], "K 0.5: below 0.5333, stable");
+		this.assert(m.stabilityBound[\stable], "K 0.5: proven at build time");
+		m.integrator = \forestRuth;
+		this.assert(m.stability[\stable].not, "K 0.5, Forest-Ruth: above 2.4756 / 7.5");
+		m = make.(0.54);
+		this.assert(m.stability[\stable].not, "K 0.54: above 0.5333, unstable");
+		m = make.(0.5);
+		x = MSSTestUtil.render({ MSS1D.ar(m) }, [m], 0.05).first;
+		late = x.copyRange(x.size - 600, x.size - 1).abs.maxItem;
+		this.assert(late <= 1.5, "K 0.5, pow 3, pmpd: the render stays bounded, late max %".format(late));
+		// the energy of a velocity: at rest at e = 0 with v = 1, K A^4 / 4 = 1 / 2, A = 2^(1/4)
+		m = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 0]]);
+		m.addNLLink(0, 1, 1, 0, 3);
+		m.masses[1][\v][0] = 1;
+		this.assertFloatEquals(m.nlStiffness.first[\amplitude], 2 ** 0.25, "A from the kinetic energy");
+		// at rest: no energy, no slope (pow 3); nlRange gives the deformation the inputs reach
+		m.masses[1][\v][0] = 0;
+		this.assert(m.nlStiffness.first.isNil, "at rest: no slope counted");
+		this.assertFloatEquals(m.nlStiffness(2).first[\slope], 12.0, "nlRange 2: the slope 3 K 2^2");
+		this.assert(m.stability(nlRange: 2)[\stable].not, "nlRange 2: unstable");
+		// the gate bounds it: no force beyond lMax
+		m = MSSModel.fromPmpd(1, [[\mass, 0, 0], [\mass, 1, 1]]);
+		m.addNLLink(0, 1, 1000, 0, 3, 0, -0.01, 0.01);
+		this.assertFloatEquals(m.nlStiffness.first[\amplitude], 0.01, "the gate's edge");
+		// pow < 1 is left out, pow 1 is a link
+		m = make.(1000, 0.5);
+		this.assert(m.stability[\stable], "pow 0.5: left out");
+		m = make.(5, 1);
+		this.assert(m.stability[\stable].not, "pow 1, K 5: a link, above 4");
+		// the planner refuses the schemes the estimate calls unstable
+		m = make.(1000);
+		m.plan((cents: 50)) !? { |p|
+			if(p[\met]) {
+				this.assert(p[\modal].not and: { ((3000 * 2.5) / p[\substeps].squared) < MSSModel.stabilityLimits[p[\integrator]] },
+					"plan for K 1000, pow 3: enough sub-steps for the counted slope (% x%)".format(p[\integrator], p[\substeps]))
+			}
 		};
 	}
 

@@ -219,6 +219,28 @@ TestMSSPlan : UnitTest {
 		this.assertEquals(m.plan((cents: 1, modal: false))[\numHeard], 0, "at rest: no mode");
 	}
 
+	// Every mode above the Nyquist frequency (issue 18): one mass on a link of K/M = 1000
+	// (omega = sqrt(1000) = 31.6 rad per step, i.e. 241.6 kHz at 48 kHz, far above 24 kHz).
+	// Modal synthesis would play no mode (silence): it is no candidate, and the plan says
+	// the model is silent at this rate (silent: true, and in the message), with the
+	// lowest mode's frequency; the network schemes that are stable at K/M = 1000 (only the
+	// implicit one at one sub-step) remain. An audible model (K/M = 0.01) is not silent.
+	test_no_audible_mode_is_said {
+		var m = MSSTestUtil.oscillatorModel(1000), p, fHz = 1000.sqrt * 48000 / 2pi;
+		p = m.plan((cents: 50, sampleRate: 48000));
+		this.assertEquals(p[\numHeard], 0, "no mode up to 24 kHz");
+		this.assert(p[\silent] == true, "the plan says it is silent");
+		this.assert(p[\modal] != true, "not modal synthesis with 0 modes");
+		this.assert(p[\candidates].every { |c| c[\modal] != true }, "modal is no candidate");
+		this.assert(p[\message].contains("no mode of the model is at or below 24000"), "the message says so: %".format(p[\message]));
+		this.assert(p[\message].contains(fHz.round(0.1).asString), "with the lowest mode's frequency (% Hz)".format(fHz.round(0.1)));
+		this.assertEquals(p[\integrator], \implicit, "the implicit scheme, the one stable at K/M = 1000 in one sub-step");
+		this.assert(m.plan((cents: 50, modal: true, integrators: [\pmpd], maxSubsteps: 1))[\met].not,
+			"pmpd alone at one sub-step: nothing meets (unstable), and modal is not offered");
+		p = MSSTestUtil.oscillatorModel(0.01).plan((cents: 50));
+		this.assert(p[\silent] == false and: { p[\numHeard] == 1 }, "K/M = 0.01: one audible mode, not silent");
+	}
+
 	// MSSString.ar(accuracy:) rendered: an (almost) undamped string of 64 at 200 Hz struck once, its
 	// highest partial up to 3 kHz isolated by a narrow band-pass at the continuous string's
 	// frequency for it (f1 sqrt(lambda_j / lambda_1)), its frequency measured from the audio
