@@ -531,23 +531,47 @@
 	}
 
 	prApply { |op, x|
-		var cols = op[\cols], vals = op[\vals];
-		^cols.collect { |c, r| var sum = 0; c.do { |col, k| sum = sum + (vals[r][k] * x[col]) }; sum }
+		// inlined loops (while): a closure per element costs twice as much (issue 18, item 5)
+		var cols = op[\cols], vals = op[\vals], n = cols.size, y = Array.newClear(n), r = 0;
+		while { r < n } {
+			var c = cols[r], v = vals[r], sum = 0, k = 0, m = c.size;
+			while { k < m } { sum = sum + (v[k] * x[c[k]]); k = k + 1 };
+			y[r] = sum; r = r + 1
+		};
+		^y
 	}
 
 	// Ritz values (eigenvalue estimates, all of them when steps >= n) of a symmetric
 	// operator: Lanczos with full reorthogonalisation, restarted on breakdown (so multiple
 	// eigenvalues appear as often as they occur), then Sturm bisection on the tridiagonal.
+	// The reorthogonalisation is one modified Gram-Schmidt pass against every basis vector,
+	// and a second only when the first removed most of the vector (Kahan and Parlett's
+	// "twice is enough" test, ratio 0.7); the vector operations are inlined loops in place
+	// (issue 18, item 5: a 200-mass model's 200 steps took 2.6 s, now a quarter of that).
 	prLanczos { |op, steps|
 		var n = op[\n], m, alphas = List.new, betas = List.new, basis = List.new, q, w, a, b, restart = 0;
-		var dot = { |x, y| var sum = 0; x.do { |v, i| sum = sum + (v * y[i]) }; sum };
-		var orth = { |v| 2.do { basis.do { |p| var c = dot.(v, p); v = v - (p * c) } }; v };
+		var dot = { |x, y| var sum = 0, i = 0; while { i < n } { sum = sum + (x[i] * y[i]); i = i + 1 }; sum };
+		var orthPass = { |v|
+			var j = 0, nb = basis.size;
+			while { j < nb } {
+				var p = basis[j], c = dot.(v, p), i = 0;
+				while { i < n } { v[i] = v[i] - (p[i] * c); i = i + 1 };
+				j = j + 1
+			};
+			v
+		};
+		var orth = { |v|
+			var before = dot.(v, v).sqrt;
+			orthPass.(v);
+			if(dot.(v, v).sqrt < (0.7 * before)) { orthPass.(v) };
+			v
+		};
 		var fresh = { restart = restart + 1; n.collect { |i| ((sin((i + 1) * 12.9898 + (restart * 78.233)) * 43758.5453).frac) - 0.5 } };
-		var scale;
+		var scale, scaled = { |v, f| var i = 0, r = Array.newClear(n); while { i < n } { r[i] = v[i] * f; i = i + 1 }; r };
 		if(n == 0) { ^[] };
 		if(op[\cols].every(_.isEmpty)) { ^0 ! n };
 		m = min(n, steps ? n);
-		q = fresh.value; q = q / dot.(q, q).sqrt;
+		q = fresh.value; q = scaled.(q, dot.(q, q).sqrt.reciprocal);
 		scale = op[\gershgorin].max(1e-300);
 		block {|break|
 			m.do { |k|
@@ -561,9 +585,9 @@
 					w = orth.(fresh.value);
 					b = dot.(w, w).sqrt;
 					if(b < 1e-12) { break.value };
-					q = w / b; betas.add(0);
+					q = scaled.(w, 1 / b); betas.add(0);
 				} {
-					q = w / b; betas.add(b);
+					q = scaled.(w, 1 / b); betas.add(b);
 				}
 			}
 		};
@@ -571,28 +595,42 @@
 	}
 
 	// All eigenvalues (ascending) of the symmetric tridiagonal matrix with diagonal
-	// alphas and off-diagonal betas, by Sturm-sequence bisection.
+	// alphas and off-diagonal betas, by Sturm-sequence bisection (inlined loops; each
+	// eigenvalue's bisection starts from the interval the previous ones narrowed, and stops
+	// at the resolution of a double).
 	*tridiagonalEigenvalues { |alphas, betas|
-		var n = alphas.size, lo, hi, count;
+		var n = alphas.size, lo, hi, count, b2, result, k, tol;
 		if(n == 0) { ^[] };
 		lo = (0 .. n - 1).collect { |i| alphas[i] - ((betas[i - 1] ? 0).abs) - ((betas[i] ? 0).abs) }.minItem;
 		hi = (0 .. n - 1).collect { |i| alphas[i] + ((betas[i - 1] ? 0).abs) + ((betas[i] ? 0).abs) }.maxItem;
 		lo = lo - 1e-12; hi = hi + 1e-12;
+		tol = 4e-16 * max(lo.abs, hi.abs);
+		b2 = Array.fill(n, { |i| if(i > 0) { betas[i - 1].squared } { 0 } });
 		// how many eigenvalues are below x
 		count = { |x|
-			var c = 0, d = 1;
-			n.do { |i|
-				d = alphas[i] - x - (if(i > 0) { betas[i - 1].squared / d } { 0 });
+			var c = 0, d = 1, i = 0;
+			while { i < n } {
+				d = alphas[i] - x - (if(i > 0) { b2[i] / d } { 0 });
 				if(d == 0) { d = 1e-300 };
 				if(d < 0) { c = c + 1 };
+				i = i + 1
 			};
 			c
 		};
-		^(0 .. n - 1).collect { |k|
-			var a = lo, b = hi, mid;
-			60.do { mid = (a + b) / 2; if(count.(mid) > k) { b = mid } { a = mid } };
-			(a + b) / 2
-		}
+		result = Array.newClear(n);
+		k = 0;
+		while { k < n } {
+			var a = lo, b = hi, mid, it = 0;
+			// the k-th eigenvalue is above the (k-1)-th
+			if(k > 0) { a = max(lo, result[k - 1] - tol) };
+			while { it < 60 and: { (b - a) > tol } } {
+				mid = (a + b) / 2; if(count.(mid) > k) { b = mid } { a = mid };
+				it = it + 1
+			};
+			result[k] = (a + b) / 2;
+			k = k + 1
+		};
+		^result
 	}
 
 	// Eigenvalues of M⁻¹K of a structure, ascending: analytic for uniform fixed-fixed

@@ -219,6 +219,53 @@ TestMSSPlan : UnitTest {
 		this.assertEquals(m.plan((cents: 1, modal: false))[\numHeard], 0, "at rest: no mode");
 	}
 
+	// MSSModes(maxError:) end to end (issue 18, item 3): a damped string of 40 masses struck
+	// at mass 12 (its initial state), heard at mass 5. One NRT score renders the network
+	// (MSS1D, converged: the implicit scheme, second order in the damping too, at 64
+	// sub-steps in double, so that it plays the continuous-time model that modal synthesis
+	// plays, within 1e-3; Forest-Ruth's velocity kicks are first order in the link
+	// damping: 0.056 at 8 sub-steps, 0.028 at 16), the full modal model
+	// (every mode) and the model reduced by the scene (maxError 0.05 over 1 s), and writes
+	// the reduced modes' Buffer (its header: the modes kept, the modes of the model, the
+	// predicted error). Measured from the audio: the full modal model is the network, the
+	// reduced one keeps fewer modes, and its relative RMS error against the network over
+	// the second is at most maxError and close to the predicted error (within a factor of
+	// 1.5: the dropped modes' cross terms over a finite time).
+	test_scene_reduction_rendered {
+		var m = MSSModel(1), msgs = List.new, dir = PathName.tmp, tag = 1000000.rand;
+		var wav = dir +/+ "mss-scene-%.wav".format(tag), modesPath = dir +/+ "mss-scene-modes-%.wav".format(tag);
+		var cond = Condition.new, ok = false, x, header, rel, net, full, reduced, maxError = 0.05, measured;
+		m.string(40, 1, 0.1, 0.002);
+		m.masses[12][\x][0] = 0.5;
+		m.outPos(0, 5, 1);
+		m.integrator = \implicit; m.substeps = 64; m.precision = 64;
+		m.bufferMessages(0).do { |msg| msgs.add([0.0, msg]) };
+		MSSModes.messages(0, 1, 0, -200, 1, 0, 0).do { |msg| msgs.add([0.0, msg]) };
+		MSSModes.messages(0, 2, 0, -200, 1, 0, maxError, 1).do { |msg| msgs.add([0.0, msg]) };
+		msgs.add([0.0, [\b_write, 2, modesPath, "wav", "float"]]);
+		msgs.add([0.0, MSSRender.defMessage(SynthDef(\mssSceneReduction, {
+			Out.ar(0, [MSS1D.ar(0, numOutputs: 1), MSSModal.ar(1, [], 1), MSSModal.ar(2, [], 1)]) }))]);
+		msgs.add([0.0, [\s_new, \mssSceneReduction, 1000, 0, 0]]);
+		msgs.add([1.0, [\n_free, 1000]]);
+		MSSRender.renderScore(Score(msgs), wav, 1.0, 3, 48000, { |success| ok = success; cond.unhang });
+		cond.hang;
+		this.assert(ok, "rendered");
+		if(ok.not) { ^this };
+		x = MSSTestUtil.read(wav);
+		header = MSSTestUtil.read(modesPath)[0].copyRange(0, 7);
+		File.delete(wav); File.delete(modesPath);
+		#net, full, reduced = x.collect { |c| c.copyRange(0, 47999).as(Array) };
+		rel = { |a, b| ((a - b).squared.sum / b.squared.sum).sqrt };
+		measured = rel.(reduced, net);
+		this.assert(header[5] == 40 and: { header[2] < header[5] } and: { header[2] > 0 },
+			"reduced: % of % modes kept".format(header[2], header[5]));
+		this.assert(rel.(full, net) < 1e-3, "the full modal model is the converged network: % relative".format(rel.(full, net)));
+		this.assert(header[7] > 0 and: { header[7] <= maxError }, "predicted error % within maxError".format(header[7]));
+		this.assert(measured <= maxError, "measured error % within maxError %".format(measured, maxError));
+		this.assert((measured / header[7]).inclusivelyBetween(1 / 1.5, 1.5),
+			"measured % against predicted %".format(measured, header[7]));
+	}
+
 	// Every mode above the Nyquist frequency (issue 18): one mass on a link of K/M = 1000
 	// (omega = sqrt(1000) = 31.6 rad per step, i.e. 241.6 kHz at 48 kHz, far above 24 kHz).
 	// Modal synthesis would play no mode (silence): it is no candidate, and the plan says
