@@ -336,7 +336,7 @@ MSSPlan {
 
 	prPlan { |accuracy, structure, loops = 1, counts|
 		var req = MSSPlan.prRequest(accuracy), sr = accuracy[\sampleRate] ? 48000, stepRate = sr * loops;
-		var s, mus, damp, modes, mobile, classical, info, nonlinear, all = Array.series(masses.size);
+		var s, mus, damp, modes, mobile, classical, info, nonlinear, all = Array.series(masses.size), floor;
 		// nil: the whole model (its one structure when that spans every mass: closed forms)
 		s = if(structure.isNil) {
 			if(structures.size == 1 and: { structures[0][\masses].asArray.size == masses.size }
@@ -347,7 +347,9 @@ MSSPlan {
 					nlLinks: Array.series(nlLinks.size)) }
 		} { this.prStructure(structure) };
 		mus = MSSPlan.prEigenvalues(this, s);
-		mus = mus.select { |mu| mu > (1e-9 * (mus.maxItem ? 0).abs.max(1e-30)) };
+		// the floor once (maxItem inside the select was quadratic: 8 s at 10,000 masses)
+		floor = 1e-9 * (mus.maxItem ? 0).abs.max(1e-30);
+		mus = mus.select { |mu| mu > floor };
 		damp = this.prDampingOf(s);
 		modes = mus.collect { |mu|
 			var eta = (damp[0] * mu) + damp[1], c = MSSPlan.continuousMode(mu, eta);
