@@ -542,22 +542,25 @@
 	}
 
 	// Ritz values (eigenvalue estimates, all of them when steps >= n) of a symmetric
-	// operator: Lanczos with full reorthogonalisation, restarted on breakdown (so multiple
-	// eigenvalues appear as often as they occur), then Sturm bisection on the tridiagonal.
-	// The reorthogonalisation is one modified Gram-Schmidt pass against every basis vector,
-	// and a second only when the first removed most of the vector (Kahan and Parlett's
-	// "twice is enough" test, ratio 0.7); the vector operations are inlined loops in place
-	// (issue 18, item 5: a 200-mass model's 200 steps took 2.6 s, now a quarter of that).
-	prLanczos { |op, steps|
-		var n = op[\n], m, alphas = List.new, betas = List.new, basis = List.new, q, w, a, b, restart = 0;
+	// operator: Lanczos, restarted on breakdown (so multiple eigenvalues appear as often as
+	// they occur), then Sturm bisection on the tridiagonal. The basis is kept orthogonal by
+	// partial reorthogonalisation (Simon 1984): the three-term recurrence and one local pass
+	// against the last two vectors every step, and a full modified Gram-Schmidt pass
+	// against every basis vector (a second when the first removed most of the vector:
+	// Kahan and Parlett's "twice is enough", ratio 0.7) only when the estimated loss of
+	// orthogonality (Simon's omega recurrence) passes sqrt(eps), for that vector and the
+	// next; semi-orthogonality keeps the Ritz values accurate to rounding. full: true
+	// reorthogonalises every step (the reference the tests compare with). The vector
+	// operations are inlined loops in place (issue 18, item 5: a 200-mass model's 200
+	// steps took 2.6 s with a closure per element and full reorthogonalisation).
+	prLanczos { |op, steps, full = false|
+		var n = op[\n], m, alphas = List.new, betas = List.new, basis = List.new, q, qPrev, w, a, b, bPrev = 0, restart = 0;
+		var eps = 1.1102230246251565e-16, root = eps.sqrt, omega = [1], omegaPrev = [], forceNext = false, anorm;
 		var dot = { |x, y| var sum = 0, i = 0; while { i < n } { sum = sum + (x[i] * y[i]); i = i + 1 }; sum };
+		var axpy = { |v, p, c| var i = 0; while { i < n } { v[i] = v[i] - (p[i] * c); i = i + 1 }; v };
 		var orthPass = { |v|
 			var j = 0, nb = basis.size;
-			while { j < nb } {
-				var p = basis[j], c = dot.(v, p), i = 0;
-				while { i < n } { v[i] = v[i] - (p[i] * c); i = i + 1 };
-				j = j + 1
-			};
+			while { j < nb } { axpy.(v, basis[j], dot.(v, basis[j])); j = j + 1 };
 			v
 		};
 		var orth = { |v|
@@ -573,64 +576,109 @@
 		m = min(n, steps ? n);
 		q = fresh.value; q = scaled.(q, dot.(q, q).sqrt.reciprocal);
 		scale = op[\gershgorin].max(1e-300);
+		anorm = scale;
 		block {|break|
-			m.do { |k|
+			m.do { |j|
+				var omegaNew, worst = 0, k;
 				basis.add(q);
 				w = this.prApply(op, q);
+				if(qPrev.notNil and: { bPrev != 0 }) { axpy.(w, qPrev, bPrev) };
 				a = dot.(w, q); alphas.add(a);
-				if(k + 1 == m) { break.value };
-				w = orth.(w);
+				if(j + 1 == m) { break.value };
+				axpy.(w, q, a);
+				if(full) { orth.(w) } {
+					axpy.(w, q, dot.(w, q));
+					if(qPrev.notNil) { axpy.(w, qPrev, dot.(w, qPrev)) };
+				};
 				b = dot.(w, w).sqrt;
 				if(b < (1e-9 * scale)) {
+					// breakdown: an invariant subspace is done; restart orthogonal to it
 					w = orth.(fresh.value);
 					b = dot.(w, w).sqrt;
 					if(b < 1e-12) { break.value };
 					q = scaled.(w, 1 / b); betas.add(0);
+					omegaNew = Array.fill(j + 2, eps); omegaNew[j + 1] = 1;
+					forceNext = false;
 				} {
+					if(full.not) {
+						// omega_{j+1,k} = (beta_k w_{j,k+1} + (alpha_k - alpha_j) w_{j,k}
+						//   + beta_{k-1} w_{j,k-1} - beta_{j-1} w_{j-1,k}) / beta_j (+ rounding)
+						omegaNew = Array.newClear(j + 2);
+						k = 0;
+						while { k < j } {
+							var t = (betas[k] * omega[k + 1]) + ((alphas[k] - a) * omega[k])
+								+ (if(k > 0) { betas[k - 1] * omega[k - 1] } { 0 }) - (bPrev * omegaPrev[k]);
+							t = (t + (t.sign * 2 * eps * anorm)) / b;
+							omegaNew[k] = t;
+							if(t.abs > worst) { worst = t.abs };
+							k = k + 1
+						};
+						omegaNew[j] = eps * anorm / b * n.sqrt;
+						omegaNew[j + 1] = 1;
+						if(forceNext or: { worst > root }) {
+							orth.(w);
+							b = dot.(w, w).sqrt;
+							k = 0; while { k <= j } { omegaNew[k] = eps; k = k + 1 };
+							forceNext = forceNext.not;
+						};
+					};
 					q = scaled.(w, 1 / b); betas.add(b);
-				}
+				};
+				if(full.not) { omegaPrev = omega; omega = omegaNew };
+				qPrev = basis.last; bPrev = betas.last;
 			}
 		};
 		^MSSModel.tridiagonalEigenvalues(alphas.asArray, betas.asArray)
 	}
 
 	// All eigenvalues (ascending) of the symmetric tridiagonal matrix with diagonal
-	// alphas and off-diagonal betas, by Sturm-sequence bisection (inlined loops; each
-	// eigenvalue's bisection starts from the interval the previous ones narrowed, and stops
-	// at the resolution of a double).
+	// alphas and off-diagonal betas: the QL algorithm with implicit Wilkinson shifts, no
+	// eigenvectors (O(n^2); Sturm bisection, which it replaces, was O(n^2) times 50 and took
+	// 0.4 s at n = 200). Accurate to rounding relative to the largest |eigenvalue|.
 	*tridiagonalEigenvalues { |alphas, betas|
-		var n = alphas.size, lo, hi, count, b2, result, k, tol;
+		var n = alphas.size, d, e, l = 0, eps = 2.220446049250313e-16;
+		var hyp = { |x, y| var ax = x.abs, ay = y.abs; if(ax > ay) { ax * (1 + (ay / ax).squared).sqrt } { if(ay == 0) { 0 } { ay * (1 + (ax / ay).squared).sqrt } } };
 		if(n == 0) { ^[] };
-		lo = (0 .. n - 1).collect { |i| alphas[i] - ((betas[i - 1] ? 0).abs) - ((betas[i] ? 0).abs) }.minItem;
-		hi = (0 .. n - 1).collect { |i| alphas[i] + ((betas[i - 1] ? 0).abs) + ((betas[i] ? 0).abs) }.maxItem;
-		lo = lo - 1e-12; hi = hi + 1e-12;
-		tol = 4e-16 * max(lo.abs, hi.abs);
-		b2 = Array.fill(n, { |i| if(i > 0) { betas[i - 1].squared } { 0 } });
-		// how many eigenvalues are below x
-		count = { |x|
-			var c = 0, d = 1, i = 0;
-			while { i < n } {
-				d = alphas[i] - x - (if(i > 0) { b2[i] / d } { 0 });
-				if(d == 0) { d = 1e-300 };
-				if(d < 0) { c = c + 1 };
-				i = i + 1
+		d = alphas.asArray.collect(_.asFloat);
+		e = Array.fill(n, { |i| if(i < (n - 1)) { betas[i].asFloat } { 0.0 } });
+		while { l < n } {
+			var iter = 0, m, done = false;
+			while { done.not } {
+				var dd, g, r, sn = 1.0, c = 1.0, p = 0.0, i, f, bb, under = false;
+				m = l;
+				while { m < (n - 1) and: {
+					dd = d[m].abs + d[m + 1].abs;
+					e[m].abs > (eps * dd)
+				} } { m = m + 1 };
+				if(m == l or: { iter >= 60 }) { done = true } {
+					iter = iter + 1;
+					g = (d[l + 1] - d[l]) / (2 * e[l]);
+					r = hyp.(g, 1);
+					g = d[m] - d[l] + (e[l] / (g + (if(g >= 0) { r } { r.neg })));
+					i = m - 1;
+					while { i >= l and: { under.not } } {
+						f = sn * e[i]; bb = c * e[i];
+						r = hyp.(f, g);
+						e[i + 1] = r;
+						if(r == 0) {
+							// underflow: deflate and start again
+							d[i + 1] = d[i + 1] - p; e[m] = 0; under = true
+						} {
+							sn = f / r; c = g / r;
+							g = d[i + 1] - p;
+							r = ((d[i] - g) * sn) + (2 * c * bb);
+							p = sn * r;
+							d[i + 1] = g + p;
+							g = (c * r) - bb;
+							i = i - 1
+						}
+					};
+					if(under.not) { d[l] = d[l] - p; e[l] = g; e[m] = 0 };
+				}
 			};
-			c
+			l = l + 1
 		};
-		result = Array.newClear(n);
-		k = 0;
-		while { k < n } {
-			var a = lo, b = hi, mid, it = 0;
-			// the k-th eigenvalue is above the (k-1)-th
-			if(k > 0) { a = max(lo, result[k - 1] - tol) };
-			while { it < 60 and: { (b - a) > tol } } {
-				mid = (a + b) / 2; if(count.(mid) > k) { b = mid } { a = mid };
-				it = it + 1
-			};
-			result[k] = (a + b) / 2;
-			k = k + 1
-		};
-		^result
+		^d.sort
 	}
 
 	// Eigenvalues of M⁻¹K of a structure, ascending: analytic for uniform fixed-fixed

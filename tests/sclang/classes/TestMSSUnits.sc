@@ -88,6 +88,41 @@ TestMSSUnits : UnitTest {
 		this.assertFloatEquals(m.modes(s)[3][\mu], 4 * m.links[0][\k] * sin(4 * pi / 42).squared, "mu_4 as S3", 1e-12);
 	}
 
+	// The eigen solver behind modes and plan (issue 18, item 5: made faster). The QL
+	// tridiagonal solver against the closed form of the discrete Laplacian, 2 - 2 cos(k pi /
+	// (n + 1)), including its lowest (graded: 1e-4 of the top); a split tridiagonal (zero
+	// off-diagonals) with a triple eigenvalue. Lanczos with partial reorthogonalisation
+	// against the full one (every step against every vector) and against the closed form of
+	// a uniform membrane's modes (double eigenvalues: (p, q) and (q, p)) computed
+	// numerically: every eigenvalue, each as often as it occurs, to 1e-12 of the top.
+	test_eigen_solvers {
+		var lap = (1 .. 300).collect { |k| 2 - (2 * cos(k * pi / 301)) }, got, m, s, op, full, partial, exact, w = 9;
+		got = MSSModel.tridiagonalEigenvalues(2 ! 300, -1 ! 299);
+		this.assert(((got - lap).abs / lap).maxItem < 1e-9, "QL: the Laplacian's 300 eigenvalues, relative %".format(((got - lap).abs / lap).maxItem));
+		got = MSSModel.tridiagonalEigenvalues([3, 2, 2, 2, 1e-6], [0.5, 0, 0, 0]);
+		this.assert((got - ([2, 2, 2, 1e-6] ++ [2.5 - 0.5.sqrt, 2.5 + 0.5.sqrt]).sort).abs.maxItem < 1e-14, "QL: split, a triple eigenvalue: %".format(got));
+		m = MSSModel(1); m.membrane(w, w, 1, 0.2, 0);
+		s = (kind: \collection, masses: Array.series(m.masses.size), links: Array.series(m.links.size), flexLinks: []);
+		op = m.prOperator(s, 1, 0);
+		full = m.prLanczos(op, 400, true); partial = m.prLanczos(op, 400);
+		exact = (1 .. w).collect { |p| (1 .. w).collect { |q| 4 * 0.2 * (sin(p * pi / (2 * (w + 1))).squared + sin(q * pi / (2 * (w + 1))).squared) } }.flat.sort;
+		this.assertEquals(partial.size, w * w, "every mode");
+		this.assert((partial - exact).abs.maxItem < (1e-12 * exact.last), "partial reorthogonalisation: the membrane's modes, each as often as it occurs (max %)".format((partial - exact).abs.maxItem));
+		this.assert((partial - full).abs.maxItem < (1e-12 * exact.last), "partial and full reorthogonalisation agree (max %)".format((partial - full).abs.maxItem));
+		// a random 1D network of 120 masses
+		thisThread.randSeed = 3;
+		m = MSSModel(1);
+		120.do { |i| m.addMass(0.5 + 1.0.rand, i) };
+		119.do { |i| m.addLink(i, i + 1, 0.01 + 0.2.rand, 0, 0) };
+		120.do { m.addLink(120.rand, 120.rand, 0.05.rand, 0, 0) };
+		m.addMass(0, 0); m.addLink(120, 0, 0.1, 0, 0);
+		s = (kind: \collection, masses: Array.series(m.masses.size), links: Array.series(m.links.size), flexLinks: []);
+		op = m.prOperator(s, 1, 0);
+		full = m.prLanczos(op, 400, true); partial = m.prLanczos(op, 400);
+		this.assert(partial.size == 120 and: { (partial - full).abs.maxItem < (1e-12 * full.last) },
+			"random network: partial and full agree (max %)".format((partial - full).abs.maxItem));
+	}
+
 	test_ring_and_membrane {
 		var m = MSSModel(1), n = 16, s, f, w = 5, h = 4, mem, ms;
 		n.do { m.addMass(1, 0) };
