@@ -257,6 +257,8 @@ TestMSSPlan : UnitTest {
 		#net, full, reduced = x.collect { |c| c.copyRange(0, 47999).as(Array) };
 		rel = { |a, b| ((a - b).squared.sum / b.squared.sum).sqrt };
 		measured = rel.(reduced, net);
+		"scene reduction rendered: % of % modes kept, predicted error %, measured % (against the full modal model %), full modal against the network %".format(
+			header[2], header[5], header[7], measured, rel.(reduced, full), rel.(full, net)).postln;
 		this.assert(header[5] == 40 and: { header[2] < header[5] } and: { header[2] > 0 },
 			"reduced: % of % modes kept".format(header[2], header[5]));
 		this.assert(rel.(full, net) < 1e-3, "the full modal model is the converged network: % relative".format(rel.(full, net)));

@@ -91,7 +91,7 @@ TestMSSUnits : UnitTest {
 	// The eigen solver behind modes and plan (issue 18, item 5: made faster). The QL
 	// tridiagonal solver against the closed form of the discrete Laplacian, 2 - 2 cos(k pi /
 	// (n + 1)), including its lowest (graded: 1e-4 of the top); a split tridiagonal (zero
-	// off-diagonals) with a triple eigenvalue. Lanczos with partial reorthogonalisation
+	// off-diagonals) with a double eigenvalue. Lanczos with partial reorthogonalisation
 	// against the full one (every step against every vector) and against the closed form of
 	// a uniform membrane's modes (double eigenvalues: (p, q) and (q, p)) computed
 	// numerically: every eigenvalue, each as often as it occurs, to 1e-12 of the top.
@@ -99,8 +99,9 @@ TestMSSUnits : UnitTest {
 		var lap = (1 .. 300).collect { |k| 2 - (2 * cos(k * pi / 301)) }, got, m, s, op, full, partial, exact, w = 9;
 		got = MSSModel.tridiagonalEigenvalues(2 ! 300, -1 ! 299);
 		this.assert(((got - lap).abs / lap).maxItem < 1e-9, "QL: the Laplacian's 300 eigenvalues, relative %".format(((got - lap).abs / lap).maxItem));
+		// [[3, 0.5], [0.5, 2]] (2.5 -+ sqrt(0.5)), then 2, 2 and 1e-6 on their own
 		got = MSSModel.tridiagonalEigenvalues([3, 2, 2, 2, 1e-6], [0.5, 0, 0, 0]);
-		this.assert((got - ([2, 2, 2, 1e-6] ++ [2.5 - 0.5.sqrt, 2.5 + 0.5.sqrt]).sort).abs.maxItem < 1e-14, "QL: split, a triple eigenvalue: %".format(got));
+		this.assert((got - ([2, 2, 1e-6] ++ [2.5 - 0.5.sqrt, 2.5 + 0.5.sqrt]).sort).abs.maxItem < 1e-14, "QL: split, a double eigenvalue: %".format(got));
 		m = MSSModel(1); m.membrane(w, w, 1, 0.2, 0);
 		s = (kind: \collection, masses: Array.series(m.masses.size), links: Array.series(m.links.size), flexLinks: []);
 		op = m.prOperator(s, 1, 0);
