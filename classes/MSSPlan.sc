@@ -189,7 +189,15 @@ MSSPlan {
 		// modal synthesis with no mode to play is no candidate: it would be silent
 		if(info[\modal] != false and: { info[\modalOk] == true } and: { (info[\modalModes] ? heard.size) > 0 }) {
 			cands.add((integrator: \modal, substeps: 1, precision: 64, modal: true, numModes: info[\modalModes] ? heard.size,
-				cost: this.modalCost(info[\modalModes] ? heard.size, info[\inlets] ? 1, info[\outlets] ? 1)))
+				cost: this.modalCost(info[\modalModes] ? heard.size, info[\inlets] ? 1, info[\outlets] ? 1)));
+			// the reduction by the scene (MSSModes with maxError): a candidate of its own when
+			// the request says how many modes it keeps (sceneModes: MSSModes.numModes; the
+			// scene's error, sceneError, is the reduction's, not the planner's prediction)
+			request[\sceneModes] !? { |k|
+				cands.add((integrator: \modal, substeps: 1, precision: 64, modal: true, scene: true, numModes: k,
+					sceneError: MSSModes.maxErrorFor(request),
+					cost: this.modalCost(k, info[\inlets] ? 1, info[\outlets] ? 1)))
+			}
 		};
 		cands = cands.sort { |a, b| a[\cost] <= b[\cost] };
 		// the errors of a scheme and sub-steps do not depend on the precision: computed once
@@ -282,7 +290,8 @@ MSSPlan {
 	*prDescribe { |c, result|
 		var p = c[\predicted];
 		^"% % (% ns per sample): max % cents and T60 within % up to % Hz (% modes), drift % over % s%".format(
-			if(c[\modal]) { "MSSModal with % modes".format(c[\numModes]) } {
+			if(c[\modal]) { "MSSModal with % modes%".format(c[\numModes],
+				if(c[\scene] == true) { " (reduced by the scene: MSSModes with maxError %, its outputs' relative RMS error)".format(c[\sceneError]) } { "" }) } {
 				"% x%, %-bit".format(c[\integrator], c[\substeps], c[\precision]) },
 			if(p[\stable]) { "stable" } { "UNSTABLE" }, c[\cost].round(0.1),
 			p[\cents].asFloat.asStringPrec(3), p[\t60].asFloat.asStringPrec(3), result[\upTo].round(0.1), result[\numHeard],
@@ -292,13 +301,15 @@ MSSPlan {
 
 	// A request, checked: an Event with any of cents, upTo, t60, drift, seconds.
 	*prRequest { |accuracy|
-		var known = #[\cents, \upTo, \t60, \drift, \seconds, \sampleRate, \modal, \integrators, \maxSubsteps, \precision, \front, \sceneError, \nlRange];
+		var known = #[\cents, \upTo, \t60, \drift, \seconds, \sampleRate, \modal, \integrators, \maxSubsteps, \precision, \front, \sceneError, \nlRange, \sceneModes];
 		if(accuracy.isKindOf(Dictionary).not) {
 			Error("plan: accuracy is an Event such as (cents: 1, upTo: 5000, t60: 0.02, drift: 1e-3, seconds: 60), not %".format(accuracy)).throw
 		};
 		accuracy.keysDo { |k|
 			if(known.includes(k).not) { Error("plan: unknown accuracy key % (known: %)".format(k, known)).throw }
 		};
+		accuracy[\sceneModes] !? { |k|
+			if(k.isInteger.not or: { k < 1 }) { Error("plan: sceneModes is the number of modes MSSModes kept (an Integer >= 1), not %".format(k)).throw } };
 		[\cents, \t60, \drift].do { |k| accuracy[k] !? { |x|
 			if(x.isNumber.not or: { x <= 0 }) { Error("plan: % must be a positive number, not %".format(k, x)).throw } } };
 		^accuracy

@@ -268,6 +268,25 @@ TestMSSPlan : UnitTest {
 			"measured % against predicted %".format(measured, header[7]));
 	}
 
+	// The reduction by the scene as a candidate (issue 18): told how many modes MSSModes
+	// (maxError) kept (sceneModes), the plan offers modal synthesis with that many, costed
+	// by the cost model (MSSPlan.modalCost), beside the full modal candidate and the
+	// network's; here it is the cheapest, and the plan says it is the scene's reduction and
+	// its error bound (sceneError, default 1e-3). Without sceneModes, no such candidate;
+	// sceneModes must be a positive Integer.
+	test_scene_reduction_is_a_candidate {
+		var m = this.class.stringModel(32), full, p, threw = false;
+		full = m.plan((cents: 5, upTo: 5000));
+		this.assert(full[\candidates].every { |c| c[\scene] != true }, "no scene candidate unless told");
+		p = m.plan((cents: 5, upTo: 5000, sceneModes: 4, sceneError: 0.01));
+		this.assert(p[\modal] == true and: { p[\scene] == true } and: { p[\numModes] == 4 }, "the scene's 4 modes: %".format(p[\message]));
+		this.assertFloatEquals(p[\cost], MSSPlan.modalCost(4, 1, 1), "costed as 4 modes");
+		this.assert(p[\cost] < full[\cost], "cheaper than the full modal plan (% modes)".format(full[\numModes]));
+		this.assert(p[\message].contains("reduced by the scene") and: { p[\message].contains("0.01") }, "says so: %".format(p[\message]));
+		try { m.plan((cents: 5, sceneModes: 0)) } { threw = true };
+		this.assert(threw, "sceneModes 0 refused");
+	}
+
 	// Every mode above the Nyquist frequency (issue 18): one mass on a link of K/M = 1000
 	// (omega = sqrt(1000) = 31.6 rad per step, i.e. 241.6 kHz at 48 kHz, far above 24 kHz).
 	// Modal synthesis would play no mode (silence): it is no candidate, and the plan says
