@@ -178,6 +178,71 @@
 	// that of the explicit rest, kicked around it as by velocity Verlet.
 	*stabilityLimits { ^(pmpd: 4, verlet: 4, forestRuth: 2.4756, implicit: 4) }
 
+	// The safety factor on an NLlink's tangent slope (issue 18): a single mass on an NLlink
+	// of power pow, started at rest at deformation A, leaves every bound once the tangent
+	// slope at A, pow K A^(pow - 1) / M, passes 0.43 to 0.8 of the scheme's linear limit
+	// (measured with pmpd's step, velocity Verlet and Forest-Ruth for pow 1.25 .. 7: the
+	// discrete orbit overshoots A, where the slope is higher). Counting the slope times
+	// min(2.5, 2 pow - 1) covers every one of them, and is 1 (exact) for pow 1.
+	*nlSafety { |pow| ^min(2.5, (2 * pow) - 1).max(1) }
+
+	// The stiffness the stability estimates count for each NLlink (issue 18), an Array with
+	// one entry per NLlink: nil (pow 1: counted as a link; pow < 1: its force grows slower
+	// than its deformation, it cannot diverge, left out; no force in its range) or
+	// (k: the stiffness counted, amplitude: A, slope: the tangent slope at A).
+	// A is the largest deformation the NLlink can reach from the model's state: with no
+	// inputs the mechanical energy E (kinetic M v^2 / 2, links K e^2 / 2, NLlinks
+	// K |e|^(pow + 1) / (pow + 1), at the current positions and velocities) bounds it,
+	// K A^(pow + 1) / (pow + 1) <= E; it is at least the current deformation, and at most
+	// the edge of the NLlink's gate (lMin, lMax: the force is 0 outside). nlRange (a number,
+	// or an Array with one per NLlink) replaces the energy bound: the deformation the
+	// inputs are expected to reach (the gate still bounds it). The stiffness counted is the
+	// tangent slope at A, pow K A^(pow - 1), times nlSafety(pow). 2D/3D: along the link
+	// (its tension's transverse stiffness, F / L, is left out).
+	nlStiffness { |nlRange|
+		var energy = 0, valid = true;
+		if(nlLinks.isEmpty) { ^[] };
+		if(nlRange.isNil) {
+			masses.do { |m| if(m[\m] > 0) { energy = energy + (0.5 * m[\m] * m[\v].asArray.squared.sum) } };
+			links.do { |l|
+				if(l[\k] < 0) { valid = false };
+				energy = energy + (0.5 * l[\k] * (this.currentLength(l[\m1], l[\m2]) - l[\l0]).squared)
+			};
+			nlLinks.do { |l|
+				var e = this.prNLDeformation(l);
+				if(l[\nlK] < 0) { valid = false };
+				if(this.prNLInGate(l, e)) { energy = energy + (l[\nlK] * (e.abs ** (l[\nlPow] + 1)) / (l[\nlPow] + 1)) }
+			};
+		};
+		^nlLinks.collect { |l, j|
+			var pow = l[\nlPow], k = l[\nlK], e = this.prNLDeformation(l), amp, edge, slope;
+			if(pow <= 1 or: { k == 0 }) { nil } {
+				amp = case
+				{ nlRange.isNumber } { nlRange.abs }
+				{ nlRange.notNil } { nlRange.asArray.wrapAt(j).abs }
+				{ valid and: { k > 0 } } { max(e.abs, ((pow + 1) * energy / k) ** (1 / (pow + 1))) }
+				{ e.abs };
+				// the gate: 1D on the deformation, 2D/3D on the length (>= 0)
+				edge = if(dim == 1) { max(l[\nlLMin].abs, l[\nlLMax].abs) } {
+					max((l[\nlLMin].max(0) - l[\nlL0]).abs, (l[\nlLMax] - l[\nlL0]).abs) };
+				amp = min(amp, edge);
+				slope = k * pow * (amp ** (pow - 1));
+				if(slope == 0 or: { slope.isNaN }) { nil } {
+					(k: slope * this.class.nlSafety(pow), amplitude: amp, slope: slope) }
+			}
+		}
+	}
+
+	// An NLlink's deformation: 1D x1 - x2 - L0 (signed), 2D/3D its length minus L0.
+	prNLDeformation { |l| ^this.currentLength(l[\m1], l[\m2]) - l[\nlL0] }
+
+	// Is an NLlink's force on at deformation e (pmpd: 1D the deformation, 2D/3D the length
+	// strictly inside lMin .. lMax)?
+	prNLInGate { |l, e|
+		var q = if(dim == 1) { e } { e + l[\nlL0] };
+		^(l[\nlLMin] < q) and: { q < l[\nlLMax] }
+	}
+
 	// The build-time check (MSS1D, MSS2D, MSS3D call it when a SynthDef is built): one
 	// pass over the masses and links, no eigenvalue estimate. Gershgorin's circles bound
 	// every eigenvalue of the per-sub-step operator M⁻¹(K h² + 2 C h) (h = 1 / substeps;
@@ -186,8 +251,8 @@
 	// below the integrator's limit, with no negative damping, the model is surely stable;
 	// otherwise it may not be, and stability decides. Returns an Event: stable (proven),
 	// bound, limit, message.
-	stabilityBound {
-		var implicit = this.integrator == \implicit, n = this.substeps;
+	stabilityBound { |nlRange|
+		var implicit = this.integrator == \implicit, n = this.substeps, nlk = this.nlStiffness(nlRange);
 		var wk = 1 / n.squared, wd = 2 / n, limit = this.class.stabilityLimits[this.integrator];
 		var nm = masses.size, invM = Array.newClear(nm), negative = false, bound = 0, message;
 		// per mass, stride values: the diagonal block, c1 I + (sum of c2 u u') (c1 first,
@@ -270,9 +335,13 @@
 			if(l[\d] < 0) { negative = true };
 			if(implicit.not or: { this.prIsImplicitLink(l).not }) { addLink.(l[\m1], l[\m2], l[\k], l[\d], l[\l0]) }
 		};
-		nlLinks.do { |l|
+		nlLinks.do { |l, j|
 			if(l[\nlD] < 0) { negative = true };
-			if(l[\nlPow] == 1) { addLink.(l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]) }
+			if(l[\nlPow] == 1) { addLink.(l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]) } {
+				// pow != 1: its counted slope (nlStiffness), along the link (rest length: the
+				// current length)
+				nlk[j] !? { |c| addLink.(l[\m1], l[\m2], c[\k], l[\nlD], this.currentLength(l[\m1], l[\m2])) }
+			}
 		};
 		// the highest row sum of |M⁻¹ W|: the row of the mass's block plus its off-diagonal sum
 		// (no Array made per mass: this runs at every SynthDef build)
@@ -301,22 +370,29 @@
 		^(stable: negative.not and: { bound < limit }, bound: bound, limit: limit, message: message)
 	}
 
-	stability { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64|
+	stability { |sampleRate = 48000, loops = 1, rate = \audio, blockSize = 64, nlRange|
 		// implicit: only what runs explicitly counts (1D links with K or D < 0; 2D/3D links with
 		// a rest length or K < 0; NLlinks); the linear part and DEnv are implicit
 		var implicit = this.integrator == \implicit;
 		var s = (kind: \model, masses: Array.series(masses.size),
 			links: Array.series(links.size).reject { |j| implicit and: { this.prIsImplicitLink(links[j]) } },
-			flexLinks: [], nlLinks: Array.series(nlLinks.size), noDEnv: implicit);
+			flexLinks: [], nlLinks: Array.series(nlLinks.size), noDEnv: implicit,
+			nlStiffness: this.nlStiffness(nlRange));
 		var stepRate = MSSModel.stepRate(sampleRate, loops, rate, blockSize);
 		// per sub-step of h = 1 / substeps: mu h^2 + 2 eta h below the integrator's limit
 		var n = this.substeps, limit = this.class.stabilityLimits[this.integrator];
 		var eff = this.prOperator(s, 1 / n.squared, 2 / n), stiff, damp, bound, muEff, muMax, etaMax, stable, needed, negative;
 		var notes = List.new, fMax, message, steps;
-		bound = this.stabilityBound[\bound];
+		bound = this.stabilityBound(nlRange)[\bound];
 		negative = links.any { |l| l[\d] < 0 } or: { masses.any { |m| m[\dEnv] < 0 } }
 			or: { nlLinks.any { |l| l[\nlD] < 0 } };
-		if(nlLinks.any { |l| l[\nlPow] != 1 }) { notes.add("NLlinks with pow != 1 are left out") };
+		if(nlLinks.any { |l| l[\nlPow] > 1 }) {
+			notes.add("NLlinks of pow > 1 counted at %x their slope at the deformation %".format(
+				nlLinks.select { |l| l[\nlPow] > 1 }.collect { |l| this.class.nlSafety(l[\nlPow]).round(0.01) }.asSet.asArray.sort.join("/"),
+				if(nlRange.notNil) { "nlRange (%)".format(nlRange) } {
+					"the state's energy can reach" ++ if(inBindings.notEmpty) { "; inputs can drive them further: pass nlRange" } { "" } }))
+		};
+		if(nlLinks.any { |l| l[\nlPow] < 1 }) { notes.add("NLlinks of pow < 1 are left out (their force grows slower than linearly)") };
 		if(implicit) {
 			notes.add("implicit: the linear part is stable at any K/M, this is the explicit rest");
 			if(dim > 1 and: { links.any { |l| this.prIsImplicitLink(l) and: { l[\d] != 0 } } }) {
@@ -398,8 +474,12 @@
 			var l = links[j]; [l[\m1], l[\m2], l[\k], l[\d], l[\l0]]
 		};
 		(s[\nlLinks] ? []).do { |j|
-			var l = nlLinks[j];
-			if(l[\nlPow] == 1) { linkList = linkList.add([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]]) }
+			var l = nlLinks[j], c;
+			if(l[\nlPow] == 1) { linkList = linkList.add([l[\m1], l[\m2], l[\nlK], l[\nlD], l[\nlL0]]) } {
+				// the stability estimate's counted slope (nlStiffness), along the link
+				c = s[\nlStiffness] !? { |a| a[j] };
+				c !? { linkList = linkList.add([l[\m1], l[\m2], c[\k], l[\nlD], this.currentLength(l[\m1], l[\m2])]) }
+			}
 		};
 		mobile.do { |m, i| map[m] = i };
 		n = mobile.size * dim;
@@ -451,68 +531,154 @@
 	}
 
 	prApply { |op, x|
-		var cols = op[\cols], vals = op[\vals];
-		^cols.collect { |c, r| var sum = 0; c.do { |col, k| sum = sum + (vals[r][k] * x[col]) }; sum }
+		// inlined loops (while): a closure per element costs twice as much (issue 18, item 5)
+		var cols = op[\cols], vals = op[\vals], n = cols.size, y = Array.newClear(n), r = 0;
+		while { r < n } {
+			var c = cols[r], v = vals[r], sum = 0, k = 0, m = c.size;
+			while { k < m } { sum = sum + (v[k] * x[c[k]]); k = k + 1 };
+			y[r] = sum; r = r + 1
+		};
+		^y
 	}
 
 	// Ritz values (eigenvalue estimates, all of them when steps >= n) of a symmetric
-	// operator: Lanczos with full reorthogonalisation, restarted on breakdown (so multiple
-	// eigenvalues appear as often as they occur), then Sturm bisection on the tridiagonal.
-	prLanczos { |op, steps|
-		var n = op[\n], m, alphas = List.new, betas = List.new, basis = List.new, q, w, a, b, restart = 0;
-		var dot = { |x, y| var sum = 0; x.do { |v, i| sum = sum + (v * y[i]) }; sum };
-		var orth = { |v| 2.do { basis.do { |p| var c = dot.(v, p); v = v - (p * c) } }; v };
+	// operator: Lanczos, restarted on breakdown (so multiple eigenvalues appear as often as
+	// they occur), then Sturm bisection on the tridiagonal. The basis is kept orthogonal by
+	// partial reorthogonalisation (Simon 1984): the three-term recurrence and one local pass
+	// against the last two vectors every step, and a full modified Gram-Schmidt pass
+	// against every basis vector (a second when the first removed most of the vector:
+	// Kahan and Parlett's "twice is enough", ratio 0.7) only when the estimated loss of
+	// orthogonality (Simon's omega recurrence) passes sqrt(eps), for that vector and the
+	// next; semi-orthogonality keeps the Ritz values accurate to rounding. full: true
+	// reorthogonalises every step (the reference the tests compare with). The vector
+	// operations are inlined loops in place (issue 18, item 5: a 200-mass model's 200
+	// steps took 2.6 s with a closure per element and full reorthogonalisation).
+	prLanczos { |op, steps, full = false|
+		var n = op[\n], m, alphas = List.new, betas = List.new, basis = List.new, q, qPrev, w, a, b, bPrev = 0, restart = 0;
+		var eps = 1.1102230246251565e-16, root = eps.sqrt, omega = [1], omegaPrev = [], forceNext = false, anorm;
+		var dot = { |x, y| var sum = 0, i = 0; while { i < n } { sum = sum + (x[i] * y[i]); i = i + 1 }; sum };
+		var axpy = { |v, p, c| var i = 0; while { i < n } { v[i] = v[i] - (p[i] * c); i = i + 1 }; v };
+		var orthPass = { |v|
+			var j = 0, nb = basis.size;
+			while { j < nb } { axpy.(v, basis[j], dot.(v, basis[j])); j = j + 1 };
+			v
+		};
+		var orth = { |v|
+			var before = dot.(v, v).sqrt;
+			orthPass.(v);
+			if(dot.(v, v).sqrt < (0.7 * before)) { orthPass.(v) };
+			v
+		};
 		var fresh = { restart = restart + 1; n.collect { |i| ((sin((i + 1) * 12.9898 + (restart * 78.233)) * 43758.5453).frac) - 0.5 } };
-		var scale;
+		var scale, scaled = { |v, f| var i = 0, r = Array.newClear(n); while { i < n } { r[i] = v[i] * f; i = i + 1 }; r };
 		if(n == 0) { ^[] };
 		if(op[\cols].every(_.isEmpty)) { ^0 ! n };
 		m = min(n, steps ? n);
-		q = fresh.value; q = q / dot.(q, q).sqrt;
+		q = fresh.value; q = scaled.(q, dot.(q, q).sqrt.reciprocal);
 		scale = op[\gershgorin].max(1e-300);
+		anorm = scale;
 		block {|break|
-			m.do { |k|
+			m.do { |j|
+				var omegaNew, worst = 0, k;
 				basis.add(q);
 				w = this.prApply(op, q);
+				if(qPrev.notNil and: { bPrev != 0 }) { axpy.(w, qPrev, bPrev) };
 				a = dot.(w, q); alphas.add(a);
-				if(k + 1 == m) { break.value };
-				w = orth.(w);
+				if(j + 1 == m) { break.value };
+				axpy.(w, q, a);
+				if(full) { orth.(w) } {
+					axpy.(w, q, dot.(w, q));
+					if(qPrev.notNil) { axpy.(w, qPrev, dot.(w, qPrev)) };
+				};
 				b = dot.(w, w).sqrt;
 				if(b < (1e-9 * scale)) {
+					// breakdown: an invariant subspace is done; restart orthogonal to it
 					w = orth.(fresh.value);
 					b = dot.(w, w).sqrt;
 					if(b < 1e-12) { break.value };
-					q = w / b; betas.add(0);
+					q = scaled.(w, 1 / b); betas.add(0);
+					omegaNew = Array.fill(j + 2, eps); omegaNew[j + 1] = 1;
+					forceNext = false;
 				} {
-					q = w / b; betas.add(b);
-				}
+					if(full.not) {
+						// omega_{j+1,k} = (beta_k w_{j,k+1} + (alpha_k - alpha_j) w_{j,k}
+						//   + beta_{k-1} w_{j,k-1} - beta_{j-1} w_{j-1,k}) / beta_j (+ rounding)
+						omegaNew = Array.newClear(j + 2);
+						k = 0;
+						while { k < j } {
+							var t = (betas[k] * omega[k + 1]) + ((alphas[k] - a) * omega[k])
+								+ (if(k > 0) { betas[k - 1] * omega[k - 1] } { 0 }) - (bPrev * omegaPrev[k]);
+							t = (t + (t.sign * 2 * eps * anorm)) / b;
+							omegaNew[k] = t;
+							if(t.abs > worst) { worst = t.abs };
+							k = k + 1
+						};
+						omegaNew[j] = eps * anorm / b * n.sqrt;
+						omegaNew[j + 1] = 1;
+						if(forceNext or: { worst > root }) {
+							orth.(w);
+							b = dot.(w, w).sqrt;
+							k = 0; while { k <= j } { omegaNew[k] = eps; k = k + 1 };
+							forceNext = forceNext.not;
+						};
+					};
+					q = scaled.(w, 1 / b); betas.add(b);
+				};
+				if(full.not) { omegaPrev = omega; omega = omegaNew };
+				qPrev = basis.last; bPrev = betas.last;
 			}
 		};
 		^MSSModel.tridiagonalEigenvalues(alphas.asArray, betas.asArray)
 	}
 
 	// All eigenvalues (ascending) of the symmetric tridiagonal matrix with diagonal
-	// alphas and off-diagonal betas, by Sturm-sequence bisection.
+	// alphas and off-diagonal betas: the QL algorithm with implicit Wilkinson shifts, no
+	// eigenvectors (O(n^2); Sturm bisection, which it replaces, was O(n^2) times 50 and took
+	// 0.4 s at n = 200). Accurate to rounding relative to the largest |eigenvalue|.
 	*tridiagonalEigenvalues { |alphas, betas|
-		var n = alphas.size, lo, hi, count;
+		var n = alphas.size, d, e, l = 0, eps = 2.220446049250313e-16;
+		var hyp = { |x, y| var ax = x.abs, ay = y.abs; if(ax > ay) { ax * (1 + (ay / ax).squared).sqrt } { if(ay == 0) { 0 } { ay * (1 + (ax / ay).squared).sqrt } } };
 		if(n == 0) { ^[] };
-		lo = (0 .. n - 1).collect { |i| alphas[i] - ((betas[i - 1] ? 0).abs) - ((betas[i] ? 0).abs) }.minItem;
-		hi = (0 .. n - 1).collect { |i| alphas[i] + ((betas[i - 1] ? 0).abs) + ((betas[i] ? 0).abs) }.maxItem;
-		lo = lo - 1e-12; hi = hi + 1e-12;
-		// how many eigenvalues are below x
-		count = { |x|
-			var c = 0, d = 1;
-			n.do { |i|
-				d = alphas[i] - x - (if(i > 0) { betas[i - 1].squared / d } { 0 });
-				if(d == 0) { d = 1e-300 };
-				if(d < 0) { c = c + 1 };
+		d = alphas.asArray.collect(_.asFloat);
+		e = Array.fill(n, { |i| if(i < (n - 1)) { betas[i].asFloat } { 0.0 } });
+		while { l < n } {
+			var iter = 0, m, done = false;
+			while { done.not } {
+				var dd, g, r, sn = 1.0, c = 1.0, p = 0.0, i, f, bb, under = false;
+				m = l;
+				while { m < (n - 1) and: {
+					dd = d[m].abs + d[m + 1].abs;
+					e[m].abs > (eps * dd)
+				} } { m = m + 1 };
+				if(m == l or: { iter >= 60 }) { done = true } {
+					iter = iter + 1;
+					g = (d[l + 1] - d[l]) / (2 * e[l]);
+					r = hyp.(g, 1);
+					g = d[m] - d[l] + (e[l] / (g + (if(g >= 0) { r } { r.neg })));
+					i = m - 1;
+					while { i >= l and: { under.not } } {
+						f = sn * e[i]; bb = c * e[i];
+						r = hyp.(f, g);
+						e[i + 1] = r;
+						if(r == 0) {
+							// underflow: deflate and start again
+							d[i + 1] = d[i + 1] - p; e[m] = 0; under = true
+						} {
+							sn = f / r; c = g / r;
+							g = d[i + 1] - p;
+							r = ((d[i] - g) * sn) + (2 * c * bb);
+							p = sn * r;
+							d[i + 1] = g + p;
+							g = (c * r) - bb;
+							i = i - 1
+						}
+					};
+					if(under.not) { d[l] = d[l] - p; e[l] = g; e[m] = 0 };
+				}
 			};
-			c
+			l = l + 1
 		};
-		^(0 .. n - 1).collect { |k|
-			var a = lo, b = hi, mid;
-			60.do { mid = (a + b) / 2; if(count.(mid) > k) { b = mid } { a = mid } };
-			(a + b) / 2
-		}
+		^d.sort
 	}
 
 	// Eigenvalues of M⁻¹K of a structure, ascending: analytic for uniform fixed-fixed

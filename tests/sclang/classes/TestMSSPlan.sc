@@ -219,6 +219,96 @@ TestMSSPlan : UnitTest {
 		this.assertEquals(m.plan((cents: 1, modal: false))[\numHeard], 0, "at rest: no mode");
 	}
 
+	// MSSModes(maxError:) end to end (issue 18, item 3): a damped string of 40 masses struck
+	// at mass 12 (its initial state), heard at mass 5. One NRT score renders the network
+	// (MSS1D, converged: the implicit scheme, second order in the damping too, at 64
+	// sub-steps in double, so that it plays the continuous-time model that modal synthesis
+	// plays, within 1e-3; Forest-Ruth's velocity kicks are first order in the link
+	// damping: 0.056 at 8 sub-steps, 0.028 at 16), the full modal model
+	// (every mode) and the model reduced by the scene (maxError 0.05 over 1 s), and writes
+	// the reduced modes' Buffer (its header: the modes kept, the modes of the model, the
+	// predicted error). Measured from the audio: the full modal model is the network, the
+	// reduced one keeps fewer modes, and its relative RMS error against the network over
+	// the second is at most maxError and close to the predicted error (within a factor of
+	// 1.5: the dropped modes' cross terms over a finite time).
+	test_scene_reduction_rendered {
+		var m = MSSModel(1), msgs = List.new, dir = PathName.tmp, tag = 1000000.rand;
+		var wav = dir +/+ "mss-scene-%.wav".format(tag), modesPath = dir +/+ "mss-scene-modes-%.wav".format(tag);
+		var cond = Condition.new, ok = false, x, header, rel, net, full, reduced, maxError = 0.05, measured;
+		m.string(40, 1, 0.1, 0.002);
+		m.masses[12][\x][0] = 0.5;
+		m.outPos(0, 5, 1);
+		m.integrator = \implicit; m.substeps = 64; m.precision = 64;
+		m.bufferMessages(0).do { |msg| msgs.add([0.0, msg]) };
+		MSSModes.messages(0, 1, 0, -200, 1, 0, 0).do { |msg| msgs.add([0.0, msg]) };
+		MSSModes.messages(0, 2, 0, -200, 1, 0, maxError, 1).do { |msg| msgs.add([0.0, msg]) };
+		msgs.add([0.0, [\b_write, 2, modesPath, "wav", "float"]]);
+		msgs.add([0.0, MSSRender.defMessage(SynthDef(\mssSceneReduction, {
+			Out.ar(0, [MSS1D.ar(0, numOutputs: 1), MSSModal.ar(1, [], 1), MSSModal.ar(2, [], 1)]) }))]);
+		msgs.add([0.0, [\s_new, \mssSceneReduction, 1000, 0, 0]]);
+		msgs.add([1.0, [\n_free, 1000]]);
+		MSSRender.renderScore(Score(msgs), wav, 1.0, 3, 48000, { |success| ok = success; cond.unhang });
+		cond.hang;
+		this.assert(ok, "rendered");
+		if(ok.not) { ^this };
+		x = MSSTestUtil.read(wav);
+		header = MSSTestUtil.read(modesPath)[0].copyRange(0, 7);
+		File.delete(wav); File.delete(modesPath);
+		#net, full, reduced = x.collect { |c| c.copyRange(0, 47999).as(Array) };
+		rel = { |a, b| ((a - b).squared.sum / b.squared.sum).sqrt };
+		measured = rel.(reduced, net);
+		"scene reduction rendered: % of % modes kept, predicted error %, measured % (against the full modal model %), full modal against the network %".format(
+			header[2], header[5], header[7], measured, rel.(reduced, full), rel.(full, net)).postln;
+		this.assert(header[5] == 40 and: { header[2] < header[5] } and: { header[2] > 0 },
+			"reduced: % of % modes kept".format(header[2], header[5]));
+		this.assert(rel.(full, net) < 1e-3, "the full modal model is the converged network: % relative".format(rel.(full, net)));
+		this.assert(header[7] > 0 and: { header[7] <= maxError }, "predicted error % within maxError".format(header[7]));
+		this.assert(measured <= maxError, "measured error % within maxError %".format(measured, maxError));
+		this.assert((measured / header[7]).inclusivelyBetween(1 / 1.5, 1.5),
+			"measured % against predicted %".format(measured, header[7]));
+	}
+
+	// The reduction by the scene as a candidate (issue 18): told how many modes MSSModes
+	// (maxError) kept (sceneModes), the plan offers modal synthesis with that many, costed
+	// by the cost model (MSSPlan.modalCost), beside the full modal candidate and the
+	// network's; here it is the cheapest, and the plan says it is the scene's reduction and
+	// its error bound (sceneError, default 1e-3). Without sceneModes, no such candidate;
+	// sceneModes must be a positive Integer.
+	test_scene_reduction_is_a_candidate {
+		var m = this.class.stringModel(32), full, p, threw = false;
+		full = m.plan((cents: 5, upTo: 5000));
+		this.assert(full[\candidates].every { |c| c[\scene] != true }, "no scene candidate unless told");
+		p = m.plan((cents: 5, upTo: 5000, sceneModes: 4, sceneError: 0.01));
+		this.assert(p[\modal] == true and: { p[\scene] == true } and: { p[\numModes] == 4 }, "the scene's 4 modes: %".format(p[\message]));
+		this.assertFloatEquals(p[\cost], MSSPlan.modalCost(4, 1, 1), "costed as 4 modes");
+		this.assert(p[\cost] < full[\cost], "cheaper than the full modal plan (% modes)".format(full[\numModes]));
+		this.assert(p[\message].contains("reduced by the scene") and: { p[\message].contains("0.01") }, "says so: %".format(p[\message]));
+		try { m.plan((cents: 5, sceneModes: 0)) } { threw = true };
+		this.assert(threw, "sceneModes 0 refused");
+	}
+
+	// Every mode above the Nyquist frequency (issue 18): one mass on a link of K/M = 1000
+	// (omega = sqrt(1000) = 31.6 rad per step, i.e. 241.6 kHz at 48 kHz, far above 24 kHz).
+	// Modal synthesis would play no mode (silence): it is no candidate, and the plan says
+	// the model is silent at this rate (silent: true, and in the message), with the
+	// lowest mode's frequency; the network schemes that are stable at K/M = 1000 (only the
+	// implicit one at one sub-step) remain. An audible model (K/M = 0.01) is not silent.
+	test_no_audible_mode_is_said {
+		var m = MSSTestUtil.oscillatorModel(1000), p, fHz = 1000.sqrt * 48000 / 2pi;
+		p = m.plan((cents: 50, sampleRate: 48000));
+		this.assertEquals(p[\numHeard], 0, "no mode up to 24 kHz");
+		this.assert(p[\silent] == true, "the plan says it is silent");
+		this.assert(p[\modal] != true, "not modal synthesis with 0 modes");
+		this.assert(p[\candidates].every { |c| c[\modal] != true }, "modal is no candidate");
+		this.assert(p[\message].contains("no mode of the model is at or below 24000"), "the message says so: %".format(p[\message]));
+		this.assert(p[\message].contains(fHz.round(0.1).asString), "with the lowest mode's frequency (% Hz)".format(fHz.round(0.1)));
+		this.assertEquals(p[\integrator], \implicit, "the implicit scheme, the one stable at K/M = 1000 in one sub-step");
+		this.assert(m.plan((cents: 50, modal: true, integrators: [\pmpd], maxSubsteps: 1))[\met].not,
+			"pmpd alone at one sub-step: nothing meets (unstable), and modal is not offered");
+		p = MSSTestUtil.oscillatorModel(0.01).plan((cents: 50));
+		this.assert(p[\silent] == false and: { p[\numHeard] == 1 }, "K/M = 0.01: one audible mode, not silent");
+	}
+
 	// MSSString.ar(accuracy:) rendered: an (almost) undamped string of 64 at 200 Hz struck once, its
 	// highest partial up to 3 kHz isolated by a narrow band-pass at the continuous string's
 	// frequency for it (f1 sqrt(lambda_j / lambda_1)), its frequency measured from the audio
