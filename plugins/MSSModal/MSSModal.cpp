@@ -151,8 +151,7 @@ private:
         for (int k = 0; k < mInlets; ++k)
             mSignals[k] = { in(2 + k), isAudioRateIn(2 + k) && nSamples > 1 ? 1 : 0 };
         float* outs[kMaxOutputs];
-        for (int o = 0; o < mOutlets; ++o)
-            outs[o] = out(o);
+        outputPointers(outs, mOutlets);
         mBank->process(mSignals, outs, nSamples);
         for (int o = mOutlets; o < int(numOutputs()); ++o)
             std::memset(out(o), 0, sizeof(float) * std::size_t(nSamples));

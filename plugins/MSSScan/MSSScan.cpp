@@ -202,8 +202,7 @@ private:
         // inputs UpdateRate .. Centre, in the engine's order
         Inputs inputs = mHost.inputs([&](int k) { return signal(k, nSamples); });
         float* outs[kMaxScanners];
-        for (int sc = 0; sc < numScanners; ++sc)
-            outs[sc] = out(sc);
+        outputPointers(outs, numScanners);
         int updates;
         {
             SndBuf* eb = mExciteBuf.given() ? mExciteBuf.find(this) : nullptr;

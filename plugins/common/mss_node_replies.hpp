@@ -1,11 +1,13 @@
 // What a unit says, within its per-period budget (mss_message_budget.hpp): node replies
 // (the structure protocol's state replies, never dropped; query answers; others such as
 // /mss_broken, reportBroken) and posts, the report of what was dropped (at most once a
-// second), a query's answer printed in NRT, and a command's numeric arguments. Independent of the network (portability.headers checks it).
+// second), a query's answer printed in NRT, what a unit command did (tell), and a
+// command's numeric arguments. Independent of the network (portability.headers checks it).
 //
 // Include after SC_PlugIn.hpp and after the plugin's `static InterfaceTable* ft;`.
 #pragma once
 
+#include "mss_base.hpp" // Error
 #include "mss_message_budget.hpp"
 
 namespace mss::unit {
@@ -50,6 +52,28 @@ public:
     template <typename... Args> void post(const char* format, Args... args) {
         if (!mUnit->mWorld->mRealTime || mBudget.allowPost())
             Print(format, args...);
+    }
+
+    // What a unit command (cmd: its row of the command table) did, told (mss_host.hpp's
+    // CommandOutcome r; err its reason): not run or refused, posted, and the refused
+    // reply; done, its done replies (host.doneReplies) and a query's answer (printed too
+    // in NRT); an answer cut short, posted.
+    template <typename Host, typename Command, typename Outcome>
+    void tell(const Host& host, const Command& cmd, const Outcome& r, const Error& err) {
+        if (r.ignored)
+            post("%s: %s ignored: %s\n", mName, cmd.name, r.ignored);
+        else if (r.refused)
+            post("%s: %s\n", mName, err.text());
+        if (r.refused) {
+            state(kRefusedReply, 2, r.refusedReply);
+        } else {
+            host.doneReplies(cmd, [this](int n, const float* v) { state(kDoneReply, n, v); });
+            if (!mUnit->mWorld->mRealTime)
+                printAnswer(host.answer()); // NRT: nobody hears the node replies (scsynth drops them)
+            answer(host.answer()); // a query's answer: /mss_<query> nodeID ugenIndex values...
+        }
+        if (r.ran && r.truncated)
+            post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, Reply::kMaxReply);
     }
 
     // In NRT no node reply reaches anyone: a query's answer is also posted, whole and at

@@ -2,11 +2,12 @@
 // outputs it touches, from the counts among its first inputs. A SynthDef written by any
 // client (not only sclang's classes) may declare other counts; the wrappers check the
 // declaration against these before they read an input or write an output, and refuse it
-// (mss_unit_support.hpp: unit::checkDeclaration). Free of SuperCollider, for the fuzz
-// harnesses (tests/fuzz/fuzz_ports.cpp).
+// (mss_unit_support.hpp: unit::checkDeclaration). The counts and their limits are the
+// engine's (mss_port_counts.hpp). Free of SuperCollider, for the fuzz harnesses
+// (tests/fuzz/fuzz_ports.cpp).
 #pragma once
 
-#include <cmath>
+#include "mss_port_counts.hpp"
 
 namespace mss::ports {
 
@@ -17,19 +18,10 @@ struct Ports {
     int inputs = 0;
     int minOutputs = 0;
     int maxOutputs = 0;
-    int optionalInputs = 0; // as many more inputs it may be given (MSS1D/2D/3D: the clock's trigger)
+    int optionalInputs = 0; // as many more inputs it may be given at control rate (MSS1D/2D/3D: the clock's trigger)
 };
 
-// A count input: a whole number from 0 to max, or -1.
-inline int countOf(float v, int max) { return v >= 0.f && v <= float(max) && v == std::floor(v) ? int(v) : -1; }
-
 inline Ports need(int inputs, int minOutputs, int maxOutputs) { return { true, inputs, minOutputs, maxOutputs }; }
-
-// The limits the wrappers hold to (their own messages name them).
-constexpr int kMaxNetworkOutputs = 256; // MSS1D/2D/3D: output pointers on the stack
-constexpr int kMaxNetworkSignals = 1 << 20;
-constexpr int kMaxScanners = 256;
-constexpr int kMaxModalPorts = 256; // modal::kMaxPorts
 
 // MSS1D/2D/3D (mirrored in classes/MSSNetwork.sc; the names: mss_host.hpp's Input):
 //   0 bufnum        ir  model Buffer (layout: plugins/engine/mss_model_format.hpp)
@@ -114,11 +106,13 @@ inline Ports modal(const float* in) {
     return need(kModalFixed + inlets, 0, kMaxModalPorts);
 }
 
-// Whether a declaration of `inputs` and `outputs` fits what the UGen touches.
-inline bool fits(const Ports& p, int inputs, int outputs) {
+// Whether a declaration of `inputs` and `outputs` fits what the UGen touches. The
+// optional inputs (the step trigger) count only for a control-rate UGen (controlRate),
+// the only one that reads them: an audio-rate one given more inputs is refused.
+inline bool fits(const Ports& p, int inputs, int outputs, bool controlRate) {
+    const int optional = controlRate ? p.optionalInputs : 0;
     return !p.valid
-        || (inputs >= p.inputs && inputs <= p.inputs + p.optionalInputs && outputs >= p.minOutputs
-            && outputs <= p.maxOutputs);
+        || (inputs >= p.inputs && inputs <= p.inputs + optional && outputs >= p.minOutputs && outputs <= p.maxOutputs);
 }
 
 } // namespace mss::ports

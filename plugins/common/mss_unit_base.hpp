@@ -7,6 +7,7 @@
 // Include after SC_PlugIn.hpp and after the plugin's `static InterfaceTable* ft;`.
 #pragma once
 
+#include "mss_counters.hpp"
 #include "mss_unit_support.hpp"
 
 #include <cstddef>
@@ -105,6 +106,15 @@ public:
         if (!buf->data)
             return err.fail("model buffer %g is not allocated", double(mNumber));
         return f(static_cast<const float*>(buf->data), long(buf->samples));
+    }
+    // f(buf) with the Buffer found (null: none, nothing locked), under its shared lock.
+    // Returns what f returns.
+    template <typename F> bool locked(Unit* unit, F&& f) const {
+        SndBuf* buf = find(unit);
+        if (!buf)
+            return f(buf);
+        LOCK_SNDBUF_SHARED(buf);
+        return f(buf);
     }
     // f(data, samples) as read() calls it, or f(nullptr, 0) (err says why) when the Buffer
     // does not exist or is not allocated. Returns what f returns.
@@ -211,6 +221,15 @@ struct StateWriter {
     std::int64_t block = 0, frame = 0; // since the start: 64-bit, for any running time
     bool warned = false;
 
+    // At construction: the Buffer (-1: none) and every (0 live; 1 to 999999 blocks per
+    // frame; anything else: live). The counters start at counterStart() (0; tests: near a
+    // 32-bit limit).
+    void bind(Unit* unit, float bufnum, float blocksPerFrame) {
+        buffer.bind(unit, bufnum);
+        every = blocksPerFrame >= 1.f && blocksPerFrame < 1e6f ? int(blocksPerFrame) : 0;
+        block = frame = counterStart();
+    }
+
     template <typename Write> void write(Unit* unit, const char* name, Write&& f) {
         if (!buffer.given())
             return;
@@ -252,27 +271,61 @@ protected:
         silence(1);
     }
     void silence(int nSamples) { ClearUnitOutputs(this, nSamples); }
+    // The first n outputs' buffers, into outs; returns n.
+    int outputPointers(float** outs, int n) {
+        for (int o = 0; o < n; ++o)
+            outs[o] = out(o);
+        return n;
+    }
 
-    // The divergence policy of the wrappers that mute (MSSString, MSSMembrane, MSSScan,
-    // MSSShapeWriter, MSSModal; MSS1D/2D/3D choose theirs, mss_host.hpp's divergeAction).
-    // Muted: this block is silent (true), until reset or reload.
+    // Muted after a divergence: this block is silent (true; the status output says so),
+    // until reset or reload.
     bool mutedBlock(int nSamples) {
         if (!mDivergence.muted())
             return false;
         silence(nSamples);
+        writeStatus(nSamples);
         return true;
     }
-    // The block's outputs and the engine's state (engineFinite) finite: true. Else muted,
-    // the block silent, told once (a post ending with advice, /mss_diverged 1): false.
+    // The divergence policy: the block's outputs and the engine's state (engineFinite)
+    // finite: true (a reset or clamped model runs on). Else act() takes the action whose
+    // status is `status` (1 mute, 2 reset, 3 clamp: MSS1D/2D/3D's model chooses,
+    // mss_host.hpp's divergeAction) and says whether the UGen mutes; the block is silent,
+    // told once (a post ending with advice, /mss_diverged status): false. The status
+    // output is written before the check (the check reads every output) and after.
+    template <typename Act> bool finiteOr(bool engineFinite, int nSamples, float status, const char* advice, Act&& act) {
+        writeStatus(nSamples);
+        const bool finite = unit::outputsFinite(this, nSamples) && engineFinite;
+        if (finite)
+            mDivergence.finite();
+        else
+            mDivergence.diverged(this, mName, status, act(), advice, nSamples);
+        writeStatus(nSamples);
+        return finite;
+    }
+    // The policy of the wrappers that mute (MSSString, MSSMembrane, MSSModal): finiteOr,
+    // muting.
     bool finiteOrMuted(bool engineFinite, int nSamples, const char* advice) {
-        if (unit::outputsFinite(this, nSamples) && engineFinite)
-            return true;
-        mDivergence.diverged(this, mName, 1.f, true, advice, nSamples);
-        return false;
+        return finiteOr(engineFinite, nSamples, 1.f, advice, [] { return true; });
+    }
+
+    // The status output (MSS1D/2D/3D's model may ask for one, the last output): its
+    // index, -1 none. writeStatus: the status (0 running, 1 muted, 2 reset, 3 clamped
+    // after a divergence) into it, nSamples of it.
+    void setStatusOutput(int index) { mStatusOutput = index; }
+    void writeStatus(int nSamples) {
+        if (mStatusOutput < 0)
+            return;
+        float* p = out(mStatusOutput);
+        for (int s = 0; s < nSamples; ++s)
+            p[s] = mDivergence.status();
     }
 
     const char* mName;
     Divergence mDivergence;
+
+private:
+    int mStatusOutput = -1;
 };
 
 // Unit commands as members: /u_cmd ... "<name>" args calls (U's F)(args), or F() for a

@@ -63,7 +63,8 @@ private:
 
 // The SynthDef's declared input and output counts against what the unit touches
 // (mss_ports.hpp): first its `Fixed` inputs (its counts among them), then, from those,
-// every input and output. A misfit is posted, and the caller plays silence
+// every input and output (the optional ones only at control rate: ports::fits). A misfit
+// is posted, and the caller plays silence
 // (ClearUnitOutputs touches only the outputs that exist). Counts that are not counts pass
 // here: the wrapper refuses them with its own message. Call it before reading any input.
 template <int Fixed, typename Need> bool checkDeclaration(Unit* unit, const char* name, Need need) {
@@ -77,7 +78,7 @@ template <int Fixed, typename Need> bool checkDeclaration(Unit* unit, const char
     for (int k = 0; k < Fixed; ++k)
         fixed[k] = IN0(k);
     const ports::Ports p = need(fixed);
-    if (ports::fits(p, inputs, outputs))
+    if (ports::fits(p, inputs, outputs, unit->mCalcRate == calc_BufRate))
         return true;
     if (p.minOutputs == p.maxOutputs)
         Print("%s: the SynthDef declares %d input(s) and %d output(s); with its counts this UGen reads %d input(s) and "

@@ -44,7 +44,7 @@
 #pragma once
 
 #include "mss_instance.hpp"
-#include "../common/mss_ports.hpp"
+#include "mss_port_counts.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -112,6 +112,11 @@ struct SetupInputs {
 template <int Dim> class NetworkHost {
 public:
     using Instance = ModelInstance<Dim>;
+    // (the types the wrappers' model follower names: plugins/common/mss_model_follower.hpp)
+    using Take = host::Take;
+    using Parsed = mss::Parsed;
+    using ParsedModel = mss::ParsedModel;
+    using Attach = mss::Attach;
 
     // The first model, in the order the UGen checks it: the counts of signal inputs and
     // parameters, loops, the model Buffer (parsed once, for the memory and for the load),
@@ -184,6 +189,14 @@ public:
         return take != Take::Loaded && n.set("reload failed: %s; the previous model plays on", err.text());
     }
 
+    // The model's implicit factor no longer fits it, to post (true) once each time it
+    // stops fitting: pmpd's step runs until the masses match the factor again.
+    bool staleNote(Note& n) {
+        return mInst->staleNews()
+            && n.set("the implicit factor no longer fits the model (masses made fixed or mobile, created or removed): "
+                     "running pmpd's step; run mssImplicit on the model and reload");
+    }
+
     // "integrator scheme [substeps]" (integratorArgs): the instance steps with them, until
     // reload; false: not set (n says why). The default sub-steps: substeps().
     bool integrator(float code, float substeps, Note& n) {
@@ -253,6 +266,12 @@ public:
     Instance* instance() const { return mInst; }
     int numInlets() const { return mNumInlets; }
     int numParams() const { return mNumParams; }
+    // The step trigger of pmpd's clock, after the parameters, of a UGen of numInputs
+    // inputs (-1: none, every block steps).
+    int triggerInput(int numInputs) const {
+        const int trigger = FirstSignal + mNumInlets + mNumParams;
+        return numInputs > trigger ? trigger : -1;
+    }
     int numOutlets() const { return mNumOutlets; } // the model's outputs (no status output)
     bool hasStatus() const { return mHasStatus; }
     format::OnDiverge onDiverge() const { return mOnDiverge; }

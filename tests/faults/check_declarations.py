@@ -60,7 +60,7 @@ def good_inputs():
 
 def cases():
     """(ugen, rate, inputs, outputs, refused) for every UGen: its good declaration, then
-    no inputs, too few, too many (a network: its trigger, then too many), no outputs, too many outputs."""
+    no inputs, too few, too many (a network .kr: its trigger, then too many), no outputs, too many outputs."""
     for name, (inputs, outputs) in good_inputs().items():
         for rate in (AR, KR):
             yield name, rate, inputs, outputs, False
@@ -68,9 +68,9 @@ def cases():
             yield name, rate, inputs[:len(inputs) // 2], outputs, True
             yield name, rate, inputs[:-1], outputs, True
             network = name.startswith("MSS") and name[3:4].isdigit()
-            # one more input on a network is its optional step trigger (pmpd's clock, .kr; read
-            # only at control rate); two more are too many
-            yield name, rate, inputs + [0.5], outputs, not network
+            # one more input on a network at control rate is its optional step trigger (pmpd's
+            # clock, read only at .kr): accepted there, refused at .ar; two more are too many
+            yield name, rate, inputs + [0.5], outputs, not (network and rate == KR)
             if network:
                 yield name, rate, inputs + [0.5, 0.5], outputs, True
             network_or_modal = network or name == "MSSModal"

@@ -1,8 +1,8 @@
 // Fuzz harness: the SynthDef declaration every UGen wrapper checks before it reads an
 // input or writes an output (plugins/common/mss_ports.hpp, called by
 // mss_unit_support.hpp's checkDeclaration): any UGen, any declared input and output
-// counts, any calculation rate, any init-time input values (counts that are NaN, 1e38,
-// fractions, negative). The inputs and outputs are arrays of exactly the declared size
+// counts, any calculation rate (the optional inputs count only at control rate), any
+// init-time input values (counts that are NaN, 1e38, fractions, negative). The inputs and outputs are arrays of exactly the declared size
 // (ASan sees a read or write beyond). Promises checked: the check reads only its fixed
 // inputs, and only when they are declared; a declaration it accepts holds every input
 // and output the wrapper then touches (each read and written here, as the wrapper does:
@@ -23,14 +23,14 @@ constexpr int kBlock = 64;
 
 // What checkDeclaration does, with the fixed inputs read from exactly `inputs` values.
 template <int Fixed, typename Need>
-bool declared(const std::vector<float>& in, int outputs, Need need, Ports& p) {
+bool declared(const std::vector<float>& in, int outputs, bool controlRate, Need need, Ports& p) {
     if (int(in.size()) < Fixed)
         return false;
     float fixed[Fixed];
     for (int k = 0; k < Fixed; ++k)
         fixed[k] = in.data()[k]; // ASan: a read past a short declaration
     p = need(fixed);
-    return p.valid && fits(p, int(in.size()), outputs);
+    return p.valid && fits(p, int(in.size()), outputs, controlRate);
 }
 
 float readAll(const std::vector<float>& in, int count) {
@@ -42,7 +42,9 @@ float readAll(const std::vector<float>& in, int count) {
 
 void fuzzPorts(mss_fuzz::Input& in) {
     const int ugen = in.below(5);
-    const int rateLength = in.below(3) == 2 ? kBlock : 1; // audio rate: a block per output; control, scalar: 1
+    const int rate = in.below(3); // 0 scalar, 1 control, 2 audio
+    const bool control = rate == 1;
+    const int rateLength = rate == 2 ? kBlock : 1; // audio rate: a block per output; control, scalar: 1
     const int numInputs = (in.byte() | (in.byte() << 8)) % 1200;
     const int numOutputs = (in.byte() | (in.byte() << 8)) % 600;
     std::vector<float> inputs(static_cast<std::size_t>(numInputs));
@@ -60,7 +62,7 @@ void fuzzPorts(mss_fuzz::Input& in) {
     int written = 0; // outputs the wrapper writes once accepted
     switch (ugen) {
     case 0: // MSS1D/2D/3D: inlets then parameters; every declared output (the model's, the status)
-        ok = declared<kNetworkFixed>(inputs, numOutputs, network, p);
+        ok = declared<kNetworkFixed>(inputs, numOutputs, control, network, p);
         if (ok)
             MSS_FUZZ_CHECK(p.inputs == kNetworkFixed + countOf(inputs[2], kMaxNetworkSignals)
                                            + countOf(inputs[3], kMaxNetworkSignals));
@@ -72,8 +74,8 @@ void fuzzPorts(mss_fuzz::Input& in) {
                                                             mss::regular::kMaxPickups }
                                           : RegularLayout { 15, 8, 9, 5, 3, mss::regular::kMaxExciters,
                                                             mss::regular::kMaxPickups };
-        ok = ugen == 1 ? declared<12>(inputs, numOutputs, [&](const float* f) { return regular(l, f); }, p)
-                       : declared<15>(inputs, numOutputs, [&](const float* f) { return regular(l, f); }, p);
+        ok = ugen == 1 ? declared<12>(inputs, numOutputs, control, [&](const float* f) { return regular(l, f); }, p)
+                       : declared<15>(inputs, numOutputs, control, [&](const float* f) { return regular(l, f); }, p);
         if (ok) {
             const int ne = countOf(inputs[std::size_t(l.numEx)], l.maxExciters);
             const int np = countOf(inputs[std::size_t(l.numPk)], l.maxPickups);
@@ -83,7 +85,7 @@ void fuzzPorts(mss_fuzz::Input& in) {
         break;
     }
     case 3: // MSSScan, MSSShapeWriter: a group per scanner; its outputs, or the update count
-        ok = declared<kScanFixed>(inputs, numOutputs, scan, p);
+        ok = declared<kScanFixed>(inputs, numOutputs, control, scan, p);
         if (ok) {
             const int ns = countOf(inputs[1], kMaxScanners);
             MSS_FUZZ_CHECK(ns >= 0 && p.inputs == kScanFixed + kScannerInputs * ns);
@@ -91,15 +93,16 @@ void fuzzPorts(mss_fuzz::Input& in) {
         }
         break;
     default: // MSSModal: its inlets; every declared output
-        ok = declared<kModalFixed>(inputs, numOutputs, modal, p);
+        ok = declared<kModalFixed>(inputs, numOutputs, control, modal, p);
         if (ok)
             MSS_FUZZ_CHECK(p.inputs == kModalFixed + countOf(inputs[1], kMaxNetworkSignals));
         written = numOutputs;
         break;
     }
     if (ok) {
-        // the optional inputs (MSS1D/2D/3D: the step trigger) are read when declared
-        MSS_FUZZ_CHECK(numInputs >= p.inputs && numInputs <= p.inputs + p.optionalInputs && numOutputs >= p.minOutputs
+        // the optional inputs (MSS1D/2D/3D: the step trigger) are read when declared, at control rate only
+        MSS_FUZZ_CHECK(numInputs >= p.inputs && numInputs <= p.inputs + (control ? p.optionalInputs : 0)
+                       && numOutputs >= p.minOutputs
                        && numOutputs <= p.maxOutputs);
         readAll(inputs, numInputs);
         for (int o = 0; o < written; ++o)

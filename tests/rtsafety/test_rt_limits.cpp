@@ -1,7 +1,8 @@
 // The UGens at their limits, in the fake server (fake_server.hpp), every plugin binary:
-//   - declarations: every UGen given too few, too many or no inputs, and wrong output
-//     counts (what a SynthDef from any client may declare): refused with one message,
-//     silent, outputs untouched beyond those declared;
+//   - declarations: every UGen at audio and control rate given too few, too many or no
+//     inputs, and wrong output counts (what a SynthDef from any client may declare):
+//     refused with one message, silent, outputs untouched beyond those declared; one more
+//     input on MSS1D/2D/3D (the step trigger) is accepted at control rate only;
 //   - counters that grow with time start near INT32_MAX (MSS_TEST_COUNTER_START, set
 //     before the plugins load: mss_counters.hpp) and pass it: MSS1D's state ring stays
 //     inside its Buffer;
@@ -130,15 +131,18 @@ TEST(RTLimits, EveryMisdeclarationIsRefusedWithSilence) {
         { "MSSModal", { 5, 0 }, 1, 2, true },
     };
     std::vector<float> noModes(4, 0.f);
-    for (const Declaration& d : good) {
+    for (const Declaration& d : good)
+      for (bool audio : { true, false }) {
         const int n = int(d.inputs.size());
         struct Try {
             int inputs, outputs;
             bool refused;
         };
+        // the optional inputs (the step trigger) only at control rate: .ar with one more is refused
+        const int optional = audio ? 0 : d.optional;
         std::vector<Try> tries = { { 0, d.outputs, true },          { 1, d.outputs, true },
                                    { d.fixed - 1, d.outputs, true }, { n - 1, d.outputs, true },
-                                   { n + 1, d.outputs, d.optional < 1 }, { n + 1 + d.optional, d.outputs, true },
+                                   { n + 1, d.outputs, optional < 1 }, { n + 1 + optional, d.outputs, true },
                                    { n + 7, d.outputs, true },
                                    { n, d.outputs + 1, !d.anyOutputs }, { n, 0, !d.anyOutputs },
                                    { n, 300, true } };
@@ -152,21 +156,22 @@ TEST(RTLimits, EveryMisdeclarationIsRefusedWithSilence) {
                                                    { ringModel.data(), 1, int(ringModel.size()) },
                                                    { shape.data(), 1, 64 },
                                                    { noModes.data(), 1, 4 } };
-            FakeSynth synth(d.name, in, {}, t.outputs, true, bufs);
+            FakeSynth synth(d.name, in, {}, t.outputs, audio, bufs);
             for (float* o : synth.outBufs)
                 std::fill(o, o + 64, 9.f);
             fake::printed.clear();
             synth.construct();
             synth.calc(3);
             const bool refused = timesPrinted("the SynthDef declares") == 1;
-            EXPECT_EQ(refused, t.refused) << d.name << " with " << t.inputs << " inputs, " << t.outputs << " outputs";
+            EXPECT_EQ(refused, t.refused) << d.name << (audio ? ".ar" : ".kr") << " with " << t.inputs << " inputs, "
+                                          << t.outputs << " outputs";
             if (t.refused) {
                 EXPECT_EQ(synth.peak(), 0.f) << d.name << ": silence";
                 EXPECT_EQ(fake::printed.size(), 1u) << d.name << ": one message, " << fake::printed.back();
             }
             synth.destroy();
         }
-    }
+      }
     EXPECT_EQ(fake::rtLive, 0);
 }
 
