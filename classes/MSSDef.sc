@@ -8,7 +8,7 @@
 //   at once (so at most two Buffers exist per name, and only while a definition loads).
 // - the swap counts as a whole write of the Buffer: MSS1D/2D/3D see it at their next
 //   control block and reload in place when the new model fits the memory they hold.
-// - a synth whose memory it does not fit replies /mss_outgrown (plugins/MSS/MSS.cpp);
+// - a synth whose memory it does not fit replies /mss_outgrown (plugins/common/mss_model_follower.hpp);
 //   MSSDef then makes that synth again in place: the same node ID, SynthDef, position and
 //   control values (read with /n_query and /g_queryTree), in one bundle.
 //

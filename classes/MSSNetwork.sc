@@ -135,7 +135,7 @@ MSSNetwork : MultiOutUGen {
 		^ugen
 	}
 
-	// The room the server gives the elements commands make (MSS.cpp's rule): each count
+	// The room the server gives the elements commands make (mss_instance.hpp's capacityFor): each count
 	// the larger of the capacity input and the model's own; xlinks and tables get spares.
 	capacity {
 		var c = modelCounts ? (0 ! 7);

@@ -1,6 +1,7 @@
 // MSSScan, MSSShapeWriter: scanned synthesis (plugins/engine/mss_scan.hpp), a thin
 // wrapper: the model Buffer is read and validated at construction (the input layout, the
-// codes and the memory from the engine's scan host, mss_scan_host.hpp), all memory comes
+// codes, the checks of the model and its Buffers and the memory from the engine's scan
+// host, mss_scan_host.hpp), all memory comes
 // from one RTAlloc block, and the engine runs the model at its update rate and its
 // scanners at audio rate. MSSShapeWriter is the same unit with no scanner: it runs the
 // model and writes its shape into a Buffer (its one output counts the updates).
@@ -82,30 +83,16 @@ private:
         if (!readCodes([this](int i) { return in0(i); }, numScanners, mShapeBuf.given(), c, specs, mShapeFormat, err))
             return MSS_UNIT_FAIL(mName, "%s", err.text());
 
-        // the model's counts, from its Buffer
-        SndBuf* buf = mModelBuf.find(this);
-        if (!buf)
-            return MSS_UNIT_FAIL(mName, "model buffer %g does not exist", double(in0(BufNum)));
-        ModelHeader header;
-        {
-            LOCK_SNDBUF_SHARED(buf);
-            if (!buf->data)
-                return MSS_UNIT_FAIL(mName, "model buffer %g is not allocated", double(in0(BufNum)));
-            if (!readHeader(buf->data, long(buf->samples), header, err))
-                return MSS_UNIT_FAIL(mName, "buffer %g: %s", double(in0(BufNum)), err.text());
-        }
-        if (mShapeBuf.given() && mShapeBuf.find(this) == buf)
-            return MSS_UNIT_FAIL(mName, "shapeBuf %g is the model Buffer itself (the shape would overwrite the model); give "
-                                 "it a Buffer of its own", double(mShapeBuf.number()));
-        if (header.dim != 1)
-            return MSS_UNIT_FAIL(mName, "buffer %g holds a %dD model; scanning reads 1D models", double(in0(BufNum)), header.dim);
-        c.counts = header.counts;
-        if (mTrajBuf.given()) {
-            SndBuf* tb = mTrajBuf.find(this);
-            if (!tb || !tb->data || tb->frames < 2)
-                return MSS_UNIT_FAIL(mName, "trajectory buffer %g does not exist or holds fewer than 2 frames", double(mTrajBuf.number()));
-            c.massPoints = c.linkPoints = int(tb->frames);
-        }
+        // the model's counts, from its Buffer (under its lock), and the Buffers beside it
+        if (!mModelBuf.locked(this, [&](SndBuf* buf) {
+                SndBuf* tb = mTrajBuf.given() ? mTrajBuf.find(this) : nullptr;
+                const ScanBuffers b { mModelBuf.number(), buf != nullptr, buf ? buf->data : nullptr,
+                                      buf ? long(buf->samples) : 0, buf && mShapeBuf.given() && mShapeBuf.find(this) == buf,
+                                      mShapeBuf.number(), mTrajBuf.given(), mTrajBuf.number(),
+                                      tb && tb->data ? int(tb->frames) : 0 };
+                return readModel(b, c, err);
+            }))
+            return MSS_UNIT_FAIL(mName, "%s", err.text());
         // one block: the engine object, its arrays, the scanner signal table and ramps
         if (!mHost.plan(c, bufferSize(), err))
             return MSS_UNIT_FAIL(mName, "%s", err.text());

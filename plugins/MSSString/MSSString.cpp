@@ -6,9 +6,11 @@
 // Audio-rate inputs are read every sample; control-rate inputs are interpolated
 // linearly across the block from their previous value; scalars hold.
 //
-// The wrapper reads and checks the inputs, takes the memory and posts; the engine's
-// regular host (mss_regular_host.hpp) sizes and builds the structure's parts, runs the
-// amplitude block and writes the state.
+// The engine's regular host (mss_regular_host.hpp) holds the input layout, reads and
+// checks the init-time inputs (readShape), sizes and builds the structure's parts, runs
+// the amplitude block and writes the state; the kernels' instruction set is chosen by
+// mss_regular.hpp (bestIsa, forcedIsa). The wrapper reads the inputs, takes the memory,
+// posts, and mutes a divergence (mss_unit_base.hpp).
 // Real-time safety: one RTAlloc block made in the constructor (null-checked, sized from
 // the init-time inputs), everything freed in the destructor, no allocation in the calc
 // function or the unit command. The constructor writes the init sample (the pickups of
@@ -21,7 +23,6 @@
 #include "mss_regular_host.hpp"
 
 #include <cstdlib>
-#include <cstring>
 
 static InterfaceTable* ft;
 
@@ -30,33 +31,20 @@ static InterfaceTable* ft;
 // The kernels' instruction set, chosen once when the plugin loads: regular::bestIsa (AVX-512
 // on cores where it costs no clock, else AVX2, else SSE2; short strings keep AVX2,
 // regular::bestStringIsa), or MSS_ISA=sse2|avx2|avx512 from the server's environment for
-// every structure. All give the same samples. Read-only after.
+// every structure (regular::forcedIsa). All give the same samples. Read-only after.
 static mss::regular::Isa gIsa = mss::regular::Isa::Sse2;
 static bool gIsaForced = false; // MSS_ISA given: every structure uses it
 
 namespace mss {
 namespace regular {
 
-template <int Dim> struct Layout;
-template <> struct Layout<1> {
-    static constexpr const char* name = "MSSString";
-    enum { Size0 = 0, Loops = 1, Mode = 2, Border0 = 3, NumEx = 5, NumPk = 6, StateBuf = 7, Param0 = 8, First = 12 };
-    static constexpr int kBorders = 2, kExInputs = 4, kPkInputs = 2;
-};
-template <> struct Layout<2> {
-    static constexpr const char* name = "MSSMembrane";
-    enum { Size0 = 0, Loops = 2, Mode = 3, Border0 = 4, NumEx = 8, NumPk = 9, StateBuf = 10, Param0 = 11, First = 15 };
-    static constexpr int kBorders = 4, kExInputs = 5, kPkInputs = 3;
-};
-
 template <int Dim> class RegularUnit : public unit::UnitBase {
-    using L = Layout<Dim>;
+    using L = InputLayout<Dim>; // (mss_regular_host.hpp)
 
 public:
-    RegularUnit(): UnitBase(Layout<Dim>::name) {
+    RegularUnit(): UnitBase(L::name) {
         mMemory = nullptr;
         mReady = false;
-        mNumEx = 0;
         mWarnedClamp = false;
         mWarnedShare = false;
         if (!setUp()) {
@@ -83,7 +71,7 @@ public:
     }
 
 private:
-    // ---- construction: the inputs read and checked, the parts laid out by the host ----
+    // ---- construction: the inputs read and checked (readShape), the parts laid out by the host ----
 
     bool fail(const char* what) { return MSS_UNIT_FAIL(L::name, "%s", what); }
 
@@ -94,39 +82,9 @@ private:
             }))
             return false;
         RegularShape s;
-        double total = 1.0;
-        for (int k = 0; k < Dim; ++k) {
-            float v = in0(L::Size0 + k);
-            if (!unit::integerInput(L::name, Dim == 1 ? "numMasses" : (k == 0 ? "width" : "height"), v, 2,
-                                    int(kMaxMasses), s.size[k]))
-                return false;
-            total *= double(v);
-        }
-        if (total > kMaxMasses)
-            return MSS_UNIT_FAIL(L::name, "%.0f masses is more than any real-time memory can hold", total);
-        if (!unit::loopsInput(L::name, in0(L::Loops), s.loops))
-            return false;
-        float mode = in0(L::Mode);
-        if (mode != 0.f && mode != 1.f)
-            return fail("mode must be 0 (physical units) or 1 (per-step coefficients)");
-        s.physical = mode == 0.f;
-        for (int k = 0; k < L::kBorders; ++k)
-            if (!borderFromFloat(in0(L::Border0 + k), s.borders[k]))
-                return fail("a border must be 0 (fixed), 1 (open) or 2 (looped)");
         Error err;
-        Axis axes[2];
-        if (!axesOf(s, Dim, axes, err))
+        if (!readShape<Dim>([this](int i) { return in0(i); }, s, err))
             return fail(err.text());
-        if (!unit::integerInput(L::name, "numExciters", in0(L::NumEx), 0, kMaxExciters, s.numEx)
-            || !unit::integerInput(L::name, "numPickups", in0(L::NumPk), 1, kMaxPickups, s.numPk))
-            return false;
-        mNumEx = s.numEx;
-        for (int e = 0; e < s.numEx; ++e)
-            if (in0(exInput(e, 0)) != 0.f && in0(exInput(e, 0)) != 1.f)
-                return fail("an exciter type must be 0 (force) or 1 (position)");
-        for (int p = 0; p < s.numPk; ++p)
-            if (in0(pkInput(p, 0)) != 0.f && in0(pkInput(p, 0)) != 1.f)
-                return fail("a pickup type must be 0 (position) or 1 (velocity)");
         mStateBuf.bind(this, in0(L::StateBuf));
         s.state = mStateBuf.given();
         s.numInputs = int(numInputs());
@@ -144,8 +102,8 @@ private:
             || fail(err.text());
     }
 
-    int exInput(int e, int k) const { return L::First + e * L::kExInputs + k; }
-    int pkInput(int p, int k) const { return L::First + mNumEx * L::kExInputs + p * L::kPkInputs + k; }
+    int exInput(int e, int k) const { return exciterInput<Dim>(e, k); }
+    int pkInput(int p, int k) const { return pickupInput<Dim>(mHost.shape().numEx, p, k); }
 
     // ---- running ----
 
@@ -238,15 +196,14 @@ private:
     RegularHost<Dim> mHost; // the structure and its parts (in mMemory)
     void* mMemory;
     unit::BoundBuffer mStateBuf;
-    int mNumEx;
     bool mReady; // the structure was made
     bool mWarnedClamp;
     bool mWarnedShare;
 };
 
 template <int Dim> void registerRegular() {
-    registerUnit<RegularUnit<Dim>>(ft, Layout<Dim>::name, true);
-    DefineUnitCmd(Layout<Dim>::name, "reset", &unit::plainCommand<RegularUnit<Dim>, &RegularUnit<Dim>::reset>);
+    registerUnit<RegularUnit<Dim>>(ft, InputLayout<Dim>::name, true);
+    DefineUnitCmd(InputLayout<Dim>::name, "reset", &unit::plainCommand<RegularUnit<Dim>, &RegularUnit<Dim>::reset>);
 }
 
 } // namespace regular
@@ -254,21 +211,8 @@ template <int Dim> void registerRegular() {
 
 PluginLoad(MSSStringUGens) {
     ft = inTable;
-    using mss::regular::Isa;
     gIsa = mss::regular::bestIsa();
-    if (const char* want = getenv("MSS_ISA")) {
-        Isa isa = gIsa;
-        if (!strcmp(want, "sse2"))
-            isa = Isa::Sse2;
-        else if (!strcmp(want, "avx2"))
-            isa = Isa::Avx2;
-        else if (!strcmp(want, "avx512"))
-            isa = Isa::Avx512;
-        if (mss::regular::isaSupported(isa)) {
-            gIsa = isa;
-            gIsaForced = true;
-        }
-    }
+    gIsaForced = mss::regular::forcedIsa(getenv("MSS_ISA"), gIsa);
     mss::regular::registerRegular<1>();
     mss::regular::registerRegular<2>();
 }

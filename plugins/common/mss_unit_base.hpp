@@ -1,8 +1,10 @@
 // The unit base every MSS UGen wrapper shares: one failure path (a message, then
-// silence), one rule for integer init-time inputs (loops among them), one divergence
-// policy (mute, reset or clamp; told once until the model runs finite again) and one way
-// to bind a Buffer input (found, locked, followed when it is written whole); and the
-// unit commands' registration (members, rows of a command table).
+// silence), one rule for integer init-time inputs (mss_base.hpp's wholeInput; loops among
+// them), one divergence policy (mute, reset or clamp; told once until the model runs
+// finite again; the status output that says which) and one way to bind a Buffer input
+// (found, locked, followed when it is written whole); the state writer, the signal table,
+// the force tables' binding; and the unit commands' registration (members, rows of a
+// command table). The model Buffer that a UGen follows: mss_model_follower.hpp.
 //
 // Include after SC_PlugIn.hpp and after the plugin's `static InterfaceTable* ft;`.
 #pragma once
@@ -22,16 +24,12 @@
 namespace mss::unit {
 
 // An integer init-time input: a whole number from lo to hi, or refused (MSS_UNIT_FAIL,
-// naming it and the value). NaN, Inf and fractions are refused, never cast.
+// naming it and the value: mss_base.hpp's wholeInput, the engine hosts' rule too). NaN,
+// Inf and fractions are refused, never cast.
 inline bool integerInput(const char* name, const char* what, float v, int lo, int hi, int& out) {
-    if (asWhole(v, lo, hi, out))
-        return true;
-    return MSS_UNIT_FAIL(name, "%s must be an integer from %d to %d (got %g)", what, lo, hi, double(v));
+    Error err;
+    return wholeInput(what, v, lo, hi, out, err) || MSS_UNIT_FAIL(name, "%s", err.text());
 }
-
-// `loops`: the same rule for every wrapper (MSS1D/2D/3D, MSSString, MSSMembrane): an
-// integer from 1 to kMaxLoops (2.5 is refused, not truncated).
-inline bool loopsInput(const char* name, float v, int& out) { return integerInput(name, "loops", v, 1, kMaxLoops, out); }
 
 // What a UGen does when its model diverges (nothing non-finite leaves it): the block is
 // silent, the action taken is its status (1 muted, 2 reset, 3 clamped), and the user is

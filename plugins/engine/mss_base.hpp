@@ -114,4 +114,14 @@ inline bool asWhole(float v, int lo, int hi, int& out) {
     return true;
 }
 
+// An integer init-time input named `what` (asWhole), or false with err naming it and the
+// value: the one rule and message of every wrapper (plugins/common's integerInput posts it).
+inline bool wholeInput(const char* what, float v, int lo, int hi, int& out, Error& err) {
+    return asWhole(v, lo, hi, out) || err.fail("%s must be an integer from %d to %d (got %g)", what, lo, hi, double(v));
+}
+
+// `loops`: the same rule for every UGen that has it (MSS1D/2D/3D, MSSString,
+// MSSMembrane): an integer from 1 to kMaxLoops (2.5 is refused, not truncated).
+inline bool loopsInput(float v, int& out, Error& err) { return wholeInput("loops", v, 1, kMaxLoops, out, err); }
+
 } // namespace mss

@@ -132,11 +132,11 @@ public:
             return !why.set("numInlets and numParams must be whole numbers from 0 to %d (got %g, %g); rebuild the "
                             "SynthDef", ports::kMaxNetworkSignals, double(in[NumInlets]), double(in[NumParams]));
         configure(mNumOutputs, inlets, params, mBufferSize);
-        if (!asWhole(in[Loops], 1, kMaxLoops, mLoops))
-            return !why.set("loops must be an integer from %d to %d (got %g)", 1, kMaxLoops, double(in[Loops]));
+        Error err;
+        if (!loopsInput(in[Loops], mLoops, err))
+            return !why.set("%s", err.text());
         if (!s.found)
             return !why.set("model buffer %g does not exist", bufnum);
-        Error err;
         ParsedModel m;
         if (parse(s.data, s.samples, m, err) != Parsed::Ok)
             return !why.set("buffer %g: %s", bufnum, s.data ? err.text() : "not allocated");

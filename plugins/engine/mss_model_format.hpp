@@ -438,7 +438,8 @@ template <typename Real> XLinkT<Real> xlinkFromRecord(const float* r) {
 
 // Element `index`'s record of kind `record` (mss::format::Record) as the network holds it
 // now, in the Buffer's layout (what loadModel reads): the server's word on an element a
-// command made or changed (MSS.cpp replies it). Returns the floats written (0: a kind
+// command made or changed (the network host puts it in its done replies, mss_host.hpp's
+// doneReplies; MSS1D/2D/3D send them as /mss_done). Returns the floats written (0: a kind
 // without elements here). out: room for kXLinkSize floats.
 template <int Dim, typename Real> int recordOf(const Network<Dim, Real>& net, int record, int index, float* out) {
     using namespace format;

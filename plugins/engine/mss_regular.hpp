@@ -35,6 +35,7 @@
 #include <limits>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 // The kernels' vectors: GCC/clang vector extensions (SSE/AVX on x86, NEON on aarch64),
 // or, for other compilers (MSVC) or with MSS_PORTABLE_VECTORS defined, plain arrays of
@@ -265,6 +266,25 @@ inline Isa bestIsa() {
 constexpr int kAvx512MinString = 256;
 inline Isa bestStringIsa(Isa isa, int n) {
     return isa == Isa::Avx512 && n < kAvx512MinString && isaSupported(Isa::Avx2) ? Isa::Avx2 : isa;
+}
+
+// The instruction set a name forces on every structure (MSS_ISA=sse2|avx2|avx512 in the
+// server's environment; null: none): true with isa set to it if this CPU supports it
+// (another name forces the isa given, the best one); false, isa unchanged, otherwise.
+inline bool forcedIsa(const char* name, Isa& isa) {
+    if (!name)
+        return false;
+    Isa want = isa;
+    if (!std::strcmp(name, "sse2"))
+        want = Isa::Sse2;
+    else if (!std::strcmp(name, "avx2"))
+        want = Isa::Avx2;
+    else if (!std::strcmp(name, "avx512"))
+        want = Isa::Avx512;
+    if (!isaSupported(want))
+        return false;
+    isa = want;
+    return true;
 }
 
 // ---- banded symmetric eigen solver (tuning for open borders with bending stiffness) ----

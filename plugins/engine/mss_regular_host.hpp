@@ -1,5 +1,7 @@
 // MSS engine: the host side of the regular UGens (MSSString, MSSMembrane), what their
-// wrapper decides without the server: RegularHost<Dim> lays out one block of memory for a
+// wrapper decides without the server: their input layout (InputLayout<Dim>), the shape
+// read from their init-time inputs and checked (readShape: every refusal's message, in the
+// order the UGen checks them), and RegularHost<Dim>, which lays out one block of memory for a
 // structure of the given shape (the model, its tuner in the physical mode, the link
 // coefficients of a block, the inputs' ramps, the exciters and pickups, and the state
 // writer's sums), builds the parts in the block the UGen took, runs a block sample by
@@ -51,6 +53,67 @@ inline bool axesOf(const RegularShape& s, int dim, Axis* axes, Error& err) {
         if (!axes[k].valid())
             return err.fail("a looped border must be looped at both ends of its axis");
     }
+    return true;
+}
+
+// The inputs of MSSString (Dim 1) and MSSMembrane (Dim 2): plugins/common/mss_ports.hpp's
+// regular() reads the same layout (mirrored in classes/MSSString.sc). Exciter e's input k
+// from First, then pickup p's input k (exciterInput, pickupInput).
+template <int Dim> struct InputLayout;
+template <> struct InputLayout<1> {
+    static constexpr const char* name = "MSSString";
+    enum { Size0 = 0, Loops = 1, Mode = 2, Border0 = 3, NumEx = 5, NumPk = 6, StateBuf = 7, Param0 = 8, First = 12 };
+    static constexpr int kBorders = 2, kExInputs = 4, kPkInputs = 2;
+};
+template <> struct InputLayout<2> {
+    static constexpr const char* name = "MSSMembrane";
+    enum { Size0 = 0, Loops = 2, Mode = 3, Border0 = 4, NumEx = 8, NumPk = 9, StateBuf = 10, Param0 = 11, First = 15 };
+    static constexpr int kBorders = 4, kExInputs = 5, kPkInputs = 3;
+};
+template <int Dim> constexpr int exciterInput(int e, int k) {
+    return InputLayout<Dim>::First + e * InputLayout<Dim>::kExInputs + k;
+}
+template <int Dim> constexpr int pickupInput(int numEx, int p, int k) {
+    return exciterInput<Dim>(numEx, 0) + p * InputLayout<Dim>::kPkInputs + k;
+}
+
+// The shape from the UGen's init-time inputs (input(i): input i's value), checked in this
+// order: the size (whole numbers from 2, at most kMaxMasses masses in all), loops, the
+// mode (0 physical, 1 per-step), the borders (0 fixed, 1 open, 2 looped; a looped border
+// at both ends of its axis), the counts of exciters and pickups and their types. The
+// state, numInputs and bufferSize are the UGen's to set. False: err says what.
+template <int Dim, typename In> bool readShape(In&& input, RegularShape& s, Error& err) {
+    using L = InputLayout<Dim>;
+    double total = 1.0;
+    for (int k = 0; k < Dim; ++k) {
+        const float v = input(L::Size0 + k);
+        if (!wholeInput(Dim == 1 ? "numMasses" : (k == 0 ? "width" : "height"), v, 2, int(kMaxMasses), s.size[k], err))
+            return false;
+        total *= double(v);
+    }
+    if (total > kMaxMasses)
+        return err.fail("%.0f masses is more than any real-time memory can hold", total);
+    if (!loopsInput(input(L::Loops), s.loops, err))
+        return false;
+    const float mode = input(L::Mode);
+    if (mode != 0.f && mode != 1.f)
+        return err.fail("mode must be 0 (physical units) or 1 (per-step coefficients)");
+    s.physical = mode == 0.f;
+    for (int k = 0; k < L::kBorders; ++k)
+        if (!borderFromFloat(input(L::Border0 + k), s.borders[k]))
+            return err.fail("a border must be 0 (fixed), 1 (open) or 2 (looped)");
+    Axis axes[2];
+    if (!axesOf(s, Dim, axes, err))
+        return false;
+    if (!wholeInput("numExciters", input(L::NumEx), 0, kMaxExciters, s.numEx, err)
+        || !wholeInput("numPickups", input(L::NumPk), 1, kMaxPickups, s.numPk, err))
+        return false;
+    for (int e = 0; e < s.numEx; ++e)
+        if (input(exciterInput<Dim>(e, 0)) != 0.f && input(exciterInput<Dim>(e, 0)) != 1.f)
+            return err.fail("an exciter type must be 0 (force) or 1 (position)");
+    for (int p = 0; p < s.numPk; ++p)
+        if (input(pickupInput<Dim>(s.numEx, p, 0)) != 0.f && input(pickupInput<Dim>(s.numEx, p, 0)) != 1.f)
+            return err.fail("a pickup type must be 0 (position) or 1 (velocity)");
     return true;
 }
 

@@ -1,7 +1,8 @@
 // MSS engine: the host side of MSSScan and MSSShapeWriter, what their wrapper decides
 // without the server: the UGen's input layout, its init-time codes read into a scanner
 // Config (interpolation, excitation, the shape writer's table and format, each scanner's
-// quantity, table and read), the model header checked, and ScanHost: one block of memory
+// quantity, table and read), the model Buffer and the Buffers beside it checked
+// (readModel: the model's counts, the trajectory's points), and ScanHost: one block of memory
 // for the Scanner, its arrays, the scanner signal table and the scanner signals' ramps,
 // and each block's Inputs from the UGen's signals.
 //
@@ -68,6 +69,47 @@ bool readCodes(In&& input, int numScanners, bool shapeGiven, Config& c, ScannerS
     }
     c.numScanners = numScanners;
     c.scanners = specs;
+    return true;
+}
+
+// The model Buffer and the Buffers beside it, as the UGen finds them at construction (the
+// model's data under its shared lock).
+struct ScanBuffers {
+    float model;          // the model Buffer's number
+    bool found;           // it exists
+    const float* data;    // its data (null: not allocated)
+    long samples;
+    bool shapeIsModel;    // shapeBuf names the model Buffer itself
+    float shape;          // shapeBuf's number
+    bool trajectory;      // a trajectory Buffer is given
+    float trajectoryBuf;  // its number
+    int trajectoryFrames; // its frames (0: it does not exist or is not allocated)
+};
+
+// The model's counts and (with a trajectory) the points scanned into c, checked in this
+// order: the model Buffer exists, is allocated and holds a model header, the shape Buffer
+// is not the model's, the model is 1D, the trajectory has at least 2 frames. False: err
+// says what.
+inline bool readModel(const ScanBuffers& b, Config& c, Error& err) {
+    if (!b.found)
+        return err.fail("model buffer %g does not exist", double(b.model));
+    if (!b.data)
+        return err.fail("model buffer %g is not allocated", double(b.model));
+    ModelHeader header;
+    Error why;
+    if (!readHeader(b.data, b.samples, header, why))
+        return err.fail("buffer %g: %s", double(b.model), why.text());
+    if (b.shapeIsModel)
+        return err.fail("shapeBuf %g is the model Buffer itself (the shape would overwrite the model); give it a "
+                        "Buffer of its own", double(b.shape));
+    if (header.dim != 1)
+        return err.fail("buffer %g holds a %dD model; scanning reads 1D models", double(b.model), header.dim);
+    c.counts = header.counts;
+    if (b.trajectory) {
+        if (b.trajectoryFrames < 2)
+            return err.fail("trajectory buffer %g does not exist or holds fewer than 2 frames", double(b.trajectoryBuf));
+        c.massPoints = c.linkPoints = b.trajectoryFrames;
+    }
     return true;
 }
 

@@ -1,7 +1,7 @@
 // The protocol (mss_commands.hpp, mss_model_format.hpp): the record field lists are the
 // Buffer's layout (recordOf gives back, field for field, what loadModel read); every
 // command that creates or restructures lists what it made or changed, with the values the
-// server computed (its done replies, MSS.cpp); refusals carry their reason and change nothing.
+// server computed (its done replies: mss_host.hpp's doneReplies); refusals carry their reason and change nothing.
 #include "model_packer.hpp"
 #include "test_helpers.hpp"
 

@@ -1,9 +1,11 @@
 // mss_regular_host.hpp and mss_scan_host.hpp: the setup MSSString/MSSMembrane and
-// MSSScan/MSSShapeWriter take from the engine. The regular host: the plan's checks and
-// memory, the sample-by-sample (amplitude) block equal to the plain block, the state it
-// writes against its definition (positions; RMS smoothed by 1 - exp(-n / (kStateTime *
-// rate))), reset. The scan host: the init-time codes, the plan's check, the Inputs'
-// mapping.
+// MSSScan/MSSShapeWriter take from the engine. The regular host: the init-time inputs
+// read and refused in the UGen's order with its messages (readShape), the plan's checks
+// and memory, the sample-by-sample (amplitude) block equal to the plain block, the state
+// it writes against its definition (positions; RMS smoothed by 1 - exp(-n / (kStateTime *
+// rate))), reset. The scan host: the init-time codes, the model Buffer and the Buffers
+// beside it (readModel), the plan's check, the Inputs' mapping.
+#include "model_packer.hpp"
 #include "mss_regular_host.hpp"
 #include "mss_scan_host.hpp"
 
@@ -157,6 +159,69 @@ TEST(RegularHost, RampsStartAtTheInputsFiniteValues) {
     EXPECT_EQ(host.coefficients.param(0), 0.1f);
 }
 
+// The inputs of an MSSString (the rtsafety tests' good declaration): 16 masses, loops 1,
+// physical, fixed borders, one force exciter at 0.3, one position pickup at 0.7.
+std::vector<float> stringInputs() { return { 16, 1, 0, 0, 0, 1, 1, -1, 220, 1, 0, 0, 0, 0.1f, 0.3f, 1, 0, 0.7f }; }
+
+// readShape's verdict on inputs v: "" when accepted, else its message.
+template <int Dim> std::string shapeVerdict(const std::vector<float>& v, RegularShape& s) {
+    Error err;
+    return readShape<Dim>([&](int i) { return v.at(std::size_t(i)); }, s, err) ? std::string() : err.text();
+}
+
+TEST(RegularHost, ReadShapeRefusesInTheUGensOrderWithItsMessages) {
+    using L = InputLayout<1>;
+    RegularShape s;
+    ASSERT_EQ(shapeVerdict<1>(stringInputs(), s), "");
+    EXPECT_EQ(s.size[0], 16);
+    EXPECT_EQ(s.loops, 1);
+    EXPECT_TRUE(s.physical);
+    EXPECT_EQ(s.borders[0], Border::Fixed);
+    EXPECT_EQ(s.borders[1], Border::Fixed);
+    EXPECT_EQ(s.numEx, 1);
+    EXPECT_EQ(s.numPk, 1);
+    EXPECT_EQ(exciterInput<1>(0, 0), 12);
+    EXPECT_EQ(pickupInput<1>(1, 0, 1), 17);
+    EXPECT_EQ(pickupInput<2>(2, 1, 0), 15 + 2 * 5 + 3);
+    auto with = [](std::initializer_list<std::pair<int, float>> changes) {
+        std::vector<float> v = stringInputs();
+        for (const auto& c : changes)
+            v[std::size_t(c.first)] = c.second;
+        return v;
+    };
+    EXPECT_EQ(shapeVerdict<1>(with({ { L::Size0, 2.5f } }), s), "numMasses must be an integer from 2 to 16777216 (got 2.5)");
+    EXPECT_EQ(shapeVerdict<1>(with({ { L::Size0, 1.f } }), s), "numMasses must be an integer from 2 to 16777216 (got 1)");
+    // loops before the mode, the mode before the borders: the first refusal is said
+    EXPECT_EQ(shapeVerdict<1>(with({ { L::Loops, 2.5f }, { L::Mode, 2.f } }), s),
+              "loops must be an integer from 1 to 1024 (got 2.5)");
+    EXPECT_EQ(shapeVerdict<1>(with({ { L::Loops, 1025.f } }), s), "loops must be an integer from 1 to 1024 (got 1025)");
+    EXPECT_EQ(shapeVerdict<1>(with({ { L::Mode, 2.f }, { L::Border0, 3.f } }), s),
+              "mode must be 0 (physical units) or 1 (per-step coefficients)");
+    EXPECT_EQ(shapeVerdict<1>(with({ { L::Border0, 3.f } }), s), "a border must be 0 (fixed), 1 (open) or 2 (looped)");
+    EXPECT_EQ(shapeVerdict<1>(with({ { L::Border0, 2.f } }), s), "a looped border must be looped at both ends of its axis");
+    EXPECT_EQ(shapeVerdict<1>(with({ { L::NumEx, 65.f } }), s), "numExciters must be an integer from 0 to 64 (got 65)");
+    EXPECT_EQ(shapeVerdict<1>(with({ { L::NumPk, 0.f } }), s), "numPickups must be an integer from 1 to 512 (got 0)");
+    EXPECT_EQ(shapeVerdict<1>(with({ { 12, 2.f } }), s), "an exciter type must be 0 (force) or 1 (position)");
+    EXPECT_EQ(shapeVerdict<1>(with({ { 16, 0.5f } }), s), "a pickup type must be 0 (position) or 1 (velocity)");
+    // no exciter: the pickup's type is the first input after the fixed ones
+    std::vector<float> bare = with({ { L::NumEx, 0.f } });
+    bare.erase(bare.begin() + 12, bare.begin() + 16);
+    EXPECT_EQ(shapeVerdict<1>(bare, s), "");
+    bare[12] = 3.f;
+    EXPECT_EQ(shapeVerdict<1>(bare, s), "a pickup type must be 0 (position) or 1 (velocity)");
+    // a membrane: its width and height, and the masses in all
+    std::vector<float> m = { 6, 5, 1, 1, 0, 0, 0, 0, 0, 1, -1, 220, 1, 0, 0, 0.f, 0.4f, 0.3f };
+    ASSERT_EQ(shapeVerdict<2>(m, s), "");
+    EXPECT_EQ(s.size[0], 6);
+    EXPECT_EQ(s.size[1], 5);
+    EXPECT_FALSE(s.physical);
+    EXPECT_EQ(s.numEx, 0);
+    m[1] = 0.5f;
+    EXPECT_EQ(shapeVerdict<2>(m, s), "height must be an integer from 2 to 16777216 (got 0.5)");
+    m[0] = m[1] = 5000.f;
+    EXPECT_EQ(shapeVerdict<2>(m, s), "25000000 masses is more than any real-time memory can hold");
+}
+
 // ---- scan ----
 
 using namespace mss::scan;
@@ -205,6 +270,63 @@ TEST(ScanHost, CodesAreReadOrRefusedWithTheirName) {
     EXPECT_EQ(specs[1].quantity, Quantity::Length);
     EXPECT_EQ(specs[1].table, scan::Table::Spectrum);
     EXPECT_EQ(specs[1].read, Read::BackForth);
+}
+
+TEST(ScanHost, ReadModelChecksTheModelBufferAndTheBuffersBesideIt) {
+    mss_test::Packer p;
+    p.inlets = 0;
+    p.outlets = 1;
+    for (int i = 0; i < 6; ++i)
+        p.mass(1.f, { float(i) }, {}, {}, 0.f, 0.f);
+    for (int i = 0; i < 5; ++i)
+        p.links.push_back({ float(i), float(i + 1), 0.1f, 0.f, 0.f, 0.f });
+    const std::vector<float> model = p.pack();
+    p.dim = 2;
+    p.masses.clear();
+    for (int i = 0; i < 6; ++i)
+        p.mass(1.f, { float(i), 0.f }, {}, {}, 0.f, 0.f);
+    const std::vector<float> model2 = p.pack();
+    const std::vector<float> zeros(64, 0.f);
+    const ScanBuffers good { 3, true, model.data(), long(model.size()), false, 4, false, -1, 0 };
+    auto verdict = [](ScanBuffers b, Config& c) {
+        Error err;
+        return readModel(b, c, err) ? std::string() : std::string(err.text());
+    };
+    Config c;
+    ASSERT_EQ(verdict(good, c), "");
+    EXPECT_EQ(c.counts.masses, 6);
+    EXPECT_EQ(c.counts.links, 5);
+    EXPECT_EQ(c.massPoints, 0);
+    ScanBuffers b = good;
+    b.found = false;
+    EXPECT_EQ(verdict(b, c), "model buffer 3 does not exist");
+    b = good;
+    b.data = nullptr;
+    EXPECT_EQ(verdict(b, c), "model buffer 3 is not allocated");
+    b = good;
+    b.data = zeros.data();
+    b.samples = long(zeros.size());
+    EXPECT_EQ(verdict(b, c).rfind("buffer 3: ", 0), 0u) << verdict(b, c);
+    b = good;
+    b.shapeIsModel = true;
+    EXPECT_EQ(verdict(b, c), "shapeBuf 4 is the model Buffer itself (the shape would overwrite the model); give it a "
+                             "Buffer of its own");
+    b = good;
+    b.data = model2.data();
+    b.samples = long(model2.size());
+    EXPECT_EQ(verdict(b, c), "buffer 3 holds a 2D model; scanning reads 1D models");
+    b = good;
+    b.trajectory = true;
+    b.trajectoryBuf = 5;
+    b.trajectoryFrames = 1;
+    EXPECT_EQ(verdict(b, c), "trajectory buffer 5 does not exist or holds fewer than 2 frames");
+    b.trajectoryFrames = 0;
+    EXPECT_EQ(verdict(b, c), "trajectory buffer 5 does not exist or holds fewer than 2 frames");
+    b.trajectoryFrames = 9;
+    Config t;
+    ASSERT_EQ(verdict(b, t), "");
+    EXPECT_EQ(t.massPoints, 9);
+    EXPECT_EQ(t.linkPoints, 9);
 }
 
 TEST(ScanHost, PlanChecksTheConfigAndLaysOutTheScanner) {

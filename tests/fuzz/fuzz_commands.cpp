@@ -24,7 +24,7 @@
 
 namespace {
 
-constexpr int kMaxArgs = 16; // as MSS.cpp's kMaxCommandArgs
+constexpr int kMaxArgs = 16; // arguments per command here (the UGen keeps up to mss_host.hpp's kMaxCommandArgs, 32)
 constexpr int kBlock = 8;
 constexpr int kFlood = 254; // (255 is the seeds' block byte: make_corpus.py)
 constexpr int kBlockByte = 255; // (the table has more than 255 rows: 255 is a block, not a row)
@@ -114,7 +114,7 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
         MSS_FUZZ_CHECK(stateProduced == stateSent + budget.queued()); // none dropped
         MSS_FUZZ_CHECK(notApplied == notAppliedReported);
     };
-    // a state reply as MSS.cpp queues it (its first float: a serial here, for the order)
+    // a state reply as the UGen queues it (mss_node_replies.hpp; its first float: a serial here, for the order)
     auto stateReply = [&](const char* name) {
         float v[mss::MessageBudget::kStateFloats] = {};
         v[0] = float(stateProduced++);
@@ -128,7 +128,7 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
     withReply.tables = &writes;
     static float tableMemory[mss::out::TableWrites::kMax][64];
 
-    // One command, as MSS.cpp's command() runs it.
+    // One command, as MSS1D/2D/3D run it (MSS.cpp's tableCommand, mss_host.hpp's command).
     auto runOne = [&](int op, const float* argv, int argc) {
         const Counts before = countsOf(net);
         mss::Error err;

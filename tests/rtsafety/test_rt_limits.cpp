@@ -317,7 +317,7 @@ TEST(RTLimits, ShapeWriterUpdateCountShowsEveryUpdate) {
     synth.destroy();
 }
 
-// One rule for `loops` in every wrapper that has it (plugins/common/mss_unit_base.hpp): an
+// One rule for `loops` in every wrapper that has it (plugins/engine/mss_base.hpp, loopsInput): an
 // integer from 1 to 1024, anything else refused with the same message and silence (MSS1D
 // once truncated 2.5 to 2; MSSString refused it).
 TEST(RTLimits, LoopsOfEveryWrapperFollowOneRule) {
