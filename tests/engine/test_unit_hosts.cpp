@@ -263,11 +263,11 @@ TEST(ScanHost, CodesAreReadOrRefusedWithTheirName) {
     EXPECT_EQ(c.interp, Interp::Linear);
     EXPECT_EQ(c.excite, Excite::Pluck);
     EXPECT_EQ(fmt, Format::Wavetable);
-    EXPECT_EQ(c.writerKind, tableKind(Quantity::Acc, scan::Table::Ordered));
+    EXPECT_EQ(c.writerKind, tableKind(scan::Quantity::Acc, scan::Table::Ordered));
     EXPECT_EQ(c.numScanners, 2);
     EXPECT_EQ(c.scanners, specs);
-    EXPECT_EQ(specs[0].quantity, Quantity::Pos);
-    EXPECT_EQ(specs[1].quantity, Quantity::Length);
+    EXPECT_EQ(specs[0].quantity, scan::Quantity::Pos);
+    EXPECT_EQ(specs[1].quantity, scan::Quantity::Length);
     EXPECT_EQ(specs[1].table, scan::Table::Spectrum);
     EXPECT_EQ(specs[1].read, Read::BackForth);
 }
