@@ -252,8 +252,8 @@ struct StateWriter {
     }
 };
 
-// The base of every wrapper: its name, its divergence policy, and the failed
-// constructor's calc function (silence from then on). Not a template, so that the
+// The base of every wrapper: its name, its divergence policy and status output, and the
+// failed constructor's calc function (silence from then on). Not a template, so that the
 // wrappers (templates on their dimension) name SCUnit's members without this->.
 class UnitBase : public SCUnit {
 public:
