@@ -104,7 +104,7 @@ public:
         if (!r.ran)
             return;
         if (r.truncated)
-            post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, Reply::kMaxReply);
+            post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, Reply::kMaxSingle);
         bindTables(); // a command may have named new tables (tabLink, iMatrix)
     }
 
@@ -172,6 +172,7 @@ private:
         mInputs = { inst.signals, inst.scratch, FirstSignal, mHost.numInlets(), mHost.numParams() };
         reportAttach(implicit, implicitErr);
         mInputs.restart(this); // the first ramp starts from the current value
+        mReplies.attachDeferred(mHost.deferredStorage(), mHost.replyFloats()); // (in mMemory)
         return true;
     }
 

@@ -24,6 +24,8 @@ public:
                   name, double(MessageBudget::stateBytes()) / 1024.0);
         return mMemory != nullptr;
     }
+    // Where the rest of an answer waits (the unit's block, as large as its answers).
+    void attachDeferred(float* storage, int floats) { mBudget.attachDeferred(storage, floats); }
     // In the destructor.
     void release() {
         if (mMemory)

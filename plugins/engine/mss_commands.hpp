@@ -789,9 +789,11 @@ bool runOutput(const Network<Dim, Real>& net, const CommandSpec& cmd, const floa
         break;
     default: return err.fail("%s: not an answered output", name);
     }
+    // (every element once always fits: answerFloats; only a selection naming elements
+    // again and again can ask more)
     if (st == Status::TooLarge)
-        return err.refuse(int(Refusal::TooLarge), "%s: %d %s give more than one answer holds (%d values); ask for a range",
-                          name, count(s, n), kinds, f == Form::List ? kMaxListValues : Reply::kMaxReply);
+        return err.refuse(int(Refusal::TooLarge), "%s: the selection names %d %s, more than this UGen's answers hold "
+                          "(%d values); name each element once", name, count(s, n), kinds, r.capacity);
     return true;
 }
 
@@ -903,9 +905,10 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         if (form == TestReport::One && !a.index(1, total, only))
             return err.refuse(int(Refusal::NoElement), "%s: no %s at index %g (the model has %d)", name, kind,
                               double(a.get(1, -1.f)), total);
-        if (form == TestReport::Flags && 1 + total > Reply::kMaxReply)
+        // (the answer is one node reply: at most Reply::kMaxSingle values)
+        if (form == TestReport::Flags && 1 + total > Reply::kMaxSingle)
             return err.refuse(int(Refusal::TooLarge), "%s: %d %s do not fit one reply (at most %d); ask %s or the N form", name, total, kinds,
-                            Reply::kMaxReply - 1, masses ? "testMass, testMassNumber" : "testLink, testLinkNumber");
+                            Reply::kMaxSingle - 1, masses ? "testMass, testMassNumber" : "testLink, testLinkNumber");
         static const char* const kNames[2][4] = {
             { "/mss_testMass", "/mss_testMassL", "/mss_testMassN", "/mss_testMassNumber" },
             { "/mss_testLink", "/mss_testLinkL", "/mss_testLinkN", "/mss_testLinkNumber" },
@@ -919,7 +922,10 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
             for (int i = 0; i < total; ++i)
                 if (passes(i)) {
                     ++count;
-                    r.add(float(i));
+                    if (r.count < Reply::kMaxSingle) // one node reply: cut, the host says so
+                        r.add(float(i));
+                    else
+                        r.truncated = true;
                 }
             r.values[1] = float(count);
             break;
@@ -963,9 +969,9 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
                               masses ? "mass" : "xlink",
                             double(a.get(0)), total);
         const int last = a.count() > 0 ? i : total - 1;
-        if ((last - i + 1) * size > Reply::kMaxReply)
-            return err.refuse(int(Refusal::TooLarge), "%s: %d %s do not fit one command's replies (at most %d); ask %s idx", name, last - i + 1,
-                            masses ? "masses" : "xlinks", Reply::kMaxReply / size, name);
+        if (!r.fits(long(last - i + 1) * size)) // (never within the capacity: answerFloats)
+            return err.refuse(int(Refusal::TooLarge), "%s: %d %s do not fit this UGen's answers (at most %d); ask %s idx", name, last - i + 1,
+                            masses ? "masses" : "xlinks", r.capacity / size, name);
         r.start(masses ? "/mss_massInfo" : "/mss_linkInfo", size);
         for (; i <= last; ++i)
             masses ? query::massInfo(net, i, r) : query::linkInfo(net, i, r);
@@ -1001,6 +1007,37 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
     default: return err.fail("%s: not a query", name);
     }
 }
+
+// The floats of the largest answer a model of capacity `cap` gives when each element is
+// named once (every output row of kCommands over all its masses or xlinks: the lists in
+// their replies of 256, the records; massInfo and linkInfo of every element; testMass's
+// and testLink's lists, at most Reply::kMaxSingle; closestMassN's pairs and the small
+// answers: at least Reply::kMinFloats). The network hosts give their Reply this much, in
+// the unit's one block: a model grown by live edits or replaced by one that fits (the
+// counts never exceed the capacity) always fits it.
+template <int Dim> long answerFloats(const Capacity& cap) {
+    using namespace out;
+    auto atLeast = [](long& m, long v) { m = v > m ? v : m; };
+    long most = Reply::kMinFloats;
+    const long masses = cap.masses > 0 ? cap.masses : 0, xlinks = cap.xLinks > 0 ? cap.xLinks : 0;
+    for (int k = 0; k < kNumCommands; ++k) {
+        const CommandSpec& c = kCommands[k];
+        if (c.op != Op::Output || !exists<Dim>(qtyOf(c.axis), compOf(c.axis)))
+            continue;
+        const long n = onLinks(qtyOf(c.axis)) ? xlinks : masses;
+        const int w = width<Dim>(qtyOf(c.axis), compOf(c.axis));
+        if (formOf(c.axis) == Form::List)
+            atLeast(most, listFloats(n * w));
+        else if (formOf(c.axis) == Form::Record)
+            atLeast(most, n * (2 + w));
+    }
+    atLeast(most, masses * query::massInfoSize<Dim>());
+    atLeast(most, xlinks * query::linkInfoSize<Dim>());
+    const long tests = 2 + (masses > xlinks ? masses : xlinks);
+    atLeast(most, tests < Reply::kMaxSingle ? tests : Reply::kMaxSingle);
+    return most;
+}
+
 
 template <int Dim, typename Real>
 bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* argv, int argc, const CommandContext& ctx,

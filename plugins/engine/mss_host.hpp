@@ -62,7 +62,7 @@ struct CommandOutcome {
     float refusedReply[2] = {}; // the refused reply's values: command row, reason
     const char* ignored = nullptr;  // not run: why, to post as "<unit>: <command> ignored: <why>"
     bool recovered = false;         // a reset ran: the UGen is running again (divergence cleared)
-    bool truncated = false;         // the query's answer was cut to Reply::kMaxReply values
+    bool truncated = false;         // the query's answer was cut (testMass's indices: Reply::kMaxSingle)
 };
 
 // What a model Buffer, taken, did to the playing model.
@@ -245,10 +245,14 @@ public:
     bool create(void* memory, std::size_t bytes) {
         mInst = memory ? createInstance<Dim>(mDouble, memory, bytes, mLayout) : nullptr;
         mLayout.factor = nullptr; // (it pointed into the parsed model)
+        mReply.attach(mInst ? mInst->answer : nullptr, mInst ? mInst->replyFloats : 0);
         return mInst != nullptr;
     }
     // A UGen that could not start: no instance (commands are ignored, nothing runs).
-    void clear() { mInst = nullptr; }
+    void clear() {
+        mInst = nullptr;
+        mReply.attach(nullptr, 0);
+    }
 
     Instance* instance() const { return mInst; }
     int numInlets() const { return mNumInlets; }
@@ -314,6 +318,10 @@ public:
     }
 
     const Reply& answer() const { return mReply; }
+    // Where the UGen's budget keeps the rest of an answer still going out (as large as
+    // the answers: mss_instance.hpp), floats of it; null, 0 before a model started.
+    float* deferredStorage() const { return mInst ? mInst->deferred : nullptr; }
+    int replyFloats() const { return mInst ? mInst->replyFloats : 0; }
 
 
     // The done replies of the last command that ran: send(n, values) per element it made

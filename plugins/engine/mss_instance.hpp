@@ -162,6 +162,11 @@ public:
     Signal* signals = nullptr;       // the block's signal inputs, then its parameters
     Signal* sampleSignals = nullptr; // per-sample views of them (the readout's driver)
     float* scratch = nullptr;
+    // A query's answer and the rest of one still going out (the host's budget copies it
+    // there), replyFloats each: the largest answer of the capacity (answerFloats).
+    float* answer = nullptr;
+    float* deferred = nullptr;
+    int replyFloats = 0;
 };
 
 template <int Dim, typename Real> class Instance final : public ModelInstance<Dim> {
@@ -195,6 +200,9 @@ public:
         in->signals = p.signals;
         in->sampleSignals = p.sampleSignals;
         in->scratch = p.scratch;
+        in->answer = p.answer;
+        in->deferred = p.deferred;
+        in->replyFloats = p.replyFloats;
         return in;
     }
 
@@ -344,6 +352,9 @@ private:
         Signal* signals = nullptr;
         Signal* sampleSignals = nullptr;
         float* scratch = nullptr;
+        float* answer = nullptr;
+        float* deferred = nullptr;
+        int replyFloats = 0;
     };
 
     // The one layout: counted (an Arena without memory) or taken. The parts' own sizes
@@ -361,6 +372,10 @@ private:
         p.signals = a.take<Signal>(signals);
         p.sampleSignals = a.take<Signal>(signals);
         p.scratch = a.take<float>(l.scratchFloats);
+        const long reply = answerFloats<Dim>(l.cap);
+        p.replyFloats = reply < long(1) << 30 ? int(reply) : 1 << 30;
+        p.answer = a.take<float>(std::size_t(p.replyFloats));
+        p.deferred = a.take<float>(std::size_t(p.replyFloats));
     }
 
     Net mNet;

@@ -53,6 +53,14 @@ public:
         mStateHead = mStateCount = 0;
     }
 
+    // Where the rest of an answer waits for the next periods (as large as the answers:
+    // the host's; without it, or for an answer larger, only what goes at once is sent and
+    // the rest is counted as dropped).
+    void attachDeferred(float* storage, int floats) {
+        mPending.attach(storage, floats);
+        mPending.name = nullptr;
+    }
+
     // Whether a command that can send up to `replies` state replies may run: the FIFO has
     // room for all of them. If not, it must not run; it is counted as not applied.
     bool admit(int replies) {
@@ -110,7 +118,10 @@ public:
         int next = 0;
         sendFrom(r, next, send);
         if (next < replies) {
-            copy(r, mPending);
+            if (!copy(r, mPending)) {
+                mDroppedReplies += replies - next;
+                return;
+            }
             mPendingNext = next;
         }
     }
@@ -190,15 +201,18 @@ private:
             mPending.name = nullptr;
     }
 
-    static void copy(const Reply& from, Reply& to) {
+    static bool copy(const Reply& from, Reply& to) {
+        if (from.count > to.capacity)
+            return false;
         to.name = from.name;
         to.count = from.count;
         to.record = from.record;
         to.truncated = from.truncated;
         std::memcpy(to.values, from.values, sizeof(float) * std::size_t(from.count));
+        return true;
     }
 
-    Reply mPending; // the rest of one answer, sent in the next periods
+    Reply mPending; // the rest of one answer, sent in the next periods (attachDeferred's storage)
     int mPendingNext = 0;
     int mRepliesLeft = kRepliesPerPeriod;
     int mPostsLeft = kPostsPerPeriod;

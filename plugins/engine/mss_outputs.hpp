@@ -209,17 +209,20 @@ template <int Dim, typename Real> int total(const Network<Dim, Real>& net, Qty q
 }
 
 // A list answer goes in replies of kChunkRecord floats: first, total, then kChunk values
-// (the last reply padded with zeros; `total` says how many are values).
+// (the last reply padded with zeros; `total` says how many are values). Any length: the
+// Reply holds the largest list of the model's capacity (answerFloats, mss_commands.hpp)
+// and the host sends its replies over as many control periods as it takes.
 constexpr int kChunkRecord = 256;
 constexpr int kChunk = kChunkRecord - 2;
-constexpr int kMaxListValues = (Reply::kMaxReply / kChunkRecord) * kChunk;
+// The floats of a list answer of n values (n = 0: one reply saying so).
+constexpr long listFloats(long n) { return (n > 0 ? (n + kChunk - 1) / kChunk : 1) * long(kChunkRecord); }
 
 enum class Status { Ok, NotInDimension, BadSelection, TooLarge, NoElement };
 
 template <int Dim, typename Real>
 Status list(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s, const char* name, Reply& r) {
     const int n = count(s, total(net, q)) * width<Dim>(q, c);
-    if (n > kMaxListValues)
+    if (!r.fits(listFloats(n)))
         return Status::TooLarge;
     r.start(name, kChunkRecord);
     int done = 0;
@@ -251,7 +254,7 @@ template <int Dim, typename Real>
 Status records(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s, const char* name, Reply& r) {
     const int size = 2 + width<Dim>(q, c);
     const int n = count(s, total(net, q));
-    if (n * size > Reply::kMaxReply)
+    if (!r.fits(long(n) * size))
         return Status::TooLarge;
     r.start(name, size);
     float buf[8];

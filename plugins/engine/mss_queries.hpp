@@ -166,7 +166,7 @@ template <int Dim, typename Real> int closestMass(const Network<Dim, Real>& net,
 // signed, pmpd), the squared distance in 2D/3D. Ranked by distance (1D: |p - x|, as
 // closestMass above). n <= kMaxClosest.
 constexpr int kMaxClosest = 256; // (its ranking arrays live on the RT thread's stack)
-static_assert(2 * kMaxClosest <= Reply::kMaxReply, "closestMassN's pairs fit a reply");
+static_assert(2 * kMaxClosest <= Reply::kMinFloats, "closestMassN's pairs fit every reply");
 template <int Dim, typename Real> void closestMasses(const Network<Dim, Real>& net, const float* p, int n, Reply& r) {
     int best[kMaxClosest];
     Real bestQ[kMaxClosest];

@@ -7,18 +7,32 @@
 
 namespace mss {
 
-// A reply for the host to send: name and up to kMaxReply values. Fixed storage (RT-safe;
-// 16 KB: a list output of 4064 values, split into replies of 256 floats, mss_outputs.hpp).
+// A reply for the host to send: name and up to `capacity` values, in storage the host
+// hands in (attach: RT-safe, no allocation; the network hosts size it from the model's
+// capacity, mss_commands.hpp answerFloats, inside the unit's one block). Without storage
+// (capacity 0) every add() is lost (truncated). A list output is split into replies of
+// 256 floats (mss_outputs.hpp), records go one reply each: the host's budget sends as
+// many per control period as it may and the rest in the next periods
+// (mss_message_budget.hpp).
 // record > 0: the values are count / record replies of record values each, sent one by
 // one (massInfo, linkInfo without an index: pmpd's one message per element).
 struct Reply {
-    static constexpr int kMaxReply = 4096;
+    // The least storage a host gives (the small answers, closestMassN's 2 * 256 values);
+    // the most values an answer sent as one node reply may have (testMass's lists).
+    static constexpr int kMinFloats = 512;
+    static constexpr int kMaxSingle = 4096;
     const char* name = nullptr;
-    float values[kMaxReply];
+    float* values = nullptr;
+    int capacity = 0;
     int count = 0;
     int record = 0;
     bool truncated = false;
 
+    void attach(float* storage, int floats) {
+        values = storage;
+        capacity = storage ? floats : 0;
+        count = 0;
+    }
     void start(const char* n, int recordSize = 0) {
         name = n;
         count = 0;
@@ -26,11 +40,13 @@ struct Reply {
         truncated = false;
     }
     void add(float v) {
-        if (count < kMaxReply)
+        if (count < capacity)
             values[count++] = v;
         else
             truncated = true;
     }
+    // Whether n more values fit.
+    bool fits(long n) const { return n >= 0 && long(count) + n <= long(capacity); }
 };
 
 // A query's answer as the lines of a record each (record > 0) or one line: f(first, n)

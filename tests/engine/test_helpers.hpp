@@ -31,6 +31,18 @@ inline mss::Capacity makeCapacity(int masses = 64, int links = 64, int bindings 
     return cap;
 }
 
+// A Reply with its own storage: `floats` of it (a network host gives the largest answer
+// of its capacity, mss::answerFloats). Movable (the storage stays), not copyable.
+struct OwnedReply : mss::Reply {
+    std::vector<float> store;
+    explicit OwnedReply(long floats = mss::Reply::kMinFloats): store(std::size_t(floats)) {
+        attach(store.data(), int(floats));
+    }
+    OwnedReply(OwnedReply&&) = default;
+    OwnedReply(const OwnedReply&) = delete;
+    OwnedReply& operator=(const OwnedReply&) = delete;
+};
+
 // A network plus the host-side facts the commands need (inlets, outlets, loops).
 template <int Dim> struct Model {
     std::vector<char> memory;
@@ -39,12 +51,12 @@ template <int Dim> struct Model {
     int numOutlets;
     int loops;
     std::string lastError;
-    mss::Reply reply; // the last query's answer (name null: none)
+    OwnedReply reply; // the last query's answer (name null: none), as large as a host's
     mss::Changes changes; // what the last command made or changed (its done replies)
     int lastReason = 0; // the last refusal's mss::Refusal
 
     explicit Model(int inlets = 1, int outlets = 1, int nLoops = 1, const mss::Capacity& cap = makeCapacity())
-        : numInlets(inlets), numOutlets(outlets), loops(nLoops) {
+        : numInlets(inlets), numOutlets(outlets), loops(nLoops), reply(mss::answerFloats<Dim>(cap)) {
         memory.resize(mss::Network<Dim>::bytesNeeded(cap));
         bool ok = net.init(memory.data(), memory.size(), cap);
         EXPECT_TRUE(ok) << "Network::init failed";

@@ -269,7 +269,9 @@ TEST(Host, QueryAnswersAndSplitsIntoLines) {
     EXPECT_EQ(values, r.count);
     EXPECT_EQ(lines, 5); // one per mass
     // a record per line
+    float store[16];
     mss::Reply rec;
+    rec.attach(store, 16);
     rec.start("/mss_x", 3);
     for (int k = 0; k < 7; ++k)
         rec.add(float(k));
@@ -278,6 +280,7 @@ TEST(Host, QueryAnswersAndSplitsIntoLines) {
     EXPECT_EQ(sizes, (std::vector<int> { 3, 3, 1 }));
     // an empty answer is one empty line; no answer, none
     mss::Reply empty;
+    empty.attach(store, 16);
     empty.start("/mss_y");
     sizes.clear();
     mss::forEachAnswerLine(empty, [&](int, int n) { sizes.push_back(n); });

@@ -173,7 +173,7 @@ TEST(Outputs, LinkLists3D) { linkLists<3>(); }
 
 // A list larger than one reply is split: 600 masses' X positions in 3 replies of 254.
 TEST(Outputs, ListSplitIntoReplies) {
-    Model<1> m(1, 1, 1, mss_test::makeCapacity(5000));
+    Model<1> m(1, 1, 1, mss_test::makeCapacity(600));
     for (int i = 0; i < 600; ++i)
         m.msg("mass", { 1, float(i) * 0.5f });
     ASSERT_TRUE(m.tryMsg("massPosXL"));
@@ -186,12 +186,79 @@ TEST(Outputs, ListSplitIntoReplies) {
     ASSERT_EQ(v.size(), 600u);
     for (int i = 0; i < 600; ++i)
         EXPECT_EQ(v[std::size_t(i)], float(i) * 0.5f);
-    // beyond one answer: refused, with the reason
-    for (int i = 600; i < mss::out::kMaxListValues + 1; ++i)
-        m.msg("mass", { 1, 0 });
-    EXPECT_FALSE(m.tryMsg("massPosXL"));
+    // every element once always fits; only a selection naming them again and again can
+    // ask more than the answers hold: refused, with the reason
+    EXPECT_TRUE(m.tryMsg("massPosXL", { 0, 99 })); // a range
+    std::vector<float> again;
+    for (int k = 0; k < 16; ++k)
+        again.insert(again.end(), { 0, 599 });
+    EXPECT_FALSE(m.tryMsg("massPosXL", again));
     EXPECT_EQ(m.lastReason, int(mss::Refusal::TooLarge));
-    EXPECT_TRUE(m.tryMsg("massPosXL", { 0, 99 })); // a range fits
+    EXPECT_NE(m.lastError.find("name each element once"), std::string::npos) << m.lastError;
+}
+
+// A model at its capacity: every list and record output and massInfo / linkInfo of every
+// element answer whole (the Reply holds the largest answer of the capacity, answerFloats:
+// the old fixed 4096 floats refused them), and the values are the model's: positions set
+// analytically (x_i = 0.25 i - 7 on axis 0, i / 8 on axis 1, 3 - i / 16 on axis 2),
+// xlinks i -> i + 1. In 1D massPosXL is 20,000 values.
+template <int Dim> void fullCapacity(int n) {
+    Model<Dim> m(1, 1, 1, mss_test::makeCapacity(n, n));
+    auto pos = [](int i, int a) { return a == 0 ? 0.25f * float(i) - 7.f : a == 1 ? float(i) / 8.f : 3.f - float(i) / 16.f; };
+    for (int i = 0; i < n; ++i) {
+        std::vector<float> a { 1 };
+        for (int k = 0; k < Dim; ++k)
+            a.push_back(pos(i, k));
+        if (Dim > 1)
+            a.push_back(0);
+        ASSERT_TRUE(m.tryMsg("mass", a)) << m.lastError;
+    }
+    for (int i = 0; i + 1 < n; ++i)
+        ASSERT_TRUE(m.tryMsg("pmpdLink", { float(i), float(i + 1), 1, 0 })) << m.lastError;
+    ASSERT_EQ(m.net.numXLinks(), n - 1);
+    int answered = 0;
+    for (int c = 0; c < mss::kNumCommands; ++c) {
+        const mss::CommandSpec& cmd = mss::kCommands[c];
+        using namespace mss::out;
+        if (cmd.op != mss::Op::Output || !exists<Dim>(qtyOf(cmd.axis), compOf(cmd.axis)))
+            continue;
+        const Form f = formOf(cmd.axis);
+        if (f != Form::List && f != Form::Record)
+            continue;
+        ASSERT_TRUE(m.tryMsg(cmd.name)) << cmd.name << ": " << m.lastError;
+        const int elements = onLinks(qtyOf(cmd.axis)) ? n - 1 : n, w = width<Dim>(qtyOf(cmd.axis), compOf(cmd.axis));
+        if (f == Form::List)
+            EXPECT_EQ(int(listOf(m, cmd.name).size()), elements * w) << cmd.name;
+        else
+            EXPECT_EQ(m.reply.count, elements * (2 + w)) << cmd.name;
+        ++answered;
+    }
+    EXPECT_GT(answered, 20);
+    for (int a = 0; a < Dim; ++a) {
+        const std::vector<float> v = listOf(m, (std::string("massPos") + kAxes[a] + "L").c_str());
+        ASSERT_EQ(int(v.size()), n);
+        for (int i = 0; i < n; ++i)
+            ASSERT_EQ(v[std::size_t(i)], pos(i, a)) << "mass " << i << " axis " << a;
+    }
+    ASSERT_TRUE(m.tryMsg("massInfo")) << m.lastError;
+    EXPECT_EQ(m.reply.count, n * mss::query::massInfoSize<Dim>());
+    ASSERT_TRUE(m.tryMsg("linkInfo")) << m.lastError;
+    EXPECT_EQ(m.reply.count, (n - 1) * mss::query::linkInfoSize<Dim>());
+    EXPECT_LE(m.reply.count, m.reply.capacity);
+}
+TEST(Outputs, FullCapacityAnswersWhole1D) { fullCapacity<1>(20000); }
+TEST(Outputs, FullCapacityAnswersWhole2D) { fullCapacity<2>(6000); }
+TEST(Outputs, FullCapacityAnswersWhole3D) { fullCapacity<3>(5000); }
+
+// The answers' storage follows the capacity: small for a small model (at least
+// Reply::kMinFloats), the largest answer for a large one.
+TEST(Outputs, AnswerStorageFollowsTheCapacity) {
+    EXPECT_EQ(mss::answerFloats<1>(mss_test::makeCapacity(4, 4)), long(mss::Reply::kMinFloats));
+    const mss::Capacity big = mss_test::makeCapacity(10000, 10000);
+    // 3D: linksEndL, 6 values per xlink, in replies of 256 (254 values each)
+    EXPECT_GE(mss::answerFloats<3>(big), mss::out::listFloats(6L * 10000));
+    EXPECT_GE(mss::answerFloats<3>(big), 10000L * mss::query::linkInfoSize<3>());
+    EXPECT_LT(mss::answerFloats<3>(big), 10000L * 32);
 }
 
 // The one-element replies: [count, index, values...] per element (MSSController puts

@@ -12,7 +12,7 @@ namespace {
 
 // Runs a query command with a reply buffer; returns the reply values.
 template <int Dim> std::vector<float> ask(Model<Dim>& m, const char* name, std::vector<float> args, const char** replyName = nullptr) {
-    mss::Reply r;
+    mss_test::OwnedReply r(mss::answerFloats<Dim>(m.net.capacity()));
     mss::Error err;
     mss::CommandContext ctx { m.numInlets, m.numOutlets, &r };
     const mss::CommandSpec* c = mss::findCommand(name);
@@ -122,7 +122,7 @@ TEST(Queries, TestLink) {
 
 TEST(Queries, Refusals) {
     Model<2> m = s18();
-    mss::Reply r;
+    mss_test::OwnedReply r;
     mss::Error err;
     mss::CommandContext none { 1, 1 };
     float xy[2] = { 0, 0 };
@@ -260,11 +260,12 @@ TEST(Queries, TestFormsRefusals) {
     EXPECT_TRUE(refused("testLinkN", { 0, 1, 1, 0 })) << "1 xlink";
 }
 
-// A model larger than one reply: testMassL / testLinkL and massInfo without an index are
-// refused (a clear error, no reply, never a cut list that looks whole); the other forms
-// still answer; testMass's indices are cut (flagged, the UGen posts it).
+// A model larger than one node reply: the lists and records answer whole (the host sends
+// them over several periods); testMassL / testLinkL, one node reply, are refused beyond
+// Reply::kMaxSingle values (a clear error, no reply, never a cut list that looks whole);
+// the other test forms still answer; testMass's indices are cut (flagged, the UGen posts it).
 TEST(Queries, AnswersLargerThanAReply) {
-    const int n = mss::Reply::kMaxReply + 40;
+    const int n = mss::Reply::kMaxSingle + 40;
     Model<1> m(1, 1, 1, mss_test::makeCapacity(n, n));
     for (int i = 0; i < n; ++i)
         m.msg("mass", { 1, float(i) });
@@ -275,25 +276,28 @@ TEST(Queries, AnswersLargerThanAReply) {
     EXPECT_EQ(m.reply.name, nullptr);
     EXPECT_FALSE(m.tryMsg("testLinkL", { 1 }));
     EXPECT_EQ(m.reply.name, nullptr);
-    EXPECT_FALSE(m.tryMsg("massInfo"));
-    EXPECT_NE(m.lastError.find("ask massInfo idx"), std::string::npos) << m.lastError;
+    // massInfo of every mass: whole, one record per mass, in order
+    ASSERT_TRUE(m.tryMsg("massInfo")) << m.lastError;
+    ASSERT_EQ(m.reply.count, n * mss::query::massInfoSize<1>());
+    for (int i = 0; i < n; i += 997)
+        EXPECT_EQ(m.reply.values[i * mss::query::massInfoSize<1>()], float(i));
     EXPECT_EQ(ask(m, "testMassNumber", { 1, PosXSup, 10 }), (std::vector<float> { 1, float(n - 10) }));
     EXPECT_EQ(ask(m, "testLinkNumber", { 1 }), (std::vector<float> { 1, float(n - 1) }));
     EXPECT_EQ(ask(m, "testMassN", { 1, float(n - 1), PosXSup, 10 }), (std::vector<float> { 1, float(n - 1), 1 }));
     EXPECT_EQ(ask(m, "massInfo", { float(n - 1) })[0], float(n - 1));
     ASSERT_TRUE(m.tryMsg("testMass", { 1 }));
     EXPECT_TRUE(m.reply.truncated);
-    EXPECT_EQ(m.reply.count, mss::Reply::kMaxReply);
+    EXPECT_EQ(m.reply.count, mss::Reply::kMaxSingle);
     EXPECT_EQ(m.reply.values[1], float(n)) << "the count stays whole";
-    // the largest model testMassL answers: kMaxReply - 1 masses
-    Model<1> fits(1, 1, 1, mss_test::makeCapacity(mss::Reply::kMaxReply));
-    for (int i = 0; i < mss::Reply::kMaxReply - 1; ++i)
+    // the largest model testMassL answers: kMaxSingle - 1 masses
+    Model<1> fits(1, 1, 1, mss_test::makeCapacity(mss::Reply::kMaxSingle));
+    for (int i = 0; i < mss::Reply::kMaxSingle - 1; ++i)
         fits.msg("mass", { 1, float(i) });
     ASSERT_TRUE(fits.tryMsg("testMassL", { 1, PosXSup, 1 }));
-    EXPECT_EQ(fits.reply.count, mss::Reply::kMaxReply);
+    EXPECT_EQ(fits.reply.count, mss::Reply::kMaxSingle);
     EXPECT_FALSE(fits.reply.truncated);
     EXPECT_EQ(fits.reply.values[1], 0.f);
-    EXPECT_EQ(fits.reply.values[mss::Reply::kMaxReply - 1], 1.f);
+    EXPECT_EQ(fits.reply.values[mss::Reply::kMaxSingle - 1], 1.f);
 }
 
 namespace {
@@ -436,14 +440,15 @@ TEST(Queries, LinkInfo) {
         EXPECT_FALSE(m.tryMsg("linkInfo", { bad })) << bad;
         EXPECT_EQ(m.reply.name, nullptr);
     }
-    // more xlinks than one command's replies hold: refused
-    const int n = mss::Reply::kMaxReply / mss::query::linkInfoSize<1>() + 1;
+    // more xlinks than the old fixed reply held (4096 floats): every record, in order
+    const int n = 4096 / mss::query::linkInfoSize<1>() + 1;
     Model<1> big(1, 1, 1, mss_test::makeCapacity(n + 1, n));
     for (int i = 0; i <= n; ++i)
         big.msg("mass", { 1, float(i) });
     for (int i = 0; i < n; ++i)
         big.msg("pmpdLink", { float(i), float(i + 1) });
-    EXPECT_FALSE(big.tryMsg("linkInfo", {}));
-    EXPECT_NE(big.lastError.find("ask linkInfo idx"), std::string::npos) << big.lastError;
+    ASSERT_TRUE(big.tryMsg("linkInfo", {})) << big.lastError;
+    EXPECT_EQ(big.reply.count, n * mss::query::linkInfoSize<1>());
+    EXPECT_EQ(big.reply.values[(n - 1) * mss::query::linkInfoSize<1>() + 1], float(n - 1));
     EXPECT_TRUE(big.tryMsg("linkInfo", { float(n - 1) }));
 }

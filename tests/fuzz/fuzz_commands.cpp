@@ -22,6 +22,8 @@
 #include "mss_commands.hpp"
 #include "mss_message_budget.hpp"
 
+#include <vector>
+
 namespace {
 
 constexpr int kMaxArgs = 16; // as MSS.cpp's kMaxCommandArgs
@@ -79,7 +81,11 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
     float outBuf[4][kBlock];
     float* outs[4] = { outBuf[0], outBuf[1], outBuf[2], outBuf[3] };
     // queries answer here, as the UGen's node reply (mss_queries.hpp)
+    // (as large as the UGen's: the largest answer of the capacity, mss::answerFloats)
+    const int replyFloats = int(mss::answerFloats<Dim>(cap));
+    std::vector<float> replyStore(std::size_t(replyFloats)), deferredStore(std::size_t(replyFloats));
     mss::Reply reply;
+    reply.attach(replyStore.data(), replyFloats);
     mss::CommandContext withReply = ctx;
     withReply.reply = &reply;
     static const float kTable[] = { 0.f, 0.25f, -0.5f, 1.f, 0.75f, 0.1f };
@@ -88,12 +94,13 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
     mss::MessageBudget budget;
     static mss::MessageBudget::StateReply fifo[mss::MessageBudget::kStateEntries];
     budget.attach(fifo);
+    budget.attachDeferred(deferredStore.data(), replyFloats);
     long produced = 0, sent = 0, dropped = 0;
     long stateProduced = 0, stateSent = 0, notApplied = 0, notAppliedReported = 0;
     float lastStateSerial = -1.f; // state replies carry their serial in this harness: in order
     int sentThisPeriod = 0, postsThisPeriod = 0;
     auto send = [&](const char* name, int n, const float* v) {
-        MSS_FUZZ_CHECK(n >= 0 && n <= mss::Reply::kMaxReply);
+        MSS_FUZZ_CHECK(n >= 0 && n <= replyFloats);
         ++sentThisPeriod;
         if (name == mss::kDoneReply || name == mss::kRefusedReply) {
             MSS_FUZZ_CHECK(n >= 1 && v[0] == lastStateSerial + 1.f);
@@ -159,7 +166,7 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
         MSS_FUZZ_CHECK(after.m <= cap.masses && after.l <= cap.links && after.nl <= cap.nlLinks
                        && after.in <= cap.inBindings && after.out <= cap.outBindings && after.x <= cap.xLinks
                        && after.tables <= cap.tables && after.inter <= cap.interactors);
-        MSS_FUZZ_CHECK(reply.count >= 0 && reply.count <= mss::Reply::kMaxReply);
+        MSS_FUZZ_CHECK(reply.count >= 0 && reply.count <= replyFloats);
         // records (massInfo: one reply per mass) are whole: never cut, never partial
         MSS_FUZZ_CHECK(reply.record == 0 || (!reply.truncated && reply.count % reply.record == 0));
         // the other forms than testMass's indices refuse rather than cut
