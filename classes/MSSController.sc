@@ -106,6 +106,11 @@ MSSController {
 		if(commandNames.includes(sel).not) {
 			Error("MSSController: unknown command '%'".format(sel)).throw
 		};
+		// pmpd's table form of addL (addL Id array [K], addL offset array [K]): one addL per xlink
+		if(sel == \addL and: { MSSModel.pmpdIsAddLTable(args) }) {
+			if(model.isNil) { Error("MSSController: addL's table form needs the model (its Ids and xlinks)").throw };
+			^MSSModel.pmpdAddLPairs(args, { |id| this.prGroup(id, \xLinks) }, model.xLinks.size).collect { |p| this.prMsg(\addL, p) }
+		};
 		if(testKinds[sel].notNil) {
 			if(args.includes(\Id)) { Error("MSSController: the Id condition works with query (it filters the reply)").throw };
 			args = this.prTestCodes(sel, args)

@@ -2,7 +2,8 @@
 // MSSProtocol.commands[sel] says each one's form (\output), elements (\of) and values per
 // element (\width, in 1D, 2D, 3D)). The answers come back as Arrays and numbers:
 //   list (massPosXL, linksLengthL ...): one Array, whatever its size (the UGen splits it
-//     into replies of 254 values; they are put together here);
+//     into replies of 254 values, [first, total, values...], and sends them over as many
+//     control periods as it takes; they are put together here, in order);
 //   record (massPos, massSpeed, massForce, linkPos, linkEnd, linkLength): one answer per
 //     element, pmpd's [Id, index, values...];
 //   mean / std: an Array (per axis, then the norm; 1D: a number); number: a number;
@@ -109,7 +110,7 @@
 	// Asks one output; when its answer is whole (or refused, or lost: 3 seconds), the next
 	// one of the same selector waiting goes.
 	prOutputAsk { |sel, args, action, id, path, c|
-		var form = c[\output], values = List.new, replies = 0, responder, refusal, finish, done = false;
+		var form = c[\output], parts = IdentityDictionary.new, count = 0, replies = 0, responder, refusal, finish, done = false;
 		finish = {
 			if(done.not) {
 				var queue = Library.at(\mssOutputQueues, this, path), next;
@@ -127,10 +128,17 @@
 			var v = msg.drop(3);
 			switch(form,
 				\list, {
-					// [first, total, values...]: the answer's replies, in order
+					// [first, total, values...]: the answer's replies (254 values each, over as
+					// many control periods as it takes), put in order by first, each once
 					var first = v[0].asInteger, total = v[1].asInteger;
-					if(first == values.size) { values.addAll(v.drop(2).keep(min(v.size - 2, total - first))) };
-					if(values.size >= total) { finish.value; action.value(values.asArray) }
+					if(parts[first].isNil and: { first >= 0 } and: { first <= total }) {
+						parts[first] = v.drop(2).keep(min(v.size - 2, total - first));
+						count = count + parts[first].size
+					};
+					if(count >= total) {
+						finish.value;
+						action.value(parts.keys.asArray.sort.collect { |k| parts[k] }.flatten)
+					}
 				},
 				\record, {
 					// [count, index, values...], one per element: pmpd's [Id, index, values...]

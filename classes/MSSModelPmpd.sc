@@ -62,6 +62,10 @@
 		if(sel == \integrator) { ^this.prPmpdIntegrator(args) };
 		// pmpd's structure messages (delMass, delLink by index or Id; setMassId, setLinkId)
 		if(this.class.prPmpdStructureForms.includes(sel)) { ^this.prPmpdStructure(sel, args) };
+		// pmpd's table form of addL (an Array where pmpd names an array)
+		if(sel == \addL and: { this.class.pmpdIsAddLTable(args) }) {
+			^this.prPmpdAddLTable(this.class.pmpdAddLPairs(args, { |id| this.prPmpdGroupOf(sel, id, \xLinks) }, xLinks.size))
+		};
 		if(args.notEmpty and: { args[0].isKindOf(Symbol) } and: { this.paramIndex(args[0]).isNil }) {
 			if(this.class.prPmpdControlForms.includes(sel)) { ^this.prPmpdControl(sel, args) };
 			target = MSSProtocol.commands[sel] !? { |c| c[\target] };
@@ -244,6 +248,42 @@
 		v = v ?? { if(dim == 1) { masses[x[\m2]][\x][0] - masses[x[\m1]][\x][0] } { x[\lPrev] } };
 		this.prCheckFinite(v, "addL");
 		x[\xL0] = x[\xL0] + v;
+	}
+
+	// pmpd's table form of addL, with an Array (or FloatArray, Signal) for pmpd's array:
+	//   addL Id array [K]: the xlinks of the Id in index order, the n-th L0 += K * array[n],
+	//     as far as the array goes (pmpd*_addL: n stops at the array's size);
+	//   addL offset array [K] (pmpd2d's; MSS takes it in 1D and 3D too): xlinks offset,
+	//     offset + 1 ... L0 += K * array[i], as far as the array and the xlinks go (pmpd2d
+	//     stops at the array or at nb_link more links, past its last one; MSS at the last).
+	// K defaults to 1. Whether args are that form (an Array second), and its [xlink, value]
+	// pairs: indicesOf.(Id) the group's xlinks, numXLinks the model's.
+	*pmpdIsAddLTable { |args|
+		^args.size >= 2 and: { args[1].isKindOf(SequenceableCollection) } and: { args[1].isString.not }
+	}
+	*pmpdAddLPairs { |args, indicesOf, numXLinks|
+		var which = args[0], array = args[1], k = args[2] ? 1, indices;
+		if(args.size > 3) { Error("MSSModel: addL: the table form is addL Id array [K] or addL offset array [K], not % arguments".format(args.size)).throw };
+		if(k.isNumber.not) { Error("MSSModel: addL: argument K must be a number, not %".format(k.cs)).throw };
+		array.do { |v, i|
+			if(v.isNumber.not) { Error("MSSModel: addL: the array's value % must be a number, not %".format(i, v.cs)).throw }
+		};
+		indices = case
+		{ which.isKindOf(Symbol) } { indicesOf.(which).asArray.sort }
+		{ which.isNumber and: { which.isNaN.not } and: { which >= 0 } and: { which == which.round } } {
+			Array.series(max(0, numXLinks - which.asInteger), which.asInteger)
+		}
+		{ Error("MSSModel: addL: the first argument is an Id or an xlink index (the offset), not %".format(which.cs)).throw };
+		^min(indices.size, array.size).collect { |n| [indices[n], k * array[n]] }
+	}
+
+	// addL's table form: every pair's xlink checked, then each L0 += value (prPmpdAddL).
+	prPmpdAddLTable { |pairs|
+		pairs.do { |p|
+			if(this.prXLinkAt(p[0], \addL)[\law] == \hinge) { Error("MSSModel: addL: xlink % is a hinge: hinges have a rest angle, not a length".format(p[0])).throw };
+			this.prCheckFinite(p[1], "addL")
+		};
+		pairs.do { |p| this.prPmpdAddL(*p) }
 	}
 
 	// setPosSpherical mass r theta phi (3D): x = r cos(theta), y = r sin(theta) cos(phi),

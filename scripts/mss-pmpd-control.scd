@@ -32,7 +32,8 @@ num = { |s|
 };
 atoms = { |m, what|
 	if(m.isKindOf(Array).not or: { m.isEmpty }) { fail.("% must be [SELECTOR, ARGS...], not %".format(what, m)) };
-	[m[0].asSymbol] ++ m.drop(1).collect(num)
+	// a list where pmpd names an array (addL Id array): its values, an Array
+	[m[0].asSymbol] ++ m.drop(1).collect { |a| if(a.isKindOf(Array)) { a.collect(num) } { num.(a) } }
 };
 
 object = (scene["object"] ? "pmpd").asSymbol;

@@ -275,6 +275,7 @@ private:
                                        mHost.loops());
         const bool finite =
             inst.process(mHost.numInlets(), mHost.numParams(), outs, n, nSamples, loops, sampleOuts);
+        unit::writeTables(this, mName, inst); // the table outputs, at the end of the step, under their locks
         if (inst.readoutActive() && inst.numSlots() > 0) // the readout slots into stateBuf
             mState.write(this, mName, [&inst](float* dest, int k) { inst.writeSlots(dest, k); });
         unit::reportBroken(mReplies, mName, inst); // a post and a /mss_broken reply each

@@ -139,25 +139,44 @@ template <typename Instance> void bindTables(Unit* unit, const char* name, Insta
             warned = true;
         }
     }
-    // table outputs (massPosXT buffer ...): a Buffer missing or too small is said once and
-    // the write dropped (the Buffer is left as it was)
+}
+
+// The table outputs queued this step (massPosXT buffer ...), after the step: each bound to
+// its Buffer and written under the Buffer's lock (supernova: exclusive; scsynth: none), one
+// at a time; a Buffer missing or too small is said and the write dropped (the Buffer is
+// left as it was); then the queue is empty.
+template <typename Instance> void writeTables(Unit* unit, const char* name, Instance& inst) {
     for (int t = 0; t < inst.numTableWrites(); ++t) {
         if (!inst.tableWriteLive(t))
             continue;
         const float source = inst.tableWriteSource(t);
         const int needs = inst.tableWriteNeeds(t);
         SndBuf* buf = findBuffer(unit, source);
-        if (buf && buf->data && buf->channels > 0 && buf->frames >= needs) {
-            inst.bindTableWrite(t, buf->data, buf->frames, buf->channels);
+        if (!buf) {
+            Print("%s: %s: buffer %g is missing or freed: nothing written\n", name, inst.tableWriteName(t), double(source));
             continue;
         }
-        inst.bindTableWrite(t, nullptr, 0, 1);
-        if (!buf || !buf->data || buf->channels <= 0)
+        int frames = 0;
+        {
+            LOCK_SNDBUF(buf);
+            frames = int(buf->frames);
+            const bool fits = buf->data && buf->channels > 0 && buf->frames >= needs;
+            inst.bindTableWrite(t, fits ? buf->data : nullptr, fits ? int(buf->frames) : 0, fits ? int(buf->channels) : 1);
+            if (fits)
+                inst.performTableWrite(t);
+            inst.bindTableWrite(t, nullptr, 0, 1); // (the pointer is not kept past the lock)
+            if (fits)
+                continue;
+            if (!buf->data || buf->channels <= 0)
+                frames = -1;
+        }
+        if (frames < 0)
             Print("%s: %s: buffer %g is missing or freed: nothing written\n", name, inst.tableWriteName(t), double(source));
         else
             Print("%s: %s: buffer %g has %d frames, the output needs %d: nothing written\n", name,
-                  inst.tableWriteName(t), double(source), int(buf->frames), needs);
+                  inst.tableWriteName(t), double(source), frames, needs);
     }
+    inst.clearTableWrites();
 }
 
 // A block's signal inputs as a table of Signals: `plain` inputs from `first` as they are

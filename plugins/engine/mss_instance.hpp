@@ -148,6 +148,9 @@ public:
     virtual const char* tableWriteName(int) const { return ""; }
     virtual bool tableWriteLive(int) const { return false; }
     virtual void bindTableWrite(int, float*, int, int) {}
+    // After process(): write t (bound, under its Buffer's lock), then forget them all.
+    virtual void performTableWrite(int) {}
+    virtual void clearTableWrites() {}
     virtual int takeBroken(int* out, int max) = 0;
     virtual int takeBrokenLost() = 0;
     // True once when the attached factor went stale (masses made fixed or mobile,
@@ -289,7 +292,7 @@ public:
                                loops, this->sampleSignals, sampleOuts);
         else
             mNet.process(in, in + numInlets, numParams, outs, numOutlets, nSamples, loops);
-        out::performWrites(mNet, mWrites); // the table outputs, at the end of the step
+        // (the table outputs are written after the step by the host: performTableWrite)
         return mNet.isFinite();
     }
 
@@ -312,6 +315,8 @@ public:
         if (!data)
             w.live = false;
     }
+    void performTableWrite(int t) override { out::performWrite(mNet, mWrites.w[t]); }
+    void clearTableWrites() override { mWrites.count = 0; }
     int recordOf(int record, int index, float* out) const override { return mss::recordOf(mNet, record, index, out); }
     void sanitize() override { mNet.sanitize(); }
 

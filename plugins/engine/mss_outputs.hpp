@@ -330,9 +330,9 @@ bool writeTable(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s
 }
 
 // Table outputs wait for the end of the step: the commands queue them here (the
-// instance's), the host points each at its Buffer (bindTables: missing or too small, it
-// says so and the write is dropped: the Buffer stays as it was), the instance writes them
-// after the step and empties the queue.
+// instance's); after the step the host points each at its Buffer and has it written under
+// the Buffer's lock (writeTables, plugins/common: missing or too small, it says so and the
+// write is dropped: the Buffer stays as it was), then empties the queue.
 struct TableWrite {
     static constexpr int kArgs = 32;
     const char* name = nullptr; // the command
@@ -357,21 +357,25 @@ template <int Dim, typename Real> int needs(const Network<Dim, Real>& net, const
     return tableSize(net, qtyOf(w.code), compOf(w.code), Selection { w.args, w.argc });
 }
 
-// After the step: every live, bound write, then the queue is empty.
+// After the step: one queued write, if live and bound (the UGen binds it and writes it
+// under its Buffer's lock, one at a time: plugins/common's writeTables).
+template <int Dim, typename Real> void performWrite(const Network<Dim, Real>& net, TableWrite& w) {
+    if (!w.live || !w.data || needs(net, w) > w.size)
+        return;
+    if (formOf(w.code) == Form::TestTable) {
+        const bool masses = qtyOf(w.code) == Qty::MassPos;
+        for (int i = 0; i < total(net, qtyOf(w.code)); ++i) {
+            const bool pass = masses ? query::massPasses(net, i, w.args, w.argc) : query::linkPasses(net, i, w.args, w.argc);
+            w.data[std::size_t(i) * std::size_t(w.stride)] = pass ? 1.f : 0.f;
+        }
+    } else
+        writeTable(net, qtyOf(w.code), compOf(w.code), Selection { w.args, w.argc }, w.data, w.size, w.stride);
+}
+
+// Every live, bound write, then the queue is empty.
 template <int Dim, typename Real> void performWrites(const Network<Dim, Real>& net, TableWrites& t) {
-    for (int k = 0; k < t.count; ++k) {
-        TableWrite& w = t.w[k];
-        if (!w.live || !w.data || needs(net, w) > w.size)
-            continue;
-        if (formOf(w.code) == Form::TestTable) {
-            const bool masses = qtyOf(w.code) == Qty::MassPos;
-            for (int i = 0; i < total(net, qtyOf(w.code)); ++i) {
-                const bool pass = masses ? query::massPasses(net, i, w.args, w.argc) : query::linkPasses(net, i, w.args, w.argc);
-                w.data[std::size_t(i) * std::size_t(w.stride)] = pass ? 1.f : 0.f;
-            }
-        } else
-            writeTable(net, qtyOf(w.code), compOf(w.code), Selection { w.args, w.argc }, w.data, w.size, w.stride);
-    }
+    for (int k = 0; k < t.count; ++k)
+        performWrite(net, t.w[k]);
     t.count = 0;
 }
 

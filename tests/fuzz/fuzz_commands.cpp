@@ -83,7 +83,7 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
     // queries answer here, as the UGen's node reply (mss_queries.hpp)
     // (as large as the UGen's: the largest answer of the capacity, mss::answerFloats)
     const int replyFloats = int(mss::answerFloats<Dim>(cap));
-    std::vector<float> replyStore(std::size_t(replyFloats)), deferredStore(std::size_t(replyFloats));
+    std::vector<float> replyStore(static_cast<std::size_t>(replyFloats)), deferredStore(static_cast<std::size_t>(replyFloats));
     mss::Reply reply;
     reply.attach(replyStore.data(), replyFloats);
     mss::CommandContext withReply = ctx;

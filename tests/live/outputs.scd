@@ -87,6 +87,43 @@ fork {
 	0.5.wait;
 	check.(got[\big] == (0 .. n - 1).collect { |i| [i, i.neg / 2] }.flatten, "a list of % values put together (got % values)".format(2 * n, got[\big] !? (_.size)));
 	bx.free;
+
+	// answers far larger than one period's replies (the UGen's reply storage follows the
+	// model's capacity; the rest goes in the next periods): 10,000 fixed masses in 1D at
+	// x_i = i / 4 - 1000 (exact in float), massPosXL through get; massInfo, one answer per
+	// mass; in 3D 7,000 masses at (i / 4, -i / 8, i / 16 - 3): massPosL is 21,000 values
+	[[1, 10000], [3, 7000]].do { |dn|
+		var d = dn[0], k = dn[1], want, mm, sx, sc, infos = 0, wait = 0;
+		var pos = { |i| [i / 4 - if(d == 1) { 1000 } { 0 }, i.neg / 8, i / 16 - 3].keep(d) };
+		mm = MSSModel(d);
+		mm.stepOrder = \control;
+		k.do { |i| mm.pmpd(\mass, \h, 0, 1, *pos.(i)) };
+		mm.load(s);
+		s.sync;
+		sx = { [MSS1D, MSS2D, MSS3D][d - 1].kr(mm); Silent.ar }.play(s);
+		0.3.wait;
+		sc = MSSController(sx, mm);
+		got[\long] = nil;
+		// (one long answer at a time: a query answered while another still goes out is dropped)
+		if(d == 1) {
+			want = k.collect { |i| pos.(i)[0] };
+			sc.get(\massPosXL, nil, { |v| got[\long] = v });
+		} {
+			want = k.collect(pos).flatten;
+			sc.get(\massPosL, nil, { |v| got[\long] = v });
+		};
+		while { got[\long].isNil and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
+		if(d == 1) {
+			// pmpd's [idx, Id, mobile, M, D2, x..]
+			sc.query(\massInfo, nil, { |v| if(v[5] == pos.(v[0])[0]) { infos = infos + 1 } });
+			wait = 0;
+			while { infos < k and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
+		};
+		check.(got[\long] == want, "%D: an answer of % values, in order and exact (got % values%)".format(d, want.size,
+			got[\long] !? (_.size), got[\long] !? { |g| ", first difference at %".format(g.detectIndex { |v, i| v != want[i] }) } ? ""));
+		if(d == 1) { check.(infos == k, "massInfo of % masses: one answer each at its position (got %)".format(k, infos)) };
+		sx.free;
+	};
 	("% passed, % failed".format(passed, failed)).postln;
 	s.quit;
 	0.exit;

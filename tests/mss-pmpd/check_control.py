@@ -197,6 +197,28 @@ def structure(dim):
     print("%s: checked" % name)
 
 
+def addl_table(dim):
+    # pmpd's table form of addL (pmpd_addL, pmpd2d_addL, pmpd3d_addL): `addL Id array K`:
+    # the links of the Id in index order, the n-th L += K * array[n], until the array ends;
+    # `addL offset array` (pmpd2d's): links offset, offset + 1 ... L += array[i], until the
+    # array or the links end. Fixed masses (nothing moves): L0 (linkInfo's 12th atom)
+    # after step 2 minus after step 1 is what the table added.
+    name = "addl_table_%dd" % dim
+    ids = ["l", "m", "l", "l", "m"]
+    script = [[0, ["mass", "a", 0, 1, float(i)] + [0.0] * (dim - 1)] for i in range(6)]
+    script += [[0, ["link", ids[i], i, i + 1, 0.5, 0]] for i in range(5)]
+    script += [[2, ["addL", "l", [0.5, 0.25], 2]], [3, ["addL", 3, [0.125, 0.375, 7]]]]
+    rc, log, steps = render(name, {"object": OBJECTS[dim], "steps": 3, "script": script, "record": [["linkInfo"]]})
+    if rc:
+        failures.append("%s: exit %d\n%s" % (name, rc, log[-1500:]))
+        return
+    l0 = [[l[11] for l in lines if l[1] == "linkInfo"] for lines in steps]
+    added = [[b - a for a, b in zip(l0[k], l0[k + 1])] for k in (0, 1)]
+    check(name, added[0] == [1.0, 0.0, 0.5, 0.0, 0.0], "addL l [0.5, 0.25] 2 added %r" % added[0])
+    check(name, added[1] == [0.0, 0.0, 0.0, 0.125, 0.375], "addL 3 [0.125, 0.375, 7] added %r" % added[1])
+    print("%s: checked" % name)
+
+
 def refusals():
     cases = [("bad_object", {"object": "pmpd4d", "steps": 1}, "object"),
              ("bad_number", {"object": "pmpd", "steps": 1, "script": [[0, ["mass", "a", 1, "lourd", 0]]]},
@@ -218,6 +240,7 @@ def main():
         spring_pair(dim)
         state_setters(dim)
         structure(dim)
+        addl_table(dim)
     outputs_form()
     id_records()
     refusals()

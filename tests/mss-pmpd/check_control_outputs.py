@@ -11,29 +11,12 @@ massesSpeedsNo i v..; pmpd_stat.c: means per axis then of the norm; massDistance
 i j xi - xj.. |xi - xj|).
 usage: check_control_outputs.py   (MSS_BUILD_DIR: the CMake build folder)
 """
-import json
 import math
 import os
-import subprocess
-import tempfile
+import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SOURCE = os.path.dirname(os.path.dirname(HERE))
-TMP = tempfile.mkdtemp(prefix="mss-pmpd-outputs-")
-OBJECTS = {1: "pmpd", 2: "pmpd2d", 3: "pmpd3d"}
-AXES = "XYZ"
-failures = []
-
-
-def render(name, scene):
-    path = os.path.join(TMP, name + ".json")
-    json.dump(scene, open(path, "w"))
-    out = os.path.join(TMP, name + ".out.json")
-    r = subprocess.run([os.path.join(SOURCE, "bin", "mss-pmpd"), "--control", path, out],
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        return r.returncode, r.stdout + r.stderr, None
-    return 0, "", json.load(open(out))["steps"]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_control import AXES, OBJECTS, failures, render  # noqa: E402  (the scene runner)
 
 
 def same(got, want):
@@ -130,10 +113,40 @@ def split_list():
     print("%s: checked" % name)
 
 
+def long_answers():
+    # 10,000 fixed masses at x_i = i / 4 - 1000 (exact in float), a control link between
+    # neighbours: massPosXL is 10,000 values (the old fixed reply held 4064), linkPosXL
+    # 9,999 middles (x_i + x_i+1) / 2, massInfo one output per mass, whole and in order
+    name = "long_answers"
+    n = 10000
+    script = [[0, ["mass", "m", 0, 1, i / 4 - 1000]] for i in range(n)]
+    script += [[0, ["link", "l", i, i + 1, 0, 0]] for i in range(n - 1)]
+    rc, log, steps = render(name, {"object": "pmpd", "steps": 1, "script": script,
+                                   "record": [["massPosXL"], ["linkPosXL"], ["massInfo"]]})
+    if rc:
+        failures.append("%s: exit %d\n%s" % (name, rc, log[-2000:]))
+        return
+    x = [i / 4 - 1000 for i in range(n)]
+    lines = steps[0]
+    if len(lines) != 2 + n:
+        failures.append("%s: %d outputs, expected %d" % (name, len(lines), 2 + n))
+        return
+    if lines[0] != [0, "massPosXL"] + x:
+        failures.append("%s: massPosXL: %d values, first difference at %r" % (
+            name, len(lines[0]) - 2, next((i for i, (g, w) in enumerate(zip(lines[0][2:], x)) if g != w), None)))
+    if lines[1] != [0, "linkPosXL"] + [(x[i] + x[i + 1]) / 2 for i in range(n - 1)]:
+        failures.append("%s: linkPosXL: %d values, not the middles" % (name, len(lines[1]) - 2))
+    info = lines[2:]
+    if [l[2] for l in info] != list(range(n)) or any(l[7] != x[l[2]] for l in info):
+        failures.append("%s: massInfo: not one per mass in order at its position" % name)
+    print("%s: %d masses checked" % (name, n))
+
+
 def main():
     for dim in (1, 2, 3):
         outputs(dim)
     split_list()
+    long_answers()
     if failures:
         raise SystemExit("FAILED:\n" + "\n".join(failures))
     print("all passed")
