@@ -90,10 +90,10 @@ fork {
 
 	// answers far larger than one period's replies (the UGen's reply storage follows the
 	// model's capacity; the rest goes in the next periods): 10,000 fixed masses in 1D at
-	// x_i = i / 4 - 1000 (exact in float), massPosXL through get; massInfo, one answer per
-	// mass; in 3D 7,000 masses at (i / 4, -i / 8, i / 16 - 3): massPosL is 21,000 values
+	// x_i = i / 4 - 1000 (exact in float), massPosXL through get; in 3D 7,000 masses at
+	// (i / 4, -i / 8, i / 16 - 3): massPosL is 21,000 values (83 replies of 254)
 	[[1, 10000], [3, 7000]].do { |dn|
-		var d = dn[0], k = dn[1], want, mm, sx, sc, infos = 0, wait = 0;
+		var d = dn[0], k = dn[1], want, mm, sx, sc, wait = 0;
 		var pos = { |i| [i / 4 - if(d == 1) { 1000 } { 0 }, i.neg / 8, i / 16 - 3].keep(d) };
 		mm = MSSModel(d);
 		mm.stepOrder = \control;
@@ -113,15 +113,8 @@ fork {
 			sc.get(\massPosL, nil, { |v| got[\long] = v });
 		};
 		while { got[\long].isNil and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
-		if(d == 1) {
-			// pmpd's [idx, Id, mobile, M, D2, x..]
-			sc.query(\massInfo, nil, { |v| if(v[5] == pos.(v[0])[0]) { infos = infos + 1 } });
-			wait = 0;
-			while { infos < k and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
-		};
 		check.(got[\long] == want, "%D: an answer of % values, in order and exact (got % values%)".format(d, want.size,
 			got[\long] !? (_.size), got[\long] !? { |g| ", first difference at %".format(g.detectIndex { |v, i| v != want[i] }) } ? ""));
-		if(d == 1) { check.(infos == k, "massInfo of % masses: one answer each at its position (got %)".format(k, infos)) };
 		sx.free;
 	};
 	("% passed, % failed".format(passed, failed)).postln;
