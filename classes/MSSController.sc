@@ -109,7 +109,8 @@ MSSController {
 		// pmpd's table form of addL (addL Id array [K], addL offset array [K]): one addL per xlink
 		if(sel == \addL and: { MSSModel.pmpdIsAddLTable(args) }) {
 			if(model.isNil) { Error("MSSController: addL's table form needs the model (its Ids and xlinks)").throw };
-			^MSSModel.pmpdAddLPairs(args, { |id| this.prGroup(id, \xLinks) }, model.xLinks.size).collect { |p| this.prMsg(\addL, p) }
+			targets = if(args[0].isKindOf(Symbol)) { this.prGroup(args[0], \xLinks) };
+			^MSSModel.pmpdAddLPairs(args, targets, model.xLinks.size).collect { |p| this.prMsg(\addL, p) }
 		};
 		if(testKinds[sel].notNil) {
 			if(args.includes(\Id)) { Error("MSSController: the Id condition works with query (it filters the reply)").throw };

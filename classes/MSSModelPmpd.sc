@@ -64,7 +64,8 @@
 		if(this.class.prPmpdStructureForms.includes(sel)) { ^this.prPmpdStructure(sel, args) };
 		// pmpd's table form of addL (an Array where pmpd names an array)
 		if(sel == \addL and: { this.class.pmpdIsAddLTable(args) }) {
-			^this.prPmpdAddLTable(this.class.pmpdAddLPairs(args, { |id| this.prPmpdGroupOf(sel, id, \xLinks) }, xLinks.size))
+			if(args[0].isKindOf(Symbol)) { target = this.prPmpdGroupOf(sel, args[0], \xLinks) };
+			^this.prPmpdAddLTable(this.class.pmpdAddLPairs(args, target, xLinks.size))
 		};
 		if(args.notEmpty and: { args[0].isKindOf(Symbol) } and: { this.paramIndex(args[0]).isNil }) {
 			if(this.class.prPmpdControlForms.includes(sel)) { ^this.prPmpdControl(sel, args) };
@@ -257,32 +258,34 @@
 	//     offset + 1 ... L0 += K * array[i], as far as the array and the xlinks go (pmpd2d
 	//     stops at the array or at nb_link more links, past its last one; MSS at the last).
 	// K defaults to 1. Whether args are that form (an Array second), and its [xlink, value]
-	// pairs: indicesOf.(Id) the group's xlinks, numXLinks the model's.
+	// pairs: groupIndices the Id's xlinks (a Symbol first), numXLinks the model's.
 	*pmpdIsAddLTable { |args|
 		^args.size >= 2 and: { args[1].isKindOf(SequenceableCollection) } and: { args[1].isString.not }
 	}
-	*pmpdAddLPairs { |args, indicesOf, numXLinks|
-		var which = args[0], array = args[1], k = args[2] ? 1, indices;
+	*pmpdAddLPairs { |args, groupIndices, numXLinks|
+		var which = args[0], array = args[1], k = args[2] ? 1, indices, bad;
+		// (errors thrown from this method's body, not from inside a closure)
 		if(args.size > 3) { Error("MSSModel: addL: the table form is addL Id array [K] or addL offset array [K], not % arguments".format(args.size)).throw };
 		if(k.isNumber.not) { Error("MSSModel: addL: argument K must be a number, not %".format(k.cs)).throw };
-		array.do { |v, i|
-			if(v.isNumber.not) { Error("MSSModel: addL: the array's value % must be a number, not %".format(i, v.cs)).throw }
+		bad = array.detectIndex { |v| v.isNumber.not };
+		if(bad.notNil) { Error("MSSModel: addL: the array's value % must be a number, not %".format(bad, array[bad].cs)).throw };
+		if(which.isKindOf(Symbol)) {
+			indices = groupIndices.asArray.sort
+		} {
+			if(which.isNumber.not or: { which.isNaN } or: { which < 0 } or: { which != which.round }) {
+				Error("MSSModel: addL: the first argument is an Id or an xlink index (the offset), not %".format(which.cs)).throw
+			};
+			indices = Array.series(max(0, numXLinks - which.asInteger), which.asInteger)
 		};
-		indices = case
-		{ which.isKindOf(Symbol) } { indicesOf.(which).asArray.sort }
-		{ which.isNumber and: { which.isNaN.not } and: { which >= 0 } and: { which == which.round } } {
-			Array.series(max(0, numXLinks - which.asInteger), which.asInteger)
-		}
-		{ Error("MSSModel: addL: the first argument is an Id or an xlink index (the offset), not %".format(which.cs)).throw };
 		^min(indices.size, array.size).collect { |n| [indices[n], k * array[n]] }
 	}
 
 	// addL's table form: every pair's xlink checked, then each L0 += value (prPmpdAddL).
 	prPmpdAddLTable { |pairs|
-		pairs.do { |p|
-			if(this.prXLinkAt(p[0], \addL)[\law] == \hinge) { Error("MSSModel: addL: xlink % is a hinge: hinges have a rest angle, not a length".format(p[0])).throw };
-			this.prCheckFinite(p[1], "addL")
-		};
+		var hinge = pairs.detect { |p| this.prXLinkAt(p[0], \addL)[\law] == \hinge };
+		var infinite = pairs.detect { |p| p[1].isNaN or: { p[1].abs == inf } };
+		if(hinge.notNil) { Error("MSSModel: addL: xlink % is a hinge: hinges have a rest angle, not a length".format(hinge[0])).throw };
+		if(infinite.notNil) { Error("MSSModel: addL: % is not a finite number".format(infinite[1])).throw };
 		pairs.do { |p| this.prPmpdAddL(*p) }
 	}
 

@@ -113,6 +113,44 @@ TestMSSPmpdStructure : UnitTest {
 		this.assert(this.prError({ this.prFive(2).pmpd(\setPosSpherical, 0, 1, 0, 0) }).contains("3D"), "3D only");
 	}
 
+	// pmpd's table form of addL (pmpd_addL, pmpd2d_addL, pmpd3d_addL): addL Id array K adds
+	// K * array[n] to the L of the n-th link of the Id (index order) until the array ends;
+	// addL offset array (pmpd2d's) adds array[i] to link offset + i until the array or the
+	// links end. prFive's links: l 0 1 2 3, l2 4; here 1 and 3 join Id m.
+	test_addL_table_form {
+		var e1, e2; // (the errors taken first: an error caught inside assert's argument list upset sclang's frame)
+		[1, 2, 3].do { |dim| this.prAddLTable(dim) };
+		e1 = this.prError({ this.prFive(1).pmpd(\addL, \l, [1, \x]) });
+		e2 = this.prError({ this.prFive(1).pmpd(\addL, 0.5, [1]) });
+		this.assert(e1.contains("value 1"), "a symbol in the array is named");
+		this.assert(e2.contains("offset"), "a fractional offset is refused");
+	}
+
+	prAddLTable { |dim|
+		var m = this.prFive(dim), before, c, added;
+		{
+			m.pmpd(\setLinkId, 1, \m); m.pmpd(\setLinkId, 3, \m);
+			before = m.xLinks.collect(_[\xL0]);
+			m.pmpd(\addL, \l, [0.5, 0.25], 2);
+			added = m.xLinks.collect(_[\xL0]) - before;
+			this.assertArrayFloatEquals(added, [1.0, 0, 0.5, 0, 0], "%D: addL Id array K: links 0 and 2 of l".format(dim), 1e-6);
+			before = m.xLinks.collect(_[\xL0]);
+			m.pmpd(\addL, 3, [0.125, 0.375, 7]);
+			added = m.xLinks.collect(_[\xL0]) - before;
+			this.assertArrayFloatEquals(added, [0, 0, 0, 0.125, 0.375], "%D: addL offset array: links 3, 4, not past the last".format(dim), 1e-6);
+			// MSSController: one addL per link, in a Score the model follows
+			m.buffer = 0;
+			m.outPos(0, 4);
+			SynthDef(\mssPmpdAddL, { Out.kr(0, [MSS1D, MSS2D, MSS3D][dim - 1].kr(m)) });
+			c = MSSController(1000, m, defName: \mssPmpdAddL);
+			this.assertEquals(c.msgs(\addL, \m, [1, 2, 3], 0.5).collect(_.drop(3)), [[\addL, 1, 0.5], [\addL, 3, 1.0]],
+				"%D: MSSController: one addL per link of the Id".format(dim));
+			before = m.xLinks.collect(_[\xL0]);
+			c.scoreEvents(0, \addL, \m, [1, 2]);
+			this.assertArrayFloatEquals(m.xLinks.collect(_[\xL0]) - before, [0, 1, 0, 2, 0], "%D: a Score's model follows".format(dim), 1e-6);
+		}.value
+	}
+
 	// MSSController: an Id becomes one command per mass, the last first; in a Score the model
 	// follows as the server does
 	test_controller_deletes_last_first {
