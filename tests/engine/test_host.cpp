@@ -302,6 +302,31 @@ TEST(Host, RedefinitionThatFitsLoadsInPlace) {
     EXPECT_EQ(s.position(6), 6.f);
 }
 
+// The answers' memory follows the capacity asked for, not the first model: grown by live
+// edits or replaced by a larger model within the capacity (MSSDef), every element's
+// massInfo and massPosXL still answer whole; a larger model is outgrown (the synth is made
+// again, with memory for it), never answered in part.
+TEST(Host, AnswersFitAfterGrowthAndRedefinition) {
+    Started s;
+    ASSERT_TRUE(s.start(chain(3, 0.1f).pack(), { 2000, 2000, 0, 0, 0 }));
+    const int floats = s.host.replyFloats();
+    EXPECT_EQ(long(floats), mss::answerFloats<1>(s.host.instance()->capacity()));
+    EXPECT_GE(floats, 2000 * mss::query::massInfoSize<1>());
+    for (int i = 3; i < 1500; ++i)
+        ASSERT_FALSE(s.run("mass", { 1, float(i) }, nullptr).refused);
+    ASSERT_FALSE(s.run("massInfo", {}, nullptr).refused);
+    EXPECT_EQ(s.host.answer().count, 1502 * mss::query::massInfoSize<1>()); // chain(3): 5 masses, + 1497
+    EXPECT_EQ(s.take(chain(1998, 0.2f).pack()), Take::Loaded); // 2000 masses, 1999 links
+    EXPECT_EQ(s.host.replyFloats(), floats) << "the same memory";
+    ASSERT_FALSE(s.run("massPosXL", {}, nullptr).refused);
+    EXPECT_EQ(s.host.answer().count, int(mss::out::listFloats(2000)));
+    EXPECT_EQ(s.host.answer().values[1], 2000.f);
+    ASSERT_FALSE(s.run("massInfo", {}, nullptr).refused);
+    EXPECT_EQ(s.host.answer().count, 2000 * mss::query::massInfoSize<1>());
+    std::string why;
+    EXPECT_EQ(s.take(chain(1999, 0.2f).pack(), &why), Take::Outgrown) << why;
+}
+
 TEST(Host, RedefinitionThatDoesNotFitIsOutgrownAndChangesNothing) {
     Started s;
     ASSERT_TRUE(s.start(chain(3, 0.1f).pack()));
