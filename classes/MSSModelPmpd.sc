@@ -62,6 +62,11 @@
 		if(sel == \integrator) { ^this.prPmpdIntegrator(args) };
 		// pmpd's structure messages (delMass, delLink by index or Id; setMassId, setLinkId)
 		if(this.class.prPmpdStructureForms.includes(sel)) { ^this.prPmpdStructure(sel, args) };
+		// pmpd's table form of addL (an Array where pmpd names an array)
+		if(sel == \addL and: { this.class.pmpdIsAddLTable(args) }) {
+			if(args[0].isKindOf(Symbol)) { target = this.prPmpdGroupOf(sel, args[0], \xLinks) };
+			^this.prPmpdAddLTable(this.class.pmpdAddLPairs(args, target, xLinks.size))
+		};
 		if(args.notEmpty and: { args[0].isKindOf(Symbol) } and: { this.paramIndex(args[0]).isNil }) {
 			if(this.class.prPmpdControlForms.includes(sel)) { ^this.prPmpdControl(sel, args) };
 			target = MSSProtocol.commands[sel] !? { |c| c[\target] };
@@ -244,6 +249,44 @@
 		v = v ?? { if(dim == 1) { masses[x[\m2]][\x][0] - masses[x[\m1]][\x][0] } { x[\lPrev] } };
 		this.prCheckFinite(v, "addL");
 		x[\xL0] = x[\xL0] + v;
+	}
+
+	// pmpd's table form of addL, with an Array (or FloatArray, Signal) for pmpd's array:
+	//   addL Id array [K]: the xlinks of the Id in index order, the n-th L0 += K * array[n],
+	//     as far as the array goes (pmpd*_addL: n stops at the array's size);
+	//   addL offset array [K] (pmpd2d's; MSS takes it in 1D and 3D too): xlinks offset,
+	//     offset + 1 ... L0 += K * array[i], as far as the array and the xlinks go (pmpd2d
+	//     stops at the array or at nb_link more links, past its last one; MSS at the last).
+	// K defaults to 1. Whether args are that form (an Array second), and its [xlink, value]
+	// pairs: groupIndices the Id's xlinks (a Symbol first), numXLinks the model's.
+	*pmpdIsAddLTable { |args|
+		^args.size >= 2 and: { args[1].isKindOf(SequenceableCollection) } and: { args[1].isString.not }
+	}
+	*pmpdAddLPairs { |args, groupIndices, numXLinks|
+		var which = args[0], array = args[1], k = args[2] ? 1, indices, bad;
+		// (errors thrown from this method's body, not from inside a closure)
+		if(args.size > 3) { Error("MSSModel: addL: the table form is addL Id array [K] or addL offset array [K], not % arguments".format(args.size)).throw };
+		if(k.isNumber.not) { Error("MSSModel: addL: argument K must be a number, not %".format(k.cs)).throw };
+		bad = array.detectIndex { |v| v.isNumber.not };
+		if(bad.notNil) { Error("MSSModel: addL: the array's value % must be a number, not %".format(bad, array[bad].cs)).throw };
+		if(which.isKindOf(Symbol)) {
+			indices = groupIndices.asArray.sort
+		} {
+			if(which.isNumber.not or: { which.isNaN } or: { which < 0 } or: { which != which.round }) {
+				Error("MSSModel: addL: the first argument is an Id or an xlink index (the offset), not %".format(which.cs)).throw
+			};
+			indices = Array.series(max(0, numXLinks - which.asInteger), which.asInteger)
+		};
+		^min(indices.size, array.size).collect { |n| [indices[n], k * array[n]] }
+	}
+
+	// addL's table form: every pair's xlink checked, then each L0 += value (prPmpdAddL).
+	prPmpdAddLTable { |pairs|
+		var hinge = pairs.detect { |p| this.prXLinkAt(p[0], \addL)[\law] == \hinge };
+		var infinite = pairs.detect { |p| p[1].isNaN or: { p[1].abs == inf } };
+		if(hinge.notNil) { Error("MSSModel: addL: xlink % is a hinge: hinges have a rest angle, not a length".format(hinge[0])).throw };
+		if(infinite.notNil) { Error("MSSModel: addL: % is not a finite number".format(infinite[1])).throw };
+		pairs.do { |p| this.prPmpdAddL(*p) }
 	}
 
 	// setPosSpherical mass r theta phi (3D): x = r cos(theta), y = r sin(theta) cos(phi),

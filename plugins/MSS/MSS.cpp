@@ -140,6 +140,7 @@ private:
         mInputs = { inst.signals, inst.scratch, FirstSignal, mHost.numInlets(), mHost.numParams() };
         mModel.reportAttach(implicit, implicitErr);
         mInputs.restart(this); // the first ramp starts from the current value
+        mReplies.attachDeferred(mHost.deferredStorage(), mHost.replyFloats()); // (in mMemory)
         return true;
     }
 
@@ -184,6 +185,7 @@ private:
                                        mHost.loops());
         const bool finite =
             inst.process(mHost.numInlets(), mHost.numParams(), outs, n, nSamples, loops, sampleOuts);
+        unit::writeTables(this, mName, inst); // the table outputs, at the end of the step, under their locks
         if (inst.readoutActive() && inst.numSlots() > 0) // the readout slots into stateBuf
             mState.write(this, mName, [&inst](float* dest, int k) { inst.writeSlots(dest, k); });
         unit::reportBroken(mReplies, mName, inst); // a post and a /mss_broken reply each

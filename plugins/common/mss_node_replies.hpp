@@ -26,6 +26,8 @@ public:
                   name, double(MessageBudget::stateBytes()) / 1024.0);
         return mMemory != nullptr;
     }
+    // Where the rest of an answer waits (the unit's block, as large as its answers).
+    void attachDeferred(float* storage, int floats) { mBudget.attachDeferred(storage, floats); }
     // In the destructor.
     void release() {
         if (mMemory)
@@ -73,7 +75,7 @@ public:
             answer(host.answer()); // a query's answer: /mss_<query> nodeID ugenIndex values...
         }
         if (r.ran && r.truncated)
-            post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, Reply::kMaxReply);
+            post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, Reply::kMaxSingle);
     }
 
     // In NRT no node reply reaches anyone: a query's answer is also posted, whole and at

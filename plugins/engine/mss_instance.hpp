@@ -148,6 +148,9 @@ public:
     virtual const char* tableWriteName(int) const { return ""; }
     virtual bool tableWriteLive(int) const { return false; }
     virtual void bindTableWrite(int, float*, int, int) {}
+    // After process(): write t (bound, under its Buffer's lock), then forget them all.
+    virtual void performTableWrite(int) {}
+    virtual void clearTableWrites() {}
     virtual int takeBroken(int* out, int max) = 0;
     virtual int takeBrokenLost() = 0;
     // True once when the attached factor went stale (masses made fixed or mobile,
@@ -162,6 +165,11 @@ public:
     Signal* signals = nullptr;       // the block's signal inputs, then its parameters
     Signal* sampleSignals = nullptr; // per-sample views of them (the readout's driver)
     float* scratch = nullptr;
+    // A query's answer and the rest of one still going out (the host's budget copies it
+    // there), replyFloats each: the largest answer of the capacity (answerFloats).
+    float* answer = nullptr;
+    float* deferred = nullptr;
+    int replyFloats = 0;
 };
 
 template <int Dim, typename Real> class Instance final : public ModelInstance<Dim> {
@@ -195,6 +203,9 @@ public:
         in->signals = p.signals;
         in->sampleSignals = p.sampleSignals;
         in->scratch = p.scratch;
+        in->answer = p.answer;
+        in->deferred = p.deferred;
+        in->replyFloats = p.replyFloats;
         return in;
     }
 
@@ -281,7 +292,7 @@ public:
                                loops, this->sampleSignals, sampleOuts);
         else
             mNet.process(in, in + numInlets, numParams, outs, numOutlets, nSamples, loops);
-        out::performWrites(mNet, mWrites); // the table outputs, at the end of the step
+        // (the table outputs are written after the step by the host: performTableWrite)
         return mNet.isFinite();
     }
 
@@ -304,6 +315,8 @@ public:
         if (!data)
             w.live = false;
     }
+    void performTableWrite(int t) override { out::performWrite(mNet, mWrites.w[t]); }
+    void clearTableWrites() override { mWrites.count = 0; }
     int recordOf(int record, int index, float* out) const override { return mss::recordOf(mNet, record, index, out); }
     void sanitize() override { mNet.sanitize(); }
 
@@ -344,6 +357,9 @@ private:
         Signal* signals = nullptr;
         Signal* sampleSignals = nullptr;
         float* scratch = nullptr;
+        float* answer = nullptr;
+        float* deferred = nullptr;
+        int replyFloats = 0;
     };
 
     // The one layout: counted (an Arena without memory) or taken. The parts' own sizes
@@ -361,6 +377,10 @@ private:
         p.signals = a.take<Signal>(signals);
         p.sampleSignals = a.take<Signal>(signals);
         p.scratch = a.take<float>(l.scratchFloats);
+        const long reply = answerFloats<Dim>(l.cap);
+        p.replyFloats = reply < long(1) << 30 ? int(reply) : 1 << 30;
+        p.answer = a.take<float>(std::size_t(p.replyFloats));
+        p.deferred = a.take<float>(std::size_t(p.replyFloats));
     }
 
     Net mNet;

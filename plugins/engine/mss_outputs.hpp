@@ -209,17 +209,20 @@ template <int Dim, typename Real> int total(const Network<Dim, Real>& net, Qty q
 }
 
 // A list answer goes in replies of kChunkRecord floats: first, total, then kChunk values
-// (the last reply padded with zeros; `total` says how many are values).
+// (the last reply padded with zeros; `total` says how many are values). Any length: the
+// Reply holds the largest list of the model's capacity (answerFloats, mss_commands.hpp)
+// and the host sends its replies over as many control periods as it takes.
 constexpr int kChunkRecord = 256;
 constexpr int kChunk = kChunkRecord - 2;
-constexpr int kMaxListValues = (Reply::kMaxReply / kChunkRecord) * kChunk;
+// The floats of a list answer of n values (n = 0: one reply saying so).
+constexpr long listFloats(long n) { return (n > 0 ? (n + kChunk - 1) / kChunk : 1) * long(kChunkRecord); }
 
 enum class Status { Ok, NotInDimension, BadSelection, TooLarge, NoElement };
 
 template <int Dim, typename Real>
 Status list(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s, const char* name, Reply& r) {
     const int n = count(s, total(net, q)) * width<Dim>(q, c);
-    if (n > kMaxListValues)
+    if (!r.fits(listFloats(n)))
         return Status::TooLarge;
     r.start(name, kChunkRecord);
     int done = 0;
@@ -251,7 +254,7 @@ template <int Dim, typename Real>
 Status records(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s, const char* name, Reply& r) {
     const int size = 2 + width<Dim>(q, c);
     const int n = count(s, total(net, q));
-    if (n * size > Reply::kMaxReply)
+    if (!r.fits(long(n) * size))
         return Status::TooLarge;
     r.start(name, size);
     float buf[8];
@@ -327,9 +330,9 @@ bool writeTable(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s
 }
 
 // Table outputs wait for the end of the step: the commands queue them here (the
-// instance's), the host points each at its Buffer (bindTables: missing or too small, it
-// says so and the write is dropped: the Buffer stays as it was), the instance writes them
-// after the step and empties the queue.
+// instance's); after the step the host points each at its Buffer and has it written under
+// the Buffer's lock (writeTables, plugins/common: missing or too small, it says so and the
+// write is dropped: the Buffer stays as it was), then empties the queue.
 struct TableWrite {
     static constexpr int kArgs = 32;
     const char* name = nullptr; // the command
@@ -354,21 +357,25 @@ template <int Dim, typename Real> int needs(const Network<Dim, Real>& net, const
     return tableSize(net, qtyOf(w.code), compOf(w.code), Selection { w.args, w.argc });
 }
 
-// After the step: every live, bound write, then the queue is empty.
+// After the step: one queued write, if live and bound (the UGen binds it and writes it
+// under its Buffer's lock, one at a time: plugins/common's writeTables).
+template <int Dim, typename Real> void performWrite(const Network<Dim, Real>& net, TableWrite& w) {
+    if (!w.live || !w.data || needs(net, w) > w.size)
+        return;
+    if (formOf(w.code) == Form::TestTable) {
+        const bool masses = qtyOf(w.code) == Qty::MassPos;
+        for (int i = 0; i < total(net, qtyOf(w.code)); ++i) {
+            const bool pass = masses ? query::massPasses(net, i, w.args, w.argc) : query::linkPasses(net, i, w.args, w.argc);
+            w.data[std::size_t(i) * std::size_t(w.stride)] = pass ? 1.f : 0.f;
+        }
+    } else
+        writeTable(net, qtyOf(w.code), compOf(w.code), Selection { w.args, w.argc }, w.data, w.size, w.stride);
+}
+
+// Every live, bound write, then the queue is empty.
 template <int Dim, typename Real> void performWrites(const Network<Dim, Real>& net, TableWrites& t) {
-    for (int k = 0; k < t.count; ++k) {
-        TableWrite& w = t.w[k];
-        if (!w.live || !w.data || needs(net, w) > w.size)
-            continue;
-        if (formOf(w.code) == Form::TestTable) {
-            const bool masses = qtyOf(w.code) == Qty::MassPos;
-            for (int i = 0; i < total(net, qtyOf(w.code)); ++i) {
-                const bool pass = masses ? query::massPasses(net, i, w.args, w.argc) : query::linkPasses(net, i, w.args, w.argc);
-                w.data[std::size_t(i) * std::size_t(w.stride)] = pass ? 1.f : 0.f;
-            }
-        } else
-            writeTable(net, qtyOf(w.code), compOf(w.code), Selection { w.args, w.argc }, w.data, w.size, w.stride);
-    }
+    for (int k = 0; k < t.count; ++k)
+        performWrite(net, t.w[k]);
     t.count = 0;
 }
 
