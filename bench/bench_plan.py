@@ -10,7 +10,10 @@ bench/bench_plan.py [--seconds 0.3] [--repeat 2] [--out bench/out/plan]
    float/double).
 2. bench/mss_accuracy_driver.cpp runs every grid point of each scene: the measured mode
    errors (each mode's frequency from the simulation against the analytic
-   eigenfrequencies; nonlinear: none, it has no analytic modes) and the measured cost.
+   eigenfrequencies; nonlinear: the driver's scene nlprestressed, the network pre-stressed,
+   each mode's frequency, projected on the linearisation's mode shapes, against the same
+   measurement on a converged run, double Forest-Ruth x32, checked against x64) and the
+   measured cost (best of --repeat runs: the machine is shared).
 3. For each request: the plan's measured error and cost, and the cheapest grid point
    whose measured error meets the request (brute force); target: the plan meets it and
    costs at most 1.25 x the brute-force cheapest. Writes results.json, results.md and
@@ -25,6 +28,8 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 SCENES = ["string32", "membrane", "nonlinear"]
+# the driver's scene for each (nonlinear: pre-stressed, see mss_accuracy_driver.cpp's prestressed())
+DRIVER_SCENE = {"string32": "string32", "membrane": "membrane", "nonlinear": "nlprestressed"}
 
 
 def sclang_plans():
@@ -54,7 +59,7 @@ def build(out):
 def measure(exe, scene, scheme, n, bits, seconds, repeat):
     best = None
     for _ in range(repeat):
-        out = subprocess.run([exe, scene, scheme, str(n), str(bits), str(seconds)], check=True,
+        out = subprocess.run([exe, DRIVER_SCENE[scene], scheme, str(n), str(bits), str(seconds)], check=True,
                              capture_output=True, text=True).stdout.strip().splitlines()[-1]
         out = out.replace("-nan", "NaN").replace("nan", "NaN").replace("-inf", "-Infinity").replace(" inf", " Infinity")
         r = json.loads(out)
@@ -71,8 +76,8 @@ def plot(rows, plans, path):
     except ImportError:
         print("bench_plan: no matplotlib, no plot", file=sys.stderr)
         return False
-    scenes = ["string32", "membrane"]
-    fig, axes = plt.subplots(1, len(scenes), figsize=(6.5 * len(scenes), 4.8))
+    scenes = SCENES
+    fig, axes = plt.subplots(1, len(scenes), figsize=(5.5 * len(scenes), 4.8))
     marks = {"pmpd": "o", "verlet": "s", "forestRuth": "^", "implicit": "D"}
     for ax, scene in zip(axes, scenes):
         for scheme in marks:
@@ -115,9 +120,9 @@ def main():
     rows = []
     for g in grid:
         r = measure(exe, g["scene"], g["integrator"], g["substeps"], g["precision"], args.seconds, args.repeat)
-        linear = g["scene"] != "nonlinear"
         row = dict(g, ns=r["ns"], stable=bool(r["stable"]),
-                   cents=r["cents_max"] if linear and r["stable"] and r["cents_max"] == r["cents_max"] else None)
+                   cents=r["cents_max"] if r["stable"] and r["cents_max"] == r["cents_max"] else None,
+                   ref_converged=r.get("ref_converged"), ref_vs_linear=r.get("ref_vs_linear"))
         rows.append(row)
         print("%s %s x%d %d-bit: measured %s cents (predicted %s), %.0f ns (predicted %.0f)" % (
             g["scene"], g["integrator"], g["substeps"], g["precision"], row["cents"], g["predictedCents"], r["ns"],

@@ -3,13 +3,25 @@
 // every grid point, as JSON lines on stdout ("PLAN {...}"). Scenes as
 // bench/mss_accuracy_driver.cpp builds them: string32 (K 0.25, fixed ends), membrane
 // (12 x 12 1D masses, K 0.475, fixed border), nonlinear (string32 + cubic NLlinks K 2
-// between every other pair: the plan is for its linear part).
+// between every other pair, pre-stressed as the driver's nlprestressed: each NLlink's rest
+// length -0.2, the links 0-1 .. 29-30 with the compensating rest length 2 * 0.2^3 / 0.25;
+// every mass at its rest, 0: the plan is for the linearisation there, the NLlinks of
+// slope 3 * 2 * 0.2^2 = 0.24).
 //   scripts/sclang-run bench/bench_plan.scd
 (
 var scenes = (
 	string32: { var m = MSSModel(1); m.string(32, 1, 0.25, 0); m },
 	membrane: { var m = MSSModel(1); m.membrane(12, 12, 1, 0.475, 0); m },
-	nonlinear: { var m = MSSModel(1); m.string(32, 1, 0.25, 0); (1, 3 .. 29).do { |i| m.addNLLink(i, i + 2, 2, 0, 3) }; m }
+	nonlinear: {
+		var m = MSSModel(1), lam = 2 * 0.2.cubed / 0.25;
+		// the driver's order: mobile 0..31, fixed 32 (left) and 33 (right)
+		32.do { m.addMass(1, 0) }; m.addMass(0, 0); m.addMass(0, 0);
+		m.addLink(32, 0, 0.25, 0, 0);
+		31.do { |i| m.addLink(i, i + 1, 0.25, 0, if(i < 30) { lam } { 0 }) };
+		m.addLink(31, 33, 0.25, 0, 0);
+		(0, 2 .. 28).do { |i| m.addNLLink(i, i + 2, 2, 0, 3, -0.2) };
+		m
+	}
 );
 var requests = [[\loose, (cents: 50)], [\medium, (cents: 5)], [\strict, (cents: 0.5)]];
 var grid = #[1, 2, 3, 4, 6, 8, 12, 16];

@@ -14,9 +14,12 @@
 //              cost no more than a moving one: scene decay32, a damped string, with and
 //              without --ftz, the flush-to-zero / denormals-are-zero flags)
 //   stable     false if the energy grew past 4 times its start (or stopped being finite)
+//   ref_converged, ref_vs_linear  scenes measured against a converged run (nlprestressed):
+//              the largest difference of its mode frequencies from the next refinement's,
+//              and from the linearisation's, in cents (NaN for the other scenes)
 //
 // mss_accuracy_driver SCENE SCHEME SUBSTEPS BITS SECONDS [--write-wave FILE] [--reference FILE] [--ftz 1]
-//   SCENE: string32, string256, membrane, pinned32, nonlinear, decay32
+//   SCENE: string32, string256, membrane, pinned32, nonlinear, nlprestressed[@AMP], decay32
 //   SCHEME: pmpd, verlet, forestRuth, implicit (its factor made here, as the mssImplicit BufGen does)
 #include "mss_implicit_factor.hpp"
 
@@ -48,8 +51,10 @@ struct Scene {
     std::vector<float> x0;        // initial displacement of the mobile masses
     std::vector<std::array<int, 2>> links;
     std::vector<std::array<int, 2>> nlLinks;
-    float K = 0.f, D = 0.f, nlK = 0.f, nlPow = 1.f;
+    float K = 0.f, D = 0.f, nlK = 0.f, nlPow = 1.f, nlL0 = 0.f;
     std::vector<float> linkK;     // per link, if not all K
+    std::vector<float> linkL0;    // per link rest length (1D: x_a - x_b at rest), if not all 0
+    bool reference = false;       // mode frequencies against a converged run, not the analytic ones
     int pickup = 0;
     std::vector<Mode> modes;      // linear scenes: every mode (for the exact solution)
     std::vector<int> measured;    // which modes to measure
@@ -168,6 +173,59 @@ Scene nonlinear() {
     return s;
 }
 
+// The nonlinear network again (string32 plus the cubic NLlinks, K 2, between every other
+// pair), pre-stressed: every NLlink's rest length is -C, so at rest (every mass at 0) each
+// is deformed by C and its tangent slope is 3 K C^2 (C = 0.2: 0.24, about the string's
+// K); the linear links 0-1 .. 29-30 carry the compensating tension (rest length
+// K_nl C^3 / K), so that rest is an equilibrium. Excited by the string's pluck times amp
+// (default 0.5: the NLlinks' deformation moves by at most 0.011 about C): the motion is
+// nonlinear (the quadratic and cubic terms of the law about C), but near the
+// linearisation at rest, whose modes (Eigen's dense solver on the tangent stiffness) give
+// the shapes the frequencies are measured on. The frequencies are compared with the same
+// measurement on a converged run (double, Forest-Ruth x64; checked against x128).
+Scene prestressed(double amp) {
+    Scene s = string(32);
+    const int n = 32;
+    const double C = 0.2;
+    s.modes.clear();
+    for (int i = 0; i + 2 < n; i += 2)
+        s.nlLinks.push_back({ i, i + 2 });
+    s.nlK = 2.f;
+    s.nlPow = 3.f;
+    s.nlL0 = float(-C);
+    s.linkL0.assign(s.links.size(), 0.f);
+    for (std::size_t l = 0; l < s.links.size(); ++l)
+        if (s.links[l][0] < n && s.links[l][1] < n && s.links[l][0] < 30) // j - (j + 1), j = 0..29
+            s.linkL0[l] = float(double(s.nlK) * C * C * C / double(s.K));
+    for (float& x : s.x0)
+        x = float(double(x) * amp);
+    Eigen::MatrixXd Km = Eigen::MatrixXd::Zero(n, n);
+    auto stamp = [&](int a, int b, double k) {
+        if (a < n)
+            Km(a, a) += k;
+        if (b < n)
+            Km(b, b) += k;
+        if (a < n && b < n) {
+            Km(a, b) -= k;
+            Km(b, a) -= k;
+        }
+    };
+    for (auto& l : s.links)
+        stamp(l[0], l[1], s.K);
+    for (auto& l : s.nlLinks)
+        stamp(l[0], l[1], 3.0 * double(s.nlK) * C * C);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Km);
+    for (int j = 0; j < n; ++j) {
+        Mode m;
+        m.omega = std::sqrt(es.eigenvalues()(j));
+        for (int k = 0; k < n; ++k)
+            m.shape.push_back(es.eigenvectors()(k, j));
+        s.modes.push_back(m);
+    }
+    s.reference = true;
+    return s;
+}
+
 Scene makeScene(const std::string& name) {
     if (name == "string32")
         return string(32);
@@ -179,6 +237,10 @@ Scene makeScene(const std::string& name) {
         return pinned(32);
     if (name == "nonlinear")
         return nonlinear();
+    if (name == "nlprestressed")
+        return prestressed(0.5);
+    if (name.rfind("nlprestressed@", 0) == 0) // nlprestressed@AMP: another pluck amplitude
+        return prestressed(std::atof(name.c_str() + 14));
     if (name == "decay32") { // damped: silent (and subnormal, without FTZ) long before 60 s
         Scene s = string(32);
         s.D = 0.3f;
@@ -212,10 +274,11 @@ template <typename Real> struct Run {
         net.addMass(0.f, &zero);
         net.addMass(0.f, &zero);
         for (std::size_t l = 0; l < s.links.size(); ++l)
-            net.addLink(s.links[l][0], s.links[l][1], linkK(l), s.D, 0.f,
+            net.addLink(s.links[l][0], s.links[l][1], linkK(l), s.D, linkL0(l),
                         net.currentLength(s.links[l][0], s.links[l][1]));
         for (auto& l : s.nlLinks)
-            net.addNLLink(l[0], l[1], s.nlK, 0.f, s.nlPow, 0.f, -1e6f, 1e6f, net.currentLength(l[0], l[1]));
+            net.addNLLink(l[0], l[1], s.nlK, 0.f, s.nlPow, s.nlL0, -1e6f, 1e6f,
+                          net.currentLength(l[0], l[1]) - s.nlL0);
         net.addOutBinding({ mss::OutKind::Pos, 0, 0, s.pickup, 1.f });
         net.setScheme(scheme, substeps);
         if (scheme == mss::Scheme::Implicit) {
@@ -238,19 +301,31 @@ template <typename Real> struct Run {
     }
 
     float linkK(std::size_t l) const { return sc.linkK.empty() ? sc.K : sc.linkK[l]; }
+    float linkL0(std::size_t l) const { return sc.linkL0.empty() ? 0.f : sc.linkL0[l]; }
+
+    // the energy above the rest state's (a pre-stressed scene stores some at rest)
+    double restEnergy() const {
+        double e = 0;
+        for (std::size_t l = 0; l < sc.links.size(); ++l)
+            e += 0.5 * double(linkK(l)) * double(linkL0(l)) * double(linkL0(l));
+        for (std::size_t l = 0; l < sc.nlLinks.size(); ++l)
+            e += double(sc.nlK) * std::pow(std::fabs(double(sc.nlL0)), double(sc.nlPow) + 1) / (double(sc.nlPow) + 1);
+        return e;
+    }
 
     double energy() const {
-        double e = 0;
+        double e = -restEnergy();
         for (int i = 0; i < sc.mobile; ++i) {
             double v = double(net.velocity(0, i));
             e += 0.5 * v * v;
         }
         for (std::size_t l = 0; l < sc.links.size(); ++l) {
-            double d = double(net.position(0, sc.links[l][0])) - double(net.position(0, sc.links[l][1]));
+            double d = double(net.position(0, sc.links[l][0])) - double(net.position(0, sc.links[l][1]))
+                - double(linkL0(l));
             e += 0.5 * double(linkK(l)) * d * d;
         }
         for (auto& l : sc.nlLinks) {
-            double d = std::fabs(double(net.position(0, l[0])) - double(net.position(0, l[1])));
+            double d = std::fabs(double(net.position(0, l[0])) - double(net.position(0, l[1])) - double(sc.nlL0));
             e += double(sc.nlK) * std::pow(d, double(sc.nlPow) + 1) / (double(sc.nlPow) + 1);
         }
         return e;
@@ -276,6 +351,34 @@ double zeroCrossingOmega(const std::vector<double>& x) {
             ++count;
         }
     return count >= 2 ? 2.0 * kPi * (count - 1) / (last - first) : NAN;
+}
+
+// Each measured mode's frequency (rad/step) in a run of scene: the positions projected on
+// the mode's shape every sample over 0.25 s, its zero crossings (the series' mean removed
+// when the scene is pre-stressed: the nonlinear law's rectification shifts it).
+template <typename Real> std::vector<double> modeOmegas(const Scene& scene, mss::Scheme scheme, int substeps) {
+    Run<Real> p(scene, scheme, substeps);
+    std::vector<float> out(1);
+    float* outs[1] = { out.data() };
+    std::vector<std::vector<double>> series(scene.measured.size());
+    for (long s = 0; s < kRate / 4; ++s) {
+        p.net.process(nullptr, nullptr, 0, outs, 1, 1, 1);
+        for (std::size_t k = 0; k < scene.measured.size(); ++k)
+            series[k].push_back(p.project(scene.modes[std::size_t(scene.measured[k])]));
+    }
+    std::vector<double> w;
+    for (auto& x : series) {
+        if (scene.reference) {
+            double mean = 0;
+            for (double q : x)
+                mean += q;
+            mean /= double(x.size());
+            for (double& q : x)
+                q -= mean;
+        }
+        w.push_back(zeroCrossingOmega(x));
+    }
+    return w;
 }
 
 template <typename Real> int runAll(const Scene& scene, mss::Scheme scheme, int substeps, double seconds,
@@ -310,20 +413,29 @@ template <typename Real> int runAll(const Scene& scene, mss::Scheme scheme, int 
     }
     double drift = nLast > 0 ? std::fabs(eLast / nLast / (eFirst / nFirst) - 1.0) : NAN;
 
-    // Mode frequencies: a second run, projected every sample over 0.25 s.
-    double maxCents = 0, f1Cents = NAN;
+    // Mode frequencies: a second run, projected every sample over 0.25 s; against the
+    // analytic ones, or (scene.reference) the same measurement on a converged run.
+    double maxCents = 0, f1Cents = NAN, refConverged = NAN, refVsLinear = NAN;
     if (!scene.modes.empty()) {
-        Run<Real> p(scene, scheme, substeps);
-        std::vector<std::vector<double>> series(scene.measured.size());
-        for (long s = 0; s < kRate / 4; ++s) {
-            p.net.process(nullptr, nullptr, 0, outs, 1, 1, 1);
-            for (std::size_t k = 0; k < scene.measured.size(); ++k)
-                series[k].push_back(p.project(scene.modes[std::size_t(scene.measured[k])]));
+        std::vector<double> w = modeOmegas<Real>(scene, scheme, substeps), exact;
+        for (int m : scene.measured)
+            exact.push_back(scene.modes[std::size_t(m)].omega);
+        if (scene.reference) { // converged: double, Forest-Ruth x32, checked against x64 (the most sub-steps)
+            std::vector<double> r64 = modeOmegas<double>(scene, mss::Scheme::ForestRuth, 32);
+            std::vector<double> r128 = modeOmegas<double>(scene, mss::Scheme::ForestRuth, 64);
+            refConverged = 0;
+            refVsLinear = 0;
+            for (std::size_t k = 0; k < r64.size(); ++k) {
+                double c = 1200.0 * std::log2(r64[k] / r128[k]), l = 1200.0 * std::log2(r64[k] / exact[k]);
+                if (!(std::fabs(c) <= std::fabs(refConverged)))
+                    refConverged = c;
+                if (!(std::fabs(l) <= std::fabs(refVsLinear)))
+                    refVsLinear = l;
+            }
+            exact = r64;
         }
-        for (std::size_t k = 0; k < scene.measured.size(); ++k) {
-            double w = zeroCrossingOmega(series[k]);
-            double exact = scene.modes[std::size_t(scene.measured[k])].omega;
-            double cents = std::isfinite(w) ? 1200.0 * std::log2(w / exact) : NAN;
+        for (std::size_t k = 0; k < w.size(); ++k) {
+            double cents = std::isfinite(w[k]) ? 1200.0 * std::log2(w[k] / exact[k]) : NAN;
             if (k == 0)
                 f1Cents = cents;
             if (!std::isfinite(cents) || std::fabs(cents) > std::fabs(maxCents) || !std::isfinite(maxCents))
@@ -333,7 +445,7 @@ template <typename Real> int runAll(const Scene& scene, mss::Scheme scheme, int 
 
     // Waveform error over the first second: the exact modal sum, or a reference file.
     std::vector<double> ref;
-    if (!scene.modes.empty()) {
+    if (!scene.modes.empty() && !scene.reference) {
         std::vector<double> amp;
         for (const Mode& m : scene.modes) {
             double a = 0;
@@ -347,7 +459,7 @@ template <typename Real> int runAll(const Scene& scene, mss::Scheme scheme, int 
                 q += amp[k] * std::cos(scene.modes[k].omega * double(s));
             ref.push_back(q);
         }
-    } else if (reference) {
+    } else if (reference) { // (nlprestressed: e.g. a Forest-Ruth x32 double run's --write-wave)
         FILE* f = std::fopen(reference, "rb");
         double v;
         while (f && std::fread(&v, sizeof v, 1, f) == 1)
@@ -373,10 +485,10 @@ template <typename Real> int runAll(const Scene& scene, mss::Scheme scheme, int 
         std::fclose(f);
     }
     std::printf("{\"cents_max\": %.6g, \"cents_f1\": %.6g, \"wave_db\": %.6g, \"drift\": %.6g, \"ns\": %.6g, "
-                "\"ns_first\": %.6g, \"ns_last\": %.6g, "
+                "\"ns_first\": %.6g, \"ns_last\": %.6g, \"ref_converged\": %.6g, \"ref_vs_linear\": %.6g, "
                 "\"stable\": %s}\n",
                 maxCents, f1Cents, waveDb, drift, cpu * 1e9 / double(total), cpuFirst * 1e9 / kRate,
-                cpuLast * 1e9 / kRate,
+                cpuLast * 1e9 / kRate, refConverged, refVsLinear,
                 r.net.isFinite() && eMax < 4 * e0 ? "true" : "false");
     return 0;
 }
