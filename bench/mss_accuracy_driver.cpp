@@ -9,6 +9,7 @@
 //              run (--reference: a file of samples), RMS difference / RMS, in dB
 //   drift      relative energy drift without damping over the run: mean energy of the
 //              last second against the first
+//   cents_modes  each measured mode's error, in cents (the order of the scene's list)
 //   ns         CPU time per sample (the stepping only)
 //   ns_first, ns_last  the same over the first and the last second (a decayed model must
 //              cost no more than a moving one: scene decay32, a damped string, with and
@@ -177,12 +178,15 @@ Scene nonlinear() {
 // pair), pre-stressed: every NLlink's rest length is -C, so at rest (every mass at 0) each
 // is deformed by C and its tangent slope is 3 K C^2 (C = 0.2: 0.24, about the string's
 // K); the linear links 0-1 .. 29-30 carry the compensating tension (rest length
-// K_nl C^3 / K), so that rest is an equilibrium. Excited by the string's pluck times amp
-// (default 0.5: the NLlinks' deformation moves by at most 0.011 about C): the motion is
-// nonlinear (the quadratic and cubic terms of the law about C), but near the
-// linearisation at rest, whose modes (Eigen's dense solver on the tangent stiffness) give
-// the shapes the frequencies are measured on. The frequencies are compared with the same
-// measurement on a converged run (double, Forest-Ruth x64; checked against x128).
+// K_nl C^3 / K), so that rest is an equilibrium. The modes of the linearisation at rest
+// (Eigen's dense solver on the tangent stiffness) give the shapes the frequencies are
+// measured on; the excitation puts amp (default 0.005) of each measured mode's shape
+// into the initial displacement. The motion runs the nonlinear law about C (its
+// quadratic and cubic terms): at 0.005 the converged run's mode frequencies lie within
+// 0.11 cents of the linearisation's, at 0.02 within 1.3 (and the weaker modes' zero
+// crossings are then disturbed by what the nonlinear terms feed into them). The
+// frequencies are compared with the same measurement on a converged run (double,
+// Forest-Ruth x32; checked against x64).
 Scene prestressed(double amp) {
     Scene s = string(32);
     const int n = 32;
@@ -197,8 +201,6 @@ Scene prestressed(double amp) {
     for (std::size_t l = 0; l < s.links.size(); ++l)
         if (s.links[l][0] < n && s.links[l][1] < n && s.links[l][0] < 30) // j - (j + 1), j = 0..29
             s.linkL0[l] = float(double(s.nlK) * C * C * C / double(s.K));
-    for (float& x : s.x0)
-        x = float(double(x) * amp);
     Eigen::MatrixXd Km = Eigen::MatrixXd::Zero(n, n);
     auto stamp = [&](int a, int b, double k) {
         if (a < n)
@@ -222,6 +224,14 @@ Scene prestressed(double amp) {
             m.shape.push_back(es.eigenvectors()(k, j));
         s.modes.push_back(m);
     }
+    // every measured mode (the string's list) with the same amplitude: each one's signal
+    // strong against what the nonlinear terms feed into its coordinate
+    for (int i = 0; i < n; ++i) {
+        double x = 0;
+        for (int k : s.measured)
+            x += s.modes[std::size_t(k)].shape[std::size_t(i)];
+        s.x0[std::size_t(i)] = float(amp * x);
+    }
     s.reference = true;
     return s;
 }
@@ -238,7 +248,7 @@ Scene makeScene(const std::string& name) {
     if (name == "nonlinear")
         return nonlinear();
     if (name == "nlprestressed")
-        return prestressed(0.5);
+        return prestressed(0.005);
     if (name.rfind("nlprestressed@", 0) == 0) // nlprestressed@AMP: another pluck amplitude
         return prestressed(std::atof(name.c_str() + 14));
     if (name == "decay32") { // damped: silent (and subnormal, without FTZ) long before 60 s
@@ -416,6 +426,7 @@ template <typename Real> int runAll(const Scene& scene, mss::Scheme scheme, int 
     // Mode frequencies: a second run, projected every sample over 0.25 s; against the
     // analytic ones, or (scene.reference) the same measurement on a converged run.
     double maxCents = 0, f1Cents = NAN, refConverged = NAN, refVsLinear = NAN;
+    std::string perMode; // each measured mode's cents, in the order of scene.measured
     if (!scene.modes.empty()) {
         std::vector<double> w = modeOmegas<Real>(scene, scheme, substeps), exact;
         for (int m : scene.measured)
@@ -436,6 +447,9 @@ template <typename Real> int runAll(const Scene& scene, mss::Scheme scheme, int 
         }
         for (std::size_t k = 0; k < w.size(); ++k) {
             double cents = std::isfinite(w[k]) ? 1200.0 * std::log2(w[k] / exact[k]) : NAN;
+            char buf[40];
+            std::snprintf(buf, sizeof buf, "%s%.6g", k ? ", " : "", cents);
+            perMode += buf;
             if (k == 0)
                 f1Cents = cents;
             if (!std::isfinite(cents) || std::fabs(cents) > std::fabs(maxCents) || !std::isfinite(maxCents))
@@ -486,9 +500,9 @@ template <typename Real> int runAll(const Scene& scene, mss::Scheme scheme, int 
     }
     std::printf("{\"cents_max\": %.6g, \"cents_f1\": %.6g, \"wave_db\": %.6g, \"drift\": %.6g, \"ns\": %.6g, "
                 "\"ns_first\": %.6g, \"ns_last\": %.6g, \"ref_converged\": %.6g, \"ref_vs_linear\": %.6g, "
-                "\"stable\": %s}\n",
+                "\"cents_modes\": [%s], \"stable\": %s}\n",
                 maxCents, f1Cents, waveDb, drift, cpu * 1e9 / double(total), cpuFirst * 1e9 / kRate,
-                cpuLast * 1e9 / kRate, refConverged, refVsLinear,
+                cpuLast * 1e9 / kRate, refConverged, refVsLinear, perMode.c_str(),
                 r.net.isFinite() && eMax < 4 * e0 ? "true" : "false");
     return 0;
 }

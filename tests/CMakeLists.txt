@@ -303,3 +303,9 @@ set_tests_properties(valgrind PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 6
 add_test(NAME soak.smoke COMMAND ${CMAKE_SOURCE_DIR}/bench/soak.sh 30)
 set_tests_properties(soak.smoke PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 400 RUN_SERIAL ON)
 
+
+# bench/REPORT_plan.md's nonlinear scene (the accuracy driver's nlprestressed): its converged
+# reference is converged, and the measured mode error of a few schemes is the closed form
+# for the linearisation (eigenvalues by Jacobi rotations here, not the driver's).
+add_test(NAME bench.accuracy.nonlinear COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_accuracy_nonlinear.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(bench.accuracy.nonlinear PROPERTIES TIMEOUT 300 LABELS bench)
