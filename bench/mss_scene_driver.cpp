@@ -90,8 +90,32 @@ std::vector<Scene> scenes() {
     return s;
 }
 
-// The outlets' samples (interleaved) of a modes buffer: a unit force impulse on every
-// inlet at the first sample, from the initial state.
+// Renders `samples` samples through process(inputs, outputs, len), 64 at a time, a unit
+// force impulse on every inlet at the first sample; the time per sample in ns. With y,
+// the outlets' samples (interleaved) are kept there.
+template <typename Process>
+double renderImpulse(int inlets, int outlets, int samples, Process process, std::vector<double>* y) {
+    std::vector<float> force(bench::kBlock, 0.f);
+    force[0] = 1.f;
+    std::vector<std::vector<float>> out(std::size_t(outlets), std::vector<float>(bench::kBlock));
+    std::vector<float*> outs;
+    for (auto& o : out)
+        outs.push_back(o.data());
+    std::vector<mss::Signal> in(std::size_t(std::max(inlets, 1)), mss::Signal { force.data(), 1 });
+    bool ok;
+    return 1e9 / samples * bench::timeBlocks(samples, [&](int pos, int len) {
+        process(in.data(), outs.data(), len);
+        if (y)
+            for (int s = 0; s < len; ++s)
+                for (auto& o : out)
+                    y->push_back(o[std::size_t(s)]);
+        if (pos == 0)
+            force[0] = 0.f;
+        return true;
+    }, ok);
+}
+
+// The outlets' samples (interleaved) of a modes buffer, from the initial state.
 std::vector<double> render(const std::vector<float>& modes, int samples, double& nsPerSample) {
     using namespace mss::modal;
     ModesHeader h;
@@ -103,24 +127,10 @@ std::vector<double> render(const std::vector<float>& modes, int samples, double&
     std::vector<char> mem(ModalBank::bytesNeeded(h));
     ModalBank bank;
     bank.init(mem.data(), mem.size(), modes.data(), h);
-    std::vector<float> force(bench::kBlock, 0.f);
-    force[0] = 1.f;
-    std::vector<std::vector<float>> out(std::size_t(h.outlets), std::vector<float>(bench::kBlock));
-    std::vector<float*> outs;
-    for (auto& o : out)
-        outs.push_back(o.data());
-    std::vector<mss::Signal> in(std::size_t(std::max(h.inlets, 1)), mss::Signal { force.data(), 1 });
     std::vector<double> y;
-    bool ok;
-    nsPerSample = 1e9 / samples * bench::timeBlocks(samples, [&](int pos, int len) {
-        bank.process(in.data(), outs.data(), len);
-        for (int s = 0; s < len; ++s)
-            for (auto& o : out)
-                y.push_back(o[std::size_t(s)]);
-        if (pos == 0)
-            force[0] = 0.f;
-        return true;
-    }, ok);
+    nsPerSample = renderImpulse(
+        h.inlets, h.outlets, samples,
+        [&](const mss::Signal* in, float* const* outs, int len) { bank.process(in, outs, len); }, &y);
     return y;
 }
 
@@ -139,20 +149,12 @@ double networkNs(const std::vector<float>& model, int samples) {
         std::fprintf(stderr, "%s\n", err.text());
         std::exit(1);
     }
-    std::vector<float> force(bench::kBlock, 0.f);
-    force[0] = 1.f;
-    std::vector<std::vector<float>> out(std::size_t(h.outlets), std::vector<float>(bench::kBlock));
-    std::vector<float*> outs;
-    for (auto& o : out)
-        outs.push_back(o.data());
-    std::vector<mss::Signal> in(std::size_t(std::max(h.inlets, 1)), mss::Signal { force.data(), 1 });
-    bool ok;
-    return 1e9 / samples * bench::timeBlocks(samples, [&](int pos, int len) {
-        net.process(in.data(), nullptr, 0, outs.data(), h.outlets, len, 1);
-        if (pos == 0)
-            force[0] = 0.f;
-        return true;
-    }, ok);
+    return renderImpulse(
+        h.inlets, h.outlets, samples,
+        [&](const mss::Signal* in, float* const* outs, int len) {
+            net.process(in, nullptr, 0, outs, h.outlets, len, 1);
+        },
+        nullptr);
 }
 
 } // namespace

@@ -22,6 +22,7 @@
 #include "mss_interactors.hpp"
 #include "mss_laws.hpp"
 #include "mss_linkkernel.hpp"
+#include "mss_xlinkkernel.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -179,6 +180,7 @@ public:
         mRunsValid = true;
         mLInc.valid = false;
         mNInc.valid = false;
+        mXValid = false;
         for (int a = 0; a < Dim; ++a) {
             mMin[a] = kDefaultMin;
             mMax[a] = kDefaultMax;
@@ -277,6 +279,7 @@ public:
         ++mDegree[l.b];
         if (mXL[mNumX].c >= 0)
             ++mDegree[l.c];
+        mXValid = false;
         return mNumX++;
     }
 
@@ -403,7 +406,10 @@ public:
     bool validNL(int i) const { return i >= 0 && i < mNumNL; }
     bool validXLink(int i) const { return i >= 0 && i < mNumX; }
 
+    // (an xlink's kind and masses change through addXLink, setXEnds and the deletions;
+    // who changes them through this reference calls xlinksReshaped before the next step)
     XLinkType& xlink(int i) { return mXL[i]; }
+    void xlinksReshaped() { mXValid = false; }
     const XLinkType& xlink(int i) const { return mXL[i]; }
     float speedLimit(int i) const { return mVMax[i]; }
     // Links of every kind attached to mass i (pmpd's nbLink).
@@ -555,6 +561,7 @@ public:
         ++mDegree[a];
         ++mDegree[b];
         l.lPrev = xLength(l);
+        mXValid = false;
         return true;
     }
     // pmpd's setLCurrent: L0 += p (Lprev - L0).
@@ -614,6 +621,7 @@ public:
         for (int k = i + 1; k < mNumX; ++k)
             mXL[k - 1] = mXL[k];
         --mNumX;
+        mXValid = false;
         int kept = 0; // links broken and not yet reported: the deleted one goes, the others follow
         for (int k = 0; k < mNumBroken; ++k)
             if (mBroken[k] != i)
@@ -718,6 +726,7 @@ public:
         mRunsValid = false;
         mLInc.valid = false; // rebuilt at the next step (linkkernel::Incidence)
         mNInc.valid = false;
+        mXValid = false;
         return true;
     }
 
@@ -1589,6 +1598,8 @@ private:
     // breaking, creep/plasticity, and the force goes to the two masses. The damper's rate:
     // Pmpd L - Lprev (pmpd's control objects), Velocity dL/dt from the velocities.
     template <Damping DM> void xLinkForces() {
+        if (mLinkKernel != linkkernel::Kernel::Scalar && mNumX > 0 && xKernelApplies())
+            return twoPassXForces<DM>();
         for (int i = 0; i < mNumX; ++i) {
             XLinkType& l = mXL[i];
             if (!l.active)
@@ -1653,6 +1664,97 @@ private:
                 mF[k][l.b] += Fk;
             }
         }
+    }
+
+    // The xlinks' two-pass kernel (mss_xlinkkernel.hpp): pass 1 law by law, each law's
+    // links in link order with consecutive share slots (mXPerm, mXLawStart), then the
+    // links that broke queued in link order, then pass 2 on the xlinks' incidence, after
+    // the NLlinks' (each mass's sum: links, NLlinks, then xlinks, each in link order).
+    // Hinges (three masses, two shares on the middle one) keep the scalar loop: a
+    // network with a hinge takes it for every xlink.
+    bool xKernelApplies() {
+        if (!mXValid)
+            rebuildXKernel();
+        return mXHinges == 0;
+    }
+
+    // The law lists, the share slots and the incidence of the xlinks, from nothing: after
+    // any change of their set or their ends (addXLink, delLink, setEnd, delMass, reset),
+    // O(masses + xlinks), as a delMass rebuilds the other tiers (bench/REPORT.md).
+    void rebuildXKernel() {
+        constexpr int laws = int(LawKind::Count);
+        mXValid = true;
+        mXHinges = 0;
+        int fill[laws] = {};
+        for (int i = 0; i < mNumX; ++i) {
+            const int k = mXL[i].kind;
+            mXHinges += k == int(LawKind::Hinge);
+            ++fill[k];
+            mXBroke[i] = 0;
+        }
+        if (mXHinges)
+            return;
+        mXLawStart[0] = 0;
+        for (int k = 0; k < laws; ++k) {
+            mXLawStart[k + 1] = mXLawStart[k] + fill[k];
+            fill[k] = mXLawStart[k];
+        }
+        for (int i = 0; i < mNumX; ++i) {
+            const int slot = fill[mXL[i].kind]++;
+            mXPerm[slot] = i;
+            mXPos[i] = slot;
+            mXA[i] = mXL[i].a;
+            mXB[i] = mXL[i].b;
+        }
+        const int off = mCap.xLinks;
+        linkkernel::Incidence& t = mXInc;
+        t.reset();
+        for (int k = 0; k < Dim; ++k)
+            mXScratch[k][2 * off] = -Real(0);
+        t.merge(mNumMasses, mNumX, mXA, mXB, off, mIncTmp);
+        // the lists hold link ends (i: a's share, off + i: b's), in link order per mass:
+        // each becomes its share slot
+        for (int j = 0; j < 2 * mNumX; ++j) {
+            const int e = t.inc[j];
+            t.inc[j] = e < off ? mXPos[e] : off + mXPos[e - off];
+        }
+    }
+
+    template <Damping DM> void twoPassXForces() {
+        const int off = mCap.xLinks;
+        mXInc.buildSlicesStep(linkkernel::kSliceBudget, 2 * off);
+        int broke = 0;
+        linkkernel::XPassArgs<Dim, Real> p;
+        p.links = mXL;
+        p.tables = mTables;
+        for (int k = 0; k < Dim; ++k) {
+            p.x[k] = mX[k];
+            p.v[k] = mV[k];
+            p.shareA[k] = mXScratch[k];
+            p.shareB[k] = mXScratch[k] + off;
+        }
+        p.lifeWeight = mLifeWeight;
+        p.broke = mXBroke;
+        p.brokeCount = &broke;
+        for (int law = 0; law < int(LawKind::Count); ++law) {
+            p.n = mXLawStart[law + 1] - mXLawStart[law];
+            if (p.n == 0)
+                continue;
+            p.slot0 = mXLawStart[law];
+            p.idx = mXPerm + p.slot0;
+            linkkernel::xPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, LawKind(law), p);
+        }
+        for (int i = 0; broke > 0 && i < mNumX; ++i) { // pmpd's order: link order
+            if (!mXBroke[i])
+                continue;
+            mXBroke[i] = 0;
+            --broke;
+            if (mNumBroken < kBrokenQueue)
+                mBroken[mNumBroken++] = i;
+            else
+                ++mBrokenLost;
+        }
+        accumulateShares(mXInc, mNumX, mXA, mXB, off, mXScratch);
     }
 
     void interactOne(const Interactor& it, int i) {
@@ -1815,6 +1917,19 @@ private:
         mParam = arena.template take<float>(static_cast<std::size_t>(cap.params));
         mParamBinding = arena.template take<ParamBinding>(static_cast<std::size_t>(cap.paramBindings));
         mXL = arena.template take<XLinkType>(static_cast<std::size_t>(cap.xLinks));
+        const std::size_t nx = static_cast<std::size_t>(cap.xLinks);
+        mXPerm = arena.template take<std::int32_t>(nx);
+        mXPos = arena.template take<std::int32_t>(nx);
+        mXA = arena.template take<std::int32_t>(nx);
+        mXB = arena.template take<std::int32_t>(nx);
+        mXBroke = arena.template take<std::int32_t>(nx);
+        for (int a = 0; a < Dim; ++a)
+            mXScratch[a] = arena.template take<Real>(2 * nx + 1);
+        mXInc.start = arena.template take<std::int32_t>(nm + 1);
+        mXInc.inc = arena.template take<std::int32_t>(2 * nx);
+        mXInc.sliceStart = arena.template take<std::int32_t>(slices);
+        mXInc.width = arena.template take<std::int32_t>(slices);
+        mXInc.rows = arena.template take<std::int32_t>(4 * nx + 2 * linkkernel::kLanes * slices);
         mTables = arena.template take<Table>(static_cast<std::size_t>(cap.tables));
         mInter = arena.template take<Interactor>(static_cast<std::size_t>(cap.interactors));
         mPool = arena.template take<std::int32_t>(static_cast<std::size_t>(cap.interMasses));
@@ -1881,6 +1996,19 @@ private:
 
     XLinkType* mXL = nullptr;
     int mNumX = 0;
+    // the xlinks' two-pass kernel (rebuildXKernel): link indices by law (mXPerm, law k's
+    // from mXLawStart[k]), each link's share slot (mXPos), ends, marks of the links that
+    // broke in this pass, shares and incidence
+    std::int32_t* mXPerm = nullptr;
+    std::int32_t* mXPos = nullptr;
+    std::int32_t* mXA = nullptr;
+    std::int32_t* mXB = nullptr;
+    std::int32_t* mXBroke = nullptr;
+    Real* mXScratch[Dim] = {};
+    linkkernel::Incidence mXInc;
+    int mXLawStart[int(LawKind::Count) + 1] = {};
+    int mXHinges = 0;
+    bool mXValid = false;
     Table* mTables = nullptr;
     int mNumTables = 0;
     Interactor* mInter = nullptr;

@@ -102,6 +102,138 @@ struct Setup {
     bool string = false;
 };
 
+// Random NLlinks with Pow 1, 1.5 and 3 (and a few others), gates that cut some of them
+// off part of the time (1D: on the deformation, 2D/3D: on the length), next to linear
+// links, so each mass's sum crosses the two tiers.
+template <int Dim, typename Real> void addRandomNL(mss::Network<Dim, Real>& net, std::mt19937& rng, int masses,
+                                                   int count) {
+    static const float kPows[] = { 1.f, 1.5f, 3.f, 1.f, 1.5f, 3.f, 2.f, 0.5f };
+    std::uniform_real_distribution<float> k(0.f, 0.02f), d(0.f, 0.02f), l0(0.f, 1.5f), lo(0.f, 1.f),
+        hi(1.f, 6.f);
+    std::uniform_int_distribution<int> any(0, masses - 1);
+    for (int j = 0; j < count; ++j) {
+        int a = any(rng), b = any(rng);
+        if (j % 11 == 3)
+            b = a; // a mass to itself: L = 0
+        const float pw = kPows[rng() % 8];
+        const float K = pw == 3.f ? k(rng) * 0.1f : k(rng), L0 = l0(rng);
+        float lMin = mss::kDefaultMin, lMax = mss::kDefaultMax;
+        if (rng() % 3 != 0) { // an active gate
+            lMin = Dim == 1 ? -lo(rng) - 0.5f : lo(rng);
+            lMax = Dim == 1 ? lo(rng) + 0.5f : hi(rng);
+        }
+        const float store = Dim == 1 ? (net.position(0, a) - net.position(0, b)) - L0 : net.currentLength(a, b);
+        net.addNLLink(a, b, K, d(rng), pw, L0, lMin, lMax, store);
+    }
+}
+
+mss::Capacity capacityFor(int masses, int links, int nlLinks, int xLinks = 0) {
+    mss::Capacity cap = capacityFor(masses, links);
+    cap.nlLinks = nlLinks;
+    cap.xLinks = xLinks;
+    cap.tables = 2;
+    return cap;
+}
+
+// Two tables for the Table law (bound when the network has room for them).
+const float kTableK[8] = { 0.f, 0.1f, 0.25f, 0.5f, 0.6f, 0.65f, 0.9f, 1.2f };
+const float kTableD[5] = { 0.f, 0.3f, 0.5f, 0.55f, 0.6f };
+
+// Random xlinks of every law the kernel takes (all but the hinge), each with its law's
+// parameters (p[0], p[1], TLink's factors) and the common options on some of them: a gate
+// that cuts them off part of the time, the damper's offset, a force bound, creep with and
+// without a plasticity threshold, breaking on length or force (so links break while
+// running), inactive links, links from a mass to itself (L = 0).
+template <int Dim, typename Real> void addRandomX(mss::Network<Dim, Real>& net, std::mt19937& rng, int masses,
+                                                  int count) {
+    static const float kPows[] = { 1.f, 1.5f, 3.f, 2.f, 0.5f, 1.25f };
+    static const mss::LawKind kLaws[] = { mss::LawKind::Table, mss::LawKind::Power,   mss::LawKind::TLink,
+                                          mss::LawKind::Pluck, mss::LawKind::Bow,     mss::LawKind::Clipped,
+                                          mss::LawKind::Saturating };
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    std::uniform_int_distribution<int> any(0, masses - 1);
+    for (int j = 0; j < count; ++j) {
+        typename mss::Network<Dim, Real>::XLinkType l {};
+        const mss::LawKind law = kLaws[rng() % 7];
+        l.kind = int(law);
+        l.a = any(rng);
+        l.b = j % 13 == 5 ? l.a : any(rng);
+        l.c = -1;
+        l.K = 0.02f * u(rng);
+        l.D = 0.01f * u(rng);
+        l.pow = kPows[rng() % 6];
+        if (l.pow == 3.f)
+            l.K *= 0.1f;
+        l.L0 = 1.5f * u(rng);
+        l.lMin = mss::kDefaultMin;
+        l.lMax = mss::kDefaultMax;
+        if (rng() % 3 == 0) { // an active gate
+            l.lMin = Dim == 1 ? -1.f - u(rng) : 0.3f * u(rng);
+            l.lMax = Dim == 1 ? 1.f + u(rng) : 1.f + 5.f * u(rng);
+        }
+        switch (law) {
+        case mss::LawKind::Table:
+            l.p[0] = 0.5f + u(rng); // K's and D's scales
+            l.p[1] = 0.5f + u(rng);
+            if (net.numTables() == 2 && rng() % 3 != 0) {
+                l.kTable = 0;
+                l.kCount = 1 + int(rng() % 2); // 2: morphed between the two
+                l.morph = u(rng);
+                l.dTable = 1;
+                l.dCount = 1;
+            }
+            break;
+        case mss::LawKind::TLink:
+            for (int k = 0; k < 3; ++k)
+                l.p[k] = 0.2f + 0.8f * u(rng);
+            break;
+        case mss::LawKind::Pluck: l.p[0] = 0.5f + 3.f * u(rng); break;
+        case mss::LawKind::Bow:
+            l.p[0] = 0.01f + 0.2f * u(rng);
+            l.D = 0.05f * u(rng);
+            break;
+        case mss::LawKind::Clipped:
+            l.p[0] = 0.01f * u(rng);
+            l.p[1] = rng() % 2 ? 0.03f : 0.f;
+            break;
+        case mss::LawKind::Saturating: l.fMax = rng() % 3 ? 0.01f + 0.05f * u(rng) : 0.f; break;
+        default: break;
+        }
+        if (rng() % 4 == 0)
+            l.dOffset = 0.002f * (u(rng) - 0.5f);
+        if (law != mss::LawKind::Saturating && rng() % 4 == 0)
+            l.fMax = 0.01f + 0.02f * u(rng);
+        if (rng() % 6 == 0) {
+            l.creep = 0.01f * u(rng);
+            l.plastic = rng() % 2 ? 0.005f : 0.f;
+        }
+        if (rng() % 9 == 0)
+            l.breakLength = 2.f + 4.f * u(rng);
+        if (rng() % 9 == 0)
+            l.breakForce = 0.01f + 0.02f * u(rng);
+        l.active = rng() % 10 != 0;
+        l.lPrev = net.xLength(l);
+        net.addXLink(l);
+    }
+}
+
+// The one random model of these tests: masses and links (buildRandom), then NLlinks and
+// xlinks from their own streams, the step order and scheme.
+template <int Dim, typename Real> void buildModel(mss::Network<Dim, Real>& n, std::uint32_t seed, const Setup& setup,
+                                                  int masses, int links, int nl, int nx = 0) {
+    buildRandom(n, seed, masses, links, setup.string);
+    std::mt19937 rng(seed * 7919u);
+    addRandomNL(n, rng, masses, nl);
+    if (n.capacity().tables >= 2 && n.numTables() == 0) {
+        n.bindTable(n.addTable(0.f), kTableK, 8, 1);
+        n.bindTable(n.addTable(1.f), kTableD, 5, 1);
+    }
+    std::mt19937 xr(seed * 104729u);
+    addRandomX(n, xr, masses, nx);
+    n.setStepOrder(setup.order);
+    n.setScheme(setup.scheme, setup.substeps);
+}
+
 template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const Setup& setup) {
     const int masses = 48, startLinks = 110, cap = 200;
     std::vector<Kernel> kernels = { Kernel::Sse2 };
@@ -116,11 +248,7 @@ template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const 
         for (auto* n : nets)
             fn(n->net);
     };
-    all([&](mss::Network<Dim, Real>& n) {
-        buildRandom(n, seed, masses, startLinks, setup.string);
-        n.setStepOrder(setup.order);
-        n.setScheme(setup.scheme, setup.substeps);
-    });
+    all([&](mss::Network<Dim, Real>& n) { buildModel(n, seed, setup, masses, startLinks, 0); });
     ASSERT_EQ(ref.net.linkKernel(), Kernel::Scalar);
     static const float kZero = 0.f;
     mss::Signal silence { &kZero, 0 };
@@ -138,8 +266,7 @@ template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const 
         if (step == 1700) // rebuilt from nothing, as after pmpd's reset
             all([&](mss::Network<Dim, Real>& n) {
                 n.clear();
-                buildRandom(n, seed + 1, masses, startLinks / 2, setup.string);
-                n.setStepOrder(setup.order);
+                buildModel(n, seed + 1, setup, masses, startLinks / 2, 0);
             });
         all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
         for (std::size_t v = 0; v < nets.size(); ++v)
@@ -246,37 +373,6 @@ TEST(LinkKernel, SlicesAddInListOrder) {
 
 // ---- NLlinks (pmpd's nonlinear links: Pow, L0, Lmin, Lmax) through the two-pass kernel ----
 
-// Random NLlinks with Pow 1, 1.5 and 3 (and a few others), gates that cut some of them
-// off part of the time (1D: on the deformation, 2D/3D: on the length), next to linear
-// links, so each mass's sum crosses the two tiers.
-template <int Dim, typename Real> void addRandomNL(mss::Network<Dim, Real>& net, std::mt19937& rng, int masses,
-                                                   int count) {
-    static const float kPows[] = { 1.f, 1.5f, 3.f, 1.f, 1.5f, 3.f, 2.f, 0.5f };
-    std::uniform_real_distribution<float> k(0.f, 0.02f), d(0.f, 0.02f), l0(0.f, 1.5f), lo(0.f, 1.f),
-        hi(1.f, 6.f);
-    std::uniform_int_distribution<int> any(0, masses - 1);
-    for (int j = 0; j < count; ++j) {
-        int a = any(rng), b = any(rng);
-        if (j % 11 == 3)
-            b = a; // a mass to itself: L = 0
-        const float pw = kPows[rng() % 8];
-        const float K = pw == 3.f ? k(rng) * 0.1f : k(rng), L0 = l0(rng);
-        float lMin = mss::kDefaultMin, lMax = mss::kDefaultMax;
-        if (rng() % 3 != 0) { // an active gate
-            lMin = Dim == 1 ? -lo(rng) - 0.5f : lo(rng);
-            lMax = Dim == 1 ? lo(rng) + 0.5f : hi(rng);
-        }
-        const float store = Dim == 1 ? (net.position(0, a) - net.position(0, b)) - L0 : net.currentLength(a, b);
-        net.addNLLink(a, b, K, d(rng), pw, L0, lMin, lMax, store);
-    }
-}
-
-mss::Capacity capacityFor(int masses, int links, int nlLinks) {
-    mss::Capacity cap = capacityFor(masses, links);
-    cap.nlLinks = nlLinks;
-    return cap;
-}
-
 template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, const Setup& setup, int linkCount) {
     const int masses = 48, startNL = 120, cap = 260;
     std::vector<Kernel> kernels = { Kernel::Sse2 };
@@ -292,14 +388,7 @@ template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, cons
         for (auto* n : nets)
             fn(n->net);
     };
-    auto build = [&](mss::Network<Dim, Real>& n, std::uint32_t s, int links, int nl) {
-        buildRandom(n, s, masses, links, setup.string);
-        std::mt19937 rng(s * 7919u);
-        addRandomNL(n, rng, masses, nl);
-        n.setStepOrder(setup.order);
-        n.setScheme(setup.scheme, setup.substeps);
-    };
-    all([&](mss::Network<Dim, Real>& n) { build(n, seed, linkCount, startNL); });
+    all([&](mss::Network<Dim, Real>& n) { buildModel(n, seed, setup, masses, linkCount, startNL); });
     static const float kZero = 0.f;
     mss::Signal silence { &kZero, 0 };
     std::uint32_t editSeed = seed ^ 0x85ebca6bu;
@@ -319,7 +408,7 @@ template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, cons
         if (step == 1700) // rebuilt from nothing, as after pmpd's reset
             all([&](mss::Network<Dim, Real>& n) {
                 n.clear();
-                build(n, seed + 1, linkCount / 2, startNL / 2);
+                buildModel(n, seed + 1, setup, masses, linkCount / 2, startNL / 2);
             });
         all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
         for (std::size_t v = 0; v < nets.size(); ++v)
@@ -446,6 +535,172 @@ TEST(NLLinkKernel, FastPowersAreStdPow) {
         EXPECT_EQ(ok[i], 0);
 }
 
+// ---- xlinks (every law but the hinge) through the two-pass kernel ----
+
+// The xlinks' state the step changes (lPrev, force, L0 by creep, active and broken by
+// breaking), bit for bit.
+template <int Dim, typename Real> bool sameXLinks(const mss::Network<Dim, Real>& p, const mss::Network<Dim, Real>& q) {
+    if (p.numXLinks() != q.numXLinks())
+        return false;
+    for (int i = 0; i < p.numXLinks(); ++i) {
+        const auto &a = p.xlink(i), &b = q.xlink(i);
+        if (std::memcmp(&a.lPrev, &b.lPrev, sizeof a.lPrev) || std::memcmp(&a.force, &b.force, sizeof a.force)
+            || std::memcmp(&a.L0, &b.L0, sizeof a.L0) || a.active != b.active || a.broken != b.broken)
+            return false;
+    }
+    return true;
+}
+
+struct XCounts {
+    int broken = 0, gatedOut = 0, gatedIn = 0, laws[int(mss::LawKind::Count)] = {};
+};
+
+// Random networks with linear links, NLlinks and xlinks of every kernel law; xlinks
+// added, deleted, reconnected and switched on and off every 250 steps, the network
+// cleared and rebuilt at step 1700; every kernel variant against the scalar loop, state,
+// xlinks and the queue of broken links, after each of 3000 steps.
+template <int Dim, typename Real> void compareXKernels(std::uint32_t seed, const Setup& setup, int linkCount,
+                                                       int nlCount, XCounts& counts) {
+    const int masses = 48, startX = 150, cap = 400;
+    std::vector<Kernel> kernels = { Kernel::Sse2 };
+    if (mss::linkkernel::supported(Kernel::Avx2))
+        kernels.push_back(Kernel::Avx2);
+    const mss::Capacity capacity = capacityFor(masses + 8, cap, cap, cap);
+    Net<Dim, Real> ref(capacity, Kernel::Scalar);
+    std::vector<std::unique_ptr<Net<Dim, Real>>> nets;
+    for (Kernel k : kernels)
+        nets.emplace_back(new Net<Dim, Real>(capacity, k));
+    auto all = [&](auto fn) {
+        fn(ref.net);
+        for (auto& n : nets)
+            fn(n->net);
+    };
+    all([&](mss::Network<Dim, Real>& n) { buildModel(n, seed, setup, masses, linkCount, nlCount, startX); });
+    static const float kZero = 0.f;
+    mss::Signal silence { &kZero, 0 };
+    std::uint32_t editSeed = seed ^ 0x27d4eb2fu;
+    for (int step = 0; step < 3000; ++step) {
+        if (step % 250 == 125) {
+            ++editSeed;
+            all([&](mss::Network<Dim, Real>& n) {
+                std::mt19937 rng(editSeed);
+                if (n.numXLinks() + 6 <= cap)
+                    addRandomX(n, rng, masses, 6);
+                const int x = int(rng() % n.numXLinks());
+                n.removeXLink(x);
+                const int y = int(rng() % n.numXLinks()), m1 = int(rng() % masses), m2 = int(rng() % masses);
+                n.setXEnds(y, m1, m2);
+                for (int j = 0; j < 3; ++j) { // broken ones back on, others off
+                    const int z = int(rng() % n.numXLinks());
+                    n.setXActive(z, !n.xlink(z).active);
+                }
+            });
+        }
+        if (step == 1700) // rebuilt from nothing, as after pmpd's reset
+            all([&](mss::Network<Dim, Real>& n) {
+                n.clear();
+                buildModel(n, seed + 1, setup, masses, linkCount / 2, nlCount / 2, startX / 2);
+            });
+        all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
+        int want[64], got[64];
+        const int nw = ref.net.takeBroken(want, 64), lostW = ref.net.takeBrokenLost();
+        counts.broken += nw;
+        for (std::size_t v = 0; v < nets.size(); ++v) {
+            ASSERT_TRUE(sameState(ref.net, nets[v]->net))
+                << "kernel " << int(kernels[v]) << " differs from the scalar loop at step " << step;
+            ASSERT_TRUE(sameXLinks(ref.net, nets[v]->net))
+                << "kernel " << int(kernels[v]) << ": xlinks differ from the scalar loop's at step " << step;
+            const int ng = nets[v]->net.takeBroken(got, 64), lostG = nets[v]->net.takeBrokenLost();
+            ASSERT_EQ(nw, ng) << "step " << step;
+            ASSERT_EQ(lostW, lostG);
+            for (int j = 0; j < nw; ++j)
+                ASSERT_EQ(want[j], got[j]) << "broken queue, step " << step;
+        }
+        if (step % 100 == 0)
+            for (int i = 0; i < ref.net.numXLinks(); ++i) {
+                const auto& l = ref.net.xlink(i);
+                if (!l.active)
+                    continue;
+                const bool in = l.lPrev >= l.lMin && l.lPrev < l.lMax && l.lPrev != 0;
+                (in ? counts.gatedIn : counts.gatedOut) += 1;
+                if (in && l.force != 0)
+                    ++counts.laws[l.kind];
+            }
+    }
+    EXPECT_TRUE(movingAndFinite(ref.net));
+}
+
+template <typename T> class XLinkKernel : public ::testing::Test {};
+TYPED_TEST_SUITE(XLinkKernel, Cases);
+
+// Each law acts (a force that is not 0, inside the gate), some links break, the gates
+// cut some off.
+template <int Dim, typename Real>
+void expectEveryLaw(std::uint32_t seed, const Setup& setup, int linkCount, int nlCount) {
+    XCounts c;
+    compareXKernels<Dim, Real>(seed, setup, linkCount, nlCount, c);
+    EXPECT_GT(c.broken, 0);
+    EXPECT_GT(c.gatedOut, 50);
+    EXPECT_GT(c.gatedIn, 500);
+    for (mss::LawKind k : { mss::LawKind::Table, mss::LawKind::Power, mss::LawKind::TLink, mss::LawKind::Pluck,
+                            mss::LawKind::Bow, mss::LawKind::Clipped, mss::LawKind::Saturating })
+        EXPECT_GT(c.laws[int(k)], 20) << "law " << int(k);
+}
+
+TYPED_TEST(XLinkKernel, PmpdStepMatchesScalarLoop) {
+    for (std::uint32_t seed : { 1u, 2u })
+        expectEveryLaw<TypeParam::kDim, typename TypeParam::Real>(seed, kPmpd, 110, 60);
+}
+
+TYPED_TEST(XLinkKernel, XLinksAloneMatchScalarLoop) {
+    expectEveryLaw<TypeParam::kDim, typename TypeParam::Real>(4u, kPmpd, 0, 0);
+}
+
+TYPED_TEST(XLinkKernel, ControlOrderMatchesScalarLoop) {
+    expectEveryLaw<TypeParam::kDim, typename TypeParam::Real>(7u, kControl, 110, 60);
+}
+
+TYPED_TEST(XLinkKernel, VelocityDampingMatchesScalarLoop) {
+    // Verlet: two force evaluations per step, creep weighted by each one's share
+    expectEveryLaw<TypeParam::kDim, typename TypeParam::Real>(11u, kVerlet, 110, 60);
+}
+
+TYPED_TEST(XLinkKernel, StringWithXLinksMatchesScalarLoop) {
+    expectEveryLaw<TypeParam::kDim, typename TypeParam::Real>(5u, kString, 0, 0);
+}
+
+// A 2D network with a hinge takes the scalar loop for all its xlinks (the kernel has no
+// hinge): the same samples, and the kernel comes back when the hinge is deleted.
+TEST(XLinkKernel, HingeKeepsScalarLoopThenKernelReturns) {
+    Net<2, float> ref(capacityFor(56, 400, 400, 400), Kernel::Scalar), ker(capacityFor(56, 400, 400, 400), Kernel::Sse2);
+    for (auto* n : { &ref.net, &ker.net }) {
+        buildModel(*n, 3u, kPmpd, 48, 60, 20, 80);
+        mss::XLink h {};
+        h.kind = int(mss::LawKind::Hinge);
+        h.a = 1;
+        h.b = 2;
+        h.c = 3;
+        h.K = 0.01f;
+        h.pow = 1.f;
+        h.lMin = -10.f;
+        h.lMax = 10.f;
+        h.active = 1;
+        h.lPrev = n->xLength(h);
+        ASSERT_GE(n->addXLink(h), 0);
+    }
+    static const float kZero = 0.f;
+    mss::Signal silence { &kZero, 0 };
+    for (int step = 0; step < 600; ++step) {
+        if (step == 300)
+            for (auto* n : { &ref.net, &ker.net })
+                n->removeXLink(n->numXLinks() - 1);
+        ref.net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        ker.net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        ASSERT_TRUE(sameState(ref.net, ker.net)) << step;
+        ASSERT_TRUE(sameXLinks(ref.net, ker.net)) << step;
+    }
+}
+
 // ---- live structure (issue 16 item 2): edits while playing ----
 //
 // A model played while masses, links, NLlinks and xlinks are added and masses (with the
@@ -460,6 +715,8 @@ TEST(NLLinkKernel, FastPowersAreStdPow) {
 template <int Dim, typename Real> void copyBuiltAtOnce(const mss::Network<Dim, Real>& from,
                                                        mss::Network<Dim, Real>& to) {
     to.clear();
+    for (int t = 0; t < from.numTables(); ++t)
+        to.bindTable(to.addTable(from.table(t).source), from.table(t).data, from.table(t).size, from.table(t).stride);
     to.setStepOrder(from.stepOrder());
     to.setScheme(from.scheme(), from.substeps());
     for (int m = 0; m < from.numMasses(); ++m) {
@@ -503,7 +760,8 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
     const int masses = bigMasses ? bigMasses : 40;
     const int links = bigMasses ? 3 * bigMasses : 100, nl = bigMasses ? bigMasses : 60;
     mss::Capacity cap = capacityFor(masses + 40, links + 2400, nl + 400); // room for the burst
-    cap.xLinks = 64;
+    cap.xLinks = 200;
+    cap.tables = 2;
     std::vector<Kernel> kernels = { Kernel::Sse2 };
     if (mss::linkkernel::supported(Kernel::Avx2))
         kernels.push_back(Kernel::Avx2);
@@ -518,15 +776,7 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
         for (auto& n : live)
             fn(n->net);
     };
-    all([&](mss::Network<Dim, Real>& n) {
-        buildRandom(n, seed, masses, links, setup.string);
-        std::mt19937 rng(seed * 7919u);
-        addRandomNL(n, rng, masses, nl);
-        for (int j = 0; j < 6; ++j)
-            n.addXLink(powerXLink(n, j, j + 7, 0.02f, 0.001f, 0.5f));
-        n.setStepOrder(setup.order);
-        n.setScheme(setup.scheme, setup.substeps);
-    });
+    all([&](mss::Network<Dim, Real>& n) { buildModel(n, seed, setup, masses, links, nl, 30); });
     auto rebuildFresh = [&] {
         for (std::size_t v = 0; v < live.size(); ++v)
             copyBuiltAtOnce(live[v]->net, fresh[v]->net);
@@ -568,13 +818,19 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
                     }
                 } else if (kind == 3) { // NLlinks
                     addRandomNL(n, rng, nm, 4);
-                } else { // xlinks: one added, one deleted (pmpd's delLink)
+                } else { // xlinks: added (every law), one deleted (pmpd's delLink), one
+                         // reconnected (setEnd), one switched on or off (setActive)
                     const int a = int(rng() % nm), b = int(rng() % nm);
                     n.addXLink(powerXLink(n, a, b, 0.01f, 0.f, 0.3f));
+                    addRandomX(n, rng, nm, 2);
                     if (n.numXLinks() > 3) {
                         const int x = int(rng() % n.numXLinks());
                         if (!n.deletionBlocker(1, x) && n.removeXLink(x) && &n == &ref.net)
                             ++removedX;
+                        const int y = int(rng() % n.numXLinks()), m1 = int(rng() % nm), m2 = int(rng() % nm);
+                        n.setXEnds(y, m1, m2);
+                        const int z = int(rng() % n.numXLinks());
+                        n.setXActive(z, !n.xlink(z).active);
                     }
                 }
             });
@@ -593,11 +849,7 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
         if (step == steps / 2) // rebuilt from nothing, as after pmpd's reset
             all([&](mss::Network<Dim, Real>& n) {
                 n.clear();
-                buildRandom(n, seed + 1, masses, links / 2, setup.string);
-                std::mt19937 rng(seed * 31u);
-                addRandomNL(n, rng, masses, nl / 2);
-                n.setStepOrder(setup.order);
-                n.setScheme(setup.scheme, setup.substeps);
+                buildModel(n, seed + 1, setup, masses, links / 2, nl / 2, 15);
             });
         if (step == steps / 2)
             rebuildFresh();

@@ -1,0 +1,338 @@
+// MSS engine: pass 1 of the xlinks' two-pass kernel (issue 16 item 1, the third tier),
+// one kernel per law (mss_laws.hpp), feeding the same pass 2 as the linear links and
+// NLlinks (linkkernel::accumulate on the xlinks' own incidence).
+//
+// The operations are those of Network::xLinkForces, in its order, link by link (the
+// one-link-at-a-time loop, kept as Kernel::Scalar): d = x_a - x_b, L = |d| (pmpd's
+// sqrt((dy*dy + dx*dx) + dz*dz), exactly rounded; 1D the signed d), rate L - Lprev, the
+// gate Lmin <= L < Lmax and L != 0, the velocity rate (0 + d_0 dv_0 + ...) / L, the
+// law's force, the force bound, breaking and creep (mss_laws.hpp), then the shares
+// (f_a -= F d_k / L is f_a + (-(F d_k) u), exactly). An inactive link, a link outside
+// its gate and a link that breaks add -0, which leaves every sum as it is; an inactive
+// link keeps its lPrev and force.
+//
+// The xlinks are plain structs (XLinkT, filled field by field by the commands and the
+// model format), so each kernel takes its links in chunks of kXChunk: a gather of the
+// fields it reads into arrays (scalar), the geometry (gathers of the positions,
+// vectorised), the law (vectorised where the law is arithmetic: Power and TLink with
+// Pow 1, or in float Pow 0.5, 1.5, 2, 3 through the rounding check of the NLlinks; Pluck,
+// Clipped, Bow; one link at a time where it calls std::pow, std::tanh or reads tables),
+// the force bound and the shares (vectorised, stored contiguously: a law's links have
+// consecutive share slots, Network::rebuildXKernel), then breaking and creep (scalar,
+// only in a chunk where some link has them) and the write-back of lPrev and force.
+// Links that break are marked in `broke` (by link index): Network queues them in link
+// order, as the scalar loop does.
+#pragma once
+
+#include "mss_laws.hpp"
+#include "mss_linkkernel.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+namespace mss {
+namespace linkkernel {
+
+template <int Dim, typename Real> struct XPassArgs {
+    int n;                   // links of this law
+    const std::int32_t* idx; // their link indices, ascending
+    int slot0;               // their share slots: slot0 .. slot0 + n
+    XLinkT<Real>* links;
+    const Table* tables;
+    const Real* x[Dim];
+    const Real* v[Dim];
+    Real* shareA[Dim]; // mass a's share of slot s: shareA[k][s]; b's: shareB[k][s]
+    Real* shareB[Dim];
+    Real lifeWeight;         // creep's share per force evaluation (Network::mLifeWeight)
+    std::int32_t* broke;     // per link index: set to 1 when the link breaks
+    int* brokeCount;         // incremented for each
+};
+
+constexpr int kXChunk = 64;
+
+// law::damping, branch-free (the same value: both forms are computed, one is kept).
+template <typename Real> MSS_ALWAYS_INLINE Real xDamping(float D, Real rate, float v0) {
+    const Real lin = D * rate;
+    const Real m = D * (std::fabs(rate) - v0);
+    const Real off = rate == 0 ? Real(0) : (rate > 0 ? m : -m);
+    return v0 == 0.f ? lin : off;
+}
+
+// law::power's magnitude, m = pow(|z|, p) rounded to Real, without std::pow where that
+// gives the same number: p == 1 (pow(y, 1) is y: linkkernel's NLlink tests), and in float
+// p = 0.5, 1.5, 2, 3 in double with the NLlinks' rounding check (nlFastPowers, here with
+// K = 1: pmpd's m is pow() rounded once to float). ok[j] = 0 where std::pow must give it.
+template <typename Real>
+MSS_ALWAYS_INLINE void xFastPowers(const int n, const Real* __restrict e, const float* __restrict pw,
+                                   Real* __restrict mag, std::int32_t* __restrict ok) {
+    for (int i = 0; i < n; ++i) {
+        const float p = pw[i];
+        const Real y = std::fabs(e[i]);
+        if constexpr (sizeof(Real) != sizeof(float)) {
+            mag[i] = y;
+            ok[i] = p == 1.f;
+        } else {
+            const double yd = static_cast<double>(y);
+            const double s = std::sqrt(yd), y2 = yd * yd;
+            const double P = p == 1.5f ? yd * s : p == 2.f ? y2 : p == 3.f ? y2 * yd : s;
+            const bool known = p == 1.5f || p == 2.f || p == 3.f || p == 0.5f;
+            const double m = std::fabs(P) * 0x1p-44;
+            const float lo = static_cast<float>(P - m), hi = static_cast<float>(P + m), f = static_cast<float>(P);
+            ok[i] = p == 1.f || (known && lo == hi) ? 1 : 0;
+            mag[i] = p == 1.f ? y : f;
+        }
+    }
+}
+
+template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void xPass(const XPassArgs<Dim, Real>& p) {
+    constexpr int C = kXChunk;
+    constexpr bool kPower = Law == int(LawKind::Power) || Law == int(LawKind::TLink);
+    constexpr bool kBow = Law == int(LawKind::Bow);
+    alignas(64) std::int32_t A[C], B[C], act[C], life[C], in[C], ok[C];
+    alignas(64) float K[C], D[C], L0[C], lMin[C], lMax[C], dOff[C], fMax[C], p0[C], p1[C], pw[C], tp[3][C];
+    alignas(64) Real lp[C], d[3][C], L[C], rate[C], F[C], nrm[C], e[C], mag[C];
+    const Real* __restrict x0 = p.x[0];
+    const Real* __restrict x1 = p.x[Dim > 1 ? 1 : 0];
+    const Real* __restrict x2 = p.x[Dim - 1];
+    const Real* __restrict v0 = p.v[0];
+    const Real* __restrict v1 = p.v[Dim > 1 ? 1 : 0];
+    const Real* __restrict v2 = p.v[Dim - 1];
+    for (int c0 = 0; c0 < p.n; c0 += C) {
+        const int m = p.n - c0 < C ? p.n - c0 : C;
+        const std::int32_t* idx = p.idx + c0;
+        int anyLife = 0;
+        for (int j = 0; j < m; ++j) { // the fields, from the structs
+            const XLinkT<Real>& l = p.links[idx[j]];
+            A[j] = l.a;
+            B[j] = l.b;
+            act[j] = l.active;
+            lp[j] = l.lPrev;
+            K[j] = l.K;
+            D[j] = l.D;
+            L0[j] = l.L0;
+            lMin[j] = l.lMin;
+            lMax[j] = l.lMax;
+            dOff[j] = l.dOffset;
+            fMax[j] = l.fMax;
+            p0[j] = l.p[0];
+            p1[j] = l.p[1];
+            pw[j] = l.pow;
+            if (Law == int(LawKind::TLink))
+                for (int k = 0; k < Dim; ++k)
+                    tp[k][j] = l.p[k];
+            life[j] = l.breakLength > 0.f || l.breakForce > 0.f || l.creep != 0.f;
+            anyLife |= life[j] & act[j];
+        }
+        for (int j = 0; j < m; ++j) { // the geometry (xLinkForces's, in its order)
+            const int a = A[j], b = B[j];
+            const Real q0 = x0[a] - x0[b];
+            Real q1 = 0, q2 = 0, Lj;
+            if (Dim == 1) {
+                Lj = q0;
+            } else {
+                q1 = x1[a] - x1[b];
+                Real q = q1 * q1 + q0 * q0; // pmpd's order: y, x, then z
+                if (Dim == 3) {
+                    q2 = x2[a] - x2[b];
+                    q = q + q2 * q2;
+                }
+                Lj = std::sqrt(q);
+            }
+            d[0][j] = q0;
+            d[1][j] = q1;
+            d[2][j] = q2;
+            L[j] = Lj;
+            Real r = Lj - lp[j];
+            in[j] = act[j] && Lj >= lMin[j] && Lj < lMax[j] && Lj != 0;
+            if (Velocity || kBow) {
+                const Real w0 = v0[a] - v0[b];
+                const Real w1 = Dim > 1 ? v1[a] - v1[b] : Real(0);
+                const Real w2 = Dim == 3 ? v2[a] - v2[b] : Real(0);
+                if (Velocity) {
+                    Real s = 0;
+                    s += q0 * w0;
+                    if (Dim > 1)
+                        s += q1 * w1;
+                    if (Dim == 3)
+                        s += q2 * w2;
+                    r = s / Lj; // 1D: d = L, so v_a - v_b
+                }
+                if (kBow) { // friction along the relative velocity, not along the link
+                    d[0][j] = w0;
+                    d[1][j] = w1;
+                    d[2][j] = w2;
+                    Real q = w1 * w1 + w0 * w0;
+                    if (Dim == 3)
+                        q = q + w2 * w2;
+                    nrm[j] = Dim == 1 ? w0 : std::sqrt(q);
+                }
+            }
+            rate[j] = r;
+            e[j] = Lj - L0[j];
+        }
+        // the law
+        if constexpr (kPower) {
+            xFastPowers<Real>(m, e, pw, mag, ok);
+            for (int j = 0; j < m; ++j)
+                if (in[j] && !ok[j])
+                    mag[j] = static_cast<Real>(
+                        std::pow(static_cast<double>(e[j] > 0 ? e[j] : -e[j]), static_cast<double>(pw[j])));
+            for (int j = 0; j < m; ++j) {
+                const Real km = Real(K[j]) * mag[j];
+                F[j] = xDamping<Real>(D[j], rate[j], dOff[j]) + (e[j] > 0 ? km : -km);
+            }
+        } else if constexpr (Law == int(LawKind::Pluck)) {
+            for (int j = 0; j < m; ++j) {
+                const float scale = p0[j];
+                const Real ej = L[j], ae = std::fabs(ej);
+                const Real f1 = K[j] * ej;
+                const Real f2 = K[j] * ((ej > 0 ? 0.5f : -0.5f) * scale - ej);
+                const Real f = ae <= scale * 0.5f ? f1 : (ae <= scale ? f2 : Real(0));
+                F[j] = f + xDamping<Real>(D[j], rate[j], dOff[j]);
+            }
+        } else if constexpr (Law == int(LawKind::Clipped)) {
+            for (int j = 0; j < m; ++j) {
+                const Real ej = e[j];
+                const Real k = K[j] + p0[j] * ej * ej;
+                const Real kc = p1[j] > 0.f && k > p1[j] ? Real(p1[j]) : k;
+                F[j] = ej * kc + xDamping<Real>(D[j], rate[j], dOff[j]);
+            }
+        } else if constexpr (kBow) {
+            for (int j = 0; j < m; ++j) {
+                const float scale = p0[j];
+                const Real s = nrm[j], as = std::fabs(s);
+                const Real mid = (scale / 3.f) * D[j] - (D[j] / 4.f) * as;
+                const Real f = as < scale / 3.f ? D[j] * s : (as < scale ? (s > 0 ? mid : -mid) : Real(0));
+                F[j] = f;
+            }
+        } else if constexpr (Law == int(LawKind::Saturating)) {
+            for (int j = 0; j < m; ++j) {
+                if (!in[j]) {
+                    F[j] = 0;
+                    continue;
+                }
+                const Real ej = e[j];
+                const Real spring = fMax[j] > 0.f ? fMax[j] * std::tanh(K[j] * ej / fMax[j]) : K[j] * ej;
+                F[j] = spring + law::damping(D[j], rate[j], dOff[j]);
+            }
+        } else { // Table
+            for (int j = 0; j < m; ++j)
+                F[j] = in[j] ? law::tableLaw(p.links[idx[j]], p.tables, L[j], rate[j]) : Real(0);
+        }
+        // the force bound, then the shares
+        const int s0 = p.slot0 + c0;
+        for (int j = 0; j < m; ++j) {
+            Real f = F[j];
+            if (Law != int(LawKind::Saturating)) {
+                const float fm = fMax[j];
+                const Real c = f > fm ? Real(fm) : (f < -fm ? Real(-fm) : f);
+                f = fm > 0.f ? c : f;
+            }
+            F[j] = f;
+        }
+        if constexpr (Dim == 1) {
+            Real* __restrict sa = p.shareA[0] + s0;
+            Real* __restrict sb = p.shareB[0] + s0;
+            for (int j = 0; j < m; ++j) {
+                const Real f = F[j];
+                sa[j] = in[j] ? -f : -Real(0); // f[a] -= F is f[a] + (-F), exactly
+                sb[j] = in[j] ? f : -Real(0);
+            }
+        } else {
+            Real* __restrict sa0 = p.shareA[0] + s0;
+            Real* __restrict sb0 = p.shareB[0] + s0;
+            Real* __restrict sa1 = p.shareA[1] + s0;
+            Real* __restrict sb1 = p.shareB[1] + s0;
+            Real* __restrict sa2 = p.shareA[Dim - 1] + s0;
+            Real* __restrict sb2 = p.shareB[Dim - 1] + s0;
+            for (int j = 0; j < m; ++j) {
+                const Real nj = kBow ? nrm[j] : L[j];
+                const Real nonzero = nj != 0 ? Real(1) : Real(0);
+                const Real u = 1 / (nj + (Real(1) - nonzero)); // 1 / norm where it is not 0
+                const bool live = in[j] && nj != 0;
+                Real F0 = (F[j] * d[0][j]) * u;
+                Real F1 = (F[j] * d[1][j]) * u;
+                if (Law == int(LawKind::TLink)) { // component-wise, as pmpd (quirk Q-C6)
+                    F0 = F0 * tp[0][j];
+                    F1 = F1 * tp[1][j];
+                }
+                sa0[j] = live ? -F0 : -Real(0);
+                sb0[j] = live ? F0 : -Real(0);
+                sa1[j] = live ? -F1 : -Real(0);
+                sb1[j] = live ? F1 : -Real(0);
+                if (Dim == 3) {
+                    Real F2 = (F[j] * d[2][j]) * u;
+                    if (Law == int(LawKind::TLink))
+                        F2 = F2 * tp[2][j];
+                    sa2[j] = live ? -F2 : -Real(0);
+                    sb2[j] = live ? F2 : -Real(0);
+                }
+            }
+        }
+        if (anyLife) // breaking and creep (Network::linkLife), one link at a time
+            for (int j = 0; j < m; ++j) {
+                if (!(life[j] && in[j]))
+                    continue;
+                XLinkT<Real>& l = p.links[idx[j]];
+                const Real Lj = L[j], f = F[j];
+                if ((l.breakLength > 0.f && std::fabs(Lj) > l.breakLength)
+                    || (l.breakForce > 0.f && std::fabs(f) > l.breakForce)) {
+                    l.active = 0;
+                    l.broken = 1;
+                    p.broke[idx[j]] = 1;
+                    ++*p.brokeCount;
+                    in[j] = 0; // its force: 0
+                    for (int k = 0; k < Dim; ++k)
+                        p.shareA[k][s0 + j] = p.shareB[k][s0 + j] = -Real(0);
+                    continue;
+                }
+                if (l.creep != 0.f && (!(l.plastic > 0.f) || std::fabs(f) > l.plastic)) {
+                    const Real c = p.lifeWeight == 1 ? Real(l.creep) : l.creep * p.lifeWeight;
+                    l.L0 = float(l.L0 + c * (Lj - l.L0));
+                }
+            }
+        for (int j = 0; j < m; ++j) { // lPrev and force, of the active links
+            if (!act[j])
+                continue;
+            XLinkT<Real>& l = p.links[idx[j]];
+            l.lPrev = L[j];
+            l.force = in[j] ? F[j] : Real(0);
+        }
+    }
+}
+
+template <int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void xPassLaw(LawKind law, const XPassArgs<Dim, Real>& p) {
+    switch (law) {
+    case LawKind::Table: return xPass<int(LawKind::Table), Dim, Real, Velocity>(p);
+    case LawKind::Power: return xPass<int(LawKind::Power), Dim, Real, Velocity>(p);
+    case LawKind::TLink: return xPass<int(LawKind::TLink), Dim, Real, Velocity>(p);
+    case LawKind::Pluck: return xPass<int(LawKind::Pluck), Dim, Real, Velocity>(p);
+    case LawKind::Bow: return xPass<int(LawKind::Bow), Dim, Real, Velocity>(p);
+    case LawKind::Clipped: return xPass<int(LawKind::Clipped), Dim, Real, Velocity>(p);
+    case LawKind::Saturating: return xPass<int(LawKind::Saturating), Dim, Real, Velocity>(p);
+    default: return; // hinges: Network's scalar loop
+    }
+}
+
+template <int Dim, typename Real, bool Velocity> void xPassSse2(LawKind law, const XPassArgs<Dim, Real>& p) {
+    xPassLaw<Dim, Real, Velocity>(law, p);
+}
+
+#if MSS_LINK_X86_DISPATCH
+template <int Dim, typename Real, bool Velocity>
+__attribute__((target("avx2"))) void xPassAvx2(LawKind law, const XPassArgs<Dim, Real>& p) {
+    xPassLaw<Dim, Real, Velocity>(law, p);
+}
+#endif
+
+template <int Dim, typename Real, bool Velocity> void xPass(Kernel k, LawKind law, const XPassArgs<Dim, Real>& p) {
+#if MSS_LINK_X86_DISPATCH
+    if (k == Kernel::Avx2)
+        return xPassAvx2<Dim, Real, Velocity>(law, p);
+#endif
+    (void)k;
+    xPassSse2<Dim, Real, Velocity>(law, p);
+}
+
+} // namespace linkkernel
+} // namespace mss
