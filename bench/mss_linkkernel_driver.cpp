@@ -11,7 +11,9 @@
 // link ends per mass on average), 200 masses in 2D linked all to all (19,900 links, the
 // size of examples/emergence.scd, with linear links), and the 2D 32 x 32 mesh with NLlinks
 // instead of links (Pow 1.5, the scene, and Pow 1; gates open; the time split
-// then gives links and masses for every kernel). K = 0.1,
+// then gives links and masses for every kernel), and xlinks instead of links on the 32 x 32
+// mesh (pmpd's `link`, the Power law, Pow 1.5 and 1; six laws in turn: Power, Pluck,
+// Clipped, TLink, Bow, Saturating) and the 16^3 lattice (Power, Pow 1). K = 0.1,
 // D = 0.001, masses 1, a random start of +-0.1 around the grid. Each kernel steps the
 // same scene; the driver checks their final states are bit-identical.
 // For each scene and kernel it prints ns per mass per sample and per link per sample
@@ -48,6 +50,8 @@ struct SceneSpec {
     bool allToAll = false; // with random: every pair linked once
     float k = 0.1f;        // the links' K (199 links per mass need a small one to stay stable)
     float nlPow = 0.f;     // > 0: the links are NLlinks with this Pow (gates open), not linear links
+    int xLaw = -1;         // >= 0: the links are xlinks of this law (mss::LawKind; Count: the laws in turn)
+    float xPow = 1.f;      // their Pow (Power, TLink)
 };
 
 struct Link {
@@ -61,12 +65,16 @@ struct Geometry {
     int masses = 0;
     float k = 0.1f;
     float nlPow = 0.f;
+    int xLaw = -1;
+    float xPow = 1.f;
 };
 
 Geometry makeGeometry(const SceneSpec& s) {
     Geometry g;
     g.k = s.k;
     g.nlPow = s.nlPow;
+    g.xLaw = s.xLaw;
+    g.xPow = s.xPow;
     std::mt19937 rng(12345);
     std::uniform_real_distribution<float> jitter(-0.1f, 0.1f);
     if (s.random) {
@@ -133,16 +141,37 @@ template <int Dim> struct Net {
     Net(const Geometry& g, Kernel kernel, bool withLinks) {
         mss::Capacity cap;
         cap.masses = g.masses;
-        (g.nlPow > 0.f ? cap.nlLinks : cap.links) = int(g.links.size());
+        (g.xLaw >= 0 ? cap.xLinks : g.nlPow > 0.f ? cap.nlLinks : cap.links) = int(g.links.size());
         memory.resize(mss::Network<Dim, float>::bytesNeeded(cap));
         if (!net.init(memory.data(), memory.size(), cap))
             std::abort();
         net.setLinkKernel(kernel);
         for (int m = 0; m < g.masses; ++m)
             net.addMass(g.fixed[m] ? 0.f : 1.f, &g.x[std::size_t(m) * Dim]);
+        static const mss::LawKind kLaws[] = { mss::LawKind::Power, mss::LawKind::Pluck, mss::LawKind::Clipped,
+                                              mss::LawKind::TLink, mss::LawKind::Bow, mss::LawKind::Saturating };
+        int j = 0;
         if (withLinks)
             for (const Link& l : g.links)
-                if (g.nlPow > 0.f)
+                if (g.xLaw >= 0) { // pmpd's `link` and the other laws, gates open
+                    typename mss::Network<Dim, float>::XLinkType x {};
+                    x.kind = g.xLaw == int(mss::LawKind::Count) ? int(kLaws[j++ % 6]) : g.xLaw;
+                    x.a = l.a;
+                    x.b = l.b;
+                    x.c = -1;
+                    x.K = g.k;
+                    x.D = 0.001f;
+                    x.pow = g.xPow;
+                    x.L0 = 1.f;
+                    x.lMin = Dim == 1 ? mss::kDefaultMin : 0.f;
+                    x.lMax = mss::kDefaultMax;
+                    x.p[0] = x.p[1] = x.p[2] = x.kind == int(mss::LawKind::TLink) ? 0.7f : 4.f; // scales, factors
+                    x.p[1] = x.kind == int(mss::LawKind::Clipped) ? 1.f : x.p[1];               // Kmax
+                    x.fMax = x.kind == int(mss::LawKind::Saturating) ? 1.f : 0.f;
+                    x.active = 1;
+                    x.lPrev = net.xLength(x);
+                    net.addXLink(x);
+                } else if (g.nlPow > 0.f)
                     net.addNLLink(l.a, l.b, g.k, 0.001f, g.nlPow, 1.f, mss::kDefaultMin, mss::kDefaultMax,
                                   net.currentLength(l.a, l.b));
                 else
@@ -304,7 +333,7 @@ template <int Dim> void runScene(const SceneSpec& s, double work, int reps) {
                                                                         : "yes (diverged)";
         std::printf("| %s | %d | %d | %s | %.2f | %.2f | %.2fx | %s |", s.name.c_str(), nm, nl, kernelName(k), tk / nm,
                     tk / nl, tScalar / tk, same);
-        if (k == Kernel::Scalar || g.nlPow > 0.f) { // (pass times: the linear links' kernel only)
+        if (k == Kernel::Scalar || g.nlPow > 0.f || g.xLaw >= 0) { // (pass times: the linear links' kernel only)
             std::printf(" links %.2f, masses %.2f |\n", (tk - tMasses) / nl, tMasses / nm);
         } else {
             const PassTimes p = timePasses(nets[v]->net, k, samples, reps);
@@ -331,6 +360,10 @@ int main(int argc, char** argv) {
         { "2D random 1000x3", 2, 1000, true }, { "2D all-to-all 200", 2, 200, true, true, 0.002f },
         { "2D NLlink mesh 32x32 Pow 1.5", 2, 32, false, false, 0.1f, 1.5f },
         { "2D NLlink mesh 32x32 Pow 1", 2, 32, false, false, 0.1f, 1.f },
+        { "2D xlink mesh 32x32 Power Pow 1.5", 2, 32, false, false, 0.1f, 0.f, int(mss::LawKind::Power), 1.5f },
+        { "2D xlink mesh 32x32 Power Pow 1", 2, 32, false, false, 0.1f, 0.f, int(mss::LawKind::Power), 1.f },
+        { "2D xlink mesh 32x32 six laws", 2, 32, false, false, 0.1f, 0.f, int(mss::LawKind::Count), 1.f },
+        { "3D xlink lattice 16^3 Power Pow 1", 3, 16, false, false, 0.1f, 0.f, int(mss::LawKind::Power), 1.f },
     };
     for (const SceneSpec& s : scenes) {
         if (argc > 3 && s.name.find(argv[3]) == std::string::npos)

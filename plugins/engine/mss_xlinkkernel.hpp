@@ -29,6 +29,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 namespace mss {
 namespace linkkernel {
@@ -50,12 +52,31 @@ template <int Dim, typename Real> struct XPassArgs {
 
 constexpr int kXChunk = 64;
 
+// Comparisons that raise no exception (the values of <, <=, >).
+template <typename A, typename B> MSS_ALWAYS_INLINE bool qLess(A a, B b) { return __builtin_isless(a, b); }
+template <typename A, typename B> MSS_ALWAYS_INLINE bool qLessEq(A a, B b) { return __builtin_islessequal(a, b); }
+template <typename A, typename B> MSS_ALWAYS_INLINE bool qGreater(A a, B b) { return __builtin_isgreater(a, b); }
+
+// c ? a : b on the bits: GCC 12 (with -ftrapping-math, the default) vectorises no loop
+// with two floating-point selects in it, and it does vectorise this. The same number.
+template <typename R> MSS_ALWAYS_INLINE R blend(bool c, R a, R b) {
+    using T = std::conditional_t<sizeof(R) == 4, std::uint32_t, std::uint64_t>;
+    T x, y;
+    std::memcpy(&x, &a, sizeof x);
+    std::memcpy(&y, &b, sizeof y);
+    const T mask = T(0) - T(c);
+    const T z = (x & mask) | (y & ~mask);
+    R r;
+    std::memcpy(&r, &z, sizeof r);
+    return r;
+}
+
 // law::damping, branch-free (the same value: both forms are computed, one is kept).
 template <typename Real> MSS_ALWAYS_INLINE Real xDamping(float D, Real rate, float v0) {
     const Real lin = D * rate;
     const Real m = D * (std::fabs(rate) - v0);
-    const Real off = rate == 0 ? Real(0) : (rate > 0 ? m : -m);
-    return v0 == 0.f ? lin : off;
+    const Real off = blend(rate == 0, Real(0), blend(qGreater(rate, Real(0)), m, -m));
+    return blend(v0 == 0.f, lin, off);
 }
 
 // law::power's magnitude, m = pow(|z|, p) rounded to Real, without std::pow where that
@@ -74,12 +95,12 @@ MSS_ALWAYS_INLINE void xFastPowers(const int n, const Real* __restrict e, const 
         } else {
             const double yd = static_cast<double>(y);
             const double s = std::sqrt(yd), y2 = yd * yd;
-            const double P = p == 1.5f ? yd * s : p == 2.f ? y2 : p == 3.f ? y2 * yd : s;
-            const bool known = p == 1.5f || p == 2.f || p == 3.f || p == 0.5f;
+            const double P = blend(p == 1.5f, yd * s, blend(p == 2.f, y2, blend(p == 3.f, y2 * yd, s)));
+            const bool known = (p == 1.5f) | (p == 2.f) | (p == 3.f) | (p == 0.5f);
             const double m = std::fabs(P) * 0x1p-44;
             const float lo = static_cast<float>(P - m), hi = static_cast<float>(P + m), f = static_cast<float>(P);
-            ok[i] = p == 1.f || (known && lo == hi) ? 1 : 0;
-            mag[i] = p == 1.f ? y : f;
+            ok[i] = (p == 1.f) | (known & (lo == hi));
+            mag[i] = blend(p == 1.f, y, f);
         }
     }
 }
@@ -143,7 +164,7 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
             d[2][j] = q2;
             L[j] = Lj;
             Real r = Lj - lp[j];
-            in[j] = act[j] && Lj >= lMin[j] && Lj < lMax[j] && Lj != 0;
+            in[j] = (act[j] != 0) & !qLess(Lj, Real(lMin[j])) & qLess(Lj, Real(lMax[j])) & (Lj != 0);
             if (Velocity || kBow) {
                 const Real w0 = v0[a] - v0[b];
                 const Real w1 = Dim > 1 ? v1[a] - v1[b] : Real(0);
@@ -179,22 +200,22 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
                         std::pow(static_cast<double>(e[j] > 0 ? e[j] : -e[j]), static_cast<double>(pw[j])));
             for (int j = 0; j < m; ++j) {
                 const Real km = Real(K[j]) * mag[j];
-                F[j] = xDamping<Real>(D[j], rate[j], dOff[j]) + (e[j] > 0 ? km : -km);
+                F[j] = xDamping<Real>(D[j], rate[j], dOff[j]) + blend(qGreater(e[j], Real(0)), km, -km);
             }
         } else if constexpr (Law == int(LawKind::Pluck)) {
             for (int j = 0; j < m; ++j) {
                 const float scale = p0[j];
                 const Real ej = L[j], ae = std::fabs(ej);
                 const Real f1 = K[j] * ej;
-                const Real f2 = K[j] * ((ej > 0 ? 0.5f : -0.5f) * scale - ej);
-                const Real f = ae <= scale * 0.5f ? f1 : (ae <= scale ? f2 : Real(0));
+                const Real f2 = K[j] * (blend(qGreater(ej, Real(0)), 0.5f, -0.5f) * scale - ej);
+                const Real f = blend(qLessEq(ae, scale * 0.5f), f1, blend(qLessEq(ae, scale), f2, Real(0)));
                 F[j] = f + xDamping<Real>(D[j], rate[j], dOff[j]);
             }
         } else if constexpr (Law == int(LawKind::Clipped)) {
             for (int j = 0; j < m; ++j) {
                 const Real ej = e[j];
                 const Real k = K[j] + p0[j] * ej * ej;
-                const Real kc = p1[j] > 0.f && k > p1[j] ? Real(p1[j]) : k;
+                const Real kc = blend(qGreater(p1[j], 0.f) & qGreater(k, Real(p1[j])), Real(p1[j]), k);
                 F[j] = ej * kc + xDamping<Real>(D[j], rate[j], dOff[j]);
             }
         } else if constexpr (kBow) {
@@ -202,7 +223,8 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
                 const float scale = p0[j];
                 const Real s = nrm[j], as = std::fabs(s);
                 const Real mid = (scale / 3.f) * D[j] - (D[j] / 4.f) * as;
-                const Real f = as < scale / 3.f ? D[j] * s : (as < scale ? (s > 0 ? mid : -mid) : Real(0));
+                const Real f = blend(qLess(as, Real(scale / 3.f)), D[j] * s,
+                                     blend(qLess(as, Real(scale)), blend(qGreater(s, Real(0)), mid, -mid), Real(0)));
                 F[j] = f;
             }
         } else if constexpr (Law == int(LawKind::Saturating)) {
@@ -225,8 +247,8 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
             Real f = F[j];
             if (Law != int(LawKind::Saturating)) {
                 const float fm = fMax[j];
-                const Real c = f > fm ? Real(fm) : (f < -fm ? Real(-fm) : f);
-                f = fm > 0.f ? c : f;
+                const Real c = blend(qGreater(f, Real(fm)), Real(fm), blend(qLess(f, Real(-fm)), Real(-fm), f));
+                f = blend(qGreater(fm, 0.f), c, f);
             }
             F[j] = f;
         }
@@ -235,8 +257,8 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
             Real* __restrict sb = p.shareB[0] + s0;
             for (int j = 0; j < m; ++j) {
                 const Real f = F[j];
-                sa[j] = in[j] ? -f : -Real(0); // f[a] -= F is f[a] + (-F), exactly
-                sb[j] = in[j] ? f : -Real(0);
+                sa[j] = blend(in[j] != 0, -f, -Real(0)); // f[a] -= F is f[a] + (-F), exactly
+                sb[j] = blend(in[j] != 0, f, -Real(0));
             }
         } else {
             Real* __restrict sa0 = p.shareA[0] + s0;
@@ -247,25 +269,25 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
             Real* __restrict sb2 = p.shareB[Dim - 1] + s0;
             for (int j = 0; j < m; ++j) {
                 const Real nj = kBow ? nrm[j] : L[j];
-                const Real nonzero = nj != 0 ? Real(1) : Real(0);
+                const Real nonzero = blend(nj != 0, Real(1), Real(0));
                 const Real u = 1 / (nj + (Real(1) - nonzero)); // 1 / norm where it is not 0
-                const bool live = in[j] && nj != 0;
+                const bool live = (in[j] != 0) & (nj != 0);
                 Real F0 = (F[j] * d[0][j]) * u;
                 Real F1 = (F[j] * d[1][j]) * u;
                 if (Law == int(LawKind::TLink)) { // component-wise, as pmpd (quirk Q-C6)
                     F0 = F0 * tp[0][j];
                     F1 = F1 * tp[1][j];
                 }
-                sa0[j] = live ? -F0 : -Real(0);
-                sb0[j] = live ? F0 : -Real(0);
-                sa1[j] = live ? -F1 : -Real(0);
-                sb1[j] = live ? F1 : -Real(0);
+                sa0[j] = blend(live, -F0, -Real(0));
+                sb0[j] = blend(live, F0, -Real(0));
+                sa1[j] = blend(live, -F1, -Real(0));
+                sb1[j] = blend(live, F1, -Real(0));
                 if (Dim == 3) {
                     Real F2 = (F[j] * d[2][j]) * u;
                     if (Law == int(LawKind::TLink))
                         F2 = F2 * tp[2][j];
-                    sa2[j] = live ? -F2 : -Real(0);
-                    sb2[j] = live ? F2 : -Real(0);
+                    sa2[j] = blend(live, -F2, -Real(0));
+                    sb2[j] = blend(live, F2, -Real(0));
                 }
             }
         }

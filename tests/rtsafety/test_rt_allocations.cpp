@@ -634,6 +634,74 @@ TEST_P(RTSafety, DeletionsAndTheStepClockWithoutHeapUse) {
 // while it plays, mass, link, NLlink and xlink creation, a burst of links past the
 // incidence tail's bound (merged into the lists), delMass and delLink, each between two
 // blocks: no heap use, and the state stays finite.
+// The xlinks' two-pass kernel (every law it takes: no hinge, so 2D takes it too) on a
+// model of 40 masses with 80 xlinks, some breaking (replied), creep on some, while xlinks
+// are added (pmpdLink, tLink), deleted (delLink, delMass), reconnected (setEnd), switched
+// off and on (setActive) and given a breaking length (setBreak) between calc calls: no
+// heap use.
+TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
+    namespace x = mss::format::rec::xLink;
+    const int dim = GetParam();
+    mss_test::Packer p;
+    p.dim = dim;
+    p.inlets = 1;
+    p.outlets = 1;
+    const int masses = 40;
+    for (int i = 0; i < masses; ++i)
+        p.mass(i % 9 == 0 ? 0.f : 1.f, { float(i % 7), float(i % 5) * 0.5f, float(i % 3) * 0.25f }, {}, {}, 0.f,
+               0.f);
+    const mss::LawKind laws[] = { mss::LawKind::Table, mss::LawKind::Power, mss::LawKind::TLink,
+                                  mss::LawKind::Pluck, mss::LawKind::Bow,   mss::LawKind::Clipped,
+                                  mss::LawKind::Saturating };
+    for (int i = 0; i < 2 * masses; ++i) {
+        const mss::LawKind law = laws[i % 7];
+        auto r = mss_test::Packer::xlink(law, float(i % masses), float((i * 7 + 3) % masses), 0.03f, 0.001f, 0.8f,
+                                         1.f, dim);
+        r[x::xPow] = i % 3 == 0 ? 1.5f : 1.f;
+        if (law == mss::LawKind::TLink)
+            r[x::xP0] = r[x::xP1] = r[x::xP2] = 0.5f;
+        if (law == mss::LawKind::Pluck || law == mss::LawKind::Bow)
+            r[x::xP0] = 2.f;
+        if (law == mss::LawKind::Saturating)
+            r[x::fMax] = 0.05f;
+        if (i % 11 == 4)
+            r[x::breakLength] = 1.5f; // some break
+        if (i % 5 == 2)
+            r[x::creep] = 0.001f;
+        p.xlinks.push_back(r);
+    }
+    p.outs.push_back({ 0.f, 0.f, 0.f, 3.f, 1.f });
+    std::vector<float> model = p.pack();
+    std::vector<float> in = inputsFor(0.f, 1.f, 400.f);
+    FakeSynth synth(unitName(dim), in, { 11, 12 }, 1, false, modelBuffers(model));
+    fake::printed.clear();
+    bool playing = false;
+    EXPECT_EQ(fake::counted([&] {
+                  synth.construct();
+                  synth.calc(4);
+                  for (int round = 0; round < 6; ++round) {
+                      synth.command("pmpdLink", { float(round + 5), float(round + 11), 0.02f, 0.f, 1.5f });
+                      if (dim > 1)
+                          synth.command("tLink", { float(round + 1), float(round + 20), 0.02f, 0.f, 1.f, 1.f, 1.f });
+                      synth.calc(1);
+                      synth.command("setEnd", { float(round + 2), float(round + 3), float(round + 30) });
+                      synth.command("setActive", { float(round + 7) });
+                      synth.command("setBreak", { float(round + 9), 3.f });
+                      synth.calc(1);
+                      synth.command("delMass", { float(10 + round) });
+                      synth.calc(1);
+                      synth.command("delLink", { 0.f });
+                      synth.calc(2);
+                  }
+                  playing = synth.peak() > 0.f && synth.outputsFinite();
+                  synth.destroy();
+              }).total(),
+              0);
+    EXPECT_TRUE(playing) << "the model plays through the edits";
+    for (const std::string& s : fake::printed)
+        EXPECT_EQ(s.find("link"), std::string::npos) << "a link command refused: " << s;
+}
+
 TEST_P(RTSafety, LiveEditsWithTheLinkKernelsWithoutHeapUse) {
     const int dim = GetParam();
     mss_test::Packer p;
