@@ -698,8 +698,15 @@ TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
               }).total(),
               0);
     EXPECT_TRUE(playing) << "the model plays through the edits";
-    for (const std::string& s : fake::printed)
+    int broke = 0;
+    for (const std::string& s : fake::printed) {
+        if (s.find("broke") != std::string::npos) {
+            ++broke; // the xlinks that broke, posted
+            continue;
+        }
         EXPECT_EQ(s.find("link"), std::string::npos) << "a link command refused: " << s;
+    }
+    EXPECT_GT(broke, 0) << "some xlinks broke";
 }
 
 TEST_P(RTSafety, LiveEditsWithTheLinkKernelsWithoutHeapUse) {
