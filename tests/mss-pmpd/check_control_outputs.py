@@ -114,11 +114,12 @@ def split_list():
 
 
 def long_answers():
-    # 10,000 fixed masses at x_i = i / 4 - 1000 (exact in float), a control link between
-    # neighbours: massPosXL is 10,000 values (the old fixed reply held 4064), linkPosXL
-    # 9,999 middles (x_i + x_i+1) / 2, massInfo one output per mass, whole and in order
+    # 4,500 fixed masses at x_i = i / 4 - 1000 (exact in float), a control link between
+    # neighbours: massPosXL is 4,500 values (the old fixed reply held 4064), linkPosXL
+    # 4,499 middles (x_i + x_i+1) / 2, massInfo one output per mass, whole and in order.
+    # (A larger scene file can fail sclang's parseJSON: "grey count error".)
     name = "long_answers"
-    n = 10000
+    n = 4500
     script = [[0, ["mass", "m", 0, 1, i / 4 - 1000]] for i in range(n)]
     script += [[0, ["link", "l", i, i + 1, 0, 0]] for i in range(n - 1)]
     rc, log, steps = render(name, {"object": "pmpd", "steps": 1, "script": script,
