@@ -125,6 +125,19 @@ Scene membrane(int w) {
     return s;
 }
 
+// A link of stiffness k between masses a and b in the stiffness matrix of the n mobile
+// masses (an index >= n is a fixed mass: only the mobile end's diagonal gets k).
+void stampLink(Eigen::MatrixXd& Km, int n, int a, int b, double k) {
+    if (a < n)
+        Km(a, a) += k;
+    if (b < n)
+        Km(b, b) += k;
+    if (a < n && b < n) {
+        Km(a, b) -= k;
+        Km(b, a) -= k;
+    }
+}
+
 // The string of 32 with its mass 10 also tied to the ground by a stiff spring (K/M = 400:
 // 100 times pmpd's limit; a near-pin, as a bridge or a stopped fret): explicit schemes need
 // 11 sub-steps or more, the audible modes stay low. Modes from Eigen's dense eigensolver.
@@ -134,18 +147,8 @@ Scene pinned(int n) {
     s.links.push_back({ 10, n });
     s.linkK.push_back(400.f);
     Eigen::MatrixXd Km = Eigen::MatrixXd::Zero(n, n);
-    for (std::size_t l = 0; l < s.links.size(); ++l) {
-        int a = s.links[l][0], b = s.links[l][1];
-        double k = s.linkK[l];
-        if (a < n)
-            Km(a, a) += k;
-        if (b < n)
-            Km(b, b) += k;
-        if (a < n && b < n) {
-            Km(a, b) -= k;
-            Km(b, a) -= k;
-        }
-    }
+    for (std::size_t l = 0; l < s.links.size(); ++l)
+        stampLink(Km, n, s.links[l][0], s.links[l][1], s.linkK[l]);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Km);
     s.modes.clear();
     for (int j = 0; j < n; ++j) {
@@ -202,20 +205,10 @@ Scene prestressed(double amp) {
         if (s.links[l][0] < n && s.links[l][1] < n && s.links[l][0] < 30) // j - (j + 1), j = 0..29
             s.linkL0[l] = float(double(s.nlK) * C * C * C / double(s.K));
     Eigen::MatrixXd Km = Eigen::MatrixXd::Zero(n, n);
-    auto stamp = [&](int a, int b, double k) {
-        if (a < n)
-            Km(a, a) += k;
-        if (b < n)
-            Km(b, b) += k;
-        if (a < n && b < n) {
-            Km(a, b) -= k;
-            Km(b, a) -= k;
-        }
-    };
     for (auto& l : s.links)
-        stamp(l[0], l[1], s.K);
+        stampLink(Km, n, l[0], l[1], s.K);
     for (auto& l : s.nlLinks)
-        stamp(l[0], l[1], 3.0 * double(s.nlK) * C * C);
+        stampLink(Km, n, l[0], l[1], 3.0 * double(s.nlK) * C * C);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Km);
     for (int j = 0; j < n; ++j) {
         Mode m;

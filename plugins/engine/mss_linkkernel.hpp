@@ -16,6 +16,7 @@
 #include "mss_base.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
@@ -579,6 +580,17 @@ struct Incidence {
     int links = 0;     // links the lists cover; the others are the tail
     int sliceFrom = 0; // slices [sliceFrom, masses / kLanes) are -1 and being rebuilt
     bool valid = false;
+
+    // The lists' memory for up to `maxMasses` masses and `maxLinks` links, from the
+    // network's arena (its counting pass and its allocation alike).
+    template <typename Arena> void take(Arena& arena, std::size_t maxMasses, std::size_t maxLinks) {
+        const std::size_t slices = maxMasses / kLanes + 1;
+        start = arena.template take<std::int32_t>(maxMasses + 1);
+        inc = arena.template take<std::int32_t>(2 * maxLinks);
+        sliceStart = arena.template take<std::int32_t>(slices);
+        width = arena.template take<std::int32_t>(slices);
+        rows = arena.template take<std::int32_t>(4 * maxLinks + 2 * kLanes * slices);
+    }
 
     void reset() {
         masses = links = sliceFrom = 0;

@@ -1888,12 +1888,7 @@ private:
         mRunLen = arena.template take<std::int32_t>(nl);
         for (int a = 0; a < Dim; ++a)
             mScratch[a] = arena.template take<Real>(2 * nl + 1);
-        mLInc.start = arena.template take<std::int32_t>(nm + 1);
-        mLInc.inc = arena.template take<std::int32_t>(2 * nl);
-        const std::size_t slices = nm / linkkernel::kLanes + 1;
-        mLInc.sliceStart = arena.template take<std::int32_t>(slices);
-        mLInc.width = arena.template take<std::int32_t>(slices);
-        mLInc.rows = arena.template take<std::int32_t>(4 * nl + 2 * linkkernel::kLanes * slices);
+        mLInc.take(arena, nm, nl);
         mIncTmp = arena.template take<std::int32_t>(nm + 1);
         const std::size_t nn = static_cast<std::size_t>(cap.nlLinks);
         mNA = arena.template take<std::int32_t>(nn);
@@ -1907,11 +1902,7 @@ private:
         mNLStore = arena.template take<Real>(nn);
         for (int a = 0; a < Dim; ++a)
             mNScratch[a] = arena.template take<Real>(2 * nn + 1);
-        mNInc.start = arena.template take<std::int32_t>(nm + 1);
-        mNInc.inc = arena.template take<std::int32_t>(2 * nn);
-        mNInc.sliceStart = arena.template take<std::int32_t>(slices);
-        mNInc.width = arena.template take<std::int32_t>(slices);
-        mNInc.rows = arena.template take<std::int32_t>(4 * nn + 2 * linkkernel::kLanes * slices);
+        mNInc.take(arena, nm, nn);
         mIn = arena.template take<InBinding>(static_cast<std::size_t>(cap.inBindings));
         mOut = arena.template take<OutBinding>(static_cast<std::size_t>(cap.outBindings));
         mParam = arena.template take<float>(static_cast<std::size_t>(cap.params));
@@ -1925,11 +1916,7 @@ private:
         mXBroke = arena.template take<std::int32_t>(nx);
         for (int a = 0; a < Dim; ++a)
             mXScratch[a] = arena.template take<Real>(2 * nx + 1);
-        mXInc.start = arena.template take<std::int32_t>(nm + 1);
-        mXInc.inc = arena.template take<std::int32_t>(2 * nx);
-        mXInc.sliceStart = arena.template take<std::int32_t>(slices);
-        mXInc.width = arena.template take<std::int32_t>(slices);
-        mXInc.rows = arena.template take<std::int32_t>(4 * nx + 2 * linkkernel::kLanes * slices);
+        mXInc.take(arena, nm, nx);
         mTables = arena.template take<Table>(static_cast<std::size_t>(cap.tables));
         mInter = arena.template take<Interactor>(static_cast<std::size_t>(cap.interactors));
         mPool = arena.template take<std::int32_t>(static_cast<std::size_t>(cap.interMasses));

@@ -629,11 +629,40 @@ TEST_P(RTSafety, DeletionsAndTheStepClockWithoutHeapUse) {
     EXPECT_EQ(timesPrinted("is in use"), 1) << "mass 0: its link's parameter binding";
 }
 
-// Live structure with the two-pass link kernels on (issue 16 item 2): a network of links
-// between scattered masses (no chain: the gathered kernel, not the chain runs) edited
-// while it plays, mass, link, NLlink and xlink creation, a burst of links past the
-// incidence tail's bound (merged into the lists), delMass and delLink, each between two
-// blocks: no heap use, and the state stays finite.
+// A model of `masses` scattered masses (every ninth fixed) for the live-edit tests, one
+// inlet and one outlet.
+mss_test::Packer scatteredMasses(int dim, int masses) {
+    mss_test::Packer p;
+    p.dim = dim;
+    p.inlets = 1;
+    p.outlets = 1;
+    for (int i = 0; i < masses; ++i)
+        p.mass(i % 9 == 0 ? 0.f : 1.f, { float(i % 7), float(i % 5) * 0.5f, float(i % 3) * 0.25f }, {}, {}, 0.f,
+               0.f);
+    return p;
+}
+
+// Plays p (heard at mass 3) while edits(synth) sends its commands between calc calls,
+// under the heap counter: no heap use, and it plays (a peak, finite outputs). The posts
+// are left in fake::printed.
+template <typename Edits> void expectEditsWithoutHeapUse(int dim, mss_test::Packer& p, Edits&& edits) {
+    p.outs.push_back({ 0.f, 0.f, 0.f, 3.f, 1.f });
+    std::vector<float> model = p.pack();
+    std::vector<float> in = inputsFor(0.f, 1.f, 400.f);
+    FakeSynth synth(unitName(dim), in, { 11, 12 }, 1, false, modelBuffers(model));
+    fake::printed.clear();
+    bool playing = false;
+    EXPECT_EQ(fake::counted([&] {
+                  synth.construct();
+                  synth.calc(4);
+                  edits(synth);
+                  playing = synth.peak() > 0.f && synth.outputsFinite();
+                  synth.destroy();
+              }).total(),
+              0);
+    EXPECT_TRUE(playing) << "the model plays through the edits";
+}
+
 // The xlinks' two-pass kernel (every law it takes: no hinge, so 2D takes it too) on a
 // model of 40 masses with 80 xlinks, some breaking (replied), creep on some, while xlinks
 // are added (pmpdLink, tLink), deleted (delLink, delMass), reconnected (setEnd), switched
@@ -642,14 +671,8 @@ TEST_P(RTSafety, DeletionsAndTheStepClockWithoutHeapUse) {
 TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
     namespace x = mss::format::rec::xLink;
     const int dim = GetParam();
-    mss_test::Packer p;
-    p.dim = dim;
-    p.inlets = 1;
-    p.outlets = 1;
     const int masses = 40;
-    for (int i = 0; i < masses; ++i)
-        p.mass(i % 9 == 0 ? 0.f : 1.f, { float(i % 7), float(i % 5) * 0.5f, float(i % 3) * 0.25f }, {}, {}, 0.f,
-               0.f);
+    mss_test::Packer p = scatteredMasses(dim, masses);
     const mss::LawKind laws[] = { mss::LawKind::Table, mss::LawKind::Power, mss::LawKind::TLink,
                                   mss::LawKind::Pluck, mss::LawKind::Bow,   mss::LawKind::Clipped,
                                   mss::LawKind::Saturating };
@@ -670,34 +693,22 @@ TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
             r[x::creep] = 0.001f;
         p.xlinks.push_back(r);
     }
-    p.outs.push_back({ 0.f, 0.f, 0.f, 3.f, 1.f });
-    std::vector<float> model = p.pack();
-    std::vector<float> in = inputsFor(0.f, 1.f, 400.f);
-    FakeSynth synth(unitName(dim), in, { 11, 12 }, 1, false, modelBuffers(model));
-    fake::printed.clear();
-    bool playing = false;
-    EXPECT_EQ(fake::counted([&] {
-                  synth.construct();
-                  synth.calc(4);
-                  for (int round = 0; round < 6; ++round) {
-                      synth.command("pmpdLink", { float(round + 5), float(round + 11), 0.02f, 0.f, 1.5f });
-                      if (dim > 1)
-                          synth.command("tLink", { float(round + 1), float(round + 20), 0.02f, 0.f, 1.f, 1.f, 1.f });
-                      synth.calc(1);
-                      synth.command("setEnd", { float(round + 2), float(round + 3), float(round + 30) });
-                      synth.command("setActive", { float(round + 7) });
-                      synth.command("setBreak", { float(round + 9), 3.f });
-                      synth.calc(1);
-                      synth.command("delMass", { float(10 + round) });
-                      synth.calc(1);
-                      synth.command("delLink", { 0.f });
-                      synth.calc(2);
-                  }
-                  playing = synth.peak() > 0.f && synth.outputsFinite();
-                  synth.destroy();
-              }).total(),
-              0);
-    EXPECT_TRUE(playing) << "the model plays through the edits";
+    expectEditsWithoutHeapUse(dim, p, [&](FakeSynth& synth) {
+        for (int round = 0; round < 6; ++round) {
+            synth.command("pmpdLink", { float(round + 5), float(round + 11), 0.02f, 0.f, 1.5f });
+            if (dim > 1)
+                synth.command("tLink", { float(round + 1), float(round + 20), 0.02f, 0.f, 1.f, 1.f, 1.f });
+            synth.calc(1);
+            synth.command("setEnd", { float(round + 2), float(round + 3), float(round + 30) });
+            synth.command("setActive", { float(round + 7) });
+            synth.command("setBreak", { float(round + 9), 3.f });
+            synth.calc(1);
+            synth.command("delMass", { float(10 + round) });
+            synth.calc(1);
+            synth.command("delLink", { 0.f });
+            synth.calc(2);
+        }
+    });
     int broke = 0;
     for (const std::string& s : fake::printed) {
         if (s.find("broke") != std::string::npos) {
@@ -709,49 +720,36 @@ TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
     EXPECT_GT(broke, 0) << "some xlinks broke";
 }
 
+// Live structure with the two-pass link kernels on (issue 16 item 2): a network of links
+// between scattered masses (no chain: the gathered kernel, not the chain runs) edited
+// while it plays, mass, link, NLlink and xlink creation, a burst of links past the
+// incidence tail's bound (merged into the lists), delMass and delLink, each between two
+// blocks: no heap use, and the state stays finite.
 TEST_P(RTSafety, LiveEditsWithTheLinkKernelsWithoutHeapUse) {
     const int dim = GetParam();
-    mss_test::Packer p;
-    p.dim = dim;
-    p.inlets = 1;
-    p.outlets = 1;
     const int masses = 40;
-    for (int i = 0; i < masses; ++i)
-        p.mass(i % 9 == 0 ? 0.f : 1.f, { float(i % 7), float(i % 5) * 0.5f, float(i % 3) * 0.25f }, {}, {}, 0.f,
-               0.f);
+    mss_test::Packer p = scatteredMasses(dim, masses);
     for (int i = 0; i < masses; ++i) // every mass to two others, 7 and 13 along: no chain runs
         for (int step : { 7, 13 })
             p.links.push_back({ float(i), float((i + step) % masses), 0.05f, 0.001f, dim > 1 ? 1.f : 0.f, 1.f });
     p.nlLinks.push_back({ 2.f, 30.f, 0.01f, 0.001f, 1.5f, dim > 1 ? 2.f : 0.5f, -10.f, 10.f, 0.f });
-    p.outs.push_back({ 0.f, 0.f, 0.f, 3.f, 1.f });
-    std::vector<float> model = p.pack();
-    std::vector<float> in = inputsFor(0.f, 1.f, 400.f);
-    FakeSynth synth(unitName(dim), in, { 11, 12 }, 1, false, modelBuffers(model));
-    fake::printed.clear();
-    bool playing = false;
-    EXPECT_EQ(fake::counted([&] {
-                  synth.construct();
-                  synth.calc(4);
-                  for (int round = 0; round < 6; ++round) {
-                      synth.command("mass", { 1.f, 0.5f, 0.5f, 0.5f });
-                      synth.calc(1);
-                      synth.command("link", { float(round), float(20 + round), 0.02f, 0.001f, 1.f });
-                      synth.command("NLlink", { float(round + 3), float(25 + round), 0.01f, 0.f, 1.5f, 1.f });
-                      synth.command("pmpdLink", { float(round + 5), float(round + 11), 0.02f, 0.f });
-                      synth.calc(1);
-                      synth.command("delMass", { float(10 + round) });
-                      synth.calc(1);
-                      synth.command("delLink", { 0.f });
-                      synth.calc(2);
-                  }
-                  for (int j = 0; j < 300; ++j) // past the tail's bound (256 + links / 8)
-                      synth.command("link", { float(j % 30), float((j * 7 + 3) % 30), 0.001f, 0.f, 1.f });
-                  synth.calc(4);
-                  playing = synth.peak() > 0.f && synth.outputsFinite();
-                  synth.destroy();
-              }).total(),
-              0);
-    EXPECT_TRUE(playing) << "the model plays through the edits";
+    expectEditsWithoutHeapUse(dim, p, [&](FakeSynth& synth) {
+        for (int round = 0; round < 6; ++round) {
+            synth.command("mass", { 1.f, 0.5f, 0.5f, 0.5f });
+            synth.calc(1);
+            synth.command("link", { float(round), float(20 + round), 0.02f, 0.001f, 1.f });
+            synth.command("NLlink", { float(round + 3), float(25 + round), 0.01f, 0.f, 1.5f, 1.f });
+            synth.command("pmpdLink", { float(round + 5), float(round + 11), 0.02f, 0.f });
+            synth.calc(1);
+            synth.command("delMass", { float(10 + round) });
+            synth.calc(1);
+            synth.command("delLink", { 0.f });
+            synth.calc(2);
+        }
+        for (int j = 0; j < 300; ++j) // past the tail's bound (256 + links / 8)
+            synth.command("link", { float(j % 30), float((j * 7 + 3) % 30), 0.001f, 0.f, 1.f });
+        synth.calc(4);
+    });
     for (const std::string& s : fake::printed)
         EXPECT_EQ(s.find("link"), std::string::npos) << "a link command refused: " << s;
 }

@@ -137,8 +137,9 @@ TEST_F(Stability, DivergenceHandledAsChosen) {
                     synth.command("reload");
                     synth.calc(4);
                 }
-                if (choice != 2) // clamp zeroes what was not finite: the model may be at rest
+                if (choice != 2) { // clamp zeroes what was not finite: the model may be at rest
                     EXPECT_NE(synth.outBufs[0][63], 0.f) << "runs again, choice " << choice;
+                }
                 EXPECT_EQ(synth.outBufs[2][63], 0.f) << "status back to running";
                 synth.destroy();
             }
