@@ -23,4 +23,6 @@ cmake --build "$build" --target mss_engine_tests_regular -j2 > "$build.build.log
 # A filtered subset, seconds on an idle machine: every kernel variant against the network
 # model, without the three largest membranes and the tuning tests (no kernel code in them).
 export GTEST_FILTER='String.*:Membrane.*:-Membrane.IdenticalToNetworkEveryBorderCombination:Membrane.IdenticalToNetworkFixedEdges:Membrane.LargeGridIdenticalToNetwork'
-cd "$build" && ctest -R '^engine\.regular$' --output-on-failure
+# One retry: the emulator itself sometimes fails to start (wine has exited in 0.01 s with
+# no output, the same binary passing at once when run again); a real failure fails twice.
+cd "$build" && ctest -R '^engine\.regular$' --output-on-failure --repeat until-pass:2
