@@ -138,6 +138,21 @@ void stampLink(Eigen::MatrixXd& Km, int n, int a, int b, double k) {
     }
 }
 
+// The modes of a stiffness matrix of unit masses (Eigen's dense eigensolver): frequencies
+// (rad per step) and shapes, lowest first.
+std::vector<Mode> modesOf(const Eigen::MatrixXd& Km) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Km);
+    std::vector<Mode> modes;
+    for (int j = 0; j < int(Km.rows()); ++j) {
+        Mode m;
+        m.omega = std::sqrt(es.eigenvalues()(j));
+        for (int k = 0; k < int(Km.rows()); ++k)
+            m.shape.push_back(es.eigenvectors()(k, j));
+        modes.push_back(m);
+    }
+    return modes;
+}
+
 // The string of 32 with its mass 10 also tied to the ground by a stiff spring (K/M = 400:
 // 100 times pmpd's limit; a near-pin, as a bridge or a stopped fret): explicit schemes need
 // 11 sub-steps or more, the audible modes stay low. Modes from Eigen's dense eigensolver.
@@ -149,15 +164,7 @@ Scene pinned(int n) {
     Eigen::MatrixXd Km = Eigen::MatrixXd::Zero(n, n);
     for (std::size_t l = 0; l < s.links.size(); ++l)
         stampLink(Km, n, s.links[l][0], s.links[l][1], s.linkK[l]);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Km);
-    s.modes.clear();
-    for (int j = 0; j < n; ++j) {
-        Mode m;
-        m.omega = std::sqrt(es.eigenvalues()(j));
-        for (int k = 0; k < n; ++k)
-            m.shape.push_back(es.eigenvectors()(k, j));
-        s.modes.push_back(m);
-    }
+    s.modes = modesOf(Km);
     s.measured = { 0, 1, 2, 4, 8, n / 2, n - 2 }; // the top mode (the pin's, 20 rad/step) aliases: left out
     return s;
 }
@@ -194,7 +201,6 @@ Scene prestressed(double amp) {
     Scene s = string(32);
     const int n = 32;
     const double C = 0.2;
-    s.modes.clear();
     for (int i = 0; i + 2 < n; i += 2)
         s.nlLinks.push_back({ i, i + 2 });
     s.nlK = 2.f;
@@ -209,14 +215,7 @@ Scene prestressed(double amp) {
         stampLink(Km, n, l[0], l[1], s.K);
     for (auto& l : s.nlLinks)
         stampLink(Km, n, l[0], l[1], 3.0 * double(s.nlK) * C * C);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Km);
-    for (int j = 0; j < n; ++j) {
-        Mode m;
-        m.omega = std::sqrt(es.eigenvalues()(j));
-        for (int k = 0; k < n; ++k)
-            m.shape.push_back(es.eigenvectors()(k, j));
-        s.modes.push_back(m);
-    }
+    s.modes = modesOf(Km);
     // every measured mode (the string's list) with the same amplitude: each one's signal
     // strong against what the nonlinear terms feed into its coordinate
     for (int i = 0; i < n; ++i) {
