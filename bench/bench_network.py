@@ -403,6 +403,17 @@ def main():
               f"{100 * m * n * samples * 1e-9 / seconds:.2f} % | {100 * q * n * samples * 1e-9 / seconds:.2f} % |")
         p("")
 
+    # What a user pays for one render, start-up and model set-up included (issue 16's
+    # whole-render target): medians of the whole programs, nothing subtracted.
+    p("Whole renders, set-up included (median whole-program CPU s and wall s; ratio pmpd~/MSS1D):\n")
+    p("| N | MSS1D CPU s | pmpd~ CPU s | CPU ratio | MSS1D wall s | pmpd~ wall s | wall ratio |")
+    p("|---:|---:|---:|---:|---:|---:|---:|")
+    for n in models:
+        mc, pc = statistics.median(cost["mss"][n]), statistics.median(cost["pd"][n])
+        mw, pw = statistics.median(wall["mss"][n]), statistics.median(wall["pd"][n])
+        p(f"| {n} | {mc:.3f} | {pc:.3f} | {pc / mc:.2f} | {mw:.2f} | {pw:.2f} | {pw / mw:.2f} |")
+    p("")
+
     p("Raw whole-program CPU seconds per round (MSS | Pd):\n")
     p("| N | MSS1D (bin/mss-pmpd) | pmpd~ (pmpd_render.py) |")
     p("|---:|---|---|")
