@@ -151,7 +151,10 @@ inline bool findFactor(const ModelHeader& h, long& offset, long& size) {
 } // namespace implicit
 
 // Steps a Network<Dim, Real> with Scheme::Implicit, from a factor. Memory handed in
-// (bytesNeeded); init validates the factor against the network, attach hooks it in.
+// (bytesNeeded); init validates the factor against the network, attach hooks it in. It
+// reads and steps the network through its public interface only: the elements'
+// accessors, the state's arrays (positions, velocities, forces, heldForces) and the
+// force evaluation (evalForces, massExtrasForce).
 template <int Dim, typename Real> class ImplicitSolver {
 public:
     using Net = Network<Dim, Real>;
@@ -279,13 +282,13 @@ public:
         const Net& net = *mNet;
         for (int j = 0; j < mH.dofs; ++j) {
             int m = mDofMass[j];
-            if (net.mMassM[m] != mMassF[m])
+            if (net.massM(m) != mMassF[m])
                 return false;
-            if ((net.dEnvActs() && net.mDEnv[m] > 0.f ? net.mDEnv[m] : 0.f) != mDEnv[m])
+            if ((net.dEnvActs() && net.dEnv(m) > 0.f ? net.dEnv(m) : 0.f) != mDEnv[m])
                 return false;
         }
         for (int k = 0; k < mH.links; ++k)
-            if (net.mLK[mLink[k]] != mK[k] || (Dim == 1 && net.mLD[mLink[k]] != mD[k]))
+            if (net.linkK(mLink[k]) != mK[k] || (Dim == 1 && net.linkD(mLink[k]) != mD[k]))
                 return false;
         return true;
     }
@@ -320,10 +323,10 @@ private:
     // The masses' mobility is still the factor's (cheap: one pass over the masses).
     bool structureCurrent() const {
         const Net& net = *mNet;
-        if (net.mNumMasses != mH.masses)
+        if (net.numMasses() != mH.masses)
             return false;
         for (int i = 0; i < mH.masses; ++i)
-            if ((net.mInvM[i] != 0.f) != (mDofOf[i] >= 0))
+            if (net.isMobile(i) != (mDofOf[i] >= 0))
                 return false;
         return true;
     }
@@ -336,10 +339,10 @@ private:
         for (int i = 0; i < mH.masses; ++i)
             out[i] = -double(mDEnv[i]) * double(q[i]);
         for (int k = 0; k < mH.links; ++k) {
-            const int l = mLink[k], a = net.mLA[l], b = net.mLB[l];
+            const int l = mLink[k], a = net.linkA(l), b = net.linkB(l);
             double e = double(p[a]) - double(p[b]);
             if (Dim == 1)
-                e -= rest * double(net.mLL0[l]);
+                e -= rest * double(net.linkRest(l));
             double F = double(mK[k]) * e;
             if (Dim == 1)
                 F += double(mD[k]) * (double(q[a]) - double(q[b]));
@@ -353,15 +356,15 @@ private:
     // without dampers on links or DEnv offsets), so the kicks need no force evaluation.
     bool onlyLinear() const {
         const Net& net = *mNet;
-        if (!net.linksOnly() || net.mNumLinks != mH.links || !valuesCurrent())
+        if (!net.linksOnly() || net.numLinks() != mH.links || !valuesCurrent())
             return false;
         if (Dim > 1)
             for (int k = 0; k < mH.links; ++k)
-                if (net.mLD[mLink[k]] != 0.f || net.mLL0[mLink[k]] != 0.f)
+                if (net.linkD(mLink[k]) != 0.f || net.linkRest(mLink[k]) != 0.f)
                     return false;
         if (net.dEnvActs())
             for (int i = 0; i < mH.masses; ++i)
-                if (net.mDOff[i] != 0.f && net.mDEnv[i] != 0.f)
+                if (net.dEnvOffset(i) != 0.f && net.dEnv(i) != 0.f)
                     return false;
         return true;
     }
@@ -373,25 +376,26 @@ private:
         const int m = mH.masses;
         if (linear) {
             for (int k = 0; k < Dim; ++k) {
-                Real* v = net.mV[k];
-                const Real* f = net.mFExt[k];
+                Real* v = net.velocities(k);
+                const Real* f = net.heldForces(k);
                 for (int i = 0; i < m; ++i)
-                    v[i] = Real(double(v[i]) + h2 * (double(f[i]) * double(net.mInvM[i])));
+                    v[i] = Real(double(v[i]) + h2 * (double(f[i]) * double(net.invMass(i))));
             }
             return;
         }
         net.evalForces();
         for (int k = 0; k < Dim; ++k)
-            linearForce(net.mX[k], net.mV[k], 1.0, mWork + std::size_t(k) * std::size_t(m));
+            linearForce(net.positions(k), net.velocities(k), 1.0, mWork + std::size_t(k) * std::size_t(m));
         for (int i = 0; i < m; ++i) {
             Real f[3] = { 0, 0, 0 };
             for (int k = 0; k < Dim; ++k)
-                f[k] = net.mF[k][i];
-            if (net.mMassExtras) // gravity, overdamp (on the whole force, explicitly)
+                f[k] = net.forces(k)[i];
+            if (net.massExtras()) // gravity, overdamp (on the whole force, explicitly)
                 net.massExtrasForce(i, f);
             for (int k = 0; k < Dim; ++k) {
                 const double lin = mWork[std::size_t(k) * std::size_t(m) + std::size_t(i)];
-                net.mV[k][i] = Real(double(net.mV[k][i]) + h2 * (double(f[k]) * double(net.mInvM[i]) - lin * mMInv[i]));
+                Real* v = net.velocities(k);
+                v[i] = Real(double(v[i]) + h2 * (double(f[k]) * double(net.invMass(i)) - lin * mMInv[i]));
             }
         }
     }
@@ -407,8 +411,8 @@ private:
         const bool linear = onlyLinear();
         explicitKick(h / 2, linear);
         for (int k = 0; k < Dim; ++k) {
-            Real* x = net.mX[k];
-            Real* v = net.mV[k];
+            Real* x = net.positions(k);
+            Real* v = net.velocities(k);
             // The trapezoidal rule for M_f v' = F_lin: with F_lin(t + h) = F_lin - K dx - D dv
             // and dx = h (v + dv / 2), A dv = h F_lin - (h^2 / 2) K v (fixed masses: dx = h v),
             // which is F_lin's formula at positions h x + (h^2 / 2) v, velocities h v, rest h L0.

@@ -66,14 +66,24 @@ namespace law {
 
 template <typename R> R sgnPmpd(R z) { return z > 0 ? R(1) : R(-1); } // pmpd's sgn: sgn(0) = -1
 
-// pmpd's odd power P(z, p) = z^p for z > 0, -((-z)^p) otherwise, times K, rounded as
-// pmpd's control objects round it: their pow_ch() computes pow() in double and returns a
-// t_float, so P is rounded to the state type first and the product with K is a product in
-// it (docs/pmpd-behaviour.md §float32). (pmpd~'s NLlinks, which form K * pow() in double,
-// use Network::powerForce instead.) -(K * m) is K * (-m) bit for bit.
+// pmpd's power law K |z|^p, signed like z, in the two roundings pmpd uses (they differ in
+// the last bit, and at z = 0 in the sign, so each keeps its own samples):
+//
+// power: pmpd's control objects (xlinks, hinges). Their pow_ch() computes pow() in double
+// and returns a t_float, so P(z, p) = z^p for z > 0, -((-z)^p) otherwise, is rounded to
+// the state type first and the product with K is a product in it (docs/pmpd-behaviour.md
+// §float32). -(K * m) is K * (-m) bit for bit.
 template <typename R> R power(float K, R z, float p) {
     const R m = static_cast<R>(std::pow(static_cast<double>(z > 0 ? z : -z), static_cast<double>(p)));
     return z > 0 ? R(K) * m : -(R(K) * m);
+}
+
+// powerProduct: pmpd~'s NLlinks. C's promotion rules make them form the product
+// K * pow() in double and round it once; negative for z < 0. (mss_linkkernel.hpp's
+// nlPower computes the same inside the NLlinks' two-pass kernel.)
+template <typename R> R powerProduct(float K, R z, float p) {
+    R f = static_cast<R>(static_cast<double>(K) * std::pow(static_cast<double>(std::fabs(z)), static_cast<double>(p)));
+    return z < 0 ? -f : f;
 }
 
 // pmpd's table read T(a, p) (§tables): q = |p| n, linear between a[i] and a[i+1],
