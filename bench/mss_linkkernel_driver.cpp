@@ -3,7 +3,12 @@
 // generic mss::Network<Dim, float> scenes, side by side in one run, stepped in 64-sample
 // blocks as scsynth does (pmpd's step, audio order), CPU clock, denormals flushed.
 //
-//   mss_linkkernel_driver [SECONDS_OF_WORK_PER_TIMING [REPS [SCENE_NAME_PART]]]   (0.3, 5, all)
+//   mss_linkkernel_driver [SECONDS_OF_WORK_PER_TIMING [REPS [SCENE_NAME_PART | sweep]]]   (0.3, 5, all)
+//
+// "sweep" (issue 16 item 4): 2D meshes 23^2 .. 181^2 and 3D lattices 8^3 .. 32^3 (529 to
+// 32,768 masses), in the builders' grid order and with the masses numbered in a random
+// order (the same links in the same order, their ends renumbered), the scalar loop
+// against the best kernel.
 //
 // Scenes: 2D meshes W x W (links to the right and lower neighbours, rest length 1, the
 // four corners fixed), 3D lattices N^3 (links along +x, +y, +z, the 8 corners fixed), a
@@ -29,6 +34,7 @@
 #include "bench_driver.hpp"
 #include "mss_network.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -52,6 +58,7 @@ struct SceneSpec {
     float nlPow = 0.f;     // > 0: the links are NLlinks with this Pow (gates open), not linear links
     int xLaw = -1;         // >= 0: the links are xlinks of this law (mss::LawKind; Count: the laws in turn)
     float xPow = 1.f;      // their Pow (Power, TLink)
+    bool shuffled = false; // the grid's masses numbered in a random order (the links' order kept)
 };
 
 struct Link {
@@ -132,6 +139,25 @@ Geometry makeGeometry(const SceneSpec& s) {
                 if (s.dim == 3 && k + 1 < n)
                     g.links.push_back({ id(i, j, k), id(i, j, k + 1) });
             }
+    if (s.shuffled) { // mass m of the grid becomes mass perm[m]; the links keep their order
+        std::vector<int> perm(std::size_t(g.masses));
+        for (int m = 0; m < g.masses; ++m)
+            perm[std::size_t(m)] = m;
+        std::shuffle(perm.begin(), perm.end(), rng);
+        std::vector<float> x(g.x.size());
+        std::vector<bool> fixed(g.fixed.size());
+        for (int m = 0; m < g.masses; ++m) {
+            for (int c = 0; c < s.dim; ++c)
+                x[std::size_t(perm[std::size_t(m)]) * s.dim + c] = g.x[std::size_t(m) * s.dim + c];
+            fixed[std::size_t(perm[std::size_t(m)])] = g.fixed[std::size_t(m)];
+        }
+        g.x = x;
+        g.fixed = fixed;
+        for (Link& l : g.links) {
+            l.a = perm[std::size_t(l.a)];
+            l.b = perm[std::size_t(l.b)];
+        }
+    }
     return g;
 }
 
@@ -254,8 +280,15 @@ template <int Dim> PassTimes timePasses(const mss::Network<Dim, float>& net, Ker
     }
     const int slices = nm / mss::linkkernel::kLanes + 1;
     std::vector<std::int32_t> sliceStart(slices), width(slices),
-        rows(4 * nl + 2 * mss::linkkernel::kLanes * slices);
-    mss::linkkernel::buildSlices(nm, start.data(), inc.data(), 2 * nl, sliceStart.data(), width.data(), rows.data());
+        rows(4 * nl + 2 * mss::linkkernel::kLanes * slices), contig(rows.size() / mss::linkkernel::kLanes + 1),
+        runStart(nl / mss::linkkernel::kMinChainRun + 1), runLen(runStart.size()), stripe(slices);
+    mss::linkkernel::buildSlices(nm, start.data(), inc.data(), 2 * nl, sliceStart.data(), width.data(), rows.data(),
+                                 contig.data(), stripe.data());
+    q.contig = contig.data();
+    q.stripe = stripe.data();
+    p.runs = mss::linkkernel::findChainRuns(nl, a.data(), b.data(), runStart.data(), runLen.data());
+    p.runStart = runStart.data();
+    p.runLen = runLen.data();
     q.masses = nm;
     q.start = start.data();
     q.inc = inc.data();
@@ -297,7 +330,7 @@ template <int Dim> bool finite(const mss::Network<Dim, float>& p) {
 
 const char* kernelName(Kernel k) { return k == Kernel::Scalar ? "scalar" : k == Kernel::Avx2 ? "avx2" : "sse2"; }
 
-template <int Dim> void runScene(const SceneSpec& s, double work, int reps) {
+template <int Dim> void runScene(const SceneSpec& s, double work, int reps, bool sweep = false) {
     Geometry g = makeGeometry(s);
     const int nm = g.masses, nl = int(g.links.size());
     // samples so that one timing is about `work` seconds at ~5 ns per mass per sample
@@ -306,6 +339,8 @@ template <int Dim> void runScene(const SceneSpec& s, double work, int reps) {
     std::vector<Kernel> kernels = { Kernel::Scalar, Kernel::Sse2 };
     if (mss::linkkernel::supported(Kernel::Avx2))
         kernels.push_back(Kernel::Avx2);
+    if (sweep) // the size sweep: the scalar loop and the best kernel
+        kernels = { Kernel::Scalar, mss::linkkernel::best() };
     auto perSample = [&](double t) { return 1e9 * t / double(samples); };
 
     // the masses alone, then every kernel, interleaved rep after rep, the least time of each
@@ -365,6 +400,22 @@ int main(int argc, char** argv) {
         { "2D xlink mesh 32x32 six laws", 2, 32, false, false, 0.1f, 0.f, int(mss::LawKind::Count), 1.f },
         { "3D xlink lattice 16^3 Power Pow 1", 3, 16, false, false, 0.1f, 0.f, int(mss::LawKind::Power), 1.f },
     };
+    if (argc > 3 && std::string(argv[3]) == "sweep") { // issue 16 item 4: cost per mass from ~500 to 32,768 masses
+        const int sides2[] = { 23, 32, 45, 64, 91, 128, 181 }, sides3[] = { 8, 10, 13, 16, 20, 25, 32 };
+        for (int shuffled = 0; shuffled < 2; ++shuffled) {
+            for (int w : sides2) {
+                SceneSpec s { "2D mesh " + std::to_string(w) + "x" + std::to_string(w) + (shuffled ? " shuffled" : " grid order"), 2, w, false };
+                s.shuffled = shuffled;
+                runScene<2>(s, work, reps, true);
+            }
+            for (int w : sides3) {
+                SceneSpec s { "3D lattice " + std::to_string(w) + "^3" + (shuffled ? " shuffled" : " grid order"), 3, w, false };
+                s.shuffled = shuffled;
+                runScene<3>(s, work, reps, true);
+            }
+        }
+        return 0;
+    }
     for (const SceneSpec& s : scenes) {
         if (argc > 3 && s.name.find(argv[3]) == std::string::npos)
             continue;

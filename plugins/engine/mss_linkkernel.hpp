@@ -62,11 +62,20 @@ template <int Dim, typename Real> struct PassArgs {
     Real* lPrev;
     Real* shareA[Dim];
     Real* shareB[Dim];
+    // chain runs (Incidence::findRuns): links [runStart[r], runStart[r] + runLen[r]) join
+    // masses m, m + 1 with m = a[runStart[r]] + (i - runStart[r]); pass 1 reads their
+    // masses' arrays contiguously, without index loads. runs = 0: every link gathered.
+    int runs = 0;
+    const std::int32_t* runStart = nullptr;
+    const std::int32_t* runLen = nullptr;
 };
 
 // The kernels take their arrays as __restrict parameters: GCC 12 vectorises the gathers
 // then, not through __restrict locals copied from a struct.
-template <typename Real>
+// Chain: the links of a chain run, link i joining masses i and i + 1 of the arrays given
+// (offset to the run's first mass); A and B are not read. The same operations in the
+// same order either way.
+template <typename Real, bool Chain>
 MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
                                                       const std::int32_t* __restrict B, const Real* __restrict x,
                                                       const Real* __restrict v, const float* __restrict K,
@@ -74,7 +83,7 @@ MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
                                                       Real* __restrict lPrev, Real* __restrict sa,
                                                       Real* __restrict sb) {
     for (int i = 0; i < n; ++i) {
-        const int a = A[i], b = B[i];
+        const int a = Chain ? i : A[i], b = Chain ? i + 1 : B[i];
         Real L = x[a] - x[b];
         lPrev[i] = L;
         Real F = K[i] * (L - L0[i]);
@@ -84,7 +93,7 @@ MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
     }
 }
 
-template <int Dim, typename Real, bool VelocityDamping>
+template <int Dim, typename Real, bool VelocityDamping, bool Chain>
 MSS_ALWAYS_INLINE void
 linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x0,
            const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0, const Real* __restrict v1,
@@ -92,7 +101,7 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
            const float* __restrict L0, Real* __restrict lPrev, Real* __restrict sa0, Real* __restrict sa1,
            Real* __restrict sa2, Real* __restrict sb0, Real* __restrict sb1, Real* __restrict sb2) {
     for (int i = 0; i < n; ++i) {
-        const int a = A[i], b = B[i];
+        const int a = Chain ? i : A[i], b = Chain ? i + 1 : B[i];
         Real d0 = x0[b] - x0[a];
         Real d1 = x1[b] - x1[a];
         Real q = d1 * d1 + d0 * d0; // pmpd's order: y, x, then z
@@ -135,15 +144,33 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
     }
 }
 
+// Links [s, s + n): gathered, or (Chain) a chain run from mass m0.
+template <int Dim, typename Real, bool VelocityDamping, bool Chain>
+MSS_ALWAYS_INLINE void linkSegment(const PassArgs<Dim, Real>& p, int s, int n, int m0) {
+    const int d = Dim == 3 ? 2 : Dim - 1; // in 2D the third axis's arrays are never touched
+    if constexpr (Dim == 1)
+        linkPass1D<Real, Chain>(n, p.a + s, p.b + s, p.x[0] + m0, p.v[0] + m0, p.K + s, p.D + s, p.L0 + s,
+                                p.lPrev + s, p.shareA[0] + s, p.shareB[0] + s);
+    else
+        linkPassND<Dim, Real, VelocityDamping, Chain>(
+            n, p.a + s, p.b + s, p.x[0] + m0, p.x[1] + m0, p.x[d] + m0, p.v[0] + m0, p.v[1] + m0, p.v[d] + m0,
+            p.K + s, p.D + s, p.L0 + s, p.lPrev + s, p.shareA[0] + s, p.shareA[1] + s,
+            Dim == 3 ? p.shareA[d] + s : nullptr, p.shareB[0] + s, p.shareB[1] + s,
+            Dim == 3 ? p.shareB[d] + s : nullptr);
+}
+
 template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void linkPass(const PassArgs<Dim, Real>& p) {
-    if constexpr (Dim == 1)
-        linkPass1D<Real>(p.n, p.a, p.b, p.x[0], p.v[0], p.K, p.D, p.L0, p.lPrev, p.shareA[0], p.shareB[0]);
-    else // in 2D the third axis's arrays are never touched
-        linkPassND<Dim, Real, VelocityDamping>(p.n, p.a, p.b, p.x[0], p.x[1], p.x[Dim - 1], p.v[0], p.v[1],
-                                               p.v[Dim - 1], p.K, p.D, p.L0, p.lPrev, p.shareA[0], p.shareA[1],
-                                               Dim == 3 ? p.shareA[Dim - 1] : nullptr, p.shareB[0], p.shareB[1],
-                                               Dim == 3 ? p.shareB[Dim - 1] : nullptr);
+    int i = 0;
+    for (int r = 0; r < p.runs; ++r) {
+        const int s = p.runStart[r], n = p.runLen[r];
+        if (s > i)
+            linkSegment<Dim, Real, VelocityDamping, false>(p, i, s - i, 0);
+        linkSegment<Dim, Real, VelocityDamping, true>(p, s, n, p.a[s]);
+        i = s + n;
+    }
+    if (p.n > i)
+        linkSegment<Dim, Real, VelocityDamping, false>(p, i, p.n - i, 0);
 }
 
 template <int Dim, typename Real, bool VelocityDamping> void linkPassSse2(const PassArgs<Dim, Real>& p) {
@@ -449,6 +476,8 @@ template <int Dim, typename Real> struct AccumArgs {
     const std::int32_t* sliceStart; // offset of slice c's rows in rows
     const std::int32_t* width;      // rows of slice c, or -1
     const std::int32_t* rows;
+    const std::int32_t* contig = nullptr; // per row (rows / kLanes): 1 if its slots are r[0], r[0] + 1, ..
+    const std::int32_t* stripe = nullptr; // per slice: 0, or every row contiguous (1), continuing slice c - 1 (2)
     const Real* share[Dim];
     Real* f[Dim];
 };
@@ -469,17 +498,40 @@ MSS_ALWAYS_INLINE void accumulateLists(int m0, int m1, const std::int32_t* __res
     }
 }
 
+// A row whose slots are consecutive (chain runs: mass m's share of link m - 1, then of
+// link m, side by side for 8 masses) is read as one vector, without its indices; the
+// same loads in the same lanes, so the same sums.
 template <typename Real>
 MSS_ALWAYS_INLINE void accumulateSlice(const int w, const std::int32_t* __restrict idx,
+                                                           const std::int32_t* __restrict contig,
                                                            const Real* __restrict share, Real* __restrict f) {
     Real acc[kLanes];
     for (int l = 0; l < kLanes; ++l)
         acc[l] = f[l];
-    for (int j = 0; j < w; ++j)
-        for (int l = 0; l < kLanes; ++l)
-            acc[l] += share[idx[j * kLanes + l]];
+    for (int j = 0; j < w; ++j) {
+        const std::int32_t* __restrict r = idx + j * kLanes;
+        if (contig && contig[j]) {
+            const Real* __restrict sh = share + r[0];
+            for (int l = 0; l < kLanes; ++l)
+                acc[l] += sh[l];
+        } else {
+            for (int l = 0; l < kLanes; ++l)
+                acc[l] += share[r[l]];
+        }
+    }
     for (int l = 0; l < kLanes; ++l)
         f[l] = acc[l];
+}
+
+// A stripe: slices [c, c + n) whose rows are all contiguous and whose row j starts kLanes
+// slots after the previous slice's row j (a chain run's masses: row 0 the shares of links
+// m - 1, row 1 those of links m). Row by row over all its masses, with no index at all:
+// f[m] += row 0's share, then f[m] += row 1's, .., each mass's sum in row order as in
+// accumulateSlice (the partial sums are rounded to Real either way).
+template <typename Real>
+MSS_ALWAYS_INLINE void accumulateStripe(const int len, const Real* __restrict share, Real* __restrict f) {
+    for (int m = 0; m < len; ++m)
+        f[m] += share[m];
 }
 
 template <int Dim, typename Real> MSS_ALWAYS_INLINE void accumulate(const AccumArgs<Dim, Real>& p) {
@@ -490,9 +542,21 @@ template <int Dim, typename Real> MSS_ALWAYS_INLINE void accumulate(const AccumA
             accumulateLists<Dim, Real>(m0, m0 + kLanes, p.start, p.inc, p.share, p.f);
             continue;
         }
+        if (p.stripe && p.stripe[c]) {
+            int n = 1;
+            while (c + n < slices && p.stripe[c + n] == 2)
+                ++n;
+            const std::int32_t* idx = p.rows + p.sliceStart[c];
+            for (int k = 0; k < Dim; ++k)
+                for (int j = 0; j < w; ++j)
+                    accumulateStripe<Real>(n * kLanes, p.share[k] + idx[j * kLanes], p.f[k] + m0);
+            c += n - 1;
+            continue;
+        }
         const std::int32_t* idx = p.rows + p.sliceStart[c];
+        const std::int32_t* cg = p.contig ? p.contig + p.sliceStart[c] / kLanes : nullptr;
         for (int k = 0; k < Dim; ++k)
-            accumulateSlice<Real>(w, idx, p.share[k], p.f[k] + m0);
+            accumulateSlice<Real>(w, idx, cg, p.share[k], p.f[k] + m0);
     }
     accumulateLists<Dim, Real>(slices * kLanes, p.masses, p.start, p.inc, p.share, p.f);
 }
@@ -517,8 +581,10 @@ template <int Dim, typename Real> void accumulate(Kernel k, const AccumArgs<Dim,
 // Slice c of the lists of masses (its 8 masses m0 = 8c ..), its rows from rows[pos];
 // returns the position after them. A slice whose padding would more than double it gets
 // width -1 (the lists) and no rows.
+// contig (may be null): per row, whether its slots are consecutive.
 inline int buildSlice(int c, const std::int32_t* start, const std::int32_t* inc, std::int32_t pad, int pos,
-                      std::int32_t* sliceStart, std::int32_t* width, std::int32_t* rows) {
+                      std::int32_t* sliceStart, std::int32_t* width, std::int32_t* rows,
+                      std::int32_t* contig = nullptr, std::int32_t* stripe = nullptr) {
     const int m0 = c * kLanes;
     int maxDeg = 0;
     for (int l = 0; l < kLanes; ++l) {
@@ -527,16 +593,36 @@ inline int buildSlice(int c, const std::int32_t* start, const std::int32_t* inc,
     }
     const int ends = start[m0 + kLanes] - start[m0];
     sliceStart[c] = pos;
+    if (stripe)
+        stripe[c] = 0;
     if (kLanes * maxDeg > 2 * ends + 2 * kLanes) {
         width[c] = -1;
         return pos;
     }
     width[c] = maxDeg;
-    for (int j = 0; j < maxDeg; ++j)
+    for (int j = 0; j < maxDeg; ++j) {
+        const int row = pos;
         for (int l = 0; l < kLanes; ++l) {
             const int s = start[m0 + l], d = start[m0 + l + 1] - s;
             rows[pos++] = j < d ? inc[s + j] : pad;
         }
+        if (contig) {
+            bool consecutive = true;
+            for (int l = 1; l < kLanes; ++l)
+                consecutive = consecutive && rows[row + l] == rows[row] + l;
+            contig[row / kLanes] = consecutive ? 1 : 0;
+        }
+    }
+    if (contig && stripe && maxDeg > 0) { // every row contiguous: a stripe, or the next slice of one
+        const int r0 = sliceStart[c] / kLanes;
+        bool all = true;
+        for (int j = 0; j < maxDeg; ++j)
+            all = all && contig[r0 + j];
+        bool continues = all && c > 0 && stripe[c - 1] != 0 && width[c - 1] == maxDeg;
+        for (int j = 0; continues && j < maxDeg; ++j)
+            continues = rows[sliceStart[c] + j * kLanes] == rows[sliceStart[c - 1] + j * kLanes] + kLanes;
+        stripe[c] = !all ? 0 : continues ? 2 : 1;
+    }
     return pos;
 }
 
@@ -544,10 +630,39 @@ inline int buildSlice(int c, const std::int32_t* start, const std::int32_t* inc,
 // 2 * ends + 2 * kLanes * (masses / kLanes + 1) entries (ends = 2 * links), the bound of
 // slices padded at most to twice their shares plus 2 rows; pad is the -0 slot.
 inline void buildSlices(int masses, const std::int32_t* start, const std::int32_t* inc, std::int32_t pad,
-                        std::int32_t* sliceStart, std::int32_t* width, std::int32_t* rows) {
+                        std::int32_t* sliceStart, std::int32_t* width, std::int32_t* rows,
+                        std::int32_t* contig = nullptr, std::int32_t* stripe = nullptr) {
     int pos = 0;
     for (int c = 0; c < masses / kLanes; ++c)
-        pos = buildSlice(c, start, inc, pad, pos, sliceStart, width, rows);
+        pos = buildSlice(c, start, inc, pad, pos, sliceStart, width, rows, contig, stripe);
+}
+
+// ---- chain runs (issue 16 item 1: the chain kernel as a case of the two-pass kernel) ----
+//
+// Runs of at least kMinChainRun links where link i joins masses m and m + 1 and link i + 1
+// joins m + 1 and m + 2 (strings, and the rows of meshes built row by row): pass 1 reads
+// their masses contiguously (linkSegment<.., true>), and in pass 2 the rows of their
+// masses' slices hold consecutive slots (b shares of links m - 1, a shares of links m),
+// read without indices. Links [0, n); returns the number of runs.
+constexpr int kMinChainRun = 8;
+
+inline int findChainRuns(int n, const std::int32_t* A, const std::int32_t* B, std::int32_t* runStart,
+                         std::int32_t* runLen) {
+    int runs = 0, i = 0;
+    while (i < n) {
+        int len = 0;
+        while (i + len < n && B[i + len] == A[i + len] + 1 && (len == 0 || A[i + len] == B[i + len - 1]))
+            ++len;
+        if (len >= kMinChainRun) {
+            runStart[runs] = i;
+            runLen[runs] = len;
+            ++runs;
+            i += len;
+        } else {
+            i += len > 0 ? len : 1;
+        }
+    }
+    return runs;
 }
 
 // ---- one tier's incidence, kept valid under live edits (issue 16 item 2) ----
@@ -576,6 +691,11 @@ struct Incidence {
     std::int32_t* sliceStart = nullptr;
     std::int32_t* width = nullptr;
     std::int32_t* rows = nullptr;
+    std::int32_t* contig = nullptr;   // per row of rows: consecutive slots (buildSlice)
+    std::int32_t* stripe = nullptr;   // per slice: all its rows consecutive (1), continuing slice c - 1 (2)
+    std::int32_t* runStart = nullptr; // chain runs among the links the lists cover (findChainRuns)
+    std::int32_t* runLen = nullptr;
+    int runs = 0;
     int masses = 0;    // masses the lists cover
     int links = 0;     // links the lists cover; the others are the tail
     int sliceFrom = 0; // slices [sliceFrom, masses / kLanes) are -1 and being rebuilt
@@ -590,10 +710,14 @@ struct Incidence {
         sliceStart = arena.template take<std::int32_t>(slices);
         width = arena.template take<std::int32_t>(slices);
         rows = arena.template take<std::int32_t>(4 * maxLinks + 2 * kLanes * slices);
+        contig = arena.template take<std::int32_t>((4 * maxLinks) / kLanes + 2 * slices);
+        stripe = arena.template take<std::int32_t>(slices);
+        runStart = arena.template take<std::int32_t>(maxLinks / kMinChainRun + 1);
+        runLen = arena.template take<std::int32_t>(maxLinks / kMinChainRun + 1);
     }
 
     void reset() {
-        masses = links = sliceFrom = 0;
+        masses = links = sliceFrom = runs = 0;
         start[0] = 0;
         valid = true;
     }
@@ -603,8 +727,10 @@ struct Incidence {
     void resetSlicesFrom(int c0) {
         if (c0 < sliceFrom)
             sliceFrom = c0;
-        for (int c = sliceFrom; c < slices(); ++c)
+        for (int c = sliceFrom; c < slices(); ++c) {
             width[c] = -1;
+            stripe[c] = 0;
+        }
     }
 
     bool tailDue(int n) const { return n - links > 256 + links / 8; }
@@ -644,6 +770,7 @@ struct Incidence {
         }
         masses = nm;
         links = n;
+        runs = findChainRuns(n, A, B, runStart, runLen);
         const int c0 = (lowest < nmOld ? lowest : nmOld) / kLanes;
         resetSlicesFrom(c0);
     }
@@ -657,7 +784,7 @@ struct Incidence {
         int pos = c == 0 ? 0 : sliceStart[c - 1] + (width[c - 1] > 0 ? width[c - 1] * kLanes : 0);
         const int stop = end - c > budget ? c + budget : end;
         for (; c < stop; ++c)
-            pos = buildSlice(c, start, inc, pad, pos, sliceStart, width, rows);
+            pos = buildSlice(c, start, inc, pad, pos, sliceStart, width, rows, contig, stripe);
         sliceFrom = c;
     }
 };

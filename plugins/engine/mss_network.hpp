@@ -1127,18 +1127,16 @@ private:
         }
     }
 
-    // Links in creation order. Runs of "chain" links (link k joins masses j and j+1,
-    // link k+1 joins j+1 and j+2, ...), the bulk of strings, take a two-pass kernel on
-    // contiguous arrays (chainRun); any other link list takes the gathered two-pass kernel
-    // (twoPassLinkForces). Both keep each mass's accumulation order, so the result is
-    // bit-identical to the one-link-at-a-time loop. The chain case is chosen when chain
-    // runs hold at least 90 % of the links (a string: 2.6x faster than the gathered
-    // kernel, bench/REPORT.md), the rest then one at a time; Kernel::Scalar takes it always.
+    // Links in creation order, through the two-pass kernel (twoPassLinkForces; chain runs,
+    // link k joining masses j and j+1 and link k+1 joining j+1 and j+2, are one of its
+    // cases, linkkernel::findChainRuns), bit-identical to the one-link-at-a-time loop.
+    // Kernel::Scalar (today's path before the kernel, kept for the tests and the
+    // benchmark) takes that loop, with its own chain runs on contiguous arrays (chainRun).
     template <Damping DM> void linkForces() {
+        if (mLinkKernel != linkkernel::Kernel::Scalar)
+            return twoPassLinkForces<DM>();
         if (!mRunsValid)
             findChainRuns();
-        if (mLinkKernel != linkkernel::Kernel::Scalar && 10 * mChainLinks < 9 * mNumLinks)
-            return twoPassLinkForces<DM>();
         int i = 0;
         for (int r = 0; r < mNumRuns; ++r) {
             linkRange<DM>(i, mRunStart[r]);
@@ -1168,6 +1166,9 @@ private:
         p.D = mLD;
         p.L0 = mLL0;
         p.lPrev = mLPrev;
+        p.runs = mLInc.runs;
+        p.runStart = mLInc.runStart;
+        p.runLen = mLInc.runLen;
         linkkernel::linkPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
         accumulateLinkShares();
     }
@@ -1188,6 +1189,8 @@ private:
         p.sliceStart = t.sliceStart;
         p.width = t.width;
         p.rows = t.rows;
+        p.contig = t.contig;
+        p.stripe = t.stripe;
         for (int k = 0; k < Dim; ++k) {
             p.share[k] = share[k];
             p.f[k] = mF[k];

@@ -39,7 +39,7 @@ mss::Capacity capacityFor(int masses, int links) {
 // its chain kernel too), repeated pairs, links to fixed masses and a link from a mass to
 // itself. The same random stream builds every copy.
 template <int Dim, typename Real> void buildRandom(mss::Network<Dim, Real>& net, std::uint32_t seed, int masses,
-                                                   int links, bool string = false) {
+                                                   int links, bool string = false, bool chains = false) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> pos(-3.f, 3.f), mass(0.5f, 4.f), k(0.f, 0.08f), d(0.f, 0.03f),
         l0(0.f, 1.5f), denv(0.f, 0.01f);
@@ -56,6 +56,15 @@ template <int Dim, typename Real> void buildRandom(mss::Network<Dim, Real>& net,
         for (int j = 0; j + 1 < masses; ++j)
             link(j, j + 1);
         return;
+    }
+    if (chains) { // chain runs (the kernel's chain case) of 8 to 20 links anywhere, random links between
+        for (int r = 0; r < 5; ++r) {
+            const int len = 8 + int(rng() % 13), m0 = int(rng() % unsigned(masses - len - 1));
+            for (int j = m0; j < m0 + len; ++j)
+                link(j, j + 1);
+            for (int j = 0; j < 4; ++j)
+                link(any(rng), any(rng));
+        }
     }
     for (int j = 0; j + 1 < masses && j < 8; ++j)
         link(j, j + 1);
@@ -100,6 +109,7 @@ struct Setup {
     mss::Scheme scheme;
     int substeps;
     bool string = false;
+    bool chains = false; // chain runs among random links (buildRandom)
 };
 
 // Random NLlinks with Pow 1, 1.5 and 3 (and a few others), gates that cut some of them
@@ -221,7 +231,7 @@ template <int Dim, typename Real> void addRandomX(mss::Network<Dim, Real>& net, 
 // xlinks from their own streams, the step order and scheme.
 template <int Dim, typename Real> void buildModel(mss::Network<Dim, Real>& n, std::uint32_t seed, const Setup& setup,
                                                   int masses, int links, int nl, int nx = 0) {
-    buildRandom(n, seed, masses, links, setup.string);
+    buildRandom(n, seed, masses, links, setup.string, setup.chains);
     std::mt19937 rng(seed * 7919u);
     addRandomNL(n, rng, masses, nl);
     if (n.capacity().tables >= 2 && n.numTables() == 0) {
@@ -284,6 +294,11 @@ const Setup kControl { mss::StepOrder::Control, mss::Scheme::Pmpd, 1 };
 const Setup kVerlet { mss::StepOrder::Audio, mss::Scheme::Verlet, 2 }; // Damping::Velocity
 // a string (chain runs: the chain case) that live edits turn into a network (the gathered case)
 const Setup kString { mss::StepOrder::Audio, mss::Scheme::Pmpd, 1, true };
+const Setup kStringVerlet { mss::StepOrder::Audio, mss::Scheme::Verlet, 2, true };
+const Setup kStringControl { mss::StepOrder::Control, mss::Scheme::Pmpd, 1, true };
+// chain runs of 8-20 links at random places among random links
+const Setup kChains { mss::StepOrder::Audio, mss::Scheme::Pmpd, 1, false, true };
+const Setup kChainsVerlet { mss::StepOrder::Audio, mss::Scheme::Verlet, 2, false, true };
 
 template <typename T> class LinkKernel : public ::testing::Test {};
 template <int D, typename R> struct Case {
@@ -309,6 +324,110 @@ TYPED_TEST(LinkKernel, VelocityDampingMatchesScalarLoop) {
 
 TYPED_TEST(LinkKernel, StringTurnedNetworkMatchesScalarLoop) {
     compareKernels<TypeParam::kDim, typename TypeParam::Real>(5u, kString);
+}
+
+// The chain case of the kernel (linkkernel::findChainRuns: pass 1 without index loads,
+// pass 2's stripes and contiguous rows) against the scalar loop (its own chainRun):
+// strings in every scheme's damping and step order, and chain runs among other links.
+TYPED_TEST(LinkKernel, ChainRunsMatchScalarLoop) {
+    compareKernels<TypeParam::kDim, typename TypeParam::Real>(13u, kStringVerlet);
+    compareKernels<TypeParam::kDim, typename TypeParam::Real>(17u, kStringControl);
+    for (std::uint32_t seed : { 19u, 23u })
+        compareKernels<TypeParam::kDim, typename TypeParam::Real>(seed, kChains);
+    compareKernels<TypeParam::kDim, typename TypeParam::Real>(29u, kChainsVerlet);
+}
+
+// Chain runs: at least kMinChainRun links, link i joining m and m + 1, link i + 1 joining
+// m + 1 and m + 2; a reversed link, a jump or a shorter run is not one.
+TEST(LinkKernel, FindsChainRuns) {
+    std::vector<std::int32_t> A, B;
+    auto add = [&](int a, int b) {
+        A.push_back(a);
+        B.push_back(b);
+    };
+    for (int j = 10; j < 20; ++j) // links 0-9: a run from mass 10
+        add(j, j + 1);
+    add(20, 21);             // link 10: continues it
+    add(5, 4);               // 11: reversed
+    for (int j = 0; j < 7; ++j) // 12-18: too short
+        add(j, j + 1);
+    for (int j = 30; j < 38; ++j) // 19-26: a run of 8
+        add(j, j + 1);
+    for (int j = 40; j < 48; ++j) // 27-34: another run, right after (mass 38 -> 40: a jump)
+        add(j, j + 1);
+    std::vector<std::int32_t> start(8), len(8);
+    const int runs = mss::linkkernel::findChainRuns(int(A.size()), A.data(), B.data(), start.data(), len.data());
+    ASSERT_EQ(runs, 3);
+    EXPECT_EQ(start[0], 0);
+    EXPECT_EQ(len[0], 11);
+    EXPECT_EQ(start[1], 19);
+    EXPECT_EQ(len[1], 8);
+    EXPECT_EQ(start[2], 27);
+    EXPECT_EQ(len[2], 8);
+}
+
+// Pass 2's stripes and contiguous rows: the shares of a chain of masses (mass m: slot
+// off + m - 1 then slot m) with other shares on some masses, summed with the stripes and
+// contiguous rows, equal the lists' sums bit for bit, and the stripes are found.
+TEST(LinkKernel, StripesAddInListOrder) {
+    const int masses = 8 * 12 + 3, off = 200, slots = 2 * off;
+    std::mt19937 rng(5);
+    std::vector<std::vector<std::int32_t>> lists(masses);
+    for (int m = 1; m < masses - 1; ++m) { // a chain over every mass
+        lists[m].push_back(off + m - 1);
+        lists[m].push_back(m);
+        if (m >= 60 && m < 70) // masses 60-69: a third share, breaking their slices' stripe
+            lists[m].push_back(150 + m);
+    }
+    lists[0].push_back(0);
+    lists[masses - 1].push_back(off + masses - 2);
+    std::vector<std::int32_t> start(masses + 1, 0), inc;
+    for (int m = 0; m < masses; ++m) {
+        inc.insert(inc.end(), lists[m].begin(), lists[m].end());
+        start[m + 1] = std::int32_t(inc.size());
+    }
+    std::vector<double> share(slots + 1);
+    std::uniform_real_distribution<double> u(-1., 1.);
+    for (double& x : share)
+        x = u(rng) * std::pow(10., double(int(rng() % 9)) - 4.);
+    share[slots] = -0.;
+    const int slices = masses / 8 + 1;
+    std::vector<std::int32_t> sliceStart(slices), width(slices), rows(2 * slots + 2 * 8 * slices),
+        contig(rows.size() / 8 + 1), stripe(slices);
+    mss::linkkernel::buildSlices(masses, start.data(), inc.data(), slots, sliceStart.data(), width.data(),
+                                 rows.data(), contig.data(), stripe.data());
+    EXPECT_EQ(stripe[0], 0); // mass 0's single share: padded
+    EXPECT_EQ(stripe[1], 1);
+    EXPECT_EQ(stripe[2], 2);
+    EXPECT_EQ(stripe[7], 0); // masses 56-63 (60-63 with a third share)
+    EXPECT_EQ(stripe[8], 0);
+    EXPECT_EQ(stripe[9], 1);
+    std::vector<double> f(masses), want(masses);
+    for (int m = 0; m < masses; ++m) {
+        f[m] = m % 4 == 0 ? -0. : u(rng);
+        double w = f[m];
+        for (std::int32_t j : lists[m])
+            w += share[j];
+        want[m] = w;
+    }
+    for (Kernel k : { Kernel::Sse2, Kernel::Avx2 }) {
+        if (!mss::linkkernel::supported(k))
+            continue;
+        std::vector<double> g = f;
+        mss::linkkernel::AccumArgs<1, double> p;
+        p.masses = masses;
+        p.start = start.data();
+        p.inc = inc.data();
+        p.sliceStart = sliceStart.data();
+        p.width = width.data();
+        p.rows = rows.data();
+        p.contig = contig.data();
+        p.stripe = stripe.data();
+        p.share[0] = share.data();
+        p.f[0] = g.data();
+        mss::linkkernel::accumulate<1, double>(k, p);
+        EXPECT_EQ(0, std::memcmp(g.data(), want.data(), sizeof(double) * masses)) << "kernel " << int(k);
+    }
 }
 
 // Pass 2 alone: slices (padded with the -0 slot) and lists give the lists' sums bit for
