@@ -1,6 +1,7 @@
 // Start-up-free benchmark of readout (mss_readout.hpp): what reading out 200 elements
 // costs next to the model alone, stepped in 64-sample blocks as the UGen does
-// (processWithReadout, slots written at the end of each block), process CPU clock,
+// (Readout::process: the readout observes the network's one stepping loop; slots written at
+// the end of each block), process CPU clock,
 // denormals flushed, variants interleaved, median of REPS.
 //
 //   mss_readout_driver SAMPLES REPS
@@ -143,10 +144,10 @@ double run(const Scene& sc, const std::string& variant, int samples, float& sink
     std::vector<float> slots(std::size_t(ro.numSlots()) + 1);
 
     std::vector<float> noise(kBlock), outBuf(std::size_t(outlets) * kBlock);
-    std::vector<float*> outs(static_cast<std::size_t>(outlets)), scratchOuts(static_cast<std::size_t>(outlets));
+    std::vector<float*> outs(static_cast<std::size_t>(outlets));
     for (int o = 0; o < outlets; ++o)
         outs[std::size_t(o)] = outBuf.data() + std::size_t(o) * kBlock;
-    mss::Signal in { noise.data(), 1 }, scratch[1];
+    mss::Signal in { noise.data(), 1 };
     const int perBlock = sc.lattice ? kBlock : 1; // .kr: one step per block
     const int blocks = samples / kBlock;
     double t0 = bench::cpuSeconds();
@@ -156,8 +157,7 @@ double run(const Scene& sc, const std::string& variant, int samples, float& sink
         if (variant == "model")
             net.process(&in, nullptr, 0, outs.data(), outlets, perBlock, 1);
         else {
-            mss::processWithReadout(net, ro, &in, 1, nullptr, 0, outs.data(), outlets, perBlock, 1, scratch,
-                                    scratchOuts.data());
+            ro.process(net, &in, nullptr, 0, outs.data(), outlets, perBlock, 1);
             ro.writeSlots(net, slots.data(), ro.numSlots());
         }
         sink += outBuf[std::size_t(b % outlets) * kBlock] + (slots.empty() ? 0.f : slots[0]);

@@ -179,12 +179,11 @@ private:
         const int n = outputPointers(outs, mHost.numOutlets()); // the model's (not the status output)
         mInputs.prepare(this, nSamples);
         bindTables();
-        float* sampleOuts[kMaxOutputsOnStack];
         const int loops = mClock.loops(mTrigger < 0 ? nullptr : in(mTrigger),
                                        mTrigger >= 0 && inRate(mTrigger) == calc_FullRate ? fullBufferSize() : 1,
                                        mHost.loops());
         const bool finite =
-            inst.process(mHost.numInlets(), mHost.numParams(), outs, n, nSamples, loops, sampleOuts);
+            inst.process(mHost.numInlets(), mHost.numParams(), outs, n, nSamples, loops);
         unit::writeTables(this, mName, inst); // the table outputs, at the end of the step, under their locks
         if (inst.readoutActive() && inst.numSlots() > 0) // the readout slots into stateBuf
             mState.write(this, mName, [&inst](float* dest, int k) { inst.writeSlots(dest, k); });

@@ -986,21 +986,13 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         const bool sd = s == QueryStat::PosStd || s == QueryStat::SpeedStd || s == QueryStat::ForceStd
             || s == QueryStat::LinkLengthStd;
         if (s == QueryStat::LinkLengthMean || s == QueryStat::LinkLengthStd) {
-            double sum = 0, sq = 0;
-            const int n = net.numXLinks();
-            for (int i = 0; i < n; ++i) {
-                sum += net.xlink(i).lPrev;
-                sq += double(net.xlink(i).lPrev) * net.xlink(i).lPrev;
-            }
-            const double mean = n ? sum / n : 0, var = n ? sq / n - mean * mean : 0;
-            r.add(float(sd ? std::sqrt(var > 0 ? var : 0) : mean));
+            query::linkLengthStatistics(net, sd, r);
             return true;
         }
-        using Net = Network<Dim, Real>;
-        auto get = s <= QueryStat::PosStd ? &Net::position
-            : s <= QueryStat::SpeedStd    ? &Net::velocity
-                                         : &Net::force;
-        query::massStatistics(net, get, sd, r);
+        const Quantity q = s <= QueryStat::PosStd ? Quantity::Pos
+            : s <= QueryStat::SpeedStd            ? Quantity::Vel
+                                                  : Quantity::PendingForce; // pmpd's force: the accumulator
+        query::massStatistics(net, q, sd, r);
         return true;
     }
     case Op::Output: return runOutput(net, cmd, argv, argc, r, err);

@@ -97,8 +97,8 @@ enum class Attach {
 template <int Dim> class ModelInstance {
 public:
     // What the instance's memory holds: the network's capacity, the readout's counts, the
-    // implicit factor (0: none), and the host's scratch: `signals` entries in each of two
-    // signal tables and `scratchFloats` floats.
+    // implicit factor (0: none), and the host's scratch: a signal table of `signals`
+    // entries and `scratchFloats` floats.
     struct Layout {
         Capacity cap;
         readout::Counts readout;
@@ -128,9 +128,8 @@ public:
     // The outputs of the state as it is (the init sample).
     virtual void writeOutputs(float* const* outs, int numOutlets) = 0;
     // One block (readout included); false if the state is no longer finite.
-    // sampleOuts: numOutlets pointers of scratch for the readout's per-sample driver.
-    virtual bool process(int numInlets, int numParams, float* const* outs, int numOutlets, int nSamples, int loops,
-                         float** sampleOuts) = 0;
+    virtual bool process(int numInlets, int numParams, float* const* outs, int numOutlets, int nSamples,
+                         int loops) = 0;
     virtual bool runCommand(const CommandSpec& cmd, const float* argv, int argc, const CommandContext& ctx,
                             Error& err) = 0;
     virtual int recordOf(int record, int index, float* out) const = 0;
@@ -162,8 +161,7 @@ public:
     virtual void writeSlots(float* dest, int n) = 0;
 
     // The host's scratch, laid out with the rest.
-    Signal* signals = nullptr;       // the block's signal inputs, then its parameters
-    Signal* sampleSignals = nullptr; // per-sample views of them (the readout's driver)
+    Signal* signals = nullptr; // the block's signal inputs, then its parameters
     float* scratch = nullptr;
     // A query's answer and the rest of one still going out (the host's budget copies it
     // there), replyFloats each: the largest answer of the capacity (answerFloats).
@@ -201,7 +199,6 @@ public:
         in->mSolverArrays = p.solverArrays;
         in->mSolverBytes = p.solverBytes;
         in->signals = p.signals;
-        in->sampleSignals = p.sampleSignals;
         in->scratch = p.scratch;
         in->answer = p.answer;
         in->deferred = p.deferred;
@@ -284,14 +281,11 @@ public:
             mReadout.writeOutputs(mNet, outs, numOutlets, 0);
     }
 
-    bool process(int numInlets, int numParams, float* const* outs, int numOutlets, int nSamples, int loops,
-                 float** sampleOuts) override {
+    bool process(int numInlets, int numParams, float* const* outs, int numOutlets, int nSamples,
+                 int loops) override {
         const Signal* in = this->signals;
-        if (mReadout.active())
-            processWithReadout(mNet, mReadout, in, numInlets, in + numInlets, numParams, outs, numOutlets, nSamples,
-                               loops, this->sampleSignals, sampleOuts);
-        else
-            mNet.process(in, in + numInlets, numParams, outs, numOutlets, nSamples, loops);
+        // observed by the readout in the one stepping loop when it reads every sample
+        mReadout.process(mNet, in, in + numInlets, numParams, outs, numOutlets, nSamples, loops);
         // (the table outputs are written after the step by the host: performTableWrite)
         return mNet.isFinite();
     }
@@ -355,7 +349,6 @@ private:
         void* solverArrays = nullptr;
         std::size_t solverBytes = 0;
         Signal* signals = nullptr;
-        Signal* sampleSignals = nullptr;
         float* scratch = nullptr;
         float* answer = nullptr;
         float* deferred = nullptr;
@@ -375,7 +368,6 @@ private:
         p.solverArrays = p.solverBytes > 0 ? a.take<char>(p.solverBytes) : nullptr;
         const std::size_t signals = std::size_t(l.signals > 0 ? l.signals : 1);
         p.signals = a.take<Signal>(signals);
-        p.sampleSignals = a.take<Signal>(signals);
         p.scratch = a.take<float>(l.scratchFloats);
         const long reply = answerFloats<Dim>(l.cap);
         p.replyFloats = reply < long(1) << 30 ? int(reply) : 1 << 30;

@@ -866,9 +866,19 @@ public:
     // out[o]: output buffers (numOutlets). Every output binding's outlet must be
     // < numOutlets and every input binding's inlet < numInlets (the loader checks).
     // Inputs are all read before outputs are written, so buffers may alias.
+    // observer: what watches the stepping (Readout::Observer, mss_readout.hpp), called in
+    // this one loop every sample: before(net, s) ahead of the sample's parameters and
+    // steps, after(net, out, numOutlets, s) once its outputs are written. The default
+    // does nothing: the plain loop, no call per sample.
+    struct NoObserver {
+        void before(const Network&, int) {}
+        void after(const Network&, float* const*, int, int) {}
+    };
+    template <typename Observer = NoObserver>
     void process(const Signal* in, const Signal* params, int numParams, float* const* out,
-                 int numOutlets, int nSamples, int loops) {
+                 int numOutlets, int nSamples, int loops, Observer&& observer = Observer()) {
         for (int s = 0; s < nSamples; ++s) {
+            observer.before(*this, s);
             if (numParams > 0)
                 updateParams(params, numParams < mCap.params ? numParams : mCap.params, s);
             for (int l = 0; l < loops; ++l) {
@@ -878,6 +888,7 @@ public:
                     schemeStep(in, s);
             }
             writeOutputs(out, numOutlets, s);
+            observer.after(*this, out, numOutlets, s);
         }
     }
 

@@ -1,10 +1,14 @@
 // MSS engine: pmpd's queries on a Network (docs/pmpd-behaviour.md §queries: tests,
 // statistics, closestMass, grabMass): tests of masses and xlinks against conditions, the
 // closest mass to a point, and means and standard deviations. The results go into a
-// Reply the host sends to the language (the UGens: a node reply /mss_<query>).
+// Reply the host sends to the language (the UGens: a node reply /mss_<query>). Built on
+// observing's one vocabulary (mss_observe.hpp, with the readout): pmpd's condition codes
+// become its conditions, each element's value and the statistics' sums are computed there;
+// the queries compare in the state's precision and sum in double.
 #pragma once
 
 #include "mss_network.hpp"
+#include "mss_observe.hpp"
 #include "mss_reply.hpp"
 
 #include <cmath>
@@ -42,24 +46,12 @@ enum class LinkTest : int { Active = 0, LengthSup, LengthInf, ForceSup, ForceInf
 
 namespace query {
 
-template <int Dim, typename Real>
-Real norm2(const Network<Dim, Real>& net, int i, Real (Network<Dim, Real>::*get)(int, int) const) {
-    Real q = 0;
-    for (int k = 0; k < Dim; ++k) {
-        Real v = (net.*get)(k, i);
-        q += v * v;
-    }
-    return q;
-}
+template <int Dim, typename Real> using Values = observe::Values<Dim, Real>;
 
-// Mass i's squared distance to point p (Dim values).
+// Mass i's squared distance to point p (Dim values), as testMass's distance conditions
+// measure it (observe's Dist, squared norm).
 template <int Dim, typename Real> Real distance2(const Network<Dim, Real>& net, int i, const float* p) {
-    Real q = 0;
-    for (int a = 0; a < Dim; ++a) {
-        const Real d = net.position(a, i) - p[a];
-        q += d * d;
-    }
-    return q;
+    return Values<Dim, Real>::value(net, observe::Masses, int(Quantity::Dist), observe::kNorm2, p, i, nullptr);
 }
 
 // How many floats a mass condition takes (code included); 0: unknown code.
@@ -83,65 +75,90 @@ template <int Dim> bool massConditionValid(int code) {
     return code >= 0 && code < int(MassTest::Count);
 }
 
-template <int Dim, typename Real> bool massPasses(const Network<Dim, Real>& net, int i, const float* c, int n) {
-    for (int k = 0; k < n;) {
-        const int code = int(c[k]);
-        const float v = c[k + 1];
-        bool ok = true;
-        if (code == int(MassTest::Mobile)) {
-            ok = (net.invMass(i) > 0.f) == (v > 0.f);
-        } else if (code < int(MassTest::SpeedSup)) {
-            const int a = (code - 1) / 2;
-            ok = ((code - 1) % 2 == 0) ? net.position(a, i) >= v : net.position(a, i) < v;
-        } else if (code < int(MassTest::SpeedNormSup)) {
-            const int a = (code - 7) / 2;
-            ok = ((code - 7) % 2 == 0) ? net.velocity(a, i) >= v : net.velocity(a, i) < v;
-        } else if (code <= int(MassTest::SpeedNormInf)) {
-            const Real q = norm2(net, i, &Network<Dim, Real>::velocity);
-            ok = code == int(MassTest::SpeedNormSup) ? q >= v * v : q < v * v;
-        } else if (code < int(MassTest::ForceNormSup)) {
-            const int a = (code - 15) / 2;
-            ok = ((code - 15) % 2 == 0) ? net.force(a, i) >= v : net.force(a, i) < v;
-        } else if (code <= int(MassTest::ForceNormInf)) {
-            const Real q = norm2(net, i, &Network<Dim, Real>::force);
-            ok = code == int(MassTest::ForceNormSup) ? q >= v * v : q < v * v;
-        } else if (code <= int(MassTest::MassInf)) {
-            ok = code == int(MassTest::MassSup) ? net.massM(i) >= v : net.massM(i) < v;
-        } else if (code >= int(MassTest::NbLinkSup) && code <= int(MassTest::NbLinkEqual)) {
-            const float d = float(net.numLinksAt(i));
-            ok = code == int(MassTest::NbLinkSup) ? d > v : code == int(MassTest::NbLinkInf) ? d < v : d == v;
-        } else if (code >= int(MassTest::NumSup)) {
-            ok = code == int(MassTest::NumSup) ? float(i) >= v : float(i) < v;
-        } else {
-            const Real q = distance2(net, i, c + k + 1);
-            const float r = c[k + 1 + Dim];
-            ok = code == int(MassTest::DistanceSup) ? q >= r * r : q < r * r;
-        }
-        if (!ok)
-            return false;
-        k += massConditionSize<Dim>(code);
+// pmpd's condition at c (code, then its values) in observe's vocabulary: a quantity, a
+// component, a comparison (pmpd: Sup is >=, Inf is <; nbLinkSup is >) and a value. Norms
+// and distances compare squares, as pmpd: the squared norm against the value's square.
+template <int Dim> observe::Cond massCondition(const float* c) {
+    using observe::kNorm2;
+    const int code = int(c[0]);
+    const float v = c[1];
+    const int sup = int(CmpOp::Ge), inf = int(CmpOp::Lt);
+    auto axisForm = [&](Quantity q, int base) {
+        const int a = (code - base) / 2;
+        return observe::Cond { int(q), a, (code - base) % 2 == 0 ? sup : inf, v, { 0, 0, 0 } };
+    };
+    auto scalar = [&](Quantity q, int axis, int op, float value) {
+        return observe::Cond { int(q), axis, op, value, { 0, 0, 0 } };
+    };
+    if (code == int(MassTest::Mobile))
+        return scalar(Quantity::Mobile, 0, int(CmpOp::Eq), v > 0.f ? 1.f : 0.f);
+    if (code < int(MassTest::SpeedSup))
+        return axisForm(Quantity::Pos, int(MassTest::PosSup));
+    if (code < int(MassTest::SpeedNormSup))
+        return axisForm(Quantity::Vel, int(MassTest::SpeedSup));
+    if (code <= int(MassTest::SpeedNormInf))
+        return scalar(Quantity::Vel, kNorm2, code == int(MassTest::SpeedNormSup) ? sup : inf, v * v);
+    if (code < int(MassTest::ForceNormSup))
+        return axisForm(Quantity::PendingForce, int(MassTest::ForceSup));
+    if (code <= int(MassTest::ForceNormInf))
+        return scalar(Quantity::PendingForce, kNorm2, code == int(MassTest::ForceNormSup) ? sup : inf, v * v);
+    if (code <= int(MassTest::MassInf))
+        return scalar(Quantity::Mass, 0, code == int(MassTest::MassSup) ? sup : inf, v);
+    if (code >= int(MassTest::NbLinkSup) && code <= int(MassTest::NbLinkEqual)) {
+        const int op = code == int(MassTest::NbLinkSup) ? int(CmpOp::Gt)
+            : code == int(MassTest::NbLinkInf)           ? inf
+                                                         : int(CmpOp::Eq);
+        return scalar(Quantity::NumLinks, 0, op, v);
     }
+    if (code >= int(MassTest::NumSup))
+        return scalar(Quantity::Index, 0, code == int(MassTest::NumSup) ? sup : inf, v);
+    // distance: the centre (Dim values), then the radius
+    observe::Cond d = scalar(Quantity::Dist, kNorm2, code == int(MassTest::DistanceSup) ? sup : inf, 0.f);
+    for (int a = 0; a < Dim; ++a)
+        d.p[a] = c[1 + a];
+    const float r = c[1 + Dim];
+    d.value = r * r;
+    return d;
+}
+
+// testLink's condition at c (code, value) in observe's vocabulary; false for an unknown code.
+inline bool linkCondition(const float* c, observe::Cond& out) {
+    const float v = c[1];
+    const int sup = int(CmpOp::Ge), inf = int(CmpOp::Lt);
+    auto set = [&](Quantity q, int axis, int op, float value) {
+        out = observe::Cond { int(q), axis, op, value, { 0, 0, 0 } };
+        return true;
+    };
+    switch (LinkTest(int(c[0]))) {
+    case LinkTest::Active: return set(Quantity::Active, 0, int(CmpOp::Eq), v > 0.f ? 1.f : 0.f);
+    case LinkTest::LengthSup: return set(Quantity::LastLength, 0, sup, v);
+    case LinkTest::LengthInf: return set(Quantity::LastLength, 0, inf, v);
+    case LinkTest::ForceSup: return set(Quantity::LinkForce, observe::kAbs, sup, v);
+    case LinkTest::ForceInf: return set(Quantity::LinkForce, observe::kAbs, inf, v);
+    case LinkTest::ConnectedTo:
+        set(Quantity::Connects, 0, int(CmpOp::Eq), 1.f);
+        out.p[0] = v;
+        return true;
+    case LinkTest::NumSup: return set(Quantity::Index, 0, sup, v);
+    case LinkTest::NumInf: return set(Quantity::Index, 0, inf, v);
+    default: return false;
+    }
+}
+
+// Whether mass i meets every condition of c (n floats; checked: testConditionsValid),
+// compared in the state's precision.
+template <int Dim, typename Real> bool massPasses(const Network<Dim, Real>& net, int i, const float* c, int n) {
+    for (int k = 0; k < n; k += massConditionSize<Dim>(int(c[k])))
+        if (!Values<Dim, Real>::holds(net, observe::Masses, massCondition<Dim>(c + k), i, nullptr))
+            return false;
     return true;
 }
 
+// Whether xlink i meets every condition of c (code value pairs).
 template <int Dim, typename Real> bool linkPasses(const Network<Dim, Real>& net, int i, const float* c, int n) {
-    const auto& l = net.xlink(i);
     for (int k = 0; k + 1 < n; k += 2) {
-        const int code = int(c[k]);
-        const float v = c[k + 1];
-        bool ok = true;
-        switch (LinkTest(code)) {
-        case LinkTest::Active: ok = (l.active != 0) == (v > 0.f); break;
-        case LinkTest::LengthSup: ok = l.lPrev >= v; break;
-        case LinkTest::LengthInf: ok = l.lPrev < v; break;
-        case LinkTest::ForceSup: ok = std::fabs(l.force) >= v; break;
-        case LinkTest::ForceInf: ok = std::fabs(l.force) < v; break;
-        case LinkTest::ConnectedTo: ok = float(l.a) == v || float(l.b) == v || (l.c >= 0 && float(l.c) == v); break;
-        case LinkTest::NumSup: ok = float(i) >= v; break;
-        case LinkTest::NumInf: ok = float(i) < v; break;
-        default: ok = false; break;
-        }
-        if (!ok)
+        observe::Cond cond;
+        if (!linkCondition(c + k, cond) || !Values<Dim, Real>::holds(net, observe::XLinks, cond, i, nullptr))
             return false;
     }
     return true;
@@ -217,31 +234,37 @@ template <int Dim, typename Real> void linkInfo(const Network<Dim, Real>& net, i
         r.add(l.kind == int(LawKind::TLink) ? l.p[a] : 0.f);
 }
 
-// Mean and population standard deviation of a mass quantity per axis and of its norm.
-template <int Dim, typename Real>
-void massStatistics(const Network<Dim, Real>& net, Real (Network<Dim, Real>::*get)(int, int) const, bool stdDev, Reply& r) {
-    const int n = net.numMasses();
-    double sum[4] = { 0, 0, 0, 0 }, sq[4] = { 0, 0, 0, 0 };
-    for (int i = 0; i < n; ++i) {
+// Mean and population standard deviation of a mass quantity (Pos, Vel, PendingForce) per
+// axis, then (2D/3D) of its norm, over every mass: observe's sums in double, the norm
+// from the components in double, std from the sums (observe::Moments::stdFromSums).
+template <int Dim, typename Real> void massStatistics(const Network<Dim, Real>& net, Quantity quantity, bool stdDev, Reply& r) {
+    observe::Moments m[4];
+    for (int i = 0; i < net.numMasses(); ++i) {
+        Real c[3] = { 0, 0, 0 };
+        Values<Dim, Real>::stateVector(net, quantity, i, c);
         double q = 0;
         for (int a = 0; a < Dim; ++a) {
-            const double v = (net.*get)(a, i);
-            sum[a] += v;
-            sq[a] += v * v;
+            const double v = c[a];
+            m[a].add(v);
             q += v * v;
         }
-        sum[3] += std::sqrt(q);
-        sq[3] += q;
+        m[3].add(std::sqrt(q), q);
     }
     for (int a = 0; a < 4; ++a) {
         if (a >= Dim && a < 3)
             continue;
         if (Dim == 1 && a == 3)
             continue; // 1D: the signed value only
-        const double mean = n > 0 ? sum[a] / n : 0.0;
-        const double var = n > 0 ? sq[a] / n - mean * mean : 0.0;
-        r.add(float(stdDev ? std::sqrt(var > 0 ? var : 0) : mean));
+        r.add(float(stdDev ? m[a].stdFromSums() : m[a].mean()));
     }
+}
+
+// Mean or standard deviation of the xlinks' lengths as their last step measured them.
+template <int Dim, typename Real> void linkLengthStatistics(const Network<Dim, Real>& net, bool stdDev, Reply& r) {
+    observe::Moments m;
+    for (int i = 0; i < net.numXLinks(); ++i)
+        m.add(double(Values<Dim, Real>::value(net, observe::XLinks, int(Quantity::LastLength), 0, nullptr, i, nullptr)));
+    r.add(float(stdDev ? m.stdFromSums() : m.mean()));
 }
 
 } // namespace query

@@ -18,48 +18,33 @@
 // axis: 0..dim-1 a component, 3 the norm (Euclidean length; |x| in 1D). Quantities that
 // are scalars ignore it. (px, py, pz): the point of `Dist`.
 //
-// Every value is computed from the state after the last step, with the step's own
-// arithmetic (Network::lengthOf, powerLaw): link force and elongation speed are what the
-// next step's damper and spring would use. Acceleration is the velocity change over
-// the last sample (v - v_before, all sub-steps), force is M times it (0 for fixed masses).
+// The quantities, components, comparisons and statistics are observing's one vocabulary
+// (mss_observe.hpp, with pmpd's queries), each element's value computed there: from the
+// state after the last step, with the step's own arithmetic, rounded to float here (before
+// a test compares it or a statistic sums it). Acceleration is the velocity change over the
+// last sample (v - v_before, all sub-steps), force is M times it (0 for fixed masses): the
+// readout observes the network's stepping loop (Network::process's observer) to keep
+// v_before.
 #pragma once
 
 #include "mss_model_format.hpp"
+#include "mss_observe.hpp"
 
 #include <cmath>
 #include <cstdint>
 
 namespace mss {
 
-enum class Quantity : int {
-    // masses
-    Pos = 0,
-    Vel = 1,
-    Force = 2,
-    Accel = 3,
-    Dist = 4, // to the point (px, py, pz)
-    Kinetic = 5, // M |v|^2 / 2 (0 for fixed masses)
-    Mass = 6,
-    NumLinks = 7, // links of every kind attached (links, NLlinks, xlinks)
-    Mobile = 8, // 1 mobile, 0 fixed
-    // links and NLlinks
-    Length = 16, // axis: x_a - x_b; norm: the length (1D: |x_a - x_b|)
-    Elong = 17, // length - L0 (1D: x_a - x_b - L0)
-    ElongSpeed = 18, // 1D v_a - v_b, 2D/3D L - L_prev (what the damper uses)
-    LinkForce = 19, // the link's force along itself, > 0 pulling its ends together
-    Potential = 20, // K e^2 / 2; NLlinks K |e|^(pow+1) / (pow+1) inside the gate
-    Centre = 21 // (x_a + x_b) / 2
-};
-
-enum class StatKind : int { Mean = 0, Std, Sum, Count, Min, Max, NumKinds };
-enum class CmpOp : int { Ge = 0, Lt, Eq, Gt, Le, Ne, NumOps }; // pmpd: Sup is >=, Inf is <
-
 namespace readout {
 
 constexpr int kSelection = 1, kProbe = 2, kStat = 3, kTest = 4;
 constexpr int kProbeSize = 2 + 9, kStatSize = 2 + 11, kCondSize = 7;
-constexpr int kNorm = 3;
-enum ElementKind { Masses = 0, Links = 1, NLLinks = 2, XLinks = 3 };
+constexpr int kNorm = observe::kNorm;
+using observe::ElementKind;
+using observe::Masses;
+using observe::Links;
+using observe::NLLinks;
+using observe::XLinks;
 
 inline bool isMassQuantity(int q) { return q >= 0 && q <= int(Quantity::Mobile); }
 inline bool isLinkQuantity(int q) { return q >= int(Quantity::Length) && q <= int(Quantity::Centre); }
@@ -81,11 +66,7 @@ struct Stat {
     float p[3];
     int test, slot;
 };
-struct Cond {
-    int q, axis, op;
-    float value;
-    float p[3];
-};
+using Cond = observe::Cond;
 struct Test {
     int sel, condStart, numConds, slot;
 };
@@ -105,6 +86,7 @@ template <int Dim, typename Real = float> class Readout {
 public:
     using Counts = readout::Counts;
     using Net = Network<Dim, Real>; // float (pmpd's) or double state
+    using Values = observe::Values<Dim, Real>;
     static constexpr const char* kGrew = "the model's readout grew beyond what the UGen was built with; rebuild the Synth";
 
     // What measure remembers of the records it has checked, for the later records that
@@ -333,10 +315,28 @@ public:
     // acceleration); if not, the network may run a whole block at once.
     bool perSample() const { return mPerSample; }
 
-    // Before the sub-steps of each sample: velocities, for acceleration and force.
-    void beforeSample(const Net& net) {
-        if (mNeedVPrev)
-            rememberVelocities(net);
+    // What watches the stepping for this readout (Network::process's observer, in its one
+    // loop): before each sample's steps the velocities (for acceleration and force), after
+    // its outputs every probe's and stat's value added into its outlets. Pass it only when
+    // perSample(); otherwise the block runs unobserved and the slots are read after it.
+    struct Observer {
+        Readout& ro;
+        void before(const Net& net, int) {
+            if (ro.mNeedVPrev)
+                ro.rememberVelocities(net);
+        }
+        void after(const Net& net, float* const* out, int numOutlets, int s) { ro.writeOutputs(net, out, numOutlets, s); }
+    };
+    Observer observer() { return Observer { *this }; }
+
+    // One block of the network (Network::process's arguments), observed by this readout
+    // when it reads anything every sample, else unobserved: the plain loop.
+    void process(Net& net, const Signal* in, const Signal* params, int numParams, float* const* out, int numOutlets,
+                 int nSamples, int loops) {
+        if (mPerSample)
+            net.process(in, params, numParams, out, numOutlets, nSamples, loops, observer());
+        else
+            net.process(in, params, numParams, out, numOutlets, nSamples, loops);
     }
 
     // Adds every probe's and stat's value (times its gain) into its outlets at sample s.
@@ -385,15 +385,10 @@ public:
         }
     }
 
-    // One quantity of one element (0 for an element the network no longer has).
+    // One quantity of one element (0 for an element the network no longer has), as the
+    // readout gives it: observe's value rounded to float.
     float value(const Net& net, int kind, int q, int axis, const float* pt, int i) const {
-        if (kind == readout::Masses)
-            return net.validMass(i) ? massValue(net, q, axis, pt, i) : 0.f;
-        if (kind == readout::Links)
-            return net.validLink(i) ? linkValue(net, false, q, axis, i) : 0.f;
-        if (kind == readout::XLinks)
-            return net.validXLink(i) ? xlinkValue(net, q, axis, i) : 0.f;
-        return net.validNL(i) ? linkValue(net, true, q, axis, i) : 0.f;
+        return float(Values::value(net, kind, q, axis, pt, i, mVPrev));
     }
 
 private:
@@ -414,163 +409,11 @@ private:
         return detail::asIndex(v, numOutlets, o) && o + count <= numOutlets;
     }
 
-    static float norm(const Real* c) {
-        if (Dim == 1)
-            return float(std::fabs(c[0]));
-        return float(Net::lengthOf(c));
-    }
-    static float pick(const Real* c, int axis) { return axis == readout::kNorm ? norm(c) : float(c[axis]); }
-
-    float massValue(const Net& net, int q, int axis, const float* pt, int i) const {
-        Real c[3] = { 0, 0, 0 };
-        switch (Quantity(q)) {
-        case Quantity::Pos:
-            for (int k = 0; k < Dim; ++k)
-                c[k] = net.position(k, i);
-            return pick(c, axis);
-        case Quantity::Vel:
-            if (axis == readout::kNorm)
-                return float(net.speedOf(i));
-            return float(net.velocity(axis, i));
-        case Quantity::Accel:
-        case Quantity::Force: {
-            Real M = Quantity(q) == Quantity::Force ? (net.isMobile(i) ? Real(net.massM(i)) : Real(0)) : Real(1);
-            for (int k = 0; k < Dim; ++k)
-                c[k] = M * (net.velocity(k, i) - mVPrev[k][i]);
-            return pick(c, axis);
-        }
-        case Quantity::Dist:
-            for (int k = 0; k < Dim; ++k)
-                c[k] = net.position(k, i) - pt[k];
-            return pick(c, axis);
-        case Quantity::Kinetic: {
-            if (!net.isMobile(i))
-                return 0.f;
-            Real v = net.speedOf(i);
-            return float(Real(0.5f) * Real(net.massM(i)) * (v * v));
-        }
-        case Quantity::Mass: return net.massM(i);
-        case Quantity::NumLinks: return float(net.numLinksAt(i));
-        case Quantity::Mobile: return net.isMobile(i) ? 1.f : 0.f;
-        default: return 0.f;
-        }
-    }
-
-    // The link's ends a, b and x_a - x_b per axis; returns the length the step measures
-    // (1D: signed x_a - x_b).
-    static Real geometry(const Net& net, int a, int b, Real* d) {
-        for (int k = 0; k < Dim; ++k)
-            d[k] = net.position(k, a) - net.position(k, b);
-        if (Dim == 1)
-            return d[0];
-        Real e[3] = { 0, 0, 0 };
-        for (int k = 0; k < Dim; ++k)
-            e[k] = net.position(k, b) - net.position(k, a); // the step's own order of subtraction
-        return Net::lengthOf(e);
-    }
-
-    float linkValue(const Net& net, bool nl, int q, int axis, int i) const {
-        const int a = nl ? net.nlA(i) : net.linkA(i);
-        const int b = nl ? net.nlB(i) : net.linkB(i);
-        Real d[3] = { 0, 0, 0 };
-        const Real L = geometry(net, a, b, d);
-        const Real L0 = nl ? net.nlRest(i) : net.linkRest(i);
-        const Real K = nl ? net.nlK(i) : net.linkK(i);
-        const Real D = nl ? net.nlD(i) : net.linkD(i);
-        const Real e = L - L0;
-        // what the damper sees: 1D the velocity difference, 2D/3D the length change
-        const Real speed = Dim == 1 ? net.velocity(0, a) - net.velocity(0, b)
-                                    : L - Real(nl ? net.nlStore(i) : net.linkPrev(i));
-        switch (Quantity(q)) {
-        case Quantity::Length:
-            if (axis == readout::kNorm)
-                return float(std::fabs(L));
-            return float(d[axis]);
-        case Quantity::Elong: return float(e);
-        case Quantity::ElongSpeed: return float(speed);
-        case Quantity::LinkForce: {
-            if (!nl) {
-                Real F = K * e;
-                return float(F + D * speed);
-            }
-            const Real gate = Dim == 1 ? e : L; // 1D gates the deformation, 2D/3D the length
-            if (!(net.nlLMin(i) < gate && gate < net.nlLMax(i)))
-                return 0.f;
-            Real F = Net::powerLaw(float(K), e, net.nlPow(i));
-            return float(F + D * speed);
-        }
-        case Quantity::Potential: {
-            if (!nl)
-                return float(Real(0.5f) * K * (e * e));
-            const Real gate = Dim == 1 ? e : L;
-            const float pw = net.nlPow(i);
-            if (!(net.nlLMin(i) < gate && gate < net.nlLMax(i)) || !(pw > -1.f))
-                return 0.f;
-            return float(double(K) * std::pow(double(std::fabs(e)), double(pw) + 1.0) / (double(pw) + 1.0));
-        }
-        case Quantity::Centre: {
-            Real c[3] = { 0, 0, 0 };
-            for (int k = 0; k < Dim; ++k)
-                c[k] = Real(0.5f) * (net.position(k, a) + net.position(k, b));
-            return pick(c, axis);
-        }
-        default: return 0.f;
-        }
-    }
-
-    // An xlink's quantities (hinge: the angle for the length): the length and its rate as
-    // its damper measures them (L - Lprev), the force the last step gave (0 outside the
-    // gate, inactive or broken); potential only for power laws.
-    float xlinkValue(const Net& net, int q, int axis, int i) const {
-        const auto& l = net.xlink(i);
-        Real d[3] = { 0, 0, 0 };
-        Real L = geometry(net, l.a, l.b, d);
-        if (l.kind == int(LawKind::Hinge)) {
-            L = net.xLength(l);
-            for (int k = 0; k < Dim; ++k)
-                d[k] = k == 0 ? L : 0;
-        }
-        const Real e = L - Real(l.L0);
-        switch (Quantity(q)) {
-        case Quantity::Length:
-            if (axis == readout::kNorm)
-                return float(std::fabs(L));
-            return float(d[axis]);
-        case Quantity::Elong: return float(e);
-        case Quantity::ElongSpeed: return float(L - l.lPrev);
-        case Quantity::LinkForce: return float(l.force);
-        case Quantity::Potential: {
-            const bool power = l.kind == int(LawKind::Power) || l.kind == int(LawKind::TLink);
-            if (!power || !l.active || !(L >= l.lMin && L < l.lMax) || !(l.pow > -1.f))
-                return 0.f;
-            return float(double(l.K) * std::pow(double(std::fabs(e)), double(l.pow) + 1.0) / (double(l.pow) + 1.0));
-        }
-        case Quantity::Centre: {
-            Real c[3] = { 0, 0, 0 };
-            for (int k = 0; k < Dim; ++k)
-                c[k] = Real(0.5f) * (net.position(k, l.a) + net.position(k, l.b));
-            return pick(c, axis);
-        }
-        default: return 0.f;
-        }
-    }
-
-    static bool compare(float x, int op, float v) {
-        switch (CmpOp(op)) {
-        case CmpOp::Ge: return x >= v;
-        case CmpOp::Lt: return x < v;
-        case CmpOp::Eq: return x == v;
-        case CmpOp::Gt: return x > v;
-        case CmpOp::Le: return x <= v;
-        default: return x != v;
-        }
-    }
-
     bool passes(const Net& net, const readout::Test& t, int i) const {
         const int kind = mSel[t.sel].kind;
         for (int k = 0; k < t.numConds; ++k) {
             const readout::Cond& c = mCond[t.condStart + k];
-            if (!compare(value(net, kind, c.q, c.axis, c.p, i), c.op, c.value))
+            if (!Values::template holds<float>(net, kind, c, i, mVPrev))
                 return false;
         }
         return true;
@@ -581,43 +424,16 @@ private:
     float statValue(const Net& net, const readout::Stat& st) {
         const readout::Selection& sel = mSel[st.sel];
         const readout::Test* t = st.test >= 0 ? &mTest[st.test] : nullptr;
-        double sum = 0.0, lo = 0.0, hi = 0.0;
-        int n = 0;
+        observe::Moments m;
         for (int e = 0; e < sel.count; ++e) {
             int i = mIdx[sel.start + e];
-            if (!exists(net, sel.kind, i) || (t && !passes(net, *t, i)))
+            if (!Values::exists(net, sel.kind, i) || (t && !passes(net, *t, i)))
                 continue;
             float v = value(net, sel.kind, st.q, st.axis, st.p, i);
-            mScratch[n] = v;
-            lo = n == 0 || v < lo ? v : lo;
-            hi = n == 0 || v > hi ? v : hi;
-            sum += v;
-            ++n;
+            mScratch[m.n] = v;
+            m.add(v);
         }
-        switch (StatKind(st.stat)) {
-        case StatKind::Count: return float(n);
-        case StatKind::Sum: return float(sum);
-        case StatKind::Min: return float(lo);
-        case StatKind::Max: return float(hi);
-        case StatKind::Mean: return n > 0 ? float(sum / n) : 0.f;
-        default: break;
-        }
-        if (n == 0)
-            return 0.f;
-        const double mean = sum / n;
-        double sq = 0.0;
-        for (int k = 0; k < n; ++k) {
-            double dv = double(mScratch[k]) - mean;
-            sq += dv * dv;
-        }
-        return float(std::sqrt(sq / n));
-    }
-
-    static bool exists(const Net& net, int kind, int i) {
-        return kind == readout::Masses ? net.validMass(i)
-            : kind == readout::Links   ? net.validLink(i)
-            : kind == readout::XLinks  ? net.validXLink(i)
-                                       : net.validNL(i);
+        return float(observe::finish(StatKind(st.stat), m, mScratch));
     }
 
     void noteQuantity(int q) {
@@ -659,29 +475,5 @@ private:
     float* mScratch = nullptr; // a statistic's values (the largest selection)
     int* mNotes = nullptr;     // check's notes (noteInts of the capacity)
 };
-
-// Network::process with readout: the same steps, sample by sample, with the readout's
-// hook before each sample and its outputs after the bindings'. Bit-identical network
-// state; only the outputs gain the readout's channels.
-template <int Dim, typename Real>
-void processWithReadout(Network<Dim, Real>& net, Readout<Dim, Real>& ro, const Signal* in, int numIn, const Signal* params,
-                        int numParams, float* const* out, int numOutlets, int nSamples, int loops, Signal* scratch,
-                        float** outScratch) {
-    if (!ro.perSample()) { // only slots: the block at once
-        net.process(in, params, numParams, out, numOutlets, nSamples, loops);
-        return;
-    }
-    for (int s = 0; s < nSamples; ++s) {
-        for (int k = 0; k < numIn; ++k)
-            scratch[k] = { in[k].data + s * in[k].stride, in[k].stride };
-        for (int p = 0; p < numParams; ++p)
-            scratch[numIn + p] = { params[p].data + s * params[p].stride, params[p].stride };
-        for (int o = 0; o < numOutlets; ++o)
-            outScratch[o] = out[o] + s;
-        ro.beforeSample(net);
-        net.process(scratch, scratch + numIn, numParams, outScratch, numOutlets, 1, loops);
-        ro.writeOutputs(net, outScratch, numOutlets, 0);
-    }
-}
 
 } // namespace mss

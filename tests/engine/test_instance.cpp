@@ -76,10 +76,9 @@ template <typename Real> void sameAsNetwork() {
     float a[kBlock], b[kBlock];
     float* outA[1] = { a };
     float* outB[1] = { b };
-    float* scratch[1];
     bool moved = false;
     for (int block = 0; block < 8; ++block) {
-        ASSERT_TRUE(held.inst->process(0, 0, outA, 1, kBlock, 1, scratch));
+        ASSERT_TRUE(held.inst->process(0, 0, outA, 1, kBlock, 1));
         net.process(nullptr, nullptr, 0, outB, 1, kBlock, 1);
         for (int s = 0; s < kBlock; ++s)
             ASSERT_EQ(a[s], b[s]) << "block " << block << " sample " << s;
@@ -125,9 +124,8 @@ TEST(Instance, LoadThatDoesNotFitLeavesTheModel) {
     float x[32], y[32];
     float* ox[1] = { x };
     float* oy[1] = { y };
-    float* scratch[1];
-    held.inst->process(0, 0, ox, 1, 32, 1, scratch);
-    twin.inst->process(0, 0, oy, 1, 32, 1, scratch);
+    held.inst->process(0, 0, ox, 1, 32, 1);
+    twin.inst->process(0, 0, oy, 1, 32, 1);
     for (int s = 0; s < 32; ++s)
         ASSERT_EQ(x[s], y[s]);
 }

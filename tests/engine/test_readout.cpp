@@ -59,16 +59,15 @@ template <int Dim> struct Rig {
         return true;
     }
 
-    // n samples through processWithReadout; outputs per outlet.
+    // n samples through the network observed by the readout; outputs per outlet.
     Channels run(int n) {
         static const float zero = 0.f;
-        std::vector<mss::Signal> in(std::size_t(model.numInlets), mss::Signal { &zero, 0 }), scratch(in.size() + 1);
+        std::vector<mss::Signal> in(std::size_t(model.numInlets), mss::Signal { &zero, 0 });
         Channels out(std::size_t(outlets), std::vector<float>(std::size_t(n), 0.f));
-        std::vector<float*> ptr, optr(out.size());
+        std::vector<float*> ptr;
         for (auto& o : out)
             ptr.push_back(o.data());
-        mss::processWithReadout(model.net, ro, in.data(), model.numInlets, nullptr, 0, ptr.data(), outlets, n, 1,
-                                scratch.data(), optr.data());
+        ro.process(model.net, in.data(), nullptr, 0, ptr.data(), outlets, n, 1);
         return out;
     }
 
@@ -519,17 +518,15 @@ TEST(Readout, DoubleStateReadsItsOwnState) {
     ASSERT_TRUE(ro.init(roMemory.data(), roMemory.size(), counts, cap.masses));
     ASSERT_TRUE(ro.check(sec, h.readoutSize, h.counts, outlets, counts, err)) << err.text();
     ASSERT_TRUE(ro.load(sec, h.readoutSize, counts, net));
-    std::vector<mss::Signal> scratch(1);
     Channels out(std::size_t(outlets), std::vector<float>(1, 0.f));
-    std::vector<float*> ptr, optr(out.size());
+    std::vector<float*> ptr;
     for (int step = 0; step < 50; ++step) {
         ptr.clear();
         for (auto& o : out) {
             o[0] = 0.f;
             ptr.push_back(o.data());
         }
-        mss::processWithReadout(net, ro, nullptr, 0, nullptr, 0, ptr.data(), outlets, 1, 1, scratch.data(),
-                                optr.data());
+        ro.process(net, nullptr, nullptr, 0, ptr.data(), outlets, 1, 1);
         std::vector<float> slots(8, 0.f);
         ro.writeSlots(net, slots.data(), 8);
         for (int i = 0; i < 8; ++i) {

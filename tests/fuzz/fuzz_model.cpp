@@ -101,10 +101,8 @@ void run(const std::vector<float>& buffer, const mss::ModelHeader& header, int s
             MSS_FUZZ_CHECK(ro.load(section, header.readoutSize, checked, net));
         }
     }
-    std::vector<mss::Signal> scratch(inputs.size());
-    std::vector<float*> outScratch(outPtrs.size() + 1);
-    mss::processWithReadout(net, ro, inputs.data(), numInlets, inputs.data() + numInlets, header.counts.params,
-                            outPtrs.data(), numOutlets, kBlock, 1 + spare, scratch.data(), outScratch.data());
+    ro.process(net, inputs.data(), inputs.data() + numInlets, header.counts.params, outPtrs.data(), numOutlets, kBlock,
+               1 + spare);
     std::vector<float> slots(std::size_t(ro.numSlots()) + 1);
     ro.writeSlots(net, slots.data(), ro.numSlots());
     for (int k = 0; k < ro.numSlots(); ++k)
@@ -113,8 +111,8 @@ void run(const std::vector<float>& buffer, const mss::ModelHeader& header, int s
     if (!net.isFinite() && header.onDiverge == mss::format::OnDiverge::Clamp) {
         net.sanitize();
         MSS_FUZZ_CHECK(net.isFinite());
-        mss::processWithReadout(net, ro, inputs.data(), numInlets, inputs.data() + numInlets, header.counts.params,
-                                outPtrs.data(), numOutlets, kBlock, 1 + spare, scratch.data(), outScratch.data());
+        ro.process(net, inputs.data(), inputs.data() + numInlets, header.counts.params, outPtrs.data(), numOutlets,
+                   kBlock, 1 + spare);
     }
 }
 
