@@ -150,8 +150,14 @@ MSSController {
 	// language filters the reply (indices and count, flags). massInfo answers one reply per
 	// mass, pmpd's [idx, Id, mobile, M, D2, x.., v.., f..]: Id is the mass's group names;
 	// linkInfo one per xlink, [type, idx, Id, active, m1, m2, K, D, Pow, L0, Lmin, Lmax, V..].
+	// Answers of any length: testMass's indices and the L forms' flags come in node replies
+	// of 256 values (each [tag, (count,) first, total, values...]) and are put together here
+	// by first; massInfo's and linkInfo's records come packed ([size, record, record ...])
+	// and go to action one by one, in index order. A query the UGen refuses because a long
+	// answer is still going out (busy) is asked again, up to 10 seconds.
 	query { |selector, args, action|
 		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder, refusal, finish, at;
+		var lead, parts, got = 0, retries = 200;
 		// pmpd's control outputs (MSSControllerOutputs.sc)
 		if(this.class.outputSpec(sel).notNil) { ^this.prOutputQuery(sel, (args ? []).asArray, action) };
 		if(queryNames.includes(sel).not) {
@@ -167,28 +173,63 @@ MSSController {
 		};
 		path = ("/mss_" ++ ask).asSymbol;
 		filter = if(keep.isNil) { { |v| v } } { this.prIdFilter(sel, keep) };
+		// the split answers: the values at the head of each of their replies (tag, count)
+		lead = this.class.prSplitLead(ask);
 		// where an answer holds the element's index (massInfo, linkInfo: then the number of
 		// elements), or the test's tag: several queries may be asked at once
 		at = if(sel == \linkInfo) { 1 } { 0 };
 		tagged = (testKinds[sel].notNil or: { #[\massInfo, \linkInfo].includes(sel) }) and: { args.notEmpty };
 		finish = { responder.free; refusal.free };
 		responder = OSCFunc({ |msg|
-			var v = filter.value(msg.drop(3));
+			var v = msg.drop(3);
 			case
-			{ #[\massInfo, \linkInfo].includes(sel).not } { finish.value; action.value(v) }
-			{ args.notEmpty } { finish.value; action.value(this.prInfo(sel, v)) }
-			// every element: the replies come in index order (others, e.g. a massInfo idx
-			// asked meanwhile, are not ours); the Id slot holds the number of elements
-			{ v[at] == replies } {
-				replies = replies + 1;
-				if(replies >= v[at + 1]) { finish.value };
-				action.value(this.prInfo(sel, v))
+			{ lead.notNil } {
+				// [lead..., first, total, values...]: put together by first, each part once
+				var first = v[lead].asInteger, total = v[lead + 1].asInteger;
+				parts = parts ?? { IdentityDictionary.new };
+				if(parts[first].isNil and: { first >= 0 } and: { first <= total }) {
+					parts[first] = v.drop(lead + 2).keep(total - first);
+					got = got + parts[first].size
+				};
+				if(got >= total) {
+					finish.value;
+					action.value(filter.value(v.keep(lead) ++ parts.keys.asArray.sort.collect { |k| parts[k] }.flatten))
+				}
 			}
-		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) { (nil ! at) ++ [{ |t| t == args[0] }] } { [] }));
-		// a refused query answers refused instead (and the post says why): no responder stays
-		refusal = OSCFunc(finish, MSSProtocol.refusedReply.asSymbol, server.addr,
-			argTemplate: [this.nodeID, this.ugenIndex, { |row| row == MSSProtocol.commands[ask][\row] }]).oneShot;
+			{ #[\massInfo, \linkInfo].includes(sel).not } { finish.value; action.value(filter.value(v)) }
+			{ args.notEmpty } { finish.value; action.value(this.prInfo(sel, v.drop(1))) }
+			{
+				// every element: packed records ([size, records...]) in index order (others,
+				// e.g. a massInfo idx asked meanwhile, are not ours); the Id slot holds the
+				// number of elements
+				var size = v[0].asInteger;
+				if(size > 0 and: { v[1 + at] == replies }) {
+					v.drop(1).clump(size).do { |r|
+						replies = replies + 1;
+						if(replies >= r[at + 1]) { finish.value };
+						action.value(this.prInfo(sel, r))
+					}
+				}
+			}
+		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) {
+			// the tag (or index) asked: a test's first value, a record's after the pack's size
+			(nil ! (at + if(testKinds[sel].notNil) { 0 } { 1 })) ++ [{ |t| t == args[0] }] } { [] }));
+		// a refused query answers refused instead (and the post says why): no responder
+		// stays; busy (a long answer still going out): asked again a little later
+		refusal = OSCFunc({ |msg|
+			if(MSSProtocol.refusalNames[msg[4].asInteger] == \busy and: { retries > 0 }) {
+				retries = retries - 1;
+				SystemClock.sched(0.05, { this.send(ask, *args); nil })
+			} { finish.value }
+		}, MSSProtocol.refusedReply.asSymbol, server.addr,
+			argTemplate: [this.nodeID, this.ugenIndex, { |row| row == MSSProtocol.commands[ask][\row] }]);
 		this.send(ask, *args);
+	}
+
+	// How many values head each reply of a split answer (testMass: tag, count; the L forms:
+	// tag), or nil (an answer in one reply, or records).
+	*prSplitLead { |sel|
+		^switch(sel, \testMass, 2, \testLink, 2, \testMassL, 1, \testLinkL, 1)
 	}
 
 	// The function that keeps, in a test's answer, only the elements of the Id group(s).

@@ -5,7 +5,8 @@
 //     into replies of 254 values, [first, total, values...], and sends them over as many
 //     control periods as it takes; they are put together here, in order);
 //   record (massPos, massSpeed, massForce, linkPos, linkEnd, linkLength): one answer per
-//     element, pmpd's [Id, index, values...];
+//     element, pmpd's [Id, index, values...] (the UGen packs as many records as fit in one
+//     reply of 256 values, [size, record, record ...], paced; they are unpacked here);
 //   mean / std: an Array (per axis, then the norm; 1D: a number); number: a number;
 //   distance (massDistance i j): [i, j, xi - xj.., |xi - xj|].
 // The table forms (massPosXT ...) are sent, not asked: c.send(\massPosXT, buffer [, Id]).
@@ -141,10 +142,16 @@
 					}
 				},
 				\record, {
-					// [count, index, values...], one per element: pmpd's [Id, index, values...]
-					replies = replies + 1;
-					if(replies >= v[0]) { finish.value };
-					action.value([id ?? { this.prIdOf(v[1].asInteger, c[\of]) }] ++ v.drop(1))
+					// packed: [size, record, record ...]; each [count, index, values...], one
+					// per element, in order: pmpd's [Id, index, values...] to action one by one
+					var size = v[0].asInteger;
+					if(size > 0) {
+						v.drop(1).clump(size).do { |r|
+							replies = replies + 1;
+							if(replies >= r[0]) { finish.value };
+							action.value([id ?? { this.prIdOf(r[1].asInteger, c[\of]) }] ++ r.drop(1))
+						}
+					}
 				},
 				\number, { finish.value; action.value(v[0]) },
 				{ finish.value; action.value(if(v.size == 1) { v[0] } { v }) }
@@ -152,8 +159,14 @@
 		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex]
 			// massDistance i j: the answer for that pair
 			++ (if(form == \distance) { [{ |i| i == (args[0] ? 0) }, { |j| j == (args[1] ? 0) }] } { [] }));
-		refusal = OSCFunc(finish, MSSProtocol.refusedReply.asSymbol, server.addr,
-			argTemplate: [this.nodeID, this.ugenIndex, { |row| row == c[\row] }]).oneShot;
+		// refused: finished; busy (another long answer still going out): asked again a
+		// little later, until the answer came or the 3 seconds are over
+		refusal = OSCFunc({ |msg|
+			if(MSSProtocol.refusalNames[msg[4].asInteger] == \busy) {
+				SystemClock.sched(0.05, { if(done.not) { this.send(sel, *args) }; nil })
+			} { finish.value }
+		}, MSSProtocol.refusedReply.asSymbol, server.addr,
+			argTemplate: [this.nodeID, this.ugenIndex, { |row| row == c[\row] }]);
 		this.send(sel, *args);
 	}
 

@@ -76,6 +76,9 @@ public:
         const CommandSpec& cmd = kCommands[row];
         if (!mReplies.admit(maxStateReplies(cmd.op)))
             return;
+        // a long answer still goes out from the storage this query would answer into
+        if (roleOf(cmd.op) == Role::Query && mReplies.busy())
+            return mReplies.refuseBusy(cmd.name, Host::rowOf(cmd), float(int(Refusal::Busy)));
         float argv[host::kMaxCommandArgs];
         int argc;
         const bool numeric = unit::numberArgs(args, argv, host::kMaxCommandArgs, argc);
@@ -140,7 +143,6 @@ private:
         mInputs = { inst.signals, inst.scratch, FirstSignal, mHost.numInlets(), mHost.numParams() };
         mModel.reportAttach(implicit, implicitErr);
         mInputs.restart(this); // the first ramp starts from the current value
-        mReplies.attachDeferred(mHost.deferredStorage(), mHost.replyFloats()); // (in mMemory)
         return true;
     }
 

@@ -21,13 +21,12 @@ public:
         mName = name;
         mMemory = RTAlloc(unit->mWorld, MessageBudget::stateBytes());
         mBudget.attach(mMemory);
+        mBudget.setPeriodRate(unit->mWorld->mBufRate.mSampleRate); // the answers' pace
         if (!mMemory)
             Print("%s: not enough real-time memory for the reply queue (%.1f KB); raise ServerOptions.memSize\n",
                   name, double(MessageBudget::stateBytes()) / 1024.0);
         return mMemory != nullptr;
     }
-    // Where the rest of an answer waits (the unit's block, as large as its answers).
-    void attachDeferred(float* storage, int floats) { mBudget.attachDeferred(storage, floats); }
     // In the destructor.
     void release() {
         if (mMemory)
@@ -40,8 +39,21 @@ public:
     bool admit(int replies) { return mBudget.admit(replies); }
     // A state reply (done, refused): queued, never dropped.
     void state(const char* path, int n, const float* values) { mBudget.state(path, n, values, sender()); }
-    // A query's answer (/mss_<query>): as far as the budget goes, the rest in the next periods.
+    // A query's answer (/mss_<query>): as far as the budget goes, the rest in the next
+    // periods, sent from r's storage (busy until then).
     void answer(const Reply& r) { mBudget.answer(r, sender()); }
+    // Whether an answer is still going out: a query now would write over it. The UGen
+    // refuses it (refuseBusy) rather than run it.
+    bool busy() const { return mBudget.answering(); }
+    // A query refused because an answer is still going out: posted, and its refused
+    // reply (row: its row in the command table; reason: Refusal::Busy's code).
+    void refuseBusy(const char* command, float row, float reason) {
+        post("%s: %s refused: the answer to an earlier query is still going out (%d node replies left); "
+             "ask again when it came (MSSController asks again itself)\n",
+             mName, command, mBudget.deferred());
+        const float v[2] = { row, reason };
+        state(kRefusedReply, 2, v);
+    }
     // Any other reply: false (and counted) when the period's budget is spent.
     bool reply(const char* path, int n, const float* values) { return mBudget.reply(path, n, values, sender()); }
     // A reply outside the budget (the rare /mss_outgrown).
@@ -75,7 +87,7 @@ public:
             answer(host.answer()); // a query's answer: /mss_<query> nodeID ugenIndex values...
         }
         if (r.ran && r.truncated)
-            post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, Reply::kMaxSingle);
+            post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, host.answer().capacity);
     }
 
     // In NRT no node reply reaches anyone: a query's answer is also posted, whole and at

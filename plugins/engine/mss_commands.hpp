@@ -130,9 +130,11 @@ enum class Role : int { Set = 0, Create, Restructure, Query, Count };
 inline constexpr const char* kRoleNames[] = { "set", "create", "restructure", "query" };
 
 // Why a command was refused (the refused reply's code).
-enum class Refusal : int { BadArgument = 0, NoElement, Capacity, NotInDimension, NoModel, TooLarge, Count };
+// busy: a query that came while the answer to an earlier one still went out (the UGen
+// sends a long answer from its one answer storage over several periods: MSS.cpp).
+enum class Refusal : int { BadArgument = 0, NoElement, Capacity, NotInDimension, NoModel, TooLarge, Busy, Count };
 inline constexpr const char* kRefusalNames[] = { "badArgument", "noElement", "capacity", "notInDimension", "noModel",
-                                                 "tooLarge" };
+                                                 "tooLarge", "busy" };
 // The node replies of the structure protocol (kDoneReply, kRefusedReply, kDroppedReply):
 // mss_reply.hpp.
 constexpr int kRecordAll = -1;
@@ -849,8 +851,8 @@ bool queueTableOutput(const Network<Dim, Real>& net, const CommandSpec& cmd, con
 // testLink likewise on xlinks; the statistics -> means or standard deviations per axis,
 // then of the norm (2D/3D); closestMassN n x.. -> [index, d]... nearest first; massInfo
 // [idx] -> one record per mass (query::massInfo), linkInfo likewise per xlink. Answers
-// that do not fit the Reply are refused (an error, no reply), except testMass's and
-// testLink's indices (cut, and the host says so).
+// that do not fit the Reply are refused (an error, no reply); within the model's capacity
+// every answer fits (answerFloats). The long ones go in several node replies (mss_reply.hpp).
 template <int Dim, typename Real>
 bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Args& a, const float* argv, int argc, Reply& r,
               Error& err) {
@@ -905,15 +907,22 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         if (form == TestReport::One && !a.index(1, total, only))
             return err.refuse(int(Refusal::NoElement), "%s: no %s at index %g (the model has %d)", name, kind,
                               double(a.get(1, -1.f)), total);
-        // (the answer is one node reply: at most Reply::kMaxSingle values)
-        if (form == TestReport::Flags && 1 + total > Reply::kMaxSingle)
-            return err.refuse(int(Refusal::TooLarge), "%s: %d %s do not fit one reply (at most %d); ask %s or the N form", name, total, kinds,
-                            Reply::kMaxSingle - 1, masses ? "testMass, testMassNumber" : "testLink, testLinkNumber");
         static const char* const kNames[2][4] = {
             { "/mss_testMass", "/mss_testMassL", "/mss_testMassN", "/mss_testMassNumber" },
             { "/mss_testLink", "/mss_testLinkL", "/mss_testLinkN", "/mss_testLinkNumber" },
         };
-        r.start(kNames[masses ? 0 : 1][int(form)]);
+        const char* reply = kNames[masses ? 0 : 1][int(form)];
+        // the indices (tag, count, indices...) and the flags (tag, flags...): any length,
+        // split into node replies that each start with the tag (and the count)
+        if (!r.fits(form == TestReport::Indices || form == TestReport::Flags ? 2 + long(total) : 3))
+            return err.refuse(int(Refusal::TooLarge), "%s: %d %s do not fit this UGen's answers (%d values)", name,
+                              total, kinds, r.capacity); // (never within the capacity: answerFloats)
+        if (form == TestReport::Indices)
+            r.startSplit(reply, 2);
+        else if (form == TestReport::Flags)
+            r.startSplit(reply, 1);
+        else
+            r.start(reply);
         r.add(a.get(0));
         int count = 0;
         switch (form) {
@@ -922,10 +931,7 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
             for (int i = 0; i < total; ++i)
                 if (passes(i)) {
                     ++count;
-                    if (r.count < Reply::kMaxSingle) // one node reply: cut, the host says so
-                        r.add(float(i));
-                    else
-                        r.truncated = true;
+                    r.add(float(i));
                 }
             r.values[1] = float(count);
             break;
@@ -972,7 +978,7 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         if (!r.fits(long(last - i + 1) * size)) // (never within the capacity: answerFloats)
             return err.refuse(int(Refusal::TooLarge), "%s: %d %s do not fit this UGen's answers (at most %d); ask %s idx", name, last - i + 1,
                             masses ? "masses" : "xlinks", r.capacity / size, name);
-        r.start(masses ? "/mss_massInfo" : "/mss_linkInfo", size);
+        r.startRecords(masses ? "/mss_massInfo" : "/mss_linkInfo", size);
         for (; i <= last; ++i)
             masses ? query::massInfo(net, i, r) : query::linkInfo(net, i, r);
         return true;
@@ -1011,7 +1017,7 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
 // The floats of the largest answer a model of capacity `cap` gives when each element is
 // named once (every output row of kCommands over all its masses or xlinks: the lists in
 // their replies of 256, the records; massInfo and linkInfo of every element; testMass's
-// and testLink's lists, at most Reply::kMaxSingle; closestMassN's pairs and the small
+// and testLink's indices and flags of every element; closestMassN's pairs and the small
 // answers: at least Reply::kMinFloats). The network hosts give their Reply this much, in
 // the unit's one block: a model grown by live edits or replaced by one that fits (the
 // counts never exceed the capacity) always fits it.
@@ -1033,8 +1039,7 @@ template <int Dim> long answerFloats(const Capacity& cap) {
     }
     atLeast(most, masses * query::massInfoSize<Dim>());
     atLeast(most, xlinks * query::linkInfoSize<Dim>());
-    const long tests = 2 + (masses > xlinks ? masses : xlinks);
-    atLeast(most, tests < Reply::kMaxSingle ? tests : Reply::kMaxSingle);
+    atLeast(most, 2 + (masses > xlinks ? masses : xlinks));
     return most;
 }
 

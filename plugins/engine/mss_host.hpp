@@ -62,7 +62,7 @@ struct CommandOutcome {
     float refusedReply[2] = {}; // the refused reply's values: command row, reason
     const char* ignored = nullptr;  // not run: why, to post as "<unit>: <command> ignored: <why>"
     bool recovered = false;         // a reset ran: the UGen is running again (divergence cleared)
-    bool truncated = false;         // the query's answer was cut (testMass's indices: Reply::kMaxSingle)
+    bool truncated = false;         // the query's answer was cut (beyond its storage: never within the capacity)
 };
 
 // What a model Buffer, taken, did to the playing model.
@@ -336,10 +336,9 @@ public:
         return r;
     }
 
+    // A query's answer (in the instance's storage: the UGen's budget sends a long one from
+    // there over several periods, and the UGen runs no other query meanwhile).
     const Reply& answer() const { return mReply; }
-    // Where the UGen's budget keeps the rest of an answer still going out (as large as
-    // the answers: mss_instance.hpp), floats of it; null, 0 before a model started.
-    float* deferredStorage() const { return mInst ? mInst->deferred : nullptr; }
     int replyFloats() const { return mInst ? mInst->replyFloats : 0; }
 
 

@@ -165,10 +165,9 @@ public:
     Signal* signals = nullptr;       // the block's signal inputs, then its parameters
     Signal* sampleSignals = nullptr; // per-sample views of them (the readout's driver)
     float* scratch = nullptr;
-    // A query's answer and the rest of one still going out (the host's budget copies it
-    // there), replyFloats each: the largest answer of the capacity (answerFloats).
+    // A query's answer, replyFloats of it: the largest answer of the capacity
+    // (answerFloats). The host's budget sends a long one from here over several periods.
     float* answer = nullptr;
-    float* deferred = nullptr;
     int replyFloats = 0;
 };
 
@@ -204,7 +203,6 @@ public:
         in->sampleSignals = p.sampleSignals;
         in->scratch = p.scratch;
         in->answer = p.answer;
-        in->deferred = p.deferred;
         in->replyFloats = p.replyFloats;
         return in;
     }
@@ -358,7 +356,6 @@ private:
         Signal* sampleSignals = nullptr;
         float* scratch = nullptr;
         float* answer = nullptr;
-        float* deferred = nullptr;
         int replyFloats = 0;
     };
 
@@ -380,7 +377,6 @@ private:
         const long reply = answerFloats<Dim>(l.cap);
         p.replyFloats = reply < long(1) << 30 ? int(reply) : 1 << 30;
         p.answer = a.take<float>(std::size_t(p.replyFloats));
-        p.deferred = a.take<float>(std::size_t(p.replyFloats));
     }
 
     Net mNet;

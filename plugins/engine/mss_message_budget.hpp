@@ -15,8 +15,18 @@
 //     index, not by their order among the commands: an unapplied command needs no reply
 //     of its own for the controller to stay truthful (it is told how many, see below, and
 //     warns), so no FIFO slots are kept back for refusals of unapplied commands;
-//   - a query's answer goes at once as far as the budget goes after the state replies; the
-//     rest of it (one answer at a time) goes in the next periods, after the state replies;
+//   - a query's answer (its node replies: mss_reply.hpp's nodeReplies) goes at once as far
+//     as the budget goes after the state replies; the rest of it (one answer at a time)
+//     goes in the next periods, after the state replies, sent from where the host keeps
+//     the answer (not copied: the host must not write another answer there meanwhile;
+//     answering() says when it may: the network UGens refuse a query that comes before,
+//     busy, mss_node_replies.hpp);
+//   - an answer's node replies are also paced (setPeriodRate): at most kAnswerBurst at
+//     once, then kAnswerRepliesPerSecond. A realtime server runs several control periods
+//     back to back per hardware period and sends their replies in one burst; the
+//     language's UDP socket holds a few hundred packets and the language reads them one
+//     by one: thousands at once overflow it and are lost (measured: 256 of 10,000
+//     one-record replies arrived). Paced, a 10,000-record answer arrives whole;
 //   - an answer that comes while another one is still going out is dropped, and so are
 //     posts beyond the budget: both are counted, and the host says how many were dropped
 //     and how many commands were not applied (a post and a /mss_dropped reply), at most
@@ -34,6 +44,10 @@ class MessageBudget {
 public:
     static constexpr int kRepliesPerPeriod = 32;
     static constexpr int kPostsPerPeriod = 8;
+    // An answer's node replies: at most kAnswerBurst at once, kAnswerRepliesPerSecond on
+    // average (setPeriodRate; without it, only the per-period budget).
+    static constexpr int kAnswerBurst = 32;
+    static constexpr double kAnswerRepliesPerSecond = 2000.0;
     // The state-reply FIFO: entries, and the floats of the largest state reply (a done
     // reply's command, record, index and an xlink's record).
     static constexpr int kStateEntries = 256;
@@ -53,12 +67,11 @@ public:
         mStateHead = mStateCount = 0;
     }
 
-    // Where the rest of an answer waits for the next periods (as large as the answers:
-    // the host's; without it, or for an answer larger, only what goes at once is sent and
-    // the rest is counted as dropped).
-    void attachDeferred(float* storage, int floats) {
-        mPending.attach(storage, floats);
-        mPending.name = nullptr;
+    // The control periods per second (the server's control rate): paces the answers'
+    // replies (kAnswerRepliesPerSecond). Not set: only the per-period budget limits them.
+    void setPeriodRate(double periodsPerSecond) {
+        const double perPeriod = periodsPerSecond > 0 ? kAnswerRepliesPerSecond / periodsPerSecond : kAnswerBurst;
+        mCreditPerPeriod = perPeriod < kAnswerBurst ? perPeriod : double(kAnswerBurst);
     }
 
     // Whether a command that can send up to `replies` state replies may run: the FIFO has
@@ -97,6 +110,9 @@ public:
         mPostsLeft = kPostsPerPeriod;
         if (mPeriodsSinceReport < kLongAgo) // saturates: safe for years of running
             ++mPeriodsSinceReport;
+        mCredit += mCreditPerPeriod;
+        if (mCredit > kAnswerBurst)
+            mCredit = kAnswerBurst;
     }
     template <typename Send> void flush(Send&& send) {
         sendState(send);
@@ -104,24 +120,29 @@ public:
             sendFrom(mPending, mPendingNext, send);
     }
 
-    // A query's answer: records (record > 0) one reply each, else one reply. It goes after
-    // the state replies queued before it.
+    // Whether an answer is still going out (the host keeps its storage as it is meanwhile).
+    bool answering() const { return mPending.name != nullptr; }
+
+    // A query's answer (its node replies: nodeReplies). It goes after the state replies
+    // queued before it; what the budget leaves is sent from r's storage in the next
+    // periods (r's values must stay as they are until answering() is false).
     template <typename Send> void answer(const Reply& r, Send&& send) {
         if (!r.name)
             return;
-        const int replies = r.record > 0 ? r.count / r.record : 1;
+        const int replies = nodeReplies(r);
         if (mPending.name) { // one answer at a time goes out over several periods
             mDroppedReplies += replies;
+            if (r.values == mPending.values) { // written over: the rest of the first is lost too
+                mDroppedReplies += nodeReplies(mPending) - mPendingNext;
+                mPending.name = nullptr;
+            }
             return;
         }
         sendState(send); // (empty, or the budget is spent)
         int next = 0;
         sendFrom(r, next, send);
         if (next < replies) {
-            if (!copy(r, mPending)) {
-                mDroppedReplies += replies - next;
-                return;
-            }
+            mPending = r; // the storage stays the host's
             mPendingNext = next;
         }
     }
@@ -170,7 +191,7 @@ public:
     int deferred() const {
         if (!mPending.name)
             return 0;
-        return (mPending.record > 0 ? mPending.count / mPending.record : 1) - mPendingNext;
+        return nodeReplies(mPending) - mPendingNext;
     }
 
 private:
@@ -185,35 +206,26 @@ private:
         }
     }
 
-    // Replies of r from reply `next` on, as many as the budget allows; the answer is done
-    // (and a deferred one forgotten) when all went.
+    // Replies of r from reply `next` on, as many as the budget and the pace allow; the
+    // answer is done (and a deferred one forgotten) when all went.
     template <typename Send> void sendFrom(const Reply& r, int& next, Send&& send) {
-        const int replies = r.record > 0 ? r.count / r.record : 1;
-        while (next < replies && mRepliesLeft > 0) {
-            if (r.record > 0)
-                send(r.name, r.record, r.values + next * r.record);
-            else
-                send(r.name, r.count, r.values);
+        const int replies = nodeReplies(r);
+        float buf[Reply::kReplyFloats]; // a split answer's or a pack's reply, built
+        while (next < replies && mRepliesLeft > 0 && mCredit >= 1.0) {
+            int n = 0;
+            const float* v = nodeReply(r, next, buf, n);
+            send(r.name, n, v);
             ++next;
             --mRepliesLeft;
+            mCredit -= 1.0;
         }
         if (next >= replies && &r == &mPending)
             mPending.name = nullptr;
     }
 
-    static bool copy(const Reply& from, Reply& to) {
-        if (from.count > to.capacity)
-            return false;
-        to.name = from.name;
-        to.count = from.count;
-        to.record = from.record;
-        to.truncated = from.truncated;
-        std::memcpy(to.values, from.values, sizeof(float) * std::size_t(from.count));
-        return true;
-    }
-
-    Reply mPending; // the rest of one answer, sent in the next periods (attachDeferred's storage)
+    Reply mPending; // the answer still going out (its values: the host's storage), from reply mPendingNext
     int mPendingNext = 0;
+    double mCreditPerPeriod = kAnswerBurst, mCredit = kAnswerBurst; // the pace (setPeriodRate)
     int mRepliesLeft = kRepliesPerPeriod;
     int mPostsLeft = kPostsPerPeriod;
     int mDroppedReplies = 0, mDroppedPosts = 0, mNotApplied = 0;

@@ -212,7 +212,7 @@ template <int Dim, typename Real> int total(const Network<Dim, Real>& net, Qty q
 // (the last reply padded with zeros; `total` says how many are values). Any length: the
 // Reply holds the largest list of the model's capacity (answerFloats, mss_commands.hpp)
 // and the host sends its replies over as many control periods as it takes.
-constexpr int kChunkRecord = 256;
+constexpr int kChunkRecord = Reply::kReplyFloats;
 constexpr int kChunk = kChunkRecord - 2;
 // The floats of a list answer of n values (n = 0: one reply saying so).
 constexpr long listFloats(long n) { return (n > 0 ? (n + kChunk - 1) / kChunk : 1) * long(kChunkRecord); }
@@ -247,7 +247,7 @@ Status list(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s, co
     return Status::Ok;
 }
 
-// One record per element: how many records the answer has (the slot where pmpd has the
+// One record per element (packed several to a node reply: mss_reply.hpp): how many records the answer has (the slot where pmpd has the
 // element's Id, which the engine does not know: MSSController puts it there), the
 // element's index, then its values.
 template <int Dim, typename Real>
@@ -256,7 +256,7 @@ Status records(const Network<Dim, Real>& net, Qty q, Comp c, const Selection& s,
     const int n = count(s, total(net, q));
     if (!r.fits(long(n) * size))
         return Status::TooLarge;
-    r.start(name, size);
+    r.startRecords(name, size);
     float buf[8];
     forEach(s, total(net, q), [&](int i) {
         r.add(float(n));

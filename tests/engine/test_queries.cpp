@@ -1,6 +1,7 @@
 // pmpd's queries (mss_queries.hpp through the commands): scenario §S18's tests and
 // statistics, closestMass, grabMass, link tests, and refusals (no reply host, bad codes).
 #include "test_helpers.hpp"
+#include "mss_message_budget.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -260,25 +261,28 @@ TEST(Queries, TestFormsRefusals) {
     EXPECT_TRUE(refused("testLinkN", { 0, 1, 1, 0 })) << "1 xlink";
 }
 
-// A model larger than one node reply: the lists and records answer whole (the host sends
-// them over several periods); testMassL / testLinkL, one node reply, are refused beyond
-// Reply::kMaxSingle values (a clear error, no reply, never a cut list that looks whole);
-// the other test forms still answer; testMass's indices are cut (flagged, the UGen posts it).
+// A model larger than one node reply: every answer is whole in the Reply (the host splits
+// it into node replies and sends them over several periods: AnswersSplitIntoNodeReplies):
+// testMassL / testLinkL's flags and testMass's indices of every element too (they were
+// refused, or cut, beyond 4,095 before).
 TEST(Queries, AnswersLargerThanAReply) {
-    const int n = mss::Reply::kMaxSingle + 40;
+    const int n = 4096 + 40;
     Model<1> m(1, 1, 1, mss_test::makeCapacity(n, n));
     for (int i = 0; i < n; ++i)
         m.msg("mass", { 1, float(i) });
     for (int i = 0; i + 1 < n; ++i)
         m.msg("pmpdLink", { float(i), float(i + 1) });
-    EXPECT_FALSE(m.tryMsg("testMassL", { 1, PosXSup, 0 }));
-    EXPECT_NE(m.lastError.find("do not fit one reply"), std::string::npos) << m.lastError;
-    EXPECT_EQ(m.reply.name, nullptr);
-    EXPECT_FALSE(m.tryMsg("testLinkL", { 1 }));
-    EXPECT_EQ(m.reply.name, nullptr);
+    // x_i = i: posXSup 10 passes from mass 10 on
+    std::vector<float> flags = ask(m, "testMassL", { 1, PosXSup, 10 });
+    ASSERT_EQ(flags.size(), std::size_t(1 + n));
+    for (int i = 0; i < n; ++i)
+        ASSERT_EQ(flags[std::size_t(1 + i)], i >= 10 ? 1.f : 0.f) << i;
+    EXPECT_EQ(m.reply.lead, 1);
+    EXPECT_EQ(ask(m, "testLinkL", { 1 }), std::vector<float>(std::size_t(n), 1.f)) << "tag 1, then n - 1 ones";
     // massInfo of every mass: whole, one record per mass, in order
     ASSERT_TRUE(m.tryMsg("massInfo")) << m.lastError;
     ASSERT_EQ(m.reply.count, n * mss::query::massInfoSize<1>());
+    EXPECT_TRUE(m.reply.pack);
     for (int i = 0; i < n; i += 997)
         EXPECT_EQ(m.reply.values[i * mss::query::massInfoSize<1>()], float(i));
     EXPECT_EQ(ask(m, "testMassNumber", { 1, PosXSup, 10 }), (std::vector<float> { 1, float(n - 10) }));
@@ -286,18 +290,172 @@ TEST(Queries, AnswersLargerThanAReply) {
     EXPECT_EQ(ask(m, "testMassN", { 1, float(n - 1), PosXSup, 10 }), (std::vector<float> { 1, float(n - 1), 1 }));
     EXPECT_EQ(ask(m, "massInfo", { float(n - 1) })[0], float(n - 1));
     ASSERT_TRUE(m.tryMsg("testMass", { 1 }));
-    EXPECT_TRUE(m.reply.truncated);
-    EXPECT_EQ(m.reply.count, mss::Reply::kMaxSingle);
-    EXPECT_EQ(m.reply.values[1], float(n)) << "the count stays whole";
-    // the largest model testMassL answers: kMaxSingle - 1 masses
-    Model<1> fits(1, 1, 1, mss_test::makeCapacity(mss::Reply::kMaxSingle));
-    for (int i = 0; i < mss::Reply::kMaxSingle - 1; ++i)
-        fits.msg("mass", { 1, float(i) });
-    ASSERT_TRUE(fits.tryMsg("testMassL", { 1, PosXSup, 1 }));
-    EXPECT_EQ(fits.reply.count, mss::Reply::kMaxSingle);
-    EXPECT_FALSE(fits.reply.truncated);
-    EXPECT_EQ(fits.reply.values[1], 0.f);
-    EXPECT_EQ(fits.reply.values[mss::Reply::kMaxSingle - 1], 1.f);
+    EXPECT_FALSE(m.reply.truncated);
+    ASSERT_EQ(m.reply.count, 2 + n);
+    EXPECT_EQ(m.reply.values[1], float(n));
+    EXPECT_EQ(m.reply.values[2 + n - 1], float(n - 1));
+}
+
+namespace {
+
+// The node replies a budget sends of one answer, period by period until it is out (at
+// most `periods`), at a control rate of `rate` periods per second; each reply's values,
+// and the replies of each period.
+struct Sent {
+    std::vector<std::vector<float>> replies;
+    std::vector<int> perPeriod;
+};
+Sent sendAll(const mss::Reply& r, double rate, int periods = 100000) {
+    static mss::MessageBudget::StateReply fifo[mss::MessageBudget::kStateEntries];
+    mss::MessageBudget budget;
+    budget.attach(fifo);
+    budget.setPeriodRate(rate);
+    Sent out;
+    int now = 0;
+    auto send = [&](const char* name, int n, const float* v) {
+        EXPECT_EQ(name, r.name);
+        EXPECT_LE(n, mss::Reply::kReplyFloats) << "no node reply beyond 256 values";
+        out.replies.emplace_back(v, v + n);
+        ++now;
+    };
+    budget.startPeriod();
+    budget.answer(r, send);
+    out.perPeriod.push_back(now);
+    for (int p = 0; p < periods && budget.answering(); ++p) {
+        now = 0;
+        budget.beginPeriod(send);
+        out.perPeriod.push_back(now);
+    }
+    EXPECT_FALSE(budget.answering());
+    EXPECT_EQ(int(out.replies.size()), mss::nodeReplies(r));
+    return out;
+}
+
+// A split answer put together as the language does (MSSController.query): by each reply's
+// first, after its lead; the lead of the first reply, then the values.
+std::vector<float> join(const Sent& s, int lead) {
+    std::vector<float> whole;
+    int total = -1, got = 0;
+    std::vector<std::vector<float>> parts;
+    for (const auto& v : s.replies) {
+        EXPECT_GE(int(v.size()), lead + 2);
+        if (whole.empty())
+            whole.assign(v.begin(), v.begin() + lead);
+        EXPECT_EQ(std::vector<float>(v.begin(), v.begin() + lead), whole) << "every reply has the lead";
+        const int first = int(v[std::size_t(lead)]);
+        total = int(v[std::size_t(lead + 1)]);
+        if (int(parts.size()) < total + 1)
+            parts.resize(std::size_t(total + 1));
+        parts[std::size_t(first)].assign(v.begin() + lead + 2, v.end());
+        got += int(v.size()) - lead - 2;
+    }
+    EXPECT_EQ(got, total);
+    for (const auto& part : parts)
+        whole.insert(whole.end(), part.begin(), part.end());
+    return whole;
+}
+
+// Packed records unpacked: [size, record, record ...] per reply.
+std::vector<std::vector<float>> unpack(const Sent& s, int size) {
+    std::vector<std::vector<float>> records;
+    for (const auto& v : s.replies) {
+        EXPECT_EQ(int(v[0]), size);
+        EXPECT_EQ((int(v.size()) - 1) % size, 0);
+        for (std::size_t k = 1; k + std::size_t(size) <= v.size(); k += std::size_t(size))
+            records.emplace_back(v.begin() + long(k), v.begin() + long(k) + size);
+    }
+    return records;
+}
+
+// Mass i's position on axis a (exact in float): i / 4 - 500, -i / 8, i / 16 + 3.
+float posOf(int i, int a) { return a == 0 ? float(i) / 4 - 500 : a == 1 ? -float(i) / 8 : float(i) / 16 + 3; }
+
+// A model filled to its capacity (n masses, n xlinks: a chain and one more, 0 to n - 1),
+// its answers sent by the budget as a live UGen does (paced at 48 kHz / 64), put
+// together, against what the positions set here say: testMassL posXSup 0 (mass i from
+// i / 4 >= 500), testMass's indices, testLinkL connectedTo 0 (xlinks 0 and n - 1),
+// massInfo's and massPos's records, in order with their positions.
+template <int Dim> void splitAtFullCapacity(int n) {
+    Model<Dim> m(1, 1, 1, mss_test::makeCapacity(n, n));
+    for (int i = 0; i < n; ++i) {
+        std::vector<float> args { 0 };
+        for (int a = 0; a < Dim; ++a)
+            args.push_back(posOf(i, a));
+        m.msg("mass", args);
+    }
+    for (int i = 0; i + 1 < n; ++i)
+        m.msg("pmpdLink", { float(i), float(i + 1) });
+    m.msg("pmpdLink", { 0, float(n - 1) });
+    ASSERT_EQ(m.net.numMasses(), n);
+    ASSERT_EQ(m.net.numXLinks(), n);
+    const double rate = 48000.0 / 64;
+
+    ASSERT_TRUE(m.tryMsg("testMassL", { 9, PosXSup, 0 })) << m.lastError;
+    Sent s = sendAll(m.reply, rate);
+    std::vector<float> want { 9 };
+    for (int i = 0; i < n; ++i)
+        want.push_back(i >= 2000 ? 1.f : 0.f);
+    EXPECT_EQ(join(s, 1), want);
+    EXPECT_EQ(int(s.replies.size()), (n + 253 - 1) / 253);
+    // paced: a burst, then at most 2000 replies a second
+    for (std::size_t p = 0; p < s.perPeriod.size(); ++p)
+        EXPECT_LE(s.perPeriod[p], p == 0 ? mss::MessageBudget::kAnswerBurst : 3) << "period " << p;
+
+    ASSERT_TRUE(m.tryMsg("testMass", { 4, PosXSup, 0 })) << m.lastError;
+    want = { 4, float(n - 2000) };
+    for (int i = 2000; i < n; ++i)
+        want.push_back(float(i));
+    EXPECT_EQ(join(sendAll(m.reply, rate), 2), want);
+
+    const float Conn = float(int(mss::LinkTest::ConnectedTo));
+    ASSERT_TRUE(m.tryMsg("testLinkL", { 5, Conn, 0 })) << m.lastError;
+    want = { 5 };
+    for (int k = 0; k < n; ++k)
+        want.push_back(k == 0 || k == n - 1 ? 1.f : 0.f);
+    EXPECT_EQ(join(sendAll(m.reply, rate), 1), want);
+
+    // massInfo: [i, n, mobile, M, D2, x.., v.., f..] per mass, packed
+    const int size = mss::query::massInfoSize<Dim>();
+    ASSERT_TRUE(m.tryMsg("massInfo")) << m.lastError;
+    s = sendAll(m.reply, rate);
+    EXPECT_EQ(int(s.replies.size()), (n + 255 / size - 1) / (255 / size));
+    std::vector<std::vector<float>> records = unpack(s, size);
+    ASSERT_EQ(int(records.size()), n);
+    for (int i = 0; i < n; ++i) {
+        ASSERT_EQ(records[std::size_t(i)][0], float(i));
+        ASSERT_EQ(records[std::size_t(i)][1], float(n));
+        for (int a = 0; a < Dim; ++a)
+            ASSERT_EQ(records[std::size_t(i)][std::size_t(5 + a)], posOf(i, a)) << i << " axis " << a;
+    }
+    // massPos (pmpd's one-element output): [n, i, x..] per mass, packed
+    ASSERT_TRUE(m.tryMsg("massPos")) << m.lastError;
+    records = unpack(sendAll(m.reply, rate), 2 + Dim);
+    ASSERT_EQ(int(records.size()), n);
+    for (int i = 0; i < n; ++i) {
+        ASSERT_EQ(records[std::size_t(i)][1], float(i));
+        for (int a = 0; a < Dim; ++a)
+            ASSERT_EQ(records[std::size_t(i)][std::size_t(2 + a)], posOf(i, a));
+    }
+}
+
+} // namespace
+
+TEST(Queries, AnswersSplitIntoNodeReplies1D) { splitAtFullCapacity<1>(10000); }
+TEST(Queries, AnswersSplitIntoNodeReplies2D) { splitAtFullCapacity<2>(10000); }
+TEST(Queries, AnswersSplitIntoNodeReplies3D) { splitAtFullCapacity<3>(10000); }
+
+// One small answer goes at once, whole; without a rate only the period's budget limits.
+TEST(Queries, SmallAnswersGoAtOnce) {
+    Model<2> m = s18();
+    ASSERT_TRUE(m.tryMsg("testMassL", { 7, PosXSup, 1 }));
+    const Sent s = sendAll(m.reply, 750);
+    ASSERT_EQ(s.replies.size(), 1u);
+    EXPECT_EQ(s.replies[0], (std::vector<float> { 7, 0, 3, 0, 1, 1 })) << "tag, first, total, flags";
+    ASSERT_EQ(s.perPeriod.size(), 1u);
+    ASSERT_TRUE(m.tryMsg("massInfo"));
+    const Sent r = sendAll(m.reply, 750);
+    ASSERT_EQ(r.replies.size(), 1u) << "3 records, one reply";
+    EXPECT_EQ(r.replies[0].size(), std::size_t(1 + 3 * mss::query::massInfoSize<2>()));
 }
 
 namespace {

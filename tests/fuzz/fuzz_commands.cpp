@@ -83,7 +83,7 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
     // queries answer here, as the UGen's node reply (mss_queries.hpp)
     // (as large as the UGen's: the largest answer of the capacity, mss::answerFloats)
     const int replyFloats = int(mss::answerFloats<Dim>(cap));
-    std::vector<float> replyStore(static_cast<std::size_t>(replyFloats)), deferredStore(static_cast<std::size_t>(replyFloats));
+    std::vector<float> replyStore(static_cast<std::size_t>(replyFloats));
     mss::Reply reply;
     reply.attach(replyStore.data(), replyFloats);
     mss::CommandContext withReply = ctx;
@@ -94,7 +94,6 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
     mss::MessageBudget budget;
     static mss::MessageBudget::StateReply fifo[mss::MessageBudget::kStateEntries];
     budget.attach(fifo);
-    budget.attachDeferred(deferredStore.data(), replyFloats);
     long produced = 0, sent = 0, dropped = 0;
     long stateProduced = 0, stateSent = 0, notApplied = 0, notAppliedReported = 0;
     float lastStateSerial = -1.f; // state replies carry their serial in this harness: in order
@@ -145,6 +144,10 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
             MSS_FUZZ_CHECK(budget.room() < mss::maxStateReplies(cmd.op));
             return;
         }
+        if (mss::roleOf(cmd.op) == mss::Role::Query && budget.answering()) { // busy: refused, not run
+            stateReply(mss::kRefusedReply);
+            return;
+        }
         reply.start(nullptr);
         changes.count = 0;
         bool ok = mss::runCommand(net, cmd, argv, argc, withReply, err);
@@ -169,12 +172,12 @@ void run(mss_fuzz::Input& in, const mss::Capacity& cap, const mss::CommandContex
         MSS_FUZZ_CHECK(reply.count >= 0 && reply.count <= replyFloats);
         // records (massInfo: one reply per mass) are whole: never cut, never partial
         MSS_FUZZ_CHECK(reply.record == 0 || (!reply.truncated && reply.count % reply.record == 0));
-        // the other forms than testMass's indices refuse rather than cut
-        MSS_FUZZ_CHECK(!reply.truncated || (cmd.op == mss::Op::TestMass || cmd.op == mss::Op::TestLink));
+        // answers refuse rather than cut
+        MSS_FUZZ_CHECK(!reply.truncated);
         if (reply.truncated)
             postsThisPeriod += budget.allowPost() ? 1 : 0;
         if (ok && cmd.op != mss::Op::Reset && reply.name) { // the answer, as the UGen sends it
-            produced += reply.record > 0 ? reply.count / reply.record : 1;
+            produced += mss::nodeReplies(reply);
             budget.answer(reply, send);
         }
         // the UGen binds the tables commands named to their Buffers (or to none: the identity)

@@ -1,7 +1,8 @@
 // Live (realtime) server test: MSSModel.load, MSSController on a playing synth,
 // reset and live creation, reload, the /mss_diverged reply, queries and their replies
 // (/mss_testMass and its L, N, Number forms, /mss_closestMass, /mss_closestMassN,
-// /mss_massInfo, /mss_broken). Needs jackd (dummy driver).
+// /mss_massInfo, /mss_broken; a massInfo reply as sent: [size, record...], so the
+// record's values from msg[4] on). Needs jackd (dummy driver).
 (
 var s = Server(\mssLive, NetAddr("127.0.0.1", ("MSS_LIVE_PORT".getenv ? "57300").asInteger));
 var passed = 0, failed = 0;
@@ -197,7 +198,7 @@ fork {
 		0.3.wait;
 		check.([d.numMasses, d.numLinks] == [10, 9], "refused mass and link leave the model unchanged (got % masses, % links)".format(d.numMasses, d.numLinks));
 		check.(refused.asArray == [\mass, \link, \setK], "the UGen refused mass, link and setK 9 (got %)".format(refused));
-		OSCFunc({ |msg| ugenMasses = msg[4] }, '/mss_massInfo', s.addr).oneShot;
+		OSCFunc({ |msg| ugenMasses = msg[5] }, '/mss_massInfo', s.addr).oneShot;
 		s.sendMsg(\u_cmd, y.nodeID, dc.ugenIndex, \massInfo, 0);
 		0.2.wait;
 		check.(ugenMasses == d.numMasses, "the language's masses are the UGen's (% and %)".format(d.numMasses, ugenMasses));
@@ -217,7 +218,7 @@ fork {
 			bc = MSSController(yb, big);
 			bc.send(\posX, \row, 0.25);
 			0.3.wait;
-			OSCFunc({ |msg| x1999 = msg[8] }, '/mss_massInfo', s.addr).oneShot;
+			OSCFunc({ |msg| x1999 = msg[9] }, '/mss_massInfo', s.addr).oneShot;
 			s.sendMsg(\u_cmd, yb.nodeID, bc.ugenIndex, \massInfo, 1999);
 			0.2.wait;
 			check.(x1999 == 0.25 and: { refused.includes(\posX).not }, "posX on a group of 2000 masses reaches the last (got %)".format(x1999));
@@ -304,7 +305,7 @@ fork {
 		0.3.wait;
 		got = [p.numMasses, p.outBindings[0][\mass], p.xLinks.size, p.group(\c), p.masses.collect { |e| e[\x][0] }];
 		check.(got == [3, 2, 0, [2], [0.0, 1.0, 4.0]], "live delMass Id and delLink: the model follows the server (got %)".format(got));
-		OSCFunc({ |msg| count = msg[4] }, '/mss_massInfo', s.addr).oneShot;
+		OSCFunc({ |msg| count = msg[5] }, '/mss_massInfo', s.addr).oneShot;
 		s.sendMsg(\u_cmd, y.nodeID, pc.ugenIndex, \massInfo, 0);
 		0.2.wait;
 		check.(count == 3, "the UGen has 3 masses too (got %)".format(count));

@@ -1,8 +1,10 @@
 // Live (realtime) server test of pmpd's control outputs through MSSController (issue 17):
 // a list (massPosXL), with an Id, a vector list, a list larger than one reply (put back
 // together), one-element records with pmpd's Id, statistics, counts, get, and the table
-// outputs written into a Buffer (with an Id; a Buffer too small: unchanged). Expected
-// values from the positions set here. Needs jackd (dummy driver).
+// outputs written into a Buffer (with an Id; a Buffer too small: unchanged); answers of
+// 7,000 and 10,000 masses: lists, testMassL / testLinkL / testMass (split, put together),
+// testMassT, massInfo's and massPos's records (packed, paced: every one arrives, in
+// order). Expected values from the positions set here. Needs jackd (dummy driver).
 (
 var s = Server(\mssLiveOutputs, NetAddr("127.0.0.1", ("MSS_LIVE_PORT".getenv ? "57300").asInteger));
 var passed = 0, failed = 0;
@@ -12,7 +14,7 @@ s.options.ugenPluginsPath = ["MSS_BUILD_DIR".getenv +/+ "plugins", "/usr/lib/Sup
 s.options.loadDefs = false;
 s.options.bindAddress = "127.0.0.1";
 fork {
-	var m, x, c, got = (), buf, small, big, bx, bc, n = 600;
+	var m, x, c, got = (), buf, small, big, bx, bc, tb, n = 600;
 	s.bootSync;
 	// 2D, fixed masses (they stay where they are): a at (1, 2), a at (3, -1), b at (5, 5)
 	m = MSSModel(2);
@@ -115,8 +117,79 @@ fork {
 		while { got[\long].isNil and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
 		check.(got[\long] == want, "%D: an answer of % values, in order and exact (got % values%)".format(d, want.size,
 			got[\long] !? (_.size), got[\long] !? { |g| ", first difference at %".format(g.detectIndex { |v, i| v != want[i] }) } ? ""));
+
+		// testMassL: one flag per mass, pmpd's [tag, 0/1 ...] (split into replies of 253
+		// flags, put together): posXSup t passes from mass 4 (t + 1000) on in 1D (x_i = i / 4
+		// - 1000), from 4 t in 3D; and testMass's indices, [tag, count, indices...]
+		{
+			var t = if(d == 1) { -250 } { 1000 }, from = if(d == 1) { 3000 } { 4000 }, flags, indices;
+			got[\flags] = nil; got[\indices] = nil; wait = 0;
+			sc.get(\testMassL, [3, \posXSup, t], { |v| got[\flags] = v });
+			sc.query(\testMass, [4, \posXSup, t], { |v| got[\indices] = v }); // (asked at once: busy, asked again)
+			while { (got[\flags].isNil or: { got[\indices].isNil }) and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
+			flags = [3] ++ k.collect { |i| if(i >= from) { 1 } { 0 } };
+			indices = [4, k - from] ++ (from .. k - 1);
+			check.(got[\flags] == flags, "%D: testMassL of % masses: % flags, pmpd's (got % values%)".format(d, k, k,
+				got[\flags] !? (_.size), got[\flags] !? { |g| ", first difference at %".format(g.detectIndex { |v, i| v != flags[i] }) } ? ""));
+			check.(got[\indices] == indices, "%D: testMass of % masses: % indices (got % values)".format(d, k, k - from,
+				got[\indices] !? (_.size)));
+			// the table form: testMassT into a Buffer of k frames, written at the end of the step
+			got[\table] = nil;
+			tb = Buffer.alloc(s, k); s.sync;
+			sc.send(\testMassT, tb, \posXSup, t);
+			0.2.wait;
+			tb.loadToFloatArray(action: { |a| got[\table] = a.asArray }); // (through a file: 10,000 values)
+			wait = 0;
+			while { got[\table].isNil and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
+			check.(got[\table] == flags.drop(1), "%D: testMassT of % masses (got % values)".format(d, k, got[\table] !? (_.size)));
+			tb.free;
+		}.value;
+
+		// massInfo of every mass: k records (packed several to a reply, paced), every one
+		// arrives, in order, with its mass's position; massPos likewise (pmpd's [Id, i, x..])
+		{
+			var infos = List.new, poss = List.new, okInfo = true, okPos = true;
+			wait = 0;
+			sc.query(\massInfo, nil, { |v|
+				if(v[0] != infos.size or: { v.copyRange(5, 4 + d) != pos.(infos.size) } or: { v[1] != [\h] }) { okInfo = false };
+				infos.add(v[0])
+			});
+			while { infos.size < k and: { wait < 100 } } { 0.1.wait; wait = wait + 1 };
+			check.(infos.size == k and: { okInfo }, "%D: massInfo of % masses: every record, in order, right (got %%)".format(d, k,
+				infos.size, if(okInfo) { "" } { ", some out of order or wrong" }));
+			wait = 0;
+			sc.query(\massPos, nil, { |v|
+				if(v[0] != \h or: { v[1] != poss.size } or: { v.drop(2) != pos.(poss.size) }) { okPos = false };
+				poss.add(v[1])
+			});
+			while { poss.size < k and: { wait < 100 } } { 0.1.wait; wait = wait + 1 };
+			check.(poss.size == k and: { okPos }, "%D: massPos of % masses: every record, in order, right (got %%)".format(d, k,
+				poss.size, if(okPos) { "" } { ", some out of order or wrong" }));
+		}.value;
 		sx.free;
 	};
+
+	// testLinkL of 10,000 xlinks (a chain of fixed masses, and one more from mass 0 to the
+	// last): connectedTo 0 passes xlinks 0 and 9,999 only
+	{
+		var k = 10000, mm = MSSModel(1), sx, sc, flags, wait = 0;
+		mm.stepOrder = \control;
+		k.do { |i| mm.pmpd(\mass, \h, 0, 1, i) };
+		(k - 1).do { |i| mm.pmpd(\link, \c, i, i + 1, 0, 0) };
+		mm.pmpd(\link, \c, 0, k - 1, 0, 0);
+		mm.load(s);
+		s.sync;
+		sx = { MSS1D.kr(mm); Silent.ar }.play(s);
+		0.3.wait;
+		sc = MSSController(sx, mm);
+		got[\links] = nil;
+		sc.get(\testLinkL, [6, \connectedTo, 0], { |v| got[\links] = v });
+		while { got[\links].isNil and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
+		flags = [6] ++ k.collect { |i| if(i == 0 or: { i == (k - 1) }) { 1 } { 0 } };
+		check.(got[\links] == flags, "testLinkL of % xlinks (got % values%)".format(k, got[\links] !? (_.size),
+			got[\links] !? { |g| ", first difference at %".format(g.detectIndex { |v, i| v != flags[i] }) } ? ""));
+		sx.free;
+	}.value;
 	("% passed, % failed".format(passed, failed)).postln;
 	s.quit;
 	0.exit;

@@ -70,9 +70,15 @@ fork {
 	index = SynthDescLib.global[\floodNet].def.children.detectIndex { |u| u.isKindOf(MSSNetwork) };
 	x = Synth(\floodNet, [], s);
 	s.sync;
-	// a massInfo record: index, group Id (0), mobile, M, D2, x, v, f (1D: 8 values)
-	infoOsc = OSCFunc({ |msg| replies = replies + 1; if(msg.size != (3 + 8)) { records = false } }, '/mss_massInfo', s.addr);
-	dropOsc = OSCFunc({ |msg| dropped = dropped + msg[3] }, '/mss_dropped', s.addr);
+	// a massInfo record: index, group Id (0), mobile, M, D2, x, v, f (1D: 8 values); the
+	// UGen packs them: [8, record, record ...] per reply (counted here: records)
+	infoOsc = OSCFunc({ |msg|
+		if(msg[3] != 8 or: { (msg.size - 4) % 8 != 0 }) { records = false };
+		replies = replies + ((msg.size - 4) div: 8)
+	}, '/mss_massInfo', s.addr);
+	// what the UGen dropped: replies (an answer while another goes out: a query the UGen
+	// refuses as busy instead is not run) and posts (its refusals' posts beyond the budget)
+	dropOsc = OSCFunc({ |msg| dropped = dropped + msg[3] + msg[4] }, '/mss_dropped', s.addr);
 	40.do {
 		s.sendBundle(nil, *({ [\u_cmd, x.nodeID, index, \massInfo] } ! 100));
 		0.05.wait;
@@ -85,14 +91,14 @@ fork {
 		1.exit;
 	};
 	check.(records, "every reply is a whole massInfo record");
-	check.(replies >= 64, "at least one whole answer per packet got through (got %)".format(replies));
+	check.(replies >= 64, "at least one whole answer per packet got through (got % records)".format(replies));
 	check.(replies <= (40 * 100 * 64 / 10), "the replies were budgeted (got %)".format(replies));
 	check.(dropped > 0, "the UGen said it dropped replies (/mss_dropped: %)".format(dropped));
 	2.wait; // drops are told at most once a second: let the last report pass
 	replies = 0;
 	s.sendMsg(\u_cmd, x.nodeID, index, \massInfo);
 	0.5.wait;
-	check.(replies == 64, "after the flood one massInfo is answered whole (got % replies)".format(replies));
+	check.(replies == 64, "after the flood one massInfo is answered whole (got % records)".format(replies));
 	infoOsc.free; dropOsc.free;
 	x.free;
 	s.sync;
