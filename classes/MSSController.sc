@@ -157,7 +157,7 @@ MSSController {
 	// answer is still going out (busy) is asked again, up to 10 seconds.
 	query { |selector, args, action|
 		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder, refusal, finish, at;
-		var lead, parts, got = 0, retries = 200;
+		var lead, parts, got = 0, retries = 200, table;
 		// pmpd's control outputs (MSSControllerOutputs.sc)
 		if(this.class.outputSpec(sel).notNil) { ^this.prOutputQuery(sel, (args ? []).asArray, action) };
 		if(queryNames.includes(sel).not) {
@@ -191,6 +191,7 @@ MSSController {
 					parts[first] = v.drop(lead + 2).keep(total - first);
 					got = got + parts[first].size
 				};
+				this.prAck;
 				if(got >= total) {
 					finish.value;
 					action.value(filter.value(v.keep(lead) ++ parts.keys.asArray.sort.collect { |k| parts[k] }.flatten))
@@ -204,11 +205,13 @@ MSSController {
 				// number of elements
 				var size = v[0].asInteger;
 				if(size > 0 and: { v[1 + at] == replies }) {
+					table = table ?? { this.prGroupTable(if(sel == \massInfo) { \masses } { \xLinks }) };
 					v.drop(1).clump(size).do { |r|
 						replies = replies + 1;
 						if(replies >= r[at + 1]) { finish.value };
-						action.value(this.prInfo(sel, r))
-					}
+						action.value(this.prInfo(sel, r, table))
+					};
+					this.prAck
 				}
 			}
 		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) {
@@ -248,18 +251,36 @@ MSSController {
 	// A massInfo / linkInfo reply with pmpd's Id: the element's group names in the slot the
 	// engine fills with the number of elements (it knows no groups); linkInfo's type as the
 	// law's name (MSSModel.lawCodes).
-	prInfo { |sel, v|
-		if(sel == \massInfo) { ^v.copy.put(1, this.prGroupsOf(v[0].asInteger)) };
+	// (table: prGroupTable's, for the answers of every element)
+	prInfo { |sel, v, table|
+		if(sel == \massInfo) { ^v.copy.put(1, this.prGroupsOf(v[0].asInteger, \masses, table)) };
 		^v.copy.put(0, MSSModel.lawCodes.findKeyForValue(v[0].asInteger) ? v[0])
-			.put(2, this.prGroupsOf(v[1].asInteger, \xLinks))
+			.put(2, this.prGroupsOf(v[1].asInteger, \xLinks, table))
 	}
 
 	// The names of the model's groups that hold element i of a kind (the Id of massInfo,
-	// linkInfo); [] without a model.
-	prGroupsOf { |i, kind = \masses|
+	// linkInfo); [] without a model. table: prGroupTable's (the same, for every element
+	// at once: an answer of 10,000 records looks each up in it).
+	prGroupsOf { |i, kind = \masses, table|
+		if(table.notNil) { ^table[i] ? [] };
 		if(model.isNil) { ^[] };
 		^model.groups.keys.asArray.sort.select { |g| model.group(g, kind).includes(i) }
 	}
+
+	// Every element's group names (prGroupsOf), by index; nil without a model.
+	prGroupTable { |kind = \masses|
+		var names, size = 0, table;
+		if(model.isNil) { ^nil };
+		names = model.groups.keys.asArray.sort;
+		names.do { |g| model.group(g, kind).do { |i| size = max(size, i + 1) } };
+		table = Array.fill(size, { [] });
+		names.do { |g| model.group(g, kind).do { |i| if(table[i].includes(g).not) { table[i] = table[i].add(g) } } };
+		^table
+	}
+
+	// Tells the UGen that one more reply of a long answer was handled: it sends the next
+	// ones as the language takes them (mss_message_budget.hpp's window).
+	prAck { server.sendMsg(\u_cmd, this.nodeID, this.ugenIndex, \answerAck, 1) }
 
 	// testMass / testLink (and their forms) args without their Id conditions, and the
 	// indices these allow (nil: every element).

@@ -60,8 +60,8 @@
 	}
 
 	// pmpd's Id of element i (its first group), or pmpd's default Id.
-	prIdOf { |i, kind|
-		^this.prGroupsOf(i, kind).first ?? { if(kind == \masses) { \mass } { \link } }
+	prIdOf { |i, kind, table|
+		^this.prGroupsOf(i, kind, table).first ?? { if(kind == \masses) { \mass } { \link } }
 	}
 
 	// Asks an output (query calls this for them); action as the module comment says.
@@ -111,7 +111,7 @@
 	// Asks one output; when its answer is whole (or refused, or lost: 3 seconds), the next
 	// one of the same selector waiting goes.
 	prOutputAsk { |sel, args, action, id, path, c|
-		var form = c[\output], parts = IdentityDictionary.new, count = 0, replies = 0, responder, refusal, finish, done = false;
+		var form = c[\output], parts = IdentityDictionary.new, count = 0, replies = 0, responder, refusal, finish, done = false, table;
 		finish = {
 			if(done.not) {
 				var queue = Library.at(\mssOutputQueues, this, path), next;
@@ -136,6 +136,7 @@
 						parts[first] = v.drop(2).keep(min(v.size - 2, total - first));
 						count = count + parts[first].size
 					};
+					this.prAck;
 					if(count >= total) {
 						finish.value;
 						action.value(parts.keys.asArray.sort.collect { |k| parts[k] }.flatten)
@@ -146,11 +147,13 @@
 					// per element, in order: pmpd's [Id, index, values...] to action one by one
 					var size = v[0].asInteger;
 					if(size > 0) {
+						table = table ?? { if(id.isNil) { this.prGroupTable(c[\of]) } };
 						v.drop(1).clump(size).do { |r|
 							replies = replies + 1;
 							if(replies >= r[0]) { finish.value };
-							action.value([id ?? { this.prIdOf(r[1].asInteger, c[\of]) }] ++ r.drop(1))
-						}
+							action.value([id ?? { this.prIdOf(r[1].asInteger, c[\of], table) }] ++ r.drop(1))
+						};
+						this.prAck
 					}
 				},
 				\number, { finish.value; action.value(v[0]) },

@@ -101,6 +101,10 @@ public:
             post("%s: %s\n", mName, n.text());
     }
 
+    // /u_cmd ... "answerAck" n: the language handled n more replies of a long answer
+    // (MSSController sends it per reply): the next ones may go.
+    void answerAck(sc_msg_iter* args) { mReplies.acknowledge(args->geti(1)); }
+
     // /u_cmd ... "integrator" scheme [substeps] (mss_host.hpp): this UGen steps its model
     // with another scheme and sub-steps until reload; the implicit one needs its factor.
     void integrator(sc_msg_iter* args) {
@@ -239,6 +243,7 @@ template <int Dim> void registerNetwork() {
                                  std::make_index_sequence<kNumCommands> {});
     DefineUnitCmd(name, "reload", &unit::plainCommand<U, &U::reload>);
     DefineUnitCmd(name, "integrator", &unit::memberCommand<U, &U::integrator>);
+    DefineUnitCmd(name, "answerAck", &unit::memberCommand<U, &U::answerAck>);
 }
 
 } // namespace mss

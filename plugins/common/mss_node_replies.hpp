@@ -45,6 +45,9 @@ public:
     // Whether an answer is still going out: a query now would write over it. The UGen
     // refuses it (refuseBusy) rather than run it.
     bool busy() const { return mBudget.answering(); }
+    // /u_cmd ... "answerAck" n: the language handled n more replies of the answer going
+    // out (mss_message_budget.hpp: the next ones go as it acknowledges).
+    void acknowledge(int n) { mBudget.acknowledge(n); }
     // A query refused because an answer is still going out: posted, and its refused
     // reply (row: its row in the command table; reason: Refusal::Busy's code).
     void refuseBusy(const char* command, float row, float reason) {

@@ -22,11 +22,16 @@
 //     answering() says when it may: the network UGens refuse a query that comes before,
 //     busy, mss_node_replies.hpp);
 //   - an answer's node replies are also paced (setPeriodRate): at most kAnswerBurst at
-//     once, then kAnswerRepliesPerSecond. A realtime server runs several control periods
-//     back to back per hardware period and sends their replies in one burst; the
-//     language's UDP socket holds a few hundred packets and the language reads them one
-//     by one: thousands at once overflow it and are lost (measured: 256 of 10,000
-//     one-record replies arrived). Paced, a 10,000-record answer arrives whole;
+//     once, then kAnswerRepliesPerSecond, and at most kAnswerWindow ahead of what the
+//     language acknowledged (acknowledge: the unit command answerAck, which MSSController
+//     sends per reply it has handled); a client that never acknowledges gets the next
+//     window kAckWaitSeconds after the last. A realtime server runs several control
+//     periods back to back per hardware period and sends their replies in one burst; the
+//     language's UDP socket holds a few hundred packets and the language handles them one
+//     by one, as fast as its actions go: more at once overflow it and are lost (measured:
+//     256 of 10,000 one-record replies arrived; paced at 2,000 packed replies a second
+//     without the window, 2,852 of 10,000 records, the actions being slower than that).
+//     With the window a 10,000-record answer arrives whole, whatever the actions cost;
 //   - an answer that comes while another one is still going out is dropped, and so are
 //     posts beyond the budget: both are counted, and the host says how many were dropped
 //     and how many commands were not applied (a post and a /mss_dropped reply), at most
@@ -48,6 +53,8 @@ public:
     // average (setPeriodRate; without it, only the per-period budget).
     static constexpr int kAnswerBurst = 32;
     static constexpr double kAnswerRepliesPerSecond = 2000.0;
+    static constexpr int kAnswerWindow = 32;
+    static constexpr double kAckWaitSeconds = 0.05;
     // The state-reply FIFO: entries, and the floats of the largest state reply (a done
     // reply's command, record, index and an xlink's record).
     static constexpr int kStateEntries = 256;
@@ -72,6 +79,14 @@ public:
     void setPeriodRate(double periodsPerSecond) {
         const double perPeriod = periodsPerSecond > 0 ? kAnswerRepliesPerSecond / periodsPerSecond : kAnswerBurst;
         mCreditPerPeriod = perPeriod < kAnswerBurst ? perPeriod : double(kAnswerBurst);
+        const double wait = periodsPerSecond * kAckWaitSeconds;
+        mAckWaitPeriods = periodsPerSecond > 0 ? (wait >= 1 ? int(wait) : 1) : 0;
+    }
+
+    // The language has handled n more replies of the answer going out (answerAck n).
+    void acknowledge(int n) {
+        mInFlight = n > 0 && n < mInFlight ? mInFlight - n : n > 0 ? 0 : mInFlight;
+        mWaited = 0;
     }
 
     // Whether a command that can send up to `replies` state replies may run: the FIFO has
@@ -113,6 +128,11 @@ public:
         mCredit += mCreditPerPeriod;
         if (mCredit > kAnswerBurst)
             mCredit = kAnswerBurst;
+        // a window not acknowledged for kAckWaitSeconds: a client that does not; the next one
+        if (mAckWaitPeriods > 0 && mPending.name && mInFlight >= kAnswerWindow && ++mWaited >= mAckWaitPeriods) {
+            mInFlight = 0;
+            mWaited = 0;
+        }
     }
     template <typename Send> void flush(Send&& send) {
         sendState(send);
@@ -139,6 +159,8 @@ public:
             return;
         }
         sendState(send); // (empty, or the budget is spent)
+        mInFlight = 0;
+        mWaited = 0;
         int next = 0;
         sendFrom(r, next, send);
         if (next < replies) {
@@ -211,13 +233,15 @@ private:
     template <typename Send> void sendFrom(const Reply& r, int& next, Send&& send) {
         const int replies = nodeReplies(r);
         float buf[Reply::kReplyFloats]; // a split answer's or a pack's reply, built
-        while (next < replies && mRepliesLeft > 0 && mCredit >= 1.0) {
+        while (next < replies && mRepliesLeft > 0 && mCredit >= 1.0
+               && (mAckWaitPeriods == 0 || mInFlight < kAnswerWindow)) {
             int n = 0;
             const float* v = nodeReply(r, next, buf, n);
             send(r.name, n, v);
             ++next;
             --mRepliesLeft;
             mCredit -= 1.0;
+            ++mInFlight;
         }
         if (next >= replies && &r == &mPending)
             mPending.name = nullptr;
@@ -226,6 +250,8 @@ private:
     Reply mPending; // the answer still going out (its values: the host's storage), from reply mPendingNext
     int mPendingNext = 0;
     double mCreditPerPeriod = kAnswerBurst, mCredit = kAnswerBurst; // the pace (setPeriodRate)
+    int mAckWaitPeriods = 0; // 0: no window (no rate set)
+    int mInFlight = 0, mWaited = 0; // replies sent and not acknowledged; periods waited for an ack
     int mRepliesLeft = kRepliesPerPeriod;
     int mPostsLeft = kPostsPerPeriod;
     int mDroppedReplies = 0, mDroppedPosts = 0, mNotApplied = 0;

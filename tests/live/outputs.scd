@@ -138,10 +138,11 @@ fork {
 			tb = Buffer.alloc(s, k); s.sync;
 			sc.send(\testMassT, tb, \posXSup, t);
 			0.2.wait;
-			tb.loadToFloatArray(action: { |a| got[\table] = a.asArray }); // (through a file: 10,000 values)
+			tb.loadToFloatArray(action: { |a| got[\table] = a.as(Array) }); // (through a file: 10,000 values)
 			wait = 0;
 			while { got[\table].isNil and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
-			check.(got[\table] == flags.drop(1), "%D: testMassT of % masses (got % values)".format(d, k, got[\table] !? (_.size)));
+			check.(got[\table] == flags.drop(1), "%D: testMassT of % masses (got % values%)".format(d, k, got[\table] !? (_.size),
+				got[\table] !? { |g| ", first difference at %: %".format(g.detectIndex { |v, i| v != flags[i + 1] } ? -1, g.copyRange(0, 3)) } ? ""));
 			tb.free;
 		}.value;
 
