@@ -416,9 +416,9 @@ TEST_P(RTSafety, ImplicitSchemeWithoutItsFactorRunsPmpdStep) {
     synth.destroy();
 }
 
-// Queries answer with node replies and no heap use: massInfo without an index one reply
-// per mass (8), with one one; the test forms and closestMassN one each; a refused one its
-// /mss_refused.
+// Queries answer with node replies and no heap use: massInfo without an index its 8
+// records packed in one reply, with one one; the test forms and closestMassN one each; a
+// refused one its /mss_refused.
 TEST_P(RTSafety, QueriesReplyWithoutHeapUse) {
     const int dim = GetParam();
     std::vector<float> model = testModel(dim);
@@ -443,10 +443,10 @@ TEST_P(RTSafety, QueriesReplyWithoutHeapUse) {
                   synth.destroy();
               }).total(),
               0);
-    EXPECT_EQ(afterAll, 8) << "one reply per mass";
-    EXPECT_EQ(afterOne, 9);
-    EXPECT_EQ(afterForms, 13);
-    EXPECT_EQ(afterRefused, 14) << "a refused query answers /mss_refused only";
+    EXPECT_EQ(afterAll, 1) << "8 records packed in one reply";
+    EXPECT_EQ(afterOne, 2);
+    EXPECT_EQ(afterForms, 6);
+    EXPECT_EQ(afterRefused, 7) << "a refused query answers /mss_refused only";
     EXPECT_EQ(timesPrinted("no mass at index 8"), 1);
 }
 

@@ -227,29 +227,40 @@ TEST_P(Reload, SuccessfulReloadPlaysTheNewModelWithItsFactor) {
     EXPECT_TRUE(bitEqual(synth.render(10), expected)) << "a reload plays as a new synth of the new model";
 }
 
-// 100 massInfo in one packet (8 masses: 800 replies), then 1,000 bad commands: at most the
-// budget per control period, the first answers whole, one spread over the next period,
-// the rest dropped and said so (a post and /mss_dropped); afterwards queries answer again.
+// 100 massInfo in one packet (8 masses: 100 answers of one packed reply each, 800
+// records), then 1,000 bad commands: at most the budget per control period; the first 32
+// answers whole at once, the 33rd waits for the next period, the 67 that come while it
+// waits are refused (busy: they would answer into its storage), their refusals and posts
+// within the budgets (the posts beyond it dropped and said so, once); afterwards queries
+// answer again.
 TEST_P(Reload, CommandFloodsStayWithinTheReplyAndPostBudget) {
     const int dim = GetParam();
     Synth synth(dim, chainModel(dim).pack());
     synth.s.world.mRealTime = true; // posts are budgeted on realtime servers (NRT keeps them all)
     synth.render(2);
     const int perPeriod = mss::MessageBudget::kRepliesPerPeriod;
+    const std::size_t packed = std::size_t(1 + 8 * (dim == 1 ? 8 : dim == 2 ? 11 : 14)); // [size, 8 records]
     fake::replies = 0;
+    fake::sent.clear();
     for (int k = 0; k < 100; ++k)
         synth.s.command("massInfo");
-    EXPECT_LE(fake::replies, perPeriod) << "replies in the control period of the flood";
-    EXPECT_EQ(fake::replies % 8, 0) << "whole answers first";
-    int total = fake::replies;
+    EXPECT_EQ(fake::replies, perPeriod) << "replies in the control period of the flood";
+    for (const fake::SentReply& r : fake::sent)
+        EXPECT_EQ(r.values.size(), packed) << "whole answers, one reply each";
     for (int b = 0; b < 5; ++b) {
-        fake::replies = 0;
+        const int before = fake::replies;
         synth.render(1);
-        EXPECT_LE(fake::replies, perPeriod) << "block " << b;
-        total += fake::replies;
+        EXPECT_LE(fake::replies - before, perPeriod) << "block " << b;
     }
-    EXPECT_GE(total, perPeriod + 8 + 1) << "the answer that did not fit went in the next period, and /mss_dropped";
-    EXPECT_EQ(timesPrinted("dropped"), 1) << "the drop is told once";
+    int answers = 0, refused = 0;
+    for (const fake::SentReply& r : fake::sent) {
+        answers += r.path == "/mss_massInfo" ? 1 : 0;
+        refused += r.path == "/mss_refused" && r.values.size() == 2u && r.values[1] == float(int(mss::Refusal::Busy)) ? 1 : 0;
+    }
+    EXPECT_EQ(answers, 33) << "32 at once, one in the next periods";
+    EXPECT_EQ(refused, 67) << "the others refused, busy";
+    EXPECT_EQ(timesPrinted("dropped"), 1) << "the posts dropped are told once";
+    EXPECT_GE(timesPrinted("still going out"), 1);
 
     fake::printed.clear();
     for (int k = 0; k < 1000; ++k)
@@ -259,10 +270,69 @@ TEST_P(Reload, CommandFloodsStayWithinTheReplyAndPostBudget) {
     // a second later (drops are told at most once a second): the unit answers whole again
     synth.render(48000 / 64 + 2);
     fake::replies = 0;
+    fake::sent.clear();
     fake::printed.clear();
     synth.s.command("massInfo");
     synth.render(1);
-    EXPECT_EQ(fake::replies, 8) << "one answer, whole, once the flood is over";
+    ASSERT_EQ(fake::replies, 1) << "one answer, whole, once the flood is over";
+    EXPECT_EQ(fake::sent[0].values.size(), packed);
+}
+
+// An answer of many replies (massInfo of 1,208 masses: 39 to 68 packed replies), without
+// heap use: the first 32 at once, then no more until the language acknowledges them
+// (answerAck), or 50 ms without one; a query meanwhile is refused (busy) and leaves the
+// answer as it was; every record arrives once, in order (index and position).
+TEST_P(Reload, LongAnswersGoAsTheLanguageAcknowledgesThem) {
+    const int dim = GetParam();
+    std::vector<float> in = inputs();
+    in[4] = 2000.f; // the masses' capacity (input 4)
+    Synth synth(dim, chainModel(dim).pack(), 1.f, in);
+    synth.s.world.mRealTime = true;
+    synth.render(2);
+    const int added = 1200, masses = 8 + added, size = 5 + 3 * dim, per = 255 / size;
+    const int replies = (masses + per - 1) / per, window = mss::MessageBudget::kAnswerWindow;
+    for (int k = 0; k < added; k += 200) { // (within the reply queue: 200 per period)
+        for (int j = 0; j < 200; ++j)
+            synth.s.command("mass", { 0.f, float(k + j) / 4.f, 0.f, 0.f });
+        synth.render(10);
+    }
+    ASSERT_GT(replies, window);
+    fake::replies = 0;
+    fake::sent.clear();
+    fake::printed.clear();
+    int ahead = 0, afterAck = 0;
+    const fake::Count heap = fake::counted([&] {
+        synth.s.command("massInfo");
+        synth.s.calc(5);
+        ahead = fake::replies;
+        synth.s.command("testMassL", { 1.f }); // busy: refused
+        synth.s.command("answerAck", { 4.f });
+        synth.s.calc(5);
+        afterAck = fake::replies;
+        synth.s.calc(48000 / 64); // a second: the rest, a window per 50 ms without acks
+    });
+    EXPECT_EQ(heap.total(), 0) << "no heap use for a long answer";
+    EXPECT_EQ(ahead, window) << "at most a window ahead of the acknowledgements";
+    EXPECT_EQ(afterAck, window + 1 + 4) << "the refusal, then 4 more for 4 acknowledged";
+    std::vector<float> records;
+    int refusedBusy = 0;
+    for (const fake::SentReply& r : fake::sent) {
+        if (r.path == "/mss_refused") {
+            refusedBusy += r.values.size() == 2u && r.values[1] == float(int(mss::Refusal::Busy)) ? 1 : 0;
+            continue;
+        }
+        ASSERT_EQ(r.path, "/mss_massInfo");
+        ASSERT_LE(r.values.size(), std::size_t(mss::Reply::kReplyFloats));
+        ASSERT_EQ(r.values[0], float(size));
+        records.insert(records.end(), r.values.begin() + 1, r.values.end());
+    }
+    EXPECT_EQ(refusedBusy, 1);
+    EXPECT_EQ(timesPrinted("testMassL refused: the answer to an earlier query is still going out"), 1);
+    ASSERT_EQ(int(records.size()), masses * size) << "every record, once";
+    for (int i = 8; i < masses; ++i) {
+        ASSERT_EQ(records[std::size_t(i * size)], float(i)) << "in order";
+        ASSERT_EQ(records[std::size_t(i * size + 5)], float(i - 8) / 4.f) << "mass " << i << "'s position";
+    }
 }
 
 // 400 "mass" commands in one period to a unit with room for 1,000 masses: the first 32
