@@ -170,5 +170,13 @@ TestMSSNonlinear : UnitTest {
 		this.assertEquals(c.prGroupsOf(0), [], "a mass in no group");
 		this.assertEquals(c.prInfo(\massInfo, [3, 4, 1, 1, 0, 3, 0, 0]), [3, [\far, \last], 1, 1, 0, 3, 0, 0], "massInfo's Id slot");
 		this.assertEquals(c.prInfo(\linkInfo, [2, 0, 1, 1, 0, 3]), [\tLink, 0, [], 1, 0, 3], "linkInfo's type and Id");
+		// the table an answer of every element looks the names up in: the same, per index
+		split = c.prGroupTable(\masses);
+		this.assertEquals((0 .. 3).collect { |i| c.prGroupsOf(i, \masses, split) }, (0 .. 3).collect { |i| c.prGroupsOf(i) },
+			"prGroupTable: each mass's group names");
+		this.assertEquals(c.prInfo(\massInfo, [3, 4, 1, 1, 0, 3, 0, 0], split), [3, [\far, \last], 1, 1, 0, 3, 0, 0], "massInfo's Id slot from the table");
+		// the split answers: what heads each of their replies
+		this.assertEquals(#[\testMass, \testMassL, \testLinkL, \testMassN, \massInfo].collect { |q| MSSController.prSplitLead(q) },
+			[2, 1, 1, nil, nil], "the split answers' lead");
 	}
 }
