@@ -150,8 +150,9 @@ MSSController {
 	// language filters the reply (indices and count, flags). massInfo answers one reply per
 	// mass, pmpd's [idx, Id, mobile, M, D2, x.., v.., f..]: Id is the mass's group names;
 	// linkInfo one per xlink, [type, idx, Id, active, m1, m2, K, D, Pow, L0, Lmin, Lmax, V..].
-	// Answers of any length: testMass's indices and the L forms' flags come in node replies
-	// of 256 values (each [tag, (count,) first, total, values...]) and are put together here
+	// Answers of any length: testMass's indices, the L forms' flags and closestMassN's pairs
+	// come in node replies of 256 values (each [tag, (count,) first, total, values...];
+	// closestMassN [first, total, values...]) and are put together here
 	// by first; massInfo's and linkInfo's records come packed ([size, record, record ...])
 	// and go to action one by one, in index order. A query the UGen refuses because a long
 	// answer is still going out (busy) is asked again, up to 10 seconds.
@@ -232,7 +233,7 @@ MSSController {
 	// How many values head each reply of a split answer (testMass: tag, count; the L forms:
 	// tag), or nil (an answer in one reply, or records).
 	*prSplitLead { |sel|
-		^switch(sel, \testMass, 2, \testLink, 2, \testMassL, 1, \testLinkL, 1)
+		^switch(sel, \testMass, 2, \testLink, 2, \testMassL, 1, \testLinkL, 1, \closestMassN, 0)
 	}
 
 	// The function that keeps, in a test's answer, only the elements of the Id group(s).

@@ -73,8 +73,9 @@ public:
 
     // What a unit command (cmd: its row of the command table) did, told (mss_host.hpp's
     // CommandOutcome r; err its reason): not run or refused, posted, and the refused
-    // reply; done, its done replies (host.doneReplies) and a query's answer (printed too
-    // in NRT); an answer cut short, posted.
+    // reply; done, its done replies (host.doneReplies) and a query's answer (in NRT
+    // printed instead: no long answer waits there, no query is ever busy); an answer cut
+    // short, posted.
     template <typename Host, typename Command, typename Outcome>
     void tell(const Host& host, const Command& cmd, const Outcome& r, const Error& err) {
         if (r.ignored)
@@ -86,8 +87,9 @@ public:
         } else {
             host.doneReplies(cmd, [this](int n, const float* v) { state(kDoneReply, n, v); });
             if (!mUnit->mWorld->mRealTime)
-                printAnswer(host.answer()); // NRT: nobody hears the node replies (scsynth drops them)
-            answer(host.answer()); // a query's answer: /mss_<query> nodeID ugenIndex values...
+                printAnswer(host.answer()); // NRT: nobody hears node replies (scsynth drops them): posted
+            else
+                answer(host.answer()); // a query's answer: /mss_<query> nodeID ugenIndex values...
         }
         if (r.ran && r.truncated)
             post("%s: %s: the reply was cut to %d values\n", mName, cmd.name, host.answer().capacity);

@@ -959,7 +959,7 @@ bool runQuery(Network<Dim, Real>& net, const CommandSpec& cmd, const detail::Arg
         if (net.numMasses() == 0)
             return err.fail("%s: the model has no masses", name);
         const float q[3] = { a.get(1), a.get(2), a.get(3) };
-        r.start("/mss_closestMassN");
+        r.startSplit("/mss_closestMassN", 0); // up to 512 values: split as the long answers
         query::closestMasses(net, q, count, r);
         return true;
     }

@@ -12,15 +12,15 @@ namespace mss {
 // capacity, mss_commands.hpp answerFloats, inside the unit's one block). Without storage
 // (capacity 0) every add() is lost (truncated). No node reply carries more than
 // kReplyFloats values; how an answer becomes node replies (nodeReplies, nodeReply):
-//   - one reply (the small answers: closestMass, statistics, counts; closestMassN's pairs
-//     of at most 2 * 256 values);
+//   - one reply (the small answers: closestMass, statistics, counts);
 //   - record > 0, pack false: count / record replies of record values each (the list
 //     outputs, already in their replies of 256: mss_outputs.hpp);
 //   - record > 0, pack true: records (massInfo, linkInfo, massPos ...: pmpd's one message
 //     per element), packed: each reply is [record, then as many whole records as fit in
 //     kReplyFloats] (a reply per record would be thousands of packets, more than the
 //     language's socket takes at once). NRT posts them one line per record;
-//   - lead >= 0: a split answer (testMass's indices, testMassL / testLinkL's flags): its
+//   - lead >= 0: a split answer (testMass's indices, testMassL / testLinkL's flags,
+//     closestMassN's pairs, up to 2 * 256 values): its
 //     first `lead` values (the tag; testMass: tag, count) head every reply, then first,
 //     total and up to kReplyFloats - lead - 2 values from value lead + first on: the
 //     language puts them together by first (MSSController). NRT posts it whole.

@@ -27,7 +27,7 @@ s.options.memSize = 8192;
 s.options.numInputBusChannels = 0;
 s.options.numOutputBusChannels = 2;
 fork {
-	var m, probeModel, probeBus, probe, baseline, after, x, index, replies = 0, records = true, dropped = 0;
+	var m, probeModel, probeBus, probe, baseline, after, x, index, replies = 0, packets = 0, records = true, dropped = 0;
 	var infoOsc, dropOsc, alive, single;
 	// /status answered within 2 s
 	alive = { var c = Condition.new, got = false;
@@ -74,7 +74,8 @@ fork {
 	// UGen packs them: [8, record, record ...] per reply (counted here: records)
 	infoOsc = OSCFunc({ |msg|
 		if(msg[3] != 8 or: { (msg.size - 4) % 8 != 0 }) { records = false };
-		replies = replies + ((msg.size - 4) div: 8)
+		replies = replies + ((msg.size - 4) div: 8);
+		packets = packets + 1
 	}, '/mss_massInfo', s.addr);
 	// what the UGen dropped: replies (an answer while another goes out: a query the UGen
 	// refuses as busy instead is not run) and posts (its refusals' posts beyond the budget)
@@ -92,7 +93,9 @@ fork {
 	};
 	check.(records, "every reply is a whole massInfo record");
 	check.(replies >= 64, "at least one whole answer per packet got through (got % records)".format(replies));
-	check.(replies <= (40 * 100 * 64 / 10), "the replies were budgeted (got %)".format(replies));
+	// per packet of 100 queries: a burst of 32 replies (whole answers of 3 replies: 10),
+	// one more answer in the next periods, the others refused as busy
+	check.(packets <= (40 * (32 + 3)), "the replies were budgeted (got % replies, % records)".format(packets, replies));
 	check.(dropped > 0, "the UGen said it dropped replies (/mss_dropped: %)".format(dropped));
 	2.wait; // drops are told at most once a second: let the last report pass
 	replies = 0;

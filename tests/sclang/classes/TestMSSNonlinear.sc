@@ -176,7 +176,7 @@ TestMSSNonlinear : UnitTest {
 			"prGroupTable: each mass's group names");
 		this.assertEquals(c.prInfo(\massInfo, [3, 4, 1, 1, 0, 3, 0, 0], split), [3, [\far, \last], 1, 1, 0, 3, 0, 0], "massInfo's Id slot from the table");
 		// the split answers: what heads each of their replies
-		this.assertEquals(#[\testMass, \testMassL, \testLinkL, \testMassN, \massInfo].collect { |q| MSSController.prSplitLead(q) },
-			[2, 1, 1, nil, nil], "the split answers' lead");
+		this.assertEquals(#[\testMass, \testMassL, \testLinkL, \closestMassN, \testMassN, \massInfo].collect { |q| MSSController.prSplitLead(q) },
+			[2, 1, 1, 0, nil, nil], "the split answers' lead");
 	}
 }
