@@ -277,7 +277,8 @@ TEST(Queries, AnswersLargerThanAReply) {
     ASSERT_EQ(flags.size(), std::size_t(1 + n));
     for (int i = 0; i < n; ++i)
         ASSERT_EQ(flags[std::size_t(1 + i)], i >= 10 ? 1.f : 0.f) << i;
-    EXPECT_EQ(m.reply.lead, 1);
+    ASSERT_TRUE(m.tryMsg("testMassL", { 1, PosXSup, 10 }));
+    EXPECT_EQ(m.reply.lead, 1) << "split: the tag heads every node reply";
     EXPECT_EQ(ask(m, "testLinkL", { 1 }), std::vector<float>(std::size_t(n), 1.f)) << "tag 1, then n - 1 ones";
     // massInfo of every mass: whole, one record per mass, in order
     ASSERT_TRUE(m.tryMsg("massInfo")) << m.lastError;
@@ -300,12 +301,13 @@ namespace {
 
 // The node replies a budget sends of one answer, period by period until it is out (at
 // most `periods`), at a control rate of `rate` periods per second; each reply's values,
-// and the replies of each period.
+// and the replies of each period. acks: the language acknowledges every reply of a
+// period before the next (as MSSController does, answerAck per reply).
 struct Sent {
     std::vector<std::vector<float>> replies;
     std::vector<int> perPeriod;
 };
-Sent sendAll(const mss::Reply& r, double rate, int periods = 100000) {
+Sent sendAll(const mss::Reply& r, double rate, bool acks = true, int periods = 100000) {
     static mss::MessageBudget::StateReply fifo[mss::MessageBudget::kStateEntries];
     mss::MessageBudget budget;
     budget.attach(fifo);
@@ -322,6 +324,8 @@ Sent sendAll(const mss::Reply& r, double rate, int periods = 100000) {
     budget.answer(r, send);
     out.perPeriod.push_back(now);
     for (int p = 0; p < periods && budget.answering(); ++p) {
+        if (acks)
+            budget.acknowledge(now);
         now = 0;
         budget.beginPeriod(send);
         out.perPeriod.push_back(now);
@@ -397,9 +401,16 @@ template <int Dim> void splitAtFullCapacity(int n) {
         want.push_back(i >= 2000 ? 1.f : 0.f);
     EXPECT_EQ(join(s, 1), want);
     EXPECT_EQ(int(s.replies.size()), (n + 253 - 1) / 253);
-    // paced: a burst, then at most 2000 replies a second
+    // paced: a burst, then at most 2000 replies a second (2.7 per period)
     for (std::size_t p = 0; p < s.perPeriod.size(); ++p)
         EXPECT_LE(s.perPeriod[p], p == 0 ? mss::MessageBudget::kAnswerBurst : 3) << "period " << p;
+    // without acknowledgements: a window, then the next 50 ms (37 periods) later
+    const Sent unacked = sendAll(m.reply, rate, false);
+    EXPECT_EQ(join(unacked, 1), want);
+    const int window = mss::MessageBudget::kAnswerWindow;
+    ASSERT_EQ(unacked.perPeriod[0], window);
+    for (std::size_t p = 1; p < unacked.perPeriod.size(); ++p)
+        EXPECT_EQ(unacked.perPeriod[p], p == 37 ? int(s.replies.size()) - window : 0) << "period " << p;
 
     ASSERT_TRUE(m.tryMsg("testMass", { 4, PosXSup, 0 })) << m.lastError;
     want = { 4, float(n - 2000) };
