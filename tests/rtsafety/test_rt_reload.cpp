@@ -17,6 +17,7 @@
 #include "fake_server.hpp"
 #include "model_packer.hpp"
 #include "mss_implicit_factor.hpp"
+#include "mss_commands.hpp" // (Refusal)
 #include "mss_message_budget.hpp"
 
 #include <algorithm>
