@@ -423,6 +423,7 @@ TEST_P(RTSafety, QueriesReplyWithoutHeapUse) {
     const int dim = GetParam();
     std::vector<float> model = testModel(dim);
     FakeSynth synth(unitName(dim), inputsFor(0.f), { 11, 12 }, 2, true, modelBuffers(model));
+    synth.world.mRealTime = true; // (in NRT the answers are posted, not sent)
     int afterAll = 0, afterOne = 0, afterForms = 0, afterRefused = 0;
     EXPECT_EQ(fake::counted([&] {
                   synth.construct();
@@ -461,6 +462,7 @@ TEST_P(RTSafety, OutputListsAndTablesWithoutHeapUse) {
     buffers.push_back({ table.data(), 1, int(table.size()) });
     buffers.push_back({ small.data(), 1, int(small.size()) });
     FakeSynth synth(unitName(dim), inputsFor(0.f), { 11, 12 }, 2, true, buffers);
+    synth.world.mRealTime = true; // (in NRT the answers are posted, not sent)
     // room reserved: copying into them inside the counted block allocates nothing
     std::vector<float> list, after, afterCommand;
     list.reserve(2 * mss::out::kChunkRecord);
