@@ -150,8 +150,15 @@ MSSController {
 	// language filters the reply (indices and count, flags). massInfo answers one reply per
 	// mass, pmpd's [idx, Id, mobile, M, D2, x.., v.., f..]: Id is the mass's group names;
 	// linkInfo one per xlink, [type, idx, Id, active, m1, m2, K, D, Pow, L0, Lmin, Lmax, V..].
+	// Answers of any length: testMass's indices, the L forms' flags and closestMassN's pairs
+	// come in node replies of 256 values (each [tag, (count,) first, total, values...];
+	// closestMassN [first, total, values...]) and are put together here
+	// by first; massInfo's and linkInfo's records come packed ([size, record, record ...])
+	// and go to action one by one, in index order. A query the UGen refuses because a long
+	// answer is still going out (busy) is asked again, up to 10 seconds.
 	query { |selector, args, action|
 		var sel = selector.asSymbol, path, keep, split, ask, tagged, filter, replies = 0, responder, refusal, finish, at;
+		var lead, parts, got = 0, retries = 200, table;
 		// pmpd's control outputs (MSSControllerOutputs.sc)
 		if(this.class.outputSpec(sel).notNil) { ^this.prOutputQuery(sel, (args ? []).asArray, action) };
 		if(queryNames.includes(sel).not) {
@@ -167,28 +174,66 @@ MSSController {
 		};
 		path = ("/mss_" ++ ask).asSymbol;
 		filter = if(keep.isNil) { { |v| v } } { this.prIdFilter(sel, keep) };
+		// the split answers: the values at the head of each of their replies (tag, count)
+		lead = this.class.prSplitLead(ask);
 		// where an answer holds the element's index (massInfo, linkInfo: then the number of
 		// elements), or the test's tag: several queries may be asked at once
 		at = if(sel == \linkInfo) { 1 } { 0 };
 		tagged = (testKinds[sel].notNil or: { #[\massInfo, \linkInfo].includes(sel) }) and: { args.notEmpty };
 		finish = { responder.free; refusal.free };
 		responder = OSCFunc({ |msg|
-			var v = filter.value(msg.drop(3));
+			var v = msg.drop(3);
 			case
-			{ #[\massInfo, \linkInfo].includes(sel).not } { finish.value; action.value(v) }
-			{ args.notEmpty } { finish.value; action.value(this.prInfo(sel, v)) }
-			// every element: the replies come in index order (others, e.g. a massInfo idx
-			// asked meanwhile, are not ours); the Id slot holds the number of elements
-			{ v[at] == replies } {
-				replies = replies + 1;
-				if(replies >= v[at + 1]) { finish.value };
-				action.value(this.prInfo(sel, v))
+			{ lead.notNil } {
+				// [lead..., first, total, values...]: put together by first, each part once
+				var first = v[lead].asInteger, total = v[lead + 1].asInteger;
+				parts = parts ?? { IdentityDictionary.new };
+				if(parts[first].isNil and: { first >= 0 } and: { first <= total }) {
+					parts[first] = v.drop(lead + 2).keep(total - first);
+					got = got + parts[first].size
+				};
+				this.prAck;
+				if(got >= total) {
+					finish.value;
+					action.value(filter.value(v.keep(lead) ++ parts.keys.asArray.sort.collect { |k| parts[k] }.flatten))
+				}
 			}
-		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) { (nil ! at) ++ [{ |t| t == args[0] }] } { [] }));
-		// a refused query answers refused instead (and the post says why): no responder stays
-		refusal = OSCFunc(finish, MSSProtocol.refusedReply.asSymbol, server.addr,
-			argTemplate: [this.nodeID, this.ugenIndex, { |row| row == MSSProtocol.commands[ask][\row] }]).oneShot;
+			{ #[\massInfo, \linkInfo].includes(sel).not } { finish.value; action.value(filter.value(v)) }
+			{ args.notEmpty } { finish.value; action.value(this.prInfo(sel, v.drop(1))) }
+			{
+				// every element: packed records ([size, records...]) in index order (others,
+				// e.g. a massInfo idx asked meanwhile, are not ours); the Id slot holds the
+				// number of elements
+				var size = v[0].asInteger;
+				if(size > 0 and: { v[1 + at] == replies }) {
+					table = table ?? { this.prGroupTable(if(sel == \massInfo) { \masses } { \xLinks }) };
+					v.drop(1).clump(size).do { |r|
+						replies = replies + 1;
+						if(replies >= r[at + 1]) { finish.value };
+						action.value(this.prInfo(sel, r, table))
+					};
+					this.prAck
+				}
+			}
+		}, path, server.addr, argTemplate: [this.nodeID, this.ugenIndex] ++ (if(tagged) {
+			// the tag (or index) asked: a test's first value, a record's after the pack's size
+			(nil ! (at + if(testKinds[sel].notNil) { 0 } { 1 })) ++ [{ |t| t == args[0] }] } { [] }));
+		// a refused query answers refused instead (and the post says why): no responder
+		// stays; busy (a long answer still going out): asked again a little later
+		refusal = OSCFunc({ |msg|
+			if(MSSProtocol.refusalNames[msg[4].asInteger] == \busy and: { retries > 0 }) {
+				retries = retries - 1;
+				SystemClock.sched(0.05, { this.send(ask, *args); nil })
+			} { finish.value }
+		}, MSSProtocol.refusedReply.asSymbol, server.addr,
+			argTemplate: [this.nodeID, this.ugenIndex, { |row| row == MSSProtocol.commands[ask][\row] }]);
 		this.send(ask, *args);
+	}
+
+	// How many values head each reply of a split answer (testMass: tag, count; the L forms:
+	// tag), or nil (an answer in one reply, or records).
+	*prSplitLead { |sel|
+		^switch(sel, \testMass, 2, \testLink, 2, \testMassL, 1, \testLinkL, 1, \closestMassN, 0)
 	}
 
 	// The function that keeps, in a test's answer, only the elements of the Id group(s).
@@ -207,18 +252,36 @@ MSSController {
 	// A massInfo / linkInfo reply with pmpd's Id: the element's group names in the slot the
 	// engine fills with the number of elements (it knows no groups); linkInfo's type as the
 	// law's name (MSSModel.lawCodes).
-	prInfo { |sel, v|
-		if(sel == \massInfo) { ^v.copy.put(1, this.prGroupsOf(v[0].asInteger)) };
+	// (table: prGroupTable's, for the answers of every element)
+	prInfo { |sel, v, table|
+		if(sel == \massInfo) { ^v.copy.put(1, this.prGroupsOf(v[0].asInteger, \masses, table)) };
 		^v.copy.put(0, MSSModel.lawCodes.findKeyForValue(v[0].asInteger) ? v[0])
-			.put(2, this.prGroupsOf(v[1].asInteger, \xLinks))
+			.put(2, this.prGroupsOf(v[1].asInteger, \xLinks, table))
 	}
 
 	// The names of the model's groups that hold element i of a kind (the Id of massInfo,
-	// linkInfo); [] without a model.
-	prGroupsOf { |i, kind = \masses|
+	// linkInfo); [] without a model. table: prGroupTable's (the same, for every element
+	// at once: an answer of 10,000 records looks each up in it).
+	prGroupsOf { |i, kind = \masses, table|
+		if(table.notNil) { ^table[i] ? [] };
 		if(model.isNil) { ^[] };
 		^model.groups.keys.asArray.sort.select { |g| model.group(g, kind).includes(i) }
 	}
+
+	// Every element's group names (prGroupsOf), by index; nil without a model.
+	prGroupTable { |kind = \masses|
+		var names, size = 0, table;
+		if(model.isNil) { ^nil };
+		names = model.groups.keys.asArray.sort;
+		names.do { |g| model.group(g, kind).do { |i| size = max(size, i + 1) } };
+		table = Array.fill(size, { [] });
+		names.do { |g| model.group(g, kind).do { |i| if(table[i].includes(g).not) { table[i] = table[i].add(g) } } };
+		^table
+	}
+
+	// Tells the UGen that one more reply of a long answer was handled: it sends the next
+	// ones as the language takes them (mss_message_budget.hpp's window).
+	prAck { server.sendMsg(\u_cmd, this.nodeID, this.ugenIndex, \answerAck, 1) }
 
 	// testMass / testLink (and their forms) args without their Id conditions, and the
 	// indices these allow (nil: every element).

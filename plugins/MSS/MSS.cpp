@@ -76,6 +76,9 @@ public:
         const CommandSpec& cmd = kCommands[row];
         if (!mReplies.admit(maxStateReplies(cmd.op)))
             return;
+        // a long answer still goes out from the storage this query would answer into
+        if (roleOf(cmd.op) == Role::Query && mReplies.busy())
+            return mReplies.refuseBusy(cmd.name, Host::rowOf(cmd), float(int(Refusal::Busy)));
         float argv[host::kMaxCommandArgs];
         int argc;
         const bool numeric = unit::numberArgs(args, argv, host::kMaxCommandArgs, argc);
@@ -97,6 +100,10 @@ public:
         if (mHost.reloadNote(tried, tried ? take(err) : host::Take::NotAModel, err, n))
             post("%s: %s\n", mName, n.text());
     }
+
+    // /u_cmd ... "answerAck" n: the language handled n more replies of a long answer
+    // (MSSController sends it per reply): the next ones may go.
+    void answerAck(sc_msg_iter* args) { mReplies.acknowledge(args->geti(1)); }
 
     // /u_cmd ... "integrator" scheme [substeps] (mss_host.hpp): this UGen steps its model
     // with another scheme and sub-steps until reload; the implicit one needs its factor.
@@ -140,7 +147,6 @@ private:
         mInputs = { inst.signals, inst.scratch, FirstSignal, mHost.numInlets(), mHost.numParams() };
         mModel.reportAttach(implicit, implicitErr);
         mInputs.restart(this); // the first ramp starts from the current value
-        mReplies.attachDeferred(mHost.deferredStorage(), mHost.replyFloats()); // (in mMemory)
         return true;
     }
 
@@ -236,6 +242,7 @@ template <int Dim> void registerNetwork() {
                                  std::make_index_sequence<kNumCommands> {});
     DefineUnitCmd(name, "reload", &unit::plainCommand<U, &U::reload>);
     DefineUnitCmd(name, "integrator", &unit::memberCommand<U, &U::integrator>);
+    DefineUnitCmd(name, "answerAck", &unit::memberCommand<U, &U::answerAck>);
 }
 
 } // namespace mss

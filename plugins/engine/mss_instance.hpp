@@ -163,10 +163,9 @@ public:
     // The host's scratch, laid out with the rest.
     Signal* signals = nullptr; // the block's signal inputs, then its parameters
     float* scratch = nullptr;
-    // A query's answer and the rest of one still going out (the host's budget copies it
-    // there), replyFloats each: the largest answer of the capacity (answerFloats).
+    // A query's answer, replyFloats of it: the largest answer of the capacity
+    // (answerFloats). The host's budget sends a long one from here over several periods.
     float* answer = nullptr;
-    float* deferred = nullptr;
     int replyFloats = 0;
 };
 
@@ -201,7 +200,6 @@ public:
         in->signals = p.signals;
         in->scratch = p.scratch;
         in->answer = p.answer;
-        in->deferred = p.deferred;
         in->replyFloats = p.replyFloats;
         return in;
     }
@@ -351,7 +349,6 @@ private:
         Signal* signals = nullptr;
         float* scratch = nullptr;
         float* answer = nullptr;
-        float* deferred = nullptr;
         int replyFloats = 0;
     };
 
@@ -372,7 +369,6 @@ private:
         const long reply = answerFloats<Dim>(l.cap);
         p.replyFloats = reply < long(1) << 30 ? int(reply) : 1 << 30;
         p.answer = a.take<float>(std::size_t(p.replyFloats));
-        p.deferred = a.take<float>(std::size_t(p.replyFloats));
     }
 
     Net mNet;
