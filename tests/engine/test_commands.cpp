@@ -225,8 +225,9 @@ template <int Dim> void checkEveryCommand() {
         }
         ++accepted;
         EXPECT_TRUE(ok) << c.name << " in " << Dim << "D: " << m.lastError;
-        if (isQuery(c.op)) { // answers rather than changes (grabMass also moves on later calls)
+        if (isQuery(c.op)) { // answers rather than changes (grabMass also moves on later calls) {
             EXPECT_NE(m.reply.name, nullptr) << c.name << " gave no reply";
+        }
             continue;
         }
         // it has an effect: on the state right away, or on how the network runs
@@ -519,8 +520,9 @@ template <int Dim> void checkReset() {
     EXPECT_TRUE(mss_test::snapshot(m.net) == Snapshot()) << "reset must remove everything";
     Channels out = m.run(3);
     for (const auto& o : out)
-        for (float v : o)
+        for (float v : o) {
             EXPECT_EQ(v, 0.f) << "no output binding survives reset";
+        }
     // bounds are back to +-1e6: fixed masses created outside them are clamped there
     for (int a = 0; a < Dim; ++a) {
         std::vector<float> above { 0 }, below { 0 };

@@ -312,8 +312,9 @@ TEST(Host, AnswersFitAfterGrowthAndRedefinition) {
     const int floats = s.host.replyFloats();
     EXPECT_EQ(long(floats), mss::answerFloats<1>(s.host.instance()->capacity()));
     EXPECT_GE(floats, 2000 * mss::query::massInfoSize<1>());
-    for (int i = 3; i < 1500; ++i)
+    for (int i = 3; i < 1500; ++i) {
         ASSERT_FALSE(s.run("mass", { 1, float(i) }, nullptr).refused);
+    }
     ASSERT_FALSE(s.run("massInfo", {}, nullptr).refused);
     EXPECT_EQ(s.host.answer().count, 1502 * mss::query::massInfoSize<1>()); // chain(3): 5 masses, + 1497
     EXPECT_EQ(s.take(chain(1998, 0.2f).pack()), Take::Loaded); // 2000 masses, 1999 links

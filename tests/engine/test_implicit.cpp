@@ -318,8 +318,9 @@ TEST(Implicit, ExplicitPartIsVerlet) {
         imp.run(1);
         ver.run(1);
         for (int i = 0; i < 3; ++i)
-            for (int a = 0; a < 2; ++a)
+            for (int a = 0; a < 2; ++a) {
                 ASSERT_EQ(imp.net.position(a, i), ver.net.position(a, i)) << "sample " << s;
+            }
     }
 
     // Mixed 1D: a chain (implicit) with an NLlink across it (explicit).

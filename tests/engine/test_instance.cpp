@@ -80,8 +80,9 @@ template <typename Real> void sameAsNetwork() {
     for (int block = 0; block < 8; ++block) {
         ASSERT_TRUE(held.inst->process(0, 0, outA, 1, kBlock, 1));
         net.process(nullptr, nullptr, 0, outB, 1, kBlock, 1);
-        for (int s = 0; s < kBlock; ++s)
+        for (int s = 0; s < kBlock; ++s) {
             ASSERT_EQ(a[s], b[s]) << "block " << block << " sample " << s;
+        }
         moved = moved || a[kBlock - 1] != 1.f;
     }
     EXPECT_TRUE(moved) << "the struck mass should move";
@@ -126,8 +127,9 @@ TEST(Instance, LoadThatDoesNotFitLeavesTheModel) {
     float* oy[1] = { y };
     held.inst->process(0, 0, ox, 1, 32, 1);
     twin.inst->process(0, 0, oy, 1, 32, 1);
-    for (int s = 0; s < 32; ++s)
+    for (int s = 0; s < 32; ++s) {
         ASSERT_EQ(x[s], y[s]);
+    }
 }
 
 } // namespace

@@ -242,6 +242,7 @@ TEST(Integrators, PmpdStepInDoubleFollowsFloat) {
     Oscillator<2, float> f(Scheme::Pmpd, 1, 0.2, 1.0, 0.3, 0.01, 1.f);
     Oscillator<2, double> d(Scheme::Pmpd, 1, 0.2, 1.0, 0.3, 0.01, 1.f);
     std::vector<double> xf = f.run(2000, 1.f), xd = d.run(2000, 1.f);
-    for (std::size_t s = 0; s < xf.size(); ++s)
+    for (std::size_t s = 0; s < xf.size(); ++s) {
         ASSERT_NEAR(xf[s], xd[s], 1e-4) << s;
+    }
 }

@@ -25,8 +25,9 @@ template <int Dim> std::vector<float> oneShot(std::vector<float> x, const char* 
 }
 
 void expectVec(const std::vector<float>& got, std::vector<double> want, const char* what) {
-    for (std::size_t k = 0; k < want.size(); ++k)
+    for (std::size_t k = 0; k < want.size(); ++k) {
         EXPECT_NEAR(got[k], want[k], 1e-6) << what << " component " << k;
+    }
 }
 
 } // namespace

@@ -353,8 +353,9 @@ TEST(Laws, HingeTorqueAndSign) {
     const double tau = 0.01 * (kPi / 2 - kPi / 4);
     EXPECT_NEAR(m.net.force(0, 2), 0, 1e-7);
     EXPECT_NEAR(m.net.force(1, 2), tau, 1e-6);
-    for (int a = 0; a < 2; ++a) // fixed masses accumulate: the three sum to zero
+    for (int a = 0; a < 2; ++a) { // fixed masses accumulate: the three sum to zero
         EXPECT_NEAR(m.net.force(a, 0) + m.net.force(a, 1) + m.net.force(a, 2), 0, 1e-7);
+    }
     step(m, 20);
     const double angle = std::atan2(m.net.position(0, 2), m.net.position(1, 2)); // from +Y
     EXPECT_LT(angle, kPi / 2 - 0.01) << "m3 turned towards m1";
@@ -465,8 +466,9 @@ TEST(MassExtras, GravityIsAConstantAcceleration) {
     m.msg("gravity", { 0, -0.01f });
     m.msg("outPosY", { 0, 0, 1 });
     std::vector<float> y = m.run(100)[0];
-    for (int n = 1; n <= 100; ++n) // pmpd's step: v_n = n g, x_n = x0 + g n (n + 1) / 2
+    for (int n = 1; n <= 100; ++n) { // pmpd's step: v_n = n g, x_n = x0 + g n (n + 1) / 2
         ASSERT_NEAR(y[std::size_t(n - 1)], 10 - 0.01 * n * (n + 1) / 2, 1e-4) << n;
+    }
     EXPECT_EQ(m.net.position(1, 1), 10.f);
 }
 
@@ -564,6 +566,7 @@ TEST(Scenes, CubeLinksBreakUnderAGrowingPull) {
     EXPECT_GT(total, 1) << "links broke";
     EXPECT_LT(total, m.net.numXLinks()) << "not all at once";
     EXPECT_TRUE(m.net.isFinite());
-    for (float v : y)
+    for (float v : y) {
         ASSERT_TRUE(std::isfinite(v));
+    }
 }

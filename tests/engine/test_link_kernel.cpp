@@ -279,9 +279,10 @@ template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const 
                 buildModel(n, seed + 1, setup, masses, startLinks / 2, 0);
             });
         all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
-        for (std::size_t v = 0; v < nets.size(); ++v)
+        for (std::size_t v = 0; v < nets.size(); ++v) {
             ASSERT_TRUE(sameState(ref.net, nets[v]->net))
                 << "kernel " << int(kernels[v]) << " differs from the scalar loop at step " << step;
+        }
     }
     EXPECT_TRUE(movingAndFinite(ref.net));
     EXPECT_GT(ref.net.numLinks(), setup.string ? masses : startLinks / 2);
@@ -485,8 +486,9 @@ TEST(LinkKernel, SlicesAddInListOrder) {
         mss::linkkernel::accumulate<1, float>(k, p);
         EXPECT_EQ(0, std::memcmp(g.data(), want.data(), sizeof(float) * masses)) << "kernel " << int(k);
         for (int m = 0; m < masses; ++m)
-            if (lists[m].empty())
+            if (lists[m].empty()) {
                 EXPECT_TRUE(std::signbit(g[m]) == std::signbit(f[m])) << "mass " << m;
+            }
     }
 }
 
@@ -530,9 +532,10 @@ template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, cons
                 buildModel(n, seed + 1, setup, masses, linkCount / 2, startNL / 2);
             });
         all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
-        for (std::size_t v = 0; v < nets.size(); ++v)
+        for (std::size_t v = 0; v < nets.size(); ++v) {
             ASSERT_TRUE(sameState(ref.net, nets[v]->net))
                 << "kernel " << int(kernels[v]) << " differs from the scalar loop at step " << step;
+        }
         if (step % 100 == 0) // the gates really cut links off and let others act
             for (int i = 0; i < ref.net.numNLLinks(); ++i) {
                 const Real g = ref.net.nlStore(i);
@@ -638,20 +641,23 @@ TEST(NLLinkKernel, FastPowersAreStdPow) {
                 wrong += std::memcmp(&want, &Pf[i], sizeof want) != 0;
             }
             if (rep == 0)
-                for (int i = 6; i < 9; ++i) // inf and NaN arguments: std::pow
+                for (int i = 6; i < 9; ++i) { // inf and NaN arguments: std::pow
                     EXPECT_EQ(ok[i], 0) << e[i];
+                }
         }
-        if (p == 1.25f)
+        if (p == 1.25f) {
             EXPECT_EQ(taken, 0) << "Pow 1.25 has no shortcut";
-        else
+        } else {
             EXPECT_GT(taken, total - total / 10000 - 3) << p; // all but a few (inf, NaN: 3)
     }
     EXPECT_EQ(wrong, 0);
+        }
     // double state: always std::pow
     std::vector<double> ed(n, 1.5), Pd(n);
     mss::linkkernel::nlFastPowers<double>(n, ed.data(), K.data(), pw.data(), Pd.data(), ok.data());
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
         EXPECT_EQ(ok[i], 0);
+    }
 }
 
 // ---- xlinks (every law but the hinge) through the two-pass kernel ----
@@ -732,8 +738,9 @@ template <int Dim, typename Real> void compareXKernels(std::uint32_t seed, const
             const int ng = nets[v]->net.takeBroken(got, 64), lostG = nets[v]->net.takeBrokenLost();
             ASSERT_EQ(nw, ng) << "step " << step;
             ASSERT_EQ(lostW, lostG);
-            for (int j = 0; j < nw; ++j)
+            for (int j = 0; j < nw; ++j) {
                 ASSERT_EQ(want[j], got[j]) << "broken queue, step " << step;
+            }
         }
         if (step % 100 == 0)
             for (int i = 0; i < ref.net.numXLinks(); ++i) {

@@ -190,8 +190,9 @@ TEST(Membrane, InstructionSetVariantsAreBitIdentical) {
             z.model.step(c);
         }
         for (int j = 0; j < 13; ++j)
-            for (int i = 0; i < 37; ++i)
+            for (int i = 0; i < 37; ++i) {
                 ASSERT_EQ(a.model.position(i, j), z.model.position(i, j)) << mss::regular::isaName(isa);
+            }
     }
     if (tested == 0)
         GTEST_SKIP() << "only the 4-lane variant runs here";

@@ -116,8 +116,9 @@ TEST(Modal, TensionedChainHasBothFamilies2D) {
             exact.push_back(2 * std::sqrt(k) * std::sin(j * kPi / (2.0 * (n + 1))) * kRate / (2 * kPi));
     std::sort(exact.begin(), exact.end());
     ASSERT_EQ(hz.size(), exact.size());
-    for (std::size_t k = 0; k < hz.size(); ++k)
+    for (std::size_t k = 0; k < hz.size(); ++k) {
         EXPECT_NEAR(hz[k], exact[k], 1e-6 * exact[k]) << k;
+    }
 }
 
 // The pluck response is the sum of the analytic modes, sample for sample, for a second.
@@ -325,10 +326,12 @@ void expectSameModes(const Decomposition& a, const Decomposition& b, double clus
                 sum[r] += (all[k].from == 0 ? 1.0 : -1.0) * all[k].res[r];
         }
         ASSERT_EQ(lamA.size(), lamB.size()) << "eigenvalue " << all[s].lam;
-        for (std::size_t k = 0; k < lamA.size(); ++k)
+        for (std::size_t k = 0; k < lamA.size(); ++k) {
             EXPECT_LE(std::abs(lamA[k] - lamB[k]), tol * std::abs(lamA[k])) << lamA[k] << " vs " << lamB[k];
-        for (const cd& r : sum)
+        }
+        for (const cd& r : sum) {
             EXPECT_LE(std::abs(r), tol * resMax) << "residues at eigenvalue " << all[s].lam;
+        }
         s = e;
     }
 }
@@ -517,11 +520,13 @@ TEST(Modal, SceneReductionKeepsWhatTheSceneHearsAnalytic) {
         EXPECT_EQ(sum.kept, kept) << maxError;
         EXPECT_NEAR(sum.predictedError, std::sqrt(dropped / total), 1e-6 * maxError) << maxError;
         EXPECT_LE(sum.predictedError, maxError);
-        if (maxError >= 0.2)
+        if (maxError >= 0.2) {
             EXPECT_LT(kept, 12) << "the reduction drops modes beyond the 3 at the nodes";
+        }
         for (double f : hz) // never a mode at a node
-            for (int j : { 4, 8, 12 })
+            for (int j : { 4, 8, 12 }) {
                 EXPECT_GT(std::abs(f - 2 * std::sqrt(K) * std::sin(j * kPi / 32.0) * kRate / (2 * kPi)), 1.0) << j;
+            }
     }
 }
 
@@ -571,11 +576,13 @@ TEST(Modal, SceneReductionErrorAsPredictedMeasured) {
             const std::vector<double> yf = impulseResponse(modesOf(model, full, sf), 48000);
             const std::vector<double> yr = impulseResponse(modesOf(model, opt, sr), 48000);
             const double measured = relativeRms(yr, yf);
-            if (maxError >= 0.1)
+            if (maxError >= 0.1) {
                 EXPECT_LT(sr.kept, sf.kept) << D << " " << maxError;
-            if (sr.predictedError > 1e-3)
+            }
+            if (sr.predictedError > 1e-3) {
                 EXPECT_NEAR(measured, sr.predictedError, 0.15 * sr.predictedError) << "D " << D << ", maxError " << maxError
                                                                                << ": kept " << sr.kept << " of " << sf.kept;
+            }
             EXPECT_LE(measured, 1.05 * maxError);
         }
     }

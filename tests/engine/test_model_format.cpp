@@ -112,9 +112,10 @@ Channels testInputs(int n) {
 void expectSameOutputs(const Channels& a, const Channels& b) {
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t o = 0; o < a.size(); ++o)
-        for (std::size_t s = 0; s < a[o].size(); ++s)
+        for (std::size_t s = 0; s < a[o].size(); ++s) {
             ASSERT_TRUE(Snapshot::bitEqual({ a[o][s] }, { b[o][s] })) << "outlet " << o << " sample " << s << ": "
                                                                      << a[o][s] << " vs " << b[o][s];
+        }
 }
 
 template <int Dim> bool load(Model<Dim>& m, const std::vector<float>& buf, mss::Error& err, long size = -1) {

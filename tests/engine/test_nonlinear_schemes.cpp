@@ -203,8 +203,9 @@ TEST(NonlinearSchemes, PerMassBoundsInEveryScheme) {
             EXPECT_EQ(m.net.position(1, 0), floor) << int(c.scheme) << " x" << c.substeps;
             EXPECT_LE(std::fabs(m.net.velocity(1, 0)), 0.01 + 1e-12) << "resting on it (at most a step of gravity)";
             EXPECT_EQ(m.net.position(1, 1), globalMin > -1.f ? double(globalMin) : m.net.position(1, 1));
-            if (globalMin < -1.f)
+            if (globalMin < -1.f) {
                 EXPECT_LT(m.net.position(1, 1), -5.0) << "the other mass falls on";
+            }
         }
 }
 

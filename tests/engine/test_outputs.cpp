@@ -150,11 +150,13 @@ template <int Dim> void linkLists() {
         }
         const std::string plural = std::string("links") + (c.name + 4);
         for (const std::string& base : { std::string(c.name), plural }) {
-            for (int a = 0; a < Dim; ++a)
+            for (int a = 0; a < Dim; ++a) {
                 EXPECT_EQ(listOf(m, (base + kAxes[a] + "L").c_str()), axis[a]) << base << kAxes[a];
+            }
             EXPECT_EQ(listOf(m, (base + "L").c_str()), vec) << base;
-            if (Dim > 1)
+            if (Dim > 1) {
                 EXPECT_EQ(listOf(m, (base + "NormL").c_str()), nrm) << base;
+            }
         }
         EXPECT_EQ(listOf(m, (std::string(c.name) + "XL").c_str(), { 1 }), std::vector<float> { axis[0][1] });
     }
@@ -184,8 +186,9 @@ TEST(Outputs, ListSplitIntoReplies) {
     EXPECT_EQ(m.reply.values[2 * mss::out::kChunkRecord], float(2 * mss::out::kChunk));
     std::vector<float> v = listOf(m, "massPosXL");
     ASSERT_EQ(v.size(), 600u);
-    for (int i = 0; i < 600; ++i)
+    for (int i = 0; i < 600; ++i) {
         EXPECT_EQ(v[std::size_t(i)], float(i) * 0.5f);
+    }
     // every element once always fits; only a selection naming them again and again can
     // ask more than the answers hold: refused, with the reason
     EXPECT_TRUE(m.tryMsg("massPosXL", { 0, 99 })); // a range
@@ -213,8 +216,9 @@ template <int Dim> void fullCapacity(int n) {
             a.push_back(0);
         ASSERT_TRUE(m.tryMsg("mass", a)) << m.lastError;
     }
-    for (int i = 0; i + 1 < n; ++i)
+    for (int i = 0; i + 1 < n; ++i) {
         ASSERT_TRUE(m.tryMsg("pmpdLink", { float(i), float(i + 1), 1, 0 })) << m.lastError;
+    }
     ASSERT_EQ(m.net.numXLinks(), n - 1);
     int answered = 0;
     for (int c = 0; c < mss::kNumCommands; ++c) {
@@ -227,18 +231,20 @@ template <int Dim> void fullCapacity(int n) {
             continue;
         ASSERT_TRUE(m.tryMsg(cmd.name)) << cmd.name << ": " << m.lastError;
         const int elements = onLinks(qtyOf(cmd.axis)) ? n - 1 : n, w = width<Dim>(qtyOf(cmd.axis), compOf(cmd.axis));
-        if (f == Form::List)
+        if (f == Form::List) {
             EXPECT_EQ(int(listOf(m, cmd.name).size()), elements * w) << cmd.name;
-        else
+        } else {
             EXPECT_EQ(m.reply.count, elements * (2 + w)) << cmd.name;
+        }
         ++answered;
     }
     EXPECT_GT(answered, 20);
     for (int a = 0; a < Dim; ++a) {
         const std::vector<float> v = listOf(m, (std::string("massPos") + kAxes[a] + "L").c_str());
         ASSERT_EQ(int(v.size()), n);
-        for (int i = 0; i < n; ++i)
+        for (int i = 0; i < n; ++i) {
             ASSERT_EQ(v[std::size_t(i)], pos(i, a)) << "mass " << i << " axis " << a;
+        }
     }
     ASSERT_TRUE(m.tryMsg("massInfo")) << m.lastError;
     EXPECT_EQ(m.reply.count, n * mss::query::massInfoSize<Dim>());
@@ -277,8 +283,9 @@ template <int Dim> void records() {
     for (int i = 0; i < 3; ++i) {
         EXPECT_EQ(r[std::size_t(i * (2 + Dim))], 3.f);
         EXPECT_EQ(r[std::size_t(i * (2 + Dim) + 1)], float(i));
-        for (int a = 0; a < Dim; ++a)
+        for (int a = 0; a < Dim; ++a) {
             EXPECT_EQ(r[std::size_t(i * (2 + Dim) + 2 + a)], kState.f[i][a]);
+        }
     }
     // xlink 1: from mass 2 to mass 0
     r = answer(m, "linkEnd", { 1 });
@@ -342,8 +349,9 @@ template <int Dim> void statistics() {
             want.push_back(float(sd ? std::sqrt(var) : mean));
         }
         ASSERT_EQ(got.size(), want.size()) << name;
-        for (std::size_t k = 0; k < want.size(); ++k)
+        for (std::size_t k = 0; k < want.size(); ++k) {
             EXPECT_NEAR(got[k], want[k], 1e-5) << name << " " << k;
+        }
     };
     auto sample = [&](const float* v, bool absolute) {
         std::vector<double> s;
@@ -391,8 +399,9 @@ template <int Dim> void statistics() {
     EXPECT_NEAR(got[0], (kState.p[1][0] + kState.p[2][0]) / 2, 1e-6);
     // nothing selected: zeros (pmpd's guard)
     got = answer(m, "massesPosMean", { 0, -1 });
-    for (float v : got)
+    for (float v : got) {
         EXPECT_EQ(v, 0.f);
+    }
 }
 
 TEST(Outputs, Statistics1D) { statistics<1>(); }
@@ -434,12 +443,14 @@ template <int Dim> void tables() {
     w.w[3].data = t4.data(), w.w[3].size = 2; // too small: 3 masses
     mss::out::performWrites(m.net, w);
     EXPECT_EQ(w.count, 0);
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < 3; ++i) {
         EXPECT_EQ(t1[std::size_t(i)], kState.p[i][0]);
+    }
     EXPECT_EQ(t1[3], -7.f);
     for (int i = 1; i < 3; ++i)
-        for (int a = 0; a < Dim; ++a)
+        for (int a = 0; a < Dim; ++a) {
             EXPECT_EQ(t2[std::size_t((i - 1) * Dim + a)], kState.v[i][a]);
+        }
     for (int a = 0; a < Dim; ++a) { // xlink 0: mass 0 -> 1, xlink 1: mass 2 -> 0
         EXPECT_EQ(t3[std::size_t(a)], kState.p[0][a]);
         EXPECT_EQ(t3[std::size_t(Dim + a)], kState.p[1][a]);
@@ -462,8 +473,9 @@ template <int Dim> void tables() {
         EXPECT_EQ(m.lastReason, int(mss::Refusal::NotInDimension));
     }
     EXPECT_EQ(w.count, 0); // refused: nothing queued
-    for (int k = 0; k < mss::out::TableWrites::kMax; ++k)
+    for (int k = 0; k < mss::out::TableWrites::kMax; ++k) {
         ASSERT_TRUE(queue(m, w, "massPosXT", { 5 }));
+    }
     EXPECT_FALSE(queue(m, w, "massPosXT", { 5 }));
     EXPECT_EQ(m.lastReason, int(mss::Refusal::Capacity));
     w.count = 0;

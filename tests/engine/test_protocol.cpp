@@ -72,10 +72,12 @@ template <int Dim> void checkRecordsRoundTrip() {
     mss::Error err;
     ASSERT_TRUE(mss::loadModel(b.data(), long(b.size()), 2, 2, m.net, err)) << err.text();
     using namespace mss::format;
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < 3; ++i) {
         EXPECT_EQ(recordOfD(m.net, RMass, i), p.masses[std::size_t(i)]) << "mass " << i;
-    for (int i = 0; i < 2; ++i)
+    }
+    for (int i = 0; i < 2; ++i) {
         EXPECT_EQ(recordOfD(m.net, RLink, i), p.links[std::size_t(i)]) << "link " << i;
+    }
     EXPECT_EQ(recordOfD(m.net, RNLLink, 0), p.nlLinks[0]);
     EXPECT_EQ(recordOfD(m.net, RXLink, 0), p.xlinks[0]);
 }
@@ -229,17 +231,21 @@ TEST(Protocol, RefusalsCarryTheirReason) {
 // The names the generated sclang tables carry: one per code, none twice.
 TEST(Protocol, EveryCodeHasOneName) {
     std::set<std::string> names;
-    for (const mss::CommandSpec& c : mss::kCommands)
+    for (const mss::CommandSpec& c : mss::kCommands) {
         EXPECT_TRUE(names.insert(c.name).second) << "command " << c.name << " twice";
+    }
     names.clear();
-    for (const char* n : mss::kMassTestNames)
+    for (const char* n : mss::kMassTestNames) {
         EXPECT_TRUE(names.insert(n).second) << n;
-    for (const mss::TestAlias& a : mss::kMassTestAliases)
+    }
+    for (const mss::TestAlias& a : mss::kMassTestAliases) {
         EXPECT_TRUE(names.insert(a.name).second) << a.name;
+    }
     for (int r = 0; r < mss::format::RCount; ++r) {
         std::set<std::string> fields;
-        for (int k = 0; k < mss::format::kRecords[r].numFields; ++k)
+        for (int k = 0; k < mss::format::kRecords[r].numFields; ++k) {
             EXPECT_TRUE(fields.insert(mss::format::kRecords[r].fields[k].name).second)
                 << mss::format::kRecords[r].name << "." << mss::format::kRecords[r].fields[k].name;
+        }
     }
 }

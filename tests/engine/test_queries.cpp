@@ -275,8 +275,9 @@ TEST(Queries, AnswersLargerThanAReply) {
     // x_i = i: posXSup 10 passes from mass 10 on
     std::vector<float> flags = ask(m, "testMassL", { 1, PosXSup, 10 });
     ASSERT_EQ(flags.size(), std::size_t(1 + n));
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
         ASSERT_EQ(flags[std::size_t(1 + i)], i >= 10 ? 1.f : 0.f) << i;
+    }
     ASSERT_TRUE(m.tryMsg("testMassL", { 1, PosXSup, 10 }));
     EXPECT_EQ(m.reply.lead, 1) << "split: the tag heads every node reply";
     EXPECT_EQ(ask(m, "testLinkL", { 1 }), std::vector<float>(std::size_t(n), 1.f)) << "tag 1, then n - 1 ones";
@@ -284,8 +285,9 @@ TEST(Queries, AnswersLargerThanAReply) {
     ASSERT_TRUE(m.tryMsg("massInfo")) << m.lastError;
     ASSERT_EQ(m.reply.count, n * mss::query::massInfoSize<1>());
     EXPECT_TRUE(m.reply.pack);
-    for (int i = 0; i < n; i += 997)
+    for (int i = 0; i < n; i += 997) {
         EXPECT_EQ(m.reply.values[i * mss::query::massInfoSize<1>()], float(i));
+    }
     EXPECT_EQ(ask(m, "testMassNumber", { 1, PosXSup, 10 }), (std::vector<float> { 1, float(n - 10) }));
     EXPECT_EQ(ask(m, "testLinkNumber", { 1 }), (std::vector<float> { 1, float(n - 1) }));
     EXPECT_EQ(ask(m, "testMassN", { 1, float(n - 1), PosXSup, 10 }), (std::vector<float> { 1, float(n - 1), 1 }));
@@ -402,15 +404,17 @@ template <int Dim> void splitAtFullCapacity(int n) {
     EXPECT_EQ(join(s, 1), want);
     EXPECT_EQ(int(s.replies.size()), (n + 253 - 1) / 253);
     // paced: a burst, then at most 2000 replies a second (2.7 per period)
-    for (std::size_t p = 0; p < s.perPeriod.size(); ++p)
+    for (std::size_t p = 0; p < s.perPeriod.size(); ++p) {
         EXPECT_LE(s.perPeriod[p], p == 0 ? mss::MessageBudget::kAnswerBurst : 3) << "period " << p;
+    }
     // without acknowledgements: a window, then the next 50 ms (37 periods) later
     const Sent unacked = sendAll(m.reply, rate, false);
     EXPECT_EQ(join(unacked, 1), want);
     const int window = mss::MessageBudget::kAnswerWindow;
     ASSERT_EQ(unacked.perPeriod[0], window);
-    for (std::size_t p = 1; p < unacked.perPeriod.size(); ++p)
+    for (std::size_t p = 1; p < unacked.perPeriod.size(); ++p) {
         EXPECT_EQ(unacked.perPeriod[p], p == 37 ? int(s.replies.size()) - window : 0) << "period " << p;
+    }
 
     ASSERT_TRUE(m.tryMsg("testMass", { 4, PosXSup, 0 })) << m.lastError;
     want = { 4, float(n - 2000) };
@@ -435,8 +439,9 @@ template <int Dim> void splitAtFullCapacity(int n) {
     for (int i = 0; i < n; ++i) {
         ASSERT_EQ(records[std::size_t(i)][0], float(i));
         ASSERT_EQ(records[std::size_t(i)][1], float(n));
-        for (int a = 0; a < Dim; ++a)
+        for (int a = 0; a < Dim; ++a) {
             ASSERT_EQ(records[std::size_t(i)][std::size_t(5 + a)], posOf(i, a)) << i << " axis " << a;
+        }
     }
     // massPos (pmpd's one-element output): [n, i, x..] per mass, packed
     ASSERT_TRUE(m.tryMsg("massPos")) << m.lastError;
@@ -444,8 +449,9 @@ template <int Dim> void splitAtFullCapacity(int n) {
     ASSERT_EQ(int(records.size()), n);
     for (int i = 0; i < n; ++i) {
         ASSERT_EQ(records[std::size_t(i)][1], float(i));
-        for (int a = 0; a < Dim; ++a)
+        for (int a = 0; a < Dim; ++a) {
             ASSERT_EQ(records[std::size_t(i)][std::size_t(2 + a)], posOf(i, a));
+        }
     }
 }
 
@@ -514,8 +520,9 @@ template <int Dim> void checkClosestMassN() {
         EXPECT_STREQ(name, "/mss_closestMassN");
         const std::vector<float> want = nearest(m, std::vector<float>(p.begin(), p.begin() + Dim), n);
         ASSERT_EQ(got.size(), want.size()) << Dim << "D n " << n;
-        for (std::size_t k = 0; k < got.size(); ++k)
+        for (std::size_t k = 0; k < got.size(); ++k) {
             EXPECT_NEAR(got[k], want[k], 1e-5) << Dim << "D n " << n << " at " << k;
+        }
     }
     // the first of closestMassN is closestMass
     std::vector<float> args { 1 };

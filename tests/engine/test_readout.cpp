@@ -276,10 +276,11 @@ TEST(Readout, StatisticsEqualTheirComputationOverTheProbedValues) {
             int o = firstStat;
             for (int q = 0; q < 5; ++q) {
                 std::vector<double> want = stats(column(q * 7, 7));
-                for (int k = 0; k < 4; ++k, ++o)
+                for (int k = 0; k < 4; ++k, ++o) {
                     EXPECT_NEAR(out[std::size_t(o)][std::size_t(smp)], want[std::size_t(k)],
                                 1e-6 * (1 + std::fabs(want[std::size_t(k)])))
                         << "quantity " << q << " stat " << k;
+                }
             }
             std::vector<double> L = stats(column(35, 8));
             EXPECT_NEAR(out[std::size_t(o++)][std::size_t(smp)], L[0], 1e-6);
@@ -369,8 +370,9 @@ TEST(Readout, DriverKeepsTheNetworkBitIdentical) {
     ASSERT_TRUE(read.load(q.pack())) << read.error;
     Channels a = plain.model.run(300), b = read.run(300);
     for (int o = 0; o < 2; ++o)
-        for (int smp = 0; smp < 300; ++smp)
+        for (int smp = 0; smp < 300; ++smp) {
             ASSERT_TRUE(Snapshot::bitEqual({ a[std::size_t(o)][std::size_t(smp)] }, { b[std::size_t(o)][std::size_t(smp)] }));
+        }
     EXPECT_TRUE(snapshot(plain.model.net) == snapshot(read.model.net));
 }
 
@@ -421,8 +423,9 @@ bool refused(const Section& s, int outlets = 4) {
 
 TEST(Readout, MalformedSectionsAreRefused) {
     EXPECT_FALSE(refused(okSection())) << "the well-formed section the cases break";
-    for (const MalformedCase& c : kMalformed)
+    for (const MalformedCase& c : kMalformed) {
         EXPECT_TRUE(refused(c.make())) << c.why;
+    }
 }
 
 // Elements removed live (reset) read 0, never stale memory.
@@ -437,8 +440,9 @@ TEST(Readout, RemovedElementsReadZero) {
     ASSERT_TRUE(rig.load(p.pack())) << rig.error;
     rig.model.msg("reset");
     Channels out = rig.run(4);
-    for (int o = 0; o < 3; ++o)
+    for (int o = 0; o < 3; ++o) {
         EXPECT_EQ(out[std::size_t(o)][3], 0.f);
+    }
     EXPECT_EQ(rig.slots()[0], 0.f);
 }
 

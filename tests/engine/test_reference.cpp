@@ -286,10 +286,12 @@ template <int Dim> void expectSameState(const mss::Network<Dim>& net, const ref:
             ASSERT_TRUE(sameBits(net.position(a, i), r.masses()[static_cast<std::size_t>(i)].x[a])) << what << " mass " << i;
             ASSERT_TRUE(sameBits(net.velocity(a, i), r.masses()[static_cast<std::size_t>(i)].v[a])) << what << " mass " << i;
         }
-    for (int i = 0; i < net.numLinks(); ++i)
+    for (int i = 0; i < net.numLinks(); ++i) {
         ASSERT_TRUE(sameBits(net.linkRest(i), r.links()[static_cast<std::size_t>(i)].L0)) << what << " link " << i;
-    for (int i = 0; i < net.numNLLinks(); ++i)
+    }
+    for (int i = 0; i < net.numNLLinks(); ++i) {
         ASSERT_TRUE(sameBits(net.nlRest(i), r.nlLinks()[static_cast<std::size_t>(i)].L0)) << what << " NLlink " << i;
+    }
 }
 
 void expectFiniteAndAlive(const Channels& out, const std::string& what) {
@@ -314,8 +316,9 @@ template <int Dim> ref::Coverage runRandomNetwork(unsigned seed, int loops) {
         applyToReference(reference, m);
     }
     if (Dim == 1) { // pmpd~ has no rest length: the engine's optional 1D L0 must stay 0
-        for (int i = 0; i < engine.net.numLinks(); ++i)
+        for (int i = 0; i < engine.net.numLinks(); ++i) {
             EXPECT_EQ(engine.net.linkRest(i), 0.f);
+        }
     }
 
     Channels in = makeInputs(seed, kSamples);

@@ -244,8 +244,9 @@ TEST(Scan, OrderedModeReadsTheSortedShape) {
         ordered.rate = rate;
         ordered.signals = { ramp };
         auto y = ordered.run(960)[0];
-        for (int i = 1; i < 960; ++i)
+        for (int i = 1; i < 960; ++i) {
             ASSERT_GE(y[i], y[i - 1] - (rate > 0 ? 1e-3f : 0.f)) << "sample " << i << ", update rate " << rate;
+        }
         EXPECT_GT(y[959] - y[0], 0.1f);
     }
 }
@@ -265,12 +266,14 @@ TEST(Scan, BackAndForthOfASymmetricShapeHasEvenHarmonicsOnly) {
         auto out = rig.run(19200);
         for (int h = 1; h <= 8; ++h) {
             double back = amplitude(out[0], 0, 19200, h * f), fwd = amplitude(out[1], 0, 19200, h * f);
-            if (h % 2)
+            if (h % 2) {
                 EXPECT_LT(back, 1e-5) << "odd harmonic " << h << " of a back-and-forth reading";
-            else if (h <= 4)
+            } else if (h <= 4) {
                 EXPECT_GT(back, 0.01) << "even harmonic " << h;
-            if (h <= 3)
+            }
+            if (h <= 3) {
                 EXPECT_GT(fwd, 0.01) << "the forward reading has harmonic " << h;
+            }
         }
     }
 }
@@ -309,8 +312,9 @@ TEST(Scan, WaveshaperReadsAtThePhaseSignal) {
     phase.push_back(5.f);
     rig.signals = { phase };
     auto y = rig.run(int(phase.size()))[0];
-    for (int j = 0; j < n; ++j)
+    for (int j = 0; j < n; ++j) {
         EXPECT_NEAR(y[j], s[j], 1e-5) << "point " << j;
+    }
     EXPECT_NEAR(y[n], 0.5f * (s[7] + s[8]) + 0.f, 0.2f) << "NaN reads the middle";
     EXPECT_TRUE(std::isfinite(y[n]));
     EXPECT_NEAR(y[n + 1], s[n - 1], 1e-6) << "beyond 1: the last point";
@@ -356,8 +360,9 @@ TEST(Scan, ShapeWriterWritesTheModelState) {
     vel.rate = 3000.f;
     vel.run(1600);
     auto len = vel.written(Format::Plain, n);
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
         EXPECT_EQ(len[i], vel.scan.network().position(0, i) - vel.scan.network().position(0, (i + 1) % n));
+    }
 }
 
 TEST(Scan, StiffnessMassAndCentringSetTheFrequency) {
@@ -417,8 +422,9 @@ TEST(Scan, HammerPluckAndForceActWhereAsked) {
     pluck.trigSignal = { 1.f, 0.f };
     pluck.run(100);
     auto x = pluck.written(Format::Plain, n);
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
         EXPECT_NEAR(x[i], std::max(0.0, 1.0 - std::fabs(i / 20.0 - 0.5) / 0.1), 1e-6) << "mass " << i;
+    }
     // a constant force over [0.7 +- 0.1] for 100 steps: those masses move, the others not
     Rig push(ringModel(flat, flat, 0.f), { { Quantity::Pos, Table::Shape, Read::Forward } }, Interp::Cubic,
              tableKind(Quantity::Pos, Table::Shape));
@@ -445,8 +451,9 @@ TEST(Scan, TrajectoryAndBadInput) {
     rig.signals = { { -1.f } };
     rig.run(1);
     auto t = rig.written(Format::Plain, n);
-    for (int j = 0; j < n; ++j)
+    for (int j = 0; j < n; ++j) {
         EXPECT_EQ(t[j], rig.scan.network().position(0, n - 1 - j));
+    }
     std::vector<float> bad = reversed;
     bad[3] = 99;
     bad[4] = NAN;
@@ -461,8 +468,9 @@ TEST(Scan, TrajectoryAndBadInput) {
     rig.force = NAN;
     rig.signals = { std::vector<float>(100, NAN) };
     auto y = rig.run(100)[0];
-    for (float v : y)
+    for (float v : y) {
         ASSERT_TRUE(std::isfinite(v));
+    }
     EXPECT_TRUE(rig.scan.isFinite());
     // configurations that cannot run
     Config c;

@@ -103,8 +103,9 @@ TEST(SpecScenarios, S2_DampedOscillatorRecurrence) {
     // A cos(phi) = 1 and A r^-1 cos(phi - w) = 1 give tan(phi) = (r - cos w) / sin w.
     double phi = std::atan((r - std::cos(w)) / std::sin(w));
     double A = 1 / std::cos(phi);
-    for (int n = 0; n < 512; ++n)
+    for (int n = 0; n < 512; ++n) {
         ASSERT_NEAR(ref[static_cast<std::size_t>(n)], A * std::pow(r, n + 1) * std::cos(w * (n + 1) + phi), 1e-9) << n;
+    }
 }
 
 // T60 = 2 ln(1000) / (-ln(1 - D/M)) samples, measured from the decay of the peaks.
@@ -255,8 +256,9 @@ TEST(SpecScenarios, S3_StringModeFrequenciesFromSpectrum) {
         found.push_back(peaks[static_cast<std::size_t>(k)].second);
     std::sort(found.begin(), found.end());
     const double bin = 2 * kPi / n;
-    for (int k = 1; k <= kStringN; ++k)
+    for (int k = 1; k <= kStringN; ++k) {
         EXPECT_NEAR(found[std::size_t(k - 1)], std::acos(stringModeCos(k)), 0.1 * bin) << "mode " << k;
+    }
 }
 
 // ---- S4: inPos pass-through, no latency ----
@@ -272,8 +274,9 @@ TEST(SpecScenarios, S4_InPosPassThrough) {
     for (float& v : in)
         v = u(rng);
     std::vector<float> y = m.run(256, { in })[0];
-    for (std::size_t n = 0; n < in.size(); ++n)
+    for (std::size_t n = 0; n < in.size(); ++n) {
         ASSERT_EQ(y[n], 2 * in[n]) << n;
+    }
 }
 
 // ---- S5: force impulse on a free mass ----
@@ -377,8 +380,9 @@ TEST(SpecScenarios, S8_InPosDrivenBeyondBound) {
     in[2] = 5;
     std::vector<float> y = m.run(8, { in })[0];
     const float expect[] = { 0, 0, 3, -2, -2, -2, -2, -2 };
-    for (int n = 0; n < 8; ++n)
+    for (int n = 0; n < 8; ++n) {
         EXPECT_EQ(y[static_cast<std::size_t>(n)], expect[n]) << n;
+    }
 }
 
 // ---- S9: a float adds a force to every mass (pmpd~ only) ----
@@ -417,8 +421,9 @@ TEST(SpecScenarios, S10_NLlinkGateOnDeformation) {
     m.msg("NLlink", { 0, 1, 0.1f, 0, 1, 0, -1, 1 });
     m.msg("outPos", { 0, 1, 1 });
     Channels still = m.run(100);
-    for (float v : still[0])
+    for (float v : still[0]) {
         ASSERT_EQ(v, 2.f);
+    }
 
     // the gate is strict: deformation exactly -1 gives no force, -0.999 does
     Model<1> edge(1, 2);
@@ -457,8 +462,9 @@ TEST(SpecScenarios, S11_2DReducesTo1D) {
     m.msg("outPosY", { 1, 1, 1 });
     Channels out = m.run(512);
     EXPECT_LT(maxAbsDiff(out[0], releasedOscillator(kS1Cos, 512)), 2e-6);
-    for (float v : out[1])
+    for (float v : out[1]) {
         ASSERT_EQ(v, 0.f);
+    }
 }
 
 TEST(SpecScenarios, S11_2DRestLength) {
@@ -470,8 +476,9 @@ TEST(SpecScenarios, S11_2DRestLength) {
     m.msg("outPosY", { 1, 1, 1 });
     Channels out = m.run(512);
     EXPECT_LT(maxAbsDiff(out[0], offsetShape(1, 0.5, kS1Cos, 512)), 2e-6);
-    for (float v : out[1])
+    for (float v : out[1]) {
         ASSERT_EQ(v, 0.f);
+    }
 }
 
 TEST(SpecScenarios, S11_3DRestLengthAlongZ) {
@@ -485,8 +492,9 @@ TEST(SpecScenarios, S11_3DRestLengthAlongZ) {
     Channels out = m.run(512);
     EXPECT_LT(maxAbsDiff(out[2], offsetShape(1, 0.5, kS1Cos, 512)), 2e-6);
     for (int axis = 0; axis < 2; ++axis)
-        for (float v : out[static_cast<std::size_t>(axis)])
+        for (float v : out[static_cast<std::size_t>(axis)]) {
             ASSERT_EQ(v, 0.f);
+        }
 }
 
 // Along a diagonal the distance follows the same 1D motion and the direction holds.
@@ -557,8 +565,9 @@ TEST(SpecScenarios, S12_DamperCoupling1DNeverMoves) {
     m.msg("inPos", { 0, 0, 1 });
     m.msg("outPos", { 0, 1, 1 });
     Channels out = m.run(1000, { slowSine(1000) });
-    for (float v : out[0])
+    for (float v : out[0]) {
         ASSERT_EQ(v, 1.f);
+    }
 }
 
 TEST(SpecScenarios, S12_DamperCoupling2D) {
@@ -588,8 +597,9 @@ TEST(SpecScenarios, S14_DEnvOffset2D) {
     EXPECT_NEAR(y[1], 0.95, 1e-6);
     EXPECT_NEAR(y[2], 0.905, 1e-6);
     EXPECT_NEAR(y[3], 0.8645, 1e-6);
-    for (int n = 1; n < 2000; ++n) // v_{n+1} - 0.5 = 0.9 (v_n - 0.5)
+    for (int n = 1; n < 2000; ++n) // v_{n+1} - 0.5 = 0.9 (v_n - 0.5) {
         ASSERT_NEAR(y[static_cast<std::size_t>(n)], 0.5 + 0.5 * std::pow(0.9, n), 1e-6) << n;
+    }
     EXPECT_NEAR(y.back(), 0.5, 1e-6);
 }
 

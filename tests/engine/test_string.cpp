@@ -341,8 +341,9 @@ TEST(String, NonFiniteInputsNeverReachTheState) {
         e.position = position;
         rig.model.process(4, 2, { &c, 0 }, &e, 1, &p, 1);
         EXPECT_TRUE(rig.model.isFinite());
-        for (float v : out)
+        for (float v : out) {
             EXPECT_TRUE(std::isfinite(v));
+        }
     }
 }
 

@@ -62,8 +62,9 @@ template <int Dim> void expectSameState(const mss::Network<Dim>& a, const mss::N
         EXPECT_EQ(a.xlink(l).b, b.xlink(l).b) << "xlink " << l;
         EXPECT_EQ(a.xlink(l).K, b.xlink(l).K) << "xlink " << l;
     }
-    for (int i = 0; i < a.numMasses(); ++i)
+    for (int i = 0; i < a.numMasses(); ++i) {
         EXPECT_EQ(a.numLinksAt(i), b.numLinksAt(i)) << "degree of mass " << i;
+    }
 }
 
 template <int Dim> void delMassKeepsPmpdOrder() {
@@ -151,8 +152,9 @@ template <int Dim> void delLinkMovesTheLaterOnesDown() {
     EXPECT_EQ(m.changes.items[0].record, mss::kRecordRemoved);
     ASSERT_EQ(m.net.numXLinks(), 5);
     const float K[5] = { 0.01f * 1.f, 0.01f * 3.f, 0.01f * 4.f, 0.01f * 5.f, 0.01f * 6.f };
-    for (int l = 0; l < 5; ++l)
+    for (int l = 0; l < 5; ++l) {
         EXPECT_EQ(m.net.xlink(l).K, K[l]) << "xlink " << l;
+    }
     EXPECT_EQ(m.net.numLinksAt(2), 1); // 2-3 only
     EXPECT_EQ(m.net.numMasses(), 5);
 }
@@ -194,8 +196,9 @@ TEST(Structure, DeletionFaults) {
     Model<3> m(0, 1);
     fiveInARow(m);
     const mss_test::Snapshot before = mss_test::snapshot(m.net);
-    for (float bad : { 5.f, -1.f, 1.5f, nan })
+    for (float bad : { 5.f, -1.f, 1.5f, nan }) {
         EXPECT_FALSE(m.tryMsg("delMass", { bad })) << bad;
+    }
     for (float bad : { 6.f, -1.f, 1.5f, nan }) {
         EXPECT_FALSE(m.tryMsg("delLink", { bad })) << bad;
         EXPECT_FALSE(m.tryMsg("addL", { bad, 1 })) << bad;

@@ -151,8 +151,9 @@ TEST(TableLinks, LinearTableIsASpring) {
     std::vector<float> y = m.run(400)[0];
     // mass 1 released from -1, spring 0.1 to a fixed mass at 0: y = -S1's shape
     std::vector<double> ref = mss_test::releasedOscillator(1 - double(0.1f) / 2, 400);
-    for (std::size_t k = 0; k < y.size(); ++k)
+    for (std::size_t k = 0; k < y.size(); ++k) {
         ASSERT_NEAR(y[k], -ref[k], 2e-5) << k;
+    }
 }
 
 // ---- the model buffer ----
@@ -233,8 +234,9 @@ TEST(TableLinks, SectionsLoadAsCommandsBuildThem) {
         m->net.bindTable(2, td.data(), 2, 1);
     }
     mss_test::Channels a = loaded.run(300), b = built.run(300);
-    for (int o = 0; o < 2; ++o)
+    for (int o = 0; o < 2; ++o) {
         EXPECT_TRUE(mss_test::Snapshot::bitEqual(a[std::size_t(o)], b[std::size_t(o)])) << o;
+    }
     EXPECT_TRUE(std::isfinite(a[0][299]) && std::fabs(a[0][299] - a[0][0]) > 1e-4);
 }
 

@@ -137,11 +137,13 @@ TEST(RegularHost, AmplitudeBlockPlaysAsThePlainBlockAndWritesItsDefinition) {
     a.host.reset();
     std::vector<float> one(16, -1.f);
     a.host.writeState(one.data(), 1, true, n, rate);
-    for (float v : one)
+    for (float v : one) {
         EXPECT_EQ(v, 0.f);
+    }
     a.host.writeState(state.data(), 2, true, n, rate);
-    for (int m = 0; m < 16; ++m)
+    for (int m = 0; m < 16; ++m) {
         EXPECT_EQ(state[2 * m + 1], 0.f) << "smoothed amplitude after reset, mass " << m;
+    }
 }
 
 TEST(RegularHost, RampsStartAtTheInputsFiniteValues) {

@@ -220,13 +220,15 @@ TEST_P(RTSafety, ReadoutAndStateBuffersAreRTSafe) {
         synth.construct();
         synth.calc(5);
         const float* state = every == 0.f ? live.data() : frames.data() + 2 * slots; // blocks 0, 2, 4 -> frame 2
-        for (int i = 0; i < 8; ++i)
+        for (int i = 0; i < 8; ++i) {
             EXPECT_EQ(state[i], synth.outBufs[std::size_t(2 + i)][0]) << "slot " << i << " = output " << 2 + i;
+        }
         EXPECT_EQ(state[33], synth.outBufs[19][0]) << "the count slot = its output";
-        if (every == 0.f)
+        if (every == 0.f) {
             EXPECT_EQ(live[std::size_t(slots)], 777.f) << "nothing written beyond the slots";
-        else
+        } else {
             EXPECT_EQ(frames[std::size_t(3 * slots)], 777.f) << "frame 3 not written yet";
+        }
         synth.destroy();
     }
 }
@@ -497,8 +499,9 @@ TEST_P(RTSafety, OutputListsAndTablesWithoutHeapUse) {
     EXPECT_EQ(list[9], 7.f);
     EXPECT_EQ(afterCommand, std::vector<float>(16, -7.f)) << "written at the end of the step, not at once";
     ASSERT_EQ(int(after.size()), mss::out::kChunkRecord);
-    for (int i = 0; i < 8; ++i)
+    for (int i = 0; i < 8; ++i) {
         EXPECT_EQ(table[std::size_t(i)], after[std::size_t(2 + i)]) << "mass " << i;
+    }
     EXPECT_EQ(table[0], 0.f);
     EXPECT_EQ(table[7], 7.f);
     EXPECT_EQ(table[8], -7.f);
@@ -752,6 +755,7 @@ TEST_P(RTSafety, LiveEditsWithTheLinkKernelsWithoutHeapUse) {
             synth.command("link", { float(j % 30), float((j * 7 + 3) % 30), 0.001f, 0.f, 1.f });
         synth.calc(4);
     });
-    for (const std::string& s : fake::printed)
+    for (const std::string& s : fake::printed) {
         EXPECT_EQ(s.find("link"), std::string::npos) << "a link command refused: " << s;
+    }
 }

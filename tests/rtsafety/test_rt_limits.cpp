@@ -197,8 +197,9 @@ TEST(RTLimits, StateRingStaysInsideItsBufferPastInt32Frames) {
         const float* f = store.data() + guard + last * channels;
         EXPECT_EQ(f[0], 0.f);
         EXPECT_EQ(f[6], 6.f);
-        for (int i = 0; i < frames * channels; ++i)
+        for (int i = 0; i < frames * channels; ++i) {
             EXPECT_NE(store[std::size_t(guard + i)], 777.f) << "every frame written";
+        }
         synth.destroy();
     }
     EXPECT_EQ(fake::rtLive, 0);

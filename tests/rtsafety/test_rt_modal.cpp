@@ -122,16 +122,18 @@ TEST_F(RTModal, BufGenArgumentsAndFailures) {
     std::vector<float> expect = modes();
     const SndBuf& written = synth.buffers[1];
     ASSERT_EQ(written.samples, int(expect.size()));
-    for (std::size_t k = 0; k < expect.size(); ++k)
+    for (std::size_t k = 0; k < expect.size(); ++k) {
         ASSERT_EQ(written.data[k], expect[k]) << "float " << k;
+    }
     EXPECT_EQ(lifeCycle(synth), 0);
     EXPECT_GT(synth.peak(), 0.f);
     const int allModes = int(written.data[2]);
     synth.bufGen("mssModes", 1, { 0.f, 3000.f, -200.f, 1.f }); // modes above 3 kHz dropped
     EXPECT_GT(synth.buffers[1].data[2], 0.f);
     EXPECT_LT(synth.buffers[1].data[2], float(allModes));
-    for (int k = 0; k < int(synth.buffers[1].data[2]); ++k) // the mode records end with their frequency
+    for (int k = 0; k < int(synth.buffers[1].data[2]); ++k) { // the mode records end with their frequency
         EXPECT_LE(synth.buffers[1].data[8 + 2 + (k + 1) * mss::modal::modeSize(1, 2) - 1], 3000.f);
+    }
 
     struct Case {
         std::initializer_list<float> args;

@@ -246,8 +246,9 @@ TEST_P(Reload, CommandFloodsStayWithinTheReplyAndPostBudget) {
     for (int k = 0; k < 100; ++k)
         synth.s.command("massInfo");
     EXPECT_EQ(fake::replies, perPeriod) << "replies in the control period of the flood";
-    for (const fake::SentReply& r : fake::sent)
+    for (const fake::SentReply& r : fake::sent) {
         EXPECT_EQ(r.values.size(), packed) << "whole answers, one reply each";
+    }
     for (int b = 0; b < 5; ++b) {
         const int before = fake::replies;
         synth.render(1);

@@ -199,8 +199,9 @@ TEST_F(RTSafetyScan, NonFiniteInputsAndDivergenceNeverReachTheOutputs) {
     }
     EXPECT_EQ(fake::replies, 1) << "one /mss_diverged reply";
     EXPECT_EQ(d.peak(), 0.f);
-    for (float v : shape)
+    for (float v : shape) {
         ASSERT_TRUE(std::isfinite(v)) << "nothing non-finite in the shape Buffer";
+    }
     d.command("reload");
     d.calc(1);
     EXPECT_TRUE(d.outputsFinite());

@@ -82,8 +82,9 @@ TEST(RTSafetyString, NoHeapUseAndAllMemoryReturned) {
         Count dtor = counted([&] { synth.destroy(); });
         EXPECT_EQ(dtor.total(), 0) << c.name << ": heap use in the destructor";
         EXPECT_EQ(fake::rtLive, live) << c.name << ": RTAlloc given back";
-        if (c.stateFrames)
+        if (c.stateFrames) {
             EXPECT_NE(synth.state[0], 0.f) << "the state buffer was written";
+        }
     }
 }
 
