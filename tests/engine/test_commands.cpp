@@ -225,9 +225,8 @@ template <int Dim> void checkEveryCommand() {
         }
         ++accepted;
         EXPECT_TRUE(ok) << c.name << " in " << Dim << "D: " << m.lastError;
-        if (isQuery(c.op)) { // answers rather than changes (grabMass also moves on later calls) {
+        if (isQuery(c.op)) { // answers rather than changes (grabMass also moves on later calls)
             EXPECT_NE(m.reply.name, nullptr) << c.name << " gave no reply";
-        }
             continue;
         }
         // it has an effect: on the state right away, or on how the network runs

@@ -597,7 +597,7 @@ TEST(SpecScenarios, S14_DEnvOffset2D) {
     EXPECT_NEAR(y[1], 0.95, 1e-6);
     EXPECT_NEAR(y[2], 0.905, 1e-6);
     EXPECT_NEAR(y[3], 0.8645, 1e-6);
-    for (int n = 1; n < 2000; ++n) // v_{n+1} - 0.5 = 0.9 (v_n - 0.5) {
+    for (int n = 1; n < 2000; ++n) { // v_{n+1} - 0.5 = 0.9 (v_n - 0.5)
         ASSERT_NEAR(y[static_cast<std::size_t>(n)], 0.5 + 0.5 * std::pow(0.9, n), 1e-6) << n;
     }
     EXPECT_NEAR(y.back(), 0.5, 1e-6);
