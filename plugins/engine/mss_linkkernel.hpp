@@ -199,7 +199,7 @@ template <int Dim, typename Real, bool VelocityDamping> void linkPass(Kernel k, 
 // x_b) - L0 (the stored value), gated Lmin < e < Lmax, F = P(e) + D (v_a - v_b);
 // 2D/3D d = x_b - x_a, L = |d| (stored), gated Lmin < L < Lmax, u = 1/L or 0,
 // F = P(L - L0) + D rate, (F d_k) u per axis. P is pmpd's power, K |e|^Pow formed in
-// double and rounded once, signed like e (Network::powerForce). A link outside its gate
+// double and rounded once, signed like e (law::powerProduct, mss_laws.hpp). A link outside its gate
 // adds nothing: its shares are -0, which leaves every sum as it is.
 //
 // Links are taken in chunks of kNLChunk, each in four loops: the geometry (gathers,
@@ -228,7 +228,7 @@ template <int Dim, typename Real> struct NLPassArgs {
 
 constexpr int kNLChunk = 128;
 
-// K |e|^p in double, rounded once, signed like e (e < 0: negative), as Network::powerForce.
+// K |e|^p in double, rounded once, signed like e (e < 0: negative), as law::powerProduct (mss_laws.hpp).
 template <typename Real> inline Real nlPower(float K, Real e, float p) {
     Real f = static_cast<Real>(static_cast<double>(K) * std::pow(static_cast<double>(std::fabs(e)), static_cast<double>(p)));
     return e < 0 ? -f : f;
