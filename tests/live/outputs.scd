@@ -9,6 +9,13 @@
 var s = Server(\mssLiveOutputs, NetAddr("127.0.0.1", ("MSS_LIVE_PORT".getenv ? "57300").asInteger));
 var passed = 0, failed = 0;
 var check = { |ok, what| if(ok) { passed = passed + 1 } { failed = failed + 1; ("FAIL: " ++ what).postln } };
+// Waits (at most 5 s) until the controller's UGen has taken its model of k masses: on a
+// loaded machine a large model's first block may come later than a fixed wait.
+var ready = { |sc, k|
+	var n, tries = 0;
+	while { n != k and: { tries < 50 } } { sc.query(\massNumber, [], { |v| n = v }); 0.1.wait; tries = tries + 1 };
+	if(n != k) { ("outputs: the model of % masses was not taken in 5 s (massNumber %)".format(k, n)).postln };
+};
 var near = { |a, b| a.notNil and: { b.notNil } and: { a.size == b.size } and: { (a - b).abs.every(_ < 1e-5) } };
 s.options.ugenPluginsPath = ["MSS_BUILD_DIR".getenv +/+ "plugins", "/usr/lib/SuperCollider/plugins"];
 s.options.loadDefs = false;
@@ -103,8 +110,8 @@ fork {
 		mm.load(s);
 		s.sync;
 		sx = { [MSS1D, MSS2D, MSS3D][d - 1].kr(mm); Silent.ar }.play(s);
-		0.3.wait;
 		sc = MSSController(sx, mm);
+		ready.(sc, k);
 		got[\long] = nil;
 		// (one long answer at a time: a query answered while another still goes out is dropped)
 		if(d == 1) {
@@ -181,8 +188,8 @@ fork {
 		mm.load(s);
 		s.sync;
 		sx = { MSS1D.kr(mm); Silent.ar }.play(s);
-		0.3.wait;
 		sc = MSSController(sx, mm);
+		ready.(sc, k);
 		got[\links] = nil;
 		sc.get(\testLinkL, [6, \connectedTo, 0], { |v| got[\links] = v });
 		while { got[\links].isNil and: { wait < 40 } } { 0.1.wait; wait = wait + 1 };
