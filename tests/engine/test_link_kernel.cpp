@@ -367,6 +367,49 @@ TEST(LinkKernel, FindsChainRuns) {
     EXPECT_EQ(len[2], 8);
 }
 
+// Pass 2 on its own, every SIMD kernel: starting from forces f (-0 on every 4th mass,
+// else drawn from u), accumulate gives each mass's list sum (f + its shares in list
+// order) bit for bit; a mass without shares keeps its sign (-0 stays -0).
+template <typename Real, typename Rng, typename Dist>
+void expectListSums(const std::vector<std::vector<std::int32_t>>& lists, const std::vector<Real>& share,
+                    const std::vector<std::int32_t>& start, const std::vector<std::int32_t>& inc,
+                    const std::vector<std::int32_t>& sliceStart, const std::vector<std::int32_t>& width,
+                    const std::vector<std::int32_t>& rows, const std::int32_t* contig, const std::int32_t* stripe,
+                    Rng& rng, Dist& u) {
+    const int masses = int(lists.size());
+    std::vector<Real> f(masses), want(masses);
+    for (int m = 0; m < masses; ++m) {
+        f[m] = m % 4 == 0 ? Real(-0.) : u(rng);
+        Real w = f[m];
+        for (std::int32_t j : lists[m])
+            w += share[j];
+        want[m] = w;
+    }
+    for (Kernel k : { Kernel::Sse2, Kernel::Avx2 }) {
+        if (!mss::linkkernel::supported(k))
+            continue;
+        std::vector<Real> g = f;
+        mss::linkkernel::AccumArgs<1, Real> p;
+        p.masses = masses;
+        p.start = start.data();
+        p.inc = inc.data();
+        p.sliceStart = sliceStart.data();
+        p.width = width.data();
+        p.rows = rows.data();
+        p.contig = contig;
+        p.stripe = stripe;
+        p.share[0] = share.data();
+        p.f[0] = g.data();
+        mss::linkkernel::accumulate<1, Real>(k, p);
+        EXPECT_EQ(0, std::memcmp(g.data(), want.data(), sizeof(Real) * masses)) << "kernel " << int(k);
+        for (int m = 0; m < masses; ++m) {
+            if (lists[m].empty()) {
+                EXPECT_TRUE(std::signbit(g[m]) == std::signbit(f[m])) << "mass " << m;
+            }
+        }
+    }
+}
+
 // Pass 2's stripes and contiguous rows: the shares of a chain of masses (mass m: slot
 // off + m - 1 then slot m) with other shares on some masses, summed with the stripes and
 // contiguous rows, equal the lists' sums bit for bit, and the stripes are found.
@@ -403,32 +446,7 @@ TEST(LinkKernel, StripesAddInListOrder) {
     EXPECT_EQ(stripe[7], 0); // masses 56-63 (60-63 with a third share)
     EXPECT_EQ(stripe[8], 0);
     EXPECT_EQ(stripe[9], 1);
-    std::vector<double> f(masses), want(masses);
-    for (int m = 0; m < masses; ++m) {
-        f[m] = m % 4 == 0 ? -0. : u(rng);
-        double w = f[m];
-        for (std::int32_t j : lists[m])
-            w += share[j];
-        want[m] = w;
-    }
-    for (Kernel k : { Kernel::Sse2, Kernel::Avx2 }) {
-        if (!mss::linkkernel::supported(k))
-            continue;
-        std::vector<double> g = f;
-        mss::linkkernel::AccumArgs<1, double> p;
-        p.masses = masses;
-        p.start = start.data();
-        p.inc = inc.data();
-        p.sliceStart = sliceStart.data();
-        p.width = width.data();
-        p.rows = rows.data();
-        p.contig = contig.data();
-        p.stripe = stripe.data();
-        p.share[0] = share.data();
-        p.f[0] = g.data();
-        mss::linkkernel::accumulate<1, double>(k, p);
-        EXPECT_EQ(0, std::memcmp(g.data(), want.data(), sizeof(double) * masses)) << "kernel " << int(k);
-    }
+    expectListSums(lists, share, start, inc, sliceStart, width, rows, contig.data(), stripe.data(), rng, u);
 }
 
 // Pass 2 alone: slices (padded with the -0 slot) and lists give the lists' sums bit for
@@ -462,34 +480,7 @@ TEST(LinkKernel, SlicesAddInListOrder) {
     EXPECT_GE(width[0], 0);
     EXPECT_GE(width[2], 0);
     ASSERT_TRUE(lists[20].empty() && lists[23].empty());
-    std::vector<float> f(masses), want(masses);
-    for (int m = 0; m < masses; ++m) {
-        f[m] = m % 4 == 0 ? -0.f : u(rng);
-        float w = f[m];
-        for (std::int32_t j : lists[m])
-            w += share[j];
-        want[m] = w;
-    }
-    for (Kernel k : { Kernel::Sse2, Kernel::Avx2 }) {
-        if (!mss::linkkernel::supported(k))
-            continue;
-        std::vector<float> g = f;
-        mss::linkkernel::AccumArgs<1, float> p;
-        p.masses = masses;
-        p.start = start.data();
-        p.inc = inc.data();
-        p.sliceStart = sliceStart.data();
-        p.width = width.data();
-        p.rows = rows.data();
-        p.share[0] = share.data();
-        p.f[0] = g.data();
-        mss::linkkernel::accumulate<1, float>(k, p);
-        EXPECT_EQ(0, std::memcmp(g.data(), want.data(), sizeof(float) * masses)) << "kernel " << int(k);
-        for (int m = 0; m < masses; ++m)
-            if (lists[m].empty()) {
-                EXPECT_TRUE(std::signbit(g[m]) == std::signbit(f[m])) << "mass " << m;
-            }
-    }
+    expectListSums(lists, share, start, inc, sliceStart, width, rows, nullptr, nullptr, rng, u);
 }
 
 // ---- NLlinks (pmpd's nonlinear links: Pow, L0, Lmin, Lmax) through the two-pass kernel ----
