@@ -265,10 +265,11 @@ def main():
             p(f"| {label(sc)} | " + " | ".join(cells + ratios + shares) + " |")
         p("")
     if driver:
-        isas = [k for k in driver[measured[0]] if k.startswith("regular-") and not k.startswith("regular-hz")]
+        isas = [k for k in driver[measured[0]] if k.startswith("regular-") and not k.startswith(("regular-hz", "regular-amp"))]
         p("Engine driver (start-up free, process CPU clock, median of "
           f"{args.driver_reps}; ns per mass per sample, share of one core in brackets):\n")
-        cols = isas + ["regular-hz-" + k[len("regular-"):] for k in isas] + ["network"]
+        cols = isas + ["regular-hz-" + k[len("regular-"):] for k in isas]
+        cols += [k for k in driver[measured[0]] if k.startswith("regular-amp")] + ["network"]
         p("| scene | " + " | ".join(cols) + " | network / regular-avx2 | output = network |")
         p("|---" + "|---:" * (len(cols) + 2) + "|")
         for sc in measured:
@@ -278,7 +279,8 @@ def main():
             same = "identical" if d["agreement"]["max_abs_diff"] == 0 else f"differs by {d['agreement']['max_abs_diff']:.3g}"
             p(f"| {label(sc)} | " + " | ".join(cells) + f" | {d['network']['ns'] / ref['ns']:.1f} | {same} |")
         p("\nregular-<isa>: the MSSString/MSSMembrane kernel with the benchmark's K, D; regular-hz-<isa>: the same "
-          "structure with the coefficients Hz mode makes (K, D and ground damping Dg); network: mss::Network<1> "
+          "structure with the coefficients Hz mode makes (K, D and ground damping Dg); regular-amp-<isa>: the first "
+          "with the state Buffer's amplitude summed in the kernel's loop; network: mss::Network<1> "
           "(MSS1D's engine) on the equivalent model.\n")
     p("Same work? Last round's renders, max |MSSString - other| / peak:\n")
     p("| scene | " + " | ".join(f"vs {NAMES[q]}" for q in progs if q != "fast") + " |")

@@ -13,6 +13,8 @@
 // For each kernel it prints "KERNEL median_cpu_s ns_per_mass_sample share_of_core_48k":
 //   regular-<isa>   the MSSString / MSSMembrane kernel for each instruction set this CPU has
 //   regular-hz-<isa> the same with all damping terms (Hz mode: D and Dg, hfLoss 0.5)
+//   regular-amp-<isa> the first, also summing every mass's squared displacement per sample
+//                    (a state Buffer with two channels: the RMS), best instruction set only
 //   network         mss::Network<1> on the equivalent model (bit-identical output)
 // OUT.wav (optional) gets the best instruction set's output, to compare with a render.
 // Build (bench/run_bench_string.sh does this, with the plugin's flags):
@@ -48,13 +50,14 @@ struct Scene {
     static float posOf(int i, int n) { return float(double(i + 1) / double(n + 1)); }
 };
 
-// One block of the fast kernel, as RegularUnit::next does it (process, divergence check).
+// One block of the fast kernel, as RegularUnit::next does it (process, divergence check);
+// squares: the state writer's sums (null: none).
 template <typename Model>
 __attribute__((noinline)) bool regularBlock(Model& m, const StepCoeffs& c, Exciter& e, Pickup& p, const float* in,
-                                            float* out, int len) {
+                                            float* out, int len, double* squares) {
     e.signal.data = in;
     p.out = out;
-    m.process(len, 1, { &c, 0 }, &e, 1, &p, 1);
+    m.process(len, 1, { &c, 0 }, &e, 1, &p, 1, squares);
     float sum = 0.f;
     for (int s = 0; s < len; ++s)
         sum += out[s] - out[s];
@@ -73,8 +76,10 @@ struct Result {
 };
 
 Result runRegular(const Scene& sc, Isa isa, const StepCoeffs& c, const std::vector<float>& input, int samples,
-                  int reps) {
+                  int reps, bool amplitude = false) {
     std::vector<double> times;
+    std::vector<double> squares(size_t(sc.masses()), 0.0);
+    double* sq = amplitude ? squares.data() : nullptr;
     Result r;
     r.out.assign(size_t(samples) + kBlock, 0.f);
     for (int rep = 0; rep < reps; ++rep) {
@@ -102,8 +107,10 @@ Result runRegular(const Scene& sc, Isa isa, const StepCoeffs& c, const std::vect
         p.pos[1] = { &pk[1], 0 };
         bool ok;
         times.push_back(bench::timeBlocks(samples, [&](int pos, int len) {
-            return sc.membrane ? regularBlock(mm, c, e, p, input.data() + pos, r.out.data() + pos, len)
-                               : regularBlock(sm, c, e, p, input.data() + pos, r.out.data() + pos, len);
+            if (sq)
+                std::fill(squares.begin(), squares.end(), 0.0); // as RegularHost, per block
+            return sc.membrane ? regularBlock(mm, c, e, p, input.data() + pos, r.out.data() + pos, len, sq)
+                               : regularBlock(sm, c, e, p, input.data() + pos, r.out.data() + pos, len, sq);
         }, ok));
         if (!ok)
             std::fprintf(stderr, "mss_regular_driver: warning: non-finite state\n");
@@ -219,6 +226,7 @@ int main(int argc, char** argv) {
 
     Result best;
     bool haveBest = false;
+    Isa bestRun = Isa::Sse2;
     for (Isa isa : { Isa::Sse2, Isa::Avx2, Isa::Avx512 }) {
         if (!isaSupported(isa))
             continue;
@@ -229,8 +237,13 @@ int main(int argc, char** argv) {
         if (isa == bestIsa() || !haveBest) {
             best = r;
             haveBest = true;
+            bestRun = isa;
         }
     }
+    Result amp = runRegular(sc, bestRun, step, input, samples, reps, true);
+    report((std::string("regular-amp-") + isaName(bestRun)).c_str(), sc, amp.seconds, samples);
+    if (amp.out != best.out)
+        std::fprintf(stderr, "mss_regular_driver: the amplitude's sums changed the output\n");
     Result net = runNetwork(sc, step, input, samples, reps);
     report("network", sc, net.seconds, samples);
     double diff = 0.0, peak = 0.0;

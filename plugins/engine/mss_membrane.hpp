@@ -95,9 +95,10 @@ public:
 
     void step(const StepCoeffs& c) { subStep(c, nullptr, 0); }
 
-    // As StringModel::process; exciters and pickups take x (pos[0]) and y (pos[1]).
+    // As StringModel::process; exciters and pickups take x (pos[0]) and y (pos[1]);
+    // squares row by row (mass (i, j) at j * width() + i).
     void process(int nSamples, int loops, CoeffSignal coeffs, const Exciter* ex, int numEx, const Pickup* pk,
-                 int numPk) {
+                 int numPk, double* squares = nullptr) {
         if (numEx > kMaxExciters)
             numEx = kMaxExciters;
         if (numPk > kMaxPickups)
@@ -119,6 +120,13 @@ public:
                 const Pickup& q = pk[p];
                 q.out[s] = readPoint(steady(q.pos) ? pkAt[p] : locate(q.pos, s), q.velocity);
             }
+            if (squares)
+                for (int j = 0; j < mAy.n; ++j) {
+                    const float* x = mX + at(0, j);
+                    double* sq = squares + std::ptrdiff_t(j) * mAx.n;
+                    for (int i = 0; i < mAx.n; ++i)
+                        sq[i] += double(x[i]) * double(x[i]);
+                }
         }
     }
 

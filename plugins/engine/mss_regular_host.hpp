@@ -4,9 +4,10 @@
 // order the UGen checks them), and RegularHost<Dim>, which lays out one block of memory for a
 // structure of the given shape (the model, its tuner in the physical mode, the link
 // coefficients of a block, the inputs' ramps, the exciters and pickups, and the state
-// writer's sums), builds the parts in the block the UGen took, runs a block sample by
-// sample when the state Buffer wants the amplitude, and writes the state (every mass's
-// position, and its RMS displacement smoothed over about kStateTime seconds).
+// writer's sums), builds the parts in the block the UGen took, runs a block (the model's
+// own loop sums the squares when the state Buffer wants the amplitude), and writes the
+// state (every mass's position, and its RMS displacement smoothed over about kStateTime
+// seconds).
 //
 // Plain C++17, no SuperCollider include, no allocation: the UGens and the tests drive it.
 #pragma once
@@ -226,35 +227,15 @@ public:
         clearAmplitude();
     }
 
-    // One block; with `amplitude`, sample by sample, summing every mass's squared
-    // displacement (in double: the square of a float beyond 1.8e19 overflows float).
-    // The exciters' and pickups' signals are set for this block.
+    // One block; with `amplitude`, the model's stepping loop also sums every mass's squared
+    // displacement for the state writer. The exciters' and pickups' signals are set for
+    // this block.
     void process(int nSamples, const CoeffSignal& c, bool amplitude) {
-        const int numEx = mShape.numEx, numPk = mShape.numPk, loops = mShape.loops;
-        if (!amplitude || !mAmp) {
-            model->process(nSamples, loops, c, ex, numEx, pk, numPk);
-            return;
-        }
-        double* acc = mAmp + numMasses();
-        for (int i = 0; i < numMasses(); ++i)
-            acc[i] = 0.0;
-        for (int s = 0; s < nSamples; ++s) {
-            CoeffSignal cs { c.data + std::ptrdiff_t(s) * c.stride, 0 };
-            model->process(1, loops, cs, ex, numEx, pk, numPk);
-            accumulateSquares(acc);
-            // the block's signals move on by one sample (they are set again next block)
-            for (int e = 0; e < numEx; ++e) {
-                advance(ex[e].signal);
-                advance(ex[e].gate);
-                for (int k = 0; k < Dim; ++k)
-                    advance(ex[e].pos[k]);
-            }
-            for (int p = 0; p < numPk; ++p) {
-                ++pk[p].out;
-                for (int k = 0; k < Dim; ++k)
-                    advance(pk[p].pos[k]);
-            }
-        }
+        double* sums = amplitude && mAmp ? mAmp + numMasses() : nullptr;
+        if (sums)
+            for (int i = 0; i < numMasses(); ++i)
+                sums[i] = 0.0;
+        model->process(nSamples, mShape.loops, c, ex, mShape.numEx, pk, mShape.numPk, sums);
     }
 
     // The state into a Buffer of `channels` interleaved channels (at least numMasses()
@@ -290,27 +271,10 @@ public:
     Pickup* pk = nullptr;
 
 private:
-    static void advance(Signal& s) { s.data += s.stride; }
-
     void clearAmplitude() {
         if (mAmp)
             for (int i = 0; i < 2 * numMasses(); ++i)
                 mAmp[i] = 0.0;
-    }
-
-    void accumulateSquares(double* acc) {
-        if constexpr (Dim == 1) {
-            const float* x = model->positions();
-            for (int i = 0; i < numMasses(); ++i)
-                acc[i] += double(x[i]) * double(x[i]);
-        } else {
-            const int w = model->width();
-            for (int j = 0; j < model->height(); ++j)
-                for (int i = 0; i < w; ++i) {
-                    const double x = model->position(i, j);
-                    acc[j * w + i] += x * x;
-                }
-        }
     }
 
     RegularShape mShape;

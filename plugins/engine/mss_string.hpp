@@ -35,6 +35,7 @@ struct StringBlock {
     int numEx;
     const Pickup* pk;
     int numPk;
+    double* squares; // null, or the sums of squared displacements (process)
 };
 using StringBlockFn = void (*)(StringModel&, const StringBlock&);
 struct StringKernels {
@@ -101,7 +102,7 @@ public:
 
     // One step with no excitation.
     void step(const StepCoeffs& c) {
-        mKernels.block[detail::variantIndex(c)](*this, { 1, 1, { &c, 0 }, nullptr, 0, nullptr, 0 });
+        mKernels.block[detail::variantIndex(c)](*this, { 1, 1, { &c, 0 }, nullptr, 0, nullptr, 0, nullptr });
     }
 
     // nSamples samples of `loops` steps each. Exciters act in every step of a sample
@@ -110,8 +111,11 @@ public:
     // pickup buffers may alias input buffers. The whole block runs in one call of the
     // kernel compiled for the instruction set (no per-sample dispatch); its variant
     // leaves out the terms whose coefficient is 0 in every sample of the block.
+    // squares (null: none) observes the motion from inside that loop: after each sample,
+    // every mass's squared displacement is added to squares[i], in double (the square of a
+    // float beyond 1.8e19 overflows float).
     void process(int nSamples, int loops, CoeffSignal coeffs, const Exciter* ex, int numEx, const Pickup* pk,
-                 int numPk) {
+                 int numPk, double* squares = nullptr) {
         if (nSamples <= 0)
             return;
         StepCoeffs any {};
@@ -123,7 +127,7 @@ public:
             any.k2 = c.k2 != 0.f ? 1.f : any.k2;
         }
         detail::StringBlock b { nSamples, loops, coeffs, ex, numEx < kMaxExciters ? numEx : kMaxExciters, pk,
-                                numPk < kMaxPickups ? numPk : kMaxPickups };
+                                numPk < kMaxPickups ? numPk : kMaxPickups, squares };
         mKernels.block[detail::variantIndex(any)](*this, b);
     }
 
@@ -170,6 +174,9 @@ public:
                 q.out[s] = readPoint(at.stride == 0 ? pkAt[p] : mAxis.locate(at.data[std::ptrdiff_t(s) * at.stride]),
                                      q.velocity);
             }
+            if (b.squares)
+                for (int i = 0; i < mAxis.n; ++i)
+                    b.squares[i] += double(mX[i]) * double(mX[i]);
         }
     }
 

@@ -1,7 +1,7 @@
 // mss_regular_host.hpp and mss_scan_host.hpp: the setup MSSString/MSSMembrane and
 // MSSScan/MSSShapeWriter take from the engine. The regular host: the init-time inputs
 // read and refused in the UGen's order with its messages (readShape), the plan's checks
-// and memory, the sample-by-sample (amplitude) block equal to the plain block, the state
+// and memory, the amplitude block (its sums taken in the model's loop) equal to the plain block, the state
 // it writes against its definition (positions; RMS smoothed by 1 - exp(-n / (kStateTime *
 // rate))), reset. The scan host: the init-time codes, the model Buffer and the Buffers
 // beside it (readModel), the plan's check, the Inputs' mapping.
@@ -34,17 +34,23 @@ RegularShape stringShape(int n, bool state) {
     return s;
 }
 
-// A string host made in memory of its own, parameters k, d, k2, dg as inputs 0..3.
-struct StringRig {
-    RegularHost<1> host;
+// A string (Dim 1, n masses) or membrane (Dim 2, n x 3 masses) host made in memory of
+// its own, parameters k, d, k2, dg as inputs 0..3.
+template <int Dim> struct Rig {
+    RegularHost<Dim> host;
     std::vector<char> memory;
     float params[4] = { 0.2f, 0.001f, 0.f, 0.0001f };
     float strike[64] = {};
-    float exPos = 0.3f, gate = 1.f, pkPos = 0.55f;
+    float exPos[2] = { 0.3f, 0.4f }, gate = 1.f, pkPos[2] = { 0.55f, 0.6f };
 
     bool make(int n, bool state) {
         Error err;
-        const std::size_t bytes = host.plan(stringShape(n, state), err);
+        RegularShape s = stringShape(n, state);
+        if (Dim == 2) {
+            s.size[1] = 3;
+            s.borders[2] = s.borders[3] = Border::Fixed;
+        }
+        const std::size_t bytes = host.plan(s, err);
         if (bytes == 0)
             return false;
         memory.assign(bytes, 0);
@@ -60,14 +66,24 @@ struct StringRig {
         const CoeffSignal c = host.coefficients.block(p, false, nSamples);
         Exciter& e = host.ex[0];
         e.signal = { strike, 1 };
-        e.pos[0] = { &exPos, 0 };
         e.gate = { &gate, 0 };
         Pickup& q = host.pk[0];
-        q.pos[0] = { &pkPos, 0 };
+        for (int k = 0; k < Dim; ++k) {
+            e.pos[k] = { &exPos[k], 0 };
+            q.pos[k] = { &pkPos[k], 0 };
+        }
         q.out = out;
         host.process(nSamples, c, amplitude);
         for (float& v : strike)
             v = 0.f;
+    }
+
+    // mass m in the state's order (row by row)
+    float position(int m) const {
+        if constexpr (Dim == 1)
+            return host.model->position(m);
+        else
+            return host.model->position(m % host.model->width(), m / host.model->width());
     }
 };
 
@@ -103,16 +119,22 @@ TEST(RegularHost, TooLittleMemoryIsRefused) {
     EXPECT_STREQ(err.text(), "internal error: memory layout");
 }
 
-TEST(RegularHost, AmplitudeBlockPlaysAsThePlainBlockAndWritesItsDefinition) {
-    StringRig a, b;
+// The amplitude's sums are taken inside the model's stepping loop: the block plays as the
+// plain block (same samples, same state), and the sums are the squares of the positions
+// a twin run one sample at a time goes through.
+template <int Dim> void amplitudeBlockPlaysAsThePlainBlock() {
+    Rig<Dim> a, plain, b;
     ASSERT_TRUE(a.make(16, true));
+    ASSERT_TRUE(plain.make(16, true));
     ASSERT_TRUE(b.make(16, true));
+    const int masses = a.host.numMasses();
     constexpr int n = 32;
     constexpr double rate = 48000.0;
-    float outA[n], outB[1];
+    float outA[n], outPlain[n], outB[1];
     a.block(outA, n, true);
+    plain.block(outPlain, n, false);
     // b: one sample at a time, its squared positions summed from the definition
-    std::vector<double> sums(16, 0.0);
+    std::vector<double> sums(masses, 0.0);
     bool moved = false;
     for (int s = 0; s < n; ++s) {
         b.block(outB, 1, false);
@@ -120,30 +142,43 @@ TEST(RegularHost, AmplitudeBlockPlaysAsThePlainBlockAndWritesItsDefinition) {
             for (float& v : b.strike)
                 v = 0.f;
         EXPECT_EQ(outA[s], outB[0]) << "sample " << s;
+        EXPECT_EQ(outA[s], outPlain[s]) << "sample " << s;
         moved = moved || outB[0] != 0.f;
-        for (int m = 0; m < 16; ++m)
-            sums[m] += double(b.host.model->position(m)) * double(b.host.model->position(m));
+        for (int m = 0; m < masses; ++m)
+            sums[m] += double(b.position(m)) * double(b.position(m));
     }
     EXPECT_TRUE(moved);
-    std::vector<float> state(16 * 2, -1.f);
+    std::vector<float> state(masses * 2, -1.f);
     a.host.writeState(state.data(), 2, true, n, rate);
     const double smooth = 1.0 - std::exp(-double(n) / (double(kStateTime) * rate));
-    for (int m = 0; m < 16; ++m) {
-        EXPECT_EQ(state[2 * m], b.host.model->position(m)) << m;
+    int excited = 0;
+    for (int m = 0; m < masses; ++m) {
+        EXPECT_EQ(state[2 * m], b.position(m)) << m;
+        EXPECT_EQ(state[2 * m], plain.position(m)) << m;
         EXPECT_NEAR(state[2 * m + 1], std::sqrt(sums[m] / n * smooth), 1e-6 * (1.0 + std::sqrt(sums[m] / n)))
             << m;
+        excited += sums[m] > 0.0;
     }
+    EXPECT_GT(excited, 1);
     // one channel: positions only; reset: at rest, the amplitude forgotten
     a.host.reset();
-    std::vector<float> one(16, -1.f);
+    std::vector<float> one(masses, -1.f);
     a.host.writeState(one.data(), 1, true, n, rate);
     for (float v : one) {
         EXPECT_EQ(v, 0.f);
     }
     a.host.writeState(state.data(), 2, true, n, rate);
-    for (int m = 0; m < 16; ++m) {
+    for (int m = 0; m < masses; ++m) {
         EXPECT_EQ(state[2 * m + 1], 0.f) << "smoothed amplitude after reset, mass " << m;
     }
+}
+
+TEST(RegularHost, AmplitudeBlockPlaysAsThePlainBlockAndWritesItsDefinition) {
+    amplitudeBlockPlaysAsThePlainBlock<1>();
+}
+
+TEST(RegularHost, MembraneAmplitudeBlockPlaysAsThePlainBlockAndWritesItsDefinition) {
+    amplitudeBlockPlaysAsThePlainBlock<2>();
 }
 
 TEST(RegularHost, RampsStartAtTheInputsFiniteValues) {
