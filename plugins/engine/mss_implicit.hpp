@@ -155,7 +155,7 @@ inline bool findFactor(const ModelHeader& h, long& offset, long& size) {
 // reads and steps the network through its public interface only: the elements'
 // accessors, the state's arrays (positions, velocities, forces, heldForces) and the
 // force evaluation (evalForces, massExtrasForce).
-template <int Dim, typename Real> class ImplicitSolver {
+template <int Dim, typename Real> class ImplicitSolver final : public SubstepSolver<Real> {
 public:
     using Net = Network<Dim, Real>;
     using FactorHeader = implicit::FactorHeader;
@@ -265,9 +265,9 @@ public:
     // Hooks the solver into net's implicit scheme (net must be the one init checked).
     void attach(Net& net) {
         mNet = &net;
-        net.setImplicitStep(&substepFn, this);
+        net.setImplicitStep(this);
     }
-    static void detach(Net& net) { net.setImplicitStep(nullptr, nullptr); }
+    static void detach(Net& net) { net.setImplicitStep(nullptr); }
 
     bool ready() const { return mReady; }
     // True once a sub-step found the masses changed since the factor was made (the
@@ -318,8 +318,6 @@ public:
     }
 
 private:
-    static bool substepFn(void* self, Real h) { return static_cast<ImplicitSolver*>(self)->substep(h); }
-
     // The masses' mobility is still the factor's (cheap: one pass over the masses).
     bool structureCurrent() const {
         const Net& net = *mNet;
@@ -401,7 +399,7 @@ private:
     }
 
     // One sub-step of length h (Network::schemeStep applies bounds after it).
-    bool substep(Real hReal) {
+    bool substep(Real hReal) override {
         if (!mReady || !structureCurrent()) {
             mStale = true;
             return false;

@@ -5,8 +5,11 @@
 // sequence of force evaluations (evalForces), kicks (v += h F/M) and drifts (x += h v),
 // then pmpd's bounds and the speed limits. The mass update's extensions (gravity,
 // overdamp, speed limit, own bounds) are part of every scheme's kicks and mass updates.
-// The implicit scheme's sub-step is an ImplicitSolver's (mss_implicit.hpp), attached
-// through setImplicitStep; it steps the state through the public interface (positions(),
+// The schemes with sub-steps are policies over the state (namespace scheme): each says
+// how many force evaluations its sub-step makes and what the sub-step is; schemeStep
+// chooses one per step and runs the sub-steps with it. The implicit scheme's sub-step is
+// a SubstepSolver's (mss_implicit.hpp's ImplicitSolver), attached through
+// setImplicitStep; it steps the state through the public interface (positions(),
 // velocities(), heldForces(), evalForces(), massExtrasForce() ...), and when it cannot
 // step, the sub-step is pmpd's.
 #pragma once
@@ -28,6 +31,70 @@ namespace mss {
 enum class Scheme : int { Pmpd = 0, Verlet = 1, ForestRuth = 2, Implicit = 3, Count };
 
 constexpr int kMaxSubsteps = 64;
+
+// What the network sees of the implicit scheme's solver (mss_implicit.hpp), which it does
+// not know: one sub-step of length h, false when the solver cannot step (no factor, or a
+// stale one).
+template <typename Real> class SubstepSolver {
+public:
+    virtual bool substep(Real h) = 0;
+
+protected:
+    ~SubstepSolver() = default;
+};
+
+// The schemes with sub-steps as policies over the network's state: `evaluations`, the
+// force evaluations of one sub-step (creep and plasticity take a share of each), and
+// substep(net, h), its evaluations, kicks (v += h F/M) and drifts (x += h v) in order
+// (schemeStep then applies the bounds and the speed limits).
+namespace scheme {
+// pmpd's symplectic Euler with step h.
+struct Euler {
+    static constexpr int evaluations = 1;
+    template <class Net, typename Real> static void substep(Net& n, Real h) {
+        n.evalForces();
+        n.kick(h);
+        n.drift(h);
+    }
+};
+// Velocity Verlet (kick-drift-kick).
+struct Verlet {
+    static constexpr int evaluations = 2;
+    template <class Net, typename Real> static void substep(Net& n, Real h) {
+        n.evalForces();
+        n.kick(h / 2);
+        n.drift(h);
+        n.evalForces();
+        n.kick(h / 2);
+    }
+};
+// Forest-Ruth's 4th-order composition: theta = 1 / (2 - 2^(1/3)).
+struct ForestRuth {
+    static constexpr int evaluations = 3;
+    template <class Net, typename Real> static void substep(Net& n, Real h) {
+        const Real theta = Real(1.3512071919596576340476878089715);
+        n.drift(theta * h / 2);
+        n.evalForces();
+        n.kick(theta * h);
+        n.drift((1 - theta) * h / 2);
+        n.evalForces();
+        n.kick((1 - 2 * theta) * h);
+        n.drift((1 - theta) * h / 2);
+        n.evalForces();
+        n.kick(theta * h);
+        n.drift(theta * h / 2);
+    }
+};
+// The attached solver's sub-step (two force evaluations: its explicit kicks), pmpd's
+// where it cannot step.
+struct Implicit {
+    static constexpr int evaluations = 2;
+    template <class Net, typename Real> static void substep(Net& n, Real h) {
+        if (!n.implicitSolver()->substep(h))
+            Euler::substep(n, h);
+    }
+};
+} // namespace scheme
 
 template <int Dim, typename Real = float> class NetworkSchemes : public ForceLaws<Dim, Real> {
     using Base = ForceLaws<Dim, Real>;
@@ -51,14 +118,10 @@ public:
     Scheme scheme() const { return mScheme; }
     int substeps() const { return mSubsteps; }
 
-    // The implicit scheme's sub-step, attached by an ImplicitSolver (mss_implicit.hpp):
-    // it returns false when it cannot step (no factor, or a stale one), and the sub-step
-    // falls back to pmpd's step.
-    using SubstepFn = bool (*)(void* solver, Real h);
-    void setImplicitStep(SubstepFn fn, void* solver) {
-        mImplicitStep = fn;
-        mImplicitSolver = solver;
-    }
+    // The implicit scheme's sub-step, attached by an ImplicitSolver (mss_implicit.hpp);
+    // null: none (the implicit scheme then runs pmpd's step).
+    void setImplicitStep(SubstepSolver<Real>* solver) { mImplicit = solver; }
+    SubstepSolver<Real>* implicitSolver() const { return mImplicit; }
 
     // After a divergence, with the `clamp` choice: non-finite numbers become 0, positions
     // are brought inside the bounds (and |x| <= 1e6), velocities to |v| <= 1e6.
@@ -99,26 +162,27 @@ public:
     // One step of the chosen scheme in mSubsteps sub-steps. Forces from inputs and
     // commands (what the accumulators hold after the inputs) are held over the step.
     void schemeStep(const Signal* in, int s) {
+        switch (mScheme) {
+        case Scheme::Verlet: return schemeStepWith<scheme::Verlet>(in, s);
+        case Scheme::ForestRuth: return schemeStepWith<scheme::ForestRuth>(in, s);
+        case Scheme::Implicit:
+            if (mImplicit)
+                return schemeStepWith<scheme::Implicit>(in, s);
+            [[fallthrough]];
+        default: return schemeStepWith<scheme::Euler>(in, s);
+        }
+    }
+
+    template <class Policy> void schemeStepWith(const Signal* in, int s) {
         applyInputs(in, s);
         for (int k = 0; k < Dim; ++k)
             for (int i = 0; i < mNumMasses; ++i)
                 mFExt[k][i] = mF[k][i];
         const Real h = Real(1) / Real(mSubsteps);
         // creep and plasticity act per step: each force evaluation takes its share
-        const int evaluations = mScheme == Scheme::Verlet || (mScheme == Scheme::Implicit && mImplicitStep) ? 2
-            : mScheme == Scheme::ForestRuth                                                     ? 3
-                                                                                                : 1;
-        mLifeWeight = h / Real(evaluations);
+        mLifeWeight = h / Real(Policy::evaluations);
         for (int j = 0; j < mSubsteps; ++j) {
-            switch (mScheme) {
-            case Scheme::Verlet: verletSubstep(h); break;
-            case Scheme::ForestRuth: forestRuthSubstep(h); break;
-            case Scheme::Implicit:
-                if (mImplicitStep && mImplicitStep(mImplicitSolver, h))
-                    break;
-                [[fallthrough]];
-            default: eulerSubstep(h); break;
-            }
+            Policy::substep(*this, h);
             clampToBounds(h);
             if (mMassExtras)
                 limitSpeeds(); // at the end of each sub-step (a kick may be negative: Forest-Ruth)
@@ -126,37 +190,6 @@ public:
         for (int k = 0; k < Dim; ++k)
             for (int i = 0; i < mNumMasses; ++i)
                 mF[k][i] = 0;
-    }
-
-    // The schemes' sub-steps of length h, each a sequence of force evaluations, kicks and
-    // drifts (schemeStep then applies the bounds and the speed limits).
-    // pmpd's symplectic Euler with step h.
-    void eulerSubstep(Real h) {
-        evalForces();
-        kick(h);
-        drift(h);
-    }
-    // Velocity Verlet (kick-drift-kick).
-    void verletSubstep(Real h) {
-        evalForces();
-        kick(h / 2);
-        drift(h);
-        evalForces();
-        kick(h / 2);
-    }
-    // Forest-Ruth's 4th-order composition: theta = 1 / (2 - 2^(1/3)).
-    void forestRuthSubstep(Real h) {
-        const Real theta = Real(1.3512071919596576340476878089715);
-        drift(theta * h / 2);
-        evalForces();
-        kick(theta * h);
-        drift((1 - theta) * h / 2);
-        evalForces();
-        kick((1 - 2 * theta) * h);
-        drift((1 - theta) * h / 2);
-        evalForces();
-        kick(theta * h);
-        drift(theta * h / 2);
     }
 
     // mF := the held input forces + every state-dependent force at the current state.
@@ -344,8 +377,7 @@ protected:
 
     Scheme mScheme = Scheme::Pmpd;
     int mSubsteps = 1;
-    SubstepFn mImplicitStep = nullptr;
-    void* mImplicitSolver = nullptr;
+    SubstepSolver<Real>* mImplicit = nullptr;
 };
 
 } // namespace mss
