@@ -80,43 +80,37 @@ template <typename T> bool compare(T x, int op, float v) {
     }
 }
 
-// A statistic's running sums, in double: count, sum, sum of squares, least and greatest.
+// A statistic's running sums, in double: count, sum, least and greatest.
 struct Moments {
-    double sum = 0.0, sq = 0.0, lo = 0.0, hi = 0.0;
+    double sum = 0.0, lo = 0.0, hi = 0.0;
     int n = 0;
-    void add(double v) { add(v, v * v); }
-    // v with its square given (a norm's square is the sum of its components' squares)
-    void add(double v, double v2) {
+    void add(double v) {
         lo = n == 0 || v < lo ? v : lo;
         hi = n == 0 || v > hi ? v : hi;
         sum += v;
-        sq += v2;
         ++n;
     }
     double mean() const { return n > 0 ? sum / n : 0.0; }
-    // The population standard deviation from the sums, sqrt(sq / n - mean^2) (0 if that
-    // rounds below 0): the queries' massPosStd family and linkLengthStd. One pass.
-    double stdFromSums() const {
-        const double m = mean(), var = n > 0 ? sq / n - m * m : 0.0;
-        return std::sqrt(var > 0 ? var : 0);
-    }
 };
 
-// The population standard deviation of n values around their mean, in two passes (no
-// cancellation of large means): the readout's Std. 0 for none.
-inline double stdTwoPass(const float* values, int n, double mean) {
+// The population standard deviation of n values value(k), k < n, about their mean, in
+// double: the second of pmpd_stat.c's two passes (the mean first, then the squares about
+// it). A one-pass sqrt(sum of squares / n - mean^2) cancels when the mean is large
+// against the spread: a percent off for a float state, nothing left of a double one.
+// 0 for none.
+template <class Value> double stdAbout(int n, double mean, Value&& value) {
     if (n == 0)
         return 0.0;
     double sq = 0.0;
     for (int k = 0; k < n; ++k) {
-        const double d = double(values[k]) - mean;
+        const double d = double(value(k)) - mean;
         sq += d * d;
     }
     return std::sqrt(sq / n);
 }
 
 // A finished statistic (the readout's StatKind): Mean, Sum, Count, Min, Max from the
-// sums; Std in two passes over the values kept (m.n of them). 0 for an empty selection.
+// sums; Std about the mean over the values kept (m.n of them). 0 for an empty selection.
 inline double finish(StatKind k, const Moments& m, const float* values) {
     switch (k) {
     case StatKind::Count: return double(m.n);
@@ -124,7 +118,7 @@ inline double finish(StatKind k, const Moments& m, const float* values) {
     case StatKind::Min: return m.lo;
     case StatKind::Max: return m.hi;
     case StatKind::Mean: return m.mean();
-    default: return stdTwoPass(values, m.n, m.mean());
+    default: return stdAbout(m.n, m.mean(), [values](int k) { return values[k]; });
     }
 }
 

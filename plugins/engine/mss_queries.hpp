@@ -235,36 +235,43 @@ template <int Dim, typename Real> void linkInfo(const Network<Dim, Real>& net, i
 }
 
 // Mean and population standard deviation of a mass quantity (Pos, Vel, PendingForce) per
-// axis, then (2D/3D) of its norm, over every mass: observe's sums in double, the norm
-// from the components in double, std from the sums (observe::Moments::stdFromSums).
+// axis, then (2D/3D) of its norm, over every mass, in double: the mean, then (std) the
+// squares about it, as pmpd_stat.c (observe::stdAbout).
 template <int Dim, typename Real> void massStatistics(const Network<Dim, Real>& net, Quantity quantity, bool stdDev, Reply& r) {
-    observe::Moments m[4];
-    for (int i = 0; i < net.numMasses(); ++i) {
+    // component a (3: the norm) of mass i
+    auto component = [&](int i, int a) {
         Real c[3] = { 0, 0, 0 };
         Values<Dim, Real>::stateVector(net, quantity, i, c);
+        if (a < 3)
+            return double(c[a]);
         double q = 0;
-        for (int a = 0; a < Dim; ++a) {
-            const double v = c[a];
-            m[a].add(v);
-            q += v * v;
-        }
-        m[3].add(std::sqrt(q), q);
-    }
+        for (int k = 0; k < Dim; ++k)
+            q += double(c[k]) * double(c[k]);
+        return std::sqrt(q);
+    };
+    const int n = net.numMasses();
     for (int a = 0; a < 4; ++a) {
         if (a >= Dim && a < 3)
             continue;
         if (Dim == 1 && a == 3)
             continue; // 1D: the signed value only
-        r.add(float(stdDev ? m[a].stdFromSums() : m[a].mean()));
+        observe::Moments m;
+        for (int i = 0; i < n; ++i)
+            m.add(component(i, a));
+        r.add(float(stdDev ? observe::stdAbout(n, m.mean(), [&](int i) { return component(i, a); }) : m.mean()));
     }
 }
 
 // Mean or standard deviation of the xlinks' lengths as their last step measured them.
 template <int Dim, typename Real> void linkLengthStatistics(const Network<Dim, Real>& net, bool stdDev, Reply& r) {
+    auto length = [&](int i) {
+        return double(Values<Dim, Real>::value(net, observe::XLinks, int(Quantity::LastLength), 0, nullptr, i, nullptr));
+    };
+    const int n = net.numXLinks();
     observe::Moments m;
-    for (int i = 0; i < net.numXLinks(); ++i)
-        m.add(double(Values<Dim, Real>::value(net, observe::XLinks, int(Quantity::LastLength), 0, nullptr, i, nullptr)));
-    r.add(float(stdDev ? m.stdFromSums() : m.mean()));
+    for (int i = 0; i < n; ++i)
+        m.add(length(i));
+    r.add(float(stdDev ? observe::stdAbout(n, m.mean(), length) : m.mean()));
 }
 
 } // namespace query

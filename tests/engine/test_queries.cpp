@@ -4,6 +4,7 @@
 #include "mss_message_budget.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 
@@ -89,6 +90,29 @@ TEST(Queries, S18_Statistics) {
     one.msg("mass", { 1, -1 });
     one.msg("mass", { 1, 3 });
     EXPECT_EQ(ask(one, "massPosMean", {}), (std::vector<float> { 1 }));
+}
+
+// The standard deviation about the mean, as pmpd_stat.c's two passes: three masses one
+// float step apart near 1e8, where sqrt(sum of squares / n - mean^2) is 0.8 % off even in
+// double. The reference: the population deviation of the three floats, in long double.
+TEST(Queries, StdDoesNotCancelALargeMean) {
+    Model<2> m;
+    const float x0 = 1e8f;
+    const float x1 = std::nextafter(x0, 2e8f);
+    const float x3 = std::nextafter(std::nextafter(x1, 2e8f), 2e8f);
+    for (float x : { x0, x1, x3 })
+        m.msg("mass", { 1, x, 0 });
+    const long double mean = ((long double)x0 + x1 + x3) / 3;
+    long double sq = 0;
+    for (float x : { x0, x1, x3 })
+        sq += ((long double)x - mean) * ((long double)x - mean);
+    const double expected = double(std::sqrt(sq / 3));
+    ASSERT_GT(expected, 1.0);
+    std::vector<float> sd = ask(m, "massPosStd", {});
+    ASSERT_EQ(sd.size(), 3u);
+    EXPECT_NEAR(sd[0], expected, 1e-6 * expected);
+    EXPECT_EQ(sd[1], 0.f);
+    EXPECT_NEAR(sd[2], expected, 1e-6 * expected); // the norms are the x
 }
 
 TEST(Queries, ClosestAndGrab) {
