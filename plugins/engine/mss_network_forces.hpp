@@ -376,6 +376,13 @@ protected:
     // pmpd2d~/3d~ DEnv: f += -(|v| - Doff) * Denv * v/|v|, from the pre-update velocity
     // (1D too, an MSS extension: pmpd~ has no DEnv).
     void velocityDamping() {
+        // Most models damp no mass this way: a branch-free pass (it vectorises) finds out,
+        // at a tenth of the cost of the loop's test per mass.
+        int any = 0;
+        for (int i = 0; i < mNumMasses; ++i)
+            any |= mDEnv[i] != 0.f;
+        if (!any)
+            return;
         for (int i = 0; i < mNumMasses; ++i) {
             float dEnv = mDEnv[i];
             if (dEnv == 0.f)

@@ -289,14 +289,15 @@ protected:
             updateMassesExtended();
             return;
         }
-        const float* invM = mInvM;
+        const float* __restrict invM = mInvM;
+        const int n = mNumMasses;
         for (int k = 0; k < Dim; ++k) {
-            Real* x = mX[k];
-            Real* v = mV[k];
-            Real* f = mF[k];
+            Real* __restrict x = mX[k];
+            Real* __restrict v = mV[k];
+            Real* __restrict f = mF[k];
             const Real lo = mMin[k], hi = mMax[k];
             // Branch-free so it vectorises; inside the bounds the correction is exactly 0.
-            for (int i = 0; i < mNumMasses; ++i) {
+            for (int i = 0; i < n; ++i) {
                 Real vi = v[i] + f[i] * invM[i];
                 f[i] = 0;
                 Real xi = x[i] + vi;
