@@ -18,9 +18,13 @@
 // instead of links (Pow 1.5, the issue's scene, and Pow 1; gates open; the time split
 // then gives links and masses for every kernel), and xlinks instead of links on the 32 x 32
 // mesh (pmpd's `link`, the Power law, Pow 1.5 and 1; six laws in turn: Power, Pluck,
-// Clipped, TLink, Bow, Saturating) and the 16^3 lattice (Power, Pow 1). K = 0.1,
-// D = 0.001, masses 1, a random start of +-0.1 around the grid. Each kernel steps the
-// same scene; the driver checks their final states are bit-identical.
+// Clipped, TLink, Bow, Saturating) and the 16^3 lattice (Power, Pow 1); hinges (pmpd2d)
+// next to those xlinks: the 32 x 32 Power mesh with a hinge at every mass that has a left
+// and an upper neighbour (961 hinges, K 0.02, D 0.001, the rest angle the starting one),
+// and a 2D chain of 1024 masses with Power links and a hinge at each inner mass (its
+// figures next to the same chain without hinges; hinges count as links in the per-link
+// figures). K = 0.1, D = 0.001, masses 1, a random start of +-0.1 around the grid. Each
+// kernel steps the same scene; the driver checks their final states are bit-identical.
 // For each scene and kernel it prints ns per mass per sample and per link per sample
 // (CPU time; the kernels and a network of the same masses without links are timed
 // interleaved, rep after rep, and the least time of each is kept, the one least disturbed
@@ -35,6 +39,7 @@
 #include "mss_network.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -59,6 +64,8 @@ struct SceneSpec {
     int xLaw = -1;         // >= 0: the links are xlinks of this law (mss::LawKind; Count: the laws in turn)
     float xPow = 1.f;      // their Pow (Power, TLink)
     bool shuffled = false; // the grid's masses numbered in a random order (the links' order kept)
+    bool hinges = false;   // 2D: hinges too (pmpd2d), at every mass with the neighbours the geometry gives
+    bool chain = false;    // 2D: a chain of n masses along x (the ends fixed) instead of a mesh
 };
 
 struct Link {
@@ -69,6 +76,7 @@ struct Geometry {
     std::vector<float> x; // dim per mass
     std::vector<bool> fixed;
     std::vector<Link> links;
+    std::vector<std::array<int, 3>> hinges; // a, b (the angle's vertex), c
     int masses = 0;
     float k = 0.1f;
     float nlPow = 0.f;
@@ -106,6 +114,19 @@ Geometry makeGeometry(const SceneSpec& s) {
         }
         return g;
     }
+    if (s.dim == 2 && s.chain) { // a 2D chain along x, the ends fixed; hinges at its inner masses
+        g.masses = s.n;
+        for (int i = 0; i < s.n; ++i) {
+            g.x.push_back(float(i) + jitter(rng));
+            g.x.push_back(jitter(rng));
+            g.fixed.push_back(i == 0 || i == s.n - 1);
+            if (i + 1 < s.n)
+                g.links.push_back({ i, i + 1 });
+            if (s.hinges && i > 0 && i + 1 < s.n)
+                g.hinges.push_back({ i - 1, i, i + 1 });
+        }
+        return g;
+    }
     if (s.dim == 1) { // a string, the ends fixed
         g.masses = s.n;
         for (int i = 0; i < s.n; ++i) {
@@ -138,6 +159,8 @@ Geometry makeGeometry(const SceneSpec& s) {
                     g.links.push_back({ id(i, j, k), id(i, j + 1, k) });
                 if (s.dim == 3 && k + 1 < n)
                     g.links.push_back({ id(i, j, k), id(i, j, k + 1) });
+                if (s.dim == 2 && s.hinges && i > 0 && j + 1 < n) // the angle at (i, j) from its left to its upper neighbour
+                    g.hinges.push_back({ id(i - 1, j, k), id(i, j, k), id(i, j + 1, k) });
             }
     if (s.shuffled) { // mass m of the grid becomes mass perm[m]; the links keep their order
         std::vector<int> perm(std::size_t(g.masses));
@@ -168,6 +191,7 @@ template <int Dim> struct Net {
         mss::Capacity cap;
         cap.masses = g.masses;
         (g.xLaw >= 0 ? cap.xLinks : g.nlPow > 0.f ? cap.nlLinks : cap.links) = int(g.links.size());
+        cap.xLinks += int(g.hinges.size());
         memory.resize(mss::Network<Dim, float>::bytesNeeded(cap));
         if (!net.init(memory.data(), memory.size(), cap))
             std::abort();
@@ -202,6 +226,23 @@ template <int Dim> struct Net {
                                   net.currentLength(l.a, l.b));
                 else
                     net.addLink(l.a, l.b, g.k, 0.001f, 1.f, net.currentLength(l.a, l.b));
+        if (withLinks)
+            for (const auto& h : g.hinges) { // pmpd2d's hinge: K, D, the rest angle the current one, gate +-4
+                typename mss::Network<Dim, float>::XLinkType x {};
+                x.kind = int(mss::LawKind::Hinge);
+                x.a = h[0];
+                x.b = h[1];
+                x.c = h[2];
+                x.K = 0.02f;
+                x.D = 0.001f;
+                x.pow = 1.f;
+                x.lMin = -4.f;
+                x.lMax = 4.f;
+                x.active = 1;
+                x.lPrev = x.L0 = net.xLength(x);
+                if (net.addXLink(x) < 0)
+                    std::abort();
+            }
     }
 };
 
@@ -332,7 +373,7 @@ const char* kernelName(Kernel k) { return k == Kernel::Scalar ? "scalar" : k == 
 
 template <int Dim> void runScene(const SceneSpec& s, double work, int reps, bool sweep = false) {
     Geometry g = makeGeometry(s);
-    const int nm = g.masses, nl = int(g.links.size());
+    const int nm = g.masses, nl = int(g.links.size() + g.hinges.size()); // (hinges count as links)
     // samples so that one timing is about `work` seconds at ~5 ns per mass per sample
     int samples = int(work / (5e-9 * (nm + nl)));
     samples = std::max(bench::kBlock, samples / bench::kBlock * bench::kBlock);
@@ -399,6 +440,14 @@ int main(int argc, char** argv) {
         { "2D xlink mesh 32x32 Power Pow 1", 2, 32, false, false, 0.1f, 0.f, int(mss::LawKind::Power), 1.f },
         { "2D xlink mesh 32x32 six laws", 2, 32, false, false, 0.1f, 0.f, int(mss::LawKind::Count), 1.f },
         { "3D xlink lattice 16^3 Power Pow 1", 3, 16, false, false, 0.1f, 0.f, int(mss::LawKind::Power), 1.f },
+        // hinges (pmpd2d): the Power mesh with a hinge at every mass that has a left and an
+        // upper neighbour (961 hinges), and a chain of 1024 masses with a hinge at each inner one
+        { "2D hinge mesh 32x32 + Power Pow 1", 2, 32, false, false, 0.1f, 0.f, int(mss::LawKind::Power), 1.f, false,
+          true },
+        { "2D hinge chain 1024 + Power Pow 1", 2, 1024, false, false, 0.1f, 0.f, int(mss::LawKind::Power), 1.f, false,
+          true, true },
+        { "2D xlink chain 1024 Power Pow 1", 2, 1024, false, false, 0.1f, 0.f, int(mss::LawKind::Power), 1.f, false,
+          false, true },
     };
     if (argc > 3 && std::string(argv[3]) == "sweep") { // issue 16 item 4: cost per mass from ~500 to 32,768 masses
         const int sides2[] = { 23, 32, 45, 64, 91, 128, 181 }, sides3[] = { 8, 10, 13, 16, 20, 25, 32 };

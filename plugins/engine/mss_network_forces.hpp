@@ -4,8 +4,8 @@
 // accumulators, in pmpd's order: the links (chain runs, the gathered two-pass kernel of
 // mss_linkkernel.hpp, or one at a time), the NLlinks (pmpd~'s power law, two-pass or one
 // at a time), the xlinks (each law of mss_laws.hpp, two-pass per law through
-// mss_xlinkkernel.hpp, or one at a time; hinges always one at a time; then force bound,
-// breaking, creep and plasticity), the persistent interactors, and the masses' DEnv
+// mss_xlinkkernel.hpp, hinges included, or one at a time; then force bound, breaking,
+// creep and plasticity), the persistent interactors, and the masses' DEnv
 // velocity damping. accumulateForces() is the one force model every scheme shares;
 // Damping says how a damper measures its length's rate (pmpd's L - Lprev, or dL/dt from
 // the velocities for schemes with several force evaluations per step). Each mass's sum is
@@ -44,7 +44,8 @@ protected:
     using Base::mNumMasses; using Base::mNumNL; using Base::mNumRuns; using Base::mNumX; using Base::mPool;
     using Base::mRng; using Base::mRunLen; using Base::mRunStart; using Base::mRunsValid; using Base::mScratch;
     using Base::mTables; using Base::mV; using Base::mX; using Base::mXA; using Base::mXB; using Base::mXBroke;
-    using Base::mXInc; using Base::mXL; using Base::mXLawStart; using Base::mXPerm; using Base::mXScratch;
+    using Base::mXArms; using Base::mXInc; using Base::mXL; using Base::mXLawStart; using Base::mXPerm;
+    using Base::mXScratch; using Base::mXSlotStart; using Base::xArmCap;
     using Base::queueBroken; using Base::updateIncidence; using Base::updateNLIncidence; using Base::xKernelApplies;
 
 public:
@@ -54,6 +55,10 @@ public:
     // instruction set by default) or Scalar, the one-link-at-a-time loop. Same samples.
     void setLinkKernel(linkkernel::Kernel k) { mLinkKernel = linkkernel::supported(k) ? k : linkkernel::Kernel::Sse2; }
     linkkernel::Kernel linkKernel() const { return mLinkKernel; }
+    // True if the step takes the xlinks through their two-pass kernel (hinges included;
+    // false with Kernel::Scalar): for the tests and the benchmark. Brings the xlinks' law
+    // lists and incidence up to date if they are stale (not for the real-time thread).
+    bool xLinksTwoPass() { return mLinkKernel != linkkernel::Kernel::Scalar && xKernelApplies(); }
 
     // A one-shot interactor (pmpd's iCircle ... messages): its force on mass `mass` (-1:
     // every mass) goes into the force accumulator, consumed at the next step.
@@ -469,7 +474,7 @@ protected:
     }
 
     template <Damping DM> void twoPassXForces() {
-        const int off = mCap.xLinks;
+        const int off = xArmCap();
         mXInc.buildSlicesStep(linkkernel::kSliceBudget, 2 * off);
         int broke = 0;
         linkkernel::XPassArgs<Dim, Real> p;
@@ -483,8 +488,8 @@ protected:
             p.n = mXLawStart[law + 1] - mXLawStart[law];
             if (p.n == 0)
                 continue;
-            p.slot0 = mXLawStart[law];
-            p.idx = mXPerm + p.slot0;
+            p.slot0 = mXSlotStart[law];
+            p.idx = mXPerm + mXLawStart[law];
             linkkernel::xPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, LawKind(law), p);
         }
         for (int i = 0; broke > 0 && i < mNumX; ++i) { // pmpd's order: link order
@@ -494,7 +499,7 @@ protected:
             --broke;
             queueBroken(i);
         }
-        accumulateShares(mXInc, mNumX, mXA, mXB, off, mXScratch);
+        accumulateShares(mXInc, mXArms, mXA, mXB, off, mXScratch);
     }
 
     void interactOne(const Interactor& it, int i) {
@@ -542,6 +547,8 @@ protected:
     // pmpd2d hinge (§xlinks): torque tau at m2, turned into forces on m1 and m3
     // perpendicular to their arms; m2 takes the opposite of both. The angle's rate:
     // Pmpd its change since the last step, Velocity d(theta)/dt from the velocities.
+    // (The two-pass kernel's linkkernel::xHingePass does the same operations; pass 2 adds
+    // arm 1's shares, then arm 3's, where this adds them.)
     template <Damping DM> void hingeForce(int i) {
         XLinkType& l = mXL[i];
         constexpr int Y = Dim > 1 ? 1 : 0;

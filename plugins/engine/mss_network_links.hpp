@@ -4,7 +4,8 @@
 // pass evaluates in pmpd's order (LinkTier):
 //   links    linear springs with dampers (mLA ...: K, D, L0 and the damper's last length)
 //   NLlinks  pmpd~'s nonlinear links (mNA ...: K, D, Pow, L0, Lmin, Lmax, Lstore)
-//   xlinks   links with a law of mss_laws.hpp (XLinkT records; hinges join three masses)
+//   xlinks   links with a law of mss_laws.hpp (XLinkT records; hinges join three masses,
+//            two arms in the two-pass kernel's incidence)
 // and the elements they read or that act beside them: the force tables and the
 // persistent interactors (mss_interactors.hpp) with their mass lists. It creates them,
 // removes them (pmpd's delLink and delMass, keeping the order of what remains), keeps the
@@ -439,54 +440,78 @@ protected:
     }
 
     // The xlinks' two-pass kernel (mss_xlinkkernel.hpp): pass 1 law by law, each law's
-    // links in link order with consecutive share slots (mXPerm, mXLawStart), then the
-    // links that broke queued in link order, then pass 2 on the xlinks' incidence, after
-    // the NLlinks' (each mass's sum: links, NLlinks, then xlinks, each in link order).
-    // Hinges (three masses, two shares on the middle one) keep the scalar loop: a
-    // network with a hinge takes it for every xlink.
+    // links in link order with consecutive share slots (mXPerm, mXLawStart, mXSlotStart),
+    // then the links that broke queued in link order, then pass 2 on the xlinks' incidence,
+    // after the NLlinks' (each mass's sum: links, NLlinks, then xlinks, each in link order).
+    // The incidence is over arms, not links: a two-mass xlink is one arm (a, b); a hinge is
+    // two, arm 1 (a, b) then arm 3 (c, b), in that order at the hinge's place among the
+    // xlinks, so pass 2 adds a's share, then the middle mass's share of arm 1 before its
+    // share of arm 3, then c's, where hingeForce adds them. Hinges exist only in 2D; if one
+    // is found elsewhere (no command or model makes one), the scalar loop takes the xlinks.
     bool xKernelApplies() {
         if (!mXValid)
             rebuildXKernel();
-        return mXHinges == 0;
+        return Dim == 2 || mXHinges == 0;
     }
+
+    // The arms the xlinks' incidence and shares have room for: in 2D every xlink may be a
+    // hinge (two arms), elsewhere one arm each. Mass a's share of slot s is
+    // mXScratch[k][s], the b end's mXScratch[k][xArmCap() + s].
+    static int xArmCap(const Capacity& cap) { return Dim == 2 ? 2 * cap.xLinks : cap.xLinks; }
+    int xArmCap() const { return xArmCap(mCap); }
 
     // The law lists, the share slots and the incidence of the xlinks, from nothing: after
     // any change of their set or their ends (addXLink, delLink, setEnd, delMass, reset),
-    // O(masses + xlinks), as a delMass rebuilds the other tiers (bench/REPORT.md).
+    // O(masses + xlinks), as a delMass rebuilds the other tiers (bench/REPORT.md). Law k's
+    // links take slots from mXSlotStart[k], one each; the hinges two: hinge j of the law's
+    // list arm 1 at mXSlotStart[Hinge] + j, arm 3 at mXSlotStart[Hinge] + hinges + j.
     void rebuildXKernel() {
         constexpr int laws = int(LawKind::Count);
+        constexpr int H = int(LawKind::Hinge);
         mXValid = true;
         mXHinges = 0;
-        int fill[laws] = {};
+        int fill[laws] = {}, slotFill[laws] = {};
         for (int i = 0; i < mNumX; ++i) {
             const int k = mXL[i].kind;
-            mXHinges += k == int(LawKind::Hinge);
+            mXHinges += k == H;
             ++fill[k];
             mXBroke[i] = 0;
         }
-        if (mXHinges)
+        if (Dim != 2 && mXHinges)
             return;
-        mXLawStart[0] = 0;
+        mXLawStart[0] = mXSlotStart[0] = 0;
         for (int k = 0; k < laws; ++k) {
             mXLawStart[k + 1] = mXLawStart[k] + fill[k];
+            mXSlotStart[k + 1] = mXSlotStart[k] + (k == H ? 2 : 1) * fill[k];
             fill[k] = mXLawStart[k];
+            slotFill[k] = mXSlotStart[k];
         }
+        const int hinges = mXHinges;
+        int arms = 0;
         for (int i = 0; i < mNumX; ++i) {
-            const int slot = fill[mXL[i].kind]++;
-            mXPerm[slot] = i;
-            mXPos[i] = slot;
-            mXA[i] = mXL[i].a;
-            mXB[i] = mXL[i].b;
+            const XLinkType& l = mXL[i];
+            const int k = l.kind;
+            mXPerm[fill[k]++] = i;
+            const int slot = slotFill[k]++;
+            mXA[arms] = l.a;
+            mXB[arms] = l.b;
+            mXPos[arms++] = slot;
+            if (k == H) { // arm 3: c's share, then the middle mass's
+                mXA[arms] = l.c;
+                mXB[arms] = l.b;
+                mXPos[arms++] = slot + hinges;
+            }
         }
-        const int off = mCap.xLinks;
+        mXArms = arms;
+        const int off = xArmCap();
         linkkernel::Incidence& t = mXInc;
         t.reset();
         for (int k = 0; k < Dim; ++k)
             mXScratch[k][2 * off] = -Real(0);
-        t.merge(mNumMasses, mNumX, mXA, mXB, off, mIncTmp);
-        // the lists hold link ends (i: a's share, off + i: b's), in link order per mass:
-        // each becomes its share slot
-        for (int j = 0; j < 2 * mNumX; ++j) {
+        t.merge(mNumMasses, arms, mXA, mXB, off, mIncTmp);
+        // the lists hold arm ends (j: the A end's share, off + j: the B end's), in arm
+        // order per mass: each becomes its share slot
+        for (int j = 0; j < 2 * arms; ++j) {
             const int e = t.inc[j];
             t.inc[j] = e < off ? mXPos[e] : off + mXPos[e - off];
         }
@@ -528,14 +553,15 @@ protected:
         const std::size_t nm = static_cast<std::size_t>(cap.masses);
         mXL = arena.template take<XLinkType>(static_cast<std::size_t>(cap.xLinks));
         const std::size_t nx = static_cast<std::size_t>(cap.xLinks);
+        const std::size_t ne = static_cast<std::size_t>(xArmCap(cap)); // arms (hinges: two)
         mXPerm = arena.template take<std::int32_t>(nx);
-        mXPos = arena.template take<std::int32_t>(nx);
-        mXA = arena.template take<std::int32_t>(nx);
-        mXB = arena.template take<std::int32_t>(nx);
+        mXPos = arena.template take<std::int32_t>(ne);
+        mXA = arena.template take<std::int32_t>(ne);
+        mXB = arena.template take<std::int32_t>(ne);
         mXBroke = arena.template take<std::int32_t>(nx);
         for (int a = 0; a < Dim; ++a)
-            mXScratch[a] = arena.template take<Real>(2 * nx + 1);
-        mXInc.take(arena, nm, nx);
+            mXScratch[a] = arena.template take<Real>(2 * ne + 1);
+        mXInc.take(arena, nm, ne);
         mTables = arena.template take<Table>(static_cast<std::size_t>(cap.tables));
         mInter = arena.template take<Interactor>(static_cast<std::size_t>(cap.interactors));
         mPool = arena.template take<std::int32_t>(static_cast<std::size_t>(cap.interMasses));
@@ -586,8 +612,8 @@ protected:
     XLinkType* mXL = nullptr;
     int mNumX = 0;
     // the xlinks' two-pass kernel (rebuildXKernel): link indices by law (mXPerm, law k's
-    // from mXLawStart[k]), each link's share slot (mXPos), ends, marks of the links that
-    // broke in this pass, shares and incidence
+    // from mXLawStart[k]), each arm's share slot (mXPos) and ends (mXA, mXB; a hinge has
+    // two arms), marks of the links that broke in this pass (by link), shares and incidence
     std::int32_t* mXPerm = nullptr;
     std::int32_t* mXPos = nullptr;
     std::int32_t* mXA = nullptr;
@@ -596,6 +622,8 @@ protected:
     Real* mXScratch[Dim] = {};
     linkkernel::Incidence mXInc;
     int mXLawStart[int(LawKind::Count) + 1] = {};
+    int mXSlotStart[int(LawKind::Count) + 1] = {}; // law k's first share slot
+    int mXArms = 0;                                // arms in the incidence (xlinks + hinges)
     int mXHinges = 0;
     bool mXValid = false;
     Table* mTables = nullptr;

@@ -16,7 +16,8 @@
 // fields it reads into arrays (scalar), the geometry (gathers of the positions,
 // vectorised), the law (vectorised where the law is arithmetic: Power and TLink with
 // Pow 1, or in float Pow 0.5, 1.5, 2, 3 through the rounding check of the NLlinks; Pluck,
-// Clipped, Bow; one link at a time where it calls std::pow, std::tanh or reads tables),
+// Clipped, Bow; one link at a time where it calls std::pow, std::tanh or reads tables;
+// the hinge, whose angles call std::atan2, has its own kernel, xHingePass, below),
 // the force bound and the shares (vectorised, stored contiguously: a law's links have
 // consecutive share slots, Network::rebuildXKernel), then breaking and creep (scalar,
 // only in a chunk where some link has them) and the write-back of lPrev and force.
@@ -323,6 +324,182 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
     }
 }
 
+// law::wrapAngle without std::fmod where that gives the same number. With x = a + pi'
+// (pi' = 3.1415926f) and y = 2 pi', fmod(x, y) is exact: x itself for |x| < y, and for
+// y <= |x| < 2y x - y sgn(x), which is exact too (Sterbenz); at x = -y fmod gives -0 where
+// x + y is +0, and both then become y (w <= 0). ok = 0 where |x| >= 2y, inf and NaN
+// included: std::fmod there.
+template <typename R> MSS_ALWAYS_INLINE R xWrap(R a, std::int32_t& ok) {
+    const R pi = R(3.1415926f), y = 2 * pi;
+    const R x = a + pi, ax = std::fabs(x);
+    ok = qLess(ax, 2 * y);
+    R w = blend(qLess(ax, y), x, x - std::copysign(y, x));
+    w = blend(qLessEq(w, R(0)), w + y, w);
+    return w - pi;
+}
+
+// ---- the hinge (pmpd2d, 2D): Network::hingeForce, chunk by chunk ----
+//
+// A hinge joins three masses: the angle at b from arm 1 (a - b) to arm 3 (c - b),
+// th = wrap(atan2(x_c - x_b, y_c - y_b) - atan2(x_a - x_b, y_a - y_b)), gated lMin <= th <
+// lMax and th != 0; the rate wrap(th - thPrev) (Velocity: the arms' d(theta)/dt from the
+// velocities); the torque tau = D rate + K P(wrap(th - L0), Pow) with pmpd's power
+// (law::power), bounded by fMax; breaking and creep on th and tau; then for each arm of
+// length r != 0, g = (tau / r) / r and the forces g (y_m - y_b), g (x_b - x_m) on its
+// outer mass, the opposite on b (arm 3: subtracted on c, added on b), hingeForce's
+// expressions. The shares go to two slots per hinge, arm 1 at slot0 + j (A end a, B end
+// b), arm 3 at slot0 + n + j (A end c, B end b): pass 2 adds them where hingeForce does.
+// The angles call std::atan2 one hinge at a time (no SIMD atan2 gives glibc's results bit
+// for bit); the wraps (xWrap, std::fmod where it cannot stand in), the gate, the lengths,
+// the velocity rate, the power (the fast powers of xFastPowers) and the shares are
+// vectorised.
+template <typename Real, bool Velocity> MSS_ALWAYS_INLINE void xHingePass(const XPassArgs<2, Real>& p) {
+    constexpr int C = kXChunk;
+    alignas(64) std::int32_t A[C], B[C], Cm[C], act[C], life[C], in[C], ok[C];
+    alignas(64) float K[C], D[C], pw[C], fMax[C], L0[C], lMin[C], lMax[C];
+    alignas(64) Real th[C], rate[C], e[C], mag[C], F[C], r1[C], r3[C], px[3][C], py[3][C], t1[C], t3[C], lp[C];
+    const Real* __restrict x0 = p.x[0];
+    const Real* __restrict x1 = p.x[1];
+    const Real* __restrict v0 = p.v[0];
+    const Real* __restrict v1 = p.v[1];
+    for (int c0 = 0; c0 < p.n; c0 += C) {
+        const int m = p.n - c0 < C ? p.n - c0 : C;
+        const std::int32_t* idx = p.idx + c0;
+        int anyLife = 0;
+        for (int j = 0; j < m; ++j) { // the fields and the positions (Network::hingeForce's), the atan2
+            const XLinkT<Real>& l = p.links[idx[j]];
+            const int a = l.a, b = l.b, c = l.c;
+            A[j] = a;
+            B[j] = b;
+            Cm[j] = c;
+            act[j] = l.active;
+            K[j] = l.K;
+            D[j] = l.D;
+            pw[j] = l.pow;
+            fMax[j] = l.fMax;
+            life[j] = l.breakLength > 0.f || l.breakForce > 0.f || l.creep != 0.f;
+            const Real xa = x0[a], ya = x1[a], xb = x0[b], yb = x1[b], xc = x0[c], yc = x1[c];
+            px[0][j] = xa;
+            py[0][j] = ya;
+            px[1][j] = xb;
+            py[1][j] = yb;
+            px[2][j] = xc;
+            py[2][j] = yc;
+            lp[j] = l.lPrev;
+            L0[j] = l.L0;
+            lMin[j] = l.lMin;
+            lMax[j] = l.lMax;
+            // the angle's two atan2, one hinge at a time (inactive hinges: 0, unused)
+            t1[j] = l.active ? std::atan2(xa - xb, ya - yb) : Real(0);
+            t3[j] = l.active ? std::atan2(xc - xb, yc - yb) : Real(0);
+        }
+        for (int j = 0; j < m; ++j) { // the angle, the gate, the rate and the deformation, wrapped
+            std::int32_t o1, o2, o3;
+            Real t = xWrap(t3[j] - t1[j], o1);
+            const bool g = (act[j] != 0) & qLessEq(Real(lMin[j]), t) & qLess(t, Real(lMax[j])) & (t != 0);
+            th[j] = t;
+            in[j] = g;
+            rate[j] = xWrap(t - lp[j], o2);
+            e[j] = xWrap(t - L0[j], o3);
+            ok[j] = o1 & o2 & o3;
+        }
+        for (int j = 0; j < m; ++j) { // std::fmod where xWrap cannot stand in for it
+            if (ok[j] || !act[j])
+                continue;
+            const Real t = law::wrapAngle(t3[j] - t1[j]);
+            th[j] = t;
+            in[j] = qLessEq(Real(lMin[j]), t) & qLess(t, Real(lMax[j])) & (t != 0);
+            rate[j] = law::wrapAngle(t - lp[j]);
+            e[j] = law::wrapAngle(t - L0[j]);
+        }
+        for (int j = 0; j < m; ++j) {
+            if (!in[j])
+                e[j] = 0; // (outside the gate no power is needed)
+            anyLife |= life[j] & in[j];
+        }
+        for (int j = 0; j < m; ++j) { // the arms' lengths (pmpd's sqrt(dy*dy + dx*dx)) and rates
+            const Real q1x = px[0][j] - px[1][j], q1y = py[0][j] - py[1][j];
+            const Real q3x = px[2][j] - px[1][j], q3y = py[2][j] - py[1][j];
+            const Real l1 = std::sqrt(q1y * q1y + q1x * q1x);
+            const Real l3 = std::sqrt(q3y * q3y + q3x * q3x);
+            r1[j] = l1;
+            r3[j] = l3;
+            if (Velocity) { // d/dt atan2(dx, dy) = (dy dvx - dx dvy) / r^2, per arm
+                const int a = A[j], b = B[j], c = Cm[j];
+                const Real w1x = v0[a] - v0[b], w1y = v1[a] - v1[b];
+                const Real w3x = v0[c] - v0[b], w3y = v1[c] - v1[b];
+                const Real s1 = (q1y * w1x - q1x * w1y) / (l1 * l1);
+                const Real s3 = (q3y * w3x - q3x * w3y) / (l3 * l3);
+                rate[j] = blend(l3 != 0, s3, Real(0)) - blend(l1 != 0, s1, Real(0));
+            }
+        }
+        xFastPowers<Real>(m, e, pw, mag, ok);
+        for (int j = 0; j < m; ++j)
+            if (in[j] && !ok[j])
+                mag[j] = static_cast<Real>(
+                    std::pow(static_cast<double>(e[j] > 0 ? e[j] : -e[j]), static_cast<double>(pw[j])));
+        for (int j = 0; j < m; ++j) { // the torque and its bound
+            const Real km = Real(K[j]) * mag[j];
+            Real f = D[j] * rate[j] + blend(qGreater(e[j], Real(0)), km, -km);
+            const float fm = fMax[j];
+            const Real cl = blend(qGreater(f, Real(fm)), Real(fm), blend(qLess(f, Real(-fm)), Real(-fm), f));
+            F[j] = blend(qGreater(fm, 0.f), cl, f);
+        }
+        if (anyLife) // breaking and creep (Network::linkLife), on the angle and the torque
+            for (int j = 0; j < m; ++j) {
+                if (!(life[j] && in[j]))
+                    continue;
+                XLinkT<Real>& l = p.links[idx[j]];
+                const Real t = th[j], f = F[j];
+                if ((l.breakLength > 0.f && std::fabs(t) > l.breakLength)
+                    || (l.breakForce > 0.f && std::fabs(f) > l.breakForce)) {
+                    l.active = 0;
+                    l.broken = 1;
+                    p.broke[idx[j]] = 1;
+                    ++*p.brokeCount;
+                    in[j] = 0; // its torque: 0, no share
+                    continue;
+                }
+                if (l.creep != 0.f && (!(l.plastic > 0.f) || std::fabs(f) > l.plastic)) {
+                    const Real cr = p.lifeWeight == 1 ? Real(l.creep) : l.creep * p.lifeWeight;
+                    l.L0 = float(l.L0 + cr * (t - l.L0));
+                }
+            }
+        const int s1 = p.slot0 + c0, s3 = p.slot0 + p.n + c0;
+        Real* __restrict a0 = p.shareA[0] + s1; // arm 1: a's shares; b's at b0, b1
+        Real* __restrict a1 = p.shareA[1] + s1;
+        Real* __restrict b0 = p.shareB[0] + s1;
+        Real* __restrict b1 = p.shareB[1] + s1;
+        Real* __restrict c0s = p.shareA[0] + s3; // arm 3: c's shares; b's at d0, d1
+        Real* __restrict c1s = p.shareA[1] + s3;
+        Real* __restrict d0 = p.shareB[0] + s3;
+        Real* __restrict d1 = p.shareB[1] + s3;
+        for (int j = 0; j < m; ++j) {
+            const Real tau = F[j], l1 = r1[j], l3 = r3[j];
+            const Real xb = px[1][j], yb = py[1][j];
+            const bool live1 = (in[j] != 0) & (l1 != 0), live3 = (in[j] != 0) & (l3 != 0);
+            const Real g1 = (tau / l1) / l1, g3 = (tau / l3) / l3;
+            const Real f1x = g1 * (py[0][j] - yb), f1y = g1 * (xb - px[0][j]);
+            const Real f3x = g3 * (py[2][j] - yb), f3y = g3 * (xb - px[2][j]);
+            a0[j] = blend(live1, f1x, -Real(0));
+            a1[j] = blend(live1, f1y, -Real(0));
+            b0[j] = blend(live1, -f1x, -Real(0)); // f[b] -= g (..) is f[b] + (-(g (..))), exactly
+            b1[j] = blend(live1, -f1y, -Real(0));
+            c0s[j] = blend(live3, -f3x, -Real(0));
+            c1s[j] = blend(live3, -f3y, -Real(0));
+            d0[j] = blend(live3, f3x, -Real(0));
+            d1[j] = blend(live3, f3y, -Real(0));
+        }
+        for (int j = 0; j < m; ++j) { // angle and torque, of the active hinges
+            if (!act[j])
+                continue;
+            XLinkT<Real>& l = p.links[idx[j]];
+            l.lPrev = th[j];
+            l.force = in[j] ? F[j] : Real(0);
+        }
+    }
+}
+
 template <int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void xPassLaw(LawKind law, const XPassArgs<Dim, Real>& p) {
     switch (law) {
     case LawKind::Table: return xPass<int(LawKind::Table), Dim, Real, Velocity>(p);
@@ -332,7 +509,11 @@ template <int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void xPassLaw
     case LawKind::Bow: return xPass<int(LawKind::Bow), Dim, Real, Velocity>(p);
     case LawKind::Clipped: return xPass<int(LawKind::Clipped), Dim, Real, Velocity>(p);
     case LawKind::Saturating: return xPass<int(LawKind::Saturating), Dim, Real, Velocity>(p);
-    default: return; // hinges: Network's scalar loop
+    case LawKind::Hinge:
+        if constexpr (Dim == 2)
+            xHingePass<Real, Velocity>(p);
+        return; // (hinges exist only in 2D)
+    default: return;
     }
 }
 

@@ -110,6 +110,7 @@ struct Setup {
     int substeps;
     bool string = false;
     bool chains = false; // chain runs among random links (buildRandom)
+    bool hinges = false; // 2D: hinges among the random xlinks (addRandomX)
 };
 
 // Random NLlinks with Pow 1, 1.5 and 3 (and a few others), gates that cut some of them
@@ -149,22 +150,24 @@ mss::Capacity capacityFor(int masses, int links, int nlLinks, int xLinks = 0) {
 const float kTableK[8] = { 0.f, 0.1f, 0.25f, 0.5f, 0.6f, 0.65f, 0.9f, 1.2f };
 const float kTableD[5] = { 0.f, 0.3f, 0.5f, 0.55f, 0.6f };
 
-// Random xlinks of every law the kernel takes (all but the hinge), each with its law's
-// parameters (p[0], p[1], TLink's factors) and the common options on some of them: a gate
-// that cuts them off part of the time, the damper's offset, a force bound, creep with and
-// without a plasticity threshold, breaking on length or force (so links break while
-// running), inactive links, links from a mass to itself (L = 0).
+// Random xlinks of every law, each with its law's parameters (p[0], p[1], TLink's
+// factors) and the common options on some of them: a gate that cuts them off part of the
+// time, the damper's offset, a force bound, creep with and without a plasticity
+// threshold, breaking on length or force (so links break while running), inactive links,
+// links from a mass to itself (L = 0). hinges (2D): hinges too, about 2 in 9, some with
+// their outer masses the same (a = c) or an arm of length 0, gates on the angle.
 template <int Dim, typename Real> void addRandomX(mss::Network<Dim, Real>& net, std::mt19937& rng, int masses,
-                                                  int count) {
+                                                  int count, bool hinges = false) {
     static const float kPows[] = { 1.f, 1.5f, 3.f, 2.f, 0.5f, 1.25f };
-    static const mss::LawKind kLaws[] = { mss::LawKind::Table, mss::LawKind::Power,   mss::LawKind::TLink,
-                                          mss::LawKind::Pluck, mss::LawKind::Bow,     mss::LawKind::Clipped,
-                                          mss::LawKind::Saturating };
+    static const mss::LawKind kLaws[] = { mss::LawKind::Table,   mss::LawKind::Power,   mss::LawKind::TLink,
+                                          mss::LawKind::Pluck,   mss::LawKind::Bow,     mss::LawKind::Clipped,
+                                          mss::LawKind::Saturating, mss::LawKind::Hinge, mss::LawKind::Hinge };
+    const unsigned laws = hinges && Dim == 2 ? 9u : 7u;
     std::uniform_real_distribution<float> u(0.f, 1.f);
     std::uniform_int_distribution<int> any(0, masses - 1);
     for (int j = 0; j < count; ++j) {
         typename mss::Network<Dim, Real>::XLinkType l {};
-        const mss::LawKind law = kLaws[rng() % 7];
+        const mss::LawKind law = kLaws[rng() % laws];
         l.kind = int(law);
         l.a = any(rng);
         l.b = j % 13 == 5 ? l.a : any(rng);
@@ -207,6 +210,23 @@ template <int Dim, typename Real> void addRandomX(mss::Network<Dim, Real>& net, 
             l.p[1] = rng() % 2 ? 0.03f : 0.f;
             break;
         case mss::LawKind::Saturating: l.fMax = rng() % 3 ? 0.01f + 0.05f * u(rng) : 0.f; break;
+        case mss::LawKind::Hinge: // angular spring at b between arms a - b and c - b
+            if (l.b == l.a)
+                l.b = (l.a + 1) % masses;
+            l.c = j % 7 == 3 ? l.a : any(rng); // a = c: both arms on one mass
+            if (l.c == l.b)
+                l.c = (l.b + 2) % masses;
+            l.K = 0.001f * u(rng); // gentle, bounded: an arm can be short, and g = tau / r^2
+            l.D = 0.001f * u(rng);
+            l.fMax = 0.001f;
+            l.L0 = 3.f * (2.f * u(rng) - 1.f); // rest angle
+            l.lMin = -4.f; // the hinge command's gate
+            l.lMax = 4.f;
+            if (rng() % 3 == 0) { // a gate on the angle that cuts it off part of the time
+                l.lMin = -0.5f - 2.f * u(rng);
+                l.lMax = 0.5f + 2.f * u(rng);
+            }
+            break;
         default: break;
         }
         if (rng() % 4 == 0)
@@ -239,7 +259,7 @@ template <int Dim, typename Real> void buildModel(mss::Network<Dim, Real>& n, st
         n.bindTable(n.addTable(1.f), kTableD, 5, 1);
     }
     std::mt19937 xr(seed * 104729u);
-    addRandomX(n, xr, masses, nx);
+    addRandomX(n, xr, masses, nx, setup.hinges);
     n.setStepOrder(setup.order);
     n.setScheme(setup.scheme, setup.substeps);
 }
@@ -701,7 +721,7 @@ template <int Dim, typename Real> void compareXKernels(std::uint32_t seed, const
             all([&](mss::Network<Dim, Real>& n) {
                 std::mt19937 rng(editSeed);
                 if (n.numXLinks() + 6 <= cap)
-                    addRandomX(n, rng, masses, 6);
+                    addRandomX(n, rng, masses, 6, setup.hinges);
                 const int x = int(rng() % n.numXLinks());
                 n.removeXLink(x);
                 const int y = int(rng() % n.numXLinks()), m1 = int(rng() % masses), m2 = int(rng() % masses);
@@ -786,37 +806,214 @@ TYPED_TEST(XLinkKernel, StringWithXLinksMatchesScalarLoop) {
     expectEveryLaw<TypeParam::kDim, typename TypeParam::Real>(5u, kString, 0, 0);
 }
 
-// A 2D network with a hinge takes the scalar loop for all its xlinks (the kernel has no
-// hinge): the same samples, and the kernel comes back when the hinge is deleted.
-TEST(XLinkKernel, HingeKeepsScalarLoopThenKernelReturns) {
-    Net<2, float> ref(capacityFor(56, 400, 400, 400), Kernel::Scalar), ker(capacityFor(56, 400, 400, 400), Kernel::Sse2);
-    for (auto* n : { &ref.net, &ker.net }) {
-        buildModel(*n, 3u, kPmpd, 48, 60, 20, 80);
-        mss::XLink h {};
+template <int Dim, typename Real> typename mss::Network<Dim, Real>::XLinkType powerXLink(
+    const mss::Network<Dim, Real>& net, int a, int b, float K, float D, float L0) {
+    typename mss::Network<Dim, Real>::XLinkType l {};
+    l.kind = int(mss::LawKind::Power);
+    l.a = a;
+    l.b = b;
+    l.c = -1;
+    l.K = K;
+    l.D = D;
+    l.pow = 1.f;
+    l.L0 = L0;
+    l.lMin = mss::kDefaultMin;
+    l.lMax = mss::kDefaultMax;
+    l.active = 1;
+    l.lPrev = net.xLength(l);
+    return l;
+}
+
+// ---- hinges (pmpd2d, 2D) through the two-pass kernel (linkkernel::xHingePass) ----
+
+// Random 2D networks mixing hinges with every other law (and links, NLlinks), xlinks and
+// hinges added, deleted, reconnected and switched on and off while playing, the network
+// cleared and rebuilt: every kernel variant against the scalar loop, state, xlinks and the
+// queue of broken links, after each step; each law acts, hinges included.
+template <typename Real> void expectHinges(std::uint32_t seed, Setup setup, int linkCount, int nlCount) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed << ", scheme " << int(setup.scheme) << ", order "
+                                      << int(setup.order));
+    setup.hinges = true;
+    XCounts c;
+    compareXKernels<2, Real>(seed, setup, linkCount, nlCount, c);
+    EXPECT_GT(c.broken, 0);
+    EXPECT_GT(c.gatedOut, 50);
+    EXPECT_GT(c.gatedIn, 500);
+    for (mss::LawKind k : { mss::LawKind::Table, mss::LawKind::Power, mss::LawKind::TLink, mss::LawKind::Pluck,
+                            mss::LawKind::Bow, mss::LawKind::Clipped, mss::LawKind::Saturating, mss::LawKind::Hinge })
+        EXPECT_GT(c.laws[int(k)], 20) << "law " << int(k);
+}
+
+const Setup kForestRuth { mss::StepOrder::Audio, mss::Scheme::ForestRuth, 1 }; // Damping::Velocity, creep weighted
+const Setup kImplicit { mss::StepOrder::Audio, mss::Scheme::Implicit, 1 };
+
+template <typename Real> void everyHingeCase() {
+    for (std::uint32_t seed : { 1u, 2u })
+        expectHinges<Real>(seed, kPmpd, 110, 60);
+    expectHinges<Real>(4u, kPmpd, 0, 0); // xlinks alone
+    expectHinges<Real>(7u, kControl, 110, 60);
+    expectHinges<Real>(11u, kVerlet, 110, 60);
+    expectHinges<Real>(13u, kForestRuth, 110, 60);
+    expectHinges<Real>(17u, kImplicit, 110, 60);
+    expectHinges<Real>(5u, kString, 0, 0);
+}
+
+TEST(XLinkKernel, HingesMatchScalarLoopFloat) { everyHingeCase<float>(); }
+TEST(XLinkKernel, HingesMatchScalarLoopDouble) { everyHingeCase<double>(); }
+
+// The kernel takes a network with hinges (before, every xlink of such a network took the
+// scalar loop): hinges at their edge cases, an angle of exactly 0 (three masses in a row,
+// the gate's th != 0), an arm of length 0 (a on b), a = c, an inactive hinge, a hinge that
+// breaks (its angle past breakLength), a hinge whose torque is bounded, next to other
+// xlinks on the same masses; the same samples as the scalar loop, before and after hinges
+// are deleted and added while playing.
+template <typename Real> void hingesTakeTheKernel() {
+    using X = typename mss::Network<2, Real>::XLinkType;
+    std::vector<Kernel> kernels = { Kernel::Sse2 };
+    if (mss::linkkernel::supported(Kernel::Avx2))
+        kernels.push_back(Kernel::Avx2);
+    const mss::Capacity cap = capacityFor(16, 16, 16, 40);
+    Net<2, Real> ref(cap, Kernel::Scalar);
+    std::vector<std::unique_ptr<Net<2, Real>>> nets;
+    for (Kernel k : kernels)
+        nets.emplace_back(new Net<2, Real>(cap, k));
+    auto all = [&](auto fn) {
+        fn(ref.net);
+        for (auto& n : nets)
+            fn(n->net);
+    };
+    auto hinge = [](const mss::Network<2, Real>& n, int a, int b, int c, float K, float D) {
+        X h {};
         h.kind = int(mss::LawKind::Hinge);
-        h.a = 1;
-        h.b = 2;
-        h.c = 3;
-        h.K = 0.01f;
+        h.a = a;
+        h.b = b;
+        h.c = c;
+        h.K = K;
+        h.D = D;
         h.pow = 1.f;
-        h.lMin = -10.f;
-        h.lMax = 10.f;
+        h.lMin = -4.f;
+        h.lMax = 4.f;
         h.active = 1;
-        h.lPrev = n->xLength(h);
-        ASSERT_GE(n->addXLink(h), 0);
+        h.lPrev = h.L0 = float(n.xLength(h));
+        return h;
+    };
+    all([&](mss::Network<2, Real>& n) {
+        const float xy[10][2] = { { 0, 0 }, { 1, 0 }, { 2, 0 }, { 1, 1 }, { 0.5f, 2 },
+                                  { 1, 0 }, { 3, 1 }, { 2, 2.5f }, { -1, 1 }, { 0, -1 } };
+        for (int m = 0; m < 10; ++m) {
+            float x[3] = { xy[m][0], xy[m][1], 0 };
+            n.addMass(m == 9 ? 0.f : 1.f + 0.1f * float(m), x, 0.001f);
+        }
+        n.addXLink(powerXLink(n, 0, 3, 0.01f, 0.001f, 0.8f));
+        X h0 = hinge(n, 0, 1, 2, 0.02f, 0.01f); // masses 0, 1, 2 in a row: the angle is pi, not 0
+        h0.L0 = 2.5f;
+        n.addXLink(h0);
+        X h1 = hinge(n, 2, 1, 0, 0.01f, 0.f); // 2, 1, 0 in a row the other way
+        n.addXLink(h1);
+        X z = hinge(n, 0, 1, 2, 0.01f, 0.f); // a = c side: 5 sits on 1 (an arm of length 0)
+        z.a = 5;
+        z.lPrev = float(n.xLength(z));
+        n.addXLink(z);
+        X same = hinge(n, 3, 1, 3, 0.01f, 0.f); // a = c: the angle 0, gated off
+        n.addXLink(same);
+        X bent = hinge(n, 4, 3, 6, 0.03f, 0.005f);
+        bent.L0 = bent.L0 + 0.7f;
+        bent.fMax = 0.004f; // bounded torque
+        n.addXLink(bent);
+        X off = hinge(n, 7, 6, 8, 0.05f, 0.f);
+        off.active = 0;
+        n.addXLink(off);
+        X brk = hinge(n, 8, 0, 7, 0.02f, 0.f);
+        brk.L0 = brk.L0 - 1.f;
+        brk.breakForce = 0.01f; // its torque, 0.02, breaks it at the first step
+        n.addXLink(brk);
+        X pw = hinge(n, 6, 7, 4, 0.02f, 0.002f);
+        pw.pow = 1.5f;
+        pw.L0 = pw.L0 - 0.5f;
+        pw.creep = 0.01f;
+        n.addXLink(pw);
+        n.addXLink(powerXLink(n, 1, 3, 0.02f, 0.001f, 0.9f)); // on hinge 0's middle mass
+        n.addLink(2, 9, 0.01f, 0.001f, 2.f, n.currentLength(2, 9));
+        n.addNLLink(3, 4, 0.01f, 0.f, 1.5f, 1.f, mss::kDefaultMin, mss::kDefaultMax, n.currentLength(3, 4));
+    });
+    for (auto& n : nets) {
+        EXPECT_TRUE(n->net.xLinksTwoPass()) << "the kernel takes a network with hinges";
     }
+    EXPECT_FALSE(ref.net.xLinksTwoPass());
     static const float kZero = 0.f;
     mss::Signal silence { &kZero, 0 };
-    for (int step = 0; step < 600; ++step) {
-        if (step == 300)
-            for (auto* n : { &ref.net, &ker.net })
-                n->removeXLink(n->numXLinks() - 1);
-        ref.net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
-        ker.net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
-        ASSERT_TRUE(sameState(ref.net, ker.net)) << step;
-        ASSERT_TRUE(sameXLinks(ref.net, ker.net)) << step;
+    int broke = 0;
+    for (int step = 0; step < 900; ++step) {
+        if (step == 300) // delLink of a hinge and of a power link, a hinge added
+            all([&](mss::Network<2, Real>& n) {
+                n.removeXLink(2);
+                n.removeXLink(0);
+                n.addXLink(hinge(n, 9, 2, 4, 0.01f, 0.002f));
+            });
+        if (step == 600) // the inactive hinge switched on
+            all([&](mss::Network<2, Real>& n) { n.setXActive(4, true); });
+        all([&](mss::Network<2, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
+        int want[64], got[64];
+        const int nw = ref.net.takeBroken(want, 64);
+        broke += nw;
+        for (std::size_t v = 0; v < nets.size(); ++v) {
+            ASSERT_TRUE(sameState(ref.net, nets[v]->net)) << "kernel " << int(kernels[v]) << ", step " << step;
+            ASSERT_TRUE(sameXLinks(ref.net, nets[v]->net)) << "kernel " << int(kernels[v]) << ", step " << step;
+            ASSERT_TRUE(nets[v]->net.xLinksTwoPass());
+            ASSERT_EQ(nets[v]->net.takeBroken(got, 64), nw);
+            for (int j = 0; j < nw; ++j) {
+                ASSERT_EQ(want[j], got[j]);
+            }
+        }
     }
+    EXPECT_EQ(broke, 1) << "the hinge with a breaking angle broke";
+    EXPECT_TRUE(movingAndFinite(ref.net));
+    int acting = 0;
+    for (int i = 0; i < ref.net.numXLinks(); ++i)
+        acting += ref.net.xlink(i).kind == int(mss::LawKind::Hinge) && ref.net.xlink(i).force != 0;
+    EXPECT_GE(acting, 3) << "hinges act";
 }
+
+// The hinge kernel's wrap (linkkernel::xWrap, fmod's exact cases without std::fmod) is
+// law::wrapAngle (pmpd2d's fmodf wrap) bit for bit wherever it says so, and says so for
+// every argument a hinge gives it (|a| < 2.5 pi); the edges: +-pi', +-3 pi', 0, -0, the
+// largest values it takes, inf and NaN (std::fmod).
+template <typename Real> void expectWrapIsWrapAngle() {
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<double> u(-1., 1.);
+    const Real pi = Real(3.1415926f);
+    std::vector<Real> args = { Real(0), -Real(0), pi, -pi, 3 * pi, -3 * pi, 2 * pi, -2 * pi, 4 * pi, -4 * pi,
+                               Real(HUGE_VAL), -Real(HUGE_VAL), Real(NAN), Real(1e-40), -Real(1e-40) };
+    for (Real b : { pi, 3 * pi, -pi, -3 * pi, 2 * pi, -2 * pi }) // around the edges, ulp by ulp
+        for (int k = 0; k < 8; ++k) {
+            args.push_back(b);
+            args.push_back(-b);
+            b = std::nextafter(b, Real(0));
+        }
+    for (int j = 0; j < 2000000; ++j)
+        args.push_back(Real(u(rng) * (j % 4 == 0 ? 20. : 3. * 3.1415926)));
+    long differ = 0, fallback = 0;
+    for (Real a : args) {
+        std::int32_t ok;
+        const Real got = mss::linkkernel::xWrap(a, ok), want = mss::law::wrapAngle(a);
+        if (!ok) {
+            ++fallback;
+            EXPECT_FALSE(std::fabs(a) < Real(2.5) * pi) << a;
+            continue;
+        }
+        differ += std::memcmp(&got, &want, sizeof got) != 0;
+    }
+    EXPECT_EQ(differ, 0);
+    EXPECT_GT(fallback, 3); // inf, NaN, the large ones
+}
+
+TEST(XLinkKernel, HingeWrapIsWrapAngle) {
+    expectWrapIsWrapAngle<float>();
+    expectWrapIsWrapAngle<double>();
+}
+
+TEST(XLinkKernel, KernelTakesHingesFloat) { hingesTakeTheKernel<float>(); }
+TEST(XLinkKernel, KernelTakesHingesDouble) { hingesTakeTheKernel<double>(); }
 
 // ---- live structure (issue 16 item 2): edits while playing ----
 //
@@ -853,24 +1050,6 @@ template <int Dim, typename Real> void copyBuiltAtOnce(const mss::Network<Dim, R
     }
     for (int i = 0; i < from.numXLinks(); ++i)
         to.addXLink(from.xlink(i));
-}
-
-template <int Dim, typename Real> typename mss::Network<Dim, Real>::XLinkType powerXLink(
-    const mss::Network<Dim, Real>& net, int a, int b, float K, float D, float L0) {
-    typename mss::Network<Dim, Real>::XLinkType l {};
-    l.kind = int(mss::LawKind::Power);
-    l.a = a;
-    l.b = b;
-    l.c = -1;
-    l.K = K;
-    l.D = D;
-    l.pow = 1.f;
-    l.L0 = L0;
-    l.lMin = mss::kDefaultMin;
-    l.lMax = mss::kDefaultMax;
-    l.active = 1;
-    l.lPrev = net.xLength(l);
-    return l;
 }
 
 template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, const Setup& setup, int bigMasses = 0) {
@@ -939,7 +1118,7 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
                          // reconnected (setEnd), one switched on or off (setActive)
                     const int a = int(rng() % nm), b = int(rng() % nm);
                     n.addXLink(powerXLink(n, a, b, 0.01f, 0.f, 0.3f));
-                    addRandomX(n, rng, nm, 2);
+                    addRandomX(n, rng, nm, 2, setup.hinges);
                     if (n.numXLinks() > 3) {
                         const int x = int(rng() % n.numXLinks());
                         if (!n.deletionBlocker(1, x) && n.removeXLink(x) && &n == &ref.net)
@@ -1005,6 +1184,17 @@ TYPED_TEST(LiveEdits, VelocityDampingMatchesScalarAndBuiltAtOnce) {
 
 TYPED_TEST(LiveEdits, StringEditedLiveMatchesScalarAndBuiltAtOnce) {
     compareLiveEdits<TypeParam::kDim, typename TypeParam::Real>(5u, kString);
+}
+
+// 2D with hinges among the xlinks added live (two arms each in the xlinks' incidence).
+TEST(LiveEdits, HingesEditedLiveMatchScalarAndBuiltAtOnce) {
+    ::Setup hinges = kPmpd;
+    hinges.hinges = true;
+    compareLiveEdits<2, float>(19u, hinges);
+    compareLiveEdits<2, double>(23u, hinges);
+    hinges = kVerlet;
+    hinges.hinges = true;
+    compareLiveEdits<2, float>(29u, hinges);
 }
 
 // Enough masses for many slices (rebuilt a budget per step over several steps, the

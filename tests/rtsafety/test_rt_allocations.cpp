@@ -668,11 +668,11 @@ template <typename Edits> void expectEditsWithoutHeapUse(int dim, mss_test::Pack
     EXPECT_TRUE(playing) << "the model plays through the edits";
 }
 
-// The xlinks' two-pass kernel (every law it takes: no hinge, so 2D takes it too) on a
-// model of 40 masses with 80 xlinks, some breaking (replied), creep on some, while xlinks
-// are added (pmpdLink, tLink), deleted (delLink, delMass), reconnected (setEnd), switched
-// off and on (setActive) and given a breaking length (setBreak) between calc calls: no
-// heap use.
+// The xlinks' two-pass kernel (every law; in 2D hinges too, through its hinge kernel and
+// two arms each in the incidence) on a model of 40 masses with 80 xlinks (2D: and 20
+// hinges), some breaking (replied), creep on some, while xlinks are added (pmpdLink,
+// tLink, 2D hinge), deleted (delLink, delMass), reconnected (setEnd), switched off and on
+// (setActive) and given a breaking length (setBreak) between calc calls: no heap use.
 TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
     namespace x = mss::format::rec::xLink;
     const int dim = GetParam();
@@ -697,12 +697,26 @@ TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
         if (i % 5 == 2)
             r[x::creep] = 0.001f;
         p.xlinks.push_back(r);
+        if (dim == 2 && i % 4 == 1) { // a hinge at mass i % masses between two others
+            auto h = mss_test::Packer::xlink(mss::LawKind::Hinge, float((i + 1) % masses), float(i % masses),
+                                             0.005f, 0.001f, 0.3f, 0.f, dim);
+            h[x::m3] = float((i * 3 + 7) % masses);
+            h[x::xLMin] = -4.f;
+            h[x::xLMax] = 4.f;
+            if (i % 12 == 5)
+                h[x::breakLength] = 2.5f; // some may break (an angle past 2.5)
+            if (i % 8 == 1)
+                h[x::creep] = 0.001f;
+            p.xlinks.push_back(h);
+        }
     }
     expectEditsWithoutHeapUse(dim, p, [&](FakeSynth& synth) {
         for (int round = 0; round < 6; ++round) {
             synth.command("pmpdLink", { float(round + 5), float(round + 11), 0.02f, 0.f, 1.5f });
             if (dim > 1)
                 synth.command("tLink", { float(round + 1), float(round + 20), 0.02f, 0.f, 1.f, 1.f, 1.f });
+            if (dim == 2)
+                synth.command("hinge", { float(round + 3), float(round + 14), float(round + 25), 0.01f, 0.001f });
             synth.calc(1);
             synth.command("setEnd", { float(round + 2), float(round + 3), float(round + 30) });
             synth.command("setActive", { float(round + 7) });
@@ -721,6 +735,7 @@ TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
             continue;
         }
         EXPECT_EQ(s.find("link"), std::string::npos) << "a link command refused: " << s;
+        EXPECT_EQ(s.find("hinge: "), std::string::npos) << "a hinge command refused: " << s;
     }
     EXPECT_GT(broke, 0) << "some xlinks broke";
 }
