@@ -47,6 +47,7 @@
 namespace {
 
 using mss::linkkernel::Kernel;
+using mss::linkkernel::Pass2;
 
 struct SceneSpec {
     std::string name;
@@ -164,7 +165,7 @@ Geometry makeGeometry(const SceneSpec& s) {
 template <int Dim> struct Net {
     std::vector<char> memory;
     mss::Network<Dim, float> net;
-    Net(const Geometry& g, Kernel kernel, bool withLinks) {
+    Net(const Geometry& g, Kernel kernel, bool withLinks, Pass2 pass2 = Pass2::Auto) {
         mss::Capacity cap;
         cap.masses = g.masses;
         (g.xLaw >= 0 ? cap.xLinks : g.nlPow > 0.f ? cap.nlLinks : cap.links) = int(g.links.size());
@@ -172,6 +173,7 @@ template <int Dim> struct Net {
         if (!net.init(memory.data(), memory.size(), cap))
             std::abort();
         net.setLinkKernel(kernel);
+        net.setPass2(pass2);
         for (int m = 0; m < g.masses; ++m)
             net.addMass(g.fixed[m] ? 0.f : 1.f, &g.x[std::size_t(m) * Dim]);
         static const mss::LawKind kLaws[] = { mss::LawKind::Power, mss::LawKind::Pluck, mss::LawKind::Clipped,
@@ -225,7 +227,8 @@ template <int Dim> double timeSteps(mss::Network<Dim, float>& net, int samples, 
 // Pass 1 and pass 2 alone, on a copy of the network's arrays, `samples` times each,
 // interleaved over reps; the least time of each (the least disturbed by other processes).
 struct PassTimes {
-    double pass1 = 1e30, pass2 = 1e30;
+    double pass1 = 1e30, pass2 = 1e30; // pass 2 from the lists
+    double scatter = 1e30, fused = 1e30; // pass 2 scattered in link order; pass 1 and the scatter fused
 };
 
 template <int Dim> PassTimes timePasses(const mss::Network<Dim, float>& net, Kernel k, int samples, int reps) {
@@ -295,6 +298,9 @@ template <int Dim> PassTimes timePasses(const mss::Network<Dim, float>& net, Ker
     q.sliceStart = sliceStart.data();
     q.width = width.data();
     q.rows = rows.data();
+    float* shares[Dim];
+    for (int c = 0; c < Dim; ++c)
+        shares[c] = share[c].data();
     PassTimes t;
     for (int r = 0; r < reps; ++r) {
         double t0 = bench::cpuSeconds();
@@ -304,8 +310,16 @@ template <int Dim> PassTimes timePasses(const mss::Network<Dim, float>& net, Ker
         for (int s = 0; s < samples; ++s)
             mss::linkkernel::accumulate<Dim, float>(k, q);
         double t2 = bench::cpuSeconds();
+        for (int s = 0; s < samples; ++s)
+            mss::linkkernel::scatterShares<Dim, float>(nl, a.data(), b.data(), nl, shares, q.f);
+        double t3 = bench::cpuSeconds();
+        for (int s = 0; s < samples; ++s)
+            mss::linkkernel::linkPassScatter<Dim, float, false>(k, p, q.f);
+        double t4 = bench::cpuSeconds();
+        t.fused = std::min(t.fused, t4 - t3);
         t.pass1 = std::min(t.pass1, t1 - t0);
         t.pass2 = std::min(t.pass2, t2 - t1);
+        t.scatter = std::min(t.scatter, t3 - t2);
     }
     return t;
 }
@@ -339,15 +353,18 @@ template <int Dim> void runScene(const SceneSpec& s, double work, int reps, bool
     std::vector<Kernel> kernels = { Kernel::Scalar, Kernel::Sse2 };
     if (mss::linkkernel::supported(Kernel::Avx2))
         kernels.push_back(Kernel::Avx2);
-    if (sweep) // the size sweep: the scalar loop and the best kernel
-        kernels = { Kernel::Scalar, mss::linkkernel::best() };
+    std::vector<Pass2> modes(kernels.size(), Pass2::Auto);
+    if (sweep) { // the size sweep: the scalar loop and the best kernel, pass 2 from the lists and scattered
+        kernels = { Kernel::Scalar, mss::linkkernel::best(), mss::linkkernel::best() };
+        modes = { Pass2::Auto, Pass2::Lists, Pass2::Scatter };
+    }
     auto perSample = [&](double t) { return 1e9 * t / double(samples); };
 
     // the masses alone, then every kernel, interleaved rep after rep, the least time of each
     Net<Dim> bare(g, Kernel::Sse2, false);
     std::vector<std::unique_ptr<Net<Dim>>> nets;
-    for (Kernel k : kernels)
-        nets.emplace_back(new Net<Dim>(g, k, true));
+    for (std::size_t v = 0; v < kernels.size(); ++v)
+        nets.emplace_back(new Net<Dim>(g, kernels[v], true, modes[v]));
     timeSteps(bare.net, samples / 4, 1); // warm-up, and builds the incidence lists
     for (auto& n : nets)
         timeSteps(n->net, samples / 4, 1);
@@ -366,15 +383,25 @@ template <int Dim> void runScene(const SceneSpec& s, double work, int reps, bool
         const char* same = !sameState(nets.front()->net, nets[v]->net) ? "NO"
                            : finite(nets[v]->net)                       ? "yes"
                                                                         : "yes (diverged)";
-        std::printf("| %s | %d | %d | %s | %.2f | %.2f | %.2fx | %s |", s.name.c_str(), nm, nl, kernelName(k), tk / nm,
+        // the kernel's name; in the sweep, its pass 2 (lists or scatter), "(auto)" on the one Auto takes
+        std::string name = kernelName(k);
+        if (k != Kernel::Scalar && modes[v] != Pass2::Auto)
+            name += std::string(modes[v] == Pass2::Scatter ? ", scatter" : ", lists")
+                    + ((modes[v] == Pass2::Scatter) == nets[v]->net.linkAutoScatters() ? " (auto)" : "");
+        std::printf("| %s | %d | %d | %s | %.2f | %.2f | %.2fx | %s |", s.name.c_str(), nm, nl, name.c_str(), tk / nm,
                     tk / nl, tScalar / tk, same);
         if (k == Kernel::Scalar || g.nlPow > 0.f || g.xLaw >= 0) { // (pass times: the linear links' kernel only)
             std::printf(" links %.2f, masses %.2f |\n", (tk - tMasses) / nl, tMasses / nm);
         } else {
             const PassTimes p = timePasses(nets[v]->net, k, samples, reps);
-            std::printf(" pass 1 %.2f, pass 2 %.2f, masses %.2f, rest %.2f |\n", perSample(p.pass1) / nl,
-                        perSample(p.pass2) / nl, tMasses / nm,
-                        (tk - tMasses - perSample(p.pass1) - perSample(p.pass2)) / nm);
+            if (nets[v]->net.linkPass2Scatters()) // both passes fused; the scatter alone, after pass 1, in brackets
+                std::printf(" passes 1 and 2 fused %.2f (pass 1 %.2f, then scatter %.2f), masses %.2f, rest %.2f |\n",
+                            perSample(p.fused) / nl, perSample(p.pass1) / nl, perSample(p.scatter) / nl,
+                            tMasses / nm, (tk - tMasses - perSample(p.fused)) / nm);
+            else
+                std::printf(" pass 1 %.2f, pass 2 %.2f, masses %.2f, rest %.2f |\n", perSample(p.pass1) / nl,
+                            perSample(p.pass2) / nl, tMasses / nm,
+                            (tk - tMasses - perSample(p.pass1) - perSample(p.pass2)) / nm);
         }
         std::fflush(stdout);
     }

@@ -144,19 +144,32 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
     }
 }
 
-// Links [s, s + n): gathered, or (Chain) a chain run from mass m0.
+// Links [s, s + n): gathered, or (Chain) a chain run from mass m0; their shares into
+// sa[k][0 .. n), sb[k][0 .. n).
 template <int Dim, typename Real, bool VelocityDamping, bool Chain>
-MSS_ALWAYS_INLINE void linkSegment(const PassArgs<Dim, Real>& p, int s, int n, int m0) {
+MSS_ALWAYS_INLINE void linkSegmentTo(const PassArgs<Dim, Real>& p, int s, int n, int m0, Real* const* sa,
+                                     Real* const* sb) {
     const int d = Dim == 3 ? 2 : Dim - 1; // in 2D the third axis's arrays are never touched
     if constexpr (Dim == 1)
         linkPass1D<Real, Chain>(n, p.a + s, p.b + s, p.x[0] + m0, p.v[0] + m0, p.K + s, p.D + s, p.L0 + s,
-                                p.lPrev + s, p.shareA[0] + s, p.shareB[0] + s);
+                                p.lPrev + s, sa[0], sb[0]);
     else
         linkPassND<Dim, Real, VelocityDamping, Chain>(
             n, p.a + s, p.b + s, p.x[0] + m0, p.x[1] + m0, p.x[d] + m0, p.v[0] + m0, p.v[1] + m0, p.v[d] + m0,
-            p.K + s, p.D + s, p.L0 + s, p.lPrev + s, p.shareA[0] + s, p.shareA[1] + s,
-            Dim == 3 ? p.shareA[d] + s : nullptr, p.shareB[0] + s, p.shareB[1] + s,
-            Dim == 3 ? p.shareB[d] + s : nullptr);
+            p.K + s, p.D + s, p.L0 + s, p.lPrev + s, sa[0], sa[1], Dim == 3 ? sa[d] : nullptr, sb[0], sb[1],
+            Dim == 3 ? sb[d] : nullptr);
+}
+
+// The same, the shares into their slots s .. s + n of p.shareA and p.shareB.
+template <int Dim, typename Real, bool VelocityDamping, bool Chain>
+MSS_ALWAYS_INLINE void linkSegment(const PassArgs<Dim, Real>& p, int s, int n, int m0) {
+    Real* sa[Dim];
+    Real* sb[Dim];
+    for (int k = 0; k < Dim; ++k) {
+        sa[k] = p.shareA[k] + s;
+        sb[k] = p.shareB[k] + s;
+    }
+    linkSegmentTo<Dim, Real, VelocityDamping, Chain>(p, s, n, m0, sa, sb);
 }
 
 template <int Dim, typename Real, bool VelocityDamping>
@@ -578,6 +591,141 @@ template <int Dim, typename Real> void accumulate(Kernel k, const AccumArgs<Dim,
     accumulateSse2<Dim, Real>(p);
 }
 
+// ---- pass 2 in link order, for masses numbered in an arbitrary order (issue 16 item 4) ----
+//
+// The lists read the shares of consecutive masses; when the masses' numbering follows
+// the links (the builders' grid order) those reads are a few streams the prefetchers
+// follow, but in an arbitrary order they are random reads over all the shares (2 per
+// link and axis: 2.3 MB for a 32^3 lattice in float, out of L2). Scatter instead adds
+// each link's shares to its masses' forces one link at a time in link order, a's share
+// then b's: the scalar loop's order, in which each mass's shares also come in link order,
+// so every sum is the lists' (and pmpd's) and the samples are the same. It reads the
+// shares sequentially and updates the forces at random, over the masses' force arrays
+// alone (masses x Dim: 0.4 MB at 32^3), axis by axis (one axis's array at a time).
+enum class Pass2 : int { Auto = 0, Lists = 1, Scatter = 2 };
+
+// Consecutive links on the same mass a (a grid's links are made point by point: 2 or 3
+// in a row from each mass) keep a's force in a register through their run instead of a
+// store and a load per link (a chain through memory, store to load, that bound the plain
+// loop): a's sum is still f + s1 + s2 + .. in link order, a b share on a itself (a
+// self-link) joins it in its place, and the other b shares go to memory in link order.
+template <int Dim, typename Real>
+MSS_ALWAYS_INLINE void scatterRuns(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B,
+                                   const Real* const* share, const int off, Real* const* force) {
+    const Real* __restrict sa0 = share[0];
+    const Real* __restrict sa1 = share[Dim > 1 ? 1 : 0];
+    const Real* __restrict sa2 = share[Dim - 1];
+    Real* __restrict f0 = force[0];
+    Real* __restrict f1 = force[Dim > 1 ? 1 : 0];
+    Real* __restrict f2 = force[Dim - 1];
+    int i = 0;
+    while (i < n) {
+        const int a = A[i];
+        Real g0 = f0[a], g1 = Dim > 1 ? f1[a] : Real(0), g2 = Dim > 2 ? f2[a] : Real(0);
+        do {
+            const int b = B[i];
+            g0 += sa0[i];
+            if (Dim > 1)
+                g1 += sa1[i];
+            if (Dim > 2)
+                g2 += sa2[i];
+            if (b == a) {
+                g0 += sa0[off + i];
+                if (Dim > 1)
+                    g1 += sa1[off + i];
+                if (Dim > 2)
+                    g2 += sa2[off + i];
+            } else {
+                f0[b] += sa0[off + i];
+                if (Dim > 1)
+                    f1[b] += sa1[off + i];
+                if (Dim > 2)
+                    f2[b] += sa2[off + i];
+            }
+            ++i;
+        } while (i < n && A[i] == a);
+        f0[a] = g0;
+        if (Dim > 1)
+            f1[a] = g1;
+        if (Dim > 2)
+            f2[a] = g2;
+    }
+}
+
+// Links [0, n), slots i (a's share) and off + i (b's) of share[k].
+template <int Dim, typename Real>
+void scatterShares(int n, const std::int32_t* A, const std::int32_t* B, int off, Real* const* share, Real* const* f) {
+    scatterRuns<Dim, Real>(n, A, B, share, off, f);
+}
+
+// Pass 1 and the scatter fused, for the masses in an arbitrary order: pass 1 (the same
+// SIMD loops, chain runs included) kScatterChunk links at a time into a buffer that stays
+// in L1, each chunk's shares then scattered (scatterRuns) before the next chunk, so the
+// shares never go to memory. The chunks go in link order: each mass's sum is the same.
+// p.shareA and p.shareB are not written.
+constexpr int kScatterChunk = 128;
+
+template <int Dim, typename Real, bool VelocityDamping, bool Chain>
+MSS_ALWAYS_INLINE void fusedSegment(const PassArgs<Dim, Real>& p, int s, int n, int m0, Real* const* force) {
+    alignas(64) Real buf[Dim][2 * kScatterChunk];
+    Real* sa[Dim];
+    Real* sb[Dim];
+    const Real* sh[Dim];
+    for (int k = 0; k < Dim; ++k) {
+        sa[k] = buf[k];
+        sb[k] = buf[k] + kScatterChunk;
+        sh[k] = buf[k];
+    }
+    for (int c = 0; c < n; c += kScatterChunk) {
+        const int len = n - c < kScatterChunk ? n - c : kScatterChunk;
+        linkSegmentTo<Dim, Real, VelocityDamping, Chain>(p, s + c, len, Chain ? m0 + c : 0, sa, sb);
+        scatterRuns<Dim, Real>(len, p.a + s + c, p.b + s + c, sh, kScatterChunk, force);
+    }
+}
+
+template <int Dim, typename Real, bool VelocityDamping>
+MSS_ALWAYS_INLINE void linkPassScatter(const PassArgs<Dim, Real>& p, Real* const* force) {
+    int i = 0;
+    for (int r = 0; r < p.runs; ++r) {
+        const int s = p.runStart[r], n = p.runLen[r];
+        if (s > i)
+            fusedSegment<Dim, Real, VelocityDamping, false>(p, i, s - i, 0, force);
+        fusedSegment<Dim, Real, VelocityDamping, true>(p, s, n, p.a[s], force);
+        i = s + n;
+    }
+    if (p.n > i)
+        fusedSegment<Dim, Real, VelocityDamping, false>(p, i, p.n - i, 0, force);
+}
+
+template <int Dim, typename Real, bool VelocityDamping>
+void linkPassScatterSse2(const PassArgs<Dim, Real>& p, Real* const* force) {
+    linkPassScatter<Dim, Real, VelocityDamping>(p, force);
+}
+
+#if MSS_LINK_X86_DISPATCH
+template <int Dim, typename Real, bool VelocityDamping>
+__attribute__((target("avx2"))) void linkPassScatterAvx2(const PassArgs<Dim, Real>& p, Real* const* force) {
+    linkPassScatter<Dim, Real, VelocityDamping>(p, force);
+}
+#endif
+
+template <int Dim, typename Real, bool VelocityDamping>
+void linkPassScatter(Kernel k, const PassArgs<Dim, Real>& p, Real* const* force) {
+#if MSS_LINK_X86_DISPATCH
+    if (k == Kernel::Avx2)
+        return linkPassScatterAvx2<Dim, Real, VelocityDamping>(p, force);
+#endif
+    (void)k;
+    linkPassScatterSse2<Dim, Real, VelocityDamping>(p, force);
+}
+
+// How far, in links, the j-th shares of two consecutive masses may be apart for a read
+// of the lists to count as near (the grid orders' lists: 1 to 3 links apart).
+constexpr int kNearLinks = 32;
+// The shares' size past which pass 2 scatters when the order is poor: 1 MiB, one core's
+// L2 on the machine measured (AMD EPYC, Zen 4 class).
+constexpr std::size_t kScatterBytes = std::size_t(1) << 20;
+
 // Slice c of the lists of masses (its 8 masses m0 = 8c ..), its rows from rows[pos];
 // returns the position after them. A slice whose padding would more than double it gets
 // width -1 (the lists) and no rows.
@@ -700,6 +848,8 @@ struct Incidence {
     int links = 0;     // links the lists cover; the others are the tail
     int sliceFrom = 0; // slices [sliceFrom, masses / kLanes) are -1 and being rebuilt
     bool valid = false;
+    bool poorOrder = false; // the lists' reads are mostly far apart (measureOrder)
+    bool scatter = false;   // poorOrder, and the shares out of L2: pass 2 scatters (Pass2::Auto)
 
     // The lists' memory for up to `maxMasses` masses and `maxLinks` links, from the
     // network's arena (its counting pass and its allocation alike).
@@ -720,6 +870,30 @@ struct Incidence {
         masses = links = sliceFrom = runs = 0;
         start[0] = 0;
         valid = true;
+        poorOrder = scatter = false;
+    }
+
+    // After a merge, whether the masses' order is poor for the lists: the j-th entries of
+    // consecutive masses' lists more than kNearLinks links apart for more than a quarter
+    // of the pairs compared (an arbitrary numbering: nearly all; the grid orders: about
+    // one row's end in W). O(entries), as the merge. off: the b shares' slot offset;
+    // shareBytes: the bytes of one entry's shares (Dim values). Scatter when the order is
+    // poor and the shares are more than kScatterBytes: below that the lists' gathers hit
+    // L2 and their SIMD sums are faster (bench/REPORT.md, the size sweep).
+    void measureOrder(int off, std::size_t shareBytes) {
+        long compared = 0, far = 0;
+        for (int m = 1; m < masses; ++m) {
+            const int s0 = start[m - 1], s1 = start[m];
+            const int d0 = s1 - s0, d1 = start[m + 1] - s1, d = d0 < d1 ? d0 : d1;
+            for (int j = 0; j < d; ++j) {
+                const int p = inc[s0 + j], q = inc[s1 + j];
+                const int lp = p < off ? p : p - off, lq = q < off ? q : q - off;
+                far += (lq - lp > kNearLinks || lp - lq > kNearLinks) ? 1 : 0;
+            }
+            compared += d;
+        }
+        poorOrder = 4 * far > compared;
+        scatter = poorOrder && std::size_t(start[masses]) * shareBytes > kScatterBytes;
     }
 
     int slices() const { return masses / kLanes; }

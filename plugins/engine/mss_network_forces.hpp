@@ -54,6 +54,16 @@ public:
     // instruction set by default) or Scalar, the one-link-at-a-time loop. Same samples.
     void setLinkKernel(linkkernel::Kernel k) { mLinkKernel = linkkernel::supported(k) ? k : linkkernel::Kernel::Sse2; }
     linkkernel::Kernel linkKernel() const { return mLinkKernel; }
+    // How pass 2 of the links' and NLlinks' kernels adds the shares: Auto (the default)
+    // reads the incidence lists, or scatters in link order when the masses' numbering is
+    // poor for the lists (linkkernel::Incidence::measureOrder, at each merge); Lists and
+    // Scatter force one way (the tests and the benchmark). Same samples every way.
+    void setPass2(linkkernel::Pass2 p) { mPass2 = p; }
+    linkkernel::Pass2 pass2() const { return mPass2; }
+    // Whether the links' pass 2 scatters now (the lists' order as last measured).
+    bool linkPass2Scatters() const { return scatters(mLInc); }
+    // Whether Auto scatters the links' pass 2 (their lists as last measured).
+    bool linkAutoScatters() const { return mLInc.scatter; }
 
     // A one-shot interactor (pmpd's iCircle ... messages): its force on mass `mass` (-1:
     // every mass) goes into the force accumulator, consumed at the next step.
@@ -145,6 +155,8 @@ protected:
         p.runs = mLInc.runs;
         p.runStart = mLInc.runStart;
         p.runLen = mLInc.runLen;
+        if (scatters(mLInc)) // the masses in an arbitrary order: pass 1 and pass 2's scatter fused
+            return linkkernel::linkPassScatter<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p, mF);
         linkkernel::linkPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
         accumulateLinkShares();
     }
@@ -152,12 +164,20 @@ protected:
     // Pass 2 (linkkernel::accumulate): each mass's shares in link order (a link's a share
     // before its b share), the order in which linkRange adds them, so each sum rounds the
     // same way.
-    void accumulateLinkShares() { accumulateShares(mLInc, mNumLinks, mLA, mLB, mCap.links, mScratch); }
+    void accumulateLinkShares() { accumulateShares(mLInc, mNumLinks, mLA, mLB, mCap.links, mScratch, true); }
+
+    bool scatters(const linkkernel::Incidence& t) const {
+        return mPass2 == linkkernel::Pass2::Scatter || (mPass2 == linkkernel::Pass2::Auto && t.scatter);
+    }
 
     // The lists' sums, then the tail's links (those added since the lists were last
-    // merged) one at a time in link order: each mass's shares in link order.
+    // merged) one at a time in link order: each mass's shares in link order. Or, with
+    // scatter (the links' and NLlinks' share slots i and off + i; the xlinks' slots are by
+    // law), every link's shares in link order (linkkernel::scatterShares), the same sums.
     void accumulateShares(const linkkernel::Incidence& t, int n, const std::int32_t* A, const std::int32_t* B,
-                          int off, Real* const* share) {
+                          int off, Real* const* share, bool scatterable = false) {
+        if (scatterable && scatters(t))
+            return linkkernel::scatterShares<Dim, Real>(n, A, B, off, share, mF);
         linkkernel::AccumArgs<Dim, Real> p;
         p.masses = t.masses;
         p.start = t.start;
@@ -370,7 +390,7 @@ protected:
         p.lMax = mNLMax;
         p.store = mNLStore;
         linkkernel::nlPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
-        accumulateShares(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch);
+        accumulateShares(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch, true);
     }
 
     // pmpd2d~/3d~ DEnv: f += -(|v| - Doff) * Denv * v/|v|, from the pre-update velocity
@@ -587,6 +607,7 @@ protected:
     }
 
     linkkernel::Kernel mLinkKernel = linkkernel::Kernel::Sse2;
+    linkkernel::Pass2 mPass2 = linkkernel::Pass2::Auto;
     Real mLifeWeight = 1; // creep's share per force evaluation (1: pmpd's step)
 };
 

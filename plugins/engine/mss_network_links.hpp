@@ -398,8 +398,10 @@ protected:
             for (int k = 0; k < Dim; ++k)
                 share[k][pad] = -Real(0);
         }
-        if (t.links == 0 ? n > 0 : t.tailDue(n))
+        if (t.links == 0 ? n > 0 : t.tailDue(n)) {
             t.merge(mNumMasses, n, A, B, off, mIncTmp);
+            t.measureOrder(off, Dim * sizeof(Real));
+        }
         t.buildSlicesStep(linkkernel::kSliceBudget, pad);
     }
 

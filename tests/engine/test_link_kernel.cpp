@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -17,14 +18,32 @@
 namespace {
 
 using mss::linkkernel::Kernel;
+using mss::linkkernel::Pass2;
+
+// The two-pass kernel's variants: every instruction set, with pass 2 from the lists and
+// scattered in link order (for the links, pass 1 and the scatter fused), each forced.
+struct Variant {
+    Kernel kernel;
+    Pass2 pass2;
+};
+std::vector<Variant> kernelVariants() {
+    std::vector<Variant> v;
+    for (Pass2 p : { Pass2::Lists, Pass2::Scatter }) {
+        v.push_back({ Kernel::Sse2, p });
+        if (mss::linkkernel::supported(Kernel::Avx2))
+            v.push_back({ Kernel::Avx2, p });
+    }
+    return v;
+}
 
 template <int Dim, typename Real> struct Net {
     std::vector<char> memory;
     mss::Network<Dim, Real> net;
-    explicit Net(const mss::Capacity& cap, Kernel k) {
+    explicit Net(const mss::Capacity& cap, Kernel k, Pass2 p = Pass2::Auto) {
         memory.resize(mss::Network<Dim, Real>::bytesNeeded(cap));
         EXPECT_TRUE(net.init(memory.data(), memory.size(), cap));
         net.setLinkKernel(k);
+        net.setPass2(p);
     }
 };
 
@@ -246,13 +265,11 @@ template <int Dim, typename Real> void buildModel(mss::Network<Dim, Real>& n, st
 
 template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const Setup& setup) {
     const int masses = 48, startLinks = 110, cap = 200;
-    std::vector<Kernel> kernels = { Kernel::Sse2 };
-    if (mss::linkkernel::supported(Kernel::Avx2))
-        kernels.push_back(Kernel::Avx2);
+    const std::vector<Variant> kernels = kernelVariants();
     Net<Dim, Real> ref(capacityFor(masses + 8, cap), Kernel::Scalar);
     std::vector<Net<Dim, Real>*> nets;
-    for (Kernel k : kernels)
-        nets.push_back(new Net<Dim, Real>(capacityFor(masses + 8, cap), k));
+    for (const Variant& k : kernels)
+        nets.push_back(new Net<Dim, Real>(capacityFor(masses + 8, cap), k.kernel, k.pass2));
     auto all = [&](auto fn) {
         fn(ref.net);
         for (auto* n : nets)
@@ -281,7 +298,7 @@ template <int Dim, typename Real> void compareKernels(std::uint32_t seed, const 
         all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
         for (std::size_t v = 0; v < nets.size(); ++v) {
             ASSERT_TRUE(sameState(ref.net, nets[v]->net))
-                << "kernel " << int(kernels[v]) << " differs from the scalar loop at step " << step;
+                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << " differs from the scalar loop at step " << step;
         }
     }
     EXPECT_TRUE(movingAndFinite(ref.net));
@@ -487,14 +504,12 @@ TEST(LinkKernel, SlicesAddInListOrder) {
 
 template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, const Setup& setup, int linkCount) {
     const int masses = 48, startNL = 120, cap = 260;
-    std::vector<Kernel> kernels = { Kernel::Sse2 };
-    if (mss::linkkernel::supported(Kernel::Avx2))
-        kernels.push_back(Kernel::Avx2);
+    const std::vector<Variant> kernels = kernelVariants();
     const mss::Capacity capacity = capacityFor(masses + 8, cap, cap);
     Net<Dim, Real> ref(capacity, Kernel::Scalar);
     std::vector<Net<Dim, Real>*> nets;
-    for (Kernel k : kernels)
-        nets.push_back(new Net<Dim, Real>(capacity, k));
+    for (const Variant& k : kernels)
+        nets.push_back(new Net<Dim, Real>(capacity, k.kernel, k.pass2));
     auto all = [&](auto fn) {
         fn(ref.net);
         for (auto* n : nets)
@@ -525,7 +540,7 @@ template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, cons
         all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
         for (std::size_t v = 0; v < nets.size(); ++v) {
             ASSERT_TRUE(sameState(ref.net, nets[v]->net))
-                << "kernel " << int(kernels[v]) << " differs from the scalar loop at step " << step;
+                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << " differs from the scalar loop at step " << step;
         }
         if (step % 100 == 0) // the gates really cut links off and let others act
             for (int i = 0; i < ref.net.numNLLinks(); ++i) {
@@ -678,14 +693,12 @@ struct XCounts {
 template <int Dim, typename Real> void compareXKernels(std::uint32_t seed, const Setup& setup, int linkCount,
                                                        int nlCount, XCounts& counts) {
     const int masses = 48, startX = 150, cap = 400;
-    std::vector<Kernel> kernels = { Kernel::Sse2 };
-    if (mss::linkkernel::supported(Kernel::Avx2))
-        kernels.push_back(Kernel::Avx2);
+    const std::vector<Variant> kernels = kernelVariants();
     const mss::Capacity capacity = capacityFor(masses + 8, cap, cap, cap);
     Net<Dim, Real> ref(capacity, Kernel::Scalar);
     std::vector<std::unique_ptr<Net<Dim, Real>>> nets;
-    for (Kernel k : kernels)
-        nets.emplace_back(new Net<Dim, Real>(capacity, k));
+    for (const Variant& k : kernels)
+        nets.emplace_back(new Net<Dim, Real>(capacity, k.kernel, k.pass2));
     auto all = [&](auto fn) {
         fn(ref.net);
         for (auto& n : nets)
@@ -723,9 +736,9 @@ template <int Dim, typename Real> void compareXKernels(std::uint32_t seed, const
         counts.broken += nw;
         for (std::size_t v = 0; v < nets.size(); ++v) {
             ASSERT_TRUE(sameState(ref.net, nets[v]->net))
-                << "kernel " << int(kernels[v]) << " differs from the scalar loop at step " << step;
+                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << " differs from the scalar loop at step " << step;
             ASSERT_TRUE(sameXLinks(ref.net, nets[v]->net))
-                << "kernel " << int(kernels[v]) << ": xlinks differ from the scalar loop's at step " << step;
+                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << ": xlinks differ from the scalar loop's at step " << step;
             const int ng = nets[v]->net.takeBroken(got, 64), lostG = nets[v]->net.takeBrokenLost();
             ASSERT_EQ(nw, ng) << "step " << step;
             ASSERT_EQ(lostW, lostG);
@@ -879,14 +892,12 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
     mss::Capacity cap = capacityFor(masses + 40, links + 2400, nl + 400); // room for the burst
     cap.xLinks = 200;
     cap.tables = 2;
-    std::vector<Kernel> kernels = { Kernel::Sse2 };
-    if (mss::linkkernel::supported(Kernel::Avx2))
-        kernels.push_back(Kernel::Avx2);
+    const std::vector<Variant> kernels = kernelVariants();
     Net<Dim, Real> ref(cap, Kernel::Scalar);
     std::vector<std::unique_ptr<Net<Dim, Real>>> live, fresh;
-    for (Kernel k : kernels) {
-        live.emplace_back(new Net<Dim, Real>(cap, k));
-        fresh.emplace_back(new Net<Dim, Real>(cap, k));
+    for (const Variant& k : kernels) {
+        live.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
+        fresh.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
     }
     auto all = [&](auto fn) {
         fn(ref.net);
@@ -975,9 +986,9 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
             n->net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
         for (std::size_t v = 0; v < live.size(); ++v) {
             ASSERT_TRUE(sameState(ref.net, live[v]->net))
-                << "kernel " << int(kernels[v]) << ", edited live, differs from the scalar loop at step " << step;
+                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << ", edited live, differs from the scalar loop at step " << step;
             ASSERT_TRUE(sameState(fresh[v]->net, live[v]->net))
-                << "kernel " << int(kernels[v]) << ", edited live, differs from the model built at once at step "
+                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << ", edited live, differs from the model built at once at step "
                 << step;
         }
     }
@@ -1021,6 +1032,75 @@ TEST(LinkKernel, DefaultIsTwoPass) {
     EXPECT_NE(fresh.linkKernel(), Kernel::Scalar);
     fresh.setLinkKernel(Kernel::Avx2);
     EXPECT_EQ(fresh.linkKernel(), mss::linkkernel::supported(Kernel::Avx2) ? Kernel::Avx2 : Kernel::Sse2);
+}
+
+// Pass2::Auto (issue 16 item 4): a lattice whose masses are numbered in a random order,
+// with shares past kScatterBytes, scatters; the same lattice in the builders' grid order,
+// and a small one in a random order, read the lists. Whichever it takes, the samples are
+// the scalar loop's, before and after links added live (the tail, then a merge).
+template <int Dim, typename Real> void buildLattice(mss::Network<Dim, Real>& net, int n, bool shuffled) {
+    const int nm = Dim == 2 ? n * n : n * n * n;
+    std::vector<int> perm(static_cast<std::size_t>(nm));
+    for (int m = 0; m < nm; ++m)
+        perm[std::size_t(m)] = m;
+    std::mt19937 rng(4242);
+    if (shuffled)
+        std::shuffle(perm.begin(), perm.end(), rng);
+    std::vector<int> gridOf(perm.size()); // mass number -> grid point
+    for (int m = 0; m < nm; ++m)
+        gridOf[std::size_t(perm[std::size_t(m)])] = m;
+    std::uniform_real_distribution<float> jitter(-0.2f, 0.2f);
+    for (int q = 0; q < nm; ++q) {
+        const int g = gridOf[std::size_t(q)];
+        float x[3] = { float(g % n) + jitter(rng), float((g / n) % n) + jitter(rng), float(g / (n * n)) + jitter(rng) };
+        net.addMass(g % 97 == 0 ? 0.f : 1.f, x, Dim > 1 ? 0.001f : 0.f);
+    }
+    auto id = [&](int i, int j, int k) { return perm[std::size_t((k * n + j) * n + i)]; };
+    auto link = [&](int a, int b) { net.addLink(a, b, 0.1f, 0.002f, 1.f, net.currentLength(a, b)); };
+    for (int k = 0; k < (Dim == 3 ? n : 1); ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) { // point by point, as MSSModel's grid builder
+                if (i + 1 < n)
+                    link(id(i, j, k), id(i + 1, j, k));
+                if (j + 1 < n)
+                    link(id(i, j, k), id(i, j + 1, k));
+                if (Dim == 3 && k + 1 < n)
+                    link(id(i, j, k), id(i, j, k + 1));
+            }
+}
+
+template <int Dim, typename Real> void expectAutoPass2(int n, bool shuffled, bool scatters) {
+    const int nm = Dim == 2 ? n * n : n * n * n;
+    const mss::Capacity cap = capacityFor(nm, 3 * nm + 2000);
+    Net<Dim, Real> ref(cap, Kernel::Scalar), net(cap, mss::linkkernel::best());
+    buildLattice(ref.net, n, shuffled);
+    buildLattice(net.net, n, shuffled);
+    static const float kZero = 0.f;
+    mss::Signal silence { &kZero, 0 };
+    std::mt19937 rng(99);
+    for (int step = 0; step < 40; ++step) {
+        if (step == 10 || step == 20) { // live: 300 links (the tail), then 1,500 (past the tail's bound: a merge)
+            const int count = step == 10 ? 300 : 1500;
+            for (int j = 0; j < count; ++j) {
+                const int a = int(rng() % unsigned(nm)), b = int(rng() % unsigned(nm));
+                for (auto* m : { &ref.net, &net.net })
+                    m->addLink(a, b, 0.01f, 0.001f, 0.5f, m->currentLength(a, b));
+            }
+        }
+        ref.net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        net.net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        ASSERT_TRUE(sameState(ref.net, net.net)) << "Auto's pass 2 differs from the scalar loop at step " << step;
+        EXPECT_EQ(net.net.linkPass2Scatters(), scatters) << "at step " << step;
+    }
+    EXPECT_TRUE(movingAndFinite(ref.net));
+}
+
+TEST(LinkKernel, AutoScattersOnlyForAnArbitraryOrderPastL2) {
+    expectAutoPass2<3, float>(26, true, true);   // 17,576 masses, 50,700 links: 1.2 MB of shares
+    expectAutoPass2<3, float>(26, false, false); // grid order
+    expectAutoPass2<3, float>(10, true, false);  // 2,700 links: the shares fit
+    expectAutoPass2<2, double>(130, true, true); // 33,540 links: 1.07 MB in double
+    expectAutoPass2<2, float>(130, true, false); // half that in float
 }
 
 } // namespace
