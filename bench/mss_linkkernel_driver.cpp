@@ -8,7 +8,8 @@
 // "sweep" (issue 16 item 4): 2D meshes 23^2 .. 181^2 and 3D lattices 8^3 .. 32^3 (529 to
 // 32,768 masses), in the builders' grid order and with the masses numbered in a random
 // order (the same links in the same order, their ends renumbered), the scalar loop
-// against the best kernel.
+// against the best kernel with pass 2 from the incidence lists and with pass 2 scattered
+// in link order (fused with pass 1), each forced; "(auto)" marks the one Pass2::Auto takes.
 //
 // Scenes: 2D meshes W x W (links to the right and lower neighbours, rest length 1, the
 // four corners fixed), 3D lattices N^3 (links along +x, +y, +z, the 8 corners fixed), a

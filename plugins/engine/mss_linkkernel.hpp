@@ -4,7 +4,9 @@
 // link's mass indices, into two per-axis arrays: the share for mass a and the share for
 // mass b. Pass 2 (Network::accumulateLinkShares) adds each mass's shares in link order,
 // from an incidence list, so every mass's sum is done in the order of the one-link-at-
-// a-time loop (Network::linkRange) and the samples are bit-identical to it.
+// a-time loop (Network::linkRange) and the samples are bit-identical to it. When the
+// masses are numbered in an order poor for those lists, pass 2 instead adds the shares
+// in link order, fused with pass 1 (Pass2, linkPassScatter): the same sums.
 //
 // The operations are linkRange's, in its order: pmpd's length sqrt((dy*dy + dx*dx) +
 // dz*dz) with an exactly rounded square root, 1/L (0 at L = 0), K (L - L0) + D rate,
@@ -601,7 +603,11 @@ template <int Dim, typename Real> void accumulate(Kernel k, const AccumArgs<Dim,
 // then b's: the scalar loop's order, in which each mass's shares also come in link order,
 // so every sum is the lists' (and pmpd's) and the samples are the same. It reads the
 // shares sequentially and updates the forces at random, over the masses' force arrays
-// alone (masses x Dim: 0.4 MB at 32^3), axis by axis (one axis's array at a time).
+// alone (masses x Dim: 0.4 MB at 32^3). For the linear links it is fused with pass 1
+// (linkPassScatter), for the NLlinks it follows their pass 1 (scatterShares). Which pass 2
+// a tier takes: Auto (Incidence::measureOrder, at each merge of its lists: scatter when
+// the order is poor and the shares are past kScatterBytes), or forced (the tests, the
+// benchmark). The xlinks' shares are in law order: their pass 2 always reads the lists.
 enum class Pass2 : int { Auto = 0, Lists = 1, Scatter = 2 };
 
 // Consecutive links on the same mass a (a grid's links are made point by point: 2 or 3
