@@ -430,18 +430,20 @@ int main(int argc, char** argv) {
     };
     if (argc > 3 && std::string(argv[3]) == "sweep") { // issue 16 item 4: cost per mass from ~500 to 32,768 masses
         const int sides2[] = { 23, 32, 45, 64, 91, 128, 181 }, sides3[] = { 8, 10, 13, 16, 20, 25, 32 };
-        for (int shuffled = 0; shuffled < 2; ++shuffled) {
-            for (int w : sides2) {
+        // each size in grid order then shuffled, one after the other (the two orders timed
+        // close together on a shared machine)
+        for (int w : sides2)
+            for (int shuffled = 0; shuffled < 2; ++shuffled) {
                 SceneSpec s { "2D mesh " + std::to_string(w) + "x" + std::to_string(w) + (shuffled ? " shuffled" : " grid order"), 2, w, false };
                 s.shuffled = shuffled;
                 runScene<2>(s, work, reps, true);
             }
-            for (int w : sides3) {
+        for (int w : sides3)
+            for (int shuffled = 0; shuffled < 2; ++shuffled) {
                 SceneSpec s { "3D lattice " + std::to_string(w) + "^3" + (shuffled ? " shuffled" : " grid order"), 3, w, false };
                 s.shuffled = shuffled;
                 runScene<3>(s, work, reps, true);
             }
-        }
         return 0;
     }
     for (const SceneSpec& s : scenes) {
