@@ -728,9 +728,11 @@ void linkPassScatter(Kernel k, const PassArgs<Dim, Real>& p, Real* const* force)
 // How far, in links, the j-th shares of two consecutive masses may be apart for a read
 // of the lists to count as near (the grid orders' lists: 1 to 3 links apart).
 constexpr int kNearLinks = 32;
-// The shares' size past which pass 2 scatters when the order is poor: 1 MiB, one core's
-// L2 on the machine measured (AMD EPYC, Zen 4 class).
-constexpr std::size_t kScatterBytes = std::size_t(1) << 20;
+// The shares' size past which pass 2 scatters when the order is poor: 768 KiB, three
+// quarters of one core's L2 on the machine measured (AMD EPYC, Zen 4 class; the masses'
+// state and the links' fields share it). The size sweep puts the break-even between
+// 0.55 MB (3D 20^3: a tie) and 1.04 MB (2D 181^2: the scatter 3 % faster).
+constexpr std::size_t kScatterBytes = std::size_t(768) << 10;
 
 // Slice c of the lists of masses (its 8 masses m0 = 8c ..), its rows from rows[pos];
 // returns the position after them. A slice whose padding would more than double it gets

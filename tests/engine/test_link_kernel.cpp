@@ -1095,7 +1095,7 @@ template <int Dim, typename Real> void expectAutoPass2(int n, bool shuffled, boo
     EXPECT_TRUE(movingAndFinite(ref.net));
 }
 
-TEST(LinkKernel, AutoScattersOnlyForAnArbitraryOrderPastL2) {
+TEST(LinkKernel, AutoScattersOnlyForAPoorOrderPastL2) {
     expectAutoPass2<3, float>(26, true, true);   // 17,576 masses, 50,700 links: 1.2 MB of shares
     expectAutoPass2<3, float>(26, false, false); // grid order
     expectAutoPass2<3, float>(10, true, false);  // 2,700 links: the shares fit

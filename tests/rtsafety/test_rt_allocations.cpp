@@ -731,7 +731,7 @@ TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
 // incidence tail's bound (merged into the lists), delMass and delLink, each between two
 // blocks: no heap use, and the state stays finite.
 // The links' pass 2 scattered in link order, fused with pass 1 (linkkernel::Pass2::Auto
-// takes it for masses numbered in a poor order with the shares past 1 MiB: here 6,000
+// takes it for masses numbered in a poor order with the shares past 768 KiB: here 6,000
 // masses with links between random pairs, 140,000 in 1D and 70,000 in 2D/3D, 1.1-1.7 MB
 // of shares), with links added (the lists' tail) and masses deleted (the lists rebuilt at
 // the next step, the order measured again) between calc calls: no heap use.
