@@ -884,19 +884,23 @@ struct Incidence {
     // After a merge, whether the masses' order is poor for the lists: the j-th entries of
     // consecutive masses' lists more than kNearLinks links apart for more than a quarter
     // of the pairs compared (an arbitrary numbering: nearly all; the grid orders: about
-    // one row's end in W). O(entries), as the merge. off: the b shares' slot offset;
-    // shareBytes: the bytes of one entry's shares (Dim values). Scatter when the order is
-    // poor and the shares are more than kScatterBytes: below that the lists' gathers hit
-    // L2 and their SIMD sums are faster (bench/REPORT.md, the size sweep).
+    // one row's end in W), on kOrderSamples pairs of masses spread over the lists (the
+    // fraction is all that counts; every pair doubled the cost of a rebuild). off: the b
+    // shares' slot offset; shareBytes: the bytes of one entry's shares (Dim values).
+    // Scatter when the order is poor and the shares are more than kScatterBytes: below
+    // that the lists' gathers hit L2 and their SIMD sums are faster (bench/REPORT.md, the
+    // size sweep).
     void measureOrder(int off, std::size_t shareBytes) {
+        constexpr int kOrderSamples = 2048;
+        const int stride = masses / kOrderSamples > 1 ? masses / kOrderSamples : 1;
         long compared = 0, far = 0;
-        for (int m = 1; m < masses; ++m) {
+        for (int m = 1; m < masses; m += stride) {
             const int s0 = start[m - 1], s1 = start[m];
             const int d0 = s1 - s0, d1 = start[m + 1] - s1, d = d0 < d1 ? d0 : d1;
             for (int j = 0; j < d; ++j) {
                 const int p = inc[s0 + j], q = inc[s1 + j];
-                const int lp = p < off ? p : p - off, lq = q < off ? q : q - off;
-                far += (lq - lp > kNearLinks || lp - lq > kNearLinks) ? 1 : 0;
+                const int diff = (q < off ? q : q - off) - (p < off ? p : p - off);
+                far += static_cast<unsigned>(diff + kNearLinks) > static_cast<unsigned>(2 * kNearLinks);
             }
             compared += d;
         }
