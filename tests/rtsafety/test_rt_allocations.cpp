@@ -733,8 +733,8 @@ TEST_P(RTSafety, XLinkKernelWithLiveEditsWithoutHeapUse) {
 // The links' pass 2 scattered in link order, fused with pass 1 (linkkernel::Pass2::Auto
 // takes it for masses numbered in a poor order with the shares past 768 KiB: here 6,000
 // masses with links between random pairs, 140,000 in 1D and 70,000 in 2D/3D, 1.1-1.7 MB
-// of shares), with links added (the lists' tail) and masses deleted (the lists rebuilt at
-// the next step, the order measured again) between calc calls: no heap use.
+// of shares), with masses deleted (the lists rebuilt at the next step, the order measured
+// again) and links added (the lists' tail) between calc calls: no heap use.
 TEST_P(RTSafety, ScatteredPassTwoWithLiveEditsWithoutHeapUse) {
     const int dim = GetParam();
     const int masses = 6000, links = dim == 1 ? 140000 : 70000;
@@ -744,15 +744,13 @@ TEST_P(RTSafety, ScatteredPassTwoWithLiveEditsWithoutHeapUse) {
     for (int i = 0; i < links; ++i)
         p.links.push_back({ float(next() % masses), float(next() % masses), 0.0005f, 0.0001f, dim > 1 ? 1.f : 0.f, 1.f });
     expectEditsWithoutHeapUse(dim, p, [&](FakeSynth& synth) {
-        for (int round = 0; round < 3; ++round) {
-            synth.command("link", { float(round), float(200 + round), 0.002f, 0.0001f, 1.f });
-            synth.calc(1);
+        for (int round = 0; round < 3; ++round) { // (the model fills its link capacity: a delMass makes room)
             synth.command("delMass", { float(100 + round) });
             synth.calc(2);
+            for (int j = 0; j < 10; ++j)
+                synth.command("link", { float(next() % 5000), float(next() % 5000), 0.0005f, 0.f, 1.f });
+            synth.calc(1);
         }
-        for (int j = 0; j < 300; ++j)
-            synth.command("link", { float(next() % 5000), float(next() % 5000), 0.0005f, 0.f, 1.f });
-        synth.calc(2);
     });
     for (const std::string& s : fake::printed) {
         EXPECT_EQ(s.find("link"), std::string::npos) << "a link command refused: " << s;
