@@ -106,6 +106,26 @@ MSS_ALWAYS_INLINE void xFastPowers(const int n, const Real* __restrict e, const 
     }
 }
 
+// xlink i's life after its force f at length L (a hinge: angle and torque), as
+// Network::linkLife: it breaks (true: inactive from now, its force 0) when |L| >
+// breakLength or |f| > breakForce; otherwise it creeps its rest length towards L (while
+// |f| > plastic, if set), by its share of the step's force evaluations.
+template <int Dim, typename Real> bool xLife(const XPassArgs<Dim, Real>& p, int i, Real L, Real f) {
+    XLinkT<Real>& l = p.links[i];
+    if ((l.breakLength > 0.f && std::fabs(L) > l.breakLength) || (l.breakForce > 0.f && std::fabs(f) > l.breakForce)) {
+        l.active = 0;
+        l.broken = 1;
+        p.broke[i] = 1;
+        ++*p.brokeCount;
+        return true;
+    }
+    if (l.creep != 0.f && (!(l.plastic > 0.f) || std::fabs(f) > l.plastic)) {
+        const Real c = p.lifeWeight == 1 ? Real(l.creep) : l.creep * p.lifeWeight;
+        l.L0 = float(l.L0 + c * (L - l.L0));
+    }
+    return false;
+}
+
 template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void xPass(const XPassArgs<Dim, Real>& p) {
     constexpr int C = kXChunk;
     constexpr bool kPower = Law == int(LawKind::Power) || Law == int(LawKind::TLink);
@@ -296,22 +316,10 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
             for (int j = 0; j < m; ++j) {
                 if (!(life[j] && in[j]))
                     continue;
-                XLinkT<Real>& l = p.links[idx[j]];
-                const Real Lj = L[j], f = F[j];
-                if ((l.breakLength > 0.f && std::fabs(Lj) > l.breakLength)
-                    || (l.breakForce > 0.f && std::fabs(f) > l.breakForce)) {
-                    l.active = 0;
-                    l.broken = 1;
-                    p.broke[idx[j]] = 1;
-                    ++*p.brokeCount;
+                if (xLife(p, idx[j], L[j], F[j])) {
                     in[j] = 0; // its force: 0
                     for (int k = 0; k < Dim; ++k)
                         p.shareA[k][s0 + j] = p.shareB[k][s0 + j] = -Real(0);
-                    continue;
-                }
-                if (l.creep != 0.f && (!(l.plastic > 0.f) || std::fabs(f) > l.plastic)) {
-                    const Real c = p.lifeWeight == 1 ? Real(l.creep) : l.creep * p.lifeWeight;
-                    l.L0 = float(l.L0 + c * (Lj - l.L0));
                 }
             }
         for (int j = 0; j < m; ++j) { // lPrev and force, of the active links
@@ -449,21 +457,8 @@ template <typename Real, bool Velocity> MSS_ALWAYS_INLINE void xHingePass(const 
             for (int j = 0; j < m; ++j) {
                 if (!(life[j] && in[j]))
                     continue;
-                XLinkT<Real>& l = p.links[idx[j]];
-                const Real t = th[j], f = F[j];
-                if ((l.breakLength > 0.f && std::fabs(t) > l.breakLength)
-                    || (l.breakForce > 0.f && std::fabs(f) > l.breakForce)) {
-                    l.active = 0;
-                    l.broken = 1;
-                    p.broke[idx[j]] = 1;
-                    ++*p.brokeCount;
+                if (xLife(p, idx[j], th[j], F[j]))
                     in[j] = 0; // its torque: 0, no share
-                    continue;
-                }
-                if (l.creep != 0.f && (!(l.plastic > 0.f) || std::fabs(f) > l.plastic)) {
-                    const Real cr = p.lifeWeight == 1 ? Real(l.creep) : l.creep * p.lifeWeight;
-                    l.L0 = float(l.L0 + cr * (t - l.L0));
-                }
             }
         const int s1 = p.slot0 + c0, s3 = p.slot0 + p.n + c0;
         Real* __restrict a0 = p.shareA[0] + s1; // arm 1: a's shares; b's at b0, b1
