@@ -235,6 +235,9 @@ def main():
     ap.add_argument("--perf-rounds", type=int, default=5,
                     help="rounds of renders under `perf record` (0: none) to read the CPU time spent in "
                          "the DSP code itself (MSS.so in scsynth, pmpd~.pd_linux in Pd)")
+    ap.add_argument("--stock-startup", action="store_true",
+                    help="also render with sclang's stock start-up (MSS_SCLANG_LEAN=0: the system SynthDefs for "
+                         "16 channels), side by side in the same rounds, for the whole-render table")
     ap.add_argument("--out", default=os.path.join(HERE, "out"), help="work dir (scenes, renders, logs)")
     ap.add_argument("--json", help="write all raw numbers here")
     args = ap.parse_args()
@@ -269,23 +272,27 @@ def main():
             with open(short_path[n], "w") as f:
                 json.dump(string_scene(n, 64), f)
 
-    progs = {"mss": MSS, "pd": PD}
+    progs = {"mss": [MSS], "pd": [PD]}
+    if args.stock_startup:  # bin/mss-pmpd with sclang's stock start-up (scripts/sclang-run)
+        progs["mss0"] = ["env", "MSS_SCLANG_LEAN=0", MSS]
+    compared = ["mss", "pd"]  # the per-mass, set-up and perf figures
     setup = {p: {n: [] for n in models} for p in progs}  # CPU s of 64-sample renders
     cost = {p: {n: [] for n in models} for p in progs}  # CPU s per round
     wall = {p: {n: [] for n in models} for p in progs}
     for r in range(args.rounds):
         order = ["mss", "pd"] if r % 2 == 0 else ["pd", "mss"]
+        everyone = order + [p for p in progs if p not in order]
         for n in models:
-            for prog in order:
+            for prog in everyone:
                 wav = os.path.join(out, f"{prog}{n}.wav")
-                c, w = run_cpu([progs[prog], scene_path[n], wav], os.path.join(out, f"{prog}{n}.log"))
+                c, w = run_cpu(progs[prog] + [scene_path[n], wav], os.path.join(out, f"{prog}{n}.log"))
                 cost[prog][n].append(c)
                 wall[prog][n].append(w)
                 print(f"round {r + 1}/{args.rounds} N={n:<5} {prog:<3} cpu {c:7.3f} s  wall {w:6.2f} s",
                       file=sys.stderr)
             if args.setup_check:
                 for prog in order:
-                    c, _ = run_cpu([progs[prog], short_path[n], os.path.join(out, f"short_{prog}{n}.wav")],
+                    c, _ = run_cpu(progs[prog] + [short_path[n], os.path.join(out, f"short_{prog}{n}.wav")],
                                    os.path.join(out, f"short_{prog}{n}.log"))
                     setup[prog][n].append(c)
 
@@ -295,7 +302,7 @@ def main():
         return dict(net_s=statistics.median(nets), ns=statistics.median(ns), ns_min=min(ns), ns_max=max(ns),
                     nets=nets)
 
-    res = {n: {p: per_mass(p, n) for p in progs} for n in sizes}
+    res = {n: {p: per_mass(p, n) for p in compared} for n in sizes}
 
     def corrected(prog, n):
         # [cost(N, long) - cost(N, 64)] - [cost(2, long) - cost(2, 64)], per round: cancels
@@ -306,17 +313,17 @@ def main():
         return dict(net_s=statistics.median(nets), ns=statistics.median(ns), ns_min=min(ns), ns_max=max(ns),
                     nets=nets)
 
-    res_corr = {n: {p: corrected(p, n) for p in progs} for n in sizes} if args.setup_check else {}
+    res_corr = {n: {p: corrected(p, n) for p in compared} for n in sizes} if args.setup_check else {}
 
     # CPU time inside the DSP code, from perf samples of whole renders.
     dso = {"mss": "MSS.so", "pd": "pmpd~.pd_linux"}
-    perf_ns = {p: {n: [] for n in sizes} for p in progs}
+    perf_ns = {p: {n: [] for n in sizes} for p in compared}
     perf_ok = args.perf_rounds > 0 and shutil.which("perf") is not None
     for r in range(args.perf_rounds if perf_ok else 0):
         order = ["mss", "pd"] if r % 2 == 0 else ["pd", "mss"]
         for n in sizes:
             for prog in order:
-                period = perf_period([progs[prog], scene_path[n], os.path.join(out, f"perf_{prog}{n}.wav")],
+                period = perf_period(progs[prog] + [scene_path[n], os.path.join(out, f"perf_{prog}{n}.wav")],
                                      os.path.join(out, "perf.data"), dso[prog])
                 if period is None:
                     perf_ok = False
@@ -328,7 +335,7 @@ def main():
                 break
         if not perf_ok:
             break
-    perf_ok = perf_ok and all(perf_ns[p][n] for p in progs for n in sizes)
+    perf_ok = perf_ok and all(perf_ns[p][n] for p in compared for n in sizes)
 
     # Agreement of the last round's renders.
     agree = {}
@@ -406,12 +413,18 @@ def main():
     # What a user pays for one render, start-up and model set-up included (issue 16's
     # whole-render target): medians of the whole programs, nothing subtracted.
     p("Whole renders, set-up included (median whole-program CPU s and wall s; ratio pmpd~/MSS1D):\n")
-    p("| N | MSS1D CPU s | pmpd~ CPU s | CPU ratio | MSS1D wall s | pmpd~ wall s | wall ratio |")
-    p("|---:|---:|---:|---:|---:|---:|---:|")
+    stock = "mss0" in progs
+    p("| N | MSS1D CPU s | pmpd~ CPU s | CPU ratio | MSS1D wall s | pmpd~ wall s | wall ratio |"
+      + (" MSS1D stock start-up CPU s / wall s | its CPU ratio / wall ratio |" if stock else ""))
+    p("|---:|---:|---:|---:|---:|---:|---:|" + ("---:|---:|" if stock else ""))
     for n in models:
         mc, pc = statistics.median(cost["mss"][n]), statistics.median(cost["pd"][n])
         mw, pw = statistics.median(wall["mss"][n]), statistics.median(wall["pd"][n])
-        p(f"| {n} | {mc:.3f} | {pc:.3f} | {pc / mc:.2f} | {mw:.2f} | {pw:.2f} | {pw / mw:.2f} |")
+        extra = ""
+        if stock:
+            sc, sw = statistics.median(cost["mss0"][n]), statistics.median(wall["mss0"][n])
+            extra = f" {sc:.3f} / {sw:.2f} | {pc / sc:.2f} / {pw / sw:.2f} |"
+        p(f"| {n} | {mc:.3f} | {pc:.3f} | {pc / mc:.2f} | {mw:.2f} | {pw:.2f} | {pw / mw:.2f} |" + extra)
     p("")
 
     p("Raw whole-program CPU seconds per round (MSS | Pd):\n")
@@ -474,6 +487,12 @@ def main():
         p(f"\nDriver output vs bin/mss-pmpd render: "
           + ", ".join(f"N={n}: {'identical' if driver[n]['vs_mss']['identical'] else 'max diff %.3g' % driver[n]['vs_mss']['max_abs_diff']}"
                       for n in sizes) + ("" if same else " (NOT identical)"))
+    if "mss0" in progs:
+        st = {n: compare(read_wav(os.path.join(out, f"mss{n}.wav")), read_wav(os.path.join(out, f"mss0{n}.wav")))
+              for n in models}
+        p("\nRenders with the lean and the stock sclang start-up: "
+          + ", ".join(f"N={n}: {'identical' if st[n]['identical'] else 'max diff %.3g' % st[n]['max_abs_diff']}"
+                      for n in models))
     p("")
 
     if args.json:
