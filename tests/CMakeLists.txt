@@ -116,6 +116,9 @@ set_tests_properties(supernova.sclang PROPERTIES TIMEOUT 600 ENVIRONMENT
 # numbers (issue 17 item 4).
 add_test(NAME mss-pmpd.strict COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_strict.py)
 set_tests_properties(mss-pmpd.strict PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
+# bin/mss-pmpd's lean sclang start-up (scripts/sclang-run MSS_SCLANG_LEAN): active, confined, the same samples
+add_test(NAME mss-pmpd.lean-startup COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_lean_startup.py)
+set_tests_properties(mss-pmpd.lean-startup PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" TIMEOUT 300)
 
 # bin/mss-pmpd --control: control-rate scenes step by step, against closed forms (issue 17 item 5).
 add_test(NAME mss-pmpd.control COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mss-pmpd/check_control.py)
