@@ -184,12 +184,14 @@ MSSModel {
 	paramDefaults { ^params.collect { |p| p[1] } }
 
 	// Sets one field of an element, to a number or to a parameter reference (\name or
-	// (\name -> factor)). kind: \mass (keys \m, \dEnv, \dEnvOffset), \link (\k, \d, \l0)
-	// or \nl (\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax).
+	// (\name -> factor)). kind: \mass (keys \m, \dEnv, \dEnvOffset), \link (\k, \d, \l0),
+	// \nl (\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax) or \x (xLinkKeys, and the laws' own
+	// parameters by name: \kL, \dL, \scale, \kCubic, \kMax, \dirX .. \dirZ, see lawParams).
 	set { |kind, index, key, value|
 		var keys = (mass: #[\m, \dEnv, \dEnvOffset, \speedLimit, \overdamp], link: #[\k, \d, \l0],
 			nl: #[\nlK, \nlD, \nlPow, \nlL0, \nlLMin, \nlLMax], x: this.class.xLinkKeys)[kind];
 		if(keys.isNil) { Error("MSSModel.set: kind must be \\mass, \\link, \\nl or \\x, not %".format(kind)).throw };
+		if(kind == \x and: { MSSProtocol.lawParams[key].notNil }) { key = this.prLawParamSlot(index, key) };
 		if(keys.includes(key).not) {
 			Error("MSSModel.set: a % has no field '%' (it has %)".format(kind, key, keys)).throw
 		};

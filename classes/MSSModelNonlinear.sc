@@ -19,6 +19,23 @@
 
 	numXLinks { ^xLinks.size }
 
+	// The laws' own parameters, by name: name -> (slot: its xlink field xP<slot>, laws: the
+	// laws that have it). From the engine's table (mss::LawParam).
+	*lawParams { ^MSSProtocol.lawParams }
+
+	// The xlink field (\xP0 ..) law parameter `name` of xlink `index` is kept in; an Error
+	// if its law has no such parameter.
+	prLawParamSlot { |index, name|
+		var q = MSSProtocol.lawParams[name], x;
+		if(this.prIsIndex(index, xLinks.size).not) { Error("MSSModel: no xlink at index %".format(index)).throw };
+		x = xLinks[index.asInteger];
+		if(q[\laws].includes(x[\law]).not) {
+			Error("MSSModel: xlink % is a % link, which has no % (the % laws have it)".format(index, x[\law], name,
+				q[\laws].join(" and "))).throw
+		};
+		^("xP" ++ q[\slot]).asSymbol
+	}
+
 	// ---- force tables ----
 
 	// A force table for table links: a Buffer, a buffer number (read live by the UGen:
@@ -355,10 +372,18 @@
 	prPmpdNonlinear { |sel, args|
 		var a = { |i, default = 0| (args[i] ? default) };
 		var xset = (setXK: \xK, setXD: \xD, setXPow: \xPow, setXL: \xL0, setXLMin: \xLMin, setXLMax: \xLMax,
-			setMorph: \morph, setDOffset: \dOffset, setFMax: \fMax, setCreep: \creep, setPlastic: \plastic,
-			setLKTab: \xP0, setLDTab: \xP1);
+			setMorph: \morph, setDOffset: \dOffset, setFMax: \fMax, setCreep: \creep, setPlastic: \plastic);
+		var named = (setScale: \scale, setKCubic: \kCubic, setKMax: \kMax);
 		case
 		{ xset[sel].notNil } { this.prSet(\x, a.(0), xset[sel], a.(1)) }
+		{ named[sel].notNil } { this.set(\x, a.(0), named[sel], a.(1)) }
+		{ sel == \setLKTab or: { sel == \setLDTab } } {
+			// pmpd's K_L and D_L: only table links read them; elsewhere nothing changes (as the server)
+			if(this.prIsIndex(a.(0), xLinks.size).not) { Error("MSSModel: no xlink at index %".format(a.(0))).throw };
+			if(xLinks[a.(0).asInteger][\law] == \table) {
+				this.set(\x, a.(0), if(sel == \setLKTab) { \kL } { \dL }, if(a.(1) > 0) { a.(1) } { 1 })
+			}
+		}
 		{ sel == \pmpdLink } { this.addPowerLink(a.(0), a.(1), a.(2), a.(3), a.(4, 1), nil, a.(5, -1e6), a.(6, 1e6)) }
 		{ sel == \tLink } {
 			this.addTLink(a.(0), a.(1), a.(2), a.(3), args.copyRange(4, 3 + dim), a.(4 + dim, 1), a.(5 + dim, 0), a.(6 + dim, 1e6))

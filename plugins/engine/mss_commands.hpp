@@ -108,7 +108,9 @@ enum class TestReport { Indices, Flags, One, Number };
 enum class QueryStat { PosMean, PosStd, SpeedMean, SpeedStd, ForceMean, ForceStd, LinkLengthMean, LinkLengthStd };
 
 // The xlink field a SetX command writes.
-enum class XField { K, D, Pow, L, LMin, LMax, Morph, KTab, DTab, DOffset, FMax, Creep, Plastic };
+// What Op::SetX sets on an xlink. Scale, KCubic and KMax: law parameters (LawParam) that
+// only some laws have; KTab and DTab: pmpd's K_L and D_L, which only table links read.
+enum class XField { K, D, Pow, L, LMin, LMax, Morph, KTab, DTab, DOffset, FMax, Creep, Plastic, Scale, KCubic, KMax };
 
 struct CommandSpec {
     const char* name;
@@ -622,6 +624,11 @@ inline constexpr CommandSpec kCommands[] = {
     MSS_TABLE_OUTPUT("massSpeedZT", MassSpeed, Z),
     { "testLinkT", Op::TestLinkTable, -1 },
     { "testMassT", Op::TestMassTable, -1 },
+    // MSS: the law parameters of mi.lib's laws, by name (LawParam; refused on an xlink
+    // whose law does not have it). At the end, so the rows before keep their numbers.
+    { "setScale", Op::SetX, int(XField::Scale) },
+    { "setKCubic", Op::SetX, int(XField::KCubic) },
+    { "setKMax", Op::SetX, int(XField::KMax) },
 };
 
 // pmpd's defaults for the interactors' optional parameters (after the mass argument),
@@ -1088,7 +1095,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         l.pow = 1.f;
         l.lMin = Dim == 1 ? kDefaultMin : 0.f;
         l.lMax = kDefaultMax;
-        l.p[0] = l.p[1] = 1.f; // the table scales as in a model's xlink (tLink overwrites them with its direction)
+        l.param(LawParam::KL) = l.param(LawParam::DL) = 1.f; // as in a model's xlink (tLink overwrites them)
         l.active = 1;
         return l;
     };
@@ -1301,8 +1308,8 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             return false;
         auto l = newX(LawKind::Table);
         l.K = l.D = 1.f;
-        l.p[0] = a.get(3) > 0.f ? a.get(3) : 1.f;
-        l.p[1] = a.get(5) > 0.f ? a.get(5) : 1.f;
+        l.param(LawParam::KL) = a.get(3) > 0.f ? a.get(3) : 1.f;
+        l.param(LawParam::DL) = a.get(5) > 0.f ? a.get(5) : 1.f;
         // MSS extension: a 7th argument n morphs between the K tables in buffers
         // arrayK .. arrayK + n - 1 (setMorph chooses the position).
         const float nK = a.get(6, 1.f);
@@ -1366,7 +1373,7 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         if (!(q > 0.f))
             return err.fail("tLink: the direction vector must not be zero");
         for (int k = 0; k < Dim; ++k)
-            l.p[k] = a.get(4 + k) / std::sqrt(q);
+            l.param(tLinkDir(k)) = a.get(4 + k) / std::sqrt(q);
         l.pow = a.get(4 + Dim, 1.f);
         l.lMin = a.get(5 + Dim, 0.f);
         l.lMax = a.get(6 + Dim, kDefaultMax);
@@ -1399,7 +1406,17 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
             return false;
         auto& l = net.xlink(i);
         const float v = a.get(1);
-        switch (XField(cmd.axis)) {
+        const XField field = XField(cmd.axis);
+        const LawKind law = LawKind(l.kind);
+        if (field == XField::Scale || field == XField::KCubic || field == XField::KMax) {
+            const LawParam q = field == XField::Scale ? LawParam::Scale : field == XField::KCubic ? LawParam::KCubic : LawParam::KMax;
+            if (!lawHasParam(law, q))
+                return err.refuse(int(Refusal::BadArgument), "%s: xlink %d is a %s link, which has no %s", name, i,
+                                  format::kLawNames[l.kind], kLawParamNames[int(q)]);
+            l.param(q) = v;
+            return true;
+        }
+        switch (field) {
         case XField::K: l.K = v; break;
         case XField::D: l.D = v; break;
         case XField::Pow: l.pow = v; break;
@@ -1407,12 +1424,21 @@ bool runCommand(Network<Dim, Real>& net, const CommandSpec& cmd, const float* ar
         case XField::LMin: l.lMin = v; break;
         case XField::LMax: l.lMax = v; break;
         case XField::Morph: l.morph = v; break;
-        case XField::KTab: l.p[0] = v > 0.f ? v : 1.f; break;
-        case XField::DTab: l.p[1] = v > 0.f ? v : 1.f; break;
+        // pmpd keeps K_L and D_L in every link and only tabLinks read them: elsewhere they
+        // change nothing (here the slots are other laws' parameters, a tLink's direction)
+        case XField::KTab:
+            if (law == LawKind::Table)
+                l.param(LawParam::KL) = v > 0.f ? v : 1.f;
+            break;
+        case XField::DTab:
+            if (law == LawKind::Table)
+                l.param(LawParam::DL) = v > 0.f ? v : 1.f;
+            break;
         case XField::DOffset: l.dOffset = v; break;
         case XField::FMax: l.fMax = v; break;
         case XField::Creep: l.creep = v; break;
         case XField::Plastic: l.plastic = v; break;
+        default: break; // the law parameters, above
         }
         return true;
     }

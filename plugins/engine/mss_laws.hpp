@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace mss {
@@ -31,6 +32,51 @@ enum class LawKind : int {
     Count
 };
 
+// The laws' own parameters, by name: each is a slot of XLinkT::p, which means something
+// else per law. One table says which slot each name takes and which laws have it
+// (kLawParamNames names them for sclang: MSSModel.set, the setScale/setKCubic/setKMax
+// commands; the model buffer and the bindings keep the slots' names xP0 .. xP3).
+enum class LawParam : int {
+    KL,     // Table: the K table's input scale K_L (> 0)
+    DL,     // Table: the D table's input scale D_L (> 0)
+    DirX,   // TLink: the unit vector V the force is scaled by, component-wise
+    DirY,
+    DirZ,
+    Scale,  // Pluck: the plectrum's reach; Bow: the friction curve's speed scale
+    KCubic, // Clipped: Kc, the stiffening k + Kc e^2
+    KMax,   // Clipped: the stiffness bound (0: none)
+    Count
+};
+inline constexpr const char* kLawParamNames[] = { "kL", "dL", "dirX", "dirY", "dirZ", "scale", "kCubic", "kMax" };
+static_assert(sizeof(kLawParamNames) / sizeof(kLawParamNames[0]) == std::size_t(LawParam::Count), "one name per parameter");
+
+constexpr int lawParamSlot(LawParam q) {
+    switch (q) {
+    case LawParam::DL: return 1;
+    case LawParam::DirY: return 1;
+    case LawParam::DirZ: return 2;
+    case LawParam::KMax: return 1;
+    default: return 0;
+    }
+}
+
+constexpr bool lawHasParam(LawKind law, LawParam q) {
+    switch (q) {
+    case LawParam::KL:
+    case LawParam::DL: return law == LawKind::Table;
+    case LawParam::DirX:
+    case LawParam::DirY:
+    case LawParam::DirZ: return law == LawKind::TLink;
+    case LawParam::Scale: return law == LawKind::Pluck || law == LawKind::Bow;
+    case LawParam::KCubic:
+    case LawParam::KMax: return law == LawKind::Clipped;
+    default: return false;
+    }
+}
+
+// A tLink's direction, axis k.
+constexpr LawParam tLinkDir(int k) { return LawParam(int(LawParam::DirX) + k); }
+
 // One xlink. Plain data, so the model buffer and the commands fill it field by field.
 // Real: the state type (the last length and force), as the network's.
 template <typename Real> struct XLinkT {
@@ -39,7 +85,7 @@ template <typename Real> struct XLinkT {
     float K, D, pow, L0;    // stiffness, damping, exponent, rest length (hinge: rest angle)
     float lMin, lMax;       // gate on the length (hinge: the angle)
     Real lPrev;             // last length (hinge: angle), for the damper
-    float p[4];             // law-specific parameters (see LawKind)
+    float p[4];             // the law's parameters (LawParam: param() reads them by name)
     float dOffset;          // nonlinear damping: D (|rate| - dOffset) sgn(rate); 0: linear D rate
     float fMax;             // |F| <= fMax (0: unbounded); Saturating: the force bound
     float creep;            // L0 += creep (L - L0) each step ...
@@ -51,6 +97,9 @@ template <typename Real> struct XLinkT {
     std::int32_t active;    // 0: inactive (no force, lPrev frozen), 1: active
     std::int32_t broken;    // set when it broke (it is then inactive)
     Real force;             // the last scalar force (for queries, tests and plasticity)
+
+    float& param(LawParam q) { return p[lawParamSlot(q)]; }
+    float param(LawParam q) const { return p[lawParamSlot(q)]; }
 };
 using XLink = XLinkT<float>;
 
@@ -131,7 +180,7 @@ template <typename R> R damping(float D, R rate, float v0) {
 }
 
 template <typename R> R tableLaw(const XLinkT<R>& l, const Table* tables, R L, R rate) {
-    const float kScale = l.p[0], dScale = l.p[1];
+    const float kScale = l.param(LawParam::KL), dScale = l.param(LawParam::DL);
     R F = l.D * readMorph(tables, l.dTable, l.dCount, l.morph, rate / dScale);
     return F + l.K * readMorph(tables, l.kTable, l.kCount, l.morph, (L - l.L0) / kScale);
 }
@@ -141,7 +190,7 @@ template <typename R> R powerLaw(const XLinkT<R>& l, R L, R rate) {
 }
 
 template <typename R> R pluckLaw(const XLinkT<R>& l, R L, R rate) {
-    const float scale = l.p[0];
+    const float scale = l.param(LawParam::Scale);
     const R e = L, ae = std::fabs(e);
     R F = 0;
     if (ae <= scale * 0.5f)
@@ -153,7 +202,7 @@ template <typename R> R pluckLaw(const XLinkT<R>& l, R L, R rate) {
 
 // s: the relative speed (signed in 1D, its norm in 2D/3D).
 template <typename R> R bowLaw(const XLinkT<R>& l, R s) {
-    const float scale = l.p[0];
+    const float scale = l.param(LawParam::Scale);
     const R as = std::fabs(s);
     if (as < scale / 3.f)
         return l.D * s;
@@ -166,9 +215,10 @@ template <typename R> R bowLaw(const XLinkT<R>& l, R s) {
 
 template <typename R> R clippedLaw(const XLinkT<R>& l, R L, R rate) {
     const R e = L - l.L0;
-    R k = l.K + l.p[0] * e * e;
-    if (l.p[1] > 0.f && k > l.p[1])
-        k = l.p[1];
+    const float kCubic = l.param(LawParam::KCubic), kMax = l.param(LawParam::KMax);
+    R k = l.K + kCubic * e * e;
+    if (kMax > 0.f && k > kMax)
+        k = kMax;
     return e * k + damping(l.D, rate, l.dOffset);
 }
 

@@ -493,7 +493,7 @@ protected:
             for (int k = 0; k < Dim; ++k) {
                 Real Fk = (F * d[k]) * u;
                 if (l.kind == int(LawKind::TLink))
-                    Fk = Fk * l.p[k]; // component-wise, as pmpd (quirk Q-C6)
+                    Fk = Fk * l.param(tLinkDir(k)); // component-wise, as pmpd (quirk Q-C6)
                 mF[k][l.a] -= Fk;
                 mF[k][l.b] += Fk;
             }

@@ -87,7 +87,7 @@ std::string sclang() {
     line("\tclassvar <spareXLinks, <spareTables, <recordRemoved;");
     line("\tclassvar <headerFields, <boundsFields, <records, <recordNames, <sections;");
     line("\tclassvar <commands, <commandNames, <doneReply, <refusedReply, <droppedReply, <recordAll, <refusalNames;");
-    line("\tclassvar <fieldCodes, <lawCodes, <interactorCodes, <interactorDims, <interactorDefaults;");
+    line("\tclassvar <fieldCodes, <lawCodes, <lawParams, <interactorCodes, <interactorDims, <interactorDefaults;");
     line("\tclassvar <integratorCodes, <onDivergeCodes, <stepOrderCodes, <inKindCodes, <outKindCodes;");
     line("\tclassvar <massTestCodes, <linkTestCodes;");
     line("");
@@ -138,6 +138,17 @@ std::string sclang() {
     line("\t\trefusalNames = " + symbols(kRefusalNames) + ";");
     line("\t\tfieldCodes = " + codes(kFieldNames) + ";");
     line("\t\tlawCodes = " + codes(kLawNames) + ";");
+    std::string lp = "IdentityDictionary[";
+    for (int q = 0; q < int(LawParam::Count); ++q) {
+        std::string laws;
+        for (int k = 0; k < int(LawKind::Count); ++k)
+            if (lawHasParam(LawKind(k), LawParam(q)))
+                laws += (laws.empty() ? "" : ", ") + sym(kLawNames[k]);
+        lp += std::string(q ? ", " : "") + sym(kLawParamNames[q]) + " -> (slot: " + num(lawParamSlot(LawParam(q)))
+            + ", laws: [" + laws + "])";
+    }
+    line("\t\t// the laws' own parameters: the xlink slot (xP0 ..) each takes, the laws that have it");
+    line("\t\tlawParams = " + lp + "];");
     line("\t\tinteractorCodes = " + codes(kInterNames) + ";");
     std::string dims = "IdentityDictionary[", defaults = "IdentityDictionary[";
     for (int k = 0; k < int(InterKind::Count); ++k) {

@@ -231,7 +231,7 @@ template <int Dim, typename Real> void linkInfo(const Network<Dim, Real>& net, i
                      l.pow, l.L0, l.lMin, l.lMax })
         r.add(v);
     for (int a = 0; a < Dim; ++a)
-        r.add(l.kind == int(LawKind::TLink) ? l.p[a] : 0.f);
+        r.add(l.kind == int(LawKind::TLink) ? l.param(tLinkDir(a)) : 0.f);
 }
 
 // Mean and population standard deviation of a mass quantity (Pos, Vel, PendingForce) per

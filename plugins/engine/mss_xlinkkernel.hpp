@@ -126,6 +126,25 @@ template <int Dim, typename Real> bool xLife(const XPassArgs<Dim, Real>& p, int 
     return false;
 }
 
+// The write-back of a chunk of m xlinks (links idx[0..m)): each active one keeps the
+// length (a hinge: the angle) its damper starts from next time, and its force (0 when
+// gated off or broken), as Network::xlinkForces does.
+template <int Dim, typename Real>
+MSS_ALWAYS_INLINE void xStoreState(const XPassArgs<Dim, Real>& p, const std::int32_t* idx, int m, const std::int32_t* act,
+                                   const std::int32_t* in, const Real* L, const Real* F) {
+    for (int j = 0; j < m; ++j) {
+        if (!act[j])
+            continue;
+        XLinkT<Real>& l = p.links[idx[j]];
+        l.lPrev = L[j];
+        l.force = in[j] ? F[j] : Real(0);
+    }
+}
+
+static_assert(lawParamSlot(LawParam::Scale) == 0 && lawParamSlot(LawParam::KCubic) == 0
+                  && lawParamSlot(LawParam::KMax) == 1,
+              "xPass reads the laws' parameters by slot");
+
 template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void xPass(const XPassArgs<Dim, Real>& p) {
     constexpr int C = kXChunk;
     constexpr bool kPower = Law == int(LawKind::Power) || Law == int(LawKind::TLink);
@@ -156,12 +175,12 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
             lMax[j] = l.lMax;
             dOff[j] = l.dOffset;
             fMax[j] = l.fMax;
-            p0[j] = l.p[0];
-            p1[j] = l.p[1];
+            p0[j] = l.p[0]; // the law's parameters by slot (LawParam): Pluck's, Bow's scale,
+            p1[j] = l.p[1]; // Clipped's kCubic and kMax
             pw[j] = l.pow;
             if (Law == int(LawKind::TLink))
                 for (int k = 0; k < Dim; ++k)
-                    tp[k][j] = l.p[k];
+                    tp[k][j] = l.param(tLinkDir(k));
             life[j] = l.breakLength > 0.f || l.breakForce > 0.f || l.creep != 0.f;
             anyLife |= life[j] & act[j];
         }
@@ -322,13 +341,7 @@ template <int Law, int Dim, typename Real, bool Velocity> MSS_ALWAYS_INLINE void
                         p.shareA[k][s0 + j] = p.shareB[k][s0 + j] = -Real(0);
                 }
             }
-        for (int j = 0; j < m; ++j) { // lPrev and force, of the active links
-            if (!act[j])
-                continue;
-            XLinkT<Real>& l = p.links[idx[j]];
-            l.lPrev = L[j];
-            l.force = in[j] ? F[j] : Real(0);
-        }
+        xStoreState(p, idx, m, act, in, L, F);
     }
 }
 
@@ -485,13 +498,7 @@ template <typename Real, bool Velocity> MSS_ALWAYS_INLINE void xHingePass(const 
             d0[j] = blend(live3, f3x, -Real(0));
             d1[j] = blend(live3, f3y, -Real(0));
         }
-        for (int j = 0; j < m; ++j) { // angle and torque, of the active hinges
-            if (!act[j])
-                continue;
-            XLinkT<Real>& l = p.links[idx[j]];
-            l.lPrev = th[j];
-            l.force = in[j] ? F[j] : Real(0);
-        }
+        xStoreState(p, idx, m, act, in, th, F); // angle and torque
     }
 }
 

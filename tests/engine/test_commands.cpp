@@ -15,6 +15,10 @@ namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+// buildBase's xlinks before its pluck and clipped links: tabLink, two pmpdLinks, then a
+// tLink (2D/3D) and a hinge (2D).
+int firstMiLibXLink(int dim) { return 3 + (dim > 1) + (dim == 2); }
+
 // A small network with everything the commands address: 3 masses (one fixed), 2 links,
 // 2 NLlinks, 2 inlets, 2 outlets, one output binding so a run shows the state.
 template <int Dim> void buildBase(Model<Dim>& m) {
@@ -51,6 +55,19 @@ template <int Dim> void buildBase(Model<Dim>& m) {
         m.msg("tLink", { 0, 2, 0.05f, 0.01f, 1, 1, 1 });
     if (Dim == 2)
         m.msg("hinge", { 0, 1, 2, 0.01f, 0.001f });
+    // then mi.lib's laws (a model's, no pmpd message makes them): a pluck reaching over
+    // masses 0 and 1 (scale 2), a clipped spring on 1 and 2 (setScale, setKCubic, setKMax)
+    const int pluck = m.net.numXLinks();
+    ASSERT_EQ(pluck, firstMiLibXLink(Dim));
+    m.msg("pmpdLink", { 0, 1, 0.1f, 0.01f });
+    m.msg("pmpdLink", { 1, 2, 0.05f, 0.01f });
+    m.net.xlink(pluck).kind = int(mss::LawKind::Pluck);
+    m.net.xlink(pluck).param(mss::LawParam::Scale) = 2.f;
+    m.net.xlink(pluck + 1).kind = int(mss::LawKind::Clipped);
+    m.net.xlink(pluck + 1).L0 = 0.f;
+    m.net.xlink(pluck + 1).param(mss::LawParam::KCubic) = 0.1f;
+    m.net.xlink(pluck + 1).param(mss::LawParam::KMax) = 1.f;
+    m.net.xlinksReshaped();
     // a persistent interactor for setInter: a gentle ambient viscosity on every mass
     mss::Interactor amb = mss::interactorFromArgs<Dim>(mss::InterKind::Ambient, nullptr, 0);
     amb.p[6] = 0.001f;
@@ -97,9 +114,10 @@ bool isQuery(mss::Op op) {
 }
 
 // Good arguments for every operation, chosen so that the effect shows.
-std::vector<float> goodArgs(const mss::CommandSpec& c) {
+std::vector<float> goodArgs(const mss::CommandSpec& c, int dim) {
     using mss::Op;
     using mss::XField;
+    const float pluck = float(firstMiLibXLink(dim)), clipped = pluck + 1;
     if (c.op == Op::Interact)
         switch (mss::InterKind(c.axis)) {
         case mss::InterKind::Ambient: return { -1, 0.01f, 0.01f, 0.01f };
@@ -126,6 +144,9 @@ std::vector<float> goodArgs(const mss::CommandSpec& c) {
         case XField::FMax: return { 1, 1e-4f };
         case XField::Plastic: return { 1, 1e6f }; // stops the creep
         case XField::DOffset: return { 1, 0.01f };
+        case XField::Scale: return { pluck, 0.8f }; // |e| ~ 0.5-0.6: from K e to K (s/2 - e)
+        case XField::KCubic: return { clipped, 0.3f };
+        case XField::KMax: return { clipped, 0.06f }; // below K + Kc e^2
         default: return { 1, 0.3f };
         }
     switch (c.op) {
@@ -216,7 +237,7 @@ template <int Dim> void checkEveryCommand() {
         m.run(5, { { 0.3f }, { -0.2f } });
         twin.run(5, { { 0.3f }, { -0.2f } });
         const Snapshot before = snapshot(m.net);
-        bool ok = m.tryMsg(c.name, goodArgs(c));
+        bool ok = m.tryMsg(c.name, goodArgs(c, Dim));
         if (!existsIn(c, Dim)) {
             EXPECT_FALSE(ok) << c.name << " must not exist in " << Dim << "D";
             EXPECT_FALSE(m.lastError.empty()) << c.name;
@@ -381,6 +402,10 @@ const std::vector<BadCommand>& badCommands() {
         { 0, "setEnd1", { 0, 9 } },
         { 0, "setBreak", { 9, 1 } },
         { 0, "setSpeedLimit", { 5, 1 } },
+        // a law parameter on an xlink whose law lacks it (1: a pmpd link, 0: a table link)
+        { 0, "setScale", { 1, 0.5f } },
+        { 0, "setKCubic", { 0, 0.5f } },
+        { 0, "setKMax", { 9, 1 } },
         { 0, "setOverdamp", { -1, 1 } },
         { 0, "gravity", { kNaN } },
         { 1, "iCircle", { -1, 0, 0, 1, 1 } },

@@ -570,3 +570,66 @@ TEST(Scenes, CubeLinksBreakUnderAGrowingPull) {
         ASSERT_TRUE(std::isfinite(v));
     }
 }
+
+TEST(Laws, LawParametersSetByName) {
+    // setScale, setKCubic, setKMax write the law's parameter (mss::LawParam) and the law
+    // follows: a pluck at e = x1 - x2 = 0.15 with scale 0.2 is past its half reach
+    // (K (s/2 - e)); a clipped spring's stiffness K + Kc e^2, then bounded by Kmax.
+    {
+        const float K = 0.5f, e = 0.15f;
+        Model<1> m = pair1D(-e);
+        m.msg("pmpdLink", { 0, 1 });
+        m.net.xlink(0).kind = int(mss::LawKind::Pluck);
+        m.net.xlink(0).K = K;
+        m.net.xlinksReshaped();
+        m.msg("setScale", { 0, 0.2f });
+        EXPECT_EQ(m.net.xlink(0).p[0], 0.2f);
+        step(m);
+        EXPECT_NEAR(m.net.force(0, 1), K * (0.5 * 0.2 - e), 1e-6);
+        EXPECT_FALSE(m.tryMsg("setKCubic", { 0, 1 })) << "a pluck has no kCubic";
+        EXPECT_NE(m.lastError.find("kCubic"), std::string::npos) << m.lastError;
+        EXPECT_EQ(m.net.xlink(0).p[0], 0.2f) << "the refused command changed the scale";
+    }
+    {
+        const float K = 0.1f, e = 0.5f;
+        auto clipped = [&](std::initializer_list<std::pair<const char*, float>> params) {
+            Model<1> m = pair1D(-e);
+            m.msg("pmpdLink", { 0, 1 });
+            m.msg("setXL", { 0, 0 });
+            m.net.xlink(0).kind = int(mss::LawKind::Clipped);
+            m.net.xlink(0).K = K;
+            m.net.xlinksReshaped();
+            for (const auto& q : params)
+                m.msg(q.first, { 0, q.second });
+            step(m);
+            return m;
+        };
+        Model<1> m = clipped({ { "setKCubic", 0.4f } });
+        EXPECT_NEAR(m.net.force(0, 1), e * (K + 0.4 * e * e), 1e-6);
+        Model<1> b = clipped({ { "setKCubic", 0.4f }, { "setKMax", 0.15f } });
+        EXPECT_NEAR(b.net.force(0, 1), e * 0.15, 1e-6);
+        EXPECT_FALSE(b.tryMsg("setScale", { 0, 1 })) << "a clipped spring has no scale";
+    }
+}
+
+TEST(Laws, TableScalesLeaveOtherLawsAlone) {
+    // pmpd's setLKTab and setLDTab set K_L and D_L, which only tabLinks read: on a tLink
+    // they change nothing (MSS keeps a tLink's direction in the slots a table link keeps
+    // its scales in).
+    Model<2> m, twin;
+    for (Model<2>* n : { &m, &twin }) {
+        n->msg("mass", { 1, 0, 0 });
+        n->msg("mass", { 1, 0.6f, 0.8f });
+        n->msg("tLink", { 0, 1, 0.1f, 0.01f, 0, 1 });
+    }
+    m.msg("setLKTab", { 0, 3 });
+    m.msg("setLDTab", { 0, 0.5f });
+    EXPECT_EQ(m.net.xlink(0).param(mss::tLinkDir(0)), 0.f);
+    EXPECT_EQ(m.net.xlink(0).param(mss::tLinkDir(1)), 1.f);
+    step(m, 20);
+    step(twin, 20);
+    for (int a = 0; a < 2; ++a)
+        for (int i = 0; i < 2; ++i) {
+            EXPECT_EQ(m.net.position(a, i), twin.net.position(a, i)) << a << " " << i;
+        }
+}

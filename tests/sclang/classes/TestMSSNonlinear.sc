@@ -76,6 +76,36 @@ TestMSSNonlinear : UnitTest {
 			Error, "hinges are 2D");
 	}
 
+	// The laws' own parameters by name (MSSProtocol.lawParams, the engine's mss::LawParam):
+	// set writes the slot the law keeps it in, refuses a name the law lacks; pmpd's
+	// setLKTab leaves a tLink's direction alone (only table links read K_L).
+	test_law_parameters_by_name {
+		var m = MSSModel(1);
+		3.do { |i| m.addMass(1, i * 0.5) };
+		m.addPluck(0, 1, 0.1, 0.2);
+		m.addClippedLink(1, 2, 0.1, 0, 1);
+		m.addTabLink(0, 2, m.addTable([0, 1]), 2, nil, 3);
+		m.set(\x, 0, \scale, 0.3);
+		this.assertFloatEquals(m.xLinks[0][\xP0], 0.3, "scale: the pluck's slot 0");
+		m.set(\x, 1, \kMax, 0.5);
+		m.set(\x, 1, \kCubic, 2);
+		this.assertFloatEquals(m.xLinks[1][\xP1], 0.5, "kMax: the clipped spring's slot 1");
+		this.assertFloatEquals(m.xLinks[1][\xP0], 2, "kCubic: its slot 0");
+		m.set(\x, 2, \dL, 4);
+		this.assertFloatEquals(m.xLinks[2][\xP1], 4, "dL: the table link's slot 1");
+		this.assertException({ m.set(\x, 0, \kCubic, 1) }, Error, "a pluck has no kCubic");
+		this.assertFloatEquals(m.xLinks[0][\xP0], 0.3, "the refused set changed nothing");
+		this.assertException({ m.set(\x, 2, \scale, 1) }, Error, "a table link has no scale");
+		m.pmpd(\setScale, 0, 0.25);
+		this.assertFloatEquals(m.xLinks[0][\xP0], 0.25, "pmpd-style setScale, as the server's command");
+		this.assertException({ m.pmpd(\setKMax, 0, 1) }, Error, "setKMax on a pluck: refused, as the server");
+		m = MSSModel.fromPmpd(2, [[\mass, 1, 0, 0], [\mass, 1, 0, 1], [\tLink, 0, 1, 0.1, 0, 0, 1],
+			[\setLKTab, 0, 3], [\setLDTab, 0, 5]]);
+		this.assertFloatEquals(m.xLinks[0][\xP0], 0, "setLKTab leaves a tLink's direction x alone");
+		this.assertFloatEquals(m.xLinks[0][\xP1], 1, "setLDTab leaves its direction y alone");
+		this.assertEquals(MSSModel.lawParams[\scale][\laws], ['pluck', 'bow'], "the table names the laws");
+	}
+
 	// A linear table is a spring: the table link renders the S1 oscillator (live-fed
 	// table Buffer, number given by MSSRender after the model's).
 	test_table_link_renders_a_spring {
