@@ -18,14 +18,16 @@ var getOf, isOutput = { |sel| MSSController.outputSpec(sel).notNil }, logPath;
 if(args.size != 2) { fail.("usage: mss-pmpd --control SCENE.json OUT.json") };
 scenePath = args[0];
 outPath = args[1];
-scene = try { File.readAllString(scenePath).parseJSON } { nil };
-if(scene.isKindOf(Dictionary).not) { fail.("cannot read scene file %".format(scenePath)) };
+// MSSJSON, not String:parseJSON, which can crash sclang on a large scene (MSSJSON.sc)
+scene = try { MSSJSON.read(scenePath) } { |e| fail.("cannot read scene file %: %".format(scenePath, e.errorString)) };
+if(scene.isKindOf(Dictionary).not) { fail.("scene file % does not hold a JSON object".format(scenePath)) };
 
-// JSON numbers arrive as strings: a string that is a number is one (an integer stays an
-// Integer: it may be an index), any other a Symbol (pmpd's Ids and symbols).
+// JSON numbers arrive as Integers and Floats (an integer stays an Integer: it may be an
+// index); a string that is a number is one too, any other a Symbol (pmpd's Ids and symbols).
 num = { |s|
 	var str = s.asString;
 	case
+	{ s.isNumber } { s }
 	{ "^-?[0-9]+$".matchRegexp(str) } { str.asInteger }
 	{ "^-?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?$".matchRegexp(str) } { str.asFloat }
 	{ str.asSymbol }

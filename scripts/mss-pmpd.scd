@@ -8,15 +8,16 @@ var model, ugenClass, def, score, options, tmpDir, oscPath, rawPath;
 if(args.size != 2) { fail.("usage: mss-pmpd SCENE.json OUT.wav") };
 scenePath = args[0];
 outPath = args[1];
-scene = try { File.readAllString(scenePath).parseJSON } { nil };
-if(scene.isKindOf(Dictionary).not) { fail.("cannot read scene file %".format(scenePath)) };
+// MSSJSON, not String:parseJSON, which can crash sclang on a large scene (MSSJSON.sc)
+scene = try { MSSJSON.read(scenePath) } { |e| fail.("cannot read scene file %: %".format(scenePath, e.errorString)) };
+if(scene.isKindOf(Dictionary).not) { fail.("scene file % does not hold a JSON object".format(scenePath)) };
 
-// JSON numbers arrive as strings; integers stay integers (they may be indices). A string
-// that is not a number stays a symbol (pmpd's Ids; anywhere else MSSModel.pmpd refuses it,
-// naming the message, the argument and the value).
+// JSON numbers arrive as Integers and Floats (integers stay integers: they may be indices);
+// a string that is a number is one too. Any other string becomes a symbol (pmpd's Ids;
+// anywhere else MSSModel.pmpd refuses it, naming the message, the argument and the value).
 num = { |s, default|
 	var str;
-	if(s.isNil) { default } {
+	if(s.isNil or: { s.isNumber }) { s ? default } {
 		str = s.asString;
 		case
 		{ "^-?[0-9]+$".matchRegexp(str) } { str.asInteger }
