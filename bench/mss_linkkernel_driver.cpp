@@ -3,7 +3,11 @@
 // generic mss::Network<Dim, float> scenes, side by side in one run, stepped in 64-sample
 // blocks as scsynth does (pmpd's step, audio order), CPU clock, denormals flushed.
 //
-//   mss_linkkernel_driver [SECONDS_OF_WORK_PER_TIMING [REPS [SCENE_NAME_PART | sweep]]]   (0.3, 5, all)
+//   mss_linkkernel_driver [SECONDS_OF_WORK_PER_TIMING [REPS [SCENE_NAME_PART | sweep | masses]]]   (0.3, 5, all)
+//
+// "masses": the masses alone (no links), 1D string, 2D meshes, 3D lattices, DEnv on none
+// and (2D/3D) on every mass, the mass update through Kernel::Scalar (the path before the
+// kernels) and through each kernel's instruction set (mss_masskernel.hpp), side by side.
 //
 // "sweep" (issue 16 item 4): 2D meshes 23^2 .. 181^2 and 3D lattices 8^3 .. 32^3 (529 to
 // 32,768 masses), in the builders' grid order and with the masses numbered in a random
@@ -402,26 +406,27 @@ template <int Dim> void runScene(const SceneSpec& s, double work, int reps, bool
     }
     auto perSample = [&](double t) { return 1e9 * t / double(samples); };
 
-    // the masses alone, then every kernel, interleaved rep after rep, the least time of each
-    Net<Dim> bare(g, Kernel::Sse2, false);
-    std::vector<std::unique_ptr<Net<Dim>>> nets;
-    for (std::size_t v = 0; v < kernels.size(); ++v)
+    // the masses alone (each kernel's: the masses' update takes its instruction set), then
+    // every kernel, interleaved rep after rep, the least time of each
+    std::vector<std::unique_ptr<Net<Dim>>> nets, bare;
+    for (std::size_t v = 0; v < kernels.size(); ++v) {
         nets.emplace_back(new Net<Dim>(g, kernels[v], true, modes[v]));
-    timeSteps(bare.net, samples / 4, 1); // warm-up, and builds the incidence lists
-    for (auto& n : nets)
-        timeSteps(n->net, samples / 4, 1);
-    double tMasses = 1e30;
-    std::vector<double> t(kernels.size(), 1e30);
-    for (int r = 0; r < reps; ++r) {
-        tMasses = std::min(tMasses, timeSteps(bare.net, samples, 1));
-        for (std::size_t v = 0; v < kernels.size(); ++v)
-            t[v] = std::min(t[v], timeSteps(nets[v]->net, samples, 1));
+        bare.emplace_back(new Net<Dim>(g, kernels[v], false));
     }
-    tMasses = perSample(tMasses);
+    for (std::size_t v = 0; v < kernels.size(); ++v) { // warm-up, and builds the incidence lists
+        timeSteps(bare[v]->net, samples / 4, 1);
+        timeSteps(nets[v]->net, samples / 4, 1);
+    }
+    std::vector<double> t(kernels.size(), 1e30), tBare(kernels.size(), 1e30);
+    for (int r = 0; r < reps; ++r)
+        for (std::size_t v = 0; v < kernels.size(); ++v) {
+            tBare[v] = std::min(tBare[v], timeSteps(bare[v]->net, samples, 1));
+            t[v] = std::min(t[v], timeSteps(nets[v]->net, samples, 1));
+        }
     const double tScalar = perSample(t[0]);
     for (std::size_t v = 0; v < kernels.size(); ++v) {
         const Kernel k = kernels[v];
-        const double tk = perSample(t[v]);
+        const double tk = perSample(t[v]), tMasses = perSample(tBare[v]);
         const char* same = !sameState(nets.front()->net, nets[v]->net) ? "NO"
                            : finite(nets[v]->net)                       ? "yes"
                                                                         : "yes (diverged)";
@@ -449,12 +454,61 @@ template <int Dim> void runScene(const SceneSpec& s, double work, int reps, bool
     }
 }
 
+// The masses alone (no links: pmpd's mass update, and DEnv on every mass or on none), the
+// mass update through the scalar path (Kernel::Scalar, the loop before the kernels) and
+// through each kernel's instruction set, interleaved rep after rep, the least time of each.
+template <int Dim> void runMasses(const SceneSpec& s, double work, int reps) {
+    Geometry g = makeGeometry(s);
+    const int nm = g.masses;
+    int samples = int(work / (2e-9 * nm));
+    samples = std::max(bench::kBlock, samples / bench::kBlock * bench::kBlock);
+    std::vector<Kernel> kernels = { Kernel::Scalar, Kernel::Sse2 };
+    if (mss::linkkernel::supported(Kernel::Avx2))
+        kernels.push_back(Kernel::Avx2);
+    for (int denv = 0; denv < (Dim > 1 ? 2 : 1); ++denv) {
+        std::vector<std::unique_ptr<Net<Dim>>> nets;
+        for (Kernel k : kernels) {
+            nets.emplace_back(new Net<Dim>(g, k, false));
+            std::mt19937 rng(7);
+            std::uniform_real_distribution<float> vel(-0.01f, 0.01f);
+            for (int m = 0; m < nm; ++m) { // moving masses (DEnv slow enough to keep them moving)
+                if (denv)
+                    nets.back()->net.setDEnv(m, 1e-6f);
+                for (int c = 0; c < Dim; ++c)
+                    if (!g.fixed[m])
+                        nets.back()->net.setVelocity(c, m, vel(rng));
+            }
+            timeSteps(nets.back()->net, samples / 4, 1);
+        }
+        std::vector<double> t(kernels.size(), 1e30);
+        for (int r = 0; r < reps; ++r)
+            for (std::size_t v = 0; v < kernels.size(); ++v)
+                t[v] = std::min(t[v], timeSteps(nets[v]->net, samples, 1));
+        for (std::size_t v = 0; v < kernels.size(); ++v)
+            std::printf("| %s | %d | %s | %s | %.2f | %.2fx | %s |\n", s.name.c_str(), nm, denv ? "every mass" : "none",
+                        kernelName(kernels[v]), 1e9 * t[v] / double(samples) / nm, t[0] / t[v],
+                        sameState(nets.front()->net, nets[v]->net) ? "yes" : "NO");
+        std::fflush(stdout);
+    }
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
     const double work = argc > 1 ? std::atof(argv[1]) : 0.3;
     const int reps = argc > 2 ? std::atoi(argv[2]) : 5;
     bench::flushDenormals();
+    if (argc > 3 && std::string(argv[3]) == "masses") { // the masses' update alone, scalar path and kernels
+        std::printf("| scene | masses | DEnv | mass update | ns/mass/sample | vs scalar | same state |\n"
+                    "|---|---|---|---|---|---|---|\n");
+        const SceneSpec scenes[] = { { "1D string 1024", 1, 1024, false }, { "2D mesh 16x16", 2, 16, false },
+                                     { "2D mesh 32x32", 2, 32, false },   { "2D mesh 64x64", 2, 64, false },
+                                     { "3D lattice 8^3", 3, 8, false },   { "3D lattice 16^3", 3, 16, false },
+                                     { "3D lattice 32^3", 3, 32, false } };
+        for (const SceneSpec& s : scenes)
+            s.dim == 1 ? runMasses<1>(s, work, reps) : s.dim == 2 ? runMasses<2>(s, work, reps) : runMasses<3>(s, work, reps);
+        return 0;
+    }
     std::printf("| scene | masses | links | kernel | ns/mass/sample | ns/link/sample | vs scalar | same state | "
                 "time split (ns: links and passes per link, masses and rest per mass, per sample) |\n"
                 "|---|---|---|---|---|---|---|---|---|\n");

@@ -15,6 +15,7 @@
 #include "mss_interactors.hpp"
 #include "mss_laws.hpp"
 #include "mss_linkkernel.hpp"
+#include "mss_masskernel.hpp"
 #include "mss_network_bindings.hpp"
 #include "mss_xlinkkernel.hpp"
 
@@ -408,7 +409,18 @@ protected:
             any |= mDEnv[i] != 0.f;
         if (!any)
             return;
-        for (int i = 0; i < mNumMasses; ++i) {
+        if (mLinkKernel != linkkernel::Kernel::Scalar) { // the same operations, vectorised (mss_masskernel.hpp)
+            masskernel::DampArgs<Dim, Real> p;
+            p.n = mNumMasses;
+            p.dEnv = mDEnv;
+            p.dOff = mDOff;
+            for (int k = 0; k < Dim; ++k) {
+                p.v[k] = mV[k];
+                p.f[k] = mF[k];
+            }
+            return masskernel::damp<Dim, Real>(mLinkKernel, p);
+        }
+        for (int i = 0; i < mNumMasses; ++i) { // Kernel::Scalar: one mass at a time
             float dEnv = mDEnv[i];
             if (dEnv == 0.f)
                 continue;

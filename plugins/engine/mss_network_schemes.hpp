@@ -14,6 +14,7 @@
 // step, the sub-step is pmpd's.
 #pragma once
 
+#include "mss_masskernel.hpp"
 #include "mss_network_forces.hpp"
 
 #include <cmath>
@@ -103,7 +104,7 @@ protected:
     // the parts below, by name (members of a dependent base need a using-declaration)
     using Base::applyInputs; using Base::clampTo; using Base::mDEnv; using Base::mDOff; using Base::mF;
     using Base::mFExt; using Base::mGravity; using Base::mHi; using Base::mInvM; using Base::mLA; using Base::mLB;
-    using Base::mLPrev; using Base::mLifeWeight; using Base::mLo; using Base::mMassExtras; using Base::mMassM;
+    using Base::mLPrev; using Base::mLifeWeight; using Base::mLinkKernel; using Base::mLo; using Base::mMassExtras; using Base::mMassM;
     using Base::mMax; using Base::mMin; using Base::mNA; using Base::mNB; using Base::mNL0; using Base::mNLStore;
     using Base::mNumLinks; using Base::mNumMasses; using Base::mNumNL; using Base::mNumX; using Base::mOrder;
     using Base::mOverdamp; using Base::mV; using Base::mVMax; using Base::mX; using Base::mXL;
@@ -289,23 +290,22 @@ protected:
             updateMassesExtended();
             return;
         }
-        const float* __restrict invM = mInvM;
-        const int n = mNumMasses;
+        masskernel::MassArgs<Dim, Real> p;
+        p.n = mNumMasses;
+        p.invM = mInvM;
         for (int k = 0; k < Dim; ++k) {
-            Real* __restrict x = mX[k];
-            Real* __restrict v = mV[k];
-            Real* __restrict f = mF[k];
-            const Real lo = mMin[k], hi = mMax[k];
-            // Branch-free so it vectorises; inside the bounds the correction is exactly 0.
-            for (int i = 0; i < n; ++i) {
-                Real vi = v[i] + f[i] * invM[i];
-                f[i] = 0;
-                Real xi = x[i] + vi;
-                Real c = xi < lo ? lo : (xi > hi ? hi : xi);
-                v[i] = vi - (xi - c);
-                x[i] = c;
-            }
+            p.x[k] = mX[k];
+            p.v[k] = mV[k];
+            p.f[k] = mF[k];
+            p.lo[k] = mMin[k];
+            p.hi[k] = mMax[k];
         }
+        // the loop of mss_masskernel.hpp: inlined here for Kernel::Scalar (the path before
+        // the kernels, baseline instruction set), else the link kernel's instruction set
+        if (mLinkKernel == linkkernel::Kernel::Scalar)
+            masskernel::update<Dim, Real>(p);
+        else
+            masskernel::update<Dim, Real>(mLinkKernel, p);
     }
 
     // The mass update with the MSS extensions (gravity, overdamp, speed limit): the same
