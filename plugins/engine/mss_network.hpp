@@ -28,6 +28,8 @@
 //                                             interactors, DEnv (accumulateForces)
 //   mss_network_schemes.hpp   NetworkSchemes  pmpd's step and the schemes with sub-steps
 //                                             (Scheme), the implicit one through its hook
+//                                             (the plain mass update and DEnv, per
+//                                             instruction set: mss_masskernel.hpp)
 //   mss_network.hpp           Network         the whole: memory layout, reset, deletions
 //                                             that touch several parts, process()
 // Users include this header only.
