@@ -117,7 +117,7 @@ def long_answers():
     # 4,500 fixed masses at x_i = i / 4 - 1000 (exact in float), a control link between
     # neighbours: massPosXL is 4,500 values (the old fixed reply held 4064), linkPosXL
     # 4,499 middles (x_i + x_i+1) / 2, massInfo one output per mass, whole and in order.
-    # (A larger scene file can fail sclang's parseJSON: "grey count error".)
+    # (scenes are read with MSSJSON: sclang's parseJSON failed on larger ones, "grey count error")
     name = "long_answers"
     n = 4500
     script = [[0, ["mass", "m", 0, 1, i / 4 - 1000]] for i in range(n)]
