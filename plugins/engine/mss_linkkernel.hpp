@@ -20,6 +20,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 #define MSS_LINK_X86_DISPATCH 1
@@ -48,6 +50,22 @@ inline bool supported(Kernel k) {
 }
 
 inline Kernel best() { return supported(Kernel::Avx2) ? Kernel::Avx2 : Kernel::Sse2; }
+
+// c ? a : b on the bits, the same number: GCC 12 (with -ftrapping-math, the default) sinks
+// the unused arm of a floating-point select into a branch, and then vectorises no loop with
+// two such selects in it; it does vectorise this (the xlink kernels, the masses' DEnv).
+template <typename R> MSS_ALWAYS_INLINE R blend(bool c, R a, R b) {
+    using T = std::conditional_t<sizeof(R) == 4, std::uint32_t, std::uint64_t>;
+    static_assert(sizeof(T) == sizeof(R), "float or double");
+    T x, y;
+    std::memcpy(&x, &a, sizeof x);
+    std::memcpy(&y, &b, sizeof y);
+    const T mask = T(0) - T(c);
+    const T z = (x & mask) | (y & ~mask);
+    R r;
+    std::memcpy(&r, &z, sizeof r);
+    return r;
+}
 
 // One pass over links [0, n): a[i], b[i] their masses; shareA[k][i], shareB[k][i] what
 // link i adds to mass a's and mass b's force along axis k. v is read only with

@@ -24,8 +24,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <type_traits>
 
 namespace mss {
 namespace masskernel {
@@ -90,22 +88,6 @@ template <int Dim, typename Real> struct DampArgs {
     Real* f[Dim];
 };
 
-// on ? a : b, bit for bit, in integer operations: GCC sinks the computation of a select's
-// unused arm into a branch and then cannot if-convert the floating-point operations
-// there (they could trap), so the loop would not vectorise.
-template <typename Real> MSS_ALWAYS_INLINE Real pick(bool on, Real a, Real b) {
-    using U = std::conditional_t<sizeof(Real) == 4, std::uint32_t, std::uint64_t>;
-    static_assert(sizeof(U) == sizeof(Real), "float or double");
-    U ua, ub;
-    std::memcpy(&ua, &a, sizeof a);
-    std::memcpy(&ub, &b, sizeof b);
-    const U m = U(0) - U(on);
-    const U r = (ua & m) | (ub & ~m);
-    Real out;
-    std::memcpy(&out, &r, sizeof out);
-    return out;
-}
-
 template <int Dim, typename Real>
 MSS_ALWAYS_INLINE void dampLoop(const int n, const float* __restrict dEnv, const float* __restrict dOff,
                                 const Real* __restrict v0, const Real* __restrict v1, const Real* __restrict v2,
@@ -122,14 +104,14 @@ MSS_ALWAYS_INLINE void dampLoop(const int n, const float* __restrict dEnv, const
         Real Fd = -((sp - dOff[i]) * de);
         Real inv = 1 / sp; // (inf at q = 0: not picked)
         const Real s0 = f0[i] + (Fd * v0[i]) * inv; // (computed for every mass, picked)
-        f0[i] = pick(on, s0, f0[i]);
+        f0[i] = linkkernel::blend(on, s0, f0[i]);
         if (Dim > 1) {
             const Real s1 = f1[i] + (Fd * v1[i]) * inv;
-            f1[i] = pick(on, s1, f1[i]);
+            f1[i] = linkkernel::blend(on, s1, f1[i]);
         }
         if (Dim == 3) {
             const Real s2 = f2[i] + (Fd * v2[i]) * inv;
-            f2[i] = pick(on, s2, f2[i]);
+            f2[i] = linkkernel::blend(on, s2, f2[i]);
         }
     }
 }

@@ -58,20 +58,6 @@ template <typename A, typename B> MSS_ALWAYS_INLINE bool qLess(A a, B b) { retur
 template <typename A, typename B> MSS_ALWAYS_INLINE bool qLessEq(A a, B b) { return __builtin_islessequal(a, b); }
 template <typename A, typename B> MSS_ALWAYS_INLINE bool qGreater(A a, B b) { return __builtin_isgreater(a, b); }
 
-// c ? a : b on the bits: GCC 12 (with -ftrapping-math, the default) vectorises no loop
-// with two floating-point selects in it, and it does vectorise this. The same number.
-template <typename R> MSS_ALWAYS_INLINE R blend(bool c, R a, R b) {
-    using T = std::conditional_t<sizeof(R) == 4, std::uint32_t, std::uint64_t>;
-    T x, y;
-    std::memcpy(&x, &a, sizeof x);
-    std::memcpy(&y, &b, sizeof y);
-    const T mask = T(0) - T(c);
-    const T z = (x & mask) | (y & ~mask);
-    R r;
-    std::memcpy(&r, &z, sizeof r);
-    return r;
-}
-
 // law::damping, branch-free (the same value: both forms are computed, one is kept).
 template <typename Real> MSS_ALWAYS_INLINE Real xDamping(float D, Real rate, float v0) {
     const Real lin = D * rate;
