@@ -155,15 +155,20 @@ TYPED_TEST(MassKernel, Avx2MatchesScalarPath) {
     compareWithScalar<TypeParam::kDim, typename TypeParam::Real>(Kernel::Avx2);
 }
 
-// pmpd's mass update on one mass, every kernel: v += F/M, x += v, and past a bound the
-// mass stops on it, its velocity what it really moved; a fixed mass does not move.
-TEST(MassKernel, PmpdUpdateAndBoundsOnOneMass) {
+// The scalar path and every instruction set this CPU runs.
+std::vector<Kernel> kernelsHere() {
     std::vector<Kernel> kernels = { Kernel::Scalar, Kernel::Sse2 };
     if (mss::linkkernel::supported(Kernel::Avx2))
         kernels.push_back(Kernel::Avx2);
+    return kernels;
+}
+
+// pmpd's mass update on one mass, every kernel: v += F/M, x += v, and past a bound the
+// mass stops on it, its velocity what it really moved; a fixed mass does not move.
+TEST(MassKernel, PmpdUpdateAndBoundsOnOneMass) {
     static const float kZero = 0.f;
     mss::Signal silence { &kZero, 0 };
-    for (Kernel k : kernels) {
+    for (Kernel k : kernelsHere()) {
         Net<2, float> n(2, 0, k);
         const float x0[2] = { 1.25f, 0.f }, x1[2] = { 0.5f, 0.5f };
         n.net.addMass(2.f, x0);
@@ -188,12 +193,9 @@ TEST(MassKernel, PmpdUpdateAndBoundsOnOneMass) {
 // 0.125, Doff 1: F = -0.5 along v, (-0.3, -0.4); M = 1, so v = (2.7, 3.6) after the step.
 // A mass at rest, and a mass with DEnv 0, are untouched.
 TEST(MassKernel, DEnvOnOneMass) {
-    std::vector<Kernel> kernels = { Kernel::Scalar, Kernel::Sse2 };
-    if (mss::linkkernel::supported(Kernel::Avx2))
-        kernels.push_back(Kernel::Avx2);
     static const float kZero = 0.f;
     mss::Signal silence { &kZero, 0 };
-    for (Kernel k : kernels) {
+    for (Kernel k : kernelsHere()) {
         Net<2, double> n(3, 0, k);
         const float x[2] = { 0.f, 0.f };
         n.net.addMass(1.f, x, 0.125f, 1.f);
