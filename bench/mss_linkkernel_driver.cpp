@@ -314,36 +314,27 @@ template <int Dim> PassTimes timePasses(const mss::Network<Dim, float>& net, Ker
     p.D = D.data();
     p.L0 = L0.data();
     p.lPrev = lPrev.data();
-    // the incidence lists and slices, as Network::buildIncidence makes them
-    std::vector<std::int32_t> start(nm + 1, 0), inc(2 * nl), cursor;
-    for (int i = 0; i < nl; ++i) {
-        ++start[a[i] + 1];
-        ++start[b[i] + 1];
-    }
-    for (int m = 0; m < nm; ++m)
-        start[m + 1] += start[m];
-    cursor.assign(start.begin(), start.end());
-    for (int i = 0; i < nl; ++i) {
-        inc[cursor[a[i]]++] = i;
-        inc[cursor[b[i]]++] = nl + i;
-    }
-    const int slices = nm / mss::linkkernel::kLanes + 1;
-    std::vector<std::int32_t> sliceStart(slices), width(slices),
-        rows(4 * nl + 2 * mss::linkkernel::kLanes * slices), contig(rows.size() / mss::linkkernel::kLanes + 1),
-        runStart(nl / mss::linkkernel::kMinChainRun + 1), runLen(runStart.size()), stripe(slices);
-    mss::linkkernel::buildSlices(nm, start.data(), inc.data(), 2 * nl, sliceStart.data(), width.data(), rows.data(),
-                                 contig.data(), stripe.data());
-    q.contig = contig.data();
-    q.stripe = stripe.data();
-    p.runs = mss::linkkernel::findChainRuns(nl, a.data(), b.data(), runStart.data(), runLen.data());
-    p.runStart = runStart.data();
-    p.runLen = runLen.data();
+    // the incidence lists, stencil runs and slices, as Network::buildIncidence makes them
+    mss::Arena count;
+    mss::linkkernel::Incidence inc;
+    inc.take(count, std::size_t(nm), std::size_t(nl));
+    std::vector<char> memory(count.used());
+    mss::Arena arena = mss::alignedArena(memory.data(), memory.size());
+    inc.take(arena, std::size_t(nm), std::size_t(nl));
+    std::vector<std::int32_t> tmp(std::size_t(nm) + 1);
+    inc.reset();
+    inc.merge(nm, nl, a.data(), b.data(), nl, tmp.data(), true);
+    inc.buildSlicesStep(1 << 30, 2 * nl);
+    p.runs = inc.runs;
+    p.run = inc.run;
+    q.contig = inc.contig;
+    q.stripe = inc.stripe;
     q.masses = nm;
-    q.start = start.data();
-    q.inc = inc.data();
-    q.sliceStart = sliceStart.data();
-    q.width = width.data();
-    q.rows = rows.data();
+    q.start = inc.start;
+    q.inc = inc.inc;
+    q.sliceStart = inc.sliceStart;
+    q.width = inc.width;
+    q.rows = inc.rows;
     float* shares[Dim];
     for (int c = 0; c < Dim; ++c)
         shares[c] = share[c].data();

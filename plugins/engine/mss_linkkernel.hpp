@@ -67,6 +67,24 @@ template <typename R> MSS_ALWAYS_INLINE R blend(bool c, R a, R b) {
     return r;
 }
 
+// A stencil run (findStencilRuns): links [start, start + q len) where link start + t q + r
+// joins masses m0 + t and m0 + t + s[r] (m0: the first link's mass a; t < len, r < q).
+// The builders make grids point by point, each point's links in axis order, so a row of
+// a mesh is a run of q = 2 phases (s = 1, the row's stride) and a row of a lattice one of
+// q = 3; a string, or a mesh built row by row, is a chain run (q = 1, s = 1). Pass 1 reads
+// a run's masses contiguously, and writes its shares phase by phase, link start + t q + r
+// in slot start + r len + t (stencilSlot): consecutive masses' shares are then in
+// consecutive slots, and pass 2 reads its rows as vectors. Only slots move: each mass's
+// shares are still added in link order, so the sums are the same.
+struct StencilRun {
+    std::int32_t start, len, q, s[3];
+};
+
+inline std::int32_t stencilSlot(const StencilRun& r, std::int32_t link) {
+    const std::int32_t rel = link - r.start, t = rel / r.q;
+    return r.start + (rel - t * r.q) * r.len + t;
+}
+
 // One pass over links [0, n): a[i], b[i] their masses; shareA[k][i], shareB[k][i] what
 // link i adds to mass a's and mass b's force along axis k. v is read only with
 // velocity damping (Damping::Velocity) in 2D/3D, or for D in 1D.
@@ -82,128 +100,152 @@ template <int Dim, typename Real> struct PassArgs {
     Real* lPrev;
     Real* shareA[Dim];
     Real* shareB[Dim];
-    // chain runs (Incidence::findRuns): links [runStart[r], runStart[r] + runLen[r]) join
-    // masses m, m + 1 with m = a[runStart[r]] + (i - runStart[r]); pass 1 reads their
-    // masses' arrays contiguously, without index loads. runs = 0: every link gathered.
+    // stencil runs (Incidence, findStencilRuns): pass 1 reads their masses' arrays
+    // contiguously, without index loads, and writes their shares phase by phase
+    // (stencilSlot). runs = 0: every link gathered.
     int runs = 0;
-    const std::int32_t* runStart = nullptr;
-    const std::int32_t* runLen = nullptr;
+    const StencilRun* run = nullptr;
 };
 
 // The kernels take their arrays as __restrict parameters: GCC 12 vectorises the gathers
 // then, not through __restrict locals copied from a struct.
-// Chain: the links of a chain run, link i joining masses i and i + 1 of the arrays given
-// (offset to the run's first mass); A and B are not read. The same operations in the
-// same order either way.
-template <typename Real, bool Chain>
-MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
-                                                      const std::int32_t* __restrict B, const Real* __restrict x,
-                                                      const Real* __restrict v, const float* __restrict K,
-                                                      const float* __restrict D, const float* __restrict L0,
-                                                      Real* __restrict lPrev, Real* __restrict sa,
-                                                      Real* __restrict sb) {
-    for (int i = 0; i < n; ++i) {
-        const int a = Chain ? i : A[i], b = Chain ? i + 1 : B[i];
-        Real L = x[a] - x[b];
-        lPrev[i] = L;
-        Real F = K[i] * (L - L0[i]);
-        F = F + D[i] * (v[a] - v[b]);
-        sa[i] = -F; // f[a] -= F is f[a] + (-F), exactly
-        sb[i] = F;
+// Q = 0: links [0, n) gathered, link i joining masses A[i] and B[i], its shares in slot i.
+// Q > 0: the n steps of a stencil run of Q phases (x, v offset to its first mass m0, K ..
+// and lPrev to its first link): link t Q + r joins masses t and t + S[r], its shares in
+// slot r n + t (stencilSlot); A and B are not read. The same operations in the same order
+// either way.
+template <typename Real, int Q>
+MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B,
+                                  const std::int32_t* S, const Real* __restrict x, const Real* __restrict v,
+                                  const float* __restrict K, const float* __restrict D, const float* __restrict L0,
+                                  Real* __restrict lPrev, Real* __restrict sa, Real* __restrict sb) {
+    constexpr int P = Q > 0 ? Q : 1;
+    int s[P];
+    for (int r = 0; r < P; ++r)
+        s[r] = Q > 0 ? S[r] : 0;
+    for (int t = 0; t < n; ++t) {
+#pragma GCC unroll 3
+        for (int r = 0; r < P; ++r) {
+            const int i = t * P + r, o = r * n + t;
+            const int a = Q ? t : A[i], b = Q ? t + s[r] : B[i];
+            Real L = x[a] - x[b];
+            lPrev[i] = L;
+            Real F = K[i] * (L - L0[i]);
+            F = F + D[i] * (v[a] - v[b]);
+            sa[o] = -F; // f[a] -= F is f[a] + (-F), exactly
+            sb[o] = F;
+        }
     }
 }
 
-template <int Dim, typename Real, bool VelocityDamping, bool Chain>
+template <int Dim, typename Real, bool VelocityDamping, int Q>
 MSS_ALWAYS_INLINE void
-linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x0,
-           const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0, const Real* __restrict v1,
-           const Real* __restrict v2, const float* __restrict K, const float* __restrict D,
-           const float* __restrict L0, Real* __restrict lPrev, Real* __restrict sa0, Real* __restrict sa1,
-           Real* __restrict sa2, Real* __restrict sb0, Real* __restrict sb1, Real* __restrict sb2) {
-    for (int i = 0; i < n; ++i) {
-        const int a = Chain ? i : A[i], b = Chain ? i + 1 : B[i];
-        Real d0 = x0[b] - x0[a];
-        Real d1 = x1[b] - x1[a];
-        Real q = d1 * d1 + d0 * d0; // pmpd's order: y, x, then z
-        Real d2 = 0;
-        if (Dim == 3) {
-            d2 = x2[b] - x2[a];
-            q = q + d2 * d2;
-        }
-        Real L = std::sqrt(q);
-        // 1/L, or 0 at L = 0, exactly, without a select on the quotient: GCC does not
-        // if-convert that next to gathers (L + 0 is L and u * 1 is u, NaN and inf included)
-        Real nonzero = L != 0 ? Real(1) : Real(0);
-        Real safeL = L + (Real(1) - nonzero);
-        Real u = (1 / safeL) * nonzero;
-        Real rate;
-        if (!VelocityDamping) {
-            rate = L - lPrev[i];
-        } else { // Network::lengthRate's sum, from 0, in axis order
-            Real r = 0;
-            r += d0 * (v0[b] - v0[a]);
-            r += d1 * (v1[b] - v1[a]);
-            if (Dim == 3)
-                r += d2 * (v2[b] - v2[a]);
-            rate = r * u;
-        }
-        Real F = K[i] * (L - L0[i]);
-        F = F + D[i] * rate;
-        lPrev[i] = L;
-        Real F0 = (F * d0) * u;
-        Real F1 = (F * d1) * u;
-        sa0[i] = F0;
-        sb0[i] = -F0; // f[b] -= Fk is f[b] + (-Fk), exactly
-        sa1[i] = F1;
-        sb1[i] = -F1;
-        if (Dim == 3) {
-            Real F2 = (F * d2) * u;
-            sa2[i] = F2;
-            sb2[i] = -F2;
+linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const std::int32_t* S,
+           const Real* __restrict x0, const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0,
+           const Real* __restrict v1, const Real* __restrict v2, const float* __restrict K,
+           const float* __restrict D, const float* __restrict L0, Real* __restrict lPrev, Real* __restrict sa0,
+           Real* __restrict sa1, Real* __restrict sa2, Real* __restrict sb0, Real* __restrict sb1,
+           Real* __restrict sb2) {
+    constexpr int P = Q > 0 ? Q : 1;
+    int s[P];
+    for (int r = 0; r < P; ++r)
+        s[r] = Q > 0 ? S[r] : 0;
+    for (int t = 0; t < n; ++t) {
+#pragma GCC unroll 3
+        for (int r = 0; r < P; ++r) {
+            const int i = t * P + r, o = r * n + t;
+            const int a = Q ? t : A[i], b = Q ? t + s[r] : B[i];
+            Real d0 = x0[b] - x0[a];
+            Real d1 = x1[b] - x1[a];
+            Real q = d1 * d1 + d0 * d0; // pmpd's order: y, x, then z
+            Real d2 = 0;
+            if (Dim == 3) {
+                d2 = x2[b] - x2[a];
+                q = q + d2 * d2;
+            }
+            Real L = std::sqrt(q);
+            // 1/L, or 0 at L = 0, exactly, without a select on the quotient: GCC does not
+            // if-convert that next to gathers (L + 0 is L and u * 1 is u, NaN and inf included)
+            Real nonzero = L != 0 ? Real(1) : Real(0);
+            Real safeL = L + (Real(1) - nonzero);
+            Real u = (1 / safeL) * nonzero;
+            Real rate;
+            if (!VelocityDamping) {
+                rate = L - lPrev[i];
+            } else { // Network::lengthRate's sum, from 0, in axis order
+                Real w = 0;
+                w += d0 * (v0[b] - v0[a]);
+                w += d1 * (v1[b] - v1[a]);
+                if (Dim == 3)
+                    w += d2 * (v2[b] - v2[a]);
+                rate = w * u;
+            }
+            Real F = K[i] * (L - L0[i]);
+            F = F + D[i] * rate;
+            lPrev[i] = L;
+            Real F0 = (F * d0) * u;
+            Real F1 = (F * d1) * u;
+            sa0[o] = F0;
+            sb0[o] = -F0; // f[b] -= Fk is f[b] + (-Fk), exactly
+            sa1[o] = F1;
+            sb1[o] = -F1;
+            if (Dim == 3) {
+                Real F2 = (F * d2) * u;
+                sa2[o] = F2;
+                sb2[o] = -F2;
+            }
         }
     }
 }
 
-// Links [s, s + n): gathered, or (Chain) a chain run from mass m0; their shares into
-// sa[k][0 .. n), sb[k][0 .. n).
-template <int Dim, typename Real, bool VelocityDamping, bool Chain>
-MSS_ALWAYS_INLINE void linkSegmentTo(const PassArgs<Dim, Real>& p, int s, int n, int m0, Real* const* sa,
-                                     Real* const* sb) {
+// Links [s, s + n) gathered (run null), or the stencil run `run` (s its first link, n its
+// steps); their shares into sa[k][0 ..), sb[k][0 ..) (a run's phase by phase).
+template <int Dim, typename Real, bool VelocityDamping, int Q>
+MSS_ALWAYS_INLINE void linkSegmentTo(const PassArgs<Dim, Real>& p, int s, int n, const StencilRun* run,
+                                     Real* const* sa, Real* const* sb) {
     const int d = Dim == 3 ? 2 : Dim - 1; // in 2D the third axis's arrays are never touched
+    const int m0 = Q ? p.a[s] : 0;
+    const std::int32_t* S = Q ? run->s : nullptr;
     if constexpr (Dim == 1)
-        linkPass1D<Real, Chain>(n, p.a + s, p.b + s, p.x[0] + m0, p.v[0] + m0, p.K + s, p.D + s, p.L0 + s,
-                                p.lPrev + s, sa[0], sb[0]);
+        linkPass1D<Real, Q>(n, p.a + s, p.b + s, S, p.x[0] + m0, p.v[0] + m0, p.K + s, p.D + s, p.L0 + s,
+                            p.lPrev + s, sa[0], sb[0]);
     else
-        linkPassND<Dim, Real, VelocityDamping, Chain>(
-            n, p.a + s, p.b + s, p.x[0] + m0, p.x[1] + m0, p.x[d] + m0, p.v[0] + m0, p.v[1] + m0, p.v[d] + m0,
-            p.K + s, p.D + s, p.L0 + s, p.lPrev + s, sa[0], sa[1], Dim == 3 ? sa[d] : nullptr, sb[0], sb[1],
-            Dim == 3 ? sb[d] : nullptr);
+        linkPassND<Dim, Real, VelocityDamping, Q>(
+            n, p.a + s, p.b + s, S, p.x[0] + m0, p.x[1] + m0, p.x[d] + m0, p.v[0] + m0, p.v[1] + m0,
+            p.v[d] + m0, p.K + s, p.D + s, p.L0 + s, p.lPrev + s, sa[0], sa[1], Dim == 3 ? sa[d] : nullptr, sb[0],
+            sb[1], Dim == 3 ? sb[d] : nullptr);
 }
 
-// The same, the shares into their slots s .. s + n of p.shareA and p.shareB.
-template <int Dim, typename Real, bool VelocityDamping, bool Chain>
-MSS_ALWAYS_INLINE void linkSegment(const PassArgs<Dim, Real>& p, int s, int n, int m0) {
+// The same, the shares into their slots from s of p.shareA and p.shareB.
+template <int Dim, typename Real, bool VelocityDamping, int Q>
+MSS_ALWAYS_INLINE void linkSegment(const PassArgs<Dim, Real>& p, int s, int n, const StencilRun* run) {
     Real* sa[Dim];
     Real* sb[Dim];
     for (int k = 0; k < Dim; ++k) {
         sa[k] = p.shareA[k] + s;
         sb[k] = p.shareB[k] + s;
     }
-    linkSegmentTo<Dim, Real, VelocityDamping, Chain>(p, s, n, m0, sa, sb);
+    linkSegmentTo<Dim, Real, VelocityDamping, Q>(p, s, n, run, sa, sb);
 }
 
+// Every link: the gathered ones between the runs, each run by its number of phases.
 template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void linkPass(const PassArgs<Dim, Real>& p) {
     int i = 0;
     for (int r = 0; r < p.runs; ++r) {
-        const int s = p.runStart[r], n = p.runLen[r];
-        if (s > i)
-            linkSegment<Dim, Real, VelocityDamping, false>(p, i, s - i, 0);
-        linkSegment<Dim, Real, VelocityDamping, true>(p, s, n, p.a[s]);
-        i = s + n;
+        const StencilRun& run = p.run[r];
+        if (run.start > i)
+            linkSegment<Dim, Real, VelocityDamping, 0>(p, i, run.start - i, nullptr);
+        if (run.q == 1)
+            linkSegment<Dim, Real, VelocityDamping, 1>(p, run.start, run.len, &run);
+        else if (run.q == 2)
+            linkSegment<Dim, Real, VelocityDamping, 2>(p, run.start, run.len, &run);
+        else
+            linkSegment<Dim, Real, VelocityDamping, 3>(p, run.start, run.len, &run);
+        i = run.start + run.q * run.len;
     }
     if (p.n > i)
-        linkSegment<Dim, Real, VelocityDamping, false>(p, i, p.n - i, 0);
+        linkSegment<Dim, Real, VelocityDamping, 0>(p, i, p.n - i, nullptr);
 }
 
 template <int Dim, typename Real, bool VelocityDamping> void linkPassSse2(const PassArgs<Dim, Real>& p) {
@@ -686,11 +728,15 @@ void scatterShares(int n, const std::int32_t* A, const std::int32_t* B, int off,
 // SIMD loops, chain runs included) kScatterChunk links at a time into a buffer that stays
 // in L1, each chunk's shares then scattered (scatterRuns) before the next chunk, so the
 // shares never go to memory. The chunks go in link order: each mass's sum is the same.
+// Only the chain runs (q = 1: their shares are in link order) are read as runs here; the
+// other stencil runs, which an arbitrary order hardly has, are gathered.
 // p.shareA and p.shareB are not written.
 constexpr int kScatterChunk = 128;
 
-template <int Dim, typename Real, bool VelocityDamping, bool Chain>
-MSS_ALWAYS_INLINE void fusedSegment(const PassArgs<Dim, Real>& p, int s, int n, int m0, Real* const* force) {
+template <int Dim, typename Real, bool VelocityDamping, int Q>
+MSS_ALWAYS_INLINE void fusedSegment(const PassArgs<Dim, Real>& p, int s, int n, const StencilRun* run,
+                                    Real* const* force) {
+    static_assert(Q <= 1, "the buffer holds shares in link order");
     alignas(64) Real buf[Dim][2 * kScatterChunk];
     Real* sa[Dim];
     Real* sb[Dim];
@@ -702,7 +748,7 @@ MSS_ALWAYS_INLINE void fusedSegment(const PassArgs<Dim, Real>& p, int s, int n, 
     }
     for (int c = 0; c < n; c += kScatterChunk) {
         const int len = n - c < kScatterChunk ? n - c : kScatterChunk;
-        linkSegmentTo<Dim, Real, VelocityDamping, Chain>(p, s + c, len, Chain ? m0 + c : 0, sa, sb);
+        linkSegmentTo<Dim, Real, VelocityDamping, Q>(p, s + c, len, run, sa, sb);
         scatterRuns<Dim, Real>(len, p.a + s + c, p.b + s + c, sh, kScatterChunk, force);
     }
 }
@@ -711,14 +757,16 @@ template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void linkPassScatter(const PassArgs<Dim, Real>& p, Real* const* force) {
     int i = 0;
     for (int r = 0; r < p.runs; ++r) {
-        const int s = p.runStart[r], n = p.runLen[r];
-        if (s > i)
-            fusedSegment<Dim, Real, VelocityDamping, false>(p, i, s - i, 0, force);
-        fusedSegment<Dim, Real, VelocityDamping, true>(p, s, n, p.a[s], force);
-        i = s + n;
+        const StencilRun& run = p.run[r];
+        if (run.q != 1)
+            continue;
+        if (run.start > i)
+            fusedSegment<Dim, Real, VelocityDamping, 0>(p, i, run.start - i, nullptr, force);
+        fusedSegment<Dim, Real, VelocityDamping, 1>(p, run.start, run.len, &run, force);
+        i = run.start + run.len;
     }
     if (p.n > i)
-        fusedSegment<Dim, Real, VelocityDamping, false>(p, i, p.n - i, 0, force);
+        fusedSegment<Dim, Real, VelocityDamping, 0>(p, i, p.n - i, nullptr, force);
 }
 
 template <int Dim, typename Real, bool VelocityDamping>
@@ -811,30 +859,61 @@ inline void buildSlices(int masses, const std::int32_t* start, const std::int32_
         pos = buildSlice(c, start, inc, pad, pos, sliceStart, width, rows, contig, stripe);
 }
 
-// ---- chain runs (issue 16 item 1: the chain kernel as a case of the two-pass kernel) ----
+// ---- stencil runs (issue 16 item 1: the chain kernel and the grids as cases of the two-pass kernel) ----
 //
-// Runs of at least kMinChainRun links where link i joins masses m and m + 1 and link i + 1
-// joins m + 1 and m + 2 (strings, and the rows of meshes built row by row): pass 1 reads
-// their masses contiguously (linkSegment<.., true>), and in pass 2 the rows of their
-// masses' slices hold consecutive slots (b shares of links m - 1, a shares of links m),
-// read without indices. Links [0, n); returns the number of runs.
-constexpr int kMinChainRun = 8;
+// The runs of StencilRun among a tier's links, found at each merge of its lists: at link
+// i, the longest run of 1, 2 or 3 phases (the one that covers the most links), taken if
+// it has at least kMinRunSteps steps and kMinRunLinks links; otherwise link i is gathered
+// and the search goes on from i + 1. A chain run (q = 1, s = 1: strings, the rows of
+// meshes built row by row) is one case; a reversed or jumping link ends a run.
+constexpr int kMinRunSteps = 4;
+constexpr int kMinRunLinks = 8;
 
-inline int findChainRuns(int n, const std::int32_t* A, const std::int32_t* B, std::int32_t* runStart,
-                         std::int32_t* runLen) {
-    int runs = 0, i = 0;
+// The steps of the run of q phases from link i (0: links i .. i + q - 1 do not all start
+// at one mass).
+inline int stencilSteps(int i, int n, int q, const std::int32_t* A, const std::int32_t* B) {
+    if (i + q > n)
+        return 0;
+    const int m0 = A[i];
+    for (int r = 0; r < q; ++r)
+        if (A[i + r] != m0)
+            return 0;
+    int len = 1;
+    for (; i + (len + 1) * q <= n; ++len) {
+        const int j = i + len * q;
+        bool same = true;
+        for (int r = 0; r < q; ++r)
+            same = same && A[j + r] == m0 + len && B[j + r] - A[j + r] == B[i + r] - m0;
+        if (!same)
+            break;
+    }
+    return len;
+}
+
+// The runs among links [from, n) into out (room for (n - from) / kMinRunLinks + 1);
+// returns how many.
+inline int findStencilRuns(int from, int n, const std::int32_t* A, const std::int32_t* B, StencilRun* out) {
+    int runs = 0, i = from;
     while (i < n) {
-        int len = 0;
-        while (i + len < n && B[i + len] == A[i + len] + 1 && (len == 0 || A[i + len] == B[i + len - 1]))
-            ++len;
-        if (len >= kMinChainRun) {
-            runStart[runs] = i;
-            runLen[runs] = len;
-            ++runs;
-            i += len;
-        } else {
-            i += len > 0 ? len : 1;
+        int q = 0, len = 0;
+        for (int c = 1; c <= 3; ++c) {
+            const int l = stencilSteps(i, n, c, A, B);
+            if (l >= kMinRunSteps && c * l >= kMinRunLinks && c * l > q * len) {
+                q = c;
+                len = l;
+            }
         }
+        if (q == 0) {
+            ++i;
+            continue;
+        }
+        StencilRun& r = out[runs++];
+        r.start = i;
+        r.len = len;
+        r.q = q;
+        for (int k = 0; k < 3; ++k)
+            r.s[k] = k < q ? B[i + k] - A[i] : 0;
+        i += q * len;
     }
     return runs;
 }
@@ -867,8 +946,7 @@ struct Incidence {
     std::int32_t* rows = nullptr;
     std::int32_t* contig = nullptr;   // per row of rows: consecutive slots (buildSlice)
     std::int32_t* stripe = nullptr;   // per slice: all its rows consecutive (1), continuing slice c - 1 (2)
-    std::int32_t* runStart = nullptr; // chain runs among the links the lists cover (findChainRuns)
-    std::int32_t* runLen = nullptr;
+    StencilRun* run = nullptr; // the stencil runs among the links the lists cover (merge with stencils)
     int runs = 0;
     int masses = 0;    // masses the lists cover
     int links = 0;     // links the lists cover; the others are the tail
@@ -888,8 +966,7 @@ struct Incidence {
         rows = arena.template take<std::int32_t>(4 * maxLinks + 2 * kLanes * slices);
         contig = arena.template take<std::int32_t>((4 * maxLinks) / kLanes + 2 * slices);
         stripe = arena.template take<std::int32_t>(slices);
-        runStart = arena.template take<std::int32_t>(maxLinks / kMinChainRun + 1);
-        runLen = arena.template take<std::int32_t>(maxLinks / kMinChainRun + 1);
+        run = arena.template take<StencilRun>(maxLinks / kMinRunLinks + 1);
     }
 
     void reset() {
@@ -940,8 +1017,12 @@ struct Incidence {
     bool tailDue(int n) const { return n - links > 256 + links / 8; }
 
     // The tail [links, n) into the lists, which then cover nm masses. tmp: nm + 1 ints.
-    // off: the b shares' slot offset.
-    void merge(int nm, int n, const std::int32_t* A, const std::int32_t* B, int off, std::int32_t* tmp) {
+    // off: the b shares' slot offset. stencils: the tail's stencil runs are found (the
+    // runs before stay as they are: their slots are in the lists) and their links' shares
+    // take their runs' slots (stencilSlot); otherwise link i's shares are in slots i and
+    // off + i.
+    void merge(int nm, int n, const std::int32_t* A, const std::int32_t* B, int off, std::int32_t* tmp,
+               bool stencils = false) {
         const int nmOld = masses, l0 = links;
         const int oldEnd = start[nmOld];
         for (int m = 0; m < nm; ++m)
@@ -968,13 +1049,18 @@ struct Incidence {
             oldNext = oldS;
         }
         start[nm] = oldEnd + tail;
+        int r = runs;
+        if (stencils)
+            runs += findStencilRuns(l0, n, A, B, run + runs);
         for (int i = l0; i < n; ++i) {
-            inc[tmp[A[i]]++] = i;
-            inc[tmp[B[i]]++] = off + i;
+            while (r < runs && i >= run[r].start + run[r].q * run[r].len)
+                ++r;
+            const int slot = r < runs && i >= run[r].start ? stencilSlot(run[r], i) : i;
+            inc[tmp[A[i]]++] = slot;
+            inc[tmp[B[i]]++] = off + slot;
         }
         masses = nm;
         links = n;
-        runs = findChainRuns(n, A, B, runStart, runLen);
         const int c0 = (lowest < nmOld ? lowest : nmOld) / kLanes;
         resetSlicesFrom(c0);
     }

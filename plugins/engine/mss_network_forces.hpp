@@ -70,6 +70,10 @@ public:
     bool linkPass2Scatters() const { return scatters(mLInc); }
     // Whether Auto scatters the links' pass 2 (their lists as last measured).
     bool linkAutoScatters() const { return mLInc.scatter; }
+    // The stencil runs among the links the lists cover, and the links the lists cover (the
+    // others wait in the tail): for the tests and the benchmark.
+    int linkStencilRuns() const { return mLInc.runs; }
+    int linksInLists() const { return mLInc.links; }
 
     // A one-shot interactor (pmpd's iCircle ... messages): its force on mass `mass` (-1:
     // every mass) goes into the force accumulator, consumed at the next step.
@@ -124,9 +128,10 @@ protected:
         }
     }
 
-    // Links in creation order, through the two-pass kernel (twoPassLinkForces; chain runs,
-    // link k joining masses j and j+1 and link k+1 joining j+1 and j+2, are one of its
-    // cases, linkkernel::findChainRuns), bit-identical to the one-link-at-a-time loop.
+    // Links in creation order, through the two-pass kernel (twoPassLinkForces; the chain
+    // runs, link k joining masses j and j+1 and link k+1 joining j+1 and j+2, and the rows
+    // of grids are its stencil runs, linkkernel::findStencilRuns), bit-identical to the
+    // one-link-at-a-time loop.
     // Kernel::Scalar (today's path before the kernel, kept for the tests and the
     // benchmark) takes that loop, with its own chain runs on contiguous arrays (chainRun).
     template <Damping DM> void linkForces() {
@@ -159,8 +164,7 @@ protected:
         p.L0 = mLL0;
         p.lPrev = mLPrev;
         p.runs = mLInc.runs;
-        p.runStart = mLInc.runStart;
-        p.runLen = mLInc.runLen;
+        p.run = mLInc.run;
         if (scatters(mLInc)) // the masses in an arbitrary order: pass 1 and pass 2's scatter fused
             return linkkernel::linkPassScatter<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p, mF);
         linkkernel::linkPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);

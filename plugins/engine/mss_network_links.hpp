@@ -388,11 +388,12 @@ protected:
     // a clear or a delMass merges every link (a counting sort, O(masses + links)), later
     // additions wait in the tail until it is long, and the slices are rebuilt
     // kSliceBudget per step.
-    void updateIncidence() { updateTier(mLInc, mNumLinks, mLA, mLB, mCap.links, mScratch); }
-    void updateNLIncidence() { updateTier(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch); }
+    // The links' pass 1 reads stencil runs (linkkernel::StencilRun); the NLlinks' does not.
+    void updateIncidence() { updateTier(mLInc, mNumLinks, mLA, mLB, mCap.links, mScratch, true); }
+    void updateNLIncidence() { updateTier(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch, false); }
 
     void updateTier(linkkernel::Incidence& t, int n, const std::int32_t* A, const std::int32_t* B, int off,
-                    Real* const* share) {
+                    Real* const* share, bool stencils) {
         const int pad = 2 * off; // the -0 slot after both shares' ranges
         if (!t.valid) {
             t.reset();
@@ -400,7 +401,7 @@ protected:
                 share[k][pad] = -Real(0);
         }
         if (t.links == 0 ? n > 0 : t.tailDue(n)) {
-            t.merge(mNumMasses, n, A, B, off, mIncTmp);
+            t.merge(mNumMasses, n, A, B, off, mIncTmp, stencils);
             t.measureOrder(off, Dim * sizeof(Real));
         }
         t.buildSlicesStep(linkkernel::kSliceBudget, pad);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -54,11 +55,39 @@ mss::Capacity capacityFor(int masses, int links) {
     return cap;
 }
 
+// Links as the builders make grids (MSSModelBuilders.sc's prGrid: point by point, each
+// point's links in axis order), on masses [0, masses) (at least 48): a 6 x 5 mesh on
+// masses 0-29 (its rows: stencil runs of 2 phases, strides 1 and 6, the last point of
+// each row without a link along x), links of 3 phases (strides 1, 6 and 12) from masses
+// 30-35, then a run of 1 phase with stride 7 (masses 0-9) and one with stride -1
+// (reversed links). The row ends, where a point has fewer links, break the runs.
+template <typename Link> void addGridLinks(Link& link, int masses) {
+    const int W = 6, H = 5;
+    for (int j = 0; j < H; ++j)
+        for (int i = 0; i < W; ++i) {
+            const int m = j * W + i;
+            if (i + 1 < W)
+                link(m, m + 1);
+            if (j + 1 < H)
+                link(m, m + W);
+        }
+    for (int m = 30; m < 36 && m + 12 < masses; ++m) {
+        link(m, m + 1);
+        link(m, m + 6);
+        link(m, m + 12);
+    }
+    for (int m = 0; m < 10; ++m)
+        link(m, m + 7);
+    for (int m = 20; m < 29; ++m)
+        link(m, m - 1);
+}
+
 // Random masses (a few fixed), then random links: a chain run (so the scalar loop takes
 // its chain kernel too), repeated pairs, links to fixed masses and a link from a mass to
 // itself. The same random stream builds every copy.
 template <int Dim, typename Real> void buildRandom(mss::Network<Dim, Real>& net, std::uint32_t seed, int masses,
-                                                   int links, bool string = false, bool chains = false) {
+                                                   int links, bool string = false, bool chains = false,
+                                                   bool grids = false) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> pos(-3.f, 3.f), mass(0.5f, 4.f), k(0.f, 0.08f), d(0.f, 0.03f),
         l0(0.f, 1.5f), denv(0.f, 0.01f);
@@ -85,6 +114,8 @@ template <int Dim, typename Real> void buildRandom(mss::Network<Dim, Real>& net,
                 link(any(rng), any(rng));
         }
     }
+    if (grids) // stencil runs of 1, 2 and 3 phases (linkkernel::findStencilRuns) among random links
+        addGridLinks(link, masses);
     for (int j = 0; j + 1 < masses && j < 8; ++j)
         link(j, j + 1);
     link(3, 3);
@@ -129,6 +160,7 @@ struct Setup {
     int substeps;
     bool string = false;
     bool chains = false; // chain runs among random links (buildRandom)
+    bool grids = false;  // stencil runs among random links (addGridLinks)
     bool hinges = false; // 2D: hinges among the random xlinks (addRandomX)
 };
 
@@ -270,7 +302,7 @@ template <int Dim, typename Real> void addRandomX(mss::Network<Dim, Real>& net, 
 // xlinks from their own streams, the step order and scheme.
 template <int Dim, typename Real> void buildModel(mss::Network<Dim, Real>& n, std::uint32_t seed, const Setup& setup,
                                                   int masses, int links, int nl, int nx = 0) {
-    buildRandom(n, seed, masses, links, setup.string, setup.chains);
+    buildRandom(n, seed, masses, links, setup.string, setup.chains, setup.grids);
     std::mt19937 rng(seed * 7919u);
     addRandomNL(n, rng, masses, nl);
     if (n.capacity().tables >= 2 && n.numTables() == 0) {
@@ -337,6 +369,9 @@ const Setup kStringControl { mss::StepOrder::Control, mss::Scheme::Pmpd, 1, true
 // chain runs of 8-20 links at random places among random links
 const Setup kChains { mss::StepOrder::Audio, mss::Scheme::Pmpd, 1, false, true };
 const Setup kChainsVerlet { mss::StepOrder::Audio, mss::Scheme::Verlet, 2, false, true };
+// the builders' grids: stencil runs of 1, 2 and 3 phases among random links
+const Setup kGrids { mss::StepOrder::Audio, mss::Scheme::Pmpd, 1, false, false, true };
+const Setup kGridsVerlet { mss::StepOrder::Audio, mss::Scheme::Verlet, 2, false, false, true };
 
 template <typename T> class LinkKernel : public ::testing::Test {};
 template <int D, typename R> struct Case {
@@ -375,33 +410,86 @@ TYPED_TEST(LinkKernel, ChainRunsMatchScalarLoop) {
     compareKernels<TypeParam::kDim, typename TypeParam::Real>(29u, kChainsVerlet);
 }
 
-// Chain runs: at least kMinChainRun links, link i joining m and m + 1, link i + 1 joining
-// m + 1 and m + 2; a reversed link, a jump or a shorter run is not one.
-TEST(LinkKernel, FindsChainRuns) {
+// The grids' stencil runs (pass 1 reading their masses contiguously and writing their
+// shares phase by phase, pass 2 reading those slots) against the scalar loop, with the
+// live edits of compareKernels (links added: the tail, gathered).
+TYPED_TEST(LinkKernel, StencilRunsMatchScalarLoop) {
+    for (std::uint32_t seed : { 31u, 37u })
+        compareKernels<TypeParam::kDim, typename TypeParam::Real>(seed, kGrids);
+    compareKernels<TypeParam::kDim, typename TypeParam::Real>(41u, kGridsVerlet);
+}
+
+// Stencil runs: at least kMinRunSteps steps and kMinRunLinks links; link i joining m and
+// m + 1 and link i + 1 joining m + 1 and m + 2 is a chain run (1 phase, stride 1); a
+// mesh row (2 phases) and a lattice row (3) are runs; a jump, a change of stride or a
+// shorter run is not one; of two runs from one link, the one that covers more links.
+TEST(LinkKernel, FindsStencilRuns) {
     std::vector<std::int32_t> A, B;
     auto add = [&](int a, int b) {
         A.push_back(a);
         B.push_back(b);
     };
-    for (int j = 10; j < 20; ++j) // links 0-9: a run from mass 10
+    for (int j = 10; j < 20; ++j) // links 0-9: a chain run from mass 10
         add(j, j + 1);
-    add(20, 21);             // link 10: continues it
-    add(5, 4);               // 11: reversed
-    for (int j = 0; j < 7; ++j) // 12-18: too short
+    add(20, 21);                 // link 10: continues it
+    add(5, 4);                   // 11: reversed (stride -1, one link)
+    for (int j = 0; j < 7; ++j)  // 12-18: a chain of 7 links: too few
         add(j, j + 1);
     for (int j = 30; j < 38; ++j) // 19-26: a run of 8
         add(j, j + 1);
     for (int j = 40; j < 48; ++j) // 27-34: another run, right after (mass 38 -> 40: a jump)
         add(j, j + 1);
-    std::vector<std::int32_t> start(8), len(8);
-    const int runs = mss::linkkernel::findChainRuns(int(A.size()), A.data(), B.data(), start.data(), len.data());
-    ASSERT_EQ(runs, 3);
-    EXPECT_EQ(start[0], 0);
-    EXPECT_EQ(len[0], 11);
-    EXPECT_EQ(start[1], 19);
-    EXPECT_EQ(len[1], 8);
-    EXPECT_EQ(start[2], 27);
-    EXPECT_EQ(len[2], 8);
+    for (int j = 100; j < 105; ++j) { // 35-44: a mesh row, 5 steps of 2 phases (strides 1, 34)
+        add(j, j + 1);
+        add(j, j + 34);
+    }
+    add(105, 139);                    // 45: the row's last point, without its link along x
+    for (int j = 200; j < 204; ++j) { // 46-57: a lattice row, 4 steps of 3 phases
+        add(j, j + 1);
+        add(j, j + 6);
+        add(j, j + 36);
+    }
+    for (int j = 300; j < 303; ++j) { // 58-63: 3 steps of 2 phases: too few steps
+        add(j, j + 1);
+        add(j, j + 9);
+    }
+    for (int j = 400; j < 406; ++j) // 64-69: stride 5, then (70-75) stride 6 from the next mass
+        add(j, j + 5);
+    for (int j = 406; j < 412; ++j)
+        add(j, j + 6);
+    std::vector<mss::linkkernel::StencilRun> run(int(A.size()) / mss::linkkernel::kMinRunLinks + 1);
+    const int runs = mss::linkkernel::findStencilRuns(0, int(A.size()), A.data(), B.data(), run.data());
+    struct Want {
+        int start, len, q, s0, s1, s2;
+    };
+    const Want want[] = { { 0, 11, 1, 1, 0, 0 },   { 19, 8, 1, 1, 0, 0 },   { 27, 8, 1, 1, 0, 0 },
+                          { 35, 5, 2, 1, 34, 0 },  { 46, 4, 3, 1, 6, 36 } };
+    ASSERT_EQ(runs, 5);
+    for (int r = 0; r < runs; ++r) {
+        EXPECT_EQ(run[r].start, want[r].start) << "run " << r;
+        EXPECT_EQ(run[r].len, want[r].len) << "run " << r;
+        EXPECT_EQ(run[r].q, want[r].q) << "run " << r;
+        EXPECT_EQ(run[r].s[0], want[r].s0) << "run " << r;
+        EXPECT_EQ(run[r].s[1], want[r].s1) << "run " << r;
+        EXPECT_EQ(run[r].s[2], want[r].s2) << "run " << r;
+    }
+    // from link 40 on (a merge of a tail that starts inside the mesh row): the row's last
+    // 2.5 steps are too few, the lattice row is found
+    const int later = mss::linkkernel::findStencilRuns(40, int(A.size()), A.data(), B.data(), run.data());
+    ASSERT_EQ(later, 1);
+    EXPECT_EQ(run[0].start, 46);
+    // a run's slots: phase by phase, a permutation of its links' own
+    const mss::linkkernel::StencilRun lat { 46, 4, 3, { 1, 6, 36 } };
+    std::vector<int> seen(12, 0);
+    for (int i = 46; i < 58; ++i) {
+        const int slot = mss::linkkernel::stencilSlot(lat, i);
+        ASSERT_GE(slot, 46);
+        ASSERT_LT(slot, 58);
+        ++seen[slot - 46];
+        EXPECT_EQ(slot, 46 + ((i - 46) % 3) * 4 + (i - 46) / 3);
+    }
+    for (int c : seen)
+        EXPECT_EQ(c, 1);
 }
 
 // Pass 2 on its own, every SIMD kernel: starting from forces f (-0 on every 4th mass,
@@ -1146,7 +1234,18 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
         if (bigMasses && step == 100) { // a burst past the tail's bound: merged into the lists
             all([&](mss::Network<Dim, Real>& n) {
                 std::mt19937 rng(seed * 131u);
-                for (int j = 0; j < 1600; ++j) {
+                if (setup.grids) // a 38 x 20 mesh's links (1,462), merged with the rest as a tail
+                    for (int j = 0; j < 20; ++j)
+                        for (int i = 0; i < 38; ++i) {
+                            const int m = 1000 + j * 38 + i;
+                            if (i + 1 < 38) {
+                                EXPECT_GE(n.addLink(m, m + 1, 0.005f, 0.001f, 0.6f, n.currentLength(m, m + 1)), 0);
+                            }
+                            if (j + 1 < 20) {
+                                EXPECT_GE(n.addLink(m, m + 38, 0.005f, 0.001f, 0.6f, n.currentLength(m, m + 38)), 0);
+                            }
+                        }
+                for (int j = setup.grids ? 1462 : 0; j < 1600; ++j) {
                     const int a = int(rng() % n.numMasses()), b = int(rng() % n.numMasses());
                     EXPECT_GE(n.addLink(a, b, 0.005f, 0.001f, 0.6f, n.currentLength(a, b)), 0);
                 }
@@ -1177,6 +1276,90 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
     EXPECT_GT(addedLinks, 0);
 }
 
+// A grid's links added live past the tail's bound (a merge of the tail alone): the runs
+// before the merge keep their slots, the tail's own runs are found at the merge, and the
+// links added after it wait in the tail, gathered. Every kernel against the scalar loop,
+// step by step, and against the same network built at once.
+template <int Dim, typename Real> void compareGridTailMerge() {
+    const int masses = 1000;
+    mss::Capacity cap = capacityFor(masses, 2600);
+    const std::vector<Variant> kernels = kernelVariants();
+    Net<Dim, Real> ref(cap, Kernel::Scalar);
+    std::vector<std::unique_ptr<Net<Dim, Real>>> live, fresh;
+    for (const Variant& k : kernels) {
+        live.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
+        fresh.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
+    }
+    std::mt19937 rng(53u);
+    std::uniform_real_distribution<float> jitter(-0.2f, 0.2f);
+    std::vector<std::array<float, 3>> pos;
+    for (int m = 0; m < masses; ++m) // a 40 x 25 grid, masses in raster order
+        pos.push_back({ float(m % 40) + jitter(rng), float(m / 40) + jitter(rng), jitter(rng) });
+    // rows [j0, j1) of the mesh on the grid, point by point, each point's links along x then y
+    auto mesh = [&](mss::Network<Dim, Real>& n, int j0, int j1) {
+        for (int j = j0; j < j1; ++j)
+            for (int i = 0; i < 40; ++i) {
+                const int m = j * 40 + i;
+                if (i + 1 < 40)
+                    n.addLink(m, m + 1, 0.05f, 0.01f, 1.f, n.currentLength(m, m + 1));
+                if (j + 1 < 25)
+                    n.addLink(m, m + 40, 0.05f, 0.01f, 1.f, n.currentLength(m, m + 40));
+            }
+    };
+    auto all = [&](auto fn) {
+        fn(ref.net);
+        for (auto& n : live)
+            fn(n->net);
+    };
+    all([&](mss::Network<Dim, Real>& n) {
+        for (int m = 0; m < masses; ++m)
+            n.addMass(m % 97 == 0 ? 0.f : 1.f, pos[std::size_t(m)].data(), 0.001f);
+        mesh(n, 0, 10);
+    });
+    static const float kZero = 0.f;
+    mss::Signal silence { &kZero, 0 };
+    int runsBefore = 0;
+    for (int step = 0; step < 400; ++step) {
+        if (step == 50) { // rows 10-24: about 1,100 links, past the tail's bound
+            runsBefore = live[0]->net.linkStencilRuns();
+            all([&](mss::Network<Dim, Real>& n) { mesh(n, 10, 25); });
+        }
+        if (step == 150) // a few more: the tail again
+            all([&](mss::Network<Dim, Real>& n) { mesh(n, 24, 25); });
+        if (step == 0 || step == 50 || step == 150)
+            for (std::size_t v = 0; v < live.size(); ++v)
+                copyBuiltAtOnce(live[v]->net, fresh[v]->net);
+        all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
+        for (auto& n : fresh)
+            n->net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        for (std::size_t v = 0; v < live.size(); ++v)
+            ASSERT_TRUE(sameState(fresh[v]->net, live[v]->net))
+                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2)
+                << " differs from the network built at once at step " << step;
+        for (std::size_t v = 0; v < live.size(); ++v)
+            ASSERT_TRUE(sameState(ref.net, live[v]->net))
+                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2)
+                << " differs from the scalar loop at step " << step;
+        if (step == 50) {
+            EXPECT_EQ(live[0]->net.linksInLists(), live[0]->net.numLinks()) << "the tail was merged";
+            EXPECT_GT(runsBefore, 0);
+            EXPECT_GT(live[0]->net.linkStencilRuns(), runsBefore) << "the tail's runs were found";
+        }
+        if (step == 150) {
+            EXPECT_LT(live[0]->net.linksInLists(), live[0]->net.numLinks()) << "the last links wait in the tail";
+        }
+    }
+    EXPECT_TRUE(movingAndFinite(ref.net));
+}
+
+TEST(LiveEdits, GridMergedAsATailMatchesScalarLoop) {
+    compareGridTailMerge<1, float>();
+    compareGridTailMerge<2, float>();
+    compareGridTailMerge<3, float>();
+    compareGridTailMerge<2, double>();
+    compareGridTailMerge<3, double>();
+}
+
 template <typename T> class LiveEdits : public ::testing::Test {};
 TYPED_TEST_SUITE(LiveEdits, Cases);
 
@@ -1195,6 +1378,14 @@ TYPED_TEST(LiveEdits, VelocityDampingMatchesScalarAndBuiltAtOnce) {
 
 TYPED_TEST(LiveEdits, StringEditedLiveMatchesScalarAndBuiltAtOnce) {
     compareLiveEdits<TypeParam::kDim, typename TypeParam::Real>(5u, kString);
+}
+
+// Grids edited live: a delMass renumbers the masses and the links (the lists and the
+// runs rebuilt), and in the large model the burst of links that is merged as a tail is
+// itself a grid, whose runs are found at that merge next to the runs from before.
+TYPED_TEST(LiveEdits, GridsEditedLiveMatchScalarAndBuiltAtOnce) {
+    compareLiveEdits<TypeParam::kDim, typename TypeParam::Real>(43u, kGrids);
+    compareLiveEdits<TypeParam::kDim, typename TypeParam::Real>(47u, kGrids, 3000);
 }
 
 // 2D with hinges among the xlinks added live (two arms each in the xlinks' incidence).
