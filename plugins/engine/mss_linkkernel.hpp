@@ -68,16 +68,20 @@ template <typename R> MSS_ALWAYS_INLINE R blend(bool c, R a, R b) {
 }
 
 // A stencil run (findStencilRuns): links [start, start + q len) where link start + t q + r
-// joins masses m0 + t and m0 + t + s[r] (m0: the first link's mass a; t < len, r < q).
-// The builders make grids point by point, each point's links in axis order, so a row of
-// a mesh is a run of q = 2 phases (s = 1, the row's stride) and a row of a lattice one of
-// q = 3; a string, or a mesh built row by row, is a chain run (q = 1, s = 1). Pass 1 reads
+// joins masses m0 + t and m0 + t + s[r] (m0: the first link's mass a; t < len, r < q,
+// q <= kMaxPhases). The builders make grids point by point, each point's links in axis
+// order, so a row of a mesh is a run of q = 2 phases (s = 1, the row's stride); a string,
+// or a mesh built row by row, is a chain run (q = 1, s = 1). (A lattice's rows would be
+// runs of 3 phases: GCC 12's loop for them, three interleaved streams of K, D, L0 and
+// lPrev, measured 2-2.5x slower than the gathered one, bench/REPORT.md.) Pass 1 reads
 // a run's masses contiguously, and writes its shares phase by phase, link start + t q + r
 // in slot start + r len + t (stencilSlot): consecutive masses' shares are then in
 // consecutive slots, and pass 2 reads its rows as vectors. Only slots move: each mass's
 // shares are still added in link order, so the sums are the same.
+constexpr int kMaxPhases = 2;
+
 struct StencilRun {
-    std::int32_t start, len, q, s[3];
+    std::int32_t start, len, q, s[kMaxPhases];
 };
 
 inline std::int32_t stencilSlot(const StencilRun& r, std::int32_t link) {
@@ -124,7 +128,7 @@ MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
     for (int r = 0; r < P; ++r)
         s[r] = Q > 0 ? S[r] : 0;
     for (int t = 0; t < n; ++t) {
-#pragma GCC unroll 3
+#pragma GCC unroll 2
         for (int r = 0; r < P; ++r) {
             const int i = t * P + r, o = r * n + t;
             const int a = Q ? t : A[i], b = Q ? t + s[r] : B[i];
@@ -151,7 +155,7 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
     for (int r = 0; r < P; ++r)
         s[r] = Q > 0 ? S[r] : 0;
     for (int t = 0; t < n; ++t) {
-#pragma GCC unroll 3
+#pragma GCC unroll 2
         for (int r = 0; r < P; ++r) {
             const int i = t * P + r, o = r * n + t;
             const int a = Q ? t : A[i], b = Q ? t + s[r] : B[i];
@@ -238,10 +242,8 @@ MSS_ALWAYS_INLINE void linkPass(const PassArgs<Dim, Real>& p) {
             linkSegment<Dim, Real, VelocityDamping, 0>(p, i, run.start - i, nullptr);
         if (run.q == 1)
             linkSegment<Dim, Real, VelocityDamping, 1>(p, run.start, run.len, &run);
-        else if (run.q == 2)
-            linkSegment<Dim, Real, VelocityDamping, 2>(p, run.start, run.len, &run);
         else
-            linkSegment<Dim, Real, VelocityDamping, 3>(p, run.start, run.len, &run);
+            linkSegment<Dim, Real, VelocityDamping, 2>(p, run.start, run.len, &run);
         i = run.start + run.q * run.len;
     }
     if (p.n > i)
@@ -724,19 +726,18 @@ void scatterShares(int n, const std::int32_t* A, const std::int32_t* B, int off,
     scatterRuns<Dim, Real>(n, A, B, share, off, f);
 }
 
-// Pass 1 and the scatter fused, for the masses in an arbitrary order: pass 1 (the same
-// SIMD loops, chain runs included) kScatterChunk links at a time into a buffer that stays
-// in L1, each chunk's shares then scattered (scatterRuns) before the next chunk, so the
-// shares never go to memory. The chunks go in link order: each mass's sum is the same.
-// Only the chain runs (q = 1: their shares are in link order) are read as runs here; the
-// other stencil runs, which an arbitrary order hardly has, are gathered.
+// Pass 1 and the scatter fused: pass 1 (the same SIMD loops) kScatterChunk links or run
+// steps at a time into a buffer that stays in L1, each chunk's shares then added before
+// the next chunk, so the shares never go to memory. The chunks go in link order, and each
+// chunk adds each mass's shares in link order, so each mass's sum is the scalar loop's.
+// A gathered chunk is scattered link by link (scatterRuns). A stencil run's chunk is
+// added as stripes (fusedStencil), with no index at all. This is pass 2 for the masses
+// in an arbitrary order, and for networks made mostly of stencil runs (the grids).
 // p.shareA and p.shareB are not written.
 constexpr int kScatterChunk = 128;
 
-template <int Dim, typename Real, bool VelocityDamping, int Q>
-MSS_ALWAYS_INLINE void fusedSegment(const PassArgs<Dim, Real>& p, int s, int n, const StencilRun* run,
-                                    Real* const* force) {
-    static_assert(Q <= 1, "the buffer holds shares in link order");
+template <int Dim, typename Real, bool VelocityDamping>
+MSS_ALWAYS_INLINE void fusedSegment(const PassArgs<Dim, Real>& p, int s, int n, Real* const* force) {
     alignas(64) Real buf[Dim][2 * kScatterChunk];
     Real* sa[Dim];
     Real* sb[Dim];
@@ -748,8 +749,59 @@ MSS_ALWAYS_INLINE void fusedSegment(const PassArgs<Dim, Real>& p, int s, int n, 
     }
     for (int c = 0; c < n; c += kScatterChunk) {
         const int len = n - c < kScatterChunk ? n - c : kScatterChunk;
-        linkSegmentTo<Dim, Real, VelocityDamping, Q>(p, s + c, len, run, sa, sb);
+        linkSegmentTo<Dim, Real, VelocityDamping, 0>(p, s + c, len, nullptr, sa, sb);
         scatterRuns<Dim, Real>(len, p.a + s + c, p.b + s + c, sh, kScatterChunk, force);
+    }
+}
+
+// The order in which a stencil run's shares reach each of its masses: mass m0 + u gets
+// the a share of phase r from link (u, r) and the b share from link (u - s[r], r), and
+// link (t, r) comes before (t', r') when t < t', or t = t' and r < r' (its index is
+// t q + r), a's share before b's in one link. That order does not depend on u: the
+// 2 q shares sorted by the step they come from (u - offset: the larger offset first),
+// then by phase, then a before b. term = 2 r + (0: a, 1: b); returns the terms' count.
+inline int stencilTerms(const StencilRun& run, std::int32_t* term) {
+    const int n = 2 * run.q;
+    for (int j = 0; j < n; ++j)
+        term[j] = j;
+    auto offset = [&](int j) { return j % 2 ? run.s[j / 2] : 0; };
+    for (int j = 1; j < n; ++j) // insertion sort of at most 4: by offset descending, then j
+        for (int i = j; i > 0 && (offset(term[i - 1]) < offset(term[i]) ||
+                                  (offset(term[i - 1]) == offset(term[i]) && term[i - 1] > term[i]));
+             --i) {
+            const std::int32_t t = term[i];
+            term[i] = term[i - 1];
+            term[i - 1] = t;
+        }
+    return n;
+}
+
+// A stencil run in the scatter order: each chunk of steps through pass 1 into a buffer
+// (phase r's shares at r len), then each of the 2 q shares, in stencilTerms' order, added
+// to its masses as one stripe (f[m0 + offset + t] += share[t], t < len). Each mass gets
+// its shares of the chunk in link order, one add at a time, so its sum rounds as the
+// scalar loop's does.
+template <int Dim, typename Real, bool VelocityDamping, int Q>
+MSS_ALWAYS_INLINE void fusedStencil(const PassArgs<Dim, Real>& p, const StencilRun& run, Real* const* force) {
+    alignas(64) Real buf[Dim][2 * Q * kScatterChunk];
+    std::int32_t term[2 * kMaxPhases];
+    const int terms = stencilTerms(run, term);
+    Real* sa[Dim];
+    Real* sb[Dim];
+    for (int k = 0; k < Dim; ++k) {
+        sa[k] = buf[k];
+        sb[k] = buf[k] + Q * kScatterChunk;
+    }
+    for (int c = 0; c < run.len; c += kScatterChunk) {
+        const int len = run.len - c < kScatterChunk ? run.len - c : kScatterChunk;
+        const int s = run.start + c * Q, m0 = p.a[s];
+        linkSegmentTo<Dim, Real, VelocityDamping, Q>(p, s, len, &run, sa, sb);
+        for (int j = 0; j < terms; ++j) {
+            const int r = term[j] / 2, b = term[j] % 2;
+            const int m = m0 + (b ? run.s[r] : 0);
+            for (int k = 0; k < Dim; ++k)
+                accumulateStripe<Real>(len, (b ? sb[k] : sa[k]) + r * len, force[k] + m);
+        }
     }
 }
 
@@ -758,15 +810,16 @@ MSS_ALWAYS_INLINE void linkPassScatter(const PassArgs<Dim, Real>& p, Real* const
     int i = 0;
     for (int r = 0; r < p.runs; ++r) {
         const StencilRun& run = p.run[r];
-        if (run.q != 1)
-            continue;
         if (run.start > i)
-            fusedSegment<Dim, Real, VelocityDamping, 0>(p, i, run.start - i, nullptr, force);
-        fusedSegment<Dim, Real, VelocityDamping, 1>(p, run.start, run.len, &run, force);
-        i = run.start + run.len;
+            fusedSegment<Dim, Real, VelocityDamping>(p, i, run.start - i, force);
+        if (run.q == 1)
+            fusedStencil<Dim, Real, VelocityDamping, 1>(p, run, force);
+        else
+            fusedStencil<Dim, Real, VelocityDamping, 2>(p, run, force);
+        i = run.start + run.q * run.len;
     }
     if (p.n > i)
-        fusedSegment<Dim, Real, VelocityDamping, 0>(p, i, p.n - i, nullptr, force);
+        fusedSegment<Dim, Real, VelocityDamping>(p, i, p.n - i, force);
 }
 
 template <int Dim, typename Real, bool VelocityDamping>
@@ -862,12 +915,13 @@ inline void buildSlices(int masses, const std::int32_t* start, const std::int32_
 // ---- stencil runs (issue 16 item 1: the chain kernel and the grids as cases of the two-pass kernel) ----
 //
 // The runs of StencilRun among a tier's links, found at each merge of its lists: at link
-// i, the longest run of 1, 2 or 3 phases (the one that covers the most links), taken if
+// i, the longest run of 1 or 2 phases (the one that covers the most links), taken if
 // it has at least kMinRunSteps steps and kMinRunLinks links; otherwise link i is gathered
 // and the search goes on from i + 1. A chain run (q = 1, s = 1: strings, the rows of
 // meshes built row by row) is one case; a reversed or jumping link ends a run.
-constexpr int kMinRunSteps = 4;
-constexpr int kMinRunLinks = 8;
+constexpr int kMinRunSteps = 16;
+constexpr int kMinRunLinks = 16;
+constexpr int kLongRunSteps = 48; // runs this long are added as stripes (Incidence::measureOrder)
 
 // The steps of the run of q phases from link i (0: links i .. i + q - 1 do not all start
 // at one mass).
@@ -896,7 +950,7 @@ inline int findStencilRuns(int from, int n, const std::int32_t* A, const std::in
     int runs = 0, i = from;
     while (i < n) {
         int q = 0, len = 0;
-        for (int c = 1; c <= 3; ++c) {
+        for (int c = 1; c <= kMaxPhases; ++c) {
             const int l = stencilSteps(i, n, c, A, B);
             if (l >= kMinRunSteps && c * l >= kMinRunLinks && c * l > q * len) {
                 q = c;
@@ -911,7 +965,7 @@ inline int findStencilRuns(int from, int n, const std::int32_t* A, const std::in
         r.start = i;
         r.len = len;
         r.q = q;
-        for (int k = 0; k < 3; ++k)
+        for (int k = 0; k < kMaxPhases; ++k)
             r.s[k] = k < q ? B[i + k] - A[i] : 0;
         i += q * len;
     }
@@ -953,7 +1007,8 @@ struct Incidence {
     int sliceFrom = 0; // slices [sliceFrom, masses / kLanes) are -1 and being rebuilt
     bool valid = false;
     bool poorOrder = false; // the lists' reads are mostly far apart (measureOrder)
-    bool scatter = false;   // poorOrder, and the shares out of L2: pass 2 scatters (Pass2::Auto)
+    bool scatter = false;   // pass 2 scatters (Pass2::Auto): poorOrder and the shares out of L2,
+                            // or half the links or more in stencil runs (fusedStencil)
 
     // The lists' memory for up to `maxMasses` masses and `maxLinks` links, from the
     // network's arena (its counting pass and its allocation alike).
@@ -984,7 +1039,9 @@ struct Incidence {
     // shares' slot offset; shareBytes: the bytes of one entry's shares (Dim values).
     // Scatter when the order is poor and the shares are more than kScatterBytes: below
     // that the lists' gathers hit L2 and their SIMD sums are faster (bench/REPORT.md, the
-    // size sweep).
+    // size sweep). Scatter too when half the links or more are in stencil runs of at least
+    // kLongRunSteps steps: their stripes add the shares with no index and no slice, and
+    // are faster than the lists once they are that long (bench/REPORT.md, "Stencil runs").
     void measureOrder(int off, std::size_t shareBytes) {
         constexpr int kOrderSamples = 2048;
         const int stride = masses / kOrderSamples > 1 ? masses / kOrderSamples : 1;
@@ -1000,7 +1057,10 @@ struct Incidence {
             compared += d;
         }
         poorOrder = 4 * far > compared;
-        scatter = poorOrder && std::size_t(start[masses]) * shareBytes > kScatterBytes;
+        long inLongRuns = 0;
+        for (int r = 0; r < runs; ++r)
+            inLongRuns += run[r].len >= kLongRunSteps ? long(run[r].q) * run[r].len : 0;
+        scatter = (poorOrder && std::size_t(start[masses]) * shareBytes > kScatterBytes) || 2 * inLongRuns >= links;
     }
 
     int slices() const { return masses / kLanes; }

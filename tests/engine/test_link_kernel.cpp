@@ -56,13 +56,13 @@ mss::Capacity capacityFor(int masses, int links) {
 }
 
 // Links as the builders make grids (MSSModelBuilders.sc's prGrid: point by point, each
-// point's links in axis order), on masses [0, masses) (at least 48): a 6 x 5 mesh on
-// masses 0-29 (its rows: stencil runs of 2 phases, strides 1 and 6, the last point of
-// each row without a link along x), links of 3 phases (strides 1, 6 and 12) from masses
-// 30-35, then a run of 1 phase with stride 7 (masses 0-9) and one with stride -1
-// (reversed links). The row ends, where a point has fewer links, break the runs.
+// point's links in axis order), on masses [0, masses) (at least 48): a 17 x 2 mesh on
+// masses 0-33 (its first row a stencil run of 2 phases, strides 1 and 17, its last
+// point without a link along x; its second row a chain run), a run of 1 phase with
+// stride 7 (masses 0-22), links of 3 phases (strides 1, 6 and 12: more than kMaxPhases,
+// gathered) from masses 30-35, and a run of reversed links (stride -1, masses 31-47).
 template <typename Link> void addGridLinks(Link& link, int masses) {
-    const int W = 6, H = 5;
+    const int W = 17, H = 2;
     for (int j = 0; j < H; ++j)
         for (int i = 0; i < W; ++i) {
             const int m = j * W + i;
@@ -71,14 +71,14 @@ template <typename Link> void addGridLinks(Link& link, int masses) {
             if (j + 1 < H)
                 link(m, m + W);
         }
+    for (int m = 0; m < 16; ++m)
+        link(m, m + 7);
     for (int m = 30; m < 36 && m + 12 < masses; ++m) {
         link(m, m + 1);
         link(m, m + 6);
         link(m, m + 12);
     }
-    for (int m = 0; m < 10; ++m)
-        link(m, m + 7);
-    for (int m = 20; m < 29; ++m)
+    for (int m = 31; m < 48 && m < masses; ++m)
         link(m, m - 1);
 }
 
@@ -421,75 +421,103 @@ TYPED_TEST(LinkKernel, StencilRunsMatchScalarLoop) {
 
 // Stencil runs: at least kMinRunSteps steps and kMinRunLinks links; link i joining m and
 // m + 1 and link i + 1 joining m + 1 and m + 2 is a chain run (1 phase, stride 1); a
-// mesh row (2 phases) and a lattice row (3) are runs; a jump, a change of stride or a
-// shorter run is not one; of two runs from one link, the one that covers more links.
+// mesh row (2 phases) is a run; a lattice row (3 phases, more than kMaxPhases), a jump,
+// a change of stride or a shorter run is not one.
 TEST(LinkKernel, FindsStencilRuns) {
+    using mss::linkkernel::kMinRunSteps;
     std::vector<std::int32_t> A, B;
     auto add = [&](int a, int b) {
         A.push_back(a);
         B.push_back(b);
     };
-    for (int j = 10; j < 20; ++j) // links 0-9: a chain run from mass 10
-        add(j, j + 1);
-    add(20, 21);                 // link 10: continues it
-    add(5, 4);                   // 11: reversed (stride -1, one link)
-    for (int j = 0; j < 7; ++j)  // 12-18: a chain of 7 links: too few
-        add(j, j + 1);
-    for (int j = 30; j < 38; ++j) // 19-26: a run of 8
-        add(j, j + 1);
-    for (int j = 40; j < 48; ++j) // 27-34: another run, right after (mass 38 -> 40: a jump)
-        add(j, j + 1);
-    for (int j = 100; j < 105; ++j) { // 35-44: a mesh row, 5 steps of 2 phases (strides 1, 34)
-        add(j, j + 1);
-        add(j, j + 34);
-    }
-    add(105, 139);                    // 45: the row's last point, without its link along x
-    for (int j = 200; j < 204; ++j) { // 46-57: a lattice row, 4 steps of 3 phases
-        add(j, j + 1);
-        add(j, j + 6);
-        add(j, j + 36);
-    }
-    for (int j = 300; j < 303; ++j) { // 58-63: 3 steps of 2 phases: too few steps
+    auto chain = [&](int m0, int n, int stride) {
+        for (int j = m0; j < m0 + n; ++j)
+            add(j, j + stride);
+    };
+    auto meshRow = [&](int m0, int n, int stride) {
+        for (int j = m0; j < m0 + n; ++j) {
+            add(j, j + 1);
+            add(j, j + stride);
+        }
+    };
+    const int L = kMinRunSteps;
+    struct Want {
+        int start, len, q, s0, s1;
+    };
+    std::vector<Want> want;
+    want.push_back({ int(A.size()), L + 3, 1, 1, 0 });
+    chain(10, L + 2, 1);        // a chain run from mass 10 ..
+    add(10 + L + 2, 11 + L + 2); // .. which this link continues
+    add(5, 4);                   // reversed (stride -1, one link)
+    chain(100, L - 1, 1);        // one step too few
+    want.push_back({ int(A.size()), L, 1, 1, 0 });
+    chain(200, L, 1); // a run of kMinRunSteps
+    want.push_back({ int(A.size()), L, 1, 1, 0 });
+    chain(200 + L + 1, L, 1); // another right after it (one mass skipped: a jump)
+    want.push_back({ int(A.size()), L + 4, 2, 1, 34 });
+    meshRow(400, L + 4, 34);       // a mesh row, 2 phases (strides 1, 34) ..
+    add(400 + L + 4, 434 + L + 4); // .. and its last point, without its link along x
+    for (int j = 600; j < 600 + L + 4; ++j) { // a lattice row: 3 phases
         add(j, j + 1);
         add(j, j + 9);
+        add(j, j + 81);
     }
-    for (int j = 400; j < 406; ++j) // 64-69: stride 5, then (70-75) stride 6 from the next mass
-        add(j, j + 5);
-    for (int j = 406; j < 412; ++j)
-        add(j, j + 6);
+    meshRow(800, L - 1, 9); // a mesh row one step too short
+    chain(900, L, 5); // stride 5 for kMinRunSteps - 1 links, then stride 6 from the next mass ..
+    A.back() = 900 + L - 1;
+    B.back() = A.back() + 6;
+    want.push_back({ int(A.size()) - 1, L + 1, 1, 6, 0 });
+    chain(900 + L, L, 6); // .. a run from the link of stride 6 on
     std::vector<mss::linkkernel::StencilRun> run(int(A.size()) / mss::linkkernel::kMinRunLinks + 1);
     const int runs = mss::linkkernel::findStencilRuns(0, int(A.size()), A.data(), B.data(), run.data());
-    struct Want {
-        int start, len, q, s0, s1, s2;
-    };
-    const Want want[] = { { 0, 11, 1, 1, 0, 0 },   { 19, 8, 1, 1, 0, 0 },   { 27, 8, 1, 1, 0, 0 },
-                          { 35, 5, 2, 1, 34, 0 },  { 46, 4, 3, 1, 6, 36 } };
-    ASSERT_EQ(runs, 5);
+    ASSERT_EQ(runs, int(want.size()));
     for (int r = 0; r < runs; ++r) {
         EXPECT_EQ(run[r].start, want[r].start) << "run " << r;
         EXPECT_EQ(run[r].len, want[r].len) << "run " << r;
         EXPECT_EQ(run[r].q, want[r].q) << "run " << r;
         EXPECT_EQ(run[r].s[0], want[r].s0) << "run " << r;
-        EXPECT_EQ(run[r].s[1], want[r].s1) << "run " << r;
-        EXPECT_EQ(run[r].s[2], want[r].s2) << "run " << r;
+        if (run[r].q > 1) {
+            EXPECT_EQ(run[r].s[1], want[r].s1) << "run " << r;
+        }
     }
-    // from link 40 on (a merge of a tail that starts inside the mesh row): the row's last
-    // 2.5 steps are too few, the lattice row is found
-    const int later = mss::linkkernel::findStencilRuns(40, int(A.size()), A.data(), B.data(), run.data());
+    // from inside the mesh row (a merge of a tail that starts there): too few of its
+    // steps are left; the runs after it are found
+    const int later = mss::linkkernel::findStencilRuns(want[3].start + 9, int(A.size()), A.data(), B.data(),
+                                                       run.data());
     ASSERT_EQ(later, 1);
-    EXPECT_EQ(run[0].start, 46);
+    EXPECT_EQ(run[0].start, want[4].start);
     // a run's slots: phase by phase, a permutation of its links' own
-    const mss::linkkernel::StencilRun lat { 46, 4, 3, { 1, 6, 36 } };
-    std::vector<int> seen(12, 0);
-    for (int i = 46; i < 58; ++i) {
-        const int slot = mss::linkkernel::stencilSlot(lat, i);
+    const mss::linkkernel::StencilRun row { 46, 20, 2, { 1, 34 } };
+    std::vector<int> seen(40, 0);
+    for (int i = 46; i < 86; ++i) {
+        const int slot = mss::linkkernel::stencilSlot(row, i);
         ASSERT_GE(slot, 46);
-        ASSERT_LT(slot, 58);
+        ASSERT_LT(slot, 86);
         ++seen[slot - 46];
-        EXPECT_EQ(slot, 46 + ((i - 46) % 3) * 4 + (i - 46) / 3);
+        EXPECT_EQ(slot, 46 + ((i - 46) % 2) * 20 + (i - 46) / 2);
     }
     for (int c : seen)
         EXPECT_EQ(c, 1);
+}
+
+// The order in which a run's shares reach each of its masses (fusedStencil): by the link
+// they come from (the larger stride first, then the phase), a before b in one link.
+TEST(LinkKernel, StencilTermsInLinkOrder) {
+    std::int32_t term[4];
+    const mss::linkkernel::StencilRun mesh { 0, 20, 2, { 1, 34 } };
+    ASSERT_EQ(mss::linkkernel::stencilTerms(mesh, term), 4);
+    // mass u: b of link (u - 34, 1), b of (u - 1, 0), a of (u, 0), a of (u, 1)
+    EXPECT_EQ(term[0], 3);
+    EXPECT_EQ(term[1], 1);
+    EXPECT_EQ(term[2], 0);
+    EXPECT_EQ(term[3], 2);
+    const mss::linkkernel::StencilRun back { 0, 20, 2, { -1, 0 } }; // a reversed link, then a self-link
+    ASSERT_EQ(mss::linkkernel::stencilTerms(back, term), 4);
+    // mass u: a of (u, 0), a then b of the self-link (u, 1), b of (u + 1, 0)
+    EXPECT_EQ(term[0], 0);
+    EXPECT_EQ(term[1], 2);
+    EXPECT_EQ(term[2], 3);
+    EXPECT_EQ(term[3], 1);
 }
 
 // Pass 2 on its own, every SIMD kernel: starting from forces f (-0 on every 4th mass,
