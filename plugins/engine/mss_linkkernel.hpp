@@ -921,7 +921,7 @@ inline void buildSlices(int masses, const std::int32_t* start, const std::int32_
 // meshes built row by row) is one case; a reversed or jumping link ends a run.
 constexpr int kMinRunSteps = 16;
 constexpr int kMinRunLinks = 16;
-constexpr int kLongRunSteps = 48; // runs this long are added as stripes (Incidence::measureOrder)
+constexpr int kLongRunSteps = 96; // runs this long are added as stripes (Incidence::measureOrder)
 
 // The steps of the run of q phases from link i (0: links i .. i + q - 1 do not all start
 // at one mass).
