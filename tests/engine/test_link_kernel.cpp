@@ -1181,32 +1181,62 @@ template <int Dim, typename Real> void copyBuiltAtOnce(const mss::Network<Dim, R
         to.addXLink(from.xlink(i));
 }
 
+// The networks of the live-edit tests: the scalar loop (ref), and for every variant of
+// the kernels one network edited live and its twin built at once after each edit.
+template <int Dim, typename Real> struct LiveRig {
+    std::vector<Variant> kernels = kernelVariants();
+    Net<Dim, Real> ref;
+    std::vector<std::unique_ptr<Net<Dim, Real>>> live, fresh;
+    explicit LiveRig(const mss::Capacity& cap): ref(cap, Kernel::Scalar) {
+        for (const Variant& k : kernels) {
+            live.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
+            fresh.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
+        }
+    }
+    // fn on the scalar loop's network and every live one (edits the twins do not see)
+    template <typename Fn> void all(Fn fn) {
+        fn(ref.net);
+        for (auto& n : live)
+            fn(n->net);
+    }
+    void rebuildFresh() {
+        for (std::size_t v = 0; v < live.size(); ++v)
+            copyBuiltAtOnce(live[v]->net, fresh[v]->net);
+    }
+    // One step of every network; false, with a failure, if a live network differs from
+    // the scalar loop or from its twin.
+    bool step(int step) {
+        static const float kZero = 0.f;
+        mss::Signal silence { &kZero, 0 };
+        all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
+        for (auto& n : fresh)
+            n->net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        for (std::size_t v = 0; v < live.size(); ++v) {
+            const char* what = !sameState(ref.net, live[v]->net)          ? "the scalar loop"
+                               : !sameState(fresh[v]->net, live[v]->net) ? "the model built at once"
+                                                                          : nullptr;
+            if (what) {
+                ADD_FAILURE() << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2)
+                              << ", edited live, differs from " << what << " at step " << step;
+                return false;
+            }
+        }
+        return true;
+    }
+};
+
 template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, const Setup& setup, int bigMasses = 0) {
     const int masses = bigMasses ? bigMasses : 40;
     const int links = bigMasses ? 3 * bigMasses : 100, nl = bigMasses ? bigMasses : 60;
     mss::Capacity cap = capacityFor(masses + 40, links + 2400, nl + 400); // room for the burst
     cap.xLinks = 200;
     cap.tables = 2;
-    const std::vector<Variant> kernels = kernelVariants();
-    Net<Dim, Real> ref(cap, Kernel::Scalar);
-    std::vector<std::unique_ptr<Net<Dim, Real>>> live, fresh;
-    for (const Variant& k : kernels) {
-        live.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
-        fresh.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
-    }
-    auto all = [&](auto fn) {
-        fn(ref.net);
-        for (auto& n : live)
-            fn(n->net);
-    };
+    LiveRig<Dim, Real> rig(cap);
+    auto all = [&](auto fn) { rig.all(fn); };
+    const auto& ref = rig.ref;
     all([&](mss::Network<Dim, Real>& n) { buildModel(n, seed, setup, masses, links, nl, 30); });
-    auto rebuildFresh = [&] {
-        for (std::size_t v = 0; v < live.size(); ++v)
-            copyBuiltAtOnce(live[v]->net, fresh[v]->net);
-    };
+    auto rebuildFresh = [&] { rig.rebuildFresh(); };
     rebuildFresh();
-    static const float kZero = 0.f;
-    mss::Signal silence { &kZero, 0 };
     std::uint32_t editSeed = seed ^ 0xc2b2ae35u;
     int removedMasses = 0, removedX = 0, addedLinks = 0;
     const int steps = bigMasses ? 400 : 2400;
@@ -1287,16 +1317,8 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
             });
         if (step == steps / 2)
             rebuildFresh();
-        all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
-        for (auto& n : fresh)
-            n->net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
-        for (std::size_t v = 0; v < live.size(); ++v) {
-            ASSERT_TRUE(sameState(ref.net, live[v]->net))
-                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << ", edited live, differs from the scalar loop at step " << step;
-            ASSERT_TRUE(sameState(fresh[v]->net, live[v]->net))
-                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << ", edited live, differs from the model built at once at step "
-                << step;
-        }
+        if (!rig.step(step))
+            return;
     }
     EXPECT_TRUE(movingAndFinite(ref.net));
     EXPECT_GT(removedMasses, 0);
@@ -1311,13 +1333,7 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
 template <int Dim, typename Real> void compareGridTailMerge() {
     const int masses = 1000;
     mss::Capacity cap = capacityFor(masses, 2600);
-    const std::vector<Variant> kernels = kernelVariants();
-    Net<Dim, Real> ref(cap, Kernel::Scalar);
-    std::vector<std::unique_ptr<Net<Dim, Real>>> live, fresh;
-    for (const Variant& k : kernels) {
-        live.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
-        fresh.emplace_back(new Net<Dim, Real>(cap, k.kernel, k.pass2));
-    }
+    LiveRig<Dim, Real> rig(cap);
     std::mt19937 rng(53u);
     std::uniform_real_distribution<float> jitter(-0.2f, 0.2f);
     std::vector<std::array<float, 3>> pos;
@@ -1334,18 +1350,13 @@ template <int Dim, typename Real> void compareGridTailMerge() {
                     n.addLink(m, m + 40, 0.05f, 0.01f, 1.f, n.currentLength(m, m + 40));
             }
     };
-    auto all = [&](auto fn) {
-        fn(ref.net);
-        for (auto& n : live)
-            fn(n->net);
-    };
+    auto all = [&](auto fn) { rig.all(fn); };
+    auto& live = rig.live;
     all([&](mss::Network<Dim, Real>& n) {
         for (int m = 0; m < masses; ++m)
             n.addMass(m % 97 == 0 ? 0.f : 1.f, pos[std::size_t(m)].data(), 0.001f);
         mesh(n, 0, 10);
     });
-    static const float kZero = 0.f;
-    mss::Signal silence { &kZero, 0 };
     int runsBefore = 0;
     for (int step = 0; step < 400; ++step) {
         if (step == 50) { // rows 10-24: about 1,100 links, past the tail's bound
@@ -1355,19 +1366,9 @@ template <int Dim, typename Real> void compareGridTailMerge() {
         if (step == 150) // a few more: the tail again
             all([&](mss::Network<Dim, Real>& n) { mesh(n, 24, 25); });
         if (step == 0 || step == 50 || step == 150)
-            for (std::size_t v = 0; v < live.size(); ++v)
-                copyBuiltAtOnce(live[v]->net, fresh[v]->net);
-        all([&](mss::Network<Dim, Real>& n) { n.process(&silence, nullptr, 0, nullptr, 0, 1, 1); });
-        for (auto& n : fresh)
-            n->net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
-        for (std::size_t v = 0; v < live.size(); ++v)
-            ASSERT_TRUE(sameState(fresh[v]->net, live[v]->net))
-                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2)
-                << " differs from the network built at once at step " << step;
-        for (std::size_t v = 0; v < live.size(); ++v)
-            ASSERT_TRUE(sameState(ref.net, live[v]->net))
-                << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2)
-                << " differs from the scalar loop at step " << step;
+            rig.rebuildFresh();
+        if (!rig.step(step))
+            return;
         if (step == 50) {
             EXPECT_EQ(live[0]->net.linksInLists(), live[0]->net.numLinks()) << "the tail was merged";
             EXPECT_GT(runsBefore, 0);
@@ -1377,7 +1378,7 @@ template <int Dim, typename Real> void compareGridTailMerge() {
             EXPECT_LT(live[0]->net.linksInLists(), live[0]->net.numLinks()) << "the last links wait in the tail";
         }
     }
-    EXPECT_TRUE(movingAndFinite(ref.net));
+    EXPECT_TRUE(movingAndFinite(rig.ref.net));
 }
 
 TEST(LiveEdits, GridMergedAsATailMatchesScalarLoop) {
