@@ -72,8 +72,8 @@ template <typename R> MSS_ALWAYS_INLINE R blend(bool c, R a, R b) {
 // q <= kMaxPhases). The builders make grids point by point, each point's links in axis
 // order, so a row of a mesh is a run of q = 2 phases (s = 1, the row's stride); a string,
 // or a mesh built row by row, is a chain run (q = 1, s = 1). (A lattice's rows would be
-// runs of 3 phases: GCC 12's loop for them, three interleaved streams of K, D, L0 and
-// lPrev, measured 2-2.5x slower than the gathered one, bench/REPORT.md.) Pass 1 reads
+// runs of 3 phases: their loop measured 2-2.5x slower than the gathered one on lattices
+// of 20^3 and more, bench/REPORT.md.) Pass 1 reads
 // a run's masses contiguously, and writes its shares phase by phase, link start + t q + r
 // in slot start + r len + t (stencilSlot): consecutive masses' shares are then in
 // consecutive slots, and pass 2 reads its rows as vectors. Only slots move: each mass's
