@@ -165,7 +165,7 @@ protected:
         p.lPrev = mLPrev;
         p.runs = mLInc.runs;
         p.run = mLInc.run;
-        if (scatters(mLInc)) // the masses in an arbitrary order: pass 1 and pass 2's scatter fused
+        if (scatters(mLInc)) // the masses in an arbitrary order, or long stencil runs: passes 1 and 2 fused
             return linkkernel::linkPassScatter<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p, mF);
         linkkernel::linkPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
         accumulateLinkShares();
