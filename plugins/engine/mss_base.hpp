@@ -31,6 +31,15 @@
 #define MSS_LAMBDA_INLINE
 #endif
 
+// A loop whose iterations are independent, told so (GCC's ivdep): GCC otherwise versions
+// a loop that writes through one pointer at offsets only known at run time (the phases of
+// a stencil run, mss_linkkernel.hpp) and runs its scalar copy where its check fails.
+#if defined(__GNUC__) && !defined(__clang__)
+#define MSS_INDEPENDENT_ITERATIONS _Pragma("GCC ivdep")
+#else
+#define MSS_INDEPENDENT_ITERATIONS
+#endif
+
 namespace mss {
 
 // pi (M_PI is not standard C++: strict-ANSI builds such as MinGW's -std=c++17 lack it)

@@ -70,15 +70,14 @@ template <typename R> MSS_ALWAYS_INLINE R blend(bool c, R a, R b) {
 // A stencil run (findStencilRuns): links [start, start + q len) where link start + t q + r
 // joins masses m0 + t and m0 + t + s[r] (m0: the first link's mass a; t < len, r < q,
 // q <= kMaxPhases). The builders make grids point by point, each point's links in axis
-// order, so a row of a mesh is a run of q = 2 phases (s = 1, the row's stride); a string,
-// or a mesh built row by row, is a chain run (q = 1, s = 1). (A lattice's rows would be
-// runs of 3 phases: their loop measured 2-2.5x slower than the gathered one on lattices
-// of 20^3 and more, bench/REPORT.md.) Pass 1 reads
+// order, so a row of a mesh is a run of q = 2 phases (s = 1, the row's stride) and a row
+// of a lattice one of q = 3; a string, or a mesh built row by row, is a chain run (q = 1,
+// s = 1). Pass 1 reads
 // a run's masses contiguously, and writes its shares phase by phase, link start + t q + r
 // in slot start + r len + t (stencilSlot): consecutive masses' shares are then in
 // consecutive slots, and pass 2 reads its rows as vectors. Only slots move: each mass's
 // shares are still added in link order, so the sums are the same.
-constexpr int kMaxPhases = 2;
+constexpr int kMaxPhases = 3;
 
 struct StencilRun {
     std::int32_t start, len, q, s[kMaxPhases];
@@ -127,8 +126,9 @@ MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
     int s[P];
     for (int r = 0; r < P; ++r)
         s[r] = Q > 0 ? S[r] : 0;
+    MSS_INDEPENDENT_ITERATIONS
     for (int t = 0; t < n; ++t) {
-#pragma GCC unroll 2
+#pragma GCC unroll 3
         for (int r = 0; r < P; ++r) {
             const int i = t * P + r, o = r * n + t;
             const int a = Q ? t : A[i], b = Q ? t + s[r] : B[i];
@@ -154,8 +154,9 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
     int s[P];
     for (int r = 0; r < P; ++r)
         s[r] = Q > 0 ? S[r] : 0;
+    MSS_INDEPENDENT_ITERATIONS
     for (int t = 0; t < n; ++t) {
-#pragma GCC unroll 2
+#pragma GCC unroll 3
         for (int r = 0; r < P; ++r) {
             const int i = t * P + r, o = r * n + t;
             const int a = Q ? t : A[i], b = Q ? t + s[r] : B[i];
@@ -242,8 +243,10 @@ MSS_ALWAYS_INLINE void linkPass(const PassArgs<Dim, Real>& p) {
             linkSegment<Dim, Real, VelocityDamping, 0>(p, i, run.start - i, nullptr);
         if (run.q == 1)
             linkSegment<Dim, Real, VelocityDamping, 1>(p, run.start, run.len, &run);
-        else
+        else if (run.q == 2)
             linkSegment<Dim, Real, VelocityDamping, 2>(p, run.start, run.len, &run);
+        else
+            linkSegment<Dim, Real, VelocityDamping, 3>(p, run.start, run.len, &run);
         i = run.start + run.q * run.len;
     }
     if (p.n > i)
@@ -765,7 +768,7 @@ inline int stencilTerms(const StencilRun& run, std::int32_t* term) {
     for (int j = 0; j < n; ++j)
         term[j] = j;
     auto offset = [&](int j) { return j % 2 ? run.s[j / 2] : 0; };
-    for (int j = 1; j < n; ++j) // insertion sort of at most 4: by offset descending, then j
+    for (int j = 1; j < n; ++j) // insertion sort of at most 6: by offset descending, then j
         for (int i = j; i > 0 && (offset(term[i - 1]) < offset(term[i]) ||
                                   (offset(term[i - 1]) == offset(term[i]) && term[i - 1] > term[i]));
              --i) {
@@ -814,8 +817,10 @@ MSS_ALWAYS_INLINE void linkPassScatter(const PassArgs<Dim, Real>& p, Real* const
             fusedSegment<Dim, Real, VelocityDamping>(p, i, run.start - i, force);
         if (run.q == 1)
             fusedStencil<Dim, Real, VelocityDamping, 1>(p, run, force);
-        else
+        else if (run.q == 2)
             fusedStencil<Dim, Real, VelocityDamping, 2>(p, run, force);
+        else
+            fusedStencil<Dim, Real, VelocityDamping, 3>(p, run, force);
         i = run.start + run.q * run.len;
     }
     if (p.n > i)
@@ -915,7 +920,7 @@ inline void buildSlices(int masses, const std::int32_t* start, const std::int32_
 // ---- stencil runs (issue 16 item 1: the chain kernel and the grids as cases of the two-pass kernel) ----
 //
 // The runs of StencilRun among a tier's links, found at each merge of its lists: at link
-// i, the longest run of 1 or 2 phases (the one that covers the most links), taken if
+// i, the longest run of 1, 2 or 3 phases (the one that covers the most links), taken if
 // it has at least kMinRunSteps steps and kMinRunLinks links; otherwise link i is gathered
 // and the search goes on from i + 1. A chain run (q = 1, s = 1: strings, the rows of
 // meshes built row by row) is one case; a reversed or jumping link ends a run.

@@ -59,8 +59,9 @@ mss::Capacity capacityFor(int masses, int links) {
 // point's links in axis order), on masses [0, masses) (at least 48): a 17 x 2 mesh on
 // masses 0-33 (its first row a stencil run of 2 phases, strides 1 and 17, its last
 // point without a link along x; its second row a chain run), a run of 1 phase with
-// stride 7 (masses 0-22), links of 3 phases (strides 1, 6 and 12: more than kMaxPhases,
-// gathered) from masses 30-35, and a run of reversed links (stride -1, masses 31-47).
+// stride 7 (masses 0-22), a run of 3 phases (strides 1, 5 and 9, masses 0-24), links of
+// 3 phases too few to be a run (strides 1, 6 and 12, from masses 30-35, gathered), and a
+// run of reversed links (stride -1, masses 31-47).
 template <typename Link> void addGridLinks(Link& link, int masses) {
     const int W = 17, H = 2;
     for (int j = 0; j < H; ++j)
@@ -73,6 +74,11 @@ template <typename Link> void addGridLinks(Link& link, int masses) {
         }
     for (int m = 0; m < 16; ++m)
         link(m, m + 7);
+    for (int m = 0; m < 16; ++m) {
+        link(m, m + 1);
+        link(m, m + 5);
+        link(m, m + 9);
+    }
     for (int m = 30; m < 36 && m + 12 < masses; ++m) {
         link(m, m + 1);
         link(m, m + 6);
@@ -421,8 +427,8 @@ TYPED_TEST(LinkKernel, StencilRunsMatchScalarLoop) {
 
 // Stencil runs: at least kMinRunSteps steps and kMinRunLinks links; link i joining m and
 // m + 1 and link i + 1 joining m + 1 and m + 2 is a chain run (1 phase, stride 1); a
-// mesh row (2 phases) is a run; a lattice row (3 phases, more than kMaxPhases), a jump,
-// a change of stride or a shorter run is not one.
+// mesh row (2 phases) and a lattice row (3) are runs; a jump, a change of stride or a
+// shorter run is not one.
 TEST(LinkKernel, FindsStencilRuns) {
     using mss::linkkernel::kMinRunSteps;
     std::vector<std::int32_t> A, B;
@@ -442,21 +448,22 @@ TEST(LinkKernel, FindsStencilRuns) {
     };
     const int L = kMinRunSteps;
     struct Want {
-        int start, len, q, s0, s1;
+        int start, len, q, s0, s1, s2;
     };
     std::vector<Want> want;
-    want.push_back({ int(A.size()), L + 3, 1, 1, 0 });
+    want.push_back({ int(A.size()), L + 3, 1, 1, 0, 0 });
     chain(10, L + 2, 1);        // a chain run from mass 10 ..
     add(10 + L + 2, 11 + L + 2); // .. which this link continues
     add(5, 4);                   // reversed (stride -1, one link)
     chain(100, L - 1, 1);        // one step too few
-    want.push_back({ int(A.size()), L, 1, 1, 0 });
+    want.push_back({ int(A.size()), L, 1, 1, 0, 0 });
     chain(200, L, 1); // a run of kMinRunSteps
-    want.push_back({ int(A.size()), L, 1, 1, 0 });
+    want.push_back({ int(A.size()), L, 1, 1, 0, 0 });
     chain(200 + L + 1, L, 1); // another right after it (one mass skipped: a jump)
-    want.push_back({ int(A.size()), L + 4, 2, 1, 34 });
+    want.push_back({ int(A.size()), L + 4, 2, 1, 34, 0 });
     meshRow(400, L + 4, 34);       // a mesh row, 2 phases (strides 1, 34) ..
     add(400 + L + 4, 434 + L + 4); // .. and its last point, without its link along x
+    want.push_back({ int(A.size()), L + 4, 3, 1, 9, 81 });
     for (int j = 600; j < 600 + L + 4; ++j) { // a lattice row: 3 phases
         add(j, j + 1);
         add(j, j + 9);
@@ -466,7 +473,7 @@ TEST(LinkKernel, FindsStencilRuns) {
     chain(900, L, 5); // stride 5 for kMinRunSteps - 1 links, then stride 6 from the next mass ..
     A.back() = 900 + L - 1;
     B.back() = A.back() + 6;
-    want.push_back({ int(A.size()) - 1, L + 1, 1, 6, 0 });
+    want.push_back({ int(A.size()) - 1, L + 1, 1, 6, 0, 0 });
     chain(900 + L, L, 6); // .. a run from the link of stride 6 on
     std::vector<mss::linkkernel::StencilRun> run(int(A.size()) / mss::linkkernel::kMinRunLinks + 1);
     const int runs = mss::linkkernel::findStencilRuns(0, int(A.size()), A.data(), B.data(), run.data());
@@ -479,13 +486,17 @@ TEST(LinkKernel, FindsStencilRuns) {
         if (run[r].q > 1) {
             EXPECT_EQ(run[r].s[1], want[r].s1) << "run " << r;
         }
+        if (run[r].q > 2) {
+            EXPECT_EQ(run[r].s[2], want[r].s2) << "run " << r;
+        }
     }
     // from inside the mesh row (a merge of a tail that starts there): too few of its
     // steps are left; the runs after it are found
     const int later = mss::linkkernel::findStencilRuns(want[3].start + 9, int(A.size()), A.data(), B.data(),
                                                        run.data());
-    ASSERT_EQ(later, 1);
+    ASSERT_EQ(later, 2);
     EXPECT_EQ(run[0].start, want[4].start);
+    EXPECT_EQ(run[1].start, want[5].start);
     // a run's slots: phase by phase, a permutation of its links' own
     const mss::linkkernel::StencilRun row { 46, 20, 2, { 1, 34 } };
     std::vector<int> seen(40, 0);
