@@ -81,6 +81,7 @@ constexpr int kMaxPhases = 3;
 
 struct StencilRun {
     std::int32_t start, len, q, s[kMaxPhases];
+    std::int32_t term[2 * kMaxPhases]; // the order of its shares on each mass (stencilTerms), set with it
 };
 
 inline std::int32_t stencilSlot(const StencilRun& r, std::int32_t link) {
@@ -787,8 +788,8 @@ inline int stencilTerms(const StencilRun& run, std::int32_t* term) {
 template <int Dim, typename Real, bool VelocityDamping, int Q>
 MSS_ALWAYS_INLINE void fusedStencil(const PassArgs<Dim, Real>& p, const StencilRun& run, Real* const* force) {
     alignas(64) Real buf[Dim][2 * Q * kScatterChunk];
-    std::int32_t term[2 * kMaxPhases];
-    const int terms = stencilTerms(run, term);
+    const std::int32_t* term = run.term;
+    const int terms = 2 * Q;
     Real* sa[Dim];
     Real* sb[Dim];
     for (int k = 0; k < Dim; ++k) {
@@ -972,6 +973,7 @@ inline int findStencilRuns(int from, int n, const std::int32_t* A, const std::in
         r.q = q;
         for (int k = 0; k < kMaxPhases; ++k)
             r.s[k] = k < q ? B[i + k] - A[i] : 0;
+        stencilTerms(r, r.term);
         i += q * len;
     }
     return runs;

@@ -490,6 +490,11 @@ TEST(LinkKernel, FindsStencilRuns) {
             EXPECT_EQ(run[r].s[2], want[r].s2) << "run " << r;
         }
     }
+    // the finder gives each run its shares' order (stencilTerms): for the mesh row, b of
+    // phase 1 (stride 34), b of phase 0, a of phase 0, a of phase 1
+    const std::int32_t meshTerms[4] = { 3, 1, 0, 2 };
+    for (int j = 0; j < 4; ++j)
+        EXPECT_EQ(run[3].term[j], meshTerms[j]) << "term " << j;
     // from inside the mesh row (a merge of a tail that starts there): too few of its
     // steps are left; the runs after it are found
     const int later = mss::linkkernel::findStencilRuns(want[3].start + 9, int(A.size()), A.data(), B.data(),
@@ -498,7 +503,7 @@ TEST(LinkKernel, FindsStencilRuns) {
     EXPECT_EQ(run[0].start, want[4].start);
     EXPECT_EQ(run[1].start, want[5].start);
     // a run's slots: phase by phase, a permutation of its links' own
-    const mss::linkkernel::StencilRun row { 46, 20, 2, { 1, 34 } };
+    const mss::linkkernel::StencilRun row { 46, 20, 2, { 1, 34 }, {} };
     std::vector<int> seen(40, 0);
     for (int i = 46; i < 86; ++i) {
         const int slot = mss::linkkernel::stencilSlot(row, i);
@@ -515,14 +520,14 @@ TEST(LinkKernel, FindsStencilRuns) {
 // they come from (the larger stride first, then the phase), a before b in one link.
 TEST(LinkKernel, StencilTermsInLinkOrder) {
     std::int32_t term[4];
-    const mss::linkkernel::StencilRun mesh { 0, 20, 2, { 1, 34 } };
+    const mss::linkkernel::StencilRun mesh { 0, 20, 2, { 1, 34 }, {} };
     ASSERT_EQ(mss::linkkernel::stencilTerms(mesh, term), 4);
     // mass u: b of link (u - 34, 1), b of (u - 1, 0), a of (u, 0), a of (u, 1)
     EXPECT_EQ(term[0], 3);
     EXPECT_EQ(term[1], 1);
     EXPECT_EQ(term[2], 0);
     EXPECT_EQ(term[3], 2);
-    const mss::linkkernel::StencilRun back { 0, 20, 2, { -1, 0 } }; // a reversed link, then a self-link
+    const mss::linkkernel::StencilRun back { 0, 20, 2, { -1, 0 }, {} }; // a reversed link, then a self-link
     ASSERT_EQ(mss::linkkernel::stencilTerms(back, term), 4);
     // mass u: a of (u, 0), a then b of the self-link (u, 1), b of (u + 1, 0)
     EXPECT_EQ(term[0], 0);
