@@ -348,7 +348,7 @@ template <int Dim> PassTimes timePasses(const mss::Network<Dim, float>& net, Ker
             mss::linkkernel::accumulate<Dim, float>(k, q);
         double t2 = bench::cpuSeconds();
         for (int s = 0; s < samples; ++s)
-            mss::linkkernel::scatterShares<Dim, float>(nl, a.data(), b.data(), nl, shares, q.f);
+            mss::linkkernel::scatterShares<Dim, float>(nl, a.data(), b.data(), nl, shares, p.runs, p.run, q.f);
         double t3 = bench::cpuSeconds();
         for (int s = 0; s < samples; ++s)
             mss::linkkernel::linkPassScatter<Dim, float, false>(k, p, q.f);

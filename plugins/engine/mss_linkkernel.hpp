@@ -234,24 +234,37 @@ MSS_ALWAYS_INLINE void linkSegment(const PassArgs<Dim, Real>& p, int s, int n, c
     linkSegmentTo<Dim, Real, VelocityDamping, Q>(p, s, n, run, sa, sb);
 }
 
+// Links [0, n) in link order, as segments: each stretch of gathered links between the
+// runs, seg(Phases<0>, its first link, its links, nullptr), and each run,
+// seg(Phases<q>, run.start, run.len steps, &run). The lambdas passed are MSS_LAMBDA_INLINE,
+// so that they are compiled inside the caller's instruction-set variant.
+template <int Q> using Phases = std::integral_constant<int, Q>;
+
+template <typename Seg>
+MSS_ALWAYS_INLINE void forEachSegment(int n, int runs, const StencilRun* run, Seg&& seg) {
+    int i = 0;
+    for (int r = 0; r < runs; ++r) {
+        const StencilRun& R = run[r];
+        if (R.start > i)
+            seg(Phases<0>(), i, R.start - i, nullptr);
+        if (R.q == 1)
+            seg(Phases<1>(), R.start, R.len, &R);
+        else if (R.q == 2)
+            seg(Phases<2>(), R.start, R.len, &R);
+        else
+            seg(Phases<3>(), R.start, R.len, &R);
+        i = R.start + R.q * R.len;
+    }
+    if (n > i)
+        seg(Phases<0>(), i, n - i, nullptr);
+}
+
 // Every link: the gathered ones between the runs, each run by its number of phases.
 template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void linkPass(const PassArgs<Dim, Real>& p) {
-    int i = 0;
-    for (int r = 0; r < p.runs; ++r) {
-        const StencilRun& run = p.run[r];
-        if (run.start > i)
-            linkSegment<Dim, Real, VelocityDamping, 0>(p, i, run.start - i, nullptr);
-        if (run.q == 1)
-            linkSegment<Dim, Real, VelocityDamping, 1>(p, run.start, run.len, &run);
-        else if (run.q == 2)
-            linkSegment<Dim, Real, VelocityDamping, 2>(p, run.start, run.len, &run);
-        else
-            linkSegment<Dim, Real, VelocityDamping, 3>(p, run.start, run.len, &run);
-        i = run.start + run.q * run.len;
-    }
-    if (p.n > i)
-        linkSegment<Dim, Real, VelocityDamping, 0>(p, i, p.n - i, nullptr);
+    forEachSegment(p.n, p.runs, p.run, [&](auto q, int s, int n, const StencilRun* run) MSS_LAMBDA_INLINE {
+        linkSegment<Dim, Real, VelocityDamping, decltype(q)::value>(p, s, n, run);
+    });
 }
 
 template <int Dim, typename Real, bool VelocityDamping> void linkPassSse2(const PassArgs<Dim, Real>& p) {
@@ -305,6 +318,8 @@ template <int Dim, typename Real> struct NLPassArgs {
     Real* store; // 1D the last deformation, 2D/3D the last length
     Real* shareA[Dim];
     Real* shareB[Dim];
+    int runs = 0; // the stencil runs, as PassArgs's
+    const StencilRun* run = nullptr;
 };
 
 constexpr int kNLChunk = 128;
@@ -382,140 +397,176 @@ MSS_ALWAYS_INLINE void nlAllPowers(const int n, const Real* __restrict g, const 
     nlPowers<Real>(n, g, e, K, pw, lMin, lMax, ok, P);
 }
 
-template <typename Real>
+// Q = 0: links [0, n) gathered; Q > 0: the n steps of a stencil run of Q phases, its
+// shares phase by phase (as linkPass1D and linkPassND). A chunk is kNLChunk / P steps of
+// P links, its scratch arrays in link order (the power loops read K, Pow and the gates
+// in link order).
+template <typename Real, int Q>
 MSS_ALWAYS_INLINE void
-nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x,
-         const Real* __restrict v, const float* __restrict K, const float* __restrict D, const float* __restrict pw,
-         const float* __restrict L0, const float* __restrict lMin, const float* __restrict lMax,
-         Real* __restrict store, Real* __restrict sa, Real* __restrict sb) {
-    alignas(64) Real e[kNLChunk], dv[kNLChunk], P[kNLChunk], Pf[kNLChunk];
-    alignas(64) std::int32_t ok[kNLChunk];
-    for (int c0 = 0; c0 < n; c0 += kNLChunk) {
-        const int m = n - c0 < kNLChunk ? n - c0 : kNLChunk;
-        const std::int32_t* __restrict a = A + c0;
-        const std::int32_t* __restrict b = B + c0;
-        for (int i = 0; i < m; ++i) {
-            const Real ei = (x[a[i]] - x[b[i]]) - L0[c0 + i];
-            store[c0 + i] = ei;
-            e[i] = ei;
-            dv[i] = v[a[i]] - v[b[i]];
-        }
-        nlAllPowers<Real>(m, e, e, K + c0, pw + c0, lMin + c0, lMax + c0, Pf, ok, P);
-        const float* __restrict k = K + c0;
-        const float* __restrict d = D + c0;
-        const float* __restrict p = pw + c0;
-        const float* __restrict lo = lMin + c0;
-        const float* __restrict hi = lMax + c0;
-        Real* __restrict oa = sa + c0;
-        Real* __restrict ob = sb + c0;
-        for (int i = 0; i < m; ++i) {
-            const Real ei = e[i];
-            const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
-            const Real p1 = ei < 0 ? -f1 : f1;
-            Real F = p[i] == 1.f ? p1 : ok[i] ? Pf[i] : P[i];
-            F = F + d[i] * dv[i];
-            const bool in = lo[i] < ei && ei < hi[i];
-            oa[i] = in ? -F : -Real(0); // f[a] -= F is f[a] + (-F), exactly
-            ob[i] = in ? F : -Real(0);
-        }
-    }
-}
-
-template <int Dim, typename Real, bool VelocityDamping>
-MSS_ALWAYS_INLINE void
-nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x0,
-         const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0, const Real* __restrict v1,
-         const Real* __restrict v2, const float* __restrict K, const float* __restrict D,
+nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const std::int32_t* S,
+         const Real* __restrict x, const Real* __restrict v, const float* __restrict K, const float* __restrict D,
          const float* __restrict pw, const float* __restrict L0, const float* __restrict lMin,
-         const float* __restrict lMax, Real* __restrict store, Real* __restrict sa0, Real* __restrict sa1,
-         Real* __restrict sa2, Real* __restrict sb0, Real* __restrict sb1, Real* __restrict sb2) {
-    alignas(64) Real d0[kNLChunk], d1[kNLChunk], d2[kNLChunk], len[kNLChunk], e[kNLChunk], r[kNLChunk],
-        P[kNLChunk], Pf[kNLChunk];
+         const float* __restrict lMax, Real* __restrict store, Real* __restrict sa, Real* __restrict sb) {
+    constexpr int P = Q > 0 ? Q : 1, kSteps = kNLChunk / P;
+    int s[P];
+    for (int r = 0; r < P; ++r)
+        s[r] = Q > 0 ? S[r] : 0;
+    alignas(64) Real e[kNLChunk], dv[kNLChunk], Pw[kNLChunk], Pf[kNLChunk];
     alignas(64) std::int32_t ok[kNLChunk];
-    for (int c0 = 0; c0 < n; c0 += kNLChunk) {
-        const int m = n - c0 < kNLChunk ? n - c0 : kNLChunk;
-        const std::int32_t* __restrict a = A + c0;
-        const std::int32_t* __restrict b = B + c0;
-        const float* __restrict l0 = L0 + c0;
-        Real* __restrict st = store + c0;
-        for (int i = 0; i < m; ++i) {
-            const int ai = a[i], bi = b[i];
-            const Real q0 = x0[bi] - x0[ai];
-            const Real q1 = x1[bi] - x1[ai];
-            Real q = q1 * q1 + q0 * q0; // pmpd's order: y, x, then z
-            Real q2 = 0;
-            if (Dim == 3) {
-                q2 = x2[bi] - x2[ai];
-                q = q + q2 * q2;
+    for (int c0 = 0; c0 < n; c0 += kSteps) {
+        const int mt = n - c0 < kSteps ? n - c0 : kSteps, l0 = c0 * P;
+        const std::int32_t* __restrict a = A + l0;
+        const std::int32_t* __restrict b = B + l0;
+        const float* __restrict rest = L0 + l0;
+        Real* __restrict st = store + l0;
+        MSS_INDEPENDENT_ITERATIONS
+        for (int t = 0; t < mt; ++t) {
+#pragma GCC unroll 3
+            for (int r = 0; r < P; ++r) {
+                const int i = t * P + r;
+                const int ai = Q ? c0 + t : a[i], bi = Q ? c0 + t + s[r] : b[i];
+                const Real ei = (x[ai] - x[bi]) - rest[i];
+                st[i] = ei;
+                e[i] = ei;
+                dv[i] = v[ai] - v[bi];
             }
-            const Real L = std::sqrt(q);
-            d0[i] = q0;
-            d1[i] = q1;
-            if (Dim == 3)
-                d2[i] = q2;
-            len[i] = L;
-            e[i] = L - l0[i];
-            if (!VelocityDamping) {
-                r[i] = L - st[i];
-            } else { // Network::lengthRate's sum, from 0, in axis order (times u below)
-                Real s = 0;
-                s += q0 * (v0[bi] - v0[ai]);
-                s += q1 * (v1[bi] - v1[ai]);
-                if (Dim == 3)
-                    s += q2 * (v2[bi] - v2[ai]);
-                r[i] = s;
-            }
-            st[i] = L;
         }
-        nlAllPowers<Real>(m, len, e, K + c0, pw + c0, lMin + c0, lMax + c0, Pf, ok, P);
-        const float* __restrict k = K + c0;
-        const float* __restrict d = D + c0;
-        const float* __restrict p = pw + c0;
-        const float* __restrict lo = lMin + c0;
-        const float* __restrict hi = lMax + c0;
-        Real* __restrict oa0 = sa0 + c0;
-        Real* __restrict oa1 = sa1 + c0;
-        Real* __restrict ob0 = sb0 + c0;
-        Real* __restrict ob1 = sb1 + c0;
-        Real* __restrict oa2 = Dim == 3 ? sa2 + c0 : nullptr;
-        Real* __restrict ob2 = Dim == 3 ? sb2 + c0 : nullptr;
-        for (int i = 0; i < m; ++i) {
-            const Real L = len[i], ei = e[i];
-            // 1/L, or 0 at L = 0, exactly (as the linear kernel)
-            const Real nonzero = L != 0 ? Real(1) : Real(0);
-            const Real safeL = L + (Real(1) - nonzero);
-            const Real u = (1 / safeL) * nonzero;
-            const Real rate = VelocityDamping ? r[i] * u : r[i];
-            const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
-            const Real p1 = ei < 0 ? -f1 : f1;
-            Real F = p[i] == 1.f ? p1 : ok[i] ? Pf[i] : P[i];
-            F = F + d[i] * rate;
-            const bool in = lo[i] < L && L < hi[i];
-            const Real F0 = (F * d0[i]) * u;
-            const Real F1 = (F * d1[i]) * u;
-            oa0[i] = in ? F0 : -Real(0);
-            ob0[i] = in ? -F0 : -Real(0); // f[b] -= Fk is f[b] + (-Fk), exactly
-            oa1[i] = in ? F1 : -Real(0);
-            ob1[i] = in ? -F1 : -Real(0);
-            if (Dim == 3) {
-                const Real F2 = (F * d2[i]) * u;
-                oa2[i] = in ? F2 : -Real(0);
-                ob2[i] = in ? -F2 : -Real(0);
+        nlAllPowers<Real>(mt * P, e, e, K + l0, pw + l0, lMin + l0, lMax + l0, Pf, ok, Pw);
+        const float* __restrict k = K + l0;
+        const float* __restrict d = D + l0;
+        const float* __restrict p = pw + l0;
+        const float* __restrict lo = lMin + l0;
+        const float* __restrict hi = lMax + l0;
+        MSS_INDEPENDENT_ITERATIONS
+        for (int t = 0; t < mt; ++t) {
+#pragma GCC unroll 3
+            for (int r = 0; r < P; ++r) {
+                const int i = t * P + r, o = r * n + c0 + t;
+                const Real ei = e[i];
+                const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
+                const Real p1 = ei < 0 ? -f1 : f1;
+                Real F = p[i] == 1.f ? p1 : ok[i] ? Pf[i] : Pw[i];
+                F = F + d[i] * dv[i];
+                const bool in = lo[i] < ei && ei < hi[i];
+                sa[o] = in ? -F : -Real(0); // f[a] -= F is f[a] + (-F), exactly
+                sb[o] = in ? F : -Real(0);
             }
         }
     }
 }
 
+template <int Dim, typename Real, bool VelocityDamping, int Q>
+MSS_ALWAYS_INLINE void
+nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const std::int32_t* S,
+         const Real* __restrict x0, const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0,
+         const Real* __restrict v1, const Real* __restrict v2, const float* __restrict K,
+         const float* __restrict D, const float* __restrict pw, const float* __restrict L0,
+         const float* __restrict lMin, const float* __restrict lMax, Real* __restrict store,
+         Real* __restrict sa0, Real* __restrict sa1, Real* __restrict sa2, Real* __restrict sb0,
+         Real* __restrict sb1, Real* __restrict sb2) {
+    constexpr int P = Q > 0 ? Q : 1, kSteps = kNLChunk / P;
+    int s[P];
+    for (int r = 0; r < P; ++r)
+        s[r] = Q > 0 ? S[r] : 0;
+    alignas(64) Real d0[kNLChunk], d1[kNLChunk], d2[kNLChunk], len[kNLChunk], e[kNLChunk], rt[kNLChunk],
+        Pw[kNLChunk], Pf[kNLChunk];
+    alignas(64) std::int32_t ok[kNLChunk];
+    for (int c0 = 0; c0 < n; c0 += kSteps) {
+        const int mt = n - c0 < kSteps ? n - c0 : kSteps, l0 = c0 * P;
+        const std::int32_t* __restrict a = A + l0;
+        const std::int32_t* __restrict b = B + l0;
+        const float* __restrict rest = L0 + l0;
+        Real* __restrict st = store + l0;
+        MSS_INDEPENDENT_ITERATIONS
+        for (int t = 0; t < mt; ++t) {
+#pragma GCC unroll 3
+            for (int r = 0; r < P; ++r) {
+                const int i = t * P + r;
+                const int ai = Q ? c0 + t : a[i], bi = Q ? c0 + t + s[r] : b[i];
+                const Real q0 = x0[bi] - x0[ai];
+                const Real q1 = x1[bi] - x1[ai];
+                Real q = q1 * q1 + q0 * q0; // pmpd's order: y, x, then z
+                Real q2 = 0;
+                if (Dim == 3) {
+                    q2 = x2[bi] - x2[ai];
+                    q = q + q2 * q2;
+                }
+                const Real L = std::sqrt(q);
+                d0[i] = q0;
+                d1[i] = q1;
+                if (Dim == 3)
+                    d2[i] = q2;
+                len[i] = L;
+                e[i] = L - rest[i];
+                if (!VelocityDamping) {
+                    rt[i] = L - st[i];
+                } else { // Network::lengthRate's sum, from 0, in axis order (times u below)
+                    Real w = 0;
+                    w += q0 * (v0[bi] - v0[ai]);
+                    w += q1 * (v1[bi] - v1[ai]);
+                    if (Dim == 3)
+                        w += q2 * (v2[bi] - v2[ai]);
+                    rt[i] = w;
+                }
+                st[i] = L;
+            }
+        }
+        nlAllPowers<Real>(mt * P, len, e, K + l0, pw + l0, lMin + l0, lMax + l0, Pf, ok, Pw);
+        const float* __restrict k = K + l0;
+        const float* __restrict d = D + l0;
+        const float* __restrict p = pw + l0;
+        const float* __restrict lo = lMin + l0;
+        const float* __restrict hi = lMax + l0;
+        MSS_INDEPENDENT_ITERATIONS
+        for (int t = 0; t < mt; ++t) {
+#pragma GCC unroll 3
+            for (int r = 0; r < P; ++r) {
+                const int i = t * P + r, o = r * n + c0 + t;
+                const Real L = len[i], ei = e[i];
+                // 1/L, or 0 at L = 0, exactly (as the linear kernel)
+                const Real nonzero = L != 0 ? Real(1) : Real(0);
+                const Real safeL = L + (Real(1) - nonzero);
+                const Real u = (1 / safeL) * nonzero;
+                const Real rate = VelocityDamping ? rt[i] * u : rt[i];
+                const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
+                const Real p1 = ei < 0 ? -f1 : f1;
+                Real F = p[i] == 1.f ? p1 : ok[i] ? Pf[i] : Pw[i];
+                F = F + d[i] * rate;
+                const bool in = lo[i] < L && L < hi[i];
+                const Real F0 = (F * d0[i]) * u;
+                const Real F1 = (F * d1[i]) * u;
+                sa0[o] = in ? F0 : -Real(0);
+                sb0[o] = in ? -F0 : -Real(0); // f[b] -= Fk is f[b] + (-Fk), exactly
+                sa1[o] = in ? F1 : -Real(0);
+                sb1[o] = in ? -F1 : -Real(0);
+                if (Dim == 3) {
+                    const Real F2 = (F * d2[i]) * u;
+                    sa2[o] = in ? F2 : -Real(0);
+                    sb2[o] = in ? -F2 : -Real(0);
+                }
+            }
+        }
+    }
+}
+
+// Every NLlink: the gathered ones between the runs, each run by its number of phases,
+// each segment's shares from its first slot.
 template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void nlPass(const NLPassArgs<Dim, Real>& p) {
-    if constexpr (Dim == 1)
-        nlPass1D<Real>(p.n, p.a, p.b, p.x[0], p.v[0], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax, p.store, p.shareA[0],
-                       p.shareB[0]);
-    else
-        nlPassND<Dim, Real, VelocityDamping>(p.n, p.a, p.b, p.x[0], p.x[1], p.x[Dim - 1], p.v[0], p.v[1],
-                                             p.v[Dim - 1], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax, p.store,
-                                             p.shareA[0], p.shareA[1], Dim == 3 ? p.shareA[Dim - 1] : nullptr,
-                                             p.shareB[0], p.shareB[1], Dim == 3 ? p.shareB[Dim - 1] : nullptr);
+    forEachSegment(p.n, p.runs, p.run, [&](auto q, int s, int n, const StencilRun* run) MSS_LAMBDA_INLINE {
+        constexpr int Q = decltype(q)::value, d = Dim == 3 ? 2 : Dim - 1;
+        const int m0 = Q ? p.a[s] : 0;
+        const std::int32_t* S = Q ? run->s : nullptr;
+        if constexpr (Dim == 1)
+            nlPass1D<Real, Q>(n, p.a + s, p.b + s, S, p.x[0] + m0, p.v[0] + m0, p.K + s, p.D + s, p.pow + s,
+                              p.L0 + s, p.lMin + s, p.lMax + s, p.store + s, p.shareA[0] + s, p.shareB[0] + s);
+        else
+            nlPassND<Dim, Real, VelocityDamping, Q>(
+                n, p.a + s, p.b + s, S, p.x[0] + m0, p.x[1] + m0, p.x[d] + m0, p.v[0] + m0, p.v[1] + m0,
+                p.v[d] + m0, p.K + s, p.D + s, p.pow + s, p.L0 + s, p.lMin + s, p.lMax + s, p.store + s,
+                p.shareA[0] + s, p.shareA[1] + s, Dim == 3 ? p.shareA[d] + s : nullptr, p.shareB[0] + s,
+                p.shareB[1] + s, Dim == 3 ? p.shareB[d] + s : nullptr);
+    });
 }
 
 template <int Dim, typename Real, bool VelocityDamping> void nlPassSse2(const NLPassArgs<Dim, Real>& p) {
@@ -724,11 +775,6 @@ MSS_ALWAYS_INLINE void scatterRuns(const int n, const std::int32_t* __restrict A
     }
 }
 
-// Links [0, n), slots i (a's share) and off + i (b's) of share[k].
-template <int Dim, typename Real>
-void scatterShares(int n, const std::int32_t* A, const std::int32_t* B, int off, Real* const* share, Real* const* f) {
-    scatterRuns<Dim, Real>(n, A, B, share, off, f);
-}
 
 // Pass 1 and the scatter fused: pass 1 (the same SIMD loops) kScatterChunk links or run
 // steps at a time into a buffer that stays in L1, each chunk's shares then added before
@@ -780,6 +826,21 @@ inline int stencilTerms(const StencilRun& run, std::int32_t* term) {
     return n;
 }
 
+// Steps [0, len) of a stencil run from its mass m0, their shares phase by phase (phase
+// r's a shares at sa[k][r len + t], its b shares at sb[k][r len + t]): each of the 2 q
+// shares, in stencilTerms' order, added to its masses as one stripe (f[m0 + offset + t]
+// += share[t]), so each mass gets them in link order, one add at a time.
+template <int Dim, typename Real>
+MSS_ALWAYS_INLINE void addStencilStripes(const StencilRun& run, int m0, int len, const Real* const* sa,
+                                         const Real* const* sb, Real* const* force) {
+    for (int j = 0; j < 2 * run.q; ++j) {
+        const int r = run.term[j] / 2, b = run.term[j] % 2;
+        const int m = m0 + (b ? run.s[r] : 0);
+        for (int k = 0; k < Dim; ++k)
+            accumulateStripe<Real>(len, (b ? sb[k] : sa[k]) + r * len, force[k] + m);
+    }
+}
+
 // A stencil run in the scatter order: each chunk of steps through pass 1 into a buffer
 // (phase r's shares at r len), then each of the 2 q shares, in stencilTerms' order, added
 // to its masses as one stripe (f[m0 + offset + t] += share[t], t < len). Each mass gets
@@ -788,8 +849,6 @@ inline int stencilTerms(const StencilRun& run, std::int32_t* term) {
 template <int Dim, typename Real, bool VelocityDamping, int Q>
 MSS_ALWAYS_INLINE void fusedStencil(const PassArgs<Dim, Real>& p, const StencilRun& run, Real* const* force) {
     alignas(64) Real buf[Dim][2 * Q * kScatterChunk];
-    const std::int32_t* term = run.term;
-    const int terms = 2 * Q;
     Real* sa[Dim];
     Real* sb[Dim];
     for (int k = 0; k < Dim; ++k) {
@@ -798,34 +857,41 @@ MSS_ALWAYS_INLINE void fusedStencil(const PassArgs<Dim, Real>& p, const StencilR
     }
     for (int c = 0; c < run.len; c += kScatterChunk) {
         const int len = run.len - c < kScatterChunk ? run.len - c : kScatterChunk;
-        const int s = run.start + c * Q, m0 = p.a[s];
+        const int s = run.start + c * Q;
         linkSegmentTo<Dim, Real, VelocityDamping, Q>(p, s, len, &run, sa, sb);
-        for (int j = 0; j < terms; ++j) {
-            const int r = term[j] / 2, b = term[j] % 2;
-            const int m = m0 + (b ? run.s[r] : 0);
-            for (int k = 0; k < Dim; ++k)
-                accumulateStripe<Real>(len, (b ? sb[k] : sa[k]) + r * len, force[k] + m);
-        }
+        addStencilStripes<Dim, Real>(run, p.a[s], len, sa, sb, force);
     }
+}
+
+// Pass 2 in link order from the shares pass 1 stored: links [0, n), a gathered link's
+// shares in slots i (a's) and off + i (b's) of share[k], a stencil run's phase by phase
+// from its first link's slots (stencilSlot), added as stripes (the NLlinks).
+template <int Dim, typename Real>
+void scatterShares(int n, const std::int32_t* A, const std::int32_t* B, int off, Real* const* share, int runs,
+                   const StencilRun* run, Real* const* f) {
+    forEachSegment(n, runs, run, [&](auto q, int s, int len, const StencilRun* R) MSS_LAMBDA_INLINE {
+        const Real* sa[Dim];
+        const Real* sb[Dim];
+        for (int k = 0; k < Dim; ++k) {
+            sa[k] = share[k] + s;
+            sb[k] = share[k] + off + s;
+        }
+        if constexpr (decltype(q)::value == 0)
+            scatterRuns<Dim, Real>(len, A + s, B + s, sa, off, f);
+        else
+            addStencilStripes<Dim, Real>(*R, A[s], len, sa, sb, f);
+    });
 }
 
 template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void linkPassScatter(const PassArgs<Dim, Real>& p, Real* const* force) {
-    int i = 0;
-    for (int r = 0; r < p.runs; ++r) {
-        const StencilRun& run = p.run[r];
-        if (run.start > i)
-            fusedSegment<Dim, Real, VelocityDamping>(p, i, run.start - i, force);
-        if (run.q == 1)
-            fusedStencil<Dim, Real, VelocityDamping, 1>(p, run, force);
-        else if (run.q == 2)
-            fusedStencil<Dim, Real, VelocityDamping, 2>(p, run, force);
+    forEachSegment(p.n, p.runs, p.run, [&](auto q, int s, int n, const StencilRun* run) MSS_LAMBDA_INLINE {
+        constexpr int Q = decltype(q)::value;
+        if constexpr (Q == 0)
+            fusedSegment<Dim, Real, VelocityDamping>(p, s, n, force);
         else
-            fusedStencil<Dim, Real, VelocityDamping, 3>(p, run, force);
-        i = run.start + run.q * run.len;
-    }
-    if (p.n > i)
-        fusedSegment<Dim, Real, VelocityDamping>(p, i, p.n - i, force);
+            fusedStencil<Dim, Real, VelocityDamping, Q>(p, *run, force);
+    });
 }
 
 template <int Dim, typename Real, bool VelocityDamping>

@@ -74,6 +74,9 @@ public:
     // others wait in the tail): for the tests and the benchmark.
     int linkStencilRuns() const { return mLInc.runs; }
     int linksInLists() const { return mLInc.links; }
+    int nlStencilRuns() const { return mNInc.runs; }
+    int nlLinksInLists() const { return mNInc.links; }
+    bool nlAutoScatters() const { return mNInc.scatter; }
 
     // A one-shot interactor (pmpd's iCircle ... messages): its force on mass `mass` (-1:
     // every mass) goes into the force accumulator, consumed at the next step.
@@ -187,7 +190,7 @@ protected:
     void accumulateShares(const linkkernel::Incidence& t, int n, const std::int32_t* A, const std::int32_t* B,
                           int off, Real* const* share, bool scatterable = false) {
         if (scatterable && scatters(t))
-            return linkkernel::scatterShares<Dim, Real>(n, A, B, off, share, mF);
+            return linkkernel::scatterShares<Dim, Real>(n, A, B, off, share, t.runs, t.run, mF);
         linkkernel::AccumArgs<Dim, Real> p;
         p.masses = t.masses;
         p.start = t.start;
@@ -399,6 +402,8 @@ protected:
         p.lMin = mNLMin;
         p.lMax = mNLMax;
         p.store = mNLStore;
+        p.runs = mNInc.runs;
+        p.run = mNInc.run;
         linkkernel::nlPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
         accumulateShares(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch, true);
     }

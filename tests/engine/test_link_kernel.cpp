@@ -173,25 +173,30 @@ struct Setup {
 // Random NLlinks with Pow 1, 1.5 and 3 (and a few others), gates that cut some of them
 // off part of the time (1D: on the deformation, 2D/3D: on the length), next to linear
 // links, so each mass's sum crosses the two tiers.
-template <int Dim, typename Real> void addRandomNL(mss::Network<Dim, Real>& net, std::mt19937& rng, int masses,
-                                                   int count) {
+template <int Dim, typename Real> void addNLLinkRandomly(mss::Network<Dim, Real>& net, std::mt19937& rng, int a,
+                                                         int b) {
     static const float kPows[] = { 1.f, 1.5f, 3.f, 1.f, 1.5f, 3.f, 2.f, 0.5f };
     std::uniform_real_distribution<float> k(0.f, 0.02f), d(0.f, 0.02f), l0(0.f, 1.5f), lo(0.f, 1.f),
         hi(1.f, 6.f);
+    const float pw = kPows[rng() % 8];
+    const float K = pw == 3.f ? k(rng) * 0.1f : k(rng), L0 = l0(rng);
+    float lMin = mss::kDefaultMin, lMax = mss::kDefaultMax;
+    if (rng() % 3 != 0) { // an active gate
+        lMin = Dim == 1 ? -lo(rng) - 0.5f : lo(rng);
+        lMax = Dim == 1 ? lo(rng) + 0.5f : hi(rng);
+    }
+    const float store = Dim == 1 ? (net.position(0, a) - net.position(0, b)) - L0 : net.currentLength(a, b);
+    net.addNLLink(a, b, K, d(rng), pw, L0, lMin, lMax, store);
+}
+
+template <int Dim, typename Real> void addRandomNL(mss::Network<Dim, Real>& net, std::mt19937& rng, int masses,
+                                                   int count) {
     std::uniform_int_distribution<int> any(0, masses - 1);
     for (int j = 0; j < count; ++j) {
         int a = any(rng), b = any(rng);
         if (j % 11 == 3)
             b = a; // a mass to itself: L = 0
-        const float pw = kPows[rng() % 8];
-        const float K = pw == 3.f ? k(rng) * 0.1f : k(rng), L0 = l0(rng);
-        float lMin = mss::kDefaultMin, lMax = mss::kDefaultMax;
-        if (rng() % 3 != 0) { // an active gate
-            lMin = Dim == 1 ? -lo(rng) - 0.5f : lo(rng);
-            lMax = Dim == 1 ? lo(rng) + 0.5f : hi(rng);
-        }
-        const float store = Dim == 1 ? (net.position(0, a) - net.position(0, b)) - L0 : net.currentLength(a, b);
-        net.addNLLink(a, b, K, d(rng), pw, L0, lMin, lMax, store);
+        addNLLinkRandomly(net, rng, a, b);
     }
 }
 
@@ -310,6 +315,10 @@ template <int Dim, typename Real> void buildModel(mss::Network<Dim, Real>& n, st
                                                   int masses, int links, int nl, int nx = 0) {
     buildRandom(n, seed, masses, links, setup.string, setup.chains, setup.grids);
     std::mt19937 rng(seed * 7919u);
+    if (setup.grids && nl > 0) { // the NLlinks' stencil runs too, each NLlink's law and gate random
+        auto link = [&](int a, int b) { addNLLinkRandomly(n, rng, a, b); };
+        addGridLinks(link, masses);
+    }
     addRandomNL(n, rng, masses, nl);
     if (n.capacity().tables >= 2 && n.numTables() == 0) {
         n.bindTable(n.addTable(0.f), kTableK, 8, 1);
@@ -655,7 +664,7 @@ TEST(LinkKernel, SlicesAddInListOrder) {
 // ---- NLlinks (pmpd's nonlinear links: Pow, L0, Lmin, Lmax) through the two-pass kernel ----
 
 template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, const Setup& setup, int linkCount) {
-    const int masses = 48, startNL = 120, cap = 260;
+    const int masses = 48, startNL = 120, cap = 420;
     const std::vector<Variant> kernels = kernelVariants();
     const mss::Capacity capacity = capacityFor(masses + 8, cap, cap);
     Net<Dim, Real> ref(capacity, Kernel::Scalar);
@@ -693,6 +702,9 @@ template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, cons
         for (std::size_t v = 0; v < nets.size(); ++v) {
             ASSERT_TRUE(sameState(ref.net, nets[v]->net))
                 << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << " differs from the scalar loop at step " << step;
+            if (setup.grids && (step == 0 || step == 1700)) {
+                EXPECT_GE(nets[v]->net.nlStencilRuns(), 4) << "the NLlinks' grids are stencil runs";
+            }
         }
         if (step % 100 == 0) // the gates really cut links off and let others act
             for (int i = 0; i < ref.net.numNLLinks(); ++i) {
@@ -726,6 +738,14 @@ TYPED_TEST(NLLinkKernel, ControlOrderMatchesScalarLoop) {
 
 TYPED_TEST(NLLinkKernel, VelocityDampingMatchesScalarLoop) {
     compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(11u, kVerlet, 110);
+}
+
+// The NLlinks' stencil runs (the grids of addGridLinks as NLlinks, each with its own Pow
+// and gate, next to the same grids as links), pass 2 from the lists and scattered
+// (stripes), against the scalar loop, with NLlinks added live (the tail, gathered).
+TYPED_TEST(NLLinkKernel, StencilRunsMatchScalarLoop) {
+    compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(43u, kGrids, 110);
+    compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(47u, kGridsVerlet, 110);
 }
 
 // linear links in the chain case (a string) with NLlinks in the two-pass kernel
@@ -1346,28 +1366,43 @@ template <int Dim, typename Real> void compareLiveEdits(std::uint32_t seed, cons
 // before the merge keep their slots, the tail's own runs are found at the merge, and the
 // links added after it wait in the tail, gathered. Every kernel against the scalar loop,
 // step by step, and against the same network built at once.
-template <int Dim, typename Real> void compareGridTailMerge() {
+template <int Dim, typename Real> void compareGridTailMerge(bool nlLinks) {
     const int masses = 1000;
-    mss::Capacity cap = capacityFor(masses, 2600);
+    mss::Capacity cap = capacityFor(masses, 2600, nlLinks ? 2600 : 0);
     LiveRig<Dim, Real> rig(cap);
     std::mt19937 rng(53u);
     std::uniform_real_distribution<float> jitter(-0.2f, 0.2f);
     std::vector<std::array<float, 3>> pos;
     for (int m = 0; m < masses; ++m) // a 40 x 25 grid, masses in raster order
         pos.push_back({ float(m % 40) + jitter(rng), float(m / 40) + jitter(rng), jitter(rng) });
-    // rows [j0, j1) of the mesh on the grid, point by point, each point's links along x then y
+    // rows [j0, j1) of the mesh on the grid, point by point, each point's links along x
+    // then y: links, or NLlinks (Pow 1.5, one in three gated)
     auto mesh = [&](mss::Network<Dim, Real>& n, int j0, int j1) {
+        auto link = [&](int a, int b) {
+            if (!nlLinks) {
+                n.addLink(a, b, 0.05f, 0.01f, 1.f, n.currentLength(a, b));
+                return;
+            }
+            const bool gated = (a + b) % 3 == 0;
+            const float lMin = gated ? (Dim == 1 ? -1.1f : 0.9f) : mss::kDefaultMin;
+            const float lMax = gated ? (Dim == 1 ? 1.1f : 1.1f) : mss::kDefaultMax;
+            const float store = Dim == 1 ? (n.position(0, a) - n.position(0, b)) - 1.f : n.currentLength(a, b);
+            n.addNLLink(a, b, 0.05f, 0.01f, 1.5f, 1.f, lMin, lMax, store);
+        };
         for (int j = j0; j < j1; ++j)
             for (int i = 0; i < 40; ++i) {
                 const int m = j * 40 + i;
                 if (i + 1 < 40)
-                    n.addLink(m, m + 1, 0.05f, 0.01f, 1.f, n.currentLength(m, m + 1));
+                    link(m, m + 1);
                 if (j + 1 < 25)
-                    n.addLink(m, m + 40, 0.05f, 0.01f, 1.f, n.currentLength(m, m + 40));
+                    link(m, m + 40);
             }
     };
     auto all = [&](auto fn) { rig.all(fn); };
     auto& live = rig.live;
+    auto runs = [&] { return nlLinks ? live[0]->net.nlStencilRuns() : live[0]->net.linkStencilRuns(); };
+    auto inLists = [&] { return nlLinks ? live[0]->net.nlLinksInLists() : live[0]->net.linksInLists(); };
+    auto count = [&] { return nlLinks ? live[0]->net.numNLLinks() : live[0]->net.numLinks(); };
     all([&](mss::Network<Dim, Real>& n) {
         for (int m = 0; m < masses; ++m)
             n.addMass(m % 97 == 0 ? 0.f : 1.f, pos[std::size_t(m)].data(), 0.001f);
@@ -1376,7 +1411,7 @@ template <int Dim, typename Real> void compareGridTailMerge() {
     int runsBefore = 0;
     for (int step = 0; step < 400; ++step) {
         if (step == 50) { // rows 10-24: about 1,100 links, past the tail's bound
-            runsBefore = live[0]->net.linkStencilRuns();
+            runsBefore = runs();
             all([&](mss::Network<Dim, Real>& n) { mesh(n, 10, 25); });
         }
         if (step == 150) // a few more: the tail again
@@ -1386,23 +1421,31 @@ template <int Dim, typename Real> void compareGridTailMerge() {
         if (!rig.step(step))
             return;
         if (step == 50) {
-            EXPECT_EQ(live[0]->net.linksInLists(), live[0]->net.numLinks()) << "the tail was merged";
+            EXPECT_EQ(inLists(), count()) << "the tail was merged";
             EXPECT_GT(runsBefore, 0);
-            EXPECT_GT(live[0]->net.linkStencilRuns(), runsBefore) << "the tail's runs were found";
+            EXPECT_GT(runs(), runsBefore) << "the tail's runs were found";
         }
         if (step == 150) {
-            EXPECT_LT(live[0]->net.linksInLists(), live[0]->net.numLinks()) << "the last links wait in the tail";
+            EXPECT_LT(inLists(), count()) << "the last links wait in the tail";
         }
     }
     EXPECT_TRUE(movingAndFinite(rig.ref.net));
 }
 
 TEST(LiveEdits, GridMergedAsATailMatchesScalarLoop) {
-    compareGridTailMerge<1, float>();
-    compareGridTailMerge<2, float>();
-    compareGridTailMerge<3, float>();
-    compareGridTailMerge<2, double>();
-    compareGridTailMerge<3, double>();
+    compareGridTailMerge<1, float>(false);
+    compareGridTailMerge<2, float>(false);
+    compareGridTailMerge<3, float>(false);
+    compareGridTailMerge<2, double>(false);
+    compareGridTailMerge<3, double>(false);
+}
+
+TEST(LiveEdits, NLGridMergedAsATailMatchesScalarLoop) {
+    compareGridTailMerge<1, float>(true);
+    compareGridTailMerge<2, float>(true);
+    compareGridTailMerge<3, float>(true);
+    compareGridTailMerge<2, double>(true);
+    compareGridTailMerge<3, double>(true);
 }
 
 template <typename T> class LiveEdits : public ::testing::Test {};
