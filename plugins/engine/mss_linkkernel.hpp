@@ -350,14 +350,15 @@ MSS_ALWAYS_INLINE void nlFastPowers(const int n, const Real* __restrict e,
         for (int i = 0; i < n; ++i) {
             const float p = pw[i];
             const double y = static_cast<double>(std::fabs(e[i]));
-            const double s = std::sqrt(y), y2 = y * y;
-            const double P = p == 1.5f ? y * s : p == 2.f ? y2 : p == 3.f ? y2 * y : s;
-            const bool known = p == 1.5f || p == 2.f || p == 3.f || p == 0.5f;
+            const double s = std::sqrt(y), y2 = y * y, ys = y * s, y3 = y2 * y;
+            // selects on the bits (blend): with ?: GCC branches here and vectorises nothing
+            const double P = blend(p == 1.5f, ys, blend(p == 2.f, y2, blend(p == 3.f, y3, s)));
+            const bool known = (p == 1.5f) | (p == 2.f) | (p == 3.f) | (p == 0.5f);
             const double t = static_cast<double>(K[i]) * P;
             const double m = std::fabs(t) * 0x1p-44;
             const float lo = static_cast<float>(t - m), hi = static_cast<float>(t + m), f = static_cast<float>(t);
-            ok[i] = known && lo == hi ? 1 : 0;
-            Pf[i] = e[i] < 0 ? -f : f;
+            ok[i] = static_cast<std::int32_t>(known & (lo == hi));
+            Pf[i] = blend(e[i] < 0, -f, f);
         }
     }
 }
@@ -369,6 +370,15 @@ MSS_ALWAYS_INLINE void nlPowers(const int n, const Real* __restrict g, const Rea
                                                     const float* __restrict K, const float* __restrict pw,
                                                     const float* __restrict lMin, const float* __restrict lMax,
                                                     const std::int32_t* __restrict ok, Real* __restrict P) {
+    // which links need std::pow, first in SIMD: in most chunks none does
+    int need = 0;
+    for (int i = 0; i < n; ++i)
+        need |= (lMin[i] < g[i]) & (g[i] < lMax[i]) & (pw[i] != 1.f) & (ok[i] == 0);
+    if (!need) {
+        for (int i = 0; i < n; ++i)
+            P[i] = 0;
+        return;
+    }
     for (int i = 0; i < n; ++i)
         P[i] = (lMin[i] < g[i] && g[i] < lMax[i] && pw[i] != 1.f && !ok[i]) ? nlPower<Real>(K[i], e[i], pw[i])
                                                                            : Real(0);
@@ -444,12 +454,12 @@ nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
                 const int i = t * P + r, o = r * n + c0 + t;
                 const Real ei = e[i];
                 const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
-                const Real p1 = ei < 0 ? -f1 : f1;
-                Real F = p[i] == 1.f ? p1 : ok[i] ? Pf[i] : Pw[i];
+                const Real p1 = blend(ei < 0, -f1, f1);
+                Real F = blend(p[i] == 1.f, p1, blend(ok[i] != 0, Pf[i], Pw[i]));
                 F = F + d[i] * dv[i];
-                const bool in = lo[i] < ei && ei < hi[i];
-                sa[o] = in ? -F : -Real(0); // f[a] -= F is f[a] + (-F), exactly
-                sb[o] = in ? F : -Real(0);
+                const bool in = (lo[i] < ei) & (ei < hi[i]);
+                sa[o] = blend(in, -F, -Real(0)); // f[a] -= F is f[a] + (-F), exactly
+                sb[o] = blend(in, F, -Real(0));
             }
         }
     }
@@ -529,20 +539,20 @@ nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
                 const Real u = (1 / safeL) * nonzero;
                 const Real rate = VelocityDamping ? rt[i] * u : rt[i];
                 const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
-                const Real p1 = ei < 0 ? -f1 : f1;
-                Real F = p[i] == 1.f ? p1 : ok[i] ? Pf[i] : Pw[i];
+                const Real p1 = blend(ei < 0, -f1, f1);
+                Real F = blend(p[i] == 1.f, p1, blend(ok[i] != 0, Pf[i], Pw[i]));
                 F = F + d[i] * rate;
-                const bool in = lo[i] < L && L < hi[i];
+                const bool in = (lo[i] < L) & (L < hi[i]);
                 const Real F0 = (F * d0[i]) * u;
                 const Real F1 = (F * d1[i]) * u;
-                sa0[o] = in ? F0 : -Real(0);
-                sb0[o] = in ? -F0 : -Real(0); // f[b] -= Fk is f[b] + (-Fk), exactly
-                sa1[o] = in ? F1 : -Real(0);
-                sb1[o] = in ? -F1 : -Real(0);
+                sa0[o] = blend(in, F0, -Real(0));
+                sb0[o] = blend(in, -F0, -Real(0)); // f[b] -= Fk is f[b] + (-Fk), exactly
+                sa1[o] = blend(in, F1, -Real(0));
+                sb1[o] = blend(in, -F1, -Real(0));
                 if (Dim == 3) {
                     const Real F2 = (F * d2[i]) * u;
-                    sa2[o] = in ? F2 : -Real(0);
-                    sb2[o] = in ? -F2 : -Real(0);
+                    sa2[o] = blend(in, F2, -Real(0));
+                    sb2[o] = blend(in, -F2, -Real(0));
                 }
             }
         }
