@@ -296,10 +296,13 @@ template <int Dim, typename Real, bool VelocityDamping> void linkPass(Kernel k, 
 // double and rounded once, signed like e (law::powerProduct, mss_laws.hpp). A link outside its gate
 // adds nothing: its shares are -0, which leaves every sum as it is.
 //
-// Links are taken in chunks of kNLChunk, each in four loops: the geometry (gathers,
-// length, rate; vectorised), the powers that need no std::pow (float state, Pow 0.5,
-// 1.5, 2, 3: nlFastPowers, vectorised), the other powers (std::pow, one link at a time:
-// no SIMD pow gives glibc's results bit for bit), the forces and shares (vectorised). With
+// Links are taken in chunks of kNLChunk, each in four loops: the geometry (gathers, or a
+// stencil run's contiguous masses as for the links; length, rate; vectorised), the powers
+// that need no std::pow (float state, Pow 0.5, 1.5, 2, 3: nlFastPowers, vectorised), the
+// other powers (std::pow, one link at a time, only in a chunk that has such a link: no
+// SIMD pow gives glibc's results bit for bit), the forces and shares (vectorised; a
+// run's phase by phase). The selects in these loops are on the bits (blend): with ?:
+// GCC 12 branched and ran the powers and the forces scalar. With
 // Pow == 1 the power is K |e| in double, rounded once: pow(y, 1) is y for every double
 // y glibc was given in the tests (every float, 1e9 random doubles, every binade's edges),
 // so this is the same number without the call.
