@@ -77,11 +77,18 @@ template <typename R> MSS_ALWAYS_INLINE R blend(bool c, R a, R b) {
 // in slot start + r len + t (stencilSlot): consecutive masses' shares are then in
 // consecutive slots, and pass 2 reads its rows as vectors. Only slots move: each mass's
 // shares are still added in link order, so the sums are the same.
+//
+// A fan (fan = 1, q = 1) is the other shape of run: link start + t joins mass m0 and mass
+// m0 + s[0] + t, one mass linked to consecutive masses (the all-to-all networks, made
+// mass by mass, and stars). Pass 1 reads mass m0 once and the others contiguously; its
+// shares keep their own slots (for q = 1, stencilSlot is the link's own).
 constexpr int kMaxPhases = 3;
+constexpr int kFan = -1; // the kernels' Q for a fan
 
 struct StencilRun {
     std::int32_t start, len, q, s[kMaxPhases];
     std::int32_t term[2 * kMaxPhases]; // the order of its shares on each mass (stencilTerms), set with it
+    std::int32_t fan;                  // 1: a fan (q = 1), link start + t joining m0 and m0 + s[0] + t
 };
 
 inline std::int32_t stencilSlot(const StencilRun& r, std::int32_t link) {
@@ -126,13 +133,13 @@ MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
     constexpr int P = Q > 0 ? Q : 1;
     int s[P];
     for (int r = 0; r < P; ++r)
-        s[r] = Q > 0 ? S[r] : 0;
+        s[r] = Q != 0 ? S[r] : 0;
     MSS_INDEPENDENT_ITERATIONS
     for (int t = 0; t < n; ++t) {
 #pragma GCC unroll 3
         for (int r = 0; r < P; ++r) {
             const int i = t * P + r, o = r * n + t;
-            const int a = Q ? t : A[i], b = Q ? t + s[r] : B[i];
+            const int a = Q == 0 ? A[i] : Q == kFan ? 0 : t, b = Q ? t + s[r] : B[i];
             Real L = x[a] - x[b];
             lPrev[i] = L;
             Real F = K[i] * (L - L0[i]);
@@ -154,13 +161,13 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
     constexpr int P = Q > 0 ? Q : 1;
     int s[P];
     for (int r = 0; r < P; ++r)
-        s[r] = Q > 0 ? S[r] : 0;
+        s[r] = Q != 0 ? S[r] : 0;
     MSS_INDEPENDENT_ITERATIONS
     for (int t = 0; t < n; ++t) {
 #pragma GCC unroll 3
         for (int r = 0; r < P; ++r) {
             const int i = t * P + r, o = r * n + t;
-            const int a = Q ? t : A[i], b = Q ? t + s[r] : B[i];
+            const int a = Q == 0 ? A[i] : Q == kFan ? 0 : t, b = Q ? t + s[r] : B[i];
             Real d0 = x0[b] - x0[a];
             Real d1 = x1[b] - x1[a];
             Real q = d1 * d1 + d0 * d0; // pmpd's order: y, x, then z
@@ -236,7 +243,7 @@ MSS_ALWAYS_INLINE void linkSegment(const PassArgs<Dim, Real>& p, int s, int n, c
 
 // Links [0, n) in link order, as segments: each stretch of gathered links between the
 // runs, seg(Phases<0>, its first link, its links, nullptr), and each run,
-// seg(Phases<q>, run.start, run.len steps, &run). The lambdas passed are MSS_LAMBDA_INLINE,
+// seg(Phases<q>, run.start, run.len steps, &run) (a fan: Phases<kFan>). The lambdas passed are MSS_LAMBDA_INLINE,
 // so that they are compiled inside the caller's instruction-set variant.
 template <int Q> using Phases = std::integral_constant<int, Q>;
 
@@ -247,7 +254,9 @@ MSS_ALWAYS_INLINE void forEachSegment(int n, int runs, const StencilRun* run, Se
         const StencilRun& R = run[r];
         if (R.start > i)
             seg(Phases<0>(), i, R.start - i, nullptr);
-        if (R.q == 1)
+        if (R.fan)
+            seg(Phases<kFan>(), R.start, R.len, &R);
+        else if (R.q == 1)
             seg(Phases<1>(), R.start, R.len, &R);
         else if (R.q == 2)
             seg(Phases<2>(), R.start, R.len, &R);
@@ -423,7 +432,7 @@ nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
     constexpr int P = Q > 0 ? Q : 1, kSteps = kNLChunk / P;
     int s[P];
     for (int r = 0; r < P; ++r)
-        s[r] = Q > 0 ? S[r] : 0;
+        s[r] = Q != 0 ? S[r] : 0;
     alignas(64) Real e[kNLChunk], dv[kNLChunk], Pw[kNLChunk], Pf[kNLChunk];
     alignas(64) std::int32_t ok[kNLChunk];
     for (int c0 = 0; c0 < n; c0 += kSteps) {
@@ -437,7 +446,7 @@ nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
 #pragma GCC unroll 3
             for (int r = 0; r < P; ++r) {
                 const int i = t * P + r;
-                const int ai = Q ? c0 + t : a[i], bi = Q ? c0 + t + s[r] : b[i];
+                const int ai = Q == 0 ? a[i] : Q == kFan ? 0 : c0 + t, bi = Q ? c0 + t + s[r] : b[i];
                 const Real ei = (x[ai] - x[bi]) - rest[i];
                 st[i] = ei;
                 e[i] = ei;
@@ -480,7 +489,7 @@ nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
     constexpr int P = Q > 0 ? Q : 1, kSteps = kNLChunk / P;
     int s[P];
     for (int r = 0; r < P; ++r)
-        s[r] = Q > 0 ? S[r] : 0;
+        s[r] = Q != 0 ? S[r] : 0;
     alignas(64) Real d0[kNLChunk], d1[kNLChunk], d2[kNLChunk], len[kNLChunk], e[kNLChunk], rt[kNLChunk],
         Pw[kNLChunk], Pf[kNLChunk];
     alignas(64) std::int32_t ok[kNLChunk];
@@ -495,7 +504,7 @@ nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
 #pragma GCC unroll 3
             for (int r = 0; r < P; ++r) {
                 const int i = t * P + r;
-                const int ai = Q ? c0 + t : a[i], bi = Q ? c0 + t + s[r] : b[i];
+                const int ai = Q == 0 ? a[i] : Q == kFan ? 0 : c0 + t, bi = Q ? c0 + t + s[r] : b[i];
                 const Real q0 = x0[bi] - x0[ai];
                 const Real q1 = x1[bi] - x1[ai];
                 Real q = q1 * q1 + q0 * q0; // pmpd's order: y, x, then z
@@ -889,7 +898,7 @@ void scatterShares(int n, const std::int32_t* A, const std::int32_t* B, int off,
             sa[k] = share[k] + s;
             sb[k] = share[k] + off + s;
         }
-        if constexpr (decltype(q)::value == 0)
+        if constexpr (decltype(q)::value <= 0) // gathered links and fans: their own slots
             scatterRuns<Dim, Real>(len, A + s, B + s, sa, off, f);
         else
             addStencilStripes<Dim, Real>(*R, A[s], len, sa, sb, f);
@@ -900,7 +909,7 @@ template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void linkPassScatter(const PassArgs<Dim, Real>& p, Real* const* force) {
     forEachSegment(p.n, p.runs, p.run, [&](auto q, int s, int n, const StencilRun* run) MSS_LAMBDA_INLINE {
         constexpr int Q = decltype(q)::value;
-        if constexpr (Q == 0)
+        if constexpr (Q <= 0) // gathered links and fans (their own slots), link by link
             fusedSegment<Dim, Real, VelocityDamping>(p, s, n, force);
         else
             fusedStencil<Dim, Real, VelocityDamping, Q>(p, *run, force);
@@ -1029,8 +1038,16 @@ inline int stencilSteps(int i, int n, int q, const std::int32_t* A, const std::i
     return len;
 }
 
+// The steps of the fan from link i: links i + t joining A[i] and B[i] + t.
+inline int fanSteps(int i, int n, const std::int32_t* A, const std::int32_t* B) {
+    int len = 1;
+    while (i + len < n && A[i + len] == A[i] && B[i + len] == B[i] + len)
+        ++len;
+    return len;
+}
+
 // The runs among links [from, n) into out (room for (n - from) / kMinRunLinks + 1);
-// returns how many.
+// returns how many. A fan is taken where it covers more links than a stencil run would.
 inline int findStencilRuns(int from, int n, const std::int32_t* A, const std::int32_t* B, StencilRun* out) {
     int runs = 0, i = from;
     while (i < n) {
@@ -1042,6 +1059,12 @@ inline int findStencilRuns(int from, int n, const std::int32_t* A, const std::in
                 len = l;
             }
         }
+        const int fl = fanSteps(i, n, A, B);
+        const bool fan = fl >= kMinRunSteps && fl >= kMinRunLinks && fl > q * len;
+        if (fan) {
+            q = 1;
+            len = fl;
+        }
         if (q == 0) {
             ++i;
             continue;
@@ -1050,6 +1073,7 @@ inline int findStencilRuns(int from, int n, const std::int32_t* A, const std::in
         r.start = i;
         r.len = len;
         r.q = q;
+        r.fan = fan;
         for (int k = 0; k < kMaxPhases; ++k)
             r.s[k] = k < q ? B[i + k] - A[i] : 0;
         stencilTerms(r, r.term);
@@ -1145,7 +1169,7 @@ struct Incidence {
         poorOrder = 4 * far > compared;
         long inLongRuns = 0;
         for (int r = 0; r < runs; ++r)
-            inLongRuns += run[r].len >= kLongRunSteps ? long(run[r].q) * run[r].len : 0;
+            inLongRuns += run[r].len >= kLongRunSteps && !run[r].fan ? long(run[r].q) * run[r].len : 0;
         scatter = (poorOrder && std::size_t(start[masses]) * shareBytes > kScatterBytes) || 2 * inLongRuns >= links;
     }
 

@@ -60,8 +60,9 @@ mss::Capacity capacityFor(int masses, int links) {
 // masses 0-33 (its first row a stencil run of 2 phases, strides 1 and 17, its last
 // point without a link along x; its second row a chain run), a run of 1 phase with
 // stride 7 (masses 0-22), a run of 3 phases (strides 1, 5 and 9, masses 0-24), links of
-// 3 phases too few to be a run (strides 1, 6 and 12, from masses 30-35, gathered), and a
-// run of reversed links (stride -1, masses 31-47).
+// 3 phases too few to be a run (strides 1, 6 and 12, from masses 30-35, gathered), a
+// run of reversed links (stride -1, masses 31-47), and two fans (mass 44 to masses 20-39;
+// mass 45 to masses 28-47, itself among them).
 template <typename Link> void addGridLinks(Link& link, int masses) {
     const int W = 17, H = 2;
     for (int j = 0; j < H; ++j)
@@ -86,6 +87,10 @@ template <typename Link> void addGridLinks(Link& link, int masses) {
     }
     for (int m = 31; m < 48 && m < masses; ++m)
         link(m, m - 1);
+    for (int m = 20; m < 40; ++m)
+        link(44, m);
+    for (int m = 28; m < 48; ++m)
+        link(45, m);
 }
 
 // Random masses (a few fixed), then random links: a chain run (so the scalar loop takes
@@ -436,8 +441,8 @@ TYPED_TEST(LinkKernel, StencilRunsMatchScalarLoop) {
 
 // Stencil runs: at least kMinRunSteps steps and kMinRunLinks links; link i joining m and
 // m + 1 and link i + 1 joining m + 1 and m + 2 is a chain run (1 phase, stride 1); a
-// mesh row (2 phases) and a lattice row (3) are runs; a jump, a change of stride or a
-// shorter run is not one.
+// mesh row (2 phases), a lattice row (3) and a fan (one mass to consecutive masses) are
+// runs; a jump, a change of stride or a shorter run is not one.
 TEST(LinkKernel, FindsStencilRuns) {
     using mss::linkkernel::kMinRunSteps;
     std::vector<std::int32_t> A, B;
@@ -458,6 +463,7 @@ TEST(LinkKernel, FindsStencilRuns) {
     const int L = kMinRunSteps;
     struct Want {
         int start, len, q, s0, s1, s2;
+        int fan = 0;
     };
     std::vector<Want> want;
     want.push_back({ int(A.size()), L + 3, 1, 1, 0, 0 });
@@ -484,6 +490,11 @@ TEST(LinkKernel, FindsStencilRuns) {
     B.back() = A.back() + 6;
     want.push_back({ int(A.size()) - 1, L + 1, 1, 6, 0, 0 });
     chain(900 + L, L, 6); // .. a run from the link of stride 6 on
+    want.push_back({ int(A.size()), L + 2, 1, -5, 0, 0, 1 });
+    for (int j = 0; j < L + 2; ++j) // a fan: mass 1000 to masses 995 .., itself among them
+        add(1000, 995 + j);
+    for (int j = 0; j < L - 1; ++j) // a fan one step too short
+        add(1100, 1200 + j);
     std::vector<mss::linkkernel::StencilRun> run(int(A.size()) / mss::linkkernel::kMinRunLinks + 1);
     const int runs = mss::linkkernel::findStencilRuns(0, int(A.size()), A.data(), B.data(), run.data());
     ASSERT_EQ(runs, int(want.size()));
@@ -491,6 +502,7 @@ TEST(LinkKernel, FindsStencilRuns) {
         EXPECT_EQ(run[r].start, want[r].start) << "run " << r;
         EXPECT_EQ(run[r].len, want[r].len) << "run " << r;
         EXPECT_EQ(run[r].q, want[r].q) << "run " << r;
+        EXPECT_EQ(run[r].fan, want[r].fan) << "run " << r;
         EXPECT_EQ(run[r].s[0], want[r].s0) << "run " << r;
         if (run[r].q > 1) {
             EXPECT_EQ(run[r].s[1], want[r].s1) << "run " << r;
@@ -508,11 +520,12 @@ TEST(LinkKernel, FindsStencilRuns) {
     // steps are left; the runs after it are found
     const int later = mss::linkkernel::findStencilRuns(want[3].start + 9, int(A.size()), A.data(), B.data(),
                                                        run.data());
-    ASSERT_EQ(later, 2);
+    ASSERT_EQ(later, 3);
     EXPECT_EQ(run[0].start, want[4].start);
     EXPECT_EQ(run[1].start, want[5].start);
+    EXPECT_EQ(run[2].start, want[6].start);
     // a run's slots: phase by phase, a permutation of its links' own
-    const mss::linkkernel::StencilRun row { 46, 20, 2, { 1, 34 }, {} };
+    const mss::linkkernel::StencilRun row { 46, 20, 2, { 1, 34 }, {}, 0 };
     std::vector<int> seen(40, 0);
     for (int i = 46; i < 86; ++i) {
         const int slot = mss::linkkernel::stencilSlot(row, i);
@@ -529,14 +542,14 @@ TEST(LinkKernel, FindsStencilRuns) {
 // they come from (the larger stride first, then the phase), a before b in one link.
 TEST(LinkKernel, StencilTermsInLinkOrder) {
     std::int32_t term[4];
-    const mss::linkkernel::StencilRun mesh { 0, 20, 2, { 1, 34 }, {} };
+    const mss::linkkernel::StencilRun mesh { 0, 20, 2, { 1, 34 }, {}, 0 };
     ASSERT_EQ(mss::linkkernel::stencilTerms(mesh, term), 4);
     // mass u: b of link (u - 34, 1), b of (u - 1, 0), a of (u, 0), a of (u, 1)
     EXPECT_EQ(term[0], 3);
     EXPECT_EQ(term[1], 1);
     EXPECT_EQ(term[2], 0);
     EXPECT_EQ(term[3], 2);
-    const mss::linkkernel::StencilRun back { 0, 20, 2, { -1, 0 }, {} }; // a reversed link, then a self-link
+    const mss::linkkernel::StencilRun back { 0, 20, 2, { -1, 0 }, {}, 0 }; // a reversed link, then a self-link
     ASSERT_EQ(mss::linkkernel::stencilTerms(back, term), 4);
     // mass u: a of (u, 0), a then b of the self-link (u, 1), b of (u + 1, 0)
     EXPECT_EQ(term[0], 0);
