@@ -1577,6 +1577,44 @@ template <int Dim, typename Real> void expectAutoPass2(int n, bool shuffled, boo
     EXPECT_TRUE(movingAndFinite(ref.net));
 }
 
+// An all-to-all network as MSSModel.allToAll makes it (mass by mass: fans), links and
+// NLlinks: its fans are found (most links in fans of 96 steps or more), Auto keeps pass 2 on the
+// lists (fans are not stripes: they do not count as long runs), and every step is the
+// scalar loop's, bit for bit.
+TEST(LinkKernel, FansOfAllToAllKeepTheLists) {
+    const int nm = 160, links = nm * (nm - 1) / 2; // 12,720: 8,160 of them in fans of 96 or more
+    mss::Capacity cap = capacityFor(nm, links, links);
+    Net<2, float> ref(cap, Kernel::Scalar), net(cap, mss::linkkernel::best());
+    std::mt19937 rng(61);
+    std::uniform_real_distribution<float> pos(-2.f, 2.f);
+    for (auto* n : { &ref.net, &net.net }) {
+        std::mt19937 r(rng);
+        for (int m = 0; m < nm; ++m) {
+            float x[3] = { pos(r), pos(r), 0.f };
+            n->addMass(m % 17 == 0 ? 0.f : 1.f, x);
+        }
+        for (int a = 0; a < nm; ++a)
+            for (int b = a + 1; b < nm; ++b) {
+                n->addLink(a, b, 0.0005f, 0.0002f, 1.f, n->currentLength(a, b));
+                if (a % 2 == 0) // NLlinks: every second mass's fan
+                    n->addNLLink(a, b, 0.0005f, 0.0002f, 1.5f, 1.f, mss::kDefaultMin, mss::kDefaultMax,
+                                 n->currentLength(a, b));
+            }
+    }
+    static const float kZero = 0.f;
+    mss::Signal silence { &kZero, 0 };
+    for (int step = 0; step < 300; ++step) {
+        ref.net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        net.net.process(&silence, nullptr, 0, nullptr, 0, 1, 1);
+        ASSERT_TRUE(sameState(ref.net, net.net)) << "differs from the scalar loop at step " << step;
+    }
+    EXPECT_GE(net.net.linkStencilRuns(), nm - 16) << "each mass's fan of 16 links or more is a run";
+    EXPECT_GE(net.net.nlStencilRuns(), (nm - 16) / 2);
+    EXPECT_FALSE(net.net.linkPass2Scatters());
+    EXPECT_FALSE(net.net.nlAutoScatters());
+    EXPECT_TRUE(movingAndFinite(ref.net));
+}
+
 TEST(LinkKernel, AutoScattersOnlyForAPoorOrderPastL2) {
     expectAutoPass2<3, float>(26, true, true);   // 17,576 masses, 50,700 links: 1.2 MB of shares
     expectAutoPass2<3, float>(26, false, false); // grid order
