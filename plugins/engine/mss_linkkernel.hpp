@@ -330,8 +330,6 @@ template <int Dim, typename Real> struct NLPassArgs {
     Real* store; // 1D the last deformation, 2D/3D the last length
     Real* shareA[Dim];
     Real* shareB[Dim];
-    int runs = 0; // the stencil runs, as PassArgs's
-    const StencilRun* run = nullptr;
 };
 
 constexpr int kNLChunk = 128;
@@ -571,24 +569,21 @@ nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __re
     }
 }
 
-// Every NLlink: the gathered ones between the runs, each run by its number of phases,
-// each segment's shares from its first slot.
+// Every NLlink, gathered. The NLlinks' kernels can read stencil runs (Q > 0) as the
+// links' do, but that measured slower than gathering here (the chunk's link-order
+// scratch arrays read with stride Q in the forces' loop; bench/REPORT.md), and each Q
+// is a large instantiation per instruction set: the NLlinks' tier finds no runs.
 template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void nlPass(const NLPassArgs<Dim, Real>& p) {
-    forEachSegment(p.n, p.runs, p.run, [&](auto q, int s, int n, const StencilRun* run) MSS_LAMBDA_INLINE {
-        constexpr int Q = decltype(q)::value, d = Dim == 3 ? 2 : Dim - 1;
-        const int m0 = Q ? p.a[s] : 0;
-        const std::int32_t* S = Q ? run->s : nullptr;
-        if constexpr (Dim == 1)
-            nlPass1D<Real, Q>(n, p.a + s, p.b + s, S, p.x[0] + m0, p.v[0] + m0, p.K + s, p.D + s, p.pow + s,
-                              p.L0 + s, p.lMin + s, p.lMax + s, p.store + s, p.shareA[0] + s, p.shareB[0] + s);
-        else
-            nlPassND<Dim, Real, VelocityDamping, Q>(
-                n, p.a + s, p.b + s, S, p.x[0] + m0, p.x[1] + m0, p.x[d] + m0, p.v[0] + m0, p.v[1] + m0,
-                p.v[d] + m0, p.K + s, p.D + s, p.pow + s, p.L0 + s, p.lMin + s, p.lMax + s, p.store + s,
-                p.shareA[0] + s, p.shareA[1] + s, Dim == 3 ? p.shareA[d] + s : nullptr, p.shareB[0] + s,
-                p.shareB[1] + s, Dim == 3 ? p.shareB[d] + s : nullptr);
-    });
+    if constexpr (Dim == 1)
+        nlPass1D<Real, 0>(p.n, p.a, p.b, nullptr, p.x[0], p.v[0], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax, p.store,
+                          p.shareA[0], p.shareB[0]);
+    else
+        nlPassND<Dim, Real, VelocityDamping, 0>(p.n, p.a, p.b, nullptr, p.x[0], p.x[1], p.x[Dim - 1], p.v[0],
+                                                p.v[1], p.v[Dim - 1], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax,
+                                                p.store, p.shareA[0], p.shareA[1],
+                                                Dim == 3 ? p.shareA[Dim - 1] : nullptr, p.shareB[0], p.shareB[1],
+                                                Dim == 3 ? p.shareB[Dim - 1] : nullptr);
 }
 
 template <int Dim, typename Real, bool VelocityDamping> void nlPassSse2(const NLPassArgs<Dim, Real>& p) {

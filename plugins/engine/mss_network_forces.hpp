@@ -74,7 +74,6 @@ public:
     // others wait in the tail): for the tests and the benchmark.
     int linkStencilRuns() const { return mLInc.runs; }
     int linksInLists() const { return mLInc.links; }
-    int nlStencilRuns() const { return mNInc.runs; }
     int nlLinksInLists() const { return mNInc.links; }
     bool nlAutoScatters() const { return mNInc.scatter; }
 
@@ -402,8 +401,6 @@ protected:
         p.lMin = mNLMin;
         p.lMax = mNLMax;
         p.store = mNLStore;
-        p.runs = mNInc.runs;
-        p.run = mNInc.run;
         linkkernel::nlPass<Dim, Real, DM == Damping::Velocity>(mLinkKernel, p);
         accumulateShares(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch, true);
     }

@@ -388,10 +388,10 @@ protected:
     // a clear or a delMass merges every link (a counting sort, O(masses + links)), later
     // additions wait in the tail until it is long, and the slices are rebuilt
     // kSliceBudget per step.
-    // The links' and the NLlinks' pass 1 read stencil runs (linkkernel::StencilRun); the
-    // xlinks' (law by law) do not.
+    // The links' pass 1 reads stencil runs (linkkernel::StencilRun); the NLlinks' (slower
+    // with them, linkkernel::nlPass) and the xlinks' (law by law) do not.
     void updateIncidence() { updateTier(mLInc, mNumLinks, mLA, mLB, mCap.links, mScratch, true); }
-    void updateNLIncidence() { updateTier(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch, true); }
+    void updateNLIncidence() { updateTier(mNInc, mNumNL, mNA, mNB, mCap.nlLinks, mNScratch, false); }
 
     void updateTier(linkkernel::Incidence& t, int n, const std::int32_t* A, const std::int32_t* B, int off,
                     Real* const* share, bool stencils) {

@@ -715,9 +715,6 @@ template <int Dim, typename Real> void compareNLKernels(std::uint32_t seed, cons
         for (std::size_t v = 0; v < nets.size(); ++v) {
             ASSERT_TRUE(sameState(ref.net, nets[v]->net))
                 << "kernel " << int(kernels[v].kernel) << ", pass 2 " << int(kernels[v].pass2) << " differs from the scalar loop at step " << step;
-            if (setup.grids && (step == 0 || step == 1700)) {
-                EXPECT_GE(nets[v]->net.nlStencilRuns(), 4) << "the NLlinks' grids are stencil runs";
-            }
         }
         if (step % 100 == 0) // the gates really cut links off and let others act
             for (int i = 0; i < ref.net.numNLLinks(); ++i) {
@@ -753,10 +750,10 @@ TYPED_TEST(NLLinkKernel, VelocityDampingMatchesScalarLoop) {
     compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(11u, kVerlet, 110);
 }
 
-// The NLlinks' stencil runs (the grids of addGridLinks as NLlinks, each with its own Pow
-// and gate, next to the same grids as links), pass 2 from the lists and scattered
-// (stripes), against the scalar loop, with NLlinks added live (the tail, gathered).
-TYPED_TEST(NLLinkKernel, StencilRunsMatchScalarLoop) {
+// The grids of addGridLinks as NLlinks (gathered: the NLlinks' tier finds no runs), each
+// with its own Pow and gate, next to the same grids as links (stencil runs and fans),
+// pass 2 from the lists and scattered, against the scalar loop, with NLlinks added live.
+TYPED_TEST(NLLinkKernel, GridsMatchScalarLoop) {
     compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(43u, kGrids, 110);
     compareNLKernels<TypeParam::kDim, typename TypeParam::Real>(47u, kGridsVerlet, 110);
 }
@@ -1413,7 +1410,7 @@ template <int Dim, typename Real> void compareGridTailMerge(bool nlLinks) {
     };
     auto all = [&](auto fn) { rig.all(fn); };
     auto& live = rig.live;
-    auto runs = [&] { return nlLinks ? live[0]->net.nlStencilRuns() : live[0]->net.linkStencilRuns(); };
+    auto runs = [&] { return live[0]->net.linkStencilRuns(); };
     auto inLists = [&] { return nlLinks ? live[0]->net.nlLinksInLists() : live[0]->net.linksInLists(); };
     auto count = [&] { return nlLinks ? live[0]->net.numNLLinks() : live[0]->net.numLinks(); };
     all([&](mss::Network<Dim, Real>& n) {
@@ -1435,8 +1432,10 @@ template <int Dim, typename Real> void compareGridTailMerge(bool nlLinks) {
             return;
         if (step == 50) {
             EXPECT_EQ(inLists(), count()) << "the tail was merged";
-            EXPECT_GT(runsBefore, 0);
-            EXPECT_GT(runs(), runsBefore) << "the tail's runs were found";
+            if (!nlLinks) { // the NLlinks' tier finds no runs
+                EXPECT_GT(runsBefore, 0);
+                EXPECT_GT(runs(), runsBefore) << "the tail's runs were found";
+            }
         }
         if (step == 150) {
             EXPECT_LT(inLists(), count()) << "the last links wait in the tail";
@@ -1578,9 +1577,9 @@ template <int Dim, typename Real> void expectAutoPass2(int n, bool shuffled, boo
 }
 
 // An all-to-all network as MSSModel.allToAll makes it (mass by mass: fans), links and
-// NLlinks: its fans are found (most links in fans of 96 steps or more), Auto keeps pass 2 on the
-// lists (fans are not stripes: they do not count as long runs), and every step is the
-// scalar loop's, bit for bit.
+// NLlinks: the links' fans are found (most links in fans of 96 steps or more), Auto keeps
+// pass 2 on the lists (fans are not stripes: they do not count as long runs), and every
+// step is the scalar loop's, bit for bit.
 TEST(LinkKernel, FansOfAllToAllKeepTheLists) {
     const int nm = 160, links = nm * (nm - 1) / 2; // 12,720: 8,160 of them in fans of 96 or more
     mss::Capacity cap = capacityFor(nm, links, links);
@@ -1609,7 +1608,6 @@ TEST(LinkKernel, FansOfAllToAllKeepTheLists) {
         ASSERT_TRUE(sameState(ref.net, net.net)) << "differs from the scalar loop at step " << step;
     }
     EXPECT_GE(net.net.linkStencilRuns(), nm - 16) << "each mass's fan of 16 links or more is a run";
-    EXPECT_GE(net.net.nlStencilRuns(), (nm - 16) / 2);
     EXPECT_FALSE(net.net.linkPass2Scatters());
     EXPECT_FALSE(net.net.nlAutoScatters());
     EXPECT_TRUE(movingAndFinite(ref.net));
