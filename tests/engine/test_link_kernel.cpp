@@ -604,6 +604,87 @@ void expectListSums(const std::vector<std::vector<std::int32_t>>& lists, const s
 // Pass 2's stripes and contiguous rows: the shares of a chain of masses (mass m: slot
 // off + m - 1 then slot m) with other shares on some masses, summed with the stripes and
 // contiguous rows, equal the lists' sums bit for bit, and the stripes are found.
+// Pass 2 in link order from stored shares (scatterShares, which the benchmark times): a
+// stencil run's shares, stored phase by phase by pass 1, are added as stripes, and the
+// forces are the fused pass's (linkPassScatter) and the gathered pass's, bit for bit.
+TEST(LinkKernel, ScatterSharesReadsRunsAsTheFusedPass) {
+    std::vector<std::int32_t> A, B;
+    auto link = [&](int a, int b) {
+        A.push_back(a);
+        B.push_back(b);
+    };
+    const int W = 24, H = 5, nm = W * H + 30;
+    for (int j = 0; j < H; ++j) // a mesh, point by point: runs of 2 phases, the last row a chain
+        for (int i = 0; i < W; ++i) {
+            const int m = j * W + i;
+            if (i + 1 < W)
+                link(m, m + 1);
+            if (j + 1 < H)
+                link(m, m + W);
+        }
+    for (int t = 0; t < 20; ++t) // a fan
+        link(125, 100 + t);
+    std::mt19937 rng(71);
+    for (int j = 0; j < 40; ++j)
+        link(int(rng() % nm), int(rng() % nm));
+    const int n = int(A.size());
+    std::vector<mss::linkkernel::StencilRun> run(n / mss::linkkernel::kMinRunLinks + 1);
+    const int runs = mss::linkkernel::findStencilRuns(0, n, A.data(), B.data(), run.data());
+    ASSERT_GE(runs, H + 1);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    std::vector<float> x[2], v[2], K(n), D(n), L0(n), lPrev0(n), share[2];
+    for (int k = 0; k < 2; ++k) {
+        for (int m = 0; m < nm; ++m) {
+            x[k].push_back(float(k == 0 ? m % W : m / W) + 0.2f * u(rng));
+            v[k].push_back(0.01f * u(rng));
+        }
+        share[k].assign(2 * n + 1, 0.f);
+    }
+    for (int i = 0; i < n; ++i) {
+        K[i] = 0.1f * (1.f + u(rng));
+        D[i] = 0.01f * (1.f + u(rng));
+        L0[i] = 1.f + 0.1f * u(rng);
+        lPrev0[i] = 1.f + 0.2f * u(rng);
+    }
+    auto forces = [&](int way) { // 0: pass 1 then scatterShares with the runs, 1: fused, 2: gathered
+        std::vector<float> lPrev = lPrev0, f[2] = { std::vector<float>(nm, 0.f), std::vector<float>(nm, 0.f) };
+        mss::linkkernel::PassArgs<2, float> p;
+        p.n = n;
+        p.a = A.data();
+        p.b = B.data();
+        for (int k = 0; k < 2; ++k) {
+            p.x[k] = x[k].data();
+            p.v[k] = v[k].data();
+            p.shareA[k] = share[k].data();
+            p.shareB[k] = share[k].data() + n;
+        }
+        p.K = K.data();
+        p.D = D.data();
+        p.L0 = L0.data();
+        p.lPrev = lPrev.data();
+        p.runs = way == 2 ? 0 : runs;
+        p.run = run.data();
+        float* fp[2] = { f[0].data(), f[1].data() };
+        float* sp[2] = { share[0].data(), share[1].data() };
+        if (way == 1) {
+            mss::linkkernel::linkPassScatter<2, float, false>(mss::linkkernel::best(), p, fp);
+        } else {
+            mss::linkkernel::linkPass<2, float, false>(mss::linkkernel::best(), p);
+            mss::linkkernel::scatterShares<2, float>(n, A.data(), B.data(), n, sp, p.runs, p.run, fp);
+        }
+        std::vector<float> all(f[0]);
+        all.insert(all.end(), f[1].begin(), f[1].end());
+        return all;
+    };
+    const std::vector<float> stored = forces(0), fused = forces(1), gathered = forces(2);
+    EXPECT_EQ(std::memcmp(stored.data(), fused.data(), stored.size() * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(stored.data(), gathered.data(), stored.size() * sizeof(float)), 0);
+    bool moved = false;
+    for (float g : stored)
+        moved = moved || g != 0.f;
+    EXPECT_TRUE(moved);
+}
+
 TEST(LinkKernel, StripesAddInListOrder) {
     const int masses = 8 * 12 + 3, off = 200, slots = 2 * off;
     std::mt19937 rng(5);
