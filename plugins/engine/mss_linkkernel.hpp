@@ -305,12 +305,11 @@ template <int Dim, typename Real, bool VelocityDamping> void linkPass(Kernel k, 
 // double and rounded once, signed like e (law::powerProduct, mss_laws.hpp). A link outside its gate
 // adds nothing: its shares are -0, which leaves every sum as it is.
 //
-// Links are taken in chunks of kNLChunk, each in four loops: the geometry (gathers, or a
-// stencil run's contiguous masses as for the links; length, rate; vectorised), the powers
+// Links are taken in chunks of kNLChunk, each in four loops: the geometry (gathers,
+// length, rate; vectorised), the powers
 // that need no std::pow (float state, Pow 0.5, 1.5, 2, 3: nlFastPowers, vectorised), the
 // other powers (std::pow, one link at a time, only in a chunk that has such a link: no
-// SIMD pow gives glibc's results bit for bit), the forces and shares (vectorised; a
-// run's phase by phase). The selects in these loops are on the bits (blend): with ?:
+// SIMD pow gives glibc's results bit for bit), the forces and shares (vectorised). The selects in these loops are on the bits (blend): with ?:
 // GCC 12 branched and ran the powers and the forces scalar. With
 // Pow == 1 the power is K |e| in double, rounded once: pow(y, 1) is y for every double
 // y glibc was given in the tests (every float, 1e9 random doubles, every binade's edges),
@@ -417,169 +416,142 @@ MSS_ALWAYS_INLINE void nlAllPowers(const int n, const Real* __restrict g, const 
     nlPowers<Real>(n, g, e, K, pw, lMin, lMax, ok, P);
 }
 
-// Q = 0: links [0, n) gathered; Q > 0: the n steps of a stencil run of Q phases, its
-// shares phase by phase (as linkPass1D and linkPassND). A chunk is kNLChunk / P steps of
-// P links, its scratch arrays in link order (the power loops read K, Pow and the gates
-// in link order).
-template <typename Real, int Q>
+template <typename Real>
 MSS_ALWAYS_INLINE void
-nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const std::int32_t* S,
-         const Real* __restrict x, const Real* __restrict v, const float* __restrict K, const float* __restrict D,
+nlPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x, const Real* __restrict v, const float* __restrict K, const float* __restrict D,
          const float* __restrict pw, const float* __restrict L0, const float* __restrict lMin,
          const float* __restrict lMax, Real* __restrict store, Real* __restrict sa, Real* __restrict sb) {
-    constexpr int P = Q > 0 ? Q : 1, kSteps = kNLChunk / P;
-    int s[P];
-    for (int r = 0; r < P; ++r)
-        s[r] = Q != 0 ? S[r] : 0;
     alignas(64) Real e[kNLChunk], dv[kNLChunk], Pw[kNLChunk], Pf[kNLChunk];
     alignas(64) std::int32_t ok[kNLChunk];
-    for (int c0 = 0; c0 < n; c0 += kSteps) {
-        const int mt = n - c0 < kSteps ? n - c0 : kSteps, l0 = c0 * P;
+    for (int l0 = 0; l0 < n; l0 += kNLChunk) {
+        const int m = n - l0 < kNLChunk ? n - l0 : kNLChunk;
         const std::int32_t* __restrict a = A + l0;
         const std::int32_t* __restrict b = B + l0;
         const float* __restrict rest = L0 + l0;
         Real* __restrict st = store + l0;
-        MSS_INDEPENDENT_ITERATIONS
-        for (int t = 0; t < mt; ++t) {
-#pragma GCC unroll 3
-            for (int r = 0; r < P; ++r) {
-                const int i = t * P + r;
-                const int ai = Q == 0 ? a[i] : Q == kFan ? 0 : c0 + t, bi = Q ? c0 + t + s[r] : b[i];
-                const Real ei = (x[ai] - x[bi]) - rest[i];
-                st[i] = ei;
-                e[i] = ei;
-                dv[i] = v[ai] - v[bi];
-            }
+        for (int i = 0; i < m; ++i) {
+            const int ai = a[i], bi = b[i];
+            const Real ei = (x[ai] - x[bi]) - rest[i];
+            st[i] = ei;
+            e[i] = ei;
+            dv[i] = v[ai] - v[bi];
         }
-        nlAllPowers<Real>(mt * P, e, e, K + l0, pw + l0, lMin + l0, lMax + l0, Pf, ok, Pw);
+        nlAllPowers<Real>(m, e, e, K + l0, pw + l0, lMin + l0, lMax + l0, Pf, ok, Pw);
         const float* __restrict k = K + l0;
         const float* __restrict d = D + l0;
         const float* __restrict p = pw + l0;
         const float* __restrict lo = lMin + l0;
         const float* __restrict hi = lMax + l0;
-        MSS_INDEPENDENT_ITERATIONS
-        for (int t = 0; t < mt; ++t) {
-#pragma GCC unroll 3
-            for (int r = 0; r < P; ++r) {
-                const int i = t * P + r, o = r * n + c0 + t;
-                const Real ei = e[i];
-                const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
-                const Real p1 = blend(ei < 0, -f1, f1);
-                Real F = blend(p[i] == 1.f, p1, blend(ok[i] != 0, Pf[i], Pw[i]));
-                F = F + d[i] * dv[i];
-                const bool in = (lo[i] < ei) & (ei < hi[i]);
-                sa[o] = blend(in, -F, -Real(0)); // f[a] -= F is f[a] + (-F), exactly
-                sb[o] = blend(in, F, -Real(0));
-            }
+        Real* __restrict oa = sa + l0;
+        Real* __restrict ob = sb + l0;
+        for (int i = 0; i < m; ++i) {
+            const Real ei = e[i];
+            const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
+            const Real p1 = blend(ei < 0, -f1, f1);
+            Real F = blend(p[i] == 1.f, p1, blend(ok[i] != 0, Pf[i], Pw[i]));
+            F = F + d[i] * dv[i];
+            const bool in = (lo[i] < ei) & (ei < hi[i]);
+            oa[i] = blend(in, -F, -Real(0)); // f[a] -= F is f[a] + (-F), exactly
+            ob[i] = blend(in, F, -Real(0));
         }
     }
 }
 
-template <int Dim, typename Real, bool VelocityDamping, int Q>
+template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void
-nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const std::int32_t* S,
-         const Real* __restrict x0, const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0,
-         const Real* __restrict v1, const Real* __restrict v2, const float* __restrict K,
+nlPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const Real* __restrict x0,
+         const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0, const Real* __restrict v1, const Real* __restrict v2, const float* __restrict K,
          const float* __restrict D, const float* __restrict pw, const float* __restrict L0,
          const float* __restrict lMin, const float* __restrict lMax, Real* __restrict store,
          Real* __restrict sa0, Real* __restrict sa1, Real* __restrict sa2, Real* __restrict sb0,
          Real* __restrict sb1, Real* __restrict sb2) {
-    constexpr int P = Q > 0 ? Q : 1, kSteps = kNLChunk / P;
-    int s[P];
-    for (int r = 0; r < P; ++r)
-        s[r] = Q != 0 ? S[r] : 0;
     alignas(64) Real d0[kNLChunk], d1[kNLChunk], d2[kNLChunk], len[kNLChunk], e[kNLChunk], rt[kNLChunk],
         Pw[kNLChunk], Pf[kNLChunk];
     alignas(64) std::int32_t ok[kNLChunk];
-    for (int c0 = 0; c0 < n; c0 += kSteps) {
-        const int mt = n - c0 < kSteps ? n - c0 : kSteps, l0 = c0 * P;
+    for (int l0 = 0; l0 < n; l0 += kNLChunk) {
+        const int m = n - l0 < kNLChunk ? n - l0 : kNLChunk;
         const std::int32_t* __restrict a = A + l0;
         const std::int32_t* __restrict b = B + l0;
         const float* __restrict rest = L0 + l0;
         Real* __restrict st = store + l0;
-        MSS_INDEPENDENT_ITERATIONS
-        for (int t = 0; t < mt; ++t) {
-#pragma GCC unroll 3
-            for (int r = 0; r < P; ++r) {
-                const int i = t * P + r;
-                const int ai = Q == 0 ? a[i] : Q == kFan ? 0 : c0 + t, bi = Q ? c0 + t + s[r] : b[i];
-                const Real q0 = x0[bi] - x0[ai];
-                const Real q1 = x1[bi] - x1[ai];
-                Real q = q1 * q1 + q0 * q0; // pmpd's order: y, x, then z
-                Real q2 = 0;
-                if (Dim == 3) {
-                    q2 = x2[bi] - x2[ai];
-                    q = q + q2 * q2;
-                }
-                const Real L = std::sqrt(q);
-                d0[i] = q0;
-                d1[i] = q1;
-                if (Dim == 3)
-                    d2[i] = q2;
-                len[i] = L;
-                e[i] = L - rest[i];
-                if (!VelocityDamping) {
-                    rt[i] = L - st[i];
-                } else { // Network::lengthRate's sum, from 0, in axis order (times u below)
-                    Real w = 0;
-                    w += q0 * (v0[bi] - v0[ai]);
-                    w += q1 * (v1[bi] - v1[ai]);
-                    if (Dim == 3)
-                        w += q2 * (v2[bi] - v2[ai]);
-                    rt[i] = w;
-                }
-                st[i] = L;
+        for (int i = 0; i < m; ++i) {
+            const int ai = a[i], bi = b[i];
+            const Real q0 = x0[bi] - x0[ai];
+            const Real q1 = x1[bi] - x1[ai];
+            Real q = q1 * q1 + q0 * q0; // pmpd's order: y, x, then z
+            Real q2 = 0;
+            if (Dim == 3) {
+                q2 = x2[bi] - x2[ai];
+                q = q + q2 * q2;
             }
+            const Real L = std::sqrt(q);
+            d0[i] = q0;
+            d1[i] = q1;
+            if (Dim == 3)
+                d2[i] = q2;
+            len[i] = L;
+            e[i] = L - rest[i];
+            if (!VelocityDamping) {
+                rt[i] = L - st[i];
+            } else { // Network::lengthRate's sum, from 0, in axis order (times u below)
+                Real w = 0;
+                w += q0 * (v0[bi] - v0[ai]);
+                w += q1 * (v1[bi] - v1[ai]);
+                if (Dim == 3)
+                    w += q2 * (v2[bi] - v2[ai]);
+                rt[i] = w;
+            }
+            st[i] = L;
         }
-        nlAllPowers<Real>(mt * P, len, e, K + l0, pw + l0, lMin + l0, lMax + l0, Pf, ok, Pw);
+        nlAllPowers<Real>(m, len, e, K + l0, pw + l0, lMin + l0, lMax + l0, Pf, ok, Pw);
         const float* __restrict k = K + l0;
         const float* __restrict d = D + l0;
         const float* __restrict p = pw + l0;
         const float* __restrict lo = lMin + l0;
         const float* __restrict hi = lMax + l0;
-        MSS_INDEPENDENT_ITERATIONS
-        for (int t = 0; t < mt; ++t) {
-#pragma GCC unroll 3
-            for (int r = 0; r < P; ++r) {
-                const int i = t * P + r, o = r * n + c0 + t;
-                const Real L = len[i], ei = e[i];
-                // 1/L, or 0 at L = 0, exactly (as the linear kernel)
-                const Real nonzero = L != 0 ? Real(1) : Real(0);
-                const Real safeL = L + (Real(1) - nonzero);
-                const Real u = (1 / safeL) * nonzero;
-                const Real rate = VelocityDamping ? rt[i] * u : rt[i];
-                const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
-                const Real p1 = blend(ei < 0, -f1, f1);
-                Real F = blend(p[i] == 1.f, p1, blend(ok[i] != 0, Pf[i], Pw[i]));
-                F = F + d[i] * rate;
-                const bool in = (lo[i] < L) & (L < hi[i]);
-                const Real F0 = (F * d0[i]) * u;
-                const Real F1 = (F * d1[i]) * u;
-                sa0[o] = blend(in, F0, -Real(0));
-                sb0[o] = blend(in, -F0, -Real(0)); // f[b] -= Fk is f[b] + (-Fk), exactly
-                sa1[o] = blend(in, F1, -Real(0));
-                sb1[o] = blend(in, -F1, -Real(0));
-                if (Dim == 3) {
-                    const Real F2 = (F * d2[i]) * u;
-                    sa2[o] = blend(in, F2, -Real(0));
-                    sb2[o] = blend(in, -F2, -Real(0));
-                }
+        Real* __restrict oa0 = sa0 + l0;
+        Real* __restrict oa1 = sa1 + l0;
+        Real* __restrict ob0 = sb0 + l0;
+        Real* __restrict ob1 = sb1 + l0;
+        Real* __restrict oa2 = Dim == 3 ? sa2 + l0 : nullptr;
+        Real* __restrict ob2 = Dim == 3 ? sb2 + l0 : nullptr;
+        for (int i = 0; i < m; ++i) {
+            const Real L = len[i], ei = e[i];
+            // 1/L, or 0 at L = 0, exactly (as the linear kernel)
+            const Real nonzero = L != 0 ? Real(1) : Real(0);
+            const Real safeL = L + (Real(1) - nonzero);
+            const Real u = (1 / safeL) * nonzero;
+            const Real rate = VelocityDamping ? rt[i] * u : rt[i];
+            const Real f1 = static_cast<Real>(static_cast<double>(k[i]) * static_cast<double>(std::fabs(ei)));
+            const Real p1 = blend(ei < 0, -f1, f1);
+            Real F = blend(p[i] == 1.f, p1, blend(ok[i] != 0, Pf[i], Pw[i]));
+            F = F + d[i] * rate;
+            const bool in = (lo[i] < L) & (L < hi[i]);
+            const Real F0 = (F * d0[i]) * u;
+            const Real F1 = (F * d1[i]) * u;
+            oa0[i] = blend(in, F0, -Real(0));
+            ob0[i] = blend(in, -F0, -Real(0)); // f[b] -= Fk is f[b] + (-Fk), exactly
+            oa1[i] = blend(in, F1, -Real(0));
+            ob1[i] = blend(in, -F1, -Real(0));
+            if (Dim == 3) {
+                const Real F2 = (F * d2[i]) * u;
+                oa2[i] = blend(in, F2, -Real(0));
+                ob2[i] = blend(in, -F2, -Real(0));
             }
         }
     }
 }
 
-// Every NLlink, gathered. The NLlinks' kernels can read stencil runs (Q > 0) as the
-// links' do, but that measured slower than gathering here (the chunk's link-order
-// scratch arrays read with stride Q in the forces' loop; bench/REPORT.md), and each Q
-// is a large instantiation per instruction set: the NLlinks' tier finds no runs.
+// Every NLlink, gathered: reading the grids' stencil runs as the links' kernel does was
+// measured slower here (the forces' loop then reads the chunk's link-order arrays with
+// stride Q; bench/REPORT.md), and each Q is a large instantiation per instruction set.
 template <int Dim, typename Real, bool VelocityDamping>
 MSS_ALWAYS_INLINE void nlPass(const NLPassArgs<Dim, Real>& p) {
     if constexpr (Dim == 1)
-        nlPass1D<Real, 0>(p.n, p.a, p.b, nullptr, p.x[0], p.v[0], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax, p.store,
+        nlPass1D<Real>(p.n, p.a, p.b, p.x[0], p.v[0], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax, p.store,
                           p.shareA[0], p.shareB[0]);
     else
-        nlPassND<Dim, Real, VelocityDamping, 0>(p.n, p.a, p.b, nullptr, p.x[0], p.x[1], p.x[Dim - 1], p.v[0],
+        nlPassND<Dim, Real, VelocityDamping>(p.n, p.a, p.b, p.x[0], p.x[1], p.x[Dim - 1], p.v[0],
                                                 p.v[1], p.v[Dim - 1], p.K, p.D, p.pow, p.L0, p.lMin, p.lMax,
                                                 p.store, p.shareA[0], p.shareA[1],
                                                 Dim == 3 ? p.shareA[Dim - 1] : nullptr, p.shareB[0], p.shareB[1],
