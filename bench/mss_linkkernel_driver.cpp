@@ -208,7 +208,7 @@ template <int Dim> struct Net {
         static const mss::LawKind kLaws[] = { mss::LawKind::Power, mss::LawKind::Pluck, mss::LawKind::Clipped,
                                               mss::LawKind::TLink, mss::LawKind::Bow, mss::LawKind::Saturating };
         int j = 0;
-        if (withLinks)
+        if (withLinks) {
             for (const Link& l : g.links)
                 if (g.xLaw >= 0) { // pmpd's `link` and the other laws, gates open
                     typename mss::Network<Dim, float>::XLinkType x {};
@@ -233,6 +233,7 @@ template <int Dim> struct Net {
                                   net.currentLength(l.a, l.b));
                 else
                     net.addLink(l.a, l.b, g.k, 0.001f, 1.f, net.currentLength(l.a, l.b));
+        }
         if (withLinks)
             for (const auto& h : g.hinges) { // pmpd2d's hinge: K, D, the rest angle the current one, gate +-4
                 typename mss::Network<Dim, float>::XLinkType x {};

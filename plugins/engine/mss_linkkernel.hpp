@@ -123,12 +123,15 @@ template <int Dim, typename Real> struct PassArgs {
 // Q = 0: links [0, n) gathered, link i joining masses A[i] and B[i], its shares in slot i.
 // Q > 0: the n steps of a stencil run of Q phases (x, v offset to its first mass m0, K ..
 // and lPrev to its first link): link t Q + r joins masses t and t + S[r], its shares in
-// slot r n + t (stencilSlot); A and B are not read. The same operations in the same order
-// either way.
+// slot r stride + t (stencilSlot, stride = the run's steps: linkSegmentTo may take a run's
+// steps in two calls); A and B are not read. The same operations in the same order either
+// way. SavedLengths: the previous lengths are read from lIn instead of lPrev. Phase >= 0:
+// only that phase's links.
 template <typename Real, int Q>
-MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B,
-                                  const std::int32_t* S, const Real* __restrict x, const Real* __restrict v,
-                                  const float* __restrict K, const float* __restrict D, const float* __restrict L0,
+MSS_ALWAYS_INLINE void linkPass1D(const int n, const int stride, const std::int32_t* __restrict A,
+                                  const std::int32_t* __restrict B, const std::int32_t* S, const Real* __restrict x,
+                                  const Real* __restrict v, const float* __restrict K, const float* __restrict D,
+                                  const float* __restrict L0,
                                   Real* __restrict lPrev, Real* __restrict sa, Real* __restrict sb) {
     constexpr int P = Q > 0 ? Q : 1;
     int s[P];
@@ -138,7 +141,7 @@ MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
     for (int t = 0; t < n; ++t) {
 #pragma GCC unroll 3
         for (int r = 0; r < P; ++r) {
-            const int i = t * P + r, o = r * n + t;
+            const int i = t * P + r, o = r * stride + t;
             const int a = Q == 0 ? A[i] : Q == kFan ? 0 : t, b = Q ? t + s[r] : B[i];
             Real L = x[a] - x[b];
             lPrev[i] = L;
@@ -150,14 +153,14 @@ MSS_ALWAYS_INLINE void linkPass1D(const int n, const std::int32_t* __restrict A,
     }
 }
 
-template <int Dim, typename Real, bool VelocityDamping, int Q>
+template <int Dim, typename Real, bool VelocityDamping, int Q, bool SavedLengths = false, int Phase = -1>
 MSS_ALWAYS_INLINE void
-linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __restrict B, const std::int32_t* S,
-           const Real* __restrict x0, const Real* __restrict x1, const Real* __restrict x2, const Real* __restrict v0,
-           const Real* __restrict v1, const Real* __restrict v2, const float* __restrict K,
-           const float* __restrict D, const float* __restrict L0, Real* __restrict lPrev, Real* __restrict sa0,
-           Real* __restrict sa1, Real* __restrict sa2, Real* __restrict sb0, Real* __restrict sb1,
-           Real* __restrict sb2) {
+linkPassND(const int n, const int stride, const std::int32_t* __restrict A, const std::int32_t* __restrict B,
+           const std::int32_t* S, const Real* __restrict x0, const Real* __restrict x1, const Real* __restrict x2,
+           const Real* __restrict v0, const Real* __restrict v1, const Real* __restrict v2,
+           const float* __restrict K, const float* __restrict D, const float* __restrict L0,
+           const Real* __restrict lIn, Real* __restrict lPrev, Real* __restrict sa0, Real* __restrict sa1,
+           Real* __restrict sa2, Real* __restrict sb0, Real* __restrict sb1, Real* __restrict sb2) {
     constexpr int P = Q > 0 ? Q : 1;
     int s[P];
     for (int r = 0; r < P; ++r)
@@ -165,8 +168,8 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
     MSS_INDEPENDENT_ITERATIONS
     for (int t = 0; t < n; ++t) {
 #pragma GCC unroll 3
-        for (int r = 0; r < P; ++r) {
-            const int i = t * P + r, o = r * n + t;
+        for (int r = Phase < 0 ? 0 : Phase; r < (Phase < 0 ? P : Phase + 1); ++r) {
+            const int i = t * P + r, o = r * stride + t;
             const int a = Q == 0 ? A[i] : Q == kFan ? 0 : t, b = Q ? t + s[r] : B[i];
             Real d0 = x0[b] - x0[a];
             Real d1 = x1[b] - x1[a];
@@ -184,7 +187,7 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
             Real u = (1 / safeL) * nonzero;
             Real rate;
             if (!VelocityDamping) {
-                rate = L - lPrev[i];
+                rate = L - (SavedLengths ? lIn[i] : lPrev[i]);
             } else { // Network::lengthRate's sum, from 0, in axis order
                 Real w = 0;
                 w += d0 * (v0[b] - v0[a]);
@@ -213,24 +216,65 @@ linkPassND(const int n, const std::int32_t* __restrict A, const std::int32_t* __
 
 // Links [s, s + n) gathered (run null), or the stencil run `run` (s its first link, n its
 // steps); their shares into sa[k][0 ..), sb[k][0 ..) (a run's phase by phase).
-template <int Dim, typename Real, bool VelocityDamping, int Q>
+// A run's last steps past a multiple of kRunVector are not left to a scalar remainder:
+// the last kRunVector steps are taken again, as full vectors. They compute the same
+// values into the same places, from the previous lengths saved before the first call
+// (the one input a step overwrites).
+// SplitPhases: a run of 3 phases is taken phase by phase, each phase's fields read with
+// stride 3 lane by lane. GCC 12 does not vectorise the interleaved loop of 3 phases for
+// x86's baseline (SSE2: "relevant stmt not supported", the loads of lPrev), and the
+// scalar loop it leaves costs twice the gathered one (4 against 1.9 ns per link in the
+// benchmark's 3D lattices); with AVX2 the interleaved loop is the faster one (1.35
+// against 3.3 ns).
+template <typename Real> constexpr int kRunVector = 32 / int(sizeof(Real)); // an AVX2 register
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX2__)
+constexpr bool kBaselineSplitsPhases = true;
+#else
+constexpr bool kBaselineSplitsPhases = false;
+#endif
+template <int Dim, typename Real, bool VelocityDamping, int Q, bool SplitPhases = false>
 MSS_ALWAYS_INLINE void linkSegmentTo(const PassArgs<Dim, Real>& p, int s, int n, const StencilRun* run,
                                      Real* const* sa, Real* const* sb) {
-    const int d = Dim == 3 ? 2 : Dim - 1; // in 2D the third axis's arrays are never touched
+    constexpr int W = kRunVector<Real>, P = Q > 0 ? Q : 1;
     const int m0 = Q ? p.a[s] : 0;
     const std::int32_t* S = Q ? run->s : nullptr;
-    if constexpr (Dim == 1)
-        linkPass1D<Real, Q>(n, p.a + s, p.b + s, S, p.x[0] + m0, p.v[0] + m0, p.K + s, p.D + s, p.L0 + s,
-                            p.lPrev + s, sa[0], sb[0]);
-    else
-        linkPassND<Dim, Real, VelocityDamping, Q>(
-            n, p.a + s, p.b + s, S, p.x[0] + m0, p.x[1] + m0, p.x[d] + m0, p.v[0] + m0, p.v[1] + m0,
-            p.v[d] + m0, p.K + s, p.D + s, p.L0 + s, p.lPrev + s, sa[0], sa[1], Dim == 3 ? sa[d] : nullptr, sb[0],
-            sb[1], Dim == 3 ? sb[d] : nullptr);
+    const bool again = Q > 0 && n > W && n % W != 0;
+    const int head = again ? n - n % W : n;
+    constexpr bool readsLengths = Dim > 1 && !VelocityDamping;
+    Real saved[Q > 0 && readsLengths ? W * P : 1] = {}; // zeroed: GCC cannot see that it is read only when copied
+    if (readsLengths && again)
+        for (int i = 0; i < W * P; ++i)
+            saved[i] = p.lPrev[s + (n - W) * P + i];
+    // steps [t0, t0 + steps) of the segment
+    auto steps = [&]([[maybe_unused]] auto fromSaved, int t0, int steps) MSS_LAMBDA_INLINE {
+        const int m = m0 + t0, l = s + t0 * P;
+        if constexpr (Dim == 1)
+            linkPass1D<Real, Q>(steps, n, p.a + l, p.b + l, S, p.x[0] + m, p.v[0] + m, p.K + l, p.D + l, p.L0 + l,
+                                p.lPrev + l, sa[0] + t0, sb[0] + t0);
+        else {
+            constexpr int d = Dim == 3 ? 2 : Dim - 1; // in 2D the third axis's arrays are never touched
+            auto phase = [&](auto ph) MSS_LAMBDA_INLINE { // ph: one phase, or -1: all of them
+                linkPassND<Dim, Real, VelocityDamping, Q, decltype(fromSaved)::value, decltype(ph)::value>(
+                    steps, n, p.a + l, p.b + l, S, p.x[0] + m, p.x[1] + m, p.x[d] + m, p.v[0] + m, p.v[1] + m,
+                    p.v[d] + m, p.K + l, p.D + l, p.L0 + l, saved, p.lPrev + l, sa[0] + t0, sa[1] + t0,
+                    Dim == 3 ? sa[d] + t0 : nullptr, sb[0] + t0, sb[1] + t0, Dim == 3 ? sb[d] + t0 : nullptr);
+            };
+            if constexpr (Q == 3 && SplitPhases) {
+                phase(std::integral_constant<int, 0>());
+                phase(std::integral_constant<int, 1>());
+                phase(std::integral_constant<int, 2>());
+            } else
+                phase(std::integral_constant<int, -1>());
+        }
+    };
+    steps(std::false_type(), 0, head);
+    if constexpr (Q > 0)
+        if (again)
+            steps(std::integral_constant<bool, readsLengths>(), n - W, W);
 }
 
 // The same, the shares into their slots from s of p.shareA and p.shareB.
-template <int Dim, typename Real, bool VelocityDamping, int Q>
+template <int Dim, typename Real, bool VelocityDamping, int Q, bool SplitPhases>
 MSS_ALWAYS_INLINE void linkSegment(const PassArgs<Dim, Real>& p, int s, int n, const StencilRun* run) {
     Real* sa[Dim];
     Real* sb[Dim];
@@ -238,7 +282,7 @@ MSS_ALWAYS_INLINE void linkSegment(const PassArgs<Dim, Real>& p, int s, int n, c
         sa[k] = p.shareA[k] + s;
         sb[k] = p.shareB[k] + s;
     }
-    linkSegmentTo<Dim, Real, VelocityDamping, Q>(p, s, n, run, sa, sb);
+    linkSegmentTo<Dim, Real, VelocityDamping, Q, SplitPhases>(p, s, n, run, sa, sb);
 }
 
 // Links [0, n) in link order, as segments: each stretch of gathered links between the
@@ -269,21 +313,21 @@ MSS_ALWAYS_INLINE void forEachSegment(int n, int runs, const StencilRun* run, Se
 }
 
 // Every link: the gathered ones between the runs, each run by its number of phases.
-template <int Dim, typename Real, bool VelocityDamping>
+template <int Dim, typename Real, bool VelocityDamping, bool SplitPhases>
 MSS_ALWAYS_INLINE void linkPass(const PassArgs<Dim, Real>& p) {
     forEachSegment(p.n, p.runs, p.run, [&](auto q, int s, int n, const StencilRun* run) MSS_LAMBDA_INLINE {
-        linkSegment<Dim, Real, VelocityDamping, decltype(q)::value>(p, s, n, run);
+        linkSegment<Dim, Real, VelocityDamping, decltype(q)::value, SplitPhases>(p, s, n, run);
     });
 }
 
 template <int Dim, typename Real, bool VelocityDamping> void linkPassSse2(const PassArgs<Dim, Real>& p) {
-    linkPass<Dim, Real, VelocityDamping>(p);
+    linkPass<Dim, Real, VelocityDamping, kBaselineSplitsPhases>(p);
 }
 
 #if MSS_LINK_X86_DISPATCH
 template <int Dim, typename Real, bool VelocityDamping>
 __attribute__((target("avx2"))) void linkPassAvx2(const PassArgs<Dim, Real>& p) {
-    linkPass<Dim, Real, VelocityDamping>(p);
+    linkPass<Dim, Real, VelocityDamping, false>(p);
 }
 #endif
 
@@ -835,7 +879,7 @@ MSS_ALWAYS_INLINE void addStencilStripes(const StencilRun& run, int m0, int len,
 // to its masses as one stripe (f[m0 + offset + t] += share[t], t < len). Each mass gets
 // its shares of the chunk in link order, one add at a time, so its sum rounds as the
 // scalar loop's does.
-template <int Dim, typename Real, bool VelocityDamping, int Q>
+template <int Dim, typename Real, bool VelocityDamping, int Q, bool SplitPhases>
 MSS_ALWAYS_INLINE void fusedStencil(const PassArgs<Dim, Real>& p, const StencilRun& run, Real* const* force) {
     alignas(64) Real buf[Dim][2 * Q * kScatterChunk];
     Real* sa[Dim];
@@ -847,7 +891,7 @@ MSS_ALWAYS_INLINE void fusedStencil(const PassArgs<Dim, Real>& p, const StencilR
     for (int c = 0; c < run.len; c += kScatterChunk) {
         const int len = run.len - c < kScatterChunk ? run.len - c : kScatterChunk;
         const int s = run.start + c * Q;
-        linkSegmentTo<Dim, Real, VelocityDamping, Q>(p, s, len, &run, sa, sb);
+        linkSegmentTo<Dim, Real, VelocityDamping, Q, SplitPhases>(p, s, len, &run, sa, sb);
         addStencilStripes<Dim, Real>(run, p.a[s], len, sa, sb, force);
     }
 }
@@ -872,26 +916,26 @@ void scatterShares(int n, const std::int32_t* A, const std::int32_t* B, int off,
     });
 }
 
-template <int Dim, typename Real, bool VelocityDamping>
+template <int Dim, typename Real, bool VelocityDamping, bool SplitPhases>
 MSS_ALWAYS_INLINE void linkPassScatter(const PassArgs<Dim, Real>& p, Real* const* force) {
     forEachSegment(p.n, p.runs, p.run, [&](auto q, int s, int n, const StencilRun* run) MSS_LAMBDA_INLINE {
         constexpr int Q = decltype(q)::value;
         if constexpr (Q <= 0) // gathered links and fans (their own slots), link by link
             fusedSegment<Dim, Real, VelocityDamping>(p, s, n, force);
         else
-            fusedStencil<Dim, Real, VelocityDamping, Q>(p, *run, force);
+            fusedStencil<Dim, Real, VelocityDamping, Q, SplitPhases>(p, *run, force);
     });
 }
 
 template <int Dim, typename Real, bool VelocityDamping>
 void linkPassScatterSse2(const PassArgs<Dim, Real>& p, Real* const* force) {
-    linkPassScatter<Dim, Real, VelocityDamping>(p, force);
+    linkPassScatter<Dim, Real, VelocityDamping, kBaselineSplitsPhases>(p, force);
 }
 
 #if MSS_LINK_X86_DISPATCH
 template <int Dim, typename Real, bool VelocityDamping>
 __attribute__((target("avx2"))) void linkPassScatterAvx2(const PassArgs<Dim, Real>& p, Real* const* force) {
-    linkPassScatter<Dim, Real, VelocityDamping>(p, force);
+    linkPassScatter<Dim, Real, VelocityDamping, false>(p, force);
 }
 #endif
 
@@ -980,8 +1024,8 @@ inline void buildSlices(int masses, const std::int32_t* start, const std::int32_
 // it has at least kMinRunSteps steps and kMinRunLinks links; otherwise link i is gathered
 // and the search goes on from i + 1. A chain run (q = 1, s = 1: strings, the rows of
 // meshes built row by row) is one case; a reversed or jumping link ends a run.
-constexpr int kMinRunSteps = 16;
-constexpr int kMinRunLinks = 16;
+constexpr int kMinRunSteps = 8;
+constexpr int kMinRunLinks = 8;
 constexpr int kLongRunSteps = 96; // runs this long are added as stripes (Incidence::measureOrder)
 
 // The steps of the run of q phases from link i (0: links i .. i + q - 1 do not all start

@@ -55,6 +55,19 @@ mss::Capacity capacityFor(int masses, int links) {
     return cap;
 }
 
+// A W x H mesh of masses 0 .. W H - 1, point by point as the builders make it: each
+// point's link along x, then along y.
+template <typename Link> void addMeshLinks(Link& link, int W, int H) {
+    for (int j = 0; j < H; ++j)
+        for (int i = 0; i < W; ++i) {
+            const int m = j * W + i;
+            if (i + 1 < W)
+                link(m, m + 1);
+            if (j + 1 < H)
+                link(m, m + W);
+        }
+}
+
 // Links as the builders make grids (MSSModelBuilders.sc's prGrid: point by point, each
 // point's links in axis order), on masses [0, masses) (at least 48): a 17 x 2 mesh on
 // masses 0-33 (its first row a stencil run of 2 phases, strides 1 and 17, its last
@@ -64,15 +77,7 @@ mss::Capacity capacityFor(int masses, int links) {
 // run of reversed links (stride -1, masses 31-47), and two fans (mass 44 to masses 20-39;
 // mass 45 to masses 28-47, itself among them).
 template <typename Link> void addGridLinks(Link& link, int masses) {
-    const int W = 17, H = 2;
-    for (int j = 0; j < H; ++j)
-        for (int i = 0; i < W; ++i) {
-            const int m = j * W + i;
-            if (i + 1 < W)
-                link(m, m + 1);
-            if (j + 1 < H)
-                link(m, m + W);
-        }
+    addMeshLinks(link, 17, 2);
     for (int m = 0; m < 16; ++m)
         link(m, m + 7);
     for (int m = 0; m < 16; ++m) {
@@ -614,14 +619,7 @@ TEST(LinkKernel, ScatterSharesReadsRunsAsTheFusedPass) {
         B.push_back(b);
     };
     const int W = 24, H = 5, nm = W * H + 30;
-    for (int j = 0; j < H; ++j) // a mesh, point by point: runs of 2 phases, the last row a chain
-        for (int i = 0; i < W; ++i) {
-            const int m = j * W + i;
-            if (i + 1 < W)
-                link(m, m + 1);
-            if (j + 1 < H)
-                link(m, m + W);
-        }
+    addMeshLinks(link, W, H); // runs of 2 phases, the last row a chain
     for (int t = 0; t < 20; ++t) // a fan
         link(125, 100 + t);
     std::mt19937 rng(71);
