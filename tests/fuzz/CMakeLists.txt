@@ -4,7 +4,8 @@
 # the long runs).
 find_program(MSS_CLANGXX NAMES clang++ clang++-14)
 set(MSS_FUZZ_SMOKE_SECONDS 8 CACHE STRING "Seconds of fuzzing per harness in ctest")
-set(MSS_FUZZ_FLAGS -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+# -g1: line tables only, enough for a crash's stack (tests/CMakeLists.txt: engine.sanitized)
+set(MSS_FUZZ_FLAGS -std=c++17 -O1 -g1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer -ffp-contract=off -fno-math-errno -Wno-format-security)
 
 # clang must be able to link libFuzzer (Debian: clang and libclang-rt-14-dev).
