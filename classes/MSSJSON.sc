@@ -136,20 +136,41 @@ MSSJSON {
 		}
 	}
 
-	// \uXXXX (pos after the u): the code point in UTF-8, as sclang's Strings hold text.
+	// \uXXXX (pos after the u): the code point in UTF-8, as sclang's Strings hold text. A
+	// pair of escapes for a high and a low surrogate (UTF-16, as RFC 8259 writes characters
+	// beyond U+FFFF) is one code point; a surrogate without its partner is U+FFFD, the
+	// replacement character, so the String stays valid UTF-8.
 	prUnicode {
-		var hex = text.copyRange(pos, pos + 3), code, bytes;
+		var code = this.prHex4, low, bytes;
+		if(code >= 0xD800 and: { code <= 0xDFFF }) {
+			low = if(code <= 0xDBFF and: { text.copyRange(pos, pos + 1) == "\\u" }) {
+				pos = pos + 2;
+				this.prHex4
+			};
+			case
+			{ low.notNil and: { low >= 0xDC00 } and: { low <= 0xDFFF } } {
+				code = 0x10000 + ((code - 0xD800) << 10) + (low - 0xDC00)
+			}
+			{ low.notNil } { pos = pos - 6; code = 0xFFFD } // not a low one: read as its own
+			{ code = 0xFFFD }
+		};
+		bytes = case
+		{ code < 0x80 } { [code] }
+		{ code < 0x800 } { [0xC0 | (code >> 6), 0x80 | (code & 0x3F)] }
+		{ code < 0x10000 } { [0xE0 | (code >> 12), 0x80 | ((code >> 6) & 0x3F), 0x80 | (code & 0x3F)] }
+		{ [0xF0 | (code >> 18), 0x80 | ((code >> 12) & 0x3F), 0x80 | ((code >> 6) & 0x3F), 0x80 | (code & 0x3F)] };
+		^String.newFrom(bytes.collect { |b| b.asAscii })
+	}
+
+	// The four hexadecimal digits at pos (after a \u) as a number, pos after them.
+	prHex4 {
+		var hex = text.copyRange(pos, pos + 3);
 		if(hex.size != 4 or: { hex.every { |h| h.isDecDigit or: { "abcdefABCDEF".includes(h) } }.not }) {
 			pos = pos - 2;
 			this.prFail("four hexadecimal digits after \\u")
 		};
 		pos = pos + 4;
-		code = ("0x" ++ hex).interpret;
-		bytes = case
-		{ code < 0x80 } { [code] }
-		{ code < 0x800 } { [0xC0 | (code >> 6), 0x80 | (code & 0x3F)] }
-		{ [0xE0 | (code >> 12), 0x80 | ((code >> 6) & 0x3F), 0x80 | (code & 0x3F)] };
-		^String.newFrom(bytes.collect { |b| b.asAscii })
+		^("0x" ++ hex).interpret
 	}
 
 	// A number as RFC 8259 writes it: -? (0 | [1-9] digits) (. digits)? ([eE] [+-]? digits)?,

@@ -33,12 +33,18 @@ TestMSSJSON : UnitTest {
 			"every escape; \\u in UTF-8 (é two bytes, € three)");
 		this.assertEquals(MSSJSON.parse("[\"a,b]\", \"{\"]"), ["a,b]", "{"], "delimiters inside strings are text");
 		this.assertEquals(MSSJSON.parse("\"\""), "", "the empty string");
+		// characters beyond U+FFFF, written as UTF-16 surrogate pairs; the references are
+		// this file's own UTF-8 (the editor's encoding, not ours)
+		this.assertEquals(MSSJSON.parse("\"\\uD83D\\uDE00 \\ud834\\udd1e\""), "😀 𝄞",
+			"a surrogate pair is one code point, four bytes of UTF-8");
+		this.assertEquals(MSSJSON.parse("\"a\\uD83Db \\uDE00 \\uD83D\\u0041 \\uD83D\""), "a�b � �A �",
+			"a surrogate without its partner is U+FFFD, the next escape read as its own");
 	}
 
 	test_errors_name_the_character {
 		[
 			["[1,]", 3], ["{\"a\" 1}", 5], ["01", 1], ["1.", 1], ["1e", 1], ["tru", 0], ["\"abc", 0],
-			["[1] x", 4], ["", 0], ["-", 1], ["[1 2]", 3], ["\"\\x\"", 1], ["{1: 2}", 1], ["[", 1], ["\"\\u12g4\"", 1]
+			["[1] x", 4], ["", 0], ["-", 1], ["[1 2]", 3], ["\"\\x\"", 1], ["{1: 2}", 1], ["[", 1], ["\"\\u12g4\"", 1], ["\"\\uD83D\\u12g4\"", 7]
 		].do { |c|
 			var error = try { MSSJSON.parse(c[0]); nil } { |e| e.errorString };
 			this.assert(error.notNil, "% is refused".format(c[0].quote));
