@@ -5,7 +5,7 @@
 // (MSSModel.stability), the planner's choice for (cents: 50), what the render does
 // (bounded, muted by the server, held at the 1e6 bounds) and whether every sample on the
 // bus was finite. Writes a Markdown table to stdout (bench/REPORT_stability.md holds one).
-//   MSS_SCLANG_INCLUDE=tests/sclang/classes scripts/sclang-run bench/stability_grid.scd
+//   MSS_SCLANG_INCLUDE=tests/sclang/ignore/classes scripts/sclang-run bench/stability_grid.scd
 // (MSSTestUtil.stabilityGrid; the smoke version: TestMSSIntegrators:test_stability_grid_smoke)
 fork {
 	var masses = [1e-9, 1e-6, 1e-3, 1, 1e3, 1e6, 1e9], ks = [1e-3, 1, 1e3, 1e6], pows = [1, 2, 3, 5];

@@ -8,7 +8,7 @@
 // chain, 4 K / M; the Lanczos estimate, MSSModel.stability, is timed once), the plan for
 // (cents: 50) (closed forms of the string), the render (bounded, muted by the server,
 // held at the bounds), every sample finite, and the time the render took.
-//   MSS_SCLANG_INCLUDE=tests/sclang/classes scripts/sclang-run bench/stability_grid_big.scd
+//   MSS_SCLANG_INCLUDE=tests/sclang/ignore/classes scripts/sclang-run bench/stability_grid_big.scd
 fork {
 	var n = 100000, ks = [0.5, 0.9, 1000], schemes = [\pmpd, \verlet, \forestRuth, \implicit], bits = [32, 64];
 	var agree = 0, total = 0, nonFinite = 0, t;

@@ -171,7 +171,7 @@ set_tests_properties(readme.quickstart PROPERTIES ENVIRONMENT "${MSS_TEST_ENV}" 
 add_test(NAME supernova.regular
     COMMAND ${CMAKE_SOURCE_DIR}/scripts/sclang-run ${CMAKE_CURRENT_SOURCE_DIR}/supernova/regular_same.scd)
 set_tests_properties(supernova.regular PROPERTIES
-    ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_INCLUDE=${CMAKE_CURRENT_SOURCE_DIR}/sclang/classes;MSS_SCLANG_TIMEOUT=240"
+    ENVIRONMENT "${MSS_TEST_ENV};MSS_SCLANG_INCLUDE=${CMAKE_CURRENT_SOURCE_DIR}/sclang/ignore/classes;MSS_SCLANG_TIMEOUT=240"
     TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAIL |ERROR:")
 
 # A realtime server (jackd dummy driver): loading, live unit commands, divergence reply.

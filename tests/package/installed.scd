@@ -6,8 +6,15 @@
 var args = thisProcess.argv, root = args[0].withoutTrailingSlash, plugins = args[1];
 var failed = 0, check = { |ok, what| if(ok) { ("ok: " ++ what).postln } { failed = failed + 1; ("FAIL: " ++ what).postln } };
 var finish = { "% failed".format(failed).postln; (failed == 0).if { 0.exit } { 1.exit } };
-var k = 0.1, w = acos(1 - (k / 2)), m;
+var k = 0.1, w = acos(1 - (k / 2)), m, stray;
 check.(MSSModel.filenameSymbol.asString.beginsWith(root), "MSSModel is compiled from % (%)".format(root, MSSModel.filenameSymbol));
+// sclang compiles every .sc file under a Quark's folder but those in folders named `ignore`
+// (or `help`): the tests' classes (tests/sclang/ignore/classes) stay out of a user's library
+stray = Class.allClasses.reject(_.isMetaClass).select { |c|
+	var file = c.filenameSymbol.asString;
+	file.beginsWith(root) and: { file.beginsWith(root +/+ "classes").not }
+}.collect(_.name);
+check.(stray.isEmpty, "every class of the package is compiled from %/classes (not: %)".format(root, stray));
 SCDoc.indexAllDocuments;
 ["Classes/MSSModel", "Classes/MSS1D", "Classes/MSSString", "Overviews/MSS"].do { |name|
 	var doc = SCDoc.documents[name];
