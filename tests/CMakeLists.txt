@@ -80,9 +80,10 @@ if(MSS_SANITIZERS)
     target_link_libraries(mss_engine_tests_sanitized PRIVATE mss_engine GTest::gtest_main Eigen3::Eigen)
     target_include_directories(mss_engine_tests_sanitized PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
     set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-    # -g1: line tables only, enough for the reports' stacks (file, line, function); with full
-    # debug info this, the largest target, took about half as long again to compile.
-    target_compile_options(mss_engine_tests_sanitized PRIVATE ${sanitize} -O1 -g1)
+    # -O0 -g1: line tables only, enough for the reports' stacks (file, line, function). This is
+    # the build's largest target: at -O1 -g it took about 6,800 s of CPU to compile, at -O1 -g1
+    # about 4,100, at -O0 -g1 about 1,500; its run takes about twice as long at -O0.
+    target_compile_options(mss_engine_tests_sanitized PRIVATE ${sanitize} -O0 -g1)
     # a sample of the slow accuracy grids (test_tuning_grid.cpp): this run is for memory errors
     target_compile_definitions(mss_engine_tests_sanitized PRIVATE MSS_SANITIZED=1)
     target_link_options(mss_engine_tests_sanitized PRIVATE ${sanitize})
